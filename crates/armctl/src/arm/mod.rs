@@ -1,0 +1,6 @@
+//! The arm: its model (links, inertias, drives, limits), kinematics and rigid-body dynamics.
+
+mod model;
+mod models;
+
+pub use model::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};
