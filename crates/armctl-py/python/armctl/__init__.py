@@ -1,5 +1,9 @@
-"""armctl: motion control for robot manipulators."""
+"""armctl: motion control for robot manipulators.
 
-from armctl._native import __version__
+SI units throughout: m, rad, s, kg, N·m.
+"""
 
-__all__ = ["__version__"]
+from armctl import _native
+from armctl._native import *  # noqa: F401,F403
+
+__version__ = _native.__version__

@@ -1,0 +1,1 @@
+//! Python bindings of `armctl::arm` rigid-body dynamics, as methods of `Arm`.
