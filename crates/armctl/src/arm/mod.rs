@@ -1,5 +1,6 @@
 //! The arm: its model (links, inertias, drives, limits), kinematics and rigid-body dynamics.
 
+pub mod dynamics;
 pub mod kinematics;
 mod model;
 mod models;

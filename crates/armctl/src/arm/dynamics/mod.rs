@@ -1,0 +1,320 @@
+//! Rigid-body dynamics of the arm: inverse dynamics (RNEA), the mass matrix (CRBA), gravity
+//! and Coriolis terms, and forward dynamics (ABA, or the Cholesky solve of the mass matrix).
+//!
+//! The equation of motion is `M(q)·q̈ + C(q, q̇)·q̇ + g(q) = τ`, joint positions `q` in rad (m
+//! for prismatic joints), velocities in rad/s (m/s), accelerations in rad/s² (m/s²) and efforts
+//! in N·m (N). The payload held at the flange ([`ArmModel::payload`]) is part of the last link
+//! and the model's gravity ([`ArmModel::gravity`]) acts on every link. Drive terms (rotor
+//! inertia, friction) are not included, except through
+//! [`forward_dynamics_with_armature`].
+//!
+//! Every function takes slices of exactly `model.dof()` entries (the mass matrix `dof²`),
+//! checks them, works in fixed scratch space on the stack (no heap allocation, no locks, no
+//! I/O: fit for a 1 kHz control loop) and checks its result is finite before returning it.
+//! The algorithms follow Featherstone, *Rigid Body Dynamics Algorithms* (2008), in 3-D
+//! (rotation, translation) form, each in its own file.
+
+mod aba;
+mod cholesky;
+mod crba;
+mod rnea;
+mod spatial;
+
+#[cfg(test)]
+mod tests;
+
+use crate::arm::model::ArmModel;
+use rnea::Terms;
+use spatial::Chain;
+
+/// Why a dynamics computation refused its input.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum DynamicsError {
+    /// A slice has the wrong number of entries.
+    #[error("{what}: expected {expected} entries, got {got}")]
+    Length {
+        /// Which argument.
+        what: &'static str,
+        /// Entries it must have.
+        expected: usize,
+        /// Entries it has.
+        got: usize,
+    },
+    /// An input (or, for a model holding non-finite numbers, the result) is NaN or infinite.
+    #[error("{what}[{joint}] = {value} is not finite")]
+    NotFinite {
+        /// Which argument (`"result"` when the inputs were finite but the result is not).
+        what: &'static str,
+        /// Index of the joint (0-based) the value belongs to.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// The mass matrix (with any armature) is not positive definite: the joint named has no
+    /// inertia left to accelerate, so forward dynamics has no unique answer.
+    #[error("joint {joint}: the mass matrix is singular there (no inertia to accelerate)")]
+    Singular {
+        /// Index of the joint (0-based) at which the factorisation broke down.
+        joint: usize,
+    },
+}
+
+#[inline]
+fn check_len(what: &'static str, s: &[f64], expected: usize) -> Result<(), DynamicsError> {
+    if s.len() != expected {
+        return Err(DynamicsError::Length { what, expected, got: s.len() });
+    }
+    Ok(())
+}
+
+#[inline]
+fn check_input(what: &'static str, s: &[f64], n: usize) -> Result<(), DynamicsError> {
+    check_len(what, s, n)?;
+    check_finite(what, s)
+}
+
+#[inline]
+fn check_finite(what: &'static str, s: &[f64]) -> Result<(), DynamicsError> {
+    for (joint, &value) in s.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(DynamicsError::NotFinite { what, joint, value });
+        }
+    }
+    Ok(())
+}
+
+/// Joint efforts `τ = M(q)·q̈ + C(q, q̇)·q̇ + g(q)` (N·m or N), by the recursive Newton–Euler
+/// algorithm: what the joints must exert for the arm (with its payload, under its gravity) to
+/// have accelerations `qdd` (rad/s², m/s²) at positions `q` (rad, m) and velocities `qd`
+/// (rad/s, m/s). Rigid-body terms only: no rotor inertia or friction.
+pub fn inverse_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input("qdd", qdd, n)?;
+    check_len("tau", tau, n)?;
+    let chain = Chain::new(model, q);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: None }, tau);
+    check_finite("result", tau)
+}
+
+/// As [`inverse_dynamics`], with wrenches the environment applies to the links (drag, contact,
+/// a hand pushing): `external[i] = [fx, fy, fz, nx, ny, nz]` acts on link `i` (the body joint
+/// `i` moves; the payload belongs to the last), force in N and moment in N·m about the origin
+/// of that link's frame, both in base-frame axes. The result is the effort the joints must
+/// exert given those wrenches, `τ = M·q̈ + C·q̇ + g − Σ Jᵢᵀ·wᵢ`.
+pub fn inverse_dynamics_with_external_forces(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    external: &[[f64; 6]],
+    tau: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input("qdd", qdd, n)?;
+    check_len("tau", tau, n)?;
+    if external.len() != n {
+        return Err(DynamicsError::Length { what: "external", expected: n, got: external.len() });
+    }
+    for (joint, w) in external.iter().enumerate() {
+        if let Some(&value) = w.iter().find(|v| !v.is_finite()) {
+            return Err(DynamicsError::NotFinite { what: "external", joint, value });
+        }
+    }
+    let chain = Chain::new(model, q);
+    rnea::rnea(
+        &chain,
+        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: Some(external) },
+        tau,
+    );
+    check_finite("result", tau)
+}
+
+/// The joint-space mass matrix `M(q)` at positions `q` (rad, m), by the composite-rigid-body
+/// algorithm, written row-major and full (symmetric) into `m` (`dof²` entries; kg·m² between
+/// revolute joints, kg·m between a revolute and a prismatic one, kg between prismatic ones).
+/// Rigid-body terms and payload only: add [`Drive::armature`](crate::arm::Drive::armature) to
+/// the diagonal for the rotors.
+pub fn mass_matrix(model: &ArmModel, q: &[f64], m: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_len("m", m, n * n)?;
+    let chain = Chain::new(model, q);
+    crba::crba(&chain, m, n);
+    check_finite("result", m)
+}
+
+/// The gravity efforts `g(q)` (N·m, N) at positions `q` (rad, m): what the joints must exert
+/// to hold the arm and its payload still against the model's gravity.
+pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_len("tau", tau, n)?;
+    let chain = Chain::new(model, q);
+    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity), external: None }, tau);
+    check_finite("result", tau)
+}
+
+/// The Coriolis and centrifugal efforts `C(q, q̇)·q̇` (N·m, N) at positions `q` (rad, m) and
+/// velocities `qd` (rad/s, m/s), without gravity.
+pub fn coriolis(model: &ArmModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_len("tau", tau, n)?;
+    let chain = Chain::new(model, q);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: None, external: None }, tau);
+    check_finite("result", tau)
+}
+
+fn check_forward(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &[f64]) -> Result<usize, DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input("tau", tau, n)?;
+    check_len("qdd", qdd, n)?;
+    Ok(n)
+}
+
+fn check_armature(armature: &[f64], n: usize) -> Result<(), DynamicsError> {
+    check_input("armature", armature, n)
+}
+
+/// Joint accelerations `q̈` (rad/s², m/s²) of the rigid arm under efforts `tau` (N·m, N) at
+/// positions `q` (rad, m) and velocities `qd` (rad/s, m/s): the solution of
+/// `M(q)·q̈ = τ − C(q, q̇)·q̇ − g(q)`. Uses whichever of [`forward_dynamics_aba`] and
+/// [`forward_dynamics_cholesky`] is faster for arms of six joints (measured in
+/// `benches/dynamics.rs`); both give the same answer to rounding.
+pub fn forward_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+    forward_dynamics_aba(model, q, qd, tau, qdd)
+}
+
+/// As [`forward_dynamics`], with the drives' rotor inertia seen at each joint (`armature`,
+/// kg·m² or kg, ≥ 0; see [`Drive::armature`](crate::arm::Drive::armature)) added to the
+/// diagonal of the mass matrix: `(M(q) + diag(armature))·q̈ = τ − C(q, q̇)·q̇ − g(q)`.
+pub fn forward_dynamics_with_armature(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    armature: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let n = check_forward(model, q, qd, tau, qdd)?;
+    check_armature(armature, n)?;
+    let chain = Chain::new(model, q);
+    aba::aba(&chain, qd, tau, Some(armature), model.gravity, qdd)?;
+    check_finite("result", qdd)
+}
+
+/// Forward dynamics (units as [`forward_dynamics`]) by the articulated-body algorithm, with
+/// optional `armature` (kg·m², kg) added to each joint's inertia.
+pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+    check_forward(model, q, qd, tau, qdd)?;
+    let chain = Chain::new(model, q);
+    aba::aba(&chain, qd, tau, None, model.gravity, qdd)?;
+    check_finite("result", qdd)
+}
+
+/// Forward dynamics (units as [`forward_dynamics`]) by building the mass matrix (CRBA) and the
+/// bias efforts `C·q̇ + g` (RNEA at zero acceleration) and solving with an in-place Cholesky
+/// factorisation on the stack.
+pub fn forward_dynamics_cholesky(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+    check_forward(model, q, qd, tau, qdd)?;
+    cholesky_route(model, q, qd, tau, None, qdd)
+}
+
+/// As [`forward_dynamics_with_armature`], by the Cholesky route.
+pub fn forward_dynamics_cholesky_with_armature(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    armature: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let n = check_forward(model, q, qd, tau, qdd)?;
+    check_armature(armature, n)?;
+    cholesky_route(model, q, qd, tau, Some(armature), qdd)
+}
+
+fn cholesky_route(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    armature: Option<&[f64]>,
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
+    const MAX: usize = ArmModel::MAX_DOF;
+    let n = model.dof();
+    let chain = Chain::new(model, q);
+    let mut m = [0.0; MAX * MAX];
+    crba::crba(&chain, &mut m, MAX);
+    if let Some(a) = armature {
+        for i in 0..n {
+            m[i * MAX + i] += a[i];
+        }
+    }
+    let mut bias = [0.0; MAX];
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, &mut bias);
+    cholesky::factor(&mut m, n, MAX)?;
+    for i in 0..n {
+        qdd[i] = tau[i] - bias[i];
+    }
+    cholesky::solve(&m, n, MAX, qdd);
+    check_finite("result", qdd)
+}
+
+impl ArmModel {
+    /// [`inverse_dynamics`] of this arm.
+    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+        inverse_dynamics(self, q, qd, qdd, tau)
+    }
+
+    /// [`mass_matrix`] of this arm.
+    pub fn mass_matrix(&self, q: &[f64], m: &mut [f64]) -> Result<(), DynamicsError> {
+        mass_matrix(self, q, m)
+    }
+
+    /// [`gravity`] efforts of this arm (the method is named so as not to clash with the
+    /// [`ArmModel::gravity`] field).
+    pub fn gravity_efforts(&self, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+        gravity(self, q, tau)
+    }
+
+    /// [`coriolis`] efforts of this arm.
+    pub fn coriolis(&self, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+        coriolis(self, q, qd, tau)
+    }
+
+    /// [`forward_dynamics`] of this arm.
+    pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+        forward_dynamics(self, q, qd, tau, qdd)
+    }
+
+    /// [`forward_dynamics_with_armature`] of this arm.
+    pub fn forward_dynamics_with_armature(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        armature: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynamicsError> {
+        forward_dynamics_with_armature(self, q, qd, tau, armature, qdd)
+    }
+
+    /// Each drive's rotor inertia seen at its joint ([`Drive::armature`](crate::arm::Drive::armature),
+    /// kg·m² or kg), for [`forward_dynamics_with_armature`]; fills `out[..dof]`.
+    pub fn armature(&self, out: &mut [f64]) -> Result<(), DynamicsError> {
+        check_len("out", out, self.dof())?;
+        for (o, j) in out.iter_mut().zip(&self.joints) {
+            *o = j.drive.armature();
+        }
+        Ok(())
+    }
+}
