@@ -45,7 +45,7 @@ fn no_function_allocates() {
         forward_dynamics_aba(&model, &q, &qd, &tau, &mut out).unwrap();
         forward_dynamics_cholesky(&model, &q, &qd, &tau, &mut out).unwrap();
         forward_dynamics_with_armature(&model, &q, &qd, &tau, &armature, &mut out).unwrap();
-        forward_dynamics_cholesky_with_armature(&model, &q, &qd, &tau, &armature, &mut out).unwrap();
+        forward_dynamics_aba_with_armature(&model, &q, &qd, &tau, &armature, &mut out).unwrap();
         // Error paths too.
         let _ = inverse_dynamics(&model, &q[..3], &qd, &qdd, &mut tau);
         let _ = gravity(&model, &[f64::NAN; 6], &mut tau);

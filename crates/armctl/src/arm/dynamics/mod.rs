@@ -185,17 +185,36 @@ fn check_armature(armature: &[f64], n: usize) -> Result<(), DynamicsError> {
 
 /// Joint accelerations `q̈` (rad/s², m/s²) of the rigid arm under efforts `tau` (N·m, N) at
 /// positions `q` (rad, m) and velocities `qd` (rad/s, m/s): the solution of
-/// `M(q)·q̈ = τ − C(q, q̇)·q̇ − g(q)`. Uses whichever of [`forward_dynamics_aba`] and
-/// [`forward_dynamics_cholesky`] is faster for arms of six joints (measured in
-/// `benches/dynamics.rs`); both give the same answer to rounding.
+/// `M(q)·q̈ = τ − C(q, q̇)·q̇ − g(q)`.
+///
+/// Of the two routes, [`forward_dynamics_cholesky`] (mass matrix, bias efforts, Cholesky
+/// solve) is about 12 % faster than [`forward_dynamics_aba`] for the six-joint PUMA 560
+/// (measured interleaved in `benches/dynamics.rs`), so it is the one used; both give the same
+/// answer to rounding. ABA's advantage is its linear cost, which shows only for longer chains.
 pub fn forward_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
-    forward_dynamics_aba(model, q, qd, tau, qdd)
+    forward_dynamics_cholesky(model, q, qd, tau, qdd)
 }
 
 /// As [`forward_dynamics`], with the drives' rotor inertia seen at each joint (`armature`,
 /// kg·m² or kg, ≥ 0; see [`Drive::armature`](crate::arm::Drive::armature)) added to the
-/// diagonal of the mass matrix: `(M(q) + diag(armature))·q̈ = τ − C(q, q̇)·q̇ − g(q)`.
+/// diagonal of the mass matrix: `(M(q) + diag(armature))·q̈ = τ − C(q, q̇)·q̇ − g(q)`. By the
+/// Cholesky route, the faster for six joints (see [`forward_dynamics`]); the ABA route is
+/// [`forward_dynamics_aba_with_armature`].
 pub fn forward_dynamics_with_armature(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    armature: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let n = check_forward(model, q, qd, tau, qdd)?;
+    check_armature(armature, n)?;
+    cholesky_route(model, q, qd, tau, Some(armature), qdd)
+}
+
+/// As [`forward_dynamics_with_armature`], by the articulated-body algorithm.
+pub fn forward_dynamics_aba_with_armature(
     model: &ArmModel,
     q: &[f64],
     qd: &[f64],
@@ -210,8 +229,7 @@ pub fn forward_dynamics_with_armature(
     check_finite("result", qdd)
 }
 
-/// Forward dynamics (units as [`forward_dynamics`]) by the articulated-body algorithm, with
-/// optional `armature` (kg·m², kg) added to each joint's inertia.
+/// Forward dynamics (units as [`forward_dynamics`]) by the articulated-body algorithm.
 pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
     check_forward(model, q, qd, tau, qdd)?;
     let chain = Chain::new(model, q);

@@ -162,7 +162,7 @@ fn inverse_and_forward_dynamics_invert_each_other() {
             close(&a, &c, 1e-9, &format!("{} aba vs chol", model.name));
             let mut f = vec![0.0; n];
             forward_dynamics(&model, &q, &qd, &tau, &mut f).unwrap();
-            close(&f, &a, 1e-9, "forward_dynamics");
+            close(&f, &c, 0.0, "forward_dynamics is the Cholesky route");
         }
     }
 }
@@ -355,8 +355,8 @@ fn armature_adds_to_the_mass_matrix_diagonal() {
         for _ in 0..50 {
             let (q, qd, tau) = state(&mut rng, n);
             let (mut a, mut c) = (vec![0.0; n], vec![0.0; n]);
-            forward_dynamics_with_armature(&model, &q, &qd, &tau, &arm, &mut a).unwrap();
-            forward_dynamics_cholesky_with_armature(&model, &q, &qd, &tau, &arm, &mut c).unwrap();
+            forward_dynamics_aba_with_armature(&model, &q, &qd, &tau, &arm, &mut a).unwrap();
+            forward_dynamics_with_armature(&model, &q, &qd, &tau, &arm, &mut c).unwrap();
             close(&a, &c, 1e-9, "armature aba vs chol");
             // (M + diag(a)) q̈ + C q̇ + g = τ
             let rb = id(&model, &q, &qd, &a);
@@ -435,6 +435,7 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(forward_dynamics_cholesky(&hollow, &z, &z, &z, &mut out), Err(DynamicsError::Singular { .. })));
     // Armature makes it solvable again.
     forward_dynamics_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
+    forward_dynamics_aba_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
     // A model holding a NaN gives an error, not a NaN.
     let mut broken = model.clone();
     broken.joints[2].link.mass = f64::NAN;
