@@ -11,6 +11,9 @@ use pyo3::prelude::*;
 
 const MAX: usize = ArmModel::MAX_DOF;
 
+/// Mass properties as Python sees them: `(mass, com (3,), inertia about the com (3, 3))`.
+type InertiaTuple<'py> = (f64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
+
 fn err(e: DynamicsError) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -49,7 +52,7 @@ fn homogeneous(iso: &Isometry3<f64>) -> [[f64; 4]; 4] {
     out
 }
 
-fn inertia_tuple<'py>(py: Python<'py>, b: &Inertia) -> (f64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>) {
+fn inertia_tuple<'py>(py: Python<'py>, b: &Inertia) -> InertiaTuple<'py> {
     let rows: Vec<Vec<f64>> = (0..3).map(|r| (0..3).map(|c| b.inertia[(r, c)]).collect()).collect();
     (b.mass, PyArray1::from_slice(py, b.com.as_slice()), PyArray2::from_vec2(py, &rows).expect("3×3"))
 }
@@ -171,16 +174,13 @@ impl Arm {
 
     /// Each link's mass properties in its joint's moving frame: a list of
     /// `(mass kg, centre of mass (3,) m, inertia about the centre of mass (3, 3) kg·m²)`.
-    fn link_inertias<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> Vec<(f64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+    fn link_inertias<'py>(&self, py: Python<'py>) -> Vec<InertiaTuple<'py>> {
         self.model.joints.iter().map(|j| inertia_tuple(py, &j.link)).collect()
     }
 
     /// The payload held at the flange, `(mass, com, inertia)` as for `link_inertias`, in the
     /// flange frame.
-    fn payload<'py>(&self, py: Python<'py>) -> (f64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>) {
+    fn payload<'py>(&self, py: Python<'py>) -> InertiaTuple<'py> {
         inertia_tuple(py, &self.model.payload)
     }
 

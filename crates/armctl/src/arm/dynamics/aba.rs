@@ -46,6 +46,8 @@ pub(crate) fn aba(
         // A joint carrying nothing (zero inertia through it) cannot be accelerated by a finite
         // effort: refuse rather than divide.
         let scale = 1e-12 * (1.0 + ia[i].a.abs().max() + ia[i].c.abs().max());
+        // Written so that a NaN pivot is refused too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(d > scale) {
             return Err(DynamicsError::Singular { joint: i });
         }

@@ -16,6 +16,8 @@ pub(crate) fn factor(a: &mut [f64], n: usize, stride: usize) -> Result<(), Dynam
             d -= l * l;
         }
         let scale = 1e-12 * (1.0 + a[j * stride + j].abs());
+        // Written so that a NaN pivot is refused too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(d > scale) {
             return Err(DynamicsError::Singular { joint: j });
         }
