@@ -1,7 +1,49 @@
-//! Forward kinematics: where every link frame and the flange are for given joint positions.
+//! Forward kinematics and the geometric Jacobian.
+//!
+//! Every function here is allocation-free except the convenience [`jacobian`], which returns an
+//! `nalgebra` matrix. Joint positions are in rad (revolute) or m (prismatic); poses are in the
+//! base frame, translations in m.
 
 use super::model::{ArmModel, Joint, JointKind};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, U6};
+
+/// Why a kinematics call was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KinematicsError {
+    /// A slice given has the wrong number of entries.
+    #[error("{what}: expected {expected} entries, got {got}")]
+    Length {
+        /// Which argument.
+        what: &'static str,
+        /// How many entries it must have (at least, for output buffers).
+        expected: usize,
+        /// How many it has.
+        got: usize,
+    },
+    /// A joint position is NaN or infinite.
+    #[error("joint {joint} ({name}): position {value} is not finite")]
+    NonFinite {
+        /// Index of the joint (0-based).
+        joint: usize,
+        /// The joint's name.
+        name: String,
+        /// The value given, rad or m.
+        value: f64,
+    },
+}
+
+/// Check that `q` has exactly one finite entry per joint.
+pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError> {
+    if q.len() != model.dof() {
+        return Err(KinematicsError::Length { what: "joint positions", expected: model.dof(), got: q.len() });
+    }
+    for (i, (v, j)) in q.iter().zip(&model.joints).enumerate() {
+        if !v.is_finite() {
+            return Err(KinematicsError::NonFinite { joint: i, name: j.name.clone(), value: *v });
+        }
+    }
+    Ok(())
+}
 
 /// The transform a joint's own motion makes: a turn of `q` rad about its axis (revolute) or a
 /// slide of `q` m along it (prismatic).
@@ -13,40 +55,125 @@ pub fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
 }
 
 /// Pose in the base frame of every joint's moving frame (the frame its link's mass properties
-/// are given in), for joint positions `q` (rad or m). Writes `model.dof()` poses into `out`;
-/// returns the flange pose. No allocation. `q` and `out` must hold at least `model.dof()` entries.
-pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Isometry3<f64> {
+/// are given in), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` poses
+/// into the first entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`);
+/// returns the flange pose. No allocation.
+pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    if out.len() < model.dof() {
+        return Err(KinematicsError::Length { what: "pose buffer", expected: model.dof(), got: out.len() });
+    }
     let mut pose = Isometry3::identity();
     for (i, joint) in model.joints.iter().enumerate() {
         pose = pose * joint.placement * joint_motion(joint, q[i]);
         out[i] = pose;
     }
+    Ok(pose * model.flange)
+}
+
+/// Pose of the flange in the base frame for joint positions `q` (rad or m, one per joint).
+/// No allocation.
+pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    Ok(flange_pose_unchecked(model, q))
+}
+
+/// [`flange_pose`] without the argument checks; `q` must hold `model.dof()` finite entries.
+pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
+    let mut pose = Isometry3::identity();
+    for (joint, qi) in model.joints.iter().zip(q) {
+        pose = pose * joint.placement * joint_motion(joint, *qi);
+    }
     pose * model.flange
 }
 
-/// Pose of the flange in the base frame for joint positions `q` (rad or m).
-pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
+/// The geometric Jacobian of the flange in the base frame, written one column per joint into
+/// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`).
+///
+/// Column `i` is `[vx, vy, vz, ωx, ωy, ωz]`: the linear velocity (m/s) of the flange origin and
+/// the angular velocity (rad/s) of the flange, both in base-frame axes, for a unit velocity of
+/// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. For a revolute joint with
+/// axis `z` through `o` this is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
+/// Returns the flange pose as well. No allocation.
+pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    if out.len() < model.dof() {
+        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: model.dof(), got: out.len() });
+    }
+    // First pass: joint frames (axis and origin of each joint in the base frame, taken after its
+    // placement, which is where its axis is defined). The flange position is needed by every
+    // revolute column, so store the axes and origins in the output and fix them up afterwards.
     let mut pose = Isometry3::identity();
     for (i, joint) in model.joints.iter().enumerate() {
-        pose = pose * joint.placement * joint_motion(joint, q[i]);
+        let frame = pose * joint.placement;
+        let z = frame.rotation * joint.axis.into_inner();
+        let o = frame.translation.vector;
+        out[i] = [z.x, z.y, z.z, o.x, o.y, o.z];
+        pose = frame * joint_motion(joint, q[i]);
     }
-    pose * model.flange
+    let flange = pose * model.flange;
+    let p = flange.translation.vector;
+    for (i, joint) in model.joints.iter().enumerate() {
+        let [zx, zy, zz, ox, oy, oz] = out[i];
+        out[i] = match joint.kind {
+            JointKind::Revolute => {
+                let (dx, dy, dz) = (p.x - ox, p.y - oy, p.z - oz);
+                [zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx, zx, zy, zz]
+            }
+            JointKind::Prismatic => [zx, zy, zz, 0.0, 0.0, 0.0],
+        };
+    }
+    Ok(flange)
+}
+
+/// The geometric Jacobian of the flange in the base frame as a 6 × n matrix (rows
+/// `vx, vy, vz` in m/s and `ωx, ωy, ωz` in rad/s per unit joint velocity; linear rows first).
+/// Allocates the matrix; use [`jacobian_into`] in a control loop.
+pub fn jacobian(model: &ArmModel, q: &[f64]) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
+    let mut cols = [[0.0; 6]; ArmModel::MAX_DOF];
+    jacobian_into(model, q, &mut cols)?;
+    let n = model.dof();
+    Ok(OMatrix::<f64, U6, Dyn>::from_fn(n, |r, c| cols[c][r]))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     #[test]
     fn puma560_ready_pose_matches_the_toolbox() {
         // Corke's toolbox: fkine(qz) of the PUMA 560 with base 0.67183 m puts the flange at
-        // x = a2 + a3... computed from the DH table by hand:
-        // qz = 0: x = 0.4318 + 0.0203 = 0.4521, y = -0.15005, z = 0.67183 + 0.4318.
+        // x = a2 + a3, y = -d3, z = base + d4, from the DH table by hand.
         let m = ArmModel::puma560();
-        let t = flange_pose(&m, &[0.0; 6]);
+        let t = flange_pose(&m, &[0.0; 6]).unwrap();
         let p = t.translation.vector;
         assert!((p.x - 0.4521).abs() < 1e-12, "{p}");
         assert!((p.y + 0.15005).abs() < 1e-12, "{p}");
         assert!((p.z - (0.67183 + 0.4318)).abs() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn wrong_lengths_and_nan_are_errors() {
+        let m = ArmModel::puma560();
+        assert!(matches!(flange_pose(&m, &[0.0; 5]), Err(KinematicsError::Length { expected: 6, got: 5, .. })));
+        let mut q = [0.0; 6];
+        q[2] = f64::NAN;
+        assert!(matches!(flange_pose(&m, &q), Err(KinematicsError::NonFinite { joint: 2, .. })));
+        let mut short = [[0.0; 6]; 5];
+        assert!(jacobian_into(&m, &[0.0; 6], &mut short).is_err());
+        let mut poses = [Isometry3::identity(); 3];
+        assert!(link_poses(&m, &[0.0; 6], &mut poses).is_err());
+    }
+
+    #[test]
+    fn puma_jacobian_at_zero_by_hand() {
+        // At qz joint 1 turns about the base z axis through the origin; the flange is at
+        // (0.4521, -0.15005, 1.10363), so its column is z × p = (0.15005, 0.4521, 0).
+        let m = ArmModel::puma560();
+        let j = jacobian(&m, &[0.0; 6]).unwrap();
+        let col0 = j.column(0);
+        assert!((col0[0] - 0.15005).abs() < 1e-12 && (col0[1] - 0.4521).abs() < 1e-12 && col0[2].abs() < 1e-12);
+        assert_eq!(Vector3::new(col0[3], col0[4], col0[5]), Vector3::z());
     }
 }

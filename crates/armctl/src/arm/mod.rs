@@ -1,7 +1,11 @@
 //! The arm: its model (links, inertias, drives, limits), kinematics and rigid-body dynamics.
 
+pub mod ik;
 pub mod kinematics;
 mod model;
 mod models;
+mod urdf;
 
+pub use ik::{Configuration, Elbow, IkError, IkSolution, IkSolutions, Shoulder, SphericalWristIk, Wrist};
+pub use kinematics::{flange_pose, jacobian, jacobian_into, link_poses, KinematicsError};
 pub use model::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};

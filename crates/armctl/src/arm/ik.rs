@@ -1,0 +1,633 @@
+//! Inverse kinematics: joint positions that put the flange at a given pose.
+//!
+//! Two solvers:
+//!
+//! * [`SphericalWristIk`], closed form, for six-revolute arms of the PUMA class (the paper's
+//!   "three arm joints and three hand joints, solved in two parts"). It returns every solution,
+//!   up to eight, each labelled by its [`Configuration`]. Allocation-free.
+//! * [`dls`], damped least squares, for any arm (the Stanford arm with its prismatic joint, arms
+//!   without a spherical wrist such as a UR5-like URDF arm), from a starting guess.
+//!
+//! # When the closed form applies
+//!
+//! It is derived from the joint axes themselves (the model's zero-position screw axes), not from
+//! a DH table, so a URDF arm qualifies as well as a DH one. [`SphericalWristIk::new`] checks, at
+//! zero joint position (the checks are independent of the joint positions), that
+//!
+//! 1. there are six joints, all revolute;
+//! 2. axes 1 and 2 intersect (closest distance ≤ 1e-9 m) and are not parallel: their
+//!    intersection is the shoulder point `s`;
+//! 3. axes 4, 5 and 6 pass through one point (≤ 1e-9 m), the wrist centre `c`, with 4 ∦ 5 and
+//!    5 ∦ 6;
+//! 4. axis 3 does not pass through `s`, and `c` is not on axis 3 (joint 3 changes the
+//!    shoulder–wrist distance).
+//!
+//! The solution is then the Paden–Kahan decomposition: the wrist centre fixes `|w − s|`, which
+//! gives joint 3 (two solutions, elbow up/down); joints 1 and 2 then turn the wrist centre onto
+//! its target (two solutions, shoulder left/right); the orientation left for the wrist gives
+//! joints 4 and 5 (two solutions, wrist flipped or not) and then joint 6.
+//!
+//! # Labels
+//!
+//! The labels are geometric, with the base z axis taken as "up" and named as for the PUMA 560:
+//! * shoulder `Right` when the wrist centre lies on the side of axis 1 that `axis1 × axis2`
+//!   points to (PUMA 560 at zero: `Right`); `Left` otherwise;
+//! * elbow `Up` when, seen in the arm's plane with the wrist centre ahead, the elbow (the point
+//!   of axis 3 nearest the shoulder) lies above the line from the shoulder to the wrist centre;
+//! * wrist `NotFlipped` when `(axis4 × axis6) · axis5 ≥ 0` for the current axes (for a PUMA-like
+//!   wrist: `sin q5 ≥ 0`), `Flipped` otherwise.
+//!
+//! # Singularities
+//!
+//! Where an angle is free (wrist aligned, q5 = 0: only q4 + q6 is fixed; wrist centre on axis 1:
+//! q1 is free) the free joint keeps the value it has in `near` when one is given, else 0, and the
+//! others follow. Coinciding solutions (arm stretched, wrist aligned) are returned once.
+//!
+//! # Joint ranges and wrap-around
+//!
+//! A revolute angle found in (−π, π] is shifted by whole turns to the value inside the joint's
+//! range nearest the corresponding entry of `near` (nearest 0 without one); a solution with a
+//! joint that has no such value is dropped. With `near`, solutions come sorted by joint-space
+//! distance to it, the nearest first.
+
+use super::kinematics::{check_q, flange_pose_unchecked, jacobian_into, KinematicsError};
+use super::model::{ArmModel, JointKind};
+use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, UnitQuaternion, Vector3, Vector6};
+use std::f64::consts::PI;
+use std::fmt;
+
+/// Why an inverse-kinematics request has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IkError {
+    /// The pose is beyond the arm's reach.
+    #[error("pose out of reach: the wrist centre is {distance:.6} m outside the workspace ({reason})")]
+    Unreachable {
+        /// How far the wrist centre is from the nearest point it could reach, m.
+        distance: f64,
+        /// Which limit it breaks.
+        reason: &'static str,
+    },
+    /// Solutions exist but every one has a joint outside its range.
+    #[error("the pose is reachable only with joint {joint} ({name}) outside its range")]
+    OutOfRange {
+        /// Index (0-based) of the joint out of range in the last solution rejected.
+        joint: usize,
+        /// The joint's name.
+        name: String,
+    },
+    /// The closed form does not apply to this arm.
+    #[error("closed-form IK does not apply: {0}")]
+    NotApplicable(&'static str),
+    /// The iterative solver stopped before reaching the tolerance.
+    #[error("DLS IK did not converge in {iterations} iterations: position error {position_error:.3e} m, orientation error {orientation_error:.3e} rad")]
+    NotConverged {
+        /// Iterations made.
+        iterations: usize,
+        /// Remaining flange position error, m.
+        position_error: f64,
+        /// Remaining flange orientation error, rad.
+        orientation_error: f64,
+    },
+    /// A bad argument (wrong length, non-finite value).
+    #[error(transparent)]
+    Argument(#[from] KinematicsError),
+    /// The target pose has a non-finite entry.
+    #[error("the target pose is not finite")]
+    NonFiniteTarget,
+}
+
+/// Which side of axis 1 the wrist centre is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Shoulder {
+    /// The wrist centre is on the side opposite to `axis1 × axis2`.
+    Left,
+    /// The wrist centre is on the side `axis1 × axis2` points to.
+    Right,
+}
+
+/// Whether the elbow is above or below the shoulder–wrist line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Elbow {
+    /// Above.
+    Up,
+    /// Below.
+    Down,
+}
+
+/// Which of the two wrist solutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Wrist {
+    /// `(axis4 × axis6) · axis5 ≥ 0` (PUMA-like: `q5 ≥ 0`).
+    NotFlipped,
+    /// `(axis4 × axis6) · axis5 < 0`.
+    Flipped,
+}
+
+/// The configuration a closed-form solution belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Configuration {
+    /// Shoulder left or right.
+    pub shoulder: Shoulder,
+    /// Elbow up or down.
+    pub elbow: Elbow,
+    /// Wrist flipped or not.
+    pub wrist: Wrist,
+}
+
+impl fmt::Display for Configuration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = match self.shoulder {
+            Shoulder::Left => "left",
+            Shoulder::Right => "right",
+        };
+        let e = match self.elbow {
+            Elbow::Up => "up",
+            Elbow::Down => "down",
+        };
+        let w = match self.wrist {
+            Wrist::NotFlipped => "noflip",
+            Wrist::Flipped => "flip",
+        };
+        write!(f, "{s}-{e}-{w}")
+    }
+}
+
+/// One closed-form solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolution {
+    /// Joint positions, rad.
+    pub q: [f64; 6],
+    /// Its configuration.
+    pub config: Configuration,
+}
+
+/// Up to eight closed-form solutions, in a fixed-capacity array (no allocation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkSolutions {
+    len: usize,
+    items: [IkSolution; 8],
+}
+
+impl IkSolutions {
+    const EMPTY: IkSolution = IkSolution {
+        q: [0.0; 6],
+        config: Configuration { shoulder: Shoulder::Right, elbow: Elbow::Up, wrist: Wrist::NotFlipped },
+    };
+
+    fn new() -> Self {
+        Self { len: 0, items: [Self::EMPTY; 8] }
+    }
+
+    /// The solutions found.
+    pub fn as_slice(&self) -> &[IkSolution] {
+        &self.items[..self.len]
+    }
+
+    /// Number of solutions (1 to 8).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are none (never true for a value returned by a solver).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The solutions, in order.
+    pub fn iter(&self) -> std::slice::Iter<'_, IkSolution> {
+        self.as_slice().iter()
+    }
+
+    /// The solution nearest `q` (rad) in joint-space Euclidean distance, if any; `None` also
+    /// when `q` does not have six entries.
+    pub fn nearest(&self, q: &[f64]) -> Option<&IkSolution> {
+        if q.len() != 6 {
+            return None;
+        }
+        self.iter().min_by(|a, b| distance(&a.q, q).total_cmp(&distance(&b.q, q)))
+    }
+
+    /// The solution with the given configuration, if it was found (and in range).
+    pub fn with_config(&self, config: Configuration) -> Option<&IkSolution> {
+        self.iter().find(|s| s.config == config)
+    }
+}
+
+fn distance(a: &[f64; 6], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// Tolerance on distances between axes, m.
+const AXIS_TOL: f64 = 1e-9;
+
+/// A line in space: a unit direction `w` through a point `r` (both in the base frame).
+#[derive(Debug, Clone, Copy)]
+struct Axis {
+    w: Vector3<f64>,
+    r: Vector3<f64>,
+}
+
+impl Axis {
+    /// Rotation by `theta` about this line, applied to a point.
+    fn rotate_point(&self, theta: f64, p: &Vector3<f64>) -> Vector3<f64> {
+        self.r + rotate(&self.w, theta, &(p - self.r))
+    }
+
+    fn distance_to_point(&self, p: &Vector3<f64>) -> f64 {
+        let d = p - self.r;
+        (d - self.w * self.w.dot(&d)).norm()
+    }
+}
+
+/// Rodrigues: `v` turned by `theta` about the unit vector `w`.
+fn rotate(w: &Vector3<f64>, theta: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let (s, c) = theta.sin_cos();
+    v * c + w.cross(v) * s + w * (w.dot(v) * (1.0 - c))
+}
+
+fn rot(w: &Vector3<f64>, theta: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*w), theta)
+}
+
+/// Closest points of two lines; `None` when they are parallel.
+fn closest_points(a: &Axis, b: &Axis) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let n = a.w.cross(&b.w);
+    let nn = n.norm_squared();
+    if nn < 1e-18 {
+        return None;
+    }
+    let d = b.r - a.r;
+    let ta = d.cross(&b.w).dot(&n) / nn;
+    let tb = d.cross(&a.w).dot(&n) / nn;
+    Some((a.r + a.w * ta, b.r + b.w * tb))
+}
+
+/// Paden–Kahan subproblem 1: the angle turning `u` into `v` about the unit `w` (both taken
+/// relative to a point on the axis). `None` when `u` (or `v`) lies on the axis: the angle is free.
+fn subproblem1(w: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>) -> Option<f64> {
+    let up = u - w * w.dot(u);
+    let vp = v - w * w.dot(v);
+    let scale = u.norm().max(v.norm()).max(1e-300);
+    if up.norm() < 1e-12 * scale || vp.norm() < 1e-12 * scale {
+        return None;
+    }
+    Some(w.dot(&up.cross(&vp)).atan2(up.dot(&vp)))
+}
+
+/// Paden–Kahan subproblem 2 for two axes through a common point: the `z` with `e2·p = z` and
+/// `e1·z = q` (`p`, `q` relative to the common point). Returns the candidate `z`s (0, 1 or 2) and,
+/// when there is none, how short `|p|` falls of what is needed (a length in the units of `p`).
+fn subproblem2(w1: &Vector3<f64>, w2: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<([Vector3<f64>; 2], usize), f64> {
+    let c = w1.dot(w2);
+    let den = 1.0 - c * c;
+    let alpha = (w1.dot(q) - c * w2.dot(p)) / den;
+    let beta = (w2.dot(p) - c * w1.dot(q)) / den;
+    let n = w1.cross(w2);
+    let par = w1 * alpha + w2 * beta;
+    let g2 = (p.norm_squared() - par.norm_squared()) / n.norm_squared();
+    let tol = 1e-12 * (1.0 + p.norm_squared());
+    if g2 < -tol {
+        return Err(par.norm() - p.norm());
+    }
+    if g2 <= tol {
+        return Ok(([par, par], 1));
+    }
+    let g = g2.sqrt();
+    Ok(([par + n * g, par - n * g], 2))
+}
+
+/// Wrap an angle to (−π, π].
+fn wrap(a: f64) -> f64 {
+    let mut x = a % (2.0 * PI);
+    if x > PI {
+        x -= 2.0 * PI;
+    } else if x <= -PI {
+        x += 2.0 * PI;
+    }
+    x
+}
+
+/// The closed-form solver for one arm: its zero-position screw axes and ranges. Building it
+/// checks that the closed form applies (see the module doc); it holds no heap data, so it may be
+/// built per call or kept.
+#[derive(Debug, Clone, Copy)]
+pub struct SphericalWristIk {
+    axes: [Axis; 6],
+    /// Shoulder point (intersection of axes 1 and 2), m.
+    shoulder: Vector3<f64>,
+    /// Wrist centre at zero position, m.
+    wrist: Vector3<f64>,
+    /// Point of axis 3 nearest the shoulder at zero position (the elbow), m.
+    elbow: Vector3<f64>,
+    /// Flange pose at zero position.
+    home: Isometry3<f64>,
+    ranges: [(f64, f64); 6],
+}
+
+impl SphericalWristIk {
+    /// Check that the closed form applies to `model` and prepare it.
+    pub fn new(model: &ArmModel) -> Result<Self, IkError> {
+        if model.dof() != 6 {
+            return Err(IkError::NotApplicable("the arm does not have six joints"));
+        }
+        if model.joints.iter().any(|j| j.kind != JointKind::Revolute) {
+            return Err(IkError::NotApplicable("a joint is not revolute"));
+        }
+        let mut axes = [Axis { w: Vector3::z(), r: Vector3::zeros() }; 6];
+        let mut pose = Isometry3::identity();
+        let mut ranges = [(0.0, 0.0); 6];
+        for (i, j) in model.joints.iter().enumerate() {
+            pose *= j.placement;
+            axes[i] = Axis { w: pose.rotation * j.axis.into_inner(), r: pose.translation.vector };
+            ranges[i] = (j.min_position, j.max_position);
+        }
+        let home = pose * model.flange;
+        let scale = 1.0 + axes.iter().map(|a| a.r.norm()).fold(0.0, f64::max);
+        let tol = AXIS_TOL * scale;
+        let (s1, s2) = closest_points(&axes[0], &axes[1]).ok_or(IkError::NotApplicable("axes 1 and 2 are parallel"))?;
+        if (s1 - s2).norm() > tol {
+            return Err(IkError::NotApplicable("axes 1 and 2 do not intersect"));
+        }
+        let shoulder = s1;
+        let (c4, c5) = closest_points(&axes[3], &axes[4]).ok_or(IkError::NotApplicable("axes 4 and 5 are parallel"))?;
+        if (c4 - c5).norm() > tol {
+            return Err(IkError::NotApplicable("axes 4 and 5 do not intersect (no spherical wrist)"));
+        }
+        let wrist = c4;
+        if axes[5].distance_to_point(&wrist) > tol {
+            return Err(IkError::NotApplicable("axis 6 does not pass through the wrist centre (no spherical wrist)"));
+        }
+        if axes[4].w.cross(&axes[5].w).norm() < 1e-9 {
+            return Err(IkError::NotApplicable("axes 5 and 6 are parallel"));
+        }
+        if axes[2].distance_to_point(&shoulder) < tol || axes[2].distance_to_point(&wrist) < tol {
+            return Err(IkError::NotApplicable("joint 3 does not change the shoulder-wrist distance"));
+        }
+        let d = shoulder - axes[2].r;
+        let elbow = axes[2].r + axes[2].w * axes[2].w.dot(&d);
+        Ok(Self { axes, shoulder, wrist, elbow, home, ranges })
+    }
+
+    /// All solutions (up to eight) putting the flange at `target` (base frame; m, rad), within
+    /// the joint ranges; sorted nearest `near` (six joint positions, rad) first when given.
+    /// Allocation-free.
+    pub fn solve(&self, target: &Isometry3<f64>, near: Option<&[f64]>) -> Result<IkSolutions, IkError> {
+        if target.translation.vector.iter().chain(target.rotation.coords.iter()).any(|v| !v.is_finite()) {
+            return Err(IkError::NonFiniteTarget);
+        }
+        if let Some(n) = near {
+            if n.len() != 6 {
+                return Err(KinematicsError::Length { what: "near", expected: 6, got: n.len() }.into());
+            }
+            if let Some(i) = n.iter().position(|v| !v.is_finite()) {
+                return Err(KinematicsError::NonFinite { joint: i, name: format!("near[{i}]"), value: n[i] }.into());
+            }
+        }
+        let free = |i: usize| near.map_or(0.0, |n| n[i]);
+        let [a1, a2, a3, a4, a5, a6] = &self.axes;
+        let s = self.shoulder;
+        // Target = g1…g6 · home, so g1…g6 = G; g4…g6 fix the wrist centre.
+        let g = target * self.home.inverse();
+        let w = g.transform_point(&Point3::from(self.wrist)).coords;
+        let delta = (w - s).norm();
+
+        // Joint 3: |g3(θ3)·c − s| = δ.
+        let u = self.wrist - a3.r;
+        let v = s - a3.r;
+        let h = a3.w.dot(&(self.wrist - s));
+        let up = u - a3.w * a3.w.dot(&u);
+        let vp = v - a3.w * a3.w.dot(&v);
+        let (lu, lv) = (up.norm(), vp.norm());
+        let dp2 = delta * delta - h * h;
+        let cos_arg = (lu * lu + lv * lv - dp2) / (2.0 * lu * lv);
+        let reach_max = ((lu + lv).powi(2) + h * h).sqrt();
+        let reach_min = ((lu - lv).powi(2) + h * h).sqrt();
+        let eps = 1e-12;
+        if cos_arg < -1.0 - eps || delta > reach_max + eps * reach_max {
+            return Err(IkError::Unreachable { distance: delta - reach_max, reason: "farther from the shoulder than the arm reaches" });
+        }
+        if cos_arg > 1.0 + eps || delta < reach_min - eps * reach_max {
+            return Err(IkError::Unreachable { distance: reach_min - delta, reason: "nearer the shoulder than the arm folds" });
+        }
+        let theta0 = a3.w.dot(&up.cross(&vp)).atan2(up.dot(&vp));
+        let phi = cos_arg.clamp(-1.0, 1.0).acos();
+        let n3 = if phi < 1e-9 { 1 } else { 2 };
+        let t3s = [theta0 - phi, theta0 + phi];
+
+        let mut out = IkSolutions::new();
+        let mut shoulder_short = f64::NAN;
+        let mut rejected: Option<usize> = None;
+        for &t3 in &t3s[..n3] {
+            let p = a3.rotate_point(t3, &self.wrist) - s;
+            let q = w - s;
+            let (zs, nz) = match subproblem2(&a1.w, &a2.w, &p, &q) {
+                Ok(z) => z,
+                Err(short) => {
+                    shoulder_short = if shoulder_short.is_nan() { short } else { shoulder_short.min(short) };
+                    continue;
+                }
+            };
+            for z in &zs[..nz] {
+                let t2 = subproblem1(&a2.w, &p, z).unwrap_or_else(|| free(1));
+                let t1 = subproblem1(&a1.w, z, &q).unwrap_or_else(|| free(0));
+                // Orientation left for the wrist, in zero-position coordinates.
+                let r123 = rot(&a1.w, t1) * rot(&a2.w, t2) * rot(&a3.w, t3);
+                let hr = r123.inverse() * g.rotation.to_rotation_matrix();
+                let (ws, nw) = match subproblem2(&a4.w, &a5.w, &a6.w, &(hr * a6.w)) {
+                    Ok(z) => z,
+                    // The orientation is out of this wrist's reach (only for non-orthogonal wrists).
+                    Err(_) => continue,
+                };
+                for zw in &ws[..nw] {
+                    let t5 = subproblem1(&a5.w, &a6.w, zw).unwrap_or_else(|| free(4));
+                    let t4 = subproblem1(&a4.w, zw, &(hr * a6.w)).unwrap_or_else(|| free(3));
+                    let r45 = rot(&a4.w, t4) * rot(&a5.w, t5);
+                    let rest = r45.inverse() * hr;
+                    let x = any_perpendicular(&a6.w);
+                    let t6 = subproblem1(&a6.w, &x, &(rest * x)).unwrap_or(0.0);
+                    let raw = [t1, t2, t3, t4, t5, t6];
+                    let config = self.label(&raw, &w);
+                    match self.fit_ranges(&raw, near) {
+                        Ok(q) => push_unique(&mut out, IkSolution { q, config }),
+                        Err(j) => rejected = Some(j),
+                    }
+                }
+            }
+        }
+        if out.is_empty() {
+            if let Some(j) = rejected {
+                return Err(IkError::OutOfRange { joint: j, name: format!("joint{}", j + 1) });
+            }
+            if !shoulder_short.is_nan() {
+                return Err(IkError::Unreachable { distance: shoulder_short.max(0.0), reason: "too near axis 1 for the shoulder offset" });
+            }
+            return Err(IkError::Unreachable { distance: 0.0, reason: "orientation out of the wrist's reach" });
+        }
+        if let Some(n) = near {
+            let items = &mut out.items[..out.len];
+            items.sort_by(|a, b| distance(&a.q, n).total_cmp(&distance(&b.q, n)));
+        }
+        Ok(out)
+    }
+
+    fn label(&self, t: &[f64; 6], w: &Vector3<f64>) -> Configuration {
+        let [a1, a2, _, a4, a5, a6] = &self.axes;
+        let up = a1.w;
+        let w2 = rotate(&a1.w, t[0], &a2.w);
+        let side = up.cross(&w2);
+        let rel = w - self.shoulder;
+        let shoulder = if rel.dot(&side) >= 0.0 { Shoulder::Right } else { Shoulder::Left };
+        let fwd = if shoulder == Shoulder::Right { side } else { -side };
+        // Elbow: rotate the zero-position elbow point by joints 1 and 2 (both axes pass through s).
+        let e = rotate(&a1.w, t[0], &rotate(&a2.w, t[1], &(self.elbow - self.shoulder)));
+        let (wf, wu) = (rel.dot(&fwd), rel.dot(&up));
+        let (ef, eu) = (e.dot(&fwd), e.dot(&up));
+        let elbow = if wf * eu - wu * ef > 0.0 { Elbow::Up } else { Elbow::Down };
+        let w6 = rotate(&a5.w, t[4], &a6.w);
+        let wrist = if a4.w.cross(&w6).dot(&a5.w) >= 0.0 { Wrist::NotFlipped } else { Wrist::Flipped };
+        Configuration { shoulder, elbow, wrist }
+    }
+
+    /// Shift each angle by whole turns into its range, nearest `near` (or 0); the failing joint
+    /// when one cannot be.
+    fn fit_ranges(&self, raw: &[f64; 6], near: Option<&[f64]>) -> Result<[f64; 6], usize> {
+        let mut q = [0.0; 6];
+        for i in 0..6 {
+            let th = wrap(raw[i]);
+            let (lo, hi) = self.ranges[i];
+            let turn = 2.0 * PI;
+            let k_lo = ((lo - th) / turn).ceil();
+            let k_hi = ((hi - th) / turn).floor();
+            if k_lo > k_hi {
+                return Err(i);
+            }
+            let reference = near.map_or(0.0, |n| n[i]);
+            let k = ((reference - th) / turn).round().clamp(k_lo, k_hi);
+            q[i] = th + k * turn;
+        }
+        Ok(q)
+    }
+}
+
+fn any_perpendicular(w: &Vector3<f64>) -> Vector3<f64> {
+    let t = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    w.cross(&t).normalize()
+}
+
+fn push_unique(out: &mut IkSolutions, s: IkSolution) {
+    if out.iter().any(|o| distance(&o.q, &s.q) < 1e-9) || out.len == 8 {
+        return;
+    }
+    out.items[out.len] = s;
+    out.len += 1;
+}
+
+/// Closed-form inverse kinematics of a PUMA-class arm: [`SphericalWristIk::new`] then
+/// [`SphericalWristIk::solve`]. Allocation-free.
+pub fn closed_form(model: &ArmModel, target: &Isometry3<f64>, near: Option<&[f64]>) -> Result<IkSolutions, IkError> {
+    SphericalWristIk::new(model)?.solve(target, near)
+}
+
+/// Settings of the damped-least-squares solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DlsOptions {
+    /// Most iterations before giving up.
+    pub max_iterations: usize,
+    /// Damping λ, in m (rad) of pose error: the step is `Jᵀ(JJᵀ + λ²I)⁻¹e`.
+    pub damping: f64,
+    /// Largest joint step per iteration (Euclidean norm over joints, rad or m).
+    pub max_step: f64,
+    /// Converged when the position error is below this, m.
+    pub position_tolerance: f64,
+    /// Converged when the orientation error is below this, rad.
+    pub orientation_tolerance: f64,
+}
+
+impl Default for DlsOptions {
+    fn default() -> Self {
+        Self { max_iterations: 500, damping: 1e-2, max_step: 0.5, position_tolerance: 1e-10, orientation_tolerance: 1e-10 }
+    }
+}
+
+/// What the damped-least-squares solver achieved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DlsReport {
+    /// Iterations made.
+    pub iterations: usize,
+    /// Final flange position error, m.
+    pub position_error: f64,
+    /// Final flange orientation error, rad.
+    pub orientation_error: f64,
+}
+
+/// Damped-least-squares inverse kinematics for any arm: starting from `q0` (rad or m, one per
+/// joint), iterate `Δq = Jᵀ(JJᵀ + λ²I)⁻¹ e` on the flange pose error `e` (position m, then
+/// rotation vector rad, base frame), keeping each iterate inside the joint ranges (an iterate
+/// that leaves a range is put back on its bound; the answer is always within range). Writes the
+/// solution into `out` (one entry per joint). Allocation-free. A start far from the answer may
+/// not converge: the error then says how close it came.
+pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOptions, out: &mut [f64]) -> Result<DlsReport, IkError> {
+    check_q(model, q0)?;
+    let n = model.dof();
+    if out.len() != n {
+        return Err(KinematicsError::Length { what: "solution buffer", expected: n, got: out.len() }.into());
+    }
+    if target.translation.vector.iter().chain(target.rotation.coords.iter()).any(|v| !v.is_finite()) {
+        return Err(IkError::NonFiniteTarget);
+    }
+    out.copy_from_slice(q0);
+    for (qi, j) in out.iter_mut().zip(&model.joints) {
+        *qi = qi.clamp(j.min_position, j.max_position);
+    }
+    let mut cols = [[0.0; 6]; ArmModel::MAX_DOF];
+    let lambda2 = opts.damping * opts.damping;
+    let mut report = DlsReport { iterations: 0, position_error: f64::INFINITY, orientation_error: f64::INFINITY };
+    for it in 0..=opts.max_iterations {
+        let pose = flange_pose_unchecked(model, out);
+        let ep = target.translation.vector - pose.translation.vector;
+        let er = (target.rotation * pose.rotation.inverse()).scaled_axis();
+        report = DlsReport { iterations: it, position_error: ep.norm(), orientation_error: er.norm() };
+        if report.position_error < opts.position_tolerance && report.orientation_error < opts.orientation_tolerance {
+            return Ok(report);
+        }
+        if it == opts.max_iterations {
+            break;
+        }
+        jacobian_into(model, out, &mut cols)?;
+        let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+        let mut jjt = Matrix6::<f64>::zeros();
+        for c in &cols[..n] {
+            let v = Vector6::from_column_slice(c);
+            jjt += v * v.transpose();
+        }
+        // Damping fades as the error shrinks, so the last steps are Gauss–Newton steps.
+        let lam = lambda2 * e.norm().min(1.0) + 1e-14;
+        for k in 0..6 {
+            jjt[(k, k)] += lam;
+        }
+        let Some(chol) = jjt.cholesky() else {
+            break;
+        };
+        let y = chol.solve(&e);
+        let mut norm2 = 0.0;
+        let mut dq = [0.0; ArmModel::MAX_DOF];
+        for (d, c) in dq.iter_mut().zip(&cols[..n]) {
+            *d = Vector6::from_column_slice(c).dot(&y);
+            norm2 += *d * *d;
+        }
+        let scale = if norm2.sqrt() > opts.max_step { opts.max_step / norm2.sqrt() } else { 1.0 };
+        for ((qi, d), j) in out.iter_mut().zip(&dq).zip(&model.joints) {
+            *qi = (*qi + scale * d).clamp(j.min_position, j.max_position);
+        }
+    }
+    Err(IkError::NotConverged {
+        iterations: report.iterations,
+        position_error: report.position_error,
+        orientation_error: report.orientation_error,
+    })
+}
+
+/// The rotation between two orientations, rad (for tests and callers checking a result).
+pub fn orientation_error(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    a.angle_to(b)
+}
