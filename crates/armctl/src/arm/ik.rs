@@ -284,14 +284,30 @@ fn subproblem2(w1: &Vector3<f64>, w2: &Vector3<f64>, p: &Vector3<f64>, q: &Vecto
     let beta = (w2.dot(p) - c * w1.dot(q)) / den;
     let n = w1.cross(w2);
     let par = w1 * alpha + w2 * beta;
-    let g2 = (p.norm_squared() - par.norm_squared()) / n.norm_squared();
-    let tol = 1e-12 * (1.0 + p.norm_squared());
+    // γ² = |q⊥|²/(1 − c²) − β², with |q⊥| the distance of q from axis 1 taken as the norm of a
+    // vector (the same as (|q|² − |αω1 + βω2|²)/|n|², but accurate when q is near axis 1, and
+    // from |q| rather than |p| so that e1·z = q is exactly solvable where γ ≈ 0; rounding would
+    // otherwise tilt z by the square root of the rounding error).
+    let q_perp = q - w1 * w1.dot(q);
+    let g2 = q_perp.norm_squared() / den - beta * beta;
+    // Rounding may make a tangent case (γ = 0) slightly negative; anything larger is a miss.
+    let tol = 1e-13 * (1.0 + q.norm_squared());
     if g2 < -tol {
-        return Err(par.norm() - p.norm());
+        // How far `q` is from where it could be reached. For perpendicular axes (the PUMA
+        // class) this is exactly the distance inside the cylinder about axis 1 whose radius is
+        // the offset along axis 2; otherwise the shortfall of |p| against the fixed components.
+        let short = if c.abs() < 1e-9 {
+            beta.abs() - (q.norm_squared() - alpha * alpha).max(0.0).sqrt()
+        } else {
+            par.norm() - p.norm()
+        };
+        return Err(short);
     }
-    if g2 <= tol {
+    if g2 <= 0.0 {
         return Ok(([par, par], 1));
     }
+    // No snapping of small γ to zero: near a tangency the two solutions are both kept (they
+    // differ, if only slightly, and each is exact).
     let g = g2.sqrt();
     Ok(([par + n * g, par - n * g], 2))
 }
@@ -545,7 +561,7 @@ pub struct DlsOptions {
 
 impl Default for DlsOptions {
     fn default() -> Self {
-        Self { max_iterations: 500, damping: 1e-2, max_step: 0.5, position_tolerance: 1e-10, orientation_tolerance: 1e-10 }
+        Self { max_iterations: 500, damping: 1e-2, max_step: 0.2, position_tolerance: 1e-10, orientation_tolerance: 1e-10 }
     }
 }
 
@@ -595,27 +611,43 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
         }
         jacobian_into(model, out, &mut cols)?;
         let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-        let mut jjt = Matrix6::<f64>::zeros();
-        for c in &cols[..n] {
-            let v = Vector6::from_column_slice(c);
-            jjt += v * v.transpose();
-        }
         // Damping fades as the error shrinks, so the last steps are Gauss–Newton steps.
         let lam = lambda2 * e.norm().min(1.0) + 1e-14;
-        for k in 0..6 {
-            jjt[(k, k)] += lam;
-        }
-        let Some(chol) = jjt.cholesky() else {
-            break;
-        };
-        let y = chol.solve(&e);
-        let mut norm2 = 0.0;
+        // Active set: a joint on a bound whose step would push it out is held for this step
+        // (its column dropped), so the others take up the error instead of the iterate sticking.
+        let mut held = [false; ArmModel::MAX_DOF];
         let mut dq = [0.0; ArmModel::MAX_DOF];
-        for (d, c) in dq.iter_mut().zip(&cols[..n]) {
-            *d = Vector6::from_column_slice(c).dot(&y);
-            norm2 += *d * *d;
+        for _ in 0..=n {
+            let mut jjt = Matrix6::<f64>::zeros();
+            for (c, h) in cols[..n].iter().zip(&held) {
+                if !h {
+                    let v = Vector6::from_column_slice(c);
+                    jjt += v * v.transpose();
+                }
+            }
+            for k in 0..6 {
+                jjt[(k, k)] += lam;
+            }
+            let Some(chol) = jjt.cholesky() else {
+                break;
+            };
+            let y = chol.solve(&e);
+            let mut newly_held = false;
+            for i in 0..n {
+                dq[i] = if held[i] { 0.0 } else { Vector6::from_column_slice(&cols[i]).dot(&y) };
+                let j = &model.joints[i];
+                let pushes_out = (out[i] <= j.min_position && dq[i] < 0.0) || (out[i] >= j.max_position && dq[i] > 0.0);
+                if !held[i] && pushes_out {
+                    held[i] = true;
+                    newly_held = true;
+                }
+            }
+            if !newly_held {
+                break;
+            }
         }
-        let scale = if norm2.sqrt() > opts.max_step { opts.max_step / norm2.sqrt() } else { 1.0 };
+        let norm = dq[..n].iter().map(|d| d * d).sum::<f64>().sqrt();
+        let scale = if norm > opts.max_step { opts.max_step / norm } else { 1.0 };
         for ((qi, d), j) in out.iter_mut().zip(&dq).zip(&model.joints) {
             *qi = (*qi + scale * d).clamp(j.min_position, j.max_position);
         }
