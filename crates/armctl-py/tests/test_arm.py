@@ -1,0 +1,86 @@
+"""Arm bindings: FK against Pinocchio on the URDF test arm, IK round trips, errors."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import armctl
+
+ARM6 = Path(__file__).resolve().parents[2] / "armctl" / "tests" / "data" / "arm6.urdf"
+
+
+def test_models_and_properties():
+    for make, dof in [(armctl.Arm.puma560, 6), (armctl.Arm.vicarm, 6), (armctl.Arm.stanford, 6)]:
+        arm = make()
+        assert arm.dof == dof
+        lim = arm.joint_limits
+        assert lim.shape == (dof, 2) and np.all(lim[:, 0] <= lim[:, 1])
+    assert armctl.Arm.vicarm().name == "vicarm"
+
+
+def test_fk_matches_pinocchio_on_the_urdf_arm():
+    pin = pytest.importorskip("pinocchio")
+    arm = armctl.Arm.from_urdf(str(ARM6))
+    model = pin.buildModelFromUrdf(str(ARM6))
+    data = model.createData()
+    frame = model.getFrameId("tool0")
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        pin.framesForwardKinematics(model, data, q)
+        expected = data.oMf[frame].homogeneous
+        assert np.allclose(arm.fk(q), expected, atol=1e-12)
+        poses = arm.link_poses(q)
+        assert poses.shape == (6, 4, 4)
+        for i in range(6):
+            assert np.allclose(poses[i], data.oMi[i + 1].homogeneous, atol=1e-12)
+        # Jacobian: Pinocchio's LOCAL_WORLD_ALIGNED frame Jacobian is the same quantity
+        # (flange-origin velocity and angular velocity in base axes), linear rows first.
+        pin.computeJointJacobians(model, data, q)
+        jp = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        assert np.allclose(arm.jacobian(q), jp, atol=1e-12)
+
+
+@pytest.mark.parametrize("make", [armctl.Arm.puma560, armctl.Arm.vicarm])
+def test_ik_round_trip(make):
+    arm = make()
+    lim = np.clip(arm.joint_limits, -np.pi, np.pi)
+    rng = np.random.default_rng(2)
+    for _ in range(200):
+        q = rng.uniform(lim[:, 0], lim[:, 1])
+        t = arm.fk(q)
+        sols = arm.ik(t, near=q)
+        assert 1 <= len(sols) <= 8
+        assert np.allclose(sols[0][0], q, atol=1e-8)
+        labels = {label for _, label in sols}
+        assert len(labels) == len(sols)
+        for qs, label in sols:
+            assert np.allclose(arm.fk(qs), t, atol=1e-10), label
+
+
+def test_ik_dls_for_the_stanford_arm():
+    arm = armctl.Arm.stanford()
+    q = np.array([0.3, -0.5, 0.6, 0.2, 0.4, -0.3])
+    t = arm.fk(q)
+    (qs, label), = arm.ik(t, near=q + 0.05)
+    assert label == "dls"
+    assert np.allclose(arm.fk(qs), t, atol=1e-10)
+
+
+def test_errors_are_typed():
+    arm = armctl.Arm.vicarm()
+    far = np.eye(4)
+    far[2, 3] = 5.0
+    with pytest.raises(armctl.IkError, match="out of reach"):
+        arm.ik(far)
+    assert issubclass(armctl.IkError, ValueError) and issubclass(armctl.ModelError, ValueError)
+    with pytest.raises(ValueError):
+        arm.fk([0.0] * 5)
+    with pytest.raises(ValueError):
+        arm.ik(np.eye(3))
+    with pytest.raises(armctl.ModelError, match="does_not_exist"):
+        armctl.Arm.from_urdf("does_not_exist.urdf")
+    with pytest.raises(armctl.ModelError, match="mass"):
+        arm.set_payload(-1.0, [0, 0, 0], np.eye(3) * 1e-3)
+    arm.set_payload(0.45, [0, 0, 0.02], np.eye(3) * 1e-4)
