@@ -28,7 +28,12 @@ def test_fk_matches_pinocchio_on_the_urdf_arm():
     rng = np.random.default_rng(1)
     for _ in range(50):
         q = rng.uniform(-np.pi, np.pi, 6)
-        pin.framesForwardKinematics(model, data, q)
+        # Pinocchio stores a continuous joint as (cos, sin).
+        qp = []
+        for i, qi in enumerate(q):
+            qp += [qi] if model.joints[i + 1].nq == 1 else [np.cos(qi), np.sin(qi)]
+        qp = np.array(qp)
+        pin.framesForwardKinematics(model, data, qp)
         expected = data.oMf[frame].homogeneous
         assert np.allclose(arm.fk(q), expected, atol=1e-12)
         poses = arm.link_poses(q)
@@ -37,7 +42,7 @@ def test_fk_matches_pinocchio_on_the_urdf_arm():
             assert np.allclose(poses[i], data.oMi[i + 1].homogeneous, atol=1e-12)
         # Jacobian: Pinocchio's LOCAL_WORLD_ALIGNED frame Jacobian is the same quantity
         # (flange-origin velocity and angular velocity in base axes), linear rows first.
-        pin.computeJointJacobians(model, data, q)
+        pin.computeJointJacobians(model, data, qp)
         jp = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         assert np.allclose(arm.jacobian(q), jp, atol=1e-12)
 

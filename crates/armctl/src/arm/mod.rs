@@ -4,7 +4,7 @@ pub mod ik;
 pub mod kinematics;
 mod model;
 mod models;
-mod urdf;
+pub mod urdf;
 
 pub use ik::{Configuration, Elbow, IkError, IkSolution, IkSolutions, Shoulder, SphericalWristIk, Wrist};
 pub use kinematics::{flange_pose, jacobian, jacobian_into, link_poses, KinematicsError};

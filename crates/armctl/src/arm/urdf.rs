@@ -65,8 +65,8 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
 }
 
 impl ArmModel {
-    /// Build a model from URDF text; the tip is the tree's single leaf link. See the `urdf`
-    /// section of the crate docs (module `arm::urdf`) for what is read and how; SI units.
+    /// Build a model from URDF text; the tip is the tree's single leaf link. What is read and
+    /// how is in [`crate::arm::urdf`]; SI units.
     pub fn from_urdf_str(xml: &str) -> Result<Self, ModelError> {
         Self::from_urdf_str_with_tip(xml, None)
     }
