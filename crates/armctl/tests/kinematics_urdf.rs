@@ -53,7 +53,7 @@ fn arm6_limits_drives_and_masses() {
     let j = &m.joints;
     assert_eq!(j[0].name, "shoulder_pan");
     assert!(j.iter().all(|j| j.kind == JointKind::Revolute));
-    assert_eq!((j[2].min_position, j[2].max_position), (-3.1416, 3.1416));
+    assert_eq!((j[2].min_position, j[2].max_position), (-3.05, 3.05));
     assert_eq!((j[5].min_position, j[5].max_position), (f64::NEG_INFINITY, f64::INFINITY));
     assert_eq!(j[2].axis.into_inner(), -Vector3::y());
     assert_eq!(j[0].drive.max_torque(), 150.0);

@@ -83,7 +83,7 @@
     <child link="forearm_link"/>
     <origin xyz="0 -0.12 0.425" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-3.1416" upper="3.1416" effort="150" velocity="3.15"/>
+    <limit lower="-3.05" upper="3.05" effort="150" velocity="3.15"/>
   </joint>
   <joint name="wrist_1" type="revolute">
     <parent link="forearm_link"/>
