@@ -184,12 +184,6 @@ impl Arm {
         inertia_tuple(py, &self.model.payload)
     }
 
-    /// Attach a payload at the flange: mass (kg), centre of mass (m, flange frame) and the
-    /// inertia about it `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]` (kg·m²).
-    fn set_payload(&mut self, mass: f64, com: [f64; 3], inertia: [f64; 6]) -> PyResult<()> {
-        self.model.set_payload(Inertia::from_components(mass, com, inertia)).map_err(|e| PyValueError::new_err(e.to_string()))
-    }
-
     /// The fixed transform (4 × 4, m) from the last joint's moving frame to the flange.
     fn flange_placement<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v: Vec<Vec<f64>> = homogeneous(&self.model.flange).iter().map(|r| r.to_vec()).collect();

@@ -222,9 +222,9 @@ fn energies(model: &ArmModel, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let mut p0 = vec![Isometry3::identity(); n];
     let mut pp = vec![Isometry3::identity(); n];
     let mut pm = vec![Isometry3::identity(); n];
-    let f0 = link_poses(model, q, &mut p0);
-    let fp = link_poses(model, &qp, &mut pp);
-    let fm = link_poses(model, &qm, &mut pm);
+    let f0 = link_poses(model, q, &mut p0).expect("finite positions");
+    let fp = link_poses(model, &qp, &mut pp).expect("finite positions");
+    let fm = link_poses(model, &qm, &mut pm).expect("finite positions");
     let mut kinetic = 0.0;
     let mut potential = 0.0;
     let mut body = |pose0: &Isometry3<f64>, posep: &Isometry3<f64>, posem: &Isometry3<f64>, b: &Inertia| {
@@ -387,9 +387,9 @@ fn external_wrenches_enter_through_the_jacobian_transpose() {
             let qp: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
             let qm: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a - h * b).collect();
             let (mut p0, mut pp, mut pm) = (vec![Isometry3::identity(); n], vec![Isometry3::identity(); n], vec![Isometry3::identity(); n]);
-            link_poses(&model, &q, &mut p0);
-            link_poses(&model, &qp, &mut pp);
-            link_poses(&model, &qm, &mut pm);
+            link_poses(&model, &q, &mut p0).expect("finite positions");
+            link_poses(&model, &qp, &mut pp).expect("finite positions");
+            link_poses(&model, &qm, &mut pm).expect("finite positions");
             let v = (pp[k].translation.vector - pm[k].translation.vector) / (2.0 * h);
             let rd = (pp[k].rotation.to_rotation_matrix().into_inner() - pm[k].rotation.to_rotation_matrix().into_inner()) / (2.0 * h);
             let w = rd * p0[k].rotation.to_rotation_matrix().into_inner().transpose();
