@@ -1,2 +1,361 @@
-//! The simulated plant: rigid-body dynamics plus drives, friction, backlash, brakes, payload,
-//! medium and sensors, advanced at a fixed step.
+//! The simulated plant: rigid-body dynamics plus drives, friction with stiction, backlash,
+//! brakes, payload, medium and sensors, advanced at a fixed control period.
+//!
+//! It is the arm of the 1976 working paper as a controller meets it: gravity and Coriolis
+//! coupling, an inertia that changes tenfold with the pose, viscous drag, stiction, gear
+//! backlash, current saturation and early velocity saturation, a tachometer whose noise grows
+//! with speed, brakes that let a gravity-loaded limb fall when they release, unknown loads, and
+//! a tank of water.
+//!
+//! # Shape
+//!
+//! Model and data are split as in MuJoCo: a [`Plant`] owns an immutable [`PlantConfig`] and
+//! its own [`ArmModel`] (whose payload is the plant's own and is never told to a controller),
+//! and a mutable [`PlantState`]. [`Plant::step`] takes one torque command (N·m or N per joint)
+//! and advances one control period `dt` (1 ms by default); [`Plant::measure`] returns what the
+//! sensors read. Neither allocates, locks or does I/O, and both do bounded work; the same seed
+//! gives the same run bit for bit (the noise comes from a self-contained xoshiro256**).
+//!
+//! # Model equations (all at the joint side: rad, N·m; prismatic joints read m, N)
+//!
+//! **Rigid body.** `M(q)·q̈ + h(q, q̇) = τ_link`, with `M` from [`mass_matrix`] and `h` (gravity,
+//! Coriolis, centrifugal, including the plant's payload) from [`inverse_dynamics`] at `q̈ = 0`.
+//! Both are evaluated once per control period, at its start, and held over its sub-steps.
+//!
+//! **Drive.** The amplifier delivers current `i = τ_cmd/(K_t·G)` clamped to `±I_max`, so the
+//! torque saturates at the stall torque `τ_max = K_t·I_max·G`. Back-EMF: in the direction of
+//! the drive shaft's motion `ω`, the torque available shrinks linearly to zero at the no-load
+//! speed `ω₀`: `τ ≤ τ_max·max(0, 1 − |ω|/ω₀)` when `τ` and `ω` have the same sign; against the
+//! motion the limit stays `τ_max`. The rotor inertia `J_a = J_m·G²` sits on the motor side of
+//! the backlash when the joint has backlash; otherwise it is added to `M`'s diagonal.
+//!
+//! **Friction** (on the drive shaft: the motor side when there is backlash, else the joint):
+//! viscous `−B·G²·ω`, plus dry friction solved by a time-stepping, Karnopp-like scheme: a
+//! moving coordinate feels kinetic (Coulomb) friction `−sign(ω)·F_c±`; a coordinate at rest, or
+//! one whose kinetic friction would carry it through zero within the sub-step, is held at zero
+//! velocity if the holding torque that needs is within its breakaway `F_s±`. All joints held at
+//! once are solved together with the coupled inverse inertia `W` (`M⁻¹` over the joints, `1/J_a`
+//! for rotors): `W_SS·f_S = −v_free,S/h − W_S,¬S·f_¬S`. The joint whose holding torque most
+//! exceeds its breakaway is released (it slides in the direction it is pushed, under kinetic
+//! friction) and the rest are solved again, at most `n` times. A held coordinate's velocity is
+//! set to exactly zero, so a joint below breakaway neither creeps nor chatters.
+//!
+//! **Brakes** act where the friction does. An engaged brake adds `brake_torque` to both the
+//! breakaway and the kinetic level. Brakes release on [`Plant::set_brakes`] or, when
+//! [`PlantConfig::brake_release_threshold`] is set, on the first command whose magnitude
+//! exceeds it (per joint); a gravity-loaded limb then falls until the servo catches it.
+//!
+//! **Backlash** of total width `b` separates the rotor (position `θ`, link-side units = motor
+//! angle / G) from the link `q`. With `δ = θ − q`, the gear teeth touch when `|δ| > b/2` and
+//! then transmit `τ_t = k·(δ ∓ b/2) + c·(θ̇ − q̇)`, never pulling (`τ_t·δ ≥ 0`, else 0). The
+//! contact's stiffness follows the inertias it couples: `k = ω_c²·m_r`, `c = 2ζ·ω_c·m_r`,
+//! `m_r = 1/(1/J_a + (M⁻¹)_ii)`, with `ω_c = 2π·backlash_frequency` (200 Hz, ζ = 1 by default),
+//! so a load torque compresses the teeth by `a/ω_c²` (a few µrad) and the sub-step resolves
+//! the contact: `ω_c·h = 0.25` at the default 5 sub-steps per millisecond. The rotor obeys
+//! `J_a·θ̈ = τ_drive − B·G²·θ̇ + f − τ_t`; the link gets `τ_t`.
+//!
+//! **Payload**: a rigid body at the flange (mass, centre of mass, inertia), changed or dropped
+//! mid-run with [`Plant::set_payload`]/[`Plant::drop_payload`].
+//!
+//! **Medium**: [`WaterTank`], see its doc. The drag is linearised once per period into a
+//! joint-space damping matrix `D = Σ c_k·J_kᵀJ_k` (with `J_k` the point Jacobian of each
+//! sample point inside the tank, columns `a_j × (p − o_j)` for revolute joints, `a_j` for
+//! prismatic) and applied as `−D·q̇` at every sub-step. No buoyancy, no added mass.
+//!
+//! **Sensors** on the drive shaft ([`SensorSide::Motor`], as on the PUMA and the paper's arm:
+//! they see the rotor, not the link, through the backlash) or on the link: an incremental
+//! encoder of `encoder_counts` counts per shaft revolution (the motor shaft turns `G` times per
+//! joint turn), read as `floor(angle·counts/2π)·2π/counts`; a tachometer reading
+//! `ω + σ·N(0,1)` with `σ = max(noise_floor, velocity_noise·|ω|)` (0.2 = the paper's 20 %);
+//! and a delay of whole periods, at most [`MAX_DELAY_TICKS`], through a fixed ring buffer.
+//!
+//! **Integration**: semi-implicit (symplectic) Euler at the sub-step `h = dt/substeps`:
+//! velocities first, from the forces at the start of the sub-step, then positions from the new
+//! velocities. Sub-steps: `substeps` (1 by default) without backlash, `backlash_substeps` (5)
+//! when any joint has backlash; at most [`MAX_SUBSTEPS`]. The rigid-body terms are held over
+//! the period, so sub-steps refine the drive, friction and gear contact, not the rigid body.
+//! Energy bound, measured (`tests/sim_physics.rs`) on the frictionless PUMA 560 swinging from
+//! rest at q = (0, 0.3, −0.5, 0.4, 0.3, 0.2) rad under gravity for 10 s at dt = 1 ms (the
+//! upper arm falls through more than a radian): the mechanical energy stays within a band of
+//! 1.08 J, 1.5 % of the upper arm's m·g·l = 73.7 J, with the rigid body alone (its very light
+//! wrist is the hardest case; the test asserts 3 %), and 0.22 J (0.3 %, asserted 0.7 %) with
+//! the rotor inertias; the error shrinks roughly in proportion to dt (0.25 J at 0.25 ms) and
+//! does not grow secularly. Holding the rigid-body terms over 4 sub-steps roughly doubles it
+//! (2.5 J), which matters only for a frictionless arm with backlash.
+//!
+//! **Errors**: a command of the wrong length or with a non-finite entry, a bad configuration, or
+//! a dynamics failure give a [`SimError`] naming the joint; the state is then left as it was, so
+//! it never holds NaN.
+//!
+//! [`mass_matrix`]: crate::arm::dynamics::mass_matrix
+//! [`inverse_dynamics`]: crate::arm::dynamics::inverse_dynamics
+
+mod friction;
+mod linalg;
+mod medium;
+mod plant;
+mod rng;
+
+pub use medium::WaterTank;
+pub use plant::Plant;
+pub use rng::NoiseSource;
+
+use crate::arm::ArmModel;
+
+/// Most joints a plant may have (the model's own bound).
+pub const MAX_DOF: usize = ArmModel::MAX_DOF;
+/// Longest sensor delay, in control periods.
+pub const MAX_DELAY_TICKS: usize = 32;
+/// Most sub-steps per control period.
+pub const MAX_SUBSTEPS: u32 = 64;
+
+/// Where the position and velocity sensors sit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SensorSide {
+    /// On the motor shaft (they see the rotor through the backlash; the encoder's counts are
+    /// per motor revolution).
+    Motor,
+    /// On the joint itself (counts per joint revolution).
+    Link,
+}
+
+/// What the sensors add to the truth.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SensorConfig {
+    /// Which shaft the sensors read.
+    pub side: SensorSide,
+    /// Encoder counts per revolution of the shaft it sits on (per 2π m for a prismatic
+    /// joint); `None` reads the position exactly.
+    pub encoder_counts: Option<u32>,
+    /// Tachometer noise as a fraction of the speed (dimensionless; 0.2 = 20 %).
+    pub velocity_noise: f64,
+    /// Smallest tachometer noise standard deviation, rad/s (m/s).
+    pub velocity_noise_floor: f64,
+    /// Delay of every reading, in whole control periods (≤ [`MAX_DELAY_TICKS`]).
+    pub delay_ticks: usize,
+}
+
+impl SensorConfig {
+    /// Perfect sensors: exact, noise-free, undelayed, at the link.
+    pub fn ideal() -> Self {
+        Self { side: SensorSide::Link, encoder_counts: None, velocity_noise: 0.0, velocity_noise_floor: 0.0, delay_ticks: 0 }
+    }
+
+    /// The paper's arm: motor-side sensors, a 4000-count encoder (1000 lines, quadrature) and a
+    /// tachometer with 20 % noise above a floor of 1e-3 rad/s, read without delay.
+    pub fn paper() -> Self {
+        Self { side: SensorSide::Motor, encoder_counts: Some(4000), velocity_noise: 0.2, velocity_noise_floor: 1e-3, delay_ticks: 0 }
+    }
+}
+
+/// The immutable description of how the plant simulates (the arm itself is an [`ArmModel`]).
+/// Every effect can be turned off.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PlantConfig {
+    /// Control period, s.
+    pub dt: f64,
+    /// Sub-steps per period when no joint has backlash (1 ..= [`MAX_SUBSTEPS`]).
+    pub substeps: u32,
+    /// Sub-steps per period when any joint has backlash (1 ..= [`MAX_SUBSTEPS`]).
+    pub backlash_substeps: u32,
+    /// Current limit: torque saturates at each drive's stall torque, N·m.
+    pub current_limit: bool,
+    /// Back-EMF: the torque available in the direction of motion falls to zero at the drive's
+    /// no-load speed (needs `current_limit`).
+    pub back_emf: bool,
+    /// Rotor inertia (armature) of the drives.
+    pub armature: bool,
+    /// Viscous friction of the drives.
+    pub viscous: bool,
+    /// Coulomb (kinetic) friction of the drives.
+    pub coulomb: bool,
+    /// Stiction: breakaway above the Coulomb level (off: a joint at rest is held up to the
+    /// Coulomb level only).
+    pub stiction: bool,
+    /// Gear backlash, for the joints whose drive has some (needs `armature`).
+    pub backlash: bool,
+    /// Natural frequency of the gear-tooth contact, Hz.
+    pub backlash_frequency: f64,
+    /// Damping ratio of the gear-tooth contact (dimensionless).
+    pub backlash_damping_ratio: f64,
+    /// Brakes, for the joints whose drive has some.
+    pub brakes: bool,
+    /// Whether the brakes are engaged when the plant starts (and after [`Plant::reset`]).
+    pub brakes_engaged_at_start: bool,
+    /// A joint's brake releases on the first command whose magnitude exceeds this, N·m;
+    /// `None`: only [`Plant::set_brakes`] releases them.
+    pub brake_release_threshold: Option<f64>,
+    /// The medium, if the arm works (partly) in a tank of water.
+    pub medium: Option<WaterTank>,
+    /// The sensors.
+    pub sensors: SensorConfig,
+}
+
+impl Default for PlantConfig {
+    /// Every effect on, the paper's sensors, 1 ms period, brakes engaged until a command above
+    /// 0.5 N·m releases them, no tank.
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            substeps: 1,
+            backlash_substeps: 5,
+            current_limit: true,
+            back_emf: true,
+            armature: true,
+            viscous: true,
+            coulomb: true,
+            stiction: true,
+            backlash: true,
+            backlash_frequency: 200.0,
+            backlash_damping_ratio: 1.0,
+            brakes: true,
+            brakes_engaged_at_start: true,
+            brake_release_threshold: Some(0.5),
+            medium: None,
+            sensors: SensorConfig::paper(),
+        }
+    }
+}
+
+impl PlantConfig {
+    /// Rigid-body dynamics alone: no drive effects, friction, backlash, brakes, medium, and
+    /// perfect sensors; 1 ms period.
+    pub fn rigid_body() -> Self {
+        Self {
+            current_limit: false,
+            back_emf: false,
+            armature: false,
+            viscous: false,
+            coulomb: false,
+            stiction: false,
+            backlash: false,
+            brakes: false,
+            brakes_engaged_at_start: false,
+            brake_release_threshold: None,
+            sensors: SensorConfig::ideal(),
+            ..Self::default()
+        }
+    }
+}
+
+/// The true state of the plant (what no controller sees directly).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantState {
+    /// Number of joints; entries past it are zero.
+    pub dof: usize,
+    /// Simulated time since the start, s.
+    pub time: f64,
+    /// Joint (link) positions, rad (m).
+    pub q: [f64; MAX_DOF],
+    /// Joint (link) velocities, rad/s (m/s).
+    pub qd: [f64; MAX_DOF],
+    /// Rotor positions in joint units (motor angle / gear ratio), rad; equal to `q` for joints
+    /// without backlash.
+    pub motor_q: [f64; MAX_DOF],
+    /// Rotor velocities in joint units, rad/s; equal to `qd` without backlash.
+    pub motor_qd: [f64; MAX_DOF],
+    /// Torque the drives delivered over the last sub-step, after current and back-EMF limits,
+    /// N·m (N).
+    pub drive_torque: [f64; MAX_DOF],
+    /// Motor current over the last sub-step, A.
+    pub current: [f64; MAX_DOF],
+    /// Torque the gear teeth transmit from rotor to link over the last sub-step, N·m: zero
+    /// while the rotor is inside its backlash gap, and always zero (not tracked) for joints
+    /// without backlash.
+    pub gear_torque: [f64; MAX_DOF],
+    /// Whether each joint's brake is engaged.
+    pub brake_engaged: [bool; MAX_DOF],
+    /// Whether each joint's drive shaft is held by stiction or its brake.
+    pub stuck: [bool; MAX_DOF],
+}
+
+/// What the sensors read at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Number of joints; entries past it are zero.
+    pub dof: usize,
+    /// Time the reading was taken, s (earlier than the plant's time by the sensor delay).
+    pub time: f64,
+    /// Encoder positions, rad (m).
+    pub position: [f64; MAX_DOF],
+    /// Tachometer velocities, rad/s (m/s).
+    pub velocity: [f64; MAX_DOF],
+}
+
+impl Measurement {
+    /// The positions of the arm's joints, rad (m).
+    pub fn position(&self) -> &[f64] {
+        &self.position[..self.dof]
+    }
+    /// The velocities of the arm's joints, rad/s (m/s).
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity[..self.dof]
+    }
+}
+
+/// Why the plant refused a call.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A vector had the wrong number of entries.
+    #[error("{what} has {got} entries, the arm has {expected} joints")]
+    Length {
+        /// Which argument.
+        what: &'static str,
+        /// Joints of the arm.
+        expected: usize,
+        /// Entries given.
+        got: usize,
+    },
+    /// A command or state entry is NaN or infinite.
+    #[error("joint {joint}: {what} = {value} is not finite")]
+    NotFinite {
+        /// Joint index (0-based).
+        joint: usize,
+        /// Which argument.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A configuration value is out of range.
+    #[error("{}{quantity} = {value} is invalid: {reason}", joint.map(|j| format!("joint {j}: ")).unwrap_or_default())]
+    InvalidConfig {
+        /// The joint it belongs to, if any.
+        joint: Option<usize>,
+        /// Which quantity.
+        quantity: &'static str,
+        /// The value given.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// A joint index past the arm's joints.
+    #[error("joint {joint} does not exist: the arm has {dof} joints")]
+    NoSuchJoint {
+        /// The index given.
+        joint: usize,
+        /// Joints of the arm.
+        dof: usize,
+    },
+    /// The arm model (or a payload) is invalid.
+    #[error(transparent)]
+    Model(#[from] crate::arm::ModelError),
+    /// The rigid-body dynamics failed.
+    #[error("dynamics: {0}")]
+    Dynamics(#[from] crate::arm::dynamics::DynamicsError),
+    /// The inertia the plant integrates is not positive definite at this pose.
+    #[error("the inertia matrix is not positive definite at joint {joint}")]
+    SingularInertia {
+        /// First joint whose pivot failed.
+        joint: usize,
+    },
+    /// The step produced a non-finite state (it was not applied).
+    #[error("joint {joint}: the step made {what} non-finite at t = {time} s; the state was kept")]
+    Diverged {
+        /// Joint index.
+        joint: usize,
+        /// Which quantity.
+        what: &'static str,
+        /// Plant time at the start of the failed step, s.
+        time: f64,
+    },
+}

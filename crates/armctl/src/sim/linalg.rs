@@ -1,0 +1,108 @@
+//! Dense symmetric positive-definite linear algebra on small fixed-size arrays (row-major,
+//! `MAX_DOF` stride), allocation-free, for the plant's inner loop.
+
+use super::MAX_DOF;
+
+/// A square matrix of at most `MAX_DOF` rows, row-major with stride `MAX_DOF`.
+pub(crate) type Mat = [f64; MAX_DOF * MAX_DOF];
+
+/// Index of element (r, c).
+#[inline(always)]
+pub(crate) const fn ix(r: usize, c: usize) -> usize {
+    r * MAX_DOF + c
+}
+
+/// In-place Cholesky factorisation `A = L·Lᵀ` of the leading `n×n` block; the lower triangle
+/// of `a` becomes `L`. Returns false (leaving `a` partly overwritten) if `A` is not positive
+/// definite (a pivot ≤ 0 or not finite).
+pub(crate) fn cholesky(a: &mut Mat, n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[ix(j, j)];
+        for k in 0..j {
+            d -= a[ix(j, k)] * a[ix(j, k)];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return false;
+        }
+        let d = d.sqrt();
+        a[ix(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = a[ix(i, j)];
+            for k in 0..j {
+                s -= a[ix(i, k)] * a[ix(j, k)];
+            }
+            a[ix(i, j)] = s / d;
+        }
+    }
+    true
+}
+
+/// Solve `L·Lᵀ·x = b` in place (`b` becomes `x`) with the factor from [`cholesky`].
+pub(crate) fn cholesky_solve(l: &Mat, n: usize, b: &mut [f64]) {
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[ix(i, k)] * b[k];
+        }
+        b[i] = s / l[ix(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= l[ix(k, i)] * b[k];
+        }
+        b[i] = s / l[ix(i, i)];
+    }
+}
+
+/// The inverse of an SPD matrix, from its Cholesky factor `l`, into `inv` (full, symmetric).
+pub(crate) fn cholesky_inverse(l: &Mat, n: usize, inv: &mut Mat) {
+    let mut col = [0.0; MAX_DOF];
+    for c in 0..n {
+        col[..n].fill(0.0);
+        col[c] = 1.0;
+        cholesky_solve(l, n, &mut col);
+        for r in 0..n {
+            inv[ix(r, c)] = col[r];
+        }
+    }
+    // Symmetrise against round-off so that every use sees the same numbers.
+    for r in 0..n {
+        for c in r + 1..n {
+            let s = 0.5 * (inv[ix(r, c)] + inv[ix(c, r)]);
+            inv[ix(r, c)] = s;
+            inv[ix(c, r)] = s;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_of_an_spd_matrix() {
+        let n = 4;
+        let mut a: Mat = [0.0; MAX_DOF * MAX_DOF];
+        let b = [[4.0, 1.0, 0.5, 0.2], [1.0, 3.0, 0.3, 0.1], [0.5, 0.3, 2.0, 0.4], [0.2, 0.1, 0.4, 1.5]];
+        for r in 0..n {
+            for c in 0..n {
+                a[ix(r, c)] = b[r][c];
+            }
+        }
+        let mut l = a;
+        assert!(cholesky(&mut l, n));
+        let mut inv = [0.0; MAX_DOF * MAX_DOF];
+        cholesky_inverse(&l, n, &mut inv);
+        for r in 0..n {
+            for c in 0..n {
+                let p: f64 = (0..n).map(|k| b[r][k] * inv[ix(k, c)]).sum();
+                let e = if r == c { 1.0 } else { 0.0 };
+                assert!((p - e).abs() < 1e-13);
+            }
+        }
+        let mut bad = a;
+        bad[ix(2, 2)] = -1.0;
+        assert!(!cholesky(&mut bad, n));
+    }
+}

@@ -1,0 +1,529 @@
+//! The plant itself: construction, one control period, sensors.
+
+use super::friction::{self, DryFriction};
+use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
+use super::medium::{drag_matrix, WaterTank};
+use super::rng::NoiseSource;
+use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_DOF, MAX_SUBSTEPS};
+use crate::arm::dynamics::{inverse_dynamics, mass_matrix};
+use crate::arm::kinematics::link_poses;
+use crate::arm::{ArmModel, Payload};
+use nalgebra::{Isometry3, Point3};
+
+const RING: usize = MAX_DELAY_TICKS + 1;
+
+/// Per-joint constants derived once from the model and the configuration.
+#[derive(Debug, Clone, Copy, Default)]
+struct JointConst {
+    /// The joint has backlash (a separate rotor coordinate).
+    backlash: bool,
+    /// Half the backlash gap, rad.
+    half_gap: f64,
+    /// Rotor inertia at the joint side, kg·m² (0 when armature is off).
+    armature: f64,
+    /// Stall torque, N·m (infinite when unlimited).
+    tau_max: f64,
+    /// No-load speed, rad/s (infinite when back-EMF is off).
+    no_load_speed: f64,
+    /// Viscous coefficient at the joint side, N·m·s/rad.
+    viscous: f64,
+    /// Dry friction without the brake.
+    dry: DryFriction,
+    /// Brake torque, N·m (0 when brakes are off).
+    brake: f64,
+    /// Torque per ampere at the joint side (K_t·G), N·m/A.
+    torque_per_amp: f64,
+    /// Gear ratio.
+    gear: f64,
+}
+
+/// The simulated arm. See the [module doc](super) for the equations.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    model: ArmModel,
+    config: PlantConfig,
+    joints: [JointConst; MAX_DOF],
+    any_backlash: bool,
+    state: PlantState,
+    rng: NoiseSource,
+    ring: [Measurement; RING],
+    ring_head: usize,
+}
+
+fn invalid(joint: Option<usize>, quantity: &'static str, value: f64, reason: &'static str) -> SimError {
+    SimError::InvalidConfig { joint, quantity, value, reason }
+}
+
+fn validate_config(c: &PlantConfig) -> Result<(), SimError> {
+    if !(c.dt.is_finite() && c.dt > 0.0) {
+        return Err(invalid(None, "dt", c.dt, "must be finite and positive"));
+    }
+    for (q, v) in [("substeps", c.substeps), ("backlash_substeps", c.backlash_substeps)] {
+        if v == 0 || v > MAX_SUBSTEPS {
+            return Err(invalid(None, q, v as f64, "must be between 1 and MAX_SUBSTEPS"));
+        }
+    }
+    if !(c.backlash_frequency.is_finite() && c.backlash_frequency > 0.0) {
+        return Err(invalid(None, "backlash_frequency", c.backlash_frequency, "must be finite and positive"));
+    }
+    if !(c.backlash_damping_ratio.is_finite() && c.backlash_damping_ratio >= 0.0) {
+        return Err(invalid(None, "backlash_damping_ratio", c.backlash_damping_ratio, "must be finite and non-negative"));
+    }
+    if let Some(t) = c.brake_release_threshold {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(invalid(None, "brake_release_threshold", t, "must be finite and non-negative"));
+        }
+    }
+    if let Some(tank) = &c.medium {
+        tank.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
+    }
+    let s = &c.sensors;
+    if !(s.velocity_noise.is_finite() && s.velocity_noise >= 0.0) {
+        return Err(invalid(None, "velocity_noise", s.velocity_noise, "must be finite and non-negative"));
+    }
+    if !(s.velocity_noise_floor.is_finite() && s.velocity_noise_floor >= 0.0) {
+        return Err(invalid(None, "velocity_noise_floor", s.velocity_noise_floor, "must be finite and non-negative"));
+    }
+    if s.encoder_counts == Some(0) {
+        return Err(invalid(None, "encoder_counts", 0.0, "must be positive (None for an exact reading)"));
+    }
+    if s.delay_ticks > MAX_DELAY_TICKS {
+        return Err(invalid(None, "delay_ticks", s.delay_ticks as f64, "must not exceed MAX_DELAY_TICKS"));
+    }
+    Ok(())
+}
+
+/// The torque a drive delivers for command `cmd` (N·m) while its shaft turns at `w` (rad/s).
+#[inline]
+fn drive_torque(j: &JointConst, cmd: f64, w: f64) -> f64 {
+    if !j.tau_max.is_finite() {
+        return cmd;
+    }
+    let mut hi = j.tau_max;
+    let mut lo = -j.tau_max;
+    if j.no_load_speed.is_finite() {
+        let avail = j.tau_max * (1.0 - w.abs() / j.no_load_speed).max(0.0);
+        if w > 0.0 {
+            hi = avail;
+        } else if w < 0.0 {
+            lo = -avail;
+        }
+    }
+    cmd.clamp(lo, hi)
+}
+
+impl Plant {
+    /// A plant simulating `model` as `config` says, at rest at the zero position (clamped into
+    /// the joint ranges), brakes as `config.brakes_engaged_at_start`. `seed` fixes the sensor
+    /// noise.
+    pub fn new(model: ArmModel, config: PlantConfig, seed: u64) -> Result<Self, SimError> {
+        model.validate()?;
+        validate_config(&config)?;
+        let n = model.dof();
+        let mut joints = [JointConst::default(); MAX_DOF];
+        let mut any_backlash = false;
+        for (i, jm) in model.joints.iter().enumerate() {
+            let d = &jm.drive;
+            let backlash = config.backlash && d.backlash > 0.0;
+            if backlash && !(config.armature && d.rotor_inertia > 0.0) {
+                return Err(invalid(Some(i), "rotor_inertia", d.rotor_inertia, "backlash needs a rotor inertia (and `armature` on)"));
+            }
+            if config.back_emf && !config.current_limit {
+                return Err(invalid(Some(i), "back_emf", 1.0, "back-EMF needs the current limit on"));
+            }
+            let kinetic = |pos: bool| if config.coulomb { d.coulomb_link(pos) } else { 0.0 };
+            let hold = |pos: bool| {
+                if config.coulomb && config.stiction {
+                    d.stiction_link(pos)
+                } else {
+                    kinetic(pos)
+                }
+            };
+            joints[i] = JointConst {
+                backlash,
+                half_gap: 0.5 * d.backlash,
+                armature: if config.armature { d.armature() } else { 0.0 },
+                tau_max: if config.current_limit { d.max_torque() } else { f64::INFINITY },
+                no_load_speed: if config.back_emf { d.no_load_speed } else { f64::INFINITY },
+                viscous: if config.viscous { d.viscous_link() } else { 0.0 },
+                dry: DryFriction { kinetic_pos: kinetic(true), kinetic_neg: kinetic(false), hold_pos: hold(true), hold_neg: hold(false) },
+                brake: if config.brakes { d.brake_torque } else { 0.0 },
+                torque_per_amp: d.torque_constant * d.gear_ratio,
+                gear: d.gear_ratio,
+            };
+            any_backlash |= backlash;
+        }
+        let z = [0.0; MAX_DOF];
+        let state = PlantState {
+            dof: n,
+            time: 0.0,
+            q: z,
+            qd: z,
+            motor_q: z,
+            motor_qd: z,
+            drive_torque: z,
+            current: z,
+            gear_torque: z,
+            brake_engaged: [false; MAX_DOF],
+            stuck: [false; MAX_DOF],
+        };
+        let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
+        let mut plant = Self {
+            model,
+            config,
+            joints,
+            any_backlash,
+            state,
+            rng: NoiseSource::new(seed),
+            ring: [empty; RING],
+            ring_head: 0,
+        };
+        let mut q0 = [0.0; MAX_DOF];
+        for (i, j) in plant.model.joints.iter().enumerate() {
+            q0[i] = 0.0f64.clamp(j.min_position, j.max_position);
+        }
+        plant.reset(&q0[..n], &z[..n])?;
+        Ok(plant)
+    }
+
+    /// Put the arm at positions `q` (rad or m) and velocities `qd` (rad/s or m/s), with every
+    /// rotor centred in its backlash gap, nothing stuck, brakes as the configuration starts
+    /// them, time zero, and the sensor history filled with the reading of this state.
+    pub fn reset(&mut self, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
+        let n = self.dof();
+        for (what, v) in [("q", q), ("qd", qd)] {
+            if v.len() != n {
+                return Err(SimError::Length { what, expected: n, got: v.len() });
+            }
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(SimError::NotFinite { joint: i, what, value: v[i] });
+            }
+        }
+        let s = &mut self.state;
+        s.time = 0.0;
+        for i in 0..n {
+            s.q[i] = q[i];
+            s.qd[i] = qd[i];
+            s.motor_q[i] = q[i];
+            s.motor_qd[i] = qd[i];
+            s.drive_torque[i] = 0.0;
+            s.current[i] = 0.0;
+            s.gear_torque[i] = 0.0;
+            s.stuck[i] = false;
+            s.brake_engaged[i] = self.config.brakes_engaged_at_start && self.joints[i].brake > 0.0;
+        }
+        let m = self.sample();
+        self.ring = [m; RING];
+        self.ring_head = 0;
+        Ok(())
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// The arm the plant simulates, with the payload it really carries.
+    pub fn model(&self) -> &ArmModel {
+        &self.model
+    }
+
+    /// How the plant simulates.
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// The true state.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// The sensor reading the controller gets now (taken `delay_ticks` periods ago).
+    pub fn measure(&self) -> Measurement {
+        let d = self.config.sensors.delay_ticks;
+        self.ring[(self.ring_head + RING - d) % RING]
+    }
+
+    /// Attach a load at the flange (mass kg, centre of mass m and inertia kg·m² in the flange
+    /// frame), replacing any other; the plant feels it from the next step.
+    pub fn set_payload(&mut self, payload: Payload) -> Result<(), SimError> {
+        self.model.set_payload(payload)?;
+        Ok(())
+    }
+
+    /// Let go of the load at the flange.
+    pub fn drop_payload(&mut self) {
+        self.model.payload = Payload::zero();
+    }
+
+    /// Engage or release every brake (joints without a brake are unaffected).
+    pub fn set_brakes(&mut self, engaged: bool) {
+        for i in 0..self.dof() {
+            self.state.brake_engaged[i] = engaged && self.joints[i].brake > 0.0;
+        }
+    }
+
+    /// Engage or release one joint's brake.
+    pub fn set_brake(&mut self, joint: usize, engaged: bool) -> Result<(), SimError> {
+        if joint >= self.dof() {
+            return Err(SimError::NoSuchJoint { joint, dof: self.dof() });
+        }
+        self.state.brake_engaged[joint] = engaged && self.joints[joint].brake > 0.0;
+        Ok(())
+    }
+
+    /// Put the arm into a tank of water, or take it out (`None`).
+    pub fn set_medium(&mut self, medium: Option<WaterTank>) -> Result<(), SimError> {
+        if let Some(t) = &medium {
+            t.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
+        }
+        self.config.medium = medium;
+        Ok(())
+    }
+
+    /// Kinetic energy of links and rotors plus gravitational potential energy of links and
+    /// payload (zero at the base frame's origin), J. The backlash contact's spring energy is
+    /// left out.
+    pub fn mechanical_energy(&self) -> Result<f64, SimError> {
+        let n = self.dof();
+        let s = &self.state;
+        let mut m = [0.0; MAX_DOF * MAX_DOF];
+        mass_matrix(&self.model, &s.q[..n], &mut m[..n * n])?;
+        let mut e = 0.0;
+        for r in 0..n {
+            for c in 0..n {
+                e += 0.5 * s.qd[r] * m[r * n + c] * s.qd[c];
+            }
+            let j = &self.joints[r];
+            let w = if j.backlash { s.motor_qd[r] } else { s.qd[r] };
+            e += 0.5 * j.armature * w * w;
+        }
+        let mut poses = [Isometry3::identity(); MAX_DOF];
+        let flange = link_poses(&self.model, &s.q[..n], &mut poses[..n]);
+        let g = self.model.gravity;
+        for (k, jm) in self.model.joints.iter().enumerate() {
+            let p = poses[k] * Point3::from(jm.link.com);
+            e -= jm.link.mass * g.dot(&p.coords);
+        }
+        let p = flange * Point3::from(self.model.payload.com);
+        e -= self.model.payload.mass * g.dot(&p.coords);
+        Ok(e)
+    }
+
+    /// Advance one control period `dt` under the torque command `torque` (N·m or N, one per
+    /// joint, held over the period). On error the state is unchanged.
+    pub fn step(&mut self, torque: &[f64]) -> Result<(), SimError> {
+        let n = self.dof();
+        if torque.len() != n {
+            return Err(SimError::Length { what: "torque command", expected: n, got: torque.len() });
+        }
+        if let Some(i) = torque.iter().position(|x| !x.is_finite()) {
+            return Err(SimError::NotFinite { joint: i, what: "torque command", value: torque[i] });
+        }
+        let mut s = self.state;
+        if let Some(thr) = self.config.brake_release_threshold {
+            for i in 0..n {
+                if torque[i].abs() > thr {
+                    s.brake_engaged[i] = false;
+                }
+            }
+        }
+
+        // Rigid-body terms at the start of the period, held over its sub-steps.
+        let mut mm = [0.0; MAX_DOF * MAX_DOF];
+        mass_matrix(&self.model, &s.q[..n], &mut mm[..n * n])?;
+        let mut bias = [0.0; MAX_DOF];
+        let zero = [0.0; MAX_DOF];
+        inverse_dynamics(&self.model, &s.q[..n], &s.qd[..n], &zero[..n], &mut bias[..n])?;
+        let mut l: Mat = [0.0; MAX_DOF * MAX_DOF];
+        for r in 0..n {
+            for c in 0..n {
+                l[ix(r, c)] = mm[r * n + c];
+            }
+            if !self.joints[r].backlash {
+                l[ix(r, r)] += self.joints[r].armature;
+            }
+        }
+        if !cholesky(&mut l, n) {
+            let joint = (0..n).find(|&i| !(l[ix(i, i)] > 0.0)).unwrap_or(0);
+            return Err(SimError::SingularInertia { joint });
+        }
+        let mut minv: Mat = [0.0; MAX_DOF * MAX_DOF];
+        cholesky_inverse(&l, n, &mut minv);
+
+        let mut drag: Mat = [0.0; MAX_DOF * MAX_DOF];
+        let drag_on = match &self.config.medium {
+            Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], &mut drag) > 0,
+            None => false,
+        };
+
+        // Friction coordinates: the joint itself, or its rotor where there is backlash.
+        let mut w: Mat = [0.0; MAX_DOF * MAX_DOF];
+        let mut dry = [DryFriction::default(); MAX_DOF];
+        let mut k_contact = [0.0; MAX_DOF];
+        let mut c_contact = [0.0; MAX_DOF];
+        let omega = std::f64::consts::TAU * self.config.backlash_frequency;
+        for i in 0..n {
+            let j = &self.joints[i];
+            if j.backlash {
+                w[ix(i, i)] = 1.0 / j.armature;
+                let m_r = 1.0 / (1.0 / j.armature + minv[ix(i, i)]);
+                k_contact[i] = omega * omega * m_r;
+                c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
+            } else {
+                for c in 0..n {
+                    if !self.joints[c].backlash {
+                        w[ix(i, c)] = minv[ix(i, c)];
+                    }
+                }
+            }
+            dry[i] = j.dry;
+            if s.brake_engaged[i] {
+                dry[i].kinetic_pos += j.brake;
+                dry[i].kinetic_neg += j.brake;
+                dry[i].hold_pos += j.brake;
+                dry[i].hold_neg += j.brake;
+            }
+        }
+
+        let ns = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
+        let h = self.config.dt / ns as f64;
+        let mut r_link = [0.0; MAX_DOF];
+        let mut r_motor = [0.0; MAX_DOF];
+        let mut v_free = [0.0; MAX_DOF];
+        let mut vc = [0.0; MAX_DOF];
+        let mut vfc = [0.0; MAX_DOF];
+        let mut f = [0.0; MAX_DOF];
+        for _ in 0..ns {
+            for i in 0..n {
+                let j = &self.joints[i];
+                let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
+                let td = drive_torque(j, torque[i], shaft_w);
+                s.drive_torque[i] = td;
+                s.current[i] = td / j.torque_per_amp;
+                let visc = j.viscous * shaft_w;
+                let mut rl = -bias[i];
+                if j.backlash {
+                    let delta = s.motor_q[i] - s.q[i];
+                    let dv = s.motor_qd[i] - s.qd[i];
+                    let tt = if delta > j.half_gap {
+                        (k_contact[i] * (delta - j.half_gap) + c_contact[i] * dv).max(0.0)
+                    } else if delta < -j.half_gap {
+                        (k_contact[i] * (delta + j.half_gap) + c_contact[i] * dv).min(0.0)
+                    } else {
+                        0.0
+                    };
+                    rl += tt;
+                    s.gear_torque[i] = tt;
+                    r_motor[i] = td - visc - tt;
+                } else {
+                    rl += td - visc;
+                }
+                if drag_on {
+                    for c in 0..n {
+                        rl -= drag[ix(i, c)] * s.qd[c];
+                    }
+                }
+                r_link[i] = rl;
+            }
+            for i in 0..n {
+                let mut acc = 0.0;
+                for c in 0..n {
+                    acc += minv[ix(i, c)] * r_link[c];
+                }
+                v_free[i] = s.qd[i] + h * acc;
+                let j = &self.joints[i];
+                if j.backlash {
+                    vc[i] = s.motor_qd[i];
+                    vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
+                } else {
+                    vc[i] = s.qd[i];
+                    vfc[i] = v_free[i];
+                }
+            }
+            friction::solve(n, &w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n]);
+            for i in 0..n {
+                let j = &self.joints[i];
+                if j.backlash {
+                    let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
+                    s.motor_qd[i] = wm;
+                    s.motor_q[i] += h * wm;
+                }
+            }
+            for i in 0..n {
+                let mut v = v_free[i];
+                for c in 0..n {
+                    if !self.joints[c].backlash {
+                        v += h * minv[ix(i, c)] * f[c];
+                    }
+                }
+                if s.stuck[i] && !self.joints[i].backlash {
+                    v = 0.0;
+                }
+                s.qd[i] = v;
+            }
+            for i in 0..n {
+                s.q[i] += h * s.qd[i];
+                if !self.joints[i].backlash {
+                    s.motor_q[i] = s.q[i];
+                    s.motor_qd[i] = s.qd[i];
+                }
+            }
+        }
+        s.time += self.config.dt;
+        for i in 0..n {
+            for (what, v) in [("q", s.q[i]), ("qd", s.qd[i]), ("motor_q", s.motor_q[i]), ("motor_qd", s.motor_qd[i])] {
+                if !v.is_finite() {
+                    return Err(SimError::Diverged { joint: i, what, time: self.state.time });
+                }
+            }
+        }
+        self.state = s;
+        let m = self.sample();
+        self.ring_head = (self.ring_head + 1) % RING;
+        self.ring[self.ring_head] = m;
+        Ok(())
+    }
+
+    /// Read the sensors on the present state (draws the tachometer noise).
+    fn sample(&mut self) -> Measurement {
+        let n = self.dof();
+        let sc = self.config.sensors;
+        let s = &self.state;
+        let mut m = Measurement { dof: n, time: s.time, position: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF] };
+        for i in 0..n {
+            let (p, v, turns) = match sc.side {
+                SensorSide::Motor => (s.motor_q[i], s.motor_qd[i], self.joints[i].gear),
+                SensorSide::Link => (s.q[i], s.qd[i], 1.0),
+            };
+            m.position[i] = match sc.encoder_counts {
+                Some(counts) => {
+                    let per_count = std::f64::consts::TAU / (counts as f64 * turns);
+                    (p / per_count).floor() * per_count
+                }
+                None => p,
+            };
+            let sigma = sc.velocity_noise_floor.max(sc.velocity_noise * v.abs());
+            m.velocity[i] = if sigma > 0.0 { v + sigma * self.rng.normal() } else { v };
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm::Drive;
+
+    #[test]
+    fn drive_torque_saturates_and_falls_with_speed() {
+        let j = JointConst { tau_max: 10.0, no_load_speed: 2.0, ..Default::default() };
+        assert_eq!(drive_torque(&j, 50.0, 0.0), 10.0);
+        assert_eq!(drive_torque(&j, -50.0, 0.0), -10.0);
+        assert!((drive_torque(&j, 50.0, 1.0) - 5.0).abs() < 1e-12);
+        // Against the motion the full stall torque is available.
+        assert_eq!(drive_torque(&j, -50.0, 1.0), -10.0);
+        assert_eq!(drive_torque(&j, 50.0, 3.0), 0.0);
+        let _ = Drive::ideal();
+    }
+}

@@ -1,0 +1,62 @@
+//! `Plant::step` and `Plant::measure` never touch the heap: a counting global allocator sees
+//! no allocation while a plant with every effect on runs.
+
+use armctl::arm::{ArmModel, Payload};
+use armctl::sim::{Plant, PlantConfig, WaterTank};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn step_and_measure_do_not_allocate() {
+    let mut model = ArmModel::puma560();
+    for j in &mut model.joints {
+        j.drive.backlash = 0.003;
+    }
+    model.set_payload(Payload::from_components(5.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+    let mut cfg = PlantConfig::default();
+    cfg.sensors.delay_ticks = 2;
+    cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.5], linear_drag: 5.0, quadratic_drag: 1.0 });
+    let mut plant = Plant::new(model, cfg, 3).unwrap();
+    let mut sink = 0.0;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 0..3000 {
+        let t = k as f64 * 1e-3;
+        let cmd = [30.0 * t.sin(), 60.0, -20.0 * t.cos(), 2.0, -2.0, 1.0];
+        plant.step(&cmd).unwrap();
+        let m = plant.measure();
+        sink += m.position[1] + m.velocity[2] + plant.state().q[0];
+        if k == 1500 {
+            plant.set_brakes(true);
+        }
+        if k == 1600 {
+            plant.set_brakes(false);
+            plant.drop_payload();
+        }
+    }
+    // The error paths do not allocate either.
+    assert!(plant.step(&[f64::NAN; 6]).is_err());
+    assert!(plant.step(&[0.0; 5]).is_err());
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "step/measure allocated {} times", after - before);
+}
