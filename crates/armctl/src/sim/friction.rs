@@ -52,6 +52,7 @@ pub(crate) fn solve(
     h: f64,
     stuck: &mut [bool],
     f: &mut [f64],
+    a: &mut Mat,
 ) {
     let mut cand = [false; MAX_DOF];
     // 1. Sliding coordinates feel kinetic friction against their motion; resting ones are
@@ -102,7 +103,6 @@ pub(crate) fn solve(
         if m == 0 {
             break;
         }
-        let mut a: Mat = [0.0; MAX_DOF * MAX_DOF];
         let mut rhs = [0.0; MAX_DOF];
         for (r, &i) in idx[..m].iter().enumerate() {
             for (c, &j) in idx[..m].iter().enumerate() {
@@ -116,16 +116,16 @@ pub(crate) fn solve(
             }
             rhs[r] = s;
         }
-        if !cholesky(&mut a, m) {
+        if !cholesky(a, m) {
             // A coordinate without inertia cannot be held by a finite torque; let all slide.
             for &i in &idx[..m] {
                 cand[i] = false;
-                let d = -rhs[0].signum();
-                f[i] = d * dry[i].kinetic(-d);
+                let push = v_free[i].signum();
+                f[i] = -push * dry[i].kinetic(push);
             }
             break;
         }
-        cholesky_solve(&a, m, &mut rhs);
+        cholesky_solve(a, m, &mut rhs);
         let mut worst = 1.0 + 1e-12;
         let mut worst_at = usize::MAX;
         for (r, &i) in idx[..m].iter().enumerate() {
@@ -172,7 +172,7 @@ mod tests {
         let vf = [h * 2.0 * 1.4, -h * 2.0 * 1.6];
         let mut stuck = [true, true];
         let mut f = [0.0; 2];
-        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f);
+        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
         assert_eq!(stuck, [true, false]);
         assert!((f[0] + 1.4).abs() < 1e-12);
         assert_eq!(f[1], 1.0);
@@ -189,7 +189,7 @@ mod tests {
         let vf = [h * (2.0 * tau[0]), h * (0.5 * tau[0])];
         let mut stuck = [true, true];
         let mut f = [0.0; 2];
-        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f);
+        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
         assert_eq!(stuck, [true, true]);
         assert!((f[0] + 1.2).abs() < 1e-12 && f[1].abs() < 1e-12, "{f:?}");
     }
@@ -202,7 +202,7 @@ mod tests {
         let vf = [0.0005];
         let mut stuck = [false];
         let mut f = [0.0];
-        solve(1, &w, &v, &vf, &[D], h, &mut stuck, &mut f);
+        solve(1, &w, &v, &vf, &[D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
         assert!(stuck[0]);
         assert!((vf[0] + h * f[0]).abs() < 1e-15);
     }

@@ -37,9 +37,22 @@ struct JointConst {
     gear: f64,
 }
 
+/// Work space of one step, kept in the plant so that a step neither allocates nor clears
+/// kilobytes of stack; every entry a step reads it has written first.
+#[derive(Debug, Clone)]
+struct Scratch {
+    mass: Mat,
+    factor: Mat,
+    minv: Mat,
+    drag: Mat,
+    w: Mat,
+    friction: Mat,
+}
+
 /// The simulated arm. See the [module doc](super) for the equations.
 #[derive(Debug, Clone)]
 pub struct Plant {
+    scratch: Scratch,
     model: ArmModel,
     config: PlantConfig,
     joints: [JointConst; MAX_DOF],
@@ -168,7 +181,9 @@ impl Plant {
             stuck: [false; MAX_DOF],
         };
         let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
+        let zm = [0.0; MAX_DOF * MAX_DOF];
         let mut plant = Self {
+            scratch: Scratch { mass: zm, factor: zm, minv: zm, drag: zm, w: zm, friction: zm },
             model,
             config,
             joints,
@@ -330,52 +345,46 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let mut mm = [0.0; MAX_DOF * MAX_DOF];
+        let Scratch { mass: mm, factor: l, minv, drag, w, friction: fa } = &mut self.scratch;
+        let jc = &self.joints;
         mass_matrix(&self.model, &s.q[..n], &mut mm[..n * n])?;
         let mut bias = [0.0; MAX_DOF];
         let zero = [0.0; MAX_DOF];
         inverse_dynamics(&self.model, &s.q[..n], &s.qd[..n], &zero[..n], &mut bias[..n])?;
-        let mut l: Mat = [0.0; MAX_DOF * MAX_DOF];
         for r in 0..n {
             for c in 0..n {
                 l[ix(r, c)] = mm[r * n + c];
             }
-            if !self.joints[r].backlash {
-                l[ix(r, r)] += self.joints[r].armature;
+            if !jc[r].backlash {
+                l[ix(r, r)] += jc[r].armature;
             }
         }
-        if !cholesky(&mut l, n) {
+        if !cholesky(l, n) {
             let joint = (0..n).find(|&i| !(l[ix(i, i)] > 0.0)).unwrap_or(0);
             return Err(SimError::SingularInertia { joint });
         }
-        let mut minv: Mat = [0.0; MAX_DOF * MAX_DOF];
-        cholesky_inverse(&l, n, &mut minv);
+        cholesky_inverse(l, n, minv);
 
-        let mut drag: Mat = [0.0; MAX_DOF * MAX_DOF];
         let drag_on = match &self.config.medium {
-            Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], &mut drag) > 0,
+            Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag) > 0,
             None => false,
         };
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
-        let mut w: Mat = [0.0; MAX_DOF * MAX_DOF];
         let mut dry = [DryFriction::default(); MAX_DOF];
         let mut k_contact = [0.0; MAX_DOF];
         let mut c_contact = [0.0; MAX_DOF];
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
         for i in 0..n {
-            let j = &self.joints[i];
+            let j = &jc[i];
+            for c in 0..n {
+                w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
+            }
             if j.backlash {
                 w[ix(i, i)] = 1.0 / j.armature;
                 let m_r = 1.0 / (1.0 / j.armature + minv[ix(i, i)]);
                 k_contact[i] = omega * omega * m_r;
                 c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
-            } else {
-                for c in 0..n {
-                    if !self.joints[c].backlash {
-                        w[ix(i, c)] = minv[ix(i, c)];
-                    }
-                }
             }
             dry[i] = j.dry;
             if s.brake_engaged[i] {
@@ -396,7 +405,7 @@ impl Plant {
         let mut f = [0.0; MAX_DOF];
         for _ in 0..ns {
             for i in 0..n {
-                let j = &self.joints[i];
+                let j = &jc[i];
                 let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
                 let td = drive_torque(j, torque[i], shaft_w);
                 s.drive_torque[i] = td;
@@ -432,7 +441,7 @@ impl Plant {
                     acc += minv[ix(i, c)] * r_link[c];
                 }
                 v_free[i] = s.qd[i] + h * acc;
-                let j = &self.joints[i];
+                let j = &jc[i];
                 if j.backlash {
                     vc[i] = s.motor_qd[i];
                     vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
@@ -441,30 +450,28 @@ impl Plant {
                     vfc[i] = v_free[i];
                 }
             }
-            friction::solve(n, &w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n]);
+            friction::solve(n, w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+            let mut f_link = [0.0; MAX_DOF];
             for i in 0..n {
-                let j = &self.joints[i];
+                let j = &jc[i];
                 if j.backlash {
                     let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
                     s.motor_qd[i] = wm;
                     s.motor_q[i] += h * wm;
+                } else {
+                    f_link[i] = f[i];
                 }
             }
             for i in 0..n {
-                let mut v = v_free[i];
+                let mut acc = 0.0;
                 for c in 0..n {
-                    if !self.joints[c].backlash {
-                        v += h * minv[ix(i, c)] * f[c];
-                    }
+                    acc += minv[ix(i, c)] * f_link[c];
                 }
-                if s.stuck[i] && !self.joints[i].backlash {
-                    v = 0.0;
-                }
-                s.qd[i] = v;
+                s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
             }
             for i in 0..n {
                 s.q[i] += h * s.qd[i];
-                if !self.joints[i].backlash {
+                if !jc[i].backlash {
                     s.motor_q[i] = s.q[i];
                     s.motor_qd[i] = s.qd[i];
                 }
