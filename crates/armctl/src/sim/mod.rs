@@ -16,6 +16,22 @@
 //! sensors read. Neither allocates, locks or does I/O, and both do bounded work; the same seed
 //! gives the same run bit for bit (the noise comes from a self-contained xoshiro256**).
 //!
+//! ```
+//! use armctl::arm::{ArmModel, Payload};
+//! use armctl::sim::{Plant, PlantConfig};
+//!
+//! let mut plant = Plant::new(ArmModel::puma560(), PlantConfig::default(), 7)?;
+//! // A load the controller is not told of.
+//! plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]))?;
+//! for _ in 0..100 {
+//!     let reading = plant.measure();
+//!     let torque: Vec<f64> = reading.velocity().iter().map(|v| -5.0 * v).collect();
+//!     plant.step(&torque)?;
+//! }
+//! assert!((plant.state().time - 0.1).abs() < 1e-12);
+//! # Ok::<(), armctl::sim::SimError>(())
+//! ```
+//!
 //! # Model equations (all at the joint side: rad, N·m; prismatic joints read m, N)
 //!
 //! **Rigid body.** `M(q)·q̈ + h(q, q̇) = τ_link`, with `M` from [`mass_matrix`] and `h` (gravity,
@@ -82,6 +98,11 @@
 //! the rotor inertias; the error shrinks roughly in proportion to dt (0.25 J at 0.25 ms) and
 //! does not grow secularly. Holding the rigid-body terms over 4 sub-steps roughly doubles it
 //! (2.5 J), which matters only for a frictionless arm with backlash.
+//!
+//! **Not modelled**: joint end stops (a joint may run past its range), motor electrical
+//! dynamics (the current follows the command within the period), gear-train compliance other
+//! than the backlash contact, the rotor's gyroscopic coupling with the links, buoyancy and
+//! added mass of the water, heating.
 //!
 //! **Errors**: a command of the wrong length or with a non-finite entry, a bad configuration, or
 //! a dynamics failure give a [`SimError`] naming the joint; the state is then left as it was, so

@@ -1,0 +1,96 @@
+"""The simulated plant from Python: construction options, stepping, sensors, errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+import armctl
+
+
+def quiet_plant(**kw):
+    opts = dict(velocity_noise=0.0, noise_floor=0.0, encoder_counts=None, sensor_side="link")
+    opts.update(kw)
+    return armctl.Plant(armctl.Arm.puma560(), **opts)
+
+
+def test_step_measure_and_state():
+    p = armctl.Plant(armctl.Arm.puma560(), seed=3, q0=[0.0, 0.4, -0.3, 0.0, 0.5, 0.0])
+    assert p.dof == 6
+    q, qd = p.measure()
+    assert q.shape == (6,) and qd.shape == (6,)
+    for _ in range(50):
+        p.step(np.array([0.0, 40.0, 5.0, 0.0, 0.0, 0.0]))
+    s = p.state
+    assert s["t"] == pytest.approx(0.05)
+    assert set(s) >= {"q", "qd", "motor_q", "motor_qd", "t", "brake_engaged", "stuck"}
+    assert not s["brake_engaged"][1], "a command above the threshold releases the brake"
+    assert s["brake_engaged"][0], "joint 1 was not commanded: its brake holds"
+
+
+def test_brakes_hold_and_release_lets_the_arm_fall():
+    q0 = [0.0, 0.4, -0.3, 0.0, 0.5, 0.0]
+    p = quiet_plant(q0=q0, brake_release_threshold=None, stiction=False, friction=False)
+    for _ in range(100):
+        p.step([0.0] * 6)
+    assert np.array_equal(p.state["q"], q0)
+    p.release_brakes()
+    for _ in range(100):
+        p.step([0.0] * 6)
+    assert abs(p.state["q"][1] - q0[1]) > 1e-3
+
+
+def test_same_seed_same_readings():
+    def run(seed):
+        p = armctl.Plant(armctl.Arm.puma560(), seed=seed, backlash=0.002)
+        out = []
+        for k in range(300):
+            p.step([20 * math.sin(k * 1e-3), 50.0, 0.0, 1.0, 0.0, 0.0])
+            out.append(np.concatenate(p.measure()))
+        return np.array(out)
+
+    a, b, c = run(1), run(1), run(2)
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def test_payload_and_tank_options():
+    q0 = [0.0, 0.4, -0.3, 0.0, 0.5, 0.0]
+    light = quiet_plant(q0=q0, brakes=False)
+    heavy = quiet_plant(q0=q0, brakes=False, payload=(10.0, (0.0, 0.0, 0.1), (0.02, 0.02, 0.02, 0, 0, 0)))
+    wet = quiet_plant(q0=q0, brakes=False, tank=((-2, -2, 0), (2, 2, 2), 50.0))
+    for p in (light, heavy, wet):
+        for _ in range(200):
+            p.step([0.0] * 6)
+    fall = lambda p: abs(p.state["q"][1] - q0[1])
+    assert fall(heavy) != fall(light)
+    assert fall(wet) < fall(light)
+    heavy.drop_payload()
+    heavy.set_payload(1.0)
+    wet.set_tank(None)
+
+
+def test_noise_grows_with_speed():
+    p = armctl.Plant(armctl.Arm.puma560(), seed=5, sensor_side="link", encoder_counts=None, brakes=False,
+                     friction=False, stiction=False, drives=False, velocity_noise=0.2, noise_floor=1e-4)
+    p.reset([0.0] * 6, [1.0, 0, 0, 0, 0, 0])
+    errs = []
+    for _ in range(3000):
+        p.step([0.0] * 6)
+        _, qd = p.measure()
+        errs.append((qd[0] - p.state["qd"][0]) / p.state["qd"][0])
+    assert np.std(errs) == pytest.approx(0.2, rel=0.08)
+
+
+def test_bad_input_raises():
+    p = armctl.Plant(armctl.Arm.puma560())
+    with pytest.raises(ValueError, match="6 joints"):
+        p.step([0.0] * 5)
+    with pytest.raises(ValueError, match="joint 2"):
+        p.step([0.0, 0.0, float("nan"), 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="dt"):
+        armctl.Plant(armctl.Arm.puma560(), dt=float("nan"))
+    with pytest.raises(ValueError):
+        armctl.Plant(armctl.Arm.puma560(), sensor_side="elbow")
+    with pytest.raises(ValueError):
+        p.set_payload(float("inf"))
