@@ -151,6 +151,37 @@ pub(crate) fn solve(
     stuck[..n].copy_from_slice(&cand[..n]);
 }
 
+/// The same as [`solve`] for one coordinate coupled to no other: inverse inertia `w`
+/// (kg⁻¹·m⁻²), velocity `v` and free velocity `v_free` (rad/s); returns the friction torque.
+#[inline]
+pub(crate) fn solve_one(w: f64, v: f64, v_free: f64, dry: &DryFriction, h: f64, stuck: &mut bool) -> f64 {
+    if dry.is_none() {
+        *stuck = false;
+        return 0.0;
+    }
+    let mut cand = *stuck || v == 0.0;
+    if !cand {
+        let d = v.signum();
+        let f = -d * dry.kinetic(d);
+        if (v_free + h * w * f) * v > 0.0 {
+            *stuck = false;
+            return f;
+        }
+        cand = true;
+    }
+    debug_assert!(cand);
+    let need = -v_free / (h * w);
+    let cap = if need > 0.0 { dry.hold_neg } else { dry.hold_pos };
+    if need.abs() <= cap * (1.0 + 1e-12) {
+        *stuck = true;
+        need
+    } else {
+        *stuck = false;
+        let push = -need.signum();
+        -push * dry.kinetic(push)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,6 +223,30 @@ mod tests {
         solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
         assert_eq!(stuck, [true, true]);
         assert!((f[0] + 1.2).abs() < 1e-12 && f[1].abs() < 1e-12, "{f:?}");
+    }
+
+    #[test]
+    fn the_single_coordinate_solve_agrees_with_the_coupled_one() {
+        let h = 1e-3;
+        let dry = DryFriction { kinetic_pos: 1.0, kinetic_neg: 0.7, hold_pos: 1.5, hold_neg: 1.1 };
+        let mut k = 0u64;
+        for &v in &[0.0, 1e-4, -1e-4, 0.3, -0.3] {
+            for &tau in &[0.0, 0.5, -0.5, 1.2, -1.2, 2.0, -2.0, 40.0] {
+                for &stuck0 in &[false, true] {
+                    let w = 2.0 + (k % 3) as f64;
+                    k += 1;
+                    let vf = v + h * w * tau;
+                    let mut wm = [0.0; MAX_DOF * MAX_DOF];
+                    wm[ix(0, 0)] = w;
+                    let (mut s1, mut f1) = ([stuck0 && v == 0.0], [0.0]);
+                    solve(1, &wm, &[v], &[vf], &[dry], h, &mut s1, &mut f1, &mut [0.0; MAX_DOF * MAX_DOF]);
+                    let mut s2 = stuck0 && v == 0.0;
+                    let f2 = solve_one(w, v, vf, &dry, h, &mut s2);
+                    assert_eq!(s1[0], s2, "v {v} tau {tau}");
+                    assert!((f1[0] - f2).abs() < 1e-12, "v {v} tau {tau}: {} vs {f2}", f1[0]);
+                }
+            }
+        }
     }
 
     #[test]

@@ -76,7 +76,10 @@
 //! **Medium**: [`WaterTank`], see its doc. The drag is linearised once per period into a
 //! joint-space damping matrix `D = Σ c_k·J_kᵀJ_k` (with `J_k` the point Jacobian of each
 //! sample point inside the tank, columns `a_j × (p − o_j)` for revolute joints, `a_j` for
-//! prismatic) and applied as `−D·q̇` at every sub-step. No buoyancy, no added mass.
+//! prismatic); the drag torque `−D·q̇` at the period's start is then held over its sub-steps,
+//! like the rigid-body bias (explicit at the period: stable while `D·dt` stays well below the
+//! inertia, i.e. for drags under about a thousand N·s/m on this arm). No buoyancy, no added
+//! mass.
 //!
 //! **Sensors** on the drive shaft ([`SensorSide::Motor`], as on the PUMA and the paper's arm:
 //! they see the rotor, not the link, through the backlash) or on the link: an incremental

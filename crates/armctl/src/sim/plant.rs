@@ -395,6 +395,23 @@ impl Plant {
             }
         }
 
+        // Forces held over the period: rigid-body bias and the water's drag at the period's
+        // start velocity.
+        let mut held = [0.0; MAX_DOF];
+        for i in 0..n {
+            let mut r = -bias[i];
+            if drag_on {
+                for c in 0..n {
+                    r -= drag[ix(i, c)] * s.qd[c];
+                }
+            }
+            held[i] = r;
+        }
+        // Whether the friction coordinates are uncoupled (every joint with dry friction has its
+        // own rotor behind backlash, or is the only joint-side one): then each is solved alone.
+        let coupled = (0..n).filter(|&i| !jc[i].backlash && !dry[i].is_none()).count() > 1;
+        let any_joint_friction = (0..n).any(|i| !jc[i].backlash && !dry[i].is_none());
+
         let ns = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
         let h = self.config.dt / ns as f64;
         let mut r_link = [0.0; MAX_DOF];
@@ -411,7 +428,7 @@ impl Plant {
                 s.drive_torque[i] = td;
                 s.current[i] = td / j.torque_per_amp;
                 let visc = j.viscous * shaft_w;
-                let mut rl = -bias[i];
+                let mut rl = held[i];
                 if j.backlash {
                     let delta = s.motor_q[i] - s.q[i];
                     let dv = s.motor_qd[i] - s.qd[i];
@@ -427,11 +444,6 @@ impl Plant {
                     r_motor[i] = td - visc - tt;
                 } else {
                     rl += td - visc;
-                }
-                if drag_on {
-                    for c in 0..n {
-                        rl -= drag[ix(i, c)] * s.qd[c];
-                    }
                 }
                 r_link[i] = rl;
             }
@@ -450,7 +462,13 @@ impl Plant {
                     vfc[i] = v_free[i];
                 }
             }
-            friction::solve(n, w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+            if coupled {
+                friction::solve(n, w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+            } else {
+                for i in 0..n {
+                    f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &dry[i], h, &mut s.stuck[i]);
+                }
+            }
             let mut f_link = [0.0; MAX_DOF];
             for i in 0..n {
                 let j = &jc[i];
@@ -464,8 +482,10 @@ impl Plant {
             }
             for i in 0..n {
                 let mut acc = 0.0;
-                for c in 0..n {
-                    acc += minv[ix(i, c)] * f_link[c];
+                if any_joint_friction {
+                    for c in 0..n {
+                        acc += minv[ix(i, c)] * f_link[c];
+                    }
                 }
                 s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
             }
