@@ -398,3 +398,72 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
         }
     }
 }
+
+#[test]
+fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() {
+    // The brake sits on the motor shaft: with backlash, the upper arm drops through its half
+    // gap onto the teeth; the impact may slip the brake a little; then rotor and link are held.
+    let gap = 0.004;
+    let mut model = ArmModel::puma560();
+    for j in &mut model.joints {
+        j.drive.backlash = gap;
+    }
+    let mut cfg = PlantConfig::default();
+    cfg.brake_release_threshold = None;
+    cfg.sensors = SensorConfig::ideal();
+    let q0 = [0.0, 0.4, -0.3, 0.0, 0.5, 0.0];
+    let mut plant = Plant::new(model, cfg, 0).unwrap();
+    plant.reset(&q0, &[0.0; 6]).unwrap();
+    for _ in 0..1000 {
+        plant.step(&[0.0; 6]).unwrap();
+    }
+    let s = *plant.state();
+    let sag = s.q[1] - q0[1];
+    let slip = s.motor_q[1] - q0[1];
+    let on_teeth = s.motor_q[1] - s.q[1];
+    println!("upper arm sag {sag:.6} rad, brake slip {slip:.2e} rad, rotor − link {on_teeth:.6} rad (half gap {})", gap / 2.0);
+    assert!(s.stuck[1] && s.motor_qd[1] == 0.0, "the brake holds the rotor at the end");
+    assert!(s.qd[1].abs() < 1e-6, "the link has settled: {}", s.qd[1]);
+    // Gravity pulls joint 2 negative here: the link rests on the rotor's far flank.
+    assert!((on_teeth - gap / 2.0).abs() < 1e-4, "{on_teeth}");
+    assert!(slip.abs() < gap, "the brake slips less than the gap: {slip}");
+    // One second of holding: nothing moves any more.
+    let held = *plant.state();
+    for _ in 0..1000 {
+        plant.step(&[0.0; 6]).unwrap();
+    }
+    assert_eq!(plant.state().motor_q[1], held.motor_q[1]);
+    assert!((plant.state().q[1] - held.q[1]).abs() < 1e-9);
+}
+
+#[test]
+fn a_servo_catches_the_limb_the_released_brakes_let_fall() {
+    // The paper: "the brakes release and the limb falls until enough proportional error plus
+    // integral error exists to reverse its direction". A PI velocity servo on the sensed
+    // readings, holding position, with no gravity model.
+    let model = ArmModel::puma560();
+    let mut cfg = PlantConfig::default();
+    cfg.backlash = false;
+    let q0 = [0.0, 0.4, -0.3, 0.0, 0.5, 0.0];
+    let mut plant = Plant::new(model, cfg, 9).unwrap();
+    plant.reset(&q0, &[0.0; 6]).unwrap();
+    plant.set_brakes(false);
+    let (kp, ki) = (300.0, 3000.0);
+    let mut integral = [0.0; 6];
+    let mut lowest: f64 = q0[1];
+    for _ in 0..3000 {
+        let m = plant.measure();
+        let mut cmd = [0.0; 6];
+        for i in 0..6 {
+            let e = q0[i] - m.position[i];
+            integral[i] += e * 1e-3;
+            cmd[i] = kp * e + ki * integral[i] - 20.0 * m.velocity[i];
+        }
+        plant.step(&cmd).unwrap();
+        lowest = lowest.min(plant.state().q[1]);
+    }
+    let end = plant.state().q[1];
+    println!("joint 2 fell {:.4} rad before the servo caught it; {:.2e} rad off at 3 s", q0[1] - lowest, end - q0[1]);
+    assert!(q0[1] - lowest > 1e-3, "the limb should fall first");
+    assert!((end - q0[1]).abs() < 0.3 * (q0[1] - lowest), "and be brought back");
+}
