@@ -55,21 +55,29 @@ pub(crate) fn cholesky_solve(l: &Mat, n: usize, b: &mut [f64]) {
     }
 }
 
-/// The inverse of an SPD matrix, from its Cholesky factor `l`, into `inv` (full, symmetric).
+/// The inverse of an SPD matrix, from its Cholesky factor `l`, into `inv` (full, symmetric):
+/// `A⁻¹ = L⁻ᵀ·L⁻¹`, with `L⁻¹` by forward substitution (about n³/3 multiply-adds in all).
 pub(crate) fn cholesky_inverse(l: &Mat, n: usize, inv: &mut Mat) {
-    let mut col = [0.0; MAX_DOF];
+    // L⁻¹, lower triangular, kept in the upper-left block of `li`.
+    let mut li: Mat = [0.0; MAX_DOF * MAX_DOF];
     for c in 0..n {
-        col[..n].fill(0.0);
-        col[c] = 1.0;
-        cholesky_solve(l, n, &mut col);
-        for r in 0..n {
-            inv[ix(r, c)] = col[r];
+        li[ix(c, c)] = 1.0 / l[ix(c, c)];
+        for r in c + 1..n {
+            let mut s = 0.0;
+            for k in c..r {
+                s -= l[ix(r, k)] * li[ix(k, c)];
+            }
+            li[ix(r, c)] = s / l[ix(r, r)];
         }
     }
-    // Symmetrise against round-off so that every use sees the same numbers.
+    // (L⁻ᵀ·L⁻¹)_rc = Σ_{k ≥ max(r, c)} L⁻¹_kr · L⁻¹_kc; computed once per pair, mirrored, so the
+    // result is exactly symmetric.
     for r in 0..n {
-        for c in r + 1..n {
-            let s = 0.5 * (inv[ix(r, c)] + inv[ix(c, r)]);
+        for c in r..n {
+            let mut s = 0.0;
+            for k in c..n {
+                s += li[ix(k, r)] * li[ix(k, c)];
+            }
             inv[ix(r, c)] = s;
             inv[ix(c, r)] = s;
         }

@@ -95,8 +95,12 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
         }
         let c = tank.linear_drag + tank.quadratic_drag * v.norm();
         for r in 0..upto {
-            for s in 0..upto {
-                d[ix(r, s)] += c * cols[r].dot(&cols[s]);
+            for s in r..upto {
+                let v = c * cols[r].dot(&cols[s]);
+                d[ix(r, s)] += v;
+                if s != r {
+                    d[ix(s, r)] += v;
+                }
             }
         }
     }

@@ -375,10 +375,21 @@ impl Plant {
         let mut k_contact = [0.0; MAX_DOF];
         let mut c_contact = [0.0; MAX_DOF];
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
+        // Whether the friction coordinates are coupled: two or more joints with dry friction on
+        // the joint side (behind backlash every rotor has its own inertia). If not, each is
+        // solved alone and only the diagonal of `w` is used.
+        let coupled = (0..n)
+            .filter(|&i| !jc[i].backlash && (!jc[i].dry.is_none() || (s.brake_engaged[i] && jc[i].brake > 0.0)))
+            .count()
+            > 1;
         for i in 0..n {
             let j = &jc[i];
-            for c in 0..n {
-                w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
+            if coupled {
+                for c in 0..n {
+                    w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
+                }
+            } else {
+                w[ix(i, i)] = minv[ix(i, i)];
             }
             if j.backlash {
                 w[ix(i, i)] = 1.0 / j.armature;
@@ -407,9 +418,6 @@ impl Plant {
             }
             held[i] = r;
         }
-        // Whether the friction coordinates are uncoupled (every joint with dry friction has its
-        // own rotor behind backlash, or is the only joint-side one): then each is solved alone.
-        let coupled = (0..n).filter(|&i| !jc[i].backlash && !dry[i].is_none()).count() > 1;
         let any_joint_friction = (0..n).any(|i| !jc[i].backlash && !dry[i].is_none());
 
         let ns = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
@@ -448,10 +456,8 @@ impl Plant {
                 r_link[i] = rl;
             }
             for i in 0..n {
-                let mut acc = 0.0;
-                for c in 0..n {
-                    acc += minv[ix(i, c)] * r_link[c];
-                }
+                let row = &minv[ix(i, 0)..ix(i, n)];
+                let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
                 v_free[i] = s.qd[i] + h * acc;
                 let j = &jc[i];
                 if j.backlash {
@@ -481,12 +487,11 @@ impl Plant {
                 }
             }
             for i in 0..n {
-                let mut acc = 0.0;
-                if any_joint_friction {
-                    for c in 0..n {
-                        acc += minv[ix(i, c)] * f_link[c];
-                    }
-                }
+                let acc: f64 = if any_joint_friction {
+                    minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+                } else {
+                    0.0
+                };
                 s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
             }
             for i in 0..n {
