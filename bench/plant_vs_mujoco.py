@@ -6,8 +6,9 @@ mass and full inertia, and per joint MuJoCo's nearest equivalents of the drive: 
 (rotor inertia at the joint), `damping` (viscous), `frictionloss` (the mean Coulomb level;
 MuJoCo has one level and no breakaway), a motor actuator with the stall torque as force
 range, jointpos + jointvel sensors, and the same payload as a body at the flange. MuJoCo has
-no backlash, brakes, quantisation or sensor noise, and its fluid model is not a box; so the
-table also shows armctl with backlash off and MuJoCo with and without a fluid medium.
+no backlash, brakes, quantisation or sensor noise, and its fluid model is not a box; armctl
+has no joint end stops, so the MJCF joints are unlimited too. The table shows armctl with and
+without backlash and MuJoCo with and without a fluid medium.
 
 Usage: python bench/plant_vs_mujoco.py [--native-us X]  (X: criterion median of
 `plant_step_all_effects`, µs, to print alongside).
@@ -47,10 +48,9 @@ def mjcf(desc, fluid):
         # torques, and MuJoCo's fluid model needs a body with a sensible mass.
         mass = j["mass"] if j["mass"] > 0.0 else 1.0
         cp, cn = j["coulomb"]
-        lo, hi = j["range"]
         parts.append(
             f'{indent * (i + 2)}<body name="link{i + 1}" pos="{fmt(j["pos"])}" quat="{fmt(j["quat"])}">\n'
-            f'{indent * (i + 3)}<joint name="{j["name"]}" type="hinge" axis="{fmt(j["axis"])}" range="{lo} {hi}" '
+            f'{indent * (i + 3)}<joint name="{j["name"]}" type="hinge" axis="{fmt(j["axis"])}" limited="false" '
             f'armature="{j["armature"]}" damping="{j["viscous"]}" frictionloss="{0.5 * (cp + cn)}"/>\n'
             f'{indent * (i + 3)}<inertial pos="{fmt(j["com"])}" mass="{mass}" fullinertia="{fmt(full)}"/>\n'
         )
