@@ -43,6 +43,7 @@ impl DryFriction {
 ///
 /// Work is bounded: one prediction pass and at most `n` releases, each a Cholesky solve of at
 /// most `n×n`.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     n: usize,
     w: &Mat,

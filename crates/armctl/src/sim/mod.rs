@@ -66,7 +66,8 @@
 //! then transmit `τ_t = k·(δ ∓ b/2) + c·(θ̇ − q̇)`, never pulling (`τ_t·δ ≥ 0`, else 0). The
 //! contact's stiffness follows the inertias it couples: `k = ω_c²·m_r`, `c = 2ζ·ω_c·m_r`,
 //! `m_r = 1/(1/J_a + (M⁻¹)_ii)`, with `ω_c = 2π·backlash_frequency` (200 Hz, ζ = 1 by default),
-//! so a load torque compresses the teeth by `a/ω_c²` (a few µrad) and the sub-step resolves
+//! so a load torque compresses the teeth by `a/ω_c²` (tens of µrad: 22 µrad for the PUMA
+//! upper arm held against gravity) and the sub-step resolves
 //! the contact: `ω_c·h = 0.25` at the default 5 sub-steps per millisecond. The rotor obeys
 //! `J_a·θ̈ = τ_drive − B·G²·θ̇ + f − τ_t`; the link gets `τ_t`.
 //!
@@ -113,6 +114,10 @@
 //!
 //! [`mass_matrix`]: crate::arm::dynamics::mass_matrix
 //! [`inverse_dynamics`]: crate::arm::dynamics::inverse_dynamics
+
+// Index loops over the joints read as the equations do, across several arrays at once; and
+// `!(x > 0.0)` is meant: it is true for NaN as well.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 mod friction;
 mod linalg;
