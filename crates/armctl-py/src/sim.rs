@@ -31,6 +31,24 @@ fn read_vec(obj: &Bound<'_, PyAny>, buf: &mut [f64; MAX_DOF]) -> PyResult<usize>
     Ok(v.len())
 }
 
+/// Inertia about the centre of mass (kg·m²) given as six components `(Ixx, Iyy, Izz, Ixy,
+/// Iyz, Ixz)` or as a symmetric 3×3 matrix.
+fn inertia_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 6]> {
+    let Some(obj) = obj else { return Ok([0.0; 6]) };
+    if let Ok(six) = obj.extract::<[f64; 6]>() {
+        return Ok(six);
+    }
+    let m: [[f64; 3]; 3] = obj
+        .extract()
+        .map_err(|_| PyValueError::new_err("inertia must be six components (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) or a 3×3 matrix"))?;
+    for (r, c) in [(0, 1), (1, 2), (0, 2)] {
+        if m[r][c] != m[c][r] {
+            return Err(PyValueError::new_err(format!("inertia matrix is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}", m[r][c], m[c][r])));
+        }
+    }
+    Ok([m[0][0], m[1][1], m[2][2], m[0][1], m[1][2], m[0][2]])
+}
+
 fn payload_from(mass: f64, com: [f64; 3], inertia: [f64; 6]) -> Payload {
     Payload::from_components(mass, com, inertia)
 }
@@ -43,7 +61,8 @@ fn payload_from(mass: f64, com: [f64; 3], inertia: [f64; 6]) -> Payload {
 /// friction=True, drives=True, brakes=True, brakes_engaged=True, brake_release_threshold=0.5,
 /// tank=None, q0=None, qd0=None, substeps=1, backlash_substeps=5)`
 ///
-/// * `payload`: `(mass_kg, (cx, cy, cz), (Ixx, Iyy, Izz, Ixy, Iyz, Ixz))` in the flange frame;
+/// * `payload`: `(mass_kg, (cx, cy, cz), inertia)` in the flange frame, the inertia as
+///   `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a 3×3 matrix (kg·m²);
 /// * `backlash`: `True` uses the model's gear play, `False` none, a float (rad) sets every
 ///   joint's total play;
 /// * `encoder_counts`: counts per revolution of the sensed shaft, `None` for exact positions;
@@ -73,7 +92,7 @@ impl Plant {
         encoder_counts: Option<u32>,
         sensor_side: &str,
         delay_ticks: usize,
-        payload: Option<(f64, [f64; 3], [f64; 6])>,
+        payload: Option<(f64, [f64; 3], Bound<'_, PyAny>)>,
         backlash: Option<Bound<'_, PyAny>>,
         stiction: bool,
         friction: bool,
@@ -123,7 +142,7 @@ impl Plant {
             cfg.medium = Some(tank_from(&t)?);
         }
         if let Some((m, c, i)) = payload {
-            model.set_payload(payload_from(m, c, i)).map_err(|e| err(e.into()))?;
+            model.set_payload(payload_from(m, c, inertia_from(Some(&i))?)).map_err(|e| err(e.into()))?;
         }
         let mut inner = CorePlant::new(model, cfg, seed).map_err(err)?;
         if q0.is_some() || qd0.is_some() {
@@ -200,11 +219,12 @@ impl Plant {
         self.inner.reset(&qb[..nq], &qdb[..nqd]).map_err(err)
     }
 
-    /// Attach a load at the flange: mass (kg), centre of mass (m) and inertia about it
-    /// `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` (kg·m²), flange frame.
-    #[pyo3(signature = (mass, com=[0.0; 3], inertia=[0.0; 6]))]
-    fn set_payload(&mut self, mass: f64, com: [f64; 3], inertia: [f64; 6]) -> PyResult<()> {
-        self.inner.set_payload(payload_from(mass, com, inertia)).map_err(err)
+    /// Attach a load at the flange: mass (kg), centre of mass (m) and inertia about it, six
+    /// components `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a 3×3 matrix (kg·m²), flange frame.
+    #[pyo3(signature = (mass, com=[0.0; 3], inertia=None))]
+    fn set_payload(&mut self, mass: f64, com: [f64; 3], inertia: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+        let i = inertia_from(inertia.as_ref())?;
+        self.inner.set_payload(payload_from(mass, com, i)).map_err(err)
     }
 
     /// Let go of the load.

@@ -67,6 +67,9 @@ def test_payload_and_tank_options():
     assert fall(wet) < fall(light)
     heavy.drop_payload()
     heavy.set_payload(1.0)
+    heavy.set_payload(2.0, (0, 0, 0.1), np.diag([0.01, 0.01, 0.02]))
+    with pytest.raises(ValueError, match="symmetric"):
+        heavy.set_payload(2.0, (0, 0, 0.1), [[0.01, 0.001, 0], [0, 0.01, 0], [0, 0, 0.01]])
     wet.set_tank(None)
 
 

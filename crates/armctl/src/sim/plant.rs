@@ -132,6 +132,9 @@ impl Plant {
     pub fn new(model: ArmModel, config: PlantConfig, seed: u64) -> Result<Self, SimError> {
         model.validate()?;
         validate_config(&config)?;
+        if config.back_emf && !config.current_limit {
+            return Err(invalid(None, "back_emf", 1.0, "back-EMF needs the current limit on"));
+        }
         let n = model.dof();
         let mut joints = [JointConst::default(); MAX_DOF];
         let mut any_backlash = false;
@@ -140,9 +143,6 @@ impl Plant {
             let backlash = config.backlash && d.backlash > 0.0;
             if backlash && !(config.armature && d.rotor_inertia > 0.0) {
                 return Err(invalid(Some(i), "rotor_inertia", d.rotor_inertia, "backlash needs a rotor inertia (and `armature` on)"));
-            }
-            if config.back_emf && !config.current_limit {
-                return Err(invalid(Some(i), "back_emf", 1.0, "back-EMF needs the current limit on"));
             }
             let kinetic = |pos: bool| if config.coulomb { d.coulomb_link(pos) } else { 0.0 };
             let hold = |pos: bool| {
