@@ -99,9 +99,11 @@
 //! upper arm falls through more than a radian): the mechanical energy stays within a band of
 //! 1.08 J, 1.5 % of the upper arm's m·g·l = 73.7 J, with the rigid body alone (its very light
 //! wrist is the hardest case; the test asserts 3 %), and 0.22 J (0.3 %, asserted 0.7 %) with
-//! the rotor inertias; the error shrinks roughly in proportion to dt (0.25 J at 0.25 ms) and
-//! does not grow secularly. Holding the rigid-body terms over 4 sub-steps roughly doubles it
-//! (2.5 J), which matters only for a frictionless arm with backlash.
+//! the rotor inertias; the error shrinks roughly in proportion to dt (0.25 J at 0.25 ms), and
+//! after 10 s the energy is back within 0.45 J (rigid body) and 0.07 J (with rotors) of its
+//! start: an oscillating error, not a steady drift, over that run. Holding the rigid-body
+//! terms over 4 sub-steps roughly doubles it (2.5 J), which matters only for a frictionless
+//! arm with backlash.
 //!
 //! **Not modelled**: joint end stops (a joint may run past its range), motor electrical
 //! dynamics (the current follows the command within the period), gear-train compliance other
