@@ -467,3 +467,30 @@ fn a_servo_catches_the_limb_the_released_brakes_let_fall() {
     assert!(q0[1] - lowest > 1e-3, "the limb should fall first");
     assert!((end - q0[1]).abs() < 0.3 * (q0[1] - lowest), "and be brought back");
 }
+
+#[test]
+fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
+    // Friction sits on the rotor when the joint has backlash: pushed at 90 % of breakaway
+    // (either way) it neither creeps nor chatters, and the link beyond the gap stays at rest.
+    let mut drive = puma_drive0();
+    drive.backlash = 0.005;
+    let link = Inertia::from_components(5.0, [0.3, 0.0, 0.0], [0.05, 0.05, 0.05, 0.0, 0.0, 0.0]);
+    let mut cfg = PlantConfig::default();
+    cfg.brakes = false;
+    cfg.sensors = SensorConfig::ideal();
+    for push in [0.9 * drive.stiction_link(true), -0.9 * drive.stiction_link(false)] {
+        let mut plant = Plant::new(one_joint(link, drive), cfg, 0).unwrap();
+        for _ in 0..10_000 {
+            plant.step(&[push]).unwrap();
+            let s = plant.state();
+            assert_eq!((s.motor_qd[0], s.motor_q[0], s.q[0], s.qd[0]), (0.0, 0.0, 0.0, 0.0), "push {push} at t = {}", s.time);
+            assert!(s.stuck[0]);
+        }
+        // Just above breakaway the rotor moves.
+        let above = 1.05 * push / 0.9;
+        for _ in 0..50 {
+            plant.step(&[above]).unwrap();
+        }
+        assert!(plant.state().motor_q[0] * push > 0.0, "push {above}: rotor should move");
+    }
+}
