@@ -1,0 +1,134 @@
+//! Why a call was refused.
+
+/// A refused call. Every variant names the joint (index from 0) and the value and bound it broke.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The problem has no joints (N = 0).
+    #[error("joint {joint}: a plan needs at least one joint")]
+    NoJoints {
+        /// Always 0.
+        joint: usize,
+    },
+    /// An input is NaN or infinite (only position limits may be infinite).
+    #[error("joint {joint}: {quantity} is {value}, which is not a finite number")]
+    NotFinite {
+        /// Joint index.
+        joint: usize,
+        /// Which input (e.g. "target_velocity").
+        quantity: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A velocity or acceleration limit is zero or negative.
+    #[error("joint {joint}: {quantity} is {value}; it must be positive")]
+    NonPositiveLimit {
+        /// Joint index.
+        joint: usize,
+        /// "max_velocity" or "max_acceleration".
+        quantity: &'static str,
+        /// The offending value (rad/s or rad/s²).
+        value: f64,
+    },
+    /// The position range is empty (min_position > max_position).
+    #[error("joint {joint}: min_position {min} is above max_position {max}")]
+    EmptyRange {
+        /// Joint index.
+        joint: usize,
+        /// Lower bound (rad or m).
+        min: f64,
+        /// Upper bound (rad or m).
+        max: f64,
+    },
+    /// The target position lies outside the position range.
+    #[error("joint {joint}: target position {value} is outside the range [{min}, {max}]")]
+    TargetOutOfRange {
+        /// Joint index.
+        joint: usize,
+        /// Target position (rad or m).
+        value: f64,
+        /// Lower bound (rad or m).
+        min: f64,
+        /// Upper bound (rad or m).
+        max: f64,
+    },
+    /// The target speed exceeds the velocity limit.
+    #[error("joint {joint}: target velocity {value} exceeds the velocity limit {bound}")]
+    TargetVelocityOutOfReach {
+        /// Joint index.
+        joint: usize,
+        /// Target velocity (rad/s or m/s).
+        value: f64,
+        /// The limit (rad/s or m/s).
+        bound: f64,
+    },
+    /// The planned motion would leave the position range on its way (e.g. the overshoot that
+    /// braking the start velocity forces).
+    #[error("joint {joint}: the motion reaches position {value}, beyond the bound {bound}")]
+    PathOutOfRange {
+        /// Joint index.
+        joint: usize,
+        /// The extreme position the motion would reach (rad or m).
+        value: f64,
+        /// The bound it passes (rad or m).
+        bound: f64,
+    },
+    /// The target velocity points against the displacement, or is non-zero with zero
+    /// displacement: split the move into two calls (one to a point beyond, one back), or set
+    /// `PlanOptions::reject_illogical` to false to have it overshoot and come back.
+    #[error(
+        "joint {joint}: illogical call: target velocity {target_velocity} with displacement \
+         {displacement}; split the move into two calls"
+    )]
+    Illogical {
+        /// Joint index.
+        joint: usize,
+        /// Target position minus start position (rad or m).
+        displacement: f64,
+        /// Target velocity (rad/s or m/s).
+        target_velocity: f64,
+    },
+    /// A fixed duration was asked that the joint cannot take: shorter than its minimum, or in a
+    /// blocked interval (it would have to reverse, or cannot arrive at all).
+    #[error("joint {joint}: duration {value} s cannot be taken (minimum {bound} s, or blocked)")]
+    InfeasibleDuration {
+        /// Joint index.
+        joint: usize,
+        /// The asked duration (s).
+        value: f64,
+        /// The joint's minimum duration (s).
+        bound: f64,
+    },
+}
+
+impl PlanError {
+    /// A short machine-readable class: "invalid_input", "out_of_reach", "illogical" or
+    /// "infeasible_duration".
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PlanError::NoJoints { .. }
+            | PlanError::NotFinite { .. }
+            | PlanError::NonPositiveLimit { .. }
+            | PlanError::EmptyRange { .. } => "invalid_input",
+            PlanError::TargetOutOfRange { .. }
+            | PlanError::TargetVelocityOutOfReach { .. }
+            | PlanError::PathOutOfRange { .. } => "out_of_reach",
+            PlanError::Illogical { .. } => "illogical",
+            PlanError::InfeasibleDuration { .. } => "infeasible_duration",
+        }
+    }
+
+    /// The joint the error names (index from 0).
+    pub fn joint(&self) -> usize {
+        match *self {
+            PlanError::NoJoints { joint }
+            | PlanError::NotFinite { joint, .. }
+            | PlanError::NonPositiveLimit { joint, .. }
+            | PlanError::EmptyRange { joint, .. }
+            | PlanError::TargetOutOfRange { joint, .. }
+            | PlanError::TargetVelocityOutOfReach { joint, .. }
+            | PlanError::PathOutOfRange { joint, .. }
+            | PlanError::Illogical { joint, .. }
+            | PlanError::InfeasibleDuration { joint, .. } => joint,
+        }
+    }
+}

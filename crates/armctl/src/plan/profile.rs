@@ -1,0 +1,222 @@
+//! A single joint's motion: a few constant-acceleration segments.
+
+/// Most segments a profile holds: a brake, two ramps with a plateau between them, and one spare
+/// for the stop-and-wait of a relaxed plan.
+pub const MAX_SEGMENTS: usize = 6;
+
+/// The state of one joint at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct JointState {
+    /// Position (rad, or m for a prismatic joint).
+    pub position: f64,
+    /// Velocity (rad/s or m/s).
+    pub velocity: f64,
+    /// Acceleration (rad/s² or m/s²).
+    pub acceleration: f64,
+}
+
+/// One piece of constant acceleration, starting at `start_time`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Segment {
+    /// Time at which the piece starts, from the start of the profile (s).
+    pub start_time: f64,
+    /// Position at `start_time` (rad or m).
+    pub position: f64,
+    /// Velocity at `start_time` (rad/s or m/s).
+    pub velocity: f64,
+    /// Constant acceleration over the piece (rad/s² or m/s²).
+    pub acceleration: f64,
+}
+
+impl Segment {
+    fn state(&self, t: f64) -> JointState {
+        let dt = t - self.start_time;
+        JointState {
+            position: self.position + dt * (self.velocity + 0.5 * self.acceleration * dt),
+            velocity: self.velocity + self.acceleration * dt,
+            acceleration: self.acceleration,
+        }
+    }
+}
+
+/// A single joint's velocity-continuous motion from its start state to its final state: up to
+/// [`MAX_SEGMENTS`] constant-acceleration segments, stored inline (no allocation).
+///
+/// Before time 0 it holds the start state; after [`Profile::duration`] it continues at the final
+/// velocity with zero acceleration, so the position extrapolates linearly (what a chained call
+/// expects).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Profile {
+    segments: [Segment; MAX_SEGMENTS],
+    len: usize,
+    duration: f64,
+    start: JointState,
+    final_position: f64,
+    final_velocity: f64,
+}
+
+impl Default for Profile {
+    fn default() -> Self {
+        Self::stationary(0.0)
+    }
+}
+
+impl Profile {
+    /// A joint resting at `position` (rad or m): zero duration.
+    pub fn stationary(position: f64) -> Self {
+        let start = JointState { position, velocity: 0.0, acceleration: 0.0 };
+        Self {
+            segments: [Segment::default(); MAX_SEGMENTS],
+            len: 0,
+            duration: 0.0,
+            start,
+            final_position: position,
+            final_velocity: 0.0,
+        }
+    }
+
+    /// Builds a profile from (duration, acceleration) pieces starting at (p0, v0); zero-length
+    /// pieces are skipped. `pf`, `vf` are the analytic end state, used after the end (the
+    /// integrated end agrees with them to rounding).
+    pub(crate) fn from_pieces(p0: f64, v0: f64, pieces: &[(f64, f64)], pf: f64, vf: f64) -> Self {
+        let mut segments = [Segment::default(); MAX_SEGMENTS];
+        let mut len = 0;
+        let (mut t, mut p, mut v) = (0.0, p0, v0);
+        for &(dt, a) in pieces {
+            if !(dt > 0.0) || len == MAX_SEGMENTS {
+                continue;
+            }
+            segments[len] = Segment { start_time: t, position: p, velocity: v, acceleration: a };
+            len += 1;
+            p += dt * (v + 0.5 * a * dt);
+            v += a * dt;
+            t += dt;
+        }
+        let start = JointState {
+            position: p0,
+            velocity: v0,
+            acceleration: if len > 0 { segments[0].acceleration } else { 0.0 },
+        };
+        Self { segments, len, duration: t, start, final_position: pf, final_velocity: vf }
+    }
+
+    /// Prepends a piece of constant acceleration `a` lasting `dt` seconds that starts at
+    /// (p0, v0) and ends at this profile's start.
+    pub(crate) fn prepend(&mut self, p0: f64, v0: f64, dt: f64, a: f64) {
+        if !(dt > 0.0) || self.len == MAX_SEGMENTS {
+            return;
+        }
+        for i in (0..self.len).rev() {
+            self.segments[i + 1] = self.segments[i];
+            self.segments[i + 1].start_time += dt;
+        }
+        self.segments[0] = Segment { start_time: 0.0, position: p0, velocity: v0, acceleration: a };
+        self.len += 1;
+        self.duration += dt;
+        self.start = JointState { position: p0, velocity: v0, acceleration: a };
+    }
+
+    /// Duration of the motion (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The constant-acceleration segments, in time order.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments[..self.len]
+    }
+
+    /// Final position (rad or m).
+    pub fn final_position(&self) -> f64 {
+        self.final_position
+    }
+
+    /// Final velocity (rad/s or m/s): what the joint really ends with.
+    pub fn final_velocity(&self) -> f64 {
+        self.final_velocity
+    }
+
+    /// State at time `t` (s) from the start. Before 0: the start state; after the end: moving on
+    /// at the final velocity with zero acceleration. Bounded work, no allocation.
+    pub fn at(&self, t: f64) -> JointState {
+        if !(t > 0.0) {
+            return if t.is_nan() { self.nan_state() } else { self.start };
+        }
+        if t >= self.duration {
+            return JointState {
+                position: self.final_position + self.final_velocity * (t - self.duration),
+                velocity: self.final_velocity,
+                acceleration: 0.0,
+            };
+        }
+        let mut i = 0;
+        while i + 1 < self.len && self.segments[i + 1].start_time <= t {
+            i += 1;
+        }
+        self.segments[i].state(t)
+    }
+
+    fn nan_state(&self) -> JointState {
+        JointState { position: f64::NAN, velocity: f64::NAN, acceleration: f64::NAN }
+    }
+
+    /// Lowest and highest positions reached between time 0 and the end (rad or m).
+    pub fn position_extrema(&self) -> (f64, f64) {
+        let mut lo = self.start.position.min(self.final_position);
+        let mut hi = self.start.position.max(self.final_position);
+        for (i, s) in self.segments().iter().enumerate() {
+            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            let dt = end - s.start_time;
+            let mut consider = |p: f64| {
+                lo = lo.min(p);
+                hi = hi.max(p);
+            };
+            consider(s.position);
+            consider(s.state(end).position);
+            if s.acceleration != 0.0 {
+                let tv = -s.velocity / s.acceleration;
+                if tv > 0.0 && tv < dt {
+                    consider(s.state(s.start_time + tv).position);
+                }
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Largest |velocity| (rad/s or m/s) and |acceleration| (rad/s² or m/s²) the profile uses.
+    pub fn peaks(&self) -> (f64, f64) {
+        let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
+        let mut a: f64 = 0.0;
+        for (i, s) in self.segments().iter().enumerate() {
+            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            v = v.max(s.velocity.abs()).max(s.state(end).velocity.abs());
+            a = a.max(s.acceleration.abs());
+        }
+        (v, a)
+    }
+
+    /// Lowest velocity over the profile (rad/s or m/s) after the first `skip` segments.
+    pub(crate) fn min_velocity_after(&self, skip: usize) -> f64 {
+        let mut m = self.final_velocity;
+        for (i, s) in self.segments().iter().enumerate().skip(skip) {
+            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            m = m.min(s.velocity).min(s.state(end).velocity);
+        }
+        m
+    }
+
+    /// Mirror image: positions and velocities negated.
+    pub(crate) fn negated(mut self) -> Self {
+        for s in &mut self.segments[..self.len] {
+            s.position = -s.position;
+            s.velocity = -s.velocity;
+            s.acceleration = -s.acceleration;
+        }
+        self.start.position = -self.start.position;
+        self.start.velocity = -self.start.velocity;
+        self.start.acceleration = -self.start.acceleration;
+        self.final_position = -self.final_position;
+        self.final_velocity = -self.final_velocity;
+        self
+    }
+}

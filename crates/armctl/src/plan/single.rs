@@ -1,0 +1,348 @@
+//! One joint: minimum time, blocked interval, and fixed-time profiles (closed forms only).
+//!
+//! All routines here work on a joint whose start speed is within its limit (a faster start is
+//! braked first by the caller, see [`brake`]); `d` is the displacement `pf - p0`.
+
+use super::profile::Profile;
+use super::Shape;
+
+/// Relative tolerance used for feasibility tests on times and velocities.
+const TOL: f64 = 1e-10;
+
+/// `x - y` computed without cancellation where `x` and `y` share a sign, from `sq = x² - y²`
+/// given in a form that has none.
+#[inline]
+fn diff(x: f64, y: f64, sq: f64) -> f64 {
+    let s = x + y;
+    if ((x >= 0.0) == (y >= 0.0)) && s != 0.0 {
+        sq / s
+    } else {
+        x - y
+    }
+}
+
+/// The brake that brings a start speed above the limit down to it at full acceleration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Brake {
+    /// Duration of the brake (s), 0 when none is needed.
+    pub dt: f64,
+    /// Its acceleration (rad/s²).
+    pub a: f64,
+    /// Position (rad) and velocity (rad/s) at its end.
+    pub p: f64,
+    pub v: f64,
+}
+
+pub(crate) fn brake(p0: f64, v0: f64, vm: f64, a: f64) -> Brake {
+    if v0.abs() <= vm {
+        return Brake { dt: 0.0, a: 0.0, p: p0, v: v0 };
+    }
+    let s = v0.signum();
+    let dt = (v0.abs() - vm) / a;
+    let acc = -s * a;
+    Brake { dt, a: acc, p: p0 + dt * (v0 + 0.5 * acc * dt), v: s * vm }
+}
+
+/// A bang-(coast)-bang candidate: first ramp to `vp` at `s1·a`, coast `tc`, ramp to `vf`.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    t: f64,
+    t1: f64,
+    tc: f64,
+    t3: f64,
+    s: f64,
+}
+
+/// Up-then-down candidates (first ramp at +a): at most two, for the two roots of the peak.
+/// The down-then-up ones are the mirror image (negate d, v0, vf).
+fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<Candidate>; 2]) {
+    *out = [None, None];
+    let ad = a * d;
+    let half_vf2_v02 = 0.5 * (vf - v0) * (vf + v0);
+    let q = ad + 0.5 * (v0 * v0 + vf * vf);
+    if !(q >= 0.0) {
+        return;
+    }
+    let root = q.sqrt();
+    let vscale = v0.abs().max(vf.abs()).max(root);
+    for (k, vp) in [root, -root].into_iter().enumerate() {
+        if k == 1 && root == 0.0 {
+            break;
+        }
+        let dv1 = diff(vp, v0, ad + half_vf2_v02);
+        let dv2 = diff(vp, vf, ad - half_vf2_v02);
+        if dv1 < -TOL * vscale || dv2 < -TOL * vscale {
+            continue;
+        }
+        let (dv1, dv2) = (dv1.max(0.0), dv2.max(0.0));
+        let c = if vp <= vm {
+            Candidate { t: (dv1 + dv2) / a, t1: dv1 / a, tc: 0.0, t3: dv2 / a, s }
+        } else {
+            let t1 = (vm - v0) / a;
+            let t3 = (vm - vf) / a;
+            let ramps = 0.5 * ((vm - v0) * (vm + v0) + (vm - vf) * (vm + vf)) / a;
+            let tc = ((d - ramps) / vm).max(0.0);
+            Candidate { t: t1 + tc + t3, t1, tc, t3, s }
+        };
+        out[k] = Some(c);
+    }
+}
+
+/// Step one for a joint whose start speed is within its limit: its minimum time and, where one
+/// exists, its blocked interval (durations in which it cannot arrive exactly), with the profile
+/// that reaches the minimum.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step1 {
+    pub t_min: f64,
+    pub blocked: Option<(f64, f64)>,
+    best: Candidate,
+}
+
+pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
+    if d == 0.0 && v0 == 0.0 && vf == 0.0 {
+        let c = Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 };
+        return Some(Step1 { t_min: 0.0, blocked: None, best: c });
+    }
+    let mut ud = [None; 2];
+    let mut du = [None; 2];
+    up_down(d, v0, vf, vm, a, 1.0, &mut ud);
+    up_down(-d, -v0, -vf, vm, a, -1.0, &mut du);
+    let mut best: Option<Candidate> = None;
+    for c in ud.iter().chain(du.iter()).flatten() {
+        if best.is_none_or(|b| c.t < b.t) {
+            best = Some(*c);
+        }
+    }
+    let best = best?;
+    // Two roots of one kind: the first slows down toward zero, the second passes through it;
+    // between them the joint can arrive neither way.
+    let pair = |p: &[Option<Candidate>; 2]| match (p[0], p[1]) {
+        (Some(x), Some(y)) => Some((x.t.min(y.t), x.t.max(y.t))),
+        _ => None,
+    };
+    let blocked = pair(&ud)
+        .or_else(|| pair(&du))
+        .filter(|&(lo, hi)| lo >= best.t && hi > lo);
+    Some(Step1 { t_min: best.t, blocked, best })
+}
+
+/// The minimum-time profile of step one.
+pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, a: f64) -> Profile {
+    let c = s1.best;
+    let pieces = [(c.t1, c.s * a), (c.tc, 0.0), (c.t3, -c.s * a)];
+    Profile::from_pieces(p0, v0, &pieces, pf, vf)
+}
+
+/// Bang-coast-bang in exactly `t`: full acceleration, coast at the velocity that makes the
+/// time, full acceleration to `vf`. The area is monotone in the coast velocity, so the solution
+/// is unique where one exists. `None` when `t` is not a feasible duration.
+pub(crate) fn trapezoid(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+) -> Option<Profile> {
+    let d = pf - p0;
+    let big_v = vf - v0;
+    let tr = big_v.abs() / a;
+    if t < tr * (1.0 - TOL) - f64::MIN_POSITIVE {
+        return None;
+    }
+    let (lo, hi) = (v0.min(vf), v0.max(vf));
+    let area = |vc: f64| {
+        let t1 = (vc - v0).abs() / a;
+        let t3 = (vf - vc).abs() / a;
+        0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + vf) * t3
+    };
+    let vscale = vm.max(v0.abs()).max(vf.abs());
+    let vc = if d > area(hi) {
+        // over the higher end velocity: vc² − b·vc + c = 0, the smaller root
+        let b = v0 + vf + a * t;
+        let c = 0.5 * (v0 * v0 + vf * vf) + a * d;
+        let disc = (0.25 * b * b - c).max(0.0);
+        let big = 0.5 * b + disc.sqrt();
+        let vc = if b > 0.0 && big > 0.0 { c / big } else { 0.5 * b - disc.sqrt() };
+        if vc > vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
+            return None;
+        }
+        vc.min(vm).max(hi)
+    } else if d < area(lo) {
+        let b = v0 + vf - a * t;
+        let c = 0.5 * (v0 * v0 + vf * vf) - a * d;
+        let disc = (0.25 * b * b - c).max(0.0);
+        let big = 0.5 * b - disc.sqrt();
+        let vc = if b < 0.0 && big < 0.0 { c / big } else { 0.5 * b + disc.sqrt() };
+        if vc < -vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
+            return None;
+        }
+        vc.max(-vm).min(lo)
+    } else {
+        let den = t - tr;
+        if den > TOL * t {
+            ((d - 0.5 * (v0 + vf) * big_v.abs() / a) / den).clamp(lo, hi)
+        } else {
+            vf
+        }
+    };
+    let t1 = (vc - v0).abs() / a;
+    let t3 = (vf - vc).abs() / a;
+    let tc = t - t1 - t3;
+    if tc < -TOL * t.max(vscale / a) {
+        return None;
+    }
+    let pieces = [
+        (t1, (vc - v0).signum() * a),
+        (tc.max(0.0), 0.0),
+        (t3, (vf - vc).signum() * a),
+    ];
+    Some(Profile::from_pieces(p0, v0, &pieces, pf, vf))
+}
+
+/// The paper's spread profile in exactly `t` (see the module documentation for the geometry):
+/// two straight velocity segments v0 → K → vf, with a plateau only where K would pass
+/// `ceiling` (above) or `floor` (below). `None` when it would need more than `a`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn spread(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    a: f64,
+    t: f64,
+    floor: f64,
+    ceiling: f64,
+) -> Option<Profile> {
+    let d = pf - p0;
+    let big_v = vf - v0;
+    let b = big_v.abs() / a;
+    if t < b * (1.0 - TOL) || !(t > 0.0) {
+        return None;
+    }
+    // excess area over the straight line from v0 to vf
+    let e = d - 0.5 * (v0 + vf) * t;
+    if big_v == 0.0 && e == 0.0 {
+        return Some(Profile::from_pieces(p0, v0, &[(t, 0.0)], pf, vf));
+    }
+    let half_width = 0.5 * big_v.abs() * (t - b);
+    if big_v != 0.0 && e.abs() <= half_width && t - b > TOL * t {
+        // the paper's dividing line from X = (B, vf) to Y = (T − B, v0): s is the fraction of
+        // the way from X to Y, K = s·(T − 2B) the printed formula's abscissa offset from X
+        let s = (0.5 - e / (big_v * (t - b))).clamp(0.0, 1.0);
+        let tk = b + s * (t - 2.0 * b);
+        let vk = v0 + big_v * (1.0 - s);
+        let pieces = [(tk, (vk - v0) / tk), (t - tk, (vf - vk) / (t - tk))];
+        return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
+    }
+    // beyond the dividing line: both segments with the same slope σ, over (e > 0) or under
+    let up = e > 0.0;
+    let sigma = (2.0 * e.abs() + (4.0 * e * e + t * t * big_v * big_v).sqrt()) / (t * t);
+    let (tk, vk) = if up {
+        let tk = 0.5 * (t + big_v / sigma);
+        (tk, v0 + sigma * tk)
+    } else {
+        let tk = 0.5 * (t - big_v / sigma);
+        (tk, v0 - sigma * tk)
+    };
+    if vk <= ceiling && vk >= floor {
+        if sigma > a * (1.0 + 1e-13) {
+            return None;
+        }
+        let sg = if up { sigma } else { -sigma };
+        let pieces = [(tk, sg), (t - tk, -sg)];
+        return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
+    }
+    // plateau at the bound K would pass, equal slopes into and out of it
+    let vp = if up { ceiling } else { floor };
+    let den = (vp - v0) * (vp - v0) + (vp - vf) * (vp - vf);
+    let num = 2.0 * (vp * t - d).abs();
+    if !(den > 0.0) {
+        return None;
+    }
+    let sigma = den / num;
+    if !(sigma <= a * (1.0 + 1e-13)) {
+        return None;
+    }
+    let t1 = (vp - v0).abs() / sigma;
+    let t3 = (vf - vp).abs() / sigma;
+    let tc = t - t1 - t3;
+    if tc < -TOL * t {
+        return None;
+    }
+    let pieces = [
+        (t1, (vp - v0).signum() * sigma),
+        (tc.max(0.0), 0.0),
+        (t3, (vf - vp).signum() * sigma),
+    ];
+    Some(Profile::from_pieces(p0, v0, &pieces, pf, vf))
+}
+
+/// A fixed-time profile of the given shape, falling back to the trapezoid where the spread
+/// construction would need more than the acceleration limit (at the edges of feasibility the
+/// two coincide).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fixed(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+    shape: Shape,
+    floor: f64,
+) -> Option<Profile> {
+    if t <= 0.0 {
+        let scale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
+        return ((pf - p0).abs() <= 1e-14 * scale && v0 == vf)
+            .then(|| Profile::from_pieces(p0, v0, &[], pf, vf));
+    }
+    match shape {
+        Shape::Spread => spread(p0, v0, pf, vf, a, t, floor, vm)
+            .or_else(|| trapezoid(p0, v0, pf, vf, vm, a, t)),
+        Shape::Trapezoid => trapezoid(p0, v0, pf, vf, vm, a, t),
+    }
+}
+
+/// The paper's relaxation, for a joint moving forward (d ≥ 0, 0 ≤ v0, 0 ≤ vf) that has too much
+/// time: brake, wait at rest if need be, and accelerate to the highest final velocity w ≤ vf
+/// with which it still arrives at `pf` at exactly `t`. Returns the profile and w.
+pub(crate) fn relaxed(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    a: f64,
+    t: f64,
+) -> Option<(Profile, f64)> {
+    let d = pf - p0;
+    let scale = vf.max(v0).max((a * d.abs()).sqrt());
+    // (a) stop, wait, accelerate: v0²/2a + w²/2a = d
+    let w2 = 2.0 * a * d - v0 * v0;
+    if w2 >= -TOL * scale * scale {
+        let w = w2.max(0.0).sqrt();
+        let wait = t - (v0 + w) / a;
+        if w <= vf * (1.0 + TOL) + TOL * scale && wait >= 0.0 {
+            let w = w.min(vf);
+            let pieces = [(v0 / a, -a), (wait, 0.0), (w / a, a)];
+            return Some((Profile::from_pieces(p0, v0, &pieces, pf, w), w));
+        }
+    }
+    // (b) slow down to vc > 0 and accelerate straight away: w = c + √(2c² − 2v0² + 4ad)
+    let c = v0 - a * t;
+    let disc = 2.0 * c * c - 2.0 * v0 * v0 + 4.0 * a * d;
+    if !(disc >= 0.0) {
+        return None;
+    }
+    let w = c + disc.sqrt();
+    let vc = 0.5 * (w + c);
+    if w < -TOL * scale || w > vf * (1.0 + TOL) + TOL * scale || vc < -TOL * scale {
+        return None;
+    }
+    let w = w.clamp(0.0, vf);
+    let vc = vc.clamp(0.0, v0.min(w));
+    let pieces = [((v0 - vc) / a, -a), ((w - vc) / a, a)];
+    Some((Profile::from_pieces(p0, v0, &pieces, pf, w), w))
+}
