@@ -94,6 +94,9 @@
 //! is always daring unless the fraction is 1: the flag tells a supervisor which joints have no
 //! margin left.
 
+// NaN-aware comparisons (`!(x > 0.0)`) are written that way on purpose.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod error;
 mod profile;
 mod single;
@@ -401,6 +404,18 @@ fn paper_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<(
     }
     let vm = j.vm;
     let a = j.a;
+    if qf < q0 {
+        // braking the start speed carries it past the target: the return is forced; it ends at
+        // rest there if it can, else as asked
+        let p = single::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm)
+            .map(|p| (p, uf != 0.0))
+            .or_else(|| single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm).map(|p| (p, false)));
+        let (mut p, r) = p?;
+        if dir < 0.0 {
+            p = p.negated();
+        }
+        return Some((with_brake(p, j, b), r));
+    }
     let blocked = step1(qf - q0, u0, uf, vm, a)
         .and_then(|s| s.blocked)
         .is_some_and(|(lo, _)| t_left > lo);

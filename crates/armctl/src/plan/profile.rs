@@ -205,6 +205,20 @@ impl Profile {
         m
     }
 
+    /// Whether integrating the segments lands on the analytic end state, within `rel` of the
+    /// position scale `pscale` (rad) and velocity scale `vscale` (rad/s).
+    pub(crate) fn lands(&self, rel: f64, pscale: f64, vscale: f64) -> bool {
+        let (p, v) = match self.len {
+            0 => (self.start.position, self.start.velocity),
+            n => {
+                let s = self.segments[n - 1].state(self.duration);
+                (s.position, s.velocity)
+            }
+        };
+        (p - self.final_position).abs() <= rel * pscale
+            && (v - self.final_velocity).abs() <= rel * vscale
+    }
+
     /// Mirror image: positions and velocities negated.
     pub(crate) fn negated(mut self) -> Self {
         for s in &mut self.segments[..self.len] {

@@ -233,7 +233,10 @@ pub(crate) fn spread(
         let s = (0.5 - e / (big_v * (t - b))).clamp(0.0, 1.0);
         let tk = b + s * (t - 2.0 * b);
         let vk = v0 + big_v * (1.0 - s);
-        let pieces = [(tk, (vk - v0) / tk), (t - tk, (vf - vk) / (t - tk))];
+        let pieces = [
+            (tk, ((vk - v0) / tk).clamp(-a, a)),
+            (t - tk, ((vf - vk) / (t - tk)).clamp(-a, a)),
+        ];
         return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
     }
     // beyond the dividing line: both segments with the same slope σ, over (e > 0) or under
@@ -250,6 +253,7 @@ pub(crate) fn spread(
         if sigma > a * (1.0 + 1e-13) {
             return None;
         }
+        let sigma = sigma.min(a);
         let sg = if up { sigma } else { -sigma };
         let pieces = [(tk, sg), (t - tk, -sg)];
         return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
@@ -265,6 +269,7 @@ pub(crate) fn spread(
     if !(sigma <= a * (1.0 + 1e-13)) {
         return None;
     }
+    let sigma = sigma.min(a);
     let t1 = (vp - v0).abs() / sigma;
     let t3 = (vf - vp).abs() / sigma;
     let tc = t - t1 - t3;
@@ -299,10 +304,15 @@ pub(crate) fn fixed(
         return ((pf - p0).abs() <= 1e-14 * scale && v0 == vf)
             .then(|| Profile::from_pieces(p0, v0, &[], pf, vf));
     }
+    // a closed form that lost its accuracy at an edge is refused rather than passed on
+    let pscale = p0.abs().max(pf.abs()).max((v0.abs() + vf.abs() + vm) * t).max(f64::MIN_POSITIVE);
+    let vscale = vm.max(v0.abs()).max(vf.abs());
+    let ok = |p: &Profile| p.lands(1e-11, pscale, vscale);
     match shape {
         Shape::Spread => spread(p0, v0, pf, vf, a, t, floor, vm)
-            .or_else(|| trapezoid(p0, v0, pf, vf, vm, a, t)),
-        Shape::Trapezoid => trapezoid(p0, v0, pf, vf, vm, a, t),
+            .filter(ok)
+            .or_else(|| trapezoid(p0, v0, pf, vf, vm, a, t).filter(ok)),
+        Shape::Trapezoid => trapezoid(p0, v0, pf, vf, vm, a, t).filter(ok),
     }
 }
 
@@ -318,6 +328,23 @@ pub(crate) fn relaxed(
     t: f64,
 ) -> Option<(Profile, f64)> {
     let d = pf - p0;
+    if !(d >= 0.0 && v0 >= 0.0 && vf >= 0.0) {
+        return None;
+    }
+    let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
+    let vscale = vf.max(v0).max(f64::MIN_POSITIVE);
+    relaxed_inner(p0, v0, pf, vf, a, t, d).filter(|(p, _)| p.lands(1e-10, pscale, vscale))
+}
+
+fn relaxed_inner(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    a: f64,
+    t: f64,
+    d: f64,
+) -> Option<(Profile, f64)> {
     let scale = vf.max(v0).max((a * d.abs()).sqrt());
     // (a) stop, wait, accelerate: v0²/2a + w²/2a = d
     let w2 = 2.0 * a * d - v0 * v0;

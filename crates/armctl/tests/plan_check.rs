@@ -1,0 +1,148 @@
+//! Independent checks of plans, shared by the plan integration tests (`#[path]`-included).
+//! On its own this file is an empty test target.
+#![allow(dead_code)]
+
+use armctl::plan::{Problem, Profile, Trajectory};
+use rand::rngs::StdRng;
+use rand::RngExt;
+use rand_distr::{Distribution, Normal, Uniform};
+
+/// Checks a profile by integrating its segments: no time gaps, no velocity steps, the end state
+/// (1e-9 relative to the problem's scale), |a| ≤ amax and |v| ≤ vmax (1e-12 relative; a start
+/// above vmax only falls).
+pub fn check_profile(
+    p: &Profile,
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vm: f64,
+    a: f64,
+) -> Result<(), String> {
+    let segs = p.segments();
+    let (lo, hi) = p.position_extrema();
+    let pscale = p0.abs().max(pf.abs()).max(lo.abs()).max(hi.abs()).max(1e-300);
+    let vscale = v0.abs().max(vf.abs()).max(vm);
+    let (mut pos, mut vel, mut t) = (p0, v0, 0.0);
+    let mut vcap = v0.abs().max(vm);
+    for (i, s) in segs.iter().enumerate() {
+        let e = |m: &str| Err(format!("segment {i}: {m}: {s:?}"));
+        if (s.start_time - t).abs() > 1e-12 * p.duration().max(1e-300) {
+            return e("time gap");
+        }
+        if (s.position - pos).abs() > 1e-9 * pscale {
+            return e(&format!("position jump from {pos}"));
+        }
+        if (s.velocity - vel).abs() > 1e-9 * vscale {
+            return e(&format!("velocity step from {vel}"));
+        }
+        if !(s.acceleration.abs() <= a * (1.0 + 1e-12)) {
+            return e("acceleration above limit");
+        }
+        let end = segs.get(i + 1).map_or(p.duration(), |n| n.start_time);
+        let dt = end - s.start_time;
+        if !(dt >= 0.0) {
+            return e("negative length");
+        }
+        pos = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
+        vel = s.velocity + s.acceleration * dt;
+        if !(vel.abs() <= vcap * (1.0 + 1e-12)) {
+            return e(&format!("speed {vel} above {vcap}"));
+        }
+        vcap = vcap.min(vel.abs().max(vm));
+        t = end;
+    }
+    if !((pos - pf).abs() <= 1e-9 * pscale) {
+        return Err(format!("end position {pos} vs {pf} (scale {pscale})"));
+    }
+    if !((vel - vf).abs() <= 1e-9 * vscale) {
+        return Err(format!("end velocity {vel} vs {vf}"));
+    }
+    if p.final_position() != pf || p.final_velocity() != vf {
+        return Err("reported final state differs".into());
+    }
+    // sampling agrees with the segments at a few instants, continuously
+    let d = p.duration();
+    for k in 0..=8 {
+        let tt = d * k as f64 / 8.0;
+        let s = p.at(tt);
+        if !(s.position.is_finite() && s.velocity.is_finite()) {
+            return Err(format!("at({tt}) not finite"));
+        }
+        let eps = d * 1e-9 + 1e-300;
+        let s2 = p.at(tt + eps);
+        if (s2.velocity - s.velocity).abs() > 1e-6 * vscale + a * eps * 2.0 {
+            return Err(format!("velocity discontinuous at {tt}"));
+        }
+    }
+    Ok(())
+}
+
+/// Checks every joint of a trajectory against its problem, with `final_velocity` the velocity
+/// the trajectory says it ends with.
+pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> Result<(), String> {
+    if !(tr.duration().is_finite() && tr.duration() >= 0.0) {
+        return Err(format!("duration {}", tr.duration()));
+    }
+    let fv = tr.final_velocity();
+    for i in 0..N {
+        let p = tr.profile(i);
+        if (p.duration() - tr.duration()).abs() > 1e-9 * tr.duration().max(1e-300) {
+            return Err(format!("joint {i}: duration {} vs {}", p.duration(), tr.duration()));
+        }
+        if !tr.relaxed()[i] && fv[i] != pr.target_velocity[i] {
+            return Err(format!("joint {i}: final velocity changed without relaxing"));
+        }
+        if fv[i].abs() > pr.target_velocity[i].abs() || fv[i] * pr.target_velocity[i] < 0.0 {
+            return Err(format!("joint {i}: relaxed velocity {} vs {}", fv[i], pr.target_velocity[i]));
+        }
+        check_profile(
+            p,
+            pr.position[i],
+            pr.velocity[i],
+            pr.target_position[i],
+            fv[i],
+            pr.max_velocity[i],
+            pr.max_acceleration[i],
+        )
+        .map_err(|e| format!("joint {i}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Independent oracle for one joint (start speed within the limit): can it go from (0, v0) to
+/// (d, vf) in exactly `t`? True when d lies between the least and the most distance coverable in
+/// `t`, both bang-coast-bang profiles.
+pub fn reachable_in(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64, rel: f64) -> bool {
+    if t < (vf - v0).abs() / a * (1.0 - rel) {
+        return false;
+    }
+    let area = |vc: f64| {
+        let t1 = (vc - v0).abs() / a;
+        let t3 = (vf - vc).abs() / a;
+        0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).max(0.0) + 0.5 * (vc + vf) * t3
+    };
+    let hi = area(((v0 + vf + a * t) / 2.0).min(vm));
+    let lo = area(((v0 + vf - a * t) / 2.0).max(-vm));
+    let scale = (hi - lo).abs() + d.abs() + (v0.abs() + vf.abs()) * t + 1e-300;
+    d <= hi + rel * scale && d >= lo - rel * scale
+}
+
+/// Ruckig's benchmark distribution (test/randomizer.hpp): positions ~ N(0, 4); velocities from
+/// N(0, 0.8) with probability 0.9 (start) / 0.7 (target), else 0; vmax = U(0.1, 12) + |vf|;
+/// amax = U(0.1, 12).
+pub fn ruckig_problem<const N: usize>(rng: &mut StdRng) -> Problem<N> {
+    let pos = Normal::new(0.0, 4.0).unwrap();
+    let vel = Normal::new(0.0, 0.8).unwrap();
+    let lim = Uniform::new(0.1, 12.0).unwrap();
+    let mut p = Problem::<N>::rest_to_rest([0.0; N], [0.0; N], [1.0; N], [1.0; N]);
+    for i in 0..N {
+        p.position[i] = pos.sample(rng);
+        p.target_position[i] = pos.sample(rng);
+        p.velocity[i] = if rng.random_bool(0.9) { vel.sample(rng) } else { 0.0 };
+        p.target_velocity[i] = if rng.random_bool(0.7) { vel.sample(rng) } else { 0.0 };
+        p.max_velocity[i] = lim.sample(rng) + p.target_velocity[i].abs();
+        p.max_acceleration[i] = lim.sample(rng);
+    }
+    p
+}

@@ -1,0 +1,79 @@
+//! 100,000 random 6-joint problems of Ruckig's benchmark distribution, both synchronisation
+//! policies: every plan checked independently, no failures.
+
+#[path = "plan_check.rs"]
+mod plan_check;
+
+use armctl::plan::{plan, PlanOptions, Problem, Sync};
+use plan_check::{check_trajectory, reachable_in, ruckig_problem};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+
+const N: usize = 6;
+
+/// Start state of the joint after the brake a start speed above the limit forces.
+fn braked(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {
+    let (v0, vm, a) = (pr.velocity[i], pr.max_velocity[i], pr.max_acceleration[i]);
+    if v0.abs() <= vm {
+        return (pr.target_position[i] - pr.position[i], v0, 0.0);
+    }
+    let dt = (v0.abs() - vm) / a;
+    let p = pr.position[i] + v0 * dt - 0.5 * v0.signum() * a * dt * dt;
+    (pr.target_position[i] - p, v0.signum() * vm, dt)
+}
+
+#[test]
+fn hundred_thousand_ruckig_problems() {
+    let mut rng = StdRng::seed_from_u64(7);
+    let exact = PlanOptions { sync: Sync::Exact, reject_illogical: false, ..Default::default() };
+    let paper = PlanOptions { reject_illogical: false, ..Default::default() };
+    let mut blocked_pushed = 0;
+    let mut relaxed = 0;
+    for k in 0..100_000 {
+        let pr: Problem<N> = ruckig_problem(&mut rng);
+        let te = plan(&pr, &exact).unwrap_or_else(|e| panic!("{k}: exact failed {e:?} {pr:?}"));
+        check_trajectory(&te, &pr).unwrap_or_else(|e| panic!("{k}: exact {e} {pr:?}"));
+        let tmins = te.min_durations();
+        let slow = tmins.iter().cloned().fold(0.0, f64::max);
+        let t = te.duration();
+        assert!(te.relaxed().iter().all(|r| !r));
+        for i in 0..N {
+            let (d, v0, tb) = braked(&pr, i);
+            let (vf, vm, a) = (pr.target_velocity[i], pr.max_velocity[i], pr.max_acceleration[i]);
+            // the common duration is reachable by every joint (oracle)
+            assert!(reachable_in(d, v0, vf, vm, a, t - tb, 1e-9), "{k}/{i}: {pr:?}");
+            // each minimum is minimal: a little less is out of reach
+            let tm = tmins[i] - tb;
+            if tm > 1e-9 {
+                assert!(!reachable_in(d, v0, vf, vm, a, tm * (1.0 - 1e-6), 1e-12), "{k}/{i} min");
+            }
+            if let Some((lo, hi)) = te.blocked_intervals()[i] {
+                let (lo, hi) = (lo - tb, hi - tb);
+                if hi - lo > 1e-6 * hi {
+                    assert!(!reachable_in(d, v0, vf, vm, a, 0.5 * (lo + hi), 1e-12), "{k}/{i} blk");
+                }
+                assert!(reachable_in(d, v0, vf, vm, a, lo, 1e-9), "{k}/{i} lo");
+                assert!(reachable_in(d, v0, vf, vm, a, hi, 1e-9), "{k}/{i} hi");
+            }
+        }
+        // the duration is the slowest minimum or the end of a blocked interval
+        if t > slow {
+            blocked_pushed += 1;
+            let hit = te.blocked_intervals().iter().flatten().any(|&(_, hi)| hi == t);
+            assert!(hit, "{k}: duration {t} neither minimum nor interval end");
+        }
+        assert!(t >= slow);
+        let tp = plan(&pr, &paper).unwrap_or_else(|e| panic!("{k}: paper failed {e:?} {pr:?}"));
+        check_trajectory(&tp, &pr).unwrap_or_else(|e| panic!("{k}: paper {e} {pr:?}"));
+        if !tp.extended() {
+            assert_eq!(tp.duration(), slow, "{k}: paper not the slowest minimum");
+        } else {
+            assert_eq!(tp.duration(), t);
+        }
+        relaxed += tp.relaxed().iter().filter(|&&r| r).count();
+    }
+    // the distribution does exercise blocked intervals (~0.25 % of problems, per Ruckig's notes)
+    assert!(blocked_pushed > 50, "{blocked_pushed}");
+    assert!(relaxed > 50, "{relaxed}");
+    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}");
+}
