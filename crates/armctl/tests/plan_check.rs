@@ -93,8 +93,8 @@ pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> 
         if !tr.relaxed()[i] && fv[i] != pr.target_velocity[i] {
             return Err(format!("joint {i}: final velocity changed without relaxing"));
         }
-        if fv[i].abs() > pr.target_velocity[i].abs() || fv[i] * pr.target_velocity[i] < 0.0 {
-            return Err(format!("joint {i}: relaxed velocity {} vs {}", fv[i], pr.target_velocity[i]));
+        if fv[i].abs() > pr.max_velocity[i] {
+            return Err(format!("joint {i}: relaxed velocity {} above limit", fv[i]));
         }
         check_profile(
             p,
@@ -145,4 +145,15 @@ pub fn ruckig_problem<const N: usize>(rng: &mut StdRng) -> Problem<N> {
         p.max_acceleration[i] = lim.sample(rng);
     }
     p
+}
+
+/// Lowest and highest displacement (rad) reachable after exactly `t` from velocity v0 (any final
+/// velocity): full deceleration or full acceleration, capped at ∓vm / ±vm.
+pub fn displacement_range(v0: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
+    let go = |s: f64| {
+        let vcap = s * vm;
+        let tr = ((vcap - v0) / (s * a)).clamp(0.0, t);
+        v0 * tr + 0.5 * s * a * tr * tr + (v0 + s * a * tr) * (t - tr)
+    };
+    (go(-1.0), go(1.0))
 }

@@ -29,6 +29,8 @@ fn hundred_thousand_ruckig_problems() {
     let paper = PlanOptions { reject_illogical: false, ..Default::default() };
     let mut blocked_pushed = 0;
     let mut relaxed = 0;
+    let mut extended = 0;
+    let mut slipped = 0;
     for k in 0..100_000 {
         let pr: Problem<N> = ruckig_problem(&mut rng);
         let te = plan(&pr, &exact).unwrap_or_else(|e| panic!("{k}: exact failed {e:?} {pr:?}"));
@@ -65,15 +67,37 @@ fn hundred_thousand_ruckig_problems() {
         assert!(t >= slow);
         let tp = plan(&pr, &paper).unwrap_or_else(|e| panic!("{k}: paper failed {e:?} {pr:?}"));
         check_trajectory(&tp, &pr).unwrap_or_else(|e| panic!("{k}: paper {e} {pr:?}"));
+        if tp.extended() {
+            extended += 1;
+            // only when some joint cannot be at its target at the slowest minimum at all
+            let impossible = (0..N).any(|i| {
+                let (d, v0, tb) = braked(&pr, i);
+                let (lo, hi) = plan_check::displacement_range(v0, pr.max_velocity[i], pr.max_acceleration[i], slow - tb);
+                let tol = 1e-9 * (d.abs() + hi.abs() + lo.abs());
+                slow < tb || d < lo - tol || d > hi + tol
+            });
+            assert!(impossible, "{k}: extended without need {pr:?}");
+        }
         if !tp.extended() {
             assert_eq!(tp.duration(), slow, "{k}: paper not the slowest minimum");
         } else {
             assert_eq!(tp.duration(), t);
         }
         relaxed += tp.relaxed().iter().filter(|&&r| r).count();
+        let fv = tp.final_velocity();
+        for i in 0..N {
+            let vf = pr.target_velocity[i];
+            if tp.relaxed()[i] && (fv[i] * vf < 0.0 || fv[i].abs() > vf.abs()) {
+                // slipping past the asked velocity is only for a target unreachable with it
+                let (d, v0, tb) = braked(&pr, i);
+                let (vm, a) = (pr.max_velocity[i], pr.max_acceleration[i]);
+                assert!(!reachable_in(d, v0, vf, vm, a, tp.duration() - tb, 1e-12), "{k}/{i}");
+                slipped += 1;
+            }
+        }
     }
     // the distribution does exercise blocked intervals (~0.25 % of problems, per Ruckig's notes)
     assert!(blocked_pushed > 50, "{blocked_pushed}");
     assert!(relaxed > 50, "{relaxed}");
-    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}");
+    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; slipped: {slipped}");
 }

@@ -373,3 +373,51 @@ fn relaxed_inner(
     let pieces = [((v0 - vc) / a, -a), ((w - vc) / a, a)];
     Some((Profile::from_pieces(p0, v0, &pieces, pf, w), w))
 }
+
+/// Least and most distance (rad) coverable in exactly `t` from v0 to w (|v0|, |w| ≤ vm, and
+/// t ≥ |w − v0|/a): the two bang-coast-bang extremes.
+fn area_extremes(v0: f64, w: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
+    let area = |vc: f64| {
+        let t1 = (vc - v0).abs() / a;
+        let t3 = (w - vc).abs() / a;
+        0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).max(0.0) + 0.5 * (vc + w) * t3
+    };
+    (area((0.5 * (v0 + w - a * t)).max(-vm)), area((0.5 * (v0 + w + a * t)).min(vm)))
+}
+
+/// The final velocity nearest to `vf` (rad/s) with which a joint at (0, v0) can be at `d` (rad)
+/// after exactly `t` (s), of either sign: the paper's last resort, "slip the velocity
+/// requirement such that the correct positions are always attained". The reachable final
+/// velocities form an interval (the reachable set of a double integrator with convex limits is
+/// convex); both least and most distance grow with the final velocity, so each end is found by
+/// a bisection of fixed length. `None` when `d` cannot be reached in `t` at all.
+pub(crate) fn nearest_final_velocity(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64) -> Option<f64> {
+    let wlo = (v0 - a * t).max(-vm);
+    let whi = (v0 + a * t).min(vm);
+    if !(wlo <= whi) {
+        return None;
+    }
+    let tol = 1e-12 * (d.abs() + (v0.abs() + vm) * t + f64::MIN_POSITIVE);
+    let lo_at = |w: f64| area_extremes(v0, w, vm, a, t).0;
+    let hi_at = |w: f64| area_extremes(v0, w, vm, a, t).1;
+    if lo_at(wlo) > d + tol || hi_at(whi) < d - tol {
+        return None;
+    }
+    let bisect = |f: &dyn Fn(f64) -> bool, mut ok: f64, mut bad: f64| {
+        for _ in 0..80 {
+            let mid = 0.5 * (ok + bad);
+            if f(mid) {
+                ok = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        ok
+    };
+    let w1 = if lo_at(whi) <= d { whi } else { bisect(&|w| lo_at(w) <= d, wlo, whi) };
+    let w2 = if hi_at(wlo) >= d { wlo } else { bisect(&|w| hi_at(w) >= d, whi, wlo) };
+    if w2 > w1 + 1e-12 * vm {
+        return None;
+    }
+    Some(vf.clamp(w2.min(w1), w1))
+}
