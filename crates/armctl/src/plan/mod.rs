@@ -541,6 +541,9 @@ pub fn plan<const N: usize>(
         }
     }
     let mut daring = [false; N];
+    for p in profiles.iter_mut() {
+        p.set_duration(duration);
+    }
     for i in 0..N {
         let (lo, hi) = profiles[i].position_extrema();
         if lo < problem.min_position[i] {

@@ -219,6 +219,11 @@ impl Profile {
             && (v - self.final_velocity).abs() <= rel * vscale
     }
 
+    /// Sets the duration to `t` (s), which differs from the sum of the pieces by rounding only.
+    pub(crate) fn set_duration(&mut self, t: f64) {
+        self.duration = t;
+    }
+
     /// Mirror image: positions and velocities negated.
     pub(crate) fn negated(mut self) -> Self {
         for s in &mut self.segments[..self.len] {

@@ -1,0 +1,62 @@
+//! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
+
+use armctl::plan::{fixed_time_profile, min_time_profile, plan, PlanOptions, Problem, Shape, Sync};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn plan_and_sample_without_allocation() {
+    // problems prepared before counting: blocked, relaxed, braked, illogical-rejected, errors
+    let mut a = Problem::<7>::rest_to_rest([0.0; 7], [0.5, 0.2, -1.0, 3.0, 0.0, 0.1, 2.0], [1.0; 7], [1.0; 7]);
+    a.velocity = [1.0, 0.0, 2.5, -0.5, 0.3, 1.0, 0.0];
+    a.target_velocity = [1.0, 0.0, -0.2, 0.5, 0.0, 0.5, 0.0];
+    let mut bad = a;
+    bad.target_velocity[1] = -0.5;
+    let mut nan = a;
+    nan.max_acceleration[6] = f64::NAN;
+    let options = [
+        PlanOptions::default(),
+        PlanOptions { sync: Sync::Exact, ..Default::default() },
+        PlanOptions { shape: Shape::Trapezoid, ..Default::default() },
+        PlanOptions { sync: Sync::Exact, shape: Shape::Trapezoid, ..Default::default() },
+    ];
+    let before = ALLOCS.load(Ordering::SeqCst);
+    let mut acc = 0.0;
+    for o in &options {
+        let tr = plan(&a, o).expect("plannable");
+        for k in 0..200 {
+            let s = tr.at(tr.duration() * (k as f64 / 150.0 - 0.1));
+            acc += s[0].position + s[6].velocity;
+        }
+        acc += tr.position_extrema()[2].0 + tr.final_velocity()[0];
+        assert!(plan(&bad, o).is_err());
+        assert!(plan(&nan, o).is_err());
+    }
+    let p = min_time_profile(0.0, 1.0, 0.5, 1.0, 1.0, 1.0).unwrap();
+    acc += p.at(0.3).velocity;
+    let q = fixed_time_profile(0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 3.0, Shape::Spread).unwrap();
+    acc += q.at(1.0).position;
+    let after = ALLOCS.load(Ordering::SeqCst);
+    assert!(acc.is_finite());
+    assert_eq!(after - before, 0, "allocations while planning or sampling");
+}
