@@ -23,6 +23,10 @@ pub fn check_profile(
     let (lo, hi) = p.position_extrema();
     let pscale = p0.abs().max(pf.abs()).max(lo.abs()).max(hi.abs()).max(1e-300);
     let vscale = v0.abs().max(vf.abs()).max(vm);
+    // plus what representing instants near t = duration in f64 costs at the peak speed: a
+    // sampled position cannot be better than |v|·ε·t
+    let ptol = 1e-9 * pscale + 4.0 * f64::EPSILON * p.duration() * p.peaks().0;
+    let vtol = 1e-9 * vscale + 4.0 * f64::EPSILON * p.duration() * a;
     let (mut pos, mut vel, mut t) = (p0, v0, 0.0);
     let mut vcap = v0.abs().max(vm);
     for (i, s) in segs.iter().enumerate() {
@@ -30,10 +34,10 @@ pub fn check_profile(
         if (s.start_time - t).abs() > 1e-12 * p.duration().max(1e-300) {
             return e("time gap");
         }
-        if (s.position - pos).abs() > 1e-9 * pscale {
+        if (s.position - pos).abs() > ptol {
             return e(&format!("position jump from {pos}"));
         }
-        if (s.velocity - vel).abs() > 1e-9 * vscale {
+        if (s.velocity - vel).abs() > vtol {
             return e(&format!("velocity step from {vel}"));
         }
         if !(s.acceleration.abs() <= a * (1.0 + 1e-12)) {
@@ -46,16 +50,16 @@ pub fn check_profile(
         }
         pos = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
         vel = s.velocity + s.acceleration * dt;
-        if !(vel.abs() <= vcap * (1.0 + 1e-12)) {
+        if !(vel.abs() <= vcap * (1.0 + 1e-12) + 4.0 * f64::EPSILON * p.duration() * a) {
             return e(&format!("speed {vel} above {vcap}"));
         }
         vcap = vcap.min(vel.abs().max(vm));
         t = end;
     }
-    if !((pos - pf).abs() <= 1e-9 * pscale) {
+    if !((pos - pf).abs() <= ptol) {
         return Err(format!("end position {pos} vs {pf} (scale {pscale})"));
     }
-    if !((vel - vf).abs() <= 1e-9 * vscale) {
+    if !((vel - vf).abs() <= vtol) {
         return Err(format!("end velocity {vel} vs {vf}"));
     }
     if p.final_position() != pf || p.final_velocity() != vf {

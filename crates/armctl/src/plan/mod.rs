@@ -369,6 +369,31 @@ fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
     p
 }
 
+/// The minimum-time profile, for the joint that sets the time-to-go: used as it is rather than
+/// re-solved at (its own minimum) time, which ill-conditioned joints would miss by rounding.
+fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
+    let b = &s.brake;
+    with_brake(single::min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
+}
+
+/// Whether the minimum-time profile obeys the paper's rule: no reversal beyond the one the
+/// start velocity forces.
+fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
+    if !is_logical(j) {
+        return true;
+    }
+    let d = j.pf - j.p0;
+    let dir = if d != 0.0 { d.signum() } else { -j.v0.signum() };
+    let b = &s.brake;
+    let (u0, dn) = (dir * b.v, dir * (j.pf - b.p));
+    if dn < 0.0 || u0 * u0 > 2.0 * j.a * dn {
+        return true; // the overshoot is forced
+    }
+    let skip = usize::from(b.dt > 0.0);
+    let pn = if dir < 0.0 { p.negated() } else { *p };
+    pn.min_velocity_after(skip) >= u0.min(0.0) - 1e-12 * j.vm
+}
+
 /// Exact arrival in `t` (s).
 fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<Profile> {
     let b = &s.brake;
@@ -517,6 +542,13 @@ pub fn plan<const N: usize>(
         done = true;
         for i in 0..N {
             let j = joint_input(problem, i);
+            if steps[i].t_min == t_slow {
+                let p = min_time_joint(&j, &steps[i]);
+                if min_time_is_forward(&j, &steps[i], &p) {
+                    profiles[i] = p;
+                    continue;
+                }
+            }
             match paper_joint(&j, &steps[i], t_slow, options.shape) {
                 Some((p, r)) => {
                     profiles[i] = p;
@@ -535,6 +567,10 @@ pub fn plan<const N: usize>(
         relaxed = [false; N];
         for i in 0..N {
             let j = joint_input(problem, i);
+            if steps[i].t_min == duration {
+                profiles[i] = min_time_joint(&j, &steps[i]);
+                continue;
+            }
             profiles[i] = exact_joint(&j, &steps[i], duration, options.shape).ok_or(
                 PlanError::InfeasibleDuration { joint: i, value: duration, bound: steps[i].t_min },
             )?;

@@ -215,8 +215,11 @@ impl Profile {
                 (s.position, s.velocity)
             }
         };
-        (p - self.final_position).abs() <= rel * pscale
-            && (v - self.final_velocity).abs() <= rel * vscale
+        // what representing instants near the end in f64 costs, at the peak speed and slope
+        let (vpeak, apeak) = self.peaks();
+        let te = 4.0 * f64::EPSILON * self.duration;
+        (p - self.final_position).abs() <= rel * pscale + te * vpeak
+            && (v - self.final_velocity).abs() <= rel * vscale + te * apeak
     }
 
     /// Sets the duration to `t` (s), which differs from the sum of the pieces by rounding only.

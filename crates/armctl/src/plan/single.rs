@@ -305,7 +305,7 @@ pub(crate) fn fixed(
             .then(|| Profile::from_pieces(p0, v0, &[], pf, vf));
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
-    let pscale = p0.abs().max(pf.abs()).max((v0.abs() + vf.abs() + vm) * t).max(f64::MIN_POSITIVE);
+    let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
     let vscale = vm.max(v0.abs()).max(vf.abs());
     let ok = |p: &Profile| p.lands(1e-11, pscale, vscale);
     match shape {
