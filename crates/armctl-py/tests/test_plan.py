@@ -1,0 +1,118 @@
+"""Tests of armctl.plan from Python, with Ruckig (second order) as the oracle for durations."""
+
+import math
+
+import numpy as np
+import pytest
+
+import armctl
+
+
+def test_worked_example_exact_and_paper():
+    args = ([0.0, 0.0], [1.0, 0.0], [0.5, 0.2], [1.0, 0.0], [1.0, 1.0], [1.0, 1.0])
+    ex = armctl.plan(*args, sync="exact")
+    assert ex.duration == pytest.approx(2 + math.sqrt(2), rel=1e-12)
+    assert ex.min_durations == pytest.approx([0.5, 2 * math.sqrt(0.2)], rel=1e-12)
+    lo, hi = ex.blocked_intervals[0]
+    assert lo == pytest.approx(2 - math.sqrt(2)) and hi == pytest.approx(2 + math.sqrt(2))
+    assert ex.relaxed == [False, False]
+    pa = armctl.plan(*args)  # sync="paper" is the default
+    assert pa.duration == pytest.approx(2 * math.sqrt(0.2), rel=1e-12)
+    assert pa.relaxed == [True, False]
+    assert 0.0 <= pa.final_velocity[0] < 1.0
+    p, v, a = pa.at_time(pa.duration)
+    assert isinstance(p, np.ndarray) and p.shape == (2,)
+    assert p == pytest.approx([0.5, 0.2], abs=1e-12)
+    assert v == pytest.approx(pa.final_velocity, abs=1e-12)
+
+
+def test_sample_shapes_and_continuity():
+    tr = armctl.plan([0.0, 1.0, -1.0], [0.0, 0.5, 0.0], [1.0, 2.0, -2.0], [0.2, 0.0, -0.3],
+                     [1.0, 2.0, 1.5], [2.0, 1.0, 3.0], shape="trapezoid")
+    ts = np.linspace(-0.5, tr.duration + 0.5, 2001)
+    P, V, A = tr.sample(ts)
+    assert P.shape == V.shape == A.shape == (len(ts), 3)
+    dt = ts[1] - ts[0]
+    assert np.all(np.abs(np.diff(V, axis=0)) <= np.array([2.0, 1.0, 3.0]) * dt * (1 + 1e-9) + 1e-12)
+    assert P[0] == pytest.approx([0.0, 1.0, -1.0])
+    # after the end: final velocity, zero acceleration, position extrapolates
+    assert A[-1] == pytest.approx([0.0, 0.0, 0.0])
+    assert V[-1] == pytest.approx([0.2, 0.0, -0.3])
+    assert P[-1] == pytest.approx(np.array([1.0, 2.0, -2.0]) + 0.5 * np.array([0.2, 0.0, -0.3]), abs=1e-9)
+    lo = [e[0] for e in tr.position_extrema]
+    assert np.all(P.min(axis=0)[: 3] >= np.array(lo) - 1e-9 - 0.5 * 0.3)
+
+
+def test_errors_raise_plan_error_with_joint_and_kind():
+    good = dict(position=[0.0, 0.0], velocity=[0.0, 0.0], target_position=[1.0, 1.0],
+                target_velocity=[0.0, 0.0], max_velocity=[1.0, 1.0], max_acceleration=[1.0, 1.0])
+    cases = [
+        (dict(target_velocity=[0.0, -0.5]), 1, "illogical"),
+        (dict(max_acceleration=[1.0, 0.0]), 1, "invalid_input"),
+        (dict(target_position=[float("nan"), 1.0]), 0, "invalid_input"),
+        (dict(target_velocity=[0.0, 2.0]), 1, "out_of_reach"),
+        (dict(position_limits=[(-1.0, 0.5), (-1.0, 2.0)]), 0, "out_of_reach"),
+        (dict(velocity=[0.0, 1.0], position_limits=[(-1.0, 2.0), (-1.0, 1.2)],
+              max_acceleration=[1.0, 0.3]), 1, "out_of_reach"),
+    ]
+    for change, joint, kind in cases:
+        kw = {**good, **change}
+        with pytest.raises(armctl.PlanError) as ei:
+            armctl.plan(**kw)
+        assert isinstance(ei.value, ValueError)
+        assert ei.value.joint == joint and ei.value.kind == kind, (change, ei.value)
+    with pytest.raises(armctl.PlanError):
+        armctl.plan([], [], [], [], [], [])
+    with pytest.raises(ValueError):
+        armctl.plan(**good, sync="fast")
+
+
+def test_inputs_accept_lists_tuples_and_arrays_up_to_16_joints():
+    for n in (1, 6, 16):
+        x = np.linspace(0.1, 1.0, n)
+        a = armctl.plan(x, np.zeros(n), 2 * x, np.zeros(n), np.ones(n), np.ones(n))
+        b = armctl.plan(list(x), tuple(np.zeros(n)), list(2 * x), [0.0] * n, [1.0] * n, [1.0] * n)
+        assert a.duration == b.duration and a.dof == n
+    with pytest.raises(ValueError):
+        armctl.plan([0.0] * 17, [0.0] * 17, [1.0] * 17, [0.0] * 17, [1.0] * 17, [1.0] * 17)
+
+
+def test_planner_object_matches_function():
+    pl = armctl.Planner(sync="exact", shape="trapezoid")
+    args = ([0.0, 1.0], [0.3, -0.2], [1.0, -1.0], [0.5, 0.0], [1.0, 2.0], [1.0, 0.5])
+    assert pl.plan(*args).duration == armctl.plan(*args, sync="exact", shape="trapezoid").duration
+
+
+def ruckig_problem(rng, n):
+    p = rng.normal(0.0, 4.0, n)
+    pt = rng.normal(0.0, 4.0, n)
+    v = np.where(rng.random(n) < 0.9, rng.normal(0.0, 0.8, n), 0.0)
+    vt = np.where(rng.random(n) < 0.7, rng.normal(0.0, 0.8, n), 0.0)
+    vm = rng.uniform(0.1, 12.0, n) + np.abs(vt)
+    am = rng.uniform(0.1, 12.0, n)
+    return [list(map(float, x)) for x in (p, v, pt, vt, vm, am)]
+
+
+@pytest.mark.parametrize("n", [1, 3, 6])
+def test_exact_durations_equal_ruckigs(n):
+    ruckig = pytest.importorskip("ruckig")
+    rng = np.random.default_rng(20 + n)
+    otg = ruckig.Ruckig(n)
+    inp = ruckig.InputParameter(n)
+    out = ruckig.Trajectory(n)
+    planner = armctl.Planner(sync="exact", reject_illogical=False)
+    worst = 0.0
+    lengthened = 0
+    for _ in range(3000):
+        p, v, pt, vt, vm, am = ruckig_problem(rng, n)
+        inp.current_position, inp.current_velocity = p, v
+        inp.target_position, inp.target_velocity = pt, vt
+        inp.max_velocity, inp.max_acceleration = vm, am
+        otg.calculate(inp, out)
+        tr = planner.plan(p, v, pt, vt, vm, am)
+        rel = abs(tr.duration - out.duration) / max(out.duration, 1e-300)
+        worst = max(worst, rel)
+        assert rel <= 1e-9, (p, v, pt, vt, vm, am, tr.duration, out.duration)
+        assert tr.min_durations == pytest.approx(list(out.independent_min_durations), rel=1e-9)
+        lengthened += tr.duration > max(tr.min_durations)
+    assert worst <= 1e-9
