@@ -581,14 +581,13 @@ pub fn plan<const N: usize>(
         p.set_duration(duration);
     }
     for i in 0..N {
-        let (lo, hi) = profiles[i].position_extrema();
+        let (lo, hi, pv, pa) = profiles[i].envelope();
         if lo < problem.min_position[i] {
             return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: problem.min_position[i] });
         }
         if hi > problem.max_position[i] {
             return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: problem.max_position[i] });
         }
-        let (pv, pa) = profiles[i].peaks();
         daring[i] = pv > options.daring_fraction * problem.max_velocity[i]
             || pa > options.daring_fraction * problem.max_acceleration[i];
     }

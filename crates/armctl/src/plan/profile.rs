@@ -1,8 +1,8 @@
 //! A single joint's motion: a few constant-acceleration segments.
 
-/// Most segments a profile holds: a brake, two ramps with a plateau between them, and one spare
-/// for the stop-and-wait of a relaxed plan.
-pub const MAX_SEGMENTS: usize = 6;
+/// Most segments a profile holds: the brake of a start speed above the limit, the brake of a
+/// start velocity pointing away (paper policy), and two ramps with a plateau between them.
+pub const MAX_SEGMENTS: usize = 5;
 
 /// The state of one joint at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -183,6 +183,34 @@ impl Profile {
         (lo, hi)
     }
 
+    /// Lowest and highest position (rad or m), largest |velocity| (rad/s or m/s) and
+    /// |acceleration| (rad/s² or m/s²) between time 0 and the end, in one pass.
+    pub fn envelope(&self) -> (f64, f64, f64, f64) {
+        let mut lo = self.start.position.min(self.final_position);
+        let mut hi = self.start.position.max(self.final_position);
+        let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
+        let mut acc: f64 = 0.0;
+        for i in 0..self.len {
+            let s = &self.segments[i];
+            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            let e = s.state(end);
+            lo = lo.min(s.position).min(e.position);
+            hi = hi.max(s.position).max(e.position);
+            v = v.max(s.velocity.abs()).max(e.velocity.abs());
+            acc = acc.max(s.acceleration.abs());
+            // a turning point inside the segment: the velocity changes sign
+            if (s.velocity > 0.0) != (e.velocity > 0.0) && s.acceleration != 0.0 {
+                let tv = -s.velocity / s.acceleration;
+                if tv > 0.0 && tv < end - s.start_time {
+                    let p = s.state(s.start_time + tv).position;
+                    lo = lo.min(p);
+                    hi = hi.max(p);
+                }
+            }
+        }
+        (lo, hi, v, acc)
+    }
+
     /// Largest |velocity| (rad/s or m/s) and |acceleration| (rad/s² or m/s²) the profile uses.
     pub fn peaks(&self) -> (f64, f64) {
         let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
@@ -207,7 +235,8 @@ impl Profile {
 
     /// Whether integrating the segments lands on the analytic end state, within `rel` of the
     /// position scale `pscale` (rad) and velocity scale `vscale` (rad/s).
-    pub(crate) fn lands(&self, rel: f64, pscale: f64, vscale: f64) -> bool {
+    /// `vpeak` (rad/s) and `apeak` (rad/s²) bound the speed and acceleration used.
+    pub(crate) fn lands(&self, rel: f64, pscale: f64, vscale: f64, vpeak: f64, apeak: f64) -> bool {
         let (p, v) = match self.len {
             0 => (self.start.position, self.start.velocity),
             n => {
@@ -216,7 +245,6 @@ impl Profile {
             }
         };
         // what representing instants near the end in f64 costs, at the peak speed and slope
-        let (vpeak, apeak) = self.peaks();
         let te = 4.0 * f64::EPSILON * self.duration;
         (p - self.final_position).abs() <= rel * pscale + te * vpeak
             && (v - self.final_velocity).abs() <= rel * vscale + te * apeak

@@ -307,7 +307,7 @@ pub(crate) fn fixed(
     // a closed form that lost its accuracy at an edge is refused rather than passed on
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
     let vscale = vm.max(v0.abs()).max(vf.abs());
-    let ok = |p: &Profile| p.lands(1e-11, pscale, vscale);
+    let ok = |p: &Profile| p.lands(1e-11, pscale, vscale, vscale, a);
     match shape {
         Shape::Spread => spread(p0, v0, pf, vf, a, t, floor, vm)
             .filter(ok)
@@ -333,7 +333,7 @@ pub(crate) fn relaxed(
     }
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
     let vscale = vf.max(v0).max(f64::MIN_POSITIVE);
-    relaxed_inner(p0, v0, pf, vf, a, t, d).filter(|(p, _)| p.lands(1e-10, pscale, vscale))
+    relaxed_inner(p0, v0, pf, vf, a, t, d).filter(|(p, _)| p.lands(1e-10, pscale, vscale, vscale, a))
 }
 
 fn relaxed_inner(

@@ -1,0 +1,60 @@
+//! Time of `plan` for 1, 3, 6 and 7 joints on Ruckig's benchmark distribution (problems drawn
+//! beforehand; each iteration plans the next one, cycling through 4096).
+
+use armctl::plan::{plan, PlanOptions, Problem, Sync};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, Normal, Uniform};
+use std::hint::black_box;
+
+fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
+    let mut rng = StdRng::seed_from_u64(42);
+    let pos = Normal::new(0.0, 4.0).unwrap();
+    let vel = Normal::new(0.0, 0.8).unwrap();
+    let lim = Uniform::new(0.1, 12.0).unwrap();
+    (0..count)
+        .map(|_| {
+            let mut p = Problem::<N>::rest_to_rest([0.0; N], [0.0; N], [1.0; N], [1.0; N]);
+            for i in 0..N {
+                p.position[i] = pos.sample(&mut rng);
+                p.target_position[i] = pos.sample(&mut rng);
+                p.velocity[i] = if rng.random_bool(0.9) { vel.sample(&mut rng) } else { 0.0 };
+                p.target_velocity[i] = if rng.random_bool(0.7) { vel.sample(&mut rng) } else { 0.0 };
+                p.max_velocity[i] = lim.sample(&mut rng) + p.target_velocity[i].abs();
+                p.max_acceleration[i] = lim.sample(&mut rng);
+            }
+            p
+        })
+        .collect()
+}
+
+fn bench_n<const N: usize>(c: &mut Criterion) {
+    let probs = problems::<N>(4096);
+    let mut group = c.benchmark_group("plan");
+    for (name, sync) in [("exact", Sync::Exact), ("paper", Sync::Paper)] {
+        let o = PlanOptions { sync, reject_illogical: false, ..Default::default() };
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new(name, N), |b| {
+            b.iter(|| {
+                k = (k + 1) & 4095;
+                black_box(plan(black_box(&probs[k]), &o)).ok()
+            })
+        });
+    }
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    bench_n::<1>(c);
+    bench_n::<3>(c);
+    bench_n::<6>(c);
+    bench_n::<7>(c);
+}
+
+criterion_group! {
+    name = plan_benches;
+    config = Criterion::default().sample_size(50).measurement_time(std::time::Duration::from_secs(2)).warm_up_time(std::time::Duration::from_millis(500));
+    targets = benches
+}
+criterion_main!(plan_benches);
