@@ -5,7 +5,7 @@ use armctl::plan::{self as core_plan, PlanOptions, Problem, Shape, Sync, Traject
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyTuple};
+use pyo3::types::{PyFloat, PyList, PyTuple};
 
 pyo3::create_exception!(
     armctl,
@@ -40,8 +40,12 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
         if n > MAX_N {
             return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints, got {n}")));
         }
-        for (i, item) in list.iter().enumerate() {
-            out[i] = item.extract::<f64>()?;
+        for (i, slot) in out.iter_mut().enumerate().take(n) {
+            let item = list.get_item(i)?;
+            *slot = match item.cast::<PyFloat>() {
+                Ok(f) => f.value(),
+                Err(_) => item.extract::<f64>()?,
+            };
         }
         return Ok(n);
     }

@@ -352,6 +352,16 @@ struct JointStep1 {
     inner: single::Step1,
 }
 
+impl JointStep1 {
+    const NONE: Self = Self {
+        brake: Brake { dt: 0.0, a: 0.0, p: 0.0, v: 0.0 },
+        t_min: 0.0,
+        blocked: None,
+        inner: single::Step1::NONE,
+    };
+}
+
+#[inline(always)]
 fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
     let b = brake(j.p0, j.v0, j.vm, j.a);
     let s = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a)
@@ -364,6 +374,7 @@ fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
     })
 }
 
+#[inline(always)]
 fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
     p.prepend(j.p0, j.v0, b.dt, b.a);
     p
@@ -371,6 +382,7 @@ fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
 
 /// The minimum-time profile, for the joint that sets the time-to-go: used as it is rather than
 /// re-solved at (its own minimum) time, which ill-conditioned joints would miss by rounding.
+#[inline(always)]
 fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
     let b = &s.brake;
     with_brake(single::min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
@@ -395,6 +407,7 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
 }
 
 /// Exact arrival in `t` (s).
+#[inline(always)]
 fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<Profile> {
     let b = &s.brake;
     let p = single::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm)?;
@@ -522,19 +535,24 @@ pub fn plan<const N: usize>(
     if N == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
     }
-    let mut steps = [None::<JointStep1>; N];
+    let mut steps = [JointStep1::NONE; N];
     let mut t_slow: f64 = 0.0;
     for (i, step) in steps.iter_mut().enumerate() {
         let j = joint_input(problem, i);
         validate(i, &j, problem.min_position[i], problem.max_position[i], options.reject_illogical)?;
-        let s = joint_step1(i, &j)?;
-        t_slow = t_slow.max(s.t_min);
-        *step = Some(s);
+        *step = joint_step1(i, &j)?;
+        t_slow = t_slow.max(step.t_min);
     }
-    let steps: [JointStep1; N] = core::array::from_fn(|i| steps[i].expect("filled above"));
-    let mut profiles = [Profile::default(); N];
-    let mut relaxed = [false; N];
-    let mut extended = false;
+    // built in place: the profiles are large and are not moved again
+    let mut tr = Trajectory {
+        profiles: [Profile::default(); N],
+        duration: t_slow,
+        min_durations: core::array::from_fn(|i| steps[i].t_min),
+        blocked: core::array::from_fn(|i| steps[i].blocked),
+        relaxed: [false; N],
+        daring: [false; N],
+        extended: false,
+    };
     let exact_t = || unblocked_duration(t_slow, steps.iter().map(|s| s.blocked));
     let mut duration = t_slow;
     let mut done = false;
@@ -545,18 +563,18 @@ pub fn plan<const N: usize>(
             if steps[i].t_min == t_slow {
                 let p = min_time_joint(&j, &steps[i]);
                 if min_time_is_forward(&j, &steps[i], &p) {
-                    profiles[i] = p;
+                    tr.profiles[i] = p;
                     continue;
                 }
             }
             match paper_joint(&j, &steps[i], t_slow, options.shape) {
                 Some((p, r)) => {
-                    profiles[i] = p;
-                    relaxed[i] = r;
+                    tr.profiles[i] = p;
+                    tr.relaxed[i] = r;
                 }
                 None => {
                     done = false;
-                    extended = true;
+                    tr.extended = true;
                     break;
                 }
             }
@@ -564,42 +582,40 @@ pub fn plan<const N: usize>(
     }
     if !done {
         duration = exact_t();
-        relaxed = [false; N];
+        tr.relaxed = [false; N];
         for i in 0..N {
             let j = joint_input(problem, i);
             if steps[i].t_min == duration {
-                profiles[i] = min_time_joint(&j, &steps[i]);
+                tr.profiles[i] = min_time_joint(&j, &steps[i]);
                 continue;
             }
-            profiles[i] = exact_joint(&j, &steps[i], duration, options.shape).ok_or(
+            tr.profiles[i] = exact_joint(&j, &steps[i], duration, options.shape).ok_or(
                 PlanError::InfeasibleDuration { joint: i, value: duration, bound: steps[i].t_min },
             )?;
         }
     }
-    let mut daring = [false; N];
-    for p in profiles.iter_mut() {
+    for p in tr.profiles.iter_mut() {
         p.set_duration(duration);
     }
     for i in 0..N {
-        let (lo, hi, pv, pa) = profiles[i].envelope();
-        if lo < problem.min_position[i] {
-            return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: problem.min_position[i] });
-        }
-        if hi > problem.max_position[i] {
-            return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: problem.max_position[i] });
-        }
-        daring[i] = pv > options.daring_fraction * problem.max_velocity[i]
+        let (min, max) = (problem.min_position[i], problem.max_position[i]);
+        let (pv, pa) = if min == f64::NEG_INFINITY && max == f64::INFINITY {
+            tr.profiles[i].peaks()
+        } else {
+            let (lo, hi, pv, pa) = tr.profiles[i].envelope();
+            if lo < min {
+                return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: min });
+            }
+            if hi > max {
+                return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: max });
+            }
+            (pv, pa)
+        };
+        tr.daring[i] = pv > options.daring_fraction * problem.max_velocity[i]
             || pa > options.daring_fraction * problem.max_acceleration[i];
     }
-    Ok(Trajectory {
-        profiles,
-        duration,
-        min_durations: core::array::from_fn(|i| steps[i].t_min),
-        blocked: core::array::from_fn(|i| steps[i].blocked),
-        relaxed,
-        daring,
-        extended,
-    })
+    tr.duration = duration;
+    Ok(tr)
 }
 
 fn single_input(

@@ -78,6 +78,7 @@ impl Profile {
     /// Builds a profile from (duration, acceleration) pieces starting at (p0, v0); zero-length
     /// pieces are skipped. `pf`, `vf` are the analytic end state, used after the end (the
     /// integrated end agrees with them to rounding).
+    #[inline(always)]
     pub(crate) fn from_pieces(p0: f64, v0: f64, pieces: &[(f64, f64)], pf: f64, vf: f64) -> Self {
         let mut segments = [Segment::default(); MAX_SEGMENTS];
         let mut len = 0;
@@ -102,6 +103,7 @@ impl Profile {
 
     /// Prepends a piece of constant acceleration `a` lasting `dt` seconds that starts at
     /// (p0, v0) and ends at this profile's start.
+    #[inline(always)]
     pub(crate) fn prepend(&mut self, p0: f64, v0: f64, dt: f64, a: f64) {
         if !(dt > 0.0) || self.len == MAX_SEGMENTS {
             return;
@@ -213,11 +215,11 @@ impl Profile {
 
     /// Largest |velocity| (rad/s or m/s) and |acceleration| (rad/s² or m/s²) the profile uses.
     pub fn peaks(&self) -> (f64, f64) {
+        // velocity is piecewise linear: its extremes lie at segment ends
         let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
         let mut a: f64 = 0.0;
-        for (i, s) in self.segments().iter().enumerate() {
-            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
-            v = v.max(s.velocity.abs()).max(s.state(end).velocity.abs());
+        for s in self.segments() {
+            v = v.max(s.velocity.abs());
             a = a.max(s.acceleration.abs());
         }
         (v, a)
@@ -236,6 +238,7 @@ impl Profile {
     /// Whether integrating the segments lands on the analytic end state, within `rel` of the
     /// position scale `pscale` (rad) and velocity scale `vscale` (rad/s).
     /// `vpeak` (rad/s) and `apeak` (rad/s²) bound the speed and acceleration used.
+    #[inline(always)]
     pub(crate) fn lands(&self, rel: f64, pscale: f64, vscale: f64, vpeak: f64, apeak: f64) -> bool {
         let (p, v) = match self.len {
             0 => (self.start.position, self.start.velocity),

@@ -55,6 +55,7 @@ struct Candidate {
 
 /// Up-then-down candidates (first ramp at +a): at most two, for the two roots of the peak.
 /// The down-then-up ones are the mirror image (negate d, v0, vf).
+#[inline(always)]
 fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<Candidate>; 2]) {
     *out = [None, None];
     let ad = a * d;
@@ -68,6 +69,10 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<
     for (k, vp) in [root, -root].into_iter().enumerate() {
         if k == 1 && root == 0.0 {
             break;
+        }
+        // cheap test first: the peak must be at least both end velocities
+        if vp < v0.max(vf) - TOL * vscale {
+            continue;
         }
         let dv1 = diff(vp, v0, ad + half_vf2_v02);
         let dv2 = diff(vp, vf, ad - half_vf2_v02);
@@ -96,6 +101,14 @@ pub(crate) struct Step1 {
     pub t_min: f64,
     pub blocked: Option<(f64, f64)>,
     best: Candidate,
+}
+
+impl Step1 {
+    pub(crate) const NONE: Self = Self {
+        t_min: 0.0,
+        blocked: None,
+        best: Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 },
+    };
 }
 
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
@@ -127,6 +140,7 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> 
 }
 
 /// The minimum-time profile of step one.
+#[inline(always)]
 pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, a: f64) -> Profile {
     let c = s1.best;
     let pieces = [(c.t1, c.s * a), (c.tc, 0.0), (c.t3, -c.s * a)];
@@ -136,6 +150,7 @@ pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, a: f64) -
 /// Bang-coast-bang in exactly `t`: full acceleration, coast at the velocity that makes the
 /// time, full acceleration to `vf`. The area is monotone in the coast velocity, so the solution
 /// is unique where one exists. `None` when `t` is not a feasible duration.
+#[inline(always)]
 pub(crate) fn trapezoid(
     p0: f64,
     v0: f64,
@@ -205,6 +220,7 @@ pub(crate) fn trapezoid(
 /// two straight velocity segments v0 → K → vf, with a plateau only where K would pass
 /// `ceiling` (above) or `floor` (below). `None` when it would need more than `a`.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn spread(
     p0: f64,
     v0: f64,
@@ -288,6 +304,7 @@ pub(crate) fn spread(
 /// construction would need more than the acceleration limit (at the edges of feasibility the
 /// two coincide).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub(crate) fn fixed(
     p0: f64,
     v0: f64,
