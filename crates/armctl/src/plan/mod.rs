@@ -406,19 +406,28 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
     pn.min_velocity_after(skip) >= u0.min(0.0) - 1e-12 * j.vm
 }
 
-/// Exact arrival in `t` (s).
+/// Exact arrival in `t` (s), written into `out`.
 #[inline(always)]
-fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<Profile> {
+fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape, out: &mut Profile) -> bool {
     let b = &s.brake;
-    let p = single::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm)?;
-    Some(with_brake(p, j, b))
+    if !single::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm, out) {
+        return false;
+    }
+    out.prepend(j.p0, j.v0, b.dt, b.a);
+    true
 }
 
-/// The paper's rule in `t` (s): exact if possible without reversing, else relaxed final
-/// velocity. Returns the profile and whether it was relaxed.
-fn paper_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<(Profile, bool)> {
+/// The paper's rule in `t` (s), written into `out`: exact if possible without reversing, else
+/// relaxed final velocity. Returns whether it was relaxed, `None` when no plan exists.
+fn paper_joint(
+    j: &JointInput,
+    s: &JointStep1,
+    t: f64,
+    shape: Shape,
+    out: &mut Profile,
+) -> Option<bool> {
     if !is_logical(j) {
-        return exact_joint(j, s, t, shape).map(|p| (p, false));
+        return exact_joint(j, s, t, shape, out).then_some(false);
     }
     let b = &s.brake;
     let d = j.pf - j.p0;
@@ -447,52 +456,57 @@ fn paper_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape) -> Option<(
     }
     let vm = j.vm;
     let a = j.a;
-    if qf < q0 || u0 * u0 > 2.0 * a * (qf - q0) {
+    let relaxed = if qf < q0 || u0 * u0 > 2.0 * a * (qf - q0) {
         // too fast to stop short of the target: the overshoot and return are forced; it arrives
-        // as asked if it can, else at rest
-        let p = single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm)
-            .map(|p| (p, false))
-            .or_else(|| single::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm).map(|p| (p, uf != 0.0)))
-            .or_else(|| last_resort(q0, u0, qf, uf, vm, a, t_left));
-        let (mut p, r) = p?;
-        if dir < 0.0 {
-            p = p.negated();
+        // as asked if it can, else at rest, else as near the asked velocity as it can
+        if single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm, out) {
+            false
+        } else if single::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm, out) {
+            uf != 0.0
+        } else {
+            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
         }
-        return Some((with_brake(p, j, b), r));
-    }
-    let blocked = step1(qf - q0, u0, uf, vm, a)
-        .and_then(|s| s.blocked)
-        .is_some_and(|(lo, _)| t_left > lo);
-    let vtol = 1e-12 * vm;
-    let forward = |p: &Profile| p.min_velocity_after(0) >= -vtol;
-    let mut found = None;
-    if !blocked {
-        found = single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0)
-            .filter(forward)
-            .or_else(|| {
-                single::trapezoid(q0, u0, qf, uf, vm, a, t_left).filter(forward)
-            })
-            .map(|p| (p, false));
-    }
-    if found.is_none() {
-        found = single::relaxed(q0, u0, qf, uf, a, t_left)
-            .map(|(p, w)| (p, w != uf))
-            .or_else(|| last_resort(q0, u0, qf, uf, vm, a, t_left));
-    }
-    let (mut p, relaxed) = found?;
+    } else {
+        let blocked = step1(qf - q0, u0, uf, vm, a)
+            .and_then(|s| s.blocked)
+            .is_some_and(|(lo, _)| t_left > lo);
+        let vtol = 1e-12 * vm;
+        let mut forward = |shape: Shape, out: &mut Profile| {
+            single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
+                && out.min_velocity_after(0) >= -vtol
+        };
+        if !blocked && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out))) {
+            false
+        } else if let Some(w) = single::relaxed(q0, u0, qf, uf, a, t_left, out) {
+            w != uf
+        } else {
+            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
+        }
+    };
     if let Some((q, u, dt)) = back {
-        p.prepend(q, u, dt, a);
+        out.prepend(q, u, dt, a);
     }
     if dir < 0.0 {
-        p = p.negated();
+        out.negate();
     }
-    Some((with_brake(p, j, b), relaxed))
+    out.prepend(j.p0, j.v0, b.dt, b.a);
+    Some(relaxed)
 }
 
 /// Arrive on time with the reachable final velocity nearest to the asked one, whatever its sign.
-fn last_resort(q0: f64, u0: f64, qf: f64, uf: f64, vm: f64, a: f64, t: f64) -> Option<(Profile, bool)> {
+#[allow(clippy::too_many_arguments)]
+fn last_resort(
+    q0: f64,
+    u0: f64,
+    qf: f64,
+    uf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+    out: &mut Profile,
+) -> Option<bool> {
     let w = single::nearest_final_velocity(qf - q0, u0, uf, vm, a, t)?;
-    single::fixed(q0, u0, qf, w, vm, a, t, Shape::Trapezoid, -vm).map(|p| (p, w != uf))
+    single::fixed(q0, u0, qf, w, vm, a, t, Shape::Trapezoid, -vm, out).then_some(w != uf)
 }
 
 fn joint_input<const N: usize>(problem: &Problem<N>, i: usize) -> JointInput {
@@ -567,11 +581,8 @@ pub fn plan<const N: usize>(
                     continue;
                 }
             }
-            match paper_joint(&j, &steps[i], t_slow, options.shape) {
-                Some((p, r)) => {
-                    tr.profiles[i] = p;
-                    tr.relaxed[i] = r;
-                }
+            match paper_joint(&j, &steps[i], t_slow, options.shape, &mut tr.profiles[i]) {
+                Some(r) => tr.relaxed[i] = r,
                 None => {
                     done = false;
                     tr.extended = true;
@@ -589,9 +600,13 @@ pub fn plan<const N: usize>(
                 tr.profiles[i] = min_time_joint(&j, &steps[i]);
                 continue;
             }
-            tr.profiles[i] = exact_joint(&j, &steps[i], duration, options.shape).ok_or(
-                PlanError::InfeasibleDuration { joint: i, value: duration, bound: steps[i].t_min },
-            )?;
+            if !exact_joint(&j, &steps[i], duration, options.shape, &mut tr.profiles[i]) {
+                return Err(PlanError::InfeasibleDuration {
+                    joint: i,
+                    value: duration,
+                    bound: steps[i].t_min,
+                });
+            }
         }
     }
     for p in tr.profiles.iter_mut() {
@@ -668,7 +683,12 @@ pub fn fixed_time_profile(
     if duration < s.t_min - tol || s.blocked.is_some_and(|(lo, hi)| duration > lo + tol && duration < hi - tol) {
         return Err(err);
     }
-    exact_joint(&j, &s, duration.max(s.t_min), shape).ok_or(err)
+    let mut out = Profile::default();
+    if exact_joint(&j, &s, duration.max(s.t_min), shape, &mut out) {
+        Ok(out)
+    } else {
+        Err(err)
+    }
 }
 
 /// Profile of one joint that arrives at `pf` (rad) after `duration` s under the paper's rule:
@@ -692,7 +712,8 @@ pub fn fixed_time_profile_relaxed(
     if duration < s.t_min * (1.0 - 1e-12) {
         return Err(err);
     }
-    let (profile, relaxed) = paper_joint(&j, &s, duration.max(s.t_min), shape).ok_or(err)?;
+    let mut profile = Profile::default();
+    let relaxed = paper_joint(&j, &s, duration.max(s.t_min), shape, &mut profile).ok_or(err)?;
     Ok(FixedTimeOutcome { final_velocity: profile.final_velocity(), profile, relaxed })
 }
 

@@ -80,7 +80,15 @@ impl Profile {
     /// integrated end agrees with them to rounding).
     #[inline(always)]
     pub(crate) fn from_pieces(p0: f64, v0: f64, pieces: &[(f64, f64)], pf: f64, vf: f64) -> Self {
-        let mut segments = [Segment::default(); MAX_SEGMENTS];
+        let mut p = Self::stationary(p0);
+        p.set_pieces(p0, v0, pieces, pf, vf);
+        p
+    }
+
+    /// [`Profile::from_pieces`] in place (no copy of the profile).
+    #[inline(always)]
+    pub(crate) fn set_pieces(&mut self, p0: f64, v0: f64, pieces: &[(f64, f64)], pf: f64, vf: f64) {
+        let segments = &mut self.segments;
         let mut len = 0;
         let (mut t, mut p, mut v) = (0.0, p0, v0);
         for &(dt, a) in pieces {
@@ -98,7 +106,11 @@ impl Profile {
             velocity: v0,
             acceleration: if len > 0 { segments[0].acceleration } else { 0.0 },
         };
-        Self { segments, len, duration: t, start, final_position: pf, final_velocity: vf }
+        self.len = len;
+        self.duration = t;
+        self.start = start;
+        self.final_position = pf;
+        self.final_velocity = vf;
     }
 
     /// Prepends a piece of constant acceleration `a` lasting `dt` seconds that starts at
@@ -259,7 +271,7 @@ impl Profile {
     }
 
     /// Mirror image: positions and velocities negated.
-    pub(crate) fn negated(mut self) -> Self {
+    pub(crate) fn negate(&mut self) {
         for s in &mut self.segments[..self.len] {
             s.position = -s.position;
             s.velocity = -s.velocity;
@@ -270,6 +282,11 @@ impl Profile {
         self.start.acceleration = -self.start.acceleration;
         self.final_position = -self.final_position;
         self.final_velocity = -self.final_velocity;
+    }
+
+    /// Mirror image: positions and velocities negated.
+    pub(crate) fn negated(mut self) -> Self {
+        self.negate();
         self
     }
 }

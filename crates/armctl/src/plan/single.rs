@@ -159,12 +159,13 @@ pub(crate) fn trapezoid(
     vm: f64,
     a: f64,
     t: f64,
-) -> Option<Profile> {
+    out: &mut Profile,
+) -> bool {
     let d = pf - p0;
     let big_v = vf - v0;
     let tr = big_v.abs() / a;
     if t < tr * (1.0 - TOL) - f64::MIN_POSITIVE {
-        return None;
+        return false;
     }
     let (lo, hi) = (v0.min(vf), v0.max(vf));
     let area = |vc: f64| {
@@ -181,7 +182,7 @@ pub(crate) fn trapezoid(
         let big = 0.5 * b + disc.sqrt();
         let vc = if b > 0.0 && big > 0.0 { c / big } else { 0.5 * b - disc.sqrt() };
         if vc > vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
-            return None;
+            return false;
         }
         vc.min(vm).max(hi)
     } else if d < area(lo) {
@@ -191,7 +192,7 @@ pub(crate) fn trapezoid(
         let big = 0.5 * b - disc.sqrt();
         let vc = if b < 0.0 && big < 0.0 { c / big } else { 0.5 * b + disc.sqrt() };
         if vc < -vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
-            return None;
+            return false;
         }
         vc.max(-vm).min(lo)
     } else {
@@ -206,14 +207,15 @@ pub(crate) fn trapezoid(
     let t3 = (vf - vc).abs() / a;
     let tc = t - t1 - t3;
     if tc < -TOL * t.max(vscale / a) {
-        return None;
+        return false;
     }
     let pieces = [
         (t1, (vc - v0).signum() * a),
         (tc.max(0.0), 0.0),
         (t3, (vf - vc).signum() * a),
     ];
-    Some(Profile::from_pieces(p0, v0, &pieces, pf, vf))
+    out.set_pieces(p0, v0, &pieces, pf, vf);
+    true
 }
 
 /// The paper's spread profile in exactly `t` (see the module documentation for the geometry):
@@ -230,17 +232,19 @@ pub(crate) fn spread(
     t: f64,
     floor: f64,
     ceiling: f64,
-) -> Option<Profile> {
+    out: &mut Profile,
+) -> bool {
     let d = pf - p0;
     let big_v = vf - v0;
     let b = big_v.abs() / a;
     if t < b * (1.0 - TOL) || !(t > 0.0) {
-        return None;
+        return false;
     }
     // excess area over the straight line from v0 to vf
     let e = d - 0.5 * (v0 + vf) * t;
     if big_v == 0.0 && e == 0.0 {
-        return Some(Profile::from_pieces(p0, v0, &[(t, 0.0)], pf, vf));
+        out.set_pieces(p0, v0, &[(t, 0.0)], pf, vf);
+        return true;
     }
     let half_width = 0.5 * big_v.abs() * (t - b);
     if big_v != 0.0 && e.abs() <= half_width && t - b > TOL * t {
@@ -253,7 +257,8 @@ pub(crate) fn spread(
             (tk, ((vk - v0) / tk).clamp(-a, a)),
             (t - tk, ((vf - vk) / (t - tk)).clamp(-a, a)),
         ];
-        return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
+        out.set_pieces(p0, v0, &pieces, pf, vf);
+        return true;
     }
     // beyond the dividing line: both segments with the same slope σ, over (e > 0) or under
     let up = e > 0.0;
@@ -267,37 +272,39 @@ pub(crate) fn spread(
     };
     if vk <= ceiling && vk >= floor {
         if sigma > a * (1.0 + 1e-13) {
-            return None;
+            return false;
         }
         let sigma = sigma.min(a);
         let sg = if up { sigma } else { -sigma };
         let pieces = [(tk, sg), (t - tk, -sg)];
-        return Some(Profile::from_pieces(p0, v0, &pieces, pf, vf));
+        out.set_pieces(p0, v0, &pieces, pf, vf);
+        return true;
     }
     // plateau at the bound K would pass, equal slopes into and out of it
     let vp = if up { ceiling } else { floor };
     let den = (vp - v0) * (vp - v0) + (vp - vf) * (vp - vf);
     let num = 2.0 * (vp * t - d).abs();
     if !(den > 0.0) {
-        return None;
+        return false;
     }
     let sigma = den / num;
     if !(sigma <= a * (1.0 + 1e-13)) {
-        return None;
+        return false;
     }
     let sigma = sigma.min(a);
     let t1 = (vp - v0).abs() / sigma;
     let t3 = (vf - vp).abs() / sigma;
     let tc = t - t1 - t3;
     if tc < -TOL * t {
-        return None;
+        return false;
     }
     let pieces = [
         (t1, (vp - v0).signum() * sigma),
         (tc.max(0.0), 0.0),
         (t3, (vf - vp).signum() * sigma),
     ];
-    Some(Profile::from_pieces(p0, v0, &pieces, pf, vf))
+    out.set_pieces(p0, v0, &pieces, pf, vf);
+    true
 }
 
 /// A fixed-time profile of the given shape, falling back to the trapezoid where the spread
@@ -315,22 +322,26 @@ pub(crate) fn fixed(
     t: f64,
     shape: Shape,
     floor: f64,
-) -> Option<Profile> {
+    out: &mut Profile,
+) -> bool {
     if t <= 0.0 {
         let scale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
-        return ((pf - p0).abs() <= 1e-14 * scale && v0 == vf)
-            .then(|| Profile::from_pieces(p0, v0, &[], pf, vf));
+        if (pf - p0).abs() <= 1e-14 * scale && v0 == vf {
+            out.set_pieces(p0, v0, &[], pf, vf);
+            return true;
+        }
+        return false;
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
     let vscale = vm.max(v0.abs()).max(vf.abs());
-    let ok = |p: &Profile| p.lands(1e-11, pscale, vscale, vscale, a);
-    match shape {
-        Shape::Spread => spread(p0, v0, pf, vf, a, t, floor, vm)
-            .filter(ok)
-            .or_else(|| trapezoid(p0, v0, pf, vf, vm, a, t).filter(ok)),
-        Shape::Trapezoid => trapezoid(p0, v0, pf, vf, vm, a, t).filter(ok),
+    if shape == Shape::Spread
+        && spread(p0, v0, pf, vf, a, t, floor, vm, out)
+        && out.lands(1e-11, pscale, vscale, vscale, a)
+    {
+        return true;
     }
+    trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a)
 }
 
 /// The paper's relaxation, for a joint moving forward (d ≥ 0, 0 ≤ v0, 0 ≤ vf) that has too much
@@ -343,14 +354,17 @@ pub(crate) fn relaxed(
     vf: f64,
     a: f64,
     t: f64,
-) -> Option<(Profile, f64)> {
+    out: &mut Profile,
+) -> Option<f64> {
     let d = pf - p0;
     if !(d >= 0.0 && v0 >= 0.0 && vf >= 0.0) {
         return None;
     }
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
     let vscale = vf.max(v0).max(f64::MIN_POSITIVE);
-    relaxed_inner(p0, v0, pf, vf, a, t, d).filter(|(p, _)| p.lands(1e-10, pscale, vscale, vscale, a))
+    let (p, w) = relaxed_inner(p0, v0, pf, vf, a, t, d)?;
+    *out = p;
+    out.lands(1e-10, pscale, vscale, vscale, a).then_some(w)
 }
 
 fn relaxed_inner(
