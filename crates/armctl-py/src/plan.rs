@@ -5,7 +5,7 @@ use armctl::plan::{self as core_plan, PlanOptions, Problem, Shape, Sync, Traject
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyList, PyTuple};
+use pyo3::types::{PyList, PyTuple};
 
 pyo3::create_exception!(
     armctl,
@@ -40,12 +40,18 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
         if n > MAX_N {
             return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints, got {n}")));
         }
+        let ptr = list.as_ptr();
         for (i, slot) in out.iter_mut().enumerate().take(n) {
-            let item = list.get_item(i)?;
-            *slot = match item.cast::<PyFloat>() {
-                Ok(f) => f.value(),
-                Err(_) => item.extract::<f64>()?,
-            };
+            // SAFETY: `i < len(list)` and the list is alive for the whole loop (borrowed item,
+            // not kept); PyFloat_AsDouble accepts any object and reports failure via -1 and an
+            // exception, checked below.
+            let v = unsafe { pyo3::ffi::PyFloat_AsDouble(pyo3::ffi::PyList_GET_ITEM(ptr, i as isize)) };
+            if v == -1.0 {
+                if let Some(e) = PyErr::take(obj.py()) {
+                    return Err(PyTypeError::new_err(format!("{name}[{i}]: {e}")));
+                }
+            }
+            *slot = v;
         }
         return Ok(n);
     }

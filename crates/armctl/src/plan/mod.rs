@@ -471,7 +471,7 @@ fn paper_joint(
             .and_then(|s| s.blocked)
             .is_some_and(|(lo, _)| t_left > lo);
         let vtol = 1e-12 * vm;
-        let mut forward = |shape: Shape, out: &mut Profile| {
+        let forward = |shape: Shape, out: &mut Profile| {
             single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
                 && out.min_velocity_after(0) >= -vtol
         };
