@@ -1,3 +1,4 @@
+#![allow(clippy::type_complexity)]
 //! Python bindings of `armctl::plan`: `plan(...)`, a reusable `Planner`, the `Trajectory` it
 //! returns and the `PlanError` exception. The const-generic core is dispatched on N = 1..=16.
 
@@ -38,14 +39,17 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     if let Ok(list) = obj.cast::<PyList>() {
         let n = list.len();
         if n > MAX_N {
-            return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints, got {n}")));
+            return Err(PyValueError::new_err(format!(
+                "{name}: at most {MAX_N} joints, got {n}"
+            )));
         }
         let ptr = list.as_ptr();
         for (i, slot) in out.iter_mut().enumerate().take(n) {
             // SAFETY: `i < len(list)` and the list is alive for the whole loop (borrowed item,
             // not kept); PyFloat_AsDouble accepts any object and reports failure via -1 and an
             // exception, checked below.
-            let v = unsafe { pyo3::ffi::PyFloat_AsDouble(pyo3::ffi::PyList_GET_ITEM(ptr, i as isize)) };
+            let v =
+                unsafe { pyo3::ffi::PyFloat_AsDouble(pyo3::ffi::PyList_GET_ITEM(ptr, i as isize)) };
             if v == -1.0 {
                 if let Some(e) = PyErr::take(obj.py()) {
                     return Err(PyTypeError::new_err(format!("{name}[{i}]: {e}")));
@@ -58,7 +62,9 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     if let Ok(t) = obj.cast::<PyTuple>() {
         let n = t.len();
         if n > MAX_N {
-            return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints, got {n}")));
+            return Err(PyValueError::new_err(format!(
+                "{name}: at most {MAX_N} joints, got {n}"
+            )));
         }
         for (i, item) in t.iter().enumerate() {
             out[i] = item.extract::<f64>()?;
@@ -67,9 +73,13 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     }
     if let Ok(a) = obj.cast::<PyArray1<f64>>() {
         let ro = a.readonly();
-        let s = ro.as_slice().map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
+        let s = ro
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
         if s.len() > MAX_N {
-            return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints")));
+            return Err(PyValueError::new_err(format!(
+                "{name}: at most {MAX_N} joints"
+            )));
         }
         out[..s.len()].copy_from_slice(s);
         return Ok(s.len());
@@ -78,7 +88,9 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
         .extract()
         .map_err(|_| PyTypeError::new_err(format!("{name}: expected a sequence of floats")))?;
     if v.len() > MAX_N {
-        return Err(PyValueError::new_err(format!("{name}: at most {MAX_N} joints")));
+        return Err(PyValueError::new_err(format!(
+            "{name}: at most {MAX_N} joints"
+        )));
     }
     out[..v.len()].copy_from_slice(&v);
     Ok(v.len())
@@ -88,7 +100,9 @@ fn parse_sync(s: &str) -> PyResult<Sync> {
     match s {
         "paper" => Ok(Sync::Paper),
         "exact" => Ok(Sync::Exact),
-        _ => Err(PyValueError::new_err(format!("sync must be \"paper\" or \"exact\", not {s:?}"))),
+        _ => Err(PyValueError::new_err(format!(
+            "sync must be \"paper\" or \"exact\", not {s:?}"
+        ))),
     }
 }
 
@@ -151,7 +165,10 @@ fn gather(
     max_acceleration: &Bound<'_, PyAny>,
     position_limits: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Inputs> {
-    let mut inp = Inputs { n: 0, v: [[0.0; MAX_N]; 8] };
+    let mut inp = Inputs {
+        n: 0,
+        v: [[0.0; MAX_N]; 8],
+    };
     let names = [
         "position",
         "velocity",
@@ -160,13 +177,24 @@ fn gather(
         "max_velocity",
         "max_acceleration",
     ];
-    let objs = [position, velocity, target_position, target_velocity, max_velocity, max_acceleration];
+    let objs = [
+        position,
+        velocity,
+        target_position,
+        target_velocity,
+        max_velocity,
+        max_acceleration,
+    ];
     for (k, (o, name)) in objs.iter().zip(names).enumerate() {
         let n = read_vec(o, &mut inp.v[k], name)?;
         if k == 0 {
             inp.n = n;
         } else if n != inp.n {
-            return Err(invalid(py, n.min(inp.n), format!("{name} has {n} joints, position has {}", inp.n)));
+            return Err(invalid(
+                py,
+                n.min(inp.n),
+                format!("{name} has {n} joints, position has {}", inp.n),
+            ));
         }
     }
     if inp.n == 0 {
@@ -182,7 +210,15 @@ fn gather(
                 PyTypeError::new_err("position_limits: expected a sequence of (min, max) pairs")
             })?;
             if seq.len() != inp.n {
-                return Err(invalid(py, 0, format!("position_limits has {} joints, position has {}", seq.len(), inp.n)));
+                return Err(invalid(
+                    py,
+                    0,
+                    format!(
+                        "position_limits has {} joints, position has {}",
+                        seq.len(),
+                        inp.n
+                    ),
+                ));
             }
             for (i, (lo, hi)) in seq.into_iter().enumerate() {
                 inp.v[6][i] = lo;
@@ -265,7 +301,11 @@ impl PyTrajectory {
         &self,
         py: Python<'py>,
         t: f64,
-    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    ) -> (
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    ) {
         let mut b = [[0.0; MAX_N]; 3];
         let n = with_traj!(&self.inner, tr => {
             let s = tr.at(t);
@@ -287,8 +327,11 @@ impl PyTrajectory {
         &self,
         py: Python<'py>,
         ts: Vec<f64>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)>
-    {
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
         let n = self.dof();
         let m = ts.len();
         let (mut p, mut v, mut a) = (vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]);
@@ -321,7 +364,11 @@ impl PyTrajectory {
             .collect()))
     }
     fn __repr__(&self) -> String {
-        format!("Trajectory(dof={}, duration={})", self.dof(), self.duration())
+        format!(
+            "Trajectory(dof={}, duration={})",
+            self.dof(),
+            self.duration()
+        )
     }
 }
 
@@ -335,7 +382,12 @@ pub struct PyPlanner {
 impl PyPlanner {
     #[new]
     #[pyo3(signature = (sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true))]
-    fn new(sync: &str, shape: &str, daring_fraction: f64, reject_illogical: bool) -> PyResult<Self> {
+    fn new(
+        sync: &str,
+        shape: &str,
+        daring_fraction: f64,
+        reject_illogical: bool,
+    ) -> PyResult<Self> {
         Ok(Self {
             options: PlanOptions {
                 sync: parse_sync(sync)?,

@@ -19,8 +19,16 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
             for i in 0..N {
                 p.position[i] = pos.sample(&mut rng);
                 p.target_position[i] = pos.sample(&mut rng);
-                p.velocity[i] = if rng.random_bool(0.9) { vel.sample(&mut rng) } else { 0.0 };
-                p.target_velocity[i] = if rng.random_bool(0.7) { vel.sample(&mut rng) } else { 0.0 };
+                p.velocity[i] = if rng.random_bool(0.9) {
+                    vel.sample(&mut rng)
+                } else {
+                    0.0
+                };
+                p.target_velocity[i] = if rng.random_bool(0.7) {
+                    vel.sample(&mut rng)
+                } else {
+                    0.0
+                };
                 p.max_velocity[i] = lim.sample(&mut rng) + p.target_velocity[i].abs();
                 p.max_acceleration[i] = lim.sample(&mut rng);
             }
@@ -33,7 +41,11 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
     let probs = problems::<N>(4096);
     let mut group = c.benchmark_group("plan");
     for (name, sync) in [("exact", Sync::Exact), ("paper", Sync::Paper)] {
-        let o = PlanOptions { sync, reject_illogical: false, ..Default::default() };
+        let o = PlanOptions {
+            sync,
+            reject_illogical: false,
+            ..Default::default()
+        };
         let mut k = 0;
         group.bench_function(BenchmarkId::new(name, N), |b| {
             b.iter(|| {

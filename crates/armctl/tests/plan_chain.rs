@@ -1,4 +1,5 @@
 //! Chained calls with non-zero final velocities make one velocity-continuous motion.
+#![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};
 
@@ -18,8 +19,13 @@ fn ten_chained_calls_are_continuous() {
     ];
     for sync in [Sync::Paper, Sync::Exact] {
         for shape in [Shape::Spread, Shape::Trapezoid] {
-            let o = PlanOptions { sync, shape, ..Default::default() };
-            let mut prob = Problem::<3>::rest_to_rest([0.0; 3], [0.0; 3], [1.0, 0.8, 1.2], [2.0, 1.5, 3.0]);
+            let o = PlanOptions {
+                sync,
+                shape,
+                ..Default::default()
+            };
+            let mut prob =
+                Problem::<3>::rest_to_rest([0.0; 3], [0.0; 3], [1.0, 0.8, 1.2], [2.0, 1.5, 3.0]);
             let mut t0 = 0.0;
             let mut prev_end: Option<[armctl::plan::JointState; 3]> = None;
             let mut total = 0.0;
@@ -41,7 +47,10 @@ fn ten_chained_calls_are_continuous() {
                 for k in 1..=n {
                     let s = tr.at(k as f64 * dt);
                     for i in 0..3 {
-                        assert!((s[i].velocity - last[i].velocity).abs() <= prob.max_acceleration[i] * dt * (1.0 + 1e-9) + 1e-12);
+                        assert!(
+                            (s[i].velocity - last[i].velocity).abs()
+                                <= prob.max_acceleration[i] * dt * (1.0 + 1e-9) + 1e-12
+                        );
                     }
                     last = s;
                 }

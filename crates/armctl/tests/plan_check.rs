@@ -1,6 +1,6 @@
 //! Independent checks of plans, shared by the plan integration tests (`#[path]`-included).
 //! On its own this file is an empty test target.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 use armctl::plan::{Problem, Profile, Trajectory};
 use rand::rngs::StdRng;
@@ -21,7 +21,12 @@ pub fn check_profile(
 ) -> Result<(), String> {
     let segs = p.segments();
     let (lo, hi) = p.position_extrema();
-    let pscale = p0.abs().max(pf.abs()).max(lo.abs()).max(hi.abs()).max(1e-300);
+    let pscale = p0
+        .abs()
+        .max(pf.abs())
+        .max(lo.abs())
+        .max(hi.abs())
+        .max(1e-300);
     let vscale = v0.abs().max(vf.abs()).max(vm);
     // plus what representing instants near t = duration in f64 costs at the peak speed: a
     // sampled position cannot be better than |v|·ε·t
@@ -92,10 +97,16 @@ pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> 
     for i in 0..N {
         let p = tr.profile(i);
         if (p.duration() - tr.duration()).abs() > 1e-9 * tr.duration().max(1e-300) {
-            return Err(format!("joint {i}: duration {} vs {}", p.duration(), tr.duration()));
+            return Err(format!(
+                "joint {i}: duration {} vs {}",
+                p.duration(),
+                tr.duration()
+            ));
         }
         if !tr.relaxed()[i] && fv[i] != pr.target_velocity[i] {
-            return Err(format!("joint {i}: final velocity changed without relaxing"));
+            return Err(format!(
+                "joint {i}: final velocity changed without relaxing"
+            ));
         }
         if fv[i].abs() > pr.max_velocity[i] {
             return Err(format!("joint {i}: relaxed velocity {} above limit", fv[i]));
@@ -143,8 +154,16 @@ pub fn ruckig_problem<const N: usize>(rng: &mut StdRng) -> Problem<N> {
     for i in 0..N {
         p.position[i] = pos.sample(rng);
         p.target_position[i] = pos.sample(rng);
-        p.velocity[i] = if rng.random_bool(0.9) { vel.sample(rng) } else { 0.0 };
-        p.target_velocity[i] = if rng.random_bool(0.7) { vel.sample(rng) } else { 0.0 };
+        p.velocity[i] = if rng.random_bool(0.9) {
+            vel.sample(rng)
+        } else {
+            0.0
+        };
+        p.target_velocity[i] = if rng.random_bool(0.7) {
+            vel.sample(rng)
+        } else {
+            0.0
+        };
         p.max_velocity[i] = lim.sample(rng) + p.target_velocity[i].abs();
         p.max_acceleration[i] = lim.sample(rng);
     }

@@ -27,7 +27,12 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn plan_and_sample_without_allocation() {
     // problems prepared before counting: blocked, relaxed, braked, illogical-rejected, errors
-    let mut a = Problem::<7>::rest_to_rest([0.0; 7], [0.5, 0.2, -1.0, 3.0, 0.0, 0.1, 2.0], [1.0; 7], [1.0; 7]);
+    let mut a = Problem::<7>::rest_to_rest(
+        [0.0; 7],
+        [0.5, 0.2, -1.0, 3.0, 0.0, 0.1, 2.0],
+        [1.0; 7],
+        [1.0; 7],
+    );
     a.velocity = [1.0, 0.0, 2.5, -0.5, 0.3, 1.0, 0.0];
     a.target_velocity = [1.0, 0.0, -0.2, 0.5, 0.0, 0.5, 0.0];
     let mut bad = a;
@@ -36,9 +41,19 @@ fn plan_and_sample_without_allocation() {
     nan.max_acceleration[6] = f64::NAN;
     let options = [
         PlanOptions::default(),
-        PlanOptions { sync: Sync::Exact, ..Default::default() },
-        PlanOptions { shape: Shape::Trapezoid, ..Default::default() },
-        PlanOptions { sync: Sync::Exact, shape: Shape::Trapezoid, ..Default::default() },
+        PlanOptions {
+            sync: Sync::Exact,
+            ..Default::default()
+        },
+        PlanOptions {
+            shape: Shape::Trapezoid,
+            ..Default::default()
+        },
+        PlanOptions {
+            sync: Sync::Exact,
+            shape: Shape::Trapezoid,
+            ..Default::default()
+        },
     ];
     let before = ALLOCS.load(Ordering::SeqCst);
     let mut acc = 0.0;

@@ -1,6 +1,7 @@
 //! Property tests over random problems: Ruckig's distribution, extreme magnitudes (1e-6 to 1e6),
 //! tiny velocities (1e-14) and zero distances. Every plan is checked independently by
 //! integrating its segments (plan_check.rs).
+#![allow(clippy::needless_range_loop)]
 
 #[path = "plan_check.rs"]
 mod plan_check;
@@ -12,12 +13,25 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 
 fn all_options() -> [PlanOptions; 4] {
-    let base = PlanOptions { reject_illogical: false, ..Default::default() };
+    let base = PlanOptions {
+        reject_illogical: false,
+        ..Default::default()
+    };
     [
         base,
-        PlanOptions { sync: Sync::Exact, ..base },
-        PlanOptions { shape: Shape::Trapezoid, ..base },
-        PlanOptions { sync: Sync::Exact, shape: Shape::Trapezoid, ..base },
+        PlanOptions {
+            sync: Sync::Exact,
+            ..base
+        },
+        PlanOptions {
+            shape: Shape::Trapezoid,
+            ..base
+        },
+        PlanOptions {
+            sync: Sync::Exact,
+            shape: Shape::Trapezoid,
+            ..base
+        },
     ]
 }
 
@@ -35,13 +49,21 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
                         if slow < tb {
                             return true;
                         }
-                        let (lo, hi) = displacement_range(v0, pr.max_velocity[i], pr.max_acceleration[i], slow - tb);
+                        let (lo, hi) = displacement_range(
+                            v0,
+                            pr.max_velocity[i],
+                            pr.max_acceleration[i],
+                            slow - tb,
+                        );
                         let tol = 1e-9 * (d.abs() + lo.abs() + hi.abs());
                         d < lo - tol || d > hi + tol
                     });
                     prop_assert!(impossible, "extended without need {:?}", pr);
                 } else {
-                    prop_assert!(tr.duration() <= slow, "paper longer than the slowest minimum");
+                    prop_assert!(
+                        tr.duration() <= slow,
+                        "paper longer than the slowest minimum"
+                    );
                 }
             }
             Sync::Exact => {
@@ -89,9 +111,7 @@ fn extreme_joint() -> impl Strategy<Value = (f64, f64, f64, f64, f64, f64)> {
     )
 }
 
-fn extreme_problem<const N: usize>(
-    j: Vec<(f64, f64, f64, f64, f64, f64)>,
-) -> Problem<N> {
+fn extreme_problem<const N: usize>(j: Vec<(f64, f64, f64, f64, f64, f64)>) -> Problem<N> {
     let mut p = Problem::<N>::rest_to_rest([0.0; N], [0.0; N], [1.0; N], [1.0; N]);
     for i in 0..N {
         let (p0, d, v0, vf, vm, a) = j[i];

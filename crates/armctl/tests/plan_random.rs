@@ -1,5 +1,6 @@
 //! 100,000 random 6-joint problems of Ruckig's benchmark distribution, both synchronisation
 //! policies: every plan checked independently, no failures.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "plan_check.rs"]
 mod plan_check;
@@ -25,8 +26,15 @@ fn braked(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {
 #[test]
 fn hundred_thousand_ruckig_problems() {
     let mut rng = StdRng::seed_from_u64(7);
-    let exact = PlanOptions { sync: Sync::Exact, reject_illogical: false, ..Default::default() };
-    let paper = PlanOptions { reject_illogical: false, ..Default::default() };
+    let exact = PlanOptions {
+        sync: Sync::Exact,
+        reject_illogical: false,
+        ..Default::default()
+    };
+    let paper = PlanOptions {
+        reject_illogical: false,
+        ..Default::default()
+    };
     let mut blocked_pushed = 0;
     let mut relaxed = 0;
     let mut extended = 0;
@@ -41,18 +49,31 @@ fn hundred_thousand_ruckig_problems() {
         assert!(te.relaxed().iter().all(|r| !r));
         for i in 0..N {
             let (d, v0, tb) = braked(&pr, i);
-            let (vf, vm, a) = (pr.target_velocity[i], pr.max_velocity[i], pr.max_acceleration[i]);
+            let (vf, vm, a) = (
+                pr.target_velocity[i],
+                pr.max_velocity[i],
+                pr.max_acceleration[i],
+            );
             // the common duration is reachable by every joint (oracle)
-            assert!(reachable_in(d, v0, vf, vm, a, t - tb, 1e-9), "{k}/{i}: {pr:?}");
+            assert!(
+                reachable_in(d, v0, vf, vm, a, t - tb, 1e-9),
+                "{k}/{i}: {pr:?}"
+            );
             // each minimum is minimal: a little less is out of reach
             let tm = tmins[i] - tb;
             if tm > 1e-9 {
-                assert!(!reachable_in(d, v0, vf, vm, a, tm * (1.0 - 1e-6), 1e-12), "{k}/{i} min");
+                assert!(
+                    !reachable_in(d, v0, vf, vm, a, tm * (1.0 - 1e-6), 1e-12),
+                    "{k}/{i} min"
+                );
             }
             if let Some((lo, hi)) = te.blocked_intervals()[i] {
                 let (lo, hi) = (lo - tb, hi - tb);
                 if hi - lo > 1e-6 * hi {
-                    assert!(!reachable_in(d, v0, vf, vm, a, 0.5 * (lo + hi), 1e-12), "{k}/{i} blk");
+                    assert!(
+                        !reachable_in(d, v0, vf, vm, a, 0.5 * (lo + hi), 1e-12),
+                        "{k}/{i} blk"
+                    );
                 }
                 assert!(reachable_in(d, v0, vf, vm, a, lo, 1e-9), "{k}/{i} lo");
                 assert!(reachable_in(d, v0, vf, vm, a, hi, 1e-9), "{k}/{i} hi");
@@ -61,7 +82,11 @@ fn hundred_thousand_ruckig_problems() {
         // the duration is the slowest minimum or the end of a blocked interval
         if t > slow {
             blocked_pushed += 1;
-            let hit = te.blocked_intervals().iter().flatten().any(|&(_, hi)| hi == t);
+            let hit = te
+                .blocked_intervals()
+                .iter()
+                .flatten()
+                .any(|&(_, hi)| hi == t);
             assert!(hit, "{k}: duration {t} neither minimum nor interval end");
         }
         assert!(t >= slow);
@@ -72,7 +97,12 @@ fn hundred_thousand_ruckig_problems() {
             // only when some joint cannot be at its target at the slowest minimum at all
             let impossible = (0..N).any(|i| {
                 let (d, v0, tb) = braked(&pr, i);
-                let (lo, hi) = plan_check::displacement_range(v0, pr.max_velocity[i], pr.max_acceleration[i], slow - tb);
+                let (lo, hi) = plan_check::displacement_range(
+                    v0,
+                    pr.max_velocity[i],
+                    pr.max_acceleration[i],
+                    slow - tb,
+                );
                 let tol = 1e-9 * (d.abs() + hi.abs() + lo.abs());
                 slow < tb || d < lo - tol || d > hi + tol
             });
@@ -91,7 +121,10 @@ fn hundred_thousand_ruckig_problems() {
                 // slipping past the asked velocity is only for a target unreachable with it
                 let (d, v0, tb) = braked(&pr, i);
                 let (vm, a) = (pr.max_velocity[i], pr.max_acceleration[i]);
-                assert!(!reachable_in(d, v0, vf, vm, a, tp.duration() - tb, 1e-12), "{k}/{i}");
+                assert!(
+                    !reachable_in(d, v0, vf, vm, a, tp.duration() - tb, 1e-12),
+                    "{k}/{i}"
+                );
                 slipped += 1;
             }
         }

@@ -101,6 +101,8 @@
 
 // NaN-aware comparisons (`!(x > 0.0)`) are written that way on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Joint loops index several parallel arrays; an index reads best there.
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 mod error;
 mod profile;
@@ -150,7 +152,12 @@ pub struct PlanOptions {
 
 impl Default for PlanOptions {
     fn default() -> Self {
-        Self { sync: Sync::Paper, shape: Shape::Spread, daring_fraction: 0.8, reject_illogical: true }
+        Self {
+            sync: Sync::Paper,
+            shape: Shape::Spread,
+            daring_fraction: 0.8,
+            reject_illogical: true,
+        }
     }
 }
 
@@ -287,7 +294,11 @@ fn finite(joint: usize, quantity: &'static str, value: f64) -> Result<(), PlanEr
     if value.is_finite() {
         Ok(())
     } else {
-        Err(PlanError::NotFinite { joint, quantity, value })
+        Err(PlanError::NotFinite {
+            joint,
+            quantity,
+            value,
+        })
     }
 }
 
@@ -306,13 +317,25 @@ fn validate(
     finite(joint, "max_velocity", j.vm)?;
     finite(joint, "max_acceleration", j.a)?;
     if min.is_nan() {
-        return Err(PlanError::NotFinite { joint, quantity: "min_position", value: min });
+        return Err(PlanError::NotFinite {
+            joint,
+            quantity: "min_position",
+            value: min,
+        });
     }
     if max.is_nan() {
-        return Err(PlanError::NotFinite { joint, quantity: "max_position", value: max });
+        return Err(PlanError::NotFinite {
+            joint,
+            quantity: "max_position",
+            value: max,
+        });
     }
     if !(j.vm > 0.0) {
-        return Err(PlanError::NonPositiveLimit { joint, quantity: "max_velocity", value: j.vm });
+        return Err(PlanError::NonPositiveLimit {
+            joint,
+            quantity: "max_velocity",
+            value: j.vm,
+        });
     }
     if !(j.a > 0.0) {
         return Err(PlanError::NonPositiveLimit {
@@ -325,14 +348,27 @@ fn validate(
         return Err(PlanError::EmptyRange { joint, min, max });
     }
     if j.pf < min || j.pf > max {
-        return Err(PlanError::TargetOutOfRange { joint, value: j.pf, min, max });
+        return Err(PlanError::TargetOutOfRange {
+            joint,
+            value: j.pf,
+            min,
+            max,
+        });
     }
     if j.vf.abs() > j.vm {
-        return Err(PlanError::TargetVelocityOutOfReach { joint, value: j.vf, bound: j.vm });
+        return Err(PlanError::TargetVelocityOutOfReach {
+            joint,
+            value: j.vf,
+            bound: j.vm,
+        });
     }
     let d = j.pf - j.p0;
     if reject_illogical && j.vf != 0.0 && (d == 0.0 || (d > 0.0) != (j.vf > 0.0)) {
-        return Err(PlanError::Illogical { joint, displacement: d, target_velocity: j.vf });
+        return Err(PlanError::Illogical {
+            joint,
+            displacement: d,
+            target_velocity: j.vf,
+        });
     }
     Ok(())
 }
@@ -354,7 +390,12 @@ struct JointStep1 {
 
 impl JointStep1 {
     const NONE: Self = Self {
-        brake: Brake { dt: 0.0, a: 0.0, p: 0.0, v: 0.0 },
+        brake: Brake {
+            dt: 0.0,
+            a: 0.0,
+            p: 0.0,
+            v: 0.0,
+        },
         t_min: 0.0,
         blocked: None,
         inner: single::Step1::NONE,
@@ -364,8 +405,11 @@ impl JointStep1 {
 #[inline(always)]
 fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
     let b = brake(j.p0, j.v0, j.vm, j.a);
-    let s = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a)
-        .ok_or(PlanError::InfeasibleDuration { joint, value: f64::NAN, bound: f64::NAN })?;
+    let s = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a).ok_or(PlanError::InfeasibleDuration {
+        joint,
+        value: f64::NAN,
+        bound: f64::NAN,
+    })?;
     Ok(JointStep1 {
         brake: b,
         t_min: b.dt + s.t_min,
@@ -475,7 +519,9 @@ fn paper_joint(
             single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
                 && out.min_velocity_after(0) >= -vtol
         };
-        if !blocked && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out))) {
+        if !blocked
+            && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out)))
+        {
             false
         } else if let Some(w) = single::relaxed(q0, u0, qf, uf, a, t_left, out) {
             w != uf
@@ -521,7 +567,10 @@ fn joint_input<const N: usize>(problem: &Problem<N>, i: usize) -> JointInput {
 }
 
 /// The smallest duration ≥ `t` (s) that lies in no blocked interval.
-fn unblocked_duration(mut t: f64, blocked: impl Iterator<Item = Option<(f64, f64)>> + Clone) -> f64 {
+fn unblocked_duration(
+    mut t: f64,
+    blocked: impl Iterator<Item = Option<(f64, f64)>> + Clone,
+) -> f64 {
     // each interval can push t at most once (t only grows), so N + 1 passes suffice
     let n = blocked.clone().count();
     for _ in 0..=n {
@@ -553,7 +602,13 @@ pub fn plan<const N: usize>(
     let mut t_slow: f64 = 0.0;
     for (i, step) in steps.iter_mut().enumerate() {
         let j = joint_input(problem, i);
-        validate(i, &j, problem.min_position[i], problem.max_position[i], options.reject_illogical)?;
+        validate(
+            i,
+            &j,
+            problem.min_position[i],
+            problem.max_position[i],
+            options.reject_illogical,
+        )?;
         *step = joint_step1(i, &j)?;
         t_slow = t_slow.max(step.t_min);
     }
@@ -619,10 +674,18 @@ pub fn plan<const N: usize>(
         } else {
             let (lo, hi, pv, pa) = tr.profiles[i].envelope();
             if lo < min {
-                return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: min });
+                return Err(PlanError::PathOutOfRange {
+                    joint: i,
+                    value: lo,
+                    bound: min,
+                });
             }
             if hi > max {
-                return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: max });
+                return Err(PlanError::PathOutOfRange {
+                    joint: i,
+                    value: hi,
+                    bound: max,
+                });
             }
             (pv, pa)
         };
@@ -641,7 +704,14 @@ fn single_input(
     vmax: f64,
     amax: f64,
 ) -> Result<(JointInput, JointStep1), PlanError> {
-    let j = JointInput { p0, v0, pf, vf, vm: vmax, a: amax };
+    let j = JointInput {
+        p0,
+        v0,
+        pf,
+        vf,
+        vm: vmax,
+        a: amax,
+    };
     validate(0, &j, f64::NEG_INFINITY, f64::INFINITY, false)?;
     let s = joint_step1(0, &j)?;
     Ok((j, s))
@@ -659,7 +729,11 @@ pub fn min_time_profile(
     amax: f64,
 ) -> Result<Profile, PlanError> {
     let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    Ok(with_brake(single::min_time(s.brake.p, s.brake.v, pf, vf, &s.inner, amax), &j, &s.brake))
+    Ok(with_brake(
+        single::min_time(s.brake.p, s.brake.v, pf, vf, &s.inner, amax),
+        &j,
+        &s.brake,
+    ))
 }
 
 /// Profile of one joint that arrives exactly at (`pf` rad, `vf` rad/s) after `duration` s, in
@@ -678,9 +752,16 @@ pub fn fixed_time_profile(
 ) -> Result<Profile, PlanError> {
     finite(0, "duration", duration)?;
     let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    let err = PlanError::InfeasibleDuration { joint: 0, value: duration, bound: s.t_min };
+    let err = PlanError::InfeasibleDuration {
+        joint: 0,
+        value: duration,
+        bound: s.t_min,
+    };
     let tol = 1e-12 * s.t_min;
-    if duration < s.t_min - tol || s.blocked.is_some_and(|(lo, hi)| duration > lo + tol && duration < hi - tol) {
+    if duration < s.t_min - tol
+        || s.blocked
+            .is_some_and(|(lo, hi)| duration > lo + tol && duration < hi - tol)
+    {
         return Err(err);
     }
     let mut out = Profile::default();
@@ -708,13 +789,21 @@ pub fn fixed_time_profile_relaxed(
 ) -> Result<FixedTimeOutcome, PlanError> {
     finite(0, "duration", duration)?;
     let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    let err = PlanError::InfeasibleDuration { joint: 0, value: duration, bound: s.t_min };
+    let err = PlanError::InfeasibleDuration {
+        joint: 0,
+        value: duration,
+        bound: s.t_min,
+    };
     if duration < s.t_min * (1.0 - 1e-12) {
         return Err(err);
     }
     let mut profile = Profile::default();
     let relaxed = paper_joint(&j, &s, duration.max(s.t_min), shape, &mut profile).ok_or(err)?;
-    Ok(FixedTimeOutcome { final_velocity: profile.final_velocity(), profile, relaxed })
+    Ok(FixedTimeOutcome {
+        final_velocity: profile.final_velocity(),
+        profile,
+        relaxed,
+    })
 }
 
 #[cfg(test)]

@@ -64,7 +64,11 @@ impl Default for Profile {
 impl Profile {
     /// A joint resting at `position` (rad or m): zero duration.
     pub fn stationary(position: f64) -> Self {
-        let start = JointState { position, velocity: 0.0, acceleration: 0.0 };
+        let start = JointState {
+            position,
+            velocity: 0.0,
+            acceleration: 0.0,
+        };
         Self {
             segments: [Segment::default(); MAX_SEGMENTS],
             len: 0,
@@ -95,7 +99,12 @@ impl Profile {
             if !(dt > 0.0) || len == MAX_SEGMENTS {
                 continue;
             }
-            segments[len] = Segment { start_time: t, position: p, velocity: v, acceleration: a };
+            segments[len] = Segment {
+                start_time: t,
+                position: p,
+                velocity: v,
+                acceleration: a,
+            };
             len += 1;
             p += dt * (v + 0.5 * a * dt);
             v += a * dt;
@@ -104,7 +113,11 @@ impl Profile {
         let start = JointState {
             position: p0,
             velocity: v0,
-            acceleration: if len > 0 { segments[0].acceleration } else { 0.0 },
+            acceleration: if len > 0 {
+                segments[0].acceleration
+            } else {
+                0.0
+            },
         };
         self.len = len;
         self.duration = t;
@@ -124,10 +137,19 @@ impl Profile {
             self.segments[i + 1] = self.segments[i];
             self.segments[i + 1].start_time += dt;
         }
-        self.segments[0] = Segment { start_time: 0.0, position: p0, velocity: v0, acceleration: a };
+        self.segments[0] = Segment {
+            start_time: 0.0,
+            position: p0,
+            velocity: v0,
+            acceleration: a,
+        };
         self.len += 1;
         self.duration += dt;
-        self.start = JointState { position: p0, velocity: v0, acceleration: a };
+        self.start = JointState {
+            position: p0,
+            velocity: v0,
+            acceleration: a,
+        };
     }
 
     /// Duration of the motion (s).
@@ -154,7 +176,11 @@ impl Profile {
     /// at the final velocity with zero acceleration. Bounded work, no allocation.
     pub fn at(&self, t: f64) -> JointState {
         if !(t > 0.0) {
-            return if t.is_nan() { self.nan_state() } else { self.start };
+            return if t.is_nan() {
+                self.nan_state()
+            } else {
+                self.start
+            };
         }
         if t >= self.duration {
             return JointState {
@@ -171,7 +197,11 @@ impl Profile {
     }
 
     fn nan_state(&self) -> JointState {
-        JointState { position: f64::NAN, velocity: f64::NAN, acceleration: f64::NAN }
+        JointState {
+            position: f64::NAN,
+            velocity: f64::NAN,
+            acceleration: f64::NAN,
+        }
     }
 
     /// Lowest and highest positions reached between time 0 and the end (rad or m).
@@ -179,7 +209,11 @@ impl Profile {
         let mut lo = self.start.position.min(self.final_position);
         let mut hi = self.start.position.max(self.final_position);
         for (i, s) in self.segments().iter().enumerate() {
-            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            let end = if i + 1 < self.len {
+                self.segments[i + 1].start_time
+            } else {
+                self.duration
+            };
             let dt = end - s.start_time;
             let mut consider = |p: f64| {
                 lo = lo.min(p);
@@ -206,7 +240,11 @@ impl Profile {
         let mut acc: f64 = 0.0;
         for i in 0..self.len {
             let s = &self.segments[i];
-            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            let end = if i + 1 < self.len {
+                self.segments[i + 1].start_time
+            } else {
+                self.duration
+            };
             let e = s.state(end);
             lo = lo.min(s.position).min(e.position);
             hi = hi.max(s.position).max(e.position);
@@ -241,7 +279,11 @@ impl Profile {
     pub(crate) fn min_velocity_after(&self, skip: usize) -> f64 {
         let mut m = self.final_velocity;
         for (i, s) in self.segments().iter().enumerate().skip(skip) {
-            let end = if i + 1 < self.len { self.segments[i + 1].start_time } else { self.duration };
+            let end = if i + 1 < self.len {
+                self.segments[i + 1].start_time
+            } else {
+                self.duration
+            };
             m = m.min(s.velocity).min(s.state(end).velocity);
         }
         m

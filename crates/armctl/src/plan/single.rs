@@ -35,12 +35,22 @@ pub(crate) struct Brake {
 
 pub(crate) fn brake(p0: f64, v0: f64, vm: f64, a: f64) -> Brake {
     if v0.abs() <= vm {
-        return Brake { dt: 0.0, a: 0.0, p: p0, v: v0 };
+        return Brake {
+            dt: 0.0,
+            a: 0.0,
+            p: p0,
+            v: v0,
+        };
     }
     let s = v0.signum();
     let dt = (v0.abs() - vm) / a;
     let acc = -s * a;
-    Brake { dt, a: acc, p: p0 + dt * (v0 + 0.5 * acc * dt), v: s * vm }
+    Brake {
+        dt,
+        a: acc,
+        p: p0 + dt * (v0 + 0.5 * acc * dt),
+        v: s * vm,
+    }
 }
 
 /// A bang-(coast)-bang candidate: first ramp to `vp` at `s1·a`, coast `tc`, ramp to `vf`.
@@ -81,13 +91,25 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<
         }
         let (dv1, dv2) = (dv1.max(0.0), dv2.max(0.0));
         let c = if vp <= vm {
-            Candidate { t: (dv1 + dv2) / a, t1: dv1 / a, tc: 0.0, t3: dv2 / a, s }
+            Candidate {
+                t: (dv1 + dv2) / a,
+                t1: dv1 / a,
+                tc: 0.0,
+                t3: dv2 / a,
+                s,
+            }
         } else {
             let t1 = (vm - v0) / a;
             let t3 = (vm - vf) / a;
             let ramps = 0.5 * ((vm - v0) * (vm + v0) + (vm - vf) * (vm + vf)) / a;
             let tc = ((d - ramps) / vm).max(0.0);
-            Candidate { t: t1 + tc + t3, t1, tc, t3, s }
+            Candidate {
+                t: t1 + tc + t3,
+                t1,
+                tc,
+                t3,
+                s,
+            }
         };
         out[k] = Some(c);
     }
@@ -107,14 +129,30 @@ impl Step1 {
     pub(crate) const NONE: Self = Self {
         t_min: 0.0,
         blocked: None,
-        best: Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 },
+        best: Candidate {
+            t: 0.0,
+            t1: 0.0,
+            tc: 0.0,
+            t3: 0.0,
+            s: 1.0,
+        },
     };
 }
 
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
     if d == 0.0 && v0 == 0.0 && vf == 0.0 {
-        let c = Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 };
-        return Some(Step1 { t_min: 0.0, blocked: None, best: c });
+        let c = Candidate {
+            t: 0.0,
+            t1: 0.0,
+            tc: 0.0,
+            t3: 0.0,
+            s: 1.0,
+        };
+        return Some(Step1 {
+            t_min: 0.0,
+            blocked: None,
+            best: c,
+        });
     }
     let mut ud = [None; 2];
     let mut du = [None; 2];
@@ -136,7 +174,11 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> 
     let blocked = pair(&ud)
         .or_else(|| pair(&du))
         .filter(|&(lo, hi)| lo >= best.t && hi > lo);
-    Some(Step1 { t_min: best.t, blocked, best })
+    Some(Step1 {
+        t_min: best.t,
+        blocked,
+        best,
+    })
 }
 
 /// The minimum-time profile of step one.
@@ -180,7 +222,11 @@ pub(crate) fn trapezoid(
         let c = 0.5 * (v0 * v0 + vf * vf) + a * d;
         let disc = (0.25 * b * b - c).max(0.0);
         let big = 0.5 * b + disc.sqrt();
-        let vc = if b > 0.0 && big > 0.0 { c / big } else { 0.5 * b - disc.sqrt() };
+        let vc = if b > 0.0 && big > 0.0 {
+            c / big
+        } else {
+            0.5 * b - disc.sqrt()
+        };
         if vc > vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
@@ -190,7 +236,11 @@ pub(crate) fn trapezoid(
         let c = 0.5 * (v0 * v0 + vf * vf) - a * d;
         let disc = (0.25 * b * b - c).max(0.0);
         let big = 0.5 * b - disc.sqrt();
-        let vc = if b < 0.0 && big < 0.0 { c / big } else { 0.5 * b + disc.sqrt() };
+        let vc = if b < 0.0 && big < 0.0 {
+            c / big
+        } else {
+            0.5 * b + disc.sqrt()
+        };
         if vc < -vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
@@ -413,7 +463,10 @@ fn area_extremes(v0: f64, w: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
         let t3 = (w - vc).abs() / a;
         0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).max(0.0) + 0.5 * (vc + w) * t3
     };
-    (area((0.5 * (v0 + w - a * t)).max(-vm)), area((0.5 * (v0 + w + a * t)).min(vm)))
+    (
+        area((0.5 * (v0 + w - a * t)).max(-vm)),
+        area((0.5 * (v0 + w + a * t)).min(vm)),
+    )
 }
 
 /// The final velocity nearest to `vf` (rad/s) with which a joint at (0, v0) can be at `d` (rad)
@@ -422,7 +475,14 @@ fn area_extremes(v0: f64, w: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
 /// velocities form an interval (the reachable set of a double integrator with convex limits is
 /// convex); both least and most distance grow with the final velocity, so each end is found by
 /// a bisection of fixed length. `None` when `d` cannot be reached in `t` at all.
-pub(crate) fn nearest_final_velocity(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64) -> Option<f64> {
+pub(crate) fn nearest_final_velocity(
+    d: f64,
+    v0: f64,
+    vf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+) -> Option<f64> {
     let wlo = (v0 - a * t).max(-vm);
     let whi = (v0 + a * t).min(vm);
     if !(wlo <= whi) {
@@ -445,8 +505,16 @@ pub(crate) fn nearest_final_velocity(d: f64, v0: f64, vf: f64, vm: f64, a: f64, 
         }
         ok
     };
-    let w1 = if lo_at(whi) <= d { whi } else { bisect(&|w| lo_at(w) <= d, wlo, whi) };
-    let w2 = if hi_at(wlo) >= d { wlo } else { bisect(&|w| hi_at(w) >= d, whi, wlo) };
+    let w1 = if lo_at(whi) <= d {
+        whi
+    } else {
+        bisect(&|w| lo_at(w) <= d, wlo, whi)
+    };
+    let w2 = if hi_at(wlo) >= d {
+        wlo
+    } else {
+        bisect(&|w| hi_at(w) >= d, whi, wlo)
+    };
     if w2 > w1 + 1e-12 * vm {
         return None;
     }

@@ -4,16 +4,34 @@ use super::*;
 fn check(p: &Profile, p0: f64, v0: f64, pf: f64, vf: f64, vm: f64, a: f64) {
     let segs = p.segments();
     let (lo, hi) = p.position_extrema();
-    let pscale = p0.abs().max(pf.abs()).max(lo.abs()).max(hi.abs()).max(1e-300);
+    let pscale = p0
+        .abs()
+        .max(pf.abs())
+        .max(lo.abs())
+        .max(hi.abs())
+        .max(1e-300);
     let vscale = v0.abs().max(vf.abs()).max(vm);
     let mut pos = p0;
     let mut vel = v0;
     let mut t = 0.0;
     for (i, s) in segs.iter().enumerate() {
-        assert!((s.start_time - t).abs() <= 1e-12 * p.duration().max(1e-300), "time gap at {i}");
-        assert!((s.position - pos).abs() <= 1e-9 * pscale, "position jump at {i}");
-        assert!((s.velocity - vel).abs() <= 1e-9 * vscale, "velocity step at {i}");
-        assert!(s.acceleration.abs() <= a * (1.0 + 1e-12), "acc {} > {a}", s.acceleration);
+        assert!(
+            (s.start_time - t).abs() <= 1e-12 * p.duration().max(1e-300),
+            "time gap at {i}"
+        );
+        assert!(
+            (s.position - pos).abs() <= 1e-9 * pscale,
+            "position jump at {i}"
+        );
+        assert!(
+            (s.velocity - vel).abs() <= 1e-9 * vscale,
+            "velocity step at {i}"
+        );
+        assert!(
+            s.acceleration.abs() <= a * (1.0 + 1e-12),
+            "acc {} > {a}",
+            s.acceleration
+        );
         let end = segs.get(i + 1).map_or(p.duration(), |n| n.start_time);
         let dt = end - s.start_time;
         pos = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
@@ -23,8 +41,14 @@ fn check(p: &Profile, p0: f64, v0: f64, pf: f64, vf: f64, vm: f64, a: f64) {
         }
         t = end;
     }
-    assert!((pos - pf).abs() <= 1e-9 * pscale, "end position {pos} vs {pf}");
-    assert!((vel - vf).abs() <= 1e-9 * vscale, "end velocity {vel} vs {vf}");
+    assert!(
+        (pos - pf).abs() <= 1e-9 * pscale,
+        "end position {pos} vs {pf}"
+    );
+    assert!(
+        (vel - vf).abs() <= 1e-9 * vscale,
+        "end velocity {vel} vs {vf}"
+    );
 }
 
 #[test]
@@ -45,19 +69,41 @@ fn worked_example_blocked_interval() {
     prob.velocity[0] = 1.0;
     prob.target_velocity[0] = 1.0;
     let t2 = 2.0 * 0.2f64.sqrt();
-    let exact = plan(&prob, &PlanOptions { sync: Sync::Exact, ..Default::default() }).unwrap();
+    let exact = plan(
+        &prob,
+        &PlanOptions {
+            sync: Sync::Exact,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let b = exact.blocked_intervals()[0].unwrap();
-    assert!((b.0 - lo).abs() < 1e-12 && (b.1 - hi).abs() < 1e-12, "{b:?}");
-    assert!((exact.duration() - hi).abs() < 1e-12, "{}", exact.duration());
+    assert!(
+        (b.0 - lo).abs() < 1e-12 && (b.1 - hi).abs() < 1e-12,
+        "{b:?}"
+    );
+    assert!(
+        (exact.duration() - hi).abs() < 1e-12,
+        "{}",
+        exact.duration()
+    );
     assert_eq!(exact.relaxed(), [false, false]);
     for i in 0..2 {
-        check(exact.profile(i), 0.0, prob.velocity[i], prob.target_position[i], prob.target_velocity[i], 1.0, 1.0);
+        check(
+            exact.profile(i),
+            0.0,
+            prob.velocity[i],
+            prob.target_position[i],
+            prob.target_velocity[i],
+            1.0,
+            1.0,
+        );
     }
     let paper = plan(&prob, &PlanOptions::default()).unwrap();
     assert!((paper.duration() - t2).abs() < 1e-12);
     assert_eq!(paper.relaxed(), [true, false]);
     let w = paper.final_velocity()[0];
-    assert!(w < 1.0 && w >= 0.0, "{w}");
+    assert!((0.0..1.0).contains(&w), "{w}");
     check(paper.profile(0), 0.0, 1.0, 0.5, w, 1.0, 1.0);
     // just enough: slow down and speed up at full acceleration, no slack
     let s = paper.profile(0).segments();
@@ -71,7 +117,11 @@ fn worked_example_blocked_interval() {
 #[test]
 fn printed_k_formula_matches_construction_inside_parallelogram() {
     // accelerating and decelerating cases, distances between Y and X
-    for &(v0, vf, a, t) in &[(0.2, 1.0, 2.0, 3.0), (1.0, 0.2, 2.0, 3.0), (-0.5, 0.7, 1.5, 2.0)] {
+    for &(v0, vf, a, t) in &[
+        (0.2, 1.0, 2.0, 3.0),
+        (1.0, 0.2, 2.0, 3.0),
+        (-0.5, 0.7, 1.5, 2.0),
+    ] {
         let big_v: f64 = vf - v0;
         let b = big_v.abs() / a;
         let dmin = v0 * t + big_v * b.min(2.0 * t - b) / 2.0;
@@ -82,13 +132,22 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
             check(&p, 0.0, v0, d, vf, 5.0, a);
             let segs = p.segments();
             // turning point: start of the second segment (or the end, at the X/Y corners)
-            let tk = if segs.len() == 2 { segs[1].start_time } else if k == 0 { b } else { t - b };
-            let printed = (t - 2.0 * b) * (2.0 * t - b - 2.0 * (d - t * v0) / big_v) / (2.0 * (t - b));
+            let tk = if segs.len() == 2 {
+                segs[1].start_time
+            } else if k == 0 {
+                b
+            } else {
+                t - b
+            };
+            let printed =
+                (t - 2.0 * b) * (2.0 * t - b - 2.0 * (d - t * v0) / big_v) / (2.0 * (t - b));
             let k_abscissa = tk - b;
             // the printed formula's K is the time from X, with B = |V|/amax
-            let ok = (printed - k_abscissa).abs() < 1e-9
-                || (segs.len() < 2 && (k == 0 || k == 10));
-            assert!(ok, "v0 {v0} vf {vf} d {d}: printed {printed} vs {k_abscissa}");
+            let ok = (printed - k_abscissa).abs() < 1e-9 || (segs.len() < 2 && (k == 0 || k == 10));
+            assert!(
+                ok,
+                "v0 {v0} vf {vf} d {d}: printed {printed} vs {k_abscissa}"
+            );
             // velocity stays between v0 and vf: no over/undershoot
             for s in segs {
                 assert!(s.velocity >= v0.min(vf) - 1e-12 && s.velocity <= v0.max(vf) + 1e-12);
@@ -100,7 +159,8 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
             let d = dmin + 0.25 * (dmax - dmin);
             let p = fixed_time_profile(0.0, v0, d, vf, 5.0, a, t, Shape::Spread).unwrap();
             let tk = p.segments()[1].start_time;
-            let printed = (t - 2.0 * bs) * (2.0 * t - bs - 2.0 * (d - t * v0) / big_v) / (2.0 * (t - bs));
+            let printed =
+                (t - 2.0 * bs) * (2.0 * t - bs - 2.0 * (d - t * v0) / big_v) / (2.0 * (t - bs));
             assert!((printed - (tk - bs)).abs() > 1e-3);
         }
     }
@@ -153,23 +213,35 @@ fn errors_are_typed() {
     assert_eq!((e.joint(), e.kind()), (1, "invalid_input"));
     prob.max_acceleration[1] = 1.0;
     prob.target_position[0] = f64::NAN;
-    assert!(matches!(plan(&prob, &o), Err(PlanError::NotFinite { joint: 0, .. })));
+    assert!(matches!(
+        plan(&prob, &o),
+        Err(PlanError::NotFinite { joint: 0, .. })
+    ));
     prob.target_position[0] = 1.0;
     prob.target_velocity[1] = -0.5;
     let e = plan(&prob, &o).unwrap_err();
     assert_eq!((e.joint(), e.kind()), (1, "illogical"));
     assert!(e.to_string().contains("split"));
     prob.target_velocity[1] = 2.0;
-    assert!(matches!(plan(&prob, &o), Err(PlanError::TargetVelocityOutOfReach { joint: 1, .. })));
+    assert!(matches!(
+        plan(&prob, &o),
+        Err(PlanError::TargetVelocityOutOfReach { joint: 1, .. })
+    ));
     prob.target_velocity[1] = 0.0;
     prob.max_position[0] = 0.5;
-    assert!(matches!(plan(&prob, &o), Err(PlanError::TargetOutOfRange { joint: 0, .. })));
+    assert!(matches!(
+        plan(&prob, &o),
+        Err(PlanError::TargetOutOfRange { joint: 0, .. })
+    ));
     // braking the start velocity overshoots the upper bound
     prob.max_position[0] = 1.2;
     prob.velocity[0] = 1.0;
     prob.max_acceleration[0] = 0.3;
     let e = plan(&prob, &o).unwrap_err();
-    assert!(matches!(e, PlanError::PathOutOfRange { joint: 0, .. }), "{e:?}");
+    assert!(
+        matches!(e, PlanError::PathOutOfRange { joint: 0, .. }),
+        "{e:?}"
+    );
     // zero displacement with non-zero target velocity
     let mut p1 = Problem::<1>::rest_to_rest([0.0], [0.0], [1.0], [1.0]);
     p1.target_velocity[0] = 0.1;
@@ -184,7 +256,14 @@ fn stay_put_while_moving_brakes_and_returns() {
     let mut prob = Problem::<2>::rest_to_rest([0.0, 0.0], [0.0, 3.0], [1.0; 2], [1.0; 2]);
     prob.velocity[0] = 0.5;
     for sync in [Sync::Paper, Sync::Exact] {
-        let tr = plan(&prob, &PlanOptions { sync, ..Default::default() }).unwrap();
+        let tr = plan(
+            &prob,
+            &PlanOptions {
+                sync,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         check(tr.profile(0), 0.0, 0.5, 0.0, 0.0, 1.0, 1.0);
         let (lo, hi) = tr.position_extrema()[0];
         assert!(hi >= 0.125 - 1e-12 && lo >= -1e-12, "{lo} {hi}");
