@@ -446,8 +446,7 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
         return true; // the overshoot is forced
     }
     let skip = usize::from(b.dt > 0.0);
-    let pn = if dir < 0.0 { p.negated() } else { *p };
-    pn.min_velocity_after(skip) >= u0.min(0.0) - 1e-12 * j.vm
+    p.min_velocity_after(skip, dir) >= u0.min(0.0) - 1e-12 * j.vm
 }
 
 /// Exact arrival in `t` (s), written into `out`.
@@ -511,13 +510,16 @@ fn paper_joint(
             last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
         }
     } else {
-        let blocked = step1(qf - q0, u0, uf, vm, a)
-            .and_then(|s| s.blocked)
-            .is_some_and(|(lo, _)| t_left > lo);
+        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added
+        let blocked = match back {
+            None => s.inner.blocked,
+            Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
+        }
+        .is_some_and(|(lo, _)| t_left > lo);
         let vtol = 1e-12 * vm;
         let forward = |shape: Shape, out: &mut Profile| {
             single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
-                && out.min_velocity_after(0) >= -vtol
+                && out.min_velocity_after(0, 1.0) >= -vtol
         };
         if !blocked
             && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out)))

@@ -275,16 +275,12 @@ impl Profile {
         (v, a)
     }
 
-    /// Lowest velocity over the profile (rad/s or m/s) after the first `skip` segments.
-    pub(crate) fn min_velocity_after(&self, skip: usize) -> f64 {
-        let mut m = self.final_velocity;
-        for (i, s) in self.segments().iter().enumerate().skip(skip) {
-            let end = if i + 1 < self.len {
-                self.segments[i + 1].start_time
-            } else {
-                self.duration
-            };
-            m = m.min(s.velocity).min(s.state(end).velocity);
+    /// Lowest velocity times `dir` (±1) over the profile (rad/s or m/s) after the first `skip`
+    /// segments. Velocity is piecewise linear, so segment ends suffice.
+    pub(crate) fn min_velocity_after(&self, skip: usize, dir: f64) -> f64 {
+        let mut m = dir * self.final_velocity;
+        for s in self.segments().iter().skip(skip) {
+            m = m.min(dir * s.velocity);
         }
         m
     }
