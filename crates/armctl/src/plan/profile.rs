@@ -322,9 +322,4 @@ impl Profile {
         self.final_velocity = -self.final_velocity;
     }
 
-    /// Mirror image: positions and velocities negated.
-    pub(crate) fn negated(mut self) -> Self {
-        self.negate();
-        self
-    }
 }
