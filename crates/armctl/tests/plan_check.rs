@@ -1,6 +1,10 @@
 //! Independent checks of plans, shared by the plan integration tests (`#[path]`-included).
 //! On its own this file is an empty test target.
-#![allow(dead_code, clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
+#![allow(
+    dead_code,
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::needless_range_loop
+)]
 
 use armctl::plan::{Problem, Profile, Trajectory};
 use rand::rngs::StdRng;

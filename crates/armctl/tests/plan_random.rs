@@ -23,6 +23,14 @@ fn braked(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {
     (pr.target_position[i] - p, v0.signum() * vm, dt)
 }
 
+/// Least distance (rad) coverable in `t` from v0 ≥ 0 to w ≥ 0 without reversing.
+fn least_forward(v0: f64, w: f64, a: f64, t: f64) -> f64 {
+    let vc = (0.5 * (v0 + w - a * t)).max(0.0);
+    let t1 = (v0 - vc) / a;
+    let t3 = (w - vc) / a;
+    0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + w) * t3
+}
+
 #[test]
 fn hundred_thousand_ruckig_problems() {
     let mut rng = StdRng::seed_from_u64(7);
@@ -39,6 +47,7 @@ fn hundred_thousand_ruckig_problems() {
     let mut relaxed = 0;
     let mut extended = 0;
     let mut slipped = 0;
+    let mut just_enough = 0;
     for k in 0..100_000 {
         let pr: Problem<N> = ruckig_problem(&mut rng);
         let te = plan(&pr, &exact).unwrap_or_else(|e| panic!("{k}: exact failed {e:?} {pr:?}"));
@@ -126,11 +135,31 @@ fn hundred_thousand_ruckig_problems() {
                     "{k}/{i}"
                 );
                 slipped += 1;
+            } else if tp.relaxed()[i] {
+                // relaxed just enough: at the edge of what is reachable without reversing
+                let (d, v0, tb) = braked(&pr, i);
+                let a = pr.max_acceleration[i];
+                let (dn, u0, w) = (d.abs(), v0 * d.signum(), fv[i].abs());
+                if d != 0.0 && u0 >= 0.0 && u0 * u0 <= 2.0 * a * dn {
+                    let t = tp.duration() - tb;
+                    let least = least_forward(u0, w, a, t);
+                    assert!(
+                        (least - dn).abs() <= 1e-9 * (dn + u0 * t),
+                        "{k}/{i}: {least} vs {dn}"
+                    );
+                    let dw = 1e-7 * (u0 + w + a * t);
+                    assert!(
+                        least_forward(u0, w + dw, a, t) > dn,
+                        "{k}/{i}: more would do"
+                    );
+                    just_enough += 1;
+                }
             }
         }
     }
     // the distribution does exercise blocked intervals (~0.25 % of problems, per Ruckig's notes)
     assert!(blocked_pushed > 50, "{blocked_pushed}");
     assert!(relaxed > 50, "{relaxed}");
-    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; slipped: {slipped}");
+    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; slipped: {slipped}; checked just enough: {just_enough}");
+    assert!(just_enough > 50);
 }

@@ -321,5 +321,4 @@ impl Profile {
         self.final_position = -self.final_position;
         self.final_velocity = -self.final_velocity;
     }
-
 }

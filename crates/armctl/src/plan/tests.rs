@@ -295,3 +295,53 @@ fn relaxed_start_too_fast_extends() {
     assert!((tr.duration() - b.1).abs() < 1e-12);
     check(tr.profile(0), 0.0, 1.0, 0.1, 1.0, 1.0, 1.0);
 }
+
+#[test]
+fn daring_flags_joints_near_their_limits() {
+    // joint 0 sets the time (full acceleration): daring; joint 1 moves gently: not daring
+    let prob = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 0.01], [10.0; 2], [1.0; 2]);
+    let tr = plan(&prob, &PlanOptions::default()).unwrap();
+    assert_eq!(tr.daring_joints(), [true, false]);
+    assert!(tr.daring());
+    let tr = plan(
+        &prob,
+        &PlanOptions {
+            daring_fraction: 1.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!tr.daring());
+}
+
+/// Least distance (rad) a joint can cover in `t` from v0 ≥ 0 to w ≥ 0 without reversing.
+fn least_forward(v0: f64, w: f64, a: f64, t: f64) -> f64 {
+    let vc = (0.5 * (v0 + w - a * t)).max(0.0);
+    let t1 = (v0 - vc) / a;
+    let t3 = (w - vc) / a;
+    0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + w) * t3
+}
+
+#[test]
+fn relaxation_is_just_enough() {
+    // slow-down case and stop-and-wait case
+    for &(d, v0, vf, t) in &[
+        (0.5, 1.0, 1.0, 0.894),
+        (0.5, 1.0, 1.0, 2.5),
+        (1.5, 1.5, 1.2, 4.0),
+    ] {
+        let o = fixed_time_profile_relaxed(0.0, v0, d, vf, 2.0, 1.0, t, Shape::Spread).unwrap();
+        assert!(o.relaxed);
+        let w = o.final_velocity;
+        check(&o.profile, 0.0, v0, d, w, 2.0, 1.0);
+        assert!(o.profile.segments().iter().all(|s| s.velocity >= -1e-12));
+        assert!(
+            (least_forward(v0, w, 1.0, t) - d).abs() < 1e-9,
+            "w {w} not at the edge"
+        );
+        assert!(
+            least_forward(v0, w + 1e-6, 1.0, t) > d,
+            "a higher final velocity would do"
+        );
+    }
+}
