@@ -135,7 +135,8 @@ macro_rules! dispatch {
                         target_velocity: a(3), max_velocity: a(4), max_acceleration: a(5),
                         min_position: a(6), max_position: a(7),
                     };
-                    core_plan::plan(&pr, o).map(|t| AnyTrajectory::$var(Box::new(t)))
+                    let mut t = Box::<Trajectory<$n>>::default();
+                    core_plan::plan_into(&pr, o, &mut t).map(|()| AnyTrajectory::$var(t))
                 })*
                 _ => Err(core_plan::PlanError::NoJoints { joint: 0 }),
             }

@@ -1,7 +1,7 @@
 //! Time of `plan` for 1, 3, 6 and 7 joints on Ruckig's benchmark distribution (problems drawn
 //! beforehand; each iteration plans the next one, cycling through 4096).
 
-use armctl::plan::{plan, PlanOptions, Problem, Sync};
+use armctl::plan::{plan, plan_into, PlanOptions, Problem, Sync, Trajectory};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -54,6 +54,19 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
             })
         });
     }
+    let o = PlanOptions {
+        sync: Sync::Exact,
+        reject_illogical: false,
+        ..Default::default()
+    };
+    let mut out = Trajectory::<N>::default();
+    let mut k = 0;
+    group.bench_function(BenchmarkId::new("exact_into", N), |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(plan_into(black_box(&probs[k]), &o, &mut out)).ok()
+        })
+    });
     group.finish();
 }
 

@@ -1,6 +1,9 @@
 //! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
 
-use armctl::plan::{fixed_time_profile, min_time_profile, plan, PlanOptions, Problem, Shape, Sync};
+use armctl::plan::{
+    fixed_time_profile, min_time_profile, plan, plan_into, PlanOptions, Problem, Shape, Sync,
+    Trajectory,
+};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -71,6 +74,11 @@ fn plan_and_sample_without_allocation() {
     acc += p.at(0.3).velocity;
     let q = fixed_time_profile(0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 3.0, Shape::Spread).unwrap();
     acc += q.at(1.0).position;
+    let mut slot = Trajectory::<7>::default();
+    for o in &options {
+        plan_into(&a, o, &mut slot).expect("plannable");
+        acc += slot.at(0.5)[3].position;
+    }
     let after = ALLOCS.load(Ordering::SeqCst);
     assert!(acc.is_finite());
     assert_eq!(after - before, 0, "allocations while planning or sampling");

@@ -227,6 +227,21 @@ pub struct Trajectory<const N: usize> {
     extended: bool,
 }
 
+impl<const N: usize> Default for Trajectory<N> {
+    /// Every joint at rest at 0 rad, zero duration: a slot for [`plan_into`].
+    fn default() -> Self {
+        Self {
+            profiles: [Profile::default(); N],
+            duration: 0.0,
+            min_durations: [0.0; N],
+            blocked: [None; N],
+            relaxed: [false; N],
+            daring: [false; N],
+            extended: false,
+        }
+    }
+}
+
 impl<const N: usize> Trajectory<N> {
     /// Common duration (s).
     pub fn duration(&self) -> f64 {
@@ -597,6 +612,18 @@ pub fn plan<const N: usize>(
     problem: &Problem<N>,
     options: &PlanOptions,
 ) -> Result<Trajectory<N>, PlanError> {
+    let mut tr = Trajectory::default();
+    plan_into(problem, options, &mut tr)?;
+    Ok(tr)
+}
+
+/// [`plan`] into an existing trajectory (no copy of the result; what a 1 kHz loop that replans
+/// wants). On error `out` holds no meaningful plan.
+pub fn plan_into<const N: usize>(
+    problem: &Problem<N>,
+    options: &PlanOptions,
+    out: &mut Trajectory<N>,
+) -> Result<(), PlanError> {
     if N == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
     }
@@ -614,16 +641,15 @@ pub fn plan<const N: usize>(
         *step = joint_step1(i, &j)?;
         t_slow = t_slow.max(step.t_min);
     }
-    // built in place: the profiles are large and are not moved again
-    let mut tr = Trajectory {
-        profiles: [Profile::default(); N],
-        duration: t_slow,
-        min_durations: core::array::from_fn(|i| steps[i].t_min),
-        blocked: core::array::from_fn(|i| steps[i].blocked),
-        relaxed: [false; N],
-        daring: [false; N],
-        extended: false,
-    };
+    let tr = out;
+    tr.duration = t_slow;
+    for i in 0..N {
+        tr.min_durations[i] = steps[i].t_min;
+        tr.blocked[i] = steps[i].blocked;
+    }
+    tr.relaxed = [false; N];
+    tr.daring = [false; N];
+    tr.extended = false;
     let exact_t = || unblocked_duration(t_slow, steps.iter().map(|s| s.blocked));
     let mut duration = t_slow;
     let mut done = false;
@@ -695,7 +721,7 @@ pub fn plan<const N: usize>(
             || pa > options.daring_fraction * problem.max_acceleration[i];
     }
     tr.duration = duration;
-    Ok(tr)
+    Ok(())
 }
 
 fn single_input(
