@@ -173,7 +173,8 @@ impl Profile {
     }
 
     /// State at time `t` (s) from the start. Before 0: the start state; after the end: moving on
-    /// at the final velocity with zero acceleration. Bounded work, no allocation. A NaN time gives a NaN state.
+    /// at the final velocity with zero acceleration. Bounded work, no allocation. A NaN time
+    /// gives a NaN state.
     pub fn at(&self, t: f64) -> JointState {
         if !(t > 0.0) {
             return if t.is_nan() {
