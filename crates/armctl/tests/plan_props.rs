@@ -3,7 +3,7 @@
 //! integrating its segments (plan_check.rs).
 #![allow(clippy::needless_range_loop)]
 
-#[path = "plan_check.rs"]
+#[path = "support/plan_check.rs"]
 mod plan_check;
 
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};

@@ -2,7 +2,7 @@
 //! policies: every plan checked independently, no failures.
 #![allow(clippy::needless_range_loop)]
 
-#[path = "plan_check.rs"]
+#[path = "support/plan_check.rs"]
 mod plan_check;
 
 use armctl::plan::{plan, PlanOptions, Problem, Sync};

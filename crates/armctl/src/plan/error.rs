@@ -98,20 +98,60 @@ pub enum PlanError {
         /// The joint's minimum duration (s).
         bound: f64,
     },
+    /// A number so large (or a limit so small) that the planner's arithmetic would overflow:
+    /// magnitudes up to [`MAX_MAGNITUDE`](super::MAX_MAGNITUDE) and limits down to
+    /// [`MIN_LIMIT`](super::MIN_LIMIT) are taken (rescale the units beyond them).
+    #[error("joint {joint}: {quantity} is {value}, beyond the {bound} the planner takes; rescale the units")]
+    OutOfScale {
+        /// Joint index.
+        joint: usize,
+        /// Which input.
+        quantity: &'static str,
+        /// The value given.
+        value: f64,
+        /// The bound it broke.
+        bound: f64,
+    },
+    /// The move cannot be resolved in f64 arithmetic: its distance is lost in rounding against
+    /// its braking distance (v²/2a) at an extreme ratio of scales, so no plan would end on the
+    /// target. Rescale the units or split the move.
+    #[error("joint {joint}: the plan would end at {value}, not at the target {bound}: the distance is below the resolution of the braking distance; rescale or split the move")]
+    PrecisionLoss {
+        /// Joint index.
+        joint: usize,
+        /// Where the plan would end (rad or m).
+        value: f64,
+        /// The target position (rad or m).
+        bound: f64,
+    },
+    /// The motion would last longer than [`MAX_DURATION`](super::MAX_DURATION): its samples
+    /// could no longer be guaranteed finite (limits far too small for the move asked).
+    #[error("joint {joint}: the motion would take {value} s, more than the {bound} s a plan may last; the limits are too small for the move")]
+    DurationOverflow {
+        /// Joint index.
+        joint: usize,
+        /// The duration found (s).
+        value: f64,
+        /// The longest plan (s).
+        bound: f64,
+    },
 }
 
 impl PlanError {
-    /// A short machine-readable class: "invalid_input", "out_of_reach", "illogical" or
-    /// "infeasible_duration".
+    /// A short machine-readable class: "invalid_input", "out_of_reach" (a target, a path or a
+    /// duration beyond what can be had), "illogical" or "infeasible_duration".
     pub fn kind(&self) -> &'static str {
         match self {
             PlanError::NoJoints { .. }
             | PlanError::NotFinite { .. }
             | PlanError::NonPositiveLimit { .. }
-            | PlanError::EmptyRange { .. } => "invalid_input",
+            | PlanError::EmptyRange { .. }
+            | PlanError::OutOfScale { .. }
+            | PlanError::PrecisionLoss { .. } => "invalid_input",
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
-            | PlanError::PathOutOfRange { .. } => "out_of_reach",
+            | PlanError::PathOutOfRange { .. }
+            | PlanError::DurationOverflow { .. } => "out_of_reach",
             PlanError::Illogical { .. } => "illogical",
             PlanError::InfeasibleDuration { .. } => "infeasible_duration",
         }
@@ -124,11 +164,14 @@ impl PlanError {
             | PlanError::NotFinite { joint, .. }
             | PlanError::NonPositiveLimit { joint, .. }
             | PlanError::EmptyRange { joint, .. }
+            | PlanError::OutOfScale { joint, .. }
+            | PlanError::PrecisionLoss { joint, .. }
             | PlanError::TargetOutOfRange { joint, .. }
             | PlanError::TargetVelocityOutOfReach { joint, .. }
             | PlanError::PathOutOfRange { joint, .. }
             | PlanError::Illogical { joint, .. }
-            | PlanError::InfeasibleDuration { joint, .. } => joint,
+            | PlanError::InfeasibleDuration { joint, .. }
+            | PlanError::DurationOverflow { joint, .. } => joint,
         }
     }
 }

@@ -321,6 +321,15 @@ fn finite(joint: usize, quantity: &'static str, value: f64) -> Result<(), PlanEr
 }
 
 #[allow(clippy::too_many_arguments)]
+/// Largest magnitude of a position (rad, m), velocity (rad/s, m/s) or limit the planner takes:
+/// with every input within it, the squares and products the closed forms use stay finite.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+/// Smallest velocity limit (rad/s, m/s) or acceleration limit (rad/s², m/s²) the planner takes.
+pub const MIN_LIMIT: f64 = 1e-100;
+/// Longest plan (s): with inputs within [`MAX_MAGNITUDE`], every sample of a plan no longer than
+/// this is a finite number (v·t ≤ 1e200, a·t² ≤ 1e300).
+pub const MAX_DURATION: f64 = 1e100;
+
 fn validate(
     joint: usize,
     j: &JointInput,
@@ -364,6 +373,23 @@ fn validate(
     }
     if min > max {
         return Err(PlanError::EmptyRange { joint, min, max });
+    }
+    for (quantity, value) in [
+        ("position", j.p0),
+        ("velocity", j.v0),
+        ("target_position", j.pf),
+        ("target_velocity", j.vf),
+        ("max_velocity", j.vm),
+        ("max_acceleration", j.a),
+    ] {
+        if value.abs() > MAX_MAGNITUDE {
+            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MAX_MAGNITUDE });
+        }
+    }
+    for (quantity, value) in [("max_velocity", j.vm), ("max_acceleration", j.a)] {
+        if value < MIN_LIMIT {
+            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MIN_LIMIT });
+        }
     }
     if j.pf < min || j.pf > max {
         return Err(PlanError::TargetOutOfRange {
@@ -642,6 +668,9 @@ pub fn plan_into<const N: usize>(
             options.reject_illogical,
         )?;
         *step = joint_step1(i, &j)?;
+        if !(step.t_min <= MAX_DURATION) {
+            return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
+        }
         t_slow = t_slow.max(step.t_min);
     }
     let tr = out;
@@ -679,6 +708,11 @@ pub fn plan_into<const N: usize>(
     }
     if !done {
         duration = exact_t();
+        if !(duration <= MAX_DURATION) {
+            // Only a blocked interval's far end can pass the bound here; name its joint.
+            let joint = (0..N).find(|&i| steps[i].blocked.is_some_and(|(_, hi)| !(hi <= MAX_DURATION))).unwrap_or(0);
+            return Err(PlanError::DurationOverflow { joint, value: duration, bound: MAX_DURATION });
+        }
         tr.relaxed = [false; N];
         for i in 0..N {
             let j = joint_input(problem, i);
@@ -700,10 +734,10 @@ pub fn plan_into<const N: usize>(
     }
     for i in 0..N {
         let (min, max) = (problem.min_position[i], problem.max_position[i]);
-        let peak_speed = if min == f64::NEG_INFINITY && max == f64::INFINITY {
-            tr.profiles[i].peaks().0
+        let (peak_speed, peak_acceleration) = if min == f64::NEG_INFINITY && max == f64::INFINITY {
+            tr.profiles[i].peaks()
         } else {
-            let (lo, hi, peak_speed, _) = tr.profiles[i].envelope();
+            let (lo, hi, peak_speed, peak_acceleration) = tr.profiles[i].envelope();
             if lo < min {
                 return Err(PlanError::PathOutOfRange {
                     joint: i,
@@ -718,8 +752,23 @@ pub fn plan_into<const N: usize>(
                     bound: max,
                 });
             }
-            peak_speed
+            (peak_speed, peak_acceleration)
         };
+        // The last word on every plan: its segments, integrated, end on the target, up to what
+        // representing instants near the end costs (f64 time resolution at the duration, at the
+        // joint's speed and acceleration limit). A move whose distance is lost in rounding
+        // against its braking distance (v²/2a, at extreme ratios of scale) fails here rather
+        // than being returned wrong.
+        let pscale = problem.position[i].abs().max(problem.target_position[i].abs()) + peak_speed * duration;
+        let vscale = problem.max_velocity[i].max(problem.velocity[i].abs());
+        let apeak = peak_acceleration.max(problem.max_acceleration[i]);
+        if !tr.profiles[i].lands(1e-8, pscale, vscale, peak_speed, apeak) {
+            return Err(PlanError::PrecisionLoss {
+                joint: i,
+                value: tr.profiles[i].end_position(),
+                bound: problem.target_position[i],
+            });
+        }
         tr.daring[i] = peak_speed > options.daring_fraction * problem.max_velocity[i];
     }
     tr.duration = duration;

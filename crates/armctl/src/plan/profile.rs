@@ -304,6 +304,15 @@ impl Profile {
             && (v - self.final_velocity).abs() <= rel * vscale + te * apeak
     }
 
+    /// Where integrating the segments from the start ends (rad or m); equals the final position
+    /// up to rounding.
+    pub(crate) fn end_position(&self) -> f64 {
+        match self.len {
+            0 => self.start.position,
+            n => self.segments[n - 1].state(self.duration).position,
+        }
+    }
+
     /// Sets the duration to `t` (s), which differs from the sum of the pieces by rounding only.
     pub(crate) fn set_duration(&mut self, t: f64) {
         self.duration = t;

@@ -353,3 +353,66 @@ fn relaxation_is_just_enough() {
         );
     }
 }
+
+#[test]
+fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
+    // Found by fuzzing: limits of 1e-310 made the minimum time overflow, values of 1e219 made
+    // the closed forms' squares overflow. Inputs beyond the scale are refused up front, naming
+    // the quantity.
+    let mut p = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1e219], [1.0; 2], [1.0; 2]);
+    let err = plan(&p, &PlanOptions::default()).unwrap_err();
+    assert!(matches!(err, PlanError::OutOfScale { joint: 1, quantity: "target_position", .. }), "{err}");
+    p.target_position[1] = 1.0;
+    p.max_acceleration[0] = 1e-310;
+    let err = plan(&p, &PlanOptions::default()).unwrap_err();
+    assert!(matches!(err, PlanError::OutOfScale { joint: 0, quantity: "max_acceleration", .. }), "{err}");
+    assert_eq!(err.kind(), "invalid_input");
+    // At the corners of the scale every plan either is refused with a typed error or samples
+    // finitely and ends on its target.
+    let ends = [1e-100, 1.0, 1e100];
+    let mut planned = 0;
+    for &d in &[1e-100_f64, 1e100, -1e100] {
+        for &vm in &ends {
+            for &a in &ends {
+                for &v0 in &[0.0, 1e-100, 1e100, -1e100] {
+                    for &vf in &[0.0, d.signum() * vm] {
+                        for sync in [Sync::Paper, Sync::Exact] {
+                            let mut p = Problem::<1>::rest_to_rest([0.0], [d], [vm], [a]);
+                            p.velocity = [v0];
+                            p.target_velocity = [vf];
+                            let Ok(tr) = plan(&p, &PlanOptions { sync, ..Default::default() }) else { continue };
+                            planned += 1;
+                            let t_end = tr.duration();
+                            assert!(t_end.is_finite(), "{p:?}");
+                            for k in 0..=16 {
+                                let s = tr.at(t_end * (k as f64 / 16.0))[0];
+                                assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "{p:?} at {k}/16: {s:?}");
+                            }
+                            let end = tr.at(t_end)[0].position;
+                            assert!((end - d).abs() <= 1e-9 * d.abs().max(v0.abs() * t_end).max(1e-300), "{p:?}: ends at {end}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(planned > 100, "only {planned} corner problems planned");
+    // A plan longer than the longest allowed is refused rather than sampled into infinity.
+    let p = Problem::<1>::rest_to_rest([0.0], [1e100], [1e-10], [1.0]);
+    let err = plan(&p, &PlanOptions::default()).unwrap_err();
+    assert!(matches!(err, PlanError::DurationOverflow { joint: 0, .. }), "{err}");
+    assert_eq!(err.kind(), "out_of_reach");
+}
+
+#[test]
+fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
+    // Found by fuzzing: v²/2a ≈ 1e117 rad dwarfs a 5e25 rad displacement; the closed form
+    // cannot see the distance and would return an empty plan that never leaves the start.
+    let v = 5.142912663207646e25;
+    let mut p = Problem::<1>::rest_to_rest([v], [1e-71], [v], [6.7e-67]);
+    p.velocity = [v];
+    p.target_velocity = [v];
+    let options = PlanOptions { reject_illogical: false, shape: Shape::Trapezoid, ..Default::default() };
+    let err = plan(&p, &options).unwrap_err();
+    assert!(matches!(err, PlanError::PrecisionLoss { joint: 0, .. }), "{err}");
+}

@@ -1,5 +1,5 @@
 //! Independent checks of plans, shared by the plan integration tests (`#[path]`-included).
-//! On its own this file is an empty test target.
+//! It lives under `support/` so that it is not a test target of its own.
 #![allow(
     dead_code,
     clippy::neg_cmp_op_on_partial_ord,
