@@ -7,7 +7,7 @@ VENV   ?= .venv
 VPY    := $(VENV)/bin/python
 PY_TEST_DEPS := pytest numpy ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1
 
-.PHONY: demo test test-rust test-python venv bench clean
+.PHONY: demo test test-rust test-python venv bench fuzz clean
 
 demo:
 	cargo run --release -- demo
@@ -31,6 +31,12 @@ test-python: venv
 
 bench:
 	cargo bench -p armctl
+
+# Coverage-guided fuzzing of what takes input (planner, URDF reader, plant); needs the nightly
+# toolchain and `cargo install cargo-fuzz`. FUZZ_SECONDS per target.
+FUZZ_SECONDS ?= 60
+fuzz:
+	cd fuzz && for t in plan urdf plant; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
 
 clean:
 	cargo clean
