@@ -208,9 +208,7 @@ pub fn forward_dynamics_with_armature(
     armature: &[f64],
     qdd: &mut [f64],
 ) -> Result<(), DynamicsError> {
-    let n = check_forward(model, q, qd, tau, qdd)?;
-    check_armature(armature, n)?;
-    cholesky_route(model, q, qd, tau, Some(armature), qdd)
+    forward_dynamics_cholesky_with_armature(model, q, qd, tau, armature, qdd)
 }
 
 /// As [`forward_dynamics_with_armature`], by the articulated-body algorithm.
