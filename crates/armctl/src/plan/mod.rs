@@ -320,8 +320,44 @@ fn finite(joint: usize, quantity: &'static str, value: f64) -> Result<(), PlanEr
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Whether `validate` accepts the joint: every one of its tests at once, without branches.
+#[inline(always)]
+fn is_valid(j: &JointInput, min: f64, max: f64, reject_illogical: bool) -> bool {
+    let finite = j.p0.is_finite()
+        & j.v0.is_finite()
+        & j.pf.is_finite()
+        & j.vf.is_finite()
+        & j.vm.is_finite()
+        & j.a.is_finite();
+    // with every number finite and no bound NaN, these are the negations of the tests below
+    let within = (j.vm > 0.0)
+        & (j.a > 0.0)
+        & (min <= max)
+        & (j.pf >= min)
+        & (j.pf <= max)
+        & (j.vf.abs() <= j.vm);
+    finite & within & (!reject_illogical | is_logical(j))
+}
+
+/// The first test a joint fails, as an error (`Ok` when [`is_valid`] holds).
+#[inline(always)]
 fn validate(
+    joint: usize,
+    j: &JointInput,
+    min: f64,
+    max: f64,
+    reject_illogical: bool,
+) -> Result<(), PlanError> {
+    if is_valid(j, min, max, reject_illogical) {
+        Ok(())
+    } else {
+        invalid(joint, j, min, max, reject_illogical)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn invalid(
     joint: usize,
     j: &JointInput,
     min: f64,
@@ -615,9 +651,14 @@ pub fn plan<const N: usize>(
     problem: &Problem<N>,
     options: &PlanOptions,
 ) -> Result<Trajectory<N>, PlanError> {
-    let mut tr = Trajectory::default();
-    plan_into(problem, options, &mut tr)?;
-    Ok(tr)
+    // built where it is returned: a trajectory of several joints is kilobytes to copy
+    let mut out = Ok(Trajectory::default());
+    if let Ok(tr) = &mut out {
+        if let Err(e) = plan_into(problem, options, tr) {
+            out = Err(e);
+        }
+    }
+    out
 }
 
 /// [`plan`] into an existing trajectory (no copy of the result; what a 1 kHz loop that replans

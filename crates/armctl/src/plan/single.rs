@@ -63,16 +63,26 @@ struct Candidate {
     s: f64,
 }
 
+/// At most two candidates of one kind, each with whether it exists.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    c: [Candidate; 2],
+    ok: [bool; 2],
+}
+
 /// Up-then-down candidates (first ramp at +a): at most two, for the two roots of the peak.
 /// The down-then-up ones are the mirror image (negate d, v0, vf).
 #[inline(always)]
-fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<Candidate>; 2]) {
-    *out = [None, None];
+fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64) -> Pair {
+    let mut out = Pair {
+        c: [Candidate::ZERO; 2],
+        ok: [false; 2],
+    };
     let ad = a * d;
     let half_vf2_v02 = 0.5 * (vf - v0) * (vf + v0);
     let q = ad + 0.5 * (v0 * v0 + vf * vf);
     if !(q >= 0.0) {
-        return;
+        return out;
     }
     let root = q.sqrt();
     let vscale = v0.abs().max(vf.abs()).max(root);
@@ -90,7 +100,7 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<
             continue;
         }
         let (dv1, dv2) = (dv1.max(0.0), dv2.max(0.0));
-        let c = if vp <= vm {
+        out.c[k] = if vp <= vm {
             Candidate {
                 t: (dv1 + dv2) / a,
                 t1: dv1 / a,
@@ -111,8 +121,9 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64, out: &mut [Option<
                 s,
             }
         };
-        out[k] = Some(c);
+        out.ok[k] = true;
     }
+    out
 }
 
 /// Step one for a joint whose start speed is within its limit: its minimum time and, where one
@@ -125,20 +136,27 @@ pub(crate) struct Step1 {
     best: Candidate,
 }
 
-impl Step1 {
-    pub(crate) const NONE: Self = Self {
-        t_min: 0.0,
-        blocked: None,
-        best: Candidate {
-            t: 0.0,
-            t1: 0.0,
-            tc: 0.0,
-            t3: 0.0,
-            s: 1.0,
-        },
+impl Candidate {
+    /// All bits zero.
+    const ZERO: Self = Self {
+        t: 0.0,
+        t1: 0.0,
+        tc: 0.0,
+        t3: 0.0,
+        s: 0.0,
     };
 }
 
+impl Step1 {
+    /// A placeholder, all bits zero (an array of them is cleared, not copied element by element).
+    pub(crate) const NONE: Self = Self {
+        t_min: 0.0,
+        blocked: None,
+        best: Candidate::ZERO,
+    };
+}
+
+#[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
     if d == 0.0 && v0 == 0.0 && vf == 0.0 {
         let c = Candidate {
@@ -154,22 +172,29 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> 
             best: c,
         });
     }
-    let mut ud = [None; 2];
-    let mut du = [None; 2];
-    up_down(d, v0, vf, vm, a, 1.0, &mut ud);
-    up_down(-d, -v0, -vf, vm, a, -1.0, &mut du);
-    let mut best: Option<Candidate> = None;
-    for c in ud.iter().chain(du.iter()).flatten() {
-        if best.is_none_or(|b| c.t < b.t) {
-            best = Some(*c);
+    let ud = up_down(d, v0, vf, vm, a, 1.0);
+    let du = up_down(-d, -v0, -vf, vm, a, -1.0);
+    // the first of the shortest, in the order up-down, down-up
+    let mut best = Candidate::ZERO;
+    let mut found = false;
+    for p in [&ud, &du] {
+        for k in 0..2 {
+            if p.ok[k] && (!found || p.c[k].t < best.t) {
+                best = p.c[k];
+                found = true;
+            }
         }
     }
-    let best = best?;
+    if !found {
+        return None;
+    }
     // Two roots of one kind: the first slows down toward zero, the second passes through it;
     // between them the joint can arrive neither way.
-    let pair = |p: &[Option<Candidate>; 2]| match (p[0], p[1]) {
-        (Some(x), Some(y)) => Some((x.t.min(y.t), x.t.max(y.t))),
-        _ => None,
+    let pair = |p: &Pair| {
+        (p.ok[0] && p.ok[1]).then(|| {
+            let (x, y) = (p.c[0], p.c[1]);
+            (x.t.min(y.t), x.t.max(y.t))
+        })
     };
     let blocked = pair(&ud)
         .or_else(|| pair(&du))
