@@ -564,20 +564,26 @@ fn paper_joint(
             last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
         }
     } else {
-        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added
+        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added.
+        // From rest (u0 = 0, uf ≥ 0, d ≥ 0) only the down-up kind can have both roots, and only
+        // where its q = −a·d + uf²/2 (the same bits step one computes) is not negative.
         let blocked = match back {
             None => s.inner.blocked,
+            Some(_) if !(a * -(qf - q0) + 0.5 * (0.0 + uf * uf) >= 0.0) => None,
             Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
         }
         .is_some_and(|(lo, _)| t_left > lo);
         let vtol = 1e-12 * vm;
-        let forward = |shape: Shape, out: &mut Profile| {
-            single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
-                && out.min_velocity_after(0, 1.0) >= -vtol
+        // the shape asked for, else the trapezoid, neither reversing; the trapezoid is not
+        // built twice where the first try already fell back to it
+        let forward = |out: &mut Profile| {
+            let (ok, from) = single::fixed_from(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out);
+            (ok && out.min_velocity_after(0, 1.0) >= -vtol)
+                || (from == Shape::Spread
+                    && single::fixed(q0, u0, qf, uf, vm, a, t_left, Shape::Trapezoid, 0.0, out)
+                    && out.min_velocity_after(0, 1.0) >= -vtol)
         };
-        if !blocked
-            && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out)))
-        {
+        if !blocked && forward(out) {
             false
         } else if let Some(w) = single::relaxed(q0, u0, qf, uf, a, t_left, out) {
             w != uf

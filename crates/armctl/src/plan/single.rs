@@ -399,13 +399,33 @@ pub(crate) fn fixed(
     floor: f64,
     out: &mut Profile,
 ) -> bool {
+    fixed_from(p0, v0, pf, vf, vm, a, t, shape, floor, out).0
+}
+
+/// [`fixed`], and the shape its result (or failure) is that of: `Shape::Spread` only where the
+/// spread construction was taken. Where it says `Shape::Trapezoid`, asking for the trapezoid
+/// would give the same again.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn fixed_from(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+    shape: Shape,
+    floor: f64,
+    out: &mut Profile,
+) -> (bool, Shape) {
     if t <= 0.0 {
         let scale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
         if (pf - p0).abs() <= 1e-14 * scale && v0 == vf {
             out.set_pieces(p0, v0, &[], pf, vf);
-            return true;
+            return (true, Shape::Trapezoid);
         }
-        return false;
+        return (false, Shape::Trapezoid);
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
@@ -414,9 +434,10 @@ pub(crate) fn fixed(
         && spread(p0, v0, pf, vf, a, t, floor, vm, out)
         && out.lands(1e-11, pscale, vscale, vscale, a)
     {
-        return true;
+        return (true, Shape::Spread);
     }
-    trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a)
+    let ok = trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a);
+    (ok, Shape::Trapezoid)
 }
 
 /// The paper's relaxation, for a joint moving forward (d ≥ 0, 0 ≤ v0, 0 ≤ vf) that has too much
