@@ -41,7 +41,11 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn run<const N: usize>(mode: &str, calls: usize) {
     let probs = problems::<N>(4096);
     let o = PlanOptions {
-        sync: if mode == "paper" { Sync::Paper } else { Sync::Exact },
+        sync: if mode == "paper" {
+            Sync::Paper
+        } else {
+            Sync::Exact
+        },
         reject_illogical: false,
         ..Default::default()
     };
@@ -86,7 +90,12 @@ fn fingerprint<const N: usize>(count: usize) -> u64 {
         for sync in [Sync::Exact, Sync::Paper] {
             for shape in [Shape::Spread, Shape::Trapezoid] {
                 for reject_illogical in [false, true] {
-                    let o = PlanOptions { sync, shape, reject_illogical, ..Default::default() };
+                    let o = PlanOptions {
+                        sync,
+                        shape,
+                        reject_illogical,
+                        ..Default::default()
+                    };
                     match plan(&p, &o) {
                         Ok(t) => {
                             eat(t.duration().to_bits());
@@ -103,13 +112,19 @@ fn fingerprint<const N: usize>(count: usize) -> u64 {
                                     eat(s.acceleration.to_bits());
                                 }
                                 let st = pr.at(-1.0);
-                                eat(st.position.to_bits() ^ st.velocity.to_bits().rotate_left(1) ^ st.acceleration.to_bits().rotate_left(2));
+                                eat(st.position.to_bits()
+                                    ^ st.velocity.to_bits().rotate_left(1)
+                                    ^ st.acceleration.to_bits().rotate_left(2));
                                 eat(t.min_durations()[i].to_bits());
                                 match t.blocked_intervals()[i] {
-                                    Some((lo, hi)) => { eat(lo.to_bits()); eat(hi.to_bits()); }
+                                    Some((lo, hi)) => {
+                                        eat(lo.to_bits());
+                                        eat(hi.to_bits());
+                                    }
                                     None => eat(7),
                                 }
-                                eat(u64::from(t.relaxed()[i]) | u64::from(t.daring_joints()[i]) << 1);
+                                eat(u64::from(t.relaxed()[i])
+                                    | u64::from(t.daring_joints()[i]) << 1);
                             }
                         }
                         Err(e) => {
@@ -131,7 +146,12 @@ fn main() {
     let mode = args.get(2).map_or("exact", String::as_str);
     let calls: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(4096);
     if mode == "fingerprint" {
-        let f = [fingerprint::<1>(calls), fingerprint::<3>(calls), fingerprint::<6>(calls), fingerprint::<7>(calls)];
+        let f = [
+            fingerprint::<1>(calls),
+            fingerprint::<3>(calls),
+            fingerprint::<6>(calls),
+            fingerprint::<7>(calls),
+        ];
         println!("{f:016x?}");
         return;
     }
