@@ -458,18 +458,27 @@ impl JointStep1 {
 
 #[inline(always)]
 fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
+    let mut out = JointStep1::NONE;
+    joint_step1_into(joint, j, &mut out)?;
+    Ok(out)
+}
+
+/// [`joint_step1`] written into `out` (the planner's per-joint record; no copy of it).
+#[inline(always)]
+fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
     let b = brake(j.p0, j.v0, j.vm, j.a);
-    let s = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a).ok_or(PlanError::InfeasibleDuration {
-        joint,
-        value: f64::NAN,
-        bound: f64::NAN,
-    })?;
-    Ok(JointStep1 {
-        brake: b,
-        t_min: b.dt + s.t_min,
-        blocked: s.blocked.map(|(lo, hi)| (b.dt + lo, b.dt + hi)),
-        inner: s,
-    })
+    let Some(s) = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a) else {
+        return Err(PlanError::InfeasibleDuration {
+            joint,
+            value: f64::NAN,
+            bound: f64::NAN,
+        });
+    };
+    out.brake = b;
+    out.t_min = b.dt + s.t_min;
+    out.blocked = s.blocked.map(|(lo, hi)| (b.dt + lo, b.dt + hi));
+    out.inner = s;
+    Ok(())
 }
 
 #[inline(always)]
@@ -688,7 +697,7 @@ pub fn plan_into<const N: usize>(
             problem.max_position[i],
             options.reject_illogical,
         )?;
-        *step = joint_step1(i, &j)?;
+        joint_step1_into(i, &j, step)?;
         t_slow = t_slow.max(step.t_min);
     }
     let tr = out;

@@ -21,6 +21,17 @@ fn diff(x: f64, y: f64, sq: f64) -> f64 {
     }
 }
 
+/// The larger of two numbers that are neither NaN nor −0: there `f64::max` gives the same, and
+/// this needs no NaN handling (one `maxsd`).
+#[inline(always)]
+fn larger(x: f64, y: f64) -> f64 {
+    if x > y {
+        x
+    } else {
+        y
+    }
+}
+
 /// The brake that brings a start speed above the limit down to it at full acceleration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Brake {
@@ -85,7 +96,8 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64) -> Pair {
         return out;
     }
     let root = q.sqrt();
-    let vscale = v0.abs().max(vf.abs()).max(root);
+    // finite velocities' magnitudes and the root of a q ≥ 0 (never −0)
+    let vscale = larger(larger(v0.abs(), vf.abs()), root);
     for (k, vp) in [root, -root].into_iter().enumerate() {
         if k == 1 && root == 0.0 {
             break;
@@ -240,7 +252,7 @@ pub(crate) fn trapezoid(
         let t3 = (vf - vc).abs() / a;
         0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + vf) * t3
     };
-    let vscale = vm.max(v0.abs()).max(vf.abs());
+    let vscale = larger(larger(vm, v0.abs()), vf.abs());
     let vc = if d > area(hi) {
         // over the higher end velocity: vc² − b·vc + c = 0, the smaller root
         let b = v0 + vf + a * t;
@@ -429,14 +441,16 @@ pub(crate) fn fixed_from(
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
     let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
-    let vscale = vm.max(v0.abs()).max(vf.abs());
+    // the limit and the magnitudes of finite start and end velocities
+    let vscale = larger(larger(vm, v0.abs()), vf.abs());
     if shape == Shape::Spread
         && spread(p0, v0, pf, vf, a, t, floor, vm, out)
         && out.lands(1e-11, pscale, vscale, vscale, a)
     {
         return (true, Shape::Spread);
     }
-    let ok = trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a);
+    let ok =
+        trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a);
     (ok, Shape::Trapezoid)
 }
 
