@@ -5,10 +5,11 @@
 //! `cargo run -p armctl --example 03_dynamics`
 
 use armctl::arm::{dynamics, ArmModel, Payload};
+use std::f64::consts::FRAC_PI_2;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut arm = ArmModel::puma560();
-    let poses = [("stretched", [0.0, 0.0, -1.5708, 0.0, 0.0, 0.0]), ("folded", [0.0, 1.5708, -2.8, 0.0, 0.0, 0.0])];
+    let poses = [("stretched", [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0]), ("folded", [0.0, FRAC_PI_2, -2.8, 0.0, 0.0, 0.0])];
     for load in [0.0, 2.5] {
         arm.set_payload(Payload::from_components(load, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0]))?;
         println!("payload {load} kg");

@@ -320,7 +320,6 @@ fn finite(joint: usize, quantity: &'static str, value: f64) -> Result<(), PlanEr
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 /// Largest magnitude of a position (rad, m), velocity (rad/s, m/s) or limit the planner takes:
 /// with every input within it, the squares and products the closed forms use stay finite.
 pub const MAX_MAGNITUDE: f64 = 1e100;
@@ -330,7 +329,42 @@ pub const MIN_LIMIT: f64 = 1e-100;
 /// this is a finite number (v·t ≤ 1e200, a·t² ≤ 1e300).
 pub const MAX_DURATION: f64 = 1e100;
 
+/// Whether `validate` accepts the joint: every one of its tests at once, without branches.
+#[inline(always)]
+fn is_valid(j: &JointInput, min: f64, max: f64, reject_illogical: bool) -> bool {
+    // within the scale implies finite (NaN fails every comparison) and positive limits
+    let in_scale = (j.p0.abs() <= MAX_MAGNITUDE)
+        & (j.v0.abs() <= MAX_MAGNITUDE)
+        & (j.pf.abs() <= MAX_MAGNITUDE)
+        & (j.vf.abs() <= MAX_MAGNITUDE)
+        & (j.vm <= MAX_MAGNITUDE)
+        & (j.a <= MAX_MAGNITUDE)
+        & (j.vm >= MIN_LIMIT)
+        & (j.a >= MIN_LIMIT);
+    // with every number finite and no bound NaN, these are the negations of the tests below
+    let within = (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm);
+    in_scale & within & (!reject_illogical | is_logical(j))
+}
+
+/// The first test a joint fails, as an error (`Ok` when [`is_valid`] holds).
+#[inline(always)]
 fn validate(
+    joint: usize,
+    j: &JointInput,
+    min: f64,
+    max: f64,
+    reject_illogical: bool,
+) -> Result<(), PlanError> {
+    if is_valid(j, min, max, reject_illogical) {
+        Ok(())
+    } else {
+        invalid(joint, j, min, max, reject_illogical)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn invalid(
     joint: usize,
     j: &JointInput,
     min: f64,
@@ -448,18 +482,27 @@ impl JointStep1 {
 
 #[inline(always)]
 fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
+    let mut out = JointStep1::NONE;
+    joint_step1_into(joint, j, &mut out)?;
+    Ok(out)
+}
+
+/// [`joint_step1`] written into `out` (the planner's per-joint record; no copy of it).
+#[inline(always)]
+fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
     let b = brake(j.p0, j.v0, j.vm, j.a);
-    let s = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a).ok_or(PlanError::InfeasibleDuration {
-        joint,
-        value: f64::NAN,
-        bound: f64::NAN,
-    })?;
-    Ok(JointStep1 {
-        brake: b,
-        t_min: b.dt + s.t_min,
-        blocked: s.blocked.map(|(lo, hi)| (b.dt + lo, b.dt + hi)),
-        inner: s,
-    })
+    let Some(s) = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a) else {
+        return Err(PlanError::InfeasibleDuration {
+            joint,
+            value: f64::NAN,
+            bound: f64::NAN,
+        });
+    };
+    out.brake = b;
+    out.t_min = b.dt + s.t_min;
+    out.blocked = s.blocked.map(|(lo, hi)| (b.dt + lo, b.dt + hi));
+    out.inner = s;
+    Ok(())
 }
 
 #[inline(always)]
@@ -554,20 +597,26 @@ fn paper_joint(
             last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
         }
     } else {
-        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added
+        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added.
+        // From rest (u0 = 0, uf ≥ 0, d ≥ 0) only the down-up kind can have both roots, and only
+        // where its q = −a·d + uf²/2 (the same bits step one computes) is not negative.
         let blocked = match back {
             None => s.inner.blocked,
+            Some(_) if !(a * -(qf - q0) + 0.5 * (0.0 + uf * uf) >= 0.0) => None,
             Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
         }
         .is_some_and(|(lo, _)| t_left > lo);
         let vtol = 1e-12 * vm;
-        let forward = |shape: Shape, out: &mut Profile| {
-            single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out)
-                && out.min_velocity_after(0, 1.0) >= -vtol
+        // the shape asked for, else the trapezoid, neither reversing; the trapezoid is not
+        // built twice where the first try already fell back to it
+        let forward = |out: &mut Profile| {
+            let (ok, from) = single::fixed_from(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out);
+            (ok && out.min_velocity_after(0, 1.0) >= -vtol)
+                || (from == Shape::Spread
+                    && single::fixed(q0, u0, qf, uf, vm, a, t_left, Shape::Trapezoid, 0.0, out)
+                    && out.min_velocity_after(0, 1.0) >= -vtol)
         };
-        if !blocked
-            && (forward(shape, out) || (shape == Shape::Spread && forward(Shape::Trapezoid, out)))
-        {
+        if !blocked && forward(out) {
             false
         } else if let Some(w) = single::relaxed(q0, u0, qf, uf, a, t_left, out) {
             w != uf
@@ -641,9 +690,14 @@ pub fn plan<const N: usize>(
     problem: &Problem<N>,
     options: &PlanOptions,
 ) -> Result<Trajectory<N>, PlanError> {
-    let mut tr = Trajectory::default();
-    plan_into(problem, options, &mut tr)?;
-    Ok(tr)
+    // built where it is returned: a trajectory of several joints is kilobytes to copy
+    let mut out = Ok(Trajectory::default());
+    if let Ok(tr) = &mut out {
+        if let Err(e) = plan_into(problem, options, tr) {
+            out = Err(e);
+        }
+    }
+    out
 }
 
 /// [`plan`] into an existing trajectory (no copy of the result; what a 1 kHz loop that replans
@@ -667,7 +721,7 @@ pub fn plan_into<const N: usize>(
             problem.max_position[i],
             options.reject_illogical,
         )?;
-        *step = joint_step1(i, &j)?;
+        joint_step1_into(i, &j, step)?;
         if !(step.t_min <= MAX_DURATION) {
             return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
         }
