@@ -5,7 +5,7 @@ use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
 use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_DOF, MAX_SUBSTEPS};
-use crate::arm::dynamics::{inverse_dynamics, mass_matrix};
+use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_strided};
 use crate::arm::kinematics::link_poses;
 use crate::arm::{ArmModel, Payload};
 use nalgebra::{Isometry3, Point3};
@@ -41,7 +41,6 @@ struct JointConst {
 /// kilobytes of stack; every entry a step reads it has written first.
 #[derive(Debug, Clone)]
 struct Scratch {
-    mass: Mat,
     factor: Mat,
     minv: Mat,
     drag: Mat,
@@ -183,7 +182,7 @@ impl Plant {
         let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
         let zm = [0.0; MAX_DOF * MAX_DOF];
         let mut plant = Self {
-            scratch: Scratch { mass: zm, factor: zm, minv: zm, drag: zm, w: zm, friction: zm },
+            scratch: Scratch { factor: zm, minv: zm, drag: zm, w: zm, friction: zm },
             model,
             config,
             joints,
@@ -345,16 +344,12 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { mass: mm, factor: l, minv, drag, w, friction: fa } = &mut self.scratch;
+        let Scratch { factor: l, minv, drag, w, friction: fa } = &mut self.scratch;
         let jc = &self.joints;
-        mass_matrix(&self.model, &s.q[..n], &mut mm[..n * n])?;
         let mut bias = [0.0; MAX_DOF];
-        let zero = [0.0; MAX_DOF];
-        inverse_dynamics(&self.model, &s.q[..n], &s.qd[..n], &zero[..n], &mut bias[..n])?;
+        // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
+        mass_matrix_and_bias_strided(&self.model, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
         for r in 0..n {
-            for c in 0..n {
-                l[ix(r, c)] = mm[r * n + c];
-            }
             if !jc[r].backlash {
                 l[ix(r, r)] += jc[r].armature;
             }

@@ -147,6 +147,48 @@ pub fn mass_matrix(model: &ArmModel, q: &[f64], m: &mut [f64]) -> Result<(), Dyn
     check_finite("result", m)
 }
 
+/// The mass matrix `M(q)` and the bias efforts `C(q, q̇)·q̇ + g(q)` together (what the joints
+/// must exert for zero acceleration), as [`mass_matrix`] and [`inverse_dynamics`] with
+/// `qdd = 0` give them, with the arm's configuration (every joint's transform) built once and
+/// shared by both algorithms. `m` takes `dof²` entries, row-major and full; `bias` takes `dof`.
+/// The results equal those of the two separate calls.
+pub fn mass_matrix_and_bias(model: &ArmModel, q: &[f64], qd: &[f64], m: &mut [f64], bias: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_len("m", m, n * n)?;
+    mass_matrix_and_bias_strided(model, q, qd, m, n, bias)
+}
+
+/// As [`mass_matrix_and_bias`], the mass matrix written with row stride `stride` (≥ `dof`)
+/// into `m` (at least `(dof − 1)·stride + dof` entries); only its leading `dof×dof` block is
+/// written and checked.
+pub(crate) fn mass_matrix_and_bias_strided(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    m: &mut [f64],
+    stride: usize,
+    bias: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_len("bias", bias, n)?;
+    debug_assert!(stride >= n && m.len() + stride >= n * stride + n);
+    let chain = Chain::new(model, q);
+    crba::crba(&chain, m, stride);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, bias);
+    for r in 0..n {
+        for c in 0..n {
+            let value = m[r * stride + c];
+            if !value.is_finite() {
+                // Numbered as in the `dof²` matrix `mass_matrix` writes.
+                return Err(DynamicsError::NotFinite { what: "result", joint: r * n + c, value });
+            }
+        }
+    }
+    check_finite("result", bias)
+}
+
 /// The gravity efforts `g(q)` (N·m, N) at positions `q` (rad, m): what the joints must exert
 /// to hold the arm and its payload still against the model's gravity.
 pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {

@@ -441,3 +441,43 @@ fn bad_input_gives_typed_errors() {
     broken.joints[2].link.mass = f64::NAN;
     assert!(matches!(inverse_dynamics(&broken, &z, &z, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
 }
+
+#[test]
+fn mass_matrix_and_bias_equals_the_two_separate_calls() {
+    let mut rng = Rng::new(11);
+    for model in models() {
+        let n = model.dof();
+        let zero = vec![0.0; n];
+        for _ in 0..100 {
+            let (q, qd, _) = state(&mut rng, n);
+            let mut m = vec![f64::NAN; n * n];
+            let mut bias = vec![f64::NAN; n];
+            mass_matrix_and_bias(&model, &q, &qd, &mut m, &mut bias).unwrap();
+            // `==` rather than the bits: RNEA without the q̈ term may leave a zero unsigned
+            // where adding q̈ = +0 gives +0.
+            assert_eq!(m, mm(&model, &q), "{} mass matrix", model.name);
+            assert_eq!(bias, id(&model, &q, &qd, &zero), "{} bias", model.name);
+            // With a wider row stride only the leading block is written.
+            let stride = ArmModel::MAX_DOF;
+            let mut wide = vec![-7.0; stride * stride];
+            let mut bias2 = vec![0.0; n];
+            mass_matrix_and_bias_strided(&model, &q, &qd, &mut wide, stride, &mut bias2).unwrap();
+            for r in 0..stride {
+                for c in 0..stride {
+                    let want = if r < n && c < n { m[r * n + c] } else { -7.0 };
+                    assert_eq!(wide[r * stride + c], want, "{} strided [{r},{c}]", model.name);
+                }
+            }
+            assert_eq!(bias2, bias);
+        }
+    }
+    let model = ArmModel::puma560();
+    let mut m = vec![0.0; 35];
+    let mut b = [0.0; 6];
+    assert!(matches!(mass_matrix_and_bias(&model, &[0.0; 6], &[0.0; 6], &mut m, &mut b), Err(DynamicsError::Length { what: "m", .. })));
+    let mut m = vec![0.0; 36];
+    assert!(matches!(
+        mass_matrix_and_bias(&model, &[0.0; 6], &[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0], &mut m, &mut b),
+        Err(DynamicsError::NotFinite { what: "qd", joint: 0, .. })
+    ));
+}
