@@ -57,9 +57,9 @@ pub(crate) fn cholesky_solve(l: &Mat, n: usize, b: &mut [f64]) {
 
 /// The inverse of an SPD matrix, from its Cholesky factor `l`, into `inv` (full, symmetric):
 /// `A⁻¹ = L⁻ᵀ·L⁻¹`, with `L⁻¹` by forward substitution (about n³/3 multiply-adds in all).
-pub(crate) fn cholesky_inverse(l: &Mat, n: usize, inv: &mut Mat) {
-    // L⁻¹, lower triangular, kept in the upper-left block of `li`.
-    let mut li: Mat = [0.0; MAX_DOF * MAX_DOF];
+/// `li` is work space (its lower triangle becomes `L⁻¹`); nothing in it is read before it is
+/// written, so it needs no clearing.
+pub(crate) fn cholesky_inverse(l: &Mat, n: usize, inv: &mut Mat, li: &mut Mat) {
     for c in 0..n {
         li[ix(c, c)] = 1.0 / l[ix(c, c)];
         for r in c + 1..n {
@@ -101,7 +101,8 @@ mod tests {
         let mut l = a;
         assert!(cholesky(&mut l, n));
         let mut inv = [0.0; MAX_DOF * MAX_DOF];
-        cholesky_inverse(&l, n, &mut inv);
+        let mut li = [f64::NAN; MAX_DOF * MAX_DOF];
+        cholesky_inverse(&l, n, &mut inv, &mut li);
         for r in 0..n {
             for c in 0..n {
                 let p: f64 = (0..n).map(|k| b[r][k] * inv[ix(k, c)]).sum();

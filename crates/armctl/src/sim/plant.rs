@@ -5,7 +5,7 @@ use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
 use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_DOF, MAX_SUBSTEPS};
-use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_strided};
+use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_from, ChainConst};
 use crate::arm::kinematics::link_poses;
 use crate::arm::{ArmModel, Payload};
 use nalgebra::{Isometry3, Point3};
@@ -42,6 +42,7 @@ struct JointConst {
 #[derive(Debug, Clone)]
 struct Scratch {
     factor: Mat,
+    factor_inverse: Mat,
     minv: Mat,
     drag: Mat,
     w: Mat,
@@ -53,6 +54,9 @@ struct Scratch {
 pub struct Plant {
     scratch: Scratch,
     model: ArmModel,
+    /// The position-independent parts of `model`'s chain (payload included), for the mass
+    /// matrix and bias each period; rebuilt whenever the payload changes.
+    chain: ChainConst,
     config: PlantConfig,
     joints: [JointConst; MAX_DOF],
     any_backlash: bool,
@@ -182,7 +186,8 @@ impl Plant {
         let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
         let zm = [0.0; MAX_DOF * MAX_DOF];
         let mut plant = Self {
-            scratch: Scratch { factor: zm, minv: zm, drag: zm, w: zm, friction: zm },
+            scratch: Scratch { factor: zm, factor_inverse: zm, minv: zm, drag: zm, w: zm, friction: zm },
+            chain: ChainConst::new(&model),
             model,
             config,
             joints,
@@ -262,12 +267,14 @@ impl Plant {
     /// frame), replacing any other; the plant feels it from the next step.
     pub fn set_payload(&mut self, payload: Payload) -> Result<(), SimError> {
         self.model.set_payload(payload)?;
+        self.chain = ChainConst::new(&self.model);
         Ok(())
     }
 
     /// Let go of the load at the flange.
     pub fn drop_payload(&mut self) {
         self.model.payload = Payload::zero();
+        self.chain = ChainConst::new(&self.model);
     }
 
     /// Engage or release every brake (joints without a brake are unaffected).
@@ -344,11 +351,11 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { factor: l, minv, drag, w, friction: fa } = &mut self.scratch;
+        let Scratch { factor: l, factor_inverse: li, minv, drag, w, friction: fa } = &mut self.scratch;
         let jc = &self.joints;
         let mut bias = [0.0; MAX_DOF];
         // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
-        mass_matrix_and_bias_strided(&self.model, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
+        mass_matrix_and_bias_from(&self.model, &self.chain, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
         for r in 0..n {
             if !jc[r].backlash {
                 l[ix(r, r)] += jc[r].armature;
@@ -358,7 +365,7 @@ impl Plant {
             let joint = (0..n).find(|&i| !(l[ix(i, i)] > 0.0)).unwrap_or(0);
             return Err(SimError::SingularInertia { joint });
         }
-        cholesky_inverse(l, n, minv);
+        cholesky_inverse(l, n, minv, li);
 
         let drag_on = match &self.config.medium {
             Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0,

@@ -25,6 +25,7 @@ mod tests;
 
 use crate::arm::model::ArmModel;
 use rnea::Terms;
+pub(crate) use spatial::ChainConst;
 use spatial::Chain;
 
 /// Why a dynamics computation refused its input.
@@ -169,12 +170,27 @@ pub(crate) fn mass_matrix_and_bias_strided(
     stride: usize,
     bias: &mut [f64],
 ) -> Result<(), DynamicsError> {
+    mass_matrix_and_bias_from(model, &ChainConst::new(model), q, qd, m, stride, bias)
+}
+
+/// As [`mass_matrix_and_bias_strided`], with `c` the position-independent parts of `model`'s
+/// chain ([`ChainConst::new`]; the caller keeps them in step with the model and its payload).
+pub(crate) fn mass_matrix_and_bias_from(
+    model: &ArmModel,
+    c: &ChainConst,
+    q: &[f64],
+    qd: &[f64],
+    m: &mut [f64],
+    stride: usize,
+    bias: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = model.dof();
+    debug_assert_eq!(c.dof(), n);
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
     check_len("bias", bias, n)?;
     debug_assert!(stride >= n && m.len() + stride >= n * stride + n);
-    let chain = Chain::new(model, q);
+    let chain = Chain::from_const(c, q);
     crba::crba(&chain, m, stride);
     rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, bias);
     for r in 0..n {

@@ -208,6 +208,71 @@ pub(crate) struct Chain {
     pub body: [RigidInertia; ArmModel::MAX_DOF],
 }
 
+/// The parts of a [`Chain`] that do not depend on the joint positions, worked out once for a
+/// model (and its payload) by whoever evaluates it at many configurations.
+#[derive(Debug, Clone)]
+pub(crate) struct ChainConst {
+    n: usize,
+    place: [Xform; ArmModel::MAX_DOF],
+    kind: [JointKind; ArmModel::MAX_DOF],
+    axis: [Vector3<f64>; ArmModel::MAX_DOF],
+    body: [RigidInertia; ArmModel::MAX_DOF],
+}
+
+impl ChainConst {
+    /// The position-independent parts of `model`'s chain.
+    pub fn new(model: &ArmModel) -> Self {
+        let n = model.dof();
+        let mut c = ChainConst {
+            n,
+            place: [Xform::IDENTITY; ArmModel::MAX_DOF],
+            kind: [JointKind::Revolute; ArmModel::MAX_DOF],
+            axis: [Vector3::zeros(); ArmModel::MAX_DOF],
+            body: [RigidInertia::ZERO; ArmModel::MAX_DOF],
+        };
+        for (i, joint) in model.joints.iter().enumerate() {
+            c.place[i] = Xform::from_isometry(&joint.placement);
+            c.kind[i] = joint.kind;
+            c.axis[i] = joint.axis.into_inner();
+            c.body[i] = RigidInertia::from_inertia(&joint.link);
+        }
+        if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
+            let flange = Xform::from_isometry(&model.flange);
+            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
+            c.body[n - 1] = c.body[n - 1].add(&load);
+        }
+        c
+    }
+
+    /// Whether these are the constants of an arm with `n` joints.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+}
+
+/// Joint `kind` about or along unit `k` at position `q`, placed by `place`: its transform from
+/// its moving frame to its parent's, and its motion subspace.
+#[inline(always)]
+fn joint_xform(place: &Xform, kind: JointKind, k: Vector3<f64>, q: f64) -> (Xform, Motion) {
+    match kind {
+        JointKind::Revolute => {
+            let (sn, cs) = q.sin_cos();
+            let rot = if k == Vector3::z() {
+                // Rz(q): column 0 → c·P0 + s·P1, column 1 → −s·P0 + c·P1.
+                let p0 = place.rot.column(0);
+                let p1 = place.rot.column(1);
+                Matrix3::from_columns(&[p0 * cs + p1 * sn, p1 * cs - p0 * sn, place.rot.column(2).into_owned()])
+            } else {
+                // Rodrigues: c·1 + s·[k]× + (1 − c)·k kᵀ.
+                let m = Matrix3::from_diagonal_element(cs) + skew(&k) * sn + (k * k.transpose()) * (1.0 - cs);
+                place.rot * m
+            };
+            (Xform { rot, pos: place.pos }, Motion { ang: k, lin: Vector3::zeros() })
+        }
+        JointKind::Prismatic => (Xform { rot: place.rot, pos: place.pos + place.rot * (k * q) }, Motion { ang: Vector3::zeros(), lin: k }),
+    }
+}
+
 impl Chain {
     /// Build the chain for positions `q` (already checked: `model.dof()` finite entries).
     #[inline]
@@ -221,34 +286,25 @@ impl Chain {
         };
         for (i, joint) in model.joints.iter().enumerate() {
             let place = Xform::from_isometry(&joint.placement);
-            let k = joint.axis.into_inner();
-            chain.x[i] = match joint.kind {
-                JointKind::Revolute => {
-                    let (sn, cs) = q[i].sin_cos();
-                    let rot = if k == Vector3::z() {
-                        // Rz(q): column 0 → c·P0 + s·P1, column 1 → −s·P0 + c·P1.
-                        let p0 = place.rot.column(0);
-                        let p1 = place.rot.column(1);
-                        Matrix3::from_columns(&[p0 * cs + p1 * sn, p1 * cs - p0 * sn, place.rot.column(2).into_owned()])
-                    } else {
-                        // Rodrigues: c·1 + s·[k]× + (1 − c)·k kᵀ.
-                        let m = Matrix3::from_diagonal_element(cs) + skew(&k) * sn + (k * k.transpose()) * (1.0 - cs);
-                        place.rot * m
-                    };
-                    chain.s[i] = Motion { ang: k, lin: Vector3::zeros() };
-                    Xform { rot, pos: place.pos }
-                }
-                JointKind::Prismatic => {
-                    chain.s[i] = Motion { ang: Vector3::zeros(), lin: k };
-                    Xform { rot: place.rot, pos: place.pos + place.rot * (k * q[i]) }
-                }
-            };
+            (chain.x[i], chain.s[i]) = joint_xform(&place, joint.kind, joint.axis.into_inner(), q[i]);
             chain.body[i] = RigidInertia::from_inertia(&joint.link);
         }
         if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
             let flange = Xform::from_isometry(&model.flange);
             let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
             chain.body[n - 1] = chain.body[n - 1].add(&load);
+        }
+        chain
+    }
+
+    /// As [`Chain::new`], from the model's position-independent parts `c` (the same numbers,
+    /// with less work).
+    #[inline]
+    pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
+        let n = c.n;
+        let mut chain = Chain { n, x: [Xform::IDENTITY; ArmModel::MAX_DOF], s: [Motion::ZERO; ArmModel::MAX_DOF], body: c.body };
+        for i in 0..n {
+            (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], q[i]);
         }
         chain
     }
