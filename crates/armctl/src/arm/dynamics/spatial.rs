@@ -303,8 +303,8 @@ impl Chain {
     pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
         let n = c.n;
         let mut chain = Chain { n, x: [Xform::IDENTITY; ArmModel::MAX_DOF], s: [Motion::ZERO; ArmModel::MAX_DOF], body: c.body };
-        for i in 0..n {
-            (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], q[i]);
+        for (i, &qi) in q[..n].iter().enumerate() {
+            (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], qi);
         }
         chain
     }
