@@ -290,16 +290,24 @@ pub(crate) fn trapezoid(
             vf
         }
     };
-    let t1 = (vc - v0).abs() / a;
-    let t3 = (vf - vc).abs() / a;
+    ramp_coast_ramp(p0, v0, vc, pf, vf, a, t, TOL * t.max(vscale / a), out)
+}
+
+/// Velocity from v0 to `vc` at `slope`, a coast at `vc`, and from `vc` to vf at `slope`, lasting
+/// `t` (s) in all; `false` when the two ramps alone take longer than `t` by more than `slack` (s).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn ramp_coast_ramp(p0: f64, v0: f64, vc: f64, pf: f64, vf: f64, slope: f64, t: f64, slack: f64, out: &mut Profile) -> bool {
+    let t1 = (vc - v0).abs() / slope;
+    let t3 = (vf - vc).abs() / slope;
     let tc = t - t1 - t3;
-    if tc < -TOL * t.max(vscale / a) {
+    if tc < -slack {
         return false;
     }
     let pieces = [
-        (t1, (vc - v0).signum() * a),
+        (t1, (vc - v0).signum() * slope),
         (tc.max(0.0), 0.0),
-        (t3, (vf - vc).signum() * a),
+        (t3, (vf - vc).signum() * slope),
     ];
     out.set_pieces(p0, v0, &pieces, pf, vf);
     true
@@ -379,19 +387,7 @@ pub(crate) fn spread(
         return false;
     }
     let sigma = sigma.min(a);
-    let t1 = (vp - v0).abs() / sigma;
-    let t3 = (vf - vp).abs() / sigma;
-    let tc = t - t1 - t3;
-    if tc < -TOL * t {
-        return false;
-    }
-    let pieces = [
-        (t1, (vp - v0).signum() * sigma),
-        (tc.max(0.0), 0.0),
-        (t3, (vf - vp).signum() * sigma),
-    ];
-    out.set_pieces(p0, v0, &pieces, pf, vf);
-    true
+    ramp_coast_ramp(p0, v0, vp, pf, vf, sigma, t, TOL * t, out)
 }
 
 /// A fixed-time profile of the given shape, falling back to the trapezoid where the spread
