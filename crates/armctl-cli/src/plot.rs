@@ -75,6 +75,8 @@ where
             .x_desc(&panel.x_label)
             .y_desc(&panel.y_label)
             .label_style(("sans-serif", 13))
+            // no "-0.0" on the axis: a tick at zero reads 0
+            .y_label_formatter(&|v| format!("{:.2}", if v.abs() < 1e-9 * (y1 - y0) { 0.0 } else { *v }))
             .draw()
             .map_err(|e| e.to_string())?;
         for (k, s) in panel.series.iter().enumerate() {
