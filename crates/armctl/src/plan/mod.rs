@@ -113,6 +113,7 @@ mod single;
 pub use error::PlanError;
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
 
+use profile::Select;
 use single::{brake, step1, Brake};
 
 /// How the joints are synchronised.
@@ -533,7 +534,7 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
         return true; // the overshoot is forced
     }
     let skip = usize::from(b.dt > 0.0);
-    p.min_velocity_after(skip, dir) >= u0.min(0.0) - 1e-12 * j.vm
+    p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * j.vm
 }
 
 /// Exact arrival in `t` (s), written into `out`.
@@ -579,10 +580,10 @@ fn paper_joint(
         q0 -= 0.5 * u0 * u0 / j.a;
         u0 = 0.0;
         t_left -= dt;
-        if t_left < -1e-12 * t.max(f64::MIN_POSITIVE) {
+        if t_left < -1e-12 * t.fmax(f64::MIN_POSITIVE) {
             return None;
         }
-        t_left = t_left.max(0.0);
+        t_left = t_left.fmax(0.0);
     }
     let vm = j.vm;
     let a = j.a;
@@ -725,7 +726,7 @@ pub fn plan_into<const N: usize>(
         if !(step.t_min <= MAX_DURATION) {
             return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
         }
-        t_slow = t_slow.max(step.t_min);
+        t_slow = t_slow.fmax(step.t_min);
     }
     let tr = out;
     tr.duration = t_slow;
@@ -813,9 +814,9 @@ pub fn plan_into<const N: usize>(
         // joint's speed and acceleration limit). A move whose distance is lost in rounding
         // against its braking distance (v²/2a, at extreme ratios of scale) fails here rather
         // than being returned wrong.
-        let pscale = problem.position[i].abs().max(problem.target_position[i].abs()) + peak_speed * duration;
-        let vscale = problem.max_velocity[i].max(problem.velocity[i].abs());
-        let apeak = peak_acceleration.max(problem.max_acceleration[i]);
+        let pscale = problem.position[i].abs().fmax(problem.target_position[i].abs()) + peak_speed * duration;
+        let vscale = problem.max_velocity[i].fmax(problem.velocity[i].abs());
+        let apeak = peak_acceleration.fmax(problem.max_acceleration[i]);
         if !tr.profiles[i].lands(1e-8, pscale, vscale, peak_speed, apeak) {
             return Err(PlanError::PrecisionLoss {
                 joint: i,
@@ -898,7 +899,7 @@ pub fn fixed_time_profile(
         return Err(err);
     }
     let mut out = Profile::default();
-    if exact_joint(&j, &s, duration.max(s.t_min), shape, &mut out) {
+    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, &mut out) {
         Ok(out)
     } else {
         Err(err)
@@ -931,7 +932,7 @@ pub fn fixed_time_profile_relaxed(
         return Err(err);
     }
     let mut profile = Profile::default();
-    let relaxed = paper_joint(&j, &s, duration.max(s.t_min), shape, &mut profile).ok_or(err)?;
+    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, &mut profile).ok_or(err)?;
     Ok(FixedTimeOutcome {
         final_velocity: profile.final_velocity(),
         profile,

@@ -207,8 +207,8 @@ impl Profile {
 
     /// Lowest and highest positions reached between time 0 and the end (rad or m).
     pub fn position_extrema(&self) -> (f64, f64) {
-        let mut lo = self.start.position.min(self.final_position);
-        let mut hi = self.start.position.max(self.final_position);
+        let mut lo = self.start.position.fmin(self.final_position);
+        let mut hi = self.start.position.fmax(self.final_position);
         for (i, s) in self.segments().iter().enumerate() {
             let end = if i + 1 < self.len {
                 self.segments[i + 1].start_time
@@ -217,8 +217,8 @@ impl Profile {
             };
             let dt = end - s.start_time;
             let mut consider = |p: f64| {
-                lo = lo.min(p);
-                hi = hi.max(p);
+                lo = lo.fmin(p);
+                hi = hi.fmax(p);
             };
             consider(s.position);
             consider(s.state(end).position);
@@ -235,9 +235,9 @@ impl Profile {
     /// Lowest and highest position (rad or m), largest |velocity| (rad/s or m/s) and
     /// |acceleration| (rad/s² or m/s²) between time 0 and the end, in one pass.
     pub fn envelope(&self) -> (f64, f64, f64, f64) {
-        let mut lo = self.start.position.min(self.final_position);
-        let mut hi = self.start.position.max(self.final_position);
-        let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
+        let mut lo = self.start.position.fmin(self.final_position);
+        let mut hi = self.start.position.fmax(self.final_position);
+        let mut v: f64 = self.start.velocity.abs().fmax(self.final_velocity.abs());
         let mut acc: f64 = 0.0;
         for i in 0..self.len {
             let s = &self.segments[i];
@@ -247,17 +247,17 @@ impl Profile {
                 self.duration
             };
             let e = s.state(end);
-            lo = lo.min(s.position).min(e.position);
-            hi = hi.max(s.position).max(e.position);
-            v = v.max(s.velocity.abs()).max(e.velocity.abs());
-            acc = acc.max(s.acceleration.abs());
+            lo = lo.fmin(s.position).fmin(e.position);
+            hi = hi.fmax(s.position).fmax(e.position);
+            v = v.fmax(s.velocity.abs()).fmax(e.velocity.abs());
+            acc = acc.fmax(s.acceleration.abs());
             // a turning point inside the segment: the velocity changes sign
             if (s.velocity > 0.0) != (e.velocity > 0.0) && s.acceleration != 0.0 {
                 let tv = -s.velocity / s.acceleration;
                 if tv > 0.0 && tv < end - s.start_time {
                     let p = s.state(s.start_time + tv).position;
-                    lo = lo.min(p);
-                    hi = hi.max(p);
+                    lo = lo.fmin(p);
+                    hi = hi.fmax(p);
                 }
             }
         }
@@ -267,11 +267,11 @@ impl Profile {
     /// Largest |velocity| (rad/s or m/s) and |acceleration| (rad/s² or m/s²) the profile uses.
     pub fn peaks(&self) -> (f64, f64) {
         // velocity is piecewise linear: its extremes lie at segment ends
-        let mut v: f64 = self.start.velocity.abs().max(self.final_velocity.abs());
+        let mut v: f64 = self.start.velocity.abs().fmax(self.final_velocity.abs());
         let mut a: f64 = 0.0;
         for s in self.segments() {
-            v = v.max(s.velocity.abs());
-            a = a.max(s.acceleration.abs());
+            v = v.fmax(s.velocity.abs());
+            a = a.fmax(s.acceleration.abs());
         }
         (v, a)
     }
@@ -281,7 +281,7 @@ impl Profile {
     pub(crate) fn min_velocity_after(&self, skip: usize, dir: f64) -> f64 {
         let mut m = dir * self.final_velocity;
         for s in self.segments().iter().skip(skip) {
-            m = m.min(dir * s.velocity);
+            m = m.fmin(dir * s.velocity);
         }
         m
     }
@@ -330,5 +330,47 @@ impl Profile {
         self.start.acceleration = -self.start.acceleration;
         self.final_position = -self.final_position;
         self.final_velocity = -self.final_velocity;
+    }
+}
+
+/// Maximum, minimum and clamp as one compare and select each, for the planner's inner loops.
+/// They differ from `f64::max`/`min`/`clamp` only when the second operand is NaN (then it is
+/// returned) and in the sign of a zero result; the planner's inputs are validated finite, and
+/// every plan is checked to land before it is returned.
+pub(crate) trait Select {
+    /// The larger of `self` and `other`.
+    fn fmax(self, other: f64) -> f64;
+    /// The smaller of `self` and `other`.
+    fn fmin(self, other: f64) -> f64;
+    /// `self` held within `[lo, hi]`.
+    fn fclamp(self, lo: f64, hi: f64) -> f64;
+}
+
+impl Select for f64 {
+    #[inline(always)]
+    fn fmax(self, other: f64) -> f64 {
+        if self > other {
+            self
+        } else {
+            other
+        }
+    }
+    #[inline(always)]
+    fn fmin(self, other: f64) -> f64 {
+        if self < other {
+            self
+        } else {
+            other
+        }
+    }
+    #[inline(always)]
+    fn fclamp(self, lo: f64, hi: f64) -> f64 {
+        if self < lo {
+            lo
+        } else if self > hi {
+            hi
+        } else {
+            self
+        }
     }
 }

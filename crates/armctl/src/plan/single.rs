@@ -3,7 +3,7 @@
 //! All routines here work on a joint whose start speed is within its limit (a faster start is
 //! braked first by the caller, see [`brake`]); `d` is the displacement `pf - p0`.
 
-use super::profile::Profile;
+use super::profile::{Profile, Select};
 use super::Shape;
 
 /// Relative tolerance used for feasibility tests on times and velocities.
@@ -103,7 +103,7 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64) -> Pair {
             break;
         }
         // cheap test first: the peak must be at least both end velocities
-        if vp < v0.max(vf) - TOL * vscale {
+        if vp < v0.fmax(vf) - TOL * vscale {
             continue;
         }
         let dv1 = diff(vp, v0, ad + half_vf2_v02);
@@ -111,7 +111,7 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64) -> Pair {
         if dv1 < -TOL * vscale || dv2 < -TOL * vscale {
             continue;
         }
-        let (dv1, dv2) = (dv1.max(0.0), dv2.max(0.0));
+        let (dv1, dv2) = (dv1.fmax(0.0), dv2.fmax(0.0));
         out.c[k] = if vp <= vm {
             Candidate {
                 t: (dv1 + dv2) / a,
@@ -124,7 +124,7 @@ fn up_down(d: f64, v0: f64, vf: f64, vm: f64, a: f64, s: f64) -> Pair {
             let t1 = (vm - v0) / a;
             let t3 = (vm - vf) / a;
             let ramps = 0.5 * ((vm - v0) * (vm + v0) + (vm - vf) * (vm + vf)) / a;
-            let tc = ((d - ramps) / vm).max(0.0);
+            let tc = ((d - ramps) / vm).fmax(0.0);
             Candidate {
                 t: t1 + tc + t3,
                 t1,
@@ -205,7 +205,7 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> 
     let pair = |p: &Pair| {
         (p.ok[0] && p.ok[1]).then(|| {
             let (x, y) = (p.c[0], p.c[1]);
-            (x.t.min(y.t), x.t.max(y.t))
+            (x.t.fmin(y.t), x.t.fmax(y.t))
         })
     };
     let blocked = pair(&ud)
@@ -246,7 +246,7 @@ pub(crate) fn trapezoid(
     if t < tr * (1.0 - TOL) - f64::MIN_POSITIVE {
         return false;
     }
-    let (lo, hi) = (v0.min(vf), v0.max(vf));
+    let (lo, hi) = (v0.fmin(vf), v0.fmax(vf));
     let area = |vc: f64| {
         let t1 = (vc - v0).abs() / a;
         let t3 = (vf - vc).abs() / a;
@@ -257,7 +257,7 @@ pub(crate) fn trapezoid(
         // over the higher end velocity: vc² − b·vc + c = 0, the smaller root
         let b = v0 + vf + a * t;
         let c = 0.5 * (v0 * v0 + vf * vf) + a * d;
-        let disc = (0.25 * b * b - c).max(0.0);
+        let disc = (0.25 * b * b - c).fmax(0.0);
         let big = 0.5 * b + disc.sqrt();
         let vc = if b > 0.0 && big > 0.0 {
             c / big
@@ -267,11 +267,11 @@ pub(crate) fn trapezoid(
         if vc > vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
-        vc.min(vm).max(hi)
+        vc.fmin(vm).fmax(hi)
     } else if d < area(lo) {
         let b = v0 + vf - a * t;
         let c = 0.5 * (v0 * v0 + vf * vf) - a * d;
-        let disc = (0.25 * b * b - c).max(0.0);
+        let disc = (0.25 * b * b - c).fmax(0.0);
         let big = 0.5 * b - disc.sqrt();
         let vc = if b < 0.0 && big < 0.0 {
             c / big
@@ -281,16 +281,16 @@ pub(crate) fn trapezoid(
         if vc < -vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
-        vc.max(-vm).min(lo)
+        vc.fmax(-vm).fmin(lo)
     } else {
         let den = t - tr;
         if den > TOL * t {
-            ((d - 0.5 * (v0 + vf) * big_v.abs() / a) / den).clamp(lo, hi)
+            ((d - 0.5 * (v0 + vf) * big_v.abs() / a) / den).fclamp(lo, hi)
         } else {
             vf
         }
     };
-    ramp_coast_ramp(p0, v0, vc, pf, vf, a, t, TOL * t.max(vscale / a), out)
+    ramp_coast_ramp(p0, v0, vc, pf, vf, a, t, TOL * t.fmax(vscale / a), out)
 }
 
 /// Velocity from v0 to `vc` at `slope`, a coast at `vc`, and from `vc` to vf at `slope`, lasting
@@ -306,7 +306,7 @@ fn ramp_coast_ramp(p0: f64, v0: f64, vc: f64, pf: f64, vf: f64, slope: f64, t: f
     }
     let pieces = [
         (t1, (vc - v0).signum() * slope),
-        (tc.max(0.0), 0.0),
+        (tc.fmax(0.0), 0.0),
         (t3, (vf - vc).signum() * slope),
     ];
     out.set_pieces(p0, v0, &pieces, pf, vf);
@@ -345,12 +345,12 @@ pub(crate) fn spread(
     if big_v != 0.0 && e.abs() <= half_width && t - b > TOL * t {
         // the paper's dividing line from X = (B, vf) to Y = (T − B, v0): s is the fraction of
         // the way from X to Y, K = s·(T − 2B) the printed formula's abscissa offset from X
-        let s = (0.5 - e / (big_v * (t - b))).clamp(0.0, 1.0);
+        let s = (0.5 - e / (big_v * (t - b))).fclamp(0.0, 1.0);
         let tk = b + s * (t - 2.0 * b);
         let vk = v0 + big_v * (1.0 - s);
         let pieces = [
-            (tk, ((vk - v0) / tk).clamp(-a, a)),
-            (t - tk, ((vf - vk) / (t - tk)).clamp(-a, a)),
+            (tk, ((vk - v0) / tk).fclamp(-a, a)),
+            (t - tk, ((vf - vk) / (t - tk)).fclamp(-a, a)),
         ];
         out.set_pieces(p0, v0, &pieces, pf, vf);
         return true;
@@ -369,7 +369,7 @@ pub(crate) fn spread(
         if sigma > a * (1.0 + 1e-13) {
             return false;
         }
-        let sigma = sigma.min(a);
+        let sigma = sigma.fmin(a);
         let sg = if up { sigma } else { -sigma };
         let pieces = [(tk, sg), (t - tk, -sg)];
         out.set_pieces(p0, v0, &pieces, pf, vf);
@@ -386,7 +386,7 @@ pub(crate) fn spread(
     if !(sigma <= a * (1.0 + 1e-13)) {
         return false;
     }
-    let sigma = sigma.min(a);
+    let sigma = sigma.fmin(a);
     ramp_coast_ramp(p0, v0, vp, pf, vf, sigma, t, TOL * t, out)
 }
 
@@ -428,7 +428,7 @@ pub(crate) fn fixed_from(
     out: &mut Profile,
 ) -> (bool, Shape) {
     if t <= 0.0 {
-        let scale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
+        let scale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
         if (pf - p0).abs() <= 1e-14 * scale && v0 == vf {
             out.set_pieces(p0, v0, &[], pf, vf);
             return (true, Shape::Trapezoid);
@@ -436,7 +436,7 @@ pub(crate) fn fixed_from(
         return (false, Shape::Trapezoid);
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
-    let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
+    let pscale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
     // the limit and the magnitudes of finite start and end velocities
     let vscale = larger(larger(vm, v0.abs()), vf.abs());
     if shape == Shape::Spread
@@ -466,8 +466,8 @@ pub(crate) fn relaxed(
     if !(d >= 0.0 && v0 >= 0.0 && vf >= 0.0) {
         return None;
     }
-    let pscale = p0.abs().max(pf.abs()).max(f64::MIN_POSITIVE);
-    let vscale = vf.max(v0).max(f64::MIN_POSITIVE);
+    let pscale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
+    let vscale = vf.fmax(v0).fmax(f64::MIN_POSITIVE);
     let (p, w) = relaxed_inner(p0, v0, pf, vf, a, t, d)?;
     *out = p;
     out.lands(1e-10, pscale, vscale, vscale, a).then_some(w)
@@ -482,14 +482,14 @@ fn relaxed_inner(
     t: f64,
     d: f64,
 ) -> Option<(Profile, f64)> {
-    let scale = vf.max(v0).max((a * d.abs()).sqrt());
+    let scale = vf.fmax(v0).fmax((a * d.abs()).sqrt());
     // (a) stop, wait, accelerate: v0²/2a + w²/2a = d
     let w2 = 2.0 * a * d - v0 * v0;
     if w2 >= -TOL * scale * scale {
-        let w = w2.max(0.0).sqrt();
+        let w = w2.fmax(0.0).sqrt();
         let wait = t - (v0 + w) / a;
         if w <= vf * (1.0 + TOL) + TOL * scale && wait >= 0.0 {
-            let w = w.min(vf);
+            let w = w.fmin(vf);
             let pieces = [(v0 / a, -a), (wait, 0.0), (w / a, a)];
             return Some((Profile::from_pieces(p0, v0, &pieces, pf, w), w));
         }
@@ -505,8 +505,8 @@ fn relaxed_inner(
     if w < -TOL * scale || w > vf * (1.0 + TOL) + TOL * scale || vc < -TOL * scale {
         return None;
     }
-    let w = w.clamp(0.0, vf);
-    let vc = vc.clamp(0.0, v0.min(w));
+    let w = w.fclamp(0.0, vf);
+    let vc = vc.fclamp(0.0, v0.fmin(w));
     let pieces = [((v0 - vc) / a, -a), ((w - vc) / a, a)];
     Some((Profile::from_pieces(p0, v0, &pieces, pf, w), w))
 }
@@ -517,11 +517,11 @@ fn area_extremes(v0: f64, w: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
     let area = |vc: f64| {
         let t1 = (vc - v0).abs() / a;
         let t3 = (w - vc).abs() / a;
-        0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).max(0.0) + 0.5 * (vc + w) * t3
+        0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).fmax(0.0) + 0.5 * (vc + w) * t3
     };
     (
-        area((0.5 * (v0 + w - a * t)).max(-vm)),
-        area((0.5 * (v0 + w + a * t)).min(vm)),
+        area((0.5 * (v0 + w - a * t)).fmax(-vm)),
+        area((0.5 * (v0 + w + a * t)).fmin(vm)),
     )
 }
 
@@ -539,8 +539,8 @@ pub(crate) fn nearest_final_velocity(
     a: f64,
     t: f64,
 ) -> Option<f64> {
-    let wlo = (v0 - a * t).max(-vm);
-    let whi = (v0 + a * t).min(vm);
+    let wlo = (v0 - a * t).fmax(-vm);
+    let whi = (v0 + a * t).fmin(vm);
     if !(wlo <= whi) {
         return None;
     }
@@ -574,5 +574,5 @@ pub(crate) fn nearest_final_velocity(
     if w2 > w1 + 1e-12 * vm {
         return None;
     }
-    Some(vf.clamp(w2.min(w1), w1))
+    Some(vf.fclamp(w2.fmin(w1), w1))
 }
