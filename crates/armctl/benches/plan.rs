@@ -4,37 +4,16 @@
 use armctl::plan::{plan, plan_into, PlanOptions, Problem, Sync, Trajectory};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
-use rand::{RngExt, SeedableRng};
-use rand_distr::{Distribution, Normal, Uniform};
+use rand::SeedableRng;
 use std::hint::black_box;
+
+#[path = "../tests/support/ruckig_distribution.rs"]
+mod ruckig_distribution;
+use ruckig_distribution::ruckig_problem;
 
 fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
     let mut rng = StdRng::seed_from_u64(42);
-    let pos = Normal::new(0.0, 4.0).unwrap();
-    let vel = Normal::new(0.0, 0.8).unwrap();
-    let lim = Uniform::new(0.1, 12.0).unwrap();
-    (0..count)
-        .map(|_| {
-            let mut p = Problem::<N>::rest_to_rest([0.0; N], [0.0; N], [1.0; N], [1.0; N]);
-            for i in 0..N {
-                p.position[i] = pos.sample(&mut rng);
-                p.target_position[i] = pos.sample(&mut rng);
-                p.velocity[i] = if rng.random_bool(0.9) {
-                    vel.sample(&mut rng)
-                } else {
-                    0.0
-                };
-                p.target_velocity[i] = if rng.random_bool(0.7) {
-                    vel.sample(&mut rng)
-                } else {
-                    0.0
-                };
-                p.max_velocity[i] = lim.sample(&mut rng) + p.target_velocity[i].abs();
-                p.max_acceleration[i] = lim.sample(&mut rng);
-            }
-            p
-        })
-        .collect()
+    (0..count).map(|_| ruckig_problem(&mut rng)).collect()
 }
 
 fn bench_n<const N: usize>(c: &mut Criterion) {

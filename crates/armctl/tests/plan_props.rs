@@ -5,9 +5,12 @@
 
 #[path = "support/plan_check.rs"]
 mod plan_check;
+#[path = "support/ruckig_distribution.rs"]
+mod ruckig_distribution;
 
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};
-use plan_check::{check_trajectory, displacement_range, ruckig_problem};
+use plan_check::{check_trajectory, displacement_range};
+use ruckig_distribution::ruckig_problem;
 use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::SeedableRng;

@@ -4,9 +4,12 @@
 
 #[path = "support/plan_check.rs"]
 mod plan_check;
+#[path = "support/ruckig_distribution.rs"]
+mod ruckig_distribution;
 
 use armctl::plan::{plan, PlanOptions, Problem, Sync};
-use plan_check::{check_trajectory, reachable_in, ruckig_problem};
+use plan_check::{check_trajectory, reachable_in};
+use ruckig_distribution::ruckig_problem;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 

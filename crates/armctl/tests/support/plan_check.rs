@@ -7,9 +7,6 @@
 )]
 
 use armctl::plan::{Problem, Profile, Trajectory};
-use rand::rngs::StdRng;
-use rand::RngExt;
-use rand_distr::{Distribution, Normal, Uniform};
 
 /// Checks a profile by integrating its segments: no time gaps, no velocity steps, the end state
 /// (1e-9 relative to the problem's scale), |a| ≤ amax and |v| ≤ vmax (1e-12 relative; a start
@@ -145,33 +142,6 @@ pub fn reachable_in(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64, rel: f64)
     let lo = area(((v0 + vf - a * t) / 2.0).max(-vm));
     let scale = (hi - lo).abs() + d.abs() + (v0.abs() + vf.abs()) * t + 1e-300;
     d <= hi + rel * scale && d >= lo - rel * scale
-}
-
-/// Ruckig's benchmark distribution (test/randomizer.hpp): positions ~ N(0, 4); velocities from
-/// N(0, 0.8) with probability 0.9 (start) / 0.7 (target), else 0; vmax = U(0.1, 12) + |vf|;
-/// amax = U(0.1, 12).
-pub fn ruckig_problem<const N: usize>(rng: &mut StdRng) -> Problem<N> {
-    let pos = Normal::new(0.0, 4.0).unwrap();
-    let vel = Normal::new(0.0, 0.8).unwrap();
-    let lim = Uniform::new(0.1, 12.0).unwrap();
-    let mut p = Problem::<N>::rest_to_rest([0.0; N], [0.0; N], [1.0; N], [1.0; N]);
-    for i in 0..N {
-        p.position[i] = pos.sample(rng);
-        p.target_position[i] = pos.sample(rng);
-        p.velocity[i] = if rng.random_bool(0.9) {
-            vel.sample(rng)
-        } else {
-            0.0
-        };
-        p.target_velocity[i] = if rng.random_bool(0.7) {
-            vel.sample(rng)
-        } else {
-            0.0
-        };
-        p.max_velocity[i] = lim.sample(rng) + p.target_velocity[i].abs();
-        p.max_acceleration[i] = lim.sample(rng);
-    }
-    p
 }
 
 /// Lowest and highest displacement (rad) reachable after exactly `t` from velocity v0 (any final
