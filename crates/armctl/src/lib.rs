@@ -3,6 +3,11 @@
 
 pub mod arm;
 pub mod plan;
+pub mod signals;
 pub mod sim;
+
+/// Most joints an arm, a plan, a plant or a controller may have: every fixed-capacity array in
+/// the crate is sized by it.
+pub const MAX_DOF: usize = 12;
 
 pub use nalgebra;

@@ -282,7 +282,7 @@ fn trans(x: f64, y: f64, z: f64) -> Isometry3<f64> {
 
 impl ArmModel {
     /// Most joints a model may have (the dynamics work in fixed-size scratch space of this size).
-    pub const MAX_DOF: usize = 12;
+    pub const MAX_DOF: usize = crate::MAX_DOF;
 
     /// Standard gravity, pointing down the base frame's z axis, m/s².
     pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
@@ -290,6 +290,11 @@ impl ArmModel {
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+
+    /// The joints from base to flange.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
     }
 
     /// Build a model from a DH table.

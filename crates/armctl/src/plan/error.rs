@@ -9,6 +9,16 @@ pub enum PlanError {
         /// Always 0.
         joint: usize,
     },
+    /// A runtime-sized problem has more joints than [`MAX_DOF`](crate::MAX_DOF).
+    #[error("joint {joint}: a plan takes at most {max} joints, got {got}")]
+    TooManyJoints {
+        /// The first joint past the limit (= `max`).
+        joint: usize,
+        /// Joints asked for.
+        got: usize,
+        /// The largest number supported.
+        max: usize,
+    },
     /// An input is NaN or infinite (only position limits may be infinite).
     #[error("joint {joint}: {quantity} is {value}, which is not a finite number")]
     NotFinite {
@@ -143,6 +153,7 @@ impl PlanError {
     pub fn kind(&self) -> &'static str {
         match self {
             PlanError::NoJoints { .. }
+            | PlanError::TooManyJoints { .. }
             | PlanError::NotFinite { .. }
             | PlanError::NonPositiveLimit { .. }
             | PlanError::EmptyRange { .. }
@@ -161,6 +172,7 @@ impl PlanError {
     pub fn joint(&self) -> usize {
         match *self {
             PlanError::NoJoints { joint }
+            | PlanError::TooManyJoints { joint, .. }
             | PlanError::NotFinite { joint, .. }
             | PlanError::NonPositiveLimit { joint, .. }
             | PlanError::EmptyRange { joint, .. }

@@ -106,10 +106,12 @@
 // Joint loops index several parallel arrays; an index reads best there.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
+mod dynamic;
 mod error;
 mod profile;
 mod single;
 
+pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::PlanError;
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
 

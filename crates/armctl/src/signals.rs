@@ -1,0 +1,162 @@
+//! What a controller reads and writes, in joint space: fixed-capacity joint vectors, a
+//! measurement with its time, and torque commands.
+//!
+//! This module is the neutral ground between whatever produces measurements and consumes
+//! commands (the built-in plant in [`sim`](crate::sim), a MuJoCo model, real hardware) and the
+//! controller in `control`. It depends on nothing else in the crate. Every type here is `Copy`,
+//! holds at most [`MAX_DOF`] joints inline and never allocates, so it can cross a 1 kHz loop.
+//!
+//! Units: positions in rad (m for a prismatic joint), velocities in rad/s (m/s), efforts in N·m
+//! (N), times in s.
+
+use crate::MAX_DOF;
+use core::ops::{Deref, DerefMut};
+
+/// Why a signal could not be built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum SignalError {
+    /// More joints than [`MAX_DOF`], or none.
+    #[error("{what}: {got} joints; between 1 and {max} are supported")]
+    JointCount {
+        /// Which signal.
+        what: &'static str,
+        /// Entries given.
+        got: usize,
+        /// The largest number supported ([`MAX_DOF`]).
+        max: usize,
+    },
+    /// Two vectors that belong together have different lengths.
+    #[error("{what} has {got} entries, {expected} were expected")]
+    Length {
+        /// Which signal.
+        what: &'static str,
+        /// Entries expected.
+        expected: usize,
+        /// Entries given.
+        got: usize,
+    },
+}
+
+/// One value per joint (rad, rad/s, N·m, … as its use says), up to [`MAX_DOF`] joints, stored
+/// inline. Dereferences to a slice of exactly its joints.
+#[derive(Clone, Copy, PartialEq)]
+pub struct JointVector {
+    dof: usize,
+    values: [f64; MAX_DOF],
+}
+
+impl JointVector {
+    /// `dof` zeros; an error when `dof` is 0 or above [`MAX_DOF`].
+    pub fn zeros(dof: usize) -> Result<Self, SignalError> {
+        if dof == 0 || dof > MAX_DOF {
+            return Err(SignalError::JointCount { what: "joint vector", got: dof, max: MAX_DOF });
+        }
+        Ok(Self { dof, values: [0.0; MAX_DOF] })
+    }
+
+    /// A copy of `values` (one entry per joint); an error when it is empty or longer than
+    /// [`MAX_DOF`].
+    pub fn from_slice(values: &[f64]) -> Result<Self, SignalError> {
+        let mut v = Self::zeros(values.len())?;
+        v.values[..values.len()].copy_from_slice(values);
+        Ok(v)
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// The joints' values.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values[..self.dof]
+    }
+
+    /// The joints' values, to change.
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.values[..self.dof]
+    }
+
+    /// The whole inline store: the joints' values, then zeros up to [`MAX_DOF`].
+    pub fn as_array(&self) -> &[f64; MAX_DOF] {
+        &self.values
+    }
+}
+
+impl Deref for JointVector {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        self.as_slice()
+    }
+}
+
+impl DerefMut for JointVector {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        self.as_mut_slice()
+    }
+}
+
+impl core::fmt::Debug for JointVector {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_list().entries(self.as_slice()).finish()
+    }
+}
+
+/// What a controller reads from an arm at one instant: the time the reading was taken and each
+/// joint's measured position and velocity. Finiteness is not checked here: detecting a NaN or a
+/// stale reading is the reader's job (the controller faults on one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Time the reading was taken, s.
+    pub time: f64,
+    /// Measured joint positions, rad (m).
+    pub position: JointVector,
+    /// Measured joint velocities, rad/s (m/s).
+    pub velocity: JointVector,
+}
+
+impl Measurement {
+    /// A reading taken at `time` (s) of `position` (rad, m) and `velocity` (rad/s, m/s); an error
+    /// when the two lengths differ or are not between 1 and [`MAX_DOF`].
+    pub fn new(time: f64, position: &[f64], velocity: &[f64]) -> Result<Self, SignalError> {
+        let position = JointVector::from_slice(position)?;
+        if velocity.len() != position.dof() {
+            return Err(SignalError::Length { what: "velocity", expected: position.dof(), got: velocity.len() });
+        }
+        Ok(Self { time, position, velocity: JointVector::from_slice(velocity)? })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.position.dof()
+    }
+}
+
+/// Joint efforts a controller commands, N·m (N for a prismatic joint), one per joint.
+pub type Torques = JointVector;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_counts_outside_one_to_max_are_refused() {
+        assert!(matches!(JointVector::zeros(0), Err(SignalError::JointCount { got: 0, .. })));
+        assert!(matches!(
+            JointVector::from_slice(&[0.0; MAX_DOF + 1]),
+            Err(SignalError::JointCount { got, .. }) if got == MAX_DOF + 1
+        ));
+        let v = JointVector::from_slice(&[1.0, -2.0, 3.5]).unwrap();
+        assert_eq!(&*v, &[1.0, -2.0, 3.5]);
+        assert_eq!(v.as_array()[3..], [0.0; MAX_DOF - 3]);
+    }
+
+    #[test]
+    fn a_measurement_needs_matching_lengths() {
+        let e = Measurement::new(0.0, &[0.0, 1.0], &[0.0]).unwrap_err();
+        assert_eq!(e, SignalError::Length { what: "velocity", expected: 2, got: 1 });
+        let m = Measurement::new(0.25, &[0.1, 0.2], &[f64::NAN, 0.0]).unwrap();
+        assert_eq!(m.dof(), 2);
+        assert!(m.velocity[0].is_nan());
+    }
+}
