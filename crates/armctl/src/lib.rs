@@ -2,6 +2,8 @@
 #![deny(missing_docs)]
 
 pub mod arm;
+pub mod control;
+pub mod experiment;
 pub mod plan;
 pub mod signals;
 pub mod sim;

@@ -1,0 +1,105 @@
+//! The paper's running averager (chapter 7), a crude low-pass filter:
+//!
+//! ```text
+//! Y_n = (U + Y_{n-1} + Y_{n-2} + … + Y_{n-a}) / (a + 1)
+//! ```
+//!
+//! `U` the current input, `Y` the outputs, `a` the memory length. It averages the new input with
+//! its own last `a` *outputs* (not inputs), so it is recursive: a step in `U` reaches its new
+//! level only gradually (after one tick a step of 1 gives 1/(a+1); in steady state the output
+//! equals the input). `a = 0` passes the input through. Before `a` outputs exist, the missing
+//! ones are taken equal to the first input (the filter starts settled, so switching it on does
+//! not pull the signal towards zero).
+
+/// Longest memory a [`RunningAverager`] keeps.
+pub const MAX_MEMORY: usize = 32;
+
+/// One channel of the running averager, fixed memory, no allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunningAverager {
+    memory: usize,
+    outputs: [f64; MAX_MEMORY],
+    head: usize,
+    sum: f64,
+    primed: bool,
+}
+
+impl RunningAverager {
+    /// An averager of memory length `memory` (0 ..= [`MAX_MEMORY`]; larger is clamped — the
+    /// controller's configuration check refuses it first).
+    pub fn new(memory: usize) -> Self {
+        Self { memory: memory.min(MAX_MEMORY), outputs: [0.0; MAX_MEMORY], head: 0, sum: 0.0, primed: false }
+    }
+
+    /// The memory length `a`.
+    pub fn memory(&self) -> usize {
+        self.memory
+    }
+
+    /// Forget the history: the next input starts the filter settled at its value.
+    pub fn reset(&mut self) {
+        self.primed = false;
+    }
+
+    /// Filter one input `u` (any unit; the output has the same) and return `Y_n`.
+    pub fn filter(&mut self, u: f64) -> f64 {
+        let a = self.memory;
+        if a == 0 {
+            return u;
+        }
+        if !self.primed {
+            self.outputs[..a].fill(u);
+            self.sum = u * a as f64;
+            self.head = 0;
+            self.primed = true;
+        }
+        let y = (u + self.sum) / (a as f64 + 1.0);
+        // replace the oldest output by the newest; the sum is recomputed from the ring every
+        // time the ring wraps, so rounding cannot accumulate
+        self.sum += y - self.outputs[self.head];
+        self.outputs[self.head] = y;
+        self.head += 1;
+        if self.head == a {
+            self.head = 0;
+            self.sum = self.outputs[..a].iter().sum();
+        }
+        y
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against the paper's formula evaluated directly over a stored output history (catches an
+    /// average of inputs instead of outputs, an off-by-one in the memory, or a drifting sum).
+    #[test]
+    fn matches_the_formula_over_its_outputs() {
+        for a in [0usize, 1, 2, 5, 9] {
+            let mut f = RunningAverager::new(a);
+            let mut ys: Vec<f64> = Vec::new();
+            let inputs: Vec<f64> = (0..200).map(|k| ((k * 37 % 23) as f64 - 11.0) * 0.1 + (k as f64 * 0.05).sin()).collect();
+            for (n, &u) in inputs.iter().enumerate() {
+                let y = f.filter(u);
+                // Y_{n-k} for k = 1..=a, the missing ones equal to the first input
+                let past: f64 = (1..=a).map(|k| if n >= k { ys[n - k] } else { inputs[0] }).sum();
+                let want = (u + past) / (a as f64 + 1.0);
+                assert!((y - want).abs() < 1e-12, "a = {a}, n = {n}: {y} vs {want}");
+                ys.push(y);
+            }
+        }
+    }
+
+    /// A step of 1 gives 1/(a+1) after one tick and settles at 1 (the steady-state gain is one).
+    #[test]
+    fn step_response() {
+        let mut f = RunningAverager::new(4);
+        assert_eq!(f.filter(0.0), 0.0);
+        assert!((f.filter(1.0) - 0.2).abs() < 1e-15);
+        let mut y = 0.0;
+        for _ in 0..400 {
+            y = f.filter(1.0);
+        }
+        assert!((y - 1.0).abs() < 1e-9);
+    }
+}

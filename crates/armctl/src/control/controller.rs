@@ -1,0 +1,966 @@
+//! The controller: the user's calls, the motion queue, and the 1 kHz `update`.
+
+use super::events::{ControlState, Estimate, Event, EventKind, EventRing, FaultReason};
+use super::limits::{default_accelerations, paper_gains, tuned_gains, MarginError};
+use super::servo::{JointGains, Servo, ServoOptions};
+use super::supervisor::{Capability, History, SupervisorOptions};
+use super::ControlError;
+use crate::arm::dynamics::{gravity, mass_matrix};
+use crate::arm::ik::{closed_form, dls, DlsOptions};
+use crate::arm::ArmModel;
+use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanOptions};
+use crate::signals::{Measurement, Torques};
+use crate::MAX_DOF;
+use nalgebra::Isometry3;
+
+/// Most moves waiting behind the one being followed.
+pub const QUEUE_CAPACITY: usize = 64;
+
+/// Which PID gains the servo uses.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Gains {
+    /// Pole placement on the nominal inertia (see [`limits`](super::limits)).
+    Tuned,
+    /// The paper's structure and ratios (5, 3/16, 8), scaled to the tuned derivative gain.
+    Paper,
+    /// One set per joint.
+    Custom(Vec<JointGains>),
+}
+
+/// Everything a [`Controller`] can be told; [`Default`] gives the paper's scheme at 1 kHz with
+/// limits and gains from the arm model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerConfig {
+    /// Control period, s.
+    pub dt: f64,
+    /// PID gains.
+    pub gains: Gains,
+    /// How the servo computes.
+    pub servo: ServoOptions,
+    /// How the supervisor decides.
+    pub supervisor: SupervisorOptions,
+    /// How moves are planned (synchronisation policy, shape, daring, illogical calls).
+    pub plan: PlanOptions,
+    /// Velocity limit per joint, rad/s; `None`: half each drive's no-load speed.
+    pub max_velocity: Option<Vec<f64>>,
+    /// Acceleration limit per joint, rad/s²; `None`: from the torque margin at the start pose.
+    pub max_acceleration: Option<Vec<f64>>,
+    /// Torque limit per joint, N·m; `None`: each drive's stall torque.
+    pub max_torque: Option<Vec<f64>>,
+    /// Integrated-error limit per joint that sounds the alarm, rad; `None`: 0.01 rad.
+    pub alarm_error: Option<Vec<f64>>,
+    /// Fraction of the torque margin the default accelerations may use (dimensionless).
+    pub acceleration_margin: f64,
+    /// Ticks a joint's command must stay clamped, with its error growing, to sound the alarm
+    /// before the error reaches its limit; 0 turns this early alarm off.
+    pub saturation_ticks: usize,
+    /// Oldest a measurement may be when it is used, s.
+    pub stale_after: f64,
+}
+
+/// The alarm limit used when none is given, rad.
+pub const DEFAULT_ALARM_ERROR: f64 = 0.01;
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            dt: 1e-3,
+            gains: Gains::Tuned,
+            servo: ServoOptions::default(),
+            supervisor: SupervisorOptions::default(),
+            plan: PlanOptions::default(),
+            max_velocity: None,
+            max_acceleration: None,
+            max_torque: None,
+            alarm_error: None,
+            acceleration_margin: 0.8,
+            saturation_ticks: 12,
+            stale_after: 0.005,
+        }
+    }
+}
+
+/// A move the planner accepted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AcceptedMove {
+    /// Its number, from 0 in call order.
+    pub id: u32,
+    /// The plan as checked, from the state the queue will be in when it starts.
+    pub trajectory: DynTrajectory,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct QueuedMove {
+    id: u32,
+    target: [f64; MAX_DOF],
+    velocity: [f64; MAX_DOF],
+    /// The final velocity the check planned (after any relaxation), rad/s.
+    planned_velocity: [f64; MAX_DOF],
+    /// An automatic stop after a move that ended moving.
+    stop: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct ActiveMove {
+    id: u32,
+    target: [f64; MAX_DOF],
+    velocity: [f64; MAX_DOF],
+    stop: bool,
+    alarms: u32,
+}
+
+/// The fixed ring of queued moves.
+#[derive(Debug, Clone)]
+struct Queue {
+    items: [QueuedMove; QUEUE_CAPACITY],
+    start: usize,
+    len: usize,
+}
+
+impl Queue {
+    fn push(&mut self, m: QueuedMove) -> bool {
+        if self.len == QUEUE_CAPACITY {
+            return false;
+        }
+        self.items[(self.start + self.len) % QUEUE_CAPACITY] = m;
+        self.len += 1;
+        true
+    }
+    fn pop(&mut self) -> Option<QueuedMove> {
+        if self.len == 0 {
+            return None;
+        }
+        let m = self.items[self.start];
+        self.start = (self.start + 1) % QUEUE_CAPACITY;
+        self.len -= 1;
+        Some(m)
+    }
+    fn back(&self) -> Option<&QueuedMove> {
+        (self.len > 0).then(|| &self.items[(self.start + self.len - 1) % QUEUE_CAPACITY])
+    }
+    fn clear(&mut self) {
+        self.len = 0;
+    }
+}
+
+/// The paper's controller for one arm (see the [module doc](super)).
+#[derive(Debug, Clone)]
+pub struct Controller {
+    model: ArmModel,
+    n: usize,
+    dt: f64,
+    plan_options: PlanOptions,
+    supervisor: SupervisorOptions,
+    acceleration_margin: f64,
+    saturation_ticks: usize,
+    stale_after: f64,
+    amax_given: bool,
+    base_vmax: [f64; MAX_DOF],
+    base_amax: [f64; MAX_DOF],
+    tmax: [f64; MAX_DOF],
+    pmin: [f64; MAX_DOF],
+    pmax: [f64; MAX_DOF],
+    alarm_error: [f64; MAX_DOF],
+    vmax: [f64; MAX_DOF],
+    amax: [f64; MAX_DOF],
+    servo: Servo,
+    ik: bool,
+    state: ControlState,
+    started: bool,
+    t_last: f64,
+    m_time_last: f64,
+    position: [f64; MAX_DOF],
+    velocity: [f64; MAX_DOF],
+    hold: [f64; MAX_DOF],
+    plan: Box<DynTrajectory>,
+    plan_start: f64,
+    pending: Box<DynTrajectory>,
+    pending_start: f64,
+    hover_p: [f64; MAX_DOF],
+    hover_v: [f64; MAX_DOF],
+    hover_t0: f64,
+    current: Option<ActiveMove>,
+    queue: Box<Queue>,
+    history: Box<History>,
+    events: EventRing,
+    next_id: u32,
+    sat_count: [usize; MAX_DOF],
+    e1_at_sat: [f64; MAX_DOF],
+    reference: [JointState; MAX_DOF],
+    command: Torques,
+    switched: bool,
+    wants_brakes: bool,
+    signal_lost: bool,
+}
+
+fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
+    if v.len() != n {
+        return Err(ControlError::Length { what, expected: n, got: v.len() });
+    }
+    for (joint, &value) in v.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(ControlError::NotFinite { joint, quantity: what, value });
+        }
+    }
+    Ok(())
+}
+
+fn positive(what: &'static str, v: &[f64]) -> Result<(), ControlError> {
+    for (joint, &value) in v.iter().enumerate() {
+        if !(value > 0.0) {
+            return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: what, value, reason: "must be positive" });
+        }
+    }
+    Ok(())
+}
+
+fn arr(v: &[f64]) -> [f64; MAX_DOF] {
+    let mut a = [0.0; MAX_DOF];
+    a[..v.len()].copy_from_slice(v);
+    a
+}
+
+impl Controller {
+    /// A controller for `arm` (its nominal model: links, drives, ranges, and a payload only if
+    /// it was told of one) configured by `config`. Every number is checked; limits and gains
+    /// not given come from the model (see [`limits`](super::limits)).
+    pub fn new(arm: ArmModel, config: ControllerConfig) -> Result<Self, ControlError> {
+        arm.validate()?;
+        let n = arm.dof();
+        let c = &config;
+        if !(c.dt.is_finite() && c.dt > 0.0) {
+            return Err(ControlError::InvalidConfig { joint: None, quantity: "dt", value: c.dt, reason: "must be finite and positive" });
+        }
+        let scalar = |q: &'static str, v: f64, ok: bool, reason: &'static str| {
+            if ok {
+                Ok(())
+            } else {
+                Err(ControlError::InvalidConfig { joint: None, quantity: q, value: v, reason })
+            }
+        };
+        let s = &c.supervisor;
+        scalar("supervisor.ease", s.ease, s.ease > 0.0 && s.ease < 1.0, "must lie in (0, 1)")?;
+        scalar("supervisor.min_fraction", s.min_fraction, s.min_fraction > 0.0 && s.min_fraction < 1.0, "must lie in (0, 1)")?;
+        scalar("supervisor.replan_latency", s.replan_latency, s.replan_latency >= 0.0 && s.replan_latency <= 1.0, "must lie in [0, 1] s")?;
+        scalar("supervisor.min_samples", s.min_samples as f64, s.min_samples >= 3 && s.min_samples <= super::supervisor::HISTORY, "must lie in 3 ..= 256")?;
+        scalar("supervisor.state_samples", s.state_samples as f64, s.state_samples >= 2 && s.state_samples <= super::supervisor::HISTORY, "must lie in 2 ..= 256")?;
+        scalar("acceleration_margin", c.acceleration_margin, c.acceleration_margin > 0.0 && c.acceleration_margin <= 1.0, "must lie in (0, 1]")?;
+        scalar("stale_after", c.stale_after, c.stale_after > 0.0 && c.stale_after.is_finite(), "must be finite and positive")?;
+        scalar("saturation_ticks", c.saturation_ticks as f64, c.saturation_ticks <= super::supervisor::HISTORY, "must be at most 256")?;
+        let so = &c.servo;
+        scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
+        if let super::servo::IntegralMode::Averaged { horizon } = so.integral {
+            let max = super::servo::MAX_WINDOW as f64 * c.dt;
+            scalar("servo.integral.horizon", horizon, horizon >= c.dt && horizon <= max, "must lie between dt and 512 ticks")?;
+        }
+        match so.smoothing {
+            super::servo::Smoothing::VelocityInput(a) | super::servo::Smoothing::CommandOutput(a) => {
+                scalar("servo.smoothing", a as f64, a <= super::averager::MAX_MEMORY, "memory length must be at most 32")?;
+            }
+            super::servo::Smoothing::Off => {}
+        }
+        let df = c.plan.daring_fraction;
+        scalar("plan.daring_fraction", df, df > 0.0 && df.is_finite(), "must be finite and positive")?;
+
+        let mut vmax = [0.0; MAX_DOF];
+        let mut tmax = [0.0; MAX_DOF];
+        let mut pmin = [0.0; MAX_DOF];
+        let mut pmax = [0.0; MAX_DOF];
+        for (i, j) in arm.joints().iter().enumerate() {
+            vmax[i] = 0.5 * j.drive.no_load_speed;
+            tmax[i] = j.drive.max_torque();
+            pmin[i] = j.min_position;
+            pmax[i] = j.max_position;
+        }
+        if let Some(v) = &c.max_velocity {
+            check_vec("max_velocity", v, n)?;
+            positive("max_velocity", v)?;
+            vmax = arr(v);
+        } else if let Some(i) = (0..n).find(|&i| !vmax[i].is_finite()) {
+            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: "max_velocity", value: vmax[i], reason: "the drive has no no-load speed to take it from: give max_velocity" });
+        }
+        if let Some(v) = &c.max_torque {
+            check_vec("max_torque", v, n)?;
+            positive("max_torque", v)?;
+            tmax = arr(v);
+        } else if let Some(i) = (0..n).find(|&i| !tmax[i].is_finite()) {
+            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: "max_torque", value: tmax[i], reason: "the drive has no current limit to take it from: give max_torque" });
+        }
+        let mut amax = [0.0; MAX_DOF];
+        let amax_given = if let Some(v) = &c.max_acceleration {
+            check_vec("max_acceleration", v, n)?;
+            positive("max_acceleration", v)?;
+            amax = arr(v);
+            true
+        } else {
+            false
+        };
+        let mut alarm = [DEFAULT_ALARM_ERROR; MAX_DOF];
+        if let Some(v) = &c.alarm_error {
+            check_vec("alarm_error", v, n)?;
+            positive("alarm_error", v)?;
+            alarm = arr(v);
+        }
+        let mut tuned = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+        tuned_gains(&arm, &mut tuned[..n])?;
+        let gains: Vec<JointGains> = match &c.gains {
+            Gains::Tuned => tuned[..n].to_vec(),
+            Gains::Paper => tuned[..n].iter().map(|g| paper_gains(g, c.dt)).collect(),
+            Gains::Custom(g) => {
+                if g.len() != n {
+                    return Err(ControlError::Length { what: "gains", expected: n, got: g.len() });
+                }
+                for (i, gi) in g.iter().enumerate() {
+                    for (q, v) in [("gains.proportional", gi.proportional), ("gains.integral", gi.integral), ("gains.derivative", gi.derivative)] {
+                        if !(v.is_finite() && v >= 0.0) {
+                            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: q, value: v, reason: "must be finite and non-negative" });
+                        }
+                    }
+                }
+                g.clone()
+            }
+        };
+        let servo = Servo::new(c.dt, &gains, &tmax[..n], c.servo);
+        let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
+        let zero_state = JointState::default();
+        Ok(Self {
+            n,
+            dt: c.dt,
+            plan_options: c.plan,
+            supervisor: c.supervisor,
+            acceleration_margin: c.acceleration_margin,
+            saturation_ticks: c.saturation_ticks,
+            stale_after: c.stale_after,
+            amax_given,
+            base_vmax: vmax,
+            base_amax: amax,
+            tmax,
+            pmin,
+            pmax,
+            alarm_error: alarm,
+            vmax,
+            amax,
+            servo,
+            ik,
+            state: ControlState::Idle,
+            started: false,
+            t_last: f64::NEG_INFINITY,
+            m_time_last: f64::NEG_INFINITY,
+            position: [0.0; MAX_DOF],
+            velocity: [0.0; MAX_DOF],
+            hold: [0.0; MAX_DOF],
+            plan: Box::default(),
+            plan_start: 0.0,
+            pending: Box::default(),
+            pending_start: 0.0,
+            hover_p: [0.0; MAX_DOF],
+            hover_v: [0.0; MAX_DOF],
+            hover_t0: 0.0,
+            current: None,
+            queue: Box::new(Queue {
+                items: [QueuedMove { id: 0, target: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: false }; QUEUE_CAPACITY],
+                start: 0,
+                len: 0,
+            }),
+            history: Box::new(History::new()),
+            events: EventRing::new(),
+            next_id: 0,
+            sat_count: [0; MAX_DOF],
+            e1_at_sat: [0.0; MAX_DOF],
+            reference: [zero_state; MAX_DOF],
+            command: Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?,
+            switched: false,
+            wants_brakes: false,
+            signal_lost: false,
+            model: arm,
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+    /// Control period, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The nominal arm model.
+    pub fn model(&self) -> &ArmModel {
+        &self.model
+    }
+    /// The state now.
+    pub fn state(&self) -> ControlState {
+        self.state
+    }
+    /// Velocity limits each move starts with, rad/s.
+    pub fn max_velocity(&self) -> &[f64] {
+        &self.base_vmax[..self.n]
+    }
+    /// Acceleration limits each move starts with, rad/s² (zeros until the first measurement
+    /// when they come from the model).
+    pub fn max_acceleration(&self) -> &[f64] {
+        &self.base_amax[..self.n]
+    }
+    /// Torque limits, N·m.
+    pub fn max_torque(&self) -> &[f64] {
+        &self.tmax[..self.n]
+    }
+    /// The limits in force for the move now followed (eased by alarms): velocity (rad/s) and
+    /// acceleration (rad/s²).
+    pub fn limits_in_force(&self) -> (&[f64], &[f64]) {
+        (&self.vmax[..self.n], &self.amax[..self.n])
+    }
+    /// The alarm limits on the integrated error, rad.
+    pub fn alarm_error(&self) -> &[f64] {
+        &self.alarm_error[..self.n]
+    }
+    /// The reference (planned position rad, velocity rad/s, acceleration rad/s²) of the last
+    /// tick.
+    pub fn reference(&self) -> &[JointState] {
+        &self.reference[..self.n]
+    }
+    /// The plan now followed (or the hold, as a stationary plan).
+    pub fn trajectory(&self) -> &DynTrajectory {
+        &self.plan
+    }
+    /// Each joint's integrated velocity error at the last tick, rad.
+    pub fn integrated_error(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.integrated_error(i) } else { 0.0 })
+    }
+    /// Each joint's double integral at the last tick (strict or averaged), rad·s.
+    pub fn double_integral(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.double_integral(i) } else { 0.0 })
+    }
+    /// The last command, N·m.
+    pub fn last_command(&self) -> &Torques {
+        &self.command
+    }
+    /// Whether the last tick replaced the reference (a new move, replan, hover entry or exit,
+    /// arrival, fault): the ticks the bumpless switching is judged on.
+    pub fn switched(&self) -> bool {
+        self.switched
+    }
+    /// Whether the controller asks for the brakes: it has lost its measurements and is
+    /// fading its commands to zero.
+    pub fn wants_brakes(&self) -> bool {
+        self.wants_brakes
+    }
+    /// Moves waiting behind the one followed.
+    pub fn queued(&self) -> usize {
+        self.queue.len
+    }
+    /// The events since the last [`Controller::take_events`], oldest first.
+    pub fn events(&self) -> impl Iterator<Item = &Event> {
+        self.events.iter()
+    }
+    /// Move the events out into `out` (appended), emptying the controller's ring.
+    pub fn take_events(&mut self, out: &mut Vec<Event>) {
+        self.events.drain_into(out);
+    }
+    /// Events overwritten because nobody took them in time.
+    pub fn events_lost(&self) -> u64 {
+        self.events.lost()
+    }
+
+    fn emit(&mut self, time: f64, kind: EventKind) {
+        self.events.push(Event { time, kind });
+    }
+
+    /// The state the next queued move will start from: position (rad) and velocity (rad/s).
+    fn queue_end(&self) -> Option<([f64; MAX_DOF], [f64; MAX_DOF])> {
+        if let Some(b) = self.queue.back() {
+            return Some((b.target, b.planned_velocity));
+        }
+        match self.state {
+            ControlState::Idle | ControlState::Holding if self.started => Some((self.hold, [0.0; MAX_DOF])),
+            ControlState::Moving | ControlState::Hovering => {
+                let t = if self.state == ControlState::Hovering { &self.pending } else { &self.plan };
+                let p = core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
+                let v = core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
+                Some((p, v))
+            }
+            _ => None,
+        }
+    }
+
+    fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF]) -> DynProblem {
+        DynProblem {
+            dof: self.n,
+            position: *p0,
+            velocity: *v0,
+            target_position: *target,
+            target_velocity: *vf,
+            max_velocity: *vmax,
+            max_acceleration: *amax,
+            min_position: self.pmin,
+            max_position: self.pmax,
+        }
+    }
+
+    /// Queue a move to `position` (rad, one per joint) arriving with `velocity` (rad/s; `None`:
+    /// at rest), chained after the moves already queued. The planner checks it at once, from
+    /// the state the queue will end in; a refusal is returned and nothing is queued. Needs one
+    /// [`Controller::update`] first (the controller must know where the arm is).
+    pub fn move_to(&mut self, position: &[f64], velocity: Option<&[f64]>) -> Result<AcceptedMove, ControlError> {
+        let n = self.n;
+        check_vec("position", position, n)?;
+        let vf = match velocity {
+            Some(v) => {
+                check_vec("velocity", v, n)?;
+                arr(v)
+            }
+            None => [0.0; MAX_DOF],
+        };
+        if self.state == ControlState::Fault {
+            return Err(ControlError::Faulted);
+        }
+        let (p0, v0) = self.queue_end().ok_or(ControlError::NotStarted)?;
+        if self.queue.len == QUEUE_CAPACITY {
+            return Err(ControlError::QueueFull { capacity: QUEUE_CAPACITY });
+        }
+        let target = arr(position);
+        let pr = self.problem(&p0, &v0, &target, &vf, &self.base_vmax, &self.base_amax);
+        let mut traj = DynTrajectory::default();
+        plan_dyn_into(&pr, &self.plan_options, &mut traj)?;
+        let id = self.next_id;
+        self.next_id += 1;
+        let planned: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
+        self.queue.push(QueuedMove { id, target, velocity: vf, planned_velocity: planned, stop: false });
+        let t = self.t_last;
+        self.emit(t, EventKind::Accepted { move_id: id, time_to_go: traj.duration() });
+        Ok(AcceptedMove { id, trajectory: traj })
+    }
+
+    /// Queue a move of the flange to `pose` (base frame, m and rad), arriving at rest, through
+    /// inverse kinematics: the closed form where the arm has a spherical wrist (the solution
+    /// nearest the configuration the queue ends in), else damped least squares from there.
+    pub fn move_to_pose(&mut self, pose: &Isometry3<f64>) -> Result<AcceptedMove, ControlError> {
+        if self.state == ControlState::Fault {
+            return Err(ControlError::Faulted);
+        }
+        let (p0, _) = self.queue_end().ok_or(ControlError::NotStarted)?;
+        let n = self.n;
+        let near = &p0[..n];
+        let mut q = [0.0; MAX_DOF];
+        if self.ik {
+            let sols = closed_form(&self.model, pose, Some(near))?;
+            let best = sols.nearest(near).or_else(|| sols.iter().next()).ok_or(ControlError::Ik(crate::arm::IkError::NotApplicable("no solution")))?;
+            q[..6].copy_from_slice(&best.q);
+        } else {
+            dls(&self.model, pose, near, &DlsOptions::default(), &mut q[..n])?;
+        }
+        self.move_to(&q[..n], None)
+    }
+
+    /// Leave a fault: forget the queue and hold where the arm was last measured. Does nothing
+    /// outside a fault.
+    pub fn clear_fault(&mut self) {
+        if self.state != ControlState::Fault {
+            return;
+        }
+        self.queue.clear();
+        self.current = None;
+        self.hold = self.position;
+        self.set_stationary();
+        self.state = if self.started { ControlState::Holding } else { ControlState::Idle };
+        self.servo.realign();
+        self.wants_brakes = false;
+        let t = self.t_last;
+        self.emit(t, EventKind::Cleared);
+    }
+
+    fn set_stationary(&mut self) {
+        *self.plan = DynTrajectory::stationary(&self.hold[..self.n]);
+        self.plan_start = self.t_last;
+    }
+
+    fn fault(&mut self, t: f64, reason: FaultReason) {
+        if self.state != ControlState::Fault {
+            self.emit(t, EventKind::Fault { reason });
+        }
+        self.state = ControlState::Fault;
+        self.queue.clear();
+        self.current = None;
+        self.switched = true;
+        self.servo.realign();
+        self.servo.set_holding(true);
+        self.hold = self.position;
+        self.set_stationary();
+    }
+
+    /// One control tick at controller time `t` (s) with the latest `measurement`: the torque
+    /// command (N·m) for the next period. Allocation-free, bounded work.
+    ///
+    /// A measurement of the wrong joint count, or a `t` that is not finite or does not advance,
+    /// is refused (`Err`) and changes nothing. A measurement that is NaN, stale or out of
+    /// order faults the controller (with an event), and it keeps returning finite torques:
+    /// holding where the arm was last measured while the readings are good, fading its last
+    /// command to zero (and asking for the brakes) while they are not.
+    pub fn update(&mut self, t: f64, measurement: &Measurement) -> Result<Torques, ControlError> {
+        let n = self.n;
+        if measurement.dof() != n {
+            return Err(ControlError::Length { what: "measurement", expected: n, got: measurement.dof() });
+        }
+        if !t.is_finite() {
+            return Err(ControlError::NotFinite { joint: 0, quantity: "time", value: t });
+        }
+        if t <= self.t_last {
+            return Err(ControlError::TimeNotAdvancing { time: t, last: self.t_last });
+        }
+        self.t_last = t;
+        self.switched = false;
+        // the reading itself
+        if let Some(reason) = self.check_measurement(t, measurement) {
+            self.signal_lost = true;
+            if self.state != ControlState::Fault {
+                // keep the last good reading as the hold
+                self.fault(t, reason);
+            }
+            return Ok(self.fade_out());
+        }
+        self.signal_lost = false;
+        self.m_time_last = measurement.time;
+        self.position[..n].copy_from_slice(&measurement.position);
+        self.velocity[..n].copy_from_slice(&measurement.velocity);
+        if !self.started {
+            self.start(t)?;
+        }
+        if self.state == ControlState::Fault {
+            self.wants_brakes = false;
+        }
+        self.advance(t);
+        // reference at t
+        let mut reference = [JointState::default(); MAX_DOF];
+        match self.state {
+            ControlState::Hovering => {
+                for i in 0..n {
+                    let dt = t - self.hover_t0;
+                    reference[i] = JointState { position: self.hover_p[i] + self.hover_v[i] * dt, velocity: self.hover_v[i], acceleration: 0.0 };
+                }
+            }
+            _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
+        }
+        // the supervisor
+        if self.state == ControlState::Moving && self.supervisor.enabled {
+            self.supervise(t, &reference);
+            if self.state == ControlState::Hovering {
+                for i in 0..n {
+                    reference[i] = JointState { position: self.hover_p[i], velocity: self.hover_v[i], acceleration: 0.0 };
+                }
+            } else if self.switched && self.state == ControlState::Moving {
+                self.plan.at_into(t - self.plan_start, &mut reference[..n]);
+            }
+        }
+        let acc: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].acceleration);
+        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
+        self.history.push(measurement.time, &measurement.position, &acc[..n], &clamp[..n]);
+        // feed-forward from the nominal model
+        let mut ff = [0.0; MAX_DOF];
+        let fo = self.servo.options().feedforward;
+        if fo.gravity && gravity(&self.model, &self.position[..n], &mut ff[..n]).is_err() {
+            ff = [0.0; MAX_DOF];
+        }
+        if fo.acceleration {
+            let mut m = [0.0; MAX_DOF * MAX_DOF];
+            if mass_matrix(&self.model, &self.position[..n], &mut m[..n * n]).is_ok() {
+                for r in 0..n {
+                    let mut s = self.model.joints()[r].drive.armature() * reference[r].acceleration;
+                    for c in 0..n {
+                        s += m[r * n + c] * reference[c].acceleration;
+                    }
+                    ff[r] += s;
+                }
+            }
+        }
+        if self.switched {
+            self.servo.realign();
+        }
+        self.servo.set_holding(matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault));
+        let mut out = [0.0; MAX_DOF];
+        self.servo.command(&reference[..n], &self.position[..n], &self.velocity[..n], &ff[..n], &mut out[..n]);
+        self.reference = reference;
+        self.command.copy_from_slice(&out[..n]);
+        Ok(self.command)
+    }
+
+    /// Whether a reading can be used; the fault it causes if not.
+    fn check_measurement(&self, t: f64, m: &Measurement) -> Option<FaultReason> {
+        for i in 0..self.n {
+            for (quantity, value) in [("position", m.position[i]), ("velocity", m.velocity[i])] {
+                if !value.is_finite() {
+                    return Some(FaultReason::NonFiniteMeasurement { joint: i, quantity, value });
+                }
+            }
+        }
+        if !m.time.is_finite() || m.time < self.m_time_last {
+            return Some(FaultReason::TimeNotAdvancing { time: m.time, last: self.m_time_last });
+        }
+        let age = t - m.time;
+        if age > self.stale_after {
+            return Some(FaultReason::StaleMeasurement { age, limit: self.stale_after });
+        }
+        None
+    }
+
+    /// The command while readings are lost: the last one fading to zero (50 ms time constant).
+    fn fade_out(&mut self) -> Torques {
+        self.wants_brakes = true;
+        let k = (-self.dt / 0.05).exp();
+        for u in self.command.iter_mut() {
+            *u *= k;
+        }
+        self.command
+    }
+
+    /// The first good measurement: hold there; make the default accelerations.
+    fn start(&mut self, t: f64) -> Result<(), ControlError> {
+        let n = self.n;
+        self.started = true;
+        self.hold = self.position;
+        self.set_stationary();
+        self.plan_start = t;
+        if !self.amax_given {
+            let mut a = [0.0; MAX_DOF];
+            match default_accelerations(&self.model, &self.position[..n], &self.base_vmax[..n], &self.tmax[..n], self.acceleration_margin, &mut a[..n]) {
+                Ok(()) => self.base_amax = a,
+                Err(MarginError::NoMargin { joint, margin }) => {
+                    self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
+                    return Ok(());
+                }
+                Err(MarginError::Dynamics(e)) => return Err(e.into()),
+            }
+        }
+        self.vmax = self.base_vmax;
+        self.amax = self.base_amax;
+        self.servo.realign();
+        Ok(())
+    }
+
+    /// Moves on through the state machine: hover ending, moves ending and starting.
+    fn advance(&mut self, t: f64) {
+        if self.state == ControlState::Fault {
+            return;
+        }
+        if self.state == ControlState::Hovering && t >= self.pending_start {
+            core::mem::swap(&mut self.plan, &mut self.pending);
+            self.plan_start = self.pending_start;
+            self.state = ControlState::Moving;
+            self.switched = true;
+        }
+        // a bounded number of moves may end in one tick (zero-length moves)
+        for _ in 0..=QUEUE_CAPACITY + 1 {
+            match self.state {
+                ControlState::Idle | ControlState::Holding => {
+                    if self.queue.len == 0 {
+                        return;
+                    }
+                    let (p, v) = (self.hold, [0.0; MAX_DOF]);
+                    if !self.start_next(t, t, p, v) {
+                        return;
+                    }
+                }
+                ControlState::Moving => {
+                    let end = self.plan_start + self.plan.duration();
+                    if t < end {
+                        return;
+                    }
+                    self.finish_move(t);
+                    let n = self.n;
+                    let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
+                    let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
+                    let stopped_move = self.current.map(|c| c.stop).unwrap_or(false);
+                    let id = self.current.map(|c| c.id).unwrap_or(0);
+                    self.current = None;
+                    if self.queue.len == 0 {
+                        if v[..n].iter().any(|&x| x != 0.0) && !stopped_move {
+                            // brake to rest where the deceleration limits take it
+                            let mut target = p;
+                            for i in 0..n {
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * self.base_amax[i])).clamp(self.pmin[i], self.pmax[i]);
+                            }
+                            self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
+                            self.emit(t, EventKind::Stopping { move_id: id });
+                        } else {
+                            self.hold = p;
+                            self.set_stationary();
+                            self.state = ControlState::Holding;
+                            self.switched = true;
+                            return;
+                        }
+                    }
+                    if !self.start_next(t, end, p, v) {
+                        return;
+                    }
+                }
+                _ => return,
+            }
+        }
+    }
+
+    /// Report arrival of the move that ends now.
+    fn finish_move(&mut self, t: f64) {
+        let Some(c) = self.current else { return };
+        if c.stop {
+            return;
+        }
+        for j in 0..self.n {
+            self.emit(t, EventKind::Arrival { move_id: c.id, joint: j, position_error: c.target[j] - self.position[j], velocity: self.velocity[j] });
+        }
+    }
+
+    /// Start the next queued move at `start` (s) from the reference state (p, v); false (and a
+    /// fault) when the planner refuses it there.
+    fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF]) -> bool {
+        let Some(m) = self.queue.pop() else { return false };
+        self.vmax = self.base_vmax;
+        self.amax = self.base_amax;
+        let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax);
+        if let Err(error) = plan_dyn_into(&pr, &self.plan_options, &mut self.plan) {
+            self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
+            return false;
+        }
+        self.plan_start = start;
+        self.state = ControlState::Moving;
+        self.switched = true;
+        self.current = Some(ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 });
+        self.sat_count = [0; MAX_DOF];
+        let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });
+        if !m.stop {
+            self.emit(t, EventKind::Started { move_id: m.id, time_to_go: self.plan.duration(), min_durations: md });
+        }
+        true
+    }
+
+    /// The alarm check of one tick, and what follows an alarm.
+    fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
+        let n = self.n;
+        let Some(mut cur) = self.current else { return };
+        if cur.stop {
+            return;
+        }
+        let mut alarming = [false; MAX_DOF];
+        let mut early = [false; MAX_DOF];
+        let mut any = false;
+        for i in 0..n {
+            let e1 = reference[i].position - self.position[i];
+            // the early alarm: clamped towards the error for a while, the error growing
+            let clamp = self.servo.saturation(i);
+            if clamp != 0.0 && clamp * e1 > 0.0 {
+                if self.sat_count[i] == 0 {
+                    self.e1_at_sat[i] = e1;
+                }
+                self.sat_count[i] += 1;
+            } else {
+                self.sat_count[i] = 0;
+            }
+            let early_now = self.saturation_ticks > 0
+                && self.sat_count[i] >= self.saturation_ticks
+                && e1.abs() > 0.25 * self.alarm_error[i]
+                && e1.abs() > self.e1_at_sat[i].abs();
+            if e1.abs() > self.alarm_error[i] || early_now {
+                alarming[i] = true;
+                early[i] = e1.abs() <= self.alarm_error[i];
+                any = true;
+            }
+        }
+        if !any {
+            return;
+        }
+        cur.alarms += 1;
+        self.current = Some(cur);
+        let first = (0..n).find(|&i| alarming[i]).unwrap_or(0);
+        if cur.alarms > self.supervisor.max_replans {
+            self.fault(t, FaultReason::TooManyReplans { joint: first, alarms: cur.alarms, max: self.supervisor.max_replans });
+            return;
+        }
+        let ease = 1.0 - self.supervisor.ease;
+        let floor = self.supervisor.min_fraction;
+        for i in 0..n {
+            if !alarming[i] {
+                continue;
+            }
+            let e1 = reference[i].position - self.position[i];
+            let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t));
+            let mut drive_saturated = false;
+            let (estimate, eased) = match cap {
+                Some(Capability::Speed { achieved, .. }) => {
+                    let lo = floor * self.base_vmax[i];
+                    if self.vmax[i] <= lo * (1.0 + 1e-9) {
+                        self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
+                        return;
+                    }
+                    let v = (ease * achieved).min(ease * self.vmax[i]).max(lo);
+                    self.vmax[i] = v;
+                    (Estimate::Speed(achieved), v)
+                }
+                other => {
+                    let (achieved, base) = match other {
+                        Some(Capability::Slope { achieved, saturated, .. }) => {
+                            drive_saturated = saturated;
+                            (achieved, if saturated { achieved } else { self.amax[i] })
+                        }
+                        _ => (self.amax[i], self.amax[i]),
+                    };
+                    let lo = floor * self.base_amax[i];
+                    if self.amax[i] <= lo * (1.0 + 1e-9) {
+                        self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
+                        return;
+                    }
+                    let a = (ease * base).min(ease * self.amax[i]).max(lo);
+                    self.amax[i] = a;
+                    (Estimate::Slope(achieved), a)
+                }
+            };
+            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased });
+        }
+        // the state the new plan starts from: a fit of the last encoder readings
+        let latency = self.supervisor.replan_latency;
+        let mut p0 = [0.0; MAX_DOF];
+        let mut v0 = [0.0; MAX_DOF];
+        for i in 0..n {
+            let (p, v) = match self.history.recent_fit(i, self.supervisor.state_samples) {
+                Some(f) => (f.position(t), f.velocity(t)),
+                None => (self.position[i], self.velocity[i]),
+            };
+            self.hover_p[i] = p;
+            self.hover_v[i] = v;
+            p0[i] = p + v * latency;
+            v0[i] = v;
+        }
+        let mut vf = cur.velocity;
+        for i in 0..n {
+            vf[i] = vf[i].clamp(-self.vmax[i], self.vmax[i]);
+        }
+        let options = self.plan_options;
+        let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
+        let old_ttg = (self.plan_start + self.plan.duration() - t).max(0.0);
+        if let Err(error) = plan_dyn_into(&pr, &options, &mut self.pending) {
+            self.fault(t, FaultReason::ReplanFailed { move_id: cur.id, error });
+            return;
+        }
+        let new = &self.pending;
+        let relaxed: [bool; MAX_DOF] = core::array::from_fn(|i| i < n && (new.relaxed()[i] || vf[i] != cur.velocity[i]));
+        let fv: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { new.final_velocity(i) } else { 0.0 });
+        let kind = EventKind::Replan {
+            move_id: cur.id,
+            old_time_to_go: old_ttg,
+            new_time_to_go: new.duration() + latency,
+            max_velocity: self.vmax,
+            max_acceleration: self.amax,
+            relaxed,
+            final_velocity: fv,
+        };
+        self.emit(t, kind);
+        self.sat_count = [0; MAX_DOF];
+        self.switched = true;
+        if latency > 0.0 {
+            self.hover_t0 = t;
+            self.pending_start = t + latency;
+            self.state = ControlState::Hovering;
+            self.emit(t, EventKind::Hover { duration: latency });
+        } else {
+            core::mem::swap(&mut self.plan, &mut self.pending);
+            self.plan_start = t;
+        }
+    }
+}

@@ -1,0 +1,280 @@
+//! What the controller tells: events with their times, kept in a fixed ring.
+
+use crate::plan::PlanError;
+use crate::MAX_DOF;
+
+/// The controller's state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum ControlState {
+    /// No measurement yet, or none since the start: it holds where the arm is.
+    Idle,
+    /// Following a plan.
+    Moving,
+    /// Holding each joint at its last measured velocity while a new plan is made.
+    Hovering,
+    /// Holding the target of the last move (or where a fault left it, once cleared).
+    Holding,
+    /// Stopped by a fault (see the fault event); commands stay finite.
+    Fault,
+}
+
+impl ControlState {
+    /// The lower-case name: "idle", "moving", "hovering", "holding", "fault".
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ControlState::Idle => "idle",
+            ControlState::Moving => "moving",
+            ControlState::Hovering => "hovering",
+            ControlState::Holding => "holding",
+            ControlState::Fault => "fault",
+        }
+    }
+}
+
+/// Why the controller faulted.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum FaultReason {
+    /// A measured position or velocity was NaN or infinite.
+    #[error("joint {joint}: measured {quantity} is {value}, not a finite number")]
+    NonFiniteMeasurement {
+        /// Joint index.
+        joint: usize,
+        /// "position" or "velocity".
+        quantity: &'static str,
+        /// The value read.
+        value: f64,
+    },
+    /// The measurement was older than allowed, s.
+    #[error("the measurement is {age} s old, more than the {limit} s allowed")]
+    StaleMeasurement {
+        /// Its age at the update, s.
+        age: f64,
+        /// The limit, s.
+        limit: f64,
+    },
+    /// The measurement's time did not advance (or went back).
+    #[error("the measurement's time {time} s does not follow the last one's {last} s")]
+    TimeNotAdvancing {
+        /// Its time, s.
+        time: f64,
+        /// The previous measurement's time, s.
+        last: f64,
+    },
+    /// The next queued move could not be planned from where the arm then was.
+    #[error("move {move_id}: {error}")]
+    MovePlanFailed {
+        /// The move.
+        move_id: u32,
+        /// The planner's refusal.
+        error: PlanError,
+    },
+    /// A replan after an alarm was refused by the planner.
+    #[error("replanning move {move_id}: {error}")]
+    ReplanFailed {
+        /// The move.
+        move_id: u32,
+        /// The planner's refusal.
+        error: PlanError,
+    },
+    /// More alarms in one move than `max_replans` allows.
+    #[error("joint {joint}: alarm number {alarms} in one move; at most {max} replans are allowed")]
+    TooManyReplans {
+        /// The joint of the last alarm.
+        joint: usize,
+        /// Alarms so far in the move.
+        alarms: u32,
+        /// The bound.
+        max: u32,
+    },
+    /// A joint alarmed again with its limit already at the floor: it cannot move its load.
+    #[error("joint {joint}: cannot follow even at the floor slope {floor} rad/s²")]
+    AtFloor {
+        /// The joint.
+        joint: usize,
+        /// Its floor, rad/s² (or rad/s for a speed).
+        floor: f64,
+    },
+    /// The default acceleration limits could not be made at the start pose: the joint's
+    /// drive has no torque left over gravity and friction there.
+    #[error("joint {joint}: the drive has {margin} N·m left over gravity and friction at the start pose; give max_acceleration")]
+    NoTorqueMargin {
+        /// The joint.
+        joint: usize,
+        /// The torque left, N·m (≤ 0).
+        margin: f64,
+    },
+}
+
+/// What the supervisor found a joint could do at an alarm.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Estimate {
+    /// The slope it achieved, rad/s².
+    Slope(f64),
+    /// The speed it kept, rad/s.
+    Speed(f64),
+}
+
+/// What happened.
+// Events live in a fixed ring, copied, never boxed: the replan's arrays set the size of all.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EventKind {
+    /// A `move_to` call was checked by the planner and queued.
+    Accepted {
+        /// The move's number (from 0, in call order).
+        move_id: u32,
+        /// Its planned duration from the state it was checked from, s.
+        time_to_go: f64,
+    },
+    /// A move became the one followed.
+    Started {
+        /// The move.
+        move_id: u32,
+        /// Its time-to-go, s.
+        time_to_go: f64,
+        /// Each joint's own minimum time, s (entries past the joint count are 0).
+        min_durations: [f64; MAX_DOF],
+    },
+    /// A joint's integrated error passed its limit (or its drive stayed saturated while the
+    /// error grew).
+    Alarm {
+        /// The move.
+        move_id: u32,
+        /// The joint.
+        joint: usize,
+        /// Its integrated velocity error, rad.
+        integrated_error: f64,
+        /// The limit, rad.
+        limit: f64,
+        /// Whether the alarm came early: the command stayed clamped while the error grew, before
+        /// the error reached its limit.
+        early: bool,
+        /// Whether the command was clamped through the phase the estimate was fitted to: only
+        /// then is the achieved slope taken as what the joint can do (otherwise the joint had
+        /// more to give, and the limit in force is eased instead).
+        drive_saturated: bool,
+        /// What the joint was found to manage.
+        estimate: Estimate,
+        /// The eased limit that replaces the old (rad/s² for a slope, rad/s for a speed).
+        eased: f64,
+    },
+    /// The arm hovers while a new plan is made.
+    Hover {
+        /// How long, s.
+        duration: f64,
+    },
+    /// A new plan replaced the old one.
+    Replan {
+        /// The move.
+        move_id: u32,
+        /// Time-to-go the old plan had left, s.
+        old_time_to_go: f64,
+        /// Time-to-go of the new plan, s.
+        new_time_to_go: f64,
+        /// The velocity limits it was planned with, rad/s.
+        max_velocity: [f64; MAX_DOF],
+        /// The acceleration limits it was planned with, rad/s².
+        max_acceleration: [f64; MAX_DOF],
+        /// Which joints gave up final velocity.
+        relaxed: [bool; MAX_DOF],
+        /// The final velocities planned, rad/s.
+        final_velocity: [f64; MAX_DOF],
+    },
+    /// A joint reached the end of its move's plan.
+    Arrival {
+        /// The move.
+        move_id: u32,
+        /// The joint.
+        joint: usize,
+        /// Target minus measured position, rad.
+        position_error: f64,
+        /// Measured velocity, rad/s.
+        velocity: f64,
+    },
+    /// The last move ended with a non-zero velocity and nothing followed: the controller brakes
+    /// the arm to rest at the acceleration limits and holds where it stops.
+    Stopping {
+        /// The move it follows.
+        move_id: u32,
+    },
+    /// The controller faulted.
+    Fault {
+        /// Why.
+        reason: FaultReason,
+    },
+    /// A fault was cleared; the controller holds where the arm is.
+    Cleared,
+}
+
+impl EventKind {
+    /// The kind's name: "accepted", "started", "alarm", "hover", "replan", "arrival",
+    /// "stopping", "fault", "cleared".
+    pub fn name(&self) -> &'static str {
+        match self {
+            EventKind::Accepted { .. } => "accepted",
+            EventKind::Started { .. } => "started",
+            EventKind::Alarm { .. } => "alarm",
+            EventKind::Hover { .. } => "hover",
+            EventKind::Replan { .. } => "replan",
+            EventKind::Arrival { .. } => "arrival",
+            EventKind::Stopping { .. } => "stopping",
+            EventKind::Fault { .. } => "fault",
+            EventKind::Cleared => "cleared",
+        }
+    }
+}
+
+/// An event and the controller time it happened at (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Event {
+    /// Controller time, s.
+    pub time: f64,
+    /// What happened.
+    pub kind: EventKind,
+}
+
+/// Most events kept between two [`Controller::take_events`](super::Controller::take_events).
+pub const EVENT_CAPACITY: usize = 1024;
+
+/// A fixed ring of events; when full, the oldest are overwritten and counted as lost.
+#[derive(Debug, Clone)]
+pub(crate) struct EventRing {
+    items: Box<[Event]>,
+    start: usize,
+    len: usize,
+    lost: u64,
+}
+
+impl EventRing {
+    pub fn new() -> Self {
+        let blank = Event { time: 0.0, kind: EventKind::Cleared };
+        Self { items: vec![blank; EVENT_CAPACITY].into_boxed_slice(), start: 0, len: 0, lost: 0 }
+    }
+
+    pub fn push(&mut self, e: Event) {
+        let cap = self.items.len();
+        if self.len == cap {
+            self.items[self.start] = e;
+            self.start = (self.start + 1) % cap;
+            self.lost += 1;
+        } else {
+            self.items[(self.start + self.len) % cap] = e;
+            self.len += 1;
+        }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Event> {
+        let cap = self.items.len();
+        (0..self.len).map(move |k| &self.items[(self.start + k) % cap])
+    }
+
+    pub fn drain_into(&mut self, out: &mut Vec<Event>) {
+        out.extend(self.iter().copied());
+        self.start = 0;
+        self.len = 0;
+    }
+
+    pub fn lost(&self) -> u64 {
+        self.lost
+    }
+}

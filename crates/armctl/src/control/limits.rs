@@ -1,0 +1,189 @@
+//! Limits and gains a controller takes from the arm model when it is not given them.
+//!
+//! * **Torque** — each drive's stall torque `K_t·I_max·G` (N·m).
+//! * **Velocity** — half the drive's no-load speed (rad/s): there the back-EMF leaves half the
+//!   stall torque for gravity, friction and acceleration.
+//! * **Acceleration** — from the nominal model's torque margin over gravity at the start pose
+//!   (the first measurement): per joint, the torque left at the velocity limit,
+//!   `m_i = τ_max·(1 − v_max/ω₀) − |g_i(q₀)| − τ_c − b·v_max`, is shared out so that the nominal
+//!   arm, every joint accelerating at its limit at once in the worst combination of directions,
+//!   needs `Σ_j |M_ij(q₀) + J_a δ_ij|·a_j ≤ margin·m_i` (the `acceleration_margin`, 0.8 by
+//!   default, keeps a fifth for the servo's corrections). Each joint first gets
+//!   `margin·m_i / (M_ii + J_a)`; all are then scaled by one factor until every row holds.
+//!   A joint with no margin left (its drive cannot hold the arm there) is an error.
+//!
+//! The nominal model is the arm as the controller was given it: its links and drives, and a
+//! payload only if it was told of one.
+//!
+//! **Tuned gains** place the three closed-loop poles of each joint, modelled as its nominal
+//! inertia `J = M_ii(q_home) + J_a` under PID, at `−ω` (a triple pole): `K_d = 3Jω`,
+//! `K_p = 3Jω²`, `K_i = Jω³`; `q_home` is the zero pose held inside the ranges and `ω` is a
+//! bandwidth chosen per built-in arm (see [`tuned_bandwidth`]).
+//!
+//! **The paper's gains** were 5, 3/16 and 8 for P, I and D in the VIC-ARM's machine units,
+//! the two integrals being sums over 1 ms samples. A sum of samples of the velocity error is
+//! `E₁/dt`, a double sum `E₂/dt²`, so in SI the same law reads
+//! `u = c·(5·E₁/dt + (3/16)·E₂/dt² + 8·(v_d − v))`: `K_p/K_d = 5/(8·dt) = 625 s⁻¹` and
+//! `K_i/K_d = 3/(128·dt²) = 23 437.5 s⁻²` at 1 ms. The scale `c` (torque per unit of the
+//! paper's velocity signal) is not recoverable; the preset takes `K_d` from the tuned gains
+//! and keeps the paper's ratios, at the controller's own `dt`.
+
+use super::servo::JointGains;
+use crate::arm::dynamics::{gravity, mass_matrix};
+use crate::arm::ArmModel;
+use crate::MAX_DOF;
+
+/// The bandwidth `ω` (rad/s) of the tuned gains for the arm named `name`: the built-in arms
+/// have their own, any other arm gets 25 rad/s.
+pub fn tuned_bandwidth(name: &str) -> f64 {
+    match name {
+        "vicarm" => 50.0,
+        "puma560" | "puma560_modified" => 25.0,
+        "stanford" => 20.0,
+        _ => 25.0,
+    }
+}
+
+/// The zero pose, held inside each joint's range.
+pub(crate) fn home_pose(model: &ArmModel, out: &mut [f64]) {
+    for (o, j) in out.iter_mut().zip(model.joints()) {
+        *o = 0.0f64.clamp(j.min_position, j.max_position);
+    }
+}
+
+/// Tuned gains for each joint (see the module doc), into `out`.
+pub(crate) fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+    let n = model.dof();
+    let mut q = [0.0; MAX_DOF];
+    home_pose(model, &mut q[..n]);
+    let mut m = [0.0; MAX_DOF * MAX_DOF];
+    mass_matrix(model, &q[..n], &mut m[..n * n])?;
+    let w = tuned_bandwidth(&model.name);
+    for (i, (o, jm)) in out.iter_mut().zip(model.joints()).enumerate() {
+        let j = m[i * n + i] + jm.drive.armature();
+        *o = JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w };
+    }
+    Ok(())
+}
+
+/// The paper's ratios (see the module doc) at period `dt` (s), with the derivative gain of
+/// `tuned`.
+pub(crate) fn paper_gains(tuned: &JointGains, dt: f64) -> JointGains {
+    let kd = tuned.derivative;
+    JointGains { proportional: kd * 5.0 / (8.0 * dt), integral: kd * 3.0 / (128.0 * dt * dt), derivative: kd }
+}
+
+/// Why the acceleration defaults could not be made.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum MarginError {
+    /// The joint's drive has no torque left at its velocity limit, N·m.
+    NoMargin { joint: usize, margin: f64 },
+    /// The dynamics refused the pose.
+    Dynamics(crate::arm::dynamics::DynamicsError),
+}
+
+/// Default acceleration limits (rad/s²) at pose `q0` (rad), given the velocity and torque
+/// limits, into `out` (see the module doc).
+pub(crate) fn default_accelerations(
+    model: &ArmModel,
+    q0: &[f64],
+    max_velocity: &[f64],
+    max_torque: &[f64],
+    margin_fraction: f64,
+    out: &mut [f64],
+) -> Result<(), MarginError> {
+    let n = model.dof();
+    let mut g = [0.0; MAX_DOF];
+    gravity(model, q0, &mut g[..n]).map_err(MarginError::Dynamics)?;
+    let mut m = [0.0; MAX_DOF * MAX_DOF];
+    mass_matrix(model, q0, &mut m[..n * n]).map_err(MarginError::Dynamics)?;
+    let mut margin = [0.0; MAX_DOF];
+    for (i, jm) in model.joints().iter().enumerate() {
+        let d = &jm.drive;
+        let v = max_velocity[i];
+        let emf = if d.no_load_speed.is_finite() { (1.0 - v / d.no_load_speed).max(0.0) } else { 1.0 };
+        let coulomb = d.coulomb_link(true).max(d.coulomb_link(false));
+        let left = max_torque[i] * emf - g[i].abs() - coulomb - d.viscous_link() * v;
+        if !(left > 0.0) {
+            return Err(MarginError::NoMargin { joint: i, margin: left });
+        }
+        margin[i] = margin_fraction * left;
+        m[i * n + i] += d.armature();
+        out[i] = margin[i] / m[i * n + i];
+    }
+    // one common factor so that every row's worst case fits its margin
+    let mut scale: f64 = 1.0;
+    for i in 0..n {
+        let need: f64 = (0..n).map(|j| m[i * n + j].abs() * out[j]).sum();
+        if need > margin[i] {
+            scale = scale.min(margin[i] / need);
+        }
+    }
+    for o in out[..n].iter_mut() {
+        *o *= scale;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The worst-case torque the defaults need stays within the margin, with equality on the
+    /// binding row (catches a margin computed without gravity or without the coupling).
+    #[test]
+    fn accelerations_fit_the_margin_on_the_binding_row() {
+        let model = ArmModel::vicarm();
+        let n = model.dof();
+        let q0 = [0.1, 0.8, -0.5, 0.0, 0.3, 0.0];
+        let mut vmax = [0.0; 6];
+        let mut tmax = [0.0; 6];
+        for (i, j) in model.joints().iter().enumerate() {
+            vmax[i] = 0.5 * j.drive.no_load_speed;
+            tmax[i] = j.drive.max_torque();
+        }
+        let mut a = [0.0; 6];
+        default_accelerations(&model, &q0, &vmax, &tmax, 0.8, &mut a).unwrap();
+        let mut g = [0.0; 6];
+        model.gravity_efforts(&q0, &mut g).unwrap();
+        let mut m = [0.0; 36];
+        model.mass_matrix(&q0, &mut m).unwrap();
+        let mut tightest: f64 = 0.0;
+        for (i, jm) in model.joints().iter().enumerate() {
+            let d = &jm.drive;
+            let left = tmax[i] * 0.5 - g[i].abs() - d.coulomb_link(true) - d.viscous_link() * vmax[i];
+            let need: f64 = (0..n).map(|j| (m[i * n + j] + if i == j { d.armature() } else { 0.0 }).abs() * a[j]).sum();
+            assert!(need <= 0.8 * left * (1.0 + 1e-12), "joint {i}: {need} > {}", 0.8 * left);
+            tightest = tightest.max(need / (0.8 * left));
+            assert!(a[i] > 0.0);
+        }
+        assert!((tightest - 1.0).abs() < 1e-12, "{tightest}");
+    }
+
+    /// A drive too weak to hold its limb is refused, naming the joint.
+    #[test]
+    fn no_margin_is_an_error() {
+        let model = ArmModel::vicarm();
+        let mut tmax = [0.0; 6];
+        let mut vmax = [0.0; 6];
+        for (i, j) in model.joints().iter().enumerate() {
+            vmax[i] = 0.5 * j.drive.no_load_speed;
+            tmax[i] = j.drive.max_torque();
+        }
+        tmax[1] = 1.0; // the shoulder, against the arm's weight
+        let mut a = [0.0; 6];
+        let e = default_accelerations(&model, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &vmax, &tmax, 0.8, &mut a).unwrap_err();
+        assert!(matches!(e, MarginError::NoMargin { joint: 1, .. }), "{e:?}");
+    }
+
+    /// The paper preset keeps its ratios at 1 ms: 5 : 3/16 : 8 on sums of samples.
+    #[test]
+    fn paper_ratios() {
+        let g = paper_gains(&JointGains { proportional: 1.0, integral: 1.0, derivative: 8.0 }, 1e-3);
+        let dt = 1e-3;
+        // back to the paper's units: P per sum of samples, I per double sum
+        let (p, i, d) = (g.proportional * dt, g.integral * dt * dt, g.derivative);
+        assert!((p / d - 5.0 / 8.0).abs() < 1e-12);
+        assert!((i / d - (3.0 / 16.0) / 8.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,472 @@
+//! The servo of chapter 7: one PID per joint around the planned velocity.
+//!
+//! For joint `i` at tick `n`, with the reference `(p_d, v_d)` from the plan and the measured
+//! `(p, v)`:
+//!
+//! * **P** on the *integrated velocity error* `E₁ = ∫(v_d − v) dt`. Integrated from the start of
+//!   the reference it equals the position error `p_d − p`, and that is how it is computed here:
+//!   from the encoder, so the tachometer's noise does not random-walk into it (integrating a
+//!   velocity with 20 % noise drifts by milliradians over a move).
+//! * **I** on the *double integral* `E₂`, in one of two forms ([`IntegralMode`]):
+//!   - `Strict`: `E₂ = ∫ E₁ dt` (rad·s), accumulated every tick;
+//!   - `Averaged { horizon: H }` (the paper's choice, "to *average* rather than to strictly
+//!     *integrate*"): `E₂ = H · mean(E₁)` over the last `H` seconds, or over the time since the
+//!     servo started averaging while that is shorter. A window that is full gives exactly the
+//!     strict integral over the last `H` s; a window that is filling scales the integral so far
+//!     up by `H/τ`, so the term takes effect at once (at the first tick `E₂ = H·E₁`) and yet,
+//!     forgetting errors older than `H`, it cannot drive the error violently late in a move.
+//!     Its steady state is proportional (`E₂ = H·E₁`), so while holding a target the servo
+//!     integrates strictly (configurable): only a true integrator removes the steady error a
+//!     gravity load leaves.
+//! * **D** on the velocity error `v_d − v` (the tachometer, optionally smoothed by the paper's
+//!   [running averager](super::RunningAverager) on the velocity input).
+//!
+//! `u = K_p·E₁ + K_i·E₂ + K_d·(v_d − v) + feed-forward + bumpless offset`, clamped to
+//! `±max_torque`, then optionally passed through the running averager on the command output.
+//!
+//! **Anti-windup** (conditional integration): while the last command was clamped, errors that
+//! would push it further into the clamp are not integrated.
+//!
+//! **Bumpless switching**: when the reference is replaced (a replan, hover entry or exit, a new
+//! move), [`Servo::realign`] makes the next command equal the last one exactly; the difference
+//! between what the new reference asks and the last command is kept as an offset that fades
+//! with the time constant `bumpless_time_constant` (so it changes the command by at most
+//! `offset·dt/τ` per tick). The integrators themselves are not disturbed.
+//!
+//! Units: gains in N·m/rad (P), N·m/(rad·s) (I), N·m·s/rad (D) (N/m, N/(m·s), N·s/m for a
+//! prismatic joint); torques in N·m; times in s. No allocation, bounded work per tick.
+
+use super::averager::RunningAverager;
+use crate::plan::JointState;
+use crate::MAX_DOF;
+
+/// Longest averaging window of [`IntegralMode::Averaged`], in ticks.
+pub const MAX_WINDOW: usize = 512;
+
+/// PID gains of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct JointGains {
+    /// On the integrated velocity error (the position error), N·m/rad.
+    pub proportional: f64,
+    /// On the double integral of the velocity error, N·m/(rad·s).
+    pub integral: f64,
+    /// On the velocity error, N·m·s/rad.
+    pub derivative: f64,
+}
+
+/// How the I term's double integral is formed (see the [module doc](self)).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum IntegralMode {
+    /// `∫ E₁ dt`, every tick.
+    Strict,
+    /// `H · mean(E₁)` over the last `horizon` seconds (or the time so far while shorter).
+    Averaged {
+        /// The window `H`, s (at most [`MAX_WINDOW`] ticks).
+        horizon: f64,
+    },
+}
+
+/// Where the paper's running averager sits, if anywhere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Smoothing {
+    /// No smoothing (the paper's final choice, and the default).
+    Off,
+    /// On the measured velocity before the D term, memory length `a` (0 ..= 32).
+    VelocityInput(usize),
+    /// On the torque command after the clamp, memory length `a` (0 ..= 32).
+    CommandOutput(usize),
+}
+
+/// Feed-forward terms, all off by default (the paper vowed to use no a-priori knowledge of
+/// the load). Both use the controller's *nominal* model: the arm's own links and drives, never
+/// a payload it was not told of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct FeedForward {
+    /// `(M(q) + armature)·q̈_d`: the planned acceleration through the nominal inertia.
+    pub acceleration: bool,
+    /// `g(q)`: gravity of the nominal arm at the measured pose.
+    pub gravity: bool,
+}
+
+/// How the servo computes (everything but the gains, which are per joint).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ServoOptions {
+    /// The I term's form while a move runs.
+    pub integral: IntegralMode,
+    /// Integrate strictly while holding a target (removes the steady error of a gravity load).
+    pub strict_integral_when_holding: bool,
+    /// The running averager, if any.
+    pub smoothing: Smoothing,
+    /// Feed-forward terms.
+    pub feedforward: FeedForward,
+    /// Fade time constant of the bumpless offset, s.
+    pub bumpless_time_constant: f64,
+}
+
+impl Default for ServoOptions {
+    /// Averaged I over 0.2 s, strict when holding, no smoothing, no feed-forward, 20 ms fade.
+    fn default() -> Self {
+        Self {
+            integral: IntegralMode::Averaged { horizon: 0.2 },
+            strict_integral_when_holding: true,
+            smoothing: Smoothing::Off,
+            feedforward: FeedForward::default(),
+            bumpless_time_constant: 0.02,
+        }
+    }
+}
+
+/// The state of one joint's servo.
+#[derive(Debug, Clone, Copy)]
+struct JointServo {
+    /// Strict double integral, rad·s.
+    strict: f64,
+    /// Averaging window of E₁ samples (rad), a ring.
+    window: [f64; MAX_WINDOW],
+    /// Sum of the window's samples, rad.
+    window_sum: f64,
+    head: usize,
+    filled: usize,
+    /// The bumpless offset, N·m.
+    offset: f64,
+    /// Last command, N·m.
+    last: f64,
+    /// Whether the last command (before smoothing) was clamped, and to which side.
+    clamped: f64,
+    velocity_filter: RunningAverager,
+    command_filter: RunningAverager,
+    /// The last terms, for logs: E₁ (rad), E₂ (rad·s).
+    e1: f64,
+    e2: f64,
+}
+
+impl JointServo {
+    fn new(smoothing: Smoothing) -> Self {
+        let (vm, cm) = match smoothing {
+            Smoothing::Off => (0, 0),
+            Smoothing::VelocityInput(a) => (a, 0),
+            Smoothing::CommandOutput(a) => (0, a),
+        };
+        Self {
+            strict: 0.0,
+            window: [0.0; MAX_WINDOW],
+            window_sum: 0.0,
+            head: 0,
+            filled: 0,
+            offset: 0.0,
+            last: 0.0,
+            clamped: 0.0,
+            velocity_filter: RunningAverager::new(vm),
+            command_filter: RunningAverager::new(cm),
+            e1: 0.0,
+            e2: 0.0,
+        }
+    }
+}
+
+/// Which form the I term takes now.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Moving,
+    Holding,
+}
+
+/// The servo of every joint of an arm.
+#[derive(Debug, Clone)]
+pub struct Servo {
+    dof: usize,
+    dt: f64,
+    gains: [JointGains; MAX_DOF],
+    max_torque: [f64; MAX_DOF],
+    options: ServoOptions,
+    window_len: usize,
+    fade: f64,
+    phase: Phase,
+    realign: bool,
+    joints: [JointServo; MAX_DOF],
+}
+
+impl Servo {
+    /// A servo for `gains.len()` joints at period `dt` (s), commands clamped to
+    /// `±max_torque[i]` (N·m). The caller (the controller) has validated every number.
+    pub(crate) fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], options: ServoOptions) -> Self {
+        let dof = gains.len();
+        let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+        g[..dof].copy_from_slice(gains);
+        let mut t = [0.0; MAX_DOF];
+        t[..dof].copy_from_slice(max_torque);
+        let window_len = match options.integral {
+            IntegralMode::Averaged { horizon } => ((horizon / dt).round() as usize).clamp(1, MAX_WINDOW),
+            IntegralMode::Strict => 1,
+        };
+        Self {
+            dof,
+            dt,
+            gains: g,
+            max_torque: t,
+            options,
+            window_len,
+            fade: (-dt / options.bumpless_time_constant).exp(),
+            phase: Phase::Moving,
+            realign: false,
+            joints: [JointServo::new(options.smoothing); MAX_DOF],
+        }
+    }
+
+    /// The options it runs with.
+    pub fn options(&self) -> &ServoOptions {
+        &self.options
+    }
+
+    /// Make the next command continue the last one exactly (the reference is being replaced);
+    /// see the [module doc](self).
+    pub fn realign(&mut self) {
+        self.realign = true;
+    }
+
+    /// Switch between the moving and the holding form of the I term, keeping the term's value
+    /// (so the command does not step).
+    pub(crate) fn set_holding(&mut self, holding: bool) {
+        let want = if holding && self.options.strict_integral_when_holding { Phase::Holding } else { Phase::Moving };
+        if want == self.phase {
+            return;
+        }
+        let averaged = matches!(self.options.integral, IntegralMode::Averaged { .. });
+        for j in &mut self.joints[..self.dof] {
+            if averaged {
+                if want == Phase::Holding {
+                    // the strict integral takes over the averaged term's value
+                    j.strict = j.e2;
+                } else {
+                    // a full window whose integral is the strict one's value
+                    let n = self.window_len;
+                    let each = j.strict / (n as f64 * self.dt);
+                    j.window[..n].fill(each);
+                    j.window_sum = each * n as f64;
+                    j.head = 0;
+                    j.filled = n;
+                }
+            }
+        }
+        self.phase = want;
+    }
+
+    /// Integrated velocity error E₁ of each joint at the last tick, rad.
+    pub fn integrated_error(&self, joint: usize) -> f64 {
+        self.joints[joint].e1
+    }
+
+    /// Double integral E₂ of each joint at the last tick (strict or averaged), rad·s.
+    pub fn double_integral(&self, joint: usize) -> f64 {
+        self.joints[joint].e2
+    }
+
+    /// Whether the last command of `joint` was clamped at its torque limit: +1 at the upper
+    /// limit, −1 at the lower, 0 inside.
+    pub fn saturation(&self, joint: usize) -> f64 {
+        self.joints[joint].clamped
+    }
+
+    /// The last command of `joint`, N·m.
+    pub fn last_command(&self, joint: usize) -> f64 {
+        self.joints[joint].last
+    }
+
+    /// One tick: the reference `reference[i]` (rad, rad/s), the measured positions (rad) and
+    /// velocities (rad/s), and a feed-forward torque per joint (N·m) → the commands (N·m) into
+    /// `out`. All slices have the servo's joint count.
+    pub(crate) fn command(&mut self, reference: &[JointState], position: &[f64], velocity: &[f64], feedforward: &[f64], out: &mut [f64]) {
+        let realign = core::mem::take(&mut self.realign);
+        let dt = self.dt;
+        let holding_strict = self.phase == Phase::Holding;
+        let averaged = match self.options.integral {
+            IntegralMode::Averaged { .. } => !holding_strict,
+            IntegralMode::Strict => false,
+        };
+        let n_window = self.window_len;
+        for i in 0..self.dof {
+            let g = self.gains[i];
+            let tmax = self.max_torque[i];
+            let j = &mut self.joints[i];
+            let e1 = reference[i].position - position[i];
+            let v = j.velocity_filter.filter(velocity[i]);
+            let ev = reference[i].velocity - v;
+            // conditional integration: nothing that would deepen the clamp
+            let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0);
+            let e2 = if averaged {
+                if integrate {
+                    if j.filled == n_window {
+                        j.window_sum -= j.window[j.head];
+                    } else {
+                        j.filled += 1;
+                    }
+                    j.window[j.head] = e1;
+                    j.window_sum += e1;
+                    j.head += 1;
+                    if j.head == n_window {
+                        j.head = 0;
+                        // recompute once per wrap so rounding cannot accumulate
+                        j.window_sum = j.window[..j.filled].iter().sum();
+                    }
+                }
+                if j.filled == 0 {
+                    0.0
+                } else {
+                    n_window as f64 * dt * j.window_sum / j.filled as f64
+                }
+            } else {
+                if integrate {
+                    j.strict += e1 * dt;
+                }
+                j.strict
+            };
+            let raw = g.proportional * e1 + g.integral * e2 + g.derivative * ev + feedforward[i];
+            j.offset *= self.fade;
+            if realign {
+                j.offset = j.last - raw;
+            }
+            let want = raw + j.offset;
+            let u = want.clamp(-tmax, tmax);
+            j.clamped = if want > tmax {
+                1.0
+            } else if want < -tmax {
+                -1.0
+            } else {
+                0.0
+            };
+            let u = j.command_filter.filter(u);
+            j.last = u;
+            j.e1 = e1;
+            j.e2 = e2;
+            out[i] = u;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn st(p: f64, v: f64) -> JointState {
+        JointState { position: p, velocity: v, acceleration: 0.0 }
+    }
+
+    fn one(options: ServoOptions, g: JointGains, tmax: f64) -> Servo {
+        Servo::new(1e-3, &[g], &[tmax], options)
+    }
+
+    const G: JointGains = JointGains { proportional: 100.0, integral: 50.0, derivative: 4.0 };
+
+    /// The law term by term against a hand computation (catches a swapped gain, a sign error,
+    /// the I term integrating velocity instead of position error).
+    #[test]
+    fn strict_law_term_by_term() {
+        let mut s = one(ServoOptions { integral: IntegralMode::Strict, ..Default::default() }, G, 1e9);
+        let mut out = [0.0];
+        s.command(&[st(0.01, 0.5)], &[0.0], &[0.2], &[0.3], &mut out);
+        // E1 = 0.01, E2 = 0.01·1e-3, ev = 0.3
+        let want = 100.0 * 0.01 + 50.0 * 1e-5 + 4.0 * 0.3 + 0.3;
+        assert!((out[0] - want).abs() < 1e-12, "{} vs {want}", out[0]);
+        s.command(&[st(0.01, 0.5)], &[0.0], &[0.2], &[0.3], &mut out);
+        let want = 100.0 * 0.01 + 50.0 * 2e-5 + 4.0 * 0.3 + 0.3;
+        assert!((out[0] - want).abs() < 1e-12);
+    }
+
+    /// The averaged double integral: H·E₁ at the first tick, the strict windowed integral once
+    /// the window is full (catches a mean that is not scaled, or a window that never forgets).
+    #[test]
+    fn averaged_double_integral_is_prompt_and_forgets() {
+        let opts = ServoOptions { integral: IntegralMode::Averaged { horizon: 0.1 }, ..Default::default() };
+        let mut s = one(opts, G, 1e9);
+        let mut out = [0.0];
+        s.command(&[st(0.02, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        assert!((s.double_integral(0) - 0.1 * 0.02).abs() < 1e-15);
+        // 100 ticks of 0.02 then 100 of 0.01: the window holds only the last 100
+        for _ in 1..100 {
+            s.command(&[st(0.02, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        }
+        for _ in 0..100 {
+            s.command(&[st(0.01, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        }
+        assert!((s.double_integral(0) - 0.01 * 0.1).abs() < 1e-12, "{}", s.double_integral(0));
+    }
+
+    /// Clamped at the limit, and no windup: after a long saturation the command leaves the
+    /// clamp as soon as the error changes sign (catches integrating while clamped).
+    #[test]
+    fn clamp_and_anti_windup() {
+        let opts = ServoOptions { integral: IntegralMode::Strict, ..Default::default() };
+        let mut s = one(opts, G, 2.0);
+        let mut out = [0.0];
+        for _ in 0..5000 {
+            s.command(&[st(1.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+            assert_eq!(out[0], 2.0);
+        }
+        assert_eq!(s.saturation(0), 1.0);
+        // the first tick in the clamp was integrated (it was not clamped before it), no more
+        assert!(s.double_integral(0) <= 1.0 * 1e-3 + 1e-15, "{}", s.double_integral(0));
+        s.command(&[st(-0.03, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        assert!(out[0] < 0.0, "{}", out[0]);
+    }
+
+    /// Realigning makes the next command equal the last exactly, then the offset fades with
+    /// the configured time constant (catches an offset that is not kept or never fades).
+    #[test]
+    fn bumpless_realign_and_fade() {
+        let opts = ServoOptions { integral: IntegralMode::Strict, bumpless_time_constant: 0.02, ..Default::default() };
+        let mut s = one(opts, JointGains { integral: 0.0, ..G }, 1e9);
+        let mut out = [0.0];
+        s.command(&[st(0.05, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        let before = out[0];
+        assert!((before - 5.0).abs() < 1e-12);
+        s.realign();
+        s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        assert_eq!(out[0], before);
+        for _ in 0..20 {
+            s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        }
+        // the switch tick itself is the last command; each of the 20 ticks after it fades the
+        // offset of 5 by exp(−1e-3/0.02)
+        let want = 5.0 * (-20.0f64 * 1e-3 / 0.02).exp();
+        assert!((out[0] - want).abs() < 1e-9, "{} vs {want}", out[0]);
+    }
+
+    /// Switching to holding hands the averaged term's value to the strict integrator and back,
+    /// so the command does not step (catches a reset integrator at arrival).
+    #[test]
+    fn holding_switch_keeps_the_term() {
+        let opts = ServoOptions { integral: IntegralMode::Averaged { horizon: 0.05 }, ..Default::default() };
+        let mut s = one(opts, G, 1e9);
+        let mut out = [0.0];
+        for _ in 0..30 {
+            s.command(&[st(0.01, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        }
+        let e2 = s.double_integral(0);
+        s.set_holding(true);
+        s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        assert!((s.double_integral(0) - e2).abs() < 1e-15);
+        s.set_holding(false);
+        s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        // a full window of e2/H each, one sample of 0 replaced the oldest
+        let n = 50.0;
+        let want = e2 * (n - 1.0) / n;
+        assert!((s.double_integral(0) - want).abs() < 1e-12, "{} vs {want}", s.double_integral(0));
+    }
+
+    #[test]
+    fn smoothing_placements() {
+        // on the velocity input: the D term sees the averaged velocity
+        let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::VelocityInput(1), ..Default::default() };
+        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], opts);
+        let mut out = [0.0];
+        s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        s.command(&[st(0.0, 0.0)], &[0.0], &[1.0], &[0.0], &mut out);
+        assert!((out[0] + 0.5).abs() < 1e-15);
+        // on the command output
+        let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::CommandOutput(1), ..Default::default() };
+        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], opts);
+        s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        s.command(&[st(0.0, 1.0)], &[0.0], &[0.0], &[0.0], &mut out);
+        assert!((out[0] - 0.5).abs() < 1e-15);
+    }
+}

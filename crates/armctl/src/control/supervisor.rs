@@ -1,0 +1,322 @@
+//! The tracking supervisor of chapter 6 ("a recipe for coordinating tracking feedback among N
+//! joints"): it watches each joint's integrated error, sounds the alarm when one passes its
+//! limit, decides what slope that joint can really manage, eases it off, and has the controller
+//! replan every joint from the measured state.
+//!
+//! # What the joint could really do
+//!
+//! The paper decides "what slope can be expected of it based on how long it had taken to change
+//! its velocity by so much". With 20 % noise on the tachometer, a difference of two velocity
+//! readings is useless; the encoder, read every tick, is exact to a few counts. So the
+//! supervisor keeps the last [`HISTORY`] ticks of each joint (time, encoder position, the
+//! planned acceleration, whether its command was clamped) and, at the alarm, fits
+//! `p(t) = c₀ + c₁·t + c₂·t²` by least squares to the encoder positions of the joint's last
+//! acceleration phase (the ticks in which its plan asked for an acceleration of the sign it asked
+//! for last). The achieved slope is `2·c₂` along the asked direction: the velocity change over
+//! the time it took, measured with every sample of the phase. Where the command was clamped for
+//! at least [`SupervisorOptions::min_samples`] ticks of that phase, only those ticks are fitted:
+//! there the joint gave all it had, so that is what it can do. The velocity the joint reached is
+//! the fit's derivative at its last sample.
+//!
+//! Where the alarm comes while the plan coasts (no acceleration asked), the joint could not keep
+//! the planned speed: its speed over the coast (a fit of the same kind) is what it can do, and
+//! the velocity limit is eased instead.
+//!
+//! # Easing, and why the sequence converges
+//!
+//! The new limit is `(1 − ease)` times the estimate (the paper's 20 %), and never more than
+//! `(1 − ease)` times the limit in force, so every alarm of a joint lowers its limit by at least
+//! that factor; it is never lowered below `min_fraction` of the limit the move started with.
+//! A move may be replanned at most `max_replans` times; an alarm past that, or on a joint already
+//! at its floor, is a fault, not another replan.
+
+use crate::MAX_DOF;
+
+/// Ticks of history the supervisor keeps per joint.
+pub const HISTORY: usize = 256;
+
+/// How the supervisor decides.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SupervisorOptions {
+    /// Whether it runs at all (off: the servo follows the plan it was given, whatever happens).
+    pub enabled: bool,
+    /// The fraction the estimated slope is eased off by (dimensionless; the paper's 0.2).
+    pub ease: f64,
+    /// Floor of an eased limit, as a fraction of the limit the move started with.
+    pub min_fraction: f64,
+    /// Most replans in one move; an alarm past it is a fault.
+    pub max_replans: u32,
+    /// Time the controller waits, hovering, before the new plan takes over, s (the paper's
+    /// planner took 20 ms; armctl's takes microseconds, so 0 replaces the plan at once).
+    pub replan_latency: f64,
+    /// Plan the replacement with the paper's no-overspeeding rule
+    /// ([`PlanOptions::forbid_overspeed`](crate::plan::PlanOptions)).
+    pub forbid_overspeed: bool,
+    /// Fewest samples a slope is fitted to.
+    pub min_samples: usize,
+    /// Samples the state (position, velocity) a replan starts from is fitted to.
+    pub state_samples: usize,
+}
+
+impl Default for SupervisorOptions {
+    /// On; 20 % ease; floor 2 % of the starting limit; 8 replans; no latency; overspeeding
+    /// allowed; slopes fitted to at least 8 samples; the replan's start state to the last 16.
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            ease: 0.2,
+            min_fraction: 0.02,
+            max_replans: 8,
+            replan_latency: 0.0,
+            forbid_overspeed: false,
+            min_samples: 8,
+            state_samples: 16,
+        }
+    }
+}
+
+/// One tick of one joint, as the supervisor remembers it.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sample {
+    /// s
+    t: f64,
+    /// encoder position, rad
+    p: f64,
+    /// sign of the planned acceleration (−1, 0, +1)
+    plan_acc: i8,
+    /// whether the command was clamped in the direction of the planned acceleration
+    clamped: bool,
+}
+
+/// The per-joint rings of samples.
+#[derive(Debug, Clone)]
+pub(crate) struct History {
+    samples: [[Sample; HISTORY]; MAX_DOF],
+    head: usize,
+    len: usize,
+}
+
+/// A least-squares quadratic `p(t) ≈ c0 + c1·(t − tc) + c2·(t − tc)²`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Fit {
+    pub tc: f64,
+    pub c0: f64,
+    pub c1: f64,
+    pub c2: f64,
+    pub t_last: f64,
+}
+
+impl Fit {
+    /// The fitted position at `t` (rad).
+    pub fn position(&self, t: f64) -> f64 {
+        let x = t - self.tc;
+        self.c0 + x * (self.c1 + x * self.c2)
+    }
+    /// The fitted velocity at `t` (rad/s).
+    pub fn velocity(&self, t: f64) -> f64 {
+        self.c1 + 2.0 * self.c2 * (t - self.tc)
+    }
+    /// The fitted acceleration (rad/s²).
+    pub fn acceleration(&self) -> f64 {
+        2.0 * self.c2
+    }
+}
+
+/// Least squares over `(t, p)` pairs: a quadratic where there are at least 3 distinct times, a
+/// line where 2, `None` otherwise. Times are centred on their mean for conditioning.
+pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) -> Option<Fit> {
+    let mut n = 0.0;
+    let mut tsum = 0.0;
+    let mut t_last = f64::NEG_INFINITY;
+    for (t, _) in points.clone() {
+        n += 1.0;
+        tsum += t;
+        t_last = t_last.max(t);
+    }
+    if n < 2.0 {
+        return None;
+    }
+    let tc = tsum / n;
+    // normal equations of [1, x, x²]
+    let (mut s1, mut s2, mut s3, mut s4) = (0.0, 0.0, 0.0, 0.0);
+    let (mut p0, mut p1, mut p2) = (0.0, 0.0, 0.0);
+    for (t, p) in points {
+        let x = t - tc;
+        let x2 = x * x;
+        s1 += x;
+        s2 += x2;
+        s3 += x2 * x;
+        s4 += x2 * x2;
+        p0 += p;
+        p1 += p * x;
+        p2 += p * x2;
+    }
+    if !(s2 > 0.0) {
+        return None;
+    }
+    if n >= 3.0 {
+        // solve [[n, s1, s2], [s1, s2, s3], [s2, s3, s4]]·c = [p0, p1, p2] by Cramer's rule
+        let det = n * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) + s2 * (s1 * s3 - s2 * s2);
+        let scale = n * s2 * s4;
+        if det.abs() > 1e-12 * scale {
+            let c0 = (p0 * (s2 * s4 - s3 * s3) - s1 * (p1 * s4 - s3 * p2) + s2 * (p1 * s3 - s2 * p2)) / det;
+            let c1 = (n * (p1 * s4 - s3 * p2) - p0 * (s1 * s4 - s3 * s2) + s2 * (s1 * p2 - p1 * s2)) / det;
+            let c2 = (n * (s2 * p2 - p1 * s3) - s1 * (s1 * p2 - p1 * s2) + p0 * (s1 * s3 - s2 * s2)) / det;
+            return Some(Fit { tc, c0, c1, c2, t_last });
+        }
+    }
+    // a line
+    let c1 = (n * p1 - s1 * p0) / (n * s2 - s1 * s1);
+    let c0 = (p0 - c1 * s1) / n;
+    Some(Fit { tc, c0, c1, c2: 0.0, t_last })
+}
+
+/// What the supervisor concludes about one joint at an alarm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Capability {
+    /// The slope it achieved in its last acceleration phase, rad/s² (≥ 0 along the asked
+    /// direction; 0 when it did not accelerate that way at all), from this many samples.
+    Slope { achieved: f64, samples: usize, saturated: bool },
+    /// The speed it kept while the plan coasted, rad/s (≥ 0).
+    Speed { achieved: f64, samples: usize },
+}
+
+impl History {
+    pub fn new() -> Self {
+        Self { samples: [[Sample::default(); HISTORY]; MAX_DOF], head: 0, len: 0 }
+    }
+
+    /// Record one tick: time (s), encoder positions (rad), planned accelerations (rad/s²) and
+    /// the servo's clamp sign per joint (from the last command).
+    pub fn push(&mut self, t: f64, position: &[f64], plan_acceleration: &[f64], clamp: &[f64]) {
+        for i in 0..position.len() {
+            let a = plan_acceleration[i];
+            let s = if a > 0.0 {
+                1
+            } else if a < 0.0 {
+                -1
+            } else {
+                0
+            };
+            self.samples[i][self.head] =
+                Sample { t, p: position[i], plan_acc: s, clamped: s != 0 && clamp[i] * s as f64 > 0.0 };
+        }
+        self.head = (self.head + 1) % HISTORY;
+        self.len = (self.len + 1).min(HISTORY);
+    }
+
+    /// The joint's samples from newest to oldest.
+    fn newest_first(&self, joint: usize) -> impl Iterator<Item = &Sample> + Clone {
+        let ring = &self.samples[joint];
+        let head = self.head;
+        (0..self.len).map(move |k| &ring[(head + HISTORY - 1 - k) % HISTORY])
+    }
+
+    /// Fit of the last `count` samples of `joint` (its present state).
+    pub fn recent_fit(&self, joint: usize, count: usize) -> Option<Fit> {
+        fit_quadratic(self.newest_first(joint).take(count.max(2)).map(|s| (s.t, s.p)))
+    }
+
+    /// What `joint` could do, judged from its history (see the module doc). `min_samples` is
+    /// the fewest samples a slope is fitted to.
+    pub fn capability(&self, joint: usize, min_samples: usize, since: f64) -> Option<Capability> {
+        let newest = self.newest_first(joint).next()?;
+        if newest.plan_acc == 0 {
+            // coasting: the speed over the coast so far
+            let coast = self.newest_first(joint).take_while(|s| s.plan_acc == 0 && s.t >= since);
+            let samples = coast.clone().count();
+            if samples >= min_samples.max(2) {
+                let fit = fit_quadratic(coast.map(|s| (s.t, s.p)))?;
+                return Some(Capability::Speed { achieved: fit.velocity(fit.t_last).abs(), samples });
+            }
+        }
+        // the last acceleration phase: skip any coast after it, then take the ticks with the
+        // sign it had
+        let sign = self.newest_first(joint).map(|s| s.plan_acc).find(|&s| s != 0)?;
+        let phase = self
+            .newest_first(joint)
+            .skip_while(|s| s.plan_acc != sign)
+            .take_while(|s| s.plan_acc == sign && s.t >= since);
+        let clamped = phase.clone().filter(|s| s.clamped);
+        let n_clamped = clamped.clone().count();
+        let (fit, samples) = if n_clamped >= min_samples.max(3) {
+            (fit_quadratic(clamped.map(|s| (s.t, s.p)))?, n_clamped)
+        } else {
+            let n = phase.clone().count();
+            if n < 3 {
+                return None;
+            }
+            (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n)
+        };
+        let achieved = (fit.acceleration() * sign as f64).max(0.0);
+        Some(Capability::Slope { achieved, samples, saturated: n_clamped >= min_samples.max(3) })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fit recovers a parabola exactly and a noisy one closely (catches a wrong normal
+    /// equation or a factor 2 in the acceleration).
+    #[test]
+    fn quadratic_fit_recovers_a_parabola() {
+        let pts: Vec<(f64, f64)> = (0..50).map(|k| {
+            let t = 1.0 + k as f64 * 1e-3;
+            (t, 0.3 + 0.2 * t + 0.5 * 3.0 * t * t)
+        }).collect();
+        let f = fit_quadratic(pts.iter().copied()).unwrap();
+        assert!((f.acceleration() - 3.0).abs() < 1e-6, "{}", f.acceleration());
+        let t = pts[49].0;
+        assert!((f.velocity(t) - (0.2 + 3.0 * t)).abs() < 1e-8);
+        assert!((f.position(t) - pts[49].1).abs() < 1e-10);
+        // two points: a line
+        let f = fit_quadratic([(0.0, 1.0), (1.0, 3.0)].into_iter()).unwrap();
+        assert_eq!(f.acceleration(), 0.0);
+        assert!((f.velocity(0.5) - 2.0).abs() < 1e-12);
+        assert!(fit_quadratic([(0.0, 1.0)].into_iter()).is_none());
+    }
+
+    /// Quantised positions of a joint that accelerates at 2 rad/s² while its plan asks 5, clamped
+    /// throughout: the estimate is within 1 % of 2 (catches fitting the planned instead of the
+    /// measured motion, or the coast instead of the phase).
+    #[test]
+    fn capability_from_a_quantised_saturated_phase() {
+        let mut h = History::new();
+        let q = std::f64::consts::TAU / 400_000.0;
+        for k in 0..120 {
+            let t = k as f64 * 1e-3;
+            let p = 0.5 * 2.0 * t * t;
+            let p = (p / q).floor() * q;
+            h.push(t, &[p], &[5.0], &[1.0]);
+        }
+        match h.capability(0, 8, f64::NEG_INFINITY) {
+            Some(Capability::Slope { achieved, samples, saturated }) => {
+                assert!((achieved - 2.0).abs() < 0.02, "{achieved}");
+                assert_eq!(samples, 120);
+                assert!(saturated);
+            }
+            other => panic!("{other:?}"),
+        }
+        // then the plan coasts and the joint keeps 0.2 rad/s: a speed
+        let p0 = 0.5 * 2.0 * 0.119 * 0.119;
+        for k in 0..40 {
+            let t = 0.12 + k as f64 * 1e-3;
+            h.push(t, &[p0 + 0.2 * (t - 0.12)], &[0.0], &[0.0]);
+        }
+        match h.capability(0, 8, f64::NEG_INFINITY) {
+            Some(Capability::Speed { achieved, .. }) => assert!((achieved - 0.2).abs() < 1e-6, "{achieved}"),
+            other => panic!("{other:?}"),
+        }
+        // a joint whose plan decelerates while it keeps moving at constant speed achieved no slope
+        let mut h = History::new();
+        for k in 0..50 {
+            let t = k as f64 * 1e-3;
+            h.push(t, &[0.3 * t], &[-4.0], &[-1.0]);
+        }
+        match h.capability(0, 8, f64::NEG_INFINITY) {
+            Some(Capability::Slope { achieved, .. }) => assert!(achieved.abs() < 1e-6),
+            other => panic!("{other:?}"),
+        }
+    }
+}

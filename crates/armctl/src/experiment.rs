@@ -1,0 +1,227 @@
+//! A controller against the built-in plant, tick by tick, with everything recorded: the one loop
+//! the tests, the benchmarks, the command line and Python use.
+//!
+//! Each tick at plant time `t`: the plant's sensors are read ([`Plant::measure`], possibly
+//! delayed), the controller turns the reading into torques, the plant advances one period under
+//! them, and the tick is handed to a sink. Moves are given to a [`Controller`] at their times
+//! (`at`, s), after its first update so that it knows where the arm is.
+//!
+//! Nothing here is on the controller's real-time path: the loop itself allocates only what the
+//! sink keeps.
+
+use crate::control::{ControlError, ControlState, Controller, Event, JointController};
+use crate::plan::JointState;
+use crate::signals::Measurement;
+use crate::sim::{Plant, SimError};
+use crate::MAX_DOF;
+
+/// A move for [`Controller::move_to`] at a given time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Move {
+    /// When it is asked for, s of plant time (0: before the first tick's command).
+    pub at: f64,
+    /// Target joint positions, rad.
+    pub position: Vec<f64>,
+    /// Target joint velocities, rad/s (`None`: at rest).
+    pub velocity: Option<Vec<f64>>,
+}
+
+impl Move {
+    /// A move to `position` (rad) asked at time 0, arriving at rest.
+    pub fn to(position: &[f64]) -> Self {
+        Self { at: 0.0, position: position.to_vec(), velocity: None }
+    }
+    /// A move to `position` (rad) asked at time 0, arriving with `velocity` (rad/s).
+    pub fn through(position: &[f64], velocity: &[f64]) -> Self {
+        Self { at: 0.0, position: position.to_vec(), velocity: Some(velocity.to_vec()) }
+    }
+}
+
+/// When a run stops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Longest run, s.
+    pub max_duration: f64,
+    /// Once every move has been asked for and the controller holds (or is in fault), run this
+    /// much longer, s, then stop; `None`: run the full `max_duration`.
+    pub settle: Option<f64>,
+}
+
+impl Default for RunOptions {
+    /// At most 30 s; 0.3 s after the last move is held.
+    fn default() -> Self {
+        Self { max_duration: 30.0, settle: Some(0.3) }
+    }
+}
+
+/// Everything one tick recorded; arrays hold one entry per joint (the rest are 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tick {
+    /// Plant time at which the command was computed, s.
+    pub time: f64,
+    /// Time of the reading the controller used, s.
+    pub measurement_time: f64,
+    /// Measured positions, rad.
+    pub measured_position: [f64; MAX_DOF],
+    /// Measured velocities, rad/s.
+    pub measured_velocity: [f64; MAX_DOF],
+    /// The controller's reference: planned positions (rad), velocities (rad/s), accelerations
+    /// (rad/s²).
+    pub reference: [JointState; MAX_DOF],
+    /// Integrated velocity errors, rad.
+    pub integrated_error: [f64; MAX_DOF],
+    /// Torque commands, N·m.
+    pub command: [f64; MAX_DOF],
+    /// The controller's state after the tick.
+    pub state: ControlState,
+    /// Whether the tick replaced the reference.
+    pub switched: bool,
+    /// True link positions at the time of the command, rad.
+    pub link_position: [f64; MAX_DOF],
+    /// True link velocities, rad/s.
+    pub link_velocity: [f64; MAX_DOF],
+    /// True rotor positions (joint units), rad: what motor-side sensors read, unquantised.
+    pub motor_position: [f64; MAX_DOF],
+    /// True rotor velocities (joint units), rad/s.
+    pub motor_velocity: [f64; MAX_DOF],
+    /// Torque the drives delivered over the period's last sub-step, N·m.
+    pub drive_torque: [f64; MAX_DOF],
+}
+
+/// A whole recorded run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Run {
+    /// Joints.
+    pub dof: usize,
+    /// Every tick.
+    pub ticks: Vec<Tick>,
+    /// Every event, in order.
+    pub events: Vec<Event>,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExperimentError {
+    /// The plant refused a step or a change.
+    #[error("plant: {0}")]
+    Sim(#[from] SimError),
+    /// The controller refused a call (a move, or an update).
+    #[error("controller: {0}")]
+    Control(#[from] ControlError),
+    /// A move's time is not finite or its lengths are wrong.
+    #[error("move {index}: {reason}")]
+    Move {
+        /// Index of the move in the list.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// The reading the controller gets from the plant.
+fn reading(plant: &Plant) -> Result<Measurement, ExperimentError> {
+    let m = plant.measure();
+    Measurement::new(m.time, m.position(), m.velocity()).map_err(|e| ExperimentError::Move { index: usize::MAX, reason: e.to_string() })
+}
+
+fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
+    let s = plant.state();
+    let n = m.dof();
+    let mut t = Tick {
+        time,
+        measurement_time: m.time,
+        measured_position: *m.position.as_array(),
+        measured_velocity: *m.velocity.as_array(),
+        reference: [JointState::default(); MAX_DOF],
+        integrated_error: c.integrated_error(),
+        command: [0.0; MAX_DOF],
+        state: c.state(),
+        switched: c.switched(),
+        link_position: s.q,
+        link_velocity: s.qd,
+        motor_position: s.motor_q,
+        motor_velocity: s.motor_qd,
+        drive_torque: s.drive_torque,
+    };
+    t.reference[..n].copy_from_slice(&c.reference()[..n]);
+    t.command[..n].copy_from_slice(command);
+    t
+}
+
+/// Run `controller` against `plant`, giving it `moves` at their times, handing every tick to
+/// `sink`; returns the events. The run stops as [`RunOptions`] says.
+pub fn run_with(
+    plant: &mut Plant,
+    controller: &mut Controller,
+    moves: &[Move],
+    options: &RunOptions,
+    mut sink: impl FnMut(&Tick),
+) -> Result<Vec<Event>, ExperimentError> {
+    for (index, m) in moves.iter().enumerate() {
+        if !m.at.is_finite() || m.at < 0.0 {
+            return Err(ExperimentError::Move { index, reason: format!("time {} s is not finite and non-negative", m.at) });
+        }
+    }
+    let mut order: Vec<usize> = (0..moves.len()).collect();
+    order.sort_by(|&a, &b| moves[a].at.total_cmp(&moves[b].at));
+    let mut next = 0;
+    let mut events = Vec::new();
+    let dt = plant.config().dt;
+    let steps = (options.max_duration / dt).ceil() as u64;
+    let mut settled_since: Option<f64> = None;
+    for k in 0..steps {
+        let t = plant.state().time;
+        let m = reading(plant)?;
+        let tau = controller.update(t, &m)?;
+        while next < order.len() && moves[order[next]].at <= t + 0.5 * dt {
+            let mv = &moves[order[next]];
+            controller.move_to(&mv.position, mv.velocity.as_deref())?;
+            next += 1;
+        }
+        // a move asked at this tick changes nothing of this tick's command; it starts next tick
+        let rec = tick_record(plant, &m, controller, &tau, t);
+        plant.step(&tau)?;
+        controller.take_events(&mut events);
+        sink(&rec);
+        if let Some(settle) = options.settle {
+            let idle = next == order.len()
+                && controller.queued() == 0
+                && matches!(controller.state(), ControlState::Holding | ControlState::Fault | ControlState::Idle);
+            if idle {
+                let since = *settled_since.get_or_insert(t);
+                if t - since >= settle {
+                    break;
+                }
+            } else {
+                settled_since = None;
+            }
+        }
+        let _ = k;
+    }
+    Ok(events)
+}
+
+/// [`run_with`], keeping every tick.
+pub fn run(plant: &mut Plant, controller: &mut Controller, moves: &[Move], options: &RunOptions) -> Result<Run, ExperimentError> {
+    let mut ticks = Vec::with_capacity((options.max_duration / plant.config().dt).min(1e6) as usize);
+    let events = run_with(plant, controller, moves, options, |t| ticks.push(*t))?;
+    Ok(Run { dof: plant.dof(), ticks, events })
+}
+
+/// Run any [`JointController`] (no moves to give: it carries its own reference) against
+/// `plant` for `duration` s, keeping every tick.
+pub fn run_plain(plant: &mut Plant, controller: &mut dyn JointController, duration: f64) -> Result<Run, ExperimentError> {
+    let dt = plant.config().dt;
+    let steps = (duration / dt).ceil() as u64;
+    let mut ticks = Vec::with_capacity(steps.min(1_000_000) as usize);
+    let mut events = Vec::new();
+    for _ in 0..steps {
+        let t = plant.state().time;
+        let m = reading(plant)?;
+        let tau = controller.update(t, &m)?;
+        ticks.push(tick_record(plant, &m, controller, &tau, t));
+        plant.step(&tau)?;
+        controller.take_events(&mut events);
+    }
+    Ok(Run { dof: plant.dof(), ticks, events })
+}
