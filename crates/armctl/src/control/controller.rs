@@ -647,13 +647,12 @@ impl Controller {
                 for i in 0..n {
                     reference[i] = JointState { position: self.hover_p[i], velocity: self.hover_v[i], acceleration: 0.0 };
                 }
-            } else if self.switched && self.state == ControlState::Moving {
+            } else if self.switched {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
             }
         }
-        let acc: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].acceleration);
         let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
-        self.history.push(measurement.time, &measurement.position, &acc[..n], &clamp[..n]);
+        self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
         // feed-forward from the nominal model
         let mut ff = [0.0; MAX_DOF];
         let fo = self.servo.options().feedforward;
@@ -831,6 +830,21 @@ impl Controller {
         true
     }
 
+    /// Whether `joint`'s saturated phase, fitted, shows it reaching clearly less than the
+    /// planned acceleration `a_plan` (rad/s²): under nine tenths, the fit's standard error
+    /// within a tenth of the plan's value.
+    fn falls_short(&self, joint: usize, a_plan: f64) -> bool {
+        if a_plan == 0.0 {
+            return false;
+        }
+        match self.history.capability(joint, self.supervisor.min_samples, self.plan_start, f64::INFINITY) {
+            Some(Capability::Slope { achieved, error, saturated: true, .. }) => {
+                error <= 0.1 * a_plan.abs() && achieved < 0.9 * a_plan.abs()
+            }
+            _ => false,
+        }
+    }
+
     /// The alarm check of one tick, and what follows an alarm.
     fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
         let n = self.n;
@@ -853,10 +867,14 @@ impl Controller {
             } else {
                 self.sat_count[i] = 0;
             }
+            // the early alarm: the command clamped towards the error for a while, the error
+            // grown since, and the joint shown (by a fit it can trust) to fall short of the
+            // acceleration its plan asks: the plan has become unreachable
             let early_now = self.saturation_ticks > 0
                 && self.sat_count[i] >= self.saturation_ticks
                 && e1.abs() > 0.25 * self.alarm_error[i]
-                && e1.abs() > self.e1_at_sat[i].abs();
+                && e1.abs() > self.e1_at_sat[i].abs()
+                && self.falls_short(i, reference[i].acceleration);
             if e1.abs() > self.alarm_error[i] || early_now {
                 alarming[i] = true;
                 early[i] = e1.abs() <= self.alarm_error[i];
@@ -864,6 +882,18 @@ impl Controller {
             }
         }
         if !any {
+            return;
+        }
+        if self.supervisor.action == super::supervisor::AlarmAction::AbortAndHold {
+            let joint = (0..n).find(|&i| alarming[i]).unwrap_or(0);
+            let path_error = reference[joint].position - self.position[joint];
+            self.emit(t, EventKind::Aborted { move_id: cur.id, joint, path_error });
+            self.queue.clear();
+            self.current = None;
+            self.hold = self.position;
+            self.set_stationary();
+            self.state = ControlState::Holding;
+            self.switched = true;
             return;
         }
         cur.alarms += 1;
@@ -880,8 +910,9 @@ impl Controller {
                 continue;
             }
             let e1 = reference[i].position - self.position[i];
-            let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t));
+            let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t), 0.1 * self.vmax[i]);
             let mut drive_saturated = false;
+            let mut eased_speed = None;
             let (estimate, eased) = match cap {
                 Some(Capability::Speed { achieved, .. }) => {
                     let lo = floor * self.base_vmax[i];
@@ -895,9 +926,22 @@ impl Controller {
                 }
                 other => {
                     let (achieved, base) = match other {
-                        Some(Capability::Slope { achieved, saturated, .. }) => {
+                        Some(Capability::Slope { achieved, error, saturated, terminal_speed, .. }) => {
                             drive_saturated = saturated;
-                            (achieved, if saturated { achieved } else { self.amax[i] })
+                            if let Some(vt) = terminal_speed {
+                                // the drive runs out of torque with speed: keep clear of it
+                                let lo = floor * self.base_vmax[i];
+                                if ease * vt < self.vmax[i] {
+                                    self.vmax[i] = (ease * vt).max(lo);
+                                    eased_speed = Some(self.vmax[i]);
+                                }
+                            }
+                            // a saturated drive shows what the joint can do, where the fit can be
+                            // trusted (its standard error within a tenth); otherwise (too few
+                            // ticks for so small a slope, a limb still recovering from a fall)
+                            // the limit in force is eased, as where the drive had more to give
+                            let trusted = saturated && achieved > 0.0 && error <= 0.1 * achieved;
+                            (achieved, if trusted { achieved } else { self.amax[i] })
                         }
                         _ => (self.amax[i], self.amax[i]),
                     };
@@ -906,12 +950,21 @@ impl Controller {
                         self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
                         return;
                     }
-                    let a = (ease * base).min(ease * self.amax[i]).max(lo);
+                    let mut a = (ease * base).min(ease * self.amax[i]).max(lo);
+                    // never so low that stopping at the target from the present speed would need
+                    // more (with a quarter to spare): a slope eased for speeding up would
+                    // otherwise force an overshoot where braking is easy (drag, gravity helping)
+                    if let Some(f) = self.history.recent_fit(i, self.supervisor.state_samples) {
+                        let (v, d) = (f.velocity(t), cur.target[i] - f.position(t));
+                        if v * d > 0.0 {
+                            a = a.max((1.25 * v * v / (2.0 * d.abs())).min(self.amax[i]));
+                        }
+                    }
                     self.amax[i] = a;
                     (Estimate::Slope(achieved), a)
                 }
             };
-            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased });
+            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased, eased_speed });
         }
         // the state the new plan starts from: a fit of the last encoder readings
         let latency = self.supervisor.replan_latency;

@@ -157,6 +157,9 @@ pub enum EventKind {
         estimate: Estimate,
         /// The eased limit that replaces the old (rad/s² for a slope, rad/s for a speed).
         eased: f64,
+        /// A velocity limit eased as well (rad/s), where the saturated drive was seen to lose
+        /// acceleration with speed.
+        eased_speed: Option<f64>,
     },
     /// The arm hovers while a new plan is made.
     Hover {
@@ -197,6 +200,16 @@ pub enum EventKind {
         /// The move it follows.
         move_id: u32,
     },
+    /// An alarm aborted the move ([`AlarmAction::AbortAndHold`](super::supervisor::AlarmAction)):
+    /// the queue is dropped and the arm held where it was measured.
+    Aborted {
+        /// The move.
+        move_id: u32,
+        /// The joint whose error passed its limit.
+        joint: usize,
+        /// Its integrated (path) error, rad.
+        path_error: f64,
+    },
     /// The controller faulted.
     Fault {
         /// Why.
@@ -208,7 +221,7 @@ pub enum EventKind {
 
 impl EventKind {
     /// The kind's name: "accepted", "started", "alarm", "hover", "replan", "arrival",
-    /// "stopping", "fault", "cleared".
+    /// "stopping", "aborted", "fault", "cleared".
     pub fn name(&self) -> &'static str {
         match self {
             EventKind::Accepted { .. } => "accepted",
@@ -218,6 +231,7 @@ impl EventKind {
             EventKind::Replan { .. } => "replan",
             EventKind::Arrival { .. } => "arrival",
             EventKind::Stopping { .. } => "stopping",
+            EventKind::Aborted { .. } => "aborted",
             EventKind::Fault { .. } => "fault",
             EventKind::Cleared => "cleared",
         }

@@ -37,7 +37,7 @@ use crate::MAX_DOF;
 /// have their own, any other arm gets 25 rad/s.
 pub fn tuned_bandwidth(name: &str) -> f64 {
     match name {
-        "vicarm" => 50.0,
+        "vicarm" => 70.0,
         "puma560" | "puma560_modified" => 25.0,
         "stanford" => 20.0,
         _ => 25.0,
@@ -51,8 +51,8 @@ pub(crate) fn home_pose(model: &ArmModel, out: &mut [f64]) {
     }
 }
 
-/// Tuned gains for each joint (see the module doc), into `out`.
-pub(crate) fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+/// Tuned gains for each joint of `model` (see the module doc), into `out` (one per joint).
+pub fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
     let n = model.dof();
     let mut q = [0.0; MAX_DOF];
     home_pose(model, &mut q[..n]);

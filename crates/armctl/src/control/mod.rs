@@ -41,6 +41,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
 mod averager;
+pub mod baseline;
 mod controller;
 mod events;
 pub mod limits;
@@ -50,8 +51,8 @@ pub mod supervisor;
 pub use averager::RunningAverager;
 pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, QUEUE_CAPACITY};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
-pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing};
-pub use supervisor::SupervisorOptions;
+pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
+pub use supervisor::{AlarmAction, SupervisorOptions};
 
 /// Why a call to the controller was refused. The controller is left as it was.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -77,6 +77,19 @@ pub enum Smoothing {
     CommandOutput(usize),
 }
 
+/// Where the D term's velocity comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum VelocitySource {
+    /// The tachometer reading (the paper's choice; its noise reaches the motors through `K_d`).
+    Tachometer,
+    /// The encoder's difference over one tick, `(p_n − p_{n−1})/dt`: half a tick late and
+    /// quantised to one count per tick, but free of the tachometer's noise. The paper advised
+    /// against it for a coarse encoder; a fine one (the VIC-ARM model's 400 000 counts per joint
+    /// turn give 0.016 rad/s at 1 kHz) makes it the quieter signal above a few hundredths of a
+    /// rad/s.
+    EncoderDifference,
+}
+
 /// Feed-forward terms, all off by default (the paper vowed to use no a-priori knowledge of
 /// the load). Both use the controller's *nominal* model: the arm's own links and drives, never
 /// a payload it was not told of.
@@ -97,21 +110,30 @@ pub struct ServoOptions {
     pub strict_integral_when_holding: bool,
     /// The running averager, if any.
     pub smoothing: Smoothing,
+    /// The D term's velocity.
+    pub velocity: VelocitySource,
     /// Feed-forward terms.
     pub feedforward: FeedForward,
     /// Fade time constant of the bumpless offset, s.
     pub bumpless_time_constant: f64,
+    /// While holding, errors smaller than this (rad) are not integrated: with stiction, an
+    /// integrator that keeps nudging a joint resting just off its target winds up until the
+    /// joint breaks away and overshoots, over and over (the limit cycle of chapter 4).
+    pub integral_deadband: f64,
 }
 
 impl Default for ServoOptions {
-    /// Averaged I over 0.2 s, strict when holding, no smoothing, no feed-forward, 20 ms fade.
+    /// Strict I, strict when holding, no smoothing, the tachometer, no feed-forward, 20 ms fade,
+    /// a 0.3 mrad dead band while holding.
     fn default() -> Self {
         Self {
-            integral: IntegralMode::Averaged { horizon: 0.2 },
+            integral: IntegralMode::Strict,
             strict_integral_when_holding: true,
             smoothing: Smoothing::Off,
+            velocity: VelocitySource::Tachometer,
             feedforward: FeedForward::default(),
             bumpless_time_constant: 0.02,
+            integral_deadband: 3e-4,
         }
     }
 }
@@ -138,6 +160,8 @@ struct JointServo {
     /// The last terms, for logs: E₁ (rad), E₂ (rad·s).
     e1: f64,
     e2: f64,
+    /// Last measured position, rad (NaN before the first tick).
+    last_position: f64,
 }
 
 impl JointServo {
@@ -160,6 +184,7 @@ impl JointServo {
             command_filter: RunningAverager::new(cm),
             e1: 0.0,
             e2: 0.0,
+            last_position: f64::NAN,
         }
     }
 }
@@ -289,10 +314,17 @@ impl Servo {
             let tmax = self.max_torque[i];
             let j = &mut self.joints[i];
             let e1 = reference[i].position - position[i];
-            let v = j.velocity_filter.filter(velocity[i]);
+            let raw_v = match self.options.velocity {
+                VelocitySource::Tachometer => velocity[i],
+                VelocitySource::EncoderDifference if j.last_position.is_finite() => (position[i] - j.last_position) / dt,
+                VelocitySource::EncoderDifference => velocity[i],
+            };
+            j.last_position = position[i];
+            let v = j.velocity_filter.filter(raw_v);
             let ev = reference[i].velocity - v;
             // conditional integration: nothing that would deepen the clamp
-            let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0);
+            let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0)
+                && !(holding_strict && e1.abs() < self.options.integral_deadband);
             let e2 = if averaged {
                 if integrate {
                     if j.filled == n_window {

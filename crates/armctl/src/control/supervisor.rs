@@ -30,16 +30,29 @@
 //! A move may be replanned at most `max_replans` times; an alarm past that, or on a joint already
 //! at its floor, is a fault, not another replan.
 
+use crate::plan::JointState;
 use crate::MAX_DOF;
 
 /// Ticks of history the supervisor keeps per joint.
 pub const HISTORY: usize = 256;
+
+/// What an alarm leads to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum AlarmAction {
+    /// The paper's recipe: estimate, ease, replan every joint.
+    Replan,
+    /// What the common industrial trajectory controller does when a joint's path error passes
+    /// its tolerance: abort the move (and the queue) and hold the measured position.
+    AbortAndHold,
+}
 
 /// How the supervisor decides.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SupervisorOptions {
     /// Whether it runs at all (off: the servo follows the plan it was given, whatever happens).
     pub enabled: bool,
+    /// What an alarm leads to.
+    pub action: AlarmAction,
     /// The fraction the estimated slope is eased off by (dimensionless; the paper's 0.2).
     pub ease: f64,
     /// Floor of an eased limit, as a fraction of the limit the move started with.
@@ -64,6 +77,7 @@ impl Default for SupervisorOptions {
     fn default() -> Self {
         Self {
             enabled: true,
+            action: AlarmAction::Replan,
             ease: 0.2,
             min_fraction: 0.02,
             max_replans: 8,
@@ -82,6 +96,8 @@ struct Sample {
     t: f64,
     /// encoder position, rad
     p: f64,
+    /// planned velocity, rad/s
+    plan_v: f64,
     /// sign of the planned acceleration (−1, 0, +1)
     plan_acc: i8,
     /// whether the command was clamped in the direction of the planned acceleration
@@ -104,6 +120,9 @@ pub(crate) struct Fit {
     pub c1: f64,
     pub c2: f64,
     pub t_last: f64,
+    /// Standard error of the fitted acceleration `2·c2` (rad/s²), from the residuals; infinite
+    /// where it cannot be told (a line, or as many points as coefficients).
+    pub acceleration_error: f64,
 }
 
 impl Fit {
@@ -123,12 +142,17 @@ impl Fit {
 }
 
 /// Least squares over `(t, p)` pairs: a quadratic where there are at least 3 distinct times, a
-/// line where 2, `None` otherwise. Times are centred on their mean for conditioning.
+/// line where 2, `None` otherwise. Times are centred on their mean and positions taken from the
+/// first one, for conditioning.
 pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) -> Option<Fit> {
     let mut n = 0.0;
     let mut tsum = 0.0;
     let mut t_last = f64::NEG_INFINITY;
-    for (t, _) in points.clone() {
+    let mut pr = f64::NAN;
+    for (t, p) in points.clone() {
+        if n == 0.0 {
+            pr = p;
+        }
         n += 1.0;
         tsum += t;
         t_last = t_last.max(t);
@@ -140,9 +164,10 @@ pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) ->
     // normal equations of [1, x, x²]
     let (mut s1, mut s2, mut s3, mut s4) = (0.0, 0.0, 0.0, 0.0);
     let (mut p0, mut p1, mut p2) = (0.0, 0.0, 0.0);
-    for (t, p) in points {
+    for (t, p) in points.clone() {
         let x = t - tc;
         let x2 = x * x;
+        let p = p - pr;
         s1 += x;
         s2 += x2;
         s3 += x2 * x;
@@ -162,13 +187,26 @@ pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) ->
             let c0 = (p0 * (s2 * s4 - s3 * s3) - s1 * (p1 * s4 - s3 * p2) + s2 * (p1 * s3 - s2 * p2)) / det;
             let c1 = (n * (p1 * s4 - s3 * p2) - p0 * (s1 * s4 - s3 * s2) + s2 * (s1 * p2 - p1 * s2)) / det;
             let c2 = (n * (s2 * p2 - p1 * s3) - s1 * (s1 * p2 - p1 * s2) + p0 * (s1 * s3 - s2 * s2)) / det;
-            return Some(Fit { tc, c0, c1, c2, t_last });
+            let acceleration_error = if n > 3.0 {
+                let ssr: f64 = points
+                    .map(|(t, p)| {
+                        let x = t - tc;
+                        let r = p - pr - (c0 + x * (c1 + x * c2));
+                        r * r
+                    })
+                    .sum();
+                // Var(c2) = s²·(M⁻¹)₂₂, (M⁻¹)₂₂ = (n·s2 − s1²)/det
+                2.0 * (ssr / (n - 3.0) * (n * s2 - s1 * s1) / det).max(0.0).sqrt()
+            } else {
+                f64::INFINITY
+            };
+            return Some(Fit { tc, c0: c0 + pr, c1, c2, t_last, acceleration_error });
         }
     }
     // a line
     let c1 = (n * p1 - s1 * p0) / (n * s2 - s1 * s1);
-    let c0 = (p0 - c1 * s1) / n;
-    Some(Fit { tc, c0, c1, c2: 0.0, t_last })
+    let c0 = (p0 - c1 * s1) / n + pr;
+    Some(Fit { tc, c0, c1, c2: 0.0, t_last, acceleration_error: f64::INFINITY })
 }
 
 /// What the supervisor concludes about one joint at an alarm.
@@ -176,7 +214,15 @@ pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) ->
 pub(crate) enum Capability {
     /// The slope it achieved in its last acceleration phase, rad/s² (≥ 0 along the asked
     /// direction; 0 when it did not accelerate that way at all), from this many samples.
-    Slope { achieved: f64, samples: usize, saturated: bool },
+    Slope {
+        achieved: f64,
+        /// standard error of `achieved`, rad/s²
+        error: f64,
+        samples: usize,
+        saturated: bool,
+        /// where the saturated acceleration fell with speed: the speed it would vanish at, rad/s
+        terminal_speed: Option<f64>,
+    },
     /// The speed it kept while the plan coasted, rad/s (≥ 0).
     Speed { achieved: f64, samples: usize },
 }
@@ -186,11 +232,11 @@ impl History {
         Self { samples: [[Sample::default(); HISTORY]; MAX_DOF], head: 0, len: 0 }
     }
 
-    /// Record one tick: time (s), encoder positions (rad), planned accelerations (rad/s²) and
-    /// the servo's clamp sign per joint (from the last command).
-    pub fn push(&mut self, t: f64, position: &[f64], plan_acceleration: &[f64], clamp: &[f64]) {
+    /// Record one tick: time (s), encoder positions (rad), the reference (planned velocity
+    /// rad/s, acceleration rad/s²) and the servo's clamp sign per joint (from the last command).
+    pub fn push(&mut self, t: f64, position: &[f64], reference: &[JointState], clamp: &[f64]) {
         for i in 0..position.len() {
-            let a = plan_acceleration[i];
+            let a = reference[i].acceleration;
             let s = if a > 0.0 {
                 1
             } else if a < 0.0 {
@@ -199,7 +245,7 @@ impl History {
                 0
             };
             self.samples[i][self.head] =
-                Sample { t, p: position[i], plan_acc: s, clamped: s != 0 && clamp[i] * s as f64 > 0.0 };
+                Sample { t, p: position[i], plan_v: reference[i].velocity, plan_acc: s, clamped: s != 0 && clamp[i] * s as f64 > 0.0 };
         }
         self.head = (self.head + 1) % HISTORY;
         self.len = (self.len + 1).min(HISTORY);
@@ -217,15 +263,18 @@ impl History {
         fit_quadratic(self.newest_first(joint).take(count.max(2)).map(|s| (s.t, s.p)))
     }
 
-    /// What `joint` could do, judged from its history (see the module doc). `min_samples` is
-    /// the fewest samples a slope is fitted to.
-    pub fn capability(&self, joint: usize, min_samples: usize, since: f64) -> Option<Capability> {
+    /// What `joint` could do, judged from its history since `since` (s; see the module doc).
+    /// `min_samples` is the fewest samples a slope is fitted to; a coast counts only where the
+    /// plan moved faster than `min_speed` (rad/s) on average: a joint asked to stand still that
+    /// drifts tells nothing of the speed it can keep.
+    pub fn capability(&self, joint: usize, min_samples: usize, since: f64, min_speed: f64) -> Option<Capability> {
         let newest = self.newest_first(joint).next()?;
         if newest.plan_acc == 0 {
             // coasting: the speed over the coast so far
             let coast = self.newest_first(joint).take_while(|s| s.plan_acc == 0 && s.t >= since);
             let samples = coast.clone().count();
-            if samples >= min_samples.max(2) {
+            let planned = coast.clone().map(|s| s.plan_v.abs()).sum::<f64>() / samples.max(1) as f64;
+            if samples >= min_samples.max(2) && planned > min_speed {
                 let fit = fit_quadratic(coast.map(|s| (s.t, s.p)))?;
                 return Some(Capability::Speed { achieved: fit.velocity(fit.t_last).abs(), samples });
             }
@@ -249,7 +298,37 @@ impl History {
             (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n)
         };
         let achieved = (fit.acceleration() * sign as f64).max(0.0);
-        Some(Capability::Slope { achieved, samples, saturated: n_clamped >= min_samples.max(3) })
+        let saturated = n_clamped >= min_samples.max(3);
+        let terminal_speed = if saturated { self.terminal_speed(joint, sign, since, min_samples) } else { None };
+        Some(Capability::Slope { achieved, error: fit.acceleration_error, samples, saturated, terminal_speed })
+    }
+
+    /// Where a saturated drive loses acceleration as the joint speeds up (back-EMF, drag), the
+    /// speed at which it would have none left, rad/s along the asked direction `sign`: the two
+    /// halves of the clamped ticks of the last phase are fitted apart, and the line through
+    /// their (mean speed, acceleration) points is followed down to zero acceleration. `None`
+    /// unless the later half is clearly (two standard errors) the weaker and the faster.
+    fn terminal_speed(&self, joint: usize, sign: i8, since: f64, min_samples: usize) -> Option<f64> {
+        let clamped = self
+            .newest_first(joint)
+            .skip_while(|s| s.plan_acc != sign)
+            .take_while(|s| s.plan_acc == sign && s.t >= since)
+            .filter(|s| s.clamped);
+        let n = clamped.clone().count();
+        if n < 2 * min_samples.max(4) {
+            return None;
+        }
+        let late = fit_quadratic(clamped.clone().take(n / 2).map(|s| (s.t, s.p)))?;
+        let early = fit_quadratic(clamped.skip(n / 2).map(|s| (s.t, s.p)))?;
+        let d = sign as f64;
+        let (v1, a1) = (d * early.velocity(early.tc), d * early.acceleration());
+        let (v2, a2) = (d * late.velocity(late.tc), d * late.acceleration());
+        let spread = 2.0 * (early.acceleration_error.powi(2) + late.acceleration_error.powi(2)).sqrt();
+        if !(a1 - a2 > spread && v2 > v1 && v1 >= 0.0 && a2 > 0.0) {
+            return None;
+        }
+        let drop_per_speed = (a1 - a2) / (v2 - v1);
+        Some(v2 + a2 / drop_per_speed)
     }
 }
 
@@ -288,10 +367,10 @@ mod tests {
             let t = k as f64 * 1e-3;
             let p = 0.5 * 2.0 * t * t;
             let p = (p / q).floor() * q;
-            h.push(t, &[p], &[5.0], &[1.0]);
+            h.push(t, &[p], &[JointState { position: 0.0, velocity: 5.0 * t, acceleration: 5.0 }], &[1.0]);
         }
-        match h.capability(0, 8, f64::NEG_INFINITY) {
-            Some(Capability::Slope { achieved, samples, saturated }) => {
+        match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
+            Some(Capability::Slope { achieved, samples, saturated, .. }) => {
                 assert!((achieved - 2.0).abs() < 0.02, "{achieved}");
                 assert_eq!(samples, 120);
                 assert!(saturated);
@@ -302,9 +381,9 @@ mod tests {
         let p0 = 0.5 * 2.0 * 0.119 * 0.119;
         for k in 0..40 {
             let t = 0.12 + k as f64 * 1e-3;
-            h.push(t, &[p0 + 0.2 * (t - 0.12)], &[0.0], &[0.0]);
+            h.push(t, &[p0 + 0.2 * (t - 0.12)], &[JointState { position: 0.0, velocity: 0.6, acceleration: 0.0 }], &[0.0]);
         }
-        match h.capability(0, 8, f64::NEG_INFINITY) {
+        match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
             Some(Capability::Speed { achieved, .. }) => assert!((achieved - 0.2).abs() < 1e-6, "{achieved}"),
             other => panic!("{other:?}"),
         }
@@ -312,9 +391,9 @@ mod tests {
         let mut h = History::new();
         for k in 0..50 {
             let t = k as f64 * 1e-3;
-            h.push(t, &[0.3 * t], &[-4.0], &[-1.0]);
+            h.push(t, &[0.3 * t], &[JointState { position: 0.0, velocity: 0.3 - 4.0 * t, acceleration: -4.0 }], &[-1.0]);
         }
-        match h.capability(0, 8, f64::NEG_INFINITY) {
+        match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
             Some(Capability::Slope { achieved, .. }) => assert!(achieved.abs() < 1e-6),
             other => panic!("{other:?}"),
         }

@@ -9,6 +9,9 @@
 //! Nothing here is on the controller's real-time path: the loop itself allocates only what the
 //! sink keeps.
 
+pub mod metrics;
+pub mod oracle;
+
 use crate::control::{ControlError, ControlState, Controller, Event, JointController};
 use crate::plan::JointState;
 use crate::signals::Measurement;
