@@ -1,0 +1,168 @@
+//! The paper's experiment on the simulated VIC-ARM: joints 0–2 move 10° each with a payload
+//! far above the arm's rating, 20 % tachometer noise, stiction and backlash; the supervisor
+//! sounds the alarm, replans every joint and the arm hovers through the paper's 20 ms of
+//! planning; every joint arrives, together, within tolerance.
+
+use armctl::arm::{ArmModel, Payload};
+use armctl::control::{ControlState, Controller, ControllerConfig, EventKind};
+use armctl::experiment::metrics::{evaluate, Tolerance};
+use armctl::experiment::{run, Move, Run, RunOptions};
+use armctl::sim::{Plant, PlantConfig, SensorSide};
+
+const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+
+fn target() -> [f64; 6] {
+    let d = 10f64.to_radians();
+    [Q0[0] + d, Q0[1] + d, Q0[2] + d, 0.0, 0.0, 0.0]
+}
+
+/// 2 kg at the flange: over four times the arm's rated pound.
+fn paper_run(latency: f64, supervisor: bool, seed: u64) -> Run {
+    let arm = ArmModel::vicarm();
+    let cfg = PlantConfig::default();
+    assert_eq!(cfg.sensors.velocity_noise, 0.2);
+    assert!(cfg.stiction && cfg.backlash);
+    let mut plant = Plant::new(arm.clone(), cfg, seed).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.0], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    let mut c = ControllerConfig::default();
+    c.supervisor.replan_latency = latency;
+    c.supervisor.enabled = supervisor;
+    let mut ctl = Controller::new(arm, c).unwrap();
+    run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 4.0, settle: Some(0.5) }).unwrap()
+}
+
+/// Alarm, replan, hover, and every joint within 1 mrad at rest, the three moving joints
+/// settling within a few milliseconds of one another (catches a supervisor that never fires, a
+/// replan that leaves a joint behind, or a hover that drops the arm).
+#[test]
+fn the_paper_experiment() {
+    let r = paper_run(0.02, true, 11);
+    let alarms = r.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
+    let replans = r.events.iter().filter(|e| matches!(e.kind, EventKind::Replan { .. })).count();
+    let hovers: Vec<f64> = r.events.iter().filter_map(|e| match e.kind {
+        EventKind::Hover { duration } => Some(duration),
+        _ => None,
+    }).collect();
+    assert!(alarms >= 1 && replans >= 1, "alarms {alarms}, replans {replans}");
+    assert_eq!(hovers.len(), replans);
+    assert!(hovers.iter().all(|&d| d == 0.02));
+    let o = evaluate(&r, &Q0, &target(), SensorSide::Motor, &Tolerance::default());
+    eprintln!("{o:?}");
+    assert!(o.completed, "{o:?}");
+    assert!(o.final_error <= 1e-3);
+    let spread = o.arrival_spread.unwrap();
+    assert!(spread <= 0.02, "arrival spread {spread} s");
+    // the replanned move arrives later than first planned, but not much: it was eased, not
+    // abandoned
+    let first = r.events.iter().find_map(|e| match e.kind {
+        EventKind::Started { time_to_go, .. } => Some(time_to_go),
+        _ => None,
+    }).unwrap();
+    let done = o.completion_time.unwrap();
+    assert!(done > first && done < 2.5 * first, "done at {done} s, first planned {first} s");
+}
+
+/// While hovering, every joint's reference holds the velocity it had when the alarm came, and
+/// the command does not step when the hover begins or ends more than it does in ordinary
+/// ticks (catches a hover at rest, a reference that jumps to the measured state without the
+/// bumpless offset, or a new plan that does not start where the hover is).
+#[test]
+fn the_hover_holds_the_last_velocity_and_switches_bumplessly() {
+    let r = paper_run(0.02, true, 11);
+    let n = 6;
+    let mut hovering_runs = 0;
+    let mut k = 0;
+    while k < r.ticks.len() {
+        if r.ticks[k].state != ControlState::Hovering {
+            k += 1;
+            continue;
+        }
+        hovering_runs += 1;
+        let start = k;
+        while k < r.ticks.len() && r.ticks[k].state == ControlState::Hovering {
+            k += 1;
+        }
+        let hover = &r.ticks[start..k];
+        assert!(hover.len() >= 19 && hover.len() <= 21, "{} ticks", hover.len());
+        for j in 0..n {
+            let v0 = hover[0].reference[j].velocity;
+            for (i, t) in hover.iter().enumerate() {
+                assert_eq!(t.reference[j].velocity, v0);
+                let want = hover[0].reference[j].position + v0 * (t.time - hover[0].time);
+                assert!((t.reference[j].position - want).abs() < 1e-12, "joint {j}, tick {i}");
+            }
+            // the hover's velocity is the joint's own, measured, not zero: within 5 % of the true
+            // mean velocity of the drive shaft over the 16 ticks it was fitted to (the reading
+            // has 20 % noise; the shaft itself rattles in its backlash)
+            let window = &r.ticks[start.saturating_sub(16)..=start];
+            let truth = true_end_velocity(window, j);
+            if truth.abs() > 0.05 {
+                assert!((v0 - truth).abs() < 0.05 * truth.abs(), "joint {j}: hover {v0}, true {truth}");
+            }
+        }
+        // the plan after the hover starts where the hover ends
+        if k < r.ticks.len() {
+            let (a, b) = (&r.ticks[k - 1], &r.ticks[k]);
+            for j in 0..n {
+                let dv = (b.reference[j].velocity - a.reference[j].velocity).abs();
+                assert!(dv < 0.05, "joint {j}: velocity step {dv} at the end of the hover");
+            }
+        }
+    }
+    assert!(hovering_runs >= 1);
+    let o = evaluate(&r, &Q0, &target(), SensorSide::Motor, &Tolerance::default());
+    assert!(o.largest_switch_step <= o.largest_ordinary_step, "{} > {}", o.largest_switch_step, o.largest_ordinary_step);
+}
+
+/// The same servo on the fixed nominal plan, without the supervisor, shows what the paper
+/// describes: the error grows beyond the alarm limit the adaptive run never reaches, and the
+/// joints arrive late and apart.
+#[test]
+fn without_the_supervisor_the_arm_lags() {
+    let fixed = paper_run(0.0, false, 11);
+    let adaptive = paper_run(0.0, true, 11);
+    let tol = Tolerance::default();
+    let f = evaluate(&fixed, &Q0, &target(), SensorSide::Motor, &tol);
+    let a = evaluate(&adaptive, &Q0, &target(), SensorSide::Motor, &tol);
+    eprintln!("fixed {f:?}\nadaptive {a:?}");
+    assert_eq!(f.alarms, 0);
+    assert!(f.worst_tracking_error > 2.0 * a.worst_tracking_error, "{} vs {}", f.worst_tracking_error, a.worst_tracking_error);
+    assert!(f.worst_tracking_error > 0.01);
+    let (fs, as_) = (f.arrival_spread.unwrap_or(f64::INFINITY), a.arrival_spread.unwrap());
+    assert!(fs > 2.0 * as_ && fs > 0.02, "spread fixed {fs} vs adaptive {as_}");
+}
+
+/// The velocity at the end of `ticks` of joint `j`'s drive shaft, by a least-squares line
+/// through its true (unquantised) positions and its true velocity at the end: what the shaft
+/// really did over the window, without the encoder's counts or the tachometer's noise.
+fn true_end_velocity(ticks: &[armctl::experiment::Tick], j: usize) -> f64 {
+    let n = ticks.len() as f64;
+    let tm = ticks.iter().map(|t| t.time).sum::<f64>() / n;
+    let pm = ticks.iter().map(|t| t.motor_position[j]).sum::<f64>() / n;
+    let sxy: f64 = ticks.iter().map(|t| (t.time - tm) * (t.motor_position[j] - pm)).sum();
+    let sxx: f64 = ticks.iter().map(|t| (t.time - tm) * (t.time - tm)).sum();
+    let mean_v = sxy / sxx;
+    // the line gives the mean velocity at the window's middle; the change of the true velocity
+    // over the window's second half carries it to the end
+    let mid = ticks.len() / 2;
+    let k = 4.min(mid);
+    let late: f64 = ticks[ticks.len() - k..].iter().map(|t| t.motor_velocity[j]).sum::<f64>() / k as f64;
+    let middle: f64 = ticks[mid - k / 2..mid + k / 2].iter().map(|t| t.motor_velocity[j]).sum::<f64>() / k as f64;
+    mean_v + (late - middle)
+}
+
+/// The same seed gives the same run, bit for bit (the noise, the fits, the replans).
+#[test]
+fn the_run_is_deterministic() {
+    let a = paper_run(0.02, true, 5);
+    let b = paper_run(0.02, true, 5);
+    assert_eq!(a.ticks.len(), b.ticks.len());
+    for (x, y) in a.ticks.iter().zip(&b.ticks) {
+        for j in 0..6 {
+            assert_eq!(x.command[j].to_bits(), y.command[j].to_bits());
+            assert_eq!(x.link_position[j].to_bits(), y.link_position[j].to_bits());
+        }
+    }
+    assert_eq!(a.events, b.events);
+}
