@@ -42,11 +42,17 @@ impl RunningAverager {
     }
 
     /// Filter one input `u` (any unit; the output has the same) and return `Y_n`.
+    #[inline]
     pub fn filter(&mut self, u: f64) -> f64 {
-        let a = self.memory;
-        if a == 0 {
+        if self.memory == 0 {
             return u;
         }
+        self.filter_slow(u)
+    }
+
+    #[inline(never)]
+    fn filter_slow(&mut self, u: f64) -> f64 {
+        let a = self.memory;
         if !self.primed {
             self.outputs[..a].fill(u);
             self.sum = u * a as f64;

@@ -309,7 +309,9 @@ impl Servo {
             IntegralMode::Strict => false,
         };
         let n_window = self.window_len;
-        for i in 0..self.dof {
+        let n = self.dof;
+        let (reference, position, velocity, feedforward, out) = (&reference[..n], &position[..n], &velocity[..n], &feedforward[..n], &mut out[..n]);
+        for i in 0..n {
             let g = self.gains[i];
             let tmax = self.max_torque[i];
             let j = &mut self.joints[i];

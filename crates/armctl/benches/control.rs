@@ -1,0 +1,150 @@
+//! The controller's 1 kHz path (issue 7, item 16), six joints of the paper's arm:
+//!
+//! * `tick` — one `update` while following a plan, no alarm;
+//! * `replan tick` — the update that sounds the alarm: slope fits, easing, the replan of every
+//!   joint (each iteration starts from a clone of the controller one tick before);
+//! * `tick + plant step` — the closed loop, every effect of the plant on;
+//! * `10 s move` — a whole closed-loop simulation of a 10 s move (1e4 ticks).
+
+use armctl::arm::{ArmModel, Payload};
+use armctl::control::{ControlState, Controller, ControllerConfig};
+use armctl::signals::Measurement;
+use armctl::sim::{Plant, PlantConfig};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use std::hint::black_box;
+
+const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+
+fn moving_controller() -> (Controller, f64) {
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+    let mut t = Q0;
+    for j in 0..3 {
+        t[j] += 0.17;
+    }
+    c.move_to(&t, None).unwrap();
+    let mut time = 0.0;
+    for _ in 0..50 {
+        time += 1e-3;
+        let p: Vec<f64> = c.reference().iter().map(|r| r.position).collect();
+        let v: Vec<f64> = c.reference().iter().map(|r| r.velocity).collect();
+        c.update(time, &Measurement::new(time, &p, &v).unwrap()).unwrap();
+    }
+    (c, time)
+}
+
+fn bench(cr: &mut Criterion) {
+    // an ordinary tick: the arm follows a slow plan (25 s long) exactly; a new one is queued
+    // whenever it ends
+    let mut slow = ControllerConfig::default();
+    slow.max_velocity = Some(vec![0.02; 6]);
+    let mut c = Controller::new(ArmModel::vicarm(), slow).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+    let mut far = Q0;
+    for j in 0..3 {
+        far[j] += 0.5;
+    }
+    let mut t = 0.0;
+    cr.bench_function("control/tick (6 joints, moving)", |b| {
+        b.iter(|| {
+            if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
+                let back = if c.reference()[0].position > 0.25 { Q0 } else { far };
+                c.move_to(&back, None).unwrap();
+            }
+            t += 1e-3;
+            let p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
+            let v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
+            black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
+        })
+    });
+
+    // the tick that replans: joint 1 has stopped short, 12 mrad behind its plan
+    let (c1, t1) = moving_controller();
+    let t_alarm = t1 + 1e-3;
+    let mut p: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].position);
+    let v: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].velocity);
+    p[1] -= 0.012;
+    let reading = Measurement::new(t_alarm, &p, &v).unwrap();
+    {
+        let mut probe = c1.clone();
+        probe.update(t_alarm, &reading).unwrap();
+        assert_eq!(probe.state(), ControlState::Moving);
+        assert!(probe.events().any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })), "the benchmarked tick must replan");
+    }
+    // each iteration clones the controller of the tick before and times the update alone
+    cr.bench_function("control/replan tick (alarm, fits, ease, replan of 6 joints)", |b| {
+        b.iter_custom(|iters| {
+            let mut total = std::time::Duration::ZERO;
+            for _ in 0..iters {
+                let mut c = c1.clone();
+                let start = std::time::Instant::now();
+                black_box(c.update(t_alarm, &reading).unwrap());
+                total += start.elapsed();
+            }
+            total
+        })
+    });
+
+    // the closed loop: controller and plant, every effect on, a payload the arm was not told of
+    let arm = ArmModel::vicarm();
+    let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(1.0, [0.0; 3], [4e-4, 4e-4, 4e-4, 0.0, 0.0, 0.0])).unwrap();
+    let mut ctl = Controller::new(arm.clone(), ControllerConfig::default()).unwrap();
+    let step = |plant: &mut Plant, ctl: &mut Controller| {
+        let t = plant.state().time;
+        let m = plant.measure();
+        let m = Measurement::new(m.time, m.position(), m.velocity()).unwrap();
+        let tau = ctl.update(t, &m).unwrap();
+        plant.step(&tau).unwrap();
+    };
+    step(&mut plant, &mut ctl);
+    let mut target = Q0;
+    for j in 0..3 {
+        target[j] += 0.17;
+    }
+    ctl.move_to(&target, None).unwrap();
+    cr.bench_function("control/tick + plant step (vicarm, every effect)", |b| {
+        b.iter(|| {
+            // keep it moving: a new move whenever the last is held
+            if ctl.state() == ControlState::Holding {
+                let back = if ctl.reference()[0].position > 0.1 { Q0 } else { target };
+                ctl.move_to(&back, None).unwrap();
+            }
+            step(&mut plant, &mut ctl)
+        })
+    });
+
+    // a 10 s move, simulated whole
+    cr.bench_function("control/10 s move, closed loop (1e4 ticks)", |b| {
+        b.iter_batched_ref(
+            || {
+                let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
+                plant.reset(&Q0, &[0.0; 6]).unwrap();
+                let mut c = ControllerConfig::default();
+                // slow enough to take 10 s over a long way
+                c.max_velocity = Some(vec![0.2; 6]);
+                let mut ctl = Controller::new(arm.clone(), c).unwrap();
+                step(&mut plant, &mut ctl);
+                let mut far = Q0;
+                far[0] = 1.9;
+                let a = ctl.move_to(&far, None).unwrap();
+                assert!((a.trajectory.duration() - 10.0).abs() < 1.0, "{}", a.trajectory.duration());
+                (plant, ctl)
+            },
+            |(plant, ctl)| {
+                for _ in 0..10_000 {
+                    step(plant, ctl);
+                }
+            },
+            BatchSize::LargeInput,
+        )
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = bench
+}
+criterion_main!(benches);
