@@ -124,7 +124,7 @@ pub struct ServoOptions {
 
 impl Default for ServoOptions {
     /// Strict I, strict when holding, no smoothing, the tachometer, no feed-forward, 20 ms fade,
-    /// a 0.3 mrad dead band while holding.
+    /// a 0.5 mrad dead band while holding.
     fn default() -> Self {
         Self {
             integral: IntegralMode::Strict,
@@ -133,7 +133,7 @@ impl Default for ServoOptions {
             velocity: VelocitySource::Tachometer,
             feedforward: FeedForward::default(),
             bumpless_time_constant: 0.02,
-            integral_deadband: 3e-4,
+            integral_deadband: 5e-4,
         }
     }
 }
