@@ -166,7 +166,8 @@ fn main() {
                         0 => {
                             let mut g = vec![JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; 6];
                             armctl::control::limits::tuned_gains(&arm, &mut g).unwrap();
-                            let mut s = StepPid::new(dt, &g, &tmax, Default::default(), &target).unwrap();
+                            let w0: Vec<f64> = arm.joints().iter().map(|j| j.drive.no_load_speed).collect();
+                            let mut s = StepPid::new(dt, &g, &tmax, &w0, Default::default(), &target).unwrap();
                             run_plain(&mut plant, &mut s as &mut dyn JointController, horizon).unwrap()
                         }
                         3 => {

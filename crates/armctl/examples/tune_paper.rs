@@ -12,10 +12,12 @@ fn main() {
     if args.iter().any(|a| a == "water") {
         pc.medium = Some(armctl::sim::WaterTank { min: [-2.0, -2.0, -2.0], max: [2.0, 2.0, 2.0], linear_drag: 5.0, quadratic_drag: 20.0 });
     }
-    let mut plant = Plant::new(arm.clone(), pc, 7).unwrap();
+    let seed: u64 = args.iter().find_map(|a| a.strip_prefix("seed=")).map(|s| s.parse().unwrap()).unwrap_or(7);
+    let mut plant = Plant::new(arm.clone(), pc, seed).unwrap();
     let q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
     plant.reset(&q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(mass, [0.0, 0.0, 0.0], [4e-4 * mass, 4e-4 * mass, 4e-4 * mass, 0.0, 0.0, 0.0])).unwrap();
+    let _ = plant.reset(&q0, &[0.0; 6]);
     let mut cfg = ControllerConfig::default();
     cfg.supervisor.enabled = sup;
     if args.iter().any(|a| a == "strict") { cfg.servo.integral = armctl::control::IntegralMode::Strict; }

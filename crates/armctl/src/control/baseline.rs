@@ -49,14 +49,15 @@ pub struct StepPid {
 }
 
 impl StepPid {
-    /// The servo with `gains` and torque limits `max_torque` (N·m) at period `dt` (s), holding
-    /// `target` (rad) from the first tick. Slices must have one entry per joint.
-    pub fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], options: ServoOptions, target: &[f64]) -> Result<Self, ControlError> {
+    /// The servo with `gains` and torque limits `max_torque` (N·m, derated with speed towards
+    /// each drive's `no_load_speed`, rad/s) at period `dt` (s), holding `target` (rad) from the
+    /// first tick. Slices must have one entry per joint.
+    pub fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], no_load_speed: &[f64], options: ServoOptions, target: &[f64]) -> Result<Self, ControlError> {
         let n = target.len();
-        if n == 0 || n > MAX_DOF || gains.len() != n || max_torque.len() != n {
+        if n == 0 || n > MAX_DOF || gains.len() != n || max_torque.len() != n || no_load_speed.len() != n {
             return Err(ControlError::Length { what: "gains, torque limits and target", expected: n, got: gains.len().min(max_torque.len()) });
         }
-        let mut servo = Servo::new(dt, gains, max_torque, options);
+        let mut servo = Servo::new(dt, gains, max_torque, no_load_speed, options);
         servo.set_holding(true);
         let mut reference = [JointState::default(); MAX_DOF];
         for i in 0..n {

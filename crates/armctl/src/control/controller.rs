@@ -185,7 +185,7 @@ pub struct Controller {
     events: EventRing,
     next_id: u32,
     sat_count: [usize; MAX_DOF],
-    e1_at_sat: [f64; MAX_DOF],
+    sat_gap: [usize; MAX_DOF],
     reference: [JointState; MAX_DOF],
     command: Torques,
     switched: bool,
@@ -320,7 +320,8 @@ impl Controller {
                 g.clone()
             }
         };
-        let servo = Servo::new(c.dt, &gains, &tmax[..n], c.servo);
+        let w0: Vec<f64> = arm.joints().iter().map(|j| j.drive.no_load_speed).collect();
+        let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo);
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
         Ok(Self {
@@ -366,7 +367,7 @@ impl Controller {
             events: EventRing::new(),
             next_id: 0,
             sat_count: [0; MAX_DOF],
-            e1_at_sat: [0.0; MAX_DOF],
+            sat_gap: [0; MAX_DOF],
             reference: [zero_state; MAX_DOF],
             command: Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?,
             switched: false,
@@ -830,16 +831,18 @@ impl Controller {
         true
     }
 
-    /// Whether `joint`'s saturated phase, fitted, shows it reaching clearly less than the
-    /// planned acceleration `a_plan` (rad/s²): under nine tenths, the fit's standard error
-    /// within a tenth of the plan's value.
+    /// Whether `joint`'s saturated run, fitted since its error was least, shows it reaching
+    /// less than the planned acceleration `a_plan` (rad/s²), beyond doubt: short by more than
+    /// two standard errors of the fit and by more than 3 %, the fit's standard error within a
+    /// tenth of the plan's value.
     fn falls_short(&self, joint: usize, a_plan: f64) -> bool {
         if a_plan == 0.0 {
             return false;
         }
+        let want = a_plan.abs();
         match self.history.capability(joint, self.supervisor.min_samples, self.plan_start, f64::INFINITY) {
             Some(Capability::Slope { achieved, error, saturated: true, .. }) => {
-                error <= 0.1 * a_plan.abs() && achieved < 0.9 * a_plan.abs()
+                error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.97 * want
             }
             _ => false,
         }
@@ -858,22 +861,24 @@ impl Controller {
         for i in 0..n {
             let e1 = reference[i].position - self.position[i];
             // the early alarm: clamped towards the error for a while, the error growing
+            // ticks the command has been clamped towards the error (a gap of up to
+            // SATURATION_GAP ticks, where noise pulls it back inside, does not end the run)
             let clamp = self.servo.saturation(i);
             if clamp != 0.0 && clamp * e1 > 0.0 {
-                if self.sat_count[i] == 0 {
-                    self.e1_at_sat[i] = e1;
-                }
                 self.sat_count[i] += 1;
-            } else {
-                self.sat_count[i] = 0;
+                self.sat_gap[i] = 0;
+            } else if self.sat_count[i] > 0 {
+                self.sat_gap[i] += 1;
+                if self.sat_gap[i] > super::supervisor::SATURATION_GAP {
+                    self.sat_count[i] = 0;
+                }
             }
-            // the early alarm: the command clamped towards the error for a while, the error
-            // grown since, and the joint shown (by a fit it can trust) to fall short of the
-            // acceleration its plan asks: the plan has become unreachable
+            // the early alarm: the command clamped for a while, and the joint shown (by a fit it
+            // can trust, since its error was least) to fall short of the acceleration its plan
+            // asks: the plan has become unreachable
             let early_now = self.saturation_ticks > 0
                 && self.sat_count[i] >= self.saturation_ticks
-                && e1.abs() > 0.25 * self.alarm_error[i]
-                && e1.abs() > self.e1_at_sat[i].abs()
+                && e1.abs() > 0.2 * self.alarm_error[i]
                 && self.falls_short(i, reference[i].acceleration);
             if e1.abs() > self.alarm_error[i] || early_now {
                 alarming[i] = true;

@@ -21,8 +21,13 @@
 //! * **D** on the velocity error `v_d − v` (the tachometer, optionally smoothed by the paper's
 //!   [running averager](super::RunningAverager) on the velocity input).
 //!
-//! `u = K_p·E₁ + K_i·E₂ + K_d·(v_d − v) + feed-forward + bumpless offset`, clamped to
-//! `±max_torque`, then optionally passed through the running averager on the command output.
+//! `u = K_p·E₁ + K_i·E₂ + K_d·(v_d − v) + feed-forward + bumpless offset`, clamped to what the
+//! drive can deliver — `±max_torque`, and in the direction of motion
+//! `max_torque·(1 − |ω|/ω₀)` where the drive has a no-load speed `ω₀` (its back-EMF; `ω` the
+//! encoder's speed over the last four ticks) — then optionally passed through the running
+//! averager on the command output. Clamping at the drive's real limit is what keeps the
+//! integrator from winding up behind a back-EMF-limited drive, and what tells the supervisor
+//! that a joint has nothing more to give.
 //!
 //! **Anti-windup** (conditional integration): while the last command was clamped, errors that
 //! would push it further into the clamp are not integrated.
@@ -160,8 +165,9 @@ struct JointServo {
     /// The last terms, for logs: E₁ (rad), E₂ (rad·s).
     e1: f64,
     e2: f64,
-    /// Last measured position, rad (NaN before the first tick).
-    last_position: f64,
+    /// The last four measured positions, rad (NaN before there are so many), a ring.
+    positions: [f64; 4],
+    slot: usize,
 }
 
 impl JointServo {
@@ -184,7 +190,8 @@ impl JointServo {
             command_filter: RunningAverager::new(cm),
             e1: 0.0,
             e2: 0.0,
-            last_position: f64::NAN,
+            positions: [f64::NAN; 4],
+            slot: 0,
         }
     }
 }
@@ -203,6 +210,7 @@ pub struct Servo {
     dt: f64,
     gains: [JointGains; MAX_DOF],
     max_torque: [f64; MAX_DOF],
+    no_load_speed: [f64; MAX_DOF],
     options: ServoOptions,
     window_len: usize,
     fade: f64,
@@ -213,13 +221,16 @@ pub struct Servo {
 
 impl Servo {
     /// A servo for `gains.len()` joints at period `dt` (s), commands clamped to
-    /// `±max_torque[i]` (N·m). The caller (the controller) has validated every number.
-    pub(crate) fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], options: ServoOptions) -> Self {
+    /// `±max_torque[i]` (N·m), derated with speed towards `no_load_speed[i]` (rad/s; infinite
+    /// for none). The caller (the controller) has validated every number.
+    pub(crate) fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], no_load_speed: &[f64], options: ServoOptions) -> Self {
         let dof = gains.len();
         let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
         g[..dof].copy_from_slice(gains);
         let mut t = [0.0; MAX_DOF];
         t[..dof].copy_from_slice(max_torque);
+        let mut w0 = [f64::INFINITY; MAX_DOF];
+        w0[..dof].copy_from_slice(no_load_speed);
         let window_len = match options.integral {
             IntegralMode::Averaged { horizon } => ((horizon / dt).round() as usize).clamp(1, MAX_WINDOW),
             IntegralMode::Strict => 1,
@@ -229,6 +240,7 @@ impl Servo {
             dt,
             gains: g,
             max_torque: t,
+            no_load_speed: w0,
             options,
             window_len,
             fade: (-dt / options.bumpless_time_constant).exp(),
@@ -316,12 +328,17 @@ impl Servo {
             let tmax = self.max_torque[i];
             let j = &mut self.joints[i];
             let e1 = reference[i].position - position[i];
+            let last = j.positions[(j.slot + 3) % 4];
+            let fourth = j.positions[j.slot];
             let raw_v = match self.options.velocity {
                 VelocitySource::Tachometer => velocity[i],
-                VelocitySource::EncoderDifference if j.last_position.is_finite() => (position[i] - j.last_position) / dt,
+                VelocitySource::EncoderDifference if last.is_finite() => (position[i] - last) / dt,
                 VelocitySource::EncoderDifference => velocity[i],
             };
-            j.last_position = position[i];
+            // the shaft's speed for the drive's limit: the encoder over four ticks
+            let speed = if fourth.is_finite() { (position[i] - fourth) / (4.0 * dt) } else { velocity[i] };
+            j.positions[j.slot] = position[i];
+            j.slot = (j.slot + 1) % 4;
             let v = j.velocity_filter.filter(raw_v);
             let ev = reference[i].velocity - v;
             // conditional integration: nothing that would deepen the clamp
@@ -360,10 +377,14 @@ impl Servo {
                 j.offset = j.last - raw;
             }
             let want = raw + j.offset;
-            let u = want.clamp(-tmax, tmax);
-            j.clamped = if want > tmax {
+            let w0 = self.no_load_speed[i];
+            let derate = if w0.is_finite() { (1.0 - speed.abs() / w0).max(0.0) } else { 1.0 };
+            let hi = if speed > 0.0 { tmax * derate } else { tmax };
+            let lo = if speed < 0.0 { -tmax * derate } else { -tmax };
+            let u = want.clamp(lo, hi);
+            j.clamped = if want > hi {
                 1.0
-            } else if want < -tmax {
+            } else if want < lo {
                 -1.0
             } else {
                 0.0
@@ -386,7 +407,7 @@ mod tests {
     }
 
     fn one(options: ServoOptions, g: JointGains, tmax: f64) -> Servo {
-        Servo::new(1e-3, &[g], &[tmax], options)
+        Servo::new(1e-3, &[g], &[tmax], &[f64::INFINITY], options)
     }
 
     const G: JointGains = JointGains { proportional: 100.0, integral: 50.0, derivative: 4.0 };
@@ -491,14 +512,14 @@ mod tests {
     fn smoothing_placements() {
         // on the velocity input: the D term sees the averaged velocity
         let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::VelocityInput(1), ..Default::default() };
-        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], opts);
+        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], &[f64::INFINITY], opts);
         let mut out = [0.0];
         s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         s.command(&[st(0.0, 0.0)], &[0.0], &[1.0], &[0.0], &mut out);
         assert!((out[0] + 0.5).abs() < 1e-15);
         // on the command output
         let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::CommandOutput(1), ..Default::default() };
-        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], opts);
+        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], &[f64::INFINITY], opts);
         s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         s.command(&[st(0.0, 1.0)], &[0.0], &[0.0], &[0.0], &mut out);
         assert!((out[0] - 0.5).abs() < 1e-15);

@@ -36,6 +36,10 @@ use crate::MAX_DOF;
 /// Ticks of history the supervisor keeps per joint.
 pub const HISTORY: usize = 256;
 
+/// Longest gap (ticks) in a saturated run: with 20 % noise on the velocity the D term pulls the
+/// command back inside its limit now and then while the drive, on average, stays saturated.
+pub const SATURATION_GAP: usize = 5;
+
 /// What an alarm leads to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum AlarmAction {
@@ -98,6 +102,8 @@ struct Sample {
     p: f64,
     /// planned velocity, rad/s
     plan_v: f64,
+    /// integrated velocity error (planned minus encoder position), rad
+    e: f64,
     /// sign of the planned acceleration (−1, 0, +1)
     plan_acc: i8,
     /// whether the command was clamped in the direction of the planned acceleration
@@ -245,7 +251,14 @@ impl History {
                 0
             };
             self.samples[i][self.head] =
-                Sample { t, p: position[i], plan_v: reference[i].velocity, plan_acc: s, clamped: s != 0 && clamp[i] * s as f64 > 0.0 };
+                Sample {
+                    t,
+                    p: position[i],
+                    plan_v: reference[i].velocity,
+                    e: reference[i].position - position[i],
+                    plan_acc: s,
+                    clamped: s != 0 && clamp[i] * s as f64 > 0.0,
+                };
         }
         self.head = (self.head + 1) % HISTORY;
         self.len = (self.len + 1).min(HISTORY);
@@ -286,34 +299,81 @@ impl History {
             .newest_first(joint)
             .skip_while(|s| s.plan_acc != sign)
             .take_while(|s| s.plan_acc == sign && s.t >= since);
-        let clamped = phase.clone().filter(|s| s.clamped);
-        let n_clamped = clamped.clone().count();
-        let (fit, samples) = if n_clamped >= min_samples.max(3) {
-            (fit_quadratic(clamped.map(|s| (s.t, s.p)))?, n_clamped)
+        // its last saturated run (gaps of up to SATURATION_GAP ticks, where noise pulls the
+        // command back inside its limit, do not end it), and in it the ticks since the error
+        // was least: from there on the joint fell behind with everything its drive had
+        let (run, from) = self.saturated_run(joint, sign, since);
+        let recent = self.since_least_error(joint, from, run, min_samples);
+        let (fit, samples, saturated) = if run > 0 && recent >= min_samples.max(3) {
+            let pts = self.newest_first(joint).skip(from).take(recent).map(|s| (s.t, s.p));
+            (fit_quadratic(pts.clone())?, pts.count(), true)
         } else {
             let n = phase.clone().count();
             if n < 3 {
                 return None;
             }
-            (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n)
+            (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n, false)
         };
         let achieved = (fit.acceleration() * sign as f64).max(0.0);
-        let saturated = n_clamped >= min_samples.max(3);
-        let terminal_speed = if saturated { self.terminal_speed(joint, sign, since, min_samples) } else { None };
+        let terminal_speed = if saturated { self.terminal_speed(joint, sign, from, recent, min_samples) } else { None };
         Some(Capability::Slope { achieved, error: fit.acceleration_error, samples, saturated, terminal_speed })
+    }
+
+    /// The last saturated run of `joint` in its phase of planned-acceleration sign `sign` since
+    /// `since`: its length and where it starts, in ticks back from the newest (0 length when
+    /// there is none).
+    fn saturated_run(&self, joint: usize, sign: i8, since: f64) -> (usize, usize) {
+        let phase = self
+            .newest_first(joint)
+            .enumerate()
+            .skip_while(|(_, s)| s.plan_acc != sign)
+            .take_while(|(_, s)| s.plan_acc == sign && s.t >= since);
+        let (mut first, mut last, mut gap) = (None, 0, 0);
+        for (k, s) in phase {
+            if s.clamped {
+                first.get_or_insert(k);
+                last = k;
+                gap = 0;
+            } else if first.is_some() {
+                gap += 1;
+                if gap > SATURATION_GAP {
+                    break;
+                }
+            }
+        }
+        match first {
+            Some(f) => (last + 1 - f, f),
+            None => (0, 0),
+        }
+    }
+
+    /// Within the saturated run `[from, from + run)` (ticks back from the newest), how many of
+    /// the newest ticks lie after the least error; the whole run when that leaves fewer than
+    /// `min_samples`.
+    fn since_least_error(&self, joint: usize, from: usize, run: usize, min_samples: usize) -> usize {
+        let ring = &self.samples[joint];
+        let at = |k: usize| &ring[(self.head + HISTORY - 1 - k) % HISTORY];
+        let mut least = from;
+        for k in from..from + run {
+            if at(k).e.abs() < at(least).e.abs() {
+                least = k;
+            }
+        }
+        let n = least + 1 - from;
+        if n >= min_samples.max(3) {
+            n
+        } else {
+            run
+        }
     }
 
     /// Where a saturated drive loses acceleration as the joint speeds up (back-EMF, drag), the
     /// speed at which it would have none left, rad/s along the asked direction `sign`: the two
-    /// halves of the clamped ticks of the last phase are fitted apart, and the line through
-    /// their (mean speed, acceleration) points is followed down to zero acceleration. `None`
-    /// unless the later half is clearly (two standard errors) the weaker and the faster.
-    fn terminal_speed(&self, joint: usize, sign: i8, since: f64, min_samples: usize) -> Option<f64> {
-        let clamped = self
-            .newest_first(joint)
-            .skip_while(|s| s.plan_acc != sign)
-            .take_while(|s| s.plan_acc == sign && s.t >= since)
-            .filter(|s| s.clamped);
+    /// halves of the `count` clamped ticks from `from` back are fitted apart, and the line
+    /// through their (mean speed, acceleration) points is followed down to zero acceleration.
+    /// `None` unless the later half is clearly (two standard errors) the weaker and the faster.
+    fn terminal_speed(&self, joint: usize, sign: i8, from: usize, count: usize, min_samples: usize) -> Option<f64> {
+        let clamped = self.newest_first(joint).skip(from).take(count).filter(|s| s.plan_acc == sign);
         let n = clamped.clone().count();
         if n < 2 * min_samples.max(4) {
             return None;
@@ -367,7 +427,7 @@ mod tests {
             let t = k as f64 * 1e-3;
             let p = 0.5 * 2.0 * t * t;
             let p = (p / q).floor() * q;
-            h.push(t, &[p], &[JointState { position: 0.0, velocity: 5.0 * t, acceleration: 5.0 }], &[1.0]);
+            h.push(t, &[p], &[JointState { position: 2.5 * t * t, velocity: 5.0 * t, acceleration: 5.0 }], &[1.0]);
         }
         match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
             Some(Capability::Slope { achieved, samples, saturated, .. }) => {
