@@ -102,7 +102,7 @@ impl Arm {
     /// Joint ranges as an (n, 2) array of [min, max], rad (m for prismatic joints); ±inf for none.
     #[getter]
     fn joint_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> = self.model.joints.iter().map(|j| vec![j.min_position, j.max_position]).collect();
+        let rows: Vec<Vec<f64>> = self.model.joints().iter().map(|j| vec![j.min_position, j.max_position]).collect();
         PyArray2::from_vec2(py, &rows).expect("rows of two")
     }
 
@@ -150,7 +150,7 @@ impl Arm {
                     Some(n) => n,
                     None => self
                         .model
-                        .joints
+                        .joints()
                         .iter()
                         .map(|j| {
                             if j.min_position.is_finite() && j.max_position.is_finite() {

@@ -3,13 +3,13 @@
 
 use crate::arm::Arm;
 use armctl::arm::dynamics::{self, DynamicsError};
-use armctl::arm::{ArmModel, Inertia, JointKind};
+use armctl::arm::{Inertia, JointKind};
 use armctl::nalgebra::Isometry3;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-const MAX: usize = ArmModel::MAX_DOF;
+const MAX: usize = armctl::MAX_DOF;
 
 /// Mass properties as Python sees them: `(mass, com (3,), inertia about the com (3, 3))`.
 type InertiaTuple<'py> = (f64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>);
@@ -150,20 +150,20 @@ impl Arm {
     /// joint's moving frame (the base, for the first) to the joint's frame at zero position.
     fn joint_placements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let v: Vec<Vec<Vec<f64>>> =
-            self.model.joints.iter().map(|j| homogeneous(&j.placement).iter().map(|r| r.to_vec()).collect()).collect();
+            self.model.joints().iter().map(|j| homogeneous(&j.placement).iter().map(|r| r.to_vec()).collect()).collect();
         PyArray3::from_vec3(py, &v).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// Each joint's unit axis in its own frame, a `dof × 3` float array.
     fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = self.model.joints.iter().map(|j| j.axis.as_slice().to_vec()).collect();
+        let v: Vec<Vec<f64>> = self.model.joints().iter().map(|j| j.axis.as_slice().to_vec()).collect();
         PyArray2::from_vec2(py, &v).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// Each joint's kind, `"revolute"` or `"prismatic"`.
     fn joint_kinds(&self) -> Vec<&'static str> {
         self.model
-            .joints
+            .joints()
             .iter()
             .map(|j| match j.kind {
                 JointKind::Revolute => "revolute",
@@ -175,23 +175,23 @@ impl Arm {
     /// Each link's mass properties in its joint's moving frame: a list of
     /// `(mass kg, centre of mass (3,) m, inertia about the centre of mass (3, 3) kg·m²)`.
     fn link_inertias<'py>(&self, py: Python<'py>) -> Vec<InertiaTuple<'py>> {
-        self.model.joints.iter().map(|j| inertia_tuple(py, &j.link)).collect()
+        self.model.joints().iter().map(|j| inertia_tuple(py, &j.link)).collect()
     }
 
     /// The payload held at the flange, `(mass, com, inertia)` as for `link_inertias`, in the
     /// flange frame.
     fn payload<'py>(&self, py: Python<'py>) -> InertiaTuple<'py> {
-        inertia_tuple(py, &self.model.payload)
+        inertia_tuple(py, self.model.payload())
     }
 
     /// The fixed transform (4 × 4, m) from the last joint's moving frame to the flange.
     fn flange_placement<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = homogeneous(&self.model.flange).iter().map(|r| r.to_vec()).collect();
+        let v: Vec<Vec<f64>> = homogeneous(self.model.flange()).iter().map(|r| r.to_vec()).collect();
         PyArray2::from_vec2(py, &v).map_err(|e| PyValueError::new_err(e.to_string()))
     }
 
     /// The model's gravity acceleration in the base frame (m/s²), a 3-vector.
     fn gravity_vector<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, self.model.gravity.as_slice())
+        PyArray1::from_slice(py, self.model.gravity().as_slice())
     }
 }

@@ -2,7 +2,8 @@
 
 use crate::arm::Arm;
 use armctl::arm::Payload;
-use armctl::sim::{Plant as CorePlant, PlantConfig, SensorSide, SimError, WaterTank, MAX_DOF};
+use armctl::sim::{Plant as CorePlant, PlantConfig, SensorSide, SimError, WaterTank};
+use armctl::MAX_DOF;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -122,11 +123,10 @@ impl Plant {
                 cfg.backlash = on;
             } else {
                 let gap: f64 = b.extract()?;
-                if !(gap.is_finite() && gap >= 0.0) {
-                    return Err(PyValueError::new_err(format!("backlash = {gap} rad must be finite and non-negative")));
-                }
-                for j in &mut model.joints {
-                    j.drive.backlash = gap;
+                for i in 0..model.dof() {
+                    let mut d = model.joints()[i].drive;
+                    d.backlash = gap;
+                    model.set_drive(i, d).map_err(|e| err(e.into()))?;
                 }
             }
         }
@@ -263,7 +263,7 @@ impl Plant {
         let m = self.inner.model();
         let joints = pyo3::types::PyList::empty(py);
         let mat = |i: &armctl::nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> { (0..3).map(|r| (0..3).map(|c| i[(r, c)]).collect()).collect() };
-        for j in &m.joints {
+        for j in m.joints() {
             let d = PyDict::new(py);
             let t = j.placement.translation.vector;
             let q = j.placement.rotation;
@@ -289,15 +289,16 @@ impl Plant {
         }
         let out = PyDict::new(py);
         out.set_item("joints", joints)?;
-        let t = m.flange.translation.vector;
-        let q = m.flange.rotation;
+        let t = m.flange().translation.vector;
+        let q = m.flange().rotation;
         out.set_item("flange_pos", [t.x, t.y, t.z])?;
         out.set_item("flange_quat", [q.w, q.i, q.j, q.k])?;
-        out.set_item("gravity", [m.gravity.x, m.gravity.y, m.gravity.z])?;
+        out.set_item("gravity", [m.gravity().x, m.gravity().y, m.gravity().z])?;
         let p = PyDict::new(py);
-        p.set_item("mass", m.payload.mass)?;
-        p.set_item("com", [m.payload.com.x, m.payload.com.y, m.payload.com.z])?;
-        p.set_item("inertia", mat(&m.payload.inertia))?;
+        let load = m.payload();
+        p.set_item("mass", load.mass)?;
+        p.set_item("com", [load.com.x, load.com.y, load.com.z])?;
+        p.set_item("inertia", mat(&load.inertia))?;
         out.set_item("payload", p)?;
         Ok(out)
     }

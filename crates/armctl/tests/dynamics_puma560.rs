@@ -15,7 +15,7 @@ fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
 fn gravity_load_matches_the_toolbox() {
     // The toolbox uses g = 9.81 m/s² downward, as the model does.
     let model = ArmModel::puma560();
-    assert_eq!(model.gravity.z, -9.81);
+    assert_eq!(model.gravity().z, -9.81);
     let mut g = [0.0; 6];
     gravity(&model, &[0.0; 6], &mut g).unwrap();
     assert_close(&g, &[0.0, 37.484, 0.249, 0.0, 0.0, 0.0], 5e-4, "gravload(qz)");

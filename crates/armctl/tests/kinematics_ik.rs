@@ -12,7 +12,7 @@ fn models() -> Vec<ArmModel> {
 }
 
 fn random_q(m: &ArmModel, rng: &mut impl RngExt) -> Vec<f64> {
-    m.joints
+    m.joints()
         .iter()
         .map(|j| {
             let lo = j.min_position.max(-PI);
@@ -47,7 +47,7 @@ fn jacobian_matches_finite_differences_on_every_model() {
                     assert!((j[(k, i)] - v[k]).abs() < 1e-7, "{} joint {i} linear {k}: {} vs {}", m.name, j[(k, i)], v[k]);
                     assert!((j[(k + 3, i)] - w[k]).abs() < 1e-7, "{} joint {i} angular {k}: {} vs {}", m.name, j[(k + 3, i)], w[k]);
                 }
-                if m.joints[i].kind == JointKind::Prismatic {
+                if m.joints()[i].kind == JointKind::Prismatic {
                     assert!(w.norm() < 1e-9);
                 }
             }
@@ -63,7 +63,7 @@ fn check_round_trip(m: &ArmModel, q: &[f64]) -> usize {
         assert!(s.q.iter().all(|v| v.is_finite()));
         let (dp, dr) = pose_error(&flange_pose(m, &s.q).unwrap(), &target);
         assert!(dp < 1e-10 && dr < 1e-10, "{} {}: errors {dp:e} m, {dr:e} rad, q = {:?} from {q:?}", m.name, s.config, s.q);
-        for (v, j) in s.q.iter().zip(&m.joints) {
+        for (v, j) in s.q.iter().zip(m.joints()) {
             assert!(*v >= j.min_position && *v <= j.max_position);
         }
     }
@@ -93,9 +93,8 @@ fn closed_form_round_trips_on_random_postures() {
 fn the_eight_puma_solutions_have_eight_labels() {
     // The PUMA's ranges cut the back-reaching solutions; open them to see all eight.
     let mut m = ArmModel::puma560();
-    for j in &mut m.joints {
-        j.min_position = -2.0 * PI;
-        j.max_position = 2.0 * PI;
+    for i in 0..6 {
+        m.set_joint_range(i, -2.0 * PI, 2.0 * PI).unwrap();
     }
     let q = [0.3, 0.6, -1.2, 0.4, 0.7, -0.5];
     let target = flange_pose(&m, &q).unwrap();
@@ -186,12 +185,12 @@ fn solutions_outside_the_ranges_are_dropped() {
     let q = [0.3, 0.6, -1.2, 0.4, 0.7, -0.5];
     let t = flange_pose(&m, &q).unwrap();
     let all = ik::closed_form(&m, &t, None).unwrap().len();
-    m.joints[4].min_position = 0.0; // only q5 ≥ 0: no flipped wrists
+    let hi = m.joints()[4].max_position;
+    m.set_joint_range(4, 0.0, hi).unwrap(); // only q5 ≥ 0: no flipped wrists
     let sols = ik::closed_form(&m, &t, None).unwrap();
     assert_eq!(sols.len() * 2, all);
     assert!(sols.iter().all(|s| s.config.wrist == Wrist::NotFlipped));
-    m.joints[0].min_position = 2.0; // joint 1 ≥ 2 rad
-    m.joints[0].max_position = 2.1;
+    m.set_joint_range(0, 2.0, 2.1).unwrap(); // joint 1 between 2 and 2.1 rad
     assert!(matches!(ik::closed_form(&m, &t, None), Err(IkError::OutOfRange { joint: 0, .. })));
 }
 
@@ -217,13 +216,13 @@ fn dls_solves_the_stanford_arm_and_reports_failure() {
     for _ in 0..200 {
         let q = random_q(&m, &mut rng);
         let target = flange_pose(&m, &q).unwrap();
-        let q0: Vec<f64> = q.iter().zip(&m.joints).map(|(v, j)| (v + rng.random_range(-0.2..0.2)).clamp(j.min_position, j.max_position)).collect();
+        let q0: Vec<f64> = q.iter().zip(m.joints()).map(|(v, j)| (v + rng.random_range(-0.2..0.2)).clamp(j.min_position, j.max_position)).collect();
         match ik::dls(&m, &target, &q0, &DlsOptions::default(), &mut out) {
             Ok(r) => {
                 assert!(r.position_error < 1e-10 && r.orientation_error < 1e-10);
                 let (dp, dr) = pose_error(&flange_pose(&m, &out).unwrap(), &target);
                 assert!(dp < 1e-10 && dr < 1e-10);
-                assert!(out.iter().zip(&m.joints).all(|(v, j)| *v >= j.min_position && *v <= j.max_position));
+                assert!(out.iter().zip(m.joints()).all(|(v, j)| *v >= j.min_position && *v <= j.max_position));
             }
             Err(IkError::NotConverged { .. }) => failed.push(q),
             Err(e) => panic!("{e}"),
@@ -249,7 +248,7 @@ proptest! {
     fn fk_of_ik_is_the_pose(q in proptest::array::uniform6(-1.0f64..1.0), which in 0usize..2) {
         let m = if which == 0 { ArmModel::puma560() } else { ArmModel::vicarm() };
         // Map [-1, 1] onto each joint's range (within one turn).
-        let q: Vec<f64> = q.iter().zip(&m.joints).map(|(u, j)| {
+        let q: Vec<f64> = q.iter().zip(m.joints()).map(|(u, j)| {
             let lo = j.min_position.max(-PI);
             let hi = j.max_position.min(PI);
             lo + (u + 1.0) / 2.0 * (hi - lo)

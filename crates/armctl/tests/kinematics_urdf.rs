@@ -50,7 +50,7 @@ fn arm6_forward_kinematics_matches_hand_derivation() {
 #[test]
 fn arm6_limits_drives_and_masses() {
     let m = ArmModel::from_urdf_file(ARM6).unwrap();
-    let j = &m.joints;
+    let j = m.joints();
     assert_eq!(j[0].name, "shoulder_pan");
     assert!(j.iter().all(|j| j.kind == JointKind::Revolute));
     assert_eq!((j[2].min_position, j[2].max_position), (-3.05, 3.05));
@@ -111,14 +111,14 @@ fn a_minimal_arm_loads_and_a_link_without_inertial_is_massless() {
     let xml = urdf(J_AB, "");
     let m = ArmModel::from_urdf_str(&xml).unwrap();
     assert_eq!(m.dof(), 1);
-    assert_eq!(m.joints[0].link.mass, 1.0);
+    assert_eq!(m.joints()[0].link.mass, 1.0);
     let xml = urdf(
         &format!("{J_AB}{}", r#"<joint name="j2" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="10" velocity="0.2"/></joint>"#),
         r#"<link name="c"/>"#,
     );
     let m = ArmModel::from_urdf_str(&xml).unwrap();
-    assert_eq!(m.joints[1].kind, JointKind::Prismatic);
-    assert_eq!(m.joints[1].link.mass, 0.0);
+    assert_eq!(m.joints()[1].kind, JointKind::Prismatic);
+    assert_eq!(m.joints()[1].link.mass, 0.0);
     let t = flange_pose(&m, &[0.0, 0.3]).unwrap();
     assert!((t.translation.vector - Vector3::new(0.3, 0.0, 0.0)).norm() < 1e-15);
 }
@@ -157,8 +157,8 @@ fn malformed_and_unsupported_urdfs_are_refused_by_name() {
     let m = ArmModel::from_urdf_str_with_tip(&xml, Some("c")).unwrap();
     assert_eq!(m.dof(), 2);
     // The camera hangs from b: its 0.2 kg joins joint 1's link, at x = 0.1.
-    assert!((m.joints[0].link.mass - 1.2).abs() < 1e-12);
-    assert!((m.joints[0].link.com.x - 0.2 * 0.1 / 1.2).abs() < 1e-12);
+    assert!((m.joints()[0].link.mass - 1.2).abs() < 1e-12);
+    assert!((m.joints()[0].link.com.x - 0.2 * 0.1 / 1.2).abs() < 1e-12);
     assert!(ArmModel::from_urdf_str_with_tip(&xml, Some("nowhere")).is_err());
 
     // A joint naming a link that does not exist; a zero axis; a negative mass.

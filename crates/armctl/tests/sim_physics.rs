@@ -1,7 +1,7 @@
 //! Physical checks of the simulated plant: each effect against what physics says it must do.
 
 use armctl::arm::dynamics::{forward_dynamics_with_armature, gravity};
-use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, JointKind, Payload};
+use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, JointKind, ModelError, Payload};
 use armctl::sim::{Plant, PlantConfig, SensorConfig, SensorSide, SimError, WaterTank};
 
 /// One revolute joint about the base z axis (vertical: gravity exerts no torque on it), moving
@@ -20,8 +20,18 @@ fn one_joint(link: Inertia, drive: Drive) -> ArmModel {
     .unwrap()
 }
 
+/// `model` with every joint's total gear play set to `gap`, rad.
+fn with_backlash(mut model: ArmModel, gap: f64) -> ArmModel {
+    for i in 0..model.dof() {
+        let mut d = model.joints()[i].drive;
+        d.backlash = gap;
+        model.set_drive(i, d).unwrap();
+    }
+    model
+}
+
 fn puma_drive0() -> Drive {
-    ArmModel::puma560().joints[0].drive
+    ArmModel::puma560().joints()[0].drive
 }
 
 const Q_SWING: [f64; 6] = [0.0, 0.3, -0.5, 0.4, 0.3, 0.2];
@@ -77,7 +87,7 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
     gravity(&model, &q0, &mut g).unwrap();
     let mut cmd = [0.0; 6];
     for i in 0..6 {
-        let d = &model.joints[i].drive;
+        let d = &model.joints()[i].drive;
         let push = if i % 2 == 0 { 0.9 * d.stiction_link(true) } else { -0.9 * d.stiction_link(false) };
         cmd[i] = g[i] + push;
     }
@@ -90,7 +100,7 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
         }
     }
     // And just above breakaway on joint 1 (index 0): it breaks away and moves.
-    let d = &model.joints[0].drive;
+    let d = &model.joints()[0].drive;
     cmd[0] = g[0] + 1.05 * d.stiction_link(true);
     for _ in 0..100 {
         plant.step(&cmd).unwrap();
@@ -148,7 +158,7 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     assert_eq!(&plant.state().q[..6], &q0, "engaged brakes hold the arm exactly");
     plant.set_brakes(false);
     plant.step(&[0.0; 6]).unwrap();
-    let armature: Vec<f64> = model.joints.iter().map(|j| j.drive.armature()).collect();
+    let armature: Vec<f64> = model.joints().iter().map(|j| j.drive.armature()).collect();
     let mut a0 = [0.0; 6];
     forward_dynamics_with_armature(&model, &q0, &[0.0; 6], &[0.0; 6], &armature, &mut a0).unwrap();
     let qd = plant.state().qd;
@@ -284,10 +294,7 @@ fn sensor_delay_returns_old_readings() {
 #[test]
 fn same_seed_same_run_different_seed_different_readings() {
     let run = |seed: u64| {
-        let mut model = ArmModel::puma560();
-        for j in &mut model.joints {
-            j.drive.backlash = 0.002;
-        }
+        let model = with_backlash(ArmModel::puma560(), 0.002);
         let mut cfg = PlantConfig::default();
         cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.2], linear_drag: 5.0, quadratic_drag: 2.0 });
         let mut plant = Plant::new(model, cfg, seed).unwrap();
@@ -381,8 +388,12 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     cfg.medium = Some(WaterTank { min: [0.0; 3], max: [1.0, f64::INFINITY, 1.0], linear_drag: 1.0, quadratic_drag: 0.0 });
     assert!(Plant::new(ArmModel::puma560(), cfg, 0).is_err());
     let mut bad = ArmModel::puma560();
-    bad.joints[2].drive.viscous = f64::NAN;
-    assert!(matches!(Plant::new(bad, PlantConfig::default(), 0), Err(SimError::Model(_))));
+    let mut drive = bad.joints()[2].drive;
+    drive.viscous = f64::NAN;
+    assert!(matches!(
+        bad.set_drive(2, drive),
+        Err(ModelError::InvalidParameter { joint: 2, quantity: "viscous", .. })
+    ));
     assert!(plant.set_payload(Payload::from_components(f64::NAN, [0.0; 3], [0.0; 6])).is_err());
     assert!(matches!(plant.set_brake(9, true), Err(SimError::NoSuchJoint { joint: 9, .. })));
     // A torque far beyond any limit is clamped by the drives; a huge one on an unlimited arm
@@ -404,10 +415,7 @@ fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() 
     // The brake sits on the motor shaft: with backlash, the upper arm drops through its half
     // gap onto the teeth; the impact may slip the brake a little; then rotor and link are held.
     let gap = 0.004;
-    let mut model = ArmModel::puma560();
-    for j in &mut model.joints {
-        j.drive.backlash = gap;
-    }
+    let model = with_backlash(ArmModel::puma560(), gap);
     let mut cfg = PlantConfig::default();
     cfg.brake_release_threshold = None;
     cfg.sensors = SensorConfig::ideal();

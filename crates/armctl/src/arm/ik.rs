@@ -50,6 +50,7 @@
 //! joint that has no such value is dropped. With `near`, solutions come sorted by joint-space
 //! distance to it, the nearest first.
 
+use crate::MAX_DOF;
 use super::kinematics::{check_q, flange_pose_unchecked, jacobian_into, KinematicsError};
 use super::model::{ArmModel, JointKind};
 use nalgebra::{Isometry3, Matrix6, Point3, Rotation3, UnitQuaternion, Vector3, Vector6};
@@ -346,18 +347,18 @@ impl SphericalWristIk {
         if model.dof() != 6 {
             return Err(IkError::NotApplicable("the arm does not have six joints"));
         }
-        if model.joints.iter().any(|j| j.kind != JointKind::Revolute) {
+        if model.joints().iter().any(|j| j.kind != JointKind::Revolute) {
             return Err(IkError::NotApplicable("a joint is not revolute"));
         }
         let mut axes = [Axis { w: Vector3::z(), r: Vector3::zeros() }; 6];
         let mut pose = Isometry3::identity();
         let mut ranges = [(0.0, 0.0); 6];
-        for (i, j) in model.joints.iter().enumerate() {
+        for (i, j) in model.joints().iter().enumerate() {
             pose *= j.placement;
             axes[i] = Axis { w: pose.rotation * j.axis.into_inner(), r: pose.translation.vector };
             ranges[i] = (j.min_position, j.max_position);
         }
-        let home = pose * model.flange;
+        let home = pose * *model.flange();
         let scale = 1.0 + axes.iter().map(|a| a.r.norm()).fold(0.0, f64::max);
         let tol = AXIS_TOL * scale;
         let (s1, s2) = closest_points(&axes[0], &axes[1]).ok_or(IkError::NotApplicable("axes 1 and 2 are parallel"))?;
@@ -592,10 +593,10 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
         return Err(IkError::NonFiniteTarget);
     }
     out.copy_from_slice(q0);
-    for (qi, j) in out.iter_mut().zip(&model.joints) {
+    for (qi, j) in out.iter_mut().zip(model.joints()) {
         *qi = qi.clamp(j.min_position, j.max_position);
     }
-    let mut cols = [[0.0; 6]; ArmModel::MAX_DOF];
+    let mut cols = [[0.0; 6]; MAX_DOF];
     let lambda2 = opts.damping * opts.damping;
     let mut report = DlsReport { iterations: 0, position_error: f64::INFINITY, orientation_error: f64::INFINITY };
     for it in 0..=opts.max_iterations {
@@ -615,8 +616,8 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
         let lam = lambda2 * e.norm().min(1.0) + 1e-14;
         // Active set: a joint on a bound whose step would push it out is held for this step
         // (its column dropped), so the others take up the error instead of the iterate sticking.
-        let mut held = [false; ArmModel::MAX_DOF];
-        let mut dq = [0.0; ArmModel::MAX_DOF];
+        let mut held = [false; MAX_DOF];
+        let mut dq = [0.0; MAX_DOF];
         for _ in 0..=n {
             let mut jjt = Matrix6::<f64>::zeros();
             for (c, h) in cols[..n].iter().zip(&held) {
@@ -635,7 +636,7 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
             let mut newly_held = false;
             for i in 0..n {
                 dq[i] = if held[i] { 0.0 } else { Vector6::from_column_slice(&cols[i]).dot(&y) };
-                let j = &model.joints[i];
+                let j = &model.joints()[i];
                 let pushes_out = (out[i] <= j.min_position && dq[i] < 0.0) || (out[i] >= j.max_position && dq[i] > 0.0);
                 if !held[i] && pushes_out {
                     held[i] = true;
@@ -648,7 +649,7 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
         }
         let norm = dq[..n].iter().map(|d| d * d).sum::<f64>().sqrt();
         let scale = if norm > opts.max_step { opts.max_step / norm } else { 1.0 };
-        for ((qi, d), j) in out.iter_mut().zip(&dq).zip(&model.joints) {
+        for ((qi, d), j) in out.iter_mut().zip(&dq).zip(model.joints()) {
             *qi = (*qi + scale * d).clamp(j.min_position, j.max_position);
         }
     }

@@ -4,6 +4,7 @@
 //! `nalgebra` matrix. Joint positions are in rad (revolute) or m (prismatic); poses are in the
 //! base frame, translations in m.
 
+use crate::MAX_DOF;
 use super::model::{ArmModel, Joint, JointKind};
 use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, U6};
 
@@ -37,7 +38,7 @@ pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError
     if q.len() != model.dof() {
         return Err(KinematicsError::Length { what: "joint positions", expected: model.dof(), got: q.len() });
     }
-    for (i, (v, j)) in q.iter().zip(&model.joints).enumerate() {
+    for (i, (v, j)) in q.iter().zip(model.joints()).enumerate() {
         if !v.is_finite() {
             return Err(KinematicsError::NonFinite { joint: i, name: j.name.clone(), value: *v });
         }
@@ -56,7 +57,7 @@ pub fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
 
 /// Pose in the base frame of every joint's moving frame (the frame its link's mass properties
 /// are given in), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` poses
-/// into the first entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`);
+/// into the first entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`);
 /// returns the flange pose. No allocation.
 pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
@@ -64,11 +65,11 @@ pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Re
         return Err(KinematicsError::Length { what: "pose buffer", expected: model.dof(), got: out.len() });
     }
     let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints.iter().enumerate() {
+    for (i, joint) in model.joints().iter().enumerate() {
         pose = pose * joint.placement * joint_motion(joint, q[i]);
         out[i] = pose;
     }
-    Ok(pose * model.flange)
+    Ok(pose * model.flange())
 }
 
 /// Pose of the flange in the base frame for joint positions `q` (rad or m, one per joint).
@@ -81,14 +82,14 @@ pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Result<Isometry3<f64>, Kinema
 /// [`flange_pose`] without the argument checks; `q` must hold `model.dof()` finite entries.
 pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
     let mut pose = Isometry3::identity();
-    for (joint, qi) in model.joints.iter().zip(q) {
+    for (joint, qi) in model.joints().iter().zip(q) {
         pose = pose * joint.placement * joint_motion(joint, *qi);
     }
-    pose * model.flange
+    pose * model.flange()
 }
 
 /// The geometric Jacobian of the flange in the base frame, written one column per joint into
-/// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`).
+/// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`).
 ///
 /// Column `i` is `[vx, vy, vz, ωx, ωy, ωz]`: the linear velocity (m/s) of the flange origin and
 /// the angular velocity (rad/s) of the flange, both in base-frame axes, for a unit velocity of
@@ -104,16 +105,16 @@ pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Resul
     // placement, which is where its axis is defined). The flange position is needed by every
     // revolute column, so store the axes and origins in the output and fix them up afterwards.
     let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints.iter().enumerate() {
+    for (i, joint) in model.joints().iter().enumerate() {
         let frame = pose * joint.placement;
         let z = frame.rotation * joint.axis.into_inner();
         let o = frame.translation.vector;
         out[i] = [z.x, z.y, z.z, o.x, o.y, o.z];
         pose = frame * joint_motion(joint, q[i]);
     }
-    let flange = pose * model.flange;
+    let flange = pose * *model.flange();
     let p = flange.translation.vector;
-    for (i, joint) in model.joints.iter().enumerate() {
+    for (i, joint) in model.joints().iter().enumerate() {
         let [zx, zy, zz, ox, oy, oz] = out[i];
         out[i] = match joint.kind {
             JointKind::Revolute => {
@@ -130,7 +131,7 @@ pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Resul
 /// `vx, vy, vz` in m/s and `ωx, ωy, ωz` in rad/s per unit joint velocity; linear rows first).
 /// Allocates the matrix; use [`jacobian_into`] in a control loop.
 pub fn jacobian(model: &ArmModel, q: &[f64]) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
-    let mut cols = [[0.0; 6]; ArmModel::MAX_DOF];
+    let mut cols = [[0.0; 6]; MAX_DOF];
     jacobian_into(model, q, &mut cols)?;
     let n = model.dof();
     Ok(OMatrix::<f64, U6, Dyn>::from_fn(n, |r, c| cols[c][r]))

@@ -15,15 +15,17 @@
 //! A joint's motion is applied after its placement: the pose of joint `i`'s moving frame is
 //! `pose(i-1) · placement(i) · motion(axis(i), q(i))`.
 
+use crate::MAX_DOF;
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 
 /// Errors in building or changing a model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
-    /// A number in the description is NaN, infinite, or outside the range it must lie in.
+    /// A number of one joint's description is NaN, infinite, or outside the range it must lie
+    /// in.
     #[error("joint {joint} ({name}): {quantity} = {value} is invalid: {reason}")]
     InvalidParameter {
-        /// Index of the joint (0-based) the value belongs to; `usize::MAX` for arm-wide values.
+        /// Index of the joint (0-based) the value belongs to.
         joint: usize,
         /// The joint's name.
         name: String,
@@ -34,13 +36,44 @@ pub enum ModelError {
         /// Why it is rejected.
         reason: &'static str,
     },
-    /// The model has no joints, or more than [`ArmModel::MAX_DOF`].
+    /// A number of the arm as a whole (not of one joint) is invalid: of the payload, the
+    /// gravity vector or the flange transform.
+    #[error("{part}: {quantity} = {value} is invalid: {reason}")]
+    InvalidArmParameter {
+        /// `"payload"`, `"gravity"` or `"flange"`.
+        part: &'static str,
+        /// Which quantity is wrong.
+        quantity: &'static str,
+        /// The value given.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The model has no joints, or more than [`MAX_DOF`](crate::MAX_DOF).
     #[error("an arm needs between 1 and {max} joints, got {got}")]
     JointCount {
         /// Number of joints given.
         got: usize,
         /// The largest number supported.
         max: usize,
+    },
+    /// A table given to [`ArmModel::from_dh`] does not have one entry per DH row.
+    #[error("{table}: {got} entries for {expected} DH rows (one per row is needed)")]
+    TableLength {
+        /// Which table: `"links"`, `"ranges"` or `"drives"`.
+        table: &'static str,
+        /// Rows of the DH table.
+        expected: usize,
+        /// Entries given.
+        got: usize,
+    },
+    /// A joint index past the arm's joints.
+    #[error("joint {joint} does not exist: the arm has {dof} joints")]
+    NoSuchJoint {
+        /// The index given.
+        joint: usize,
+        /// Joints of the arm.
+        dof: usize,
     },
     /// A URDF file could not be read, or lacks what the model needs.
     #[error("URDF: {element}: {reason}")]
@@ -250,20 +283,44 @@ pub struct Joint {
 }
 
 /// An arm: a serial chain of joints from a fixed base to a flange.
+///
+/// Every way to build or change one checks what it is given ([`ArmModel::validate`]'s rules),
+/// so a model always holds between 1 and [`MAX_DOF`](crate::MAX_DOF) valid joints, a finite
+/// flange, a finite gravity and a physical payload: the kinematics and dynamics never meet a
+/// model they cannot compute with. Read its parts through the accessors; change them through the
+/// checked setters ([`ArmModel::set_drive`], [`ArmModel::set_joint_range`],
+/// [`ArmModel::set_link`], [`ArmModel::set_payload`], [`ArmModel::set_gravity`]). Deserialising
+/// one validates it too.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "UncheckedArmModel")]
 pub struct ArmModel {
-    /// Name of the model.
+    /// Name of the model, for messages and logs.
     pub name: String,
-    /// The joints from base to flange.
-    pub joints: Vec<Joint>,
-    /// Fixed transform from the last joint's moving frame to the flange (m, rad).
-    pub flange: Isometry3<f64>,
-    /// Gravity acceleration in the base frame, m/s².
-    pub gravity: Vector3<f64>,
-    /// The load held at the flange, in the flange frame.
-    pub payload: Payload,
-    /// The DH table the model was built from, when it was built from one.
-    pub dh: Option<(DhConvention, Vec<DhLink>)>,
+    joints: Vec<Joint>,
+    flange: Isometry3<f64>,
+    gravity: Vector3<f64>,
+    payload: Payload,
+    dh: Option<(DhConvention, Vec<DhLink>)>,
+}
+
+/// The serialised form of an [`ArmModel`], validated on the way in.
+#[derive(serde::Deserialize)]
+struct UncheckedArmModel {
+    name: String,
+    joints: Vec<Joint>,
+    flange: Isometry3<f64>,
+    gravity: Vector3<f64>,
+    payload: Payload,
+    dh: Option<(DhConvention, Vec<DhLink>)>,
+}
+
+impl TryFrom<UncheckedArmModel> for ArmModel {
+    type Error = ModelError;
+    fn try_from(u: UncheckedArmModel) -> Result<Self, ModelError> {
+        let model = ArmModel { name: u.name, joints: u.joints, flange: u.flange, gravity: u.gravity, payload: u.payload, dh: u.dh };
+        model.validate()?;
+        Ok(model)
+    }
 }
 
 /// Rotation by `angle` (rad) about x.
@@ -281,11 +338,18 @@ fn trans(x: f64, y: f64, z: f64) -> Isometry3<f64> {
 }
 
 impl ArmModel {
-    /// Most joints a model may have (the dynamics work in fixed-size scratch space of this size).
-    pub const MAX_DOF: usize = crate::MAX_DOF;
-
     /// Standard gravity, pointing down the base frame's z axis, m/s².
     pub const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+    /// A model of the serial chain `joints` (base to flange), with `flange` the fixed transform
+    /// from the last joint's moving frame to the flange (m, rad) and `gravity` the gravity
+    /// acceleration in the base frame (m/s², e.g. [`ArmModel::GRAVITY`]); no payload. Refused,
+    /// naming the joint and the quantity, unless every number passes [`ArmModel::validate`].
+    pub fn new(name: &str, joints: Vec<Joint>, flange: Isometry3<f64>, gravity: Vector3<f64>) -> Result<Self, ModelError> {
+        let model = Self { name: name.into(), joints, flange, gravity, payload: Inertia::zero(), dh: None };
+        model.validate()?;
+        Ok(model)
+    }
 
     /// Number of joints.
     pub fn dof(&self) -> usize {
@@ -295,6 +359,27 @@ impl ArmModel {
     /// The joints from base to flange.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
+    }
+
+    /// Fixed transform from the last joint's moving frame to the flange (m, rad).
+    pub fn flange(&self) -> &Isometry3<f64> {
+        &self.flange
+    }
+
+    /// Gravity acceleration in the base frame, m/s².
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// The load held at the flange, in the flange frame (mass kg, centre of mass m, inertia
+    /// about it kg·m²); zero mass for none.
+    pub fn payload(&self) -> &Payload {
+        &self.payload
+    }
+
+    /// The DH convention and table the model was built from, when it was built from one.
+    pub fn dh(&self) -> Option<(DhConvention, &[DhLink])> {
+        self.dh.as_ref().map(|(c, t)| (*c, t.as_slice()))
     }
 
     /// Build a model from a DH table.
@@ -311,18 +396,12 @@ impl ArmModel {
         base: Isometry3<f64>,
     ) -> Result<Self, ModelError> {
         let n = table.len();
-        if n == 0 || n > Self::MAX_DOF {
-            return Err(ModelError::JointCount { got: n, max: Self::MAX_DOF });
+        if n == 0 || n > MAX_DOF {
+            return Err(ModelError::JointCount { got: n, max: MAX_DOF });
         }
-        for (what, len) in [("links", links.len()), ("ranges", ranges.len()), ("drives", drives.len())] {
-            if len != n {
-                return Err(ModelError::InvalidParameter {
-                    joint: len.min(n),
-                    name: what.into(),
-                    quantity: "table length",
-                    value: len as f64,
-                    reason: "must have one entry per DH row",
-                });
+        for (table, got) in [("links", links.len()), ("ranges", ranges.len()), ("drives", drives.len())] {
+            if got != n {
+                return Err(ModelError::TableLength { table, expected: n, got });
             }
         }
         // The fixed part of a DH row that is not the joint's own motion.
@@ -388,100 +467,83 @@ impl ArmModel {
         Ok(model)
     }
 
-    /// Check every number of the model: finite, masses and inertias physical, ranges ordered,
-    /// drive parameters non-negative.
+    /// Check every number of the model: between 1 and [`MAX_DOF`](crate::MAX_DOF) joints, each
+    /// joint valid ([`Joint::validate`]), the flange transform and gravity finite, the payload
+    /// physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite). Every
+    /// constructor and setter applies these rules, so a model that exists passes them; this is
+    /// for callers who want to say so.
     pub fn validate(&self) -> Result<(), ModelError> {
         let n = self.joints.len();
-        if n == 0 || n > Self::MAX_DOF {
-            return Err(ModelError::JointCount { got: n, max: Self::MAX_DOF });
+        if n == 0 || n > MAX_DOF {
+            return Err(ModelError::JointCount { got: n, max: MAX_DOF });
         }
         for (i, j) in self.joints.iter().enumerate() {
-            let bad = |quantity: &'static str, value: f64, reason: &'static str| ModelError::InvalidParameter {
-                joint: i,
-                name: j.name.clone(),
-                quantity,
-                value,
-                reason,
-            };
-            check_inertia(&j.link).map_err(|(q, v, r)| bad(q, v, r))?;
-            let p = &j.placement;
-            for v in p.translation.vector.iter().chain(p.rotation.coords.iter()) {
-                if !v.is_finite() {
-                    return Err(bad("placement", *v, "must be finite"));
-                }
-            }
-            if j.min_position.is_nan() || j.max_position.is_nan() {
-                return Err(bad("position range", f64::NAN, "must not be NaN"));
-            }
-            if j.min_position > j.max_position {
-                return Err(bad("min_position", j.min_position, "must not exceed max_position"));
-            }
-            let d = &j.drive;
-            let nonneg: [(&'static str, f64); 10] = [
-                ("gear_ratio", d.gear_ratio),
-                ("rotor_inertia", d.rotor_inertia),
-                ("viscous", d.viscous),
-                ("coulomb_positive", d.coulomb_positive),
-                ("coulomb_negative", d.coulomb_negative),
-                ("stiction_positive", d.stiction_positive),
-                ("stiction_negative", d.stiction_negative),
-                ("torque_constant", d.torque_constant),
-                ("brake_torque", d.brake_torque),
-                ("backlash", d.backlash),
-            ];
-            for (q, v) in nonneg {
-                if !v.is_finite() || v < 0.0 {
-                    return Err(bad(q, v, "must be finite and non-negative"));
-                }
-            }
-            if d.gear_ratio == 0.0 {
-                return Err(bad("gear_ratio", 0.0, "must be positive"));
-            }
-            if d.stiction_positive < d.coulomb_positive {
-                return Err(bad("stiction_positive", d.stiction_positive, "must be at least coulomb_positive"));
-            }
-            if d.stiction_negative < d.coulomb_negative {
-                return Err(bad("stiction_negative", d.stiction_negative, "must be at least coulomb_negative"));
-            }
-            if d.current_limit.is_nan() || d.current_limit <= 0.0 {
-                return Err(bad("current_limit", d.current_limit, "must be positive (infinite for none)"));
-            }
-            if d.no_load_speed.is_nan() || d.no_load_speed <= 0.0 {
-                return Err(bad("no_load_speed", d.no_load_speed, "must be positive (infinite for none)"));
-            }
+            j.validate(i)?;
         }
-        check_inertia(&self.payload).map_err(|(quantity, value, reason)| ModelError::InvalidParameter {
-            joint: usize::MAX,
-            name: "payload".into(),
-            quantity,
+        check_pose(&self.flange).map_err(|value| ModelError::InvalidArmParameter {
+            part: "flange",
+            quantity: "transform",
             value,
-            reason,
+            reason: "must be finite",
         })?;
-        for v in self.gravity.iter() {
-            if !v.is_finite() {
-                return Err(ModelError::InvalidParameter {
-                    joint: usize::MAX,
-                    name: "gravity".into(),
-                    quantity: "gravity",
-                    value: *v,
-                    reason: "must be finite",
-                });
-            }
+        check_payload(&self.payload)?;
+        check_gravity(&self.gravity)
+    }
+
+    /// Index `joint` if the arm has it.
+    fn joint_index(&self, joint: usize) -> Result<usize, ModelError> {
+        if joint < self.joints.len() {
+            Ok(joint)
+        } else {
+            Err(ModelError::NoSuchJoint { joint, dof: self.joints.len() })
         }
+    }
+
+    /// Change one joint through `change`, keeping the change only if the joint stays valid.
+    fn change_joint(&mut self, joint: usize, change: impl FnOnce(&mut Joint)) -> Result<(), ModelError> {
+        let i = self.joint_index(joint)?;
+        let mut j = self.joints[i].clone();
+        change(&mut j);
+        j.validate(i)?;
+        self.joints[i] = j;
+        Ok(())
+    }
+
+    /// Replace joint `joint`'s drive train (units as [`Drive`] says); refused, and the model
+    /// left as it was, when a value is invalid or there is no such joint.
+    pub fn set_drive(&mut self, joint: usize, drive: Drive) -> Result<(), ModelError> {
+        self.change_joint(joint, |j| j.drive = drive)
+    }
+
+    /// Set joint `joint`'s allowed range to `[min, max]` (rad, or m for a prismatic joint; ±∞
+    /// for none); refused, and the model left as it was, when `min > max`, either is NaN, or
+    /// there is no such joint.
+    pub fn set_joint_range(&mut self, joint: usize, min: f64, max: f64) -> Result<(), ModelError> {
+        self.change_joint(joint, |j| {
+            j.min_position = min;
+            j.max_position = max;
+        })
+    }
+
+    /// Replace the mass properties of the link joint `joint` moves (in the joint's moving
+    /// frame: mass kg, centre of mass m, inertia about it kg·m²); refused, and the model left
+    /// as it was, when they are not physical or there is no such joint.
+    pub fn set_link(&mut self, joint: usize, link: Inertia) -> Result<(), ModelError> {
+        self.change_joint(joint, |j| j.link = link)
+    }
+
+    /// Set the gravity acceleration in the base frame, m/s²; refused when not finite.
+    pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> Result<(), ModelError> {
+        check_gravity(&gravity)?;
+        self.gravity = gravity;
         Ok(())
     }
 
     /// Attach a load at the flange (replacing any earlier one); it takes effect in every
     /// computation from now on. Mass in kg, centre of mass in m and inertia about it in kg·m²,
-    /// both in the flange frame.
+    /// both in the flange frame. [`Payload::zero`] removes it.
     pub fn set_payload(&mut self, payload: Payload) -> Result<(), ModelError> {
-        check_inertia(&payload).map_err(|(quantity, value, reason)| ModelError::InvalidParameter {
-            joint: usize::MAX,
-            name: "payload".into(),
-            quantity,
-            value,
-            reason,
-        })?;
+        check_payload(&payload)?;
         self.payload = payload;
         Ok(())
     }
@@ -494,6 +556,85 @@ impl ArmModel {
             j.drive = Drive::ideal();
         }
         m
+    }
+}
+
+impl Joint {
+    /// Check every number of this joint, reporting it as joint `index`: the link's mass
+    /// properties physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite),
+    /// the placement finite, the range ordered and not NaN, the drive's parameters finite and
+    /// non-negative (gear ratio positive, breakaway at least Coulomb, current limit and no-load
+    /// speed positive or infinite).
+    pub fn validate(&self, index: usize) -> Result<(), ModelError> {
+        let j = self;
+        let bad = |quantity: &'static str, value: f64, reason: &'static str| ModelError::InvalidParameter {
+            joint: index,
+            name: j.name.clone(),
+            quantity,
+            value,
+            reason,
+        };
+        check_inertia(&j.link).map_err(|(q, v, r)| bad(q, v, r))?;
+        check_pose(&j.placement).map_err(|v| bad("placement", v, "must be finite"))?;
+        if j.min_position.is_nan() || j.max_position.is_nan() {
+            return Err(bad("position range", f64::NAN, "must not be NaN"));
+        }
+        if j.min_position > j.max_position {
+            return Err(bad("min_position", j.min_position, "must not exceed max_position"));
+        }
+        let d = &j.drive;
+        let nonneg: [(&'static str, f64); 10] = [
+            ("gear_ratio", d.gear_ratio),
+            ("rotor_inertia", d.rotor_inertia),
+            ("viscous", d.viscous),
+            ("coulomb_positive", d.coulomb_positive),
+            ("coulomb_negative", d.coulomb_negative),
+            ("stiction_positive", d.stiction_positive),
+            ("stiction_negative", d.stiction_negative),
+            ("torque_constant", d.torque_constant),
+            ("brake_torque", d.brake_torque),
+            ("backlash", d.backlash),
+        ];
+        for (q, v) in nonneg {
+            if !v.is_finite() || v < 0.0 {
+                return Err(bad(q, v, "must be finite and non-negative"));
+            }
+        }
+        if d.gear_ratio == 0.0 {
+            return Err(bad("gear_ratio", 0.0, "must be positive"));
+        }
+        if d.stiction_positive < d.coulomb_positive {
+            return Err(bad("stiction_positive", d.stiction_positive, "must be at least coulomb_positive"));
+        }
+        if d.stiction_negative < d.coulomb_negative {
+            return Err(bad("stiction_negative", d.stiction_negative, "must be at least coulomb_negative"));
+        }
+        if d.current_limit.is_nan() || d.current_limit <= 0.0 {
+            return Err(bad("current_limit", d.current_limit, "must be positive (infinite for none)"));
+        }
+        if d.no_load_speed.is_nan() || d.no_load_speed <= 0.0 {
+            return Err(bad("no_load_speed", d.no_load_speed, "must be positive (infinite for none)"));
+        }
+        Ok(())
+    }
+}
+
+/// The first non-finite number of a transform, if any.
+fn check_pose(p: &Isometry3<f64>) -> Result<(), f64> {
+    match p.translation.vector.iter().chain(p.rotation.coords.iter()).find(|v| !v.is_finite()) {
+        Some(v) => Err(*v),
+        None => Ok(()),
+    }
+}
+
+fn check_payload(p: &Payload) -> Result<(), ModelError> {
+    check_inertia(p).map_err(|(quantity, value, reason)| ModelError::InvalidArmParameter { part: "payload", quantity, value, reason })
+}
+
+fn check_gravity(g: &Vector3<f64>) -> Result<(), ModelError> {
+    match g.iter().find(|v| !v.is_finite()) {
+        Some(v) => Err(ModelError::InvalidArmParameter { part: "gravity", quantity: "gravity", value: *v, reason: "must be finite" }),
+        None => Ok(()),
     }
 }
 
@@ -525,4 +666,115 @@ fn check_inertia(b: &Inertia) -> Result<(), (&'static str, f64, &'static str)> {
     // PUMA 560 link 1, inertia only about one axis) break it and still describe the dynamics
     // of the chain correctly.
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn joint(i: usize) -> Joint {
+        Joint {
+            name: format!("j{i}"),
+            kind: JointKind::Revolute,
+            placement: Isometry3::translation(0.0, 0.0, 0.1),
+            axis: Vector3::y_axis(),
+            link: Inertia::from_components(1.0, [0.05, 0.0, 0.0], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0]),
+            min_position: -3.0,
+            max_position: 3.0,
+            // Finite limits: JSON, used below, has no infinity.
+            drive: Drive { current_limit: 10.0, no_load_speed: 5.0, ..Drive::ideal() },
+        }
+    }
+
+    #[test]
+    fn more_joints_than_max_dof_never_make_a_model() {
+        // The boundary: MAX_DOF joints are a model, and its dynamics run.
+        let most = ArmModel::new("most", (0..MAX_DOF).map(joint).collect(), Isometry3::identity(), ArmModel::GRAVITY).unwrap();
+        let mut m = vec![0.0; MAX_DOF * MAX_DOF];
+        most.mass_matrix(&[0.1; MAX_DOF], &mut m).unwrap();
+        // One more is refused by the constructor (before, pushing it onto the public `joints`
+        // made the dynamics index past their fixed arrays and panic) ...
+        let too_many: Vec<Joint> = (0..=MAX_DOF).map(joint).collect();
+        assert_eq!(
+            ArmModel::new("too many", too_many.clone(), Isometry3::identity(), ArmModel::GRAVITY),
+            Err(ModelError::JointCount { got: MAX_DOF + 1, max: MAX_DOF })
+        );
+        assert_eq!(ArmModel::new("none", vec![], Isometry3::identity(), ArmModel::GRAVITY), Err(ModelError::JointCount { got: 0, max: MAX_DOF }));
+        // ... and by deserialisation, the other way in.
+        let mut json = serde_json::to_value(&most).unwrap();
+        json["joints"] = serde_json::to_value(&too_many).unwrap();
+        let e = serde_json::from_value::<ArmModel>(json).unwrap_err().to_string();
+        assert!(e.contains("between 1 and 12 joints, got 13"), "{e}");
+        // A valid model survives the round trip unchanged.
+        let back: ArmModel = serde_json::from_str(&serde_json::to_string(&most).unwrap()).unwrap();
+        assert_eq!(back, most);
+    }
+
+    #[test]
+    fn an_invalid_joint_never_makes_a_model() {
+        let mut bad = joint(2);
+        bad.drive.no_load_speed = 0.0;
+        let joints = vec![joint(0), joint(1), bad];
+        assert_eq!(
+            ArmModel::new("bad", joints.clone(), Isometry3::identity(), ArmModel::GRAVITY),
+            Err(ModelError::InvalidParameter {
+                joint: 2,
+                name: "j2".into(),
+                quantity: "no_load_speed",
+                value: 0.0,
+                reason: "must be positive (infinite for none)"
+            })
+        );
+        let nan_flange = Isometry3::translation(0.0, f64::NAN, 0.0);
+        assert!(matches!(
+            ArmModel::new("flange", vec![joint(0)], nan_flange, ArmModel::GRAVITY),
+            Err(ModelError::InvalidArmParameter { part: "flange", .. })
+        ));
+        assert!(matches!(
+            ArmModel::new("gravity", vec![joint(0)], Isometry3::identity(), Vector3::new(0.0, 0.0, f64::INFINITY)),
+            Err(ModelError::InvalidArmParameter { part: "gravity", .. })
+        ));
+        let mut json = serde_json::to_value(ArmModel::new("ok", vec![joint(0), joint(1)], Isometry3::identity(), ArmModel::GRAVITY).unwrap()).unwrap();
+        json["joints"] = serde_json::to_value(&joints).unwrap();
+        assert!(serde_json::from_value::<ArmModel>(json).unwrap_err().to_string().contains("no_load_speed"));
+    }
+
+    #[test]
+    fn setters_check_name_the_joint_and_keep_the_model_on_refusal() {
+        let mut m = ArmModel::puma560();
+        let before = m.clone();
+        let mut d = m.joints()[3].drive;
+        d.stiction_positive = 0.5 * d.coulomb_positive;
+        assert!(matches!(m.set_drive(3, d), Err(ModelError::InvalidParameter { joint: 3, quantity: "stiction_positive", .. })));
+        assert!(matches!(m.set_joint_range(1, 1.0, -1.0), Err(ModelError::InvalidParameter { joint: 1, quantity: "min_position", .. })));
+        assert!(matches!(m.set_joint_range(1, f64::NAN, 1.0), Err(ModelError::InvalidParameter { joint: 1, .. })));
+        let mut link = m.joints()[4].link;
+        link.inertia[(0, 1)] = 1.0; // no longer symmetric
+        assert!(matches!(m.set_link(4, link), Err(ModelError::InvalidParameter { joint: 4, quantity: "inertia", .. })));
+        assert_eq!(m.set_drive(6, Drive::ideal()), Err(ModelError::NoSuchJoint { joint: 6, dof: 6 }));
+        assert!(m.set_gravity(Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
+        assert_eq!(m, before, "every refused change left the model as it was");
+        // Accepted changes take effect.
+        m.set_joint_range(1, -1.0, 1.0).unwrap();
+        assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-1.0, 1.0));
+        m.set_drive(0, Drive::ideal()).unwrap();
+        assert_eq!(m.joints()[0].drive, Drive::ideal());
+    }
+
+    #[test]
+    fn arm_wide_and_table_errors_name_what_is_wrong() {
+        let mut m = ArmModel::vicarm();
+        let e = m.set_payload(Payload::from_components(-1.0, [0.0; 3], [0.0; 6])).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::InvalidArmParameter { part: "payload", quantity: "mass", value: -1.0, reason: "must be finite and non-negative" }
+        );
+        let text = e.to_string();
+        assert_eq!(text, "payload: mass = -1 is invalid: must be finite and non-negative");
+        let row = DhLink { a: 0.1, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute };
+        let e = ArmModel::from_dh("short", DhConvention::Standard, &[row; 3], &[Inertia::zero(); 2], &[(-1.0, 1.0); 3], &[Drive::ideal(); 3], Isometry3::identity())
+            .unwrap_err();
+        assert_eq!(e, ModelError::TableLength { table: "links", expected: 3, got: 2 });
+        assert_eq!(e.to_string(), "links: 2 entries for 3 DH rows (one per row is needed)");
+    }
 }

@@ -293,12 +293,12 @@ mod tests {
     fn puma560_is_valid_and_has_the_toolbox_armature() {
         let m = ArmModel::puma560();
         assert_eq!(m.dof(), 6);
-        let armature: Vec<f64> = m.joints.iter().map(|j| j.drive.armature()).collect();
+        let armature: Vec<f64> = m.joints().iter().map(|j| j.drive.armature()).collect();
         let expected = [0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941];
         for (a, e) in armature.iter().zip(expected) {
             assert!((a - e).abs() < 1e-3, "{a} vs {e}");
         }
-        assert!((m.joints[1].drive.max_torque() - 186.4).abs() < 1e-9);
+        assert!((m.joints()[1].drive.max_torque() - 186.4).abs() < 1e-9);
     }
 
     #[test]
@@ -312,8 +312,8 @@ mod tests {
     #[test]
     fn vicarm_matches_its_documented_choices() {
         let m = ArmModel::vicarm();
-        assert!((m.joints[1].link.mass - 0.907).abs() < 1e-12);
-        for (j, stall) in m.joints.iter().zip([12.0, 20.0, 12.0, 2.0, 2.0, 1.0]) {
+        assert!((m.joints()[1].link.mass - 0.907).abs() < 1e-12);
+        for (j, stall) in m.joints().iter().zip([12.0, 20.0, 12.0, 2.0, 2.0, 1.0]) {
             assert!((j.drive.max_torque() - stall).abs() < 1e-9);
             assert!(j.drive.backlash > 0.0);
             // Windage takes 20 % of stall at the no-load speed.
@@ -327,9 +327,9 @@ mod tests {
     #[test]
     fn stanford_has_the_toolbox_armature_and_boom() {
         let m = ArmModel::stanford();
-        assert_eq!(m.joints[2].kind, JointKind::Prismatic);
-        assert!((m.joints[2].min_position - 0.3048).abs() < 1e-12);
-        let arm: Vec<f64> = m.joints.iter().map(|j| j.drive.armature()).collect();
+        assert_eq!(m.joints()[2].kind, JointKind::Prismatic);
+        assert!((m.joints()[2].min_position - 0.3048).abs() < 1e-12);
+        let arm: Vec<f64> = m.joints().iter().map(|j| j.drive.armature()).collect();
         assert_eq!(arm, vec![0.953, 2.193, 0.782, 0.106, 0.097, 0.020]);
     }
 }

@@ -237,19 +237,10 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
         Some(last) => last.link = body,
         None => return Err(err("robot", format!("no moving joint between '{root}' and '{tip}'"))),
     }
-    if joints.len() > ArmModel::MAX_DOF {
-        return Err(ModelError::JointCount { got: joints.len(), max: ArmModel::MAX_DOF });
+    if joints.len() > crate::MAX_DOF {
+        return Err(ModelError::JointCount { got: joints.len(), max: crate::MAX_DOF });
     }
-    let model = ArmModel {
-        name: robot.name.clone(),
-        joints,
-        flange: pending,
-        gravity: ArmModel::GRAVITY,
-        payload: Inertia::zero(),
-        dh: None,
-    };
-    model.validate()?;
-    Ok(model)
+    ArmModel::new(&robot.name, joints, pending, ArmModel::GRAVITY)
 }
 
 /// Merge into `body` every subtree hanging from `link` by a joint not on the chain, at its zero

@@ -3,7 +3,7 @@
 //! [`crate::sim`]).
 
 use super::linalg::{cholesky, cholesky_solve, ix, Mat};
-use super::MAX_DOF;
+use crate::MAX_DOF;
 
 /// The dry-friction levels of one coordinate, all magnitudes at the joint side (N·m or N).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

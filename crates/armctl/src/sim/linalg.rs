@@ -1,7 +1,7 @@
 //! Dense symmetric positive-definite linear algebra on small fixed-size arrays (row-major,
 //! `MAX_DOF` stride), allocation-free, for the plant's inner loop.
 
-use super::MAX_DOF;
+use crate::MAX_DOF;
 
 /// A square matrix of at most `MAX_DOF` rows, row-major with stride `MAX_DOF`.
 pub(crate) type Mat = [f64; MAX_DOF * MAX_DOF];

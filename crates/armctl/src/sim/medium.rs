@@ -1,7 +1,7 @@
 //! The medium the arm moves in: an axis-aligned water tank that drags on links inside it.
 
 use super::linalg::{ix, Mat};
-use super::MAX_DOF;
+use crate::MAX_DOF;
 use crate::arm::{kinematics::link_poses, ArmModel, JointKind};
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -63,22 +63,22 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
     let mut axes = [Vector3::zeros(); MAX_DOF];
     let mut origins = [Vector3::zeros(); MAX_DOF];
     for j in 0..n {
-        axes[j] = poses[j].rotation * model.joints[j].axis.into_inner();
+        axes[j] = poses[j].rotation * model.joints()[j].axis.into_inner();
         origins[j] = poses[j].translation.vector;
     }
     let mut inside = 0;
     // Sample points: link k's centre of mass (moved by joints 0..=k), then the payload's.
     for k in 0..=n {
         let (p, upto) = if k < n {
-            if model.joints[k].link.mass <= 0.0 {
+            if model.joints()[k].link.mass <= 0.0 {
                 continue;
             }
-            (poses[k] * Point3::from(model.joints[k].link.com), k + 1)
+            (poses[k] * Point3::from(model.joints()[k].link.com), k + 1)
         } else {
-            if model.payload.mass <= 0.0 {
+            if model.payload().mass <= 0.0 {
                 continue;
             }
-            (flange * Point3::from(model.payload.com), n)
+            (flange * Point3::from(model.payload().com), n)
         };
         if !tank.contains(&[p.x, p.y, p.z]) {
             continue;
@@ -87,7 +87,7 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
         let mut cols = [Vector3::zeros(); MAX_DOF];
         let mut v = Vector3::zeros();
         for j in 0..upto {
-            cols[j] = match model.joints[j].kind {
+            cols[j] = match model.joints()[j].kind {
                 JointKind::Revolute => axes[j].cross(&(p.coords - origins[j])),
                 JointKind::Prismatic => axes[j],
             };

@@ -131,10 +131,8 @@ pub use medium::WaterTank;
 pub use plant::Plant;
 pub use rng::NoiseSource;
 
-use crate::arm::ArmModel;
+use crate::MAX_DOF;
 
-/// Most joints a plant may have (the model's own bound).
-pub const MAX_DOF: usize = ArmModel::MAX_DOF;
 /// Longest sensor delay, in control periods.
 pub const MAX_DELAY_TICKS: usize = 32;
 /// Most sub-steps per control period.

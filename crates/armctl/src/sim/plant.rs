@@ -4,7 +4,8 @@ use super::friction::{self, DryFriction};
 use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
-use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_DOF, MAX_SUBSTEPS};
+use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
+use crate::MAX_DOF;
 use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_from, ChainConst};
 use crate::arm::kinematics::link_poses;
 use crate::arm::{ArmModel, Payload};
@@ -141,7 +142,7 @@ impl Plant {
         let n = model.dof();
         let mut joints = [JointConst::default(); MAX_DOF];
         let mut any_backlash = false;
-        for (i, jm) in model.joints.iter().enumerate() {
+        for (i, jm) in model.joints().iter().enumerate() {
             let d = &jm.drive;
             let backlash = config.backlash && d.backlash > 0.0;
             if backlash && !(config.armature && d.rotor_inertia > 0.0) {
@@ -198,7 +199,7 @@ impl Plant {
             ring_head: 0,
         };
         let mut q0 = [0.0; MAX_DOF];
-        for (i, j) in plant.model.joints.iter().enumerate() {
+        for (i, j) in plant.model.joints().iter().enumerate() {
             q0[i] = 0.0f64.clamp(j.min_position, j.max_position);
         }
         plant.reset(&q0[..n], &z[..n])?;
@@ -273,7 +274,7 @@ impl Plant {
 
     /// Let go of the load at the flange.
     pub fn drop_payload(&mut self) {
-        self.model.payload = Payload::zero();
+        self.model.set_payload(Payload::zero()).expect("no payload is a valid payload");
         self.chain = ChainConst::new(&self.model);
     }
 
@@ -321,13 +322,13 @@ impl Plant {
         }
         let mut poses = [Isometry3::identity(); MAX_DOF];
         let flange = link_poses(&self.model, &s.q[..n], &mut poses[..n])?;
-        let g = self.model.gravity;
-        for (k, jm) in self.model.joints.iter().enumerate() {
+        let g = self.model.gravity();
+        for (k, jm) in self.model.joints().iter().enumerate() {
             let p = poses[k] * Point3::from(jm.link.com);
             e -= jm.link.mass * g.dot(&p.coords);
         }
-        let p = flange * Point3::from(self.model.payload.com);
-        e -= self.model.payload.mass * g.dot(&p.coords);
+        let p = flange * Point3::from(self.model.payload().com);
+        e -= self.model.payload().mass * g.dot(&p.coords);
         Ok(e)
     }
 

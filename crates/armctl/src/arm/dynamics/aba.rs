@@ -5,9 +5,9 @@
 //! each link and everything beyond it into an articulated-body inertia and bias force seen
 //! through its joint; an outward pass then solves for each joint's acceleration in turn.
 
+use crate::MAX_DOF;
 use super::spatial::{ArticulatedInertia, Chain, Force, Motion};
 use super::DynamicsError;
-use crate::arm::model::ArmModel;
 use nalgebra::Vector3;
 
 /// Joint accelerations into `qdd[..n]` for efforts `tau`, with `armature` (kg·m²) added to
@@ -23,9 +23,9 @@ pub(crate) fn aba(
     qdd: &mut [f64],
 ) -> Result<(), DynamicsError> {
     let n = chain.n;
-    let mut c = [Motion::ZERO; ArmModel::MAX_DOF];
-    let mut ia = [ArticulatedInertia::from_rigid(&chain.body[0]); ArmModel::MAX_DOF];
-    let mut pa = [Force::ZERO; ArmModel::MAX_DOF];
+    let mut c = [Motion::ZERO; MAX_DOF];
+    let mut ia = [ArticulatedInertia::from_rigid(&chain.body[0]); MAX_DOF];
+    let mut pa = [Force::ZERO; MAX_DOF];
     let mut v_parent = Motion::ZERO;
     for i in 0..n {
         let sqd = chain.s[i].scaled(qd[i]);
@@ -36,9 +36,9 @@ pub(crate) fn aba(
         pa[i] = v.cross_force(&body.apply(&v));
         v_parent = v;
     }
-    let mut u_vec = [Force::ZERO; ArmModel::MAX_DOF];
-    let mut d_inv = [0.0; ArmModel::MAX_DOF];
-    let mut u = [0.0; ArmModel::MAX_DOF];
+    let mut u_vec = [Force::ZERO; MAX_DOF];
+    let mut d_inv = [0.0; MAX_DOF];
+    let mut u = [0.0; MAX_DOF];
     for i in (0..n).rev() {
         let s = &chain.s[i];
         let ui = ia[i].apply(s);

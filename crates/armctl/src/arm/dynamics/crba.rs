@@ -5,15 +5,15 @@
 //! column `i` of the mass matrix is the force that subtree needs to accelerate along joint `i`,
 //! carried inward and projected on each joint it passes.
 
+use crate::MAX_DOF;
 use super::spatial::{Chain, RigidInertia};
-use crate::arm::model::ArmModel;
 
 /// The mass matrix (kg·m², kg·m or kg by joint kinds), written row-major with row stride
 /// `stride` into `m`, full and symmetric.
 #[inline]
 pub(crate) fn crba(chain: &Chain, m: &mut [f64], stride: usize) {
     let n = chain.n;
-    let mut composite: [RigidInertia; ArmModel::MAX_DOF] = chain.body;
+    let mut composite: [RigidInertia; MAX_DOF] = chain.body;
     for i in (1..n).rev() {
         let inner = chain.x[i].inertia_to_parent(&composite[i]);
         composite[i - 1] = composite[i - 1].add(&inner);

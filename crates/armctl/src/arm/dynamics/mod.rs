@@ -95,7 +95,7 @@ pub fn inverse_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], ta
     check_input("qdd", qdd, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: None }, tau);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: None }, tau);
     check_finite("result", tau)
 }
 
@@ -128,7 +128,7 @@ pub fn inverse_dynamics_with_external_forces(
     let chain = Chain::new(model, q);
     rnea::rnea(
         &chain,
-        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: Some(external) },
+        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: Some(external) },
         tau,
     );
     check_finite("result", tau)
@@ -192,7 +192,7 @@ pub(crate) fn mass_matrix_and_bias_from(
     debug_assert!(stride >= n && m.len() + stride >= n * stride + n);
     let chain = Chain::from_const(c, q);
     crba::crba(&chain, m, stride);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, bias);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, bias);
     for r in 0..n {
         for c in 0..n {
             let value = m[r * stride + c];
@@ -212,7 +212,7 @@ pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), Dynam
     check_input("q", q, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity), external: None }, tau);
+    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity()), external: None }, tau);
     check_finite("result", tau)
 }
 
@@ -281,7 +281,7 @@ pub fn forward_dynamics_aba_with_armature(
     let n = check_forward(model, q, qd, tau, qdd)?;
     check_armature(armature, n)?;
     let chain = Chain::new(model, q);
-    aba::aba(&chain, qd, tau, Some(armature), model.gravity, qdd)?;
+    aba::aba(&chain, qd, tau, Some(armature), model.gravity(), qdd)?;
     check_finite("result", qdd)
 }
 
@@ -289,7 +289,7 @@ pub fn forward_dynamics_aba_with_armature(
 pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
     check_forward(model, q, qd, tau, qdd)?;
     let chain = Chain::new(model, q);
-    aba::aba(&chain, qd, tau, None, model.gravity, qdd)?;
+    aba::aba(&chain, qd, tau, None, model.gravity(), qdd)?;
     check_finite("result", qdd)
 }
 
@@ -323,7 +323,7 @@ fn cholesky_route(
     armature: Option<&[f64]>,
     qdd: &mut [f64],
 ) -> Result<(), DynamicsError> {
-    const MAX: usize = ArmModel::MAX_DOF;
+    const MAX: usize = crate::MAX_DOF;
     let n = model.dof();
     let chain = Chain::new(model, q);
     let mut m = [0.0; MAX * MAX];
@@ -334,7 +334,7 @@ fn cholesky_route(
         }
     }
     let mut bias = [0.0; MAX];
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, &mut bias);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, &mut bias);
     cholesky::factor(&mut m, n, MAX)?;
     for i in 0..n {
         qdd[i] = tau[i] - bias[i];
@@ -354,8 +354,8 @@ impl ArmModel {
         mass_matrix(self, q, m)
     }
 
-    /// [`gravity`] efforts of this arm (the method is named so as not to clash with the
-    /// [`ArmModel::gravity`] field).
+    /// [`gravity`] efforts of this arm (named so as not to clash with [`ArmModel::gravity`],
+    /// the gravity vector).
     pub fn gravity_efforts(&self, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
         gravity(self, q, tau)
     }
@@ -386,7 +386,7 @@ impl ArmModel {
     /// kg·m² or kg), for [`forward_dynamics_with_armature`]; fills `out[..dof]`.
     pub fn armature(&self, out: &mut [f64]) -> Result<(), DynamicsError> {
         check_len("out", out, self.dof())?;
-        for (o, j) in out.iter_mut().zip(&self.joints) {
+        for (o, j) in out.iter_mut().zip(self.joints()) {
             *o = j.drive.armature();
         }
         Ok(())

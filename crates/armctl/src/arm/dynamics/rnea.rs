@@ -5,8 +5,8 @@
 //! its own frame, and the forces are carried back inward; gravity enters as an upward
 //! acceleration of the base. Everything is expressed in the links' own frames.
 
+use crate::MAX_DOF;
 use super::spatial::{Chain, Force, Motion};
-use crate::arm::model::ArmModel;
 use nalgebra::{Matrix3, Vector3};
 
 /// What the recursion includes besides the chain itself.
@@ -26,7 +26,7 @@ pub(crate) struct Terms<'a> {
 #[inline]
 pub(crate) fn rnea(chain: &Chain, terms: &Terms<'_>, tau: &mut [f64]) {
     let n = chain.n;
-    let mut f = [Force::ZERO; ArmModel::MAX_DOF];
+    let mut f = [Force::ZERO; MAX_DOF];
     let mut v_parent = Motion::ZERO;
     let mut a_parent = Motion { ang: Vector3::zeros(), lin: -terms.gravity.unwrap_or_else(Vector3::zeros) };
     // Orientation of each link in the base, needed only to bring external wrenches in.

@@ -6,6 +6,7 @@
 //! frame's origin; a force vector is `(n, f)` with `n` the moment about the frame's origin. A
 //! [`Xform`] maps child-frame coordinates into the parent frame: `x_parent = rot · x_child + pos`.
 
+use crate::MAX_DOF;
 use crate::arm::model::{ArmModel, Inertia, JointKind};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
@@ -203,9 +204,9 @@ impl Xform {
 /// inertia (the last one with the payload merged in).
 pub(crate) struct Chain {
     pub n: usize,
-    pub x: [Xform; ArmModel::MAX_DOF],
-    pub s: [Motion; ArmModel::MAX_DOF],
-    pub body: [RigidInertia; ArmModel::MAX_DOF],
+    pub x: [Xform; MAX_DOF],
+    pub s: [Motion; MAX_DOF],
+    pub body: [RigidInertia; MAX_DOF],
 }
 
 /// The parts of a [`Chain`] that do not depend on the joint positions, worked out once for a
@@ -213,10 +214,10 @@ pub(crate) struct Chain {
 #[derive(Debug, Clone)]
 pub(crate) struct ChainConst {
     n: usize,
-    place: [Xform; ArmModel::MAX_DOF],
-    kind: [JointKind; ArmModel::MAX_DOF],
-    axis: [Vector3<f64>; ArmModel::MAX_DOF],
-    body: [RigidInertia; ArmModel::MAX_DOF],
+    place: [Xform; MAX_DOF],
+    kind: [JointKind; MAX_DOF],
+    axis: [Vector3<f64>; MAX_DOF],
+    body: [RigidInertia; MAX_DOF],
 }
 
 impl ChainConst {
@@ -225,20 +226,20 @@ impl ChainConst {
         let n = model.dof();
         let mut c = ChainConst {
             n,
-            place: [Xform::IDENTITY; ArmModel::MAX_DOF],
-            kind: [JointKind::Revolute; ArmModel::MAX_DOF],
-            axis: [Vector3::zeros(); ArmModel::MAX_DOF],
-            body: [RigidInertia::ZERO; ArmModel::MAX_DOF],
+            place: [Xform::IDENTITY; MAX_DOF],
+            kind: [JointKind::Revolute; MAX_DOF],
+            axis: [Vector3::zeros(); MAX_DOF],
+            body: [RigidInertia::ZERO; MAX_DOF],
         };
-        for (i, joint) in model.joints.iter().enumerate() {
+        for (i, joint) in model.joints().iter().enumerate() {
             c.place[i] = Xform::from_isometry(&joint.placement);
             c.kind[i] = joint.kind;
             c.axis[i] = joint.axis.into_inner();
             c.body[i] = RigidInertia::from_inertia(&joint.link);
         }
-        if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
-            let flange = Xform::from_isometry(&model.flange);
-            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
+        if model.payload().mass != 0.0 || model.payload().inertia != Matrix3::zeros() {
+            let flange = Xform::from_isometry(model.flange());
+            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(model.payload()));
             c.body[n - 1] = c.body[n - 1].add(&load);
         }
         c
@@ -280,18 +281,18 @@ impl Chain {
         let n = model.dof();
         let mut chain = Chain {
             n,
-            x: [Xform::IDENTITY; ArmModel::MAX_DOF],
-            s: [Motion::ZERO; ArmModel::MAX_DOF],
-            body: [RigidInertia::ZERO; ArmModel::MAX_DOF],
+            x: [Xform::IDENTITY; MAX_DOF],
+            s: [Motion::ZERO; MAX_DOF],
+            body: [RigidInertia::ZERO; MAX_DOF],
         };
-        for (i, joint) in model.joints.iter().enumerate() {
+        for (i, joint) in model.joints().iter().enumerate() {
             let place = Xform::from_isometry(&joint.placement);
             (chain.x[i], chain.s[i]) = joint_xform(&place, joint.kind, joint.axis.into_inner(), q[i]);
             chain.body[i] = RigidInertia::from_inertia(&joint.link);
         }
-        if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
-            let flange = Xform::from_isometry(&model.flange);
-            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
+        if model.payload().mass != 0.0 || model.payload().inertia != Matrix3::zeros() {
+            let flange = Xform::from_isometry(model.flange());
+            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(model.payload()));
             chain.body[n - 1] = chain.body[n - 1].add(&load);
         }
         chain
@@ -302,7 +303,7 @@ impl Chain {
     #[inline]
     pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
         let n = c.n;
-        let mut chain = Chain { n, x: [Xform::IDENTITY; ArmModel::MAX_DOF], s: [Motion::ZERO; ArmModel::MAX_DOF], body: c.body };
+        let mut chain = Chain { n, x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: c.body };
         for (i, &qi) in q[..n].iter().enumerate() {
             (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], qi);
         }

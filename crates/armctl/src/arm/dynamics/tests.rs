@@ -73,18 +73,10 @@ pub(super) fn random_arm(rng: &mut Rng, n: usize) -> ArmModel {
             drive: Drive { rotor_inertia: rng.uniform(0.0, 1e-3), gear_ratio: 30.0, ..Drive::ideal() },
         });
     }
-    let model = ArmModel {
-        name: "random".into(),
-        joints,
-        flange: Isometry3::from_parts(
-            Translation3::new(0.0, 0.05, 0.1),
-            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7),
-        ),
-        gravity: Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -9.81),
-        payload: rng.inertia(),
-        dh: None,
-    };
-    model.validate().expect("random arm is valid");
+    let flange = Isometry3::from_parts(Translation3::new(0.0, 0.05, 0.1), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7));
+    let gravity = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -9.81);
+    let mut model = ArmModel::new("random", joints, flange, gravity).expect("random arm is valid");
+    model.set_payload(rng.inertia()).expect("random payload is valid");
     model
 }
 
@@ -198,8 +190,8 @@ fn mass_matrix_is_symmetric_positive_definite_and_its_columns_are_rnea() {
             let eig = mat.clone().symmetric_eigenvalues();
             assert!(eig.min() > 0.0, "{}: eigenvalues {eig}", model.name);
             // Column j is the effort for a unit acceleration of joint j, with no gravity or velocity.
-            let saved = model.gravity;
-            model.gravity = Vector3::zeros();
+            let saved = model.gravity();
+            model.set_gravity(Vector3::zeros()).unwrap();
             for j in 0..n {
                 let mut e = vec![0.0; n];
                 e[j] = 1.0;
@@ -207,7 +199,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_its_columns_are_rnea() {
                 let mcol: Vec<f64> = (0..n).map(|i| m[i * n + j]).collect();
                 close(&mcol, &col, 1e-13, "mass matrix column");
             }
-            model.gravity = saved;
+            model.set_gravity(saved).unwrap();
         }
     }
 }
@@ -237,12 +229,12 @@ fn energies(model: &ArmModel, q: &[f64], qd: &[f64]) -> (f64, f64) {
         let omega = Vector3::new(w[(2, 1)] - w[(1, 2)], w[(0, 2)] - w[(2, 0)], w[(1, 0)] - w[(0, 1)]) * 0.5;
         let iw = r * b.inertia * r.transpose();
         kinetic += 0.5 * b.mass * vc.norm_squared() + 0.5 * omega.dot(&(iw * omega));
-        potential -= b.mass * model.gravity.dot(&c0.coords);
+        potential -= b.mass * model.gravity().dot(&c0.coords);
     };
     for i in 0..n {
-        body(&p0[i], &pp[i], &pm[i], &model.joints[i].link);
+        body(&p0[i], &pp[i], &pm[i], &model.joints()[i].link);
     }
-    body(&f0, &fp, &fm, &model.payload);
+    body(&f0, &fp, &fm, model.payload());
     (kinetic, potential)
 }
 
@@ -322,11 +314,11 @@ fn payload_is_the_same_as_merging_it_into_the_last_link() {
         let n = base.dof();
         let load = Inertia::from_components(3.0, [0.02, 0.01, 0.1], [0.02, 0.03, 0.01, 0.002, -0.001, 0.0]);
         let mut held = base.clone();
-        held.payload = load;
+        held.set_payload(load).unwrap();
         // `held` replaces the model's own payload, so merge into the bare last link.
         let mut merged = base.clone();
-        merged.joints[n - 1].link = base.joints[n - 1].link.combined(&load.transformed(&base.flange));
-        merged.payload = Inertia::zero();
+        merged.set_link(n - 1, base.joints()[n - 1].link.combined(&load.transformed(base.flange()))).unwrap();
+        merged.set_payload(Inertia::zero()).unwrap();
         for _ in 0..50 {
             let (q, qd, qdd) = state(&mut rng, n);
             close(&id(&held, &q, &qd, &qdd), &id(&merged, &q, &qd, &qdd), 1e-11, "payload rnea");
@@ -340,7 +332,7 @@ fn payload_is_the_same_as_merging_it_into_the_last_link() {
         // And a payload changes the answer (the test can fail).
         let (q, qd, qdd) = state(&mut rng, n);
         let mut bare = base.clone();
-        bare.payload = Inertia::zero();
+        bare.set_payload(Inertia::zero()).unwrap();
         let d: f64 = id(&held, &q, &qd, &qdd).iter().zip(id(&bare, &q, &qd, &qdd)).map(|(a, b)| (a - b).abs()).sum();
         assert!(d > 1e-3, "payload had no effect");
     }
@@ -429,17 +421,25 @@ fn bad_input_gives_typed_errors() {
     // A massless wrist: joint 5 of the PUMA carries nothing without its links.
     let mut hollow = model.clone();
     for j in 3..6 {
-        hollow.joints[j].link = Inertia::zero();
+        hollow.set_link(j, Inertia::zero()).unwrap();
     }
     assert_eq!(forward_dynamics_aba(&hollow, &z, &z, &z, &mut out), Err(DynamicsError::Singular { joint: 5 }));
     assert!(matches!(forward_dynamics_cholesky(&hollow, &z, &z, &z, &mut out), Err(DynamicsError::Singular { .. })));
     // Armature makes it solvable again.
     forward_dynamics_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
     forward_dynamics_aba_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
-    // A model holding a NaN gives an error, not a NaN.
+    // A model cannot hold a NaN: the setter refuses it, naming the joint and the quantity.
     let mut broken = model.clone();
-    broken.joints[2].link.mass = f64::NAN;
-    assert!(matches!(inverse_dynamics(&broken, &z, &z, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
+    let mut nan_link = broken.joints()[2].link;
+    nan_link.mass = f64::NAN;
+    assert!(matches!(
+        broken.set_link(2, nan_link),
+        Err(crate::arm::ModelError::InvalidParameter { joint: 2, quantity: "mass", .. })
+    ));
+    assert_eq!(broken, model, "a refused change leaves the model as it was");
+    // Finite inputs whose result overflows give an error, not an infinity.
+    let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
+    assert!(matches!(inverse_dynamics(&model, &z, &fast, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
 }
 
 #[test]
@@ -458,7 +458,7 @@ fn mass_matrix_and_bias_equals_the_two_separate_calls() {
             assert_eq!(m, mm(&model, &q), "{} mass matrix", model.name);
             assert_eq!(bias, id(&model, &q, &qd, &zero), "{} bias", model.name);
             // With a wider row stride only the leading block is written.
-            let stride = ArmModel::MAX_DOF;
+            let stride = crate::MAX_DOF;
             let mut wide = vec![-7.0; stride * stride];
             let mut bias2 = vec![0.0; n];
             mass_matrix_and_bias_strided(&model, &q, &qd, &mut wide, stride, &mut bias2).unwrap();
