@@ -172,7 +172,7 @@ impl Plant {
     /// What the sensors read: `(q, qd)` as numpy arrays (rad, rad/s).
     fn measure<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let m = self.inner.measure();
-        (PyArray1::from_slice(py, m.position()), PyArray1::from_slice(py, m.velocity()))
+        (PyArray1::from_slice(py, &m.position), PyArray1::from_slice(py, &m.velocity))
     }
 
     /// The true state as a dict: `q`, `qd`, `motor_q`, `motor_qd` (rad, rad/s), `t` (s),

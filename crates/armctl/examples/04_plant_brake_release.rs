@@ -21,13 +21,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut torque = [0.0; 6];
         for j in 0..6 {
             // Hold still: velocity error integrated once (position) and twice.
-            integral[j] += -m.velocity()[j] * 1e-3;
-            torque[j] = kp * (-m.velocity()[j]) + ki * integral[j];
+            integral[j] += -m.velocity[j] * 1e-3;
+            torque[j] = kp * (-m.velocity[j]) + ki * integral[j];
         }
         plant.step(&torque)?;
         lowest = lowest.min(plant.state().q[1]);
         if tick % 250 == 0 {
-            println!("t = {:.3} s  joint 2 at {:+.4} rad, measured speed {:+.4} rad/s", plant.state().time, plant.state().q[1], m.velocity()[1]);
+            println!("t = {:.3} s  joint 2 at {:+.4} rad, measured speed {:+.4} rad/s", plant.state().time, plant.state().q[1], m.velocity[1]);
         }
     }
     println!("joint 2 fell {:.4} rad before the servo caught it", start - lowest);

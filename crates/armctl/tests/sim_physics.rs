@@ -286,8 +286,11 @@ fn sensor_delay_returns_old_readings() {
         plant.step(&[0.0]).unwrap();
         history.push(plant.state().q[0]);
         let k = history.len() - 1;
-        let m = plant.measure();
+        let m: armctl::signals::Measurement = plant.measure();
         assert_eq!(m.position[0], history[k.saturating_sub(3)]);
+        // The reading carries the time it was taken, not the plant's time.
+        assert_eq!(m.dof(), 1);
+        assert!((m.time - k.saturating_sub(3) as f64 * 1e-3).abs() < 1e-12, "reading at step {k} stamped {}", m.time);
     }
 }
 

@@ -38,7 +38,7 @@ proptest! {
                 let s = plant.state();
                 prop_assert!(s.q.iter().chain(&s.qd).chain(&s.motor_q).chain(&s.motor_qd).all(|x| x.is_finite()));
                 let m = plant.measure();
-                prop_assert!(m.position.iter().chain(&m.velocity).all(|x| x.is_finite()));
+                prop_assert!(m.position.iter().chain(m.velocity.iter()).all(|x| x.is_finite()));
             }
         }
     }

@@ -13,7 +13,8 @@
 //! its own [`ArmModel`] (whose payload is the plant's own and is never told to a controller),
 //! and a mutable [`PlantState`]. [`Plant::step`] takes one torque command (N·m or N per joint)
 //! and advances one control period `dt` (1 ms by default); [`Plant::measure`] returns what the
-//! sensors read. Neither allocates, locks or does I/O, and both do bounded work; the same seed
+//! sensors read, as the neutral [`signals::Measurement`](crate::signals::Measurement) any
+//! controller reads (from this plant, a MuJoCo model or hardware alike). Neither allocates, locks or does I/O, and both do bounded work; the same seed
 //! gives the same run bit for bit (the noise comes from a self-contained xoshiro256**).
 //!
 //! ```
@@ -25,7 +26,7 @@
 //! plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]))?;
 //! for _ in 0..100 {
 //!     let reading = plant.measure();
-//!     let torque: Vec<f64> = reading.velocity().iter().map(|v| -5.0 * v).collect();
+//!     let torque: Vec<f64> = reading.velocity.iter().map(|v| -5.0 * v).collect();
 //!     plant.step(&torque)?;
 //! }
 //! assert!((plant.state().time - 0.1).abs() < 1e-12);
@@ -296,30 +297,6 @@ pub struct PlantState {
     pub brake_engaged: [bool; MAX_DOF],
     /// Whether each joint's drive shaft is held by stiction or its brake.
     pub stuck: [bool; MAX_DOF],
-}
-
-/// What the sensors read at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement {
-    /// Number of joints; entries past it are zero.
-    pub dof: usize,
-    /// Time the reading was taken, s (earlier than the plant's time by the sensor delay).
-    pub time: f64,
-    /// Encoder positions, rad (m).
-    pub position: [f64; MAX_DOF],
-    /// Tachometer velocities, rad/s (m/s).
-    pub velocity: [f64; MAX_DOF],
-}
-
-impl Measurement {
-    /// The positions of the arm's joints, rad (m).
-    pub fn position(&self) -> &[f64] {
-        &self.position[..self.dof]
-    }
-    /// The velocities of the arm's joints, rad/s (m/s).
-    pub fn velocity(&self) -> &[f64] {
-        &self.velocity[..self.dof]
-    }
 }
 
 /// Why the plant refused a call.

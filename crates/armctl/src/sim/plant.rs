@@ -4,11 +4,12 @@ use super::friction::{self, DryFriction};
 use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
-use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
+use super::{PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
+use crate::signals::{JointVector, Measurement};
 use crate::MAX_DOF;
 use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_from, ChainConst};
 use crate::arm::kinematics::link_poses;
-use crate::arm::{ArmModel, Payload};
+use crate::arm::{ArmModel, ModelError, Payload};
 use nalgebra::{Isometry3, Point3};
 
 const RING: usize = MAX_DELAY_TICKS + 1;
@@ -184,7 +185,9 @@ impl Plant {
             brake_engaged: [false; MAX_DOF],
             stuck: [false; MAX_DOF],
         };
-        let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
+        // `n` is between 1 and MAX_DOF: the model is valid.
+        let zero = JointVector::zeros(n).map_err(|_| ModelError::JointCount { got: n, max: MAX_DOF })?;
+        let empty = Measurement { time: 0.0, position: zero, velocity: zero };
         let zm = [0.0; MAX_DOF * MAX_DOF];
         let mut plant = Self {
             scratch: Scratch { factor: zm, factor_inverse: zm, minv: zm, drag: zm, w: zm, friction: zm },
@@ -258,7 +261,9 @@ impl Plant {
         &self.state
     }
 
-    /// The sensor reading the controller gets now (taken `delay_ticks` periods ago).
+    /// The sensor reading the controller gets now: encoder positions (rad, m) and tachometer
+    /// velocities (rad/s, m/s) taken `delay_ticks` periods ago, with the time they were taken
+    /// (s, earlier than the plant's time by the delay).
     pub fn measure(&self) -> Measurement {
         let d = self.config.sensors.delay_ticks;
         self.ring[(self.ring_head + RING - d) % RING]
@@ -525,7 +530,9 @@ impl Plant {
         let n = self.dof();
         let sc = self.config.sensors;
         let s = &self.state;
-        let mut m = Measurement { dof: n, time: s.time, position: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF] };
+        // Any entry of the ring has the arm's joint count; every value is overwritten.
+        let mut m = self.ring[self.ring_head];
+        m.time = s.time;
         for i in 0..n {
             let (p, v, turns) = match sc.side {
                 SensorSide::Motor => (s.motor_q[i], s.motor_qd[i], self.joints[i].gear),
