@@ -2,6 +2,7 @@
 #![deny(missing_docs)]
 
 pub mod arm;
+mod linalg;
 pub mod plan;
 pub mod signals;
 pub mod sim;

@@ -1,7 +1,8 @@
 //! Physical checks of the simulated plant: each effect against what physics says it must do.
 
 use armctl::arm::dynamics::{forward_dynamics_with_armature, gravity};
-use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, JointKind, ModelError, Payload};
+use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};
+use armctl::nalgebra::{Isometry3, Vector3};
 use armctl::sim::{Plant, PlantConfig, SensorConfig, SensorSide, SimError, WaterTank};
 
 /// One revolute joint about the base z axis (vertical: gravity exerts no torque on it), moving
@@ -504,4 +505,35 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
         }
         assert!(plant.state().motor_q[0] * push > 0.0, "push {above}: rotor should move");
     }
+}
+
+#[test]
+fn a_singular_inertia_names_the_joint_whose_pivot_fails() {
+    // Two joints turning about the same line, the first carrying nothing of its own: every
+    // diagonal entry of M is positive, but joint 2's row repeats joint 1's, so the
+    // factorisation fails at joint 2 (index 1) — not at a joint whose diagonal is zero, of
+    // which there is none.
+    let joint = |name: &str, link: Inertia| Joint {
+        name: name.into(),
+        kind: JointKind::Revolute,
+        placement: Isometry3::identity(),
+        axis: Vector3::z_axis(),
+        link,
+        min_position: -10.0,
+        max_position: 10.0,
+        drive: Drive { rotor_inertia: 1e-4, ..Drive::ideal() },
+    };
+    let body = Inertia::from_components(1.0, [0.3, 0.0, 0.0], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]);
+    let model = ArmModel::new("coaxial", vec![joint("a", Inertia::zero()), joint("b", body)], Isometry3::identity(), ArmModel::GRAVITY).unwrap();
+    let mut plant = Plant::new(model.clone(), PlantConfig::rigid_body(), 0).unwrap();
+    plant.reset(&[0.3, -0.2], &[0.0, 0.0]).unwrap();
+    let before = *plant.state();
+    assert_eq!(plant.step(&[1.0, 0.0]), Err(SimError::SingularInertia { joint: 1 }));
+    assert_eq!(*plant.state(), before);
+    // With the rotors' inertia each joint has some of its own: it steps.
+    let mut cfg = PlantConfig::rigid_body();
+    cfg.armature = true;
+    let mut plant = Plant::new(model, cfg, 0).unwrap();
+    plant.step(&[1.0, 0.0]).unwrap();
+    assert!(plant.state().qd[0] > 0.0);
 }

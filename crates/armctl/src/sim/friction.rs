@@ -2,7 +2,7 @@
 //! coupled coordinates at once (the stuck-set scheme described in the module doc of
 //! [`crate::sim`]).
 
-use super::linalg::{cholesky, cholesky_solve, ix, Mat};
+use crate::linalg::{cholesky, cholesky_solve, ix, Mat};
 use crate::MAX_DOF;
 
 /// The dry-friction levels of one coordinate, all magnitudes at the joint side (N·m or N).
@@ -117,7 +117,7 @@ pub(crate) fn solve(
             }
             rhs[r] = s;
         }
-        if !cholesky(a, m) {
+        if cholesky(a, m, MAX_DOF).is_err() {
             // A coordinate without inertia cannot be held by a finite torque; let all slide.
             for &i in &idx[..m] {
                 cand[i] = false;
@@ -126,7 +126,7 @@ pub(crate) fn solve(
             }
             break;
         }
-        cholesky_solve(a, m, &mut rhs);
+        cholesky_solve(a, m, MAX_DOF, &mut rhs);
         let mut worst = 1.0 + 1e-12;
         let mut worst_at = usize::MAX;
         for (r, &i) in idx[..m].iter().enumerate() {

@@ -1,6 +1,6 @@
 //! The medium the arm moves in: an axis-aligned water tank that drags on links inside it.
 
-use super::linalg::{ix, Mat};
+use crate::linalg::{ix, Mat};
 use crate::MAX_DOF;
 use crate::arm::{kinematics::link_poses, ArmModel, JointKind};
 use nalgebra::{Isometry3, Point3, Vector3};

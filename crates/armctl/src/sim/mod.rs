@@ -123,7 +123,6 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 mod friction;
-mod linalg;
 mod medium;
 mod plant;
 mod rng;
@@ -351,10 +350,13 @@ pub enum SimError {
     /// The rigid-body dynamics failed.
     #[error("dynamics: {0}")]
     Dynamics(#[from] crate::arm::dynamics::DynamicsError),
-    /// The inertia the plant integrates is not positive definite at this pose.
+    /// The inertia the plant integrates (links, payload and the rotors not behind backlash)
+    /// is not positive definite at this pose: the joint named has no inertia of its own left
+    /// once the joints before it are accounted for (none at all, or, to rounding, only what
+    /// moves with an earlier joint), so no finite torque accelerates it uniquely.
     #[error("the inertia matrix is not positive definite at joint {joint}")]
     SingularInertia {
-        /// First joint whose pivot failed.
+        /// The joint (0-based) whose pivot of the Cholesky factorisation failed.
         joint: usize,
     },
     /// The step produced a non-finite state (it was not applied).

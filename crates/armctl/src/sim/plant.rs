@@ -1,7 +1,7 @@
 //! The plant itself: construction, one control period, sensors.
 
 use super::friction::{self, DryFriction};
-use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
+use crate::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
 use super::{PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
@@ -367,10 +367,7 @@ impl Plant {
                 l[ix(r, r)] += jc[r].armature;
             }
         }
-        if !cholesky(l, n) {
-            let joint = (0..n).find(|&i| !(l[ix(i, i)] > 0.0)).unwrap_or(0);
-            return Err(SimError::SingularInertia { joint });
-        }
+        cholesky(l, n, MAX_DOF).map_err(|e| SimError::SingularInertia { joint: e.pivot })?;
         cholesky_inverse(l, n, minv, li);
 
         let drag_on = match &self.config.medium {

@@ -15,7 +15,6 @@
 //! (rotation, translation) form, each in its own file.
 
 mod aba;
-mod cholesky;
 mod crba;
 mod rnea;
 mod spatial;
@@ -24,6 +23,7 @@ mod spatial;
 mod tests;
 
 use crate::arm::model::ArmModel;
+use crate::linalg::{cholesky, cholesky_solve};
 use rnea::Terms;
 pub(crate) use spatial::ChainConst;
 use spatial::Chain;
@@ -52,7 +52,8 @@ pub enum DynamicsError {
         value: f64,
     },
     /// The mass matrix (with any armature) is not positive definite: the joint named has no
-    /// inertia left to accelerate, so forward dynamics has no unique answer.
+    /// inertia left to accelerate once the joints before it are accounted for (ABA counts from
+    /// the tip, the Cholesky route from the base), so forward dynamics has no unique answer.
     #[error("joint {joint}: the mass matrix is singular there (no inertia to accelerate)")]
     Singular {
         /// Index of the joint (0-based) at which the factorisation broke down.
@@ -335,11 +336,11 @@ fn cholesky_route(
     }
     let mut bias = [0.0; MAX];
     rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, &mut bias);
-    cholesky::factor(&mut m, n, MAX)?;
+    cholesky(&mut m, n, MAX).map_err(|e| DynamicsError::Singular { joint: e.pivot })?;
     for i in 0..n {
         qdd[i] = tau[i] - bias[i];
     }
-    cholesky::solve(&m, n, MAX, qdd);
+    cholesky_solve(&m, n, MAX, qdd);
     check_finite("result", qdd)
 }
 
