@@ -182,8 +182,12 @@ fn fingerprint() -> u64 {
     h.0
 }
 
-/// The value recorded before the plant step was split into phases (commit 13bbd70).
-const RECORDED: u64 = 0x3e67_117a_6cd3_1bf2;
+/// The value recorded before the plant step was split into phases. History: 0x3e67117a6cd31bf2
+/// at commit 13bbd70; changed once, when the water tank took its joint axes from the
+/// kinematics' point Jacobian (the axis before the joint's own turn rather than after it: the
+/// same line, rounded differently; the drag matrices differ by at most 1.1e-15 of their
+/// largest entry over 3000 random states of three arms).
+const RECORDED: u64 = 0xa72d_0bfb_b615_1ff8;
 
 #[test]
 fn long_runs_reproduce_the_recorded_bits() {

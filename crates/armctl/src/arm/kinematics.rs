@@ -6,7 +6,7 @@
 
 use crate::MAX_DOF;
 use super::model::{ArmModel, Joint, JointKind};
-use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, U6};
+use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, Vector3, U6};
 
 /// Why a kinematics call was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -88,41 +88,106 @@ pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f6
     pose * model.flange()
 }
 
+/// One joint's line of motion in the base frame at some joint positions: what every column of
+/// a Jacobian is built from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAxis {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit direction of the axis in base-frame coordinates: the turn's axis (right-hand rule)
+    /// or the slide's direction.
+    pub direction: Vector3<f64>,
+    /// A point on the axis in the base frame (the joint frame's origin), m.
+    pub origin: Vector3<f64>,
+}
+
+impl JointAxis {
+    /// The velocity (m/s) of the base-frame point `p` (m) per unit velocity of this joint
+    /// (1 rad/s or 1 m/s), if `p` moves with it: `a × (p − o)` for a revolute joint, `a` for a
+    /// prismatic one.
+    #[inline]
+    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        match self.kind {
+            JointKind::Revolute => self.direction.cross(&(p - self.origin)),
+            JointKind::Prismatic => self.direction,
+        }
+    }
+
+    /// The angular velocity (rad/s) this joint gives the bodies it moves per unit velocity:
+    /// `a` for a revolute joint, zero for a prismatic one.
+    #[inline]
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        match self.kind {
+            JointKind::Revolute => self.direction,
+            JointKind::Prismatic => Vector3::zeros(),
+        }
+    }
+}
+
+/// Pose in the base frame of every joint's moving frame (as [`link_poses`]) and every joint's
+/// axis in the base frame ([`JointAxis`], taken where the joint's own motion starts, after its
+/// placement), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` entries
+/// into each of `poses` and `axes` (which may be longer); returns the flange pose. No
+/// allocation.
+pub fn link_poses_and_axes(
+    model: &ArmModel,
+    q: &[f64],
+    poses: &mut [Isometry3<f64>],
+    axes: &mut [JointAxis],
+) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    let n = model.dof();
+    if poses.len() < n {
+        return Err(KinematicsError::Length { what: "pose buffer", expected: n, got: poses.len() });
+    }
+    if axes.len() < n {
+        return Err(KinematicsError::Length { what: "axis buffer", expected: n, got: axes.len() });
+    }
+    let mut pose = Isometry3::identity();
+    for (i, joint) in model.joints().iter().enumerate() {
+        let frame = pose * joint.placement;
+        axes[i] = JointAxis { kind: joint.kind, direction: frame.rotation * joint.axis.into_inner(), origin: frame.translation.vector };
+        pose = frame * joint_motion(joint, q[i]);
+        poses[i] = pose;
+    }
+    Ok(pose * model.flange())
+}
+
+/// The point Jacobian: for a point `p` (base frame, m) carried by the link of the last joint in
+/// `axes` (so moved by exactly those joints, e.g. `&axes[..=k]` for link `k`), the velocity of
+/// `p` (m/s, base frame) per unit velocity of each of them, one column per joint into
+/// `out[..axes.len()]`. `J·q̇` is the point's velocity and `Jᵀ·f` the joint efforts a force `f`
+/// (N) at `p` needs. No allocation.
+#[inline]
+pub fn point_jacobian_into(axes: &[JointAxis], p: &Vector3<f64>, out: &mut [Vector3<f64>]) {
+    for (col, axis) in out.iter_mut().zip(axes) {
+        *col = axis.point_velocity(p);
+    }
+}
+
 /// The geometric Jacobian of the flange in the base frame, written one column per joint into
 /// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`).
 ///
 /// Column `i` is `[vx, vy, vz, ωx, ωy, ωz]`: the linear velocity (m/s) of the flange origin and
 /// the angular velocity (rad/s) of the flange, both in base-frame axes, for a unit velocity of
-/// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. For a revolute joint with
-/// axis `z` through `o` this is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
+/// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. The linear part is the
+/// [`point_jacobian_into`] of the flange origin: for a revolute joint with axis `z` through `o`
+/// the column is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
 /// Returns the flange pose as well. No allocation.
 pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
-    if out.len() < model.dof() {
-        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: model.dof(), got: out.len() });
+    let n = model.dof();
+    if out.len() < n {
+        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: n, got: out.len() });
     }
-    // First pass: joint frames (axis and origin of each joint in the base frame, taken after its
-    // placement, which is where its axis is defined). The flange position is needed by every
-    // revolute column, so store the axes and origins in the output and fix them up afterwards.
-    let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints().iter().enumerate() {
-        let frame = pose * joint.placement;
-        let z = frame.rotation * joint.axis.into_inner();
-        let o = frame.translation.vector;
-        out[i] = [z.x, z.y, z.z, o.x, o.y, o.z];
-        pose = frame * joint_motion(joint, q[i]);
-    }
-    let flange = pose * *model.flange();
-    let p = flange.translation.vector;
-    for (i, joint) in model.joints().iter().enumerate() {
-        let [zx, zy, zz, ox, oy, oz] = out[i];
-        out[i] = match joint.kind {
-            JointKind::Revolute => {
-                let (dx, dy, dz) = (p.x - ox, p.y - oy, p.z - oz);
-                [zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx, zx, zy, zz]
-            }
-            JointKind::Prismatic => [zx, zy, zz, 0.0, 0.0, 0.0],
-        };
+    let mut poses = [Isometry3::identity(); MAX_DOF];
+    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let flange = link_poses_and_axes(model, q, &mut poses[..n], &mut axes[..n])?;
+    let mut linear = [Vector3::zeros(); MAX_DOF];
+    point_jacobian_into(&axes[..n], &flange.translation.vector, &mut linear[..n]);
+    for i in 0..n {
+        let (v, w) = (linear[i], axes[i].angular_velocity());
+        out[i] = [v.x, v.y, v.z, w.x, w.y, w.z];
     }
     Ok(flange)
 }
@@ -140,7 +205,6 @@ pub fn jacobian(model: &ArmModel, q: &[f64]) -> Result<OMatrix<f64, U6, Dyn>, Ki
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector3;
 
     #[test]
     fn puma560_ready_pose_matches_the_toolbox() {

@@ -2,7 +2,8 @@
 
 use crate::linalg::{ix, Mat};
 use crate::MAX_DOF;
-use crate::arm::{kinematics::link_poses, ArmModel, JointKind};
+use crate::arm::kinematics::{link_poses_and_axes, point_jacobian_into, JointAxis};
+use crate::arm::{ArmModel, JointKind};
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// A box-shaped tank of liquid, axis-aligned in the base frame.
@@ -48,32 +49,29 @@ impl WaterTank {
 }
 
 /// The joint-space damping matrix `D = Σ c_k·J_kᵀ·J_k` (N·m·s/rad) of the drag on every sample
-/// point inside the tank, at joint positions `q` and velocities `qd`; `c_k = linear +
+/// point inside the tank, `J_k` the point Jacobian of sample point `k`
+/// ([`point_jacobian_into`]), at joint positions `q` and velocities `qd`; `c_k = linear +
 /// quadratic·|v_k|` is taken at the velocity `v_k = J_k·q̇` the point has now. Writes the
 /// leading `n×n` block of `d`; returns how many sample points are inside.
 pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f64], d: &mut Mat) -> Result<usize, crate::arm::KinematicsError> {
     let n = model.dof();
     let mut poses = [Isometry3::identity(); MAX_DOF];
-    let flange = link_poses(model, q, &mut poses[..n])?;
+    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let flange = link_poses_and_axes(model, q, &mut poses[..n], &mut axes[..n])?;
     for r in 0..n {
         for c in 0..n {
             d[ix(r, c)] = 0.0;
         }
     }
-    let mut axes = [Vector3::zeros(); MAX_DOF];
-    let mut origins = [Vector3::zeros(); MAX_DOF];
-    for j in 0..n {
-        axes[j] = poses[j].rotation * model.joints()[j].axis.into_inner();
-        origins[j] = poses[j].translation.vector;
-    }
     let mut inside = 0;
     // Sample points: link k's centre of mass (moved by joints 0..=k), then the payload's.
     for k in 0..=n {
         let (p, upto) = if k < n {
-            if model.joints()[k].link.mass <= 0.0 {
+            let link = &model.joints()[k].link;
+            if link.mass <= 0.0 {
                 continue;
             }
-            (poses[k] * Point3::from(model.joints()[k].link.com), k + 1)
+            (poses[k] * Point3::from(link.com), k + 1)
         } else {
             if model.payload().mass <= 0.0 {
                 continue;
@@ -85,12 +83,9 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
         }
         inside += 1;
         let mut cols = [Vector3::zeros(); MAX_DOF];
+        point_jacobian_into(&axes[..upto], &p.coords, &mut cols[..upto]);
         let mut v = Vector3::zeros();
         for j in 0..upto {
-            cols[j] = match model.joints()[j].kind {
-                JointKind::Revolute => axes[j].cross(&(p.coords - origins[j])),
-                JointKind::Prismatic => axes[j],
-            };
             v += cols[j] * qd[j];
         }
         let c = tank.linear_drag + tank.quadratic_drag * v.norm();
@@ -105,4 +100,77 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
         }
     }
     Ok(inside)
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm::kinematics::link_poses;
+    use crate::arm::Payload;
+
+    /// Every sample point in the base frame at `q`: link centres of mass (massless links
+    /// skipped), then the payload's; each with the number of joints that move it.
+    fn points(model: &ArmModel, q: &[f64]) -> Vec<(Vector3<f64>, usize)> {
+        let n = model.dof();
+        let mut poses = vec![Isometry3::identity(); n];
+        let flange = link_poses(model, q, &mut poses).unwrap();
+        let mut out: Vec<(Vector3<f64>, usize)> = (0..n)
+            .filter(|&k| model.joints()[k].link.mass > 0.0)
+            .map(|k| ((poses[k] * Point3::from(model.joints()[k].link.com)).coords, k + 1))
+            .collect();
+        out.push(((flange * Point3::from(model.payload().com)).coords, n));
+        out
+    }
+
+    #[test]
+    fn drag_matrix_is_the_sum_over_points_of_c_jt_j_by_finite_differences() {
+        // Independent of the point Jacobian: each point's Jacobian by central differences of
+        // its position from the forward kinematics, and c from the point's velocity J·q̇.
+        // Big enough for the Stanford arm's far-out centres of mass.
+        let tank = WaterTank { min: [-10.0; 3], max: [10.0; 3], linear_drag: 5.0, quadratic_drag: 2.0 };
+        for mut model in [ArmModel::puma560(), ArmModel::stanford()] {
+            model.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+            let n = model.dof();
+            let q = [0.3, 0.7, 0.5, -0.4, 0.6, 0.2];
+            let qd = [0.5, -1.0, 0.3, 2.0, -0.7, 1.5];
+            let mut d = [0.0; MAX_DOF * MAX_DOF];
+            let inside = drag_matrix(&model, &tank, &q, &qd, &mut d).unwrap();
+            let p0 = points(&model, &q);
+            assert_eq!(inside, p0.len(), "{}: every point is in this tank", model.name);
+            let h = 1e-6;
+            let mut expect = vec![0.0; n * n];
+            let mut jac = vec![vec![Vector3::zeros(); n]; p0.len()];
+            for j in 0..n {
+                let (mut qp, mut qm) = (q, q);
+                qp[j] += h;
+                qm[j] -= h;
+                let (pp, pm) = (points(&model, &qp), points(&model, &qm));
+                for k in 0..p0.len() {
+                    jac[k][j] = (pp[k].0 - pm[k].0) / (2.0 * h);
+                }
+            }
+            for (k, (_, upto)) in p0.iter().enumerate() {
+                // Joints beyond the point's link do not move it.
+                assert!(jac[k][*upto..].iter().all(|c| c.norm() < 1e-9));
+                let v: Vector3<f64> = (0..n).map(|j| jac[k][j] * qd[j]).sum();
+                let c = tank.linear_drag + tank.quadratic_drag * v.norm();
+                for r in 0..n {
+                    for s in 0..n {
+                        expect[r * n + s] += c * jac[k][r].dot(&jac[k][s]);
+                    }
+                }
+            }
+            for r in 0..n {
+                for s in 0..n {
+                    let (got, want) = (d[ix(r, s)], expect[r * n + s]);
+                    assert!((got - want).abs() < 1e-7 * (1.0 + want.abs()), "{} D[{r},{s}] = {got} vs {want}", model.name);
+                }
+            }
+            // Out of the water: nothing.
+            let dry = WaterTank { min: [10.0; 3], max: [11.0; 3], ..tank };
+            assert_eq!(drag_matrix(&model, &dry, &q, &qd, &mut d).unwrap(), 0);
+            assert!((0..n).all(|r| (0..n).all(|s| d[ix(r, s)] == 0.0)));
+        }
+    }
 }
