@@ -221,7 +221,10 @@ pub(crate) struct ChainConst {
 }
 
 impl ChainConst {
-    /// The position-independent parts of `model`'s chain.
+    /// The position-independent parts of `model`'s chain: each joint's placement, kind and
+    /// axis, each link's inertia about its frame's origin, and the payload merged into the
+    /// last link.
+    #[inline]
     pub fn new(model: &ArmModel) -> Self {
         let n = model.dof();
         let mut c = ChainConst {
@@ -275,31 +278,17 @@ fn joint_xform(place: &Xform, kind: JointKind, k: Vector3<f64>, q: f64) -> (Xfor
 }
 
 impl Chain {
-    /// Build the chain for positions `q` (already checked: `model.dof()` finite entries).
+    /// Build the chain for positions `q` (already checked: `model.dof()` finite entries): the
+    /// model's position-independent parts ([`ChainConst::new`]) placed at `q`
+    /// ([`Chain::from_const`]).
     #[inline]
     pub fn new(model: &ArmModel, q: &[f64]) -> Self {
-        let n = model.dof();
-        let mut chain = Chain {
-            n,
-            x: [Xform::IDENTITY; MAX_DOF],
-            s: [Motion::ZERO; MAX_DOF],
-            body: [RigidInertia::ZERO; MAX_DOF],
-        };
-        for (i, joint) in model.joints().iter().enumerate() {
-            let place = Xform::from_isometry(&joint.placement);
-            (chain.x[i], chain.s[i]) = joint_xform(&place, joint.kind, joint.axis.into_inner(), q[i]);
-            chain.body[i] = RigidInertia::from_inertia(&joint.link);
-        }
-        if model.payload().mass != 0.0 || model.payload().inertia != Matrix3::zeros() {
-            let flange = Xform::from_isometry(model.flange());
-            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(model.payload()));
-            chain.body[n - 1] = chain.body[n - 1].add(&load);
-        }
-        chain
+        Self::from_const(&ChainConst::new(model), q)
     }
 
-    /// As [`Chain::new`], from the model's position-independent parts `c` (the same numbers,
-    /// with less work).
+    /// The chain at positions `q` (at least `c.dof()` finite entries) from a model's
+    /// position-independent parts `c`: each joint's transform and motion subspace at its
+    /// position; the bodies as they are.
     #[inline]
     pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
         let n = c.n;
