@@ -1,26 +1,13 @@
-//! The dynamics functions run in a 1 kHz control loop: they must not touch the heap. A counting
-//! allocator wraps the system one for this test binary and the count must not move.
+//! The dynamics functions run in a 1 kHz control loop: they must not touch the heap. The
+//! counting allocator of `support/` wraps the system one for this test binary and this
+//! thread's count must not move.
 
 use armctl::arm::dynamics::*;
 use armctl::arm::{ArmModel, Inertia};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 #[test]
 fn no_function_allocates() {
@@ -34,7 +21,7 @@ fn no_function_allocates() {
     let mut tau = [0.0; 6];
     let mut m = [0.0; 36];
     let mut out = [0.0; 6];
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for _ in 0..10 {
         inverse_dynamics(&model, &q, &qd, &qdd, &mut tau).unwrap();
         inverse_dynamics_with_external_forces(&model, &q, &qd, &qdd, &ext, &mut tau).unwrap();
@@ -50,6 +37,6 @@ fn no_function_allocates() {
         let _ = inverse_dynamics(&model, &q[..3], &qd, &qdd, &mut tau);
         let _ = gravity(&model, &[f64::NAN; 6], &mut tau);
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "dynamics allocated {} times", after - before);
 }

@@ -4,28 +4,9 @@ use armctl::plan::{
     fixed_time_profile, min_time_profile, plan, plan_into, PlanOptions, Problem, Shape, Sync,
     Trajectory,
 };
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 #[test]
 fn plan_and_sample_without_allocation() {
@@ -58,7 +39,7 @@ fn plan_and_sample_without_allocation() {
             ..Default::default()
         },
     ];
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocations();
     let mut acc = 0.0;
     for o in &options {
         let tr = plan(&a, o).expect("plannable");
@@ -79,7 +60,7 @@ fn plan_and_sample_without_allocation() {
         plan_into(&a, o, &mut slot).expect("plannable");
         acc += slot.at(0.5)[3].position;
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(acc.is_finite());
     assert_eq!(after - before, 0, "allocations while planning or sampling");
 }
