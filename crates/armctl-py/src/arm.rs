@@ -1,8 +1,8 @@
 //! Python bindings of `armctl::arm`: the `Arm` class (models and kinematics). The dynamics
 //! methods of `Arm` live in `dynamics.rs`.
 
-use armctl::arm::ik::{self, DlsOptions};
-use armctl::arm::{flange_pose, jacobian, link_poses, ArmModel, IkError as CoreIkError, Inertia, SphericalWristIk};
+use armctl::arm::ik;
+use armctl::arm::{flange_pose, jacobian, link_poses, ArmModel, IkError as CoreIkError, Inertia};
 use armctl::nalgebra::{Isometry3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion, Vector3};
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::create_exception;
@@ -129,46 +129,20 @@ impl Arm {
         Ok(PyArray2::from_vec2(py, &rows).expect("6×n"))
     }
 
-    /// Inverse kinematics for the 4×4 flange pose T (base frame, m). For PUMA-class arms (six
-    /// revolute joints, spherical wrist) every closed-form solution within the joint ranges,
-    /// nearest `near` first when given, each as (q, label) with label like
-    /// "right-up-noflip". Otherwise damped least squares from `near` (or mid-range), one
-    /// solution labelled "dls". Raises `armctl.IkError` when there is none.
+    /// Inverse kinematics for the 4×4 flange pose T (base frame, m), as the core's
+    /// `arm::ik::solve` chooses: for PUMA-class arms (six revolute joints, spherical wrist)
+    /// every closed-form solution within the joint ranges, nearest `near` first when given, each
+    /// as (q, label) with label like "right-up-noflip"; otherwise damped least squares from
+    /// `near` (or mid-range), one solution labelled "dls". Raises `armctl.IkError` when there
+    /// is none.
     #[pyo3(signature = (t, near=None))]
     fn ik<'py>(&self, py: Python<'py>, t: Vec<Vec<f64>>, near: Option<Vec<f64>>) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, String)>> {
         let target = isometry(&t)?;
-        match SphericalWristIk::new(&self.model) {
-            Ok(solver) => {
-                let sols = solver.solve(&target, near.as_deref()).map_err(|e| match e {
-                    CoreIkError::Argument(a) => PyValueError::new_err(a.to_string()),
-                    other => ik_err(other),
-                })?;
-                Ok(sols.iter().map(|s| (PyArray1::from_slice(py, &s.q), s.config.to_string())).collect())
-            }
-            Err(_) => {
-                let q0 = match near {
-                    Some(n) => n,
-                    None => self
-                        .model
-                        .joints()
-                        .iter()
-                        .map(|j| {
-                            if j.min_position.is_finite() && j.max_position.is_finite() {
-                                0.5 * (j.min_position + j.max_position)
-                            } else {
-                                0.0_f64.clamp(j.min_position, j.max_position)
-                            }
-                        })
-                        .collect(),
-                };
-                let mut out = vec![0.0; self.model.dof()];
-                ik::dls(&self.model, &target, &q0, &DlsOptions::default(), &mut out).map_err(|e| match e {
-                    CoreIkError::Argument(a) => PyValueError::new_err(a.to_string()),
-                    other => ik_err(other),
-                })?;
-                Ok(vec![(PyArray1::from_vec(py, out), "dls".to_string())])
-            }
-        }
+        let sols = ik::solve(&self.model, &target, near.as_deref()).map_err(|e| match e {
+            CoreIkError::Argument(a) => PyValueError::new_err(a.to_string()),
+            other => ik_err(other),
+        })?;
+        Ok(sols.iter().map(|s| (PyArray1::from_slice(py, &s.q), s.to_string())).collect())
     }
 
     /// Attach a load at the flange: mass (kg), com (3-vector, m) and inertia about the centre of

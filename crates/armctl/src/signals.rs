@@ -62,6 +62,19 @@ impl JointVector {
         Ok(v)
     }
 
+    /// The `N` values of an array, one per joint; `N` between 1 and [`MAX_DOF`] is checked when
+    /// the program is compiled, so this cannot fail.
+    pub const fn from_array<const N: usize>(values: [f64; N]) -> Self {
+        const { assert!(N >= 1 && N <= MAX_DOF, "a joint vector holds between 1 and MAX_DOF joints") };
+        let mut store = [0.0; MAX_DOF];
+        let mut i = 0;
+        while i < N {
+            store[i] = values[i];
+            i += 1;
+        }
+        Self { dof: N, values: store }
+    }
+
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.dof
@@ -149,6 +162,8 @@ mod tests {
         let v = JointVector::from_slice(&[1.0, -2.0, 3.5]).unwrap();
         assert_eq!(&*v, &[1.0, -2.0, 3.5]);
         assert_eq!(v.as_array()[3..], [0.0; MAX_DOF - 3]);
+        const W: JointVector = JointVector::from_array([1.0, -2.0, 3.5]);
+        assert_eq!(W, v);
     }
 
     #[test]

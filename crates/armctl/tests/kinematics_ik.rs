@@ -62,7 +62,7 @@ fn check_round_trip(m: &ArmModel, q: &[f64]) -> usize {
     for s in sols.iter() {
         assert!(s.q.iter().all(|v| v.is_finite()));
         let (dp, dr) = pose_error(&flange_pose(m, &s.q).unwrap(), &target);
-        assert!(dp < 1e-10 && dr < 1e-10, "{} {}: errors {dp:e} m, {dr:e} rad, q = {:?} from {q:?}", m.name, s.config, s.q);
+        assert!(dp < 1e-10 && dr < 1e-10, "{} {}: errors {dp:e} m, {dr:e} rad, q = {:?} from {q:?}", m.name, s, s.q);
         for (v, j) in s.q.iter().zip(m.joints()) {
             assert!(*v >= j.min_position && *v <= j.max_position);
         }
@@ -100,20 +100,21 @@ fn the_eight_puma_solutions_have_eight_labels() {
     let target = flange_pose(&m, &q).unwrap();
     let sols = ik::closed_form(&m, &target, None).unwrap();
     assert_eq!(sols.len(), 8);
-    let mut labels: Vec<String> = sols.iter().map(|s| s.config.to_string()).collect();
+    let mut labels: Vec<String> = sols.iter().map(|s| s.config.unwrap().to_string()).collect();
     labels.sort();
     labels.dedup();
     assert_eq!(labels.len(), 8, "{labels:?}");
     // The original posture: wrist centre ahead of the shoulder, q5 > 0.
     let own = sols.nearest(&q).unwrap();
-    assert_eq!(own.config.shoulder, Shoulder::Right);
-    assert_eq!(own.config.wrist, Wrist::NotFlipped);
+    let own_config = own.config.unwrap();
+    assert_eq!(own_config.shoulder, Shoulder::Right);
+    assert_eq!(own_config.wrist, Wrist::NotFlipped);
     // Flipping the wrist: q4 + π, −q5, q6 + π, same arm.
-    let flip = sols.with_config(armctl::arm::Configuration { wrist: Wrist::Flipped, ..own.config }).unwrap();
+    let flip = sols.with_config(armctl::arm::Configuration { wrist: Wrist::Flipped, ..own_config }).unwrap();
     assert!((flip.q[4] + q[4]).abs() < 1e-9);
     assert!(((flip.q[3] - q[3]).abs() - PI).abs() < 1e-9);
     // Elbow down keeps joint 1.
-    let down = sols.with_config(armctl::arm::Configuration { elbow: if own.config.elbow == Elbow::Up { Elbow::Down } else { Elbow::Up }, ..own.config }).unwrap();
+    let down = sols.with_config(armctl::arm::Configuration { elbow: if own_config.elbow == Elbow::Up { Elbow::Down } else { Elbow::Up }, ..own_config }).unwrap();
     assert!((down.q[0] - q[0]).abs() < 1e-9);
 }
 
@@ -139,7 +140,7 @@ fn near_singular_postures_give_finite_round_tripping_solutions() {
             assert!(!sols.is_empty());
             for s in sols.iter() {
                 let (dp, dr) = pose_error(&flange_pose(&m, &s.q).unwrap(), &target);
-                assert!(dp < 1e-9 && dr < 1e-9, "{} {q:?} {}: {dp:e} {dr:e} {:?}", m.name, s.config, s.q);
+                assert!(dp < 1e-9 && dr < 1e-9, "{} {q:?} {}: {dp:e} {dr:e} {:?}", m.name, s, s.q);
             }
             if near.is_some() {
                 // With the free angle kept at its current value, the nearest solution is q itself.
@@ -189,9 +190,64 @@ fn solutions_outside_the_ranges_are_dropped() {
     m.set_joint_range(4, 0.0, hi).unwrap(); // only q5 ≥ 0: no flipped wrists
     let sols = ik::closed_form(&m, &t, None).unwrap();
     assert_eq!(sols.len() * 2, all);
-    assert!(sols.iter().all(|s| s.config.wrist == Wrist::NotFlipped));
+    assert!(sols.iter().all(|s| s.config.unwrap().wrist == Wrist::NotFlipped));
     m.set_joint_range(0, 2.0, 2.1).unwrap(); // joint 1 between 2 and 2.1 rad
     assert!(matches!(ik::closed_form(&m, &t, None), Err(IkError::OutOfRange { joint: 0, .. })));
+    // The error names the joint as the model does, not by its number.
+    let mut joints = m.joints().to_vec();
+    joints[0].name = "waist".into();
+    let named = ArmModel::new("named", joints, *m.flange(), m.gravity()).unwrap();
+    match ik::closed_form(&named, &t, None) {
+        Err(e @ IkError::OutOfRange { joint: 0, .. }) => {
+            assert_eq!(e, IkError::OutOfRange { joint: 0, name: "waist".into() });
+            assert!(e.to_string().contains("joint 0 (waist)"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn solve_takes_the_closed_form_where_it_applies_and_dls_elsewhere() {
+    // PUMA-class arms: exactly the closed form's answer, every solution labelled.
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    for m in [ArmModel::puma560(), ArmModel::vicarm()] {
+        for _ in 0..50 {
+            let q = random_q(&m, &mut rng);
+            let t = flange_pose(&m, &q).unwrap();
+            let sols = ik::solve(&m, &t, Some(&q)).unwrap();
+            assert_eq!(sols, ik::closed_form(&m, &t, Some(&q)).unwrap());
+            assert!(sols.iter().all(|s| s.config.is_some()));
+        }
+    }
+    // The Stanford arm (a prismatic joint): one unlabelled DLS solution, from `near`, in range.
+    let m = ArmModel::stanford();
+    assert!(SphericalWristIk::new(&m).is_err());
+    for _ in 0..50 {
+        let q = random_q(&m, &mut rng);
+        let t = flange_pose(&m, &q).unwrap();
+        let near: Vec<f64> = q.iter().zip(m.joints()).map(|(v, j)| (v + 0.05).clamp(j.min_position, j.max_position)).collect();
+        let sols = ik::solve(&m, &t, Some(&near)).unwrap();
+        assert_eq!(sols.len(), 1);
+        let s = &sols.as_slice()[0];
+        assert_eq!((s.config, s.to_string().as_str(), s.q.dof()), (None, "dls", 6));
+        let (dp, dr) = pose_error(&flange_pose(&m, &s.q).unwrap(), &t);
+        assert!(dp < 1e-10 && dr < 1e-10, "{dp:e} {dr:e}");
+        assert!(s.q.iter().zip(m.joints()).all(|(v, j)| *v >= j.min_position && *v <= j.max_position));
+        // The same as DLS itself from the same start.
+        let mut out = [0.0; 6];
+        ik::dls(&m, &t, &near, &DlsOptions::default(), &mut out).unwrap();
+        assert_eq!(&s.q[..], &out[..]);
+    }
+    // Without `near` it starts at mid-range: a pose of the mid-range posture is found at once.
+    let mid: Vec<f64> = m.joints().iter().map(|j| 0.5 * (j.min_position + j.max_position)).collect();
+    let t = flange_pose(&m, &mid).unwrap();
+    let s = ik::solve(&m, &t, None).unwrap().as_slice()[0];
+    assert!(s.q.iter().zip(&mid).all(|(a, b)| (a - b).abs() < 1e-12), "{:?} vs {mid:?}", s.q);
+    // Bad arguments are typed errors on both routes; so is a pose DLS cannot reach.
+    assert!(matches!(ik::solve(&m, &t, Some(&[0.0; 5])), Err(IkError::Argument(_))));
+    assert!(matches!(ik::solve(&ArmModel::puma560(), &t, Some(&[0.0; 5])), Err(IkError::Argument(_))));
+    let far = Isometry3::from_parts(Translation3::new(5.0, 0.0, 0.0), UnitQuaternion::identity());
+    assert!(matches!(ik::solve(&m, &far, None), Err(IkError::NotConverged { .. })));
 }
 
 #[test]
@@ -258,7 +314,7 @@ proptest! {
         prop_assert!(!sols.is_empty());
         for s in sols.iter() {
             let (dp, dr) = pose_error(&flange_pose(&m, &s.q).unwrap(), &target);
-            prop_assert!(dp < 1e-10 && dr < 1e-10, "{} {}: {:e} {:e}", m.name, s.config, dp, dr);
+            prop_assert!(dp < 1e-10 && dr < 1e-10, "{} {}: {:e} {:e}", m.name, s, dp, dr);
         }
     }
 }

@@ -10,7 +10,7 @@
 //! # Shape
 //!
 //! Model and data are split as in MuJoCo: a [`Plant`] owns an immutable [`PlantConfig`] and
-//! its own [`ArmModel`] (whose payload is the plant's own and is never told to a controller),
+//! its own [`ArmModel`](crate::arm::ArmModel) (whose payload is the plant's own and is never told to a controller),
 //! and a mutable [`PlantState`]. [`Plant::step`] takes one torque command (N·m or N per joint)
 //! and advances one control period `dt` (1 ms by default); [`Plant::measure`] returns what the
 //! sensors read, as the neutral [`signals::Measurement`](crate::signals::Measurement) any
@@ -177,7 +177,7 @@ impl SensorConfig {
     }
 }
 
-/// The immutable description of how the plant simulates (the arm itself is an [`ArmModel`]).
+/// The immutable description of how the plant simulates (the arm itself is an [`ArmModel`](crate::arm::ArmModel)).
 /// Every effect can be turned off.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlantConfig {
