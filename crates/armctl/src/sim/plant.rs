@@ -68,6 +68,42 @@ pub struct Plant {
     ring_head: usize,
 }
 
+/// What [`Plant::period_terms`] works out once per period and every [`Plant::sub_step`] reads
+/// (with `M⁻¹` and `W`, which stay in the plant's scratch space).
+#[derive(Debug, Clone, Copy, Default)]
+struct PeriodTerms {
+    /// Efforts held over the period: minus the rigid-body bias, minus the drag at the period's
+    /// start velocity, N·m (N).
+    held: [f64; MAX_DOF],
+    /// Dry-friction levels of each friction coordinate, its engaged brake included.
+    dry: [DryFriction; MAX_DOF],
+    /// Gear-contact stiffness of each joint with backlash, N·m/rad.
+    k_contact: [f64; MAX_DOF],
+    /// Gear-contact damping of each joint with backlash, N·m·s/rad.
+    c_contact: [f64; MAX_DOF],
+    /// Whether the friction coordinates are coupled and solved together.
+    coupled: bool,
+    /// Whether any joint-side coordinate has dry friction (its torque then reaches the links
+    /// through `M⁻¹`).
+    any_joint_friction: bool,
+    /// Sub-steps this period.
+    substeps: u32,
+    /// The sub-step, s.
+    h: f64,
+}
+
+/// Per-joint work arrays of the sub-steps, kept over the period (every entry a sub-step reads
+/// it has written first).
+#[derive(Debug, Clone, Copy, Default)]
+struct SubStepWork {
+    r_link: [f64; MAX_DOF],
+    r_motor: [f64; MAX_DOF],
+    v_free: [f64; MAX_DOF],
+    vc: [f64; MAX_DOF],
+    vfc: [f64; MAX_DOF],
+    f: [f64; MAX_DOF],
+}
+
 fn invalid(joint: Option<usize>, quantity: &'static str, value: f64, reason: &'static str) -> SimError {
     SimError::InvalidConfig { joint, quantity, value, reason }
 }
@@ -339,7 +375,30 @@ impl Plant {
 
     /// Advance one control period `dt` under the torque command `torque` (N·m or N, one per
     /// joint, held over the period). On error the state is unchanged.
+    ///
+    /// In three named phases, as MuJoCo splits `mj_step` (private functions of the plant):
+    /// *period terms* (the command checked, brakes released by it, and everything held over the
+    /// period: mass matrix, rigid-body bias, the water's drag, friction levels, gear-contact
+    /// stiffness), `substeps` × *sub-step* (drives, gear contact, friction, semi-implicit
+    /// Euler), then *finish* (time, the divergence check, the new state kept, sensors read).
     pub fn step(&mut self, torque: &[f64]) -> Result<(), SimError> {
+        let mut s = self.state;
+        let terms = self.period_terms(torque, &mut s)?;
+        let mut work = SubStepWork::default();
+        for _ in 0..terms.substeps {
+            self.sub_step(&terms, torque, &mut s, &mut work);
+        }
+        self.finish(s)
+    }
+
+    /// Phase 1 of [`Plant::step`]: check the command (length, finiteness), release the brakes
+    /// it exceeds the threshold on (in `s`), and work out what is held over the period at the
+    /// state `s` it starts from: `M⁻¹` (into the scratch space), the rigid-body bias and the
+    /// water's drag at the period's start velocity (as `held` efforts), each friction
+    /// coordinate's dry-friction levels with its brake, the coupling `W` of the friction
+    /// coordinates (into the scratch space), and the gear contacts' stiffness and damping.
+    #[inline]
+    fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<PeriodTerms, SimError> {
         let n = self.dof();
         if torque.len() != n {
             return Err(SimError::Length { what: "torque command", expected: n, got: torque.len() });
@@ -347,7 +406,6 @@ impl Plant {
         if let Some(i) = torque.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NotFinite { joint: i, what: "torque command", value: torque[i] });
         }
-        let mut s = self.state;
         if let Some(thr) = self.config.brake_release_threshold {
             for i in 0..n {
                 if torque[i].abs() > thr {
@@ -357,7 +415,7 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { factor: l, factor_inverse: li, minv, drag, w, friction: fa } = &mut self.scratch;
+        let Scratch { factor: l, factor_inverse: li, minv, drag, w, .. } = &mut self.scratch;
         let jc = &self.joints;
         let mut bias = [0.0; MAX_DOF];
         // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
@@ -376,20 +434,18 @@ impl Plant {
         };
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
-        let mut dry = [DryFriction::default(); MAX_DOF];
-        let mut k_contact = [0.0; MAX_DOF];
-        let mut c_contact = [0.0; MAX_DOF];
+        let mut t = PeriodTerms::default();
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
         // Whether the friction coordinates are coupled: two or more joints with dry friction on
         // the joint side (behind backlash every rotor has its own inertia). If not, each is
         // solved alone and only the diagonal of `w` is used.
-        let coupled = (0..n)
+        t.coupled = (0..n)
             .filter(|&i| !jc[i].backlash && (!jc[i].dry.is_none() || (s.brake_engaged[i] && jc[i].brake > 0.0)))
             .count()
             > 1;
         for i in 0..n {
             let j = &jc[i];
-            if coupled {
+            if t.coupled {
                 for c in 0..n {
                     w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
                 }
@@ -399,21 +455,20 @@ impl Plant {
             if j.backlash {
                 w[ix(i, i)] = 1.0 / j.armature;
                 let m_r = 1.0 / (1.0 / j.armature + minv[ix(i, i)]);
-                k_contact[i] = omega * omega * m_r;
-                c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
+                t.k_contact[i] = omega * omega * m_r;
+                t.c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
             }
-            dry[i] = j.dry;
+            t.dry[i] = j.dry;
             if s.brake_engaged[i] {
-                dry[i].kinetic_pos += j.brake;
-                dry[i].kinetic_neg += j.brake;
-                dry[i].hold_pos += j.brake;
-                dry[i].hold_neg += j.brake;
+                t.dry[i].kinetic_pos += j.brake;
+                t.dry[i].kinetic_neg += j.brake;
+                t.dry[i].hold_pos += j.brake;
+                t.dry[i].hold_neg += j.brake;
             }
         }
 
         // Forces held over the period: rigid-body bias and the water's drag at the period's
         // start velocity.
-        let mut held = [0.0; MAX_DOF];
         for i in 0..n {
             let mut r = -bias[i];
             if drag_on {
@@ -421,94 +476,107 @@ impl Plant {
                     r -= drag[ix(i, c)] * s.qd[c];
                 }
             }
-            held[i] = r;
+            t.held[i] = r;
         }
-        let any_joint_friction = (0..n).any(|i| !jc[i].backlash && !dry[i].is_none());
+        t.any_joint_friction = (0..n).any(|i| !jc[i].backlash && !t.dry[i].is_none());
+        t.substeps = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
+        t.h = self.config.dt / t.substeps as f64;
+        Ok(t)
+    }
 
-        let ns = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
-        let h = self.config.dt / ns as f64;
-        let mut r_link = [0.0; MAX_DOF];
-        let mut r_motor = [0.0; MAX_DOF];
-        let mut v_free = [0.0; MAX_DOF];
-        let mut vc = [0.0; MAX_DOF];
-        let mut vfc = [0.0; MAX_DOF];
-        let mut f = [0.0; MAX_DOF];
-        for _ in 0..ns {
-            for i in 0..n {
-                let j = &jc[i];
-                let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
-                let td = drive_torque(j, torque[i], shaft_w);
-                s.drive_torque[i] = td;
-                s.current[i] = td / j.torque_per_amp;
-                let visc = j.viscous * shaft_w;
-                let mut rl = held[i];
-                if j.backlash {
-                    let delta = s.motor_q[i] - s.q[i];
-                    let dv = s.motor_qd[i] - s.qd[i];
-                    let tt = if delta > j.half_gap {
-                        (k_contact[i] * (delta - j.half_gap) + c_contact[i] * dv).max(0.0)
-                    } else if delta < -j.half_gap {
-                        (k_contact[i] * (delta + j.half_gap) + c_contact[i] * dv).min(0.0)
-                    } else {
-                        0.0
-                    };
-                    rl += tt;
-                    s.gear_torque[i] = tt;
-                    r_motor[i] = td - visc - tt;
-                } else {
-                    rl += td - visc;
-                }
-                r_link[i] = rl;
-            }
-            for i in 0..n {
-                let row = &minv[ix(i, 0)..ix(i, n)];
-                let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
-                v_free[i] = s.qd[i] + h * acc;
-                let j = &jc[i];
-                if j.backlash {
-                    vc[i] = s.motor_qd[i];
-                    vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
-                } else {
-                    vc[i] = s.qd[i];
-                    vfc[i] = v_free[i];
-                }
-            }
-            if coupled {
-                friction::solve(n, w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
-            } else {
-                for i in 0..n {
-                    f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &dry[i], h, &mut s.stuck[i]);
-                }
-            }
-            let mut f_link = [0.0; MAX_DOF];
-            for i in 0..n {
-                let j = &jc[i];
-                if j.backlash {
-                    let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
-                    s.motor_qd[i] = wm;
-                    s.motor_q[i] += h * wm;
-                } else {
-                    f_link[i] = f[i];
-                }
-            }
-            for i in 0..n {
-                let acc: f64 = if any_joint_friction {
-                    minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+    /// Phase 2 of [`Plant::step`], run `substeps` times: one semi-implicit Euler step of
+    /// `h = dt/substeps` of the state `s` under the command `torque` (already checked) and the
+    /// period's `terms`: drive torques (current limit, back-EMF), gear contact, the free
+    /// velocities, dry friction solved at the velocity level, then rotor and link velocities and
+    /// positions.
+    #[inline]
+    fn sub_step(&mut self, terms: &PeriodTerms, torque: &[f64], s: &mut PlantState, work: &mut SubStepWork) {
+        let n = self.dof();
+        let Scratch { minv, w, friction: fa, .. } = &mut self.scratch;
+        let jc = &self.joints;
+        let h = terms.h;
+        let SubStepWork { r_link, r_motor, v_free, vc, vfc, f } = work;
+        for i in 0..n {
+            let j = &jc[i];
+            let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
+            let td = drive_torque(j, torque[i], shaft_w);
+            s.drive_torque[i] = td;
+            s.current[i] = td / j.torque_per_amp;
+            let visc = j.viscous * shaft_w;
+            let mut rl = terms.held[i];
+            if j.backlash {
+                let delta = s.motor_q[i] - s.q[i];
+                let dv = s.motor_qd[i] - s.qd[i];
+                let tt = if delta > j.half_gap {
+                    (terms.k_contact[i] * (delta - j.half_gap) + terms.c_contact[i] * dv).max(0.0)
+                } else if delta < -j.half_gap {
+                    (terms.k_contact[i] * (delta + j.half_gap) + terms.c_contact[i] * dv).min(0.0)
                 } else {
                     0.0
                 };
-                s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
+                rl += tt;
+                s.gear_torque[i] = tt;
+                r_motor[i] = td - visc - tt;
+            } else {
+                rl += td - visc;
             }
-            for i in 0..n {
-                s.q[i] += h * s.qd[i];
-                if !jc[i].backlash {
-                    s.motor_q[i] = s.q[i];
-                    s.motor_qd[i] = s.qd[i];
-                }
+            r_link[i] = rl;
+        }
+        for i in 0..n {
+            let row = &minv[ix(i, 0)..ix(i, n)];
+            let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
+            v_free[i] = s.qd[i] + h * acc;
+            let j = &jc[i];
+            if j.backlash {
+                vc[i] = s.motor_qd[i];
+                vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
+            } else {
+                vc[i] = s.qd[i];
+                vfc[i] = v_free[i];
             }
         }
-        s.time += self.config.dt;
+        if terms.coupled {
+            friction::solve(n, w, &vc[..n], &vfc[..n], &terms.dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+        } else {
+            for i in 0..n {
+                f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &terms.dry[i], h, &mut s.stuck[i]);
+            }
+        }
+        let mut f_link = [0.0; MAX_DOF];
         for i in 0..n {
+            let j = &jc[i];
+            if j.backlash {
+                let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
+                s.motor_qd[i] = wm;
+                s.motor_q[i] += h * wm;
+            } else {
+                f_link[i] = f[i];
+            }
+        }
+        for i in 0..n {
+            let acc: f64 = if terms.any_joint_friction {
+                minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+            } else {
+                0.0
+            };
+            s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
+        }
+        for i in 0..n {
+            s.q[i] += h * s.qd[i];
+            if !jc[i].backlash {
+                s.motor_q[i] = s.q[i];
+                s.motor_qd[i] = s.qd[i];
+            }
+        }
+    }
+
+    /// Phase 3 of [`Plant::step`]: advance the time by `dt`, refuse a state `s` that is not
+    /// finite (the plant's state is then left as the period found it), keep it, and read the
+    /// sensors on it into the delay ring.
+    #[inline]
+    fn finish(&mut self, mut s: PlantState) -> Result<(), SimError> {
+        s.time += self.config.dt;
+        for i in 0..self.dof() {
             for (what, v) in [("q", s.q[i]), ("qd", s.qd[i]), ("motor_q", s.motor_q[i]), ("motor_qd", s.motor_qd[i])] {
                 if !v.is_finite() {
                     return Err(SimError::Diverged { joint: i, what, time: self.state.time });
