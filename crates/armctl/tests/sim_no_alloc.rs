@@ -1,5 +1,6 @@
-//! `Plant::step` and `Plant::measure` never touch the heap: the counting global allocator of
-//! `support/` sees no allocation on this thread while a plant with every effect on runs.
+//! `Plant::step`, `Plant::measure`, `Plant::snapshot` and `Plant::restore` never touch the heap:
+//! the counting global allocator of `support/` sees no allocation on this thread while a plant
+//! with every effect on runs.
 
 use armctl::arm::{ArmModel, Payload};
 use armctl::sim::{Plant, PlantConfig, WaterTank};
@@ -21,6 +22,7 @@ fn step_and_measure_do_not_allocate() {
     cfg.sensors.delay_ticks = 2;
     cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.5], linear_drag: 5.0, quadratic_drag: 1.0 });
     let mut plant = Plant::new(model, cfg, 3).unwrap();
+    let mut saved = plant.snapshot();
     let mut sink = 0.0;
     let before = allocations();
     for k in 0..3000 {
@@ -35,6 +37,13 @@ fn step_and_measure_do_not_allocate() {
         if k == 1600 {
             plant.set_brakes(false);
             plant.drop_payload();
+        }
+        // Snapshots and restores (with the payload to put back) do not allocate either.
+        if k == 1000 {
+            saved = plant.snapshot();
+        }
+        if k == 2000 {
+            plant.restore(&saved).unwrap();
         }
     }
     // The error paths do not allocate either.

@@ -10,12 +10,17 @@
 //! # Shape
 //!
 //! Model and data are split as in MuJoCo: a [`Plant`] owns an immutable [`PlantConfig`] and
-//! its own [`ArmModel`](crate::arm::ArmModel) (whose payload is the plant's own and is never told to a controller),
-//! and a mutable [`PlantState`]. [`Plant::step`] takes one torque command (N·m or N per joint)
-//! and advances one control period `dt` (1 ms by default); [`Plant::measure`] returns what the
-//! sensors read, as the neutral [`signals::Measurement`](crate::signals::Measurement) any
-//! controller reads (from this plant, a MuJoCo model or hardware alike). Neither allocates, locks or does I/O, and both do bounded work; the same seed
-//! gives the same run bit for bit (the noise comes from a self-contained xoshiro256**).
+//! its own [`ArmModel`](crate::arm::ArmModel) (whose payload is the plant's own and is never
+//! told to a controller), and what changes as it runs: the true [`PlantState`], the payload and
+//! the medium, the sensors' delay ring and the noise generator, all of which
+//! [`Plant::snapshot`] takes and [`Plant::restore`] puts back, so that several controllers can
+//! be run from one state and a run replayed bit for bit. [`Plant::step`] takes one torque
+//! command (N·m or N per joint) and advances one control period `dt` (1 ms by default);
+//! [`Plant::measure`] returns what the sensors read, as the neutral
+//! [`signals::Measurement`](crate::signals::Measurement) any controller reads (from this plant,
+//! a MuJoCo model or hardware alike). Neither allocates, locks or does I/O, and both do bounded
+//! work; the same seed gives the same run bit for bit (the noise comes from a self-contained
+//! xoshiro256**).
 //!
 //! ```
 //! use armctl::arm::{ArmModel, Payload};
@@ -128,7 +133,7 @@ mod plant;
 mod rng;
 
 pub use medium::WaterTank;
-pub use plant::Plant;
+pub use plant::{Plant, PlantSnapshot};
 pub use rng::NoiseSource;
 
 use crate::MAX_DOF;
@@ -177,8 +182,9 @@ impl SensorConfig {
     }
 }
 
-/// The immutable description of how the plant simulates (the arm itself is an [`ArmModel`](crate::arm::ArmModel)).
-/// Every effect can be turned off.
+/// The description of how the plant simulates (the arm itself is an
+/// [`ArmModel`](crate::arm::ArmModel)), immutable once the plant is built: [`Plant::config`]
+/// always returns what [`Plant::new`] was given. Every effect can be turned off.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlantConfig {
     /// Control period, s.
@@ -214,7 +220,9 @@ pub struct PlantConfig {
     /// A joint's brake releases on the first command whose magnitude exceeds this, N·m;
     /// `None`: only [`Plant::set_brakes`] releases them.
     pub brake_release_threshold: Option<f64>,
-    /// The medium, if the arm works (partly) in a tank of water.
+    /// The medium the plant starts in, if the arm works (partly) in a tank of water. The
+    /// medium is part of the plant's state from then on: [`Plant::set_medium`] changes it (the
+    /// configuration stays as given) and [`Plant::medium`] says which it is in now.
     pub medium: Option<WaterTank>,
     /// The sensors.
     pub sensors: SensorConfig,
@@ -358,6 +366,13 @@ pub enum SimError {
     SingularInertia {
         /// The joint (0-based) whose pivot of the Cholesky factorisation failed.
         joint: usize,
+    },
+    /// [`Plant::restore`] was given a snapshot of another plant: one of a different arm (its
+    /// joints, links, drives or ranges), a different configuration, or another joint count.
+    #[error("the snapshot is of another plant ({reason}); nothing was restored")]
+    ForeignSnapshot {
+        /// What differs.
+        reason: &'static str,
     },
     /// The step produced a non-finite state (it was not applied).
     #[error("joint {joint}: the step made {what} non-finite at t = {time} s; the state was kept")]

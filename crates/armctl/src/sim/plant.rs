@@ -63,9 +63,103 @@ pub struct Plant {
     joints: [JointConst; MAX_DOF],
     any_backlash: bool,
     state: PlantState,
+    /// The medium the arm is in now (it starts as `config.medium`).
+    medium: Option<WaterTank>,
     rng: NoiseSource,
     ring: [Measurement; RING],
     ring_head: usize,
+    /// A digest of the arm (without its payload) and the configuration (without the starting
+    /// medium): which plants a snapshot may be restored into.
+    identity: u64,
+}
+
+/// Everything that changes while a [`Plant`] runs, taken by [`Plant::snapshot`] and put back by
+/// [`Plant::restore`]: the true state (link and rotor positions and velocities, drive torques
+/// and currents, gear torques, brake states, stuck flags, time), the sensors' delay ring and
+/// the noise generator's state, the payload and the medium. With it several controllers can
+/// be run from the identical state, and a run replayed bit for bit. `Copy`, no heap data
+/// (about 8 kB); it can only be restored into a plant of the same arm and configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantSnapshot {
+    state: PlantState,
+    payload: Payload,
+    medium: Option<WaterTank>,
+    rng: NoiseSource,
+    ring: [Measurement; RING],
+    ring_head: usize,
+    identity: u64,
+}
+
+impl PlantSnapshot {
+    /// The true state at the time the snapshot was taken.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+}
+
+/// FNV-1a over 64-bit words: the digest behind [`Plant`]'s identity.
+struct Digest(u64);
+
+impl Digest {
+    fn word(&mut self, w: u64) {
+        for b in w.to_le_bytes() {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn all(&mut self, values: impl IntoIterator<Item = f64>) {
+        for v in values {
+            self.word(v.to_bits());
+        }
+    }
+}
+
+/// A digest of every number of `model` but its payload and name, and of `config` but its
+/// starting medium: two plants with the same digest simulate the same arm the same way.
+fn identity(model: &ArmModel, config: &PlantConfig) -> u64 {
+    let mut h = Digest(0xcbf2_9ce4_8422_2325);
+    h.word(model.dof() as u64);
+    let pose = |p: &Isometry3<f64>| {
+        let (t, r) = (p.translation.vector, p.rotation.coords);
+        [t.x, t.y, t.z, r.x, r.y, r.z, r.w]
+    };
+    for j in model.joints() {
+        h.word(j.kind as u64);
+        h.all(pose(&j.placement));
+        h.all(j.axis.iter().copied());
+        h.all([j.link.mass]);
+        h.all(j.link.com.iter().copied());
+        h.all(j.link.inertia.iter().copied());
+        h.all([j.min_position, j.max_position]);
+        let d = &j.drive;
+        h.all([
+            d.gear_ratio,
+            d.rotor_inertia,
+            d.viscous,
+            d.coulomb_positive,
+            d.coulomb_negative,
+            d.stiction_positive,
+            d.stiction_negative,
+            d.torque_constant,
+            d.current_limit,
+            d.no_load_speed,
+            d.brake_torque,
+            d.backlash,
+        ]);
+    }
+    h.all(pose(model.flange()));
+    h.all(model.gravity().iter().copied());
+    let c = PlantConfig { medium: None, ..*config };
+    h.all([c.dt, c.backlash_frequency, c.backlash_damping_ratio, c.brake_release_threshold.unwrap_or(f64::NAN)]);
+    let flags = [c.current_limit, c.back_emf, c.armature, c.viscous, c.coulomb, c.stiction, c.backlash, c.brakes, c.brakes_engaged_at_start];
+    h.word(flags.iter().enumerate().map(|(i, f)| (*f as u64) << i).sum::<u64>() | (c.brake_release_threshold.is_some() as u64) << 63);
+    h.word(((c.substeps as u64) << 32) | c.backlash_substeps as u64);
+    let s = &c.sensors;
+    h.word(matches!(s.side, SensorSide::Motor) as u64);
+    h.word(s.encoder_counts.map_or(u64::MAX, u64::from));
+    h.all([s.velocity_noise, s.velocity_noise_floor]);
+    h.word(s.delay_ticks as u64);
+    h.0
 }
 
 /// What [`Plant::period_terms`] works out once per period and every [`Plant::sub_step`] reads
@@ -225,6 +319,7 @@ impl Plant {
         let zero = JointVector::zeros(n).map_err(|_| ModelError::JointCount { got: n, max: MAX_DOF })?;
         let empty = Measurement { time: 0.0, position: zero, velocity: zero };
         let zm = [0.0; MAX_DOF * MAX_DOF];
+        let identity = identity(&model, &config);
         let mut plant = Self {
             scratch: Scratch { factor: zm, factor_inverse: zm, minv: zm, drag: zm, w: zm, friction: zm },
             chain: ChainConst::new(&model),
@@ -233,9 +328,11 @@ impl Plant {
             joints,
             any_backlash,
             state,
+            medium: config.medium,
             rng: NoiseSource::new(seed),
             ring: [empty; RING],
             ring_head: 0,
+            identity,
         };
         let mut q0 = [0.0; MAX_DOF];
         for (i, j) in plant.model.joints().iter().enumerate() {
@@ -335,12 +432,56 @@ impl Plant {
         Ok(())
     }
 
-    /// Put the arm into a tank of water, or take it out (`None`).
+    /// Put the arm into a tank of water, or take it out (`None`), from the next step on. The
+    /// medium is part of the plant's state (the configuration keeps the one it started in).
     pub fn set_medium(&mut self, medium: Option<WaterTank>) -> Result<(), SimError> {
         if let Some(t) = &medium {
             t.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
         }
-        self.config.medium = medium;
+        self.medium = medium;
+        Ok(())
+    }
+
+    /// The medium the arm is in now.
+    pub fn medium(&self) -> Option<&WaterTank> {
+        self.medium.as_ref()
+    }
+
+    /// Everything that changes while the plant runs (see [`PlantSnapshot`]), to put back later
+    /// with [`Plant::restore`]. No allocation.
+    pub fn snapshot(&self) -> PlantSnapshot {
+        PlantSnapshot {
+            state: self.state,
+            payload: *self.model.payload(),
+            medium: self.medium,
+            rng: self.rng,
+            ring: self.ring,
+            ring_head: self.ring_head,
+            identity: self.identity,
+        }
+    }
+
+    /// Put the plant back exactly as it was when `snapshot` was taken: the run that follows is
+    /// bit for bit the run that followed then, under the same commands. A snapshot of a plant
+    /// of another arm or configuration is refused ([`SimError::ForeignSnapshot`]) and nothing
+    /// changes. No allocation.
+    pub fn restore(&mut self, snapshot: &PlantSnapshot) -> Result<(), SimError> {
+        if snapshot.state.dof != self.dof() {
+            return Err(SimError::ForeignSnapshot { reason: "another number of joints" });
+        }
+        if snapshot.identity != self.identity {
+            return Err(SimError::ForeignSnapshot { reason: "another arm, or the same arm configured otherwise" });
+        }
+        if *self.model.payload() != snapshot.payload {
+            // Valid: it was this plant's payload when the snapshot was taken.
+            self.model.set_payload(snapshot.payload)?;
+            self.chain = ChainConst::new(&self.model);
+        }
+        self.state = snapshot.state;
+        self.medium = snapshot.medium;
+        self.rng = snapshot.rng;
+        self.ring = snapshot.ring;
+        self.ring_head = snapshot.ring_head;
         Ok(())
     }
 
@@ -428,7 +569,7 @@ impl Plant {
         cholesky(l, n, MAX_DOF).map_err(|e| SimError::SingularInertia { joint: e.pivot })?;
         cholesky_inverse(l, n, minv, li);
 
-        let drag_on = match &self.config.medium {
+        let drag_on = match &self.medium {
             Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0,
             None => false,
         };
