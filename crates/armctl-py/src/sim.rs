@@ -2,7 +2,7 @@
 
 use crate::arm::Arm;
 use armctl::arm::Payload;
-use armctl::sim::{Plant as CorePlant, PlantConfig, SensorSide, SimError, WaterTank};
+use armctl::sim::{Plant as CorePlant, PlantConfig, PlantSnapshot as CoreSnapshot, SensorSide, SimError, WaterTank};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
@@ -123,18 +123,11 @@ impl Plant {
                 cfg.backlash = on;
             } else {
                 let gap: f64 = b.extract()?;
-                for i in 0..model.dof() {
-                    let mut d = model.joints()[i].drive;
-                    d.backlash = gap;
-                    model.set_drive(i, d).map_err(|e| err(e.into()))?;
-                }
+                model.set_backlash(gap).map_err(|e| err(e.into()))?;
             }
         }
+        cfg = cfg.with_friction(friction).with_drive_limits(drives);
         cfg.stiction = stiction;
-        cfg.coulomb = friction;
-        cfg.viscous = friction;
-        cfg.current_limit = drives;
-        cfg.back_emf = drives;
         cfg.brakes = brakes;
         cfg.brakes_engaged_at_start = brakes_engaged;
         cfg.brake_release_threshold = brake_release_threshold;
@@ -303,9 +296,38 @@ impl Plant {
         Ok(out)
     }
 
+    /// Everything that changes as the plant runs (true state, brakes, stuck flags, sensor delay
+    /// history, noise generator, payload, tank), to put back with `restore`.
+    fn snapshot(&self) -> PlantSnapshot {
+        PlantSnapshot { inner: self.inner.snapshot() }
+    }
+
+    /// Put the plant back exactly as it was at `snapshot`: the run that follows repeats, bit
+    /// for bit, the run that followed then. Raises ValueError for a snapshot of another arm or
+    /// configuration (nothing is changed then).
+    fn restore(&mut self, snapshot: PyRef<'_, PlantSnapshot>) -> PyResult<()> {
+        self.inner.restore(&snapshot.inner).map_err(err)
+    }
+
     /// Kinetic plus gravitational energy of links, rotors and payload, J.
     fn mechanical_energy(&self) -> PyResult<f64> {
         self.inner.mechanical_energy().map_err(err)
+    }
+}
+
+/// A plant's whole changing state at one instant, from `Plant.snapshot()`; give it to
+/// `Plant.restore()`. Opaque.
+#[pyclass(module = "armctl", name = "PlantSnapshot", frozen)]
+pub struct PlantSnapshot {
+    inner: CoreSnapshot,
+}
+
+#[pymethods]
+impl PlantSnapshot {
+    /// Simulated time when the snapshot was taken, s.
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.state().time
     }
 }
 
@@ -319,5 +341,6 @@ fn tank_from(t: &Bound<'_, PyAny>) -> PyResult<WaterTank> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Plant>()?;
+    m.add_class::<PlantSnapshot>()?;
     Ok(())
 }

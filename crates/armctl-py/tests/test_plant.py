@@ -97,3 +97,32 @@ def test_bad_input_raises():
         armctl.Plant(armctl.Arm.puma560(), sensor_side="elbow")
     with pytest.raises(ValueError):
         p.set_payload(float("inf"))
+
+
+def test_snapshot_and_restore_replay_a_run_bit_for_bit():
+    p = armctl.Plant(armctl.Arm.vicarm(), seed=4, delay_ticks=2, tank=((-2, -2, 0), (2, 2, 0.9), 5.0))
+
+    def run(gain):
+        out = []
+        for k in range(300):
+            p.step([gain * 5 * math.sin(k * 5e-3), 6.0, 2.0, 0.5, -0.5, 0.2])
+            if k == 100:
+                p.set_payload(0.5, (0, 0, 0.03), (1e-4, 1e-4, 1e-4, 0, 0, 0))
+            if k == 200:
+                p.set_tank(None)
+            out.append(np.concatenate(p.measure() + (p.state["q"], p.state["motor_q"])))
+        return np.array(out)
+
+    for _ in range(100):
+        p.step([1.0, 6.0, 2.0, 0.0, 0.0, 0.0])
+    snap = p.snapshot()
+    assert snap.t == pytest.approx(0.1)
+    first = run(1.0)
+    p.restore(snap)
+    other = run(2.0)
+    p.restore(snap)
+    again = run(1.0)
+    assert np.array_equal(first.view(np.uint64), again.view(np.uint64))
+    assert not np.array_equal(first, other)
+    with pytest.raises(ValueError, match="another plant"):
+        p.restore(armctl.Plant(armctl.Arm.puma560()).snapshot())

@@ -10,11 +10,7 @@ use std::hint::black_box;
 
 fn full_plant(backlash: bool) -> Plant {
     let mut model = ArmModel::puma560();
-    for i in 0..6 {
-        let mut d = model.joints()[i].drive;
-        d.backlash = 0.003;
-        model.set_drive(i, d).unwrap();
-    }
+    model.set_backlash(0.003).unwrap();
     model.set_payload(Payload::from_components(5.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
     let mut cfg = PlantConfig::default();
     cfg.backlash = backlash;

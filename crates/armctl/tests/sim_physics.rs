@@ -23,11 +23,7 @@ fn one_joint(link: Inertia, drive: Drive) -> ArmModel {
 
 /// `model` with every joint's total gear play set to `gap`, rad.
 fn with_backlash(mut model: ArmModel, gap: f64) -> ArmModel {
-    for i in 0..model.dof() {
-        let mut d = model.joints()[i].drive;
-        d.backlash = gap;
-        model.set_drive(i, d).unwrap();
-    }
+    model.set_backlash(gap).unwrap();
     model
 }
 

@@ -16,11 +16,7 @@ proptest! {
         tank in any::<bool>(),
     ) {
         let mut model = ArmModel::puma560();
-        for i in 0..6 {
-            let mut d = model.joints()[i].drive;
-            d.backlash = backlash;
-            model.set_drive(i, d).unwrap();
-        }
+        model.set_backlash(backlash).unwrap();
         model.set_payload(Payload::from_components(payload, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
         let mut cfg = PlantConfig::default();
         if tank {

@@ -82,7 +82,13 @@ fn a_run_replayed_from_a_snapshot_is_the_same_run_bit_for_bit() {
         p.step(&command(k, 1.0)).unwrap();
     }
     let snap = p.snapshot();
+    let config = *p.config();
     let first = record(&mut p, 1000, 1.0);
+    // The run took the arm out of the water: the medium is plant state, the configuration
+    // stays as the plant was built.
+    assert_eq!(p.medium(), None);
+    assert_eq!(*p.config(), config);
+    assert_eq!(p.config().medium, Some(tank()));
     // Another controller (larger gains) from the identical state.
     p.restore(&snap).unwrap();
     assert_eq!(*p.state(), *snap.state());

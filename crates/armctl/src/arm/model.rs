@@ -532,6 +532,18 @@ impl ArmModel {
         self.change_joint(joint, |j| j.link = link)
     }
 
+    /// Set every joint's total gear play to `gap` (rad, or m for a prismatic joint; 0 for none);
+    /// refused, and the model left as it was, when `gap` is negative or not finite.
+    pub fn set_backlash(&mut self, gap: f64) -> Result<(), ModelError> {
+        let mut joints = self.joints.clone();
+        for (i, j) in joints.iter_mut().enumerate() {
+            j.drive.backlash = gap;
+            j.validate(i)?;
+        }
+        self.joints = joints;
+        Ok(())
+    }
+
     /// Set the gravity acceleration in the base frame, m/s²; refused when not finite.
     pub fn set_gravity(&mut self, gravity: Vector3<f64>) -> Result<(), ModelError> {
         check_gravity(&gravity)?;
@@ -754,7 +766,12 @@ mod tests {
         assert_eq!(m.set_drive(6, Drive::ideal()), Err(ModelError::NoSuchJoint { joint: 6, dof: 6 }));
         assert!(m.set_gravity(Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
         assert_eq!(m, before, "every refused change left the model as it was");
+        assert!(matches!(m.set_backlash(-1e-3), Err(ModelError::InvalidParameter { joint: 0, quantity: "backlash", .. })));
+        assert!(m.set_backlash(f64::NAN).is_err());
+        assert_eq!(m, before, "every refused change left the model as it was");
         // Accepted changes take effect.
+        m.set_backlash(2e-3).unwrap();
+        assert!(m.joints().iter().all(|j| j.drive.backlash == 2e-3));
         m.set_joint_range(1, -1.0, 1.0).unwrap();
         assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-1.0, 1.0));
         m.set_drive(0, Drive::ideal()).unwrap();

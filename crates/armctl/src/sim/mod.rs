@@ -273,6 +273,18 @@ impl PlantConfig {
             ..Self::default()
         }
     }
+
+    /// This configuration with the drives' friction on or off as a whole: viscous and Coulomb
+    /// friction together (stiction, a level above Coulomb, acts only while Coulomb is on).
+    pub fn with_friction(self, on: bool) -> Self {
+        Self { viscous: on, coulomb: on, ..self }
+    }
+
+    /// This configuration with the drives' limits on or off as a whole: the current limit and
+    /// back-EMF together (back-EMF needs the current limit).
+    pub fn with_drive_limits(self, on: bool) -> Self {
+        Self { current_limit: on, back_emf: on, ..self }
+    }
 }
 
 /// The true state of the plant (what no controller sees directly).
@@ -384,4 +396,23 @@ pub enum SimError {
         /// Plant time at the start of the failed step, s.
         time: f64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merged_switches_set_their_flags_together_and_nothing_else() {
+        let all = PlantConfig::default();
+        let off = all.with_friction(false);
+        assert!(!off.viscous && !off.coulomb);
+        assert_eq!(PlantConfig { viscous: true, coulomb: true, ..off }, all);
+        assert_eq!(off.with_friction(true), all);
+        let off = all.with_drive_limits(false);
+        assert!(!off.current_limit && !off.back_emf);
+        assert_eq!(PlantConfig { current_limit: true, back_emf: true, ..off }, all);
+        let rigid = PlantConfig::rigid_body();
+        assert_eq!(rigid.with_friction(true), PlantConfig { viscous: true, coulomb: true, ..rigid });
+    }
 }
