@@ -41,13 +41,27 @@ pub enum DynamicsError {
         /// Entries it has.
         got: usize,
     },
-    /// An input (or, for a model holding non-finite numbers, the result) is NaN or infinite.
+    /// An entry of an input vector, or of a result vector computed from finite inputs (the
+    /// model's numbers overflow at this state), is NaN or infinite.
     #[error("{what}[{joint}] = {value} is not finite")]
     NotFinite {
         /// Which argument (`"result"` when the inputs were finite but the result is not).
         what: &'static str,
         /// Index of the joint (0-based) the value belongs to.
         joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// An entry of the mass matrix computed from finite inputs is NaN or infinite (the model's
+    /// numbers overflow at this state).
+    #[error("{what}[{row}, {col}] = {value} is not finite")]
+    NotFiniteEntry {
+        /// Which result (`"mass matrix"`).
+        what: &'static str,
+        /// Row of the entry: the joint whose effort it is part of (0-based).
+        row: usize,
+        /// Column of the entry: the joint whose acceleration it multiplies (0-based).
+        col: usize,
         /// The value.
         value: f64,
     },
@@ -146,7 +160,7 @@ pub fn mass_matrix(model: &ArmModel, q: &[f64], m: &mut [f64]) -> Result<(), Dyn
     check_len("m", m, n * n)?;
     let chain = Chain::new(model, q);
     crba::crba(&chain, m, n);
-    check_finite("result", m)
+    check_matrix_finite("mass matrix", m, n, n)
 }
 
 /// The mass matrix `M(q)` and the bias efforts `C(q, q̇)·q̇ + g(q)` together (what the joints
@@ -194,15 +208,7 @@ pub(crate) fn mass_matrix_and_bias_from(
     let chain = Chain::from_const(c, q);
     crba::crba(&chain, m, stride);
     rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, bias);
-    for r in 0..n {
-        for c in 0..n {
-            let value = m[r * stride + c];
-            if !value.is_finite() {
-                // Numbered as in the `dof²` matrix `mass_matrix` writes.
-                return Err(DynamicsError::NotFinite { what: "result", joint: r * n + c, value });
-            }
-        }
-    }
+    check_matrix_finite("mass matrix", m, n, stride)?;
     check_finite("result", bias)
 }
 
@@ -227,6 +233,21 @@ pub fn coriolis(model: &ArmModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Res
     let chain = Chain::new(model, q);
     rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: None, external: None }, tau);
     check_finite("result", tau)
+}
+
+/// The first non-finite entry of the leading `n×n` block of `m` (row stride `stride`), by row
+/// and column.
+#[inline]
+fn check_matrix_finite(what: &'static str, m: &[f64], n: usize, stride: usize) -> Result<(), DynamicsError> {
+    for row in 0..n {
+        for col in 0..n {
+            let value = m[row * stride + col];
+            if !value.is_finite() {
+                return Err(DynamicsError::NotFiniteEntry { what, row, col, value });
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_forward(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &[f64]) -> Result<usize, DynamicsError> {

@@ -440,6 +440,41 @@ fn bad_input_gives_typed_errors() {
     // Finite inputs whose result overflows give an error, not an infinity.
     let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
     assert!(matches!(inverse_dynamics(&model, &z, &fast, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
+    // A mass matrix that overflows names its entry by row and column: an arm whose last link
+    // is so heavy, so far out, that its inertia about joint 1's axis overflows.
+    let mut heavy = model.clone();
+    heavy.set_link(5, Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])).unwrap();
+    let mut m = [0.0; 36];
+    match mass_matrix(&heavy, &z, &mut m) {
+        Err(DynamicsError::NotFiniteEntry { what: "mass matrix", row, col, .. }) => {
+            assert!(row < 6 && col < 6);
+            assert!(!m[row * 6 + col].is_finite() && m[..row * 6 + col].iter().all(|v| v.is_finite()), "the first bad entry is ({row}, {col})");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_non_finite_matrix_entry_is_named_by_row_and_column_in_any_stride() {
+    for stride in [3, crate::MAX_DOF] {
+        let mut m = vec![0.0; 3 * stride];
+        m[stride + 2] = f64::INFINITY; // (1, 2)
+        m[2 * stride] = f64::NAN; // (2, 0), later in row order
+        assert_eq!(
+            check_matrix_finite("mass matrix", &m, 3, stride),
+            Err(DynamicsError::NotFiniteEntry { what: "mass matrix", row: 1, col: 2, value: f64::INFINITY })
+        );
+        // Past the leading block nothing is read.
+        let mut clean = vec![0.0; 3 * stride];
+        if stride > 3 {
+            clean[3] = f64::NAN;
+        }
+        assert_eq!(check_matrix_finite("mass matrix", &clean, 3, stride), Ok(()));
+        assert_eq!(
+            DynamicsError::NotFiniteEntry { what: "mass matrix", row: 1, col: 2, value: f64::INFINITY }.to_string(),
+            "mass matrix[1, 2] = inf is not finite"
+        );
+    }
 }
 
 #[test]
