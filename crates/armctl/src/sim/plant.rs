@@ -43,6 +43,10 @@ struct JointConst {
 /// kilobytes of stack; every entry a step reads it has written first.
 #[derive(Debug, Clone)]
 struct Scratch {
+    /// What the period's first phase works out for its sub-steps.
+    terms: PeriodTerms,
+    /// The sub-steps' per-joint work arrays.
+    work: SubStepWork,
     factor: Mat,
     factor_inverse: Mat,
     minv: Mat,
@@ -321,7 +325,16 @@ impl Plant {
         let zm = [0.0; MAX_DOF * MAX_DOF];
         let identity = identity(&model, &config);
         let mut plant = Self {
-            scratch: Scratch { factor: zm, factor_inverse: zm, minv: zm, drag: zm, w: zm, friction: zm },
+            scratch: Scratch {
+                terms: PeriodTerms::default(),
+                work: SubStepWork::default(),
+                factor: zm,
+                factor_inverse: zm,
+                minv: zm,
+                drag: zm,
+                w: zm,
+                friction: zm,
+            },
             chain: ChainConst::new(&model),
             model,
             config,
@@ -368,9 +381,9 @@ impl Plant {
             s.stuck[i] = false;
             s.brake_engaged[i] = self.config.brakes_engaged_at_start && self.joints[i].brake > 0.0;
         }
-        let m = self.sample();
-        self.ring = [m; RING];
         self.ring_head = 0;
+        self.sample_into(0);
+        self.ring = [self.ring[0]; RING];
         Ok(())
     }
 
@@ -524,12 +537,11 @@ impl Plant {
     /// Euler), then *finish* (time, the divergence check, the new state kept, sensors read).
     pub fn step(&mut self, torque: &[f64]) -> Result<(), SimError> {
         let mut s = self.state;
-        let terms = self.period_terms(torque, &mut s)?;
-        let mut work = SubStepWork::default();
-        for _ in 0..terms.substeps {
-            self.sub_step(&terms, torque, &mut s, &mut work);
+        self.period_terms(torque, &mut s)?;
+        for _ in 0..self.scratch.terms.substeps {
+            self.sub_step(torque, &mut s);
         }
-        self.finish(s)
+        self.finish(&mut s)
     }
 
     /// Phase 1 of [`Plant::step`]: check the command (length, finiteness), release the brakes
@@ -537,9 +549,10 @@ impl Plant {
     /// state `s` it starts from: `M⁻¹` (into the scratch space), the rigid-body bias and the
     /// water's drag at the period's start velocity (as `held` efforts), each friction
     /// coordinate's dry-friction levels with its brake, the coupling `W` of the friction
-    /// coordinates (into the scratch space), and the gear contacts' stiffness and damping.
+    /// coordinates, and the gear contacts' stiffness and damping (all into the scratch space,
+    /// the last three as its [`PeriodTerms`]).
     #[inline]
-    fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<PeriodTerms, SimError> {
+    fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<(), SimError> {
         let n = self.dof();
         if torque.len() != n {
             return Err(SimError::Length { what: "torque command", expected: n, got: torque.len() });
@@ -556,7 +569,7 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { factor: l, factor_inverse: li, minv, drag, w, .. } = &mut self.scratch;
+        let Scratch { terms: t, factor: l, factor_inverse: li, minv, drag, w, .. } = &mut self.scratch;
         let jc = &self.joints;
         let mut bias = [0.0; MAX_DOF];
         // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
@@ -575,7 +588,6 @@ impl Plant {
         };
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
-        let mut t = PeriodTerms::default();
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
         // Whether the friction coordinates are coupled: two or more joints with dry friction on
         // the joint side (behind backlash every rotor has its own inertia). If not, each is
@@ -622,18 +634,18 @@ impl Plant {
         t.any_joint_friction = (0..n).any(|i| !jc[i].backlash && !t.dry[i].is_none());
         t.substeps = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
         t.h = self.config.dt / t.substeps as f64;
-        Ok(t)
+        Ok(())
     }
 
     /// Phase 2 of [`Plant::step`], run `substeps` times: one semi-implicit Euler step of
     /// `h = dt/substeps` of the state `s` under the command `torque` (already checked) and the
-    /// period's `terms`: drive torques (current limit, back-EMF), gear contact, the free
+    /// period's terms: drive torques (current limit, back-EMF), gear contact, the free
     /// velocities, dry friction solved at the velocity level, then rotor and link velocities and
     /// positions.
     #[inline]
-    fn sub_step(&mut self, terms: &PeriodTerms, torque: &[f64], s: &mut PlantState, work: &mut SubStepWork) {
+    fn sub_step(&mut self, torque: &[f64], s: &mut PlantState) {
         let n = self.dof();
-        let Scratch { minv, w, friction: fa, .. } = &mut self.scratch;
+        let Scratch { terms, work, minv, w, friction: fa, .. } = &mut self.scratch;
         let jc = &self.joints;
         let h = terms.h;
         let SubStepWork { r_link, r_motor, v_free, vc, vfc, f } = work;
@@ -715,7 +727,7 @@ impl Plant {
     /// finite (the plant's state is then left as the period found it), keep it, and read the
     /// sensors on it into the delay ring.
     #[inline]
-    fn finish(&mut self, mut s: PlantState) -> Result<(), SimError> {
+    fn finish(&mut self, s: &mut PlantState) -> Result<(), SimError> {
         s.time += self.config.dt;
         for i in 0..self.dof() {
             for (what, v) in [("q", s.q[i]), ("qd", s.qd[i]), ("motor_q", s.motor_q[i]), ("motor_qd", s.motor_qd[i])] {
@@ -724,20 +736,20 @@ impl Plant {
                 }
             }
         }
-        self.state = s;
-        let m = self.sample();
+        self.state = *s;
         self.ring_head = (self.ring_head + 1) % RING;
-        self.ring[self.ring_head] = m;
+        self.sample_into(self.ring_head);
         Ok(())
     }
 
-    /// Read the sensors on the present state (draws the tachometer noise).
-    fn sample(&mut self) -> Measurement {
+    /// Read the sensors on the present state into the delay ring's entry `slot` (draws the
+    /// tachometer noise). Every entry of the ring has the arm's joint count; every value of
+    /// this one is overwritten.
+    fn sample_into(&mut self, slot: usize) {
         let n = self.dof();
         let sc = self.config.sensors;
         let s = &self.state;
-        // Any entry of the ring has the arm's joint count; every value is overwritten.
-        let mut m = self.ring[self.ring_head];
+        let m = &mut self.ring[slot];
         m.time = s.time;
         for i in 0..n {
             let (p, v, turns) = match sc.side {
@@ -754,7 +766,6 @@ impl Plant {
             let sigma = sc.velocity_noise_floor.max(sc.velocity_noise * v.abs());
             m.velocity[i] = if sigma > 0.0 { v + sigma * self.rng.normal() } else { v };
         }
-        m
     }
 }
 
