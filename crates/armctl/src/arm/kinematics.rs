@@ -64,12 +64,22 @@ pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Re
     if out.len() < model.dof() {
         return Err(KinematicsError::Length { what: "pose buffer", expected: model.dof(), got: out.len() });
     }
+    Ok(walk(model, q, |i, _, _, pose| out[i] = *pose))
+}
+
+/// Walk the chain at positions `q` (`model.dof()` finite entries, not checked), calling
+/// `visit(i, joint, frame, pose)` for each joint with its frame (after its placement, where its
+/// axis is defined: its motion starts there) and its moving frame's pose, both in the base
+/// frame; returns the flange pose. Every kinematic function is this walk.
+#[inline(always)]
+fn walk(model: &ArmModel, q: &[f64], mut visit: impl FnMut(usize, &Joint, &Isometry3<f64>, &Isometry3<f64>)) -> Isometry3<f64> {
     let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints().iter().enumerate() {
-        pose = pose * joint.placement * joint_motion(joint, q[i]);
-        out[i] = pose;
+    for (i, (joint, qi)) in model.joints().iter().zip(q).enumerate() {
+        let frame = pose * joint.placement;
+        pose = frame * joint_motion(joint, *qi);
+        visit(i, joint, &frame, &pose);
     }
-    Ok(pose * model.flange())
+    pose * model.flange()
 }
 
 /// Pose of the flange in the base frame for joint positions `q` (rad or m, one per joint).
@@ -81,11 +91,7 @@ pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Result<Isometry3<f64>, Kinema
 
 /// [`flange_pose`] without the argument checks; `q` must hold `model.dof()` finite entries.
 pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
-    let mut pose = Isometry3::identity();
-    for (joint, qi) in model.joints().iter().zip(q) {
-        pose = pose * joint.placement * joint_motion(joint, *qi);
-    }
-    pose * model.flange()
+    walk(model, q, |_, _, _, _| {})
 }
 
 /// One joint's line of motion in the base frame at some joint positions: what every column of
@@ -102,6 +108,13 @@ pub struct JointAxis {
 }
 
 impl JointAxis {
+    /// The axis of `joint` whose frame (after its placement, before its own motion) is at
+    /// `frame` in the base frame.
+    #[inline(always)]
+    fn of(joint: &Joint, frame: &Isometry3<f64>) -> Self {
+        JointAxis { kind: joint.kind, direction: frame.rotation * joint.axis.into_inner(), origin: frame.translation.vector }
+    }
+
     /// The velocity (m/s) of the base-frame point `p` (m) per unit velocity of this joint
     /// (1 rad/s or 1 m/s), if `p` moves with it: `a × (p − o)` for a revolute joint, `a` for a
     /// prismatic one.
@@ -143,20 +156,16 @@ pub fn link_poses_and_axes(
     if axes.len() < n {
         return Err(KinematicsError::Length { what: "axis buffer", expected: n, got: axes.len() });
     }
-    let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints().iter().enumerate() {
-        let frame = pose * joint.placement;
-        axes[i] = JointAxis { kind: joint.kind, direction: frame.rotation * joint.axis.into_inner(), origin: frame.translation.vector };
-        pose = frame * joint_motion(joint, q[i]);
-        poses[i] = pose;
-    }
-    Ok(pose * model.flange())
+    Ok(walk(model, q, |i, joint, frame, pose| {
+        axes[i] = JointAxis::of(joint, frame);
+        poses[i] = *pose;
+    }))
 }
 
 /// The point Jacobian: for a point `p` (base frame, m) carried by the link of the last joint in
 /// `axes` (so moved by exactly those joints, e.g. `&axes[..=k]` for link `k`), the velocity of
-/// `p` (m/s, base frame) per unit velocity of each of them, one column per joint into
-/// `out[..axes.len()]`. `J·q̇` is the point's velocity and `Jᵀ·f` the joint efforts a force `f`
+/// `p` (m/s, base frame) per unit velocity of each of them ([`JointAxis::point_velocity`]), one
+/// column per joint into `out[..axes.len()]`. `J·q̇` is the point's velocity and `Jᵀ·f` the joint efforts a force `f`
 /// (N) at `p` needs. No allocation.
 #[inline]
 pub fn point_jacobian_into(axes: &[JointAxis], p: &Vector3<f64>, out: &mut [Vector3<f64>]) {
@@ -171,7 +180,7 @@ pub fn point_jacobian_into(axes: &[JointAxis], p: &Vector3<f64>, out: &mut [Vect
 /// Column `i` is `[vx, vy, vz, ωx, ωy, ωz]`: the linear velocity (m/s) of the flange origin and
 /// the angular velocity (rad/s) of the flange, both in base-frame axes, for a unit velocity of
 /// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. The linear part is the
-/// [`point_jacobian_into`] of the flange origin: for a revolute joint with axis `z` through `o`
+/// point Jacobian ([`JointAxis::point_velocity`]) of the flange origin: for a revolute joint with axis `z` through `o`
 /// the column is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
 /// Returns the flange pose as well. No allocation.
 pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Result<Isometry3<f64>, KinematicsError> {
@@ -180,14 +189,18 @@ pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Resul
     if out.len() < n {
         return Err(KinematicsError::Length { what: "Jacobian buffer", expected: n, got: out.len() });
     }
-    let mut poses = [Isometry3::identity(); MAX_DOF];
-    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
-    let flange = link_poses_and_axes(model, q, &mut poses[..n], &mut axes[..n])?;
-    let mut linear = [Vector3::zeros(); MAX_DOF];
-    point_jacobian_into(&axes[..n], &flange.translation.vector, &mut linear[..n]);
-    for i in 0..n {
-        let (v, w) = (linear[i], axes[i].angular_velocity());
-        out[i] = [v.x, v.y, v.z, w.x, w.y, w.z];
+    // The flange position is needed by every column: keep each axis in its column until the
+    // walk has found it.
+    let flange = walk(model, q, |i, joint, frame, _| {
+        let a = JointAxis::of(joint, frame);
+        out[i] = [a.direction.x, a.direction.y, a.direction.z, a.origin.x, a.origin.y, a.origin.z];
+    });
+    let p = flange.translation.vector;
+    for (col, joint) in out.iter_mut().zip(model.joints()) {
+        let [dx, dy, dz, ox, oy, oz] = *col;
+        let a = JointAxis { kind: joint.kind, direction: Vector3::new(dx, dy, dz), origin: Vector3::new(ox, oy, oz) };
+        let (v, w) = (a.point_velocity(&p), a.angular_velocity());
+        *col = [v.x, v.y, v.z, w.x, w.y, w.z];
     }
     Ok(flange)
 }

@@ -7,7 +7,7 @@
 //! [`Xform`] maps child-frame coordinates into the parent frame: `x_parent = rot · x_child + pos`.
 
 use crate::MAX_DOF;
-use crate::arm::model::{ArmModel, Inertia, JointKind};
+use crate::arm::model::{ArmModel, Inertia, Joint, JointKind};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// A spatial motion vector: angular part in rad/s (rad/s²), linear part in m/s (m/s²).
@@ -222,30 +222,44 @@ pub(crate) struct ChainConst {
 
 impl ChainConst {
     /// The position-independent parts of `model`'s chain: each joint's placement, kind and
-    /// axis, each link's inertia about its frame's origin, and the payload merged into the
-    /// last link.
+    /// axis ([`ChainConst::joint`]), and the bodies ([`ChainConst::bodies`]).
     #[inline]
     pub fn new(model: &ArmModel) -> Self {
-        let n = model.dof();
         let mut c = ChainConst {
-            n,
+            n: model.dof(),
             place: [Xform::IDENTITY; MAX_DOF],
             kind: [JointKind::Revolute; MAX_DOF],
             axis: [Vector3::zeros(); MAX_DOF],
-            body: [RigidInertia::ZERO; MAX_DOF],
+            body: Self::bodies(model),
         };
         for (i, joint) in model.joints().iter().enumerate() {
-            c.place[i] = Xform::from_isometry(&joint.placement);
-            c.kind[i] = joint.kind;
-            c.axis[i] = joint.axis.into_inner();
-            c.body[i] = RigidInertia::from_inertia(&joint.link);
+            (c.place[i], c.kind[i], c.axis[i]) = Self::joint(joint);
+        }
+        c
+    }
+
+    /// One joint's position-independent parts: its placement as a transform, its kind, its
+    /// unit axis in its own frame.
+    #[inline(always)]
+    fn joint(joint: &Joint) -> (Xform, JointKind, Vector3<f64>) {
+        (Xform::from_isometry(&joint.placement), joint.kind, joint.axis.into_inner())
+    }
+
+    /// Each link's inertia about its frame's origin, the payload merged into the last link
+    /// (entries past the arm's joints zero).
+    #[inline(always)]
+    fn bodies(model: &ArmModel) -> [RigidInertia; MAX_DOF] {
+        let n = model.dof();
+        let mut body = [RigidInertia::ZERO; MAX_DOF];
+        for (b, joint) in body.iter_mut().zip(model.joints()) {
+            *b = RigidInertia::from_inertia(&joint.link);
         }
         if model.payload().mass != 0.0 || model.payload().inertia != Matrix3::zeros() {
             let flange = Xform::from_isometry(model.flange());
             let load = flange.inertia_to_parent(&RigidInertia::from_inertia(model.payload()));
-            c.body[n - 1] = c.body[n - 1].add(&load);
+            body[n - 1] = body[n - 1].add(&load);
         }
-        c
+        body
     }
 
     /// Whether these are the constants of an arm with `n` joints.
@@ -279,11 +293,16 @@ fn joint_xform(place: &Xform, kind: JointKind, k: Vector3<f64>, q: f64) -> (Xfor
 
 impl Chain {
     /// Build the chain for positions `q` (already checked: `model.dof()` finite entries): the
-    /// model's position-independent parts ([`ChainConst::new`]) placed at `q`
-    /// ([`Chain::from_const`]).
+    /// model's position-independent parts as [`ChainConst`] defines them, placed at `q` as
+    /// [`Chain::from_const`] places them (the same numbers, without keeping the constants).
     #[inline]
     pub fn new(model: &ArmModel, q: &[f64]) -> Self {
-        Self::from_const(&ChainConst::new(model), q)
+        let mut chain = Chain { n: model.dof(), x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: ChainConst::bodies(model) };
+        for (i, (joint, &qi)) in model.joints().iter().zip(q).enumerate() {
+            let (place, kind, axis) = ChainConst::joint(joint);
+            (chain.x[i], chain.s[i]) = joint_xform(&place, kind, axis, qi);
+        }
+        chain
     }
 
     /// The chain at positions `q` (at least `c.dof()` finite entries) from a model's
