@@ -143,9 +143,9 @@ mod tests {
         let mut inv = [0.0; MAX_DOF * MAX_DOF];
         let mut li = [f64::NAN; MAX_DOF * MAX_DOF];
         cholesky_inverse(&l, n, &mut inv, &mut li);
-        for r in 0..n {
+        for (r, row) in B.iter().enumerate() {
             for c in 0..n {
-                let p: f64 = (0..n).map(|k| B[r][k] * inv[ix(k, c)]).sum();
+                let p: f64 = row.iter().enumerate().map(|(k, b)| b * inv[ix(k, c)]).sum();
                 let e = if r == c { 1.0 } else { 0.0 };
                 assert!((p - e).abs() < 1e-13);
             }

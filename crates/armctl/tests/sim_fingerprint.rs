@@ -45,6 +45,8 @@ impl Fnv {
 }
 
 /// Take the state and reading after a step under `cmd` into the fingerprint.
+// One index across the state's many per-joint arrays reads as the state is laid out.
+#[allow(clippy::needless_range_loop)]
 fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
     let n = plant.dof();
     let s = plant.state();
@@ -115,9 +117,7 @@ fn vicarm_run(h: &mut Fnv) {
 /// solved together (the coupled friction path); the brakes released, engaged for a while (one
 /// of them released early) and released again, by call; a payload attached mid-run.
 fn puma_run(h: &mut Fnv) {
-    let mut cfg = PlantConfig::default();
-    cfg.brake_release_threshold = None;
-    cfg.medium = Some(tank());
+    let cfg = PlantConfig { brake_release_threshold: None, medium: Some(tank()), ..PlantConfig::default() };
     let mut plant = Plant::new(ArmModel::puma560(), cfg, 5).unwrap();
     plant.reset(&[0.3, 0.5, -0.8, 0.2, 0.4, 0.1], &[0.0; 6]).unwrap();
     plant.set_brakes(false);

@@ -145,8 +145,7 @@ fn a_snapshot_of_another_plant_is_a_typed_error() {
     let puma = Plant::new(ArmModel::puma560(), PlantConfig::default(), 17).unwrap();
     assert!(matches!(p.restore(&puma.snapshot()), Err(SimError::ForeignSnapshot { .. })));
     // The same arm configured otherwise (no backlash: no rotor coordinates of their own).
-    let mut cfg = PlantConfig::default();
-    cfg.backlash = false;
+    let cfg = PlantConfig { backlash: false, ..PlantConfig::default() };
     let stiff = Plant::new(vicarm_with_brakes(), cfg, 17).unwrap();
     assert!(matches!(p.restore(&stiff.snapshot()), Err(SimError::ForeignSnapshot { .. })));
     // Another joint count.
