@@ -560,6 +560,11 @@ impl ArmModel {
         Ok(())
     }
 
+    /// Take the load off the flange (nothing to check: no payload is always valid).
+    pub(crate) fn clear_payload(&mut self) {
+        self.payload = Payload::zero();
+    }
+
     /// The same arm with every drive made ideal (no rotor inertia, no friction, no limits, no
     /// brake, no backlash): what the rigid-body terms alone describe.
     pub fn rigid_body_only(&self) -> Self {

@@ -425,7 +425,7 @@ impl Plant {
 
     /// Let go of the load at the flange.
     pub fn drop_payload(&mut self) {
-        self.model.set_payload(Payload::zero()).expect("no payload is a valid payload");
+        self.model.clear_payload();
         self.chain = ChainConst::new(&self.model);
     }
 
