@@ -2,7 +2,8 @@
 
 use crate::arm::Arm;
 use armctl::arm::Payload;
-use armctl::sim::{Plant as CorePlant, PlantConfig, SensorSide, SimError, WaterTank, MAX_DOF};
+use armctl::sim::{Plant as CorePlant, PlantConfig, PlantSnapshot as CoreSnapshot, SensorSide, SimError, WaterTank};
+use armctl::MAX_DOF;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -122,19 +123,11 @@ impl Plant {
                 cfg.backlash = on;
             } else {
                 let gap: f64 = b.extract()?;
-                if !(gap.is_finite() && gap >= 0.0) {
-                    return Err(PyValueError::new_err(format!("backlash = {gap} rad must be finite and non-negative")));
-                }
-                for j in &mut model.joints {
-                    j.drive.backlash = gap;
-                }
+                model.set_backlash(gap).map_err(|e| err(e.into()))?;
             }
         }
+        cfg = cfg.with_friction(friction).with_drive_limits(drives);
         cfg.stiction = stiction;
-        cfg.coulomb = friction;
-        cfg.viscous = friction;
-        cfg.current_limit = drives;
-        cfg.back_emf = drives;
         cfg.brakes = brakes;
         cfg.brakes_engaged_at_start = brakes_engaged;
         cfg.brake_release_threshold = brake_release_threshold;
@@ -172,7 +165,7 @@ impl Plant {
     /// What the sensors read: `(q, qd)` as numpy arrays (rad, rad/s).
     fn measure<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let m = self.inner.measure();
-        (PyArray1::from_slice(py, m.position()), PyArray1::from_slice(py, m.velocity()))
+        (PyArray1::from_slice(py, &m.position), PyArray1::from_slice(py, &m.velocity))
     }
 
     /// The true state as a dict: `q`, `qd`, `motor_q`, `motor_qd` (rad, rad/s), `t` (s),
@@ -263,7 +256,7 @@ impl Plant {
         let m = self.inner.model();
         let joints = pyo3::types::PyList::empty(py);
         let mat = |i: &armctl::nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> { (0..3).map(|r| (0..3).map(|c| i[(r, c)]).collect()).collect() };
-        for j in &m.joints {
+        for j in m.joints() {
             let d = PyDict::new(py);
             let t = j.placement.translation.vector;
             let q = j.placement.rotation;
@@ -289,22 +282,52 @@ impl Plant {
         }
         let out = PyDict::new(py);
         out.set_item("joints", joints)?;
-        let t = m.flange.translation.vector;
-        let q = m.flange.rotation;
+        let t = m.flange().translation.vector;
+        let q = m.flange().rotation;
         out.set_item("flange_pos", [t.x, t.y, t.z])?;
         out.set_item("flange_quat", [q.w, q.i, q.j, q.k])?;
-        out.set_item("gravity", [m.gravity.x, m.gravity.y, m.gravity.z])?;
+        out.set_item("gravity", [m.gravity().x, m.gravity().y, m.gravity().z])?;
         let p = PyDict::new(py);
-        p.set_item("mass", m.payload.mass)?;
-        p.set_item("com", [m.payload.com.x, m.payload.com.y, m.payload.com.z])?;
-        p.set_item("inertia", mat(&m.payload.inertia))?;
+        let load = m.payload();
+        p.set_item("mass", load.mass)?;
+        p.set_item("com", [load.com.x, load.com.y, load.com.z])?;
+        p.set_item("inertia", mat(&load.inertia))?;
         out.set_item("payload", p)?;
         Ok(out)
+    }
+
+    /// Everything that changes as the plant runs (true state, brakes, stuck flags, sensor delay
+    /// history, noise generator, payload, tank), to put back with `restore`.
+    fn snapshot(&self) -> PlantSnapshot {
+        PlantSnapshot { inner: self.inner.snapshot() }
+    }
+
+    /// Put the plant back exactly as it was at `snapshot`: the run that follows repeats, bit
+    /// for bit, the run that followed then. Raises ValueError for a snapshot of another arm or
+    /// configuration (nothing is changed then).
+    fn restore(&mut self, snapshot: PyRef<'_, PlantSnapshot>) -> PyResult<()> {
+        self.inner.restore(&snapshot.inner).map_err(err)
     }
 
     /// Kinetic plus gravitational energy of links, rotors and payload, J.
     fn mechanical_energy(&self) -> PyResult<f64> {
         self.inner.mechanical_energy().map_err(err)
+    }
+}
+
+/// A plant's whole changing state at one instant, from `Plant.snapshot()`; give it to
+/// `Plant.restore()`. Opaque.
+#[pyclass(module = "armctl", name = "PlantSnapshot", frozen)]
+pub struct PlantSnapshot {
+    inner: CoreSnapshot,
+}
+
+#[pymethods]
+impl PlantSnapshot {
+    /// Simulated time when the snapshot was taken, s.
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.state().time
     }
 }
 
@@ -318,5 +341,6 @@ fn tank_from(t: &Bound<'_, PyAny>) -> PyResult<WaterTank> {
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Plant>()?;
+    m.add_class::<PlantSnapshot>()?;
     Ok(())
 }

@@ -94,7 +94,6 @@ fn bench(cr: &mut Criterion) {
     let step = |plant: &mut Plant, ctl: &mut Controller| {
         let t = plant.state().time;
         let m = plant.measure();
-        let m = Measurement::new(m.time, m.position(), m.velocity()).unwrap();
         let tau = ctl.update(t, &m).unwrap();
         plant.step(&tau).unwrap();
     };

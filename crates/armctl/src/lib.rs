@@ -4,6 +4,7 @@
 pub mod arm;
 pub mod control;
 pub mod experiment;
+mod linalg;
 pub mod plan;
 pub mod signals;
 pub mod sim;

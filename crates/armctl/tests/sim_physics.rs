@@ -1,7 +1,8 @@
 //! Physical checks of the simulated plant: each effect against what physics says it must do.
 
 use armctl::arm::dynamics::{forward_dynamics_with_armature, gravity};
-use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, JointKind, Payload};
+use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};
+use armctl::nalgebra::{Isometry3, Vector3};
 use armctl::sim::{Plant, PlantConfig, SensorConfig, SensorSide, SimError, WaterTank};
 
 /// One revolute joint about the base z axis (vertical: gravity exerts no torque on it), moving
@@ -20,8 +21,14 @@ fn one_joint(link: Inertia, drive: Drive) -> ArmModel {
     .unwrap()
 }
 
+/// `model` with every joint's total gear play set to `gap`, rad.
+fn with_backlash(mut model: ArmModel, gap: f64) -> ArmModel {
+    model.set_backlash(gap).unwrap();
+    model
+}
+
 fn puma_drive0() -> Drive {
-    ArmModel::puma560().joints[0].drive
+    ArmModel::puma560().joints()[0].drive
 }
 
 const Q_SWING: [f64; 6] = [0.0, 0.3, -0.5, 0.4, 0.3, 0.2];
@@ -77,7 +84,7 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
     gravity(&model, &q0, &mut g).unwrap();
     let mut cmd = [0.0; 6];
     for i in 0..6 {
-        let d = &model.joints[i].drive;
+        let d = &model.joints()[i].drive;
         let push = if i % 2 == 0 { 0.9 * d.stiction_link(true) } else { -0.9 * d.stiction_link(false) };
         cmd[i] = g[i] + push;
     }
@@ -90,7 +97,7 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
         }
     }
     // And just above breakaway on joint 1 (index 0): it breaks away and moves.
-    let d = &model.joints[0].drive;
+    let d = &model.joints()[0].drive;
     cmd[0] = g[0] + 1.05 * d.stiction_link(true);
     for _ in 0..100 {
         plant.step(&cmd).unwrap();
@@ -148,7 +155,7 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     assert_eq!(&plant.state().q[..6], &q0, "engaged brakes hold the arm exactly");
     plant.set_brakes(false);
     plant.step(&[0.0; 6]).unwrap();
-    let armature: Vec<f64> = model.joints.iter().map(|j| j.drive.armature()).collect();
+    let armature: Vec<f64> = model.joints().iter().map(|j| j.drive.armature()).collect();
     let mut a0 = [0.0; 6];
     forward_dynamics_with_armature(&model, &q0, &[0.0; 6], &[0.0; 6], &armature, &mut a0).unwrap();
     let qd = plant.state().qd;
@@ -276,18 +283,18 @@ fn sensor_delay_returns_old_readings() {
         plant.step(&[0.0]).unwrap();
         history.push(plant.state().q[0]);
         let k = history.len() - 1;
-        let m = plant.measure();
+        let m: armctl::signals::Measurement = plant.measure();
         assert_eq!(m.position[0], history[k.saturating_sub(3)]);
+        // The reading carries the time it was taken, not the plant's time.
+        assert_eq!(m.dof(), 1);
+        assert!((m.time - k.saturating_sub(3) as f64 * 1e-3).abs() < 1e-12, "reading at step {k} stamped {}", m.time);
     }
 }
 
 #[test]
 fn same_seed_same_run_different_seed_different_readings() {
     let run = |seed: u64| {
-        let mut model = ArmModel::puma560();
-        for j in &mut model.joints {
-            j.drive.backlash = 0.002;
-        }
+        let model = with_backlash(ArmModel::puma560(), 0.002);
         let mut cfg = PlantConfig::default();
         cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.2], linear_drag: 5.0, quadratic_drag: 2.0 });
         let mut plant = Plant::new(model, cfg, seed).unwrap();
@@ -381,8 +388,12 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     cfg.medium = Some(WaterTank { min: [0.0; 3], max: [1.0, f64::INFINITY, 1.0], linear_drag: 1.0, quadratic_drag: 0.0 });
     assert!(Plant::new(ArmModel::puma560(), cfg, 0).is_err());
     let mut bad = ArmModel::puma560();
-    bad.joints[2].drive.viscous = f64::NAN;
-    assert!(matches!(Plant::new(bad, PlantConfig::default(), 0), Err(SimError::Model(_))));
+    let mut drive = bad.joints()[2].drive;
+    drive.viscous = f64::NAN;
+    assert!(matches!(
+        bad.set_drive(2, drive),
+        Err(ModelError::InvalidParameter { joint: 2, quantity: "viscous", .. })
+    ));
     assert!(plant.set_payload(Payload::from_components(f64::NAN, [0.0; 3], [0.0; 6])).is_err());
     assert!(matches!(plant.set_brake(9, true), Err(SimError::NoSuchJoint { joint: 9, .. })));
     // A torque far beyond any limit is clamped by the drives; a huge one on an unlimited arm
@@ -404,10 +415,7 @@ fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() 
     // The brake sits on the motor shaft: with backlash, the upper arm drops through its half
     // gap onto the teeth; the impact may slip the brake a little; then rotor and link are held.
     let gap = 0.004;
-    let mut model = ArmModel::puma560();
-    for j in &mut model.joints {
-        j.drive.backlash = gap;
-    }
+    let model = with_backlash(ArmModel::puma560(), gap);
     let mut cfg = PlantConfig::default();
     cfg.brake_release_threshold = None;
     cfg.sensors = SensorConfig::ideal();
@@ -493,4 +501,35 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
         }
         assert!(plant.state().motor_q[0] * push > 0.0, "push {above}: rotor should move");
     }
+}
+
+#[test]
+fn a_singular_inertia_names_the_joint_whose_pivot_fails() {
+    // Two joints turning about the same line, the first carrying nothing of its own: every
+    // diagonal entry of M is positive, but joint 2's row repeats joint 1's, so the
+    // factorisation fails at joint 2 (index 1) — not at a joint whose diagonal is zero, of
+    // which there is none.
+    let joint = |name: &str, link: Inertia| Joint {
+        name: name.into(),
+        kind: JointKind::Revolute,
+        placement: Isometry3::identity(),
+        axis: Vector3::z_axis(),
+        link,
+        min_position: -10.0,
+        max_position: 10.0,
+        drive: Drive { rotor_inertia: 1e-4, ..Drive::ideal() },
+    };
+    let body = Inertia::from_components(1.0, [0.3, 0.0, 0.0], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]);
+    let model = ArmModel::new("coaxial", vec![joint("a", Inertia::zero()), joint("b", body)], Isometry3::identity(), ArmModel::GRAVITY).unwrap();
+    let mut plant = Plant::new(model.clone(), PlantConfig::rigid_body(), 0).unwrap();
+    plant.reset(&[0.3, -0.2], &[0.0, 0.0]).unwrap();
+    let before = *plant.state();
+    assert_eq!(plant.step(&[1.0, 0.0]), Err(SimError::SingularInertia { joint: 1 }));
+    assert_eq!(*plant.state(), before);
+    // With the rotors' inertia each joint has some of its own: it steps.
+    let mut cfg = PlantConfig::rigid_body();
+    cfg.armature = true;
+    let mut plant = Plant::new(model, cfg, 0).unwrap();
+    plant.step(&[1.0, 0.0]).unwrap();
+    assert!(plant.state().qd[0] > 0.0);
 }

@@ -16,9 +16,7 @@ proptest! {
         tank in any::<bool>(),
     ) {
         let mut model = ArmModel::puma560();
-        for j in &mut model.joints {
-            j.drive.backlash = backlash;
-        }
+        model.set_backlash(backlash).unwrap();
         model.set_payload(Payload::from_components(payload, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
         let mut cfg = PlantConfig::default();
         if tank {
@@ -36,7 +34,7 @@ proptest! {
                 let s = plant.state();
                 prop_assert!(s.q.iter().chain(&s.qd).chain(&s.motor_q).chain(&s.motor_qd).all(|x| x.is_finite()));
                 let m = plant.measure();
-                prop_assert!(m.position.iter().chain(&m.velocity).all(|x| x.is_finite()));
+                prop_assert!(m.position.iter().chain(m.velocity.iter()).all(|x| x.is_finite()));
             }
         }
     }

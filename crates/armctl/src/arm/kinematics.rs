@@ -4,8 +4,9 @@
 //! `nalgebra` matrix. Joint positions are in rad (revolute) or m (prismatic); poses are in the
 //! base frame, translations in m.
 
+use crate::MAX_DOF;
 use super::model::{ArmModel, Joint, JointKind};
-use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, U6};
+use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, Vector3, U6};
 
 /// Why a kinematics call was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -37,7 +38,7 @@ pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError
     if q.len() != model.dof() {
         return Err(KinematicsError::Length { what: "joint positions", expected: model.dof(), got: q.len() });
     }
-    for (i, (v, j)) in q.iter().zip(&model.joints).enumerate() {
+    for (i, (v, j)) in q.iter().zip(model.joints()).enumerate() {
         if !v.is_finite() {
             return Err(KinematicsError::NonFinite { joint: i, name: j.name.clone(), value: *v });
         }
@@ -56,19 +57,29 @@ pub fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
 
 /// Pose in the base frame of every joint's moving frame (the frame its link's mass properties
 /// are given in), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` poses
-/// into the first entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`);
+/// into the first entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`);
 /// returns the flange pose. No allocation.
 pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
     if out.len() < model.dof() {
         return Err(KinematicsError::Length { what: "pose buffer", expected: model.dof(), got: out.len() });
     }
+    Ok(walk(model, q, |i, _, _, pose| out[i] = *pose))
+}
+
+/// Walk the chain at positions `q` (`model.dof()` finite entries, not checked), calling
+/// `visit(i, joint, frame, pose)` for each joint with its frame (after its placement, where its
+/// axis is defined: its motion starts there) and its moving frame's pose, both in the base
+/// frame; returns the flange pose. Every kinematic function is this walk.
+#[inline(always)]
+fn walk(model: &ArmModel, q: &[f64], mut visit: impl FnMut(usize, &Joint, &Isometry3<f64>, &Isometry3<f64>)) -> Isometry3<f64> {
     let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints.iter().enumerate() {
-        pose = pose * joint.placement * joint_motion(joint, q[i]);
-        out[i] = pose;
+    for (i, (joint, qi)) in model.joints().iter().zip(q).enumerate() {
+        let frame = pose * joint.placement;
+        pose = frame * joint_motion(joint, *qi);
+        visit(i, joint, &frame, &pose);
     }
-    Ok(pose * model.flange)
+    pose * model.flange()
 }
 
 /// Pose of the flange in the base frame for joint positions `q` (rad or m, one per joint).
@@ -80,48 +91,116 @@ pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Result<Isometry3<f64>, Kinema
 
 /// [`flange_pose`] without the argument checks; `q` must hold `model.dof()` finite entries.
 pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
-    let mut pose = Isometry3::identity();
-    for (joint, qi) in model.joints.iter().zip(q) {
-        pose = pose * joint.placement * joint_motion(joint, *qi);
+    walk(model, q, |_, _, _, _| {})
+}
+
+/// One joint's line of motion in the base frame at some joint positions: what every column of
+/// a Jacobian is built from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAxis {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit direction of the axis in base-frame coordinates: the turn's axis (right-hand rule)
+    /// or the slide's direction.
+    pub direction: Vector3<f64>,
+    /// A point on the axis in the base frame (the joint frame's origin), m.
+    pub origin: Vector3<f64>,
+}
+
+impl JointAxis {
+    /// The axis of `joint` whose frame (after its placement, before its own motion) is at
+    /// `frame` in the base frame.
+    #[inline(always)]
+    fn of(joint: &Joint, frame: &Isometry3<f64>) -> Self {
+        JointAxis { kind: joint.kind, direction: frame.rotation * joint.axis.into_inner(), origin: frame.translation.vector }
     }
-    pose * model.flange
+
+    /// The velocity (m/s) of the base-frame point `p` (m) per unit velocity of this joint
+    /// (1 rad/s or 1 m/s), if `p` moves with it: `a × (p − o)` for a revolute joint, `a` for a
+    /// prismatic one.
+    #[inline]
+    pub fn point_velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        match self.kind {
+            JointKind::Revolute => self.direction.cross(&(p - self.origin)),
+            JointKind::Prismatic => self.direction,
+        }
+    }
+
+    /// The angular velocity (rad/s) this joint gives the bodies it moves per unit velocity:
+    /// `a` for a revolute joint, zero for a prismatic one.
+    #[inline]
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        match self.kind {
+            JointKind::Revolute => self.direction,
+            JointKind::Prismatic => Vector3::zeros(),
+        }
+    }
+}
+
+/// Pose in the base frame of every joint's moving frame (as [`link_poses`]) and every joint's
+/// axis in the base frame ([`JointAxis`], taken where the joint's own motion starts, after its
+/// placement), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` entries
+/// into each of `poses` and `axes` (which may be longer); returns the flange pose. No
+/// allocation.
+pub fn link_poses_and_axes(
+    model: &ArmModel,
+    q: &[f64],
+    poses: &mut [Isometry3<f64>],
+    axes: &mut [JointAxis],
+) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    let n = model.dof();
+    if poses.len() < n {
+        return Err(KinematicsError::Length { what: "pose buffer", expected: n, got: poses.len() });
+    }
+    if axes.len() < n {
+        return Err(KinematicsError::Length { what: "axis buffer", expected: n, got: axes.len() });
+    }
+    Ok(walk(model, q, |i, joint, frame, pose| {
+        axes[i] = JointAxis::of(joint, frame);
+        poses[i] = *pose;
+    }))
+}
+
+/// The point Jacobian: for a point `p` (base frame, m) carried by the link of the last joint in
+/// `axes` (so moved by exactly those joints, e.g. `&axes[..=k]` for link `k`), the velocity of
+/// `p` (m/s, base frame) per unit velocity of each of them ([`JointAxis::point_velocity`]), one
+/// column per joint into `out[..axes.len()]`. `J·q̇` is the point's velocity and `Jᵀ·f` the joint efforts a force `f`
+/// (N) at `p` needs. No allocation.
+#[inline]
+pub fn point_jacobian_into(axes: &[JointAxis], p: &Vector3<f64>, out: &mut [Vector3<f64>]) {
+    for (col, axis) in out.iter_mut().zip(axes) {
+        *col = axis.point_velocity(p);
+    }
 }
 
 /// The geometric Jacobian of the flange in the base frame, written one column per joint into
-/// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; ArmModel::MAX_DOF]`).
+/// the first `model.dof()` entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`).
 ///
 /// Column `i` is `[vx, vy, vz, ωx, ωy, ωz]`: the linear velocity (m/s) of the flange origin and
 /// the angular velocity (rad/s) of the flange, both in base-frame axes, for a unit velocity of
-/// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. For a revolute joint with
-/// axis `z` through `o` this is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
+/// joint `i` (1 rad/s or 1 m/s) — **linear rows first, then angular**. The linear part is the
+/// point Jacobian ([`JointAxis::point_velocity`]) of the flange origin: for a revolute joint with axis `z` through `o`
+/// the column is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
 /// Returns the flange pose as well. No allocation.
 pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
-    if out.len() < model.dof() {
-        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: model.dof(), got: out.len() });
+    let n = model.dof();
+    if out.len() < n {
+        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: n, got: out.len() });
     }
-    // First pass: joint frames (axis and origin of each joint in the base frame, taken after its
-    // placement, which is where its axis is defined). The flange position is needed by every
-    // revolute column, so store the axes and origins in the output and fix them up afterwards.
-    let mut pose = Isometry3::identity();
-    for (i, joint) in model.joints.iter().enumerate() {
-        let frame = pose * joint.placement;
-        let z = frame.rotation * joint.axis.into_inner();
-        let o = frame.translation.vector;
-        out[i] = [z.x, z.y, z.z, o.x, o.y, o.z];
-        pose = frame * joint_motion(joint, q[i]);
-    }
-    let flange = pose * model.flange;
+    // The flange position is needed by every column: keep each axis in its column until the
+    // walk has found it.
+    let flange = walk(model, q, |i, joint, frame, _| {
+        let a = JointAxis::of(joint, frame);
+        out[i] = [a.direction.x, a.direction.y, a.direction.z, a.origin.x, a.origin.y, a.origin.z];
+    });
     let p = flange.translation.vector;
-    for (i, joint) in model.joints.iter().enumerate() {
-        let [zx, zy, zz, ox, oy, oz] = out[i];
-        out[i] = match joint.kind {
-            JointKind::Revolute => {
-                let (dx, dy, dz) = (p.x - ox, p.y - oy, p.z - oz);
-                [zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx, zx, zy, zz]
-            }
-            JointKind::Prismatic => [zx, zy, zz, 0.0, 0.0, 0.0],
-        };
+    for (col, joint) in out.iter_mut().zip(model.joints()) {
+        let [dx, dy, dz, ox, oy, oz] = *col;
+        let a = JointAxis { kind: joint.kind, direction: Vector3::new(dx, dy, dz), origin: Vector3::new(ox, oy, oz) };
+        let (v, w) = (a.point_velocity(&p), a.angular_velocity());
+        *col = [v.x, v.y, v.z, w.x, w.y, w.z];
     }
     Ok(flange)
 }
@@ -130,7 +209,7 @@ pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Resul
 /// `vx, vy, vz` in m/s and `ωx, ωy, ωz` in rad/s per unit joint velocity; linear rows first).
 /// Allocates the matrix; use [`jacobian_into`] in a control loop.
 pub fn jacobian(model: &ArmModel, q: &[f64]) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
-    let mut cols = [[0.0; 6]; ArmModel::MAX_DOF];
+    let mut cols = [[0.0; 6]; MAX_DOF];
     jacobian_into(model, q, &mut cols)?;
     let n = model.dof();
     Ok(OMatrix::<f64, U6, Dyn>::from_fn(n, |r, c| cols[c][r]))
@@ -139,7 +218,6 @@ pub fn jacobian(model: &ArmModel, q: &[f64]) -> Result<OMatrix<f64, U6, Dyn>, Ki
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector3;
 
     #[test]
     fn puma560_ready_pose_matches_the_toolbox() {

@@ -121,12 +121,6 @@ pub enum ExperimentError {
     },
 }
 
-/// The reading the controller gets from the plant.
-fn reading(plant: &Plant) -> Result<Measurement, ExperimentError> {
-    let m = plant.measure();
-    Measurement::new(m.time, m.position(), m.velocity()).map_err(|e| ExperimentError::Move { index: usize::MAX, reason: e.to_string() })
-}
-
 fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
     let s = plant.state();
     let n = m.dof();
@@ -174,7 +168,7 @@ pub fn run_with(
     let mut settled_since: Option<f64> = None;
     for k in 0..steps {
         let t = plant.state().time;
-        let m = reading(plant)?;
+        let m = plant.measure();
         let tau = controller.update(t, &m)?;
         while next < order.len() && moves[order[next]].at <= t + 0.5 * dt {
             let mv = &moves[order[next]];
@@ -220,7 +214,7 @@ pub fn run_plain(plant: &mut Plant, controller: &mut dyn JointController, durati
     let mut events = Vec::new();
     for _ in 0..steps {
         let t = plant.state().time;
-        let m = reading(plant)?;
+        let m = plant.measure();
         let tau = controller.update(t, &m)?;
         ticks.push(tick_record(plant, &m, controller, &tau, t));
         plant.step(&tau)?;

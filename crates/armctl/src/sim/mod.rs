@@ -10,11 +10,17 @@
 //! # Shape
 //!
 //! Model and data are split as in MuJoCo: a [`Plant`] owns an immutable [`PlantConfig`] and
-//! its own [`ArmModel`] (whose payload is the plant's own and is never told to a controller),
-//! and a mutable [`PlantState`]. [`Plant::step`] takes one torque command (N·m or N per joint)
-//! and advances one control period `dt` (1 ms by default); [`Plant::measure`] returns what the
-//! sensors read. Neither allocates, locks or does I/O, and both do bounded work; the same seed
-//! gives the same run bit for bit (the noise comes from a self-contained xoshiro256**).
+//! its own [`ArmModel`](crate::arm::ArmModel) (whose payload is the plant's own and is never
+//! told to a controller), and what changes as it runs: the true [`PlantState`], the payload and
+//! the medium, the sensors' delay ring and the noise generator, all of which
+//! [`Plant::snapshot`] takes and [`Plant::restore`] puts back, so that several controllers can
+//! be run from one state and a run replayed bit for bit. [`Plant::step`] takes one torque
+//! command (N·m or N per joint) and advances one control period `dt` (1 ms by default);
+//! [`Plant::measure`] returns what the sensors read, as the neutral
+//! [`signals::Measurement`](crate::signals::Measurement) any controller reads (from this plant,
+//! a MuJoCo model or hardware alike). Neither allocates, locks or does I/O, and both do bounded
+//! work; the same seed gives the same run bit for bit (the noise comes from a self-contained
+//! xoshiro256**).
 //!
 //! ```
 //! use armctl::arm::{ArmModel, Payload};
@@ -25,7 +31,7 @@
 //! plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]))?;
 //! for _ in 0..100 {
 //!     let reading = plant.measure();
-//!     let torque: Vec<f64> = reading.velocity().iter().map(|v| -5.0 * v).collect();
+//!     let torque: Vec<f64> = reading.velocity.iter().map(|v| -5.0 * v).collect();
 //!     plant.step(&torque)?;
 //! }
 //! assert!((plant.state().time - 0.1).abs() < 1e-12);
@@ -122,19 +128,16 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 mod friction;
-mod linalg;
 mod medium;
 mod plant;
 mod rng;
 
 pub use medium::WaterTank;
-pub use plant::Plant;
+pub use plant::{Plant, PlantSnapshot};
 pub use rng::NoiseSource;
 
-use crate::arm::ArmModel;
+use crate::MAX_DOF;
 
-/// Most joints a plant may have (the model's own bound).
-pub const MAX_DOF: usize = ArmModel::MAX_DOF;
 /// Longest sensor delay, in control periods.
 pub const MAX_DELAY_TICKS: usize = 32;
 /// Most sub-steps per control period.
@@ -179,8 +182,9 @@ impl SensorConfig {
     }
 }
 
-/// The immutable description of how the plant simulates (the arm itself is an [`ArmModel`]).
-/// Every effect can be turned off.
+/// The description of how the plant simulates (the arm itself is an
+/// [`ArmModel`](crate::arm::ArmModel)), immutable once the plant is built: [`Plant::config`]
+/// always returns what [`Plant::new`] was given. Every effect can be turned off.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlantConfig {
     /// Control period, s.
@@ -216,7 +220,9 @@ pub struct PlantConfig {
     /// A joint's brake releases on the first command whose magnitude exceeds this, N·m;
     /// `None`: only [`Plant::set_brakes`] releases them.
     pub brake_release_threshold: Option<f64>,
-    /// The medium, if the arm works (partly) in a tank of water.
+    /// The medium the plant starts in, if the arm works (partly) in a tank of water. The
+    /// medium is part of the plant's state from then on: [`Plant::set_medium`] changes it (the
+    /// configuration stays as given) and [`Plant::medium`] says which it is in now.
     pub medium: Option<WaterTank>,
     /// The sensors.
     pub sensors: SensorConfig,
@@ -267,6 +273,18 @@ impl PlantConfig {
             ..Self::default()
         }
     }
+
+    /// This configuration with the drives' friction on or off as a whole: viscous and Coulomb
+    /// friction together (stiction, a level above Coulomb, acts only while Coulomb is on).
+    pub fn with_friction(self, on: bool) -> Self {
+        Self { viscous: on, coulomb: on, ..self }
+    }
+
+    /// This configuration with the drives' limits on or off as a whole: the current limit and
+    /// back-EMF together (back-EMF needs the current limit).
+    pub fn with_drive_limits(self, on: bool) -> Self {
+        Self { current_limit: on, back_emf: on, ..self }
+    }
 }
 
 /// The true state of the plant (what no controller sees directly).
@@ -298,30 +316,6 @@ pub struct PlantState {
     pub brake_engaged: [bool; MAX_DOF],
     /// Whether each joint's drive shaft is held by stiction or its brake.
     pub stuck: [bool; MAX_DOF],
-}
-
-/// What the sensors read at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement {
-    /// Number of joints; entries past it are zero.
-    pub dof: usize,
-    /// Time the reading was taken, s (earlier than the plant's time by the sensor delay).
-    pub time: f64,
-    /// Encoder positions, rad (m).
-    pub position: [f64; MAX_DOF],
-    /// Tachometer velocities, rad/s (m/s).
-    pub velocity: [f64; MAX_DOF],
-}
-
-impl Measurement {
-    /// The positions of the arm's joints, rad (m).
-    pub fn position(&self) -> &[f64] {
-        &self.position[..self.dof]
-    }
-    /// The velocities of the arm's joints, rad/s (m/s).
-    pub fn velocity(&self) -> &[f64] {
-        &self.velocity[..self.dof]
-    }
 }
 
 /// Why the plant refused a call.
@@ -376,11 +370,21 @@ pub enum SimError {
     /// The rigid-body dynamics failed.
     #[error("dynamics: {0}")]
     Dynamics(#[from] crate::arm::dynamics::DynamicsError),
-    /// The inertia the plant integrates is not positive definite at this pose.
+    /// The inertia the plant integrates (links, payload and the rotors not behind backlash)
+    /// is not positive definite at this pose: the joint named has no inertia of its own left
+    /// once the joints before it are accounted for (none at all, or, to rounding, only what
+    /// moves with an earlier joint), so no finite torque accelerates it uniquely.
     #[error("the inertia matrix is not positive definite at joint {joint}")]
     SingularInertia {
-        /// First joint whose pivot failed.
+        /// The joint (0-based) whose pivot of the Cholesky factorisation failed.
         joint: usize,
+    },
+    /// [`Plant::restore`] was given a snapshot of another plant: one of a different arm (its
+    /// joints, links, drives or ranges), a different configuration, or another joint count.
+    #[error("the snapshot is of another plant ({reason}); nothing was restored")]
+    ForeignSnapshot {
+        /// What differs.
+        reason: &'static str,
     },
     /// The step produced a non-finite state (it was not applied).
     #[error("joint {joint}: the step made {what} non-finite at t = {time} s; the state was kept")]
@@ -392,4 +396,23 @@ pub enum SimError {
         /// Plant time at the start of the failed step, s.
         time: f64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn merged_switches_set_their_flags_together_and_nothing_else() {
+        let all = PlantConfig::default();
+        let off = all.with_friction(false);
+        assert!(!off.viscous && !off.coulomb);
+        assert_eq!(PlantConfig { viscous: true, coulomb: true, ..off }, all);
+        assert_eq!(off.with_friction(true), all);
+        let off = all.with_drive_limits(false);
+        assert!(!off.current_limit && !off.back_emf);
+        assert_eq!(PlantConfig { current_limit: true, back_emf: true, ..off }, all);
+        let rigid = PlantConfig::rigid_body();
+        assert_eq!(rigid.with_friction(true), PlantConfig { viscous: true, coulomb: true, ..rigid });
+    }
 }

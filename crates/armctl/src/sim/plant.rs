@@ -1,13 +1,15 @@
 //! The plant itself: construction, one control period, sensors.
 
 use super::friction::{self, DryFriction};
-use super::linalg::{cholesky, cholesky_inverse, ix, Mat};
+use crate::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
-use super::{Measurement, PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_DOF, MAX_SUBSTEPS};
+use super::{PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
+use crate::signals::{JointVector, Measurement};
+use crate::MAX_DOF;
 use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_from, ChainConst};
 use crate::arm::kinematics::link_poses;
-use crate::arm::{ArmModel, Payload};
+use crate::arm::{ArmModel, ModelError, Payload};
 use nalgebra::{Isometry3, Point3};
 
 const RING: usize = MAX_DELAY_TICKS + 1;
@@ -41,6 +43,10 @@ struct JointConst {
 /// kilobytes of stack; every entry a step reads it has written first.
 #[derive(Debug, Clone)]
 struct Scratch {
+    /// What the period's first phase works out for its sub-steps.
+    terms: PeriodTerms,
+    /// The sub-steps' per-joint work arrays.
+    work: SubStepWork,
     factor: Mat,
     factor_inverse: Mat,
     minv: Mat,
@@ -61,9 +67,139 @@ pub struct Plant {
     joints: [JointConst; MAX_DOF],
     any_backlash: bool,
     state: PlantState,
+    /// The medium the arm is in now (it starts as `config.medium`).
+    medium: Option<WaterTank>,
     rng: NoiseSource,
     ring: [Measurement; RING],
     ring_head: usize,
+    /// A digest of the arm (without its payload) and the configuration (without the starting
+    /// medium): which plants a snapshot may be restored into.
+    identity: u64,
+}
+
+/// Everything that changes while a [`Plant`] runs, taken by [`Plant::snapshot`] and put back by
+/// [`Plant::restore`]: the true state (link and rotor positions and velocities, drive torques
+/// and currents, gear torques, brake states, stuck flags, time), the sensors' delay ring and
+/// the noise generator's state, the payload and the medium. With it several controllers can
+/// be run from the identical state, and a run replayed bit for bit. `Copy`, no heap data
+/// (about 8 kB); it can only be restored into a plant of the same arm and configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantSnapshot {
+    state: PlantState,
+    payload: Payload,
+    medium: Option<WaterTank>,
+    rng: NoiseSource,
+    ring: [Measurement; RING],
+    ring_head: usize,
+    identity: u64,
+}
+
+impl PlantSnapshot {
+    /// The true state at the time the snapshot was taken.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+}
+
+/// FNV-1a over 64-bit words: the digest behind [`Plant`]'s identity.
+struct Digest(u64);
+
+impl Digest {
+    fn word(&mut self, w: u64) {
+        for b in w.to_le_bytes() {
+            self.0 ^= b as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    fn all(&mut self, values: impl IntoIterator<Item = f64>) {
+        for v in values {
+            self.word(v.to_bits());
+        }
+    }
+}
+
+/// A digest of every number of `model` but its payload and name, and of `config` but its
+/// starting medium: two plants with the same digest simulate the same arm the same way.
+fn identity(model: &ArmModel, config: &PlantConfig) -> u64 {
+    let mut h = Digest(0xcbf2_9ce4_8422_2325);
+    h.word(model.dof() as u64);
+    let pose = |p: &Isometry3<f64>| {
+        let (t, r) = (p.translation.vector, p.rotation.coords);
+        [t.x, t.y, t.z, r.x, r.y, r.z, r.w]
+    };
+    for j in model.joints() {
+        h.word(j.kind as u64);
+        h.all(pose(&j.placement));
+        h.all(j.axis.iter().copied());
+        h.all([j.link.mass]);
+        h.all(j.link.com.iter().copied());
+        h.all(j.link.inertia.iter().copied());
+        h.all([j.min_position, j.max_position]);
+        let d = &j.drive;
+        h.all([
+            d.gear_ratio,
+            d.rotor_inertia,
+            d.viscous,
+            d.coulomb_positive,
+            d.coulomb_negative,
+            d.stiction_positive,
+            d.stiction_negative,
+            d.torque_constant,
+            d.current_limit,
+            d.no_load_speed,
+            d.brake_torque,
+            d.backlash,
+        ]);
+    }
+    h.all(pose(model.flange()));
+    h.all(model.gravity().iter().copied());
+    let c = PlantConfig { medium: None, ..*config };
+    h.all([c.dt, c.backlash_frequency, c.backlash_damping_ratio, c.brake_release_threshold.unwrap_or(f64::NAN)]);
+    let flags = [c.current_limit, c.back_emf, c.armature, c.viscous, c.coulomb, c.stiction, c.backlash, c.brakes, c.brakes_engaged_at_start];
+    h.word(flags.iter().enumerate().map(|(i, f)| (*f as u64) << i).sum::<u64>() | (c.brake_release_threshold.is_some() as u64) << 63);
+    h.word(((c.substeps as u64) << 32) | c.backlash_substeps as u64);
+    let s = &c.sensors;
+    h.word(matches!(s.side, SensorSide::Motor) as u64);
+    h.word(s.encoder_counts.map_or(u64::MAX, u64::from));
+    h.all([s.velocity_noise, s.velocity_noise_floor]);
+    h.word(s.delay_ticks as u64);
+    h.0
+}
+
+/// What [`Plant::period_terms`] works out once per period and every [`Plant::sub_step`] reads
+/// (with `M⁻¹` and `W`, which stay in the plant's scratch space).
+#[derive(Debug, Clone, Copy, Default)]
+struct PeriodTerms {
+    /// Efforts held over the period: minus the rigid-body bias, minus the drag at the period's
+    /// start velocity, N·m (N).
+    held: [f64; MAX_DOF],
+    /// Dry-friction levels of each friction coordinate, its engaged brake included.
+    dry: [DryFriction; MAX_DOF],
+    /// Gear-contact stiffness of each joint with backlash, N·m/rad.
+    k_contact: [f64; MAX_DOF],
+    /// Gear-contact damping of each joint with backlash, N·m·s/rad.
+    c_contact: [f64; MAX_DOF],
+    /// Whether the friction coordinates are coupled and solved together.
+    coupled: bool,
+    /// Whether any joint-side coordinate has dry friction (its torque then reaches the links
+    /// through `M⁻¹`).
+    any_joint_friction: bool,
+    /// Sub-steps this period.
+    substeps: u32,
+    /// The sub-step, s.
+    h: f64,
+}
+
+/// Per-joint work arrays of the sub-steps, kept over the period (every entry a sub-step reads
+/// it has written first).
+#[derive(Debug, Clone, Copy, Default)]
+struct SubStepWork {
+    r_link: [f64; MAX_DOF],
+    r_motor: [f64; MAX_DOF],
+    v_free: [f64; MAX_DOF],
+    vc: [f64; MAX_DOF],
+    vfc: [f64; MAX_DOF],
+    f: [f64; MAX_DOF],
 }
 
 fn invalid(joint: Option<usize>, quantity: &'static str, value: f64, reason: &'static str) -> SimError {
@@ -141,7 +277,7 @@ impl Plant {
         let n = model.dof();
         let mut joints = [JointConst::default(); MAX_DOF];
         let mut any_backlash = false;
-        for (i, jm) in model.joints.iter().enumerate() {
+        for (i, jm) in model.joints().iter().enumerate() {
             let d = &jm.drive;
             let backlash = config.backlash && d.backlash > 0.0;
             if backlash && !(config.armature && d.rotor_inertia > 0.0) {
@@ -183,22 +319,36 @@ impl Plant {
             brake_engaged: [false; MAX_DOF],
             stuck: [false; MAX_DOF],
         };
-        let empty = Measurement { dof: n, time: 0.0, position: z, velocity: z };
+        // `n` is between 1 and MAX_DOF: the model is valid.
+        let zero = JointVector::zeros(n).map_err(|_| ModelError::JointCount { got: n, max: MAX_DOF })?;
+        let empty = Measurement { time: 0.0, position: zero, velocity: zero };
         let zm = [0.0; MAX_DOF * MAX_DOF];
+        let identity = identity(&model, &config);
         let mut plant = Self {
-            scratch: Scratch { factor: zm, factor_inverse: zm, minv: zm, drag: zm, w: zm, friction: zm },
+            scratch: Scratch {
+                terms: PeriodTerms::default(),
+                work: SubStepWork::default(),
+                factor: zm,
+                factor_inverse: zm,
+                minv: zm,
+                drag: zm,
+                w: zm,
+                friction: zm,
+            },
             chain: ChainConst::new(&model),
             model,
             config,
             joints,
             any_backlash,
             state,
+            medium: config.medium,
             rng: NoiseSource::new(seed),
             ring: [empty; RING],
             ring_head: 0,
+            identity,
         };
         let mut q0 = [0.0; MAX_DOF];
-        for (i, j) in plant.model.joints.iter().enumerate() {
+        for (i, j) in plant.model.joints().iter().enumerate() {
             q0[i] = 0.0f64.clamp(j.min_position, j.max_position);
         }
         plant.reset(&q0[..n], &z[..n])?;
@@ -231,9 +381,9 @@ impl Plant {
             s.stuck[i] = false;
             s.brake_engaged[i] = self.config.brakes_engaged_at_start && self.joints[i].brake > 0.0;
         }
-        let m = self.sample();
-        self.ring = [m; RING];
         self.ring_head = 0;
+        self.sample_into(0);
+        self.ring = [self.ring[0]; RING];
         Ok(())
     }
 
@@ -257,7 +407,9 @@ impl Plant {
         &self.state
     }
 
-    /// The sensor reading the controller gets now (taken `delay_ticks` periods ago).
+    /// The sensor reading the controller gets now: encoder positions (rad, m) and tachometer
+    /// velocities (rad/s, m/s) taken `delay_ticks` periods ago, with the time they were taken
+    /// (s, earlier than the plant's time by the delay).
     pub fn measure(&self) -> Measurement {
         let d = self.config.sensors.delay_ticks;
         self.ring[(self.ring_head + RING - d) % RING]
@@ -273,7 +425,7 @@ impl Plant {
 
     /// Let go of the load at the flange.
     pub fn drop_payload(&mut self) {
-        self.model.payload = Payload::zero();
+        self.model.clear_payload();
         self.chain = ChainConst::new(&self.model);
     }
 
@@ -293,12 +445,56 @@ impl Plant {
         Ok(())
     }
 
-    /// Put the arm into a tank of water, or take it out (`None`).
+    /// Put the arm into a tank of water, or take it out (`None`), from the next step on. The
+    /// medium is part of the plant's state (the configuration keeps the one it started in).
     pub fn set_medium(&mut self, medium: Option<WaterTank>) -> Result<(), SimError> {
         if let Some(t) = &medium {
             t.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
         }
-        self.config.medium = medium;
+        self.medium = medium;
+        Ok(())
+    }
+
+    /// The medium the arm is in now.
+    pub fn medium(&self) -> Option<&WaterTank> {
+        self.medium.as_ref()
+    }
+
+    /// Everything that changes while the plant runs (see [`PlantSnapshot`]), to put back later
+    /// with [`Plant::restore`]. No allocation.
+    pub fn snapshot(&self) -> PlantSnapshot {
+        PlantSnapshot {
+            state: self.state,
+            payload: *self.model.payload(),
+            medium: self.medium,
+            rng: self.rng,
+            ring: self.ring,
+            ring_head: self.ring_head,
+            identity: self.identity,
+        }
+    }
+
+    /// Put the plant back exactly as it was when `snapshot` was taken: the run that follows is
+    /// bit for bit the run that followed then, under the same commands. A snapshot of a plant
+    /// of another arm or configuration is refused ([`SimError::ForeignSnapshot`]) and nothing
+    /// changes. No allocation.
+    pub fn restore(&mut self, snapshot: &PlantSnapshot) -> Result<(), SimError> {
+        if snapshot.state.dof != self.dof() {
+            return Err(SimError::ForeignSnapshot { reason: "another number of joints" });
+        }
+        if snapshot.identity != self.identity {
+            return Err(SimError::ForeignSnapshot { reason: "another arm, or the same arm configured otherwise" });
+        }
+        if *self.model.payload() != snapshot.payload {
+            // Valid: it was this plant's payload when the snapshot was taken.
+            self.model.set_payload(snapshot.payload)?;
+            self.chain = ChainConst::new(&self.model);
+        }
+        self.state = snapshot.state;
+        self.medium = snapshot.medium;
+        self.rng = snapshot.rng;
+        self.ring = snapshot.ring;
+        self.ring_head = snapshot.ring_head;
         Ok(())
     }
 
@@ -321,19 +517,42 @@ impl Plant {
         }
         let mut poses = [Isometry3::identity(); MAX_DOF];
         let flange = link_poses(&self.model, &s.q[..n], &mut poses[..n])?;
-        let g = self.model.gravity;
-        for (k, jm) in self.model.joints.iter().enumerate() {
+        let g = self.model.gravity();
+        for (k, jm) in self.model.joints().iter().enumerate() {
             let p = poses[k] * Point3::from(jm.link.com);
             e -= jm.link.mass * g.dot(&p.coords);
         }
-        let p = flange * Point3::from(self.model.payload.com);
-        e -= self.model.payload.mass * g.dot(&p.coords);
+        let p = flange * Point3::from(self.model.payload().com);
+        e -= self.model.payload().mass * g.dot(&p.coords);
         Ok(e)
     }
 
     /// Advance one control period `dt` under the torque command `torque` (N·m or N, one per
     /// joint, held over the period). On error the state is unchanged.
+    ///
+    /// In three named phases, as MuJoCo splits `mj_step` (private functions of the plant):
+    /// *period terms* (the command checked, brakes released by it, and everything held over the
+    /// period: mass matrix, rigid-body bias, the water's drag, friction levels, gear-contact
+    /// stiffness), `substeps` × *sub-step* (drives, gear contact, friction, semi-implicit
+    /// Euler), then *finish* (time, the divergence check, the new state kept, sensors read).
     pub fn step(&mut self, torque: &[f64]) -> Result<(), SimError> {
+        let mut s = self.state;
+        self.period_terms(torque, &mut s)?;
+        for _ in 0..self.scratch.terms.substeps {
+            self.sub_step(torque, &mut s);
+        }
+        self.finish(&mut s)
+    }
+
+    /// Phase 1 of [`Plant::step`]: check the command (length, finiteness), release the brakes
+    /// it exceeds the threshold on (in `s`), and work out what is held over the period at the
+    /// state `s` it starts from: `M⁻¹` (into the scratch space), the rigid-body bias and the
+    /// water's drag at the period's start velocity (as `held` efforts), each friction
+    /// coordinate's dry-friction levels with its brake, the coupling `W` of the friction
+    /// coordinates, and the gear contacts' stiffness and damping (all into the scratch space,
+    /// the last three as its [`PeriodTerms`]).
+    #[inline]
+    fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<(), SimError> {
         let n = self.dof();
         if torque.len() != n {
             return Err(SimError::Length { what: "torque command", expected: n, got: torque.len() });
@@ -341,7 +560,6 @@ impl Plant {
         if let Some(i) = torque.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NotFinite { joint: i, what: "torque command", value: torque[i] });
         }
-        let mut s = self.state;
         if let Some(thr) = self.config.brake_release_threshold {
             for i in 0..n {
                 if torque[i].abs() > thr {
@@ -351,7 +569,7 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { factor: l, factor_inverse: li, minv, drag, w, friction: fa } = &mut self.scratch;
+        let Scratch { terms: t, factor: l, factor_inverse: li, minv, drag, w, .. } = &mut self.scratch;
         let jc = &self.joints;
         let mut bias = [0.0; MAX_DOF];
         // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
@@ -361,32 +579,26 @@ impl Plant {
                 l[ix(r, r)] += jc[r].armature;
             }
         }
-        if !cholesky(l, n) {
-            let joint = (0..n).find(|&i| !(l[ix(i, i)] > 0.0)).unwrap_or(0);
-            return Err(SimError::SingularInertia { joint });
-        }
+        cholesky(l, n, MAX_DOF).map_err(|e| SimError::SingularInertia { joint: e.pivot })?;
         cholesky_inverse(l, n, minv, li);
 
-        let drag_on = match &self.config.medium {
+        let drag_on = match &self.medium {
             Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0,
             None => false,
         };
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
-        let mut dry = [DryFriction::default(); MAX_DOF];
-        let mut k_contact = [0.0; MAX_DOF];
-        let mut c_contact = [0.0; MAX_DOF];
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
         // Whether the friction coordinates are coupled: two or more joints with dry friction on
         // the joint side (behind backlash every rotor has its own inertia). If not, each is
         // solved alone and only the diagonal of `w` is used.
-        let coupled = (0..n)
+        t.coupled = (0..n)
             .filter(|&i| !jc[i].backlash && (!jc[i].dry.is_none() || (s.brake_engaged[i] && jc[i].brake > 0.0)))
             .count()
             > 1;
         for i in 0..n {
             let j = &jc[i];
-            if coupled {
+            if t.coupled {
                 for c in 0..n {
                     w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
                 }
@@ -396,21 +608,20 @@ impl Plant {
             if j.backlash {
                 w[ix(i, i)] = 1.0 / j.armature;
                 let m_r = 1.0 / (1.0 / j.armature + minv[ix(i, i)]);
-                k_contact[i] = omega * omega * m_r;
-                c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
+                t.k_contact[i] = omega * omega * m_r;
+                t.c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
             }
-            dry[i] = j.dry;
+            t.dry[i] = j.dry;
             if s.brake_engaged[i] {
-                dry[i].kinetic_pos += j.brake;
-                dry[i].kinetic_neg += j.brake;
-                dry[i].hold_pos += j.brake;
-                dry[i].hold_neg += j.brake;
+                t.dry[i].kinetic_pos += j.brake;
+                t.dry[i].kinetic_neg += j.brake;
+                t.dry[i].hold_pos += j.brake;
+                t.dry[i].hold_neg += j.brake;
             }
         }
 
         // Forces held over the period: rigid-body bias and the water's drag at the period's
         // start velocity.
-        let mut held = [0.0; MAX_DOF];
         for i in 0..n {
             let mut r = -bias[i];
             if drag_on {
@@ -418,113 +629,128 @@ impl Plant {
                     r -= drag[ix(i, c)] * s.qd[c];
                 }
             }
-            held[i] = r;
+            t.held[i] = r;
         }
-        let any_joint_friction = (0..n).any(|i| !jc[i].backlash && !dry[i].is_none());
+        t.any_joint_friction = (0..n).any(|i| !jc[i].backlash && !t.dry[i].is_none());
+        t.substeps = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
+        t.h = self.config.dt / t.substeps as f64;
+        Ok(())
+    }
 
-        let ns = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
-        let h = self.config.dt / ns as f64;
-        let mut r_link = [0.0; MAX_DOF];
-        let mut r_motor = [0.0; MAX_DOF];
-        let mut v_free = [0.0; MAX_DOF];
-        let mut vc = [0.0; MAX_DOF];
-        let mut vfc = [0.0; MAX_DOF];
-        let mut f = [0.0; MAX_DOF];
-        for _ in 0..ns {
-            for i in 0..n {
-                let j = &jc[i];
-                let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
-                let td = drive_torque(j, torque[i], shaft_w);
-                s.drive_torque[i] = td;
-                s.current[i] = td / j.torque_per_amp;
-                let visc = j.viscous * shaft_w;
-                let mut rl = held[i];
-                if j.backlash {
-                    let delta = s.motor_q[i] - s.q[i];
-                    let dv = s.motor_qd[i] - s.qd[i];
-                    let tt = if delta > j.half_gap {
-                        (k_contact[i] * (delta - j.half_gap) + c_contact[i] * dv).max(0.0)
-                    } else if delta < -j.half_gap {
-                        (k_contact[i] * (delta + j.half_gap) + c_contact[i] * dv).min(0.0)
-                    } else {
-                        0.0
-                    };
-                    rl += tt;
-                    s.gear_torque[i] = tt;
-                    r_motor[i] = td - visc - tt;
-                } else {
-                    rl += td - visc;
-                }
-                r_link[i] = rl;
-            }
-            for i in 0..n {
-                let row = &minv[ix(i, 0)..ix(i, n)];
-                let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
-                v_free[i] = s.qd[i] + h * acc;
-                let j = &jc[i];
-                if j.backlash {
-                    vc[i] = s.motor_qd[i];
-                    vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
-                } else {
-                    vc[i] = s.qd[i];
-                    vfc[i] = v_free[i];
-                }
-            }
-            if coupled {
-                friction::solve(n, w, &vc[..n], &vfc[..n], &dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
-            } else {
-                for i in 0..n {
-                    f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &dry[i], h, &mut s.stuck[i]);
-                }
-            }
-            let mut f_link = [0.0; MAX_DOF];
-            for i in 0..n {
-                let j = &jc[i];
-                if j.backlash {
-                    let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
-                    s.motor_qd[i] = wm;
-                    s.motor_q[i] += h * wm;
-                } else {
-                    f_link[i] = f[i];
-                }
-            }
-            for i in 0..n {
-                let acc: f64 = if any_joint_friction {
-                    minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+    /// Phase 2 of [`Plant::step`], run `substeps` times: one semi-implicit Euler step of
+    /// `h = dt/substeps` of the state `s` under the command `torque` (already checked) and the
+    /// period's terms: drive torques (current limit, back-EMF), gear contact, the free
+    /// velocities, dry friction solved at the velocity level, then rotor and link velocities and
+    /// positions.
+    #[inline]
+    fn sub_step(&mut self, torque: &[f64], s: &mut PlantState) {
+        let n = self.dof();
+        let Scratch { terms, work, minv, w, friction: fa, .. } = &mut self.scratch;
+        let jc = &self.joints;
+        let h = terms.h;
+        let SubStepWork { r_link, r_motor, v_free, vc, vfc, f } = work;
+        for i in 0..n {
+            let j = &jc[i];
+            let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
+            let td = drive_torque(j, torque[i], shaft_w);
+            s.drive_torque[i] = td;
+            s.current[i] = td / j.torque_per_amp;
+            let visc = j.viscous * shaft_w;
+            let mut rl = terms.held[i];
+            if j.backlash {
+                let delta = s.motor_q[i] - s.q[i];
+                let dv = s.motor_qd[i] - s.qd[i];
+                let tt = if delta > j.half_gap {
+                    (terms.k_contact[i] * (delta - j.half_gap) + terms.c_contact[i] * dv).max(0.0)
+                } else if delta < -j.half_gap {
+                    (terms.k_contact[i] * (delta + j.half_gap) + terms.c_contact[i] * dv).min(0.0)
                 } else {
                     0.0
                 };
-                s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
+                rl += tt;
+                s.gear_torque[i] = tt;
+                r_motor[i] = td - visc - tt;
+            } else {
+                rl += td - visc;
             }
-            for i in 0..n {
-                s.q[i] += h * s.qd[i];
-                if !jc[i].backlash {
-                    s.motor_q[i] = s.q[i];
-                    s.motor_qd[i] = s.qd[i];
-                }
+            r_link[i] = rl;
+        }
+        for i in 0..n {
+            let row = &minv[ix(i, 0)..ix(i, n)];
+            let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
+            v_free[i] = s.qd[i] + h * acc;
+            let j = &jc[i];
+            if j.backlash {
+                vc[i] = s.motor_qd[i];
+                vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
+            } else {
+                vc[i] = s.qd[i];
+                vfc[i] = v_free[i];
             }
         }
-        s.time += self.config.dt;
+        if terms.coupled {
+            friction::solve(n, w, &vc[..n], &vfc[..n], &terms.dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+        } else {
+            for i in 0..n {
+                f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &terms.dry[i], h, &mut s.stuck[i]);
+            }
+        }
+        let mut f_link = [0.0; MAX_DOF];
         for i in 0..n {
+            let j = &jc[i];
+            if j.backlash {
+                let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
+                s.motor_qd[i] = wm;
+                s.motor_q[i] += h * wm;
+            } else {
+                f_link[i] = f[i];
+            }
+        }
+        for i in 0..n {
+            let acc: f64 = if terms.any_joint_friction {
+                minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+            } else {
+                0.0
+            };
+            s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
+        }
+        for i in 0..n {
+            s.q[i] += h * s.qd[i];
+            if !jc[i].backlash {
+                s.motor_q[i] = s.q[i];
+                s.motor_qd[i] = s.qd[i];
+            }
+        }
+    }
+
+    /// Phase 3 of [`Plant::step`]: advance the time by `dt`, refuse a state `s` that is not
+    /// finite (the plant's state is then left as the period found it), keep it, and read the
+    /// sensors on it into the delay ring.
+    #[inline]
+    fn finish(&mut self, s: &mut PlantState) -> Result<(), SimError> {
+        s.time += self.config.dt;
+        for i in 0..self.dof() {
             for (what, v) in [("q", s.q[i]), ("qd", s.qd[i]), ("motor_q", s.motor_q[i]), ("motor_qd", s.motor_qd[i])] {
                 if !v.is_finite() {
                     return Err(SimError::Diverged { joint: i, what, time: self.state.time });
                 }
             }
         }
-        self.state = s;
-        let m = self.sample();
+        self.state = *s;
         self.ring_head = (self.ring_head + 1) % RING;
-        self.ring[self.ring_head] = m;
+        self.sample_into(self.ring_head);
         Ok(())
     }
 
-    /// Read the sensors on the present state (draws the tachometer noise).
-    fn sample(&mut self) -> Measurement {
+    /// Read the sensors on the present state into the delay ring's entry `slot` (draws the
+    /// tachometer noise). Every entry of the ring has the arm's joint count; every value of
+    /// this one is overwritten.
+    fn sample_into(&mut self, slot: usize) {
         let n = self.dof();
         let sc = self.config.sensors;
         let s = &self.state;
-        let mut m = Measurement { dof: n, time: s.time, position: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF] };
+        let m = &mut self.ring[slot];
+        m.time = s.time;
         for i in 0..n {
             let (p, v, turns) = match sc.side {
                 SensorSide::Motor => (s.motor_q[i], s.motor_qd[i], self.joints[i].gear),
@@ -540,7 +766,6 @@ impl Plant {
             let sigma = sc.velocity_noise_floor.max(sc.velocity_noise * v.abs());
             m.velocity[i] = if sigma > 0.0 { v + sigma * self.rng.normal() } else { v };
         }
-        m
     }
 }
 

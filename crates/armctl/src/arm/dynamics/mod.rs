@@ -15,7 +15,6 @@
 //! (rotation, translation) form, each in its own file.
 
 mod aba;
-mod cholesky;
 mod crba;
 mod rnea;
 mod spatial;
@@ -24,6 +23,7 @@ mod spatial;
 mod tests;
 
 use crate::arm::model::ArmModel;
+use crate::linalg::{cholesky, cholesky_solve};
 use rnea::Terms;
 pub(crate) use spatial::ChainConst;
 use spatial::Chain;
@@ -41,7 +41,8 @@ pub enum DynamicsError {
         /// Entries it has.
         got: usize,
     },
-    /// An input (or, for a model holding non-finite numbers, the result) is NaN or infinite.
+    /// An entry of an input vector, or of a result vector computed from finite inputs (the
+    /// model's numbers overflow at this state), is NaN or infinite.
     #[error("{what}[{joint}] = {value} is not finite")]
     NotFinite {
         /// Which argument (`"result"` when the inputs were finite but the result is not).
@@ -51,8 +52,22 @@ pub enum DynamicsError {
         /// The value.
         value: f64,
     },
+    /// An entry of the mass matrix computed from finite inputs is NaN or infinite (the model's
+    /// numbers overflow at this state).
+    #[error("{what}[{row}, {col}] = {value} is not finite")]
+    NotFiniteEntry {
+        /// Which result (`"mass matrix"`).
+        what: &'static str,
+        /// Row of the entry: the joint whose effort it is part of (0-based).
+        row: usize,
+        /// Column of the entry: the joint whose acceleration it multiplies (0-based).
+        col: usize,
+        /// The value.
+        value: f64,
+    },
     /// The mass matrix (with any armature) is not positive definite: the joint named has no
-    /// inertia left to accelerate, so forward dynamics has no unique answer.
+    /// inertia left to accelerate once the joints before it are accounted for (ABA counts from
+    /// the tip, the Cholesky route from the base), so forward dynamics has no unique answer.
     #[error("joint {joint}: the mass matrix is singular there (no inertia to accelerate)")]
     Singular {
         /// Index of the joint (0-based) at which the factorisation broke down.
@@ -95,7 +110,7 @@ pub fn inverse_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], ta
     check_input("qdd", qdd, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: None }, tau);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: None }, tau);
     check_finite("result", tau)
 }
 
@@ -128,7 +143,7 @@ pub fn inverse_dynamics_with_external_forces(
     let chain = Chain::new(model, q);
     rnea::rnea(
         &chain,
-        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity), external: Some(external) },
+        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: Some(external) },
         tau,
     );
     check_finite("result", tau)
@@ -145,7 +160,7 @@ pub fn mass_matrix(model: &ArmModel, q: &[f64], m: &mut [f64]) -> Result<(), Dyn
     check_len("m", m, n * n)?;
     let chain = Chain::new(model, q);
     crba::crba(&chain, m, n);
-    check_finite("result", m)
+    check_matrix_finite("mass matrix", m, n, n)
 }
 
 /// The mass matrix `M(q)` and the bias efforts `C(q, q̇)·q̇ + g(q)` together (what the joints
@@ -192,16 +207,8 @@ pub(crate) fn mass_matrix_and_bias_from(
     debug_assert!(stride >= n && m.len() + stride >= n * stride + n);
     let chain = Chain::from_const(c, q);
     crba::crba(&chain, m, stride);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, bias);
-    for r in 0..n {
-        for c in 0..n {
-            let value = m[r * stride + c];
-            if !value.is_finite() {
-                // Numbered as in the `dof²` matrix `mass_matrix` writes.
-                return Err(DynamicsError::NotFinite { what: "result", joint: r * n + c, value });
-            }
-        }
-    }
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, bias);
+    check_matrix_finite("mass matrix", m, n, stride)?;
     check_finite("result", bias)
 }
 
@@ -212,7 +219,7 @@ pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), Dynam
     check_input("q", q, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity), external: None }, tau);
+    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity()), external: None }, tau);
     check_finite("result", tau)
 }
 
@@ -226,6 +233,21 @@ pub fn coriolis(model: &ArmModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Res
     let chain = Chain::new(model, q);
     rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: None, external: None }, tau);
     check_finite("result", tau)
+}
+
+/// The first non-finite entry of the leading `n×n` block of `m` (row stride `stride`), by row
+/// and column.
+#[inline]
+fn check_matrix_finite(what: &'static str, m: &[f64], n: usize, stride: usize) -> Result<(), DynamicsError> {
+    for row in 0..n {
+        for col in 0..n {
+            let value = m[row * stride + col];
+            if !value.is_finite() {
+                return Err(DynamicsError::NotFiniteEntry { what, row, col, value });
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_forward(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &[f64]) -> Result<usize, DynamicsError> {
@@ -281,7 +303,7 @@ pub fn forward_dynamics_aba_with_armature(
     let n = check_forward(model, q, qd, tau, qdd)?;
     check_armature(armature, n)?;
     let chain = Chain::new(model, q);
-    aba::aba(&chain, qd, tau, Some(armature), model.gravity, qdd)?;
+    aba::aba(&chain, qd, tau, Some(armature), model.gravity(), qdd)?;
     check_finite("result", qdd)
 }
 
@@ -289,7 +311,7 @@ pub fn forward_dynamics_aba_with_armature(
 pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
     check_forward(model, q, qd, tau, qdd)?;
     let chain = Chain::new(model, q);
-    aba::aba(&chain, qd, tau, None, model.gravity, qdd)?;
+    aba::aba(&chain, qd, tau, None, model.gravity(), qdd)?;
     check_finite("result", qdd)
 }
 
@@ -323,7 +345,7 @@ fn cholesky_route(
     armature: Option<&[f64]>,
     qdd: &mut [f64],
 ) -> Result<(), DynamicsError> {
-    const MAX: usize = ArmModel::MAX_DOF;
+    const MAX: usize = crate::MAX_DOF;
     let n = model.dof();
     let chain = Chain::new(model, q);
     let mut m = [0.0; MAX * MAX];
@@ -334,12 +356,12 @@ fn cholesky_route(
         }
     }
     let mut bias = [0.0; MAX];
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity), external: None }, &mut bias);
-    cholesky::factor(&mut m, n, MAX)?;
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, &mut bias);
+    cholesky(&mut m, n, MAX).map_err(|e| DynamicsError::Singular { joint: e.pivot })?;
     for i in 0..n {
         qdd[i] = tau[i] - bias[i];
     }
-    cholesky::solve(&m, n, MAX, qdd);
+    cholesky_solve(&m, n, MAX, qdd);
     check_finite("result", qdd)
 }
 
@@ -354,8 +376,8 @@ impl ArmModel {
         mass_matrix(self, q, m)
     }
 
-    /// [`gravity`] efforts of this arm (the method is named so as not to clash with the
-    /// [`ArmModel::gravity`] field).
+    /// [`gravity`] efforts of this arm (named so as not to clash with [`ArmModel::gravity`],
+    /// the gravity vector).
     pub fn gravity_efforts(&self, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
         gravity(self, q, tau)
     }
@@ -386,7 +408,7 @@ impl ArmModel {
     /// kg·m² or kg), for [`forward_dynamics_with_armature`]; fills `out[..dof]`.
     pub fn armature(&self, out: &mut [f64]) -> Result<(), DynamicsError> {
         check_len("out", out, self.dof())?;
-        for (o, j) in out.iter_mut().zip(&self.joints) {
+        for (o, j) in out.iter_mut().zip(self.joints()) {
             *o = j.drive.armature();
         }
         Ok(())

@@ -6,7 +6,8 @@
 //! frame's origin; a force vector is `(n, f)` with `n` the moment about the frame's origin. A
 //! [`Xform`] maps child-frame coordinates into the parent frame: `x_parent = rot · x_child + pos`.
 
-use crate::arm::model::{ArmModel, Inertia, JointKind};
+use crate::MAX_DOF;
+use crate::arm::model::{ArmModel, Inertia, Joint, JointKind};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// A spatial motion vector: angular part in rad/s (rad/s²), linear part in m/s (m/s²).
@@ -203,9 +204,9 @@ impl Xform {
 /// inertia (the last one with the payload merged in).
 pub(crate) struct Chain {
     pub n: usize,
-    pub x: [Xform; ArmModel::MAX_DOF],
-    pub s: [Motion; ArmModel::MAX_DOF],
-    pub body: [RigidInertia; ArmModel::MAX_DOF],
+    pub x: [Xform; MAX_DOF],
+    pub s: [Motion; MAX_DOF],
+    pub body: [RigidInertia; MAX_DOF],
 }
 
 /// The parts of a [`Chain`] that do not depend on the joint positions, worked out once for a
@@ -213,35 +214,52 @@ pub(crate) struct Chain {
 #[derive(Debug, Clone)]
 pub(crate) struct ChainConst {
     n: usize,
-    place: [Xform; ArmModel::MAX_DOF],
-    kind: [JointKind; ArmModel::MAX_DOF],
-    axis: [Vector3<f64>; ArmModel::MAX_DOF],
-    body: [RigidInertia; ArmModel::MAX_DOF],
+    place: [Xform; MAX_DOF],
+    kind: [JointKind; MAX_DOF],
+    axis: [Vector3<f64>; MAX_DOF],
+    body: [RigidInertia; MAX_DOF],
 }
 
 impl ChainConst {
-    /// The position-independent parts of `model`'s chain.
+    /// The position-independent parts of `model`'s chain: each joint's placement, kind and
+    /// axis ([`ChainConst::joint`]), and the bodies ([`ChainConst::bodies`]).
+    #[inline]
     pub fn new(model: &ArmModel) -> Self {
-        let n = model.dof();
         let mut c = ChainConst {
-            n,
-            place: [Xform::IDENTITY; ArmModel::MAX_DOF],
-            kind: [JointKind::Revolute; ArmModel::MAX_DOF],
-            axis: [Vector3::zeros(); ArmModel::MAX_DOF],
-            body: [RigidInertia::ZERO; ArmModel::MAX_DOF],
+            n: model.dof(),
+            place: [Xform::IDENTITY; MAX_DOF],
+            kind: [JointKind::Revolute; MAX_DOF],
+            axis: [Vector3::zeros(); MAX_DOF],
+            body: Self::bodies(model),
         };
-        for (i, joint) in model.joints.iter().enumerate() {
-            c.place[i] = Xform::from_isometry(&joint.placement);
-            c.kind[i] = joint.kind;
-            c.axis[i] = joint.axis.into_inner();
-            c.body[i] = RigidInertia::from_inertia(&joint.link);
-        }
-        if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
-            let flange = Xform::from_isometry(&model.flange);
-            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
-            c.body[n - 1] = c.body[n - 1].add(&load);
+        for (i, joint) in model.joints().iter().enumerate() {
+            (c.place[i], c.kind[i], c.axis[i]) = Self::joint(joint);
         }
         c
+    }
+
+    /// One joint's position-independent parts: its placement as a transform, its kind, its
+    /// unit axis in its own frame.
+    #[inline(always)]
+    fn joint(joint: &Joint) -> (Xform, JointKind, Vector3<f64>) {
+        (Xform::from_isometry(&joint.placement), joint.kind, joint.axis.into_inner())
+    }
+
+    /// Each link's inertia about its frame's origin, the payload merged into the last link
+    /// (entries past the arm's joints zero).
+    #[inline(always)]
+    fn bodies(model: &ArmModel) -> [RigidInertia; MAX_DOF] {
+        let n = model.dof();
+        let mut body = [RigidInertia::ZERO; MAX_DOF];
+        for (b, joint) in body.iter_mut().zip(model.joints()) {
+            *b = RigidInertia::from_inertia(&joint.link);
+        }
+        if model.payload().mass != 0.0 || model.payload().inertia != Matrix3::zeros() {
+            let flange = Xform::from_isometry(model.flange());
+            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(model.payload()));
+            body[n - 1] = body[n - 1].add(&load);
+        }
+        body
     }
 
     /// Whether these are the constants of an arm with `n` joints.
@@ -274,35 +292,26 @@ fn joint_xform(place: &Xform, kind: JointKind, k: Vector3<f64>, q: f64) -> (Xfor
 }
 
 impl Chain {
-    /// Build the chain for positions `q` (already checked: `model.dof()` finite entries).
+    /// Build the chain for positions `q` (already checked: `model.dof()` finite entries): the
+    /// model's position-independent parts as [`ChainConst`] defines them, placed at `q` as
+    /// [`Chain::from_const`] places them (the same numbers, without keeping the constants).
     #[inline]
     pub fn new(model: &ArmModel, q: &[f64]) -> Self {
-        let n = model.dof();
-        let mut chain = Chain {
-            n,
-            x: [Xform::IDENTITY; ArmModel::MAX_DOF],
-            s: [Motion::ZERO; ArmModel::MAX_DOF],
-            body: [RigidInertia::ZERO; ArmModel::MAX_DOF],
-        };
-        for (i, joint) in model.joints.iter().enumerate() {
-            let place = Xform::from_isometry(&joint.placement);
-            (chain.x[i], chain.s[i]) = joint_xform(&place, joint.kind, joint.axis.into_inner(), q[i]);
-            chain.body[i] = RigidInertia::from_inertia(&joint.link);
-        }
-        if model.payload.mass != 0.0 || model.payload.inertia != Matrix3::zeros() {
-            let flange = Xform::from_isometry(&model.flange);
-            let load = flange.inertia_to_parent(&RigidInertia::from_inertia(&model.payload));
-            chain.body[n - 1] = chain.body[n - 1].add(&load);
+        let mut chain = Chain { n: model.dof(), x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: ChainConst::bodies(model) };
+        for (i, (joint, &qi)) in model.joints().iter().zip(q).enumerate() {
+            let (place, kind, axis) = ChainConst::joint(joint);
+            (chain.x[i], chain.s[i]) = joint_xform(&place, kind, axis, qi);
         }
         chain
     }
 
-    /// As [`Chain::new`], from the model's position-independent parts `c` (the same numbers,
-    /// with less work).
+    /// The chain at positions `q` (at least `c.dof()` finite entries) from a model's
+    /// position-independent parts `c`: each joint's transform and motion subspace at its
+    /// position; the bodies as they are.
     #[inline]
     pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
         let n = c.n;
-        let mut chain = Chain { n, x: [Xform::IDENTITY; ArmModel::MAX_DOF], s: [Motion::ZERO; ArmModel::MAX_DOF], body: c.body };
+        let mut chain = Chain { n, x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: c.body };
         for (i, &qi) in q[..n].iter().enumerate() {
             (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], qi);
         }
