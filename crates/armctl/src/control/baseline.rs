@@ -87,6 +87,9 @@ impl JointController for StepPid {
     fn integrated_error(&self) -> [f64; MAX_DOF] {
         self.e1
     }
+    fn saturation(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.saturation(i) } else { 0.0 })
+    }
 }
 
 /// Computed torque with the exact model (see the module doc).
@@ -107,6 +110,7 @@ pub struct ComputedTorque {
     n: usize,
     done: bool,
     last_position: [f64; MAX_DOF],
+    clamped: [f64; MAX_DOF],
 }
 
 impl ComputedTorque {
@@ -139,6 +143,7 @@ impl ComputedTorque {
             n,
             done: false,
             last_position: [f64::NAN; MAX_DOF],
+            clamped: [0.0; MAX_DOF],
         })
     }
 }
@@ -195,6 +200,13 @@ impl JointController for ComputedTorque {
                     };
             }
             out[i] = u.clamp(-self.max_torque[i], self.max_torque[i]);
+            self.clamped[i] = if u > self.max_torque[i] {
+                1.0
+            } else if u < -self.max_torque[i] {
+                -1.0
+            } else {
+                0.0
+            };
         }
         Ok(out)
     }
@@ -210,5 +222,8 @@ impl JointController for ComputedTorque {
     }
     fn integrated_error(&self) -> [f64; MAX_DOF] {
         self.e1
+    }
+    fn saturation(&self) -> [f64; MAX_DOF] {
+        self.clamped
     }
 }

@@ -428,6 +428,11 @@ impl Controller {
     pub fn integrated_error(&self) -> [f64; MAX_DOF] {
         core::array::from_fn(|i| if i < self.n { self.servo.integrated_error(i) } else { 0.0 })
     }
+    /// Whether each joint's last command was clamped at what its drive can deliver: +1 at the
+    /// upper limit, −1 at the lower, 0 inside.
+    pub fn saturation(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.saturation(i) } else { 0.0 })
+    }
     /// Each joint's double integral at the last tick (strict or averaged), rad·s.
     pub fn double_integral(&self) -> [f64; MAX_DOF] {
         core::array::from_fn(|i| if i < self.n { self.servo.double_integral(i) } else { 0.0 })
@@ -917,7 +922,6 @@ impl Controller {
             let e1 = reference[i].position - self.position[i];
             let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t), 0.1 * self.vmax[i]);
             let mut drive_saturated = false;
-            let mut eased_speed = None;
             let (estimate, eased) = match cap {
                 Some(Capability::Speed { achieved, .. }) => {
                     let lo = floor * self.base_vmax[i];
@@ -931,16 +935,8 @@ impl Controller {
                 }
                 other => {
                     let (achieved, base) = match other {
-                        Some(Capability::Slope { achieved, error, saturated, terminal_speed, .. }) => {
+                        Some(Capability::Slope { achieved, error, saturated, .. }) => {
                             drive_saturated = saturated;
-                            if let Some(vt) = terminal_speed {
-                                // the drive runs out of torque with speed: keep clear of it
-                                let lo = floor * self.base_vmax[i];
-                                if ease * vt < self.vmax[i] {
-                                    self.vmax[i] = (ease * vt).max(lo);
-                                    eased_speed = Some(self.vmax[i]);
-                                }
-                            }
                             // a saturated drive shows what the joint can do, where the fit can be
                             // trusted (its standard error within a tenth); otherwise (too few
                             // ticks for so small a slope, a limb still recovering from a fall)
@@ -969,7 +965,7 @@ impl Controller {
                     (Estimate::Slope(achieved), a)
                 }
             };
-            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased, eased_speed });
+            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased });
         }
         // the state the new plan starts from: a fit of the last encoder readings
         let latency = self.supervisor.replan_latency;

@@ -157,9 +157,6 @@ pub enum EventKind {
         estimate: Estimate,
         /// The eased limit that replaces the old (rad/s² for a slope, rad/s for a speed).
         eased: f64,
-        /// A velocity limit eased as well (rad/s), where the saturated drive was seen to lose
-        /// acceleration with speed.
-        eased_speed: Option<f64>,
     },
     /// The arm hovers while a new plan is made.
     Hover {

@@ -144,6 +144,9 @@ pub trait JointController {
     /// Integrated velocity error of each joint at the last tick, rad (entries past the joint
     /// count are 0).
     fn integrated_error(&self) -> [f64; crate::MAX_DOF];
+    /// Whether each joint's last command was clamped at what its drive can deliver: +1 at the
+    /// upper limit, −1 at the lower, 0 inside (entries past the joint count are 0).
+    fn saturation(&self) -> [f64; crate::MAX_DOF];
 }
 
 impl JointController for Controller {
@@ -164,5 +167,8 @@ impl JointController for Controller {
     }
     fn integrated_error(&self) -> [f64; crate::MAX_DOF] {
         Controller::integrated_error(self)
+    }
+    fn saturation(&self) -> [f64; crate::MAX_DOF] {
+        Controller::saturation(self)
     }
 }

@@ -77,7 +77,7 @@ pub struct SupervisorOptions {
 
 impl Default for SupervisorOptions {
     /// On; 20 % ease; floor 2 % of the starting limit; 8 replans; no latency; overspeeding
-    /// allowed; slopes fitted to at least 8 samples; the replan's start state to the last 16.
+    /// allowed; slopes fitted to at least 8 samples; the replan's start state to the last 8.
     fn default() -> Self {
         Self {
             enabled: true,
@@ -88,7 +88,7 @@ impl Default for SupervisorOptions {
             replan_latency: 0.0,
             forbid_overspeed: false,
             min_samples: 8,
-            state_samples: 16,
+            state_samples: 8,
         }
     }
 }
@@ -226,8 +226,6 @@ pub(crate) enum Capability {
         error: f64,
         samples: usize,
         saturated: bool,
-        /// where the saturated acceleration fell with speed: the speed it would vanish at, rad/s
-        terminal_speed: Option<f64>,
     },
     /// The speed it kept while the plan coasted, rad/s (≥ 0).
     Speed { achieved: f64, samples: usize },
@@ -271,9 +269,32 @@ impl History {
         (0..self.len).map(move |k| &ring[(head + HISTORY - 1 - k) % HISTORY])
     }
 
-    /// Fit of the last `count` samples of `joint` (its present state).
+    /// A straight line through the last `count` encoder samples of `joint`: its present state
+    /// as the controller can know it (a line, not a parabola: the end of a fitted parabola is
+    /// where it is least sure, and the shaft rattles in its backlash).
     pub fn recent_fit(&self, joint: usize, count: usize) -> Option<Fit> {
-        fit_quadratic(self.newest_first(joint).take(count.max(2)).map(|s| (s.t, s.p)))
+        let pts = self.newest_first(joint).take(count.max(2)).map(|s| (s.t, s.p));
+        let (mut n, mut tm, mut pm) = (0.0, 0.0, 0.0);
+        for (t, p) in pts.clone() {
+            n += 1.0;
+            tm += t;
+            pm += p;
+        }
+        if n < 2.0 {
+            return None;
+        }
+        tm /= n;
+        pm /= n;
+        let (mut sxy, mut sxx, mut t_last) = (0.0, 0.0, f64::NEG_INFINITY);
+        for (t, p) in pts {
+            sxy += (t - tm) * (p - pm);
+            sxx += (t - tm) * (t - tm);
+            t_last = t_last.max(t);
+        }
+        if !(sxx > 0.0) {
+            return None;
+        }
+        Some(Fit { tc: tm, c0: pm, c1: sxy / sxx, c2: 0.0, t_last, acceleration_error: f64::INFINITY })
     }
 
     /// What `joint` could do, judged from its history since `since` (s; see the module doc).
@@ -315,8 +336,7 @@ impl History {
             (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n, false)
         };
         let achieved = (fit.acceleration() * sign as f64).max(0.0);
-        let terminal_speed = if saturated { self.terminal_speed(joint, sign, from, recent, min_samples) } else { None };
-        Some(Capability::Slope { achieved, error: fit.acceleration_error, samples, saturated, terminal_speed })
+        Some(Capability::Slope { achieved, error: fit.acceleration_error, samples, saturated })
     }
 
     /// The last saturated run of `joint` in its phase of planned-acceleration sign `sign` since
@@ -367,29 +387,6 @@ impl History {
         }
     }
 
-    /// Where a saturated drive loses acceleration as the joint speeds up (back-EMF, drag), the
-    /// speed at which it would have none left, rad/s along the asked direction `sign`: the two
-    /// halves of the `count` clamped ticks from `from` back are fitted apart, and the line
-    /// through their (mean speed, acceleration) points is followed down to zero acceleration.
-    /// `None` unless the later half is clearly (two standard errors) the weaker and the faster.
-    fn terminal_speed(&self, joint: usize, sign: i8, from: usize, count: usize, min_samples: usize) -> Option<f64> {
-        let clamped = self.newest_first(joint).skip(from).take(count).filter(|s| s.plan_acc == sign);
-        let n = clamped.clone().count();
-        if n < 2 * min_samples.max(4) {
-            return None;
-        }
-        let late = fit_quadratic(clamped.clone().take(n / 2).map(|s| (s.t, s.p)))?;
-        let early = fit_quadratic(clamped.skip(n / 2).map(|s| (s.t, s.p)))?;
-        let d = sign as f64;
-        let (v1, a1) = (d * early.velocity(early.tc), d * early.acceleration());
-        let (v2, a2) = (d * late.velocity(late.tc), d * late.acceleration());
-        let spread = 2.0 * (early.acceleration_error.powi(2) + late.acceleration_error.powi(2)).sqrt();
-        if !(a1 - a2 > spread && v2 > v1 && v1 >= 0.0 && a2 > 0.0) {
-            return None;
-        }
-        let drop_per_speed = (a1 - a2) / (v2 - v1);
-        Some(v2 + a2 / drop_per_speed)
-    }
 }
 
 #[cfg(test)]

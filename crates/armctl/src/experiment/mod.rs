@@ -75,6 +75,9 @@ pub struct Tick {
     pub integrated_error: [f64; MAX_DOF],
     /// Torque commands, N·m.
     pub command: [f64; MAX_DOF],
+    /// Whether each command was clamped at what the drive can deliver (+1 upper, −1 lower,
+    /// 0 inside).
+    pub saturation: [f64; MAX_DOF],
     /// The controller's state after the tick.
     pub state: ControlState,
     /// Whether the tick replaced the reference.
@@ -132,6 +135,7 @@ fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command:
         reference: [JointState::default(); MAX_DOF],
         integrated_error: c.integrated_error(),
         command: [0.0; MAX_DOF],
+        saturation: c.saturation(),
         state: c.state(),
         switched: c.switched(),
         link_position: s.q,
