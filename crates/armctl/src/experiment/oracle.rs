@@ -4,8 +4,9 @@
 //! * [`required_torque`] — the torque the drives must deliver for a motion `(q, q̇, q̈)` of the
 //!   true arm: rigid-body inverse dynamics with the payload, plus rotor inertia `J_a·q̈`,
 //!   viscous `b·q̇` and Coulomb friction (opposing the velocity; at rest, opposing the
-//!   acceleration at the breakaway level), each as the plant's configuration switches them.
-//!   Backlash is taken as closed (the teeth in contact), the water's drag is not included.
+//!   acceleration at the breakaway level), each as the plant's configuration switches them,
+//!   and the water's drag where the configuration has a tank. Backlash is taken as closed (the
+//!   teeth in contact).
 //! * [`is_feasible`] — whether a plan, time-scaled by `k`, asks no drive for more than it can
 //!   give: `|τ| ≤ τ_max`, and in the direction of motion `τ ≤ τ_max·(1 − |ω|/ω₀)` (back-EMF),
 //!   sampled every control period.
@@ -25,6 +26,16 @@ use crate::MAX_DOF;
 /// positions `q` (rad), velocities `qd` (rad/s) and accelerations `qdd` (rad/s²), into `out`.
 pub fn required_torque(model: &ArmModel, config: &PlantConfig, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<(), crate::arm::dynamics::DynamicsError> {
     inverse_dynamics(model, q, qd, qdd, out)?;
+    if let Some(tank) = &config.medium {
+        let mut drag = [0.0; MAX_DOF];
+        let n = model.dof();
+        // finite inputs were checked by the inverse dynamics; the kinematics cannot fail then
+        if tank.drag_efforts(model, q, qd, &mut drag[..n]).is_ok() {
+            for i in 0..n {
+                out[i] -= drag[i];
+            }
+        }
+    }
     for (i, j) in model.joints().iter().enumerate() {
         let d = &j.drive;
         if config.armature {

@@ -29,6 +29,22 @@ impl WaterTank {
         (0..3).all(|k| p[k] >= self.min[k] && p[k] <= self.max[k])
     }
 
+    /// The joint efforts the water exerts on `model` at positions `q` (rad, m) and velocities
+    /// `qd` (rad/s, m/s): `−D(q, q̇)·q̇` (N·m, N) into `out`, one per joint (see the drag model
+    /// above). Allocation-free.
+    pub fn drag_efforts(&self, model: &ArmModel, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<(), crate::arm::KinematicsError> {
+        let n = model.dof();
+        if qd.len() != n || out.len() != n {
+            return Err(crate::arm::KinematicsError::Length { what: "velocities and efforts", expected: n, got: qd.len().min(out.len()) });
+        }
+        let mut d = [0.0; MAX_DOF * MAX_DOF];
+        drag_matrix(model, self, q, qd, &mut d)?;
+        for r in 0..n {
+            out[r] = -(0..n).map(|c| d[ix(r, c)] * qd[c]).sum::<f64>();
+        }
+        Ok(())
+    }
+
     /// Check every number: finite, corners ordered, coefficients non-negative.
     pub(crate) fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
         for k in 0..3 {
@@ -108,6 +124,30 @@ mod tests {
     use super::*;
     use crate::arm::kinematics::link_poses;
     use crate::arm::Payload;
+
+    /// The water only takes energy out (q̇·τ ≤ 0, strictly while anything inside moves), nothing
+    /// out of the tank feels it, and at low speed the efforts are linear in the velocity
+    /// (catches a drag of the wrong sign, or one applied outside the tank).
+    #[test]
+    fn drag_efforts_dissipate_and_scale() {
+        let model = ArmModel::puma560();
+        let tank = WaterTank { min: [-2.0; 3], max: [2.0; 3], linear_drag: 5.0, quadratic_drag: 0.0 };
+        let q = [0.2, -0.5, 0.3, 0.1, 0.4, -0.2];
+        let qd = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
+        let mut tau = [0.0; 6];
+        tank.drag_efforts(&model, &q, &qd, &mut tau).unwrap();
+        let power: f64 = tau.iter().zip(&qd).map(|(t, v)| t * v).sum();
+        assert!(power < 0.0, "{power}");
+        let half: Vec<f64> = qd.iter().map(|v| 0.5 * v).collect();
+        let mut tau_half = [0.0; 6];
+        tank.drag_efforts(&model, &q, &half, &mut tau_half).unwrap();
+        for i in 0..6 {
+            assert!((tau_half[i] - 0.5 * tau[i]).abs() < 1e-12 * (1.0 + tau[i].abs()));
+        }
+        let away = WaterTank { min: [10.0; 3], max: [11.0; 3], ..tank };
+        away.drag_efforts(&model, &q, &qd, &mut tau).unwrap();
+        assert!(tau.iter().all(|&t| t == 0.0));
+    }
 
     /// Every sample point in the base frame at `q`: link centres of mass (massless links
     /// skipped), then the payload's; each with the number of joints that move it.
