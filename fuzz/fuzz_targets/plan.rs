@@ -3,7 +3,7 @@
 //! where it was asked to (or, for a relaxed joint, at the position with the velocity it says).
 #![no_main]
 
-use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};
+use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
 use libfuzzer_sys::fuzz_target;
 
 const N: usize = 3;
@@ -45,7 +45,7 @@ fuzz_target!(|bytes: &[u8]| {
         p.max_position = arr();
     }
     let options = PlanOptions {
-        sync: if flags & 1 == 0 { Sync::Paper } else { Sync::Exact },
+        synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
         shape: if flags & 2 == 0 { Shape::Spread } else { Shape::Trapezoid },
         reject_illogical: flags & 8 == 0,
         ..PlanOptions::default()

@@ -8,7 +8,7 @@
 //! lengthens the whole move past the joint's blocked interval.
 
 use crate::plot::{self, Panel, Series};
-use armctl::plan::{self, PlanOptions, Problem, Profile, Shape, Sync, Trajectory};
+use armctl::plan::{self, PlanOptions, Problem, Profile, Shape, Synchronization, Trajectory};
 use std::path::Path;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -121,10 +121,10 @@ pub fn run(out: &Path) -> Result<(), String> {
     let slowest = minimum.iter().map(Profile::duration).fold(0.0, f64::max);
 
     // Step two: all joints replanned to the slowest time, both shapes, both policies.
-    let plan_with = |sync, shape| plan::plan(&p, &PlanOptions { sync, shape, ..PlanOptions::default() }).map_err(|e| e.to_string());
-    let spread = plan_with(Sync::Paper, Shape::Spread)?;
-    let trapezoid = plan_with(Sync::Paper, Shape::Trapezoid)?;
-    let exact = plan_with(Sync::Exact, Shape::Spread)?;
+    let plan_with = |sync, shape| plan::plan(&p, &PlanOptions { synchronization: sync, shape, ..PlanOptions::default() }).map_err(|e| e.to_string());
+    let spread = plan_with(Synchronization::Paper, Shape::Spread)?;
+    let trapezoid = plan_with(Synchronization::Paper, Shape::Trapezoid)?;
+    let exact = plan_with(Synchronization::Exact, Shape::Spread)?;
     print_plan("step two, Paper policy, spread shape", &p, &spread);
     print_plan("step two, Paper policy, trapezoid shape", &p, &trapezoid);
     print_plan("step two, Exact policy (final velocities kept, duration past blocked intervals)", &p, &exact);

@@ -2,7 +2,7 @@
 //! Python bindings of `armctl::plan`: `plan(...)`, a reusable `Planner`, the `Trajectory` it
 //! returns and the `PlanError` exception. The const-generic core is dispatched on N = 1..=16.
 
-use armctl::plan::{self as core_plan, PlanOptions, Problem, Shape, Sync, Trajectory};
+use armctl::plan::{self as core_plan, PlanOptions, Problem, Shape, Synchronization, Trajectory};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -22,7 +22,7 @@ fn plan_error(py: Python<'_>, e: core_plan::PlanError) -> PyErr {
     let err = PlanError::new_err(e.to_string());
     let v = err.value(py);
     let _ = v.setattr("joint", e.joint());
-    let _ = v.setattr("kind", e.kind());
+    let _ = v.setattr("kind", e.kind().as_str());
     err
 }
 
@@ -96,10 +96,10 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     Ok(v.len())
 }
 
-fn parse_sync(s: &str) -> PyResult<Sync> {
+fn parse_sync(s: &str) -> PyResult<Synchronization> {
     match s {
-        "paper" => Ok(Sync::Paper),
-        "exact" => Ok(Sync::Exact),
+        "paper" => Ok(Synchronization::Paper),
+        "exact" => Ok(Synchronization::Exact),
         _ => Err(PyValueError::new_err(format!(
             "sync must be \"paper\" or \"exact\", not {s:?}"
         ))),
@@ -391,7 +391,7 @@ impl PyPlanner {
     ) -> PyResult<Self> {
         Ok(Self {
             options: PlanOptions {
-                sync: parse_sync(sync)?,
+                synchronization: parse_sync(sync)?,
                 shape: parse_shape(shape)?,
                 daring_fraction,
                 reject_illogical,
@@ -452,7 +452,7 @@ fn plan(
     reject_illogical: bool,
 ) -> PyResult<PyTrajectory> {
     let options = PlanOptions {
-        sync: parse_sync(sync)?,
+        synchronization: parse_sync(sync)?,
         shape: parse_shape(shape)?,
         daring_fraction,
         reject_illogical,

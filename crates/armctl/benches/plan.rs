@@ -1,7 +1,7 @@
 //! Time of `plan` for 1, 3, 6 and 7 joints on Ruckig's benchmark distribution (problems drawn
 //! beforehand; each iteration plans the next one, cycling through 4096).
 
-use armctl::plan::{plan, plan_into, PlanOptions, Problem, Sync, Trajectory};
+use armctl::plan::{plan, plan_into, PlanOptions, Problem, Synchronization, Trajectory};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -19,9 +19,9 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn bench_n<const N: usize>(c: &mut Criterion) {
     let probs = problems::<N>(4096);
     let mut group = c.benchmark_group("plan");
-    for (name, sync) in [("exact", Sync::Exact), ("paper", Sync::Paper)] {
+    for (name, sync) in [("exact", Synchronization::Exact), ("paper", Synchronization::Paper)] {
         let o = PlanOptions {
-            sync,
+            synchronization: sync,
             reject_illogical: false,
             ..Default::default()
         };
@@ -34,7 +34,7 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
         });
     }
     let o = PlanOptions {
-        sync: Sync::Exact,
+        synchronization: Synchronization::Exact,
         reject_illogical: false,
         ..Default::default()
     };

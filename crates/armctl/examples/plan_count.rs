@@ -3,7 +3,7 @@
 //! time is not. Usage: `plan_count <joints: 1|3|6|7> <exact|paper|exact_into> <calls>`; run it
 //! with 0 calls too and subtract, which leaves the planning alone.
 
-use armctl::plan::{plan, plan_into, PlanOptions, Problem, Sync, Trajectory};
+use armctl::plan::{plan, plan_into, PlanOptions, Problem, Synchronization, Trajectory};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -20,10 +20,10 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn run<const N: usize>(mode: &str, calls: usize) {
     let probs = problems::<N>(4096);
     let o = PlanOptions {
-        sync: if mode == "paper" {
-            Sync::Paper
+        synchronization: if mode == "paper" {
+            Synchronization::Paper
         } else {
-            Sync::Exact
+            Synchronization::Exact
         },
         reject_illogical: false,
         ..Default::default()
@@ -66,11 +66,11 @@ fn fingerprint<const N: usize>(count: usize) -> u64 {
                 _ => {}
             }
         }
-        for sync in [Sync::Exact, Sync::Paper] {
+        for sync in [Synchronization::Exact, Synchronization::Paper] {
             for shape in [Shape::Spread, Shape::Trapezoid] {
                 for reject_illogical in [false, true] {
                     let o = PlanOptions {
-                        sync,
+                        synchronization: sync,
                         shape,
                         reject_illogical,
                         ..Default::default()

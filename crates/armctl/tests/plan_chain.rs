@@ -1,7 +1,7 @@
 //! Chained calls with non-zero final velocities make one velocity-continuous motion.
 #![allow(clippy::needless_range_loop)]
 
-use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};
+use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
 
 #[test]
 fn ten_chained_calls_are_continuous() {
@@ -17,10 +17,10 @@ fn ten_chained_calls_are_continuous() {
         ([0.5, 0.3, 0.9], [0.6, -0.4, 0.3]),
         ([1.0, 0.0, 1.0], [0.0, 0.0, 0.0]),
     ];
-    for sync in [Sync::Paper, Sync::Exact] {
+    for sync in [Synchronization::Paper, Synchronization::Exact] {
         for shape in [Shape::Spread, Shape::Trapezoid] {
             let o = PlanOptions {
-                sync,
+                synchronization: sync,
                 shape,
                 ..Default::default()
             };

@@ -1,7 +1,7 @@
 //! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
 
 use armctl::plan::{
-    fixed_time_profile, min_time_profile, plan, plan_into, PlanOptions, Problem, Shape, Sync,
+    fixed_time_profile, min_time_profile, plan, plan_into, PlanOptions, Problem, Shape, Synchronization,
     Trajectory,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -45,7 +45,7 @@ fn plan_and_sample_without_allocation() {
     let options = [
         PlanOptions::default(),
         PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             ..Default::default()
         },
         PlanOptions {
@@ -53,7 +53,7 @@ fn plan_and_sample_without_allocation() {
             ..Default::default()
         },
         PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             shape: Shape::Trapezoid,
             ..Default::default()
         },

@@ -8,7 +8,7 @@ mod plan_check;
 #[path = "support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 
-use armctl::plan::{plan, PlanOptions, Problem, Shape, Sync};
+use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
 use plan_check::{check_trajectory, displacement_range};
 use ruckig_distribution::ruckig_problem;
 use proptest::prelude::*;
@@ -23,7 +23,7 @@ fn all_options() -> [PlanOptions; 4] {
     [
         base,
         PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             ..base
         },
         PlanOptions {
@@ -31,7 +31,7 @@ fn all_options() -> [PlanOptions; 4] {
             ..base
         },
         PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             shape: Shape::Trapezoid,
             ..base
         },
@@ -44,8 +44,8 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
         let tr = plan(pr, &o).map_err(|e| TestCaseError::fail(format!("{o:?}: {e:?} {pr:?}")))?;
         check_trajectory(&tr, pr).map_err(|e| TestCaseError::fail(format!("{o:?}: {e} {pr:?}")))?;
         let slow = tr.min_durations().iter().cloned().fold(0.0, f64::max);
-        match o.sync {
-            Sync::Paper => {
+        match o.synchronization {
+            Synchronization::Paper => {
                 if tr.extended() {
                     let impossible = (0..N).any(|i| {
                         let (d, v0, tb) = braked(pr, i);
@@ -69,7 +69,7 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
                     );
                 }
             }
-            Sync::Exact => {
+            Synchronization::Exact => {
                 prop_assert!(tr.duration() >= slow);
                 prop_assert!(tr.relaxed().iter().all(|r| !r));
                 // the duration does not depend on the shape

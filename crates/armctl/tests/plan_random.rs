@@ -7,7 +7,7 @@ mod plan_check;
 #[path = "support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 
-use armctl::plan::{plan, PlanOptions, Problem, Sync};
+use armctl::plan::{plan, PlanOptions, Problem, Synchronization};
 use plan_check::{check_trajectory, reachable_in};
 use ruckig_distribution::ruckig_problem;
 use rand::rngs::StdRng;
@@ -38,7 +38,7 @@ fn least_forward(v0: f64, w: f64, a: f64, t: f64) -> f64 {
 fn hundred_thousand_ruckig_problems() {
     let mut rng = StdRng::seed_from_u64(7);
     let exact = PlanOptions {
-        sync: Sync::Exact,
+        synchronization: Synchronization::Exact,
         reject_illogical: false,
         ..Default::default()
     };

@@ -1,9 +1,12 @@
 //! The planner with the joint count chosen at run time (up to [`MAX_DOF`]): what an arm loaded
-//! from a URDF, the controller and the Python binding use. Same algorithm, same results as the
-//! const-generic [`plan`](super::plan) for the same joints; allocation-free.
+//! from a URDF, the controller and the Python binding use. The same core as the const-generic
+//! [`plan`](super::plan), run over the first `dof` entries only, so the same joints give the
+//! same plan bit for bit; allocation-free.
 
 use super::profile::JointState;
-use super::{plan_into, PlanError, PlanOptions, Problem, Profile, Trajectory};
+use super::step1::JointStep1;
+use super::synchronization::{plan_core, Inputs, Outputs};
+use super::{PlanError, PlanOptions, Profile, Trajectory};
 use crate::MAX_DOF;
 
 /// A planning problem for `dof` joints (1 ..= [`MAX_DOF`]); entries past `dof` are ignored.
@@ -50,11 +53,27 @@ impl DynProblem {
 }
 
 /// A synchronised plan for a run-time number of joints; sample it with
-/// [`DynTrajectory::at`]. Accessors return one entry per joint.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// [`DynTrajectory::at`]. Accessors return one entry per joint. Two plans are equal when their
+/// joint counts and their joints' results are (what lies past `dof` is not part of the plan).
+#[derive(Debug, Clone, Copy)]
 pub struct DynTrajectory {
     dof: usize,
     inner: Trajectory<MAX_DOF>,
+}
+
+impl PartialEq for DynTrajectory {
+    fn eq(&self, other: &Self) -> bool {
+        let n = self.dof;
+        let (a, b) = (&self.inner, &other.inner);
+        n == other.dof
+            && a.duration == b.duration
+            && a.extended == b.extended
+            && a.profiles[..n] == b.profiles[..n]
+            && a.min_durations[..n] == b.min_durations[..n]
+            && a.blocked[..n] == b.blocked[..n]
+            && a.relaxed[..n] == b.relaxed[..n]
+            && a.daring[..n] == b.daring[..n]
+    }
 }
 
 impl Default for DynTrajectory {
@@ -155,19 +174,29 @@ pub fn plan_dyn_into(problem: &DynProblem, options: &PlanOptions, out: &mut DynT
     if n > MAX_DOF {
         return Err(PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF });
     }
-    // The joints past `dof` are planned as joints resting at 0 with unit limits: their minimum
-    // time is zero, so they change nothing of the others' plan.
-    let mut p = Problem::<MAX_DOF>::rest_to_rest([0.0; MAX_DOF], [0.0; MAX_DOF], [1.0; MAX_DOF], [1.0; MAX_DOF]);
-    p.position[..n].copy_from_slice(&problem.position[..n]);
-    p.velocity[..n].copy_from_slice(&problem.velocity[..n]);
-    p.target_position[..n].copy_from_slice(&problem.target_position[..n]);
-    p.target_velocity[..n].copy_from_slice(&problem.target_velocity[..n]);
-    p.max_velocity[..n].copy_from_slice(&problem.max_velocity[..n]);
-    p.max_acceleration[..n].copy_from_slice(&problem.max_acceleration[..n]);
-    p.min_position[..n].copy_from_slice(&problem.min_position[..n]);
-    p.max_position[..n].copy_from_slice(&problem.max_position[..n]);
+    let input = Inputs {
+        position: &problem.position[..n],
+        velocity: &problem.velocity[..n],
+        target_position: &problem.target_position[..n],
+        target_velocity: &problem.target_velocity[..n],
+        max_velocity: &problem.max_velocity[..n],
+        max_acceleration: &problem.max_acceleration[..n],
+        min_position: &problem.min_position[..n],
+        max_position: &problem.max_position[..n],
+    };
+    let mut steps = [JointStep1::NONE; MAX_DOF];
     out.dof = n;
-    plan_into(&p, options, &mut out.inner)
+    let t = &mut out.inner;
+    let outputs = Outputs {
+        profiles: &mut t.profiles[..n],
+        min_durations: &mut t.min_durations[..n],
+        blocked: &mut t.blocked[..n],
+        relaxed: &mut t.relaxed[..n],
+        daring: &mut t.daring[..n],
+        duration: &mut t.duration,
+        extended: &mut t.extended,
+    };
+    plan_core(&input, options, &mut steps[..n], outputs)
 }
 
 #[cfg(test)]

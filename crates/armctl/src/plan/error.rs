@@ -147,10 +147,43 @@ pub enum PlanError {
     },
 }
 
+/// The class of a [`PlanError`], for code that reacts to the class rather than the detail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlanErrorKind {
+    /// The numbers given cannot be planned with: not finite, a limit not positive, an empty
+    /// range, beyond the planner's scale, or no joints.
+    InvalidInput,
+    /// A target, the path to it, or the time it needs is beyond what the limits allow.
+    OutOfReach,
+    /// The target velocity points against the displacement (chapter 5's *illogical* call).
+    Illogical,
+    /// A fixed duration was asked that the joint cannot take.
+    InfeasibleDuration,
+}
+
+impl PlanErrorKind {
+    /// The class as a short machine-readable string: "invalid_input", "out_of_reach",
+    /// "illogical" or "infeasible_duration" (what the Python binding's `.kind` holds).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlanErrorKind::InvalidInput => "invalid_input",
+            PlanErrorKind::OutOfReach => "out_of_reach",
+            PlanErrorKind::Illogical => "illogical",
+            PlanErrorKind::InfeasibleDuration => "infeasible_duration",
+        }
+    }
+}
+
+impl core::fmt::Display for PlanErrorKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl PlanError {
-    /// A short machine-readable class: "invalid_input", "out_of_reach" (a target, a path or a
-    /// duration beyond what can be had), "illogical" or "infeasible_duration".
-    pub fn kind(&self) -> &'static str {
+    /// The class of the refusal: bad input, a target or path beyond reach, an illogical call, or
+    /// a fixed duration the joint cannot take.
+    pub fn kind(&self) -> PlanErrorKind {
         match self {
             PlanError::NoJoints { .. }
             | PlanError::TooManyJoints { .. }
@@ -158,13 +191,13 @@ impl PlanError {
             | PlanError::NonPositiveLimit { .. }
             | PlanError::EmptyRange { .. }
             | PlanError::OutOfScale { .. }
-            | PlanError::PrecisionLoss { .. } => "invalid_input",
+            | PlanError::PrecisionLoss { .. } => PlanErrorKind::InvalidInput,
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
             | PlanError::PathOutOfRange { .. }
-            | PlanError::DurationOverflow { .. } => "out_of_reach",
-            PlanError::Illogical { .. } => "illogical",
-            PlanError::InfeasibleDuration { .. } => "infeasible_duration",
+            | PlanError::DurationOverflow { .. } => PlanErrorKind::OutOfReach,
+            PlanError::Illogical { .. } => PlanErrorKind::Illogical,
+            PlanError::InfeasibleDuration { .. } => PlanErrorKind::InfeasibleDuration,
         }
     }
 

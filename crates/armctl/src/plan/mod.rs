@@ -17,11 +17,11 @@
 //!    velocity and coming back (that works from t_hi). For distance d, v0 = vf = v, a = amax:
 //!    t_lo,hi = 2(v ∓ √(v² − a·d))/a.
 //! 2. **Step two** — every joint replanned to the common time-to-go, in one of two shapes
-//!    ([`Shape`]) and with one of two synchronisation policies ([`Sync`]).
+//!    ([`Shape`]) and with one of two synchronisation policies ([`Synchronization`]).
 //!
 //! # Synchronisation
 //!
-//! * [`Sync::Paper`] (default): time-to-go = the slowest joint's minimum time, always (ground
+//! * [`Synchronization::Paper`] (default): time-to-go = the slowest joint's minimum time, always (ground
 //!   rules 1–2). A joint that cannot use that much time without reversing gives up final
 //!   velocity, not position (chapter 6: "sacrifice the final velocity to save the distance"):
 //!   it brakes, waits at rest if it must, and accelerates to the highest final velocity w with
@@ -37,9 +37,9 @@
 //!   simultaneously"). One exception, flagged by [`Trajectory::extended`]: a joint that at the
 //!   common time cannot be at its target with *any* final velocity (its start velocity carries
 //!   it too far, e.g. v0 = 1, 0.1 to go, amax = 1, 0.5 s: it is at ≥ 0.375 then); the
-//!   time-to-go is then the one `Sync::Exact` would choose and every joint arrives exactly.
+//!   time-to-go is then the one `Synchronization::Exact` would choose and every joint arrives exactly.
 //!   In Ruckig's random distribution this happens in about 0.06 % of 6-joint problems.
-//! * [`Sync::Exact`]: final states exactly as asked; the common duration is the smallest one that
+//! * [`Synchronization::Exact`]: final states exactly as asked; the common duration is the smallest one that
 //!   is at least every joint's minimum and lies in no joint's blocked interval. This is Ruckig's
 //!   `Time` synchronisation for second-order motion and gives the same durations.
 //!
@@ -71,7 +71,7 @@
 //!   parallelogram (more than X gives, less than Y gives, or V = 0 with any E ≠ 0, e.g.
 //!   rest-to-rest), K leaves the line and both segments take one slope σ, up then down (or down
 //!   then up): T²σ² − 4|E|σ − V² = 0, σ = (2|E| + √(4E² + T²V²))/T² — for rest-to-rest the
-//!   paper's triangle. A plateau appears only where K would pass vmax (or, under `Sync::Paper`,
+//!   paper's triangle. A plateau appears only where K would pass vmax (or, under `Synchronization::Paper`,
 //!   zero); with plateau velocity u, 1/σ = 2|uT − D| / ((u − v0)² + (u − vf)²). Velocity changes
 //!   are spread over the whole interval (ground rule 6).
 //! * [`Shape::Trapezoid`]: full acceleration, coast at the one velocity that makes the time
@@ -106,21 +106,31 @@
 // Joint loops index several parallel arrays; an index reads best there.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
+mod brake;
 mod dynamic;
 mod error;
 mod profile;
 mod single;
+mod step1;
+mod step2;
+mod synchronization;
+mod validation;
 
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
-pub use error::PlanError;
+pub use error::{PlanError, PlanErrorKind};
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
+pub use single::{fixed_time_profile, fixed_time_profile_relaxed, min_time_profile};
+pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
 
-use profile::Select;
-use single::{brake, step1, Brake};
+use step1::JointStep1;
+use synchronization::{plan_core, Inputs, Outputs};
+
+/// Relative tolerance used for feasibility tests on times and velocities.
+pub(crate) const TOL: f64 = 1e-10;
 
 /// How the joints are synchronised.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Sync {
+pub enum Synchronization {
     /// Time-to-go = the slowest joint's minimum time; joints that cannot use it without
     /// reversing give up final velocity (chapter 6).
     #[default]
@@ -143,8 +153,8 @@ pub enum Shape {
 /// Options of [`plan`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanOptions {
-    /// Synchronisation policy (default [`Sync::Paper`]).
-    pub sync: Sync,
+    /// Synchronisation policy (default [`Synchronization::Paper`]).
+    pub synchronization: Synchronization,
     /// Velocity shape of step two (default [`Shape::Spread`]).
     pub shape: Shape,
     /// A joint is flagged daring when its synchronised plan moves it faster than this fraction
@@ -159,7 +169,7 @@ pub struct PlanOptions {
 impl Default for PlanOptions {
     fn default() -> Self {
         Self {
-            sync: Sync::Paper,
+            synchronization: Synchronization::Paper,
             shape: Shape::Spread,
             daring_fraction: 0.8,
             reject_illogical: true,
@@ -270,7 +280,7 @@ impl<const N: usize> Trajectory<N> {
     pub fn final_velocity(&self) -> [f64; N] {
         core::array::from_fn(|i| self.profiles[i].final_velocity())
     }
-    /// Which joints gave up (part of) their final velocity (`Sync::Paper`).
+    /// Which joints gave up (part of) their final velocity (`Synchronization::Paper`).
     pub fn relaxed(&self) -> [bool; N] {
         self.relaxed
     }
@@ -282,7 +292,7 @@ impl<const N: usize> Trajectory<N> {
     pub fn daring_joints(&self) -> [bool; N] {
         self.daring
     }
-    /// Whether `Sync::Paper` had to lengthen the time-to-go beyond the slowest minimum time
+    /// Whether `Synchronization::Paper` had to lengthen the time-to-go beyond the slowest minimum time
     /// (a joint could not be at its target then with any final velocity).
     pub fn extended(&self) -> bool {
         self.extended
@@ -302,388 +312,37 @@ impl<const N: usize> Trajectory<N> {
     }
 }
 
-struct JointInput {
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vm: f64,
-    a: f64,
-}
-
-fn finite(joint: usize, quantity: &'static str, value: f64) -> Result<(), PlanError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(PlanError::NotFinite {
-            joint,
-            quantity,
-            value,
-        })
-    }
-}
-
-/// Largest magnitude of a position (rad, m), velocity (rad/s, m/s) or limit the planner takes:
-/// with every input within it, the squares and products the closed forms use stay finite.
-pub const MAX_MAGNITUDE: f64 = 1e100;
-/// Smallest velocity limit (rad/s, m/s) or acceleration limit (rad/s², m/s²) the planner takes.
-pub const MIN_LIMIT: f64 = 1e-100;
-/// Longest plan (s): with inputs within [`MAX_MAGNITUDE`], every sample of a plan no longer than
-/// this is a finite number (v·t ≤ 1e200, a·t² ≤ 1e300).
-pub const MAX_DURATION: f64 = 1e100;
-
-/// Whether `validate` accepts the joint: every one of its tests at once, without branches.
-#[inline(always)]
-fn is_valid(j: &JointInput, min: f64, max: f64, reject_illogical: bool) -> bool {
-    // within the scale implies finite (NaN fails every comparison) and positive limits
-    let in_scale = (j.p0.abs() <= MAX_MAGNITUDE)
-        & (j.v0.abs() <= MAX_MAGNITUDE)
-        & (j.pf.abs() <= MAX_MAGNITUDE)
-        & (j.vf.abs() <= MAX_MAGNITUDE)
-        & (j.vm <= MAX_MAGNITUDE)
-        & (j.a <= MAX_MAGNITUDE)
-        & (j.vm >= MIN_LIMIT)
-        & (j.a >= MIN_LIMIT);
-    // with every number finite and no bound NaN, these are the negations of the tests below
-    let within = (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm);
-    in_scale & within & (!reject_illogical | is_logical(j))
-}
-
-/// The first test a joint fails, as an error (`Ok` when [`is_valid`] holds).
-#[inline(always)]
-fn validate(
-    joint: usize,
-    j: &JointInput,
-    min: f64,
-    max: f64,
-    reject_illogical: bool,
-) -> Result<(), PlanError> {
-    if is_valid(j, min, max, reject_illogical) {
-        Ok(())
-    } else {
-        invalid(joint, j, min, max, reject_illogical)
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn invalid(
-    joint: usize,
-    j: &JointInput,
-    min: f64,
-    max: f64,
-    reject_illogical: bool,
-) -> Result<(), PlanError> {
-    finite(joint, "position", j.p0)?;
-    finite(joint, "velocity", j.v0)?;
-    finite(joint, "target_position", j.pf)?;
-    finite(joint, "target_velocity", j.vf)?;
-    finite(joint, "max_velocity", j.vm)?;
-    finite(joint, "max_acceleration", j.a)?;
-    if min.is_nan() {
-        return Err(PlanError::NotFinite {
-            joint,
-            quantity: "min_position",
-            value: min,
-        });
-    }
-    if max.is_nan() {
-        return Err(PlanError::NotFinite {
-            joint,
-            quantity: "max_position",
-            value: max,
-        });
-    }
-    if !(j.vm > 0.0) {
-        return Err(PlanError::NonPositiveLimit {
-            joint,
-            quantity: "max_velocity",
-            value: j.vm,
-        });
-    }
-    if !(j.a > 0.0) {
-        return Err(PlanError::NonPositiveLimit {
-            joint,
-            quantity: "max_acceleration",
-            value: j.a,
-        });
-    }
-    if min > max {
-        return Err(PlanError::EmptyRange { joint, min, max });
-    }
-    for (quantity, value) in [
-        ("position", j.p0),
-        ("velocity", j.v0),
-        ("target_position", j.pf),
-        ("target_velocity", j.vf),
-        ("max_velocity", j.vm),
-        ("max_acceleration", j.a),
-    ] {
-        if value.abs() > MAX_MAGNITUDE {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MAX_MAGNITUDE });
+impl<const N: usize> Problem<N> {
+    /// The problem as the core reads it.
+    #[inline(always)]
+    fn inputs(&self) -> Inputs<'_> {
+        Inputs {
+            position: &self.position,
+            velocity: &self.velocity,
+            target_position: &self.target_position,
+            target_velocity: &self.target_velocity,
+            max_velocity: &self.max_velocity,
+            max_acceleration: &self.max_acceleration,
+            min_position: &self.min_position,
+            max_position: &self.max_position,
         }
     }
-    for (quantity, value) in [("max_velocity", j.vm), ("max_acceleration", j.a)] {
-        if value < MIN_LIMIT {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MIN_LIMIT });
+}
+
+impl<const N: usize> Trajectory<N> {
+    /// Where the core writes the plan.
+    #[inline(always)]
+    fn outputs(&mut self) -> Outputs<'_> {
+        Outputs {
+            profiles: &mut self.profiles,
+            min_durations: &mut self.min_durations,
+            blocked: &mut self.blocked,
+            relaxed: &mut self.relaxed,
+            daring: &mut self.daring,
+            duration: &mut self.duration,
+            extended: &mut self.extended,
         }
     }
-    if j.pf < min || j.pf > max {
-        return Err(PlanError::TargetOutOfRange {
-            joint,
-            value: j.pf,
-            min,
-            max,
-        });
-    }
-    if j.vf.abs() > j.vm {
-        return Err(PlanError::TargetVelocityOutOfReach {
-            joint,
-            value: j.vf,
-            bound: j.vm,
-        });
-    }
-    let d = j.pf - j.p0;
-    if reject_illogical && j.vf != 0.0 && (d == 0.0 || (d > 0.0) != (j.vf > 0.0)) {
-        return Err(PlanError::Illogical {
-            joint,
-            displacement: d,
-            target_velocity: j.vf,
-        });
-    }
-    Ok(())
-}
-
-fn is_logical(j: &JointInput) -> bool {
-    let d = j.pf - j.p0;
-    j.vf == 0.0 || (d != 0.0 && (d > 0.0) == (j.vf > 0.0))
-}
-
-/// Step one of one validated joint: its brake, minimum time and blocked interval (absolute
-/// times, brake included).
-#[derive(Debug, Clone, Copy)]
-struct JointStep1 {
-    brake: Brake,
-    t_min: f64,
-    blocked: Option<(f64, f64)>,
-    inner: single::Step1,
-}
-
-impl JointStep1 {
-    const NONE: Self = Self {
-        brake: Brake {
-            dt: 0.0,
-            a: 0.0,
-            p: 0.0,
-            v: 0.0,
-        },
-        t_min: 0.0,
-        blocked: None,
-        inner: single::Step1::NONE,
-    };
-}
-
-#[inline(always)]
-fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, PlanError> {
-    let mut out = JointStep1::NONE;
-    joint_step1_into(joint, j, &mut out)?;
-    Ok(out)
-}
-
-/// [`joint_step1`] written into `out` (the planner's per-joint record; no copy of it).
-#[inline(always)]
-fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
-    let b = brake(j.p0, j.v0, j.vm, j.a);
-    let Some(s) = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a) else {
-        return Err(PlanError::InfeasibleDuration {
-            joint,
-            value: f64::NAN,
-            bound: f64::NAN,
-        });
-    };
-    out.brake = b;
-    out.t_min = b.dt + s.t_min;
-    out.blocked = s.blocked.map(|(lo, hi)| (b.dt + lo, b.dt + hi));
-    out.inner = s;
-    Ok(())
-}
-
-#[inline(always)]
-fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
-    p.prepend(j.p0, j.v0, b.dt, b.a);
-    p
-}
-
-/// The minimum-time profile, for the joint that sets the time-to-go: used as it is rather than
-/// re-solved at (its own minimum) time, which ill-conditioned joints would miss by rounding.
-#[inline(always)]
-fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
-    let b = &s.brake;
-    with_brake(single::min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
-}
-
-/// Whether the minimum-time profile obeys the paper's rule: no reversal beyond the one the
-/// start velocity forces.
-fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
-    if !is_logical(j) {
-        return true;
-    }
-    let d = j.pf - j.p0;
-    let dir = if d != 0.0 { d.signum() } else { -j.v0.signum() };
-    let b = &s.brake;
-    let (u0, dn) = (dir * b.v, dir * (j.pf - b.p));
-    if dn < 0.0 || u0 * u0 > 2.0 * j.a * dn {
-        return true; // the overshoot is forced
-    }
-    let skip = usize::from(b.dt > 0.0);
-    p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * j.vm
-}
-
-/// Exact arrival in `t` (s), written into `out`.
-#[inline(always)]
-fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape, out: &mut Profile) -> bool {
-    let b = &s.brake;
-    if !single::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm, out) {
-        return false;
-    }
-    out.prepend(j.p0, j.v0, b.dt, b.a);
-    true
-}
-
-/// The paper's rule in `t` (s), written into `out`: exact if possible without reversing, else
-/// relaxed final velocity. Returns whether it was relaxed, `None` when no plan exists.
-fn paper_joint(
-    j: &JointInput,
-    s: &JointStep1,
-    t: f64,
-    shape: Shape,
-    out: &mut Profile,
-) -> Option<bool> {
-    if !is_logical(j) {
-        return exact_joint(j, s, t, shape, out).then_some(false);
-    }
-    let b = &s.brake;
-    let d = j.pf - j.p0;
-    let dir = if d != 0.0 {
-        d.signum()
-    } else if j.v0 != 0.0 {
-        -j.v0.signum()
-    } else {
-        1.0
-    };
-    // normalised: moving forward
-    let (mut q0, mut u0, qf, uf) = (dir * b.p, dir * b.v, dir * j.pf, dir * j.vf);
-    let mut t_left = t - b.dt;
-    let mut back = None;
-    if u0 < 0.0 {
-        // the brake and return a start velocity pointing away forces, at full acceleration
-        let dt = -u0 / j.a;
-        back = Some((q0, u0, dt));
-        q0 -= 0.5 * u0 * u0 / j.a;
-        u0 = 0.0;
-        t_left -= dt;
-        if t_left < -1e-12 * t.fmax(f64::MIN_POSITIVE) {
-            return None;
-        }
-        t_left = t_left.fmax(0.0);
-    }
-    let vm = j.vm;
-    let a = j.a;
-    let relaxed = if qf < q0 || u0 * u0 > 2.0 * a * (qf - q0) {
-        // too fast to stop short of the target: the overshoot and return are forced; it arrives
-        // as asked if it can, else at rest, else as near the asked velocity as it can
-        if single::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm, out) {
-            false
-        } else if single::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm, out) {
-            uf != 0.0
-        } else {
-            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
-        }
-    } else {
-        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added.
-        // From rest (u0 = 0, uf ≥ 0, d ≥ 0) only the down-up kind can have both roots, and only
-        // where its q = −a·d + uf²/2 (the same bits step one computes) is not negative.
-        let blocked = match back {
-            None => s.inner.blocked,
-            Some(_) if !(a * -(qf - q0) + 0.5 * (0.0 + uf * uf) >= 0.0) => None,
-            Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
-        }
-        .is_some_and(|(lo, _)| t_left > lo);
-        let vtol = 1e-12 * vm;
-        // the shape asked for, else the trapezoid, neither reversing; the trapezoid is not
-        // built twice where the first try already fell back to it
-        let forward = |out: &mut Profile| {
-            let (ok, from) = single::fixed_from(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out);
-            (ok && out.min_velocity_after(0, 1.0) >= -vtol)
-                || (from == Shape::Spread
-                    && single::fixed(q0, u0, qf, uf, vm, a, t_left, Shape::Trapezoid, 0.0, out)
-                    && out.min_velocity_after(0, 1.0) >= -vtol)
-        };
-        if !blocked && forward(out) {
-            false
-        } else if let Some(w) = single::relaxed(q0, u0, qf, uf, a, t_left, out) {
-            w != uf
-        } else {
-            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
-        }
-    };
-    if let Some((q, u, dt)) = back {
-        out.prepend(q, u, dt, a);
-    }
-    if dir < 0.0 {
-        out.negate();
-    }
-    out.prepend(j.p0, j.v0, b.dt, b.a);
-    Some(relaxed)
-}
-
-/// Arrive on time with the reachable final velocity nearest to the asked one, whatever its sign.
-#[allow(clippy::too_many_arguments)]
-fn last_resort(
-    q0: f64,
-    u0: f64,
-    qf: f64,
-    uf: f64,
-    vm: f64,
-    a: f64,
-    t: f64,
-    out: &mut Profile,
-) -> Option<bool> {
-    let w = single::nearest_final_velocity(qf - q0, u0, uf, vm, a, t)?;
-    single::fixed(q0, u0, qf, w, vm, a, t, Shape::Trapezoid, -vm, out).then_some(w != uf)
-}
-
-fn joint_input<const N: usize>(problem: &Problem<N>, i: usize) -> JointInput {
-    JointInput {
-        p0: problem.position[i],
-        v0: problem.velocity[i],
-        pf: problem.target_position[i],
-        vf: problem.target_velocity[i],
-        vm: problem.max_velocity[i],
-        a: problem.max_acceleration[i],
-    }
-}
-
-/// The smallest duration ≥ `t` (s) that lies in no blocked interval.
-fn unblocked_duration(
-    mut t: f64,
-    blocked: impl Iterator<Item = Option<(f64, f64)>> + Clone,
-) -> f64 {
-    // each interval can push t at most once (t only grows), so N + 1 passes suffice
-    let n = blocked.clone().count();
-    for _ in 0..=n {
-        let mut moved = false;
-        for (lo, hi) in blocked.clone().flatten() {
-            if t > lo && t < hi {
-                t = hi;
-                moved = true;
-            }
-        }
-        if !moved {
-            break;
-        }
-    }
-    t
 }
 
 /// Plans a synchronised motion of N joints (see the module documentation).
@@ -710,236 +369,8 @@ pub fn plan_into<const N: usize>(
     options: &PlanOptions,
     out: &mut Trajectory<N>,
 ) -> Result<(), PlanError> {
-    if N == 0 {
-        return Err(PlanError::NoJoints { joint: 0 });
-    }
     let mut steps = [JointStep1::NONE; N];
-    let mut t_slow: f64 = 0.0;
-    for (i, step) in steps.iter_mut().enumerate() {
-        let j = joint_input(problem, i);
-        validate(
-            i,
-            &j,
-            problem.min_position[i],
-            problem.max_position[i],
-            options.reject_illogical,
-        )?;
-        joint_step1_into(i, &j, step)?;
-        if !(step.t_min <= MAX_DURATION) {
-            return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
-        }
-        t_slow = t_slow.fmax(step.t_min);
-    }
-    let tr = out;
-    tr.duration = t_slow;
-    for i in 0..N {
-        tr.min_durations[i] = steps[i].t_min;
-        tr.blocked[i] = steps[i].blocked;
-    }
-    tr.relaxed = [false; N];
-    tr.daring = [false; N];
-    tr.extended = false;
-    let exact_t = || unblocked_duration(t_slow, steps.iter().map(|s| s.blocked));
-    let mut duration = t_slow;
-    let mut done = false;
-    if options.sync == Sync::Paper {
-        done = true;
-        for i in 0..N {
-            let j = joint_input(problem, i);
-            if steps[i].t_min == t_slow {
-                let p = min_time_joint(&j, &steps[i]);
-                if min_time_is_forward(&j, &steps[i], &p) {
-                    tr.profiles[i] = p;
-                    continue;
-                }
-            }
-            match paper_joint(&j, &steps[i], t_slow, options.shape, &mut tr.profiles[i]) {
-                Some(r) => tr.relaxed[i] = r,
-                None => {
-                    done = false;
-                    tr.extended = true;
-                    break;
-                }
-            }
-        }
-    }
-    if !done {
-        duration = exact_t();
-        if !(duration <= MAX_DURATION) {
-            // Only a blocked interval's far end can pass the bound here; name its joint.
-            let joint = (0..N).find(|&i| steps[i].blocked.is_some_and(|(_, hi)| !(hi <= MAX_DURATION))).unwrap_or(0);
-            return Err(PlanError::DurationOverflow { joint, value: duration, bound: MAX_DURATION });
-        }
-        tr.relaxed = [false; N];
-        for i in 0..N {
-            let j = joint_input(problem, i);
-            if steps[i].t_min == duration {
-                tr.profiles[i] = min_time_joint(&j, &steps[i]);
-                continue;
-            }
-            if !exact_joint(&j, &steps[i], duration, options.shape, &mut tr.profiles[i]) {
-                return Err(PlanError::InfeasibleDuration {
-                    joint: i,
-                    value: duration,
-                    bound: steps[i].t_min,
-                });
-            }
-        }
-    }
-    for p in tr.profiles.iter_mut() {
-        p.set_duration(duration);
-    }
-    for i in 0..N {
-        let (min, max) = (problem.min_position[i], problem.max_position[i]);
-        let (peak_speed, peak_acceleration) = if min == f64::NEG_INFINITY && max == f64::INFINITY {
-            tr.profiles[i].peaks()
-        } else {
-            let (lo, hi, peak_speed, peak_acceleration) = tr.profiles[i].envelope();
-            if lo < min {
-                return Err(PlanError::PathOutOfRange {
-                    joint: i,
-                    value: lo,
-                    bound: min,
-                });
-            }
-            if hi > max {
-                return Err(PlanError::PathOutOfRange {
-                    joint: i,
-                    value: hi,
-                    bound: max,
-                });
-            }
-            (peak_speed, peak_acceleration)
-        };
-        // The last word on every plan: its segments, integrated, end on the target, up to what
-        // representing instants near the end costs (f64 time resolution at the duration, at the
-        // joint's speed and acceleration limit). A move whose distance is lost in rounding
-        // against its braking distance (v²/2a, at extreme ratios of scale) fails here rather
-        // than being returned wrong.
-        let pscale = problem.position[i].abs().fmax(problem.target_position[i].abs()) + peak_speed * duration;
-        let vscale = problem.max_velocity[i].fmax(problem.velocity[i].abs());
-        let apeak = peak_acceleration.fmax(problem.max_acceleration[i]);
-        if !tr.profiles[i].lands(1e-8, pscale, vscale, peak_speed, apeak) {
-            return Err(PlanError::PrecisionLoss {
-                joint: i,
-                value: tr.profiles[i].end_position(),
-                bound: problem.target_position[i],
-            });
-        }
-        tr.daring[i] = peak_speed > options.daring_fraction * problem.max_velocity[i];
-    }
-    tr.duration = duration;
-    Ok(())
-}
-
-fn single_input(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vmax: f64,
-    amax: f64,
-) -> Result<(JointInput, JointStep1), PlanError> {
-    let j = JointInput {
-        p0,
-        v0,
-        pf,
-        vf,
-        vm: vmax,
-        a: amax,
-    };
-    validate(0, &j, f64::NEG_INFINITY, f64::INFINITY, false)?;
-    let s = joint_step1(0, &j)?;
-    Ok((j, s))
-}
-
-/// Minimum-time profile of one joint from (`p0` rad, `v0` rad/s) to (`pf` rad, `vf` rad/s) with
-/// |v| ≤ `vmax` (rad/s) and |a| ≤ `amax` (rad/s²). A start speed above `vmax` is braked first.
-/// Errors name joint 0.
-pub fn min_time_profile(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vmax: f64,
-    amax: f64,
-) -> Result<Profile, PlanError> {
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    Ok(with_brake(
-        single::min_time(s.brake.p, s.brake.v, pf, vf, &s.inner, amax),
-        &j,
-        &s.brake,
-    ))
-}
-
-/// Profile of one joint that arrives exactly at (`pf` rad, `vf` rad/s) after `duration` s, in
-/// the given shape. Errors with [`PlanError::InfeasibleDuration`] when the duration is shorter
-/// than the minimum or inside the blocked interval.
-#[allow(clippy::too_many_arguments)]
-pub fn fixed_time_profile(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vmax: f64,
-    amax: f64,
-    duration: f64,
-    shape: Shape,
-) -> Result<Profile, PlanError> {
-    finite(0, "duration", duration)?;
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    let err = PlanError::InfeasibleDuration {
-        joint: 0,
-        value: duration,
-        bound: s.t_min,
-    };
-    let tol = 1e-12 * s.t_min;
-    if duration < s.t_min - tol
-        || s.blocked
-            .is_some_and(|(lo, hi)| duration > lo + tol && duration < hi - tol)
-    {
-        return Err(err);
-    }
-    let mut out = Profile::default();
-    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, &mut out) {
-        Ok(out)
-    } else {
-        Err(err)
-    }
-}
-
-/// Profile of one joint that arrives at `pf` (rad) after `duration` s under the paper's rule:
-/// with `vf` (rad/s) if it can without reversing, else with the highest final speed that lets it
-/// arrive on time. Errors when `duration` is below the minimum or the joint cannot be at `pf`
-/// then with any final velocity.
-#[allow(clippy::too_many_arguments)]
-pub fn fixed_time_profile_relaxed(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vmax: f64,
-    amax: f64,
-    duration: f64,
-    shape: Shape,
-) -> Result<FixedTimeOutcome, PlanError> {
-    finite(0, "duration", duration)?;
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
-    let err = PlanError::InfeasibleDuration {
-        joint: 0,
-        value: duration,
-        bound: s.t_min,
-    };
-    if duration < s.t_min * (1.0 - 1e-12) {
-        return Err(err);
-    }
-    let mut profile = Profile::default();
-    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, &mut profile).ok_or(err)?;
-    Ok(FixedTimeOutcome {
-        final_velocity: profile.final_velocity(),
-        profile,
-        relaxed,
-    })
+    plan_core(&problem.inputs(), options, &mut steps, out.outputs())
 }
 
 #[cfg(test)]

@@ -374,3 +374,14 @@ impl Select for f64 {
         }
     }
 }
+
+/// The larger of two numbers that are neither NaN nor −0: there `f64::max` gives the same, and
+/// this needs no NaN handling (one `maxsd`).
+#[inline(always)]
+pub(crate) fn larger(x: f64, y: f64) -> f64 {
+    if x > y {
+        x
+    } else {
+        y
+    }
+}

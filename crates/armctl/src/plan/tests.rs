@@ -72,7 +72,7 @@ fn worked_example_blocked_interval() {
     let exact = plan(
         &prob,
         &PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             ..Default::default()
         },
     )
@@ -210,7 +210,7 @@ fn errors_are_typed() {
     let mut prob = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1.0], [1.0; 2], [1.0; 2]);
     prob.max_acceleration[1] = 0.0;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, "invalid_input"));
+    assert_eq!((e.joint(), e.kind()), (1, PlanErrorKind::InvalidInput));
     prob.max_acceleration[1] = 1.0;
     prob.target_position[0] = f64::NAN;
     assert!(matches!(
@@ -220,7 +220,7 @@ fn errors_are_typed() {
     prob.target_position[0] = 1.0;
     prob.target_velocity[1] = -0.5;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, "illogical"));
+    assert_eq!((e.joint(), e.kind()), (1, PlanErrorKind::Illogical));
     assert!(e.to_string().contains("split"));
     prob.target_velocity[1] = 2.0;
     assert!(matches!(
@@ -245,7 +245,7 @@ fn errors_are_typed() {
     // zero displacement with non-zero target velocity
     let mut p1 = Problem::<1>::rest_to_rest([0.0], [0.0], [1.0], [1.0]);
     p1.target_velocity[0] = 0.1;
-    assert_eq!(plan(&p1, &o).unwrap_err().kind(), "illogical");
+    assert_eq!(plan(&p1, &o).unwrap_err().kind(), PlanErrorKind::Illogical);
     // no joints
     let p0 = Problem::<0>::rest_to_rest([], [], [], []);
     assert_eq!(plan(&p0, &o).unwrap_err(), PlanError::NoJoints { joint: 0 });
@@ -255,11 +255,11 @@ fn errors_are_typed() {
 fn stay_put_while_moving_brakes_and_returns() {
     let mut prob = Problem::<2>::rest_to_rest([0.0, 0.0], [0.0, 3.0], [1.0; 2], [1.0; 2]);
     prob.velocity[0] = 0.5;
-    for sync in [Sync::Paper, Sync::Exact] {
+    for sync in [Synchronization::Paper, Synchronization::Exact] {
         let tr = plan(
             &prob,
             &PlanOptions {
-                sync,
+                synchronization: sync,
                 ..Default::default()
             },
         )
@@ -366,7 +366,7 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     p.max_acceleration[0] = 1e-310;
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
     assert!(matches!(err, PlanError::OutOfScale { joint: 0, quantity: "max_acceleration", .. }), "{err}");
-    assert_eq!(err.kind(), "invalid_input");
+    assert_eq!(err.kind(), PlanErrorKind::InvalidInput);
     // At the corners of the scale every plan either is refused with a typed error or samples
     // finitely and ends on its target.
     let ends = [1e-100, 1.0, 1e100];
@@ -376,11 +376,11 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
             for &a in &ends {
                 for &v0 in &[0.0, 1e-100, 1e100, -1e100] {
                     for &vf in &[0.0, d.signum() * vm] {
-                        for sync in [Sync::Paper, Sync::Exact] {
+                        for sync in [Synchronization::Paper, Synchronization::Exact] {
                             let mut p = Problem::<1>::rest_to_rest([0.0], [d], [vm], [a]);
                             p.velocity = [v0];
                             p.target_velocity = [vf];
-                            let Ok(tr) = plan(&p, &PlanOptions { sync, ..Default::default() }) else { continue };
+                            let Ok(tr) = plan(&p, &PlanOptions { synchronization: sync, ..Default::default() }) else { continue };
                             planned += 1;
                             let t_end = tr.duration();
                             assert!(t_end.is_finite(), "{p:?}");
@@ -401,7 +401,7 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     let p = Problem::<1>::rest_to_rest([0.0], [1e100], [1e-10], [1.0]);
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
     assert!(matches!(err, PlanError::DurationOverflow { joint: 0, .. }), "{err}");
-    assert_eq!(err.kind(), "out_of_reach");
+    assert_eq!(err.kind(), PlanErrorKind::OutOfReach);
 }
 
 #[test]

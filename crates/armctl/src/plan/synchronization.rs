@@ -1,0 +1,356 @@
+//! Synchronisation: the N joints' common time-to-go from their step-one results, each joint
+//! replanned to it under the chosen [`Synchronization`] policy, and the checks every plan passes
+//! before it is returned. One core over a run-time joint count serves both the const-generic
+//! entry ([`plan_into`](super::plan_into)) and the run-time one
+//! ([`plan_dyn_into`](super::plan_dyn_into)).
+
+// NaN-aware comparisons (`!(x > 0.0)`) are written that way on purpose.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Joint loops index several parallel slices; an index reads best there.
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
+use super::brake::Brake;
+use super::error::PlanError;
+use super::profile::{Profile, Select};
+use super::step1::{min_time, step1, JointStep1};
+use super::step1::joint_step1_into;
+use super::step2;
+use super::validation::{is_logical, validate, JointInput, MAX_DURATION};
+use super::{PlanOptions, Shape, Synchronization};
+
+/// The inputs of a plan of `n` joints, one slice of length `n` per quantity (units as
+/// [`Problem`](super::Problem)).
+pub(crate) struct Inputs<'a> {
+    pub position: &'a [f64],
+    pub velocity: &'a [f64],
+    pub target_position: &'a [f64],
+    pub target_velocity: &'a [f64],
+    pub max_velocity: &'a [f64],
+    pub max_acceleration: &'a [f64],
+    pub min_position: &'a [f64],
+    pub max_position: &'a [f64],
+}
+
+impl Inputs<'_> {
+    #[inline(always)]
+    fn joint(&self, i: usize) -> JointInput {
+        JointInput {
+            p0: self.position[i],
+            v0: self.velocity[i],
+            pf: self.target_position[i],
+            vf: self.target_velocity[i],
+            vm: self.max_velocity[i],
+            a: self.max_acceleration[i],
+        }
+    }
+}
+
+/// Where a plan of `n` joints is written: one slice of length `n` per per-joint result.
+pub(crate) struct Outputs<'a> {
+    pub profiles: &'a mut [Profile],
+    pub min_durations: &'a mut [f64],
+    pub blocked: &'a mut [Option<(f64, f64)>],
+    pub relaxed: &'a mut [bool],
+    pub daring: &'a mut [bool],
+    pub duration: &'a mut f64,
+    pub extended: &'a mut bool,
+}
+
+#[inline(always)]
+pub(crate) fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
+    p.prepend(j.p0, j.v0, b.dt, b.a);
+    p
+}
+
+/// The minimum-time profile, for the joint that sets the time-to-go: used as it is rather than
+/// re-solved at (its own minimum) time, which ill-conditioned joints would miss by rounding.
+#[inline(always)]
+fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
+    let b = &s.brake;
+    with_brake(min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
+}
+
+/// Whether the minimum-time profile obeys the paper's rule: no reversal beyond the one the
+/// start velocity forces.
+fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
+    if !is_logical(j) {
+        return true;
+    }
+    let d = j.pf - j.p0;
+    let dir = if d != 0.0 { d.signum() } else { -j.v0.signum() };
+    let b = &s.brake;
+    let (u0, dn) = (dir * b.v, dir * (j.pf - b.p));
+    if dn < 0.0 || u0 * u0 > 2.0 * j.a * dn {
+        return true; // the overshoot is forced
+    }
+    let skip = usize::from(b.dt > 0.0);
+    p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * j.vm
+}
+
+/// Exact arrival in `t` (s), written into `out`.
+#[inline(always)]
+pub(crate) fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape, out: &mut Profile) -> bool {
+    let b = &s.brake;
+    if !step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm, out) {
+        return false;
+    }
+    out.prepend(j.p0, j.v0, b.dt, b.a);
+    true
+}
+
+/// The paper's rule in `t` (s), written into `out`: exact if possible without reversing, else
+/// relaxed final velocity. Returns whether it was relaxed, `None` when no plan exists.
+pub(crate) fn paper_joint(
+    j: &JointInput,
+    s: &JointStep1,
+    t: f64,
+    shape: Shape,
+    out: &mut Profile,
+) -> Option<bool> {
+    if !is_logical(j) {
+        return exact_joint(j, s, t, shape, out).then_some(false);
+    }
+    let b = &s.brake;
+    let d = j.pf - j.p0;
+    let dir = if d != 0.0 {
+        d.signum()
+    } else if j.v0 != 0.0 {
+        -j.v0.signum()
+    } else {
+        1.0
+    };
+    // normalised: moving forward
+    let (mut q0, mut u0, qf, uf) = (dir * b.p, dir * b.v, dir * j.pf, dir * j.vf);
+    let mut t_left = t - b.dt;
+    let mut back = None;
+    if u0 < 0.0 {
+        // the brake and return a start velocity pointing away forces, at full acceleration
+        let dt = -u0 / j.a;
+        back = Some((q0, u0, dt));
+        q0 -= 0.5 * u0 * u0 / j.a;
+        u0 = 0.0;
+        t_left -= dt;
+        if t_left < -1e-12 * t.fmax(f64::MIN_POSITIVE) {
+            return None;
+        }
+        t_left = t_left.fmax(0.0);
+    }
+    let vm = j.vm;
+    let a = j.a;
+    let relaxed = if qf < q0 || u0 * u0 > 2.0 * a * (qf - q0) {
+        // too fast to stop short of the target: the overshoot and return are forced; it arrives
+        // as asked if it can, else at rest, else as near the asked velocity as it can
+        if step2::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm, out) {
+            false
+        } else if step2::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm, out) {
+            uf != 0.0
+        } else {
+            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
+        }
+    } else {
+        // mirroring leaves blocked intervals alone: reuse step one unless a brake was added.
+        // From rest (u0 = 0, uf ≥ 0, d ≥ 0) only the down-up kind can have both roots, and only
+        // where its q = −a·d + uf²/2 (the same bits step one computes) is not negative.
+        let blocked = match back {
+            None => s.inner.blocked,
+            Some(_) if !(a * -(qf - q0) + 0.5 * (0.0 + uf * uf) >= 0.0) => None,
+            Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
+        }
+        .is_some_and(|(lo, _)| t_left > lo);
+        let vtol = 1e-12 * vm;
+        // the shape asked for, else the trapezoid, neither reversing; the trapezoid is not
+        // built twice where the first try already fell back to it
+        let forward = |out: &mut Profile| {
+            let (ok, from) = step2::fixed_from(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out);
+            (ok && out.min_velocity_after(0, 1.0) >= -vtol)
+                || (from == Shape::Spread
+                    && step2::fixed(q0, u0, qf, uf, vm, a, t_left, Shape::Trapezoid, 0.0, out)
+                    && out.min_velocity_after(0, 1.0) >= -vtol)
+        };
+        if !blocked && forward(out) {
+            false
+        } else if let Some(w) = step2::relaxed(q0, u0, qf, uf, a, t_left, out) {
+            w != uf
+        } else {
+            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
+        }
+    };
+    if let Some((q, u, dt)) = back {
+        out.prepend(q, u, dt, a);
+    }
+    if dir < 0.0 {
+        out.negate();
+    }
+    out.prepend(j.p0, j.v0, b.dt, b.a);
+    Some(relaxed)
+}
+
+/// Arrive on time with the reachable final velocity nearest to the asked one, whatever its sign.
+#[allow(clippy::too_many_arguments)]
+fn last_resort(
+    q0: f64,
+    u0: f64,
+    qf: f64,
+    uf: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+    out: &mut Profile,
+) -> Option<bool> {
+    let w = step2::nearest_final_velocity(qf - q0, u0, uf, vm, a, t)?;
+    step2::fixed(q0, u0, qf, w, vm, a, t, Shape::Trapezoid, -vm, out).then_some(w != uf)
+}
+
+/// The smallest duration ≥ `t` (s) that lies in no blocked interval.
+fn unblocked_duration(
+    mut t: f64,
+    blocked: impl Iterator<Item = Option<(f64, f64)>> + Clone,
+) -> f64 {
+    // each interval can push t at most once (t only grows), so N + 1 passes suffice
+    let n = blocked.clone().count();
+    for _ in 0..=n {
+        let mut moved = false;
+        for (lo, hi) in blocked.clone().flatten() {
+            if t > lo && t < hi {
+                t = hi;
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    t
+}
+
+/// Plans `steps.len()` joints (every slice of `input` and `out` has that length; `steps` is
+/// scratch for step one). Inlined into each entry, so the const-generic one keeps its constant
+/// joint count.
+#[inline(always)]
+pub(crate) fn plan_core(
+    input: &Inputs<'_>,
+    options: &PlanOptions,
+    steps: &mut [JointStep1],
+    out: Outputs<'_>,
+) -> Result<(), PlanError> {
+    let n = steps.len();
+    if n == 0 {
+        return Err(PlanError::NoJoints { joint: 0 });
+    }
+    let mut t_slow: f64 = 0.0;
+    for (i, step) in steps.iter_mut().enumerate() {
+        let j = input.joint(i);
+        validate(
+            i,
+            &j,
+            input.min_position[i],
+            input.max_position[i],
+            options.reject_illogical,
+        )?;
+        joint_step1_into(i, &j, step)?;
+        if !(step.t_min <= MAX_DURATION) {
+            return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
+        }
+        t_slow = t_slow.fmax(step.t_min);
+    }
+    let tr = out;
+    *tr.duration = t_slow;
+    for i in 0..n {
+        tr.min_durations[i] = steps[i].t_min;
+        tr.blocked[i] = steps[i].blocked;
+    }
+    tr.relaxed.fill(false);
+    tr.daring.fill(false);
+    *tr.extended = false;
+    let exact_t = || unblocked_duration(t_slow, steps.iter().map(|s| s.blocked));
+    let mut duration = t_slow;
+    let mut done = false;
+    if options.synchronization == Synchronization::Paper {
+        done = true;
+        for i in 0..n {
+            let j = input.joint(i);
+            if steps[i].t_min == t_slow {
+                let p = min_time_joint(&j, &steps[i]);
+                if min_time_is_forward(&j, &steps[i], &p) {
+                    tr.profiles[i] = p;
+                    continue;
+                }
+            }
+            match paper_joint(&j, &steps[i], t_slow, options.shape, &mut tr.profiles[i]) {
+                Some(r) => tr.relaxed[i] = r,
+                None => {
+                    done = false;
+                    *tr.extended = true;
+                    break;
+                }
+            }
+        }
+    }
+    if !done {
+        duration = exact_t();
+        if !(duration <= MAX_DURATION) {
+            // Only a blocked interval's far end can pass the bound here; name its joint.
+            let joint = (0..n).find(|&i| steps[i].blocked.is_some_and(|(_, hi)| !(hi <= MAX_DURATION))).unwrap_or(0);
+            return Err(PlanError::DurationOverflow { joint, value: duration, bound: MAX_DURATION });
+        }
+        tr.relaxed.fill(false);
+        for i in 0..n {
+            let j = input.joint(i);
+            if steps[i].t_min == duration {
+                tr.profiles[i] = min_time_joint(&j, &steps[i]);
+                continue;
+            }
+            if !exact_joint(&j, &steps[i], duration, options.shape, &mut tr.profiles[i]) {
+                return Err(PlanError::InfeasibleDuration {
+                    joint: i,
+                    value: duration,
+                    bound: steps[i].t_min,
+                });
+            }
+        }
+    }
+    for p in tr.profiles.iter_mut() {
+        p.set_duration(duration);
+    }
+    for i in 0..n {
+        let (min, max) = (input.min_position[i], input.max_position[i]);
+        let (peak_speed, peak_acceleration) = if min == f64::NEG_INFINITY && max == f64::INFINITY {
+            tr.profiles[i].peaks()
+        } else {
+            let (lo, hi, peak_speed, peak_acceleration) = tr.profiles[i].envelope();
+            if lo < min {
+                return Err(PlanError::PathOutOfRange {
+                    joint: i,
+                    value: lo,
+                    bound: min,
+                });
+            }
+            if hi > max {
+                return Err(PlanError::PathOutOfRange {
+                    joint: i,
+                    value: hi,
+                    bound: max,
+                });
+            }
+            (peak_speed, peak_acceleration)
+        };
+        // The last word on every plan: its segments, integrated, end on the target, up to what
+        // representing instants near the end costs (f64 time resolution at the duration, at the
+        // joint's speed and acceleration limit). A move whose distance is lost in rounding
+        // against its braking distance (v²/2a, at extreme ratios of scale) fails here rather
+        // than being returned wrong.
+        let pscale = input.position[i].abs().fmax(input.target_position[i].abs()) + peak_speed * duration;
+        let vscale = input.max_velocity[i].fmax(input.velocity[i].abs());
+        let apeak = peak_acceleration.fmax(input.max_acceleration[i]);
+        if !tr.profiles[i].lands(1e-8, pscale, vscale, peak_speed, apeak) {
+            return Err(PlanError::PrecisionLoss {
+                joint: i,
+                value: tr.profiles[i].end_position(),
+                bound: input.target_position[i],
+            });
+        }
+        tr.daring[i] = peak_speed > options.daring_fraction * input.max_velocity[i];
+    }
+    *tr.duration = duration;
+    Ok(())
+}
