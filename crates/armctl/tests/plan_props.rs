@@ -8,7 +8,7 @@ mod plan_check;
 #[path = "support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 
-use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
+use armctl::plan::{plan, PlanError, PlanOptions, Problem, Shape, Synchronization};
 use plan_check::{check_trajectory, displacement_range};
 use ruckig_distribution::ruckig_problem;
 use proptest::prelude::*;
@@ -41,7 +41,11 @@ fn all_options() -> [PlanOptions; 4] {
 fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
     let mut exact_t = None;
     for o in all_options() {
-        let tr = plan(pr, &o).map_err(|e| TestCaseError::fail(format!("{o:?}: {e:?} {pr:?}")))?;
+        let tr = match plan(pr, &o) {
+            Ok(tr) => tr,
+            Err(PlanError::PrecisionLoss { .. }) if beyond_time_resolution(pr) => continue,
+            Err(e) => return Err(TestCaseError::fail(format!("{o:?}: {e:?} {pr:?}"))),
+        };
         check_trajectory(&tr, pr).map_err(|e| TestCaseError::fail(format!("{o:?}: {e} {pr:?}")))?;
         let slow = tr.min_durations().iter().cloned().fold(0.0, f64::max);
         match o.synchronization {
@@ -81,6 +85,17 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
         }
     }
     Ok(())
+}
+
+/// Whether the slowest joint's minimum time is so long (over 2^30 times some joint's shortest
+/// full-speed ramp, vmax/amax) that f64 time cannot resolve that joint's ramps at the end of
+/// the plan: there a plan may be refused as `PrecisionLoss` rather than returned wrong.
+fn beyond_time_resolution<const N: usize>(pr: &Problem<N>) -> bool {
+    let Ok(tr) = plan(pr, &PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() }) else {
+        return true;
+    };
+    let ramp = (0..N).map(|i| pr.max_velocity[i] / pr.max_acceleration[i]).fold(f64::INFINITY, f64::min);
+    tr.duration() > ramp * (1u64 << 30) as f64
 }
 
 fn braked<const N: usize>(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {

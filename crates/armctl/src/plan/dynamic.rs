@@ -73,6 +73,7 @@ impl PartialEq for DynTrajectory {
             && a.blocked[..n] == b.blocked[..n]
             && a.relaxed[..n] == b.relaxed[..n]
             && a.daring[..n] == b.daring[..n]
+            && a.overspeed[..n] == b.overspeed[..n]
     }
 }
 
@@ -119,6 +120,11 @@ impl DynTrajectory {
     pub fn daring_joints(&self) -> &[bool] {
         &self.inner.daring[..self.dof]
     }
+    /// Joints faster than both their start and final velocities where
+    /// [`PlanOptions::forbid_overspeed`] could not keep the band (all false with it off).
+    pub fn overspeed_joints(&self) -> &[bool] {
+        &self.inner.overspeed[..self.dof]
+    }
     /// Whether any joint is daring.
     pub fn daring(&self) -> bool {
         self.daring_joints().iter().any(|&d| d)
@@ -155,6 +161,19 @@ impl DynTrajectory {
         let mut out = [JointState::default(); MAX_DOF];
         self.at_into(t, &mut out);
         out
+    }
+    /// [`DynTrajectory::at_into`] for a time that must be a number: a NaN `t` (s) is refused
+    /// with [`PlanError::NotFinite`] (quantity "time") and `out` is left alone.
+    pub fn try_at_into(&self, t: f64, out: &mut [JointState]) -> Result<(), PlanError> {
+        if t.is_nan() {
+            return Err(PlanError::NotFinite {
+                joint: 0,
+                quantity: "time",
+                value: t,
+            });
+        }
+        self.at_into(t, out);
+        Ok(())
     }
 }
 
@@ -193,6 +212,7 @@ pub fn plan_dyn_into(problem: &DynProblem, options: &PlanOptions, out: &mut DynT
         blocked: &mut t.blocked[..n],
         relaxed: &mut t.relaxed[..n],
         daring: &mut t.daring[..n],
+        overspeed: &mut t.overspeed[..n],
         duration: &mut t.duration,
         extended: &mut t.extended,
     };

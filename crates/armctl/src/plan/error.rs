@@ -134,6 +134,28 @@ pub enum PlanError {
         /// The target position (rad or m).
         bound: f64,
     },
+    /// Step one found no minimum-time profile for the joint: the closed forms lost the move in
+    /// rounding (an extreme ratio of its distance, speeds and limits). Rescale the units or
+    /// split the move.
+    #[error("joint {joint}: no minimum-time profile found for a displacement of {displacement} from velocity {velocity} to {target_velocity}; rescale the units or split the move")]
+    NoMinimumTime {
+        /// Joint index.
+        joint: usize,
+        /// Target position minus the position after any brake (rad or m).
+        displacement: f64,
+        /// Start velocity after any brake (rad/s or m/s).
+        velocity: f64,
+        /// Target velocity (rad/s or m/s).
+        target_velocity: f64,
+    },
+    /// An option of [`PlanOptions`](super::PlanOptions) is out of its range (it names no joint).
+    #[error("option {name} is {value}; it must be a finite number above 0")]
+    InvalidOption {
+        /// The option's field name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The motion would last longer than [`MAX_DURATION`](super::MAX_DURATION): its samples
     /// could no longer be guaranteed finite (limits far too small for the move asked).
     #[error("joint {joint}: the motion would take {value} s, more than the {bound} s a plan may last; the limits are too small for the move")]
@@ -191,7 +213,9 @@ impl PlanError {
             | PlanError::NonPositiveLimit { .. }
             | PlanError::EmptyRange { .. }
             | PlanError::OutOfScale { .. }
-            | PlanError::PrecisionLoss { .. } => PlanErrorKind::InvalidInput,
+            | PlanError::PrecisionLoss { .. }
+            | PlanError::NoMinimumTime { .. }
+            | PlanError::InvalidOption { .. } => PlanErrorKind::InvalidInput,
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
             | PlanError::PathOutOfRange { .. }
@@ -201,8 +225,8 @@ impl PlanError {
         }
     }
 
-    /// The joint the error names (index from 0).
-    pub fn joint(&self) -> usize {
+    /// The joint the error names (index from 0); `None` for an option out of range.
+    pub fn joint(&self) -> Option<usize> {
         match *self {
             PlanError::NoJoints { joint }
             | PlanError::TooManyJoints { joint, .. }
@@ -211,12 +235,14 @@ impl PlanError {
             | PlanError::EmptyRange { joint, .. }
             | PlanError::OutOfScale { joint, .. }
             | PlanError::PrecisionLoss { joint, .. }
+            | PlanError::NoMinimumTime { joint, .. }
             | PlanError::TargetOutOfRange { joint, .. }
             | PlanError::TargetVelocityOutOfReach { joint, .. }
             | PlanError::PathOutOfRange { joint, .. }
             | PlanError::Illogical { joint, .. }
             | PlanError::InfeasibleDuration { joint, .. }
-            | PlanError::DurationOverflow { joint, .. } => joint,
+            | PlanError::DurationOverflow { joint, .. } => Some(joint),
+            PlanError::InvalidOption { .. } => None,
         }
     }
 }

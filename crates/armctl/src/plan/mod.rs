@@ -164,6 +164,13 @@ pub struct PlanOptions {
     /// Refuse illogical calls (default true). With false they are planned: the joint overshoots
     /// and comes back.
     pub reject_illogical: bool,
+    /// The paper's last replanning rule, "do not permit overspeeding … permit underspeeding"
+    /// (default false; see the module documentation): each joint replanned to the common time
+    /// keeps its speed of travel at or below the higher of its start and final velocities
+    /// where its distance allows, and otherwise goes no faster than its distance needs. Where
+    /// the band could not be kept the plan is made all the same and
+    /// [`Trajectory::overspeed_joints`] says so; the option never refuses a call.
+    pub forbid_overspeed: bool,
 }
 
 impl Default for PlanOptions {
@@ -173,6 +180,7 @@ impl Default for PlanOptions {
             shape: Shape::Spread,
             daring_fraction: 0.8,
             reject_illogical: true,
+            forbid_overspeed: false,
         }
     }
 }
@@ -240,6 +248,7 @@ pub struct Trajectory<const N: usize> {
     blocked: [Option<(f64, f64)>; N],
     relaxed: [bool; N],
     daring: [bool; N],
+    overspeed: [bool; N],
     extended: bool,
 }
 
@@ -253,6 +262,7 @@ impl<const N: usize> Default for Trajectory<N> {
             blocked: [None; N],
             relaxed: [false; N],
             daring: [false; N],
+            overspeed: [false; N],
             extended: false,
         }
     }
@@ -292,6 +302,12 @@ impl<const N: usize> Trajectory<N> {
     pub fn daring_joints(&self) -> [bool; N] {
         self.daring
     }
+    /// Joints whose plan is faster in their direction of travel than both their start and
+    /// final velocities: where [`PlanOptions::forbid_overspeed`] could not keep the band (all
+    /// false when that option is off).
+    pub fn overspeed_joints(&self) -> [bool; N] {
+        self.overspeed
+    }
     /// Whether `Synchronization::Paper` had to lengthen the time-to-go beyond the slowest minimum time
     /// (a joint could not be at its target then with any final velocity).
     pub fn extended(&self) -> bool {
@@ -302,9 +318,22 @@ impl<const N: usize> Trajectory<N> {
         core::array::from_fn(|i| self.profiles[i].position_extrema())
     }
     /// The state of every joint at time `t` (s). Before 0: the start state; after the end: the
-    /// final velocity continues with zero acceleration. Bounded work, no allocation.
+    /// final velocity continues with zero acceleration. A NaN time gives the start state (see
+    /// [`Profile::at`]; [`Trajectory::try_at`] refuses it instead). Bounded work, no allocation.
     pub fn at(&self, t: f64) -> [JointState; N] {
         core::array::from_fn(|i| self.profiles[i].at(t))
+    }
+    /// [`Trajectory::at`] for a time that must be a number: a NaN `t` (s) is refused with
+    /// [`PlanError::NotFinite`] (quantity "time") rather than read as the start.
+    pub fn try_at(&self, t: f64) -> Result<[JointState; N], PlanError> {
+        if t.is_nan() {
+            return Err(PlanError::NotFinite {
+                joint: 0,
+                quantity: "time",
+                value: t,
+            });
+        }
+        Ok(self.at(t))
     }
     /// One joint's profile. Panics if `joint >= N`.
     pub fn profile(&self, joint: usize) -> &Profile {
@@ -339,6 +368,7 @@ impl<const N: usize> Trajectory<N> {
             blocked: &mut self.blocked,
             relaxed: &mut self.relaxed,
             daring: &mut self.daring,
+            overspeed: &mut self.overspeed,
             duration: &mut self.duration,
             extended: &mut self.extended,
         }

@@ -127,10 +127,29 @@ impl Profile {
     }
 
     /// Prepends a piece of constant acceleration `a` lasting `dt` seconds that starts at
-    /// (p0, v0) and ends at this profile's start.
+    /// (p0, v0) and ends at this profile's start; where the first segment has the same
+    /// acceleration, that segment is lengthened instead (one segment, not two).
     #[inline(always)]
     pub(crate) fn prepend(&mut self, p0: f64, v0: f64, dt: f64, a: f64) {
-        if !(dt > 0.0) || self.len == MAX_SEGMENTS {
+        if !(dt > 0.0) {
+            return;
+        }
+        let merge = self.len > 0 && self.segments[0].acceleration == a;
+        if !merge && self.len == MAX_SEGMENTS {
+            return;
+        }
+        if merge {
+            for s in &mut self.segments[1..self.len] {
+                s.start_time += dt;
+            }
+            self.segments[0].position = p0;
+            self.segments[0].velocity = v0;
+            self.duration += dt;
+            self.start = JointState {
+                position: p0,
+                velocity: v0,
+                acceleration: a,
+            };
             return;
         }
         for i in (0..self.len).rev() {
@@ -173,19 +192,22 @@ impl Profile {
     }
 
     /// State at time `t` (s) from the start. Before 0: the start state; after the end: moving on
-    /// at the final velocity with zero acceleration. Bounded work, no allocation. A NaN time
-    /// gives a NaN state.
+    /// at the final velocity with zero acceleration (at rest on the final position when that
+    /// velocity is zero, `t = +∞` included). A NaN time is read as no time elapsed: it gives the
+    /// start state, never NaN (use [`Profile::try_at`] to have it refused). Bounded work, no
+    /// allocation.
     pub fn at(&self, t: f64) -> JointState {
         if !(t > 0.0) {
-            return if t.is_nan() {
-                self.nan_state()
-            } else {
-                self.start
-            };
+            return self.start;
         }
         if t >= self.duration {
+            let position = if self.final_velocity == 0.0 {
+                self.final_position
+            } else {
+                self.final_position + self.final_velocity * (t - self.duration)
+            };
             return JointState {
-                position: self.final_position + self.final_velocity * (t - self.duration),
+                position,
                 velocity: self.final_velocity,
                 acceleration: 0.0,
             };
@@ -197,12 +219,17 @@ impl Profile {
         self.segments[i].state(t)
     }
 
-    fn nan_state(&self) -> JointState {
-        JointState {
-            position: f64::NAN,
-            velocity: f64::NAN,
-            acceleration: f64::NAN,
+    /// [`Profile::at`] for a time that must be a number: a NaN `t` is refused with
+    /// [`PlanError::NotFinite`](super::PlanError::NotFinite) (joint 0, quantity "time").
+    pub fn try_at(&self, t: f64) -> Result<JointState, super::PlanError> {
+        if t.is_nan() {
+            return Err(super::PlanError::NotFinite {
+                joint: 0,
+                quantity: "time",
+                value: t,
+            });
         }
+        Ok(self.at(t))
     }
 
     /// Lowest and highest positions reached between time 0 and the end (rad or m).
@@ -286,11 +313,22 @@ impl Profile {
         m
     }
 
-    /// Whether integrating the segments lands on the analytic end state, within `rel` of the
-    /// position scale `pscale` (rad) and velocity scale `vscale` (rad/s).
-    /// `vpeak` (rad/s) and `apeak` (rad/s²) bound the speed and acceleration used.
+    /// Whether integrating the segments lands on the analytic end state, and if so the peak
+    /// speed (rad/s or m/s): the end position within `rel` of the largest position magnitude
+    /// the profile passes through (its segments' ends), the end velocity within `rel` of its
+    /// peak speed, each plus what representing instants near the end in f64 costs at the peak
+    /// speed and acceleration. Scales are the profile's own, so a long, slow or nearly still
+    /// motion is held to what it really does, not to its limits.
     #[inline(always)]
-    pub(crate) fn lands(&self, rel: f64, pscale: f64, vscale: f64, vpeak: f64, apeak: f64) -> bool {
+    pub(crate) fn landing(&self, rel: f64) -> Option<f64> {
+        let mut pmax = self.start.position.abs().fmax(self.final_position.abs());
+        let mut vpeak = self.start.velocity.abs().fmax(self.final_velocity.abs());
+        let mut apeak: f64 = 0.0;
+        for s in self.segments() {
+            pmax = pmax.fmax(s.position.abs());
+            vpeak = vpeak.fmax(s.velocity.abs());
+            apeak = apeak.fmax(s.acceleration.abs());
+        }
         let (p, v) = match self.len {
             0 => (self.start.position, self.start.velocity),
             n => {
@@ -298,10 +336,16 @@ impl Profile {
                 (s.position, s.velocity)
             }
         };
-        // what representing instants near the end in f64 costs, at the peak speed and slope
         let te = 4.0 * f64::EPSILON * self.duration;
-        (p - self.final_position).abs() <= rel * pscale + te * vpeak
-            && (v - self.final_velocity).abs() <= rel * vscale + te * apeak
+        let ok = (p - self.final_position).abs() <= rel * pmax + te * vpeak
+            && (v - self.final_velocity).abs() <= rel * vpeak + te * apeak;
+        ok.then_some(vpeak)
+    }
+
+    /// [`Profile::landing`] as a yes or no.
+    #[inline(always)]
+    pub(crate) fn lands(&self, rel: f64) -> bool {
+        self.landing(rel).is_some()
     }
 
     /// Where integrating the segments from the start ends (rad or m); equals the final position
@@ -314,7 +358,12 @@ impl Profile {
     }
 
     /// Sets the duration to `t` (s), which differs from the sum of the pieces by rounding only.
+    /// A last segment shorter than that rounding (it would start at or after `t`) is dropped:
+    /// time cannot resolve it (the landing check bounds what that costs).
     pub(crate) fn set_duration(&mut self, t: f64) {
+        while self.len > 1 && self.segments[self.len - 1].start_time >= t {
+            self.len -= 1;
+        }
         self.duration = t;
     }
 

@@ -77,7 +77,7 @@ pub fn fixed_time_profile(
         return Err(err);
     }
     let mut out = Profile::default();
-    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, &mut out) {
+    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, vmax, &mut out) {
         Ok(out)
     } else {
         Err(err)
@@ -110,7 +110,7 @@ pub fn fixed_time_profile_relaxed(
         return Err(err);
     }
     let mut profile = Profile::default();
-    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, &mut profile).ok_or(err)?;
+    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, vmax, &mut profile).ok_or(err)?;
     Ok(FixedTimeOutcome {
         final_velocity: profile.final_velocity(),
         profile,

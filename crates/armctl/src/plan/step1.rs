@@ -218,10 +218,11 @@ pub(crate) fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, Pl
 pub(crate) fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
     let b = brake(j.p0, j.v0, j.vm, j.a);
     let Some(s) = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a) else {
-        return Err(PlanError::InfeasibleDuration {
+        return Err(PlanError::NoMinimumTime {
             joint,
-            value: f64::NAN,
-            bound: f64::NAN,
+            displacement: j.pf - b.p,
+            velocity: b.v,
+            target_velocity: j.vf,
         });
     };
     out.brake = b;

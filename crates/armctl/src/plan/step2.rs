@@ -2,19 +2,27 @@
 //! the trapezoid, the paper's relaxation of the final velocity, and the last resort that slips
 //! the final velocity to the nearest reachable one.
 
-use super::profile::{larger, Profile, Select};
+use super::profile::{larger, Profile, Select, MAX_SEGMENTS};
 use super::{Shape, TOL};
 
 /// Bang-coast-bang in exactly `t`: full acceleration, coast at the velocity that makes the
 /// time, full acceleration to `vf`. The area is monotone in the coast velocity, so the solution
-/// is unique where one exists. `None` when `t` is not a feasible duration.
+/// is unique where one exists; it is also the lowest peak speed that covers the distance. The
+/// coast velocity is kept within [`vmin`, `vmax`] (rad/s; `vmin` ≤ min(v0, vf) and `vmax` ≥
+/// max(v0, vf)). `false` when `t` is not a feasible duration.
+///
+/// Its position never leaves the interval between start and target by more than the end
+/// velocities force: the velocity changes sign only in a full-acceleration ramp from `v0` (the
+/// stop from `v0`) or into `vf` (the start that reaches `vf`), or coasts at rest.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn trapezoid(
     p0: f64,
     v0: f64,
     pf: f64,
     vf: f64,
-    vm: f64,
+    vmin: f64,
+    vmax: f64,
     a: f64,
     t: f64,
     out: &mut Profile,
@@ -31,7 +39,7 @@ pub(crate) fn trapezoid(
         let t3 = (vf - vc).abs() / a;
         0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + vf) * t3
     };
-    let vscale = larger(larger(vm, v0.abs()), vf.abs());
+    let vscale = larger(larger(larger(vmax, -vmin), v0.abs()), vf.abs());
     let vc = if d > area(hi) {
         // over the higher end velocity: vc² − b·vc + c = 0, the smaller root
         let b = v0 + vf + a * t;
@@ -43,10 +51,10 @@ pub(crate) fn trapezoid(
         } else {
             0.5 * b - disc.sqrt()
         };
-        if vc > vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
+        if vc > vmax + TOL * vscale || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
-        vc.fmin(vm).fmax(hi)
+        vc.fmin(vmax).fmax(hi)
     } else if d < area(lo) {
         let b = v0 + vf - a * t;
         let c = 0.5 * (v0 * v0 + vf * vf) - a * d;
@@ -57,10 +65,10 @@ pub(crate) fn trapezoid(
         } else {
             0.5 * b + disc.sqrt()
         };
-        if vc < -vm * (1.0 + TOL) || 0.25 * b * b - c < -TOL * b * b {
+        if vc < vmin - TOL * vscale || 0.25 * b * b - c < -TOL * b * b {
             return false;
         }
-        vc.fmax(-vm).fmin(lo)
+        vc.fmax(vmin).fmin(lo)
     } else {
         let den = t - tr;
         if den > TOL * t {
@@ -92,9 +100,169 @@ fn ramp_coast_ramp(p0: f64, v0: f64, vc: f64, pf: f64, vf: f64, slope: f64, t: f
     true
 }
 
-/// The paper's spread profile in exactly `t` (see the module documentation for the geometry):
-/// two straight velocity segments v0 → K → vf, with a plateau only where K would pass
-/// `ceiling` (above) or `floor` (below). `None` when it would need more than `a`.
+/// Up to six (duration s, acceleration rad/s²) pieces of a profile under construction, in a
+/// frame whose positive direction is `dir` (±1). Consecutive pieces of the same acceleration
+/// are merged and empty ones skipped, so a brake followed by a ramp of the same slope is one
+/// segment.
+#[derive(Clone, Copy)]
+struct Pieces {
+    buf: [(f64, f64); 6],
+    len: usize,
+}
+
+impl Pieces {
+    const EMPTY: Self = Self {
+        buf: [(0.0, 0.0); 6],
+        len: 0,
+    };
+
+    #[inline(always)]
+    fn push(&mut self, dt: f64, acc: f64) {
+        if !(dt > 0.0) {
+            return;
+        }
+        if self.len > 0 && self.buf[self.len - 1].1 == acc {
+            self.buf[self.len - 1].0 += dt;
+        } else if self.len < self.buf.len() {
+            self.buf[self.len] = (dt, acc);
+            self.len += 1;
+        }
+    }
+
+    /// Writes the pieces into `out`, starting at (p0, v0) in the real frame, accelerations
+    /// multiplied by `dir`; `false` when there are more than a profile holds.
+    #[inline(always)]
+    fn write(&self, dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, out: &mut Profile) -> bool {
+        if self.len > MAX_SEGMENTS {
+            return false;
+        }
+        let mut real = [(0.0, 0.0); MAX_SEGMENTS];
+        for (r, &(dt, acc)) in real.iter_mut().zip(&self.buf[..self.len]) {
+            *r = (dt, dir * acc);
+        }
+        out.set_pieces(p0, v0, &real[..self.len], pf, vf);
+        true
+    }
+}
+
+/// A bump of area `e` (> 0) over an interval of `w` s on top of a constant velocity, at most
+/// `h` high (rad/s), with equal slopes σ ≤ `a` up and down: a triangle, or a trapezoid where
+/// the triangle would pass `h` (its plateau at the height `h`). `sign` = −1 makes it a dip.
+/// `false` when it would need more than `a`.
+#[inline(always)]
+fn bump(e: f64, w: f64, h: f64, a: f64, sign: f64, out: &mut Pieces) -> bool {
+    if !(e > 0.0) {
+        out.push(w, 0.0);
+        return true;
+    }
+    if !(w > 0.0) {
+        return false;
+    }
+    let amax = a * (1.0 + 1e-13);
+    if 2.0 * e <= h * w {
+        // triangle of height 2e/w
+        let sigma = 4.0 * e / (w * w);
+        if !(sigma <= amax) {
+            return false;
+        }
+        let sigma = sigma.fmin(a);
+        out.push(0.5 * w, sign * sigma);
+        out.push(0.5 * w, -sign * sigma);
+        return true;
+    }
+    // trapezoid of height h: area h·w − h²/σ
+    let room = h * w - e;
+    if !(room > 0.0) {
+        return false;
+    }
+    let sigma = h * h / room;
+    if !(sigma <= amax) {
+        return false;
+    }
+    let sigma = sigma.fmin(a);
+    let rise = h / sigma;
+    out.push(rise, sign * sigma);
+    out.push((w - 2.0 * rise).fmax(0.0), 0.0);
+    out.push(rise, -sign * sigma);
+    true
+}
+
+/// The paper's spread construction for a joint moving forward: from velocity `u0` to `uf`
+/// (both in [0, `cap`]) covering `d` (rad) in exactly `t` (s), the velocity kept in [0, `cap`]
+/// (rad/s) and every slope within `a` (rad/s²). See the module documentation for the
+/// geometry: inside the parallelogram of Figure 5.1 the turning point K lies on the dividing
+/// line; beyond it the edge profile (a full-slope change between `u0` and `uf`, and a hold at
+/// the higher or lower of them) carries a bump above the hold (or a dip below it), so that the
+/// profile meets the parallelogram's edge continuously. `false` when no such profile exists.
+#[inline(always)]
+fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut Pieces) -> bool {
+    let big_v = uf - u0;
+    let b = big_v.abs() / a;
+    if t < b * (1.0 - TOL) || !(t > 0.0) {
+        return false;
+    }
+    let w = (t - b).fmax(0.0);
+    // excess area over the straight line from u0 to uf
+    let e = d - 0.5 * (u0 + uf) * t;
+    if w <= TOL * t {
+        // no time to spare: one straight ramp, whatever the rounding left of e
+        out.push(t, (big_v / t).fclamp(-a, a));
+        return true;
+    }
+    let half_width = 0.5 * big_v.abs() * w;
+    if big_v != 0.0 && e.abs() <= half_width {
+        // the paper's dividing line from X = (B, vf) to Y = (T − B, v0): s is the fraction of
+        // the way from X to Y, K = s·(T − 2B) the printed formula's abscissa offset from X
+        let s = (0.5 - e / (big_v * w)).fclamp(0.0, 1.0);
+        let tk = b + s * (t - 2.0 * b);
+        let vk = u0 + big_v * (1.0 - s);
+        out.push(tk, ((vk - u0) / tk).fclamp(-a, a));
+        out.push(t - tk, ((uf - vk) / (t - tk)).fclamp(-a, a));
+        return true;
+    }
+    // the full-slope change of velocity, first when it leads to the hold level, last otherwise
+    let ramp = if big_v > 0.0 { a } else { -a };
+    if e > 0.0 {
+        // bump above the higher end velocity, under the cap
+        let h = cap - u0.fmax(uf);
+        let first = big_v > 0.0;
+        if first {
+            out.push(b, ramp);
+        }
+        if !bump(e - half_width, w, h, a, 1.0, out) {
+            return false;
+        }
+        if !first {
+            out.push(b, ramp);
+        }
+    } else {
+        // dip below the lower end velocity, down to rest at most
+        let h = u0.fmin(uf);
+        let first = big_v < 0.0;
+        if first {
+            out.push(b, ramp);
+        }
+        if !bump(-e - half_width, w, h, a, -1.0, out) {
+            return false;
+        }
+        if !first {
+            out.push(b, ramp);
+        }
+    }
+    true
+}
+
+/// The spread shape for exact arrival in `t` (s), keeping to the rule that a plan leaves the
+/// interval between its start and its target only by what its end velocities force: in the
+/// frame of its direction of travel, a start velocity pointing backward is first braked to rest
+/// at full acceleration, a final velocity pointing backward is reached from rest at full
+/// acceleration at the end, and in between the joint moves forward only, by
+/// [`spread_forward`]. Where no forward plan exists (the joint is too fast to stop short of its
+/// target, or has more time than it can spend without reversing) and `reverse` is set, the same
+/// is built in the other direction, which makes the reversal the end velocities force: a
+/// full stop, a rest-to-rest move back, a full start. `cap` (rad/s, ≤ `vm`) bounds the speed of
+/// travel in the first direction (the band of [`PlanOptions::forbid_overspeed`](super::PlanOptions));
+/// the reverse direction may use `vm`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn spread(
@@ -102,76 +270,76 @@ pub(crate) fn spread(
     v0: f64,
     pf: f64,
     vf: f64,
+    vm: f64,
+    cap: f64,
     a: f64,
     t: f64,
-    floor: f64,
-    ceiling: f64,
+    reverse: bool,
     out: &mut Profile,
 ) -> bool {
     let d = pf - p0;
-    let big_v = vf - v0;
-    let b = big_v.abs() / a;
-    if t < b * (1.0 - TOL) || !(t > 0.0) {
-        return false;
-    }
-    // excess area over the straight line from v0 to vf
-    let e = d - 0.5 * (v0 + vf) * t;
-    if big_v == 0.0 && e == 0.0 {
-        out.set_pieces(p0, v0, &[(t, 0.0)], pf, vf);
-        return true;
-    }
-    let half_width = 0.5 * big_v.abs() * (t - b);
-    if big_v != 0.0 && e.abs() <= half_width && t - b > TOL * t {
-        // the paper's dividing line from X = (B, vf) to Y = (T − B, v0): s is the fraction of
-        // the way from X to Y, K = s·(T − 2B) the printed formula's abscissa offset from X
-        let s = (0.5 - e / (big_v * (t - b))).fclamp(0.0, 1.0);
-        let tk = b + s * (t - 2.0 * b);
-        let vk = v0 + big_v * (1.0 - s);
-        let pieces = [
-            (tk, ((vk - v0) / tk).fclamp(-a, a)),
-            (t - tk, ((vf - vk) / (t - tk)).fclamp(-a, a)),
-        ];
-        out.set_pieces(p0, v0, &pieces, pf, vf);
-        return true;
-    }
-    // beyond the dividing line: both segments with the same slope σ, over (e > 0) or under
-    let up = e > 0.0;
-    let sigma = (2.0 * e.abs() + (4.0 * e * e + t * t * big_v * big_v).sqrt()) / (t * t);
-    let (tk, vk) = if up {
-        let tk = 0.5 * (t + big_v / sigma);
-        (tk, v0 + sigma * tk)
-    } else {
-        let tk = 0.5 * (t - big_v / sigma);
-        (tk, v0 - sigma * tk)
-    };
-    if vk <= ceiling && vk >= floor {
-        if sigma > a * (1.0 + 1e-13) {
-            return false;
+    let dir = direction(d, v0, vf);
+    for (dir, cap) in [(dir, cap), (-dir, vm)] {
+        let (u0, uf) = (dir * v0, dir * vf);
+        let mut pieces = Pieces::EMPTY;
+        let mut dn = dir * d;
+        let mut tm = t;
+        if u0 < 0.0 {
+            pieces.push(-u0 / a, a);
+            dn += 0.5 * u0 * u0 / a;
+            tm -= -u0 / a;
         }
-        let sigma = sigma.fmin(a);
-        let sg = if up { sigma } else { -sigma };
-        let pieces = [(tk, sg), (t - tk, -sg)];
-        out.set_pieces(p0, v0, &pieces, pf, vf);
-        return true;
+        let (m0, mf) = (u0.fmax(0.0), uf.fmax(0.0));
+        let tail = if uf < 0.0 {
+            dn += 0.5 * uf * uf / a;
+            tm -= -uf / a;
+            -uf / a
+        } else {
+            0.0
+        };
+        if dn >= -TOL * (d.abs() + vm * t) && tm >= -TOL * t {
+            let tm = tm.fmax(0.0);
+            let dn = dn.fmax(0.0);
+            let ok = if tm > 0.0 {
+                spread_forward(dn, m0, mf, cap.fmax(m0).fmax(mf), a, tm, &mut pieces)
+            } else {
+                dn == 0.0 && m0 == mf
+            };
+            if ok {
+                pieces.push(tail, -a);
+                if pieces.write(dir, p0, v0, pf, vf, out) {
+                    return true;
+                }
+            }
+        }
+        if !reverse {
+            break;
+        }
     }
-    // plateau at the bound K would pass, equal slopes into and out of it
-    let vp = if up { ceiling } else { floor };
-    let den = (vp - v0) * (vp - v0) + (vp - vf) * (vp - vf);
-    let num = 2.0 * (vp * t - d).abs();
-    if !(den > 0.0) {
-        return false;
+    false
+}
+
+/// The direction of travel (±1) of a move by `d` (rad) from velocity `v0` to `vf` (rad/s): that
+/// of the displacement, else against a start velocity (the joint comes back), else against a
+/// final velocity (it takes a run-up), else forward.
+#[inline(always)]
+pub(crate) fn direction(d: f64, v0: f64, vf: f64) -> f64 {
+    if d > 0.0 {
+        1.0
+    } else if d < 0.0 {
+        -1.0
+    } else if v0 != 0.0 {
+        -v0.signum()
+    } else if vf != 0.0 {
+        -vf.signum()
+    } else {
+        1.0
     }
-    let sigma = den / num;
-    if !(sigma <= a * (1.0 + 1e-13)) {
-        return false;
-    }
-    let sigma = sigma.fmin(a);
-    ramp_coast_ramp(p0, v0, vp, pf, vf, sigma, t, TOL * t, out)
 }
 
 /// A fixed-time profile of the given shape, falling back to the trapezoid where the spread
-/// construction would need more than the acceleration limit (at the edges of feasibility the
-/// two coincide).
+/// construction fails (at the edges of feasibility, by rounding; there the two coincide).
+/// `cap` (rad/s) bounds the speed in the direction of travel, as in [`spread`].
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub(crate) fn fixed(
@@ -180,53 +348,61 @@ pub(crate) fn fixed(
     pf: f64,
     vf: f64,
     vm: f64,
+    cap: f64,
     a: f64,
     t: f64,
     shape: Shape,
-    floor: f64,
     out: &mut Profile,
 ) -> bool {
-    fixed_from(p0, v0, pf, vf, vm, a, t, shape, floor, out).0
-}
-
-/// [`fixed`], and the shape its result (or failure) is that of: `Shape::Spread` only where the
-/// spread construction was taken. Where it says `Shape::Trapezoid`, asking for the trapezoid
-/// would give the same again.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-pub(crate) fn fixed_from(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vm: f64,
-    a: f64,
-    t: f64,
-    shape: Shape,
-    floor: f64,
-    out: &mut Profile,
-) -> (bool, Shape) {
     if t <= 0.0 {
         let scale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
         if (pf - p0).abs() <= 1e-14 * scale && v0 == vf {
             out.set_pieces(p0, v0, &[], pf, vf);
-            return (true, Shape::Trapezoid);
+            return true;
         }
-        return (false, Shape::Trapezoid);
+        return false;
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on
-    let pscale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
-    // the limit and the magnitudes of finite start and end velocities
-    let vscale = larger(larger(vm, v0.abs()), vf.abs());
     if shape == Shape::Spread
-        && spread(p0, v0, pf, vf, a, t, floor, vm, out)
-        && out.lands(1e-11, pscale, vscale, vscale, a)
+        && spread(p0, v0, pf, vf, vm, cap, a, t, true, out)
+        && out.lands(1e-11)
     {
-        return (true, Shape::Spread);
+        return true;
     }
-    let ok =
-        trapezoid(p0, v0, pf, vf, vm, a, t, out) && out.lands(1e-11, pscale, vscale, vscale, a);
-    (ok, Shape::Trapezoid)
+    let dir = direction(pf - p0, v0, vf);
+    let (lo, hi) = if dir > 0.0 { (-vm, cap) } else { (-cap, vm) };
+    trapezoid(p0, v0, pf, vf, lo, hi, a, t, out) && out.lands(1e-11)
+}
+
+/// The forward part of [`fixed`] for the paper's rule, in the frame of travel (`d` ≥ 0,
+/// `u0`, `uf` ≥ 0): the shape asked for, else the trapezoid, neither ever moving backward.
+/// `cap` (rad/s) bounds the speed.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) fn fixed_forward(
+    q0: f64,
+    u0: f64,
+    qf: f64,
+    uf: f64,
+    vm: f64,
+    cap: f64,
+    a: f64,
+    t: f64,
+    shape: Shape,
+    out: &mut Profile,
+) -> bool {
+    if shape == Shape::Spread && t > 0.0 {
+        let mut pieces = Pieces::EMPTY;
+        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), a, t, &mut pieces)
+            && pieces.write(1.0, q0, u0, qf, uf, out)
+            && out.lands(1e-11)
+        {
+            return true;
+        }
+    }
+    trapezoid(q0, u0, qf, uf, 0.0, cap.fmax(u0).fmax(uf), a, t, out)
+        && out.lands(1e-11)
+        && out.min_velocity_after(0, 1.0) >= -1e-12 * vm
 }
 
 /// The paper's relaxation, for a joint moving forward (d ≥ 0, 0 ≤ v0, 0 ≤ vf) that has too much
@@ -245,11 +421,9 @@ pub(crate) fn relaxed(
     if !(d >= 0.0 && v0 >= 0.0 && vf >= 0.0) {
         return None;
     }
-    let pscale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
-    let vscale = vf.fmax(v0).fmax(f64::MIN_POSITIVE);
     let (p, w) = relaxed_inner(p0, v0, pf, vf, a, t, d)?;
     *out = p;
-    out.lands(1e-10, pscale, vscale, vscale, a).then_some(w)
+    out.lands(1e-10).then_some(w)
 }
 
 fn relaxed_inner(

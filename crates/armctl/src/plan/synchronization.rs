@@ -52,6 +52,7 @@ pub(crate) struct Outputs<'a> {
     pub blocked: &'a mut [Option<(f64, f64)>],
     pub relaxed: &'a mut [bool],
     pub daring: &'a mut [bool],
+    pub overspeed: &'a mut [bool],
     pub duration: &'a mut f64,
     pub extended: &'a mut bool,
 }
@@ -87,11 +88,35 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
     p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * j.vm
 }
 
-/// Exact arrival in `t` (s), written into `out`.
+/// The direction of travel of a joint (±1) and the top of its no-overspeeding band in that
+/// direction (rad/s): the higher of its start velocity (braked to its limit) and its final
+/// velocity, measured in the direction of travel, within [0, `vm`]. With the band off, `vm`.
 #[inline(always)]
-pub(crate) fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape, out: &mut Profile) -> bool {
+pub(crate) fn band(j: &JointInput, s: &JointStep1, forbid_overspeed: bool) -> (f64, f64) {
+    let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
+    if !forbid_overspeed {
+        return (dir, j.vm);
+    }
+    (dir, (dir * s.brake.v).fmax(dir * j.vf).fclamp(0.0, j.vm))
+}
+
+/// Exact arrival in `t` (s), written into `out`, the speed of travel kept within `cap` (rad/s)
+/// where the distance allows; where it does not, the trapezoid, which is the lowest peak speed
+/// that covers the distance.
+#[inline(always)]
+pub(crate) fn exact_joint(
+    j: &JointInput,
+    s: &JointStep1,
+    t: f64,
+    shape: Shape,
+    cap: f64,
+    out: &mut Profile,
+) -> bool {
     let b = &s.brake;
-    if !step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.a, t - b.dt, shape, -j.vm, out) {
+    let tb = t - b.dt;
+    if !(step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, cap, j.a, tb, shape, out)
+        || (cap < j.vm && step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.vm, j.a, tb, Shape::Trapezoid, out)))
+    {
         return false;
     }
     out.prepend(j.p0, j.v0, b.dt, b.a);
@@ -99,26 +124,21 @@ pub(crate) fn exact_joint(j: &JointInput, s: &JointStep1, t: f64, shape: Shape, 
 }
 
 /// The paper's rule in `t` (s), written into `out`: exact if possible without reversing, else
-/// relaxed final velocity. Returns whether it was relaxed, `None` when no plan exists.
+/// relaxed final velocity. Returns whether it was relaxed, `None` when no plan exists. `cap`
+/// (rad/s) bounds the speed of travel as in [`exact_joint`].
 pub(crate) fn paper_joint(
     j: &JointInput,
     s: &JointStep1,
     t: f64,
     shape: Shape,
+    cap: f64,
     out: &mut Profile,
 ) -> Option<bool> {
     if !is_logical(j) {
-        return exact_joint(j, s, t, shape, out).then_some(false);
+        return exact_joint(j, s, t, shape, cap, out).then_some(false);
     }
     let b = &s.brake;
-    let d = j.pf - j.p0;
-    let dir = if d != 0.0 {
-        d.signum()
-    } else if j.v0 != 0.0 {
-        -j.v0.signum()
-    } else {
-        1.0
-    };
+    let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
     // normalised: moving forward
     let (mut q0, mut u0, qf, uf) = (dir * b.p, dir * b.v, dir * j.pf, dir * j.vf);
     let mut t_left = t - b.dt;
@@ -139,13 +159,11 @@ pub(crate) fn paper_joint(
     let a = j.a;
     let relaxed = if qf < q0 || u0 * u0 > 2.0 * a * (qf - q0) {
         // too fast to stop short of the target: the overshoot and return are forced; it arrives
-        // as asked if it can, else at rest, else as near the asked velocity as it can
-        if step2::fixed(q0, u0, qf, uf, vm, a, t_left, shape, -vm, out) {
+        // as asked if it can, else with the reachable final velocity nearest the asked one
+        if step2::fixed(q0, u0, qf, uf, vm, vm, a, t_left, shape, out) {
             false
-        } else if step2::fixed(q0, u0, qf, 0.0, vm, a, t_left, shape, -vm, out) {
-            uf != 0.0
         } else {
-            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
+            last_resort(q0, u0, qf, uf, vm, a, t_left, shape, out)?
         }
     } else {
         // mirroring leaves blocked intervals alone: reuse step one unless a brake was added.
@@ -157,22 +175,19 @@ pub(crate) fn paper_joint(
             Some(_) => step1(qf - q0, u0, uf, vm, a).and_then(|s| s.blocked),
         }
         .is_some_and(|(lo, _)| t_left > lo);
-        let vtol = 1e-12 * vm;
-        // the shape asked for, else the trapezoid, neither reversing; the trapezoid is not
-        // built twice where the first try already fell back to it
+        // the shape asked for within the band, else the lowest peak speed above it; never
+        // moving backward
         let forward = |out: &mut Profile| {
-            let (ok, from) = step2::fixed_from(q0, u0, qf, uf, vm, a, t_left, shape, 0.0, out);
-            (ok && out.min_velocity_after(0, 1.0) >= -vtol)
-                || (from == Shape::Spread
-                    && step2::fixed(q0, u0, qf, uf, vm, a, t_left, Shape::Trapezoid, 0.0, out)
-                    && out.min_velocity_after(0, 1.0) >= -vtol)
+            step2::fixed_forward(q0, u0, qf, uf, vm, cap, a, t_left, shape, out)
+                || (cap < vm
+                    && step2::fixed_forward(q0, u0, qf, uf, vm, vm, a, t_left, Shape::Trapezoid, out))
         };
         if !blocked && forward(out) {
             false
         } else if let Some(w) = step2::relaxed(q0, u0, qf, uf, a, t_left, out) {
             w != uf
         } else {
-            last_resort(q0, u0, qf, uf, vm, a, t_left, out)?
+            last_resort(q0, u0, qf, uf, vm, a, t_left, shape, out)?
         }
     };
     if let Some((q, u, dt)) = back {
@@ -195,10 +210,11 @@ fn last_resort(
     vm: f64,
     a: f64,
     t: f64,
+    shape: Shape,
     out: &mut Profile,
 ) -> Option<bool> {
     let w = step2::nearest_final_velocity(qf - q0, u0, uf, vm, a, t)?;
-    step2::fixed(q0, u0, qf, w, vm, a, t, Shape::Trapezoid, -vm, out).then_some(w != uf)
+    step2::fixed(q0, u0, qf, w, vm, vm, a, t, shape, out).then_some(w != uf)
 }
 
 /// The smallest duration ≥ `t` (s) that lies in no blocked interval.
@@ -237,6 +253,12 @@ pub(crate) fn plan_core(
     if n == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
     }
+    if !(options.daring_fraction > 0.0 && options.daring_fraction <= f64::MAX) {
+        return Err(PlanError::InvalidOption {
+            name: "daring_fraction",
+            value: options.daring_fraction,
+        });
+    }
     let mut t_slow: f64 = 0.0;
     for (i, step) in steps.iter_mut().enumerate() {
         let j = input.joint(i);
@@ -261,6 +283,7 @@ pub(crate) fn plan_core(
     }
     tr.relaxed.fill(false);
     tr.daring.fill(false);
+    tr.overspeed.fill(false);
     *tr.extended = false;
     let exact_t = || unblocked_duration(t_slow, steps.iter().map(|s| s.blocked));
     let mut duration = t_slow;
@@ -276,7 +299,8 @@ pub(crate) fn plan_core(
                     continue;
                 }
             }
-            match paper_joint(&j, &steps[i], t_slow, options.shape, &mut tr.profiles[i]) {
+            let (_, cap) = band(&j, &steps[i], options.forbid_overspeed);
+            match paper_joint(&j, &steps[i], t_slow, options.shape, cap, &mut tr.profiles[i]) {
                 Some(r) => tr.relaxed[i] = r,
                 None => {
                     done = false;
@@ -300,7 +324,8 @@ pub(crate) fn plan_core(
                 tr.profiles[i] = min_time_joint(&j, &steps[i]);
                 continue;
             }
-            if !exact_joint(&j, &steps[i], duration, options.shape, &mut tr.profiles[i]) {
+            let (_, cap) = band(&j, &steps[i], options.forbid_overspeed);
+            if !exact_joint(&j, &steps[i], duration, options.shape, cap, &mut tr.profiles[i]) {
                 return Err(PlanError::InfeasibleDuration {
                     joint: i,
                     value: duration,
@@ -314,10 +339,8 @@ pub(crate) fn plan_core(
     }
     for i in 0..n {
         let (min, max) = (input.min_position[i], input.max_position[i]);
-        let (peak_speed, peak_acceleration) = if min == f64::NEG_INFINITY && max == f64::INFINITY {
-            tr.profiles[i].peaks()
-        } else {
-            let (lo, hi, peak_speed, peak_acceleration) = tr.profiles[i].envelope();
+        if min != f64::NEG_INFINITY || max != f64::INFINITY {
+            let (lo, hi, _, _) = tr.profiles[i].envelope();
             if lo < min {
                 return Err(PlanError::PathOutOfRange {
                     joint: i,
@@ -332,24 +355,29 @@ pub(crate) fn plan_core(
                     bound: max,
                 });
             }
-            (peak_speed, peak_acceleration)
-        };
-        // The last word on every plan: its segments, integrated, end on the target, up to what
-        // representing instants near the end costs (f64 time resolution at the duration, at the
-        // joint's speed and acceleration limit). A move whose distance is lost in rounding
-        // against its braking distance (v²/2a, at extreme ratios of scale) fails here rather
-        // than being returned wrong.
-        let pscale = input.position[i].abs().fmax(input.target_position[i].abs()) + peak_speed * duration;
-        let vscale = input.max_velocity[i].fmax(input.velocity[i].abs());
-        let apeak = peak_acceleration.fmax(input.max_acceleration[i]);
-        if !tr.profiles[i].lands(1e-8, pscale, vscale, peak_speed, apeak) {
+        }
+        // The last word on every plan: its segments, integrated, end on the target (1e-9 of the
+        // positions it passes through), up to what representing instants near the end costs
+        // (f64 time resolution at the duration, at its peak speed and acceleration). A move
+        // whose distance is lost in rounding against its braking distance (v²/2a, at extreme
+        // ratios of scale) fails here rather than being returned wrong.
+        let Some(peak_speed) = tr.profiles[i].landing(1e-9) else {
             return Err(PlanError::PrecisionLoss {
                 joint: i,
                 value: tr.profiles[i].end_position(),
                 bound: input.target_position[i],
             });
-        }
+        };
         tr.daring[i] = peak_speed > options.daring_fraction * input.max_velocity[i];
+        if options.forbid_overspeed {
+            // faster than the band's top in the direction of travel, after the brake of a start
+            // above the limit (which only slows)
+            let j = input.joint(i);
+            let (dir, top) = band(&j, &steps[i], true);
+            let skip = usize::from(steps[i].brake.dt > 0.0);
+            let fastest = -tr.profiles[i].min_velocity_after(skip, -dir);
+            tr.overspeed[i] = fastest > top + 1e-9 * j.vm;
+        }
     }
     *tr.duration = duration;
     Ok(())

@@ -120,7 +120,7 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
     for &(v0, vf, a, t) in &[
         (0.2, 1.0, 2.0, 3.0),
         (1.0, 0.2, 2.0, 3.0),
-        (-0.5, 0.7, 1.5, 2.0),
+        (-0.3, -0.9, 1.5, 2.0),
     ] {
         let big_v: f64 = vf - v0;
         let b = big_v.abs() / a;
@@ -132,9 +132,10 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
             check(&p, 0.0, v0, d, vf, 5.0, a);
             let segs = p.segments();
             // turning point: start of the second segment (or the end, at the X/Y corners)
-            let tk = if segs.len() == 2 {
+            // at a corner the turning point ends the full-slope change (X) or the hold (Y)
+            let tk = if segs.len() == 2 && (k != 0 && k != 10) {
                 segs[1].start_time
-            } else if k == 0 {
+            } else if (segs[0].acceleration.abs() - a).abs() < 1e-9 {
                 b
             } else {
                 t - b
@@ -210,7 +211,7 @@ fn errors_are_typed() {
     let mut prob = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1.0], [1.0; 2], [1.0; 2]);
     prob.max_acceleration[1] = 0.0;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, PlanErrorKind::InvalidInput));
+    assert_eq!((e.joint(), e.kind()), (Some(1), PlanErrorKind::InvalidInput));
     prob.max_acceleration[1] = 1.0;
     prob.target_position[0] = f64::NAN;
     assert!(matches!(
@@ -220,7 +221,7 @@ fn errors_are_typed() {
     prob.target_position[0] = 1.0;
     prob.target_velocity[1] = -0.5;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, PlanErrorKind::Illogical));
+    assert_eq!((e.joint(), e.kind()), (Some(1), PlanErrorKind::Illogical));
     assert!(e.to_string().contains("split"));
     prob.target_velocity[1] = 2.0;
     assert!(matches!(
@@ -416,3 +417,4 @@ fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
     let err = plan(&p, &options).unwrap_err();
     assert!(matches!(err, PlanError::PrecisionLoss { joint: 0, .. }), "{err}");
 }
+
