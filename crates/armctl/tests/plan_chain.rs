@@ -1,7 +1,11 @@
 //! Chained calls with non-zero final velocities make one velocity-continuous motion.
 #![allow(clippy::needless_range_loop)]
 
+#[path = "support/plan_check.rs"]
+mod plan_check;
+
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
+use plan_check::integrate;
 
 #[test]
 fn ten_chained_calls_are_continuous() {
@@ -54,14 +58,20 @@ fn ten_chained_calls_are_continuous() {
                     }
                     last = s;
                 }
-                let end = tr.at(tr.duration());
+                // where the segments, integrated on their own, end: on the target, at the final
+                // velocity the plan reports (not what `at` returns after the end, which is the
+                // stored target)
+                let mut end = [armctl::plan::JointState::default(); 3];
+                for i in 0..3 {
+                    let (p, v) = integrate(tr.profile(i), prob.position[i], prob.velocity[i], tr.duration());
+                    assert!((p - tp[i]).abs() < 1e-12, "{sync:?} {shape:?} joint {i} ends at {p}, not {}", tp[i]);
+                    assert!((v - tr.final_velocity()[i]).abs() < 1e-12, "joint {i} ends at {v} rad/s");
+                    end[i].position = p;
+                    end[i].velocity = v;
+                }
                 // the next call starts from the final state the plan reports
                 prob.position = tr.final_position();
                 prob.velocity = tr.final_velocity();
-                for i in 0..3 {
-                    assert_eq!(end[i].velocity, prob.velocity[i]);
-                    assert!((end[i].position - tp[i]).abs() < 1e-12);
-                }
                 prev_end = Some(end);
                 t0 += tr.duration();
                 total += 1.0;

@@ -8,7 +8,7 @@ mod plan_check;
 mod ruckig_distribution;
 
 use armctl::plan::{plan, PlanOptions, Problem, Synchronization};
-use plan_check::{check_trajectory, reachable_in};
+use plan_check::{check_trajectory, least_forward, reachable_in};
 use ruckig_distribution::ruckig_problem;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -26,14 +26,6 @@ fn braked(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {
     (pr.target_position[i] - p, v0.signum() * vm, dt)
 }
 
-/// Least distance (rad) coverable in `t` from v0 ≥ 0 to w ≥ 0 without reversing.
-fn least_forward(v0: f64, w: f64, a: f64, t: f64) -> f64 {
-    let vc = (0.5 * (v0 + w - a * t)).max(0.0);
-    let t1 = (v0 - vc) / a;
-    let t3 = (w - vc) / a;
-    0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + w) * t3
-}
-
 #[test]
 fn hundred_thousand_ruckig_problems() {
     let mut rng = StdRng::seed_from_u64(7);
@@ -49,7 +41,7 @@ fn hundred_thousand_ruckig_problems() {
     let mut blocked_pushed = 0;
     let mut relaxed = 0;
     let mut extended = 0;
-    let mut slipped = 0;
+    let mut nearest = 0;
     let mut just_enough = 0;
     for k in 0..100_000 {
         let pr: Problem<N> = ruckig_problem(&mut rng);
@@ -128,41 +120,52 @@ fn hundred_thousand_ruckig_problems() {
         relaxed += tp.relaxed().iter().filter(|&&r| r).count();
         let fv = tp.final_velocity();
         for i in 0..N {
+            if !tp.relaxed()[i] {
+                continue;
+            }
+            // every relaxed joint gave up just enough (oracles independent of the planner)
             let vf = pr.target_velocity[i];
-            if tp.relaxed()[i] && (fv[i] * vf < 0.0 || fv[i].abs() > vf.abs()) {
-                // slipping past the asked velocity is only for a target unreachable with it
-                let (d, v0, tb) = braked(&pr, i);
-                let (vm, a) = (pr.max_velocity[i], pr.max_acceleration[i]);
+            let (d, v0, tb) = braked(&pr, i);
+            let (vm, a) = (pr.max_velocity[i], pr.max_acceleration[i]);
+            let t = tp.duration() - tb;
+            // in the frame of travel, after the brake a start velocity pointing away forces
+            let dir = if d != 0.0 { d.signum() } else { -v0.signum() };
+            let (mut dn, mut u0, mut tf) = (dir * d, dir * v0, t);
+            if u0 < 0.0 {
+                dn += 0.5 * u0 * u0 / a;
+                tf -= -u0 / a;
+                u0 = 0.0;
+            }
+            let (uf, w) = (dir * vf, dir * fv[i]);
+            if dn >= 0.0 && u0 * u0 <= 2.0 * a * dn {
+                // it can stop short of its target: the highest final velocity up to the asked one
+                // with which it arrives without reversing, at the edge of the forward reach
+                let least = least_forward(u0, w, a, tf);
                 assert!(
-                    !reachable_in(d, v0, vf, vm, a, tp.duration() - tb, 1e-12),
-                    "{k}/{i}"
+                    (0.0..=uf).contains(&w) && (least - dn).abs() <= 1e-9 * (dn + u0 * tf),
+                    "{k}/{i}: w {w}, least {least} vs {dn}"
                 );
-                slipped += 1;
-            } else if tp.relaxed()[i] {
-                // relaxed just enough: at the edge of what is reachable without reversing
-                let (d, v0, tb) = braked(&pr, i);
-                let a = pr.max_acceleration[i];
-                let (dn, u0, w) = (d.abs(), v0 * d.signum(), fv[i].abs());
-                if d != 0.0 && u0 >= 0.0 && u0 * u0 <= 2.0 * a * dn {
-                    let t = tp.duration() - tb;
-                    let least = least_forward(u0, w, a, t);
-                    assert!(
-                        (least - dn).abs() <= 1e-9 * (dn + u0 * t),
-                        "{k}/{i}: {least} vs {dn}"
-                    );
-                    let dw = 1e-7 * (u0 + w + a * t);
-                    assert!(
-                        least_forward(u0, w + dw, a, t) > dn,
-                        "{k}/{i}: more would do"
-                    );
-                    just_enough += 1;
-                }
+                let dw = 1e-7 * (u0 + w + a * tf);
+                assert!(least_forward(u0, w + dw, a, tf) > dn, "{k}/{i}: more would do");
+                just_enough += 1;
+            } else {
+                // the overshoot is forced: the reachable final velocity nearest the asked one,
+                // whatever its sign (any profile, reversals included)
+                assert!(reachable_in(d, v0, fv[i], vm, a, t, 1e-9), "{k}/{i}: {} not reachable", fv[i]);
+                let toward = (vf - fv[i]).signum();
+                let nearer = fv[i] + toward * 1e-6 * (vm + a * t);
+                assert!(
+                    (nearer - fv[i]).abs() > (vf - fv[i]).abs() || !reachable_in(d, v0, nearer, vm, a, t, 1e-12),
+                    "{k}/{i}: {nearer} nearer {vf} is reachable, planned {}", fv[i]
+                );
+                nearest += 1;
             }
         }
     }
     // the distribution does exercise blocked intervals (~0.25 % of problems, per Ruckig's notes)
     assert!(blocked_pushed > 50, "{blocked_pushed}");
     assert!(relaxed > 50, "{relaxed}");
-    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; slipped: {slipped}; checked just enough: {just_enough}");
-    assert!(just_enough > 50);
+    eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; relaxed within reach: {just_enough}; forced overshoot, nearest reachable: {nearest}");
+    assert_eq!(just_enough + nearest, relaxed, "every relaxed joint is checked");
+    assert!(just_enough > 50 && nearest > 5);
 }

@@ -1,5 +1,20 @@
 use super::*;
 
+/// Where a profile's segments, integrated from (p0, v0) with only their accelerations and start
+/// times, put the joint at `t` (s): independent of the stored final state that `at` returns
+/// after the end.
+fn integrate(p: &Profile, p0: f64, v0: f64, t: f64) -> (f64, f64) {
+    let segs = p.segments();
+    let (mut pos, mut vel) = (p0, v0);
+    for (i, s) in segs.iter().enumerate() {
+        let end = segs.get(i + 1).map_or(t, |n| n.start_time).min(t);
+        let dt = (end - s.start_time).max(0.0);
+        pos += dt * (vel + 0.5 * s.acceleration * dt);
+        vel += s.acceleration * dt;
+    }
+    (pos, vel)
+}
+
 /// Independent check of a profile: segment algebra, continuity, end state, limits.
 fn check(p: &Profile, p0: f64, v0: f64, pf: f64, vf: f64, vm: f64, a: f64) {
     let segs = p.segments();
@@ -110,8 +125,8 @@ fn worked_example_blocked_interval() {
     assert!(s.iter().all(|s| s.acceleration.abs() == 1.0));
     // never reverses
     assert!(s.iter().all(|s| s.velocity >= 0.0));
-    let end = paper.at(t2);
-    assert!((end[0].position - 0.5).abs() < 1e-12);
+    let (end, _) = integrate(paper.profile(0), 0.0, 1.0, t2);
+    assert!((end - 0.5).abs() < 1e-12, "{end}");
 }
 
 #[test]
@@ -389,8 +404,13 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
                                 let s = tr.at(t_end * (k as f64 / 16.0))[0];
                                 assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "{p:?} at {k}/16: {s:?}");
                             }
-                            let end = tr.at(t_end)[0].position;
-                            assert!((end - d).abs() <= 1e-9 * d.abs().max(v0.abs() * t_end).max(1e-300), "{p:?}: ends at {end}");
+                            let (end, _) = integrate(tr.profile(0), 0.0, v0, t_end);
+                            // rounding is relative to the positions the joint passes through
+                            let (lo, hi) = tr.position_extrema()[0];
+                            let scale = d.abs().max(v0.abs() * t_end).max(lo.abs()).max(hi.abs()).max(1e-300);
+                            // plus what representing instants near the end costs at the speeds used
+                            let te = 4.0 * f64::EPSILON * t_end * tr.profile(0).peaks().0.max(tr.final_velocity()[0].abs());
+                            assert!((end - d).abs() <= 1e-9 * scale + te, "{p:?}: ends at {end}");
                         }
                     }
                 }

@@ -8,11 +8,14 @@
 
 use armctl::plan::{Problem, Profile, Trajectory};
 
-/// Checks a profile by integrating its segments: no time gaps, no velocity steps, the end state
-/// (1e-9 relative to the problem's scale), |a| ≤ amax and |v| ≤ vmax (1e-12 relative; a start
-/// above vmax only falls).
+/// Checks a profile by integrating its segments from the problem's start state up to `t_end`
+/// (s, the common duration: not read from the profile): no time gaps, no velocity steps, the end
+/// state (1e-9 relative to the problem's scale), |a| ≤ amax and |v| ≤ vmax (1e-12 relative; a
+/// start above vmax only falls), no segment starting after `t_end`.
+#[allow(clippy::too_many_arguments)]
 pub fn check_profile(
     p: &Profile,
+    t_end: f64,
     p0: f64,
     v0: f64,
     pf: f64,
@@ -31,13 +34,13 @@ pub fn check_profile(
     let vscale = v0.abs().max(vf.abs()).max(vm);
     // plus what representing instants near t = duration in f64 costs at the peak speed: a
     // sampled position cannot be better than |v|·ε·t
-    let ptol = 1e-9 * pscale + 4.0 * f64::EPSILON * p.duration() * p.peaks().0;
-    let vtol = 1e-9 * vscale + 4.0 * f64::EPSILON * p.duration() * a;
+    let ptol = 1e-9 * pscale + 4.0 * f64::EPSILON * t_end * p.peaks().0;
+    let vtol = 1e-9 * vscale + 4.0 * f64::EPSILON * t_end * a;
     let (mut pos, mut vel, mut t) = (p0, v0, 0.0);
     let mut vcap = v0.abs().max(vm);
     for (i, s) in segs.iter().enumerate() {
         let e = |m: &str| Err(format!("segment {i}: {m}: {s:?}"));
-        if (s.start_time - t).abs() > 1e-12 * p.duration().max(1e-300) {
+        if (s.start_time - t).abs() > 1e-12 * t_end.max(1e-300) {
             return e("time gap");
         }
         if (s.position - pos).abs() > ptol {
@@ -49,14 +52,14 @@ pub fn check_profile(
         if !(s.acceleration.abs() <= a * (1.0 + 1e-12)) {
             return e("acceleration above limit");
         }
-        let end = segs.get(i + 1).map_or(p.duration(), |n| n.start_time);
+        let end = segs.get(i + 1).map_or(t_end, |n| n.start_time);
         let dt = end - s.start_time;
         if !(dt >= 0.0) {
             return e("negative length");
         }
         pos = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
         vel = s.velocity + s.acceleration * dt;
-        if !(vel.abs() <= vcap * (1.0 + 1e-12) + 4.0 * f64::EPSILON * p.duration() * a) {
+        if !(vel.abs() <= vcap * (1.0 + 1e-12) + 4.0 * f64::EPSILON * t_end * a) {
             return e(&format!("speed {vel} above {vcap}"));
         }
         vcap = vcap.min(vel.abs().max(vm));
@@ -72,7 +75,7 @@ pub fn check_profile(
         return Err("reported final state differs".into());
     }
     // sampling agrees with the segments at a few instants, continuously
-    let d = p.duration();
+    let d = t_end;
     for k in 0..=8 {
         let tt = d * k as f64 / 8.0;
         let s = p.at(tt);
@@ -88,8 +91,9 @@ pub fn check_profile(
     Ok(())
 }
 
-/// Checks every joint of a trajectory against its problem, with `final_velocity` the velocity
-/// the trajectory says it ends with.
+/// Checks every joint of a trajectory against its problem, each integrated up to the
+/// trajectory's common duration, with `final_velocity` the velocity the trajectory says it
+/// ends with.
 pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> Result<(), String> {
     if !(tr.duration().is_finite() && tr.duration() >= 0.0) {
         return Err(format!("duration {}", tr.duration()));
@@ -97,13 +101,6 @@ pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> 
     let fv = tr.final_velocity();
     for i in 0..N {
         let p = tr.profile(i);
-        if (p.duration() - tr.duration()).abs() > 1e-9 * tr.duration().max(1e-300) {
-            return Err(format!(
-                "joint {i}: duration {} vs {}",
-                p.duration(),
-                tr.duration()
-            ));
-        }
         if !tr.relaxed()[i] && fv[i] != pr.target_velocity[i] {
             return Err(format!(
                 "joint {i}: final velocity changed without relaxing"
@@ -114,6 +111,7 @@ pub fn check_trajectory<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>) -> 
         }
         check_profile(
             p,
+            tr.duration(),
             pr.position[i],
             pr.velocity[i],
             pr.target_position[i],
@@ -153,4 +151,43 @@ pub fn displacement_range(v0: f64, vm: f64, a: f64, t: f64) -> (f64, f64) {
         v0 * tr + 0.5 * s * a * tr * tr + (v0 + s * a * tr) * (t - tr)
     };
     (go(-1.0), go(1.0))
+}
+
+/// The state (rad, rad/s) a profile reaches at `t` (s) when its segments are integrated from
+/// (`p0`, `v0`) using only their accelerations and start times: independent of the positions,
+/// velocities and final state the profile stores (which `Profile::at` returns after the end).
+pub fn integrate(p: &Profile, p0: f64, v0: f64, t: f64) -> (f64, f64) {
+    let segs = p.segments();
+    let (mut pos, mut vel) = (p0, v0);
+    for (i, s) in segs.iter().enumerate() {
+        let end = segs.get(i + 1).map_or(t, |n| n.start_time).min(t);
+        let dt = (end - s.start_time).max(0.0);
+        pos += dt * (vel + 0.5 * s.acceleration * dt);
+        vel += s.acceleration * dt;
+    }
+    (pos, vel)
+}
+
+/// Least distance (rad) coverable in `t` (s) from v0 ≥ 0 to w ≥ 0 (rad/s) without reversing,
+/// with acceleration limit `a` (rad/s²): slow down at full acceleration, stop if need be, speed
+/// up at full acceleration.
+pub fn least_forward(v0: f64, w: f64, a: f64, t: f64) -> f64 {
+    let vc = (0.5 * (v0 + w - a * t)).max(0.0);
+    let t1 = (v0 - vc) / a;
+    let t3 = (w - vc) / a;
+    0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3) + 0.5 * (vc + w) * t3
+}
+
+/// Most distance (rad) coverable in `t` (s) from v0 to w (rad/s) with speed at most `cap`
+/// (rad/s) and acceleration limit `a` (rad/s²): speed up at full acceleration, coast at the
+/// cap if it is reached, slow down at full acceleration. `None` when `t` is too short to change
+/// from v0 to w.
+pub fn most_forward(v0: f64, w: f64, cap: f64, a: f64, t: f64) -> Option<f64> {
+    if t < (w - v0).abs() / a * (1.0 - 1e-12) {
+        return None;
+    }
+    let vc = (0.5 * (v0 + w + a * t)).min(cap).max(v0.max(w));
+    let t1 = (vc - v0) / a;
+    let t3 = (vc - w) / a;
+    Some(0.5 * (v0 + vc) * t1 + vc * (t - t1 - t3).max(0.0) + 0.5 * (vc + w) * t3)
 }
