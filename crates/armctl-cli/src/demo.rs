@@ -3,9 +3,12 @@
 //!
 //! Step one plans every joint for minimum time on its own; step two replans all of them to the
 //! slowest one's time-to-go, in the paper's *spread* shape and as trapezoids. One joint of the
-//! move is asked to arrive fast after a short distance, so it cannot use the common time without
-//! reversing: the `Paper` policy relaxes its final velocity and says so, while `Exact` instead
-//! lengthens the whole move past the joint's blocked interval.
+//! move (joint 2, 3° at 0.25 rad/s in and out) is asked to arrive fast after a short distance,
+//! so it cannot use the common time without reversing: the `Paper` policy relaxes its final
+//! velocity and says so, while `Exact` keeps it by stopping, backing up and starting again
+//! within the same time-to-go. (Exact lengthens a move only when the slowest joint's time falls
+//! inside another joint's blocked interval; here it lies past joint 2's, 0.30–0.70 s, so both
+//! policies take the same 0.934 s.)
 
 use crate::plot::{self, Panel, Series};
 use armctl::plan::{self, PlanOptions, Problem, Profile, Shape, Synchronization, Trajectory};
@@ -127,7 +130,7 @@ pub fn run(out: &Path) -> Result<(), String> {
     let exact = plan_with(Synchronization::Exact, Shape::Spread)?;
     print_plan("step two, Paper policy, spread shape", &p, &spread);
     print_plan("step two, Paper policy, trapezoid shape", &p, &trapezoid);
-    print_plan("step two, Exact policy (final velocities kept, duration past blocked intervals)", &p, &exact);
+    print_plan("step two, Exact policy (final velocities kept, duration outside blocked intervals)", &p, &exact);
 
     let min_refs: Vec<&Profile> = minimum.iter().collect();
     let (s_refs, tz_refs, ex_refs) = (profiles(&spread), profiles(&trapezoid), profiles(&exact));
@@ -153,7 +156,7 @@ pub fn run(out: &Path) -> Result<(), String> {
         (
             "step2_exact",
             vec![velocity_panel(
-                "Exact policy: final velocities kept, duration moved past blocked intervals",
+                "Exact policy: final velocities kept, duration outside blocked intervals",
                 &ex_refs,
                 exact.duration(),
                 vec![(exact.duration(), format!("{:.3} s", exact.duration()))],

@@ -12,6 +12,14 @@ fn demo_writes_its_figures() {
     assert!(stdout.contains("step one"), "{stdout}");
     // The move is built so that joint 2 must give up final velocity under the paper's policy.
     assert!(stdout.lines().any(|l| l.trim_start().starts_with('2') && l.contains("yes")), "{stdout}");
+    // As the demo's documentation says: the Exact policy keeps the same time-to-go (the slowest
+    // joint's time lies past joint 2's blocked interval), it does not lengthen the move.
+    let t_go: Vec<&str> = stdout
+        .lines()
+        .filter_map(|l| l.split("time-to-go ").nth(1))
+        .filter_map(|rest| rest.split(' ').next())
+        .collect();
+    assert_eq!(t_go, ["0.9340"; 3], "{stdout}");
     for stem in ["step1_minimum_time", "step2_synchronised_spread", "step2_synchronised_trapezoid", "step2_exact"] {
         for ext in ["png", "svg"] {
             let path = out.join(format!("{stem}.{ext}"));

@@ -1,8 +1,10 @@
 #![allow(clippy::type_complexity)]
 //! Python bindings of `armctl::plan`: `plan(...)`, a reusable `Planner`, the `Trajectory` it
-//! returns and the `PlanError` exception. The const-generic core is dispatched on N = 1..=16.
+//! returns and the `PlanError` exception. Every call goes through the core's run-time
+//! joint-count entry (`plan_dyn_into`), up to `armctl::MAX_DOF` joints.
 
-use armctl::plan::{self as core_plan, PlanOptions, Problem, Shape, Synchronization, Trajectory};
+use armctl::plan::{self as core_plan, DynProblem, DynTrajectory, PlanOptions, Shape, Synchronization};
+use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -16,7 +18,7 @@ pyo3::create_exception!(
      \"out_of_reach\", \"illogical\", \"infeasible_duration\")."
 );
 
-const MAX_N: usize = 16;
+const MAX_N: usize = MAX_DOF;
 
 fn plan_error(py: Python<'_>, e: core_plan::PlanError) -> PyErr {
     let err = PlanError::new_err(e.to_string());
@@ -24,6 +26,11 @@ fn plan_error(py: Python<'_>, e: core_plan::PlanError) -> PyErr {
     let _ = v.setattr("joint", e.joint());
     let _ = v.setattr("kind", e.kind().as_str());
     err
+}
+
+/// More joints than the core plans: the core's own error, so the message and `.kind` match.
+fn too_many(py: Python<'_>, got: usize) -> PyErr {
+    plan_error(py, core_plan::PlanError::TooManyJoints { joint: MAX_N, got, max: MAX_N })
 }
 
 fn invalid(py: Python<'_>, joint: usize, msg: String) -> PyErr {
@@ -39,9 +46,7 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     if let Ok(list) = obj.cast::<PyList>() {
         let n = list.len();
         if n > MAX_N {
-            return Err(PyValueError::new_err(format!(
-                "{name}: at most {MAX_N} joints, got {n}"
-            )));
+            return Err(too_many(obj.py(), n));
         }
         let ptr = list.as_ptr();
         for (i, slot) in out.iter_mut().enumerate().take(n) {
@@ -62,9 +67,7 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
     if let Ok(t) = obj.cast::<PyTuple>() {
         let n = t.len();
         if n > MAX_N {
-            return Err(PyValueError::new_err(format!(
-                "{name}: at most {MAX_N} joints, got {n}"
-            )));
+            return Err(too_many(obj.py(), n));
         }
         for (i, item) in t.iter().enumerate() {
             out[i] = item.extract::<f64>()?;
@@ -77,9 +80,7 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
             .as_slice()
             .map_err(|e| PyValueError::new_err(format!("{name}: {e}")))?;
         if s.len() > MAX_N {
-            return Err(PyValueError::new_err(format!(
-                "{name}: at most {MAX_N} joints"
-            )));
+            return Err(too_many(obj.py(), s.len()));
         }
         out[..s.len()].copy_from_slice(s);
         return Ok(s.len());
@@ -88,9 +89,7 @@ fn read_vec(obj: &Bound<'_, PyAny>, out: &mut [f64; MAX_N], name: &str) -> PyRes
         .extract()
         .map_err(|_| PyTypeError::new_err(format!("{name}: expected a sequence of floats")))?;
     if v.len() > MAX_N {
-        return Err(PyValueError::new_err(format!(
-            "{name}: at most {MAX_N} joints"
-        )));
+        return Err(too_many(obj.py(), v.len()));
     }
     out[..v.len()].copy_from_slice(&v);
     Ok(v.len())
@@ -116,45 +115,6 @@ fn parse_shape(s: &str) -> PyResult<Shape> {
     }
 }
 
-/// The raw inputs of one call, in stack buffers.
-struct Inputs {
-    n: usize,
-    v: [[f64; MAX_N]; 8],
-}
-
-macro_rules! dispatch {
-    ($($n:literal => $var:ident),* $(,)?) => {
-        enum AnyTrajectory { $($var(Box<Trajectory<$n>>)),* }
-
-        fn run_plan(inp: &Inputs, o: &PlanOptions) -> Result<AnyTrajectory, core_plan::PlanError> {
-            match inp.n {
-                $($n => {
-                    let a = |k: usize| -> [f64; $n] { core::array::from_fn(|i| inp.v[k][i]) };
-                    let pr = Problem::<$n> {
-                        position: a(0), velocity: a(1), target_position: a(2),
-                        target_velocity: a(3), max_velocity: a(4), max_acceleration: a(5),
-                        min_position: a(6), max_position: a(7),
-                    };
-                    let mut t = Box::<Trajectory<$n>>::default();
-                    core_plan::plan_into(&pr, o, &mut t).map(|()| AnyTrajectory::$var(t))
-                })*
-                _ => Err(core_plan::PlanError::NoJoints { joint: 0 }),
-            }
-        }
-
-        macro_rules! with_traj {
-            ($e:expr, $t:ident => $body:expr) => {
-                match $e { $(AnyTrajectory::$var($t) => $body),* }
-            };
-        }
-    };
-}
-
-dispatch!(
-    1 => T1, 2 => T2, 3 => T3, 4 => T4, 5 => T5, 6 => T6, 7 => T7, 8 => T8,
-    9 => T9, 10 => T10, 11 => T11, 12 => T12, 13 => T13, 14 => T14, 15 => T15, 16 => T16,
-);
-
 #[allow(clippy::too_many_arguments)]
 fn gather(
     py: Python<'_>,
@@ -165,11 +125,8 @@ fn gather(
     max_velocity: &Bound<'_, PyAny>,
     max_acceleration: &Bound<'_, PyAny>,
     position_limits: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Inputs> {
-    let mut inp = Inputs {
-        n: 0,
-        v: [[0.0; MAX_N]; 8],
-    };
+) -> PyResult<DynProblem> {
+    let mut inp = DynProblem::new(0);
     let names = [
         "position",
         "velocity",
@@ -187,43 +144,48 @@ fn gather(
         max_acceleration,
     ];
     for (k, (o, name)) in objs.iter().zip(names).enumerate() {
-        let n = read_vec(o, &mut inp.v[k], name)?;
+        let slot = match k {
+            0 => &mut inp.position,
+            1 => &mut inp.velocity,
+            2 => &mut inp.target_position,
+            3 => &mut inp.target_velocity,
+            4 => &mut inp.max_velocity,
+            _ => &mut inp.max_acceleration,
+        };
+        let n = read_vec(o, slot, name)?;
         if k == 0 {
-            inp.n = n;
-        } else if n != inp.n {
+            inp.dof = n;
+        } else if n != inp.dof {
             return Err(invalid(
                 py,
-                n.min(inp.n),
-                format!("{name} has {n} joints, position has {}", inp.n),
+                n.min(inp.dof),
+                format!("{name} has {n} joints, position has {}", inp.dof),
             ));
         }
     }
-    if inp.n == 0 {
+    if inp.dof == 0 {
         return Err(plan_error(py, core_plan::PlanError::NoJoints { joint: 0 }));
     }
     match position_limits {
-        None => {
-            inp.v[6] = [f64::NEG_INFINITY; MAX_N];
-            inp.v[7] = [f64::INFINITY; MAX_N];
-        }
+        None => {}
         Some(lim) => {
             let seq: Vec<(f64, f64)> = lim.extract().map_err(|_| {
                 PyTypeError::new_err("position_limits: expected a sequence of (min, max) pairs")
             })?;
-            if seq.len() != inp.n {
+            if seq.len() != inp.dof {
                 return Err(invalid(
                     py,
-                    0,
+                    seq.len().min(inp.dof),
                     format!(
                         "position_limits has {} joints, position has {}",
                         seq.len(),
-                        inp.n
+                        inp.dof
                     ),
                 ));
             }
             for (i, (lo, hi)) in seq.into_iter().enumerate() {
-                inp.v[6][i] = lo;
-                inp.v[7][i] = hi;
+                inp.min_position[i] = lo;
+                inp.max_position[i] = hi;
             }
         }
     }
@@ -233,11 +195,18 @@ fn gather(
 /// A synchronised plan. SI units: rad (or m), rad/s, rad/s², s.
 #[pyclass(module = "armctl", name = "Trajectory", frozen)]
 pub struct PyTrajectory {
-    inner: AnyTrajectory,
+    inner: Box<DynTrajectory>,
 }
 
 fn list_f64<'py>(py: Python<'py>, v: &[f64]) -> PyResult<Bound<'py, PyList>> {
     PyList::new(py, v)
+}
+
+/// Plans into a trajectory on the heap (no copy of the result).
+fn run_plan(inp: &DynProblem, o: &PlanOptions) -> Result<PyTrajectory, core_plan::PlanError> {
+    let mut t = Box::<DynTrajectory>::default();
+    core_plan::plan_dyn_into(inp, o, &mut t)?;
+    Ok(PyTrajectory { inner: t })
 }
 
 #[pymethods]
@@ -245,85 +214,100 @@ impl PyTrajectory {
     /// Number of joints.
     #[getter]
     fn dof(&self) -> usize {
-        with_traj!(&self.inner, t => t.min_durations().len())
+        self.inner.dof()
     }
     /// Common duration (s).
     #[getter]
     fn duration(&self) -> f64 {
-        with_traj!(&self.inner, t => t.duration())
+        self.inner.duration()
     }
     /// Each joint's own minimum time (s), as a list.
     #[getter]
     fn min_durations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        with_traj!(&self.inner, t => list_f64(py, &t.min_durations()))
+        list_f64(py, self.inner.min_durations())
     }
     /// Each joint's blocked interval (s, s) or None.
     #[getter]
     fn blocked_intervals(&self) -> Vec<Option<(f64, f64)>> {
-        with_traj!(&self.inner, t => t.blocked_intervals().to_vec())
+        self.inner.blocked_intervals().to_vec()
     }
     /// Final positions (rad), numpy array.
     #[getter]
     fn final_position<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        with_traj!(&self.inner, t => PyArray1::from_slice(py, &t.final_position()))
+        let mut b = [0.0; MAX_N];
+        for (o, p) in b.iter_mut().zip(self.inner.profiles()) {
+            *o = p.final_position();
+        }
+        PyArray1::from_slice(py, &b[..self.inner.dof()])
     }
     /// Final velocities each joint really ends with (rad/s), numpy array.
     #[getter]
     fn final_velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        with_traj!(&self.inner, t => PyArray1::from_slice(py, &t.final_velocity()))
+        let mut b = [0.0; MAX_N];
+        for (o, p) in b.iter_mut().zip(self.inner.profiles()) {
+            *o = p.final_velocity();
+        }
+        PyArray1::from_slice(py, &b[..self.inner.dof()])
     }
     /// Which joints gave up final velocity (list of bool).
     #[getter]
     fn relaxed(&self) -> Vec<bool> {
-        with_traj!(&self.inner, t => t.relaxed().to_vec())
+        self.inner.relaxed().to_vec()
     }
     /// Whether any joint moves faster than `daring_fraction` of its velocity limit.
     #[getter]
     fn daring(&self) -> bool {
-        with_traj!(&self.inner, t => t.daring())
+        self.inner.daring()
     }
     /// Per joint: moves faster than `daring_fraction` of its velocity limit (list of bool).
     #[getter]
     fn daring_joints(&self) -> Vec<bool> {
-        with_traj!(&self.inner, t => t.daring_joints().to_vec())
+        self.inner.daring_joints().to_vec()
+    }
+    /// Per joint: faster than both its start and final velocities where `forbid_overspeed`
+    /// could not keep that band (list of bool; all false with the option off).
+    #[getter]
+    fn overspeed_joints(&self) -> Vec<bool> {
+        self.inner.overspeed_joints().to_vec()
     }
     /// Whether the paper policy had to lengthen the time-to-go.
     #[getter]
     fn extended(&self) -> bool {
-        with_traj!(&self.inner, t => t.extended())
+        self.inner.extended()
     }
     /// (min, max) position of each joint during the motion (rad).
     #[getter]
     fn position_extrema(&self) -> Vec<(f64, f64)> {
-        with_traj!(&self.inner, t => t.position_extrema().to_vec())
+        self.inner.profiles().iter().map(|p| p.position_extrema()).collect()
     }
-    /// State at time `t` (s): (position, velocity, acceleration) numpy arrays of length N.
+    /// State at time `t` (s): (position, velocity, acceleration) numpy arrays of length N. A NaN
+    /// time raises `PlanError` (kind "invalid_input").
     fn at_time<'py>(
         &self,
         py: Python<'py>,
         t: f64,
-    ) -> (
+    ) -> PyResult<(
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
-    ) {
+    )> {
+        let mut s = [core_plan::JointState::default(); MAX_N];
+        self.inner.try_at_into(t, &mut s).map_err(|e| plan_error(py, e))?;
+        let n = self.inner.dof();
         let mut b = [[0.0; MAX_N]; 3];
-        let n = with_traj!(&self.inner, tr => {
-            let s = tr.at(t);
-            for (i, j) in s.iter().enumerate() {
-                b[0][i] = j.position;
-                b[1][i] = j.velocity;
-                b[2][i] = j.acceleration;
-            }
-            s.len()
-        });
-        (
+        for (i, j) in s[..n].iter().enumerate() {
+            b[0][i] = j.position;
+            b[1][i] = j.velocity;
+            b[2][i] = j.acceleration;
+        }
+        Ok((
             PyArray1::from_slice(py, &b[0][..n]),
             PyArray1::from_slice(py, &b[1][..n]),
             PyArray1::from_slice(py, &b[2][..n]),
-        )
+        ))
     }
-    /// States at the times `ts` (s): (P, V, A) numpy arrays of shape (len(ts), N).
+    /// States at the times `ts` (s): (P, V, A) numpy arrays of shape (len(ts), N). A NaN time
+    /// raises `PlanError`.
     fn sample<'py>(
         &self,
         py: Python<'py>,
@@ -336,15 +320,15 @@ impl PyTrajectory {
         let n = self.dof();
         let m = ts.len();
         let (mut p, mut v, mut a) = (vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]);
-        with_traj!(&self.inner, tr => {
-            for (k, &t) in ts.iter().enumerate() {
-                for (i, j) in tr.at(t).iter().enumerate() {
-                    p[k * n + i] = j.position;
-                    v[k * n + i] = j.velocity;
-                    a[k * n + i] = j.acceleration;
-                }
+        let mut s = [core_plan::JointState::default(); MAX_N];
+        for (k, &t) in ts.iter().enumerate() {
+            self.inner.try_at_into(t, &mut s).map_err(|e| plan_error(py, e))?;
+            for (i, j) in s[..n].iter().enumerate() {
+                p[k * n + i] = j.position;
+                v[k * n + i] = j.velocity;
+                a[k * n + i] = j.acceleration;
             }
-        });
+        }
         Ok((
             PyArray1::from_vec(py, p).reshape([m, n])?,
             PyArray1::from_vec(py, v).reshape([m, n])?,
@@ -354,15 +338,13 @@ impl PyTrajectory {
     /// One joint's constant-acceleration segments: list of (start_time s, position, velocity,
     /// acceleration).
     fn segments(&self, joint: usize) -> PyResult<Vec<(f64, f64, f64, f64)>> {
-        if joint >= self.dof() {
+        let Some(p) = self.inner.profile(joint) else {
             return Err(PyValueError::new_err(format!("joint {joint} out of range")));
-        }
-        Ok(with_traj!(&self.inner, t => t
-            .profile(joint)
-            .segments()
+        };
+        Ok(p.segments()
             .iter()
             .map(|s| (s.start_time, s.position, s.velocity, s.acceleration))
-            .collect()))
+            .collect())
     }
     fn __repr__(&self) -> String {
         format!(
@@ -382,12 +364,13 @@ pub struct PyPlanner {
 #[pymethods]
 impl PyPlanner {
     #[new]
-    #[pyo3(signature = (sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true))]
+    #[pyo3(signature = (sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false))]
     fn new(
         sync: &str,
         shape: &str,
         daring_fraction: f64,
         reject_illogical: bool,
+        forbid_overspeed: bool,
     ) -> PyResult<Self> {
         Ok(Self {
             options: PlanOptions {
@@ -395,6 +378,7 @@ impl PyPlanner {
                 shape: parse_shape(shape)?,
                 daring_fraction,
                 reject_illogical,
+                forbid_overspeed,
             },
         })
     }
@@ -423,20 +407,21 @@ impl PyPlanner {
             max_acceleration,
             position_limits,
         )?;
-        let inner = run_plan(&inp, &self.options).map_err(|e| plan_error(py, e))?;
-        Ok(PyTrajectory { inner })
+        run_plan(&inp, &self.options).map_err(|e| plan_error(py, e))
     }
 }
 
-/// Plans a synchronised, acceleration-limited motion of N ≤ 16 joints (rad, rad/s, rad/s²).
+/// Plans a synchronised, acceleration-limited motion of N ≤ 12 joints (rad, rad/s, rad/s²).
 ///
 /// `position_limits`: None (unbounded) or a sequence of (min, max) per joint.
 /// `sync`: "paper" (time-to-go = slowest joint; others may give up final velocity) or "exact"
 /// (final states exactly; Ruckig's `Time` synchronisation). `shape`: "spread" or "trapezoid".
-/// Raises `PlanError` (a `ValueError`) with `.joint` and `.kind`.
+/// `forbid_overspeed`: the paper's "do not permit overspeeding" (see `overspeed_joints`).
+/// Raises `PlanError` (a `ValueError`) with `.joint` (None for an option out of range) and
+/// `.kind`; more than 12 joints is refused the same way.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true))]
+#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false))]
 fn plan(
     py: Python<'_>,
     position: &Bound<'_, PyAny>,
@@ -450,12 +435,14 @@ fn plan(
     shape: &str,
     daring_fraction: f64,
     reject_illogical: bool,
+    forbid_overspeed: bool,
 ) -> PyResult<PyTrajectory> {
     let options = PlanOptions {
         synchronization: parse_sync(sync)?,
         shape: parse_shape(shape)?,
         daring_fraction,
         reject_illogical,
+        forbid_overspeed,
     };
     let inp = gather(
         py,
@@ -467,8 +454,7 @@ fn plan(
         max_acceleration,
         position_limits,
     )?;
-    let inner = run_plan(&inp, &options).map_err(|e| plan_error(py, e))?;
-    Ok(PyTrajectory { inner })
+    run_plan(&inp, &options).map_err(|e| plan_error(py, e))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

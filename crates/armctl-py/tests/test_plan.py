@@ -8,6 +8,19 @@ import pytest
 import armctl
 
 
+def integrate(tr, joint, p0, v0, t):
+    """Where a joint's segments, integrated from (p0, v0) with only their accelerations and start
+    times, put it at t (s): independent of the stored target that at_time returns at the end."""
+    segs = tr.segments(joint)
+    p, v = p0, v0
+    for k, (start, _, _, acc) in enumerate(segs):
+        end = min(segs[k + 1][0] if k + 1 < len(segs) else t, t)
+        dt = max(end - start, 0.0)
+        p += dt * (v + 0.5 * acc * dt)
+        v += acc * dt
+    return p, v
+
+
 def test_worked_example_exact_and_paper():
     args = ([0.0, 0.0], [1.0, 0.0], [0.5, 0.2], [1.0, 0.0], [1.0, 1.0], [1.0, 1.0])
     ex = armctl.plan(*args, sync="exact")
@@ -22,8 +35,11 @@ def test_worked_example_exact_and_paper():
     assert 0.0 <= pa.final_velocity[0] < 1.0
     p, v, a = pa.at_time(pa.duration)
     assert isinstance(p, np.ndarray) and p.shape == (2,)
-    assert p == pytest.approx([0.5, 0.2], abs=1e-12)
-    assert v == pytest.approx(pa.final_velocity, abs=1e-12)
+    for tr in (ex, pa):
+        for j, (p0, v0, pf) in enumerate([(0.0, 1.0, 0.5), (0.0, 0.0, 0.2)]):
+            end, vend = integrate(tr, j, p0, v0, tr.duration)
+            assert end == pytest.approx(pf, abs=1e-12)
+            assert vend == pytest.approx(tr.final_velocity[j], abs=1e-12)
 
 
 def test_sample_shapes_and_continuity():
@@ -67,14 +83,72 @@ def test_errors_raise_plan_error_with_joint_and_kind():
         armctl.plan(**good, sync="fast")
 
 
-def test_inputs_accept_lists_tuples_and_arrays_up_to_16_joints():
-    for n in (1, 6, 16):
+def test_inputs_accept_lists_tuples_and_arrays_up_to_12_joints():
+    for n in (1, 6, 12):
         x = np.linspace(0.1, 1.0, n)
         a = armctl.plan(x, np.zeros(n), 2 * x, np.zeros(n), np.ones(n), np.ones(n))
         b = armctl.plan(list(x), tuple(np.zeros(n)), list(2 * x), [0.0] * n, [1.0] * n, [1.0] * n)
         assert a.duration == b.duration and a.dof == n
-    with pytest.raises(ValueError):
-        armctl.plan([0.0] * 17, [0.0] * 17, [1.0] * 17, [0.0] * 17, [1.0] * 17, [1.0] * 17)
+        # rest to rest over x at unit limits: the farthest joint takes 2·sqrt(max x) s
+        assert a.duration == pytest.approx(2.0 * math.sqrt(x.max()), rel=1e-12)
+    for make in (list, tuple, np.array):
+        with pytest.raises(armctl.PlanError) as ei:
+            armctl.plan(make([0.0] * 13), [0.0] * 13, [1.0] * 13, [0.0] * 13, [1.0] * 13, [1.0] * 13)
+        assert ei.value.kind == "invalid_input" and ei.value.joint == 12
+        assert "at most 12 joints" in str(ei.value)
+
+
+def test_mismatched_lengths_name_the_joint():
+    good = ([0.0, 0.0, 0.0], [0.0] * 3, [1.0, 1.0, 1.0], [0.0] * 3, [1.0] * 3, [1.0] * 3)
+    for k in range(1, 6):
+        args = list(good)
+        args[k] = args[k][:2]
+        with pytest.raises(armctl.PlanError) as ei:
+            armctl.plan(*args)
+        assert ei.value.kind == "invalid_input" and ei.value.joint == 2, (k, ei.value)
+        assert "has 2 joints, position has 3" in str(ei.value)
+    with pytest.raises(armctl.PlanError) as ei:
+        armctl.plan(*good, position_limits=[(-1.0, 2.0)] * 4)
+    assert ei.value.kind == "invalid_input" and ei.value.joint == 3
+
+
+def test_daring_flags_joints_near_their_velocity_limit():
+    # joint 0 cruises at its limit for 9 s; joint 1 covers 0.01 rad in the 11 s, peaking at
+    # 2·0.01/11 ≈ 0.0018 of its limit
+    args = ([0.0, 0.0], [0.0, 0.0], [10.0, 0.01], [0.0, 0.0], [1.0, 1.0], [1.0, 1.0])
+    tr = armctl.plan(*args)
+    assert tr.daring is True and tr.daring_joints == [True, False]
+    tr = armctl.plan(*args, daring_fraction=1.0)
+    assert tr.daring is False and tr.daring_joints == [False, False]
+    tr = armctl.plan(*args, daring_fraction=0.001)
+    assert tr.daring_joints == [True, True]
+    for bad in (float("nan"), -0.5, 0.0):
+        with pytest.raises(armctl.PlanError) as ei:
+            armctl.plan(*args, daring_fraction=bad)
+        assert ei.value.kind == "invalid_input" and ei.value.joint is None
+
+
+def test_forbid_overspeed_keeps_the_band_or_says_so():
+    # moving at 1 rad/s, to arrive at 0.5 rad/s in 2 s (set by joint 1): 1.2 rad fits the band
+    # [0.5, 1] rad/s, 2.5 rad does not
+    for dist, flagged in ((1.2, False), (2.5, True)):
+        args = ([0.0, 0.0], [1.0, 0.0], [dist, 2.0], [0.5, 0.0], [3.0, 2.0], [2.0, 2.0])
+        tr = armctl.plan(*args, forbid_overspeed=True)
+        assert tr.overspeed_joints == [flagged, True]
+        _, v, _ = tr.sample(np.linspace(0.0, tr.duration, 401))
+        assert (v[:, 0].max() <= 1.0 + 1e-12) == (not flagged)
+        assert armctl.plan(*args).overspeed_joints == [False, False]
+
+
+def test_nan_time_is_refused():
+    tr = armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0])
+    with pytest.raises(armctl.PlanError) as ei:
+        tr.at_time(float("nan"))
+    assert ei.value.kind == "invalid_input"
+    with pytest.raises(armctl.PlanError):
+        tr.sample([0.0, float("nan")])
+    p, v, a = tr.at_time(float("inf"))
+    assert (p[0], v[0], a[0]) == (1.0, 0.0, 0.0)
 
 
 def test_planner_object_matches_function():
@@ -114,5 +188,11 @@ def test_exact_durations_equal_ruckigs(n):
         worst = max(worst, rel)
         assert rel <= 1e-9, (p, v, pt, vt, vm, am, tr.duration, out.duration)
         assert tr.min_durations == pytest.approx(list(out.independent_min_durations), rel=1e-9)
-        lengthened += tr.duration > max(tr.min_durations)
+        # lengthened past a blocked interval exactly where Ruckig lengthens its move
+        mine = tr.duration > max(tr.min_durations) * (1 + 1e-12)
+        theirs = out.duration > max(out.independent_min_durations) * (1 + 1e-12)
+        assert mine == theirs, (p, v, pt, vt, vm, am)
+        lengthened += mine
     assert worst <= 1e-9
+    # the distribution does exercise blocked intervals (~0.25 % of 6-joint problems)
+    assert lengthened >= {1: 0, 3: 1, 6: 2}[n], lengthened

@@ -1,7 +1,11 @@
 //! Time of `plan` for 1, 3, 6 and 7 joints on Ruckig's benchmark distribution (problems drawn
-//! beforehand; each iteration plans the next one, cycling through 4096).
+//! beforehand; each iteration plans the next one, cycling through 4096), and for 6 joints the
+//! same problems through a Rust port of Ruckig (`rsruckig`, second order: no jerk limit, `Time`
+//! synchronisation) in the same run, for the ratio. Both sides compute the whole trajectory
+//! into memory that exists beforehand (`calculate` into a `Trajectory`; `plan_into`), and
+//! armctl's `plan` also by value.
 
-use armctl::plan::{plan, plan_into, PlanOptions, Problem, Synchronization, Trajectory};
+use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -19,9 +23,9 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn bench_n<const N: usize>(c: &mut Criterion) {
     let probs = problems::<N>(4096);
     let mut group = c.benchmark_group("plan");
-    for (name, sync) in [("exact", Synchronization::Exact), ("paper", Synchronization::Paper)] {
+    for (name, synchronization) in [("exact", Synchronization::Exact), ("paper", Synchronization::Paper)] {
         let o = PlanOptions {
-            synchronization: sync,
+            synchronization,
             reject_illogical: false,
             ..Default::default()
         };
@@ -46,6 +50,81 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
             black_box(plan_into(black_box(&probs[k]), &o, &mut out)).ok()
         })
     });
+    if N == 6 {
+        // the run-time joint-count entry on the same problems
+        let dyns: Vec<DynProblem> = probs
+            .iter()
+            .map(|p| {
+                let mut d = DynProblem::new(N);
+                d.position[..N].copy_from_slice(&p.position);
+                d.velocity[..N].copy_from_slice(&p.velocity);
+                d.target_position[..N].copy_from_slice(&p.target_position);
+                d.target_velocity[..N].copy_from_slice(&p.target_velocity);
+                d.max_velocity[..N].copy_from_slice(&p.max_velocity);
+                d.max_acceleration[..N].copy_from_slice(&p.max_acceleration);
+                d
+            })
+            .collect();
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new("exact_dyn", N), |b| {
+            b.iter(|| {
+                k = (k + 1) & 4095;
+                black_box(plan_dyn(black_box(&dyns[k]), &o)).ok()
+            })
+        });
+    }
+    group.finish();
+}
+
+/// The same 6-joint problems through rsruckig: `Ruckig::calculate` into a `Trajectory` made
+/// beforehand, max_jerk left infinite (second order).
+fn bench_rsruckig(c: &mut Criterion) {
+    use rsruckig::prelude::{IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory};
+    const N: usize = 6;
+    let probs = problems::<N>(4096);
+    let inputs: Vec<InputParameter<N>> = probs
+        .iter()
+        .map(|p| {
+            let mut inp = InputParameter::<N>::new(None);
+            for i in 0..N {
+                inp.current_position[i] = p.position[i];
+                inp.current_velocity[i] = p.velocity[i];
+                inp.current_acceleration[i] = 0.0;
+                inp.target_position[i] = p.target_position[i];
+                inp.target_velocity[i] = p.target_velocity[i];
+                inp.target_acceleration[i] = 0.0;
+                inp.max_velocity[i] = p.max_velocity[i];
+                inp.max_acceleration[i] = p.max_acceleration[i];
+                inp.max_jerk[i] = f64::INFINITY;
+            }
+            inp
+        })
+        .collect();
+    let mut otg = Ruckig::<N, IgnoreErrorHandler>::new(None, 0.001);
+    let mut traj = RTrajectory::<N>::new(None);
+    // the same durations as armctl's Exact policy (Ruckig's Time synchronisation), checked once
+    let o = PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() };
+    let (mut agree, mut failed) = (0, 0);
+    for (p, inp) in probs.iter().zip(&inputs) {
+        match otg.calculate(inp, &mut traj) {
+            Ok(_) => {
+                let t = plan(p, &o).expect("armctl plans every problem").duration();
+                if (traj.get_duration() - t).abs() <= 1e-9 * t.max(1e-300) {
+                    agree += 1;
+                }
+            }
+            Err(_) => failed += 1,
+        }
+    }
+    eprintln!("rsruckig: {agree} of 4096 durations equal armctl's exact ones to 1e-9, {failed} failed");
+    let mut group = c.benchmark_group("plan");
+    let mut k = 0;
+    group.bench_function(BenchmarkId::new("rsruckig", N), |b| {
+        b.iter(|| {
+            k = (k + 1) & 4095;
+            black_box(otg.calculate(black_box(&inputs[k]), &mut traj)).ok()
+        })
+    });
     group.finish();
 }
 
@@ -54,6 +133,7 @@ fn benches(c: &mut Criterion) {
     bench_n::<3>(c);
     bench_n::<6>(c);
     bench_n::<7>(c);
+    bench_rsruckig(c);
 }
 
 criterion_group! {

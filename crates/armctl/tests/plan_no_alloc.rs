@@ -1,8 +1,8 @@
 //! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
 
 use armctl::plan::{
-    fixed_time_profile, min_time_profile, plan, plan_into, PlanOptions, Problem, Shape, Synchronization,
-    Trajectory,
+    fixed_time_profile, min_time_profile, plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory,
+    JointState, PlanOptions, Problem, Shape, Synchronization, Trajectory,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -38,12 +38,25 @@ fn plan_and_sample_without_allocation() {
     );
     a.velocity = [1.0, 0.0, 2.5, -0.5, 0.3, 1.0, 0.0];
     a.target_velocity = [1.0, 0.0, -0.2, 0.5, 0.0, 0.5, 0.0];
+    let mut dynamic = DynProblem::new(7);
+    dynamic.position[..7].copy_from_slice(&a.position);
+    dynamic.velocity[..7].copy_from_slice(&a.velocity);
+    dynamic.target_position[..7].copy_from_slice(&a.target_position);
+    dynamic.target_velocity[..7].copy_from_slice(&a.target_velocity);
+    dynamic.max_velocity[..7].copy_from_slice(&a.max_velocity);
+    dynamic.max_acceleration[..7].copy_from_slice(&a.max_acceleration);
+    let mut too_many = dynamic;
+    too_many.dof = 13;
     let mut bad = a;
     bad.target_velocity[1] = -0.5;
     let mut nan = a;
     nan.max_acceleration[6] = f64::NAN;
     let options = [
         PlanOptions::default(),
+        PlanOptions {
+            forbid_overspeed: true,
+            ..Default::default()
+        },
         PlanOptions {
             synchronization: Synchronization::Exact,
             ..Default::default()
@@ -79,6 +92,18 @@ fn plan_and_sample_without_allocation() {
         plan_into(&a, o, &mut slot).expect("plannable");
         acc += slot.at(0.5)[3].position;
     }
+    let mut dyn_slot = DynTrajectory::default();
+    let mut states = [JointState::default(); 7];
+    for o in &options {
+        let tr = plan_dyn(&dynamic, o).expect("plannable");
+        acc += tr.at(0.4)[2].velocity + tr.final_velocity(0);
+        plan_dyn_into(&dynamic, o, &mut dyn_slot).expect("plannable");
+        dyn_slot.at_into(0.3, &mut states);
+        acc += states[6].position;
+        assert!(dyn_slot.try_at_into(f64::NAN, &mut states).is_err());
+        assert!(plan_dyn(&too_many, o).is_err());
+    }
+    assert!(slot.try_at(f64::NAN).is_err());
     let after = ALLOCS.load(Ordering::SeqCst);
     assert!(acc.is_finite());
     assert_eq!(after - before, 0, "allocations while planning or sampling");

@@ -2,9 +2,17 @@
 //!
 //! Acceleration-limited ("second order") point-to-point motion of N joints that all arrive at the
 //! same time, with user-chosen final velocities so calls chain into one smooth movement. This
-//! module depends on nothing else in the crate; it allocates nothing and runs closed forms only.
-//! Units: positions in rad (or m for a prismatic joint), velocities in rad/s, accelerations in
-//! rad/s², times in s.
+//! module depends on nothing else in the crate but its joint bound [`MAX_DOF`](crate::MAX_DOF);
+//! it allocates nothing and does bounded work: closed forms throughout, and one search of fixed
+//! length (two bisections of 80 steps) in the paper's last resort, which finds the reachable
+//! final velocity nearest the asked one. Units: positions in rad (or m for a prismatic joint),
+//! velocities in rad/s, accelerations in rad/s², times in s.
+//!
+//! The stages live one to a file, as Ruckig splits its second-order position interface:
+//! `validation` (legal calls), `brake` (a start above the velocity limit), `step1` (minimum time
+//! and blocked interval), `step2` (one joint's profile of a given duration, both shapes, the
+//! relaxation), `synchronization` (the common time-to-go, the policies, the final checks), and
+//! `dynamic` (the run-time joint-count entry, [`plan_dyn`], which runs the same core).
 //!
 //! # The two steps
 //!
@@ -21,8 +29,8 @@
 //!
 //! # Synchronisation
 //!
-//! * [`Synchronization::Paper`] (default): time-to-go = the slowest joint's minimum time, always (ground
-//!   rules 1–2). A joint that cannot use that much time without reversing gives up final
+//! * [`Synchronization::Paper`] (default): time-to-go = the slowest joint's minimum time, always
+//!   (ground rules 1–2). A joint that cannot use that much time without reversing gives up final
 //!   velocity, not position (chapter 6: "sacrifice the final velocity to save the distance"):
 //!   it brakes, waits at rest if it must, and accelerates to the highest final velocity w with
 //!   |w| ≤ |vf| with which it still arrives at its position at exactly the common time
@@ -31,16 +39,16 @@
 //!   forces (that brake is done at full acceleration, first). The plan says which joints were
 //!   [relaxed](Trajectory::relaxed) and the [final velocity](Trajectory::final_velocity) each
 //!   really has. A joint too fast to stop short of its target overshoots and returns (that
-//!   reversal is forced); it then arrives as asked if it can, else at rest, else with the
-//!   reachable final velocity nearest the asked one, whatever its sign ("the system slips the
-//!   velocity requirement such that the correct positions are always attained
-//!   simultaneously"). One exception, flagged by [`Trajectory::extended`]: a joint that at the
+//!   reversal is forced); it then arrives as asked if it can, else with the reachable final
+//!   velocity nearest the asked one, whatever its sign ("the system slips the velocity
+//!   requirement such that the correct positions are always attained simultaneously"). One exception, flagged by [`Trajectory::extended`]: a joint that at the
 //!   common time cannot be at its target with *any* final velocity (its start velocity carries
 //!   it too far, e.g. v0 = 1, 0.1 to go, amax = 1, 0.5 s: it is at ≥ 0.375 then); the
-//!   time-to-go is then the one `Synchronization::Exact` would choose and every joint arrives exactly.
+//!   time-to-go is then the one `Synchronization::Exact` would choose and every joint arrives
+//!   exactly.
 //!   In Ruckig's random distribution this happens in about 0.06 % of 6-joint problems.
-//! * [`Synchronization::Exact`]: final states exactly as asked; the common duration is the smallest one that
-//!   is at least every joint's minimum and lies in no joint's blocked interval. This is Ruckig's
+//! * [`Synchronization::Exact`]: final states exactly as asked; the common duration is the
+//!   smallest one that is at least every joint's minimum and lies in no joint's blocked interval. This is Ruckig's
 //!   `Time` synchronisation for second-order motion and gives the same durations.
 //!
 //! # Shapes and the geometry of the paper's Figure 5.1
@@ -68,24 +76,74 @@
 //! unit tests check it there.
 //!
 //! * [`Shape::Spread`] (default): the construction above. Where the distance is beyond the
-//!   parallelogram (more than X gives, less than Y gives, or V = 0 with any E ≠ 0, e.g.
-//!   rest-to-rest), K leaves the line and both segments take one slope σ, up then down (or down
-//!   then up): T²σ² − 4|E|σ − V² = 0, σ = (2|E| + √(4E² + T²V²))/T² — for rest-to-rest the
-//!   paper's triangle. A plateau appears only where K would pass vmax (or, under `Synchronization::Paper`,
-//!   zero); with plateau velocity u, 1/σ = 2|uT − D| / ((u − v0)² + (u − vf)²). Velocity changes
-//!   are spread over the whole interval (ground rule 6).
+//!   parallelogram, the profile at the edge it crossed is kept and the rest added to it: the
+//!   edge profile changes velocity at full slope (B seconds) and holds the higher end velocity
+//!   (at X for V > 0, at Y for V < 0) for W = T − B; more distance puts a bump of equal slopes σ
+//!   on that hold, a triangle of area E' = E − |V|W/2 (σ = 4E'/W²), or a trapezoid where the
+//!   triangle would pass vmax (height h = vmax − the hold, σ = h²/(hW − E')). Less distance than
+//!   the parallelogram holds puts a dip of the same kind under the hold of the lower end
+//!   velocity, down to rest at most. The branches meet: at the parallelogram's edge the bump is
+//!   empty, so at a fixed duration the profile depends continuously on D, v0 and vf (a
+//!   controller that replans from measured state crosses these edges without a jolt). For V = 0
+//!   (rest-to-rest, say) the hold is the whole interval and the bump the paper's triangle. At
+//!   σ = amax the bump or dip is the trapezoid's extreme, so the spread shape reaches every
+//!   distance the trapezoid does. Velocity changes are spread over the whole interval (ground
+//!   rule 6).
 //! * [`Shape::Trapezoid`]: full acceleration, coast at the one velocity that makes the time
-//!   (the area is monotone in it), full acceleration to vf.
+//!   (the area is monotone in it), full acceleration to vf. It is also the lowest peak speed
+//!   that covers the distance in the time.
+//!
+//! Both shapes keep to one rule on positions: **a plan leaves the interval between its start
+//! and its target only by what its end velocities force** — the stop from a start velocity
+//! that points away from the target or is too fast to stop short of it (v0|v0|/2amax beyond the
+//! start), and the run-up a final velocity needs where the joint must come from behind the
+//! target (vf|vf|/2amax before it). In the frame of travel the spread shape brakes a backward
+//! start velocity at full acceleration first, reaches a backward final velocity from rest at
+//! full acceleration last, and in between only moves forward (it dips at most to rest); only
+//! where no forward plan of the duration exists (the joint is too fast to stop short, or has
+//! more time than it can spend without reversing: a blocked interval's far side) does it
+//! reverse, as a full stop, a rest-to-rest move back and a full start, whose extremes are then
+//! forced. The trapezoid keeps the rule by construction (its velocity changes sign only in a
+//! full-acceleration ramp from v0 or into vf). So position limits refuse a call only when no
+//! plan of that duration fits inside them. (So the paper's construction is used as printed
+//! only where neither end velocity points against the direction of travel: where one does, a
+//! gentle slope through zero would overshoot the stop or the run-up, and the full-acceleration
+//! brake or start is taken instead.)
+//!
+//! # Not overspeeding
+//!
+//! The paper's last replanning rule reads "Do not permit overspeeding (ie require vi < v < vf or
+//! vi > v > vf). Permit underspeeding to waste time waiting for another joint." Read here: in a
+//! joint's direction of travel its speed should not exceed the higher of its start and final
+//! velocities (the top of the band between them); going slower than both — down to rest, or
+//! backward where a reversal is forced — is underspeeding and allowed. Within the
+//! parallelogram and below it both shapes already keep the band; above it the distance cannot
+//! be covered within the band in the time, and without the option the spread shape bumps over
+//! it. With [`PlanOptions::forbid_overspeed`] such a joint instead goes no faster than its
+//! distance needs (the trapezoid: full acceleration to the lowest plateau that covers it) and
+//! is flagged in [`Trajectory::overspeed_joints`]; so is a joint whose minimum-time profile, set
+//! by the time-to-go, passes the band (a rest-to-rest joint always does: its band is [0, 0]).
+//! The option never refuses a call and never changes a duration: a supervisor replanning from
+//! measured state with it on gets a plan wherever it would get one without it.
 //!
 //! Neither shape steps the velocity; the acceleration steps at the corners (ground rule 5). A
 //! relaxed joint always takes the stop-and-wait (or slow-down) profile at full acceleration: it
 //! is the only one that reaches the highest final velocity.
 //!
+//! # Sampling
+//!
+//! [`Trajectory::at`] is total: before 0 it gives the start state, after the end the final
+//! velocity continued with zero acceleration (the final position itself when that velocity is
+//! zero, `t = +∞` included), and a NaN time is read as no time elapsed (the start state, never
+//! NaN). [`Trajectory::try_at`] refuses a NaN time with [`PlanError::NotFinite`] instead, for a
+//! caller whose clock must not fail silently.
+//!
 //! # Legal and illegal calls
 //!
 //! Rejected with a [`PlanError`] naming joint, value and bound: non-finite numbers, non-positive
 //! limits, no joints; targets out of reach (position outside its range, |vf| > vmax, or a motion
-//! that leaves the range on its way, the overshoot a start velocity forces included); and
+//! that leaves the range on its way, the overshoot a start velocity forces included); more
+//! joints than [`MAX_DOF`](crate::MAX_DOF) in the run-time entry; and
 //! *illogical* calls — a target velocity against the displacement, or non-zero with zero
 //! displacement (split the move into two calls). Setting [`PlanOptions::reject_illogical`] to
 //! false plans those anyway (overshoot and come back), as Ruckig does.
@@ -95,8 +153,9 @@
 //!
 //! *Daring* calls (chapter 5: "a request for a fast motion whose feasibility isn't known until it
 //! is tried") are planned and flagged: [`Trajectory::daring_joints`] marks the joints whose
-//! synchronised plan drives them faster than `daring_fraction` of their velocity limit at any
-//! instant (a start above it included). Acceleration is not counted: the slowest joint of every
+//! synchronised plan drives them faster than `daring_fraction` (a finite number above 0, else
+//! [`PlanError::InvalidOption`]) of their velocity limit at any instant (a start above it
+//! included). Acceleration is not counted: the slowest joint of every
 //! minimum-time plan uses its full acceleration, so counting it would flag every plan. Speed is
 //! where the paper's arm ran out of torque first (back-EMF and windage saturate it early), so
 //! it is what tells a supervisor to expect trouble.

@@ -361,10 +361,18 @@ impl Profile {
     /// A last segment shorter than that rounding (it would start at or after `t`) is dropped:
     /// time cannot resolve it (the landing check bounds what that costs).
     pub(crate) fn set_duration(&mut self, t: f64) {
+        let n = self.len;
+        if n > 1 && self.segments[n - 1].start_time >= t {
+            self.drop_after(t);
+        }
+        self.duration = t;
+    }
+
+    #[cold]
+    fn drop_after(&mut self, t: f64) {
         while self.len > 1 && self.segments[self.len - 1].start_time >= t {
             self.len -= 1;
         }
-        self.duration = t;
     }
 
     /// Mirror image: positions and velocities negated.
@@ -379,6 +387,78 @@ impl Profile {
         self.start.acceleration = -self.start.acceleration;
         self.final_position = -self.final_position;
         self.final_velocity = -self.final_velocity;
+    }
+}
+
+/// Writes a profile piece by piece, in place (no intermediate list): pieces are given in a
+/// frame whose positive direction is `dir` (±1) and stored in the real one; empty pieces are
+/// skipped. More pieces than a profile holds make [`Builder::finish`] fail (the spread shape
+/// needs at most five: a brake, a full-slope change, and a bump of three).
+pub(crate) struct Builder<'a> {
+    out: &'a mut Profile,
+    dir: f64,
+    len: usize,
+    t: f64,
+    p: f64,
+    v: f64,
+    overflow: bool,
+}
+
+impl<'a> Builder<'a> {
+    /// Starts `out` at (`p0`, `v0`) (real frame).
+    #[inline(always)]
+    pub(crate) fn new(out: &'a mut Profile, dir: f64, p0: f64, v0: f64) -> Self {
+        out.start = JointState {
+            position: p0,
+            velocity: v0,
+            acceleration: 0.0,
+        };
+        Self {
+            out,
+            dir,
+            len: 0,
+            t: 0.0,
+            p: p0,
+            v: v0,
+            overflow: false,
+        }
+    }
+
+    /// A piece lasting `dt` (s) at acceleration `acc` (rad/s², in the frame of `dir`).
+    #[inline(always)]
+    pub(crate) fn push(&mut self, dt: f64, acc: f64) {
+        if !(dt > 0.0) {
+            return;
+        }
+        let acc = self.dir * acc;
+        let n = self.len;
+        if n == MAX_SEGMENTS {
+            self.overflow = true;
+            return;
+        }
+        self.out.segments[n] = Segment {
+            start_time: self.t,
+            position: self.p,
+            velocity: self.v,
+            acceleration: acc,
+        };
+        self.len = n + 1;
+        self.p += dt * (self.v + 0.5 * acc * dt);
+        self.v += acc * dt;
+        self.t += dt;
+    }
+
+    /// Closes the profile with the analytic end state (`pf`, `vf`), used after its end;
+    /// `false` when the pieces did not fit.
+    #[inline(always)]
+    pub(crate) fn finish(self, pf: f64, vf: f64) -> bool {
+        let out = self.out;
+        out.len = self.len;
+        out.duration = self.t;
+        out.start.acceleration = if self.len > 0 { out.segments[0].acceleration } else { 0.0 };
+        out.final_position = pf;
+        out.final_velocity = vf;
+        !self.overflow
     }
 }
 

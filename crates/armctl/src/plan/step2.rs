@@ -2,7 +2,7 @@
 //! the trapezoid, the paper's relaxation of the final velocity, and the last resort that slips
 //! the final velocity to the nearest reachable one.
 
-use super::profile::{larger, Profile, Select, MAX_SEGMENTS};
+use super::profile::{larger, Builder, Profile, Select};
 use super::{Shape, TOL};
 
 /// Bang-coast-bang in exactly `t`: full acceleration, coast at the velocity that makes the
@@ -100,57 +100,12 @@ fn ramp_coast_ramp(p0: f64, v0: f64, vc: f64, pf: f64, vf: f64, slope: f64, t: f
     true
 }
 
-/// Up to six (duration s, acceleration rad/s²) pieces of a profile under construction, in a
-/// frame whose positive direction is `dir` (±1). Consecutive pieces of the same acceleration
-/// are merged and empty ones skipped, so a brake followed by a ramp of the same slope is one
-/// segment.
-#[derive(Clone, Copy)]
-struct Pieces {
-    buf: [(f64, f64); 6],
-    len: usize,
-}
-
-impl Pieces {
-    const EMPTY: Self = Self {
-        buf: [(0.0, 0.0); 6],
-        len: 0,
-    };
-
-    #[inline(always)]
-    fn push(&mut self, dt: f64, acc: f64) {
-        if !(dt > 0.0) {
-            return;
-        }
-        if self.len > 0 && self.buf[self.len - 1].1 == acc {
-            self.buf[self.len - 1].0 += dt;
-        } else if self.len < self.buf.len() {
-            self.buf[self.len] = (dt, acc);
-            self.len += 1;
-        }
-    }
-
-    /// Writes the pieces into `out`, starting at (p0, v0) in the real frame, accelerations
-    /// multiplied by `dir`; `false` when there are more than a profile holds.
-    #[inline(always)]
-    fn write(&self, dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, out: &mut Profile) -> bool {
-        if self.len > MAX_SEGMENTS {
-            return false;
-        }
-        let mut real = [(0.0, 0.0); MAX_SEGMENTS];
-        for (r, &(dt, acc)) in real.iter_mut().zip(&self.buf[..self.len]) {
-            *r = (dt, dir * acc);
-        }
-        out.set_pieces(p0, v0, &real[..self.len], pf, vf);
-        true
-    }
-}
-
 /// A bump of area `e` (> 0) over an interval of `w` s on top of a constant velocity, at most
 /// `h` high (rad/s), with equal slopes σ ≤ `a` up and down: a triangle, or a trapezoid where
 /// the triangle would pass `h` (its plateau at the height `h`). `sign` = −1 makes it a dip.
 /// `false` when it would need more than `a`.
 #[inline(always)]
-fn bump(e: f64, w: f64, h: f64, a: f64, sign: f64, out: &mut Pieces) -> bool {
+fn bump(e: f64, w: f64, h: f64, a: f64, sign: f64, out: &mut Builder<'_>) -> bool {
     if !(e > 0.0) {
         out.push(w, 0.0);
         return true;
@@ -195,7 +150,7 @@ fn bump(e: f64, w: f64, h: f64, a: f64, sign: f64, out: &mut Pieces) -> bool {
 /// the higher or lower of them) carries a bump above the hold (or a dip below it), so that the
 /// profile meets the parallelogram's edge continuously. `false` when no such profile exists.
 #[inline(always)]
-fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut Pieces) -> bool {
+fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut Builder<'_>) -> bool {
     let big_v = uf - u0;
     let b = big_v.abs() / a;
     if t < b * (1.0 - TOL) || !(t > 0.0) {
@@ -279,44 +234,59 @@ pub(crate) fn spread(
 ) -> bool {
     let d = pf - p0;
     let dir = direction(d, v0, vf);
-    for (dir, cap) in [(dir, cap), (-dir, vm)] {
-        let (u0, uf) = (dir * v0, dir * vf);
-        let mut pieces = Pieces::EMPTY;
-        let mut dn = dir * d;
-        let mut tm = t;
-        if u0 < 0.0 {
-            pieces.push(-u0 / a, a);
-            dn += 0.5 * u0 * u0 / a;
-            tm -= -u0 / a;
-        }
-        let (m0, mf) = (u0.fmax(0.0), uf.fmax(0.0));
-        let tail = if uf < 0.0 {
-            dn += 0.5 * uf * uf / a;
-            tm -= -uf / a;
-            -uf / a
-        } else {
-            0.0
-        };
-        if dn >= -TOL * (d.abs() + vm * t) && tm >= -TOL * t {
-            let tm = tm.fmax(0.0);
-            let dn = dn.fmax(0.0);
-            let ok = if tm > 0.0 {
-                spread_forward(dn, m0, mf, cap.fmax(m0).fmax(mf), a, tm, &mut pieces)
-            } else {
-                dn == 0.0 && m0 == mf
-            };
-            if ok {
-                pieces.push(tail, -a);
-                if pieces.write(dir, p0, v0, pf, vf, out) {
-                    return true;
-                }
-            }
-        }
-        if !reverse {
-            break;
-        }
+    spread_in(dir, p0, v0, pf, vf, vm, cap, a, t, out)
+        || (reverse && spread_in(-dir, p0, v0, pf, vf, vm, vm, a, t, out))
+}
+
+/// [`spread`] in one direction of travel `dir` (±1), the speed in it kept within `cap`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn spread_in(
+    dir: f64,
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vm: f64,
+    cap: f64,
+    a: f64,
+    t: f64,
+    out: &mut Profile,
+) -> bool {
+    let d = pf - p0;
+    let (u0, uf) = (dir * v0, dir * vf);
+    let mut dn = dir * d;
+    let mut tm = t;
+    let head = if u0 < 0.0 {
+        dn += 0.5 * u0 * u0 / a;
+        tm -= -u0 / a;
+        -u0 / a
+    } else {
+        0.0
+    };
+    let tail = if uf < 0.0 {
+        dn += 0.5 * uf * uf / a;
+        tm -= -uf / a;
+        -uf / a
+    } else {
+        0.0
+    };
+    if (dn < 0.0 && dn < -TOL * (d.abs() + vm * t)) || (tm < 0.0 && tm < -TOL * t) {
+        return false;
     }
-    false
+    let (m0, mf) = (u0.fmax(0.0), uf.fmax(0.0));
+    let mut b = Builder::new(out, dir, p0, v0);
+    b.push(head, a);
+    let ok = if tm > 0.0 {
+        spread_forward(dn.fmax(0.0), m0, mf, cap.fmax(m0).fmax(mf), a, tm, &mut b)
+    } else {
+        dn <= 0.0 && m0 == mf
+    };
+    if !ok {
+        return false;
+    }
+    b.push(tail, -a);
+    b.finish(pf, vf)
 }
 
 /// The direction of travel (±1) of a move by `d` (rad) from velocity `v0` to `vf` (rad/s): that
@@ -392,9 +362,9 @@ pub(crate) fn fixed_forward(
     out: &mut Profile,
 ) -> bool {
     if shape == Shape::Spread && t > 0.0 {
-        let mut pieces = Pieces::EMPTY;
-        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), a, t, &mut pieces)
-            && pieces.write(1.0, q0, u0, qf, uf, out)
+        let mut b = Builder::new(out, 1.0, q0, u0);
+        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), a, t, &mut b)
+            && b.finish(qf, uf)
             && out.lands(1e-11)
         {
             return true;

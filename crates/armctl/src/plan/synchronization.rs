@@ -92,12 +92,20 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
 /// direction (rad/s): the higher of its start velocity (braked to its limit) and its final
 /// velocity, measured in the direction of travel, within [0, `vm`]. With the band off, `vm`.
 #[inline(always)]
-pub(crate) fn band(j: &JointInput, s: &JointStep1, forbid_overspeed: bool) -> (f64, f64) {
+pub(crate) fn band(j: &JointInput, s: &JointStep1) -> (f64, f64) {
     let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
-    if !forbid_overspeed {
-        return (dir, j.vm);
-    }
     (dir, (dir * s.brake.v).fmax(dir * j.vf).fclamp(0.0, j.vm))
+}
+
+/// The speed of travel a joint's replan may use (rad/s): the top of its band where
+/// `forbid_overspeed` is set, else its limit.
+#[inline(always)]
+fn cap(j: &JointInput, s: &JointStep1, forbid_overspeed: bool) -> f64 {
+    if forbid_overspeed {
+        band(j, s).1
+    } else {
+        j.vm
+    }
 }
 
 /// Exact arrival in `t` (s), written into `out`, the speed of travel kept within `cap` (rad/s)
@@ -299,7 +307,7 @@ pub(crate) fn plan_core(
                     continue;
                 }
             }
-            let (_, cap) = band(&j, &steps[i], options.forbid_overspeed);
+            let cap = cap(&j, &steps[i], options.forbid_overspeed);
             match paper_joint(&j, &steps[i], t_slow, options.shape, cap, &mut tr.profiles[i]) {
                 Some(r) => tr.relaxed[i] = r,
                 None => {
@@ -324,7 +332,7 @@ pub(crate) fn plan_core(
                 tr.profiles[i] = min_time_joint(&j, &steps[i]);
                 continue;
             }
-            let (_, cap) = band(&j, &steps[i], options.forbid_overspeed);
+            let cap = cap(&j, &steps[i], options.forbid_overspeed);
             if !exact_joint(&j, &steps[i], duration, options.shape, cap, &mut tr.profiles[i]) {
                 return Err(PlanError::InfeasibleDuration {
                     joint: i,
@@ -369,11 +377,13 @@ pub(crate) fn plan_core(
             });
         };
         tr.daring[i] = peak_speed > options.daring_fraction * input.max_velocity[i];
-        if options.forbid_overspeed {
+    }
+    if options.forbid_overspeed {
+        for i in 0..n {
             // faster than the band's top in the direction of travel, after the brake of a start
             // above the limit (which only slows)
             let j = input.joint(i);
-            let (dir, top) = band(&j, &steps[i], true);
+            let (dir, top) = band(&j, &steps[i]);
             let skip = usize::from(steps[i].brake.dt > 0.0);
             let fastest = -tr.profiles[i].min_velocity_after(skip, -dir);
             tr.overspeed[i] = fastest > top + 1e-9 * j.vm;
