@@ -48,6 +48,7 @@ fuzz_target!(|bytes: &[u8]| {
         synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
         shape: if flags & 2 == 0 { Shape::Spread } else { Shape::Trapezoid },
         reject_illogical: flags & 8 == 0,
+        forbid_overspeed: flags & 16 != 0,
         ..PlanOptions::default()
     };
     let Ok(tr) = plan(&p, &options) else { return };
@@ -59,9 +60,21 @@ fuzz_target!(|bytes: &[u8]| {
             assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "sample at {t}: {s:?}");
         }
     }
-    let end = tr.at(d);
     for j in 0..N {
+        // where the segments, integrated from the start with only their accelerations and start
+        // times, end (`at(d)` would return the stored target)
+        let segs = tr.profile(j).segments();
+        let (mut pos, mut vel) = (p.position[j], p.velocity[j]);
+        for (k, s) in segs.iter().enumerate() {
+            let end = segs.get(k + 1).map_or(d, |n| n.start_time).min(d);
+            let dt = (end - s.start_time).max(0.0);
+            pos += dt * (vel + 0.5 * s.acceleration * dt);
+            vel += s.acceleration * dt;
+        }
         let scale = 1.0 + p.position[j].abs().max(p.target_position[j].abs()) + p.max_velocity[j].abs() * d;
-        assert!((end[j].position - p.target_position[j]).abs() <= 1e-6 * scale, "joint {j} ends at {} not {}", end[j].position, p.target_position[j]);
+        assert!((pos - p.target_position[j]).abs() <= 1e-6 * scale, "joint {j} ends at {pos} not {}", p.target_position[j]);
+        // plus what f64 time near the end costs at the acceleration limit
+        let vtol = 1e-6 * (1.0 + p.max_velocity[j].abs() + p.velocity[j].abs()) + 8.0 * f64::EPSILON * d * p.max_acceleration[j].abs();
+        assert!((vel - tr.final_velocity()[j]).abs() <= vtol, "joint {j} ends at {vel} rad/s");
     }
 });
