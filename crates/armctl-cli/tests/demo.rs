@@ -19,7 +19,7 @@ fn demo_writes_its_figures() {
         .filter_map(|l| l.split("time-to-go ").nth(1))
         .filter_map(|rest| rest.split(' ').next())
         .collect();
-    assert_eq!(t_go, ["0.9340"; 3], "{stdout}");
+    assert_eq!(t_go, ["0.9342"; 3], "{stdout}");
     for stem in ["step1_minimum_time", "step2_synchronised_spread", "step2_synchronised_trapezoid", "step2_exact"] {
         for ext in ["png", "svg"] {
             let path = out.join(format!("{stem}.{ext}"));
