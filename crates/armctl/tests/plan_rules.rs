@@ -11,7 +11,7 @@
 //!   distance allows, is flagged only where it cannot, goes no faster than its distance needs,
 //!   and no call that plans without the option fails with it (item 4);
 //! * the run-time joint-count entry gives the const-generic entry's plan bit for bit (item 8).
-#![allow(clippy::needless_range_loop)]
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 #[path = "support/plan_check.rs"]
 mod plan_check;
