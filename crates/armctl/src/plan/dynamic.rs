@@ -10,7 +10,7 @@ use super::{PlanError, PlanOptions, Profile, Trajectory};
 use crate::MAX_DOF;
 
 /// A planning problem for `dof` joints (1 ..= [`MAX_DOF`]); entries past `dof` are ignored.
-/// Units as [`Problem`]: rad, rad/s, rad/s².
+/// Units as [`Problem`](super::Problem): rad, rad/s, rad/s².
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DynProblem {
     /// Number of joints.
