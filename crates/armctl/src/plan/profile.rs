@@ -342,6 +342,25 @@ impl Profile {
         ok.then_some(vpeak)
     }
 
+    /// A cheaper [`Profile::lands`] for a profile just built from known bounds: only the end is
+    /// integrated, and it must lie within `rel` of `pscale` (rad) and of `vscale` (rad/s, at
+    /// least every speed the profile uses) plus the time resolution at `vscale` and `apeak`
+    /// (rad/s²). It catches a closed form that lost its accuracy; the planner's last word on
+    /// every plan is still [`Profile::landing`].
+    #[inline(always)]
+    pub(crate) fn lands_within(&self, rel: f64, pscale: f64, vscale: f64, apeak: f64) -> bool {
+        let (p, v) = match self.len {
+            0 => (self.start.position, self.start.velocity),
+            n => {
+                let s = self.segments[n - 1].state(self.duration);
+                (s.position, s.velocity)
+            }
+        };
+        let te = 4.0 * f64::EPSILON * self.duration;
+        (p - self.final_position).abs() <= rel * pscale + te * vscale
+            && (v - self.final_velocity).abs() <= rel * vscale + te * apeak
+    }
+
     /// [`Profile::landing`] as a yes or no.
     #[inline(always)]
     pub(crate) fn lands(&self, rel: f64) -> bool {

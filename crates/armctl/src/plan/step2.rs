@@ -332,12 +332,13 @@ pub(crate) fn fixed(
         }
         return false;
     }
-    // a closed form that lost its accuracy at an edge is refused rather than passed on
-    if shape == Shape::Spread
-        && spread(p0, v0, pf, vf, vm, cap, a, t, true, out)
-        && out.lands(1e-11)
-    {
-        return true;
+    // a closed form that lost its accuracy at an edge is refused rather than passed on (speeds
+    // stay within the limit, the start speed and the final one)
+    if shape == Shape::Spread && spread(p0, v0, pf, vf, vm, cap, a, t, true, out) {
+        let vscale = larger(larger(vm, v0.abs()), vf.abs());
+        if out.lands_within(1e-11, p0.abs().fmax(pf.abs()), vscale, a) {
+            return true;
+        }
     }
     let dir = direction(pf - p0, v0, vf);
     let (lo, hi) = if dir > 0.0 { (-vm, cap) } else { (-cap, vm) };
