@@ -1,9 +1,14 @@
 //! Plans Ruckig's benchmark distribution (the one of benches/plan.rs) in a loop, for counting
 //! instructions per call under `valgrind --tool=callgrind`, which is repeatable where wall-clock
-//! time is not. Usage: `plan_count <joints: 1|3|6|7> <exact|paper|exact_into> <calls>`; run it
-//! with 0 calls too and subtract, which leaves the planning alone.
+//! time is not. Usage: `plan_count <joints: 1|3|6|7> <exact|paper|exact_into|exact_dyn|
+//! exact_dyn_into> <calls>`; run it with 0 calls too and subtract, which leaves the planning
+//! alone. `plan_count 0 fingerprint <problems>` prints the fingerprints the test
+//! `plan_fingerprint` stores.
 
-use armctl::plan::{plan, plan_into, PlanOptions, Problem, Sync, Trajectory};
+use armctl::plan::{
+    plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory, PlanOptions, Problem, Synchronization,
+    Trajectory,
+};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -11,6 +16,8 @@ use std::hint::black_box;
 #[path = "../tests/support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 use ruckig_distribution::ruckig_problem;
+#[path = "../tests/support/plan_fingerprint.rs"]
+mod plan_fingerprint;
 
 fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
     let mut rng = StdRng::seed_from_u64(42);
@@ -20,15 +27,40 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn run<const N: usize>(mode: &str, calls: usize) {
     let probs = problems::<N>(4096);
     let o = PlanOptions {
-        sync: if mode == "paper" {
-            Sync::Paper
+        synchronization: if mode == "paper" {
+            Synchronization::Paper
         } else {
-            Sync::Exact
+            Synchronization::Exact
         },
         reject_illogical: false,
         ..Default::default()
     };
     let mut out = Trajectory::<N>::default();
+    if mode.starts_with("exact_dyn") {
+        let dyns: Vec<DynProblem> = probs
+            .iter()
+            .map(|p| {
+                let mut d = DynProblem::new(N);
+                d.position[..N].copy_from_slice(&p.position);
+                d.velocity[..N].copy_from_slice(&p.velocity);
+                d.target_position[..N].copy_from_slice(&p.target_position);
+                d.target_velocity[..N].copy_from_slice(&p.target_velocity);
+                d.max_velocity[..N].copy_from_slice(&p.max_velocity);
+                d.max_acceleration[..N].copy_from_slice(&p.max_acceleration);
+                d
+            })
+            .collect();
+        let mut slot = DynTrajectory::default();
+        for k in 0..calls {
+            let d = black_box(&dyns[k & 4095]);
+            if mode == "exact_dyn_into" {
+                black_box(plan_dyn_into(d, &o, &mut slot)).ok();
+            } else {
+                black_box(plan_dyn(d, &o)).ok();
+            }
+        }
+        return;
+    }
     for k in 0..calls {
         let p = black_box(&probs[k & 4095]);
         if mode == "exact_into" {
@@ -39,99 +71,13 @@ fn run<const N: usize>(mode: &str, calls: usize) {
     }
 }
 
-/// A fingerprint of every output bit of `plan` over the distribution, perturbed towards the
-/// edges (start speeds above the limit, zero displacements, bounded ranges), for both policies
-/// and shapes: a change meant to leave behaviour alone must leave it unchanged.
-fn fingerprint<const N: usize>(count: usize) -> u64 {
-    use armctl::plan::Shape;
-    let mut h: u64 = 0xcbf29ce484222325;
-    let mut eat = |x: u64| {
-        for b in x.to_le_bytes() {
-            h = (h ^ u64::from(b)).wrapping_mul(0x100000001b3);
-        }
-    };
-    let base = problems::<N>(count);
-    for (k, p0) in base.iter().enumerate() {
-        let mut p = *p0;
-        for i in 0..N {
-            match (k + i) % 7 {
-                1 => p.velocity[i] *= 8.0,
-                2 => p.target_position[i] = p.position[i],
-                3 => p.target_velocity[i] = 0.0,
-                4 => {
-                    p.min_position[i] = p.position[i].min(p.target_position[i]) - 0.5;
-                    p.max_position[i] = p.position[i].max(p.target_position[i]) + 0.5;
-                }
-                5 => p.velocity[i] = 0.0,
-                _ => {}
-            }
-        }
-        for sync in [Sync::Exact, Sync::Paper] {
-            for shape in [Shape::Spread, Shape::Trapezoid] {
-                for reject_illogical in [false, true] {
-                    let o = PlanOptions {
-                        sync,
-                        shape,
-                        reject_illogical,
-                        ..Default::default()
-                    };
-                    match plan(&p, &o) {
-                        Ok(t) => {
-                            eat(t.duration().to_bits());
-                            eat(u64::from(t.extended()));
-                            for i in 0..N {
-                                let pr = t.profile(i);
-                                eat(pr.duration().to_bits());
-                                eat(pr.final_position().to_bits());
-                                eat(pr.final_velocity().to_bits());
-                                for s in pr.segments() {
-                                    eat(s.start_time.to_bits());
-                                    eat(s.position.to_bits());
-                                    eat(s.velocity.to_bits());
-                                    eat(s.acceleration.to_bits());
-                                }
-                                let st = pr.at(-1.0);
-                                eat(st.position.to_bits()
-                                    ^ st.velocity.to_bits().rotate_left(1)
-                                    ^ st.acceleration.to_bits().rotate_left(2));
-                                eat(t.min_durations()[i].to_bits());
-                                match t.blocked_intervals()[i] {
-                                    Some((lo, hi)) => {
-                                        eat(lo.to_bits());
-                                        eat(hi.to_bits());
-                                    }
-                                    None => eat(7),
-                                }
-                                eat(u64::from(t.relaxed()[i])
-                                    | u64::from(t.daring_joints()[i]) << 1);
-                            }
-                        }
-                        Err(e) => {
-                            for b in format!("{e:?}").bytes() {
-                                eat(u64::from(b));
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    h
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(6);
     let mode = args.get(2).map_or("exact", String::as_str);
     let calls: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(4096);
     if mode == "fingerprint" {
-        let f = [
-            fingerprint::<1>(calls),
-            fingerprint::<3>(calls),
-            fingerprint::<6>(calls),
-            fingerprint::<7>(calls),
-        ];
-        println!("{f:016x?}");
+        println!("{:016x?}", plan_fingerprint::fingerprints(calls));
         return;
     }
     match n {

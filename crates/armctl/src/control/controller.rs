@@ -985,7 +985,8 @@ impl Controller {
         for i in 0..n {
             vf[i] = vf[i].clamp(-self.vmax[i], self.vmax[i]);
         }
-        let options = self.plan_options;
+        let mut options = self.plan_options;
+        options.forbid_overspeed = self.supervisor.forbid_overspeed;
         let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
         let old_ttg = (self.plan_start + self.plan.duration() - t).max(0.0);
         if let Err(error) = plan_dyn_into(&pr, &options, &mut self.pending) {

@@ -134,6 +134,28 @@ pub enum PlanError {
         /// The target position (rad or m).
         bound: f64,
     },
+    /// Step one found no minimum-time profile for the joint: the closed forms lost the move in
+    /// rounding (an extreme ratio of its distance, speeds and limits). Rescale the units or
+    /// split the move.
+    #[error("joint {joint}: no minimum-time profile found for a displacement of {displacement} from velocity {velocity} to {target_velocity}; rescale the units or split the move")]
+    NoMinimumTime {
+        /// Joint index.
+        joint: usize,
+        /// Target position minus the position after any brake (rad or m).
+        displacement: f64,
+        /// Start velocity after any brake (rad/s or m/s).
+        velocity: f64,
+        /// Target velocity (rad/s or m/s).
+        target_velocity: f64,
+    },
+    /// An option of [`PlanOptions`](super::PlanOptions) is out of its range (it names no joint).
+    #[error("option {name} is {value}; it must be a finite number above 0")]
+    InvalidOption {
+        /// The option's field name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The motion would last longer than [`MAX_DURATION`](super::MAX_DURATION): its samples
     /// could no longer be guaranteed finite (limits far too small for the move asked).
     #[error("joint {joint}: the motion would take {value} s, more than the {bound} s a plan may last; the limits are too small for the move")]
@@ -147,10 +169,43 @@ pub enum PlanError {
     },
 }
 
+/// The class of a [`PlanError`], for code that reacts to the class rather than the detail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlanErrorKind {
+    /// The numbers given cannot be planned with: not finite, a limit not positive, an empty
+    /// range, beyond the planner's scale, or no joints.
+    InvalidInput,
+    /// A target, the path to it, or the time it needs is beyond what the limits allow.
+    OutOfReach,
+    /// The target velocity points against the displacement (chapter 5's *illogical* call).
+    Illogical,
+    /// A fixed duration was asked that the joint cannot take.
+    InfeasibleDuration,
+}
+
+impl PlanErrorKind {
+    /// The class as a short machine-readable string: "invalid_input", "out_of_reach",
+    /// "illogical" or "infeasible_duration" (what the Python binding's `.kind` holds).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlanErrorKind::InvalidInput => "invalid_input",
+            PlanErrorKind::OutOfReach => "out_of_reach",
+            PlanErrorKind::Illogical => "illogical",
+            PlanErrorKind::InfeasibleDuration => "infeasible_duration",
+        }
+    }
+}
+
+impl core::fmt::Display for PlanErrorKind {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl PlanError {
-    /// A short machine-readable class: "invalid_input", "out_of_reach" (a target, a path or a
-    /// duration beyond what can be had), "illogical" or "infeasible_duration".
-    pub fn kind(&self) -> &'static str {
+    /// The class of the refusal: bad input, a target or path beyond reach, an illogical call, or
+    /// a fixed duration the joint cannot take.
+    pub fn kind(&self) -> PlanErrorKind {
         match self {
             PlanError::NoJoints { .. }
             | PlanError::TooManyJoints { .. }
@@ -158,18 +213,20 @@ impl PlanError {
             | PlanError::NonPositiveLimit { .. }
             | PlanError::EmptyRange { .. }
             | PlanError::OutOfScale { .. }
-            | PlanError::PrecisionLoss { .. } => "invalid_input",
+            | PlanError::PrecisionLoss { .. }
+            | PlanError::NoMinimumTime { .. }
+            | PlanError::InvalidOption { .. } => PlanErrorKind::InvalidInput,
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
             | PlanError::PathOutOfRange { .. }
-            | PlanError::DurationOverflow { .. } => "out_of_reach",
-            PlanError::Illogical { .. } => "illogical",
-            PlanError::InfeasibleDuration { .. } => "infeasible_duration",
+            | PlanError::DurationOverflow { .. } => PlanErrorKind::OutOfReach,
+            PlanError::Illogical { .. } => PlanErrorKind::Illogical,
+            PlanError::InfeasibleDuration { .. } => PlanErrorKind::InfeasibleDuration,
         }
     }
 
-    /// The joint the error names (index from 0).
-    pub fn joint(&self) -> usize {
+    /// The joint the error names (index from 0); `None` for an option out of range.
+    pub fn joint(&self) -> Option<usize> {
         match *self {
             PlanError::NoJoints { joint }
             | PlanError::TooManyJoints { joint, .. }
@@ -178,12 +235,14 @@ impl PlanError {
             | PlanError::EmptyRange { joint, .. }
             | PlanError::OutOfScale { joint, .. }
             | PlanError::PrecisionLoss { joint, .. }
+            | PlanError::NoMinimumTime { joint, .. }
             | PlanError::TargetOutOfRange { joint, .. }
             | PlanError::TargetVelocityOutOfReach { joint, .. }
             | PlanError::PathOutOfRange { joint, .. }
             | PlanError::Illogical { joint, .. }
             | PlanError::InfeasibleDuration { joint, .. }
-            | PlanError::DurationOverflow { joint, .. } => joint,
+            | PlanError::DurationOverflow { joint, .. } => Some(joint),
+            PlanError::InvalidOption { .. } => None,
         }
     }
 }

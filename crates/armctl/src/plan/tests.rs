@@ -1,5 +1,20 @@
 use super::*;
 
+/// Where a profile's segments, integrated from (p0, v0) with only their accelerations and start
+/// times, put the joint at `t` (s): independent of the stored final state that `at` returns
+/// after the end.
+fn integrate(p: &Profile, p0: f64, v0: f64, t: f64) -> (f64, f64) {
+    let segs = p.segments();
+    let (mut pos, mut vel) = (p0, v0);
+    for (i, s) in segs.iter().enumerate() {
+        let end = segs.get(i + 1).map_or(t, |n| n.start_time).min(t);
+        let dt = (end - s.start_time).max(0.0);
+        pos += dt * (vel + 0.5 * s.acceleration * dt);
+        vel += s.acceleration * dt;
+    }
+    (pos, vel)
+}
+
 /// Independent check of a profile: segment algebra, continuity, end state, limits.
 fn check(p: &Profile, p0: f64, v0: f64, pf: f64, vf: f64, vm: f64, a: f64) {
     let segs = p.segments();
@@ -72,7 +87,7 @@ fn worked_example_blocked_interval() {
     let exact = plan(
         &prob,
         &PlanOptions {
-            sync: Sync::Exact,
+            synchronization: Synchronization::Exact,
             ..Default::default()
         },
     )
@@ -110,8 +125,8 @@ fn worked_example_blocked_interval() {
     assert!(s.iter().all(|s| s.acceleration.abs() == 1.0));
     // never reverses
     assert!(s.iter().all(|s| s.velocity >= 0.0));
-    let end = paper.at(t2);
-    assert!((end[0].position - 0.5).abs() < 1e-12);
+    let (end, _) = integrate(paper.profile(0), 0.0, 1.0, t2);
+    assert!((end - 0.5).abs() < 1e-12, "{end}");
 }
 
 #[test]
@@ -120,7 +135,7 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
     for &(v0, vf, a, t) in &[
         (0.2, 1.0, 2.0, 3.0),
         (1.0, 0.2, 2.0, 3.0),
-        (-0.5, 0.7, 1.5, 2.0),
+        (-0.3, -0.9, 1.5, 2.0),
     ] {
         let big_v: f64 = vf - v0;
         let b = big_v.abs() / a;
@@ -132,9 +147,10 @@ fn printed_k_formula_matches_construction_inside_parallelogram() {
             check(&p, 0.0, v0, d, vf, 5.0, a);
             let segs = p.segments();
             // turning point: start of the second segment (or the end, at the X/Y corners)
-            let tk = if segs.len() == 2 {
+            // at a corner the turning point ends the full-slope change (X) or the hold (Y)
+            let tk = if segs.len() == 2 && (k != 0 && k != 10) {
                 segs[1].start_time
-            } else if k == 0 {
+            } else if (segs[0].acceleration.abs() - a).abs() < 1e-9 {
                 b
             } else {
                 t - b
@@ -210,7 +226,7 @@ fn errors_are_typed() {
     let mut prob = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1.0], [1.0; 2], [1.0; 2]);
     prob.max_acceleration[1] = 0.0;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, "invalid_input"));
+    assert_eq!((e.joint(), e.kind()), (Some(1), PlanErrorKind::InvalidInput));
     prob.max_acceleration[1] = 1.0;
     prob.target_position[0] = f64::NAN;
     assert!(matches!(
@@ -220,7 +236,7 @@ fn errors_are_typed() {
     prob.target_position[0] = 1.0;
     prob.target_velocity[1] = -0.5;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (1, "illogical"));
+    assert_eq!((e.joint(), e.kind()), (Some(1), PlanErrorKind::Illogical));
     assert!(e.to_string().contains("split"));
     prob.target_velocity[1] = 2.0;
     assert!(matches!(
@@ -245,7 +261,7 @@ fn errors_are_typed() {
     // zero displacement with non-zero target velocity
     let mut p1 = Problem::<1>::rest_to_rest([0.0], [0.0], [1.0], [1.0]);
     p1.target_velocity[0] = 0.1;
-    assert_eq!(plan(&p1, &o).unwrap_err().kind(), "illogical");
+    assert_eq!(plan(&p1, &o).unwrap_err().kind(), PlanErrorKind::Illogical);
     // no joints
     let p0 = Problem::<0>::rest_to_rest([], [], [], []);
     assert_eq!(plan(&p0, &o).unwrap_err(), PlanError::NoJoints { joint: 0 });
@@ -255,11 +271,11 @@ fn errors_are_typed() {
 fn stay_put_while_moving_brakes_and_returns() {
     let mut prob = Problem::<2>::rest_to_rest([0.0, 0.0], [0.0, 3.0], [1.0; 2], [1.0; 2]);
     prob.velocity[0] = 0.5;
-    for sync in [Sync::Paper, Sync::Exact] {
+    for sync in [Synchronization::Paper, Synchronization::Exact] {
         let tr = plan(
             &prob,
             &PlanOptions {
-                sync,
+                synchronization: sync,
                 ..Default::default()
             },
         )
@@ -366,7 +382,7 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     p.max_acceleration[0] = 1e-310;
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
     assert!(matches!(err, PlanError::OutOfScale { joint: 0, quantity: "max_acceleration", .. }), "{err}");
-    assert_eq!(err.kind(), "invalid_input");
+    assert_eq!(err.kind(), PlanErrorKind::InvalidInput);
     // At the corners of the scale every plan either is refused with a typed error or samples
     // finitely and ends on its target.
     let ends = [1e-100, 1.0, 1e100];
@@ -376,11 +392,11 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
             for &a in &ends {
                 for &v0 in &[0.0, 1e-100, 1e100, -1e100] {
                     for &vf in &[0.0, d.signum() * vm] {
-                        for sync in [Sync::Paper, Sync::Exact] {
+                        for sync in [Synchronization::Paper, Synchronization::Exact] {
                             let mut p = Problem::<1>::rest_to_rest([0.0], [d], [vm], [a]);
                             p.velocity = [v0];
                             p.target_velocity = [vf];
-                            let Ok(tr) = plan(&p, &PlanOptions { sync, ..Default::default() }) else { continue };
+                            let Ok(tr) = plan(&p, &PlanOptions { synchronization: sync, ..Default::default() }) else { continue };
                             planned += 1;
                             let t_end = tr.duration();
                             assert!(t_end.is_finite(), "{p:?}");
@@ -388,8 +404,13 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
                                 let s = tr.at(t_end * (k as f64 / 16.0))[0];
                                 assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "{p:?} at {k}/16: {s:?}");
                             }
-                            let end = tr.at(t_end)[0].position;
-                            assert!((end - d).abs() <= 1e-9 * d.abs().max(v0.abs() * t_end).max(1e-300), "{p:?}: ends at {end}");
+                            let (end, _) = integrate(tr.profile(0), 0.0, v0, t_end);
+                            // rounding is relative to the positions the joint passes through
+                            let (lo, hi) = tr.position_extrema()[0];
+                            let scale = d.abs().max(v0.abs() * t_end).max(lo.abs()).max(hi.abs()).max(1e-300);
+                            // plus what representing instants near the end costs at the speeds used
+                            let te = 4.0 * f64::EPSILON * t_end * tr.profile(0).peaks().0.max(tr.final_velocity()[0].abs());
+                            assert!((end - d).abs() <= 1e-9 * scale + te, "{p:?}: ends at {end}");
                         }
                     }
                 }
@@ -401,7 +422,7 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     let p = Problem::<1>::rest_to_rest([0.0], [1e100], [1e-10], [1.0]);
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
     assert!(matches!(err, PlanError::DurationOverflow { joint: 0, .. }), "{err}");
-    assert_eq!(err.kind(), "out_of_reach");
+    assert_eq!(err.kind(), PlanErrorKind::OutOfReach);
 }
 
 #[test]
@@ -416,3 +437,4 @@ fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
     let err = plan(&p, &options).unwrap_err();
     assert!(matches!(err, PlanError::PrecisionLoss { joint: 0, .. }), "{err}");
 }
+
