@@ -27,7 +27,7 @@ use std::fmt::Write as _;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 const LAMBDAS: [f64; 5] = [0.0, 0.5, 0.9, 1.5, 2.5];
-const NAMES: [&str; 6] = ["a step PID", "b PID, fixed plan", "c abort & hold", "d computed torque", "e adaptive", "f adaptive + g ff"];
+const NAMES: [&str; 6] = ["a step PID", "b PID on the fixed plan", "c abort and hold", "d computed torque", "e adaptive", "f adaptive + gravity ff"];
 
 /// A small deterministic generator (splitmix64), so the moves do not depend on a crate's
 /// version.
@@ -78,8 +78,11 @@ fn move_sets(arm: &ArmModel, vmax: &[f64]) -> Vec<Vec<Move>> {
     sets
 }
 
+/// The whole arm in water: drag light enough that the nominal plans stay feasible without a
+/// payload (a heavier tank makes them infeasible by itself, and λ = m/m_crit means nothing),
+/// heavy enough to take a good part of the margin (m_crit falls by a third to a half).
 fn water() -> WaterTank {
-    WaterTank { min: [-2.0, -2.0, -2.0], max: [2.0, 2.0, 2.0], linear_drag: 5.0, quadratic_drag: 20.0 }
+    WaterTank { min: [-2.0, -2.0, -2.0], max: [2.0, 2.0, 2.0], linear_drag: 0.5, quadratic_drag: 1.0 }
 }
 
 fn shape() -> Payload {
@@ -132,6 +135,7 @@ fn main() {
     let tmax = probe.max_torque().to_vec();
     let sets = move_sets(&arm, probe.max_velocity());
     let mut rows = Vec::new();
+    let mut mcrits = Vec::new();
     let started = std::time::Instant::now();
     for (si, set) in sets.iter().enumerate() {
         let plans = nominal(&arm, set);
@@ -143,6 +147,7 @@ fn main() {
                 pc.medium = Some(water());
             }
             let mcrit = plans.iter().filter_map(|p| critical_payload(&arm, &pc, p, &shape(), 100.0, dt)).fold(f64::INFINITY, f64::min);
+            mcrits.push(mcrit);
             for (li, &lambda) in LAMBDAS.iter().enumerate() {
                 let m = lambda * mcrit;
                 let mut true_arm = arm.clone();
@@ -173,6 +178,12 @@ fn main() {
                         3 => {
                             let w = tuned_bandwidth(&arm.name);
                             let mut ct = ComputedTorque::new(true_arm.clone(), true, plans.clone(), k, w, &tmax, dt).unwrap();
+                            if let Some(tank) = pc.medium {
+                                let model = true_arm.clone();
+                                ct = ct.with_environment(std::sync::Arc::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+                                    let _ = tank.drag_efforts(&model, q, qd, out);
+                                }));
+                            }
                             run_plain(&mut plant, &mut ct, horizon).unwrap()
                         }
                         _ => {
@@ -240,7 +251,8 @@ fn main() {
         let _ = std::fs::create_dir_all(dir);
     }
     std::fs::write(&csv_path, csv).unwrap();
-    println!("{} runs ({} move sets × λ {:?} × air/water × 6 controllers) in {:.1} s; CSV: {csv_path}\n", rows.len(), sets.len(), LAMBDAS, elapsed);
+    println!("{} runs ({} move sets × λ {:?} × air/water × 6 controllers) in {:.1} s; CSV: {csv_path}", rows.len(), sets.len(), LAMBDAS, elapsed);
+    println!("m_crit per set, air / water (kg): {}\n", (0..sets.len()).map(|s| format!("{:.3} / {:.3}", mcrits[2 * s], mcrits[2 * s + 1])).collect::<Vec<_>>().join(", "));
     println!("| controller | completed | final error median / max (mrad) | link error max (mrad) | worst tracking median (mrad) | overshoot max (mrad) | completion ÷ oracle median / max | arrival spread median / max (ms) | alarms | replans | largest step at a switch / ordinary (N·m) |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for c in 0..6 {
@@ -277,5 +289,25 @@ fn main() {
             ord
         );
         let _ = (&mut ratio, &mut spread);
+    }
+    println!("\nBy payload, air and water together (λ = m/m_crit):\n");
+    print!("| controller |");
+    for l in LAMBDAS {
+        print!(" λ {l}: done, ÷ oracle med / max, worst \\|E₁\\| med (mrad), spread med (ms) |");
+    }
+    println!();
+    println!("|---|{}", "---|".repeat(LAMBDAS.len()));
+    for c in 0..6 {
+        print!("| {} |", NAMES[c]);
+        for l in LAMBDAS {
+            let rs: Vec<&Row> = rows.iter().filter(|r| r.controller == c && r.lambda == l).collect();
+            let done = rs.iter().filter(|r| r.o.completed).count();
+            let mut ratio: Vec<f64> = rs.iter().filter_map(|r| r.o.completion_time.map(|t| t / r.oracle)).collect();
+            let mut wt: Vec<f64> = rs.iter().map(|r| 1e3 * r.o.worst_tracking_error).collect();
+            let mut spread: Vec<f64> = rs.iter().filter_map(|r| r.o.arrival_spread.map(|s| 1e3 * s)).collect();
+            print!(" {}/{}, {:.2} / {:.2}, {:.1}, {:.0} |", done, rs.len(), median(&mut ratio.clone()), max(&ratio), median(&mut wt), median(&mut spread));
+            let _ = &mut ratio;
+        }
+        println!();
     }
 }

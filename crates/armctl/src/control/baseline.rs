@@ -3,7 +3,7 @@
 //! * [`StepPid`] — the servo alone, its reference stepped to the target at once: PID "to a
 //!   commanded position", no plan (chapter 4's starting point).
 //! * [`ComputedTorque`] — the textbook model-based controller given what no real controller
-//!   has: the exact model, payload included. `τ = M(q)·(q̈_d + K_p·e + K_d·ė + K_i·∫e) +
+//!   has: the exact model, payload and the water's drag included. `τ = M(q)·(q̈_d + K_p·e + K_d·ė + K_i·∫e) +
 //!   J_a·(…) + C(q, q̇_d)·q̇_d + g(q) + friction(q̇_d)`, on a plan slowed down uniformly by a
 //!   factor `k` (the oracle's feasible time scale). It is the oracle of the benchmark: not
 //!   realisable without a-priori knowledge. Its velocity feedback is the encoder's difference
@@ -92,10 +92,16 @@ impl JointController for StepPid {
     }
 }
 
+/// Efforts the environment applies to the joints (N·m) at positions `q` (rad) and velocities
+/// `qd` (rad/s), written into the last argument: what an exact model adds beyond the arm's own
+/// dynamics (the water's drag, say).
+pub type Environment = std::sync::Arc<dyn Fn(&[f64], &[f64], &mut [f64]) + Send + Sync>;
+
 /// Computed torque with the exact model (see the module doc).
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct ComputedTorque {
     model: ArmModel,
+    environment: Option<Environment>,
     friction: bool,
     plans: Vec<DynTrajectory>,
     scale: f64,
@@ -113,7 +119,20 @@ pub struct ComputedTorque {
     clamped: [f64; MAX_DOF],
 }
 
+impl core::fmt::Debug for ComputedTorque {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("ComputedTorque").field("model", &self.model.name).field("scale", &self.scale).field("omega", &self.omega).finish_non_exhaustive()
+    }
+}
+
 impl ComputedTorque {
+    /// The same controller, compensating `environment`'s efforts as well (the exact model of
+    /// what the arm moves in).
+    pub fn with_environment(mut self, environment: Environment) -> Self {
+        self.environment = Some(environment);
+        self
+    }
+
     /// Follow `plans` one after the other (a chain), slowed down by `scale ≥ 1`, with the exact
     /// `model` (the true arm, payload included; `friction` adds its drives' viscous and Coulomb
     /// friction), error dynamics with a triple pole at `−omega` (rad/s), commands clamped to
@@ -130,6 +149,7 @@ impl ComputedTorque {
         t[..n].copy_from_slice(max_torque);
         Ok(Self {
             model,
+            environment: None,
             friction,
             plans,
             scale,
@@ -176,7 +196,12 @@ impl JointController for ComputedTorque {
             let v = if self.last_position[i].is_finite() { (m.position[i] - self.last_position[i]) / self.dt } else { m.velocity[i] };
             self.last_position[i] = m.position[i];
             let ed = r.velocity - v;
-            self.integral[i] += e * self.dt;
+            // integrate only inside the drive's range, and not within half a milliradian once
+            // the plan has ended: with stiction, an integrator nudging a joint that rests just
+            // off its target winds up until it breaks away, over and over
+            if self.clamped[i] * e <= 0.0 && !(self.done && e.abs() < 5e-4) {
+                self.integral[i] += e * self.dt;
+            }
             self.e1[i] = e;
             a_cmd[i] = r.acceleration + 3.0 * w * w * e + 3.0 * w * ed + w * w * w * self.integral[i];
             qd_d[i] = r.velocity;
@@ -184,6 +209,13 @@ impl JointController for ComputedTorque {
         // C(q, q̇_d)·q̇_d + g(q) + M(q)·a_cmd in one inverse-dynamics call
         let mut tau = [0.0; MAX_DOF];
         inverse_dynamics(&self.model, &m.position, &qd_d[..n], &a_cmd[..n], &mut tau[..n])?;
+        if let Some(env) = &self.environment {
+            let mut ext = [0.0; MAX_DOF];
+            env(&m.position, &qd_d[..n], &mut ext[..n]);
+            for i in 0..n {
+                tau[i] -= ext[i];
+            }
+        }
         let mut out = Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?;
         for (i, j) in self.model.joints().iter().enumerate() {
             let d = &j.drive;
