@@ -12,94 +12,14 @@
 //! `target/controllers.csv` (or the path given as the first argument).
 //! Run: `cargo bench -p armctl --bench controllers`.
 
-use armctl::arm::{ArmModel, Payload};
-use armctl::control::baseline::{ComputedTorque, StepPid};
-use armctl::control::limits::tuned_bandwidth;
-use armctl::control::{AlarmAction, Controller, ControllerConfig, JointController, JointGains};
-use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
-use armctl::experiment::oracle::{critical_payload, is_feasible, oracle_time_scale};
-use armctl::experiment::{run, run_plain, Move, RunOptions};
-use armctl::plan::DynTrajectory;
-use armctl::signals::Measurement;
-use armctl::sim::{Plant, PlantConfig, SensorSide, WaterTank};
-use nalgebra::{Matrix3, Vector3};
+use armctl::arm::ArmModel;
+use armctl::experiment::compare::{critical_mass, nominal_plans, point_payload, standard_move_sets, water_tank, Contender, Scenario};
+use armctl::experiment::metrics::Outcome;
+use armctl::sim::PlantConfig;
 use std::fmt::Write as _;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 const LAMBDAS: [f64; 5] = [0.0, 0.5, 0.9, 1.5, 2.5];
-const NAMES: [&str; 6] = ["a step PID", "b PID on the fixed plan", "c abort and hold", "d computed torque", "e adaptive", "f adaptive + gravity ff"];
-
-/// A small deterministic generator (splitmix64), so the moves do not depend on a crate's
-/// version.
-struct Seq(u64);
-impl Seq {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// Six sets of moves of joints 0–2 from Q0: three single moves, two chains of two and one of
-/// three, the chained ones passing their intermediate targets at a third of the velocity limit,
-/// each joint moving 5–15° per leg in a direction drawn once per set. The shoulder (joint 1)
-/// always lifts, and a set is kept only if the arm can still hold 3.5 m_crit still along its
-/// whole path: λ = 2.5 must stay within what the true arm can do at all, for any controller
-/// (a lowering move's m_crit is about as heavy as the arm can hold).
-fn move_sets(arm: &ArmModel, vmax: &[f64]) -> Vec<Vec<Move>> {
-    let mut r = Seq(20261214);
-    let mut sets = Vec::new();
-    let air = PlantConfig::default();
-    for legs in [1, 1, 1, 2, 2, 3] {
-        loop {
-            let sign: Vec<f64> = (0..3).map(|j| if j != 1 && r.next() < 0.5 { -1.0 } else { 1.0 }).collect();
-            let mut p = Q0;
-            let mut set = Vec::new();
-            for leg in 0..legs {
-                for j in 0..3 {
-                    p[j] += sign[j] * (5.0 + 10.0 * r.next()).to_radians();
-                }
-                let last = leg + 1 == legs;
-                let v: Vec<f64> = (0..6).map(|j| if j < 3 && !last { sign[j] * vmax[j] / 3.0 } else { 0.0 }).collect();
-                set.push(Move { at: 0.0, position: p.to_vec(), velocity: (!last).then_some(v) });
-            }
-            let plans = nominal(arm, &set);
-            let mcrit = plans.iter().filter_map(|p| critical_payload(arm, &air, p, &shape(), 100.0, 1e-3)).fold(f64::INFINITY, f64::min);
-            let mut heavy = arm.clone();
-            heavy.set_payload(payload(3.5 * mcrit)).unwrap();
-            if plans.iter().all(|p| is_feasible(&heavy, &air, p, 1000.0, 1e-2)) {
-                sets.push(set);
-                break;
-            }
-        }
-    }
-    sets
-}
-
-/// The whole arm in water: drag light enough that the nominal plans stay feasible without a
-/// payload (a heavier tank makes them infeasible by itself, and λ = m/m_crit means nothing),
-/// heavy enough to take a good part of the margin (m_crit falls by a third to a half).
-fn water() -> WaterTank {
-    WaterTank { min: [-2.0, -2.0, -2.0], max: [2.0, 2.0, 2.0], linear_drag: 0.5, quadratic_drag: 1.0 }
-}
-
-fn shape() -> Payload {
-    Payload { mass: 1.0, com: Vector3::zeros(), inertia: Matrix3::identity() * 4e-4 }
-}
-
-fn payload(m: f64) -> Payload {
-    let s = shape();
-    Payload { mass: m, com: s.com, inertia: s.inertia * m }
-}
-
-/// The nominal plans of a set, as the controller checks them (from Q0 at rest).
-fn nominal(arm: &ArmModel, set: &[Move]) -> Vec<DynTrajectory> {
-    let mut c = Controller::new(arm.clone(), ControllerConfig::default()).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    set.iter().map(|m| c.move_to(&m.position, m.velocity.as_deref()).unwrap().trajectory).collect()
-}
 
 struct Row {
     set: usize,
@@ -130,89 +50,42 @@ fn max(v: &[f64]) -> f64 {
 fn main() {
     let csv_path = std::env::args().skip(1).find(|a| !a.starts_with('-')).unwrap_or_else(|| "target/controllers.csv".into());
     let arm = ArmModel::vicarm();
-    let dt = 1e-3;
-    let probe = Controller::new(arm.clone(), ControllerConfig::default()).unwrap();
-    let tmax = probe.max_torque().to_vec();
-    let sets = move_sets(&arm, probe.max_velocity());
+    // three single moves, two chains of two and one of three
+    let sets = standard_move_sets(&arm, &Q0, &[1, 1, 1, 2, 2, 3], 20261214).unwrap();
     let mut rows = Vec::new();
     let mut mcrits = Vec::new();
     let started = std::time::Instant::now();
     for (si, set) in sets.iter().enumerate() {
-        let plans = nominal(&arm, set);
-        let total: f64 = plans.iter().map(|p| p.duration()).sum();
-        let target = set.last().unwrap().position.clone();
+        let plans = nominal_plans(&arm, &Q0, set).unwrap();
         for water_on in [false, true] {
             let mut pc = PlantConfig::default();
             if water_on {
-                pc.medium = Some(water());
+                pc.medium = Some(water_tank());
             }
-            let mcrit = plans.iter().filter_map(|p| critical_payload(&arm, &pc, p, &shape(), 100.0, dt)).fold(f64::INFINITY, f64::min);
+            let mcrit = critical_mass(&arm, &pc, &plans).unwrap();
             mcrits.push(mcrit);
             for (li, &lambda) in LAMBDAS.iter().enumerate() {
                 let m = lambda * mcrit;
-                let mut true_arm = arm.clone();
-                true_arm.set_payload(payload(m)).unwrap();
-                let Some(k) = plans.iter().map(|p| oracle_time_scale(&true_arm, &pc, p, dt)).try_fold(1.0f64, |a, k| k.map(|k| a.max(k))) else {
+                let scn = Scenario { arm: arm.clone(), start: Q0.to_vec(), moves: set.clone(), payload: point_payload(m), plant: pc, seed: 1000 * si as u64 + 10 * li as u64 + water_on as u64 };
+                let Some(oracle) = scn.oracle().unwrap() else {
                     println!("set {si}, λ {lambda}, {}: the arm cannot hold {m:.2} kg there; skipped", if water_on { "water" } else { "air" });
                     continue;
                 };
-                let oracle = k * total;
-                let horizon = 2.0 * oracle + 1.0;
-                let seed = 1000 * si as u64 + 10 * li as u64 + water_on as u64;
-                let fresh = || {
-                    let mut p = Plant::new(arm.clone(), pc, seed).unwrap();
-                    p.reset(&Q0, &[0.0; 6]).unwrap();
-                    p.set_payload(payload(m)).unwrap();
-                    p
-                };
-                for c in 0..6 {
-                    let mut plant = fresh();
-                    let r = match c {
-                        0 => {
-                            let mut g = vec![JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; 6];
-                            armctl::control::limits::tuned_gains(&arm, &mut g).unwrap();
-                            let w0: Vec<f64> = arm.joints().iter().map(|j| j.drive.no_load_speed).collect();
-                            let mut s = StepPid::new(dt, &g, &tmax, &w0, Default::default(), &target).unwrap();
-                            run_plain(&mut plant, &mut s as &mut dyn JointController, horizon).unwrap()
-                        }
-                        3 => {
-                            let w = tuned_bandwidth(&arm.name);
-                            let mut ct = ComputedTorque::new(true_arm.clone(), true, plans.clone(), k, w, &tmax, dt).unwrap();
-                            if let Some(tank) = pc.medium {
-                                let model = true_arm.clone();
-                                ct = ct.with_environment(std::sync::Arc::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
-                                    let _ = tank.drag_efforts(&model, q, qd, out);
-                                }));
-                            }
-                            run_plain(&mut plant, &mut ct, horizon).unwrap()
-                        }
-                        _ => {
-                            let mut cfg = ControllerConfig::default();
-                            match c {
-                                1 => cfg.supervisor.enabled = false,
-                                2 => {
-                                    cfg.supervisor.action = AlarmAction::AbortAndHold;
-                                    cfg.alarm_error = Some(vec![0.2; 6]);
-                                    cfg.saturation_ticks = 0;
-                                }
-                                5 => cfg.servo.feedforward.gravity = true,
-                                _ => {}
-                            }
-                            let mut ctl = Controller::new(arm.clone(), cfg).unwrap();
-                            run(&mut plant, &mut ctl, set, &RunOptions { max_duration: horizon, settle: None }).unwrap()
-                        }
-                    };
-                    let o = evaluate(&r, &Q0, &target, SensorSide::Motor, &Tolerance::default());
+                let horizon = 2.0 * oracle.time + 1.0;
+                // every contender from the identical plant state
+                let (mut plant, start) = scn.plant().unwrap();
+                for (c, &contender) in Contender::ALL.iter().enumerate() {
+                    let (o, r) = scn.run(contender, &oracle, &mut plant, &start, horizon).unwrap();
                     if let Ok(d) = std::env::var("ARMCTL_BENCH_DEBUG") {
                         if d == format!("{si},{lambda},{},{c}", if water_on { "water" } else { "air" }) {
-                            println!("target {target:?}, m = {m:.3} kg, oracle {oracle:.3} s");
+                            println!("target {:?}, m = {m:.3} kg, oracle {:.3} s", scn.target(), oracle.time);
                             for e in &r.events {
                                 println!("{:8.4} {:?}", e.time, e.kind);
                             }
                             println!("{o:?}");
                         }
                     }
-                    rows.push(Row { set: si, lambda, water: water_on, controller: c, oracle, o });
+                    rows.push(Row { set: si, lambda, water: water_on, controller: c, oracle: oracle.time, o });
                 }
             }
         }
@@ -229,7 +102,7 @@ fn main() {
             r.set,
             r.lambda,
             if r.water { "water" } else { "air" },
-            NAMES[r.controller],
+            Contender::ALL[r.controller].name(),
             o.completed,
             ct,
             r.oracle,
@@ -270,7 +143,7 @@ fn main() {
         let ord = max(&rs.iter().map(|r| r.o.largest_ordinary_step).collect::<Vec<_>>());
         println!(
             "| {} | {}/{} ({:.0} %) | {:.3} / {:.3} | {:.2} | {:.2} | {:.2} | {:.3} / {:.3} | {:.1} / {:.1} | {} | {} | {:.2} / {:.2} |",
-            NAMES[c],
+            Contender::ALL[c].name(),
             done,
             rs.len(),
             100.0 * done as f64 / rs.len() as f64,
@@ -298,7 +171,7 @@ fn main() {
     println!();
     println!("|---|{}", "---|".repeat(LAMBDAS.len()));
     for c in 0..6 {
-        print!("| {} |", NAMES[c]);
+        print!("| {} |", Contender::ALL[c].name());
         for l in LAMBDAS {
             let rs: Vec<&Row> = rows.iter().filter(|r| r.controller == c && r.lambda == l).collect();
             let done = rs.iter().filter(|r| r.o.completed).count();

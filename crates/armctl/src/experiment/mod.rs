@@ -9,6 +9,7 @@
 //! Nothing here is on the controller's real-time path: the loop itself allocates only what the
 //! sink keeps.
 
+pub mod compare;
 pub mod metrics;
 pub mod oracle;
 
@@ -114,6 +115,12 @@ pub enum ExperimentError {
     /// The controller refused a call (a move, or an update).
     #[error("controller: {0}")]
     Control(#[from] ControlError),
+    /// The arm model refused a change (a payload).
+    #[error("model: {0}")]
+    Model(#[from] crate::arm::ModelError),
+    /// The dynamics failed.
+    #[error("dynamics: {0}")]
+    Dynamics(#[from] crate::arm::dynamics::DynamicsError),
     /// A move's time is not finite or its lengths are wrong.
     #[error("move {index}: {reason}")]
     Move {
