@@ -1,79 +1,69 @@
 //! Python bindings of `armctl::sim`: the `Plant` class.
 
 use crate::arm::Arm;
+use crate::convert::{self, Expect};
+use crate::errors::{self, guard, Domain};
 use armctl::arm::Payload;
 use armctl::sim::{Plant as CorePlant, PlantConfig, PlantSnapshot as CoreSnapshot, SensorSide, SimError, WaterTank};
 use armctl::MAX_DOF;
-use numpy::{PyArray1, PyReadonlyArray1};
-use pyo3::exceptions::PyValueError;
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-fn err(e: SimError) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
-/// Read a vector of floats from a numpy array or any sequence, into a fixed buffer; returns its
-/// length.
-fn read_vec(obj: &Bound<'_, PyAny>, buf: &mut [f64; MAX_DOF]) -> PyResult<usize> {
-    if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>() {
-        let s = a.as_slice()?;
-        if s.len() > MAX_DOF {
-            return Err(PyValueError::new_err(format!("{} entries: more than any arm's {MAX_DOF} joints", s.len())));
-        }
-        buf[..s.len()].copy_from_slice(s);
-        return Ok(s.len());
-    }
-    let v: Vec<f64> = obj.extract()?;
-    if v.len() > MAX_DOF {
-        return Err(PyValueError::new_err(format!("{} entries: more than any arm's {MAX_DOF} joints", v.len())));
-    }
-    buf[..v.len()].copy_from_slice(&v);
-    Ok(v.len())
+fn err(py: Python<'_>, e: SimError) -> PyErr {
+    errors::sim(py, e)
 }
 
 /// Inertia about the centre of mass (kg·m²) given as six components `(Ixx, Iyy, Izz, Ixy,
-/// Iyz, Ixz)` or as a symmetric 3×3 matrix.
+/// Iyz, Ixz)` or as a symmetric 3×3 matrix; zero when not given.
 fn inertia_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 6]> {
-    let Some(obj) = obj else { return Ok([0.0; 6]) };
-    if let Ok(six) = obj.extract::<[f64; 6]>() {
-        return Ok(six);
+    match obj {
+        Some(o) if !o.is_none() => convert::inertia(o, "inertia", Domain::Model),
+        _ => Ok([0.0; 6]),
     }
-    let m: [[f64; 3]; 3] = obj
-        .extract()
-        .map_err(|_| PyValueError::new_err("inertia must be six components (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) or a 3×3 matrix"))?;
-    for (r, c) in [(0, 1), (1, 2), (0, 2)] {
-        if m[r][c] != m[c][r] {
-            return Err(PyValueError::new_err(format!("inertia matrix is not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}", m[r][c], m[c][r])));
-        }
-    }
-    Ok([m[0][0], m[1][1], m[2][2], m[0][1], m[1][2], m[0][2]])
 }
 
-fn payload_from(mass: f64, com: [f64; 3], inertia: [f64; 6]) -> Payload {
-    Payload::from_components(mass, com, inertia)
+/// A payload `(mass kg, com (3,) m, inertia)`.
+fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
+    let py = obj.py();
+    let bad = || Domain::Model.setting(py, "payload", None, "payload must be (mass kg, (cx, cy, cz) m, inertia kg·m²)");
+    let n = obj.len().map_err(|_| bad())?;
+    if !(n == 2 || n == 3) {
+        return Err(bad());
+    }
+    let mass: f64 = obj.get_item(0)?.extract().map_err(|_| bad())?;
+    let com = convert::fixed::<3>(&obj.get_item(1)?, "payload com", Domain::Model)?;
+    let inertia = if n == 3 { inertia_from(Some(&obj.get_item(2)?))? } else { [0.0; 6] };
+    Ok(Payload::from_components(mass, com, inertia))
 }
 
 /// The simulated arm (SI units: rad, m, s, N·m). It owns a copy of the arm model; the payload it
 /// carries is its own, unknown to any controller.
 ///
 /// `Plant(arm, *, dt=1e-3, seed=0, velocity_noise=0.2, noise_floor=1e-3, encoder_counts=4000,
-/// sensor_side="motor", delay_ticks=0, payload=None, backlash=True, stiction=True,
+/// sensor_side="motor", delay_ticks=0, payload=None, backlash=None, stiction=True,
 /// friction=True, drives=True, brakes=True, brakes_engaged=True, brake_release_threshold=0.5,
 /// tank=None, q0=None, qd0=None, substeps=1, backlash_substeps=5)`
 ///
 /// * `payload`: `(mass_kg, (cx, cy, cz), inertia)` in the flange frame, the inertia as
 ///   `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a 3×3 matrix (kg·m²);
-/// * `backlash`: `True` uses the model's gear play, `False` none, a float (rad) sets every
-///   joint's total play;
+/// * `backlash`: `None` or `True` uses the model's gear play, `False` none, a float (rad) sets
+///   every joint's total play;
 /// * `encoder_counts`: counts per revolution of the sensed shaft, `None` for exact positions;
 /// * `tank`: `((xmin, ymin, zmin), (xmax, ymax, zmax), linear_drag)` or with a fourth
 ///   `quadratic_drag`; N·s/m, N·s²/m², base frame, m;
 /// * `brake_release_threshold`: a command above it (N·m) releases that joint's brake; `None`:
-///   only `release_brakes()` does.
+///   only `release_brakes()` does;
+/// * `dt` (s): the control period; `velocity_noise` (fraction of the speed) and `noise_floor`
+///   (rad/s): the tachometer's noise; `delay_ticks`: periods the sensors lag; `q0` (rad), `qd0`
+///   (rad/s): the start state; `substeps`: integration steps per period.
+///
+/// `friction` switches Coulomb and viscous friction together and `drives` the current limit and
+/// back-EMF together (the core's `PlantConfig::with_friction` / `with_drive_limits`). Raises
+/// `SimError` for a bad option (`.setting` names it) and `ModelError` for a bad payload.
 #[pyclass(module = "armctl", name = "Plant")]
 pub struct Plant {
-    inner: CorePlant,
+    pub(crate) inner: CorePlant,
 }
 
 #[pymethods]
@@ -85,6 +75,7 @@ impl Plant {
         substeps=1, backlash_substeps=5))]
     #[allow(clippy::too_many_arguments)]
     fn new(
+        py: Python<'_>,
         arm: PyRef<'_, Arm>,
         dt: f64,
         seed: u64,
@@ -93,7 +84,7 @@ impl Plant {
         encoder_counts: Option<u32>,
         sensor_side: &str,
         delay_ticks: usize,
-        payload: Option<(f64, [f64; 3], Bound<'_, PyAny>)>,
+        payload: Option<Bound<'_, PyAny>>,
         backlash: Option<Bound<'_, PyAny>>,
         stiction: bool,
         friction: bool,
@@ -116,60 +107,75 @@ impl Plant {
         cfg.sensors.side = match sensor_side {
             "motor" => SensorSide::Motor,
             "link" => SensorSide::Link,
-            other => return Err(PyValueError::new_err(format!("sensor_side must be 'motor' or 'link', not {other:?}"))),
+            other => return Err(Domain::Sim.setting(py, "sensor_side", None, format!("sensor_side must be \"motor\" or \"link\", not {other:?}"))),
         };
-        if let Some(b) = backlash {
+        if let Some(b) = backlash.filter(|b| !b.is_none()) {
             if let Ok(on) = b.extract::<bool>() {
                 cfg.backlash = on;
             } else {
-                let gap: f64 = b.extract()?;
-                model.set_backlash(gap).map_err(|e| err(e.into()))?;
+                let gap: f64 = b
+                    .extract()
+                    .map_err(|_| Domain::Sim.setting(py, "backlash", None, "backlash must be True, False or a total play in rad"))?;
+                guard(|| model.set_backlash(gap).map_err(|e| errors::model(py, e)))?;
             }
         }
+        // the flags are merged by the core (friction: Coulomb and viscous; drives: current
+        // limit and back-EMF); the binding only parses them
         cfg = cfg.with_friction(friction).with_drive_limits(drives);
         cfg.stiction = stiction;
         cfg.brakes = brakes;
         cfg.brakes_engaged_at_start = brakes_engaged;
         cfg.brake_release_threshold = brake_release_threshold;
-        if let Some(t) = tank {
+        if let Some(t) = tank.filter(|t| !t.is_none()) {
             cfg.medium = Some(tank_from(&t)?);
         }
-        if let Some((m, c, i)) = payload {
-            model.set_payload(payload_from(m, c, inertia_from(Some(&i))?)).map_err(|e| err(e.into()))?;
+        if let Some(p) = payload.filter(|p| !p.is_none()) {
+            let load = payload_tuple(&p)?;
+            guard(|| model.set_payload(load).map_err(|e| errors::model(py, e)))?;
         }
-        let mut inner = CorePlant::new(model, cfg, seed).map_err(err)?;
+        let mut inner = guard(|| CorePlant::new(model, cfg, seed).map_err(|e| err(py, e)))?;
         if q0.is_some() || qd0.is_some() {
             let n = inner.dof();
-            let (mut q, mut qd) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+            let mut q = [0.0; MAX_DOF];
             q[..n].copy_from_slice(&inner.state().q[..n]);
-            let nq = match &q0 {
-                Some(o) => read_vec(o, &mut q)?,
-                None => n,
+            let q = match convert::optional_vector(q0.as_ref(), "q0", Expect::Arm(n), Domain::Sim)? {
+                Some(v) => *v.as_array(),
+                None => q,
             };
-            let nqd = match &qd0 {
-                Some(o) => read_vec(o, &mut qd)?,
-                None => n,
+            let qd = match convert::optional_vector(qd0.as_ref(), "qd0", Expect::Arm(n), Domain::Sim)? {
+                Some(v) => *v.as_array(),
+                None => [0.0; MAX_DOF],
             };
-            inner.reset(&q[..nq], &qd[..nqd]).map_err(err)?;
+            guard(|| inner.reset(&q[..n], &qd[..n]).map_err(|e| err(py, e)))?;
         }
         Ok(Self { inner })
     }
 
-    /// Advance one control period under the torque command (N·m, one per joint).
-    fn step(&mut self, torque: &Bound<'_, PyAny>) -> PyResult<()> {
-        let mut buf = [0.0; MAX_DOF];
-        let n = read_vec(torque, &mut buf)?;
-        self.inner.step(&buf[..n]).map_err(err)
+    /// Advance one control period (`dt` s) under the torque command `torque` (N·m, N for a
+    /// prismatic joint; one per joint). Raises `SimError` naming the joint for a wrong length or
+    /// a non-finite command, or when the step diverges (the state is kept).
+    fn step(&mut self, py: Python<'_>, torque: &Bound<'_, PyAny>) -> PyResult<()> {
+        let tau = convert::vector(torque, "torque", Expect::Arm(self.inner.dof()), Domain::Sim)?;
+        guard(|| self.inner.step(&tau).map_err(|e| err(py, e)))
     }
 
-    /// What the sensors read: `(q, qd)` as numpy arrays (rad, rad/s).
-    fn measure<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    /// What the sensors read: `(q, qd)` as float arrays (rad, rad/s); with `with_time=True`,
+    /// `(time, q, qd)` where `time` (s) is when the reading was taken (earlier than `t` by
+    /// `delay_ticks` periods).
+    #[pyo3(signature = (with_time=false))]
+    fn measure<'py>(&self, py: Python<'py>, with_time: bool) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
         let m = self.inner.measure();
-        (PyArray1::from_slice(py, &m.position), PyArray1::from_slice(py, &m.velocity))
+        let (q, qd) = (PyArray1::from_slice(py, &m.position), PyArray1::from_slice(py, &m.velocity));
+        if with_time {
+            pyo3::types::PyTuple::new(py, [m.time.into_pyobject(py)?.into_any(), q.into_any(), qd.into_any()])
+        } else {
+            pyo3::types::PyTuple::new(py, [q.into_any(), qd.into_any()])
+        }
     }
 
-    /// The true state as a dict: `q`, `qd`, `motor_q`, `motor_qd` (rad, rad/s), `t` (s),
-    /// `drive_torque` (N·m), `current` (A), `gear_torque` (N·m), `brake_engaged`, `stuck`.
+    /// The true state as a dict of float arrays (one entry per joint): `q`, `qd` (link side),
+    /// `motor_q`, `motor_qd` (rotor, in joint units) (rad, rad/s), `drive_torque` (N·m),
+    /// `current` (A), `gear_torque` (N·m); bool arrays `brake_engaged`, `stuck`; and `t` (s).
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.state();
@@ -183,8 +189,8 @@ impl Plant {
         d.set_item("drive_torque", PyArray1::from_slice(py, &s.drive_torque[..n]))?;
         d.set_item("current", PyArray1::from_slice(py, &s.current[..n]))?;
         d.set_item("gear_torque", PyArray1::from_slice(py, &s.gear_torque[..n]))?;
-        d.set_item("brake_engaged", s.brake_engaged[..n].to_vec())?;
-        d.set_item("stuck", s.stuck[..n].to_vec())?;
+        d.set_item("brake_engaged", PyArray1::from_slice(py, &s.brake_engaged[..n]))?;
+        d.set_item("stuck", PyArray1::from_slice(py, &s.stuck[..n]))?;
         Ok(d)
     }
 
@@ -201,23 +207,26 @@ impl Plant {
     }
 
     /// Put the arm at `q` (rad) with velocities `qd` (rad/s, default zero); time restarts at 0.
+    /// Raises `SimError` naming the joint.
     #[pyo3(signature = (q, qd=None))]
-    fn reset(&mut self, q: &Bound<'_, PyAny>, qd: Option<Bound<'_, PyAny>>) -> PyResult<()> {
-        let (mut qb, mut qdb) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-        let nq = read_vec(q, &mut qb)?;
-        let nqd = match &qd {
-            Some(o) => read_vec(o, &mut qdb)?,
-            None => nq,
-        };
-        self.inner.reset(&qb[..nq], &qdb[..nqd]).map_err(err)
+    fn reset(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+        let n = self.inner.dof();
+        let q = convert::vector(q, "q", Expect::Arm(n), Domain::Sim)?;
+        let qd = convert::optional_vector(qd.as_ref(), "qd", Expect::Arm(n), Domain::Sim)?.map(|v| *v.as_array()).unwrap_or([0.0; MAX_DOF]);
+        guard(|| self.inner.reset(&q, &qd[..n]).map_err(|e| err(py, e)))
     }
 
-    /// Attach a load at the flange: mass (kg), centre of mass (m) and inertia about it, six
-    /// components `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a 3×3 matrix (kg·m²), flange frame.
-    #[pyo3(signature = (mass, com=[0.0; 3], inertia=None))]
-    fn set_payload(&mut self, mass: f64, com: [f64; 3], inertia: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+    /// Attach a load at the flange: `mass` (kg), centre of mass `com` (3-vector, m) and
+    /// `inertia` about it, six components `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a symmetric 3×3
+    /// matrix (kg·m²), flange frame. Raises `ModelError`.
+    #[pyo3(signature = (mass, com=None, inertia=None))]
+    fn set_payload(&mut self, py: Python<'_>, mass: f64, com: Option<Bound<'_, PyAny>>, inertia: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+        let com = match com.filter(|c| !c.is_none()) {
+            Some(c) => convert::fixed::<3>(&c, "com", Domain::Model)?,
+            None => [0.0; 3],
+        };
         let i = inertia_from(inertia.as_ref())?;
-        self.inner.set_payload(payload_from(mass, com, i)).map_err(err)
+        guard(|| self.inner.set_payload(Payload::from_components(mass, com, i)).map_err(|e| err(py, e)))
     }
 
     /// Let go of the load.
@@ -237,12 +246,12 @@ impl Plant {
 
     /// Put the arm in a tank (same form as the constructor's `tank`), or take it out (`None`).
     #[pyo3(signature = (tank=None))]
-    fn set_tank(&mut self, tank: Option<Bound<'_, PyAny>>) -> PyResult<()> {
-        let medium = match tank {
+    fn set_tank(&mut self, py: Python<'_>, tank: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+        let medium = match tank.filter(|t| !t.is_none()) {
             Some(t) => Some(tank_from(&t)?),
             None => None,
         };
-        self.inner.set_medium(medium).map_err(err)
+        guard(|| self.inner.set_medium(medium).map_err(|e| err(py, e)))
     }
 
     /// The arm the plant simulates, as plain data (for exporting it, e.g. to MJCF): a dict with
@@ -255,25 +264,28 @@ impl Plant {
     fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = self.inner.model();
         let joints = pyo3::types::PyList::empty(py);
-        let mat = |i: &armctl::nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> { (0..3).map(|r| (0..3).map(|c| i[(r, c)]).collect()).collect() };
+        let vec = |v: &[f64]| PyArray1::from_slice(py, v);
+        let mat = |i: &armctl::nalgebra::Matrix3<f64>| -> PyResult<Bound<'py, PyArray2<f64>>> {
+            convert::array2(py, (0..9).map(|k| i[(k / 3, k % 3)]).collect(), 3, 3)
+        };
         for j in m.joints() {
             let d = PyDict::new(py);
             let t = j.placement.translation.vector;
             let q = j.placement.rotation;
             d.set_item("name", &j.name)?;
             d.set_item("kind", format!("{:?}", j.kind).to_lowercase())?;
-            d.set_item("pos", [t.x, t.y, t.z])?;
-            d.set_item("quat", [q.w, q.i, q.j, q.k])?;
-            d.set_item("axis", [j.axis.x, j.axis.y, j.axis.z])?;
+            d.set_item("pos", vec(&[t.x, t.y, t.z]))?;
+            d.set_item("quat", vec(&[q.w, q.i, q.j, q.k]))?;
+            d.set_item("axis", vec(&[j.axis.x, j.axis.y, j.axis.z]))?;
             d.set_item("mass", j.link.mass)?;
-            d.set_item("com", [j.link.com.x, j.link.com.y, j.link.com.z])?;
-            d.set_item("inertia", mat(&j.link.inertia))?;
-            d.set_item("range", (j.min_position, j.max_position))?;
+            d.set_item("com", vec(&[j.link.com.x, j.link.com.y, j.link.com.z]))?;
+            d.set_item("inertia", mat(&j.link.inertia)?)?;
+            d.set_item("range", vec(&[j.min_position, j.max_position]))?;
             let dr = &j.drive;
             d.set_item("armature", dr.armature())?;
             d.set_item("viscous", dr.viscous_link())?;
-            d.set_item("coulomb", (dr.coulomb_link(true), dr.coulomb_link(false)))?;
-            d.set_item("stiction", (dr.stiction_link(true), dr.stiction_link(false)))?;
+            d.set_item("coulomb", vec(&[dr.coulomb_link(true), dr.coulomb_link(false)]))?;
+            d.set_item("stiction", vec(&[dr.stiction_link(true), dr.stiction_link(false)]))?;
             d.set_item("max_torque", dr.max_torque())?;
             d.set_item("no_load_speed", dr.no_load_speed)?;
             d.set_item("brake_torque", dr.brake_torque)?;
@@ -284,14 +296,14 @@ impl Plant {
         out.set_item("joints", joints)?;
         let t = m.flange().translation.vector;
         let q = m.flange().rotation;
-        out.set_item("flange_pos", [t.x, t.y, t.z])?;
-        out.set_item("flange_quat", [q.w, q.i, q.j, q.k])?;
-        out.set_item("gravity", [m.gravity().x, m.gravity().y, m.gravity().z])?;
+        out.set_item("flange_pos", vec(&[t.x, t.y, t.z]))?;
+        out.set_item("flange_quat", vec(&[q.w, q.i, q.j, q.k]))?;
+        out.set_item("gravity", vec(&[m.gravity().x, m.gravity().y, m.gravity().z]))?;
         let p = PyDict::new(py);
         let load = m.payload();
         p.set_item("mass", load.mass)?;
-        p.set_item("com", [load.com.x, load.com.y, load.com.z])?;
-        p.set_item("inertia", mat(&load.inertia))?;
+        p.set_item("com", vec(&[load.com.x, load.com.y, load.com.z]))?;
+        p.set_item("inertia", mat(&load.inertia)?)?;
         out.set_item("payload", p)?;
         Ok(out)
     }
@@ -303,15 +315,15 @@ impl Plant {
     }
 
     /// Put the plant back exactly as it was at `snapshot`: the run that follows repeats, bit
-    /// for bit, the run that followed then. Raises ValueError for a snapshot of another arm or
+    /// for bit, the run that followed then. Raises `SimError` for a snapshot of another arm or
     /// configuration (nothing is changed then).
-    fn restore(&mut self, snapshot: PyRef<'_, PlantSnapshot>) -> PyResult<()> {
-        self.inner.restore(&snapshot.inner).map_err(err)
+    fn restore(&mut self, py: Python<'_>, snapshot: PyRef<'_, PlantSnapshot>) -> PyResult<()> {
+        guard(|| self.inner.restore(&snapshot.inner).map_err(|e| err(py, e)))
     }
 
     /// Kinetic plus gravitational energy of links, rotors and payload, J.
-    fn mechanical_energy(&self) -> PyResult<f64> {
-        self.inner.mechanical_energy().map_err(err)
+    fn mechanical_energy(&self, py: Python<'_>) -> PyResult<f64> {
+        guard(|| self.inner.mechanical_energy().map_err(|e| err(py, e)))
     }
 }
 
@@ -332,11 +344,24 @@ impl PlantSnapshot {
 }
 
 fn tank_from(t: &Bound<'_, PyAny>) -> PyResult<WaterTank> {
-    if let Ok((min, max, lin)) = t.extract::<([f64; 3], [f64; 3], f64)>() {
-        return Ok(WaterTank { min, max, linear_drag: lin, quadratic_drag: 0.0 });
+    let py = t.py();
+    let bad = || {
+        Domain::Sim.setting(
+            py,
+            "tank",
+            None,
+            "tank must be ((xmin, ymin, zmin), (xmax, ymax, zmax), linear_drag) or with a fourth quadratic_drag (m, N·s/m, N·s²/m²)",
+        )
+    };
+    let n = t.len().map_err(|_| bad())?;
+    if !(n == 3 || n == 4) {
+        return Err(bad());
     }
-    let (min, max, lin, quad): ([f64; 3], [f64; 3], f64, f64) = t.extract()?;
-    Ok(WaterTank { min, max, linear_drag: lin, quadratic_drag: quad })
+    let min = convert::fixed::<3>(&t.get_item(0)?, "tank min", Domain::Sim)?;
+    let max = convert::fixed::<3>(&t.get_item(1)?, "tank max", Domain::Sim)?;
+    let linear_drag: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
+    let quadratic_drag: f64 = if n == 4 { t.get_item(3)?.extract().map_err(|_| bad())? } else { 0.0 };
+    Ok(WaterTank { min, max, linear_drag, quadratic_drag })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -187,12 +187,16 @@ def test_the_comparison_can_fail():
         compare(lambda: (arm, model), count=5)
 
 
-def test_bad_input_raises_value_error():
+def test_bad_input_raises_dynamics_error_naming_argument_and_joint():
+    # Catches a reader that does not check the length against the arm, or a core error mapped
+    # to a bare ValueError without `.joint`.
     arm = armctl.Arm.puma560()
-    with pytest.raises(ValueError, match="q: expected 6 entries, got 5"):
+    with pytest.raises(armctl.DynamicsError, match="q has 5 entries, the arm has 6 joints") as ei:
         arm.gravity([0.0] * 5)
-    with pytest.raises(ValueError, match=r"qd\[2\] = NaN is not finite"):
+    assert ei.value.joint == 5
+    with pytest.raises(armctl.DynamicsError, match=r"qd\[2\] = NaN is not finite") as ei:
         arm.inverse_dynamics(np.zeros(6), [0, 0, np.nan, 0, 0, 0], np.zeros(6))
+    assert ei.value.joint == 2 and isinstance(ei.value, ValueError)
     # Lists and arrays both work.
     assert np.array_equal(arm.gravity([0.0] * 6), arm.gravity(np.zeros(6)))
 

@@ -28,10 +28,10 @@ def test_worked_example_exact_and_paper():
     assert ex.min_durations == pytest.approx([0.5, 2 * math.sqrt(0.2)], rel=1e-12)
     lo, hi = ex.blocked_intervals[0]
     assert lo == pytest.approx(2 - math.sqrt(2)) and hi == pytest.approx(2 + math.sqrt(2))
-    assert ex.relaxed == [False, False]
+    assert ex.relaxed.tolist() == [False, False]
     pa = armctl.plan(*args)  # sync="paper" is the default
     assert pa.duration == pytest.approx(2 * math.sqrt(0.2), rel=1e-12)
-    assert pa.relaxed == [True, False]
+    assert pa.relaxed.tolist() == [True, False]
     assert 0.0 <= pa.final_velocity[0] < 1.0
     p, v, a = pa.at_time(pa.duration)
     assert isinstance(p, np.ndarray) and p.shape == (2,)
@@ -117,11 +117,11 @@ def test_daring_flags_joints_near_their_velocity_limit():
     # 2·0.01/11 ≈ 0.0018 of its limit
     args = ([0.0, 0.0], [0.0, 0.0], [10.0, 0.01], [0.0, 0.0], [1.0, 1.0], [1.0, 1.0])
     tr = armctl.plan(*args)
-    assert tr.daring is True and tr.daring_joints == [True, False]
+    assert tr.daring is True and tr.daring_joints.tolist() == [True, False]
     tr = armctl.plan(*args, daring_fraction=1.0)
-    assert tr.daring is False and tr.daring_joints == [False, False]
+    assert tr.daring is False and tr.daring_joints.tolist() == [False, False]
     tr = armctl.plan(*args, daring_fraction=0.001)
-    assert tr.daring_joints == [True, True]
+    assert tr.daring_joints.tolist() == [True, True]
     for bad in (float("nan"), -0.5, 0.0):
         with pytest.raises(armctl.PlanError) as ei:
             armctl.plan(*args, daring_fraction=bad)
@@ -134,10 +134,10 @@ def test_forbid_overspeed_keeps_the_band_or_says_so():
     for dist, flagged in ((1.2, False), (2.5, True)):
         args = ([0.0, 0.0], [1.0, 0.0], [dist, 2.0], [0.5, 0.0], [3.0, 2.0], [2.0, 2.0])
         tr = armctl.plan(*args, forbid_overspeed=True)
-        assert tr.overspeed_joints == [flagged, True]
+        assert tr.overspeed_joints.tolist() == [flagged, True]
         _, v, _ = tr.sample(np.linspace(0.0, tr.duration, 401))
         assert (v[:, 0].max() <= 1.0 + 1e-12) == (not flagged)
-        assert armctl.plan(*args).overspeed_joints == [False, False]
+        assert armctl.plan(*args).overspeed_joints.tolist() == [False, False]
 
 
 def test_nan_time_is_refused():

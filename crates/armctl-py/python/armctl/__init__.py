@@ -1,9 +1,70 @@
-"""armctl: motion control for robot manipulators.
+"""armctl: motion control for robot manipulators, after D. C. Blanchard's *Digital Control of a
+Six-Axis Manipulator* (MIT AI Lab, 1976).
 
-SI units throughout: m, rad, s, kg, N·m.
+SI units throughout: positions in rad (m for a prismatic joint), velocities in rad/s, accelerations
+in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
+
+* Planning: :func:`plan`, :class:`Planner`, :class:`Trajectory`.
+* The arm: :class:`Arm` (models, kinematics, rigid-body dynamics).
+* The simulated arm: :class:`Plant`, :class:`PlantSnapshot`.
+
+Inputs: every vector argument takes a list, a tuple or a 1-D numpy array of any real dtype
+(strided or not); its length is checked against the arm. Outputs: numeric results are numpy
+arrays.
+
+Errors: every error armctl raises is an :class:`Error`, itself a ``ValueError``, with ``.joint``
+(the joint at fault, from 0, or None) and ``.setting`` (the keyword argument at fault, or None)::
+
+    Error(ValueError)
+    ├── PlanError        .kind: "invalid_input" | "out_of_reach" | "illogical" | "infeasible_duration"
+    ├── ModelError
+    ├── KinematicsError
+    │   └── IkError
+    ├── DynamicsError
+    ├── SimError
+    └── ControlError
+
+A value that is not a number at all (a string where a vector belongs) raises ``TypeError``.
 """
 
 from armctl import _native
-from armctl._native import *  # noqa: F401,F403
+from armctl._native import (
+    Arm,
+    ControlError,
+    DynamicsError,
+    Error,
+    IkError,
+    KinematicsError,
+    ModelError,
+    PlanError,
+    Planner,
+    Plant,
+    PlantSnapshot,
+    SimError,
+    Trajectory,
+    plan,
+)
 
 __version__ = _native.__version__
+
+__all__ = [
+    # planning
+    "plan",
+    "Planner",
+    "Trajectory",
+    # the arm
+    "Arm",
+    # the simulated arm
+    "Plant",
+    "PlantSnapshot",
+    # errors
+    "Error",
+    "PlanError",
+    "ModelError",
+    "KinematicsError",
+    "IkError",
+    "DynamicsError",
+    "SimError",
+    "ControlError",
+    "__version__",
+]

@@ -1,0 +1,284 @@
+//! The one exception tree of the Python package, and the conversion of every core error into it.
+//!
+//! ```text
+//! ValueError
+//!  └── armctl.Error            .joint (int or None), .setting (str or None)
+//!       ├── PlanError          .kind: "invalid_input" | "out_of_reach" | "illogical" | "infeasible_duration"
+//!       ├── ModelError
+//!       ├── KinematicsError
+//!       │    └── IkError
+//!       ├── DynamicsError
+//!       ├── SimError
+//!       └── ControlError
+//! ```
+//!
+//! `.joint` is the joint (from 0) the core's error names, `None` where it names none; `.setting`
+//! is the keyword argument at fault where a configuration value is refused. A Rust panic never
+//! reaches Python as `PanicException`: [`guard`] turns it into `armctl.Error`.
+
+use armctl::arm::dynamics::DynamicsError as CoreDynamicsError;
+use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, ModelError as CoreModelError};
+use armctl::control::{ControlError as CoreControlError, FaultReason};
+use armctl::plan::PlanError as CorePlanError;
+use armctl::sim::SimError as CoreSimError;
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    armctl,
+    Error,
+    PyValueError,
+    "The base of every error armctl raises (a ValueError). `.joint`: the joint (from 0) at fault, \
+     or None; `.setting`: the keyword argument at fault where a configuration value was refused, \
+     or None."
+);
+create_exception!(
+    armctl,
+    PlanError,
+    Error,
+    "A refused plan: `.joint` names the joint (from 0; None for an option out of range), `.kind` \
+     the class (\"invalid_input\", \"out_of_reach\", \"illogical\", \"infeasible_duration\")."
+);
+create_exception!(
+    armctl,
+    ModelError,
+    Error,
+    "An arm model could not be built or changed (bad URDF, bad parameter, bad payload)."
+);
+create_exception!(
+    armctl,
+    KinematicsError,
+    Error,
+    "Forward or inverse kinematics refused its input (wrong length, non-finite position, a pose \
+     that is not a rigid transform) or has no answer."
+);
+create_exception!(
+    armctl,
+    IkError,
+    KinematicsError,
+    "Inverse kinematics has no answer (out of reach, out of range, no convergence)."
+);
+create_exception!(
+    armctl,
+    DynamicsError,
+    Error,
+    "The rigid-body dynamics refused its input (wrong length, non-finite value) or has no answer \
+     (a singular mass matrix)."
+);
+create_exception!(
+    armctl,
+    SimError,
+    Error,
+    "The simulated plant refused a call (wrong length, non-finite command, bad option, foreign \
+     snapshot) or its step diverged (the state was kept)."
+);
+create_exception!(
+    armctl,
+    ControlError,
+    Error,
+    "The controller refused a call or a setting (wrong length, non-finite value, out-of-range \
+     setting, no measurement yet, in fault, full queue, time not advancing); the controller is \
+     left as it was. A move the planner refuses raises PlanError instead."
+);
+
+/// Which class an error of the binding's own checks (argument lengths, shapes, types of value)
+/// belongs to: the module whose call it was.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Domain {
+    Plan,
+    Model,
+    Kinematics,
+    Dynamics,
+    Sim,
+    Control,
+}
+
+impl Domain {
+    /// An error of this domain with `.joint` (and `.kind = "invalid_input"` for a plan).
+    pub fn err(self, py: Python<'_>, joint: Option<usize>, msg: impl Into<String>) -> PyErr {
+        let msg = msg.into();
+        let e = match self {
+            Domain::Plan => PlanError::new_err(msg),
+            Domain::Model => ModelError::new_err(msg),
+            Domain::Kinematics => KinematicsError::new_err(msg),
+            Domain::Dynamics => DynamicsError::new_err(msg),
+            Domain::Sim => SimError::new_err(msg),
+            Domain::Control => ControlError::new_err(msg),
+        };
+        with_attrs(py, e, joint, None, (self == Domain::Plan).then_some("invalid_input"))
+    }
+
+    /// An error of this domain about the keyword argument `setting` (`.setting` set).
+    pub fn setting(self, py: Python<'_>, setting: &str, joint: Option<usize>, msg: impl Into<String>) -> PyErr {
+        let e = self.err(py, joint, msg);
+        let _ = e.value(py).setattr("setting", setting);
+        e
+    }
+}
+
+fn with_attrs(py: Python<'_>, e: PyErr, joint: Option<usize>, setting: Option<&str>, kind: Option<&str>) -> PyErr {
+    let v = e.value(py);
+    let _ = v.setattr("joint", joint);
+    if let Some(s) = setting {
+        let _ = v.setattr("setting", s);
+    }
+    if let Some(k) = kind {
+        let _ = v.setattr("kind", k);
+    }
+    e
+}
+
+/// `PlanError` from the planner's refusal, with `.joint` and `.kind`.
+pub fn plan(py: Python<'_>, e: CorePlanError) -> PyErr {
+    let kind = e.kind().as_str();
+    with_attrs(py, PlanError::new_err(e.to_string()), e.joint(), None, Some(kind))
+}
+
+/// `ModelError` with the joint the core names.
+pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
+    let joint = match &e {
+        CoreModelError::InvalidParameter { joint, .. } | CoreModelError::NoSuchJoint { joint, .. } => Some(*joint),
+        _ => None,
+    };
+    with_attrs(py, ModelError::new_err(e.to_string()), joint, None, None)
+}
+
+/// `KinematicsError` with the joint the core names.
+pub fn kinematics(py: Python<'_>, e: CoreKinematicsError) -> PyErr {
+    let joint = match &e {
+        CoreKinematicsError::NonFinite { joint, .. } => Some(*joint),
+        CoreKinematicsError::Length { .. } => None,
+    };
+    with_attrs(py, KinematicsError::new_err(e.to_string()), joint, None, None)
+}
+
+/// `IkError` (a `KinematicsError`) for a pose without an answer; a bad argument is a plain
+/// `KinematicsError`.
+pub fn ik(py: Python<'_>, e: CoreIkError) -> PyErr {
+    match e {
+        CoreIkError::Argument(a) => kinematics(py, a),
+        CoreIkError::OutOfRange { joint, .. } => with_attrs(py, IkError::new_err(e.to_string()), Some(joint), None, None),
+        other => with_attrs(py, IkError::new_err(other.to_string()), None, None, None),
+    }
+}
+
+/// `DynamicsError` with the joint the core names (the row of a mass-matrix entry).
+pub fn dynamics(py: Python<'_>, e: CoreDynamicsError) -> PyErr {
+    let joint = match e {
+        CoreDynamicsError::NotFinite { joint, .. } | CoreDynamicsError::Singular { joint } => Some(joint),
+        CoreDynamicsError::NotFiniteEntry { row, .. } => Some(row),
+        CoreDynamicsError::Length { .. } => None,
+    };
+    with_attrs(py, DynamicsError::new_err(e.to_string()), joint, None, None)
+}
+
+/// `SimError` with the joint the core names; the model, kinematics and dynamics errors it wraps
+/// keep their own classes.
+pub fn sim(py: Python<'_>, e: CoreSimError) -> PyErr {
+    let (joint, setting) = match &e {
+        CoreSimError::Model(m) => return model(py, m.clone()),
+        CoreSimError::Kinematics(k) => return kinematics(py, k.clone()),
+        CoreSimError::Dynamics(d) => return dynamics(py, *d),
+        CoreSimError::NotFinite { joint, .. }
+        | CoreSimError::NoSuchJoint { joint, .. }
+        | CoreSimError::SingularInertia { joint }
+        | CoreSimError::Diverged { joint, .. } => (Some(*joint), None),
+        CoreSimError::InvalidConfig { joint, quantity, .. } => (*joint, Some(*quantity)),
+        CoreSimError::Length { expected, got, .. } => (Some((*expected).min(*got)), None),
+        CoreSimError::ForeignSnapshot { .. } => (None, None),
+    };
+    with_attrs(py, SimError::new_err(e.to_string()), joint, setting, None)
+}
+
+/// The keyword argument of `armctl.Controller(...)` a core configuration quantity comes from.
+pub fn control_setting(quantity: &str) -> &str {
+    match quantity {
+        "supervisor.ease" => "ease",
+        "supervisor.min_fraction" => "min_fraction",
+        "supervisor.replan_latency" => "replan_latency",
+        "supervisor.min_samples" => "min_samples",
+        "supervisor.state_samples" => "state_samples",
+        "servo.bumpless_time_constant" => "bumpless_time_constant",
+        "servo.integral.horizon" => "integral",
+        "servo.smoothing" => "smoothing",
+        "plan.daring_fraction" => "daring_fraction",
+        q if q.starts_with("gains") => "gains",
+        q => q,
+    }
+}
+
+/// The error of a controller call: a planner refusal is a `PlanError`, a model, kinematics or
+/// dynamics failure keeps its class, everything else is a `ControlError` (with `.setting` for a
+/// refused configuration value, named as the keyword argument).
+pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
+    match e {
+        CoreControlError::Plan(p) => plan(py, p),
+        CoreControlError::Ik(i) => ik(py, i),
+        CoreControlError::Model(m) => model(py, m),
+        CoreControlError::Dynamics(d) => dynamics(py, d),
+        CoreControlError::InvalidConfig { joint, quantity, value, reason } => {
+            let setting = control_setting(quantity);
+            let at = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
+            let msg = format!("{at}{setting} = {value} is invalid: {reason}");
+            with_attrs(py, ControlError::new_err(msg), joint, Some(setting), None)
+        }
+        CoreControlError::Length { what, expected, got } => {
+            let setting = matches!(what, "gains" | "max_velocity" | "max_acceleration" | "max_torque" | "alarm_error").then_some(what);
+            with_attrs(py, ControlError::new_err(e.to_string()), Some(expected.min(got)), setting, None)
+        }
+        CoreControlError::NotFinite { joint, .. } => with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), None, None),
+        other => with_attrs(py, ControlError::new_err(other.to_string()), None, None, None),
+    }
+}
+
+/// The joint a fault names, if any.
+pub fn fault_joint(r: &FaultReason) -> Option<usize> {
+    match r {
+        FaultReason::NonFiniteMeasurement { joint, .. }
+        | FaultReason::TooManyReplans { joint, .. }
+        | FaultReason::AtFloor { joint, .. }
+        | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),
+        FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
+        FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } => None,
+    }
+}
+
+/// Runs `f`, turning a Rust panic (a bug) into `armctl.Error` instead of letting
+/// `PanicException` (not an `Exception`) reach the caller.
+pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch(f)?
+}
+
+/// Runs `f`, a Rust panic becoming `Err(armctl.Error)`; needs no GIL (the error is made lazily).
+pub fn catch<T>(f: impl FnOnce() -> T) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => Ok(r),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(Error::new_err(format!("internal error in armctl (a bug; please report it): {what}")))
+        }
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    let base = py.get_type::<Error>();
+    base.setattr("joint", py.None())?;
+    base.setattr("setting", py.None())?;
+    m.add("Error", base)?;
+    let plan = py.get_type::<PlanError>();
+    plan.setattr("kind", py.None())?;
+    m.add("PlanError", plan)?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("KinematicsError", py.get_type::<KinematicsError>())?;
+    m.add("IkError", py.get_type::<IkError>())?;
+    m.add("DynamicsError", py.get_type::<DynamicsError>())?;
+    m.add("SimError", py.get_type::<SimError>())?;
+    m.add("ControlError", py.get_type::<ControlError>())?;
+    Ok(())
+}
