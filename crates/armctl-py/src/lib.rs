@@ -8,6 +8,7 @@
 use pyo3::prelude::*;
 
 mod arm;
+mod control;
 mod convert;
 mod dynamics;
 mod errors;
@@ -21,5 +22,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     plan::register(m)?;
     arm::register(m)?;
     sim::register(m)?;
+    control::register(m)?;
     Ok(())
 }

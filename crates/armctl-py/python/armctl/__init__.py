@@ -7,6 +7,9 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Planning: :func:`plan`, :class:`Planner`, :class:`Trajectory`.
 * The arm: :class:`Arm` (models, kinematics, rigid-body dynamics).
 * The simulated arm: :class:`Plant`, :class:`PlantSnapshot`.
+* Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
+  closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
+  :func:`oracle_time_scale` and :func:`critical_payload`.
 
 Inputs: every vector argument takes a list, a tuple or a 1-D numpy array of any real dtype
 (strided or not); its length is checked against the arm. Outputs: numeric results are numpy
@@ -29,12 +32,15 @@ A value that is not a number at all (a string where a vector belongs) raises ``T
 
 from armctl import _native
 from armctl._native import (
+    CONTROL_STATES,
     Arm,
     ControlError,
+    Controller,
     DynamicsError,
     Error,
     IkError,
     KinematicsError,
+    Log,
     ModelError,
     PlanError,
     Planner,
@@ -42,7 +48,11 @@ from armctl._native import (
     PlantSnapshot,
     SimError,
     Trajectory,
+    critical_payload,
+    evaluate,
+    oracle_time_scale,
     plan,
+    simulate,
 )
 
 __version__ = _native.__version__
@@ -57,6 +67,14 @@ __all__ = [
     # the simulated arm
     "Plant",
     "PlantSnapshot",
+    # control and the experiment loop
+    "Controller",
+    "simulate",
+    "Log",
+    "evaluate",
+    "oracle_time_scale",
+    "critical_payload",
+    "CONTROL_STATES",
     # errors
     "Error",
     "PlanError",
