@@ -400,12 +400,27 @@ fn event_list<'py>(py: Python<'py>, events: &[Event], n: usize) -> PyResult<Boun
 #[pyclass(module = "armctl", name = "Controller")]
 pub struct PyController {
     inner: Controller,
-    events: Vec<Event>,
+    /// Every event since construction, as the dicts `events` hands out (copies of the list).
+    events: Py<PyList>,
+    /// The core's ring is drained into this buffer (kept, so draining allocates only when it
+    /// grows).
+    pending: Vec<Event>,
 }
 
 impl PyController {
-    fn drain(&mut self) {
-        self.inner.take_events(&mut self.events);
+    /// Move the core's events into the Python-side list.
+    fn drain(&mut self, py: Python<'_>) -> PyResult<()> {
+        self.inner.take_events(&mut self.pending);
+        self.append(py, &[])
+    }
+    /// Append the pending events, then `more`, to the Python-side list.
+    fn append(&mut self, py: Python<'_>, more: &[Event]) -> PyResult<()> {
+        let n = self.n();
+        let list = self.events.bind(py);
+        for e in self.pending.drain(..).chain(more.iter().copied()) {
+            list.append(event_dict(py, &e, n)?)?;
+        }
+        Ok(())
     }
     fn n(&self) -> usize {
         self.inner.dof()
@@ -435,8 +450,8 @@ impl PyController {
         let cfg = parse_config(py, n, dt, max_velocity, max_acceleration, max_torque, config)?;
         let model = arm.model.clone();
         let inner = guard(|| Controller::new(model, cfg).map_err(|e| errors::control(py, e)))?;
-        let mut c = Self { inner, events: Vec::new() };
-        c.drain();
+        let mut c = Self { inner, events: PyList::empty(py).unbind(), pending: Vec::new() };
+        c.drain(py)?;
         Ok(c)
     }
 
@@ -454,7 +469,7 @@ impl PyController {
         let p = convert::vector(position, "position", Expect::Arm(n), Domain::Control)?;
         let v = convert::optional_vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
         let r = guard(|| self.inner.move_to(&p, v.as_ref().map(|v| v.as_slice())).map_err(|e| errors::control(py, e)));
-        self.drain();
+        self.drain(py)?;
         Ok(PyTrajectory::new(r?.trajectory))
     }
 
@@ -467,7 +482,7 @@ impl PyController {
     fn move_to_pose(&mut self, py: Python<'_>, pose: &Bound<'_, PyAny>) -> PyResult<PyTrajectory> {
         let pose = convert::pose(pose, "pose", Domain::Kinematics)?;
         let r = guard(|| self.inner.move_to_pose(&pose).map_err(|e| errors::control(py, e)));
-        self.drain();
+        self.drain(py)?;
         Ok(PyTrajectory::new(r?.trajectory))
     }
 
@@ -498,19 +513,18 @@ impl PyController {
         let v = convert::vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
         let m = Measurement::new(measurement_time.unwrap_or(t), &p, &v).map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
         let r = guard(|| self.inner.update(t, &m).map_err(|e| errors::control(py, e)));
-        self.drain();
+        self.drain(py)?;
         Ok(joint_array(py, &r?))
     }
 
     /// Leave a fault: forget the queue and hold where the arm was last measured (a "cleared"
     /// event). Does nothing outside a fault.
-    fn clear_fault(&mut self) -> PyResult<()> {
+    fn clear_fault(&mut self, py: Python<'_>) -> PyResult<()> {
         guard(|| {
             self.inner.clear_fault();
             Ok(())
         })?;
-        self.drain();
-        Ok(())
+        self.drain(py)
     }
 
     /// The state after the last call: "idle" (no move yet: holding where the arm is), "moving",
@@ -544,10 +558,12 @@ impl PyController {
     ///
     /// The binding drains the core's fixed ring after every call that can produce events
     /// (`update`, `move_to`, `move_to_pose`, `clear_fault`, `simulate`), so none is lost; the
-    /// list grows with the events (a few per move).
+    /// list grows with the events (a few per move). Each access returns a new list (a shallow
+    /// copy: the dicts are made once, when the event is drained, and shared between copies).
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        event_list(py, &self.events, self.n())
+        let l = self.events.bind(py);
+        Ok(l.get_slice(0, l.len()))
     }
 
     /// Number of joints.
@@ -660,8 +676,8 @@ impl PyController {
         PyTrajectory::new(*self.inner.trajectory())
     }
 
-    fn __repr__(&self) -> String {
-        format!("Controller(dof={}, dt={}, state={:?}, events={})", self.n(), self.inner.dt(), self.state(), self.events.len())
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("Controller(dof={}, dt={}, state={:?}, events={})", self.n(), self.inner.dt(), self.state(), self.events.bind(py).len())
     }
 }
 
@@ -686,40 +702,58 @@ impl PyController {
 pub struct Log {
     run: Run,
     side: SensorSide,
+    /// Plant time at which each command was computed, s: `(ticks,)`.
     #[pyo3(get)]
     time: Py<PyArray1<f64>>,
+    /// Time of the reading the controller used, s: `(ticks,)`.
     #[pyo3(get)]
     measurement_time: Py<PyArray1<f64>>,
+    /// Measured joint positions the controller read, rad: `(ticks, dof)`.
     #[pyo3(get)]
     measured_position: Py<PyArray2<f64>>,
+    /// Measured joint velocities the controller read, rad/s: `(ticks, dof)`.
     #[pyo3(get)]
     measured_velocity: Py<PyArray2<f64>>,
+    /// The controller's reference position, rad: `(ticks, dof)`.
     #[pyo3(get)]
     planned_position: Py<PyArray2<f64>>,
+    /// The controller's reference velocity, rad/s: `(ticks, dof)`.
     #[pyo3(get)]
     planned_velocity: Py<PyArray2<f64>>,
+    /// The controller's reference acceleration, rad/s²: `(ticks, dof)`.
     #[pyo3(get)]
     planned_acceleration: Py<PyArray2<f64>>,
+    /// Integrated velocity error (planned minus measured position), rad: `(ticks, dof)`.
     #[pyo3(get)]
     integrated_error: Py<PyArray2<f64>>,
+    /// Torque commands, N·m: `(ticks, dof)`.
     #[pyo3(get)]
     command: Py<PyArray2<f64>>,
+    /// Whether each command was clamped at what the drive can deliver (+1 upper, −1 lower, 0 inside; the limit in N·m): `(ticks, dof)`.
     #[pyo3(get)]
     saturation: Py<PyArray2<f64>>,
+    /// The controller's state after each tick as codes into `state_names` (0 idle, 1 moving, 2 hovering, 3 holding, 4 fault), uint8: `(ticks,)`.
     #[pyo3(get)]
     state: Py<PyArray1<u8>>,
+    /// Whether each tick replaced the reference (bool): `(ticks,)`.
     #[pyo3(get)]
     switched: Py<PyArray1<bool>>,
+    /// True link positions at the command, rad: `(ticks, dof)`.
     #[pyo3(get)]
     link_position: Py<PyArray2<f64>>,
+    /// True link velocities at the command, rad/s: `(ticks, dof)`.
     #[pyo3(get)]
     link_velocity: Py<PyArray2<f64>>,
+    /// True rotor positions in joint units (what motor-side sensors see, unquantised), rad: `(ticks, dof)`.
     #[pyo3(get)]
     motor_position: Py<PyArray2<f64>>,
+    /// True rotor velocities in joint units, rad/s: `(ticks, dof)`.
     #[pyo3(get)]
     motor_velocity: Py<PyArray2<f64>>,
+    /// Torque the drives delivered over each period's last sub-step, N·m: `(ticks, dof)`.
     #[pyo3(get)]
     drive_torque: Py<PyArray2<f64>>,
+    /// The run's events, as `Controller.events` (dicts with `t` in s, `kind`, …).
     #[pyo3(get)]
     events: Py<PyList>,
 }
@@ -906,9 +940,9 @@ fn simulate(
     let p = &mut plant.inner;
     let c = &mut controller.inner;
     let result = py.detach(|| catch(|| experiment::run(p, c, &list, &options)));
-    controller.drain();
+    controller.drain(py)?;
     let run = result?.map_err(|e| experiment_err(py, e))?;
-    controller.events.extend_from_slice(&run.events);
+    controller.append(py, &run.events)?;
     Log::new(py, run, side)
 }
 

@@ -58,6 +58,14 @@ pub enum Expect<'a> {
     Exactly(usize),
 }
 
+/// A shape as Python writes it: `(2, 6)`, `(3,)`.
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [one] => format!("({one},)"),
+        _ => format!("({})", shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
+    }
+}
+
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
 }
@@ -108,7 +116,7 @@ fn read_1d(
     let py = obj.py();
     if let Some(a) = as_float_array(obj, name)? {
         if a.ndim() != 1 {
-            return Err(domain.err(py, None, format!("{name} must be one-dimensional (a vector), got an array of shape {:?}", a.shape())));
+            return Err(domain.err(py, None, format!("{name} must be one-dimensional (a vector), got an array of shape {}", shape_text(a.shape()))));
         }
         let a = a.cast::<PyArray1<f64>>().map_err(PyErr::from)?;
         let ro = a.try_readonly().map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
@@ -211,7 +219,7 @@ pub fn values(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<Ve
 /// count.
 pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usize, domain: Domain) -> PyResult<(Vec<f64>, usize)> {
     let py = obj.py();
-    let shape_text = match rows {
+    let want = match rows {
         Some(r) => format!("{r}×{cols}"),
         None => format!("n×{cols}"),
     };
@@ -219,11 +227,11 @@ pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usi
         Some(a) => a,
         None => {
             if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
-                return Err(PyTypeError::new_err(format!("{name}: expected a {shape_text} matrix of numbers, got {}", type_name(obj))));
+                return Err(PyTypeError::new_err(format!("{name}: expected a {want} matrix of numbers, got {}", type_name(obj))));
             }
             let np = py.import("numpy")?;
             let a = np.call_method1("asarray", (obj, "float64")).map_err(|e| {
-                PyTypeError::new_err(format!("{name}: expected a {shape_text} matrix of numbers ({e})"))
+                PyTypeError::new_err(format!("{name}: expected a {want} matrix of numbers ({e})"))
             })?;
             a.cast_into::<PyUntypedArray>().map_err(PyErr::from)?
         }
@@ -231,7 +239,7 @@ pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usi
     let shape = arr.shape().to_vec();
     let ok = shape.len() == 2 && shape[1] == cols && rows.is_none_or(|r| shape[0] == r);
     if !ok {
-        return Err(domain.err(py, None, format!("{name} must be a {shape_text} matrix, got shape {shape:?}")));
+        return Err(domain.err(py, None, format!("{name} must be a {want} matrix, got shape {}", shape_text(&shape))));
     }
     let a = arr.cast::<PyArray2<f64>>().map_err(PyErr::from)?;
     let ro = a.try_readonly().map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;

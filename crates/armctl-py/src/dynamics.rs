@@ -136,7 +136,7 @@ impl Arm {
         PyArray3::from_vec3(py, &v).map_err(PyErr::from)
     }
 
-    /// Each joint's unit axis in its own frame, a `dof × 3` float array.
+    /// Each joint's unit axis in its own frame (dimensionless), a `dof × 3` float array.
     fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let v: Vec<Vec<f64>> = self.model.joints().iter().map(|j| j.axis.as_slice().to_vec()).collect();
         PyArray2::from_vec2(py, &v).map_err(PyErr::from)
@@ -160,8 +160,8 @@ impl Arm {
         self.model.joints().iter().map(|j| inertia_tuple(py, &j.link)).collect()
     }
 
-    /// The payload held at the flange, `(mass, com, inertia)` as for `link_inertias`, in the
-    /// flange frame.
+    /// The payload held at the flange, `(mass kg, centre of mass (3,) m, inertia about the
+    /// centre of mass (3, 3) kg·m²)` in the flange frame.
     fn payload<'py>(&self, py: Python<'py>) -> InertiaTuple<'py> {
         inertia_tuple(py, self.model.payload())
     }

@@ -191,20 +191,23 @@ pub fn sim(py: Python<'_>, e: CoreSimError) -> PyErr {
     with_attrs(py, SimError::new_err(e.to_string()), joint, setting, None)
 }
 
-/// The keyword argument of `armctl.Controller(...)` a core configuration quantity comes from.
-pub fn control_setting(quantity: &str) -> &str {
+/// The keyword argument of `armctl.Controller(...)` a core configuration quantity comes from,
+/// and how the message names it.
+pub fn control_setting(quantity: &str) -> (&str, &str) {
     match quantity {
-        "supervisor.ease" => "ease",
-        "supervisor.min_fraction" => "min_fraction",
-        "supervisor.replan_latency" => "replan_latency",
-        "supervisor.min_samples" => "min_samples",
-        "supervisor.state_samples" => "state_samples",
-        "servo.bumpless_time_constant" => "bumpless_time_constant",
-        "servo.integral.horizon" => "integral",
-        "servo.smoothing" => "smoothing",
-        "plan.daring_fraction" => "daring_fraction",
-        q if q.starts_with("gains") => "gains",
-        q => q,
+        "supervisor.ease" => ("ease", "ease"),
+        "supervisor.min_fraction" => ("min_fraction", "min_fraction"),
+        "supervisor.replan_latency" => ("replan_latency", "replan_latency"),
+        "supervisor.min_samples" => ("min_samples", "min_samples"),
+        "supervisor.state_samples" => ("state_samples", "state_samples"),
+        "servo.bumpless_time_constant" => ("bumpless_time_constant", "bumpless_time_constant"),
+        "servo.integral.horizon" => ("integral", "integral horizon"),
+        "servo.smoothing" => ("smoothing", "smoothing memory length"),
+        "plan.daring_fraction" => ("daring_fraction", "daring_fraction"),
+        "gains.proportional" => ("gains", "gains kp"),
+        "gains.integral" => ("gains", "gains ki"),
+        "gains.derivative" => ("gains", "gains kd"),
+        q => (q, q),
     }
 }
 
@@ -218,9 +221,9 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
         CoreControlError::Model(m) => model(py, m),
         CoreControlError::Dynamics(d) => dynamics(py, d),
         CoreControlError::InvalidConfig { joint, quantity, value, reason } => {
-            let setting = control_setting(quantity);
+            let (setting, label) = control_setting(quantity);
             let at = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
-            let msg = format!("{at}{setting} = {value} is invalid: {reason}");
+            let msg = format!("{at}{label} = {value} is invalid: {reason}");
             with_attrs(py, ControlError::new_err(msg), joint, Some(setting), None)
         }
         CoreControlError::Length { what, expected, got } => {

@@ -265,8 +265,8 @@ impl PyPlanner {
         Ok(Self { options: options(py, sync, shape, daring_fraction, reject_illogical, forbid_overspeed)? })
     }
 
-    /// Plans one motion with this planner's options (arguments as `armctl.plan`): a
-    /// `Trajectory`; raises `PlanError`.
+    /// Plans one motion with this planner's options (arguments as `armctl.plan`: positions
+    /// rad, velocities rad/s, accelerations rad/s²): a `Trajectory`; raises `PlanError`.
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None))]
     fn plan(

@@ -244,7 +244,9 @@ impl Plant {
         self.inner.set_brakes(true);
     }
 
-    /// Put the arm in a tank (same form as the constructor's `tank`), or take it out (`None`).
+    /// Put the arm in a tank, `((xmin, ymin, zmin), (xmax, ymax, zmax), linear_drag)` or with a
+    /// fourth `quadratic_drag` (base frame, m; N·s/m, N·s²/m²), or take it out (`None`). Raises
+    /// `SimError`.
     #[pyo3(signature = (tank=None))]
     fn set_tank(&mut self, py: Python<'_>, tank: Option<Bound<'_, PyAny>>) -> PyResult<()> {
         let medium = match tank.filter(|t| !t.is_none()) {
@@ -328,7 +330,7 @@ impl Plant {
 }
 
 /// A plant's whole changing state at one instant, from `Plant.snapshot()`; give it to
-/// `Plant.restore()`. Opaque.
+/// `Plant.restore()`. Opaque but for `t`, the simulated time it was taken at (s).
 #[pyclass(module = "armctl", name = "PlantSnapshot", frozen)]
 pub struct PlantSnapshot {
     inner: CoreSnapshot,
