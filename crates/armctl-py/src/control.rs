@@ -891,6 +891,8 @@ fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
         ExperimentError::Sim(s) => errors::sim(py, s),
         ExperimentError::Control(c) => errors::control(py, c),
         ExperimentError::Move { index, reason } => Domain::Control.err(py, None, format!("moves[{index}]: {reason}")),
+        ExperimentError::Model(m) => errors::model(py, m),
+        ExperimentError::Dynamics(d) => errors::dynamics(py, d),
     }
 }
 
