@@ -256,6 +256,7 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             d.set_item("value", *value)?;
             "non_finite_measurement"
         }
+        FaultReason::NominalDynamics { .. } => "nominal_dynamics",
         FaultReason::StaleMeasurement { age, limit } => {
             d.set_item("age", *age)?;
             d.set_item("limit", *limit)?;
@@ -892,6 +893,7 @@ fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
         ExperimentError::Control(c) => errors::control(py, c),
         ExperimentError::Move { index, reason } => Domain::Control.err(py, None, format!("moves[{index}]: {reason}")),
         ExperimentError::Model(m) => errors::model(py, m),
+        e @ ExperimentError::Mismatch { .. } => Domain::Control.err(py, None, e.to_string()),
         ExperimentError::Dynamics(d) => errors::dynamics(py, d),
     }
 }

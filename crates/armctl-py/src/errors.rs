@@ -201,6 +201,7 @@ pub fn control_setting(quantity: &str) -> (&str, &str) {
         "supervisor.min_samples" => ("min_samples", "min_samples"),
         "supervisor.state_samples" => ("state_samples", "state_samples"),
         "servo.bumpless_time_constant" => ("bumpless_time_constant", "bumpless_time_constant"),
+        "servo.integral_deadband" => ("integral_deadband", "integral_deadband"),
         "servo.integral.horizon" => ("integral", "integral horizon"),
         "servo.smoothing" => ("smoothing", "smoothing memory length"),
         "plan.daring_fraction" => ("daring_fraction", "daring_fraction"),
@@ -237,14 +238,7 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
 
 /// The joint a fault names, if any.
 pub fn fault_joint(r: &FaultReason) -> Option<usize> {
-    match r {
-        FaultReason::NonFiniteMeasurement { joint, .. }
-        | FaultReason::TooManyReplans { joint, .. }
-        | FaultReason::AtFloor { joint, .. }
-        | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),
-        FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
-        FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } => None,
-    }
+    r.joint()
 }
 
 /// Runs `f`, turning a Rust panic (a bug) into `armctl.Error` instead of letting

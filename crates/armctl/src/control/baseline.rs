@@ -27,7 +27,7 @@ fn check(n: usize, t: f64, m: &Measurement) -> Result<(), ControlError> {
         return Err(ControlError::Length { what: "measurement", expected: n, got: m.dof() });
     }
     if !t.is_finite() {
-        return Err(ControlError::NotFinite { joint: 0, quantity: "time", value: t });
+        return Err(ControlError::NonFiniteTime { value: t });
     }
     for i in 0..n {
         for (quantity, value) in [("position", m.position[i]), ("velocity", m.velocity[i])] {

@@ -248,6 +248,7 @@ impl Controller {
         scalar("stale_after", c.stale_after, c.stale_after > 0.0 && c.stale_after.is_finite(), "must be finite and positive")?;
         scalar("saturation_ticks", c.saturation_ticks as f64, c.saturation_ticks <= super::supervisor::HISTORY, "must be at most 256")?;
         let so = &c.servo;
+        scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
         scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
         if let super::servo::IntegralMode::Averaged { horizon } = so.integral {
             let max = super::servo::MAX_WINDOW as f64 * c.dt;
@@ -608,7 +609,7 @@ impl Controller {
             return Err(ControlError::Length { what: "measurement", expected: n, got: measurement.dof() });
         }
         if !t.is_finite() {
-            return Err(ControlError::NotFinite { joint: 0, quantity: "time", value: t });
+            return Err(ControlError::NonFiniteTime { value: t });
         }
         if t <= self.t_last {
             return Err(ControlError::TimeNotAdvancing { time: t, last: self.t_last });
@@ -629,7 +630,7 @@ impl Controller {
         self.position[..n].copy_from_slice(&measurement.position);
         self.velocity[..n].copy_from_slice(&measurement.velocity);
         if !self.started {
-            self.start(t)?;
+            self.start(t);
         }
         if self.state == ControlState::Fault {
             self.wants_brakes = false;
@@ -718,7 +719,7 @@ impl Controller {
     }
 
     /// The first good measurement: hold there; make the default accelerations.
-    fn start(&mut self, t: f64) -> Result<(), ControlError> {
+    fn start(&mut self, t: f64) {
         let n = self.n;
         self.started = true;
         self.hold = self.position;
@@ -730,15 +731,17 @@ impl Controller {
                 Ok(()) => self.base_amax = a,
                 Err(MarginError::NoMargin { joint, margin }) => {
                     self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
-                    return Ok(());
+                    return;
                 }
-                Err(MarginError::Dynamics(e)) => return Err(e.into()),
+                Err(MarginError::Dynamics(error)) => {
+                    self.fault(t, FaultReason::NominalDynamics { error });
+                    return;
+                }
             }
         }
         self.vmax = self.base_vmax;
         self.amax = self.base_amax;
         self.servo.realign();
-        Ok(())
     }
 
     /// Moves on through the state machine: hover ending, moves ending and starting.

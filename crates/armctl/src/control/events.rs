@@ -94,6 +94,13 @@ pub enum FaultReason {
         /// Its floor, rad/s² (or rad/s for a speed).
         floor: f64,
     },
+    /// The nominal model's dynamics failed at the start pose (a model holding numbers that
+    /// overflow), so no default acceleration limits could be made.
+    #[error("the nominal dynamics failed at the start pose: {error}")]
+    NominalDynamics {
+        /// The failure.
+        error: crate::arm::dynamics::DynamicsError,
+    },
     /// The default acceleration limits could not be made at the start pose: the joint's
     /// drive has no torque left over gravity and friction there.
     #[error("joint {joint}: the drive has {margin} N·m left over gravity and friction at the start pose; give max_acceleration")]
@@ -103,6 +110,20 @@ pub enum FaultReason {
         /// The torque left, N·m (≤ 0).
         margin: f64,
     },
+}
+
+impl FaultReason {
+    /// The joint the fault names, if it names one.
+    pub fn joint(&self) -> Option<usize> {
+        match self {
+            FaultReason::NonFiniteMeasurement { joint, .. }
+            | FaultReason::TooManyReplans { joint, .. }
+            | FaultReason::AtFloor { joint, .. }
+            | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),
+            FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
+            FaultReason::NominalDynamics { .. } | FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } => None,
+        }
+    }
 }
 
 /// What the supervisor found a joint could do at an alarm.

@@ -113,6 +113,12 @@ pub enum ControlError {
         /// Its capacity.
         capacity: usize,
     },
+    /// `update` was called with a time that is NaN or infinite.
+    #[error("update time {value} s is not a finite number")]
+    NonFiniteTime {
+        /// The time given, s.
+        value: f64,
+    },
     /// `update` was called with a time that does not advance.
     #[error("update time {time} s does not advance past the last one, {last} s")]
     TimeNotAdvancing {

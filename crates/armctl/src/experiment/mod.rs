@@ -121,6 +121,18 @@ pub enum ExperimentError {
     /// The dynamics failed.
     #[error("dynamics: {0}")]
     Dynamics(#[from] crate::arm::dynamics::DynamicsError),
+    /// The plant and the controller do not fit: joint counts or periods differ.
+    #[error("the plant has {plant_dof} joints at {plant_dt} s, the controller {controller_dof} at {controller_dt} s")]
+    Mismatch {
+        /// The plant's joints.
+        plant_dof: usize,
+        /// The plant's period, s.
+        plant_dt: f64,
+        /// The controller's joints.
+        controller_dof: usize,
+        /// The controller's period, s.
+        controller_dt: f64,
+    },
     /// A move's time is not finite or its lengths are wrong.
     #[error("move {index}: {reason}")]
     Move {
@@ -165,6 +177,9 @@ pub fn run_with(
     options: &RunOptions,
     mut sink: impl FnMut(&Tick),
 ) -> Result<Vec<Event>, ExperimentError> {
+    if plant.dof() != controller.dof() || plant.config().dt != controller.dt() {
+        return Err(ExperimentError::Mismatch { plant_dof: plant.dof(), plant_dt: plant.config().dt, controller_dof: controller.dof(), controller_dt: controller.dt() });
+    }
     for (index, m) in moves.iter().enumerate() {
         if !m.at.is_finite() || m.at < 0.0 {
             return Err(ExperimentError::Move { index, reason: format!("time {} s is not finite and non-negative", m.at) });
