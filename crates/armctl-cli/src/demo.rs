@@ -1,173 +1,451 @@
-//! `armctl demo`: the paper's planning steps for a three-joint move (chapter 5), printed and
-//! plotted.
+//! `armctl demo`: the paper's experiment (chapter 7, "Results", and Appendix A) on the simulated
+//! VIC-ARM, printed as a short report and drawn as the twelve figures of Appendix A and one
+//! overview.
 //!
-//! Step one plans every joint for minimum time on its own; step two replans all of them to the
-//! slowest one's time-to-go, in the paper's *spread* shape and as trapezoids. One joint of the
-//! move (joint 2, 3° at 0.25 rad/s in and out) is asked to arrive fast after a short distance,
-//! so it cannot use the common time without reversing: the `Paper` policy relaxes its final
-//! velocity and says so, while `Exact` keeps it by stopping, backing up and starting again
-//! within the same time-to-go. (Exact lengthens a move only when the slowest joint's time falls
-//! inside another joint's blocked interval; here it lies past joint 2's, 0.30–0.70 s, so both
-//! policies take the same 0.934 s.)
+//! Joints 0, 1 and 2 move 10° each from q = (0, 0.3, −0.4, 0, 0, 0) rad. The arm carries 2 kg
+//! at its flange — over four times the pound it is rated for — and the controller is not told:
+//! it plans with the nominal model, as the paper's did. The plant has the paper's 20 %
+//! tachometer noise, stiction, backlash, current limits and back-EMF. The servo and the
+//! supervisor run at their defaults, with the paper's 20 ms of replanning latency, during which
+//! the arm hovers at the velocities it had.
+//!
+//! The replanned trajectories of Figures 9–12 are rebuilt from the run's log and events (the
+//! hover's state and the eased limits the replan event reports) with the same planner call the
+//! supervisor made; the figures overlay them on the reference the controller really followed.
 
-use crate::plot::{self, Panel, Series};
-use armctl::plan::{self, PlanOptions, Problem, Profile, Shape, Synchronization, Trajectory};
+use crate::plot::{self, Figure, Marker, Panel, Series, Style, ALARM, GREY, REPLAN};
+use armctl::arm::ArmModel;
+use armctl::control::{ControlState, Controller, ControllerConfig, Estimate, EventKind};
+use armctl::experiment::compare::point_payload;
+use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
+use armctl::experiment::{run, Move, Run, RunOptions};
+use armctl::plan::{self, plan_dyn, DynProblem, DynTrajectory, Profile};
+use armctl::sim::{Plant, PlantConfig, SensorSide};
 use std::path::Path;
 
+/// Where the arm starts, rad.
+pub const START: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+/// The payload the controller is not told of, kg.
+pub const PAYLOAD_KG: f64 = 2.0;
+/// The VIC-ARM's rated load: about one pound, kg.
+const RATED_KG: f64 = 0.45;
+/// The paper's replanning latency, s.
+pub const LATENCY: f64 = 0.02;
+/// The noise seed of the demo's run.
+pub const SEED: u64 = 1976;
 const DEG: f64 = std::f64::consts::PI / 180.0;
-/// The sampling period of the plots, s (the paper's servo period).
-const DT: f64 = 1e-3;
 
-/// The move: the paper's three major joints, on the order of ten degrees each.
-fn problem() -> Problem<3> {
-    Problem {
-        position: [0.0, 20.0 * DEG, -30.0 * DEG],
-        velocity: [0.0, 0.0, 0.25],
-        target_position: [10.0 * DEG, 12.0 * DEG, -27.0 * DEG],
-        target_velocity: [0.0, -0.1, 0.25],
-        max_velocity: [0.5, 0.5, 0.8],
-        max_acceleration: [0.8, 0.6, 1.0],
-        min_position: [-160.0 * DEG, -45.0 * DEG, -225.0 * DEG],
-        max_position: [160.0 * DEG, 225.0 * DEG, 45.0 * DEG],
+/// The target: joints 0–2 by 10° each, rad.
+pub fn target() -> [f64; 6] {
+    let mut t = START;
+    for q in &mut t[..3] {
+        *q += 10.0 * DEG;
+    }
+    t
+}
+
+/// The demo's arm, plant and controller, and its run.
+pub struct Demo {
+    pub arm: ArmModel,
+    pub controller: ControllerConfig,
+    pub run: Run,
+    pub outcome: Outcome,
+    /// The move as first planned (the paper's "constant-time trajectories").
+    pub initial: DynTrajectory,
+    /// The limits the move started with: velocity (rad/s) and acceleration (rad/s²).
+    pub limits: (Vec<f64>, Vec<f64>),
+}
+
+/// A replan, as the log and the events tell it.
+pub struct Replan {
+    /// When the alarm came, s.
+    pub time: f64,
+    /// When the new plan took over (after the hover), s.
+    pub start: f64,
+    /// The state it was planned from: position (rad) and velocity (rad/s).
+    pub from: (Vec<f64>, Vec<f64>),
+    /// The eased limits: velocity (rad/s) and acceleration (rad/s²).
+    pub limits: (Vec<f64>, Vec<f64>),
+    /// The new plan, rebuilt.
+    pub plan: DynTrajectory,
+}
+
+/// Run the paper's experiment.
+pub fn experiment() -> Result<Demo, String> {
+    let arm = ArmModel::vicarm();
+    let config = PlantConfig::default();
+    let mut plant = Plant::new(arm.clone(), config, SEED).map_err(|e| e.to_string())?;
+    plant.reset(&START, &[0.0; 6]).map_err(|e| e.to_string())?;
+    plant.set_payload(point_payload(PAYLOAD_KG)).map_err(|e| e.to_string())?;
+    let mut cc = ControllerConfig::default();
+    cc.supervisor.replan_latency = LATENCY;
+    let mut ctl = Controller::new(arm.clone(), cc.clone()).map_err(|e| e.to_string())?;
+    let run = run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 4.0, settle: Some(0.3) }).map_err(|e| e.to_string())?;
+    let outcome = evaluate(&run, &START, &target(), SensorSide::Motor, &Tolerance::default());
+    // the first plan, as the controller made it: from where its first reading put the arm
+    let first = run.ticks.first().ok_or("empty run")?;
+    let mut probe = Controller::new(arm.clone(), cc.clone()).map_err(|e| e.to_string())?;
+    let m = armctl::signals::Measurement::new(0.0, &first.measured_position[..6], &first.measured_velocity[..6]).map_err(|e| e.to_string())?;
+    probe.update(0.0, &m).map_err(|e| e.to_string())?;
+    let initial = probe.move_to(&target(), None).map_err(|e| e.to_string())?.trajectory;
+    let limits = (probe.max_velocity().to_vec(), probe.max_acceleration().to_vec());
+    Ok(Demo { arm, controller: cc, run, outcome, initial, limits })
+}
+
+impl Demo {
+    /// Ticks from time `t` (s): the index of the first tick at or after it.
+    fn tick_at(&self, t: f64) -> usize {
+        self.run.ticks.iter().position(|k| k.time >= t - 1e-9).unwrap_or(self.run.ticks.len() - 1)
+    }
+
+    /// Every replan, rebuilt from the log and the events.
+    pub fn replans(&self) -> Result<Vec<Replan>, String> {
+        let mut out = Vec::new();
+        for e in &self.run.events {
+            let EventKind::Replan { max_velocity, max_acceleration, .. } = e.kind else { continue };
+            // the hover's reference at its first tick is the state the plan was made from
+            let k = self.tick_at(e.time);
+            let r = &self.run.ticks[k].reference;
+            let p: Vec<f64> = (0..6).map(|j| r[j].position + r[j].velocity * LATENCY).collect();
+            let v: Vec<f64> = (0..6).map(|j| r[j].velocity).collect();
+            let mut pr = DynProblem::new(6);
+            pr.position[..6].copy_from_slice(&p);
+            pr.velocity[..6].copy_from_slice(&v);
+            pr.target_position[..6].copy_from_slice(&target());
+            pr.max_velocity[..6].copy_from_slice(&max_velocity[..6]);
+            pr.max_acceleration[..6].copy_from_slice(&max_acceleration[..6]);
+            for (j, jm) in self.arm.joints().iter().enumerate() {
+                pr.min_position[j] = jm.min_position;
+                pr.max_position[j] = jm.max_position;
+            }
+            let mut options = self.controller.plan;
+            options.forbid_overspeed = self.controller.supervisor.forbid_overspeed;
+            let plan = plan_dyn(&pr, &options).map_err(|e| e.to_string())?;
+            out.push(Replan { time: e.time, start: e.time + LATENCY, from: (p, v), limits: (max_velocity[..6].to_vec(), max_acceleration[..6].to_vec()), plan });
+        }
+        Ok(out)
     }
 }
 
-fn sample(profile: &Profile, until: f64, f: impl Fn(&plan::JointState) -> f64) -> Vec<(f64, f64)> {
-    let steps = (until / DT).ceil() as usize;
-    (0..=steps)
-        .map(|k| {
-            let t = (k as f64 * DT).min(until);
-            (t, f(&profile.at(t)))
+/// Minimum-time profiles of joints `joints` from `from` (rad, rad/s) to the target at rest with
+/// `limits` (rad/s, rad/s²): step one.
+fn minimum_time(from: &(Vec<f64>, Vec<f64>), limits: &(Vec<f64>, Vec<f64>)) -> Result<Vec<Profile>, String> {
+    let t = target();
+    (0..3).map(|j| plan::min_time_profile(from.0[j], from.1[j], t[j], 0.0, limits.0[j], limits.1[j]).map_err(|e| e.to_string())).collect()
+}
+
+fn sample(p: &Profile, t0: f64, until: f64, f: impl Fn(&plan::JointState) -> f64) -> Vec<(f64, f64)> {
+    let n = ((until - t0) / 1e-3).ceil().max(1.0) as usize;
+    (0..=n).map(|k| {
+        let t = (t0 + k as f64 * 1e-3).min(until);
+        (t, f(&p.at(t - t0)))
+    }).collect()
+}
+
+/// The alarm, hover and replan markers of every time panel.
+fn event_marks(d: &Demo, panel: &mut Panel) {
+    let mut alarm_named = false;
+    for e in &d.run.events {
+        match e.kind {
+            EventKind::Alarm { joint, .. } => {
+                let label = if alarm_named { String::new() } else { format!("alarm (joint {joint})") };
+                alarm_named = true;
+                panel.vlines.push(Marker { at: e.time, label, colour: ALARM });
+            }
+            EventKind::Hover { duration } => panel.spans.push((e.time, e.time + duration, "hover while replanning".into())),
+            _ => {}
+        }
+    }
+    // one legend entry for the spans and the replans
+    let mut seen = false;
+    for s in &mut panel.spans {
+        if seen {
+            s.2.clear();
+        }
+        seen = true;
+    }
+    let mut named = false;
+    for e in &d.run.events {
+        if let EventKind::Replan { .. } = e.kind {
+            panel.vlines.push(Marker { at: e.time + LATENCY, label: if named { String::new() } else { "new plan takes over".into() }, colour: REPLAN });
+            named = true;
+        }
+    }
+}
+
+fn time_panel(d: &Demo, title: &str, y_label: &str) -> Panel {
+    let mut p = Panel::new(title, "time (s)", y_label);
+    p.x_range = Some((0.0, d.run.ticks.last().map_or(1.0, |t| t.time)));
+    event_marks(d, &mut p);
+    p
+}
+
+fn single(title: &str, panel: Panel) -> Figure {
+    Figure { title: title.into(), panels: vec![panel], columns: 1 }
+}
+
+/// The twelve figures of Appendix A and the overview, as (file stem, figure).
+pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
+    let ticks = &d.run.ticks;
+    let end = ticks.last().map_or(1.0, |t| t.time);
+    let replans = d.replans()?;
+    let alarm_limit = d.run.events.iter().find_map(|e| match e.kind {
+        EventKind::Alarm { limit, .. } => Some(limit),
+        _ => None,
+    }).unwrap_or(armctl::control::DEFAULT_ALARM_ERROR);
+    let mut out = Vec::new();
+    let names = ["Zero", "One"];
+    for j in 0..2 {
+        // Figures 1–2: actual velocity
+        let mut p = time_panel(d, &format!("Figure {}: velocity of joint {}", j + 1, names[j].to_lowercase()), "velocity (rad/s)");
+        p.series.push(Series::new("tachometer reading (20 % noise)", ticks.iter().map(|t| (t.time, t.measured_velocity[j])).collect(), Style::Dots, GREY));
+        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
+        p.series.push(Series::new("planned velocity", ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, 1));
+        out.push((format!("fig{:02}_velocity_joint{j}", j + 1), single(&format!("Velocity of Joint {}", names[j]), p)));
+    }
+    for j in 0..2 {
+        // Figures 3–4: cumulative (integrated) error
+        let mut p = time_panel(d, &format!("Figure {}: cumulative error of joint {}", j + 3, names[j].to_lowercase()), "integrated velocity error (rad)");
+        p.series.push(Series::new("integrated error (plan − encoder)", ticks.iter().map(|t| (t.time, t.integrated_error[j])).collect(), Style::Line, 0));
+        p.hlines.push(Marker { at: alarm_limit, label: format!("alarm limit ±{:.0} mrad", 1e3 * alarm_limit), colour: ALARM });
+        p.hlines.push(Marker { at: -alarm_limit, label: String::new(), colour: ALARM });
+        out.push((format!("fig{:02}_cumulative_error_joint{j}", j + 3), single(&format!("Cumulative Error of Joint {}", names[j]), p)));
+    }
+    let start_state = (START.to_vec(), vec![0.0; 6]);
+    let minimum = minimum_time(&start_state, &d.limits)?;
+    let t0_move = ticks.iter().find(|t| t.state == ControlState::Moving).map_or(0.0, |t| t.time);
+    for j in 0..2 {
+        // Figures 5–6: each joint's own minimum-time trajectory
+        let m = &minimum[j];
+        let mut p = Panel::new(format!("Figure {}: minimum-time trajectory for joint {} alone ({:.3} s)", j + 5, names[j].to_lowercase(), m.duration()), "time (s)", "velocity (rad/s)");
+        p.series.push(Series::new("minimum-time velocity (step one)", sample(m, t0_move, t0_move + m.duration(), |s| s.velocity), Style::Line, j));
+        p.vlines.push(Marker { at: t0_move + d.initial.duration(), label: format!("slowest joint's time {:.3} s", d.initial.duration()), colour: GREY });
+        p.x_range = Some((0.0, t0_move + d.initial.duration() * 1.05));
+        out.push((format!("fig{:02}_minimum_time_joint{j}", j + 5), single(&format!("Minimum Time Trajectory for Joint {}", names[j]), p)));
+    }
+    for j in 0..2 {
+        // Figures 7–8: the initial constant-time trajectory, and what the arm did
+        let prof = d.initial.profile(j).ok_or("the initial plan has too few joints")?;
+        let mut p = time_panel(d, &format!("Figure {}: initial constant-time trajectory for joint {}", j + 7, names[j].to_lowercase()), "velocity (rad/s)");
+        p.series.push(Series::new(format!("first plan (time-to-go {:.3} s)", d.initial.duration()), sample(prof, t0_move, t0_move + prof.duration(), |s| s.velocity), Style::Dashed, 1));
+        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
+        out.push((format!("fig{:02}_initial_trajectory_joint{j}", j + 7), single(&format!("Actual Trajectory for Joint {}", names[j]), p)));
+    }
+    for j in 0..2 {
+        // Figures 9–10: minimum-time trajectories from where the arm was at each replan
+        let mut p = time_panel(d, &format!("Figure {}: minimum-time trajectories for joint {} at each replan (eased limits)", j + 9, names[j].to_lowercase()), "velocity (rad/s)");
+        for (k, r) in replans.iter().enumerate() {
+            let m = minimum_time(&r.from, &r.limits)?;
+            p.series.push(Series::new(format!("replan {} at {:.0} ms: {:.3} s", k + 1, 1e3 * r.time, m[j].duration()), sample(&m[j], r.start, r.start + m[j].duration(), |s| s.velocity), Style::Line, k));
+        }
+        out.push((format!("fig{:02}_replanned_minimum_time_joint{j}", j + 9), single(&format!("Minimum Time Trajectory for Joint {}", names[j]), p)));
+    }
+    for j in 0..2 {
+        // Figures 11–12: the current trajectory after each replan, the last one final
+        let mut p = time_panel(d, &format!("Figure {}: trajectories after replanning for joint {} (the last one final)", j + 11, names[j].to_lowercase()), "velocity (rad/s)");
+        let first = d.initial.profile(j).ok_or("the initial plan has too few joints")?;
+        p.series.push(Series::new("first plan", sample(first, t0_move, t0_move + first.duration(), |s| s.velocity), Style::Dashed, GREY));
+        for (k, r) in replans.iter().enumerate() {
+            let prof = r.plan.profile(j).ok_or("a replan has too few joints")?;
+            let label = if k + 1 == replans.len() { format!("final plan ({:.3} s to go)", r.plan.duration()) } else { format!("replan {} ({:.3} s to go)", k + 1, r.plan.duration()) };
+            p.series.push(Series::new(label, sample(prof, r.start, r.start + prof.duration(), |s| s.velocity), Style::Dashed, k));
+        }
+        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
+        out.push((format!("fig{:02}_current_trajectory_joint{j}", j + 11), single(&format!("Current Trajectory for Joint {}", names[j]), p)));
+    }
+    // the overview: the whole run at a glance
+    let mut panels = Vec::new();
+    let mut pos = time_panel(d, "positions: planned (dashed) and true (drive shaft)", "position (rad)");
+    let mut vel = time_panel(d, "velocities: planned (dashed) and true", "velocity (rad/s)");
+    let mut err = time_panel(d, "integrated error: what sounds the alarm", "integrated error (mrad)");
+    let mut cmd = time_panel(d, "torque commands, 10 ms means (stall torques dashed)", "torque (N·m)");
+    for j in 0..3 {
+        pos.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_position[j])).collect(), Style::Line, j));
+        pos.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].position)).collect(), Style::Dashed, j));
+        vel.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, j));
+        vel.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, j));
+        err.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, 1e3 * t.integrated_error[j])).collect(), Style::Line, j));
+        cmd.series.push(Series::new(format!("joint {j}"), moving_mean(&ticks.iter().map(|t| (t.time, t.command[j])).collect::<Vec<_>>(), 10), Style::Line, j));
+        let stall = d.arm.joints()[j].drive.max_torque();
+        cmd.hlines.push(Marker { at: stall, label: String::new(), colour: j });
+    }
+    err.hlines.push(Marker { at: 1e3 * alarm_limit, label: format!("alarm limit {:.0} mrad", 1e3 * alarm_limit), colour: ALARM });
+    panels.extend([pos, vel, err, cmd]);
+    let title = format!(
+        "The paper's experiment: VIC-ARM with {PAYLOAD_KG} kg it was not told of ({:.1}× its rating), 20 % velocity noise; every joint home at {:.3} s",
+        PAYLOAD_KG / RATED_KG,
+        d.outcome.completion_time.unwrap_or(end)
+    );
+    out.push(("overview".into(), Figure { title, panels, columns: 2 }));
+    Ok(out)
+}
+
+/// The report the demo prints.
+pub fn report(d: &Demo) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let w = |s: &mut String, line: String| {
+        let _ = writeln!(s, "{line}");
+    };
+    let dt = d.controller.dt;
+    w(&mut s, "armctl demo — the paper's experiment (Blanchard 1976, Results and Appendix A) on the simulated VIC-ARM".into());
+    w(&mut s, format!("  joints 0–2 move 10° each from q = {START:?} rad"));
+    w(&mut s, format!("  payload {PAYLOAD_KG} kg at the flange, {:.1}× the arm's rated {RATED_KG} kg; the controller is not told of it", PAYLOAD_KG / RATED_KG));
+    w(&mut s, "  plant: 20 % tachometer noise, stiction, 0.3° backlash, current limits and back-EMF".into());
+    w(&mut s, format!("  controller: defaults (servo at {:.0} Hz, supervisor on); replanning latency {:.0} ms, the arm hovering meanwhile", 1.0 / dt, 1e3 * LATENCY));
+    w(&mut s, String::new());
+    let md = d.initial.min_durations();
+    w(&mut s, format!("step one — minimum time of each joint alone: {} s", md[..3].iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", ")));
+    w(&mut s, format!("step two — common time-to-go {:.3} s, the slowest joint's", d.initial.duration()));
+    w(&mut s, format!("  limits: velocity {} rad/s, acceleration {} rad/s² (from the nominal model's torque margin)", fmt3(&d.limits.0[..3]), fmt3(&d.limits.1[..3])));
+    let replans = d.replans()?;
+    let mut k_replan = 0;
+    for e in &d.run.events {
+        match e.kind {
+            EventKind::Alarm { joint, integrated_error, limit, early, drive_saturated, estimate, estimate_used, eased, .. } => {
+                let tick = (e.time / dt).round() as u64;
+                w(&mut s, String::new());
+                w(&mut s, format!(
+                    "alarm at {:.0} ms (tick {tick}, {} of the paper's double intervals; the paper's joint one passed its limit after 68): joint {joint}, integrated error {:.2} mrad{}",
+                    1e3 * e.time,
+                    tick / 2,
+                    1e3 * integrated_error,
+                    if early { format!(" (limit {:.0} mrad; its drive was saturated and short of the plan)", 1e3 * limit) } else { format!(" > limit {:.0} mrad", 1e3 * limit) }
+                ));
+                match estimate {
+                    Estimate::Slope(a) => w(&mut s, format!(
+                        "  slope it managed {a:.3} rad/s²{}; limit eased 20 % to {eased:.3} rad/s²",
+                        match (estimate_used, drive_saturated) {
+                            (true, _) => ", all its saturated drive could do",
+                            (false, true) => " (too few ticks since its error was least to trust the fit: the limit in force is eased)",
+                            (false, false) => " (its drive had more to give: the limit in force is eased)",
+                        }
+                    )),
+                    Estimate::Speed(v) => w(&mut s, format!("  speed it kept {v:.3} rad/s, eased 20 % to {eased:.3} rad/s")),
+                }
+            }
+            EventKind::Replan { old_time_to_go, new_time_to_go, relaxed, final_velocity, .. } => {
+                let r = &replans[k_replan];
+                k_replan += 1;
+                w(&mut s, format!("  hover {:.0} ms at {} rad/s, then every joint replanned from there", 1e3 * LATENCY, fmt3(&r.from.1[..3])));
+                let rel: Vec<String> = (0..6).filter(|&j| relaxed[j]).map(|j| format!("joint {j} → {:.3} rad/s", final_velocity[j])).collect();
+                w(&mut s, format!(
+                    "  time-to-go {old_time_to_go:.3} → {new_time_to_go:.3} s; final velocities {}",
+                    if rel.is_empty() { "kept".to_string() } else { format!("relaxed: {}", rel.join(", ")) }
+                ));
+            }
+            EventKind::Fault { reason } => w(&mut s, format!("fault at {:.3} s: {reason}", e.time)),
+            _ => {}
+        }
+    }
+    w(&mut s, String::new());
+    let o = &d.outcome;
+    let last = d.run.ticks.last().ok_or("empty run")?;
+    let t = target();
+    for j in 0..3 {
+        w(&mut s, format!(
+            "joint {j}: home at {} — drive shaft {:+.3} mrad from target, link {:+.3} mrad (it rests in its backlash)",
+            o.settle_time[j].map_or("never".into(), |x| format!("{x:.3} s")),
+            1e3 * (last.motor_position[j] - t[j]),
+            1e3 * (last.link_position[j] - t[j])
+        ));
+    }
+    w(&mut s, format!(
+        "all joints within 1 mrad and 0.01 rad/s: {}; the moving joints arrived within {} of one another",
+        o.completion_time.map_or("never".into(), |x| format!("at {x:.3} s")),
+        o.arrival_spread.map_or("—".into(), |x| format!("{:.0} ms", 1e3 * x))
+    ));
+    w(&mut s, format!("largest command step at a switch {:.2} N·m, in ordinary ticks {:.2} N·m", o.largest_switch_step, o.largest_ordinary_step));
+    Ok(s)
+}
+
+/// The mean of each point's `n` newest values (a trailing moving average), for curves whose
+/// tick-to-tick noise hides their course.
+fn moving_mean(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    let mut sum = 0.0;
+    points
+        .iter()
+        .enumerate()
+        .map(|(k, &(t, y))| {
+            sum += y;
+            if k >= n {
+                sum -= points[k - n].1;
+            }
+            (t, sum / (k + 1).min(n) as f64)
         })
         .collect()
 }
 
-fn joint_series(profiles: &[&Profile], until: f64, f: impl Fn(&plan::JointState) -> f64 + Copy) -> Vec<Series> {
-    profiles
-        .iter()
-        .enumerate()
-        .map(|(j, p)| Series { name: format!("joint {j}"), points: sample(p, until.max(p.duration()), f) })
-        .collect()
+fn fmt3(v: &[f64]) -> String {
+    format!("[{}]", v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", "))
 }
 
-fn velocity_panel(title: &str, profiles: &[&Profile], until: f64, markers: Vec<(f64, String)>) -> Panel {
-    Panel {
-        title: title.into(),
-        x_label: "time (s)".into(),
-        y_label: "velocity (rad/s)".into(),
-        series: joint_series(profiles, until, |s| s.velocity),
-        markers,
-    }
-}
-
-fn position_panel(title: &str, profiles: &[&Profile], until: f64) -> Panel {
-    Panel {
-        title: title.into(),
-        x_label: "time (s)".into(),
-        y_label: "position (rad)".into(),
-        series: joint_series(profiles, until, |s| s.position),
-        markers: vec![],
-    }
-}
-
-fn profiles(t: &Trajectory<3>) -> Vec<&Profile> {
-    (0..3).map(|j| t.profile(j)).collect()
-}
-
-fn print_plan(label: &str, p: &Problem<3>, t: &Trajectory<3>) {
-    println!("\n{label}: time-to-go {:.4} s{}", t.duration(), if t.daring() { " (daring)" } else { "" });
-    println!("  joint  min time (s)  final velocity asked → planned (rad/s)  relaxed  extrema (rad)");
-    for j in 0..3 {
-        let (lo, hi) = t.position_extrema()[j];
-        println!(
-            "  {j:>5}  {:>12.4}  {:>12.4} → {:<12.4}            {:<7}  [{lo:.4}, {hi:.4}]",
-            t.min_durations()[j],
-            p.target_velocity[j],
-            t.final_velocity()[j],
-            if t.relaxed()[j] { "yes" } else { "no" },
-        );
-    }
-}
-
-/// Run the demo, writing figures into `out`.
-pub fn run(out: &Path) -> Result<(), String> {
+/// `armctl demo`: run, print, draw.
+pub fn run_demo(out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let p = problem();
-    println!("armctl demo — the paper's two planning iterations for a three-joint move (chapter 5)");
-    println!("\nthe call (rad, rad/s, rad/s²):");
-    println!("  joint  from      to        v start   v end     v max   a max");
-    for j in 0..3 {
-        println!(
-            "  {j:>5}  {:<8.4}  {:<8.4}  {:<8.4}  {:<8.4}  {:<6.3}  {:<6.3}",
-            p.position[j], p.target_position[j], p.velocity[j], p.target_velocity[j], p.max_velocity[j], p.max_acceleration[j]
-        );
+    let d = experiment()?;
+    print!("{}", report(&d)?);
+    let figs = figures(&d)?;
+    for (stem, fig) in &figs {
+        plot::write(&out.join(stem), fig)?;
     }
-
-    // Step one: each joint alone, for minimum time.
-    let mut minimum = Vec::new();
-    for j in 0..3 {
-        let prof = plan::min_time_profile(
-            p.position[j],
-            p.velocity[j],
-            p.target_position[j],
-            p.target_velocity[j],
-            p.max_velocity[j],
-            p.max_acceleration[j],
-        )
-        .map_err(|e| e.to_string())?;
-        minimum.push(prof);
-    }
-    println!("\nstep one — minimum time for each joint alone:");
-    for (j, prof) in minimum.iter().enumerate() {
-        println!("  joint {j}: {:.4} s", prof.duration());
-    }
-    let slowest = minimum.iter().map(Profile::duration).fold(0.0, f64::max);
-
-    // Step two: all joints replanned to the slowest time, both shapes, both policies.
-    let plan_with = |sync, shape| plan::plan(&p, &PlanOptions { synchronization: sync, shape, ..PlanOptions::default() }).map_err(|e| e.to_string());
-    let spread = plan_with(Synchronization::Paper, Shape::Spread)?;
-    let trapezoid = plan_with(Synchronization::Paper, Shape::Trapezoid)?;
-    let exact = plan_with(Synchronization::Exact, Shape::Spread)?;
-    print_plan("step two, Paper policy, spread shape", &p, &spread);
-    print_plan("step two, Paper policy, trapezoid shape", &p, &trapezoid);
-    print_plan("step two, Exact policy (final velocities kept, duration outside blocked intervals)", &p, &exact);
-
-    let min_refs: Vec<&Profile> = minimum.iter().collect();
-    let (s_refs, tz_refs, ex_refs) = (profiles(&spread), profiles(&trapezoid), profiles(&exact));
-    let t_go = spread.duration();
-    let marker = vec![(t_go, format!("time-to-go {t_go:.3} s"))];
-
-    let figures: Vec<(&str, Vec<Panel>)> = vec![
-        ("step1_minimum_time", vec![velocity_panel("step one: each joint's minimum-time velocity profile", &min_refs, 0.0, vec![(slowest, "slowest".into())])]),
-        (
-            "step2_synchronised_spread",
-            vec![
-                velocity_panel("step two: synchronised, spread shape (Paper policy)", &s_refs, t_go, marker.clone()),
-                position_panel("positions", &s_refs, t_go),
-            ],
-        ),
-        (
-            "step2_synchronised_trapezoid",
-            vec![
-                velocity_panel("step two: synchronised, trapezoid shape (Paper policy)", &tz_refs, t_go, marker.clone()),
-                position_panel("positions", &tz_refs, t_go),
-            ],
-        ),
-        (
-            "step2_exact",
-            vec![velocity_panel(
-                "Exact policy: final velocities kept, duration outside blocked intervals",
-                &ex_refs,
-                exact.duration(),
-                vec![(exact.duration(), format!("{:.3} s", exact.duration()))],
-            )],
-        ),
-    ];
-    println!();
-    for (stem, panels) in figures {
-        let path = out.join(stem);
-        plot::write(&path, &panels)?;
-        println!("wrote {}.png and {}.svg", path.display(), path.display());
-    }
+    println!("\nwrote {} figures (PNG and SVG) into {}", figs.len(), out.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The replans the figures draw, rebuilt from the log and the events, are the plans the
+    /// controller followed: sampled at every tick from their start until the next replan, they
+    /// give the logged reference to 1e-9 (catches a rebuild from the wrong state, with the wrong
+    /// limits or without the hover's latency).
+    #[test]
+    fn the_rebuilt_replans_are_the_plans_followed() {
+        let d = experiment().unwrap();
+        let replans = d.replans().unwrap();
+        assert!(!replans.is_empty());
+        for (k, r) in replans.iter().enumerate() {
+            let until = replans.get(k + 1).map_or(f64::INFINITY, |n| n.time);
+            let mut checked = 0;
+            for t in d.run.ticks.iter().filter(|t| t.time >= r.start - 1e-9 && t.time < until - 1e-9 && t.state == ControlState::Moving) {
+                let s = r.plan.at(t.time - r.start);
+                for j in 0..6 {
+                    assert!((s[j].position - t.reference[j].position).abs() < 1e-9, "replan {k}, joint {j}, t {}", t.time);
+                    assert!((s[j].velocity - t.reference[j].velocity).abs() < 1e-9);
+                }
+                checked += 1;
+            }
+            assert!(checked > 50, "{checked}");
+        }
+        // and the first plan is what the controller followed until the first alarm (it started
+        // at the first tick after the call, 1 ms)
+        let first = &replans[0];
+        let mut checked = 0;
+        for t in d.run.ticks.iter().filter(|t| t.state == ControlState::Moving && t.time < first.time - 1e-9) {
+            let s = d.initial.at(t.time - 1e-3);
+            for j in 0..6 {
+                assert!((s[j].position - t.reference[j].position).abs() < 1e-9, "joint {j}, t {}", t.time);
+            }
+            checked += 1;
+        }
+        assert!(checked > 30);
+    }
+
+    /// The report says what the run did: the alarm, the hover, the replan, every joint's arrival
+    /// (catches a report that reads the first plan only, or misses the events).
+    #[test]
+    fn the_report_tells_the_run() {
+        let d = experiment().unwrap();
+        let r = report(&d).unwrap();
+        assert!(r.contains("alarm at"), "{r}");
+        assert!(r.contains("hover 20 ms"), "{r}");
+        assert!(r.contains("time-to-go 0.540 s"), "{r}");
+        for j in 0..3 {
+            assert!(r.contains(&format!("joint {j}: home at")), "{r}");
+        }
+        assert!(d.outcome.completed);
+        assert_eq!(figures(&d).unwrap().len(), 13);
+    }
 }

@@ -2,6 +2,7 @@
 
 mod demo;
 mod plot;
+mod walkthrough;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -16,18 +17,27 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Reproduce the paper's planning steps for a three-joint move; print them and plot them.
+    /// Reproduce the paper's experiment on the simulated VIC-ARM: an unannounced payload, 20 %
+    /// velocity noise, stiction and backlash; the alarm, the hover, the replan of every joint,
+    /// all arriving together. Prints a report and writes the twelve figures of Appendix A and an
+    /// overview (PNG and SVG).
+    ///
+    /// Example: `armctl demo --out out/demo`
     Demo {
-        /// Folder the figures (PNG and SVG) are written to.
-        #[arg(long, default_value = "out")]
+        /// Folder the figures (and the run log) are written to.
+        #[arg(long, default_value = "out/demo")]
         out: PathBuf,
+        /// Only the planning walk-through of chapter 5 (the two planning steps, open loop).
+        #[arg(long)]
+        plan_only: bool,
     },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Demo { out } => demo::run(&out),
+        Command::Demo { out, plan_only: true } => walkthrough::run(&out),
+        Command::Demo { out, plan_only: false } => demo::run_demo(&out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

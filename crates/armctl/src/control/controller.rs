@@ -925,6 +925,7 @@ impl Controller {
             let e1 = reference[i].position - self.position[i];
             let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t), 0.1 * self.vmax[i]);
             let mut drive_saturated = false;
+            let mut estimate_used = false;
             let (estimate, eased) = match cap {
                 Some(Capability::Speed { achieved, .. }) => {
                     let lo = floor * self.base_vmax[i];
@@ -932,6 +933,7 @@ impl Controller {
                         self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
                         return;
                     }
+                    estimate_used = achieved < self.vmax[i];
                     let v = (ease * achieved).min(ease * self.vmax[i]).max(lo);
                     self.vmax[i] = v;
                     (Estimate::Speed(achieved), v)
@@ -945,6 +947,7 @@ impl Controller {
                             // ticks for so small a slope, a limb still recovering from a fall)
                             // the limit in force is eased, as where the drive had more to give
                             let trusted = saturated && achieved > 0.0 && error <= 0.1 * achieved;
+                            estimate_used = trusted && achieved < self.amax[i];
                             (achieved, if trusted { achieved } else { self.amax[i] })
                         }
                         _ => (self.amax[i], self.amax[i]),
@@ -968,7 +971,7 @@ impl Controller {
                     (Estimate::Slope(achieved), a)
                 }
             };
-            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, eased });
+            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, estimate_used, eased });
         }
         // the state the new plan starts from: a fit of the last encoder readings
         let latency = self.supervisor.replan_latency;

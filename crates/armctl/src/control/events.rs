@@ -176,6 +176,9 @@ pub enum EventKind {
         drive_saturated: bool,
         /// What the joint was found to manage.
         estimate: Estimate,
+        /// Whether the eased limit came from the estimate; otherwise (the fit could not be
+        /// trusted, or the drive had more to give) the limit in force was eased.
+        estimate_used: bool,
         /// The eased limit that replaces the old (rad/s² for a slope, rad/s for a speed).
         eased: f64,
     },
