@@ -841,7 +841,7 @@ impl Controller {
 
     /// Whether `joint`'s saturated run, fitted since its error was least, shows it reaching
     /// less than the planned acceleration `a_plan` (rad/s²), beyond doubt: short by more than
-    /// two standard errors of the fit and by more than 3 %, the fit's standard error within a
+    /// two standard errors of the fit and by more than 8 %, the fit's standard error within a
     /// tenth of the plan's value.
     fn falls_short(&self, joint: usize, a_plan: f64) -> bool {
         if a_plan == 0.0 {
@@ -850,7 +850,7 @@ impl Controller {
         let want = a_plan.abs();
         match self.history.capability(joint, self.supervisor.min_samples, self.plan_start, f64::INFINITY) {
             Some(Capability::Slope { achieved, error, saturated: true, .. }) => {
-                error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.97 * want
+                error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.92 * want
             }
             _ => false,
         }
@@ -886,7 +886,7 @@ impl Controller {
             // asks: the plan has become unreachable
             let early_now = self.saturation_ticks > 0
                 && self.sat_count[i] >= self.saturation_ticks
-                && e1.abs() > 0.2 * self.alarm_error[i]
+                && e1.abs() > 0.3 * self.alarm_error[i]
                 && self.falls_short(i, reference[i].acceleration);
             if e1.abs() > self.alarm_error[i] || early_now {
                 alarming[i] = true;

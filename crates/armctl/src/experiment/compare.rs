@@ -265,3 +265,232 @@ impl Scenario {
         Ok((evaluate(&r, &self.start, self.target(), side, &Tolerance::default()), r))
     }
 }
+
+/// The medium of a grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Medium {
+    /// Air: no drag.
+    Air,
+    /// The whole arm in [`water_tank`].
+    Water,
+}
+
+impl Medium {
+    /// "air" or "water".
+    pub fn name(&self) -> &'static str {
+        match self {
+            Medium::Air => "air",
+            Medium::Water => "water",
+        }
+    }
+}
+
+/// One point of a benchmark grid: a move set, a payload λ = m/m_crit (m_crit of that set in that
+/// medium), a medium and a tachometer noise level (fraction of the speed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPoint {
+    /// Index of the move set.
+    pub set: usize,
+    /// λ, dimensionless.
+    pub lambda: f64,
+    /// The medium.
+    pub medium: Medium,
+    /// Tachometer noise as a fraction of the speed (0.2 = the paper's 20 %).
+    pub noise: f64,
+}
+
+impl GridPoint {
+    /// The noise seed of this point: a hash of its coordinates (not of its place in the grid),
+    /// so that a sweep's rows do not depend on the grid's order or on how many threads ran it.
+    pub fn seed(&self) -> u64 {
+        let mut h = SplitMix(0x5EED ^ self.set as u64);
+        let mut mix = |x: u64| {
+            h.0 ^= x;
+            h.next_unit();
+        };
+        mix(self.lambda.to_bits());
+        mix(self.medium as u64 + 1);
+        mix(self.noise.to_bits());
+        h.0
+    }
+}
+
+/// One run of a benchmark: a grid point, a contender, the oracle's time and the outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Where in the grid.
+    pub point: GridPoint,
+    /// Who ran.
+    pub contender: Contender,
+    /// m_crit of the point's set and medium, kg.
+    pub critical_mass: f64,
+    /// The oracle's time, s.
+    pub oracle_time: f64,
+    /// How it went.
+    pub outcome: Outcome,
+}
+
+/// A grid point the arm cannot do at all (it cannot hold the load), or one without a critical
+/// mass (no payload up to 100 kg makes the plans infeasible).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    /// Where in the grid.
+    pub point: GridPoint,
+    /// Why.
+    pub reason: String,
+}
+
+/// Run every one of `contenders` at `point` of a grid over `sets` (moves of `arm` from `start`),
+/// each from the identical plant state, for twice the oracle's time plus a second. A pure
+/// function of its arguments.
+pub fn run_point(arm: &ArmModel, start: &[f64], sets: &[Vec<Move>], point: GridPoint, contenders: &[Contender]) -> Result<Result<Vec<Row>, Skipped>, ExperimentError> {
+    let moves = sets.get(point.set).ok_or(ExperimentError::Move { index: point.set, reason: "no such move set".into() })?;
+    let mut plant = PlantConfig::default();
+    plant.sensors.velocity_noise = point.noise;
+    if point.medium == Medium::Water {
+        plant.medium = Some(water_tank());
+    }
+    let plans = nominal_plans(arm, start, moves)?;
+    let Some(mcrit) = critical_mass(arm, &plant, &plans) else {
+        return Ok(Err(Skipped { point, reason: "no payload up to 100 kg makes the nominal plans infeasible".into() }));
+    };
+    let m = point.lambda * mcrit;
+    let scn = Scenario { arm: arm.clone(), start: start.to_vec(), moves: moves.clone(), payload: point_payload(m), plant, seed: point.seed() };
+    let Some(oracle) = scn.oracle()? else {
+        return Ok(Err(Skipped { point, reason: format!("the arm cannot hold {m:.3} kg along the moves") }));
+    };
+    let horizon = 2.0 * oracle.time + 1.0;
+    let (mut p, snap) = scn.plant()?;
+    let mut rows = Vec::with_capacity(contenders.len());
+    for &c in contenders {
+        let (outcome, _) = scn.run(c, &oracle, &mut p, &snap, horizon)?;
+        rows.push(Row { point, contender: c, critical_mass: mcrit, oracle_time: oracle.time, outcome });
+    }
+    Ok(Ok(rows))
+}
+
+/// The rows as CSV, one line per run, units in the header.
+pub fn csv(rows: &[Row]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("set,lambda,medium,noise,controller,m_crit_kg,completed,completion_s,oracle_s,completion_over_oracle,arrival_spread_s,final_error_rad,final_link_error_rad,final_speed_rad_s,worst_tracking_rad,overshoot_rad,alarms,replans,switch_step_Nm,ordinary_step_Nm\n");
+    for r in rows {
+        let o = &r.outcome;
+        let ct = o.completion_time.unwrap_or(f64::NAN);
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.3e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.3},{:.3}",
+            r.point.set,
+            r.point.lambda,
+            r.point.medium.name(),
+            r.point.noise,
+            r.contender.name(),
+            r.critical_mass,
+            o.completed,
+            ct,
+            r.oracle_time,
+            ct / r.oracle_time,
+            o.arrival_spread.unwrap_or(f64::NAN),
+            o.final_error,
+            o.final_link_error,
+            o.final_speed,
+            o.worst_tracking_error,
+            o.overshoot,
+            o.alarms,
+            o.replans,
+            o.largest_switch_step,
+            o.largest_ordinary_step
+        );
+    }
+    s
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().cloned().fold(f64::NAN, f64::max)
+}
+
+/// The benchmark's summary as a Markdown table: one line per contender present in `rows`.
+pub fn summary_table(rows: &[Row]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from("| controller | completed | final error median / max (mrad) | link error max (mrad) | worst tracking median (mrad) | overshoot max (mrad) | completion ÷ oracle median / max | arrival spread median / max (ms) | alarms | replans | largest step at a switch / ordinary (N·m) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for c in Contender::ALL {
+        let rs: Vec<&Outcome> = rows.iter().filter(|r| r.contender == c).map(|r| &r.outcome).collect();
+        if rs.is_empty() {
+            continue;
+        }
+        let ratio: Vec<f64> = rows.iter().filter(|r| r.contender == c).filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time)).collect();
+        let done = rs.iter().filter(|o| o.completed).count();
+        let fe: Vec<f64> = rs.iter().map(|o| 1e3 * o.final_error).collect();
+        let spread: Vec<f64> = rs.iter().filter_map(|o| o.arrival_spread.map(|x| 1e3 * x)).collect();
+        let _ = writeln!(
+            s,
+            "| {} | {}/{} ({:.0} %) | {:.3} / {:.3} | {:.2} | {:.2} | {:.2} | {:.3} / {:.3} | {:.1} / {:.1} | {} | {} | {:.2} / {:.2} |",
+            c.name(),
+            done,
+            rs.len(),
+            100.0 * done as f64 / rs.len() as f64,
+            median(fe.clone()),
+            max(&fe),
+            max(&rs.iter().map(|o| 1e3 * o.final_link_error).collect::<Vec<_>>()),
+            median(rs.iter().map(|o| 1e3 * o.worst_tracking_error).collect()),
+            max(&rs.iter().map(|o| 1e3 * o.overshoot).collect::<Vec<_>>()),
+            median(ratio.clone()),
+            max(&ratio),
+            median(spread.clone()),
+            max(&spread),
+            rs.iter().map(|o| o.alarms).sum::<usize>(),
+            rs.iter().map(|o| o.replans).sum::<usize>(),
+            max(&rs.iter().map(|o| o.largest_switch_step).collect::<Vec<_>>()),
+            max(&rs.iter().map(|o| o.largest_ordinary_step).collect::<Vec<_>>())
+        );
+    }
+    s
+}
+
+/// A Markdown table by payload: for each contender and λ, moves completed, completion ÷ oracle
+/// (median / max), worst tracking error (median) and arrival spread (median).
+pub fn payload_table(rows: &[Row]) -> String {
+    use std::fmt::Write as _;
+    let mut lambdas: Vec<f64> = rows.iter().map(|r| r.point.lambda).collect();
+    lambdas.sort_by(f64::total_cmp);
+    lambdas.dedup();
+    let mut s = String::from("| controller |");
+    for l in &lambdas {
+        let _ = write!(s, " λ {l} |");
+    }
+    s.push_str(&format!("\n|---|{}\n", "---|".repeat(lambdas.len())));
+    for c in Contender::ALL {
+        if !rows.iter().any(|r| r.contender == c) {
+            continue;
+        }
+        let _ = write!(s, "| {} |", c.name());
+        for &l in &lambdas {
+            let rs: Vec<&Row> = rows.iter().filter(|r| r.contender == c && r.point.lambda == l).collect();
+            let done = rs.iter().filter(|r| r.outcome.completed).count();
+            let ratio: Vec<f64> = rs.iter().filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time)).collect();
+            let _ = write!(
+                s,
+                " {done}/{}, {:.2} / {:.2}, {:.1} mrad, {:.0} ms |",
+                rs.len(),
+                median(ratio.clone()),
+                max(&ratio),
+                median(rs.iter().map(|r| 1e3 * r.outcome.worst_tracking_error).collect()),
+                median(rs.iter().filter_map(|r| r.outcome.arrival_spread.map(|x| 1e3 * x)).collect())
+            );
+        }
+        s.push('\n');
+    }
+    s
+}
