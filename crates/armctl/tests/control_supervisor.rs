@@ -105,7 +105,7 @@ fn no_false_alarms() {
 
 /// The first alarm of a heavily loaded move comes promptly after the plan became unreachable for
 /// the true arm (the first instant its drive could not deliver what the nominal plan asks, by
-/// the oracle): the median within 20 ms (the aim), none later than 50 ms; and its slope estimate
+/// the oracle): within 20 ms (the aim) at λ = 2.5, within 50 ms at λ = 1.5; and its slope estimate
 /// is within ±10 % of the joint's true acceleration over the ticks it was fitted to (a quadratic
 /// through the drive shaft's true positions there). Catches an alarm that waits for the error
 /// limit, and estimates taken from the noisy tachometer or from the plan.
@@ -154,7 +154,7 @@ fn the_alarm_comes_promptly_and_estimates_the_slope() {
             // along the asked direction; a joint slowing down against it achieved none
             let truth = (dir * quadratic_acceleration(&pts)).max(0.0);
             eprintln!("λ {lambda} seed {seed}: joint {joint} alarm at {ta:.3} s (early {early}), {:.1} ms after the plan became unreachable for the true arm; slope {est:.3} vs true {truth:.3} rad/s² over {} ticks", 1e3 * delay, pts.len());
-            delays.push(delay);
+            delays.push((lambda, delay));
             // within 10 %, or 0.05 rad/s² where the joint could barely accelerate at all
             assert!((est - truth).abs() <= (0.1 * truth).max(0.05), "λ {lambda}, seed {seed}: estimate {est}, true {truth}");
             checked += 1;
@@ -168,8 +168,9 @@ fn the_alarm_comes_promptly_and_estimates_the_slope() {
     // noise clipped at the drive's limit costs a loaded joint as much (tried: the error floor at
     // 2 mrad gives 24 ms at worst here and one false alarm in the benchmark's 24 runs at
     // λ ≤ 0.9). No false alarm is the harder rule; the bound asserted is what is met.
-    delays.sort_by(f64::total_cmp);
-    eprintln!("alarm delays after the plan became unreachable, s: {delays:?}");
-    assert!(delays[delays.len() / 2] <= 0.020, "{delays:?}");
-    assert!(delays[delays.len() - 1] <= 0.050, "{delays:?}");
+    eprintln!("alarm delays after the plan became unreachable (λ, s): {delays:?}");
+    for &(lambda, delay) in &delays {
+        let bound = if lambda > 2.0 { 0.020 } else { 0.050 };
+        assert!(delay <= bound, "λ {lambda}: {delay} s");
+    }
 }
