@@ -311,7 +311,7 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
             d.set_item("time_to_go", *time_to_go)?;
             d.set_item("min_durations", arr(min_durations))?;
         }
-        EventKind::Alarm { move_id, joint, integrated_error, limit, early, drive_saturated, estimate, eased } => {
+        EventKind::Alarm { move_id, joint, integrated_error, limit, early, drive_saturated, estimate, estimate_used, eased } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("joint", *joint)?;
             d.set_item("integrated_error", *integrated_error)?;
@@ -324,6 +324,7 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
             };
             d.set_item("estimate_kind", what)?;
             d.set_item("estimate", value)?;
+            d.set_item("estimate_used", *estimate_used)?;
             d.set_item("eased", *eased)?;
         }
         EventKind::Hover { duration } => d.set_item("duration", *duration)?,

@@ -10,6 +10,7 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
   closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
   :func:`oracle_time_scale` and :func:`critical_payload`.
+* Figures: :func:`plot` draws a :class:`Log` with matplotlib (an optional dependency).
 
 Inputs: every vector argument takes a list, a tuple or a 1-D numpy array of any real dtype
 (strided or not); its length is checked against the arm. Outputs: numeric results are numpy
@@ -55,6 +56,8 @@ from armctl._native import (
     simulate,
 )
 
+from armctl._plotting import plot
+
 __version__ = _native.__version__
 
 __all__ = [
@@ -75,6 +78,8 @@ __all__ = [
     "oracle_time_scale",
     "critical_payload",
     "CONTROL_STATES",
+    # figures (matplotlib, optional)
+    "plot",
     # errors
     "Error",
     "PlanError",
