@@ -5,6 +5,7 @@ pub mod arm;
 pub mod control;
 pub mod experiment;
 mod linalg;
+pub mod log;
 pub mod plan;
 pub mod signals;
 pub mod sim;

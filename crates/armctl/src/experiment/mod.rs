@@ -12,10 +12,11 @@
 pub mod metrics;
 pub mod oracle;
 
+use crate::arm::Payload;
 use crate::control::{ControlError, ControlState, Controller, Event, JointController};
 use crate::plan::JointState;
 use crate::signals::Measurement;
-use crate::sim::{Plant, SimError};
+use crate::sim::{Plant, SimError, WaterTank};
 use crate::MAX_DOF;
 
 /// A move for [`Controller::move_to`] at a given time.
@@ -122,6 +123,67 @@ pub enum ExperimentError {
         /// What is wrong.
         reason: String,
     },
+    /// A plant change's time is not finite and non-negative ([`run_scheduled`]).
+    #[error("plant change {index}: {reason}")]
+    Change {
+        /// Index of the change in the list.
+        index: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The sink refused a tick ([`run_scheduled`]): a log that could not be written.
+    #[error("at t = {time} s: {reason}")]
+    Sink {
+        /// Plant time of the tick, s.
+        time: f64,
+        /// What the sink said.
+        reason: String,
+    },
+}
+
+/// A change to the plant at a given time, applied between two ticks by [`run_scheduled`]: a
+/// payload picked up or let go, the arm dipping into water or coming out, the brakes. The
+/// controller is told of none of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantChange {
+    /// When, s of plant time: applied before the first tick at or after it (to half a period),
+    /// so the reading of that tick is still the old plant's and the step after it the new one's.
+    pub at: f64,
+    /// What changes.
+    pub kind: PlantChangeKind,
+}
+
+/// What a [`PlantChange`] does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantChangeKind {
+    /// This payload at the flange from now on (mass kg, centre of mass m and inertia kg·m² in
+    /// the flange frame), replacing any other ([`Plant::set_payload`]).
+    SetPayload(Payload),
+    /// The payload is let go ([`Plant::drop_payload`]).
+    DropPayload,
+    /// The arm is in this medium from now on; `None`: out of any tank ([`Plant::set_medium`]).
+    SetMedium(Option<WaterTank>),
+    /// Every brake engaged (`true`) or released (`false`) ([`Plant::set_brakes`]).
+    SetBrakes(bool),
+}
+
+impl PlantChange {
+    /// Apply the change to `plant` now; a payload or medium the plant refuses is an error and
+    /// changes nothing.
+    pub fn apply(&self, plant: &mut Plant) -> Result<(), SimError> {
+        match self.kind {
+            PlantChangeKind::SetPayload(p) => plant.set_payload(p),
+            PlantChangeKind::DropPayload => {
+                plant.drop_payload();
+                Ok(())
+            }
+            PlantChangeKind::SetMedium(m) => plant.set_medium(m),
+            PlantChangeKind::SetBrakes(on) => {
+                plant.set_brakes(on);
+                Ok(())
+            }
+        }
+    }
 }
 
 fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
@@ -158,20 +220,52 @@ pub fn run_with(
     options: &RunOptions,
     mut sink: impl FnMut(&Tick),
 ) -> Result<Vec<Event>, ExperimentError> {
+    run_scheduled(plant, controller, moves, &[], options, |t, _| {
+        sink(t);
+        Ok(())
+    })
+}
+
+/// [`run_with`] with plant `changes` applied at their times (between ticks, see
+/// [`PlantChange::at`]), and the events each tick raised handed to `sink` with the tick (in
+/// order; they are also returned, all of them, at the end). A sink's `Err` stops the run with
+/// [`ExperimentError::Sink`]. With no changes the run is the same as [`run_with`]'s, bit for
+/// bit. While a change is still to come the run does not settle (a change after the last move
+/// is waited for).
+pub fn run_scheduled(
+    plant: &mut Plant,
+    controller: &mut Controller,
+    moves: &[Move],
+    changes: &[PlantChange],
+    options: &RunOptions,
+    mut sink: impl FnMut(&Tick, &[Event]) -> Result<(), String>,
+) -> Result<Vec<Event>, ExperimentError> {
     for (index, m) in moves.iter().enumerate() {
         if !m.at.is_finite() || m.at < 0.0 {
             return Err(ExperimentError::Move { index, reason: format!("time {} s is not finite and non-negative", m.at) });
         }
     }
+    for (index, c) in changes.iter().enumerate() {
+        if !c.at.is_finite() || c.at < 0.0 {
+            return Err(ExperimentError::Change { index, reason: format!("time {} s is not finite and non-negative", c.at) });
+        }
+    }
     let mut order: Vec<usize> = (0..moves.len()).collect();
     order.sort_by(|&a, &b| moves[a].at.total_cmp(&moves[b].at));
+    let mut change_order: Vec<usize> = (0..changes.len()).collect();
+    change_order.sort_by(|&a, &b| changes[a].at.total_cmp(&changes[b].at));
     let mut next = 0;
+    let mut next_change = 0;
     let mut events = Vec::new();
     let dt = plant.config().dt;
     let steps = (options.max_duration / dt).ceil() as u64;
     let mut settled_since: Option<f64> = None;
-    for k in 0..steps {
+    for _ in 0..steps {
         let t = plant.state().time;
+        while next_change < change_order.len() && changes[change_order[next_change]].at <= t + 0.5 * dt {
+            changes[change_order[next_change]].apply(plant)?;
+            next_change += 1;
+        }
         let m = plant.measure();
         let tau = controller.update(t, &m)?;
         while next < order.len() && moves[order[next]].at <= t + 0.5 * dt {
@@ -182,10 +276,12 @@ pub fn run_with(
         // a move asked at this tick changes nothing of this tick's command; it starts next tick
         let rec = tick_record(plant, &m, controller, &tau, t);
         plant.step(&tau)?;
+        let before = events.len();
         controller.take_events(&mut events);
-        sink(&rec);
+        sink(&rec, &events[before..]).map_err(|reason| ExperimentError::Sink { time: t, reason })?;
         if let Some(settle) = options.settle {
             let idle = next == order.len()
+                && next_change == change_order.len()
                 && controller.queued() == 0
                 && matches!(controller.state(), ControlState::Holding | ControlState::Fault | ControlState::Idle);
             if idle {
@@ -197,7 +293,6 @@ pub fn run_with(
                 settled_since = None;
             }
         }
-        let _ = k;
     }
     Ok(events)
 }

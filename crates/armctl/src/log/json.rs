@@ -1,0 +1,221 @@
+//! Numbers and events as text, into reused buffers (no allocation for numbers).
+
+use crate::control::{Estimate, EventKind, FaultReason};
+
+/// A finite number in the shortest form that reads back to the same bits (`0.1`, `1e-7`,
+/// `2.0`); NaN and infinities as JSON's `null`.
+#[inline]
+pub(crate) fn f64_json(out: &mut Vec<u8>, v: f64) {
+    if v.is_finite() {
+        let _ = serde_json::to_writer(&mut *out, &v);
+    } else {
+        out.extend_from_slice(b"null");
+    }
+}
+
+/// [`f64_json`] for a CSV cell: NaN and infinities as `nan`, `inf`, `-inf` (what numpy and
+/// pandas read).
+#[inline]
+pub(crate) fn f64_csv(out: &mut Vec<u8>, v: f64) {
+    if v.is_finite() {
+        let _ = serde_json::to_writer(&mut *out, &v);
+    } else if v.is_nan() {
+        out.extend_from_slice(b"nan");
+    } else if v > 0.0 {
+        out.extend_from_slice(b"inf");
+    } else {
+        out.extend_from_slice(b"-inf");
+    }
+}
+
+#[inline]
+pub(crate) fn u64_text(out: &mut Vec<u8>, v: u64) {
+    let _ = serde_json::to_writer(&mut *out, &v);
+}
+
+pub(crate) fn str_json(out: &mut Vec<u8>, s: &str) {
+    let _ = serde_json::to_writer(&mut *out, s);
+}
+
+fn f64_array(out: &mut Vec<u8>, v: &[f64]) {
+    out.push(b'[');
+    for (i, x) in v.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        f64_json(out, *x);
+    }
+    out.push(b']');
+}
+
+fn bool_array(out: &mut Vec<u8>, v: &[bool]) {
+    out.push(b'[');
+    for (i, x) in v.iter().enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        out.extend_from_slice(if *x { b"true" } else { b"false" });
+    }
+    out.push(b']');
+}
+
+/// Writes `{"a":1,"b":[...]}` field by field.
+struct Object<'a> {
+    out: &'a mut Vec<u8>,
+    first: bool,
+}
+
+impl<'a> Object<'a> {
+    fn new(out: &'a mut Vec<u8>) -> Self {
+        out.push(b'{');
+        Self { out, first: true }
+    }
+    fn key(&mut self, k: &str) -> &mut Vec<u8> {
+        if !self.first {
+            self.out.push(b',');
+        }
+        self.first = false;
+        str_json(self.out, k);
+        self.out.push(b':');
+        self.out
+    }
+    fn num(&mut self, k: &str, v: f64) -> &mut Self {
+        let o = self.key(k);
+        f64_json(o, v);
+        self
+    }
+    fn int(&mut self, k: &str, v: u64) -> &mut Self {
+        let o = self.key(k);
+        u64_text(o, v);
+        self
+    }
+    fn boolean(&mut self, k: &str, v: bool) -> &mut Self {
+        let o = self.key(k);
+        o.extend_from_slice(if v { b"true" } else { b"false" });
+        self
+    }
+    fn text(&mut self, k: &str, v: &str) -> &mut Self {
+        let o = self.key(k);
+        str_json(o, v);
+        self
+    }
+    fn nums(&mut self, k: &str, v: &[f64]) -> &mut Self {
+        let o = self.key(k);
+        f64_array(o, v);
+        self
+    }
+    fn bools(&mut self, k: &str, v: &[bool]) -> &mut Self {
+        let o = self.key(k);
+        bool_array(o, v);
+        self
+    }
+    fn end(&mut self) {
+        self.out.push(b'}');
+    }
+}
+
+/// The move an event names, if any.
+pub(crate) fn event_move_id(kind: &EventKind) -> Option<u32> {
+    match *kind {
+        EventKind::Accepted { move_id, .. }
+        | EventKind::Started { move_id, .. }
+        | EventKind::Alarm { move_id, .. }
+        | EventKind::Replan { move_id, .. }
+        | EventKind::Arrival { move_id, .. }
+        | EventKind::Stopping { move_id }
+        | EventKind::Aborted { move_id, .. } => Some(move_id),
+        EventKind::Fault { reason: FaultReason::MovePlanFailed { move_id, .. } | FaultReason::ReplanFailed { move_id, .. } } => Some(move_id),
+        EventKind::Hover { .. } | EventKind::Fault { .. } | EventKind::Cleared => None,
+    }
+}
+
+/// The joint an event names, if any.
+pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
+    match *kind {
+        EventKind::Alarm { joint, .. } | EventKind::Arrival { joint, .. } | EventKind::Aborted { joint, .. } => Some(joint),
+        EventKind::Fault { reason } => match reason {
+            FaultReason::NonFiniteMeasurement { joint, .. }
+            | FaultReason::TooManyReplans { joint, .. }
+            | FaultReason::AtFloor { joint, .. }
+            | FaultReason::NoTorqueMargin { joint, .. } => Some(joint),
+            FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
+            FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } => None,
+        },
+        _ => None,
+    }
+}
+
+fn fault_name(reason: &FaultReason) -> &'static str {
+    match reason {
+        FaultReason::NonFiniteMeasurement { .. } => "non_finite_measurement",
+        FaultReason::StaleMeasurement { .. } => "stale_measurement",
+        FaultReason::TimeNotAdvancing { .. } => "time_not_advancing",
+        FaultReason::MovePlanFailed { .. } => "move_plan_failed",
+        FaultReason::ReplanFailed { .. } => "replan_failed",
+        FaultReason::TooManyReplans { .. } => "too_many_replans",
+        FaultReason::AtFloor { .. } => "at_floor",
+        FaultReason::NoTorqueMargin { .. } => "no_torque_margin",
+    }
+}
+
+/// The fields of an event other than its time, kind, move and joint, as a JSON object
+/// appended to `out`; arrays hold the first `dof` joints. Units as
+/// [`EventKind`](crate::control::EventKind) documents them: s, rad, rad/s, rad/s² (m for
+/// a prismatic joint). A fault carries its `reason` (a snake-case name) and its `message`.
+pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
+    let n = dof.min(crate::MAX_DOF);
+    let mut o = Object::new(out);
+    match kind {
+        EventKind::Accepted { time_to_go, .. } => {
+            o.num("time_to_go", *time_to_go);
+        }
+        EventKind::Started { time_to_go, min_durations, .. } => {
+            o.num("time_to_go", *time_to_go).nums("min_durations", &min_durations[..n]);
+        }
+        EventKind::Alarm { integrated_error, limit, early, drive_saturated, estimate, eased, .. } => {
+            o.num("integrated_error", *integrated_error).num("limit", *limit).boolean("early", *early).boolean("drive_saturated", *drive_saturated);
+            match estimate {
+                Estimate::Slope(s) => o.num("slope", *s),
+                Estimate::Speed(s) => o.num("speed", *s),
+            };
+            o.num("eased", *eased);
+        }
+        EventKind::Hover { duration } => {
+            o.num("duration", *duration);
+        }
+        EventKind::Replan { old_time_to_go, new_time_to_go, max_velocity, max_acceleration, relaxed, final_velocity, .. } => {
+            o.num("old_time_to_go", *old_time_to_go)
+                .num("new_time_to_go", *new_time_to_go)
+                .nums("max_velocity", &max_velocity[..n])
+                .nums("max_acceleration", &max_acceleration[..n])
+                .bools("relaxed", &relaxed[..n])
+                .nums("final_velocity", &final_velocity[..n]);
+        }
+        EventKind::Arrival { position_error, velocity, .. } => {
+            o.num("position_error", *position_error).num("velocity", *velocity);
+        }
+        EventKind::Aborted { path_error, .. } => {
+            o.num("path_error", *path_error);
+        }
+        EventKind::Fault { reason } => {
+            o.text("reason", fault_name(reason)).text("message", &reason.to_string());
+            match *reason {
+                FaultReason::TooManyReplans { alarms, max, .. } => {
+                    o.int("alarms", alarms as u64).int("max", max as u64);
+                }
+                FaultReason::AtFloor { floor, .. } => {
+                    o.num("floor", floor);
+                }
+                FaultReason::NoTorqueMargin { margin, .. } => {
+                    o.num("margin", margin);
+                }
+                FaultReason::StaleMeasurement { age, limit } => {
+                    o.num("age", age).num("limit", limit);
+                }
+                _ => {}
+            }
+        }
+        EventKind::Stopping { .. } | EventKind::Cleared => {}
+    }
+    o.end();
+}

@@ -1,0 +1,406 @@
+//! The sinks against the run they logged: every value read back equal to the tick's, bit for
+//! bit; the flush period; what a torn last write leaves.
+
+use super::csv::tick_header;
+use super::*;
+use crate::arm::{ArmModel, Payload};
+use crate::control::{Controller, ControllerConfig, EventKind};
+use crate::experiment::{run_scheduled, Move, Run, RunOptions};
+use crate::sim::{Plant, PlantConfig};
+use std::path::{Path, PathBuf};
+
+const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+
+fn setup() -> (Plant, Controller) {
+    let arm = ArmModel::vicarm();
+    let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 11).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    let mut c = ControllerConfig::default();
+    c.supervisor.replan_latency = 0.02;
+    (plant, Controller::new(arm, c).unwrap())
+}
+
+fn target() -> [f64; 6] {
+    let d = 10f64.to_radians();
+    [Q0[0] + d, Q0[1] + d, Q0[2] + d, 0.0, 0.0, 0.0]
+}
+
+/// The paper's move, `max_duration` s long at most, recorded into `sink`; also returns every
+/// tick and event as the loop gave them.
+fn logged_run<S: RunSink>(sink: S, policy: FlushPolicy, max_duration: f64, finish: bool) -> (Run, Recorder<S>) {
+    let (mut plant, mut ctl) = setup();
+    let mut rec = Recorder::new(sink, policy);
+    let mut run = Run { dof: 6, ..Run::default() };
+    let events = run_scheduled(&mut plant, &mut ctl, &[Move::to(&target())], &[], &RunOptions { max_duration, settle: Some(0.2) }, |t, ev| {
+        run.ticks.push(*t);
+        rec.record(t, ev).map(|_| ()).map_err(|e| e.to_string())
+    })
+    .unwrap();
+    run.events = events;
+    if finish {
+        rec.flush().unwrap();
+    }
+    (run, rec)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armctl-log-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn header() -> LogHeader {
+    LogHeader::new(&ArmModel::vicarm(), 1e-3).with("scenario", "unit test")
+}
+
+fn csv_rows(path: &Path) -> (String, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.split_inclusive('\n');
+    let head = lines.next().unwrap().trim_end().to_string();
+    let rows = lines.filter(|l| l.ends_with('\n')).map(|l| l.trim_end().split(',').map(str::to_string).collect()).collect();
+    (head, rows)
+}
+
+fn parse(cell: &str) -> f64 {
+    match cell {
+        "nan" => f64::NAN,
+        c => c.parse().unwrap_or_else(|_| panic!("not a number: {c:?}")),
+    }
+}
+
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// Every cell of ticks.csv reads back to the bits of the tick it logs, in the column its header
+/// names (catches a column order that differs from the header, a lossy number format, a
+/// dropped or repeated row, and the wrong sign of the tracking error).
+#[test]
+fn csv_ticks_read_back_exactly() {
+    let dir = tmp("csv");
+    let sink = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header()).unwrap();
+    let (run, rec) = logged_run(sink, FlushPolicy::default(), 1.5, false);
+    rec.finish().unwrap();
+    let (head, rows) = csv_rows(&dir.join("ticks.csv"));
+    assert_eq!(head, tick_header(&[JointKind::Revolute; 6]));
+    assert!(head.starts_with("tick,t [s],t_meas [s],state ["));
+    assert!(head.contains(",q_meas_0 [rad],") && head.contains(",tau_cmd_5 [N*m],") && head.contains(",qdd_plan_2 [rad/s^2],"));
+    let names: Vec<&str> = head.split(',').collect();
+    assert_eq!(names.len(), 5 + 9 * 6);
+    assert_eq!(rows.len(), run.ticks.len());
+    let col = |name: &str| names.iter().position(|n| n.starts_with(name)).unwrap_or_else(|| panic!("no column {name}"));
+    for (k, (row, t)) in rows.iter().zip(&run.ticks).enumerate() {
+        assert_eq!(row.len(), names.len());
+        assert_eq!(row[0], k.to_string());
+        assert!(same(parse(&row[1]), t.time) && same(parse(&row[2]), t.measurement_time));
+        assert_eq!(row[3], state_code(t.state).to_string());
+        assert_eq!(row[4], if t.switched { "1" } else { "0" });
+        for j in 0..6 {
+            let at = |q: &str| parse(&row[col(&format!("{q}_{j} "))]);
+            assert!(same(at("q_meas"), t.measured_position[j]));
+            assert!(same(at("qd_meas"), t.measured_velocity[j]));
+            assert!(same(at("q_plan"), t.reference[j].position));
+            assert!(same(at("qd_plan"), t.reference[j].velocity));
+            assert!(same(at("qdd_plan"), t.reference[j].acceleration));
+            assert!(same(at("e_pos"), t.reference[j].position - t.measured_position[j]));
+            assert!(same(at("e_int"), t.integrated_error[j]));
+            assert!(same(at("tau_cmd"), t.command[j]));
+            assert!(same(at("sat"), t.saturation[j]));
+        }
+    }
+    // the run moved, alarmed and replanned: the log holds more than rest
+    assert!(run.ticks.iter().any(|t| t.state == ControlState::Hovering));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// events.csv has one row per event with its time, tick, kind, move, joint and JSON fields
+/// that say what the event says (catches unescaped quotes, a joint in the wrong column, a tick
+/// number that is not the tick the event was raised in).
+#[test]
+fn csv_events_read_back() {
+    let dir = tmp("csv-events");
+    let sink = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header()).unwrap();
+    let (run, rec) = logged_run(sink, FlushPolicy::default(), 1.5, false);
+    rec.finish().unwrap();
+    let text = std::fs::read_to_string(dir.join("events.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), "t [s],tick,kind,move_id,joint,fields [JSON; SI units]");
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), run.events.len());
+    assert!(run.events.iter().any(|e| matches!(e.kind, EventKind::Alarm { .. })));
+    for (row, e) in rows.iter().zip(&run.events) {
+        // six cells: the JSON is the quoted last one
+        let (plain, quoted) = row.split_once(",\"").unwrap();
+        let cells: Vec<&str> = plain.split(',').collect();
+        assert_eq!(cells.len(), 5, "{row}");
+        assert!(same(parse(cells[0]), e.time));
+        let tick: usize = cells[1].parse().unwrap();
+        assert!(same(run.ticks[tick].time, e.time), "event at {} logged with tick {tick}", e.time);
+        assert_eq!(cells[2], e.kind.name());
+        let json: serde_json::Value = serde_json::from_str(&quoted.strip_suffix('"').unwrap().replace("\"\"", "\"")).unwrap();
+        match e.kind {
+            EventKind::Alarm { move_id, joint, eased, estimate, .. } => {
+                assert_eq!(cells[3], move_id.to_string());
+                assert_eq!(cells[4], joint.to_string());
+                assert_eq!(json["eased"].as_f64().unwrap().to_bits(), eased.to_bits());
+                let (key, v) = match estimate {
+                    crate::control::Estimate::Slope(s) => ("slope", s),
+                    crate::control::Estimate::Speed(s) => ("speed", s),
+                };
+                assert_eq!(json[key].as_f64().unwrap().to_bits(), v.to_bits());
+            }
+            EventKind::Replan { new_time_to_go, relaxed, .. } => {
+                assert_eq!(cells[4], "");
+                assert_eq!(json["new_time_to_go"].as_f64().unwrap().to_bits(), new_time_to_go.to_bits());
+                let r: Vec<bool> = json["relaxed"].as_array().unwrap().iter().map(|b| b.as_bool().unwrap()).collect();
+                assert_eq!(r, relaxed[..6]);
+            }
+            EventKind::Arrival { joint, position_error, .. } => {
+                assert_eq!(cells[4], joint.to_string());
+                assert_eq!(json["position_error"].as_f64().unwrap().to_bits(), position_error.to_bits());
+            }
+            EventKind::Hover { duration } => assert_eq!(json["duration"].as_f64().unwrap(), duration),
+            _ => {}
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+struct Message {
+    topic: String,
+    sequence: u32,
+    log_time: u64,
+    json: serde_json::Value,
+}
+
+/// The file up to the end of its last whole record: what a reader that reads a record whole
+/// before it uses it (Python's `NonSeekingReader` with its CRC check) sees of a torn file.
+fn whole_records(bytes: &[u8]) -> &[u8] {
+    let mut end = 8;
+    while end + 9 <= bytes.len() {
+        let len = u64::from_le_bytes(bytes[end + 1..end + 9].try_into().unwrap()) as usize;
+        match (end + 9).checked_add(len) {
+            Some(next) if next <= bytes.len() => end = next,
+            _ => break,
+        }
+    }
+    if bytes.len() == end + 8 {
+        end += 8; // the closing magic of a finished file
+    }
+    &bytes[..end.min(bytes.len())]
+}
+
+/// Messages read front to back, as a reader without the summary does, chunk CRCs checked;
+/// stops at the first record that does not read (a torn end).
+fn mcap_messages(bytes: &[u8]) -> (Vec<Message>, bool) {
+    let mut out = Vec::new();
+    let mut clean = true;
+    match ::mcap::MessageStream::new_with_options(whole_records(bytes), ::mcap::read::Options::ValidateChunkCrcs.into()) {
+        Ok(stream) => {
+            for m in stream {
+                match m {
+                    Ok(m) => out.push(Message {
+                        topic: m.channel.topic.clone(),
+                        sequence: m.sequence,
+                        log_time: m.log_time,
+                        json: serde_json::from_slice(&m.data).expect("whole JSON"),
+                    }),
+                    Err(_) => {
+                        clean = false;
+                        break;
+                    }
+                }
+            }
+        }
+        Err(_) => clean = false,
+    }
+    (out, clean)
+}
+
+fn f64s(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()
+}
+
+/// The MCAP file has the JSON-schema channels, one message per tick on each, with the tick's
+/// values bit for bit and its time in ns; the events on /events; and, finished, a summary
+/// (catches a wrong encoding name, a channel that skips ticks, a log time in s, arrays in the
+/// wrong field).
+#[test]
+fn mcap_reads_back_exactly() {
+    let dir = tmp("mcap");
+    let path = dir.join("run.mcap");
+    let sink = McapSink::create(&path, &header()).unwrap();
+    let (run, rec) = logged_run(sink, FlushPolicy::default(), 1.5, false);
+    rec.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = ::mcap::Summary::read(&bytes).unwrap().expect("a finished file has a summary");
+    let topics: Vec<(&str, &str, &str)> = summary.channels.values().map(|c| {
+        let s = c.schema.as_ref().unwrap();
+        (c.topic.as_str(), s.name.as_str(), s.encoding.as_str())
+    }).collect();
+    for (topic, schema) in [("/joint_state", "armctl.JointState"), ("/setpoint", "armctl.Setpoint"), ("/tracking_error", "armctl.TrackingError"), ("/command", "armctl.Command"), ("/events", "armctl.Event")] {
+        assert!(topics.contains(&(topic, schema, "jsonschema")), "{topic}: {topics:?}");
+    }
+    assert!(summary.channels.values().all(|c| c.message_encoding == "json"));
+    for c in summary.channels.values() {
+        let s: serde_json::Value = serde_json::from_slice(&c.schema.as_ref().unwrap().data).unwrap();
+        assert_eq!(s["type"], "object");
+        assert_eq!(s["title"], c.schema.as_ref().unwrap().name.as_str());
+    }
+    let stats = summary.stats.as_ref().unwrap();
+    assert_eq!(stats.message_count as usize, 4 * run.ticks.len() + run.events.len());
+    let (msgs, clean) = mcap_messages(&bytes);
+    assert!(clean);
+    let on = |topic: &str| msgs.iter().filter(|m| m.topic == topic).collect::<Vec<_>>();
+    let (js, sp, te, cm) = (on("/joint_state"), on("/setpoint"), on("/tracking_error"), on("/command"));
+    for ch in [&js, &sp, &te, &cm] {
+        assert_eq!(ch.len(), run.ticks.len());
+    }
+    for (k, t) in run.ticks.iter().enumerate() {
+        let ns = (t.time * 1e9).round() as u64;
+        for ch in [&js, &sp, &te, &cm] {
+            assert_eq!(ch[k].json["tick"].as_u64().unwrap() as usize, k);
+            assert_eq!(ch[k].sequence as usize, k);
+            assert_eq!(ch[k].log_time, ns);
+            assert!(same(ch[k].json["t"].as_f64().unwrap(), t.time));
+        }
+        let ok = |v: &serde_json::Value, want: &dyn Fn(usize) -> f64| f64s(v).iter().enumerate().all(|(j, x)| same(*x, want(j))) && v.as_array().unwrap().len() == 6;
+        assert!(ok(&js[k].json["position"], &|j| t.measured_position[j]));
+        assert!(ok(&js[k].json["velocity"], &|j| t.measured_velocity[j]));
+        assert!(same(js[k].json["t_meas"].as_f64().unwrap(), t.measurement_time));
+        assert!(ok(&sp[k].json["position"], &|j| t.reference[j].position));
+        assert!(ok(&sp[k].json["velocity"], &|j| t.reference[j].velocity));
+        assert!(ok(&sp[k].json["acceleration"], &|j| t.reference[j].acceleration));
+        assert_eq!(sp[k].json["state"], t.state.as_str());
+        assert_eq!(sp[k].json["switched"], t.switched);
+        assert!(ok(&te[k].json["position"], &|j| t.reference[j].position - t.measured_position[j]));
+        assert!(ok(&te[k].json["integrated"], &|j| t.integrated_error[j]));
+        assert!(ok(&cm[k].json["effort"], &|j| t.command[j]));
+        assert!(ok(&cm[k].json["saturation"], &|j| t.saturation[j]));
+    }
+    let ev = on("/events");
+    assert_eq!(ev.len(), run.events.len());
+    for (m, e) in ev.iter().zip(&run.events) {
+        assert_eq!(m.json["kind"], e.kind.name());
+        assert!(same(m.json["t"].as_f64().unwrap(), e.time));
+        assert!(m.json["fields"].is_object());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Tick count of the last whole flush read back from an unfinished pair of files.
+fn read_unfinished(dir: &Path) -> (usize, usize) {
+    let (_, rows) = csv_rows(&dir.join("ticks.csv"));
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], k.to_string(), "rows are contiguous from 0");
+        assert_eq!(r.len(), 5 + 9 * 6, "no torn row");
+    }
+    let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
+    let (msgs, clean) = mcap_messages(&bytes);
+    assert!(!clean, "an unfinished file has no footer");
+    let per_topic: Vec<usize> = Channel::ALL.iter().map(|c| msgs.iter().filter(|m| m.topic == c.topic()).count()).collect();
+    assert!(per_topic.iter().all(|&n| n == per_topic[0]), "{per_topic:?}");
+    for c in Channel::ALL {
+        for (k, m) in msgs.iter().filter(|m| m.topic == c.topic()).enumerate() {
+            assert_eq!(m.json["tick"].as_u64().unwrap() as usize, k);
+        }
+    }
+    (rows.len(), per_topic[0])
+}
+
+/// Before `finish`, the files hold exactly the ticks of the last flush, every 100 ticks:
+/// 1234 ticks leave 1200 (catches a sink that writes through between flushes, which a kill
+/// would tear, and one that holds everything back until the end).
+#[test]
+fn an_unfinished_log_holds_every_tick_to_the_last_flush() {
+    let dir = tmp("flush");
+    let sinks = (CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header()).unwrap(), McapSink::create(dir.join("run.mcap"), &header()).unwrap());
+    let policy = FlushPolicy { ticks: 100, wall: std::time::Duration::from_secs(3600) };
+    let (mut plant, mut ctl) = setup();
+    let mut rec = Recorder::new(sinks, policy);
+    let opts = RunOptions { max_duration: 1.234, settle: None };
+    run_scheduled(&mut plant, &mut ctl, &[Move::to(&target())], &[], &opts, |t, ev| rec.record(t, ev).map(|_| ()).map_err(|e| e.to_string())).unwrap();
+    assert_eq!(rec.ticks(), 1234);
+    assert_eq!(rec.flushed_ticks(), 1200);
+    assert_eq!(read_unfinished(&dir), (1200, 1200));
+    // what a kill during the next flush's write would leave: its first bytes only
+    let mcap = std::fs::read(dir.join("run.mcap")).unwrap();
+    let csv = std::fs::read(dir.join("ticks.csv")).unwrap();
+    rec.flush().unwrap();
+    let mcap_all = std::fs::read(dir.join("run.mcap")).unwrap();
+    let csv_all = std::fs::read(dir.join("ticks.csv")).unwrap();
+    assert!(mcap_all.len() > mcap.len() && csv_all.len() > csv.len());
+    assert_eq!(read_unfinished(&dir), (1234, 1234));
+    for cut in [1usize, 9, 40, 1000, 5000] {
+        for (name, whole, before) in [("run.mcap", &mcap_all, &mcap), ("ticks.csv", &csv_all, &csv)] {
+            let n = (before.len() + cut).min(whole.len() - 1);
+            std::fs::write(dir.join(name), &whole[..n]).unwrap();
+        }
+        // a CSV write cut short may end on whole rows after the last flush's; an MCAP chunk
+        // is whole or not at all
+        let (rows, ticks) = read_unfinished(&dir);
+        assert!((1200..1234).contains(&rows) && ticks == 1200, "cut {cut} bytes into the last flush: {rows} rows, {ticks} ticks");
+    }
+    drop(rec);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// With a zero wall period every tick is flushed (catches a wall clock that is never looked at).
+#[test]
+fn the_wall_clock_flushes_too() {
+    let dir = tmp("wall");
+    let sink = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header()).unwrap();
+    let policy = FlushPolicy { ticks: 1_000_000, wall: std::time::Duration::ZERO };
+    let (run, rec) = logged_run(sink, policy, 0.05, false);
+    assert_eq!(rec.flushed_ticks() as usize, run.ticks.len());
+    let (_, rows) = csv_rows(&dir.join("ticks.csv"));
+    assert_eq!(rows.len(), run.ticks.len());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A prismatic joint's columns are in m, m/s, m/s², N (the Stanford arm's third joint).
+#[test]
+fn units_follow_the_joint_kind() {
+    let h = LogHeader::new(&ArmModel::stanford(), 1e-3);
+    assert_eq!(h.joint_kinds[2], JointKind::Prismatic);
+    let line = tick_header(&h.joint_kinds);
+    for col in ["q_meas_2 [m]", "qd_plan_2 [m/s]", "qdd_plan_2 [m/s^2]", "tau_cmd_2 [N]", "e_int_2 [m]", "q_meas_1 [rad]", "tau_cmd_1 [N*m]", "sat_2 [1]"] {
+        assert!(line.split(',').any(|c| c == col), "{col} missing from {line}");
+    }
+    let s = super::mcap::channel_schema(Channel::Command, &h.joint_kinds);
+    assert!(s["properties"]["effort"]["description"].as_str().unwrap().contains("N*m, N*m, N, N*m"));
+}
+
+/// A header with no joints is refused, and a finished sink takes nothing more.
+#[test]
+fn bad_uses_are_errors() {
+    let dir = tmp("bad");
+    let mut h = header();
+    h.joint_kinds.clear();
+    assert!(matches!(CsvSink::create(dir.join("a.csv"), dir.join("b.csv"), &h), Err(LogError::JointCount { got: 0, .. })));
+    assert!(matches!(McapSink::create(dir.join("a.mcap"), &h), Err(LogError::JointCount { got: 0, .. })));
+    let mut s = McapSink::create(dir.join("c.mcap"), &header()).unwrap();
+    s.finish().unwrap();
+    let t = crate::experiment::Tick {
+        time: 0.0,
+        measurement_time: 0.0,
+        measured_position: [0.0; crate::MAX_DOF],
+        measured_velocity: [0.0; crate::MAX_DOF],
+        reference: [Default::default(); crate::MAX_DOF],
+        integrated_error: [0.0; crate::MAX_DOF],
+        command: [0.0; crate::MAX_DOF],
+        saturation: [0.0; crate::MAX_DOF],
+        state: ControlState::Idle,
+        switched: false,
+        link_position: [0.0; crate::MAX_DOF],
+        link_velocity: [0.0; crate::MAX_DOF],
+        motor_position: [0.0; crate::MAX_DOF],
+        motor_velocity: [0.0; crate::MAX_DOF],
+        drive_torque: [0.0; crate::MAX_DOF],
+    };
+    assert!(matches!(s.tick(0, &t), Err(LogError::Finished)));
+    assert!(matches!(CsvSink::create(dir.join("no/such\0/x.csv"), dir.join("e.csv"), &header()), Err(LogError::Io { .. })));
+    let _ = std::fs::remove_dir_all(&dir);
+}
