@@ -1,14 +1,30 @@
 //! The `armctl` command line. Thin: it parses, calls the core library and presents.
 
 mod demo;
+mod plan_cmd;
 mod plot;
+mod run_cmd;
+mod scenario;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "armctl", version, about = "Motion control for robot manipulators")]
+#[command(
+    name = "armctl",
+    version,
+    about = "Motion control for robot manipulators, after Blanchard's 1976 MIT working paper",
+    long_about = "Motion control for robot manipulators, after D. C. Blanchard's 1976 MIT AI Lab working paper \
+\"Digital Control of a Six-Axis Manipulator\": a synchronised minimum-time joint planner, a PID servo with a \
+tracking supervisor that replans when the arm cannot follow, and a simulated arm (drives, friction, backlash, \
+brakes, payload, a water tank, noisy sensors) to try them on. Units are SI throughout: rad, rad/s, rad/s², \
+m, kg, N·m, s.",
+    after_help = "Examples:
+  $ armctl demo
+  $ armctl run examples/scenarios/paper.toml --out out/paper
+  $ echo '{\"position\":[0,0],\"target_position\":[0.5,-0.2],\"max_velocity\":[1,1],\"max_acceleration\":[2,2]}' | armctl plan"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -17,17 +33,86 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Reproduce the paper's planning steps for a three-joint move; print them and plot them.
+    #[command(after_help = "Example:\n  $ armctl demo --out out/demo")]
     Demo {
         /// Folder the figures (PNG and SVG) are written to.
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Run a scenario file: an arm, a payload, a medium, a plant, a controller and moves; write
+    /// its log (CSV and MCAP) as it runs and print a report.
+    #[command(
+        long_about = "Run a scenario file (TOML) against the simulated arm, write the run log as it goes and print a \
+report per move: time-to-go, alarms and replans with their estimated slopes, arrivals and final errors.
+
+The scenario is checked whole before anything runs: an unknown key, a wrong type, a missing key, a value out \
+of range or a move the planner refuses is reported with the file, line, column, key and reason (exit code 2).
+
+Tables (all but [arm] and [[moves]] optional; SI units):
+  [arm]         model = \"vicarm\" | \"puma560\" | \"stanford\", or urdf = \"file.urdf\" (beside the scenario), \
+tip_link; start = [rad...]
+  [payload]     mass (kg), com = [x, y, z] (m, flange frame), inertia = [ixx, iyy, izz, ixy, iyz, ixz] (kg·m², about the com)
+  [medium]      a water tank: min, max = [x, y, z] (m, base frame), linear_drag (N·s/m), quadratic_drag (N·s²/m²)
+  [plant]       dt (s), seed, substeps, backlash_substeps, current_limit, back_emf, armature, viscous, coulomb, \
+stiction, backlash, backlash_frequency (Hz), backlash_damping_ratio
+  [plant.sensors] side = \"motor\" | \"link\", encoder_counts (0: exact), velocity_noise (fraction), \
+velocity_noise_floor (rad/s), delay_ticks
+  [plant.brakes]  enabled, engaged_at_start, release_on_command, release_threshold (N·m)
+  [controller]  gains = \"tuned\" | \"paper\" | \"custom\" (+ custom_gains = [{proportional, integral, derivative}, ...]), \
+max_velocity, max_acceleration, max_torque, alarm_error (one per joint), acceleration_margin, saturation_ticks, stale_after (s)
+  [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
+smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
+\"encoder_difference\", feedforward_acceleration, feedforward_gravity, bumpless_time_constant (s), integral_deadband (rad)
+  [controller.supervisor] enabled, action = \"replan\" | \"abort_and_hold\", ease, min_fraction, max_replans, \
+replan_latency (s), forbid_overspeed, min_samples, state_samples
+  [controller.plan]       synchronization = \"paper\" | \"exact\", shape = \"spread\" | \"trapezoid\", daring_fraction, \
+reject_illogical, forbid_overspeed
+  [run]         max_duration (s, default 30), stop_when_settled (default true), settle (s, default 0.3)
+  [[moves]]     target = [rad...] or pose = { position = [m...], rpy = [rad...] | quaternion = [w, x, y, z] }; \
+velocity = [rad/s...] (arriving, default rest); at (s, default 0: chained after the moves before); label
+  [[changes]]   at (s) and one of: payload = {mass, com, inertia}, drop_payload = true, medium = {min, max, ...}, \
+leave_medium = true, brakes = true | false
+
+The log goes into --out DIR: ticks.csv (one row per tick, one column per joint and quantity, units in the \
+header), events.csv (time, tick, kind, move, joint, fields as JSON) and run.mcap (JSON-schema channels \
+/joint_state, /setpoint, /tracking_error, /command, /events, for Foxglove and PlotJuggler). Both are flushed \
+every 100 ticks (0.1 s of plant time) or 100 ms of wall time: a run killed at any moment leaves files that read \
+back to the last flush.",
+        after_help = "Examples:
+  $ armctl run examples/scenarios/paper.toml --out out/paper
+  $ armctl run examples/scenarios/pick_and_place.toml --check
+  $ armctl run examples/scenarios/payload_drop.toml --out out/drop --progress"
+    )]
+    Run(run_cmd::RunArgs),
+    /// Plan a synchronised move from JSON (a file or standard input) and print the plan as JSON.
+    #[command(
+        long_about = "Plan a synchronised move of N joints from JSON and print the plan as JSON, for scripts.
+
+Input (rad, rad/s, rad/s²): {\"position\": [...], \"target_position\": [...], \"max_velocity\": [...], \
+\"max_acceleration\": [...]} and optionally \"velocity\", \"target_velocity\" (default rest), \"min_position\", \
+\"max_position\" (null entries: unbounded) and \"options\": {\"synchronization\": \"paper\" | \"exact\", \
+\"shape\": \"spread\" | \"trapezoid\", \"daring_fraction\", \"reject_illogical\", \"forbid_overspeed\"}.
+
+Output: the duration (s), whether it was extended and whether it is daring, and per joint its minimum time, \
+blocked interval, relaxed / daring / overspeed flags, final position and velocity, extremes and segments \
+(start_time, duration, position, velocity, acceleration: constant-acceleration pieces from the start state).
+
+A refusal is printed on stderr as {\"error\": {\"source\": \"planner\", \"kind\", \"variant\", \"joint\", \
+\"message\", ...its numbers}} with exit code 1; input that is not a problem (bad JSON, unknown or missing \
+keys, lengths that differ) as {\"error\": {\"source\": \"input\", ...}} with exit code 2.",
+        after_help = "Examples:
+  $ armctl plan examples/plan/three_joints.json --pretty
+  $ echo '{\"position\":[0,0],\"target_position\":[0.5,-0.2],\"max_velocity\":[1,1],\"max_acceleration\":[2,2]}' | armctl plan"
+    )]
+    Plan(plan_cmd::PlanArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out } => demo::run(&out),
+        Command::Run(args) => return run_cmd::main(&args),
+        Command::Plan(args) => return plan_cmd::main(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

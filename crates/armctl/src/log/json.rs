@@ -1,13 +1,42 @@
 //! Numbers and events as text, into reused buffers (no allocation for numbers).
 
 use crate::control::{Estimate, EventKind, FaultReason};
+use core::mem::{size_of, MaybeUninit};
+
+const FLOAT_TEXT: usize = size_of::<zmij::Buffer>();
+
+/// A finite number in the shortest form that reads back to the same bits (`0.1`, `1e-7`,
+/// `2.0`), appended. The text is copied as the whole formatting buffer, a fixed size (no call
+/// to `memmove` for a few bytes: the loop writes some sixty numbers a tick).
+#[inline]
+fn finite(out: &mut Vec<u8>, v: f64) {
+    let mut b = zmij::Buffer::new();
+    let base = (&raw const b) as usize;
+    let (n, at_start) = {
+        let s = b.format_finite(v);
+        (s.len(), s.as_ptr() as usize == base)
+    };
+    out.reserve(FLOAT_TEXT);
+    if at_start && n <= FLOAT_TEXT {
+        let len = out.len();
+        // SAFETY: the text is the first `n` bytes of `b` (checked above); `FLOAT_TEXT` bytes
+        // from `b`'s start lie inside `b` and are copied as `MaybeUninit` into the spare
+        // capacity reserved for them, of which only the `n` initialised ones are then counted.
+        unsafe {
+            core::ptr::copy_nonoverlapping((&raw const b).cast::<MaybeUninit<u8>>(), out.spare_capacity_mut().as_mut_ptr(), FLOAT_TEXT);
+            out.set_len(len + n);
+        }
+    } else {
+        out.extend_from_slice(b.format_finite(v).as_bytes());
+    }
+}
 
 /// A finite number in the shortest form that reads back to the same bits (`0.1`, `1e-7`,
 /// `2.0`); NaN and infinities as JSON's `null`.
 #[inline]
 pub(crate) fn f64_json(out: &mut Vec<u8>, v: f64) {
     if v.is_finite() {
-        let _ = serde_json::to_writer(&mut *out, &v);
+        finite(out, v);
     } else {
         out.extend_from_slice(b"null");
     }
@@ -18,7 +47,7 @@ pub(crate) fn f64_json(out: &mut Vec<u8>, v: f64) {
 #[inline]
 pub(crate) fn f64_csv(out: &mut Vec<u8>, v: f64) {
     if v.is_finite() {
-        let _ = serde_json::to_writer(&mut *out, &v);
+        finite(out, v);
     } else if v.is_nan() {
         out.extend_from_slice(b"nan");
     } else if v > 0.0 {
@@ -30,7 +59,7 @@ pub(crate) fn f64_csv(out: &mut Vec<u8>, v: f64) {
 
 #[inline]
 pub(crate) fn u64_text(out: &mut Vec<u8>, v: u64) {
-    let _ = serde_json::to_writer(&mut *out, &v);
+    out.extend_from_slice(itoa::Buffer::new().format(v).as_bytes());
 }
 
 pub(crate) fn str_json(out: &mut Vec<u8>, s: &str) {
@@ -218,4 +247,43 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
         EventKind::Stopping { .. } | EventKind::Cleared => {}
     }
     o.end();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast copy writes exactly the shortest round-trip text, which parses back to the same
+    /// bits, for numbers of every length (catches a copy of the wrong length or from the wrong
+    /// place, and text beyond it counted into the row).
+    #[test]
+    fn numbers_read_back_to_their_bits() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut values = vec![0.0, -0.0, 1.0, -1.0, 0.1, 1e-7, 1e21, 1e300, -1.2345678901234567e-300, f64::MIN_POSITIVE, f64::MAX, 5e-324, 123456789.125];
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let v = f64::from_bits(state);
+            if v.is_finite() {
+                values.push(v);
+            }
+        }
+        let mut out = Vec::new();
+        for &v in &values {
+            out.clear();
+            out.extend_from_slice(b"x,");
+            f64_json(&mut out, v);
+            out.push(b',');
+            let text = std::str::from_utf8(&out[2..out.len() - 1]).unwrap();
+            assert_eq!(text, zmij::Buffer::new().format_finite(v));
+            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
+            assert!(text.bytes().all(|c| c.is_ascii_digit() || b"-+.e".contains(&c)), "{text}");
+        }
+        out.clear();
+        f64_json(&mut out, f64::NAN);
+        f64_csv(&mut out, f64::NAN);
+        f64_csv(&mut out, f64::NEG_INFINITY);
+        assert_eq!(out, b"nullnan-inf");
+    }
 }

@@ -1,0 +1,179 @@
+//! `armctl plan`: a plan whose JSON segments, integrated from the start state, arrive at the
+//! target at the duration within the limits; every kind of refusal as JSON on stderr with its
+//! exit code.
+
+use serde_json::{json, Value};
+use std::io::Write;
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// Runs `armctl plan` on `input` through stdin: (exit code, stdout JSON, stderr JSON).
+fn plan(input: &str) -> (i32, Value, Value) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("plan").stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let parse = |b: &[u8]| if b.is_empty() { Value::Null } else { serde_json::from_slice(b).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(b))) };
+    (out.status.code().unwrap(), parse(&out.stdout), parse(&out.stderr))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+fn arr(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(f).collect()
+}
+
+/// Integrates each joint's segments from the problem's start state (independently of the
+/// planner's own sampling) and checks: each segment starts where the last one ended, the
+/// durations add up to the plan's, the end is the target (and the target velocity where the
+/// joint was not relaxed, else the final velocity it reports), and no segment passes the
+/// velocity or acceleration limit.
+fn check_plan(problem: &Value, out: &Value) {
+    let n = problem["position"].as_array().unwrap().len();
+    let zeros = json!(vec![0.0; n]);
+    let p0 = arr(&problem["position"]);
+    let v0 = arr(problem.get("velocity").unwrap_or(&zeros));
+    let pf = arr(&problem["target_position"]);
+    let vf = arr(problem.get("target_velocity").unwrap_or(&zeros));
+    let vmax = arr(&problem["max_velocity"]);
+    let amax = arr(&problem["max_acceleration"]);
+    let duration = f(&out["duration"]);
+    let joints = out["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), n);
+    for (j, jo) in joints.iter().enumerate() {
+        assert_eq!(jo["joint"], j);
+        let (mut p, mut v, mut t) = (p0[j], v0[j], 0.0);
+        let segs = jo["segments"].as_array().unwrap();
+        assert!(!segs.is_empty() || (pf[j] == p0[j] && v0[j] == 0.0));
+        for s in segs {
+            let (st, d, sp, sv, a) = (f(&s["start_time"]), f(&s["duration"]), f(&s["position"]), f(&s["velocity"]), f(&s["acceleration"]));
+            assert!((st - t).abs() < 1e-12 && d >= 0.0, "joint {j}: segment at {st}, expected {t}");
+            assert!((sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9, "joint {j}: segment starts at ({sp}, {sv}), integration at ({p}, {v})");
+            assert!(a.abs() <= amax[j] * (1.0 + 1e-9), "joint {j}: acceleration {a} beyond {}", amax[j]);
+            p += v * d + 0.5 * a * d * d;
+            v += a * d;
+            t += d;
+            assert!(v.abs() <= vmax[j].max(v0[j].abs()) * (1.0 + 1e-9) + 1e-12, "joint {j}: velocity {v} beyond {}", vmax[j]);
+        }
+        assert!((t - duration).abs() < 1e-9, "joint {j}: segments last {t} s, the plan {duration} s");
+        assert!((p - pf[j]).abs() < 1e-8, "joint {j}: ends at {p}, target {}", pf[j]);
+        assert!((p - f(&jo["final_position"])).abs() < 1e-8);
+        assert!((v - f(&jo["final_velocity"])).abs() < 1e-8, "joint {j}: ends at {v} rad/s, reports {}", jo["final_velocity"]);
+        if jo["relaxed"] == false {
+            assert!((v - vf[j]).abs() < 1e-8, "joint {j}: not relaxed but ends at {v}, asked {}", vf[j]);
+        }
+        assert!(f(&jo["min_duration"]) <= duration + 1e-12);
+    }
+}
+
+#[test]
+fn a_plan_integrates_to_its_target() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/plan/three_joints.json")).unwrap();
+    let problem: Value = serde_json::from_str(&text).unwrap();
+    let (code, out, err) = plan(&text);
+    assert_eq!(code, 0, "{err}");
+    check_plan(&problem, &out);
+    // the demo's move: joint 2 must give up final velocity under the paper's policy, in 0.934 s
+    assert!((f(&out["duration"]) - 0.9342).abs() < 1e-4, "{}", out["duration"]);
+    assert_eq!(out["joints"][2]["relaxed"], true);
+    assert_eq!(out["joints"][0]["relaxed"], false);
+    // the Exact policy keeps every final velocity
+    let mut exact = problem.clone();
+    exact["options"]["synchronization"] = json!("exact");
+    let (code, out, _) = plan(&exact.to_string());
+    assert_eq!(code, 0);
+    check_plan(&exact, &out);
+    assert!(out["joints"].as_array().unwrap().iter().all(|j| j["relaxed"] == false));
+    // a start faster than the limit, the trapezoid shape, six joints
+    let p = json!({
+        "position": [0.0, 1.0, -1.0, 0.5, 0.0, 2.0],
+        "velocity": [1.5, 0.0, 0.2, -0.3, 0.0, 0.0],
+        "target_position": [1.0, -0.5, -0.2, 0.5, 0.01, 2.5],
+        "target_velocity": [0.2, 0.0, 0.1, 0.0, 0.0, 0.3],
+        "max_velocity": [1.0, 1.2, 0.8, 2.0, 1.0, 1.0],
+        "max_acceleration": [2.0, 1.5, 3.0, 1.0, 1.0, 2.0],
+        "min_position": [null, -3.0, null, null, null, null],
+        "options": {"shape": "trapezoid"}
+    });
+    let (code, out, err) = plan(&p.to_string());
+    assert_eq!(code, 0, "{err}");
+    check_plan(&p, &out);
+    assert_eq!(out["units"]["time"], "s");
+}
+
+fn refusal(input: &Value) -> (i32, Value) {
+    let (code, out, err) = plan(&input.to_string());
+    assert_eq!(out, Value::Null, "a refusal prints no plan");
+    (code, err["error"].clone())
+}
+
+fn one(p: f64, t: f64, vmax: f64, amax: f64) -> Value {
+    json!({"position": [p], "target_position": [t], "max_velocity": [vmax], "max_acceleration": [amax]})
+}
+
+/// Each of the planner's refusals that JSON input can reach: its class, its variant, the joint
+/// and the numbers, exit code 1 (catches a refusal printed as text, or on stdout, or with exit 0).
+#[test]
+fn each_planner_refusal_is_json_on_stderr() {
+    let with = |mut v: Value, k: &str, x: Value| {
+        v[k] = x;
+        v
+    };
+    let two = json!({"position": [0.0, 0.0], "target_position": [0.5, 0.5], "max_velocity": [1.0, 1.0], "max_acceleration": [1.0, 1.0]});
+    let cases: Vec<(Value, &str, &str, Value)> = vec![
+        (json!({"position": [], "target_position": [], "max_velocity": [], "max_acceleration": []}), "invalid_input", "no_joints", json!(0)),
+        (json!({"position": vec![0.0; 13], "target_position": vec![0.0; 13], "max_velocity": vec![1.0; 13], "max_acceleration": vec![1.0; 13]}), "invalid_input", "too_many_joints", json!(12)),
+        (with(two.clone(), "max_velocity", json!([1.0, 0.0])), "invalid_input", "non_positive_limit", json!(1)),
+        (with(with(two.clone(), "min_position", json!([1.0, null])), "max_position", json!([0.0, null])), "invalid_input", "empty_range", json!(0)),
+        (with(two.clone(), "max_position", json!([null, 0.4])), "out_of_reach", "target_out_of_range", json!(1)),
+        (with(two.clone(), "target_velocity", json!([2.0, 0.0])), "out_of_reach", "target_velocity_out_of_reach", json!(0)),
+        // 1 rad/s towards a bound 0.2 rad away at 1 rad/s²: the brake alone carries it 0.5 rad
+        (with(with(one(0.0, 0.1, 2.0, 1.0), "velocity", json!([1.0])), "max_position", json!([0.2])), "out_of_reach", "path_out_of_range", json!(0)),
+        (with(two.clone(), "target_velocity", json!([0.0, -0.5])), "illogical", "illogical", json!(1)),
+        (with(two.clone(), "options", json!({"daring_fraction": 0.0})), "invalid_input", "invalid_option", Value::Null),
+        (one(1e101, 0.0, 1.0, 1.0), "invalid_input", "out_of_scale", json!(0)),
+        (one(0.0, 1e90, 1e-20, 1.0), "out_of_reach", "duration_overflow", json!(0)),
+    ];
+    for (input, kind, variant, joint) in cases {
+        let (code, e) = refusal(&input);
+        assert_eq!(code, 1, "{variant}: {e}");
+        assert_eq!(e["source"], "planner", "{variant}: {e}");
+        assert_eq!(e["kind"], kind, "{variant}: {e}");
+        assert_eq!(e["variant"], variant, "{e}");
+        assert_eq!(e["joint"], joint, "{variant}: {e}");
+        assert!(e["message"].as_str().unwrap().len() > 10, "{e}");
+    }
+    // the numbers come along
+    let (_, e) = refusal(&with(two.clone(), "max_position", json!([null, 0.4])));
+    assert_eq!((f(&e["value"]), f(&e["max"])), (0.5, 0.4));
+    assert_eq!(e["min"], Value::Null, "an unbounded side is null");
+}
+
+/// Input that is not a problem: exit code 2, source "input" (catches a parse error reported as
+/// a planner refusal, a length mismatch that panics).
+#[test]
+fn bad_input_is_json_on_stderr() {
+    let cases: Vec<(&str, &str)> = vec![
+        ("{\"position\": [0.0,", "invalid_json"),
+        ("{\"position\": [0.0], \"target_position\": [1.0], \"max_velocity\": [1.0], \"max_acceleration\": [1.0], \"speed\": 3}", "invalid_problem"),
+        ("{\"position\": [0.0], \"target_position\": [1.0], \"max_velocity\": [1.0]}", "invalid_problem"),
+        ("{\"position\": [0.0], \"target_position\": [1.0, 2.0], \"max_velocity\": [1.0], \"max_acceleration\": [1.0]}", "length"),
+        ("{\"position\": [0.0], \"target_position\": [1.0], \"max_velocity\": [1.0], \"max_acceleration\": [1.0], \"options\": {\"shape\": \"round\"}}", "invalid_value"),
+    ];
+    for (input, kind) in cases {
+        let (code, out, err) = plan(input);
+        assert_eq!(code, 2, "{input}: {err}");
+        assert_eq!(out, Value::Null);
+        assert_eq!(err["error"]["source"], "input", "{input}: {err}");
+        assert_eq!(err["error"]["kind"], kind, "{input}: {err}");
+    }
+    let (code, _, err) = plan("{\"position\": [0.0], \"target_position\": [1.0, 2.0], \"max_velocity\": [1.0], \"max_acceleration\": [1.0]}");
+    assert_eq!(code, 2);
+    assert_eq!(err["error"]["field"], "target_position");
+    // a file that is not there
+    let out = Command::new(env!("CARGO_BIN_EXE_armctl")).args(["plan", "/no/such/problem.json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let e: Value = serde_json::from_slice(&out.stderr).unwrap();
+    assert_eq!(e["error"]["kind"], "io");
+}
