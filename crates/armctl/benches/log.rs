@@ -1,7 +1,10 @@
 //! What writing the run log costs the closed loop: the paper's plant and controller on a 10 s
 //! move (10 000 ticks at 1 kHz), without a log, with the CSV sink, with the MCAP sink, and
 //! with both, each writing as the run goes with the default flush policy (every 100 ticks).
-//! The aim: no sink makes the loop more than 2× slower.
+//! The aim: no sink makes the loop more than 2× slower. Files are created (the last run's
+//! removed) outside the timing; the run, its flushes and the final write are timed. Before
+//! criterion's groups, the four are also run interleaved, round after round, and the fastest
+//! of each printed: on a machine shared with other work, ratios from one moment of load.
 //!
 //! `cargo bench -p armctl --bench log`
 
@@ -10,7 +13,7 @@ use armctl::control::{Controller, ControllerConfig};
 use armctl::experiment::{run_scheduled, Move, RunOptions};
 use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder, RunSink};
 use armctl::sim::{Plant, PlantConfig};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
@@ -52,12 +55,52 @@ fn run_logged<S: RunSink>(sink: S) -> usize {
     n
 }
 
+/// A fresh CSV sink: the last run's files are removed first (ext4 flushes a file truncated
+/// and rewritten at close, which a new log never is), outside the timing.
 fn csv(dir: &Path, h: &LogHeader) -> CsvSink {
+    let _ = std::fs::remove_file(dir.join("ticks.csv"));
+    let _ = std::fs::remove_file(dir.join("events.csv"));
     CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), h).unwrap()
 }
 
 fn mcap(dir: &Path, h: &LogHeader) -> McapSink {
+    let _ = std::fs::remove_file(dir.join("run.mcap"));
     McapSink::create(dir.join("run.mcap"), h).unwrap()
+}
+
+/// The four runs interleaved, round after round, each one's fastest kept: on a machine shared
+/// with other work, ratios taken from one moment of load rather than from four.
+fn interleaved(dir: &Path, h: &LogHeader) {
+    let mut best = [f64::INFINITY; 4];
+    for _ in 0..9 {
+        for (k, slot) in best.iter_mut().enumerate() {
+            let (t, n) = match k {
+                0 => {
+                    let t = std::time::Instant::now();
+                    (t, run_plain())
+                }
+                1 => {
+                    let s = csv(dir, h);
+                    (std::time::Instant::now(), run_logged(s))
+                }
+                2 => {
+                    let s = mcap(dir, h);
+                    (std::time::Instant::now(), run_logged(s))
+                }
+                _ => {
+                    let s = (csv(dir, h), mcap(dir, h));
+                    (std::time::Instant::now(), run_logged(s))
+                }
+            };
+            assert_eq!(n, 10_000);
+            *slot = slot.min(t.elapsed().as_secs_f64());
+        }
+    }
+    let names = ["no log", "csv", "mcap", "csv + mcap"];
+    println!("interleaved, fastest of 9 rounds, 10 s closed loop (10 000 ticks):");
+    for (name, t) in names.iter().zip(best) {
+        println!("  {name:<11} {:8.2} ms  {:5.2} µs/tick  {:4.2}x", t * 1e3, t * 1e2, t / best[0]);
+    }
 }
 
 fn bench(c: &mut Criterion) {
@@ -65,12 +108,13 @@ fn bench(c: &mut Criterion) {
     std::fs::create_dir_all(&dir).unwrap();
     let h = LogHeader::new(&ArmModel::vicarm(), 1e-3);
     assert_eq!(run_plain(), 10_000);
+    interleaved(&dir, &h);
     let mut g = c.benchmark_group("closed_loop_10s");
     g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
     g.bench_function("no_log", |b| b.iter(run_plain));
-    g.bench_function("csv", |b| b.iter(|| run_logged(csv(&dir, &h))));
-    g.bench_function("mcap", |b| b.iter(|| run_logged(mcap(&dir, &h))));
-    g.bench_function("csv_and_mcap", |b| b.iter(|| run_logged((csv(&dir, &h), mcap(&dir, &h)))));
+    g.bench_function("csv", |b| b.iter_batched(|| csv(&dir, &h), run_logged, BatchSize::PerIteration));
+    g.bench_function("mcap", |b| b.iter_batched(|| mcap(&dir, &h), run_logged, BatchSize::PerIteration));
+    g.bench_function("csv_and_mcap", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_logged, BatchSize::PerIteration));
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,7 +2,7 @@
 
 use super::file::PendingFile;
 use super::json::{event_fields_json, event_joint, event_move_id, f64_csv, u64_text};
-use super::{state_code, LogError, LogHeader, RunSink, QUANTITIES};
+use super::{state_code, LogError, LogHeader, RunSink, TickText, QUANTITIES};
 use crate::arm::JointKind;
 use crate::control::Event;
 use crate::experiment::Tick;
@@ -27,6 +27,7 @@ pub struct CsvSink {
     events: Option<PendingFile>,
     dof: usize,
     json: Vec<u8>,
+    text: Box<TickText>,
 }
 
 /// The `ticks.csv` header line (without its newline) for joints of these kinds.
@@ -53,7 +54,7 @@ impl CsvSink {
         t.buffer().push(b'\n');
         e.buffer().extend_from_slice(EVENT_COLUMNS.as_bytes());
         e.buffer().push(b'\n');
-        let mut sink = Self { ticks: Some(t), events: Some(e), dof, json: Vec::with_capacity(1024) };
+        let mut sink = Self { ticks: Some(t), events: Some(e), dof, json: Vec::with_capacity(1024), text: Box::default() };
         sink.flush()?;
         Ok(sink)
     }
@@ -61,21 +62,34 @@ impl CsvSink {
 
 impl RunSink for CsvSink {
     fn tick(&mut self, index: u64, tick: &Tick) -> Result<(), LogError> {
+        let mut text = std::mem::take(&mut self.text);
+        text.fill(tick, self.dof);
+        let r = self.tick_text(index, tick, &text);
+        self.text = text;
+        r
+    }
+
+    fn text_joints(&self) -> usize {
+        self.dof
+    }
+
+    fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
+        debug_assert!(text.joints() >= self.dof);
         let f = self.ticks.as_mut().ok_or(LogError::Finished)?;
         let out = f.buffer();
         u64_text(out, index);
         out.push(b',');
-        f64_csv(out, tick.time);
+        text.time().csv(out);
         out.push(b',');
-        f64_csv(out, tick.measurement_time);
+        text.measurement_time().csv(out);
         out.push(b',');
         out.push(b'0' + state_code(tick.state));
         out.push(b',');
         out.push(if tick.switched { b'1' } else { b'0' });
-        for q in &QUANTITIES {
+        for q in 0..QUANTITIES.len() {
             for j in 0..self.dof {
                 out.push(b',');
-                f64_csv(out, q.value(tick, j));
+                text.cell(q, j).csv(out);
             }
         }
         out.push(b'\n');

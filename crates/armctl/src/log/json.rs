@@ -10,6 +10,12 @@ const FLOAT_TEXT: usize = size_of::<zmij::Buffer>();
 /// to `memmove` for a few bytes: the loop writes some sixty numbers a tick).
 #[inline]
 fn finite(out: &mut Vec<u8>, v: f64) {
+    // the commonest numbers of a log (a joint at rest, a command inside its limits) without
+    // the general algorithm; the same text it gives
+    if v == 0.0 {
+        out.extend_from_slice(if v.is_sign_negative() { b"-0.0" } else { b"0.0" });
+        return;
+    }
     let mut b = zmij::Buffer::new();
     let base = (&raw const b) as usize;
     let (n, at_start) = {
@@ -28,6 +34,82 @@ fn finite(out: &mut Vec<u8>, v: f64) {
         }
     } else {
         out.extend_from_slice(b.format_finite(v).as_bytes());
+    }
+}
+
+/// One number's text, formatted once for every file of a tick: the shortest form that reads
+/// back to the same bits, in a fixed-size slot so that it is copied without a call.
+#[derive(Clone, Copy)]
+pub(crate) struct Slot {
+    bytes: [MaybeUninit<u8>; FLOAT_TEXT],
+    len: u8,
+    finite: bool,
+}
+
+impl Slot {
+    pub const EMPTY: Slot = Slot { bytes: [MaybeUninit::new(b'0'); FLOAT_TEXT], len: 1, finite: true };
+
+    #[inline]
+    pub fn set(&mut self, v: f64) {
+        if v == 0.0 {
+            let t: &[u8] = if v.is_sign_negative() { b"-0.0" } else { b"0.0" };
+            for (d, s) in self.bytes.iter_mut().zip(t) {
+                *d = MaybeUninit::new(*s);
+            }
+            self.len = t.len() as u8;
+            self.finite = true;
+            return;
+        }
+        if !v.is_finite() {
+            let t: &[u8] = if v.is_nan() { b"nan" } else if v > 0.0 { b"inf" } else { b"-inf" };
+            for (d, s) in self.bytes.iter_mut().zip(t) {
+                *d = MaybeUninit::new(*s);
+            }
+            self.len = t.len() as u8;
+            self.finite = false;
+            return;
+        }
+        let mut b = zmij::Buffer::new();
+        let base = (&raw const b) as usize;
+        let (n, at_start) = {
+            let s = b.format_finite(v);
+            (s.len(), s.as_ptr() as usize == base)
+        };
+        if at_start && n <= FLOAT_TEXT {
+            // SAFETY: `b` is FLOAT_TEXT bytes long and its first `n` hold the text (checked
+            // above); they are copied as `MaybeUninit`, of which only those `n` are ever read.
+            unsafe { core::ptr::copy_nonoverlapping((&raw const b).cast::<MaybeUninit<u8>>(), self.bytes.as_mut_ptr(), FLOAT_TEXT) };
+            self.len = n as u8;
+        } else {
+            let s = b.format_finite(v).as_bytes();
+            let n = s.len().min(FLOAT_TEXT);
+            for (d, c) in self.bytes.iter_mut().zip(&s[..n]) {
+                *d = MaybeUninit::new(*c);
+            }
+            self.len = n as u8;
+        }
+        self.finite = true;
+    }
+
+    /// Append the text as a CSV cell (non-finite numbers as `nan`, `inf`, `-inf`).
+    #[inline]
+    pub fn csv(&self, out: &mut Vec<u8>) {
+        out.reserve(FLOAT_TEXT);
+        let len = out.len();
+        out.spare_capacity_mut()[..FLOAT_TEXT].copy_from_slice(&self.bytes);
+        // SAFETY: the first `self.len` bytes of the slot are initialised (every setter writes
+        // them) and were just copied into the reserved spare capacity.
+        unsafe { out.set_len(len + self.len as usize) };
+    }
+
+    /// Append the text as a JSON number (non-finite numbers as `null`).
+    #[inline]
+    pub fn json(&self, out: &mut Vec<u8>) {
+        if self.finite {
+            self.csv(out);
+        } else {
+            out.extend_from_slice(b"null");
+        }
     }
 }
 
@@ -279,6 +361,20 @@ mod tests {
             assert_eq!(text, zmij::Buffer::new().format_finite(v));
             assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
             assert!(text.bytes().all(|c| c.is_ascii_digit() || b"-+.e".contains(&c)), "{text}");
+        }
+        for &v in values.iter().chain(&[f64::NAN, f64::INFINITY, -0.0]) {
+            let mut slot = Slot::EMPTY;
+            slot.set(v);
+            let (mut a, mut b, mut c) = (vec![b'x'], Vec::new(), Vec::new());
+            slot.csv(&mut a);
+            slot.json(&mut b);
+            f64_csv(&mut c, v);
+            assert_eq!(&a[1..], &c[..], "{v}");
+            if v.is_finite() {
+                assert_eq!(b, c);
+            } else {
+                assert_eq!(b, b"null");
+            }
         }
         out.clear();
         f64_json(&mut out, f64::NAN);

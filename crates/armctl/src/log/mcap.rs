@@ -2,7 +2,7 @@
 
 use super::file::PendingFile;
 use super::json::{event_fields_json, event_joint, event_move_id, f64_json, str_json, u64_text};
-use super::{Channel, LogError, LogHeader, RunSink, QUANTITIES};
+use super::{Channel, LogError, LogHeader, RunSink, TickText, QUANTITIES};
 use crate::arm::JointKind;
 use crate::control::Event;
 use crate::experiment::Tick;
@@ -40,6 +40,7 @@ pub struct McapSink {
     events_written: u32,
     buf: Vec<u8>,
     fields: Vec<u8>,
+    text: Box<TickText>,
 }
 
 impl std::fmt::Debug for McapSink {
@@ -155,7 +156,7 @@ impl McapSink {
             meta.insert(k.clone(), v.clone());
         }
         w.write_metadata(&Metadata { name: "armctl.run".into(), metadata: meta }).map_err(mcap_err)?;
-        let mut sink = Self { writer: Some(w), path, dof, channels, events_channel, events_written: 0, buf: Vec::with_capacity(2048), fields: Vec::with_capacity(1024) };
+        let mut sink = Self { writer: Some(w), path, dof, channels, events_channel, events_written: 0, buf: Vec::with_capacity(2048), fields: Vec::with_capacity(1024), text: Box::default() };
         sink.flush()?;
         Ok(sink)
     }
@@ -173,21 +174,25 @@ fn log_time(t: f64) -> u64 {
     }
 }
 
-fn array(out: &mut Vec<u8>, key: &str, dof: usize, tick: &Tick, q: &super::Quantity) {
-    out.push(b',');
-    str_json(out, key);
-    out.extend_from_slice(b":[");
-    for j in 0..dof {
-        if j > 0 {
-            out.push(b',');
-        }
-        f64_json(out, q.value(tick, j));
-    }
-    out.push(b']');
+/// The channels' quantities as (index in QUANTITIES, field), channel by channel.
+fn fields_of(ch: Channel) -> impl Iterator<Item = (usize, &'static str)> {
+    QUANTITIES.iter().enumerate().filter(move |(_, q)| q.channel == ch).map(|(i, q)| (i, q.field))
 }
 
 impl RunSink for McapSink {
     fn tick(&mut self, index: u64, tick: &Tick) -> Result<(), LogError> {
+        let mut text = std::mem::take(&mut self.text);
+        text.fill(tick, self.dof);
+        let r = self.tick_text(index, tick, &text);
+        self.text = text;
+        r
+    }
+
+    fn text_joints(&self) -> usize {
+        self.dof
+    }
+
+    fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
         let Some(w) = self.writer.as_mut() else { return Err(LogError::Finished) };
         let time = log_time(tick.time);
         for (k, ch) in Channel::ALL.into_iter().enumerate() {
@@ -196,11 +201,11 @@ impl RunSink for McapSink {
             out.extend_from_slice(b"{\"tick\":");
             u64_text(out, index);
             out.extend_from_slice(b",\"t\":");
-            f64_json(out, tick.time);
+            text.time().json(out);
             match ch {
                 Channel::JointState => {
                     out.extend_from_slice(b",\"t_meas\":");
-                    f64_json(out, tick.measurement_time);
+                    text.measurement_time().json(out);
                 }
                 Channel::Setpoint => {
                     out.extend_from_slice(b",\"state\":\"");
@@ -209,8 +214,18 @@ impl RunSink for McapSink {
                 }
                 _ => {}
             }
-            for q in QUANTITIES.iter().filter(|q| q.channel == ch) {
-                array(out, q.field, self.dof, tick, q);
+            for (q, field) in fields_of(ch) {
+                // field names are plain ASCII identifiers: no escaping needed
+                out.extend_from_slice(b",\"");
+                out.extend_from_slice(field.as_bytes());
+                out.extend_from_slice(b"\":[");
+                for j in 0..self.dof {
+                    if j > 0 {
+                        out.push(b',');
+                    }
+                    text.cell(q, j).json(out);
+                }
+                out.push(b']');
             }
             out.push(b'}');
             let header = MessageHeader { channel_id: self.channels[k], sequence: index as u32, log_time: time, publish_time: time };

@@ -293,11 +293,79 @@ pub enum LogError {
     Finished,
 }
 
+/// A tick's numbers as text (the shortest form that reads back to the same bits), formatted
+/// once per tick by a [`Recorder`] for all its sinks: the CSV and the MCAP file then copy the
+/// same text instead of each formatting some sixty numbers a tick.
+#[derive(Clone)]
+pub struct TickText {
+    joints: usize,
+    time: json::Slot,
+    measurement_time: json::Slot,
+    cells: [[json::Slot; crate::MAX_DOF]; QUANTITIES.len()],
+}
+
+impl std::fmt::Debug for TickText {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("TickText").field("joints", &self.joints).finish_non_exhaustive()
+    }
+}
+
+impl Default for TickText {
+    fn default() -> Self {
+        Self { joints: 0, time: json::Slot::EMPTY, measurement_time: json::Slot::EMPTY, cells: [[json::Slot::EMPTY; crate::MAX_DOF]; QUANTITIES.len()] }
+    }
+}
+
+impl TickText {
+    /// Format `tick`'s times and every [`Quantity`] of its first `joints` joints (at most
+    /// [`MAX_DOF`](crate::MAX_DOF)).
+    pub fn fill(&mut self, tick: &Tick, joints: usize) {
+        let n = joints.min(crate::MAX_DOF);
+        self.joints = n;
+        self.time.set(tick.time);
+        self.measurement_time.set(tick.measurement_time);
+        for (row, q) in self.cells.iter_mut().zip(&QUANTITIES) {
+            for (j, cell) in row.iter_mut().enumerate().take(n) {
+                cell.set(q.value(tick, j));
+            }
+        }
+    }
+
+    /// Joints formatted by the last [`TickText::fill`].
+    pub fn joints(&self) -> usize {
+        self.joints
+    }
+
+    pub(crate) fn time(&self) -> &json::Slot {
+        &self.time
+    }
+
+    pub(crate) fn measurement_time(&self) -> &json::Slot {
+        &self.measurement_time
+    }
+
+    /// The text of quantity `q` (its index in [`QUANTITIES`]) for `joint`.
+    pub(crate) fn cell(&self, q: usize, joint: usize) -> &json::Slot {
+        &self.cells[q][joint]
+    }
+}
+
 /// Where a run log goes. The [`Recorder`] calls it once per tick, once per event (after the
 /// tick it was raised in), and flushes it as its [`FlushPolicy`] says.
 pub trait RunSink {
     /// Take tick number `index` (from 0, consecutive).
     fn tick(&mut self, index: u64, tick: &Tick) -> Result<(), LogError>;
+    /// How many joints' numbers this sink takes as [`TickText`] (0: it takes none, and
+    /// [`RunSink::tick_text`] is not called).
+    fn text_joints(&self) -> usize {
+        0
+    }
+    /// Take tick number `index` with its numbers already formatted (for
+    /// [`RunSink::text_joints`] joints); by default the text is ignored.
+    fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
+        let _ = text;
+        self.tick(index, tick)
+    }
     /// Take an event raised during tick `index`.
     fn event(&mut self, index: u64, event: &Event) -> Result<(), LogError>;
     /// Hand everything taken so far to the operating system, ending on a whole record, so the
@@ -311,6 +379,20 @@ impl<A: RunSink, B: RunSink> RunSink for (A, B) {
     fn tick(&mut self, index: u64, tick: &Tick) -> Result<(), LogError> {
         self.0.tick(index, tick)?;
         self.1.tick(index, tick)
+    }
+    fn text_joints(&self) -> usize {
+        self.0.text_joints().max(self.1.text_joints())
+    }
+    fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
+        let wants = [self.0.text_joints(), self.1.text_joints()];
+        for (sink, wants) in [(&mut self.0 as &mut dyn RunSink, wants[0]), (&mut self.1 as &mut dyn RunSink, wants[1])] {
+            if wants > 0 {
+                sink.tick_text(index, tick, text)?;
+            } else {
+                sink.tick(index, tick)?;
+            }
+        }
+        Ok(())
     }
     fn event(&mut self, index: u64, event: &Event) -> Result<(), LogError> {
         self.0.event(index, event)?;
@@ -330,6 +412,12 @@ impl<A: RunSink, B: RunSink> RunSink for (A, B) {
 impl<S: RunSink + ?Sized> RunSink for Box<S> {
     fn tick(&mut self, index: u64, tick: &Tick) -> Result<(), LogError> {
         (**self).tick(index, tick)
+    }
+    fn text_joints(&self) -> usize {
+        (**self).text_joints()
+    }
+    fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
+        (**self).tick_text(index, tick, text)
     }
     fn event(&mut self, index: u64, event: &Event) -> Result<(), LogError> {
         (**self).event(index, event)
@@ -364,6 +452,7 @@ impl Default for FlushPolicy {
 #[derive(Debug)]
 pub struct Recorder<S: RunSink> {
     sink: S,
+    text: Box<TickText>,
     policy: FlushPolicy,
     ticks: u64,
     flushed_ticks: u64,
@@ -373,13 +462,19 @@ pub struct Recorder<S: RunSink> {
 impl<S: RunSink> Recorder<S> {
     /// A recorder writing into `sink`.
     pub fn new(sink: S, policy: FlushPolicy) -> Self {
-        Self { sink, policy: FlushPolicy { ticks: policy.ticks.max(1), ..policy }, ticks: 0, flushed_ticks: 0, last_flush: Instant::now() }
+        Self { sink, text: Box::default(), policy: FlushPolicy { ticks: policy.ticks.max(1), ..policy }, ticks: 0, flushed_ticks: 0, last_flush: Instant::now() }
     }
 
     /// Take one tick and the events raised during it; `Ok(true)` when this call flushed.
     pub fn record(&mut self, tick: &Tick, events: &[Event]) -> Result<bool, LogError> {
         let index = self.ticks;
-        self.sink.tick(index, tick)?;
+        let joints = self.sink.text_joints();
+        if joints > 0 {
+            self.text.fill(tick, joints);
+            self.sink.tick_text(index, tick, &self.text)?;
+        } else {
+            self.sink.tick(index, tick)?;
+        }
         for e in events {
             self.sink.event(index, e)?;
         }

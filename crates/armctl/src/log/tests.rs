@@ -404,3 +404,39 @@ fn bad_uses_are_errors() {
     assert!(matches!(CsvSink::create(dir.join("no/such\0/x.csv"), dir.join("e.csv"), &header()), Err(LogError::Io { .. })));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A sink driven tick by tick without a recorder writes the same bytes as through one (which
+/// formats the numbers once for both sinks): catches text shared wrongly between sinks, or a
+/// stale text reused.
+#[test]
+fn sinks_alone_write_what_they_write_together() {
+    let dir = tmp("alone");
+    let (run, rec) = logged_run((CsvSink::create(dir.join("a.csv"), dir.join("ae.csv"), &header()).unwrap(), McapSink::create(dir.join("a.mcap"), &header()).unwrap()), FlushPolicy::default(), 0.4, false);
+    rec.finish().unwrap();
+    let mut csv = CsvSink::create(dir.join("b.csv"), dir.join("be.csv"), &header()).unwrap();
+    let mut mcap = McapSink::create(dir.join("b.mcap"), &header()).unwrap();
+    let mut e = 0;
+    for (k, t) in run.ticks.iter().enumerate() {
+        csv.tick(k as u64, t).unwrap();
+        mcap.tick(k as u64, t).unwrap();
+        while e < run.events.len() && run.events[e].time <= t.time {
+            csv.event(k as u64, &run.events[e]).unwrap();
+            mcap.event(k as u64, &run.events[e]).unwrap();
+            e += 1;
+        }
+        if (k + 1) % 100 == 0 {
+            csv.flush().unwrap();
+            mcap.flush().unwrap();
+        }
+    }
+    csv.finish().unwrap();
+    mcap.finish().unwrap();
+    let read = |n: &str| std::fs::read(dir.join(n)).unwrap();
+    assert_eq!(read("a.csv"), read("b.csv"));
+    assert_eq!(read("ae.csv"), read("be.csv"));
+    let (a, _) = mcap_messages(&read("a.mcap"));
+    let (b, _) = mcap_messages(&read("b.mcap"));
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).all(|(x, y)| x.topic == y.topic && x.json == y.json && x.log_time == y.log_time));
+    let _ = std::fs::remove_dir_all(&dir);
+}
