@@ -144,7 +144,7 @@ pub fn main(args: &RunArgs) -> ExitCode {
     println!("\nran {:.3} s of plant time ({ticks} ticks) in {wall:.2} s", ticks as f64 * dt);
     report(&sc, &events, last.as_ref());
     match finished {
-        Ok(_) => println!("\nlog: {} ({}, {}, {})", out.display(), "ticks.csv", "events.csv", "run.mcap"),
+        Ok(_) => println!("\nlog: {} (ticks.csv, events.csv, run.mcap)", out.display()),
         Err(e) => {
             eprintln!("armctl: log: {e}");
             code = ExitCode::FAILURE;

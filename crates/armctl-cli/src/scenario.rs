@@ -452,7 +452,7 @@ impl Ctx<'_> {
     }
 
     /// A serde error of the file's shape, classified and placed.
-    fn from_toml(&self, e: &toml::de::Error) -> ScenarioError {
+    fn toml_error(&self, e: &toml::de::Error) -> ScenarioError {
         let msg = e.message().trim().to_string();
         let kind = if msg.starts_with("unknown field") {
             ErrorKind::UnknownKey
@@ -551,7 +551,7 @@ impl Scenario {
     /// Check the scenario text `src`, read from `path` (a URDF it names is found beside it).
     pub fn parse(src: &str, path: &Path) -> Result<Self, ScenarioError> {
         let cx = Ctx { file: path, spans: Spans::new(src) };
-        let f: File = toml::from_str(src).map_err(|e| cx.from_toml(&e))?;
+        let f: File = toml::from_str(src).map_err(|e| cx.toml_error(&e))?;
         build(&cx, f)
     }
 
