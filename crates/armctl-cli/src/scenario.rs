@@ -12,7 +12,8 @@
 //! moving and was braked to rest starts from where the brake stopped, which only the run can
 //! know: the run reports a refusal there as an error at that time.
 //!
-//! Units: SI throughout (rad, rad/s, rad/s², m, kg, kg·m², N·m, s).
+//! Units: SI throughout (rad, rad/s, rad/s², m, kg, kg·m², N·m, s). The controller runs at the
+//! plant's period (`plant.dt`).
 
 use armctl::arm::{ArmModel, ModelError, Payload};
 use armctl::control::{AlarmAction, ControlError, Controller, ControllerConfig, FeedForward, Gains, IntegralMode, JointGains, Smoothing, VelocitySource};
@@ -406,9 +407,10 @@ impl Spans {
     }
 
     fn line_col(&self, offset: usize) -> (usize, usize) {
-        let before = &self.src[..offset.min(self.src.len())];
-        let line = before.matches('\n').count() + 1;
-        let col = before.rfind('\n').map_or(before.len(), |i| before.len() - i - 1) + 1;
+        // bytes, not chars: an offset inside a character cannot panic here
+        let before = &self.src.as_bytes()[..offset.min(self.src.len())];
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = before.iter().rposition(|&b| b == b'\n').map_or(before.len(), |i| before.len() - i - 1) + 1;
         (line, col)
     }
 }

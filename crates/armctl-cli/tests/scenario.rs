@@ -163,6 +163,24 @@ fn an_illegal_move_is_refused() {
     assert_eq!((kind.as_str(), line, key.as_str()), ("illegal move", 22, "moves[0].pose"));
 }
 
+/// An arm from a URDF file beside the scenario (or at an absolute path); one that is not there
+/// is refused as unreadable (catches a path taken relative to the working folder).
+#[test]
+fn an_arm_from_urdf() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../armctl/tests/data/arm6.urdf");
+    let dir = tmp("urdf");
+    std::fs::copy(&urdf, dir.join("arm6.urdf")).unwrap();
+    let text = BASE.replace("model = \"vicarm\"", "urdf = \"arm6.urdf\"").replace("start = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]", "start = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]").replace("target = [0.1, 0.4, -0.3, 0.0, 0.0, 0.0]", "target = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]");
+    std::fs::write(dir.join("s.toml"), &text).unwrap();
+    let elsewhere = std::env::temp_dir();
+    let r = armctl().current_dir(&elsewhere).arg("run").arg(dir.join("s.toml")).arg("--check").output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("(6 joints)"));
+    let (kind, line, key, _) = refused("urdf-missing", &text.replace("arm6.urdf", "no_such.urdf"));
+    assert_eq!((kind.as_str(), line, key.as_str()), ("cannot read", 3, "arm.urdf"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Not TOML at all.
 #[test]
 fn a_syntax_error_is_refused() {

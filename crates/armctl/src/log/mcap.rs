@@ -76,10 +76,11 @@ pub(crate) fn channel_schema(channel: Channel, kinds: &[JointKind]) -> serde_jso
             q.field.into(),
             json!({
                 "type": "array",
-                "items": {"type": ["number", "null"]},
+                // one type per field (what Foxglove's schema reader takes); NaN is written null
+                "items": {"type": "number"},
                 "minItems": kinds.len(),
                 "maxItems": kinds.len(),
-                "description": format!("{}, one per joint; units per joint: {}", q.description, unit_list(kinds, q)),
+                "description": format!("{}, one per joint; units per joint: {} (null: not a number)", q.description, unit_list(kinds, q)),
             }),
         );
         required.push(q.field);
@@ -104,8 +105,8 @@ pub(crate) fn event_schema() -> serde_json::Value {
             "tick": {"type": "integer", "description": "number of the tick it was raised in"},
             "t": {"type": "number", "description": "controller time, s"},
             "kind": {"type": "string", "enum": ["accepted", "started", "alarm", "hover", "replan", "arrival", "stopping", "aborted", "fault", "cleared"]},
-            "move_id": {"type": ["integer", "null"], "description": "the move it concerns"},
-            "joint": {"type": ["integer", "null"], "description": "the joint it concerns"},
+            "move_id": {"type": "integer", "description": "the move it concerns (null: none)"},
+            "joint": {"type": "integer", "description": "the joint it concerns (null: none)"},
             "fields": {"type": "object", "description": "the event's other fields, SI units (s, rad, rad/s, rad/s^2; m for prismatic joints)"},
         },
         "required": ["tick", "t", "kind", "move_id", "joint", "fields"],

@@ -29,7 +29,10 @@
 //!   `/events`: it opens in Foxglove and PlotJuggler, and in the `mcap` Python and Rust readers.
 //!
 //! Both implement [`RunSink`]; a pair of sinks is one sink; a [`Recorder`] drives one from the
-//! experiment loop and decides when it flushes:
+//! experiment loop and decides when it flushes. [`run_scheduled`](crate::experiment::run_scheduled)
+//! hands each tick's events to it with the tick (the closure of
+//! [`run_with`](crate::experiment::run_with) gets the ticks only: record them with no events
+//! there, and the events it returns are then not in the files):
 //!
 //! ```no_run
 //! use armctl::arm::ArmModel;
