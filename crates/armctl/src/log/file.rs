@@ -1,6 +1,7 @@
 //! A file that is written only on flush: everything written to it waits in memory and a flush
 //! hands it to the operating system in one `write_all`, so the file only ever grows by what
-//! the writer meant to be a whole (a row, an MCAP chunk).
+//! the writer meant to be a whole (rows, an MCAP chunk). A single write of a large whole (the
+//! MCAP writer hands over a finished chunk in one) goes straight through, after what waits.
 
 use super::LogError;
 use std::fs::File;
@@ -67,15 +68,27 @@ impl std::fmt::Debug for PendingFile {
     }
 }
 
+/// Writes of at least this many bytes go to the file at once (after what waits), in one
+/// call: they are whole records already (an MCAP chunk, written whole at a flush), and
+/// copying them into the waiting bytes first would only cost a copy.
+const WRITE_THROUGH: usize = 1 << 15;
+
 impl Write for PendingFile {
     #[inline]
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.pending.extend_from_slice(buf);
+        self.write_all(buf)?;
         Ok(buf.len())
     }
     #[inline]
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
-        self.pending.extend_from_slice(buf);
+        if buf.len() >= WRITE_THROUGH {
+            self.write_out()?;
+            let file = self.file.as_mut().ok_or_else(|| io::Error::other("the log file is closed"))?;
+            file.write_all(buf)?;
+            self.written += buf.len() as u64;
+        } else {
+            self.pending.extend_from_slice(buf);
+        }
         Ok(())
     }
     fn flush(&mut self) -> io::Result<()> {

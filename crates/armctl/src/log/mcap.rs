@@ -130,7 +130,10 @@ impl McapSink {
             .library(concat!("armctl ", env!("CARGO_PKG_VERSION")))
             .use_chunks(true)
             .disable_seeking(true)
-            .chunk_size(Some(1 << 20));
+            .chunk_size(Some(1 << 20))
+            // readers check each chunk's CRCs (what refuses a chunk a kill cut short); the CRC of
+            // the whole data section, written only at the end, is one more pass over every byte
+            .calculate_data_section_crc(false);
         let mut w = options.create(file).map_err(mcap_err)?;
         let names = serde_json::to_string(&header.joint_names).unwrap_or_default();
         let kinds: Vec<&str> = header.joint_kinds.iter().map(|k| if *k == JointKind::Revolute { "revolute" } else { "prismatic" }).collect();

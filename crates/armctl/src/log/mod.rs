@@ -78,9 +78,9 @@
 //! A sink allocates nothing per tick beyond its buffers, which reach their size within the
 //! first flushes and are then reused (the MCAP writer keeps its own per-chunk message
 //! indexes: some 65 allocations per chunk of 100 ticks). A [`Recorder`] formats each tick's
-//! numbers once ([`TickText`]) for all its sinks. On the paper's closed loop (1.96 µs a tick
-//! without a log) the CSV sink adds 1.3 µs a tick (1.7×), the MCAP sink 2.5 µs (2.3×), both
-//! 2.9 µs (2.5×): `benches/log.rs`, BENCHMARKS.md.
+//! numbers once ([`TickText`]) for all its sinks. On the paper's closed loop (2.3 µs a tick
+//! without a log) the CSV sink adds 1.5 µs a tick (1.7×), the MCAP sink 3.0 µs (2.3×), both
+//! 3.4 µs (2.5×): `benches/log.rs`, BENCHMARKS.md.
 
 mod csv;
 mod file;

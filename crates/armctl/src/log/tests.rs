@@ -5,7 +5,7 @@ use super::csv::tick_header;
 use super::*;
 use crate::arm::{ArmModel, Payload};
 use crate::control::{Controller, ControllerConfig, EventKind};
-use crate::experiment::{run_scheduled, Move, Run, RunOptions};
+use crate::experiment::{run_scheduled, Move, Run, RunOptions, Tick};
 use crate::sim::{Plant, PlantConfig};
 use std::path::{Path, PathBuf};
 
@@ -439,4 +439,38 @@ fn sinks_alone_write_what_they_write_together() {
     assert_eq!(a.len(), b.len());
     assert!(a.iter().zip(&b).all(|(x, y)| x.topic == y.topic && x.json == y.json && x.log_time == y.log_time));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The tick's text holds, for each quantity, what [`Quantity::value`] reads (catches the
+/// direct reads of `TickText::fill` drifting from the table's order).
+#[test]
+fn tick_text_follows_the_quantity_table() {
+    struct Nothing;
+    impl RunSink for Nothing {
+        fn tick(&mut self, _: u64, _: &Tick) -> Result<(), LogError> {
+            Ok(())
+        }
+        fn event(&mut self, _: u64, _: &crate::control::Event) -> Result<(), LogError> {
+            Ok(())
+        }
+        fn flush(&mut self) -> Result<(), LogError> {
+            Ok(())
+        }
+        fn finish(&mut self) -> Result<(), LogError> {
+            Ok(())
+        }
+    }
+    let (run, _) = logged_run(Nothing, FlushPolicy::default(), 0.3, false);
+    let t = run.ticks.iter().find(|t| t.state == ControlState::Moving).unwrap();
+    let mut text = TickText::default();
+    text.fill(t, 6);
+    for (q, quantity) in QUANTITIES.iter().enumerate() {
+        for j in 0..6 {
+            let mut a = Vec::new();
+            text.cell(q, j).csv(&mut a);
+            let mut b = Vec::new();
+            super::json::f64_csv(&mut b, quantity.value(t, j));
+            assert_eq!(a, b, "{} joint {j}", quantity.column);
+        }
+    }
 }
