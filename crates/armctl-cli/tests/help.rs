@@ -29,8 +29,17 @@ fn subcommands(top: &str) -> Vec<String> {
         .collect()
 }
 
+/// The examples a help page shows: lines `$ armctl ...` (an "Examples:" block), and
+/// `` Example: `armctl ...` `` in a description.
 fn examples(text: &str) -> Vec<String> {
-    text.lines().filter_map(|l| l.trim_start().strip_prefix("$ ")).map(str::to_string).collect()
+    let mut out: Vec<String> = text.lines().filter_map(|l| l.trim_start().strip_prefix("$ ")).map(str::to_string).collect();
+    for part in text.split("Example: `").skip(1) {
+        if let Some(cmd) = part.split('`').next().filter(|c| c.starts_with("armctl ")) {
+            out.push(cmd.to_string());
+        }
+    }
+    out.dedup();
+    out
 }
 
 fn copy_dir(from: &Path, to: &Path) {
@@ -50,6 +59,8 @@ fn copy_dir(from: &Path, to: &Path) {
 /// without help or examples).
 #[test]
 fn every_help_says_what_and_shows_how() {
+    // both ways of writing an example are found
+    assert_eq!(examples("Run it.\n\nExample: `armctl demo --out o`\n\nExamples:\n  $ armctl plan p.json\n"), ["armctl plan p.json", "armctl demo --out o"]);
     let top = help(&[]);
     assert!(top.contains("Blanchard") && top.contains("Examples:"), "{top}");
     let subs = subcommands(&top);
