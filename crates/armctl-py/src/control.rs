@@ -894,7 +894,7 @@ fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
         ExperimentError::Control(c) => errors::control(py, c),
         ExperimentError::Move { index, reason } => Domain::Control.err(py, None, format!("moves[{index}]: {reason}")),
         ExperimentError::Model(m) => errors::model(py, m),
-        e @ ExperimentError::Mismatch { .. } => Domain::Control.err(py, None, e.to_string()),
+        e @ (ExperimentError::Mismatch { .. } | ExperimentError::Change { .. } | ExperimentError::Sink { .. }) => Domain::Control.err(py, None, e.to_string()),
         ExperimentError::Dynamics(d) => errors::dynamics(py, d),
     }
 }

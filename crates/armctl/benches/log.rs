@@ -1,0 +1,123 @@
+//! What writing the run log costs the closed loop: the paper's plant and controller on a 10 s
+//! move (10 000 ticks at 1 kHz), without a log, with the CSV sink, with the MCAP sink, and
+//! with both, each writing as the run goes with the default flush policy (every 100 ticks).
+//! The aim: no sink makes the loop more than 2× slower. Files are created (the last run's
+//! removed) outside the timing; the run, its flushes and the final write are timed. Before
+//! criterion's groups, the four are also run interleaved, round after round, and the fastest
+//! of each printed: on a machine shared with other work, ratios from one moment of load.
+//!
+//! `cargo bench -p armctl --bench log`
+
+use armctl::arm::{ArmModel, Payload};
+use armctl::control::{Controller, ControllerConfig};
+use armctl::experiment::{run_scheduled, Move, RunOptions};
+use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder, RunSink};
+use armctl::sim::{Plant, PlantConfig};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+
+fn setup() -> (Plant, Controller, Vec<Move>) {
+    let arm = ArmModel::vicarm();
+    let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 11).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    // slow enough that the move takes the whole 10 s: 1 rad at 0.1 rad/s
+    let config = ControllerConfig { max_velocity: Some(vec![0.1; 6]), ..ControllerConfig::default() };
+    let ctl = Controller::new(arm, config).unwrap();
+    let target = [1.0, 0.6, -0.1, 0.0, 0.0, 0.0];
+    (plant, ctl, vec![Move::to(&target)])
+}
+
+const OPTIONS: RunOptions = RunOptions { max_duration: 10.0, settle: None };
+
+fn run_plain() -> usize {
+    let (mut plant, mut ctl, moves) = setup();
+    let mut n = 0;
+    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| {
+        black_box((t, e));
+        n += 1;
+        Ok(())
+    })
+    .unwrap();
+    n
+}
+
+fn run_logged<S: RunSink>(sink: S) -> usize {
+    let (mut plant, mut ctl, moves) = setup();
+    let mut rec = Recorder::new(sink, FlushPolicy::default());
+    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| rec.record(t, e).map(|_| ()).map_err(|e| e.to_string())).unwrap();
+    let n = rec.ticks() as usize;
+    rec.finish().unwrap();
+    n
+}
+
+/// A fresh CSV sink: the last run's files are removed first (ext4 flushes a file truncated
+/// and rewritten at close, which a new log never is), outside the timing.
+fn csv(dir: &Path, h: &LogHeader) -> CsvSink {
+    let _ = std::fs::remove_file(dir.join("ticks.csv"));
+    let _ = std::fs::remove_file(dir.join("events.csv"));
+    CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), h).unwrap()
+}
+
+fn mcap(dir: &Path, h: &LogHeader) -> McapSink {
+    let _ = std::fs::remove_file(dir.join("run.mcap"));
+    McapSink::create(dir.join("run.mcap"), h).unwrap()
+}
+
+/// The four runs interleaved, round after round, each one's fastest kept: on a machine shared
+/// with other work, ratios taken from one moment of load rather than from four.
+fn interleaved(dir: &Path, h: &LogHeader) {
+    let mut best = [f64::INFINITY; 4];
+    for _ in 0..9 {
+        for (k, slot) in best.iter_mut().enumerate() {
+            let (t, n) = match k {
+                0 => {
+                    let t = std::time::Instant::now();
+                    (t, run_plain())
+                }
+                1 => {
+                    let s = csv(dir, h);
+                    (std::time::Instant::now(), run_logged(s))
+                }
+                2 => {
+                    let s = mcap(dir, h);
+                    (std::time::Instant::now(), run_logged(s))
+                }
+                _ => {
+                    let s = (csv(dir, h), mcap(dir, h));
+                    (std::time::Instant::now(), run_logged(s))
+                }
+            };
+            assert_eq!(n, 10_000);
+            *slot = slot.min(t.elapsed().as_secs_f64());
+        }
+    }
+    let names = ["no log", "csv", "mcap", "csv + mcap"];
+    println!("interleaved, fastest of 9 rounds, 10 s closed loop (10 000 ticks):");
+    for (name, t) in names.iter().zip(best) {
+        println!("  {name:<11} {:8.2} ms  {:5.2} µs/tick  {:4.2}x", t * 1e3, t * 1e2, t / best[0]);
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join(format!("armctl-bench-log-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let h = LogHeader::new(&ArmModel::vicarm(), 1e-3);
+    assert_eq!(run_plain(), 10_000);
+    interleaved(&dir, &h);
+    let mut g = c.benchmark_group("closed_loop_10s");
+    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    g.bench_function("no_log", |b| b.iter(run_plain));
+    g.bench_function("csv", |b| b.iter_batched(|| csv(&dir, &h), run_logged, BatchSize::PerIteration));
+    g.bench_function("mcap", |b| b.iter_batched(|| mcap(&dir, &h), run_logged, BatchSize::PerIteration));
+    g.bench_function("csv_and_mcap", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_logged, BatchSize::PerIteration));
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
