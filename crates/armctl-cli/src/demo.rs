@@ -9,45 +9,39 @@
 //! supervisor run at their defaults, with the paper's 20 ms of replanning latency, during which
 //! the arm hovers at the velocities it had.
 //!
+//! The experiment is the shipped scenario `examples/scenarios/paper.toml`, built into the binary:
+//! `armctl run` of that file is the same run, and the demo writes the same log (ticks.csv,
+//! events.csv, run.mcap) beside its figures.
+//!
 //! The replanned trajectories of Figures 9–12 are rebuilt from the run's log and events (the
 //! hover's state and the eased limits the replan event reports) with the same planner call the
 //! supervisor made; the figures overlay them on the reference the controller really followed.
 
 use crate::plot::{self, Figure, Marker, Panel, Series, Style, ALARM, GREY, REPLAN};
-use armctl::arm::ArmModel;
-use armctl::control::{ControlState, Controller, ControllerConfig, Estimate, EventKind};
-use armctl::experiment::compare::point_payload;
+use crate::scenario::Scenario;
+use armctl::control::{ControlState, Estimate, EventKind};
 use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
-use armctl::experiment::{run, Move, Run, RunOptions};
+use armctl::experiment::{run_scheduled, Run};
+use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder};
 use armctl::plan::{self, plan_dyn, DynProblem, DynTrajectory, Profile};
-use armctl::sim::{Plant, PlantConfig, SensorSide};
 use std::path::Path;
 
-/// Where the arm starts, rad.
-pub const START: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
-/// The payload the controller is not told of, kg.
-pub const PAYLOAD_KG: f64 = 2.0;
+/// The shipped scenario the demo runs: `examples/scenarios/paper.toml`, built in so the demo
+/// needs no file (and `armctl run examples/scenarios/paper.toml` gives the same run).
+pub const SCENARIO: &str = include_str!("../../../examples/scenarios/paper.toml");
+/// Where the built-in scenario is said to come from in messages and the log's header.
+const SCENARIO_PATH: &str = "examples/scenarios/paper.toml";
 /// The VIC-ARM's rated load: about one pound, kg.
 const RATED_KG: f64 = 0.45;
-/// The paper's replanning latency, s.
-pub const LATENCY: f64 = 0.02;
-/// The noise seed of the demo's run.
-pub const SEED: u64 = 1976;
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// The target: joints 0–2 by 10° each, rad.
-pub fn target() -> [f64; 6] {
-    let mut t = START;
-    for q in &mut t[..3] {
-        *q += 10.0 * DEG;
-    }
-    t
+/// The demo's scenario, checked.
+pub fn scenario() -> Result<Scenario, String> {
+    Scenario::parse(SCENARIO, Path::new(SCENARIO_PATH)).map_err(|e| format!("the built-in scenario: {e}"))
 }
 
-/// The demo's arm, plant and controller, and its run.
+/// The demo's scenario and its run.
 pub struct Demo {
-    pub arm: ArmModel,
-    pub controller: ControllerConfig,
+    pub scenario: Scenario,
     pub run: Run,
     pub outcome: Outcome,
     /// The move as first planned (the paper's "constant-time trajectories").
@@ -70,29 +64,70 @@ pub struct Replan {
     pub plan: DynTrajectory,
 }
 
-/// Run the paper's experiment.
-pub fn experiment() -> Result<Demo, String> {
-    let arm = ArmModel::vicarm();
-    let config = PlantConfig::default();
-    let mut plant = Plant::new(arm.clone(), config, SEED).map_err(|e| e.to_string())?;
-    plant.reset(&START, &[0.0; 6]).map_err(|e| e.to_string())?;
-    plant.set_payload(point_payload(PAYLOAD_KG)).map_err(|e| e.to_string())?;
-    let mut cc = ControllerConfig::default();
-    cc.supervisor.replan_latency = LATENCY;
-    let mut ctl = Controller::new(arm.clone(), cc.clone()).map_err(|e| e.to_string())?;
-    let run = run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 4.0, settle: Some(0.3) }).map_err(|e| e.to_string())?;
-    let outcome = evaluate(&run, &START, &target(), SensorSide::Motor, &Tolerance::default());
+/// Run the paper's experiment; with `log_dir`, write its log there as it runs (ticks.csv,
+/// events.csv and run.mcap, what `armctl run` writes).
+pub fn experiment(log_dir: Option<&Path>) -> Result<Demo, String> {
+    let sc = scenario()?;
+    let [mv] = &sc.moves[..] else { return Err("the built-in scenario must have one move".into()) };
+    let target = mv.motion.position.clone();
+    let mut plant = sc.plant().map_err(|e| e.to_string())?;
+    let mut ctl = sc.controller().map_err(|e| e.to_string())?;
+    let dt = sc.plant_config.dt;
+    let mut recorder = match log_dir {
+        Some(dir) => {
+            let header = LogHeader::new(&sc.arm, dt).with("scenario", &sc.name).with("scenario_file", SCENARIO_PATH).with("seed", &sc.seed.to_string());
+            let csv = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header).map_err(|e| format!("log: {e}"))?;
+            let mcap = McapSink::create(dir.join("run.mcap"), &header).map_err(|e| format!("log: {e}"))?;
+            Some(Recorder::new((csv, mcap), FlushPolicy::default()))
+        }
+        None => None,
+    };
+    let mut ticks = Vec::with_capacity((sc.options.max_duration / dt) as usize + 1);
+    let events = run_scheduled(&mut plant, &mut ctl, &sc.loop_moves(), &sc.changes, &sc.options, |tick, events| {
+        if let Some(r) = recorder.as_mut() {
+            r.record(tick, events).map_err(|e| format!("log: {e}"))?;
+        }
+        ticks.push(*tick);
+        Ok(())
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(r) = recorder {
+        r.finish().map_err(|e| format!("log: {e}"))?;
+    }
+    let run = Run { dof: sc.arm.dof(), ticks, events };
+    let outcome = evaluate(&run, &sc.start, &target, sc.plant_config.sensors.side, &Tolerance::default());
     // the first plan, as the controller made it: from where its first reading put the arm
     let first = run.ticks.first().ok_or("empty run")?;
-    let mut probe = Controller::new(arm.clone(), cc.clone()).map_err(|e| e.to_string())?;
-    let m = armctl::signals::Measurement::new(0.0, &first.measured_position[..6], &first.measured_velocity[..6]).map_err(|e| e.to_string())?;
+    let mut probe = sc.controller().map_err(|e| e.to_string())?;
+    let n = sc.arm.dof();
+    let m = armctl::signals::Measurement::new(0.0, &first.measured_position[..n], &first.measured_velocity[..n]).map_err(|e| e.to_string())?;
     probe.update(0.0, &m).map_err(|e| e.to_string())?;
-    let initial = probe.move_to(&target(), None).map_err(|e| e.to_string())?.trajectory;
+    let initial = probe.move_to(&target, None).map_err(|e| e.to_string())?.trajectory;
     let limits = (probe.max_velocity().to_vec(), probe.max_acceleration().to_vec());
-    Ok(Demo { arm, controller: cc, run, outcome, initial, limits })
+    Ok(Demo { scenario: sc, run, outcome, initial, limits })
 }
 
 impl Demo {
+    /// Where the arm starts, rad.
+    pub fn start(&self) -> &[f64] {
+        &self.scenario.start
+    }
+
+    /// The move's target, rad.
+    pub fn target(&self) -> &[f64] {
+        &self.scenario.moves[0].motion.position
+    }
+
+    /// The replanning latency (the hover), s.
+    pub fn latency(&self) -> f64 {
+        self.scenario.controller.supervisor.replan_latency
+    }
+
+    /// The payload the controller is not told of, kg.
+    pub fn payload_kg(&self) -> f64 {
+        self.scenario.payload.map_or(0.0, |p| p.mass)
+    }
+
     /// Ticks from time `t` (s): the index of the first tick at or after it.
     fn tick_at(&self, t: f64) -> usize {
         self.run.ticks.iter().position(|k| k.time >= t - 1e-9).unwrap_or(self.run.ticks.len() - 1)
@@ -106,22 +141,22 @@ impl Demo {
             // the hover's reference at its first tick is the state the plan was made from
             let k = self.tick_at(e.time);
             let r = &self.run.ticks[k].reference;
-            let p: Vec<f64> = (0..6).map(|j| r[j].position + r[j].velocity * LATENCY).collect();
+            let p: Vec<f64> = (0..6).map(|j| r[j].position + r[j].velocity * self.latency()).collect();
             let v: Vec<f64> = (0..6).map(|j| r[j].velocity).collect();
             let mut pr = DynProblem::new(6);
             pr.position[..6].copy_from_slice(&p);
             pr.velocity[..6].copy_from_slice(&v);
-            pr.target_position[..6].copy_from_slice(&target());
+            pr.target_position[..6].copy_from_slice(self.target());
             pr.max_velocity[..6].copy_from_slice(&max_velocity[..6]);
             pr.max_acceleration[..6].copy_from_slice(&max_acceleration[..6]);
-            for (j, jm) in self.arm.joints().iter().enumerate() {
+            for (j, jm) in self.scenario.arm.joints().iter().enumerate() {
                 pr.min_position[j] = jm.min_position;
                 pr.max_position[j] = jm.max_position;
             }
-            let mut options = self.controller.plan;
-            options.forbid_overspeed = self.controller.supervisor.forbid_overspeed;
+            let mut options = self.scenario.controller.plan;
+            options.forbid_overspeed = self.scenario.controller.supervisor.forbid_overspeed;
             let plan = plan_dyn(&pr, &options).map_err(|e| e.to_string())?;
-            out.push(Replan { time: e.time, start: e.time + LATENCY, from: (p, v), limits: (max_velocity[..6].to_vec(), max_acceleration[..6].to_vec()), plan });
+            out.push(Replan { time: e.time, start: e.time + self.latency(), from: (p, v), limits: (max_velocity[..6].to_vec(), max_acceleration[..6].to_vec()), plan });
         }
         Ok(out)
     }
@@ -129,8 +164,7 @@ impl Demo {
 
 /// Minimum-time profiles of joints `joints` from `from` (rad, rad/s) to the target at rest with
 /// `limits` (rad/s, rad/s²): step one.
-fn minimum_time(from: &(Vec<f64>, Vec<f64>), limits: &(Vec<f64>, Vec<f64>)) -> Result<Vec<Profile>, String> {
-    let t = target();
+fn minimum_time(t: &[f64], from: &(Vec<f64>, Vec<f64>), limits: &(Vec<f64>, Vec<f64>)) -> Result<Vec<Profile>, String> {
     (0..3).map(|j| plan::min_time_profile(from.0[j], from.1[j], t[j], 0.0, limits.0[j], limits.1[j]).map_err(|e| e.to_string())).collect()
 }
 
@@ -167,7 +201,7 @@ fn event_marks(d: &Demo, panel: &mut Panel) {
     let mut named = false;
     for e in &d.run.events {
         if let EventKind::Replan { .. } = e.kind {
-            panel.vlines.push(Marker { at: e.time + LATENCY, label: if named { String::new() } else { "new plan takes over".into() }, colour: REPLAN });
+            panel.vlines.push(Marker { at: e.time + d.latency(), label: if named { String::new() } else { "new plan takes over".into() }, colour: REPLAN });
             named = true;
         }
     }
@@ -211,8 +245,8 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
         p.hlines.push(Marker { at: -alarm_limit, label: String::new(), colour: ALARM });
         out.push((format!("fig{:02}_cumulative_error_joint{j}", j + 3), single(&format!("Cumulative Error of Joint {}", names[j]), p)));
     }
-    let start_state = (START.to_vec(), vec![0.0; 6]);
-    let minimum = minimum_time(&start_state, &d.limits)?;
+    let start_state = (d.start().to_vec(), vec![0.0; d.start().len()]);
+    let minimum = minimum_time(d.target(), &start_state, &d.limits)?;
     let t0_move = ticks.iter().find(|t| t.state == ControlState::Moving).map_or(0.0, |t| t.time);
     for j in 0..2 {
         // Figures 5–6: each joint's own minimum-time trajectory
@@ -235,7 +269,7 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
         // Figures 9–10: minimum-time trajectories from where the arm was at each replan
         let mut p = time_panel(d, &format!("Figure {}: minimum-time trajectories for joint {} at each replan (eased limits)", j + 9, names[j].to_lowercase()), "velocity (rad/s)");
         for (k, r) in replans.iter().enumerate() {
-            let m = minimum_time(&r.from, &r.limits)?;
+            let m = minimum_time(d.target(), &r.from, &r.limits)?;
             p.series.push(Series::new(format!("replan {} at {:.0} ms: {:.3} s", k + 1, 1e3 * r.time, m[j].duration()), sample(&m[j], r.start, r.start + m[j].duration(), |s| s.velocity), Style::Line, k));
         }
         out.push((format!("fig{:02}_replanned_minimum_time_joint{j}", j + 9), single(&format!("Minimum Time Trajectory for Joint {}", names[j]), p)));
@@ -266,14 +300,15 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
         vel.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, j));
         err.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, 1e3 * t.integrated_error[j])).collect(), Style::Line, j));
         cmd.series.push(Series::new(format!("joint {j}"), moving_mean(&ticks.iter().map(|t| (t.time, t.command[j])).collect::<Vec<_>>(), 10), Style::Line, j));
-        let stall = d.arm.joints()[j].drive.max_torque();
+        let stall = d.scenario.arm.joints()[j].drive.max_torque();
         cmd.hlines.push(Marker { at: stall, label: String::new(), colour: j });
     }
     err.hlines.push(Marker { at: 1e3 * alarm_limit, label: format!("alarm limit {:.0} mrad", 1e3 * alarm_limit), colour: ALARM });
     panels.extend([pos, vel, err, cmd]);
     let title = format!(
-        "The paper's experiment: VIC-ARM with {PAYLOAD_KG} kg it was not told of ({:.1}× its rating), 20 % velocity noise; every joint home at {:.3} s",
-        PAYLOAD_KG / RATED_KG,
+        "The paper's experiment: VIC-ARM with {} kg it was not told of ({:.1}× its rating), 20 % velocity noise; every joint home at {:.3} s",
+        d.payload_kg(),
+        d.payload_kg() / RATED_KG,
         d.outcome.completion_time.unwrap_or(end)
     );
     out.push(("overview".into(), Figure { title, panels, columns: 2 }));
@@ -287,12 +322,13 @@ pub fn report(d: &Demo) -> Result<String, String> {
     let w = |s: &mut String, line: String| {
         let _ = writeln!(s, "{line}");
     };
-    let dt = d.controller.dt;
+    let dt = d.scenario.controller.dt;
     w(&mut s, "armctl demo — the paper's experiment (Blanchard 1976, Results and Appendix A) on the simulated VIC-ARM".into());
-    w(&mut s, format!("  joints 0–2 move 10° each from q = {START:?} rad"));
-    w(&mut s, format!("  payload {PAYLOAD_KG} kg at the flange, {:.1}× the arm's rated {RATED_KG} kg; the controller is not told of it", PAYLOAD_KG / RATED_KG));
+    w(&mut s, format!("  scenario {SCENARIO_PATH} (built in), seed {}", d.scenario.seed));
+    w(&mut s, format!("  joints 0–2 move 10° each from q = {:?} rad", d.start()));
+    w(&mut s, format!("  payload {} kg at the flange, {:.1}× the arm's rated {RATED_KG} kg; the controller is not told of it", d.payload_kg(), d.payload_kg() / RATED_KG));
     w(&mut s, "  plant: 20 % tachometer noise, stiction, 0.3° backlash, current limits and back-EMF".into());
-    w(&mut s, format!("  controller: defaults (servo at {:.0} Hz, supervisor on); replanning latency {:.0} ms, the arm hovering meanwhile", 1.0 / dt, 1e3 * LATENCY));
+    w(&mut s, format!("  controller: defaults (servo at {:.0} Hz, supervisor on); replanning latency {:.0} ms, the arm hovering meanwhile", 1.0 / dt, 1e3 * d.latency()));
     w(&mut s, String::new());
     let md = d.initial.min_durations();
     w(&mut s, format!("step one — minimum time of each joint alone: {} s", md[..3].iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", ")));
@@ -327,7 +363,7 @@ pub fn report(d: &Demo) -> Result<String, String> {
             EventKind::Replan { old_time_to_go, new_time_to_go, relaxed, final_velocity, .. } => {
                 let r = &replans[k_replan];
                 k_replan += 1;
-                w(&mut s, format!("  hover {:.0} ms at {} rad/s, then every joint replanned from there", 1e3 * LATENCY, fmt3(&r.from.1[..3])));
+                w(&mut s, format!("  hover {:.0} ms at {} rad/s, then every joint replanned from there", 1e3 * d.latency(), fmt3(&r.from.1[..3])));
                 let rel: Vec<String> = (0..6).filter(|&j| relaxed[j]).map(|j| format!("joint {j} → {:.3} rad/s", final_velocity[j])).collect();
                 w(&mut s, format!(
                     "  time-to-go {old_time_to_go:.3} → {new_time_to_go:.3} s; final velocities {}",
@@ -341,7 +377,7 @@ pub fn report(d: &Demo) -> Result<String, String> {
     w(&mut s, String::new());
     let o = &d.outcome;
     let last = d.run.ticks.last().ok_or("empty run")?;
-    let t = target();
+    let t = d.target();
     for j in 0..3 {
         w(&mut s, format!(
             "joint {j}: home at {} — drive shaft {:+.3} mrad from target, link {:+.3} mrad (it rests in its backlash)",
@@ -383,7 +419,7 @@ fn fmt3(v: &[f64]) -> String {
 /// `armctl demo`: run, print, draw.
 pub fn run_demo(out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let d = experiment()?;
+    let d = experiment(Some(out))?;
     print!("{}", report(&d)?);
     let figs = figures(&d)?;
     for (stem, fig) in &figs {
@@ -403,7 +439,7 @@ mod tests {
     /// limits or without the hover's latency).
     #[test]
     fn the_rebuilt_replans_are_the_plans_followed() {
-        let d = experiment().unwrap();
+        let d = experiment(None).unwrap();
         let replans = d.replans().unwrap();
         assert!(!replans.is_empty());
         for (k, r) in replans.iter().enumerate() {
@@ -437,7 +473,7 @@ mod tests {
     /// (catches a report that reads the first plan only, or misses the events).
     #[test]
     fn the_report_tells_the_run() {
-        let d = experiment().unwrap();
+        let d = experiment(None).unwrap();
         let r = report(&d).unwrap();
         assert!(r.contains("alarm at"), "{r}");
         assert!(r.contains("hover 20 ms"), "{r}");

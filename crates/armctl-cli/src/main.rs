@@ -169,7 +169,7 @@ fn main() -> ExitCode {
         Command::Sweep { payloads, media, noise, sets, contenders, csv, seed, threads, quiet } => (|| {
             let grid = sweep::Grid {
                 arm: "vicarm".into(),
-                start: demo::START.to_vec(),
+                start: demo::scenario()?.start,
                 legs: sweep::parse_list("--sets", &sets)?,
                 payloads: sweep::parse_list("--payloads", &payloads)?,
                 media: sweep::parse_media(&media)?,

@@ -20,7 +20,8 @@ fn assert_figures(out: &std::path::Path, stems: &[&str]) {
 }
 
 /// The paper's experiment: the report names the alarm, the hover, the replan and every joint's
-/// arrival, and the twelve figures of Appendix A and the overview are written.
+/// arrival, the twelve figures of Appendix A and the overview are written, and so is the run's
+/// log.
 #[test]
 fn demo_runs_the_experiment_and_writes_its_figures() {
     let out = temp("demo");
@@ -48,7 +49,23 @@ fn demo_runs_the_experiment_and_writes_its_figures() {
             "overview",
         ],
     );
+    // the run's log beside the figures is the shipped scenario's: `armctl run` of the file the
+    // demo builds in logs the same ticks and events, byte for byte (catches a demo whose built-in
+    // experiment drifts from the file users run and edit, or a demo that logs nothing)
+    let again = temp("demo-run");
+    let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenario = manifest.join("../../examples/scenarios/paper.toml");
+    let rerun = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("run").arg(&scenario).arg("--out").arg(&again).output().expect("runs");
+    assert!(rerun.status.success(), "run failed: {}", String::from_utf8_lossy(&rerun.stderr));
+    for file in ["ticks.csv", "events.csv"] {
+        let a = std::fs::read(out.join(file)).unwrap();
+        let b = std::fs::read(again.join(file)).unwrap();
+        assert!(a.len() > 1000, "{file}: {} bytes", a.len());
+        assert!(a == b, "{file} differs between the demo and armctl run");
+    }
+    assert!(std::fs::metadata(out.join("run.mcap")).unwrap().len() > 1000);
     let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&again);
 }
 
 #[test]
