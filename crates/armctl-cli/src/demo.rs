@@ -17,7 +17,8 @@
 //! hover's state and the eased limits the replan event reports) with the same planner call the
 //! supervisor made; the figures overlay them on the reference the controller really followed.
 
-use crate::plot::{self, Figure, Marker, Panel, Series, Style, ALARM, GREY, REPLAN};
+use crate::figures::View;
+use crate::plot::{self, Figure, Marker, Panel, Series, Style, GREY};
 use crate::scenario::Scenario;
 use armctl::control::{ControlState, Estimate, EventKind};
 use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
@@ -176,42 +177,15 @@ fn sample(p: &Profile, t0: f64, until: f64, f: impl Fn(&plan::JointState) -> f64
     }).collect()
 }
 
-/// The alarm, hover and replan markers of every time panel.
-fn event_marks(d: &Demo, panel: &mut Panel) {
-    let mut alarm_named = false;
-    for e in &d.run.events {
-        match e.kind {
-            EventKind::Alarm { joint, .. } => {
-                let label = if alarm_named { String::new() } else { format!("alarm (joint {joint})") };
-                alarm_named = true;
-                panel.vlines.push(Marker { at: e.time, label, colour: ALARM });
-            }
-            EventKind::Hover { duration } => panel.spans.push((e.time, e.time + duration, "hover while replanning".into())),
-            _ => {}
-        }
-    }
-    // one legend entry for the spans and the replans
-    let mut seen = false;
-    for s in &mut panel.spans {
-        if seen {
-            s.2.clear();
-        }
-        seen = true;
-    }
-    let mut named = false;
-    for e in &d.run.events {
-        if let EventKind::Replan { .. } = e.kind {
-            panel.vlines.push(Marker { at: e.time + d.latency(), label: if named { String::new() } else { "new plan takes over".into() }, colour: REPLAN });
-            named = true;
-        }
+impl Demo {
+    /// The run as the shared figures see it.
+    fn view(&self) -> View<'_> {
+        View { ticks: &self.run.ticks, events: &self.run.events, latency: self.latency() }
     }
 }
 
 fn time_panel(d: &Demo, title: &str, y_label: &str) -> Panel {
-    let mut p = Panel::new(title, "time (s)", y_label);
-    p.x_range = Some((0.0, d.run.ticks.last().map_or(1.0, |t| t.time)));
-    event_marks(d, &mut p);
-    p
+    d.view().time_panel(title, y_label)
 }
 
 fn single(title: &str, panel: Panel) -> Figure {
@@ -223,27 +197,19 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
     let ticks = &d.run.ticks;
     let end = ticks.last().map_or(1.0, |t| t.time);
     let replans = d.replans()?;
-    let alarm_limit = d.run.events.iter().find_map(|e| match e.kind {
-        EventKind::Alarm { limit, .. } => Some(limit),
-        _ => None,
-    }).unwrap_or(armctl::control::DEFAULT_ALARM_ERROR);
     let mut out = Vec::new();
     let names = ["Zero", "One"];
+    let view = d.view();
+    let noise = d.scenario.plant_config.sensors.velocity_noise;
     for j in 0..2 {
         // Figures 1–2: actual velocity
-        let mut p = time_panel(d, &format!("Figure {}: velocity of joint {}", j + 1, names[j].to_lowercase()), "velocity (rad/s)");
-        p.series.push(Series::new("tachometer reading (20 % noise)", ticks.iter().map(|t| (t.time, t.measured_velocity[j])).collect(), Style::Dots, GREY));
-        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
-        p.series.push(Series::new("planned velocity", ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, 1));
-        out.push((format!("fig{:02}_velocity_joint{j}", j + 1), single(&format!("Velocity of Joint {}", names[j]), p)));
+        let fig = view.velocity(j, &format!("Figure {}: velocity of joint {}", j + 1, names[j].to_lowercase()), &format!("Velocity of Joint {}", names[j]), noise);
+        out.push((format!("fig{:02}_velocity_joint{j}", j + 1), fig));
     }
     for j in 0..2 {
         // Figures 3–4: cumulative (integrated) error
-        let mut p = time_panel(d, &format!("Figure {}: cumulative error of joint {}", j + 3, names[j].to_lowercase()), "integrated velocity error (rad)");
-        p.series.push(Series::new("integrated error (plan − encoder)", ticks.iter().map(|t| (t.time, t.integrated_error[j])).collect(), Style::Line, 0));
-        p.hlines.push(Marker { at: alarm_limit, label: format!("alarm limit ±{:.0} mrad", 1e3 * alarm_limit), colour: ALARM });
-        p.hlines.push(Marker { at: -alarm_limit, label: String::new(), colour: ALARM });
-        out.push((format!("fig{:02}_cumulative_error_joint{j}", j + 3), single(&format!("Cumulative Error of Joint {}", names[j]), p)));
+        let fig = view.cumulative_error(j, &format!("Figure {}: cumulative error of joint {}", j + 3, names[j].to_lowercase()), &format!("Cumulative Error of Joint {}", names[j]));
+        out.push((format!("fig{:02}_cumulative_error_joint{j}", j + 3), fig));
     }
     let start_state = (d.start().to_vec(), vec![0.0; d.start().len()]);
     let minimum = minimum_time(d.target(), &start_state, &d.limits)?;
@@ -287,31 +253,13 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
         p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
         out.push((format!("fig{:02}_current_trajectory_joint{j}", j + 11), single(&format!("Current Trajectory for Joint {}", names[j]), p)));
     }
-    // the overview: the whole run at a glance
-    let mut panels = Vec::new();
-    let mut pos = time_panel(d, "positions: planned (dashed) and true (drive shaft)", "position (rad)");
-    let mut vel = time_panel(d, "velocities: planned (dashed) and true", "velocity (rad/s)");
-    let mut err = time_panel(d, "integrated error: what sounds the alarm", "integrated error (mrad)");
-    let mut cmd = time_panel(d, "torque commands, 10 ms means (stall torques dashed)", "torque (N·m)");
-    for j in 0..3 {
-        pos.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_position[j])).collect(), Style::Line, j));
-        pos.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].position)).collect(), Style::Dashed, j));
-        vel.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, j));
-        vel.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, j));
-        err.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, 1e3 * t.integrated_error[j])).collect(), Style::Line, j));
-        cmd.series.push(Series::new(format!("joint {j}"), moving_mean(&ticks.iter().map(|t| (t.time, t.command[j])).collect::<Vec<_>>(), 10), Style::Line, j));
-        let stall = d.scenario.arm.joints()[j].drive.max_torque();
-        cmd.hlines.push(Marker { at: stall, label: String::new(), colour: j });
-    }
-    err.hlines.push(Marker { at: 1e3 * alarm_limit, label: format!("alarm limit {:.0} mrad", 1e3 * alarm_limit), colour: ALARM });
-    panels.extend([pos, vel, err, cmd]);
     let title = format!(
         "The paper's experiment: VIC-ARM with {} kg it was not told of ({:.1}× its rating), 20 % velocity noise; every joint home at {:.3} s",
         d.payload_kg(),
         d.payload_kg() / RATED_KG,
         d.outcome.completion_time.unwrap_or(end)
     );
-    out.push(("overview".into(), Figure { title, panels, columns: 2 }));
+    out.push(("overview".into(), view.overview(title, &d.scenario.arm, &[0, 1, 2])));
     Ok(out)
 }
 
@@ -393,23 +341,6 @@ pub fn report(d: &Demo) -> Result<String, String> {
     ));
     w(&mut s, format!("largest command step at a switch {:.2} N·m, in ordinary ticks {:.2} N·m", o.largest_switch_step, o.largest_ordinary_step));
     Ok(s)
-}
-
-/// The mean of each point's `n` newest values (a trailing moving average), for curves whose
-/// tick-to-tick noise hides their course.
-fn moving_mean(points: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
-    let mut sum = 0.0;
-    points
-        .iter()
-        .enumerate()
-        .map(|(k, &(t, y))| {
-            sum += y;
-            if k >= n {
-                sum -= points[k - n].1;
-            }
-            (t, sum / (k + 1).min(n) as f64)
-        })
-        .collect()
 }
 
 fn fmt3(v: &[f64]) -> String {

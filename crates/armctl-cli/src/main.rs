@@ -1,6 +1,7 @@
 //! The `armctl` command line. Thin: it parses, calls the core library and presents.
 
 mod demo;
+mod figures;
 mod plan_cmd;
 mod plot;
 mod run_cmd;

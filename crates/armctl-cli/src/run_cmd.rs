@@ -1,5 +1,7 @@
 //! `armctl run SCENARIO.toml`: check a scenario, run it, write its log as it goes, report.
 
+use crate::figures::View;
+use crate::plot;
 use crate::scenario::Scenario;
 use armctl::control::{Estimate, Event, EventKind};
 use armctl::experiment::{run_scheduled, PlantChangeKind, Tick};
@@ -13,7 +15,9 @@ use std::time::{Duration, Instant};
 pub struct RunArgs {
     /// The scenario file (TOML; see examples/scenarios/ and `armctl run --help`).
     pub scenario: PathBuf,
-    /// Folder for the run log: ticks.csv, events.csv, run.mcap [default: out/<scenario file stem>]
+    /// Folder for the run log (ticks.csv, events.csv, run.mcap) and its figures (overview, and
+    /// per moving joint its velocity and cumulative error; PNG and SVG) [default: out/<scenario
+    /// file stem>]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Check the scenario (every key, every move) and say what would run; run nothing.
@@ -26,6 +30,32 @@ pub struct RunArgs {
     /// Say on stderr how many ticks the log holds after a flush (at most five lines a second).
     #[arg(long)]
     pub progress: bool,
+    /// Write the log only, no figures.
+    #[arg(long)]
+    pub no_figures: bool,
+}
+
+/// About how many ticks a figure's curve draws at most.
+const FIGURE_POINTS: f64 = 20_000.0;
+
+/// The run's figures into `out`: the overview of its moving joints, and each one's velocity and
+/// cumulative error. Returns how many were written.
+fn figures(sc: &Scenario, ticks: &[Tick], events: &[Event], out: &std::path::Path) -> Result<usize, String> {
+    let view = View { ticks, events, latency: sc.controller.supervisor.replan_latency };
+    let mut joints = view.moving_joints(sc.arm.dof());
+    if joints.is_empty() {
+        joints = (0..sc.arm.dof()).collect();
+    }
+    let mut figs = vec![("overview".to_string(), view.overview(format!("{}: {}", sc.name, sc.description.as_deref().unwrap_or("armctl run").trim()), &sc.arm, &joints))];
+    let noise = sc.plant_config.sensors.velocity_noise;
+    for &j in &joints {
+        figs.push((format!("velocity_joint{j}"), view.velocity(j, &format!("joint {j}: velocity"), &format!("{}: velocity of joint {j}", sc.name), noise)));
+        figs.push((format!("cumulative_error_joint{j}"), view.cumulative_error(j, &format!("joint {j}: cumulative error"), &format!("{}: cumulative error of joint {j}", sc.name))));
+    }
+    for (stem, fig) in &figs {
+        plot::write(&out.join(stem), fig)?;
+    }
+    Ok(figs.len())
 }
 
 fn fmt_list(v: &[f64], digits: usize) -> String {
@@ -113,6 +143,11 @@ pub fn main(args: &RunArgs) -> ExitCode {
     let started = Instant::now();
     let mut last_print = Instant::now() - Duration::from_secs(1);
     let mut last: Option<Tick> = None;
+    // the figures' ticks: every one, or every k-th of a long run (at most about 20 000 points a
+    // curve)
+    let stride = ((sc.options.max_duration / dt) / FIGURE_POINTS).ceil().max(1.0) as u64;
+    let mut kept: Vec<Tick> = Vec::new();
+    let mut index = 0u64;
     let result = run_scheduled(&mut plant, &mut ctl, &moves, &sc.changes, &sc.options, |tick, events| {
         let flushed = rec.record(tick, events).map_err(|e| e.to_string())?;
         if flushed && args.progress && last_print.elapsed() >= Duration::from_millis(200) {
@@ -127,6 +162,10 @@ pub fn main(args: &RunArgs) -> ExitCode {
             }
         }
         last = Some(*tick);
+        if !args.no_figures && index % stride == 0 {
+            kept.push(*tick);
+        }
+        index += 1;
         Ok(())
     });
     let ticks = rec.ticks();
@@ -143,6 +182,20 @@ pub fn main(args: &RunArgs) -> ExitCode {
     };
     println!("\nran {:.3} s of plant time ({ticks} ticks) in {wall:.2} s", ticks as f64 * dt);
     report(&sc, &events, last.as_ref());
+    if !args.no_figures && !kept.is_empty() {
+        if let Some(t) = last {
+            if kept.last().is_some_and(|k| k.time != t.time) {
+                kept.push(t);
+            }
+        }
+        match figures(&sc, &kept, &events, &out) {
+            Ok(n) => println!("\nfigures: {n} (PNG and SVG) in {}", out.display()),
+            Err(e) => {
+                eprintln!("armctl: figures: {e}");
+                code = ExitCode::FAILURE;
+            }
+        }
+    }
     match finished {
         Ok(_) => println!("\nlog: {} (ticks.csv, events.csv, run.mcap)", out.display()),
         Err(e) => {

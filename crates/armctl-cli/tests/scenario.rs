@@ -221,7 +221,24 @@ fn the_paper_scenario_runs_and_reports() {
     assert_eq!(ticks_logged(&out), ticks);
     let mcap = std::fs::metadata(out.join("run.mcap")).unwrap().len();
     assert!(mcap > 100_000, "{mcap} bytes");
+    // the figures: the overview, and the velocity and cumulative error of the joints whose plan
+    // moves (0–2, and the wrist's 4, which sags under the payload and is replanned back), none
+    // of those held still, 3 and 5 (catches figures for every joint, or none)
+    let png = |stem: &str| std::fs::metadata(out.join(format!("{stem}.png"))).map(|m| m.len()).unwrap_or(0);
+    assert!(png("overview") > 10_000);
+    for j in 0..3 {
+        assert!(png(&format!("velocity_joint{j}")) > 10_000 && png(&format!("cumulative_error_joint{j}")) > 10_000, "joint {j}");
+    }
+    assert_eq!(png("velocity_joint3") + png("velocity_joint5"), 0);
+    let pngs = std::fs::read_dir(&out).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "png")).count();
+    assert!(s.contains(&format!("figures: {pngs} (PNG and SVG)")), "{pngs}: {s}");
     let _ = std::fs::remove_dir_all(&out);
+    // --no-figures: the log, no figure
+    let bare = tmp("no-figures");
+    let r = armctl().current_dir(repo()).args(["run", "examples/scenarios/paper.toml", "--no-figures", "--out"]).arg(&bare).output().unwrap();
+    assert!(r.status.success());
+    assert!(bare.join("ticks.csv").exists() && !bare.join("overview.png").exists());
+    let _ = std::fs::remove_dir_all(&bare);
 }
 
 /// The other shipped scenarios run to their end: the payload change and drop happen, the

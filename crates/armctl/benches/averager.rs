@@ -60,9 +60,9 @@ fn main() {
             completion.sort_by(f64::total_cmp);
             worst.sort_by(f64::total_cmp);
             let med = |v: &Vec<f64>| if v.is_empty() { f64::NAN } else { v[v.len() / 2] };
+            let completion_median = if completion.is_empty() { "—".to_string() } else { format!("{:.3}", med(&completion)) };
             println!(
-                "| {name} | {a} | {done}/{seeds} | {:.3} | {:.2} | {:.2} | {:.3} | {:.2} | {alarms} |",
-                med(&completion),
+                "| {name} | {a} | {done}/{seeds} | {completion_median} | {:.2} | {:.2} | {:.3} | {:.2} | {alarms} |",
                 med(&worst),
                 e_sum / e_n.max(1) as f64,
                 (dv_sum / d_n.max(1) as f64).sqrt(),
