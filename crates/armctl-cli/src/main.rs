@@ -86,10 +86,11 @@ enum Command {
         quiet: bool,
     },
     /// Run a scenario file: an arm, a payload, a medium, a plant, a controller and moves; write
-    /// its log (CSV and MCAP) as it runs and print a report.
+    /// its log (CSV and MCAP) as it runs, print a report and draw its figures.
     #[command(
         long_about = "Run a scenario file (TOML) against the simulated arm, write the run log as it goes and print a \
-report per move: time-to-go, alarms and replans with their estimated slopes, arrivals and final errors.
+report per move: time-to-go, alarms and replans with their estimated slopes, arrivals and final errors. The \
+figures (PNG and SVG: the overview, and each moving joint's velocity and cumulative error) go beside the log.
 
 The scenario is checked whole before anything runs: an unknown key, a wrong type, a missing key, a value out \
 of range or a move the planner refuses is reported with the file, line, column, key and reason (exit code 2).

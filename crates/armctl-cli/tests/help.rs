@@ -97,3 +97,27 @@ fn every_example_in_the_help_runs() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The commands the README shows under "The commands" run and succeed as written (catches a
+/// README that has drifted from the command line).
+#[test]
+fn the_readme_commands_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let block = readme.split("## The commands").nth(1).expect("a section \"The commands\"").split("```sh").nth(1).unwrap().split("```").next().unwrap();
+    let commands: Vec<&str> = block.lines().map(|l| l.split("  #").next().unwrap().trim()).filter(|l| !l.is_empty()).collect();
+    assert!(commands.len() >= 6 && commands.iter().all(|c| c.contains("armctl ")), "{commands:?}");
+    for sub in ["armctl demo", "armctl run", "armctl plan", "armctl sweep"] {
+        assert!(commands.iter().any(|c| c.contains(sub)), "{sub} missing from {commands:?}");
+    }
+    let dir = std::env::temp_dir().join(format!("armctl-readme-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    copy_dir(&root.join("examples"), &dir.join("examples"));
+    let bin_dir: PathBuf = Path::new(bin()).parent().unwrap().to_path_buf();
+    let path = format!("{}:{}", bin_dir.display(), std::env::var("PATH").unwrap_or_default());
+    for c in &commands {
+        let out = Command::new("sh").arg("-c").arg(c).current_dir(&dir).env("PATH", &path).output().unwrap();
+        assert!(out.status.success(), "`{c}` failed:\n{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
