@@ -23,7 +23,7 @@ use crate::scenario::Scenario;
 use armctl::control::{ControlState, Estimate, EventKind};
 use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
 use armctl::experiment::{run_scheduled, Run};
-use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder};
+use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogHeader, McapSink};
 use armctl::plan::{self, plan_dyn, DynProblem, DynTrajectory, Profile};
 use std::path::Path;
 
@@ -79,7 +79,7 @@ pub fn experiment(log_dir: Option<&Path>) -> Result<Demo, String> {
             let header = LogHeader::new(&sc.arm, dt).with("scenario", &sc.name).with("scenario_file", SCENARIO_PATH).with("seed", &sc.seed.to_string());
             let csv = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header).map_err(|e| format!("log: {e}"))?;
             let mcap = McapSink::create(dir.join("run.mcap"), &header).map_err(|e| format!("log: {e}"))?;
-            Some(Recorder::new((csv, mcap), FlushPolicy::default()))
+            Some(BackgroundRecorder::new((csv, mcap), FlushPolicy::default()).map_err(|e| format!("log: {e}"))?)
         }
         None => None,
     };

@@ -5,7 +5,7 @@ use crate::plot;
 use crate::scenario::Scenario;
 use armctl::control::{Estimate, Event, EventKind};
 use armctl::experiment::{run_scheduled, PlantChangeKind, Tick};
-use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder};
+use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogHeader, McapSink};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -138,7 +138,14 @@ pub fn main(args: &RunArgs) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let mut rec = Recorder::new(sinks, FlushPolicy::default());
+    // written by a thread of its own: the loop only queues each tick (see BackgroundRecorder)
+    let mut rec = match BackgroundRecorder::new(sinks, FlushPolicy::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("armctl: log: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
     let moves = sc.loop_moves();
     let started = Instant::now();
     let mut last_print = Instant::now() - Duration::from_secs(1);
@@ -149,8 +156,8 @@ pub fn main(args: &RunArgs) -> ExitCode {
     let mut kept: Vec<Tick> = Vec::new();
     let mut index = 0u64;
     let result = run_scheduled(&mut plant, &mut ctl, &moves, &sc.changes, &sc.options, |tick, events| {
-        let flushed = rec.record(tick, events).map_err(|e| e.to_string())?;
-        if flushed && args.progress && last_print.elapsed() >= Duration::from_millis(200) {
+        rec.record(tick, events).map_err(|e| e.to_string())?;
+        if args.progress && last_print.elapsed() >= Duration::from_millis(200) {
             eprintln!("armctl: logged {} ticks ({:.3} s)", rec.flushed_ticks(), rec.flushed_ticks() as f64 * dt);
             last_print = Instant::now();
         }

@@ -4,14 +4,19 @@
 //! The aim: no sink makes the loop more than 2× slower. Files are created (the last run's
 //! removed) outside the timing; the run, its flushes and the final write are timed. Before
 //! criterion's groups, the four are also run interleaved, round after round, and the fastest
-//! of each printed: on a machine shared with other work, ratios from one moment of load.
+//! of each printed: on a machine shared with other work, ratios from one moment of load. The
+//! same sinks written by a [`BackgroundRecorder`]'s thread follow, timed until the writer has
+//! written its last byte, and the queue alone (a sink that writes nothing): what the loop
+//! itself pays.
 //!
 //! `cargo bench -p armctl --bench log`
 
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{Controller, ControllerConfig};
 use armctl::experiment::{run_scheduled, Move, RunOptions};
-use armctl::log::{CsvSink, FlushPolicy, LogHeader, McapSink, Recorder, RunSink};
+use armctl::control::Event;
+use armctl::experiment::Tick;
+use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogError, LogHeader, McapSink, Recorder, RunSink};
 use armctl::sim::{Plant, PlantConfig};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::hint::black_box;
@@ -55,6 +60,39 @@ fn run_logged<S: RunSink>(sink: S) -> usize {
     n
 }
 
+/// The same run, its log written by a [`BackgroundRecorder`]'s thread; timed to the end of
+/// `finish`, that is until the last byte is written.
+fn run_background<S: RunSink + Send + 'static>(sink: S) -> (usize, u64) {
+    let (mut plant, mut ctl, moves) = setup();
+    let mut rec = BackgroundRecorder::new(sink, FlushPolicy::default()).unwrap();
+    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| rec.record(t, e).map_err(|e| e.to_string())).unwrap();
+    let n = rec.ticks() as usize;
+    let waits = rec.waits();
+    rec.finish().unwrap();
+    (n, waits)
+}
+
+/// A sink that writes nothing: through a [`BackgroundRecorder`], what the queue alone costs
+/// the loop.
+struct NullSink;
+
+impl RunSink for NullSink {
+    fn tick(&mut self, _: u64, t: &Tick) -> Result<(), LogError> {
+        black_box(t);
+        Ok(())
+    }
+    fn event(&mut self, _: u64, e: &Event) -> Result<(), LogError> {
+        black_box(e);
+        Ok(())
+    }
+    fn flush(&mut self) -> Result<(), LogError> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), LogError> {
+        Ok(())
+    }
+}
+
 /// A fresh CSV sink: the last run's files are removed first (ext4 flushes a file truncated
 /// and rewritten at close, which a new log never is), outside the timing.
 fn csv(dir: &Path, h: &LogHeader) -> CsvSink {
@@ -68,38 +106,49 @@ fn mcap(dir: &Path, h: &LogHeader) -> McapSink {
     McapSink::create(dir.join("run.mcap"), h).unwrap()
 }
 
-/// The four runs interleaved, round after round, each one's fastest kept: on a machine shared
-/// with other work, ratios taken from one moment of load rather than from four.
+/// The runs interleaved, round after round, each one's fastest kept: on a machine shared
+/// with other work, ratios taken from one moment of load rather than from several.
 fn interleaved(dir: &Path, h: &LogHeader) {
-    let mut best = [f64::INFINITY; 4];
+    const NAMES: [&str; 7] = ["no log", "csv", "mcap", "csv + mcap", "queue only (bg)", "mcap (bg)", "csv + mcap (bg)"];
+    let mut best = [f64::INFINITY; NAMES.len()];
+    let mut waits = [0u64; NAMES.len()];
     for _ in 0..9 {
         for (k, slot) in best.iter_mut().enumerate() {
-            let (t, n) = match k {
+            let (t, (n, w)) = match k {
                 0 => {
                     let t = std::time::Instant::now();
-                    (t, run_plain())
+                    (t, (run_plain(), 0))
                 }
                 1 => {
                     let s = csv(dir, h);
-                    (std::time::Instant::now(), run_logged(s))
+                    (std::time::Instant::now(), (run_logged(s), 0))
                 }
                 2 => {
                     let s = mcap(dir, h);
-                    (std::time::Instant::now(), run_logged(s))
+                    (std::time::Instant::now(), (run_logged(s), 0))
+                }
+                3 => {
+                    let s = (csv(dir, h), mcap(dir, h));
+                    (std::time::Instant::now(), (run_logged(s), 0))
+                }
+                4 => (std::time::Instant::now(), run_background(NullSink)),
+                5 => {
+                    let s = mcap(dir, h);
+                    (std::time::Instant::now(), run_background(s))
                 }
                 _ => {
                     let s = (csv(dir, h), mcap(dir, h));
-                    (std::time::Instant::now(), run_logged(s))
+                    (std::time::Instant::now(), run_background(s))
                 }
             };
             assert_eq!(n, 10_000);
             *slot = slot.min(t.elapsed().as_secs_f64());
+            waits[k] = waits[k].max(w);
         }
     }
-    let names = ["no log", "csv", "mcap", "csv + mcap"];
-    println!("interleaved, fastest of 9 rounds, 10 s closed loop (10 000 ticks):");
-    for (name, t) in names.iter().zip(best) {
-        println!("  {name:<11} {:8.2} ms  {:5.2} µs/tick  {:4.2}x", t * 1e3, t * 1e2, t / best[0]);
+    println!("interleaved, fastest of 9 rounds, 10 s closed loop (10 000 ticks); (bg): written by a background thread, timed to its last byte; waits: most ticks of a round that found the queue full:");
+    for ((name, t), w) in NAMES.iter().zip(best).zip(waits) {
+        println!("  {name:<16} {:8.2} ms  {:5.2} µs/tick  {:4.2}x  waits {w}", t * 1e3, t * 1e2, t / best[0]);
     }
 }
 
@@ -115,6 +164,8 @@ fn bench(c: &mut Criterion) {
     g.bench_function("csv", |b| b.iter_batched(|| csv(&dir, &h), run_logged, BatchSize::PerIteration));
     g.bench_function("mcap", |b| b.iter_batched(|| mcap(&dir, &h), run_logged, BatchSize::PerIteration));
     g.bench_function("csv_and_mcap", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_logged, BatchSize::PerIteration));
+    g.bench_function("mcap_background", |b| b.iter_batched(|| mcap(&dir, &h), run_background, BatchSize::PerIteration));
+    g.bench_function("csv_and_mcap_background", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_background, BatchSize::PerIteration));
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -82,11 +82,13 @@
 //! without a log) the CSV sink adds 1.5 µs a tick (1.7×), the MCAP sink 3.0 µs (2.3×), both
 //! 3.4 µs (2.5×): `benches/log.rs`, BENCHMARKS.md.
 
+mod background;
 mod csv;
 mod file;
 mod json;
 mod mcap;
 
+pub use self::background::{BackgroundRecorder, DEFAULT_QUEUE};
 pub use self::csv::CsvSink;
 pub use self::json::event_fields_json;
 pub use self::mcap::McapSink;
@@ -296,6 +298,13 @@ pub enum LogError {
     /// Something was given to a sink after [`RunSink::finish`].
     #[error("the log is already finished")]
     Finished,
+    /// A [`BackgroundRecorder`]'s writer thread could not start or stopped without an error
+    /// of its own.
+    #[error("log writer: {reason}")]
+    Writer {
+        /// What happened.
+        reason: String,
+    },
 }
 
 /// A tick's numbers as text (the shortest form that reads back to the same bits), formatted
@@ -484,11 +493,16 @@ impl<S: RunSink> Recorder<S> {
             self.sink.event(index, e)?;
         }
         self.ticks += 1;
-        if self.ticks - self.flushed_ticks >= self.policy.ticks || self.last_flush.elapsed() >= self.policy.wall {
+        if self.ticks - self.flushed_ticks >= self.policy.ticks || self.wall_flush_due() {
             self.flush()?;
             return Ok(true);
         }
         Ok(false)
+    }
+
+    /// Whether the policy's wall time has passed since the last flush.
+    fn wall_flush_due(&self) -> bool {
+        self.last_flush.elapsed() >= self.policy.wall
     }
 
     /// Flush now.

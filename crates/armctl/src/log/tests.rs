@@ -474,3 +474,88 @@ fn tick_text_follows_the_quantity_table() {
         }
     }
 }
+
+/// Feeds a recorded run to `record` tick by tick with each tick's events.
+fn replay(run: &Run, mut record: impl FnMut(&Tick, &[Event])) {
+    let mut e = 0;
+    for t in &run.ticks {
+        let from = e;
+        while e < run.events.len() && run.events[e].time <= t.time {
+            e += 1;
+        }
+        record(t, &run.events[from..e]);
+    }
+}
+
+/// A background recorder writes the very bytes a recorder in the loop writes, flushed after the
+/// same ticks, also when the loop outruns the writer and waits on a full queue (fed a recorded
+/// run as fast as it goes, into a queue of four): catches a tick or event lost or reordered
+/// in the queue, an event attached to the wrong tick, a flush point that moved, and a finish
+/// that does not wait for the queue to drain.
+#[test]
+fn a_background_recorder_writes_what_the_loop_would() {
+    let dir = tmp("background");
+    let policy = FlushPolicy { ticks: 100, wall: Duration::from_secs(3600) };
+    let (run, rec) = logged_run((CsvSink::create(dir.join("a.csv"), dir.join("ae.csv"), &header()).unwrap(), McapSink::create(dir.join("a.mcap"), &header()).unwrap()), policy, 0.6, false);
+    rec.finish().unwrap();
+    assert!(run.events.len() >= 3, "the paper's move raises events: {}", run.events.len());
+    for (name, capacity) in [("b", 4), ("c", DEFAULT_QUEUE)] {
+        let sinks = (CsvSink::create(dir.join(format!("{name}.csv")), dir.join(format!("{name}e.csv")), &header()).unwrap(), McapSink::create(dir.join(format!("{name}.mcap")), &header()).unwrap());
+        let mut bg = BackgroundRecorder::with_queue(sinks, policy, capacity).unwrap();
+        replay(&run, |t, ev| bg.record(t, ev).unwrap());
+        assert_eq!(bg.ticks(), run.ticks.len() as u64);
+        if capacity == 4 {
+            assert!(bg.waits() > 0, "a queue of four never filled: the wait path went untried");
+        }
+        bg.finish().unwrap();
+        let read = |n: &str| std::fs::read(dir.join(n)).unwrap();
+        for (a, b) in [("a.csv", format!("{name}.csv")), ("ae.csv", format!("{name}e.csv")), ("a.mcap", format!("{name}.mcap"))] {
+            assert!(read(a) == read(&b), "{b} differs from {a}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A sink that fails at a given tick.
+#[derive(Debug)]
+struct FailingSink {
+    at: u64,
+}
+
+impl RunSink for FailingSink {
+    fn tick(&mut self, index: u64, _: &Tick) -> Result<(), LogError> {
+        if index >= self.at {
+            return Err(LogError::Io { path: "full-disk".into(), source: std::io::Error::other("no space left on device") });
+        }
+        Ok(())
+    }
+    fn event(&mut self, _: u64, _: &Event) -> Result<(), LogError> {
+        Ok(())
+    }
+    fn flush(&mut self) -> Result<(), LogError> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), LogError> {
+        Ok(())
+    }
+}
+
+/// The writer's failure reaches the loop: a later `record`, or `finish`, returns the sink's
+/// own error (catches an error swallowed on the writer thread, and a loop that hangs on a
+/// queue no one empties any more).
+#[test]
+fn a_background_writer_failure_is_returned() {
+    let (run, _) = logged_run(FailingSink { at: u64::MAX }, FlushPolicy::default(), 0.3, false);
+    let mut bg = BackgroundRecorder::with_queue(FailingSink { at: 50 }, FlushPolicy::default(), 8).unwrap();
+    let mut first = None;
+    replay(&run, |t, ev| {
+        if first.is_none() {
+            first = bg.record(t, ev).err();
+        }
+    });
+    let err = match first {
+        Some(e) => e,
+        None => bg.finish().expect_err("the sink failed at tick 50"),
+    };
+    assert!(err.to_string().contains("no space left on device"), "{err}");
+}
