@@ -50,8 +50,9 @@ enum Command {
         plan_only: bool,
     },
     /// The controller benchmark over a grid of move sets, payloads, media and noise levels, on
-    /// every core: six controllers (a step PID, PID on the fixed plan, abort and hold, computed
-    /// torque with the exact model, the paper's adaptive scheme, and with gravity feed-forward)
+    /// every core: seven controllers (a step PID, PID on the fixed plan, abort and hold,
+    /// computed torque with the exact model, the paper's adaptive scheme, with gravity
+    /// feed-forward, and with the no-overspeeding rule on its replans)
     /// each from the identical plant state. Prints the tables, writes one CSV row per run.
     /// Payloads are λ = m/m_crit, m_crit the lightest payload that makes a move's nominal plan
     /// infeasible for the true arm.
@@ -69,7 +70,7 @@ enum Command {
         /// Moves per set, comma-separated (1: a single move; 2, 3: chained).
         #[arg(long, default_value = "1,1,1,2,2,3")]
         sets: String,
-        /// Controllers: all, or letters a–f comma-separated.
+        /// Controllers: all, or letters a–g comma-separated.
         #[arg(long, default_value = "all")]
         contenders: String,
         /// Where the CSV goes.

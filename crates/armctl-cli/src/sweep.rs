@@ -38,7 +38,8 @@ pub fn parse_contenders(s: &str) -> Result<Vec<Contender>, String> {
             "d" | "oracle" | "computed-torque" => Ok(Contender::ComputedTorque),
             "e" | "adaptive" => Ok(Contender::Adaptive),
             "f" | "adaptive-gravity" => Ok(Contender::AdaptiveGravity),
-            other => Err(format!("unknown controller {other:?}: give a–f (or step, fixed, abort, oracle, adaptive, adaptive-gravity), or all")),
+            "g" | "no-overspeed" => Ok(Contender::AdaptiveNoOverspeed),
+            other => Err(format!("unknown controller {other:?}: give a–g (or step, fixed, abort, oracle, adaptive, adaptive-gravity, no-overspeed), or all")),
         })
         .collect()
 }

@@ -48,7 +48,7 @@ fn main() {
         let _ = std::fs::create_dir_all(dir);
     }
     std::fs::write(&csv_path, csv(&rows)).unwrap();
-    println!("{} runs ({} move sets × λ {:?} × air/water × 6 controllers) in {elapsed:.1} s; CSV: {csv_path}", rows.len(), sets.len(), LAMBDAS);
+    println!("{} runs ({} move sets × λ {:?} × air/water × {} controllers) in {elapsed:.1} s; CSV: {csv_path}", rows.len(), sets.len(), LAMBDAS, Contender::ALL.len());
     println!("m_crit per set and medium (kg): {}\n", crit.join(", "));
     println!("{}", summary_table(&rows));
     println!("By payload (air and water together): moves completed, completion ÷ oracle median / max, worst tracking error median, arrival spread median\n");

@@ -41,17 +41,21 @@ pub enum Contender {
     Adaptive,
     /// (f) (e) with gravity feed-forward from the nominal model.
     AdaptiveGravity,
+    /// (g) (e) with the paper's no-overspeeding rule on its replans
+    /// ([`SupervisorOptions::forbid_overspeed`](crate::control::supervisor::SupervisorOptions)).
+    AdaptiveNoOverspeed,
 }
 
 impl Contender {
-    /// All six, in the benchmark's order.
-    pub const ALL: [Contender; 6] = [
+    /// All seven, in the benchmark's order.
+    pub const ALL: [Contender; 7] = [
         Contender::StepPid,
         Contender::FixedPlan,
         Contender::AbortAndHold,
         Contender::ComputedTorque,
         Contender::Adaptive,
         Contender::AdaptiveGravity,
+        Contender::AdaptiveNoOverspeed,
     ];
 
     /// A short name for tables: "a step PID", "b PID on the fixed plan", ….
@@ -63,6 +67,7 @@ impl Contender {
             Contender::ComputedTorque => "d computed torque",
             Contender::Adaptive => "e adaptive",
             Contender::AdaptiveGravity => "f adaptive + gravity ff",
+            Contender::AdaptiveNoOverspeed => "g adaptive, no overspeeding",
         }
     }
 }
@@ -255,6 +260,7 @@ impl Scenario {
                         cfg.saturation_ticks = 0;
                     }
                     Contender::AdaptiveGravity => cfg.servo.feedforward.gravity = true,
+                    Contender::AdaptiveNoOverspeed => cfg.supervisor.forbid_overspeed = true,
                     _ => {}
                 }
                 let mut ctl = Controller::new(arm.clone(), cfg)?;
