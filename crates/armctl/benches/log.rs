@@ -152,12 +152,70 @@ fn interleaved(dir: &Path, h: &LogHeader) {
     }
 }
 
+/// The sinks alone, no simulation: one run's ticks recorded, then fed to a [`Recorder`] as
+/// fast as it takes them (fastest of nine): what the writer itself costs per tick, in the loop
+/// or on its own thread.
+fn sinks_alone(dir: &Path, h: &LogHeader) {
+    let (mut plant, mut ctl, moves) = setup();
+    let mut ticks = Vec::with_capacity(10_000);
+    let events = run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, _| {
+        ticks.push(*t);
+        Ok(())
+    })
+    .unwrap();
+    let feed = |rec: &mut dyn FnMut(&Tick, &[Event])| {
+        let mut e = 0;
+        for t in &ticks {
+            let from = e;
+            while e < events.len() && events[e].time <= t.time {
+                e += 1;
+            }
+            rec(t, &events[from..e]);
+        }
+    };
+    let mut best = [f64::INFINITY; 3];
+    for _ in 0..9 {
+        for (k, slot) in best.iter_mut().enumerate() {
+            let t0;
+            match k {
+                0 => {
+                    let mut r = Recorder::new(csv(dir, h), FlushPolicy::default());
+                    t0 = std::time::Instant::now();
+                    feed(&mut |t, e| {
+                        r.record(t, e).unwrap();
+                    });
+                    r.finish().unwrap();
+                }
+                1 => {
+                    let mut r = Recorder::new(mcap(dir, h), FlushPolicy::default());
+                    t0 = std::time::Instant::now();
+                    feed(&mut |t, e| {
+                        r.record(t, e).unwrap();
+                    });
+                    r.finish().unwrap();
+                }
+                _ => {
+                    let mut r = Recorder::new((csv(dir, h), mcap(dir, h)), FlushPolicy::default());
+                    t0 = std::time::Instant::now();
+                    feed(&mut |t, e| {
+                        r.record(t, e).unwrap();
+                    });
+                    r.finish().unwrap();
+                }
+            }
+            *slot = slot.min(t0.elapsed().as_secs_f64());
+        }
+    }
+    println!("the sinks alone, one run's 10 000 ticks replayed (fastest of 9): csv {:.2} µs/tick, mcap {:.2} µs/tick, both {:.2} µs/tick", best[0] * 1e2, best[1] * 1e2, best[2] * 1e2);
+}
+
 fn bench(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("armctl-bench-log-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let h = LogHeader::new(&ArmModel::vicarm(), 1e-3);
     assert_eq!(run_plain(), 10_000);
     interleaved(&dir, &h);
+    sinks_alone(&dir, &h);
     let mut g = c.benchmark_group("closed_loop_10s");
     g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
     g.bench_function("no_log", |b| b.iter(run_plain));

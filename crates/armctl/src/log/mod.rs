@@ -29,7 +29,8 @@
 //!   `/events`: it opens in Foxglove and PlotJuggler, and in the `mcap` Python and Rust readers.
 //!
 //! Both implement [`RunSink`]; a pair of sinks is one sink; a [`Recorder`] drives one from the
-//! experiment loop and decides when it flushes. [`run_scheduled`](crate::experiment::run_scheduled)
+//! experiment loop and decides when it flushes (a [`BackgroundRecorder`] does the same from a
+//! thread of its own, the loop only queueing each tick). [`run_scheduled`](crate::experiment::run_scheduled)
 //! hands each tick's events to it with the tick (the closure of
 //! [`run_with`](crate::experiment::run_with) gets the ticks only: record them with no events
 //! there, and the events it returns are then not in the files):
@@ -78,9 +79,12 @@
 //! A sink allocates nothing per tick beyond its buffers, which reach their size within the
 //! first flushes and are then reused (the MCAP writer keeps its own per-chunk message
 //! indexes: some 65 allocations per chunk of 100 ticks). A [`Recorder`] formats each tick's
-//! numbers once ([`TickText`]) for all its sinks. On the paper's closed loop (2.3 µs a tick
-//! without a log) the CSV sink adds 1.5 µs a tick (1.7×), the MCAP sink 3.0 µs (2.3×), both
-//! 3.4 µs (2.5×): `benches/log.rs`, BENCHMARKS.md.
+//! numbers once ([`TickText`]) for all its sinks. On the paper's closed loop (2.1 µs a tick
+//! without a log), a `Recorder` in the loop adds 1.4 µs a tick for the CSV (1.7×), 2.6 µs for
+//! the MCAP file (2.3×), 3.0 µs for both (2.5×). A [`BackgroundRecorder`] moves that work to a
+//! thread of its own: the loop then pays 0.04 µs a tick (1.02×), and a simulation that runs as
+//! fast as it can finishes both files in 1.6–2.0× the time of a run with no log (the writer,
+//! at 2.9 µs a tick, sets the pace): `benches/log.rs`, BENCHMARKS.md.
 
 mod background;
 mod csv;
