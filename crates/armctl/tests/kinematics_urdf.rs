@@ -1,8 +1,11 @@
 //! URDF loading: the test arm's forward kinematics against poses derived by hand, its mass
-//! properties, and the errors for URDFs the model cannot take.
+//! properties, the errors for URDFs the model cannot take, and published-style URDFs: fixed
+//! frames kept by name, moving branches locked, frame poses, Jacobians and moves.
 
 use armctl::arm::ik::{self, DlsOptions};
-use armctl::arm::{flange_pose, ArmModel, IkError, JointKind, ModelError, SphericalWristIk};
+use armctl::arm::{flange_pose, frame_jacobian, frame_pose, ArmModel, IkError, JointKind, KinematicsError, ModelError, SphericalWristIk};
+use armctl::control::{ControlError, Controller, ControllerConfig};
+use armctl::signals::Measurement;
 use armctl::nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -57,7 +60,8 @@ fn arm6_limits_drives_and_masses() {
     assert_eq!((j[5].min_position, j[5].max_position), (f64::NEG_INFINITY, f64::INFINITY));
     assert_eq!(j[2].axis.into_inner(), -Vector3::y());
     assert_eq!(j[0].drive.max_torque(), 150.0);
-    assert_eq!(j[3].drive.no_load_speed, 3.2);
+    // URDF's velocity limit is the joint's rated speed; URDF has no motor model, so no back-EMF
+    assert_eq!((j[3].drive.max_speed, j[3].drive.no_load_speed), (3.2, f64::INFINITY));
     assert_eq!((j[0].drive.viscous_link(), j[0].drive.coulomb_link(true)), (0.5, 1.2));
     // The fixed tool link's mass joins the last link.
     assert!((j[5].link.mass - (0.1879 + 0.5)).abs() < 1e-12);
@@ -146,19 +150,19 @@ fn malformed_and_unsupported_urdfs_are_refused_by_name() {
     assert_eq!(e, "j2");
     assert!(r.contains("mimic"));
 
-    // A branching tree without a tip, then with one.
+    // A camera on a fixed joint beside the chain does not make the chain ambiguous: it loads
+    // without a tip, the camera kept as a frame and its mass lumped.
     let branch = r#"<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
         <joint name="cam" type="fixed"><parent link="b"/><child link="camera"/><origin xyz="0.1 0 0"/></joint>"#;
     let links = r#"<link name="c"/><link name="camera"><inertial><mass value="0.2"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#;
     let xml = urdf(&format!("{J_AB}{branch}"), links);
-    let (e, r) = urdf_error(&xml);
-    assert_eq!(e, "robot");
-    assert!(r.contains("camera") && r.contains("tip"), "{r}");
-    let m = ArmModel::from_urdf_str_with_tip(&xml, Some("c")).unwrap();
+    let m = ArmModel::from_urdf_str(&xml).unwrap();
     assert_eq!(m.dof(), 2);
+    assert_eq!(m.frame("camera").map(|f| f.joint), Some(Some(0)));
     // The camera hangs from b: its 0.2 kg joins joint 1's link, at x = 0.1.
     assert!((m.joints()[0].link.mass - 1.2).abs() < 1e-12);
     assert!((m.joints()[0].link.com.x - 0.2 * 0.1 / 1.2).abs() < 1e-12);
+    assert_eq!(m, ArmModel::from_urdf_str_with_tip(&xml, Some("c")).unwrap());
     assert!(ArmModel::from_urdf_str_with_tip(&xml, Some("nowhere")).is_err());
 
     // A joint naming a link that does not exist; a zero axis; a negative mass.
@@ -176,4 +180,146 @@ fn malformed_and_unsupported_urdfs_are_refused_by_name() {
     assert!(r.contains("no moving joint"));
     // A missing file.
     assert!(matches!(ArmModel::from_urdf_file("/nonexistent.urdf"), Err(ModelError::Urdf { .. })));
+}
+
+/// A published-style arm: a base frame beside the base link, two joints, then a `flange` and a
+/// `tool0` on fixed joints, and a camera on the first link.
+const PUBLISHED: &str = r#"<robot name="pub">
+  <link name="base_link"/>
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.2"/><mass value="2"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.01"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="flange"/>
+  <link name="tool0"/>
+  <link name="camera"/>
+  <joint name="base_link-base" type="fixed"><parent link="base_link"/><child link="base"/><origin xyz="0 0 0" rpy="0 0 3.141592653589793"/></joint>
+  <joint name="j1" type="revolute"><parent link="base_link"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="40" velocity="2.5"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="20" velocity="3"/></joint>
+  <joint name="l1-camera" type="fixed"><parent link="l1"/><child link="camera"/><origin xyz="0.05 0 0.3"/></joint>
+  <joint name="l2-flange" type="fixed"><parent link="l2"/><child link="flange"/><origin xyz="0.4 0 0"/></joint>
+  <joint name="flange-tool0" type="fixed"><parent link="flange"/><child link="tool0"/><origin xyz="0 0 0.1" rpy="0 1.5707963267948966 0"/></joint>
+</robot>"#;
+
+/// Published URDFs end in fixed frames: the moving chain is unambiguous, so they load with no
+/// tip named, the flange at the last leaf (tool0), every link kept as a frame by name. Poses by
+/// hand: at q = (π/2, −π/2) joint 1 turns the arm to face +y and joint 2 (about y, at height
+/// 0.5) points link 2 straight up, so the flange origin is 0.4 above it and tool0 0.1 further
+/// along the flange's z, which now points along −y (catches frames put on the wrong body,
+/// placements composed in the wrong order, and a flange left at the last link).
+#[test]
+fn a_published_urdf_loads_with_its_frames() {
+    let m = ArmModel::from_urdf_str(PUBLISHED).unwrap();
+    assert_eq!(m.dof(), 2);
+    assert!(m.locked_joints().is_empty());
+    for name in ["base_link", "base", "l1", "l2", "flange", "tool0", "camera"] {
+        assert!(m.frame(name).is_some(), "frame {name} kept");
+    }
+    assert_eq!(m.frame("base").unwrap().joint, None);
+    assert_eq!(m.frame("camera").unwrap().joint, Some(0));
+    assert_eq!(m.frame("tool0").unwrap().joint, Some(1));
+    let q = [FRAC_PI_2, -FRAC_PI_2];
+    // link 2's x axis: Rz(π/2)·Ry(−π/2)·x = Rz(π/2)·(0, 0, 1) = z: straight up from (0, 0, 0.5)
+    let flange = frame_pose(&m, &q, "flange").unwrap();
+    assert!((flange.translation.vector - Vector3::new(0.0, 0.0, 0.9)).norm() < 1e-12, "{flange}");
+    // the flange's z: Rz(π/2)·Ry(−π/2)·z = Rz(π/2)·(−1, 0, 0) = (0, −1, 0)
+    let tool0 = frame_pose(&m, &q, "tool0").unwrap();
+    assert!((tool0.translation.vector - Vector3::new(0.0, -0.1, 0.9)).norm() < 1e-12, "{tool0}");
+    // the model's flange is tool0
+    assert!((flange_pose(&m, &q).unwrap().to_homogeneous() - tool0.to_homogeneous()).abs().max() < 1e-12);
+    assert!((frame_pose(&m, &q, "flange").unwrap().translation.vector - flange.translation.vector).norm() < 1e-15);
+    // the camera turns with joint 1 only: (0.05, 0, 0.3) turned by π/2 about z
+    let cam = frame_pose(&m, &q, "camera").unwrap();
+    assert!((cam.translation.vector - Vector3::new(0.0, 0.05, 0.3)).norm() < 1e-12, "{cam}");
+    let base = frame_pose(&m, &q, "base").unwrap();
+    assert!((base.rotation.angle() - PI).abs() < 1e-12);
+    match frame_pose(&m, &q, "gripper") {
+        Err(KinematicsError::UnknownFrame { name, known }) => assert!(name == "gripper" && known.contains("tool0"), "{known}"),
+        other => panic!("{other:?}"),
+    }
+    // URDF limits are the controller's defaults: velocity, effort, range
+    let ctl = Controller::new(m.clone(), ControllerConfig::default()).unwrap();
+    assert_eq!(ctl.max_velocity(), &[2.5, 3.0]);
+    assert_eq!(ctl.max_torque(), &[40.0, 20.0]);
+    assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-2.0, 2.0));
+}
+
+/// A frame's Jacobian is the derivative of its pose: each column against central differences
+/// of `frame_pose` (position, and the rotation's axis-angle for the angular rows); a frame on
+/// joint 0 has a zero column for joint 1 (catches a column built at the flange instead of the
+/// frame, and joints after the carrier counted).
+#[test]
+fn frame_jacobians_are_the_derivative_of_frame_poses() {
+    let m = ArmModel::from_urdf_str(PUBLISHED).unwrap();
+    let q = [0.3, -0.7];
+    for name in ["camera", "tool0", "l2", "base"] {
+        let j = frame_jacobian(&m, &q, name).unwrap();
+        for c in 0..2 {
+            let h = 1e-6;
+            let (mut qp, mut qm) = (q, q);
+            qp[c] += h;
+            qm[c] -= h;
+            let (tp, tm) = (frame_pose(&m, &qp, name).unwrap(), frame_pose(&m, &qm, name).unwrap());
+            let v = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
+            let w = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h);
+            for r in 0..3 {
+                assert!((j[(r, c)] - v[r]).abs() < 1e-8, "{name} col {c} row {r}: {} vs {}", j[(r, c)], v[r]);
+                assert!((j[(r + 3, c)] - w[r]).abs() < 1e-8, "{name} col {c} row {}: {} vs {}", r + 3, j[(r + 3, c)], w[r]);
+            }
+        }
+    }
+    let cam = frame_jacobian(&m, &q, "camera").unwrap();
+    assert!(cam.column(1).iter().all(|v| *v == 0.0));
+}
+
+/// A gripper's two finger joints branch off the last link: without a tip the error names the
+/// branch; naming the tip loads the arm with the fingers locked at zero, their masses lumped
+/// into the last link and their links kept as frames (catches fingers taken into the chain,
+/// their mass dropped, and a branch loaded silently).
+#[test]
+fn a_moving_branch_needs_a_tip_and_is_locked() {
+    let fingers = r#"
+  <link name="finger_l"><inertial><origin xyz="0 0.02 0"/><mass value="0.1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <link name="finger_r"><inertial><origin xyz="0 -0.02 0"/><mass value="0.1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="finger_l_joint" type="prismatic"><parent link="tool0"/><child link="finger_l"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>
+  <joint name="finger_r_joint" type="prismatic"><parent link="tool0"/><child link="finger_r"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>
+</robot>"#;
+    let xml = PUBLISHED.replace("</robot>", fingers);
+    match ArmModel::from_urdf_str(&xml) {
+        Err(ModelError::Urdf { element, reason }) => {
+            assert_eq!(element, "robot");
+            assert!(reason.contains("tool0") && reason.contains("finger_l_joint") && reason.contains("tip"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let m = ArmModel::from_urdf_str_with_tip(&xml, Some("tool0")).unwrap();
+    assert_eq!(m.dof(), 2);
+    assert_eq!(m.locked_joints(), &["finger_l_joint".to_string(), "finger_r_joint".to_string()]);
+    let plain = ArmModel::from_urdf_str(PUBLISHED).unwrap();
+    assert!((m.joints()[1].link.mass - (plain.joints()[1].link.mass + 0.2)).abs() < 1e-12);
+    assert_eq!(m.frame("finger_l").unwrap().joint, Some(1));
+    // and a finger named as the tip is a chain of its own (3 joints)
+    let f = ArmModel::from_urdf_str_with_tip(&xml, Some("finger_l")).unwrap();
+    assert_eq!(f.dof(), 3);
+    assert_eq!(f.locked_joints(), &["finger_r_joint".to_string()]);
+}
+
+/// The controller moves a named frame: a pose asked for tool0 is reached by the flange pose
+/// that puts tool0 there; frames not on the last link, and unknown ones, are refused by name.
+#[test]
+fn the_controller_moves_a_named_frame() {
+    let m = ArmModel::from_urdf_str(PUBLISHED).unwrap();
+    let mut ctl = Controller::new(m.clone(), ControllerConfig::default()).unwrap();
+    ctl.update(0.0, &Measurement::new(0.0, &[0.1, -0.2], &[0.0, 0.0]).unwrap()).unwrap();
+    let goal_q = [0.6, -0.9];
+    let goal = frame_pose(&m, &goal_q, "l2").unwrap();
+    let accepted = ctl.move_to_frame_pose(&goal, "l2").unwrap();
+    let end = [accepted.trajectory.final_position(0), accepted.trajectory.final_position(1)];
+    let reached = frame_pose(&m, &end, "l2").unwrap();
+    assert!((reached.translation.vector - goal.translation.vector).norm() < 1e-6, "{reached} vs {goal}");
+    for bad in ["camera", "base", "nowhere"] {
+        match ctl.move_to_frame_pose(&goal, bad) {
+            Err(ControlError::Frame { frame, .. }) => assert_eq!(frame, bad),
+            other => panic!("{bad}: {other:?}"),
+        }
+    }
 }

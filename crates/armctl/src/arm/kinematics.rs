@@ -21,6 +21,14 @@ pub enum KinematicsError {
         /// How many it has.
         got: usize,
     },
+    /// The model has no frame of the name given.
+    #[error("no frame named '{name}' (frames: {known})")]
+    UnknownFrame {
+        /// The name asked for.
+        name: String,
+        /// The model's frames, comma-separated (`flange` is always one).
+        known: String,
+    },
     /// A joint position is NaN or infinite.
     #[error("joint {joint} ({name}): position {value} is not finite")]
     NonFinite {
@@ -92,6 +100,65 @@ pub fn flange_pose(model: &ArmModel, q: &[f64]) -> Result<Isometry3<f64>, Kinema
 /// [`flange_pose`] without the argument checks; `q` must hold `model.dof()` finite entries.
 pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f64> {
     walk(model, q, |_, _, _, _| {})
+}
+
+/// Where a named frame sits: the joint carrying it (`None`: the base) and its placement there.
+/// `"flange"` names the flange unless the model has a frame of that name.
+fn find_frame(model: &ArmModel, name: &str) -> Result<(Option<usize>, Isometry3<f64>), KinematicsError> {
+    if let Some(f) = model.frame(name) {
+        return Ok((f.joint, f.placement));
+    }
+    if name == "flange" {
+        return Ok((Some(model.dof() - 1), *model.flange()));
+    }
+    let mut known: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
+    known.push("flange");
+    Err(KinematicsError::UnknownFrame { name: name.into(), known: known.join(", ") })
+}
+
+/// Pose in the base frame of the frame called `frame` ([`ArmModel::frames`], or `"flange"`)
+/// for joint positions `q` (rad or m, one per joint). No allocation once the frame is found.
+pub fn frame_pose(model: &ArmModel, q: &[f64], frame: &str) -> Result<Isometry3<f64>, KinematicsError> {
+    check_q(model, q)?;
+    let (joint, placement) = find_frame(model, frame)?;
+    let Some(k) = joint else { return Ok(placement) };
+    let mut carrier = Isometry3::identity();
+    walk(model, q, |i, _, _, pose| {
+        if i == k {
+            carrier = *pose;
+        }
+    });
+    Ok(carrier * placement)
+}
+
+/// The geometric Jacobian of the frame called `frame` ([`ArmModel::frames`], or `"flange"`)
+/// in the base frame, as a 6 × n matrix laid out as [`jacobian`]'s (linear rows `vx, vy, vz`
+/// in m/s, then angular `ωx, ωy, ωz` in rad/s, per unit joint velocity): the velocity of the
+/// frame's origin and the frame's angular velocity. Joints after the one carrying the frame do
+/// not move it: their columns are zero. Allocates the matrix.
+pub fn frame_jacobian(model: &ArmModel, q: &[f64], frame: &str) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
+    check_q(model, q)?;
+    let (joint, placement) = find_frame(model, frame)?;
+    let n = model.dof();
+    let mut out = OMatrix::<f64, U6, Dyn>::zeros(n);
+    let Some(k) = joint else { return Ok(out) };
+    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let mut carrier = Isometry3::identity();
+    walk(model, q, |i, joint, frame, pose| {
+        axes[i] = JointAxis::of(joint, frame);
+        if i == k {
+            carrier = *pose;
+        }
+    });
+    let p = (carrier * placement).translation.vector;
+    for (c, a) in axes[..=k].iter().enumerate() {
+        let (v, w) = (a.point_velocity(&p), a.angular_velocity());
+        for r in 0..3 {
+            out[(r, c)] = v[r];
+            out[(r + 3, c)] = w[r];
+        }
+    }
+    Ok(out)
 }
 
 /// One joint's line of motion in the base frame at some joint positions: what every column of

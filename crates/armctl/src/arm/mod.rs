@@ -8,5 +8,5 @@ mod models;
 pub mod urdf;
 
 pub use ik::{Configuration, Elbow, IkError, IkSolution, IkSolutions, Shoulder, SphericalWristIk, Wrist};
-pub use kinematics::{flange_pose, jacobian, jacobian_into, link_poses, link_poses_and_axes, point_jacobian_into, JointAxis, KinematicsError};
-pub use model::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};
+pub use kinematics::{flange_pose, frame_jacobian, frame_pose, jacobian, jacobian_into, link_poses, link_poses_and_axes, point_jacobian_into, JointAxis, KinematicsError};
+pub use model::{ArmModel, DhConvention, DhLink, Drive, Frame, Inertia, Joint, JointKind, ModelError, Payload};

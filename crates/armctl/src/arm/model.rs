@@ -75,6 +75,15 @@ pub enum ModelError {
         /// Joints of the arm.
         dof: usize,
     },
+    /// A named frame is invalid: no name, a name taken, a joint the arm does not have, or a
+    /// placement that is not finite.
+    #[error("frame '{name}': {reason}")]
+    InvalidFrame {
+        /// The frame's name.
+        name: String,
+        /// Why it is refused.
+        reason: String,
+    },
     /// A URDF file could not be read, or lacks what the model needs.
     #[error("URDF: {element}: {reason}")]
     Urdf {
@@ -209,13 +218,34 @@ pub struct Drive {
     /// No-load joint speed at full amplifier voltage, rad/s (m/s): the available torque falls
     /// linearly from its stall value to zero at this speed (back-EMF). Infinite for no limit.
     pub no_load_speed: f64,
+    /// The joint's rated top speed, rad/s (m/s), where the description gives one apart from
+    /// the motor's no-load speed (a URDF's `<limit velocity>`); infinite for none. The
+    /// controller's default velocity limit is the lower of this and half the no-load speed.
+    #[serde(default = "infinite", skip_serializing_if = "is_infinite")]
+    pub max_speed: f64,
     /// Brake holding torque at the joint, N·m (N); zero for no brake.
     pub brake_torque: f64,
     /// Gear backlash: total free play at the joint, rad (m); zero for none.
     pub backlash: f64,
 }
 
+fn infinite() -> f64 {
+    f64::INFINITY
+}
+
+// JSON has no infinity (serde_json writes it as null): an unlimited speed is left out instead
+fn is_infinite(v: &f64) -> bool {
+    *v == f64::INFINITY
+}
+
 impl Drive {
+    /// The speed limit a controller takes by default, rad/s (m/s): the rated top speed
+    /// ([`Drive::max_speed`]) or half the no-load speed (where the back-EMF leaves half the
+    /// stall torque), whichever is lower.
+    pub fn default_speed_limit(&self) -> f64 {
+        self.max_speed.min(0.5 * self.no_load_speed)
+    }
+
     /// A drive with no gearbox, no friction, no rotor, no brake and no torque limit.
     pub fn ideal() -> Self {
         Self {
@@ -229,6 +259,7 @@ impl Drive {
             torque_constant: 1.0,
             current_limit: f64::INFINITY,
             no_load_speed: f64::INFINITY,
+            max_speed: f64::INFINITY,
             brake_torque: 0.0,
             backlash: 0.0,
         }
@@ -282,6 +313,20 @@ pub struct Joint {
     pub drive: Drive,
 }
 
+/// A named frame fixed to the arm: to its base, or to a joint's moving frame. A URDF's links
+/// are kept as frames (a `flange`, a `tool0`, a camera, the links themselves), as Pinocchio
+/// keeps them; [`kinematics::frame_pose`](super::kinematics::frame_pose) and
+/// [`kinematics::frame_jacobian`](super::kinematics::frame_jacobian) take a frame by name.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Frame {
+    /// Its name (unique in the model).
+    pub name: String,
+    /// The joint (0-based) whose moving frame carries it, or `None` for the base.
+    pub joint: Option<usize>,
+    /// Fixed transform from that frame to this one (m, rad).
+    pub placement: Isometry3<f64>,
+}
+
 /// An arm: a serial chain of joints from a fixed base to a flange.
 ///
 /// Every way to build or change one checks what it is given ([`ArmModel::validate`]'s rules),
@@ -301,6 +346,8 @@ pub struct ArmModel {
     gravity: Vector3<f64>,
     payload: Payload,
     dh: Option<(DhConvention, Vec<DhLink>)>,
+    frames: Vec<Frame>,
+    locked_joints: Vec<String>,
 }
 
 /// The serialised form of an [`ArmModel`], validated on the way in.
@@ -312,12 +359,16 @@ struct UncheckedArmModel {
     gravity: Vector3<f64>,
     payload: Payload,
     dh: Option<(DhConvention, Vec<DhLink>)>,
+    #[serde(default)]
+    frames: Vec<Frame>,
+    #[serde(default)]
+    locked_joints: Vec<String>,
 }
 
 impl TryFrom<UncheckedArmModel> for ArmModel {
     type Error = ModelError;
     fn try_from(u: UncheckedArmModel) -> Result<Self, ModelError> {
-        let model = ArmModel { name: u.name, joints: u.joints, flange: u.flange, gravity: u.gravity, payload: u.payload, dh: u.dh };
+        let model = ArmModel { name: u.name, joints: u.joints, flange: u.flange, gravity: u.gravity, payload: u.payload, dh: u.dh, frames: u.frames, locked_joints: u.locked_joints };
         model.validate()?;
         Ok(model)
     }
@@ -346,7 +397,7 @@ impl ArmModel {
     /// acceleration in the base frame (m/s², e.g. [`ArmModel::GRAVITY`]); no payload. Refused,
     /// naming the joint and the quantity, unless every number passes [`ArmModel::validate`].
     pub fn new(name: &str, joints: Vec<Joint>, flange: Isometry3<f64>, gravity: Vector3<f64>) -> Result<Self, ModelError> {
-        let model = Self { name: name.into(), joints, flange, gravity, payload: Inertia::zero(), dh: None };
+        let model = Self { name: name.into(), joints, flange, gravity, payload: Inertia::zero(), dh: None, frames: Vec::new(), locked_joints: Vec::new() };
         model.validate()?;
         Ok(model)
     }
@@ -462,6 +513,8 @@ impl ArmModel {
             gravity: Self::GRAVITY,
             payload: Inertia::zero(),
             dh: Some((convention, table.to_vec())),
+            frames: Vec::new(),
+            locked_joints: Vec::new(),
         };
         model.validate()?;
         Ok(model)
@@ -487,7 +540,40 @@ impl ArmModel {
             reason: "must be finite",
         })?;
         check_payload(&self.payload)?;
-        check_gravity(&self.gravity)
+        check_gravity(&self.gravity)?;
+        for (k, f) in self.frames.iter().enumerate() {
+            check_frame(f, n, &self.frames[..k])?;
+        }
+        Ok(())
+    }
+
+    /// The named frames fixed to the arm (a URDF's links; none for the built-in arms).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The frame called `name`, if the model has one.
+    pub fn frame(&self, name: &str) -> Option<&Frame> {
+        self.frames.iter().find(|f| f.name == name)
+    }
+
+    /// Add a named frame; refused (the model unchanged) when the name is empty or taken, the
+    /// joint does not exist, or the placement is not finite.
+    pub fn add_frame(&mut self, frame: Frame) -> Result<(), ModelError> {
+        check_frame(&frame, self.joints.len(), &self.frames)?;
+        self.frames.push(frame);
+        Ok(())
+    }
+
+    /// Joints of the description that are not joints of this model: the moving joints of
+    /// branches off the chain (a gripper's fingers), locked at their zero position, their links'
+    /// mass lumped into the link they hang from (a URDF loaded with a named tip link).
+    pub fn locked_joints(&self) -> &[String] {
+        &self.locked_joints
+    }
+
+    pub(crate) fn set_locked_joints(&mut self, names: Vec<String>) {
+        self.locked_joints = names;
     }
 
     /// Index `joint` if the arm has it.
@@ -632,11 +718,30 @@ impl Joint {
         if d.no_load_speed.is_nan() || d.no_load_speed <= 0.0 {
             return Err(bad("no_load_speed", d.no_load_speed, "must be positive (infinite for none)"));
         }
+        if d.max_speed.is_nan() || d.max_speed <= 0.0 {
+            return Err(bad("max_speed", d.max_speed, "must be positive (infinite for none)"));
+        }
         Ok(())
     }
 }
 
 /// The first non-finite number of a transform, if any.
+fn check_frame(f: &Frame, dof: usize, others: &[Frame]) -> Result<(), ModelError> {
+    let bad = |reason: String| ModelError::InvalidFrame { name: f.name.clone(), reason };
+    if f.name.is_empty() {
+        return Err(bad("a frame needs a name".into()));
+    }
+    if others.iter().any(|o| o.name == f.name) {
+        return Err(bad("another frame has this name".into()));
+    }
+    if let Some(j) = f.joint {
+        if j >= dof {
+            return Err(bad(format!("it is fixed to joint {j}, but the arm has {dof} joints")));
+        }
+    }
+    check_pose(&f.placement).map_err(|v| bad(format!("placement holds {v}: must be finite")))
+}
+
 fn check_pose(p: &Isometry3<f64>) -> Result<(), f64> {
     match p.translation.vector.iter().chain(p.rotation.coords.iter()).find(|v| !v.is_finite()) {
         Some(v) => Err(*v),

@@ -71,6 +71,7 @@ impl ArmModel {
                 torque_constant: kt[i],
                 current_limit: stall[i] / (kt[i] * g),
                 no_load_speed: no_load[i],
+                max_speed: f64::INFINITY,
                 brake_torque: brake[i],
                 backlash: 0.0,
             };
@@ -276,6 +277,7 @@ impl ArmModel {
                 torque_constant: kt,
                 current_limit: stall[i] / (kt * g),
                 no_load_speed: no_load,
+                max_speed: f64::INFINITY,
                 brake_torque: 0.0,
                 backlash: if arm { 0.3 * DEG } else { 0.5 * DEG },
             };

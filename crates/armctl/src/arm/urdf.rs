@@ -1,8 +1,20 @@
 //! Building an [`ArmModel`] from a URDF description.
 //!
 //! The model is the serial chain from the root link (the one link that is no joint's child) to a
-//! tip link: the single leaf of the tree, or the link named by the caller.
+//! tip link, named by the caller or found: from the root, the chain follows the one child joint
+//! that leads to moving joints, until no moving joint is left below; its tip is then the single
+//! leaf of the fixed frames hanging there (a `flange` then a `tool0`, as published arm URDFs
+//! end), or the last link itself where several fixed frames hang from it. Fixed frames anywhere
+//! else (a base frame, a camera) do not make the chain ambiguous. Where two children lead to
+//! moving joints (a gripper's two fingers), the tree branches: the caller must name the tip,
+//! and the moving joints off the chain are then locked at their zero position, their links'
+//! mass lumped into the link they hang from (as Pinocchio's reduced models do), and named in
+//! [`ArmModel::locked_joints`].
 //!
+//! * **Every link is kept as a named frame** ([`ArmModel::frames`]) on the body that carries it
+//!   (the base, or a joint's moving frame), at its zero position if it hangs off the chain:
+//!   [`frame_pose`](super::kinematics::frame_pose), [`frame_jacobian`](super::kinematics::frame_jacobian)
+//!   and the controller's `move_to_frame_pose` take a frame by name.
 //! * `revolute` and `prismatic` joints become model joints with range `[lower, upper]` (rad or
 //!   m); both need a `<limit>` with finite `lower` and `upper`. `continuous` joints are revolute
 //!   with an unbounded range (±∞). `fixed` joints are merged: the child link's mass properties
@@ -15,20 +27,22 @@
 //!   inertial frame) is moved into the joint's moving frame. **A link without `<inertial>` is
 //!   massless** (as urdfdom reads it); the base link's mass is not used (the base does not move).
 //! * Links off the chain (a camera on a fixed joint, fingers of a gripper) are merged rigidly
-//!   into the chain link they hang from, taken at their zero joint positions.
+//!   into the chain link they hang from, taken at their zero joint positions (the moving joints
+//!   among them are named in [`ArmModel::locked_joints`]).
 //! * The flange is the tip link's frame (fixed joints after the last moving joint, e.g. a
 //!   `tool0`, give its offset).
 //! * The drive of each joint is a direct drive (gear ratio 1, torque constant 1 N·m/A or N/A)
-//!   whose current limit is `<limit effort>` — so the stall torque (force) is `effort` N·m (N);
-//!   whose no-load speed is `<limit velocity>` rad/s (m/s) — an approximation: URDF's velocity
-//!   is a limit, here the speed where the available torque falls to zero. `effort` or `velocity`
-//!   of 0 (or absent) mean no limit. `<dynamics damping friction>` gives viscous (N·m·s/rad) and
+//!   whose current limit is `<limit effort>` — so the stall torque (force) is `effort` N·m (N) —
+//!   and whose rated top speed ([`Drive::max_speed`]) is `<limit velocity>` rad/s (m/s): with
+//!   the range, these are the limits a controller takes by default. URDF gives no motor model,
+//!   so there is no back-EMF (the no-load speed is infinite). `effort` or `velocity` of 0 (or
+//!   absent) mean no limit. `<dynamics damping friction>` gives viscous (N·m·s/rad) and
 //!   Coulomb (N·m) friction, with breakaway friction equal to Coulomb. No rotor inertia, brake or
 //!   backlash: URDF has none.
 //!
 //! Every failure is a [`ModelError::Urdf`] naming the element (joint, link or `robot`) at fault.
 
-use super::model::{ArmModel, Drive, Inertia, Joint, JointKind, ModelError};
+use super::model::{ArmModel, Drive, Frame, Inertia, Joint, JointKind, ModelError};
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
@@ -123,15 +137,7 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
             }
             t
         }
-        None => {
-            let leaves: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).filter(|l| !children.contains_key(l)).collect();
-            match leaves.as_slice() {
-                [t] => *t,
-                many => {
-                    return Err(err("robot", format!("the tree branches (leaves: {}); name the tip link", many.join(", "))))
-                }
-            }
-        }
+        None => default_tip(root, &children)?,
     };
     // The chain, root to tip.
     let mut path: Vec<&urdf_rs::Joint> = Vec::new();
@@ -152,11 +158,17 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
     // frame) to the current link's frame.
     let mut pending = Isometry3::identity();
     let mut body = Inertia::zero(); // mass gathered for the current body (discarded for the base)
-    let merge_link = |name: &str, to_body: &Isometry3<f64>, body: &mut Inertia| -> Result<(), ModelError> {
+    // every link becomes a named frame on the body that carries it; off-chain moving joints are
+    // locked at zero
+    let mut frames: Vec<Frame> = Vec::new();
+    let mut locked: Vec<String> = Vec::new();
+    let mut merge_link = |name: &str, to_body: &Isometry3<f64>, body: &mut Inertia, carrier: Option<usize>| -> Result<(), ModelError> {
         *body = body.combined(&link_inertia(links[name])?.transformed(to_body));
-        merge_off_chain(name, to_body, &links, &children, &on_path, body)
+        frames.push(Frame { name: name.to_string(), joint: carrier, placement: *to_body });
+        let mut off = OffChain { links: &links, children: &children, on_path: &on_path, carrier, frames: &mut frames, locked: &mut locked };
+        off.merge(name, to_body, body)
     };
-    merge_link(root, &pending, &mut body)?;
+    merge_link(root, &pending, &mut body, None)?;
     for j in &path {
         if j.mimic.is_some() {
             return Err(err(&j.name, "mimic joints are not supported"));
@@ -165,7 +177,7 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
         let kind = match j.joint_type {
             JointType::Fixed => {
                 pending *= origin;
-                merge_link(&j.child.link, &pending, &mut body)?;
+                merge_link(&j.child.link, &pending, &mut body, joints.len().checked_sub(1))?;
                 continue;
             }
             JointType::Revolute | JointType::Continuous => JointKind::Revolute,
@@ -216,7 +228,7 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
             stiction_positive: friction,
             stiction_negative: friction,
             current_limit: positive_or_inf(l.effort, "effort")?,
-            no_load_speed: positive_or_inf(l.velocity, "velocity")?,
+            max_speed: positive_or_inf(l.velocity, "velocity")?,
             ..Drive::ideal()
         };
         joints.push(Joint {
@@ -231,7 +243,7 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
         });
         pending = Isometry3::identity();
         body = Inertia::zero();
-        merge_link(&j.child.link, &pending, &mut body)?;
+        merge_link(&j.child.link, &pending, &mut body, Some(joints.len() - 1))?;
     }
     match joints.last_mut() {
         Some(last) => last.link = body,
@@ -240,26 +252,78 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
     if joints.len() > crate::MAX_DOF {
         return Err(ModelError::JointCount { got: joints.len(), max: crate::MAX_DOF });
     }
-    ArmModel::new(&robot.name, joints, pending, ArmModel::GRAVITY)
+    let mut model = ArmModel::new(&robot.name, joints, pending, ArmModel::GRAVITY)?;
+    for f in frames {
+        model.add_frame(f)?;
+    }
+    model.set_locked_joints(locked);
+    Ok(model)
 }
 
-/// Merge into `body` every subtree hanging from `link` by a joint not on the chain, at its zero
-/// position; `to_body` maps `link`'s frame into the body's.
-fn merge_off_chain(
-    link: &str,
-    to_body: &Isometry3<f64>,
-    links: &HashMap<&str, &urdf_rs::Link>,
-    children: &HashMap<&str, Vec<&urdf_rs::Joint>>,
-    on_path: &std::collections::HashSet<&str>,
-    body: &mut Inertia,
-) -> Result<(), ModelError> {
-    for j in children.get(link).map(Vec::as_slice).unwrap_or(&[]) {
-        if on_path.contains(j.name.as_str()) {
-            continue;
+/// Whether the subtree below `link` holds a joint that moves.
+fn has_moving(link: &str, children: &HashMap<&str, Vec<&urdf_rs::Joint>>) -> bool {
+    children.get(link).is_some_and(|js| js.iter().any(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children)))
+}
+
+/// The tip of the chain when none is named: follow, from the root, the one child that leads to
+/// moving joints; where two do, the tree branches and the caller must name the tip. Where none
+/// does, the chain has ended: its tip is the single leaf of the fixed frames below (a flange
+/// then a `tool0`), or the link itself where several fixed frames hang there.
+fn default_tip<'a>(root: &'a str, children: &HashMap<&'a str, Vec<&'a urdf_rs::Joint>>) -> Result<&'a str, ModelError> {
+    let mut at = root;
+    loop {
+        let kids = children.get(at).map(Vec::as_slice).unwrap_or(&[]);
+        let moving: Vec<&urdf_rs::Joint> = kids.iter().copied().filter(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children)).collect();
+        match moving.as_slice() {
+            [] => break,
+            [j] => at = j.child.link.as_str(),
+            many => {
+                let names: Vec<&str> = many.iter().map(|j| j.name.as_str()).collect();
+                return Err(err("robot", format!("the chain branches at link '{at}' into moving joints {}; name the tip link (the other branches are then locked at zero)", names.join(", "))));
+            }
         }
-        let t = to_body * pose(&j.origin, &j.name)?;
-        *body = body.combined(&link_inertia(links[j.child.link.as_str()])?.transformed(&t));
-        merge_off_chain(&j.child.link, &t, links, children, on_path, body)?;
     }
-    Ok(())
+    // a fixed subtree: one leaf, or several
+    let mut leaves = Vec::new();
+    let mut stack = vec![at];
+    while let Some(l) = stack.pop() {
+        match children.get(l) {
+            Some(js) if !js.is_empty() => stack.extend(js.iter().map(|j| j.child.link.as_str())),
+            _ => leaves.push(l),
+        }
+    }
+    Ok(if leaves.len() == 1 { leaves[0] } else { at })
+}
+
+/// What merging the subtrees off the chain needs, and what it records.
+struct OffChain<'a, 'b> {
+    links: &'b HashMap<&'a str, &'a urdf_rs::Link>,
+    children: &'b HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
+    on_path: &'b std::collections::HashSet<&'a str>,
+    /// The model joint whose moving frame carries the body (`None`: the base).
+    carrier: Option<usize>,
+    frames: &'b mut Vec<Frame>,
+    locked: &'b mut Vec<String>,
+}
+
+impl OffChain<'_, '_> {
+    /// Merge into `body` every subtree hanging from `link` by a joint not on the chain, at its
+    /// zero position (a moving joint there is locked, and named in `locked`); each link becomes a
+    /// frame on the body. `to_body` maps `link`'s frame into the body's.
+    fn merge(&mut self, link: &str, to_body: &Isometry3<f64>, body: &mut Inertia) -> Result<(), ModelError> {
+        let children = self.children;
+        for j in children.get(link).map(Vec::as_slice).unwrap_or(&[]) {
+            if self.on_path.contains(j.name.as_str()) {
+                continue;
+            }
+            if j.joint_type != JointType::Fixed {
+                self.locked.push(j.name.clone());
+            }
+            let t = to_body * pose(&j.origin, &j.name)?;
+            *body = body.combined(&link_inertia(self.links[j.child.link.as_str()])?.transformed(&t));
+            self.frames.push(Frame { name: j.child.link.clone(), joint: self.carrier, placement: t });
+            self.merge(&j.child.link, &t, body)?;
+        }
+        Ok(())
+    }
 }

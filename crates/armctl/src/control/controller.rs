@@ -268,7 +268,7 @@ impl Controller {
         let mut pmin = [0.0; MAX_DOF];
         let mut pmax = [0.0; MAX_DOF];
         for (i, j) in arm.joints().iter().enumerate() {
-            vmax[i] = 0.5 * j.drive.no_load_speed;
+            vmax[i] = j.drive.default_speed_limit();
             tmax[i] = j.drive.max_torque();
             pmin[i] = j.min_position;
             pmax[i] = j.max_position;
@@ -557,6 +557,31 @@ impl Controller {
             dls(&self.model, pose, near, &DlsOptions::default(), &mut q[..n])?;
         }
         self.move_to(&q[..n], None)
+    }
+
+    /// Queue a move that brings the named frame ([`ArmModel::frames`](crate::arm::ArmModel::frames),
+    /// e.g. a URDF's `tool0`; `"flange"` is the flange) to `pose` (base frame, m and rad),
+    /// arriving at rest, as [`move_to_pose`](Self::move_to_pose) does for the flange. The frame
+    /// must be carried by the last joint: a frame on an earlier link does not fix the flange's
+    /// pose, and is refused ([`ControlError::Frame`]).
+    pub fn move_to_frame_pose(&mut self, pose: &Isometry3<f64>, frame: &str) -> Result<AcceptedMove, ControlError> {
+        let last = self.n - 1;
+        let placement = match self.model.frame(frame) {
+            Some(f) if f.joint == Some(last) => f.placement,
+            Some(f) => {
+                let on = f.joint.map_or("the base".to_string(), |j| format!("joint {j}"));
+                return Err(ControlError::Frame { frame: frame.into(), reason: format!("it is carried by {on}, not by the last joint ({last}): its pose does not fix the flange's") });
+            }
+            None if frame == "flange" => *self.model.flange(),
+            None => {
+                let mut known: Vec<&str> = self.model.frames().iter().map(|f| f.name.as_str()).collect();
+                known.push("flange");
+                return Err(ControlError::Frame { frame: frame.into(), reason: format!("the arm has no such frame (frames: {})", known.join(", ")) });
+            }
+        };
+        // frame = carrier · placement and flange = carrier · F, so flange = frame · placement⁻¹ · F
+        let flange = pose * placement.inverse() * self.model.flange();
+        self.move_to_pose(&flange)
     }
 
     /// Leave a fault: forget the queue and hold where the arm was last measured. Does nothing

@@ -2,7 +2,9 @@
 //!
 //! * **Torque** — each drive's stall torque `K_t·I_max·G` (N·m).
 //! * **Velocity** — half the drive's no-load speed (rad/s): there the back-EMF leaves half the
-//!   stall torque for gravity, friction and acceleration.
+//!   stall torque for gravity, friction and acceleration; or the joint's rated top speed where
+//!   the description gives a lower one ([`Drive::max_speed`](crate::arm::Drive), a URDF's
+//!   `<limit velocity>`).
 //! * **Acceleration** — from the nominal model's torque margin over gravity at the start pose
 //!   (the first measurement): per joint, the torque left at the velocity limit,
 //!   `m_i = τ_max·(1 − v_max/ω₀) − |g_i(q₀)| − τ_c − b·v_max`, is shared out so that the nominal

@@ -95,6 +95,16 @@ pub enum ControlError {
     /// Inverse kinematics found no configuration for the pose.
     #[error("inverse kinematics: {0}")]
     Ik(#[from] crate::arm::IkError),
+    /// A move of a named frame was asked that the controller cannot make: the model has no such
+    /// frame, or it is not carried by the last joint (only such a frame's pose fixes the
+    /// flange's).
+    #[error("frame '{frame}': {reason}")]
+    Frame {
+        /// The frame's name.
+        frame: String,
+        /// Why.
+        reason: String,
+    },
     /// The arm model is invalid.
     #[error(transparent)]
     Model(#[from] crate::arm::ModelError),
