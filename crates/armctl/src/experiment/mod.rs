@@ -10,8 +10,11 @@
 //! sink keeps.
 
 pub mod compare;
+mod external;
 pub mod metrics;
 pub mod oracle;
+
+pub use external::{ExternalRun, TrueState};
 
 use crate::arm::Payload;
 use crate::control::{ControlError, ControlState, Controller, Event, JointController};
@@ -207,6 +210,13 @@ impl PlantChange {
 
 fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
     let s = plant.state();
+    let truth = TrueState { link_position: s.q, link_velocity: s.qd, motor_position: s.motor_q, motor_velocity: s.motor_qd, drive_torque: s.drive_torque };
+    record(&truth, m, c, command, time)
+}
+
+/// The tick of a reading `m`, the controller's state after it and its `command`, at plant time
+/// `time` with the plant's true state `truth`: the one way every loop records a tick.
+fn record(truth: &TrueState, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
     let n = m.dof();
     let mut t = Tick {
         time,
@@ -219,11 +229,11 @@ fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command:
         saturation: c.saturation(),
         state: c.state(),
         switched: c.switched(),
-        link_position: s.q,
-        link_velocity: s.qd,
-        motor_position: s.motor_q,
-        motor_velocity: s.motor_qd,
-        drive_torque: s.drive_torque,
+        link_position: truth.link_position,
+        link_velocity: truth.link_velocity,
+        motor_position: truth.motor_position,
+        motor_velocity: truth.motor_velocity,
+        drive_torque: truth.drive_torque,
     };
     t.reference[..n].copy_from_slice(&c.reference()[..n]);
     t.command[..n].copy_from_slice(command);
