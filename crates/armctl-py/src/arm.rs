@@ -126,6 +126,16 @@ impl Arm {
         let i = convert::inertia(inertia, "inertia", Domain::Model)?;
         guard(|| self.model.set_payload(Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
     }
+
+    /// Replace the mass properties of the link joint `joint` (from 0) moves: `mass` (kg), `com`
+    /// (3-vector, m) and `inertia` about the centre of mass (kg·m²; a symmetric 3×3 matrix or
+    /// `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`), in the joint's moving frame (as `link_inertias()`
+    /// gives them). Raises `ModelError` naming the joint, the arm left as it was.
+    fn set_link(&mut self, py: Python<'_>, joint: usize, mass: f64, com: &Bound<'_, PyAny>, inertia: &Bound<'_, PyAny>) -> PyResult<()> {
+        let com = convert::fixed::<3>(com, "com", Domain::Model)?;
+        let i = convert::inertia(inertia, "inertia", Domain::Model)?;
+        guard(|| self.model.set_link(joint, Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -931,16 +931,8 @@ fn simulate(
     if pdt != cdt {
         return Err(Domain::Control.setting(py, "dt", None, format!("the controller's period {cdt} s differs from the plant's {pdt} s")));
     }
-    let mut list = Vec::new();
-    let items = moves.try_iter().map_err(|_| PyTypeError::new_err(format!("moves must be a list of moves, not {}", repr(moves))))?;
-    for (i, item) in items.enumerate() {
-        list.push(move_from(py, &item?, i, n)?);
-    }
-    let options = match duration {
-        None => RunOptions::default(),
-        Some(d) if d.is_finite() && d > 0.0 => RunOptions { max_duration: d, settle: None },
-        Some(d) => return Err(Domain::Sim.setting(py, "duration", None, format!("duration = {d} s is invalid: must be finite and positive"))),
-    };
+    let list = parse_moves(py, moves, n)?;
+    let options = run_options(py, duration)?;
     let side = plant.inner.config().sensors.side;
     let p = &mut plant.inner;
     let c = &mut controller.inner;
@@ -949,6 +941,140 @@ fn simulate(
     let run = result?.map_err(|e| experiment_err(py, e))?;
     controller.append(py, &run.events)?;
     Log::new(py, run, side)
+}
+
+/// The experiment loop for a plant armctl does not simulate (MuJoCo, hardware), recorded as
+/// `simulate` records a run (the core's `armctl::experiment::ExternalRun`): the caller reads its
+/// plant and steps it; each `tick` does the rest of what `simulate` does each period.
+///
+/// `ExternalRun(controller, moves, duration=None, sensor_side="link")`: `controller` is the
+/// `Controller` to run; `moves` and `duration` as `simulate` takes them (the moves' `at` in s of
+/// the plant's time; None: stop 0.3 s after the last move is held, at most 30 s); `sensor_side`
+/// ("link" or "motor") is where the plant's sensors sit, for the `Log` and `evaluate`.
+///
+/// Each period, at plant time `t` (s): `command = run.tick(t, position, velocity,
+/// link_position, link_velocity, drive_torque)`, apply `command` (N·m) for one controller
+/// period, and stop once `run.finished`; `run.log()` is the `Log`. Give moves through `moves`,
+/// not `controller.move_to`, for them to be in the log's events.
+#[pyclass(module = "armctl", name = "ExternalRun")]
+pub struct PyExternalRun {
+    inner: experiment::ExternalRun,
+    controller: Py<PyController>,
+    side: SensorSide,
+}
+
+fn parse_moves(py: Python<'_>, moves: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Move>> {
+    let mut list = Vec::new();
+    let items = moves.try_iter().map_err(|_| PyTypeError::new_err(format!("moves must be a list of moves, not {}", repr(moves))))?;
+    for (i, item) in items.enumerate() {
+        list.push(move_from(py, &item?, i, n)?);
+    }
+    Ok(list)
+}
+
+fn run_options(py: Python<'_>, duration: Option<f64>) -> PyResult<RunOptions> {
+    match duration {
+        None => Ok(RunOptions::default()),
+        Some(d) if d.is_finite() && d > 0.0 => Ok(RunOptions { max_duration: d, settle: None }),
+        Some(d) => Err(Domain::Sim.setting(py, "duration", None, format!("duration = {d} s is invalid: must be finite and positive"))),
+    }
+}
+
+fn parse_side(py: Python<'_>, side: &str) -> PyResult<SensorSide> {
+    match side {
+        "motor" => Ok(SensorSide::Motor),
+        "link" => Ok(SensorSide::Link),
+        o => Err(Domain::Sim.setting(py, "sensor_side", None, format!("sensor_side must be \"motor\" or \"link\", not {o:?}"))),
+    }
+}
+
+#[pymethods]
+impl PyExternalRun {
+    #[new]
+    #[pyo3(signature = (controller, moves, duration=None, sensor_side="link"))]
+    fn new(py: Python<'_>, controller: Bound<'_, PyController>, moves: &Bound<'_, PyAny>, duration: Option<f64>, sensor_side: &str) -> PyResult<Self> {
+        let side = parse_side(py, sensor_side)?;
+        let options = run_options(py, duration)?;
+        let c = controller.borrow();
+        let list = parse_moves(py, moves, c.n())?;
+        let inner = guard(|| experiment::ExternalRun::new(&c.inner, &list, &options).map_err(|e| experiment_err(py, e)))?;
+        drop(c);
+        Ok(Self { inner, controller: controller.unbind(), side })
+    }
+
+    /// One period at plant time `t` (s): the controller updates on the reading — `position`
+    /// (rad) and `velocity` (rad/s) taken at `measurement_time` (s; default `t`) — the moves due
+    /// are given to it, the tick is recorded with the plant's true state (`link_position` rad,
+    /// `link_velocity` rad/s, `drive_torque` N·m delivered over the last step, and the drive
+    /// shafts' `motor_position`, `motor_velocity` in joint units, by default the links'), and
+    /// the torque command (N·m, a float array) for the next period is returned. A NaN reading
+    /// faults the controller (as `Controller.update`); a wrong length raises `ControlError`, a
+    /// move the planner refuses `PlanError` (the ticks before stay in the log).
+    #[pyo3(signature = (t, position, velocity, link_position, link_velocity, drive_torque, *, motor_position=None, motor_velocity=None, measurement_time=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn tick<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        position: &Bound<'py, PyAny>,
+        velocity: &Bound<'py, PyAny>,
+        link_position: &Bound<'py, PyAny>,
+        link_velocity: &Bound<'py, PyAny>,
+        drive_torque: &Bound<'py, PyAny>,
+        motor_position: Option<&Bound<'py, PyAny>>,
+        motor_velocity: Option<&Bound<'py, PyAny>>,
+        measurement_time: Option<f64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let n = self.inner.run().dof;
+        if !t.is_finite() {
+            return Err(Domain::Control.err(py, None, format!("tick time t = {t} s is not a finite number")));
+        }
+        let v = |o: &Bound<'py, PyAny>, what: &str| convert::vector(o, what, Expect::Arm(n), Domain::Control);
+        let (p, qd) = (v(position, "position")?, v(velocity, "velocity")?);
+        let (lp, lv, dtq) = (v(link_position, "link_position")?, v(link_velocity, "link_velocity")?, v(drive_torque, "drive_torque")?);
+        let mp = convert::optional_vector(motor_position, "motor_position", Expect::Arm(n), Domain::Control)?.unwrap_or(lp);
+        let mv = convert::optional_vector(motor_velocity, "motor_velocity", Expect::Arm(n), Domain::Control)?.unwrap_or(lv);
+        let truth = experiment::TrueState {
+            link_position: *lp.as_array(),
+            link_velocity: *lv.as_array(),
+            motor_position: *mp.as_array(),
+            motor_velocity: *mv.as_array(),
+            drive_torque: *dtq.as_array(),
+        };
+        let m = Measurement::new(measurement_time.unwrap_or(t), &p, &qd).map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
+        let mut c = self.controller.bind(py).borrow_mut();
+        let before = self.inner.run().events.len();
+        let r = guard(|| self.inner.tick(&mut c.inner, t, &m, &truth).map_err(|e| experiment_err(py, e)));
+        c.append(py, &self.inner.run().events[before..])?;
+        Ok(joint_array(py, &r?))
+    }
+
+    /// Whether the run has ended: every move given and held (or the controller idle or in
+    /// fault) for 0.3 s, or `duration` reached.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.inner.finished()
+    }
+
+    /// The control period, s (the controller's).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    /// The run recorded so far, as `simulate` returns it: a `Log` (times in s, positions in
+    /// rad, velocities in rad/s, torques in N·m).
+    fn log(&self, py: Python<'_>) -> PyResult<Log> {
+        Log::new(py, self.inner.run().clone(), self.side)
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.run().ticks.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("ExternalRun(ticks={}, dt={}, finished={})", self.inner.run().ticks.len(), self.inner.dt(), self.inner.finished())
+    }
 }
 
 /// Judge a `Log` on the plant's true state (the core's `experiment::metrics::evaluate`): a joint
@@ -1073,6 +1199,7 @@ fn critical_payload(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyController>()?;
     m.add_class::<Log>()?;
+    m.add_class::<PyExternalRun>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(oracle_time_scale, m)?)?;

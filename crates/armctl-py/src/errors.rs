@@ -17,7 +17,7 @@
 //! reaches Python as `PanicException`: [`guard`] turns it into `armctl.Error`.
 
 use armctl::arm::dynamics::DynamicsError as CoreDynamicsError;
-use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, ModelError as CoreModelError};
+use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, MjcfError as CoreMjcfError, ModelError as CoreModelError};
 use armctl::control::{ControlError as CoreControlError, FaultReason};
 use armctl::plan::PlanError as CorePlanError;
 use armctl::sim::SimError as CoreSimError;
@@ -142,6 +142,17 @@ pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
         _ => None,
     };
     with_attrs(py, ModelError::new_err(e.to_string()), joint, None, None)
+}
+
+/// `ModelError` for an arm that could not be written as MJCF, with the joint it names, and
+/// `.setting` for a refused payload (`"payload"`) or option (its keyword).
+pub fn mjcf(py: Python<'_>, e: CoreMjcfError) -> PyErr {
+    let setting = match &e {
+        CoreMjcfError::Model(CoreModelError::InvalidArmParameter { part: "payload", .. }) => Some("payload"),
+        CoreMjcfError::InvalidOption { quantity, .. } => Some(*quantity),
+        _ => None,
+    };
+    with_attrs(py, ModelError::new_err(e.to_string()), e.joint(), setting, None)
 }
 
 /// `KinematicsError` with the joint the core names.

@@ -12,6 +12,7 @@ mod control;
 mod convert;
 mod dynamics;
 mod errors;
+mod mjcf;
 mod plan;
 mod sim;
 
@@ -23,5 +24,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     arm::register(m)?;
     sim::register(m)?;
     control::register(m)?;
+    mjcf::register(m)?;
     Ok(())
 }

@@ -24,7 +24,7 @@ fn inertia_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 6]> {
 }
 
 /// A payload `(mass kg, com (3,) m, inertia)`.
-fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
+pub(crate) fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
     let py = obj.py();
     let bad = || Domain::Model.setting(py, "payload", None, "payload must be (mass kg, (cx, cy, cz) m, inertia kg·m²)");
     let n = obj.len().map_err(|_| bad())?;

@@ -10,6 +10,10 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
   closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
   :func:`oracle_time_scale` and :func:`critical_payload`.
+* Other plants: :class:`ExternalRun` runs the controller against a plant the caller steps
+  (hardware, another simulator), recorded in the same :class:`Log`; :mod:`armctl.mujoco` writes
+  an arm as a MuJoCo model (``to_mjcf``, ``load``) and drives it with the controller
+  (``drive``); MuJoCo is an optional dependency, imported only by ``load`` and ``drive``.
 * Figures: :func:`plot` draws a :class:`Log` with matplotlib (an optional dependency).
 
 Inputs: every vector argument takes a list, a tuple or a 1-D numpy array of any real dtype
@@ -39,6 +43,7 @@ from armctl._native import (
     Controller,
     DynamicsError,
     Error,
+    ExternalRun,
     IkError,
     KinematicsError,
     Log,
@@ -57,6 +62,7 @@ from armctl._native import (
 )
 
 from armctl._plotting import plot
+from armctl import mujoco  # noqa: E402  (the MuJoCo bridge; MuJoCo itself is imported on use)
 
 __version__ = _native.__version__
 
@@ -74,6 +80,7 @@ __all__ = [
     "Controller",
     "simulate",
     "Log",
+    "ExternalRun",
     "evaluate",
     "oracle_time_scale",
     "critical_payload",
