@@ -145,10 +145,11 @@ pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
 }
 
 /// `ModelError` for an arm that could not be written as MJCF, with the joint it names, and
-/// `.setting` for a refused payload (`"payload"`) or option (its keyword).
+/// `.setting` for a refused payload (`"payload"`: not physical, or an inertia MuJoCo cannot hold)
+/// or option (its keyword).
 pub fn mjcf(py: Python<'_>, e: CoreMjcfError) -> PyErr {
     let setting = match &e {
-        CoreMjcfError::Model(CoreModelError::InvalidArmParameter { part: "payload", .. }) => Some("payload"),
+        CoreMjcfError::Model(CoreModelError::InvalidArmParameter { part: "payload", .. }) | CoreMjcfError::Unrepresentable { joint: None, .. } => Some("payload"),
         CoreMjcfError::InvalidOption { quantity, .. } => Some(*quantity),
         _ => None,
     };

@@ -204,6 +204,14 @@ def test_payload_argument_replaces_the_arms_own_and_bad_input_is_named():
     with pytest.raises(armctl.ModelError) as e:
         amj.to_mjcf(arm, ("two kg", (0, 0, 0)))
     assert e.value.setting == "payload"
+    # a payload MuJoCo's compiler refuses (moments 0, 0, 1e-3 kg·m²: A + B < C) is refused,
+    # and `load` gives MuJoCo its dynamics all the same
+    flat = (1.0, (0.0, 0.01, 0.02), (1e-3, 0.0, 0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(armctl.ModelError) as e:
+        amj.to_mjcf(arm, flat)
+    assert e.value.setting == "payload" and e.value.joint is None and str(e.value).startswith("payload: principal moments")
+    model, _ = amj.load(arm, flat)
+    check_against_armctl(model, with_payload("vicarm", flat), seed=2)
     with pytest.raises(armctl.ModelError) as e:
         amj.to_mjcf(arm, timestep=-1e-3)
     assert e.value.setting == "timestep"

@@ -17,6 +17,7 @@ imported when they are called; :func:`to_mjcf` needs nothing but armctl.
 """
 
 import math
+import numbers
 
 import numpy as np
 
@@ -76,7 +77,7 @@ def _payload_inertia(payload):
     """The payload as (mass kg, com (3,) m, inertia (3, 3) kg·m²), or None."""
     if payload is None:
         return None
-    if isinstance(payload, (int, float)) and not isinstance(payload, bool):
+    if isinstance(payload, numbers.Real) and not isinstance(payload, bool):
         return float(payload), np.zeros(3), np.zeros((3, 3))
     mass, com = float(payload[0]), np.asarray(payload[1], dtype=float)
     i = np.asarray(payload[2], dtype=float) if len(payload) > 2 else np.zeros(6)
@@ -216,7 +217,7 @@ def drive(model, data, controller, moves, duration=None, velocity_noise=0.0, see
     if substeps < 1 or abs(substeps * h - dt) > 1e-9 * dt:
         raise _error(SimError, f"MuJoCo's timestep {h} s does not divide the controller's period {dt} s", setting="timestep")
     for name, v in (("velocity_noise", velocity_noise), ("noise_floor", noise_floor)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not (math.isfinite(v) and v >= 0):
             raise _error(SimError, f"{name} = {v!r} is invalid: must be finite and non-negative", setting=name)
     noisy = velocity_noise > 0 or noise_floor > 0
     rng = np.random.default_rng(seed)
