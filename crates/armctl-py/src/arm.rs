@@ -72,13 +72,35 @@ impl Arm {
         PyArray2::from_vec2(py, &rows).expect("rows of two")
     }
 
-    /// Pose of the flange in the base frame for joint positions `q` (rad, m for a prismatic
-    /// joint; one per joint): a 4×4 homogeneous float array (translation in m). Raises
-    /// `KinematicsError` naming the joint.
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    /// Pose of the flange (or of the named `frame`, see `frames`) in the base frame for joint
+    /// positions `q` (rad, m for a prismatic joint; one per joint): a 4×4 homogeneous float
+    /// array (translation in m). Raises `KinematicsError` naming the joint, or with
+    /// `.setting == "frame"` for a frame the arm does not have.
+    #[pyo3(signature = (q, frame=None))]
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = convert::vector(q, "q", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
-        let t = guard(|| flange_pose(&self.model, &q).map_err(|e| errors::kinematics(py, e)))?;
+        let t = guard(|| match frame {
+            None => flange_pose(&self.model, &q),
+            Some(f) => armctl::arm::frame_pose(&self.model, &q, f),
+        }
+        .map_err(|e| errors::kinematics(py, e)))?;
         Ok(PyArray2::from_vec2(py, &matrix4(&t)).expect("4×4"))
+    }
+
+    /// The named frames fixed to the arm (a URDF's links: a `flange`, a `tool0`, a camera…),
+    /// as a list of names; `fk`, `jacobian` and `Controller.move_to_pose` take one as `frame`.
+    /// The built-in arms have none (`"flange"` always names the flange).
+    #[getter]
+    fn frames(&self) -> Vec<String> {
+        self.model.frames().iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// The URDF joints that are not joints of this model: moving joints of branches off the
+    /// chain (a gripper's fingers), locked at zero and their links' mass lumped into the link
+    /// they hang from.
+    #[getter]
+    fn locked_joints(&self) -> Vec<String> {
+        self.model.locked_joints().to_vec()
     }
 
     /// Pose of every joint's moving frame in the base frame at positions `q` (rad, m): a
@@ -91,12 +113,18 @@ impl Arm {
         Ok(PyArray3::from_vec3(py, &all).expect("n×4×4"))
     }
 
-    /// Geometric Jacobian of the flange in the base frame at positions `q` (rad, m): a
-    /// `(6, dof)` float array, rows vx, vy, vz (m/s) then ωx, ωy, ωz (rad/s) per unit joint
-    /// velocity (rad/s, m/s).
-    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    /// Geometric Jacobian of the flange (or of the named `frame`'s origin) in the base frame at
+    /// positions `q` (rad, m): a `(6, dof)` float array, rows vx, vy, vz (m/s) then ωx, ωy, ωz
+    /// (rad/s) per unit joint velocity (rad/s, m/s); joints after the one carrying the frame
+    /// have zero columns.
+    #[pyo3(signature = (q, frame=None))]
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = convert::vector(q, "q", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
-        let j = guard(|| jacobian(&self.model, &q).map_err(|e| errors::kinematics(py, e)))?;
+        let j = guard(|| match frame {
+            None => jacobian(&self.model, &q),
+            Some(f) => armctl::arm::frame_jacobian(&self.model, &q, f),
+        }
+        .map_err(|e| errors::kinematics(py, e)))?;
         let rows: Vec<Vec<f64>> = (0..6).map(|r| j.row(r).iter().copied().collect()).collect();
         Ok(PyArray2::from_vec2(py, &rows).expect("6×n"))
     }
@@ -125,6 +153,16 @@ impl Arm {
         let com = convert::fixed::<3>(com, "com", Domain::Model)?;
         let i = convert::inertia(inertia, "inertia", Domain::Model)?;
         guard(|| self.model.set_payload(Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
+    }
+
+    /// Replace the mass properties of the link joint `joint` (from 0) moves: `mass` (kg), `com`
+    /// (3-vector, m) and `inertia` about the centre of mass (kg·m²; a symmetric 3×3 matrix or
+    /// `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`), in the joint's moving frame (as `link_inertias()`
+    /// gives them). Raises `ModelError` naming the joint, the arm left as it was.
+    fn set_link(&mut self, py: Python<'_>, joint: usize, mass: f64, com: &Bound<'_, PyAny>, inertia: &Bound<'_, PyAny>) -> PyResult<()> {
+        let com = convert::fixed::<3>(com, "com", Domain::Model)?;
+        let i = convert::inertia(inertia, "inertia", Domain::Model)?;
+        guard(|| self.model.set_link(joint, Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
     }
 }
 

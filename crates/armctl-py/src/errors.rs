@@ -17,7 +17,7 @@
 //! reaches Python as `PanicException`: [`guard`] turns it into `armctl.Error`.
 
 use armctl::arm::dynamics::DynamicsError as CoreDynamicsError;
-use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, ModelError as CoreModelError};
+use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, MjcfError as CoreMjcfError, ModelError as CoreModelError};
 use armctl::control::{ControlError as CoreControlError, FaultReason};
 use armctl::plan::PlanError as CorePlanError;
 use armctl::sim::SimError as CoreSimError;
@@ -144,13 +144,26 @@ pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
     with_attrs(py, ModelError::new_err(e.to_string()), joint, None, None)
 }
 
+/// `ModelError` for an arm that could not be written as MJCF, with the joint it names, and
+/// `.setting` for a refused payload (`"payload"`: not physical, or an inertia MuJoCo cannot hold)
+/// or option (its keyword).
+pub fn mjcf(py: Python<'_>, e: CoreMjcfError) -> PyErr {
+    let setting = match &e {
+        CoreMjcfError::Model(CoreModelError::InvalidArmParameter { part: "payload", .. }) | CoreMjcfError::Unrepresentable { joint: None, .. } => Some("payload"),
+        CoreMjcfError::InvalidOption { quantity, .. } => Some(*quantity),
+        _ => None,
+    };
+    with_attrs(py, ModelError::new_err(e.to_string()), e.joint(), setting, None)
+}
+
 /// `KinematicsError` with the joint the core names.
 pub fn kinematics(py: Python<'_>, e: CoreKinematicsError) -> PyErr {
-    let joint = match &e {
-        CoreKinematicsError::NonFinite { joint, .. } => Some(*joint),
-        CoreKinematicsError::Length { .. } => None,
+    let (joint, setting) = match &e {
+        CoreKinematicsError::NonFinite { joint, .. } => (Some(*joint), None),
+        CoreKinematicsError::Length { .. } => (None, None),
+        CoreKinematicsError::UnknownFrame { .. } => (None, Some("frame")),
     };
-    with_attrs(py, KinematicsError::new_err(e.to_string()), joint, None, None)
+    with_attrs(py, KinematicsError::new_err(e.to_string()), joint, setting, None)
 }
 
 /// `IkError` (a `KinematicsError`) for a pose without an answer; a bad argument is a plain
@@ -232,6 +245,7 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
             with_attrs(py, ControlError::new_err(e.to_string()), Some(expected.min(got)), setting, None)
         }
         CoreControlError::NotFinite { joint, .. } => with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), None, None),
+        CoreControlError::Frame { .. } => with_attrs(py, ControlError::new_err(e.to_string()), None, Some("frame"), None),
         other => with_attrs(py, ControlError::new_err(other.to_string()), None, None, None),
     }
 }

@@ -89,3 +89,49 @@ def test_errors_are_typed():
     with pytest.raises(armctl.ModelError, match="mass"):
         arm.set_payload(-1.0, [0, 0, 0], np.eye(3) * 1e-3)
     arm.set_payload(0.45, [0, 0, 0.02], np.eye(3) * 1e-4)
+
+
+# A published-style URDF: a base frame, two joints, then a flange and a tool0 on fixed joints
+# and a camera on the first link (the same arm as the Rust test kinematics_urdf.rs).
+PUBLISHED = """<robot name="pub">
+  <link name="base_link"/><link name="base"/>
+  <link name="l1"><inertial><origin xyz="0 0 0.2"/><mass value="2"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.01"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.25 0 0"/><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="flange"/><link name="tool0"/><link name="camera"/>
+  <joint name="base_link-base" type="fixed"><parent link="base_link"/><child link="base"/></joint>
+  <joint name="j1" type="revolute"><parent link="base_link"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="40" velocity="2.5"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="20" velocity="3"/></joint>
+  <joint name="l1-camera" type="fixed"><parent link="l1"/><child link="camera"/><origin xyz="0.05 0 0.3"/></joint>
+  <joint name="l2-flange" type="fixed"><parent link="l2"/><child link="flange"/><origin xyz="0.4 0 0"/></joint>
+  <joint name="flange-tool0" type="fixed"><parent link="flange"/><child link="tool0"/><origin xyz="0 0 0.1" rpy="0 1.5707963267948966 0"/></joint>
+</robot>"""
+
+
+def test_urdf_frames_from_python(tmp_path):
+    """Frames by name from Python: fk of the camera turns with joint 0 only (by hand: (0.05, 0,
+    0.3) turned π/2 about z), the flange is tool0, the frame Jacobian matches differences of fk,
+    and an unknown frame is a KinematicsError with .setting "frame" (catches the frame argument
+    ignored, and frames not exposed)."""
+    path = tmp_path / "pub.urdf"
+    path.write_text(PUBLISHED)
+    arm = armctl.Arm.from_urdf(str(path))
+    assert {"base", "camera", "flange", "tool0", "l1", "l2"} <= set(arm.frames)
+    assert arm.locked_joints == []
+    q = np.array([np.pi / 2, -np.pi / 2])
+    np.testing.assert_allclose(arm.fk(q, frame="camera")[:3, 3], [0.0, 0.05, 0.3], atol=1e-12)
+    np.testing.assert_allclose(arm.fk(q), arm.fk(q, frame="tool0"), atol=1e-12)
+    np.testing.assert_allclose(arm.fk(q)[:3, 3], [0.0, -0.1, 0.9], atol=1e-12)
+    j = arm.jacobian(q, frame="camera")
+    h = 1e-6
+    for c in range(2):
+        dq = np.zeros(2)
+        dq[c] = h
+        v = (arm.fk(q + dq, frame="camera")[:3, 3] - arm.fk(q - dq, frame="camera")[:3, 3]) / (2 * h)
+        np.testing.assert_allclose(j[:3, c], v, atol=1e-8)
+    assert np.all(j[:, 1] == 0.0)
+    with pytest.raises(armctl.KinematicsError) as e:
+        arm.fk(q, frame="gripper")
+    assert e.value.setting == "frame" and "tool0" in str(e.value)
+    # URDF limits are the controller's defaults
+    ctl = armctl.Controller(arm)
+    np.testing.assert_array_equal(ctl.max_velocity, [2.5, 3.0])
