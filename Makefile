@@ -14,6 +14,12 @@ demo:
 
 test: test-rust test-python
 
+# The property tests draw their cases from this seed, so that a run is the same run everywhere
+# (CI included); `make test-rust PROPTEST_RNG_SEED=$$RANDOM` explores other cases. Fuzzing
+# (`make fuzz`) is where new inputs are looked for.
+PROPTEST_RNG_SEED ?= 1976
+export PROPTEST_RNG_SEED
+
 test-rust:
 	cargo test --workspace
 

@@ -88,14 +88,50 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
 }
 
 /// Whether the slowest joint's minimum time is so long (over 2^30 times some joint's shortest
-/// full-speed ramp, vmax/amax) that f64 time cannot resolve that joint's ramps at the end of
-/// the plan: there a plan may be refused as `PrecisionLoss` rather than returned wrong.
+/// ramp) that f64 time cannot resolve that joint's ramps at the end of the plan: there a plan
+/// may be refused as `PrecisionLoss` rather than returned wrong. A joint's shortest ramp is its
+/// full-speed one (vmax/amax), or, where its distance is shorter than that ramp covers, the
+/// time to cover the distance from rest at full acceleration (√(2|d|/a)): a joint relaxed to
+/// the final velocity its short distance allows ramps that long, at the end of the common time
+/// (found by the random test: 3 µm to go beside a joint braking for 1.8e9 s).
 fn beyond_time_resolution<const N: usize>(pr: &Problem<N>) -> bool {
     let Ok(tr) = plan(pr, &PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() }) else {
         return true;
     };
-    let ramp = (0..N).map(|i| pr.max_velocity[i] / pr.max_acceleration[i]).fold(f64::INFINITY, f64::min);
+    let ramp = (0..N)
+        .map(|i| {
+            let (a, d) = (pr.max_acceleration[i], (pr.target_position[i] - pr.position[i]).abs());
+            let full = pr.max_velocity[i] / a;
+            if d > 0.0 { full.min((2.0 * d / a).sqrt()) } else { full }
+        })
+        .fold(f64::INFINITY, f64::min);
     tr.duration() > ramp * (1u64 << 30) as f64
+}
+
+/// The case the random test found: joint 2 has 3.1 µm to go and is asked to arrive at
+/// 704 420 rad/s, so the paper's policy relaxes it to the ≈0.026 rad/s its distance allows,
+/// a ramp of 0.24 ms at the end of joint 0's 1.8e9 s brake — below what f64 time resolves
+/// there. The planner refuses it as `PrecisionLoss` naming joint 2 (a plan returned would land
+/// wrong); the property test skips such cases by [`beyond_time_resolution`].
+#[test]
+fn a_ramp_too_short_for_the_time_scale_is_refused_as_precision_loss() {
+    let pr = Problem::<3> {
+        position: [1.0, 1.0, 1.0],
+        velocity: [32832.376861932, 1.0, 0.0],
+        target_position: [2.0, 0.0, 1.0000030973547511],
+        target_velocity: [7.520627193007929, 1.0, 704419.8479999505],
+        max_velocity: [8.520627193007929, 546197.9882723817, 704420.8479999505],
+        max_acceleration: [1.7905286886411832e-5, 1.0, 105.52729109402412],
+        min_position: [f64::NEG_INFINITY; 3],
+        max_position: [f64::INFINITY; 3],
+    };
+    assert!(beyond_time_resolution(&pr));
+    let o = PlanOptions { synchronization: Synchronization::Paper, shape: Shape::Spread, reject_illogical: false, ..Default::default() };
+    match plan(&pr, &o) {
+        Err(PlanError::PrecisionLoss { joint: 2, .. }) => {}
+        Ok(tr) => check_trajectory(&tr, &pr).unwrap(),
+        Err(e) => panic!("{e:?}"),
+    }
 }
 
 fn braked<const N: usize>(pr: &Problem<N>, i: usize) -> (f64, f64, f64) {
