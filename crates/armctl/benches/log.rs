@@ -152,6 +152,22 @@ fn interleaved(dir: &Path, h: &LogHeader) {
     }
 }
 
+/// One run's ticks fed to a [`Recorder`] over `sink` as fast as it takes them: seconds.
+fn replay_time<S: RunSink>(sink: S, ticks: &[Tick], events: &[Event]) -> f64 {
+    let mut r = Recorder::new(sink, FlushPolicy::default());
+    let t0 = std::time::Instant::now();
+    let mut e = 0;
+    for t in ticks {
+        let from = e;
+        while e < events.len() && events[e].time <= t.time {
+            e += 1;
+        }
+        r.record(t, &events[from..e]).unwrap();
+    }
+    r.finish().unwrap();
+    t0.elapsed().as_secs_f64()
+}
+
 /// The sinks alone, no simulation: one run's ticks recorded, then fed to a [`Recorder`] as
 /// fast as it takes them (fastest of nine): what the writer itself costs per tick, in the loop
 /// or on its own thread.
@@ -163,48 +179,11 @@ fn sinks_alone(dir: &Path, h: &LogHeader) {
         Ok(())
     })
     .unwrap();
-    let feed = |rec: &mut dyn FnMut(&Tick, &[Event])| {
-        let mut e = 0;
-        for t in &ticks {
-            let from = e;
-            while e < events.len() && events[e].time <= t.time {
-                e += 1;
-            }
-            rec(t, &events[from..e]);
-        }
-    };
     let mut best = [f64::INFINITY; 3];
     for _ in 0..9 {
-        for (k, slot) in best.iter_mut().enumerate() {
-            let t0;
-            match k {
-                0 => {
-                    let mut r = Recorder::new(csv(dir, h), FlushPolicy::default());
-                    t0 = std::time::Instant::now();
-                    feed(&mut |t, e| {
-                        r.record(t, e).unwrap();
-                    });
-                    r.finish().unwrap();
-                }
-                1 => {
-                    let mut r = Recorder::new(mcap(dir, h), FlushPolicy::default());
-                    t0 = std::time::Instant::now();
-                    feed(&mut |t, e| {
-                        r.record(t, e).unwrap();
-                    });
-                    r.finish().unwrap();
-                }
-                _ => {
-                    let mut r = Recorder::new((csv(dir, h), mcap(dir, h)), FlushPolicy::default());
-                    t0 = std::time::Instant::now();
-                    feed(&mut |t, e| {
-                        r.record(t, e).unwrap();
-                    });
-                    r.finish().unwrap();
-                }
-            }
-            *slot = slot.min(t0.elapsed().as_secs_f64());
-        }
+        best[0] = best[0].min(replay_time(csv(dir, h), &ticks, &events));
+        best[1] = best[1].min(replay_time(mcap(dir, h), &ticks, &events));
+        best[2] = best[2].min(replay_time((csv(dir, h), mcap(dir, h)), &ticks, &events));
     }
     println!("the sinks alone, one run's 10 000 ticks replayed (fastest of 9): csv {:.2} µs/tick, mcap {:.2} µs/tick, both {:.2} µs/tick", best[0] * 1e2, best[1] * 1e2, best[2] * 1e2);
 }
