@@ -231,7 +231,7 @@ UNITLESS = {
     "daring", "extended", "relaxed", "daring_joints", "overspeed_joints", "switched", "wants_brakes",
     "queued", "clear_fault", "release_brakes", "engage_brakes", "drop_payload", "joint_kinds",
     "snapshot", "puma560", "puma560_modified", "vicarm", "stanford", "from_urdf", "blocked_intervals",
-    "events", "saturation", "trajectory", "Planner", "Error", "describe", "restore",
+    "events", "saturation", "trajectory", "Planner", "Error", "describe", "restore", "frames", "locked_joints",
 }
 # A unit as a word of its own: rad, rad/s, rad/s², m, m/s, s, kg, kg·m², N·m, N, J, or
 # "dimensionless" said outright.
