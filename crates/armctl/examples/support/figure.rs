@@ -36,7 +36,7 @@ pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[S
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    if !(x1 > x0) {
+    if x1.is_nan() || x1 <= x0 {
         x1 = x0 + 1.0;
     }
     let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 1.0 };
