@@ -1,10 +1,10 @@
-"""Example 3 (Python): the paper's experiment in a few lines. The VIC-ARM carries 2 kg it was
-not told of; the controller's supervisor sounds the alarm, eases the limit it cannot keep and
-replans every joint; the log's fields are numpy arrays, and `armctl.plot` draws the overview
-(matplotlib, optional: `pip install matplotlib`) into the folder given (default: the current
-one).
+"""Example 6 (Python): the closed loop with an unknown payload: the paper's experiment in a few
+lines. The VIC-ARM carries 2 kg it was not told of; the controller's supervisor sounds the
+alarm, eases the limit it cannot keep and replans every joint; the log's fields are numpy
+arrays, and `armctl.plot` draws the overview (matplotlib, optional) into `closed_loop.png` in
+the folder given (default: the current one).
 
-    python examples/python/03_closed_loop.py [DIR]
+    python examples/python/06_closed_loop.py [DIR]
 """
 import pathlib
 import sys
@@ -13,24 +13,34 @@ import numpy as np
 
 import armctl
 
-arm = armctl.Arm.vicarm()
-start = np.array([0.0, 0.3, -0.4, 0.0, 0.0, 0.0])
-target = start + np.radians([10, 10, 10, 0, 0, 0])
-plant = armctl.Plant(arm, seed=11, q0=start)
-plant.set_payload(2.0)
-ctl = armctl.Controller(arm, replan_latency=0.02)
-log = armctl.simulate(plant, ctl, [{"position": target}])
-for e in log.events:
-    if e["kind"] in ("alarm", "replan"):
-        print(f'{e["t"]:.3f} s  {e["kind"]}', {k: v for k, v in e.items() if k in ("joint", "integrated_error", "eased", "old_time_to_go", "new_time_to_go")})
-print("final error (mrad):", np.round(1e3 * (log.measured_position[-1] - target), 3))
-try:
-    import matplotlib
+START = np.array([0.0, 0.3, -0.4, 0.0, 0.0, 0.0])
+TARGET = START + np.radians([10, 10, 10, 0, 0, 0])
 
-    matplotlib.use("Agg")
-    fig = armctl.plot(log)
-    out = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".") / "closed_loop.png"
-    fig.savefig(out, dpi=100)
-    print(f"wrote {out}")
-except ImportError:
-    print("matplotlib is not installed: no figure")
+
+def main(out_dir="."):
+    arm = armctl.Arm.vicarm()
+    plant = armctl.Plant(arm, seed=11, q0=START)
+    plant.set_payload(2.0)
+    ctl = armctl.Controller(arm, replan_latency=0.02)
+    log = armctl.simulate(plant, ctl, [{"position": TARGET}])
+    for e in log.events:
+        if e["kind"] in ("alarm", "replan"):
+            print(f'{e["t"]:.3f} s  {e["kind"]}', {k: v for k, v in e.items() if k in ("joint", "integrated_error", "eased", "old_time_to_go", "new_time_to_go")})
+    o = armctl.evaluate(log, TARGET, start=START)
+    print(f"{o['alarms']} alarm(s), {o['replans']} replan(s); final error {1e3 * o['final_error']:.3f} mrad; completed in {o['completion_time']:.3f} s")
+    fig = None
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        f = armctl.plot(log)
+        fig = pathlib.Path(out_dir) / "closed_loop.png"
+        f.savefig(fig, dpi=100)
+        print(f"wrote {fig}")
+    except ImportError:
+        print("matplotlib is not installed: no figure")
+    return {"log": log, "outcome": o, "figure": fig}
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else ".")
