@@ -8,8 +8,7 @@ fn main() {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
     plant.reset(&q0, &[0.0; 6]).unwrap();
-    let mut c = ControllerConfig::default();
-    c.max_velocity = Some(vec![0.2; 6]);
+    let c = ControllerConfig { max_velocity: Some(vec![0.2; 6]), ..Default::default() };
     let mut ctl = Controller::new(arm, c).unwrap();
     let ticks: usize = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(10_000);
     let mut far = q0;

@@ -12,9 +12,11 @@ fn full_plant(backlash: bool) -> Plant {
     let mut model = ArmModel::puma560();
     model.set_backlash(0.003).unwrap();
     model.set_payload(Payload::from_components(5.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = PlantConfig::default();
-    cfg.backlash = backlash;
-    cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 2.0], linear_drag: 5.0, quadratic_drag: 1.0 });
+    let cfg = PlantConfig {
+        backlash,
+        medium: Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 2.0], linear_drag: 5.0, quadratic_drag: 1.0 }),
+        ..Default::default()
+    };
     let mut plant = Plant::new(model, cfg, 1).unwrap();
     plant.reset(&[0.2, 0.5, -0.6, 0.3, 0.4, 0.1], &[0.0; 6]).unwrap();
     plant.set_brakes(false);
