@@ -126,6 +126,11 @@ impl Arm {
         let i = convert::inertia(inertia, "inertia", Domain::Model)?;
         guard(|| self.model.set_payload(Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
     }
+
+    /// `Arm('vicarm', dof=6)`: the model's name and joint count.
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("Arm({}, dof={})", convert::py_repr(py, self.model.name.as_str()), self.model.dof())
+    }
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -328,3 +328,13 @@ pub fn homogeneous(t: &Isometry3<f64>) -> [[f64; 4]; 4] {
 pub fn array2<'py>(py: Python<'py>, data: Vec<f64>, rows: usize, cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray1::from_vec(py, data).reshape([rows, cols])
 }
+
+/// Python's own `repr` of a value (a float as Python writes it, `1e-05` not `1e-5`; a string in
+/// Python quotes), for the `__repr__` of the classes; `"?"` if it fails.
+pub fn py_repr<'py, T: IntoPyObject<'py>>(py: Python<'py>, v: T) -> String {
+    use pyo3::BoundObject;
+    v.into_pyobject(py)
+        .ok()
+        .and_then(|o| o.into_bound().into_any().repr().ok().map(|r| r.to_string()))
+        .unwrap_or_else(|| "?".into())
+}

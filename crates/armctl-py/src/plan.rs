@@ -30,6 +30,22 @@ pub fn parse_shape(py: Python<'_>, s: &str, domain: Domain) -> PyResult<Shape> {
     }
 }
 
+/// The word `parse_sync` reads as `s`.
+fn sync_name(s: Synchronization) -> &'static str {
+    match s {
+        Synchronization::Paper => "paper",
+        Synchronization::Exact => "exact",
+    }
+}
+
+/// The word `parse_shape` reads as `s`.
+fn shape_name(s: Shape) -> &'static str {
+    match s {
+        Shape::Spread => "spread",
+        Shape::Trapezoid => "trapezoid",
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn gather(
     py: Python<'_>,
@@ -225,8 +241,8 @@ impl PyTrajectory {
         let v: Vec<f64> = p.segments().iter().flat_map(|s| [s.start_time, s.position, s.velocity, s.acceleration]).collect();
         convert::array2(py, v, p.segments().len(), 4)
     }
-    fn __repr__(&self) -> String {
-        format!("Trajectory(dof={}, duration={})", self.dof(), self.duration())
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("Trajectory(dof={}, duration={})", self.dof(), convert::py_repr(py, self.duration()))
     }
 }
 
@@ -282,6 +298,20 @@ impl PyPlanner {
     ) -> PyResult<PyTrajectory> {
         let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits)?;
         run_plan(py, &inp, &self.options)
+    }
+
+    /// Its options, as the call that makes the same planner: `Planner(sync='paper',
+    /// shape='spread', daring_fraction=0.8, reject_illogical=True, forbid_overspeed=False)`.
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let o = &self.options;
+        format!(
+            "Planner(sync={}, shape={}, daring_fraction={}, reject_illogical={}, forbid_overspeed={})",
+            convert::py_repr(py, sync_name(o.synchronization)),
+            convert::py_repr(py, shape_name(o.shape)),
+            convert::py_repr(py, o.daring_fraction),
+            convert::py_repr(py, o.reject_illogical),
+            convert::py_repr(py, o.forbid_overspeed)
+        )
     }
 }
 

@@ -327,6 +327,18 @@ impl Plant {
     fn mechanical_energy(&self, py: Python<'_>) -> PyResult<f64> {
         guard(|| self.inner.mechanical_energy().map_err(|e| err(py, e)))
     }
+
+    /// `Plant(arm='vicarm', dof=6, dt=0.001, t=0.25)`: the simulated arm's name, its joint
+    /// count, the control period (s) and the simulated time (s).
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!(
+            "Plant(arm={}, dof={}, dt={}, t={})",
+            convert::py_repr(py, self.inner.model().name.as_str()),
+            self.inner.dof(),
+            convert::py_repr(py, self.inner.config().dt),
+            convert::py_repr(py, self.inner.state().time)
+        )
+    }
 }
 
 /// A plant's whole changing state at one instant, from `Plant.snapshot()`; give it to
@@ -342,6 +354,11 @@ impl PlantSnapshot {
     #[getter]
     fn t(&self) -> f64 {
         self.inner.state().time
+    }
+
+    /// `PlantSnapshot(t=0.25)`: the simulated time it was taken at (s).
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("PlantSnapshot(t={})", convert::py_repr(py, self.inner.state().time))
     }
 }
 
