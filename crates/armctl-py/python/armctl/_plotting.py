@@ -6,12 +6,20 @@ matplotlib is an optional dependency: ``pip install matplotlib``. Nothing here i
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any, Iterable, Literal
 
-def _events(log, kind):
+if TYPE_CHECKING:  # for the annotations only: matplotlib stays optional
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from armctl._native import Log
+
+
+def _events(log: Log, kind: str) -> list[dict[str, Any]]:
     return [e for e in log.events if e["kind"] == kind]
 
 
-def _marks(ax, log):
+def _marks(ax: Axes, log: Log) -> None:
     """Alarms (black), hovers (orange spans) and the new plans taking over (purple)."""
     alarm_named = hover_named = plan_named = False
     for e in _events(log, "alarm"):
@@ -28,7 +36,12 @@ def _marks(ax, log):
         plan_named = True
 
 
-def plot(log, joints=None, kind="overview", figsize=None):
+def plot(
+    log: Log,
+    joints: Iterable[int] | None = None,
+    kind: Literal["overview", "velocity", "error"] = "overview",
+    figsize: tuple[float, float] | None = None,
+) -> Figure:
     """Draw `log` (from :func:`armctl.simulate`) with matplotlib and return the ``Figure``.
 
     kind: ``"overview"`` (positions, velocities, integrated errors and commands of `joints`, the
@@ -57,7 +70,7 @@ def plot(log, joints=None, kind="overview", figsize=None):
             raise ValueError(f"joint {j}: the log has joints 0 to {log.dof - 1}")
     span = (float(t[0]), float(t[-1]))
 
-    def finish(ax, title, ylabel):
+    def finish(ax: Axes, title: str, ylabel: str) -> None:
         ax.set_title(title)
         ax.set_xlabel("time (s)")
         ax.set_ylabel(ylabel)

@@ -1,0 +1,591 @@
+# Type stubs of the native module `armctl._native` (crates/armctl-py/src/*.rs), for mypy,
+# pyright and editors. Written by hand from the Rust bindings; tests/test_stubs.py checks that
+# every public name and member of the runtime module is here (and nothing else), that each
+# callable's parameter names and defaults match the runtime signature, that real values have the
+# annotated types, and that `mypy --strict` accepts typed use and refuses wrong use.
+#
+# SI units throughout: rad (m for a prismatic joint), rad/s, rad/s², N·m (N), kg, m, s.
+# Vectors in: any array-like (list, tuple, numpy array of any real dtype). Arrays out: float64
+# numpy arrays unless stated.
+
+import os
+import sys
+from collections.abc import Iterable, Sequence
+from typing import Any, Literal, TypedDict, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+if sys.version_info >= (3, 11):
+    from typing import Required, Unpack
+else:
+    from typing_extensions import Required, Unpack
+
+_F64 = NDArray[np.float64]
+_Bool = NDArray[np.bool_]
+
+_Sync = Literal["paper", "exact"]
+_Shape = Literal["spread", "trapezoid"]
+_SensorSide = Literal["motor", "link"]
+_ControlState = Literal["idle", "moving", "hovering", "holding", "fault"]
+_JointKind = Literal["revolute", "prismatic"]
+_PlanErrorKind = Literal["invalid_input", "out_of_reach", "illogical", "infeasible_duration"]
+
+# A flange pose: a 4×4 homogeneous matrix (translation in m), or (position (3,) m, quaternion (w, x, y, z)).
+_Pose = ArrayLike | tuple[ArrayLike, ArrayLike]
+# A payload for Plant(payload=...): (mass kg, com (3,) m) or with an inertia (6 components or 3×3, kg·m²).
+_Payload = tuple[float, ArrayLike] | tuple[float, ArrayLike, ArrayLike]
+# A water tank: ((xmin, ymin, zmin) m, (xmax, ymax, zmax) m, linear_drag N·s/m[, quadratic_drag N·s²/m²]).
+_Tank = tuple[ArrayLike, ArrayLike, float] | tuple[ArrayLike, ArrayLike, float, float]
+# Mass properties: (mass kg, centre of mass (3,) m, inertia about the centre of mass (3, 3) kg·m²).
+_Inertia = tuple[float, _F64, _F64]
+# One event of Controller.events / Log.events: t (s), kind, joint where it has one, the kind's fields.
+_Event = dict[str, Any]
+
+__version__: str
+CONTROL_STATES: list[_ControlState]
+
+# ---------------------------------------------------------------------------------------------
+# errors
+
+class Error(ValueError):
+    """The base of every error armctl raises (a ValueError), with `.joint` and `.setting`."""
+
+    joint: int | None
+    setting: str | None
+
+class PlanError(Error):
+    """A refused plan: `.joint` (None for an option out of range) and `.kind`."""
+
+    kind: _PlanErrorKind | None
+
+class ModelError(Error):
+    """An arm model could not be built or changed (bad URDF, bad parameter, bad payload)."""
+
+class KinematicsError(Error):
+    """Forward or inverse kinematics refused its input or has no answer."""
+
+class IkError(KinematicsError):
+    """Inverse kinematics has no answer (out of reach, out of range, no convergence)."""
+
+class DynamicsError(Error):
+    """The rigid-body dynamics refused its input or has no answer (a singular mass matrix)."""
+
+class SimError(Error):
+    """The simulated plant refused a call or its step diverged (the state was kept)."""
+
+class ControlError(Error):
+    """The controller refused a call or a setting; the controller is left as it was."""
+
+# ---------------------------------------------------------------------------------------------
+# planning
+
+class Trajectory:
+    """A synchronised plan of up to 12 joints (rad or m, rad/s, rad/s², s)."""
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def duration(self) -> float:
+        """Common duration, s."""
+    @property
+    def min_durations(self) -> _F64:
+        """Each joint's own minimum time, s: `dof` entries."""
+    @property
+    def blocked_intervals(self) -> list[tuple[float, float] | None]:
+        """Each joint's blocked interval of durations `(start s, end s)`, or None."""
+    @property
+    def final_position(self) -> _F64:
+        """Final positions, rad (m)."""
+    @property
+    def final_velocity(self) -> _F64:
+        """Final velocities each joint really ends with, rad/s (m/s)."""
+    @property
+    def relaxed(self) -> _Bool:
+        """Which joints gave up final velocity."""
+    @property
+    def daring(self) -> bool:
+        """Whether any joint moves faster than `daring_fraction` of its velocity limit."""
+    @property
+    def daring_joints(self) -> _Bool:
+        """Per joint: moves faster than `daring_fraction` of its velocity limit."""
+    @property
+    def overspeed_joints(self) -> _Bool:
+        """Per joint: faster than both its start and final velocities (`forbid_overspeed` could not keep the band)."""
+    @property
+    def extended(self) -> bool:
+        """Whether the paper policy had to lengthen the time-to-go."""
+    @property
+    def position_extrema(self) -> _F64:
+        """Lowest and highest position of each joint during the motion, rad (m): `(dof, 2)`."""
+    def at_time(self, t: float) -> tuple[_F64, _F64, _F64]:
+        """State at time `t` (s): (position rad, velocity rad/s, acceleration rad/s²); raises PlanError for NaN."""
+    def sample(self, ts: ArrayLike) -> tuple[_F64, _F64, _F64]:
+        """States at the times `ts` (s): (P rad, V rad/s, A rad/s²), each `(len(ts), dof)`."""
+    def segments(self, joint: int) -> _F64:
+        """One joint's constant-acceleration segments: `(k, 4)` rows [start s, position rad, velocity rad/s, acceleration rad/s²]."""
+
+class Planner:
+    """A reusable planner: the options of `armctl.plan` parsed once, then `plan(...)` per call."""
+
+    def __init__(
+        self,
+        sync: _Sync = "paper",
+        shape: _Shape = "spread",
+        daring_fraction: float = 0.8,
+        reject_illogical: bool = True,
+        forbid_overspeed: bool = False,
+    ) -> None:
+        """Options as `armctl.plan`; a bad `sync` or `shape` raises PlanError."""
+    def plan(
+        self,
+        position: ArrayLike,
+        velocity: ArrayLike,
+        target_position: ArrayLike,
+        target_velocity: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        position_limits: ArrayLike | None = None,
+    ) -> Trajectory:
+        """Plans one motion with this planner's options (rad, rad/s, rad/s²); raises PlanError."""
+
+def plan(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    position_limits: ArrayLike | None = None,
+    sync: _Sync = "paper",
+    shape: _Shape = "spread",
+    daring_fraction: float = 0.8,
+    reject_illogical: bool = True,
+    forbid_overspeed: bool = False,
+) -> Trajectory:
+    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad); raises PlanError."""
+
+# ---------------------------------------------------------------------------------------------
+# the arm
+
+class Arm:
+    """An arm model: kinematics and rigid-body dynamics (m, rad, kg, N·m)."""
+
+    @staticmethod
+    def puma560() -> Arm:
+        """The PUMA 560 (Corke's toolbox parameters, standard DH)."""
+    @staticmethod
+    def puma560_modified() -> Arm:
+        """The PUMA 560 in modified DH (Armstrong, Khatib & Burdick 1986)."""
+    @staticmethod
+    def vicarm() -> Arm:
+        """The paper's arm, Scheinman's MIT-AI VICARM, as reconstructed."""
+    @staticmethod
+    def stanford() -> Arm:
+        """Scheinman's Stanford arm (RRPRRR; Corke's toolbox parameters)."""
+    @staticmethod
+    def from_urdf(path: str | os.PathLike[str], tip_link: str | None = None) -> Arm:
+        """Load a URDF file: the chain from the root link to `tip_link` (the single leaf if None); raises ModelError."""
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def name(self) -> str:
+        """The model's name."""
+    @property
+    def joint_limits(self) -> _F64:
+        """Joint ranges, `(dof, 2)` rows [min, max], rad (m); ±inf for none."""
+    def fk(self, q: ArrayLike) -> _F64:
+        """Flange pose in the base frame at positions `q` (rad, m): 4×4 homogeneous (translation in m)."""
+    def link_poses(self, q: ArrayLike) -> _F64:
+        """Every joint's moving frame in the base frame at `q` (rad, m): `(dof, 4, 4)` (translations in m)."""
+    def jacobian(self, q: ArrayLike) -> _F64:
+        """Geometric Jacobian of the flange at `q` (rad, m): `(6, dof)`, rows v (m/s) then ω (rad/s) per unit joint velocity."""
+    def ik(self, t: _Pose, near: ArrayLike | None = None) -> list[tuple[_F64, str]]:
+        """Inverse kinematics for the flange pose `t` (m): solutions `(q rad, label)`, nearest `near` (rad) first; raises IkError."""
+    def set_payload(self, mass: float, com: ArrayLike, inertia: ArrayLike) -> None:
+        """Attach a load at the flange: `mass` (kg), `com` (m), `inertia` about the COM (6 components or 3×3, kg·m²)."""
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> _F64:
+        """Joint efforts τ = M·q̈ + C·q̇ + g (N·m, N) at `q` (rad, m), `qd` (rad/s, m/s), `qdd` (rad/s², m/s²)."""
+    def mass_matrix(self, q: ArrayLike) -> _F64:
+        """Joint-space mass matrix M(q) (kg·m², kg·m, kg) at `q` (rad, m): `(dof, dof)`, no rotor inertia."""
+    def gravity(self, q: ArrayLike) -> _F64:
+        """Gravity efforts g(q) (N·m, N) at positions `q` (rad, m)."""
+    def coriolis(self, q: ArrayLike, qd: ArrayLike) -> _F64:
+        """Coriolis and centrifugal efforts C(q, q̇)·q̇ (N·m, N) at `q` (rad, m) and `qd` (rad/s, m/s)."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, armature: ArrayLike | bool | None = None) -> _F64:
+        """Joint accelerations q̈ (rad/s², m/s²) under `tau` (N·m, N); `armature` (kg·m², kg) or True for the model's rotors."""
+    def armature(self) -> _F64:
+        """Each drive's rotor inertia seen at its joint, Jm·G² (kg·m², kg)."""
+    def joint_placements(self) -> _F64:
+        """Each joint's placement from the previous joint's frame at zero position: `(dof, 4, 4)` (m)."""
+    def joint_axes(self) -> _F64:
+        """Each joint's unit axis in its own frame (dimensionless): `(dof, 3)`."""
+    def joint_kinds(self) -> list[_JointKind]:
+        """Each joint's kind, "revolute" or "prismatic"."""
+    def link_inertias(self) -> list[_Inertia]:
+        """Each link's `(mass kg, com (3,) m, inertia about the COM (3, 3) kg·m²)` in its joint's moving frame."""
+    def payload(self) -> _Inertia:
+        """The payload at the flange: `(mass kg, com (3,) m, inertia about the COM (3, 3) kg·m²)`."""
+    def flange_placement(self) -> _F64:
+        """The fixed 4×4 transform (m) from the last joint's moving frame to the flange."""
+    def gravity_vector(self) -> _F64:
+        """The model's gravity acceleration in the base frame, m/s² (3,)."""
+
+# ---------------------------------------------------------------------------------------------
+# the simulated arm
+
+class _PlantState(TypedDict):
+    t: float
+    q: _F64
+    qd: _F64
+    motor_q: _F64
+    motor_qd: _F64
+    drive_torque: _F64
+    current: _F64
+    gear_torque: _F64
+    brake_engaged: _Bool
+    stuck: _Bool
+
+class _JointDescription(TypedDict):
+    name: str
+    kind: _JointKind
+    pos: _F64
+    quat: _F64
+    axis: _F64
+    mass: float
+    com: _F64
+    inertia: _F64
+    range: _F64
+    armature: float
+    viscous: float
+    coulomb: _F64
+    stiction: _F64
+    max_torque: float
+    no_load_speed: float
+    brake_torque: float
+    backlash: float
+
+class _PayloadDescription(TypedDict):
+    mass: float
+    com: _F64
+    inertia: _F64
+
+class _PlantDescription(TypedDict):
+    joints: list[_JointDescription]
+    flange_pos: _F64
+    flange_quat: _F64
+    gravity: _F64
+    payload: _PayloadDescription
+
+class Plant:
+    """The simulated arm (rad, m, s, N·m); it owns a copy of the arm model and its own payload."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        *,
+        dt: float = 1e-3,
+        seed: int = 0,
+        velocity_noise: float = 0.2,
+        noise_floor: float = 1e-3,
+        encoder_counts: int | None = 4000,
+        sensor_side: _SensorSide = "motor",
+        delay_ticks: int = 0,
+        payload: _Payload | None = None,
+        backlash: bool | float | None = None,
+        stiction: bool = True,
+        friction: bool = True,
+        drives: bool = True,
+        brakes: bool = True,
+        brakes_engaged: bool = True,
+        brake_release_threshold: float | None = 0.5,
+        tank: _Tank | None = None,
+        q0: ArrayLike | None = None,
+        qd0: ArrayLike | None = None,
+        substeps: int = 1,
+        backlash_substeps: int = 5,
+    ) -> None:
+        """`dt` s, noise (fraction, rad/s), encoder counts per rev, payload (kg, m, kg·m²), backlash rad, tank (m, N·s/m), q0 rad, qd0 rad/s."""
+    def step(self, torque: ArrayLike) -> None:
+        """Advance one period (`dt` s) under `torque` (N·m, N; one per joint); raises SimError."""
+    @overload
+    def measure(self, with_time: Literal[False] = False) -> tuple[_F64, _F64]:
+        """What the sensors read: `(q rad, qd rad/s)`."""
+    @overload
+    def measure(self, with_time: Literal[True]) -> tuple[float, _F64, _F64]:
+        """What the sensors read with the time it was taken: `(time s, q rad, qd rad/s)`."""
+    @overload
+    def measure(self, with_time: bool = False) -> tuple[_F64, _F64] | tuple[float, _F64, _F64]:
+        """`(q rad, qd rad/s)`, or `(time s, q, qd)` with `with_time=True`."""
+    @property
+    def state(self) -> _PlantState:
+        """The true state: q, qd, motor_q, motor_qd (rad, rad/s), drive_torque, gear_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
+    @property
+    def t(self) -> float:
+        """Simulated time, s."""
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    def reset(self, q: ArrayLike, qd: ArrayLike | None = None) -> None:
+        """Put the arm at `q` (rad) with velocities `qd` (rad/s, default zero); time restarts at 0 s."""
+    def set_payload(self, mass: float, com: ArrayLike | None = None, inertia: ArrayLike | None = None) -> None:
+        """Attach a load at the flange: `mass` (kg), `com` (m), `inertia` about it (6 components or 3×3, kg·m²)."""
+    def drop_payload(self) -> None:
+        """Let go of the load."""
+    def release_brakes(self) -> None:
+        """Release every brake."""
+    def engage_brakes(self) -> None:
+        """Engage every brake."""
+    def set_tank(self, tank: _Tank | None = None) -> None:
+        """Put the arm in a tank (base frame, m; N·s/m, N·s²/m²), or take it out (None)."""
+    def describe(self) -> _PlantDescription:
+        """The simulated arm as plain data (m, rad, kg, kg·m², N·m, rad/s, m/s²), e.g. for exporting it to MJCF."""
+    def snapshot(self) -> PlantSnapshot:
+        """Everything that changes as the plant runs, to put back with `restore`."""
+    def restore(self, snapshot: PlantSnapshot) -> None:
+        """Put the plant back exactly as it was at `snapshot`; raises SimError for another arm's."""
+    def mechanical_energy(self) -> float:
+        """Kinetic plus gravitational energy of links, rotors and payload, J."""
+
+class PlantSnapshot:
+    """A plant's whole changing state at one instant, from `Plant.snapshot()`; opaque but for its time `t` (s)."""
+
+    @property
+    def t(self) -> float:
+        """Simulated time when the snapshot was taken, s."""
+
+# ---------------------------------------------------------------------------------------------
+# control and the experiment loop
+
+class _ControllerConfig(TypedDict, total=False):
+    # servo
+    gains: Literal["tuned", "paper"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint
+    integral: Literal["strict"] | tuple[Literal["averaged"], float]  # horizon s
+    strict_integral_when_holding: bool
+    smoothing: Literal["off"] | tuple[Literal["velocity", "command"], int] | None  # memory length ≤ 32
+    velocity_source: Literal["tachometer", "encoder"]
+    gravity_feedforward: bool
+    acceleration_feedforward: bool
+    bumpless_time_constant: float  # s
+    integral_deadband: float  # rad
+    # supervisor
+    supervisor: bool
+    alarm_action: Literal["replan", "abort"]
+    ease: float
+    min_fraction: float
+    max_replans: int
+    replan_latency: float  # s
+    forbid_overspeed: bool
+    min_samples: int
+    state_samples: int
+    alarm_error: ArrayLike | None  # rad per joint
+    saturation_ticks: int
+    # planner
+    sync: _Sync
+    shape: _Shape
+    daring_fraction: float
+    reject_illogical: bool
+    plan_forbid_overspeed: bool
+    # limits
+    acceleration_margin: float
+    stale_after: float  # s
+
+class Controller:
+    """The paper's controller for one arm: servo, tracking supervisor and motion queue (rad, rad/s, rad/s², N·m, s)."""
+
+    def __init__(
+        self,
+        arm: Arm,
+        dt: float = 0.001,
+        max_velocity: ArrayLike | None = None,
+        max_acceleration: ArrayLike | None = None,
+        max_torque: ArrayLike | None = None,
+        **config: Unpack[_ControllerConfig],
+    ) -> None:
+        """`dt` s; limits per joint (rad/s, rad/s², N·m; None: from the arm); `**config`: the core's ControllerConfig."""
+    def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Trajectory:
+        """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its plan."""
+    def move_to_pose(self, pose: _Pose) -> Trajectory:
+        """Queue a move of the flange to `pose` (base frame, m) through inverse kinematics, arriving at rest."""
+    def update(self, t: float, position: ArrayLike, velocity: ArrayLike, measurement_time: float | None = None) -> _F64:
+        """One tick at time `t` (s) with the measured `position` (rad), `velocity` (rad/s): the torque command (N·m)."""
+    def clear_fault(self) -> None:
+        """Leave a fault: forget the queue and hold where the arm was last measured."""
+    @property
+    def state(self) -> _ControlState:
+        """The state after the last call: "idle", "moving", "hovering", "holding" or "fault"."""
+    @property
+    def events(self) -> list[_Event]:
+        """Every event since construction, oldest first (dicts with `t` s, `kind`, …): a new list."""
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def dt(self) -> float:
+        """Control period, s."""
+    @property
+    def max_velocity(self) -> _F64:
+        """Velocity limits each move starts with, rad/s."""
+    @property
+    def max_acceleration(self) -> _F64:
+        """Acceleration limits each move starts with, rad/s² (zeros until the first `update` when from the model)."""
+    @property
+    def max_torque(self) -> _F64:
+        """Torque limits, N·m."""
+    @property
+    def limits_in_force(self) -> tuple[_F64, _F64]:
+        """The limits in force for the move now followed: `(velocity rad/s, acceleration rad/s²)`."""
+    @property
+    def alarm_error(self) -> _F64:
+        """The alarm limits on the integrated error, rad."""
+    @property
+    def reference(self) -> tuple[_F64, _F64, _F64]:
+        """The reference of the last tick: `(position rad, velocity rad/s, acceleration rad/s²)`."""
+    @property
+    def integrated_error(self) -> _F64:
+        """Each joint's integrated velocity error (planned minus measured position) at the last tick, rad."""
+    @property
+    def double_integral(self) -> _F64:
+        """Each joint's double integral of the velocity error at the last tick, rad·s."""
+    @property
+    def saturation(self) -> _F64:
+        """Whether each joint's last command was clamped: +1 upper limit, −1 lower, 0 inside."""
+    @property
+    def last_command(self) -> _F64:
+        """The last torque command, N·m."""
+    @property
+    def switched(self) -> bool:
+        """Whether the last tick replaced the reference."""
+    @property
+    def wants_brakes(self) -> bool:
+        """Whether the controller asks for the brakes (measurements lost, commands fading to zero)."""
+    @property
+    def queued(self) -> int:
+        """Moves waiting behind the one followed."""
+    @property
+    def trajectory(self) -> Trajectory:
+        """The plan now followed (time 0 is when it started)."""
+
+class Log:
+    """What `simulate` recorded, one row per tick: `(ticks,)` or `(ticks, dof)` arrays (s, rad, rad/s, rad/s², N·m)."""
+
+    @property
+    def time(self) -> _F64:
+        """Plant time at which each command was computed, s: `(ticks,)`."""
+    @property
+    def measurement_time(self) -> _F64:
+        """Time of the reading the controller used, s: `(ticks,)`."""
+    @property
+    def measured_position(self) -> _F64:
+        """Measured joint positions the controller read, rad: `(ticks, dof)`."""
+    @property
+    def measured_velocity(self) -> _F64:
+        """Measured joint velocities the controller read, rad/s: `(ticks, dof)`."""
+    @property
+    def planned_position(self) -> _F64:
+        """The controller's reference position, rad: `(ticks, dof)`."""
+    @property
+    def planned_velocity(self) -> _F64:
+        """The controller's reference velocity, rad/s: `(ticks, dof)`."""
+    @property
+    def planned_acceleration(self) -> _F64:
+        """The controller's reference acceleration, rad/s²: `(ticks, dof)`."""
+    @property
+    def integrated_error(self) -> _F64:
+        """Integrated velocity error (planned minus measured position), rad: `(ticks, dof)`."""
+    @property
+    def command(self) -> _F64:
+        """Torque commands, N·m: `(ticks, dof)`."""
+    @property
+    def saturation(self) -> _F64:
+        """Whether each command was clamped at the drive's limit in N·m (+1 upper, −1 lower, 0 inside): `(ticks, dof)`."""
+    @property
+    def state(self) -> NDArray[np.uint8]:
+        """The controller's state after each tick as codes into `state_names`: `(ticks,)`."""
+    @property
+    def switched(self) -> _Bool:
+        """Whether each tick replaced the reference: `(ticks,)`."""
+    @property
+    def link_position(self) -> _F64:
+        """True link positions at the command, rad: `(ticks, dof)`."""
+    @property
+    def link_velocity(self) -> _F64:
+        """True link velocities at the command, rad/s: `(ticks, dof)`."""
+    @property
+    def motor_position(self) -> _F64:
+        """True rotor positions in joint units, rad: `(ticks, dof)`."""
+    @property
+    def motor_velocity(self) -> _F64:
+        """True rotor velocities in joint units, rad/s: `(ticks, dof)`."""
+    @property
+    def drive_torque(self) -> _F64:
+        """Torque the drives delivered over each period's last sub-step, N·m: `(ticks, dof)`."""
+    @property
+    def events(self) -> list[_Event]:
+        """The run's events, as `Controller.events` (dicts with `t` s, `kind`, …)."""
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def state_names(self) -> list[_ControlState]:
+        """The names of the codes in `state`: idle, moving, hovering, holding, fault."""
+    def states(self) -> list[_ControlState]:
+        """The state of each tick as a list of names."""
+    @property
+    def sensor_side(self) -> _SensorSide:
+        """The side the plant's sensors are on: "motor" or "link"."""
+    def __len__(self) -> int:
+        """Number of ticks."""
+
+# A move for simulate: a dict, or a tuple (position, velocity, at) with the last two optional.
+class _Move(TypedDict, total=False):
+    position: Required[ArrayLike]  # rad
+    velocity: ArrayLike | None  # rad/s; None: at rest
+    at: float  # s of plant time; default 0
+
+class _Evaluation(TypedDict):
+    completed: bool
+    settle_time: list[float | None]
+    completion_time: float | None
+    arrival_spread: float | None
+    final_error: float
+    final_link_error: float
+    final_speed: float
+    worst_tracking_error: float
+    overshoot: float
+    alarms: int
+    replans: int
+    largest_switch_step: float
+    largest_ordinary_step: float
+
+def simulate(
+    plant: Plant,
+    controller: Controller,
+    moves: Iterable[_Move | tuple[ArrayLike] | tuple[ArrayLike, ArrayLike | None] | tuple[ArrayLike, ArrayLike | None, float]],
+    duration: float | None = None,
+) -> Log:
+    """Run `controller` against `plant` tick by tick, the moves (rad, rad/s) at their times (s), for `duration` s (None: until settled)."""
+
+def evaluate(
+    log: Log,
+    target: ArrayLike,
+    start: ArrayLike | None = None,
+    sensor_side: _SensorSide | None = None,
+    position_tolerance: float = 1e-3,
+    velocity_tolerance: float = 0.01,
+) -> _Evaluation:
+    """Judge a `Log` on the plant's true state against `target` (rad) within `position_tolerance` (rad) and `velocity_tolerance` (rad/s)."""
+
+def oracle_time_scale(plant: Plant, trajectory: Trajectory) -> float | None:
+    """The smallest uniform slow-down k ≥ 1 (dimensionless) the plant's true arm can follow `trajectory` at; None past 1000."""
+
+def critical_payload(
+    plant: Plant,
+    trajectory: Trajectory,
+    com: ArrayLike | None = None,
+    inertia: ArrayLike | None = None,
+    max_mass: float = 100.0,
+) -> float | None:
+    """The smallest payload mass (kg) at `com` (m) with `inertia` per kg (kg·m²/kg) that makes `trajectory` infeasible; None up to `max_mass` kg."""
