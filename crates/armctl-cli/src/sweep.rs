@@ -5,8 +5,7 @@
 //! `GridPoint::seed`), so the rows do not depend on how many threads ran them, nor in which
 //! order; they are written in the grid's order whatever the schedule.
 
-use armctl::arm::ArmModel;
-use armctl::experiment::compare::{csv, payload_table, run_point, standard_move_sets, summary_table, Contender, GridPoint, Medium};
+use armctl::experiment::compare::{benchmark_arm, csv, grid_points, payload_table, run_point, standard_move_sets, summary_table, Contender, Medium};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::Path;
@@ -31,27 +30,12 @@ pub fn parse_contenders(s: &str) -> Result<Vec<Contender>, String> {
         return Ok(Contender::ALL.to_vec());
     }
     s.split(',')
-        .map(|c| match c.trim() {
-            "a" | "step" => Ok(Contender::StepPid),
-            "b" | "fixed" => Ok(Contender::FixedPlan),
-            "c" | "abort" => Ok(Contender::AbortAndHold),
-            "d" | "oracle" | "computed-torque" => Ok(Contender::ComputedTorque),
-            "e" | "adaptive" => Ok(Contender::Adaptive),
-            "f" | "adaptive-gravity" => Ok(Contender::AdaptiveGravity),
-            "g" | "no-overspeed" => Ok(Contender::AdaptiveNoOverspeed),
-            other => Err(format!("unknown controller {other:?}: give a–g (or step, fixed, abort, oracle, adaptive, adaptive-gravity, no-overspeed), or all")),
-        })
+        .map(|c| Contender::from_code(c).ok_or_else(|| format!("unknown controller {:?}: give a–g (or step, fixed, abort, oracle, adaptive, adaptive-gravity, no-overspeed), or all", c.trim())))
         .collect()
 }
 
 pub fn parse_media(s: &str) -> Result<Vec<Medium>, String> {
-    s.split(',')
-        .map(|m| match m.trim() {
-            "air" => Ok(Medium::Air),
-            "water" => Ok(Medium::Water),
-            other => Err(format!("unknown medium {other:?}: give air and/or water")),
-        })
-        .collect()
+    s.split(',').map(|m| Medium::from_name(m).ok_or_else(|| format!("unknown medium {:?}: give air and/or water", m.trim()))).collect()
 }
 
 pub fn parse_list<T: std::str::FromStr>(what: &str, s: &str) -> Result<Vec<T>, String> {
@@ -60,12 +44,7 @@ pub fn parse_list<T: std::str::FromStr>(what: &str, s: &str) -> Result<Vec<T>, S
 
 /// Run the sweep, print its tables, write its CSV to `csv_path`.
 pub fn run(grid: &Grid, csv_path: &Path) -> Result<(), String> {
-    let arm = match grid.arm.as_str() {
-        "vicarm" => ArmModel::vicarm(),
-        "puma560" => ArmModel::puma560(),
-        "stanford" => ArmModel::stanford(),
-        other => return Err(format!("unknown arm {other:?}: vicarm, puma560 or stanford")),
-    };
+    let Some(arm) = benchmark_arm(&grid.arm) else { return Err(format!("unknown arm {:?}: vicarm, puma560 or stanford", grid.arm)) };
     if grid.start.len() != arm.dof() {
         return Err(format!("--start has {} entries, the arm has {} joints", grid.start.len(), arm.dof()));
     }
@@ -80,16 +59,7 @@ pub fn run(grid: &Grid, csv_path: &Path) -> Result<(), String> {
         }
     }
     let sets = standard_move_sets(&arm, &grid.start, &grid.legs, grid.seed).map_err(|e| e.to_string())?;
-    let mut points = Vec::new();
-    for set in 0..sets.len() {
-        for &medium in &grid.media {
-            for &noise in &grid.noise {
-                for &lambda in &grid.payloads {
-                    points.push(GridPoint { set, lambda, medium, noise });
-                }
-            }
-        }
-    }
+    let points = grid_points(sets.len(), &grid.payloads, &grid.media, &grid.noise);
     let bar = if grid.progress { ProgressBar::new(points.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} grid points, {elapsed} elapsed, {eta} to go").map_err(|e| e.to_string())?);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(grid.threads.unwrap_or(0)).build().map_err(|e| e.to_string())?;

@@ -15,6 +15,7 @@ mod errors;
 mod mjcf;
 mod plan;
 mod sim;
+mod sweep;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -25,5 +26,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     control::register(m)?;
     mjcf::register(m)?;
+    sweep::register(m)?;
     Ok(())
 }

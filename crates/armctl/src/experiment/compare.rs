@@ -58,6 +58,21 @@ impl Contender {
         Contender::AdaptiveNoOverspeed,
     ];
 
+    /// The contender a code names: its letter a–g, or step, fixed, abort, oracle (or
+    /// computed-torque), adaptive, adaptive-gravity, no-overspeed.
+    pub fn from_code(code: &str) -> Option<Contender> {
+        Some(match code.trim() {
+            "a" | "step" => Contender::StepPid,
+            "b" | "fixed" => Contender::FixedPlan,
+            "c" | "abort" => Contender::AbortAndHold,
+            "d" | "oracle" | "computed-torque" => Contender::ComputedTorque,
+            "e" | "adaptive" => Contender::Adaptive,
+            "f" | "adaptive-gravity" => Contender::AdaptiveGravity,
+            "g" | "no-overspeed" => Contender::AdaptiveNoOverspeed,
+            _ => return None,
+        })
+    }
+
     /// A short name for tables: "a step PID", "b PID on the fixed plan", ….
     pub fn name(&self) -> &'static str {
         match self {
@@ -282,6 +297,15 @@ pub enum Medium {
 }
 
 impl Medium {
+    /// The medium named "air" or "water".
+    pub fn from_name(name: &str) -> Option<Medium> {
+        match name.trim() {
+            "air" => Some(Medium::Air),
+            "water" => Some(Medium::Water),
+            _ => None,
+        }
+    }
+
     /// "air" or "water".
     pub fn name(&self) -> &'static str {
         match self {
@@ -375,39 +399,75 @@ pub fn run_point(arm: &ArmModel, start: &[f64], sets: &[Vec<Move>], point: GridP
     Ok(Ok(rows))
 }
 
+/// The header of [`csv`]: one column per field of a [`Row`], units in the names.
+pub const CSV_HEADER: &str = "set,lambda,medium,noise,controller,m_crit_kg,completed,completion_s,oracle_s,completion_over_oracle,arrival_spread_s,final_error_rad,final_link_error_rad,final_speed_rad_s,worst_tracking_rad,overshoot_rad,alarms,replans,switch_step_Nm,ordinary_step_Nm";
+
+/// One row of [`csv`], without its newline: what `armctl sweep` and the Python `armctl.sweep`
+/// both write.
+pub fn csv_line(r: &Row) -> String {
+    let o = &r.outcome;
+    let ct = o.completion_time.unwrap_or(f64::NAN);
+    format!(
+        "{},{},{},{},{},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.3e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.3},{:.3}",
+        r.point.set,
+        r.point.lambda,
+        r.point.medium.name(),
+        r.point.noise,
+        r.contender.name(),
+        r.critical_mass,
+        o.completed,
+        ct,
+        r.oracle_time,
+        ct / r.oracle_time,
+        o.arrival_spread.unwrap_or(f64::NAN),
+        o.final_error,
+        o.final_link_error,
+        o.final_speed,
+        o.worst_tracking_error,
+        o.overshoot,
+        o.alarms,
+        o.replans,
+        o.largest_switch_step,
+        o.largest_ordinary_step
+    )
+}
+
 /// The rows as CSV, one line per run, units in the header.
 pub fn csv(rows: &[Row]) -> String {
-    use std::fmt::Write as _;
-    let mut s = String::from("set,lambda,medium,noise,controller,m_crit_kg,completed,completion_s,oracle_s,completion_over_oracle,arrival_spread_s,final_error_rad,final_link_error_rad,final_speed_rad_s,worst_tracking_rad,overshoot_rad,alarms,replans,switch_step_Nm,ordinary_step_Nm\n");
+    let mut s = String::from(CSV_HEADER);
+    s.push('\n');
     for r in rows {
-        let o = &r.outcome;
-        let ct = o.completion_time.unwrap_or(f64::NAN);
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{:.4},{},{:.4},{:.4},{:.4},{:.4},{:.3e},{:.3e},{:.3e},{:.3e},{:.3e},{},{},{:.3},{:.3}",
-            r.point.set,
-            r.point.lambda,
-            r.point.medium.name(),
-            r.point.noise,
-            r.contender.name(),
-            r.critical_mass,
-            o.completed,
-            ct,
-            r.oracle_time,
-            ct / r.oracle_time,
-            o.arrival_spread.unwrap_or(f64::NAN),
-            o.final_error,
-            o.final_link_error,
-            o.final_speed,
-            o.worst_tracking_error,
-            o.overshoot,
-            o.alarms,
-            o.replans,
-            o.largest_switch_step,
-            o.largest_ordinary_step
-        );
+        s.push_str(&csv_line(r));
+        s.push('\n');
     }
     s
+}
+
+/// The points of a grid over `sets` move sets, in the benchmark's canonical order (set, then
+/// medium, then noise, then payload, each in the order given): the order of `armctl sweep`'s
+/// rows, and of `armctl.sweep`'s, whatever order the points were computed in.
+pub fn grid_points(sets: usize, payloads: &[f64], media: &[Medium], noise: &[f64]) -> Vec<GridPoint> {
+    let mut points = Vec::new();
+    for set in 0..sets {
+        for &medium in media {
+            for &noise in noise {
+                for &lambda in payloads {
+                    points.push(GridPoint { set, lambda, medium, noise });
+                }
+            }
+        }
+    }
+    points
+}
+
+/// The arm of a benchmark by name: "vicarm", "puma560" or "stanford".
+pub fn benchmark_arm(name: &str) -> Option<ArmModel> {
+    match name {
+        "vicarm" => Some(ArmModel::vicarm()),
+        "puma560" => Some(ArmModel::puma560()),
+        "stanford" => Some(ArmModel::stanford()),
+        _ => None,
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
