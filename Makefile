@@ -5,7 +5,7 @@
 PYTHON ?= python3
 VENV   ?= .venv
 VPY    := $(VENV)/bin/python
-PY_TEST_DEPS := pytest numpy matplotlib ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1 mcap==1.6.0
+PY_TEST_DEPS := pytest numpy matplotlib ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1 mcap==1.6.0 dask==2026.11.0 distributed==2026.11.0
 
 .PHONY: demo test test-rust test-python venv bench fuzz clean
 

@@ -98,3 +98,6 @@ __all__ = [
     "ControlError",
     "__version__",
 ]
+
+from armctl.sweep import SweepError, SweepGrid, SweepTable, sweep  # noqa: E402  (the benchmark grid on any Executor)
+__all__ += ["sweep", "SweepGrid", "SweepTable", "SweepError"]

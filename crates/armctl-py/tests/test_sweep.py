@@ -1,0 +1,182 @@
+"""armctl.sweep: the benchmark grid on any concurrent.futures.Executor gives one table, bit for
+bit, whichever ran it (this process, a local process pool, a local Dask cluster), in the grid's
+order whatever order the points finished in, and the same CSV, byte for byte, as `armctl
+sweep`."""
+
+import concurrent.futures
+import json
+import math
+import os
+import pathlib
+import struct
+import subprocess
+
+import pytest
+
+import armctl
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+
+# 1 move set × 2 payloads × 1 medium × 2 controllers: 2 grid points, 4 rows.
+GRID = {"sets": [1], "payloads": [0.0, 2.5], "media": ["air"], "noise": [0.2], "controllers": "b,e"}
+CLI_ARGS = ["--sets", "1", "--payloads", "0,2.5", "--media", "air", "--noise", "0.2", "--contenders", "b,e"]
+
+
+def bits(table):
+    """The rows with every float as its bit pattern: NaN equals NaN, 0.0 differs from -0.0."""
+    return [
+        {k: struct.pack("<d", v) if isinstance(v, float) else v for k, v in row.items()}
+        for row in table
+    ]
+
+
+class Serial(concurrent.futures.Executor):
+    """Runs each task at once, in this process."""
+
+    def submit(self, fn, *args, **kwargs):
+        f = concurrent.futures.Future()
+        f.set_result(fn(*args, **kwargs))
+        return f
+
+
+class LastFirst(concurrent.futures.Executor):
+    """Holds every task until a result is asked for, then runs them all in this process, the last
+    submitted first: the points finish in the reverse of the grid's order."""
+
+    def __init__(self):
+        self.pending = []
+
+    def submit(self, fn, *args, **kwargs):
+        f = _Deferred(self)
+        self.pending.append((f, fn, args, kwargs))
+        return f
+
+    def run_all(self):
+        while self.pending:
+            f, fn, args, kwargs = self.pending.pop()
+            f.set_result(fn(*args, **kwargs))
+
+
+class _Deferred(concurrent.futures.Future):
+    def __init__(self, owner):
+        super().__init__()
+        self.owner = owner
+
+    def result(self, timeout=None):
+        self.owner.run_all()
+        return super().result(timeout)
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return armctl.sweep(GRID, executor=Serial())
+
+
+def test_the_table_has_the_grid_s_rows_in_its_order(serial):
+    # catches a lost or duplicated point, and rows in another order than (set, medium, noise,
+    # payload, controller)
+    assert [(r["set"], r["lambda"], r["medium"], r["controller"]) for r in serial] == [
+        (0, 0.0, "air", "b PID on the fixed plan"),
+        (0, 0.0, "air", "e adaptive"),
+        (0, 2.5, "air", "b PID on the fixed plan"),
+        (0, 2.5, "air", "e adaptive"),
+    ]
+    assert tuple(serial[0]) == tuple(armctl._native.SWEEP_CSV_HEADER.split(","))
+    assert serial.skipped == []
+    # the payload is heavy enough at λ = 2.5 that the fixed plan cannot keep up: the adaptive
+    # scheme replans (catches a λ that never reached the plant)
+    heavy = {r["controller"]: r for r in serial if r["lambda"] == 2.5}
+    assert heavy["e adaptive"]["replans"] > 0
+    assert serial[0]["m_crit_kg"] > 0 and serial[0]["m_crit_kg"] == serial[2]["m_crit_kg"]
+
+
+def test_finishing_order_does_not_change_the_table(serial):
+    # catches rows gathered as the points complete (as_completed) instead of in the grid's order
+    assert bits(armctl.sweep(GRID, executor=LastFirst())) == bits(serial)
+
+
+def test_the_default_process_pool_gives_the_in_process_table(serial):
+    # catches a seed drawn from process state (a global counter, the pid, the clock) rather than
+    # hashed from the grid point, and a worker that cannot import the extension (spawn)
+    pooled = armctl.sweep(GRID)
+    assert bits(pooled) == bits(serial)
+    assert pooled.to_csv() == serial.to_csv()
+
+
+def test_a_local_dask_cluster_gives_the_same_table(serial):
+    # catches tasks that do not pickle to another process, and the same faults as the pool
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            table = armctl.sweep(GRID, executor=client.get_executor())
+    assert bits(table) == bits(serial)
+
+
+def armctl_binary():
+    """The `armctl` binary: $ARMCTL_BIN, else the one cargo builds with the profile `cargo test`
+    uses (as test_logs.py finds it)."""
+    if os.environ.get("ARMCTL_BIN"):
+        return os.environ["ARMCTL_BIN"]
+    out = subprocess.run(
+        ["cargo", "build", "-p", "armctl-cli", "--profile", "test", "--message-format=json"],
+        cwd=REPO, capture_output=True, text=True, check=True,
+    )
+    for line in out.stdout.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "armctl" and msg.get("executable"):
+            return msg["executable"]
+    raise RuntimeError("cargo built no armctl executable:\n" + out.stderr)
+
+
+def test_the_rows_are_armctl_sweep_s_csv(serial, tmp_path):
+    # catches Python drawing other move sets, another start pose, another grid order or another
+    # seed than the CLI, or formatting its own CSV
+    path = tmp_path / "cli.csv"
+    subprocess.run([armctl_binary(), "sweep", "--quiet", *CLI_ARGS, "--csv", str(path)], check=True, capture_output=True)
+    cli = path.read_text()
+    assert serial.to_csv(tmp_path / "py.csv") == cli
+    assert (tmp_path / "py.csv").read_bytes() == path.read_bytes()
+    # and the full-precision rows are what the CSV rounded (catches a CSV line paired with
+    # another row's values)
+    lines = cli.splitlines()
+    header = lines[0].split(",")
+    assert len(lines) == 1 + len(serial)
+    for row, line in zip(serial, lines[1:]):
+        for k, text in zip(header, line.split(",")):
+            v = row[k]
+            if isinstance(v, bool):
+                assert text == str(v).lower(), k
+            elif isinstance(v, float):
+                assert (math.isnan(v) and text == "NaN") or math.isclose(v, float(text), rel_tol=5e-3, abs_tol=1e-4), (k, v, text)
+            else:
+                assert text == str(v), k
+
+
+@pytest.mark.parametrize(
+    "change, setting",
+    [
+        ({"payloads": [0.0, -1.0]}, "payloads"),  # a negative mass would reach the plant
+        ({"payloads": [float("nan")]}, "payloads"),
+        ({"noise": [-0.1]}, "noise"),
+        ({"media": ["oil"]}, "media"),
+        ({"controllers": "b,x"}, "controllers"),
+        ({"sets": [0]}, "sets"),
+        ({"sets": []}, "sets"),
+        ({"arm": "r2d2"}, "arm"),
+        ({"start": [0.0, 0.3]}, "start"),
+        ({"seed": -1}, "seed"),
+        ({"payload": [1.0]}, "payload"),  # a misspelt setting, not silently the default
+    ],
+)
+def test_a_bad_grid_is_refused_naming_its_setting(change, setting):
+    # catches a bad setting that reaches the workers (or runs the default grid) instead of being
+    # refused, before anything is submitted, as a typed error naming it
+    class Refuse(concurrent.futures.Executor):
+        def submit(self, fn, *args, **kwargs):
+            raise AssertionError("a bad grid was submitted")
+
+    with pytest.raises(armctl.SweepError) as e:
+        armctl.sweep({**GRID, **change}, executor=Refuse())
+    assert isinstance(e.value, armctl.Error)
+    assert e.value.setting == setting
+    assert setting in str(e.value)
