@@ -10,6 +10,7 @@ import os
 import pathlib
 import struct
 import subprocess
+import threading
 
 import pytest
 
@@ -17,9 +18,9 @@ import armctl
 
 REPO = pathlib.Path(__file__).resolve().parents[3]
 
-# 1 move set × 2 payloads × 1 medium × 2 controllers: 2 grid points, 4 rows.
-GRID = {"sets": [1], "payloads": [0.0, 2.5], "media": ["air"], "noise": [0.2], "controllers": "b,e"}
-CLI_ARGS = ["--sets", "1", "--payloads", "0,2.5", "--media", "air", "--noise", "0.2", "--contenders", "b,e"]
+# 1 move set × 2 payloads × 2 media × 2 controllers: 4 grid points, 8 rows (0.2 s in one process).
+GRID = {"sets": [1], "payloads": [0.0, 2.5], "media": ["air", "water"], "noise": [0.2], "controllers": "b,e"}
+CLI_ARGS = ["--sets", "1", "--payloads", "0,2.5", "--media", "air,water", "--noise", "0.2", "--contenders", "b,e"]
 
 
 def bits(table):
@@ -40,31 +41,29 @@ class Serial(concurrent.futures.Executor):
 
 
 class LastFirst(concurrent.futures.Executor):
-    """Holds every task until a result is asked for, then runs them all in this process, the last
-    submitted first: the points finish in the reverse of the grid's order."""
+    """Runs each task at once, in this process, but completes the futures only once submissions
+    stop (0.2 s without one), the last submitted first: the points finish in the reverse of the
+    grid's order."""
 
     def __init__(self):
-        self.pending = []
+        self.pending, self.lock, self.timer = [], threading.Lock(), None
 
     def submit(self, fn, *args, **kwargs):
-        f = _Deferred(self)
-        self.pending.append((f, fn, args, kwargs))
+        f = concurrent.futures.Future()
+        result = fn(*args, **kwargs)
+        with self.lock:
+            self.pending.append((f, result))
+            if self.timer is not None:
+                self.timer.cancel()
+            self.timer = threading.Timer(0.2, self.complete)
+            self.timer.start()
         return f
 
-    def run_all(self):
-        while self.pending:
-            f, fn, args, kwargs = self.pending.pop()
-            f.set_result(fn(*args, **kwargs))
-
-
-class _Deferred(concurrent.futures.Future):
-    def __init__(self, owner):
-        super().__init__()
-        self.owner = owner
-
-    def result(self, timeout=None):
-        self.owner.run_all()
-        return super().result(timeout)
+    def complete(self):
+        with self.lock:
+            done, self.pending = self.pending, []
+        for f, result in reversed(done):
+            f.set_result(result)
 
 
 @pytest.fixture(scope="module")
@@ -75,19 +74,22 @@ def serial():
 def test_the_table_has_the_grid_s_rows_in_its_order(serial):
     # catches a lost or duplicated point, and rows in another order than (set, medium, noise,
     # payload, controller)
-    assert [(r["set"], r["lambda"], r["medium"], r["controller"]) for r in serial] == [
-        (0, 0.0, "air", "b PID on the fixed plan"),
-        (0, 0.0, "air", "e adaptive"),
-        (0, 2.5, "air", "b PID on the fixed plan"),
-        (0, 2.5, "air", "e adaptive"),
+    assert [(r["set"], r["medium"], r["lambda"], r["controller"]) for r in serial] == [
+        (0, medium, lam, controller)
+        for medium in ("air", "water")
+        for lam in (0.0, 2.5)
+        for controller in ("b PID on the fixed plan", "e adaptive")
     ]
     assert tuple(serial[0]) == tuple(armctl._native.SWEEP_CSV_HEADER.split(","))
     assert serial.skipped == []
     # the payload is heavy enough at λ = 2.5 that the fixed plan cannot keep up: the adaptive
     # scheme replans (catches a λ that never reached the plant)
-    heavy = {r["controller"]: r for r in serial if r["lambda"] == 2.5}
+    heavy = {r["controller"]: r for r in serial if r["lambda"] == 2.5 and r["medium"] == "air"}
     assert heavy["e adaptive"]["replans"] > 0
-    assert serial[0]["m_crit_kg"] > 0 and serial[0]["m_crit_kg"] == serial[2]["m_crit_kg"]
+    # m_crit is the set's in its medium, whatever λ; water's drag takes part of the margin
+    # (catches a medium that never reached the plant)
+    air, water = serial[0]["m_crit_kg"], serial[4]["m_crit_kg"]
+    assert 0 < water < air and serial[2]["m_crit_kg"] == air and serial[6]["m_crit_kg"] == water
 
 
 def test_finishing_order_does_not_change_the_table(serial):

@@ -17,6 +17,7 @@ import concurrent.futures
 import dataclasses
 import multiprocessing
 import numbers
+import os
 from typing import Any, Iterable, Mapping, Optional, Sequence, Union
 
 from armctl import _native
@@ -142,6 +143,13 @@ class SweepTable(list):
         return text
 
 
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
 def _run_point(args: tuple):
     """One grid point, in whichever process the executor picked (importable, so it pickles)."""
     return _native.sweep_point(*args)
@@ -153,8 +161,11 @@ def sweep(grid: Union[SweepGrid, Mapping[str, Any], None] = None, executor: Opti
 
     ``executor``: any :class:`concurrent.futures.Executor` (only ``submit`` is used): a Dask
     cluster's ``client.get_executor()``, a Ray adapter, a thread pool, or ``None`` for a local
-    :class:`~concurrent.futures.ProcessPoolExecutor` (spawned workers, one per core), shut down
-    before returning. An executor passed in is left running.
+    :class:`~concurrent.futures.ProcessPoolExecutor` (spawned workers, one per core the process
+    may use, at most one per grid point), shut down before returning; a script calling it so
+    must do so under ``if __name__ == "__main__":``, as for any spawned pool. An executor passed
+    in is left running. A point releases the GIL while it runs, so a
+    :class:`~concurrent.futures.ThreadPoolExecutor` runs points in parallel too.
 
     Every point runs each controller from the identical plant state for twice the oracle's time
     plus 1 s of plant time. Returns a :class:`SweepTable` in the grid's canonical order, the same
@@ -186,7 +197,9 @@ def sweep(grid: Union[SweepGrid, Mapping[str, Any], None] = None, executor: Opti
     )
     own = executor is None
     if own:
-        executor = concurrent.futures.ProcessPoolExecutor(mp_context=multiprocessing.get_context("spawn"))
+        executor = concurrent.futures.ProcessPoolExecutor(
+            max_workers=max(1, min(len(points), _cores())), mp_context=multiprocessing.get_context("spawn")
+        )
     try:
         futures = [executor.submit(_run_point, p) for p in points]
         results = [f.result() for f in futures]
