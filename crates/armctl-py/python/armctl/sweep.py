@@ -50,14 +50,16 @@ class SweepGrid:
       (``None``: the paper's (0, 0.3, −0.4, 0, 0, 0), the CLI's).
     """
 
-    sets: Sequence[int] = (1, 1, 1, 2, 2, 3)
-    payloads: Sequence[float] = (0.0, 0.5, 0.9, 1.5, 2.5)
-    media: Sequence[str] = ("air", "water")
-    noise: Sequence[float] = (0.2,)
-    controllers: Union[str, Sequence[str]] = "all"
-    seed: int = 20261214
-    arm: str = "vicarm"
-    start: Optional[Sequence[float]] = None
+    # Defaults by factory, so that the fields are not also class attributes (bare values the
+    # class docstring above documents, not members of their own).
+    sets: Sequence[int] = dataclasses.field(default_factory=lambda: (1, 1, 1, 2, 2, 3))
+    payloads: Sequence[float] = dataclasses.field(default_factory=lambda: (0.0, 0.5, 0.9, 1.5, 2.5))
+    media: Sequence[str] = dataclasses.field(default_factory=lambda: ("air", "water"))
+    noise: Sequence[float] = dataclasses.field(default_factory=lambda: (0.2,))
+    controllers: Union[str, Sequence[str]] = dataclasses.field(default_factory=lambda: "all")
+    seed: int = dataclasses.field(default_factory=lambda: 20261214)
+    arm: str = dataclasses.field(default_factory=lambda: "vicarm")
+    start: Optional[Sequence[float]] = dataclasses.field(default_factory=lambda: None)
 
 
 #: The start pose of ``armctl sweep`` (the paper's, ``examples/scenarios/paper.toml``), rad.
@@ -134,8 +136,9 @@ class SweepTable(list):
         self.skipped = list(skipped)
 
     def to_csv(self, path=None) -> str:
-        """The table as ``armctl sweep`` writes its CSV (the same bytes for the same grid);
-        written to ``path`` when given. Returns the text."""
+        """The table as ``armctl sweep`` writes its CSV (the same bytes for the same grid: SI
+        units in the column names, kg, s, rad, rad/s, N·m); written to ``path`` when given.
+        Returns the text."""
         text = CSV_HEADER + "\n" + "".join(line + "\n" for line in self._lines)
         if path is not None:
             with open(path, "w", encoding="utf-8", newline="") as f:
