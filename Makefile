@@ -7,7 +7,7 @@ VENV   ?= .venv
 VPY    := $(VENV)/bin/python
 PY_TEST_DEPS := pytest numpy matplotlib ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1 mcap==1.6.0
 
-.PHONY: demo test test-rust test-python venv bench fuzz clean
+.PHONY: demo test test-rust test-python venv bench fuzz fuzz-stable clean
 
 demo:
 	cargo run --release -- demo
@@ -32,11 +32,20 @@ test-python: venv
 bench:
 	cargo bench -p armctl
 
-# Coverage-guided fuzzing of what takes input (planner, URDF reader, plant); needs the nightly
-# toolchain and `cargo install cargo-fuzz`. FUZZ_SECONDS per target.
+# Coverage-guided fuzzing of what takes input (planner, URDF reader, plant, controller, scenario
+# files, `armctl plan`'s JSON); needs the nightly toolchain and `cargo install cargo-fuzz`.
+# FUZZ_SECONDS per target. Without nightly: `make fuzz-stable` (the same cases, seeded random
+# bytes; FUZZ_INPUTS per target).
 FUZZ_SECONDS ?= 60
 fuzz:
-	cd fuzz && for t in plan urdf plant; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
+	cd fuzz && for t in plan urdf plant controller scenario plan_json; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
+
+FUZZ_INPUTS ?= 100000
+fuzz-stable:
+	cargo build --release -p armctl --example fuzz_count
+	cargo build --release -p armctl-cli --example fuzz_cli_count
+	for t in plan controller plant; do ./target/release/examples/fuzz_count $$t $(FUZZ_INPUTS) || exit 1; done
+	for t in scenario plan_json; do ./target/release/examples/fuzz_cli_count $$t $(FUZZ_INPUTS) || exit 1; done
 
 clean:
 	cargo clean

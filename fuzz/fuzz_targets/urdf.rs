@@ -1,14 +1,11 @@
 //! Arbitrary text as a URDF: a model or a typed error, never a panic; a model that loads is valid.
 #![no_main]
 
-use armctl::arm::ArmModel;
-use libfuzzer_sys::fuzz_target;
+#[path = "../../crates/armctl/tests/support/fuzz_input.rs"]
+mod fuzz_input;
+#[path = "../../crates/armctl/tests/support/fuzz_cases.rs"]
+mod fuzz_cases;
 
-fuzz_target!(|bytes: &[u8]| {
-    let Ok(text) = std::str::from_utf8(bytes) else { return };
-    if let Ok(model) = ArmModel::from_urdf_str(text) {
-        assert!(model.validate().is_ok());
-        let q = vec![0.0; model.dof()];
-        let _ = armctl::arm::flange_pose(&model, &q);
-    }
+libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
+    fuzz_cases::urdf_case(bytes);
 });

@@ -5,8 +5,10 @@ mod figures;
 mod plan_cmd;
 mod plot;
 mod run_cmd;
-mod scenario;
 mod sweep;
+
+// the scenario reader is library code (tests and the fuzz target call it); `crate::scenario` is it
+use armctl_cli::scenario;
 mod walkthrough;
 
 use clap::{Parser, Subcommand};

@@ -256,6 +256,13 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             d.set_item("value", *value)?;
             "non_finite_measurement"
         }
+        FaultReason::ImplausibleMeasurement { quantity, value, bound, .. } => {
+            d.set_item("quantity", *quantity)?;
+            d.set_item("value", *value)?;
+            d.set_item("bound", *bound)?;
+            "implausible_measurement"
+        }
+        FaultReason::NonFiniteCommand { .. } => "non_finite_command",
         FaultReason::NominalDynamics { .. } => "nominal_dynamics",
         FaultReason::StaleMeasurement { age, limit } => {
             d.set_item("age", *age)?;

@@ -469,7 +469,7 @@ impl ArmModel {
 
     /// Check every number of the model: between 1 and [`MAX_DOF`](crate::MAX_DOF) joints, each
     /// joint valid ([`Joint::validate`]), the flange transform and gravity finite, the payload
-    /// physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite). Every
+    /// physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite, within the scale of arms: [`MAX_MASS`], [`MAX_COM_DISTANCE`], [`MAX_INERTIA`]). Every
     /// constructor and setter applies these rules, so a model that exists passes them; this is
     /// for callers who want to say so.
     pub fn validate(&self) -> Result<(), ModelError> {
@@ -578,7 +578,7 @@ impl ArmModel {
 
 impl Joint {
     /// Check every number of this joint, reporting it as joint `index`: the link's mass
-    /// properties physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite),
+    /// properties physical (finite, mass ≥ 0, inertia symmetric and positive semi-definite, within the scale of arms: [`MAX_MASS`], [`MAX_COM_DISTANCE`], [`MAX_INERTIA`]),
     /// the placement finite, the range ordered and not NaN, the drive's parameters finite and
     /// non-negative (gear ratio positive, breakaway at least Coulomb, current limit and no-load
     /// speed positive or infinite).
@@ -655,18 +655,36 @@ fn check_gravity(g: &Vector3<f64>) -> Result<(), ModelError> {
     }
 }
 
+/// Heaviest link or payload a model takes, kg: ten tonnes, beyond any arm's. Past the scale
+/// of arms, inertias dwarf the rotors' by so much that the mass matrix cannot be factored in
+/// f64 (a payload of 1e100 kg·m² made the plant's step fail on rounding).
+pub const MAX_MASS: f64 = 1e4;
+/// Farthest a link's or payload's centre of mass may lie from its frame, m.
+pub const MAX_COM_DISTANCE: f64 = 100.0;
+/// Largest entry of a link's or payload's inertia tensor, kg·m².
+pub const MAX_INERTIA: f64 = 1e4;
+
 fn check_inertia(b: &Inertia) -> Result<(), (&'static str, f64, &'static str)> {
     if !b.mass.is_finite() || b.mass < 0.0 {
         return Err(("mass", b.mass, "must be finite and non-negative"));
+    }
+    if b.mass > MAX_MASS {
+        return Err(("mass", b.mass, "is beyond the scale of an arm (at most 1e4 kg)"));
     }
     for v in b.com.iter() {
         if !v.is_finite() {
             return Err(("centre of mass", *v, "must be finite"));
         }
+        if v.abs() > MAX_COM_DISTANCE {
+            return Err(("centre of mass", *v, "is beyond the scale of an arm (at most 100 m from its frame)"));
+        }
     }
     for v in b.inertia.iter() {
         if !v.is_finite() {
             return Err(("inertia", *v, "must be finite"));
+        }
+        if v.abs() > MAX_INERTIA {
+            return Err(("inertia", *v, "is beyond the scale of an arm (entries at most 1e4 kg·m²)"));
         }
     }
     if (b.inertia - b.inertia.transpose()).abs().max() > 1e-9 * (1.0 + b.inertia.abs().max()) {

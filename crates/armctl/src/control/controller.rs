@@ -161,6 +161,11 @@ pub struct Controller {
     pmin: [f64; MAX_DOF],
     pmax: [f64; MAX_DOF],
     alarm_error: [f64; MAX_DOF],
+    /// Plausible readings: positions within [lo, hi] (the range widened by a revolution),
+    /// speeds up to `speed` (rad, rad/s).
+    plausible_lo: [f64; MAX_DOF],
+    plausible_hi: [f64; MAX_DOF],
+    plausible_speed: [f64; MAX_DOF],
     vmax: [f64; MAX_DOF],
     amax: [f64; MAX_DOF],
     servo: Servo,
@@ -322,6 +327,16 @@ impl Controller {
             }
         };
         let w0: Vec<f64> = arm.joints().iter().map(|j| j.drive.no_load_speed).collect();
+        // what a reading of this arm can be: a revolution beyond the range, ten times the
+        // drive's no-load speed (a hundred times the velocity limit where the drive has none)
+        let mut plausible_lo = [0.0; MAX_DOF];
+        let mut plausible_hi = [0.0; MAX_DOF];
+        let mut plausible_speed = [0.0; MAX_DOF];
+        for i in 0..n {
+            plausible_lo[i] = pmin[i] - core::f64::consts::TAU;
+            plausible_hi[i] = pmax[i] + core::f64::consts::TAU;
+            plausible_speed[i] = if w0[i].is_finite() && w0[i] > 0.0 { 10.0 * w0[i] } else { 100.0 * vmax[i] };
+        }
         let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo);
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
@@ -340,6 +355,9 @@ impl Controller {
             pmin,
             pmax,
             alarm_error: alarm,
+            plausible_lo,
+            plausible_hi,
+            plausible_speed,
             vmax,
             amax,
             servo,
@@ -685,6 +703,14 @@ impl Controller {
         let mut out = [0.0; MAX_DOF];
         self.servo.command(&reference[..n], &self.position[..n], &self.velocity[..n], &ff[..n], &mut out[..n]);
         self.reference = reference;
+        // never a NaN passed on: a command whose terms overflowed faults, and the last finite
+        // command fades out
+        if let Some(joint) = (0..n).find(|&i| !out[i].is_finite()) {
+            self.fault(t, FaultReason::NonFiniteCommand { joint });
+            self.reference = self.plan.at(0.0);
+            self.servo.reset_last(&self.command[..n]);
+            return Ok(self.fade_out());
+        }
         self.command.copy_from_slice(&out[..n]);
         Ok(self.command)
     }
@@ -696,6 +722,15 @@ impl Controller {
                 if !value.is_finite() {
                     return Some(FaultReason::NonFiniteMeasurement { joint: i, quantity, value });
                 }
+            }
+            let p = m.position[i];
+            if p < self.plausible_lo[i] || p > self.plausible_hi[i] {
+                let bound = if p < self.plausible_lo[i] { self.plausible_lo[i] } else { self.plausible_hi[i] };
+                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "position", value: p, bound });
+            }
+            let v = m.velocity[i];
+            if v.abs() > self.plausible_speed[i] {
+                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "velocity", value: v, bound: self.plausible_speed[i] });
             }
         }
         if !m.time.is_finite() || m.time < self.m_time_last {

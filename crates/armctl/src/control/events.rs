@@ -44,6 +44,29 @@ pub enum FaultReason {
         /// The value read.
         value: f64,
     },
+    /// A measured position or velocity was finite but no reading of this arm: a position more
+    /// than one revolution (2π rad; 2π m for a prismatic joint) outside the joint's range, or
+    /// a speed above ten times the drive's no-load speed (a hundred times the velocity limit
+    /// where the drive gives none). A glitch like this would otherwise overflow the servo.
+    #[error("joint {joint}: measured {quantity} {value} is beyond {bound}, not a reading of this arm")]
+    ImplausibleMeasurement {
+        /// Joint index.
+        joint: usize,
+        /// "position" or "velocity".
+        quantity: &'static str,
+        /// The value read, rad or rad/s (m, m/s).
+        value: f64,
+        /// The bound it broke, rad or rad/s (m, m/s): the nearer end of the plausible band
+        /// for a position, the largest plausible speed for a velocity.
+        bound: f64,
+    },
+    /// The servo's command for a joint was not a finite number (gains so large that its
+    /// terms overflow): the last finite command is faded out instead.
+    #[error("joint {joint}: the servo's command is not a finite number (its terms overflow); the last command is faded out")]
+    NonFiniteCommand {
+        /// Joint index.
+        joint: usize,
+    },
     /// The measurement was older than allowed, s.
     #[error("the measurement is {age} s old, more than the {limit} s allowed")]
     StaleMeasurement {
@@ -117,6 +140,8 @@ impl FaultReason {
     pub fn joint(&self) -> Option<usize> {
         match self {
             FaultReason::NonFiniteMeasurement { joint, .. }
+            | FaultReason::ImplausibleMeasurement { joint, .. }
+            | FaultReason::NonFiniteCommand { joint }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),

@@ -255,6 +255,18 @@ impl Servo {
         &self.options
     }
 
+    /// Start every joint afresh (integrators, windows, filters and the position history
+    /// emptied) with `last` (N·m) as its last command: after a command that was not a
+    /// finite number, so that nothing non-finite stays in the servo's state.
+    pub(crate) fn reset_last(&mut self, last: &[f64]) {
+        let smoothing = self.options.smoothing;
+        for (j, &u) in self.joints[..self.dof].iter_mut().zip(last) {
+            *j = JointServo::new(smoothing);
+            j.last = u;
+        }
+        self.realign = true;
+    }
+
     /// Make the next command continue the last one exactly (the reference is being replaced);
     /// see the [module doc](self).
     pub fn realign(&mut self) {

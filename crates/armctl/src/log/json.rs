@@ -246,6 +246,8 @@ pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
         EventKind::Alarm { joint, .. } | EventKind::Arrival { joint, .. } | EventKind::Aborted { joint, .. } => Some(joint),
         EventKind::Fault { reason } => match reason {
             FaultReason::NonFiniteMeasurement { joint, .. }
+            | FaultReason::ImplausibleMeasurement { joint, .. }
+            | FaultReason::NonFiniteCommand { joint }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(joint),
@@ -329,6 +331,9 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 }
                 FaultReason::StaleMeasurement { age, limit } => {
                     o.num("age", age).num("limit", limit);
+                }
+                FaultReason::ImplausibleMeasurement { value, bound, .. } => {
+                    o.num("value", value).num("bound", bound);
                 }
                 _ => {}
             }

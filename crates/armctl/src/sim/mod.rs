@@ -74,7 +74,10 @@
 //! `m_r = 1/(1/J_a + (M⁻¹)_ii)`, with `ω_c = 2π·backlash_frequency` (200 Hz, ζ = 1 by default),
 //! so a load torque compresses the teeth by `a/ω_c²` (tens of µrad: 22 µrad for the PUMA
 //! upper arm held against gravity) and the sub-step resolves
-//! the contact: `ω_c·h = 0.25` at the default 5 sub-steps per millisecond. The rotor obeys
+//! the contact: `ω_c·h = 0.25` at the default 5 sub-steps per millisecond. [`Plant::new`]
+//! refuses a contact the sub-step cannot integrate: semi-implicit Euler is stable while
+//! `(ω_c·h)² + 4ζ·ω_c·h < 4` and `ζ·ω_c·h < 1`, and half of each margin is asked (at 1 kHz and 5
+//! sub-steps: up to 357 Hz at ζ = 1, 1.12 kHz at ζ = 0; 1 kHz at ζ = 1 once diverged to 1e300 in 20 ticks). The rotor obeys
 //! `J_a·θ̈ = τ_drive − B·G²·θ̇ + f − τ_t`; the link gets `τ_t`.
 //!
 //! **Payload**: a rigid body at the flange (mass, centre of mass, inertia), changed or dropped

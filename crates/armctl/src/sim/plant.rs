@@ -305,6 +305,18 @@ impl Plant {
             };
             any_backlash |= backlash;
         }
+        if any_backlash {
+            // the gear contact is integrated by semi-implicit Euler at the sub-step h: stable
+            // while (ωh)² + 4ζωh < 4 and ζωh < 1 (Jury's test of its two-step recursion);
+            // asked to keep half of each margin, so that the link's share of the contact's
+            // inertia cannot tip it over
+            let h = config.dt / config.backlash_substeps as f64;
+            let wh = std::f64::consts::TAU * config.backlash_frequency * h;
+            let zeta = config.backlash_damping_ratio;
+            if !(wh * wh + 4.0 * zeta * wh <= 2.0 && zeta * wh <= 0.5) {
+                return Err(invalid(None, "backlash_frequency", config.backlash_frequency, "the gear contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / backlash_substeps; lower backlash_frequency or backlash_damping_ratio, or raise backlash_substeps"));
+            }
+        }
         let z = [0.0; MAX_DOF];
         let state = PlantState {
             dof: n,
@@ -416,11 +428,36 @@ impl Plant {
     }
 
     /// Attach a load at the flange (mass kg, centre of mass m and inertia kg·m² in the flange
-    /// frame), replacing any other; the plant feels it from the next step.
+    /// frame), replacing any other; the plant feels it from the next step. Refused, and the
+    /// old load kept, when it is not physical or when the arm's inertia with it is not
+    /// positive definite at the present pose ([`SimError::SingularInertia`]: a load so far
+    /// out, or so heavy, that the next step could not be integrated).
     pub fn set_payload(&mut self, payload: Payload) -> Result<(), SimError> {
+        let old = *self.model.payload();
         self.model.set_payload(payload)?;
         self.chain = ChainConst::new(&self.model);
+        if let Err(e) = self.factor_here() {
+            self.model.set_payload(old)?;
+            self.chain = ChainConst::new(&self.model);
+            return Err(e);
+        }
         Ok(())
+    }
+
+    /// Whether the inertia the plant integrates (links, payload, the rotors not behind
+    /// backlash) factors at the present pose, as the next step will need.
+    fn factor_here(&mut self) -> Result<(), SimError> {
+        let n = self.dof();
+        let s = self.state;
+        let l = &mut self.scratch.factor;
+        let mut bias = [0.0; MAX_DOF];
+        mass_matrix_and_bias_from(&self.model, &self.chain, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
+        for r in 0..n {
+            if !self.joints[r].backlash {
+                l[ix(r, r)] += self.joints[r].armature;
+            }
+        }
+        cholesky(l, n, MAX_DOF).map_err(|e| SimError::SingularInertia { joint: e.pivot })
     }
 
     /// Let go of the load at the flange.

@@ -440,10 +440,15 @@ fn bad_input_gives_typed_errors() {
     // Finite inputs whose result overflows give an error, not an infinity.
     let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
     assert!(matches!(inverse_dynamics(&model, &z, &fast, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
-    // A mass matrix that overflows names its entry by row and column: an arm whose last link
-    // is so heavy, so far out, that its inertia about joint 1's axis overflows.
+    // A link beyond the scale of arms is refused (it once reached the dynamics: 1e300 kg)
     let mut heavy = model.clone();
-    heavy.set_link(5, Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])).unwrap();
+    assert!(matches!(heavy.set_link(5, Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])), Err(crate::arm::ModelError::InvalidParameter { joint: 5, quantity: "mass", .. })));
+    // A mass matrix that overflows names its entry by row and column: an arm whose last joint
+    // sits so far out (finite, 1e160 m) that its link's inertia about joint 1's axis overflows.
+    let mut joints = model.joints().to_vec();
+    joints[5].placement.translation.vector.z = 1e160;
+    heavy = crate::arm::ArmModel::new("far", joints, *model.flange(), model.gravity()).unwrap();
+    heavy.set_link(5, Inertia::from_components(1e4, [0.0, 0.0, 0.0], [0.0; 6])).unwrap();
     let mut m = [0.0; 36];
     match mass_matrix(&heavy, &z, &mut m) {
         Err(DynamicsError::NotFiniteEntry { what: "mass matrix", row, col, .. }) => {

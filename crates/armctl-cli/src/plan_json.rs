@@ -1,0 +1,229 @@
+//! `armctl plan`'s input and output: a synchronised plan from JSON, as JSON, for scripts. The
+//! command (`armctl plan`) reads the text and prints what [`plan_text`] returns; tests and the
+//! fuzz target call it here, without a process.
+//!
+//! In: `{"position": [..], "velocity": [..], "target_position": [..], "target_velocity": [..],
+//! "max_velocity": [..], "max_acceleration": [..], "min_position": [..], "max_position": [..],
+//! "options": {..}}` (rad, rad/s, rad/s²; `velocity`, `target_velocity` default to rest, the
+//! position bounds to none, `null` entries to none; options as `armctl::plan::PlanOptions`).
+//! Out: the duration, the flags, and per joint its minimum time, blocked interval, relaxed /
+//! daring / overspeed flags, final state, extremes and segments (start time, duration, start
+//! position and velocity, acceleration). A refusal is `{"error": {...}}` with exit code 1 (the
+//! planner refused) or 2 (the input is not a problem).
+
+use armctl::plan::{plan_dyn, DynProblem, PlanError, PlanOptions, Shape, Synchronization};
+use armctl::MAX_DOF;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use std::fmt;
+
+/// A refused `armctl plan` input: the exit code (1: the planner refused the problem; 2: the
+/// text is not a problem) and the JSON the command prints on stderr, `{"error": {...}}`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refusal {
+    /// The command's exit code: 1 for the planner's refusal, 2 for input that is not a problem.
+    pub code: u8,
+    /// `{"error": {"source": "planner" | "input", "kind", "message", ...}}`.
+    pub body: Value,
+}
+
+impl Refusal {
+    /// The error's `message` (the Display text of the planner's error, or what is wrong with
+    /// the input).
+    pub fn message(&self) -> &str {
+        self.body["error"]["message"].as_str().unwrap_or_default()
+    }
+}
+
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.body)
+    }
+}
+
+impl std::error::Error for Refusal {}
+
+/// The problem and the planner options `text` (the JSON of `armctl plan`) asks for, or why it
+/// is not a problem (exit code 2; a joint count the planner cannot take: its own refusal, 1).
+pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
+    let inp: Input = serde_json::from_str(text).map_err(|e| {
+        let kind = match e.classify() {
+            serde_json::error::Category::Data => "invalid_problem",
+            _ => "invalid_json",
+        };
+        input_error(kind, e.to_string(), json!({"line": e.line(), "column": e.column()}))
+    })?;
+    problem_of(&inp)
+}
+
+/// What `armctl plan` prints for `text`: the plan as JSON, or the refusal.
+pub fn plan_text(text: &str) -> Result<Value, Refusal> {
+    let (p, o) = parse_problem(text)?;
+    plan_json(&p, &o)
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Input {
+    position: Vec<f64>,
+    velocity: Option<Vec<f64>>,
+    target_position: Vec<f64>,
+    target_velocity: Option<Vec<f64>>,
+    max_velocity: Vec<f64>,
+    max_acceleration: Vec<f64>,
+    min_position: Option<Vec<Option<f64>>>,
+    max_position: Option<Vec<Option<f64>>>,
+    #[serde(default)]
+    options: OptionsInput,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OptionsInput {
+    synchronization: Option<String>,
+    shape: Option<String>,
+    daring_fraction: Option<f64>,
+    reject_illogical: Option<bool>,
+    forbid_overspeed: Option<bool>,
+}
+
+/// An input refusal (exit code 2) of `kind` with `message` and the fields of `extra` (an object).
+pub fn input_error(kind: &str, message: String, extra: Value) -> Refusal {
+    let mut e = json!({"source": "input", "kind": kind, "message": message});
+    if let (Some(o), Value::Object(x)) = (e.as_object_mut(), extra) {
+        o.extend(x);
+    }
+    Refusal { code: 2, body: json!({ "error": e }) }
+}
+
+fn problem_of(inp: &Input) -> Result<(DynProblem, PlanOptions), Refusal> {
+    let n = inp.position.len();
+    if n > MAX_DOF {
+        // the planner's own refusal, with its joint
+        return Err(plan_error(&PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF }));
+    }
+    let mut p = DynProblem::new(n);
+    let fill = |name: &str, v: &[f64], out: &mut [f64; MAX_DOF]| {
+        if v.len() != n {
+            return Err(input_error("length", format!("{name} has {} entries, position has {n}", v.len()), json!({"field": name})));
+        }
+        out[..n].copy_from_slice(v);
+        Ok(())
+    };
+    fill("position", &inp.position, &mut p.position)?;
+    if let Some(v) = &inp.velocity {
+        fill("velocity", v, &mut p.velocity)?;
+    }
+    fill("target_position", &inp.target_position, &mut p.target_position)?;
+    if let Some(v) = &inp.target_velocity {
+        fill("target_velocity", v, &mut p.target_velocity)?;
+    }
+    fill("max_velocity", &inp.max_velocity, &mut p.max_velocity)?;
+    fill("max_acceleration", &inp.max_acceleration, &mut p.max_acceleration)?;
+    for (name, v, out, none) in [("min_position", &inp.min_position, &mut p.min_position, f64::NEG_INFINITY), ("max_position", &inp.max_position, &mut p.max_position, f64::INFINITY)] {
+        if let Some(v) = v {
+            let w: Vec<f64> = v.iter().map(|x| x.unwrap_or(none)).collect();
+            fill(name, &w, out)?;
+        }
+    }
+    let o = &inp.options;
+    let d = PlanOptions::default();
+    let choice = |name: &str, v: &Option<String>, names: &[&str]| -> Result<Option<usize>, Refusal> {
+        match v {
+            None => Ok(None),
+            Some(s) => names.iter().position(|n| n == s).map(Some).ok_or_else(|| input_error("invalid_value", format!("options.{name} is {s:?}; one of {names:?}"), json!({"field": format!("options.{name}")}))),
+        }
+    };
+    let options = PlanOptions {
+        synchronization: match choice("synchronization", &o.synchronization, &["paper", "exact"])? {
+            None => d.synchronization,
+            Some(0) => Synchronization::Paper,
+            Some(_) => Synchronization::Exact,
+        },
+        shape: match choice("shape", &o.shape, &["spread", "trapezoid"])? {
+            None => d.shape,
+            Some(0) => Shape::Spread,
+            Some(_) => Shape::Trapezoid,
+        },
+        daring_fraction: o.daring_fraction.unwrap_or(d.daring_fraction),
+        reject_illogical: o.reject_illogical.unwrap_or(d.reject_illogical),
+        forbid_overspeed: o.forbid_overspeed.unwrap_or(d.forbid_overspeed),
+    };
+    Ok((p, options))
+}
+
+fn num(v: f64) -> Value {
+    // JSON has no infinity: an unbounded position bound is null
+    if v.is_finite() {
+        json!(v)
+    } else {
+        Value::Null
+    }
+}
+
+/// The planner's refusal as JSON (exit code 1): its class, its variant, the joint, the message and the
+/// variant's numbers.
+pub fn plan_error(e: &PlanError) -> Refusal {
+    let (variant, fields) = match *e {
+        PlanError::NoJoints { .. } => ("no_joints", json!({})),
+        PlanError::TooManyJoints { got, max, .. } => ("too_many_joints", json!({"got": got, "max": max})),
+        PlanError::NotFinite { quantity, value, .. } => ("not_finite", json!({"quantity": quantity, "value": num(value)})),
+        PlanError::NonPositiveLimit { quantity, value, .. } => ("non_positive_limit", json!({"quantity": quantity, "value": num(value)})),
+        PlanError::EmptyRange { min, max, .. } => ("empty_range", json!({"min": num(min), "max": num(max)})),
+        PlanError::TargetOutOfRange { value, min, max, .. } => ("target_out_of_range", json!({"value": num(value), "min": num(min), "max": num(max)})),
+        PlanError::TargetVelocityOutOfReach { value, bound, .. } => ("target_velocity_out_of_reach", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::PathOutOfRange { value, bound, .. } => ("path_out_of_range", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::Illogical { displacement, target_velocity, .. } => ("illogical", json!({"displacement": num(displacement), "target_velocity": num(target_velocity)})),
+        PlanError::InfeasibleDuration { value, bound, .. } => ("infeasible_duration", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::OutOfScale { quantity, value, bound, .. } => ("out_of_scale", json!({"quantity": quantity, "value": num(value), "bound": num(bound)})),
+        PlanError::PrecisionLoss { value, bound, .. } => ("precision_loss", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::NoMinimumTime { displacement, velocity, target_velocity, .. } => ("no_minimum_time", json!({"displacement": num(displacement), "velocity": num(velocity), "target_velocity": num(target_velocity)})),
+        PlanError::InvalidOption { name, value } => ("invalid_option", json!({"option": name, "value": num(value)})),
+        PlanError::DurationOverflow { value, bound, .. } => ("duration_overflow", json!({"value": num(value), "bound": num(bound)})),
+    };
+    let mut err = json!({"source": "planner", "kind": e.kind().as_str(), "variant": variant, "joint": e.joint(), "message": e.to_string()});
+    if let (Some(o), Value::Object(x)) = (err.as_object_mut(), fields) {
+        o.extend(x);
+    }
+    Refusal { code: 1, body: json!({ "error": err }) }
+}
+
+/// The plan of `p` with `options` as JSON, or the planner's refusal.
+pub fn plan_json(p: &DynProblem, options: &PlanOptions) -> Result<Value, Refusal> {
+    let t = plan_dyn(p, options).map_err(|e| plan_error(&e))?;
+    let joints: Vec<Value> = (0..p.dof)
+        .map(|j| {
+            let prof = t.profile(j).expect("j < dof");
+            let segs = prof.segments();
+            let segments: Vec<Value> = segs
+                .iter()
+                .enumerate()
+                .map(|(k, s)| {
+                    let end = segs.get(k + 1).map_or(prof.duration(), |n| n.start_time);
+                    json!({"start_time": s.start_time, "duration": end - s.start_time, "position": s.position, "velocity": s.velocity, "acceleration": s.acceleration})
+                })
+                .collect();
+            let (lo, hi) = prof.position_extrema();
+            json!({
+                "joint": j,
+                "min_duration": t.min_durations()[j],
+                "blocked_interval": t.blocked_intervals()[j].map(|(a, b)| json!([a, b])),
+                "relaxed": t.relaxed()[j],
+                "daring": t.daring_joints()[j],
+                "overspeed": t.overspeed_joints()[j],
+                "final_position": prof.final_position(),
+                "final_velocity": prof.final_velocity(),
+                "position_extrema": [lo, hi],
+                "duration": prof.duration(),
+                "segments": segments,
+            })
+        })
+        .collect();
+    Ok(json!({
+        "units": {"time": "s", "position": "rad (m for a prismatic joint)", "velocity": "rad/s", "acceleration": "rad/s^2"},
+        "duration": t.duration(),
+        "extended": t.extended(),
+        "daring": t.daring(),
+        "joints": joints,
+    }))
+}

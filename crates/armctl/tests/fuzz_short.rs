@@ -1,0 +1,93 @@
+//! The core's fuzz targets in the normal suite: a few seconds of each, seeded, with the same
+//! decoding and checks as the cargo-fuzz targets (`fuzz/`) and the long driver (the example
+//! `fuzz_count`; its counts are in BENCHMARKS.md). The long runs are `#[ignore]`d here:
+//! `ARMCTL_FUZZ_INPUTS=1000000 cargo test --release -p armctl --test fuzz_short -- --ignored`.
+//! Each input that once broke a promise is kept below as a regression.
+
+#[path = "support/fuzz_input.rs"]
+mod fuzz_input;
+#[path = "support/fuzz_cases.rs"]
+mod fuzz_cases;
+
+use armctl::plan::{plan_dyn, DynProblem, PlanOptions};
+use fuzz_input::drive;
+
+fn long_inputs() -> u64 {
+    std::env::var("ARMCTL_FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(1_000_000)
+}
+
+/// Any panic of the planner, any plan that does not end where asked, exceeds a limit or leaves
+/// its range, any moderate problem refused, the two planners disagreeing.
+#[test]
+fn planner_inputs() {
+    drive("plan", 11, 200_000, 160, |b| {
+        fuzz_cases::plan_case(b);
+    });
+}
+
+/// Any panic of the controller, a NaN or an over-limit command, an untyped refusal, a refused
+/// call that changed the state, an accepted move that does not end at its target.
+#[test]
+fn controller_inputs() {
+    drive("controller", 12, 3_000, 512, |b| {
+        fuzz_cases::controller_case(b);
+    });
+}
+
+/// Any panic of the plant, a non-finite state, an error that changed the state.
+#[test]
+fn plant_inputs() {
+    drive("plant", 13, 2_000, 1200, |b| {
+        fuzz_cases::plant_case(b);
+    });
+}
+
+/// The same bytes, the same bits (catches a case that reads the clock, a thread-local left
+/// changed, hash-map order).
+#[test]
+fn the_same_bytes_give_the_same_bits() {
+    let mut rng = fuzz_input::SplitMix(5);
+    let mut buf = Vec::new();
+    for _ in 0..50 {
+        rng.fill(&mut buf, 512);
+        assert_eq!(fuzz_cases::controller_case(&buf), fuzz_cases::controller_case(&buf));
+        assert_eq!(fuzz_cases::plan_case(&buf), fuzz_cases::plan_case(&buf));
+    }
+}
+
+/// The independent plan check can fail: a plan checked against a problem with another target
+/// or a lower acceleration limit is refused (catches a check that passes anything).
+#[test]
+fn the_plan_check_rejects_a_wrong_plan() {
+    let mut p = DynProblem::new(2);
+    p.target_position[..2].copy_from_slice(&[1.0, -0.5]);
+    p.max_velocity[..2].copy_from_slice(&[1.0, 1.0]);
+    p.max_acceleration[..2].copy_from_slice(&[2.0, 2.0]);
+    let tr = plan_dyn(&p, &PlanOptions::default()).unwrap();
+    fuzz_cases::check_plan(&p, &tr).unwrap();
+    let mut q = p;
+    q.target_position[1] = -0.6;
+    assert!(fuzz_cases::check_plan(&q, &tr).is_err());
+    let mut q = p;
+    q.max_acceleration[0] = 1.0;
+    assert!(fuzz_cases::check_plan(&q, &tr).is_err());
+    let mut q = p;
+    q.max_position[0] = 0.9;
+    assert!(fuzz_cases::check_plan(&q, &tr).is_err());
+}
+
+#[test]
+#[ignore]
+fn long_planner_run() {
+    drive("plan", 101, long_inputs(), 160, |b| {
+        fuzz_cases::plan_case(b);
+    });
+}
+
+#[test]
+#[ignore]
+fn long_controller_run() {
+    drive("controller", 102, long_inputs(), 512, |b| {
+        fuzz_cases::controller_case(b);
+    });
+}

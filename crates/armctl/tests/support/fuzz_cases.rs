@@ -1,0 +1,684 @@
+//! One fuzz input of each core target, with its checks: what the cargo-fuzz targets (`fuzz/`)
+//! and the stable drivers (the example `fuzz_count`, the test `fuzz_short`) run. Needs
+//! `fuzz_input` as a sibling module (`#[path]`-include both). Every case panics on a broken
+//! promise and returns a hash of everything it saw, so that a driver can check that the same
+//! bytes give the same bits.
+//!
+//! * [`plan_case`]: a problem of 0 ..= 13 joints, plausible or absurd (NaN, infinities,
+//!   subnormals, 1e300), any options → a typed refusal, or a plan checked independently: its
+//!   segments, integrated from the start with their accelerations alone, end at the target
+//!   (or, relaxed, at the velocity it says), never exceed the acceleration limit, the speed
+//!   limit (unless it says it overspeeds) or the position range; every sample finite. A
+//!   moderate problem (finite, within its limits, unbounded, the illogical allowed) must be
+//!   planned; with 3 joints the const-generic planner gives the same bits.
+//! * [`controller_case`]: a controller of one of the built-in arms, configured or misconfigured,
+//!   driven by random calls: `move_to` (plausible and absurd targets, wrong lengths, final
+//!   velocities), `move_to_pose`, `clear_fault`, and runs of `update` fed by a synthetic arm
+//!   that follows the reference well or badly (alarms, replans), NaN and infinite readings,
+//!   huge ones, stale and reordered ones, times that stop, go back or jump 50 ms. Every
+//!   command finite and within the torque limit; every refusal typed and changing nothing;
+//!   every accepted move a checked plan that ends at its target.
+//! * [`plant_case`], [`urdf_case`]: the older targets (`fuzz/fuzz_targets/{plant,urdf}.rs`).
+#![allow(dead_code, clippy::needless_range_loop)]
+
+use super::fuzz_input::Bytes;
+use armctl::arm::{ArmModel, Payload};
+use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
+use armctl::plan::{plan, plan_dyn, DynProblem, DynTrajectory, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION};
+use armctl::signals::Measurement;
+use armctl::sim::{Plant, PlantConfig};
+use armctl::MAX_DOF;
+use std::hash::Hasher;
+
+/// A hasher of bits (FNV-1a), the same on every platform and run.
+pub struct Fnv(pub u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fnv {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+thread_local! {
+    static STATS: std::cell::Cell<[u64; 2]> = const { std::cell::Cell::new([0; 2]) };
+}
+
+/// Counts an outcome: accepted (a plan, a scenario, a move) or refused (a typed error).
+pub fn count(accepted: bool) {
+    STATS.with(|s| {
+        let mut v = s.get();
+        v[usize::from(!accepted)] += 1;
+        s.set(v);
+    });
+}
+
+/// Outcomes counted on this thread so far: (accepted, refused).
+pub fn stats() -> (u64, u64) {
+    STATS.with(|s| {
+        let v = s.get();
+        (v[0], v[1])
+    })
+}
+
+fn hash_f64(h: &mut Fnv, x: f64) {
+    h.write_u64(x.to_bits());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The planner
+
+/// The problem and options of one planner input.
+pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
+    let flags = b.u8();
+    let mode = b.u8();
+    // (past the end of the bytes every read is 0: zeros choose the plain paths)
+    let n = match b.u8() % 32 {
+        30 => 0,
+        31 => MAX_DOF + 1,
+        k => 1 + k as usize % 7,
+    };
+    let mut p = DynProblem::new(n.min(MAX_DOF));
+    p.dof = n;
+    // 1 in 8 problems absurd throughout; 1 in 4 bounded
+    let absurd = mode & 7 == 7;
+    let bounded = mode & 0x18 == 0x18;
+    for j in 0..n.min(MAX_DOF) {
+        if absurd {
+            p.position[j] = b.f64();
+            p.velocity[j] = b.f64();
+            p.target_position[j] = b.f64();
+            p.target_velocity[j] = b.f64();
+            p.max_velocity[j] = b.f64();
+            p.max_acceleration[j] = b.f64();
+            if bounded {
+                p.min_position[j] = b.f64();
+                p.max_position[j] = b.f64();
+            }
+        } else {
+            let vm = b.positive_in(1e-3, 10.0);
+            p.max_velocity[j] = vm;
+            p.max_acceleration[j] = b.positive_in(1e-3, 100.0);
+            p.position[j] = b.f64_in(-3.0, 3.0);
+            // starts mostly within the limit, sometimes above it (braked first)
+            p.velocity[j] = vm * b.f64_in(-1.2, 1.2);
+            p.target_position[j] = b.f64_in(-3.0, 3.0);
+            p.target_velocity[j] = if b.bool() { 0.0 } else { vm * b.f64_in(-1.0, 1.0) };
+            if bounded {
+                p.min_position[j] = b.f64_in(-4.0, -3.0);
+                p.max_position[j] = b.f64_in(3.0, 4.0);
+            }
+        }
+        // the edges: no displacement, arriving or starting at the speed limit, at rest
+        match b.u8() % 16 {
+            1 => p.target_position[j] = p.position[j],
+            2 => p.target_velocity[j] = p.max_velocity[j],
+            3 => p.velocity[j] = -p.max_velocity[j],
+            4 => p.velocity[j] = 0.0,
+            5 => p.target_velocity[j] = -p.target_velocity[j],
+            6 if bounded => p.target_position[j] = p.max_position[j],
+            7 if bounded => p.position[j] = p.min_position[j],
+            _ => {}
+        }
+    }
+    let d = PlanOptions::default();
+    let options = PlanOptions {
+        synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
+        shape: if flags & 2 == 0 { Shape::Spread } else { Shape::Trapezoid },
+        reject_illogical: flags & 0x18 == 0x18,
+        forbid_overspeed: flags & 0x20 != 0,
+        daring_fraction: if flags & 0xC0 == 0xC0 { b.f64() } else { d.daring_fraction },
+    };
+    let moderate = !absurd && !bounded && !options.reject_illogical && options.daring_fraction == d.daring_fraction && (1..=7).contains(&n) && (0..n).all(|j| {
+        let s = [p.position[j], p.velocity[j], p.target_position[j], p.target_velocity[j], p.max_velocity[j], p.max_acceleration[j]];
+        s.iter().all(|x| x.is_finite() && x.abs() <= 1e3)
+            && (1e-3..=1e3).contains(&p.max_velocity[j])
+            && (1e-3..=1e3).contains(&p.max_acceleration[j])
+            && p.velocity[j].abs() <= p.max_velocity[j]
+            && p.target_velocity[j].abs() <= p.max_velocity[j]
+    });
+    (p, options, moderate)
+}
+
+/// Checks a plan of `p` independently of what it stores: see the module doc.
+pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
+    let n = p.dof;
+    let d = tr.duration();
+    if !(d.is_finite() && (0.0..=MAX_DURATION).contains(&d)) {
+        return Err(format!("duration {d}"));
+    }
+    if tr.dof() != n {
+        return Err(format!("{} joints planned, {n} asked", tr.dof()));
+    }
+    for k in 0..=8 {
+        let t = d * (k as f64 / 8.0);
+        for (j, s) in tr.at(t)[..n].iter().enumerate() {
+            if !(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite()) {
+                return Err(format!("joint {j}: sample at {t} s not finite: {s:?}"));
+            }
+        }
+    }
+    for j in 0..n {
+        let prof = tr.profile(j).ok_or("no profile")?;
+        let segs = prof.segments();
+        let (p0, v0, pf, vm, am) = (p.position[j], p.velocity[j], p.target_position[j], p.max_velocity[j], p.max_acceleration[j]);
+        let fv = tr.final_velocity(j);
+        if !tr.relaxed()[j] && fv != p.target_velocity[j] {
+            return Err(format!("joint {j}: final velocity {fv} is not the target's {} and the joint is not relaxed", p.target_velocity[j]));
+        }
+        if !(fv.abs() <= vm) {
+            return Err(format!("joint {j}: final velocity {fv} above the limit {vm}"));
+        }
+        if tr.final_position(j) != pf {
+            return Err(format!("joint {j}: reports ending at {} not {pf}", tr.final_position(j)));
+        }
+        // integrate the accelerations alone from the start state
+        let (mut pos, mut vel) = (p0, v0);
+        let (mut lo, mut hi) = (p0, p0);
+        let mut peak = v0.abs();
+        for (k, s) in segs.iter().enumerate() {
+            if !(s.acceleration.abs() <= am * (1.0 + 1e-9)) {
+                return Err(format!("joint {j}: segment {k} accelerates at {} above {am}", s.acceleration));
+            }
+            let end = segs.get(k + 1).map_or(d, |n| n.start_time).min(d);
+            let dt = (end - s.start_time).max(0.0);
+            // the extreme inside the segment, where the velocity passes zero
+            if s.acceleration != 0.0 {
+                let tz = -vel / s.acceleration;
+                if tz > 0.0 && tz < dt {
+                    let pz = pos + tz * (vel + 0.5 * s.acceleration * tz);
+                    lo = lo.min(pz);
+                    hi = hi.max(pz);
+                }
+            }
+            pos += dt * (vel + 0.5 * s.acceleration * dt);
+            vel += s.acceleration * dt;
+            lo = lo.min(pos);
+            hi = hi.max(pos);
+            peak = peak.max(vel.abs());
+        }
+        let scale = 1.0 + p0.abs().max(pf.abs()) + vm * d + v0.abs() * d;
+        let ptol = 1e-6 * scale;
+        if !((pos - pf).abs() <= ptol) {
+            return Err(format!("joint {j}: the segments end at {pos}, not at the target {pf}"));
+        }
+        // plus what f64 time near the end costs at the acceleration limit
+        let vtol = 1e-6 * (1.0 + vm + v0.abs()) + 8.0 * f64::EPSILON * d * am;
+        if !((vel - fv).abs() <= vtol) {
+            return Err(format!("joint {j}: the segments end at {vel} rad/s, not {fv}"));
+        }
+        if !tr.overspeed_joints()[j] && !(peak <= v0.abs().max(vm) + vtol) {
+            return Err(format!("joint {j}: reaches {peak} rad/s above the limit {vm} without saying it overspeeds"));
+        }
+        // within the range, or no further out than it starts
+        let (min, max) = (p.min_position[j].min(p0), p.max_position[j].max(p0));
+        if !(lo >= min - ptol && hi <= max + ptol) {
+            return Err(format!("joint {j}: the path spans [{lo}, {hi}], outside [{min}, {max}]"));
+        }
+    }
+    Ok(())
+}
+
+/// One planner input (see the module doc).
+pub fn plan_case(bytes: &[u8]) -> u64 {
+    let mut b = Bytes::new(bytes);
+    let (p, options, moderate) = plan_input(&mut b);
+    let mut h = Fnv::default();
+    match plan_dyn(&p, &options) {
+        Ok(tr) => {
+            count(true);
+            check_plan(&p, &tr).unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
+            hash_f64(&mut h, tr.duration());
+            if p.dof == 3 {
+                let q = Problem::<3> {
+                    position: p.position[..3].try_into().unwrap(),
+                    velocity: p.velocity[..3].try_into().unwrap(),
+                    target_position: p.target_position[..3].try_into().unwrap(),
+                    target_velocity: p.target_velocity[..3].try_into().unwrap(),
+                    max_velocity: p.max_velocity[..3].try_into().unwrap(),
+                    max_acceleration: p.max_acceleration[..3].try_into().unwrap(),
+                    min_position: p.min_position[..3].try_into().unwrap(),
+                    max_position: p.max_position[..3].try_into().unwrap(),
+                };
+                let c = plan(&q, &options).unwrap_or_else(|e| panic!("const-generic planner refuses what plan_dyn planned: {e}"));
+                assert_eq!(c.duration().to_bits(), tr.duration().to_bits(), "const-generic and run-time planners differ");
+                for j in 0..3 {
+                    assert_eq!(c.profile(j), tr.profile(j).unwrap(), "joint {j}: the two planners differ");
+                }
+            }
+        }
+        Err(e) => {
+            count(false);
+            assert!(!moderate, "a moderate problem refused: {e}\n{p:?}\n{options:?}");
+            if let Some(j) = e.joint() {
+                assert!(j <= p.dof, "the error names joint {j} of {}", p.dof);
+            }
+            assert!(!e.to_string().is_empty());
+            h.write_u8(e.kind() as u8);
+        }
+    }
+    h.finish()
+}
+
+// ---------------------------------------------------------------------------------------------
+// The controller
+
+thread_local! {
+    /// Controllers built once per thread: (arm, replan latency) → a fresh controller to clone.
+    static TEMPLATES: Vec<Controller> = {
+        let mut v = Vec::new();
+        for arm in [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford()] {
+            for latency in [0.0, 0.02] {
+                let mut c = ControllerConfig::default();
+                c.supervisor.replan_latency = latency;
+                if arm.joints().iter().any(|j| !j.drive.no_load_speed.is_finite()) {
+                    // an arm without drive data (the Stanford arm): limits given
+                    c.max_velocity = Some(vec![1.0; arm.dof()]);
+                    c.max_torque = Some(vec![60.0; arm.dof()]);
+                }
+                v.push(Controller::new(arm.clone(), c).expect("a default controller"));
+            }
+        }
+        v
+    };
+}
+
+/// A controller configured from the bytes: a default one of an arm (3 in 4), or one from
+/// settings that may be out of range, which `Controller::new` must take or refuse typed.
+fn controller_from(b: &mut Bytes) -> Option<Controller> {
+    let pick = b.u8();
+    let k = (pick as usize >> 2) % 6;
+    if pick & 3 != 3 {
+        return Some(TEMPLATES.with(|t| t[k].clone()));
+    }
+    let arm = [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford()][k / 2].clone();
+    let n = arm.dof();
+    let mut c = ControllerConfig::default();
+    let vec_of = |b: &mut Bytes, lo: f64, hi: f64| {
+        let len = if b.u8() % 16 == 15 { b.below(MAX_DOF + 2) } else { n };
+        (0..len).map(|_| b.positive_in(lo, hi)).collect::<Vec<f64>>()
+    };
+    let f = b.u8();
+    if f & 1 != 0 {
+        c.max_velocity = Some(vec_of(b, 0.01, 10.0));
+    }
+    if f & 2 != 0 {
+        c.max_acceleration = Some(vec_of(b, 0.01, 100.0));
+    }
+    if f & 4 != 0 {
+        c.max_torque = Some(vec_of(b, 0.1, 500.0));
+    }
+    if f & 8 != 0 {
+        c.alarm_error = Some(vec_of(b, 1e-4, 1.0));
+    }
+    if f & 16 != 0 {
+        c.dt = b.positive_in(1e-4, 1e-2);
+        c.stale_after = b.positive_in(1e-4, 0.1);
+        c.acceleration_margin = b.f64_in(0.0, 1.0);
+        c.saturation_ticks = b.below(300);
+    }
+    if f & 32 != 0 {
+        c.supervisor.ease = b.f64_in(0.0, 1.0);
+        c.supervisor.min_fraction = b.f64_in(0.0, 1.0);
+        c.supervisor.replan_latency = b.f64_in(0.0, 0.05);
+        c.supervisor.max_replans = b.below(12) as u32;
+        c.supervisor.min_samples = b.below(300);
+        c.supervisor.state_samples = b.below(300);
+        c.supervisor.action = if b.bool() { AlarmAction::Replan } else { AlarmAction::AbortAndHold };
+        c.supervisor.enabled = b.u8() % 8 != 7;
+    }
+    if f & 64 != 0 {
+        c.servo.integral_deadband = b.f64_in(0.0, 1e-3);
+        c.servo.bumpless_time_constant = b.positive_in(1e-3, 1.0);
+        c.plan.daring_fraction = b.f64_in(0.0, 1.0);
+        c.plan.synchronization = if b.bool() { Synchronization::Exact } else { Synchronization::Paper };
+        c.plan.reject_illogical = b.bool();
+    }
+    match Controller::new(arm, c) {
+        Ok(ctl) => Some(ctl),
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            assert!(!matches!(e, ControlError::NotStarted | ControlError::Faulted | ControlError::QueueFull { .. }), "Controller::new: {e:?}");
+            None
+        }
+    }
+}
+
+/// The synthetic arm a controller input drives: it moves as the reference asks, scaled by
+/// `follow` (below 1: it falls behind, the supervisor alarms and replans).
+struct Synthetic {
+    n: usize,
+    q: [f64; MAX_DOF],
+    v: [f64; MAX_DOF],
+    t: f64,
+    follow: f64,
+}
+
+/// Checks of one tick's result; the hash is fed what the controller answered. Whether it was
+/// taken.
+fn check_update(ctl: &Controller, before: (ControlState, Vec<f64>, usize), r: &Result<armctl::signals::Torques, ControlError>, h: &mut Fnv) -> bool {
+    let n = ctl.dof();
+    match r {
+        Ok(tau) => {
+            assert_eq!(tau.dof(), n);
+            for (j, &u) in tau.iter().enumerate() {
+                assert!(u.is_finite(), "joint {j}: command {u} (state {:?})", ctl.state());
+                assert!(u.abs() <= ctl.max_torque()[j] * (1.0 + 1e-12), "joint {j}: command {u} beyond the torque limit {}", ctl.max_torque()[j]);
+                hash_f64(h, u);
+            }
+            for (j, s) in ctl.reference().iter().enumerate() {
+                assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "joint {j}: reference {s:?} (state {:?})", ctl.state());
+            }
+        }
+        Err(e) => {
+            assert!(matches!(e, ControlError::Length { .. } | ControlError::NonFiniteTime { .. } | ControlError::TimeNotAdvancing { .. }), "update: {e:?}");
+            assert_eq!(ctl.state(), before.0, "a refused update changed the state");
+            assert_eq!(&ctl.last_command()[..], &before.1[..], "a refused update changed the command");
+            assert_eq!(ctl.queued(), before.2, "a refused update changed the queue");
+            h.write_u8(0xEE);
+        }
+    }
+    h.write_u8(ctl.state() as u8);
+    r.is_ok()
+}
+
+fn snapshot(ctl: &Controller) -> (ControlState, Vec<f64>, usize) {
+    (ctl.state(), ctl.last_command().to_vec(), ctl.queued())
+}
+
+/// An accepted move's plan, checked: finite, ending at the target asked, at the velocity asked
+/// or a relaxed one within the limit.
+fn check_accepted(ctl: &Controller, target: &[f64], velocity: Option<&[f64]>, tr: &DynTrajectory) {
+    let n = ctl.dof();
+    assert_eq!(tr.dof(), n);
+    let d = tr.duration();
+    assert!(d.is_finite() && d >= 0.0, "duration {d}");
+    for j in 0..n {
+        assert_eq!(tr.final_position(j), target[j], "joint {j}: the plan ends elsewhere");
+        let vf = velocity.map_or(0.0, |v| v[j]);
+        let fv = tr.final_velocity(j);
+        assert!(fv == vf || (tr.relaxed()[j] && fv.abs() <= ctl.max_velocity()[j]), "joint {j}: final velocity {fv} for {vf}");
+        let (lo, hi) = (ctl.model().joints()[j].min_position, ctl.model().joints()[j].max_position);
+        assert!(target[j] >= lo && target[j] <= hi, "joint {j}: target {} outside [{lo}, {hi}] accepted", target[j]);
+    }
+    for k in 0..=4 {
+        for s in &tr.at(d * k as f64 / 4.0)[..n] {
+            assert!(s.position.is_finite() && s.velocity.is_finite());
+        }
+    }
+}
+
+/// Whether `FUZZ_TRACE` is set: the controller case prints each call.
+fn trace() -> bool {
+    thread_local! {
+        static TRACE: bool = std::env::var_os("FUZZ_TRACE").is_some();
+    }
+    TRACE.with(|t| *t)
+}
+
+/// One controller input (see the module doc).
+pub fn controller_case(bytes: &[u8]) -> u64 {
+    let mut b = Bytes::new(bytes);
+    let mut h = Fnv::default();
+    let Some(mut ctl) = controller_from(&mut b) else { return 1 };
+    let n = ctl.dof();
+    let dt = ctl.dt();
+    let joints: Vec<(f64, f64)> = ctl.model().joints().iter().map(|j| (j.min_position, j.max_position)).collect();
+    let mut arm = Synthetic { n, q: [0.0; MAX_DOF], v: [0.0; MAX_DOF], t: 0.0, follow: 1.0 };
+    for j in 0..n {
+        let (lo, hi) = joints[j];
+        arm.q[j] = if b.bool() { 0.0f64.clamp(lo, hi) } else { lo + (hi - lo) * b.unit() };
+    }
+    let mut events: Vec<Event> = Vec::new();
+    let mut started = false;
+    for _ in 0..256 {
+        if b.is_empty() {
+            break;
+        }
+        let op = b.u8() % 16;
+        if trace() {
+            eprintln!("op {op}: state {:?}, t {}, q {:?}", ctl.state(), arm.t, &arm.q[..n]);
+        }
+        match op {
+            // a run of good ticks, the arm following the reference (well or badly)
+            0..=5 => {
+                let ticks = 1 + b.u8() as usize % 64 + if op == 0 { 200 } else { 0 };
+                arm.follow = 1.3 * b.unit();
+                let noise = 0.2 * b.unit();
+                for k in 0..ticks {
+                    arm.t += dt;
+                    let m = Measurement::new(arm.t, &arm.q[..n], &arm.v[..n]).unwrap();
+                    let before = snapshot(&ctl);
+                    let r = ctl.update(arm.t, &m);
+                    started |= check_update(&ctl, before, &r, &mut h);
+                    // the arm moves as the reference asks, scaled, with a wobble
+                    for j in 0..n {
+                        let want = ctl.reference()[j].velocity;
+                        let wobble = noise * ((k * 7 + j * 13) as f64).sin();
+                        arm.v[j] = arm.follow * want * (1.0 + wobble);
+                        arm.q[j] += arm.v[j] * dt;
+                    }
+                }
+            }
+            // one reading with absurd entries: NaN, infinities, 1e300
+            6 => {
+                arm.t += dt;
+                let mut q = arm.q;
+                let mut v = arm.v;
+                for _ in 0..1 + b.below(3) {
+                    let j = b.below(n);
+                    if b.bool() {
+                        q[j] = b.f64();
+                    } else {
+                        v[j] = b.f64();
+                    }
+                }
+                let m = Measurement::new(arm.t, &q[..n], &v[..n]).unwrap();
+                if trace() {
+                    eprintln!("  reading {m:?}");
+                }
+                let before = snapshot(&ctl);
+                let r = ctl.update(arm.t, &m);
+                started |= check_update(&ctl, before, &r, &mut h);
+            }
+            // a time that stops, goes back, jumps, is NaN; a reading stale, early or reordered
+            7 => {
+                let step = match b.u8() % 10 {
+                    0 => 0.0,
+                    1 => -dt,
+                    2 => f64::NAN,
+                    3 => f64::INFINITY,
+                    4 => 0.05,
+                    5 => 1e-12,
+                    6 => b.f64(),
+                    _ => dt,
+                };
+                let t = arm.t + step;
+                let mt = match b.u8() % 6 {
+                    0 => t - b.f64_in(0.0, 0.1),
+                    1 => t + b.f64_in(0.0, 0.01),
+                    2 => b.f64(),
+                    _ => t,
+                };
+                let m = Measurement::new(mt, &arm.q[..n], &arm.v[..n]).unwrap();
+                let before = snapshot(&ctl);
+                let r = ctl.update(t, &m);
+                started |= check_update(&ctl, before, &r, &mut h);
+                if r.is_ok() {
+                    arm.t = t;
+                }
+            }
+            // a plausible move, in range, maybe arriving moving
+            8..=10 => {
+                let target: Vec<f64> = joints.iter().map(|&(lo, hi)| lo + (hi - lo) * b.unit()).collect();
+                let vel: Option<Vec<f64>> = b.bool().then(|| (0..n).map(|_| b.f64_in(-0.5, 0.5)).collect());
+                let queued = ctl.queued();
+                match ctl.move_to(&target, vel.as_deref()) {
+                    Ok(acc) => {
+                        count(true);
+                        check_accepted(&ctl, &target, vel.as_deref(), &acc.trajectory);
+                        assert_eq!(ctl.queued(), queued + 1);
+                        hash_f64(&mut h, acc.trajectory.duration());
+                    }
+                    Err(e) => {
+                        count(false);
+                        assert_eq!(ctl.queued(), queued, "a refused move was queued: {e}");
+                        // the arguments are checked first, then the state
+                        let finite = vel.as_ref().is_none_or(|v| v.iter().all(|x| x.is_finite()));
+                        if finite && ctl.state() == ControlState::Fault {
+                            assert_eq!(e, ControlError::Faulted);
+                        } else if finite && !started {
+                            assert_eq!(e, ControlError::NotStarted);
+                        }
+                        h.write_u8(0xAA);
+                    }
+                }
+            }
+            // an absurd move: any numbers, any length
+            11 => {
+                let len = if b.u8() % 4 == 3 { b.below(MAX_DOF + 2) } else { n };
+                let target: Vec<f64> = (0..len).map(|_| b.f64()).collect();
+                let vel: Option<Vec<f64>> = b.bool().then(|| (0..len).map(|_| b.f64()).collect());
+                let queued = ctl.queued();
+                match ctl.move_to(&target, vel.as_deref()) {
+                    Ok(acc) => {
+                        check_accepted(&ctl, &target, vel.as_deref(), &acc.trajectory);
+                        assert_eq!(ctl.queued(), queued + 1);
+                    }
+                    Err(e) => {
+                        assert_eq!(ctl.queued(), queued, "a refused move was queued: {e}");
+                        if len != n {
+                            assert!(matches!(e, ControlError::Length { .. }), "{e:?}");
+                        }
+                    }
+                }
+            }
+            // a pose: reachable (forward kinematics of a configuration in range) or absurd
+            12 => {
+                let pose = if b.bool() {
+                    let q: Vec<f64> = joints.iter().map(|&(lo, hi)| lo + (hi - lo) * b.unit()).collect();
+                    armctl::arm::flange_pose(ctl.model(), &q).unwrap()
+                } else {
+                    use armctl::nalgebra::{Isometry3, Translation3, UnitQuaternion};
+                    let (x, y, z) = (b.f64(), b.f64(), b.f64());
+                    let (r, p, yaw) = (b.f64_in(-3.0, 3.0), b.f64_in(-3.0, 3.0), b.f64_in(-3.0, 3.0));
+                    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, p, yaw))
+                };
+                let queued = ctl.queued();
+                match ctl.move_to_pose(&pose) {
+                    Ok(acc) => {
+                        let target: Vec<f64> = (0..n).map(|j| acc.trajectory.final_position(j)).collect();
+                        check_accepted(&ctl, &target, None, &acc.trajectory);
+                    }
+                    Err(e) => assert_eq!(ctl.queued(), queued, "a refused pose was queued: {e}"),
+                }
+            }
+            13 => {
+                ctl.clear_fault();
+                assert_ne!(ctl.state(), ControlState::Fault);
+            }
+            14 => {
+                ctl.take_events(&mut events);
+            }
+            // a reading of the wrong joint count
+            _ => {
+                let m = loop {
+                    let k = 1 + b.below(MAX_DOF);
+                    if k != n {
+                        break Measurement::new(arm.t + dt, &vec![0.0; k], &vec![0.0; k]).unwrap();
+                    }
+                };
+                let before = snapshot(&ctl);
+                let r = ctl.update(arm.t + dt, &m);
+                assert!(matches!(r, Err(ControlError::Length { .. })), "{r:?}");
+                check_update(&ctl, before, &r, &mut h);
+            }
+        }
+        // what a fault says of itself
+        if ctl.state() == ControlState::Fault {
+            let home: Vec<f64> = joints.iter().map(|&(lo, hi)| 0.0f64.clamp(lo, hi)).collect();
+            let r = ctl.move_to(&home, None);
+            assert!(r == Err(ControlError::Faulted), "a move in fault: {r:?}");
+        }
+    }
+    ctl.take_events(&mut events);
+    for e in &events {
+        assert!(e.time.is_finite(), "event {e:?} at a time that is not finite");
+        if let EventKind::Fault { reason } = &e.kind {
+            assert!(!reason.to_string().is_empty());
+            if let Some(j) = reason.joint() {
+                assert!(j < n, "fault names joint {j} of {n}");
+            }
+        }
+        h.write_u8(e.kind.name().len() as u8);
+    }
+    h.finish()
+}
+
+// ---------------------------------------------------------------------------------------------
+// The plant and the URDF reader (the older targets)
+
+/// Arbitrary torques (NaN and infinities included) into the full plant: each step refuses with
+/// a typed error, leaving the state as it was, or leaves a finite state.
+pub fn plant_case(bytes: &[u8]) -> u64 {
+    thread_local! {
+        static PLANT: Plant = {
+            let mut p = Plant::new(ArmModel::puma560(), PlantConfig::default(), 3).unwrap();
+            p.set_brakes(false);
+            p
+        };
+    }
+    let mut plant = PLANT.with(|p| p.clone());
+    let mut h = Fnv::default();
+    let mut b = Bytes::new(bytes);
+    if b.u8() % 4 == 3 {
+        plant.set_payload(Payload::from_components(b.positive_in(0.1, 20.0), [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).ok();
+    }
+    for _ in 0..200 {
+        if b.is_empty() {
+            break;
+        }
+        let mut torque = [0.0; 6];
+        for t in &mut torque {
+            *t = b.f64_in(-100.0, 100.0);
+        }
+        let before = *plant.state();
+        match plant.step(&torque) {
+            Ok(()) => {
+                let s = plant.state();
+                assert!(s.q[..6].iter().chain(&s.qd[..6]).all(|x| x.is_finite()), "non-finite state");
+                hash_f64(&mut h, s.q[1]);
+            }
+            Err(e) => {
+                assert_eq!(&before.q[..6], &plant.state().q[..6], "an error changed the state: {e}");
+                h.write_u8(0xEE);
+            }
+        }
+    }
+    h.finish()
+}
+
+/// Arbitrary text as a URDF: a model or a typed error, never a panic; a model that loads is
+/// valid and has a flange pose at zero.
+pub fn urdf_case(bytes: &[u8]) -> u64 {
+    let Ok(text) = std::str::from_utf8(bytes) else { return 0 };
+    match ArmModel::from_urdf_str(text) {
+        Ok(model) => {
+            assert!(model.validate().is_ok());
+            let q = vec![0.0; model.dof()];
+            let _ = armctl::arm::flange_pose(&model, &q);
+            model.dof() as u64
+        }
+        Err(e) => e.to_string().len() as u64,
+    }
+}
