@@ -81,7 +81,12 @@ pub struct ScenarioError {
 
 impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}:{}: {}", self.file.display(), self.line, self.column, self.kind.as_str())?;
+        // a mistake with no place in the file (it cannot be read) names the file alone
+        if self.line == 0 {
+            write!(f, "{}: {}", self.file.display(), self.kind.as_str())?;
+        } else {
+            write!(f, "{}:{}:{}: {}", self.file.display(), self.line, self.column, self.kind.as_str())?;
+        }
         if !self.key.is_empty() {
             write!(f, ": {}", self.key)?;
         }
@@ -151,6 +156,20 @@ struct TankSpec {
 }
 
 impl TankSpec {
+    /// Each corner's coordinates finite, at its own key (`medium.min[2]`): the plant's check
+    /// names only "the tank corner".
+    fn check(&self, cx: &Ctx, key: &str) -> Result<(), ScenarioError> {
+        for (corner, v) in [("min", &self.min), ("max", &self.max)] {
+            if let Some(k) = (0..3).find(|&k| !v[k].is_finite()) {
+                return Err(cx.invalid(&format!("{key}.{corner}[{k}]"), format!("{} is not a finite number", v[k])));
+            }
+        }
+        if let Some(k) = (0..3).find(|&k| self.min[k] > self.max[k]) {
+            return Err(cx.invalid(&format!("{key}.min[{k}]"), format!("{} is above max[{k}] = {}: the lower corner must not exceed the upper one", self.min[k], self.max[k])));
+        }
+        Ok(())
+    }
+
     fn tank(&self) -> WaterTank {
         WaterTank { min: self.min, max: self.max, linear_drag: self.linear_drag, quadratic_drag: self.quadratic_drag }
     }
@@ -783,6 +802,9 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     if b.release_on_command == Some(false) && b.release_threshold.is_some() {
         return Err(cx.invalid("plant.brakes.release_threshold", "a threshold with release_on_command = false is never used: drop one"));
     }
+    if let Some(m) = &f.medium {
+        m.check(cx, "medium")?;
+    }
     let seed = p.seed.unwrap_or(1);
     let payload = f.payload.map(|p| p.payload());
     let mut plant = Plant::new(arm.clone(), plant_config, seed).map_err(|e| plant_error(cx, &e, "medium"))?;
@@ -946,6 +968,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             None => {}
         }
         if let Some(m) = ch.medium {
+            m.check(cx, &format!("{key}.medium"))?;
             let mut probe = plant.clone();
             probe.set_medium(Some(m.tank())).map_err(|e| plant_error(cx, &e, &format!("{key}.medium")))?;
             kinds.push(PlantChangeKind::SetMedium(Some(m.tank())));

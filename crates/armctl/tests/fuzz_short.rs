@@ -76,6 +76,26 @@ fn the_plan_check_rejects_a_wrong_plan() {
     assert!(fuzz_cases::check_plan(&q, &tr).is_err());
 }
 
+/// Known, left to the planner (found by the fuzzer): a joint with no displacement whose start
+/// speed is the smallest subnormal, 5e-324 rad/s, is refused by the exact synchronisation
+/// ("duration … cannot be taken", or with the spread shape a precision loss) although resting
+/// is a plan; 1e-310 rad/s is planned. A typed refusal, not a panic, so within the fuzz
+/// contract; ignored until the planner takes it. Fails today.
+#[test]
+#[ignore]
+fn known_a_subnormal_start_speed_is_refused() {
+    let mut p = DynProblem::new(2);
+    p.target_position[0] = 1.0;
+    p.max_velocity[..2].copy_from_slice(&[1.0, 0.65]);
+    p.max_acceleration[..2].copy_from_slice(&[100.0, 8.0]);
+    p.position[1] = -1.28;
+    p.target_position[1] = -1.28;
+    p.velocity[1] = 5e-324;
+    let o = PlanOptions { synchronization: armctl::plan::Synchronization::Exact, ..Default::default() };
+    let tr = plan_dyn(&p, &o).expect("resting is a plan");
+    fuzz_cases::check_plan(&p, &tr).unwrap();
+}
+
 #[test]
 #[ignore]
 fn long_planner_run() {

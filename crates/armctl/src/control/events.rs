@@ -48,7 +48,7 @@ pub enum FaultReason {
     /// than one revolution (2π rad; 2π m for a prismatic joint) outside the joint's range, or
     /// a speed above ten times the drive's no-load speed (a hundred times the velocity limit
     /// where the drive gives none). A glitch like this would otherwise overflow the servo.
-    #[error("joint {joint}: measured {quantity} {value} is beyond {bound}, not a reading of this arm")]
+    #[error("joint {joint}: measured {quantity} {value:?} is beyond {bound:?}, not a reading of this arm")]
     ImplausibleMeasurement {
         /// Joint index.
         joint: usize,
