@@ -5,13 +5,10 @@
 //! prints each row's text instead of comparing it.
 
 #[path = "support/fuzz_cli_cases.rs"]
-#[allow(dead_code)]
 mod fuzz_cli_cases;
 #[path = "../../armctl/tests/support/fuzz_cases.rs"]
-#[allow(dead_code)]
 mod fuzz_cases;
 #[path = "../../armctl/tests/support/fuzz_input.rs"]
-#[allow(dead_code)]
 mod fuzz_input;
 
 use armctl_cli::plan_json::plan_text;
@@ -93,6 +90,7 @@ fn f00_no_number_of_a_scenario_may_be_nan_or_infinite() {
             checked += 1;
         }
     }
+    eprintln!("{checked} scenario files, each refused at its line");
     assert!(checked > 150, "{checked}");
 }
 

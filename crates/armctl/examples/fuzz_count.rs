@@ -53,7 +53,7 @@ fn main() {
         let mut i = 0u64;
         total += fuzz_input::drive(target, chunk_seed, m, max_len, |bytes| {
             let h = case(bytes);
-            if i % 64 == 0 {
+            if i.is_multiple_of(64) {
                 assert_eq!(case(bytes), h, "the same bytes gave different bits");
             }
             combined = combined.rotate_left(5) ^ h;

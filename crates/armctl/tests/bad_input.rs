@@ -200,6 +200,7 @@ fn a01_urdf_that_is_not_xml() {
     let e = ArmModel::from_urdf_str("<robot name=\"r\"><link").expect_err("refused");
     assert!(matches!(&e, ModelError::Urdf { element, .. } if element == "robot"), "{e:?}");
     assert!(e.to_string().starts_with("URDF: robot: "), "{e}");
+    shows("A1", &e, "URDF: robot: malformed URDF: No elements found");
 }
 
 /// A2. Catches a revolute joint without limits taken as unlimited.
@@ -302,6 +303,7 @@ fn a12_ik_pose_out_of_reach() {
     let e = armctl::arm::ik::closed_form(&ArmModel::puma560(), &pose, None).expect_err("refused");
     assert!(matches!(e, IkError::Unreachable { .. }), "{e:?}");
     assert!(e.to_string().starts_with("pose out of reach: the wrist centre is "), "{e}");
+    shows("A12", &e, "pose out of reach: the wrist centre is 4.125943 m outside the workspace (farther from the shoulder than the arm reaches)");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -177,7 +177,7 @@ pub fn scenario_text(b: &mut Bytes) -> String {
                 s.replace_range(i..j, &v);
             }
             // a line deleted, doubled, swapped with another
-            7 | 8 | 9 => {
+            7..=9 => {
                 let mut lines: Vec<String> = s.lines().map(String::from).collect();
                 if lines.is_empty() {
                     continue;

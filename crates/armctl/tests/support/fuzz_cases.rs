@@ -19,7 +19,8 @@
 //!   command finite and within the torque limit; every refusal typed and changing nothing;
 //!   every accepted move a checked plan that ends at its target.
 //! * [`plant_case`], [`urdf_case`]: the older targets (`fuzz/fuzz_targets/{plant,urdf}.rs`).
-#![allow(dead_code, clippy::needless_range_loop)]
+// `!(x <= y)` is meant: it is true for NaN as well.
+#![allow(dead_code, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use super::fuzz_input::Bytes;
 use armctl::arm::{ArmModel, Payload};
