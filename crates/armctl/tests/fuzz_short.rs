@@ -77,13 +77,14 @@ fn the_plan_check_rejects_a_wrong_plan() {
 }
 
 /// Known, left to the planner (found by the fuzzer): a joint with no displacement whose start
-/// speed is the smallest subnormal, 5e-324 rad/s, is refused by the exact synchronisation
-/// ("duration … cannot be taken", or with the spread shape a precision loss) although resting
-/// is a plan; 1e-310 rad/s is planned. A typed refusal, not a panic, so within the fuzz
-/// contract; ignored until the planner takes it. Fails today.
+/// speed is so small that its square underflows — 5e-324 rad/s beside a joint that sets the
+/// duration (the exact synchronisation: "duration … cannot be taken"), or -2.09e-160 rad/s on
+/// its own (every policy and shape: a precision loss) — is refused, although resting (or
+/// a braking of no length) is a plan; 1e-310 and +1e-160 rad/s are planned. Typed refusals,
+/// not panics, so within the fuzz contract; ignored until the planner takes them. Fails today.
 #[test]
 #[ignore]
-fn known_a_subnormal_start_speed_is_refused() {
+fn known_a_tiny_start_speed_is_refused() {
     let mut p = DynProblem::new(2);
     p.target_position[0] = 1.0;
     p.max_velocity[..2].copy_from_slice(&[1.0, 0.65]);
@@ -94,6 +95,14 @@ fn known_a_subnormal_start_speed_is_refused() {
     let o = PlanOptions { synchronization: armctl::plan::Synchronization::Exact, ..Default::default() };
     let tr = plan_dyn(&p, &o).expect("resting is a plan");
     fuzz_cases::check_plan(&p, &tr).unwrap();
+    let mut q = DynProblem::new(1);
+    q.position[0] = -0.5872739757381549;
+    q.target_position[0] = q.position[0];
+    q.velocity[0] = -2.0885863718834453e-160;
+    q.max_velocity[0] = 5.6;
+    q.max_acceleration[0] = 3.7;
+    let tr = plan_dyn(&q, &PlanOptions::default()).expect("a brake of no length is a plan");
+    fuzz_cases::check_plan(&q, &tr).unwrap();
 }
 
 #[test]
