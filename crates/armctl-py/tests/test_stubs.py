@@ -448,8 +448,11 @@ def world():
     ctl = armctl.Controller(arm)
     log = armctl.simulate(plant, ctl, [{"position": TARGET}], duration=0.2)
     traj = armctl.plan([0.0, 0.0], [0.0, 0.0], [0.2, 0.1], [0.0, 0.3], [1.0, 1.0], [2.0, 2.0])
+    ext = armctl.ExternalRun(armctl.Controller(arm), [{"position": TARGET}], duration=0.01)
+    z = np.zeros(arm.dof)
+    ext.tick(0.0, Q0, z, Q0, z, z)
     return {"Arm": arm, "Plant": plant, "Controller": ctl, "Log": log, "Trajectory": traj,
-            "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact")}
+            "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext}
 
 
 def calls(w):
@@ -488,6 +491,11 @@ def calls(w):
         "Controller.move_to": [ctl.move_to(Q0, velocity=None)],
         "Controller.move_to_pose": [ctl.move_to_pose(arm.fk(TARGET))],
         "Controller.update": [armctl.Controller(arm).update(0.0, Q0, z)],
+        "Arm.set_link": [armctl.Arm.vicarm().set_link(1, 2.0, [0.1, 0, 0], [0.01, 0.01, 0.01, 0, 0, 0])],
+        "ExternalRun.tick": [w["ExternalRun"].tick(0.001, Q0, z, Q0, z, z, measurement_time=0.001)],
+        "to_mjcf": [_native.to_mjcf(arm), _native.to_mjcf(arm, (2.0, [0, 0, 0], [8e-4, 8e-4, 8e-4, 0, 0, 0]), timestep=1e-3)],
+        "sweep_plan": [plan_ := _native.sweep_plan("vicarm", list(Q0), [1], [0.0], ["air"], [0.2], ["e"], 1)],
+        "sweep_point": [_native.sweep_point(*plan_[0])],
     }
 
 

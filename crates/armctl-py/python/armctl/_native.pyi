@@ -196,16 +196,24 @@ class Arm:
     @property
     def joint_limits(self) -> _F64:
         """Joint ranges, `(dof, 2)` rows [min, max], rad (m); ±inf for none."""
-    def fk(self, q: ArrayLike) -> _F64:
-        """Flange pose in the base frame at positions `q` (rad, m): 4×4 homogeneous (translation in m)."""
+    def fk(self, q: ArrayLike, frame: str | None = None) -> _F64:
+        """Flange (or named `frame`) pose in the base frame at positions `q` (rad, m): 4×4 homogeneous (translation in m)."""
+    @property
+    def frames(self) -> list[str]:
+        """The named frames fixed to the arm (a URDF's links); `"flange"` always names the flange."""
+    @property
+    def locked_joints(self) -> list[str]:
+        """URDF joints off the chain, locked at zero and their links lumped (a gripper's fingers)."""
     def link_poses(self, q: ArrayLike) -> _F64:
         """Every joint's moving frame in the base frame at `q` (rad, m): `(dof, 4, 4)` (translations in m)."""
-    def jacobian(self, q: ArrayLike) -> _F64:
-        """Geometric Jacobian of the flange at `q` (rad, m): `(6, dof)`, rows v (m/s) then ω (rad/s) per unit joint velocity."""
+    def jacobian(self, q: ArrayLike, frame: str | None = None) -> _F64:
+        """Geometric Jacobian of the flange (or named `frame`) at `q` (rad, m): `(6, dof)`, rows v (m/s) then ω (rad/s) per unit joint velocity."""
     def ik(self, t: _Pose, near: ArrayLike | None = None) -> list[tuple[_F64, str]]:
         """Inverse kinematics for the flange pose `t` (m): solutions `(q rad, label)`, nearest `near` (rad) first; raises IkError."""
     def set_payload(self, mass: float, com: ArrayLike, inertia: ArrayLike) -> None:
         """Attach a load at the flange: `mass` (kg), `com` (m), `inertia` about the COM (6 components or 3×3, kg·m²)."""
+    def set_link(self, joint: int, mass: float, com: ArrayLike, inertia: ArrayLike) -> None:
+        """Replace joint `joint`'s link: `mass` (kg), `com` (m), `inertia` about the COM (kg·m²), in its moving frame."""
     def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> _F64:
         """Joint efforts τ = M·q̈ + C·q̇ + g (N·m, N) at `q` (rad, m), `qd` (rad/s, m/s), `qdd` (rad/s², m/s²)."""
     def mass_matrix(self, q: ArrayLike) -> _F64:
@@ -407,8 +415,8 @@ class Controller:
         """`dt` s; limits per joint (rad/s, rad/s², N·m; None: from the arm); `**config`: the core's ControllerConfig."""
     def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Trajectory:
         """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its plan."""
-    def move_to_pose(self, pose: _Pose) -> Trajectory:
-        """Queue a move of the flange to `pose` (base frame, m) through inverse kinematics, arriving at rest."""
+    def move_to_pose(self, pose: _Pose, frame: str | None = None) -> Trajectory:
+        """Queue a move of the flange (or named `frame` on the last link) to `pose` (base frame, m) through inverse kinematics, arriving at rest."""
     def update(self, t: float, position: ArrayLike, velocity: ArrayLike, measurement_time: float | None = None) -> _F64:
         """One tick at time `t` (s) with the measured `position` (rad), `velocity` (rad/s): the torque command (N·m)."""
     def clear_fault(self) -> None:
@@ -589,3 +597,87 @@ def critical_payload(
     max_mass: float = 100.0,
 ) -> float | None:
     """The smallest payload mass (kg) at `com` (m) with `inertia` per kg (kg·m²/kg) that makes `trajectory` infeasible; None up to `max_mass` kg."""
+
+# ---------------------------------------------------------------------------------------------
+# plants armctl does not simulate (MuJoCo, hardware), and the MJCF writer
+
+class ExternalRun:
+    """The experiment loop for a plant the caller steps, recorded as `simulate` records (s, rad, rad/s, N·m)."""
+
+    def __init__(
+        self,
+        controller: Controller,
+        moves: Iterable[_Move | tuple[ArrayLike] | tuple[ArrayLike, ArrayLike | None] | tuple[ArrayLike, ArrayLike | None, float]],
+        duration: float | None = None,
+        sensor_side: _SensorSide = "link",
+    ) -> None:
+        """`moves` as `simulate` takes them (`at` in s), `duration` s (None: until settled, at most 30 s)."""
+    @property
+    def dt(self) -> float:
+        """The control period, s."""
+    @property
+    def finished(self) -> bool:
+        """Whether the run has ended (every move held 0.3 s, or `duration` s reached)."""
+    def log(self) -> Log:
+        """The run so far as a `Log` (s, rad, rad/s, N·m)."""
+    def tick(
+        self,
+        t: float,
+        position: ArrayLike,
+        velocity: ArrayLike,
+        link_position: ArrayLike,
+        link_velocity: ArrayLike,
+        drive_torque: ArrayLike,
+        *,
+        motor_position: ArrayLike | None = None,
+        motor_velocity: ArrayLike | None = None,
+        measurement_time: float | None = None,
+    ) -> _F64:
+        """One period at plant time `t` (s) on the reading (rad, rad/s) and true state (rad, rad/s, N·m): the torques (N·m)."""
+    def __len__(self) -> int:
+        """Ticks recorded."""
+
+def to_mjcf(
+    arm: Arm,
+    payload: float | tuple[float, ArrayLike, ArrayLike] | None = None,
+    *,
+    repair_inertia: bool = False,
+    timestep: float = 1e-3,
+) -> str:
+    """MJCF text of `arm` with `payload` (kg, m, kg·m²) at the flange; MuJoCo's `timestep` s; raises ModelError."""
+
+# ---------------------------------------------------------------------------------------------
+# the benchmark grid (armctl.sweep)
+
+class SweepError(Error):
+    """A benchmark grid was refused; `.setting` names the grid's setting at fault."""
+
+SWEEP_CSV_HEADER: str
+
+# (arm, start rad, move sets as (position rad, velocity rad/s) lists, set, λ, medium, noise, controllers)
+_MoveSets = list[list[tuple[list[float], list[float] | None]]]
+_SweepPoint = tuple[str, list[float], _MoveSets, int, float, str, float, list[str]]
+
+def sweep_plan(
+    arm: str,
+    start: Sequence[float],
+    sets: Sequence[int],
+    payloads: Sequence[float],
+    media: Sequence[str],
+    noise: Sequence[float],
+    controllers: Sequence[str],
+    seed: int,
+) -> list[_SweepPoint]:
+    """The grid's points in canonical order (λ dimensionless, noise a fraction of speed, start rad); raises SweepError."""
+
+def sweep_point(
+    arm: str,
+    start: Sequence[float],
+    move_sets: _MoveSets,
+    set: int,
+    lam: float,
+    medium: str,
+    noise: float,
+    controllers: Sequence[str],
+) -> tuple[list[dict[str, Any]], list[str], str | None]:
+    """Run one grid point: rows (SI units: kg, s, rad, N·m), their CSV lines, or why it was skipped."""

@@ -18,18 +18,23 @@ imported when they are called; :func:`to_mjcf` needs nothing but armctl.
 
 import math
 import numbers
+from collections.abc import Iterable
+from typing import Any, Optional, Union
 
 import numpy as np
 
 from armctl import _native
-from armctl._native import ControlError, ExternalRun, ModelError, SimError
+from armctl._native import Arm, ControlError, Controller, Error, ExternalRun, Log, ModelError, SimError
+
+# a payload: a bare mass (kg), or (mass kg, centre of mass (3,) m, inertia (6,) or (3, 3) kg·m²)
+Payload = Union[float, tuple[float, Any, Any], None]
 
 __all__ = ["to_mjcf", "load", "drive"]
 
 
-def _mujoco():
+def _mujoco() -> Any:
     try:
-        import mujoco
+        import mujoco  # type: ignore[import-untyped]
     except ImportError as e:  # pragma: no cover - exercised only without mujoco installed
         raise ImportError(
             "armctl.mujoco.load and armctl.mujoco.drive need MuJoCo: pip install mujoco "
@@ -38,14 +43,14 @@ def _mujoco():
     return mujoco
 
 
-def _error(cls, msg, setting=None, joint=None):
+def _error(cls: type[Error], msg: str, setting: Optional[str] = None, joint: Optional[int] = None) -> Error:
     e = cls(msg)
     e.setting = setting
     e.joint = joint
     return e
 
 
-def to_mjcf(arm, payload=None, *, repair_inertia=False, timestep=1e-3):
+def to_mjcf(arm: Arm, payload: Payload = None, *, repair_inertia: bool = False, timestep: float = 1e-3) -> str:
     """The MJCF document (a ``str``) of ``arm``: see the Rust docs of ``armctl::arm::mjcf``.
 
     * One body per joint (``link1`` … ``linkN``), placed where the arm's joint frames are, with
@@ -73,21 +78,22 @@ def to_mjcf(arm, payload=None, *, repair_inertia=False, timestep=1e-3):
     return _native.to_mjcf(arm, payload, repair_inertia=repair_inertia, timestep=timestep)
 
 
-def _payload_inertia(payload):
+def _payload_inertia(payload: Payload) -> Optional[tuple[float, Any, Any]]:
     """The payload as (mass kg, com (3,) m, inertia (3, 3) kg·m²), or None."""
     if payload is None:
         return None
     if isinstance(payload, numbers.Real) and not isinstance(payload, bool):
         return float(payload), np.zeros(3), np.zeros((3, 3))
-    mass, com = float(payload[0]), np.asarray(payload[1], dtype=float)
-    i = np.asarray(payload[2], dtype=float) if len(payload) > 2 else np.zeros(6)
+    p: Any = payload
+    mass, com = float(p[0]), np.asarray(p[1], dtype=float)
+    i: Any = np.asarray(p[2], dtype=float) if len(p) > 2 else np.zeros(6)
     if i.shape == (6,):
         ixx, iyy, izz, ixy, iyz, ixz = i
         i = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     return mass, com, i
 
 
-def load(arm, payload=None, *, q0=None, inertia="exact", timestep=1e-3):
+def load(arm: Arm, payload: Payload = None, *, q0: Any = None, inertia: str = "exact", timestep: float = 1e-3) -> tuple[Any, Any]:
     """The arm as a compiled MuJoCo model: ``(mujoco.MjModel, mujoco.MjData)``, the data at
     ``q0`` (rad, m; default zeros) at rest, forward kinematics done.
 
@@ -120,7 +126,7 @@ def load(arm, payload=None, *, q0=None, inertia="exact", timestep=1e-3):
             b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
             if b < 0:
                 continue
-            r = np.zeros(9)
+            r: Any = np.zeros(9)
             mujoco.mju_quat2Mat(r, model.body_iquat[b])
             r = r.reshape(3, 3)
             d = r.T @ np.asarray(table, dtype=float) @ r
@@ -145,12 +151,15 @@ def load(arm, payload=None, *, q0=None, inertia="exact", timestep=1e-3):
     return model, data
 
 
-def _joint_map(mujoco, model, n):
+def _joint_map(mujoco: Any, model: Any, n: int) -> tuple[Any, Any, Any, Any]:
     """qpos and qvel indices, actuator indices and gears of the model's joints, in order."""
     if model.njnt != n:
         raise _error(ControlError, f"the MuJoCo model has {model.njnt} joints, the controller {n}", setting="model")
     hinge, slide = int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE)
-    qadr, dadr, act, gear = [], [], [], []
+    qadr: list[int] = []
+    dadr: list[int] = []
+    act: list[int] = []
+    gear: list[float] = []
     for j in range(n):
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or f"#{j}"
         if int(model.jnt_type[j]) not in (hinge, slide):
@@ -179,7 +188,7 @@ def _joint_map(mujoco, model, n):
     return np.array(qadr), np.array(dadr), np.array(act), np.array(gear)
 
 
-def drive(model, data, controller, moves, duration=None, velocity_noise=0.0, seed=0, *, noise_floor=0.0):
+def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], duration: Optional[float] = None, velocity_noise: float = 0.0, seed: int = 0, *, noise_floor: float = 0.0) -> Log:
     """Run ``controller`` (an :class:`armctl.Controller`) against the MuJoCo model ``model`` /
     ``data`` from the state ``data`` holds, as :func:`armctl.simulate` runs it against armctl's
     plant, and return the run as the same :class:`armctl.Log`.
@@ -217,7 +226,7 @@ def drive(model, data, controller, moves, duration=None, velocity_noise=0.0, see
     if substeps < 1 or abs(substeps * h - dt) > 1e-9 * dt:
         raise _error(SimError, f"MuJoCo's timestep {h} s does not divide the controller's period {dt} s", setting="timestep")
     for name, v in (("velocity_noise", velocity_noise), ("noise_floor", noise_floor)):
-        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not (math.isfinite(v) and v >= 0):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not (math.isfinite(float(v)) and float(v) >= 0):
             raise _error(SimError, f"{name} = {v!r} is invalid: must be finite and non-negative", setting=name)
     noisy = velocity_noise > 0 or noise_floor > 0
     rng = np.random.default_rng(seed)

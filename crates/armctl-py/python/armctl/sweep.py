@@ -29,7 +29,7 @@ __all__ = ["SweepGrid", "SweepTable", "SweepError", "sweep", "CSV_HEADER"]
 CSV_HEADER: str = _native.SWEEP_CSV_HEADER
 
 #: The columns of a row, in the CSV's order.
-COLUMNS: tuple = tuple(CSV_HEADER.split(","))
+COLUMNS: tuple[str, ...] = tuple(CSV_HEADER.split(","))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -73,7 +73,7 @@ def _error(setting: str, message: str) -> SweepError:
     return e
 
 
-def _names(setting: str, value: Any) -> list:
+def _names(setting: str, value: Any) -> list[str]:
     if isinstance(value, str):
         return [v.strip() for v in value.split(",")]
     try:
@@ -86,7 +86,7 @@ def _names(setting: str, value: Any) -> list:
     return items
 
 
-def _numbers(setting: str, value: Any, kind: type) -> list:
+def _numbers(setting: str, value: Any, kind: type) -> list[Any]:
     if isinstance(value, (str, bytes)):
         raise _error(setting, f"{value!r}: give a sequence of numbers")
     try:
@@ -115,7 +115,7 @@ def _grid(grid: Union[SweepGrid, Mapping[str, Any], None]) -> SweepGrid:
     raise TypeError(f"grid: a dict or an armctl.SweepGrid, not {type(grid).__name__}")
 
 
-class SweepTable(list):
+class SweepTable(list[dict[str, Any]]):
     """The rows of a sweep, a list of dicts in the grid's canonical order, one per run.
 
     Each row has the columns of :data:`CSV_HEADER`: ``set``, ``lambda`` (λ), ``medium``,
@@ -130,12 +130,12 @@ class SweepTable(list):
     ``medium``, ``noise`` and ``reason``.
     """
 
-    def __init__(self, rows: Iterable[dict] = (), lines: Iterable[str] = (), skipped: Iterable[dict] = ()):
+    def __init__(self, rows: Iterable[dict[str, Any]] = (), lines: Iterable[str] = (), skipped: Iterable[dict[str, Any]] = ()) -> None:
         super().__init__(rows)
         self._lines = list(lines)
         self.skipped = list(skipped)
 
-    def to_csv(self, path=None) -> str:
+    def to_csv(self, path: Union[str, "os.PathLike[str]", None] = None) -> str:
         """The table as ``armctl sweep`` writes its CSV (the same bytes for the same grid: SI
         units in the column names, kg, s, rad, rad/s, N·m); written to ``path`` when given.
         Returns the text."""
@@ -153,7 +153,7 @@ def _cores() -> int:
         return os.cpu_count() or 1
 
 
-def _run_point(args: tuple):
+def _run_point(args: tuple[Any, ...]) -> tuple[list[dict[str, Any]], list[str], Optional[str]]:
     """One grid point, in whichever process the executor picked (importable, so it pickles)."""
     return _native.sweep_point(*args)
 
@@ -199,17 +199,18 @@ def sweep(grid: Union[SweepGrid, Mapping[str, Any], None] = None, executor: Opti
         seed[0],
     )
     own = executor is None
-    if own:
-        executor = concurrent.futures.ProcessPoolExecutor(
-            max_workers=max(1, min(len(points), _cores())), mp_context=multiprocessing.get_context("spawn")
-        )
+    pool: concurrent.futures.Executor = executor if executor is not None else concurrent.futures.ProcessPoolExecutor(
+        max_workers=max(1, min(len(points), _cores())), mp_context=multiprocessing.get_context("spawn")
+    )
     try:
-        futures = [executor.submit(_run_point, p) for p in points]
+        futures = [pool.submit(_run_point, p) for p in points]
         results = [f.result() for f in futures]
     finally:
         if own:
-            executor.shutdown(cancel_futures=True)
-    rows, lines, skipped = [], [], []
+            pool.shutdown(cancel_futures=True)
+    rows: list[dict[str, Any]] = []
+    lines: list[str] = []
+    skipped: list[dict[str, Any]] = []
     for p, (r, ls, why) in zip(points, results):
         rows.extend(r)
         lines.extend(ls)
