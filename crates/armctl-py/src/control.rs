@@ -263,6 +263,22 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             "implausible_measurement"
         }
         FaultReason::NonFiniteCommand { .. } => "non_finite_command",
+        FaultReason::PositionJump { jump, expected, .. } => {
+            d.set_item("jump", *jump)?;
+            d.set_item("expected", *expected)?;
+            "position_jump"
+        }
+        FaultReason::TachometerDisagrees { window, tachometer, encoder, .. } => {
+            d.set_item("window", *window)?;
+            d.set_item("tachometer", *tachometer)?;
+            d.set_item("encoder", *encoder)?;
+            "tachometer_disagrees"
+        }
+        FaultReason::MissedTicks { gap, bound } => {
+            d.set_item("gap", *gap)?;
+            d.set_item("bound", *bound)?;
+            "missed_ticks"
+        }
         FaultReason::NominalDynamics { .. } => "nominal_dynamics",
         FaultReason::StaleMeasurement { age, limit } => {
             d.set_item("age", *age)?;

@@ -123,7 +123,9 @@ def test_every_function_reads_every_form_of_vector(form):
     p = [0, 0, -1, 0, 0, 0]
     for k, c in enumerate((c1, c2)):
         c.update(0.0, make(p) if k == 0 else np.array(p, float), np.zeros(6))
-        tau = c.update(0.001, make([0, 0, 0, 0, 0, 0]) if k == 0 else np.zeros(6), make(ones) if k == 0 else np.ones(6))
+        # (where it was, turning at 1 rad/s: integer values, and no 1 rad jump in a tick, which
+        # would be an encoder glitch)
+        tau = c.update(0.001, make(p) if k == 0 else np.array(p, float), make(ones) if k == 0 else np.ones(6))
         if k == 0:
             first = tau
     assert np.array_equal(first, tau) and np.any(first != 0)

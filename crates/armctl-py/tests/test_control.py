@@ -94,9 +94,10 @@ def test_gains_limits_and_period_are_the_ones_given():
     assert c.dt == 0.002
     assert c.max_velocity.tolist() == [0.5] * 6 and c.max_acceleration.tolist() == [2.0] * 6
     assert c.max_torque.tolist() == [5.0] * 6 and c.alarm_error.tolist() == [0.02] * 6
-    # the torque limit clamps the command
+    # the torque limit clamps the command (a reading the tachometer explains: a 0.5 rad jump
+    # between two readings is an encoder glitch, which faults)
     c.update(0.0, Q0, np.zeros(6))
-    tau = c.update(0.002, np.array(Q0) - 0.5, np.zeros(6))
+    tau = c.update(0.002, np.array(Q0) - 0.004, np.full(6, -2.0))
     assert np.max(np.abs(tau)) <= 5.0 and np.any(np.abs(tau) == 5.0)
     # None: from the arm (half the no-load speed; the stall torque)
     d = armctl.Controller(arm)

@@ -64,5 +64,9 @@ fn main() {
     }
     let secs = start.elapsed().as_secs_f64();
     let (ok, refused) = fuzz_cases::stats();
+    let (moderate, first) = fuzz_cases::moderate_refusals();
+    if moderate > 0 {
+        println!("{target}: {moderate} moderate problems refused (legal calls, typed refusals); the first:\n{}", first.unwrap_or_default());
+    }
     println!("{target}: {total} inputs (seed {seed}, up to {max_len} bytes) in {secs:.1} s, {:.0} inputs/s, no panic; {ok} accepted, {refused} refused (typed); hash {combined:016x}", total as f64 / secs);
 }

@@ -495,26 +495,23 @@ fn c17_move_in_fault() {
     c.move_to(&Q0, None).unwrap();
 }
 
-/// C18 (*fixed*). Catches gains so large that the servo's terms overflow (1e308 on a 2 rad
-/// error and a 2 rad/s velocity error: -inf + inf, a NaN command passed on): it faults and
-/// fades the last finite command.
+/// C18 (*fixed*). Catches gains so large that the servo's terms overflow (1e308 on a 2 rad/s
+/// velocity error is +inf; the bumpless offset of the first tick then makes inf − inf, a NaN
+/// command passed on): it faults and fades the last finite command.
 #[test]
 fn c18_gains_that_overflow() {
     let mut cfg = ControllerConfig::default();
     cfg.gains = Gains::Custom(vec![JointGains { proportional: 1e308, integral: 0.0, derivative: 1e308 }; 6]);
     let mut c = Controller::new(ArmModel::vicarm(), cfg).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    let mut q = Q0;
-    q[2] += 2.0;
-    let tau = c.update(0.001, &Measurement::new(0.001, &q, &[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap()).unwrap();
+    let tau = c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap()).unwrap();
     assert!(tau.iter().all(|u| u.is_finite()), "{tau:?}");
     assert_eq!(c.state(), ControlState::Fault);
     let reason = c.events().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None }).expect("a fault");
-    assert!(matches!(reason, FaultReason::NonFiniteCommand { .. }), "{reason:?}");
+    assert!(matches!(reason, FaultReason::NonFiniteCommand { joint: 2 }), "{reason:?}");
     // the next ticks stay finite too
-    for k in 2..50 {
+    for k in 1..50 {
         let t = k as f64 * 1e-3;
-        let tau = c.update(t, &Measurement::new(t, &q, &[0.0; 6]).unwrap()).unwrap();
+        let tau = c.update(t, &Measurement::new(t, &Q0, &[0.0; 6]).unwrap()).unwrap();
         assert!(tau.iter().all(|u| u.is_finite()), "tick {k}: {tau:?}");
     }
     shows("C18", &reason, "joint 2: the servo's command is not a finite number (its terms overflow); the last command is faded out");

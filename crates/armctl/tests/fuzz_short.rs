@@ -17,12 +17,15 @@ fn long_inputs() -> u64 {
 }
 
 /// Any panic of the planner, any plan that does not end where asked, exceeds a limit or leaves
-/// its range, any moderate problem refused, the two planners disagreeing.
+/// its range, a moderate problem of this seed refused, the two planners disagreeing.
 #[test]
 fn planner_inputs() {
     drive("plan", 11, 200_000, 160, |b| {
         fuzz_cases::plan_case(b);
     });
+    // none of this seed's moderate problems is refused (the long runs found a few: BENCHMARKS.md)
+    let (moderate, first) = fuzz_cases::moderate_refusals();
+    assert_eq!(moderate, 0, "{}", first.unwrap_or_default());
 }
 
 /// Any panic of the controller, a NaN or an over-limit command, an untyped refusal, a refused

@@ -16,6 +16,89 @@ use nalgebra::Isometry3;
 /// Most moves waiting behind the one being followed.
 pub const QUEUE_CAPACITY: usize = 64;
 
+/// Largest change of a joint's encoder between consecutive readings beyond what its
+/// tachometer says it moved (half that displacement is allowed on top), rad (m): a larger one
+/// is a glitch ([`FaultReason::PositionJump`]).
+pub const JUMP_TOLERANCE: f64 = 5e-3;
+/// How far, in multiples of its alarm limit, a joint may be carried from where the controller
+/// holds it in a fault before it asks for the brakes (a drive stuck at its limit, a load it
+/// cannot hold): holding has failed.
+pub const HOLD_LOST: f64 = 10.0;
+/// Readings over which the tachometer's integral is compared with the encoder's displacement
+/// ([`FaultReason::TachometerDisagrees`]).
+pub const TACHOMETER_WINDOW: usize = 50;
+/// Disagreement allowed between the tachometer's integral and the encoder's displacement over
+/// the window beyond 30 % of the larger, rad (m).
+pub const TACHOMETER_TOLERANCE: f64 = 2e-3;
+
+/// The tachometer against the encoder: each joint's per-reading displacements over the last
+/// [`TACHOMETER_WINDOW`] consecutive readings, both ways, in rings.
+#[derive(Debug, Clone)]
+struct SensorCheck {
+    encoder: [[f64; TACHOMETER_WINDOW]; MAX_DOF],
+    tachometer: [[f64; TACHOMETER_WINDOW]; MAX_DOF],
+    sum_encoder: [f64; MAX_DOF],
+    sum_tachometer: [f64; MAX_DOF],
+    span: [f64; TACHOMETER_WINDOW],
+    sum_span: f64,
+    head: usize,
+    filled: usize,
+}
+
+impl SensorCheck {
+    fn new() -> Self {
+        Self {
+            encoder: [[0.0; TACHOMETER_WINDOW]; MAX_DOF],
+            tachometer: [[0.0; TACHOMETER_WINDOW]; MAX_DOF],
+            sum_encoder: [0.0; MAX_DOF],
+            sum_tachometer: [0.0; MAX_DOF],
+            span: [0.0; TACHOMETER_WINDOW],
+            sum_span: 0.0,
+            head: 0,
+            filled: 0,
+        }
+    }
+    fn clear(&mut self) {
+        self.head = 0;
+        self.filled = 0;
+        self.sum_encoder = [0.0; MAX_DOF];
+        self.sum_tachometer = [0.0; MAX_DOF];
+        self.sum_span = 0.0;
+    }
+    /// One reading's displacements (rad) over `dt` (s); the window's sums once it is full.
+    fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64]) -> Option<(f64, &[f64; MAX_DOF], &[f64; MAX_DOF])> {
+        let h = self.head;
+        let full = self.filled == TACHOMETER_WINDOW;
+        for i in 0..n {
+            if full {
+                self.sum_encoder[i] -= self.encoder[i][h];
+                self.sum_tachometer[i] -= self.tachometer[i][h];
+            }
+            self.encoder[i][h] = encoder[i];
+            self.tachometer[i][h] = tachometer[i];
+            self.sum_encoder[i] += encoder[i];
+            self.sum_tachometer[i] += tachometer[i];
+        }
+        if full {
+            self.sum_span -= self.span[h];
+        } else {
+            self.filled += 1;
+        }
+        self.span[h] = dt;
+        self.sum_span += dt;
+        self.head = (h + 1) % TACHOMETER_WINDOW;
+        if self.head == 0 {
+            // recompute once per wrap so rounding cannot accumulate
+            for i in 0..n {
+                self.sum_encoder[i] = self.encoder[i].iter().sum();
+                self.sum_tachometer[i] = self.tachometer[i].iter().sum();
+            }
+            self.sum_span = self.span.iter().sum();
+        }
+        (self.filled == TACHOMETER_WINDOW).then_some((self.sum_span, &self.sum_encoder, &self.sum_tachometer))
+    }
+}
+
 /// Which PID gains the servo uses.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Gains {
@@ -196,6 +279,12 @@ pub struct Controller {
     switched: bool,
     wants_brakes: bool,
     signal_lost: bool,
+    /// Whether the last reading was used (so the next one can be compared with it).
+    last_good: bool,
+    /// Whether, in this fault, a joint was carried from the hold (the brakes asked until
+    /// `clear_fault`).
+    hold_lost: bool,
+    sensor_check: Box<SensorCheck>,
 }
 
 fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
@@ -392,6 +481,9 @@ impl Controller {
             switched: false,
             wants_brakes: false,
             signal_lost: false,
+            last_good: false,
+            hold_lost: false,
+            sensor_check: Box::new(SensorCheck::new()),
             model: arm,
         })
     }
@@ -466,7 +558,8 @@ impl Controller {
         self.switched
     }
     /// Whether the controller asks for the brakes: it has lost its measurements and is
-    /// fading its commands to zero.
+    /// fading its commands to zero, or in a fault a joint was carried more than [`HOLD_LOST`]
+    /// alarm limits from where it is held (holding has failed; until `clear_fault`).
     pub fn wants_brakes(&self) -> bool {
         self.wants_brakes
     }
@@ -508,7 +601,12 @@ impl Controller {
         }
     }
 
+    /// The planning problem from (p0, v0) to (target, vf) within the limits. A joint that starts
+    /// outside its range (pressed into an end stop, carried off by a fault) may come back in:
+    /// its range reaches out to where it is, never further.
     fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF]) -> DynProblem {
+        let min_position = core::array::from_fn(|i| self.pmin[i].min(p0[i]));
+        let max_position = core::array::from_fn(|i| self.pmax[i].max(p0[i]));
         DynProblem {
             dof: self.n,
             position: *p0,
@@ -517,8 +615,8 @@ impl Controller {
             target_velocity: *vf,
             max_velocity: *vmax,
             max_acceleration: *amax,
-            min_position: self.pmin,
-            max_position: self.pmax,
+            min_position,
+            max_position,
         }
     }
 
@@ -590,6 +688,9 @@ impl Controller {
         self.state = if self.started { ControlState::Holding } else { ControlState::Idle };
         self.servo.realign();
         self.wants_brakes = false;
+        self.hold_lost = false;
+        // the sensors are judged afresh: what was read in the fault is not held against them
+        self.sensor_check.clear();
         let t = self.t_last;
         self.emit(t, EventKind::Cleared);
     }
@@ -632,11 +733,15 @@ impl Controller {
         if t <= self.t_last {
             return Err(ControlError::TimeNotAdvancing { time: t, last: self.t_last });
         }
-        self.t_last = t;
         self.switched = false;
         // the reading itself
-        if let Some(reason) = self.check_measurement(t, measurement) {
+        let gap = t - self.t_last;
+        self.t_last = t;
+        let reason = self.check_measurement(t, measurement).or_else(|| self.check_consistency(measurement));
+        if let Some(reason) = reason {
             self.signal_lost = true;
+            self.last_good = false;
+            self.sensor_check.clear();
             if self.state != ControlState::Fault {
                 // keep the last good reading as the hold
                 self.fault(t, reason);
@@ -644,14 +749,22 @@ impl Controller {
             return Ok(self.fade_out());
         }
         self.signal_lost = false;
+        self.last_good = true;
         self.m_time_last = measurement.time;
         self.position[..n].copy_from_slice(&measurement.position);
         self.velocity[..n].copy_from_slice(&measurement.velocity);
         if !self.started {
             self.start(t);
         }
+        // ticks missed while a move is followed: the arm ran on an old command
+        let bound = self.dt + self.stale_after;
+        if matches!(self.state, ControlState::Moving | ControlState::Hovering) && gap > bound {
+            self.fault(t, FaultReason::MissedTicks { gap, bound });
+        }
         if self.state == ControlState::Fault {
-            self.wants_brakes = false;
+            // holding where it faulted; a joint carried away from the hold cannot be held
+            self.hold_lost |= (0..n).any(|i| (self.position[i] - self.hold[i]).abs() > HOLD_LOST * self.alarm_error[i]);
+            self.wants_brakes = self.hold_lost;
         }
         self.advance(t);
         // reference at t
@@ -741,6 +854,33 @@ impl Controller {
             return Some(FaultReason::StaleMeasurement { age, limit: self.stale_after });
         }
         None
+    }
+
+    /// The reading against the last one used: an encoder jump the tachometer does not explain,
+    /// and (over the window) a tachometer that disagrees with the encoder. Consecutive readings
+    /// only (at most two periods apart, the last one used): across a gap the arm may have moved
+    /// as nothing recorded, and the window starts again.
+    fn check_consistency(&mut self, m: &Measurement) -> Option<FaultReason> {
+        let n = self.n;
+        let dt_m = m.time - self.m_time_last;
+        let consecutive = self.last_good && dt_m > 0.0 && dt_m <= 2.0 * self.dt;
+        if !consecutive {
+            self.sensor_check.clear();
+            return None;
+        }
+        let mut encoder = [0.0; MAX_DOF];
+        let mut tachometer = [0.0; MAX_DOF];
+        for i in 0..n {
+            let jump = m.position[i] - self.position[i];
+            let expected = 0.5 * (m.velocity[i] + self.velocity[i]) * dt_m;
+            if (jump - expected).abs() > JUMP_TOLERANCE + 0.5 * expected.abs() {
+                return Some(FaultReason::PositionJump { joint: i, jump, expected });
+            }
+            encoder[i] = jump;
+            tachometer[i] = expected;
+        }
+        let (window, enc, tach) = self.sensor_check.push(n, dt_m, &encoder[..n], &tachometer[..n])?;
+        (0..n).find(|&i| (enc[i] - tach[i]).abs() > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE).map(|joint| FaultReason::TachometerDisagrees { joint, window, tachometer: tach[joint], encoder: enc[joint] })
     }
 
     /// The command while readings are lost: the last one fading to zero (50 ms time constant).

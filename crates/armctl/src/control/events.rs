@@ -60,6 +60,44 @@ pub enum FaultReason {
         /// for a position, the largest plausible speed for a velocity.
         bound: f64,
     },
+    /// A joint's encoder jumped between consecutive readings by more than its tachometer says
+    /// it moved: by more than [`JUMP_TOLERANCE`](super::JUMP_TOLERANCE) (rad, m) plus half the
+    /// tachometer's displacement. The reading is not used (an encoder glitch, a slipped
+    /// coupling).
+    #[error("joint {joint}: the encoder moved {jump:?} between readings where the tachometer says {expected:?}: a glitch, the reading is not used")]
+    PositionJump {
+        /// Joint index.
+        joint: usize,
+        /// The encoder's change, rad (m).
+        jump: f64,
+        /// The change the tachometer's readings integrate to, rad (m).
+        expected: f64,
+    },
+    /// A joint's tachometer disagrees with its encoder over the last
+    /// [`TACHOMETER_WINDOW`](super::TACHOMETER_WINDOW) readings: the displacements differ by
+    /// more than 30 % of the larger plus [`TACHOMETER_TOLERANCE`](super::TACHOMETER_TOLERANCE)
+    /// (a tachometer frozen, dropped out to zero, or miswired).
+    #[error("joint {joint}: over the last {window:?} s the tachometer integrates to {tachometer:?} but the encoder moved {encoder:?}: the velocity reading cannot be trusted")]
+    TachometerDisagrees {
+        /// Joint index.
+        joint: usize,
+        /// The window, s.
+        window: f64,
+        /// What the tachometer's readings integrate to over it, rad (m).
+        tachometer: f64,
+        /// What the encoder moved over it, rad (m).
+        encoder: f64,
+    },
+    /// `update` was called late while a move was followed: the last command stood for longer
+    /// than a period plus `stale_after` (ticks missed), so the arm ran on a command computed
+    /// from a reading older than allowed.
+    #[error("update {gap:?} s after the last one while moving, more than the {bound:?} s allowed (dt + stale_after): ticks were missed")]
+    MissedTicks {
+        /// Time since the last update, s.
+        gap: f64,
+        /// The bound, s.
+        bound: f64,
+    },
     /// The servo's command for a joint was not a finite number (gains so large that its
     /// terms overflow): the last finite command is faded out instead.
     #[error("joint {joint}: the servo's command is not a finite number (its terms overflow); the last command is faded out")]
@@ -142,11 +180,13 @@ impl FaultReason {
             FaultReason::NonFiniteMeasurement { joint, .. }
             | FaultReason::ImplausibleMeasurement { joint, .. }
             | FaultReason::NonFiniteCommand { joint }
+            | FaultReason::PositionJump { joint, .. }
+            | FaultReason::TachometerDisagrees { joint, .. }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),
             FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
-            FaultReason::NominalDynamics { .. } | FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } => None,
+            FaultReason::NominalDynamics { .. } | FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } | FaultReason::MissedTicks { .. } => None,
         }
     }
 }

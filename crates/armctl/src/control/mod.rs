@@ -9,9 +9,12 @@
 //!
 //! # One tick
 //!
-//! 1. The reading is checked: NaN or infinite values, a time that goes back, or one older than
-//!    `stale_after`, fault the controller (it then holds, or fades its command out while it has
-//!    no good reading).
+//! 1. The reading is checked: NaN or infinite values, a position a revolution outside the range
+//!    or a speed ten times the drive's, an encoder that jumps where the tachometer says the
+//!    joint did not move, a tachometer that disagrees with the encoder over the last 50 ms, a
+//!    time that goes back, or one older than `stale_after`, fault the controller (it then holds,
+//!    or fades its command out while it has no good reading); so does an `update` late by more
+//!    than a period plus `stale_after` while a move is followed (ticks missed).
 //! 2. The state machine moves on: a hover ends and the new plan takes over; a move ends (its
 //!    arrival is reported per joint) and the next queued one starts from the end state of the
 //!    last, so chained calls make one smooth motion; a last move that ends moving brakes to rest.
@@ -49,7 +52,7 @@ pub mod servo;
 pub mod supervisor;
 
 pub use averager::RunningAverager;
-pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, QUEUE_CAPACITY};
+pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
 pub use supervisor::{AlarmAction, SupervisorOptions};

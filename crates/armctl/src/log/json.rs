@@ -248,6 +248,8 @@ pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
             FaultReason::NonFiniteMeasurement { joint, .. }
             | FaultReason::ImplausibleMeasurement { joint, .. }
             | FaultReason::NonFiniteCommand { joint }
+            | FaultReason::PositionJump { joint, .. }
+            | FaultReason::TachometerDisagrees { joint, .. }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(joint),
@@ -334,6 +336,15 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 }
                 FaultReason::ImplausibleMeasurement { value, bound, .. } => {
                     o.num("value", value).num("bound", bound);
+                }
+                FaultReason::PositionJump { jump, expected, .. } => {
+                    o.num("jump", jump).num("expected", expected);
+                }
+                FaultReason::TachometerDisagrees { window, tachometer, encoder, .. } => {
+                    o.num("window", window).num("tachometer", tachometer).num("encoder", encoder);
+                }
+                FaultReason::MissedTicks { gap, bound } => {
+                    o.num("gap", gap).num("bound", bound);
                 }
                 _ => {}
             }
