@@ -108,6 +108,26 @@ fn known_a_tiny_start_speed_is_refused() {
     fuzz_cases::check_plan(&q, &tr).unwrap();
 }
 
+/// Known, left to the planner (found by the 10⁸-input run: 20 such): six joints, the paper's
+/// synchronisation with the spread shape, one joint (5) with a 0.0117 rad/s limit, 455 rad/s²
+/// and a start speed of 1.2e-11 rad/s, 0.305 rad to go in the slow joint's time: refused as a
+/// precision loss ("the plan would end at -1.2055…, not at the target -1.2055…") although its
+/// braking distance is 1.5e-7 rad, far above rounding. Fails today.
+#[test]
+#[ignore]
+fn known_a_slow_joint_refused_as_a_precision_loss() {
+    let mut p = DynProblem::new(6);
+    p.position[..6].copy_from_slice(&[-2.0557106889448384, -1.5632410162508583, -1.0207827878233005, 1.443488212405585, -1.5070267795834287, -1.510322728313115]);
+    p.velocity[..6].copy_from_slice(&[-1.2986774007339126, -0.09587036610949035, -0.513841236006035, -0.0012829714239335024, 0.0010180349348054489, 1.1696892449576474e-11]);
+    p.target_position[..6].copy_from_slice(&[2.832913710231174, -2.9364614328221563, -1.0207827878233005, -1.8335088120851453, -1.4962233920805676, -1.205539024948501]);
+    p.target_velocity[..6].copy_from_slice(&[-0.745270321452422, 0.0, 0.0, 0.0, 0.0010951922166268606, 0.0]);
+    p.max_velocity[..6].copy_from_slice(&[1.4953093872695244, 0.18563092959243188, 0.6917483299573444, 0.0012829714239335024, 0.0010951922166268606, 0.011696892449576474]);
+    p.max_acceleration[..6].copy_from_slice(&[1.2059535677912199, 2.629833677339654, 0.00250932832191966, 21.40852317586813, 26.289098424184722, 455.43602655069805]);
+    let o = PlanOptions { reject_illogical: false, ..Default::default() };
+    let tr = plan_dyn(&p, &o).expect("a legal call");
+    fuzz_cases::check_plan(&p, &tr).unwrap();
+}
+
 #[test]
 #[ignore]
 fn long_planner_run() {
