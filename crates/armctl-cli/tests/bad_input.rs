@@ -231,6 +231,16 @@ fn f12_gear_contact_too_stiff() {
     shows("F12", &e.to_string(), "s.toml:23:22: invalid value: plant.backlash_frequency: backlash_frequency = 2000: the gear contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / backlash_substeps; lower backlash_frequency or backlash_damping_ratio, or raise backlash_substeps");
 }
 
+/// F17 (*fixed*, found by the fuzzer). Catches a drag of 1e234 N·s²/m² accepted by the check
+/// (the run's first step in the tank was NaN).
+#[test]
+fn f17_drag_beyond_the_scale_of_a_liquid() {
+    let text = with("quadratic_drag = 5.0", "quadratic_drag = 2e6");
+    let (e, line) = scenario_refusal(&text, "quadratic_drag =");
+    assert_eq!((e.kind, e.key.as_str(), e.line), (ErrorKind::InvalidValue, "medium.quadratic_drag", line), "{e}");
+    shows("F17", &e.to_string(), "s.toml:15:18: invalid value: medium.quadratic_drag: quadratic_drag = 2000000: is beyond the scale of a liquid (at most 1e6)");
+}
+
 /// F13. Catches a URDF named by the scenario that is not there (a default arm used).
 #[test]
 fn f13_missing_urdf() {

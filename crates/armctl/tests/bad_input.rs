@@ -517,6 +517,28 @@ fn c18_gains_that_overflow() {
     shows("C18", &reason, "joint 2: the servo's command is not a finite number (its terms overflow); the last command is faded out");
 }
 
+/// C19 (*fixed*, found by the fuzzer). Catches a target outside the range accepted because
+/// the arm starts outside it (in its end stop): the plan may bring the joint back in, never end
+/// out there.
+#[test]
+fn c19_target_outside_the_range_from_outside_it() {
+    let arm = ArmModel::vicarm();
+    let hi = arm.joints()[1].max_position;
+    let mut c = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let mut q = Q0;
+    q[1] = hi + 0.05;
+    c.update(0.0, &Measurement::new(0.0, &q, &[0.0; 6]).unwrap()).unwrap();
+    let mut t = q;
+    t[1] = hi + 0.02;
+    let e = c.move_to(&t, None).expect_err("refused");
+    assert!(matches!(e, ControlError::Plan(PlanError::TargetOutOfRange { joint: 1, .. })), "{e:?}");
+    assert_eq!(c.queued(), 0);
+    // back into the range is taken
+    t[1] = hi - 0.1;
+    c.move_to(&t, None).unwrap();
+    shows("C19", &e, "joint 1: target position 3.3361255787892263 is outside the range [-0.17453292519943295, 3.3161255787892263]");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 
@@ -563,6 +585,20 @@ fn s04_negative_drag() {
     assert!(matches!(e, SimError::InvalidConfig { quantity: "linear_drag", .. }), "{e:?}");
     assert!(plant.medium().is_none());
     shows("S4", &e, "linear_drag = -2 is invalid: must be finite and non-negative");
+}
+
+/// S8 (*fixed*, found by the fuzzer). Catches a drag coefficient beyond any liquid's (1e234
+/// N·s²/m²) accepted: the plant's dynamics were NaN on the first step in the tank.
+#[test]
+fn s08_drag_beyond_the_scale_of_a_liquid() {
+    let mut plant = Plant::new(ArmModel::vicarm(), PlantConfig::default(), 1).unwrap();
+    let tank = WaterTank { min: [-1.0; 3], max: [1.0; 3], linear_drag: 2.0, quadratic_drag: 1.766542101052911e234 };
+    let e = plant.set_medium(Some(tank)).expect_err("refused");
+    assert!(matches!(e, SimError::InvalidConfig { quantity: "quadratic_drag", .. }), "{e:?}");
+    assert!(plant.medium().is_none());
+    let mut tank = tank;
+    tank.quadratic_drag = 2e6;
+    shows("S8", &plant.set_medium(Some(tank)).expect_err("refused"), "quadratic_drag = 2000000 is invalid: is beyond the scale of a liquid (at most 1e6)");
 }
 
 /// S5. Catches a reset to a NaN state.

@@ -641,6 +641,14 @@ impl Controller {
         if self.queue.len == QUEUE_CAPACITY {
             return Err(ControlError::QueueFull { capacity: QUEUE_CAPACITY });
         }
+        // the target within the joint's own range (the plan's range reaches out to a start
+        // outside it, so the planner alone would take a target between the two)
+        for (joint, &value) in position.iter().enumerate() {
+            let (min, max) = (self.pmin[joint], self.pmax[joint]);
+            if !(value >= min && value <= max) {
+                return Err(ControlError::Plan(crate::plan::PlanError::TargetOutOfRange { joint, value, min, max }));
+            }
+        }
         let target = arr(position);
         let pr = self.problem(&p0, &v0, &target, &vf, &self.base_vmax, &self.base_amax);
         let mut traj = DynTrajectory::default();

@@ -6,6 +6,11 @@ use crate::arm::kinematics::{link_poses_and_axes, point_jacobian_into, JointAxis
 use crate::arm::{ArmModel, JointKind};
 use nalgebra::{Isometry3, Point3, Vector3};
 
+/// Largest drag coefficient a tank takes, linear (N·s/m) or quadratic (N·s²/m²): far beyond
+/// water's on an arm's links (a few to a few tens). Past it the drag's damping matrix overflows
+/// (a quadratic coefficient of 1e234 made the plant's dynamics NaN on its first step).
+pub const MAX_DRAG: f64 = 1e6;
+
 /// A box-shaped tank of liquid, axis-aligned in the base frame.
 ///
 /// A sample point inside the box (each link's centre of mass, and the payload's) moving at
@@ -58,6 +63,9 @@ impl WaterTank {
         for (q, v) in [("linear_drag", self.linear_drag), ("quadratic_drag", self.quadratic_drag)] {
             if !v.is_finite() || v < 0.0 {
                 return Err((q, v, "must be finite and non-negative"));
+            }
+            if v > MAX_DRAG {
+                return Err((q, v, "is beyond the scale of a liquid (at most 1e6)"));
             }
         }
         Ok(())

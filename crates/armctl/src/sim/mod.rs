@@ -135,7 +135,7 @@ mod medium;
 mod plant;
 mod rng;
 
-pub use medium::WaterTank;
+pub use medium::{WaterTank, MAX_DRAG};
 pub use plant::{Plant, PlantSnapshot};
 pub use rng::NoiseSource;
 
