@@ -678,6 +678,7 @@ fn plant_error(cx: &Ctx, e: &SimError, medium_key: &str) -> ScenarioError {
             let j = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
             cx.invalid(&key, format!("{j}{quantity} = {value}: {reason}"))
         }
+        SimError::DragTooStiff { .. } => cx.invalid(medium_key, e.to_string()),
         other => cx.invalid("plant", other.to_string()),
     }
 }

@@ -241,6 +241,16 @@ fn f17_drag_beyond_the_scale_of_a_liquid() {
     shows("F17", &e.to_string(), "s.toml:15:18: invalid value: medium.quadratic_drag: quadratic_drag = 2000000: is beyond the scale of a liquid (at most 1e6)");
 }
 
+/// F18 (*fixed*, found by the fuzzer). Catches a drag too strong for the period accepted by
+/// the check (the run's first step in the tank was NaN).
+#[test]
+fn f18_drag_too_strong_for_the_period() {
+    let text = with("max = [1.0, 1.0, 0.1]", "max = [1.0, 1.0, 100000]").replace("linear_drag = 2.0", "linear_drag = 331898.9852750438");
+    let (e, line) = scenario_refusal(&text, "[medium]");
+    assert_eq!((e.kind, e.key.as_str(), e.line), (ErrorKind::InvalidValue, "medium", line), "{e}");
+    shows("F18", &e.to_string(), "s.toml:11:1: invalid value: medium: joint 4: the water's drag is too strong to hold over a period (dt·λ_max(M⁻¹D) = 2312.869000328263, at most 1.5)");
+}
+
 /// F13. Catches a URDF named by the scenario that is not there (a default arm used).
 #[test]
 fn f13_missing_urdf() {

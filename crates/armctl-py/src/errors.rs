@@ -183,7 +183,8 @@ pub fn sim(py: Python<'_>, e: CoreSimError) -> PyErr {
         CoreSimError::NotFinite { joint, .. }
         | CoreSimError::NoSuchJoint { joint, .. }
         | CoreSimError::SingularInertia { joint }
-        | CoreSimError::Diverged { joint, .. } => (Some(*joint), None),
+        | CoreSimError::Diverged { joint, .. }
+        | CoreSimError::DragTooStiff { joint, .. } => (Some(*joint), None),
         CoreSimError::InvalidConfig { joint, quantity, .. } => (*joint, Some(*quantity)),
         CoreSimError::Length { expected, got, .. } => (Some((*expected).min(*got)), None),
         CoreSimError::ForeignSnapshot { .. } => (None, None),

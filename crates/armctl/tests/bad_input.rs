@@ -601,6 +601,29 @@ fn s08_drag_beyond_the_scale_of_a_liquid() {
     shows("S8", &plant.set_medium(Some(tank)).expect_err("refused"), "quadratic_drag = 2000000 is invalid: is beyond the scale of a liquid (at most 1e6)");
 }
 
+/// S9 (*fixed*, found by the fuzzer). Catches a drag too strong for the period accepted: held
+/// explicitly over it, 3.3e5 N·s/m made the dynamics NaN on the first step, 300 N·s/m grew the
+/// VIC-ARM's speeds to 1.8e3 rad/s. Refused when the tank is set (at the present state) and by
+/// every step (as the arm moves deeper in, or faster), the state kept.
+#[test]
+fn s09_drag_too_strong_for_the_period() {
+    let mut plant = Plant::new(ArmModel::vicarm(), PlantConfig::default(), 1).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    let tank = WaterTank { min: [-1e3; 3], max: [1e3; 3], linear_drag: 331898.9852750438, quadratic_drag: 0.0 };
+    let e = plant.set_medium(Some(tank)).expect_err("refused");
+    assert!(matches!(e, SimError::DragTooStiff { .. }), "{e:?}");
+    assert!(plant.medium().is_none());
+    // a quadratic drag that is fine at rest and too strong at speed: the step refuses it
+    let tank = WaterTank { min: [-1e3; 3], max: [1e3; 3], linear_drag: 0.0, quadratic_drag: 3e4 };
+    plant.set_medium(Some(tank)).unwrap();
+    plant.reset(&Q0, &[0.0, 0.0, 0.0, 2.0, 2.0, 2.0]).unwrap();
+    let before = *plant.state();
+    let e = plant.step(&[0.0; 6]).expect_err("refused");
+    assert!(matches!(e, SimError::DragTooStiff { .. }), "{e:?}");
+    assert_eq!(*plant.state(), before);
+    shows("S9", &e, "joint 4: the water's drag is too strong to hold over a period (dt·λ_max(M⁻¹D) = 16.384250301814763, at most 1.5)");
+}
+
 /// S5. Catches a reset to a NaN state.
 #[test]
 fn s05_reset_to_nan() {

@@ -88,8 +88,10 @@
 //! sample point inside the tank, columns `a_j × (p − o_j)` for revolute joints, `a_j` for
 //! prismatic); the drag torque `−D·q̇` at the period's start is then held over its sub-steps,
 //! like the rigid-body bias (explicit at the period: stable while `D·dt` stays well below the
-//! inertia, i.e. for drags under about a thousand N·s/m on this arm). No buoyancy, no added
-//! mass.
+//! inertia). Each step checks `dt·λ_max(M⁻¹D) ≤ 1.5` (explicit Euler is stable below 2) and refuses a drag past it
+//! ([`SimError::DragTooStiff`]; a linear drag of 300 N·s/m on the VIC-ARM's light wrist already
+//! grew its speeds to 1.8e3 rad/s), as does [`Plant::set_medium`] at the state it is set in. No
+//! buoyancy, no added mass.
 //!
 //! **Sensors** on the drive shaft ([`SensorSide::Motor`], as on the PUMA and the paper's arm:
 //! they see the rotor, not the link, through the backlash) or on the link: an incremental
@@ -388,6 +390,16 @@ pub enum SimError {
     ForeignSnapshot {
         /// What differs.
         reason: &'static str,
+    },
+    /// The water's drag on the arm is too strong to be held over one period at this state
+    /// (`dt·λ_max(M⁻¹D)` above 1.5: explicit damping that would overshoot and grow); the step
+    /// was not taken. A smaller drag, or a shorter period, integrates it.
+    #[error("joint {joint}: the water's drag is too strong to hold over a period (dt·λ_max(M⁻¹D) = {ratio:?}, at most 1.5)")]
+    DragTooStiff {
+        /// The joint that moves most in the fastest-damped mode.
+        joint: usize,
+        /// `dt·λ_max(M⁻¹D)` (dimensionless).
+        ratio: f64,
     },
     /// The step produced a non-finite state (it was not applied).
     #[error("joint {joint}: the step made {what} non-finite at t = {time} s; the state was kept")]

@@ -245,6 +245,61 @@ fn validate_config(c: &PlantConfig) -> Result<(), SimError> {
     Ok(())
 }
 
+/// Whether the water's drag `D` (N·m·s/rad), held explicitly over the period `dt` (s) against
+/// the inertia whose inverse is `minv`, is stable. Held over the period, the drag is an explicit
+/// Euler step of `q̈ = −M⁻¹D·q̇`, stable while `dt·λ_max(M⁻¹D) < 2` (`M⁻¹D` is similar to a
+/// symmetric semi-definite matrix: its eigenvalues are real and non-negative); half a margin is
+/// asked, `dt·λ_max ≤ 1.5`. Cheap first: the trace bounds `λ_max` from above; only past it is
+/// `λ_max` found by power iteration. Past the bound the held drag overshoots and the velocities
+/// grow tick on tick (a linear drag of 300 N·s/m on the VIC-ARM reached 1.8e3 rad/s; 3.3e5
+/// N·s/m made the dynamics NaN on the first step): refused, naming the joint that moves most in
+/// the fastest mode.
+fn drag_stable(minv: &Mat, drag: &Mat, n: usize, dt: f64) -> Result<(), SimError> {
+    const LIMIT: f64 = 1.5;
+    let mut a = [0.0; MAX_DOF * MAX_DOF];
+    let mut trace = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            let mut p = 0.0;
+            for k in 0..n {
+                p += minv[ix(i, k)] * drag[ix(k, j)];
+            }
+            a[i * MAX_DOF + j] = p;
+        }
+        trace += a[i * MAX_DOF + i];
+    }
+    if dt * trace <= LIMIT {
+        return Ok(());
+    }
+    // the largest eigenvalue, by power iteration from the all-ones vector
+    let mut x = [1.0; MAX_DOF];
+    let mut lambda = 0.0;
+    for _ in 0..100 {
+        let mut y = [0.0; MAX_DOF];
+        let mut norm = 0.0f64;
+        for i in 0..n {
+            for j in 0..n {
+                y[i] += a[i * MAX_DOF + j] * x[j];
+            }
+            norm = norm.max(y[i].abs());
+        }
+        if !(norm > 0.0) || !norm.is_finite() {
+            lambda = norm;
+            break;
+        }
+        for i in 0..n {
+            x[i] = y[i] / norm;
+        }
+        lambda = norm;
+    }
+    let ratio = dt * lambda;
+    if !(ratio <= LIMIT) {
+        let joint = (0..n).max_by(|&p, &q| x[p].abs().total_cmp(&x[q].abs())).unwrap_or(0);
+        return Err(SimError::DragTooStiff { joint, ratio });
+    }
+    Ok(())
+}
+
 /// The torque a drive delivers for command `cmd` (N·m) while its shaft turns at `w` (rad/s).
 #[inline]
 fn drive_torque(j: &JointConst, cmd: f64, w: f64) -> f64 {
@@ -364,6 +419,9 @@ impl Plant {
             q0[i] = 0.0f64.clamp(j.min_position, j.max_position);
         }
         plant.reset(&q0[..n], &z[..n])?;
+        if let Some(tank) = config.medium {
+            plant.drag_stable_here(&tank)?;
+        }
         Ok(plant)
     }
 
@@ -484,11 +542,30 @@ impl Plant {
 
     /// Put the arm into a tank of water, or take it out (`None`), from the next step on. The
     /// medium is part of the plant's state (the configuration keeps the one it started in).
+    /// Refused, and the medium kept, when a number is out of range or its drag at the present
+    /// state could not be held over a period ([`SimError::DragTooStiff`]); each step checks the
+    /// same, as the arm moves deeper in or faster.
     pub fn set_medium(&mut self, medium: Option<WaterTank>) -> Result<(), SimError> {
         if let Some(t) = &medium {
             t.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
+            self.drag_stable_here(t)?;
         }
         self.medium = medium;
+        Ok(())
+    }
+
+    /// Whether `tank`'s drag at the present state can be held over a period
+    /// ([`SimError::DragTooStiff`] if not): the check each step makes, made when the tank is
+    /// set, so that a tank too viscous for the arm is refused before a run.
+    fn drag_stable_here(&mut self, tank: &WaterTank) -> Result<(), SimError> {
+        let n = self.dof();
+        let s = self.state;
+        self.factor_here()?;
+        let Scratch { factor: l, factor_inverse: li, minv, drag, .. } = &mut self.scratch;
+        cholesky_inverse(l, n, minv, li);
+        if drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0 {
+            drag_stable(minv, drag, n, self.config.dt)?;
+        }
         Ok(())
     }
 
@@ -623,6 +700,9 @@ impl Plant {
             Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0,
             None => false,
         };
+        if drag_on {
+            drag_stable(minv, drag, n, self.config.dt)?;
+        }
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
