@@ -9,7 +9,7 @@
 //!   then `Scenario::parse`: a typed refusal naming its file and a line inside it, or a
 //!   scenario whose plant and controller build and whose moves a fresh controller at the start
 //!   state accepts (what the check promised), then 20 ticks of the closed loop with finite
-//!   commands.
+//!   commands (a step may refuse a drag the start allowed, typed: `SimError::DragTooStiff`).
 //! * [`plan_json_case`]: `armctl plan`'s JSON built from the bytes (keys present or missing or
 //!   unknown, arrays of any length with nulls, numbers of any size, bad option names, broken
 //!   syntax) → a refusal with exit code 1 (then the planner refuses the parsed problem with the
@@ -271,7 +271,19 @@ pub fn scenario_check(text: &str) -> u64 {
                 h.write_u64(acc.trajectory.duration().to_bits());
             }
             for _ in 0..20 {
-                plant.step(ctl.last_command()).unwrap();
+                // the one refusal a checked scenario may still meet as it runs: a drag that
+                // the start allowed and a pose or speed later makes too strong to hold over a
+                // period (the plant integrates it explicitly); typed, and the state kept
+                let before = *plant.state();
+                match plant.step(ctl.last_command()) {
+                    Ok(()) => {}
+                    Err(armctl::sim::SimError::DragTooStiff { .. }) => {
+                        assert_eq!(*plant.state(), before, "a refused step changed the state");
+                        h.write_u8(0xD0);
+                        break;
+                    }
+                    Err(e) => panic!("a checked scenario's plant refuses a step: {e}\n{text}"),
+                }
                 let t = plant.state().time;
                 let tau = ctl.update(t, &plant.measure()).unwrap();
                 assert!(tau.iter().all(|u| u.is_finite()), "command {tau:?}");
