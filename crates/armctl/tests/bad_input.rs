@@ -495,29 +495,48 @@ fn c17_move_in_fault() {
     c.move_to(&Q0, None).unwrap();
 }
 
-/// C18 (*fixed*). Catches gains so large that the servo's terms overflow (1e308 on a 2 rad
-/// error and a 2 rad/s velocity error: -inf + inf, a NaN command passed on): it faults and
-/// fades the last finite command.
+/// C18 (*fixed*). Catches gains so large that the servo's terms overflow (1e308 on a 2 rad/s
+/// velocity error is +inf; the bumpless offset of the first tick then makes inf − inf, a NaN
+/// command passed on): it faults and fades the last finite command.
 #[test]
 fn c18_gains_that_overflow() {
     let mut cfg = ControllerConfig::default();
     cfg.gains = Gains::Custom(vec![JointGains { proportional: 1e308, integral: 0.0, derivative: 1e308 }; 6]);
     let mut c = Controller::new(ArmModel::vicarm(), cfg).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    let mut q = Q0;
-    q[2] += 2.0;
-    let tau = c.update(0.001, &Measurement::new(0.001, &q, &[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap()).unwrap();
+    let tau = c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap()).unwrap();
     assert!(tau.iter().all(|u| u.is_finite()), "{tau:?}");
     assert_eq!(c.state(), ControlState::Fault);
     let reason = c.events().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None }).expect("a fault");
-    assert!(matches!(reason, FaultReason::NonFiniteCommand { .. }), "{reason:?}");
+    assert!(matches!(reason, FaultReason::NonFiniteCommand { joint: 2 }), "{reason:?}");
     // the next ticks stay finite too
-    for k in 2..50 {
+    for k in 1..50 {
         let t = k as f64 * 1e-3;
-        let tau = c.update(t, &Measurement::new(t, &q, &[0.0; 6]).unwrap()).unwrap();
+        let tau = c.update(t, &Measurement::new(t, &Q0, &[0.0; 6]).unwrap()).unwrap();
         assert!(tau.iter().all(|u| u.is_finite()), "tick {k}: {tau:?}");
     }
     shows("C18", &reason, "joint 2: the servo's command is not a finite number (its terms overflow); the last command is faded out");
+}
+
+/// C19 (*fixed*, found by the fuzzer). Catches a target outside the range accepted because
+/// the arm starts outside it (in its end stop): the plan may bring the joint back in, never end
+/// out there.
+#[test]
+fn c19_target_outside_the_range_from_outside_it() {
+    let arm = ArmModel::vicarm();
+    let hi = arm.joints()[1].max_position;
+    let mut c = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let mut q = Q0;
+    q[1] = hi + 0.05;
+    c.update(0.0, &Measurement::new(0.0, &q, &[0.0; 6]).unwrap()).unwrap();
+    let mut t = q;
+    t[1] = hi + 0.02;
+    let e = c.move_to(&t, None).expect_err("refused");
+    assert!(matches!(e, ControlError::Plan(PlanError::TargetOutOfRange { joint: 1, .. })), "{e:?}");
+    assert_eq!(c.queued(), 0);
+    // back into the range is taken
+    t[1] = hi - 0.1;
+    c.move_to(&t, None).unwrap();
+    shows("C19", &e, "joint 1: target position 3.3361255787892263 is outside the range [-0.17453292519943295, 3.3161255787892263]");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -566,6 +585,43 @@ fn s04_negative_drag() {
     assert!(matches!(e, SimError::InvalidConfig { quantity: "linear_drag", .. }), "{e:?}");
     assert!(plant.medium().is_none());
     shows("S4", &e, "linear_drag = -2 is invalid: must be finite and non-negative");
+}
+
+/// S8 (*fixed*, found by the fuzzer). Catches a drag coefficient beyond any liquid's (1e234
+/// N·s²/m²) accepted: the plant's dynamics were NaN on the first step in the tank.
+#[test]
+fn s08_drag_beyond_the_scale_of_a_liquid() {
+    let mut plant = Plant::new(ArmModel::vicarm(), PlantConfig::default(), 1).unwrap();
+    let tank = WaterTank { min: [-1.0; 3], max: [1.0; 3], linear_drag: 2.0, quadratic_drag: 1.766542101052911e234 };
+    let e = plant.set_medium(Some(tank)).expect_err("refused");
+    assert!(matches!(e, SimError::InvalidConfig { quantity: "quadratic_drag", .. }), "{e:?}");
+    assert!(plant.medium().is_none());
+    let mut tank = tank;
+    tank.quadratic_drag = 2e6;
+    shows("S8", &plant.set_medium(Some(tank)).expect_err("refused"), "quadratic_drag = 2000000 is invalid: is beyond the scale of a liquid (at most 1e6)");
+}
+
+/// S9 (*fixed*, found by the fuzzer). Catches a drag too strong for the period accepted: held
+/// explicitly over it, 3.3e5 N·s/m made the dynamics NaN on the first step, 300 N·s/m grew the
+/// VIC-ARM's speeds to 1.8e3 rad/s. Refused when the tank is set (at the present state) and by
+/// every step (as the arm moves deeper in, or faster), the state kept.
+#[test]
+fn s09_drag_too_strong_for_the_period() {
+    let mut plant = Plant::new(ArmModel::vicarm(), PlantConfig::default(), 1).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    let tank = WaterTank { min: [-1e3; 3], max: [1e3; 3], linear_drag: 331898.9852750438, quadratic_drag: 0.0 };
+    let e = plant.set_medium(Some(tank)).expect_err("refused");
+    assert!(matches!(e, SimError::DragTooStiff { .. }), "{e:?}");
+    assert!(plant.medium().is_none());
+    // a quadratic drag that is fine at rest and too strong at speed: the step refuses it
+    let tank = WaterTank { min: [-1e3; 3], max: [1e3; 3], linear_drag: 0.0, quadratic_drag: 3e4 };
+    plant.set_medium(Some(tank)).unwrap();
+    plant.reset(&Q0, &[0.0, 0.0, 0.0, 2.0, 2.0, 2.0]).unwrap();
+    let before = *plant.state();
+    let e = plant.step(&[0.0; 6]).expect_err("refused");
+    assert!(matches!(e, SimError::DragTooStiff { .. }), "{e:?}");
+    assert_eq!(*plant.state(), before);
+    shows("S9", &e, "joint 4: the water's drag is too strong to hold over a period (dt·λ_max(M⁻¹D) = 16.384250301814763, at most 1.5)");
 }
 
 /// S5. Catches a reset to a NaN state.
