@@ -109,7 +109,7 @@ stiction, backlash, backlash_frequency (Hz), backlash_damping_ratio
 velocity_noise_floor (rad/s), delay_ticks
   [plant.brakes]  enabled, engaged_at_start, release_on_command, release_threshold (N·m)
   [controller]  gains = \"tuned\" | \"paper\" | \"custom\" (+ custom_gains = [{proportional, integral, derivative}, ...]), \
-max_velocity, max_acceleration, max_torque, alarm_error (one per joint), acceleration_margin, saturation_ticks, stale_after (s)
+max_velocity, max_acceleration, max_torque, alarm_error, max_torque_rate (N·m/s) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s)
   [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
 smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
 \"encoder_difference\", feedforward_acceleration, feedforward_gravity, bumpless_time_constant (s), integral_deadband (rad)

@@ -243,6 +243,8 @@ struct ControllerSection {
     acceleration_margin: Option<f64>,
     saturation_ticks: Option<usize>,
     stale_after: Option<f64>,
+    max_torque_rate: Option<Vec<f64>>,
+    stall_ticks: Option<usize>,
     #[serde(default)]
     servo: ServoSection,
     #[serde(default)]
@@ -630,7 +632,7 @@ fn controller_key(quantity: &str, joint: Option<usize>) -> String {
         q => format!("controller.{q}"),
     };
     match joint {
-        Some(j) if ["controller.max_velocity", "controller.max_acceleration", "controller.max_torque", "controller.alarm_error"].contains(&base.as_str()) => format!("{base}[{j}]"),
+        Some(j) if ["controller.max_velocity", "controller.max_acceleration", "controller.max_torque", "controller.alarm_error", "controller.max_torque_rate"].contains(&base.as_str()) => format!("{base}[{j}]"),
         _ => base,
     }
 }
@@ -911,7 +913,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         reject_illogical: pl.reject_illogical.unwrap_or(dp.reject_illogical),
         forbid_overspeed: pl.forbid_overspeed.unwrap_or(dp.forbid_overspeed),
     };
-    for (key, v) in [("controller.max_velocity", &c.max_velocity), ("controller.max_acceleration", &c.max_acceleration), ("controller.max_torque", &c.max_torque), ("controller.alarm_error", &c.alarm_error)] {
+    for (key, v) in [("controller.max_velocity", &c.max_velocity), ("controller.max_acceleration", &c.max_acceleration), ("controller.max_torque", &c.max_torque), ("controller.alarm_error", &c.alarm_error), ("controller.max_torque_rate", &c.max_torque_rate)] {
         if let Some(v) = v {
             check_len(cx, key, v, n, key.trim_start_matches("controller."))?;
         }
@@ -929,6 +931,8 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         acceleration_margin: c.acceleration_margin.unwrap_or(dc.acceleration_margin),
         saturation_ticks: c.saturation_ticks.unwrap_or(dc.saturation_ticks),
         stale_after: c.stale_after.unwrap_or(dc.stale_after),
+        max_torque_rate: c.max_torque_rate.clone(),
+        stall_ticks: c.stall_ticks.unwrap_or(dc.stall_ticks),
     };
     let mut checker = Controller::new(arm.clone(), controller.clone()).map_err(|e| controller_error(cx, &e))?;
 

@@ -44,7 +44,7 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 27] = [
+const SETTINGS: [&str; 29] = [
     "gains",
     "integral",
     "strict_integral_when_holding",
@@ -72,6 +72,8 @@ const SETTINGS: [&str; 27] = [
     "acceleration_margin",
     "saturation_ticks",
     "stale_after",
+    "max_torque_rate",
+    "stall_ticks",
 ];
 
 fn bad(py: Python<'_>, setting: &str, msg: impl Into<String>) -> PyErr {
@@ -225,6 +227,8 @@ fn parse_config(
             "acceleration_margin" => c.acceleration_margin = real(py, v, s)?,
             "saturation_ticks" => c.saturation_ticks = count(py, v, s)? as usize,
             "stale_after" => c.stale_after = real(py, v, s)?,
+            "max_torque_rate" => c.max_torque_rate = limit_vector(py, Some(v), s, n)?,
+            "stall_ticks" => c.stall_ticks = count(py, v, s)? as usize,
             other => {
                 debug_assert!(!SETTINGS.contains(&other));
                 return Err(PyTypeError::new_err(format!(
@@ -278,6 +282,13 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             d.set_item("gap", *gap)?;
             d.set_item("bound", *bound)?;
             "missed_ticks"
+        }
+        FaultReason::Stalled { ticks, pushed, moved, command, .. } => {
+            d.set_item("ticks", *ticks)?;
+            d.set_item("pushed", *pushed)?;
+            d.set_item("moved", *moved)?;
+            d.set_item("command", *command)?;
+            "stalled"
         }
         FaultReason::NominalDynamics { .. } => "nominal_dynamics",
         FaultReason::StaleMeasurement { age, limit } => {
@@ -413,12 +424,15 @@ fn event_list<'py>(py: Python<'py>, events: &[Event], n: usize) -> PyResult<Boun
 ///   `min_fraction` = 0.02; `max_replans` = 8; `replan_latency` = 0.0 (s, the hover);
 ///   `forbid_overspeed` = False (for the replans); `min_samples` = 8; `state_samples` = 8;
 ///   `alarm_error` = None (0.01 rad per joint) | one limit per joint (rad);
-///   `saturation_ticks` = 12;
+///   `saturation_ticks` = 12; `stall_ticks` = 100 (ticks at the torque limit without moving
+///   0.5 mrad before a `stalled` fault; 0: off);
 /// * planner: `sync` = "paper" | "exact"; `shape` = "spread" | "trapezoid"; `daring_fraction`
 ///   = 0.8; `reject_illogical` = True; `plan_forbid_overspeed` = False (for every move's first
 ///   plan);
 /// * `acceleration_margin` = 0.8 (fraction of the torque margin the default accelerations
-///   use); `stale_after` = 0.005 (s, oldest usable measurement).
+///   use); `stale_after` = 0.005 (s, oldest usable measurement); `max_torque_rate` = None (no
+///   limit) | one limit per joint (N·m/s: no command differs from the last by more than
+///   `max_torque_rate·dt`).
 ///
 /// An unknown keyword raises `TypeError` naming it; a bad value raises `ControlError` (a
 /// `PlanError` for none) with `.setting` naming the keyword and `.joint` where it is one joint's.

@@ -539,6 +539,22 @@ fn c19_target_outside_the_range_from_outside_it() {
     shows("C19", &e, "joint 1: target position 3.3361255787892263 is outside the range [-0.17453292519943295, 3.3161255787892263]");
 }
 
+/// C20. Catches a NaN torque-rate limit taken as no limit (every comparison with NaN is false).
+#[test]
+fn c20_nan_torque_rate_limit() {
+    let e = config_error(|c| c.max_torque_rate = Some(vec![1000.0, 1000.0, 1000.0, f64::NAN, 1000.0, 1000.0]));
+    assert!(matches!(e, ControlError::InvalidConfig { joint: Some(3), quantity: "max_torque_rate", .. }), "{e:?}");
+    shows("C20", &e, "joint 3: max_torque_rate = NaN is invalid: must be positive (N·m/s; inf for no limit)");
+}
+
+/// C21. Catches a stall window too long to mean anything taken (or wrapped).
+#[test]
+fn c21_stall_window_too_long() {
+    let e = config_error(|c| c.stall_ticks = 1_000_000);
+    assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "stall_ticks", .. }), "{e:?}");
+    shows("C21", &e, "stall_ticks = 1000000 is invalid: must be at most 60000 (a minute at 1 kHz)");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

@@ -21,6 +21,12 @@ use armctl::sim::{Plant, PlantConfig, PlantState};
 
 const QP: [f64; 6] = [0.0, 0.5, -0.8, 0.0, 0.3, 0.0];
 const INJECT: usize = 300;
+/// The torque-rate limit every test runs with, N·m/s: 5 N·m a tick at 1 kHz, a full swing of
+/// the PUMA's stall torques (97.6–186.4 N·m) in 40–75 ms. At 1000 N·m/s (what some research
+/// arms accept) the moves home of these tests fault with `TooManyReplans`: the plans'
+/// acceleration steps ask for torque steps the limit spreads over tens of ms, and the
+/// supervisor reads the lag as a weak joint (see docs/faults.md).
+const RATE: f64 = 5000.0;
 
 fn target() -> [f64; 6] {
     let mut q = QP;
@@ -57,11 +63,18 @@ struct Sim {
 
 impl Sim {
     fn new() -> Self {
+        Self::with(|_| {})
+    }
+
+    /// The same with the controller's configuration changed by `change`.
+    fn with(change: impl FnOnce(&mut ControllerConfig)) -> Self {
         let arm = ArmModel::puma560();
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&QP, &[0.0; 6]).unwrap();
         let mut cfg = ControllerConfig::default();
         cfg.supervisor.replan_latency = 0.02;
+        cfg.max_torque_rate = Some(vec![RATE; 6]);
+        change(&mut cfg);
         let mut ctl = Controller::new(arm, cfg).unwrap();
         let m = plant.measure();
         let tau0 = ctl.update(0.0, &m).unwrap();
@@ -139,6 +152,8 @@ impl Sim {
         let after = detected.map_or("none needed".to_string(), |t| format!("{:.0} ms", (t - (INJECT + 1) as f64 * 1e-3) * 1e3));
         eprintln!("| {fault} | {after} | {state} | {lost} | {:.2} | {:.1} |", self.worst_ratio, self.worst_step);
         assert!(self.worst_ratio <= 1.0 + 1e-12, "a command beyond its limit: {}", self.worst_ratio);
+        let step = RATE * self.ctl.dt();
+        assert!(self.worst_step <= step * (1.0 + 1e-9), "a command step of {} N·m beyond the rate limit's {step} N·m", self.worst_step);
     }
 }
 
@@ -249,12 +264,33 @@ fn joint_stalls_on_an_obstacle() {
     let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
     s.run(1500, &mut good, &mut obstacle);
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. }), "{reason:?}");
+    // the stall detector, before the supervisor has eased the limits to its floor
+    assert!(matches!(reason, FaultReason::Stalled { joint: 0, .. }), "{reason:?}");
+    let after = t - (INJECT + 1) as f64 * 1e-3;
+    assert!(after < 0.25, "stalled found {after} s after the obstacle was placed");
     let q0 = s.plant.state().q[0];
     assert!(q0 < wall + 0.01, "joint 0 at {q0}, the wall at {wall}");
     // holding where it stopped: it presses no harder than it had (not at the drive's limit)
     assert!(s.last[0].abs() < 0.9 * s.tmax[0], "still pushing {} N·m", s.last[0]);
     s.report("joint 0 stalls on an obstacle 20 mrad ahead", Some(t), "fault: holding at the obstacle", "the move and the queue");
+    s.recover();
+}
+
+/// The stall detector off (`stall_ticks` 0), the same obstacle is found by the supervisor
+/// only, after its replans (catches a detector that ignores its setting, and shows what it
+/// buys: the time of the table's obstacle row against this one's).
+#[test]
+fn an_obstacle_without_the_stall_detector_is_found_by_the_supervisor_later() {
+    let mut s = Sim::with(|c| c.stall_ticks = 0);
+    s.run(INJECT, &mut good, &mut |_, _, _| {});
+    let wall = s.plant.state().q[0] + 0.02;
+    let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
+    s.run(1500, &mut good, &mut obstacle);
+    let (t, reason) = s.first_fault().expect("a fault");
+    assert!(matches!(reason, FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. }), "{reason:?}");
+    let after = t - (INJECT + 1) as f64 * 1e-3;
+    assert!(after > 0.5, "found {after} s after, as soon as the stall detector would");
+    s.report("joint 0 stalls on an obstacle 20 mrad ahead, stall detector off", Some(t), "fault: holding at the obstacle", "the move and the queue");
     s.recover();
 }
 
@@ -272,7 +308,7 @@ fn drive_stuck_at_its_limit_into_the_end_stop() {
     };
     s.run(3000, &mut good, &mut stuck);
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. } | FaultReason::ReplanFailed { .. }), "{reason:?}");
+    assert!(matches!(reason, FaultReason::Stalled { joint: 0, .. } | FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. } | FaultReason::ReplanFailed { .. }), "{reason:?}");
     assert_eq!(reason.joint(), Some(0), "{reason:?}");
     assert!(s.braked, "carried from the hold: the brakes were asked");
     s.report("drive of joint 0 stuck at +stall torque, into its end stop", Some(t), "fault; carried off the hold: brakes asked (they cannot hold a stall-torque drive)", "the move, the queue and the position");

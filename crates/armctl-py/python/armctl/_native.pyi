@@ -399,6 +399,8 @@ class _ControllerConfig(TypedDict, total=False):
     # limits
     acceleration_margin: float
     stale_after: float  # s
+    max_torque_rate: ArrayLike  # N·m/s, one per joint
+    stall_ticks: int
 
 class Controller:
     """The paper's controller for one arm: servo, tracking supervisor and motion queue (rad, rad/s, rad/s², N·m, s)."""

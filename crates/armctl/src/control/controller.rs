@@ -24,6 +24,15 @@ pub const JUMP_TOLERANCE: f64 = 5e-3;
 /// holds it in a fault before it asks for the brakes (a drive stuck at its limit, a load it
 /// cannot hold): holding has failed.
 pub const HOLD_LOST: f64 = 10.0;
+
+/// How little a joint may move, rad (m), over `stall_ticks` ticks of a move while its command
+/// is at the torque limit towards its error (on [`STALL_SATURATED`] of them) to be found
+/// stalled ([`FaultReason::Stalled`]).
+pub const STALL_MOTION: f64 = 5e-4;
+
+/// Ticks of the stall window on which the command must have been at the torque limit towards
+/// the error.
+pub const STALL_SATURATED: usize = 10;
 /// Readings over which the tachometer's integral is compared with the encoder's displacement
 /// ([`FaultReason::TachometerDisagrees`]).
 pub const TACHOMETER_WINDOW: usize = 50;
@@ -139,6 +148,15 @@ pub struct ControllerConfig {
     pub saturation_ticks: usize,
     /// Oldest a measurement may be when it is used, s.
     pub stale_after: f64,
+    /// Ticks a joint may follow a move without moving [`STALL_MOTION`], its command at the
+    /// torque limit towards its error on [`STALL_SATURATED`] of them, before it is found
+    /// stalled (a fault); 0 turns the stall detector off. 100 (0.1 s at 1 kHz) by default: a
+    /// joint that gains less than 0.5 mrad in 0.1 s from rest accelerates at under 0.1 rad/s².
+    pub stall_ticks: usize,
+    /// Torque-rate limit per joint, N·m/s (positive; ∞ for none on that joint): no command
+    /// differs from the last one sent by more than `max_torque_rate·dt`, whatever the servo,
+    /// a switch or a fault asks. `None`: no limit (the servo's command is sent as computed).
+    pub max_torque_rate: Option<Vec<f64>>,
 }
 
 /// The alarm limit used when none is given, rad.
@@ -159,6 +177,8 @@ impl Default for ControllerConfig {
             acceleration_margin: 0.8,
             saturation_ticks: 12,
             stale_after: 0.005,
+            stall_ticks: 100,
+            max_torque_rate: None,
         }
     }
 }
@@ -237,6 +257,12 @@ pub struct Controller {
     acceleration_margin: f64,
     saturation_ticks: usize,
     stale_after: f64,
+    stall_ticks: usize,
+    /// Per joint: ticks without moving [`STALL_MOTION`] from `stall_from` (rad) while a move
+    /// is followed, and how many of them had the command at the limit towards the error.
+    stall_count: [usize; MAX_DOF],
+    stall_pushed: [usize; MAX_DOF],
+    stall_from: [f64; MAX_DOF],
     amax_given: bool,
     base_vmax: [f64; MAX_DOF],
     base_amax: [f64; MAX_DOF],
@@ -341,6 +367,7 @@ impl Controller {
         scalar("acceleration_margin", c.acceleration_margin, c.acceleration_margin > 0.0 && c.acceleration_margin <= 1.0, "must lie in (0, 1]")?;
         scalar("stale_after", c.stale_after, c.stale_after > 0.0 && c.stale_after.is_finite(), "must be finite and positive")?;
         scalar("saturation_ticks", c.saturation_ticks as f64, c.saturation_ticks <= super::supervisor::HISTORY, "must be at most 256")?;
+        scalar("stall_ticks", c.stall_ticks as f64, c.stall_ticks <= 60_000, "must be at most 60000 (a minute at 1 kHz)")?;
         let so = &c.servo;
         scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
         scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
@@ -426,7 +453,19 @@ impl Controller {
             plausible_hi[i] = pmax[i] + core::f64::consts::TAU;
             plausible_speed[i] = if w0[i].is_finite() && w0[i] > 0.0 { 10.0 * w0[i] } else { 100.0 * vmax[i] };
         }
-        let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo);
+        let mut rate = [f64::INFINITY; MAX_DOF];
+        if let Some(v) = &c.max_torque_rate {
+            if v.len() != n {
+                return Err(ControlError::Length { what: "max_torque_rate", expected: n, got: v.len() });
+            }
+            for (joint, &value) in v.iter().enumerate() {
+                if !(value > 0.0) {
+                    return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: "max_torque_rate", value, reason: "must be positive (N·m/s; inf for no limit)" });
+                }
+            }
+            rate = arr(v);
+        }
+        let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo).with_torque_rate(&rate[..n]);
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
         Ok(Self {
@@ -437,6 +476,10 @@ impl Controller {
             acceleration_margin: c.acceleration_margin,
             saturation_ticks: c.saturation_ticks,
             stale_after: c.stale_after,
+            stall_ticks: c.stall_ticks,
+            stall_count: [0; MAX_DOF],
+            stall_pushed: [0; MAX_DOF],
+            stall_from: [0.0; MAX_DOF],
             amax_given,
             base_vmax: vmax,
             base_amax: amax,
@@ -516,6 +559,10 @@ impl Controller {
     /// Torque limits, N·m.
     pub fn max_torque(&self) -> &[f64] {
         &self.tmax[..self.n]
+    }
+    /// Torque-rate limit of `joint`, N·m/s (∞: none).
+    pub fn max_torque_rate(&self, joint: usize) -> f64 {
+        self.servo.max_step(joint) / self.dt
     }
     /// The limits in force for the move now followed (eased by alarms): velocity (rad/s) and
     /// acceleration (rad/s²).
@@ -720,6 +767,9 @@ impl Controller {
         self.set_stationary();
         self.state = if self.started { ControlState::Holding } else { ControlState::Idle };
         self.servo.realign();
+        for i in 0..self.n {
+            self.servo.freeze_integral(i, false);
+        }
         self.wants_brakes = false;
         self.hold_lost = false;
         // the sensors are judged afresh: what was read in the fault is not held against them
@@ -858,7 +908,43 @@ impl Controller {
             return Ok(self.fade_out());
         }
         self.command.copy_from_slice(&out[..n]);
+        self.detect_stall(t, &out);
         Ok(self.command)
+    }
+
+    /// The stall detector: while a move is followed, a joint that has moved less than
+    /// [`STALL_MOTION`] for `stall_ticks` ticks, with its command at the torque limit towards
+    /// its error on at least [`STALL_SATURATED`] of them, faults the controller, which then
+    /// holds where the joint stopped. (The supervisor's alarms come sooner, but they ease the
+    /// limits and replan; a joint that cannot move at all would be replanned to the floor.)
+    fn detect_stall(&mut self, t: f64, out: &[f64; MAX_DOF]) {
+        let following = matches!(self.state, ControlState::Moving | ControlState::Hovering);
+        for i in 0..self.n {
+            if !following || self.stall_ticks == 0 || (self.position[i] - self.stall_from[i]).abs() > STALL_MOTION {
+                self.stall_from[i] = self.position[i];
+                self.stall_count[i] = 0;
+                self.stall_pushed[i] = 0;
+                continue;
+            }
+            self.stall_count[i] += 1;
+            let clamp = self.servo.saturation(i);
+            if clamp != 0.0 && clamp * (self.reference[i].position - self.position[i]) > 0.0 {
+                self.stall_pushed[i] += 1;
+            }
+            if self.stall_count[i] >= self.stall_ticks && self.stall_pushed[i] >= STALL_SATURATED.min(self.stall_ticks) {
+                let reason = FaultReason::Stalled { joint: i, ticks: self.stall_count[i], pushed: self.stall_pushed[i], moved: self.position[i] - self.stall_from[i], command: out[i] };
+                self.fault(t, reason);
+                // held where it stopped, pushing no harder: what stops it may push it back,
+                // and an integrator would wind up against that
+                self.servo.freeze_integral(i, true);
+                for j in 0..self.n {
+                    self.stall_from[j] = self.position[j];
+                    self.stall_count[j] = 0;
+                    self.stall_pushed[j] = 0;
+                }
+                return;
+            }
+        }
     }
 
     /// Whether a reading can be used; the fault it causes if not.
@@ -916,13 +1002,18 @@ impl Controller {
         (0..n).find(|&i| (enc[i] - tach[i]).abs() > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE).map(|joint| FaultReason::TachometerDisagrees { joint, window, tachometer: tach[joint], encoder: enc[joint] })
     }
 
-    /// The command while readings are lost: the last one fading to zero (50 ms time constant).
+    /// The command while readings are lost: the last one fading to zero (50 ms time constant,
+    /// no faster than the torque-rate limit allows).
     fn fade_out(&mut self) -> Torques {
         self.wants_brakes = true;
         let k = (-self.dt / 0.05).exp();
-        for u in self.command.iter_mut() {
-            *u *= k;
+        for (i, u) in self.command.iter_mut().enumerate() {
+            let faded = *u * k;
+            let step = self.servo.max_step(i);
+            *u = if (*u - faded).abs() <= step { faded } else { *u - step.copysign(*u) };
         }
+        // what was sent is where the servo continues from
+        self.servo.set_last(&self.command[..self.n]);
         self.command
     }
 

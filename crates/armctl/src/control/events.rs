@@ -88,6 +88,23 @@ pub enum FaultReason {
         /// What the encoder moved over it, rad (m).
         encoder: f64,
     },
+    /// A joint stalled: over `ticks` ticks of a move it moved less than
+    /// [`STALL_MOTION`](super::STALL_MOTION), its command at the drive's torque limit towards
+    /// its error on `pushed` of them (an obstacle, a jammed gear, an end stop, a load beyond
+    /// the drive).
+    #[error("joint {joint}: moved {moved:?} rad (m) in {ticks} ticks of its move, pushed at its torque limit on {pushed} of them (now {command:?} N·m): stalled")]
+    Stalled {
+        /// Joint index.
+        joint: usize,
+        /// Ticks of the move it did not move.
+        ticks: usize,
+        /// Of them, the ticks its command was at the torque limit towards its error.
+        pushed: usize,
+        /// How far it moved meanwhile, rad (m).
+        moved: f64,
+        /// The command it was held at, N·m (N).
+        command: f64,
+    },
     /// `update` was called late while a move was followed: the last command stood for longer
     /// than a period plus `stale_after` (ticks missed), so the arm ran on a command computed
     /// from a reading older than allowed.
@@ -182,6 +199,7 @@ impl FaultReason {
             | FaultReason::NonFiniteCommand { joint }
             | FaultReason::PositionJump { joint, .. }
             | FaultReason::TachometerDisagrees { joint, .. }
+            | FaultReason::Stalled { joint, .. }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),

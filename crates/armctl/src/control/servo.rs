@@ -29,8 +29,13 @@
 //! integrator from winding up behind a back-EMF-limited drive, and what tells the supervisor
 //! that a joint has nothing more to give.
 //!
-//! **Anti-windup** (conditional integration): while the last command was clamped, errors that
-//! would push it further into the clamp are not integrated.
+//! **Torque-rate limit** (optional, off unless the controller is given `max_torque_rate`): the
+//! very last stage keeps each command within `max_torque_rate·dt` of the last one sent, so no
+//! switch, fault, noise spike or fade-out steps the motor's current faster than the drive
+//! allows (research arms typically refuse more than 1000 N·m/s).
+//!
+//! **Anti-windup** (conditional integration): while the last command was clamped, or held back
+//! by the rate limit, errors that would push it further the same way are not integrated.
 //!
 //! **Bumpless switching**: when the reference is replaced (a replan, hover entry or exit, a new
 //! move), [`Servo::realign`] makes the next command equal the last one exactly; the difference
@@ -160,6 +165,10 @@ struct JointServo {
     last: f64,
     /// Whether the last command (before smoothing) was clamped, and to which side.
     clamped: f64,
+    /// Whether the last command was held back by the torque-rate limit, and to which side.
+    slewed: f64,
+    /// Integration stopped (a joint found stalled: no pushing harder against what stops it).
+    frozen: bool,
     velocity_filter: RunningAverager,
     command_filter: RunningAverager,
     /// The last terms, for logs: E₁ (rad), E₂ (rad·s).
@@ -186,6 +195,8 @@ impl JointServo {
             offset: 0.0,
             last: 0.0,
             clamped: 0.0,
+            slewed: 0.0,
+            frozen: false,
             velocity_filter: RunningAverager::new(vm),
             command_filter: RunningAverager::new(cm),
             e1: 0.0,
@@ -210,6 +221,8 @@ pub struct Servo {
     dt: f64,
     gains: [JointGains; MAX_DOF],
     max_torque: [f64; MAX_DOF],
+    /// The torque-rate limit as the largest change of the command in one tick, N·m (∞: none).
+    max_step: [f64; MAX_DOF],
     no_load_speed: [f64; MAX_DOF],
     options: ServoOptions,
     window_len: usize,
@@ -222,7 +235,8 @@ pub struct Servo {
 impl Servo {
     /// A servo for `gains.len()` joints at period `dt` (s), commands clamped to
     /// `±max_torque[i]` (N·m), derated with speed towards `no_load_speed[i]` (rad/s; infinite
-    /// for none). The caller (the controller) has validated every number.
+    /// for none). The caller (the controller) has validated every number. No torque-rate
+    /// limit: see [`Servo::with_torque_rate`].
     pub(crate) fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], no_load_speed: &[f64], options: ServoOptions) -> Self {
         let dof = gains.len();
         let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
@@ -240,6 +254,7 @@ impl Servo {
             dt,
             gains: g,
             max_torque: t,
+            max_step: [f64::INFINITY; MAX_DOF],
             no_load_speed: w0,
             options,
             window_len,
@@ -248,6 +263,35 @@ impl Servo {
             realign: false,
             joints: [JointServo::new(options.smoothing); MAX_DOF],
         }
+    }
+
+    /// The same servo with each joint's command changing by at most `max_rate[i]` (N·m/s,
+    /// positive; ∞ for no limit) a second: `max_rate[i]·dt` N·m a tick, the last stage of the
+    /// command (after the torque clamp and the output averager).
+    pub(crate) fn with_torque_rate(mut self, max_rate: &[f64]) -> Self {
+        for (step, &r) in self.max_step.iter_mut().zip(max_rate) {
+            *step = r * self.dt;
+        }
+        self
+    }
+
+    /// The largest change of each joint's command in one tick, N·m (∞: no torque-rate limit).
+    pub fn max_step(&self, joint: usize) -> f64 {
+        self.max_step[joint]
+    }
+
+    /// Take `last` (N·m) as the commands last sent, keeping everything else: after the
+    /// controller sent commands the servo did not compute (a fade-out), so that the next
+    /// realigned command continues from them and the rate limit counts from them.
+    pub(crate) fn set_last(&mut self, last: &[f64]) {
+        for (j, &u) in self.joints[..self.dof].iter_mut().zip(last) {
+            j.last = u;
+        }
+    }
+
+    /// Stop (or resume) integrating `joint`'s errors; its I term keeps the value it has.
+    pub(crate) fn freeze_integral(&mut self, joint: usize, frozen: bool) {
+        self.joints[joint].frozen = frozen;
     }
 
     /// The options it runs with.
@@ -355,6 +399,8 @@ impl Servo {
             let ev = reference[i].velocity - v;
             // conditional integration: nothing that would deepen the clamp
             let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0)
+                && !(j.slewed != 0.0 && j.slewed * e1 > 0.0)
+                && !j.frozen
                 && !(holding_strict && e1.abs() < self.options.integral_deadband);
             let e2 = if averaged {
                 if integrate {
@@ -402,6 +448,17 @@ impl Servo {
                 0.0
             };
             let u = j.command_filter.filter(u);
+            // the torque-rate limit, last: nothing after it may step the command
+            let step = self.max_step[i];
+            let v = u.clamp(j.last - step, j.last + step);
+            j.slewed = if u > v {
+                1.0
+            } else if u < v {
+                -1.0
+            } else {
+                0.0
+            };
+            let u = v;
             j.last = u;
             j.e1 = e1;
             j.e2 = e2;
@@ -474,6 +531,40 @@ mod tests {
         assert!(s.double_integral(0) <= 1.0 * 1e-3 + 1e-15, "{}", s.double_integral(0));
         s.command(&[st(-0.03, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         assert!(out[0] < 0.0, "{}", out[0]);
+    }
+
+    /// The torque-rate limit: a step of the reference that asks 100 N·m at once gets there 1 N·m
+    /// a tick (1000 N·m/s at 1 kHz), after the output averager too, and no error is integrated
+    /// while the limit holds the command back (catches a limit applied before the averager or
+    /// not at all, and windup behind it). Off (∞), the same servo gives the same bits as one
+    /// built without a limit.
+    #[test]
+    fn torque_rate_limit_ramps_and_does_not_wind_up() {
+        let g = JointGains { proportional: 100.0, integral: 50.0, derivative: 0.0 };
+        for smoothing in [Smoothing::Off, Smoothing::CommandOutput(3)] {
+            let opts = ServoOptions { smoothing, ..Default::default() };
+            let mut s = one(opts, g, 1e3).with_torque_rate(&[1000.0]);
+            let mut out = [0.0];
+            let mut last = 0.0;
+            for k in 1..=50 {
+                s.command(&[st(1.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
+                assert!((out[0] - last).abs() <= 1.0 + 1e-12, "{smoothing:?} tick {k}: step {}", out[0] - last);
+                // the ask is ≥ 100 N·m: the limit holds it back every tick
+                assert!((out[0] - k as f64).abs() < 1e-9, "{smoothing:?} tick {k}: {}", out[0]);
+                last = out[0];
+            }
+            // the first tick was integrated (nothing held it back before), no more
+            assert!(s.double_integral(0) <= 1e-3 + 1e-15, "{smoothing:?}: {}", s.double_integral(0));
+        }
+        let mut a = one(ServoOptions::default(), G, 2.0);
+        let mut b = one(ServoOptions::default(), G, 2.0).with_torque_rate(&[f64::INFINITY]);
+        let (mut oa, mut ob) = ([0.0], [0.0]);
+        for k in 0..200 {
+            let r = [st((k as f64 * 0.1).sin(), 0.3)];
+            a.command(&r, &[0.01 * k as f64], &[0.2], &[0.0], &mut oa);
+            b.command(&r, &[0.01 * k as f64], &[0.2], &[0.0], &mut ob);
+            assert_eq!(oa[0].to_bits(), ob[0].to_bits(), "tick {k}");
+        }
     }
 
     /// Realigning makes the next command equal the last exactly, then the offset fades with

@@ -250,6 +250,7 @@ pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
             | FaultReason::NonFiniteCommand { joint }
             | FaultReason::PositionJump { joint, .. }
             | FaultReason::TachometerDisagrees { joint, .. }
+            | FaultReason::Stalled { joint, .. }
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(joint),
@@ -345,6 +346,9 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 }
                 FaultReason::MissedTicks { gap, bound } => {
                     o.num("gap", gap).num("bound", bound);
+                }
+                FaultReason::Stalled { ticks, pushed, moved, command, .. } => {
+                    o.int("ticks", ticks as u64).int("pushed", pushed as u64).num("moved", moved).num("command", command);
                 }
                 _ => {}
             }

@@ -370,6 +370,10 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         c.plan.synchronization = if b.bool() { Synchronization::Exact } else { Synchronization::Paper };
         c.plan.reject_illogical = b.bool();
     }
+    if f & 128 != 0 {
+        c.max_torque_rate = Some(vec_of(b, 10.0, 1e5));
+        c.stall_ticks = b.below(300);
+    }
     match Controller::new(arm, c) {
         Ok(ctl) => Some(ctl),
         Err(e) => {
@@ -400,6 +404,9 @@ fn check_update(ctl: &Controller, before: (ControlState, Vec<f64>, usize), r: &R
             for (j, &u) in tau.iter().enumerate() {
                 assert!(u.is_finite(), "joint {j}: command {u} (state {:?})", ctl.state());
                 assert!(u.abs() <= ctl.max_torque()[j] * (1.0 + 1e-12), "joint {j}: command {u} beyond the torque limit {}", ctl.max_torque()[j]);
+                let step = ctl.max_torque_rate(j) * ctl.dt();
+                let last = before.1[j];
+                assert!((u - last).abs() <= step * (1.0 + 1e-9) + 1e-12 * last.abs(), "joint {j}: command {last} → {u}, a step beyond the rate limit's {step}");
                 hash_f64(h, u);
             }
             for (j, s) in ctl.reference().iter().enumerate() {
