@@ -287,3 +287,43 @@ fn the_water_is_felt() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A scenario run twice with the same seed gives byte-identical logs, on one core or on many:
+/// once pinned to one CPU (`taskset -c 0`: the loop and the log's writer thread share it),
+/// once free on every CPU while a second run competes with it. Catches a log whose bytes
+/// depend on when the writer thread runs (a flush by wall-clock time, a record reordered), a
+/// noise generator seeded from the clock, and anything else in the run that is not a pure
+/// function of the scenario.
+#[test]
+fn the_same_seed_gives_byte_identical_logs_on_one_core_and_on_many() {
+    let run = |dir: &Path, pinned: bool| {
+        let mut c = if pinned {
+            let mut c = Command::new("taskset");
+            c.args(["-c", "0", env!("CARGO_BIN_EXE_armctl")]);
+            c
+        } else {
+            armctl()
+        };
+        c.current_dir(repo()).args(["run", "examples/scenarios/payload_drop.toml", "--no-figures", "--out"]).arg(dir);
+        c
+    };
+    let one = tmp("one-core");
+    let r = run(&one, true).output().expect("taskset (util-linux) runs the pinned run");
+    assert!(r.status.success(), "pinned: {}", String::from_utf8_lossy(&r.stderr));
+    let many = tmp("many-cores");
+    let rival = tmp("rival");
+    let mut other = run(&rival, false).spawn().unwrap();
+    let r = run(&many, false).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(other.wait().unwrap().success());
+    for file in ["ticks.csv", "events.csv", "run.mcap"] {
+        let a = std::fs::read(one.join(file)).unwrap();
+        let b = std::fs::read(many.join(file)).unwrap();
+        let c = std::fs::read(rival.join(file)).unwrap();
+        assert!(a.len() > 1000, "{file}: {} bytes", a.len());
+        assert!(a == b && b == c, "{file}: the runs differ ({} / {} / {} bytes)", a.len(), b.len(), c.len());
+    }
+    for d in [one, many, rival] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -150,7 +150,19 @@ impl Sim {
     fn report(&self, fault: &str, detected: Option<f64>, state: &str, lost: &str) {
         // from the first faulty tick (plant time (INJECT + 1) ms)
         let after = detected.map_or("none needed".to_string(), |t| format!("{:.0} ms", (t - (INJECT + 1) as f64 * 1e-3) * 1e3));
-        eprintln!("| {fault} | {after} | {state} | {lost} | {:.2} | {:.1} |", self.worst_ratio, self.worst_step);
+        // the cause: the first fault's variant and joint
+        let cause = match self.first_fault() {
+            Some((_, reason)) => {
+                let name = format!("{reason:?}");
+                let name = name.split([' ', '{', '(']).next().unwrap_or("").to_string();
+                match reason.joint() {
+                    Some(j) => format!("`{name}` (joint {j})"),
+                    None => format!("`{name}`"),
+                }
+            }
+            None => "—".to_string(),
+        };
+        eprintln!("| {fault} | {after} | {cause} | {state} | {lost} | {:.2} | {:.1} |", self.worst_ratio, self.worst_step);
         assert!(self.worst_ratio <= 1.0 + 1e-12, "a command beyond its limit: {}", self.worst_ratio);
         let step = RATE * self.ctl.dt();
         assert!(self.worst_step <= step * (1.0 + 1e-9), "a command step of {} N·m beyond the rate limit's {step} N·m", self.worst_step);
