@@ -45,6 +45,16 @@ fn plant_inputs() {
     });
 }
 
+/// Any panic of the URDF reader, an accepted model whose flange is not finite, whose mass
+/// matrix is not, or that a controller cannot be built on without a typed error (the first
+/// seeded run found a joint origin of 1e308 m accepted: its flange was at ±inf).
+#[test]
+fn urdf_inputs() {
+    drive("urdf", 14, 2_000, 1024, |b| {
+        fuzz_cases::urdf_case(b);
+    });
+}
+
 /// The same bytes, the same bits (catches a case that reads the clock, a thread-local left
 /// changed, hash-map order).
 #[test]

@@ -18,7 +18,7 @@
 #![allow(dead_code)]
 
 use super::fuzz_cases::{check_plan, count, Fnv};
-use super::fuzz_input::Bytes;
+use super::fuzz_input::{mutate_text, Bytes};
 use armctl::plan::plan_dyn;
 use armctl_cli::plan_json::{parse_problem, plan_text};
 use armctl_cli::scenario::Scenario;
@@ -128,113 +128,9 @@ const KEYS: [&str; 16] = [
     "mass = ", "at = ", "target = ", "velocity = ", "dt = ", "seed = ", "ease = ", "stale_after = ", "max_torque = ", "label = ", "drop_payload = ", "urdf = ", "tip_link = ", "quaternion = ", "rpy = ", "unknown = ",
 ];
 
-/// The byte ranges of the numbers in `s` (a digit, a sign or a point followed by digits).
-fn numbers(s: &str) -> Vec<(usize, usize)> {
-    let b = s.as_bytes();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < b.len() {
-        let starts = b[i].is_ascii_digit() || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
-        // not inside a word (`x1`, a key)
-        let in_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
-        if starts && !in_word {
-            let j = i + 1 + b[i + 1..].iter().take_while(|c| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'-' | b'+')).count();
-            out.push((i, j));
-            i = j;
-        } else {
-            i += 1;
-        }
-    }
-    out
-}
-
 /// The scenario text of one input: [`SCENARIO`] with 1 ..= 4 mutations.
 pub fn scenario_text(b: &mut Bytes) -> String {
-    let mut s = SCENARIO.to_string();
-    let count = 1 + b.below(4);
-    for _ in 0..count {
-        match b.u8() % 16 {
-            // a number replaced
-            0..=6 => {
-                let nums = numbers(&s);
-                if nums.is_empty() {
-                    continue;
-                }
-                let (i, j) = nums[b.below(nums.len())];
-                let v = match b.u8() % 4 {
-                    // a plausible change: the number scaled by 0.5 ..= 1.5
-                    0 | 1 => match s[i..j].parse::<f64>() {
-                        Ok(x) if s[i..j].contains(['.', 'e']) => format!("{:?}", x * (0.5 + b.unit())),
-                        Ok(x) => format!("{}", (x * (0.5 + b.unit())).round() as i64),
-                        Err(_) => "0".to_string(),
-                    },
-                    2 => match format!("{:?}", b.f64()).as_str() {
-                        "NaN" => "nan".to_string(),
-                        x => x.to_string(),
-                    },
-                    _ => VALUES[b.below(VALUES.len())].to_string(),
-                };
-                s.replace_range(i..j, &v);
-            }
-            // a line deleted, doubled, swapped with another
-            7..=9 => {
-                let mut lines: Vec<String> = s.lines().map(String::from).collect();
-                if lines.is_empty() {
-                    continue;
-                }
-                let k = b.below(lines.len());
-                match b.u8() % 3 {
-                    0 => {
-                        lines.remove(k);
-                    }
-                    1 => {
-                        let l = lines[k].clone();
-                        lines.insert(k, l);
-                    }
-                    _ => {
-                        let m = b.below(lines.len());
-                        lines.swap(k, m);
-                    }
-                }
-                s = lines.join("\n") + "\n";
-            }
-            // a key inserted
-            10 | 11 => {
-                let mut lines: Vec<String> = s.lines().map(String::from).collect();
-                let k = b.below(lines.len() + 1);
-                let line = format!("{}{}", KEYS[b.below(KEYS.len())], VALUES[b.below(VALUES.len())]);
-                lines.insert(k, line);
-                s = lines.join("\n") + "\n";
-            }
-            // the text cut
-            12 => {
-                let k = b.below(s.len() + 1);
-                let k = (0..=k).rev().find(|&k| s.is_char_boundary(k)).unwrap_or(0);
-                s.truncate(k);
-            }
-            // punctuation or a random character spliced in
-            _ => {
-                let k = b.below(s.len() + 1);
-                let k = (0..=k).rev().find(|&k| s.is_char_boundary(k)).unwrap_or(0);
-                let c = match b.u8() % 12 {
-                    0 => '[',
-                    1 => ']',
-                    2 => '{',
-                    3 => '}',
-                    4 => '=',
-                    5 => '"',
-                    6 => '\n',
-                    7 => '#',
-                    8 => '.',
-                    9 => ',',
-                    10 => 'é',
-                    _ => char::from_u32(b.u16() as u32).unwrap_or('?'),
-                };
-                s.insert(k, c);
-            }
-        }
-    }
-    s
+    mutate_text(b, SCENARIO, &VALUES, &KEYS, &['[', ']', '{', '}', '=', '"', '\n', '#', '.', ',', 'é'])
 }
 
 /// One scenario input (see the module doc).

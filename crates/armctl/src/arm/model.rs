@@ -533,12 +533,7 @@ impl ArmModel {
         for (i, j) in self.joints.iter().enumerate() {
             j.validate(i)?;
         }
-        check_pose(&self.flange).map_err(|value| ModelError::InvalidArmParameter {
-            part: "flange",
-            quantity: "transform",
-            value,
-            reason: "must be finite",
-        })?;
+        check_pose(&self.flange).map_err(|(value, reason)| ModelError::InvalidArmParameter { part: "flange", quantity: "transform", value, reason })?;
         check_payload(&self.payload)?;
         check_gravity(&self.gravity)?;
         for (k, f) in self.frames.iter().enumerate() {
@@ -678,7 +673,7 @@ impl Joint {
             reason,
         };
         check_inertia(&j.link).map_err(|(q, v, r)| bad(q, v, r))?;
-        check_pose(&j.placement).map_err(|v| bad("placement", v, "must be finite"))?;
+        check_pose(&j.placement).map_err(|(v, reason)| bad("placement", v, reason))?;
         if j.min_position.is_nan() || j.max_position.is_nan() {
             return Err(bad("position range", f64::NAN, "must not be NaN"));
         }
@@ -739,12 +734,17 @@ fn check_frame(f: &Frame, dof: usize, others: &[Frame]) -> Result<(), ModelError
             return Err(bad(format!("it is fixed to joint {j}, but the arm has {dof} joints")));
         }
     }
-    check_pose(&f.placement).map_err(|v| bad(format!("placement holds {v}: must be finite")))
+    check_pose(&f.placement).map_err(|(v, reason)| bad(format!("placement holds {v}: {reason}")))
 }
 
-fn check_pose(p: &Isometry3<f64>) -> Result<(), f64> {
-    match p.translation.vector.iter().chain(p.rotation.coords.iter()).find(|v| !v.is_finite()) {
-        Some(v) => Err(*v),
+/// A pose's numbers finite, its offset within [`MAX_COM_DISTANCE`] (m) on each axis: the value
+/// at fault and why.
+fn check_pose(p: &Isometry3<f64>) -> Result<(), (f64, &'static str)> {
+    if let Some(v) = p.translation.vector.iter().chain(p.rotation.coords.iter()).find(|v| !v.is_finite()) {
+        return Err((*v, "must be finite"));
+    }
+    match p.translation.vector.iter().find(|v| v.abs() > MAX_COM_DISTANCE) {
+        Some(v) => Err((*v, "must lie within 100 m on each axis (the scale of arms)")),
         None => Ok(()),
     }
 }

@@ -23,7 +23,7 @@
 // `!(x <= y)` is meant: it is true for NaN as well.
 #![allow(dead_code, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-use super::fuzz_input::Bytes;
+use super::fuzz_input::{mutate_text, Bytes};
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
 use armctl::plan::{plan, plan_dyn, DynProblem, DynTrajectory, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION};
@@ -704,14 +704,53 @@ pub fn plant_case(bytes: &[u8]) -> u64 {
 /// Arbitrary text as a URDF: a model or a typed error, never a panic; a model that loads is
 /// valid and has a flange pose at zero.
 pub fn urdf_case(bytes: &[u8]) -> u64 {
-    let Ok(text) = std::str::from_utf8(bytes) else { return 0 };
+    let mut b = Bytes::new(bytes);
+    // one input in eight: the bytes as text (what cargo-fuzz's mutations explore); the rest: a
+    // published-style URDF mutated (most reach the chain builder, the inertia checks, the limits)
+    let owned;
+    let text = if b.u8() % 8 == 0 {
+        let Ok(text) = std::str::from_utf8(b.rest()) else { return 0 };
+        text
+    } else {
+        owned = mutate_text(&mut b, URDF, &URDF_VALUES, &URDF_KEYS, &['<', '>', '/', '"', '=', ' ', '\n', '-', '.', 'e', '\u{e9}']);
+        owned.as_str()
+    };
     match ArmModel::from_urdf_str(text) {
         Ok(model) => {
             assert!(model.validate().is_ok());
-            let q = vec![0.0; model.dof()];
-            let _ = armctl::arm::flange_pose(&model, &q);
-            model.dof() as u64
+            let n = model.dof();
+            assert!(n >= 1 && n <= MAX_DOF, "{n} joints");
+            // at the middle of each range (0 where it is unbounded): a finite pose, a mass
+            // matrix that factors, finite gravity torques
+            let q: Vec<f64> = model.joints().iter().map(|j| if j.min_position.is_finite() && j.max_position.is_finite() { 0.5 * (j.min_position + j.max_position) } else { 0.0 }).collect();
+            let pose = armctl::arm::flange_pose(&model, &q).expect("the flange of an accepted model");
+            assert!(pose.translation.vector.iter().all(|x| x.is_finite()), "flange at {pose:?}");
+            let mut m = vec![0.0; n * n];
+            if armctl::arm::dynamics::mass_matrix(&model, &q, &mut m).is_ok() {
+                assert!(m.iter().all(|x| x.is_finite()), "mass matrix {m:?}");
+            }
+            // a controller of it: built, or a typed refusal
+            match Controller::new(model, ControllerConfig::default()) {
+                Ok(c) => assert_eq!(c.dof(), n),
+                Err(e) => assert!(!e.to_string().is_empty()),
+            }
+            count(true);
+            n as u64
         }
-        Err(e) => e.to_string().len() as u64,
+        Err(e) => {
+            count(false);
+            e.to_string().len() as u64
+        }
     }
 }
+
+/// The URDF the structured URDF inputs start from: six joints, fixed frames, a tool with mass.
+const URDF: &str = include_str!("../data/arm6.urdf");
+
+const URDF_VALUES: [&str; 20] = [
+    "nan", "inf", "-inf", "-0.0", "0", "1e308", "-1e308", "1e-320", "-1", "1e100", "3.5", "\"\"", "x", "0 0", "0 0 0 0", "1e6", "revolute", "prismatic", "fixed", "continuous",
+];
+
+const URDF_KEYS: [&str; 12] = [
+    "<link name=\"", "<joint name=\"j\" type=\"", "<parent link=\"", "<child link=\"", "<axis xyz=\"", "<origin xyz=\"", "<mass value=\"", "<inertia ixx=\"", "<limit lower=\"", "<limit effort=\"", "<mimic joint=\"", "</robot>",
+];

@@ -57,6 +57,10 @@ impl<'a> Bytes<'a> {
     pub fn len(&self) -> usize {
         self.data.len()
     }
+    /// Every byte left, consumed.
+    pub fn rest(&mut self) -> &'a [u8] {
+        core::mem::take(&mut self.data)
+    }
     /// The next byte (0 past the end).
     pub fn u8(&mut self) -> u8 {
         match self.data.split_first() {
@@ -179,4 +183,106 @@ pub fn drive(name: &str, seed: u64, inputs: u64, max_len: usize, mut case: impl 
 pub fn from_hex(s: &str) -> Vec<u8> {
     let s = s.trim();
     (0..s.len() / 2).map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).unwrap_or(0)).collect()
+}
+
+/// The byte ranges of the numbers in `s` (a digit, a sign or a point followed by digits).
+fn numbers(s: &str) -> Vec<(usize, usize)> {
+    let b = s.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let starts = b[i].is_ascii_digit() || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
+        // not inside a word (`x1`, a key)
+        let in_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
+        if starts && !in_word {
+            let j = i + 1 + b[i + 1..].iter().take_while(|c| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'-' | b'+')).count();
+            out.push((i, j));
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+/// `base` with 1 ..= 4 mutations drawn from the bytes: a number replaced (scaled by 0.5 ..= 1.5,
+/// raw IEEE bits, or one of `values`), a line deleted, doubled or swapped with another, a line
+/// `keys[k] values[v]` inserted, the text cut, or one of `punctuation` (or any character)
+/// spliced in. What the structured text targets (scenario files, URDF) start from.
+pub fn mutate_text(b: &mut Bytes, base: &str, values: &[&str], keys: &[&str], punctuation: &[char; 11]) -> String {
+    let mut s = base.to_string();
+    let count = 1 + b.below(4);
+    for _ in 0..count {
+        match b.u8() % 16 {
+            // a number replaced
+            0..=6 => {
+                let nums = numbers(&s);
+                if nums.is_empty() {
+                    continue;
+                }
+                let (i, j) = nums[b.below(nums.len())];
+                let v = match b.u8() % 4 {
+                    // a plausible change: the number scaled by 0.5 ..= 1.5
+                    0 | 1 => match s[i..j].parse::<f64>() {
+                        Ok(x) if s[i..j].contains(['.', 'e']) => format!("{:?}", x * (0.5 + b.unit())),
+                        Ok(x) => format!("{}", (x * (0.5 + b.unit())).round() as i64),
+                        Err(_) => "0".to_string(),
+                    },
+                    2 => match format!("{:?}", b.f64()).as_str() {
+                        "NaN" => "nan".to_string(),
+                        x => x.to_string(),
+                    },
+                    _ => values[b.below(values.len())].to_string(),
+                };
+                s.replace_range(i..j, &v);
+            }
+            // a line deleted, doubled, swapped with another
+            7..=9 => {
+                let mut lines: Vec<String> = s.lines().map(String::from).collect();
+                if lines.is_empty() {
+                    continue;
+                }
+                let k = b.below(lines.len());
+                match b.u8() % 3 {
+                    0 => {
+                        lines.remove(k);
+                    }
+                    1 => {
+                        let l = lines[k].clone();
+                        lines.insert(k, l);
+                    }
+                    _ => {
+                        let m = b.below(lines.len());
+                        lines.swap(k, m);
+                    }
+                }
+                s = lines.join("\n") + "\n";
+            }
+            // a key inserted
+            10 | 11 => {
+                let mut lines: Vec<String> = s.lines().map(String::from).collect();
+                let k = b.below(lines.len() + 1);
+                let line = format!("{}{}", keys[b.below(keys.len())], values[b.below(values.len())]);
+                lines.insert(k, line);
+                s = lines.join("\n") + "\n";
+            }
+            // the text cut
+            12 => {
+                let k = b.below(s.len() + 1);
+                let k = (0..=k).rev().find(|&k| s.is_char_boundary(k)).unwrap_or(0);
+                s.truncate(k);
+            }
+            // punctuation or a random character spliced in
+            _ => {
+                let k = b.below(s.len() + 1);
+                let k = (0..=k).rev().find(|&k| s.is_char_boundary(k)).unwrap_or(0);
+                let c = match b.u8() as usize % 12 {
+                    11 => char::from_u32(b.u16() as u32).unwrap_or('?'),
+                    k => punctuation[k],
+                };
+                s.insert(k, c);
+            }
+        }
+    }
+    s
 }
