@@ -5,7 +5,7 @@ use crate::plot;
 use crate::scenario::Scenario;
 use armctl::control::{Estimate, Event, EventKind};
 use armctl::experiment::{run_scheduled, PlantChangeKind, Tick};
-use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogHeader, McapSink};
+use armctl::log::{BackgroundRecorder, FlushPolicy};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -130,10 +130,11 @@ pub fn main(args: &RunArgs) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let header = LogHeader::new(&sc.arm, dt).with("scenario", &sc.name).with("scenario_file", &sc.file.display().to_string()).with("seed", &sc.seed.to_string());
-    let sinks = match (CsvSink::create(out.join("ticks.csv"), out.join("events.csv"), &header), McapSink::create(out.join("run.mcap"), &header)) {
-        (Ok(c), Ok(m)) => (c, m),
-        (Err(e), _) | (_, Err(e)) => {
+    // the header and the files are the library's, so that Python's `armctl.run_scenario` writes
+    // the same bytes
+    let sinks = match sc.log_sinks(&out) {
+        Ok(s) => s,
+        Err(e) => {
             eprintln!("armctl: log: {e}");
             return ExitCode::FAILURE;
         }

@@ -18,6 +18,7 @@
 use armctl::arm::{ArmModel, ModelError, Payload};
 use armctl::control::{AlarmAction, ControlError, Controller, ControllerConfig, FeedForward, Gains, IntegralMode, JointGains, Smoothing, VelocitySource};
 use armctl::experiment::{Move, PlantChange, PlantChangeKind, RunOptions};
+use armctl::log::{CsvSink, LogError, LogHeader, McapSink};
 use armctl::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use armctl::plan::{PlanError, Shape, Synchronization};
 use armctl::sim::{Plant, PlantConfig, SensorSide, SimError, WaterTank};
@@ -595,7 +596,27 @@ impl Scenario {
     pub fn loop_moves(&self) -> Vec<Move> {
         self.moves.iter().map(|m| m.motion.clone()).collect()
     }
+
+    /// The header of the run's log: the nominal arm, the period, and the facts `scenario`
+    /// (its name), `scenario_file` (the path as given) and `seed`.
+    pub fn log_header(&self) -> LogHeader {
+        LogHeader::new(&self.arm, self.plant_config.dt).with("scenario", &self.name).with("scenario_file", &self.file.display().to_string()).with("seed", &self.seed.to_string())
+    }
+
+    /// The sinks of the run's log in the folder `out` (created if missing): [`TICKS_FILE`] and
+    /// [`EVENTS_FILE`] (CSV), [`MCAP_FILE`], with [`Scenario::log_header`].
+    pub fn log_sinks(&self, out: &Path) -> Result<(CsvSink, McapSink), LogError> {
+        let header = self.log_header();
+        Ok((CsvSink::create(out.join(TICKS_FILE), out.join(EVENTS_FILE), &header)?, McapSink::create(out.join(MCAP_FILE), &header)?))
+    }
 }
+
+/// The file of a run's ticks (CSV) in its log folder.
+pub const TICKS_FILE: &str = "ticks.csv";
+/// The file of a run's events (CSV) in its log folder.
+pub const EVENTS_FILE: &str = "events.csv";
+/// The run's MCAP file in its log folder.
+pub const MCAP_FILE: &str = "run.mcap";
 
 fn builtin(name: &str) -> Option<ArmModel> {
     match name {
