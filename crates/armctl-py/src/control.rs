@@ -19,6 +19,7 @@ use armctl::control::{
 };
 use armctl::experiment::metrics::{evaluate as core_evaluate, Tolerance};
 use armctl::experiment::{self, oracle, ExperimentError, Move, Run, RunOptions};
+use armctl::log::LogHeader;
 use armctl::signals::Measurement;
 use armctl::sim::SensorSide;
 use armctl::MAX_DOF;
@@ -729,11 +730,15 @@ impl PyController {
 ///   motor-side sensors see, unquantised), `drive_torque` (N·m).
 ///
 /// `events` is the run's events (dicts, as `Controller.events`); `sensor_side` is the plant's
-/// ("motor" or "link").
+/// ("motor" or "link"). `write_csv` and `write_mcap` write it as `armctl run` writes its log.
 #[pyclass(module = "armctl", name = "Log", frozen)]
 pub struct Log {
-    run: Run,
+    pub(crate) run: Run,
     side: SensorSide,
+    /// What the log files say about the run: the arm, its joints, the period, other facts.
+    pub(crate) header: LogHeader,
+    /// The tick (index into `run.ticks`) each event of `run.events` was raised in.
+    pub(crate) event_ticks: Vec<u64>,
     /// Plant time at which each command was computed, s: `(ticks,)`.
     #[pyo3(get)]
     time: Py<PyArray1<f64>>,
@@ -797,8 +802,28 @@ fn side_name(s: SensorSide) -> &'static str {
     }
 }
 
+/// The tick each event was raised in, from the times alone: the first tick at or after the
+/// event's time (an event carries the time of the controller update of its tick), the last
+/// tick for any later one.
+fn event_ticks_by_time(run: &Run) -> Vec<u64> {
+    let mut k = 0;
+    run.events
+        .iter()
+        .map(|e| {
+            while k + 1 < run.ticks.len() && run.ticks[k].time < e.time {
+                k += 1;
+            }
+            k as u64
+        })
+        .collect()
+}
+
 impl Log {
-    fn new(py: Python<'_>, run: Run, side: SensorSide) -> PyResult<Self> {
+    /// The log of `run`, written with `header`; `event_ticks` the tick each event was raised
+    /// in (None: found from the times).
+    pub(crate) fn new(py: Python<'_>, run: Run, side: SensorSide, header: LogHeader, event_ticks: Option<Vec<u64>>) -> PyResult<Self> {
+        let event_ticks = event_ticks.unwrap_or_else(|| event_ticks_by_time(&run));
+        debug_assert_eq!(event_ticks.len(), run.events.len());
         let n = run.dof;
         let k = run.ticks.len();
         let col = |f: &dyn Fn(&experiment::Tick) -> f64| -> Py<PyArray1<f64>> {
@@ -834,6 +859,8 @@ impl Log {
             events: event_list(py, &run.events, n)?.unbind(),
             run,
             side,
+            header,
+            event_ticks,
         })
     }
 }
@@ -918,7 +945,7 @@ fn move_from(py: Python<'_>, item: &Bound<'_, PyAny>, index: usize, n: usize) ->
     Ok(Move { at, position, velocity })
 }
 
-fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
+pub(crate) fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
     match e {
         ExperimentError::Sim(s) => errors::sim(py, s),
         ExperimentError::Control(c) => errors::control(py, c),
@@ -964,13 +991,27 @@ fn simulate(
     let list = parse_moves(py, moves, n)?;
     let options = run_options(py, duration)?;
     let side = plant.inner.config().sensors.side;
+    let header = LogHeader::new(controller.inner.model(), cdt);
     let p = &mut plant.inner;
     let c = &mut controller.inner;
-    let result = py.detach(|| catch(|| experiment::run(p, c, &list, &options)));
+    // `experiment::run`'s loop (run_scheduled with no plant changes, bit for bit), keeping the
+    // tick each event was raised in, for the log files
+    let mut ticks = Vec::with_capacity((options.max_duration / pdt).min(1e6) as usize);
+    let mut event_ticks = Vec::new();
+    let result = py.detach(|| {
+        catch(|| {
+            experiment::run_scheduled(p, c, &list, &[], &options, |tick, events| {
+                event_ticks.extend(std::iter::repeat_n(ticks.len() as u64, events.len()));
+                ticks.push(*tick);
+                Ok(())
+            })
+        })
+    });
     controller.drain(py)?;
-    let run = result?.map_err(|e| experiment_err(py, e))?;
+    let events = result?.map_err(|e| experiment_err(py, e))?;
+    let run = Run { dof: n, ticks, events };
     controller.append(py, &run.events)?;
-    Log::new(py, run, side)
+    Log::new(py, run, side, header, Some(event_ticks))
 }
 
 /// The experiment loop for a plant armctl does not simulate (MuJoCo, hardware), recorded as
@@ -1095,7 +1136,8 @@ impl PyExternalRun {
     /// The run recorded so far, as `simulate` returns it: a `Log` (times in s, positions in
     /// rad, velocities in rad/s, torques in N·m).
     fn log(&self, py: Python<'_>) -> PyResult<Log> {
-        Log::new(py, self.inner.run().clone(), self.side)
+        let header = LogHeader::new(self.controller.borrow(py).inner.model(), self.inner.dt());
+        Log::new(py, self.inner.run().clone(), self.side, header, None)
     }
 
     fn __len__(&self) -> usize {

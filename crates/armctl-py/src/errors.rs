@@ -9,7 +9,8 @@
 //!       │    └── IkError
 //!       ├── DynamicsError
 //!       ├── SimError
-//!       └── ControlError
+//!       ├── ControlError
+//!       └── FileError          also an OSError: .errno, .strerror, .filename
 //! ```
 //!
 //! `.joint` is the joint (from 0) the core's error names, `None` where it names none; `.setting`
@@ -21,9 +22,13 @@ use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError
 use armctl::control::{ControlError as CoreControlError, FaultReason};
 use armctl::plan::PlanError as CorePlanError;
 use armctl::sim::SimError as CoreSimError;
+use armctl::log::LogError;
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+use std::path::Path;
 
 create_exception!(
     armctl,
@@ -81,6 +86,56 @@ create_exception!(
      setting, no measurement yet, in fault, full queue, time not advancing); the controller is \
      left as it was. A move the planner refuses raises PlanError instead."
 );
+
+const FILE_ERROR_DOC: &str = "A file armctl was to read or write could not be (a scenario file, a run log, its folder): \
+     an OSError as well as an armctl.Error, with `.errno`, `.strerror` and `.filename` (the path) \
+     where the system gave an error number; the message names the path.";
+
+/// `armctl.FileError(OSError, armctl.Error)`: made at import (pyo3 makes exceptions of one
+/// base only), kept here to raise.
+static FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn file_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    let t = FILE_ERROR.get_or_try_init(py, || -> PyResult<Py<PyType>> {
+        let bases = PyTuple::new(py, [py.get_type::<PyOSError>(), py.get_type::<Error>()])?;
+        let ns = PyDict::new(py);
+        ns.set_item("__module__", "armctl")?;
+        ns.set_item("__doc__", FILE_ERROR_DOC)?;
+        Ok(py.get_type::<PyType>().call1(("FileError", bases, ns))?.cast_into::<PyType>()?.unbind())
+    })?;
+    Ok(t.bind(py))
+}
+
+/// `FileError` for `path`: `(errno, strerror, path)` where the system gave an error number
+/// (`[Errno 2] No such file or directory: 'path'`), else the message `path: what happened`.
+pub fn file(py: Python<'_>, path: &Path, e: &std::io::Error) -> PyErr {
+    let ty = match file_error_type(py) {
+        Ok(t) => t.clone(),
+        Err(err) => return err,
+    };
+    match e.raw_os_error() {
+        Some(errno) => {
+            // io::Error's text ends with " (os error N)": the errno is given apart
+            let text = e.to_string();
+            let strerror = text.strip_suffix(&format!(" (os error {errno})")).unwrap_or(&text).to_string();
+            PyErr::from_type(ty, (errno, strerror, path.display().to_string()))
+        }
+        None => PyErr::from_type(ty, (format!("{}: {e}", path.display()),)),
+    }
+}
+
+/// The error of a run log that could not be written: `FileError` for the system's refusals
+/// (naming the file), `armctl.Error` for the rest (the writer thread, a header without joints).
+pub fn log(py: Python<'_>, e: LogError) -> PyErr {
+    match e {
+        LogError::Io { path, source } => file(py, &path, &source),
+        e @ LogError::Mcap { .. } => match file_error_type(py) {
+            Ok(t) => PyErr::from_type(t.clone(), (e.to_string(),)),
+            Err(err) => err,
+        },
+        e => with_attrs(py, Error::new_err(e.to_string()), None, None, None),
+    }
+}
 
 /// Which class an error of the binding's own checks (argument lengths, shapes, types of value)
 /// belongs to: the module whose call it was.
@@ -292,5 +347,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DynamicsError", py.get_type::<DynamicsError>())?;
     m.add("SimError", py.get_type::<SimError>())?;
     m.add("ControlError", py.get_type::<ControlError>())?;
+    m.add("FileError", file_error_type(py)?)?;
     Ok(())
 }

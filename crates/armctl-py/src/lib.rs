@@ -3,7 +3,8 @@
 //! One way everywhere: every number comes in through [`convert`] (lists, tuples, any real numpy
 //! array, strided or not, lengths checked against the arm, errors naming the argument and the
 //! joint), every core error goes out through [`errors`] (one tree under `armctl.Error`, a
-//! `ValueError`), and every numeric result is a numpy array.
+//! `ValueError`; a file that cannot be read or written is a `FileError`, also an `OSError`), and
+//! every numeric result is a numpy array.
 
 use pyo3::prelude::*;
 
@@ -14,6 +15,7 @@ mod dynamics;
 mod errors;
 mod mjcf;
 mod plan;
+mod runlog;
 mod sim;
 mod sweep;
 

@@ -10,7 +10,7 @@ import pytest
 import armctl
 
 Q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]
-SUBCLASSES = ["PlanError", "ModelError", "KinematicsError", "IkError", "DynamicsError", "SimError", "ControlError"]
+SUBCLASSES = ["PlanError", "ModelError", "KinematicsError", "IkError", "DynamicsError", "SimError", "ControlError", "FileError"]
 
 
 def test_exception_tree():
@@ -23,6 +23,8 @@ def test_exception_tree():
         assert cls.__module__ == "armctl", name
         assert cls.__doc__, name
     assert issubclass(armctl.IkError, armctl.KinematicsError)
+    # a file that cannot be read or written is caught as an OSError too (with its errno)
+    assert issubclass(armctl.FileError, OSError)
     # the class-level defaults: an error that names no joint says None, not AttributeError
     assert armctl.Error.joint is None and armctl.Error.setting is None and armctl.PlanError.kind is None
 

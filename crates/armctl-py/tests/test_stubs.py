@@ -455,8 +455,9 @@ def world():
             "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext}
 
 
-def calls(w):
-    """Sample calls of every callable that needs arguments: label -> list of results."""
+def calls(w, tmp):
+    """Sample calls of every callable that needs arguments: label -> list of results (files
+    written under `tmp`)."""
     arm, plant, ctl, traj, log = w["Arm"], w["Plant"], w["Controller"], w["Trajectory"], w["Log"]
     spare = armctl.Plant(armctl.Arm.vicarm(), q0=Q0)
     n = arm.dof
@@ -464,6 +465,8 @@ def calls(w):
     return {
         "plan": [armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], position_limits=[[-2, 2]], sync="exact")],
         "simulate": [armctl.simulate(spare, armctl.Controller(arm), [(TARGET,)], duration=0.01)],
+        "Log.write_csv": [log.write_csv(tmp / "ticks.csv", str(tmp / "events.csv"))],
+        "Log.write_mcap": [log.write_mcap(tmp / "run.mcap")],
         "evaluate": [armctl.evaluate(log, TARGET), armctl.evaluate(log, TARGET, start=Q0, sensor_side="link")],
         "oracle_time_scale": [armctl.oracle_time_scale(armctl.Plant(armctl.Arm.vicarm()), ctl.move_to(TARGET))],
         "critical_payload": [armctl.critical_payload(armctl.Plant(armctl.Arm.vicarm()), ctl.trajectory, com=[0, 0, 0.05], max_mass=2.0)],
@@ -499,7 +502,7 @@ def calls(w):
     }
 
 
-def test_values_have_the_stubs_types(world):
+def test_values_have_the_stubs_types(world, tmp_path):
     # Catches a return type the stub gets wrong: an int property typed float, a bool array
     # typed float64 (`relaxed`), `CONTROL_STATES` typed as a tuple when it is a list, a
     # controller state or joint kind outside the stub's Literal, a dict whose keys the stub's
@@ -507,7 +510,7 @@ def test_values_have_the_stubs_types(world):
     # `(array, str)`. Every property and argument-free method is read on a used object; every
     # callable that needs arguments must have a sample call in `calls` (so a new one cannot go
     # unchecked).
-    samples = calls(world)
+    samples = calls(world, tmp_path)
     wrong, unchecked = [], []
     for name in sorted(runtime_module_names()):
         m, obj = STUB[name], getattr(_native, name)
@@ -613,6 +616,11 @@ try:
     armctl.plan([0], [0], [1], [0], [1], [1])
 except armctl.PlanError as e:
     joint: int | None = e.joint
+try:
+    log.write_mcap("no/such/folder/run.mcap")
+except armctl.FileError as fe:
+    code: int | None = fe.errno
+    caught: OSError = fe
 '''
 
 # Each line marked `# E` must be an error under `mypy --strict`, and no other line.
@@ -629,6 +637,7 @@ armctl.Controller(arm, gains="papr")  # E: neither a gain set's name nor gains p
 name: int = arm.name  # E: a str
 solutions: int = arm.ik(arm.fk([0] * 6))  # E: a list
 armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), [{"velocity": [0] * 6}])  # E: a move needs a position
+armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), []).write_mcap(1)  # E: a path, not a number
 '''
 
 

@@ -10,6 +10,8 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
   closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
   :func:`oracle_time_scale` and :func:`critical_payload`.
+* Run logs: ``Log.write_csv`` and ``Log.write_mcap`` write any :class:`Log` as ``armctl run``
+  writes its log (``ticks.csv``, ``events.csv``, ``run.mcap``).
 * Other plants: :class:`ExternalRun` runs the controller against a plant the caller steps
   (hardware, another simulator), recorded in the same :class:`Log`; :mod:`armctl.mujoco` writes
   an arm as a MuJoCo model (``to_mjcf``, ``load``) and drives it with the controller
@@ -30,7 +32,8 @@ Errors: every error armctl raises is an :class:`Error`, itself a ``ValueError``,
     │   └── IkError
     ├── DynamicsError
     ├── SimError
-    └── ControlError
+    ├── ControlError
+    └── FileError        also an OSError (.errno, .strerror, .filename): a file that cannot be read or written
 
 A value that is not a number at all (a string where a vector belongs) raises ``TypeError``.
 """
@@ -44,6 +47,7 @@ from armctl._native import (
     DynamicsError,
     Error,
     ExternalRun,
+    FileError,
     IkError,
     KinematicsError,
     Log,
@@ -96,6 +100,7 @@ __all__ = [
     "DynamicsError",
     "SimError",
     "ControlError",
+    "FileError",
     "__version__",
 ]
 

@@ -30,6 +30,7 @@ _SensorSide = Literal["motor", "link"]
 _ControlState = Literal["idle", "moving", "hovering", "holding", "fault"]
 _JointKind = Literal["revolute", "prismatic"]
 _PlanErrorKind = Literal["invalid_input", "out_of_reach", "illogical", "infeasible_duration"]
+_Path = str | os.PathLike[str]
 
 # A flange pose: a 4×4 homogeneous matrix (translation in m), or (position (3,) m, quaternion (w, x, y, z)).
 _Pose = ArrayLike | tuple[ArrayLike, ArrayLike]
@@ -76,6 +77,9 @@ class SimError(Error):
 
 class ControlError(Error):
     """The controller refused a call or a setting; the controller is left as it was."""
+
+class FileError(OSError, Error):
+    """A file armctl was to read or write could not be (a scenario file, a run log, its folder): an OSError too, naming the path."""
 
 # ---------------------------------------------------------------------------------------------
 # planning
@@ -546,6 +550,10 @@ class Log:
         """The side the plant's sensors are on: "motor" or "link"."""
     def __len__(self) -> int:
         """Number of ticks."""
+    def write_csv(self, ticks: _Path, events: _Path) -> None:
+        """Write the ticks and events as the CSV files `armctl run` writes (units in the header: s, rad, rad/s, rad/s², N·m); the folder must exist; raises FileError."""
+    def write_mcap(self, path: _Path) -> None:
+        """Write the MCAP file `armctl run` writes (log time the tick's time in ns; rad, rad/s, N·m; metadata with dt in s); the folder must exist; raises FileError."""
 
 # A move for simulate: a dict, or a tuple (position, velocity, at) with the last two optional.
 class _Move(TypedDict, total=False):
