@@ -10,6 +10,7 @@
 //!       ├── DynamicsError
 //!       ├── SimError
 //!       ├── ControlError
+//!       ├── ScenarioError      .file, .line, .column, .key, .kind
 //!       └── FileError          also an OSError: .errno, .strerror, .filename
 //! ```
 //!
@@ -23,6 +24,7 @@ use armctl::control::{ControlError as CoreControlError, FaultReason};
 use armctl::plan::PlanError as CorePlanError;
 use armctl::sim::SimError as CoreSimError;
 use armctl::log::LogError;
+use armctl_cli::scenario::{ErrorKind as ScenarioErrorKind, ScenarioError as CoreScenarioError};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -87,6 +89,17 @@ create_exception!(
      left as it was. A move the planner refuses raises PlanError instead."
 );
 
+create_exception!(
+    armctl,
+    ScenarioError,
+    Error,
+    "A scenario file was refused (what `armctl run` refuses, with the same message): `.file` \
+     the file, `.line` and `.column` (from 1; 0 where the mistake has no place in the file), \
+     `.key` the key as a path (\"controller.supervisor.ease\", \"moves[1].target[2]\"; \"\" for \
+     none), `.kind` the class (\"io\" for a file it names that cannot be read, \"syntax\", \
+     \"unknown_key\", \"wrong_type\", \"missing_key\", \"invalid_value\", \"illegal_move\")."
+);
+
 const FILE_ERROR_DOC: &str = "A file armctl was to read or write could not be (a scenario file, a run log, its folder): \
      an OSError as well as an armctl.Error, with `.errno`, `.strerror` and `.filename` (the path) \
      where the system gave an error number; the message names the path.";
@@ -135,6 +148,27 @@ pub fn log(py: Python<'_>, e: LogError) -> PyErr {
         },
         e => with_attrs(py, Error::new_err(e.to_string()), None, None, None),
     }
+}
+
+/// `ScenarioError` with the file, place, key and kind the reader names; its message is the
+/// one `armctl run` prints.
+pub fn scenario(py: Python<'_>, e: CoreScenarioError) -> PyErr {
+    let kind = match e.kind {
+        ScenarioErrorKind::Io => "io",
+        ScenarioErrorKind::Syntax => "syntax",
+        ScenarioErrorKind::UnknownKey => "unknown_key",
+        ScenarioErrorKind::WrongType => "wrong_type",
+        ScenarioErrorKind::MissingKey => "missing_key",
+        ScenarioErrorKind::InvalidValue => "invalid_value",
+        ScenarioErrorKind::IllegalMove => "illegal_move",
+    };
+    let err = with_attrs(py, ScenarioError::new_err(e.to_string()), None, None, Some(kind));
+    let v = err.value(py);
+    let _ = v.setattr("file", e.file.display().to_string());
+    let _ = v.setattr("line", e.line);
+    let _ = v.setattr("column", e.column);
+    let _ = v.setattr("key", &e.key);
+    err
 }
 
 /// Which class an error of the binding's own checks (argument lengths, shapes, types of value)
@@ -347,6 +381,13 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DynamicsError", py.get_type::<DynamicsError>())?;
     m.add("SimError", py.get_type::<SimError>())?;
     m.add("ControlError", py.get_type::<ControlError>())?;
+    let scenario = py.get_type::<ScenarioError>();
+    scenario.setattr("file", "")?;
+    scenario.setattr("line", 0)?;
+    scenario.setattr("column", 0)?;
+    scenario.setattr("key", "")?;
+    scenario.setattr("kind", py.None())?;
+    m.add("ScenarioError", scenario)?;
     m.add("FileError", file_error_type(py)?)?;
     Ok(())
 }

@@ -29,5 +29,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     control::register(m)?;
     mjcf::register(m)?;
     sweep::register(m)?;
+    runlog::register(m)?;
     Ok(())
 }

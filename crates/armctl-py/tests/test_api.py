@@ -10,7 +10,8 @@ import pytest
 import armctl
 
 Q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]
-SUBCLASSES = ["PlanError", "ModelError", "KinematicsError", "IkError", "DynamicsError", "SimError", "ControlError", "FileError"]
+SUBCLASSES = ["PlanError", "ModelError", "KinematicsError", "IkError", "DynamicsError", "SimError", "ControlError", "ScenarioError",
+              "FileError"]
 
 
 def test_exception_tree():
@@ -24,9 +25,10 @@ def test_exception_tree():
         assert cls.__doc__, name
     assert issubclass(armctl.IkError, armctl.KinematicsError)
     # a file that cannot be read or written is caught as an OSError too (with its errno)
-    assert issubclass(armctl.FileError, OSError)
+    assert issubclass(armctl.FileError, OSError) and not issubclass(armctl.ScenarioError, OSError)
     # the class-level defaults: an error that names no joint says None, not AttributeError
     assert armctl.Error.joint is None and armctl.Error.setting is None and armctl.PlanError.kind is None
+    assert armctl.ScenarioError.kind is None and armctl.ScenarioError.key == "" and armctl.ScenarioError.line == 0
 
 
 def raised(f, *args, **kwargs):

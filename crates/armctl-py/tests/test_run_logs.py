@@ -1,18 +1,25 @@
-"""Python writes the run logs `armctl run` writes (issue 9, item 3): `Log.write_csv` and
-`Log.write_mcap` write any `Log` (from `simulate`, `ExternalRun`) in the CLI's format, and what
+"""Python writes the run logs `armctl run` writes (issue 9, item 3): `armctl.run_scenario` runs a
+scenario file as `armctl run` does and writes the same files, byte for byte; `Log.write_csv` and
+`Log.write_mcap` write any `Log` (from `simulate`, `ExternalRun`) in the same format, and what
 they write reads back, with Python's csv module and the `mcap` package's reader, to the Log's
-own numbers bit for bit. File errors are typed. Each test names the wrong code it would catch."""
+own numbers bit for bit. Scenario and file errors are typed. Each test names the wrong code it
+would catch."""
 
 import csv
 import errno
 import json
+import math
+import subprocess
 
 import numpy as np
 import pytest
 from mcap.reader import make_reader
 
 import armctl
+from conftest import REPO
 
+SCENARIOS = REPO / "examples" / "scenarios"
+FILES = ["ticks.csv", "events.csv", "run.mcap"]
 TOPICS = ["/joint_state", "/setpoint", "/tracking_error", "/command"]
 Q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]
 TARGET = [0.175, 0.475, -0.225, 0.0, 0.0, 0.0]
@@ -38,6 +45,17 @@ def ticks_columns(path):
     shortest round-trip text the log writes)."""
     header, rows = read_csv(path)
     return {name: np.array([float(r[i]) for r in rows]) for i, name in enumerate(header)}
+
+
+def mcap_messages(path):
+    """(topic, log_time, publish_time, sequence, data) of every message, the metadata records and
+    the number of chunks."""
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        msgs = [(c.topic, m.log_time, m.publish_time, m.sequence, m.data) for _, c, m in reader.iter_messages(log_time_order=False)]
+        meta = [(r.name, dict(r.metadata)) for r in reader.iter_metadata()]
+    return msgs, meta, len(summary.chunk_indexes)
 
 
 def check_log_is_the_csv(log, ticks_path, events_path):
@@ -67,6 +85,110 @@ def check_log_is_the_csv(log, ticks_path, events_path):
         fields = json.loads(fields_json)
         for k in fields.keys() & e.keys():
             assert np.array_equal(np.asarray(fields[k]), np.asarray(e[k])), (kind, k)
+
+
+# ---------------------------------------------------------------------------------------------
+# run_scenario: armctl run from Python
+
+
+def cli_run(binary, scenario, out):
+    done = subprocess.run([binary, "run", scenario, "--out", str(out), "--no-figures"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+
+
+@pytest.mark.parametrize("name", ["paper.toml", "payload_drop.toml"])
+def test_run_scenario_writes_the_files_armctl_run_writes(armctl_bin, tmp_path, name):
+    # Catches a scenario read, built or run otherwise than by `armctl run` (another seed, start,
+    # payload; the timed plant changes of payload_drop.toml not applied), a log header of its own
+    # (the scenario, file and seed facts of the MCAP metadata), other file names, events written
+    # with another tick, another flush policy; and a Log that is not what the files hold, or
+    # whose `write_csv`/`write_mcap` would not write the same files again.
+    scenario = str(SCENARIOS / name)  # the same path for both: the MCAP metadata names it
+    for attempt in range(3):
+        cli, py = tmp_path / f"cli{attempt}", tmp_path / f"py{attempt}"
+        cli_run(armctl_bin, scenario, cli)
+        log = armctl.run_scenario(scenario, out=py)
+        assert sorted(p.name for p in py.iterdir()) == sorted(FILES)
+        for f in FILES[:2]:
+            assert (py / f).read_bytes() == (cli / f).read_bytes(), f
+        if (py / "run.mcap").read_bytes() == (cli / "run.mcap").read_bytes():
+            break
+        # Both flush every 100 ticks and whenever 100 ms of wall time passed without a flush:
+        # on a loaded machine the second can move a chunk boundary. The messages must still be
+        # the same; then the pair is run again.
+        a, b = mcap_messages(py / "run.mcap"), mcap_messages(cli / "run.mcap")
+        assert a[:2] == b[:2], "the MCAP files hold other messages or metadata"
+        assert a[2] != b[2], "the MCAP files differ with the same messages and chunks"
+    else:
+        pytest.fail("run.mcap differed from armctl run's in three tries (each a chunk moved by a wall-time flush)")
+
+    check_log_is_the_csv(log, py / "ticks.csv", py / "events.csv")
+    assert log.sensor_side == "motor"
+    _, meta, _ = mcap_messages(py / "run.mcap")
+    assert meta[0][0] == "armctl.run" and meta[0][1]["scenario_file"] == scenario and meta[0][1]["seed"]
+
+    again = tmp_path / "again"
+    again.mkdir()
+    log.write_csv(again / "ticks.csv", again / "events.csv")
+    log.write_mcap(again / "run.mcap")
+    for f in FILES[:2]:
+        assert (again / f).read_bytes() == (py / f).read_bytes(), f
+    assert mcap_messages(again / "run.mcap")[:2] == mcap_messages(py / "run.mcap")[:2]
+    # written from memory, flushed every 100 ticks only (never by wall time): one chunk per 100
+    # ticks, after the first (the schemas and channels, flushed when the file is created)
+    assert mcap_messages(again / "run.mcap")[2] == 1 + math.ceil(len(log) / 100)
+
+
+def test_run_scenario_without_out_writes_nothing_and_is_the_same_run(tmp_path, monkeypatch):
+    # Catches `out=None` writing a default folder (the CLI's out/<stem>) or running another run
+    # than with `out` (the recorder changing what is simulated).
+    monkeypatch.chdir(tmp_path)
+    scenario = str(SCENARIOS / "paper.toml")
+    bare = armctl.run_scenario(scenario)
+    assert list(tmp_path.iterdir()) == []
+    logged = armctl.run_scenario(scenario, out=tmp_path / "a" / "b")
+    assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == sorted(FILES)
+    for field in ("time", "measured_position", "command", "link_position", "drive_torque"):
+        assert np.array_equal(bits(getattr(bare, field)), bits(getattr(logged, field))), field
+    assert [e["kind"] for e in bare.events] == [e["kind"] for e in logged.events]
+
+
+PAPER = (SCENARIOS / "paper.toml").read_text()
+
+
+@pytest.mark.parametrize("edit, key, kind", [
+    (("replan_latency", "replan_latncy"), "controller.supervisor.replan_latncy", "unknown_key"),
+    (("max_duration = 4.0", "max_duration = -1.0"), "run.max_duration", "invalid_value"),
+])
+def test_a_refused_scenario_raises_scenario_error_as_armctl_run_refuses_it(armctl_bin, tmp_path, edit, key, kind):
+    # Catches a scenario error mapped to another class (or left a bare ValueError), one without
+    # the file, the place or the key, a message of its own instead of the reader's (what the
+    # CLI prints), and a refused scenario that still makes its out folder.
+    text = PAPER.replace(*edit, 1)
+    assert text != PAPER
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(armctl.ScenarioError) as ei:
+        armctl.run_scenario(str(path), out=tmp_path / "out")
+    e = ei.value
+    assert isinstance(e, armctl.Error) and isinstance(e, ValueError)
+    assert e.file == str(path) and e.key == key and e.kind == kind
+    assert e.line > 0 and e.column > 0 and text.splitlines()[e.line - 1].lstrip().startswith(key.split(".")[-1].split("[")[0])
+    assert str(path) in str(e) and key in str(e)
+    assert not (tmp_path / "out").exists()
+    done = subprocess.run([armctl_bin, "run", str(path), "--check"], capture_output=True, text=True)
+    assert done.returncode == 2
+    assert done.stderr.strip() == f"armctl: scenario refused: {e}"
+
+
+def test_a_missing_scenario_file_is_a_file_error(tmp_path):
+    # Catches an unreadable scenario raised as a panic, a plain ValueError or without the path.
+    path = tmp_path / "nowhere.toml"
+    with pytest.raises(armctl.FileError) as ei:
+        armctl.run_scenario(path)
+    e = ei.value
+    assert isinstance(e, OSError) and isinstance(e, armctl.Error)
+    assert e.errno == errno.ENOENT and e.filename == str(path) and str(path) in str(e)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -163,8 +285,11 @@ def test_bad_paths_raise_file_errors_naming_the_path(simulated, tmp_path):
     with pytest.raises(armctl.FileError) as ei:
         simulated.write_mcap(tmp_path)
     assert ei.value.errno == errno.EISDIR and ei.value.filename == str(tmp_path)
-    # a file where a folder should be
+    # a file where a folder should be: run_scenario makes `out`, but not through a file
     (tmp_path / "plain").write_text("")
+    with pytest.raises(armctl.FileError) as ei:
+        armctl.run_scenario(SCENARIOS / "paper.toml", out=tmp_path / "plain" / "out")
+    assert isinstance(ei.value, OSError) and str(tmp_path / "plain" / "out") in str(ei.value)
     with pytest.raises(armctl.FileError) as ei:
         simulated.write_csv(tmp_path / "plain" / "ticks.csv", tmp_path / "events.csv")
     assert str(tmp_path / "plain" / "ticks.csv") in str(ei.value) and "not a folder" in str(ei.value)

@@ -438,6 +438,7 @@ def check(value, m, where):
 Q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]
 TARGET = [0.175, 0.475, -0.225, 0.0, 0.0, 0.0]
 ARM6 = Path(__file__).resolve().parents[2] / "armctl" / "tests" / "data" / "arm6.urdf"
+PAPER = Path(__file__).resolve().parents[3] / "examples" / "scenarios" / "paper.toml"
 
 
 @pytest.fixture(scope="module")
@@ -465,6 +466,7 @@ def calls(w, tmp):
     return {
         "plan": [armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], position_limits=[[-2, 2]], sync="exact")],
         "simulate": [armctl.simulate(spare, armctl.Controller(arm), [(TARGET,)], duration=0.01)],
+        "run_scenario": [armctl.run_scenario(PAPER), armctl.run_scenario(str(PAPER), out=tmp / "run")],
         "Log.write_csv": [log.write_csv(tmp / "ticks.csv", str(tmp / "events.csv"))],
         "Log.write_mcap": [log.write_mcap(tmp / "run.mcap")],
         "evaluate": [armctl.evaluate(log, TARGET), armctl.evaluate(log, TARGET, start=Q0, sensor_side="link")],
@@ -621,6 +623,12 @@ try:
 except armctl.FileError as fe:
     code: int | None = fe.errno
     caught: OSError = fe
+try:
+    armctl.run_scenario("no/such/scenario.toml", out=None)
+except armctl.ScenarioError as se:
+    key: str = se.key
+except armctl.FileError:
+    pass
 '''
 
 # Each line marked `# E` must be an error under `mypy --strict`, and no other line.
@@ -638,6 +646,7 @@ name: int = arm.name  # E: a str
 solutions: int = arm.ik(arm.fk([0] * 6))  # E: a list
 armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), [{"velocity": [0] * 6}])  # E: a move needs a position
 armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), []).write_mcap(1)  # E: a path, not a number
+armctl.run_scenario("s.toml", out=1)  # E: a folder's path, not a number
 '''
 
 

@@ -10,8 +10,9 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
   closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
   :func:`oracle_time_scale` and :func:`critical_payload`.
-* Run logs: ``Log.write_csv`` and ``Log.write_mcap`` write any :class:`Log` as ``armctl run``
-  writes its log (``ticks.csv``, ``events.csv``, ``run.mcap``).
+* Scenarios and logs: :func:`run_scenario` runs a scenario file as ``armctl run`` does (the CLI's
+  own reader; with ``out``, the same ``ticks.csv``, ``events.csv`` and ``run.mcap``, byte for
+  byte); ``Log.write_csv`` and ``Log.write_mcap`` write any :class:`Log` in those formats.
 * Other plants: :class:`ExternalRun` runs the controller against a plant the caller steps
   (hardware, another simulator), recorded in the same :class:`Log`; :mod:`armctl.mujoco` writes
   an arm as a MuJoCo model (``to_mjcf``, ``load``) and drives it with the controller
@@ -33,6 +34,7 @@ Errors: every error armctl raises is an :class:`Error`, itself a ``ValueError``,
     ├── DynamicsError
     ├── SimError
     ├── ControlError
+    ├── ScenarioError    .file, .line, .column, .key, .kind: a refused scenario file
     └── FileError        also an OSError (.errno, .strerror, .filename): a file that cannot be read or written
 
 A value that is not a number at all (a string where a vector belongs) raises ``TypeError``.
@@ -56,12 +58,14 @@ from armctl._native import (
     Planner,
     Plant,
     PlantSnapshot,
+    ScenarioError,
     SimError,
     Trajectory,
     critical_payload,
     evaluate,
     oracle_time_scale,
     plan,
+    run_scenario,
     simulate,
 )
 
@@ -89,6 +93,8 @@ __all__ = [
     "oracle_time_scale",
     "critical_payload",
     "CONTROL_STATES",
+    # scenario files and run logs (armctl run)
+    "run_scenario",
     # figures (matplotlib, optional)
     "plot",
     # errors
@@ -100,6 +106,7 @@ __all__ = [
     "DynamicsError",
     "SimError",
     "ControlError",
+    "ScenarioError",
     "FileError",
     "__version__",
 ]

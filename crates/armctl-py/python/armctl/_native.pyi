@@ -30,6 +30,7 @@ _SensorSide = Literal["motor", "link"]
 _ControlState = Literal["idle", "moving", "hovering", "holding", "fault"]
 _JointKind = Literal["revolute", "prismatic"]
 _PlanErrorKind = Literal["invalid_input", "out_of_reach", "illogical", "infeasible_duration"]
+_ScenarioErrorKind = Literal["io", "syntax", "unknown_key", "wrong_type", "missing_key", "invalid_value", "illegal_move"]
 _Path = str | os.PathLike[str]
 
 # A flange pose: a 4×4 homogeneous matrix (translation in m), or (position (3,) m, quaternion (w, x, y, z)).
@@ -77,6 +78,15 @@ class SimError(Error):
 
 class ControlError(Error):
     """The controller refused a call or a setting; the controller is left as it was."""
+
+class ScenarioError(Error):
+    """A scenario file was refused, with the message `armctl run` prints: `.file`, `.line` and `.column` (from 1; 0: no place), `.key` ("" for none), `.kind`."""
+
+    file: str
+    line: int
+    column: int
+    key: str
+    kind: _ScenarioErrorKind | None
 
 class FileError(OSError, Error):
     """A file armctl was to read or write could not be (a scenario file, a run log, its folder): an OSError too, naming the path."""
@@ -583,6 +593,9 @@ def simulate(
     duration: float | None = None,
 ) -> Log:
     """Run `controller` against `plant` tick by tick, the moves (rad, rad/s) at their times (s), for `duration` s (None: until settled)."""
+
+def run_scenario(path: _Path, out: _Path | None = None) -> Log:
+    """Run a scenario file as `armctl run` does and return its Log (s, rad, rad/s, N·m); with `out`, write ticks.csv, events.csv, run.mcap there; raises ScenarioError, FileError."""
 
 def evaluate(
     log: Log,
