@@ -126,8 +126,8 @@ leave_medium = true, brakes = true | false
 The log goes into --out DIR: ticks.csv (one row per tick, one column per joint and quantity, units in the \
 header), events.csv (time, tick, kind, move, joint, fields as JSON) and run.mcap (JSON-schema channels \
 /joint_state, /setpoint, /tracking_error, /command, /events, for Foxglove and PlotJuggler). Both are flushed \
-every 100 ticks (0.1 s of plant time) or 100 ms of wall time: a run killed at any moment leaves files that read \
-back to the last flush.",
+every 100 ticks (0.1 s of plant time; never by wall time, so that a run's files are the same bytes on any machine): \
+a run killed at any moment leaves files that read back to the last flush.",
         after_help = "Examples:
   $ armctl run examples/scenarios/paper.toml --out out/paper
   $ armctl run examples/scenarios/pick_and_place.toml --check

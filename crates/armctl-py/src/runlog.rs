@@ -11,7 +11,6 @@ use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogError, McapSink, 
 use armctl_cli::scenario::Scenario;
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 /// A file is written only into a folder that exists (as Python's `open`): a mistyped folder is
 /// an error naming the path, not a new tree of folders. (`run_scenario`'s `out` is made, as
@@ -30,7 +29,7 @@ fn folder_of(py: Python<'_>, path: &Path) -> PyResult<()> {
 /// flushed every 100 ticks (`FlushPolicy::default()`'s count, never by wall time, so the files
 /// do not depend on how fast this goes), and finishes it.
 fn write_run<S: RunSink>(sink: S, run: &Run, event_ticks: &[u64]) -> Result<(), LogError> {
-    let mut rec = Recorder::new(sink, FlushPolicy { wall: Duration::MAX, ..FlushPolicy::default() });
+    let mut rec = Recorder::new(sink, FlushPolicy::default());
     let mut e = 0;
     for (k, tick) in run.ticks.iter().enumerate() {
         let from = e;

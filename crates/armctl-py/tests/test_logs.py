@@ -1,7 +1,7 @@
 """Run logs read back with the readers users have: a run of `armctl run` killed with SIGKILL
 leaves a CSV that numpy reads and an MCAP file that the `mcap` package reads, holding every tick
-up to the last flush (the CLI flushes every 100 ticks = 0.1 s of plant time, or 100 ms of wall
-time, whichever comes first), contiguous from tick 0, with no torn row and no torn message: the
+up to the last flush (the CLI flushes every 100 ticks = 0.1 s of plant time, never by wall
+time), contiguous from tick 0, with no torn row and no torn message: the
 same ticks, bit for bit, as a run of the same scenario left to finish."""
 
 import csv

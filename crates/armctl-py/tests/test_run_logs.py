@@ -104,23 +104,13 @@ def test_run_scenario_writes_the_files_armctl_run_writes(armctl_bin, tmp_path, n
     # with another tick, another flush policy; and a Log that is not what the files hold, or
     # whose `write_csv`/`write_mcap` would not write the same files again.
     scenario = str(SCENARIOS / name)  # the same path for both: the MCAP metadata names it
-    for attempt in range(3):
-        cli, py = tmp_path / f"cli{attempt}", tmp_path / f"py{attempt}"
-        cli_run(armctl_bin, scenario, cli)
-        log = armctl.run_scenario(scenario, out=py)
-        assert sorted(p.name for p in py.iterdir()) == sorted(FILES)
-        for f in FILES[:2]:
-            assert (py / f).read_bytes() == (cli / f).read_bytes(), f
-        if (py / "run.mcap").read_bytes() == (cli / "run.mcap").read_bytes():
-            break
-        # Both flush every 100 ticks and whenever 100 ms of wall time passed without a flush:
-        # on a loaded machine the second can move a chunk boundary. The messages must still be
-        # the same; then the pair is run again.
-        a, b = mcap_messages(py / "run.mcap"), mcap_messages(cli / "run.mcap")
-        assert a[:2] == b[:2], "the MCAP files hold other messages or metadata"
-        assert a[2] != b[2], "the MCAP files differ with the same messages and chunks"
-    else:
-        pytest.fail("run.mcap differed from armctl run's in three tries (each a chunk moved by a wall-time flush)")
+    cli, py = tmp_path / "cli", tmp_path / "py"
+    cli_run(armctl_bin, scenario, cli)
+    log = armctl.run_scenario(scenario, out=py)
+    assert sorted(p.name for p in py.iterdir()) == sorted(FILES)
+    # both flush every 100 ticks and never by wall time: the same bytes, MCAP chunks included
+    for f in FILES:
+        assert (py / f).read_bytes() == (cli / f).read_bytes(), f
 
     check_log_is_the_csv(log, py / "ticks.csv", py / "events.csv")
     assert log.sensor_side == "motor"
@@ -131,9 +121,8 @@ def test_run_scenario_writes_the_files_armctl_run_writes(armctl_bin, tmp_path, n
     again.mkdir()
     log.write_csv(again / "ticks.csv", again / "events.csv")
     log.write_mcap(again / "run.mcap")
-    for f in FILES[:2]:
+    for f in FILES:
         assert (again / f).read_bytes() == (py / f).read_bytes(), f
-    assert mcap_messages(again / "run.mcap")[:2] == mcap_messages(py / "run.mcap")[:2]
     # written from memory, flushed every 100 ticks only (never by wall time): one chunk per 100
     # ticks, after the first (the schemas and channels, flushed when the file is created)
     assert mcap_messages(again / "run.mcap")[2] == 1 + math.ceil(len(log) / 100)

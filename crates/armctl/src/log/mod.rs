@@ -71,8 +71,10 @@
 //! cut may.
 //!
 //! The [`Recorder`] flushes every [`FlushPolicy::ticks`] ticks (default 100: 0.1 s of
-//! simulated time at 1 kHz) and whenever [`FlushPolicy::wall`] (default 100 ms) of wall time
-//! has passed since the last flush, whichever comes first, and at the end.
+//! simulated time at 1 kHz), and at the end; optionally also whenever [`FlushPolicy::wall`] of
+//! wall time has passed since the last flush (off by default: a flush cuts an MCAP chunk, so a
+//! wall-time flush would make the file's bytes depend on the machine's speed, where the default
+//! keeps every byte of a log a function of the run alone).
 //!
 //! # Cost
 //!
@@ -449,7 +451,7 @@ impl<S: RunSink + ?Sized> RunSink for Box<S> {
 }
 
 /// When a [`Recorder`] flushes its sink: every `ticks` ticks, and whenever `wall` has passed
-/// since the last flush, whichever comes first.
+/// since the last flush, whichever comes first (`Duration::MAX`: never by wall time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FlushPolicy {
     /// Ticks between flushes (at least 1).
@@ -459,9 +461,10 @@ pub struct FlushPolicy {
 }
 
 impl Default for FlushPolicy {
-    /// Every 100 ticks (0.1 s of simulated time at 1 kHz) or 100 ms of wall time.
+    /// Every 100 ticks (0.1 s of simulated time at 1 kHz), never by wall time: the same run
+    /// writes the same bytes on any machine, loaded or not.
     fn default() -> Self {
-        Self { ticks: 100, wall: Duration::from_millis(100) }
+        Self { ticks: 100, wall: Duration::MAX }
     }
 }
 
