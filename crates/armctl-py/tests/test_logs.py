@@ -23,26 +23,9 @@ REPO = pathlib.Path(__file__).resolve().parents[3]
 TOPICS = ["/joint_state", "/setpoint", "/tracking_error", "/command"]
 
 
-def armctl_binary():
-    """The `armctl` binary: $ARMCTL_BIN, else the one cargo builds (with the profile `cargo
-    test` uses, so after `make test-rust` this is only a check that it is up to date; cargo puts
-    it under $CARGO_TARGET_DIR or target/, and says where)."""
-    if os.environ.get("ARMCTL_BIN"):
-        return os.environ["ARMCTL_BIN"]
-    out = subprocess.run(
-        ["cargo", "build", "-p", "armctl-cli", "--profile", "test", "--message-format=json"],
-        cwd=REPO, capture_output=True, text=True, check=True,
-    )
-    for line in out.stdout.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "armctl" and msg.get("executable"):
-            return msg["executable"]
-    raise RuntimeError("cargo built no armctl executable:\n" + out.stderr)
-
-
 @pytest.fixture(scope="module")
-def armctl():
-    return armctl_binary()
+def armctl(armctl_bin):
+    return armctl_bin
 
 
 # 30 s of plant time: the VIC-ARM swinging its first three joints back and forth every 2 s.

@@ -4,10 +4,7 @@ order whatever order the points finished in, and the same CSV, byte for byte, as
 sweep`."""
 
 import concurrent.futures
-import json
 import math
-import os
-import pathlib
 import struct
 import subprocess
 import threading
@@ -16,7 +13,6 @@ import pytest
 
 import armctl
 
-REPO = pathlib.Path(__file__).resolve().parents[3]
 
 # 1 move set × 2 payloads × 2 media × 2 controllers: 4 grid points, 8 rows (0.2 s in one process).
 GRID = {"sets": [1], "payloads": [0.0, 2.5], "media": ["air", "water"], "noise": [0.2], "controllers": "b,e"}
@@ -114,27 +110,11 @@ def test_a_local_dask_cluster_gives_the_same_table(serial):
     assert bits(table) == bits(serial)
 
 
-def armctl_binary():
-    """The `armctl` binary: $ARMCTL_BIN, else the one cargo builds with the profile `cargo test`
-    uses (as test_logs.py finds it)."""
-    if os.environ.get("ARMCTL_BIN"):
-        return os.environ["ARMCTL_BIN"]
-    out = subprocess.run(
-        ["cargo", "build", "-p", "armctl-cli", "--profile", "test", "--message-format=json"],
-        cwd=REPO, capture_output=True, text=True, check=True,
-    )
-    for line in out.stdout.splitlines():
-        msg = json.loads(line)
-        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "armctl" and msg.get("executable"):
-            return msg["executable"]
-    raise RuntimeError("cargo built no armctl executable:\n" + out.stderr)
-
-
-def test_the_rows_are_armctl_sweep_s_csv(serial, tmp_path):
+def test_the_rows_are_armctl_sweep_s_csv(serial, tmp_path, armctl_bin):
     # catches Python drawing other move sets, another start pose, another grid order or another
     # seed than the CLI, or formatting its own CSV
     path = tmp_path / "cli.csv"
-    subprocess.run([armctl_binary(), "sweep", "--quiet", *CLI_ARGS, "--csv", str(path)], check=True, capture_output=True)
+    subprocess.run([armctl_bin, "sweep", "--quiet", *CLI_ARGS, "--csv", str(path)], check=True, capture_output=True)
     cli = path.read_text()
     assert serial.to_csv(tmp_path / "py.csv") == cli
     assert (tmp_path / "py.csv").read_bytes() == path.read_bytes()
