@@ -739,7 +739,16 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
         }
         Err(e) => {
             count(false);
-            e.to_string().len() as u64
+            let text = e.to_string();
+            // urdf-rs 0.10 re-serialises the XML through RustyXML, whose attributes sit in a
+            // randomly seeded HashMap: of two bad attributes in one element, either may be the
+            // one a malformed URDF's message names (found by the first 10⁶ run). The refusal is
+            // the same; only its class is hashed.
+            if text.contains("malformed URDF") {
+                1
+            } else {
+                text.len() as u64
+            }
         }
     }
 }
