@@ -624,6 +624,19 @@ fn s09_drag_too_strong_for_the_period() {
     shows("S9", &e, "joint 4: the water's drag is too strong to hold over a period (dt·λ_max(M⁻¹D) = 16.384250301814763, at most 1.5)");
 }
 
+/// S10. Catches an end stop too stiff for the sub-step accepted (100 Hz at ζ = 1 on the PUMA,
+/// one sub-step of 1 ms: past semi-implicit Euler's half margin), and a refusal of the same
+/// stop where more sub-steps integrate it.
+#[test]
+fn s10_end_stop_too_stiff_for_the_sub_step() {
+    let cfg = PlantConfig { end_stop_frequency: 100.0, ..Default::default() };
+    let e = Plant::new(ArmModel::puma560(), cfg, 1).expect_err("refused");
+    assert!(matches!(e, SimError::InvalidConfig { quantity: "end_stop_frequency", joint: None, .. }), "{e:?}");
+    // more sub-steps integrate it
+    Plant::new(ArmModel::puma560(), PlantConfig { end_stop_frequency: 100.0, substeps: 2, ..Default::default() }, 1).unwrap();
+    shows("S10", &e, "end_stop_frequency = 100 is invalid: the end-stop contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / substeps (dt / backlash_substeps when a joint has backlash); lower end_stop_frequency or end_stop_damping_ratio, raise the sub-steps, or turn end_stops off");
+}
+
 /// S5. Catches a reset to a NaN state.
 #[test]
 fn s05_reset_to_nan() {

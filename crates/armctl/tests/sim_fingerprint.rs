@@ -2,7 +2,8 @@
 //! sensor reading after each of thousands of steps, on arms and configurations that take every
 //! path through `Plant::step` (backlash with its sub-steps, coupled joint-side stiction, brakes
 //! engaged and released mid-run, a payload attached and dropped, the water tank entered and
-//! left, a prismatic joint, sensor noise, quantisation and delay).
+//! left, a prismatic joint, sensor noise, quantisation and delay), once with the end stops off
+//! and once with them on (the PUMA run drives its shoulder and elbow into their stops).
 //!
 //! It guards refactorings that claim to leave the simulation unchanged bit for bit (the step's
 //! split into named phases, the shared Cholesky, the shared point Jacobian, snapshots): any
@@ -27,6 +28,7 @@ struct Seen {
     gear_touching: usize,
     braked: usize,
     limited: usize,
+    in_stop: usize,
 }
 
 impl Fnv {
@@ -55,6 +57,9 @@ fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
         for x in [s.q[i], s.qd[i], s.motor_q[i], s.motor_qd[i], s.drive_torque[i], s.current[i], s.gear_torque[i]] {
             h.f(x);
         }
+        if plant.config().end_stops {
+            h.f(s.stop_torque[i]);
+        }
         h.word(s.brake_engaged[i] as u64 | (s.stuck[i] as u64) << 1);
         let seen = &mut h.1;
         seen.stuck += s.stuck[i] as usize;
@@ -64,6 +69,7 @@ fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
         seen.gear_open += (backlash && s.gear_torque[i] == 0.0) as usize;
         seen.gear_touching += (backlash && s.gear_torque[i] != 0.0) as usize;
         seen.limited += (s.drive_torque[i].abs() < cmd[i].abs()) as usize;
+        seen.in_stop += (s.stop_torque[i] != 0.0) as usize;
     }
     let m = plant.measure();
     h.f(m.time);
@@ -90,10 +96,10 @@ fn tank() -> WaterTank {
 /// The VICARM (backlash on every joint: sub-steps, rotor coordinates, gear contact) with a
 /// payload, in the tank, delayed noisy sensors; the brakes released by command; mid-run the
 /// payload is dropped and the arm taken out of the water.
-fn vicarm_run(h: &mut Fnv) {
+fn vicarm_run(h: &mut Fnv, end_stops: bool) {
     let mut model = ArmModel::vicarm();
     model.set_payload(Payload::from_components(0.45, [0.0, 0.0, 0.03], [2e-4, 2e-4, 1e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = PlantConfig::default();
+    let mut cfg = PlantConfig { end_stops, ..PlantConfig::default() };
     cfg.sensors.delay_ticks = 2;
     cfg.medium = Some(tank());
     let mut plant = Plant::new(model, cfg, 11).unwrap();
@@ -116,8 +122,8 @@ fn vicarm_run(h: &mut Fnv) {
 /// The PUMA 560 without backlash: joint-side Coulomb friction and stiction on every joint,
 /// solved together (the coupled friction path); the brakes released, engaged for a while (one
 /// of them released early) and released again, by call; a payload attached mid-run.
-fn puma_run(h: &mut Fnv) {
-    let cfg = PlantConfig { brake_release_threshold: None, medium: Some(tank()), ..PlantConfig::default() };
+fn puma_run(h: &mut Fnv, end_stops: bool) {
+    let cfg = PlantConfig { brake_release_threshold: None, medium: Some(tank()), end_stops, ..PlantConfig::default() };
     let mut plant = Plant::new(ArmModel::puma560(), cfg, 5).unwrap();
     plant.reset(&[0.3, 0.5, -0.8, 0.2, 0.4, 0.1], &[0.0; 6]).unwrap();
     plant.set_brakes(false);
@@ -141,7 +147,8 @@ fn puma_run(h: &mut Fnv) {
 }
 
 /// The Stanford arm (a prismatic joint) as rigid body with rotor inertia, exact sensors, and
-/// the PUMA as rigid body alone: the paths without friction.
+/// the PUMA as rigid body alone: the paths without friction (and without end stops, which the
+/// rigid body leaves out: these arms swing far past their ranges).
 fn frictionless_runs(h: &mut Fnv) {
     let mut cfg = PlantConfig::rigid_body();
     cfg.armature = true;
@@ -162,10 +169,10 @@ fn frictionless_runs(h: &mut Fnv) {
     }
 }
 
-fn fingerprint() -> u64 {
+fn fingerprint(end_stops: bool) -> u64 {
     let mut h = Fnv::new();
-    vicarm_run(&mut h);
-    puma_run(&mut h);
+    vicarm_run(&mut h, end_stops);
+    puma_run(&mut h, end_stops);
     frictionless_runs(&mut h);
     let s = &h.1;
     println!("{s:?}");
@@ -179,6 +186,11 @@ fn fingerprint() -> u64 {
     ] {
         assert!(count > 100, "the runs should see {what} often: {count} joint-steps");
     }
+    if end_stops {
+        assert!(s.in_stop > 100, "the runs should press joints into their stops often: {} joint-steps", s.in_stop);
+    } else {
+        assert_eq!(s.in_stop, 0, "no stop without end stops");
+    }
     h.0
 }
 
@@ -186,15 +198,24 @@ fn fingerprint() -> u64 {
 /// at commit 13bbd70; changed once, when the water tank took its joint axes from the
 /// kinematics' point Jacobian (the axis before the joint's own turn rather than after it: the
 /// same line, rounded differently; the drag matrices differ by at most 1.1e-15 of their
-/// largest entry over 3000 random states of three arms).
+/// largest entry over 3000 random states of three arms). Since the end stops came it is the
+/// value of the runs with `end_stops: false`, unchanged by them: a plant without stops, or one
+/// whose joints stay within their ranges, computes every bit as before.
 const RECORDED: u64 = 0xa72d_0bfb_b615_1ff8;
+
+/// The same runs with the end stops on (the default), recorded when they came; their PUMA run
+/// presses its shoulder and elbow into their stops (they went 0.9 rad past their ranges
+/// without them).
+const RECORDED_WITH_END_STOPS: u64 = 0x8c77_bd45_c451_4920;
 
 #[test]
 fn long_runs_reproduce_the_recorded_bits() {
-    let a = fingerprint();
-    println!("plant fingerprint {a:#018x}");
-    assert_eq!(a, fingerprint(), "two runs of the same seeds differ");
-    if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
-        assert_eq!(a, RECORDED, "the plant's output changed: {a:#018x}");
+    for (end_stops, recorded) in [(false, RECORDED), (true, RECORDED_WITH_END_STOPS)] {
+        let a = fingerprint(end_stops);
+        println!("plant fingerprint with end_stops = {end_stops}: {a:#018x}");
+        assert_eq!(a, fingerprint(end_stops), "two runs of the same seeds differ");
+        if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+            assert_eq!(a, recorded, "the plant's output changed (end_stops = {end_stops}): {a:#018x}");
+        }
     }
 }

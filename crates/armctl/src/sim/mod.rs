@@ -80,6 +80,29 @@
 //! sub-steps: up to 357 Hz at ζ = 1, 1.12 kHz at ζ = 0; 1 kHz at ζ = 1 once diverged to 1e300 in 20 ticks). The rotor obeys
 //! `J_a·θ̈ = τ_drive − B·G²·θ̇ + f − τ_t`; the link gets `τ_t`.
 //!
+//! **End stops** at each joint's range `[q_min, q_max]` (the arm's `min_position`,
+//! `max_position`; an infinite end has none), on the link coordinate `q` (behind the backlash
+//! where there is some, not the rotor). Past an end the link feels a spring and a damper that
+//! push it back, `τ_s = −k·(q − q_max) − c·q̇` kept `≤ 0` at the upper end and
+//! `τ_s = −k·(q − q_min) − c·q̇` kept `≥ 0` at the lower one (the damper never pulls the joint
+//! into its stop), and nothing within the range: no term is added there, so a run that stays
+//! within its ranges is bit for bit the run without end stops. Like the gear contact the stop
+//! follows the inertia it stops: `k = ω_s²·m`, `c = 2ζ_s·ω_s·m`, `m = 1/(M⁻¹)_ii` (the joint's
+//! inertia with the other joints free, from the period's `M`, its rotor included where it has
+//! no backlash), `ω_s = 2π·end_stop_frequency` (50 Hz, ζ_s = 1 by default). A torque `τ`
+//! pressing a joint into its stop holds it `τ/k` past the end; a joint arriving at speed `v`
+//! goes at most `v/ω_s` past it (the stop takes `½·m·v²` of the kinetic energy at most). `τ_s`
+//! enters the link's force sum with the held bias and the drive, before the free velocities and
+//! the dry-friction solve, so a joint pressed into its stop comes to rest there and is held by
+//! its stiction rather than chattering. [`Plant::new`] refuses a stop the sub-step `h` (`dt /
+//! substeps`, or `dt / backlash_substeps` when a joint has backlash) cannot integrate, by the
+//! gear contact's test: `(ω_s·h)² + 4ζ_s·ω_s·h ≤ 2` and `ζ_s·ω_s·h ≤ 0.5`, half of the
+//! semi-implicit Euler recursion's margins, which also covers two coupled joints in their stops
+//! at once (their fastest mode has `ω² ≤ (1 + |ρ|)·ω_s²`, `ρ` the joints' correlation in
+//! `M⁻¹`): up to 71 Hz at ζ_s = 1 with one sub-step of 1 ms; the default 50 Hz up to dt =
+//! 1.43 ms at one sub-step. The stop's spring energy is left out of
+//! [`Plant::mechanical_energy`].
+//!
 //! **Payload**: a rigid body at the flange (mass, centre of mass, inertia), changed or dropped
 //! mid-run with [`Plant::set_payload`]/[`Plant::drop_payload`].
 //!
@@ -104,7 +127,8 @@
 //! velocities first, from the forces at the start of the sub-step, then positions from the new
 //! velocities. Sub-steps: `substeps` (1 by default) without backlash, `backlash_substeps` (5)
 //! when any joint has backlash; at most [`MAX_SUBSTEPS`]. The rigid-body terms are held over
-//! the period, so sub-steps refine the drive, friction and gear contact, not the rigid body.
+//! the period, so sub-steps refine the drive, friction, gear contact and end stops, not the
+//! rigid body.
 //! Energy bound, measured (`tests/sim_physics.rs`) on the frictionless PUMA 560 swinging from
 //! rest at q = (0, 0.3, −0.5, 0.4, 0.3, 0.2) rad under gravity for 10 s at dt = 1 ms (the
 //! upper arm falls through more than a radian): the mechanical energy stays within a band of
@@ -116,10 +140,9 @@
 //! terms over 4 sub-steps roughly doubles it (2.5 J), which matters only for a frictionless
 //! arm with backlash.
 //!
-//! **Not modelled**: joint end stops (a joint may run past its range), motor electrical
-//! dynamics (the current follows the command within the period), gear-train compliance other
-//! than the backlash contact, the rotor's gyroscopic coupling with the links, buoyancy and
-//! added mass of the water, heating.
+//! **Not modelled**: motor electrical dynamics (the current follows the command within the
+//! period), gear-train compliance other than the backlash contact, the rotor's gyroscopic
+//! coupling with the links, buoyancy and added mass of the water, heating.
 //!
 //! **Errors**: a command of the wrong length or with a non-finite entry, a bad configuration, or
 //! a dynamics failure give a [`SimError`] naming the joint; the state is then left as it was, so
@@ -218,6 +241,21 @@ pub struct PlantConfig {
     pub backlash_frequency: f64,
     /// Damping ratio of the gear-tooth contact (dimensionless).
     pub backlash_damping_ratio: f64,
+    /// End stops: a stiff, damped contact that pushes a joint back into its range
+    /// (`min_position ..= max_position` of the arm's joints; an infinite end has none).
+    #[serde(default = "default_end_stops")]
+    pub end_stops: bool,
+    /// Natural frequency of the end-stop contact against the joint's own inertia, Hz. 50 Hz by
+    /// default: stiff (a torque `τ` presses a joint `τ/((2π·50)²·m)` into its stop: 0.13 mrad
+    /// for the PUMA's base joint at 50 N·m, 0.43 mrad for the VIC-ARM's at 6 N·m) yet stable
+    /// with room to spare at one sub-step of 1 ms (`2πf·h = 0.31`; [`Plant::new`] accepts up to
+    /// 71 Hz there at ζ = 1, see the module doc), so that an arm without backlash needs no
+    /// sub-steps for it; at one sub-step it takes periods up to 1.43 ms.
+    #[serde(default = "default_end_stop_frequency")]
+    pub end_stop_frequency: f64,
+    /// Damping ratio of the end-stop contact (dimensionless; 1, critical, by default).
+    #[serde(default = "default_end_stop_damping_ratio")]
+    pub end_stop_damping_ratio: f64,
     /// Brakes, for the joints whose drive has some.
     pub brakes: bool,
     /// Whether the brakes are engaged when the plant starts (and after [`Plant::reset`]).
@@ -250,6 +288,9 @@ impl Default for PlantConfig {
             backlash: true,
             backlash_frequency: 200.0,
             backlash_damping_ratio: 1.0,
+            end_stops: default_end_stops(),
+            end_stop_frequency: default_end_stop_frequency(),
+            end_stop_damping_ratio: default_end_stop_damping_ratio(),
             brakes: true,
             brakes_engaged_at_start: true,
             brake_release_threshold: Some(0.5),
@@ -259,9 +300,20 @@ impl Default for PlantConfig {
     }
 }
 
+// The end stops' defaults, also for a configuration serialised before they existed.
+fn default_end_stops() -> bool {
+    true
+}
+fn default_end_stop_frequency() -> f64 {
+    50.0
+}
+fn default_end_stop_damping_ratio() -> f64 {
+    1.0
+}
+
 impl PlantConfig {
-    /// Rigid-body dynamics alone: no drive effects, friction, backlash, brakes, medium, and
-    /// perfect sensors; 1 ms period.
+    /// Rigid-body dynamics alone: no drive effects, friction, backlash, end stops, brakes,
+    /// medium, and perfect sensors; 1 ms period.
     pub fn rigid_body() -> Self {
         Self {
             current_limit: false,
@@ -271,6 +323,7 @@ impl PlantConfig {
             coulomb: false,
             stiction: false,
             backlash: false,
+            end_stops: false,
             brakes: false,
             brakes_engaged_at_start: false,
             brake_release_threshold: None,
@@ -317,6 +370,10 @@ pub struct PlantState {
     /// while the rotor is inside its backlash gap, and always zero (not tracked) for joints
     /// without backlash.
     pub gear_torque: [f64; MAX_DOF],
+    /// Torque the end stop exerts on the link over the last sub-step, N·m (N): zero while the
+    /// joint is within its range (and always with `end_stops` off), negative at the upper stop,
+    /// positive at the lower one.
+    pub stop_torque: [f64; MAX_DOF],
     /// Whether each joint's brake is engaged.
     pub brake_engaged: [bool; MAX_DOF],
     /// Whether each joint's drive shaft is held by stiction or its brake.

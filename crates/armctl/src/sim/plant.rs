@@ -37,6 +37,10 @@ struct JointConst {
     torque_per_amp: f64,
     /// Gear ratio.
     gear: f64,
+    /// The end stops on the link coordinate, rad (m): the joint's range with `end_stops` on,
+    /// else ∓∞ (as for an end without a stop).
+    stop_min: f64,
+    stop_max: f64,
 }
 
 /// Work space of one step, kept in the plant so that a step neither allocates nor clears
@@ -79,10 +83,11 @@ pub struct Plant {
 
 /// Everything that changes while a [`Plant`] runs, taken by [`Plant::snapshot`] and put back by
 /// [`Plant::restore`]: the true state (link and rotor positions and velocities, drive torques
-/// and currents, gear torques, brake states, stuck flags, time), the sensors' delay ring and
-/// the noise generator's state, the payload and the medium. With it several controllers can
-/// be run from the identical state, and a run replayed bit for bit. `Copy`, no heap data
-/// (about 8 kB); it can only be restored into a plant of the same arm and configuration.
+/// and currents, gear and end-stop torques, brake states, stuck flags, time), the sensors'
+/// delay ring and the noise generator's state, the payload and the medium. With it several
+/// controllers can be run from the identical state, and a run replayed bit for bit. `Copy`, no
+/// heap data (about 8 kB); it can only be restored into a plant of the same arm and
+/// configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantSnapshot {
     state: PlantState,
@@ -155,7 +160,8 @@ fn identity(model: &ArmModel, config: &PlantConfig) -> u64 {
     h.all(model.gravity().iter().copied());
     let c = PlantConfig { medium: None, ..*config };
     h.all([c.dt, c.backlash_frequency, c.backlash_damping_ratio, c.brake_release_threshold.unwrap_or(f64::NAN)]);
-    let flags = [c.current_limit, c.back_emf, c.armature, c.viscous, c.coulomb, c.stiction, c.backlash, c.brakes, c.brakes_engaged_at_start];
+    h.all([c.end_stop_frequency, c.end_stop_damping_ratio]);
+    let flags = [c.current_limit, c.back_emf, c.armature, c.viscous, c.coulomb, c.stiction, c.backlash, c.brakes, c.brakes_engaged_at_start, c.end_stops];
     h.word(flags.iter().enumerate().map(|(i, f)| (*f as u64) << i).sum::<u64>() | (c.brake_release_threshold.is_some() as u64) << 63);
     h.word(((c.substeps as u64) << 32) | c.backlash_substeps as u64);
     let s = &c.sensors;
@@ -179,6 +185,10 @@ struct PeriodTerms {
     k_contact: [f64; MAX_DOF],
     /// Gear-contact damping of each joint with backlash, N·m·s/rad.
     c_contact: [f64; MAX_DOF],
+    /// End-stop stiffness of each joint with a stop, N·m/rad (N/m).
+    k_stop: [f64; MAX_DOF],
+    /// End-stop damping of each joint with a stop, N·m·s/rad (N·s/m).
+    c_stop: [f64; MAX_DOF],
     /// Whether the friction coordinates are coupled and solved together.
     coupled: bool,
     /// Whether any joint-side coordinate has dry friction (its torque then reaches the links
@@ -220,6 +230,12 @@ fn validate_config(c: &PlantConfig) -> Result<(), SimError> {
     }
     if !(c.backlash_damping_ratio.is_finite() && c.backlash_damping_ratio >= 0.0) {
         return Err(invalid(None, "backlash_damping_ratio", c.backlash_damping_ratio, "must be finite and non-negative"));
+    }
+    if !(c.end_stop_frequency.is_finite() && c.end_stop_frequency > 0.0) {
+        return Err(invalid(None, "end_stop_frequency", c.end_stop_frequency, "must be finite and positive"));
+    }
+    if !(c.end_stop_damping_ratio.is_finite() && c.end_stop_damping_ratio >= 0.0) {
+        return Err(invalid(None, "end_stop_damping_ratio", c.end_stop_damping_ratio, "must be finite and non-negative"));
     }
     if let Some(t) = c.brake_release_threshold {
         if !(t.is_finite() && t >= 0.0) {
@@ -300,6 +316,18 @@ fn drag_stable(minv: &Mat, drag: &Mat, n: usize, dt: f64) -> Result<(), SimError
     Ok(())
 }
 
+/// Whether a contact of natural frequency `ω` and damping ratio `zeta`, integrated by
+/// semi-implicit Euler at the sub-step `h` (`wh = ω·h`), keeps half of each stability margin.
+/// The recursion of `ẍ = −ω²x − 2ζω·ẋ` (velocity first, then position) has the characteristic
+/// polynomial `λ² − (2 − a − b)·λ + (1 − b)`, `a = (ωh)²`, `b = 2ζωh`; by Jury's test it is
+/// stable while `a + 2b < 4` and `b < 2`, i.e. `(ωh)² + 4ζωh < 4` and `ζωh < 1`; asked here:
+/// within 2 and 0.5. The margin covers a contact whose mode is stiffer than its own `ω`: the
+/// gear contact's link share, or two coupled joints in their stops at once (both terms scale by
+/// at most 2).
+fn contact_keeps_half_margin(wh: f64, zeta: f64) -> bool {
+    wh * wh + 4.0 * zeta * wh <= 2.0 && zeta * wh <= 0.5
+}
+
 /// The torque a drive delivers for command `cmd` (N·m) while its shaft turns at `w` (rad/s).
 #[inline]
 fn drive_torque(j: &JointConst, cmd: f64, w: f64) -> f64 {
@@ -357,8 +385,21 @@ impl Plant {
                 brake: if config.brakes { d.brake_torque } else { 0.0 },
                 torque_per_amp: d.torque_constant * d.gear_ratio,
                 gear: d.gear_ratio,
+                stop_min: if config.end_stops { jm.min_position } else { f64::NEG_INFINITY },
+                stop_max: if config.end_stops { jm.max_position } else { f64::INFINITY },
             };
             any_backlash |= backlash;
+        }
+        let any_stop = joints[..n].iter().any(|j| j.stop_min.is_finite() || j.stop_max.is_finite());
+        if any_stop {
+            // the end stops are integrated at the plant's sub-step by semi-implicit Euler, with
+            // the same test as the gear contact (see `contact_keeps_half_margin`); a plant whose
+            // joints have no finite end never feels a stop and is not refused for one
+            let h = config.dt / if any_backlash { config.backlash_substeps } else { config.substeps } as f64;
+            let wh = std::f64::consts::TAU * config.end_stop_frequency * h;
+            if !contact_keeps_half_margin(wh, config.end_stop_damping_ratio) {
+                return Err(invalid(None, "end_stop_frequency", config.end_stop_frequency, "the end-stop contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / substeps (dt / backlash_substeps when a joint has backlash); lower end_stop_frequency or end_stop_damping_ratio, raise the sub-steps, or turn end_stops off"));
+            }
         }
         if any_backlash {
             // the gear contact is integrated by semi-implicit Euler at the sub-step h: stable
@@ -367,8 +408,7 @@ impl Plant {
             // inertia cannot tip it over
             let h = config.dt / config.backlash_substeps as f64;
             let wh = std::f64::consts::TAU * config.backlash_frequency * h;
-            let zeta = config.backlash_damping_ratio;
-            if !(wh * wh + 4.0 * zeta * wh <= 2.0 && zeta * wh <= 0.5) {
+            if !contact_keeps_half_margin(wh, config.backlash_damping_ratio) {
                 return Err(invalid(None, "backlash_frequency", config.backlash_frequency, "the gear contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / backlash_substeps; lower backlash_frequency or backlash_damping_ratio, or raise backlash_substeps"));
             }
         }
@@ -383,6 +423,7 @@ impl Plant {
             drive_torque: z,
             current: z,
             gear_torque: z,
+            stop_torque: z,
             brake_engaged: [false; MAX_DOF],
             stuck: [false; MAX_DOF],
         };
@@ -448,6 +489,7 @@ impl Plant {
             s.drive_torque[i] = 0.0;
             s.current[i] = 0.0;
             s.gear_torque[i] = 0.0;
+            s.stop_torque[i] = 0.0;
             s.stuck[i] = false;
             s.brake_engaged[i] = self.config.brakes_engaged_at_start && self.joints[i].brake > 0.0;
         }
@@ -647,8 +689,8 @@ impl Plant {
     /// In three named phases, as MuJoCo splits `mj_step` (private functions of the plant):
     /// *period terms* (the command checked, brakes released by it, and everything held over the
     /// period: mass matrix, rigid-body bias, the water's drag, friction levels, gear-contact
-    /// stiffness), `substeps` × *sub-step* (drives, gear contact, friction, semi-implicit
-    /// Euler), then *finish* (time, the divergence check, the new state kept, sensors read).
+    /// and end-stop stiffness), `substeps` × *sub-step* (drives, gear contact, end stops,
+    /// friction, semi-implicit Euler), then *finish* (time, the divergence check, the new state kept, sensors read).
     pub fn step(&mut self, torque: &[f64]) -> Result<(), SimError> {
         let mut s = self.state;
         self.period_terms(torque, &mut s)?;
@@ -663,8 +705,8 @@ impl Plant {
     /// state `s` it starts from: `M⁻¹` (into the scratch space), the rigid-body bias and the
     /// water's drag at the period's start velocity (as `held` efforts), each friction
     /// coordinate's dry-friction levels with its brake, the coupling `W` of the friction
-    /// coordinates, and the gear contacts' stiffness and damping (all into the scratch space,
-    /// the last three as its [`PeriodTerms`]).
+    /// coordinates, and the gear contacts' and end stops' stiffness and damping (all into the
+    /// scratch space, the last four as its [`PeriodTerms`]).
     #[inline]
     fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<(), SimError> {
         let n = self.dof();
@@ -706,6 +748,7 @@ impl Plant {
 
         // Friction coordinates: the joint itself, or its rotor where there is backlash.
         let omega = std::f64::consts::TAU * self.config.backlash_frequency;
+        let omega_stop = std::f64::consts::TAU * self.config.end_stop_frequency;
         // Whether the friction coordinates are coupled: two or more joints with dry friction on
         // the joint side (behind backlash every rotor has its own inertia). If not, each is
         // solved alone and only the diagonal of `w` is used.
@@ -727,6 +770,13 @@ impl Plant {
                 let m_r = 1.0 / (1.0 / j.armature + minv[ix(i, i)]);
                 t.k_contact[i] = omega * omega * m_r;
                 t.c_contact[i] = 2.0 * self.config.backlash_damping_ratio * omega * m_r;
+            }
+            if j.stop_min.is_finite() || j.stop_max.is_finite() {
+                // the link's inertia with the other joints free (its rotor included only where
+                // it has no backlash, as `M` here has it)
+                let m = 1.0 / minv[ix(i, i)];
+                t.k_stop[i] = omega_stop * omega_stop * m;
+                t.c_stop[i] = 2.0 * self.config.end_stop_damping_ratio * omega_stop * m;
             }
             t.dry[i] = j.dry;
             if s.brake_engaged[i] {
@@ -756,8 +806,8 @@ impl Plant {
 
     /// Phase 2 of [`Plant::step`], run `substeps` times: one semi-implicit Euler step of
     /// `h = dt/substeps` of the state `s` under the command `torque` (already checked) and the
-    /// period's terms: drive torques (current limit, back-EMF), gear contact, the free
-    /// velocities, dry friction solved at the velocity level, then rotor and link velocities and
+    /// period's terms: drive torques (current limit, back-EMF), gear contact, end stops (past a
+    /// joint's range only), the free velocities, dry friction solved at the velocity level, then rotor and link velocities and
     /// positions.
     #[inline]
     fn sub_step(&mut self, torque: &[f64], s: &mut PlantState) {
@@ -789,6 +839,19 @@ impl Plant {
                 r_motor[i] = td - visc - tt;
             } else {
                 rl += td - visc;
+            }
+            // The end stop, on the link, only past the range: within it nothing is added (not
+            // even a zero, which would turn a −0.0 sum into +0.0), so those bits are unchanged.
+            if s.q[i] > j.stop_max {
+                let ts = (-terms.k_stop[i] * (s.q[i] - j.stop_max) - terms.c_stop[i] * s.qd[i]).min(0.0);
+                rl += ts;
+                s.stop_torque[i] = ts;
+            } else if s.q[i] < j.stop_min {
+                let ts = (-terms.k_stop[i] * (s.q[i] - j.stop_min) - terms.c_stop[i] * s.qd[i]).max(0.0);
+                rl += ts;
+                s.stop_torque[i] = ts;
+            } else {
+                s.stop_torque[i] = 0.0;
             }
             r_link[i] = rl;
         }
@@ -901,5 +964,49 @@ mod tests {
         assert_eq!(drive_torque(&j, -50.0, 1.0), -10.0);
         assert_eq!(drive_torque(&j, 50.0, 3.0), 0.0);
         let _ = Drive::ideal();
+    }
+
+    /// Whether the semi-implicit Euler recursion of `ẍ = −s·ω²x − 2·s·ζω·ẋ` (a contact of `ω`,
+    /// `ζ`, its terms scaled by `s`) at `ω·h = wh`, from `x = 1` at rest, has grown a
+    /// thousandfold after 5000 steps.
+    fn recursion_grows(wh: f64, zeta: f64, s: f64) -> bool {
+        let (a, b) = (s * wh * wh, s * 2.0 * zeta * wh);
+        let (mut x, mut u) = (1.0f64, 0.0f64); // u = h·ẋ
+        for _ in 0..5000 {
+            u += -a * x - b * u;
+            x += u;
+            if !(x.abs() < 1e3) {
+                return true;
+            }
+        }
+        false
+    }
+
+    #[test]
+    fn the_contact_test_follows_the_semi_implicit_euler_recursion() {
+        for i in 1..=120 {
+            let wh = 0.025 * i as f64;
+            for k in 0..=40 {
+                let zeta = 0.05 * k as f64;
+                // Jury's test of the recursion: stable while (ωh)² + 4ζωh < 4 and ζωh < 1
+                let (p, q) = ((wh * wh + 4.0 * zeta * wh) / 4.0, zeta * wh);
+                if p < 0.98 && q < 0.98 {
+                    assert!(!recursion_grows(wh, zeta, 1.0), "ωh = {wh}, ζ = {zeta}: inside Jury's bound, yet it grew");
+                } else if p > 1.02 || q > 1.02 {
+                    assert!(recursion_grows(wh, zeta, 1.0), "ωh = {wh}, ζ = {zeta}: outside Jury's bound, yet it did not grow");
+                }
+                // what the plant accepts keeps its margin: stable with both terms doubled (two
+                // coupled joints in their stops at once, the gear contact's link share)
+                if contact_keeps_half_margin(wh, zeta) {
+                    assert!(!recursion_grows(wh, zeta, 2.0), "ωh = {wh}, ζ = {zeta}: accepted, yet unstable with its terms doubled");
+                }
+            }
+        }
+        // the end stop's default (50 Hz, ζ = 1) at one sub-step of 1 ms, up to 71 Hz there
+        let wh = |f: f64| std::f64::consts::TAU * f * 1e-3;
+        assert!(contact_keeps_half_margin(wh(50.0), 1.0) && contact_keeps_half_margin(wh(71.0), 1.0));
+        assert!(!contact_keeps_half_margin(wh(72.0), 1.0));
+        // the gear contact's default (200 Hz) at its five sub-steps
+        assert!(contact_keeps_half_margin(std::f64::consts::TAU * 200.0 * 2e-4, 1.0));
     }
 }
