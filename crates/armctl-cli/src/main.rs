@@ -104,7 +104,7 @@ tip_link; start = [rad...]
   [payload]     mass (kg), com = [x, y, z] (m, flange frame), inertia = [ixx, iyy, izz, ixy, iyz, ixz] (kg·m², about the com)
   [medium]      a water tank: min, max = [x, y, z] (m, base frame), linear_drag (N·s/m), quadratic_drag (N·s²/m²)
   [plant]       dt (s, the control period too), seed, substeps, backlash_substeps, current_limit, back_emf, armature, viscous, coulomb, \
-stiction, backlash, backlash_frequency (Hz), backlash_damping_ratio
+stiction, backlash, backlash_frequency (Hz), backlash_damping_ratio, end_stops, end_stop_frequency (Hz), end_stop_damping_ratio
   [plant.sensors] side = \"motor\" | \"link\", encoder_counts (0: exact), velocity_noise (fraction), \
 velocity_noise_floor (rad/s), delay_ticks
   [plant.brakes]  enabled, engaged_at_start, release_on_command, release_threshold (N·m)

@@ -141,6 +141,25 @@ fn an_out_of_range_value_is_refused() {
     assert_eq!((kind.as_str(), line, key.as_str()), ("invalid value", 13, "plant.sensors.side"));
 }
 
+/// The end stops' keys are read into the plant and checked by it at their own line: a stop too
+/// stiff for the VIC-ARM's sub-step (400 Hz at dt/5), a negative damping ratio (catches keys
+/// missing from the `[plant]` table, values not passed on, and a refusal reported at
+/// `plant` rather than the key).
+#[test]
+fn the_end_stop_keys_are_read_and_checked() {
+    let text = with_line(10, "seed = 2\nend_stops = false\nend_stop_frequency = 30.0\nend_stop_damping_ratio = 0.5");
+    let s = armctl_cli::scenario::Scenario::parse(&text, Path::new("s.toml")).unwrap();
+    let cfg = *s.plant().unwrap().config();
+    assert_eq!((cfg.end_stops, cfg.end_stop_frequency, cfg.end_stop_damping_ratio), (false, 30.0, 0.5));
+    let cfg = *armctl_cli::scenario::Scenario::parse(BASE, Path::new("s.toml")).unwrap().plant().unwrap().config();
+    assert_eq!((cfg.end_stops, cfg.end_stop_frequency, cfg.end_stop_damping_ratio), (true, 50.0, 1.0), "the defaults");
+    let (kind, line, key, reason) = refused("stop", &with_line(10, "seed = 2\nend_stop_frequency = 400.0"));
+    assert_eq!((kind.as_str(), line, key.as_str()), ("invalid value", 11, "plant.end_stop_frequency"), "{reason}");
+    assert!(reason.contains("would not be stable at this sub-step"), "{reason}");
+    let (kind, line, key, reason) = refused("stop2", &with_line(10, "seed = 2\nend_stop_damping_ratio = -1.0"));
+    assert_eq!((kind.as_str(), line, key.as_str()), ("invalid value", 11, "plant.end_stop_damping_ratio"), "{reason}");
+}
+
 /// Moves the planner refuses, found before the run (catches a check that only runs when the
 /// move is reached, and one that names no joint).
 #[test]
