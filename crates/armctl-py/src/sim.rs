@@ -43,7 +43,8 @@ pub(crate) fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
 /// `Plant(arm, *, dt=1e-3, seed=0, velocity_noise=0.2, noise_floor=1e-3, encoder_counts=4000,
 /// sensor_side="motor", delay_ticks=0, payload=None, backlash=None, stiction=True,
 /// friction=True, drives=True, brakes=True, brakes_engaged=True, brake_release_threshold=0.5,
-/// tank=None, q0=None, qd0=None, substeps=1, backlash_substeps=5)`
+/// tank=None, q0=None, qd0=None, substeps=1, backlash_substeps=5, end_stops=True,
+/// end_stop_frequency=50.0, end_stop_damping_ratio=1.0)`
 ///
 /// * `payload`: `(mass_kg, (cx, cy, cz), inertia)` in the flange frame, the inertia as
 ///   `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a 3×3 matrix (kg·m²);
@@ -56,7 +57,13 @@ pub(crate) fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
 ///   only `release_brakes()` does;
 /// * `dt` (s): the control period; `velocity_noise` (fraction of the speed) and `noise_floor`
 ///   (rad/s): the tachometer's noise; `delay_ticks`: periods the sensors lag; `q0` (rad), `qd0`
-///   (rad/s): the start state; `substeps`: integration steps per period.
+///   (rad/s): the start state; `substeps`: integration steps per period;
+/// * `end_stops`: a stiff, damped contact at each joint's range (`False`: a joint may run past
+///   it); `end_stop_frequency` (Hz) its natural frequency against the joint's own inertia and
+///   `end_stop_damping_ratio` its damping; a stop the sub-step cannot integrate (above 71 Hz at
+///   one sub-step of 1 ms, or the default 50 Hz with periods above 1.43 ms at one sub-step) is
+///   refused, naming `end_stop_frequency`: raise `substeps`, lower the frequency, or turn the
+///   stops off.
 ///
 /// `friction` switches Coulomb and viscous friction together and `drives` the current limit and
 /// back-EMF together (the core's `PlantConfig::with_friction` / `with_drive_limits`). Raises
@@ -72,7 +79,7 @@ impl Plant {
     #[pyo3(signature = (arm, *, dt=1e-3, seed=0, velocity_noise=0.2, noise_floor=1e-3, encoder_counts=Some(4000),
         sensor_side="motor", delay_ticks=0, payload=None, backlash=None, stiction=true, friction=true, drives=true,
         brakes=true, brakes_engaged=true, brake_release_threshold=Some(0.5), tank=None, q0=None, qd0=None,
-        substeps=1, backlash_substeps=5))]
+        substeps=1, backlash_substeps=5, end_stops=true, end_stop_frequency=50.0, end_stop_damping_ratio=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -97,9 +104,12 @@ impl Plant {
         qd0: Option<Bound<'_, PyAny>>,
         substeps: u32,
         backlash_substeps: u32,
+        end_stops: bool,
+        end_stop_frequency: f64,
+        end_stop_damping_ratio: f64,
     ) -> PyResult<Self> {
         let mut model = arm.model.clone();
-        let mut cfg = PlantConfig { dt, substeps, backlash_substeps, ..PlantConfig::default() };
+        let mut cfg = PlantConfig { dt, substeps, backlash_substeps, end_stops, end_stop_frequency, end_stop_damping_ratio, ..PlantConfig::default() };
         cfg.sensors.velocity_noise = velocity_noise;
         cfg.sensors.velocity_noise_floor = noise_floor;
         cfg.sensors.encoder_counts = encoder_counts;
@@ -175,7 +185,8 @@ impl Plant {
 
     /// The true state as a dict of float arrays (one entry per joint): `q`, `qd` (link side),
     /// `motor_q`, `motor_qd` (rotor, in joint units) (rad, rad/s), `drive_torque` (N·m),
-    /// `current` (A), `gear_torque` (N·m); bool arrays `brake_engaged`, `stuck`; and `t` (s).
+    /// `current` (A), `gear_torque`, `stop_torque` (N·m; the end stop's, zero within the range);
+    /// bool arrays `brake_engaged`, `stuck`; and `t` (s).
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.inner.state();
@@ -189,6 +200,7 @@ impl Plant {
         d.set_item("drive_torque", PyArray1::from_slice(py, &s.drive_torque[..n]))?;
         d.set_item("current", PyArray1::from_slice(py, &s.current[..n]))?;
         d.set_item("gear_torque", PyArray1::from_slice(py, &s.gear_torque[..n]))?;
+        d.set_item("stop_torque", PyArray1::from_slice(py, &s.stop_torque[..n]))?;
         d.set_item("brake_engaged", PyArray1::from_slice(py, &s.brake_engaged[..n]))?;
         d.set_item("stuck", PyArray1::from_slice(py, &s.stuck[..n]))?;
         Ok(d)

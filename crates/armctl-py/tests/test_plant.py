@@ -126,3 +126,38 @@ def test_snapshot_and_restore_replay_a_run_bit_for_bit():
     assert not np.array_equal(first, other)
     with pytest.raises(ValueError, match="another plant"):
         p.restore(armctl.Plant(armctl.Arm.puma560()).snapshot())
+
+
+def test_end_stops_hold_a_joint_at_its_range_and_can_be_turned_off():
+    # Catches keyword arguments not passed on to the core (the stop would not be there, or not
+    # turn off, or keep its default frequency), a state without `stop_torque`, and a refusal
+    # that does not name its setting. The PUMA's base joint driven at 50 N·m from 0.05 rad
+    # inside its upper end (no friction, no brakes): held a fraction of a milliradian past it,
+    # or run on by radians without the stops.
+    arm = armctl.Arm.puma560()
+    end = arm.joint_limits[0, 1]
+    q0 = [end - 0.05, 0.3, -0.4, 0.0, 0.0, 0.0]
+
+    def pushed(**kw):
+        p = quiet_plant(q0=q0, friction=False, brakes=False, **kw)
+        for _ in range(2000):
+            # the other joints held against gravity by a stiff servo on the true state
+            s = p.state
+            g = arm.gravity(s["q"])
+            cmd = g + 2000.0 * (np.array(q0) - s["q"]) - 100.0 * s["qd"]
+            cmd[0] = 50.0
+            p.step(cmd)
+        return p.state
+
+    s = pushed()
+    assert 0.0 < s["q"][0] - end < 1e-3 and s["stop_torque"][0] < 0.0
+    assert s["stop_torque"][0] == pytest.approx(-50.0, rel=1e-3)
+    soft = pushed(end_stop_frequency=25.0)  # a quarter of the stiffness: four times as deep
+    assert soft["q"][0] - end == pytest.approx(4.0 * (s["q"][0] - end), rel=0.02)
+    off = pushed(end_stops=False)
+    assert off["q"][0] - end > 1.0 and not off["stop_torque"].any()
+    for kw in (dict(end_stop_frequency=float("nan")), dict(end_stop_frequency=100.0), dict(end_stop_damping_ratio=-1.0)):
+        with pytest.raises(armctl.SimError) as e:
+            armctl.Plant(arm, **kw)
+        assert e.value.setting == next(iter(kw))
+    armctl.Plant(arm, end_stop_frequency=100.0, substeps=2)

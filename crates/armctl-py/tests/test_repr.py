@@ -20,7 +20,8 @@ def test_plant_repr_shows_arm_dof_period_and_time():
     # Catches a repr that shows the time at construction instead of the current one (it is read
     # after three steps), `dt` of the default instead of the one given, or no arm name.
     arm = armctl.Arm.puma560()
-    plant = armctl.Plant(arm, dt=2e-3, q0=Q0)
+    # two sub-steps: at one, a 2 ms period is too long for the default end stop (50 Hz)
+    plant = armctl.Plant(arm, dt=2e-3, q0=Q0, substeps=2)
     for _ in range(3):
         plant.step([0.0] * arm.dof)
     r = repr(plant)

@@ -253,6 +253,7 @@ class _PlantState(TypedDict):
     drive_torque: _F64
     current: _F64
     gear_torque: _F64
+    stop_torque: _F64
     brake_engaged: _Bool
     stuck: _Bool
 
@@ -314,8 +315,11 @@ class Plant:
         qd0: ArrayLike | None = None,
         substeps: int = 1,
         backlash_substeps: int = 5,
+        end_stops: bool = True,
+        end_stop_frequency: float = 50.0,
+        end_stop_damping_ratio: float = 1.0,
     ) -> None:
-        """`dt` s, noise (fraction, rad/s), encoder counts per rev, payload (kg, m, kg·m²), backlash rad, tank (m, N·s/m), q0 rad, qd0 rad/s."""
+        """`dt` s, noise (fraction, rad/s), encoder counts per rev, payload (kg, m, kg·m²), backlash rad, tank (m, N·s/m), q0 rad, qd0 rad/s, end_stop_frequency Hz."""
     def step(self, torque: ArrayLike) -> None:
         """Advance one period (`dt` s) under `torque` (N·m, N; one per joint); raises SimError."""
     @overload
@@ -329,7 +333,7 @@ class Plant:
         """`(q rad, qd rad/s)`, or `(time s, q, qd)` with `with_time=True`."""
     @property
     def state(self) -> _PlantState:
-        """The true state: q, qd, motor_q, motor_qd (rad, rad/s), drive_torque, gear_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
+        """The true state: q, qd, motor_q, motor_qd (rad, rad/s), drive_torque, gear_torque, stop_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
     @property
     def t(self) -> float:
         """Simulated time, s."""
