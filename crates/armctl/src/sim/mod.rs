@@ -91,7 +91,11 @@
 //! inertia with the other joints free, from the period's `M`, its rotor included where it has
 //! no backlash), `ω_s = 2π·end_stop_frequency` (50 Hz, ζ_s = 1 by default). A torque `τ`
 //! pressing a joint into its stop holds it `τ/k` past the end; a joint arriving at speed `v`
-//! goes at most `v/ω_s` past it (the stop takes `½·m·v²` of the kinetic energy at most). `τ_s`
+//! goes at most `v/ω_s` past it (the stop takes `½·m·v²` of the kinetic energy at most;
+//! semi-implicit Euler adds up to `1/√(1 − (ω_s·h/2)²) − 1`, 1.3 % at 50 Hz and 1 ms, and the
+//! default critical damping keeps it within 0.4 of the bound) and comes back out at 6 to 16 %
+//! of `v` at 1 ms (e⁻² = 13.5 % for the continuous contact). A joint reset past its range is
+//! pushed back as by a spring compressed that far. `τ_s`
 //! enters the link's force sum with the held bias and the drive, before the free velocities and
 //! the dry-friction solve, so a joint pressed into its stop comes to rest there and is held by
 //! its stiction rather than chattering. [`Plant::new`] refuses a stop the sub-step `h` (`dt /

@@ -468,7 +468,9 @@ impl Plant {
 
     /// Put the arm at positions `q` (rad or m) and velocities `qd` (rad/s or m/s), with every
     /// rotor centred in its backlash gap, nothing stuck, brakes as the configuration starts
-    /// them, time zero, and the sensor history filled with the reading of this state.
+    /// them, time zero, and the sensor history filled with the reading of this state. A joint
+    /// put past its range is not refused: with end stops its stop pushes it back from the first
+    /// step, as a spring compressed that far (the PUMA base from 0.1 rad past: 12.6 rad/s).
     pub fn reset(&mut self, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
         let n = self.dof();
         for (what, v) in [("q", q), ("qd", qd)] {
