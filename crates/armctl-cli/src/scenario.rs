@@ -192,6 +192,9 @@ struct PlantSection {
     backlash: Option<bool>,
     backlash_frequency: Option<f64>,
     backlash_damping_ratio: Option<f64>,
+    end_stops: Option<bool>,
+    end_stop_frequency: Option<f64>,
+    end_stop_damping_ratio: Option<f64>,
     #[serde(default)]
     sensors: SensorSection,
     #[serde(default)]
@@ -677,6 +680,8 @@ fn plant_key(quantity: &str) -> &'static str {
         "backlash_substeps" => "plant.backlash_substeps",
         "backlash_frequency" => "plant.backlash_frequency",
         "backlash_damping_ratio" => "plant.backlash_damping_ratio",
+        "end_stop_frequency" => "plant.end_stop_frequency",
+        "end_stop_damping_ratio" => "plant.end_stop_damping_ratio",
         "brake_release_threshold" => "plant.brakes.release_threshold",
         "velocity_noise" => "plant.sensors.velocity_noise",
         "velocity_noise_floor" => "plant.sensors.velocity_noise_floor",
@@ -807,6 +812,9 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         backlash: p.backlash.unwrap_or(d.backlash),
         backlash_frequency: p.backlash_frequency.unwrap_or(d.backlash_frequency),
         backlash_damping_ratio: p.backlash_damping_ratio.unwrap_or(d.backlash_damping_ratio),
+        end_stops: p.end_stops.unwrap_or(d.end_stops),
+        end_stop_frequency: p.end_stop_frequency.unwrap_or(d.end_stop_frequency),
+        end_stop_damping_ratio: p.end_stop_damping_ratio.unwrap_or(d.end_stop_damping_ratio),
         brakes: b.enabled.unwrap_or(d.brakes),
         brakes_engaged_at_start: b.engaged_at_start.unwrap_or(d.brakes_engaged_at_start),
         brake_release_threshold: if b.release_on_command.unwrap_or(true) { b.release_threshold.or(d.brake_release_threshold) } else { None },
