@@ -7,8 +7,8 @@
 //!
 //! The sensor faults are made between `Plant::measure` and `Controller::update` (what the
 //! wiring delivers), the drive and contact faults between the command and `Plant::step`: an
-//! obstacle or an end stop is a stiff, damped contact (1e4 N·m/rad, 200 N·m·s/rad) the test
-//! adds to the joint's torque each period — the plant has no end stops of its own.
+//! obstacle is a stiff, damped contact (1e4 N·m/rad, 200 N·m·s/rad) the test adds to the
+//! joint's torque each period; an end stop is the plant's own (`PlantConfig::end_stops`).
 //!
 //! `cargo test -p armctl --test control_faults -- --nocapture` prints the table of
 //! docs/faults.md (fault; detected after; state reached; what was lost).
@@ -314,11 +314,12 @@ fn drive_stuck_at_its_limit_into_the_end_stop() {
     s.run(INJECT, &mut good, &mut |_, _, _| {});
     let tmax = s.tmax[0];
     let stop = s.ctl.model().joints()[0].max_position;
-    let mut stuck = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| {
-        tau[0] = tmax;
-        tau[0] += contact(st, 0, stop, true);
-    };
+    // the plant's own end stop holds the joint: no contact added here
+    let mut stuck = move |_: usize, _: &PlantState, tau: &mut [f64; 6]| tau[0] = tmax;
     s.run(3000, &mut good, &mut stuck);
+    let q0 = s.plant.state().q[0];
+    assert!(q0 > stop && q0 < stop + 0.05, "joint 0 at {q0}: not resting in its end stop at {stop}");
+    assert!(s.plant.state().stop_torque[0] < 0.0, "the stop pushes back: {}", s.plant.state().stop_torque[0]);
     let (t, reason) = s.first_fault().expect("a fault");
     assert!(matches!(reason, FaultReason::Stalled { joint: 0, .. } | FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. } | FaultReason::ReplanFailed { .. }), "{reason:?}");
     assert_eq!(reason.joint(), Some(0), "{reason:?}");
