@@ -170,7 +170,7 @@ pub fn main(args: &RunArgs) -> ExitCode {
             }
         }
         last = Some(*tick);
-        if !args.no_figures && index % stride == 0 {
+        if !args.no_figures && index.is_multiple_of(stride) {
             kept.push(*tick);
         }
         index += 1;

@@ -24,10 +24,29 @@ pub struct RunningAverager {
     primed: bool,
 }
 
+/// A memory longer than a [`RunningAverager`] keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("running averager memory {memory} is longer than the {max} outputs it can keep")]
+pub struct MemoryTooLong {
+    /// The memory asked for.
+    pub memory: usize,
+    /// [`MAX_MEMORY`].
+    pub max: usize,
+}
+
 impl RunningAverager {
-    /// An averager of memory length `memory` (0 ..= [`MAX_MEMORY`]; larger is clamped — the
-    /// controller's configuration check refuses it first).
-    pub fn new(memory: usize) -> Self {
+    /// An averager of memory length `memory` (0 ..= [`MAX_MEMORY`]; longer is refused).
+    pub fn new(memory: usize) -> Result<Self, MemoryTooLong> {
+        if memory > MAX_MEMORY {
+            return Err(MemoryTooLong { memory, max: MAX_MEMORY });
+        }
+        Ok(Self::with_memory(memory))
+    }
+
+    /// The same for a memory the caller has checked (the servo, after the controller's
+    /// configuration check refused anything longer).
+    pub(crate) fn with_memory(memory: usize) -> Self {
+        debug_assert!(memory <= MAX_MEMORY);
         Self { memory: memory.min(MAX_MEMORY), outputs: [0.0; MAX_MEMORY], head: 0, sum: 0.0, primed: false }
     }
 
@@ -82,7 +101,7 @@ mod tests {
     #[test]
     fn matches_the_formula_over_its_outputs() {
         for a in [0usize, 1, 2, 5, 9] {
-            let mut f = RunningAverager::new(a);
+            let mut f = RunningAverager::new(a).unwrap();
             let mut ys: Vec<f64> = Vec::new();
             let inputs: Vec<f64> = (0..200).map(|k| ((k * 37 % 23) as f64 - 11.0) * 0.1 + (k as f64 * 0.05).sin()).collect();
             for (n, &u) in inputs.iter().enumerate() {
@@ -99,7 +118,7 @@ mod tests {
     /// A step of 1 gives 1/(a+1) after one tick and settles at 1 (the steady-state gain is one).
     #[test]
     fn step_response() {
-        let mut f = RunningAverager::new(4);
+        let mut f = RunningAverager::new(4).unwrap();
         assert_eq!(f.filter(0.0), 0.0);
         assert!((f.filter(1.0) - 0.2).abs() < 1e-15);
         let mut y = 0.0;
@@ -107,5 +126,12 @@ mod tests {
             y = f.filter(1.0);
         }
         assert!((y - 1.0).abs() < 1e-9);
+    }
+
+    /// A memory past [`MAX_MEMORY`] is refused, not shortened (catches a silent clamp).
+    #[test]
+    fn a_memory_too_long_is_refused() {
+        assert_eq!(RunningAverager::new(MAX_MEMORY + 1), Err(MemoryTooLong { memory: 33, max: 32 }));
+        assert_eq!(RunningAverager::new(MAX_MEMORY).unwrap().memory(), MAX_MEMORY);
     }
 }

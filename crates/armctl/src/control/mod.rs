@@ -51,7 +51,7 @@ pub mod limits;
 pub mod servo;
 pub mod supervisor;
 
-pub use averager::RunningAverager;
+pub use averager::{MemoryTooLong, RunningAverager};
 pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};

@@ -708,7 +708,7 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
     // one input in eight: the bytes as text (what cargo-fuzz's mutations explore); the rest: a
     // published-style URDF mutated (most reach the chain builder, the inertia checks, the limits)
     let owned;
-    let text = if b.u8() % 8 == 0 {
+    let text = if b.u8().is_multiple_of(8) {
         let Ok(text) = std::str::from_utf8(b.rest()) else { return 0 };
         text
     } else {
@@ -719,7 +719,7 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
         Ok(model) => {
             assert!(model.validate().is_ok());
             let n = model.dof();
-            assert!(n >= 1 && n <= MAX_DOF, "{n} joints");
+            assert!((1..=MAX_DOF).contains(&n), "{n} joints");
             // at the middle of each range (0 where it is unbounded): a finite pose, a mass
             // matrix that factors, finite gravity torques
             let q: Vec<f64> = model.joints().iter().map(|j| if j.min_position.is_finite() && j.max_position.is_finite() { 0.5 * (j.min_position + j.max_position) } else { 0.0 }).collect();
