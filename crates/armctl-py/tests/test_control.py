@@ -61,6 +61,18 @@ def test_the_paper_experiment_from_python(seed):
     assert o["completed"] and o["final_error"] < 1e-3 and o["alarms"] == k["alarm"] and o["replans"] == k["replan"]
 
 
+def test_the_torque_rate_limit_holds_every_step_from_python():
+    # Catches `max_torque_rate` not reaching the core (the paper's run steps its commands by tens
+    # of N·m a tick without it) or applied to some ticks only (switches, the hover, the start).
+    arm = armctl.Arm.vicarm()
+    free = armctl.simulate(paper_plant(), armctl.Controller(arm, replan_latency=0.02), [{"position": TARGET}])
+    assert np.abs(np.diff(free.command, axis=0)).max() > 5.0
+    limited = armctl.simulate(paper_plant(), armctl.Controller(arm, replan_latency=0.02, max_torque_rate=[2000.0] * 6), [{"position": TARGET}])
+    steps = np.abs(np.diff(np.vstack([np.zeros(6), limited.command]), axis=0))
+    assert steps.max() <= 2.0 * (1 + 1e-9), steps.max()
+    assert armctl.evaluate(limited, TARGET, start=Q0)["completed"]
+
+
 def test_config_keywords_reach_the_core():
     # Catches a keyword that is parsed but not put into the core's ControllerConfig (each one
     # below changes what the paper experiment does in a way the events show).
@@ -140,6 +152,9 @@ BAD_SETTINGS = [
     (dict(min_samples=1), "min_samples", None),
     (dict(daring_fraction=-1.0), "daring_fraction", None),
     (dict(acceleration_margin=1.5), "acceleration_margin", None),
+    (dict(max_torque_rate=[1000.0, 1000.0, 0.0, 1000.0, 1000.0, 1000.0]), "max_torque_rate", 2),
+    (dict(max_torque_rate=[1000.0] * 5), "max_torque_rate", 5),
+    (dict(stall_ticks=10**6), "stall_ticks", None),
 ]
 
 
