@@ -443,20 +443,16 @@ fn bad_input_gives_typed_errors() {
     // A link beyond the scale of arms is refused (it once reached the dynamics: 1e300 kg)
     let mut heavy = model.clone();
     assert!(matches!(heavy.set_link(5, Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])), Err(crate::arm::ModelError::InvalidParameter { joint: 5, quantity: "mass", .. })));
-    // A mass matrix that overflows names its entry by row and column: an arm whose last joint
-    // sits so far out (finite, 1e160 m) that its link's inertia about joint 1's axis overflows.
+    // An arm whose last joint sits so far out (finite, 1e160 m) that its link's inertia about
+    // joint 1's axis would overflow the mass matrix is refused when it is built (it once reached
+    // the dynamics, which named the entry: `check_matrix_finite`, tested below, still does for
+    // whatever else might overflow)
     let mut joints = model.joints().to_vec();
     joints[5].placement.translation.vector.z = 1e160;
-    heavy = crate::arm::ArmModel::new("far", joints, *model.flange(), model.gravity()).unwrap();
-    heavy.set_link(5, Inertia::from_components(1e4, [0.0, 0.0, 0.0], [0.0; 6])).unwrap();
-    let mut m = [0.0; 36];
-    match mass_matrix(&heavy, &z, &mut m) {
-        Err(DynamicsError::NotFiniteEntry { what: "mass matrix", row, col, .. }) => {
-            assert!(row < 6 && col < 6);
-            assert!(!m[row * 6 + col].is_finite() && m[..row * 6 + col].iter().all(|v| v.is_finite()), "the first bad entry is ({row}, {col})");
-        }
-        other => panic!("{other:?}"),
-    }
+    assert!(matches!(
+        crate::arm::ArmModel::new("far", joints, *model.flange(), model.gravity()),
+        Err(crate::arm::ModelError::InvalidParameter { joint: 5, quantity: "placement", .. })
+    ));
 }
 
 #[test]
