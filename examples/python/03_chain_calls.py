@@ -1,5 +1,5 @@
 """Example 3 (Python): chain calls with final velocities. A synchronised three-joint move that
-ends moving (joint 0 at 0.3 rad/s, joint 2 keeps its 0.25 rad/s), and a second call from where
+ends moving (joint 0 at 0.3 rad/s, joint 2 keeps its 0.2 rad/s), and a second call from where
 and as fast as the first ends, to rest. `chain_calls.png` draws the velocities through both.
 
     python examples/python/03_chain_calls.py [DIR]
@@ -11,13 +11,15 @@ import numpy as np
 import armctl
 from _figure import lines
 
+# the same problem as the Rust example 03 (crates/armctl/examples/03_chain_calls.rs): the two
+# print the same numbers
 FIRST = dict(
     position=[0.0, 0.3, -0.5],
-    velocity=[0.0, 0.0, 0.25],
+    velocity=[0.0, 0.0, 0.2],
     target_position=[0.4, 0.1, -0.45],
-    target_velocity=[0.3, 0.0, 0.25],
+    target_velocity=[0.3, 0.0, 0.2],
     max_velocity=[1.0, 0.8, 1.2],
-    max_acceleration=[2.0, 1.5, 1.0],
+    max_acceleration=[2.0, 1.5, 3.0],
 )
 SECOND_TARGET = [0.9, 0.1, -0.2]
 
