@@ -12,8 +12,13 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// A fresh folder of its own: tests run in parallel, and two of them run the same example
+/// (`the_other_scenarios_run` and `the_water_is_felt` both run water_crossing), so the name
+/// carries a counter as well as the process.
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("armctl-scenario-{}-{name}", std::process::id()));
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!("armctl-scenario-{}-{k}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
