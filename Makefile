@@ -5,7 +5,7 @@
 PYTHON ?= python3
 VENV   ?= .venv
 VPY    := $(VENV)/bin/python
-PY_TEST_DEPS := pytest numpy matplotlib mypy==2.4.1 ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1 mcap==1.6.0 dask==2026.11.0 distributed==2026.11.0
+PY_TEST_DEPS := pytest numpy matplotlib mypy==2.4.1 ruckig==0.19.4 pin==4.1.0 mujoco==4.0.1 mcap==1.6.0 dask==2026.11.0 distributed==2026.11.0 example-robot-data==6.0.0
 
 .PHONY: demo test test-rust test-python venv bench fuzz fuzz-stable clean
 
@@ -22,6 +22,9 @@ export PROPTEST_RNG_SEED
 
 test-rust:
 	cargo test --workspace
+	# every bench once, in test mode (criterion runs each benchmark a single time), so a bench
+	# that no longer runs fails here rather than in a reader's reproduction
+	cargo test --workspace --benches
 
 $(VPY):
 	$(PYTHON) -m venv $(VENV)

@@ -1,8 +1,10 @@
-//! The controller's 1 kHz path (issue 7, item 16), six joints of the paper's arm:
+//! The controller's 1 kHz path, six joints of the paper's arm:
 //!
 //! * `tick` — one `update` while following a plan, no alarm;
 //! * `replan tick` — the update that sounds the alarm: slope fits, easing, the replan of every
 //!   joint (each iteration starts from a clone of the controller one tick before);
+//! * `tick, model scheme` — one `update` of the model-based scheme (model feed-forward, the observer,
+//!   gains scheduled with the pose);
 //! * `tick + plant step` — the closed loop, every effect of the plant on;
 //! * `10 s move` — a whole closed-loop simulation of a 10 s move (1e4 ticks).
 
@@ -15,8 +17,13 @@ use std::hint::black_box;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
-fn moving_controller() -> (Controller, f64) {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+/// Rate at which joint 1 falls behind its plan in the ticks before the alarm, rad/s: 9.9 mrad
+/// over 50 ticks, read consistently by encoder and tachometer (so no sensor check objects).
+const LAG_RATE: f64 = 0.198;
+
+/// A controller 50 ticks into the paper's move, joint 1 lagging `LAG_RATE·t` behind its plan.
+fn moving_controller(config: ControllerConfig) -> (Controller, f64) {
+    let mut c = Controller::new(ArmModel::vicarm(), config).unwrap();
     c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
     let mut t = Q0;
     for j in 0..3 {
@@ -26,8 +33,10 @@ fn moving_controller() -> (Controller, f64) {
     let mut time = 0.0;
     for _ in 0..50 {
         time += 1e-3;
-        let p: Vec<f64> = c.reference().iter().map(|r| r.position).collect();
-        let v: Vec<f64> = c.reference().iter().map(|r| r.velocity).collect();
+        let mut p: Vec<f64> = c.reference().iter().map(|r| r.position).collect();
+        let mut v: Vec<f64> = c.reference().iter().map(|r| r.velocity).collect();
+        p[1] -= LAG_RATE * time;
+        v[1] -= LAG_RATE;
         c.update(time, &Measurement::new(time, &p, &v).unwrap()).unwrap();
     }
     (c, time)
@@ -36,7 +45,7 @@ fn moving_controller() -> (Controller, f64) {
 fn bench(cr: &mut Criterion) {
     // an ordinary tick: the arm follows a slow plan (25 s long) exactly; a new one is queued
     // whenever it ends
-    let mut slow = ControllerConfig::default();
+    let mut slow = ControllerConfig::paper();
     slow.max_velocity = Some(vec![0.02; 6]);
     let mut c = Controller::new(ArmModel::vicarm(), slow).unwrap();
     c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
@@ -58,12 +67,14 @@ fn bench(cr: &mut Criterion) {
         })
     });
 
-    // the tick that replans: joint 1 has stopped short, 12 mrad behind its plan
-    let (c1, t1) = moving_controller();
+    // the tick that replans: joint 1 has fallen 12 mrad behind its plan (2 mrad of it in this
+    // tick, within what the encoder-jump check allows)
+    let (c1, t1) = moving_controller(ControllerConfig::paper());
     let t_alarm = t1 + 1e-3;
     let mut p: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].position);
-    let v: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].velocity);
+    let mut v: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].velocity);
     p[1] -= 0.012;
+    v[1] -= LAG_RATE;
     let reading = Measurement::new(t_alarm, &p, &v).unwrap();
     {
         let mut probe = c1.clone();
@@ -85,12 +96,32 @@ fn bench(cr: &mut Criterion) {
         })
     });
 
+    // an ordinary tick of the model-based scheme: model feed-forward, the observer, gains
+    // scheduled with the pose (the arm follows the plan as above)
+    let mut slow = ControllerConfig::model();
+    slow.max_velocity = Some(vec![0.02; 6]);
+    let mut c = Controller::new(ArmModel::vicarm(), slow).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+    let mut t = 0.0;
+    cr.bench_function("control/tick, model scheme (6 joints, moving)", |b| {
+        b.iter(|| {
+            if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
+                let back = if c.reference()[0].position > 0.25 { Q0 } else { far };
+                c.move_to(&back, None).unwrap();
+            }
+            t += 1e-3;
+            let p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
+            let v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
+            black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
+        })
+    });
+
     // the closed loop: controller and plant, every effect on, a payload the arm was not told of
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(1.0, [0.0; 3], [4e-4, 4e-4, 4e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut ctl = Controller::new(arm.clone(), ControllerConfig::default()).unwrap();
+    let mut ctl = Controller::new(arm.clone(), ControllerConfig::paper()).unwrap();
     let step = |plant: &mut Plant, ctl: &mut Controller| {
         let t = plant.state().time;
         let m = plant.measure();
@@ -120,7 +151,7 @@ fn bench(cr: &mut Criterion) {
             || {
                 let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
                 plant.reset(&Q0, &[0.0; 6]).unwrap();
-                let mut c = ControllerConfig::default();
+                let mut c = ControllerConfig::paper();
                 // slow enough to take 10 s over a long way
                 c.max_velocity = Some(vec![0.2; 6]);
                 let mut ctl = Controller::new(arm.clone(), c).unwrap();

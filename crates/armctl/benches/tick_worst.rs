@@ -117,7 +117,7 @@ fn run(ticks: usize) -> Pass {
         plant.reset(&start, &[0.0; 6]).unwrap();
         let mass = rng.range(0.0, 3.0);
         plant.set_payload(Payload::from_components(mass, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
-        let mut cfg = ControllerConfig::default();
+        let mut cfg = ControllerConfig::paper();
         cfg.supervisor.replan_latency = if rng.next().is_multiple_of(2) { 0.0 } else { 0.02 };
         let mut ctl = Controller::new(arm.clone(), cfg).unwrap();
         let length = (rng.range(1.5, 5.0) * 1000.0) as usize;
@@ -206,7 +206,10 @@ fn table(title: &str, times: &[u32], kinds: &[Kind], at: &[u32]) {
 }
 
 fn main() {
-    let ticks: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(10_000_000);
+    // `cargo bench` passes --bench; without it (`cargo test --benches`, as `make test` runs it)
+    // this is a test of the bench itself: a few thousand ticks, not ten million
+    let bench = std::env::args().any(|a| a == "--bench");
+    let ticks: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(if bench { 10_000_000 } else { 5_000 });
     // three identical passes (same seed, same bits): a tick slow in every pass is slow in the
     // code; one slow in a single pass was preempted
     let passes: Vec<Pass> = (0..3).map(|_| run(ticks)).collect();
