@@ -306,6 +306,7 @@ pub fn report(d: &Demo) -> Result<String, String> {
                         }
                     )),
                     Estimate::Speed(v) => w(&mut s, format!("  speed it kept {v:.3} rad/s, eased 20 % to {eased:.3} rad/s")),
+                    Estimate::TimeScale(k) => w(&mut s, format!("  the rest of its plan slowed {k:.3}× in time to fit its torque limit: acceleration limit {eased:.3} rad/s²")),
                 }
             }
             EventKind::Replan { old_time_to_go, new_time_to_go, relaxed, final_velocity, .. } => {

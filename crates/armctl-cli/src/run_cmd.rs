@@ -234,6 +234,7 @@ fn report(sc: &Scenario, events: &[Event], last: Option<&Tick>) {
                 let est = match estimate {
                     Estimate::Slope(s) => format!("estimated slope {s:.3} rad/s², eased to {eased:.3} rad/s²"),
                     Estimate::Speed(s) => format!("estimated speed {s:.3} rad/s, eased to {eased:.3} rad/s"),
+                    Estimate::TimeScale(k) => format!("the rest of its plan needs a time-scaling of {k:.3} to fit its torque limit: acceleration limit {eased:.3} rad/s²"),
                 };
                 println!(
                     "  alarm at {t:.3} s (tick {tick}): joint {joint}, integrated error {integrated_error:+.4} rad (limit {limit:.4}){}{}; {est}",

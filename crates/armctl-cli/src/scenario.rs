@@ -229,6 +229,30 @@ struct BrakeSection {
 
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "snake_case")]
+enum SchemeChoice {
+    Model,
+    Paper,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum SupervisorModeChoice {
+    Feasibility,
+    Paper,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObserverSection {
+    enabled: Option<bool>,
+    bandwidth: Option<f64>,
+    velocity_bandwidth: Option<f64>,
+    tachometer_gain: Option<f64>,
+    compensation: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
 enum GainsChoice {
     Tuned,
     Paper,
@@ -238,6 +262,7 @@ enum GainsChoice {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ControllerSection {
+    scheme: Option<SchemeChoice>,
     gains: Option<GainsChoice>,
     custom_gains: Option<Vec<JointGainsSpec>>,
     max_velocity: Option<Vec<f64>>,
@@ -255,6 +280,7 @@ struct ControllerSection {
     supervisor: SupervisorSection,
     #[serde(default)]
     plan: PlanSection,
+    observer: Option<ObserverSection>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -285,6 +311,7 @@ enum SmoothingChoice {
 enum VelocityChoice {
     Tachometer,
     EncoderDifference,
+    Observer,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -300,6 +327,8 @@ struct ServoSection {
     feedforward_gravity: Option<bool>,
     bumpless_time_constant: Option<f64>,
     integral_deadband: Option<f64>,
+    model_feedforward: Option<bool>,
+    gain_schedule: Option<bool>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -313,6 +342,7 @@ enum ActionChoice {
 #[serde(deny_unknown_fields)]
 struct SupervisorSection {
     enabled: Option<bool>,
+    mode: Option<SupervisorModeChoice>,
     action: Option<ActionChoice>,
     ease: Option<f64>,
     min_fraction: Option<f64>,
@@ -847,7 +877,10 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
 
     // the controller
     let c = &f.controller;
-    let dc = ControllerConfig::default();
+    let dc = match c.scheme {
+        None | Some(SchemeChoice::Paper) => ControllerConfig::paper(),
+        Some(SchemeChoice::Model) => ControllerConfig::model(),
+    };
     let gains = match (c.gains, &c.custom_gains) {
         (None | Some(GainsChoice::Custom), Some(g)) => {
             if g.len() != n {
@@ -897,11 +930,14 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             None => ds.velocity,
             Some(VelocityChoice::Tachometer) => VelocitySource::Tachometer,
             Some(VelocityChoice::EncoderDifference) => VelocitySource::EncoderDifference,
+            Some(VelocityChoice::Observer) => VelocitySource::Observer,
         },
         feedforward: FeedForward {
             acceleration: sv.feedforward_acceleration.unwrap_or(ds.feedforward.acceleration),
             gravity: sv.feedforward_gravity.unwrap_or(ds.feedforward.gravity),
+            model: sv.model_feedforward.unwrap_or(ds.feedforward.model),
         },
+        gain_schedule: sv.gain_schedule.unwrap_or(ds.gain_schedule),
         bumpless_time_constant: sv.bumpless_time_constant.unwrap_or(ds.bumpless_time_constant),
         integral_deadband: sv.integral_deadband.unwrap_or(ds.integral_deadband),
     };
@@ -912,6 +948,11 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     let dsu = dc.supervisor;
     let supervisor = armctl::control::SupervisorOptions {
         enabled: su.enabled.unwrap_or(dsu.enabled),
+        mode: match su.mode {
+            None => dsu.mode,
+            Some(SupervisorModeChoice::Feasibility) => armctl::control::SupervisorMode::Feasibility,
+            Some(SupervisorModeChoice::Paper) => armctl::control::SupervisorMode::Paper,
+        },
         action: match su.action {
             None => dsu.action,
             Some(ActionChoice::Replan) => AlarmAction::Replan,
@@ -947,6 +988,12 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             check_len(cx, key, v, n, key.trim_start_matches("controller."))?;
         }
     }
+    let observer_off = matches!(&c.observer, Some(o) if o.enabled == Some(false));
+    let mut servo = servo;
+    if observer_off && sv.velocity.is_none() && servo.velocity == VelocitySource::Observer {
+        // the scheme's velocity source is the observer's: without it, the tachometer
+        servo.velocity = VelocitySource::Tachometer;
+    }
     let controller = ControllerConfig {
         dt: plant_config.dt,
         gains,
@@ -962,6 +1009,24 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         stale_after: c.stale_after.unwrap_or(dc.stale_after),
         max_torque_rate: c.max_torque_rate.clone(),
         stall_ticks: c.stall_ticks.unwrap_or(dc.stall_ticks),
+        observer: match &c.observer {
+            None => dc.observer,
+            Some(o) if o.enabled == Some(false) => {
+                if o.bandwidth.is_some() || o.velocity_bandwidth.is_some() || o.tachometer_gain.is_some() || o.compensation.is_some() {
+                    return Err(cx.invalid("controller.observer.enabled", "settings of an observer that is off are never used: drop one"));
+                }
+                None
+            }
+            Some(o) => {
+                let d = dc.observer.unwrap_or_default();
+                Some(armctl::control::ObserverOptions {
+                    bandwidth: o.bandwidth.unwrap_or(d.bandwidth),
+                    velocity_bandwidth: o.velocity_bandwidth.unwrap_or(d.velocity_bandwidth),
+                    tachometer_gain: o.tachometer_gain.unwrap_or(d.tachometer_gain),
+                    compensation: o.compensation.unwrap_or(d.compensation),
+                })
+            }
+        },
     };
     let mut checker = Controller::new(arm.clone(), controller.clone()).map_err(|e| controller_error(cx, &e))?;
 

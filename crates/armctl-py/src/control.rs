@@ -15,7 +15,7 @@ use crate::sim::Plant;
 use armctl::arm::Payload;
 use armctl::control::{
     AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event, EventKind, FaultReason, Gains, IntegralMode,
-    JointGains, Smoothing, VelocitySource,
+    JointGains, Smoothing, SupervisorMode, VelocitySource,
 };
 use armctl::experiment::metrics::{evaluate as core_evaluate, Tolerance};
 use armctl::experiment::{self, oracle, ExperimentError, Move, Run, RunOptions};
@@ -45,7 +45,12 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 29] = [
+const SETTINGS: [&str; 34] = [
+    "scheme",
+    "observer",
+    "model_feedforward",
+    "gain_schedule",
+    "supervisor_mode",
     "gains",
     "integral",
     "strict_integral_when_holding",
@@ -144,11 +149,59 @@ fn parse_config(
     c.max_acceleration = limit_vector(py, max_acceleration, "max_acceleration", n)?;
     c.max_torque = limit_vector(py, max_torque, "max_torque", n)?;
     let Some(config) = config else { return Ok(c) };
+    // the scheme first: every other setting changes the scheme's configuration
+    if let Some(v) = config.get_item("scheme")? {
+        let model = match word(py, &v, "scheme", "\"paper\" or \"model\"")?.as_str() {
+            "model" => true,
+            "paper" => false,
+            w => return Err(bad(py, "scheme", format!("scheme must be \"paper\" (the default: the paper's pure servo and supervisor) or \"model\" (model feed-forward, observer, feasibility supervisor), not {w:?}"))),
+        };
+        if model {
+            let base = ControllerConfig::model();
+            c = ControllerConfig { dt, max_velocity: c.max_velocity, max_acceleration: c.max_acceleration, max_torque: c.max_torque, ..base };
+        }
+    }
     for (k, v) in config.iter() {
         let key: String = k.extract()?;
         let s = key.as_str();
         let v = &v;
         match s {
+            "scheme" => {}
+            "observer" => {
+                c.observer = if v.is_none() || v.extract::<bool>().is_ok_and(|b| !b) {
+                    if c.servo.velocity == VelocitySource::Observer {
+                        c.servo.velocity = VelocitySource::Tachometer;
+                    }
+                    None
+                } else if v.extract::<bool>().is_ok() {
+                    Some(c.observer.unwrap_or_default())
+                } else if let Ok(d) = v.cast::<PyDict>() {
+                    let mut o = c.observer.unwrap_or_default();
+                    for (k2, v2) in d.iter() {
+                        let key2: String = k2.extract()?;
+                        let name = format!("observer.{key2}");
+                        match key2.as_str() {
+                            "bandwidth" => o.bandwidth = real(py, &v2, &name)?,
+                            "velocity_bandwidth" => o.velocity_bandwidth = real(py, &v2, &name)?,
+                            "tachometer_gain" => o.tachometer_gain = real(py, &v2, &name)?,
+                            "compensation" => o.compensation = real(py, &v2, &name)?,
+                            _ => return Err(bad(py, "observer", format!("observer has no setting {key2:?} (bandwidth rad/s, velocity_bandwidth rad/s, tachometer_gain 1/s, compensation 0..1)"))),
+                        }
+                    }
+                    Some(o)
+                } else {
+                    return Err(bad(py, s, format!("observer must be True, False/None or a dict of bandwidth, velocity_bandwidth, tachometer_gain, compensation, not {}", repr(v))));
+                };
+            }
+            "model_feedforward" => c.servo.feedforward.model = flag(py, v, s)?,
+            "gain_schedule" => c.servo.gain_schedule = flag(py, v, s)?,
+            "supervisor_mode" => {
+                c.supervisor.mode = match word(py, v, s, "\"feasibility\" or \"paper\"")?.as_str() {
+                    "feasibility" => SupervisorMode::Feasibility,
+                    "paper" => SupervisorMode::Paper,
+                    w => return Err(bad(py, s, format!("supervisor_mode must be \"feasibility\" or \"paper\", not {w:?}"))),
+                }
+            }
             "gains" => {
                 c.gains = if let Ok(w) = v.extract::<String>() {
                     match w.as_str() {
@@ -184,10 +237,11 @@ fn parse_config(
                 }
             }
             "velocity_source" => {
-                c.servo.velocity = match word(py, v, s, "\"tachometer\" or \"encoder\"")?.as_str() {
+                c.servo.velocity = match word(py, v, s, "\"tachometer\", \"encoder\" or \"observer\"")?.as_str() {
                     "tachometer" => VelocitySource::Tachometer,
                     "encoder" => VelocitySource::EncoderDifference,
-                    w => return Err(bad(py, s, format!("velocity_source must be \"tachometer\" or \"encoder\", not {w:?}"))),
+                    "observer" => VelocitySource::Observer,
+                    w => return Err(bad(py, s, format!("velocity_source must be \"tachometer\", \"encoder\" or \"observer\", not {w:?}"))),
                 }
             }
             "gravity_feedforward" => c.servo.feedforward.gravity = flag(py, v, s)?,
@@ -356,6 +410,7 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
             let (what, value) = match estimate {
                 Estimate::Slope(a) => ("slope", *a),
                 Estimate::Speed(v) => ("speed", *v),
+                Estimate::TimeScale(k) => ("time_scale", *k),
             };
             d.set_item("estimate_kind", what)?;
             d.set_item("estimate", value)?;

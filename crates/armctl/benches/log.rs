@@ -31,7 +31,7 @@ fn setup() -> (Plant, Controller, Vec<Move>) {
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
     // slow enough that the move takes the whole 10 s: 1 rad at 0.1 rad/s
-    let config = ControllerConfig { max_velocity: Some(vec![0.1; 6]), ..ControllerConfig::default() };
+    let config = ControllerConfig { max_velocity: Some(vec![0.1; 6]), ..ControllerConfig::paper() };
     let ctl = Controller::new(arm, config).unwrap();
     let target = [1.0, 0.6, -0.1, 0.0, 0.0, 0.0];
     (plant, ctl, vec![Move::to(&target)])

@@ -38,7 +38,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     plant.reset(&start, &[0.0; 6])?;
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0]))?;
     // the controller plans with the nominal arm, as the paper's did
-    let mut ctl = Controller::new(arm, ControllerConfig::default())?;
+    let mut ctl = Controller::new(arm, ControllerConfig::paper())?;
     let dt = ctl.dt();
     let mut moved = false;
     let mut events = Vec::new();
@@ -65,6 +65,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
                     let (what, unit) = match estimate {
                         Estimate::Slope(_) => ("acceleration", "rad/s²"),
                         Estimate::Speed(_) => ("velocity", "rad/s"),
+                        Estimate::TimeScale(_) => ("acceleration", "rad/s²"),
                     };
                     println!("{:6.3} s  alarm: joint {joint}, integrated error {:.2} mrad; its {what} limit eased to {eased:.3} {unit}", e.time, 1e3 * integrated_error)
                 }

@@ -45,7 +45,7 @@ fn drive(medium: Option<WaterTank>) -> Result<Run, Box<dyn Error>> {
     plant.reset(&START, &[0.0; 6])?;
     plant.set_payload(point_payload(PAYLOAD_KG))?;
     plant.set_medium(medium)?;
-    let mut ctl = Controller::new(arm, ControllerConfig::default())?;
+    let mut ctl = Controller::new(arm, ControllerConfig::paper())?;
     let dt = ctl.dt();
     let (mut replans, mut events, mut speed, mut done) = (0, Vec::new(), Vec::new(), f64::NAN);
     for tick in 0..4000u32 {

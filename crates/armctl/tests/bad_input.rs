@@ -46,13 +46,13 @@ const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
 /// A VIC-ARM controller that has had its first reading (at rest at `Q0`, t = 0).
 fn started() -> Controller {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
     c
 }
 
 fn config_error(change: impl FnOnce(&mut ControllerConfig)) -> ControlError {
-    let mut c = ControllerConfig::default();
+    let mut c = ControllerConfig::paper();
     change(&mut c);
     Controller::new(ArmModel::vicarm(), c).expect_err("refused")
 }
@@ -356,7 +356,7 @@ fn c05_negative_gain() {
 /// C6. Catches a move before the controller knows where the arm is (a plan from zero).
 #[test]
 fn c06_move_before_the_first_reading() {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     let e = c.move_to(&Q0, None).expect_err("refused");
     assert_eq!(e, ControlError::NotStarted);
     assert_eq!(c.queued(), 0);
@@ -500,7 +500,7 @@ fn c17_move_in_fault() {
 /// command passed on): it faults and fades the last finite command.
 #[test]
 fn c18_gains_that_overflow() {
-    let mut cfg = ControllerConfig::default();
+    let mut cfg = ControllerConfig::paper();
     cfg.gains = Gains::Custom(vec![JointGains { proportional: 1e308, integral: 0.0, derivative: 1e308 }; 6]);
     let mut c = Controller::new(ArmModel::vicarm(), cfg).unwrap();
     let tau = c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0, 0.0, -2.0, 0.0, 0.0, 0.0]).unwrap()).unwrap();
@@ -524,7 +524,7 @@ fn c18_gains_that_overflow() {
 fn c19_target_outside_the_range_from_outside_it() {
     let arm = ArmModel::vicarm();
     let hi = arm.joints()[1].max_position;
-    let mut c = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(arm, ControllerConfig::paper()).unwrap();
     let mut q = Q0;
     q[1] = hi + 0.05;
     c.update(0.0, &Measurement::new(0.0, &q, &[0.0; 6]).unwrap()).unwrap();

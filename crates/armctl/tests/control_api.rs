@@ -13,7 +13,7 @@ fn reading(t: f64, p: &[f64]) -> Measurement {
 }
 
 fn started() -> Controller {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     c.update(0.0, &reading(0.0, &Q0)).unwrap();
     c
 }
@@ -22,7 +22,7 @@ fn started() -> Controller {
 /// zero or at the model's home pose).
 #[test]
 fn update_before_any_move_holds_where_the_arm_is() {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     assert_eq!(c.state(), ControlState::Idle);
     let tau = c.update(0.0, &reading(0.0, &Q0)).unwrap();
     assert!(tau.iter().all(|u| u.is_finite()));
@@ -40,7 +40,7 @@ fn update_before_any_move_holds_where_the_arm_is() {
 /// A move before the first measurement is refused with a message that says why.
 #[test]
 fn a_move_needs_a_first_measurement() {
-    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut c = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     let e = c.move_to(&Q0, None).unwrap_err();
     assert_eq!(e, ControlError::NotStarted);
     assert!(e.to_string().contains("update"));
@@ -227,7 +227,7 @@ fn move_to_pose_picks_the_nearest_solution() {
 #[test]
 fn bad_configuration_is_refused() {
     let bad = |f: &dyn Fn(&mut ControllerConfig)| {
-        let mut cfg = ControllerConfig::default();
+        let mut cfg = ControllerConfig::paper();
         f(&mut cfg);
         Controller::new(ArmModel::vicarm(), cfg).unwrap_err()
     };

@@ -21,7 +21,7 @@ fn trial(smoothing: Smoothing, seed: u64) -> (Outcome, f64) {
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), seed).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = ControllerConfig::default();
+    let mut cfg = ControllerConfig::paper();
     cfg.servo.smoothing = smoothing;
     let mut ctl = Controller::new(arm, cfg).unwrap();
     let r = run(&mut plant, &mut ctl, &[Move::to(&target)], &RunOptions { max_duration: 3.0, settle: None }).unwrap();

@@ -30,7 +30,7 @@ fn lift(gravity_feedforward: bool) -> (f64, bool, f64, f64) {
     let mut target = Q0;
     target[1] += 0.1;
     target[2] += 0.1;
-    let mut c = ControllerConfig::default();
+    let mut c = ControllerConfig::paper();
     c.servo.feedforward.gravity = gravity_feedforward;
     let mut ctl = Controller::new(arm, c).unwrap();
     let r = run(&mut plant, &mut ctl, &[Move::to(&target)], &RunOptions { max_duration: 4.0, settle: None }).unwrap();

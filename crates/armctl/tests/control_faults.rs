@@ -71,7 +71,7 @@ impl Sim {
         let arm = ArmModel::puma560();
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&QP, &[0.0; 6]).unwrap();
-        let mut cfg = ControllerConfig::default();
+        let mut cfg = ControllerConfig::paper();
         cfg.supervisor.replan_latency = 0.02;
         cfg.max_torque_rate = Some(vec![RATE; 6]);
         change(&mut cfg);

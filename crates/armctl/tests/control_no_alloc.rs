@@ -20,7 +20,7 @@ fn update_does_not_allocate() {
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 9).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = ControllerConfig::default();
+    let mut cfg = ControllerConfig::paper();
     cfg.supervisor.replan_latency = 0.02;
     let mut ctl = Controller::new(arm, cfg).unwrap();
     let mut events = Vec::with_capacity(10_000);
@@ -83,7 +83,7 @@ fn a_long_run_through_update_and_step_allocates_nothing() {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 21).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    let mut cfg = ControllerConfig::default();
+    let mut cfg = ControllerConfig::paper();
     cfg.supervisor.replan_latency = 0.02;
     let mut ctl = Controller::new(arm.clone(), cfg).unwrap();
     let mut events = Vec::with_capacity(1 << 18);

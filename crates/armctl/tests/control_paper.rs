@@ -25,7 +25,7 @@ fn paper_run(latency: f64, supervisor: bool, seed: u64) -> Run {
     let mut plant = Plant::new(arm.clone(), cfg, seed).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.0], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut c = ControllerConfig::default();
+    let mut c = ControllerConfig::paper();
     c.supervisor.replan_latency = latency;
     c.supervisor.enabled = supervisor;
     let mut ctl = Controller::new(arm, c).unwrap();

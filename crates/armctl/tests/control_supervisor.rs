@@ -45,7 +45,7 @@ fn quadratic_acceleration(pts: &[(f64, f64)]) -> f64 {
 }
 
 fn nominal() -> DynTrajectory {
-    let mut probe = Controller::new(ArmModel::vicarm(), ControllerConfig::default()).unwrap();
+    let mut probe = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     probe.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
     probe.move_to(&target(), None).unwrap().trajectory
 }
@@ -84,7 +84,7 @@ fn trial(lambda: f64, mcrit: f64, seed: u64) -> Run {
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), seed).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(shape(lambda * mcrit)).unwrap();
-    let mut ctl = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let mut ctl = Controller::new(arm, ControllerConfig::paper()).unwrap();
     run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 3.0, settle: Some(0.2) }).unwrap()
 }
 

@@ -13,7 +13,7 @@ fn setup() -> (Plant, Controller) {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 9).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    (plant, Controller::new(arm, ControllerConfig::default()).unwrap())
+    (plant, Controller::new(arm, ControllerConfig::paper()).unwrap())
 }
 
 fn moves() -> Vec<Move> {

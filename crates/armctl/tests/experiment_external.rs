@@ -16,7 +16,7 @@ fn setup() -> (Plant, Controller) {
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     // the paper's experiment: 2 kg the controller is not told of, so it alarms and replans
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = ControllerConfig::default();
+    let mut cfg = ControllerConfig::paper();
     cfg.supervisor.replan_latency = 0.02;
     (plant, Controller::new(arm, cfg).unwrap())
 }
@@ -86,7 +86,7 @@ fn refusals_name_what_is_wrong() {
     assert_eq!((s.motor_position[1], s.motor_velocity[0], s.drive_torque[1], s.link_position[2]), (2.0, 3.0, 6.0, 0.0));
     // a controller of another arm
     let mut ext = ExternalRun::new(&ctl, &[], &RunOptions::default()).unwrap();
-    let mut other = Controller::new(ArmModel::vicarm(), ControllerConfig { dt: 2e-3, ..ControllerConfig::default() }).unwrap();
+    let mut other = Controller::new(ArmModel::vicarm(), ControllerConfig { dt: 2e-3, ..ControllerConfig::paper() }).unwrap();
     let m = armctl::signals::Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap();
     let truth = TrueState::rigid(&Q0, &[0.0; 6], &[0.0; 6]).unwrap();
     assert!(matches!(ext.tick(&mut other, 0.0, &m, &truth), Err(ExperimentError::Mismatch { controller_dt, .. }) if controller_dt == 2e-3));

@@ -237,7 +237,7 @@ fn a_published_urdf_loads_with_its_frames() {
         other => panic!("{other:?}"),
     }
     // URDF limits are the controller's defaults: velocity, effort, range
-    let ctl = Controller::new(m.clone(), ControllerConfig::default()).unwrap();
+    let ctl = Controller::new(m.clone(), ControllerConfig::paper()).unwrap();
     assert_eq!(ctl.max_velocity(), &[2.5, 3.0]);
     assert_eq!(ctl.max_torque(), &[40.0, 20.0]);
     assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-2.0, 2.0));
@@ -308,7 +308,7 @@ fn a_moving_branch_needs_a_tip_and_is_locked() {
 #[test]
 fn the_controller_moves_a_named_frame() {
     let m = ArmModel::from_urdf_str(PUBLISHED).unwrap();
-    let mut ctl = Controller::new(m.clone(), ControllerConfig::default()).unwrap();
+    let mut ctl = Controller::new(m.clone(), ControllerConfig::paper()).unwrap();
     ctl.update(0.0, &Measurement::new(0.0, &[0.1, -0.2], &[0.0, 0.0]).unwrap()).unwrap();
     let goal_q = [0.6, -0.9];
     let goal = frame_pose(&m, &goal_q, "l2").unwrap();

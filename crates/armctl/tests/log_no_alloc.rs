@@ -18,7 +18,7 @@ fn ticks() -> armctl::experiment::Run {
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
     plant.reset(&[0.0, 0.3, -0.4, 0.0, 0.0, 0.0], &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut ctl = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let mut ctl = Controller::new(arm, ControllerConfig::paper()).unwrap();
     run(&mut plant, &mut ctl, &[Move::to(&[0.3, 0.6, -0.2, 0.0, 0.0, 0.0])], &RunOptions { max_duration: 2.5, settle: None }).unwrap()
 }
 

@@ -385,13 +385,25 @@ class PlantSnapshot:
 # ---------------------------------------------------------------------------------------------
 # control and the experiment loop
 
+class _ObserverOptions(TypedDict, total=False):
+    bandwidth: float  # rad/s, the load estimate's
+    velocity_bandwidth: float  # rad/s, the velocity estimate's
+    tachometer_gain: float  # 1/s
+    compensation: float  # 0..1 of the load estimate added to the command
+
 class _ControllerConfig(TypedDict, total=False):
+    # the scheme the other settings change: "paper" (the default) or "model"
+    scheme: Literal["paper", "model"]
+    observer: bool | _ObserverOptions | None
+    model_feedforward: bool
+    gain_schedule: bool
+    supervisor_mode: Literal["feasibility", "paper"]
     # servo
     gains: Literal["tuned", "paper"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint
     integral: Literal["strict"] | tuple[Literal["averaged"], float]  # horizon s
     strict_integral_when_holding: bool
     smoothing: Literal["off"] | tuple[Literal["velocity", "command"], int] | None  # memory length ≤ 32
-    velocity_source: Literal["tachometer", "encoder"]
+    velocity_source: Literal["tachometer", "encoder", "observer"]
     gravity_feedforward: bool
     acceleration_feedforward: bool
     bumpless_time_constant: float  # s

@@ -2,16 +2,29 @@
 
 use super::events::{ControlState, Estimate, Event, EventKind, EventRing, FaultReason};
 use super::limits::{default_accelerations, paper_gains, tuned_gains, MarginError};
-use super::servo::{JointGains, Servo, ServoOptions};
-use super::supervisor::{Capability, History, SupervisorOptions};
+use super::observer::{check_options, Observer, ObserverOptions};
+use super::servo::{FeedForward, JointGains, Servo, ServoOptions, VelocitySource};
+use super::supervisor::{Capability, History, SupervisorMode, SupervisorOptions, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES};
 use super::ControlError;
-use crate::arm::dynamics::{gravity, mass_matrix};
+use crate::arm::dynamics::{gravity, inverse_dynamics, mass_matrix};
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
 use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanOptions};
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use nalgebra::Isometry3;
+
+/// How many alarm limits of error mean that a joint has lost its plan whatever its drive says
+/// ([`SupervisorMode::Feasibility`]).
+const LOST_TRACK: f64 = 10.0;
+/// Time into a plan before its remaining torques are predicted, s: the observer's load
+/// estimate settles first.
+const SETTLE_TIME: f64 = 0.05;
+/// Speed below which a held joint's load estimate is kept rather than followed, rad/s (m/s):
+/// see [`Observer`].
+const ADAPT_SPEED: f64 = 0.02;
+/// The largest time-scaling one replan takes.
+const MAX_SCALE: f64 = 4.0;
 
 /// Most moves waiting behind the one being followed.
 pub const QUEUE_CAPACITY: usize = 64;
@@ -119,8 +132,17 @@ pub enum Gains {
     Custom(Vec<JointGains>),
 }
 
-/// Everything a [`Controller`] can be told; [`Default`] gives the paper's scheme at 1 kHz with
-/// limits and gains from the arm model.
+/// Everything a [`Controller`] can be told, at 1 kHz with limits and gains from the arm model.
+///
+/// * [`Default`] is [`ControllerConfig::paper`], the paper's scheme: a pure servo (no model,
+///   no observer) and the supervisor's integrated-error alarm with the 20 % easing.
+/// * [`ControllerConfig::model`] is the model-based scheme: the whole nominal model as
+///   feed-forward ([`FeedForward::model`]), gains scheduled with each joint's inertia at the
+///   pose, the [observer](super::observer) (its velocity for the D term, its load-torque
+///   estimate for the supervisor) and the supervisor deciding on feasibility
+///   ([`SupervisorMode::Feasibility`]). It is not yet the default: on the benchmark of published
+///   arms in MuJoCo it still fails to settle within the tolerance where the drives' friction
+///   is a few per cent of their torque (BENCHMARKS.md).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerConfig {
     /// Control period, s.
@@ -157,13 +179,36 @@ pub struct ControllerConfig {
     /// differs from the last one sent by more than `max_torque_rate·dt`, whatever the servo,
     /// a switch or a fault asks. `None`: no limit (the servo's command is sent as computed).
     pub max_torque_rate: Option<Vec<f64>>,
+    /// The state observer; `None`: none (the servo reads the sensors as they are).
+    pub observer: Option<ObserverOptions>,
 }
 
 /// The alarm limit used when none is given, rad.
 pub const DEFAULT_ALARM_ERROR: f64 = 0.01;
 
 impl Default for ControllerConfig {
+    /// The paper's scheme ([`ControllerConfig::paper`]).
     fn default() -> Self {
+        Self::paper()
+    }
+}
+
+impl ControllerConfig {
+    /// The model-based scheme (see the type's doc).
+    pub fn model() -> Self {
+        let paper = Self::paper();
+        Self {
+            servo: ServoOptions { feedforward: FeedForward { model: true, ..FeedForward::default() }, gain_schedule: true, velocity: VelocitySource::Observer, ..paper.servo },
+            supervisor: SupervisorOptions { mode: SupervisorMode::Feasibility, ..paper.supervisor },
+            observer: Some(ObserverOptions::default()),
+            ..paper
+        }
+    }
+
+    /// The paper's scheme: tuned gains on a pure servo (no feed-forward, the tachometer for the
+    /// D term, fixed gains), no observer, the paper's supervisor (alarm on the integrated
+    /// error, 20 % easing).
+    pub fn paper() -> Self {
         Self {
             dt: 1e-3,
             gains: Gains::Tuned,
@@ -179,6 +224,7 @@ impl Default for ControllerConfig {
             stale_after: 0.005,
             stall_ticks: 100,
             max_torque_rate: None,
+            observer: None,
         }
     }
 }
@@ -311,6 +357,22 @@ pub struct Controller {
     /// `clear_fault`).
     hold_lost: bool,
     sensor_check: Box<SensorCheck>,
+    observer: Option<Observer>,
+    /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
+    /// gains were made for, and at the last measured pose, kg·m².
+    home_inertia: [f64; MAX_DOF],
+    inertia: [f64; MAX_DOF],
+    /// The nominal model's feed-forward of the last tick (without the load compensation), N·m.
+    feedforward: [f64; MAX_DOF],
+    /// The nominal mass matrix at the last measured pose with the armature on its diagonal
+    /// (row-major, stride `n`), and whether it could be factored (its Cholesky factor), kg·m².
+    mass: [f64; MAX_DOF * MAX_DOF],
+    factor: [f64; MAX_DOF * MAX_DOF],
+    factored: bool,
+    /// The observer's load torques `−M·w` at the last tick, N·m.
+    load: [f64; MAX_DOF],
+    /// Ticks since the remaining plan's torques were last predicted.
+    since_prediction: usize,
 }
 
 fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
@@ -380,6 +442,11 @@ impl Controller {
                 scalar("servo.smoothing", a as f64, a <= super::averager::MAX_MEMORY, "memory length must be at most 32")?;
             }
             super::servo::Smoothing::Off => {}
+        }
+        if let Some(o) = &c.observer {
+            check_options(o, c.dt).map_err(|(quantity, value, reason)| ControlError::InvalidConfig { joint: None, quantity, value, reason })?;
+        } else if so.velocity == VelocitySource::Observer {
+            return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.velocity", value: f64::NAN, reason: "the observer's velocity needs the observer: give observer options" });
         }
         let df = c.plan.daring_fraction;
         scalar("plan.daring_fraction", df, df > 0.0 && df.is_finite(), "must be finite and positive")?;
@@ -466,6 +533,16 @@ impl Controller {
             rate = arr(v);
         }
         let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo).with_torque_rate(&rate[..n]);
+        let mut home_inertia = [1.0; MAX_DOF];
+        {
+            let mut q = [0.0; MAX_DOF];
+            super::limits::home_pose(&arm, &mut q[..n]);
+            let mut m = [0.0; MAX_DOF * MAX_DOF];
+            mass_matrix(&arm, &q[..n], &mut m[..n * n])?;
+            for (i, j) in arm.joints().iter().enumerate() {
+                home_inertia[i] = m[i * n + i] + j.drive.armature();
+            }
+        }
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
         Ok(Self {
@@ -527,6 +604,15 @@ impl Controller {
             last_good: false,
             hold_lost: false,
             sensor_check: Box::new(SensorCheck::new()),
+            observer: c.observer.map(|o| Observer::new(n, c.dt, o)),
+            home_inertia,
+            inertia: home_inertia,
+            feedforward: [0.0; MAX_DOF],
+            mass: [0.0; MAX_DOF * MAX_DOF],
+            factor: [0.0; MAX_DOF * MAX_DOF],
+            factored: false,
+            load: [0.0; MAX_DOF],
+            since_prediction: 0,
             model: arm,
         })
     }
@@ -832,7 +918,16 @@ impl Controller {
             return Ok(self.fade_out());
         }
         self.signal_lost = false;
-        self.last_good = true;
+        let last_good_before = core::mem::replace(&mut self.last_good, true);
+        let elapsed = measurement.time - self.m_time_last;
+        if let Some(o) = &mut self.observer {
+            // a reading after a gap of more than a few periods starts the estimates afresh
+            if !self.started || !last_good_before || elapsed > 8.0 * self.dt {
+                o.reset(&measurement.position, &measurement.velocity);
+            } else if elapsed > 0.0 {
+                o.correct(elapsed, &measurement.position, &measurement.velocity);
+            }
+        }
         self.m_time_last = measurement.time;
         self.position[..n].copy_from_slice(&measurement.position);
         self.velocity[..n].copy_from_slice(&measurement.velocity);
@@ -874,11 +969,107 @@ impl Controller {
         }
         let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
         self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
+        // the pose's inertia: the observer's model and the gain schedule
+        let so = *self.servo.options();
+        if so.gain_schedule || self.observer.is_some() {
+            let m = &mut self.mass;
+            if mass_matrix(&self.model, &self.position[..n], &mut m[..n * n]).is_ok() {
+                for i in 0..n {
+                    m[i * n + i] += self.model.joints()[i].drive.armature();
+                    if m[i * n + i] > 0.0 {
+                        self.inertia[i] = m[i * n + i];
+                    }
+                }
+                self.factor = *m;
+                self.factored = crate::linalg::cholesky(&mut self.factor, n, n).is_ok();
+            } else {
+                self.factored = false;
+            }
+            if so.gain_schedule {
+                let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.home_inertia[i] > 0.0 { self.inertia[i] / self.home_inertia[i] } else { 1.0 });
+                self.servo.schedule(&scale[..n]);
+            }
+        }
         // feed-forward from the nominal model
+        let holding = matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault);
         let mut ff = [0.0; MAX_DOF];
+        self.nominal_feedforward(&reference, &mut ff);
+        self.feedforward = ff;
+        let mut total = ff;
+        if let Some(o) = &mut self.observer {
+            for i in 0..n {
+                o.set_adapting(i, !holding || o.velocity(i).abs() > ADAPT_SPEED);
+            }
+            // τ_load = −M·w, through the whole mass matrix (the diagonal where it is not known)
+            let k = o.options().compensation;
+            for r in 0..n {
+                self.load[r] = if self.factored { -(0..n).map(|c| self.mass[r * n + c] * o.unexplained(c)).sum::<f64>() } else { -self.inertia[r] * o.unexplained(r) };
+                total[r] += k * self.load[r];
+            }
+        }
+        if self.switched {
+            self.servo.realign();
+        }
+        self.servo.set_holding(holding);
+        let mut out = [0.0; MAX_DOF];
+        let velocity = match (&self.observer, so.velocity) {
+            (Some(o), VelocitySource::Observer) => core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 }),
+            _ => self.velocity,
+        };
+        self.servo.command(&reference[..n], &self.position[..n], &velocity[..n], &total[..n], &mut out[..n]);
+        self.reference = reference;
+        // never a NaN passed on: a command whose terms overflowed faults, and the last finite
+        // command fades out
+        if let Some(joint) = (0..n).find(|&i| !out[i].is_finite()) {
+            self.fault(t, FaultReason::NonFiniteCommand { joint });
+            self.reference = self.plan.at(0.0);
+            self.servo.reset_last(&self.command[..n]);
+            return Ok(self.fade_out());
+        }
+        self.command.copy_from_slice(&out[..n]);
+        if let Some(o) = &mut self.observer {
+            // the arm's acceleration the nominal model predicts: q̈_d + M⁻¹·(u − τ_ff)
+            let mut a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { out[i] - ff[i] } else { 0.0 });
+            if self.factored {
+                crate::linalg::cholesky_solve(&self.factor, n, n, &mut a[..n]);
+            } else {
+                for i in 0..n {
+                    a[i] /= self.inertia[i];
+                }
+            }
+            for i in 0..n {
+                a[i] += self.reference[i].acceleration;
+            }
+            o.input(&a[..n]);
+        }
+        self.detect_stall(t, &out);
+        Ok(self.command)
+    }
+
+    /// The nominal model's torque for the reference (N·m) into `ff`: the whole model at the
+    /// planned state, or the paper-era partial terms (gravity at the measured pose, the
+    /// planned acceleration through the inertia), as the servo's options say. A pose the
+    /// dynamics refuse gives no feed-forward.
+    fn nominal_feedforward(&self, reference: &[JointState; MAX_DOF], ff: &mut [f64; MAX_DOF]) {
+        let n = self.n;
         let fo = self.servo.options().feedforward;
+        if fo.model {
+            let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
+            let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
+            let a: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].acceleration);
+            if inverse_dynamics(&self.model, &q[..n], &v[..n], &a[..n], &mut ff[..n]).is_err() {
+                *ff = [0.0; MAX_DOF];
+                return;
+            }
+            for (i, j) in self.model.joints().iter().enumerate() {
+                let d = &j.drive;
+                let coulomb = if v[i] >= 0.0 { d.coulomb_link(true) } else { d.coulomb_link(false) };
+                ff[i] += d.armature() * a[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh();
+            }
+            return;
+        }
         if fo.gravity && gravity(&self.model, &self.position[..n], &mut ff[..n]).is_err() {
-            ff = [0.0; MAX_DOF];
+            *ff = [0.0; MAX_DOF];
         }
         if fo.acceleration {
             let mut m = [0.0; MAX_DOF * MAX_DOF];
@@ -892,24 +1083,6 @@ impl Controller {
                 }
             }
         }
-        if self.switched {
-            self.servo.realign();
-        }
-        self.servo.set_holding(matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault));
-        let mut out = [0.0; MAX_DOF];
-        self.servo.command(&reference[..n], &self.position[..n], &self.velocity[..n], &ff[..n], &mut out[..n]);
-        self.reference = reference;
-        // never a NaN passed on: a command whose terms overflowed faults, and the last finite
-        // command fades out
-        if let Some(joint) = (0..n).find(|&i| !out[i].is_finite()) {
-            self.fault(t, FaultReason::NonFiniteCommand { joint });
-            self.reference = self.plan.at(0.0);
-            self.servo.reset_last(&self.command[..n]);
-            return Ok(self.fade_out());
-        }
-        self.command.copy_from_slice(&out[..n]);
-        self.detect_stall(t, &out);
-        Ok(self.command)
     }
 
     /// The stall detector: while a move is followed, a joint that has moved less than
@@ -1155,8 +1328,28 @@ impl Controller {
         }
     }
 
+    /// Ticks the command of `joint` has been clamped towards its error `e1` (rad): a gap of
+    /// up to [`SATURATION_GAP`](super::supervisor::SATURATION_GAP) ticks, where noise pulls it
+    /// back inside, does not end the run.
+    fn count_saturation(&mut self, i: usize, e1: f64) {
+        let clamp = self.servo.saturation(i);
+        if clamp != 0.0 && clamp * e1 > 0.0 {
+            self.sat_count[i] += 1;
+            self.sat_gap[i] = 0;
+        } else if self.sat_count[i] > 0 {
+            self.sat_gap[i] += 1;
+            if self.sat_gap[i] > super::supervisor::SATURATION_GAP {
+                self.sat_count[i] = 0;
+            }
+        }
+    }
+
     /// The alarm check of one tick, and what follows an alarm.
     fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
+        if self.supervisor.mode == SupervisorMode::Feasibility {
+            self.supervise_feasibility(t, reference);
+            return;
+        }
         let n = self.n;
         let Some(mut cur) = self.current else { return };
         if cur.stop {
@@ -1167,19 +1360,7 @@ impl Controller {
         let mut any = false;
         for i in 0..n {
             let e1 = reference[i].position - self.position[i];
-            // the early alarm: clamped towards the error for a while, the error growing
-            // ticks the command has been clamped towards the error (a gap of up to
-            // SATURATION_GAP ticks, where noise pulls it back inside, does not end the run)
-            let clamp = self.servo.saturation(i);
-            if clamp != 0.0 && clamp * e1 > 0.0 {
-                self.sat_count[i] += 1;
-                self.sat_gap[i] = 0;
-            } else if self.sat_count[i] > 0 {
-                self.sat_gap[i] += 1;
-                if self.sat_gap[i] > super::supervisor::SATURATION_GAP {
-                    self.sat_count[i] = 0;
-                }
-            }
+            self.count_saturation(i, e1);
             // the early alarm: the command clamped for a while, and the joint shown (by a fit it
             // can trust, since its error was least) to fall short of the acceleration its plan
             // asks: the plan has become unreachable
@@ -1196,23 +1377,7 @@ impl Controller {
         if !any {
             return;
         }
-        if self.supervisor.action == super::supervisor::AlarmAction::AbortAndHold {
-            let joint = (0..n).find(|&i| alarming[i]).unwrap_or(0);
-            let path_error = reference[joint].position - self.position[joint];
-            self.emit(t, EventKind::Aborted { move_id: cur.id, joint, path_error });
-            self.queue.clear();
-            self.current = None;
-            self.hold = self.position;
-            self.set_stationary();
-            self.state = ControlState::Holding;
-            self.switched = true;
-            return;
-        }
-        cur.alarms += 1;
-        self.current = Some(cur);
-        let first = (0..n).find(|&i| alarming[i]).unwrap_or(0);
-        if cur.alarms > self.supervisor.max_replans {
-            self.fault(t, FaultReason::TooManyReplans { joint: first, alarms: cur.alarms, max: self.supervisor.max_replans });
+        if !self.count_alarm(t, &mut cur, &alarming, reference) {
             return;
         }
         let ease = 1.0 - self.supervisor.ease;
@@ -1272,6 +1437,37 @@ impl Controller {
             };
             self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, estimate_used, eased });
         }
+        self.replan(t, &cur);
+    }
+
+    /// An alarm of the move `cur` on the joints `alarming`: abort it (the abort-and-hold
+    /// action), fault past the replan bound, or count it; true where a replan follows.
+    fn count_alarm(&mut self, t: f64, cur: &mut ActiveMove, alarming: &[bool; MAX_DOF], reference: &[JointState; MAX_DOF]) -> bool {
+        let first = (0..self.n).find(|&i| alarming[i]).unwrap_or(0);
+        if self.supervisor.action == super::supervisor::AlarmAction::AbortAndHold {
+            let path_error = reference[first].position - self.position[first];
+            self.emit(t, EventKind::Aborted { move_id: cur.id, joint: first, path_error });
+            self.queue.clear();
+            self.current = None;
+            self.hold = self.position;
+            self.set_stationary();
+            self.state = ControlState::Holding;
+            self.switched = true;
+            return false;
+        }
+        cur.alarms += 1;
+        self.current = Some(*cur);
+        if cur.alarms > self.supervisor.max_replans {
+            self.fault(t, FaultReason::TooManyReplans { joint: first, alarms: cur.alarms, max: self.supervisor.max_replans });
+            return false;
+        }
+        true
+    }
+
+    /// Replan every joint of the move `cur` from the measured state within the limits in force,
+    /// hovering for the replanning latency.
+    fn replan(&mut self, t: f64, cur: &ActiveMove) {
+        let n = self.n;
         // the state the new plan starts from: a fit of the last encoder readings
         let latency = self.supervisor.replan_latency;
         let mut p0 = [0.0; MAX_DOF];
@@ -1292,6 +1488,7 @@ impl Controller {
         }
         let mut options = self.plan_options;
         options.forbid_overspeed = self.supervisor.forbid_overspeed;
+        self.since_prediction = 0;
         let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
         let old_ttg = (self.plan_start + self.plan.duration() - t).max(0.0);
         if let Err(error) = plan_dyn_into(&pr, &options, &mut self.pending) {
@@ -1321,6 +1518,131 @@ impl Controller {
         } else {
             core::mem::swap(&mut self.plan, &mut self.pending);
             self.plan_start = t;
+        }
+    }
+
+    /// The supervisor deciding on feasibility ([`SupervisorMode::Feasibility`]).
+    fn supervise_feasibility(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
+        let n = self.n;
+        let Some(mut cur) = self.current else { return };
+        if cur.stop {
+            return;
+        }
+        let mut alarming = [false; MAX_DOF];
+        let mut any = false;
+        for i in 0..n {
+            let e1 = reference[i].position - self.position[i];
+            self.count_saturation(i, e1);
+            let saturated = self.saturation_ticks > 0 && self.sat_count[i] >= self.saturation_ticks && e1.abs() > self.alarm_error[i];
+            if saturated || e1.abs() > LOST_TRACK * self.alarm_error[i] {
+                alarming[i] = true;
+                any = true;
+            }
+        }
+        // the rest of the plan against the drives, every FEASIBILITY_PERIOD ticks once the
+        // observer's load estimate has had time to settle
+        self.since_prediction += 1;
+        let mut need = [1.0; MAX_DOF];
+        let mut predicted = false;
+        let settled = t - self.plan_start >= SETTLE_TIME || self.observer.is_none();
+        if !any && settled && self.since_prediction >= FEASIBILITY_PERIOD {
+            self.since_prediction = 0;
+            self.required_scaling(t, 1.0, &mut need);
+            for i in 0..n {
+                if need[i] > 1.0 {
+                    alarming[i] = true;
+                    any = true;
+                    predicted = true;
+                }
+            }
+        }
+        if !any {
+            return;
+        }
+        if !self.count_alarm(t, &mut cur, &alarming, reference) {
+            return;
+        }
+        // the scaling each joint needs to fit its limit with the margin, and at least the
+        // paper's easing on a joint whose drive saturated though the model says it need not
+        let margin = self.acceleration_margin;
+        self.required_scaling(t, margin, &mut need);
+        let least = 1.0 / (1.0 - self.supervisor.ease).sqrt();
+        let floor = self.supervisor.min_fraction;
+        for i in 0..n {
+            let k = if alarming[i] { need[i].max(least) } else { need[i] };
+            if k <= 1.0 {
+                continue;
+            }
+            let lo = floor * self.base_amax[i];
+            if self.amax[i] <= lo * (1.0 + 1e-9) {
+                self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
+                return;
+            }
+            let k = k.min(MAX_SCALE);
+            self.vmax[i] = (self.vmax[i] / k).max(floor * self.base_vmax[i]);
+            self.amax[i] = (self.amax[i] / (k * k)).max(lo);
+            let e1 = reference[i].position - self.position[i];
+            let drive_saturated = self.sat_count[i] >= self.saturation_ticks.max(1);
+            self.emit(
+                t,
+                EventKind::Alarm {
+                    move_id: cur.id,
+                    joint: i,
+                    integrated_error: e1,
+                    limit: self.alarm_error[i],
+                    early: predicted || e1.abs() <= self.alarm_error[i],
+                    drive_saturated,
+                    estimate: Estimate::TimeScale(k),
+                    estimate_used: true,
+                    eased: self.amax[i],
+                },
+            );
+        }
+        self.replan(t, &cur);
+    }
+
+    /// The time-scaling `k` (≥ 1; velocity ÷ k, acceleration ÷ k²) each joint's part of the
+    /// rest of the plan needs for its torques to fit `fraction` of what its drive can give,
+    /// into `need`: the nominal model at [`FEASIBILITY_SAMPLES`] instants of the remaining
+    /// plan, plus the observer's present load estimate (taken as constant). The rigid-body
+    /// terms that move with the plan (inertia, Coriolis, armature) shrink as 1/k²; gravity,
+    /// friction and the load do not. A joint whose static torque alone passes its limit
+    /// somewhere gets [`MAX_SCALE`]: no easing makes that reachable.
+    fn required_scaling(&self, t: f64, fraction: f64, need: &mut [f64; MAX_DOF]) {
+        let n = self.n;
+        *need = [1.0; MAX_DOF];
+        let elapsed = t - self.plan_start;
+        let remaining = (self.plan.duration() - elapsed).max(0.0);
+        if remaining <= 0.0 {
+            return;
+        }
+        let mut st = [JointState::default(); MAX_DOF];
+        let (mut full, mut g) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+        for s in 0..FEASIBILITY_SAMPLES {
+            self.plan.at_into(elapsed + remaining * (s as f64 + 0.5) / FEASIBILITY_SAMPLES as f64, &mut st[..n]);
+            let q: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].position);
+            let v: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].velocity);
+            let a: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].acceleration);
+            if inverse_dynamics(&self.model, &q[..n], &v[..n], &a[..n], &mut full[..n]).is_err() || gravity(&self.model, &q[..n], &mut g[..n]).is_err() {
+                return;
+            }
+            for (i, j) in self.model.joints().iter().enumerate() {
+                let d = &j.drive;
+                let moving = full[i] - g[i] + d.armature() * a[i];
+                let coulomb = if v[i] >= 0.0 { d.coulomb_link(true) } else { -d.coulomb_link(false) };
+                let load = if self.observer.is_some() { self.load[i] } else { 0.0 };
+                let still = g[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh().abs() + load;
+                let emf = if d.no_load_speed.is_finite() { (1.0 - v[i].abs() / d.no_load_speed).max(0.0) } else { 1.0 };
+                let limit = fraction * self.tmax[i] * emf;
+                let k2 = if still.abs() >= limit {
+                    MAX_SCALE * MAX_SCALE
+                } else if moving > 0.0 {
+                    moving / (limit - still)
+                } else {
+                    -moving / (limit + still)
+                };
+                need[i] = need[i].max(k2.sqrt()).min(MAX_SCALE);
+            }
         }
     }
 }

@@ -216,6 +216,9 @@ pub enum Estimate {
     Slope(f64),
     /// The speed it kept, rad/s.
     Speed(f64),
+    /// The time-scaling the rest of its plan needs to fit its torque limit (dimensionless, ≥ 1):
+    /// its velocity limit is divided by it, its acceleration limit by its square.
+    TimeScale(f64),
 }
 
 /// What happened.

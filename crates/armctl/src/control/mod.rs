@@ -48,6 +48,7 @@ pub mod baseline;
 mod controller;
 mod events;
 pub mod limits;
+pub mod observer;
 pub mod servo;
 pub mod supervisor;
 
@@ -55,7 +56,8 @@ pub use averager::{MemoryTooLong, RunningAverager};
 pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
-pub use supervisor::{AlarmAction, SupervisorOptions};
+pub use observer::{Observer, ObserverOptions};
+pub use supervisor::{AlarmAction, SupervisorMode, SupervisorOptions};
 
 /// Why a call to the controller was refused. The controller is left as it was.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

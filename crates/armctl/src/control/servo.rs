@@ -98,17 +98,26 @@ pub enum VelocitySource {
     /// turn give 0.016 rad/s at 1 kHz) makes it the quieter signal above a few hundredths of a
     /// rad/s.
     EncoderDifference,
+    /// The [observer](super::observer)'s estimate: the encoder, the tachometer and the command
+    /// fused through the nominal model (needs the controller's observer on).
+    Observer,
 }
 
-/// Feed-forward terms, all off by default (the paper vowed to use no a-priori knowledge of
-/// the load). Both use the controller's *nominal* model: the arm's own links and drives, never
-/// a payload it was not told of.
+/// Feed-forward terms. All use the controller's *nominal* model: the arm's own links and
+/// drives, never a payload it was not told of. The paper's scheme uses none (it vowed to use no
+/// a-priori knowledge of the load); the default scheme uses the whole model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct FeedForward {
     /// `(M(q) + armature)·q̈_d`: the planned acceleration through the nominal inertia.
     pub acceleration: bool,
     /// `g(q)`: gravity of the nominal arm at the measured pose.
     pub gravity: bool,
+    /// The whole nominal model at the planned state: inverse dynamics
+    /// `M(q_d)·q̈_d + C(q_d, q̇_d)·q̇_d + g(q_d)` (the coupled inertia, not its diagonal), the
+    /// drives' armature `J_a·q̈_d` and the friction the model has (viscous `b·q̇_d`, Coulomb
+    /// `τ_c·tanh(q̇_d/0.01 rad/s)`), N·m. Replaces `acceleration` and `gravity` where set.
+    #[serde(default)]
+    pub model: bool,
 }
 
 /// How the servo computes (everything but the gains, which are per joint).
@@ -130,11 +139,16 @@ pub struct ServoOptions {
     /// integrator that keeps nudging a joint resting just off its target winds up until the
     /// joint breaks away and overshoots, over and over (the limit cycle of chapter 4).
     pub integral_deadband: f64,
+    /// Scale each joint's gains with its effective inertia at the measured pose (the mass
+    /// matrix's diagonal plus armature, against its value at the pose the gains were made for),
+    /// so a wrist or an arm stretched and folded keep the bandwidth they were tuned to.
+    #[serde(default)]
+    pub gain_schedule: bool,
 }
 
 impl Default for ServoOptions {
-    /// Strict I, strict when holding, no smoothing, the tachometer, no feed-forward, 20 ms fade,
-    /// a 0.5 mrad dead band while holding.
+    /// The paper's servo: strict I, strict when holding, no smoothing, the tachometer, no
+    /// feed-forward, fixed gains, 20 ms fade, a 0.5 mrad dead band while holding.
     fn default() -> Self {
         Self {
             integral: IntegralMode::Strict,
@@ -144,6 +158,7 @@ impl Default for ServoOptions {
             feedforward: FeedForward::default(),
             bumpless_time_constant: 0.02,
             integral_deadband: 5e-4,
+            gain_schedule: false,
         }
     }
 }
@@ -220,6 +235,8 @@ pub struct Servo {
     dof: usize,
     dt: f64,
     gains: [JointGains; MAX_DOF],
+    /// Each joint's gain factor (its effective inertia against the one the gains were made for).
+    scale: [f64; MAX_DOF],
     max_torque: [f64; MAX_DOF],
     /// The torque-rate limit as the largest change of the command in one tick, N·m (∞: none).
     max_step: [f64; MAX_DOF],
@@ -253,6 +270,7 @@ impl Servo {
             dof,
             dt,
             gains: g,
+            scale: [1.0; MAX_DOF],
             max_torque: t,
             max_step: [f64::INFINITY; MAX_DOF],
             no_load_speed: w0,
@@ -292,6 +310,17 @@ impl Servo {
     /// Stop (or resume) integrating `joint`'s errors; its I term keeps the value it has.
     pub(crate) fn freeze_integral(&mut self, joint: usize, frozen: bool) {
         self.joints[joint].frozen = frozen;
+    }
+
+    /// Scale each joint's gains by `scale[i]` (dimensionless, positive) from the next command on.
+    pub(crate) fn schedule(&mut self, scale: &[f64]) {
+        self.scale[..scale.len()].copy_from_slice(scale);
+    }
+
+    /// The gains in force for `joint` (the configured gains times its schedule factor).
+    pub fn gains(&self, joint: usize) -> JointGains {
+        let (g, k) = (self.gains[joint], self.scale[joint]);
+        JointGains { proportional: k * g.proportional, integral: k * g.integral, derivative: k * g.derivative }
     }
 
     /// The options it runs with.
@@ -366,7 +395,7 @@ impl Servo {
     }
 
     /// One tick: the reference `reference[i]` (rad, rad/s), the measured positions (rad) and
-    /// velocities (rad/s), and a feed-forward torque per joint (N·m) → the commands (N·m) into
+    /// velocities (rad/s; the observer's estimates where the D term takes those), and a feed-forward torque per joint (N·m) → the commands (N·m) into
     /// `out`. All slices have the servo's joint count.
     pub(crate) fn command(&mut self, reference: &[JointState], position: &[f64], velocity: &[f64], feedforward: &[f64], out: &mut [f64]) {
         let realign = core::mem::take(&mut self.realign);
@@ -380,14 +409,14 @@ impl Servo {
         let n = self.dof;
         let (reference, position, velocity, feedforward, out) = (&reference[..n], &position[..n], &velocity[..n], &feedforward[..n], &mut out[..n]);
         for i in 0..n {
-            let g = self.gains[i];
+            let g = self.gains(i);
             let tmax = self.max_torque[i];
             let j = &mut self.joints[i];
             let e1 = reference[i].position - position[i];
             let last = j.positions[(j.slot + 3) % 4];
             let fourth = j.positions[j.slot];
             let raw_v = match self.options.velocity {
-                VelocitySource::Tachometer => velocity[i],
+                VelocitySource::Tachometer | VelocitySource::Observer => velocity[i],
                 VelocitySource::EncoderDifference if last.is_finite() => (position[i] - last) / dt,
                 VelocitySource::EncoderDifference => velocity[i],
             };

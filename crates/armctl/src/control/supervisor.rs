@@ -50,11 +50,40 @@ pub enum AlarmAction {
     AbortAndHold,
 }
 
+/// On what the supervisor sounds the alarm, and how it replans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SupervisorMode {
+    /// The paper's recipe: an alarm when a joint's integrated error passes its limit (or early,
+    /// on a saturated drive shown to fall short); the slope or speed it achieved estimated and
+    /// eased by `ease`, every joint replanned; repeated until the plan can be followed.
+    Paper,
+    /// On feasibility: lag is the servo's and the observer's to remove, so no alarm while the
+    /// drives have margin. An alarm when a drive has been saturated against its error (for
+    /// `saturation_ticks` ticks, the error past its limit), when the error passes ten times its
+    /// limit, or when the rest of the plan is predicted to need more torque than a drive can
+    /// give (the nominal model plus the observer's load estimate, checked every
+    /// [`FEASIBILITY_PERIOD`] ticks). The replan then takes, per joint, the smallest
+    /// time-scaling of the remaining plan that fits every torque limit with the
+    /// `acceleration_margin` (velocity limit ÷ k, acceleration limit ÷ k²): one replan where one
+    /// suffices.
+    Feasibility,
+}
+
+/// Ticks between two predictions of the remaining plan's torques
+/// ([`SupervisorMode::Feasibility`]).
+pub const FEASIBILITY_PERIOD: usize = 20;
+
+/// Instants of the remaining plan whose torques are checked ([`SupervisorMode::Feasibility`]).
+pub const FEASIBILITY_SAMPLES: usize = 8;
+
 /// How the supervisor decides.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SupervisorOptions {
     /// Whether it runs at all (off: the servo follows the plan it was given, whatever happens).
     pub enabled: bool,
+    /// On what it sounds the alarm and how it replans.
+    #[serde(default = "paper_mode")]
+    pub mode: SupervisorMode,
     /// What an alarm leads to.
     pub action: AlarmAction,
     /// The fraction the estimated slope is eased off by (dimensionless; the paper's 0.2).
@@ -75,12 +104,17 @@ pub struct SupervisorOptions {
     pub state_samples: usize,
 }
 
+fn paper_mode() -> SupervisorMode {
+    SupervisorMode::Paper
+}
+
 impl Default for SupervisorOptions {
-    /// On; 20 % ease; floor 2 % of the starting limit; 8 replans; no latency; overspeeding
+    /// The paper's: on; 20 % ease; floor 2 % of the starting limit; 8 replans; no latency; overspeeding
     /// allowed; slopes fitted to at least 8 samples; the replan's start state to the last 8.
     fn default() -> Self {
         Self {
             enabled: true,
+            mode: SupervisorMode::Paper,
             action: AlarmAction::Replan,
             ease: 0.2,
             min_fraction: 0.02,

@@ -132,7 +132,7 @@ pub fn water_tank() -> WaterTank {
 /// The nominal plans of `moves` from `start` at rest: what a controller knowing nothing of the
 /// load plans, checked as it checks them.
 pub fn nominal_plans(arm: &ArmModel, start: &[f64], moves: &[Move]) -> Result<Vec<DynTrajectory>, ExperimentError> {
-    let mut c = Controller::new(arm.clone(), ControllerConfig::default())?;
+    let mut c = Controller::new(arm.clone(), ControllerConfig::paper())?;
     let zero = vec![0.0; start.len()];
     let m = Measurement::new(0.0, start, &zero).map_err(|e| ExperimentError::Move { index: 0, reason: e.to_string() })?;
     c.update(0.0, &m)?;
@@ -169,7 +169,7 @@ impl SplitMix {
 /// can do at all, for any controller (a lowering move's m_crit is about as heavy as the arm can
 /// hold).
 pub fn standard_move_sets(arm: &ArmModel, start: &[f64], legs: &[usize], seed: u64) -> Result<Vec<Vec<Move>>, ExperimentError> {
-    let probe = Controller::new(arm.clone(), ControllerConfig::default())?;
+    let probe = Controller::new(arm.clone(), ControllerConfig::paper())?;
     let vmax = probe.max_velocity().to_vec();
     let air = PlantConfig::default();
     let mut r = SplitMix(seed);
@@ -266,7 +266,7 @@ impl Scenario {
                 run_plain(plant, &mut ct, horizon)?
             }
             _ => {
-                let mut cfg = ControllerConfig { dt, ..ControllerConfig::default() };
+                let mut cfg = ControllerConfig { dt, ..ControllerConfig::paper() };
                 match contender {
                     Contender::FixedPlan => cfg.supervisor.enabled = false,
                     Contender::AbortAndHold => {

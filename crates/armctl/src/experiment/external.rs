@@ -77,7 +77,7 @@ impl TrueState {
 ///
 /// // A "plant" of six unit inertias without gravity, stepped here by hand.
 /// let arm = ArmModel::vicarm();
-/// let mut ctl = Controller::new(arm, ControllerConfig::default())?;
+/// let mut ctl = Controller::new(arm, ControllerConfig::paper())?;
 /// let target = [0.05, 0.35, -0.4, 0.0, 0.0, 0.0];
 /// let opts = RunOptions { max_duration: 0.05, settle: None };
 /// let mut run = ExternalRun::new(&ctl, &[Move::to(&target)], &opts)?;

@@ -300,6 +300,7 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
             match estimate {
                 Estimate::Slope(s) => o.num("slope", *s),
                 Estimate::Speed(s) => o.num("speed", *s),
+                Estimate::TimeScale(s) => o.num("time_scale", *s),
             };
             o.boolean("estimate_used", *estimate_used).num("eased", *eased);
         }

@@ -44,7 +44,7 @@
 //!
 //! let arm = ArmModel::vicarm();
 //! let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 1)?;
-//! let mut controller = Controller::new(arm.clone(), ControllerConfig::default())?;
+//! let mut controller = Controller::new(arm.clone(), ControllerConfig::paper())?;
 //! let header = LogHeader::new(&arm, plant.config().dt);
 //! let sinks = (CsvSink::create("out/ticks.csv", "out/events.csv", &header)?, McapSink::create("out/run.mcap", &header)?);
 //! let mut recorder = Recorder::new(sinks, FlushPolicy::default());

@@ -16,7 +16,7 @@ fn setup() -> (Plant, Controller) {
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 11).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut c = ControllerConfig::default();
+    let mut c = ControllerConfig::paper();
     c.supervisor.replan_latency = 0.02;
     (plant, Controller::new(arm, c).unwrap())
 }
@@ -148,6 +148,7 @@ fn csv_events_read_back() {
                 let (key, v) = match estimate {
                     crate::control::Estimate::Slope(s) => ("slope", s),
                     crate::control::Estimate::Speed(s) => ("speed", s),
+                    crate::control::Estimate::TimeScale(s) => ("time_scale", s),
                 };
                 assert_eq!(json[key].as_f64().unwrap().to_bits(), v.to_bits());
             }

@@ -305,7 +305,7 @@ thread_local! {
         let mut v = Vec::new();
         for arm in [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford()] {
             for latency in [0.0, 0.02] {
-                let mut c = ControllerConfig::default();
+                let mut c = ControllerConfig::paper();
                 c.supervisor.replan_latency = latency;
                 if arm.joints().iter().any(|j| !j.drive.no_load_speed.is_finite()) {
                     // an arm without drive data (the Stanford arm): limits given
@@ -329,7 +329,7 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
     }
     let arm = [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford()][k / 2].clone();
     let n = arm.dof();
-    let mut c = ControllerConfig::default();
+    let mut c = ControllerConfig::paper();
     let vec_of = |b: &mut Bytes, lo: f64, hi: f64| {
         let len = if b.u8() % 16 == 15 { b.below(MAX_DOF + 2) } else { n };
         (0..len).map(|_| b.positive_in(lo, hi)).collect::<Vec<f64>>()
@@ -730,7 +730,7 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
                 assert!(m.iter().all(|x| x.is_finite()), "mass matrix {m:?}");
             }
             // a controller of it: built, or a typed refusal
-            match Controller::new(model, ControllerConfig::default()) {
+            match Controller::new(model, ControllerConfig::paper()) {
                 Ok(c) => assert_eq!(c.dof(), n),
                 Err(e) => assert!(!e.to_string().is_empty()),
             }
