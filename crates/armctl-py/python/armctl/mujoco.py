@@ -7,8 +7,8 @@
 * :func:`load` compiles it into a ``(mujoco.MjModel, mujoco.MjData)`` pair, optionally at a
   start configuration.
 * :func:`drive` runs an :class:`armctl.Controller` against a MuJoCo model tick by tick, as
-  :func:`armctl.simulate` runs it against armctl's own plant, and returns the same
-  :class:`armctl.Log`.
+  :func:`armctl.simulate` runs it against armctl's own plant (a noisy tachometer, an encoder
+  of finite resolution), and returns the same :class:`armctl.Log`.
 
 SI units throughout: m, rad, kg, kg·m², N·m, s.
 
@@ -188,7 +188,7 @@ def _joint_map(mujoco: Any, model: Any, n: int) -> tuple[Any, Any, Any, Any]:
     return np.array(qadr), np.array(dadr), np.array(act), np.array(gear)
 
 
-def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], duration: Optional[float] = None, velocity_noise: float = 0.0, seed: int = 0, *, noise_floor: float = 0.0) -> Log:
+def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], duration: Optional[float] = None, velocity_noise: float = 0.0, seed: int = 0, *, noise_floor: float = 0.0, encoder_resolution: float = 0.0) -> Log:
     """Run ``controller`` (an :class:`armctl.Controller`) against the MuJoCo model ``model`` /
     ``data`` from the state ``data`` holds, as :func:`armctl.simulate` runs it against armctl's
     plant, and return the run as the same :class:`armctl.Log`.
@@ -200,7 +200,10 @@ def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], d
     ``noise_floor`` rad/s), drawn from ``numpy.random.default_rng(seed)``; the controller's own
     ``update`` turns the reading into torques (N·m), which go to ``data.ctrl`` (divided by each
     motor's gear); and MuJoCo steps ``controller.dt / model.opt.timestep`` times (a whole
-    number: 1 for the MJCF of :func:`to_mjcf`). Positions are read exactly (no encoder).
+    number: 1 for the MJCF of :func:`to_mjcf`). Positions are read through an encoder of
+    ``encoder_resolution`` rad (m for a slide joint) per count: each reading is the true
+    position rounded to the nearest whole number of counts, ``r·round(q / r)``; 0 (default)
+    reads them exactly.
 
     ``moves`` and ``duration`` as :func:`armctl.simulate` takes them: moves as dicts
     ``{"position": rad, "velocity": rad/s or None, "at": s of MuJoCo time}`` or tuples;
@@ -214,8 +217,9 @@ def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], d
 
     The model needs one hinge or slide joint per controller joint (in order) and one torque
     motor on each (``ControlError`` naming the joint otherwise); ``SimError`` for a timestep that
-    does not divide the period, a bad noise level or duration, or a MuJoCo state that is no
-    longer finite; ``PlanError`` for a move the planner refuses.
+    does not divide the period, a bad noise level, encoder resolution or duration (``.setting``
+    names it), or a MuJoCo state that is no longer finite; ``PlanError`` for a move the planner
+    refuses.
     """
     mujoco = _mujoco()
     n = controller.dof
@@ -225,10 +229,11 @@ def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], d
     substeps = round(dt / h) if h > 0 else 0
     if substeps < 1 or abs(substeps * h - dt) > 1e-9 * dt:
         raise _error(SimError, f"MuJoCo's timestep {h} s does not divide the controller's period {dt} s", setting="timestep")
-    for name, v in (("velocity_noise", velocity_noise), ("noise_floor", noise_floor)):
+    for name, v in (("velocity_noise", velocity_noise), ("noise_floor", noise_floor), ("encoder_resolution", encoder_resolution)):
         if isinstance(v, bool) or not isinstance(v, numbers.Real) or not (math.isfinite(float(v)) and float(v) >= 0):
             raise _error(SimError, f"{name} = {v!r} is invalid: must be finite and non-negative", setting=name)
     noisy = velocity_noise > 0 or noise_floor > 0
+    resolution = float(encoder_resolution)
     rng = np.random.default_rng(seed)
     run = ExternalRun(controller, moves, duration, "link")
     drive_torque = data.qfrc_actuator[dadr].copy()
@@ -236,12 +241,13 @@ def drive(model: Any, data: Any, controller: Controller, moves: Iterable[Any], d
         t = data.time
         q = data.qpos[qadr].copy()
         qd = data.qvel[dadr].copy()
+        reading = resolution * np.rint(q / resolution) if resolution > 0 else q
         if noisy:
             sigma = np.maximum(noise_floor, velocity_noise * np.abs(qd))
             v = qd + sigma * rng.standard_normal(n)
         else:
             v = qd
-        tau = run.tick(t, q, v, q, qd, drive_torque)
+        tau = run.tick(t, reading, v, q, qd, drive_torque)
         data.ctrl[act] = tau / gear
         for _ in range(substeps):
             mujoco.mj_step(model, data)
