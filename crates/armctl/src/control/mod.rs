@@ -49,6 +49,7 @@ mod controller;
 mod events;
 pub mod limits;
 pub mod observer;
+pub mod payload;
 pub mod servo;
 pub mod supervisor;
 
@@ -57,6 +58,7 @@ pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
 pub use observer::{Observer, ObserverOptions};
+pub use payload::{ParameterSet, PayloadError, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
 pub use supervisor::{AlarmAction, SupervisorMode, SupervisorOptions};
 
 /// Why a call to the controller was refused. The controller is left as it was.
