@@ -21,7 +21,7 @@ def main(out_dir="."):
     arm = armctl.Arm.vicarm()
     plant = armctl.Plant(arm, seed=11, q0=START)
     plant.set_payload(2.0)
-    ctl = armctl.Controller(arm, replan_latency=0.02)
+    ctl = armctl.Controller(arm, scheme="paper", replan_latency=0.02)
     log = armctl.simulate(plant, ctl, [{"position": TARGET}])
     for e in log.events:
         if e["kind"] in ("alarm", "replan"):

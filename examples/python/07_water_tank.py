@@ -23,7 +23,7 @@ TANK = ((-2.0, -2.0, -2.0), (2.0, 2.0, 2.0), 0.5, 1.0)
 def run(tank):
     arm = armctl.Arm.vicarm()
     plant = armctl.Plant(arm, seed=7, q0=START, tank=tank, payload=PAYLOAD)
-    log = armctl.simulate(plant, armctl.Controller(arm), [{"position": TARGET}])
+    log = armctl.simulate(plant, armctl.Controller(arm, scheme="paper"), [{"position": TARGET}])
     return log, armctl.evaluate(log, TARGET, start=START)
 
 

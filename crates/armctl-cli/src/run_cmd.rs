@@ -258,6 +258,9 @@ fn report(sc: &Scenario, events: &[Event], last: Option<&Tick>) {
             EventKind::Aborted { move_id, joint, path_error } => println!("  {} aborted at {t:.3} s: joint {joint} path error {path_error:+.4} rad", label(move_id)),
             EventKind::Fault { reason } => println!("  FAULT at {t:.3} s: {reason}"),
             EventKind::Cleared => println!("  fault cleared at {t:.3} s"),
+            EventKind::PayloadEstimate { mass, com, mass_std, .. } => {
+                println!("  payload estimate at {t:.3} s: {mass:.3} kg (± {mass_std:.3}) at [{:.3}, {:.3}, {:.3}] m in the flange frame", com[0], com[1], com[2])
+            }
             EventKind::Accepted { .. } => {}
         }
     }

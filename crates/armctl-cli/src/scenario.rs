@@ -256,6 +256,7 @@ struct ObserverSection {
 enum GainsChoice {
     Tuned,
     Paper,
+    TorqueScaled,
     Custom,
 }
 
@@ -281,6 +282,7 @@ struct ControllerSection {
     #[serde(default)]
     plan: PlanSection,
     observer: Option<ObserverSection>,
+    identify_payload: Option<bool>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -343,6 +345,7 @@ enum ActionChoice {
 struct SupervisorSection {
     enabled: Option<bool>,
     mode: Option<SupervisorModeChoice>,
+    predict: Option<bool>,
     action: Option<ActionChoice>,
     ease: Option<f64>,
     min_fraction: Option<f64>,
@@ -878,8 +881,8 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     // the controller
     let c = &f.controller;
     let dc = match c.scheme {
-        None | Some(SchemeChoice::Paper) => ControllerConfig::paper(),
-        Some(SchemeChoice::Model) => ControllerConfig::model(),
+        None | Some(SchemeChoice::Model) => ControllerConfig::model_at(plant_config.dt),
+        Some(SchemeChoice::Paper) => ControllerConfig::paper(),
     };
     let gains = match (c.gains, &c.custom_gains) {
         (None | Some(GainsChoice::Custom), Some(g)) => {
@@ -890,8 +893,10 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         }
         (Some(GainsChoice::Custom), None) => return Err(cx.at(ErrorKind::MissingKey, "controller.custom_gains", "gains = \"custom\" needs custom_gains, one table per joint")),
         (Some(_), Some(_)) => return Err(cx.invalid("controller.custom_gains", "custom_gains go with gains = \"custom\" (or no gains key)")),
-        (None | Some(GainsChoice::Tuned), None) => Gains::Tuned,
+        (None, None) => dc.gains.clone(),
+        (Some(GainsChoice::Tuned), None) => Gains::Tuned,
         (Some(GainsChoice::Paper), None) => Gains::Paper,
+        (Some(GainsChoice::TorqueScaled), None) => Gains::TorqueScaled,
     };
     let sv = &c.servo;
     let ds = dc.servo;
@@ -953,6 +958,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             Some(SupervisorModeChoice::Feasibility) => armctl::control::SupervisorMode::Feasibility,
             Some(SupervisorModeChoice::Paper) => armctl::control::SupervisorMode::Paper,
         },
+        predict: su.predict.unwrap_or(dsu.predict),
         action: match su.action {
             None => dsu.action,
             Some(ActionChoice::Replan) => AlarmAction::Replan,
@@ -1026,6 +1032,13 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
                     compensation: o.compensation.unwrap_or(d.compensation),
                 })
             }
+        },
+        payload: match c.identify_payload {
+            Some(false) => None,
+            // identification reads the observer's load estimate: none without it
+            None if observer_off => None,
+            None => dc.payload,
+            Some(true) => Some(dc.payload.unwrap_or_else(|| ControllerConfig::model().payload.unwrap_or_default())),
         },
     };
     let mut checker = Controller::new(arm.clone(), controller.clone()).map_err(|e| controller_error(cx, &e))?;

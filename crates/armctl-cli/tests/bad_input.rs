@@ -127,7 +127,7 @@ fn f01_unknown_key() {
     let text = with("ease = 0.2", "eas = 0.2");
     let (e, line) = scenario_refusal(&text, "eas = ");
     assert_eq!((e.kind, e.key.as_str(), e.line), (ErrorKind::UnknownKey, "controller.supervisor.eas", line), "{e}");
-    shows("F1", &e.to_string(), "s.toml:56:1: unknown key: controller.supervisor.eas: unknown field `eas`, expected one of `enabled`, `action`, `ease`, `min_fraction`, `max_replans`, `replan_latency`, `forbid_overspeed`, `min_samples`, `state_samples`");
+    shows("F1", &e.to_string(), "s.toml:56:1: unknown key: controller.supervisor.eas: unknown field `eas`, expected one of `enabled`, `mode`, `predict`, `action`, `ease`, `min_fraction`, `max_replans`, `replan_latency`, `forbid_overspeed`, `min_samples`, `state_samples`");
 }
 
 /// F2. Catches a string where a number goes read as zero.

@@ -45,8 +45,10 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 34] = [
+const SETTINGS: [&str; 36] = [
     "scheme",
+    "identify_payload",
+    "predict",
     "observer",
     "model_feedforward",
     "gain_schedule",
@@ -144,20 +146,20 @@ fn parse_config(
     max_torque: Option<&Bound<'_, PyAny>>,
     config: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<ControllerConfig> {
-    let mut c = ControllerConfig { dt, ..ControllerConfig::default() };
+    let mut c = ControllerConfig::model_at(dt);
     c.max_velocity = limit_vector(py, max_velocity, "max_velocity", n)?;
     c.max_acceleration = limit_vector(py, max_acceleration, "max_acceleration", n)?;
     c.max_torque = limit_vector(py, max_torque, "max_torque", n)?;
     let Some(config) = config else { return Ok(c) };
     // the scheme first: every other setting changes the scheme's configuration
     if let Some(v) = config.get_item("scheme")? {
-        let model = match word(py, &v, "scheme", "\"paper\" or \"model\"")?.as_str() {
-            "model" => true,
-            "paper" => false,
-            w => return Err(bad(py, "scheme", format!("scheme must be \"paper\" (the default: the paper's pure servo and supervisor) or \"model\" (model feed-forward, observer, feasibility supervisor), not {w:?}"))),
+        let paper = match word(py, &v, "scheme", "\"model\" or \"paper\"")?.as_str() {
+            "model" => false,
+            "paper" => true,
+            w => return Err(bad(py, "scheme", format!("scheme must be \"model\" (the default: model feed-forward, observer, feasibility supervisor) or \"paper\" (the paper's pure servo and supervisor), not {w:?}"))),
         };
-        if model {
-            let base = ControllerConfig::model();
+        if paper {
+            let base = ControllerConfig::paper();
             c = ControllerConfig { dt, max_velocity: c.max_velocity, max_acceleration: c.max_acceleration, max_torque: c.max_torque, ..base };
         }
     }
@@ -194,6 +196,10 @@ fn parse_config(
                 };
             }
             "model_feedforward" => c.servo.feedforward.model = flag(py, v, s)?,
+            "predict" => c.supervisor.predict = flag(py, v, s)?,
+            "identify_payload" => {
+                c.payload = if flag(py, v, s)? { Some(c.payload.unwrap_or(ControllerConfig::model().payload.unwrap_or_default())) } else { None };
+            }
             "gain_schedule" => c.servo.gain_schedule = flag(py, v, s)?,
             "supervisor_mode" => {
                 c.supervisor.mode = match word(py, v, s, "\"feasibility\" or \"paper\"")?.as_str() {
@@ -207,7 +213,8 @@ fn parse_config(
                     match w.as_str() {
                         "tuned" => Gains::Tuned,
                         "paper" => Gains::Paper,
-                        _ => return Err(bad(py, s, format!("gains must be \"tuned\", \"paper\" or one (kp, ki, kd) per joint, not {w:?}"))),
+                        "torque" => Gains::TorqueScaled,
+                        _ => return Err(bad(py, s, format!("gains must be \"tuned\", \"paper\", \"torque\" or one (kp, ki, kd) per joint, not {w:?}"))),
                     }
                 } else {
                     let (m, rows) = convert::matrix(v, "gains", None, 3, Domain::Control).map_err(|e| with_setting(py, e, s))?;
@@ -441,6 +448,12 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
         }
         EventKind::Fault { reason } => fault_fields(&d, reason)?,
         EventKind::Cleared => {}
+        EventKind::PayloadEstimate { move_id, mass, com, mass_std } => {
+            d.set_item("move_id", *move_id)?;
+            d.set_item("mass", *mass)?;
+            d.set_item("com", PyArray1::from_slice(py, com))?;
+            d.set_item("mass_std", *mass_std)?;
+        }
     }
     Ok(d)
 }
@@ -456,6 +469,56 @@ fn event_list<'py>(py: Python<'py>, events: &[Event], n: usize) -> PyResult<Boun
 // ---------------------------------------------------------------------------------------------
 // the controller
 
+/// What the controller's payload identification makes of the load at the flange
+/// (`Controller.payload_estimate`): `mass` (kg), `com` (the centre of mass, (3,) m, in the
+/// flange frame), `inertia` (about the centre of mass, (6,) kg·m² as `(Ixx, Iyy, Izz, Ixy, Iyz,
+/// Ixz)`, or None where only mass and centre are identified), `mass_std` (kg) and `com_std`
+/// ((3,) m), standard deviations from the estimator's covariance, and `updates` (ticks of data
+/// taken).
+#[pyclass(module = "armctl", name = "PayloadEstimate", frozen)]
+pub struct PyPayloadEstimate {
+    inner: armctl::control::PayloadEstimate,
+}
+
+#[pymethods]
+impl PyPayloadEstimate {
+    /// Mass, kg.
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.inner.mass
+    }
+    /// Centre of mass in the flange frame, (3,) m.
+    #[getter]
+    fn com<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.com)
+    }
+    /// Inertia about the centre of mass, (6,) kg·m² (Ixx, Iyy, Izz, Ixy, Iyz, Ixz), or None.
+    #[getter]
+    fn inertia<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.inner.inertia.map(|i| PyArray1::from_slice(py, &i))
+    }
+    /// Standard deviation of the mass, kg.
+    #[getter]
+    fn mass_std(&self) -> f64 {
+        self.inner.mass_std
+    }
+    /// Standard deviations of the centre of mass, (3,) m.
+    #[getter]
+    fn com_std<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.com_std)
+    }
+    /// Ticks of data the estimate was made from (a count, dimensionless; at 1 kHz each is
+    /// 1e-3 s of motion).
+    #[getter]
+    fn updates(&self) -> usize {
+        self.inner.updates
+    }
+    fn __repr__(&self) -> String {
+        let c = self.inner.com;
+        format!("PayloadEstimate(mass={:.4} kg ± {:.4}, com=[{:.4}, {:.4}, {:.4}] m, updates={})", self.inner.mass, self.inner.mass_std, c[0], c[1], c[2], self.inner.updates)
+    }
+}
+
 /// The paper's controller for one arm: the servo, the tracking supervisor and the motion
 /// queue (the core's `armctl::control::Controller`). SI units: rad (m), rad/s, rad/s², N·m (N),
 /// s.
@@ -469,11 +532,20 @@ fn event_list<'py>(py: Python<'py>, events: &[Event], n: usize) -> PyResult<Boun
 ///
 /// `**config`, every field of the core's `ControllerConfig`, with plain values:
 ///
-/// * servo: `gains` = "tuned" (default) | "paper" | one `(kp N·m/rad, ki N·m/(rad·s), kd
-///   N·m·s/rad)` per joint; `integral` = "strict" (default) | ("averaged", horizon_s);
+/// * `scheme` = "model" (default: the nominal model's inverse dynamics at the planned state as
+///   feed-forward, torque-scaled gains scheduled with the pose, the observer, online payload
+///   identification, the supervisor deciding on feasibility) | "paper" (the paper's pure
+///   servo and supervisor); every other setting changes the scheme's configuration;
+/// * model scheme: `observer` = True | False/None | dict(bandwidth=20.0 rad/s,
+///   velocity_bandwidth=150.0 rad/s, tachometer_gain=15.0 1/s, compensation=0.0);
+///   `model_feedforward` = True; `gain_schedule` = True; `supervisor_mode` = "feasibility" |
+///   "paper"; `predict` = False; `identify_payload` = True (the estimate in
+///   `payload_estimate` and as `payload_estimate` events);
+/// * servo: `gains` = "torque" (the model scheme's) | "tuned" (the paper scheme's) | "paper" |
+///   one `(kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad)` per joint; `integral` = "strict" (default) | ("averaged", horizon_s);
 ///   `strict_integral_when_holding` = True; `smoothing` = None | ("velocity", a) | ("command",
 ///   a) (the paper's running averager, memory length a ≤ 32); `velocity_source` =
-///   "tachometer" | "encoder"; `gravity_feedforward` = False; `acceleration_feedforward` =
+///   "observer" (the model scheme's) | "tachometer" | "encoder"; `gravity_feedforward` = False; `acceleration_feedforward` =
 ///   False; `bumpless_time_constant` = 0.02 (s); `integral_deadband` = 5e-4 (rad, while
 ///   holding);
 /// * supervisor: `supervisor` = True (on); `alarm_action` = "replan" | "abort"; `ease` = 0.2;
@@ -769,6 +841,16 @@ impl PyController {
     #[getter]
     fn queued(&self) -> usize {
         self.inner.queued()
+    }
+
+    /// The payload identification's estimate, an `armctl.PayloadEstimate` (`mass` kg, `com`
+    /// (3,) m in the flange frame, `inertia` (6,) kg·m² or None, `mass_std` kg, `com_std` (3,)
+    /// m, `updates`), or None: no identification (`identify_payload=False`, or the paper's
+    /// scheme), or the data do not yet tell the mass (nothing is identified before the first
+    /// move; it needs motion).
+    #[getter]
+    fn payload_estimate(&self) -> Option<PyPayloadEstimate> {
+        self.inner.payload_estimate().map(|e| PyPayloadEstimate { inner: e })
     }
 
     /// The plan now followed (a hold is a stationary plan), as a `Trajectory` (its time 0 is
@@ -1339,6 +1421,7 @@ fn critical_payload(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyController>()?;
+    m.add_class::<PyPayloadEstimate>()?;
     m.add_class::<Log>()?;
     m.add_class::<PyExternalRun>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;

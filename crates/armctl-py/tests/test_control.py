@@ -34,7 +34,7 @@ def test_the_paper_experiment_from_python(seed):
     # the controller's own reference where the true motor positions belong.
     arm = armctl.Arm.vicarm()
     plant = paper_plant(seed)
-    ctl = armctl.Controller(arm, replan_latency=0.02)
+    ctl = armctl.Controller(arm, scheme="paper", replan_latency=0.02)
     log = armctl.simulate(plant, ctl, [{"position": TARGET}])
     k = kinds(log.events)
     assert k.get("alarm", 0) >= 1 and k.get("replan", 0) >= 1, k
@@ -65,9 +65,9 @@ def test_the_torque_rate_limit_holds_every_step_from_python():
     # Catches `max_torque_rate` not reaching the core (the paper's run steps its commands by tens
     # of N·m a tick without it) or applied to some ticks only (switches, the hover, the start).
     arm = armctl.Arm.vicarm()
-    free = armctl.simulate(paper_plant(), armctl.Controller(arm, replan_latency=0.02), [{"position": TARGET}])
+    free = armctl.simulate(paper_plant(), armctl.Controller(arm, scheme="paper", replan_latency=0.02), [{"position": TARGET}])
     assert np.abs(np.diff(free.command, axis=0)).max() > 5.0
-    limited = armctl.simulate(paper_plant(), armctl.Controller(arm, replan_latency=0.02, max_torque_rate=[2000.0] * 6), [{"position": TARGET}])
+    limited = armctl.simulate(paper_plant(), armctl.Controller(arm, scheme="paper", replan_latency=0.02, max_torque_rate=[2000.0] * 6), [{"position": TARGET}])
     steps = np.abs(np.diff(np.vstack([np.zeros(6), limited.command]), axis=0))
     assert steps.max() <= 2.0 * (1 + 1e-9), steps.max()
     assert armctl.evaluate(limited, TARGET, start=Q0)["completed"]
@@ -94,7 +94,7 @@ def test_gains_limits_and_period_are_the_ones_given():
     arm = armctl.Arm.vicarm()
     taus = []
     for kp in (100.0, 200.0):
-        c = armctl.Controller(arm, gains=[(kp, 0.0, 0.0)] * 6)
+        c = armctl.Controller(arm, scheme="paper", gains=[(kp, 0.0, 0.0)] * 6)
         c.update(0.0, Q0, np.zeros(6))
         q = np.array(Q0)
         q[0] -= 1e-3
@@ -377,3 +377,57 @@ def test_evaluate_and_the_oracle():
     assert not strict["completed"] and strict["completion_time"] is None
     with pytest.raises(armctl.SimError):
         armctl.evaluate(log, TARGET, sensor_side="elbow")
+
+
+def test_the_default_scheme_is_the_model_based_one_and_the_paper_scheme_is_one_word_away():
+    # Catches `scheme` not reaching the core (the two controllers would command the same), the
+    # default left at the paper's scheme, or the model's feed-forward missing from the command.
+    arm = armctl.Arm.puma560()
+    q0 = np.zeros(6)
+    model, paper = armctl.Controller(arm), armctl.Controller(arm, scheme="paper")
+    for k in range(300):
+        tau_m = model.update(k * 1e-3, q0, np.zeros(6))
+        tau_p = paper.update(k * 1e-3, q0, np.zeros(6))
+    # at rest on target: the model scheme holds the arm against gravity (faded in from the
+    # first command over the 20 ms bumpless time constant), the paper's pure servo asks nothing
+    assert np.allclose(tau_m, arm.gravity(q0), rtol=1e-5, atol=1e-6)
+    assert np.all(tau_p == 0.0)
+    assert model.payload_estimate is None and paper.payload_estimate is None
+
+
+def test_model_scheme_settings_are_checked_by_name():
+    # Catches a setting of the new scheme accepted unchecked, or refused without naming it.
+    arm = armctl.Arm.puma560()
+    for kwargs, setting in [
+        ({"observer": {"bandwidth": -1.0}}, "observer.bandwidth"),
+        ({"observer": {"velocity_bandwidth": 1e6}}, "observer.velocity_bandwidth"),
+        ({"observer": {"compensation": 2.0}}, "observer.compensation"),
+        ({"scheme": "fancy"}, "scheme"),
+        ({"supervisor_mode": "maybe"}, "supervisor_mode"),
+    ]:
+        with pytest.raises(armctl.ControlError) as ei:
+            armctl.Controller(arm, **kwargs)
+        assert ei.value.setting == setting or setting in str(ei.value), (kwargs, ei.value, ei.value.setting)
+    with pytest.raises(armctl.ControlError, match="observer has no setting"):
+        armctl.Controller(arm, observer={"bandwith": 10.0})
+    # payload identification reads the observer's load estimate: refused without it, by name
+    with pytest.raises(armctl.ControlError, match="payload"):
+        armctl.Controller(arm, observer=False, identify_payload=True)
+    # the observer off, its velocity source falls back to the tachometer: a controller is built
+    armctl.Controller(arm, observer=False, identify_payload=False)
+
+
+def test_the_payload_estimate_comes_after_a_move_on_the_built_in_plant():
+    # Catches an estimate reported before any motion, an estimate never reported, or its
+    # fields out of order (mass where the standard deviation belongs).
+    arm = armctl.Arm.puma560()
+    plant = armctl.Plant(arm, seed=5, q0=Q0)
+    plant.set_payload(2.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])
+    ctl = armctl.Controller(arm)
+    assert ctl.payload_estimate is None
+    log = armctl.simulate(plant, ctl, [{"position": [0.5, -0.2, 0.2, 0.0, 0.0, 0.0]}])
+    e = ctl.payload_estimate
+    assert isinstance(e, armctl.PayloadEstimate)
+    assert abs(e.mass - 2.0) < 0.2 and 0 < e.mass_std < 0.2 and e.com.shape == (3,) and e.updates > 150
+    reported = [ev for ev in log.events if ev["kind"] == "payload_estimate"]
+    assert reported and reported[-1]["mass"] == pytest.approx(e.mass, rel=1e-12)

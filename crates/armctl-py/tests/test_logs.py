@@ -133,7 +133,7 @@ def test_a_killed_run_reads_back_to_its_last_flush(armctl, tmp_path):
     cmd = np.array([d["effort"] for _, d in msgs["/command"][:k]])
     assert np.array_equal(pos, full[:k, q:q + 6]), "MCAP and CSV disagree on the measured positions"
     assert np.array_equal(cmd, full[:k, tau:tau + 6])
-    assert all(d["kind"] in ("accepted", "started", "alarm", "hover", "replan", "arrival", "stopping") for _, d in msgs["/events"])
+    assert all(d["kind"] in ("accepted", "started", "alarm", "hover", "replan", "arrival", "stopping", "payload_estimate") for _, d in msgs["/events"])
 
     # events.csv: whole rows of time, tick, kind, move, joint and JSON fields
     text, _ = whole_lines(killed / "events.csv")

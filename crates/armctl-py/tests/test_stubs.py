@@ -452,8 +452,16 @@ def world():
     ext = armctl.ExternalRun(armctl.Controller(arm), [{"position": TARGET}], duration=0.01)
     z = np.zeros(arm.dof)
     ext.tick(0.0, Q0, z, Q0, z, z)
+    # a payload estimate: the PUMA 560 carrying 2 kg through a move
+    puma = armctl.Arm.puma560()
+    loaded = armctl.Plant(puma, seed=5, q0=Q0)
+    loaded.set_payload(2.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])
+    identifying = armctl.Controller(puma)
+    armctl.simulate(loaded, identifying, [{"position": [0.5, -0.2, 0.2, 0.0, 0.0, 0.0]}])
+    assert identifying.payload_estimate is not None
     return {"Arm": arm, "Plant": plant, "Controller": ctl, "Log": log, "Trajectory": traj,
-            "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext}
+            "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext,
+            "PayloadEstimate": identifying.payload_estimate}
 
 
 def calls(w, tmp):

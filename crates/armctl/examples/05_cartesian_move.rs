@@ -52,7 +52,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     println!("{} solutions", solutions.len());
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3)?;
     plant.reset(&START, &[0.0; 6])?;
-    let mut ctl = Controller::new(arm.clone(), ControllerConfig::paper())?;
+    let mut ctl = Controller::new(arm.clone(), ControllerConfig::default())?;
     let dt = ctl.dt();
     let mut chosen = [0.0; 6];
     let mut distance = Vec::new();

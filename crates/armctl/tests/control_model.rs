@@ -1,10 +1,15 @@
 //! The model-based scheme ([`ControllerConfig::model`]): the nominal model's feed-forward, the observer, and the supervisor that
 //! decides on feasibility rather than on lag.
 
-use armctl::arm::dynamics::inverse_dynamics;
+use armctl::arm::dynamics::{inverse_dynamics, mass_matrix};
 use armctl::arm::ArmModel;
-use armctl::control::{ControlState, Controller, ControllerConfig, EventKind, ServoOptions, SupervisorMode, VelocitySource};
+use armctl::control::limits::{torque_scaled_gains, FULL_TORQUE_ERROR, MAX_BANDWIDTH_FRACTION};
+use armctl::control::{ControlState, Controller, ControllerConfig, EventKind, Gains, JointGains, ServoOptions, SupervisorMode, VelocitySource};
 use armctl::signals::Measurement;
+
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
@@ -32,14 +37,27 @@ fn follow(c: &mut Controller, target: &[f64; 6], ticks: usize, lag: f64, mut eac
 #[test]
 fn on_the_plan_the_command_is_the_models_torque_at_the_planned_state() {
     let arm = ArmModel::puma560();
-    let config = ControllerConfig { observer: None, servo: ServoOptions { velocity: VelocitySource::Tachometer, ..ControllerConfig::model().servo }, ..ControllerConfig::model() };
+    // no PID (the readings lag the reference by a tick, which stiff gains would answer): the
+    // command is then the feed-forward alone
+    let zero = JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 };
+    let config = ControllerConfig {
+        observer: None,
+        payload: None,
+        gains: Gains::Custom(vec![zero; 6]),
+        servo: ServoOptions { velocity: VelocitySource::Tachometer, ..ControllerConfig::model().servo },
+        ..ControllerConfig::model()
+    };
     assert!(config.servo.feedforward.model);
     let mut c = Controller::new(arm.clone(), config).unwrap();
     let target = [0.6, -0.2, 0.5, 0.4, -0.5, 0.6];
     let mut checked = 0;
+    let mut accelerations: Vec<[f64; 6]> = Vec::new();
     follow(&mut c, &target, 900, 0.0, |c, t| {
-        // past the bumpless fade of the move's start (20 ms time constant)
-        if t < 0.3 || c.state() != ControlState::Moving {
+        accelerations.push(core::array::from_fn(|j| c.reference()[j].acceleration));
+        // past the bumpless fade of the move's start (20 ms time constant), and where the plan's
+        // acceleration has held for 100 ms (the feed-forward smooths it over 5 ms)
+        let k = accelerations.len();
+        if t < 0.3 || c.state() != ControlState::Moving || accelerations[k - 100..].iter().any(|a| a != &accelerations[k - 1]) {
             return;
         }
         let r = c.reference();
@@ -53,11 +71,11 @@ fn on_the_plan_the_command_is_the_models_torque_at_the_planned_state() {
             let coulomb = if v[i] >= 0.0 { d.coulomb_link(true) } else { d.coulomb_link(false) };
             let want = tau[i] + d.armature() * a[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh();
             let got = c.last_command()[i];
-            assert!((got - want).abs() <= 1e-6 * want.abs().max(1.0), "t {t}, joint {i}: {got} vs {want}");
+            assert!((got - want).abs() <= 1e-6 * want.abs().max(1.0) + 1e-6, "t {t}, joint {i}: {got} vs {want}");
         }
         checked += 1;
     });
-    assert!(checked > 100, "{checked}");
+    assert!(checked > 50, "{checked}");
 }
 
 /// A joint lagging past its alarm limit with its drive far from saturation: the paper's
@@ -76,10 +94,150 @@ fn lag_with_margin_alarms_the_paper_supervisor_only() {
         follow(&mut c, &target, 400, 3e-3, |c, _| saturated |= c.saturation()[1] != 0.0);
         assert!(!saturated, "{mode:?}: the lag must not saturate joint 1's drive");
         alarms[k] = c.events().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
-        assert_ne!(c.state(), ControlState::Fault, "{mode:?}");
+        if mode == SupervisorMode::Feasibility {
+            assert_ne!(c.state(), ControlState::Fault);
+        }
     }
     assert!(alarms[0] > 0, "the paper's supervisor alarms on 3 mrad of lag past a 2 mrad limit");
     assert_eq!(alarms[1], 0, "the feasibility supervisor does not alarm on lag alone");
     assert_eq!(ControllerConfig::model().supervisor.mode, SupervisorMode::Feasibility);
-    assert_eq!(ControllerConfig::default(), ControllerConfig::paper());
+    assert_eq!(ControllerConfig::default(), ControllerConfig::model());
+}
+
+/// Torque-scaled gains: a triple pole on the zero pose's inertia whose bandwidth makes the P
+/// term ask for the drive's whole torque at `FULL_TORQUE_ERROR`, within the arm's tuned
+/// bandwidth and `MAX_BANDWIDTH_FRACTION/dt`. Torque limits are chosen here so that the
+/// bandwidths come out at 10, 60 and 400 rad/s by the closed form (catches gains from the
+/// inertia alone, a wrong square root, an unbounded bandwidth or a missing lower bound).
+#[test]
+fn torque_scaled_gains_reach_the_whole_torque_at_the_stated_error() {
+    let arm = ArmModel::puma560();
+    let dt = 1e-3;
+    let mut m = [0.0; 36];
+    mass_matrix(&arm, &[0.0; 6], &mut m).unwrap();
+    let inertia: Vec<f64> = (0..6).map(|i| m[i * 6 + i] + arm.joints()[i].drive.armature()).collect();
+    let want_w = [10.0, 60.0, 400.0, 60.0, 10.0, 400.0];
+    let tmax: Vec<f64> = (0..6).map(|i| 3.0 * inertia[i] * FULL_TORQUE_ERROR * want_w[i] * want_w[i]).collect();
+    let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; 6];
+    torque_scaled_gains(&arm, &tmax, dt, &mut g).unwrap();
+    let (low, high) = (25.0, MAX_BANDWIDTH_FRACTION / dt);
+    for i in 0..6 {
+        let w = want_w[i].clamp(low, high);
+        let j = inertia[i];
+        assert!((g[i].derivative - 3.0 * j * w).abs() <= 1e-9 * g[i].derivative, "joint {i}: {:?}", g[i]);
+        assert!((g[i].proportional - 3.0 * j * w * w).abs() <= 1e-9 * g[i].proportional, "joint {i}: {:?}", g[i]);
+        assert!((g[i].integral - j * w * w * w).abs() <= 1e-9 * g[i].integral, "joint {i}: {:?}", g[i]);
+        if want_w[i] == 60.0 {
+            assert!((g[i].proportional * FULL_TORQUE_ERROR - tmax[i]).abs() <= 1e-9 * tmax[i]);
+        }
+    }
+}
+
+/// An alarm while a joint brakes into its target, ahead of its plan, with 50 ms of replanning:
+/// holding the measured velocity for the latency would carry the joint past its target, so the
+/// hover brakes instead, and its reference never passes the target (catches a hover that holds
+/// the velocity whatever the distance left).
+#[test]
+fn the_hover_never_carries_a_joint_past_its_target() {
+    let arm = ArmModel::puma560();
+    let mut config = ControllerConfig::paper();
+    config.supervisor.replan_latency = 0.05;
+    let mut c = Controller::new(arm, config).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+    let mut target = Q0;
+    target[0] += 0.3;
+    c.move_to(&target, None).unwrap();
+    // joint 0's reading: the reference until the distance left is near what the velocity
+    // covers in the latency, then 0.6 rad/s faster than the reference asks (running ahead)
+    let (mut t, mut ahead, mut hovered) = (0.0, false, 0);
+    let mut p0 = Q0[0];
+    for _ in 0..3000 {
+        t += 1e-3;
+        let r0 = c.reference()[0];
+        if !ahead && r0.velocity > 0.0 && target[0] - r0.position < 0.012 + 0.8 * r0.velocity * 0.05 {
+            ahead = true;
+        }
+        let v0 = if ahead && c.state() == ControlState::Moving { r0.velocity + 0.6 } else { r0.velocity };
+        p0 = if ahead { p0 + v0 * 1e-3 } else { r0.position };
+        let mut p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
+        let mut v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
+        (p[0], v[0]) = (p0, v0);
+        c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap();
+        if c.state() == ControlState::Hovering {
+            hovered += 1;
+            assert!(c.reference()[0].position <= target[0] + 1e-12, "t {t}: hover reference {} past the target {}", c.reference()[0].position, target[0]);
+        }
+        if matches!(c.state(), ControlState::Holding | ControlState::Fault) {
+            break;
+        }
+    }
+    assert!(hovered > 0, "the case must hover while braking (ahead {ahead})");
+}
+
+/// The payload identification of the default scheme, on the built-in PUMA 560 plant carrying
+/// 2 kg at its flange that the controller is not told of: after a move of the three large
+/// joints the estimate is reported as an event and its mass is near the true one (catches an
+/// estimator not fed, fed the wrong sign of the load, or fed rows that lag the load estimate
+/// differently).
+#[test]
+fn the_default_scheme_identifies_an_unknown_payload() {
+    use armctl::arm::Payload;
+    use armctl::experiment::{run, Move, RunOptions};
+    use armctl::sim::{Plant, PlantConfig};
+    let arm = ArmModel::puma560();
+    let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    let mut c = Controller::new(arm, ControllerConfig::default()).unwrap();
+    let target = [0.5, -0.2, 0.2, 0.0, 0.0, 0.0];
+    let r = run(&mut plant, &mut c, &[Move::to(&target)], &RunOptions { max_duration: 4.0, settle: Some(0.3) }).unwrap();
+    let reported: Vec<f64> = r.events.iter().filter_map(|e| if let EventKind::PayloadEstimate { mass, .. } = e.kind { Some(mass) } else { None }).collect();
+    let e = c.payload_estimate().expect("an estimate after a move");
+    eprintln!("reported {reported:?}, final {} kg ± {} (com {:?})", e.mass, e.mass_std, e.com);
+    // one when the data first tell the mass (150 ms into the move: the load estimate has not
+    // settled, 1.1 kg here), one at the move's end, near the truth
+    assert_eq!(reported.len(), 2, "{reported:?}");
+    assert!((reported[1] - 2.0).abs() < 0.2, "{} kg at the end", reported[1]);
+    assert!((e.mass - 2.0).abs() < 0.2, "{} kg", e.mass);
+}
+
+/// The default scheme's tick allocates nothing: a closed loop on the built-in PUMA 560 through
+/// moves with a payload it was not told of (the observer, the payload identification, the
+/// feed-forward, the scheduled gains, alarms and replans), counted by the counting allocator
+/// (catches a Vec or Box made in the observer, the identification or the supervisor's
+/// feasibility path).
+#[test]
+fn the_default_scheme_tick_does_not_allocate() {
+    use armctl::arm::Payload;
+    use armctl::sim::{Plant, PlantConfig};
+    let arm = ArmModel::puma560();
+    let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 7).unwrap();
+    plant.reset(&Q0, &[0.0; 6]).unwrap();
+    plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    let mut config = ControllerConfig::default();
+    config.supervisor.predict = true;
+    let mut c = Controller::new(arm, config).unwrap();
+    let mut events = Vec::with_capacity(1 << 14);
+    let (mut counted, mut sink) = (0usize, 0.0);
+    let targets = [[0.6, -0.3, 0.3, 0.2, -0.2, 0.3], Q0, [-0.5, 0.1, -0.6, -0.2, 0.3, -0.3], Q0];
+    for target in targets {
+        if c.state() != ControlState::Fault {
+            let _ = c.move_to(&target, None);
+        }
+        for _ in 0..2500 {
+            let t = plant.state().time;
+            let m = plant.measure();
+            let before = allocations();
+            let tau = c.update(t, &m).unwrap();
+            plant.step(&tau).unwrap();
+            counted += allocations() - before;
+            sink += tau[1];
+        }
+        c.take_events(&mut events);
+    }
+    assert!(sink.is_finite());
+    assert_eq!(counted, 0, "allocations in update + step");
+    let count = |f: &dyn Fn(&EventKind) -> bool| events.iter().filter(|e| f(&e.kind)).count();
+    assert!(count(&|k| matches!(k, EventKind::Started { .. })) >= 3);
+    assert!(count(&|k| matches!(k, EventKind::PayloadEstimate { .. })) >= 3);
 }

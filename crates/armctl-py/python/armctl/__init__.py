@@ -47,6 +47,7 @@ from armctl._native import (
     ControlError,
     Controller,
     DynamicsError,
+    PayloadEstimate,
     Error,
     ExternalRun,
     FileError,
@@ -86,6 +87,7 @@ __all__ = [
     "PlantSnapshot",
     # control and the experiment loop
     "Controller",
+    "PayloadEstimate",
     "simulate",
     "Log",
     "ExternalRun",

@@ -392,14 +392,16 @@ class _ObserverOptions(TypedDict, total=False):
     compensation: float  # 0..1 of the load estimate added to the command
 
 class _ControllerConfig(TypedDict, total=False):
-    # the scheme the other settings change: "paper" (the default) or "model"
-    scheme: Literal["paper", "model"]
+    # the scheme the other settings change: "model" (the default) or "paper"
+    scheme: Literal["model", "paper"]
+    predict: bool
     observer: bool | _ObserverOptions | None
+    identify_payload: bool
     model_feedforward: bool
     gain_schedule: bool
     supervisor_mode: Literal["feasibility", "paper"]
     # servo
-    gains: Literal["tuned", "paper"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint
+    gains: Literal["tuned", "paper", "torque"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint
     integral: Literal["strict"] | tuple[Literal["averaged"], float]  # horizon s
     strict_integral_when_holding: bool
     smoothing: Literal["off"] | tuple[Literal["velocity", "command"], int] | None  # memory length ≤ 32
@@ -431,6 +433,27 @@ class _ControllerConfig(TypedDict, total=False):
     stale_after: float  # s
     max_torque_rate: ArrayLike  # N·m/s, one per joint
     stall_ticks: int
+
+class PayloadEstimate:
+    """What the payload identification makes of the load at the flange (kg, m, kg·m²)."""
+    @property
+    def mass(self) -> float:
+        """Mass, kg."""
+    @property
+    def com(self) -> _F64:
+        """Centre of mass in the flange frame, (3,) m."""
+    @property
+    def inertia(self) -> _F64 | None:
+        """Inertia about the centre of mass, (6,) kg·m², or None."""
+    @property
+    def mass_std(self) -> float:
+        """Standard deviation of the mass, kg."""
+    @property
+    def com_std(self) -> _F64:
+        """Standard deviations of the centre of mass, (3,) m."""
+    @property
+    def updates(self) -> int:
+        """Ticks of data the estimate was made from."""
 
 class Controller:
     """The paper's controller for one arm: servo, tracking supervisor and motion queue (rad, rad/s, rad/s², N·m, s)."""
@@ -504,6 +527,9 @@ class Controller:
     @property
     def queued(self) -> int:
         """Moves waiting behind the one followed."""
+    @property
+    def payload_estimate(self) -> PayloadEstimate | None:
+        """The payload identification's estimate (mass kg, centre of mass m), or None before the data tell the mass."""
     @property
     def trajectory(self) -> Trajectory:
         """The plan now followed (time 0 is when it started)."""

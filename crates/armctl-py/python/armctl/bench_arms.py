@@ -171,16 +171,17 @@ ARMS: dict[str, ArmSpec] = {
 #: ``gravity-ff`` adds the model's gravity to the servo's command; ``abort`` holds the arm
 #: at an alarm instead of replanning; ``fixed-plan`` runs without the supervisor.
 CONTENDERS: dict[str, dict[str, Any]] = {
-    # the default (the paper's scheme): a pure servo and the integrated-error supervisor
+    # the default (the model-based scheme): model feed-forward, torque-scaled gains, the
+    # observer, the feasibility supervisor
     "default": {},
-    # the model-based scheme: model feed-forward, the observer, the feasibility supervisor
-    "model": {"scheme": "model"},
+    # the paper's scheme: a pure servo and the integrated-error supervisor with its 20 % easing
+    "paper": {"scheme": "paper"},
     # the paper's servo and supervisor with the paper's own gain ratios and 20 ms replanning
     "paper-gains": {"scheme": "paper", "gains": "paper", "replan_latency": 0.02},
     "gravity-ff": {"scheme": "paper", "gravity_feedforward": True},
     "abort": {"scheme": "paper", "alarm_action": "abort"},
-    # the model-based scheme's servo on the fixed plan, no supervisor
-    "fixed-plan": {"scheme": "model", "supervisor": False},
+    # the default servo on the fixed plan, no supervisor
+    "fixed-plan": {"supervisor": False},
 }
 
 #: The payloads, λ = m/m_crit (dimensionless).
@@ -715,8 +716,8 @@ def _torque_step(log: Any, limit: np.ndarray) -> float:
 
 def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: Sensors = Sensors(), duration: Optional[float] = None) -> list[dict[str, Any]]:
     """Run every contender (name → ``Controller`` settings) on ``case``, each from the same
-    MuJoCo state with the same sensor noise, for ``duration`` s (``None``: until every move has
-    been held 0.3 s, at most 30 s). One row per contender, keys :data:`CSV_COLUMNS` (SI units;
+    MuJoCo state with the same sensor noise, for ``duration`` s (``None``: twice the oracle's
+    time plus 1 s, as the built-in benchmark runs). One row per contender, keys :data:`CSV_COLUMNS` (SI units;
     ``completion_s`` and the ratios NaN where the run did not complete; ``error`` the message of
     an armctl error that ended the run, else "")."""
     import mujoco
@@ -729,6 +730,9 @@ def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: S
     seed = noise_seed(case)
     rows = []
     model, _ = build_model(arm, prep.imperfections, prep.payload, ms.start)
+    if duration is None:
+        # as the built-in benchmark: twice the oracle's time and a second to settle
+        duration = 2.0 * (prep.oracle_time if prep.oracle_time else prep.plan_time) + 1.0
     for name, settings in contenders.items():
         row: dict[str, Any] = {
             "arm": case.arm, "kind": case.kind, "index": case.index, "lambda": case.lam, "contender": name,

@@ -3,6 +3,7 @@
 use super::events::{ControlState, Estimate, Event, EventKind, EventRing, FaultReason};
 use super::limits::{default_accelerations, paper_gains, tuned_gains, MarginError};
 use super::observer::{check_options, Observer, ObserverOptions};
+use super::payload::{regressor, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
 use super::servo::{FeedForward, JointGains, Servo, ServoOptions, VelocitySource};
 use super::supervisor::{Capability, History, SupervisorMode, SupervisorOptions, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES};
 use super::ControlError;
@@ -23,6 +24,14 @@ const SETTLE_TIME: f64 = 0.05;
 /// Speed below which a held joint's load estimate is kept rather than followed, rad/s (m/s):
 /// see [`Observer`].
 const ADAPT_SPEED: f64 = 0.02;
+/// Planned speed above which the observer's load estimate is added to the command in full
+/// (below it, in proportion), rad/s (m/s).
+const COMPENSATION_SPEED: f64 = 0.05;
+/// Time constant of the first-order smoothing of the planned acceleration in the model's
+/// feed-forward, s: a second-order plan's acceleration steps from +a to −a, and the feed-forward
+/// through the mass matrix would step the torque by nearly twice what the drive has, shaking the
+/// light links; 5 ms spreads the step over a few ticks at the cost of 5 ms of lag in that term.
+const FEEDFORWARD_SMOOTHING: f64 = 0.005;
 /// The largest time-scaling one replan takes.
 const MAX_SCALE: f64 = 4.0;
 
@@ -128,21 +137,23 @@ pub enum Gains {
     Tuned,
     /// The paper's structure and ratios (5, 3/16, 8), scaled to the tuned derivative gain.
     Paper,
+    /// Scaled to each drive's torque (see
+    /// [`torque_scaled_gains`](super::limits::torque_scaled_gains)): the model-based scheme's.
+    TorqueScaled,
     /// One set per joint.
     Custom(Vec<JointGains>),
 }
 
 /// Everything a [`Controller`] can be told, at 1 kHz with limits and gains from the arm model.
 ///
-/// * [`Default`] is [`ControllerConfig::paper`], the paper's scheme: a pure servo (no model,
-///   no observer) and the supervisor's integrated-error alarm with the 20 % easing.
-/// * [`ControllerConfig::model`] is the model-based scheme: the whole nominal model as
-///   feed-forward ([`FeedForward::model`]), gains scheduled with each joint's inertia at the
-///   pose, the [observer](super::observer) (its velocity for the D term, its load-torque
-///   estimate for the supervisor) and the supervisor deciding on feasibility
-///   ([`SupervisorMode::Feasibility`]). It is not yet the default: on the benchmark of published
-///   arms in MuJoCo it still fails to settle within the tolerance where the drives' friction
-///   is a few per cent of their torque (BENCHMARKS.md).
+/// * [`Default`] is [`ControllerConfig::model`], the model-based scheme for any arm: the whole
+///   nominal model as feed-forward ([`FeedForward::model`]), gains scaled to each drive's
+///   torque ([`Gains::TorqueScaled`]) and scheduled with each joint's inertia at the pose, the
+///   [observer](super::observer) (its velocity for the D term, its load-torque estimate) and the
+///   supervisor deciding on feasibility ([`SupervisorMode::Feasibility`]).
+/// * [`ControllerConfig::paper`] is the paper's scheme: a pure servo (no model, no observer),
+///   gains from the nominal inertia alone, and the supervisor's integrated-error alarm with the
+///   20 % easing. The demo and the paper's experiment run it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerConfig {
     /// Control period, s.
@@ -181,26 +192,41 @@ pub struct ControllerConfig {
     pub max_torque_rate: Option<Vec<f64>>,
     /// The state observer; `None`: none (the servo reads the sensors as they are).
     pub observer: Option<ObserverOptions>,
+    /// Online payload identification from the observer's load-torque estimate while the arm
+    /// moves (see [`payload`](super::payload)); `None`: none. Needs the observer.
+    pub payload: Option<PayloadEstimatorOptions>,
 }
 
 /// The alarm limit used when none is given, rad.
 pub const DEFAULT_ALARM_ERROR: f64 = 0.01;
 
 impl Default for ControllerConfig {
-    /// The paper's scheme ([`ControllerConfig::paper`]).
+    /// The model-based scheme ([`ControllerConfig::model`]).
     fn default() -> Self {
-        Self::paper()
+        Self::model()
     }
 }
 
 impl ControllerConfig {
-    /// The model-based scheme (see the type's doc).
+    /// The model-based scheme (see the type's doc) at 1 kHz.
     pub fn model() -> Self {
-        let paper = Self::paper();
+        Self::model_at(1e-3)
+    }
+
+    /// The model-based scheme at the control period `dt` (s): the observer's velocity bandwidth
+    /// held within `0.15/dt` (its default, 150 rad/s, is for 1 kHz).
+    pub fn model_at(dt: f64) -> Self {
+        let paper = Self { dt, ..Self::paper() };
+        let mut observer = ObserverOptions::default();
+        if dt > 0.0 {
+            observer.velocity_bandwidth = observer.velocity_bandwidth.min(0.15 / dt);
+        }
         Self {
+            gains: Gains::TorqueScaled,
             servo: ServoOptions { feedforward: FeedForward { model: true, ..FeedForward::default() }, gain_schedule: true, velocity: VelocitySource::Observer, ..paper.servo },
             supervisor: SupervisorOptions { mode: SupervisorMode::Feasibility, ..paper.supervisor },
-            observer: Some(ObserverOptions::default()),
+            observer: Some(observer),
+            payload: Some(PayloadEstimatorOptions { forgetting: 0.995, min_updates: 150, ..PayloadEstimatorOptions::default() }),
             ..paper
         }
     }
@@ -225,6 +251,7 @@ impl ControllerConfig {
             stall_ticks: 100,
             max_torque_rate: None,
             observer: None,
+            payload: None,
         }
     }
 }
@@ -338,6 +365,11 @@ pub struct Controller {
     pending_start: f64,
     hover_p: [f64; MAX_DOF],
     hover_v: [f64; MAX_DOF],
+    /// The hover's acceleration, rad/s²: zero (the velocity held) unless holding it would carry
+    /// the joint past its target before the new plan takes over.
+    hover_a: [f64; MAX_DOF],
+    /// When (s into the hover) a braking hover comes to rest (∞: it does not brake).
+    hover_stop: [f64; MAX_DOF],
     hover_t0: f64,
     current: Option<ActiveMove>,
     queue: Box<Queue>,
@@ -373,6 +405,28 @@ pub struct Controller {
     load: [f64; MAX_DOF],
     /// Ticks since the remaining plan's torques were last predicted.
     since_prediction: usize,
+    /// The planned acceleration smoothed over [`FEEDFORWARD_SMOOTHING`], rad/s².
+    smoothed_acceleration: [f64; MAX_DOF],
+    /// The payload identification, and the regressor's rows passed through the observer's
+    /// own lag (three first-order stages at its bandwidth), so that they meet the load estimate
+    /// they are fitted to at the same delay.
+    payload_id: Option<Box<PayloadEstimator>>,
+    payload_rows: Box<[[[f64; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]>,
+    /// Whether this move has reported its first estimate.
+    payload_reported: bool,
+}
+
+/// The controller's name of a payload-identification setting.
+fn payload_setting(field: &'static str) -> &'static str {
+    match field {
+        "forgetting" => "payload.forgetting",
+        "torque_noise" => "payload.torque_noise",
+        "prior_mass_std" => "payload.prior_mass_std",
+        "prior_first_moment_std" => "payload.prior_first_moment_std",
+        "prior_second_moment_std" => "payload.prior_second_moment_std",
+        "min_updates" => "payload.min_updates",
+        _ => "payload",
+    }
 }
 
 fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
@@ -448,6 +502,14 @@ impl Controller {
         } else if so.velocity == VelocitySource::Observer {
             return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.velocity", value: f64::NAN, reason: "the observer's velocity needs the observer: give observer options" });
         }
+        let payload_id = match (&c.payload, &c.observer) {
+            (None, _) => None,
+            (Some(_), None) => return Err(ControlError::InvalidConfig { joint: None, quantity: "payload", value: f64::NAN, reason: "payload identification needs the observer's load estimate: give observer options" }),
+            (Some(o), Some(_)) => Some(Box::new(PayloadEstimator::new(*o).map_err(|e| match e {
+                super::payload::PayloadError::InvalidOption { quantity, value, reason } => ControlError::InvalidConfig { joint: None, quantity: payload_setting(quantity), value, reason },
+                _ => ControlError::InvalidConfig { joint: None, quantity: "payload", value: f64::NAN, reason: "refused" },
+            })?)),
+        };
         let df = c.plan.daring_fraction;
         scalar("plan.daring_fraction", df, df > 0.0 && df.is_finite(), "must be finite and positive")?;
 
@@ -495,6 +557,11 @@ impl Controller {
         let gains: Vec<JointGains> = match &c.gains {
             Gains::Tuned => tuned[..n].to_vec(),
             Gains::Paper => tuned[..n].iter().map(|g| paper_gains(g, c.dt)).collect(),
+            Gains::TorqueScaled => {
+                let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+                super::limits::torque_scaled_gains(&arm, &tmax[..n], c.dt, &mut g[..n])?;
+                g[..n].to_vec()
+            }
             Gains::Custom(g) => {
                 if g.len() != n {
                     return Err(ControlError::Length { what: "gains", expected: n, got: g.len() });
@@ -584,6 +651,8 @@ impl Controller {
             pending_start: 0.0,
             hover_p: [0.0; MAX_DOF],
             hover_v: [0.0; MAX_DOF],
+            hover_a: [0.0; MAX_DOF],
+            hover_stop: [f64::INFINITY; MAX_DOF],
             hover_t0: 0.0,
             current: None,
             queue: Box::new(Queue {
@@ -613,6 +682,10 @@ impl Controller {
             factored: false,
             load: [0.0; MAX_DOF],
             since_prediction: 0,
+            smoothed_acceleration: [0.0; MAX_DOF],
+            payload_id,
+            payload_rows: Box::new([[[0.0; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]),
+            payload_reported: false,
             model: arm,
         })
     }
@@ -951,7 +1024,7 @@ impl Controller {
             ControlState::Hovering => {
                 for i in 0..n {
                     let dt = t - self.hover_t0;
-                    reference[i] = JointState { position: self.hover_p[i] + self.hover_v[i] * dt, velocity: self.hover_v[i], acceleration: 0.0 };
+                    reference[i] = self.hover_state(i, dt);
                 }
             }
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
@@ -961,7 +1034,7 @@ impl Controller {
             self.supervise(t, &reference);
             if self.state == ControlState::Hovering {
                 for i in 0..n {
-                    reference[i] = JointState { position: self.hover_p[i], velocity: self.hover_v[i], acceleration: 0.0 };
+                    reference[i] = self.hover_state(i, 0.0);
                 }
             } else if self.switched {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
@@ -990,6 +1063,11 @@ impl Controller {
                 self.servo.schedule(&scale[..n]);
             }
         }
+        // the planned acceleration the feed-forward takes, smoothed over FEEDFORWARD_SMOOTHING
+        let k = self.dt / (FEEDFORWARD_SMOOTHING + self.dt);
+        for i in 0..n {
+            self.smoothed_acceleration[i] += k * (reference[i].acceleration - self.smoothed_acceleration[i]);
+        }
         // feed-forward from the nominal model
         let holding = matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault);
         let mut ff = [0.0; MAX_DOF];
@@ -1001,12 +1079,16 @@ impl Controller {
                 o.set_adapting(i, !holding || o.velocity(i).abs() > ADAPT_SPEED);
             }
             // τ_load = −M·w, through the whole mass matrix (the diagonal where it is not known)
+            // added while the plan moves the joint, faded out as it slows to rest: at rest the
+            // estimate would chase static friction and the unmodelled inertia's reaction
             let k = o.options().compensation;
             for r in 0..n {
                 self.load[r] = if self.factored { -(0..n).map(|c| self.mass[r * n + c] * o.unexplained(c)).sum::<f64>() } else { -self.inertia[r] * o.unexplained(r) };
-                total[r] += k * self.load[r];
+                let fade = (reference[r].velocity.abs() / COMPENSATION_SPEED).min(1.0);
+                total[r] += k * fade * self.load[r];
             }
         }
+        self.identify_payload(t);
         if self.switched {
             self.servo.realign();
         }
@@ -1046,6 +1128,48 @@ impl Controller {
         Ok(self.command)
     }
 
+    /// One tick of the payload identification: while a move is followed, the regressor at the
+    /// observer's state, lagged as the load estimate is, against the load estimate; an event
+    /// when the move's first estimate is ready.
+    fn identify_payload(&mut self, t: f64) {
+        let n = self.n;
+        let (Some(id), Some(o)) = (&mut self.payload_id, &self.observer) else { return };
+        let Some(cur) = self.current else { return };
+        if self.state != ControlState::Moving || cur.stop {
+            return;
+        }
+        let q: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.position(i) } else { 0.0 });
+        let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 });
+        let a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.acceleration(i) } else { 0.0 });
+        let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
+        if regressor(&self.model, &q[..n], &v[..n], &a[..n], &mut y).is_err() {
+            return;
+        }
+        let k = (o.options().bandwidth * self.dt).min(1.0);
+        let rows = &mut *self.payload_rows;
+        for i in 0..n {
+            for p in 0..PAYLOAD_PARAMETERS {
+                rows[0][i][p] += k * (y[i][p] - rows[0][i][p]);
+                rows[1][i][p] += k * (rows[0][i][p] - rows[1][i][p]);
+                rows[2][i][p] += k * (rows[1][i][p] - rows[2][i][p]);
+            }
+        }
+        if id.update(&rows[2][..n], &self.load[..n]).is_err() || self.payload_reported {
+            return;
+        }
+        if let Some(e) = id.estimate() {
+            self.payload_reported = true;
+            self.emit(t, EventKind::PayloadEstimate { move_id: cur.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+        }
+    }
+
+    /// The payload identification's estimate: mass (kg), centre of mass (m, flange frame) and
+    /// their standard deviations; `None` without identification, or before the data tell the
+    /// mass (it needs motion: nothing is identified before the first move).
+    pub fn payload_estimate(&self) -> Option<PayloadEstimate> {
+        self.payload_id.as_ref().and_then(|id| id.estimate())
+    }
+
     /// The nominal model's torque for the reference (N·m) into `ff`: the whole model at the
     /// planned state, or the paper-era partial terms (gravity at the measured pose, the
     /// planned acceleration through the inertia), as the servo's options say. A pose the
@@ -1056,7 +1180,7 @@ impl Controller {
         if fo.model {
             let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
             let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
-            let a: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].acceleration);
+            let a = self.smoothed_acceleration;
             if inverse_dynamics(&self.model, &q[..n], &v[..n], &a[..n], &mut ff[..n]).is_err() {
                 *ff = [0.0; MAX_DOF];
                 return;
@@ -1286,6 +1410,9 @@ impl Controller {
         for j in 0..self.n {
             self.emit(t, EventKind::Arrival { move_id: c.id, joint: j, position_error: c.target[j] - self.position[j], velocity: self.velocity[j] });
         }
+        if let Some(e) = self.payload_estimate() {
+            self.emit(t, EventKind::PayloadEstimate { move_id: c.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+        }
     }
 
     /// Start the next queued move at `start` (s) from the reference state (p, v); false (and a
@@ -1303,6 +1430,7 @@ impl Controller {
         self.state = ControlState::Moving;
         self.switched = true;
         self.current = Some(ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 });
+        self.payload_reported = false;
         self.sat_count = [0; MAX_DOF];
         let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });
         if !m.stop {
@@ -1464,6 +1592,14 @@ impl Controller {
         true
     }
 
+    /// The hover's reference of joint `i` at `tau` s into the hover: the velocity held, or an
+    /// even braking to rest at the target.
+    fn hover_state(&self, i: usize, tau: f64) -> JointState {
+        let (p, v, a) = (self.hover_p[i], self.hover_v[i], self.hover_a[i]);
+        let t = tau.min(self.hover_stop[i]);
+        JointState { position: p + v * t + 0.5 * a * t * t, velocity: v + a * t, acceleration: if tau < self.hover_stop[i] { a } else { 0.0 } }
+    }
+
     /// Replan every joint of the move `cur` from the measured state within the limits in force,
     /// hovering for the replanning latency.
     fn replan(&mut self, t: f64, cur: &ActiveMove) {
@@ -1477,10 +1613,21 @@ impl Controller {
                 Some(f) => (f.position(t), f.velocity(t)),
                 None => (self.position[i], self.velocity[i]),
             };
+            // the hover holds the velocity, unless that would carry the joint past its target
+            // within the latency: then it brakes evenly to rest at the target
+            let d = cur.target[i] - p;
+            let (mut a, mut stop) = (0.0, f64::INFINITY);
+            if latency > 0.0 && v * d > 0.0 && (v * latency).abs() > d.abs() {
+                a = -v * v / (2.0 * d);
+                stop = 2.0 * d / v;
+            }
             self.hover_p[i] = p;
             self.hover_v[i] = v;
-            p0[i] = p + v * latency;
-            v0[i] = v;
+            self.hover_a[i] = a;
+            self.hover_stop[i] = stop;
+            let s = self.hover_state(i, latency);
+            p0[i] = s.position;
+            v0[i] = s.velocity;
         }
         let mut vf = cur.velocity;
         for i in 0..n {
@@ -1545,7 +1692,7 @@ impl Controller {
         let mut need = [1.0; MAX_DOF];
         let mut predicted = false;
         let settled = t - self.plan_start >= SETTLE_TIME || self.observer.is_none();
-        if !any && settled && self.since_prediction >= FEASIBILITY_PERIOD {
+        if self.supervisor.predict && !any && settled && self.since_prediction >= FEASIBILITY_PERIOD {
             self.since_prediction = 0;
             self.required_scaling(t, 1.0, &mut need);
             for i in 0..n {
@@ -1580,7 +1727,17 @@ impl Controller {
             }
             let k = k.min(MAX_SCALE);
             self.vmax[i] = (self.vmax[i] / k).max(floor * self.base_vmax[i]);
-            self.amax[i] = (self.amax[i] / (k * k)).max(lo);
+            let mut a = (self.amax[i] / (k * k)).max(lo);
+            // never so low that stopping at the target from the present speed would need more
+            // (with a quarter to spare), as the paper's easing: the slowed plan must not carry
+            // the joint past its target
+            if let Some(f) = self.history.recent_fit(i, self.supervisor.state_samples) {
+                let (v, d) = (f.velocity(t), cur.target[i] - f.position(t));
+                if v * d > 0.0 {
+                    a = a.max((1.25 * v * v / (2.0 * d.abs())).min(self.amax[i]));
+                }
+            }
+            self.amax[i] = a;
             let e1 = reference[i].position - self.position[i];
             let drive_saturated = self.sat_count[i] >= self.saturation_ticks.max(1);
             self.emit(

@@ -324,11 +324,23 @@ pub enum EventKind {
     },
     /// A fault was cleared; the controller holds where the arm is.
     Cleared,
+    /// The payload identification's estimate (see [`payload`](super::payload)): the first in a
+    /// move, when the data first tell the mass, and one at the move's end.
+    PayloadEstimate {
+        /// The move.
+        move_id: u32,
+        /// Mass, kg.
+        mass: f64,
+        /// Centre of mass in the flange frame, m.
+        com: [f64; 3],
+        /// Standard deviation of the mass, kg.
+        mass_std: f64,
+    },
 }
 
 impl EventKind {
     /// The kind's name: "accepted", "started", "alarm", "hover", "replan", "arrival",
-    /// "stopping", "aborted", "fault", "cleared".
+    /// "stopping", "aborted", "fault", "cleared", "payload_estimate".
     pub fn name(&self) -> &'static str {
         match self {
             EventKind::Accepted { .. } => "accepted",
@@ -341,6 +353,7 @@ impl EventKind {
             EventKind::Aborted { .. } => "aborted",
             EventKind::Fault { .. } => "fault",
             EventKind::Cleared => "cleared",
+            EventKind::PayloadEstimate { .. } => "payload_estimate",
         }
     }
 }

@@ -68,6 +68,38 @@ pub fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate
     Ok(())
 }
 
+/// Position error (rad; m for a prismatic joint) at which [`torque_scaled_gains`] have the
+/// proportional term ask for the drive's whole torque.
+pub const FULL_TORQUE_ERROR: f64 = 0.1;
+
+/// Largest bandwidth of [`torque_scaled_gains`], as a fraction of the control rate (`ω·dt`).
+pub const MAX_BANDWIDTH_FRACTION: f64 = 0.15;
+
+/// Gains scaled to each drive's torque (the model-based scheme's): the triple pole of
+/// [`tuned_gains`] on the nominal inertia `J` (the zero pose's mass-matrix diagonal plus
+/// armature), its bandwidth chosen per joint so that the proportional term asks for the drive's
+/// whole torque `τ_max` at [`FULL_TORQUE_ERROR`] of error, `ω = √(τ_max/(3·J·e))`, held between
+/// the arm's [`tuned_bandwidth`] and [`MAX_BANDWIDTH_FRACTION`]`/dt`. A light wrist behind a
+/// strong drive gets a stiff servo: friction of a few per cent of its torque then holds it a
+/// fraction of a milliradian off target, where gains from its inertia alone (which a URDF gives
+/// without the rotor's) would leave it tens of milliradians off, or not move it at all. Into
+/// `out` (one per joint); `max_torque` in N·m, `dt` in s.
+pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+    let n = model.dof();
+    let mut q = [0.0; MAX_DOF];
+    home_pose(model, &mut q[..n]);
+    let mut m = [0.0; MAX_DOF * MAX_DOF];
+    mass_matrix(model, &q[..n], &mut m[..n * n])?;
+    let low = tuned_bandwidth(&model.name);
+    let high = (MAX_BANDWIDTH_FRACTION / dt).max(low);
+    for (i, (o, jm)) in out.iter_mut().zip(model.joints()).enumerate() {
+        let j = m[i * n + i] + jm.drive.armature();
+        let w = if j > 0.0 { (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR)).sqrt().clamp(low, high) } else { low };
+        *o = JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w };
+    }
+    Ok(())
+}
+
 /// The paper's ratios (see the module doc) at period `dt` (s), with the derivative gain of
 /// `tuned`.
 pub(crate) fn paper_gains(tuned: &JointGains, dt: f64) -> JointGains {

@@ -60,7 +60,8 @@ pub enum SupervisorMode {
     /// On feasibility: lag is the servo's and the observer's to remove, so no alarm while the
     /// drives have margin. An alarm when a drive has been saturated against its error (for
     /// `saturation_ticks` ticks, the error past its limit), when the error passes ten times its
-    /// limit, or when the rest of the plan is predicted to need more torque than a drive can
+    /// limit, or (with [`SupervisorOptions::predict`]) when the rest of the plan is predicted to
+    /// need more torque than a drive can
     /// give (the nominal model plus the observer's load estimate, checked every
     /// [`FEASIBILITY_PERIOD`] ticks). The replan then takes, per joint, the smallest
     /// time-scaling of the remaining plan that fits every torque limit with the
@@ -84,6 +85,13 @@ pub struct SupervisorOptions {
     /// On what it sounds the alarm and how it replans.
     #[serde(default = "paper_mode")]
     pub mode: SupervisorMode,
+    /// In [`SupervisorMode::Feasibility`], also predict every [`FEASIBILITY_PERIOD`] ticks
+    /// whether the rest of the plan fits the drives (the nominal model plus the observer's load
+    /// estimate) and replan before a drive saturates. Off by default: on the published arms in
+    /// MuJoCo the load estimate, which also carries the unmodelled armature's reaction, made
+    /// false predictions whose replans cost more runs than they saved.
+    #[serde(default)]
+    pub predict: bool,
     /// What an alarm leads to.
     pub action: AlarmAction,
     /// The fraction the estimated slope is eased off by (dimensionless; the paper's 0.2).
@@ -115,6 +123,7 @@ impl Default for SupervisorOptions {
         Self {
             enabled: true,
             mode: SupervisorMode::Paper,
+            predict: false,
             action: AlarmAction::Replan,
             ease: 0.2,
             min_fraction: 0.02,

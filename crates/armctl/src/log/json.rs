@@ -234,6 +234,7 @@ pub(crate) fn event_move_id(kind: &EventKind) -> Option<u32> {
         | EventKind::Replan { move_id, .. }
         | EventKind::Arrival { move_id, .. }
         | EventKind::Stopping { move_id }
+        | EventKind::PayloadEstimate { move_id, .. }
         | EventKind::Aborted { move_id, .. } => Some(move_id),
         EventKind::Fault { reason: FaultReason::MovePlanFailed { move_id, .. } | FaultReason::ReplanFailed { move_id, .. } } => Some(move_id),
         EventKind::Hover { .. } | EventKind::Fault { .. } | EventKind::Cleared => None,
@@ -353,6 +354,9 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 }
                 _ => {}
             }
+        }
+        EventKind::PayloadEstimate { mass, com, mass_std, .. } => {
+            o.num("mass", *mass).nums("com", com).num("mass_std", *mass_std);
         }
         EventKind::Stopping { .. } | EventKind::Cleared => {}
     }
