@@ -17,9 +17,9 @@ use std::hint::black_box;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
-/// Rate at which joint 1 falls behind its plan in the ticks before the alarm, rad/s: 9.9 mrad
+/// Rate at which joint 1 falls behind its plan in the ticks before the alarm, rad/s: 9 mrad
 /// over 50 ticks, read consistently by encoder and tachometer (so no sensor check objects).
-const LAG_RATE: f64 = 0.198;
+const LAG_RATE: f64 = 0.18;
 
 /// A controller 50 ticks into the paper's move, joint 1 lagging `LAG_RATE·t` behind its plan.
 fn moving_controller(config: ControllerConfig) -> (Controller, f64) {
@@ -42,19 +42,18 @@ fn moving_controller(config: ControllerConfig) -> (Controller, f64) {
     (c, time)
 }
 
-fn bench(cr: &mut Criterion) {
-    // an ordinary tick: the arm follows a slow plan (25 s long) exactly; a new one is queued
-    // whenever it ends
-    let mut slow = ControllerConfig::paper();
-    slow.max_velocity = Some(vec![0.02; 6]);
-    let mut c = Controller::new(ArmModel::vicarm(), slow).unwrap();
+/// Time `update` while the arm follows a slow plan exactly, to and fro between `Q0` and 0.5 rad
+/// further on joints 0–2.
+fn ordinary_tick(cr: &mut Criterion, name: &str, mut config: ControllerConfig) {
+    config.max_velocity = Some(vec![0.02; 6]);
+    let mut c = Controller::new(ArmModel::vicarm(), config).unwrap();
     c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
     let mut far = Q0;
     for j in 0..3 {
         far[j] += 0.5;
     }
     let mut t = 0.0;
-    cr.bench_function("control/tick (6 joints, moving)", |b| {
+    cr.bench_function(name, |b| {
         b.iter(|| {
             if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
                 let back = if c.reference()[0].position > 0.25 { Q0 } else { far };
@@ -66,8 +65,15 @@ fn bench(cr: &mut Criterion) {
             black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
         })
     });
+}
 
-    // the tick that replans: joint 1 has fallen 12 mrad behind its plan (2 mrad of it in this
+fn bench(cr: &mut Criterion) {
+    // an ordinary tick of each scheme: the arm follows a slow plan (25 s long) exactly; a new
+    // one is queued whenever it ends
+    ordinary_tick(cr, "control/tick (6 joints, moving)", ControllerConfig::paper());
+    ordinary_tick(cr, "control/tick, model scheme (6 joints, moving)", ControllerConfig::model());
+
+    // the tick that replans: joint 1 has fallen 12 mrad behind its plan (3 mrad of it in this
     // tick, within what the encoder-jump check allows)
     let (c1, t1) = moving_controller(ControllerConfig::paper());
     let t_alarm = t1 + 1e-3;
@@ -79,7 +85,7 @@ fn bench(cr: &mut Criterion) {
     {
         let mut probe = c1.clone();
         probe.update(t_alarm, &reading).unwrap();
-        assert_eq!(probe.state(), ControlState::Moving);
+        assert_eq!(probe.state(), ControlState::Moving, "{:?}", probe.events().collect::<Vec<_>>());
         assert!(probe.events().any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })), "the benchmarked tick must replan");
     }
     // each iteration clones the controller of the tick before and times the update alone
@@ -93,26 +99,6 @@ fn bench(cr: &mut Criterion) {
                 total += start.elapsed();
             }
             total
-        })
-    });
-
-    // an ordinary tick of the model-based scheme: model feed-forward, the observer, gains
-    // scheduled with the pose (the arm follows the plan as above)
-    let mut slow = ControllerConfig::model();
-    slow.max_velocity = Some(vec![0.02; 6]);
-    let mut c = Controller::new(ArmModel::vicarm(), slow).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    let mut t = 0.0;
-    cr.bench_function("control/tick, model scheme (6 joints, moving)", |b| {
-        b.iter(|| {
-            if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
-                let back = if c.reference()[0].position > 0.25 { Q0 } else { far };
-                c.move_to(&back, None).unwrap();
-            }
-            t += 1e-3;
-            let p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
-            let v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
-            black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
         })
     });
 

@@ -600,16 +600,7 @@ impl Controller {
             rate = arr(v);
         }
         let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo).with_torque_rate(&rate[..n]);
-        let mut home_inertia = [1.0; MAX_DOF];
-        {
-            let mut q = [0.0; MAX_DOF];
-            super::limits::home_pose(&arm, &mut q[..n]);
-            let mut m = [0.0; MAX_DOF * MAX_DOF];
-            mass_matrix(&arm, &q[..n], &mut m[..n * n])?;
-            for (i, j) in arm.joints().iter().enumerate() {
-                home_inertia[i] = m[i * n + i] + j.drive.armature();
-            }
-        }
+        let home_inertia = super::limits::home_inertia(&arm)?;
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
         Ok(Self {
@@ -675,7 +666,7 @@ impl Controller {
             sensor_check: Box::new(SensorCheck::new()),
             observer: c.observer.map(|o| Observer::new(n, c.dt, o)),
             home_inertia,
-            inertia: home_inertia,
+            inertia: core::array::from_fn(|i| if home_inertia[i] > 0.0 { home_inertia[i] } else { 1.0 }),
             feedforward: [0.0; MAX_DOF],
             mass: [0.0; MAX_DOF * MAX_DOF],
             factor: [0.0; MAX_DOF * MAX_DOF],

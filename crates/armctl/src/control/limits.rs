@@ -53,17 +53,28 @@ pub(crate) fn home_pose(model: &ArmModel, out: &mut [f64]) {
     }
 }
 
-/// Tuned gains for each joint of `model` (see the module doc), into `out` (one per joint).
-pub fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+/// Each joint's nominal inertia at the [`home_pose`] (the mass matrix's diagonal plus the
+/// drive's armature), kg·m² (kg for a prismatic joint); entries past the joint count are 0.
+pub(crate) fn home_inertia(model: &ArmModel) -> Result<[f64; MAX_DOF], crate::arm::dynamics::DynamicsError> {
     let n = model.dof();
     let mut q = [0.0; MAX_DOF];
     home_pose(model, &mut q[..n]);
     let mut m = [0.0; MAX_DOF * MAX_DOF];
     mass_matrix(model, &q[..n], &mut m[..n * n])?;
+    Ok(core::array::from_fn(|i| if i < n { m[i * n + i] + model.joints()[i].drive.armature() } else { 0.0 }))
+}
+
+/// The triple pole at `−w` (rad/s) on the inertia `j` (kg·m²).
+fn triple_pole(j: f64, w: f64) -> JointGains {
+    JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w }
+}
+
+/// Tuned gains for each joint of `model` (see the module doc), into `out` (one per joint).
+pub fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+    let inertia = home_inertia(model)?;
     let w = tuned_bandwidth(&model.name);
-    for (i, (o, jm)) in out.iter_mut().zip(model.joints()).enumerate() {
-        let j = m[i * n + i] + jm.drive.armature();
-        *o = JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w };
+    for (o, &j) in out.iter_mut().zip(&inertia) {
+        *o = triple_pole(j, w);
     }
     Ok(())
 }
@@ -85,17 +96,12 @@ pub const MAX_BANDWIDTH_FRACTION: f64 = 0.15;
 /// without the rotor's) would leave it tens of milliradians off, or not move it at all. Into
 /// `out` (one per joint); `max_torque` in N·m, `dt` in s.
 pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
-    let n = model.dof();
-    let mut q = [0.0; MAX_DOF];
-    home_pose(model, &mut q[..n]);
-    let mut m = [0.0; MAX_DOF * MAX_DOF];
-    mass_matrix(model, &q[..n], &mut m[..n * n])?;
+    let inertia = home_inertia(model)?;
     let low = tuned_bandwidth(&model.name);
     let high = (MAX_BANDWIDTH_FRACTION / dt).max(low);
-    for (i, (o, jm)) in out.iter_mut().zip(model.joints()).enumerate() {
-        let j = m[i * n + i] + jm.drive.armature();
+    for (i, (o, &j)) in out.iter_mut().zip(&inertia).enumerate() {
         let w = if j > 0.0 { (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR)).sqrt().clamp(low, high) } else { low };
-        *o = JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w };
+        *o = triple_pole(j, w);
     }
     Ok(())
 }
