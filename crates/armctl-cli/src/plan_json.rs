@@ -176,7 +176,7 @@ pub fn plan_error(e: &PlanError) -> Refusal {
         PlanError::Illogical { displacement, target_velocity, .. } => ("illogical", json!({"displacement": num(displacement), "target_velocity": num(target_velocity)})),
         PlanError::InfeasibleDuration { value, bound, .. } => ("infeasible_duration", json!({"value": num(value), "bound": num(bound)})),
         PlanError::OutOfScale { quantity, value, bound, .. } => ("out_of_scale", json!({"quantity": quantity, "value": num(value), "bound": num(bound)})),
-        PlanError::PrecisionLoss { value, bound, .. } => ("precision_loss", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::PrecisionLoss { quantity, value, bound, allowed, .. } => ("precision_loss", json!({"quantity": quantity, "value": num(value), "bound": num(bound), "allowed": num(allowed)})),
         PlanError::NoMinimumTime { displacement, velocity, target_velocity, .. } => ("no_minimum_time", json!({"displacement": num(displacement), "velocity": num(velocity), "target_velocity": num(target_velocity)})),
         PlanError::InvalidOption { name, value } => ("invalid_option", json!({"option": name, "value": num(value)})),
         PlanError::DurationOverflow { value, bound, .. } => ("duration_overflow", json!({"value": num(value), "bound": num(bound)})),

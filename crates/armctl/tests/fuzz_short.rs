@@ -89,15 +89,13 @@ fn the_plan_check_rejects_a_wrong_plan() {
     assert!(fuzz_cases::check_plan(&q, &tr).is_err());
 }
 
-/// Known, left to the planner (found by the fuzzer): a joint with no displacement whose start
-/// speed is so small that its square underflows — 5e-324 rad/s beside a joint that sets the
-/// duration (the exact synchronisation: "duration … cannot be taken"), or -2.09e-160 rad/s on
-/// its own (every policy and shape: a precision loss) — is refused, although resting (or
-/// a braking of no length) is a plan; 1e-310 and +1e-160 rad/s are planned. Typed refusals,
-/// not panics, so within the fuzz contract; ignored until the planner takes them. Fails today.
+/// Found by the fuzzer: a joint with no displacement whose start speed is so small that its
+/// square underflows — 5e-324 rad/s beside a joint that sets the duration (the exact
+/// synchronisation), or -2.09e-160 rad/s on its own — is planned (resting, or a braking of no
+/// length), as 1e-310 and +1e-160 rad/s are. Catches a step one that squares such a speed
+/// unscaled (it refused them as "duration … cannot be taken" and as a precision loss).
 #[test]
-#[ignore]
-fn known_a_tiny_start_speed_is_refused() {
+fn a_tiny_start_speed_is_planned() {
     let mut p = DynProblem::new(2);
     p.target_position[0] = 1.0;
     p.max_velocity[..2].copy_from_slice(&[1.0, 0.65]);
@@ -118,14 +116,14 @@ fn known_a_tiny_start_speed_is_refused() {
     fuzz_cases::check_plan(&q, &tr).unwrap();
 }
 
-/// Known, left to the planner (found by the 10⁸-input run: 20 such): six joints, the paper's
-/// synchronisation with the spread shape, one joint (5) with a 0.0117 rad/s limit, 455 rad/s²
-/// and a start speed of 1.2e-11 rad/s, 0.305 rad to go in the slow joint's time: refused as a
-/// precision loss ("the plan would end at -1.2055…, not at the target -1.2055…") although its
-/// braking distance is 1.5e-7 rad, far above rounding. Fails today.
+/// Found by the 10⁸-input run (20 such): six joints, the paper's synchronisation with the
+/// spread shape, one joint (5) with a 0.0117 rad/s limit, 455 rad/s² and a start speed of
+/// 1.2e-11 rad/s, 0.305 rad to go in the slow joint's time. Its braking distance (1.5e-7 rad)
+/// is far above rounding, so it is planned, and the plan integrated from its start lands.
+/// Catches a spread shape that drops the tiny braking ramp under the time resolution of the
+/// long plan (it was refused as a precision loss: "the plan would end at -1.2055…").
 #[test]
-#[ignore]
-fn known_a_slow_joint_refused_as_a_precision_loss() {
+fn a_slow_joint_is_planned() {
     let mut p = DynProblem::new(6);
     p.position[..6].copy_from_slice(&[-2.0557106889448384, -1.5632410162508583, -1.0207827878233005, 1.443488212405585, -1.5070267795834287, -1.510322728313115]);
     p.velocity[..6].copy_from_slice(&[-1.2986774007339126, -0.09587036610949035, -0.513841236006035, -0.0012829714239335024, 0.0010180349348054489, 1.1696892449576474e-11]);

@@ -123,16 +123,22 @@ pub enum PlanError {
         bound: f64,
     },
     /// The move cannot be resolved in f64 arithmetic: its distance is lost in rounding against
-    /// its braking distance (v²/2a) at an extreme ratio of scales, so no plan would end on the
-    /// target. Rescale the units or split the move.
-    #[error("joint {joint}: the plan would end at {value}, not at the target {bound}: the distance is below the resolution of the braking distance; rescale or split the move")]
+    /// its braking distance (v²/2a) at an extreme ratio of scales, or a ramp is shorter than the
+    /// time resolution at the end of a very long plan, so no plan would end on the target.
+    /// Rescale the units or split the move.
+    #[error("joint {joint}: the plan would end at {quantity} {value:e}, not at the target's {bound:e}: off by {:e} where {allowed:e} is allowed; the move is beyond f64's resolution at its scale (rescale or split it)", (value - bound).abs())]
     PrecisionLoss {
         /// Joint index.
         joint: usize,
-        /// Where the plan would end (rad or m).
+        /// The end quantity missed: "position" (rad or m) or "velocity" (rad/s or m/s).
+        quantity: &'static str,
+        /// Where the plan would end (rad or m; rad/s or m/s).
         value: f64,
-        /// The target position (rad or m).
+        /// The target (rad or m; rad/s or m/s).
         bound: f64,
+        /// The margin allowed (same unit): the relative accuracy at the profile's own scale
+        /// plus what f64 time resolution costs at its end.
+        allowed: f64,
     },
     /// Step one found no minimum-time profile for the joint: the closed forms lost the move in
     /// rounding (an extreme ratio of its distance, speeds and limits). Rescale the units or

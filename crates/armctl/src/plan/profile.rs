@@ -53,6 +53,10 @@ pub struct Profile {
     start: JointState,
     final_position: f64,
     final_velocity: f64,
+    /// The largest |acceleration| (rad/s² or m/s²) of final pieces dropped as shorter than the
+    /// time resolution at the end ([`Profile::set_duration`]); 0 where none was. What such a
+    /// piece changes of the end velocity is bounded by it ([`Profile::landing`]).
+    dropped_slope: f64,
 }
 
 impl Default for Profile {
@@ -76,6 +80,7 @@ impl Profile {
             start,
             final_position: position,
             final_velocity: 0.0,
+            dropped_slope: 0.0,
         }
     }
 
@@ -124,6 +129,7 @@ impl Profile {
         self.start = start;
         self.final_position = pf;
         self.final_velocity = vf;
+        self.dropped_slope = 0.0;
     }
 
     /// Prepends a piece of constant acceleration `a` lasting `dt` seconds that starts at
@@ -317,13 +323,16 @@ impl Profile {
     /// speed (rad/s or m/s): the end position within `rel` of the largest position magnitude
     /// the profile passes through (its segments' ends), the end velocity within `rel` of its
     /// peak speed, each plus what representing instants near the end in f64 costs at the peak
-    /// speed and acceleration. Scales are the profile's own, so a long, slow or nearly still
-    /// motion is held to what it really does, not to its limits.
+    /// speed and acceleration (that of pieces dropped at the end included). Scales are the profile's own, so a long, slow or nearly still
+    /// motion is held to what it really does, not to its limits. Where it does not land, the
+    /// miss: which end quantity, where integration ends, the target and the margin allowed.
     #[inline(always)]
-    pub(crate) fn landing(&self, rel: f64) -> Option<f64> {
+    pub(crate) fn landing(&self, rel: f64) -> Result<f64, Miss> {
         let mut pmax = self.start.position.abs().fmax(self.final_position.abs());
         let mut vpeak = self.start.velocity.abs().fmax(self.final_velocity.abs());
-        let mut apeak: f64 = 0.0;
+        // a piece dropped at the end as shorter than the time resolution changed the end
+        // velocity by at most its slope times that resolution
+        let mut apeak: f64 = self.dropped_slope;
         for s in self.segments() {
             pmax = pmax.fmax(s.position.abs());
             vpeak = vpeak.fmax(s.velocity.abs());
@@ -337,43 +346,23 @@ impl Profile {
             }
         };
         let te = 4.0 * f64::EPSILON * self.duration;
-        let ok = (p - self.final_position).abs() <= rel * pmax + te * vpeak
-            && (v - self.final_velocity).abs() <= rel * vpeak + te * apeak;
-        ok.then_some(vpeak)
-    }
-
-    /// A cheaper [`Profile::lands`] for a profile just built from known bounds: only the end is
-    /// integrated, and it must lie within `rel` of `pscale` (rad) and of `vscale` (rad/s, at
-    /// least every speed the profile uses) plus the time resolution at `vscale` and `apeak`
-    /// (rad/s²). It catches a closed form that lost its accuracy; the planner's last word on
-    /// every plan is still [`Profile::landing`].
-    #[inline(always)]
-    pub(crate) fn lands_within(&self, rel: f64, pscale: f64, vscale: f64, apeak: f64) -> bool {
-        let (p, v) = match self.len {
-            0 => (self.start.position, self.start.velocity),
-            n => {
-                let s = self.segments[n - 1].state(self.duration);
-                (s.position, s.velocity)
-            }
-        };
-        let te = 4.0 * f64::EPSILON * self.duration;
-        (p - self.final_position).abs() <= rel * pscale + te * vscale
-            && (v - self.final_velocity).abs() <= rel * vscale + te * apeak
+        // MIN_POSITIVE: a relative bound of a subnormal scale underflows to zero, and no
+        // difference below the smallest normal number says anything about accuracy.
+        let ptol = rel * pmax + te * vpeak + f64::MIN_POSITIVE;
+        let vtol = rel * vpeak + te * apeak + f64::MIN_POSITIVE;
+        if !((p - self.final_position).abs() <= ptol) {
+            return Err(Miss { quantity: "position", value: p, target: self.final_position, allowed: ptol });
+        }
+        if !((v - self.final_velocity).abs() <= vtol) {
+            return Err(Miss { quantity: "velocity", value: v, target: self.final_velocity, allowed: vtol });
+        }
+        Ok(vpeak)
     }
 
     /// [`Profile::landing`] as a yes or no.
     #[inline(always)]
     pub(crate) fn lands(&self, rel: f64) -> bool {
-        self.landing(rel).is_some()
-    }
-
-    /// Where integrating the segments from the start ends (rad or m); equals the final position
-    /// up to rounding.
-    pub(crate) fn end_position(&self) -> f64 {
-        match self.len {
-            0 => self.start.position,
-            n => self.segments[n - 1].state(self.duration).position,
-        }
+        self.landing(rel).is_ok()
     }
 
     /// Sets the duration to `t` (s), which differs from the sum of the pieces by rounding only.
@@ -391,6 +380,7 @@ impl Profile {
     fn drop_after(&mut self, t: f64) {
         while self.len > 1 && self.segments[self.len - 1].start_time >= t {
             self.len -= 1;
+            self.dropped_slope = self.dropped_slope.fmax(self.segments[self.len].acceleration.abs());
         }
     }
 
@@ -477,6 +467,7 @@ impl<'a> Builder<'a> {
         out.start.acceleration = if self.len > 0 { out.segments[0].acceleration } else { 0.0 };
         out.final_position = pf;
         out.final_velocity = vf;
+        out.dropped_slope = 0.0;
         !self.overflow
     }
 }
@@ -532,4 +523,17 @@ pub(crate) fn larger(x: f64, y: f64) -> f64 {
     } else {
         y
     }
+}
+
+/// Where a profile's integrated end misses its analytic end ([`Profile::landing`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Miss {
+    /// "position" (rad or m) or "velocity" (rad/s or m/s).
+    pub quantity: &'static str,
+    /// Where integrating the segments ends.
+    pub value: f64,
+    /// The target.
+    pub target: f64,
+    /// The margin allowed.
+    pub allowed: f64,
 }

@@ -127,8 +127,37 @@ impl Step1 {
     };
 }
 
+/// Velocities (rad/s) below which the squares in the closed forms would fall into f64's
+/// subnormal range and lose their digits (1e-140² = 1e-280: a few hundred normal exponents to
+/// spare).
+const TINY_SPEED: f64 = 1e-140;
+
+/// 2⁵⁰⁰: the exact power of two a tiny problem is scaled by (velocities by it, distances by its
+/// square, so that times scale by it too and the acceleration is unchanged).
+const SCALE: f64 = 3.273390607896142e150;
+
 #[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
+    let m = larger(larger(v0.abs(), vf.abs()), (a * d).abs().sqrt());
+    if m > 0.0 && m < TINY_SPEED {
+        // A move of rounding size at speeds whose squares underflow: solved at scale (exactly:
+        // powers of two), its times scaled back. The speed limit may overflow to infinity,
+        // where it never binds (it was above 1e158 rad/s at speeds below 1e-140).
+        let (ds, v0s, vfs) = (d * SCALE * SCALE, v0 * SCALE, vf * SCALE);
+        if ds.is_finite() {
+            let mut s = step1_unscaled(ds, v0s, vfs, vm * SCALE, a)?;
+            let c = &mut s.best;
+            (c.t, c.t1, c.tc, c.t3) = (c.t / SCALE, c.t1 / SCALE, c.tc / SCALE, c.t3 / SCALE);
+            s.t_min /= SCALE;
+            s.blocked = s.blocked.map(|(lo, hi)| (lo / SCALE, hi / SCALE));
+            return Some(s);
+        }
+    }
+    step1_unscaled(d, v0, vf, vm, a)
+}
+
+#[inline(always)]
+fn step1_unscaled(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
     if d == 0.0 && v0 == 0.0 && vf == 0.0 {
         let c = Candidate {
             t: 0.0,

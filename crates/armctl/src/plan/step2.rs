@@ -175,16 +175,25 @@ fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut 
         out.push(t - tk, ((uf - vk) / (t - tk)).fclamp(-a, a));
         return true;
     }
-    // the full-slope change of velocity, first when it leads to the hold level, last otherwise
+    // the full-slope change of velocity, first when it leads to the hold level, last otherwise;
+    // but first whenever it is shorter than the time resolution at `t`: placed last it would
+    // start where f64 cannot tell its start from the end, be dropped, and the plan would end at
+    // the wrong velocity. First, the hold is at `uf` and the bump (or dip) takes the half width
+    // the hold no longer gives (a velocity change of rounding size, so the bump barely changes).
     let ramp = if big_v > 0.0 { a } else { -a };
+    let unresolved = b < 8.0 * f64::EPSILON * t;
     if e > 0.0 {
         // bump above the higher end velocity, under the cap
-        let h = cap - u0.fmax(uf);
-        let first = big_v > 0.0;
+        let first = big_v > 0.0 || unresolved;
+        let (h, area) = if big_v > 0.0 || !unresolved {
+            (cap - u0.fmax(uf), e - half_width)
+        } else {
+            (cap - uf, e + half_width)
+        };
         if first {
             out.push(b, ramp);
         }
-        if !bump(e - half_width, w, h, a, 1.0, out) {
+        if !bump(area, w, h, a, 1.0, out) {
             return false;
         }
         if !first {
@@ -192,12 +201,16 @@ fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut 
         }
     } else {
         // dip below the lower end velocity, down to rest at most
-        let h = u0.fmin(uf);
-        let first = big_v < 0.0;
+        let first = big_v < 0.0 || unresolved;
+        let (h, area) = if big_v < 0.0 || !unresolved {
+            (u0.fmin(uf), -e - half_width)
+        } else {
+            (uf, -e + half_width)
+        };
         if first {
             out.push(b, ramp);
         }
-        if !bump(-e - half_width, w, h, a, -1.0, out) {
+        if !bump(area, w, h, a, -1.0, out) {
             return false;
         }
         if !first {
@@ -264,7 +277,12 @@ fn spread_in(
     } else {
         0.0
     };
-    let tail = if uf < 0.0 {
+    // A backward final velocity so small that reaching it takes less than the time resolution
+    // at `t` is not a reversal f64 can place at the end (the tail would be dropped and the plan
+    // end at rest): the forward profile is asked to end at it instead, its full-slope change
+    // then placed first (see `spread_forward`).
+    let resolved_tail = uf < 0.0 && -uf / a >= 8.0 * f64::EPSILON * t;
+    let tail = if resolved_tail {
         dn += 0.5 * uf * uf / a;
         tm -= -uf / a;
         -uf / a
@@ -274,7 +292,7 @@ fn spread_in(
     if (dn < 0.0 && dn < -TOL * (d.abs() + vm * t)) || (tm < 0.0 && tm < -TOL * t) {
         return false;
     }
-    let (m0, mf) = (u0.fmax(0.0), uf.fmax(0.0));
+    let (m0, mf) = (u0.fmax(0.0), if resolved_tail { 0.0 } else { uf });
     let mut b = Builder::new(out, dir, p0, v0);
     b.push(head, a);
     let ok = if tm > 0.0 {
@@ -334,11 +352,10 @@ pub(crate) fn fixed(
     }
     // a closed form that lost its accuracy at an edge is refused rather than passed on (speeds
     // stay within the limit, the start speed and the final one)
-    if shape == Shape::Spread && spread(p0, v0, pf, vf, vm, cap, a, t, true, out) {
-        let vscale = larger(larger(vm, v0.abs()), vf.abs());
-        if out.lands_within(1e-11, p0.abs().fmax(pf.abs()), vscale, a) {
-            return true;
-        }
+    // (landing judged at the profile's own scale, not its limit's: a joint with a distance far
+    // below its limit's reach may otherwise be accepted standing still)
+    if shape == Shape::Spread && spread(p0, v0, pf, vf, vm, cap, a, t, true, out) && out.lands(1e-11) {
+        return true;
     }
     let dir = direction(pf - p0, v0, vf);
     let (lo, hi) = if dir > 0.0 { (-vm, cap) } else { (-cap, vm) };

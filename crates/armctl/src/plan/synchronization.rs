@@ -369,12 +369,17 @@ pub(crate) fn plan_core(
         // (f64 time resolution at the duration, at its peak speed and acceleration). A move
         // whose distance is lost in rounding against its braking distance (v²/2a, at extreme
         // ratios of scale) fails here rather than being returned wrong.
-        let Some(peak_speed) = tr.profiles[i].landing(1e-9) else {
-            return Err(PlanError::PrecisionLoss {
-                joint: i,
-                value: tr.profiles[i].end_position(),
-                bound: input.target_position[i],
-            });
+        let peak_speed = match tr.profiles[i].landing(1e-9) {
+            Ok(v) => v,
+            Err(m) => {
+                return Err(PlanError::PrecisionLoss {
+                    joint: i,
+                    quantity: m.quantity,
+                    value: m.value,
+                    bound: m.target,
+                    allowed: m.allowed,
+                })
+            }
         };
         tr.daring[i] = peak_speed > options.daring_fraction * input.max_velocity[i];
     }

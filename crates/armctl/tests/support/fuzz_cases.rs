@@ -153,11 +153,9 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
     };
     let moderate = !absurd && !bounded && !options.reject_illogical && options.daring_fraction == d.daring_fraction && (1..=7).contains(&n) && (0..n).all(|j| {
         let s = [p.position[j], p.velocity[j], p.target_position[j], p.target_velocity[j], p.max_velocity[j], p.max_acceleration[j]];
-        // numbers whose squares are normal (or zero): a start speed whose square underflows
-        // (5e-324 rad/s; -2e-160 rad/s, away from a target where it is) with no displacement
-        // is refused by the planner (noticed, left to its owners: the test
-        // `known_a_tiny_start_speed_is_refused` in fuzz_short)
-        s.iter().all(|x| x.is_finite() && x.abs() <= 1e3 && (*x == 0.0 || x.abs() >= 1e-150))
+        // subnormal and tiny numbers included: their squares underflow, which step one
+        // solves at scale (the test `a_tiny_start_speed_is_planned` in fuzz_short)
+        s.iter().all(|x| x.is_finite() && x.abs() <= 1e3)
             && (1e-3..=1e3).contains(&p.max_velocity[j])
             && (1e-3..=1e3).contains(&p.max_acceleration[j])
             && p.velocity[j].abs() <= p.max_velocity[j]
