@@ -111,10 +111,11 @@ fn beyond_time_resolution<const N: usize>(pr: &Problem<N>) -> bool {
 /// The case the random test found: joint 2 has 3.1 µm to go and is asked to arrive at
 /// 704 420 rad/s, so the paper's policy relaxes it to the ≈0.026 rad/s its distance allows,
 /// a ramp of 0.24 ms at the end of joint 0's 1.8e9 s brake — below what f64 time resolves
-/// there. The planner refuses it as `PrecisionLoss` naming joint 2 (a plan returned would land
-/// wrong); the property test skips such cases by [`beyond_time_resolution`].
+/// there ([`beyond_time_resolution`]). It was refused as `PrecisionLoss`; a ramp below the
+/// resolution at the end now goes first (or is dropped within the margin its slope gives), so
+/// it is planned, in both shapes, and the plan checked by integration.
 #[test]
-fn a_ramp_too_short_for_the_time_scale_is_refused_as_precision_loss() {
+fn a_ramp_too_short_for_the_time_scale_is_planned() {
     let pr = Problem::<3> {
         position: [1.0, 1.0, 1.0],
         velocity: [32832.376861932, 1.0, 0.0],
@@ -126,11 +127,10 @@ fn a_ramp_too_short_for_the_time_scale_is_refused_as_precision_loss() {
         max_position: [f64::INFINITY; 3],
     };
     assert!(beyond_time_resolution(&pr));
-    let o = PlanOptions { synchronization: Synchronization::Paper, shape: Shape::Spread, reject_illogical: false, ..Default::default() };
-    match plan(&pr, &o) {
-        Err(PlanError::PrecisionLoss { joint: 2, .. }) => {}
-        Ok(tr) => check_trajectory(&tr, &pr).unwrap(),
-        Err(e) => panic!("{e:?}"),
+    for shape in [Shape::Spread, Shape::Trapezoid] {
+        let o = PlanOptions { synchronization: Synchronization::Paper, shape, reject_illogical: false, ..Default::default() };
+        let tr = plan(&pr, &o).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
+        check_trajectory(&tr, &pr).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
     }
 }
 

@@ -138,22 +138,34 @@ const SCALE: f64 = 3.273390607896142e150;
 
 #[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
-    let m = larger(larger(v0.abs(), vf.abs()), (a * d).abs().sqrt());
-    if m > 0.0 && m < TINY_SPEED {
-        // A move of rounding size at speeds whose squares underflow: solved at scale (exactly:
-        // powers of two), its times scaled back. The speed limit may overflow to infinity,
-        // where it never binds (it was above 1e158 rad/s at speeds below 1e-140).
-        let (ds, v0s, vfs) = (d * SCALE * SCALE, v0 * SCALE, vf * SCALE);
-        if ds.is_finite() {
-            let mut s = step1_unscaled(ds, v0s, vfs, vm * SCALE, a)?;
-            let c = &mut s.best;
-            (c.t, c.t1, c.tc, c.t3) = (c.t / SCALE, c.t1 / SCALE, c.tc / SCALE, c.t3 / SCALE);
-            s.t_min /= SCALE;
-            s.blocked = s.blocked.map(|(lo, hi)| (lo / SCALE, hi / SCALE));
-            return Some(s);
+    // speeds below TINY_SPEED, the distance's reach √(a·|d|) too (compared squared: no root)
+    let ad = (a * d).abs();
+    if larger(v0.abs(), vf.abs()) < TINY_SPEED && ad < TINY_SPEED * TINY_SPEED && (ad > 0.0 || v0 != 0.0 || vf != 0.0) {
+        if let Some(s) = step1_scaled(d, v0, vf, vm, a) {
+            return s;
         }
     }
     step1_unscaled(d, v0, vf, vm, a)
+}
+
+/// A move of rounding size at speeds whose squares underflow, solved at scale (exactly: powers
+/// of two) and its times scaled back; `None` where the scaled distance overflows (then the
+/// unscaled forms are used). The speed limit may overflow to infinity, where it never binds
+/// (it was above 1e158 rad/s at speeds below 1e-140).
+#[cold]
+fn step1_scaled(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Option<Step1>> {
+    let (ds, v0s, vfs) = (d * SCALE * SCALE, v0 * SCALE, vf * SCALE);
+    if !ds.is_finite() {
+        return None;
+    }
+    let Some(mut s) = step1_unscaled(ds, v0s, vfs, vm * SCALE, a) else {
+        return Some(None);
+    };
+    let c = &mut s.best;
+    (c.t, c.t1, c.tc, c.t3) = (c.t / SCALE, c.t1 / SCALE, c.tc / SCALE, c.t3 / SCALE);
+    s.t_min /= SCALE;
+    s.blocked = s.blocked.map(|(lo, hi)| (lo / SCALE, hi / SCALE));
+    Some(Some(s))
 }
 
 #[inline(always)]

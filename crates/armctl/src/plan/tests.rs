@@ -435,6 +435,17 @@ fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
     p.target_velocity = [v];
     let options = PlanOptions { reject_illogical: false, shape: Shape::Trapezoid, ..Default::default() };
     let err = plan(&p, &options).unwrap_err();
-    assert!(matches!(err, PlanError::PrecisionLoss { joint: 0, .. }), "{err}");
+    let PlanError::PrecisionLoss { joint: 0, quantity, value, bound, allowed } = err else {
+        panic!("{err}");
+    };
+    // The message can be read: the two ends print differently, and the miss is more than the
+    // margin it names (it once printed the same number twice, without a margin).
+    let msg = err.to_string();
+    assert_eq!(quantity, "position", "{msg}");
+    assert!((value - bound).abs() > allowed && allowed > 0.0, "{msg}");
+    assert_ne!(format!("{value:e}"), format!("{bound:e}"), "{msg}");
+    for part in [format!("position {value:e}"), format!("target's {bound:e}"), format!("{allowed:e} is allowed")] {
+        assert!(msg.contains(&part), "{msg} lacks {part}");
+    }
 }
 
