@@ -316,78 +316,65 @@ fn set_opt(d: &Bound<'_, PyDict>, key: &str, v: Option<usize>) -> PyResult<()> {
 fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
     d.set_item("reason", r.to_string())?;
     set_opt(d, "joint", errors::fault_joint(r))?;
-    let cause = match r {
+    match r {
         FaultReason::NonFiniteMeasurement { quantity, value, .. } => {
             d.set_item("quantity", *quantity)?;
             d.set_item("value", *value)?;
-            "non_finite_measurement"
         }
         FaultReason::ImplausibleMeasurement { quantity, value, bound, .. } => {
             d.set_item("quantity", *quantity)?;
             d.set_item("value", *value)?;
             d.set_item("bound", *bound)?;
-            "implausible_measurement"
         }
-        FaultReason::NonFiniteCommand { .. } => "non_finite_command",
+        FaultReason::NonFiniteCommand { .. } => {}
         FaultReason::PositionJump { jump, expected, .. } => {
             d.set_item("jump", *jump)?;
             d.set_item("expected", *expected)?;
-            "position_jump"
         }
         FaultReason::TachometerDisagrees { window, tachometer, encoder, .. } => {
             d.set_item("window", *window)?;
             d.set_item("tachometer", *tachometer)?;
             d.set_item("encoder", *encoder)?;
-            "tachometer_disagrees"
         }
         FaultReason::MissedTicks { gap, bound } => {
             d.set_item("gap", *gap)?;
             d.set_item("bound", *bound)?;
-            "missed_ticks"
         }
         FaultReason::Stalled { ticks, pushed, moved, command, .. } => {
             d.set_item("ticks", *ticks)?;
             d.set_item("pushed", *pushed)?;
             d.set_item("moved", *moved)?;
             d.set_item("command", *command)?;
-            "stalled"
         }
-        FaultReason::NominalDynamics { .. } => "nominal_dynamics",
+        FaultReason::NominalDynamics { .. } => {}
         FaultReason::StaleMeasurement { age, limit } => {
             d.set_item("age", *age)?;
             d.set_item("limit", *limit)?;
-            "stale_measurement"
         }
         FaultReason::TimeNotAdvancing { time, last } => {
             d.set_item("time", *time)?;
             d.set_item("last", *last)?;
-            "time_not_advancing"
         }
         FaultReason::MovePlanFailed { move_id, error } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("plan_error_kind", error.kind().as_str())?;
-            "move_plan_failed"
         }
         FaultReason::ReplanFailed { move_id, error } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("plan_error_kind", error.kind().as_str())?;
-            "replan_failed"
         }
         FaultReason::TooManyReplans { alarms, max, .. } => {
             d.set_item("alarms", *alarms)?;
             d.set_item("max", *max)?;
-            "too_many_replans"
         }
         FaultReason::AtFloor { floor, .. } => {
             d.set_item("floor", *floor)?;
-            "at_floor"
         }
         FaultReason::NoTorqueMargin { margin, .. } => {
             d.set_item("margin", *margin)?;
-            "no_torque_margin"
         }
-    };
-    d.set_item("cause", cause)
+    }
+    d.set_item("cause", r.name())
 }
 
 /// One event as a dict: `t` (s), `kind`, `joint` where the event has one, and the kind's own
@@ -725,9 +712,8 @@ impl PyController {
     /// * "arrival" (one per joint): `move_id`, `joint`, `position_error` (target − measured,
     ///   rad), `velocity` (rad/s);
     /// * "stopping": `move_id`; "aborted": `move_id`, `joint`, `path_error` (rad);
-    /// * "fault": `reason` (text), `cause` ("non_finite_measurement", "stale_measurement",
-    ///   "time_not_advancing", "move_plan_failed", "replan_failed", "too_many_replans",
-    ///   "at_floor", "no_torque_margin"), `joint` where there is one, and the cause's values;
+    /// * "fault": `reason` (text), `cause` (one of `armctl.FAULT_CAUSES`: "too_many_replans",
+    ///   "stale_measurement", …; the run log's fault `reason` is the same name), `joint` where there is one, and the cause's values;
     /// * "cleared".
     ///
     /// The binding drains the core's fixed ring after every call that can produce events
@@ -1429,5 +1415,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(oracle_time_scale, m)?)?;
     m.add_function(wrap_pyfunction!(critical_payload, m)?)?;
     m.add("CONTROL_STATES", STATE_NAMES)?;
+    m.add("FAULT_CAUSES", FaultReason::NAMES)?;
     Ok(())
 }

@@ -335,6 +335,10 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
             with_attrs(py, ControlError::new_err(e.to_string()), Some(expected.min(got)), setting, None)
         }
         CoreControlError::NotFinite { joint, .. } => with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), None, None),
+        CoreControlError::NoInertia { joint, missing } => {
+            let setting = if missing.starts_with("gains") { "gains" } else { "max_acceleration" };
+            with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), Some(setting), None)
+        }
         CoreControlError::Frame { .. } => with_attrs(py, ControlError::new_err(e.to_string()), None, Some("frame"), None),
         other => with_attrs(py, ControlError::new_err(other.to_string()), None, None, None),
     }

@@ -233,7 +233,7 @@ def test_all_is_the_public_api():
 
 # Members that carry no physical quantity, so their docstrings need no unit.
 UNITLESS = {
-    "dof", "name", "__version__", "CONTROL_STATES", "state", "state_names", "states", "sensor_side",
+    "dof", "name", "__version__", "CONTROL_STATES", "FAULT_CAUSES", "state", "state_names", "states", "sensor_side",
     "daring", "extended", "relaxed", "daring_joints", "overspeed_joints", "switched", "wants_brakes",
     "queued", "clear_fault", "release_brakes", "engage_brakes", "drop_payload", "joint_kinds",
     "snapshot", "puma560", "puma560_modified", "vicarm", "stanford", "from_urdf", "blocked_intervals",
@@ -257,7 +257,7 @@ def test_every_public_name_has_a_docstring_with_units():
     missing, unitless = [], []
     for name in armctl.__all__:
         obj = getattr(armctl, name)
-        if name in ("__version__", "CONTROL_STATES") or (isinstance(obj, type) and issubclass(obj, Exception)):
+        if name in ("__version__", "CONTROL_STATES", "FAULT_CAUSES") or (isinstance(obj, type) and issubclass(obj, Exception)):
             continue
         doc = (obj.__doc__ or "").strip()
         if not doc:

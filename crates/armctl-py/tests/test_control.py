@@ -2,6 +2,7 @@
 the errors, and the oracle. Each test names the wrong code it would catch."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -247,6 +248,7 @@ def test_nan_measurement_faults_and_torques_stay_finite():
     assert c.state == "fault" and np.all(np.isfinite(tau))
     f = c.events[-1]
     assert f["kind"] == "fault" and f["joint"] == 3 and f["cause"] == "non_finite_measurement" and f["quantity"] == "velocity"
+    assert f["cause"] in armctl.FAULT_CAUSES
     assert math.isnan(f["value"])
     for k in range(4, 200):
         bad = [float("nan")] * 6 if k < 100 else Q0
@@ -431,3 +433,13 @@ def test_the_payload_estimate_comes_after_a_move_on_the_built_in_plant():
     assert abs(e.mass - 2.0) < 0.2 and 0 < e.mass_std < 0.2 and e.com.shape == (3,) and e.updates > 150
     reported = [ev for ev in log.events if ev["kind"] == "payload_estimate"]
     assert reported and reported[-1]["mass"] == pytest.approx(e.mass, rel=1e-12)
+
+
+def test_fault_causes_are_the_cores_names():
+    # Catches a hand-kept list in the binding that falls behind the core's reasons (it once
+    # listed 8 of 15) or names one twice.
+    causes = armctl.FAULT_CAUSES
+    assert len(causes) == len(set(causes)) == 15
+    assert all(re.fullmatch(r"[a-z]+(_[a-z]+)*", c) for c in causes), causes
+    for c in ("too_many_replans", "stale_measurement", "stalled", "no_torque_margin", "nominal_dynamics"):
+        assert c in causes

@@ -555,6 +555,48 @@ fn c21_stall_window_too_long() {
     shows("C21", &e, "stall_ticks = 1000000 is invalid: must be at most 60000 (a minute at 1 kHz)");
 }
 
+/// C22. A URDF without inertial data (every mass and inertia zero): its gains and default
+/// acceleration limits cannot come from the model. Catches a controller built with zero gains
+/// and infinite limits (it was accepted, and the first move refused with "max_acceleration is
+/// inf"), and one that refuses although the user gave both.
+#[test]
+fn c22_an_arm_without_inertial_data() {
+    let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm6.urdf")).unwrap();
+    let massless: String = xml
+        .lines()
+        .map(|l| {
+            if l.contains("<mass ") {
+                "<mass value=\"0\"/>"
+            } else if l.contains("<inertia ") {
+                "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let arm = ArmModel::from_urdf_str(&massless).expect("a URDF without masses is a valid kinematic model");
+    let n = arm.dof();
+    for scheme in [ControllerConfig::default(), ControllerConfig::paper()] {
+        let e = Controller::new(arm.clone(), scheme.clone()).expect_err("refused");
+        assert!(matches!(e, ControlError::NoInertia { joint: 0, missing: "gains and max_acceleration" }), "{e:?}");
+        let mut c = scheme.clone();
+        c.max_acceleration = Some(vec![2.0; n]);
+        let e = Controller::new(arm.clone(), c).expect_err("refused");
+        assert!(matches!(e, ControlError::NoInertia { joint: 0, missing: "gains" }), "{e:?}");
+        let mut c = scheme;
+        c.gains = Gains::Custom(vec![JointGains { proportional: 50.0, integral: 100.0, derivative: 5.0 }; n]);
+        c.max_acceleration = Some(vec![2.0; n]);
+        let mut ctl = Controller::new(arm.clone(), c).expect("both given: accepted");
+        ctl.update(0.0, &Measurement::new(0.0, &vec![0.0; n], &vec![0.0; n]).unwrap()).unwrap();
+        let mut target = vec![0.0; n];
+        target[0] = 0.3;
+        ctl.move_to(&target, None).expect("a move with the limits given");
+    }
+    let e = Controller::new(arm, ControllerConfig::default()).expect_err("refused");
+    shows("C22", &e, "joint 0: the arm model gives it no inertia (no mass beyond it, no drive armature), so its gains and max_acceleration cannot be derived from the model; give gains and max_acceleration, or the model's inertial data");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

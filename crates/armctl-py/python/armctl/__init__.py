@@ -43,6 +43,7 @@ A value that is not a number at all (a string where a vector belongs) raises ``T
 from armctl import _native
 from armctl._native import (
     CONTROL_STATES,
+    FAULT_CAUSES,
     Arm,
     ControlError,
     Controller,
@@ -95,6 +96,7 @@ __all__ = [
     "oracle_time_scale",
     "critical_payload",
     "CONTROL_STATES",
+    "FAULT_CAUSES",
     # scenario files and run logs (armctl run)
     "run_scenario",
     # figures (matplotlib, optional)

@@ -46,6 +46,8 @@ _Event = dict[str, Any]
 
 __version__: str
 CONTROL_STATES: list[_ControlState]
+# Every fault event's "cause" (the run log's fault "reason" names the same), in the core's order.
+FAULT_CAUSES: list[str]
 
 # ---------------------------------------------------------------------------------------------
 # errors
@@ -453,7 +455,7 @@ class PayloadEstimate:
         """Standard deviations of the centre of mass, (3,) m."""
     @property
     def updates(self) -> int:
-        """Ticks of data the estimate was made from."""
+        """Ticks of data the estimate was made from (a count, dimensionless; at 1 kHz each is 1e-3 s of motion)."""
 
 class Controller:
     """The paper's controller for one arm: servo, tracking supervisor and motion queue (rad, rad/s, rad/s², N·m, s)."""

@@ -552,6 +552,21 @@ impl Controller {
             positive("alarm_error", v)?;
             alarm = arr(v);
         }
+        // a joint the model gives no inertia (a URDF without inertial data) would get zero gains
+        // and an infinite acceleration limit from it: refused unless the user gives both
+        let home_inertia = super::limits::home_inertia(&arm)?;
+        let custom_gains = matches!(c.gains, Gains::Custom(_));
+        if let Some(joint) = (0..n).find(|&i| !(home_inertia[i] > 0.0)) {
+            let missing = match (custom_gains, amax_given) {
+                (false, false) => Some("gains and max_acceleration"),
+                (false, true) => Some("gains"),
+                (true, false) => Some("max_acceleration"),
+                (true, true) => None,
+            };
+            if let Some(missing) = missing {
+                return Err(ControlError::NoInertia { joint, missing });
+            }
+        }
         let mut tuned = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
         tuned_gains(&arm, &mut tuned[..n])?;
         let gains: Vec<JointGains> = match &c.gains {
@@ -600,7 +615,6 @@ impl Controller {
             rate = arr(v);
         }
         let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo).with_torque_rate(&rate[..n]);
-        let home_inertia = super::limits::home_inertia(&arm)?;
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
         Ok(Self {

@@ -191,6 +191,31 @@ pub enum FaultReason {
 }
 
 impl FaultReason {
+    /// The reason's one name, read by the run logs, the CLI and Python (every name:
+    /// [`FaultReason::NAMES`]).
+    pub fn name(&self) -> &'static str {
+        match self {
+            FaultReason::NonFiniteMeasurement { .. } => "non_finite_measurement",
+            FaultReason::ImplausibleMeasurement { .. } => "implausible_measurement",
+            FaultReason::PositionJump { .. } => "position_jump",
+            FaultReason::TachometerDisagrees { .. } => "tachometer_disagrees",
+            FaultReason::Stalled { .. } => "stalled",
+            FaultReason::MissedTicks { .. } => "missed_ticks",
+            FaultReason::NonFiniteCommand { .. } => "non_finite_command",
+            FaultReason::StaleMeasurement { .. } => "stale_measurement",
+            FaultReason::TimeNotAdvancing { .. } => "time_not_advancing",
+            FaultReason::MovePlanFailed { .. } => "move_plan_failed",
+            FaultReason::ReplanFailed { .. } => "replan_failed",
+            FaultReason::TooManyReplans { .. } => "too_many_replans",
+            FaultReason::AtFloor { .. } => "at_floor",
+            FaultReason::NominalDynamics { .. } => "nominal_dynamics",
+            FaultReason::NoTorqueMargin { .. } => "no_torque_margin",
+        }
+    }
+
+    /// Every reason's [`FaultReason::name`], in declaration order.
+    pub const NAMES: [&'static str; 15] = ["non_finite_measurement", "implausible_measurement", "position_jump", "tachometer_disagrees", "stalled", "missed_ticks", "non_finite_command", "stale_measurement", "time_not_advancing", "move_plan_failed", "replan_failed", "too_many_replans", "at_floor", "nominal_dynamics", "no_torque_margin"];
+
     /// The joint the fault names, if it names one.
     pub fn joint(&self) -> Option<usize> {
         match self {
@@ -410,5 +435,61 @@ impl EventRing {
 
     pub fn lost(&self) -> u64 {
         self.lost
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arm::dynamics::DynamicsError;
+
+    /// One reason of every kind, in declaration order.
+    fn one_of_each() -> Vec<FaultReason> {
+        let plan = PlanError::InvalidOption { name: "daring_fraction", value: 2.0 };
+        let dynamics = DynamicsError::Length { what: "q", expected: 6, got: 5 };
+        vec![
+            FaultReason::NonFiniteMeasurement { joint: 1, quantity: "position", value: f64::NAN },
+            FaultReason::ImplausibleMeasurement { joint: 1, quantity: "velocity", value: 1e9, bound: 1e3 },
+            FaultReason::PositionJump { joint: 1, jump: 0.5, expected: 0.001 },
+            FaultReason::TachometerDisagrees { joint: 1, window: 0.05, tachometer: 0.1, encoder: 0.0 },
+            FaultReason::Stalled { joint: 1, ticks: 500, pushed: 400, moved: 0.0, command: 10.0 },
+            FaultReason::MissedTicks { gap: 0.1, bound: 0.006 },
+            FaultReason::NonFiniteCommand { joint: 1 },
+            FaultReason::StaleMeasurement { age: 0.1, limit: 0.005 },
+            FaultReason::TimeNotAdvancing { time: 1.0, last: 1.0 },
+            FaultReason::MovePlanFailed { move_id: 0, error: plan },
+            FaultReason::ReplanFailed { move_id: 0, error: plan },
+            FaultReason::TooManyReplans { joint: 1, alarms: 9, max: 8 },
+            FaultReason::AtFloor { joint: 1, floor: 0.01 },
+            FaultReason::NominalDynamics { error: dynamics },
+            FaultReason::NoTorqueMargin { joint: 1, margin: -1.0 },
+        ]
+    }
+
+    /// Each name is its variant's identifier in snake case, derived here from the `Debug`
+    /// output (independently of the hand-written match), the names are distinct, and `NAMES`
+    /// lists them all. Catches a name copied to the wrong variant, a variant added without
+    /// its own name, or a list that falls behind the enum.
+    #[test]
+    fn every_fault_reason_has_its_own_name() {
+        let reasons = one_of_each();
+        assert_eq!(reasons.len(), FaultReason::NAMES.len());
+        for (r, listed) in reasons.iter().zip(FaultReason::NAMES) {
+            let debug = format!("{r:?}");
+            let ident = debug.split([' ', '{', '(']).next().unwrap();
+            let mut snake = String::new();
+            for (i, c) in ident.chars().enumerate() {
+                if c.is_ascii_uppercase() && i > 0 {
+                    snake.push('_');
+                }
+                snake.push(c.to_ascii_lowercase());
+            }
+            assert_eq!(r.name(), snake, "{debug}");
+            assert_eq!(r.name(), listed, "NAMES out of order at {debug}");
+        }
+        let mut names = FaultReason::NAMES.to_vec();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), FaultReason::NAMES.len(), "a name is used twice");
     }
 }

@@ -118,6 +118,17 @@ pub enum ControlError {
     /// The nominal dynamics failed.
     #[error("dynamics: {0}")]
     Dynamics(#[from] crate::arm::dynamics::DynamicsError),
+    /// The arm model gives a joint no inertia at the home pose (no mass beyond it, no drive
+    /// armature: a URDF without inertial data), so the gains and the acceleration limit the
+    /// controller derives from the model would be zero and infinite; refused unless both are
+    /// given (`gains = Gains::Custom(…)` and `max_acceleration`).
+    #[error("joint {joint}: the arm model gives it no inertia (no mass beyond it, no drive armature), so its {missing} cannot be derived from the model; give {missing}, or the model's inertial data")]
+    NoInertia {
+        /// Joint index.
+        joint: usize,
+        /// What must then be given: "gains", "max_acceleration" or "gains and max_acceleration".
+        missing: &'static str,
+    },
     /// A move was asked before the first `update`: the controller does not know where the arm is.
     #[error("no measurement yet: call update once before the first move, so the controller knows where the arm is")]
     NotStarted,

@@ -245,41 +245,9 @@ pub(crate) fn event_move_id(kind: &EventKind) -> Option<u32> {
 pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
     match *kind {
         EventKind::Alarm { joint, .. } | EventKind::Arrival { joint, .. } | EventKind::Aborted { joint, .. } => Some(joint),
-        EventKind::Fault { reason } => match reason {
-            FaultReason::NonFiniteMeasurement { joint, .. }
-            | FaultReason::ImplausibleMeasurement { joint, .. }
-            | FaultReason::NonFiniteCommand { joint }
-            | FaultReason::PositionJump { joint, .. }
-            | FaultReason::TachometerDisagrees { joint, .. }
-            | FaultReason::Stalled { joint, .. }
-            | FaultReason::TooManyReplans { joint, .. }
-            | FaultReason::AtFloor { joint, .. }
-            | FaultReason::NoTorqueMargin { joint, .. } => Some(joint),
-            FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
-            // the stale or out-of-order reading names no joint, nor do reasons of the whole arm
-            _ => None,
-        },
+        EventKind::Fault { reason } => reason.joint(),
         _ => None,
     }
-}
-
-/// The fault's variant in snake case (`too_many_replans`), read from its `Debug` name so that
-/// a reason added to the controller is named too (a fault is rare: the allocation is no cost).
-fn fault_name(reason: &FaultReason) -> String {
-    let debug = format!("{reason:?}");
-    let ident = debug.split([' ', '{', '(']).next().unwrap_or("fault");
-    let mut out = String::new();
-    for (i, c) in ident.chars().enumerate() {
-        if c.is_ascii_uppercase() {
-            if i > 0 {
-                out.push('_');
-            }
-            out.push(c.to_ascii_lowercase());
-        } else {
-            out.push(c);
-        }
-    }
-    out
 }
 
 /// The fields of an event other than its time, kind, move and joint, as a JSON object
@@ -323,7 +291,7 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
             o.num("path_error", *path_error);
         }
         EventKind::Fault { reason } => {
-            o.text("reason", &fault_name(reason)).text("message", &reason.to_string());
+            o.text("reason", reason.name()).text("message", &reason.to_string());
             match *reason {
                 FaultReason::TooManyReplans { alarms, max, .. } => {
                     o.int("alarms", alarms as u64).int("max", max as u64);
@@ -408,8 +376,8 @@ mod tests {
                 assert_eq!(b, b"null");
             }
         }
-        assert_eq!(fault_name(&FaultReason::TooManyReplans { joint: 1, alarms: 9, max: 8 }), "too_many_replans");
-        assert_eq!(fault_name(&FaultReason::StaleMeasurement { age: 0.1, limit: 0.005 }), "stale_measurement");
+        assert_eq!(FaultReason::TooManyReplans { joint: 1, alarms: 9, max: 8 }.name(), "too_many_replans");
+        assert_eq!(FaultReason::StaleMeasurement { age: 0.1, limit: 0.005 }.name(), "stale_measurement");
         out.clear();
         f64_json(&mut out, f64::NAN);
         f64_csv(&mut out, f64::NAN);
