@@ -112,7 +112,8 @@ velocity_noise_floor (rad/s), delay_ticks
 max_velocity, max_acceleration, max_torque, alarm_error, max_torque_rate (N·m/s) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s)
   [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
 smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
-\"encoder_difference\", feedforward_acceleration, feedforward_gravity, bumpless_time_constant (s), integral_deadband (rad)
+\"encoder_difference\" | \"observer\", feedforward_acceleration, feedforward_gravity, model_feedforward, payload_feedforward, \
+gain_schedule, bumpless_time_constant (s), integral_deadband (rad)
   [controller.supervisor] enabled, action = \"replan\" | \"abort_and_hold\", ease, min_fraction, max_replans, \
 replan_latency (s), forbid_overspeed, min_samples, state_samples
   [controller.plan]       synchronization = \"paper\" | \"exact\", shape = \"spread\" | \"trapezoid\", daring_fraction, \

@@ -330,6 +330,7 @@ struct ServoSection {
     bumpless_time_constant: Option<f64>,
     integral_deadband: Option<f64>,
     model_feedforward: Option<bool>,
+    payload_feedforward: Option<bool>,
     gain_schedule: Option<bool>,
 }
 
@@ -683,6 +684,7 @@ fn controller_key(quantity: &str, joint: Option<usize>) -> String {
         "dt" => "plant.dt".to_string(),
         "servo.integral.horizon" => "controller.servo.integral_horizon".to_string(),
         "servo.smoothing" => "controller.servo.smoothing_memory".to_string(),
+        "servo.feedforward.payload" => "controller.servo.payload_feedforward".to_string(),
         q if q.starts_with("gains.") => {
             return format!("controller.custom_gains[{}].{}", joint.unwrap_or(0), &q["gains.".len()..]);
         }
@@ -941,6 +943,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             acceleration: sv.feedforward_acceleration.unwrap_or(ds.feedforward.acceleration),
             gravity: sv.feedforward_gravity.unwrap_or(ds.feedforward.gravity),
             model: sv.model_feedforward.unwrap_or(ds.feedforward.model),
+            payload: sv.payload_feedforward.unwrap_or(ds.feedforward.payload),
         },
         gain_schedule: sv.gain_schedule.unwrap_or(ds.gain_schedule),
         bumpless_time_constant: sv.bumpless_time_constant.unwrap_or(ds.bumpless_time_constant),

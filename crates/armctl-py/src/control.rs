@@ -45,12 +45,13 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 36] = [
+const SETTINGS: [&str; 37] = [
     "scheme",
     "identify_payload",
     "predict",
     "observer",
     "model_feedforward",
+    "payload_feedforward",
     "gain_schedule",
     "supervisor_mode",
     "gains",
@@ -196,6 +197,7 @@ fn parse_config(
                 };
             }
             "model_feedforward" => c.servo.feedforward.model = flag(py, v, s)?,
+            "payload_feedforward" => c.servo.feedforward.payload = flag(py, v, s)?,
             "predict" => c.supervisor.predict = flag(py, v, s)?,
             "identify_payload" => {
                 c.payload = if flag(py, v, s)? { Some(c.payload.unwrap_or(ControllerConfig::model().payload.unwrap_or_default())) } else { None };
@@ -525,7 +527,9 @@ impl PyPayloadEstimate {
 ///   servo and supervisor); every other setting changes the scheme's configuration;
 /// * model scheme: `observer` = True | False/None | dict(bandwidth=20.0 rad/s,
 ///   velocity_bandwidth=150.0 rad/s, tachometer_gain=15.0 1/s, compensation=0.0);
-///   `model_feedforward` = True; `gain_schedule` = True; `supervisor_mode` = "feasibility" |
+///   `model_feedforward` = True; `payload_feedforward` = False (the identified payload added to
+///   the feed-forward, N·m, once its estimate is ready; needs `identify_payload`; it hurts
+///   where the drives have dynamics the model lacks, see BENCHMARKS.md); `gain_schedule` = True; `supervisor_mode` = "feasibility" |
 ///   "paper"; `predict` = False; `identify_payload` = True (the estimate in
 ///   `payload_estimate` and as `payload_estimate` events);
 /// * servo: `gains` = "torque" (the model scheme's) | "tuned" (the paper scheme's) | "paper" |

@@ -308,6 +308,7 @@ pub fn control_setting(quantity: &str) -> (&str, &str) {
         "servo.integral.horizon" => ("integral", "integral horizon"),
         "servo.smoothing" => ("smoothing", "smoothing memory length"),
         "plan.daring_fraction" => ("daring_fraction", "daring_fraction"),
+        "servo.feedforward.payload" => ("payload_feedforward", "payload_feedforward"),
         "gains.proportional" => ("gains", "gains kp"),
         "gains.integral" => ("gains", "gains ki"),
         "gains.derivative" => ("gains", "gains kd"),

@@ -597,6 +597,19 @@ fn c22_an_arm_without_inertial_data() {
     shows("C22", &e, "joint 0: the arm model gives it no inertia (no mass beyond it, no drive armature), so its gains and max_acceleration cannot be derived from the model; give gains and max_acceleration, or the model's inertial data");
 }
 
+/// C23. The identified payload's feed-forward asked without the identification (the paper's
+/// scheme has none). Catches an option that silently does nothing.
+#[test]
+fn c23_payload_feedforward_without_identification() {
+    let e = config_error(|c| c.servo.feedforward.payload = true);
+    assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "servo.feedforward.payload", .. }), "{e:?}");
+    shows("C23", &e, "servo.feedforward.payload = NaN is invalid: the identified payload's feed-forward needs the model feed-forward and the payload identification on");
+    // with both on (the default scheme) it is taken
+    let mut c = ControllerConfig::default();
+    c.servo.feedforward.payload = true;
+    Controller::new(ArmModel::vicarm(), c).expect("accepted");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

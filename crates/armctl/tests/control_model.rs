@@ -201,6 +201,54 @@ fn the_default_scheme_identifies_an_unknown_payload() {
     assert!((e.mass - 2.0).abs() < 0.2, "{} kg", e.mass);
 }
 
+/// The identified payload fed forward (`servo.feedforward.payload`): on the built-in PUMA 560
+/// with 4 kg at the flange the controller was not told of, a move out identifies it, and on
+/// the move back the tracking error of the joints that carry its weight (0–2: measured link
+/// position against the reference, the largest over the move) is smaller with the payload in
+/// the feed-forward than without — the plant, not the controller's own numbers, says so — and
+/// the identification still finds the whole mass (the payload term kept out of what the
+/// observer takes to produce the planned acceleration). Catches a payload term of the wrong
+/// sign or at the wrong state, one never applied, and one fed back into the identification
+/// (which then settled at half the mass). The wrist's roll (joint 5) is not held to it: the
+/// centre of mass is identified centimetres off (biased by what the nominal model lacks), and
+/// that offset puts a torque on the roll that the true payload, centred on it, does not.
+#[test]
+fn the_identified_payload_fed_forward_tracks_closer() {
+    use armctl::arm::Payload;
+    use armctl::experiment::{run, Move, RunOptions};
+    use armctl::sim::{Plant, PlantConfig};
+    let arm = ArmModel::puma560();
+    let out = [0.6, -0.4, 0.5, 0.0, 0.3, 0.0];
+    let run_back = |payload_ff: bool| {
+        let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
+        plant.reset(&Q0, &[0.0; 6]).unwrap();
+        plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+        let mut config = ControllerConfig::default();
+        config.servo.feedforward.payload = payload_ff;
+        let mut c = Controller::new(arm.clone(), config).unwrap();
+        let r = run(&mut plant, &mut c, &[Move::to(&out), Move::to(&Q0)], &RunOptions { max_duration: 8.0, settle: Some(0.3) }).unwrap();
+        let mass = c.payload_estimate().expect("identified").mass;
+        // the move back: from the second move's start to its end
+        let started: Vec<f64> = r.events.iter().filter(|e| matches!(e.kind, EventKind::Started { .. })).map(|e| e.time).collect();
+        assert_eq!(started.len(), 2, "{:?}", r.events);
+        let mut worst = [0.0f64; 6];
+        for k in r.ticks.iter().filter(|k| k.time > started[1] && k.state == ControlState::Moving) {
+            for j in 0..6 {
+                worst[j] = worst[j].max((k.reference[j].position - k.link_position[j]).abs());
+            }
+        }
+        eprintln!("payload fed forward {payload_ff}: {mass:.3} kg identified, worst tracking error per joint (rad) {worst:.5?}");
+        (mass, worst)
+    };
+    let ((m_without, without), (m_with, with)) = (run_back(false), run_back(true));
+    for m in [m_without, m_with] {
+        assert!((m - 4.0).abs() < 0.4, "{m} kg identified of 4");
+    }
+    for j in 0..3 {
+        assert!(with[j] < 0.7 * without[j], "joint {j}: {} rad with, {} rad without", with[j], without[j]);
+    }
+}
+
 /// The default scheme's tick allocates nothing: a closed loop on the built-in PUMA 560 through
 /// moves with a payload it was not told of (the observer, the payload identification, the
 /// feed-forward, the scheduled gains, alarms and replans), counted by the counting allocator
@@ -216,6 +264,7 @@ fn the_default_scheme_tick_does_not_allocate() {
     plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
     let mut config = ControllerConfig::default();
     config.supervisor.predict = true;
+    config.servo.feedforward.payload = true;
     let mut c = Controller::new(arm, config).unwrap();
     let mut events = Vec::with_capacity(1 << 14);
     let (mut counted, mut sink) = (0usize, 0.0);

@@ -400,6 +400,8 @@ class _ControllerConfig(TypedDict, total=False):
     observer: bool | _ObserverOptions | None
     identify_payload: bool
     model_feedforward: bool
+    # the identified payload's torque (N·m) added to the feed-forward once its estimate is ready
+    payload_feedforward: bool
     gain_schedule: bool
     supervisor_mode: Literal["feasibility", "paper"]
     # servo

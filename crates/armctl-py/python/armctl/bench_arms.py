@@ -169,7 +169,8 @@ ARMS: dict[str, ArmSpec] = {
 #: ``default`` is the controller as it comes; ``paper`` the paper's gain structure (ratios
 #: 5, 3/16, 8 on the tuned derivative gain) and its 20 ms of replanning;
 #: ``gravity-ff`` adds the model's gravity to the servo's command; ``abort`` holds the arm
-#: at an alarm instead of replanning; ``fixed-plan`` runs without the supervisor.
+#: at an alarm instead of replanning; ``fixed-plan`` runs without the supervisor;
+#: ``payload-ff`` feeds the identified payload forward.
 CONTENDERS: dict[str, dict[str, Any]] = {
     # the default (the model-based scheme): model feed-forward, torque-scaled gains, the
     # observer, the feasibility supervisor
@@ -182,6 +183,8 @@ CONTENDERS: dict[str, dict[str, Any]] = {
     "abort": {"scheme": "paper", "alarm_action": "abort"},
     # the default servo on the fixed plan, no supervisor
     "fixed-plan": {"supervisor": False},
+    # the default with the identified payload added to the feed-forward
+    "payload-ff": {"payload_feedforward": True},
 }
 
 #: The payloads, λ = m/m_crit (dimensionless).

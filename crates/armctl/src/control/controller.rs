@@ -502,6 +502,9 @@ impl Controller {
         } else if so.velocity == VelocitySource::Observer {
             return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.velocity", value: f64::NAN, reason: "the observer's velocity needs the observer: give observer options" });
         }
+        if so.feedforward.payload && !(so.feedforward.model && c.payload.is_some()) {
+            return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.feedforward.payload", value: f64::NAN, reason: "the identified payload's feed-forward needs the model feed-forward and the payload identification on" });
+        }
         let payload_id = match (&c.payload, &c.observer) {
             (None, _) => None,
             (Some(_), None) => return Err(ControlError::InvalidConfig { joint: None, quantity: "payload", value: f64::NAN, reason: "payload identification needs the observer's load estimate: give observer options" }),
@@ -1079,6 +1082,7 @@ impl Controller {
         self.nominal_feedforward(&reference, &mut ff);
         self.feedforward = ff;
         let mut total = ff;
+        self.payload_feedforward(&reference, &mut total);
         if let Some(o) = &mut self.observer {
             for i in 0..n {
                 o.set_adapting(i, !holding || o.velocity(i).abs() > ADAPT_SPEED);
@@ -1173,6 +1177,40 @@ impl Controller {
     /// mass (it needs motion: nothing is identified before the first move).
     pub fn payload_estimate(&self) -> Option<PayloadEstimate> {
         self.payload_id.as_ref().and_then(|id| id.estimate())
+    }
+
+    /// The identified payload's torque at the planned state (N·m) added into `total` where the
+    /// servo's options feed it forward and the estimate is ready: `Y(q_d, q̇_d, q̈_d)·φ̂`. Kept
+    /// apart from the nominal feed-forward, which the observer takes to produce the planned
+    /// acceleration: the payload stays unexplained to the observer, so the identification keeps
+    /// seeing the whole payload rather than what the feed-forward has not yet carried (fed
+    /// back, it settled at half the mass).
+    fn payload_feedforward(&self, reference: &[JointState; MAX_DOF], total: &mut [f64; MAX_DOF]) {
+        let n = self.n;
+        let (true, Some(id)) = (self.servo.options().feedforward.payload, &self.payload_id) else { return };
+        if !id.ready() {
+            return;
+        }
+        let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
+        let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
+        let mut phi = id.parameters();
+        if id.options().parameters == super::payload::ParameterSet::MassAndCentre && phi[0] >= super::payload::MIN_MASS_FOR_COM {
+            // a point mass at the centre found: its second moments about the flange origin,
+            // m·(|c|²·1 − c·cᵀ) = (|h|²·1 − h·hᵀ)/m with h the first moment
+            let (m, h) = (phi[0], [phi[1], phi[2], phi[3]]);
+            let hh = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
+            phi[4..].copy_from_slice(&[(hh - h[0] * h[0]) / m, (hh - h[1] * h[1]) / m, (hh - h[2] * h[2]) / m, -h[0] * h[1] / m, -h[1] * h[2] / m, -h[0] * h[2] / m]);
+        }
+        let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
+        if regressor(&self.model, &q[..n], &v[..n], &self.smoothed_acceleration[..n], &mut y).is_err() {
+            return;
+        }
+        for i in 0..n {
+            let tau: f64 = (0..PAYLOAD_PARAMETERS).map(|p| y[i][p] * phi[p]).sum();
+            if tau.is_finite() {
+                total[i] += tau;
+            }
+        }
     }
 
     /// The nominal model's torque for the reference (N·m) into `ff`: the whole model at the

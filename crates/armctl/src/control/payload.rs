@@ -556,15 +556,21 @@ impl PayloadEstimator {
         core::array::from_fn(|i| if i < self.k { self.p[i][i].sqrt() } else { 0.0 })
     }
 
+    /// Whether [`PayloadEstimator::estimate`] has one to give (the same test, without building it).
+    #[inline]
+    pub fn ready(&self) -> bool {
+        self.updates >= self.options.min_updates && self.p[0][0].sqrt() <= READY_FRACTION * self.options.prior_mass_std
+    }
+
     /// The payload found, once the data have said something of it: `None` before
     /// [`PayloadEstimatorOptions::min_updates`] updates, or while the mass's standard
     /// deviation is above [`READY_FRACTION`] of its prior (the arm has not yet moved or held
     /// the payload in a way that tells its weight).
     pub fn estimate(&self) -> Option<PayloadEstimate> {
-        let mass_std = self.p[0][0].sqrt();
-        if self.updates < self.options.min_updates || !(mass_std <= READY_FRACTION * self.options.prior_mass_std) {
+        if !self.ready() {
             return None;
         }
+        let mass_std = self.p[0][0].sqrt();
         let t = &self.theta;
         let m = t[0];
         let (mut com, mut com_std) = ([0.0; 3], [f64::INFINITY; 3]);

@@ -104,7 +104,7 @@ pub enum VelocitySource {
 }
 
 /// Feed-forward terms. All use the controller's *nominal* model: the arm's own links and
-/// drives, never a payload it was not told of. The paper's scheme uses none (it vowed to use no
+/// drives, never a payload it was not told of (`payload` adds the one it has identified). The paper's scheme uses none (it vowed to use no
 /// a-priori knowledge of the load); the default scheme uses the whole model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub struct FeedForward {
@@ -118,6 +118,15 @@ pub struct FeedForward {
     /// `τ_c·tanh(q̇_d/0.01 rad/s)`), N·m. Replaces `acceleration` and `gravity` where set.
     #[serde(default)]
     pub model: bool,
+    /// With `model`: the payload the controller has identified (its
+    /// [payload identification](super::payload), once the estimate is ready) added at the planned
+    /// state, `Y(q_d, q̇_d, q̈_d)·φ̂` N·m. Needs the identification on; off, the feed-forward
+    /// carries no load it was not told of. Off by default: where the drives have armature or
+    /// friction the model lacks, the identification fits them as a payload and feeding that
+    /// forward costs more than it gains (BENCHMARKS.md: 27 % of runs completed on five
+    /// published arms in MuJoCo against 55 %).
+    #[serde(default)]
+    pub payload: bool,
 }
 
 /// How the servo computes (everything but the gains, which are per joint).
