@@ -341,3 +341,40 @@ def test_a_new_users_first_move_completes(name):
     kinds = [e["kind"] for e in log.events]
     assert "fault" not in kinds, [e for e in log.events if e["kind"] == "fault"][:1]
     assert o["completed"], o
+
+
+def replan_faults(arm, lam, kind, index):
+    """The `replan_failed` faults of the default controller on one benchmark case, with the
+    planner's error kind."""
+    logs = []
+    drive = B.amj.drive
+
+    def keep(*a, **k):
+        log = drive(*a, **k)
+        logs.append(log)
+        return log
+
+    B.amj.drive = keep
+    try:
+        B.run_case(B.Case(arm, kind, index, lam, 20261214), {"default": {}})
+    finally:
+        B.amj.drive = drive
+    return [(e["reason"], e.get("plan_error_kind")) for e in logs[0].events if e["kind"] == "fault" and e["cause"] == "replan_failed"]
+
+
+@needs_robots
+@pytest.mark.parametrize("case", [("so101", 1.5, "chained", 2), ("ur10", 1.5, "chained", 7)])
+def test_a_replan_from_an_overshot_state_is_not_refused_as_illogical(case):
+    # Catches a replan held to the caller's rule against illogical calls: from the measured state
+    # a joint that overshot a chained move's waypoint has its distance against the final
+    # velocity, and the replan faulted the move ("replanning move 0: joint 1: illogical call").
+    assert not [f for f in replan_faults(*case) if f[1] == "illogical"]
+
+
+@needs_robots
+@pytest.mark.parametrize("case", [("z1", 1.5, "single", 0), ("z1", 1.5, "single", 2), ("panda", 1.5, "single", 2)])
+def test_a_replan_with_eased_limits_that_would_leave_the_range_takes_the_joints_own(case):
+    # Catches a replan that faults because the eased acceleration would brake the joint past its
+    # range ("the motion reaches position 2.86, beyond the bound 0") where its own limit stops it
+    # within: the joint gets its limits back.
+    assert not [f for f in replan_faults(*case) if f[1] == "out_of_reach"]

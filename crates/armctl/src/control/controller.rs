@@ -10,7 +10,7 @@ use super::ControlError;
 use crate::arm::dynamics::{gravity, inverse_dynamics, mass_matrix};
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
-use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanOptions};
+use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanError, PlanOptions};
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use nalgebra::Isometry3;
@@ -1678,12 +1678,34 @@ impl Controller {
         }
         let mut options = self.plan_options;
         options.forbid_overspeed = self.supervisor.forbid_overspeed;
+        // The move was checked logical when it was asked. From the measured state a joint that
+        // has overshot, or lags short of where a chained move's final velocity was to carry it,
+        // can have its distance against that velocity; that is the state's doing, not a caller's
+        // mistake, and the planner's rules make the reversal it needs (a stop, the way back, a
+        // run-up) where refusing it faulted the move mid-way (31 of 500 runs on the published
+        // arms in MuJoCo).
+        options.reject_illogical = false;
         self.since_prediction = 0;
-        let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
         let old_ttg = (self.plan_start + self.plan.duration() - t).max(0.0);
-        if let Err(error) = plan_dyn_into(&pr, &options, &mut self.pending) {
-            self.fault(t, FaultReason::ReplanFailed { move_id: cur.id, error });
-            return;
+        // A joint whose eased limits would carry it past its range while it brakes gets its
+        // own limits back (braking within the range first; the eased slope is what the
+        // supervisor guessed it achieves, the range is hard): at most one retry per joint.
+        let mut restored = 0;
+        loop {
+            let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
+            match plan_dyn_into(&pr, &options, &mut self.pending) {
+                Ok(()) => break,
+                Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.base_amax[joint] => {
+                    self.amax[joint] = self.base_amax[joint];
+                    self.vmax[joint] = self.base_vmax[joint];
+                    vf[joint] = cur.velocity[joint].clamp(-self.vmax[joint], self.vmax[joint]);
+                    restored += 1;
+                }
+                Err(error) => {
+                    self.fault(t, FaultReason::ReplanFailed { move_id: cur.id, error });
+                    return;
+                }
+            }
         }
         let new = &self.pending;
         let relaxed: [bool; MAX_DOF] = core::array::from_fn(|i| i < n && (new.relaxed()[i] || vf[i] != cur.velocity[i]));
