@@ -4,7 +4,8 @@
 //! * `replan tick` — the update that sounds the alarm: slope fits, easing, the replan of every
 //!   joint (each iteration starts from a clone of the controller one tick before);
 //! * `tick, model scheme` — one `update` of the model-based scheme (model feed-forward, the observer,
-//!   gains scheduled with the pose);
+//!   gains scheduled with the pose), on the paper's arm and on the seven-joint arm of
+//!   `tests/data/arm7.urdf` (with the payload identification, and with its estimate fed forward);
 //! * `tick + plant step` — the closed loop, every effect of the plant on;
 //! * `10 s move` — a whole closed-loop simulation of a 10 s move (1e4 ticks).
 
@@ -67,11 +68,47 @@ fn ordinary_tick(cr: &mut Criterion, name: &str, mut config: ControllerConfig) {
     });
 }
 
+/// Time `update` of `config` on the seven-joint arm of `tests/data/arm7.urdf` while it follows
+/// a slow plan exactly, to and fro between a bent pose and 0.5 rad further on joints 0–2.
+fn ordinary_tick_seven(cr: &mut Criterion, name: &str, mut config: ControllerConfig) {
+    const N: usize = 7;
+    let arm = ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf")).unwrap();
+    assert_eq!(arm.dof(), N);
+    let home: [f64; N] = [0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0];
+    let mut far = home;
+    for j in 0..3 {
+        far[j] += 0.5;
+    }
+    config.max_velocity = Some(vec![0.02; N]);
+    let mut c = Controller::new(arm, config).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &home, &[0.0; N]).unwrap()).unwrap();
+    let mut t = 0.0;
+    cr.bench_function(name, |b| {
+        b.iter(|| {
+            if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
+                let back = if c.reference()[0].position > 0.25 { home } else { far };
+                c.move_to(&back, None).unwrap();
+            }
+            t += 1e-3;
+            let p: [f64; N] = core::array::from_fn(|j| c.reference()[j].position);
+            let v: [f64; N] = core::array::from_fn(|j| c.reference()[j].velocity);
+            black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
+        })
+    });
+    assert_ne!(c.state(), ControlState::Fault, "{:?}", c.events().collect::<Vec<_>>());
+}
+
 fn bench(cr: &mut Criterion) {
     // an ordinary tick of each scheme: the arm follows a slow plan (25 s long) exactly; a new
     // one is queued whenever it ends
     ordinary_tick(cr, "control/tick (6 joints, moving)", ControllerConfig::paper());
     ordinary_tick(cr, "control/tick, model scheme (6 joints, moving)", ControllerConfig::model());
+    // the default scheme on seven joints: the observer, the payload identification, the model's
+    // feed-forward; and with the identified payload fed forward too
+    ordinary_tick_seven(cr, "control/tick, model scheme (7 joints, moving)", ControllerConfig::model());
+    let mut with_payload = ControllerConfig::model();
+    with_payload.servo.feedforward.payload = true;
+    ordinary_tick_seven(cr, "control/tick, model scheme + payload feed-forward (7 joints, moving)", with_payload);
 
     // the tick that replans: joint 1 has fallen 12 mrad behind its plan (3 mrad of it in this
     // tick, within what the encoder-jump check allows)
