@@ -23,7 +23,8 @@ fn planner_inputs() {
     drive("plan", 11, 200_000, 160, |b| {
         fuzz_cases::plan_case(b);
     });
-    // none of this seed's moderate problems is refused (the long runs found a few: BENCHMARKS.md)
+    // none of this seed's moderate problems is refused (nor any of 4·10⁸ in the long runs since
+    // issue 15's fixes: BENCHMARKS.md)
     let (moderate, first) = fuzz_cases::moderate_refusals();
     assert_eq!(moderate, 0, "{}", first.unwrap_or_default());
 }
