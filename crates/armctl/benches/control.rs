@@ -43,50 +43,22 @@ fn moving_controller(config: ControllerConfig) -> (Controller, f64) {
     (c, time)
 }
 
-/// Time `update` while the arm follows a slow plan exactly, to and fro between `Q0` and 0.5 rad
-/// further on joints 0–2.
-fn ordinary_tick(cr: &mut Criterion, name: &str, mut config: ControllerConfig) {
-    config.max_velocity = Some(vec![0.02; 6]);
-    let mut c = Controller::new(ArmModel::vicarm(), config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    let mut far = Q0;
-    for j in 0..3 {
-        far[j] += 0.5;
-    }
-    let mut t = 0.0;
-    cr.bench_function(name, |b| {
-        b.iter(|| {
-            if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
-                let back = if c.reference()[0].position > 0.25 { Q0 } else { far };
-                c.move_to(&back, None).unwrap();
-            }
-            t += 1e-3;
-            let p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
-            let v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
-            black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
-        })
-    });
-}
-
-/// Time `update` of `config` on the seven-joint arm of `tests/data/arm7.urdf` while it follows
-/// a slow plan exactly, to and fro between a bent pose and 0.5 rad further on joints 0–2.
-fn ordinary_tick_seven(cr: &mut Criterion, name: &str, mut config: ControllerConfig) {
-    const N: usize = 7;
-    let arm = ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf")).unwrap();
+/// Time `update` of `config` on `arm` while it follows a slow plan exactly, to and fro between
+/// `home` (rad) and 0.5 rad further on joints 0–2.
+fn ordinary_tick<const N: usize>(cr: &mut Criterion, name: &str, arm: ArmModel, home: [f64; N], mut config: ControllerConfig) {
     assert_eq!(arm.dof(), N);
-    let home: [f64; N] = [0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0];
+    config.max_velocity = Some(vec![0.02; N]);
+    let mut c = Controller::new(arm, config).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &home, &[0.0; N]).unwrap()).unwrap();
     let mut far = home;
     for j in 0..3 {
         far[j] += 0.5;
     }
-    config.max_velocity = Some(vec![0.02; N]);
-    let mut c = Controller::new(arm, config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &home, &[0.0; N]).unwrap()).unwrap();
     let mut t = 0.0;
     cr.bench_function(name, |b| {
         b.iter(|| {
             if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
-                let back = if c.reference()[0].position > 0.25 { home } else { far };
+                let back = if c.reference()[0].position > home[0] + 0.25 { home } else { far };
                 c.move_to(&back, None).unwrap();
             }
             t += 1e-3;
@@ -98,17 +70,24 @@ fn ordinary_tick_seven(cr: &mut Criterion, name: &str, mut config: ControllerCon
     assert_ne!(c.state(), ControlState::Fault, "{:?}", c.events().collect::<Vec<_>>());
 }
 
+/// The seven-joint arm of `tests/data/arm7.urdf` and a bent pose of it (rad).
+fn seven() -> (ArmModel, [f64; 7]) {
+    let arm = ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf")).unwrap();
+    (arm, [0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0])
+}
+
 fn bench(cr: &mut Criterion) {
     // an ordinary tick of each scheme: the arm follows a slow plan (25 s long) exactly; a new
     // one is queued whenever it ends
-    ordinary_tick(cr, "control/tick (6 joints, moving)", ControllerConfig::paper());
-    ordinary_tick(cr, "control/tick, model scheme (6 joints, moving)", ControllerConfig::model());
+    ordinary_tick(cr, "control/tick (6 joints, moving)", ArmModel::vicarm(), Q0, ControllerConfig::paper());
+    ordinary_tick(cr, "control/tick, model scheme (6 joints, moving)", ArmModel::vicarm(), Q0, ControllerConfig::model());
     // the default scheme on seven joints: the observer, the payload identification, the model's
     // feed-forward; and with the identified payload fed forward too
-    ordinary_tick_seven(cr, "control/tick, model scheme (7 joints, moving)", ControllerConfig::model());
+    let (arm7, home7) = seven();
+    ordinary_tick(cr, "control/tick, model scheme (7 joints, moving)", arm7.clone(), home7, ControllerConfig::model());
     let mut with_payload = ControllerConfig::model();
     with_payload.servo.feedforward.payload = true;
-    ordinary_tick_seven(cr, "control/tick, model scheme + payload feed-forward (7 joints, moving)", with_payload);
+    ordinary_tick(cr, "control/tick, model scheme + payload feed-forward (7 joints, moving)", arm7, home7, with_payload);
 
     // the tick that replans: joint 1 has fallen 12 mrad behind its plan (3 mrad of it in this
     // tick, within what the encoder-jump check allows)

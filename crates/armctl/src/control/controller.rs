@@ -1193,14 +1193,7 @@ impl Controller {
         }
         let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
         let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
-        let mut phi = id.parameters();
-        if id.options().parameters == super::payload::ParameterSet::MassAndCentre && phi[0] >= super::payload::MIN_MASS_FOR_COM {
-            // a point mass at the centre found: its second moments about the flange origin,
-            // m·(|c|²·1 − c·cᵀ) = (|h|²·1 − h·hᵀ)/m with h the first moment
-            let (m, h) = (phi[0], [phi[1], phi[2], phi[3]]);
-            let hh = h[0] * h[0] + h[1] * h[1] + h[2] * h[2];
-            phi[4..].copy_from_slice(&[(hh - h[0] * h[0]) / m, (hh - h[1] * h[1]) / m, (hh - h[2] * h[2]) / m, -h[0] * h[1] / m, -h[1] * h[2] / m, -h[0] * h[2] / m]);
-        }
+        let phi = id.payload_parameters();
         let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
         if regressor(&self.model, &q[..n], &v[..n], &self.smoothed_acceleration[..n], &mut y).is_err() {
             return;

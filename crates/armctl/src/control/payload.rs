@@ -550,6 +550,17 @@ impl PayloadEstimator {
         self.theta
     }
 
+    /// The whole payload the estimate stands for (kg, kg·m, kg·m² about the flange origin):
+    /// [`PayloadEstimator::parameters`], with [`ParameterSet::MassAndCentre`] the second moments
+    /// of the point mass at the estimated centre that the identification itself assumes.
+    pub fn payload_parameters(&self) -> [f64; PAYLOAD_PARAMETERS] {
+        let mut phi = self.theta;
+        if self.k < PAYLOAD_PARAMETERS {
+            phi[4..].copy_from_slice(&self.point_mass_moments());
+        }
+        phi
+    }
+
     /// The standard deviation of each parameter (kg, kg·m, kg·m²) from the covariance; zero
     /// for those not identified.
     pub fn parameter_std(&self) -> [f64; PAYLOAD_PARAMETERS] {
