@@ -526,7 +526,7 @@ impl PyPayloadEstimate {
 ///   identification, the supervisor deciding on feasibility) | "paper" (the paper's pure
 ///   servo and supervisor); every other setting changes the scheme's configuration;
 /// * model scheme: `observer` = True | False/None | dict(bandwidth=20.0 rad/s,
-///   velocity_bandwidth=150.0 rad/s, tachometer_gain=15.0 1/s, compensation=0.0);
+///   velocity_bandwidth=200.0 rad/s, tachometer_gain=15.0 1/s, compensation=0.0);
 ///   `model_feedforward` = True; `payload_feedforward` = False (the identified payload added to
 ///   the feed-forward, N·m, once its estimate is ready; needs `identify_payload`; it hurts
 ///   where the drives have dynamics the model lacks, see BENCHMARKS.md); `gain_schedule` = True; `supervisor_mode` = "feasibility" |

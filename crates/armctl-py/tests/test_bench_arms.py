@@ -343,9 +343,9 @@ def test_a_new_users_first_move_completes(name):
     assert o["completed"], o
 
 
-def replan_faults(arm, lam, kind, index):
-    """The `replan_failed` faults of the default controller on one benchmark case, with the
-    planner's error kind."""
+def case_run(arm, lam, kind, index, settings=None):
+    """One benchmark case run by a controller with `settings` (the defaults where None): its
+    row and its log."""
     logs = []
     drive = B.amj.drive
 
@@ -356,10 +356,40 @@ def replan_faults(arm, lam, kind, index):
 
     B.amj.drive = keep
     try:
-        B.run_case(B.Case(arm, kind, index, lam, 20261214), {"default": {}})
+        rows = B.run_case(B.Case(arm, kind, index, lam, 20261214), {"x": settings or {}})
     finally:
         B.amj.drive = drive
-    return [(e["reason"], e.get("plan_error_kind")) for e in logs[0].events if e["kind"] == "fault" and e["cause"] == "replan_failed"]
+    return rows[0], logs[0]
+
+
+def replan_faults(arm, lam, kind, index):
+    """The `replan_failed` faults of the default controller on one benchmark case, with the
+    planner's error kind."""
+    _, log = case_run(arm, lam, kind, index)
+    return [(e["reason"], e.get("plan_error_kind")) for e in log.events if e["kind"] == "fault" and e["cause"] == "replan_failed"]
+
+
+def hold_reversals(log, limit):
+    """Sign reversals of commands beyond 30 % of the torque limit (N·m) over the run's last
+    0.5 s, per joint: a hold that chatters between the limits."""
+    tail = np.asarray(log.command)[-500:]
+    return ((np.diff(np.sign(tail), axis=0) != 0) & (np.abs(tail[1:]) > 0.3 * np.asarray(limit))).sum(axis=0)
+
+
+@needs_robots
+@pytest.mark.parametrize("case", [("panda", 0.0, "single", 3), ("panda", 0.5, "single", 5), ("panda", 0.9, "chained", 2)])
+def test_the_panda_hold_does_not_chatter_at_the_torque_limits(case):
+    # Catches a D term whose velocity estimate lags too much for the loop it closes: at 150 rad/s
+    # the Panda's joints 0 and 2 (near-parallel axes at these poses) hold in a 50 Hz limit cycle
+    # between ±87 N·m, 3 mrad either side of the target, and the move never settles (24 of the
+    # 27 Panda runs that ended unsettled in the benchmark). The same case with the old bandwidth
+    # shows the limit cycle, so the measure can see it.
+    limit = B.torque_limits(B.load_arm("panda"))
+    row, log = case_run(*case)
+    assert hold_reversals(log, limit).sum() == 0, hold_reversals(log, limit)
+    assert row["completed"], row
+    _, slow = case_run(*case, settings={"observer": {"velocity_bandwidth": 150.0}})
+    assert hold_reversals(slow, limit).sum() > 10, hold_reversals(slow, limit)
 
 
 @needs_robots

@@ -237,3 +237,38 @@ fn bad_configuration_is_refused() {
     assert!(matches!(bad(&|c| c.max_velocity = Some(vec![1.0; 5])), ControlError::Length { what: "max_velocity", .. }));
     assert!(matches!(bad(&|c| c.max_torque = Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0])), ControlError::InvalidConfig { joint: Some(2), quantity: "max_torque", .. }));
 }
+
+/// Readings of joint 1 reversing hard (from +3 to −3 rad/s at 120 rad/s², then on at −3 rad/s)
+/// whose positions were integrated with the velocity at the end of each step, as MuJoCo's
+/// semi-implicit Euler does and as a drive that differentiates its encoder reports: the
+/// displacement differs from the trapezoid of the readings by half a period times the change
+/// of speed, 3 mrad over the 50 ms window while the net displacement is near zero. Catches the
+/// tachometer check without its half-period timing allowance (it faulted the SO-101 in 47 of
+/// 100 benchmark runs). The same readings with the tachometer at half the speed must still
+/// fault: the allowance does not hide a wrong tachometer.
+#[test]
+fn a_hard_reversal_integrated_at_the_step_end_is_not_a_tachometer_fault() {
+    let run = |scale: f64| {
+        let mut c = started();
+        let (dt, mut p, mut v) = (1e-3, Q0, [0.0; 6]);
+        v[1] = 3.0;
+        let mut fault = None;
+        for k in 1..=120 {
+            let t = k as f64 * dt;
+            v[1] = (3.0 - 120.0 * (t - 0.001)).max(-3.0);
+            p[1] += dt * v[1];
+            let mut read = v;
+            read[1] *= scale;
+            c.update(t, &Measurement::new(t, &p, &read).unwrap()).unwrap();
+            let mut events = Vec::new();
+            c.take_events(&mut events);
+            if let Some(r) = events.iter().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None }) {
+                fault = Some(r);
+                break;
+            }
+        }
+        fault
+    };
+    assert_eq!(run(1.0), None);
+    assert!(matches!(run(0.5), Some(FaultReason::TachometerDisagrees { joint: 1, .. })), "{:?}", run(0.5));
+}

@@ -59,17 +59,26 @@ pub const STALL_SATURATED: usize = 10;
 /// ([`FaultReason::TachometerDisagrees`]).
 pub const TACHOMETER_WINDOW: usize = 50;
 /// Disagreement allowed between the tachometer's integral and the encoder's displacement over
-/// the window beyond 30 % of the larger, rad (m).
+/// the window beyond 30 % of the larger, rad (m). Besides it, the window allows half a period
+/// of timing between the two readings: a drive that reports its speed as the mean over the
+/// last period (its encoder differentiated), and a simulator that integrates position with the
+/// velocity at the end of the step (MuJoCo's semi-implicit Euler), give displacements that
+/// differ from the trapezoid of the readings by `dt·(v_k − v_{k−1})/2` a reading; over the
+/// window that sums to half a period times the change of speed, which a hard stop of a light
+/// joint makes millimetres (5 mrad in 50 ms on the SO-101's shoulder, 500 rad/s²).
 pub const TACHOMETER_TOLERANCE: f64 = 2e-3;
 
 /// The tachometer against the encoder: each joint's per-reading displacements over the last
-/// [`TACHOMETER_WINDOW`] consecutive readings, both ways, in rings.
+/// [`TACHOMETER_WINDOW`] consecutive readings, both ways, and half a period times each
+/// reading's change of speed (the timing allowance), in rings.
 #[derive(Debug, Clone)]
 struct SensorCheck {
     encoder: [[f64; TACHOMETER_WINDOW]; MAX_DOF],
     tachometer: [[f64; TACHOMETER_WINDOW]; MAX_DOF],
+    skew: [[f64; TACHOMETER_WINDOW]; MAX_DOF],
     sum_encoder: [f64; MAX_DOF],
     sum_tachometer: [f64; MAX_DOF],
+    sum_skew: [f64; MAX_DOF],
     span: [f64; TACHOMETER_WINDOW],
     sum_span: f64,
     head: usize,
@@ -81,8 +90,10 @@ impl SensorCheck {
         Self {
             encoder: [[0.0; TACHOMETER_WINDOW]; MAX_DOF],
             tachometer: [[0.0; TACHOMETER_WINDOW]; MAX_DOF],
+            skew: [[0.0; TACHOMETER_WINDOW]; MAX_DOF],
             sum_encoder: [0.0; MAX_DOF],
             sum_tachometer: [0.0; MAX_DOF],
+            sum_skew: [0.0; MAX_DOF],
             span: [0.0; TACHOMETER_WINDOW],
             sum_span: 0.0,
             head: 0,
@@ -94,21 +105,26 @@ impl SensorCheck {
         self.filled = 0;
         self.sum_encoder = [0.0; MAX_DOF];
         self.sum_tachometer = [0.0; MAX_DOF];
+        self.sum_skew = [0.0; MAX_DOF];
         self.sum_span = 0.0;
     }
-    /// One reading's displacements (rad) over `dt` (s); the window's sums once it is full.
-    fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64]) -> Option<(f64, &[f64; MAX_DOF], &[f64; MAX_DOF])> {
+    /// One reading's displacements and timing allowance (rad) over `dt` (s); the window's span
+    /// (s) and sums once it is full.
+    fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64], skew: &[f64]) -> Option<(f64, &[f64; MAX_DOF], &[f64; MAX_DOF], &[f64; MAX_DOF])> {
         let h = self.head;
         let full = self.filled == TACHOMETER_WINDOW;
         for i in 0..n {
             if full {
                 self.sum_encoder[i] -= self.encoder[i][h];
                 self.sum_tachometer[i] -= self.tachometer[i][h];
+                self.sum_skew[i] -= self.skew[i][h];
             }
             self.encoder[i][h] = encoder[i];
             self.tachometer[i][h] = tachometer[i];
+            self.skew[i][h] = skew[i];
             self.sum_encoder[i] += encoder[i];
             self.sum_tachometer[i] += tachometer[i];
+            self.sum_skew[i] += skew[i];
         }
         if full {
             self.sum_span -= self.span[h];
@@ -123,10 +139,11 @@ impl SensorCheck {
             for i in 0..n {
                 self.sum_encoder[i] = self.encoder[i].iter().sum();
                 self.sum_tachometer[i] = self.tachometer[i].iter().sum();
+                self.sum_skew[i] = self.skew[i].iter().sum();
             }
             self.sum_span = self.span.iter().sum();
         }
-        (self.filled == TACHOMETER_WINDOW).then_some((self.sum_span, &self.sum_encoder, &self.sum_tachometer))
+        (self.filled == TACHOMETER_WINDOW).then_some((self.sum_span, &self.sum_encoder, &self.sum_tachometer, &self.sum_skew))
     }
 }
 
@@ -214,12 +231,12 @@ impl ControllerConfig {
     }
 
     /// The model-based scheme at the control period `dt` (s): the observer's velocity bandwidth
-    /// held within `0.15/dt` (its default, 150 rad/s, is for 1 kHz).
+    /// held within `0.2/dt` (its default, 200 rad/s, is for 1 kHz).
     pub fn model_at(dt: f64) -> Self {
         let paper = Self { dt, ..Self::paper() };
         let mut observer = ObserverOptions::default();
         if dt > 0.0 {
-            observer.velocity_bandwidth = observer.velocity_bandwidth.min(0.15 / dt);
+            observer.velocity_bandwidth = observer.velocity_bandwidth.min(0.2 / dt);
         }
         Self {
             gains: Gains::TorqueScaled,
@@ -1322,6 +1339,7 @@ impl Controller {
         }
         let mut encoder = [0.0; MAX_DOF];
         let mut tachometer = [0.0; MAX_DOF];
+        let mut skew = [0.0; MAX_DOF];
         for i in 0..n {
             let jump = m.position[i] - self.position[i];
             let expected = 0.5 * (m.velocity[i] + self.velocity[i]) * dt_m;
@@ -1330,9 +1348,12 @@ impl Controller {
             }
             encoder[i] = jump;
             tachometer[i] = expected;
+            skew[i] = 0.5 * (m.velocity[i] - self.velocity[i]) * dt_m;
         }
-        let (window, enc, tach) = self.sensor_check.push(n, dt_m, &encoder[..n], &tachometer[..n])?;
-        (0..n).find(|&i| (enc[i] - tach[i]).abs() > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE).map(|joint| FaultReason::TachometerDisagrees { joint, window, tachometer: tach[joint], encoder: enc[joint] })
+        let (window, enc, tach, skew) = self.sensor_check.push(n, dt_m, &encoder[..n], &tachometer[..n], &skew[..n])?;
+        (0..n)
+            .find(|&i| (enc[i] - tach[i]).abs() > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE + skew[i].abs())
+            .map(|joint| FaultReason::TachometerDisagrees { joint, window, tachometer: tach[joint], encoder: enc[joint] })
     }
 
     /// The command while readings are lost: the last one fading to zero (50 ms time constant,

@@ -48,10 +48,15 @@
 //! adding the estimate made the hold oscillate at every bandwidth tried (20–150 rad/s), since
 //! the estimate then also carries the unmodelled inertia's reaction and feeds it back with the
 //! observer's lag (BENCHMARKS.md). The estimate serves the supervisor, which predicts from it
-//! whether the rest of the plan fits the drives. Velocity at 150 rad/s (a lag of a few
-//! milliseconds, well inside the 1 kHz loop's own limit, `ω·dt` = 0.15), tachometer gain 15 s⁻¹:
-//! a tachometer that is right corrects a coarse encoder within a few tens of milliseconds while
-//! passing under a tenth of its noise.
+//! whether the rest of the plan fits the drives. Velocity at 200 rad/s (`ω·dt` = 0.2 at 1 kHz,
+//! inside the explicit update's limit of 0.25), tachometer gain 15 s⁻¹: a tachometer that is
+//! right corrects a coarse encoder within a few tens of milliseconds while passing under a
+//! tenth of its noise. The velocity's lag is the D term's: the torque-scaled gains put a stiff
+//! joint's velocity loop near 3ω ≈ 150 rad/s, and a linearised model of the sampled loop (the
+//! plant, this estimator, the servo) has the Panda's hold at the benchmark's poses unstable at
+//! 56 Hz with the estimate at 150 rad/s (the limit cycle seen in MuJoCo, joints 0 and 2 between
+//! ±87 N·m) and less so at 200; on the five published arms in MuJoCo 200 rad/s completed 319
+//! and 307 of 500 runs (two grids) where 150 rad/s completed 283 and 281 (BENCHMARKS.md).
 //!
 //! No allocation, bounded work (a dozen flops a joint).
 
@@ -80,10 +85,10 @@ fn default_velocity_bandwidth() -> f64 {
 }
 
 impl Default for ObserverOptions {
-    /// Load estimate at 20 rad/s, velocity at 150 rad/s, a tachometer gain of 15 s⁻¹, the load
+    /// Load estimate at 20 rad/s, velocity at 200 rad/s, a tachometer gain of 15 s⁻¹, the load
     /// estimate not added to the command (see the [module doc](self) for why).
     fn default() -> Self {
-        Self { bandwidth: 20.0, velocity_bandwidth: 150.0, tachometer_gain: 15.0, compensation: 0.0 }
+        Self { bandwidth: 20.0, velocity_bandwidth: 200.0, tachometer_gain: 15.0, compensation: 0.0 }
     }
 }
 
