@@ -64,8 +64,8 @@ pub const TACHOMETER_WINDOW: usize = 50;
 /// last period (its encoder differentiated), and a simulator that integrates position with the
 /// velocity at the end of the step (MuJoCo's semi-implicit Euler), give displacements that
 /// differ from the trapezoid of the readings by `dt·(v_k − v_{k−1})/2` a reading; over the
-/// window that sums to half a period times the change of speed, which a hard stop of a light
-/// joint makes millimetres (5 mrad in 50 ms on the SO-101's shoulder, 500 rad/s²).
+/// window that sums to half a period times the change of speed: 5 mrad on the SO-101's shoulder
+/// reversing from +7 to −3 rad/s within the window, against a net displacement near zero.
 pub const TACHOMETER_TOLERANCE: f64 = 2e-3;
 
 /// The tachometer against the encoder: each joint's per-reading displacements over the last
