@@ -376,6 +376,39 @@ def hold_reversals(log, limit):
     return ((np.diff(np.sign(tail), axis=0) != 0) & (np.abs(tail[1:]) > 0.3 * np.asarray(limit))).sum(axis=0)
 
 
+def triple_pole_gains(name):
+    """The torque-scaled gains as a plain triple pole on each joint's zero-pose inertia (no
+    payload bound on the integral), N·m/rad, N·m/(rad·s), N·m·s/rad."""
+    arm = B.load_arm(name)
+    lo, hi = B._ranges(arm)
+    q = np.clip(np.zeros(arm.dof), lo, hi)
+    j = np.diag(np.asarray(arm.mass_matrix(q)))
+    w = np.clip(np.sqrt(B.torque_limits(arm) / (3 * j * 0.1)), 25.0, 150.0)
+    return [(3 * a * x * x, a * x**3, 3 * a * x) for a, x in zip(j, w)]
+
+
+def hold_swing(log, target):
+    """The largest position error (rad) of any joint over the run's last 0.3 s."""
+    q = np.asarray(log.link_position)[-300:]
+    return float(np.abs(q - np.asarray(target)).max())
+
+
+@needs_robots
+@pytest.mark.parametrize("case", [("kinova", 0.9, "single", 7), ("kinova", 1.5, "single", 2), ("kinova", 2.5, "single", 2)])
+def test_an_unknown_payload_on_a_light_wrist_does_not_make_the_hold_swing(case):
+    # Catches an integral gain left at the triple pole where a payload the controller was not
+    # told of makes the joint's inertia more than nine times its own (Routh: K_d·K_p > J·K_i):
+    # the Kinova's hold then swings by tens of milliradians on joints 0–4 (joint 4 at its
+    # 20 N·m limit) until the run ends. The same case with the plain triple pole still swings,
+    # so the measure can see it.
+    row, log = case_run(*case)
+    target = B.prepare(B.Case(case[0], case[2], case[3], case[1], 20261214)).move_set.target
+    assert row["completed"], row
+    assert hold_swing(log, target) < 1e-3
+    _, plain = case_run(*case, settings={"gains": triple_pole_gains(case[0])})
+    assert hold_swing(plain, target) > 1e-2
+
+
 @needs_robots
 @pytest.mark.parametrize("case", [("panda", 0.0, "single", 3), ("panda", 0.5, "single", 5), ("panda", 0.9, "chained", 2)])
 def test_the_panda_hold_does_not_chatter_at_the_torque_limits(case):

@@ -104,8 +104,8 @@ fn lag_with_margin_alarms_the_paper_supervisor_only() {
     assert_eq!(ControllerConfig::default(), ControllerConfig::model());
 }
 
-/// Torque-scaled gains: a triple pole on the zero pose's inertia whose bandwidth makes the P
-/// term ask for the drive's whole torque at `FULL_TORQUE_ERROR`, within the arm's tuned
+/// Torque-scaled gains: a triple pole on the zero pose's inertia (the integral no higher) whose
+/// bandwidth makes the P term ask for the drive's whole torque at `FULL_TORQUE_ERROR`, within the arm's tuned
 /// bandwidth and `MAX_BANDWIDTH_FRACTION/dt`. Torque limits are chosen here so that the
 /// bandwidths come out at 10, 60 and 400 rad/s by the closed form (catches gains from the
 /// inertia alone, a wrong square root, an unbounded bandwidth or a missing lower bound).
@@ -126,7 +126,9 @@ fn torque_scaled_gains_reach_the_whole_torque_at_the_stated_error() {
         let j = inertia[i];
         assert!((g[i].derivative - 3.0 * j * w).abs() <= 1e-9 * g[i].derivative, "joint {i}: {:?}", g[i]);
         assert!((g[i].proportional - 3.0 * j * w * w).abs() <= 1e-9 * g[i].proportional, "joint {i}: {:?}", g[i]);
-        assert!((g[i].integral - j * w * w * w).abs() <= 1e-9 * g[i].integral, "joint {i}: {:?}", g[i]);
+        // the integral is the triple pole's or lower (bounded for the heaviest payload the
+        // drives hold: limits.rs's own test checks that bound against the mass matrix)
+        assert!(g[i].integral > 0.0 && g[i].integral <= j * w * w * w * (1.0 + 1e-9), "joint {i}: {:?}", g[i]);
         if want_w[i] == 60.0 {
             assert!((g[i].proportional * FULL_TORQUE_ERROR - tmax[i]).abs() <= 1e-9 * tmax[i]);
         }

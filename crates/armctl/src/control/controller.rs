@@ -68,6 +68,9 @@ pub const TACHOMETER_WINDOW: usize = 50;
 /// reversing from +7 to −3 rad/s within the window, against a net displacement near zero.
 pub const TACHOMETER_TOLERANCE: f64 = 2e-3;
 
+/// A full window's span (s) and its sums per joint: encoder, tachometer, timing allowance (rad).
+type WindowSums<'a> = (f64, &'a [f64; MAX_DOF], &'a [f64; MAX_DOF], &'a [f64; MAX_DOF]);
+
 /// The tachometer against the encoder: each joint's per-reading displacements over the last
 /// [`TACHOMETER_WINDOW`] consecutive readings, both ways, and half a period times each
 /// reading's change of speed (the timing allowance), in rings.
@@ -110,7 +113,7 @@ impl SensorCheck {
     }
     /// One reading's displacements and timing allowance (rad) over `dt` (s); the window's span
     /// (s) and sums once it is full.
-    fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64], skew: &[f64]) -> Option<(f64, &[f64; MAX_DOF], &[f64; MAX_DOF], &[f64; MAX_DOF])> {
+    fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64], skew: &[f64]) -> Option<WindowSums<'_>> {
         let h = self.head;
         let full = self.filled == TACHOMETER_WINDOW;
         for i in 0..n {

@@ -20,7 +20,10 @@
 //! **Tuned gains** place the three closed-loop poles of each joint, modelled as its nominal
 //! inertia `J = M_ii(q_home) + J_a` under PID, at `−ω` (a triple pole): `K_d = 3Jω`,
 //! `K_p = 3Jω²`, `K_i = Jω³`; `q_home` is the zero pose held inside the ranges and `ω` is a
-//! bandwidth chosen per built-in arm (see [`tuned_bandwidth`]).
+//! bandwidth chosen per built-in arm (see [`tuned_bandwidth`]). The **torque-scaled gains**
+//! (the model-based scheme's, [`torque_scaled_gains`]) choose `ω` per joint from its drive's
+//! torque and hold the integral low enough for the loop to stay stable with the
+//! [`heaviest_payload`] the drives can hold.
 //!
 //! **The paper's gains** were 5, 3/16 and 8 for P, I and D in the VIC-ARM's machine units,
 //! the two integrals being sums over 1 ms samples. A sum of samples of the velocity error is
@@ -32,7 +35,7 @@
 
 use super::servo::JointGains;
 use crate::arm::dynamics::{gravity, mass_matrix};
-use crate::arm::ArmModel;
+use crate::arm::{jacobian_into, ArmModel, JointKind};
 use crate::MAX_DOF;
 
 /// The bandwidth `ω` (rad/s) of the tuned gains for the arm named `name`: the built-in arms
@@ -86,6 +89,45 @@ pub const FULL_TORQUE_ERROR: f64 = 0.1;
 /// Largest bandwidth of [`torque_scaled_gains`], as a fraction of the control rate (`ω·dt`).
 pub const MAX_BANDWIDTH_FRACTION: f64 = 0.15;
 
+/// Margin of the torque-scaled gains' integral over the heaviest payload the drives can hold:
+/// with it at the flange, each joint's PID keeps `K_d·K_p ≥ PAYLOAD_MARGIN·J_max·K_i`.
+pub const PAYLOAD_MARGIN: f64 = 1.5;
+
+/// The heaviest point payload at the flange that every drive can hold against gravity at its
+/// worst, kg: the least over the joints of `(τ_max − |g(q_home)|)/(|g|·r)`, `r` the distance
+/// (m) from the joint's axis to the flange at the zero pose (a prismatic joint's `r` is 1; a
+/// joint with the flange on its axis does not bound it). Into `inertia`, each joint's inertia
+/// with that payload added as a point mass (`J + m·r²`, kg·m²). `None` where nothing bounds the
+/// mass (no gravity, or the flange on every axis).
+pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64; MAX_DOF]) -> Option<f64> {
+    let n = model.dof();
+    let mut q = [0.0; MAX_DOF];
+    home_pose(model, &mut q[..n]);
+    let mut cols = [[0.0; 6]; MAX_DOF];
+    // the zero pose held in the ranges is a valid pose of every model
+    jacobian_into(model, &q[..n], &mut cols).ok()?;
+    let mut g = [0.0; MAX_DOF];
+    gravity(model, &q[..n], &mut g[..n]).ok()?;
+    let g_acc = model.gravity().norm();
+    let reach: [f64; MAX_DOF] = core::array::from_fn(|i| {
+        if i >= n {
+            0.0
+        } else if model.joints()[i].kind == JointKind::Prismatic {
+            1.0
+        } else {
+            (cols[i][0] * cols[i][0] + cols[i][1] * cols[i][1] + cols[i][2] * cols[i][2]).sqrt()
+        }
+    });
+    let mass = (0..n).filter(|&i| reach[i] > 1e-3).map(|i| (max_torque[i] - g[i].abs()).max(0.0) / (g_acc * reach[i])).fold(f64::INFINITY, f64::min);
+    if !mass.is_finite() {
+        return None;
+    }
+    for i in 0..n {
+        inertia[i] += mass * reach[i] * reach[i];
+    }
+    Some(mass)
+}
+
 /// Gains scaled to each drive's torque (the model-based scheme's): the triple pole of
 /// [`tuned_gains`] on the nominal inertia `J` (the zero pose's mass-matrix diagonal plus
 /// armature), its bandwidth chosen per joint so that the proportional term asks for the drive's
@@ -93,15 +135,28 @@ pub const MAX_BANDWIDTH_FRACTION: f64 = 0.15;
 /// the arm's [`tuned_bandwidth`] and [`MAX_BANDWIDTH_FRACTION`]`/dt`. A light wrist behind a
 /// strong drive gets a stiff servo: friction of a few per cent of its torque then holds it a
 /// fraction of a milliradian off target, where gains from its inertia alone (which a URDF gives
-/// without the rotor's) would leave it tens of milliradians off, or not move it at all. Into
-/// `out` (one per joint); `max_torque` in N·m, `dt` in s.
+/// without the rotor's) would leave it tens of milliradians off, or not move it at all.
+///
+/// The integral is then lowered where a payload could make the loop unstable: a PID on an
+/// inertia `J'` is stable only while `K_d·K_p > J'·K_i` (Routh), which the triple pole meets
+/// up to `J' = 9·J`; a payload the controller is not told of, on a joint whose own links are
+/// light, passes that (on the Kinova's wrist, 0.9 of the benchmark's critical mass made the
+/// hold oscillate by tens of milliradians). So `K_i ≤ K_d·K_p/(`[`PAYLOAD_MARGIN`]`·J_max)`,
+/// `J_max` the joint's inertia with the [`heaviest_payload`] the drives can hold; joints a
+/// payload barely loads keep the triple pole. Into `out` (one per joint); `max_torque` in N·m,
+/// `dt` in s.
 pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
     let inertia = home_inertia(model)?;
+    let mut loaded = inertia;
+    let bounded = heaviest_payload(model, max_torque, &mut loaded).is_some();
     let low = tuned_bandwidth(&model.name);
     let high = (MAX_BANDWIDTH_FRACTION / dt).max(low);
     for (i, (o, &j)) in out.iter_mut().zip(&inertia).enumerate() {
         let w = if j > 0.0 { (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR)).sqrt().clamp(low, high) } else { low };
         *o = triple_pole(j, w);
+        if bounded && loaded[i] > 0.0 {
+            o.integral = o.integral.min(o.derivative * o.proportional / (PAYLOAD_MARGIN * loaded[i]));
+        }
     }
     Ok(())
 }
@@ -168,6 +223,51 @@ pub(crate) fn default_accelerations(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The torque-scaled integral keeps the PID stable (Routh: `K_d·K_p ≥ margin·J_max·K_i`)
+    /// with the heaviest payload the drives can hold at the flange, `J_max` taken from the mass
+    /// matrix of the model carrying that payload as a point mass (an independent computation of
+    /// `J + m·r²`); the drives do hold that payload at the zero pose; and on the seven-joint
+    /// test arm the rule lowers some joint's integral below the triple pole while a joint it
+    /// barely loads keeps it. Catches a reach taken from the Jacobian's angular rows, a mass
+    /// bound that is not the least over the joints, a payload inertia left out or the rule not
+    /// applied.
+    #[test]
+    fn the_integral_stays_stable_with_the_heaviest_payload_the_drives_hold() {
+        let arm7 = ArmModel::from_urdf_str(include_str!("../../tests/data/arm7.urdf")).unwrap();
+        let mut lowered_somewhere = false;
+        for model in [ArmModel::vicarm(), ArmModel::puma560(), arm7] {
+            let n = model.dof();
+            let tmax: Vec<f64> = model.joints().iter().map(|j| j.drive.max_torque()).collect();
+            let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+            torque_scaled_gains(&model, &tmax, 1e-3, &mut g[..n]).unwrap();
+            let mut loaded = home_inertia(&model).unwrap();
+            let mass = heaviest_payload(&model, &tmax, &mut loaded).expect("gravity bounds the payload");
+            assert!(mass > 0.0 && mass.is_finite(), "{}: {mass} kg", model.name);
+            let mut carrying = model.clone();
+            carrying.set_payload(crate::arm::Payload::from_components(mass, [0.0; 3], [1e-12, 1e-12, 1e-12, 0.0, 0.0, 0.0])).unwrap();
+            let mut q = [0.0; MAX_DOF];
+            home_pose(&model, &mut q[..n]);
+            let mut m = [0.0; MAX_DOF * MAX_DOF];
+            mass_matrix(&carrying, &q[..n], &mut m[..n * n]).unwrap();
+            let mut grav = [0.0; MAX_DOF];
+            gravity(&carrying, &q[..n], &mut grav[..n]).unwrap();
+            let own = home_inertia(&model).unwrap();
+            for i in 0..n {
+                let j_max = m[i * n + i] + model.joints()[i].drive.armature();
+                assert!((j_max - loaded[i]).abs() <= 1e-9 * j_max + 1e-11, "{} joint {i}: {j_max} against {}", model.name, loaded[i]);
+                assert!(g[i].derivative * g[i].proportional >= PAYLOAD_MARGIN * j_max * g[i].integral * (1.0 - 1e-9), "{} joint {i}: {:?}, J_max {j_max}, own {}, {mass} kg", model.name, g[i], own[i]);
+                assert!(grav[i].abs() <= tmax[i] * (1.0 + 1e-12), "{} joint {i}: {} N·m to hold {mass} kg", model.name, grav[i]);
+                let triple = g[i].derivative.powi(3) / (27.0 * own[i] * own[i]);
+                if g[i].integral < 0.99 * triple {
+                    lowered_somewhere = true;
+                } else {
+                    assert!((g[i].integral - triple).abs() <= 1e-9 * triple, "{} joint {i}: {:?}", model.name, g[i]);
+                }
+            }
+        }
+        assert!(lowered_somewhere, "no joint's integral was lowered");
+    }
 
     /// The worst-case torque the defaults need stays within the margin, with equality on the
     /// binding row (catches a margin computed without gravity or without the coupling).
