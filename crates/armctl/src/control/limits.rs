@@ -93,14 +93,19 @@ pub const MAX_BANDWIDTH_FRACTION: f64 = 0.15;
 /// with it at the flange, each joint's PID keeps `K_d·K_p ≥ PAYLOAD_MARGIN·J_max·K_i`.
 pub const PAYLOAD_MARGIN: f64 = 1.5;
 
-/// The heaviest point payload at the flange that every drive can hold against gravity at its
-/// worst, kg: the least over the joints of `(τ_max − |g(q_home)|)/(|g|·r)`, `r` the distance
-/// (m) from the joint's axis to the flange at the zero pose (a prismatic joint's `r` is 1; a
-/// joint with the flange on its axis does not bound it). Into `inertia`, each joint's inertia
-/// with that payload added as a point mass (`J + m·r²`, kg·m²). `None` where nothing bounds the
-/// mass (no gravity, or the flange on every axis).
+/// The heaviest point payload at the flange that every drive can hold against gravity with the
+/// lever it has at the zero pose, its weight acting across it, kg: the least over the joints of
+/// `(τ_max − |g(q_home)|)/(|g|·r)`, `τ_max` from `max_torque` (N·m, one per joint), `r` the
+/// distance (m) from the joint's axis to the flange at the zero pose (a prismatic joint's `r`
+/// is 1; a joint with the flange on its axis does not bound it). Into `inertia` (kg·m², one
+/// per joint on entry), each joint's inertia with that payload added as a point mass
+/// (`J + m·r²`). `None`, and `inertia` untouched, where nothing bounds the mass (no gravity, or
+/// the flange on every axis) or `max_torque` has fewer entries than the arm has joints.
 pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64; MAX_DOF]) -> Option<f64> {
     let n = model.dof();
+    if max_torque.len() < n {
+        return None;
+    }
     let mut q = [0.0; MAX_DOF];
     home_pose(model, &mut q[..n]);
     let mut cols = [[0.0; 6]; MAX_DOF];
@@ -267,6 +272,9 @@ mod tests {
             }
         }
         assert!(lowered_somewhere, "no joint's integral was lowered");
+        let mut untouched = [1.0; MAX_DOF];
+        assert_eq!(heaviest_payload(&ArmModel::vicarm(), &[10.0; 3], &mut untouched), None);
+        assert_eq!(untouched, [1.0; MAX_DOF]);
     }
 
     /// The worst-case torque the defaults need stays within the margin, with equality on the
