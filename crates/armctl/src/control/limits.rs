@@ -152,14 +152,16 @@ pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64
 /// `dt` in s.
 pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
     let inertia = home_inertia(model)?;
+    // unbounded (no gravity), `loaded` stays the joints' own inertia, where the bound below
+    // (six times the triple pole's integral) never binds
     let mut loaded = inertia;
-    let bounded = heaviest_payload(model, max_torque, &mut loaded).is_some();
+    heaviest_payload(model, max_torque, &mut loaded);
     let low = tuned_bandwidth(&model.name);
     let high = (MAX_BANDWIDTH_FRACTION / dt).max(low);
     for (i, (o, &j)) in out.iter_mut().zip(&inertia).enumerate() {
         let w = if j > 0.0 { (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR)).sqrt().clamp(low, high) } else { low };
         *o = triple_pole(j, w);
-        if bounded && loaded[i] > 0.0 {
+        if loaded[i] > 0.0 {
             o.integral = o.integral.min(o.derivative * o.proportional / (PAYLOAD_MARGIN * loaded[i]));
         }
     }
