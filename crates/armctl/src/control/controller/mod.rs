@@ -1,0 +1,739 @@
+//! The controller: the user's calls, the motion queue, and the 1 kHz `update`.
+//!
+//! Split by concern: [`config`] (what a controller can be told, and its construction),
+//! [`queue`] (the moves), [`sensors`] (the readings' checks), [`stall`] (the stall detector),
+//! [`model`] (the feed-forward and the payload identification), [`supervise`] (the tracking
+//! supervisor's tick). This file holds the state machine and the tick.
+
+mod config;
+mod model;
+mod queue;
+mod sensors;
+mod stall;
+mod supervise;
+
+pub use config::{ControllerConfig, Gains, DEFAULT_ALARM_ERROR};
+pub use queue::{AcceptedMove, QUEUE_CAPACITY};
+pub use sensors::{JUMP_TOLERANCE, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
+pub use stall::{STALL_MOTION, STALL_SATURATED};
+
+use super::events::{ControlState, Event, EventKind, EventRing, FaultReason};
+use super::limits::{default_accelerations, MarginError};
+use super::observer::Observer;
+use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
+use super::servo::{Servo, VelocitySource};
+use super::supervisor::{History, SupervisorOptions};
+use super::ControlError;
+use crate::arm::dynamics::mass_matrix;
+use crate::arm::ik::{closed_form, dls, DlsOptions};
+use crate::arm::ArmModel;
+use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanOptions};
+use crate::signals::{Measurement, Torques};
+use crate::MAX_DOF;
+use config::{arr, check_vec};
+use nalgebra::Isometry3;
+use queue::{ActiveMove, Queue, QueuedMove};
+use sensors::SensorCheck;
+
+/// How many alarm limits of error mean that a joint has lost its plan whatever its drive says
+/// ([`SupervisorMode::Feasibility`]).
+const LOST_TRACK: f64 = 10.0;
+/// Time into a plan before its remaining torques are predicted, s: the observer's load
+/// estimate settles first.
+const SETTLE_TIME: f64 = 0.05;
+/// Speed below which a held joint's load estimate is kept rather than followed, rad/s (m/s):
+/// see [`Observer`].
+const ADAPT_SPEED: f64 = 0.02;
+/// Planned speed above which the observer's load estimate is added to the command in full
+/// (below it, in proportion), rad/s (m/s).
+const COMPENSATION_SPEED: f64 = 0.05;
+/// Time constant of the first-order smoothing of the planned acceleration in the model's
+/// feed-forward, s: a second-order plan's acceleration steps from +a to −a, and the feed-forward
+/// through the mass matrix would step the torque by nearly twice what the drive has, shaking the
+/// light links; 5 ms spreads the step over a few ticks at the cost of 5 ms of lag in that term.
+const FEEDFORWARD_SMOOTHING: f64 = 0.005;
+/// The largest time-scaling one replan takes.
+const MAX_SCALE: f64 = 4.0;
+
+/// How far, in multiples of its alarm limit, a joint may be carried from where the controller
+/// holds it in a fault before it asks for the brakes (a drive stuck at its limit, a load it
+/// cannot hold): holding has failed.
+pub const HOLD_LOST: f64 = 10.0;
+
+/// The paper's controller for one arm (see the [module doc](super)).
+#[derive(Debug, Clone)]
+pub struct Controller {
+    model: ArmModel,
+    n: usize,
+    dt: f64,
+    plan_options: PlanOptions,
+    supervisor: SupervisorOptions,
+    acceleration_margin: f64,
+    saturation_ticks: usize,
+    stale_after: f64,
+    stall_ticks: usize,
+    /// Per joint: ticks without moving [`STALL_MOTION`] from `stall_from` (rad) while a move
+    /// is followed, and how many of them had the command at the limit towards the error.
+    stall_count: [usize; MAX_DOF],
+    stall_pushed: [usize; MAX_DOF],
+    stall_from: [f64; MAX_DOF],
+    amax_given: bool,
+    base_vmax: [f64; MAX_DOF],
+    base_amax: [f64; MAX_DOF],
+    tmax: [f64; MAX_DOF],
+    pmin: [f64; MAX_DOF],
+    pmax: [f64; MAX_DOF],
+    alarm_error: [f64; MAX_DOF],
+    /// Plausible readings: positions within [lo, hi] (the range widened by a revolution),
+    /// speeds up to `speed` (rad, rad/s).
+    plausible_lo: [f64; MAX_DOF],
+    plausible_hi: [f64; MAX_DOF],
+    plausible_speed: [f64; MAX_DOF],
+    vmax: [f64; MAX_DOF],
+    amax: [f64; MAX_DOF],
+    servo: Servo,
+    ik: bool,
+    state: ControlState,
+    started: bool,
+    t_last: f64,
+    m_time_last: f64,
+    position: [f64; MAX_DOF],
+    velocity: [f64; MAX_DOF],
+    hold: [f64; MAX_DOF],
+    plan: Box<DynTrajectory>,
+    plan_start: f64,
+    pending: Box<DynTrajectory>,
+    pending_start: f64,
+    hover_p: [f64; MAX_DOF],
+    hover_v: [f64; MAX_DOF],
+    /// The hover's acceleration, rad/s²: zero (the velocity held) unless holding it would carry
+    /// the joint past its target before the new plan takes over.
+    hover_a: [f64; MAX_DOF],
+    /// When (s into the hover) a braking hover comes to rest (∞: it does not brake).
+    hover_stop: [f64; MAX_DOF],
+    hover_t0: f64,
+    current: Option<ActiveMove>,
+    queue: Box<Queue>,
+    history: Box<History>,
+    events: EventRing,
+    next_id: u32,
+    sat_count: [usize; MAX_DOF],
+    sat_gap: [usize; MAX_DOF],
+    reference: [JointState; MAX_DOF],
+    command: Torques,
+    switched: bool,
+    wants_brakes: bool,
+    signal_lost: bool,
+    /// Whether the last reading was used (so the next one can be compared with it).
+    last_good: bool,
+    /// Whether, in this fault, a joint was carried from the hold (the brakes asked until
+    /// `clear_fault`).
+    hold_lost: bool,
+    sensor_check: Box<SensorCheck>,
+    observer: Option<Observer>,
+    /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
+    /// gains were made for, and at the last measured pose, kg·m².
+    home_inertia: [f64; MAX_DOF],
+    inertia: [f64; MAX_DOF],
+    /// The nominal model's feed-forward of the last tick (without the load compensation), N·m.
+    feedforward: [f64; MAX_DOF],
+    /// The nominal mass matrix at the last measured pose with the armature on its diagonal
+    /// (row-major, stride `n`), and whether it could be factored (its Cholesky factor), kg·m².
+    mass: [f64; MAX_DOF * MAX_DOF],
+    factor: [f64; MAX_DOF * MAX_DOF],
+    factored: bool,
+    /// The observer's load torques `−M·w` at the last tick, N·m.
+    load: [f64; MAX_DOF],
+    /// Ticks since the remaining plan's torques were last predicted.
+    since_prediction: usize,
+    /// The planned acceleration smoothed over [`FEEDFORWARD_SMOOTHING`], rad/s².
+    smoothed_acceleration: [f64; MAX_DOF],
+    /// The payload identification, and the regressor's rows passed through the observer's
+    /// own lag (three first-order stages at its bandwidth), so that they meet the load estimate
+    /// they are fitted to at the same delay.
+    payload_id: Option<Box<PayloadEstimator>>,
+    payload_rows: Box<[[[f64; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]>,
+    /// Whether this move has reported its first estimate.
+    payload_reported: bool,
+}
+
+impl Controller {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+    /// Control period, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+    /// The nominal arm model.
+    pub fn model(&self) -> &ArmModel {
+        &self.model
+    }
+    /// The state now.
+    pub fn state(&self) -> ControlState {
+        self.state
+    }
+    /// Velocity limits each move starts with, rad/s.
+    pub fn max_velocity(&self) -> &[f64] {
+        &self.base_vmax[..self.n]
+    }
+    /// Acceleration limits each move starts with, rad/s² (zeros until the first measurement
+    /// when they come from the model).
+    pub fn max_acceleration(&self) -> &[f64] {
+        &self.base_amax[..self.n]
+    }
+    /// Torque limits, N·m.
+    pub fn max_torque(&self) -> &[f64] {
+        &self.tmax[..self.n]
+    }
+    /// Torque-rate limit of `joint`, N·m/s (∞: none).
+    pub fn max_torque_rate(&self, joint: usize) -> f64 {
+        self.servo.max_step(joint) / self.dt
+    }
+    /// The limits in force for the move now followed (eased by alarms): velocity (rad/s) and
+    /// acceleration (rad/s²).
+    pub fn limits_in_force(&self) -> (&[f64], &[f64]) {
+        (&self.vmax[..self.n], &self.amax[..self.n])
+    }
+    /// The alarm limits on the integrated error, rad.
+    pub fn alarm_error(&self) -> &[f64] {
+        &self.alarm_error[..self.n]
+    }
+    /// The reference (planned position rad, velocity rad/s, acceleration rad/s²) of the last
+    /// tick.
+    pub fn reference(&self) -> &[JointState] {
+        &self.reference[..self.n]
+    }
+    /// The plan now followed (or the hold, as a stationary plan).
+    pub fn trajectory(&self) -> &DynTrajectory {
+        &self.plan
+    }
+    /// Each joint's integrated velocity error at the last tick, rad.
+    pub fn integrated_error(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.integrated_error(i) } else { 0.0 })
+    }
+    /// Whether each joint's last command was clamped at what its drive can deliver: +1 at the
+    /// upper limit, −1 at the lower, 0 inside.
+    pub fn saturation(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.saturation(i) } else { 0.0 })
+    }
+    /// Each joint's double integral at the last tick (strict or averaged), rad·s.
+    pub fn double_integral(&self) -> [f64; MAX_DOF] {
+        core::array::from_fn(|i| if i < self.n { self.servo.double_integral(i) } else { 0.0 })
+    }
+    /// The last command, N·m.
+    pub fn last_command(&self) -> &Torques {
+        &self.command
+    }
+    /// Whether the last tick replaced the reference (a new move, replan, hover entry or exit,
+    /// arrival, fault): the ticks the bumpless switching is judged on.
+    pub fn switched(&self) -> bool {
+        self.switched
+    }
+    /// Whether the controller asks for the brakes: it has lost its measurements and is
+    /// fading its commands to zero, or in a fault a joint was carried more than [`HOLD_LOST`]
+    /// alarm limits from where it is held (holding has failed; until `clear_fault`).
+    pub fn wants_brakes(&self) -> bool {
+        self.wants_brakes
+    }
+    /// Moves waiting behind the one followed.
+    pub fn queued(&self) -> usize {
+        self.queue.len
+    }
+    /// The events since the last [`Controller::take_events`], oldest first.
+    pub fn events(&self) -> impl Iterator<Item = &Event> {
+        self.events.iter()
+    }
+    /// Move the events out into `out` (appended), emptying the controller's ring.
+    pub fn take_events(&mut self, out: &mut Vec<Event>) {
+        self.events.drain_into(out);
+    }
+    /// Events overwritten because nobody took them in time.
+    pub fn events_lost(&self) -> u64 {
+        self.events.lost()
+    }
+
+    fn emit(&mut self, time: f64, kind: EventKind) {
+        self.events.push(Event { time, kind });
+    }
+
+    /// The state the next queued move will start from: position (rad) and velocity (rad/s).
+    fn queue_end(&self) -> Option<([f64; MAX_DOF], [f64; MAX_DOF])> {
+        if let Some(b) = self.queue.back() {
+            return Some((b.target, b.planned_velocity));
+        }
+        match self.state {
+            ControlState::Idle | ControlState::Holding if self.started => Some((self.hold, [0.0; MAX_DOF])),
+            ControlState::Moving | ControlState::Hovering => {
+                let t = if self.state == ControlState::Hovering { &self.pending } else { &self.plan };
+                let p = core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
+                let v = core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
+                Some((p, v))
+            }
+            _ => None,
+        }
+    }
+
+    /// The planning problem from (p0, v0) to (target, vf) within the limits. A joint that starts
+    /// outside its range (pressed into an end stop, carried off by a fault) may come back in:
+    /// its range reaches out to where it is, never further.
+    fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF]) -> DynProblem {
+        let min_position = core::array::from_fn(|i| self.pmin[i].min(p0[i]));
+        let max_position = core::array::from_fn(|i| self.pmax[i].max(p0[i]));
+        DynProblem {
+            dof: self.n,
+            position: *p0,
+            velocity: *v0,
+            target_position: *target,
+            target_velocity: *vf,
+            max_velocity: *vmax,
+            max_acceleration: *amax,
+            min_position,
+            max_position,
+        }
+    }
+
+    /// Queue a move to `position` (rad, one per joint) arriving with `velocity` (rad/s; `None`:
+    /// at rest), chained after the moves already queued. The planner checks it at once, from
+    /// the state the queue will end in; a refusal is returned and nothing is queued. Needs one
+    /// [`Controller::update`] first (the controller must know where the arm is).
+    pub fn move_to(&mut self, position: &[f64], velocity: Option<&[f64]>) -> Result<AcceptedMove, ControlError> {
+        let n = self.n;
+        check_vec("position", position, n)?;
+        let vf = match velocity {
+            Some(v) => {
+                check_vec("velocity", v, n)?;
+                arr(v)
+            }
+            None => [0.0; MAX_DOF],
+        };
+        if self.state == ControlState::Fault {
+            return Err(ControlError::Faulted);
+        }
+        let (p0, v0) = self.queue_end().ok_or(ControlError::NotStarted)?;
+        if self.queue.len == QUEUE_CAPACITY {
+            return Err(ControlError::QueueFull { capacity: QUEUE_CAPACITY });
+        }
+        // the target within the joint's own range (the plan's range reaches out to a start
+        // outside it, so the planner alone would take a target between the two)
+        for (joint, &value) in position.iter().enumerate() {
+            let (min, max) = (self.pmin[joint], self.pmax[joint]);
+            if !(value >= min && value <= max) {
+                return Err(ControlError::Plan(crate::plan::PlanError::TargetOutOfRange { joint, value, min, max }));
+            }
+        }
+        let target = arr(position);
+        let pr = self.problem(&p0, &v0, &target, &vf, &self.base_vmax, &self.base_amax);
+        let mut traj = DynTrajectory::default();
+        plan_dyn_into(&pr, &self.plan_options, &mut traj)?;
+        let id = self.next_id;
+        self.next_id += 1;
+        let planned: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
+        self.queue.push(QueuedMove { id, target, velocity: vf, planned_velocity: planned, stop: false });
+        let t = self.t_last;
+        self.emit(t, EventKind::Accepted { move_id: id, time_to_go: traj.duration() });
+        Ok(AcceptedMove { id, trajectory: traj })
+    }
+
+    /// Queue a move of the flange to `pose` (base frame, m and rad), arriving at rest, through
+    /// inverse kinematics: the closed form where the arm has a spherical wrist (the solution
+    /// nearest the configuration the queue ends in), else damped least squares from there.
+    pub fn move_to_pose(&mut self, pose: &Isometry3<f64>) -> Result<AcceptedMove, ControlError> {
+        if self.state == ControlState::Fault {
+            return Err(ControlError::Faulted);
+        }
+        let (p0, _) = self.queue_end().ok_or(ControlError::NotStarted)?;
+        let n = self.n;
+        let near = &p0[..n];
+        let mut q = [0.0; MAX_DOF];
+        if self.ik {
+            let sols = closed_form(&self.model, pose, Some(near))?;
+            let best = sols.nearest(near).or_else(|| sols.iter().next()).ok_or(ControlError::Ik(crate::arm::IkError::NotApplicable("no solution")))?;
+            q[..6].copy_from_slice(&best.q);
+        } else {
+            dls(&self.model, pose, near, &DlsOptions::default(), &mut q[..n])?;
+        }
+        self.move_to(&q[..n], None)
+    }
+
+    /// Queue a move that brings the named frame ([`ArmModel::frames`](crate::arm::ArmModel::frames),
+    /// e.g. a URDF's `tool0`; `"flange"` is the flange) to `pose` (base frame, m and rad),
+    /// arriving at rest, as [`move_to_pose`](Self::move_to_pose) does for the flange. The frame
+    /// must be carried by the last joint: a frame on an earlier link does not fix the flange's
+    /// pose, and is refused ([`ControlError::Frame`]).
+    pub fn move_to_frame_pose(&mut self, pose: &Isometry3<f64>, frame: &str) -> Result<AcceptedMove, ControlError> {
+        let last = self.n - 1;
+        let placement = match self.model.frame(frame) {
+            Some(f) if f.joint == Some(last) => f.placement,
+            Some(f) => {
+                let on = f.joint.map_or("the base".to_string(), |j| format!("joint {j}"));
+                return Err(ControlError::Frame { frame: frame.into(), reason: format!("it is carried by {on}, not by the last joint ({last}): its pose does not fix the flange's") });
+            }
+            None if frame == "flange" => *self.model.flange(),
+            None => {
+                let mut known: Vec<&str> = self.model.frames().iter().map(|f| f.name.as_str()).collect();
+                known.push("flange");
+                return Err(ControlError::Frame { frame: frame.into(), reason: format!("the arm has no such frame (frames: {})", known.join(", ")) });
+            }
+        };
+        // frame = carrier · placement and flange = carrier · F, so flange = frame · placement⁻¹ · F
+        let flange = pose * placement.inverse() * self.model.flange();
+        self.move_to_pose(&flange)
+    }
+
+    /// Leave a fault: forget the queue and hold where the arm was last measured. Does nothing
+    /// outside a fault.
+    pub fn clear_fault(&mut self) {
+        if self.state != ControlState::Fault {
+            return;
+        }
+        self.queue.clear();
+        self.current = None;
+        self.hold = self.position;
+        self.set_stationary();
+        self.state = if self.started { ControlState::Holding } else { ControlState::Idle };
+        self.servo.realign();
+        for i in 0..self.n {
+            self.servo.freeze_integral(i, false);
+        }
+        self.wants_brakes = false;
+        self.hold_lost = false;
+        // the sensors are judged afresh: what was read in the fault is not held against them
+        self.sensor_check.clear();
+        let t = self.t_last;
+        self.emit(t, EventKind::Cleared);
+    }
+
+    fn set_stationary(&mut self) {
+        *self.plan = DynTrajectory::stationary(&self.hold[..self.n]);
+        self.plan_start = self.t_last;
+    }
+
+    fn fault(&mut self, t: f64, reason: FaultReason) {
+        if self.state != ControlState::Fault {
+            self.emit(t, EventKind::Fault { reason });
+        }
+        self.state = ControlState::Fault;
+        self.queue.clear();
+        self.current = None;
+        self.switched = true;
+        self.servo.realign();
+        self.servo.set_holding(true);
+        self.hold = self.position;
+        self.set_stationary();
+    }
+
+    /// One control tick at controller time `t` (s) with the latest `measurement`: the torque
+    /// command (N·m) for the next period. Allocation-free, bounded work.
+    ///
+    /// A measurement of the wrong joint count, or a `t` that is not finite or does not advance,
+    /// is refused (`Err`) and changes nothing. A measurement that is NaN, stale or out of
+    /// order faults the controller (with an event), and it keeps returning finite torques:
+    /// holding where the arm was last measured while the readings are good, fading its last
+    /// command to zero (and asking for the brakes) while they are not.
+    pub fn update(&mut self, t: f64, measurement: &Measurement) -> Result<Torques, ControlError> {
+        let n = self.n;
+        if measurement.dof() != n {
+            return Err(ControlError::Length { what: "measurement", expected: n, got: measurement.dof() });
+        }
+        if !t.is_finite() {
+            return Err(ControlError::NonFiniteTime { value: t });
+        }
+        if t <= self.t_last {
+            return Err(ControlError::TimeNotAdvancing { time: t, last: self.t_last });
+        }
+        self.switched = false;
+        // the reading itself
+        let gap = t - self.t_last;
+        self.t_last = t;
+        let reason = self.check_measurement(t, measurement).or_else(|| self.check_consistency(measurement));
+        if let Some(reason) = reason {
+            self.signal_lost = true;
+            self.last_good = false;
+            self.sensor_check.clear();
+            if self.state != ControlState::Fault {
+                // keep the last good reading as the hold
+                self.fault(t, reason);
+            }
+            return Ok(self.fade_out());
+        }
+        self.signal_lost = false;
+        let last_good_before = core::mem::replace(&mut self.last_good, true);
+        let elapsed = measurement.time - self.m_time_last;
+        if let Some(o) = &mut self.observer {
+            // a reading after a gap of more than a few periods starts the estimates afresh
+            if !self.started || !last_good_before || elapsed > 8.0 * self.dt {
+                o.reset(&measurement.position, &measurement.velocity);
+            } else if elapsed > 0.0 {
+                o.correct(elapsed, &measurement.position, &measurement.velocity);
+            }
+        }
+        self.m_time_last = measurement.time;
+        self.position[..n].copy_from_slice(&measurement.position);
+        self.velocity[..n].copy_from_slice(&measurement.velocity);
+        if !self.started {
+            self.start(t);
+        }
+        // ticks missed while a move is followed: the arm ran on an old command
+        let bound = self.dt + self.stale_after;
+        if matches!(self.state, ControlState::Moving | ControlState::Hovering) && gap > bound {
+            self.fault(t, FaultReason::MissedTicks { gap, bound });
+        }
+        if self.state == ControlState::Fault {
+            // holding where it faulted; a joint carried away from the hold cannot be held
+            self.hold_lost |= (0..n).any(|i| (self.position[i] - self.hold[i]).abs() > HOLD_LOST * self.alarm_error[i]);
+            self.wants_brakes = self.hold_lost;
+        }
+        self.advance(t);
+        // reference at t
+        let mut reference = [JointState::default(); MAX_DOF];
+        match self.state {
+            ControlState::Hovering => {
+                for i in 0..n {
+                    let dt = t - self.hover_t0;
+                    reference[i] = self.hover_state(i, dt);
+                }
+            }
+            _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
+        }
+        // the supervisor
+        if self.state == ControlState::Moving && self.supervisor.enabled {
+            self.supervise(t, &reference);
+            if self.state == ControlState::Hovering {
+                for i in 0..n {
+                    reference[i] = self.hover_state(i, 0.0);
+                }
+            } else if self.switched {
+                self.plan.at_into(t - self.plan_start, &mut reference[..n]);
+            }
+        }
+        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
+        self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
+        // the pose's inertia: the observer's model and the gain schedule
+        let so = *self.servo.options();
+        if so.gain_schedule || self.observer.is_some() {
+            let m = &mut self.mass;
+            if mass_matrix(&self.model, &self.position[..n], &mut m[..n * n]).is_ok() {
+                for i in 0..n {
+                    m[i * n + i] += self.model.joints()[i].drive.armature();
+                    if m[i * n + i] > 0.0 {
+                        self.inertia[i] = m[i * n + i];
+                    }
+                }
+                self.factor = *m;
+                self.factored = crate::linalg::cholesky(&mut self.factor, n, n).is_ok();
+            } else {
+                self.factored = false;
+            }
+            if so.gain_schedule {
+                let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.home_inertia[i] > 0.0 { self.inertia[i] / self.home_inertia[i] } else { 1.0 });
+                self.servo.schedule(&scale[..n]);
+            }
+        }
+        // the planned acceleration the feed-forward takes, smoothed over FEEDFORWARD_SMOOTHING
+        let k = self.dt / (FEEDFORWARD_SMOOTHING + self.dt);
+        for i in 0..n {
+            self.smoothed_acceleration[i] += k * (reference[i].acceleration - self.smoothed_acceleration[i]);
+        }
+        // feed-forward from the nominal model
+        let holding = matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault);
+        let mut ff = [0.0; MAX_DOF];
+        self.nominal_feedforward(&reference, &mut ff);
+        self.feedforward = ff;
+        let mut total = ff;
+        self.payload_feedforward(&reference, &mut total);
+        if let Some(o) = &mut self.observer {
+            for i in 0..n {
+                o.set_adapting(i, !holding || o.velocity(i).abs() > ADAPT_SPEED);
+            }
+            // τ_load = −M·w, through the whole mass matrix (the diagonal where it is not known)
+            // added while the plan moves the joint, faded out as it slows to rest: at rest the
+            // estimate would chase static friction and the unmodelled inertia's reaction
+            let k = o.options().compensation;
+            for r in 0..n {
+                self.load[r] = if self.factored { -(0..n).map(|c| self.mass[r * n + c] * o.unexplained(c)).sum::<f64>() } else { -self.inertia[r] * o.unexplained(r) };
+                let fade = (reference[r].velocity.abs() / COMPENSATION_SPEED).min(1.0);
+                total[r] += k * fade * self.load[r];
+            }
+        }
+        self.identify_payload(t);
+        if self.switched {
+            self.servo.realign();
+        }
+        self.servo.set_holding(holding);
+        let mut out = [0.0; MAX_DOF];
+        let velocity = match (&self.observer, so.velocity) {
+            (Some(o), VelocitySource::Observer) => core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 }),
+            _ => self.velocity,
+        };
+        self.servo.command(&reference[..n], &self.position[..n], &velocity[..n], &total[..n], &mut out[..n]);
+        self.reference = reference;
+        // never a NaN passed on: a command whose terms overflowed faults, and the last finite
+        // command fades out
+        if let Some(joint) = (0..n).find(|&i| !out[i].is_finite()) {
+            self.fault(t, FaultReason::NonFiniteCommand { joint });
+            self.reference = self.plan.at(0.0);
+            self.servo.reset_last(&self.command[..n]);
+            return Ok(self.fade_out());
+        }
+        self.command.copy_from_slice(&out[..n]);
+        if let Some(o) = &mut self.observer {
+            // the arm's acceleration the nominal model predicts: q̈_d + M⁻¹·(u − τ_ff)
+            let mut a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { out[i] - ff[i] } else { 0.0 });
+            if self.factored {
+                crate::linalg::cholesky_solve(&self.factor, n, n, &mut a[..n]);
+            } else {
+                for i in 0..n {
+                    a[i] /= self.inertia[i];
+                }
+            }
+            for i in 0..n {
+                a[i] += self.reference[i].acceleration;
+            }
+            o.input(&a[..n]);
+        }
+        self.detect_stall(t, &out);
+        Ok(self.command)
+    }
+
+    /// The command while readings are lost: the last one fading to zero (50 ms time constant,
+    /// no faster than the torque-rate limit allows).
+    fn fade_out(&mut self) -> Torques {
+        self.wants_brakes = true;
+        let k = (-self.dt / 0.05).exp();
+        for (i, u) in self.command.iter_mut().enumerate() {
+            let faded = *u * k;
+            let step = self.servo.max_step(i);
+            *u = if (*u - faded).abs() <= step { faded } else { *u - step.copysign(*u) };
+        }
+        // what was sent is where the servo continues from
+        self.servo.set_last(&self.command[..self.n]);
+        self.command
+    }
+
+    /// The first good measurement: hold there; make the default accelerations.
+    fn start(&mut self, t: f64) {
+        let n = self.n;
+        self.started = true;
+        self.hold = self.position;
+        self.set_stationary();
+        self.plan_start = t;
+        if !self.amax_given {
+            let mut a = [0.0; MAX_DOF];
+            match default_accelerations(&self.model, &self.position[..n], &self.base_vmax[..n], &self.tmax[..n], self.acceleration_margin, &mut a[..n]) {
+                Ok(()) => self.base_amax = a,
+                Err(MarginError::NoMargin { joint, margin }) => {
+                    self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
+                    return;
+                }
+                Err(MarginError::Dynamics(error)) => {
+                    self.fault(t, FaultReason::NominalDynamics { error });
+                    return;
+                }
+            }
+        }
+        self.vmax = self.base_vmax;
+        self.amax = self.base_amax;
+        self.servo.realign();
+    }
+
+    /// Moves on through the state machine: hover ending, moves ending and starting.
+    fn advance(&mut self, t: f64) {
+        if self.state == ControlState::Fault {
+            return;
+        }
+        if self.state == ControlState::Hovering && t >= self.pending_start {
+            core::mem::swap(&mut self.plan, &mut self.pending);
+            self.plan_start = self.pending_start;
+            self.state = ControlState::Moving;
+            self.switched = true;
+        }
+        // a bounded number of moves may end in one tick (zero-length moves)
+        for _ in 0..=QUEUE_CAPACITY + 1 {
+            match self.state {
+                ControlState::Idle | ControlState::Holding => {
+                    if self.queue.len == 0 {
+                        return;
+                    }
+                    let (p, v) = (self.hold, [0.0; MAX_DOF]);
+                    if !self.start_next(t, t, p, v) {
+                        return;
+                    }
+                }
+                ControlState::Moving => {
+                    let end = self.plan_start + self.plan.duration();
+                    if t < end {
+                        return;
+                    }
+                    self.finish_move(t);
+                    let n = self.n;
+                    let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
+                    let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
+                    let stopped_move = self.current.map(|c| c.stop).unwrap_or(false);
+                    let id = self.current.map(|c| c.id).unwrap_or(0);
+                    self.current = None;
+                    if self.queue.len == 0 {
+                        if v[..n].iter().any(|&x| x != 0.0) && !stopped_move {
+                            // brake to rest where the deceleration limits take it
+                            let mut target = p;
+                            for i in 0..n {
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * self.base_amax[i])).clamp(self.pmin[i], self.pmax[i]);
+                            }
+                            self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
+                            self.emit(t, EventKind::Stopping { move_id: id });
+                        } else {
+                            self.hold = p;
+                            self.set_stationary();
+                            self.state = ControlState::Holding;
+                            self.switched = true;
+                            return;
+                        }
+                    }
+                    if !self.start_next(t, end, p, v) {
+                        return;
+                    }
+                }
+                _ => return,
+            }
+        }
+    }
+
+    /// Report arrival of the move that ends now.
+    fn finish_move(&mut self, t: f64) {
+        let Some(c) = self.current else { return };
+        if c.stop {
+            return;
+        }
+        for j in 0..self.n {
+            self.emit(t, EventKind::Arrival { move_id: c.id, joint: j, position_error: c.target[j] - self.position[j], velocity: self.velocity[j] });
+        }
+        if let Some(e) = self.payload_estimate() {
+            self.emit(t, EventKind::PayloadEstimate { move_id: c.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+        }
+    }
+
+    /// Start the next queued move at `start` (s) from the reference state (p, v); false (and a
+    /// fault) when the planner refuses it there.
+    fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF]) -> bool {
+        let Some(m) = self.queue.pop() else { return false };
+        self.vmax = self.base_vmax;
+        self.amax = self.base_amax;
+        let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax);
+        if let Err(error) = plan_dyn_into(&pr, &self.plan_options, &mut self.plan) {
+            self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
+            return false;
+        }
+        self.plan_start = start;
+        self.state = ControlState::Moving;
+        self.switched = true;
+        self.current = Some(ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 });
+        self.payload_reported = false;
+        self.sat_count = [0; MAX_DOF];
+        let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });
+        if !m.stop {
+            self.emit(t, EventKind::Started { move_id: m.id, time_to_go: self.plan.duration(), min_durations: md });
+        }
+        true
+    }
+}
