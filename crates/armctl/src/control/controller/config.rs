@@ -3,9 +3,10 @@
 
 use super::queue::{Queue, QueuedMove, QUEUE_CAPACITY};
 use super::sensors::SensorCheck;
+use super::mode::Mode;
 use super::Controller;
 use crate::arm::ArmModel;
-use crate::control::events::{ControlState, EventRing};
+use crate::control::events::EventRing;
 use crate::control::limits::{paper_gains, tuned_gains};
 use crate::control::observer::{check_options, Observer, ObserverOptions};
 use crate::control::payload::{PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
@@ -373,23 +374,15 @@ impl Controller {
             amax,
             servo,
             ik,
-            state: ControlState::Idle,
+            mode: Mode::Idle { hold: [0.0; MAX_DOF] },
             started: false,
             t_last: f64::NEG_INFINITY,
             m_time_last: f64::NEG_INFINITY,
             position: [0.0; MAX_DOF],
             velocity: [0.0; MAX_DOF],
-            hold: [0.0; MAX_DOF],
             plan: Box::default(),
             plan_start: 0.0,
             pending: Box::default(),
-            pending_start: 0.0,
-            hover_p: [0.0; MAX_DOF],
-            hover_v: [0.0; MAX_DOF],
-            hover_a: [0.0; MAX_DOF],
-            hover_stop: [f64::INFINITY; MAX_DOF],
-            hover_t0: 0.0,
-            current: None,
             queue: Box::new(Queue {
                 items: [QueuedMove { id: 0, target: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: false }; QUEUE_CAPACITY],
                 start: 0,
@@ -406,7 +399,6 @@ impl Controller {
             wants_brakes: false,
             signal_lost: false,
             last_good: false,
-            hold_lost: false,
             sensor_check: Box::new(SensorCheck::new()),
             observer: c.observer.map(|o| Observer::new(n, c.dt, o)),
             home_inertia,

@@ -7,6 +7,7 @@
 
 mod config;
 mod model;
+mod mode;
 mod queue;
 mod sensors;
 mod stall;
@@ -32,6 +33,7 @@ use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use config::{arr, check_vec};
 use nalgebra::Isometry3;
+use mode::Mode;
 use queue::{ActiveMove, Queue, QueuedMove};
 use sensors::SensorCheck;
 
@@ -93,26 +95,17 @@ pub struct Controller {
     amax: [f64; MAX_DOF],
     servo: Servo,
     ik: bool,
-    state: ControlState,
+    /// The mode, with its own data; entered by [`Controller::enter`] alone.
+    mode: Mode,
     started: bool,
     t_last: f64,
     m_time_last: f64,
     position: [f64; MAX_DOF],
     velocity: [f64; MAX_DOF],
-    hold: [f64; MAX_DOF],
     plan: Box<DynTrajectory>,
     plan_start: f64,
+    /// The replan a hover waits on (it starts at the hover's end).
     pending: Box<DynTrajectory>,
-    pending_start: f64,
-    hover_p: [f64; MAX_DOF],
-    hover_v: [f64; MAX_DOF],
-    /// The hover's acceleration, rad/s²: zero (the velocity held) unless holding it would carry
-    /// the joint past its target before the new plan takes over.
-    hover_a: [f64; MAX_DOF],
-    /// When (s into the hover) a braking hover comes to rest (∞: it does not brake).
-    hover_stop: [f64; MAX_DOF],
-    hover_t0: f64,
-    current: Option<ActiveMove>,
     queue: Box<Queue>,
     history: Box<History>,
     events: EventRing,
@@ -126,9 +119,6 @@ pub struct Controller {
     signal_lost: bool,
     /// Whether the last reading was used (so the next one can be compared with it).
     last_good: bool,
-    /// Whether, in this fault, a joint was carried from the hold (the brakes asked until
-    /// `clear_fault`).
-    hold_lost: bool,
     sensor_check: Box<SensorCheck>,
     observer: Option<Observer>,
     /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
@@ -172,7 +162,7 @@ impl Controller {
     }
     /// The state now.
     pub fn state(&self) -> ControlState {
-        self.state
+        self.mode.state()
     }
     /// Velocity limits each move starts with, rad/s.
     pub fn max_velocity(&self) -> &[f64] {
@@ -263,10 +253,10 @@ impl Controller {
         if let Some(b) = self.queue.back() {
             return Some((b.target, b.planned_velocity));
         }
-        match self.state {
-            ControlState::Idle | ControlState::Holding if self.started => Some((self.hold, [0.0; MAX_DOF])),
-            ControlState::Moving | ControlState::Hovering => {
-                let t = if self.state == ControlState::Hovering { &self.pending } else { &self.plan };
+        match self.mode {
+            Mode::Idle { hold } | Mode::Holding { hold } if self.started => Some((hold, [0.0; MAX_DOF])),
+            Mode::Moving { .. } | Mode::Hovering { .. } => {
+                let t = if matches!(self.mode, Mode::Hovering { .. }) { &self.pending } else { &self.plan };
                 let p = core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
                 let v = core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
                 Some((p, v))
@@ -308,7 +298,7 @@ impl Controller {
             }
             None => [0.0; MAX_DOF],
         };
-        if self.state == ControlState::Fault {
+        if matches!(self.mode, Mode::Fault { .. }) {
             return Err(ControlError::Faulted);
         }
         let (p0, v0) = self.queue_end().ok_or(ControlError::NotStarted)?;
@@ -340,7 +330,7 @@ impl Controller {
     /// inverse kinematics: the closed form where the arm has a spherical wrist (the solution
     /// nearest the configuration the queue ends in), else damped least squares from there.
     pub fn move_to_pose(&mut self, pose: &Isometry3<f64>) -> Result<AcceptedMove, ControlError> {
-        if self.state == ControlState::Fault {
+        if matches!(self.mode, Mode::Fault { .. }) {
             return Err(ControlError::Faulted);
         }
         let (p0, _) = self.queue_end().ok_or(ControlError::NotStarted)?;
@@ -385,43 +375,48 @@ impl Controller {
     /// Leave a fault: forget the queue and hold where the arm was last measured. Does nothing
     /// outside a fault.
     pub fn clear_fault(&mut self) {
-        if self.state != ControlState::Fault {
+        if !matches!(self.mode, Mode::Fault { .. }) {
             return;
         }
         self.queue.clear();
-        self.current = None;
-        self.hold = self.position;
-        self.set_stationary();
-        self.state = if self.started { ControlState::Holding } else { ControlState::Idle };
+        let hold = self.position;
+        self.enter(if self.started { Mode::Holding { hold } } else { Mode::Idle { hold } });
         self.servo.realign();
         for i in 0..self.n {
             self.servo.freeze_integral(i, false);
         }
         self.wants_brakes = false;
-        self.hold_lost = false;
         // the sensors are judged afresh: what was read in the fault is not held against them
         self.sensor_check.clear();
         let t = self.t_last;
         self.emit(t, EventKind::Cleared);
     }
 
-    fn set_stationary(&mut self) {
-        *self.plan = DynTrajectory::stationary(&self.hold[..self.n]);
-        self.plan_start = self.t_last;
+    /// Enter `mode`: the reference is replaced (a switch); a mode that holds a position
+    /// follows it as a stationary plan from now.
+    fn enter(&mut self, mode: Mode) {
+        if let Some(hold) = mode.hold() {
+            *self.plan = DynTrajectory::stationary(&hold[..self.n]);
+            self.plan_start = self.t_last;
+        }
+        self.mode = mode;
+        self.switched = true;
     }
 
+    /// Enter the fault `reason` (an event where the controller was not already in fault):
+    /// the queue forgotten, holding where the arm was last measured.
     fn fault(&mut self, t: f64, reason: FaultReason) {
-        if self.state != ControlState::Fault {
-            self.emit(t, EventKind::Fault { reason });
-        }
-        self.state = ControlState::Fault;
+        let hold_lost = match self.mode {
+            Mode::Fault { hold_lost, .. } => hold_lost,
+            _ => {
+                self.emit(t, EventKind::Fault { reason });
+                false
+            }
+        };
         self.queue.clear();
-        self.current = None;
-        self.switched = true;
         self.servo.realign();
         self.servo.set_holding(true);
-        self.hold = self.position;
-        self.set_stationary();
+        self.enter(Mode::Fault { hold: self.position, hold_lost });
     }
 
     /// One control tick at controller time `t` (s) with the latest `measurement`: the torque
@@ -452,7 +447,7 @@ impl Controller {
             self.signal_lost = true;
             self.last_good = false;
             self.sensor_check.clear();
-            if self.state != ControlState::Fault {
+            if !matches!(self.mode, Mode::Fault { .. }) {
                 // keep the last good reading as the hold
                 self.fault(t, reason);
             }
@@ -477,32 +472,31 @@ impl Controller {
         }
         // ticks missed while a move is followed: the arm ran on an old command
         let bound = self.dt + self.stale_after;
-        if matches!(self.state, ControlState::Moving | ControlState::Hovering) && gap > bound {
+        if self.mode.following() && gap > bound {
             self.fault(t, FaultReason::MissedTicks { gap, bound });
         }
-        if self.state == ControlState::Fault {
+        if let Mode::Fault { hold, hold_lost } = &mut self.mode {
             // holding where it faulted; a joint carried away from the hold cannot be held
-            self.hold_lost |= (0..n).any(|i| (self.position[i] - self.hold[i]).abs() > HOLD_LOST * self.alarm_error[i]);
-            self.wants_brakes = self.hold_lost;
+            *hold_lost |= (0..n).any(|i| (self.position[i] - hold[i]).abs() > HOLD_LOST * self.alarm_error[i]);
+            self.wants_brakes = *hold_lost;
         }
         self.advance(t);
         // reference at t
         let mut reference = [JointState::default(); MAX_DOF];
-        match self.state {
-            ControlState::Hovering => {
-                for i in 0..n {
-                    let dt = t - self.hover_t0;
-                    reference[i] = self.hover_state(i, dt);
+        match &self.mode {
+            Mode::Hovering { hover, .. } => {
+                for (i, r) in reference[..n].iter_mut().enumerate() {
+                    *r = hover.state(i, t - hover.t0);
                 }
             }
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
         }
         // the supervisor
-        if self.state == ControlState::Moving && self.supervisor.enabled {
+        if matches!(self.mode, Mode::Moving { .. }) && self.supervisor.enabled {
             self.supervise(t, &reference);
-            if self.state == ControlState::Hovering {
-                for i in 0..n {
-                    reference[i] = self.hover_state(i, 0.0);
+            if let Mode::Hovering { hover, .. } = &self.mode {
+                for (i, r) in reference[..n].iter_mut().enumerate() {
+                    *r = hover.state(i, 0.0);
                 }
             } else if self.switched {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
@@ -537,7 +531,7 @@ impl Controller {
             self.smoothed_acceleration[i] += k * (reference[i].acceleration - self.smoothed_acceleration[i]);
         }
         // feed-forward from the nominal model
-        let holding = matches!(self.state, ControlState::Holding | ControlState::Idle | ControlState::Fault);
+        let holding = self.mode.holding();
         let mut ff = [0.0; MAX_DOF];
         self.nominal_feedforward(&reference, &mut ff);
         self.feedforward = ff;
@@ -616,8 +610,11 @@ impl Controller {
     fn start(&mut self, t: f64) {
         let n = self.n;
         self.started = true;
-        self.hold = self.position;
-        self.set_stationary();
+        // the mode stays (idle, or a fault of the readings before this one): it holds here
+        if let Mode::Idle { hold } | Mode::Holding { hold } | Mode::Fault { hold, .. } = &mut self.mode {
+            *hold = self.position;
+        }
+        *self.plan = DynTrajectory::stationary(&self.position[..n]);
         self.plan_start = t;
         if !self.amax_given {
             let mut a = [0.0; MAX_DOF];
@@ -640,28 +637,29 @@ impl Controller {
 
     /// Moves on through the state machine: hover ending, moves ending and starting.
     fn advance(&mut self, t: f64) {
-        if self.state == ControlState::Fault {
+        if matches!(self.mode, Mode::Fault { .. }) {
             return;
         }
-        if self.state == ControlState::Hovering && t >= self.pending_start {
-            core::mem::swap(&mut self.plan, &mut self.pending);
-            self.plan_start = self.pending_start;
-            self.state = ControlState::Moving;
-            self.switched = true;
+        if let Mode::Hovering { active, hover } = self.mode {
+            if t >= hover.until {
+                core::mem::swap(&mut self.plan, &mut self.pending);
+                self.plan_start = hover.until;
+                self.enter(Mode::Moving { active });
+            }
         }
         // a bounded number of moves may end in one tick (zero-length moves)
         for _ in 0..=QUEUE_CAPACITY + 1 {
-            match self.state {
-                ControlState::Idle | ControlState::Holding => {
+            match self.mode {
+                Mode::Idle { hold } | Mode::Holding { hold } => {
                     if self.queue.len == 0 {
                         return;
                     }
-                    let (p, v) = (self.hold, [0.0; MAX_DOF]);
+                    let (p, v) = (hold, [0.0; MAX_DOF]);
                     if !self.start_next(t, t, p, v) {
                         return;
                     }
                 }
-                ControlState::Moving => {
+                Mode::Moving { active } => {
                     let end = self.plan_start + self.plan.duration();
                     if t < end {
                         return;
@@ -670,9 +668,7 @@ impl Controller {
                     let n = self.n;
                     let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
                     let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
-                    let stopped_move = self.current.map(|c| c.stop).unwrap_or(false);
-                    let id = self.current.map(|c| c.id).unwrap_or(0);
-                    self.current = None;
+                    let (stopped_move, id) = (active.stop, active.id);
                     if self.queue.len == 0 {
                         if v[..n].iter().any(|&x| x != 0.0) && !stopped_move {
                             // brake to rest where the deceleration limits take it
@@ -683,10 +679,7 @@ impl Controller {
                             self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
                             self.emit(t, EventKind::Stopping { move_id: id });
                         } else {
-                            self.hold = p;
-                            self.set_stationary();
-                            self.state = ControlState::Holding;
-                            self.switched = true;
+                            self.enter(Mode::Holding { hold: p });
                             return;
                         }
                     }
@@ -701,7 +694,7 @@ impl Controller {
 
     /// Report arrival of the move that ends now.
     fn finish_move(&mut self, t: f64) {
-        let Some(c) = self.current else { return };
+        let Some(c) = self.mode.active() else { return };
         if c.stop {
             return;
         }
@@ -725,9 +718,7 @@ impl Controller {
             return false;
         }
         self.plan_start = start;
-        self.state = ControlState::Moving;
-        self.switched = true;
-        self.current = Some(ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 });
+        self.enter(Mode::Moving { active: ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 } });
         self.payload_reported = false;
         self.sat_count = [0; MAX_DOF];
         let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });

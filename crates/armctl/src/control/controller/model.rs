@@ -2,9 +2,10 @@
 //! or the paper-era partial terms), the identified payload's torque, and the payload
 //! identification fed by the observer's load estimate.
 
+use super::mode::Mode;
 use super::Controller;
 use crate::arm::dynamics::{gravity, inverse_dynamics, mass_matrix};
-use crate::control::events::{ControlState, EventKind};
+use crate::control::events::EventKind;
 use crate::control::payload::{regressor, PayloadEstimate, PAYLOAD_PARAMETERS};
 use crate::plan::JointState;
 use crate::MAX_DOF;
@@ -16,8 +17,8 @@ impl Controller {
     pub(super) fn identify_payload(&mut self, t: f64) {
         let n = self.n;
         let (Some(id), Some(o)) = (&mut self.payload_id, &self.observer) else { return };
-        let Some(cur) = self.current else { return };
-        if self.state != ControlState::Moving || cur.stop {
+        let Mode::Moving { active: cur } = self.mode else { return };
+        if cur.stop {
             return;
         }
         let q: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.position(i) } else { 0.0 });

@@ -1,7 +1,7 @@
 //! The stall detector: a joint that does not move while its command is at the torque limit.
 
 use super::Controller;
-use crate::control::events::{ControlState, FaultReason};
+use crate::control::events::FaultReason;
 use crate::MAX_DOF;
 
 /// How little a joint may move, rad (m), over `stall_ticks` ticks of a move while its command
@@ -20,7 +20,7 @@ impl Controller {
     /// holds where the joint stopped. (The supervisor's alarms come sooner, but they ease the
     /// limits and replan; a joint that cannot move at all would be replanned to the floor.)
     pub(super) fn detect_stall(&mut self, t: f64, out: &[f64; MAX_DOF]) {
-        let following = matches!(self.state, ControlState::Moving | ControlState::Hovering);
+        let following = self.mode.following();
         for i in 0..self.n {
             if !following || self.stall_ticks == 0 || (self.position[i] - self.stall_from[i]).abs() > STALL_MOTION {
                 self.stall_from[i] = self.position[i];

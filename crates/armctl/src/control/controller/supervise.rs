@@ -1,10 +1,11 @@
 //! The tracking supervisor's tick (chapter 7): the alarms, the easing of the limits in force
 //! and the replan of every joint from the measured state behind a hover.
 
+use super::mode::{Hover, Mode};
 use super::queue::ActiveMove;
 use super::{Controller, LOST_TRACK, MAX_SCALE, SETTLE_TIME};
 use crate::arm::dynamics::{gravity, inverse_dynamics};
-use crate::control::events::{ControlState, Estimate, EventKind, FaultReason};
+use crate::control::events::{Estimate, EventKind, FaultReason};
 use crate::control::supervisor::{Capability, SupervisorMode, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES};
 use crate::plan::{plan_dyn_into, JointState, PlanError};
 use crate::MAX_DOF;
@@ -50,7 +51,7 @@ impl Controller {
             return;
         }
         let n = self.n;
-        let Some(mut cur) = self.current else { return };
+        let Mode::Moving { active: mut cur } = self.mode else { return };
         if cur.stop {
             return;
         }
@@ -147,28 +148,16 @@ impl Controller {
             let path_error = reference[first].position - self.position[first];
             self.emit(t, EventKind::Aborted { move_id: cur.id, joint: first, path_error });
             self.queue.clear();
-            self.current = None;
-            self.hold = self.position;
-            self.set_stationary();
-            self.state = ControlState::Holding;
-            self.switched = true;
+            self.enter(Mode::Holding { hold: self.position });
             return false;
         }
         cur.alarms += 1;
-        self.current = Some(*cur);
+        self.mode = Mode::Moving { active: *cur };
         if cur.alarms > self.supervisor.max_replans {
             self.fault(t, FaultReason::TooManyReplans { joint: first, alarms: cur.alarms, max: self.supervisor.max_replans });
             return false;
         }
         true
-    }
-
-    /// The hover's reference of joint `i` at `tau` s into the hover: the velocity held, or an
-    /// even braking to rest at the target.
-    pub(super) fn hover_state(&self, i: usize, tau: f64) -> JointState {
-        let (p, v, a) = (self.hover_p[i], self.hover_v[i], self.hover_a[i]);
-        let t = tau.min(self.hover_stop[i]);
-        JointState { position: p + v * t + 0.5 * a * t * t, velocity: v + a * t, acceleration: if tau < self.hover_stop[i] { a } else { 0.0 } }
     }
 
     /// Replan every joint of the move `cur` from the measured state within the limits in force,
@@ -179,6 +168,7 @@ impl Controller {
         let latency = self.supervisor.replan_latency;
         let mut p0 = [0.0; MAX_DOF];
         let mut v0 = [0.0; MAX_DOF];
+        let mut hover = Hover { t0: t, until: t + latency, p: [0.0; MAX_DOF], v: [0.0; MAX_DOF], a: [0.0; MAX_DOF], stop: [f64::INFINITY; MAX_DOF] };
         for i in 0..n {
             let (p, v) = match self.history.recent_fit(i, self.supervisor.state_samples) {
                 Some(f) => (f.position(t), f.velocity(t)),
@@ -192,11 +182,11 @@ impl Controller {
                 a = -v * v / (2.0 * d);
                 stop = 2.0 * d / v;
             }
-            self.hover_p[i] = p;
-            self.hover_v[i] = v;
-            self.hover_a[i] = a;
-            self.hover_stop[i] = stop;
-            let s = self.hover_state(i, latency);
+            hover.p[i] = p;
+            hover.v[i] = v;
+            hover.a[i] = a;
+            hover.stop[i] = stop;
+            let s = hover.state(i, latency);
             p0[i] = s.position;
             v0[i] = s.velocity;
         }
@@ -249,22 +239,20 @@ impl Controller {
         };
         self.emit(t, kind);
         self.sat_count = [0; MAX_DOF];
-        self.switched = true;
         if latency > 0.0 {
-            self.hover_t0 = t;
-            self.pending_start = t + latency;
-            self.state = ControlState::Hovering;
+            self.enter(Mode::Hovering { active: *cur, hover });
             self.emit(t, EventKind::Hover { duration: latency });
         } else {
             core::mem::swap(&mut self.plan, &mut self.pending);
             self.plan_start = t;
+            self.switched = true;
         }
     }
 
     /// The supervisor deciding on feasibility ([`SupervisorMode::Feasibility`]).
     pub(super) fn supervise_feasibility(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
         let n = self.n;
-        let Some(mut cur) = self.current else { return };
+        let Mode::Moving { active: mut cur } = self.mode else { return };
         if cur.stop {
             return;
         }
