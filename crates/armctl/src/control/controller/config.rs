@@ -11,7 +11,7 @@ use crate::control::limits::{paper_gains, tuned_gains};
 use crate::control::observer::{check_options, Observer, ObserverOptions};
 use crate::control::payload::{PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
 use crate::control::servo::{FeedForward, JointGains, Servo, ServoOptions, VelocitySource};
-use crate::control::supervisor::{History, SupervisorMode, SupervisorOptions};
+use crate::control::supervisor::{History, SaturationRuns, SupervisorMode, SupervisorOptions};
 use crate::control::ControlError;
 use crate::plan::{JointState, PlanOptions};
 use crate::signals::Torques;
@@ -391,8 +391,7 @@ impl Controller {
             history: Box::new(History::new()),
             events: EventRing::new(),
             next_id: 0,
-            sat_count: [0; MAX_DOF],
-            sat_gap: [0; MAX_DOF],
+            saturation_runs: SaturationRuns::default(),
             reference: [zero_state; MAX_DOF],
             command: Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?,
             switched: false,

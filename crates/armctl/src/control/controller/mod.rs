@@ -23,7 +23,7 @@ use super::limits::{default_accelerations, MarginError};
 use super::observer::Observer;
 use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
 use super::servo::{Servo, VelocitySource};
-use super::supervisor::{History, SupervisorOptions};
+use super::supervisor::{History, SaturationRuns, SupervisorOptions};
 use super::ControlError;
 use crate::arm::dynamics::mass_matrix;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
@@ -37,12 +37,6 @@ use mode::Mode;
 use queue::{ActiveMove, Queue, QueuedMove};
 use sensors::SensorCheck;
 
-/// How many alarm limits of error mean that a joint has lost its plan whatever its drive says
-/// ([`SupervisorMode::Feasibility`]).
-const LOST_TRACK: f64 = 10.0;
-/// Time into a plan before its remaining torques are predicted, s: the observer's load
-/// estimate settles first.
-const SETTLE_TIME: f64 = 0.05;
 /// Speed below which a held joint's load estimate is kept rather than followed, rad/s (m/s):
 /// see [`Observer`].
 const ADAPT_SPEED: f64 = 0.02;
@@ -54,8 +48,6 @@ const COMPENSATION_SPEED: f64 = 0.05;
 /// through the mass matrix would step the torque by nearly twice what the drive has, shaking the
 /// light links; 5 ms spreads the step over a few ticks at the cost of 5 ms of lag in that term.
 const FEEDFORWARD_SMOOTHING: f64 = 0.005;
-/// The largest time-scaling one replan takes.
-const MAX_SCALE: f64 = 4.0;
 
 /// How far, in multiples of its alarm limit, a joint may be carried from where the controller
 /// holds it in a fault before it asks for the brakes (a drive stuck at its limit, a load it
@@ -110,8 +102,8 @@ pub struct Controller {
     history: Box<History>,
     events: EventRing,
     next_id: u32,
-    sat_count: [usize; MAX_DOF],
-    sat_gap: [usize; MAX_DOF],
+    /// Each joint's run of ticks clamped towards its error.
+    saturation_runs: SaturationRuns,
     reference: [JointState; MAX_DOF],
     command: Torques,
     switched: bool,
@@ -720,7 +712,7 @@ impl Controller {
         self.plan_start = start;
         self.enter(Mode::Moving { active: ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 } });
         self.payload_reported = false;
-        self.sat_count = [0; MAX_DOF];
+        self.saturation_runs.clear();
         let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });
         if !m.stop {
             self.emit(t, EventKind::Started { move_id: m.id, time_to_go: self.plan.duration(), min_durations: md });

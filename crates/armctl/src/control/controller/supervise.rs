@@ -1,161 +1,145 @@
-//! The tracking supervisor's tick (chapter 7): the alarms, the easing of the limits in force
-//! and the replan of every joint from the measured state behind a hover.
+//! The tracking supervisor's tick (chapter 7) as the controller acts on it: the inputs
+//! gathered, the decision taken ([`SupervisorOptions`](crate::control::SupervisorOptions)'s
+//! methods in [`supervisor`](crate::control::supervisor)), and what follows — the abort, the
+//! fault, the alarm events with the eased limits, the replan of every joint from the measured
+//! state behind a hover — and the time-scaling the remaining plan's torques need.
 
 use super::mode::{Hover, Mode};
 use super::queue::ActiveMove;
-use super::{Controller, LOST_TRACK, MAX_SCALE, SETTLE_TIME};
+use super::Controller;
 use crate::arm::dynamics::{gravity, inverse_dynamics};
 use crate::control::events::{Estimate, EventKind, FaultReason};
-use crate::control::supervisor::{Capability, SupervisorMode, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES};
+use crate::control::supervisor::{braking_need, Alarms, Decision, Limits, SupervisorMode, Watch, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES, MAX_SCALE, SETTLE_TIME};
 use crate::plan::{plan_dyn_into, JointState, PlanError};
 use crate::MAX_DOF;
 
 impl Controller {
-    /// Whether `joint`'s saturated run, fitted since its error was least, shows it reaching
-    /// less than the planned acceleration `a_plan` (rad/s²), beyond doubt: short by more than
-    /// two standard errors of the fit and by more than 8 %, the fit's standard error within a
-    /// tenth of the plan's value.
-    pub(super) fn falls_short(&self, joint: usize, a_plan: f64) -> bool {
-        if a_plan == 0.0 {
-            return false;
-        }
-        let want = a_plan.abs();
-        match self.history.capability(joint, self.supervisor.min_samples, self.plan_start, f64::INFINITY) {
-            Some(Capability::Slope { achieved, error, saturated: true, .. }) => {
-                error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.92 * want
-            }
-            _ => false,
-        }
-    }
-
-    /// Ticks the command of `joint` has been clamped towards its error `e1` (rad): a gap of
-    /// up to [`SATURATION_GAP`](crate::control::supervisor::SATURATION_GAP) ticks, where noise pulls it
-    /// back inside, does not end the run.
-    pub(super) fn count_saturation(&mut self, i: usize, e1: f64) {
-        let clamp = self.servo.saturation(i);
-        if clamp != 0.0 && clamp * e1 > 0.0 {
-            self.sat_count[i] += 1;
-            self.sat_gap[i] = 0;
-        } else if self.sat_count[i] > 0 {
-            self.sat_gap[i] += 1;
-            if self.sat_gap[i] > crate::control::supervisor::SATURATION_GAP {
-                self.sat_count[i] = 0;
-            }
-        }
-    }
-
-    /// The alarm check of one tick, and what follows an alarm.
+    /// The supervisor's tick while a move is followed: decide, then act.
     pub(super) fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
-        if self.supervisor.mode == SupervisorMode::Feasibility {
-            self.supervise_feasibility(t, reference);
-            return;
-        }
         let n = self.n;
         let Mode::Moving { active: mut cur } = self.mode else { return };
         if cur.stop {
             return;
         }
-        let mut alarming = [false; MAX_DOF];
-        let mut early = [false; MAX_DOF];
-        let mut any = false;
-        for i in 0..n {
-            let e1 = reference[i].position - self.position[i];
-            self.count_saturation(i, e1);
-            // the early alarm: the command clamped for a while, and the joint shown (by a fit it
-            // can trust, since its error was least) to fall short of the acceleration its plan
-            // asks: the plan has become unreachable
-            let early_now = self.saturation_ticks > 0
-                && self.sat_count[i] >= self.saturation_ticks
-                && e1.abs() > 0.3 * self.alarm_error[i]
-                && self.falls_short(i, reference[i].acceleration);
-            if e1.abs() > self.alarm_error[i] || early_now {
-                alarming[i] = true;
-                early[i] = e1.abs() <= self.alarm_error[i];
-                any = true;
+        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
+        let w = Watch { n, reference, position: &self.position, clamp: &clamp, alarm_error: &self.alarm_error, plan_start: self.plan_start, history: &self.history };
+        let options = self.supervisor;
+        let alarms = match options.mode {
+            SupervisorMode::Paper => options.detect_paper(&w, self.saturation_ticks, &mut self.saturation_runs),
+            SupervisorMode::Feasibility => {
+                let found = options.detect_saturated(&w, self.saturation_ticks, &mut self.saturation_runs);
+                // the rest of the plan against the drives, every FEASIBILITY_PERIOD ticks once
+                // the observer's load estimate has had time to settle
+                self.since_prediction += 1;
+                let settled = t - self.plan_start >= SETTLE_TIME || self.observer.is_none();
+                if found.is_none() && options.predict && settled && self.since_prediction >= FEASIBILITY_PERIOD {
+                    self.since_prediction = 0;
+                    let mut need = [1.0; MAX_DOF];
+                    self.required_scaling(t, 1.0, &mut need);
+                    crate::control::SupervisorOptions::detect_predicted(n, &need)
+                } else {
+                    found
+                }
+            }
+        };
+        match options.decide(n, alarms, cur.alarms) {
+            Decision::Continue => {}
+            Decision::Abort { joint } => {
+                let path_error = reference[joint].position - self.position[joint];
+                self.emit(t, EventKind::Aborted { move_id: cur.id, joint, path_error });
+                self.queue.clear();
+                self.enter(Mode::Holding { hold: self.position });
+            }
+            Decision::TooManyReplans { joint, alarms } => {
+                self.fault(t, FaultReason::TooManyReplans { joint, alarms, max: options.max_replans });
+            }
+            Decision::Replan(alarms) => {
+                cur.alarms += 1;
+                self.mode = Mode::Moving { active: cur };
+                let eased = match options.mode {
+                    SupervisorMode::Paper => self.ease_paper(t, &cur, &alarms, reference),
+                    SupervisorMode::Feasibility => self.ease_scaled(t, &cur, &alarms, reference),
+                };
+                if eased {
+                    self.replan(t, &cur);
+                }
             }
         }
-        if !any {
-            return;
-        }
-        if !self.count_alarm(t, &mut cur, &alarming, reference) {
-            return;
-        }
-        let ease = 1.0 - self.supervisor.ease;
-        let floor = self.supervisor.min_fraction;
-        for i in 0..n {
-            if !alarming[i] {
+    }
+
+    /// Joint `i`'s limits in force and the move's own.
+    fn joint_limits(&self, i: usize) -> Limits {
+        Limits { vmax: self.vmax[i], amax: self.amax[i], base_vmax: self.base_vmax[i], base_amax: self.base_amax[i] }
+    }
+
+    /// The paper's easing of each joint in alarm, with its event; false (and a fault) where a
+    /// joint is already at its floor.
+    fn ease_paper(&mut self, t: f64, cur: &ActiveMove, alarms: &Alarms, reference: &[JointState; MAX_DOF]) -> bool {
+        let options = self.supervisor;
+        for i in 0..self.n {
+            if !alarms.joints[i] {
                 continue;
             }
             let e1 = reference[i].position - self.position[i];
-            let cap = self.history.capability(i, self.supervisor.min_samples, self.plan_start.min(t), 0.1 * self.vmax[i]);
-            let mut drive_saturated = false;
-            let mut estimate_used = false;
-            let (estimate, eased) = match cap {
-                Some(Capability::Speed { achieved, .. }) => {
-                    let lo = floor * self.base_vmax[i];
-                    if self.vmax[i] <= lo * (1.0 + 1e-9) {
-                        self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
-                        return;
-                    }
-                    estimate_used = achieved < self.vmax[i];
-                    let v = (ease * achieved).min(ease * self.vmax[i]).max(lo);
-                    self.vmax[i] = v;
-                    (Estimate::Speed(achieved), v)
+            let cap = self.history.capability(i, options.min_samples, self.plan_start.min(t), 0.1 * self.vmax[i]);
+            let braking = if matches!(cap, Some(crate::control::supervisor::Capability::Speed { .. })) { None } else { braking_need(&self.history, i, options.state_samples, t, cur.target[i]) };
+            match options.ease_paper(cap, self.joint_limits(i), braking) {
+                Ok(e) => {
+                    self.vmax[i] = e.vmax;
+                    self.amax[i] = e.amax;
+                    let eased = if matches!(e.estimate, Estimate::Speed(_)) { e.vmax } else { e.amax };
+                    self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: alarms.early[i], drive_saturated: e.drive_saturated, estimate: e.estimate, estimate_used: e.estimate_used, eased });
                 }
-                other => {
-                    let (achieved, base) = match other {
-                        Some(Capability::Slope { achieved, error, saturated, .. }) => {
-                            drive_saturated = saturated;
-                            // a saturated drive shows what the joint can do, where the fit can be
-                            // trusted (its standard error within a tenth); otherwise (too few
-                            // ticks for so small a slope, a limb still recovering from a fall)
-                            // the limit in force is eased, as where the drive had more to give
-                            let trusted = saturated && achieved > 0.0 && error <= 0.1 * achieved;
-                            estimate_used = trusted && achieved < self.amax[i];
-                            (achieved, if trusted { achieved } else { self.amax[i] })
-                        }
-                        _ => (self.amax[i], self.amax[i]),
-                    };
-                    let lo = floor * self.base_amax[i];
-                    if self.amax[i] <= lo * (1.0 + 1e-9) {
-                        self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
-                        return;
-                    }
-                    let mut a = (ease * base).min(ease * self.amax[i]).max(lo);
-                    // never so low that stopping at the target from the present speed would need
-                    // more (with a quarter to spare): a slope eased for speeding up would
-                    // otherwise force an overshoot where braking is easy (drag, gravity helping)
-                    if let Some(f) = self.history.recent_fit(i, self.supervisor.state_samples) {
-                        let (v, d) = (f.velocity(t), cur.target[i] - f.position(t));
-                        if v * d > 0.0 {
-                            a = a.max((1.25 * v * v / (2.0 * d.abs())).min(self.amax[i]));
-                        }
-                    }
-                    self.amax[i] = a;
-                    (Estimate::Slope(achieved), a)
+                Err(floor) => {
+                    self.fault(t, FaultReason::AtFloor { joint: i, floor });
+                    return false;
                 }
-            };
-            self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: early[i], drive_saturated, estimate, estimate_used, eased });
+            }
         }
-        self.replan(t, &cur);
+        true
     }
 
-    /// An alarm of the move `cur` on the joints `alarming`: abort it (the abort-and-hold
-    /// action), fault past the replan bound, or count it; true where a replan follows.
-    pub(super) fn count_alarm(&mut self, t: f64, cur: &mut ActiveMove, alarming: &[bool; MAX_DOF], reference: &[JointState; MAX_DOF]) -> bool {
-        let first = (0..self.n).find(|&i| alarming[i]).unwrap_or(0);
-        if self.supervisor.action == crate::control::supervisor::AlarmAction::AbortAndHold {
-            let path_error = reference[first].position - self.position[first];
-            self.emit(t, EventKind::Aborted { move_id: cur.id, joint: first, path_error });
-            self.queue.clear();
-            self.enter(Mode::Holding { hold: self.position });
-            return false;
-        }
-        cur.alarms += 1;
-        self.mode = Mode::Moving { active: *cur };
-        if cur.alarms > self.supervisor.max_replans {
-            self.fault(t, FaultReason::TooManyReplans { joint: first, alarms: cur.alarms, max: self.supervisor.max_replans });
-            return false;
+    /// The feasibility supervisor's easing: each joint slowed by the time-scaling its part of
+    /// the remaining plan needs to fit its drive with the acceleration margin, and at least
+    /// by the paper's easing where it is in alarm (a drive that saturated though the model says
+    /// it need not), with its event; false (and a fault) where a joint is already at its floor.
+    fn ease_scaled(&mut self, t: f64, cur: &ActiveMove, alarms: &Alarms, reference: &[JointState; MAX_DOF]) -> bool {
+        let options = self.supervisor;
+        let mut need = [1.0; MAX_DOF];
+        self.required_scaling(t, self.acceleration_margin, &mut need);
+        let least = 1.0 / (1.0 - options.ease).sqrt();
+        for i in 0..self.n {
+            let k = if alarms.joints[i] { need[i].max(least) } else { need[i] };
+            if k <= 1.0 {
+                continue;
+            }
+            let braking = braking_need(&self.history, i, options.state_samples, t, cur.target[i]);
+            match options.ease_scaled(k, self.joint_limits(i), braking) {
+                Ok((v, a)) => {
+                    self.vmax[i] = v;
+                    self.amax[i] = a;
+                }
+                Err(floor) => {
+                    self.fault(t, FaultReason::AtFloor { joint: i, floor });
+                    return false;
+                }
+            }
+            let e1 = reference[i].position - self.position[i];
+            let drive_saturated = self.saturation_runs.ticks(i) >= self.saturation_ticks.max(1);
+            self.emit(
+                t,
+                EventKind::Alarm {
+                    move_id: cur.id,
+                    joint: i,
+                    integrated_error: e1,
+                    limit: self.alarm_error[i],
+                    early: alarms.predicted || e1.abs() <= self.alarm_error[i],
+                    drive_saturated,
+                    estimate: Estimate::TimeScale(k.min(MAX_SCALE)),
+                    estimate_used: true,
+                    eased: self.amax[i],
+                },
+            );
         }
         true
     }
@@ -238,7 +222,7 @@ impl Controller {
             final_velocity: fv,
         };
         self.emit(t, kind);
-        self.sat_count = [0; MAX_DOF];
+        self.saturation_runs.clear();
         if latency > 0.0 {
             self.enter(Mode::Hovering { active: *cur, hover });
             self.emit(t, EventKind::Hover { duration: latency });
@@ -247,96 +231,6 @@ impl Controller {
             self.plan_start = t;
             self.switched = true;
         }
-    }
-
-    /// The supervisor deciding on feasibility ([`SupervisorMode::Feasibility`]).
-    pub(super) fn supervise_feasibility(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
-        let n = self.n;
-        let Mode::Moving { active: mut cur } = self.mode else { return };
-        if cur.stop {
-            return;
-        }
-        let mut alarming = [false; MAX_DOF];
-        let mut any = false;
-        for i in 0..n {
-            let e1 = reference[i].position - self.position[i];
-            self.count_saturation(i, e1);
-            let saturated = self.saturation_ticks > 0 && self.sat_count[i] >= self.saturation_ticks && e1.abs() > self.alarm_error[i];
-            if saturated || e1.abs() > LOST_TRACK * self.alarm_error[i] {
-                alarming[i] = true;
-                any = true;
-            }
-        }
-        // the rest of the plan against the drives, every FEASIBILITY_PERIOD ticks once the
-        // observer's load estimate has had time to settle
-        self.since_prediction += 1;
-        let mut need = [1.0; MAX_DOF];
-        let mut predicted = false;
-        let settled = t - self.plan_start >= SETTLE_TIME || self.observer.is_none();
-        if self.supervisor.predict && !any && settled && self.since_prediction >= FEASIBILITY_PERIOD {
-            self.since_prediction = 0;
-            self.required_scaling(t, 1.0, &mut need);
-            for i in 0..n {
-                if need[i] > 1.0 {
-                    alarming[i] = true;
-                    any = true;
-                    predicted = true;
-                }
-            }
-        }
-        if !any {
-            return;
-        }
-        if !self.count_alarm(t, &mut cur, &alarming, reference) {
-            return;
-        }
-        // the scaling each joint needs to fit its limit with the margin, and at least the
-        // paper's easing on a joint whose drive saturated though the model says it need not
-        let margin = self.acceleration_margin;
-        self.required_scaling(t, margin, &mut need);
-        let least = 1.0 / (1.0 - self.supervisor.ease).sqrt();
-        let floor = self.supervisor.min_fraction;
-        for i in 0..n {
-            let k = if alarming[i] { need[i].max(least) } else { need[i] };
-            if k <= 1.0 {
-                continue;
-            }
-            let lo = floor * self.base_amax[i];
-            if self.amax[i] <= lo * (1.0 + 1e-9) {
-                self.fault(t, FaultReason::AtFloor { joint: i, floor: lo });
-                return;
-            }
-            let k = k.min(MAX_SCALE);
-            self.vmax[i] = (self.vmax[i] / k).max(floor * self.base_vmax[i]);
-            let mut a = (self.amax[i] / (k * k)).max(lo);
-            // never so low that stopping at the target from the present speed would need more
-            // (with a quarter to spare), as the paper's easing: the slowed plan must not carry
-            // the joint past its target
-            if let Some(f) = self.history.recent_fit(i, self.supervisor.state_samples) {
-                let (v, d) = (f.velocity(t), cur.target[i] - f.position(t));
-                if v * d > 0.0 {
-                    a = a.max((1.25 * v * v / (2.0 * d.abs())).min(self.amax[i]));
-                }
-            }
-            self.amax[i] = a;
-            let e1 = reference[i].position - self.position[i];
-            let drive_saturated = self.sat_count[i] >= self.saturation_ticks.max(1);
-            self.emit(
-                t,
-                EventKind::Alarm {
-                    move_id: cur.id,
-                    joint: i,
-                    integrated_error: e1,
-                    limit: self.alarm_error[i],
-                    early: predicted || e1.abs() <= self.alarm_error[i],
-                    drive_saturated,
-                    estimate: Estimate::TimeScale(k),
-                    estimate_used: true,
-                    eased: self.amax[i],
-                },
-            );
-        }
-        self.replan(t, &cur);
     }
 
     /// The time-scaling `k` (≥ 1; velocity ÷ k, acceleration ÷ k²) each joint's part of the
