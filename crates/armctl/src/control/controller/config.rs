@@ -144,6 +144,49 @@ impl ControllerConfig {
     }
 }
 
+/// What a controller was told and derived at its construction: options, limits, ranges and
+/// what a reading can plausibly be. Fixed while it runs, apart from `base_amax` where it comes
+/// from the model: set once, at the first measurement (the torque margin at that pose).
+#[derive(Debug, Clone)]
+pub(super) struct Settings {
+    /// How moves are planned.
+    pub(super) plan_options: PlanOptions,
+    /// How the supervisor decides.
+    pub(super) supervisor: SupervisorOptions,
+    /// Fraction of the torque margin the default accelerations may use (dimensionless).
+    pub(super) acceleration_margin: f64,
+    /// Ticks of clamped command that sound the early alarm (0: off).
+    pub(super) saturation_ticks: usize,
+    /// Oldest a measurement may be when it is used, s.
+    pub(super) stale_after: f64,
+    /// Ticks of the stall window (0: off).
+    pub(super) stall_ticks: usize,
+    /// Whether the acceleration limits were given (else they come from the model).
+    pub(super) amax_given: bool,
+    /// The velocity limits each move starts with, rad/s.
+    pub(super) base_vmax: [f64; MAX_DOF],
+    /// The acceleration limits each move starts with, rad/s².
+    pub(super) base_amax: [f64; MAX_DOF],
+    /// Torque limits, N·m.
+    pub(super) tmax: [f64; MAX_DOF],
+    /// Lower ends of the joints' ranges, rad.
+    pub(super) pmin: [f64; MAX_DOF],
+    /// Upper ends of the joints' ranges, rad.
+    pub(super) pmax: [f64; MAX_DOF],
+    /// The alarm limits on the integrated error, rad.
+    pub(super) alarm_error: [f64; MAX_DOF],
+    /// Plausible readings: positions within [lo, hi] (the range widened by a revolution),
+    /// speeds up to `speed` (rad, rad/s).
+    pub(super) plausible_lo: [f64; MAX_DOF],
+    pub(super) plausible_hi: [f64; MAX_DOF],
+    pub(super) plausible_speed: [f64; MAX_DOF],
+    /// Whether the arm has a closed-form inverse (a spherical wrist).
+    pub(super) ik: bool,
+    /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
+    /// gains were made for, kg·m².
+    pub(super) home_inertia: [f64; MAX_DOF],
+}
+
 /// The controller's name of a payload-identification setting.
 pub(super) fn payload_setting(field: &'static str) -> &'static str {
     match field {
@@ -351,29 +394,32 @@ impl Controller {
         Ok(Self {
             n,
             dt: c.dt,
-            plan_options: c.plan,
-            supervisor: c.supervisor,
-            acceleration_margin: c.acceleration_margin,
-            saturation_ticks: c.saturation_ticks,
-            stale_after: c.stale_after,
-            stall_ticks: c.stall_ticks,
+            settings: Settings {
+                plan_options: c.plan,
+                supervisor: c.supervisor,
+                acceleration_margin: c.acceleration_margin,
+                saturation_ticks: c.saturation_ticks,
+                stale_after: c.stale_after,
+                stall_ticks: c.stall_ticks,
+                amax_given,
+                base_vmax: vmax,
+                base_amax: amax,
+                tmax,
+                pmin,
+                pmax,
+                alarm_error: alarm,
+                plausible_lo,
+                plausible_hi,
+                plausible_speed,
+                ik,
+                home_inertia,
+            },
             stall_count: [0; MAX_DOF],
             stall_pushed: [0; MAX_DOF],
             stall_from: [0.0; MAX_DOF],
-            amax_given,
-            base_vmax: vmax,
-            base_amax: amax,
-            tmax,
-            pmin,
-            pmax,
-            alarm_error: alarm,
-            plausible_lo,
-            plausible_hi,
-            plausible_speed,
             vmax,
             amax,
             servo,
-            ik,
             mode: Mode::Idle { hold: [0.0; MAX_DOF] },
             started: false,
             t_last: f64::NEG_INFINITY,
@@ -400,7 +446,6 @@ impl Controller {
             last_good: false,
             sensor_check: Box::new(SensorCheck::new()),
             observer: c.observer.map(|o| Observer::new(n, c.dt, o)),
-            home_inertia,
             inertia: core::array::from_fn(|i| if home_inertia[i] > 0.0 { home_inertia[i] } else { 1.0 }),
             feedforward: [0.0; MAX_DOF],
             mass: [0.0; MAX_DOF * MAX_DOF],

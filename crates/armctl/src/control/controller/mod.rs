@@ -1,9 +1,11 @@
 //! The controller: the user's calls, the motion queue, and the 1 kHz `update`.
 //!
-//! Split by concern: [`config`] (what a controller can be told, and its construction),
-//! [`queue`] (the moves), [`sensors`] (the readings' checks), [`stall`] (the stall detector),
-//! [`model`] (the feed-forward and the payload identification), [`supervise`] (the tracking
-//! supervisor's tick). This file holds the state machine and the tick.
+//! Split by concern: `config` (what a controller can be told, its construction, and the
+//! `Settings` fixed at it — options, limits, ranges — apart from the per-tick state, as a
+//! simulator keeps its model apart from its data), `mode` (the modes, each with its own data),
+//! `queue` (the moves), `sensors` (the readings' checks), `stall` (the stall detector), `model`
+//! (the feed-forward and the payload identification), `supervise` (the supervisor's decisions
+//! acted on). This file holds the state machine and the tick.
 
 mod config;
 mod model;
@@ -23,15 +25,15 @@ use super::limits::{default_accelerations, MarginError};
 use super::observer::Observer;
 use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
 use super::servo::{Servo, VelocitySource};
-use super::supervisor::{History, SaturationRuns, SupervisorOptions};
+use super::supervisor::{History, SaturationRuns};
 use super::ControlError;
 use crate::arm::dynamics::mass_matrix;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
-use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState, PlanOptions};
+use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState};
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
-use config::{arr, check_vec};
+use config::{arr, check_vec, Settings};
 use nalgebra::Isometry3;
 use mode::Mode;
 use queue::{ActiveMove, Queue, QueuedMove};
@@ -60,33 +62,17 @@ pub struct Controller {
     model: ArmModel,
     n: usize,
     dt: f64,
-    plan_options: PlanOptions,
-    supervisor: SupervisorOptions,
-    acceleration_margin: f64,
-    saturation_ticks: usize,
-    stale_after: f64,
-    stall_ticks: usize,
+    /// What the controller was told and derived at construction (the limits each move starts
+    /// with among them): fixed, apart from the per-tick state below.
+    settings: Settings,
     /// Per joint: ticks without moving [`STALL_MOTION`] from `stall_from` (rad) while a move
     /// is followed, and how many of them had the command at the limit towards the error.
     stall_count: [usize; MAX_DOF],
     stall_pushed: [usize; MAX_DOF],
     stall_from: [f64; MAX_DOF],
-    amax_given: bool,
-    base_vmax: [f64; MAX_DOF],
-    base_amax: [f64; MAX_DOF],
-    tmax: [f64; MAX_DOF],
-    pmin: [f64; MAX_DOF],
-    pmax: [f64; MAX_DOF],
-    alarm_error: [f64; MAX_DOF],
-    /// Plausible readings: positions within [lo, hi] (the range widened by a revolution),
-    /// speeds up to `speed` (rad, rad/s).
-    plausible_lo: [f64; MAX_DOF],
-    plausible_hi: [f64; MAX_DOF],
-    plausible_speed: [f64; MAX_DOF],
     vmax: [f64; MAX_DOF],
     amax: [f64; MAX_DOF],
     servo: Servo,
-    ik: bool,
     /// The mode, with its own data; entered by [`Controller::enter`] alone.
     mode: Mode,
     started: bool,
@@ -113,9 +99,8 @@ pub struct Controller {
     last_good: bool,
     sensor_check: Box<SensorCheck>,
     observer: Option<Observer>,
-    /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
-    /// gains were made for, and at the last measured pose, kg·m².
-    home_inertia: [f64; MAX_DOF],
+    /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the last
+    /// measured pose, kg·m².
     inertia: [f64; MAX_DOF],
     /// The nominal model's feed-forward of the last tick (without the load compensation), N·m.
     feedforward: [f64; MAX_DOF],
@@ -158,16 +143,16 @@ impl Controller {
     }
     /// Velocity limits each move starts with, rad/s.
     pub fn max_velocity(&self) -> &[f64] {
-        &self.base_vmax[..self.n]
+        &self.settings.base_vmax[..self.n]
     }
     /// Acceleration limits each move starts with, rad/s² (zeros until the first measurement
     /// when they come from the model).
     pub fn max_acceleration(&self) -> &[f64] {
-        &self.base_amax[..self.n]
+        &self.settings.base_amax[..self.n]
     }
     /// Torque limits, N·m.
     pub fn max_torque(&self) -> &[f64] {
-        &self.tmax[..self.n]
+        &self.settings.tmax[..self.n]
     }
     /// Torque-rate limit of `joint`, N·m/s (∞: none).
     pub fn max_torque_rate(&self, joint: usize) -> f64 {
@@ -180,7 +165,7 @@ impl Controller {
     }
     /// The alarm limits on the integrated error, rad.
     pub fn alarm_error(&self) -> &[f64] {
-        &self.alarm_error[..self.n]
+        &self.settings.alarm_error[..self.n]
     }
     /// The reference (planned position rad, velocity rad/s, acceleration rad/s²) of the last
     /// tick.
@@ -261,8 +246,8 @@ impl Controller {
     /// outside its range (pressed into an end stop, carried off by a fault) may come back in:
     /// its range reaches out to where it is, never further.
     fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF]) -> DynProblem {
-        let min_position = core::array::from_fn(|i| self.pmin[i].min(p0[i]));
-        let max_position = core::array::from_fn(|i| self.pmax[i].max(p0[i]));
+        let min_position = core::array::from_fn(|i| self.settings.pmin[i].min(p0[i]));
+        let max_position = core::array::from_fn(|i| self.settings.pmax[i].max(p0[i]));
         DynProblem {
             dof: self.n,
             position: *p0,
@@ -300,15 +285,15 @@ impl Controller {
         // the target within the joint's own range (the plan's range reaches out to a start
         // outside it, so the planner alone would take a target between the two)
         for (joint, &value) in position.iter().enumerate() {
-            let (min, max) = (self.pmin[joint], self.pmax[joint]);
+            let (min, max) = (self.settings.pmin[joint], self.settings.pmax[joint]);
             if !(value >= min && value <= max) {
                 return Err(ControlError::Plan(crate::plan::PlanError::TargetOutOfRange { joint, value, min, max }));
             }
         }
         let target = arr(position);
-        let pr = self.problem(&p0, &v0, &target, &vf, &self.base_vmax, &self.base_amax);
+        let pr = self.problem(&p0, &v0, &target, &vf, &self.settings.base_vmax, &self.settings.base_amax);
         let mut traj = DynTrajectory::default();
-        plan_dyn_into(&pr, &self.plan_options, &mut traj)?;
+        plan_dyn_into(&pr, &self.settings.plan_options, &mut traj)?;
         let id = self.next_id;
         self.next_id += 1;
         let planned: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
@@ -329,7 +314,7 @@ impl Controller {
         let n = self.n;
         let near = &p0[..n];
         let mut q = [0.0; MAX_DOF];
-        if self.ik {
+        if self.settings.ik {
             let sols = closed_form(&self.model, pose, Some(near))?;
             let best = sols.nearest(near).or_else(|| sols.iter().next()).ok_or(ControlError::Ik(crate::arm::IkError::NotApplicable("no solution")))?;
             q[..6].copy_from_slice(&best.q);
@@ -463,13 +448,13 @@ impl Controller {
             self.start(t);
         }
         // ticks missed while a move is followed: the arm ran on an old command
-        let bound = self.dt + self.stale_after;
+        let bound = self.dt + self.settings.stale_after;
         if self.mode.following() && gap > bound {
             self.fault(t, FaultReason::MissedTicks { gap, bound });
         }
         if let Mode::Fault { hold, hold_lost } = &mut self.mode {
             // holding where it faulted; a joint carried away from the hold cannot be held
-            *hold_lost |= (0..n).any(|i| (self.position[i] - hold[i]).abs() > HOLD_LOST * self.alarm_error[i]);
+            *hold_lost |= (0..n).any(|i| (self.position[i] - hold[i]).abs() > HOLD_LOST * self.settings.alarm_error[i]);
             self.wants_brakes = *hold_lost;
         }
         self.advance(t);
@@ -484,7 +469,7 @@ impl Controller {
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
         }
         // the supervisor
-        if matches!(self.mode, Mode::Moving { .. }) && self.supervisor.enabled {
+        if matches!(self.mode, Mode::Moving { .. }) && self.settings.supervisor.enabled {
             self.supervise(t, &reference);
             if let Mode::Hovering { hover, .. } = &self.mode {
                 for (i, r) in reference[..n].iter_mut().enumerate() {
@@ -513,7 +498,7 @@ impl Controller {
                 self.factored = false;
             }
             if so.gain_schedule {
-                let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.home_inertia[i] > 0.0 { self.inertia[i] / self.home_inertia[i] } else { 1.0 });
+                let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.settings.home_inertia[i] > 0.0 { self.inertia[i] / self.settings.home_inertia[i] } else { 1.0 });
                 self.servo.schedule(&scale[..n]);
             }
         }
@@ -608,10 +593,10 @@ impl Controller {
         }
         *self.plan = DynTrajectory::stationary(&self.position[..n]);
         self.plan_start = t;
-        if !self.amax_given {
+        if !self.settings.amax_given {
             let mut a = [0.0; MAX_DOF];
-            match default_accelerations(&self.model, &self.position[..n], &self.base_vmax[..n], &self.tmax[..n], self.acceleration_margin, &mut a[..n]) {
-                Ok(()) => self.base_amax = a,
+            match default_accelerations(&self.model, &self.position[..n], &self.settings.base_vmax[..n], &self.settings.tmax[..n], self.settings.acceleration_margin, &mut a[..n]) {
+                Ok(()) => self.settings.base_amax = a,
                 Err(MarginError::NoMargin { joint, margin }) => {
                     self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
                     return;
@@ -622,8 +607,8 @@ impl Controller {
                 }
             }
         }
-        self.vmax = self.base_vmax;
-        self.amax = self.base_amax;
+        self.vmax = self.settings.base_vmax;
+        self.amax = self.settings.base_amax;
         self.servo.realign();
     }
 
@@ -666,7 +651,7 @@ impl Controller {
                             // brake to rest where the deceleration limits take it
                             let mut target = p;
                             for i in 0..n {
-                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * self.base_amax[i])).clamp(self.pmin[i], self.pmax[i]);
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * self.settings.base_amax[i])).clamp(self.settings.pmin[i], self.settings.pmax[i]);
                             }
                             self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
                             self.emit(t, EventKind::Stopping { move_id: id });
@@ -702,10 +687,10 @@ impl Controller {
     /// fault) when the planner refuses it there.
     fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF]) -> bool {
         let Some(m) = self.queue.pop() else { return false };
-        self.vmax = self.base_vmax;
-        self.amax = self.base_amax;
+        self.vmax = self.settings.base_vmax;
+        self.amax = self.settings.base_amax;
         let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax);
-        if let Err(error) = plan_dyn_into(&pr, &self.plan_options, &mut self.plan) {
+        if let Err(error) = plan_dyn_into(&pr, &self.settings.plan_options, &mut self.plan) {
             self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
             return false;
         }

@@ -116,21 +116,21 @@ impl Controller {
                 }
             }
             let p = m.position[i];
-            if p < self.plausible_lo[i] || p > self.plausible_hi[i] {
-                let bound = if p < self.plausible_lo[i] { self.plausible_lo[i] } else { self.plausible_hi[i] };
+            if p < self.settings.plausible_lo[i] || p > self.settings.plausible_hi[i] {
+                let bound = if p < self.settings.plausible_lo[i] { self.settings.plausible_lo[i] } else { self.settings.plausible_hi[i] };
                 return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "position", value: p, bound });
             }
             let v = m.velocity[i];
-            if v.abs() > self.plausible_speed[i] {
-                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "velocity", value: v, bound: self.plausible_speed[i] });
+            if v.abs() > self.settings.plausible_speed[i] {
+                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "velocity", value: v, bound: self.settings.plausible_speed[i] });
             }
         }
         if !m.time.is_finite() || m.time < self.m_time_last {
             return Some(FaultReason::TimeNotAdvancing { time: m.time, last: self.m_time_last });
         }
         let age = t - m.time;
-        if age > self.stale_after {
-            return Some(FaultReason::StaleMeasurement { age, limit: self.stale_after });
+        if age > self.settings.stale_after {
+            return Some(FaultReason::StaleMeasurement { age, limit: self.settings.stale_after });
         }
         None
     }

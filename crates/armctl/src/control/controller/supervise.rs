@@ -22,12 +22,12 @@ impl Controller {
             return;
         }
         let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
-        let w = Watch { n, reference, position: &self.position, clamp: &clamp, alarm_error: &self.alarm_error, plan_start: self.plan_start, history: &self.history };
-        let options = self.supervisor;
+        let w = Watch { n, reference, position: &self.position, clamp: &clamp, alarm_error: &self.settings.alarm_error, plan_start: self.plan_start, history: &self.history };
+        let options = self.settings.supervisor;
         let alarms = match options.mode {
-            SupervisorMode::Paper => options.detect_paper(&w, self.saturation_ticks, &mut self.saturation_runs),
+            SupervisorMode::Paper => options.detect_paper(&w, self.settings.saturation_ticks, &mut self.saturation_runs),
             SupervisorMode::Feasibility => {
-                let found = options.detect_saturated(&w, self.saturation_ticks, &mut self.saturation_runs);
+                let found = options.detect_saturated(&w, self.settings.saturation_ticks, &mut self.saturation_runs);
                 // the rest of the plan against the drives, every FEASIBILITY_PERIOD ticks once
                 // the observer's load estimate has had time to settle
                 self.since_prediction += 1;
@@ -69,13 +69,13 @@ impl Controller {
 
     /// Joint `i`'s limits in force and the move's own.
     fn joint_limits(&self, i: usize) -> Limits {
-        Limits { vmax: self.vmax[i], amax: self.amax[i], base_vmax: self.base_vmax[i], base_amax: self.base_amax[i] }
+        Limits { vmax: self.vmax[i], amax: self.amax[i], base_vmax: self.settings.base_vmax[i], base_amax: self.settings.base_amax[i] }
     }
 
     /// The paper's easing of each joint in alarm, with its event; false (and a fault) where a
     /// joint is already at its floor.
     fn ease_paper(&mut self, t: f64, cur: &ActiveMove, alarms: &Alarms, reference: &[JointState; MAX_DOF]) -> bool {
-        let options = self.supervisor;
+        let options = self.settings.supervisor;
         for i in 0..self.n {
             if !alarms.joints[i] {
                 continue;
@@ -88,7 +88,7 @@ impl Controller {
                     self.vmax[i] = e.vmax;
                     self.amax[i] = e.amax;
                     let eased = if matches!(e.estimate, Estimate::Speed(_)) { e.vmax } else { e.amax };
-                    self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.alarm_error[i], early: alarms.early[i], drive_saturated: e.drive_saturated, estimate: e.estimate, estimate_used: e.estimate_used, eased });
+                    self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.settings.alarm_error[i], early: alarms.early[i], drive_saturated: e.drive_saturated, estimate: e.estimate, estimate_used: e.estimate_used, eased });
                 }
                 Err(floor) => {
                     self.fault(t, FaultReason::AtFloor { joint: i, floor });
@@ -104,9 +104,9 @@ impl Controller {
     /// by the paper's easing where it is in alarm (a drive that saturated though the model says
     /// it need not), with its event; false (and a fault) where a joint is already at its floor.
     fn ease_scaled(&mut self, t: f64, cur: &ActiveMove, alarms: &Alarms, reference: &[JointState; MAX_DOF]) -> bool {
-        let options = self.supervisor;
+        let options = self.settings.supervisor;
         let mut need = [1.0; MAX_DOF];
-        self.required_scaling(t, self.acceleration_margin, &mut need);
+        self.required_scaling(t, self.settings.acceleration_margin, &mut need);
         let least = 1.0 / (1.0 - options.ease).sqrt();
         for i in 0..self.n {
             let k = if alarms.joints[i] { need[i].max(least) } else { need[i] };
@@ -125,15 +125,15 @@ impl Controller {
                 }
             }
             let e1 = reference[i].position - self.position[i];
-            let drive_saturated = self.saturation_runs.ticks(i) >= self.saturation_ticks.max(1);
+            let drive_saturated = self.saturation_runs.ticks(i) >= self.settings.saturation_ticks.max(1);
             self.emit(
                 t,
                 EventKind::Alarm {
                     move_id: cur.id,
                     joint: i,
                     integrated_error: e1,
-                    limit: self.alarm_error[i],
-                    early: alarms.predicted || e1.abs() <= self.alarm_error[i],
+                    limit: self.settings.alarm_error[i],
+                    early: alarms.predicted || e1.abs() <= self.settings.alarm_error[i],
                     drive_saturated,
                     estimate: Estimate::TimeScale(k.min(MAX_SCALE)),
                     estimate_used: true,
@@ -149,12 +149,12 @@ impl Controller {
     pub(super) fn replan(&mut self, t: f64, cur: &ActiveMove) {
         let n = self.n;
         // the state the new plan starts from: a fit of the last encoder readings
-        let latency = self.supervisor.replan_latency;
+        let latency = self.settings.supervisor.replan_latency;
         let mut p0 = [0.0; MAX_DOF];
         let mut v0 = [0.0; MAX_DOF];
         let mut hover = Hover { t0: t, until: t + latency, p: [0.0; MAX_DOF], v: [0.0; MAX_DOF], a: [0.0; MAX_DOF], stop: [f64::INFINITY; MAX_DOF] };
         for i in 0..n {
-            let (p, v) = match self.history.recent_fit(i, self.supervisor.state_samples) {
+            let (p, v) = match self.history.recent_fit(i, self.settings.supervisor.state_samples) {
                 Some(f) => (f.position(t), f.velocity(t)),
                 None => (self.position[i], self.velocity[i]),
             };
@@ -178,8 +178,8 @@ impl Controller {
         for i in 0..n {
             vf[i] = vf[i].clamp(-self.vmax[i], self.vmax[i]);
         }
-        let mut options = self.plan_options;
-        options.forbid_overspeed = self.supervisor.forbid_overspeed;
+        let mut options = self.settings.plan_options;
+        options.forbid_overspeed = self.settings.supervisor.forbid_overspeed;
         // The move was checked logical when it was asked. From the measured state a joint that
         // has overshot, or lags short of where a chained move's final velocity was to carry it,
         // can have its distance against that velocity; that is the state's doing, not a caller's
@@ -197,9 +197,9 @@ impl Controller {
             let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
             match plan_dyn_into(&pr, &options, &mut self.pending) {
                 Ok(()) => break,
-                Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.base_amax[joint] => {
-                    self.amax[joint] = self.base_amax[joint];
-                    self.vmax[joint] = self.base_vmax[joint];
+                Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.settings.base_amax[joint] => {
+                    self.amax[joint] = self.settings.base_amax[joint];
+                    self.vmax[joint] = self.settings.base_vmax[joint];
                     vf[joint] = cur.velocity[joint].clamp(-self.vmax[joint], self.vmax[joint]);
                     restored += 1;
                 }
@@ -265,7 +265,7 @@ impl Controller {
                 let load = if self.observer.is_some() { self.load[i] } else { 0.0 };
                 let still = g[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh().abs() + load;
                 let emf = if d.no_load_speed.is_finite() { (1.0 - v[i].abs() / d.no_load_speed).max(0.0) } else { 1.0 };
-                let limit = fraction * self.tmax[i] * emf;
+                let limit = fraction * self.settings.tmax[i] * emf;
                 let k2 = if still.abs() >= limit {
                     MAX_SCALE * MAX_SCALE
                 } else if moving > 0.0 {
