@@ -212,6 +212,48 @@ pub(crate) fn mass_matrix_and_bias_from(
     check_finite("result", bias)
 }
 
+/// As [`inverse_dynamics`], from the position-independent parts `c` of `model`'s chain
+/// ([`ChainConst::new`], kept in step with the model by the caller): the same numbers, without
+/// rebuilding the constants (for a caller in the 1 kHz path). With `gravity_out`, the gravity
+/// efforts at `q` too, on the same chain (as [`gravity`] gives them).
+pub(crate) fn inverse_dynamics_from(
+    model: &ArmModel,
+    c: &ChainConst,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+    gravity_out: Option<&mut [f64]>,
+) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    debug_assert_eq!(c.dof(), n);
+    check_input("q", q, n)?;
+    check_input("qd", qd, n)?;
+    check_input("qdd", qdd, n)?;
+    check_len("tau", tau, n)?;
+    let chain = Chain::from_const(c, q);
+    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: None }, tau);
+    check_finite("result", tau)?;
+    if let Some(g) = gravity_out {
+        check_len("gravity", g, n)?;
+        rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity()), external: None }, g);
+        check_finite("result", g)?;
+    }
+    Ok(())
+}
+
+/// As [`mass_matrix`], from the position-independent parts `c` of `model`'s chain: the same
+/// numbers, without rebuilding the constants.
+pub(crate) fn mass_matrix_from(model: &ArmModel, c: &ChainConst, q: &[f64], m: &mut [f64]) -> Result<(), DynamicsError> {
+    let n = model.dof();
+    debug_assert_eq!(c.dof(), n);
+    check_input("q", q, n)?;
+    check_len("m", m, n * n)?;
+    let chain = Chain::from_const(c, q);
+    crba::crba(&chain, m, n);
+    check_matrix_finite("mass matrix", m, n, n)
+}
+
 /// The gravity efforts `g(q)` (N·m, N) at positions `q` (rad, m): what the joints must exert
 /// to hold the arm and its payload still against the model's gravity.
 pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {

@@ -517,3 +517,32 @@ fn mass_matrix_and_bias_equals_the_two_separate_calls() {
         Err(DynamicsError::NotFinite { what: "qd", joint: 0, .. })
     ));
 }
+
+/// The chain-constant variants the controller's tick uses give the public functions' numbers
+/// bit for bit, gravity on the same chain included (catches constants built from another
+/// model or a payload missed, a gravity pass left with the velocity terms in).
+#[test]
+fn the_chain_constant_variants_equal_the_public_functions() {
+    let mut rng = Rng::new(12);
+    for model in models() {
+        let n = model.dof();
+        let c = ChainConst::new(&model);
+        for _ in 0..50 {
+            let (q, qd, qdd) = state(&mut rng, n);
+            let mut m = vec![f64::NAN; n * n];
+            mass_matrix_from(&model, &c, &q, &mut m).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&m), bits(&mm(&model, &q)), "{} mass matrix", model.name);
+            let (mut tau, mut g) = (vec![f64::NAN; n], vec![f64::NAN; n]);
+            inverse_dynamics_from(&model, &c, &q, &qd, &qdd, &mut tau, Some(&mut g)).unwrap();
+            assert_eq!(bits(&tau), bits(&id(&model, &q, &qd, &qdd)), "{} inverse dynamics", model.name);
+            let mut want = vec![0.0; n];
+            gravity(&model, &q, &mut want).unwrap();
+            assert_eq!(bits(&g), bits(&want), "{} gravity", model.name);
+        }
+        let mut tau = vec![0.0; n];
+        let mut bad = vec![0.0; n];
+        bad[n - 1] = f64::INFINITY;
+        assert!(matches!(inverse_dynamics_from(&model, &c, &bad, &bad, &bad, &mut tau, None), Err(DynamicsError::NotFinite { what: "q", .. })));
+    }
+}

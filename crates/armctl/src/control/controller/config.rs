@@ -5,6 +5,7 @@ use super::queue::{Queue, QueuedMove, QUEUE_CAPACITY};
 use super::sensors::SensorCheck;
 use super::mode::Mode;
 use super::Controller;
+use crate::arm::dynamics::ChainConst;
 use crate::arm::ArmModel;
 use crate::control::events::EventRing;
 use crate::control::limits::{paper_gains, tuned_gains};
@@ -185,6 +186,8 @@ pub(super) struct Settings {
     /// Each joint's effective inertia (mass-matrix diagonal plus armature) at the pose the
     /// gains were made for, kg·m².
     pub(super) home_inertia: [f64; MAX_DOF],
+    /// The position-independent parts of the model's chain, for the dynamics of every tick.
+    pub(super) chain: ChainConst,
 }
 
 /// The controller's name of a payload-identification setting.
@@ -413,6 +416,7 @@ impl Controller {
                 plausible_speed,
                 ik,
                 home_inertia,
+                chain: ChainConst::new(&arm),
             },
             stall_count: [0; MAX_DOF],
             stall_pushed: [0; MAX_DOF],

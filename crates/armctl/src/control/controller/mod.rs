@@ -27,7 +27,7 @@ use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
 use super::servo::{Servo, VelocitySource};
 use super::supervisor::{History, SaturationRuns};
 use super::ControlError;
-use crate::arm::dynamics::mass_matrix;
+use crate::arm::dynamics::mass_matrix_from;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
 use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState};
@@ -485,7 +485,7 @@ impl Controller {
         let so = *self.servo.options();
         if so.gain_schedule || self.observer.is_some() {
             let m = &mut self.mass;
-            if mass_matrix(&self.model, &self.position[..n], &mut m[..n * n]).is_ok() {
+            if mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]).is_ok() {
                 for i in 0..n {
                     m[i * n + i] += self.model.joints()[i].drive.armature();
                     if m[i * n + i] > 0.0 {

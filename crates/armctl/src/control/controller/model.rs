@@ -4,7 +4,7 @@
 
 use super::mode::Mode;
 use super::Controller;
-use crate::arm::dynamics::{gravity, inverse_dynamics, mass_matrix};
+use crate::arm::dynamics::{gravity, inverse_dynamics_from, mass_matrix};
 use crate::control::events::EventKind;
 use crate::control::payload::{regressor, PayloadEstimate, PAYLOAD_PARAMETERS};
 use crate::plan::JointState;
@@ -91,7 +91,7 @@ impl Controller {
             let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
             let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
             let a = self.smoothed_acceleration;
-            if inverse_dynamics(&self.model, &q[..n], &v[..n], &a[..n], &mut ff[..n]).is_err() {
+            if inverse_dynamics_from(&self.model, &self.settings.chain, &q[..n], &v[..n], &a[..n], &mut ff[..n], None).is_err() {
                 *ff = [0.0; MAX_DOF];
                 return;
             }

@@ -7,7 +7,7 @@
 use super::mode::{Hover, Mode};
 use super::queue::ActiveMove;
 use super::Controller;
-use crate::arm::dynamics::{gravity, inverse_dynamics};
+use crate::arm::dynamics::inverse_dynamics_from;
 use crate::control::events::{Estimate, EventKind, FaultReason};
 use crate::control::supervisor::{braking_need, Alarms, Decision, Limits, SupervisorMode, Watch, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES, MAX_SCALE, SETTLE_TIME};
 use crate::plan::{plan_dyn_into, JointState, PlanError};
@@ -255,7 +255,7 @@ impl Controller {
             let q: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].position);
             let v: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].velocity);
             let a: [f64; MAX_DOF] = core::array::from_fn(|i| st[i].acceleration);
-            if inverse_dynamics(&self.model, &q[..n], &v[..n], &a[..n], &mut full[..n]).is_err() || gravity(&self.model, &q[..n], &mut g[..n]).is_err() {
+            if inverse_dynamics_from(&self.model, &self.settings.chain, &q[..n], &v[..n], &a[..n], &mut full[..n], Some(&mut g[..n])).is_err() {
                 return;
             }
             for (i, j) in self.model.joints().iter().enumerate() {
