@@ -20,7 +20,9 @@ Every planner gets the same file of problems; each call is timed alone with the 
 (C++ std::chrono::steady_clock, Rust std::time::Instant: both clock_gettime), its inputs set
 before the clock starts. The planners run in turn, in `--rounds` rounds (each round one process
 per planner, the order rotated), and the medians and 99th percentiles are over every call of
-every round. Durations are compared where both plan (relative difference; the count beyond
+every round. Each process also makes as many calls back to back (cycling through the first 4096
+problems, inputs made beforehand) with the clock read only at their ends: "b2b", their mean,
+the median over the rounds, is what a criterion benchmark reports (no clock between calls). Durations are compared where both plan (relative difference; the count beyond
 1e-9). armctl has no third-order planner and no per-direction limits yet: "—" in its columns.
 
     python bench/planner_vs_ruckig_cpp.py --problems 100000 --dofs 1 3 6 7
@@ -186,19 +188,44 @@ def write_problems(path, rows, order, per_direction):
         f.write(np.ascontiguousarray(rows, dtype="<f8").tobytes())
 
 
+class Side:
+    """One planner's results on a cell's problems."""
+
+    def __init__(self, duration, code, overhead):
+        self.duration = duration  # s, NaN where it failed
+        self.code = code
+        self.overhead = overhead  # ns, median of an empty timed interval
+        self.times = []  # per round: each call's time, ns
+        self.batch = []  # per round: mean time of the back-to-back calls, ns
+
+    def median(self):
+        return float(np.median(np.concatenate(self.times)))
+
+    def p99(self):
+        return float(np.percentile(np.concatenate(self.times), 99))
+
+    def back_to_back(self):
+        return float(np.median(self.batch))
+
+    def failures(self):
+        return int((~np.isfinite(self.duration)).sum())
+
+
 def read_results(path, count):
+    """(durations, times (ns), codes, clock overhead (ns), back-to-back mean (ns))."""
     b = pathlib.Path(path).read_bytes()
     if b[:4] != b"ACPR":
         raise RuntimeError(f"{path}: not a results file")
     version, n = np.frombuffer(b, "<u4", 2, 4)
-    if version != 1 or n != count:
+    if version != 1 or n != count or len(b) != 20 + 20 * count + 8:
         raise RuntimeError(f"{path}: version {version}, {n} results for {count} problems")
     overhead = int(np.frombuffer(b, "<u8", 1, 12)[0])
     off = 20
     dur = np.frombuffer(b, "<f8", count, off)
     ns = np.frombuffer(b, "<u8", count, off + 8 * count)
     code = np.frombuffer(b, "<i4", count, off + 16 * count)
-    return dur, ns, code, overhead
+    batch = int(np.frombuffer(b, "<u8", 1, off + 20 * count)[0])
+    return dur, ns, code, overhead, batch / count
 
 
 # ---------------------------------------------------------------------------------------------
@@ -207,46 +234,51 @@ def read_results(path, count):
 
 def run_cell(sides, rows, order, per_direction, rounds, work):
     """Times each side (name → command prefix) on the same problems, interleaved: `rounds`
-    rounds, one process per side each, the order rotated. Returns name → (durations, times of
-    every call of every round (ns), codes, clock overhead) or None where the side cannot plan
-    the problem (exit status 3)."""
+    rounds, one process per side each, the order rotated. Returns name → Side, or None where
+    the side cannot plan such problems (its driver's exit status 3)."""
     count = len(rows)
     prob = work / "problems.bin"
     write_problems(prob, rows, order, per_direction)
     names = list(sides)
-    times = {k: [] for k in names}
-    first = {}
-    skipped = set()
+    out = {}
     for r in range(rounds):
         for k in names[r % len(names):] + names[: r % len(names)]:
-            if k in skipped:
+            if k in out and out[k] is None:
                 continue
             res = work / f"{k}.bin"
             p = subprocess.run([*sides[k], str(prob), str(res)], capture_output=True, text=True)
             if p.returncode == 3:
-                skipped.add(k)
+                out[k] = None
                 continue
             if p.returncode != 0:
                 raise RuntimeError(f"{k} driver failed ({p.returncode}): {p.stderr}")
-            dur, ns, code, overhead = read_results(res, count)
-            if k not in first:
-                first[k] = (dur.copy(), code.copy(), overhead)
-            elif not (np.array_equal(first[k][0], dur, equal_nan=True) and np.array_equal(first[k][1], code)):
+            dur, ns, code, overhead, batch = read_results(res, count)
+            if k not in out:
+                out[k] = Side(dur.copy(), code.copy(), overhead)
+            elif not (np.array_equal(out[k].duration, dur, equal_nan=True) and np.array_equal(out[k].code, code)):
                 raise RuntimeError(f"{k}: durations differ between rounds")
-            times[k].append(ns.copy())
-    return {k: None if k in skipped else (first[k][0], np.concatenate(times[k]), first[k][1], first[k][2]) for k in names}
+            out[k].times.append(ns.copy())
+            out[k].batch.append(batch)
+    return out
 
 
 def compare(ours, ref):
-    """(max relative difference, count beyond TOL, count compared) of the durations where both
-    planned."""
+    """(max relative difference of the durations where both planned, count beyond TOL,
+    count of problems planned by one side only)."""
     both = np.isfinite(ours) & np.isfinite(ref)
     rel = np.abs(ours[both] - ref[both]) / np.maximum(ref[both], 1e-300)
-    return (float(rel.max()) if rel.size else 0.0), int((rel > TOL).sum()), int(both.sum())
+    return (float(rel.max()) if rel.size else 0.0), int((rel > TOL).sum()), int((np.isfinite(ours) != np.isfinite(ref)).sum())
 
 
 def us(ns):
     return f"{ns / 1e3:.3f} µs"
+
+
+def table(head, rows):
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for r in rows:
+        print("| " + " | ".join(r) + " |")
 
 
 def main():
@@ -288,64 +320,80 @@ def main():
     if not args.no_rsruckig:
         sides["rsruckig"] = [*pin, plan_timing, "rsruckig"]
 
+    policy = "Paper" if args.armctl_entry == "paper" else "Exact"
+    entry = {"into": "plan_into", "value": "plan", "dyn": "plan_dyn", "paper": "plan_into"}[args.armctl_entry]
     print(f"Ruckig {RUCKIG_VERSION} C++ ({src.name}), {compiler}, {' '.join(CXXFLAGS)}; "
-          f"armctl plan_timing ({args.profile} profile, entry {args.armctl_entry}, Exact"
-          f"{'' if args.armctl_entry != 'paper' else ' → paper'}); rsruckig"
-          f"{' off' if args.no_rsruckig else ''}")
-    print(f"{args.problems} problems per cell, {args.rounds} rounds interleaved; median and p99 "
-          "per call over every call of every round; ΔT: relative difference of the durations "
-          "from Ruckig's C++ where both plan")
+          f"armctl {entry}, {policy} ({args.profile} profile)"
+          f"{'' if args.no_rsruckig else '; rsruckig calculate'}")
+    print(f"{args.problems} problems per cell, {args.rounds} rounds interleaved: medians and p99 over "
+          "every call of every round, b2b the median over the rounds")
     print()
-    head = ["order", "dofs", "limits", "problems", "Ruckig C++ median", "p99", "armctl median", "p99",
-            "rsruckig median", "p99", "C++ ÷ armctl", "C++ ÷ rsruckig", "armctl max ΔT", "> 1e-9",
-            "rsruckig max ΔT", "> 1e-9", "failures C++ / armctl / rsruckig"]
-    print("| " + " | ".join(head) + " |")
-    print("|" + "---|" * len(head))
-    bad, notes = [], []
-    overheads = {}
+    cells = []
     for order in args.orders:
         for limits in args.limits:
             per_direction = limits == PER_DIRECTION
             for n in args.dofs:
-                seed = [args.seed, order, n, int(per_direction)]
-                rows = draw(np.random.default_rng(seed), args.problems, n, order, per_direction)
+                rows = draw(np.random.default_rng([args.seed, order, n, int(per_direction)]), args.problems, n, order, per_direction)
                 cell_sides = dict(sides)
                 if per_direction and not args.armctl_per_direction:
                     cell_sides.pop("armctl")
                 with tempfile.TemporaryDirectory(dir=cache) as work:
                     res = run_cell(cell_sides, rows, order, per_direction, args.rounds, pathlib.Path(work))
-                res.setdefault("armctl", None)
-                res.setdefault("rsruckig", None)
-                ref = res["ruckig"]
-                med = {k: (np.median(v[1]), np.percentile(v[1], 99)) if v else None for k, v in res.items()}
-                for k, v in res.items():
-                    if v:
-                        overheads.setdefault(k, []).append(v[3])
-                cells = [str(order), str(n), limits, str(len(rows))]
-                for k in ("ruckig", "armctl", "rsruckig"):
-                    cells += [us(med[k][0]), us(med[k][1])] if med[k] else ["—", "—"]
-                for k in ("armctl", "rsruckig"):
-                    cells.append(f"{med['ruckig'][0] / med[k][0]:.2f}" if med[k] else "—")
-                for k in ("armctl", "rsruckig"):
-                    if res[k]:
-                        mx, beyond, _ = compare(res[k][0], ref[0])
-                        cells += [f"{mx:.1e}", str(beyond)]
-                        fail_differs = int((np.isfinite(res[k][0]) != np.isfinite(ref[0])).sum())
-                        if beyond or fail_differs:
-                            (bad if k == "armctl" else notes).append(
-                                f"{k}: order {order}, {n} dofs, {limits}: {beyond} durations beyond {TOL:g}, "
-                                f"{fail_differs} problems planned by one side only")
-                    else:
-                        cells += ["—", "—"]
-                fails = [str(int((~np.isfinite(res[k][0])).sum())) if res[k] else "—" for k in ("ruckig", "armctl", "rsruckig")]
-                cells.append(" / ".join(fails))
-                print("| " + " | ".join(cells) + " |", flush=True)
+                cells.append(((str(order), str(n), limits, str(len(rows))), res))
+                print(f"  order {order}, {n} dofs, {limits}: done", file=sys.stderr, flush=True)
+
+    names = {"ruckig": "Ruckig C++", "armctl": "armctl", "rsruckig": "rsruckig"}
+    print("Time per call (median, p99: each call timed alone; b2b: mean of calls back to back, "
+          "the clock read once for all)")
     print()
-    print("clock overhead (median of an empty timed interval, included in every time above): " +
-          ", ".join(f"{k} {min(v)}–{max(v)} ns" for k, v in overheads.items()))
+    head = ["order", "dofs", "limits", "problems"]
+    for k in names:
+        head += [f"{names[k]} median", "p99", "b2b"]
+    head += ["C++ ÷ armctl (median)", "(b2b)", "C++ ÷ rsruckig (median)"]
+    rows = []
+    for key, res in cells:
+        r = list(key)
+        for k in names:
+            v = res.get(k)
+            r += [us(v.median()), us(v.p99()), us(v.back_to_back())] if v else ["—", "—", "—"]
+        ref = res["ruckig"]
+        for k, f in (("armctl", Side.median), ("armctl", Side.back_to_back), ("rsruckig", Side.median)):
+            r.append(f"{f(ref) / f(res[k]):.2f}" if res.get(k) else "—")
+        rows.append(r)
+    table(head, rows)
+    print()
+    print("Durations against Ruckig's C++ (relative difference where both plan) and failures")
+    print()
+    head = ["order", "dofs", "limits", "problems", "armctl max ΔT", "> 1e-9", "rsruckig max ΔT", "> 1e-9",
+            "failures C++ / armctl / rsruckig"]
+    rows, bad, notes = [], [], []
+    for key, res in cells:
+        r = list(key)
+        ref = res["ruckig"]
+        for k in ("armctl", "rsruckig"):
+            if res.get(k):
+                mx, beyond, one_side = compare(res[k].duration, ref.duration)
+                r += [f"{mx:.1e}", str(beyond)]
+                if beyond or one_side:
+                    (bad if k == "armctl" else notes).append(
+                        f"{k}: order {key[0]}, {key[1]} dofs, {key[2]}: {beyond} durations beyond {TOL:g}, "
+                        f"{one_side} problems planned by one side only")
+            else:
+                r += ["—", "—"]
+        r.append(" / ".join(str(res[k].failures()) if res.get(k) else "—" for k in names))
+        rows.append(r)
+    table(head, rows)
+    print()
+    over = {}
+    for _, res in cells:
+        for k, v in res.items():
+            if v:
+                over.setdefault(k, []).append(v.overhead)
+    print("clock overhead (median of an empty timed interval, included in each call's time): " +
+          ", ".join(f"{names[k]} {min(v)}–{max(v)} ns" for k, v in over.items()))
     if bad:
         print("DURATIONS DIFFER: " + "; ".join(bad))
-    elif "armctl" in overheads:
+    elif "armctl" in over:
         print(f"durations agree: every duration armctl planned equals Ruckig's C++ to {TOL:g} relative, "
               "and armctl plans every problem Ruckig's C++ plans")
     if notes:

@@ -10,10 +10,13 @@
 //
 // OUT: "ACPR" u32 version=1, u32 count, u64 clock (the median of an empty timed interval, ns),
 // then count f64 durations (s; NaN where it failed), count u64 times (ns), count i32 result
-// codes (Ruckig's Result).
+// codes (Ruckig's Result), and a u64: the time of `count` calls back to back, cycling through the
+// first 4096 problems (their inputs made beforehand, so they stay in cache), with the clock read
+// only at its ends (ns).
 //
 // Every input is set before the clock starts; the clock brackets `calculate` alone. WARMUP
-// (default 1000) problems are planned untimed first.
+// (default 1000) problems are planned untimed first, then the back-to-back calls, then the
+// problems one at a time.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -78,7 +81,7 @@ void fill(ruckig::InputParameter<DOFs>& inp, const double* row, const Header& h)
 }
 
 template<size_t DOFs>
-void run(const Header& h, const std::vector<double>& data, size_t warmup, std::vector<double>& dur, std::vector<uint64_t>& ns, std::vector<int32_t>& code) {
+uint64_t run(const Header& h, const std::vector<double>& data, size_t warmup, std::vector<double>& dur, std::vector<uint64_t>& ns, std::vector<int32_t>& code) {
     ruckig::Ruckig<DOFs> otg {0.001};
     ruckig::InputParameter<DOFs> inp;
     ruckig::Trajectory<DOFs> traj;
@@ -86,6 +89,22 @@ void run(const Header& h, const std::vector<double>& data, size_t warmup, std::v
     for (size_t k = 0; k < std::min<size_t>(warmup, h.count); ++k) {
         fill(inp, data.data() + k * stride, h);
         otg.calculate(inp, traj);
+    }
+    uint64_t batch;
+    {
+        std::vector<ruckig::InputParameter<DOFs>> all(std::min<size_t>(h.count, 4096));
+        for (size_t k = 0; k < all.size(); ++k) {
+            fill(all[k], data.data() + k * stride, h);
+        }
+        int32_t sink = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (size_t k = 0, j = 0; k < h.count; ++k, j = (j + 1 == all.size()) ? 0 : j + 1) {
+            sink += static_cast<int32_t>(otg.calculate(all[j], traj));
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        batch = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+        volatile int32_t keep = sink;
+        (void)keep;
     }
     for (size_t k = 0; k < h.count; ++k) {
         fill(inp, data.data() + k * stride, h);
@@ -96,6 +115,7 @@ void run(const Header& h, const std::vector<double>& data, size_t warmup, std::v
         code[k] = static_cast<int32_t>(r);
         dur[k] = (r == ruckig::Result::Working) ? traj.get_duration() : std::nan("");
     }
+    return batch;
 }
 
 }  // namespace
@@ -121,14 +141,15 @@ int main(int argc, char** argv) {
     std::vector<uint64_t> ns(h.count);
     std::vector<int32_t> code(h.count);
     const uint64_t overhead = clock_overhead();
+    uint64_t batch = 0;
     switch (h.dofs) {
-        case 1: run<1>(h, data, warmup, dur, ns, code); break;
-        case 2: run<2>(h, data, warmup, dur, ns, code); break;
-        case 3: run<3>(h, data, warmup, dur, ns, code); break;
-        case 4: run<4>(h, data, warmup, dur, ns, code); break;
-        case 5: run<5>(h, data, warmup, dur, ns, code); break;
-        case 6: run<6>(h, data, warmup, dur, ns, code); break;
-        case 7: run<7>(h, data, warmup, dur, ns, code); break;
+        case 1: batch = run<1>(h, data, warmup, dur, ns, code); break;
+        case 2: batch = run<2>(h, data, warmup, dur, ns, code); break;
+        case 3: batch = run<3>(h, data, warmup, dur, ns, code); break;
+        case 4: batch = run<4>(h, data, warmup, dur, ns, code); break;
+        case 5: batch = run<5>(h, data, warmup, dur, ns, code); break;
+        case 6: batch = run<6>(h, data, warmup, dur, ns, code); break;
+        case 7: batch = run<7>(h, data, warmup, dur, ns, code); break;
         default: die("dofs must be 1 to 7");
     }
 
@@ -142,6 +163,7 @@ int main(int argc, char** argv) {
     std::fwrite(dur.data(), sizeof(double), dur.size(), o);
     std::fwrite(ns.data(), sizeof(uint64_t), ns.size(), o);
     std::fwrite(code.data(), sizeof(int32_t), code.size(), o);
+    std::fwrite(&batch, 8, 1, o);
     if (std::fclose(o) != 0) die("cannot write the output file");
     return 0;
 }

@@ -20,12 +20,13 @@ def bench(*args):
         [sys.executable, str(SCRIPT), "--profile", "test", "--rounds", "1", *args],
         cwd=REPO, capture_output=True, text=True, timeout=900,
     )
-    rows = {}
+    times, agreement = {}, {}
     for line in p.stdout.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 17 and cells[0] in ("2", "3"):
-            rows[(int(cells[0]), int(cells[1]), cells[2])] = cells
-    return p, rows
+        if len(cells) > 4 and cells[0] in ("2", "3"):
+            key = (int(cells[0]), int(cells[1]), cells[2])
+            {16: times, 9: agreement}[len(cells)][key] = cells
+    return p, times, agreement
 
 
 def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
@@ -33,23 +34,26 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
     # interval missed, a wrong minimum time) on second-order problems, a driver that reads the
     # problems file into the wrong fields (the other side then plans another problem), a side
     # that fails where Ruckig plans, and a table that shows armctl where it has no planner.
-    p, rows = bench("--problems", "1500", "--dofs", "1", "6", "--orders", "2", "3",
-                    "--limits", "symmetric", "per-direction", "--check")
+    p, times, agreement = bench("--problems", "1500", "--dofs", "1", "6", "--orders", "2", "3",
+                                "--limits", "symmetric", "per-direction", "--check")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "durations agree" in p.stdout, p.stdout
-    assert len(rows) == 8, p.stdout
-    for (order, n, limits), c in rows.items():
-        ruckig_median, armctl_median, rsruckig_median = c[4], c[6], c[8]
-        assert ruckig_median.endswith("µs") and rsruckig_median.endswith("µs"), c
-        assert c[3] == "1500", c
-        assert c[15] == "0", c  # rsruckig's durations beyond 1e-9
+    assert len(times) == len(agreement) == 8, p.stdout
+    for key, t in times.items():
+        order, n, limits = key
+        a = agreement[key]
+        assert t[3] == a[3] == "1500", (t, a)
+        ruckig, armctl, rsruckig = t[4:7], t[7:10], t[10:13]
+        assert all(x.endswith("µs") for x in ruckig + rsruckig), t
+        assert a[7] == "0", a  # rsruckig's durations beyond 1e-9: the drivers read the same problems
         if (order, limits) == (2, "symmetric"):
-            assert armctl_median.endswith("µs") and c[13] == "0", c
-            assert float(c[12]) <= 1e-9, c
-            assert c[16] == "0 / 0 / 0", c
+            assert all(x.endswith("µs") for x in armctl), t
+            assert float(t[13]) > 0 and float(t[14]) > 0, t  # the ratios are computed
+            assert a[5] == "0" and float(a[4]) <= 1e-9, a
+            assert a[8].startswith("0 / 0 / "), a
         else:
             # no third-order planner and no per-direction limits in armctl yet
-            assert armctl_median == "—" and c[13] == "—", c
+            assert armctl == ["—"] * 3 and t[13] == "—" and a[4:6] == ["—", "—"], (t, a)
 
 
 def test_the_comparison_sees_durations_that_differ():
@@ -57,9 +61,9 @@ def test_the_comparison_sees_durations_that_differ():
     # tolerance that lets everything through): the paper's policy keeps the slowest joint's
     # minimum time where Ruckig lengthens the move past a blocked interval, on about 0.2 % of
     # these problems, and the benchmark must say so and exit 1 under --check.
-    p, rows = bench("--problems", "5000", "--dofs", "6", "--orders", "2", "--limits", "symmetric",
-                    "--armctl-entry", "paper", "--no-rsruckig", "--check")
+    p, _, agreement = bench("--problems", "5000", "--dofs", "6", "--orders", "2", "--limits", "symmetric",
+                            "--armctl-entry", "paper", "--no-rsruckig", "--check")
     assert p.returncode == 1, p.stdout + p.stderr
     assert "DURATIONS DIFFER" in p.stdout, p.stdout
-    c = rows[(2, 6, "symmetric")]
-    assert 0 < int(c[13]) < 100, c
+    a = agreement[(2, 6, "symmetric")]
+    assert 0 < int(a[5]) < 100, a

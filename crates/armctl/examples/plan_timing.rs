@@ -18,11 +18,13 @@
 //! per-direction limits), then per problem 11 arrays of `dofs` f64: p0 v0 a0 pf vf af vmax vmin
 //! amax amin jmax (little endian). OUT: "ACPR", u32 version 1, u32 count, u64 clock overhead (the
 //! median of an empty timed interval, ns), then count f64 durations (s, NaN where the call
-//! failed), count u64 times (ns) and count i32 codes (0 planned; armctl: -1 refused; rsruckig:
-//! its result, -1 for an error).
+//! failed), count u64 times (ns), count i32 codes (0 planned; armctl: -1 refused; rsruckig:
+//! its result, -1 for an error), and a u64: the time of `count` calls back to back, cycling
+//! through the first 4096 problems, with the clock read only at its ends (ns).
 //!
 //! Each problem is built before the clock starts; the clock brackets the planning call alone.
-//! WARMUP (default 1000) problems are planned untimed first. armctl has no third-order planner
+//! WARMUP (default 1000) problems are planned untimed first, then the back-to-back calls, then
+//! the problems one at a time. armctl has no third-order planner
 //! and (yet) no per-direction limits: for such a file it exits with status 3 and writes nothing.
 
 use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
@@ -34,6 +36,10 @@ use std::time::Instant;
 /// Whether armctl's `Problem` takes per-direction limits (`min_velocity`, `min_acceleration`).
 /// When it does: set this to true and uncomment the two fields in `problem` and `dyn_problem`.
 const ARMCTL_PER_DIRECTION: bool = false;
+
+/// The back-to-back pass cycles through this many problems (built beforehand), as the
+/// criterion benchmark `plan` does, so that its inputs stay in cache.
+const BATCH: usize = 4096;
 
 struct Problems {
     dofs: usize,
@@ -102,6 +108,9 @@ struct Timings {
     duration: Vec<f64>,
     ns: Vec<u64>,
     code: Vec<i32>,
+    /// The time of `count` calls back to back (cycling through the first `BATCH` problems, built
+    /// beforehand) with the clock read only at its ends (ns).
+    batch_ns: u64,
 }
 
 fn clock_overhead() -> u64 {
@@ -123,7 +132,14 @@ fn time_each<P, C: FnMut(&P) -> Result<f64, i32>>(count: usize, warmup: usize, m
         let p = make(k);
         black_box(call(black_box(&p))).ok();
     }
-    let mut t = Timings { duration: vec![f64::NAN; count], ns: vec![0; count], code: vec![0; count] };
+    let all: Vec<P> = (0..count.min(BATCH)).map(&make).collect();
+    let t0 = Instant::now();
+    for p in all.iter().cycle().take(count) {
+        black_box(call(black_box(p))).ok();
+    }
+    let batch_ns = t0.elapsed().as_nanos() as u64;
+    drop(all);
+    let mut t = Timings { duration: vec![f64::NAN; count], ns: vec![0; count], code: vec![0; count], batch_ns };
     for k in 0..count {
         let p = make(k);
         let t0 = Instant::now();
@@ -236,6 +252,7 @@ fn main() {
     t.duration.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
     t.ns.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
     t.code.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
+    b.extend_from_slice(&t.batch_ns.to_le_bytes());
     std::fs::File::create(&args[3])
         .and_then(|mut f| f.write_all(&b))
         .unwrap_or_else(|e| die(&format!("{}: {e}", args[3]), 2));
