@@ -204,6 +204,9 @@ class Side:
     def p99(self):
         return float(np.percentile(np.concatenate(self.times), 99))
 
+    def round_medians(self):
+        return np.array([np.median(t) for t in self.times])
+
     def back_to_back(self):
         return float(np.median(self.batch))
 
@@ -349,7 +352,7 @@ def main():
     head = ["order", "dofs", "limits", "problems"]
     for k in names:
         head += [f"{names[k]} median", "p99", "b2b"]
-    head += ["C++ ÷ armctl (median)", "(b2b)", "C++ ÷ rsruckig (median)"]
+    head += ["C++ ÷ armctl (median)", "per round", "(b2b)", "C++ ÷ rsruckig (median)"]
     rows = []
     for key, res in cells:
         r = list(key)
@@ -357,8 +360,15 @@ def main():
             v = res.get(k)
             r += [us(v.median()), us(v.p99()), us(v.back_to_back())] if v else ["—", "—", "—"]
         ref = res["ruckig"]
-        for k, f in (("armctl", Side.median), ("armctl", Side.back_to_back), ("rsruckig", Side.median)):
-            r.append(f"{f(ref) / f(res[k]):.2f}" if res.get(k) else "—")
+        for k, f in (("armctl", Side.median), ("armctl", None), ("armctl", Side.back_to_back), ("rsruckig", Side.median)):
+            if not res.get(k):
+                r.append("—")
+            elif f is None:
+                # the ratio within each round (the two runs closest in time), lowest–highest
+                q = ref.round_medians() / res[k].round_medians()
+                r.append(f"{q.min():.2f}–{q.max():.2f}")
+            else:
+                r.append(f"{f(ref) / f(res[k]):.2f}")
         rows.append(r)
     table(head, rows)
     print()

@@ -25,7 +25,7 @@ def bench(*args):
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) > 4 and cells[0] in ("2", "3"):
             key = (int(cells[0]), int(cells[1]), cells[2])
-            {16: times, 9: agreement}[len(cells)][key] = cells
+            {17: times, 9: agreement}[len(cells)][key] = cells
     return p, times, agreement
 
 
@@ -48,7 +48,7 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
         assert a[7] == "0", a  # rsruckig's durations beyond 1e-9: the drivers read the same problems
         if (order, limits) == (2, "symmetric"):
             assert all(x.endswith("µs") for x in armctl), t
-            assert float(t[13]) > 0 and float(t[14]) > 0, t  # the ratios are computed
+            assert float(t[13]) > 0 and float(t[15]) > 0, t  # the ratios are computed
             assert a[5] == "0" and float(a[4]) <= 1e-9, a
             assert a[8].startswith("0 / 0 / "), a
         else:
