@@ -20,12 +20,14 @@ Every planner gets the same file of problems; each call is timed alone with the 
 (C++ std::chrono::steady_clock, Rust std::time::Instant: both clock_gettime), its inputs set
 before the clock starts. The planners run in turn, in `--rounds` rounds (each round one process
 per planner, the order rotated), and the medians and 99th percentiles are over every call of
-every round. Each process also makes as many calls back to back (cycling through the first 4096
-problems, inputs made beforehand) with the clock read only at their ends: "b2b", their mean,
-the median over the rounds, is what a criterion benchmark reports (no clock between calls). Durations are compared where both plan (relative difference; the count beyond
-1e-9). armctl has no third-order planner and no per-direction limits yet: "—" in its columns.
+every round; "per round" is the lowest and highest ratio of two medians within one round (the
+runs closest in time). Each process also makes as many calls back to back (cycling through the
+first 4096 problems, inputs made beforehand) with the clock read only at their ends: "b2b",
+their mean, the median over the rounds, is what a criterion benchmark reports (no clock between
+calls). Durations are compared where both plan (relative difference; the count beyond 1e-9).
+armctl has no third-order planner and no per-direction limits yet: "—" in its columns.
 
-    python bench/planner_vs_ruckig_cpp.py --problems 100000 --dofs 1 3 6 7
+    python bench/planner_vs_ruckig_cpp.py --problems 100000 --dofs 1 3 6 7 --rounds 10
     python bench/planner_vs_ruckig_cpp.py --quick          # 2000 problems, 2 rounds
 """
 

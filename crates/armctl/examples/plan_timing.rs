@@ -97,10 +97,18 @@ fn problem<const N: usize>(ps: &Problems, k: usize) -> Problem<N> {
 fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
     let n = ps.dofs;
     let mut d = DynProblem::new(n);
-    for (dst, field) in [(&mut d.position, 0), (&mut d.velocity, 1), (&mut d.target_position, 3), (&mut d.target_velocity, 4), (&mut d.max_velocity, 6), (&mut d.max_acceleration, 8)] {
+    for (dst, field) in [
+        (&mut d.position, 0),
+        (&mut d.velocity, 1),
+        (&mut d.target_position, 3),
+        (&mut d.target_velocity, 4),
+        (&mut d.max_velocity, 6),
+        (&mut d.max_acceleration, 8),
+    ] {
         dst[..n].copy_from_slice(ps.slice(k, field));
     }
-    // if ps.per_direction { d.min_velocity = Some(…7…); d.min_acceleration = Some(…9…); }
+    // Per-direction limits, once DynProblem takes them: fields 7 (vmin) and 9 (amin) when
+    // ps.per_direction.
     d
 }
 
