@@ -29,6 +29,8 @@ fn problem() -> Problem<3> {
         max_acceleration: [0.8, 0.6, 1.0],
         min_position: [-160.0 * DEG, -45.0 * DEG, -225.0 * DEG],
         max_position: [160.0 * DEG, 225.0 * DEG, 45.0 * DEG],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

@@ -22,6 +22,8 @@ pub fn problem() -> Problem<1> {
         max_acceleration: [2.0],
         min_position: [-3.0],
         max_position: [3.0],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

@@ -23,6 +23,8 @@ pub fn problem() -> Problem<6> {
         max_acceleration: [2.0, 1.5, 3.0, 4.0, 4.0, 5.0],
         min_position: [-3.0; 6],
         max_position: [3.0; 6],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

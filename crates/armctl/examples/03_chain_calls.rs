@@ -23,6 +23,8 @@ pub fn first_problem() -> Problem<3> {
         max_acceleration: [2.0, 1.5, 3.0],
         min_position: [-2.8; 3],
         max_position: [2.8; 3],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

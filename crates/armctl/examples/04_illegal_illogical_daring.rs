@@ -25,6 +25,8 @@ fn base() -> Problem<2> {
         max_acceleration: [2.0, 2.0],
         min_position: [-3.0; 2],
         max_position: [3.0; 2],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

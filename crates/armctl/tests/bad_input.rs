@@ -35,6 +35,8 @@ fn two() -> Problem<2> {
         max_acceleration: [2.0, 2.0],
         min_position: [f64::NEG_INFINITY; 2],
         max_position: [f64::INFINITY; 2],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 

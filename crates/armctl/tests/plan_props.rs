@@ -125,6 +125,8 @@ fn a_ramp_too_short_for_the_time_scale_is_planned() {
         max_acceleration: [1.7905286886411832e-5, 1.0, 105.52729109402412],
         min_position: [f64::NEG_INFINITY; 3],
         max_position: [f64::INFINITY; 3],
+        min_velocity: None,
+        min_acceleration: None,
     };
     assert!(beyond_time_resolution(&pr));
     for shape in [Shape::Spread, Shape::Trapezoid] {

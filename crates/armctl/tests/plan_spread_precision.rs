@@ -41,6 +41,8 @@ fn case_a() -> Problem<6> {
         max_acceleration: [4.298937228192902, 0.9117870442172855, 0.5555909940458832, 0.10510148421556087, 24.98708939800391, 0.1161731842127814],
         min_position: [f64::NEG_INFINITY; 6],
         max_position: [f64::INFINITY; 6],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 
@@ -54,6 +56,8 @@ fn case_b() -> Problem<6> {
         max_acceleration: [4.55586682101257, 0.01136205054627351, 0.8822156358600941, 36.334037946584296, 4.77059941067792, 90.93957693338996],
         min_position: [f64::NEG_INFINITY; 6],
         max_position: [f64::INFINITY; 6],
+        min_velocity: None,
+        min_acceleration: None,
     }
 }
 
@@ -83,6 +87,8 @@ fn a_distance_far_below_the_limits_reach_is_planned() {
         max_acceleration: [1.2592129564724603, 14.461712714468804, 0.18921312018404057, 3.904055507752815, 21.221298485325367],
         min_position: [f64::NEG_INFINITY; 5],
         max_position: [f64::INFINITY; 5],
+        min_velocity: None,
+        min_acceleration: None,
     };
     for o in all_options() {
         let tr = plan(&pr, &o).unwrap_or_else(|e| panic!("{o:?}: {e}"));
@@ -106,6 +112,8 @@ fn a_final_velocity_of_rounding_size_is_planned() {
         max_acceleration: [24.04038849626444, 2.2794184724200246],
         min_position: [f64::NEG_INFINITY; 2],
         max_position: [f64::INFINITY; 2],
+        min_velocity: None,
+        min_acceleration: None,
     };
     let six = Problem::<6> {
         position: [2.8261387045090407, -2.708216983291371, 0.16356145571068925, -0.1852597848477915, 2.0460059510185395, 1.8680247196154731],
@@ -116,6 +124,8 @@ fn a_final_velocity_of_rounding_size_is_planned() {
         max_acceleration: [0.0010211254913145553, 4.312958813717325, 0.03331944778446971, 0.010585700818991912, 0.00361174641452691, 0.45320065803640663],
         min_position: [f64::NEG_INFINITY; 6],
         max_position: [f64::INFINITY; 6],
+        min_velocity: None,
+        min_acceleration: None,
     };
     for o in all_options() {
         let tr = plan(&two, &o).unwrap_or_else(|e| panic!("two {o:?}: {e}"));

@@ -851,6 +851,8 @@ impl Controller {
             max_acceleration: *amax,
             min_position,
             max_position,
+            min_velocity: None,
+            min_acceleration: None,
         }
     }
 

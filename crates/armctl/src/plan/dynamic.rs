@@ -31,6 +31,13 @@ pub struct DynProblem {
     pub min_position: [f64; MAX_DOF],
     /// Upper position bounds (rad); `+inf` = unbounded.
     pub max_position: [f64; MAX_DOF],
+    /// Per-direction lower velocity limits (rad/s), negative; `None`: −`max_velocity`
+    /// (symmetric). See [`Problem::min_velocity`](super::Problem::min_velocity).
+    pub min_velocity: Option<[f64; MAX_DOF]>,
+    /// Per-direction lower acceleration limits (rad/s²), negative; `None`:
+    /// −`max_acceleration` (symmetric). See
+    /// [`Problem::min_acceleration`](super::Problem::min_acceleration).
+    pub min_acceleration: Option<[f64; MAX_DOF]>,
 }
 
 impl DynProblem {
@@ -48,6 +55,8 @@ impl DynProblem {
             max_acceleration: z,
             min_position: [f64::NEG_INFINITY; MAX_DOF],
             max_position: [f64::INFINITY; MAX_DOF],
+            min_velocity: None,
+            min_acceleration: None,
         }
     }
 }
@@ -202,6 +211,8 @@ pub fn plan_dyn_into(problem: &DynProblem, options: &PlanOptions, out: &mut DynT
         max_acceleration: &problem.max_acceleration[..n],
         min_position: &problem.min_position[..n],
         max_position: &problem.max_position[..n],
+        min_velocity: problem.min_velocity.as_ref().map(|m| &m[..n]),
+        min_acceleration: problem.min_acceleration.as_ref().map(|m| &m[..n]),
     };
     let mut steps = [JointStep1::NONE; MAX_DOF];
     out.dof = n;

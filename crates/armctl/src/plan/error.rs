@@ -39,6 +39,16 @@ pub enum PlanError {
         /// The offending value (rad/s or rad/s²).
         value: f64,
     },
+    /// A per-direction lower limit (`min_velocity` or `min_acceleration`) is zero or positive.
+    #[error("joint {joint}: {quantity} is {value}; it must be negative")]
+    NonNegativeLimit {
+        /// Joint index.
+        joint: usize,
+        /// "min_velocity" or "min_acceleration".
+        quantity: &'static str,
+        /// The offending value (rad/s or rad/s²).
+        value: f64,
+    },
     /// The position range is empty (min_position > max_position).
     #[error("joint {joint}: min_position {min} is above max_position {max}")]
     EmptyRange {
@@ -61,7 +71,8 @@ pub enum PlanError {
         /// Upper bound (rad or m).
         max: f64,
     },
-    /// The target speed exceeds the velocity limit.
+    /// The target velocity is beyond a velocity limit: above `max_velocity`, or below
+    /// `min_velocity` (−`max_velocity` unless set).
     #[error("joint {joint}: target velocity {value} exceeds the velocity limit {bound}")]
     TargetVelocityOutOfReach {
         /// Joint index.
@@ -217,6 +228,7 @@ impl PlanError {
             | PlanError::TooManyJoints { .. }
             | PlanError::NotFinite { .. }
             | PlanError::NonPositiveLimit { .. }
+            | PlanError::NonNegativeLimit { .. }
             | PlanError::EmptyRange { .. }
             | PlanError::OutOfScale { .. }
             | PlanError::PrecisionLoss { .. }
@@ -238,6 +250,7 @@ impl PlanError {
             | PlanError::TooManyJoints { joint, .. }
             | PlanError::NotFinite { joint, .. }
             | PlanError::NonPositiveLimit { joint, .. }
+            | PlanError::NonNegativeLimit { joint, .. }
             | PlanError::EmptyRange { joint, .. }
             | PlanError::OutOfScale { joint, .. }
             | PlanError::PrecisionLoss { joint, .. }

@@ -168,6 +168,7 @@
 mod brake;
 mod dynamic;
 mod error;
+mod per_direction;
 mod profile;
 mod single;
 mod step1;
@@ -178,7 +179,10 @@ mod validation;
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::{PlanError, PlanErrorKind};
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
-pub use single::{fixed_time_profile, fixed_time_profile_relaxed, min_time_profile};
+pub use single::{
+    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed, fixed_time_profile_relaxed_limits,
+    min_time_profile, min_time_profile_limits, JointLimits,
+};
 pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
 
 use step1::JointStep1;
@@ -249,20 +253,30 @@ impl Default for PlanOptions {
 pub struct Problem<const N: usize> {
     /// Start positions (rad).
     pub position: [f64; N],
-    /// Start velocities (rad/s); may exceed `max_velocity` (it is braked first).
+    /// Start velocities (rad/s); may lie outside [`min_velocity`, `max_velocity`] (it is
+    /// braked first).
     pub velocity: [f64; N],
     /// Target positions (rad).
     pub target_position: [f64; N],
-    /// Target velocities (rad/s).
+    /// Target velocities (rad/s), within [`min_velocity`, `max_velocity`].
     pub target_velocity: [f64; N],
-    /// Velocity limits (rad/s), positive.
+    /// Velocity limits (rad/s), positive: the highest velocity (and, unless `min_velocity` is
+    /// set, minus the lowest).
     pub max_velocity: [f64; N],
-    /// Acceleration limits (rad/s²), positive.
+    /// Acceleration limits (rad/s²), positive: the highest acceleration (and, unless
+    /// `min_acceleration` is set, minus the lowest).
     pub max_acceleration: [f64; N],
     /// Lower position bounds (rad); `-inf` = unbounded.
     pub min_position: [f64; N],
     /// Upper position bounds (rad); `+inf` = unbounded.
     pub max_position: [f64; N],
+    /// Per-direction lower velocity limits (rad/s), negative: the velocity stays at or above
+    /// them. `None`: −`max_velocity` (symmetric limits).
+    pub min_velocity: Option<[f64; N]>,
+    /// Per-direction lower acceleration limits (rad/s²), negative: the acceleration stays at or
+    /// above them (a joint that gravity helps one way brakes or accelerates the other way
+    /// harder). `None`: −`max_acceleration` (symmetric limits).
+    pub min_acceleration: Option<[f64; N]>,
 }
 
 impl<const N: usize> Problem<N> {
@@ -283,6 +297,8 @@ impl<const N: usize> Problem<N> {
             max_acceleration,
             min_position: [f64::NEG_INFINITY; N],
             max_position: [f64::INFINITY; N],
+            min_velocity: None,
+            min_acceleration: None,
         }
     }
 }
@@ -413,6 +429,8 @@ impl<const N: usize> Problem<N> {
             max_acceleration: &self.max_acceleration,
             min_position: &self.min_position,
             max_position: &self.max_position,
+            min_velocity: self.min_velocity.as_ref().map(|m| &m[..]),
+            min_acceleration: self.min_acceleration.as_ref().map(|m| &m[..]),
         }
     }
 }

@@ -309,6 +309,17 @@ impl Profile {
         (v, a)
     }
 
+    /// Lowest and highest velocity (rad/s or m/s) the profile passes through, its start and
+    /// final velocities included (velocity is piecewise linear: segment ends suffice).
+    pub fn velocity_range(&self) -> (f64, f64) {
+        let (mut lo, mut hi) = (self.start.velocity.fmin(self.final_velocity), self.start.velocity.fmax(self.final_velocity));
+        for s in self.segments() {
+            lo = lo.fmin(s.velocity);
+            hi = hi.fmax(s.velocity);
+        }
+        (lo, hi)
+    }
+
     /// Lowest velocity times `dir` (±1) over the profile (rad/s or m/s) after the first `skip`
     /// segments. Velocity is piecewise linear, so segment ends suffice.
     pub(crate) fn min_velocity_after(&self, skip: usize, dir: f64) -> f64 {

@@ -4,25 +4,48 @@
 use super::error::PlanError;
 use super::profile::{Profile, Select};
 use super::step1::{joint_step1, min_time, JointStep1};
-use super::synchronization::{exact_joint, paper_joint, with_brake};
+use super::synchronization::{exact_joint, min_time_joint, paper_joint, with_brake};
 use super::validation::{finite, validate, JointInput};
 use super::{FixedTimeOutcome, Shape};
 
-fn single_input(
-    p0: f64,
-    v0: f64,
-    pf: f64,
-    vf: f64,
-    vmax: f64,
-    amax: f64,
-) -> Result<(JointInput, JointStep1), PlanError> {
+/// One joint's velocity and acceleration limits, per direction: the velocity stays in
+/// [`min_velocity`, `max_velocity`] (rad/s) and the acceleration in [`min_acceleration`,
+/// `max_acceleration`] (rad/s²); each minimum negative, each maximum positive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimits {
+    /// Lowest velocity (rad/s), negative.
+    pub min_velocity: f64,
+    /// Highest velocity (rad/s), positive.
+    pub max_velocity: f64,
+    /// Lowest acceleration (rad/s²), negative.
+    pub min_acceleration: f64,
+    /// Highest acceleration (rad/s²), positive.
+    pub max_acceleration: f64,
+}
+
+impl JointLimits {
+    /// The same limits both ways: |v| ≤ `max_velocity` (rad/s), |a| ≤ `max_acceleration`
+    /// (rad/s²).
+    pub fn symmetric(max_velocity: f64, max_acceleration: f64) -> Self {
+        Self {
+            min_velocity: -max_velocity,
+            max_velocity,
+            min_acceleration: -max_acceleration,
+            max_acceleration,
+        }
+    }
+}
+
+fn single_input(p0: f64, v0: f64, pf: f64, vf: f64, l: &JointLimits) -> Result<(JointInput, JointStep1), PlanError> {
     let j = JointInput {
         p0,
         v0,
         pf,
         vf,
-        vm: vmax,
-        a: amax,
+        vm: l.max_velocity,
+        a: l.max_acceleration,
+        vmin: l.min_velocity,
+        amin: l.min_acceleration,
     };
     validate(0, &j, f64::NEG_INFINITY, f64::INFINITY, false)?;
     let s = joint_step1(0, &j)?;
@@ -40,12 +63,20 @@ pub fn min_time_profile(
     vmax: f64,
     amax: f64,
 ) -> Result<Profile, PlanError> {
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
+    let (j, s) = single_input(p0, v0, pf, vf, &JointLimits::symmetric(vmax, amax))?;
     Ok(with_brake(
         min_time(s.brake.p, s.brake.v, pf, vf, &s.inner, amax),
         &j,
         &s.brake,
     ))
+}
+
+/// [`min_time_profile`] with per-direction limits (a start velocity outside
+/// [`min_velocity`, `max_velocity`] is braked first, at the acceleration limit of the braking
+/// sign). Positions rad, velocities rad/s. Errors name joint 0.
+pub fn min_time_profile_limits(p0: f64, v0: f64, pf: f64, vf: f64, limits: &JointLimits) -> Result<Profile, PlanError> {
+    let (j, s) = single_input(p0, v0, pf, vf, limits)?;
+    Ok(min_time_joint(&j, &s))
 }
 
 /// Profile of one joint that arrives exactly at (`pf` rad, `vf` rad/s) after `duration` s, in
@@ -62,8 +93,23 @@ pub fn fixed_time_profile(
     duration: f64,
     shape: Shape,
 ) -> Result<Profile, PlanError> {
+    fixed_time_profile_limits(p0, v0, pf, vf, &JointLimits::symmetric(vmax, amax), duration, shape)
+}
+
+/// [`fixed_time_profile`] with per-direction limits: arrives exactly at (`pf` rad, `vf` rad/s)
+/// after `duration` s.
+pub fn fixed_time_profile_limits(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    limits: &JointLimits,
+    duration: f64,
+    shape: Shape,
+) -> Result<Profile, PlanError> {
     finite(0, "duration", duration)?;
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
+    let (j, s) = single_input(p0, v0, pf, vf, limits)?;
+    let cap = if j.symmetric() { j.vm } else { f64::INFINITY };
     let err = PlanError::InfeasibleDuration {
         joint: 0,
         value: duration,
@@ -77,7 +123,7 @@ pub fn fixed_time_profile(
         return Err(err);
     }
     let mut out = Profile::default();
-    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, vmax, &mut out) {
+    if exact_joint(&j, &s, duration.fmax(s.t_min), shape, cap, &mut out) {
         Ok(out)
     } else {
         Err(err)
@@ -99,8 +145,23 @@ pub fn fixed_time_profile_relaxed(
     duration: f64,
     shape: Shape,
 ) -> Result<FixedTimeOutcome, PlanError> {
+    fixed_time_profile_relaxed_limits(p0, v0, pf, vf, &JointLimits::symmetric(vmax, amax), duration, shape)
+}
+
+/// [`fixed_time_profile_relaxed`] with per-direction limits: arrives at `pf` (rad) after
+/// `duration` s under the paper's rule.
+pub fn fixed_time_profile_relaxed_limits(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    limits: &JointLimits,
+    duration: f64,
+    shape: Shape,
+) -> Result<FixedTimeOutcome, PlanError> {
     finite(0, "duration", duration)?;
-    let (j, s) = single_input(p0, v0, pf, vf, vmax, amax)?;
+    let (j, s) = single_input(p0, v0, pf, vf, limits)?;
+    let cap = if j.symmetric() { j.vm } else { f64::INFINITY };
     let err = PlanError::InfeasibleDuration {
         joint: 0,
         value: duration,
@@ -110,7 +171,7 @@ pub fn fixed_time_profile_relaxed(
         return Err(err);
     }
     let mut profile = Profile::default();
-    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, vmax, &mut profile).ok_or(err)?;
+    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, cap, &mut profile).ok_or(err)?;
     Ok(FixedTimeOutcome {
         final_velocity: profile.final_velocity(),
         profile,

@@ -8,13 +8,14 @@
 use super::brake::{brake, Brake};
 use super::error::PlanError;
 use super::profile::{larger, Profile, Select};
+use super::per_direction;
 use super::validation::JointInput;
 use super::TOL;
 
 /// `x - y` computed without cancellation where `x` and `y` share a sign, from `sq = x² - y²`
 /// given in a form that has none.
 #[inline]
-fn diff(x: f64, y: f64, sq: f64) -> f64 {
+pub(crate) fn diff(x: f64, y: f64, sq: f64) -> f64 {
     let s = x + y;
     if ((x >= 0.0) == (y >= 0.0)) && s != 0.0 {
         sq / s
@@ -25,19 +26,19 @@ fn diff(x: f64, y: f64, sq: f64) -> f64 {
 
 /// A bang-(coast)-bang candidate: first ramp to `vp` at `s1·a`, coast `tc`, ramp to `vf`.
 #[derive(Debug, Clone, Copy)]
-struct Candidate {
-    t: f64,
-    t1: f64,
-    tc: f64,
-    t3: f64,
-    s: f64,
+pub(crate) struct Candidate {
+    pub t: f64,
+    pub t1: f64,
+    pub tc: f64,
+    pub t3: f64,
+    pub s: f64,
 }
 
 /// At most two candidates of one kind, each with whether it exists.
 #[derive(Debug, Clone, Copy)]
-struct Pair {
-    c: [Candidate; 2],
-    ok: [bool; 2],
+pub(crate) struct Pair {
+    pub c: [Candidate; 2],
+    pub ok: [bool; 2],
 }
 
 /// Up-then-down candidates (first ramp at +a): at most two, for the two roots of the peak.
@@ -109,7 +110,7 @@ pub(crate) struct Step1 {
 
 impl Candidate {
     /// All bits zero.
-    const ZERO: Self = Self {
+    pub(crate) const ZERO: Self = Self {
         t: 0.0,
         t1: 0.0,
         tc: 0.0,
@@ -119,6 +120,21 @@ impl Candidate {
 }
 
 impl Step1 {
+    /// The result whose minimum is reached by `best`, with its blocked interval.
+    pub(crate) fn from_best(best: Candidate, blocked: Option<(f64, f64)>) -> Self {
+        Self { t_min: best.t, blocked, best }
+    }
+    /// The profile that reaches the minimum.
+    pub(crate) fn best(&self) -> Candidate {
+        self.best
+    }
+    /// Every time multiplied by `k` (the exact power of two a tiny problem was scaled by).
+    pub(crate) fn scale_times(&mut self, k: f64) {
+        let c = &mut self.best;
+        (c.t, c.t1, c.tc, c.t3) = (c.t * k, c.t1 * k, c.tc * k, c.t3 * k);
+        self.t_min *= k;
+        self.blocked = self.blocked.map(|(lo, hi)| (lo * k, hi * k));
+    }
     /// A placeholder, all bits zero (an array of them is cleared, not copied element by element).
     pub(crate) const NONE: Self = Self {
         t_min: 0.0,
@@ -130,11 +146,11 @@ impl Step1 {
 /// Velocities (rad/s) below which the squares in the closed forms would fall into f64's
 /// subnormal range and lose their digits (1e-140² = 1e-280: a few hundred normal exponents to
 /// spare).
-const TINY_SPEED: f64 = 1e-140;
+pub(crate) const TINY_SPEED: f64 = 1e-140;
 
 /// 2⁵⁰⁰: the exact power of two a tiny problem is scaled by (velocities by it, distances by its
 /// square, so that times scale by it too and the acceleration is unchanged).
-const SCALE: f64 = 3.273390607896142e150;
+pub(crate) const SCALE: f64 = 3.273390607896142e150;
 
 #[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
@@ -257,8 +273,15 @@ pub(crate) fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, Pl
 /// [`joint_step1`] written into `out` (the planner's per-joint record; no copy of it).
 #[inline(always)]
 pub(crate) fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
-    let b = brake(j.p0, j.v0, j.vm, j.a);
-    let Some(s) = step1(j.pf - b.p, b.v, j.vf, j.vm, j.a) else {
+    let (b, s) = if j.symmetric() {
+        let b = brake(j.p0, j.v0, j.vm, j.a);
+        (b, step1(j.pf - b.p, b.v, j.vf, j.vm, j.a))
+    } else {
+        let l = j.lim();
+        let b = per_direction::brake(j.p0, j.v0, l);
+        (b, per_direction::step1(j.pf - b.p, b.v, j.vf, l))
+    };
+    let Some(s) = s else {
         return Err(PlanError::NoMinimumTime {
             joint,
             displacement: j.pf - b.p,

@@ -15,6 +15,7 @@ use super::profile::{Profile, Select};
 use super::step1::{min_time, step1, JointStep1};
 use super::step1::joint_step1_into;
 use super::step2;
+use super::per_direction as pd;
 use super::validation::{is_logical, validate, JointInput, MAX_DURATION};
 use super::{PlanOptions, Shape, Synchronization};
 
@@ -29,6 +30,9 @@ pub(crate) struct Inputs<'a> {
     pub max_acceleration: &'a [f64],
     pub min_position: &'a [f64],
     pub max_position: &'a [f64],
+    /// Per-direction lower limits (rad/s, rad/s²; negative); `None`: −max.
+    pub min_velocity: Option<&'a [f64]>,
+    pub min_acceleration: Option<&'a [f64]>,
 }
 
 impl Inputs<'_> {
@@ -41,6 +45,8 @@ impl Inputs<'_> {
             vf: self.target_velocity[i],
             vm: self.max_velocity[i],
             a: self.max_acceleration[i],
+            vmin: self.min_velocity.map_or(-self.max_velocity[i], |m| m[i]),
+            amin: self.min_acceleration.map_or(-self.max_acceleration[i], |m| m[i]),
         }
     }
 }
@@ -66,9 +72,13 @@ pub(crate) fn with_brake(mut p: Profile, j: &JointInput, b: &Brake) -> Profile {
 /// The minimum-time profile, for the joint that sets the time-to-go: used as it is rather than
 /// re-solved at (its own minimum) time, which ill-conditioned joints would miss by rounding.
 #[inline(always)]
-fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
+pub(crate) fn min_time_joint(j: &JointInput, s: &JointStep1) -> Profile {
     let b = &s.brake;
-    with_brake(min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
+    if j.symmetric() {
+        with_brake(min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.a), j, b)
+    } else {
+        with_brake(pd::min_time(b.p, b.v, j.pf, j.vf, &s.inner, j.lim()), j, b)
+    }
 }
 
 /// Whether the minimum-time profile obeys the paper's rule: no reversal beyond the one the
@@ -81,11 +91,18 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
     let dir = if d != 0.0 { d.signum() } else { -j.v0.signum() };
     let b = &s.brake;
     let (u0, dn) = (dir * b.v, dir * (j.pf - b.p));
-    if dn < 0.0 || u0 * u0 > 2.0 * j.a * dn {
+    // the stopping slope and speed scale in the frame of travel
+    let (stop, vm) = if j.symmetric() {
+        (j.a, j.vm)
+    } else {
+        let f = j.lim().frame(dir);
+        (f.dn, f.hi)
+    };
+    if dn < 0.0 || u0 * u0 > 2.0 * stop * dn {
         return true; // the overshoot is forced
     }
     let skip = usize::from(b.dt > 0.0);
-    p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * j.vm
+    p.min_velocity_after(skip, dir) >= u0.fmin(0.0) - 1e-12 * vm
 }
 
 /// The direction of travel of a joint (±1) and the top of its no-overspeeding band in that
@@ -94,17 +111,21 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
 #[inline(always)]
 pub(crate) fn band(j: &JointInput, s: &JointStep1) -> (f64, f64) {
     let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
-    (dir, (dir * s.brake.v).fmax(dir * j.vf).fclamp(0.0, j.vm))
+    let vm = if j.symmetric() { j.vm } else { j.lim().frame(dir).hi };
+    (dir, (dir * s.brake.v).fmax(dir * j.vf).fclamp(0.0, vm))
 }
 
 /// The speed of travel a joint's replan may use (rad/s): the top of its band where
-/// `forbid_overspeed` is set, else its limit.
+/// `forbid_overspeed` is set, else its limit (with per-direction limits `f64::INFINITY`: the
+/// limit of whichever direction it travels in).
 #[inline(always)]
 fn cap(j: &JointInput, s: &JointStep1, forbid_overspeed: bool) -> f64 {
     if forbid_overspeed {
         band(j, s).1
-    } else {
+    } else if j.symmetric() {
         j.vm
+    } else {
+        f64::INFINITY
     }
 }
 
@@ -122,6 +143,17 @@ pub(crate) fn exact_joint(
 ) -> bool {
     let b = &s.brake;
     let tb = t - b.dt;
+    if !j.symmetric() {
+        let l = j.lim();
+        let top = l.frame(step2::direction(j.pf - b.p, b.v, j.vf)).hi;
+        if !(pd::fixed(b.p, b.v, j.pf, j.vf, l, cap, tb, shape, out)
+            || (cap < top && pd::fixed(b.p, b.v, j.pf, j.vf, l, f64::INFINITY, tb, Shape::Trapezoid, out)))
+        {
+            return false;
+        }
+        out.prepend(j.p0, j.v0, b.dt, b.a);
+        return true;
+    }
     if !(step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, cap, j.a, tb, shape, out)
         || (cap < j.vm && step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.vm, j.a, tb, Shape::Trapezoid, out)))
     {
@@ -144,6 +176,9 @@ pub(crate) fn paper_joint(
 ) -> Option<bool> {
     if !is_logical(j) {
         return exact_joint(j, s, t, shape, cap, out).then_some(false);
+    }
+    if !j.symmetric() {
+        return paper_joint_pd(j, s, t, shape, cap, out);
     }
     let b = &s.brake;
     let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
@@ -200,6 +235,75 @@ pub(crate) fn paper_joint(
     };
     if let Some((q, u, dt)) = back {
         out.prepend(q, u, dt, a);
+    }
+    if dir < 0.0 {
+        out.negate();
+    }
+    out.prepend(j.p0, j.v0, b.dt, b.a);
+    Some(relaxed)
+}
+
+/// [`paper_joint`] with per-direction limits: the same rule in the frame of travel, whose
+/// limits are the joint's own or their mirror image.
+fn paper_joint_pd(
+    j: &JointInput,
+    s: &JointStep1,
+    t: f64,
+    shape: Shape,
+    cap: f64,
+    out: &mut Profile,
+) -> Option<bool> {
+    let b = &s.brake;
+    let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
+    let f = j.lim().frame(dir);
+    let (mut q0, mut u0, qf, uf) = (dir * b.p, dir * b.v, dir * j.pf, dir * j.vf);
+    let mut t_left = t - b.dt;
+    let mut back = None;
+    if u0 < 0.0 {
+        // the brake and return a start velocity pointing away forces, at full acceleration
+        let dt = -u0 / f.up;
+        back = Some((q0, u0, dt));
+        q0 -= 0.5 * u0 * u0 / f.up;
+        u0 = 0.0;
+        t_left -= dt;
+        if t_left < -1e-12 * t.fmax(f64::MIN_POSITIVE) {
+            return None;
+        }
+        t_left = t_left.fmax(0.0);
+    }
+    let last = |out: &mut Profile| {
+        let w = pd::nearest_final_velocity(qf - q0, u0, uf, f, t_left)?;
+        pd::fixed(q0, u0, qf, w, f, f64::INFINITY, t_left, shape, out).then_some(w != uf)
+    };
+    let relaxed = if qf < q0 || u0 * u0 > 2.0 * f.dn * (qf - q0) {
+        // too fast to stop short of the target: the overshoot and return are forced
+        if pd::fixed(q0, u0, qf, uf, f, f64::INFINITY, t_left, shape, out) {
+            false
+        } else {
+            last(out)?
+        }
+    } else {
+        // a blocked interval is the same in the mirror frame with mirrored limits
+        let blocked = match back {
+            None => s.inner.blocked,
+            Some(_) => pd::step1(qf - q0, u0, uf, f).and_then(|s| s.blocked),
+        }
+        .is_some_and(|(lo, _)| t_left > lo);
+        let cap = cap.fmin(f.hi);
+        let forward = |out: &mut Profile| {
+            pd::fixed_forward(q0, u0, qf, uf, f, cap, t_left, shape, out)
+                || (cap < f.hi && pd::fixed_forward(q0, u0, qf, uf, f, f.hi, t_left, Shape::Trapezoid, out))
+        };
+        if !blocked && forward(out) {
+            false
+        } else if let Some(w) = pd::relaxed(q0, u0, qf, uf, f, t_left, out) {
+            w != uf
+        } else {
+            last(out)?
+        }
+    };
+    if let Some((q, u, dt)) = back {
+        out.prepend(q, u, dt, f.up);
     }
     if dir < 0.0 {
         out.negate();
@@ -381,7 +485,14 @@ pub(crate) fn plan_core(
                 })
             }
         };
-        tr.daring[i] = peak_speed > options.daring_fraction * input.max_velocity[i];
+        let j = input.joint(i);
+        tr.daring[i] = if j.symmetric() {
+            peak_speed > options.daring_fraction * input.max_velocity[i]
+        } else {
+            // a fraction of the limit of the direction it moves in at each instant
+            let (lo, hi) = tr.profiles[i].velocity_range();
+            hi > options.daring_fraction * j.vm || lo < options.daring_fraction * j.vmin
+        };
     }
     if options.forbid_overspeed {
         for i in 0..n {
@@ -391,7 +502,8 @@ pub(crate) fn plan_core(
             let (dir, top) = band(&j, &steps[i]);
             let skip = usize::from(steps[i].brake.dt > 0.0);
             let fastest = -tr.profiles[i].min_velocity_after(skip, -dir);
-            tr.overspeed[i] = fastest > top + 1e-9 * j.vm;
+            let vm = if j.symmetric() { j.vm } else { j.lim().frame(dir).hi };
+            tr.overspeed[i] = fastest > top + 1e-9 * vm;
         }
     }
     *tr.duration = duration;

@@ -6,8 +6,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::error::PlanError;
+use super::per_direction::Lim;
 
-/// One joint's inputs: start (rad, rad/s), target (rad, rad/s), limits (rad/s, rad/s²).
+/// One joint's inputs: start (rad, rad/s), target (rad, rad/s), limits (rad/s, rad/s²). The
+/// velocity stays in [`vmin`, `vm`] and the acceleration in [`amin`, `a`]; symmetric limits
+/// have `vmin` = −`vm` and `amin` = −`a` exactly.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct JointInput {
     pub p0: f64,
@@ -16,6 +19,22 @@ pub(crate) struct JointInput {
     pub vf: f64,
     pub vm: f64,
     pub a: f64,
+    pub vmin: f64,
+    pub amin: f64,
+}
+
+impl JointInput {
+    /// Whether the limits are the same both ways (then the symmetric planner runs, bit for bit
+    /// the plans it always gave).
+    #[inline(always)]
+    pub(crate) fn symmetric(&self) -> bool {
+        self.vmin == -self.vm && self.amin == -self.a
+    }
+    /// The limits in the real frame.
+    #[inline(always)]
+    pub(crate) fn lim(&self) -> Lim {
+        Lim { lo: self.vmin, hi: self.vm, dn: -self.amin, up: self.a }
+    }
 }
 
 /// `Ok` when `value` is finite, else the error naming `joint` and `quantity`.
@@ -51,9 +70,13 @@ pub(crate) fn is_valid(j: &JointInput, min: f64, max: f64, reject_illogical: boo
         & (j.vm <= MAX_MAGNITUDE)
         & (j.a <= MAX_MAGNITUDE)
         & (j.vm >= MIN_LIMIT)
-        & (j.a >= MIN_LIMIT);
+        & (j.a >= MIN_LIMIT)
+        & (j.vmin >= -MAX_MAGNITUDE)
+        & (j.amin >= -MAX_MAGNITUDE)
+        & (j.vmin <= -MIN_LIMIT)
+        & (j.amin <= -MIN_LIMIT);
     // with every number finite and no bound NaN, these are the negations of the tests below
-    let within = (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm);
+    let within = (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm) & (j.vf >= j.vmin);
     in_scale & within & (!reject_illogical | is_logical(j))
 }
 
@@ -88,6 +111,8 @@ fn invalid(
     finite(joint, "target_velocity", j.vf)?;
     finite(joint, "max_velocity", j.vm)?;
     finite(joint, "max_acceleration", j.a)?;
+    finite(joint, "min_velocity", j.vmin)?;
+    finite(joint, "min_acceleration", j.amin)?;
     if min.is_nan() {
         return Err(PlanError::NotFinite {
             joint,
@@ -116,6 +141,11 @@ fn invalid(
             value: j.a,
         });
     }
+    for (quantity, value) in [("min_velocity", j.vmin), ("min_acceleration", j.amin)] {
+        if !(value < 0.0) {
+            return Err(PlanError::NonNegativeLimit { joint, quantity, value });
+        }
+    }
     if min > max {
         return Err(PlanError::EmptyRange { joint, min, max });
     }
@@ -136,6 +166,14 @@ fn invalid(
             return Err(PlanError::OutOfScale { joint, quantity, value, bound: MIN_LIMIT });
         }
     }
+    for (quantity, value) in [("min_velocity", j.vmin), ("min_acceleration", j.amin)] {
+        if value < -MAX_MAGNITUDE {
+            return Err(PlanError::OutOfScale { joint, quantity, value, bound: -MAX_MAGNITUDE });
+        }
+        if value > -MIN_LIMIT {
+            return Err(PlanError::OutOfScale { joint, quantity, value, bound: -MIN_LIMIT });
+        }
+    }
     if j.pf < min || j.pf > max {
         return Err(PlanError::TargetOutOfRange {
             joint,
@@ -144,11 +182,18 @@ fn invalid(
             max,
         });
     }
-    if j.vf.abs() > j.vm {
+    if j.vf > j.vm {
         return Err(PlanError::TargetVelocityOutOfReach {
             joint,
             value: j.vf,
             bound: j.vm,
+        });
+    }
+    if j.vf < j.vmin {
+        return Err(PlanError::TargetVelocityOutOfReach {
+            joint,
+            value: j.vf,
+            bound: j.vmin,
         });
     }
     let d = j.pf - j.p0;

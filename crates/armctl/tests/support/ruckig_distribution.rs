@@ -32,3 +32,21 @@ pub fn ruckig_problem<const N: usize>(rng: &mut StdRng) -> Problem<N> {
     }
     p
 }
+
+/// The per-direction variant of [`ruckig_problem`]: the same draws, then for each joint a lower
+/// velocity limit −(U(0.1, 12) + |vf|) and a lower acceleration limit −U(0.1, 12), drawn
+/// independently of the upper ones.
+#[allow(dead_code)]
+pub fn ruckig_problem_per_direction<const N: usize>(rng: &mut StdRng) -> Problem<N> {
+    let mut p = ruckig_problem::<N>(rng);
+    let lim = Uniform::new(0.1, 12.0).unwrap();
+    let mut vmin = [0.0; N];
+    let mut amin = [0.0; N];
+    for i in 0..N {
+        vmin[i] = -(lim.sample(rng) + p.target_velocity[i].abs());
+        amin[i] = -lim.sample(rng);
+    }
+    p.min_velocity = Some(vmin);
+    p.min_acceleration = Some(amin);
+    p
+}
