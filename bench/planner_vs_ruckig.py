@@ -8,7 +8,13 @@ timer starts, armctl's lists are built before its own). Compares armctl's `Exact
 Ruckig's (relative difference) and prints median and p99 per call, their ratio, agreement and
 failures.
 
+With --per-direction each joint also gets lower limits drawn independently of the upper ones,
+min_velocity = −(U(0.1, 12) + |vf|) and min_acceleration = −U(0.1, 12) (Ruckig's
+`min_velocity`/`min_acceleration`, armctl's keywords of the same names); the other draws are the
+same, in the same order, so the symmetric run is unchanged.
+
     .venv/bin/python bench/planner_vs_ruckig.py --problems 1000000 --dofs 6 1 3 7
+    .venv/bin/python bench/planner_vs_ruckig.py --problems 100000 --dofs 6 1 3 7 --per-direction
 """
 
 import argparse
@@ -20,19 +26,26 @@ import ruckig
 import armctl
 
 
-def draw(rng, count, n):
+def draw(rng, count, n, per_direction=False):
     p = rng.normal(0.0, 4.0, (count, n))
     pt = rng.normal(0.0, 4.0, (count, n))
     v = np.where(rng.random((count, n)) < 0.9, rng.normal(0.0, 0.8, (count, n)), 0.0)
     vt = np.where(rng.random((count, n)) < 0.7, rng.normal(0.0, 0.8, (count, n)), 0.0)
     vm = rng.uniform(0.1, 12.0, (count, n)) + np.abs(vt)
     am = rng.uniform(0.1, 12.0, (count, n))
-    return [x.tolist() for x in (p, v, pt, vt, vm, am)]
+    out = [x.tolist() for x in (p, v, pt, vt, vm, am)]
+    if per_direction:
+        vmin = -(rng.uniform(0.1, 12.0, (count, n)) + np.abs(vt))
+        amin = -rng.uniform(0.1, 12.0, (count, n))
+        out += [vmin.tolist(), amin.tolist()]
+    else:
+        out += [[None] * count, [None] * count]
+    return out
 
 
-def run(n, count, seed, sync):
+def run(n, count, seed, sync, per_direction=False):
     rng = np.random.default_rng(seed)
-    P, V, PT, VT, VM, AM = draw(rng, count, n)
+    P, V, PT, VT, VM, AM, VMIN, AMIN = draw(rng, count, n, per_direction)
     otg = ruckig.Ruckig(n)
     inp = ruckig.InputParameter(n)
     out = ruckig.Trajectory(n)
@@ -46,12 +59,16 @@ def run(n, count, seed, sync):
     fail_ours = fail_theirs = 0
     for k in range(count):
         p, v, pt, vt, vm, am = P[k], V[k], PT[k], VT[k], VM[k], AM[k]
+        vmin, amin = VMIN[k], AMIN[k]
         inp.current_position = p
         inp.current_velocity = v
         inp.target_position = pt
         inp.target_velocity = vt
         inp.max_velocity = vm
         inp.max_acceleration = am
+        if per_direction:
+            inp.min_velocity = vmin
+            inp.min_acceleration = amin
         t0 = clock()
         try:
             res = calc(inp, out)
@@ -60,7 +77,10 @@ def run(n, count, seed, sync):
             ok_theirs = False
         t1 = clock()
         try:
-            tr = plan(p, v, pt, vt, vm, am)
+            if per_direction:
+                tr = plan(p, v, pt, vt, vm, am, None, vmin, amin)
+            else:
+                tr = plan(p, v, pt, vt, vm, am)
             ok_ours = True
         except Exception:
             ok_ours = False
@@ -81,15 +101,18 @@ def main():
     ap.add_argument("--dofs", type=int, nargs="+", default=[6])
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--sync", default="exact", choices=["exact", "paper"])
+    ap.add_argument("--per-direction", action="store_true",
+                    help="also draw min_velocity and min_acceleration (see the module doc)")
     args = ap.parse_args()
     print(f"{args.problems} problems per row, Ruckig {getattr(ruckig, '__version__', '?')} "
-          f"(second order), armctl sync={args.sync}; times per call from Python")
+          f"(second order), armctl sync={args.sync}"
+          f"{', per-direction limits' if args.per_direction else ''}; times per call from Python")
     head = (f"{'dofs':>4} | {'armctl med':>10} {'p99':>8} | {'ruckig med':>10} {'p99':>8} | "
             f"{'ratio':>5} | {'max rel dT':>10} {'>1e-9':>6} | {'fail a/r':>8}")
     print(head)
     print("-" * len(head))
     for n in args.dofs:
-        ours, theirs, rel, fo, ft = run(n, args.problems, args.seed + n, args.sync)
+        ours, theirs, rel, fo, ft = run(n, args.problems, args.seed + n, args.sync, args.per_direction)
         mo, po = np.median(ours) / 1e3, np.percentile(ours, 99) / 1e3
         mt, pt = np.median(theirs) / 1e3, np.percentile(theirs, 99) / 1e3
         print(f"{n:>4} | {mo:>8.3f}µs {po:>6.3f}µs | {mt:>8.3f}µs {pt:>6.3f}µs | "

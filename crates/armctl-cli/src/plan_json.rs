@@ -4,8 +4,11 @@
 //!
 //! In: `{"position": [..], "velocity": [..], "target_position": [..], "target_velocity": [..],
 //! "max_velocity": [..], "max_acceleration": [..], "min_position": [..], "max_position": [..],
-//! "options": {..}}` (rad, rad/s, rad/s²; `velocity`, `target_velocity` default to rest, the
-//! position bounds to none, `null` entries to none; options as `armctl::plan::PlanOptions`).
+//! "min_velocity": [..], "min_acceleration": [..], "options": {..}}` (rad, rad/s, rad/s²;
+//! `velocity`, `target_velocity` default to rest, the position bounds to none, `null` entries
+//! to none; `min_velocity`, `min_acceleration` are the per-direction lower limits, negative,
+//! and default to −`max_velocity` and −`max_acceleration`; options as
+//! `armctl::plan::PlanOptions`).
 //! Out: the duration, the flags, and per joint its minimum time, blocked interval, relaxed /
 //! daring / overspeed flags, final state, extremes and segments (start time, duration, start
 //! position and velocity, acceleration). A refusal is `{"error": {...}}` with exit code 1 (the
@@ -73,6 +76,8 @@ struct Input {
     max_acceleration: Vec<f64>,
     min_position: Option<Vec<Option<f64>>>,
     max_position: Option<Vec<Option<f64>>>,
+    min_velocity: Option<Vec<f64>>,
+    min_acceleration: Option<Vec<f64>>,
     #[serde(default)]
     options: OptionsInput,
 }
@@ -126,6 +131,16 @@ fn problem_of(inp: &Input) -> Result<(DynProblem, PlanOptions), Refusal> {
             fill(name, &w, out)?;
         }
     }
+    if let Some(v) = &inp.min_velocity {
+        let mut m = [0.0; MAX_DOF];
+        fill("min_velocity", v, &mut m)?;
+        p.min_velocity = Some(m);
+    }
+    if let Some(v) = &inp.min_acceleration {
+        let mut m = [0.0; MAX_DOF];
+        fill("min_acceleration", v, &mut m)?;
+        p.min_acceleration = Some(m);
+    }
     let o = &inp.options;
     let d = PlanOptions::default();
     let choice = |name: &str, v: &Option<String>, names: &[&str]| -> Result<Option<usize>, Refusal> {
@@ -169,6 +184,7 @@ pub fn plan_error(e: &PlanError) -> Refusal {
         PlanError::TooManyJoints { got, max, .. } => ("too_many_joints", json!({"got": got, "max": max})),
         PlanError::NotFinite { quantity, value, .. } => ("not_finite", json!({"quantity": quantity, "value": num(value)})),
         PlanError::NonPositiveLimit { quantity, value, .. } => ("non_positive_limit", json!({"quantity": quantity, "value": num(value)})),
+        PlanError::NonNegativeLimit { quantity, value, .. } => ("non_negative_limit", json!({"quantity": quantity, "value": num(value)})),
         PlanError::EmptyRange { min, max, .. } => ("empty_range", json!({"min": num(min), "max": num(max)})),
         PlanError::TargetOutOfRange { value, min, max, .. } => ("target_out_of_range", json!({"value": num(value), "min": num(min), "max": num(max)})),
         PlanError::TargetVelocityOutOfReach { value, bound, .. } => ("target_velocity_out_of_reach", json!({"value": num(value), "bound": num(bound)})),

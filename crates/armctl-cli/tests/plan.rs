@@ -177,3 +177,32 @@ fn bad_input_is_json_on_stderr() {
     let e: Value = serde_json::from_slice(&out.stderr).unwrap();
     assert_eq!(e["error"]["kind"], "io");
 }
+
+/// Per-direction limits through the JSON: a backward move whose lower limits are far smaller
+/// than the upper ones takes the closed-form time of those lower limits (coast at vmin = −0.5,
+/// start at amin = −0.25 s⁻², stop at amax = 2), and a lower limit that is not negative is the
+/// planner's refusal naming it. Catches `min_velocity`/`min_acceleration` read but not passed
+/// to the planner, or the refusal variant missing from the JSON.
+#[test]
+fn per_direction_limits() {
+    let problem = json!({"position": [0.0], "target_position": [-4.0], "max_velocity": [3.0], "max_acceleration": [2.0],
+        "min_velocity": [-0.5], "min_acceleration": [-0.25], "options": {"synchronization": "exact"}});
+    let (code, out, _) = plan(&problem.to_string());
+    assert_eq!(code, 0, "{out}");
+    // start: 0.5/0.25 = 2 s over 0.5 rad; stop: 0.25 s over 0.0625 rad; coast the rest at 0.5
+    let want = 2.0 + 0.25 + (4.0 - 0.5 - 0.0625) / 0.5;
+    assert!((f(&out["duration"]) - want).abs() < 1e-12, "{} vs {want}", out["duration"]);
+    let mut v: f64 = 0.0;
+    for s in out["joints"][0]["segments"].as_array().unwrap() {
+        let a = f(&s["acceleration"]);
+        assert!((-0.25 * (1.0 + 1e-12)..=2.0 * (1.0 + 1e-12)).contains(&a), "{a}");
+        v += a * f(&s["duration"]);
+        assert!(v >= -0.5 * (1.0 + 1e-12), "{v}");
+    }
+    let bad = json!({"position": [0.0], "target_position": [1.0], "max_velocity": [1.0], "max_acceleration": [1.0], "min_acceleration": [0.5]});
+    let (code, _, err) = plan(&bad.to_string());
+    assert_eq!(code, 1);
+    assert_eq!(err["error"]["variant"], "non_negative_limit", "{err}");
+    assert_eq!(err["error"]["quantity"], "min_acceleration", "{err}");
+    assert_eq!(err["error"]["joint"], 0, "{err}");
+}

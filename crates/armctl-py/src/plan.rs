@@ -56,6 +56,8 @@ fn gather(
     max_velocity: &Bound<'_, PyAny>,
     max_acceleration: &Bound<'_, PyAny>,
     position_limits: Option<&Bound<'_, PyAny>>,
+    min_velocity: Option<&Bound<'_, PyAny>>,
+    min_acceleration: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<DynProblem> {
     let d = Domain::Plan;
     let p = convert::vector(position, "position", Expect::Any, d)?;
@@ -69,6 +71,12 @@ fn gather(
     inp.target_velocity = *convert::vector(target_velocity, "target_velocity", like, d)?.as_array();
     inp.max_velocity = *convert::vector(max_velocity, "max_velocity", like, d)?.as_array();
     inp.max_acceleration = *convert::vector(max_acceleration, "max_acceleration", like, d)?.as_array();
+    if let Some(m) = min_velocity.filter(|m| !m.is_none()) {
+        inp.min_velocity = Some(*convert::vector(m, "min_velocity", like, d)?.as_array());
+    }
+    if let Some(m) = min_acceleration.filter(|m| !m.is_none()) {
+        inp.min_acceleration = Some(*convert::vector(m, "min_acceleration", like, d)?.as_array());
+    }
     if n == 0 {
         return Err(errors::plan(py, core_plan::PlanError::NoJoints { joint: 0 }));
     }
@@ -282,9 +290,11 @@ impl PyPlanner {
     }
 
     /// Plans one motion with this planner's options (arguments as `armctl.plan`: positions
-    /// rad, velocities rad/s, accelerations rad/s²): a `Trajectory`; raises `PlanError`.
+    /// rad, velocities rad/s, accelerations rad/s²; `min_velocity`, `min_acceleration`: None
+    /// for symmetric limits, or one negative lower limit per joint): a `Trajectory`; raises
+    /// `PlanError`.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None))]
+    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, min_velocity=None, min_acceleration=None))]
     fn plan(
         &self,
         py: Python<'_>,
@@ -295,8 +305,10 @@ impl PyPlanner {
         max_velocity: &Bound<'_, PyAny>,
         max_acceleration: &Bound<'_, PyAny>,
         position_limits: Option<&Bound<'_, PyAny>>,
+        min_velocity: Option<&Bound<'_, PyAny>>,
+        min_acceleration: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyTrajectory> {
-        let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits)?;
+        let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
         run_plan(py, &inp, &self.options)
     }
 
@@ -327,11 +339,16 @@ impl PyPlanner {
 /// `daring_fraction`: a joint faster than this fraction of its velocity limit is flagged daring.
 /// `reject_illogical`: refuse calls that need a joint to overshoot and come back.
 /// `forbid_overspeed`: the paper's "do not permit overspeeding" (see `overspeed_joints`).
+/// `min_velocity` (rad/s), `min_acceleration` (rad/s²): per-direction lower limits, one negative
+/// number per joint (gravity helps a joint one way and hinders it the other); None (default):
+/// −`max_velocity` and −`max_acceleration`. The velocity then stays in [`min_velocity`,
+/// `max_velocity`] and the acceleration in [`min_acceleration`, `max_acceleration`]; a lower
+/// limit that is not negative raises `PlanError` (kind "invalid_input").
 /// Raises `PlanError` (a `ValueError`) with `.joint` (None for an option out of range) and
 /// `.kind`; more than 12 joints, or vectors of different lengths, are refused the same way.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false))]
+#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false, min_velocity=None, min_acceleration=None))]
 fn plan(
     py: Python<'_>,
     position: &Bound<'_, PyAny>,
@@ -346,9 +363,11 @@ fn plan(
     daring_fraction: f64,
     reject_illogical: bool,
     forbid_overspeed: bool,
+    min_velocity: Option<&Bound<'_, PyAny>>,
+    min_acceleration: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyTrajectory> {
     let o = options(py, sync, shape, daring_fraction, reject_illogical, forbid_overspeed)?;
-    let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits)?;
+    let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
     run_plan(py, &inp, &o)
 }
 

@@ -3,7 +3,8 @@
 //! same problems through a Rust port of Ruckig (`rsruckig`, second order: no jerk limit, `Time`
 //! synchronisation) in the same run, for the ratio. Both sides compute the whole trajectory
 //! into memory that exists beforehand (`calculate` into a `Trajectory`; `plan_into`), and
-//! armctl's `plan` also by value.
+//! armctl's `plan` also by value. `exact_per_direction`/`paper_per_direction` (6 joints): the
+//! per-direction variant of the distribution (lower limits drawn apart from the upper ones).
 
 use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -13,7 +14,7 @@ use std::hint::black_box;
 
 #[path = "../tests/support/ruckig_distribution.rs"]
 mod ruckig_distribution;
-use ruckig_distribution::ruckig_problem;
+use ruckig_distribution::{ruckig_problem, ruckig_problem_per_direction};
 
 fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
     let mut rng = StdRng::seed_from_u64(42);
@@ -128,12 +129,32 @@ fn bench_rsruckig(c: &mut Criterion) {
     group.finish();
 }
 
+/// 6 joints with per-direction limits, both policies.
+fn bench_per_direction(c: &mut Criterion) {
+    const N: usize = 6;
+    let mut rng = StdRng::seed_from_u64(42);
+    let probs: Vec<Problem<N>> = (0..4096).map(|_| ruckig_problem_per_direction(&mut rng)).collect();
+    let mut group = c.benchmark_group("plan");
+    for (name, synchronization) in [("exact_per_direction", Synchronization::Exact), ("paper_per_direction", Synchronization::Paper)] {
+        let o = PlanOptions { synchronization, reject_illogical: false, ..Default::default() };
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new(name, N), |b| {
+            b.iter(|| {
+                k = (k + 1) & 4095;
+                black_box(plan(black_box(&probs[k]), &o)).ok()
+            })
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
     bench_n::<1>(c);
     bench_n::<3>(c);
     bench_n::<6>(c);
     bench_n::<7>(c);
     bench_rsruckig(c);
+    bench_per_direction(c);
 }
 
 criterion_group! {

@@ -187,6 +187,29 @@ fn p11_sampling_at_a_nan_time() {
     shows("P11", &e, "joint 0: time is NaN, which is not a finite number");
 }
 
+/// P12. Catches a per-direction lower limit that is not negative planned with (a division by
+/// zero or a slope of the wrong sign).
+#[test]
+fn p12_non_negative_lower_limit() {
+    let mut p = two();
+    p.min_acceleration = Some([-2.0, 0.5]);
+    let e = refused(&p);
+    assert!(matches!(e, PlanError::NonNegativeLimit { joint: 1, quantity: "min_acceleration", .. }), "{e:?}");
+    shows("P12", &e, "joint 1: min_acceleration is 0.5; it must be negative");
+}
+
+/// P13. Catches a target velocity below min_velocity planned (it would be passed on as a
+/// final velocity the joint must not reach).
+#[test]
+fn p13_target_velocity_below_the_lower_limit() {
+    let mut p = two();
+    p.target_velocity = [0.0, -0.5];
+    p.min_velocity = Some([-1.0, -0.3]);
+    let e = refused(&p);
+    assert!(matches!(e, PlanError::TargetVelocityOutOfReach { joint: 1, .. }), "{e:?}");
+    shows("P13", &e, "joint 1: target velocity -0.5 exceeds the velocity limit -0.3");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The arm and its URDF reader
 

@@ -1,7 +1,8 @@
 //! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
 
 use armctl::plan::{
-    fixed_time_profile, min_time_profile, plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory,
+    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile,
+    min_time_profile_limits, plan, JointLimits, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory,
     JointState, PlanOptions, Problem, Shape, Synchronization, Trajectory,
 };
 #[path = "support/counting_alloc.rs"]
@@ -32,6 +33,19 @@ fn plan_and_sample_without_allocation() {
     bad.target_velocity[1] = -0.5;
     let mut nan = a;
     nan.max_acceleration[6] = f64::NAN;
+    // per-direction limits, with a start below min_velocity (braked) and a bad lower limit
+    let mut asym = a;
+    asym.min_velocity = Some([-0.4, -2.0, -2.0, -0.6, -0.3, -1.0, -0.5]);
+    asym.min_acceleration = Some([-3.0, -0.2, -1.5, -0.7, -4.0, -1.0, -0.25]);
+    let mut asym_dyn = dynamic;
+    let (mut mv, mut ma) = ([-1.0; armctl::MAX_DOF], [-1.0; armctl::MAX_DOF]);
+    mv[..7].copy_from_slice(&asym.min_velocity.unwrap());
+    ma[..7].copy_from_slice(&asym.min_acceleration.unwrap());
+    asym_dyn.min_velocity = Some(mv);
+    asym_dyn.min_acceleration = Some(ma);
+    let mut asym_bad = asym;
+    asym_bad.min_acceleration.as_mut().unwrap()[3] = 0.0;
+    let lim = JointLimits { min_velocity: -0.5, max_velocity: 1.0, min_acceleration: -2.0, max_acceleration: 0.5 };
     let options = [
         PlanOptions::default(),
         PlanOptions {
@@ -63,7 +77,15 @@ fn plan_and_sample_without_allocation() {
         acc += tr.position_extrema()[2].0 + tr.final_velocity()[0];
         assert!(plan(&bad, o).is_err());
         assert!(plan(&nan, o).is_err());
+        let tr = plan(&asym, o).expect("plannable");
+        acc += tr.at(0.7)[2].position + tr.duration();
+        assert!(plan(&asym_bad, o).is_err());
+        let tr = plan_dyn(&asym_dyn, o).expect("plannable");
+        acc += tr.at(0.7)[2].position;
     }
+    acc += min_time_profile_limits(0.0, -0.8, 1.0, 0.2, &lim).unwrap().duration();
+    acc += fixed_time_profile_limits(0.0, 0.0, -1.0, 0.0, &lim, 6.0, Shape::Spread).unwrap().duration();
+    acc += fixed_time_profile_relaxed_limits(0.0, 0.9, 0.1, 0.5, &lim, 6.0, Shape::Trapezoid).unwrap().final_velocity;
     let p = min_time_profile(0.0, 1.0, 0.5, 1.0, 1.0, 1.0).unwrap();
     acc += p.at(0.3).velocity;
     let q = fixed_time_profile(0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 3.0, Shape::Spread).unwrap();

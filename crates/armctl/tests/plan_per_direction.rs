@@ -475,3 +475,44 @@ fn daring_is_judged_per_direction() {
     // peak √(2·0.02/2) ≈ 0.14 rad/s: above 0.8·|vmin| but far below 0.8·vmax
     assert!(!tr.daring());
 }
+
+/// The blocked interval with a+ ≠ a−: for v0 = vf = v > 0 over d > 0 it is
+/// t = (v ∓ √q)(1/a+ + 1/a−), q = (v²/a+ + v²/a− − 2d)·a+a−/(a+ + a−) (slow down at a− to ±√q,
+/// back up at a+). A second joint whose minimum time falls inside it makes Exact take the far
+/// end; a fixed duration inside it is refused. Catches a blocked interval computed with one
+/// acceleration (either one gives other bounds).
+#[test]
+fn blocked_interval_closed_form() {
+    let (v, d, up, dn) = (1.0f64, 0.3f64, 2.0f64, 1.0f64);
+    let q = (v * v / up + v * v / dn - 2.0 * d) * up * dn / (up + dn);
+    let k = 1.0 / up + 1.0 / dn;
+    let (lo, hi) = ((v - q.sqrt()) * k, (v + q.sqrt()) * k);
+    let mut pr = Problem::<2>::rest_to_rest([0.0, 0.0], [d, 0.25], [5.0, 1.0], [up, 1.0]);
+    pr.velocity = [v, 0.0];
+    pr.target_velocity = [v, 0.0];
+    pr.min_velocity = Some([-5.0, -1.0]);
+    pr.min_acceleration = Some([-dn, -1.0]);
+    let o = options(Synchronization::Exact, Shape::Spread, false);
+    let tr = plan(&pr, &o).unwrap();
+    let (blo, bhi) = tr.blocked_intervals()[0].expect("a blocked interval");
+    assert!((blo - lo).abs() < 1e-12 && (bhi - hi).abs() < 1e-12, "({blo}, {bhi}) vs ({lo}, {hi})");
+    assert!((tr.duration() - hi).abs() < 1e-12, "{} vs {hi}", tr.duration());
+    check(&tr, &pr, &o).unwrap();
+    let l = JointLimits { min_velocity: -5.0, max_velocity: 5.0, min_acceleration: -dn, max_acceleration: up };
+    let mid = 0.5 * (lo + hi);
+    assert!(matches!(fixed_time_profile_limits(0.0, v, d, v, &l, mid, Shape::Trapezoid), Err(PlanError::InfeasibleDuration { .. })));
+    for t in [lo, hi, hi + 1.0] {
+        let p = fixed_time_profile_limits(0.0, v, d, v, &l, t, Shape::Spread).unwrap();
+        let (pos, vel) = integrate(&p, t, 0.0, v, -5.0, 5.0, -dn, up).unwrap();
+        assert!((pos - d).abs() < 1e-12 && (vel - v).abs() < 1e-12, "{t}: {pos} {vel}");
+    }
+    // the paper's rule in the blocked interval gives up final velocity instead, where the target
+    // can be reached at all: braking at a− from v the joint is at t − t²/2 at best, so from
+    // t = 1 + √0.4 on
+    let late = 2.2;
+    assert!(late > 1.0 + 0.4f64.sqrt() && late < hi);
+    let r = fixed_time_profile_relaxed_limits(0.0, v, d, v, &l, late, Shape::Spread).unwrap();
+    assert!(r.relaxed && r.final_velocity < v);
+    let (pos, vel) = integrate(&r.profile, late, 0.0, v, -5.0, 5.0, -dn, up).unwrap();
+    assert!((pos - d).abs() < 1e-12 && (vel - r.final_velocity).abs() < 1e-12);
+}

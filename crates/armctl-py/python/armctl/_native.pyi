@@ -163,8 +163,10 @@ class Planner:
         max_velocity: ArrayLike,
         max_acceleration: ArrayLike,
         position_limits: ArrayLike | None = None,
+        min_velocity: ArrayLike | None = None,
+        min_acceleration: ArrayLike | None = None,
     ) -> Trajectory:
-        """Plans one motion with this planner's options (rad, rad/s, rad/s²); raises PlanError."""
+        """Plans one motion with this planner's options (rad, rad/s, rad/s²; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); raises PlanError."""
 
 def plan(
     position: ArrayLike,
@@ -179,8 +181,10 @@ def plan(
     daring_fraction: float = 0.8,
     reject_illogical: bool = True,
     forbid_overspeed: bool = False,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
 ) -> Trajectory:
-    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad); raises PlanError."""
+    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); raises PlanError."""
 
 # ---------------------------------------------------------------------------------------------
 # the arm

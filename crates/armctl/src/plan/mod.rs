@@ -130,6 +130,31 @@
 //! relaxed joint always takes the stop-and-wait (or slow-down) profile at full acceleration: it
 //! is the only one that reaches the highest final velocity.
 //!
+//! # Per-direction limits
+//!
+//! Gravity helps a joint one way and hinders it the other, so what it can do differs by
+//! direction. [`Problem::min_velocity`] and [`Problem::min_acceleration`] (negative; `None`:
+//! minus the maximum) make the limits per direction: the velocity stays in [`min_velocity`,
+//! `max_velocity`] and the acceleration in [`min_acceleration`, `max_acceleration`], as
+//! Ruckig's `min_velocity`/`min_acceleration`. Everything above holds with "amax" read as the
+//! limit of the slope's sign (a velocity that rises uses `max_acceleration`, one that falls
+//! `min_acceleration`) and "vmax" as the limit of the direction of travel: a start velocity
+//! outside the range is braked at the acceleration of the braking sign; step one's
+//! candidates ramp up at one limit and down at the other; the trapezoid's ramps and the
+//! spread shape's bumps and dips take the slope of their sign (a bump's two slopes are the same
+//! fraction of their limits, so at that fraction 1 it is the trapezoid's extreme); the paper's
+//! relaxation brakes at `min_acceleration` and starts at `max_acceleration` in the frame of
+//! travel; a joint is daring when its velocity passes `daring_fraction` of the limit of the
+//! direction it moves in at that instant. The blocked interval's closed form becomes, for
+//! v0 = vf = v > 0 and distance d > 0, with a₊ = `max_acceleration` and
+//! a₋ = −`min_acceleration`: t_lo,hi = (v ∓ √q)(1/a₊ + 1/a₋), q = (v²/a₊ + v²/a₋ − 2d)·a₊a₋/(a₊ + a₋)
+//! (slow down at a₋ to ±√q, back up at a₊). In the mirror frame (positions and
+//! velocities negated) the limits swap and change sign, so mirrored problems give mirrored
+//! plans. Joints whose limits are symmetric (`None`, or exactly minus the maximum) take the
+//! symmetric stages and get, bit for bit, the plans they always got. The single-joint entries
+//! have per-direction variants taking [`JointLimits`]: [`min_time_profile_limits`],
+//! [`fixed_time_profile_limits`], [`fixed_time_profile_relaxed_limits`].
+//!
 //! # Sampling
 //!
 //! [`Trajectory::at`] is total: before 0 it gives the start state, after the end the final
@@ -141,7 +166,8 @@
 //! # Legal and illegal calls
 //!
 //! Rejected with a [`PlanError`] naming joint, value and bound: non-finite numbers, non-positive
-//! limits, no joints; targets out of reach (position outside its range, |vf| > vmax, or a motion
+//! upper limits and non-negative lower ones ([`PlanError::NonNegativeLimit`]), no joints;
+//! targets out of reach (position outside its range, vf outside [vmin, vmax], or a motion
 //! that leaves the range on its way, the overshoot a start velocity forces included); more
 //! joints than [`MAX_DOF`](crate::MAX_DOF) in the run-time entry; and
 //! *illogical* calls — a target velocity against the displacement, or non-zero with zero

@@ -192,6 +192,16 @@ pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, l: Lim) -
 // ---------------------------------------------------------------------------------------------
 // Step two: the trapezoid
 
+/// Whether a fixed-time profile lands on its end state both as stored and integrated from its
+/// start with its segments' start times alone: a ramp at one limit can be far shorter than one
+/// at the other, and one shorter than the time resolution where it lies would keep its
+/// velocity change but lose part of its length (the spread shape then falls back to the
+/// trapezoid, whose ramps lie at the ends).
+#[inline(always)]
+fn lands(out: &Profile) -> bool {
+    out.lands(1e-11) && out.integrated_landing(1e-11).is_ok()
+}
+
 /// The coast velocity v_c ≥ max(v0, vf) of a ramp up at `u`, a coast and a ramp down at `w`
 /// that covers `d` in `t`: (k/2)v_c² − B·v_c + C = 0 with k = 1/u + 1/w, the smaller root;
 /// `None` where the discriminant is negative beyond rounding.
@@ -433,12 +443,12 @@ pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64
         }
         return false;
     }
-    if shape == Shape::Spread && spread(p0, v0, pf, vf, l, cap, t, true, out) && out.lands(1e-11) {
+    if shape == Shape::Spread && spread(p0, v0, pf, vf, l, cap, t, true, out) && lands(out) {
         return true;
     }
     let dir = direction(pf - p0, v0, vf);
     let (lo, hi) = if dir > 0.0 { (l.lo, cap.fmin(l.hi)) } else { (-(cap.fmin(-l.lo)), l.hi) };
-    trapezoid(p0, v0, pf, vf, lo, hi, l, t, out) && out.lands(1e-11)
+    trapezoid(p0, v0, pf, vf, lo, hi, l, t, out) && lands(out)
 }
 
 /// The forward part of [`fixed`] for the paper's rule in frame `f` (`d` ≥ 0, `u0`, `uf` ≥ 0):
@@ -448,12 +458,12 @@ pub(crate) fn fixed_forward(q0: f64, u0: f64, qf: f64, uf: f64, f: Lim, cap: f64
     let cap = cap.fmin(f.hi);
     if shape == Shape::Spread && t > 0.0 {
         let mut b = Builder::new(out, 1.0, q0, u0);
-        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), f, t, &mut b) && b.finish(qf, uf) && out.lands(1e-11) {
+        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), f, t, &mut b) && b.finish(qf, uf) && lands(out) {
             return true;
         }
     }
     trapezoid(q0, u0, qf, uf, 0.0, cap.fmax(u0).fmax(uf), f, t, out)
-        && out.lands(1e-11)
+        && lands(out)
         && out.min_velocity_after(0, 1.0) >= -1e-12 * f.hi
 }
 

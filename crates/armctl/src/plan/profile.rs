@@ -370,6 +370,40 @@ impl Profile {
         Ok(vpeak)
     }
 
+    /// [`Profile::landing`] for a profile integrated from its start state with only its
+    /// segments' start times and accelerations (as a user who integrates the segments does):
+    /// the same margins, and a miss where a piece between others is shorter than the time
+    /// resolution at its start (it keeps its velocity change but no length). Per-direction
+    /// limits of very different sizes make such pieces (a ramp at one limit far shorter than
+    /// one at the other); the symmetric planner's pieces never are.
+    pub(crate) fn integrated_landing(&self, rel: f64) -> Result<(), Miss> {
+        let (mut p, mut v) = (self.start.position, self.start.velocity);
+        let mut pmax = p.abs().fmax(self.final_position.abs());
+        let mut vpeak = v.abs().fmax(self.final_velocity.abs());
+        let mut apeak: f64 = self.dropped_slope;
+        let n = self.len;
+        for i in 0..n {
+            let s = &self.segments[i];
+            let end = if i + 1 < n { self.segments[i + 1].start_time } else { self.duration };
+            let dt = (end - s.start_time).fmax(0.0);
+            p += dt * (v + 0.5 * s.acceleration * dt);
+            v += s.acceleration * dt;
+            pmax = pmax.fmax(p.abs());
+            vpeak = vpeak.fmax(v.abs());
+            apeak = apeak.fmax(s.acceleration.abs());
+        }
+        let te = 4.0 * f64::EPSILON * self.duration;
+        let ptol = rel * pmax + te * vpeak + f64::MIN_POSITIVE;
+        let vtol = rel * vpeak + te * apeak + f64::MIN_POSITIVE;
+        if !((p - self.final_position).abs() <= ptol) {
+            return Err(Miss { quantity: "position", value: p, target: self.final_position, allowed: ptol });
+        }
+        if !((v - self.final_velocity).abs() <= vtol) {
+            return Err(Miss { quantity: "velocity", value: v, target: self.final_velocity, allowed: vtol });
+        }
+        Ok(())
+    }
+
     /// [`Profile::landing`] as a yes or no.
     #[inline(always)]
     pub(crate) fn lands(&self, rel: f64) -> bool {

@@ -486,6 +486,17 @@ pub(crate) fn plan_core(
             }
         };
         let j = input.joint(i);
+        if !j.symmetric() {
+            if let Err(m) = tr.profiles[i].integrated_landing(1e-9) {
+                return Err(PlanError::PrecisionLoss {
+                    joint: i,
+                    quantity: m.quantity,
+                    value: m.value,
+                    bound: m.target,
+                    allowed: m.allowed,
+                });
+            }
+        }
         tr.daring[i] = if j.symmetric() {
             peak_speed > options.daring_fraction * input.max_velocity[i]
         } else {

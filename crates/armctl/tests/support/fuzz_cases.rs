@@ -5,10 +5,12 @@
 //! bytes give the same bits.
 //!
 //! * [`plan_case`]: a problem of 0 ..= 13 joints, plausible or absurd (NaN, infinities,
-//!   subnormals, 1e300), any options → a typed refusal, or a plan checked independently: its
+//!   subnormals, 1e300), any options, a quarter of them with per-direction limits
+//!   (`min_velocity`, `min_acceleration`) → a typed refusal, or a plan checked independently: its
 //!   segments, integrated from the start with their accelerations alone, end at the target
-//!   (or, relaxed, at the velocity it says), never exceed the acceleration limit, the speed
-//!   limit (unless it says it overspeeds) or the position range; every sample finite. A
+//!   (or, relaxed, at the velocity it says), never leave the acceleration limits of either
+//!   sign, the velocity limits (unless it says it overspeeds) or the position range; every
+//!   sample finite. A
 //!   moderate problem (finite, within its limits, unbounded, the illogical allowed) refused is
 //!   counted ([`moderate_refusals`]: legal calls refused, typed, so within the contract, but
 //!   findings); with 3 joints the const-generic planner gives the same bits.
@@ -102,9 +104,11 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
     };
     let mut p = DynProblem::new(n.min(MAX_DOF));
     p.dof = n;
-    // 1 in 8 problems absurd throughout; 1 in 4 bounded
+    // 1 in 8 problems absurd throughout; 1 in 4 bounded; 1 in 4 with per-direction limits
     let absurd = mode & 7 == 7;
     let bounded = mode & 0x18 == 0x18;
+    let per_direction = mode & 0x60 == 0x60;
+    let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     for j in 0..n.min(MAX_DOF) {
         if absurd {
             p.position[j] = b.f64();
@@ -142,6 +146,32 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
             7 if bounded => p.position[j] = p.min_position[j],
             _ => {}
         }
+        if per_direction {
+            if absurd {
+                vmin[j] = b.f64();
+                amin[j] = b.f64();
+            } else {
+                // lower limits drawn apart from the upper ones; the target velocity kept within
+                vmin[j] = -b.positive_in(1e-3, 10.0);
+                amin[j] = -b.positive_in(1e-3, 100.0);
+                if p.target_velocity[j] < vmin[j] {
+                    p.target_velocity[j] = vmin[j] * b.f64_in(0.0, 1.0);
+                }
+                match b.u8() % 8 {
+                    1 => p.target_velocity[j] = vmin[j],
+                    2 => p.velocity[j] = vmin[j],
+                    3 => p.velocity[j] = vmin[j] * 1.3,
+                    _ => {}
+                }
+            }
+        } else {
+            vmin[j] = -p.max_velocity[j];
+            amin[j] = -p.max_acceleration[j];
+        }
+    }
+    if per_direction {
+        p.min_velocity = Some(vmin);
+        p.min_acceleration = Some(amin);
     }
     let d = PlanOptions::default();
     let options = PlanOptions {
@@ -158,8 +188,12 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
         s.iter().all(|x| x.is_finite() && x.abs() <= 1e3)
             && (1e-3..=1e3).contains(&p.max_velocity[j])
             && (1e-3..=1e3).contains(&p.max_acceleration[j])
-            && p.velocity[j].abs() <= p.max_velocity[j]
-            && p.target_velocity[j].abs() <= p.max_velocity[j]
+            && p.velocity[j] <= p.max_velocity[j]
+            && p.velocity[j] >= vmin[j]
+            && p.target_velocity[j] <= p.max_velocity[j]
+            && p.target_velocity[j] >= vmin[j]
+            && (1e-3..=1e3).contains(&-vmin[j])
+            && (1e-3..=1e3).contains(&-amin[j])
     });
     (p, options, moderate)
 }
@@ -186,12 +220,14 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         let prof = tr.profile(j).ok_or("no profile")?;
         let segs = prof.segments();
         let (p0, v0, pf, vm, am) = (p.position[j], p.velocity[j], p.target_position[j], p.max_velocity[j], p.max_acceleration[j]);
+        let vmin = p.min_velocity.map_or(-vm, |m| m[j]);
+        let amin = p.min_acceleration.map_or(-am, |m| m[j]);
         let fv = tr.final_velocity(j);
         if !tr.relaxed()[j] && fv != p.target_velocity[j] {
             return Err(format!("joint {j}: final velocity {fv} is not the target's {} and the joint is not relaxed", p.target_velocity[j]));
         }
-        if !(fv.abs() <= vm) {
-            return Err(format!("joint {j}: final velocity {fv} above the limit {vm}"));
+        if !(fv <= vm && fv >= vmin) {
+            return Err(format!("joint {j}: final velocity {fv} outside the limits [{vmin}, {vm}]"));
         }
         if tr.final_position(j) != pf {
             return Err(format!("joint {j}: reports ending at {} not {pf}", tr.final_position(j)));
@@ -199,10 +235,10 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         // integrate the accelerations alone from the start state
         let (mut pos, mut vel) = (p0, v0);
         let (mut lo, mut hi) = (p0, p0);
-        let mut peak = v0.abs();
+        let (mut vlo, mut vhi) = (v0, v0);
         for (k, s) in segs.iter().enumerate() {
-            if !(s.acceleration.abs() <= am * (1.0 + 1e-9)) {
-                return Err(format!("joint {j}: segment {k} accelerates at {} above {am}", s.acceleration));
+            if !(s.acceleration <= am * (1.0 + 1e-9) && s.acceleration >= amin * (1.0 + 1e-9)) {
+                return Err(format!("joint {j}: segment {k} accelerates at {} outside [{amin}, {am}]", s.acceleration));
             }
             let end = segs.get(k + 1).map_or(d, |n| n.start_time).min(d);
             let dt = (end - s.start_time).max(0.0);
@@ -219,20 +255,22 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
             vel += s.acceleration * dt;
             lo = lo.min(pos);
             hi = hi.max(pos);
-            peak = peak.max(vel.abs());
+            vlo = vlo.min(vel);
+            vhi = vhi.max(vel);
         }
-        let scale = 1.0 + p0.abs().max(pf.abs()) + vm * d + v0.abs() * d;
+        let vm_both = vm.max(-vmin);
+        let scale = 1.0 + p0.abs().max(pf.abs()) + vm_both * d + v0.abs() * d;
         let ptol = 1e-6 * scale;
         if !((pos - pf).abs() <= ptol) {
             return Err(format!("joint {j}: the segments end at {pos}, not at the target {pf}"));
         }
         // plus what f64 time near the end costs at the acceleration limit
-        let vtol = 1e-6 * (1.0 + vm + v0.abs()) + 8.0 * f64::EPSILON * d * am;
+        let vtol = 1e-6 * (1.0 + vm_both + v0.abs()) + 8.0 * f64::EPSILON * d * am.max(-amin);
         if !((vel - fv).abs() <= vtol) {
             return Err(format!("joint {j}: the segments end at {vel} rad/s, not {fv}"));
         }
-        if !tr.overspeed_joints()[j] && !(peak <= v0.abs().max(vm) + vtol) {
-            return Err(format!("joint {j}: reaches {peak} rad/s above the limit {vm} without saying it overspeeds"));
+        if !tr.overspeed_joints()[j] && !(vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol) {
+            return Err(format!("joint {j}: reaches [{vlo}, {vhi}] rad/s beyond the limits [{vmin}, {vm}] without saying it overspeeds"));
         }
         // within the range, or no further out than it starts
         let (min, max) = (p.min_position[j].min(p0), p.max_position[j].max(p0));
@@ -263,6 +301,8 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
                     max_acceleration: p.max_acceleration[..3].try_into().unwrap(),
                     min_position: p.min_position[..3].try_into().unwrap(),
                     max_position: p.max_position[..3].try_into().unwrap(),
+                    min_velocity: p.min_velocity.map(|m| m[..3].try_into().unwrap()),
+                    min_acceleration: p.min_acceleration.map(|m| m[..3].try_into().unwrap()),
                 };
                 let c = plan(&q, &options).unwrap_or_else(|e| panic!("const-generic planner refuses what plan_dyn planned: {e}"));
                 assert_eq!(c.duration().to_bits(), tr.duration().to_bits(), "const-generic and run-time planners differ");
