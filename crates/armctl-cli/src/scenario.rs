@@ -236,6 +236,13 @@ enum SchemeChoice {
 
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "snake_case")]
+enum AccelerationDefaultsChoice {
+    StartPose,
+    PerMove,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(rename_all = "snake_case")]
 enum SupervisorModeChoice {
     Feasibility,
     Paper,
@@ -271,6 +278,7 @@ struct ControllerSection {
     max_torque: Option<Vec<f64>>,
     alarm_error: Option<Vec<f64>>,
     acceleration_margin: Option<f64>,
+    acceleration_defaults: Option<AccelerationDefaultsChoice>,
     saturation_ticks: Option<usize>,
     stale_after: Option<f64>,
     max_torque_rate: Option<Vec<f64>>,
@@ -1014,6 +1022,11 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         max_torque: c.max_torque.clone(),
         alarm_error: c.alarm_error.clone(),
         acceleration_margin: c.acceleration_margin.unwrap_or(dc.acceleration_margin),
+        acceleration_defaults: match c.acceleration_defaults {
+            None => dc.acceleration_defaults,
+            Some(AccelerationDefaultsChoice::StartPose) => armctl::control::AccelerationDefaults::StartPose,
+            Some(AccelerationDefaultsChoice::PerMove) => armctl::control::AccelerationDefaults::PerMove,
+        },
         saturation_ticks: c.saturation_ticks.unwrap_or(dc.saturation_ticks),
         stale_after: c.stale_after.unwrap_or(dc.stale_after),
         max_torque_rate: c.max_torque_rate.clone(),

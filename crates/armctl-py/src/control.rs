@@ -14,7 +14,7 @@ use crate::plan::{parse_shape, parse_sync, PyTrajectory};
 use crate::sim::Plant;
 use armctl::arm::Payload;
 use armctl::control::{
-    AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event, EventKind, FaultReason, Gains, IntegralMode,
+    AccelerationDefaults, AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event, EventKind, FaultReason, Gains, IntegralMode,
     JointGains, Smoothing, SupervisorMode, VelocitySource,
 };
 use armctl::experiment::metrics::{evaluate as core_evaluate, Tolerance};
@@ -45,7 +45,7 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 37] = [
+const SETTINGS: [&str; 38] = [
     "scheme",
     "identify_payload",
     "predict",
@@ -79,6 +79,7 @@ const SETTINGS: [&str; 37] = [
     "plan_forbid_overspeed",
     "alarm_error",
     "acceleration_margin",
+    "acceleration_defaults",
     "saturation_ticks",
     "stale_after",
     "max_torque_rate",
@@ -289,6 +290,13 @@ fn parse_config(
             "plan_forbid_overspeed" => c.plan.forbid_overspeed = flag(py, v, s)?,
             "alarm_error" => c.alarm_error = limit_vector(py, Some(v), s, n)?,
             "acceleration_margin" => c.acceleration_margin = real(py, v, s)?,
+            "acceleration_defaults" => {
+                c.acceleration_defaults = match word(py, v, s, "\"start_pose\" or \"per_move\"")?.as_str() {
+                    "start_pose" => AccelerationDefaults::StartPose,
+                    "per_move" => AccelerationDefaults::PerMove,
+                    w => return Err(bad(py, s, format!("acceleration_defaults must be \"start_pose\" or \"per_move\", not {w:?}"))),
+                }
+            }
             "saturation_ticks" => c.saturation_ticks = count(py, v, s)? as usize,
             "stale_after" => c.stale_after = real(py, v, s)?,
             "max_torque_rate" => c.max_torque_rate = limit_vector(py, Some(v), s, n)?,
@@ -549,7 +557,10 @@ impl PyPayloadEstimate {
 ///   = 0.8; `reject_illogical` = True; `plan_forbid_overspeed` = False (for every move's first
 ///   plan);
 /// * `acceleration_margin` = 0.8 (fraction of the torque margin the default accelerations
-///   use); `stale_after` = 0.005 (s, oldest usable measurement); `max_torque_rate` = None (no
+///   use); `acceleration_defaults` = "start_pose" (one limit per joint, both ways, from the
+///   first measured pose) | "per_move" (per move and direction, what the margin allows at the
+///   move's start, middle and target poses: gravity helps one way and hinders the other);
+///   `stale_after` = 0.005 (s, oldest usable measurement); `max_torque_rate` = None (no
 ///   limit) | one limit per joint (N·m/s: no command differs from the last by more than
 ///   `max_torque_rate·dt`).
 ///
@@ -767,6 +778,15 @@ impl PyController {
     fn limits_in_force<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let (v, a) = self.inner.limits_in_force();
         (joint_array(py, v), joint_array(py, a))
+    }
+
+    /// The acceleration limits in force towards + and towards − (rad/s², both positive float
+    /// arrays; the same with `acceleration_defaults="start_pose"` or limits given): the first is
+    /// `limits_in_force`'s.
+    #[getter]
+    fn acceleration_limits_in_force<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        let (up, down) = self.inner.acceleration_limits_in_force();
+        (joint_array(py, up), joint_array(py, down))
     }
 
     /// The alarm limits on the integrated error, rad (a float array).

@@ -120,6 +120,25 @@ def test_gains_limits_and_period_are_the_ones_given():
     assert np.all(d.max_acceleration > 0)
 
 
+def test_per_move_acceleration_limits_differ_by_direction():
+    # Catches acceleration_defaults parsed but not put into the core (the limits would be the
+    # start pose's, the same both ways), and the two-way limits not exposed.
+    arm = armctl.Arm.puma560()
+    q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0]
+    target = [0.0, 0.7, -0.6, 0.0, 0.0, 0.0]
+    limits = {}
+    for mode in ("start_pose", "per_move"):
+        c = armctl.Controller(arm, acceleration_defaults=mode)
+        c.update(0.0, q0, np.zeros(6))
+        c.move_to(target)
+        c.update(0.001, q0, np.zeros(6))
+        limits[mode] = c.acceleration_limits_in_force
+    up, down = limits["start_pose"]
+    assert np.array_equal(up, down)
+    up, down = limits["per_move"]
+    assert abs(up[1] - down[1]) > 0.1 * max(up[1], down[1])
+
+
 def test_unknown_keyword_is_a_type_error_naming_it():
     # Catches **config swallowed silently (a typo would then change nothing, unnoticed).
     with pytest.raises(TypeError, match="'replan_latancy'"):
@@ -156,6 +175,7 @@ BAD_SETTINGS = [
     (dict(max_torque_rate=[1000.0, 1000.0, 0.0, 1000.0, 1000.0, 1000.0]), "max_torque_rate", 2),
     (dict(max_torque_rate=[1000.0] * 5), "max_torque_rate", 5),
     (dict(stall_ticks=10**6), "stall_ticks", None),
+    (dict(acceleration_defaults="sometimes"), "acceleration_defaults", None),
 ]
 
 

@@ -438,6 +438,7 @@ class _ControllerConfig(TypedDict, total=False):
     plan_forbid_overspeed: bool
     # limits
     acceleration_margin: float
+    acceleration_defaults: Literal["start_pose", "per_move"]
     stale_after: float  # s
     max_torque_rate: ArrayLike  # N·m/s, one per joint
     stall_ticks: int
@@ -508,6 +509,9 @@ class Controller:
     @property
     def limits_in_force(self) -> tuple[_F64, _F64]:
         """The limits in force for the move now followed: `(velocity rad/s, acceleration rad/s²)`."""
+    @property
+    def acceleration_limits_in_force(self) -> tuple[_F64, _F64]:
+        """The acceleration limits in force towards + and towards − (rad/s², both positive)."""
     @property
     def alarm_error(self) -> _F64:
         """The alarm limits on the integrated error, rad."""

@@ -185,6 +185,9 @@ CONTENDERS: dict[str, dict[str, Any]] = {
     "fixed-plan": {"supervisor": False},
     # the default with the identified payload added to the feed-forward
     "payload-ff": {"payload_feedforward": True},
+    # the default with acceleration limits per move and per direction (gravity's help and
+    # hindrance at the move's start, middle and target poses)
+    "per-move": {"acceleration_defaults": "per_move"},
 }
 
 #: The payloads, λ = m/m_crit (dimensionless).

@@ -13,6 +13,12 @@
 //!   default, keeps a fifth for the servo's corrections). Each joint first gets
 //!   `margin·m_i / (M_ii + J_a)`; all are then scaled by one factor until every row holds.
 //!   A joint with no margin left (its drive cannot hold the arm there) is an error.
+//!   [`AccelerationDefaults::PerMove`](crate::control::AccelerationDefaults) (the model-based
+//!   scheme's) makes them per move and per direction instead ([`directional_accelerations`]):
+//!   gravity hinders a joint one way and helps it the other, so the margins are
+//!   `m_i^± = τ_max·(1 − v_max/ω₀) − τ_c − b·v_max ∓ g_i(q)`, each the least over the move's
+//!   start, middle and target poses, and the rows must hold in the worst direction of the other
+//!   joints.
 //!
 //! The nominal model is the arm as the controller was given it: its links and drives, and a
 //! payload only if it was told of one.
@@ -227,6 +233,80 @@ pub(crate) fn default_accelerations(
     Ok(())
 }
 
+/// Per-direction acceleration limits (rad/s², both positive: `up` the most the joint may
+/// accelerate towards +, `down` towards −) that hold at every pose of `poses` (rad; a move's
+/// start, middle and target), given the velocity and torque limits; see the module doc. A row
+/// holds in each direction with the other joints accelerating at their larger limit in the
+/// worst combination of signs; one common factor scales every joint until all rows hold.
+pub(crate) fn directional_accelerations(
+    model: &ArmModel,
+    poses: &[&[f64]],
+    max_velocity: &[f64],
+    max_torque: &[f64],
+    margin_fraction: f64,
+    up: &mut [f64],
+    down: &mut [f64],
+) -> Result<(), MarginError> {
+    let n = model.dof();
+    // per pose: the margins each way and the mass matrix with the armature on its diagonal
+    let mut m_up = [[0.0; MAX_DOF]; 3];
+    let mut m_down = [[0.0; MAX_DOF]; 3];
+    let mut masses = [[0.0; MAX_DOF * MAX_DOF]; 3];
+    let count = poses.len().min(masses.len());
+    for (k, q) in poses[..count].iter().enumerate() {
+        let mut g = [0.0; MAX_DOF];
+        gravity(model, q, &mut g[..n]).map_err(MarginError::Dynamics)?;
+        let m = &mut masses[k];
+        mass_matrix(model, q, &mut m[..n * n]).map_err(MarginError::Dynamics)?;
+        for (i, jm) in model.joints().iter().enumerate() {
+            let d = &jm.drive;
+            let v = max_velocity[i];
+            let emf = if d.no_load_speed.is_finite() { (1.0 - v / d.no_load_speed).max(0.0) } else { 1.0 };
+            let coulomb = d.coulomb_link(true).max(d.coulomb_link(false));
+            let left = max_torque[i] * emf - coulomb - d.viscous_link() * v;
+            let (lu, ld) = (left - g[i], left + g[i]);
+            if !(lu > 0.0 && ld > 0.0) {
+                return Err(MarginError::NoMargin { joint: i, margin: lu.min(ld) });
+            }
+            m_up[k][i] = margin_fraction * lu;
+            m_down[k][i] = margin_fraction * ld;
+            m[i * n + i] += d.armature();
+        }
+    }
+    // each joint alone: the least over the poses of its margin over its own inertia
+    for i in 0..n {
+        let (mut a_up, mut a_down) = (f64::INFINITY, f64::INFINITY);
+        for k in 0..count {
+            let own = masses[k][i * n + i];
+            a_up = a_up.min(m_up[k][i] / own);
+            a_down = a_down.min(m_down[k][i] / own);
+        }
+        up[i] = a_up;
+        down[i] = a_down;
+    }
+    // one common factor: at every pose, row i's own term in each direction with every other
+    // joint at its larger limit against it
+    let mut scale: f64 = 1.0;
+    for k in 0..count {
+        let m = &masses[k];
+        for i in 0..n {
+            let others: f64 = (0..n).filter(|&j| j != i).map(|j| m[i * n + j].abs() * up[j].max(down[j])).sum();
+            let own = m[i * n + i];
+            for (a, margin) in [(up[i], m_up[k][i]), (down[i], m_down[k][i])] {
+                let need = own * a + others;
+                if need > margin {
+                    scale = scale.min(margin / need);
+                }
+            }
+        }
+    }
+    for (u, d) in up[..n].iter_mut().zip(down[..n].iter_mut()) {
+        *u *= scale;
+        *d *= scale;
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -335,5 +415,58 @@ mod tests {
         let (p, i, d) = (g.proportional * dt, g.integral * dt * dt, g.derivative);
         assert!((p / d - 5.0 / 8.0).abs() < 1e-12);
         assert!((i / d - (3.0 / 16.0) / 8.0).abs() < 1e-12);
+    }
+
+    /// The per-direction limits at one pose against their rule worked out here: each joint's
+    /// two limits stand in the ratio of its two margins `(m − g)/(m + g)` (one common factor
+    /// scales both), every row holds each way with the other joints at their larger limit
+    /// against it, and one row is tight; with a second pose the limits are no larger (catches a
+    /// factor applied per direction, the coupling left out, a pose ignored).
+    #[test]
+    fn directional_limits_follow_the_margins_each_way() {
+        let arm = ArmModel::puma560();
+        let n = arm.dof();
+        let q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
+        let vmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.default_speed_limit()).collect();
+        let tmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.max_torque()).collect();
+        let (mut up, mut down) = ([0.0; 6], [0.0; 6]);
+        directional_accelerations(&arm, &[&q0], &vmax, &tmax, 0.8, &mut up, &mut down).unwrap();
+        let mut g = [0.0; 6];
+        gravity(&arm, &q0, &mut g).unwrap();
+        let mut m = [0.0; 36];
+        mass_matrix(&arm, &q0, &mut m).unwrap();
+        let mut tight: f64 = 0.0;
+        for (i, j) in arm.joints().iter().enumerate() {
+            let d = &j.drive;
+            let emf = if d.no_load_speed.is_finite() { 1.0 - vmax[i] / d.no_load_speed } else { 1.0 };
+            let left = tmax[i] * emf - d.coulomb_link(true).max(d.coulomb_link(false)) - d.viscous_link() * vmax[i];
+            let (mu, md) = (0.8 * (left - g[i]), 0.8 * (left + g[i]));
+            assert!((up[i] / down[i] - mu / md).abs() < 1e-12 * (mu / md), "joint {i}");
+            m[i * n + i] += d.armature();
+            let others: f64 = (0..n).filter(|&k| k != i).map(|k| m[i * n + k].abs() * up[k].max(down[k])).sum();
+            for (a, margin) in [(up[i], mu), (down[i], md)] {
+                let need = m[i * n + i] * a + others;
+                assert!(need <= margin * (1.0 + 1e-12), "joint {i}: {need} > {margin}");
+                tight = tight.max(need / margin);
+            }
+        }
+        assert!((tight - 1.0).abs() < 1e-9, "{tight}");
+        // a second pose where the shoulder carries more gravity than at q0
+        let shoulder = |q: &[f64; 6]| {
+            let mut g = [0.0; 6];
+            gravity(&arm, q, &mut g).unwrap();
+            g[1].abs()
+        };
+        let q1 = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.5, 0.0, 0.0, 0.0]]
+            .into_iter()
+            .max_by(|a, b| shoulder(a).total_cmp(&shoulder(b)))
+            .unwrap();
+        assert!(shoulder(&q1) > 1.2 * shoulder(&q0), "{} {}", shoulder(&q1), shoulder(&q0));
+        let (mut up2, mut down2) = ([0.0; 6], [0.0; 6]);
+        directional_accelerations(&arm, &[&q0, &q1], &vmax, &tmax, 0.8, &mut up2, &mut down2).unwrap();
+        for i in 0..n {
+            assert!(up2[i] <= up[i] * (1.0 + 1e-12) && down2[i] <= down[i] * (1.0 + 1e-12), "joint {i}");
+        }
+        assert!((0..n).any(|i| up2[i] < 0.99 * up[i] || down2[i] < 0.99 * down[i]), "the second pose changed nothing");
     }
 }

@@ -54,7 +54,7 @@ pub mod servo;
 pub mod supervisor;
 
 pub use averager::{MemoryTooLong, RunningAverager};
-pub use controller::{AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
+pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
 pub use observer::{Observer, ObserverOptions};
@@ -128,6 +128,16 @@ pub enum ControlError {
         joint: usize,
         /// What must then be given: "gains", "max_acceleration" or "gains and max_acceleration".
         missing: &'static str,
+    },
+    /// A move's target (or the way to it) is a pose where a joint's drive has no torque left
+    /// over gravity and friction for the acceleration limits the model gives
+    /// ([`AccelerationDefaults::PerMove`]): the drive cannot hold the arm there.
+    #[error("joint {joint}: no torque margin on the move's way ({margin} N·m left after gravity and friction at its limit speed): the drive cannot hold the arm there; give max_acceleration, or a reachable target")]
+    NoTorqueMargin {
+        /// The joint.
+        joint: usize,
+        /// The torque left, N·m (≤ 0).
+        margin: f64,
     },
     /// A move was asked before the first `update`: the controller does not know where the arm is.
     #[error("no measurement yet: call update once before the first move, so the controller knows where the arm is")]

@@ -32,6 +32,19 @@ pub enum Gains {
     Custom(Vec<JointGains>),
 }
 
+/// Where a controller's acceleration limits come from when it is not given them
+/// (`max_acceleration: None`); see [`limits`](crate::control::limits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccelerationDefaults {
+    /// The paper's: one limit per joint, the same both ways, from the torque margin over gravity
+    /// at the start pose (the first measurement), for every move.
+    StartPose,
+    /// Per move and per direction: gravity hinders a joint one way and helps it the other, so
+    /// each move gets, towards + and towards −, what the margin allows at its start, middle and
+    /// target poses; a joint lowering a load may accelerate harder than one lifting it.
+    PerMove,
+}
+
 /// Everything a [`Controller`] can be told, at 1 kHz with limits and gains from the arm model.
 ///
 /// * [`Default`] is [`ControllerConfig::model`], the model-based scheme for any arm: the whole
@@ -64,6 +77,8 @@ pub struct ControllerConfig {
     pub alarm_error: Option<Vec<f64>>,
     /// Fraction of the torque margin the default accelerations may use (dimensionless).
     pub acceleration_margin: f64,
+    /// Where the acceleration limits come from when `max_acceleration` is `None`.
+    pub acceleration_defaults: AccelerationDefaults,
     /// Ticks a joint's command must stay clamped, with its error growing, to sound the alarm
     /// before the error reaches its limit; 0 turns this early alarm off.
     pub saturation_ticks: usize,
@@ -135,6 +150,7 @@ impl ControllerConfig {
             max_torque: None,
             alarm_error: None,
             acceleration_margin: 0.8,
+            acceleration_defaults: AccelerationDefaults::StartPose,
             saturation_ticks: 12,
             stale_after: 0.005,
             stall_ticks: 100,
@@ -156,6 +172,8 @@ pub(super) struct Settings {
     pub(super) supervisor: SupervisorOptions,
     /// Fraction of the torque margin the default accelerations may use (dimensionless).
     pub(super) acceleration_margin: f64,
+    /// Where the acceleration limits come from when none were given.
+    pub(super) acceleration_defaults: AccelerationDefaults,
     /// Ticks of clamped command that sound the early alarm (0: off).
     pub(super) saturation_ticks: usize,
     /// Oldest a measurement may be when it is used, s.
@@ -401,6 +419,7 @@ impl Controller {
                 plan_options: c.plan,
                 supervisor: c.supervisor,
                 acceleration_margin: c.acceleration_margin,
+                acceleration_defaults: c.acceleration_defaults,
                 saturation_ticks: c.saturation_ticks,
                 stale_after: c.stale_after,
                 stall_ticks: c.stall_ticks,
@@ -423,6 +442,9 @@ impl Controller {
             stall_from: [0.0; MAX_DOF],
             vmax,
             amax,
+            adown: amax,
+            move_amax: amax,
+            move_adown: amax,
             servo,
             mode: Mode::Idle { hold: [0.0; MAX_DOF] },
             started: false,

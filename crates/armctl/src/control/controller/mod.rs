@@ -15,13 +15,13 @@ mod sensors;
 mod stall;
 mod supervise;
 
-pub use config::{ControllerConfig, Gains, DEFAULT_ALARM_ERROR};
+pub use config::{AccelerationDefaults, ControllerConfig, Gains, DEFAULT_ALARM_ERROR};
 pub use queue::{AcceptedMove, QUEUE_CAPACITY};
 pub use sensors::{JUMP_TOLERANCE, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use stall::{STALL_MOTION, STALL_SATURATED};
 
 use super::events::{ControlState, Event, EventKind, EventRing, FaultReason};
-use super::limits::{default_accelerations, MarginError};
+use super::limits::{default_accelerations, directional_accelerations, MarginError};
 use super::observer::Observer;
 use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
 use super::servo::{Servo, VelocitySource};
@@ -70,8 +70,14 @@ pub struct Controller {
     stall_count: [usize; MAX_DOF],
     stall_pushed: [usize; MAX_DOF],
     stall_from: [f64; MAX_DOF],
+    /// The limits in force (eased by this move's alarms): velocity (rad/s), acceleration
+    /// towards + and towards − (rad/s², both positive).
     vmax: [f64; MAX_DOF],
     amax: [f64; MAX_DOF],
+    adown: [f64; MAX_DOF],
+    /// The acceleration limits the move followed started with, towards + and − (rad/s²).
+    move_amax: [f64; MAX_DOF],
+    move_adown: [f64; MAX_DOF],
     servo: Servo,
     /// The mode, with its own data; entered by [`Controller::enter`] alone.
     mode: Mode,
@@ -163,6 +169,12 @@ impl Controller {
     pub fn limits_in_force(&self) -> (&[f64], &[f64]) {
         (&self.vmax[..self.n], &self.amax[..self.n])
     }
+    /// The acceleration limits in force towards + and towards − (rad/s², both positive; the
+    /// same where the limits are symmetric): what [`limits_in_force`](Self::limits_in_force)
+    /// gives is the first.
+    pub fn acceleration_limits_in_force(&self) -> (&[f64], &[f64]) {
+        (&self.amax[..self.n], &self.adown[..self.n])
+    }
     /// The alarm limits on the integrated error, rad.
     pub fn alarm_error(&self) -> &[f64] {
         &self.settings.alarm_error[..self.n]
@@ -245,7 +257,12 @@ impl Controller {
     /// The planning problem from (p0, v0) to (target, vf) within the limits. A joint that starts
     /// outside its range (pressed into an end stop, carried off by a fault) may come back in:
     /// its range reaches out to where it is, never further.
-    fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF]) -> DynProblem {
+    /// `amax` and `adown` are the acceleration limits towards + and − (rad/s², positive); the
+    /// same both ways, the problem is the symmetric one.
+    #[allow(clippy::too_many_arguments)]
+    fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF], adown: &[f64; MAX_DOF]) -> DynProblem {
+        let n = self.n;
+        let symmetric = (0..n).all(|i| adown[i] == amax[i]);
         let min_position = core::array::from_fn(|i| self.settings.pmin[i].min(p0[i]));
         let max_position = core::array::from_fn(|i| self.settings.pmax[i].max(p0[i]));
         DynProblem {
@@ -259,7 +276,7 @@ impl Controller {
             min_position,
             max_position,
             min_velocity: None,
-            min_acceleration: None,
+            min_acceleration: (!symmetric).then(|| core::array::from_fn(|i| if i < n { -adown[i] } else { 0.0 })),
         }
     }
 
@@ -293,7 +310,11 @@ impl Controller {
             }
         }
         let target = arr(position);
-        let pr = self.problem(&p0, &v0, &target, &vf, &self.settings.base_vmax, &self.settings.base_amax);
+        let (up, down) = self.move_accelerations(&p0, &target).map_err(|e| match e {
+            MarginError::NoMargin { joint, margin } => ControlError::NoTorqueMargin { joint, margin },
+            MarginError::Dynamics(error) => ControlError::Dynamics(error),
+        })?;
+        let pr = self.problem(&p0, &v0, &target, &vf, &self.settings.base_vmax, &up, &down);
         let mut traj = DynTrajectory::default();
         plan_dyn_into(&pr, &self.settings.plan_options, &mut traj)?;
         let id = self.next_id;
@@ -611,7 +632,26 @@ impl Controller {
         }
         self.vmax = self.settings.base_vmax;
         self.amax = self.settings.base_amax;
+        self.adown = self.settings.base_amax;
+        self.move_amax = self.settings.base_amax;
+        self.move_adown = self.settings.base_amax;
         self.servo.realign();
+    }
+
+    /// The acceleration limits a move from `p0` to `target` (rad) starts with, towards + and
+    /// towards − (rad/s², positive): the settings' own (given, or from the start pose, the same
+    /// both ways), or per move and direction ([`AccelerationDefaults::PerMove`]) what the
+    /// model's margin allows at the move's start, middle and target poses.
+    fn move_accelerations(&self, p0: &[f64; MAX_DOF], target: &[f64; MAX_DOF]) -> Result<([f64; MAX_DOF], [f64; MAX_DOF]), MarginError> {
+        let s = &self.settings;
+        if s.amax_given || s.acceleration_defaults == AccelerationDefaults::StartPose {
+            return Ok((s.base_amax, s.base_amax));
+        }
+        let n = self.n;
+        let mid: [f64; MAX_DOF] = core::array::from_fn(|i| 0.5 * (p0[i] + target[i]));
+        let (mut up, mut down) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+        directional_accelerations(&self.model, &[&p0[..n], &mid[..n], &target[..n]], &s.base_vmax[..n], &s.tmax[..n], s.acceleration_margin, &mut up[..n], &mut down[..n])?;
+        Ok((up, down))
     }
 
     /// Moves on through the state machine: hover ending, moves ending and starting.
@@ -653,7 +693,8 @@ impl Controller {
                             // brake to rest where the deceleration limits take it
                             let mut target = p;
                             for i in 0..n {
-                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * self.settings.base_amax[i])).clamp(self.settings.pmin[i], self.settings.pmax[i]);
+                                let brake = if v[i] > 0.0 { self.move_adown[i] } else { self.move_amax[i] };
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * brake)).clamp(self.settings.pmin[i], self.settings.pmax[i]);
                             }
                             self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
                             self.emit(t, EventKind::Stopping { move_id: id });
@@ -690,8 +731,18 @@ impl Controller {
     fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF]) -> bool {
         let Some(m) = self.queue.pop() else { return false };
         self.vmax = self.settings.base_vmax;
-        self.amax = self.settings.base_amax;
-        let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax);
+        match self.move_accelerations(&p, &m.target) {
+            Ok((up, down)) => (self.amax, self.adown, self.move_amax, self.move_adown) = (up, down, up, down),
+            Err(MarginError::NoMargin { joint, margin }) => {
+                self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
+                return false;
+            }
+            Err(MarginError::Dynamics(error)) => {
+                self.fault(t, FaultReason::NominalDynamics { error });
+                return false;
+            }
+        }
+        let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax, &self.adown);
         if let Err(error) = plan_dyn_into(&pr, &self.settings.plan_options, &mut self.plan) {
             self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
             return false;

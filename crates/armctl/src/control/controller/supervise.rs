@@ -69,7 +69,15 @@ impl Controller {
 
     /// Joint `i`'s limits in force and the move's own.
     fn joint_limits(&self, i: usize) -> Limits {
-        Limits { vmax: self.vmax[i], amax: self.amax[i], base_vmax: self.settings.base_vmax[i], base_amax: self.settings.base_amax[i] }
+        Limits { vmax: self.vmax[i], amax: self.amax[i], base_vmax: self.settings.base_vmax[i], base_amax: self.move_amax[i] }
+    }
+
+    /// Joint `i`'s acceleration limit towards + set to `a` (rad/s²), the one towards − eased in
+    /// the same ratio (exactly `a` where the two were the same).
+    fn set_acceleration(&mut self, i: usize, a: f64) {
+        let old = self.amax[i];
+        self.adown[i] = if self.adown[i] == old { a } else { self.adown[i] * (a / old) };
+        self.amax[i] = a;
     }
 
     /// The paper's easing of each joint in alarm, with its event; false (and a fault) where a
@@ -86,7 +94,7 @@ impl Controller {
             match options.ease_paper(cap, self.joint_limits(i), braking) {
                 Ok(e) => {
                     self.vmax[i] = e.vmax;
-                    self.amax[i] = e.amax;
+                    self.set_acceleration(i, e.amax);
                     let eased = if matches!(e.estimate, Estimate::Speed(_)) { e.vmax } else { e.amax };
                     self.emit(t, EventKind::Alarm { move_id: cur.id, joint: i, integrated_error: e1, limit: self.settings.alarm_error[i], early: alarms.early[i], drive_saturated: e.drive_saturated, estimate: e.estimate, estimate_used: e.estimate_used, eased });
                 }
@@ -117,7 +125,7 @@ impl Controller {
             match options.ease_scaled(k, self.joint_limits(i), braking) {
                 Ok((v, a)) => {
                     self.vmax[i] = v;
-                    self.amax[i] = a;
+                    self.set_acceleration(i, a);
                 }
                 Err(floor) => {
                     self.fault(t, FaultReason::AtFloor { joint: i, floor });
@@ -194,11 +202,12 @@ impl Controller {
         // supervisor guessed it achieves, the range is hard): at most one retry per joint.
         let mut restored = 0;
         loop {
-            let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax);
+            let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax, &self.adown);
             match plan_dyn_into(&pr, &options, &mut self.pending) {
                 Ok(()) => break,
-                Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.settings.base_amax[joint] => {
-                    self.amax[joint] = self.settings.base_amax[joint];
+                Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.move_amax[joint] => {
+                    self.amax[joint] = self.move_amax[joint];
+                    self.adown[joint] = self.move_adown[joint];
                     self.vmax[joint] = self.settings.base_vmax[joint];
                     vf[joint] = cur.velocity[joint].clamp(-self.vmax[joint], self.vmax[joint]);
                     restored += 1;
