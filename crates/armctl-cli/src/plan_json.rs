@@ -196,6 +196,10 @@ pub fn plan_error(e: &PlanError) -> Refusal {
         PlanError::NoMinimumTime { displacement, velocity, target_velocity, .. } => ("no_minimum_time", json!({"displacement": num(displacement), "velocity": num(velocity), "target_velocity": num(target_velocity)})),
         PlanError::InvalidOption { name, value } => ("invalid_option", json!({"option": name, "value": num(value)})),
         PlanError::DurationOverflow { value, bound, .. } => ("duration_overflow", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::TooManyWaypoints { got, max, .. } => ("too_many_waypoints", json!({"got": got, "max": max})),
+        PlanError::WaypointLength { waypoint, quantity, got, expected, .. } => ("waypoint_length", json!({"waypoint": waypoint, "quantity": quantity, "got": got, "expected": expected})),
+        PlanError::WaypointNotFinite { waypoint, quantity, value, .. } => ("waypoint_not_finite", json!({"waypoint": waypoint, "quantity": quantity, "value": num(value)})),
+        PlanError::WaypointOutOfRange { waypoint, quantity, value, bound, .. } => ("waypoint_out_of_range", json!({"waypoint": waypoint, "quantity": quantity, "value": num(value), "bound": num(bound)})),
     };
     let mut err = json!({"source": "planner", "kind": e.kind().as_str(), "variant": variant, "joint": e.joint(), "message": e.to_string()});
     if let (Some(o), Value::Object(x)) = (err.as_object_mut(), fields) {

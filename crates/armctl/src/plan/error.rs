@@ -184,6 +184,57 @@ pub enum PlanError {
         /// The longest plan (s).
         bound: f64,
     },
+    /// More intermediate waypoints than [`MAX_WAYPOINTS`](super::MAX_WAYPOINTS).
+    #[error("joint {joint}: a waypoint plan takes at most {max} waypoints, got {got}")]
+    TooManyWaypoints {
+        /// Always 0.
+        joint: usize,
+        /// Waypoints given.
+        got: usize,
+        /// The largest number taken.
+        max: usize,
+    },
+    /// A waypoint's position or pass-through velocity has the wrong number of entries.
+    #[error("waypoint {waypoint}: {quantity} has {got} entries for {expected} joints (joint {joint} is the first missing or extra)")]
+    WaypointLength {
+        /// The first joint missing or extra (the smaller of `got` and `expected`).
+        joint: usize,
+        /// Waypoint index (from 0).
+        waypoint: usize,
+        /// "position" or "velocity".
+        quantity: &'static str,
+        /// Entries given.
+        got: usize,
+        /// Entries expected (the problem's joint count).
+        expected: usize,
+    },
+    /// A waypoint's position or pass-through velocity is NaN or infinite.
+    #[error("waypoint {waypoint}, joint {joint}: {quantity} is {value}, which is not a finite number")]
+    WaypointNotFinite {
+        /// Joint index.
+        joint: usize,
+        /// Waypoint index (from 0).
+        waypoint: usize,
+        /// "position" or "velocity".
+        quantity: &'static str,
+        /// The offending value (rad or rad/s).
+        value: f64,
+    },
+    /// A waypoint's position lies outside [`min_position`, `max_position`], or its fixed
+    /// pass-through velocity outside [`min_velocity`, `max_velocity`].
+    #[error("waypoint {waypoint}, joint {joint}: {quantity} {value} is beyond the bound {bound}")]
+    WaypointOutOfRange {
+        /// Joint index.
+        joint: usize,
+        /// Waypoint index (from 0).
+        waypoint: usize,
+        /// "position" or "velocity".
+        quantity: &'static str,
+        /// The offending value (rad or rad/s).
+        value: f64,
+        /// The bound it passes (rad or rad/s).
+        bound: f64,
+    },
 }
 
 /// The class of a [`PlanError`], for code that reacts to the class rather than the detail.
@@ -233,11 +284,15 @@ impl PlanError {
             | PlanError::OutOfScale { .. }
             | PlanError::PrecisionLoss { .. }
             | PlanError::NoMinimumTime { .. }
-            | PlanError::InvalidOption { .. } => PlanErrorKind::InvalidInput,
+            | PlanError::InvalidOption { .. }
+            | PlanError::TooManyWaypoints { .. }
+            | PlanError::WaypointLength { .. }
+            | PlanError::WaypointNotFinite { .. } => PlanErrorKind::InvalidInput,
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
             | PlanError::PathOutOfRange { .. }
-            | PlanError::DurationOverflow { .. } => PlanErrorKind::OutOfReach,
+            | PlanError::DurationOverflow { .. }
+            | PlanError::WaypointOutOfRange { .. } => PlanErrorKind::OutOfReach,
             PlanError::Illogical { .. } => PlanErrorKind::Illogical,
             PlanError::InfeasibleDuration { .. } => PlanErrorKind::InfeasibleDuration,
         }
@@ -260,8 +315,23 @@ impl PlanError {
             | PlanError::PathOutOfRange { joint, .. }
             | PlanError::Illogical { joint, .. }
             | PlanError::InfeasibleDuration { joint, .. }
-            | PlanError::DurationOverflow { joint, .. } => Some(joint),
+            | PlanError::DurationOverflow { joint, .. }
+            | PlanError::TooManyWaypoints { joint, .. }
+            | PlanError::WaypointLength { joint, .. }
+            | PlanError::WaypointNotFinite { joint, .. }
+            | PlanError::WaypointOutOfRange { joint, .. } => Some(joint),
             PlanError::InvalidOption { .. } => None,
+        }
+    }
+
+    /// The waypoint the error names (index from 0 into the waypoint list), for the refusals of
+    /// [`plan_waypoints`](super::plan_waypoints) that concern one waypoint; `None` otherwise.
+    pub fn waypoint(&self) -> Option<usize> {
+        match *self {
+            PlanError::WaypointLength { waypoint, .. }
+            | PlanError::WaypointNotFinite { waypoint, .. }
+            | PlanError::WaypointOutOfRange { waypoint, .. } => Some(waypoint),
+            _ => None,
         }
     }
 }

@@ -12,7 +12,9 @@
 //! `validation` (legal calls), `brake` (a start above the velocity limit), `step1` (minimum time
 //! and blocked interval), `step2` (one joint's profile of a given duration, both shapes, the
 //! relaxation), `synchronization` (the common time-to-go, the policies, the final checks), and
-//! `dynamic` (the run-time joint-count entry, [`plan_dyn`], which runs the same core).
+//! `dynamic` (the run-time joint-count entry, [`plan_dyn`], which runs the same core), and
+//! `waypoints` (a movement through intermediate positions, [`plan_waypoints`]: exact sections
+//! chained with the pass-through velocities chosen for the least total time).
 //!
 //! # The two steps
 //!
@@ -201,6 +203,7 @@ mod step1;
 mod step2;
 mod synchronization;
 mod validation;
+mod waypoints;
 
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::{PlanError, PlanErrorKind};
@@ -210,6 +213,10 @@ pub use single::{
     min_time_profile, min_time_profile_limits, JointLimits,
 };
 pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
+pub use waypoints::{
+    plan_waypoints, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS,
+    MAX_SWEEPS, MAX_WAYPOINTS,
+};
 
 use step1::JointStep1;
 use synchronization::{plan_core, Inputs, Outputs};

@@ -1,0 +1,532 @@
+//! Waypoints: one movement from a start state through a sequence of intermediate positions to a
+//! target state, in second order (acceleration-limited), each waypoint passed exactly.
+//!
+//! The movement is cut at the waypoints into *sections*, each an [`Exact`](super::Synchronization::Exact)
+//! plan of the run-time joint count ([`plan_dyn`]) from one waypoint to the next, the end
+//! velocity of one section the start velocity of the next. So the trajectory is continuous in
+//! position and velocity (the acceleration steps, as at every corner of a second-order plan),
+//! every joint is at every waypoint at the same instant — the section boundary — and the final
+//! state is the target exactly. Sections are planned with illogical calls allowed (a joint
+//! may overshoot a waypoint and come back) and the problem's position bounds kept.
+//!
+//! # Choosing the pass-through velocities
+//!
+//! A waypoint with [`Waypoint::velocity`] set is passed with that velocity. Elsewhere the planner
+//! chooses each joint's velocity (rad/s, within [`min_velocity`, `max_velocity`]) for the least
+//! total time. The total is the sum of the sections' durations and a waypoint's velocities enter
+//! only the two sections beside it, so one joint's velocity at one waypoint is a search of one
+//! variable over two planner calls an evaluation:
+//!
+//! 1. Start from the best of three feasible guesses: every joint at rest at every waypoint
+//!    (always plannable where the waypoints are inside the bounds, stopping at each); the
+//!    largest speed from which a joint that keeps its direction on both sides can still
+//!    accelerate from rest within the section before and stop within the section after
+//!    (√(2·a·d), its velocity limit at most; 0 where it reverses or stands); that speed capped
+//!    at the sum of the mean speeds of the two neighbouring sections of the at-rest plan (what
+//!    suits a joint that another one governs).
+//! 2. Coordinate descent: for each waypoint and joint in turn, a grid of
+//!    [`GRID`] + 1 velocities over the joint's velocity range (and the current one), then a
+//!    golden-section refinement of [`GOLDEN_STEPS`] steps in the bracket around the best grid
+//!    point; a change is kept only if it shortens the total. Up to
+//!    [`WaypointOptions::sweeps`] sweeps (at most [`MAX_SWEEPS`]), stopping early when a sweep
+//!    gains nothing.
+//!
+//! A velocity whose section the planner refuses (a bound it would leave, say) counts as
+//! infinitely slow, so the result is always a plan that was actually made, never slower than
+//! stopping at each waypoint, and the work is bounded (at most
+//! `sweeps · waypoints · joints · (GRID + 2 + GOLDEN_STEPS)` evaluations). It is a local search:
+//! section durations are maxima over joints with blocked intervals, so the total is neither
+//! smooth nor convex in the velocities and nothing proves the optimum global; BENCHMARKS.md
+//! reports the gap to a random-restart search. The same input gives the same plan bit for
+//! bit. Only the exact policy is offered: the paper's policy may relax a section's final
+//! velocity, which would break the chain at the next waypoint.
+//!
+//! # Storage
+//!
+//! [`WaypointTrajectory`] holds up to [`MAX_WAYPOINTS`] waypoints (so [`MAX_SECTIONS`]
+//! sections) in fixed arrays: [`plan_waypoints`] allocates nothing and can run in a control
+//! loop's thread. The price is size (about 90 KB): keep one and plan into it, or box it.
+
+// NaN-aware comparisons (`!(x >= lo)`) are written that way on purpose.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use super::dynamic::{plan_dyn_into, DynProblem, DynTrajectory};
+use super::profile::JointState;
+use super::{PlanError, PlanOptions, Shape, Synchronization};
+use crate::MAX_DOF;
+
+/// The most intermediate waypoints one plan takes.
+pub const MAX_WAYPOINTS: usize = 32;
+/// The most sections a waypoint plan has (one more than its waypoints).
+pub const MAX_SECTIONS: usize = MAX_WAYPOINTS + 1;
+/// The most coordinate-descent sweeps [`plan_waypoints`] makes, whatever
+/// [`WaypointOptions::sweeps`] asks.
+pub const MAX_SWEEPS: usize = 8;
+/// Intervals of the coarse grid over a joint's velocity range in each one-variable search.
+pub const GRID: usize = 8;
+/// Golden-section steps refining each one-variable search.
+pub const GOLDEN_STEPS: usize = 16;
+
+/// One intermediate waypoint: positions (rad) of the first `dof` joints, and optionally the
+/// velocities (rad/s) to pass them with (`None`: chosen by the planner).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waypoint {
+    /// Positions (rad); entries past the problem's `dof` are ignored.
+    pub position: [f64; MAX_DOF],
+    /// Fixed pass-through velocities (rad/s), within [`min_velocity`, `max_velocity`]; `None`:
+    /// chosen for the least total time.
+    pub velocity: Option<[f64; MAX_DOF]>,
+}
+
+impl Waypoint {
+    /// A waypoint at `position` (rad; up to [`MAX_DOF`] entries, missing ones 0) whose
+    /// velocities the planner chooses.
+    pub fn new(position: &[f64]) -> Self {
+        let mut p = [0.0; MAX_DOF];
+        for (d, s) in p.iter_mut().zip(position) {
+            *d = *s;
+        }
+        Self { position: p, velocity: None }
+    }
+
+    /// Waypoint number `index` of a `dof`-joint problem from slices (what a binding gets): each
+    /// must have exactly `dof` entries, else [`PlanError::WaypointLength`] naming the waypoint,
+    /// the quantity and the first missing or extra joint.
+    pub fn from_slices(index: usize, dof: usize, position: &[f64], velocity: Option<&[f64]>) -> Result<Self, PlanError> {
+        let check = |quantity, got: usize| {
+            if got == dof && dof <= MAX_DOF {
+                Ok(())
+            } else {
+                Err(PlanError::WaypointLength { joint: got.min(dof), waypoint: index, quantity, got, expected: dof })
+            }
+        };
+        check("position", position.len())?;
+        let mut w = Self::new(position);
+        if let Some(v) = velocity {
+            check("velocity", v.len())?;
+            let mut a = [0.0; MAX_DOF];
+            a[..dof].copy_from_slice(v);
+            w.velocity = Some(a);
+        }
+        Ok(w)
+    }
+}
+
+/// A waypoint problem: `problem` holds the start state (`position`, `velocity`), the final
+/// target (`target_position`, `target_velocity`), the limits (per direction where set) and the
+/// position bounds, for `problem.dof` joints; `waypoints` are passed in order between them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaypointProblem<'a> {
+    /// Start, target, limits and bounds (units as [`DynProblem`]: rad, rad/s, rad/s²).
+    pub problem: DynProblem,
+    /// Intermediate waypoints, at most [`MAX_WAYPOINTS`] (none: a single exact plan).
+    pub waypoints: &'a [Waypoint],
+}
+
+/// Options of [`plan_waypoints`]. The sections are always planned with
+/// [`Synchronization::Exact`] and illogical calls allowed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaypointOptions {
+    /// Velocity shape of every section (default [`Shape::Spread`]); it changes no duration.
+    pub shape: Shape,
+    /// As [`PlanOptions::daring_fraction`] (dimensionless, default 0.8).
+    pub daring_fraction: f64,
+    /// As [`PlanOptions::forbid_overspeed`] (default false); it changes no duration.
+    pub forbid_overspeed: bool,
+    /// Coordinate-descent sweeps over the free pass-through velocities (default 4, at most
+    /// [`MAX_SWEEPS`]; 0 keeps the best of the starting guesses).
+    pub sweeps: usize,
+}
+
+impl Default for WaypointOptions {
+    fn default() -> Self {
+        Self { shape: Shape::Spread, daring_fraction: 0.8, forbid_overspeed: false, sweeps: 4 }
+    }
+}
+
+impl WaypointOptions {
+    /// The options every section is planned with.
+    pub fn section_options(&self) -> PlanOptions {
+        PlanOptions {
+            synchronization: Synchronization::Exact,
+            shape: self.shape,
+            daring_fraction: self.daring_fraction,
+            reject_illogical: false,
+            forbid_overspeed: self.forbid_overspeed,
+        }
+    }
+}
+
+/// A movement through waypoints: its sections (each a [`DynTrajectory`]) with their start
+/// times, and the pass-through velocities. Sample it with [`WaypointTrajectory::at`].
+#[derive(Debug, Clone, Copy)]
+pub struct WaypointTrajectory {
+    dof: usize,
+    sections: usize,
+    plans: [DynTrajectory; MAX_SECTIONS],
+    /// start time of each section and, last, the total duration (s)
+    starts: [f64; MAX_SECTIONS + 1],
+    velocities: [[f64; MAX_DOF]; MAX_WAYPOINTS],
+    evaluations: usize,
+}
+
+impl Default for WaypointTrajectory {
+    /// One joint at rest at 0 rad, one empty section: a slot for [`plan_waypoints`].
+    fn default() -> Self {
+        Self {
+            dof: 1,
+            sections: 1,
+            plans: [DynTrajectory::default(); MAX_SECTIONS],
+            starts: [0.0; MAX_SECTIONS + 1],
+            velocities: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
+            evaluations: 0,
+        }
+    }
+}
+
+impl PartialEq for WaypointTrajectory {
+    fn eq(&self, o: &Self) -> bool {
+        let (n, s) = (self.dof, self.sections);
+        n == o.dof
+            && s == o.sections
+            && self.plans[..s] == o.plans[..s]
+            && self.starts[..=s] == o.starts[..=s]
+            && (0..s - 1).all(|k| self.velocities[k][..n] == o.velocities[k][..n])
+    }
+}
+
+impl WaypointTrajectory {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+    /// Total duration (s).
+    pub fn duration(&self) -> f64 {
+        self.starts[self.sections]
+    }
+    /// The sections, in order: section k runs from waypoint k − 1 (the start for k = 0) to
+    /// waypoint k (the target for the last), its own time from 0.
+    pub fn sections(&self) -> &[DynTrajectory] {
+        &self.plans[..self.sections]
+    }
+    /// When each section starts (s from the start of the movement).
+    pub fn section_start_times(&self) -> &[f64] {
+        &self.starts[..self.sections]
+    }
+    /// Number of intermediate waypoints.
+    pub fn waypoint_count(&self) -> usize {
+        self.sections - 1
+    }
+    /// When waypoint `k` is passed (s); `None` past the last waypoint.
+    pub fn waypoint_time(&self, k: usize) -> Option<f64> {
+        (k + 1 < self.sections).then(|| self.starts[k + 1])
+    }
+    /// The velocities (rad/s, one per joint) waypoint `k` is passed with: given or chosen.
+    /// `None` past the last waypoint.
+    pub fn waypoint_velocity(&self, k: usize) -> Option<&[f64]> {
+        (k + 1 < self.sections).then(|| &self.velocities[k][..self.dof])
+    }
+    /// Planner calls the choice of the pass-through velocities made (a measure of its work).
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+    /// The section running at `t` (s): the last that starts at or before `t`; 0 before the
+    /// start or for a NaN time.
+    pub fn section_at(&self, t: f64) -> usize {
+        // sections() start times are non-decreasing: binary search for the last start ≤ t
+        let starts = &self.starts[..self.sections];
+        if !(t >= 0.0) {
+            return 0;
+        }
+        starts.partition_point(|&s| s <= t).saturating_sub(1)
+    }
+    /// The state of every joint at `t` (s) into `out` (its first `dof` entries). Before 0: the
+    /// start state; after the end: the final velocity continued with zero acceleration; a NaN
+    /// time gives the start state (as [`DynTrajectory::at_into`]). Bounded work, no allocation.
+    pub fn at_into(&self, t: f64, out: &mut [JointState]) {
+        let k = self.section_at(t);
+        self.plans[k].at_into(t - self.starts[k], out);
+    }
+    /// The state of every joint at `t` (s); entries past `dof` are at rest at 0.
+    pub fn at(&self, t: f64) -> [JointState; MAX_DOF] {
+        let mut out = [JointState::default(); MAX_DOF];
+        self.at_into(t, &mut out);
+        out
+    }
+}
+
+/// The points and velocities of a chain being optimised.
+struct Chain<'p> {
+    base: &'p DynProblem,
+    options: PlanOptions,
+    /// positions of start, waypoints, target
+    points: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
+    /// velocities at those points
+    vel: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
+    /// section durations (s), +inf where refused
+    times: [f64; MAX_SECTIONS],
+    sections: usize,
+    evaluations: usize,
+    scratch: DynTrajectory,
+}
+
+impl Chain<'_> {
+    fn section_problem(&self, k: usize, v_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> DynProblem {
+        let mut p = *self.base;
+        p.position = self.points[k];
+        p.velocity = *v_in;
+        p.target_position = self.points[k + 1];
+        p.target_velocity = *v_out;
+        p
+    }
+    /// Section `k`'s duration with the given end velocities (s), +inf where refused.
+    fn time_with(&mut self, k: usize, v_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> f64 {
+        let p = self.section_problem(k, v_in, v_out);
+        self.evaluations += 1;
+        match plan_dyn_into(&p, &self.options, &mut self.scratch) {
+            Ok(()) => self.scratch.duration(),
+            Err(_) => f64::INFINITY,
+        }
+    }
+    fn all_times(&mut self) -> f64 {
+        let mut total = 0.0;
+        for k in 0..self.sections {
+            let (a, b) = (self.vel[k], self.vel[k + 1]);
+            self.times[k] = self.time_with(k, &a, &b);
+            total += self.times[k];
+        }
+        total
+    }
+    fn total(&self) -> f64 {
+        self.times[..self.sections].iter().sum()
+    }
+    /// The two sections beside waypoint point `k` with joint `j`'s velocity there set to `v`.
+    fn pair(&mut self, k: usize, j: usize, v: f64) -> (f64, f64) {
+        let mut w = self.vel[k];
+        w[j] = v;
+        let (a, b) = (self.vel[k - 1], self.vel[k + 1]);
+        let t0 = self.time_with(k - 1, &a, &w);
+        if t0 == f64::INFINITY {
+            return (t0, t0);
+        }
+        (t0, self.time_with(k, &w, &b))
+    }
+}
+
+fn lower_velocity(p: &DynProblem, j: usize) -> f64 {
+    p.min_velocity.map_or(-p.max_velocity[j], |m| m[j])
+}
+fn lower_acceleration(p: &DynProblem, j: usize) -> f64 {
+    p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j])
+}
+
+/// Plans a movement through `problem.waypoints` into `out` (see the module documentation).
+///
+/// Refused with a [`PlanError`]: more than [`MAX_WAYPOINTS`] waypoints
+/// ([`PlanError::TooManyWaypoints`]); a waypoint position or fixed velocity that is not finite
+/// ([`PlanError::WaypointNotFinite`]) or outside the position bounds or velocity limits
+/// ([`PlanError::WaypointOutOfRange`]), each naming the joint, the waypoint and the bound; and
+/// otherwise what [`plan_dyn`](super::plan_dyn) refuses for a section (bad limits or start or
+/// target, a path out of the bounds) where no choice of the free velocities helps. Never
+/// panics; allocates nothing; bounded work. On error `out` holds no meaningful plan.
+pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, out: &mut WaypointTrajectory) -> Result<(), PlanError> {
+    let base = &problem.problem;
+    let n = base.dof;
+    let wps = problem.waypoints;
+    if n == 0 {
+        return Err(PlanError::NoJoints { joint: 0 });
+    }
+    if n > MAX_DOF {
+        return Err(PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF });
+    }
+    if wps.len() > MAX_WAYPOINTS {
+        return Err(PlanError::TooManyWaypoints { joint: 0, got: wps.len(), max: MAX_WAYPOINTS });
+    }
+    for (w, wp) in wps.iter().enumerate() {
+        for j in 0..n {
+            let p = wp.position[j];
+            if !p.is_finite() {
+                return Err(PlanError::WaypointNotFinite { joint: j, waypoint: w, quantity: "position", value: p });
+            }
+            let (lo, hi) = (base.min_position[j], base.max_position[j]);
+            if p < lo || p > hi {
+                let bound = if p < lo { lo } else { hi };
+                return Err(PlanError::WaypointOutOfRange { joint: j, waypoint: w, quantity: "position", value: p, bound });
+            }
+            if let Some(v) = wp.velocity {
+                let v = v[j];
+                if !v.is_finite() {
+                    return Err(PlanError::WaypointNotFinite { joint: j, waypoint: w, quantity: "velocity", value: v });
+                }
+                let (lo, hi) = (lower_velocity(base, j), base.max_velocity[j]);
+                if v < lo || v > hi {
+                    let bound = if v < lo { lo } else { hi };
+                    return Err(PlanError::WaypointOutOfRange { joint: j, waypoint: w, quantity: "velocity", value: v, bound });
+                }
+            }
+        }
+    }
+    let sections = wps.len() + 1;
+    let mut c = Chain {
+        base,
+        options: options.section_options(),
+        points: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
+        vel: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
+        times: [0.0; MAX_SECTIONS],
+        sections,
+        evaluations: 0,
+        scratch: DynTrajectory::default(),
+    };
+    c.points[0] = base.position;
+    c.vel[0] = base.velocity;
+    for (k, wp) in wps.iter().enumerate() {
+        c.points[k + 1] = wp.position;
+        c.vel[k + 1] = wp.velocity.unwrap_or([0.0; MAX_DOF]);
+    }
+    c.points[sections] = base.target_position;
+    c.vel[sections] = base.target_velocity;
+    let free = |k: usize| k >= 1 && k < sections && wps[k - 1].velocity.is_none();
+
+    // guess 1: at rest at every free waypoint
+    let rest_total = c.all_times();
+    let rest_times = c.times;
+    let rest_vel = c.vel;
+    let mut best = (rest_total, c.vel, c.times);
+    // guesses 2 and 3: the braking speed, and it capped by the neighbouring mean speeds
+    if wps.iter().any(|w| w.velocity.is_none()) {
+        for capped in [false, true] {
+            for k in 1..sections {
+                if !free(k) {
+                    continue;
+                }
+                for j in 0..n {
+                    let d1 = c.points[k][j] - c.points[k - 1][j];
+                    let d2 = c.points[k + 1][j] - c.points[k][j];
+                    let mut v = 0.0;
+                    if d1 * d2 > 0.0 {
+                        let (up, dn) = (base.max_acceleration[j], -lower_acceleration(base, j));
+                        let (lim, acc_from, stop) = if d1 > 0.0 {
+                            (base.max_velocity[j], up, dn)
+                        } else {
+                            (-lower_velocity(base, j), dn, up)
+                        };
+                        let mut s = lim.min((2.0 * acc_from * d1.abs()).sqrt()).min((2.0 * stop * d2.abs()).sqrt());
+                        if capped {
+                            let m = d1.abs() / rest_times[k - 1] + d2.abs() / rest_times[k];
+                            s = s.min(m);
+                        }
+                        v = if d1 > 0.0 { s } else { -s };
+                    }
+                    // a NaN from a bad limit stays at rest: the section reports the limit
+                    c.vel[k][j] = if v.is_finite() { v } else { 0.0 };
+                }
+            }
+            let t = c.all_times();
+            if t < best.0 {
+                best = (t, c.vel, c.times);
+            }
+            c.vel = rest_vel;
+        }
+    }
+    if best.0 == f64::INFINITY {
+        // nothing plannable: report the at-rest chain's first refusal
+        c.vel = rest_vel;
+        for k in 0..sections {
+            let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
+            plan_dyn_into(&p, &c.options, &mut out.plans[k])?;
+        }
+    }
+    c.vel = best.1;
+    c.times = best.2;
+
+    // coordinate descent
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..options.sweeps.min(MAX_SWEEPS) {
+        let before = c.total();
+        for k in 1..sections {
+            if !free(k) {
+                continue;
+            }
+            for j in 0..n {
+                let (lo, hi) = (lower_velocity(base, j), base.max_velocity[j]);
+                if !(lo < hi) || !lo.is_finite() || !hi.is_finite() {
+                    continue;
+                }
+                let cur = c.vel[k][j];
+                let mut bv = cur;
+                let mut bt = c.times[k - 1] + c.times[k];
+                let mut bpair = (c.times[k - 1], c.times[k]);
+                let mut grid = [0.0; GRID + 1];
+                let mut ib = usize::MAX;
+                for (i, g) in grid.iter_mut().enumerate() {
+                    *g = lo + (hi - lo) * (i as f64 / GRID as f64);
+                    let pr = c.pair(k, j, *g);
+                    if pr.0 + pr.1 < bt {
+                        (bv, bt, bpair, ib) = (*g, pr.0 + pr.1, pr, i);
+                    }
+                }
+                if lo < 0.0 && hi > 0.0 && bv != 0.0 {
+                    let pr = c.pair(k, j, 0.0);
+                    if pr.0 + pr.1 < bt {
+                        (bv, bt, bpair, ib) = (0.0, pr.0 + pr.1, pr, usize::MAX);
+                    }
+                }
+                // bracket around the best grid point, or around the current value
+                let (mut a, mut b) = if ib != usize::MAX {
+                    (grid[ib.saturating_sub(1)], grid[(ib + 1).min(GRID)])
+                } else {
+                    let h = (hi - lo) / GRID as f64;
+                    ((bv - h).max(lo), (bv + h).min(hi))
+                };
+                let mut x1 = b - phi * (b - a);
+                let mut x2 = a + phi * (b - a);
+                let mut p1 = c.pair(k, j, x1);
+                let mut p2 = c.pair(k, j, x2);
+                for _ in 0..GOLDEN_STEPS {
+                    for (x, p) in [(x1, p1), (x2, p2)] {
+                        if p.0 + p.1 < bt {
+                            (bv, bt, bpair) = (x, p.0 + p.1, p);
+                        }
+                    }
+                    if p1.0 + p1.1 <= p2.0 + p2.1 {
+                        b = x2;
+                        (x2, p2) = (x1, p1);
+                        x1 = b - phi * (b - a);
+                        p1 = c.pair(k, j, x1);
+                    } else {
+                        a = x1;
+                        (x1, p1) = (x2, p2);
+                        x2 = a + phi * (b - a);
+                        p2 = c.pair(k, j, x2);
+                    }
+                }
+                for (x, p) in [(x1, p1), (x2, p2)] {
+                    if p.0 + p.1 < bt {
+                        (bv, bt, bpair) = (x, p.0 + p.1, p);
+                    }
+                }
+                c.vel[k][j] = bv;
+                (c.times[k - 1], c.times[k]) = bpair;
+            }
+        }
+        if !(c.total() < before) {
+            break;
+        }
+    }
+
+    // the plan itself, section by section
+    out.dof = n;
+    out.sections = sections;
+    out.starts[0] = 0.0;
+    for k in 0..sections {
+        let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
+        plan_dyn_into(&p, &c.options, &mut out.plans[k])?;
+        out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
+    }
+    for k in 1..sections {
+        out.velocities[k - 1] = c.vel[k];
+    }
+    out.evaluations = c.evaluations;
+    Ok(())
+}
+
