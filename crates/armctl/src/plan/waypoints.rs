@@ -24,8 +24,10 @@
 //!    (√(2·a·d), its velocity limit at most; 0 where it reverses or stands); that speed capped
 //!    at the sum of the mean speeds of the two neighbouring sections of the at-rest plan (what
 //!    suits a joint that another one governs).
-//! 2. Coordinate descent: for each waypoint and joint in turn, a grid of
-//!    [`GRID`] + 1 velocities over the joint's velocity range (and the current one), then a
+//! 2. Coordinate descent: for each waypoint and joint in turn, a grid of [`GRID`] + 1
+//!    velocities over the joint's velocity range — cut to ±√(v² + 2·a·d) with v a neighbour's
+//!    velocity and d the distance to it (a is the larger acceleration limit): beyond it a
+//!    section must add motion to build up the speed — and rest, then a
 //!    golden-section refinement of [`GOLDEN_STEPS`] steps in the bracket around the best grid
 //!    point; a change is kept only if it shortens the total. Up to
 //!    [`WaypointOptions::sweeps`] sweeps (at most [`MAX_SWEEPS`]), stopping early when a sweep
@@ -448,7 +450,14 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
                 continue;
             }
             for j in 0..n {
-                let (lo, hi) = (lower_velocity(base, j), base.max_velocity[j]);
+                // beyond the speed reachable from either neighbour's state over the distance
+                // to it, a section must add motion to build up speed: searched no further
+                let (vlo, vhi) = (lower_velocity(base, j), base.max_velocity[j]);
+                let a_big = base.max_acceleration[j].max(-lower_acceleration(base, j));
+                let reach = |v: f64, d: f64| (v * v + 2.0 * a_big * d.abs()).sqrt();
+                let r = reach(c.vel[k - 1][j], c.points[k][j] - c.points[k - 1][j])
+                    .max(reach(c.vel[k + 1][j], c.points[k + 1][j] - c.points[k][j]));
+                let (lo, hi) = (vlo.max(-r), vhi.min(r));
                 if !(lo < hi) || !lo.is_finite() || !hi.is_finite() {
                     continue;
                 }
@@ -459,7 +468,7 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
                 let mut grid = [0.0; GRID + 1];
                 let mut ib = usize::MAX;
                 for (i, g) in grid.iter_mut().enumerate() {
-                    *g = lo + (hi - lo) * (i as f64 / GRID as f64);
+                    *g = if i == GRID { hi } else { lo + (hi - lo) * (i as f64 / GRID as f64) };
                     let pr = c.pair(k, j, *g);
                     if pr.0 + pr.1 < bt {
                         (bv, bt, bpair, ib) = (*g, pr.0 + pr.1, pr, i);
