@@ -182,6 +182,17 @@ fn straight_line_through_the_midpoint_is_one_triangle() {
         assert!((v - (a * d).sqrt()).abs() < 1e-6, "pass-through {v}");
         check(&p, &wps, &tr).unwrap();
     }
+    // three waypoints evenly along 0 → 4: the triangle passes them at √2, 2 and √2 rad/s (a = 1)
+    // and takes 2·√(4/1) = 4 s; the braking-speed guess gives √2 at the middle, so only the
+    // search finds it
+    let p = problem(1, &[0.0], &[4.0], &[100.0], &[1.0]);
+    let wps = [Waypoint::new(&[1.0]), Waypoint::new(&[2.0]), Waypoint::new(&[3.0])];
+    let tr = plan(&p, &wps).unwrap();
+    assert!((tr.duration() - 4.0).abs() < 1e-6, "{}", tr.duration());
+    for (w, want) in [2f64.sqrt(), 2.0, 2f64.sqrt()].into_iter().enumerate() {
+        assert!((tr.waypoint_velocity(w).unwrap()[0] - want).abs() < 1e-3, "waypoint {w}: {:?}", tr.waypoint_velocity(w));
+    }
+    check(&p, &wps, &tr).unwrap();
 }
 
 /// (c) Never slower than a brute-force grid over the pass-through velocities (each section planned
@@ -198,6 +209,9 @@ fn never_slower_than_a_grid_search() {
         (problem(2, &[0.0, 0.0], &[2.0, -1.0], &[1.0, 2.0], &[1.0, 3.0]), vec![Waypoint::new(&[1.0, 0.5])]),
         (problem(2, &[0.0, 1.0], &[1.0, 1.0], &[2.0, 0.7], &[4.0, 1.0]), vec![Waypoint::new(&[0.3, 1.8])]),
         (problem(2, &[0.0, 0.0], &[3.0, 1.0], &[1.5, 1.0], &[2.0, 0.8]), vec![Waypoint::new(&[1.0, 0.5]), Waypoint::new(&[2.0, 0.2])]),
+        (problem(2, &[0.0, 0.0], &[4.0, 1.0], &[2.0, 3.0], &[1.0, 2.0]), vec![Waypoint::new(&[2.0, 0.6])]),
+        (problem(1, &[0.0], &[6.0], &[1.2], &[1.0]), vec![Waypoint::new(&[2.0]), Waypoint::new(&[4.5])]),
+        (problem(1, &[0.0], &[2.0], &[5.0], &[1.0]), vec![Waypoint::new(&[0.4]), Waypoint::new(&[1.1])]),
     ];
     for (mut p, wps) in cases {
         p.velocity[0] = 0.3;
@@ -245,6 +259,8 @@ fn never_slower_than_a_grid_search() {
             .collect();
         let again = chain_time(&p, &wps, &vel);
         assert!((again - tr.duration()).abs() < 1e-9 * (1.0 + again), "{again} vs {}", tr.duration());
+        let stop = chain_time(&p, &wps, &vec![[0.0; MAX_DOF]; wps.len()]);
+        eprintln!("{} joints, {} waypoints: {} s, grid {best} s, stopping {stop} s", n, wps.len(), tr.duration());
         assert!(tr.duration() <= best + 1e-9 * (1.0 + best), "{:?}: {} slower than the grid's {best}", wps, tr.duration());
     }
 }
