@@ -214,7 +214,7 @@ pub use single::{
 };
 pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
 pub use waypoints::{
-    plan_waypoints, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS,
+    plan_waypoints, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS, RANDOM_STEPS,
     MAX_SWEEPS, MAX_WAYPOINTS,
 };
 

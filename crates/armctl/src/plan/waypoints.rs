@@ -17,31 +17,36 @@
 //! only the two sections beside it, so one joint's velocity at one waypoint is a search of one
 //! variable over two planner calls an evaluation:
 //!
-//! 1. Start from the best of three feasible guesses: every joint at rest at every waypoint
-//!    (always plannable where the waypoints are inside the bounds, stopping at each); the
-//!    largest speed from which a joint that keeps its direction on both sides can still
-//!    accelerate from rest within the section before and stop within the section after
-//!    (√(2·a·d), its velocity limit at most; 0 where it reverses or stands); that speed capped
-//!    at the sum of the mean speeds of the two neighbouring sections of the at-rest plan (what
-//!    suits a joint that another one governs).
+//! 1. Three guesses, the shortest kept: every joint at rest at every waypoint (always
+//!    plannable where the waypoints are inside the bounds: stopping at each); the largest speed
+//!    from which a joint that keeps its direction on both sides can still accelerate from rest
+//!    within the section before and stop within the section after (√(2·a·d), its velocity limit
+//!    at most; 0 where it reverses or stands); that speed capped at the sum of the mean speeds
+//!    of the two neighbouring sections of the at-rest plan (what suits a joint that another one
+//!    governs).
 //! 2. Coordinate descent: for each waypoint and joint in turn, a grid of [`GRID`] + 1
 //!    velocities over the joint's velocity range — cut to ±√(v² + 2·a·d) with v a neighbour's
-//!    velocity and d the distance to it (a is the larger acceleration limit): beyond it a
-//!    section must add motion to build up the speed — and rest, then a
-//!    golden-section refinement of [`GOLDEN_STEPS`] steps in the bracket around the best grid
-//!    point; a change is kept only if it shortens the total. Up to
-//!    [`WaypointOptions::sweeps`] sweeps (at most [`MAX_SWEEPS`]), stopping early when a sweep
-//!    gains nothing.
+//!    velocity and d the distance to it (a the larger acceleration limit): beyond it a section
+//!    must add motion to build up the speed — and rest, then [`GOLDEN_STEPS`] golden-section
+//!    steps in the bracket around the best grid point; after the joints of a waypoint, the same
+//!    search over one factor (0 to 4, within the limits) scaling all its velocities together.
+//!    A change is kept only if it shortens the total. Up to [`WaypointOptions::sweeps`] sweeps
+//!    (at most [`MAX_SWEEPS`]), stopping early when a sweep gains nothing.
+//! 3. [`RANDOM_STEPS`] random steps per free waypoint of all its velocities at once (from a
+//!    fixed pseudo-random sequence, step width adapted to success), kept where they shorten
+//!    the total — a section governed by several joints is shortened only by moving them
+//!    together — then step 2 again if they gained anything.
 //!
 //! A velocity whose section the planner refuses (a bound it would leave, say) counts as
 //! infinitely slow, so the result is always a plan that was actually made, never slower than
-//! stopping at each waypoint, and the work is bounded (at most
-//! `sweeps · waypoints · joints · (GRID + 2 + GOLDEN_STEPS)` evaluations). It is a local search:
-//! section durations are maxima over joints with blocked intervals, so the total is neither
-//! smooth nor convex in the velocities and nothing proves the optimum global; BENCHMARKS.md
-//! reports the gap to a random-restart search. The same input gives the same plan bit for
-//! bit. Only the exact policy is offered: the paper's policy may relax a section's final
-//! velocity, which would break the chain at the next waypoint.
+//! stopping at each waypoint, and the work is bounded: at most about
+//! `2 · waypoints · (2 · sweeps · (joints + 1) · (GRID + 4 + GOLDEN_STEPS) + RANDOM_STEPS)`
+//! planner calls (each about a microsecond; BENCHMARKS.md gives the measured times). It is a
+//! local search: section durations are maxima over joints with blocked intervals, so the total
+//! is neither smooth nor convex in the velocities and nothing proves the optimum global;
+//! BENCHMARKS.md reports the gap to an independent random-restart search. The same input gives
+//! the same plan bit for bit. Only the exact policy is offered: the paper's policy may relax a
+//! section's final velocity, which would break the chain at the next waypoint.
 //!
 //! # Storage
 //!
@@ -68,6 +73,8 @@ pub const MAX_SWEEPS: usize = 8;
 pub const GRID: usize = 8;
 /// Golden-section steps refining each one-variable search.
 pub const GOLDEN_STEPS: usize = 16;
+/// Random whole-waypoint steps per free waypoint after the first descent.
+pub const RANDOM_STEPS: usize = 64;
 
 /// One intermediate waypoint: positions (rad) of the first `dof` joints, and optionally the
 /// velocities (rad/s) to pass them with (`None`: chosen by the planner).
@@ -306,6 +313,11 @@ impl Chain<'_> {
     fn pair(&mut self, k: usize, j: usize, v: f64) -> (f64, f64) {
         let mut w = self.vel[k];
         w[j] = v;
+        self.pair_vec(k, &w)
+    }
+    /// The two sections beside waypoint point `k` with the velocities there set to `w`.
+    fn pair_vec(&mut self, k: usize, w: &[f64; MAX_DOF]) -> (f64, f64) {
+        let w = *w;
         let (a, b) = (self.vel[k - 1], self.vel[k + 1]);
         let t0 = self.time_with(k - 1, &a, &w);
         if t0 == f64::INFINITY {
@@ -320,6 +332,173 @@ fn lower_velocity(p: &DynProblem, j: usize) -> f64 {
 }
 fn lower_acceleration(p: &DynProblem, j: usize) -> f64 {
     p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j])
+}
+
+/// The least of `f` (a pair of section durations, summed) over [`lo`, `hi`]: a grid of
+/// [`GRID`] + 1 points and rest, then golden-section steps in the bracket around the best; the
+/// current value `cur` (its point and durations) is kept unless something is strictly shorter.
+fn search_1d(lo: f64, hi: f64, cur: (f64, (f64, f64)), mut f: impl FnMut(f64) -> (f64, f64)) -> (f64, (f64, f64)) {
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut bv, mut bpair) = cur;
+    let mut bt = bpair.0 + bpair.1;
+    let mut grid = [0.0; GRID + 1];
+    let mut ib = usize::MAX;
+    for (i, g) in grid.iter_mut().enumerate() {
+        *g = if i == GRID { hi } else { lo + (hi - lo) * (i as f64 / GRID as f64) };
+        let pr = f(*g);
+        if pr.0 + pr.1 < bt {
+            (bv, bt, bpair, ib) = (*g, pr.0 + pr.1, pr, i);
+        }
+    }
+    if lo < 0.0 && hi > 0.0 && bv != 0.0 {
+        let pr = f(0.0);
+        if pr.0 + pr.1 < bt {
+            (bv, bt, bpair, ib) = (0.0, pr.0 + pr.1, pr, usize::MAX);
+        }
+    }
+    // bracket around the best grid point, or around the current value
+    let (mut a, mut b) = if ib != usize::MAX {
+        (grid[ib.saturating_sub(1)], grid[(ib + 1).min(GRID)])
+    } else {
+        let h = (hi - lo) / GRID as f64;
+        ((bv - h).max(lo), (bv + h).min(hi))
+    };
+    let mut x1 = b - phi * (b - a);
+    let mut x2 = a + phi * (b - a);
+    let mut p1 = f(x1);
+    let mut p2 = f(x2);
+    for _ in 0..GOLDEN_STEPS {
+        for (x, p) in [(x1, p1), (x2, p2)] {
+            if p.0 + p.1 < bt {
+                (bv, bt, bpair) = (x, p.0 + p.1, p);
+            }
+        }
+        if p1.0 + p1.1 <= p2.0 + p2.1 {
+            b = x2;
+            (x2, p2) = (x1, p1);
+            x1 = b - phi * (b - a);
+            p1 = f(x1);
+        } else {
+            a = x1;
+            (x1, p1) = (x2, p2);
+            x2 = a + phi * (b - a);
+            p2 = f(x2);
+        }
+    }
+    for (x, p) in [(x1, p1), (x2, p2)] {
+        if p.0 + p.1 < bt {
+            (bv, bt, bpair) = (x, p.0 + p.1, p);
+        }
+    }
+    let _ = bt;
+    (bv, bpair)
+}
+
+/// Coordinate descent over the free pass-through velocities of `c` (module documentation,
+/// step 2), from its current velocities and durations.
+fn descend(c: &mut Chain<'_>, wps: &[Waypoint], sweeps: usize) {
+    let base = c.base;
+    let n = base.dof;
+    let sections = c.sections;
+    let free = |k: usize| k >= 1 && k < sections && wps[k - 1].velocity.is_none();
+    for _ in 0..sweeps {
+        let before = c.total();
+        for k in 1..sections {
+            if !free(k) {
+                continue;
+            }
+            for j in 0..n {
+                // beyond the speed reachable from either neighbour's state over the distance
+                // to it, a section must add motion to build up speed: searched no further
+                let (vlo, vhi) = (lower_velocity(base, j), base.max_velocity[j]);
+                let a_big = base.max_acceleration[j].max(-lower_acceleration(base, j));
+                let reach = |v: f64, d: f64| (v * v + 2.0 * a_big * d.abs()).sqrt();
+                let r = reach(c.vel[k - 1][j], c.points[k][j] - c.points[k - 1][j])
+                    .max(reach(c.vel[k + 1][j], c.points[k + 1][j] - c.points[k][j]));
+                let (lo, hi) = (vlo.max(-r), vhi.min(r));
+                if !(lo < hi) || !lo.is_finite() || !hi.is_finite() {
+                    continue;
+                }
+                let cur = (c.vel[k][j], (c.times[k - 1], c.times[k]));
+                let (bv, bpair) = search_1d(lo, hi, cur, |v| c.pair(k, j, v));
+                c.vel[k][j] = bv;
+                (c.times[k - 1], c.times[k]) = bpair;
+            }
+            // the joints together: the waypoint's velocities scaled by one factor, what a
+            // section that several joints govern needs and one joint at a time cannot find
+            let w = c.vel[k];
+            let mut top = 4.0f64;
+            for j in 0..n {
+                let (vlo, vhi) = (lower_velocity(base, j), base.max_velocity[j]);
+                let lim = if w[j] > 0.0 { vhi / w[j] } else if w[j] < 0.0 { vlo / w[j] } else { f64::INFINITY };
+                top = top.min(lim);
+            }
+            if w[..n].iter().any(|&x| x != 0.0) && top > 0.0 && top.is_finite() {
+                let cur = (1.0, (c.times[k - 1], c.times[k]));
+                let (f, bpair) = search_1d(0.0, top, cur, |f| {
+                    let mut x = w;
+                    for v in x[..n].iter_mut() {
+                        *v *= f;
+                    }
+                    c.pair_vec(k, &x)
+                });
+                for v in c.vel[k][..n].iter_mut() {
+                    *v *= f;
+                }
+                (c.times[k - 1], c.times[k]) = bpair;
+            }
+        }
+        if !(c.total() < before) {
+            break;
+        }
+    }
+
+}
+
+/// Random steps of all of one waypoint's velocities at once (the waypoints in turn, each joint
+/// moved uniformly within ±σ of its velocity range, σ widened on success and narrowed on
+/// failure), kept when they shorten the total: what one variable at a time cannot find where a
+/// section is governed by several joints. The numbers come from a fixed xorshift sequence, so
+/// the result is deterministic.
+fn perturb(c: &mut Chain<'_>, wps: &[Waypoint], steps: usize) {
+    let base = c.base;
+    let n = base.dof;
+    let free: usize = wps.iter().filter(|w| w.velocity.is_none()).count();
+    if free == 0 {
+        return;
+    }
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut sigma = [0.25; MAX_WAYPOINTS + 1];
+    let mut k = 0;
+    for _ in 0..steps * free {
+        // next free waypoint point (1 ..= waypoints)
+        loop {
+            k = k % wps.len() + 1;
+            if wps[k - 1].velocity.is_none() {
+                break;
+            }
+        }
+        let mut w = c.vel[k];
+        for j in 0..n {
+            let (lo, hi) = (lower_velocity(base, j), base.max_velocity[j]);
+            let x = w[j] + uniform() * sigma[k] * 0.5 * (hi - lo);
+            w[j] = x.clamp(lo, hi);
+        }
+        let pr = c.pair_vec(k, &w);
+        if pr.0 + pr.1 < c.times[k - 1] + c.times[k] {
+            c.vel[k] = w;
+            (c.times[k - 1], c.times[k]) = pr;
+            sigma[k] = (sigma[k] * 1.5).min(1.0);
+        } else {
+            sigma[k] = (sigma[k] * 0.85).max(1e-4);
+        }
+    }
 }
 
 /// Plans a movement through `problem.waypoints` into `out` (see the module documentation).
@@ -394,6 +573,7 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
     let rest_times = c.times;
     let rest_vel = c.vel;
     let mut best = (rest_total, c.vel, c.times);
+
     // guesses 2 and 3: the braking speed, and it capped by the neighbouring mean speeds
     if wps.iter().any(|w| w.velocity.is_none()) {
         for capped in [false, true] {
@@ -438,88 +618,16 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
             plan_dyn_into(&p, &c.options, &mut out.plans[k])?;
         }
     }
-    c.vel = best.1;
-    c.times = best.2;
-
-    // coordinate descent
-    let phi = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..options.sweeps.min(MAX_SWEEPS) {
+    // coordinate descent from the best guess, then random steps of whole waypoints, then
+    // descent again
+    (c.vel, c.times) = (best.1, best.2);
+    let sweeps = options.sweeps.min(MAX_SWEEPS);
+    if best.0 < f64::INFINITY && sweeps > 0 {
+        descend(&mut c, wps, sweeps);
         let before = c.total();
-        for k in 1..sections {
-            if !free(k) {
-                continue;
-            }
-            for j in 0..n {
-                // beyond the speed reachable from either neighbour's state over the distance
-                // to it, a section must add motion to build up speed: searched no further
-                let (vlo, vhi) = (lower_velocity(base, j), base.max_velocity[j]);
-                let a_big = base.max_acceleration[j].max(-lower_acceleration(base, j));
-                let reach = |v: f64, d: f64| (v * v + 2.0 * a_big * d.abs()).sqrt();
-                let r = reach(c.vel[k - 1][j], c.points[k][j] - c.points[k - 1][j])
-                    .max(reach(c.vel[k + 1][j], c.points[k + 1][j] - c.points[k][j]));
-                let (lo, hi) = (vlo.max(-r), vhi.min(r));
-                if !(lo < hi) || !lo.is_finite() || !hi.is_finite() {
-                    continue;
-                }
-                let cur = c.vel[k][j];
-                let mut bv = cur;
-                let mut bt = c.times[k - 1] + c.times[k];
-                let mut bpair = (c.times[k - 1], c.times[k]);
-                let mut grid = [0.0; GRID + 1];
-                let mut ib = usize::MAX;
-                for (i, g) in grid.iter_mut().enumerate() {
-                    *g = if i == GRID { hi } else { lo + (hi - lo) * (i as f64 / GRID as f64) };
-                    let pr = c.pair(k, j, *g);
-                    if pr.0 + pr.1 < bt {
-                        (bv, bt, bpair, ib) = (*g, pr.0 + pr.1, pr, i);
-                    }
-                }
-                if lo < 0.0 && hi > 0.0 && bv != 0.0 {
-                    let pr = c.pair(k, j, 0.0);
-                    if pr.0 + pr.1 < bt {
-                        (bv, bt, bpair, ib) = (0.0, pr.0 + pr.1, pr, usize::MAX);
-                    }
-                }
-                // bracket around the best grid point, or around the current value
-                let (mut a, mut b) = if ib != usize::MAX {
-                    (grid[ib.saturating_sub(1)], grid[(ib + 1).min(GRID)])
-                } else {
-                    let h = (hi - lo) / GRID as f64;
-                    ((bv - h).max(lo), (bv + h).min(hi))
-                };
-                let mut x1 = b - phi * (b - a);
-                let mut x2 = a + phi * (b - a);
-                let mut p1 = c.pair(k, j, x1);
-                let mut p2 = c.pair(k, j, x2);
-                for _ in 0..GOLDEN_STEPS {
-                    for (x, p) in [(x1, p1), (x2, p2)] {
-                        if p.0 + p.1 < bt {
-                            (bv, bt, bpair) = (x, p.0 + p.1, p);
-                        }
-                    }
-                    if p1.0 + p1.1 <= p2.0 + p2.1 {
-                        b = x2;
-                        (x2, p2) = (x1, p1);
-                        x1 = b - phi * (b - a);
-                        p1 = c.pair(k, j, x1);
-                    } else {
-                        a = x1;
-                        (x1, p1) = (x2, p2);
-                        x2 = a + phi * (b - a);
-                        p2 = c.pair(k, j, x2);
-                    }
-                }
-                for (x, p) in [(x1, p1), (x2, p2)] {
-                    if p.0 + p.1 < bt {
-                        (bv, bt, bpair) = (x, p.0 + p.1, p);
-                    }
-                }
-                c.vel[k][j] = bv;
-                (c.times[k - 1], c.times[k]) = bpair;
-            }
-        }
-        if !(c.total() < before) {
-            break;
+        perturb(&mut c, wps, RANDOM_STEPS);
+        if c.total() < before {
+            descend(&mut c, wps, sweeps);
         }
     }
 
