@@ -18,12 +18,14 @@ mod plan;
 mod runlog;
 mod sim;
 mod sweep;
+mod waypoints;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     errors::register(m)?;
     plan::register(m)?;
+    waypoints::register(m)?;
     arm::register(m)?;
     sim::register(m)?;
     control::register(m)?;

@@ -461,7 +461,8 @@ def world():
     assert identifying.payload_estimate is not None
     return {"Arm": arm, "Plant": plant, "Controller": ctl, "Log": log, "Trajectory": traj,
             "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext,
-            "PayloadEstimate": identifying.payload_estimate}
+            "PayloadEstimate": identifying.payload_estimate,
+            "WaypointTrajectory": armctl.plan_waypoints([0.0, 0.0], [1.0, 0.5], [[0.4, 0.3]], [1.0, 1.0], [2.0, 2.0])}
 
 
 def calls(w, tmp):
@@ -495,6 +496,9 @@ def calls(w, tmp):
         "Trajectory.sample": [traj.sample([0.0, 0.1, 0.2])],
         "Trajectory.segments": [traj.segments(1)],
         "Planner.plan": [w["Planner"].plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0])],
+        "plan_waypoints": [armctl.plan_waypoints([0.0], [1.0], [[0.5]], [1.0], [1.0], waypoint_velocities=[None], position_limits=[[-2, 2]])],
+        "WaypointTrajectory.at_time": [w["WaypointTrajectory"].at_time(0.1)],
+        "WaypointTrajectory.sample": [w["WaypointTrajectory"].sample([0.0, 0.1, 0.2])],
         "Plant.step": [spare.step(z)],
         "Plant.measure": [spare.measure(), spare.measure(with_time=True)],
         "Plant.reset": [spare.reset(Q0), spare.reset(Q0, qd=z)],

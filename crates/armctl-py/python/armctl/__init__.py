@@ -63,10 +63,12 @@ from armctl._native import (
     ScenarioError,
     SimError,
     Trajectory,
+    WaypointTrajectory,
     critical_payload,
     evaluate,
     oracle_time_scale,
     plan,
+    plan_waypoints,
     run_scenario,
     simulate,
 )
@@ -81,6 +83,8 @@ __all__ = [
     "plan",
     "Planner",
     "Trajectory",
+    "plan_waypoints",
+    "WaypointTrajectory",
     # the arm
     "Arm",
     # the simulated arm

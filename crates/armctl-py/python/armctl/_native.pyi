@@ -758,3 +758,48 @@ def sweep_point(
     controllers: Sequence[str],
 ) -> tuple[list[dict[str, Any]], list[str], str | None]:
     """Run one grid point: rows (SI units: kg, s, rad, N·m), their CSV lines, or why it was skipped."""
+
+# --- waypoints (armctl.plan_waypoints) ---------------------------------------------------------
+
+class WaypointTrajectory:
+    """A movement through waypoints: sections of synchronised plans, continuous in position and velocity (rad or m, rad/s, rad/s², s)."""
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def duration(self) -> float:
+        """Total duration, s."""
+    @property
+    def sections(self) -> list[tuple[float, Trajectory]]:
+        """The sections in order as `(start_time s, Trajectory)`; each Trajectory runs on its own clock from 0."""
+    @property
+    def waypoint_times(self) -> _F64:
+        """When each waypoint is passed, s."""
+    @property
+    def waypoint_velocities(self) -> _F64:
+        """The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`."""
+    @property
+    def evaluations(self) -> int:
+        """Planner calls the choice of the pass-through velocities made (a count, dimensionless)."""
+    def at_time(self, t: float) -> tuple[_F64, _F64, _F64]:
+        """State at time `t` (s): (position rad, velocity rad/s, acceleration rad/s²); raises PlanError for NaN."""
+    def sample(self, ts: ArrayLike) -> tuple[_F64, _F64, _F64]:
+        """States at the times `ts` (s): (P rad, V rad/s, A rad/s²), each `(len(ts), dof)`."""
+
+def plan_waypoints(
+    position: ArrayLike,
+    target_position: ArrayLike,
+    waypoints: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    velocity: ArrayLike | None = None,
+    target_velocity: ArrayLike | None = None,
+    waypoint_velocities: Sequence[ArrayLike | None] | None = None,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
+    position_limits: ArrayLike | None = None,
+    shape: _Shape = "spread",
+    sweeps: int = 4,
+) -> WaypointTrajectory:
+    """Plans one movement through up to 32 waypoints (rad), each passed exactly, the pass-through velocities (rad/s) chosen for the least total time unless given; raises PlanError (with `.waypoint` and `.setting` for a bad waypoint)."""
