@@ -9,6 +9,7 @@
 //! Usage: `cargo run --release -p armctl --example waypoint_bench [problems per joint count]`
 //! (default 200); with `WAYPOINT_DEBUG` set it prints each problem where the search beat the
 //! planner by more than 0.1 %.
+#![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
     plan_dyn, plan_waypoints, DynProblem, PlanOptions, Problem, Synchronization, Waypoint, WaypointOptions,

@@ -52,7 +52,9 @@
 //!
 //! [`WaypointTrajectory`] holds up to [`MAX_WAYPOINTS`] waypoints (so [`MAX_SECTIONS`]
 //! sections) in fixed arrays: [`plan_waypoints`] allocates nothing and can run in a control
-//! loop's thread. The price is size (about 90 KB): keep one and plan into it, or box it.
+//! loop's thread (a Vec of sections would be smaller for short chains, but would allocate on
+//! every replan). The price is size (about 105 KB: 33 sections of 12 joints): keep one and
+//! plan into it, or box it.
 
 // NaN-aware comparisons (`!(x >= lo)`) are written that way on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
