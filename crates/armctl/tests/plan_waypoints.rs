@@ -273,6 +273,10 @@ fn never_slower_than_stopping_and_keeps_fixed_velocities() {
     let p = problem(3, &[0.0, 1.0, -1.0], &[2.0, -1.0, 0.5], &[1.0, 2.0, 0.5], &[2.0, 1.0, 3.0]);
     let mut wps = vec![Waypoint::new(&[0.5, 0.0, 0.0]), Waypoint::new(&[1.5, -0.5, 0.3]), Waypoint::new(&[1.8, 0.2, 0.4])];
     let free = plan(&p, &wps).unwrap();
+    // deterministic: the same input gives the same plan bit for bit (catches a search seeded
+    // from anything but the input)
+    assert_eq!(plan(&p, &wps).unwrap(), free);
+    assert_eq!(plan(&p, &wps).unwrap().duration().to_bits(), free.duration().to_bits());
     let stop_time = chain_time(&p, &wps, &[[0.0; MAX_DOF]; 3]);
     assert!(free.duration() < stop_time, "{} vs stopping {stop_time}", free.duration());
     wps[1].velocity = Some([0.0; MAX_DOF]);
@@ -291,8 +295,8 @@ fn never_slower_than_stopping_and_keeps_fixed_velocities() {
     assert_eq!(plan(&p, &wps[..0]).unwrap().duration(), section_time(&p, &p.position, &p.velocity, &p.target_position, &p.target_velocity));
 }
 
-/// (b) Per-direction limits: the sections keep them, and the plan is the mirror image of the
-/// mirrored problem. Catches a heuristic or search range that reads only the upper limits
+/// (b) Per-direction limits: the sections keep them and the pass-through velocities stay in
+/// [`min_velocity`, `max_velocity`]. Catches a heuristic or search range that reads only the upper limits
 /// (it would pass a waypoint beyond `min_velocity`, which the section planner refuses, or
 /// search outside the range).
 #[test]
