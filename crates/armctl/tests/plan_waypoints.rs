@@ -450,3 +450,26 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+    /// Random waypoint problems inside tight position bounds (0.2 rad beyond the points): many
+    /// pass-through velocities make a section leave the bounds, so the search meets refusals.
+    /// No panic; a plan passes (a) and (b) (its positions within the bounds included); a refusal
+    /// is one the start's forced overshoot or the target's run-up explains (out of reach).
+    /// Catches a search that keeps a refused evaluation or lets a section out of the bounds.
+    #[test]
+    fn random_waypoint_problems_in_bounds((mut p, wps) in random_problem()) {
+        for j in 0..p.dof {
+            let pts = wps.iter().map(|w| w.position[j]).chain([p.position[j], p.target_position[j]]);
+            let (lo, hi) = pts.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+            p.min_position[j] = lo - 0.2;
+            p.max_position[j] = hi + 0.2;
+        }
+        match plan(&p, &wps) {
+            Ok(tr) => check(&p, &wps, &tr).map_err(|e| TestCaseError::fail(format!("{e}: {p:?} {wps:?}")))?,
+            Err(PlanError::PrecisionLoss { .. }) => {}
+            Err(e) => prop_assert_eq!(e.kind(), PlanErrorKind::OutOfReach, "{:?}", e),
+        }
+    }
+}
