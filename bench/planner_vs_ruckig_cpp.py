@@ -25,7 +25,7 @@ runs closest in time). Each process also makes as many calls back to back (cycli
 first 4096 problems, inputs made beforehand) with the clock read only at their ends: "b2b",
 their mean, the median over the rounds, is what a criterion benchmark reports (no clock between
 calls). Durations are compared where both plan (relative difference; the count beyond 1e-9).
-armctl has no third-order planner and no per-direction limits yet: "—" in its columns.
+armctl has no third-order planner yet: "—" in its columns there.
 
     python bench/planner_vs_ruckig_cpp.py --problems 100000 --dofs 1 3 6 7 --rounds 10
     python bench/planner_vs_ruckig_cpp.py --quick          # 2000 problems, 2 rounds
@@ -301,9 +301,8 @@ def main():
                          "paper: plan_into with the paper's policy, whose durations differ from "
                          "Ruckig's by design (a check that the comparison sees a difference)")
     ap.add_argument("--no-rsruckig", action="store_true")
-    ap.add_argument("--armctl-per-direction", action="store_true",
-                    help="give armctl the per-direction problems too (once its Problem takes "
-                         "min_velocity / min_acceleration and plan_timing is switched on)")
+    ap.add_argument("--no-armctl-per-direction", action="store_true",
+                    help="leave armctl out of the per-direction cells")
     ap.add_argument("--ruckig-sdist", help="Ruckig's sources: a .tar.gz or an unpacked folder "
                                            f"(default: ruckig=={RUCKIG_VERSION} from PyPI via pip)")
     ap.add_argument("--cxx", default=os.environ.get("CXX", "g++"))
@@ -340,7 +339,7 @@ def main():
             for n in args.dofs:
                 rows = draw(np.random.default_rng([args.seed, order, n, int(per_direction)]), args.problems, n, order, per_direction)
                 cell_sides = dict(sides)
-                if per_direction and not args.armctl_per_direction:
+                if per_direction and args.no_armctl_per_direction:
                     cell_sides.pop("armctl")
                 with tempfile.TemporaryDirectory(dir=cache) as work:
                     res = run_cell(cell_sides, rows, order, per_direction, args.rounds, pathlib.Path(work))

@@ -33,7 +33,8 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
     # Catches armctl's Exact policy planning another duration than Ruckig's C++ (a blocked
     # interval missed, a wrong minimum time) on second-order problems, a driver that reads the
     # problems file into the wrong fields (the other side then plans another problem), a side
-    # that fails where Ruckig plans, and a table that shows armctl where it has no planner.
+    # that fails where Ruckig plans, per-direction limits not passed to armctl (its durations
+    # then differ), and a table that shows armctl where it has no planner.
     p, times, agreement = bench("--problems", "1500", "--dofs", "1", "6", "--orders", "2", "3",
                                 "--limits", "symmetric", "per-direction", "--check")
     assert p.returncode == 0, p.stdout + p.stderr
@@ -46,13 +47,13 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
         ruckig, armctl, rsruckig = t[4:7], t[7:10], t[10:13]
         assert all(x.endswith("µs") for x in ruckig + rsruckig), t
         assert a[7] == "0", a  # rsruckig's durations beyond 1e-9: the drivers read the same problems
-        if (order, limits) == (2, "symmetric"):
+        if order == 2:
             assert all(x.endswith("µs") for x in armctl), t
             assert float(t[13]) > 0 and float(t[15]) > 0, t  # the ratios are computed
             assert a[5] == "0" and float(a[4]) <= 1e-9, a
             assert a[8].startswith("0 / 0 / "), a
         else:
-            # no third-order planner and no per-direction limits in armctl yet
+            # no third-order planner in armctl yet
             assert armctl == ["—"] * 3 and t[13] == "—" and a[4:6] == ["—", "—"], (t, a)
 
 

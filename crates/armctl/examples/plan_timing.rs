@@ -33,9 +33,6 @@ use std::io::{Read, Write};
 use std::process::exit;
 use std::time::Instant;
 
-/// Whether armctl's `Problem` takes per-direction limits (`min_velocity`, `min_acceleration`).
-/// When it does: set this to true and uncomment the two fields in `problem` and `dyn_problem`.
-const ARMCTL_PER_DIRECTION: bool = false;
 
 /// The back-to-back pass cycles through this many problems (built beforehand), as the
 /// criterion benchmark `plan` does, so that its inputs stay in cache.
@@ -88,8 +85,8 @@ fn problem<const N: usize>(ps: &Problems, k: usize) -> Problem<N> {
     Problem {
         velocity: ps.col(k, 1),
         target_velocity: ps.col(k, 4),
-        // min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
-        // min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
+        min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
+        min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
         ..Problem::rest_to_rest(ps.col(k, 0), ps.col(k, 3), ps.col(k, 6), ps.col(k, 8))
     }
 }
@@ -107,8 +104,13 @@ fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
     ] {
         dst[..n].copy_from_slice(ps.slice(k, field));
     }
-    // Per-direction limits, once DynProblem takes them: fields 7 (vmin) and 9 (amin) when
-    // ps.per_direction.
+    if ps.per_direction {
+        let (mut vmin, mut amin) = ([0.0; armctl::MAX_DOF], [0.0; armctl::MAX_DOF]);
+        vmin[..n].copy_from_slice(ps.slice(k, 7));
+        amin[..n].copy_from_slice(ps.slice(k, 9));
+        d.min_velocity = Some(vmin);
+        d.min_acceleration = Some(amin);
+    }
     d
 }
 
@@ -229,9 +231,6 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
     }
     if ps.order != 2 {
         die("armctl has no third-order planner", 3);
-    }
-    if ps.per_direction && !ARMCTL_PER_DIRECTION {
-        die("armctl takes no per-direction limits", 3);
     }
     match entry {
         "into" | "value" | "paper" => by_n!(armctl_n, entry, warmup),
