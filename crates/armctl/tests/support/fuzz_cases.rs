@@ -390,6 +390,11 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         c.stale_after = b.positive_in(1e-4, 0.1);
         c.acceleration_margin = b.f64_in(0.0, 1.0);
         c.saturation_ticks = b.below(300);
+        // limits per move and direction on half of these (no byte of its own, so that the
+        // inputs found before read as they did)
+        if c.saturation_ticks % 2 == 1 {
+            c.acceleration_defaults = armctl::control::AccelerationDefaults::PerMove;
+        }
     }
     if f & 32 != 0 {
         c.supervisor.ease = b.f64_in(0.0, 1.0);
