@@ -1,4 +1,4 @@
-//! The tracking supervisor's tick (chapter 7) as the controller acts on it: the inputs
+//! The tracking supervisor's tick (chapter 6) as the controller acts on it: the inputs
 //! gathered, the decision taken ([`SupervisorOptions`](crate::control::SupervisorOptions)'s
 //! methods in [`supervisor`](crate::control::supervisor)), and what follows — the abort, the
 //! fault, the alarm events with the eased limits, the replan of every joint from the measured
@@ -54,6 +54,7 @@ impl Controller {
                 self.fault(t, FaultReason::TooManyReplans { joint, alarms, max: options.max_replans });
             }
             Decision::Replan(alarms) => {
+                // the same mode, its move's alarm counted
                 cur.alarms += 1;
                 self.mode = Mode::Moving { active: cur };
                 let eased = match options.mode {
