@@ -282,6 +282,25 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
         let tr = plan(pr, &o).map_err(|e| TestCaseError::fail(format!("{o:?}: {e:?} {pr:?}")))?;
         check(&tr, pr, &o).map_err(|e| TestCaseError::fail(format!("{o:?}: {e} {pr:?}")))?;
         let slow = tr.min_durations().iter().cloned().fold(0.0, f64::max);
+        if o.forbid_overspeed {
+            // a joint not flagged keeps its speed of travel within the band: at most the higher
+            // of its (braked) start and final velocities in its direction of travel
+            for i in 0..N {
+                if tr.overspeed_joints()[i] {
+                    continue;
+                }
+                let (vmin, vmax, _, _) = lims(pr, i);
+                let d = pr.target_position[i] - pr.position[i];
+                let (v0, vf) = (pr.velocity[i], pr.target_velocity[i]);
+                let dir = if d != 0.0 { d.signum() } else if v0 != 0.0 { -v0.signum() } else if vf != 0.0 { -vf.signum() } else { 1.0 };
+                let top = (dir * v0.clamp(vmin, vmax)).max(dir * vf).max(0.0);
+                // after any brake of a start outside the limits (which only slows)
+                let p = tr.profile(i);
+                let skip = usize::from(v0 > vmax || v0 < vmin);
+                let fastest = p.segments().iter().skip(skip).map(|s| dir * s.velocity).fold(dir * p.final_velocity(), f64::max);
+                prop_assert!(fastest <= top + 1e-9 * vmax.max(-vmin), "{o:?} joint {i}: {fastest} above its band's top {top} {pr:?}");
+            }
+        }
         match o.synchronization {
             Synchronization::Paper => {
                 prop_assert!(tr.extended() || tr.duration() == slow, "paper: {} vs slowest {slow}", tr.duration());

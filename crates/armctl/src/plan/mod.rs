@@ -247,7 +247,8 @@ pub struct PlanOptions {
     /// Velocity shape of step two (default [`Shape::Spread`]).
     pub shape: Shape,
     /// A joint is flagged daring when its synchronised plan moves it faster than this fraction
-    /// of its velocity limit (dimensionless, default 0.8: the margin of the paper's 20 %
+    /// of its velocity limit — with per-direction limits, of the limit of the direction it
+    /// moves in at that instant (dimensionless, default 0.8: the margin of the paper's 20 %
     /// ease-off).
     pub daring_fraction: f64,
     /// Refuse illogical calls (default true). With false they are planned: the joint overshoots
@@ -399,7 +400,8 @@ impl<const N: usize> Trajectory<N> {
     pub fn daring(&self) -> bool {
         self.daring.iter().any(|&d| d)
     }
-    /// Joints whose plan moves faster than `daring_fraction` of their velocity limit.
+    /// Joints whose plan moves faster than `daring_fraction` of their velocity limit (of
+    /// `min_velocity` when moving backward, where it is set).
     pub fn daring_joints(&self) -> [bool; N] {
         self.daring
     }
