@@ -189,7 +189,7 @@ pub enum PlanError {
 /// The class of a [`PlanError`], for code that reacts to the class rather than the detail.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PlanErrorKind {
-    /// The numbers given cannot be planned with: not finite, a limit not positive, an empty
+    /// The numbers given cannot be planned with: not finite, a limit of the wrong sign, an empty
     /// range, beyond the planner's scale, or no joints.
     InvalidInput,
     /// A target, the path to it, or the time it needs is beyond what the limits allow.
