@@ -535,3 +535,87 @@ fn blocked_interval_closed_form() {
     let (pos, vel) = integrate(&r.profile, late, 0.0, v, -5.0, 5.0, -dn, up).unwrap();
     assert!((pos - d).abs() < 1e-12 && (vel - r.final_velocity).abs() < 1e-12);
 }
+
+/// The spread shape rest to rest with time to spare is the paper's triangle, its two slopes the
+/// same fraction k of their limits: height H = 2d/T, rise T·a−/(a+ + a−), fall T·a+/(a+ + a−),
+/// k = 2d(1/a+ + 1/a−)/T² (independent closed form). Backward the roles of the limits swap.
+/// Catches a bump whose rise and fall shares are swapped or whose slopes are equal (they would
+/// pass a limit and fall back to the trapezoid's three pieces), or a bump at the wrong limit.
+#[test]
+fn spread_triangle_closed_form() {
+    let (up, dn) = (0.5f64, 3.0f64);
+    let l = JointLimits { min_velocity: -4.0, max_velocity: 4.0, min_acceleration: -dn, max_acceleration: up };
+    for d in [0.3f64, -0.3] {
+        let t = 4.0;
+        // forward: up first at k·a+, down at k·a−; backward: down first at k·a−, up at k·a+
+        let (a1, a2) = if d > 0.0 { (up, dn) } else { (dn, up) };
+        let k = 2.0 * d.abs() * (1.0 / up + 1.0 / dn) / (t * t);
+        assert!(k < 1.0);
+        let p = fixed_time_profile_limits(0.0, 0.0, d, 0.0, &l, t, Shape::Spread).unwrap();
+        let s = p.segments();
+        assert_eq!(s.len(), 2, "{s:?}");
+        let rise = t * a2 / (a1 + a2);
+        assert!((s[1].start_time - rise).abs() < 1e-12, "{d}: {s:?} rise {rise}");
+        assert!((s[0].acceleration - d.signum() * k * a1).abs() < 1e-12, "{d}: {s:?}");
+        assert!((s[1].acceleration + d.signum() * k * a2).abs() < 1e-12, "{d}: {s:?}");
+        assert!((s[1].velocity - 2.0 * d / t).abs() < 1e-12);
+    }
+}
+
+/// The paper's relaxation with a+ ≠ a−, against independent closed forms. Too much time and a
+/// short distance: stop at a−, wait, start at a+ to w = √(a+(2d − v0²/a−)). Less spare time:
+/// slow down at a− to vc > 0 and straight back up at a+ to w, (v0 − vc)/a− + (w − vc)/a+ = T
+/// and (v0² − vc²)/2a− + (w² − vc²)/2a+ = d, solved here by bisection on vc. Catches a
+/// relaxation that stops or restarts at the other limit (the plan would then come from the
+/// last resort, with another shape, or another final velocity).
+#[test]
+fn relaxation_closed_forms() {
+    let (up, dn) = (2.0f64, 0.5f64);
+    let l = JointLimits { min_velocity: -3.0, max_velocity: 3.0, min_acceleration: -dn, max_acceleration: up };
+    // (a) v0 = 0.4: stopping takes 0.8 s over 0.16 rad; d = 0.5, T = 5 s
+    let (v0, d, vf, t) = (0.4f64, 0.5f64, 2.0f64, 5.0f64);
+    let w = (up * (2.0 * d - v0 * v0 / dn)).sqrt();
+    let r = fixed_time_profile_relaxed_limits(0.0, v0, d, vf, &l, t, Shape::Spread).unwrap();
+    assert!(r.relaxed && (r.final_velocity - w).abs() < 1e-12, "{} vs {w}", r.final_velocity);
+    let s = r.profile.segments();
+    assert_eq!(s.len(), 3, "{s:?}");
+    assert_eq!((s[0].acceleration, s[1].acceleration, s[2].acceleration), (-dn, 0.0, up));
+    assert!((s[1].start_time - v0 / dn).abs() < 1e-12 && (s[2].start_time - (t - w / up)).abs() < 1e-12, "{s:?}");
+    // (b) v0 = 1.5, d = 3, T = 2.5 s: no time to stop (3 s), slows to vc and back up
+    let (v0, d, vf, t) = (1.5f64, 3.0f64, 2.9f64, 2.5f64);
+    let w_of = |vc: f64| vc + up * (t - (v0 - vc) / dn);
+    let dist = |vc: f64| (v0 * v0 - vc * vc) / (2.0 * dn) + (w_of(vc).powi(2) - vc * vc) / (2.0 * up);
+    let (mut lo, mut hi) = (0.0f64, v0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if dist(mid) < d { lo = mid } else { hi = mid }
+    }
+    let (vc, w) = (lo, w_of(lo));
+    assert!(vc > 0.0 && vc < v0 && w < vf, "vc {vc} w {w}");
+    let r = fixed_time_profile_relaxed_limits(0.0, v0, d, vf, &l, t, Shape::Trapezoid).unwrap();
+    assert!(r.relaxed && (r.final_velocity - w).abs() < 1e-9, "{} vs {w}", r.final_velocity);
+    let s = r.profile.segments();
+    assert_eq!(s.len(), 2, "{s:?}");
+    assert_eq!((s[0].acceleration, s[1].acceleration), (-dn, up));
+    assert!((s[1].velocity - vc).abs() < 1e-9, "{s:?} vc {vc}");
+}
+
+/// The spread shape from a start velocity pointing away from the target first brakes it to
+/// rest at the full acceleration of that sign (a+ for a backward start of a forward move), then
+/// moves forward only. Catches a brake at the other limit (the spread shape would miss and the
+/// trapezoid, which does not stop first, would be returned).
+#[test]
+fn spread_brakes_a_backward_start_at_its_limit() {
+    let (up, dn) = (0.8f64, 5.0f64);
+    let l = JointLimits { min_velocity: -2.0, max_velocity: 2.0, min_acceleration: -dn, max_acceleration: up };
+    for (v0, d) in [(-0.5f64, 1.0f64), (0.5, -1.0)] {
+        let p = fixed_time_profile_limits(0.0, v0, d, 0.0, &l, 6.0, Shape::Spread).unwrap();
+        let s = p.segments();
+        // forward move: brake at +a+; backward move (mirror): brake at −a−
+        let (acc, stop) = if d > 0.0 { (up, 0.5 / up) } else { (-dn, 0.5 / dn) };
+        assert_eq!(s[0].acceleration, acc, "{s:?}");
+        assert!((s[1].start_time - stop).abs() < 1e-12 && s[1].velocity.abs() < 1e-12, "{s:?}");
+        let (pos, vel) = integrate(&p, 6.0, 0.0, v0, -2.0, 2.0, -dn, up).unwrap();
+        assert!((pos - d).abs() < 1e-12 && vel.abs() < 1e-12);
+    }
+}
