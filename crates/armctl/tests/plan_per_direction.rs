@@ -2,7 +2,7 @@
 //! independently against the per-direction bounds, mirror symmetry, agreement with the
 //! symmetric planner where the limits are nearly symmetric and with a Rust port of Ruckig, and
 //! the refusal of bad limits.
-#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments, clippy::neg_cmp_op_on_partial_ord)]
 
 #[path = "support/ruckig_distribution.rs"]
 mod ruckig_distribution;

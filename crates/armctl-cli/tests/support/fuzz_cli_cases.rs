@@ -218,7 +218,7 @@ pub fn plan_json_text(b: &mut Bytes) -> String {
         15 => 13,
         k => 1 + k as usize % 7,
     };
-    let fields: [(&str, f64, f64); 8] = [
+    let fields: [(&str, f64, f64); 10] = [
         ("position", -3.0, 3.0),
         ("velocity", -1.0, 1.0),
         ("target_position", -3.0, 3.0),
@@ -227,19 +227,29 @@ pub fn plan_json_text(b: &mut Bytes) -> String {
         ("max_acceleration", 0.01, 50.0),
         ("min_position", -4.0, -3.0),
         ("max_position", 3.0, 4.0),
+        // per-direction lower limits (a target velocity below one is a refusal to check too)
+        ("min_velocity", -5.0, -0.01),
+        ("min_acceleration", -50.0, -0.01),
     ];
     let present = b.u8();
+    let present_lower = b.u8();
     // 1 in 4 problems has wild numbers
     let wild = b.u8() % 4 == 3;
     let mut parts = Vec::new();
     for (k, (name, lo, hi)) in fields.iter().enumerate() {
         // the four required keys are there 31 in 32; the rest half the time
-        let there = if k == 0 || k == 2 || k == 4 || k == 5 { b.u8() % 32 != 31 } else { present & (1 << k) != 0 };
+        let there = if k == 0 || k == 2 || k == 4 || k == 5 {
+            b.u8() % 32 != 31
+        } else if k >= 8 {
+            present_lower & (1 << (k - 8)) != 0
+        } else {
+            present & (1 << k) != 0
+        };
         if !there {
             continue;
         }
         let len = if b.u8() % 16 == 15 { b.below(14) } else { n };
-        let items: Vec<String> = (0..len).map(|_| if k >= 6 && b.u8() % 4 == 3 { "null".to_string() } else { json_number(b, *lo, *hi, wild) }).collect();
+        let items: Vec<String> = (0..len).map(|_| if (k == 6 || k == 7) && b.u8() % 4 == 3 { "null".to_string() } else { json_number(b, *lo, *hi, wild) }).collect();
         parts.push(format!("\"{name}\": [{}]", items.join(", ")));
     }
     if b.u8() % 4 == 3 {

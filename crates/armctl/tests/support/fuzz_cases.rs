@@ -269,7 +269,8 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         if !((vel - fv).abs() <= vtol) {
             return Err(format!("joint {j}: the segments end at {vel} rad/s, not {fv}"));
         }
-        if !tr.overspeed_joints()[j] && !(vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol) {
+        let within = vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol;
+        if !tr.overspeed_joints()[j] && !within {
             return Err(format!("joint {j}: reaches [{vlo}, {vhi}] rad/s beyond the limits [{vmin}, {vm}] without saying it overspeeds"));
         }
         // within the range, or no further out than it starts
