@@ -302,9 +302,9 @@ def main():
                          "paper: plan_into with the paper's policy, whose durations differ from "
                          "Ruckig's by design (a check that the comparison sees a difference)")
     ap.add_argument("--no-rsruckig", action="store_true")
-    ap.add_argument("--armctl-per-direction", action="store_true",
-                    help="give armctl the per-direction problems too (once its Problem takes "
-                         "min_velocity / min_acceleration and plan_timing is switched on)")
+    ap.add_argument("--armctl-per-direction", action=argparse.BooleanOptionalAction, default=True,
+                    help="give armctl the per-direction problems too (its min_velocity / "
+                         "min_acceleration; default on)")
     ap.add_argument("--ruckig-sdist", help="Ruckig's sources: a .tar.gz or an unpacked folder "
                                            f"(default: ruckig=={RUCKIG_VERSION} from PyPI via pip)")
     ap.add_argument("--cxx", default=os.environ.get("CXX", "g++"))
