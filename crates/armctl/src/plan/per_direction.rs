@@ -78,6 +78,7 @@ impl Lim {
 
 /// The brake that brings a start velocity outside [`lo`, `hi`] back to the nearer limit, at the
 /// full acceleration of the braking sign.
+#[inline(always)]
 pub(crate) fn brake(p0: f64, v0: f64, l: Lim) -> Brake {
     let (dt, acc, v) = if v0 > l.hi {
         ((v0 - l.hi) / l.dn, -l.dn, l.hi)
@@ -137,6 +138,7 @@ fn up_down(d: f64, v0: f64, vf: f64, l: Lim, s: f64) -> Pair {
 }
 
 /// Step one with per-direction limits `l` (real frame), for a start velocity within them.
+#[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
     let ad = (l.up.fmin(l.dn) * d).abs();
     if larger(v0.abs(), vf.abs()) < TINY_SPEED && ad < TINY_SPEED * TINY_SPEED && (ad > 0.0 || v0 != 0.0 || vf != 0.0) {
@@ -151,6 +153,7 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
     step1_unscaled(d, v0, vf, l)
 }
 
+#[inline(always)]
 fn step1_unscaled(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
     if d == 0.0 && v0 == 0.0 && vf == 0.0 {
         return Some(Step1::from_best(Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 }, None));
@@ -181,6 +184,7 @@ fn step1_unscaled(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
 }
 
 /// The minimum-time profile of step one, limits `l` (real frame).
+#[inline(always)]
 pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, l: Lim) -> Profile {
     let c = s1.best();
     // up-down: +up then −dn; down-up (the mirror): −dn then +up
@@ -221,6 +225,7 @@ fn coast_above(d: f64, v0: f64, vf: f64, t: f64, u: f64, w: f64) -> Option<f64> 
 /// Bang-coast-bang in exactly `t` (s) with limits `l` (real frame), the coast velocity kept in
 /// [`vmin`, `vmax`] (rad/s). As the symmetric trapezoid: the area is monotone in the coast
 /// velocity, so the solution is unique where one exists.
+#[inline(always)]
 pub(crate) fn trapezoid(p0: f64, v0: f64, pf: f64, vf: f64, vmin: f64, vmax: f64, l: Lim, t: f64, out: &mut Profile) -> bool {
     let d = pf - p0;
     let big_v = vf - v0;
@@ -323,6 +328,7 @@ fn bump(e: f64, w: f64, h: f64, a1: f64, a2: f64, sign: f64, out: &mut Builder<'
 
 /// The spread construction moving forward in frame `f`: from `u0` to `uf` (both in
 /// [0, `cap`]) covering `d` in exactly `t`, as the symmetric one with the slope of each sign.
+#[inline(always)]
 fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, f: Lim, t: f64, out: &mut Builder<'_>) -> bool {
     let big_v = uf - u0;
     let b = f.ramp_time(u0, uf);
@@ -385,12 +391,14 @@ fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, f: Lim, t: f64, out: &mut 
 /// The spread shape for exact arrival in `t` (s), limits `l` (real frame): as the symmetric
 /// one, in the frame of travel first, then (with `reverse`) in the other. `cap` (rad/s) bounds
 /// the speed of travel in the first direction (`f64::INFINITY`: the limit).
+#[inline(always)]
 pub(crate) fn spread(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, reverse: bool, out: &mut Profile) -> bool {
     let dir = direction(pf - p0, v0, vf);
     spread_in(dir, p0, v0, pf, vf, l, cap, t, out)
         || (reverse && spread_in(-dir, p0, v0, pf, vf, l, f64::INFINITY, t, out))
 }
 
+#[inline(always)]
 fn spread_in(dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, out: &mut Profile) -> bool {
     let f = l.frame(dir);
     let cap = cap.fmin(f.hi);
@@ -434,6 +442,7 @@ fn spread_in(dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: 
 /// A fixed-time profile of the given shape with limits `l` (real frame), falling back to the
 /// trapezoid where the spread construction fails. `cap` (rad/s) bounds the speed in the
 /// direction of travel (`f64::INFINITY`: the limit of that direction).
+#[inline(always)]
 pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, shape: Shape, out: &mut Profile) -> bool {
     if t <= 0.0 {
         let scale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
@@ -454,6 +463,7 @@ pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64
 /// The forward part of [`fixed`] for the paper's rule in frame `f` (`d` ≥ 0, `u0`, `uf` ≥ 0):
 /// the shape asked for, else the trapezoid, neither moving backward. `cap` (rad/s) bounds the
 /// speed.
+#[inline(always)]
 pub(crate) fn fixed_forward(q0: f64, u0: f64, qf: f64, uf: f64, f: Lim, cap: f64, t: f64, shape: Shape, out: &mut Profile) -> bool {
     let cap = cap.fmin(f.hi);
     if shape == Shape::Spread && t > 0.0 {
