@@ -33,8 +33,8 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
     # Catches armctl's Exact policy planning another duration than Ruckig's C++ (a blocked
     # interval missed, a wrong minimum time) on second-order problems, a driver that reads the
     # problems file into the wrong fields (the other side then plans another problem), a side
-    # that fails where Ruckig plans, per-direction limits not passed to armctl (its durations
-    # then differ), and a table that shows armctl where it has no planner.
+    # that fails where Ruckig plans, and a table that shows armctl where it has no planner;
+    # per-direction limits (min_velocity, min_acceleration) included.
     p, times, agreement = bench("--problems", "1500", "--dofs", "1", "6", "--orders", "2", "3",
                                 "--limits", "symmetric", "per-direction", "--check")
     assert p.returncode == 0, p.stdout + p.stderr
@@ -53,7 +53,7 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
             assert a[5] == "0" and float(a[4]) <= 1e-9, a
             assert a[8].startswith("0 / 0 / "), a
         else:
-            # no third-order planner in armctl yet
+            # no third-order planner in armctl
             assert armctl == ["—"] * 3 and t[13] == "—" and a[4:6] == ["—", "—"], (t, a)
 
 

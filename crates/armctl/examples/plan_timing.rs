@@ -24,8 +24,9 @@
 //!
 //! Each problem is built before the clock starts; the clock brackets the planning call alone.
 //! WARMUP (default 1000) problems are planned untimed first, then the back-to-back calls, then
-//! the problems one at a time. armctl has no third-order planner
-//! and (yet) no per-direction limits: for such a file it exits with status 3 and writes nothing.
+//! the problems one at a time. armctl has no third-order planner: for such a file it exits with
+//! status 3 and writes nothing. Per-direction limits (flag bit 0) go to armctl's
+//! `min_velocity`/`min_acceleration`.
 
 use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
 use std::hint::black_box;
@@ -33,6 +34,8 @@ use std::io::{Read, Write};
 use std::process::exit;
 use std::time::Instant;
 
+/// Whether armctl's `Problem` takes per-direction limits (`min_velocity`, `min_acceleration`).
+const ARMCTL_PER_DIRECTION: bool = true;
 
 /// The back-to-back pass cycles through this many problems (built beforehand), as the
 /// criterion benchmark `plan` does, so that its inputs stay in cache.
@@ -104,8 +107,9 @@ fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
     ] {
         dst[..n].copy_from_slice(ps.slice(k, field));
     }
+    // per-direction limits: fields 7 (vmin) and 9 (amin)
     if ps.per_direction {
-        let (mut vmin, mut amin) = ([0.0; armctl::MAX_DOF], [0.0; armctl::MAX_DOF]);
+        let (mut vmin, mut amin) = ([-1.0; armctl::MAX_DOF], [-1.0; armctl::MAX_DOF]);
         vmin[..n].copy_from_slice(ps.slice(k, 7));
         amin[..n].copy_from_slice(ps.slice(k, 9));
         d.min_velocity = Some(vmin);
@@ -231,6 +235,9 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
     }
     if ps.order != 2 {
         die("armctl has no third-order planner", 3);
+    }
+    if ps.per_direction && !ARMCTL_PER_DIRECTION {
+        die("armctl takes no per-direction limits", 3);
     }
     match entry {
         "into" | "value" | "paper" => by_n!(armctl_n, entry, warmup),
