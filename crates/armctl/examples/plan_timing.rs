@@ -24,8 +24,9 @@
 //!
 //! Each problem is built before the clock starts; the clock brackets the planning call alone.
 //! WARMUP (default 1000) problems are planned untimed first, then the back-to-back calls, then
-//! the problems one at a time. armctl has no third-order planner
-//! and (yet) no per-direction limits: for such a file it exits with status 3 and writes nothing.
+//! the problems one at a time. armctl has no third-order planner: for such a file it exits with
+//! status 3 and writes nothing. Per-direction limits (flag bit 0) go to armctl's
+//! `min_velocity`/`min_acceleration`.
 
 use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
 use std::hint::black_box;
@@ -34,8 +35,7 @@ use std::process::exit;
 use std::time::Instant;
 
 /// Whether armctl's `Problem` takes per-direction limits (`min_velocity`, `min_acceleration`).
-/// When it does: set this to true and uncomment the two fields in `problem` and `dyn_problem`.
-const ARMCTL_PER_DIRECTION: bool = false;
+const ARMCTL_PER_DIRECTION: bool = true;
 
 /// The back-to-back pass cycles through this many problems (built beforehand), as the
 /// criterion benchmark `plan` does, so that its inputs stay in cache.
@@ -88,8 +88,8 @@ fn problem<const N: usize>(ps: &Problems, k: usize) -> Problem<N> {
     Problem {
         velocity: ps.col(k, 1),
         target_velocity: ps.col(k, 4),
-        // min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
-        // min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
+        min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
+        min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
         ..Problem::rest_to_rest(ps.col(k, 0), ps.col(k, 3), ps.col(k, 6), ps.col(k, 8))
     }
 }
@@ -107,8 +107,14 @@ fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
     ] {
         dst[..n].copy_from_slice(ps.slice(k, field));
     }
-    // Per-direction limits, once DynProblem takes them: fields 7 (vmin) and 9 (amin) when
-    // ps.per_direction.
+    // per-direction limits: fields 7 (vmin) and 9 (amin)
+    if ps.per_direction {
+        let (mut vmin, mut amin) = ([-1.0; armctl::MAX_DOF], [-1.0; armctl::MAX_DOF]);
+        vmin[..n].copy_from_slice(ps.slice(k, 7));
+        amin[..n].copy_from_slice(ps.slice(k, 9));
+        d.min_velocity = Some(vmin);
+        d.min_acceleration = Some(amin);
+    }
     d
 }
 

@@ -269,7 +269,8 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         if !((vel - fv).abs() <= vtol) {
             return Err(format!("joint {j}: the segments end at {vel} rad/s, not {fv}"));
         }
-        if !tr.overspeed_joints()[j] && !(vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol) {
+        let within = vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol;
+        if !tr.overspeed_joints()[j] && !within {
             return Err(format!("joint {j}: reaches [{vlo}, {vhi}] rad/s beyond the limits [{vmin}, {vm}] without saying it overspeeds"));
         }
         // within the range, or no further out than it starts
@@ -390,6 +391,11 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         c.stale_after = b.positive_in(1e-4, 0.1);
         c.acceleration_margin = b.f64_in(0.0, 1.0);
         c.saturation_ticks = b.below(300);
+        // limits per move and direction on half of these (no byte of its own, so that the
+        // inputs found before read as they did)
+        if c.saturation_ticks % 2 == 1 {
+            c.acceleration_defaults = armctl::control::AccelerationDefaults::PerMove;
+        }
     }
     if f & 32 != 0 {
         c.supervisor.ease = b.f64_in(0.0, 1.0);

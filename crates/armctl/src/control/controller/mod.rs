@@ -256,8 +256,7 @@ impl Controller {
 
     /// The planning problem from (p0, v0) to (target, vf) within the limits. A joint that starts
     /// outside its range (pressed into an end stop, carried off by a fault) may come back in:
-    /// its range reaches out to where it is, never further.
-    /// `amax` and `adown` are the acceleration limits towards + and − (rad/s², positive); the
+    /// its range reaches out to where it is, never further. `amax` and `adown` are the acceleration limits towards + and − (rad/s², positive); the
     /// same both ways, the problem is the symmetric one.
     #[allow(clippy::too_many_arguments)]
     fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF], adown: &[f64; MAX_DOF]) -> DynProblem {
