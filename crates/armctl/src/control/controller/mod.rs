@@ -490,9 +490,11 @@ impl Controller {
             }
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
         }
+        // each drive's clamp on the last command: what the supervisor and the history read
+        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
         // the supervisor
         if matches!(self.mode, Mode::Moving { .. }) && self.settings.supervisor.enabled {
-            self.supervise(t, &reference);
+            self.supervise(t, &reference, &clamp);
             if let Mode::Hovering { hover, .. } = &self.mode {
                 for (i, r) in reference[..n].iter_mut().enumerate() {
                     *r = hover.state(i, 0.0);
@@ -501,7 +503,6 @@ impl Controller {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
             }
         }
-        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
         self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
         // the pose's inertia: the observer's model and the gain schedule
         let so = *self.servo.options();

@@ -14,15 +14,15 @@ use crate::plan::{plan_dyn_into, JointState, PlanError};
 use crate::MAX_DOF;
 
 impl Controller {
-    /// The supervisor's tick while a move is followed: decide, then act.
-    pub(super) fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF]) {
+    /// The supervisor's tick while a move is followed (`clamp`: each drive's clamp on the last
+    /// command, +1, −1 or 0): decide, then act.
+    pub(super) fn supervise(&mut self, t: f64, reference: &[JointState; MAX_DOF], clamp: &[f64; MAX_DOF]) {
         let n = self.n;
         let Mode::Moving { active: mut cur } = self.mode else { return };
         if cur.stop {
             return;
         }
-        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
-        let w = Watch { n, reference, position: &self.position, clamp: &clamp, alarm_error: &self.settings.alarm_error, plan_start: self.plan_start, history: &self.history };
+        let w = Watch { n, reference, position: &self.position, clamp, alarm_error: &self.settings.alarm_error, plan_start: self.plan_start, history: &self.history };
         let options = self.settings.supervisor;
         let alarms = match options.mode {
             SupervisorMode::Paper => options.detect_paper(&w, self.settings.saturation_ticks, &mut self.saturation_runs),
