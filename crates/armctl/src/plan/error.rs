@@ -82,6 +82,22 @@ pub enum PlanError {
         /// The limit (rad/s or m/s).
         bound: f64,
     },
+    /// A third-order target the limits cannot hold: a target acceleration beyond
+    /// [`min_acceleration`, `max_acceleration`], or a target velocity and acceleration that
+    /// the joint could only have come to from beyond a velocity limit (vf − af·|af|/(2·jerk)
+    /// outside [`min_velocity`, `max_velocity`]).
+    #[error("joint {joint}: {quantity} is {value}, beyond the limit {bound}")]
+    TargetStateOutOfReach {
+        /// Joint index.
+        joint: usize,
+        /// Which quantity: "target_acceleration" (rad/s²) or "velocity before the target"
+        /// (rad/s).
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The limit it passes.
+        bound: f64,
+    },
     /// The planned motion would leave the position range on its way (e.g. the overshoot that
     /// braking the start velocity forces).
     #[error("joint {joint}: the motion reaches position {value}, beyond the bound {bound}")]
@@ -290,6 +306,7 @@ impl PlanError {
             | PlanError::WaypointNotFinite { .. } => PlanErrorKind::InvalidInput,
             PlanError::TargetOutOfRange { .. }
             | PlanError::TargetVelocityOutOfReach { .. }
+            | PlanError::TargetStateOutOfReach { .. }
             | PlanError::PathOutOfRange { .. }
             | PlanError::DurationOverflow { .. }
             | PlanError::WaypointOutOfRange { .. } => PlanErrorKind::OutOfReach,
@@ -312,6 +329,7 @@ impl PlanError {
             | PlanError::NoMinimumTime { joint, .. }
             | PlanError::TargetOutOfRange { joint, .. }
             | PlanError::TargetVelocityOutOfReach { joint, .. }
+            | PlanError::TargetStateOutOfReach { joint, .. }
             | PlanError::PathOutOfRange { joint, .. }
             | PlanError::Illogical { joint, .. }
             | PlanError::InfeasibleDuration { joint, .. }

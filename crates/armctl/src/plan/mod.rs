@@ -196,6 +196,7 @@
 mod brake;
 mod dynamic;
 mod error;
+mod jerk;
 mod per_direction;
 mod profile;
 mod single;
@@ -207,6 +208,10 @@ mod waypoints;
 
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::{PlanError, PlanErrorKind};
+pub use jerk::{
+    plan_jerk, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState, JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS,
+    MAX_JERK_SEGMENTS, MAX_MAGNITUDE_3, MIN_LIMIT_3,
+};
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
 pub use single::{
     fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed, fixed_time_profile_relaxed_limits,
