@@ -25,7 +25,7 @@ runs closest in time). Each process also makes as many calls back to back (cycli
 first 4096 problems, inputs made beforehand) with the clock read only at their ends: "b2b",
 their mean, the median over the rounds, is what a criterion benchmark reports (no clock between
 calls). Durations are compared where both plan (relative difference; the count beyond 1e-9).
-armctl has no third-order planner: "—" in its columns there. Per-direction limits go to
+Third order: armctl's `plan_jerk_into`. Per-direction limits go to
 armctl's `min_velocity`/`min_acceleration`.
 
     python bench/planner_vs_ruckig_cpp.py --problems 100000 --dofs 1 3 6 7 --rounds 10

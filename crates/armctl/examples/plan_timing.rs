@@ -24,11 +24,14 @@
 //!
 //! Each problem is built before the clock starts; the clock brackets the planning call alone.
 //! WARMUP (default 1000) problems are planned untimed first, then the back-to-back calls, then
-//! the problems one at a time. armctl has no third-order planner: for such a file it exits with
-//! status 3 and writes nothing. Per-direction limits (flag bit 0) go to armctl's
+//! the problems one at a time. For a third-order file only `into` (armctl's `plan_jerk_into`,
+//! `Synchronization::Exact`) and `rsruckig` run; the other entries exit with status 3. Per-direction limits (flag bit 0) go to armctl's
 //! `min_velocity`/`min_acceleration`.
 
-use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
+use armctl::plan::{
+    plan, plan_dyn, plan_into, plan_jerk_into, DynProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanOptions, Problem, Synchronization,
+    Trajectory,
+};
 use std::hint::black_box;
 use std::io::{Read, Write};
 use std::process::exit;
@@ -92,6 +95,29 @@ fn problem<const N: usize>(ps: &Problems, k: usize) -> Problem<N> {
         min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
         ..Problem::rest_to_rest(ps.col(k, 0), ps.col(k, 3), ps.col(k, 6), ps.col(k, 8))
     }
+}
+
+fn jerk_problem<const N: usize>(ps: &Problems, k: usize) -> JerkProblem<N> {
+    JerkProblem {
+        velocity: ps.col(k, 1),
+        acceleration: ps.col(k, 2),
+        target_velocity: ps.col(k, 4),
+        target_acceleration: ps.col(k, 5),
+        min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
+        min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
+        ..JerkProblem::rest_to_rest(ps.col(k, 0), ps.col(k, 3), ps.col(k, 6), ps.col(k, 8), ps.col(k, 10))
+    }
+}
+
+/// Third order: `plan_jerk_into` with `Synchronization::Exact` (Ruckig's `Time`), illogical
+/// calls planned.
+fn armctl_jerk_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
+    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false };
+    let mut out = JerkTrajectory::<N>::default();
+    time_each(ps.count, warmup, |k| jerk_problem::<N>(ps, k), |p| match plan_jerk_into(p, &o, &mut out) {
+        Ok(()) => Ok(out.duration()),
+        Err(_) => Err(-1),
+    })
 }
 
 fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
@@ -233,8 +259,11 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
     if entry == "rsruckig" {
         return by_n!(rsruckig_n, warmup);
     }
-    if ps.order != 2 {
-        die("armctl has no third-order planner", 3);
+    if ps.order == 3 {
+        if entry != "into" {
+            die("third order: only the entry into", 3);
+        }
+        return by_n!(armctl_jerk_n, warmup);
     }
     if ps.per_direction && !ARMCTL_PER_DIRECTION {
         die("armctl takes no per-direction limits", 3);

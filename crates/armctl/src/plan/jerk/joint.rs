@@ -420,56 +420,143 @@ impl Durations {
 
 use super::{JERK_BISECTION_STEPS as BISECT, JERK_GOLDEN_STEPS as GOLDEN};
 
-/// The set {τ ≥ lo : f(τ) ≥ 0} for an f that falls then rises on [lo, hi] and is ≥ 0 from hi
-/// on: `[lo, r1] ∪ [r2, ∞)` as (r1, r2); r1 = None where f(lo) < 0 (only [r2, ∞)); (None, None)
-/// where f ≥ 0 throughout.
-fn nonnegative(f: &mut dyn FnMut(f64) -> f64, lo: f64, hi: f64) -> (Option<f64>, Option<f64>) {
-    let f_lo = f(lo);
-    // the turning point
+/// Up to two intervals: where f ≥ 0 on [a, b], for an f that is [a, b] less at most one open
+/// interval there. Where f(a) and f(b) have opposite signs, one root search. Where both are
+/// ≥ 0: f at [`SAMPLES`] points inside; a sample below zero splits the search in two roots; where
+/// none is and they rise throughout, nothing is blocked; otherwise a golden-section search
+/// around the lowest sample for a point below zero (stopping at the first found).
+fn nonnegative(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> [Option<(f64, f64)>; 2] {
+    let (fa, fb) = (f(a), f(b));
+    match (fa >= 0.0, fb >= 0.0) {
+        (false, false) => return [None, None],
+        (false, true) => return [Some((root(f, a, fa, b, fb, false), b)), None],
+        (true, false) => return [Some((a, root(f, a, fa, b, fb, true))), None],
+        (true, true) => {}
+    }
+    let split = |f: &mut dyn FnMut(f64) -> f64, tm: f64, fm: f64| [Some((a, root(f, a, fa, tm, fm, true))), Some((root(f, tm, fm, b, fb, false), b))];
+    // samples, the first very near a (a dip right at the start)
+    let mut xs = [0.0; SAMPLES + 2];
+    let mut fs = [0.0; SAMPLES + 2];
+    xs[0] = a;
+    fs[0] = fa;
+    xs[SAMPLES + 1] = b;
+    fs[SAMPLES + 1] = fb;
+    let mut rising = true;
+    let mut k_min = 0;
+    for k in 1..=SAMPLES {
+        let u = if k == 1 { 1e-9 } else { (k - 1) as f64 / SAMPLES as f64 };
+        xs[k] = a + u * (b - a);
+        fs[k] = f(xs[k]);
+        if fs[k] < 0.0 {
+            return split(f, xs[k], fs[k]);
+        }
+        if fs[k] <= fs[k - 1] {
+            rising = false;
+        }
+        if fs[k] < fs[k_min] {
+            k_min = k;
+        }
+    }
+    if rising && fb > fs[SAMPLES] {
+        return [Some((a, b)), None];
+    }
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let mut x1 = b - g * (b - a);
-    let mut x2 = a + g * (b - a);
+    let (mut lo, mut hi) = (xs[k_min.saturating_sub(1)], xs[(k_min + 1).min(SAMPLES + 1)]);
+    let mut x1 = hi - g * (hi - lo);
+    let mut x2 = lo + g * (hi - lo);
     let (mut f1, mut f2) = (f(x1), f(x2));
     for _ in 0..GOLDEN {
-        if !(b - a > 4.0 * f64::EPSILON * b.abs()) {
+        if f1 < 0.0 || f2 < 0.0 || !(hi - lo > 1e-13 * hi.abs()) {
             break;
         }
         if f1 <= f2 {
-            b = x2;
+            hi = x2;
             x2 = x1;
             f2 = f1;
-            x1 = b - g * (b - a);
+            x1 = hi - g * (hi - lo);
             f1 = f(x1);
         } else {
-            a = x1;
+            lo = x1;
             x1 = x2;
             f1 = f2;
-            x2 = a + g * (b - a);
+            x2 = lo + g * (hi - lo);
             f2 = f(x2);
         }
     }
     let (tm, fm) = if f1 <= f2 { (x1, f1) } else { (x2, f2) };
-    let (tm, fm) = if f_lo <= fm { (lo, f_lo) } else { (tm, fm) };
     if fm >= 0.0 {
-        return (None, None);
+        return [Some((a, b)), None];
     }
-    let r1 = if f_lo >= 0.0 { Some(bisect(f, lo, tm, true)) } else { None };
-    let r2 = bisect(f, tm, hi, false);
-    (r1, Some(r2))
+    split(f, tm, fm)
 }
 
-/// The point in [a, b] where f changes sign: the last τ with f ≥ 0 (`falling`) or the first.
-fn bisect(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut b: f64, falling: bool) -> f64 {
-    for _ in 0..BISECT {
-        let m = 0.5 * (a + b);
-        if !(m > a && m < b) {
+/// Points at which [`nonnegative`] first looks for a dip.
+const SAMPLES: usize = 8;
+
+/// The largest velocity change (rad/s) in `tau` seconds from acceleration a0 to af within
+/// `amax` at jerk ±j, position and velocity limits aside: jerk up to a peak (held at amax where
+/// it reaches it) and down to af. `None` where af cannot be reached in `tau`.
+#[inline]
+fn most_velocity_gain(a0: f64, af: f64, amax: f64, j: f64, tau: f64) -> Option<f64> {
+    let d = af - a0;
+    let mut t1 = 0.5 * (tau + d / j);
+    let mut t3 = tau - t1;
+    if t1 < 0.0 || t3 < 0.0 {
+        return None;
+    }
+    let mut ap = a0 + j * t1;
+    let mut t2 = 0.0;
+    if ap > amax {
+        ap = amax;
+        t1 = (amax - a0) / j;
+        t3 = (amax - af) / j;
+        t2 = (tau - t1 - t3).max(0.0);
+    }
+    Some(t1 * (a0 + ap) * 0.5 + ap * t2 + t3 * (ap + af) * 0.5)
+}
+
+/// The point in [a, b] where f changes sign (f(a) = fa and f(b) = fb of opposite signs: ≥ 0 at
+/// a where `falling`, at b otherwise): the last τ with f ≥ 0 (`falling`) or the first, to a few
+/// units in the last place. Regula falsi with the Illinois modification (superlinear where f is
+/// smooth), a bisection every third step that does not halve the bracket; at most
+/// [`BISECT`] steps.
+fn root(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, falling: bool) -> f64 {
+    // the sign of the feasible side: f ≥ 0 there
+    let good = |v: f64| v >= 0.0;
+    let mut last = 0i8;
+    let mut width = b - a;
+    for it in 0..BISECT {
+        if !(b - a > 2.0 * f64::EPSILON * a.abs().max(b.abs())) {
             break;
         }
-        if (f(m) >= 0.0) == falling {
-            a = m;
+        let mut c = if fb != fa { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
+        if it % 3 == 2 {
+            if b - a > 0.5 * width {
+                c = 0.5 * (a + b);
+            }
+            width = b - a;
+        }
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+            if !(c > a && c < b) {
+                break;
+            }
+        }
+        let fc = f(c);
+        if good(fc) == good(fa) {
+            a = c;
+            fa = fc;
+            if last == -1 {
+                fb *= 0.5;
+            }
+            last = -1;
         } else {
-            b = m;
+            b = c;
+            fb = fc;
+            if last == 1 {
+                fa *= 0.5;
+            }
+            last = 1;
         }
     }
     if falling {
@@ -482,6 +569,11 @@ fn bisect(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut b: f64, falling: bool) 
 /// Step one for one joint from (0, v0, a0) (after its brake) to (dp, vf, af): the least duration
 /// (s) and the blocked intervals. `None` where no duration works (outside the limits'
 /// reach: the caller refuses such input first, so `None` is a numerical failure).
+///
+/// First the durations in which (vf, af) can be reached at all, position aside (between the
+/// least and the most velocity change: at most two pieces, a start that must shed a large
+/// acceleration being able to keep its velocity only briefly or after long); then on each piece
+/// where the target lies between the extreme end positions.
 pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3) -> Option<Durations> {
     let (t_reach, ph) = velocity_min_time(v0, a0, vf, af, lim)?;
     let p_reach = distance(v0, a0, &ph);
@@ -496,45 +588,40 @@ pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3)
     };
     let hi = lin(lim, 1.0).max(lin(&lim.mirror(), -1.0)).max(t_reach) * (1.0 + 1e-9) + 1e-12;
     let lo = t_reach;
+    // where (vf, af) can be reached, position aside
+    let dv = vf - v0;
+    let vscale = dv.abs().max(lim.amax * hi).max(1e-300);
+    let mut v_high = |tau: f64| most_velocity_gain(a0, af, lim.amax, lim.j, tau).map_or(-vscale, |g| g - dv);
+    let vh = nonnegative(&mut v_high, lo, hi);
+    let mut v_low = |tau: f64| most_velocity_gain(-a0, -af, -lim.amin, lim.j, tau).map_or(-vscale, |g| g + dv);
+    let vl = nonnegative(&mut v_low, lo, hi);
+    let mut domain = [(f64::NAN, f64::NAN); 4];
+    let nd = intersect(&vh, &vl, &mut domain);
     let scale = dp.abs().max(p_reach.abs()).max(1e-300);
-    // both extremes meet at t_reach: evaluate them just after it; before it nothing reaches
-    let mut high = |tau: f64| -> f64 {
-        if tau <= lo {
-            return p_reach - dp;
-        }
-        match extreme_high(v0, a0, vf, af, lim, tau) {
-            Some((d, _)) => d - dp,
-            None => -scale,
-        }
-    };
-    let (h1, h2) = nonnegative(&mut high, lo, hi);
-    let mut low = |tau: f64| -> f64 {
-        if tau <= lo {
-            return dp - p_reach;
-        }
-        match extreme_low(v0, a0, vf, af, lim, tau) {
-            Some((d, _)) => dp - d,
-            None => -scale,
-        }
-    };
-    let (l1, l2) = nonnegative(&mut low, lo, hi);
-    // each set: [lo, r1] ∪ [r2, ∞); intersect
-    let set = |r1: Option<f64>, r2: Option<f64>| -> [(f64, f64); 2] {
-        match (r1, r2) {
-            (None, None) => [(lo, f64::INFINITY), (f64::NAN, f64::NAN)],
-            (Some(a), Some(b)) => [(lo, a), (b, f64::INFINITY)],
-            (None, Some(b)) => [(b, f64::INFINITY), (f64::NAN, f64::NAN)],
-            (Some(a), None) => [(lo, a), (f64::NAN, f64::NAN)],
-        }
-    };
-    let (sa, sb) = (set(h1, h2), set(l1, l2));
-    let mut parts = [(f64::NAN, f64::NAN); 4];
+    let mut parts = [(f64::NAN, f64::NAN); 8];
     let mut n = 0;
-    for x in sa.into_iter().filter(|x| !x.0.is_nan()) {
-        for y in sb.into_iter().filter(|y| !y.0.is_nan()) {
-            let (s, e) = (x.0.max(y.0), x.1.min(y.1));
-            if s <= e {
-                parts[n] = (s, e);
+    for &(a, b) in &domain[..nd] {
+        // both extremes meet where the piece starts at t_reach
+        let at_reach = a <= lo;
+        let mut high = |tau: f64| -> f64 {
+            if at_reach && tau <= lo {
+                return p_reach - dp;
+            }
+            extreme_high(v0, a0, vf, af, lim, tau).map_or(-scale, |(d, _)| d - dp)
+        };
+        let h = nonnegative(&mut high, a, b);
+        let mut low = |tau: f64| -> f64 {
+            if at_reach && tau <= lo {
+                return dp - p_reach;
+            }
+            extreme_low(v0, a0, vf, af, lim, tau).map_or(-scale, |(d, _)| dp - d)
+        };
+        let l = nonnegative(&mut low, a, b);
+        let mut both = [(f64::NAN, f64::NAN); 4];
+        let m = intersect(&h, &l, &mut both);
+        for &iv in &both[..m] {
+            if n < parts.len() {
+                parts[n] = iv;
                 n += 1;
             }
         }
@@ -543,13 +630,34 @@ pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3)
         return None;
     }
     parts[..n].sort_by(|a, b| a.0.total_cmp(&b.0));
+    // the last reaches hi, from where every duration works
+    if parts[n - 1].1 >= hi {
+        parts[n - 1].1 = f64::INFINITY;
+    }
     let mut blocked = [None; 2];
-    for k in 1..n.min(3) {
-        if parts[k].0 > parts[k - 1].1 {
-            blocked[k - 1] = Some((parts[k - 1].1, parts[k].0));
+    let mut nb = 0;
+    for k in 1..n {
+        if parts[k].0 > parts[k - 1].1 && nb < 2 {
+            blocked[nb] = Some((parts[k - 1].1, parts[k].0));
+            nb += 1;
         }
     }
     Some(Durations { min: parts[0].0, blocked })
+}
+
+/// The pairwise intersections of two sets of intervals, into `out`; returns how many.
+fn intersect(x: &[Option<(f64, f64)>; 2], y: &[Option<(f64, f64)>; 2], out: &mut [(f64, f64); 4]) -> usize {
+    let mut n = 0;
+    for a in x.iter().flatten() {
+        for b in y.iter().flatten() {
+            let (s, e) = (a.0.max(b.0), a.1.min(b.1));
+            if s <= e {
+                out[n] = (s, e);
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 /// End position (rad) of `ph` run from (0, v0, a0), unchecked.
@@ -650,3 +758,4 @@ fn blend(a: &Phases, w: f64, b: &Phases, out: &mut [(f64, f64); BLEND]) -> usize
     }
     n
 }
+

@@ -449,6 +449,18 @@ struct JerkCoreOut<'a> {
 /// documentation). Returns a [`PlanError`] for an illegal call; never panics, allocates
 /// nothing.
 pub fn plan_jerk<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions) -> Result<JerkTrajectory<N>, PlanError> {
+    let mut out = Ok(JerkTrajectory::default());
+    if let Ok(tr) = &mut out {
+        if let Err(e) = plan_jerk_into(problem, options, tr) {
+            out = Err(e);
+        }
+    }
+    out
+}
+
+/// [`plan_jerk`] into an existing trajectory (no copy of the result: what a 1 kHz loop that
+/// replans wants). On error `out` holds no meaningful plan.
+pub fn plan_jerk_into<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions, out: &mut JerkTrajectory<N>) -> Result<(), PlanError> {
     if N > MAX_DOF {
         return Err(PlanError::TooManyJoints { joint: MAX_DOF, max: MAX_DOF, got: N });
     }
@@ -473,7 +485,7 @@ pub fn plan_jerk<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions
             pmax: p.max_position[i],
         };
     }
-    let mut tr = JerkTrajectory::<N>::default();
+    let tr = out;
     let mut out = JerkCoreOut {
         profiles: &mut tr.profiles,
         min_durations: &mut tr.min_durations,
@@ -482,6 +494,5 @@ pub fn plan_jerk<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions
         duration: &mut tr.duration,
         extended: &mut tr.extended,
     };
-    plan_core(&xs[..N], options, &mut out)?;
-    Ok(tr)
+    plan_core(&xs[..N], options, &mut out)
 }
