@@ -188,6 +188,7 @@ pub fn plan_error(e: &PlanError) -> Refusal {
         PlanError::EmptyRange { min, max, .. } => ("empty_range", json!({"min": num(min), "max": num(max)})),
         PlanError::TargetOutOfRange { value, min, max, .. } => ("target_out_of_range", json!({"value": num(value), "min": num(min), "max": num(max)})),
         PlanError::TargetVelocityOutOfReach { value, bound, .. } => ("target_velocity_out_of_reach", json!({"value": num(value), "bound": num(bound)})),
+        PlanError::TargetStateOutOfReach { quantity, value, bound, .. } => ("target_state_out_of_reach", json!({"quantity": quantity, "value": num(value), "bound": num(bound)})),
         PlanError::PathOutOfRange { value, bound, .. } => ("path_out_of_range", json!({"value": num(value), "bound": num(bound)})),
         PlanError::Illogical { displacement, target_velocity, .. } => ("illogical", json!({"displacement": num(displacement), "target_velocity": num(target_velocity)})),
         PlanError::InfeasibleDuration { value, bound, .. } => ("infeasible_duration", json!({"value": num(value), "bound": num(bound)})),

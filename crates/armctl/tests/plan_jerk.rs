@@ -1,7 +1,7 @@
 //! The third-order planner against Ruckig (rsruckig, a Rust port) and independent checks of
 //! every plan it returns.
 
-use armctl::plan::{plan_jerk, JerkOptions, JerkProblem, JerkTrajectory, PlanError, Synchronization};
+use armctl::plan::{plan_jerk, plan_jerk_dyn, DynJerkProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanError, Synchronization};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal, Uniform};
@@ -102,8 +102,10 @@ fn check<const N: usize>(p: &JerkProblem<N>, tr: &JerkTrajectory<N>) -> Result<(
             v <= vmax + 1e-9 && v >= vmin - 1e-9 && a <= amax + 1e-9 && a >= amin - 1e-9 && stop <= vmax + 1e-9 && stop >= vmin - 1e-9
         };
         let mut inside = safe(v, a);
+        // rounding grows with the terms of the pieces integrated so far
+        let mut terms = 0.0f64;
         for (k, s) in segs.iter().enumerate() {
-            let sc = 1e-9 * (1.0 + x.abs() + v.abs() + a.abs());
+            let sc = 1e-9 * (1.0 + x.abs() + v.abs() + a.abs() + terms);
             if (s.position - x).abs() > sc || (s.velocity - v).abs() > sc || (s.acceleration - a).abs() > sc {
                 return Err(format!("joint {i} piece {k}: starts at {s:?}, previous ends at {x} {v} {a}"));
             }
@@ -112,6 +114,7 @@ fn check<const N: usize>(p: &JerkProblem<N>, tr: &JerkTrajectory<N>) -> Result<(
             }
             let dt = if k + 1 < segs.len() { segs[k + 1].start_time } else { pr.duration() } - s.start_time;
             let (j, t) = (s.jerk, dt);
+            terms += v.abs() * t + a.abs() * t * t + j.abs() * t * t * t;
             let (x1, v1, a1) = (x + v * t + a * t * t / 2.0 + j * t * t * t / 6.0, v + a * t + j * t * t / 2.0, a + j * t);
             if inside {
                 let tv = 1e-8 * (1.0 + vmax.abs() + vmin.abs());
@@ -219,4 +222,243 @@ fn exact_durations_agree_with_rsruckig_many_joints() {
     for r in [compare::<3>(5_000, 33, false), compare::<6>(3_000, 36, false), compare::<7>(2_000, 37, true), compare::<6>(3_000, 38, true)] {
         eprintln!("{r:?}");
     }
+}
+
+// ------------------------------------------------------------------------------------------
+// closed forms
+
+/// Rest to rest with neither the velocity nor the acceleration limit reached: four phases of
+/// equal length τ (jerk +j, −j, −j, +j), distance 2jτ³, so T = 4·(d/2j)^(1/3). With the
+/// acceleration limit reached (d large, vmax high): the velocity change to the peak takes
+/// a/j + v/a, and T = 2(a/j + v/a)... checked through the peak velocity vp solving
+/// d = vp·(vp/a + a/j). Catches a wrong shape formula or a step one that misses the optimum.
+#[test]
+fn rest_to_rest_closed_forms() {
+    for (d, j) in [(0.3, 2.0), (0.01, 50.0), (1.5, 7.0)] {
+        let p = JerkProblem::<1>::rest_to_rest([0.0], [d], [100.0], [100.0], [j]);
+        let tr = plan_jerk(&p, &exact()).unwrap();
+        let t = 4.0 * (d / (2.0 * j)).cbrt();
+        assert!((tr.duration() - t).abs() < 1e-12 * t, "{d} {j}: {} vs {t}", tr.duration());
+        check(&p, &tr).unwrap();
+    }
+    // acceleration limit a reached, velocity limit not: the move is a velocity change 0 → vp
+    // (duration a/j + vp/a, distance vp·(a/j + vp/a)/2) and back: d = vp·(a/j + vp/a)
+    let (a, j, d): (f64, f64, f64) = (1.0, 10.0, 4.0);
+    let vp = (-(a / j) + ((a / j).powi(2) + 4.0 * d / a).sqrt()) / (2.0 / a);
+    let t = 2.0 * (a / j + vp / a);
+    let p = JerkProblem::<1>::rest_to_rest([0.0], [d], [100.0], [a], [j]);
+    let tr = plan_jerk(&p, &exact()).unwrap();
+    assert!((tr.duration() - t).abs() < 1e-12 * t, "{} vs {t}", tr.duration());
+    // all three limits reached: ramps as above to vmax, then a cruise
+    let vm = 1.5;
+    let d = 10.0;
+    let ramp = a / j + vm / a;
+    let t = 2.0 * ramp + (d - vm * ramp) / vm;
+    let p = JerkProblem::<1>::rest_to_rest([0.0], [d], [vm], [a], [j]);
+    let tr = plan_jerk(&p, &exact()).unwrap();
+    assert!((tr.duration() - t).abs() < 1e-12 * t, "{} vs {t}", tr.duration());
+    check(&p, &tr).unwrap();
+}
+
+/// Ruckig's distribution, many joints: every plan checked and every duration equal.
+/// (Counted in `exact_durations_agree_with_rsruckig_*`; here the counts are asserted.)
+#[test]
+fn none_failed_that_ruckig_plans() {
+    let (agree, _, ours_failed, differ, _) = compare::<4>(3_000, 44, true);
+    assert_eq!((ours_failed, differ), (0, 0));
+    assert!(agree >= 2_990, "{agree}");
+}
+
+// ------------------------------------------------------------------------------------------
+// synchronisation policies
+
+/// A joint whose blocked interval holds the slowest joint's minimum time: Exact waits for the
+/// interval's end, Paper keeps the slowest time and relaxes that joint's final velocity and
+/// acceleration (to a factor s < 1 of them), arriving on its position. Catches a Paper policy
+/// that lengthens the time, or relaxes a joint that could arrive, or misses the position.
+#[test]
+fn paper_relaxes_the_joint_whose_blocked_interval_holds_the_time() {
+    // joint 1: fast toward a target it can stop short of, to arrive still moving; the first
+    // distance of these for which it has a blocked interval
+    let one = |d: f64| {
+        let mut one = JerkProblem::<1>::rest_to_rest([0.0], [d], [3.0], [1.0], [5.0]);
+        one.velocity = [1.5];
+        one.target_velocity = [1.0];
+        one.target_acceleration = [0.2];
+        one
+    };
+    let (d1, (lo, hi)) = [1.5, 1.8, 2.1, 2.5, 3.0, 4.0]
+        .into_iter()
+        .find_map(|d| plan_jerk(&one(d), &exact()).unwrap().blocked_intervals()[0][0].map(|b| (d, b)))
+        .expect("a blocked interval");
+    // joint 0 rest to rest with its minimum time inside it: d = 2j(T/4)³
+    let t0 = 0.5 * (lo + hi);
+    let j0 = 2.0;
+    let d0 = 2.0 * j0 * (t0 / 4.0).powi(3);
+    let mut p = JerkProblem::<2>::rest_to_rest([0.0, 0.0], [d0, d1], [100.0, 3.0], [100.0, 1.0], [j0, 5.0]);
+    p.velocity[1] = 1.5;
+    p.target_velocity[1] = 1.0;
+    p.target_acceleration[1] = 0.2;
+    let ex = plan_jerk(&p, &exact()).unwrap();
+    assert!((ex.duration() - hi).abs() < 1e-9 * hi, "exact waits for the blocked interval's end: {} vs {hi}", ex.duration());
+    check(&p, &ex).unwrap();
+    let paper = plan_jerk(&p, &JerkOptions { synchronization: Synchronization::Paper, reject_illogical: true }).unwrap();
+    assert!((paper.duration() - t0).abs() < 1e-9 * t0, "{} vs {t0}", paper.duration());
+    assert_eq!(paper.relaxed(), [false, true]);
+    assert!(!paper.extended());
+    let end = paper.final_state()[1];
+    let s = end.velocity / 1.0;
+    assert!(s < 1.0 && s >= 0.0, "{end:?}");
+    assert!((end.acceleration - s * 0.2).abs() < 1e-12, "{end:?}");
+    check(&p, &paper).unwrap();
+    // and it is on its position at the common time, integrating its pieces (check above)
+    assert!((paper.at(paper.duration())[1].position - d1).abs() < 1e-9);
+}
+
+// ------------------------------------------------------------------------------------------
+// bad input
+
+fn base() -> JerkProblem<2> {
+    JerkProblem::<2>::rest_to_rest([0.0; 2], [1.0, -1.0], [1.0; 2], [1.0; 2], [1.0; 2])
+}
+
+/// Each illegal call gets its typed error naming the joint, the setting and the bound.
+#[test]
+fn bad_input_is_refused_by_name() {
+    let o = JerkOptions::default();
+    let mut p = base();
+    p.max_jerk[1] = 0.0;
+    assert_eq!(plan_jerk(&p, &o).unwrap_err(), PlanError::NonPositiveLimit { joint: 1, quantity: "max_jerk", value: 0.0 });
+    let mut p = base();
+    p.max_jerk[0] = f64::INFINITY;
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::NotFinite { joint: 0, quantity: "max_jerk", .. }));
+    let mut p = base();
+    p.acceleration[1] = f64::NAN;
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::NotFinite { joint: 1, quantity: "acceleration", .. }));
+    let mut p = base();
+    p.min_acceleration = Some([-1.0, 0.5]);
+    assert_eq!(plan_jerk(&p, &o).unwrap_err(), PlanError::NonNegativeLimit { joint: 1, quantity: "min_acceleration", value: 0.5 });
+    let mut p = base();
+    p.target_acceleration[0] = 1.5;
+    assert_eq!(
+        plan_jerk(&p, &o).unwrap_err(),
+        PlanError::TargetStateOutOfReach { joint: 0, quantity: "target_acceleration", value: 1.5, bound: 1.0 }
+    );
+    // vf = 0.8 reached with af = -1: it came from 0.8 + 1/2 = 1.3 > vmax
+    let mut p = base();
+    p.target_velocity[0] = 0.8;
+    p.target_acceleration[0] = -1.0;
+    assert_eq!(
+        plan_jerk(&p, &o).unwrap_err(),
+        PlanError::TargetStateOutOfReach { joint: 0, quantity: "velocity before the target", value: 1.3, bound: 1.0 }
+    );
+    let mut p = base();
+    p.target_velocity[1] = 0.5; // against the displacement -1
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::Illogical { joint: 1, .. }));
+    assert!(plan_jerk(&p, &exact()).is_ok(), "planned when illogical calls are allowed");
+    let mut p = base();
+    p.max_position = [1.0, 1.0];
+    p.velocity[0] = 1.0; // arrives at 1.0 only after passing it
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::PathOutOfRange { joint: 0, .. }));
+    let mut p = base();
+    p.max_position = [0.5, 1.0];
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::TargetOutOfRange { joint: 0, .. }));
+    let mut p = base();
+    p.max_velocity[1] = 1e9;
+    assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::OutOfScale { joint: 1, quantity: "max_velocity", .. }));
+    let p = JerkProblem::<0>::rest_to_rest([], [], [], [], []);
+    assert_eq!(plan_jerk(&p, &o).unwrap_err(), PlanError::NoJoints { joint: 0 });
+    let mut d = DynJerkProblem::new(13);
+    d.max_jerk = [1.0; armctl::MAX_DOF];
+    assert!(matches!(plan_jerk_dyn(&d, &o).unwrap_err(), PlanError::TooManyJoints { .. }));
+}
+
+/// A start beyond every limit (acceleration above its limit, velocity below the lowest) is
+/// braked, not refused, and the rest of the plan keeps the limits (the check starts once the
+/// state is back inside).
+#[test]
+fn a_start_beyond_the_limits_is_braked() {
+    let mut p = JerkProblem::<3>::rest_to_rest([0.0; 3], [1.0, -2.0, 0.5], [1.0; 3], [1.0; 3], [2.0; 3]);
+    p.acceleration = [3.0, 0.0, -0.5];
+    p.velocity = [0.5, -2.5, 0.95];
+    for sync in [Synchronization::Exact, Synchronization::Paper] {
+        let tr = plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: false }).unwrap();
+        check(&p, &tr).unwrap();
+    }
+}
+
+/// The run-time joint count gives the same plan bit for bit.
+#[test]
+fn dyn_plans_equal_const_plans() {
+    let mut rng = StdRng::seed_from_u64(5);
+    for _ in 0..300 {
+        let p = ruckig3::<5>(&mut rng, true);
+        let mut d = DynJerkProblem::new(5);
+        for i in 0..5 {
+            d.position[i] = p.position[i];
+            d.velocity[i] = p.velocity[i];
+            d.acceleration[i] = p.acceleration[i];
+            d.target_position[i] = p.target_position[i];
+            d.target_velocity[i] = p.target_velocity[i];
+            d.target_acceleration[i] = p.target_acceleration[i];
+            d.max_velocity[i] = p.max_velocity[i];
+            d.max_acceleration[i] = p.max_acceleration[i];
+            d.max_jerk[i] = p.max_jerk[i];
+        }
+        let (mut mv, mut ma) = ([-1.0; armctl::MAX_DOF], [-1.0; armctl::MAX_DOF]);
+        mv[..5].copy_from_slice(&p.min_velocity.unwrap());
+        ma[..5].copy_from_slice(&p.min_acceleration.unwrap());
+        d.min_velocity = Some(mv);
+        d.min_acceleration = Some(ma);
+        for o in [exact(), JerkOptions { synchronization: Synchronization::Paper, reject_illogical: false }] {
+            let a = plan_jerk(&p, &o).unwrap();
+            let b = plan_jerk_dyn(&d, &o).unwrap();
+            assert_eq!(a.duration().to_bits(), b.duration().to_bits());
+            for i in 0..5 {
+                assert_eq!(a.profile(i), b.profile(i).unwrap());
+            }
+        }
+    }
+}
+
+/// Wide random problems (magnitudes over six decades, starts beyond the limits, both
+/// policies): never a panic; every plan returned passes the independent check; every refusal
+/// is a typed error naming a joint.
+#[test]
+fn wide_random_problems_are_planned_or_refused_by_name() {
+    let mut rng = StdRng::seed_from_u64(77);
+    let (mut planned, mut refused) = (0, 0);
+    for _ in 0..20_000 {
+        let scale = 10f64.powf(rng.random_range(-3.0..3.0));
+        let u = |rng: &mut StdRng, lo: f64, hi: f64| rng.random_range(lo..hi) * scale;
+        let mut p = JerkProblem::<3>::rest_to_rest([0.0; 3], [0.0; 3], [1.0; 3], [1.0; 3], [1.0; 3]);
+        for i in 0..3 {
+            p.position[i] = u(&mut rng, -5.0, 5.0);
+            p.target_position[i] = u(&mut rng, -5.0, 5.0);
+            p.max_velocity[i] = u(&mut rng, 0.05, 4.0);
+            p.max_acceleration[i] = u(&mut rng, 0.05, 4.0);
+            p.max_jerk[i] = u(&mut rng, 0.05, 4.0);
+            p.velocity[i] = u(&mut rng, -1.5, 1.5);
+            p.acceleration[i] = u(&mut rng, -1.5, 1.5);
+            p.target_velocity[i] = u(&mut rng, -1.0, 1.0).clamp(-p.max_velocity[i], p.max_velocity[i]);
+            p.target_acceleration[i] = if rng.random_bool(0.5) { 0.0 } else { u(&mut rng, -1.0, 1.0).clamp(-p.max_acceleration[i], p.max_acceleration[i]) };
+        }
+        let sync = if rng.random_bool(0.5) { Synchronization::Exact } else { Synchronization::Paper };
+        match plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: rng.random_bool(0.5) }) {
+            Ok(tr) => {
+                check(&p, &tr).unwrap_or_else(|e| panic!("{e}: {p:?}"));
+                planned += 1;
+            }
+            Err(e) => {
+                assert!(e.joint().is_some(), "{e:?}");
+                // a legal call the planner failed on would be one of these
+                assert!(
+                    !matches!(e, PlanError::NoMinimumTime { .. } | PlanError::InfeasibleDuration { .. } | PlanError::DurationOverflow { .. }),
+                    "{e:?}: {p:?}"
+                );
+                refused += 1;
+            }
+        }
+    }
+    assert!(planned > 9_000, "{planned} planned, {refused} refused");
 }

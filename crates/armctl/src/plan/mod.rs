@@ -209,7 +209,7 @@ mod waypoints;
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::{PlanError, PlanErrorKind};
 pub use jerk::{
-    plan_jerk, plan_jerk_into, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState, JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS,
+    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState, JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS,
     MAX_JERK_SEGMENTS, MAX_MAGNITUDE_3, MIN_LIMIT_3,
 };
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};

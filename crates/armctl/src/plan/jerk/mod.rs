@@ -43,9 +43,11 @@
 // Joint loops index several parallel arrays; an index reads best there.
 #![allow(clippy::needless_range_loop)]
 
+mod dynamic;
 mod joint;
 mod profile;
 
+pub use dynamic::{plan_jerk_dyn, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory};
 pub use profile::{JerkProfile, JerkSegment, JerkState, MAX_JERK_SEGMENTS};
 
 use super::validation::finite;
@@ -216,6 +218,21 @@ struct Joint3 {
     lim: Lim3,
     pmin: f64,
     pmax: f64,
+}
+
+impl Joint3 {
+    /// A slot for a joint past the joint count (never planned).
+    const PLACEHOLDER: Self = Self {
+        p0: 0.0,
+        v0: 0.0,
+        a0: 0.0,
+        pf: 0.0,
+        vf: 0.0,
+        af: 0.0,
+        lim: Lim3 { vmax: 1.0, vmin: -1.0, amax: 1.0, amin: -1.0, j: 1.0 },
+        pmin: 0.0,
+        pmax: 0.0,
+    };
 }
 
 /// Checks one joint's inputs; the typed error of the first test it fails.
@@ -465,7 +482,7 @@ pub fn plan_jerk_into<const N: usize>(problem: &JerkProblem<N>, options: &JerkOp
         return Err(PlanError::TooManyJoints { joint: MAX_DOF, max: MAX_DOF, got: N });
     }
     let p = problem;
-    let mut xs = [Joint3 { p0: 0.0, v0: 0.0, a0: 0.0, pf: 0.0, vf: 0.0, af: 0.0, lim: Lim3 { vmax: 1.0, vmin: -1.0, amax: 1.0, amin: -1.0, j: 1.0 }, pmin: 0.0, pmax: 0.0 }; MAX_DOF];
+    let mut xs = [Joint3::PLACEHOLDER; MAX_DOF];
     for i in 0..N {
         xs[i] = Joint3 {
             p0: p.position[i],
