@@ -1,10 +1,10 @@
 //! The fuzz targets of the core on stable, without cargo-fuzz: seeded random bytes through the
-//! same decoding and checks as `fuzz/fuzz_targets/{plan,controller,plant,urdf}.rs`
+//! same decoding and checks as `fuzz/fuzz_targets/{plan,plan_jerk,controller,plant,urdf}.rs`
 //! (`tests/support/fuzz_cases.rs`), counting inputs. Every 64th input is run twice and must
 //! give the same bits. A panic stops the run and prints the seed, the input's index and its
 //! bytes in hex.
 //!
-//! Usage: `fuzz_count <plan|controller|plant|urdf> <inputs> [seed] [max_len]`, e.g.
+//! Usage: `fuzz_count <plan|plan_jerk|controller|plant|urdf> <inputs> [seed] [max_len]`, e.g.
 //! `cargo run --release -p armctl --example fuzz_count -- plan 100000000`;
 //! `fuzz_count replay <target> <hex>` runs one input (a crash report's bytes) again.
 
@@ -18,11 +18,12 @@ use std::time::Instant;
 fn case_of(target: &str) -> (fn(&[u8]) -> u64, usize) {
     match target {
         "plan" => (fuzz_cases::plan_case, 160),
+        "plan_jerk" => (fuzz_cases::plan_jerk_case, 240),
         "controller" => (fuzz_cases::controller_case, 512),
         "plant" => (fuzz_cases::plant_case, 1200),
         "urdf" => (fuzz_cases::urdf_case, 1024),
         other => {
-            eprintln!("unknown target {other}: plan, controller, plant, urdf");
+            eprintln!("unknown target {other}: plan, plan_jerk, controller, plant, urdf");
             std::process::exit(2)
         }
     }
@@ -64,7 +65,10 @@ fn main() {
     }
     let secs = start.elapsed().as_secs_f64();
     let (ok, refused) = fuzz_cases::stats();
-    let (moderate, first) = fuzz_cases::moderate_refusals();
+    let (moderate, first) = if target == "plan_jerk" { fuzz_cases::moderate_jerk_refusals() } else { fuzz_cases::moderate_refusals() };
+    if target == "plan_jerk" {
+        println!("{target}: {} moderate problems (limits 1e-2 to 1e2, time scales 10 ms to 100 s, target state holdable), {moderate} refused", fuzz_cases::moderate_jerk_seen());
+    }
     if moderate > 0 {
         println!("{target}: {moderate} moderate problems refused (legal calls, typed refusals); the first:\n{}", first.unwrap_or_default());
     }

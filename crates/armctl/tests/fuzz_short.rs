@@ -29,6 +29,21 @@ fn planner_inputs() {
     assert_eq!(moderate, 0, "{}", first.unwrap_or_default());
 }
 
+/// The same for the third-order planner: a panic, a plan that a joint-by-joint check of its
+/// pieces finds off its target or beyond a limit or its range, a moderate problem refused, the
+/// two planners (const-generic and run-time) disagreeing.
+#[test]
+fn third_order_planner_inputs() {
+    drive("plan_jerk", 15, 50_000, 240, |b| {
+        fuzz_cases::plan_jerk_case(b);
+    });
+    let (moderate, first) = fuzz_cases::moderate_jerk_refusals();
+    assert_eq!(moderate, 0, "{}", first.unwrap_or_default());
+    // a filter that let nothing through would make the claim empty
+    let seen = fuzz_cases::moderate_jerk_seen();
+    assert!(seen > 2_000, "only {seen} moderate problems in 50 000 inputs");
+}
+
 /// Any panic of the controller, a NaN or an over-limit command, an untyped refusal, a refused
 /// call that changed the state, an accepted move that does not end at its target.
 #[test]
@@ -66,6 +81,7 @@ fn the_same_bytes_give_the_same_bits() {
         rng.fill(&mut buf, 512);
         assert_eq!(fuzz_cases::controller_case(&buf), fuzz_cases::controller_case(&buf));
         assert_eq!(fuzz_cases::plan_case(&buf), fuzz_cases::plan_case(&buf));
+        assert_eq!(fuzz_cases::plan_jerk_case(&buf), fuzz_cases::plan_jerk_case(&buf));
     }
 }
 

@@ -5,6 +5,8 @@ use armctl::plan::{plan_jerk, plan_jerk_dyn, DynJerkProblem, JerkOptions, JerkPr
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal, Uniform};
+#[path = "support/jerk_check.rs"]
+mod jerk_check;
 
 /// Ruckig's own third-order test distribution (its `random_3` tests): positions N(0, 4²),
 /// velocities and accelerations N(0, 1) (zero with probability 0.1 and 0.3 at the start, 0.3
@@ -80,94 +82,26 @@ fn theirs<const N: usize>(p: &JerkProblem<N>) -> Option<f64> {
     otg.calculate(&inp, &mut traj).ok().map(|_| traj.get_duration())
 }
 
-/// Checks a plan without the planner's code: each piece's start state is the previous piece's
-/// end integrated here; every limit holds at piece ends and at the velocity's turning points;
-/// the end is on the target; and a fine explicit integration of the jerk lands where `at` says.
+/// Checks a plan without the planner's code (`support/jerk_check.rs`, shared with the fuzz
+/// target): joint by joint, and all profiles last the common duration.
 fn check<const N: usize>(p: &JerkProblem<N>, tr: &JerkTrajectory<N>) -> Result<(), String> {
-    let t_end = tr.duration();
     for i in 0..N {
-        let pr = tr.profile(i);
-        let vmax = p.max_velocity[i];
-        let vmin = p.min_velocity.map_or(-vmax, |m| m[i]);
-        let amax = p.max_acceleration[i];
-        let amin = p.min_acceleration.map_or(-amax, |m| m[i]);
-        let jm = p.max_jerk[i];
-        let (mut x, mut v, mut a) = (p.position[i], p.velocity[i], p.acceleration[i]);
-        let segs = pr.segments();
-        // a braked start may lie outside the limits: check from where it is inside
-        // (inside: within the limits, and the velocity where the acceleration is brought to
-        // zero soonest too)
-        let safe = |v: f64, a: f64| {
-            let stop = v + a * a.abs() / (2.0 * jm);
-            v <= vmax + 1e-9 && v >= vmin - 1e-9 && a <= amax + 1e-9 && a >= amin - 1e-9 && stop <= vmax + 1e-9 && stop >= vmin - 1e-9
+        let c = jerk_check::JointCase {
+            p0: p.position[i],
+            v0: p.velocity[i],
+            a0: p.acceleration[i],
+            pf: p.target_position[i],
+            vf: p.target_velocity[i],
+            af: p.target_acceleration[i],
+            vmax: p.max_velocity[i],
+            vmin: p.min_velocity.map_or(-p.max_velocity[i], |m| m[i]),
+            amax: p.max_acceleration[i],
+            amin: p.min_acceleration.map_or(-p.max_acceleration[i], |m| m[i]),
+            jmax: p.max_jerk[i],
+            pmin: p.min_position[i],
+            pmax: p.max_position[i],
         };
-        let mut inside = safe(v, a);
-        // rounding grows with the terms of the pieces integrated so far
-        let mut terms = 0.0f64;
-        for (k, s) in segs.iter().enumerate() {
-            let sc = 1e-9 * (1.0 + x.abs() + v.abs() + a.abs() + terms);
-            if (s.position - x).abs() > sc || (s.velocity - v).abs() > sc || (s.acceleration - a).abs() > sc {
-                return Err(format!("joint {i} piece {k}: starts at {s:?}, previous ends at {x} {v} {a}"));
-            }
-            if s.jerk.abs() > jm * (1.0 + 1e-9) {
-                return Err(format!("joint {i} piece {k}: jerk {} beyond {jm}", s.jerk));
-            }
-            let dt = if k + 1 < segs.len() { segs[k + 1].start_time } else { pr.duration() } - s.start_time;
-            let (j, t) = (s.jerk, dt);
-            terms += v.abs() * t + a.abs() * t * t + j.abs() * t * t * t;
-            let (x1, v1, a1) = (x + v * t + a * t * t / 2.0 + j * t * t * t / 6.0, v + a * t + j * t * t / 2.0, a + j * t);
-            if inside {
-                let tv = 1e-8 * (1.0 + vmax.abs() + vmin.abs());
-                let ta = 1e-8 * (1.0 + amax.abs() + amin.abs());
-                let mut vs = [v1, f64::NAN];
-                if j != 0.0 && a * a1 < 0.0 {
-                    let tz = -a / j;
-                    vs[1] = v + a * tz + j * tz * tz / 2.0;
-                }
-                for vv in vs.into_iter().filter(|q| !q.is_nan()) {
-                    if vv > vmax + tv || vv < vmin - tv {
-                        return Err(format!("joint {i} piece {k}: velocity {vv} beyond [{vmin}, {vmax}]"));
-                    }
-                }
-                if a1 > amax + ta || a1 < amin - ta {
-                    return Err(format!("joint {i} piece {k}: acceleration {a1} beyond [{amin}, {amax}]"));
-                }
-            }
-            (x, v, a) = (x1, v1, a1);
-            inside = inside || safe(v, a);
-        }
-        // the profile of a joint that is not the slowest may end earlier; it rests after (its
-        // target velocity and acceleration held) — but a synchronised plan's profiles all last
-        // the common duration
-        if (pr.duration() - t_end).abs() > 1e-9 * (1.0 + t_end) {
-            return Err(format!("joint {i}: lasts {} of {t_end}", pr.duration()));
-        }
-        let fs = tr.final_state()[i];
-        let sc = 1e-7 * (1.0 + p.target_position[i].abs() + p.position[i].abs() + t_end * (vmax - vmin));
-        if (x - p.target_position[i]).abs() > sc {
-            return Err(format!("joint {i}: ends at {x}, target {}", p.target_position[i]));
-        }
-        if !tr.relaxed()[i] {
-            if (v - p.target_velocity[i]).abs() > 1e-7 * (1.0 + vmax - vmin) || (a - p.target_acceleration[i]).abs() > 1e-7 * (1.0 + amax - amin) {
-                return Err(format!("joint {i}: ends with {v}, {a}; target {} {}", p.target_velocity[i], p.target_acceleration[i]));
-            }
-        }
-        if (fs.velocity - v).abs() > 1e-7 * (1.0 + vmax - vmin) {
-            return Err(format!("joint {i}: final state {fs:?} but the pieces end at {v}"));
-        }
-        // the position is the integral of the velocity: Simpson's rule (exact for the
-        // quadratic velocity of a constant-jerk piece) over `at`'s velocity, piece by piece
-        let mut integral = 0.0;
-        for (k, s) in segs.iter().enumerate() {
-            let (t0, t1) = (s.start_time, if k + 1 < segs.len() { segs[k + 1].start_time } else { pr.duration() });
-            let v = |t: f64| pr.at(t).velocity;
-            integral += (t1 - t0) / 6.0 * (v(t0 + 1e-12 * (t1 - t0)) + 4.0 * v(0.5 * (t0 + t1)) + v(t1 - 1e-12 * (t1 - t0)));
-        }
-        let moved = pr.at(t_end).position - p.position[i];
-        let sc = 1e-6 * (1.0 + moved.abs() + t_end * (vmax - vmin));
-        if (integral - moved).abs() > sc {
-            return Err(format!("joint {i}: the velocity integrates to {integral}, the position moves {moved}"));
-        }
+        jerk_check::check_joint(i, &c, tr.profile(i), tr.relaxed()[i], tr.duration())?;
     }
     Ok(())
 }
@@ -461,4 +395,29 @@ fn wide_random_problems_are_planned_or_refused_by_name() {
         }
     }
     assert!(planned > 9_000, "{planned} planned, {refused} refused");
+}
+
+/// The independent check can fail: a good plan checked against a problem with another target,
+/// another target velocity, a lower jerk, acceleration or velocity limit, or a narrower range is
+/// refused, each for its reason (catches a check that passes anything).
+#[test]
+fn the_check_rejects_a_wrong_plan() {
+    let mut p = JerkProblem::<2>::rest_to_rest([0.0, 0.5], [1.0, -0.5], [1.0, 1.0], [2.0, 2.0], [5.0, 5.0]);
+    p.target_velocity = [0.3, 0.0];
+    let tr = plan_jerk(&p, &exact()).unwrap();
+    check(&p, &tr).unwrap();
+    let cases: [(&str, fn(&mut JerkProblem<2>)); 6] = [
+        ("ends at", |q| q.target_position[0] = 1.01),
+        ("ends with", |q| q.target_velocity[0] = 0.2),
+        ("jerk", |q| q.max_jerk[1] = 4.0),
+        ("acceleration", |q| q.max_acceleration[0] = 0.5),
+        ("velocity", |q| q.max_velocity[1] = 0.5),
+        ("outside", |q| q.min_position[1] = -0.4),
+    ];
+    for (why, wrong) in cases {
+        let mut q = p;
+        wrong(&mut q);
+        let e = check(&q, &tr).expect_err(why);
+        assert!(e.contains(why), "{why}: {e}");
+    }
 }

@@ -5,6 +5,7 @@ use armctl::plan::{
     min_time_profile_limits, plan, JointLimits, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory,
     JointState, PlanOptions, Problem, Shape, Synchronization, Trajectory,
 };
+use armctl::plan::{plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory};
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 use counting_alloc::allocations;
@@ -110,4 +111,68 @@ fn plan_and_sample_without_allocation() {
     let after = allocations();
     assert!(acc.is_finite());
     assert_eq!(after - before, 0, "allocations while planning or sampling");
+}
+
+#[test]
+fn third_order_plan_and_sample_without_allocation() {
+    // prepared before counting: a braked start, blocked and relaxed joints, per-direction
+    // limits, a refused problem, a NaN time
+    let mut a = JerkProblem::<7>::rest_to_rest(
+        [0.0; 7],
+        [0.5, 0.2, -1.0, 3.0, 0.0, 0.1, 2.0],
+        [1.0; 7],
+        [1.0; 7],
+        [4.0, 1.0, 10.0, 2.0, 3.0, 1.0, 0.5],
+    );
+    a.velocity = [1.3, 0.0, 0.9, -0.5, 0.3, 1.0, 0.0];
+    a.acceleration = [0.2, -0.5, 0.0, 0.9, -1.0, 0.0, 0.3];
+    a.target_velocity = [0.5, 0.0, -0.2, 0.5, 0.0, 0.5, 0.0];
+    a.target_acceleration = [0.0, 0.1, 0.0, -0.2, 0.0, 0.0, 0.0];
+    let mut asym = a;
+    asym.min_velocity = Some([-0.4, -2.0, -2.0, -0.6, -0.3, -1.0, -0.5]);
+    asym.min_acceleration = Some([-3.0, -0.2, -1.5, -0.7, -4.0, -1.0, -0.25]);
+    let mut bad = a;
+    bad.max_jerk[5] = -1.0;
+    let mut d = DynJerkProblem::new(7);
+    d.position[..7].copy_from_slice(&a.position);
+    d.velocity[..7].copy_from_slice(&a.velocity);
+    d.acceleration[..7].copy_from_slice(&a.acceleration);
+    d.target_position[..7].copy_from_slice(&a.target_position);
+    d.target_velocity[..7].copy_from_slice(&a.target_velocity);
+    d.target_acceleration[..7].copy_from_slice(&a.target_acceleration);
+    d.max_velocity[..7].copy_from_slice(&a.max_velocity);
+    d.max_acceleration[..7].copy_from_slice(&a.max_acceleration);
+    d.max_jerk[..7].copy_from_slice(&a.max_jerk);
+    let options = [
+        JerkOptions::default(),
+        JerkOptions { synchronization: Synchronization::Exact, ..Default::default() },
+        JerkOptions { reject_illogical: false, ..Default::default() },
+    ];
+    let mut slot = JerkTrajectory::<7>::default();
+    let mut dyn_slot = DynJerkTrajectory::default();
+    let mut states = [JerkState::default(); 7];
+    let before = allocations();
+    let mut acc = 0.0;
+    for o in &options {
+        let tr = plan_jerk(&a, o).expect("plannable");
+        for k in 0..200 {
+            let s = tr.at(tr.duration() * (k as f64 / 150.0 - 0.1));
+            acc += s[0].position + s[6].velocity + s[3].jerk;
+        }
+        acc += tr.position_extrema()[2].0 + tr.final_state()[0].velocity + tr.min_durations()[1];
+        let tr = plan_jerk(&asym, o).expect("plannable");
+        acc += tr.at(0.7)[2].position;
+        assert!(plan_jerk(&bad, o).is_err());
+        plan_jerk_into(&a, o, &mut slot).expect("plannable");
+        acc += slot.at(0.5)[3].acceleration;
+        let tr = plan_jerk_dyn(&d, o).expect("plannable");
+        acc += tr.duration();
+        plan_jerk_dyn_into(&d, o, &mut dyn_slot).expect("plannable");
+        dyn_slot.try_at_into(0.3, &mut states).expect("finite time");
+        acc += states[6].position;
+        assert!(dyn_slot.try_at_into(f64::NAN, &mut states).is_err());
+    }
+    let after = allocations();
+    assert!(acc.is_finite());
+    assert_eq!(after - before, 0, "allocations while planning or sampling third order");
 }

@@ -14,6 +14,11 @@
 //!   moderate problem (finite, within its limits, unbounded, the illogical allowed) refused is
 //!   counted ([`moderate_refusals`]: legal calls refused, typed, so within the contract, but
 //!   findings); with 3 joints the const-generic planner gives the same bits.
+//! * [`plan_jerk_case`]: the same for the third-order planner: starts with an acceleration,
+//!   inside the limits or beyond them (braked first), targets with a velocity and an
+//!   acceleration, jerk limits, per-direction limits on a quarter; every plan checked joint by
+//!   joint (`jerk_check.rs`), moderate refusals counted ([`moderate_jerk_refusals`]), the
+//!   const-generic planner the same bits at 3 joints.
 //! * [`controller_case`]: a controller of one of the built-in arms, configured or misconfigured,
 //!   driven by random calls: `move_to` (plausible and absurd targets, wrong lengths, final
 //!   velocities), `move_to_pose`, `clear_fault`, and runs of `update` fed by a synthetic arm
@@ -26,9 +31,14 @@
 #![allow(dead_code, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use super::fuzz_input::{mutate_text, Bytes};
+#[path = "jerk_check.rs"]
+mod jerk_check;
+use jerk_check::{check_joint, JointCase};
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
-use armctl::plan::{plan, plan_dyn, DynProblem, DynTrajectory, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION};
+use armctl::plan::{
+    plan, plan_dyn, plan_jerk, plan_jerk_dyn, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION,
+};
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use armctl::MAX_DOF;
@@ -318,6 +328,217 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
                 // a legal call refused: a typed error, within the fuzz contract, but a finding;
                 // counted and the first kept (the planner's owners have the examples)
                 MODERATE.with(|m| {
+                    let mut m = m.borrow_mut();
+                    m.0 += 1;
+                    if m.1.is_none() {
+                        m.1 = Some(format!("{e}\n{p:?}\n{options:?}"));
+                    }
+                });
+            }
+            if let Some(j) = e.joint() {
+                assert!(j <= p.dof, "the error names joint {j} of {}", p.dof);
+            }
+            assert!(!e.to_string().is_empty());
+            h.write_u8(e.kind() as u8);
+        }
+    }
+    h.finish()
+}
+
+// ---------------------------------------------------------------------------------------------
+// The third-order planner
+
+thread_local! {
+    static MODERATE_JERK: std::cell::RefCell<(u64, Option<String>)> = const { std::cell::RefCell::new((0, None)) };
+    static MODERATE_JERK_SEEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Moderate third-order problems (finite, limits in [1e-2, 1e2], the target state reachable,
+/// unbounded, the illogical allowed) refused on this thread, and the first of them.
+pub fn moderate_jerk_refusals() -> (u64, Option<String>) {
+    MODERATE_JERK.with(|m| m.borrow().clone())
+}
+
+/// Moderate third-order problems planned on this thread (refused or not): the claim above is
+/// only worth as much as this count.
+pub fn moderate_jerk_seen() -> u64 {
+    MODERATE_JERK_SEEN.with(|m| m.get())
+}
+
+/// The problem and options of one third-order input, and whether it is moderate.
+pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
+    let flags = b.u8();
+    let mode = b.u8();
+    let n = match b.u8() % 32 {
+        30 => 0,
+        31 => MAX_DOF + 1,
+        k => 1 + k as usize % 7,
+    };
+    let mut p = DynJerkProblem::new(n.min(MAX_DOF));
+    p.dof = n;
+    let absurd = mode & 7 == 7;
+    let bounded = mode & 0x18 == 0x18;
+    let per_direction = mode & 0x60 == 0x60;
+    let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+    let mut moderate = !absurd && !bounded && flags & 0x18 != 0x18 && (1..=7).contains(&n);
+    for j in 0..n.min(MAX_DOF) {
+        if absurd {
+            for x in [
+                &mut p.position[j],
+                &mut p.velocity[j],
+                &mut p.acceleration[j],
+                &mut p.target_position[j],
+                &mut p.target_velocity[j],
+                &mut p.target_acceleration[j],
+                &mut p.max_velocity[j],
+                &mut p.max_acceleration[j],
+                &mut p.max_jerk[j],
+            ] {
+                *x = b.f64();
+            }
+            if bounded {
+                p.min_position[j] = b.f64();
+                p.max_position[j] = b.f64();
+            }
+            vmin[j] = -p.max_velocity[j];
+            amin[j] = -p.max_acceleration[j];
+            if per_direction {
+                vmin[j] = b.f64();
+                amin[j] = b.f64();
+            }
+            continue;
+        }
+        let (vm, am, jm) = (b.positive_in(1e-2, 1e2), b.positive_in(1e-2, 1e2), b.positive_in(1e-2, 1e2));
+        p.max_velocity[j] = vm;
+        p.max_acceleration[j] = am;
+        p.max_jerk[j] = jm;
+        (vmin[j], amin[j]) = if per_direction { (-b.positive_in(1e-2, 1e2), -b.positive_in(1e-2, 1e2)) } else { (-vm, -am) };
+        p.position[j] = b.f64_in(-3.0, 3.0);
+        p.target_position[j] = b.f64_in(-3.0, 3.0);
+        // starts mostly within the limits, sometimes beyond them (braked first)
+        p.velocity[j] = b.f64_in(1.2 * vmin[j], 1.2 * vm);
+        p.acceleration[j] = if b.bool() { 0.0 } else { b.f64_in(1.2 * amin[j], 1.2 * am) };
+        // a target state the joint can be in: its acceleration within the limits and the
+        // velocity before it (where the acceleration was zero) too
+        p.target_acceleration[j] = if b.bool() { 0.0 } else { b.f64_in(amin[j], am) };
+        let af = p.target_acceleration[j];
+        let shift = af * af.abs() / (2.0 * jm);
+        let (lo, hi) = (vmin[j] + shift.max(0.0), vm + shift.min(0.0));
+        p.target_velocity[j] = if lo > hi || b.bool() { 0.0 } else { b.f64_in(lo, hi) };
+        if bounded {
+            p.min_position[j] = b.f64_in(-4.0, -3.0);
+            p.max_position[j] = b.f64_in(3.0, 4.0);
+        }
+        match b.u8() % 16 {
+            1 => p.target_position[j] = p.position[j],
+            2 if lo <= hi => p.target_velocity[j] = hi,
+            3 => p.velocity[j] = vmin[j],
+            4 => (p.velocity[j], p.acceleration[j]) = (0.0, 0.0),
+            5 => p.acceleration[j] = am,
+            6 if bounded => p.target_position[j] = p.max_position[j],
+            7 if bounded => p.position[j] = p.min_position[j],
+            _ => {}
+        }
+        // a target the joint cannot hold (lo > hi, the zero velocity fallback) is not moderate
+        let before = p.target_velocity[j] - shift;
+        moderate &= before <= vm && before >= vmin[j];
+    }
+    if per_direction {
+        p.min_velocity = Some(vmin);
+        p.min_acceleration = Some(amin);
+    }
+    // the draws above escape their ranges now and then (1 in 16): such a problem is not moderate
+    moderate &= (0..n.min(MAX_DOF)).all(|j| {
+        let lims = [p.max_velocity[j], p.max_acceleration[j], p.max_jerk[j], -vmin[j], -amin[j]];
+        let state = [p.position[j], p.target_position[j], p.velocity[j] / p.max_velocity[j], p.velocity[j] / vmin[j], p.acceleration[j] / p.max_acceleration[j], p.acceleration[j] / amin[j]];
+        // and the target one the joint can hold: its acceleration within the limits, the
+        // velocity before it (where the acceleration was zero) too
+        let af = p.target_acceleration[j];
+        let before = p.target_velocity[j] - af * af.abs() / (2.0 * p.max_jerk[j]);
+        let target = af <= p.max_acceleration[j] && af >= amin[j] && before <= p.max_velocity[j] && before >= vmin[j] && p.target_velocity[j] <= p.max_velocity[j] && p.target_velocity[j] >= vmin[j];
+        // and a start whose acceleration the jerk limit brings to zero within a few times the
+        // velocity range (not a brake of thousands of rad/s over a million rad)
+        let a0 = p.acceleration[j];
+        let brake = a0 * a0 / (2.0 * p.max_jerk[j]) <= 10.0 * (p.max_velocity[j] - vmin[j]);
+        // and time scales (velocity over acceleration, acceleration over jerk) of an arm's
+        // joint, 10 ms to 100 s: a joint 10^4 s from its limit velocity stretches the others
+        // to thousands of times their own time, where their ends are solved only to about
+        // 1e-9 of the plan's duration at their velocity ranges (refused as a precision loss)
+        let scales = [p.max_velocity[j] / p.max_acceleration[j], p.max_acceleration[j] / p.max_jerk[j], vmin[j] / amin[j], amin[j] / -p.max_jerk[j]];
+        let timed = scales.iter().all(|s| (1e-2..=1e2).contains(s));
+        lims.iter().all(|l| (1e-2..=1e2).contains(l)) && state.iter().all(|x| x.abs() <= 3.0) && target && brake && timed
+    });
+    let options = JerkOptions {
+        synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
+        reject_illogical: flags & 0x18 == 0x18,
+    };
+    (p, options, moderate)
+}
+
+/// One third-order planner input (see the module doc).
+pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
+    let mut b = Bytes::new(bytes);
+    let (p, options, moderate) = plan_jerk_input(&mut b);
+    if moderate {
+        MODERATE_JERK_SEEN.with(|m| m.set(m.get() + 1));
+    }
+    let mut h = Fnv::default();
+    match plan_jerk_dyn(&p, &options) {
+        Ok(tr) => {
+            count(true);
+            assert_eq!(tr.dof(), p.dof);
+            for j in 0..p.dof {
+                let c = JointCase {
+                    p0: p.position[j],
+                    v0: p.velocity[j],
+                    a0: p.acceleration[j],
+                    pf: p.target_position[j],
+                    vf: p.target_velocity[j],
+                    af: p.target_acceleration[j],
+                    vmax: p.max_velocity[j],
+                    vmin: p.min_velocity.map_or(-p.max_velocity[j], |m| m[j]),
+                    amax: p.max_acceleration[j],
+                    amin: p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j]),
+                    jmax: p.max_jerk[j],
+                    pmin: p.min_position[j],
+                    pmax: p.max_position[j],
+                };
+                let prof = tr.profile(j).expect("a profile per joint");
+                check_joint(j, &c, prof, tr.relaxed()[j], tr.duration()).unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
+                for k in 0..=8 {
+                    let s = prof.at(tr.duration() * (k as f64 / 8.0));
+                    assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite() && s.jerk.is_finite(), "joint {j}: sample {s:?}");
+                }
+            }
+            hash_f64(&mut h, tr.duration());
+            if p.dof == 3 {
+                let a3 = |x: &[f64; MAX_DOF]| -> [f64; 3] { x[..3].try_into().unwrap() };
+                let q = JerkProblem::<3> {
+                    position: a3(&p.position),
+                    velocity: a3(&p.velocity),
+                    acceleration: a3(&p.acceleration),
+                    target_position: a3(&p.target_position),
+                    target_velocity: a3(&p.target_velocity),
+                    target_acceleration: a3(&p.target_acceleration),
+                    max_velocity: a3(&p.max_velocity),
+                    max_acceleration: a3(&p.max_acceleration),
+                    max_jerk: a3(&p.max_jerk),
+                    min_velocity: p.min_velocity.as_ref().map(a3),
+                    min_acceleration: p.min_acceleration.as_ref().map(a3),
+                    min_position: a3(&p.min_position),
+                    max_position: a3(&p.max_position),
+                };
+                let c = plan_jerk(&q, &options).unwrap_or_else(|e| panic!("const-generic planner refuses what plan_jerk_dyn planned: {e}"));
+                assert_eq!(c.duration().to_bits(), tr.duration().to_bits(), "const-generic and run-time planners differ");
+                for j in 0..3 {
+                    assert_eq!(c.profile(j), tr.profile(j).unwrap(), "joint {j}: the two planners differ");
+                }
+            }
+        }
+        Err(e) => {
+            count(false);
+            if moderate {
+                MODERATE_JERK.with(|m| {
                     let mut m = m.borrow_mut();
                     m.0 += 1;
                     if m.1.is_none() {

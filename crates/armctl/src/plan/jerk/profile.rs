@@ -55,23 +55,43 @@ impl Default for JerkProfile {
 
 impl JerkProfile {
     /// Builds the profile from (duration, jerk) pieces run from (p0, v0, a0); the state after
-    /// the end is the analytic target `end` (the integrated end agrees with it to rounding).
-    pub(crate) fn set(&mut self, p0: f64, v0: f64, a0: f64, pieces: &[(f64, f64)], end: (f64, f64, f64)) {
+    /// the end is the analytic target `end`. An acceleration within rounding of the piece's
+    /// terms of 0 or of a limit in `plateaus`, where a piece of zero
+    /// jerk follows, is taken as that value, so that a cruise or a plateau stays one over long
+    /// times. Returns the end the pieces integrate to and the rounding scales of position and
+    /// velocity (the sums of the magnitudes of the terms integrated), for the caller to check.
+    pub(crate) fn set(&mut self, p0: f64, v0: f64, a0: f64, pieces: &[(f64, f64)], end: (f64, f64, f64), plateaus: [f64; 2]) -> ((f64, f64, f64), (f64, f64)) {
         let (mut t, mut p, mut v, mut a) = (0.0, p0, v0, a0);
+        let (mut sp, mut sv) = (p0.abs(), v0.abs());
         let mut len = 0;
-        for &(dt, j) in pieces {
+        for (k, &(dt, j)) in pieces.iter().enumerate() {
             if !(dt > 0.0) || len == MAX_JERK_SEGMENTS {
                 continue;
             }
             self.segments[len] = JerkSegment { start_time: t, position: p, velocity: v, acceleration: a, jerk: j };
             len += 1;
+            let (v_before, a_before) = (v, a);
             (p, v, a) = advance(p, v, a, j, dt);
+            sp += dt * (v_before.abs() + dt * (a_before.abs() + dt * j.abs()));
+            sv += dt * (a_before.abs() + dt * j.abs());
             t += dt;
+            let next_holds = pieces[k + 1..].iter().find(|q| q.0 > 0.0).is_some_and(|q| q.1 == 0.0);
+            if j != 0.0 && next_holds {
+                let tol = 16.0 * f64::EPSILON * (a_before.abs() + j.abs() * dt);
+                let mut best = (tol, a);
+                for target in [0.0, plateaus[0], plateaus[1]] {
+                    if (a - target).abs() <= best.0 {
+                        best = ((a - target).abs(), target);
+                    }
+                }
+                a = best.1;
+            }
         }
         self.len = len;
         self.duration = t;
         self.start = JerkState { position: p0, velocity: v0, acceleration: a0, jerk: 0.0 };
         self.end = JerkState { position: end.0, velocity: end.1, acceleration: end.2, jerk: 0.0 };
+        ((p, v, a), (sp, sv))
     }
 
     /// Duration (s).
