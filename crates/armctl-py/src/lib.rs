@@ -15,6 +15,7 @@ mod dynamics;
 mod errors;
 mod mjcf;
 mod plan;
+mod plan_jerk;
 mod runlog;
 mod sim;
 mod sweep;

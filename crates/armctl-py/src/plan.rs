@@ -1,10 +1,13 @@
 #![allow(clippy::type_complexity)]
 //! Python bindings of `armctl::plan`: `plan(...)`, a reusable `Planner` and the `Trajectory` it
 //! returns (refusals raise `armctl.PlanError`, see `errors.rs`). Every call goes through the core's run-time
-//! joint-count entry (`plan_dyn_into`), up to `armctl::MAX_DOF` joints.
+//! joint-count entry (`plan_dyn_into`), up to `armctl::MAX_DOF` joints; with `max_jerk` given it
+//! plans third order instead (`plan_jerk_dyn_into`, see `plan_jerk.rs`) and returns a
+//! `JerkTrajectory`.
 
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
+use crate::plan_jerk::{self, PyJerkTrajectory, ThirdOrder};
 use armctl::plan::{self as core_plan, DynProblem, DynTrajectory, PlanOptions, Shape, Synchronization};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
@@ -31,7 +34,7 @@ pub fn parse_shape(py: Python<'_>, s: &str, domain: Domain) -> PyResult<Shape> {
 }
 
 /// The word `parse_sync` reads as `s`.
-fn sync_name(s: Synchronization) -> &'static str {
+pub(crate) fn sync_name(s: Synchronization) -> &'static str {
     match s {
         Synchronization::Paper => "paper",
         Synchronization::Exact => "exact",
@@ -39,7 +42,7 @@ fn sync_name(s: Synchronization) -> &'static str {
 }
 
 /// The word `parse_shape` reads as `s`.
-fn shape_name(s: Shape) -> &'static str {
+pub(crate) fn shape_name(s: Shape) -> &'static str {
     match s {
         Shape::Spread => "spread",
         Shape::Trapezoid => "trapezoid",
@@ -114,6 +117,28 @@ fn run_plan(py: Python<'_>, inp: &DynProblem, o: &PlanOptions) -> PyResult<PyTra
         core_plan::plan_dyn_into(inp, o, &mut t).map_err(|e| errors::plan(py, e))?;
         Ok(PyTrajectory { inner: t })
     })
+}
+
+/// What `plan` returns: a second-order `Trajectory`, or a `JerkTrajectory` where `max_jerk` was
+/// given.
+#[derive(IntoPyObject)]
+pub enum Planned {
+    Second(PyTrajectory),
+    Third(PyJerkTrajectory),
+}
+
+/// Plans second order, or third order where `x.max_jerk` is given: the one path of `plan` and
+/// `Planner.plan`. Without `max_jerk` a non-zero `acceleration` or `target_acceleration` is
+/// refused; with it, the second-order options (`shape`, `daring_fraction`,
+/// `forbid_overspeed`) must be at their defaults.
+fn plan_either(py: Python<'_>, inp: &DynProblem, o: &PlanOptions, x: &ThirdOrder<'_, '_>) -> PyResult<Planned> {
+    if !x.wanted() {
+        plan_jerk::refuse_accelerations(py, x, inp.dof)?;
+        return run_plan(py, inp, o).map(Planned::Second);
+    }
+    plan_jerk::refuse_second_order_options(py, o)?;
+    let p = plan_jerk::problem(inp, x)?;
+    plan_jerk::run(py, &p, o.synchronization, o.reject_illogical).map(Planned::Third)
 }
 
 fn bools<'py>(py: Python<'py>, v: &[bool]) -> Bound<'py, PyArray1<bool>> {
@@ -291,10 +316,12 @@ impl PyPlanner {
 
     /// Plans one motion with this planner's options (arguments as `armctl.plan`: positions
     /// rad, velocities rad/s, accelerations rad/s²; `min_velocity`, `min_acceleration`: None
-    /// for symmetric limits, or one negative lower limit per joint): a `Trajectory`; raises
-    /// `PlanError`.
+    /// for symmetric limits, or one negative lower limit per joint): a `Trajectory`; with
+    /// `max_jerk` (rad/s³, one per joint) a third-order `JerkTrajectory` from `acceleration` to
+    /// `target_acceleration` (rad/s²; None: zero), for which the planner's `shape`,
+    /// `daring_fraction` and `forbid_overspeed` must be their defaults. Raises `PlanError`.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, min_velocity=None, min_acceleration=None))]
+    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None))]
     fn plan(
         &self,
         py: Python<'_>,
@@ -307,9 +334,12 @@ impl PyPlanner {
         position_limits: Option<&Bound<'_, PyAny>>,
         min_velocity: Option<&Bound<'_, PyAny>>,
         min_acceleration: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<PyTrajectory> {
+        acceleration: Option<&Bound<'_, PyAny>>,
+        target_acceleration: Option<&Bound<'_, PyAny>>,
+        max_jerk: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Planned> {
         let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
-        run_plan(py, &inp, &self.options)
+        plan_either(py, &inp, &self.options, &ThirdOrder { acceleration, target_acceleration, max_jerk })
     }
 
     /// Its options, as the call that makes the same planner: `Planner(sync='paper',
@@ -344,11 +374,27 @@ impl PyPlanner {
 /// −`max_velocity` and −`max_acceleration`. The velocity then stays in [`min_velocity`,
 /// `max_velocity`] and the acceleration in [`min_acceleration`, `max_acceleration`]; a lower
 /// limit that is not negative raises `PlanError` (kind "invalid_input").
+///
+/// Third order (jerk-limited): with `max_jerk` (rad/s³, one positive limit per joint) each
+/// joint goes from `position`, `velocity` and `acceleration` (rad/s²; None: zero) to
+/// `target_position`, `target_velocity` and `target_acceleration` (rad/s²; None: zero) with a
+/// continuous acceleration, its velocity within [`min_velocity`, `max_velocity`], its
+/// acceleration within [`min_acceleration`, `max_acceleration`] and its jerk within
+/// ±`max_jerk`; it returns a `JerkTrajectory`. `sync` "exact" is Ruckig's `Time`
+/// synchronisation (every joint arrives on its target at the common duration); "paper" keeps
+/// the slowest joint's minimum time where the others can take it by giving up part of their
+/// final velocity and acceleration (`relaxed`), and else takes the exact duration (`extended`).
+/// Third order has no `shape`, daring joints or overspeed band: `shape`, `daring_fraction` and
+/// `forbid_overspeed` other than their defaults are refused with `max_jerk` (PlanError,
+/// `.setting` naming the option), never ignored. Without `max_jerk`, an `acceleration` or
+/// `target_acceleration` other than zero is refused the same way (second order has no
+/// acceleration state to start or end with).
+///
 /// Raises `PlanError` (a `ValueError`) with `.joint` (None for an option out of range) and
 /// `.kind`; more than 12 joints, or vectors of different lengths, are refused the same way.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false, min_velocity=None, min_acceleration=None))]
+#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None))]
 fn plan(
     py: Python<'_>,
     position: &Bound<'_, PyAny>,
@@ -365,15 +411,19 @@ fn plan(
     forbid_overspeed: bool,
     min_velocity: Option<&Bound<'_, PyAny>>,
     min_acceleration: Option<&Bound<'_, PyAny>>,
-) -> PyResult<PyTrajectory> {
+    acceleration: Option<&Bound<'_, PyAny>>,
+    target_acceleration: Option<&Bound<'_, PyAny>>,
+    max_jerk: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Planned> {
     let o = options(py, sync, shape, daring_fraction, reject_illogical, forbid_overspeed)?;
     let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
-    run_plan(py, &inp, &o)
+    plan_either(py, &inp, &o, &ThirdOrder { acceleration, target_acceleration, max_jerk })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_class::<PyTrajectory>()?;
     m.add_class::<PyPlanner>()?;
+    plan_jerk::register(m)?;
     Ok(())
 }

@@ -31,10 +31,10 @@ def bench(*args):
 
 def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
     # Catches armctl's Exact policy planning another duration than Ruckig's C++ (a blocked
-    # interval missed, a wrong minimum time) on second-order problems, a driver that reads the
+    # interval missed, a wrong minimum time), a driver that reads the
     # problems file into the wrong fields (the other side then plans another problem), a side
-    # that fails where Ruckig plans, and a table that shows armctl where it has no planner;
-    # per-direction limits (min_velocity, min_acceleration) included.
+    # that fails where Ruckig plans; third order (jerk-limited) and per-direction limits
+    # (min_velocity, min_acceleration) included.
     p, times, agreement = bench("--problems", "1500", "--dofs", "1", "6", "--orders", "2", "3",
                                 "--limits", "symmetric", "per-direction", "--check")
     assert p.returncode == 0, p.stdout + p.stderr
@@ -47,14 +47,11 @@ def test_armctl_and_rsruckig_plan_the_durations_of_ruckigs_cpp():
         ruckig, armctl, rsruckig = t[4:7], t[7:10], t[10:13]
         assert all(x.endswith("µs") for x in ruckig + rsruckig), t
         assert a[7] == "0", a  # rsruckig's durations beyond 1e-9: the drivers read the same problems
-        if order == 2:
-            assert all(x.endswith("µs") for x in armctl), t
-            assert float(t[13]) > 0 and float(t[15]) > 0, t  # the ratios are computed
-            assert a[5] == "0" and float(a[4]) <= 1e-9, a
-            assert a[8].startswith("0 / 0 / "), a
-        else:
-            # no third-order planner in armctl
-            assert armctl == ["—"] * 3 and t[13] == "—" and a[4:6] == ["—", "—"], (t, a)
+        # second and third order alike
+        assert all(x.endswith("µs") for x in armctl), (order, t)
+        assert float(t[13]) > 0 and float(t[15]) > 0, t  # the ratios are computed
+        assert a[5] == "0" and float(a[4]) <= 1e-9, a
+        assert a[8].startswith("0 / 0 / "), a
 
 
 def test_the_comparison_sees_durations_that_differ():

@@ -462,7 +462,19 @@ def world():
     return {"Arm": arm, "Plant": plant, "Controller": ctl, "Log": log, "Trajectory": traj,
             "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext,
             "PayloadEstimate": identifying.payload_estimate,
-            "WaypointTrajectory": armctl.plan_waypoints([0.0, 0.0], [1.0, 0.5], [[0.4, 0.3]], [1.0, 1.0], [2.0, 2.0])}
+            "WaypointTrajectory": armctl.plan_waypoints([0.0, 0.0], [1.0, 0.5], [[0.4, 0.3]], [1.0, 1.0], [2.0, 2.0]),
+            "JerkTrajectory": _jerk_with_a_blocked_interval()}
+
+
+def _jerk_with_a_blocked_interval():
+    """A third-order plan whose second joint has a blocked interval (fast toward a near target,
+    to arrive still moving), so `blocked_intervals` holds a tuple to check."""
+    for d in (1.5, 1.8, 2.1, 2.5, 3.0, 4.0):
+        tr = armctl.plan([0.0, 0.0], [0.0, 1.5], [0.3, d], [0.0, 1.0], [3.0, 3.0], [1.0, 1.0], sync="exact",
+                         acceleration=[0.0, 0.0], target_acceleration=[0.0, 0.2], max_jerk=[5.0, 5.0])
+        if tr.blocked_intervals[1]:
+            return tr
+    raise AssertionError("no blocked interval")
 
 
 def calls(w, tmp):
@@ -473,7 +485,9 @@ def calls(w, tmp):
     n = arm.dof
     z = np.zeros(n)
     return {
-        "plan": [armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], position_limits=[[-2, 2]], sync="exact")],
+        "plan": [armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], position_limits=[[-2, 2]], sync="exact"),
+                 armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], position_limits=[[-2, 2]], sync="exact",
+                             acceleration=[0.5], target_acceleration=[0.0], max_jerk=[4.0])],
         "simulate": [armctl.simulate(spare, armctl.Controller(arm), [(TARGET,)], duration=0.01)],
         "run_scenario": [armctl.run_scenario(PAPER), armctl.run_scenario(str(PAPER), out=tmp / "run")],
         "Log.write_csv": [log.write_csv(tmp / "ticks.csv", str(tmp / "events.csv"))],
@@ -495,7 +509,11 @@ def calls(w, tmp):
         "Trajectory.at_time": [traj.at_time(0.1)],
         "Trajectory.sample": [traj.sample([0.0, 0.1, 0.2])],
         "Trajectory.segments": [traj.segments(1)],
-        "Planner.plan": [w["Planner"].plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0])],
+        "Planner.plan": [w["Planner"].plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0]),
+                         w["Planner"].plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], max_jerk=[4.0])],
+        "JerkTrajectory.at_time": [w["JerkTrajectory"].at_time(0.1)],
+        "JerkTrajectory.sample": [w["JerkTrajectory"].sample([0.0, 0.1, 0.2])],
+        "JerkTrajectory.segments": [w["JerkTrajectory"].segments(1)],
         "plan_waypoints": [armctl.plan_waypoints([0.0], [1.0], [[0.5]], [1.0], [1.0], waypoint_velocities=[None], position_limits=[[-2, 2]])],
         "WaypointTrajectory.at_time": [w["WaypointTrajectory"].at_time(0.1)],
         "WaypointTrajectory.sample": [w["WaypointTrajectory"].sample([0.0, 0.1, 0.2])],
@@ -612,6 +630,11 @@ d: float = traj.duration
 relaxed: NDArray[np.bool_] = traj.relaxed
 blocked: list[tuple[float, float] | None] = traj.blocked_intervals
 planner = armctl.Planner(sync="paper", daring_fraction=0.9)
+jerk: armctl.JerkTrajectory = armctl.plan([0, 0], [0, 0], [0.2, -0.1], [0, 0], [1, 1], [2, 2], acceleration=[0.5, 0], max_jerk=[10, 10], sync="exact")
+pj, vj, aj, jj = jerk.at_time(0.1)
+af: NDArray[np.float64] = jerk.final_acceleration
+bj: list[list[tuple[float, float]]] = jerk.blocked_intervals
+jerk2: armctl.JerkTrajectory = armctl.Planner(sync="exact").plan([0], [0], [1], [0], [1], [1], max_jerk=[5])
 plant = armctl.Plant(arm, dt=1e-3, seed=1, payload=(2.0, (0.0, 0.0, 0.1)), tank=((-1, -1, -1), (1, 1, 1), 2.0))
 q, qd = plant.measure()
 when, q2, qd2 = plant.measure(with_time=True)
@@ -659,6 +682,9 @@ solutions: int = arm.ik(arm.fk([0] * 6))  # E: a list
 armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), [{"velocity": [0] * 6}])  # E: a move needs a position
 armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), []).write_mcap(1)  # E: a path, not a number
 armctl.run_scenario("s.toml", out=1)  # E: a folder's path, not a number
+second: armctl.Trajectory = armctl.plan([0], [0], [1], [0], [1], [1], max_jerk=[5])  # E: max_jerk gives a JerkTrajectory
+armctl.plan([0], [0], [1], [0], [1], [1], shape="trapezoid", max_jerk=[5])  # E: third order has no shape
+p3, v3, a3 = armctl.plan([0], [0], [1], [0], [1], [1], max_jerk=[5]).at_time(0.1)  # E: four arrays, jerk included
 '''
 
 

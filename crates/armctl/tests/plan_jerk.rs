@@ -174,6 +174,10 @@ fn rest_to_rest_closed_forms() {
         let t = 4.0 * (d / (2.0 * j)).cbrt();
         assert!((tr.duration() - t).abs() < 1e-12 * t, "{d} {j}: {} vs {t}", tr.duration());
         check(&p, &tr).unwrap();
+        // the jerk is right-continuous: +j from 0 on (not the held start's 0), 0 before it
+        let pr = tr.profile(0);
+        let (at0, before, inside) = (pr.at(0.0).jerk, pr.at(-1e-9).jerk, pr.at(t / 8.0).jerk);
+        assert!((at0 - j).abs() < 1e-12 * j && before == 0.0 && at0 == inside, "{at0} {before} {inside}");
     }
     // acceleration limit a reached, velocity limit not: the move is a velocity change 0 → vp
     // (duration a/j + vp/a, distance vp·(a/j + vp/a)/2) and back: d = vp·(a/j + vp/a)

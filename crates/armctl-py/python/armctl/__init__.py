@@ -4,7 +4,8 @@ Six-Axis Manipulator* (MIT AI Lab, 1976).
 SI units throughout: positions in rad (m for a prismatic joint), velocities in rad/s, accelerations
 in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 
-* Planning: :func:`plan`, :class:`Planner`, :class:`Trajectory`.
+* Planning: :func:`plan`, :class:`Planner`, :class:`Trajectory`; with ``max_jerk`` (rad/s³) :func:`plan`
+  plans third order (continuous acceleration, bounded jerk) and returns a :class:`JerkTrajectory`.
 * The arm: :class:`Arm` (models, kinematics, rigid-body dynamics).
 * The simulated arm: :class:`Plant`, :class:`PlantSnapshot`.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
@@ -53,6 +54,7 @@ from armctl._native import (
     ExternalRun,
     FileError,
     IkError,
+    JerkTrajectory,
     KinematicsError,
     Log,
     ModelError,
@@ -83,6 +85,7 @@ __all__ = [
     "plan",
     "Planner",
     "Trajectory",
+    "JerkTrajectory",
     "plan_waypoints",
     "WaypointTrajectory",
     # the arm

@@ -4,7 +4,7 @@
 # callable's parameter names and defaults match the runtime signature, that real values have the
 # annotated types, and that `mypy --strict` accepts typed use and refuses wrong use.
 #
-# SI units throughout: rad (m for a prismatic joint), rad/s, rad/s², N·m (N), kg, m, s.
+# SI units throughout: rad (m for a prismatic joint), rad/s, rad/s², rad/s³ (jerk), N·m (N), kg, m, s.
 # Vectors in: any array-like (list, tuple, numpy array of any real dtype). Arrays out: float64
 # numpy arrays unless stated.
 
@@ -154,6 +154,7 @@ class Planner:
         forbid_overspeed: bool = False,
     ) -> None:
         """Options as `armctl.plan`; a bad `sync` or `shape` raises PlanError."""
+    @overload
     def plan(
         self,
         position: ArrayLike,
@@ -165,9 +166,32 @@ class Planner:
         position_limits: ArrayLike | None = None,
         min_velocity: ArrayLike | None = None,
         min_acceleration: ArrayLike | None = None,
+        *,
+        acceleration: ArrayLike | None = None,
+        target_acceleration: ArrayLike | None = None,
+        max_jerk: None = None,
     ) -> Trajectory:
-        """Plans one motion with this planner's options (rad, rad/s, rad/s²; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); raises PlanError."""
+        """Plans one motion with this planner's options (rad, rad/s, rad/s²; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); with `max_jerk` (rad/s³) third order, a JerkTrajectory (`acceleration`, `target_acceleration` rad/s²; the planner's shape, daring_fraction and forbid_overspeed must be their defaults); without it a non-zero acceleration is refused; raises PlanError."""
+    @overload
+    def plan(
+        self,
+        position: ArrayLike,
+        velocity: ArrayLike,
+        target_position: ArrayLike,
+        target_velocity: ArrayLike,
+        max_velocity: ArrayLike,
+        max_acceleration: ArrayLike,
+        position_limits: ArrayLike | None = None,
+        min_velocity: ArrayLike | None = None,
+        min_acceleration: ArrayLike | None = None,
+        *,
+        acceleration: ArrayLike | None = None,
+        target_acceleration: ArrayLike | None = None,
+        max_jerk: ArrayLike,
+    ) -> JerkTrajectory:
+        """Plans one third-order motion with this planner's sync and reject_illogical (rad, rad/s, `acceleration` and `target_acceleration` rad/s², `max_jerk` rad/s³): a JerkTrajectory; raises PlanError."""
 
+@overload
 def plan(
     position: ArrayLike,
     velocity: ArrayLike,
@@ -183,8 +207,77 @@ def plan(
     forbid_overspeed: bool = False,
     min_velocity: ArrayLike | None = None,
     min_acceleration: ArrayLike | None = None,
+    *,
+    acceleration: ArrayLike | None = None,
+    target_acceleration: ArrayLike | None = None,
+    max_jerk: None = None,
 ) -> Trajectory:
-    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); raises PlanError."""
+    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); with `max_jerk` (rad/s³) third order, a JerkTrajectory; without it a non-zero `acceleration` or `target_acceleration` (rad/s²) is refused; raises PlanError."""
+@overload
+def plan(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    position_limits: ArrayLike | None = None,
+    sync: _Sync = "paper",
+    shape: Literal["spread"] = "spread",
+    daring_fraction: float = 0.8,
+    reject_illogical: bool = True,
+    forbid_overspeed: Literal[False] = False,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
+    *,
+    acceleration: ArrayLike | None = None,
+    target_acceleration: ArrayLike | None = None,
+    max_jerk: ArrayLike,
+) -> JerkTrajectory:
+    """Plans a synchronised third-order (jerk-limited) motion of 1 to 12 joints from (`position` rad, `velocity` rad/s, `acceleration` rad/s²) to (`target_position`, `target_velocity`, `target_acceleration`) within the velocity (rad/s), acceleration (rad/s²) and jerk (`max_jerk`, rad/s³) limits: a JerkTrajectory. No shape, daring or overspeed in third order: `shape`, `daring_fraction` and `forbid_overspeed` other than their defaults raise PlanError; so do refused inputs (naming the joint)."""
+
+class JerkTrajectory:
+    """A synchronised third-order (jerk-limited) plan of up to 12 joints (rad or m, rad/s, rad/s², rad/s³, s): continuous acceleration, bounded jerk."""
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def duration(self) -> float:
+        """Common duration, s."""
+    @property
+    def min_durations(self) -> _F64:
+        """Each joint's own minimum time, s: `dof` entries."""
+    @property
+    def blocked_intervals(self) -> list[list[tuple[float, float]]]:
+        """Per joint, 0 to 2 blocked intervals of durations `(start s, end s)` it cannot take."""
+    @property
+    def final_position(self) -> _F64:
+        """Final positions each joint really ends at, rad (m)."""
+    @property
+    def final_velocity(self) -> _F64:
+        """Final velocities each joint really ends with, rad/s (m/s)."""
+    @property
+    def final_acceleration(self) -> _F64:
+        """Final accelerations each joint really ends with, rad/s² (m/s²)."""
+    @property
+    def relaxed(self) -> _Bool:
+        """Which joints gave up part of their final velocity and acceleration (sync "paper")."""
+    @property
+    def extended(self) -> bool:
+        """Whether the paper policy had to take a duration beyond the slowest joint's minimum time."""
+    @property
+    def sync(self) -> _Sync:
+        """The synchronisation it was planned with: "exact" (every joint on its target at `duration`, s) or "paper"."""
+    @property
+    def position_extrema(self) -> _F64:
+        """Lowest and highest position of each joint during the motion, rad (m): `(dof, 2)`."""
+    def at_time(self, t: float) -> tuple[_F64, _F64, _F64, _F64]:
+        """State at time `t` (s): (position rad, velocity rad/s, acceleration rad/s², jerk rad/s³); raises PlanError for NaN."""
+    def sample(self, ts: ArrayLike) -> tuple[_F64, _F64, _F64, _F64]:
+        """States at the times `ts` (s): (P rad, V rad/s, A rad/s², J rad/s³), each `(len(ts), dof)`."""
+    def segments(self, joint: int) -> _F64:
+        """One joint's constant-jerk segments: `(k, 5)` rows [start s, position rad, velocity rad/s, acceleration rad/s², jerk rad/s³]."""
 
 # ---------------------------------------------------------------------------------------------
 # the arm

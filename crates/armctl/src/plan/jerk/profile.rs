@@ -106,10 +106,11 @@ impl JerkProfile {
     pub fn final_state(&self) -> JerkState {
         self.end
     }
-    /// The state at time `t` (s) from the start. Before 0 (or NaN): the start state; after the
-    /// end: the final acceleration held. Bounded work, no allocation.
+    /// The state at time `t` (s) from the start. Before 0 (or NaN): the start state, jerk 0;
+    /// at a piece's start, that piece's jerk (the jerk is right-continuous: at 0, the first
+    /// piece's); after the end: the final acceleration held. Bounded work, no allocation.
     pub fn at(&self, t: f64) -> JerkState {
-        if !(t > 0.0) || self.len == 0 && t <= self.duration {
+        if !(t >= 0.0) || self.len == 0 && t <= self.duration {
             return self.start;
         }
         if t >= self.duration {
