@@ -6,6 +6,7 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal, Uniform};
 #[path = "support/jerk_check.rs"]
+#[macro_use]
 mod jerk_check;
 
 /// Ruckig's own third-order test distribution (its `random_3` tests): positions N(0, 4²),
@@ -84,23 +85,11 @@ fn theirs<const N: usize>(p: &JerkProblem<N>) -> Option<f64> {
 
 /// Checks a plan without the planner's code (`support/jerk_check.rs`, shared with the fuzz
 /// target): joint by joint, and all profiles last the common duration.
+use jerk_check::JointCase;
+
 fn check<const N: usize>(p: &JerkProblem<N>, tr: &JerkTrajectory<N>) -> Result<(), String> {
     for i in 0..N {
-        let c = jerk_check::JointCase {
-            p0: p.position[i],
-            v0: p.velocity[i],
-            a0: p.acceleration[i],
-            pf: p.target_position[i],
-            vf: p.target_velocity[i],
-            af: p.target_acceleration[i],
-            vmax: p.max_velocity[i],
-            vmin: p.min_velocity.map_or(-p.max_velocity[i], |m| m[i]),
-            amax: p.max_acceleration[i],
-            amin: p.min_acceleration.map_or(-p.max_acceleration[i], |m| m[i]),
-            jmax: p.max_jerk[i],
-            pmin: p.min_position[i],
-            pmax: p.max_position[i],
-        };
+        let c = joint_case!(p, i);
         jerk_check::check_joint(i, &c, tr.profile(i), tr.relaxed()[i], tr.duration())?;
     }
     Ok(())

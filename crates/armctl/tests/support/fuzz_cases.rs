@@ -32,12 +32,13 @@
 
 use super::fuzz_input::{mutate_text, Bytes};
 #[path = "jerk_check.rs"]
+#[macro_use]
 mod jerk_check;
 use jerk_check::{check_joint, JointCase};
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
 use armctl::plan::{
-    plan, plan_dyn, plan_jerk, plan_jerk_dyn, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION,
+    plan, plan_dyn, plan_jerk, plan_jerk_dyn, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, PlanError, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION,
 };
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
@@ -322,27 +323,32 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
                 }
             }
         }
-        Err(e) => {
-            count(false);
-            if moderate {
-                // a legal call refused: a typed error, within the fuzz contract, but a finding;
-                // counted and the first kept (the planner's owners have the examples)
-                MODERATE.with(|m| {
-                    let mut m = m.borrow_mut();
-                    m.0 += 1;
-                    if m.1.is_none() {
-                        m.1 = Some(format!("{e}\n{p:?}\n{options:?}"));
-                    }
-                });
-            }
-            if let Some(j) = e.joint() {
-                assert!(j <= p.dof, "the error names joint {j} of {}", p.dof);
-            }
-            assert!(!e.to_string().is_empty());
-            h.write_u8(e.kind() as u8);
-        }
+        Err(e) => refusal(&mut h, &e, p.dof, moderate.then_some(&MODERATE), || format!("{p:?}\n{options:?}")),
     }
     h.finish()
+}
+
+type Findings = std::cell::RefCell<(u64, Option<String>)>;
+
+/// A refused call: counted; where the call was moderate (legal), a finding, counted in `store`
+/// with the first kept (the error and `call`, the problem); the error must name a joint that
+/// exists and say something; its kind hashed.
+fn refusal(h: &mut Fnv, e: &PlanError, dof: usize, store: Option<&'static std::thread::LocalKey<Findings>>, call: impl FnOnce() -> String) {
+    count(false);
+    if let Some(store) = store {
+        store.with(|m| {
+            let mut m = m.borrow_mut();
+            m.0 += 1;
+            if m.1.is_none() {
+                m.1 = Some(format!("{e}\n{}", call()));
+            }
+        });
+    }
+    if let Some(j) = e.joint() {
+        assert!(j <= dof, "the error names joint {j} of {dof}");
+    }
+    assert!(!e.to_string().is_empty());
+    h.write_u8(e.kind() as u8);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -488,21 +494,7 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
             count(true);
             assert_eq!(tr.dof(), p.dof);
             for j in 0..p.dof {
-                let c = JointCase {
-                    p0: p.position[j],
-                    v0: p.velocity[j],
-                    a0: p.acceleration[j],
-                    pf: p.target_position[j],
-                    vf: p.target_velocity[j],
-                    af: p.target_acceleration[j],
-                    vmax: p.max_velocity[j],
-                    vmin: p.min_velocity.map_or(-p.max_velocity[j], |m| m[j]),
-                    amax: p.max_acceleration[j],
-                    amin: p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j]),
-                    jmax: p.max_jerk[j],
-                    pmin: p.min_position[j],
-                    pmax: p.max_position[j],
-                };
+                let c = joint_case!(p, j);
                 let prof = tr.profile(j).expect("a profile per joint");
                 check_joint(j, &c, prof, tr.relaxed()[j], tr.duration()).unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
                 for k in 0..=8 {
@@ -535,23 +527,7 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                 }
             }
         }
-        Err(e) => {
-            count(false);
-            if moderate {
-                MODERATE_JERK.with(|m| {
-                    let mut m = m.borrow_mut();
-                    m.0 += 1;
-                    if m.1.is_none() {
-                        m.1 = Some(format!("{e}\n{p:?}\n{options:?}"));
-                    }
-                });
-            }
-            if let Some(j) = e.joint() {
-                assert!(j <= p.dof, "the error names joint {j} of {}", p.dof);
-            }
-            assert!(!e.to_string().is_empty());
-            h.write_u8(e.kind() as u8);
-        }
+        Err(e) => refusal(&mut h, &e, p.dof, moderate.then_some(&MODERATE_JERK), || format!("{p:?}\n{options:?}")),
     }
     h.finish()
 }

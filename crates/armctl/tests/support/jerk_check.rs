@@ -32,6 +32,29 @@ pub struct JointCase {
     pub pmax: f64,
 }
 
+/// The `JointCase` of joint `$i` of a third-order problem `$p` (a `JerkProblem<N>` or a
+/// `DynJerkProblem`: the same field names); symmetric lower limits where none are given.
+macro_rules! joint_case {
+    ($p:expr, $i:expr) => {{
+        let (p, i) = (&$p, $i);
+        JointCase {
+            p0: p.position[i],
+            v0: p.velocity[i],
+            a0: p.acceleration[i],
+            pf: p.target_position[i],
+            vf: p.target_velocity[i],
+            af: p.target_acceleration[i],
+            vmax: p.max_velocity[i],
+            vmin: p.min_velocity.map_or(-p.max_velocity[i], |m| m[i]),
+            amax: p.max_acceleration[i],
+            amin: p.min_acceleration.map_or(-p.max_acceleration[i], |m| m[i]),
+            jmax: p.max_jerk[i],
+            pmin: p.min_position[i],
+            pmax: p.max_position[i],
+        }
+    }};
+}
+
 /// The roots of `c0 + c1 t + c2 t²` in `(0, dt)`.
 fn roots_in(c0: f64, c1: f64, c2: f64, dt: f64) -> [Option<f64>; 2] {
     let inside = |t: f64| (t > 0.0 && t < dt).then_some(t);
