@@ -357,8 +357,7 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         ds[i] = d;
         slowest = slowest.max(d.min);
     }
-    let exact = {
-        let mut t = slowest;
+    let common = |ds: &[Durations], mut t: f64| {
         for _ in 0..2 * n + 1 {
             let mut moved = false;
             for d in &ds[..n] {
@@ -374,6 +373,7 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         }
         t
     };
+    let mut exact = common(&ds, slowest);
     let mut tau = exact;
     let mut scales = [1.0; MAX_DOF];
     *out.extended = false;
@@ -381,7 +381,7 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         // keep the slowest time; relax who cannot take it, if every such joint can
         let mut ok = true;
         for i in 0..n {
-            if ds[i].allows(slowest) {
+            if ds[i].allows(slowest) && takes(&xs[i], &bs[i], slowest) {
                 continue;
             }
             match relax(&xs[i], &bs[i], slowest) {
@@ -399,15 +399,44 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
             *out.extended = true;
         }
     }
+    // every joint's pieces at the common duration. A duration step one allows but no profile
+    // takes lies in a blocked interval step one missed (rare: about 1 problem in 10⁵ of Ruckig's
+    // distribution at 6 joints): where every joint arrives on its target, its end is found
+    // (the least duration past it the joint takes), kept with the joint's blocked intervals,
+    // and the common duration sought again. Bounded: at most 4 such rounds, each at most
+    // `FIND_STEPS` profile solves.
+    let mut sol = [[(0.0, 0.0); joint::BLEND]; MAX_DOF];
+    let mut ks = [0usize; MAX_DOF];
+    let mut rounds = 0;
+    let mut i = 0;
+    while i < n {
+        let (x, b) = (&xs[i], &bs[i]);
+        let s = scales[i];
+        if let Some(k) = joint::fixed_duration(b.v, b.a, x.pf - b.p, s * x.vf, s * x.af, &x.lim, tau - b.t, &mut sol[i]) {
+            ks[i] = k;
+            i += 1;
+            continue;
+        }
+        let found = if tau == exact && scales[..n].iter().all(|&s| s == 1.0) && rounds < 4 { blocked_end(x, b, tau) } else { None };
+        let Some(hi) = found else {
+            return Err(PlanError::InfeasibleDuration { joint: i, value: tau, bound: ds[i].min });
+        };
+        let iv = Some((tau, hi));
+        let slot = ds[i].blocked.iter().position(Option::is_none).unwrap_or(1);
+        ds[i].blocked[slot] = iv;
+        out.blocked[i][slot] = iv;
+        exact = common(&ds, hi);
+        tau = exact;
+        rounds += 1;
+        i = 0;
+    }
     *out.duration = tau;
-    let mut pieces = [(0.0, 0.0); joint::BLEND];
     for i in 0..n {
         let (x, b) = (&xs[i], &bs[i]);
         let s = scales[i];
         let (vf, af) = (s * x.vf, s * x.af);
         out.relaxed[i] = s != 1.0;
-        let k = joint::fixed_duration(b.v, b.a, x.pf - b.p, vf, af, &x.lim, tau - b.t, &mut pieces)
-            .ok_or(PlanError::InfeasibleDuration { joint: i, value: tau, bound: ds[i].min })?;
+        let (pieces, k) = (&sol[i], ks[i]);
         let mut all = [(0.0, 0.0); MAX_JERK_SEGMENTS];
         let mut m = 0;
         for q in 0..b.pieces.n {
@@ -448,6 +477,47 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         }
     }
     Ok(())
+}
+
+/// Whether joint `x` (braked first: `b`) has a profile that ends on its target at `tau` (s).
+fn takes(x: &Joint3, b: &Braked, tau: f64) -> bool {
+    let mut buf = [(0.0, 0.0); joint::BLEND];
+    joint::fixed_duration(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim, tau - b.t, &mut buf).is_some()
+}
+
+/// Profile solves at most in [`blocked_end`].
+const FIND_STEPS: usize = 24 + 64;
+
+/// The end (s) of the blocked interval that holds `tau` for joint `x`, to 1e-15 of it: durations
+/// past `tau` tried at steps growing 4× from 1e-12·τ until one is taken (24 steps: up to 3e2·τ),
+/// then bisection between the last refused and the first taken. `None` where none is taken.
+fn blocked_end(x: &Joint3, b: &Braked, tau: f64) -> Option<f64> {
+    let (mut lo, mut hi) = (tau, f64::NAN);
+    let mut step = 1e-12 * tau;
+    for _ in 0..24 {
+        let t = tau + step;
+        if takes(x, b, t) {
+            hi = t;
+            break;
+        }
+        lo = t;
+        step *= 4.0;
+    }
+    if hi.is_nan() {
+        return None;
+    }
+    for _ in 0..FIND_STEPS - 24 {
+        let m = 0.5 * (lo + hi);
+        if !(m > lo && m < hi) || hi - lo <= 1e-15 * hi {
+            break;
+        }
+        if takes(x, b, m) {
+            hi = m;
+        } else {
+            lo = m;
+        }
+    }
+    Some(hi)
 }
 
 /// The largest factor s in [0, 1] (bisection) with which joint `x` can end at its target with
