@@ -144,16 +144,25 @@ Input (rad, rad/s, rad/s²): {\"position\": [...], \"target_position\": [...], \
 \"max_position\" (null entries: unbounded) and \"options\": {\"synchronization\": \"paper\" | \"exact\", \
 \"shape\": \"spread\" | \"trapezoid\", \"daring_fraction\", \"reject_illogical\", \"forbid_overspeed\"}.
 
-Output: the duration (s), whether it was extended and whether it is daring, and per joint its minimum time, \
-blocked interval, relaxed / daring / overspeed flags, final position and velocity, extremes and segments \
-(start_time, duration, position, velocity, acceleration: constant-acceleration pieces from the start state).
+Output (\"order\": 2): the duration (s), whether it was extended and whether it is daring, and per joint its \
+minimum time, blocked interval, relaxed / daring / overspeed flags, final position and velocity, extremes and \
+segments (start_time, duration, position, velocity, acceleration: constant-acceleration pieces from the start state).
+
+Third order: with \"max_jerk\" (rad/s³, one per joint) the move is planned jerk-limited, from \"acceleration\" \
+to \"target_acceleration\" (rad/s², default zeros; without max_jerk a nonzero one is refused). The options \
+\"shape\", \"daring_fraction\" and \"forbid_overspeed\" are refused there unless left at their defaults. \
+Output (\"order\": 3): the duration, whether it was extended, and per joint its minimum time, blocked intervals \
+(a list of [from, to]), relaxed flag, final position, velocity and acceleration, extremes and segments: rows \
+[start_time, position, velocity, acceleration, jerk], constant-jerk pieces from the start state, each until \
+the next row's start_time (the last until the joint's duration).
 
 A refusal is printed on stderr as {\"error\": {\"source\": \"planner\", \"kind\", \"variant\", \"joint\", \
 \"message\", ...its numbers}} with exit code 1; input that is not a problem (bad JSON, unknown or missing \
 keys, lengths that differ) as {\"error\": {\"source\": \"input\", ...}} with exit code 2.",
         after_help = "Examples:
   $ armctl plan examples/plan/three_joints.json --pretty
-  $ echo '{\"position\":[0,0],\"target_position\":[0.5,-0.2],\"max_velocity\":[1,1],\"max_acceleration\":[2,2]}' | armctl plan"
+  $ echo '{\"position\":[0,0],\"target_position\":[0.5,-0.2],\"max_velocity\":[1,1],\"max_acceleration\":[2,2]}' | armctl plan
+  $ echo '{\"position\":[0],\"target_position\":[0.3],\"max_velocity\":[1],\"max_acceleration\":[2],\"max_jerk\":[10]}' | armctl plan"
     )]
     Plan(plan_cmd::PlanArgs),
 }

@@ -9,12 +9,26 @@
 //! to none; `min_velocity`, `min_acceleration` are the per-direction lower limits, negative,
 //! and default to −`max_velocity` and −`max_acceleration`; options as
 //! `armctl::plan::PlanOptions`).
-//! Out: the duration, the flags, and per joint its minimum time, blocked interval, relaxed /
-//! daring / overspeed flags, final state, extremes and segments (start time, duration, start
-//! position and velocity, acceleration). A refusal is `{"error": {...}}` with exit code 1 (the
-//! planner refused) or 2 (the input is not a problem).
+//! Out (`"order": 2`): the duration, the flags, and per joint its minimum time, blocked
+//! interval, relaxed / daring / overspeed flags, final state, extremes and segments (start
+//! time, duration, start position and velocity, acceleration).
+//!
+//! Third order: with `"max_jerk": [..]` (rad/s³, positive, one per joint) the problem is planned
+//! jerk-limited ([`armctl::plan::plan_jerk_dyn`]), and `"acceleration"`, `"target_acceleration"`
+//! (rad/s², default zeros) are read as the start and target accelerations. Without `max_jerk`
+//! a nonzero acceleration is refused (exit 2, `invalid_value`, its `field` and `joint`), as are,
+//! with it, the options third order has no use for (`shape` other than `"spread"`,
+//! `daring_fraction` other than 0.8, `forbid_overspeed` true; `unsupported_option`, its
+//! `field`). Out (`"order": 3`): the duration, `extended`, and per joint its minimum time,
+//! blocked intervals (a list of up to two `[from, to]`), relaxed flag, final position, velocity
+//! and acceleration, extremes, duration and segments: rows `[start_time, position, velocity,
+//! acceleration, jerk]`, pieces of constant jerk from the start state, each lasting until the
+//! next row's start time (the last until the joint's duration).
+//!
+//! A refusal is `{"error": {...}}` with exit code 1 (the planner refused) or 2 (the input is
+//! not a problem).
 
-use armctl::plan::{plan_dyn, DynProblem, PlanError, PlanOptions, Shape, Synchronization};
+use armctl::plan::{plan_dyn, plan_jerk_dyn, DynJerkProblem, DynProblem, JerkOptions, PlanError, PlanOptions, Shape, Synchronization};
 use armctl::MAX_DOF;
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -46,9 +60,20 @@ impl fmt::Display for Refusal {
 
 impl std::error::Error for Refusal {}
 
-/// The problem and the planner options `text` (the JSON of `armctl plan`) asks for, or why it
-/// is not a problem (exit code 2; a joint count the planner cannot take: its own refusal, 1).
-pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
+/// A problem `armctl plan` reads: second order (no `max_jerk`) or third order.
+// both are plain arrays of MAX_DOF entries, read once per command: no box
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, PartialEq)]
+pub enum Parsed {
+    /// Without `max_jerk`: planned by [`armctl::plan::plan_dyn`].
+    Second(DynProblem, PlanOptions),
+    /// With `max_jerk`: planned by [`armctl::plan::plan_jerk_dyn`].
+    Third(DynJerkProblem, JerkOptions),
+}
+
+/// The problem `text` (the JSON of `armctl plan`) asks for, of either order, or why it is not
+/// a problem (exit code 2; a joint count the planner cannot take: its own refusal, 1).
+pub fn parse(text: &str) -> Result<Parsed, Refusal> {
     let inp: Input = serde_json::from_str(text).map_err(|e| {
         let kind = match e.classify() {
             serde_json::error::Category::Data => "invalid_problem",
@@ -59,10 +84,23 @@ pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
     problem_of(&inp)
 }
 
-/// What `armctl plan` prints for `text`: the plan as JSON, or the refusal.
+/// The second-order problem and the planner options `text` asks for, or why it is not a
+/// problem (as [`parse`]); a third-order text (with `max_jerk`) is refused here (exit code 2,
+/// kind `third_order`): [`parse`] reads both.
+pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
+    match parse(text)? {
+        Parsed::Second(p, o) => Ok((p, o)),
+        Parsed::Third(..) => Err(input_error("third_order", "the problem has max_jerk: a third-order problem".to_string(), json!({"field": "max_jerk"}))),
+    }
+}
+
+/// What `armctl plan` prints for `text`: the plan as JSON (of the order the text asks for), or
+/// the refusal.
 pub fn plan_text(text: &str) -> Result<Value, Refusal> {
-    let (p, o) = parse_problem(text)?;
-    plan_json(&p, &o)
+    match parse(text)? {
+        Parsed::Second(p, o) => plan_json(&p, &o),
+        Parsed::Third(p, o) => plan_jerk_json(&p, &o),
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -78,6 +116,9 @@ struct Input {
     max_position: Option<Vec<Option<f64>>>,
     min_velocity: Option<Vec<f64>>,
     min_acceleration: Option<Vec<f64>>,
+    acceleration: Option<Vec<f64>>,
+    target_acceleration: Option<Vec<f64>>,
+    max_jerk: Option<Vec<f64>>,
     #[serde(default)]
     options: OptionsInput,
 }
@@ -101,7 +142,7 @@ pub fn input_error(kind: &str, message: String, extra: Value) -> Refusal {
     Refusal { code: 2, body: json!({ "error": e }) }
 }
 
-fn problem_of(inp: &Input) -> Result<(DynProblem, PlanOptions), Refusal> {
+fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
     let n = inp.position.len();
     if n > MAX_DOF {
         // the planner's own refusal, with its joint
@@ -141,6 +182,28 @@ fn problem_of(inp: &Input) -> Result<(DynProblem, PlanOptions), Refusal> {
         fill("min_acceleration", v, &mut m)?;
         p.min_acceleration = Some(m);
     }
+    let (mut acceleration, mut target_acceleration) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+    if let Some(v) = &inp.acceleration {
+        fill("acceleration", v, &mut acceleration)?;
+    }
+    if let Some(v) = &inp.target_acceleration {
+        fill("target_acceleration", v, &mut target_acceleration)?;
+    }
+    let mut max_jerk = [0.0; MAX_DOF];
+    if let Some(v) = &inp.max_jerk {
+        fill("max_jerk", v, &mut max_jerk)?;
+    } else {
+        // second order: the acceleration is not part of the state; a nonzero one would be dropped
+        for (name, v) in [("acceleration", &acceleration), ("target_acceleration", &target_acceleration)] {
+            if let Some(j) = v[..n].iter().position(|&x| x != 0.0) {
+                return Err(input_error(
+                    "invalid_value",
+                    format!("joint {j}: {name} is {}; a nonzero acceleration needs max_jerk (a third-order problem)", v[j]),
+                    json!({"field": name, "joint": j, "value": v[j]}),
+                ));
+            }
+        }
+    }
     let o = &inp.options;
     let d = PlanOptions::default();
     let choice = |name: &str, v: &Option<String>, names: &[&str]| -> Result<Option<usize>, Refusal> {
@@ -164,7 +227,39 @@ fn problem_of(inp: &Input) -> Result<(DynProblem, PlanOptions), Refusal> {
         reject_illogical: o.reject_illogical.unwrap_or(d.reject_illogical),
         forbid_overspeed: o.forbid_overspeed.unwrap_or(d.forbid_overspeed),
     };
-    Ok((p, options))
+    if inp.max_jerk.is_none() {
+        return Ok(Parsed::Second(p, options));
+    }
+    // third order has no velocity shape, no daring flag and no overspeed rule: refused, not ignored
+    let unsupported = |name: &str, value: String, why: &str| {
+        input_error("unsupported_option", format!("options.{name} is {value}: {why} in a third-order plan (max_jerk)"), json!({"field": format!("options.{name}")}))
+    };
+    if options.shape != d.shape {
+        return Err(unsupported("shape", format!("{:?}", o.shape.as_deref().unwrap_or_default()), "there is no velocity shape to choose"));
+    }
+    if options.daring_fraction != d.daring_fraction {
+        return Err(unsupported("daring_fraction", format!("{}", options.daring_fraction), "no joint is flagged daring"));
+    }
+    if options.forbid_overspeed != d.forbid_overspeed {
+        return Err(unsupported("forbid_overspeed", format!("{}", options.forbid_overspeed), "the overspeed rule does not apply"));
+    }
+    let q = DynJerkProblem {
+        dof: n,
+        position: p.position,
+        velocity: p.velocity,
+        acceleration,
+        target_position: p.target_position,
+        target_velocity: p.target_velocity,
+        target_acceleration,
+        max_velocity: p.max_velocity,
+        max_acceleration: p.max_acceleration,
+        max_jerk,
+        min_velocity: p.min_velocity,
+        min_acceleration: p.min_acceleration,
+        min_position: p.min_position,
+        max_position: p.max_position,
+    };
+    Ok(Parsed::Third(q, JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical }))
 }
 
 fn num(v: f64) -> Value {
@@ -241,10 +336,46 @@ pub fn plan_json(p: &DynProblem, options: &PlanOptions) -> Result<Value, Refusal
         })
         .collect();
     Ok(json!({
+        "order": 2,
         "units": {"time": "s", "position": "rad (m for a prismatic joint)", "velocity": "rad/s", "acceleration": "rad/s^2"},
         "duration": t.duration(),
         "extended": t.extended(),
         "daring": t.daring(),
+        "joints": joints,
+    }))
+}
+
+/// The third-order plan of `p` with `options` as JSON (`"order": 3`; see the module doc), or
+/// the planner's refusal.
+pub fn plan_jerk_json(p: &DynJerkProblem, options: &JerkOptions) -> Result<Value, Refusal> {
+    let t = plan_jerk_dyn(p, options).map_err(|e| plan_error(&e))?;
+    let joints: Vec<Value> = (0..p.dof)
+        .map(|j| {
+            let prof = t.profile(j).expect("j < dof");
+            let segments: Vec<Value> = prof.segments().iter().map(|s| json!([s.start_time, s.position, s.velocity, s.acceleration, s.jerk])).collect();
+            let blocked: Vec<Value> = t.blocked_intervals()[j].iter().flatten().map(|&(a, b)| json!([a, b])).collect();
+            let end = prof.final_state();
+            let (lo, hi) = prof.position_extrema();
+            json!({
+                "joint": j,
+                "min_duration": t.min_durations()[j],
+                "blocked_intervals": blocked,
+                "relaxed": t.relaxed()[j],
+                "final_position": end.position,
+                "final_velocity": end.velocity,
+                "final_acceleration": end.acceleration,
+                "position_extrema": [lo, hi],
+                "duration": prof.duration(),
+                "segments": segments,
+            })
+        })
+        .collect();
+    Ok(json!({
+        "order": 3,
+        "units": {"time": "s", "position": "rad (m for a prismatic joint)", "velocity": "rad/s", "acceleration": "rad/s^2", "jerk": "rad/s^3"},
+        "segment_columns": ["start_time", "position", "velocity", "acceleration", "jerk"],
+        "duration": t.duration(),
+        "extended": t.extended(),
         "joints": joints,
     }))
 }

@@ -206,3 +206,226 @@ fn per_direction_limits() {
     assert_eq!(err["error"]["quantity"], "min_acceleration", "{err}");
     assert_eq!(err["error"]["joint"], 0, "{err}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// third order (`max_jerk`)
+
+/// Integrates each joint's third-order rows `[start_time, position, velocity, acceleration,
+/// jerk]` exactly (a cubic from each row to the next row's start time, the last to the joint's
+/// duration) from the problem's start state, independently of the planner's sampling, and
+/// checks: each row starts where the integration is, the rows end at the plan's duration on the
+/// target position (and on the target velocity and acceleration where the joint is not
+/// relaxed), on the final state reported, within the limits.
+fn check_jerk_plan(problem: &Value, out: &Value) {
+    assert_eq!(out["order"], 3, "{out}");
+    let n = problem["position"].as_array().unwrap().len();
+    let zeros = json!(vec![0.0; n]);
+    let get = |k: &str| arr(problem.get(k).unwrap_or(&zeros));
+    let (p0, v0, a0) = (get("position"), get("velocity"), get("acceleration"));
+    let (pf, vf, af) = (get("target_position"), get("target_velocity"), get("target_acceleration"));
+    let (vmax, amax, jmax) = (get("max_velocity"), get("max_acceleration"), get("max_jerk"));
+    let duration = f(&out["duration"]);
+    let joints = out["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), n);
+    for (i, jo) in joints.iter().enumerate() {
+        assert_eq!(jo["joint"], i);
+        let end_time = f(&jo["duration"]);
+        assert!((end_time - duration).abs() < 1e-12, "joint {i}: lasts {end_time}, the plan {duration}");
+        let rows: Vec<Vec<f64>> = jo["segments"].as_array().unwrap().iter().map(arr).collect();
+        let (mut p, mut v, mut a, mut t) = (p0[i], v0[i], a0[i], 0.0);
+        for (k, r) in rows.iter().enumerate() {
+            assert_eq!(r.len(), 5, "joint {i}: row {r:?}");
+            let (st, sp, sv, sa, jk) = (r[0], r[1], r[2], r[3], r[4]);
+            assert!((st - t).abs() < 1e-12, "joint {i}: row {k} at {st}, expected {t}");
+            assert!((sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9 && (sa - a).abs() < 1e-9, "joint {i}: row {k} starts at ({sp}, {sv}, {sa}), integration at ({p}, {v}, {a})");
+            assert!(jk.abs() <= jmax[i] * (1.0 + 1e-12), "joint {i}: jerk {jk} beyond {}", jmax[i]);
+            let next = rows.get(k + 1).map_or(end_time, |n| n[0]);
+            let d = next - st;
+            assert!(d > 0.0, "joint {i}: row {k} lasts {d}");
+            p = sp + sv * d + sa * d * d / 2.0 + jk * d * d * d / 6.0;
+            v = sv + sa * d + jk * d * d / 2.0;
+            a = sa + jk * d;
+            t = next;
+            assert!(a.abs() <= amax[i] * (1.0 + 1e-9) + 1e-12, "joint {i}: acceleration {a} beyond {}", amax[i]);
+            assert!(v.abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12, "joint {i}: velocity {v} beyond {}", vmax[i]);
+        }
+        assert!((t - duration).abs() < 1e-12, "joint {i}: rows last {t} s, the plan {duration} s");
+        assert!((p - pf[i]).abs() < 1e-9, "joint {i}: ends at {p}, target {}", pf[i]);
+        let reported = (f(&jo["final_position"]), f(&jo["final_velocity"]), f(&jo["final_acceleration"]));
+        assert!((p - reported.0).abs() < 1e-9 && (v - reported.1).abs() < 1e-9 && (a - reported.2).abs() < 1e-9, "joint {i}: ends at ({p}, {v}, {a}), reports {reported:?}");
+        if jo["relaxed"] == false {
+            assert!((v - vf[i]).abs() < 1e-9 && (a - af[i]).abs() < 1e-9, "joint {i}: not relaxed but ends at ({v}, {a}), asked ({}, {})", vf[i], af[i]);
+        }
+        assert!(f(&jo["min_duration"]) <= duration + 1e-12);
+        assert!(jo["blocked_intervals"].is_array(), "{jo}");
+    }
+}
+
+/// Rest to rest over d = 0.3 rad with j = 2 rad/s³ and limits far away (100): the jerk-only
+/// profile +j, −j, +j (the two middle quarter pieces are one row) of the closed-form time
+/// T = 4·(d/(2j))^(1/3), switching at T/4 and 3T/4, its rows integrating to the target.
+/// Catches `max_jerk` ignored (a second-order plan: order 2, T = 2·√(d/a)), a second-order
+/// planner's segments relabelled, the jerk column or the start times wrong (the integration
+/// misses the target), the acceleration columns swapped with velocity.
+#[test]
+fn third_order_rest_to_rest_is_the_closed_form() {
+    let (d, j): (f64, f64) = (0.3, 2.0);
+    let problem = json!({"position": [0.0], "target_position": [d], "max_velocity": [100.0], "max_acceleration": [100.0], "max_jerk": [j]});
+    let (code, out, err) = plan(&problem.to_string());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out["order"], 3, "{out}");
+    let t = 4.0 * (d / (2.0 * j)).cbrt();
+    assert!((f(&out["duration"]) - t).abs() < 1e-12 * t, "{} vs {t}", out["duration"]);
+    let jo = &out["joints"][0];
+    assert!((f(&jo["min_duration"]) - t).abs() < 1e-12 * t);
+    let rows: Vec<Vec<f64>> = jo["segments"].as_array().unwrap().iter().map(arr).collect();
+    let jerks: Vec<f64> = rows.iter().map(|r| r[4]).collect();
+    assert_eq!(jerks.len(), 3, "{jerks:?}");
+    for (got, want) in jerks.iter().zip([j, -j, j]) {
+        assert!((got - want).abs() < 1e-12, "{jerks:?}");
+    }
+    for (r, want) in rows.iter().zip([0.0, t / 4.0, 3.0 * t / 4.0]) {
+        assert!((r[0] - want).abs() < 1e-12, "row at {}, closed form {want}", r[0]);
+    }
+    // at T/4: position j·(T/4)³/6 = d/12, velocity j·(T/4)²/2, the peak acceleration j·T/4
+    let q = t / 4.0;
+    assert!((rows[1][1] - d / 12.0).abs() < 1e-12 && (rows[1][2] - j * q * q / 2.0).abs() < 1e-12 && (rows[1][3] - j * q).abs() < 1e-12, "{:?}", rows[1]);
+    assert_eq!(jo["blocked_intervals"], json!([]));
+    check_jerk_plan(&problem, &out);
+    // the same move without max_jerk is second order, and says so
+    let mut second = problem.clone();
+    second.as_object_mut().unwrap().remove("max_jerk");
+    let (code, out2, _) = plan(&second.to_string());
+    assert_eq!((code, out2["order"].clone()), (0, json!(2)));
+    check_plan(&second, &out2);
+}
+
+/// Two joints from a moving, accelerating start to a moving target with a target acceleration,
+/// per-direction limits and exact synchronisation: the rows start from the given acceleration
+/// and integrate to the target state. Catches `acceleration` / `target_acceleration` /
+/// `min_velocity` read but not passed to the third-order problem, the joints' arrays
+/// crossed, or the options' synchronisation dropped (joints relaxed under the paper's policy).
+#[test]
+fn third_order_from_an_accelerating_start() {
+    let problem = json!({
+        "position": [0.0, 1.0], "velocity": [0.3, -0.2], "acceleration": [0.5, -0.4],
+        "target_position": [1.0, 0.2], "target_velocity": [0.1, 0.0], "target_acceleration": [0.0, 0.2],
+        "max_velocity": [1.0, 0.8], "max_acceleration": [2.0, 1.5], "max_jerk": [5.0, 3.0],
+        "min_velocity": [-1.0, -0.6],
+        "options": {"synchronization": "exact", "shape": "spread", "daring_fraction": 0.8, "forbid_overspeed": false}
+    });
+    let (code, out, err) = plan(&problem.to_string());
+    assert_eq!(code, 0, "{err}");
+    check_jerk_plan(&problem, &out);
+    for (i, a0) in [0.5, -0.4].into_iter().enumerate() {
+        assert_eq!(f(&out["joints"][i]["segments"][0][3]), a0, "joint {i}");
+        assert_eq!(out["joints"][i]["relaxed"], false);
+        assert!(f(&out["joints"][i]["final_acceleration"]) == [0.0, 0.2][i]);
+    }
+    // joint 1 moves backward: its lower velocity limit, −0.6, holds
+    let mut v = -0.2_f64;
+    let rows = out["joints"][1]["segments"].as_array().unwrap();
+    for (k, r) in rows.iter().enumerate() {
+        let r = arr(r);
+        let next = rows.get(k + 1).map_or(f(&out["duration"]), |n| f(&n[0]));
+        let d = next - r[0];
+        // the extreme inside a piece: where the acceleration crosses zero
+        let tz = if r[4] != 0.0 { -r[3] / r[4] } else { -1.0 };
+        if tz > 0.0 && tz < d {
+            v = v.min(r[2] + r[3] * tz + r[4] * tz * tz / 2.0);
+        }
+        v = v.min(r[2] + r[3] * d + r[4] * d * d / 2.0);
+    }
+    assert!(v >= -0.6 * (1.0 + 1e-9), "{v}");
+}
+
+/// Without `max_jerk` an acceleration is not part of the problem: a nonzero `acceleration` or
+/// `target_acceleration` is refused naming the field and the joint (exit 2), not dropped;
+/// zeros are accepted. Catches the acceleration silently ignored by the second-order planner,
+/// the refusal naming the wrong joint (hardcoded 0), and zeros refused.
+#[test]
+fn an_acceleration_without_max_jerk_is_refused() {
+    let two = json!({"position": [0.0, 0.0], "target_position": [0.5, 0.5], "max_velocity": [1.0, 1.0], "max_acceleration": [1.0, 1.0]});
+    for field in ["acceleration", "target_acceleration"] {
+        let mut p = two.clone();
+        p[field] = json!([0.0, 0.25]);
+        let (code, e) = refusal(&p);
+        assert_eq!(code, 2, "{e}");
+        assert_eq!((e["source"].as_str(), e["kind"].as_str(), e["field"].as_str()), (Some("input"), Some("invalid_value"), Some(field)), "{e}");
+        assert_eq!(e["joint"], 1, "{e}");
+        assert!(e["message"].as_str().unwrap().contains(field) && e["message"].as_str().unwrap().contains("max_jerk"), "{e}");
+        p[field] = json!([0.0, 0.0]);
+        let (code, out, err) = plan(&p.to_string());
+        assert_eq!((code, out["order"].clone()), (0, json!(2)), "{err}");
+        // a wrong length is a length refusal naming the field
+        p[field] = json!([0.0]);
+        let (code, e) = refusal(&p);
+        assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some(field)), "{e}");
+    }
+}
+
+/// A jerk limit of zero or below is the planner's refusal (exit 1, `non_positive_limit`,
+/// quantity `max_jerk`) naming the joint; a `max_jerk` of the wrong length is an input refusal
+/// naming it; a misspelt key is still refused. Catches `max_jerk` not checked (a plan with
+/// jerk 0, or a panic), the joint lost on the way to the JSON, lengths not checked for the new
+/// fields, and `deny_unknown_fields` dropped.
+#[test]
+fn a_jerk_limit_not_positive_is_refused_naming_the_joint() {
+    let two = json!({"position": [0.0, 0.0], "target_position": [0.5, 0.5], "max_velocity": [1.0, 1.0], "max_acceleration": [1.0, 1.0]});
+    for (jerk, joint) in [(json!([1.0, 0.0]), 1), (json!([-2.0, 1.0]), 0)] {
+        let mut p = two.clone();
+        p["max_jerk"] = jerk.clone();
+        let (code, e) = refusal(&p);
+        assert_eq!(code, 1, "{jerk}: {e}");
+        assert_eq!((e["source"].as_str(), e["variant"].as_str(), e["quantity"].as_str()), (Some("planner"), Some("non_positive_limit"), Some("max_jerk")), "{e}");
+        assert_eq!(e["joint"], joint, "{e}");
+        assert_eq!(f(&e["value"]), jerk[joint].as_f64().unwrap());
+    }
+    let mut p = two.clone();
+    p["max_jerk"] = json!([1.0, 1.0, 1.0]);
+    let (code, e) = refusal(&p);
+    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some("max_jerk")), "{e}");
+    p["max_jerk"] = json!([1.0, 1.0]);
+    p["acceleration"] = json!([0.0]);
+    let (code, e) = refusal(&p);
+    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some("acceleration")), "{e}");
+    let mut p = two.clone();
+    p["max_jerks"] = json!([1.0, 1.0]);
+    let (code, e) = refusal(&p);
+    assert_eq!((code, e["kind"].as_str()), (2, Some("invalid_problem")), "{e}");
+}
+
+/// With `max_jerk`, the second-order options that mean nothing in third order are refused
+/// naming the option (exit 2, `unsupported_option`), not ignored; their default values are
+/// accepted. Catches a trapezoid shape, a daring fraction or the overspeed rule silently
+/// dropped by the third-order planner, and the refusal naming the wrong option.
+#[test]
+fn second_order_options_with_max_jerk_are_refused() {
+    let base = json!({"position": [0.0], "target_position": [0.5], "max_velocity": [1.0], "max_acceleration": [1.0], "max_jerk": [4.0]});
+    for (option, value) in [("shape", json!("trapezoid")), ("daring_fraction", json!(0.5)), ("forbid_overspeed", json!(true))] {
+        let mut p = base.clone();
+        p["options"] = json!({ option: value });
+        let (code, e) = refusal(&p);
+        assert_eq!(code, 2, "{option}: {e}");
+        assert_eq!((e["source"].as_str(), e["kind"].as_str()), (Some("input"), Some("unsupported_option")), "{e}");
+        assert_eq!(e["field"], format!("options.{option}"), "{e}");
+        assert!(e["message"].as_str().unwrap().contains(option), "{e}");
+        // without max_jerk the same option is planned
+        p.as_object_mut().unwrap().remove("max_jerk");
+        let (code, _, err) = plan(&p.to_string());
+        assert_eq!(code, 0, "{option} second order: {err}");
+    }
+    // the options third order does use: synchronisation and reject_illogical
+    let mut p = base.clone();
+    p["target_velocity"] = json!([-0.2]);
+    let (code, e) = refusal(&p);
+    assert_eq!((code, e["variant"].as_str()), (1, Some("illogical")), "{e}");
+    p["options"] = json!({"reject_illogical": false, "synchronization": "exact", "shape": "spread"});
+    let (code, out, err) = plan(&p.to_string());
+    assert_eq!(code, 0, "{err}");
+    check_jerk_plan(&p, &out);
+    // a bad shape name is still the name's refusal
+    p["options"] = json!({"shape": "round"});
+    let (code, e) = refusal(&p);
+    assert_eq!((code, e["kind"].as_str()), (2, Some("invalid_value")), "{e}");
+}
