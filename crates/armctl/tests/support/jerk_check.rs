@@ -87,7 +87,7 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
     let mut inside = safe(v, a);
     // what solving the pieces' times to 1e-9 of the plan's duration costs (the planner allows
     // it: a profile stretched to thousands of times its minimum is solved to about that)
-    let (vsolve, asolve) = (2e-9 * t_end * (amax - amin), 2e-9 * t_end * jm);
+    let (psolve, vsolve, asolve) = (2e-9 * t_end * (vmax - vmin), 2e-9 * t_end * (amax - amin), 2e-9 * t_end * jm);
     // the range, or no further out than the start
     let (lo_ok, hi_ok) = (c.pmin.min(c.p0), c.pmax.max(c.p0));
     let mut out_of_range = None;
@@ -144,7 +144,7 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
             }
         }
         // the position at the piece's end and where its velocity turns
-        let ptol = 1e-7 * (1.0 + x.abs() + terms);
+        let ptol = 1e-7 * (1.0 + x.abs() + terms) + psolve;
         for tp in roots_in(v, a, j / 2.0, t).into_iter().flatten().chain([t]) {
             let xp = pos(tp);
             if out_of_range.is_none() && !(xp >= lo_ok - ptol && xp <= hi_ok + ptol) {
