@@ -460,3 +460,27 @@ fn a_blocked_interval_step_one_missed_is_found() {
         assert!((mine - theirs).abs() <= 1e-8 * theirs, "{mine} vs {theirs}");
     }
 }
+
+/// A start on the velocity limit with an outward acceleration of a few 1e-9 rad/s² (found by
+/// the fuzz target: 3 of 653 849 moderate problems): the overshoot it would carry the velocity
+/// to is below f64's resolution there, so no brake was planned and step one found no profile.
+/// Every such acceleration from 1e-11 to 1e-6 must now plan, its duration continuous in the
+/// acceleration (within 1e-6 of the one from rest acceleration). Catches the brake's test back
+/// at a strict inequality.
+#[test]
+fn a_start_on_the_velocity_limit_pushing_out_is_braked() {
+    let rest = {
+        let mut p = JerkProblem::<1>::rest_to_rest([1.3657587548638128], [2.4375829709315635], [24.65110680132108], [0.25391275619433973], [0.01099510444354508]);
+        p.velocity = [-24.65110680132108];
+        p.target_velocity = [19.770913627591934];
+        p
+    };
+    let t0 = plan_jerk(&rest, &exact()).unwrap().duration();
+    for k in 0..500 {
+        let mut p = rest;
+        p.acceleration = [-1e-11 * 10f64.powf(k as f64 / 100.0)];
+        let tr = plan_jerk(&p, &exact()).unwrap_or_else(|e| panic!("a0 {}: {e}", p.acceleration[0]));
+        check(&p, &tr).unwrap();
+        assert!((tr.duration() - t0).abs() <= 1e-6 * t0, "a0 {}: {} vs {t0}", p.acceleration[0], tr.duration());
+    }
+}

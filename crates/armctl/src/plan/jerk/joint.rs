@@ -339,13 +339,15 @@ pub(crate) fn brake(v0: f64, a0: f64, lim: &Lim3) -> Phases {
     let mut ph = Phases::EMPTY;
     let stop_up = v0 + a0 * a0 / (2.0 * j); // velocity where a > 0 reaches zero soonest
     let stop_dn = v0 - a0 * a0 / (2.0 * j);
+    // (a stop on the limit itself brakes too: at the limit with an outward acceleration too
+    // small for the overshoot to show in f64, step one has no profile)
     if a0 > lim.amax {
         acceleration_brake(v0, a0, lim.vmax, lim.vmin, lim.amax, lim.amin, j, &mut ph);
     } else if a0 < lim.amin {
         acceleration_brake(v0, a0, lim.vmin, lim.vmax, lim.amin, lim.amax, -j, &mut ph);
-    } else if (v0 > lim.vmax && stop_dn > lim.vmin) || (a0 > 0.0 && stop_up > lim.vmax) {
+    } else if (v0 > lim.vmax && stop_dn > lim.vmin) || (a0 > 0.0 && stop_up >= lim.vmax) {
         velocity_brake(v0, a0, lim.vmax, lim.vmin, lim.amin, j, &mut ph);
-    } else if (v0 < lim.vmin && stop_up < lim.vmax) || (a0 < 0.0 && stop_dn < lim.vmin) {
+    } else if (v0 < lim.vmin && stop_up < lim.vmax) || (a0 < 0.0 && stop_dn <= lim.vmin) {
         velocity_brake(v0, a0, lim.vmin, lim.vmax, lim.amax, -j, &mut ph);
     }
     ph
