@@ -279,6 +279,19 @@ fn bad_input_is_refused_by_name() {
         plan_jerk(&p, &o).unwrap_err(),
         PlanError::TargetStateOutOfReach { joint: 0, quantity: "velocity before the target", value: 1.3, bound: 1.0 }
     );
+    // vf on the limit with af = -1e-9: it came from 1 + 1e-18/2j, beyond vmax by less than f64
+    // shows (the fuzz target's find: step one had no profile and said so less clearly)
+    let mut p = base();
+    p.target_velocity[0] = p.max_velocity[0];
+    p.target_acceleration[0] = -1e-9;
+    assert_eq!(
+        plan_jerk(&p, &o).unwrap_err(),
+        PlanError::TargetStateOutOfReach { joint: 0, quantity: "target_acceleration on the velocity limit", value: -1e-9, bound: 0.0 }
+    );
+    let mut p = base();
+    p.target_velocity[0] = p.max_velocity[0];
+    p.target_acceleration[0] = 1e-9; // on the limit, still accelerating: reachable
+    assert!(plan_jerk(&p, &exact()).is_ok());
     let mut p = base();
     p.target_velocity[1] = 0.5; // against the displacement -1
     assert!(matches!(plan_jerk(&p, &o).unwrap_err(), PlanError::Illogical { joint: 1, .. }));

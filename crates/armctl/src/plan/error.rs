@@ -90,8 +90,9 @@ pub enum PlanError {
     TargetStateOutOfReach {
         /// Joint index.
         joint: usize,
-        /// Which quantity: "target_acceleration" (rad/s²) or "velocity before the target"
-        /// (rad/s).
+        /// Which quantity: "target_acceleration" (rad/s²), "velocity before the target"
+        /// (rad/s) or "target_acceleration on the velocity limit" (rad/s²; a target velocity
+        /// on its limit with an acceleration pointing back inside, bound 0).
         quantity: &'static str,
         /// Its value.
         value: f64,

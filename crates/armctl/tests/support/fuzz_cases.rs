@@ -461,7 +461,10 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
         // velocity before it (where the acceleration was zero) too
         let af = p.target_acceleration[j];
         let before = p.target_velocity[j] - af * af.abs() / (2.0 * p.max_jerk[j]);
-        let target = af <= p.max_acceleration[j] && af >= amin[j] && before <= p.max_velocity[j] && before >= vmin[j] && p.target_velocity[j] <= p.max_velocity[j] && p.target_velocity[j] >= vmin[j];
+        // (on a limit itself, the acceleration not pointing back inside: it would have come
+        // from beyond the limit)
+        let on_limit = (before == p.max_velocity[j] && af < 0.0) || (before == vmin[j] && af > 0.0);
+        let target = af <= p.max_acceleration[j] && af >= amin[j] && before <= p.max_velocity[j] && before >= vmin[j] && p.target_velocity[j] <= p.max_velocity[j] && p.target_velocity[j] >= vmin[j] && !on_limit;
         // and a start whose acceleration the jerk limit brings to zero within a few times the
         // velocity range (not a brake of thousands of rad/s over a million rad)
         let a0 = p.acceleration[j];

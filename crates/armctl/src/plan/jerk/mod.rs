@@ -299,6 +299,11 @@ fn validate(i: usize, x: &Joint3, reject_illogical: bool) -> Result<(), PlanErro
         let bound = if before > l.vmax { l.vmax } else { l.vmin };
         return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "velocity before the target", value: before, bound });
     }
+    // on a velocity limit itself, an acceleration pointing back inside says the velocity was
+    // beyond the limit just before, by less than f64 shows
+    if (before == l.vmax && x.af < 0.0) || (before == l.vmin && x.af > 0.0) {
+        return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "target_acceleration on the velocity limit", value: x.af, bound: 0.0 });
+    }
     let d = x.pf - x.p0;
     if reject_illogical && (x.vf * d < 0.0 || (d == 0.0 && x.vf != 0.0)) {
         return Err(PlanError::Illogical { joint: i, displacement: d, target_velocity: x.vf });
