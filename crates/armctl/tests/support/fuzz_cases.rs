@@ -463,7 +463,7 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
         let before = p.target_velocity[j] - af * af.abs() / (2.0 * p.max_jerk[j]);
         // (on a limit itself, the acceleration not pointing back inside: it would have come
         // from beyond the limit)
-        let on_limit = (before == p.max_velocity[j] && af < 0.0) || (before == vmin[j] && af > 0.0);
+        let on_limit = (p.target_velocity[j] == p.max_velocity[j] && af < 0.0) || (p.target_velocity[j] == vmin[j] && af > 0.0);
         let target = af <= p.max_acceleration[j] && af >= amin[j] && before <= p.max_velocity[j] && before >= vmin[j] && p.target_velocity[j] <= p.max_velocity[j] && p.target_velocity[j] >= vmin[j] && !on_limit;
         // and a start whose acceleration the jerk limit brings to zero within a few times the
         // velocity range (not a brake of thousands of rad/s over a million rad)

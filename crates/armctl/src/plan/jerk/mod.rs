@@ -301,7 +301,7 @@ fn validate(i: usize, x: &Joint3, reject_illogical: bool) -> Result<(), PlanErro
     }
     // on a velocity limit itself, an acceleration pointing back inside says the velocity was
     // beyond the limit just before, by less than f64 shows
-    if (before == l.vmax && x.af < 0.0) || (before == l.vmin && x.af > 0.0) {
+    if (x.vf == l.vmax && x.af < 0.0) || (x.vf == l.vmin && x.af > 0.0) {
         return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "target_acceleration on the velocity limit", value: x.af, bound: 0.0 });
     }
     let d = x.pf - x.p0;
