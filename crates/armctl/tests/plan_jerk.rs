@@ -429,10 +429,12 @@ fn the_check_rejects_a_wrong_plan() {
 }
 
 /// Two of the 11 problems in 10⁶ of Ruckig's benchmark distribution (bench/planner_vs_ruckig_cpp.py,
-/// seed 1) where step one misses a blocked interval of one joint, so that the common duration it
-/// gives is one no profile of that joint takes: the planner must find the interval's end and
-/// plan the duration Ruckig plans (rsruckig's, here). Catches the fallback gone (the plan refused
-/// as `InfeasibleDuration`) or an interval end found far from the true one.
+/// seed 1) where step one missed a blocked interval of one joint (its root search converged on
+/// a later crossing of the position's extreme), so that the common duration it gave was one no
+/// profile of that joint takes: the plan was refused as `InfeasibleDuration`. Step one now
+/// brackets the first crossing; the planner's fallback (the interval's end sought by search) is
+/// tested in `plan::jerk::tests`. Catches either regression: a refusal, or a duration off
+/// Ruckig's (rsruckig's, here).
 #[test]
 fn a_blocked_interval_step_one_missed_is_found() {
     let p6 = JerkProblem::<6> {
@@ -469,8 +471,7 @@ fn a_blocked_interval_step_one_missed_is_found() {
     check(&p6, &t6).unwrap();
     check(&p7, &t7).unwrap();
     for (mine, theirs) in [(t6.duration(), theirs(&p6).unwrap()), (t7.duration(), theirs(&p7).unwrap())] {
-        // the end is found to where the joint's profile solve first succeeds, a few 1e-9 early
-        assert!((mine - theirs).abs() <= 1e-8 * theirs, "{mine} vs {theirs}");
+        assert!((mine - theirs).abs() <= 1e-9 * theirs, "{mine} vs {theirs}");
     }
 }
 

@@ -423,18 +423,60 @@ impl Durations {
 use super::{JERK_BISECTION_STEPS as BISECT, JERK_GOLDEN_STEPS as GOLDEN};
 
 /// Up to two intervals: where f ≥ 0 on [a, b], for an f that is [a, b] less at most one open
-/// interval there. Where f(a) and f(b) have opposite signs, one root search. Where both are
+/// interval there. Where f(a) and f(b) have opposite signs, the first crossing bracketed by
+/// samples, then a root search (and, where f(a) < 0, on from there as below). Where both are
 /// ≥ 0: f at [`SAMPLES`] points inside; a sample below zero splits the search in two roots; where
 /// none is and they rise throughout, nothing is blocked; otherwise a golden-section search
 /// around the lowest sample for a point below zero (stopping at the first found).
 fn nonnegative(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> [Option<(f64, f64)>; 2] {
     let (fa, fb) = (f(a), f(b));
     match (fa >= 0.0, fb >= 0.0) {
-        (false, false) => return [None, None],
-        (false, true) => return [Some((root(f, a, fa, b, fb, false), b)), None],
-        (true, false) => return [Some((a, root(f, a, fa, b, fb, true))), None],
-        (true, true) => {}
+        (false, false) => [None, None],
+        (false, true) => entered(f, a, fa, b, fb),
+        (true, false) => left(f, a, fa, b, fb),
+        (true, true) => both_ends(f, a, fa, b, fb),
     }
+}
+
+/// [`nonnegative`] where f(a) ≥ 0 > f(b): the first of [`SAMPLES`] points below zero brackets
+/// the first crossing (as in [`entered`]); a window where f is ≥ 0 again between it and b, with
+/// b below, is not looked for.
+fn left(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+    let (mut xp, mut fp) = (a, fa);
+    for k in 1..=SAMPLES {
+        let x = a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
+        let fx = f(x);
+        if fx < 0.0 {
+            return [Some((a, root(f, xp, fp, x, fx, true))), None];
+        }
+        (xp, fp) = (x, fx);
+    }
+    [Some((a, root(f, xp, fp, b, fb, true))), None]
+}
+
+/// [`nonnegative`] where f(a) < 0 ≤ f(b): the first of [`SAMPLES`] points at or above zero
+/// brackets the first crossing (a bisection over [a, b] alone may converge on a later one,
+/// past a window where f is already ≥ 0), and from there on as where both ends are ≥ 0.
+fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+    let (mut xp, mut fp) = (a, fa);
+    for k in 1..=SAMPLES {
+        let x = a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
+        let fx = f(x);
+        if fx >= 0.0 {
+            let start = root(f, xp, fp, x, fx, false);
+            let mut rest = both_ends(f, x, fx, b, fb);
+            if let Some(first) = rest[0].as_mut() {
+                first.0 = start;
+            }
+            return rest;
+        }
+        (xp, fp) = (x, fx);
+    }
+    [Some((root(f, xp, fp, b, fb, false), b)), None]
+}
+
+/// [`nonnegative`] where f(a) ≥ 0 and f(b) ≥ 0.
+fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
     let split = |f: &mut dyn FnMut(f64) -> f64, tm: f64, fm: f64| [Some((a, root(f, a, fa, tm, fm, true))), Some((root(f, tm, fm, b, fb, false), b))];
     // samples, the first very near a (a dip right at the start)
     let mut xs = [0.0; SAMPLES + 2];
