@@ -423,8 +423,9 @@ impl Durations {
 use super::{JERK_BISECTION_STEPS as BISECT, JERK_GOLDEN_STEPS as GOLDEN};
 
 /// Up to two intervals: where f ≥ 0 on [a, b], for an f that is [a, b] less at most one open
-/// interval there. Where f(a) and f(b) have opposite signs, the first crossing bracketed by
-/// samples, then a root search (and, where f(a) < 0, on from there as below). Where both are
+/// interval there. Where f(a) < 0 ≤ f(b), a root search, then on from the root as below; where
+/// f(a) ≥ 0 > f(b), the first crossing bracketed by samples, then a root search, and a window
+/// after it looked for among the samples. Where both are
 /// ≥ 0: f at [`SAMPLES`] points inside; a sample below zero splits the search in two roots; where
 /// none is and they rise throughout, nothing is blocked; otherwise a golden-section search
 /// around the lowest sample for a point below zero (stopping at the first found).
@@ -439,40 +440,44 @@ fn nonnegative(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> [Option<(f64, f
 }
 
 /// [`nonnegative`] where f(a) ≥ 0 > f(b): the first of [`SAMPLES`] points below zero brackets
-/// the first crossing (as in [`entered`]); a window where f is ≥ 0 again between it and b, with
-/// b below, is not looked for.
+/// the first crossing (as in [`entered`]); a later sample at or above zero, a window where f is
+/// ≥ 0 again before b (its ends by root search).
 fn left(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+    let at = |k: usize| a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
     let (mut xp, mut fp) = (a, fa);
-    for k in 1..=SAMPLES {
-        let x = a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
-        let fx = f(x);
+    for k in 1..=SAMPLES + 1 {
+        let (x, fx) = if k <= SAMPLES { let x = at(k); (x, f(x)) } else { (b, fb) };
         if fx < 0.0 {
-            return [Some((a, root(f, xp, fp, x, fx, true))), None];
+            let first = Some((a, root(f, xp, fp, x, fx, true)));
+            // a window after it
+            let (mut xn, mut fneg) = (x, fx);
+            for q in k + 1..=SAMPLES {
+                let y = at(q);
+                let fy = f(y);
+                if fy >= 0.0 {
+                    let start = root(f, xn, fneg, y, fy, false);
+                    let end = root(f, y, fy, b, fb, true);
+                    return [first, Some((start, end))];
+                }
+                (xn, fneg) = (y, fy);
+            }
+            return [first, None];
         }
         (xp, fp) = (x, fx);
     }
     [Some((a, root(f, xp, fp, b, fb, true))), None]
 }
 
-/// [`nonnegative`] where f(a) < 0 ≤ f(b): the first of [`SAMPLES`] points at or above zero
-/// brackets the first crossing (a bisection over [a, b] alone may converge on a later one,
-/// past a window where f is already ≥ 0), and from there on as where both ends are ≥ 0.
+/// [`nonnegative`] where f(a) < 0 ≤ f(b): a root search for where f enters [0, ∞), then on
+/// from there as where both ends are ≥ 0 (a dip after it: a blocked interval the root search
+/// alone would miss).
 fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
-    let (mut xp, mut fp) = (a, fa);
-    for k in 1..=SAMPLES {
-        let x = a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
-        let fx = f(x);
-        if fx >= 0.0 {
-            let start = root(f, xp, fp, x, fx, false);
-            let mut rest = both_ends(f, x, fx, b, fb);
-            if let Some(first) = rest[0].as_mut() {
-                first.0 = start;
-            }
-            return rest;
-        }
-        (xp, fp) = (x, fx);
+    let r = root(f, a, fa, b, fb, false);
+    let fr = f(r);
+    if !(fr >= 0.0) || !(r < b) {
+        return [Some((r, b)), None];
     }
-    [Some((root(f, xp, fp, b, fb, false), b)), None]
+    both_ends(f, r, fr, b, fb)
 }
 
 /// [`nonnegative`] where f(a) ≥ 0 and f(b) ≥ 0.
