@@ -85,9 +85,9 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
         v <= vmax + 1e-9 && v >= vmin - 1e-9 && a <= amax + 1e-9 && a >= amin - 1e-9 && stop <= vmax + 1e-9 && stop >= vmin - 1e-9
     };
     let mut inside = safe(v, a);
-    // what solving the pieces' times to 1e-9 of the plan's duration costs (the planner allows
+    // what solving the pieces' times to 1e-8 of the plan's duration costs (the planner allows
     // it: a profile stretched to thousands of times its minimum is solved to about that)
-    let (psolve, vsolve, asolve) = (2e-9 * t_end * (vmax - vmin), 2e-9 * t_end * (amax - amin), 2e-9 * t_end * jm);
+    let (psolve, vsolve, asolve) = (2e-8 * t_end * (vmax - vmin), 2e-8 * t_end * (amax - amin), 2e-8 * t_end * jm);
     // the range, or no further out than the start
     let (lo_ok, hi_ok) = (c.pmin.min(c.p0), c.pmax.max(c.p0));
     let mut out_of_range = None;

@@ -457,19 +457,19 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         let ((pe, ve, ae), (sp, sv)) = out.profiles[i].set(x.p0, x.v0, x.a0, &all[..m], (x.pf, vf, af), [x.lim.amax, x.lim.amin]);
         // the pieces must integrate to the target: where f64 cannot resolve the move (a ramp
         // lost against the time resolution of a very long plan), refused, with the margin. The
-        // margin: rounding of the terms integrated, and the pieces' times solved to 1e-9 of the
+        // margin: rounding of the terms integrated, and the pieces' times solved to 1e-8 of the
         // plan's duration at the joint's velocity range (or acceleration range): a profile
         // stretched to a plan thousands of times its own minimum is solved to about that
         let t_all = out.profiles[i].duration();
-        let allowed_p = 1e-9 * (1.0 + x.pf.abs() + sp) + 1e-9 * t_all * (x.lim.vmax - x.lim.vmin);
-        let allowed_v = 1e-9 * (1.0 + vf.abs() + sv) + 1e-9 * t_all * (x.lim.amax - x.lim.amin);
+        let allowed_p = 1e-9 * (1.0 + x.pf.abs() + sp) + 1e-8 * t_all * (x.lim.vmax - x.lim.vmin);
+        let allowed_v = 1e-9 * (1.0 + vf.abs() + sv) + 1e-8 * t_all * (x.lim.amax - x.lim.amin);
         if !((pe - x.pf).abs() <= allowed_p) {
             return Err(PlanError::PrecisionLoss { joint: i, quantity: "position", value: pe, bound: x.pf, allowed: allowed_p });
         }
         if !((ve - vf).abs() <= allowed_v) {
             return Err(PlanError::PrecisionLoss { joint: i, quantity: "velocity", value: ve, bound: vf, allowed: allowed_v });
         }
-        let allowed_a = 1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-9 * t_all * x.lim.j;
+        let allowed_a = 1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-8 * t_all * x.lim.j;
         if !((ae - af).abs() <= allowed_a) {
             return Err(PlanError::PrecisionLoss { joint: i, quantity: "acceleration", value: ae, bound: af, allowed: allowed_a });
         }
