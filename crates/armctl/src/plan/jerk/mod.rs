@@ -405,8 +405,9 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         }
     }
     // every joint's pieces at the common duration. A duration step one allows but no profile
-    // takes lies in a blocked interval step one missed (rare: about 1 problem in 10⁵ of Ruckig's
-    // distribution at 6 joints): where every joint arrives on its target, its end is found
+    // takes lies in a blocked interval step one missed (11 of 10⁶ of Ruckig's problems did,
+    // before step one looked for a dip after the crossing; none known now): where every joint
+    // arrives on its target, its end is found
     // (the least duration past it the joint takes), kept with the joint's blocked intervals,
     // and the common duration sought again. Bounded: at most 4 such rounds, each at most
     // `FIND_STEPS` profile solves.
