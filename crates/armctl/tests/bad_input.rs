@@ -10,7 +10,7 @@
 use armctl::arm::{flange_pose, ArmModel, IkError, KinematicsError, ModelError, Payload};
 use armctl::control::{ControlError, ControlState, Controller, ControllerConfig, EventKind, FaultReason, Gains, JointGains, QUEUE_CAPACITY};
 use armctl::nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use armctl::plan::{plan, plan_dyn, DynProblem, PlanError, PlanOptions, Problem};
+use armctl::plan::{plan, plan_dyn, plan_jerk, DynProblem, JerkOptions, JerkProblem, PlanError, PlanOptions, Problem};
 use armctl::signals::{Measurement, SignalError};
 use armctl::sim::{Plant, PlantConfig, SimError, WaterTank};
 
@@ -208,6 +208,61 @@ fn p13_target_velocity_below_the_lower_limit() {
     let e = refused(&p);
     assert!(matches!(e, PlanError::TargetVelocityOutOfReach { joint: 1, .. }), "{e:?}");
     shows("P13", &e, "joint 1: target velocity -0.5 exceeds the velocity limit -0.3");
+}
+
+/// Two joints, third order: 1 rad/s, 2 rad/s², 10 rad/s³, from rest at 0 to (0.5, -0.2).
+fn two_jerk() -> JerkProblem<2> {
+    JerkProblem::rest_to_rest([0.0, 0.0], [0.5, -0.2], [1.0, 1.0], [2.0, 2.0], [10.0, 10.0])
+}
+
+/// Plans `p` third order (the default options), expecting a refusal.
+fn refused_jerk(p: &JerkProblem<2>) -> PlanError {
+    plan_jerk(p, &JerkOptions::default()).expect_err("the planner accepted bad input")
+}
+
+/// P14. Catches a jerk limit of zero planned (an infinitely long ramp) or divided by.
+#[test]
+fn p14_zero_jerk_limit() {
+    let mut p = two_jerk();
+    p.max_jerk[1] = 0.0;
+    let e = refused_jerk(&p);
+    assert!(matches!(e, PlanError::NonPositiveLimit { joint: 1, quantity: "max_jerk", .. }), "{e:?}");
+    shows("P14", &e, "joint 1: max_jerk is 0; it must be positive");
+}
+
+/// P15. Catches an arrival acceleration beyond the acceleration limit accepted (third order).
+#[test]
+fn p15_target_acceleration_beyond_the_limit() {
+    let mut p = two_jerk();
+    p.target_acceleration[0] = 2.5;
+    let e = refused_jerk(&p);
+    assert!(matches!(e, PlanError::TargetStateOutOfReach { joint: 0, quantity: "target_acceleration", .. }), "{e:?}");
+    shows("P15", &e, "joint 0: target_acceleration is 2.5, beyond the limit 2");
+}
+
+/// P16. Catches an arrival state that can only be reached from beyond the velocity limit
+/// accepted: 0.9 rad/s while still decelerating at 2 rad/s² came from 0.9 + 2²/(2·10) = 1.1.
+#[test]
+fn p16_target_state_reached_only_from_beyond_the_velocity_limit() {
+    let mut p = two_jerk();
+    p.target_velocity[0] = 0.9;
+    p.target_acceleration[0] = -2.0;
+    let e = refused_jerk(&p);
+    assert!(matches!(e, PlanError::TargetStateOutOfReach { joint: 0, quantity: "velocity before the target", .. }), "{e:?}");
+    shows("P16", &e, "joint 0: velocity before the target is 1.1, beyond the limit 1");
+}
+
+/// P17. Catches a target velocity on its limit with the acceleration pointing back inside
+/// accepted (it came from beyond the limit by less than f64 shows; step one then found no
+/// profile and said so less clearly).
+#[test]
+fn p17_target_on_the_velocity_limit_still_decelerating() {
+    let mut p = two_jerk();
+    p.target_velocity[0] = 1.0;
+    p.target_acceleration[0] = -1e-9;
+    let e = refused_jerk(&p);
+    assert!(matches!(e, PlanError::TargetStateOutOfReach { joint: 0, quantity: "target_acceleration on the velocity limit", .. }), "{e:?}");
+    shows("P17", &e, "joint 0: target_acceleration on the velocity limit is -0.000000001, beyond the limit 0");
 }
 
 // ---------------------------------------------------------------------------------------------
