@@ -103,8 +103,18 @@ fn hash_f64(h: &mut Fnv, x: f64) {
 // ---------------------------------------------------------------------------------------------
 // The planner
 
-/// The problem and options of one planner input.
-pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
+/// What the first three bytes of a planner input choose (both orders).
+struct Header {
+    flags: u8,
+    /// The joint count: 1 to 7, or 0 or 13 (refused).
+    n: usize,
+    /// 1 in 8 problems absurd throughout; 1 in 4 bounded; 1 in 4 with per-direction limits.
+    absurd: bool,
+    bounded: bool,
+    per_direction: bool,
+}
+
+fn header(b: &mut Bytes) -> Header {
     let flags = b.u8();
     let mode = b.u8();
     // (past the end of the bytes every read is 0: zeros choose the plain paths)
@@ -113,12 +123,14 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
         31 => MAX_DOF + 1,
         k => 1 + k as usize % 7,
     };
+    Header { flags, n, absurd: mode & 7 == 7, bounded: mode & 0x18 == 0x18, per_direction: mode & 0x60 == 0x60 }
+}
+
+/// The problem and options of one planner input.
+pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
+    let Header { flags, n, absurd, bounded, per_direction } = header(b);
     let mut p = DynProblem::new(n.min(MAX_DOF));
     p.dof = n;
-    // 1 in 8 problems absurd throughout; 1 in 4 bounded; 1 in 4 with per-direction limits
-    let absurd = mode & 7 == 7;
-    let bounded = mode & 0x18 == 0x18;
-    let per_direction = mode & 0x60 == 0x60;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     for j in 0..n.min(MAX_DOF) {
         if absurd {
@@ -373,18 +385,9 @@ pub fn moderate_jerk_seen() -> u64 {
 
 /// The problem and options of one third-order input, and whether it is moderate.
 pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
-    let flags = b.u8();
-    let mode = b.u8();
-    let n = match b.u8() % 32 {
-        30 => 0,
-        31 => MAX_DOF + 1,
-        k => 1 + k as usize % 7,
-    };
+    let Header { flags, n, absurd, bounded, per_direction } = header(b);
     let mut p = DynJerkProblem::new(n.min(MAX_DOF));
     p.dof = n;
-    let absurd = mode & 7 == 7;
-    let bounded = mode & 0x18 == 0x18;
-    let per_direction = mode & 0x60 == 0x60;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     let mut moderate = !absurd && !bounded && flags & 0x18 != 0x18 && (1..=7).contains(&n);
     for j in 0..n.min(MAX_DOF) {
