@@ -47,13 +47,13 @@ bench:
 # bytes; FUZZ_INPUTS per target).
 FUZZ_SECONDS ?= 60
 fuzz:
-	cd fuzz && for t in plan plan_jerk urdf plant controller scenario plan_json; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
+	cd fuzz && for t in plan plan_jerk waypoints urdf plant controller scenario plan_json; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
 
 FUZZ_INPUTS ?= 100000
 fuzz-stable:
 	cargo build --release -p armctl --example fuzz_count
 	cargo build --release -p armctl-cli --example fuzz_cli_count
-	for t in plan plan_jerk controller plant; do ./target/release/examples/fuzz_count $$t $(FUZZ_INPUTS) || exit 1; done
+	for t in plan plan_jerk waypoints controller plant; do ./target/release/examples/fuzz_count $$t $(FUZZ_INPUTS) || exit 1; done
 	for t in scenario plan_json; do ./target/release/examples/fuzz_cli_count $$t $(FUZZ_INPUTS) || exit 1; done
 
 clean:

@@ -103,7 +103,8 @@ pub fn experiment(log_dir: Option<&Path>) -> Result<Demo, String> {
     let n = sc.arm.dof();
     let m = armctl::signals::Measurement::new(0.0, &first.measured_position[..n], &first.measured_velocity[..n]).map_err(|e| e.to_string())?;
     probe.update(0.0, &m).map_err(|e| e.to_string())?;
-    let initial = probe.move_to(&target, None).map_err(|e| e.to_string())?.trajectory;
+    // the paper's scheme plans second order
+    let initial = *probe.move_to(&target, None).map_err(|e| e.to_string())?.trajectory.second().ok_or("the demo's plan is not second order")?;
     let limits = (probe.max_velocity().to_vec(), probe.max_acceleration().to_vec());
     Ok(Demo { scenario: sc, run, outcome, initial, limits })
 }

@@ -109,11 +109,12 @@ stiction, backlash, backlash_frequency (Hz), backlash_damping_ratio, end_stops, 
 velocity_noise_floor (rad/s), delay_ticks
   [plant.brakes]  enabled, engaged_at_start, release_on_command, release_threshold (N·m)
   [controller]  gains = \"tuned\" | \"paper\" | \"custom\" (+ custom_gains = [{proportional, integral, derivative}, ...]), \
-max_velocity, max_acceleration, max_torque, alarm_error, max_torque_rate (N·m/s) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s)
+max_velocity, max_acceleration, max_torque, alarm_error, max_torque_rate (N·m/s), max_jerk (rad/s³: plans third order; \
+without it, third order where max_torque_rate is given) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s)
   [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
 smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
 \"encoder_difference\" | \"observer\", feedforward_acceleration, feedforward_gravity, model_feedforward, payload_feedforward, \
-gain_schedule, bumpless_time_constant (s), integral_deadband (rad)
+gain_schedule, coupled_feedback, bumpless_time_constant (s), integral_deadband (rad), integral_closing_horizon (s)
   [controller.supervisor] enabled, action = \"replan\" | \"abort_and_hold\", ease, min_fraction, max_replans, \
 replan_latency (s), forbid_overspeed, min_samples, state_samples
   [controller.plan]       synchronization = \"paper\" | \"exact\", shape = \"spread\" | \"trapezoid\", daring_fraction, \

@@ -19,16 +19,32 @@
 //! a nonzero acceleration is refused (exit 2, `invalid_value`, its `field` and `joint`), as are,
 //! with it, the options third order has no use for (`shape` other than `"spread"`,
 //! `daring_fraction` other than 0.8, `forbid_overspeed` true; `unsupported_option`, its
-//! `field`). Out (`"order": 3`): the duration, `extended`, and per joint its minimum time,
+//! `field`); `"options": {"phase": true}` asks for phase synchronisation (every joint on the
+//! straight line from start to target where the start and target states lie along it; refused
+//! without `max_jerk`). Out (`"order": 3`): the duration, `extended`, `phase_synchronized`, and
+//! per joint its minimum time,
 //! blocked intervals (a list of up to two `[from, to]`), relaxed flag, final position, velocity
 //! and acceleration, extremes, duration and segments: rows `[start_time, position, velocity,
 //! acceleration, jerk]`, pieces of constant jerk from the start state, each lasting until the
 //! next row's start time (the last until the joint's duration).
 //!
+//! Waypoints: with `"waypoints": [[..], ..]` (rad, up to 32, each a position per joint) and
+//! optionally `"waypoint_velocities": [null | [..], ..]` (rad/s, one entry per waypoint; null:
+//! chosen) and `"options": {"sweeps": 0..8}`, the movement through them is planned
+//! ([`armctl::plan::plan_waypoints`], or [`armctl::plan::plan_waypoints_jerk`] with `max_jerk`).
+//! Out: `order`, `duration`, `waypoint_times`, `waypoint_velocities` (and third order
+//! `waypoint_accelerations`), `evaluations`, and `sections`: each the single-move JSON above
+//! with its `start_time`. The sections are planned exactly with illogical calls allowed:
+//! `synchronization: "paper"`, `reject_illogical: true` or `phase: true` with waypoints are
+//! refused (`unsupported_option`), as are `waypoint_velocities` or `sweeps` without them.
+//!
 //! A refusal is `{"error": {...}}` with exit code 1 (the planner refused) or 2 (the input is
 //! not a problem).
 
-use armctl::plan::{plan_dyn, plan_jerk_dyn, DynJerkProblem, DynProblem, JerkOptions, PlanError, PlanOptions, Shape, Synchronization};
+use armctl::plan::{
+    plan_dyn, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem, DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, PlanOptions, Shape,
+    Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory,
+};
 use armctl::MAX_DOF;
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -69,6 +85,10 @@ pub enum Parsed {
     Second(DynProblem, PlanOptions),
     /// With `max_jerk`: planned by [`armctl::plan::plan_jerk_dyn`].
     Third(DynJerkProblem, JerkOptions),
+    /// With `waypoints`, without `max_jerk`: [`armctl::plan::plan_waypoints`].
+    SecondWaypoints(DynProblem, WaypointOptions, Vec<Waypoint>),
+    /// With `waypoints` and `max_jerk`: [`armctl::plan::plan_waypoints_jerk`].
+    ThirdWaypoints(DynJerkProblem, WaypointOptions, Vec<Waypoint>),
 }
 
 /// The problem `text` (the JSON of `armctl plan`) asks for, of either order, or why it is not
@@ -90,7 +110,8 @@ pub fn parse(text: &str) -> Result<Parsed, Refusal> {
 pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
     match parse(text)? {
         Parsed::Second(p, o) => Ok((p, o)),
-        Parsed::Third(..) => Err(input_error("third_order", "the problem has max_jerk: a third-order problem".to_string(), json!({"field": "max_jerk"}))),
+        Parsed::Third(..) | Parsed::ThirdWaypoints(..) => Err(input_error("third_order", "the problem has max_jerk: a third-order problem".to_string(), json!({"field": "max_jerk"}))),
+        Parsed::SecondWaypoints(..) => Err(input_error("waypoints", "the problem has waypoints: a waypoint problem".to_string(), json!({"field": "waypoints"}))),
     }
 }
 
@@ -100,6 +121,7 @@ pub fn plan_text(text: &str) -> Result<Value, Refusal> {
     match parse(text)? {
         Parsed::Second(p, o) => plan_json(&p, &o),
         Parsed::Third(p, o) => plan_jerk_json(&p, &o),
+        w => waypoints_json(&w),
     }
 }
 
@@ -119,6 +141,8 @@ struct Input {
     acceleration: Option<Vec<f64>>,
     target_acceleration: Option<Vec<f64>>,
     max_jerk: Option<Vec<f64>>,
+    waypoints: Option<Vec<Vec<f64>>>,
+    waypoint_velocities: Option<Vec<Option<Vec<f64>>>>,
     #[serde(default)]
     options: OptionsInput,
 }
@@ -131,6 +155,8 @@ struct OptionsInput {
     daring_fraction: Option<f64>,
     reject_illogical: Option<bool>,
     forbid_overspeed: Option<bool>,
+    phase: Option<bool>,
+    sweeps: Option<usize>,
 }
 
 /// An input refusal (exit code 2) of `kind` with `message` and the fields of `extra` (an object).
@@ -143,6 +169,48 @@ pub fn input_error(kind: &str, message: String, extra: Value) -> Refusal {
 }
 
 fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
+    let single = single_of(inp)?;
+    let o = &inp.options;
+    let Some(points) = &inp.waypoints else {
+        if inp.waypoint_velocities.is_some() || o.sweeps.is_some() {
+            let field = if inp.waypoint_velocities.is_some() { "waypoint_velocities" } else { "options.sweeps" };
+            return Err(input_error("unsupported_option", format!("{field} is given without waypoints"), json!({"field": field})));
+        }
+        return Ok(single);
+    };
+    // the sections of a waypoint plan are exact and plan illogical calls (a joint may pass a
+    // waypoint and come back): options saying otherwise are refused, not ignored
+    let unsupported = |field: &str, why: &str| input_error("unsupported_option", format!("{field}: {why} with waypoints (every section is planned exactly, illogical calls allowed)"), json!({"field": field}));
+    if o.synchronization.as_deref() == Some("paper") {
+        return Err(unsupported("options.synchronization", "\"paper\" is not taken"));
+    }
+    if o.reject_illogical == Some(true) {
+        return Err(unsupported("options.reject_illogical", "true is not taken"));
+    }
+    if o.phase == Some(true) {
+        return Err(unsupported("options.phase", "true is not taken"));
+    }
+    let n = inp.position.len();
+    if let Some(v) = &inp.waypoint_velocities {
+        if v.len() != points.len() {
+            return Err(input_error("length", format!("waypoint_velocities has {} entries for {} waypoints", v.len(), points.len()), json!({"field": "waypoint_velocities"})));
+        }
+    }
+    let mut wps = Vec::with_capacity(points.len());
+    for (i, pos) in points.iter().enumerate() {
+        let vel = inp.waypoint_velocities.as_ref().and_then(|v| v[i].as_deref());
+        wps.push(Waypoint::from_slices(i, n, pos, vel).map_err(|e| plan_error(&e))?);
+    }
+    let d = WaypointOptions::default();
+    Ok(match single {
+        Parsed::Second(p, po) => Parsed::SecondWaypoints(p, WaypointOptions { shape: po.shape, daring_fraction: po.daring_fraction, forbid_overspeed: po.forbid_overspeed, sweeps: o.sweeps.unwrap_or(d.sweeps) }, wps),
+        Parsed::Third(p, _) => Parsed::ThirdWaypoints(p, WaypointOptions { sweeps: o.sweeps.unwrap_or(d.sweeps), ..d }, wps),
+        w => w,
+    })
+}
+
+/// The single-move problem of `inp` (its waypoints aside).
+fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
     let n = inp.position.len();
     if n > MAX_DOF {
         // the planner's own refusal, with its joint
@@ -228,6 +296,9 @@ fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
         forbid_overspeed: o.forbid_overspeed.unwrap_or(d.forbid_overspeed),
     };
     if inp.max_jerk.is_none() {
+        if o.phase == Some(true) {
+            return Err(input_error("unsupported_option", "options.phase is true: phase synchronisation is planned third order (give max_jerk)".to_string(), json!({"field": "options.phase"})));
+        }
         return Ok(Parsed::Second(p, options));
     }
     // third order has no velocity shape, no daring flag and no overspeed rule: refused, not ignored
@@ -259,7 +330,7 @@ fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
         min_position: p.min_position,
         max_position: p.max_position,
     };
-    Ok(Parsed::Third(q, JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical }))
+    Ok(Parsed::Third(q, JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical, phase: o.phase.unwrap_or(false) }))
 }
 
 fn num(v: f64) -> Value {
@@ -307,7 +378,12 @@ pub fn plan_error(e: &PlanError) -> Refusal {
 /// The plan of `p` with `options` as JSON, or the planner's refusal.
 pub fn plan_json(p: &DynProblem, options: &PlanOptions) -> Result<Value, Refusal> {
     let t = plan_dyn(p, options).map_err(|e| plan_error(&e))?;
-    let joints: Vec<Value> = (0..p.dof)
+    Ok(second_value(&t))
+}
+
+/// A second-order plan as JSON (`"order": 2`).
+fn second_value(t: &DynTrajectory) -> Value {
+    let joints: Vec<Value> = (0..t.dof())
         .map(|j| {
             let prof = t.profile(j).expect("j < dof");
             let segs = prof.segments();
@@ -335,21 +411,26 @@ pub fn plan_json(p: &DynProblem, options: &PlanOptions) -> Result<Value, Refusal
             })
         })
         .collect();
-    Ok(json!({
+    json!({
         "order": 2,
         "units": {"time": "s", "position": "rad (m for a prismatic joint)", "velocity": "rad/s", "acceleration": "rad/s^2"},
         "duration": t.duration(),
         "extended": t.extended(),
         "daring": t.daring(),
         "joints": joints,
-    }))
+    })
 }
 
 /// The third-order plan of `p` with `options` as JSON (`"order": 3`; see the module doc), or
 /// the planner's refusal.
 pub fn plan_jerk_json(p: &DynJerkProblem, options: &JerkOptions) -> Result<Value, Refusal> {
     let t = plan_jerk_dyn(p, options).map_err(|e| plan_error(&e))?;
-    let joints: Vec<Value> = (0..p.dof)
+    Ok(third_value(&t))
+}
+
+/// A third-order plan as JSON (`"order": 3`).
+fn third_value(t: &DynJerkTrajectory) -> Value {
+    let joints: Vec<Value> = (0..t.dof())
         .map(|j| {
             let prof = t.profile(j).expect("j < dof");
             let segments: Vec<Value> = prof.segments().iter().map(|s| json!([s.start_time, s.position, s.velocity, s.acceleration, s.jerk])).collect();
@@ -370,12 +451,60 @@ pub fn plan_jerk_json(p: &DynJerkProblem, options: &JerkOptions) -> Result<Value
             })
         })
         .collect();
-    Ok(json!({
+    json!({
         "order": 3,
         "units": {"time": "s", "position": "rad (m for a prismatic joint)", "velocity": "rad/s", "acceleration": "rad/s^2", "jerk": "rad/s^3"},
         "segment_columns": ["start_time", "position", "velocity", "acceleration", "jerk"],
         "duration": t.duration(),
         "extended": t.extended(),
+        "phase_synchronized": t.phase_synchronized(),
         "joints": joints,
-    }))
+    })
+}
+
+/// The waypoint plan of `problem` through `waypoints` as JSON: the order, the total duration,
+/// when and with what velocity (and, third order, acceleration) each waypoint is passed, and
+/// the sections, each its plan as the single-move JSON with its `start_time`.
+pub fn waypoints_json(problem: &Parsed) -> Result<Value, Refusal> {
+    let rows = |k: usize, f: &dyn Fn(usize) -> Option<Vec<f64>>| -> Vec<Value> { (0..k).map(|w| json!(f(w).unwrap_or_default())).collect() };
+    match problem {
+        Parsed::SecondWaypoints(p, o, wps) => {
+            let mut out = Box::<WaypointTrajectory>::default();
+            plan_waypoints(&WaypointProblem { problem: *p, waypoints: wps }, o, &mut out).map_err(|e| plan_error(&e))?;
+            let k = out.waypoint_count();
+            let sections: Vec<Value> = out.sections().iter().zip(out.section_start_times()).map(|(s, &t0)| with_start(second_value(s), t0)).collect();
+            Ok(json!({
+                "order": 2,
+                "duration": out.duration(),
+                "waypoint_times": out.section_start_times()[1..].to_vec(),
+                "waypoint_velocities": rows(k, &|w| out.waypoint_velocity(w).map(<[f64]>::to_vec)),
+                "evaluations": out.evaluations(),
+                "sections": sections,
+            }))
+        }
+        Parsed::ThirdWaypoints(p, o, wps) => {
+            let mut out = Box::<JerkWaypointTrajectory>::default();
+            plan_waypoints_jerk(&JerkWaypointProblem { problem: *p, waypoints: wps }, o, &mut out).map_err(|e| plan_error(&e))?;
+            let k = out.waypoint_count();
+            let sections: Vec<Value> = out.sections().iter().zip(out.section_start_times()).map(|(s, &t0)| with_start(third_value(s), t0)).collect();
+            Ok(json!({
+                "order": 3,
+                "duration": out.duration(),
+                "waypoint_times": out.section_start_times()[1..].to_vec(),
+                "waypoint_velocities": rows(k, &|w| out.waypoint_velocity(w).map(<[f64]>::to_vec)),
+                "waypoint_accelerations": rows(k, &|w| out.waypoint_acceleration(w).map(<[f64]>::to_vec)),
+                "evaluations": out.evaluations(),
+                "sections": sections,
+            }))
+        }
+        _ => Err(input_error("no_waypoints", "the problem has no waypoints".to_string(), json!({"field": "waypoints"}))),
+    }
+}
+
+/// `v` (an object) with `start_time` (s) added.
+fn with_start(mut v: Value, t0: f64) -> Value {
+    if let Value::Object(o) = &mut v {
+        o.insert("start_time".into(), json!(t0));
+    }
+    v
 }

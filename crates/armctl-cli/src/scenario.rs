@@ -282,6 +282,7 @@ struct ControllerSection {
     saturation_ticks: Option<usize>,
     stale_after: Option<f64>,
     max_torque_rate: Option<Vec<f64>>,
+    max_jerk: Option<Vec<f64>>,
     stall_ticks: Option<usize>,
     #[serde(default)]
     servo: ServoSection,
@@ -337,9 +338,11 @@ struct ServoSection {
     feedforward_gravity: Option<bool>,
     bumpless_time_constant: Option<f64>,
     integral_deadband: Option<f64>,
+    integral_closing_horizon: Option<f64>,
     model_feedforward: Option<bool>,
     payload_feedforward: Option<bool>,
     gain_schedule: Option<bool>,
+    coupled_feedback: Option<bool>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -699,7 +702,7 @@ fn controller_key(quantity: &str, joint: Option<usize>) -> String {
         q => format!("controller.{q}"),
     };
     match joint {
-        Some(j) if ["controller.max_velocity", "controller.max_acceleration", "controller.max_torque", "controller.alarm_error", "controller.max_torque_rate"].contains(&base.as_str()) => format!("{base}[{j}]"),
+        Some(j) if ["controller.max_velocity", "controller.max_acceleration", "controller.max_torque", "controller.alarm_error", "controller.max_torque_rate", "controller.max_jerk"].contains(&base.as_str()) => format!("{base}[{j}]"),
         _ => base,
     }
 }
@@ -954,8 +957,10 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             payload: sv.payload_feedforward.unwrap_or(ds.feedforward.payload),
         },
         gain_schedule: sv.gain_schedule.unwrap_or(ds.gain_schedule),
+        coupled_feedback: sv.coupled_feedback.unwrap_or(ds.coupled_feedback),
         bumpless_time_constant: sv.bumpless_time_constant.unwrap_or(ds.bumpless_time_constant),
         integral_deadband: sv.integral_deadband.unwrap_or(ds.integral_deadband),
+        integral_closing_horizon: sv.integral_closing_horizon.unwrap_or(ds.integral_closing_horizon),
     };
     if !(servo.integral_deadband.is_finite() && servo.integral_deadband >= 0.0) {
         return Err(cx.invalid("controller.servo.integral_deadband", format!("{} must be finite and non-negative", servo.integral_deadband)));
@@ -1000,7 +1005,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         reject_illogical: pl.reject_illogical.unwrap_or(dp.reject_illogical),
         forbid_overspeed: pl.forbid_overspeed.unwrap_or(dp.forbid_overspeed),
     };
-    for (key, v) in [("controller.max_velocity", &c.max_velocity), ("controller.max_acceleration", &c.max_acceleration), ("controller.max_torque", &c.max_torque), ("controller.alarm_error", &c.alarm_error), ("controller.max_torque_rate", &c.max_torque_rate)] {
+    for (key, v) in [("controller.max_velocity", &c.max_velocity), ("controller.max_acceleration", &c.max_acceleration), ("controller.max_torque", &c.max_torque), ("controller.alarm_error", &c.alarm_error), ("controller.max_torque_rate", &c.max_torque_rate), ("controller.max_jerk", &c.max_jerk)] {
         if let Some(v) = v {
             check_len(cx, key, v, n, key.trim_start_matches("controller."))?;
         }
@@ -1030,6 +1035,10 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         saturation_ticks: c.saturation_ticks.unwrap_or(dc.saturation_ticks),
         stale_after: c.stale_after.unwrap_or(dc.stale_after),
         max_torque_rate: c.max_torque_rate.clone(),
+        jerk: match &c.max_jerk {
+            None => dc.jerk.clone(),
+            Some(v) => armctl::control::JerkLimits::Given(v.clone()),
+        },
         stall_ticks: c.stall_ticks.unwrap_or(dc.stall_ticks),
         observer: match &c.observer {
             None => dc.observer,

@@ -342,6 +342,32 @@ fn l06_plan_unknown_option_value() {
     shows("L6", e["message"].as_str().unwrap(), "options.synchronization is \"fast\"; one of [\"paper\", \"exact\"]");
 }
 
+/// L10. A nonzero start acceleration without `max_jerk` (second order has no acceleration
+/// state). Catches the acceleration dropped silently.
+#[test]
+fn l10_plan_acceleration_without_jerk() {
+    let (code, e) = plan_refusal(r#"{"position": [0.0, 0.0], "target_position": [1.0, 1.0], "max_velocity": [1.0, 1.0], "max_acceleration": [1.0, 1.0], "acceleration": [0.0, 0.5]}"#);
+    assert_eq!((code, e["kind"].as_str(), e["field"].as_str(), e["joint"].as_u64()), (2, Some("invalid_value"), Some("acceleration"), Some(1)), "{e}");
+    shows("L10", e["message"].as_str().unwrap(), "joint 1: acceleration is 0.5; a nonzero acceleration needs max_jerk (a third-order problem)");
+}
+
+/// L11. Phase synchronisation asked of a second-order problem. Catches `phase` ignored.
+#[test]
+fn l11_plan_phase_without_jerk() {
+    let (code, e) = plan_refusal(r#"{"position": [0.0], "target_position": [1.0], "max_velocity": [1.0], "max_acceleration": [1.0], "options": {"phase": true}}"#);
+    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("unsupported_option"), Some("options.phase")), "{e}");
+    shows("L11", e["message"].as_str().unwrap(), "options.phase is true: phase synchronisation is planned third order (give max_jerk)");
+}
+
+/// L12. The paper's policy asked of a waypoint plan, whose sections are exact. Catches the
+/// policy ignored (the plan made exact silently).
+#[test]
+fn l12_plan_waypoints_with_the_papers_policy() {
+    let (code, e) = plan_refusal(r#"{"position": [0.0], "target_position": [1.0], "max_velocity": [1.0], "max_acceleration": [1.0], "waypoints": [[0.5]], "options": {"synchronization": "paper"}}"#);
+    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("unsupported_option"), Some("options.synchronization")), "{e}");
+    shows("L12", e["message"].as_str().unwrap(), "options.synchronization: \"paper\" is not taken with waypoints (every section is planned exactly, illogical calls allowed)");
+}
+
 /// L7. Through the binary: a missing input file, exit code 2, JSON on stderr.
 #[test]
 fn l07_plan_missing_file() {

@@ -300,6 +300,96 @@ fn third_order_rest_to_rest_is_the_closed_form() {
     check_plan(&second, &out2);
 }
 
+/// `"phase": true`: two joints from rest to rest with displacements 0.3 and −0.6 rad, the second
+/// with twice the first's limits, follow the straight line (the second's position always −2×
+/// the first's displacement from its start) in the one-joint closed form's time, and say so.
+/// Catches the option dropped (time synchronisation puts the first joint off the line: its own
+/// rest-to-rest profile is not a scaled copy), or accepted without `max_jerk`.
+#[test]
+fn phase_synchronisation_from_json() {
+    let (d, j): (f64, f64) = (0.3, 2.0);
+    let problem = json!({"position": [0.0, 1.0], "target_position": [d, 1.0 - 2.0 * d], "max_velocity": [100.0, 100.0], "max_acceleration": [100.0, 100.0], "max_jerk": [j, 1.5 * j], "options": {"synchronization": "exact", "phase": true}});
+    let (code, out, err) = plan(&problem.to_string());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out["phase_synchronized"], json!(true), "{out}");
+    // the line: s from 0 to 1 with jerk limit min(2/0.3, 3/0.6) = 5 per unit: T = 4·(1/(2·5))^(1/3)
+    let t = 4.0 * (1.0 / (2.0 * 5.0f64)).cbrt();
+    assert!((f(&out["duration"]) - t).abs() < 1e-12 * t, "{} vs {t}", out["duration"]);
+    let rows = |k: usize| -> Vec<Vec<f64>> { out["joints"][k]["segments"].as_array().unwrap().iter().map(arr).collect() };
+    let (a, b) = (rows(0), rows(1));
+    assert_eq!(a.len(), b.len());
+    for (ra, rb) in a.iter().zip(&b) {
+        assert!((ra[0] - rb[0]).abs() < 1e-15 && (rb[1] - 1.0 + 2.0 * ra[1]).abs() < 1e-12 && (rb[4] + 2.0 * ra[4]).abs() < 1e-9, "{ra:?} {rb:?}");
+    }
+    check_jerk_plan(&problem, &out);
+    let mut plain = problem.clone();
+    plain["options"]["phase"] = json!(false);
+    let (_, out2, _) = plan(&plain.to_string());
+    assert_eq!(out2["phase_synchronized"], json!(false));
+    let mut second = problem.clone();
+    second.as_object_mut().unwrap().remove("max_jerk");
+    let (code, _, err) = plan(&second.to_string());
+    assert_eq!((code, err["error"]["field"].clone()), (2, json!("options.phase")), "{err}");
+}
+
+/// Waypoints from JSON, both orders: every waypoint is passed at its time (the section that
+/// ends there ends on it, the next starts from it), the sections run back to back and the
+/// last ends on the target; third order reports the pass-through accelerations and each
+/// section starts with the acceleration the last ended with. Catches the waypoints dropped (a
+/// single plan), sections out of order or not chained, and the options the sections cannot
+/// take accepted silently.
+#[test]
+fn waypoints_from_json() {
+    for third in [false, true] {
+        let mut problem = json!({"position": [0.0, 0.0], "target_position": [1.0, -0.5], "max_velocity": [1.0, 1.0], "max_acceleration": [2.0, 2.0],
+            "waypoints": [[0.4, 0.3], [0.8, -0.2]], "waypoint_velocities": [null, [0.5, -0.2]], "options": {"sweeps": 2}});
+        if third {
+            problem["max_jerk"] = json!([8.0, 8.0]);
+        }
+        let (code, out, err) = plan(&problem.to_string());
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(out["order"], json!(if third { 3 } else { 2 }));
+        let secs = out["sections"].as_array().unwrap();
+        assert_eq!(secs.len(), 3);
+        let times = arr(&out["waypoint_times"]);
+        let wps = [[0.4, 0.3], [0.8, -0.2]];
+        let mut t = 0.0;
+        for (k, s) in secs.iter().enumerate() {
+            assert!((f(&s["start_time"]) - t).abs() < 1e-12, "section {k} starts at {} not {t}", s["start_time"]);
+            t += f(&s["duration"]);
+            for j in 0..2 {
+                let end = f(&s["joints"][j]["final_position"]);
+                let want = if k < 2 { wps[k][j] } else { [1.0, -0.5][j] };
+                assert!((end - want).abs() < 1e-9, "section {k} joint {j} ends at {end}, not {want}");
+                if k < 2 {
+                    assert!((times[k] - t).abs() < 1e-12);
+                    let v_next = if third { secs[k + 1]["joints"][j]["segments"][0][2].clone() } else { secs[k + 1]["joints"][j]["segments"][0]["velocity"].clone() };
+                    assert!((f(&s["joints"][j]["final_velocity"]) - f(&v_next)).abs() < 1e-9, "velocity not chained at waypoint {k}");
+                    if third {
+                        let a_next = f(&secs[k + 1]["joints"][j]["segments"][0][3]);
+                        assert!((f(&s["joints"][j]["final_acceleration"]) - a_next).abs() < 1e-9 && (a_next - f(&out["waypoint_accelerations"][k][j])).abs() < 1e-12);
+                    }
+                }
+            }
+        }
+        assert!((f(&out["duration"]) - t).abs() < 1e-12);
+        // the fixed velocity is kept
+        assert_eq!(out["waypoint_velocities"][1], json!([0.5, -0.2]));
+    }
+    let base = json!({"position": [0.0], "target_position": [1.0], "max_velocity": [1.0], "max_acceleration": [1.0], "waypoints": [[0.5]]});
+    for (options, field) in [(json!({"synchronization": "paper"}), "options.synchronization"), (json!({"reject_illogical": true}), "options.reject_illogical")] {
+        let mut p = base.clone();
+        p["options"] = options;
+        let (code, _, err) = plan(&p.to_string());
+        assert_eq!((code, err["error"]["field"].clone()), (2, json!(field)), "{err}");
+    }
+    let mut p = base.clone();
+    p.as_object_mut().unwrap().remove("waypoints");
+    p["options"] = json!({"sweeps": 3});
+    let (code, _, err) = plan(&p.to_string());
+    assert_eq!((code, err["error"]["field"].clone()), (2, json!("options.sweeps")), "{err}");
+}
+
 /// Two joints from a moving, accelerating start to a moving target with a target acceleration,
 /// per-direction limits and exact synchronisation: the rows start from the given acceleration
 /// and integrate to the target state. Catches `acceleration` / `target_acceleration` /

@@ -165,6 +165,22 @@ fn the_end_stop_keys_are_read_and_checked() {
     assert_eq!((kind.as_str(), line, key.as_str()), ("invalid value", 11, "plant.end_stop_damping_ratio"), "{reason}");
 }
 
+/// `controller.max_jerk` is read into the controller (its plans third order, with these limits)
+/// and checked by it at its own line and joint (catches the key dropped, or refused as the
+/// controller's without naming it).
+#[test]
+fn the_jerk_key_is_read_and_checked() {
+    let text = with_line(15, "[controller]\nmax_jerk = [10.0, 20.0, 30.0, 40.0, 50.0, 60.0]\n[controller.supervisor]");
+    let s = armctl_cli::scenario::Scenario::parse(&text, Path::new("s.toml")).unwrap();
+    let c = s.controller().unwrap();
+    assert!(c.third_order());
+    assert_eq!(c.max_jerk(), &[10.0, 20.0, 30.0, 40.0, 50.0, 60.0]);
+    assert!(!armctl_cli::scenario::Scenario::parse(BASE, Path::new("s.toml")).unwrap().controller().unwrap().third_order(), "second order without a jerk or rate limit");
+    let (kind, line, key, reason) = refused("jerk", &with_line(15, "[controller]\nmax_jerk = [10.0, 20.0, 0.0, 40.0, 50.0, 60.0]\n[controller.supervisor]"));
+    assert_eq!((kind.as_str(), line, key.as_str()), ("invalid value", 16, "controller.max_jerk[2]"), "{reason}");
+    assert!(reason.contains("[1e-8, 1e8]"), "{reason}");
+}
+
 /// Moves the planner refuses, found before the run (catches a check that only runs when the
 /// move is reached, and one that names no joint).
 #[test]

@@ -14,6 +14,7 @@ use crate::plan::{parse_shape, parse_sync, PyTrajectory};
 use crate::sim::Plant;
 use armctl::arm::Payload;
 use armctl::control::{
+    JerkLimits, MotionPlan,
     AccelerationDefaults, AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event, EventKind, FaultReason, Gains, IntegralMode,
     JointGains, Smoothing, SupervisorMode, VelocitySource,
 };
@@ -45,7 +46,7 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 38] = [
+const SETTINGS: [&str; 41] = [
     "scheme",
     "identify_payload",
     "predict",
@@ -53,6 +54,7 @@ const SETTINGS: [&str; 38] = [
     "model_feedforward",
     "payload_feedforward",
     "gain_schedule",
+    "coupled_feedback",
     "supervisor_mode",
     "gains",
     "integral",
@@ -63,6 +65,7 @@ const SETTINGS: [&str; 38] = [
     "acceleration_feedforward",
     "bumpless_time_constant",
     "integral_deadband",
+    "integral_closing_horizon",
     "supervisor",
     "alarm_action",
     "ease",
@@ -83,6 +86,7 @@ const SETTINGS: [&str; 38] = [
     "saturation_ticks",
     "stale_after",
     "max_torque_rate",
+    "max_jerk",
     "stall_ticks",
 ];
 
@@ -204,6 +208,7 @@ fn parse_config(
                 c.payload = if flag(py, v, s)? { Some(c.payload.unwrap_or(ControllerConfig::model().payload.unwrap_or_default())) } else { None };
             }
             "gain_schedule" => c.servo.gain_schedule = flag(py, v, s)?,
+            "coupled_feedback" => c.servo.coupled_feedback = flag(py, v, s)?,
             "supervisor_mode" => {
                 c.supervisor.mode = match word(py, v, s, "\"feasibility\" or \"paper\"")?.as_str() {
                     "feasibility" => SupervisorMode::Feasibility,
@@ -265,6 +270,7 @@ fn parse_config(
                 }
                 c.servo.integral_deadband = d;
             }
+            "integral_closing_horizon" => c.servo.integral_closing_horizon = real(py, v, s)?,
             "supervisor" => c.supervisor.enabled = flag(py, v, s)?,
             "alarm_action" => {
                 c.supervisor.action = match word(py, v, s, "\"replan\" or \"abort\"")?.as_str() {
@@ -300,6 +306,18 @@ fn parse_config(
             "saturation_ticks" => c.saturation_ticks = count(py, v, s)? as usize,
             "stale_after" => c.stale_after = real(py, v, s)?,
             "max_torque_rate" => c.max_torque_rate = limit_vector(py, Some(v), s, n)?,
+            "max_jerk" => {
+                c.jerk = if v.is_none() {
+                    JerkLimits::FromTorqueRate
+                } else if let Ok(w) = v.extract::<String>() {
+                    match w.as_str() {
+                        "second_order" => JerkLimits::SecondOrder,
+                        w => return Err(bad(py, s, format!("max_jerk must be None, one limit per joint (rad/s³) or \"second_order\", not {w:?}"))),
+                    }
+                } else {
+                    limit_vector(py, Some(v), s, n)?.map_or(JerkLimits::FromTorqueRate, JerkLimits::Given)
+                }
+            }
             "stall_ticks" => c.stall_ticks = count(py, v, s)? as usize,
             other => {
                 debug_assert!(!SETTINGS.contains(&other));
@@ -537,7 +555,8 @@ impl PyPayloadEstimate {
 ///   velocity_bandwidth=200.0 rad/s, tachometer_gain=15.0 1/s, compensation=0.0);
 ///   `model_feedforward` = True; `payload_feedforward` = False (the identified payload added to
 ///   the feed-forward, N·m, once its estimate is ready; needs `identify_payload`; it hurts
-///   where the drives have dynamics the model lacks, see BENCHMARKS.md); `gain_schedule` = True; `supervisor_mode` = "feasibility" |
+///   where the drives have dynamics the model lacks, see BENCHMARKS.md); `gain_schedule` = True; `coupled_feedback` = False (the PID terms, over each
+///   joint's inertia, mapped to torques by the whole nominal mass matrix); `supervisor_mode` = "feasibility" |
 ///   "paper"; `predict` = False; `identify_payload` = True (the estimate in
 ///   `payload_estimate` and as `payload_estimate` events);
 /// * servo: `gains` = "torque" (the model scheme's) | "tuned" (the paper scheme's) | "paper" |
@@ -546,7 +565,8 @@ impl PyPayloadEstimate {
 ///   a) (the paper's running averager, memory length a ≤ 32); `velocity_source` =
 ///   "observer" (the model scheme's) | "tachometer" | "encoder"; `gravity_feedforward` = False; `acceleration_feedforward` =
 ///   False; `bumpless_time_constant` = 0.02 (s); `integral_deadband` = 5e-4 (rad, while
-///   holding);
+///   holding); `integral_closing_horizon` = 0.3 (s; the paper scheme's 0: while holding, an
+///   error the joint would close within this time at its speed is not integrated);
 /// * supervisor: `supervisor` = True (on); `alarm_action` = "replan" | "abort"; `ease` = 0.2;
 ///   `min_fraction` = 0.02; `max_replans` = 8; `replan_latency` = 0.0 (s, the hover);
 ///   `forbid_overspeed` = False (for the replans); `min_samples` = 8; `state_samples` = 8;
@@ -562,7 +582,11 @@ impl PyPayloadEstimate {
 ///   move's start, middle and target poses: gravity helps one way and hinders the other);
 ///   `stale_after` = 0.005 (s, oldest usable measurement); `max_torque_rate` = None (no
 ///   limit) | one limit per joint (N·m/s: no command differs from the last by more than
-///   `max_torque_rate·dt`).
+///   `max_torque_rate·dt`); `max_jerk` = None (third order where `max_torque_rate` is given,
+///   each joint's jerk limit half its rate over its effective inertia at the first measured
+///   pose; second order otherwise) | one limit per joint (rad/s³: every move and replan
+///   planned third order, jerk-limited, the acceleration continuous) | "second_order" (the
+///   paper's plans whatever the torque-rate limit). Third-order plans are `JerkTrajectory`s.
 ///
 /// An unknown keyword raises `TypeError` naming it; a bad value raises `ControlError` (a
 /// `PlanError` for none) with `.setting` naming the keyword and `.joint` where it is one joint's.
@@ -593,6 +617,14 @@ impl PyController {
     }
     fn n(&self) -> usize {
         self.inner.dof()
+    }
+    /// A plan of this controller as Python sees it: a `Trajectory` (second order) or a
+    /// `JerkTrajectory` (third).
+    fn motion(&self, py: Python<'_>, plan: MotionPlan) -> PyResult<Py<PyAny>> {
+        Ok(match plan {
+            MotionPlan::Second(t) => Bound::new(py, PyTrajectory::new(t))?.into_any().unbind(),
+            MotionPlan::Third(t) => Bound::new(py, crate::plan_jerk::PyJerkTrajectory::new(t, self.inner.plan_options().synchronization))?.into_any().unbind(),
+        })
     }
 }
 
@@ -633,13 +665,13 @@ impl PyController {
     /// or `ControlError` (NaN or wrong length naming the joint, no `update` yet, in fault,
     /// queue full).
     #[pyo3(signature = (position, velocity=None))]
-    fn move_to(&mut self, py: Python<'_>, position: &Bound<'_, PyAny>, velocity: Option<&Bound<'_, PyAny>>) -> PyResult<PyTrajectory> {
+    fn move_to(&mut self, py: Python<'_>, position: &Bound<'_, PyAny>, velocity: Option<&Bound<'_, PyAny>>) -> PyResult<Py<PyAny>> {
         let n = self.n();
         let p = convert::vector(position, "position", Expect::Arm(n), Domain::Control)?;
         let v = convert::optional_vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
         let r = guard(|| self.inner.move_to(&p, v.as_ref().map(|v| v.as_slice())).map_err(|e| errors::control(py, e)));
         self.drain(py)?;
-        Ok(PyTrajectory::new(r?.trajectory))
+        self.motion(py, r?.trajectory)
     }
 
     /// Queue a move of the flange to `pose` (base frame: a 4×4 homogeneous matrix, translation
@@ -651,7 +683,7 @@ impl PyController {
     /// the last joint, e.g. a URDF's `tool0`) that frame is brought to `pose`; another frame
     /// raises `ControlError` with `.setting == "frame"`.
     #[pyo3(signature = (pose, frame=None))]
-    fn move_to_pose(&mut self, py: Python<'_>, pose: &Bound<'_, PyAny>, frame: Option<&str>) -> PyResult<PyTrajectory> {
+    fn move_to_pose(&mut self, py: Python<'_>, pose: &Bound<'_, PyAny>, frame: Option<&str>) -> PyResult<Py<PyAny>> {
         let pose = convert::pose(pose, "pose", Domain::Kinematics)?;
         let r = guard(|| match frame {
             None => self.inner.move_to_pose(&pose),
@@ -659,7 +691,7 @@ impl PyController {
         }
         .map_err(|e| errors::control(py, e)));
         self.drain(py)?;
-        Ok(PyTrajectory::new(r?.trajectory))
+        self.motion(py, r?.trajectory)
     }
 
     /// One control tick at controller time `t` (s) with the measured joint `position` (rad) and
@@ -866,8 +898,22 @@ impl PyController {
     /// The plan now followed (a hold is a stationary plan), as a `Trajectory` (its time 0 is
     /// when it started).
     #[getter]
-    fn trajectory(&self) -> PyTrajectory {
-        PyTrajectory::new(*self.inner.trajectory())
+    fn trajectory(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        self.motion(py, *self.inner.trajectory())
+    }
+
+    /// Whether the controller plans third order (jerk-limited, rad/s³ bounded): `max_jerk`
+    /// given, or a `max_torque_rate` in N·m/s (the jerk limits then derived from it).
+    #[getter]
+    fn third_order(&self) -> bool {
+        self.inner.third_order()
+    }
+
+    /// The jerk limits moves are planned with, rad/s³ (one per joint; zeros when the plans are
+    /// second order, and before the first `update` where they come from the torque-rate limit).
+    #[getter]
+    fn max_jerk<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.max_jerk())
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {

@@ -305,6 +305,7 @@ pub fn control_setting(quantity: &str) -> (&str, &str) {
         "supervisor.state_samples" => ("state_samples", "state_samples"),
         "servo.bumpless_time_constant" => ("bumpless_time_constant", "bumpless_time_constant"),
         "servo.integral_deadband" => ("integral_deadband", "integral_deadband"),
+        "servo.integral_closing_horizon" => ("integral_closing_horizon", "integral_closing_horizon"),
         "servo.integral.horizon" => ("integral", "integral horizon"),
         "servo.smoothing" => ("smoothing", "smoothing memory length"),
         "plan.daring_fraction" => ("daring_fraction", "daring_fraction"),

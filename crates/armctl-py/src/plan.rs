@@ -125,6 +125,7 @@ fn run_plan(py: Python<'_>, inp: &DynProblem, o: &PlanOptions) -> PyResult<PyTra
 pub enum Planned {
     Second(PyTrajectory),
     Third(PyJerkTrajectory),
+    Waypoints(crate::waypoints::PlannedWaypoints),
 }
 
 /// Plans second order, or third order where `x.max_jerk` is given: the one path of `plan` and
@@ -133,12 +134,15 @@ pub enum Planned {
 /// `forbid_overspeed`) must be at their defaults.
 fn plan_either(py: Python<'_>, inp: &DynProblem, o: &PlanOptions, x: &ThirdOrder<'_, '_>) -> PyResult<Planned> {
     if !x.wanted() {
+        if x.phase {
+            return Err(Domain::Plan.setting(py, "phase", None, "phase synchronisation is planned third order: give max_jerk"));
+        }
         plan_jerk::refuse_accelerations(py, x, inp.dof)?;
         return run_plan(py, inp, o).map(Planned::Second);
     }
     plan_jerk::refuse_second_order_options(py, o)?;
     let p = plan_jerk::problem(inp, x)?;
-    plan_jerk::run(py, &p, o.synchronization, o.reject_illogical).map(Planned::Third)
+    plan_jerk::run(py, &p, o.synchronization, o.reject_illogical, x.phase).map(Planned::Third)
 }
 
 fn bools<'py>(py: Python<'py>, v: &[bool]) -> Bound<'py, PyArray1<bool>> {
@@ -319,9 +323,10 @@ impl PyPlanner {
     /// for symmetric limits, or one negative lower limit per joint): a `Trajectory`; with
     /// `max_jerk` (rad/s³, one per joint) a third-order `JerkTrajectory` from `acceleration` to
     /// `target_acceleration` (rad/s²; None: zero), for which the planner's `shape`,
-    /// `daring_fraction` and `forbid_overspeed` must be their defaults. Raises `PlanError`.
+    /// `daring_fraction` and `forbid_overspeed` must be their defaults; `phase=True` as in
+    /// `armctl.plan`. Raises `PlanError`.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None))]
+    #[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None, phase=false))]
     fn plan(
         &self,
         py: Python<'_>,
@@ -337,9 +342,10 @@ impl PyPlanner {
         acceleration: Option<&Bound<'_, PyAny>>,
         target_acceleration: Option<&Bound<'_, PyAny>>,
         max_jerk: Option<&Bound<'_, PyAny>>,
+        phase: bool,
     ) -> PyResult<Planned> {
         let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
-        plan_either(py, &inp, &self.options, &ThirdOrder { acceleration, target_acceleration, max_jerk })
+        plan_either(py, &inp, &self.options, &ThirdOrder { acceleration, target_acceleration, max_jerk, phase })
     }
 
     /// Its options, as the call that makes the same planner: `Planner(sync='paper',
@@ -384,6 +390,17 @@ impl PyPlanner {
 /// synchronisation (every joint arrives on its target at the common duration); "paper" keeps
 /// the slowest joint's minimum time where the others can take it by giving up part of their
 /// final velocity and acceleration (`relaxed`), and else takes the exact duration (`extended`).
+/// `phase=True` (third order only): where every start and target velocity and acceleration
+/// lies along the displacement (each joint's the same multiple of its own; from rest to rest,
+/// say), every joint follows the straight line from its start to its target in joint space at
+/// the time-optimal pace the tightest joint allows along it (Ruckig's `Phase`
+/// synchronisation; `JerkTrajectory.phase_synchronized`); where they do not, `sync` decides.
+/// `waypoints` (a sequence of position vectors, rad, at most 32; with `waypoint_velocities` as
+/// in `plan_waypoints`): the movement through them, a `WaypointTrajectory` (a
+/// `JerkWaypointTrajectory` with `max_jerk`), exactly as `plan_waypoints` makes it; its
+/// sections are exact plans that may pass a waypoint and come back, so `sync` other than
+/// "exact", `reject_illogical=True` and `phase=True` are refused with it (`sync` and
+/// `reject_illogical` default to None: "paper" and True for a single move).
 /// Third order has no `shape`, daring joints or overspeed band: `shape`, `daring_fraction` and
 /// `forbid_overspeed` other than their defaults are refused with `max_jerk` (PlanError,
 /// `.setting` naming the option), never ignored. Without `max_jerk`, an `acceleration` or
@@ -394,7 +411,7 @@ impl PyPlanner {
 /// `.kind`; more than 12 joints, or vectors of different lengths, are refused the same way.
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None))]
+#[pyo3(signature = (position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits=None, sync=None, shape="spread", daring_fraction=0.8, reject_illogical=None, forbid_overspeed=false, min_velocity=None, min_acceleration=None, *, acceleration=None, target_acceleration=None, max_jerk=None, phase=false, waypoints=None, waypoint_velocities=None))]
 fn plan(
     py: Python<'_>,
     position: &Bound<'_, PyAny>,
@@ -404,20 +421,44 @@ fn plan(
     max_velocity: &Bound<'_, PyAny>,
     max_acceleration: &Bound<'_, PyAny>,
     position_limits: Option<&Bound<'_, PyAny>>,
-    sync: &str,
+    sync: Option<&str>,
     shape: &str,
     daring_fraction: f64,
-    reject_illogical: bool,
+    reject_illogical: Option<bool>,
     forbid_overspeed: bool,
     min_velocity: Option<&Bound<'_, PyAny>>,
     min_acceleration: Option<&Bound<'_, PyAny>>,
     acceleration: Option<&Bound<'_, PyAny>>,
     target_acceleration: Option<&Bound<'_, PyAny>>,
     max_jerk: Option<&Bound<'_, PyAny>>,
+    phase: bool,
+    waypoints: Option<&Bound<'_, PyAny>>,
+    waypoint_velocities: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Planned> {
-    let o = options(py, sync, shape, daring_fraction, reject_illogical, forbid_overspeed)?;
+    let third = ThirdOrder { acceleration, target_acceleration, max_jerk, phase };
     let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
-    plan_either(py, &inp, &o, &ThirdOrder { acceleration, target_acceleration, max_jerk })
+    if let Some(w) = waypoints.filter(|w| !w.is_none()) {
+        // the sections of a waypoint plan are exact and may pass a waypoint and come back:
+        // what says otherwise is refused, not ignored
+        let refuse = |setting: &str, why: &str| Err(Domain::Plan.setting(py, setting, None, format!("{why} with waypoints: every section is planned exactly, illogical calls allowed")));
+        if sync.is_some_and(|s| s != "exact") {
+            return refuse("sync", "only \"exact\" is taken");
+        }
+        if reject_illogical == Some(true) {
+            return refuse("reject_illogical", "True is not taken");
+        }
+        if phase {
+            return refuse("phase", "phase synchronisation is not taken");
+        }
+        let o = options(py, "exact", shape, daring_fraction, false, forbid_overspeed)?;
+        let wo = crate::waypoints::WaypointOptions { shape: o.shape, daring_fraction: o.daring_fraction, forbid_overspeed: o.forbid_overspeed, ..Default::default() };
+        return crate::waypoints::through(py, &inp, w, waypoint_velocities, wo, &third).map(Planned::Waypoints);
+    }
+    if waypoint_velocities.is_some_and(|v| !v.is_none()) {
+        return Err(Domain::Plan.setting(py, "waypoint_velocities", None, "waypoint_velocities without waypoints"));
+    }
+    let o = options(py, sync.unwrap_or("paper"), shape, daring_fraction, reject_illogical.unwrap_or(true), forbid_overspeed)?;
+    plan_either(py, &inp, &o, &third)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

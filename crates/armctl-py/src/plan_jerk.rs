@@ -20,6 +20,8 @@ pub struct ThirdOrder<'a, 'py> {
     pub acceleration: Option<&'a Bound<'py, PyAny>>,
     pub target_acceleration: Option<&'a Bound<'py, PyAny>>,
     pub max_jerk: Option<&'a Bound<'py, PyAny>>,
+    /// Phase synchronisation asked (`phase=True`).
+    pub phase: bool,
 }
 
 impl ThirdOrder<'_, '_> {
@@ -125,10 +127,10 @@ pub fn problem(base: &DynProblem, x: &ThirdOrder<'_, '_>) -> PyResult<DynJerkPro
 }
 
 /// Plans `p` into a trajectory on the heap (no copy of the result).
-pub fn run(py: Python<'_>, p: &DynJerkProblem, sync: Synchronization, reject_illogical: bool) -> PyResult<PyJerkTrajectory> {
+pub fn run(py: Python<'_>, p: &DynJerkProblem, sync: Synchronization, reject_illogical: bool, phase: bool) -> PyResult<PyJerkTrajectory> {
     guard(|| {
         let mut t = Box::<DynJerkTrajectory>::default();
-        let o = JerkOptions { synchronization: sync, reject_illogical };
+        let o = JerkOptions { synchronization: sync, reject_illogical, phase };
         core_plan::plan_jerk_dyn_into(p, &o, &mut t).map_err(|e| errors::plan(py, e))?;
         Ok(PyJerkTrajectory { inner: t, sync })
     })
@@ -145,6 +147,11 @@ pub struct PyJerkTrajectory {
 }
 
 impl PyJerkTrajectory {
+    /// A plan made elsewhere (a controller's) with the synchronisation it was made with.
+    pub(crate) fn new(t: DynJerkTrajectory, sync: Synchronization) -> Self {
+        Self { inner: Box::new(t), sync }
+    }
+
     fn states(&self, py: Python<'_>, t: f64, out: &mut [JerkState; MAX_N]) -> PyResult<()> {
         self.inner.try_at_into(t, out).map_err(|e| errors::plan(py, e))
     }
@@ -160,7 +167,7 @@ impl PyJerkTrajectory {
     }
 }
 
-type Four<'py, A> = (Bound<'py, A>, Bound<'py, A>, Bound<'py, A>, Bound<'py, A>);
+pub(crate) type Four<'py, A> = (Bound<'py, A>, Bound<'py, A>, Bound<'py, A>, Bound<'py, A>);
 
 #[pymethods]
 impl PyJerkTrajectory {
@@ -214,6 +221,14 @@ impl PyJerkTrajectory {
     #[getter]
     fn extended(&self) -> bool {
         self.inner.extended()
+    }
+    /// Whether it is phase-synchronised (`phase=True`, and the start and target states lie
+    /// along the displacement): every joint on the straight line from its start to its target
+    /// in joint space (rad), `p_i(t) = p0_i + (pf_i − p0_i)·s(t)`. False where the states do
+    /// not allow it (then synchronised as `sync` says) or it was not asked.
+    #[getter]
+    fn phase_synchronized(&self) -> bool {
+        self.inner.phase_synchronized()
     }
     /// The synchronisation it was planned with: "exact" (every joint ends on its target at
     /// `duration`, s) or "paper" (the slowest joint's minimum time, s, where the others can

@@ -6,7 +6,9 @@
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan::PyTrajectory;
-use armctl::plan::{self as core_plan, DynProblem, PlanError, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory};
+use crate::plan_jerk::{Four, PyJerkTrajectory};
+pub(crate) use armctl::plan::WaypointOptions;
+use armctl::plan::{self as core_plan, DynJerkProblem, DynProblem, JerkState, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointProblem, WaypointTrajectory};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -69,9 +71,7 @@ impl PyWaypointTrajectory {
     /// The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`.
     #[getter]
     fn waypoint_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let (k, n) = (self.inner.waypoint_count(), self.inner.dof());
-        let v: Vec<f64> = (0..k).flat_map(|w| self.inner.waypoint_velocity(w).unwrap_or(&[]).to_vec()).collect();
-        convert::array2(py, v, k, n)
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_velocity(w))
     }
     /// Planner calls the choice of the pass-through velocities made (a count, dimensionless).
     #[getter]
@@ -132,6 +132,112 @@ impl PyWaypointTrajectory {
     }
 }
 
+/// One row of `dof` values per waypoint (`row(w)`, rad/s or rad/s²) as a `(waypoints, dof)`
+/// array.
+fn per_waypoint<'py, 'a>(py: Python<'py>, k: usize, n: usize, row: impl Fn(usize) -> Option<&'a [f64]>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let mut v = Vec::with_capacity(k * n);
+    for w in 0..k {
+        v.extend_from_slice(row(w).unwrap_or(&[]));
+    }
+    convert::array2(py, v, k, n)
+}
+
+/// A third-order movement through waypoints: sections of exactly synchronised jerk-limited
+/// plans, continuous in position, velocity and acceleration, every waypoint passed exactly at a
+/// section boundary. SI units: rad (m), rad/s, rad/s², rad/s³, s. Returned by
+/// `armctl.plan_waypoints(..., max_jerk=...)`.
+#[pyclass(module = "armctl", name = "JerkWaypointTrajectory", frozen)]
+pub struct PyJerkWaypointTrajectory {
+    inner: Box<JerkWaypointTrajectory>,
+}
+
+#[pymethods]
+impl PyJerkWaypointTrajectory {
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    /// Total duration, s.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+    /// The sections in order, as `(start_time s, JerkTrajectory)` pairs; each runs on its own
+    /// clock from 0.
+    #[getter]
+    fn sections(&self) -> Vec<(f64, PyJerkTrajectory)> {
+        self.inner.section_start_times().iter().zip(self.inner.sections()).map(|(&t, s)| (t, PyJerkTrajectory::new(*s, Synchronization::Exact))).collect()
+    }
+    /// When each waypoint is passed, s: one entry per waypoint.
+    #[getter]
+    fn waypoint_times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.section_start_times()[1..])
+    }
+    /// The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`.
+    #[getter]
+    fn waypoint_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_velocity(w))
+    }
+    /// The accelerations each waypoint is passed with (chosen), rad/s²: `(waypoints, dof)`.
+    #[getter]
+    fn waypoint_accelerations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_acceleration(w))
+    }
+    /// Planner calls the choice of the pass-through states made (a count, dimensionless).
+    #[getter]
+    fn evaluations(&self) -> usize {
+        self.inner.evaluations()
+    }
+    /// State at time `t` (s from the start): `(position rad, velocity rad/s, acceleration
+    /// rad/s², jerk rad/s³)`, float arrays of `dof` entries. A NaN time raises `PlanError`.
+    fn at_time<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Four<'py, PyArray1<f64>>> {
+        let (p, v, a, j) = self.states(py, &[t])?;
+        Ok((PyArray1::from_slice(py, &p), PyArray1::from_slice(py, &v), PyArray1::from_slice(py, &a), PyArray1::from_slice(py, &j)))
+    }
+    /// States at the times `ts` (s): `(P rad, V rad/s, A rad/s², J rad/s³)`, arrays of shape
+    /// `(len(ts), dof)`. A NaN time raises `PlanError`.
+    fn sample<'py>(&self, py: Python<'py>, ts: &Bound<'py, PyAny>) -> PyResult<Four<'py, PyArray2<f64>>> {
+        let ts = convert::values(ts, "ts", Domain::Plan)?;
+        let (p, v, a, j) = self.states(py, &ts)?;
+        let (m, n) = (ts.len(), self.inner.dof());
+        Ok((convert::array2(py, p, m, n)?, convert::array2(py, v, m, n)?, convert::array2(py, a, m, n)?, convert::array2(py, j, m, n)?))
+    }
+    /// Duration, joints and waypoints.
+    fn __repr__(&self) -> String {
+        format!("<JerkWaypointTrajectory dof={} waypoints={} duration={} s>", self.inner.dof(), self.inner.waypoint_count(), self.inner.duration())
+    }
+}
+
+impl PyJerkWaypointTrajectory {
+    fn states(&self, py: Python<'_>, ts: &[f64]) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let n = self.inner.dof();
+        let cap = ts.len() * n;
+        let (mut p, mut v, mut a, mut j) = (Vec::with_capacity(cap), Vec::with_capacity(cap), Vec::with_capacity(cap), Vec::with_capacity(cap));
+        let mut s = [JerkState::default(); MAX_DOF];
+        for &t in ts {
+            if t.is_nan() {
+                return Err(errors::plan(py, PlanError::NotFinite { joint: 0, quantity: "time", value: t }));
+            }
+            self.inner.at_into(t, &mut s);
+            for x in &s[..n] {
+                p.push(x.position);
+                v.push(x.velocity);
+                a.push(x.acceleration);
+                j.push(x.jerk);
+            }
+        }
+        Ok((p, v, a, j))
+    }
+}
+
+/// What `plan_waypoints` returns: second order, or third where `max_jerk` was given.
+#[derive(IntoPyObject)]
+pub enum PlannedWaypoints {
+    Second(PyWaypointTrajectory),
+    Third(PyJerkWaypointTrajectory),
+}
+
 /// Plans one movement of 1 to 12 joints from `position` (rad) through each of `waypoints` (a
 /// sequence of position vectors, rad, or a `(k, dof)` array; at most 32) to `target_position`
 /// (rad), within `max_velocity` (rad/s) and `max_acceleration` (rad/s²). Each waypoint is passed
@@ -145,9 +251,16 @@ impl PyWaypointTrajectory {
 /// sweeps (0 to 8). Returns a `WaypointTrajectory`. Raises `PlanError` with `.joint` and
 /// `.kind`, and for a bad waypoint `.waypoint` (its index) and `.setting` ("waypoints" or
 /// "waypoint_velocities").
+///
+/// Third order: with `max_jerk` (rad/s³, one positive limit per joint) every section is a
+/// jerk-limited plan, the movement continuous in acceleration too, from `acceleration` to
+/// `target_acceleration` (rad/s²; None: zero), the pass-through accelerations chosen as well
+/// (after each joint's velocity at a waypoint, its acceleration there); it returns a
+/// `JerkWaypointTrajectory`. `shape` other than "spread" is refused with it; without it a
+/// nonzero `acceleration` or `target_acceleration` is refused (`PlanError`, `.setting`).
 #[allow(clippy::too_many_arguments)]
 #[pyfunction]
-#[pyo3(signature = (position, target_position, waypoints, max_velocity, max_acceleration, velocity=None, target_velocity=None, waypoint_velocities=None, min_velocity=None, min_acceleration=None, position_limits=None, shape="spread", sweeps=4))]
+#[pyo3(signature = (position, target_position, waypoints, max_velocity, max_acceleration, velocity=None, target_velocity=None, waypoint_velocities=None, min_velocity=None, min_acceleration=None, position_limits=None, shape="spread", sweeps=4, *, acceleration=None, target_acceleration=None, max_jerk=None))]
 fn plan_waypoints(
     py: Python<'_>,
     position: &Bound<'_, PyAny>,
@@ -163,7 +276,10 @@ fn plan_waypoints(
     position_limits: Option<&Bound<'_, PyAny>>,
     shape: &str,
     sweeps: usize,
-) -> PyResult<PyWaypointTrajectory> {
+    acceleration: Option<&Bound<'_, PyAny>>,
+    target_acceleration: Option<&Bound<'_, PyAny>>,
+    max_jerk: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PlannedWaypoints> {
     let d = Domain::Plan;
     let p = convert::vector(position, "position", Expect::Any, d)?;
     let n = p.len();
@@ -194,6 +310,24 @@ fn plan_waypoints(
             pr.max_position[i] = m[2 * i + 1];
         }
     }
+    let options = WaypointOptions { shape: crate::plan::parse_shape(py, shape, d)?, sweeps, ..Default::default() };
+    let third = crate::plan_jerk::ThirdOrder { acceleration, target_acceleration, max_jerk, phase: false };
+    through(py, &pr, waypoints, waypoint_velocities, options, &third)
+}
+
+/// The movement of `pr` through `waypoints` (with `waypoint_velocities`), second order or third
+/// (`third.max_jerk` given): what `plan_waypoints` and `plan(..., waypoints=...)` return.
+pub(crate) fn through(
+    py: Python<'_>,
+    pr: &DynProblem,
+    waypoints: &Bound<'_, PyAny>,
+    waypoint_velocities: Option<&Bound<'_, PyAny>>,
+    options: WaypointOptions,
+    third: &crate::plan_jerk::ThirdOrder<'_, '_>,
+) -> PyResult<PlannedWaypoints> {
+    let d = Domain::Plan;
+    let n = pr.dof;
+    let pr = *pr;
     let items: Vec<Bound<'_, PyAny>> = waypoints.try_iter()?.collect::<PyResult<_>>()?;
     if items.len() > core_plan::MAX_WAYPOINTS {
         return Err(plan_error(py, PlanError::TooManyWaypoints { joint: 0, got: items.len(), max: core_plan::MAX_WAYPOINTS }));
@@ -216,17 +350,30 @@ fn plan_waypoints(
         };
         wps.push(Waypoint::from_slices(i, n, &pos, vel.as_deref()).map_err(|e| plan_error(py, e))?);
     }
-    let options = WaypointOptions { shape: crate::plan::parse_shape(py, shape, d)?, sweeps, ..Default::default() };
+    if !third.wanted() {
+        crate::plan_jerk::refuse_accelerations(py, third, n)?;
+        return guard(|| {
+            let mut out = Box::<WaypointTrajectory>::default();
+            let problem = WaypointProblem { problem: pr, waypoints: &wps };
+            core_plan::plan_waypoints(&problem, &options, &mut out).map_err(|e| plan_error(py, e))?;
+            Ok(PlannedWaypoints::Second(PyWaypointTrajectory { inner: out }))
+        });
+    }
+    if options.shape != WaypointOptions::default().shape {
+        return Err(d.setting(py, "shape", None, "shape is not \"spread\": there is no velocity shape to choose in a third-order plan (max_jerk)"));
+    }
+    let jp: DynJerkProblem = crate::plan_jerk::problem(&pr, third)?;
     guard(|| {
-        let mut out = Box::<WaypointTrajectory>::default();
-        let problem = WaypointProblem { problem: pr, waypoints: &wps };
-        core_plan::plan_waypoints(&problem, &options, &mut out).map_err(|e| plan_error(py, e))?;
-        Ok(PyWaypointTrajectory { inner: out })
+        let mut out = Box::<JerkWaypointTrajectory>::default();
+        let problem = JerkWaypointProblem { problem: jp, waypoints: &wps };
+        core_plan::plan_waypoints_jerk(&problem, &options, &mut out).map_err(|e| plan_error(py, e))?;
+        Ok(PlannedWaypoints::Third(PyJerkWaypointTrajectory { inner: out }))
     })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan_waypoints, m)?)?;
     m.add_class::<PyWaypointTrajectory>()?;
+    m.add_class::<PyJerkWaypointTrajectory>()?;
     Ok(())
 }

@@ -399,13 +399,15 @@ def test_an_unknown_payload_on_a_light_wrist_does_not_make_the_hold_swing(case):
     # Catches an integral gain left at the triple pole where a payload the controller was not
     # told of makes the joint's inertia more than nine times its own (Routh: K_d·K_p > J·K_i):
     # the Kinova's hold then swings by tens of milliradians on joints 0–4 (joint 4 at its
-    # 20 N·m limit) until the run ends. The same case with the plain triple pole still swings,
-    # so the measure can see it.
+    # 20 N·m limit) until the run ends. The same case with the plain triple pole still swings
+    # where every error is integrated while holding (the closing horizon off: with it, that
+    # integral no longer grows while the joint swings back towards the target, and the swing
+    # dies down too), so the measure can see it.
     row, log = case_run(*case)
     target = B.prepare(B.Case(case[0], case[2], case[3], case[1], 20261214)).move_set.target
     assert row["completed"], row
     assert hold_swing(log, target) < 1e-3
-    _, plain = case_run(*case, settings={"gains": triple_pole_gains(case[0])})
+    _, plain = case_run(*case, settings={"gains": triple_pole_gains(case[0]), "integral_closing_horizon": 0.0})
     assert hold_swing(plain, target) > 1e-2
 
 

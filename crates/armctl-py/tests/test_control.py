@@ -74,6 +74,36 @@ def test_the_torque_rate_limit_holds_every_step_from_python():
     assert armctl.evaluate(limited, TARGET, start=Q0)["completed"]
 
 
+def test_third_order_from_python():
+    # Catches `max_jerk` not reaching the core (second-order plans: the reference's acceleration
+    # steps), a move's plan handed back as a second-order Trajectory, the jerk limits misread,
+    # and "second_order" not overriding the torque-rate limit's third order.
+    arm = armctl.Arm.vicarm()
+    jerk = [20.0, 20.0, 20.0, 200.0, 200.0, 200.0]
+    ctl = armctl.Controller(arm, scheme="paper", replan_latency=0.02, max_jerk=jerk)
+    assert ctl.third_order and list(ctl.max_jerk) == jerk
+    log = armctl.simulate(paper_plant(), ctl, [{"position": TARGET}])
+    assert isinstance(ctl.trajectory, armctl.Trajectory)  # holding: a stationary plan
+    assert armctl.evaluate(log, TARGET, start=Q0)["completed"]
+    moving = log.state == armctl.CONTROL_STATES.index("moving")
+    steps = np.abs(np.diff(log.planned_acceleration, axis=0))[moving[1:] & moving[:-1]]
+    assert (steps <= np.array(jerk) * ctl.dt * (1 + 1e-6)).all(), steps.max(axis=0)
+    probe = armctl.Controller(arm, max_jerk=jerk)
+    probe.update(0.0, Q0, [0.0] * 6)
+    plan = probe.move_to(TARGET)
+    assert isinstance(plan, armctl.JerkTrajectory)
+    # its jerk where it accelerates hardest is the limit (joint 0's, whose 10 degrees are slowest)
+    _, _, _, j = plan.at_time(1e-3)
+    assert abs(j[0]) <= jerk[0] * (1 + 1e-9)
+    second = armctl.Controller(arm, scheme="paper", replan_latency=0.02, max_torque_rate=[2000.0] * 6, max_jerk="second_order")
+    assert not second.third_order
+    log2 = armctl.simulate(paper_plant(), second, [{"position": TARGET}])
+    moving2 = log2.state == armctl.CONTROL_STATES.index("moving")
+    steps2 = np.abs(np.diff(log2.planned_acceleration, axis=0))[moving2[1:] & moving2[:-1]]
+    assert steps2.max() > 10 * max(jerk) * ctl.dt
+    assert armctl.Controller(arm, max_torque_rate=[2000.0] * 6).third_order
+
+
 def test_config_keywords_reach_the_core():
     # Catches a keyword that is parsed but not put into the core's ControllerConfig (each one
     # below changes what the paper experiment does in a way the events show).
@@ -139,6 +169,26 @@ def test_per_move_acceleration_limits_differ_by_direction():
     assert abs(up[1] - down[1]) > 0.1 * max(up[1], down[1])
 
 
+def test_coupled_feedback_reaches_the_core():
+    # Catches coupled_feedback parsed but not put into the core: with joint 1 held back from
+    # its plan, its correction reaches joint 2's command through the mass matrix only where the
+    # option is on; joint 1's own command stays its own term (the matrix's diagonal is 1).
+    arm = armctl.Arm.puma560()
+    q0 = np.array([0.0, 0.3, -0.4, 0.0, 0.0, 0.0])
+    target = [0.0, 0.7, -0.4, 0.0, 0.0, 0.0]
+    commands = {}
+    for coupled in (False, True):
+        c = armctl.Controller(arm, coupled_feedback=coupled, supervisor=False)
+        c.update(0.0, q0, np.zeros(6))
+        c.move_to(target)
+        for k in range(1, 101):
+            u = c.update(0.001 * k, q0, np.zeros(6))
+        commands[coupled] = np.asarray(u)
+    d = commands[True] - commands[False]
+    assert abs(d[2]) > 0.05 * abs(commands[False][1] - commands[False][2]) + 1e-3, d
+    assert abs(d[1]) < 1e-9 * max(1.0, abs(commands[False][1])), d
+
+
 def test_unknown_keyword_is_a_type_error_naming_it():
     # Catches **config swallowed silently (a typo would then change nothing, unnoticed).
     with pytest.raises(TypeError, match="'replan_latancy'"):
@@ -166,6 +216,7 @@ BAD_SETTINGS = [
     (dict(max_torque=[1.0] * 7), "max_torque", 6),
     (dict(max_replans=-1), "max_replans", None),
     (dict(integral_deadband=float("nan")), "integral_deadband", None),
+    (dict(integral_closing_horizon=-0.1), "integral_closing_horizon", None),
     (dict(supervisor="yes"), "supervisor", None),
     (dict(dt=0.0), "dt", None),
     (dict(stale_after=float("inf")), "stale_after", None),
@@ -176,6 +227,10 @@ BAD_SETTINGS = [
     (dict(max_torque_rate=[1000.0] * 5), "max_torque_rate", 5),
     (dict(stall_ticks=10**6), "stall_ticks", None),
     (dict(acceleration_defaults="sometimes"), "acceleration_defaults", None),
+    (dict(coupled_feedback="yes"), "coupled_feedback", None),
+    (dict(max_jerk=[100.0] * 5), "max_jerk", 5),
+    (dict(max_jerk=[100.0, 100.0, 0.0, 100.0, 100.0, 100.0]), "max_jerk", 2),
+    (dict(max_jerk="fast"), "max_jerk", None),
 ]
 
 

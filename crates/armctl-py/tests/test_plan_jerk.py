@@ -473,3 +473,49 @@ def test_types_and_repr():
     assert repr(tr) == f"JerkTrajectory(dof=3, duration={tr.duration!r}, sync='exact', extended=False, relaxed=[False, False, False])"
     with pytest.raises(TypeError):
         armctl.JerkTrajectory()
+
+
+# ---------------------------------------------------------------------------------------------
+# phase synchronisation
+
+
+def test_phase_synchronisation_follows_the_line_and_matches_ruckigs():
+    # Catches `phase=True` not reaching the core (time synchronisation: the joints leave the
+    # line), the flag misreported, a line slower than Ruckig's `Phase` synchronisation where
+    # Ruckig finds the line, and phase accepted in second order.
+    ruckig = pytest.importorskip("ruckig")
+    rng = np.random.default_rng(15)
+    compared = 0
+    for _ in range(60):
+        n = 3
+        p0, pf = rng.normal(0.0, 2.0, n), rng.normal(0.0, 2.0, n)
+        vmax, amax, jmax = rng.uniform(0.5, 5.0, n), rng.uniform(0.5, 10.0, n), rng.uniform(1.0, 50.0, n)
+        zero = [0.0] * n
+        tr = armctl.plan(list(p0), zero, list(pf), zero, list(vmax), list(amax), sync="exact", max_jerk=list(jmax), phase=True)
+        assert tr.phase_synchronized
+        d = pf - p0
+        r = int(np.argmax(np.abs(d)))
+        for t in np.linspace(0.0, tr.duration, 17):
+            p, _, _, _ = tr.at_time(t)
+            s = (p[r] - p0[r]) / d[r]
+            assert np.abs(p - (p0 + s * d)).max() < 1e-9, (t, p)
+        # the same without phase: time synchronisation, off the line somewhere
+        plain = armctl.plan(list(p0), zero, list(pf), zero, list(vmax), list(amax), sync="exact", max_jerk=list(jmax))
+        assert not plain.phase_synchronized
+        otg, inp, out = ruckig.Ruckig(n), ruckig.InputParameter(n), ruckig.Trajectory(n)
+        inp.current_position, inp.target_position = list(p0), list(pf)
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(vmax), list(amax), list(jmax)
+        inp.synchronization = ruckig.Synchronization.Phase
+        assert otg.calculate(inp, out) in (ruckig.Result.Working, ruckig.Result.Finished)
+        q = np.array([out.at_time(t)[0] for t in np.linspace(0.0, out.duration, 9)[1:-1]])
+        s = (q[:, r] - p0[r]) / d[r]
+        if np.abs(q - (p0 + np.outer(s, d))).max() < 1e-7:
+            compared += 1
+            assert abs(tr.duration - out.duration) <= 1e-9 * max(1.0, out.duration), (tr.duration, out.duration)
+        else:
+            # Ruckig fell back to time synchronisation: the line takes longer
+            assert tr.duration >= out.duration * (1 - 1e-12)
+    assert compared >= 10, compared
+    with pytest.raises(armctl.PlanError) as ei:
+        armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0], phase=True)
+    assert ei.value.setting == "phase"

@@ -463,6 +463,7 @@ def world():
             "PlantSnapshot": plant.snapshot(), "Planner": armctl.Planner(sync="exact"), "ExternalRun": ext,
             "PayloadEstimate": identifying.payload_estimate,
             "WaypointTrajectory": armctl.plan_waypoints([0.0, 0.0], [1.0, 0.5], [[0.4, 0.3]], [1.0, 1.0], [2.0, 2.0]),
+            "JerkWaypointTrajectory": armctl.plan_waypoints([0.0, 0.0], [1.0, 0.5], [[0.4, 0.3]], [1.0, 1.0], [2.0, 2.0], max_jerk=[8.0, 8.0], sweeps=1),
             "JerkTrajectory": _jerk_with_a_blocked_interval()}
 
 
@@ -514,9 +515,12 @@ def calls(w, tmp):
         "JerkTrajectory.at_time": [w["JerkTrajectory"].at_time(0.1)],
         "JerkTrajectory.sample": [w["JerkTrajectory"].sample([0.0, 0.1, 0.2])],
         "JerkTrajectory.segments": [w["JerkTrajectory"].segments(1)],
-        "plan_waypoints": [armctl.plan_waypoints([0.0], [1.0], [[0.5]], [1.0], [1.0], waypoint_velocities=[None], position_limits=[[-2, 2]])],
+        "plan_waypoints": [armctl.plan_waypoints([0.0], [1.0], [[0.5]], [1.0], [1.0], waypoint_velocities=[None], position_limits=[[-2, 2]]),
+                           armctl.plan_waypoints([0.0], [1.0], [[0.5]], [1.0], [1.0], acceleration=[0.2], max_jerk=[5.0], sweeps=1)],
         "WaypointTrajectory.at_time": [w["WaypointTrajectory"].at_time(0.1)],
         "WaypointTrajectory.sample": [w["WaypointTrajectory"].sample([0.0, 0.1, 0.2])],
+        "JerkWaypointTrajectory.at_time": [w["JerkWaypointTrajectory"].at_time(0.1)],
+        "JerkWaypointTrajectory.sample": [w["JerkWaypointTrajectory"].sample([0.0, 0.1, 0.2])],
         "Plant.step": [spare.step(z)],
         "Plant.measure": [spare.measure(), spare.measure(with_time=True)],
         "Plant.reset": [spare.reset(Q0), spare.reset(Q0, qd=z)],
@@ -648,7 +652,9 @@ log = armctl.simulate(plant, ctl, [{"position": [0.1] * n}, ([0.2] * n, None, 0.
 ticks: int = len(log)
 codes: NDArray[np.uint8] = log.state
 ok: bool = armctl.evaluate(log, [0.2] * n)["completed"]
-k: float | None = armctl.oracle_time_scale(plant, ctl.trajectory)
+followed = ctl.trajectory  # a JerkTrajectory where the controller plans third order
+assert isinstance(followed, armctl.Trajectory)
+k: float | None = armctl.oracle_time_scale(plant, followed)
 try:
     armctl.plan([0], [0], [1], [0], [1], [1])
 except armctl.PlanError as e:

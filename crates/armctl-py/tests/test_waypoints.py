@@ -109,3 +109,68 @@ def test_sections_are_trajectories():
     assert t0.final_position[0] == pytest.approx(1.0) and t1.final_position[0] == pytest.approx(-0.5)
     assert s1 == pytest.approx(t0.duration) and s2 == pytest.approx(t0.duration + t1.duration)
     assert repr(tr).startswith("<WaypointTrajectory dof=1 waypoints=2")
+
+
+def test_third_order_waypoints_from_python():
+    # Catches `max_jerk` not reaching the third-order waypoint planner (a second-order
+    # WaypointTrajectory: its acceleration steps at the corners), a section started from
+    # another acceleration than the last ended with, a waypoint missed, the jerk beyond its
+    # limit, and the second-order-only options accepted with max_jerk.
+    start, target = [0.0, 0.0], [1.0, -0.5]
+    wps = [[0.4, 0.3], [0.8, -0.2]]
+    vmax, amax, jmax = [1.0, 1.0], [2.0, 2.0], [8.0, 8.0]
+    tr = armctl.plan_waypoints(start, target, wps, vmax, amax, max_jerk=jmax)
+    assert isinstance(tr, armctl.JerkWaypointTrajectory) and tr.dof == 2
+    assert tr.waypoint_accelerations.shape == (2, 2) and tr.waypoint_velocities.shape == (2, 2)
+    ts = np.linspace(0.0, tr.duration, 4001)
+    p, v, a, j = tr.sample(ts)
+    assert np.abs(j).max() <= 8.0 * (1 + 1e-9)
+    assert np.abs(a).max() <= 2.0 * (1 + 1e-9) and np.abs(v).max() <= 1.0 * (1 + 1e-9)
+    # the acceleration never steps: between samples it changes by at most jmax·dt
+    dt = ts[1] - ts[0]
+    assert np.abs(np.diff(a, axis=0)).max() <= 8.0 * dt * (1 + 1e-6)
+    for k, t in enumerate(tr.waypoint_times):
+        pk, vk, ak, _ = tr.at_time(t)
+        assert np.allclose(pk, wps[k], atol=1e-9)
+        assert np.allclose(vk, tr.waypoint_velocities[k], atol=1e-9) and np.allclose(ak, tr.waypoint_accelerations[k], atol=1e-9)
+    pe, ve, ae, _ = tr.at_time(tr.duration)
+    assert np.allclose(pe, target, atol=1e-9) and np.allclose(ve, 0.0, atol=1e-9) and np.allclose(ae, 0.0, atol=1e-9)
+    # its sections are JerkTrajectories, back to back
+    secs = tr.sections
+    assert all(isinstance(s, armctl.JerkTrajectory) for _, s in secs)
+    assert abs(secs[-1][0] + secs[-1][1].duration - tr.duration) < 1e-12
+    # shorter than stopping at each waypoint (second order, too, is shorter than its stops)
+    stop = sum(armctl.plan(a0, [0.0, 0.0], b0, [0.0, 0.0], vmax, amax, max_jerk=jmax, sync="exact").duration
+               for a0, b0 in zip([start] + wps, wps + [target]))
+    assert tr.duration < stop
+    with pytest.raises(armctl.PlanError) as ei:
+        armctl.plan_waypoints(start, target, wps, vmax, amax, shape="trapezoid", max_jerk=jmax)
+    assert ei.value.setting == "shape"
+    with pytest.raises(armctl.PlanError) as ei:
+        armctl.plan_waypoints(start, target, wps, vmax, amax, acceleration=[0.5, 0.0])
+    assert ei.value.setting == "acceleration"
+
+
+def test_plan_takes_waypoints():
+    # Catches `armctl.plan(..., waypoints=...)` planning a single move (the waypoints
+    # dropped), a plan different from `plan_waypoints`' for the same problem, the third order
+    # not reached with max_jerk, and options the sections cannot take accepted silently.
+    args = ([0.0, 0.0], [0.0, 0.0], [1.0, -0.5], [0.0, 0.0], [1.0, 1.0], [2.0, 2.0])
+    wps = [[0.4, 0.3], [0.8, -0.2]]
+    tr = armctl.plan(*args, waypoints=wps)
+    ref = armctl.plan_waypoints(args[0], args[2], wps, args[4], args[5])
+    assert isinstance(tr, armctl.WaypointTrajectory)
+    assert tr.duration == ref.duration and np.array_equal(tr.waypoint_velocities, ref.waypoint_velocities)
+    tr3 = armctl.plan(*args, waypoints=wps, max_jerk=[8.0, 8.0], waypoint_velocities=[None, [0.3, -0.2]])
+    assert isinstance(tr3, armctl.JerkWaypointTrajectory)
+    assert np.allclose(tr3.waypoint_velocities[1], [0.3, -0.2])
+    for kw, setting in [(dict(sync="paper"), "sync"), (dict(reject_illogical=True), "reject_illogical"), (dict(phase=True, max_jerk=[8.0, 8.0]), "phase")]:
+        with pytest.raises(armctl.PlanError) as ei:
+            armctl.plan(*args, waypoints=wps, **kw)
+        assert ei.value.setting == setting
+    with pytest.raises(armctl.PlanError) as ei:
+        armctl.plan(*args, waypoint_velocities=[None])
+    assert ei.value.setting == "waypoint_velocities"
+    # a single move still refuses illogical calls by default (reject_illogical None: True)
+    with pytest.raises(armctl.PlanError):
+        armctl.plan([0.0], [0.0], [1.0], [-0.5], [1.0], [1.0])

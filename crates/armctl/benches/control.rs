@@ -10,7 +10,7 @@
 //! * `10 s move` — a whole closed-loop simulation of a 10 s move (1e4 ticks).
 
 use armctl::arm::{ArmModel, Payload};
-use armctl::control::{ControlState, Controller, ControllerConfig};
+use armctl::control::{ControlState, Controller, ControllerConfig, JerkLimits};
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
@@ -22,11 +22,13 @@ const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 /// over 50 ticks, read consistently by encoder and tachometer (so no sensor check objects).
 const LAG_RATE: f64 = 0.18;
 
-/// A controller 50 ticks into the paper's move, joint 1 lagging `LAG_RATE·t` behind its plan.
-fn moving_controller(config: ControllerConfig) -> (Controller, f64) {
-    let mut c = Controller::new(ArmModel::vicarm(), config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    let mut t = Q0;
+/// A controller on `arm` 50 ticks into a move of joints 0–2 by 0.17 rad from `home` (rad),
+/// joint 1 lagging `LAG_RATE·t` behind its plan.
+fn moving_controller(arm: ArmModel, home: &[f64], config: ControllerConfig) -> (Controller, f64) {
+    let n = home.len();
+    let mut c = Controller::new(arm, config).unwrap();
+    c.update(0.0, &Measurement::new(0.0, home, &vec![0.0; n]).unwrap()).unwrap();
+    let mut t = home.to_vec();
     for j in 0..3 {
         t[j] += 0.17;
     }
@@ -76,6 +78,40 @@ fn seven() -> (ArmModel, [f64; 7]) {
     (arm, [0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0])
 }
 
+/// Time the tick on which joint 1, lagging its plan, sounds the alarm and every joint is
+/// replanned (`config`'s order) from the measured state.
+fn replan_tick(cr: &mut Criterion, name: &str, arm: ArmModel, home: &[f64], config: ControllerConfig) {
+    let (c1, t1) = moving_controller(arm, home, config);
+    let n = home.len();
+    let t_alarm = t1 + 1e-3;
+    let mut p: Vec<f64> = c1.reference().iter().map(|r| r.position).collect();
+    let mut v: Vec<f64> = c1.reference().iter().map(|r| r.velocity).collect();
+    p[1] -= 0.012;
+    v[1] -= LAG_RATE;
+    assert_eq!(p.len(), n);
+    let reading = Measurement::new(t_alarm, &p, &v).unwrap();
+    {
+        let mut probe = c1.clone();
+        probe.update(t_alarm, &reading).unwrap();
+        assert_eq!(probe.state(), ControlState::Moving, "{:?}", probe.events().collect::<Vec<_>>());
+        assert!(probe.events().any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })), "the benchmarked tick must replan");
+        assert_eq!(probe.trajectory().order(), if probe.third_order() { 3 } else { 2 });
+    }
+    // each iteration clones the controller of the tick before and times the update alone
+    cr.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut total = std::time::Duration::ZERO;
+            for _ in 0..iters {
+                let mut c = c1.clone();
+                let start = std::time::Instant::now();
+                black_box(c.update(t_alarm, &reading).unwrap());
+                total += start.elapsed();
+            }
+            total
+        })
+    });
+}
+
 fn bench(cr: &mut Criterion) {
     // an ordinary tick of each scheme: the arm follows a slow plan (25 s long) exactly; a new
     // one is queued whenever it ends
@@ -90,33 +126,13 @@ fn bench(cr: &mut Criterion) {
     ordinary_tick(cr, "control/tick, model scheme + payload feed-forward (7 joints, moving)", arm7, home7, with_payload);
 
     // the tick that replans: joint 1 has fallen 12 mrad behind its plan (3 mrad of it in this
-    // tick, within what the encoder-jump check allows)
-    let (c1, t1) = moving_controller(ControllerConfig::paper());
-    let t_alarm = t1 + 1e-3;
-    let mut p: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].position);
-    let mut v: [f64; 6] = core::array::from_fn(|j| c1.reference()[j].velocity);
-    p[1] -= 0.012;
-    v[1] -= LAG_RATE;
-    let reading = Measurement::new(t_alarm, &p, &v).unwrap();
-    {
-        let mut probe = c1.clone();
-        probe.update(t_alarm, &reading).unwrap();
-        assert_eq!(probe.state(), ControlState::Moving, "{:?}", probe.events().collect::<Vec<_>>());
-        assert!(probe.events().any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })), "the benchmarked tick must replan");
-    }
-    // each iteration clones the controller of the tick before and times the update alone
-    cr.bench_function("control/replan tick (alarm, fits, ease, replan of 6 joints)", |b| {
-        b.iter_custom(|iters| {
-            let mut total = std::time::Duration::ZERO;
-            for _ in 0..iters {
-                let mut c = c1.clone();
-                let start = std::time::Instant::now();
-                black_box(c.update(t_alarm, &reading).unwrap());
-                total += start.elapsed();
-            }
-            total
-        })
-    });
+    // tick, within what the encoder-jump check allows); second order on the paper's arm, and
+    // third order (jerk-limited plans, issue 15's aim: under 10 us at seven joints)
+    replan_tick(cr, "control/replan tick (alarm, fits, ease, replan of 6 joints)", ArmModel::vicarm(), &Q0, ControllerConfig::paper());
+    let third = |n: usize| ControllerConfig { jerk: JerkLimits::Given(vec![50.0; n]), ..ControllerConfig::paper() };
+    replan_tick(cr, "control/replan tick, third order (6 joints)", ArmModel::vicarm(), &Q0, third(6));
+    let (arm7, home7) = seven();
+    replan_tick(cr, "control/replan tick, third order (7 joints)", arm7, &home7, third(7));
 
     // the closed loop: controller and plant, every effect on, a payload the arm was not told of
     let arm = ArmModel::vicarm();

@@ -1,10 +1,10 @@
 //! The fuzz targets of the core on stable, without cargo-fuzz: seeded random bytes through the
-//! same decoding and checks as `fuzz/fuzz_targets/{plan,plan_jerk,controller,plant,urdf}.rs`
+//! same decoding and checks as `fuzz/fuzz_targets/{plan,plan_jerk,waypoints,controller,plant,urdf}.rs`
 //! (`tests/support/fuzz_cases.rs`), counting inputs. Every 64th input is run twice and must
 //! give the same bits. A panic stops the run and prints the seed, the input's index and its
 //! bytes in hex.
 //!
-//! Usage: `fuzz_count <plan|plan_jerk|controller|plant|urdf> <inputs> [seed] [max_len]`, e.g.
+//! Usage: `fuzz_count <plan|plan_jerk|waypoints|controller|plant|urdf> <inputs> [seed] [max_len]`, e.g.
 //! `cargo run --release -p armctl --example fuzz_count -- plan 100000000`;
 //! `fuzz_count replay <target> <hex>` runs one input (a crash report's bytes) again.
 
@@ -19,11 +19,12 @@ fn case_of(target: &str) -> (fn(&[u8]) -> u64, usize) {
     match target {
         "plan" => (fuzz_cases::plan_case, 160),
         "plan_jerk" => (fuzz_cases::plan_jerk_case, 240),
+        "waypoints" => (fuzz_cases::waypoints_case, 400),
         "controller" => (fuzz_cases::controller_case, 512),
         "plant" => (fuzz_cases::plant_case, 1200),
         "urdf" => (fuzz_cases::urdf_case, 1024),
         other => {
-            eprintln!("unknown target {other}: plan, plan_jerk, controller, plant, urdf");
+            eprintln!("unknown target {other}: plan, plan_jerk, waypoints, controller, plant, urdf");
             std::process::exit(2)
         }
     }

@@ -112,7 +112,7 @@ fn jerk_problem<const N: usize>(ps: &Problems, k: usize) -> JerkProblem<N> {
 /// Third order: `plan_jerk_into` with `Synchronization::Exact` (Ruckig's `Time`), illogical
 /// calls planned.
 fn armctl_jerk_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
-    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false };
+    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false };
     let mut out = JerkTrajectory::<N>::default();
     time_each(ps.count, warmup, |k| jerk_problem::<N>(ps, k), |p| match plan_jerk_into(p, &o, &mut out) {
         Ok(()) => Ok(out.duration()),

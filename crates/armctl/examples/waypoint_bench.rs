@@ -21,6 +21,9 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use std::time::Instant;
 
+#[path = "support/stats.rs"]
+mod stats;
+use stats::median;
 #[path = "../tests/support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 use ruckig_distribution::ruckig_problem;
@@ -92,15 +95,6 @@ fn search(p: &DynProblem, wps: &[Waypoint], rng: &mut StdRng, restarts: usize, s
     (best, bestv)
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
-    }
-}
 
 fn main() {
     let count: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(200);

@@ -690,6 +690,16 @@ fn c23_payload_feedforward_without_identification() {
     Controller::new(ArmModel::vicarm(), c).expect("accepted");
 }
 
+/// C24. A jerk limit the planner cannot take (zero here; negative, 1e9 and NaN in
+/// tests/control_jerk.rs). Catches a zero jerk accepted (every third-order plan then refused
+/// mid-move) or clamped silently.
+#[test]
+fn c24_zero_jerk_limit() {
+    let e = config_error(|c| c.jerk = armctl::control::JerkLimits::Given(vec![0.0, 100.0, 100.0, 100.0, 100.0, 100.0]));
+    assert!(matches!(e, ControlError::InvalidConfig { joint: Some(0), quantity: "max_jerk", .. }), "{e:?}");
+    shows("C24", &e, "joint 0: max_jerk = 0 is invalid: must lie in [1e-8, 1e8] rad/s³");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

@@ -98,7 +98,7 @@ fn chained_moves_are_one_smooth_motion() {
     c.move_to(&p1, Some(&v1)).unwrap();
     let second = c.move_to(&p2, None).unwrap();
     // the second was checked from where the first ends
-    assert!((second.trajectory.profile(0).unwrap().at(0.0).velocity - v1[0]).abs() < 1e-12);
+    assert!((second.trajectory.at(0.0)[0].velocity - v1[0]).abs() < 1e-12);
     let mut last = c.reference().to_vec();
     let mut t = 0.0;
     let mut boundaries = 0;

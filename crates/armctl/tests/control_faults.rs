@@ -15,18 +15,19 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::arm::{ArmModel, Payload};
-use armctl::control::{ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason};
+use armctl::control::{ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason, JerkLimits};
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig, PlantState};
 
 const QP: [f64; 6] = [0.0, 0.5, -0.8, 0.0, 0.3, 0.0];
 const INJECT: usize = 300;
 /// The torque-rate limit every test runs with, N·m/s: 5 N·m a tick at 1 kHz, a full swing of
-/// the PUMA's stall torques (97.6–186.4 N·m) in 40–75 ms. At 1000 N·m/s (what some research
-/// arms accept) the moves home of these tests fault with `TooManyReplans`: the plans'
-/// acceleration steps ask for torque steps the limit spreads over tens of ms, and the
-/// supervisor reads the lag as a weak joint (see docs/faults.md).
+/// the PUMA's stall torques (97.6–186.4 N·m) in 40–75 ms. The plans are third order, their
+/// jerk limits derived from it (`JerkLimits::FromTorqueRate`).
 const RATE: f64 = 5000.0;
+/// The slow drives' torque-rate limit, N·m/s (what some research arms accept): 1 N·m a tick;
+/// see [`slow_drives_moves_home`].
+const SLOW_RATE: f64 = 1000.0;
 
 fn target() -> [f64; 6] {
     let mut q = QP;
@@ -59,6 +60,10 @@ struct Sim {
     last: [f64; 6],
     /// Whether the test applied the brakes because the controller asked.
     braked: bool,
+    /// The torque-rate limit, N·m/s.
+    rate: f64,
+    /// Ticks on which some joint's command moved by the whole rate limit (it bound).
+    rate_bound: usize,
 }
 
 impl Sim {
@@ -68,12 +73,17 @@ impl Sim {
 
     /// The same with the controller's configuration changed by `change`.
     fn with(change: impl FnOnce(&mut ControllerConfig)) -> Self {
+        Self::configured(ControllerConfig::paper(), RATE, change)
+    }
+
+    /// `base` with the 20 ms hover and the torque-rate limit `rate` (N·m/s), then `change`.
+    fn configured(base: ControllerConfig, rate: f64, change: impl FnOnce(&mut ControllerConfig)) -> Self {
         let arm = ArmModel::puma560();
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&QP, &[0.0; 6]).unwrap();
-        let mut cfg = ControllerConfig::paper();
+        let mut cfg = base;
         cfg.supervisor.replan_latency = 0.02;
-        cfg.max_torque_rate = Some(vec![RATE; 6]);
+        cfg.max_torque_rate = Some(vec![rate; 6]);
         change(&mut cfg);
         let mut ctl = Controller::new(arm, cfg).unwrap();
         let m = plant.measure();
@@ -83,7 +93,7 @@ impl Sim {
         let tmax = ctl.max_torque().to_vec();
         let mut last = [0.0; 6];
         last.copy_from_slice(&tau0);
-        Self { plant, ctl, k: 0, events: Vec::new(), tmax, worst_ratio: 0.0, worst_step: 0.0, last, braked: false }
+        Self { plant, ctl, k: 0, events: Vec::new(), tmax, worst_ratio: 0.0, worst_step: 0.0, last, braked: false, rate, rate_bound: 0 }
     }
 
     /// One period: `reading` may change the measurement (and its time) or skip the update
@@ -96,6 +106,8 @@ impl Sim {
         if reading(self.k, &mut m, &mut t) {
             match self.ctl.update(t, &m) {
                 Ok(u) => {
+                    let limit = self.rate * self.ctl.dt();
+                    self.rate_bound += (0..6).any(|j| (u[j] - self.last[j]).abs() >= limit * (1.0 - 1e-9)) as usize;
                     for j in 0..6 {
                         assert!(u[j].is_finite(), "tick {}: joint {j} command {}", self.k, u[j]);
                         self.worst_ratio = self.worst_ratio.max(u[j].abs() / self.tmax[j]);
@@ -132,24 +144,47 @@ impl Sim {
 
     /// The fault gone: clear it, move home; the arm must get there (within 5 mrad).
     fn recover(&mut self) {
+        if let Err(e) = self.try_home() {
+            panic!("home: {e}");
+        }
+    }
+
+    /// [`Sim::recover`], saying what went wrong instead of failing.
+    fn try_home(&mut self) -> Result<(), String> {
         if self.braked {
             self.plant.set_brakes(false);
             self.braked = false;
         }
         self.ctl.clear_fault();
-        assert_ne!(self.ctl.state(), ControlState::Fault);
-        self.ctl.move_to(&QP, None).expect("a move home after the fault");
+        if self.ctl.state() == ControlState::Fault {
+            return Err("still in fault after clear_fault".into());
+        }
+        let from = self.events.len();
+        self.ctl.move_to(&QP, None).map_err(|e| format!("a move home after the fault refused: {e}"))?;
         self.run(5000, &mut |_, _, _| true, &mut |_, _, _| {});
-        assert_eq!(self.ctl.state(), ControlState::Holding, "home: {:?}", self.events.last());
+        if self.ctl.state() != ControlState::Holding {
+            let fault = self.events[from..].iter().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason.name()) } else { None });
+            return Err(format!("{:?} ({})", self.ctl.state(), fault.unwrap_or("no fault")));
+        }
         let q = self.plant.state().q;
         for j in 0..6 {
-            assert!((q[j] - QP[j]).abs() < 5e-3, "joint {j} at {} not home {}", q[j], QP[j]);
+            if (q[j] - QP[j]).abs() >= 5e-3 {
+                return Err(format!("joint {j} at {} not home {}", q[j], QP[j]));
+            }
         }
+        Ok(())
     }
 
     fn report(&self, fault: &str, detected: Option<f64>, state: &str, lost: &str) {
         // from the first faulty tick (plant time (INJECT + 1) ms)
-        let after = detected.map_or("none needed".to_string(), |t| format!("{:.0} ms", (t - (INJECT + 1) as f64 * 1e-3) * 1e3));
+        let after = detected.map_or("none needed".to_string(), |t| {
+            let after = t - (INJECT + 1) as f64 * 1e-3;
+            if after >= 0.0 {
+                format!("{:.0} ms", after * 1e3)
+            } else {
+                format!("(an alarm {:.0} ms before it)", -after * 1e3)
+            }
+        });
         // the cause: the first fault's variant and joint
         let cause = match self.first_fault() {
             Some((_, reason)) => {
@@ -164,7 +199,7 @@ impl Sim {
         };
         eprintln!("| {fault} | {after} | {cause} | {state} | {lost} | {:.2} | {:.1} |", self.worst_ratio, self.worst_step);
         assert!(self.worst_ratio <= 1.0 + 1e-12, "a command beyond its limit: {}", self.worst_ratio);
-        let step = RATE * self.ctl.dt();
+        let step = self.rate * self.ctl.dt();
         assert!(self.worst_step <= step * (1.0 + 1e-9), "a command step of {} N·m beyond the rate limit's {step} N·m", self.worst_step);
     }
 }
@@ -408,4 +443,75 @@ fn update_time_going_back() {
     assert_eq!(s.ctl.state(), ControlState::Holding);
     assert!(s.first_fault().is_none());
     s.report("update time 10 ms back", Some((INJECT + 1) as f64 * 1e-3), "refused (Err), the move goes on and arrives", "nothing");
+}
+
+/// Slow drives: a torque-rate limit of 1000 N·m/s (1 N·m a tick). Five of the runs above,
+/// each then moving home, under the default scheme and the paper's, planned third order (the
+/// jerk limits derived from the rate) and second order. The default scheme in third order must
+/// bring the arm home in every one with every command step within the limit; the others are
+/// reported (docs/faults.md). Catches third-order plans not taken where the rate limit is
+/// given, a replan or hover stepping the acceleration the drive cannot follow, and a rate
+/// limit broken on the way.
+#[test]
+fn slow_drives_moves_home() {
+    type Run = fn(&mut Sim);
+    let scenarios: [(&str, Run); 5] = [
+        ("no fault: the move out, then home", |s| s.run(2000, &mut good, &mut |_, _, _| {})),
+        ("3 kg picked up mid-move", |s| {
+            s.run(INJECT, &mut good, &mut |_, _, _| {});
+            s.plant.set_payload(Payload::from_components(3.0, [0.0, 0.0, 0.05], [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+            s.run(4000, &mut good, &mut |_, _, _| {});
+        }),
+        ("joint 0 stalls on an obstacle 20 mrad ahead", |s| {
+            s.run(INJECT, &mut good, &mut |_, _, _| {});
+            let wall = s.plant.state().q[0] + 0.02;
+            let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
+            s.run(1500, &mut good, &mut obstacle);
+        }),
+        ("update 50 ms late (49 ticks missed)", |s| {
+            s.run(INJECT, &mut good, &mut |_, _, _| {});
+            s.run(49, &mut |_, _, _| false, &mut |_, _, _| {});
+            s.run(300, &mut good, &mut |_, _, _| {});
+        }),
+        ("tachometer of joint 0 reads 0 while it turns", |s| {
+            s.run(INJECT, &mut good, &mut |_, _, _| {});
+            s.run(
+                100,
+                &mut |_, m, _| {
+                    m.velocity[0] = 0.0;
+                    true
+                },
+                &mut |_, _, _| {},
+            );
+            s.run(200, &mut good, &mut |_, _, _| {});
+        }),
+    ];
+    let configs: [(&str, fn() -> ControllerConfig, bool); 4] =
+        [("default, third order", ControllerConfig::model, true), ("default, second order", ControllerConfig::model, false), ("paper, third order", ControllerConfig::paper, true), ("paper, second order", ControllerConfig::paper, false)];
+    eprintln!("| run at {SLOW_RATE} N·m/s | {} |", configs.map(|c| c.0).join(" | "));
+    let mut failures = Vec::new();
+    for (name, scenario) in scenarios {
+        let mut cells = Vec::new();
+        for (config, base, third) in configs {
+            let mut s = Sim::configured(base(), SLOW_RATE, |c| {
+                if !third {
+                    c.jerk = JerkLimits::SecondOrder;
+                }
+            });
+            assert_eq!(s.ctl.third_order(), third);
+            scenario(&mut s);
+            let home = s.try_home();
+            let alarms = s.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
+            let step_ok = s.worst_step <= SLOW_RATE * s.ctl.dt() * (1.0 + 1e-9);
+            cells.push(match &home {
+                Ok(()) => format!("home; {alarms} alarms, the rate limit bound {} ticks", s.rate_bound),
+                Err(e) => format!("not home: {e}; {alarms} alarms"),
+            });
+            if third && config.starts_with("default") && (home.is_err() || !step_ok) {
+                failures.push(format!("{name}: {:?}, largest step {} N·m", home, s.worst_step));
+            }
+        }
+        eprintln!("| {name} | {} |", cells.join(" | "));
+    }
+    assert!(failures.is_empty(), "the default scheme in third order at {SLOW_RATE} N·m/s: {failures:?}");
 }

@@ -292,3 +292,46 @@ fn the_default_scheme_tick_does_not_allocate() {
     assert!(count(&|k| matches!(k, EventKind::Started { .. })) >= 3);
     assert!(count(&|k| matches!(k, EventKind::PayloadEstimate { .. })) >= 3);
 }
+
+/// Feedback through the mass matrix (`servo.coupled_feedback`): on the built-in PUMA 560 with
+/// 4 kg at the flange the controller was not told of, a move of the shoulder (joint 1) alone;
+/// the elbow (joint 2), planned to stay still, is pushed off by the reaction of joint 1's
+/// corrections through the coupled inertia (M₁₂) where each joint's servo sees only its own
+/// error, and is held closer where the corrections go out through the mass matrix (joint 2's
+/// row then carries M₂₁·J₁⁻¹ of joint 1's term). Measured on the plant's link positions.
+/// Catches the matrix not applied (the two runs the same), applied transposed (`J⁻¹·M`) or
+/// with the wrong sign (joint 2's error then grows).
+#[test]
+fn coupled_feedback_holds_a_still_joint_against_its_neighbours_corrections() {
+    use armctl::arm::Payload;
+    use armctl::experiment::{run, Move, RunOptions};
+    use armctl::sim::{Plant, PlantConfig};
+    let arm = ArmModel::puma560();
+    let mut target = Q0;
+    target[1] += 0.6;
+    let worst = |coupled: bool| {
+        let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
+        plant.reset(&Q0, &[0.0; 6]).unwrap();
+        plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+        let mut config = ControllerConfig::default();
+        config.servo.coupled_feedback = coupled;
+        let mut c = Controller::new(arm.clone(), config).unwrap();
+        let r = run(&mut plant, &mut c, &[Move::to(&target)], &RunOptions { max_duration: 5.0, settle: Some(0.3) }).unwrap();
+        let mut worst = [0.0f64; 6];
+        for k in r.ticks.iter().filter(|k| k.state == ControlState::Moving) {
+            for j in 0..6 {
+                worst[j] = worst[j].max((k.reference[j].position - k.link_position[j]).abs());
+            }
+        }
+        eprintln!("coupled {coupled}: worst tracking error per joint (rad) {worst:.6?}");
+        worst
+    };
+    let (diagonal, coupled) = (worst(false), worst(true));
+    // 1.5 against 4.3 mrad; M's transpose scaled instead (J⁻¹·M) gives 2.6
+    assert!(coupled[2] < 0.5 * diagonal[2], "joint 2: {} rad coupled, {} rad diagonal", coupled[2], diagonal[2]);
+    // the wrist, still and hardly coupled to the shoulder here, is left alone (J⁻¹·M pushes
+    // joint 4 by 0.7 mrad)
+    for j in 3..6 {
+        assert!(coupled[j] < 1e-4, "joint {j}: {} rad", coupled[j]);
+    }
+}

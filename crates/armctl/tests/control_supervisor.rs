@@ -47,7 +47,7 @@ fn quadratic_acceleration(pts: &[(f64, f64)]) -> f64 {
 fn nominal() -> DynTrajectory {
     let mut probe = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     probe.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    probe.move_to(&target(), None).unwrap().trajectory
+    *probe.move_to(&target(), None).unwrap().trajectory.second().unwrap()
 }
 
 /// m_crit of the move: the lightest payload that makes its nominal plan infeasible.

@@ -44,6 +44,15 @@ fn third_order_planner_inputs() {
     assert!(seen > 2_000, "only {seen} moderate problems in 50 000 inputs");
 }
 
+/// The waypoint planners of both orders: a panic, a section that the single-plan checks find
+/// off its waypoint or beyond a limit, a fixed pass-through velocity not kept.
+#[test]
+fn waypoint_inputs() {
+    drive("waypoints", 16, 3_000, 400, |b| {
+        fuzz_cases::waypoints_case(b);
+    });
+}
+
 /// Any panic of the controller, a NaN or an over-limit command, an untyped refusal, a refused
 /// call that changed the state, an accepted move that does not end at its target.
 #[test]

@@ -51,7 +51,7 @@ fn ruckig3<const N: usize>(rng: &mut StdRng, per_direction: bool) -> JerkProblem
 }
 
 fn exact() -> JerkOptions {
-    JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false }
+    JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false }
 }
 
 /// rsruckig's duration for the same problem, `None` where it fails.
@@ -229,7 +229,7 @@ fn paper_relaxes_the_joint_whose_blocked_interval_holds_the_time() {
     let ex = plan_jerk(&p, &exact()).unwrap();
     assert!((ex.duration() - hi).abs() < 1e-9 * hi, "exact waits for the blocked interval's end: {} vs {hi}", ex.duration());
     check(&p, &ex).unwrap();
-    let paper = plan_jerk(&p, &JerkOptions { synchronization: Synchronization::Paper, reject_illogical: true }).unwrap();
+    let paper = plan_jerk(&p, &JerkOptions { synchronization: Synchronization::Paper, reject_illogical: true, phase: false }).unwrap();
     assert!((paper.duration() - t0).abs() < 1e-9 * t0, "{} vs {t0}", paper.duration());
     assert_eq!(paper.relaxed(), [false, true]);
     assert!(!paper.extended());
@@ -322,7 +322,7 @@ fn a_start_beyond_the_limits_is_braked() {
     p.acceleration = [3.0, 0.0, -0.5];
     p.velocity = [0.5, -2.5, 0.95];
     for sync in [Synchronization::Exact, Synchronization::Paper] {
-        let tr = plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: false }).unwrap();
+        let tr = plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: false, phase: false }).unwrap();
         check(&p, &tr).unwrap();
     }
 }
@@ -350,7 +350,7 @@ fn dyn_plans_equal_const_plans() {
         ma[..5].copy_from_slice(&p.min_acceleration.unwrap());
         d.min_velocity = Some(mv);
         d.min_acceleration = Some(ma);
-        for o in [exact(), JerkOptions { synchronization: Synchronization::Paper, reject_illogical: false }] {
+        for o in [exact(), JerkOptions { synchronization: Synchronization::Paper, reject_illogical: false, phase: false }] {
             let a = plan_jerk(&p, &o).unwrap();
             let b = plan_jerk_dyn(&d, &o).unwrap();
             assert_eq!(a.duration().to_bits(), b.duration().to_bits());
@@ -384,7 +384,7 @@ fn wide_random_problems_are_planned_or_refused_by_name() {
             p.target_acceleration[i] = if rng.random_bool(0.5) { 0.0 } else { u(&mut rng, -1.0, 1.0).clamp(-p.max_acceleration[i], p.max_acceleration[i]) };
         }
         let sync = if rng.random_bool(0.5) { Synchronization::Exact } else { Synchronization::Paper };
-        match plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: rng.random_bool(0.5) }) {
+        match plan_jerk(&p, &JerkOptions { synchronization: sync, reject_illogical: rng.random_bool(0.5), phase: false }) {
             Ok(tr) => {
                 check(&p, &tr).unwrap_or_else(|e| panic!("{e}: {p:?}"));
                 planned += 1;
@@ -497,4 +497,198 @@ fn a_start_on_the_velocity_limit_pushing_out_is_braked() {
         check(&p, &tr).unwrap();
         assert!((tr.duration() - t0).abs() <= 1e-6 * t0, "a0 {}: {} vs {t0}", p.acceleration[0], tr.duration());
     }
+}
+
+/// rsruckig's phase-synchronised plan of `p`: its duration and whether it follows the straight
+/// line (Ruckig falls back to time synchronisation where the line costs time).
+fn theirs_phase<const N: usize>(p: &JerkProblem<N>) -> Option<(f64, bool)> {
+    use rsruckig::prelude::{DataArrayOrVec, IgnoreErrorHandler, InputParameter, Ruckig, Synchronization as RSync, Trajectory as RTrajectory};
+    let mut otg = Ruckig::<N, IgnoreErrorHandler>::new(None, 0.001);
+    let mut traj = RTrajectory::<N>::new(None);
+    let mut inp = InputParameter::<N>::new(None);
+    for i in 0..N {
+        inp.current_position[i] = p.position[i];
+        inp.current_velocity[i] = p.velocity[i];
+        inp.current_acceleration[i] = p.acceleration[i];
+        inp.target_position[i] = p.target_position[i];
+        inp.target_velocity[i] = p.target_velocity[i];
+        inp.target_acceleration[i] = p.target_acceleration[i];
+        inp.max_velocity[i] = p.max_velocity[i];
+        inp.max_acceleration[i] = p.max_acceleration[i];
+        inp.max_jerk[i] = p.max_jerk[i];
+    }
+    inp.synchronization = RSync::Phase;
+    otg.calculate(&inp, &mut traj).ok()?;
+    let d = traj.get_duration();
+    let mut on = true;
+    for k in 1..16 {
+        let mut pos = DataArrayOrVec::<f64, N>::new(None, 0.0);
+        traj.at_time(d * k as f64 / 16.0, &mut Some(&mut pos), &mut None, &mut None, &mut None, &mut None);
+        on &= off_line(p, |i| pos[i]) <= 1e-7;
+    }
+    Some((d, on))
+}
+
+/// How far the positions `at` (rad, per joint) are from the straight line from the start to
+/// the target: the largest distance of a joint from where the longest-moving joint's fraction
+/// of its own displacement puts it (rad).
+fn off_line<const N: usize>(p: &JerkProblem<N>, at: impl Fn(usize) -> f64) -> f64 {
+    let d = |i: usize| p.target_position[i] - p.position[i];
+    let r = (0..N).max_by(|&x, &y| d(x).abs().total_cmp(&d(y).abs())).unwrap();
+    let s = (at(r) - p.position[r]) / d(r);
+    (0..N).map(|i| (at(i) - (p.position[i] + s * d(i))).abs()).fold(0.0, f64::max)
+}
+
+/// Problems whose start and target states lie along the displacement (each joint's velocity
+/// and acceleration the same multiple of its own displacement), limits as Ruckig's tests draw
+/// them and large enough for the start (no brake) and the target state.
+fn collinear3(rng: &mut StdRng) -> JerkProblem<3> {
+    let pos = Normal::new(0.0, 4.0).unwrap();
+    let ratio = Normal::new(0.0, 0.2).unwrap();
+    let lim = Uniform::new(0.1, 12.0).unwrap();
+    let mut p = JerkProblem::<3>::rest_to_rest([0.0; 3], [0.0; 3], [1.0; 3], [1.0; 3], [1.0; 3]);
+    let moving = rng.random_bool(0.5);
+    let (sv0, sa0, svf) = if moving { (ratio.sample(rng), ratio.sample(rng), f64::abs(ratio.sample(rng))) } else { (0.0, 0.0, 0.0) };
+    for i in 0..3 {
+        p.position[i] = pos.sample(rng);
+        p.target_position[i] = pos.sample(rng);
+        let d = p.target_position[i] - p.position[i];
+        p.velocity[i] = sv0 * d;
+        p.acceleration[i] = sa0 * d;
+        p.target_velocity[i] = svf * d;
+        // limits that hold the start (no brake: phase synchronisation leaves a brake to each
+        // joint) and the target
+        p.max_jerk[i] = lim.sample(rng);
+        p.max_acceleration[i] = lim.sample(rng) + p.acceleration[i].abs();
+        let coast = p.velocity[i].abs() + p.acceleration[i] * p.acceleration[i] / (2.0 * p.max_jerk[i]);
+        p.max_velocity[i] = lim.sample(rng) + p.target_velocity[i].abs().max(coast);
+    }
+    p
+}
+
+/// Phase synchronisation on 2000 problems along the line: every plan is phase-synchronised (but
+/// where the line would have to brake: then the ordinary plan, counted), passes the independent checks, stays on the line at 31 instants, takes no less than the
+/// time-synchronised plan (which is the least common duration), and where Ruckig's own phase
+/// synchronisation finds the line (rsruckig) lasts as long as Ruckig's to 1e-9. Catches a line
+/// limit taken from the wrong end for a joint moving backward (a joint past its limit: the
+/// checks), a joint's copy of the parameter's profile scaled wrongly (off the line, or off its
+/// target), and a line slower than it need be (longer than Ruckig's).
+#[test]
+fn phase_synchronised_plans_follow_the_line() {
+    let mut rng = StdRng::seed_from_u64(15);
+    let (mut matched, mut worst, mut fallbacks) = (0, 0.0f64, 0);
+    let phase = JerkOptions { phase: true, ..exact() };
+    for k in 0..2000 {
+        let p = collinear3(&mut rng);
+        let tr = plan_jerk(&p, &phase).unwrap_or_else(|e| panic!("#{k}: {e}\n{p:?}"));
+        if !tr.phase_synchronized() {
+            // the line itself would have to brake (its jerk, the slowest joint's, cannot
+            // bring the start acceleration to zero before a joint passes its velocity limit):
+            // the ordinary plan
+            assert_eq!(tr, plan_jerk(&p, &exact()).unwrap(), "#{k}");
+            fallbacks += 1;
+            continue;
+        }
+        check(&p, &tr).unwrap_or_else(|e| panic!("#{k}: {e}\n{p:?}"));
+        for q in 1..32 {
+            let t = tr.duration() * q as f64 / 32.0;
+            let s = tr.at(t);
+            let off = off_line(&p, |i| s[i].position);
+            assert!(off <= 1e-9 * (1.0 + p.position.iter().chain(&p.target_position).fold(0.0f64, |m, x| m.max(x.abs()))), "#{k}: {off} rad off the line at {t}");
+        }
+        let time = plan_jerk(&p, &exact()).unwrap();
+        assert!(tr.duration() >= time.duration() * (1.0 - 1e-12), "#{k}: phase {} shorter than time synchronisation {} (Ruckig's: {:?}; minimum times {:?}, blocked {:?})\n{p:?}", tr.duration(), time.duration(), theirs(&p), time.min_durations(), time.blocked_intervals());
+        if let Some((d, true)) = theirs_phase(&p) {
+            matched += 1;
+            worst = worst.max((tr.duration() - d).abs() / d.max(1.0));
+        }
+    }
+    eprintln!("phase: {fallbacks} of 2000 not on the line (the line must brake); {matched} on Ruckig's line too; worst relative difference {worst:e}");
+    assert!(fallbacks < 200, "{fallbacks} fallbacks");
+    assert!(matched > 200, "Ruckig found the line in only {matched} problems");
+    assert!(worst <= 1e-9, "durations differ from Ruckig's phase synchronisation by {worst}");
+}
+
+/// Off the line (one joint's start velocity not along its displacement) phase synchronisation
+/// is not possible: the plan is the one the policy makes without it, bit for bit. Catches a
+/// line check that lets such states through (a joint would then start at the line's velocity,
+/// not its own) and a fallback that differs from the ordinary plan.
+#[test]
+fn phase_synchronisation_off_the_line_falls_back_to_the_policy() {
+    let mut rng = StdRng::seed_from_u64(16);
+    for k in 0..500 {
+        let mut p = collinear3(&mut rng);
+        p.velocity[1] += 0.05 * (1.0 + p.velocity[1].abs());
+        for sync in [Synchronization::Exact, Synchronization::Paper] {
+            let plain = JerkOptions { synchronization: sync, reject_illogical: false, phase: false };
+            let a = plan_jerk(&p, &JerkOptions { phase: true, ..plain });
+            let b = plan_jerk(&p, &plain);
+            match (a, b) {
+                (Ok(a), Ok(b)) => {
+                    assert!(!a.phase_synchronized(), "#{k}");
+                    assert_eq!(a, b, "#{k}: the fallback differs from the plan without phase");
+                }
+                (Err(a), Err(b)) => assert_eq!(a, b),
+                (a, b) => panic!("#{k}: {a:?} against {b:?}"),
+            }
+        }
+    }
+}
+
+/// Problem 63841 of the 3-joint per-direction cell of the Ruckig C++ benchmark
+/// (`bench/planner_vs_ruckig_cpp.py`, seed 1): joint 0 moves at +1.53 rad/s with −0.63 rad/s²
+/// toward a target it must reach at −1.07 rad/s, its jerk limit 0.10 rad/s³, so the highest
+/// end position rises past the target just after the least time the target velocity takes
+/// (7.49 s), falls back below it at 8.24 s and rises again at 19.64 s. Step one's root search
+/// over the whole stretch found the last crossing (19.64 s); Ruckig's minimum is 7.49 s.
+/// Catches a step one that misses a short window of durations right after the least.
+#[test]
+fn a_short_window_right_after_the_least_time_is_found() {
+    let mut p = JerkProblem::<3>::rest_to_rest([0.0; 3], [0.0; 3], [1.0; 3], [1.0; 3], [1.0; 3]);
+    p.position = [-2.5573509046745833, -1.3277985412667355, 2.823972778392529];
+    p.velocity = [1.525978821124315, -0.6030734683460012, -0.09788168849771278];
+    p.acceleration = [-0.6347960185474099, -0.4662602032005192, 1.127697828830778];
+    p.target_position = [-3.6782455196092005, -4.64918672464749, 2.174727013652361];
+    p.target_velocity = [-1.0685247162280926, 0.0, -0.1129067917156659];
+    p.target_acceleration = [0.0, 0.0, -0.038277387322957185];
+    p.max_velocity = [3.8734165309826354, 7.329031060191526, 5.449386248592353];
+    p.min_velocity = Some([-1.238717911063723, -7.74228509165285, -6.1572207298858705]);
+    p.max_acceleration = [4.607434423437648, 3.750787833098945, 9.256023085687316];
+    p.min_acceleration = Some([-4.1734744246641915, -2.4307198256664906, -8.3022369643953]);
+    p.max_jerk = [0.10261480048546917, 9.552973343230226, 0.7008603348691453];
+    let tr = plan_jerk(&p, &exact()).unwrap();
+    check(&p, &tr).unwrap();
+    let want = theirs(&p).expect("Ruckig plans it");
+    assert!((tr.duration() - want).abs() <= 1e-9 * want, "{} against Ruckig's {want}", tr.duration());
+    assert!((tr.min_durations()[0] - 7.488886522283795).abs() < 1e-9, "{:?}", tr.min_durations());
+    let (lo, hi) = tr.blocked_intervals()[0][0].expect("the blocked stretch after the window");
+    assert!(lo > 8.0 && lo < 8.5 && (hi - 19.643).abs() < 1e-3, "blocked ({lo}, {hi})");
+}
+
+/// A slow joint (jerk 0.23 rad/s³) whose lowest end position enters the feasible side at its
+/// least time, leaves it at 4.71 s and enters again at 9.09 s, beside one whose least time
+/// (4.11 s) falls in that first window: problem 61114 of the 7-joint cell of the Ruckig C++
+/// benchmark (joints 4 and 6). The window's end was searched for from the least time itself,
+/// where the end position lies within rounding of the target, and the bracket closed there: the
+/// window had no width and the plan took 9.09 s for Ruckig's 4.11 s. Catches a root bracketed
+/// from a point where f is zero to rounding rather than from the samples either side.
+#[test]
+fn a_window_that_starts_at_the_least_time_keeps_its_width() {
+    let mut p = JerkProblem::<2>::rest_to_rest([0.0; 2], [0.0; 2], [1.0; 2], [1.0; 2], [1.0; 2]);
+    p.position = [-3.4264324676051996, 5.125940178791954];
+    p.velocity = [-1.2426839218765227, -1.5844777130683718];
+    p.acceleration = [0.8027904692183205, 1.096310284248186];
+    p.target_position = [-3.6078399776698338, -0.3068191755550642];
+    p.target_velocity = [1.0104974110898952, 0.3922424058172984];
+    p.target_acceleration = [0.49677881123602124, 0.0];
+    p.max_velocity = [9.503842473264248, 8.250358163203918];
+    p.max_acceleration = [11.79325234286321, 6.855750449640834];
+    p.max_jerk = [0.22876419684920812, 2.2141044673825485];
+    let tr = plan_jerk(&p, &exact()).unwrap();
+    check(&p, &tr).unwrap();
+    let want = theirs(&p).expect("Ruckig plans it");
+    assert!((tr.duration() - want).abs() <= 1e-9 * want, "{} against Ruckig's {want}", tr.duration());
+    assert!((tr.duration() - 4.105926149925241).abs() < 1e-9, "{}", tr.duration());
+    let (lo, hi) = tr.blocked_intervals()[0][0].expect("the blocked stretch after the window");
+    assert!((lo - 4.70584).abs() < 1e-4 && (hi - 9.09147).abs() < 1e-4, "blocked ({lo}, {hi})");
 }

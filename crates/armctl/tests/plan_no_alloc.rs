@@ -176,3 +176,35 @@ fn third_order_plan_and_sample_without_allocation() {
     assert!(acc.is_finite());
     assert_eq!(after - before, 0, "allocations while planning or sampling third order");
 }
+
+/// Waypoint plans of both orders into slots made beforehand, and phase synchronisation,
+/// allocate nothing (the search and its scratch plans live on the stack).
+#[test]
+fn waypoint_and_phase_plans_without_allocation() {
+    use armctl::plan::{plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory};
+    let mut p2 = DynProblem::new(3);
+    p2.target_position[..3].copy_from_slice(&[1.0, -0.5, 0.3]);
+    p2.max_velocity[..3].copy_from_slice(&[1.0, 1.0, 2.0]);
+    p2.max_acceleration[..3].copy_from_slice(&[2.0, 1.0, 3.0]);
+    let mut p3 = DynJerkProblem::new(3);
+    p3.target_position = p2.target_position;
+    p3.max_velocity = p2.max_velocity;
+    p3.max_acceleration = p2.max_acceleration;
+    p3.max_jerk[..3].copy_from_slice(&[8.0, 5.0, 10.0]);
+    let wps = [Waypoint::new(&[0.4, 0.2, -0.1]), Waypoint::new(&[0.8, -0.3, 0.2])];
+    let options = WaypointOptions { sweeps: 1, ..Default::default() };
+    let mut out2 = Box::<WaypointTrajectory>::default();
+    let mut out3 = Box::<JerkWaypointTrajectory>::default();
+    let phase = JerkOptions { phase: true, synchronization: Synchronization::Exact, ..Default::default() };
+    let mut slot = DynJerkTrajectory::default();
+    let before = allocations();
+    plan_waypoints(&WaypointProblem { problem: p2, waypoints: &wps }, &options, &mut out2).expect("plannable");
+    plan_waypoints_jerk(&JerkWaypointProblem { problem: p3, waypoints: &wps }, &options, &mut out3).expect("plannable");
+    plan_jerk_dyn_into(&p3, &phase, &mut slot).expect("plannable");
+    let mut states = [JerkState::default(); 3];
+    out3.at_into(0.5, &mut states);
+    let after = allocations();
+    assert!(slot.phase_synchronized());
+    assert!(out2.duration() > 0.0 && out3.duration() > out2.duration() * 0.5 && states[0].position.is_finite());
+    assert_eq!(after - before, 0, "allocations while planning through waypoints or in phase");
+}

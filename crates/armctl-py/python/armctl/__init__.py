@@ -55,6 +55,7 @@ from armctl._native import (
     FileError,
     IkError,
     JerkTrajectory,
+    JerkWaypointTrajectory,
     KinematicsError,
     Log,
     ModelError,
@@ -86,6 +87,7 @@ __all__ = [
     "Planner",
     "Trajectory",
     "JerkTrajectory",
+    "JerkWaypointTrajectory",
     "plan_waypoints",
     "WaypointTrajectory",
     # the arm

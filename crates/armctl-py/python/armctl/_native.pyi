@@ -170,6 +170,7 @@ class Planner:
         acceleration: ArrayLike | None = None,
         target_acceleration: ArrayLike | None = None,
         max_jerk: None = None,
+        phase: Literal[False] = False,
     ) -> Trajectory:
         """Plans one motion with this planner's options (rad, rad/s, rad/s²; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); with `max_jerk` (rad/s³) third order, a JerkTrajectory (`acceleration`, `target_acceleration` rad/s²; the planner's shape, daring_fraction and forbid_overspeed must be their defaults); without it a non-zero acceleration is refused; raises PlanError."""
     @overload
@@ -188,6 +189,7 @@ class Planner:
         acceleration: ArrayLike | None = None,
         target_acceleration: ArrayLike | None = None,
         max_jerk: ArrayLike,
+        phase: bool = False,
     ) -> JerkTrajectory:
         """Plans one third-order motion with this planner's sync and reject_illogical (rad, rad/s, `acceleration` and `target_acceleration` rad/s², `max_jerk` rad/s³): a JerkTrajectory; raises PlanError."""
 
@@ -200,10 +202,10 @@ def plan(
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     position_limits: ArrayLike | None = None,
-    sync: _Sync = "paper",
+    sync: _Sync | None = None,
     shape: _Shape = "spread",
     daring_fraction: float = 0.8,
-    reject_illogical: bool = True,
+    reject_illogical: bool | None = None,
     forbid_overspeed: bool = False,
     min_velocity: ArrayLike | None = None,
     min_acceleration: ArrayLike | None = None,
@@ -211,8 +213,11 @@ def plan(
     acceleration: ArrayLike | None = None,
     target_acceleration: ArrayLike | None = None,
     max_jerk: None = None,
+    phase: Literal[False] = False,
+    waypoints: None = None,
+    waypoint_velocities: None = None,
 ) -> Trajectory:
-    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); with `max_jerk` (rad/s³) third order, a JerkTrajectory; without it a non-zero `acceleration` or `target_acceleration` (rad/s²) is refused; raises PlanError."""
+    """Plans a synchronised motion of 1 to 12 joints (rad, rad/s, rad/s²; limits `(dof, 2)` rad; `min_velocity` rad/s and `min_acceleration` rad/s²: negative per-direction lower limits, None = symmetric); with `max_jerk` (rad/s³) third order, a JerkTrajectory; with `waypoints` (rad) a movement through them; without `max_jerk` a non-zero `acceleration` or `target_acceleration` (rad/s²) is refused; raises PlanError."""
 @overload
 def plan(
     position: ArrayLike,
@@ -222,10 +227,10 @@ def plan(
     max_velocity: ArrayLike,
     max_acceleration: ArrayLike,
     position_limits: ArrayLike | None = None,
-    sync: _Sync = "paper",
+    sync: _Sync | None = None,
     shape: Literal["spread"] = "spread",
     daring_fraction: float = 0.8,
-    reject_illogical: bool = True,
+    reject_illogical: bool | None = None,
     forbid_overspeed: Literal[False] = False,
     min_velocity: ArrayLike | None = None,
     min_acceleration: ArrayLike | None = None,
@@ -233,8 +238,61 @@ def plan(
     acceleration: ArrayLike | None = None,
     target_acceleration: ArrayLike | None = None,
     max_jerk: ArrayLike,
+    phase: bool = False,
+    waypoints: None = None,
+    waypoint_velocities: None = None,
 ) -> JerkTrajectory:
-    """Plans a synchronised third-order (jerk-limited) motion of 1 to 12 joints from (`position` rad, `velocity` rad/s, `acceleration` rad/s²) to (`target_position`, `target_velocity`, `target_acceleration`) within the velocity (rad/s), acceleration (rad/s²) and jerk (`max_jerk`, rad/s³) limits: a JerkTrajectory. No shape, daring or overspeed in third order: `shape`, `daring_fraction` and `forbid_overspeed` other than their defaults raise PlanError; so do refused inputs (naming the joint)."""
+    """Plans a synchronised third-order (jerk-limited) motion of 1 to 12 joints from (`position` rad, `velocity` rad/s, `acceleration` rad/s²) to (`target_position`, `target_velocity`, `target_acceleration`) within the velocity (rad/s), acceleration (rad/s²) and jerk (`max_jerk`, rad/s³) limits: a JerkTrajectory; `phase=True`: on the straight line through joint space where the start and target states lie along it. No shape, daring or overspeed in third order: `shape`, `daring_fraction` and `forbid_overspeed` other than their defaults raise PlanError; so do refused inputs (naming the joint)."""
+@overload
+def plan(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    position_limits: ArrayLike | None = None,
+    sync: Literal["exact"] | None = None,
+    shape: _Shape = "spread",
+    daring_fraction: float = 0.8,
+    reject_illogical: Literal[False] | None = None,
+    forbid_overspeed: bool = False,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
+    *,
+    acceleration: None = None,
+    target_acceleration: None = None,
+    max_jerk: None = None,
+    phase: Literal[False] = False,
+    waypoints: ArrayLike,
+    waypoint_velocities: Sequence[ArrayLike | None] | None = None,
+) -> WaypointTrajectory:
+    """A movement through `waypoints` (rad), as `plan_waypoints` makes it (velocities rad/s, accelerations rad/s²): a WaypointTrajectory."""
+@overload
+def plan(
+    position: ArrayLike,
+    velocity: ArrayLike,
+    target_position: ArrayLike,
+    target_velocity: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    position_limits: ArrayLike | None = None,
+    sync: Literal["exact"] | None = None,
+    shape: Literal["spread"] = "spread",
+    daring_fraction: float = 0.8,
+    reject_illogical: Literal[False] | None = None,
+    forbid_overspeed: Literal[False] = False,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
+    *,
+    acceleration: ArrayLike | None = None,
+    target_acceleration: ArrayLike | None = None,
+    max_jerk: ArrayLike,
+    phase: Literal[False] = False,
+    waypoints: ArrayLike,
+    waypoint_velocities: Sequence[ArrayLike | None] | None = None,
+) -> JerkWaypointTrajectory:
+    """A third-order movement through `waypoints` (rad) within the velocity (rad/s), acceleration (rad/s²) and jerk (rad/s³) limits, as `plan_waypoints(..., max_jerk=...)` makes it: a JerkWaypointTrajectory."""
 
 class JerkTrajectory:
     """A synchronised third-order (jerk-limited) plan of up to 12 joints (rad or m, rad/s, rad/s², rad/s³, s): continuous acceleration, bounded jerk."""
@@ -266,6 +324,9 @@ class JerkTrajectory:
     @property
     def extended(self) -> bool:
         """Whether the paper policy had to take a duration beyond the slowest joint's minimum time."""
+    @property
+    def phase_synchronized(self) -> bool:
+        """Whether every joint follows the straight line from its start to its target in joint space (rad; `phase=True`)."""
     @property
     def sync(self) -> _Sync:
         """The synchronisation it was planned with: "exact" (every joint on its target at `duration`, s) or "paper"."""
@@ -500,6 +561,8 @@ class _ControllerConfig(TypedDict, total=False):
     # the identified payload's torque (N·m) added to the feed-forward once its estimate is ready
     payload_feedforward: bool
     gain_schedule: bool
+    # the PID terms, over each joint's inertia, mapped to torques by the nominal mass matrix
+    coupled_feedback: bool
     supervisor_mode: Literal["feasibility", "paper"]
     # servo
     gains: Literal["tuned", "paper", "torque"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint
@@ -511,6 +574,7 @@ class _ControllerConfig(TypedDict, total=False):
     acceleration_feedforward: bool
     bumpless_time_constant: float  # s
     integral_deadband: float  # rad
+    integral_closing_horizon: float  # s
     # supervisor
     supervisor: bool
     alarm_action: Literal["replan", "abort"]
@@ -534,6 +598,7 @@ class _ControllerConfig(TypedDict, total=False):
     acceleration_defaults: Literal["start_pose", "per_move"]
     stale_after: float  # s
     max_torque_rate: ArrayLike  # N·m/s, one per joint
+    max_jerk: ArrayLike | Literal["second_order"] | None  # rad/s³, one per joint
     stall_ticks: int
 
 class PayloadEstimate:
@@ -570,9 +635,9 @@ class Controller:
         **config: Unpack[_ControllerConfig],
     ) -> None:
         """`dt` s; limits per joint (rad/s, rad/s², N·m; None: from the arm); `**config`: the core's ControllerConfig."""
-    def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Trajectory:
-        """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its plan."""
-    def move_to_pose(self, pose: _Pose, frame: str | None = None) -> Trajectory:
+    def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Trajectory | JerkTrajectory:
+        """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its plan (a `JerkTrajectory` where the controller plans third order)."""
+    def move_to_pose(self, pose: _Pose, frame: str | None = None) -> Trajectory | JerkTrajectory:
         """Queue a move of the flange (or named `frame` on the last link) to `pose` (base frame, m) through inverse kinematics, arriving at rest."""
     def update(self, t: float, position: ArrayLike, velocity: ArrayLike, measurement_time: float | None = None) -> _F64:
         """One tick at time `t` (s) with the measured `position` (rad), `velocity` (rad/s): the torque command (N·m)."""
@@ -636,8 +701,14 @@ class Controller:
     def payload_estimate(self) -> PayloadEstimate | None:
         """The payload identification's estimate (mass kg, centre of mass m), or None before the data tell the mass."""
     @property
-    def trajectory(self) -> Trajectory:
+    def trajectory(self) -> Trajectory | JerkTrajectory:
         """The plan now followed (time 0 is when it started)."""
+    @property
+    def third_order(self) -> bool:
+        """Whether moves are planned third order (jerk-limited, rad/s³ bounded): `max_jerk` given, or `max_torque_rate` (N·m/s)."""
+    @property
+    def max_jerk(self) -> _F64:
+        """The jerk limits moves are planned with, rad/s³ (zeros in second order, and before the first `update` where derived)."""
 
 class Log:
     """What `simulate` recorded, one row per tick: `(ticks,)` or `(ticks, dof)` arrays (s, rad, rad/s, rad/s², N·m)."""
@@ -880,6 +951,36 @@ class WaypointTrajectory:
     def sample(self, ts: ArrayLike) -> tuple[_F64, _F64, _F64]:
         """States at the times `ts` (s): (P rad, V rad/s, A rad/s²), each `(len(ts), dof)`."""
 
+class JerkWaypointTrajectory:
+    """A third-order movement through waypoints: sections of jerk-limited plans, continuous in position, velocity and acceleration (rad or m, rad/s, rad/s², rad/s³, s)."""
+
+    @property
+    def dof(self) -> int:
+        """Number of joints."""
+    @property
+    def duration(self) -> float:
+        """Total duration, s."""
+    @property
+    def sections(self) -> list[tuple[float, JerkTrajectory]]:
+        """The sections in order as `(start_time s, JerkTrajectory)`; each runs on its own clock from 0."""
+    @property
+    def waypoint_times(self) -> _F64:
+        """When each waypoint is passed, s."""
+    @property
+    def waypoint_velocities(self) -> _F64:
+        """The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`."""
+    @property
+    def waypoint_accelerations(self) -> _F64:
+        """The accelerations each waypoint is passed with (chosen), rad/s²: `(waypoints, dof)`."""
+    @property
+    def evaluations(self) -> int:
+        """Planner calls the choice of the pass-through states made (a count, dimensionless)."""
+    def at_time(self, t: float) -> tuple[_F64, _F64, _F64, _F64]:
+        """State at time `t` (s): (position rad, velocity rad/s, acceleration rad/s², jerk rad/s³); raises PlanError for NaN."""
+    def sample(self, ts: ArrayLike) -> tuple[_F64, _F64, _F64, _F64]:
+        """States at the times `ts` (s): (P rad, V rad/s, A rad/s², J rad/s³), each `(len(ts), dof)`."""
+
+@overload
 def plan_waypoints(
     position: ArrayLike,
     target_position: ArrayLike,
@@ -894,5 +995,30 @@ def plan_waypoints(
     position_limits: ArrayLike | None = None,
     shape: _Shape = "spread",
     sweeps: int = 4,
+    *,
+    acceleration: ArrayLike | None = None,
+    target_acceleration: ArrayLike | None = None,
+    max_jerk: None = None,
 ) -> WaypointTrajectory:
     """Plans one movement through up to 32 waypoints (rad), each passed exactly, the pass-through velocities (rad/s) chosen for the least total time unless given; raises PlanError (with `.waypoint` and `.setting` for a bad waypoint)."""
+@overload
+def plan_waypoints(
+    position: ArrayLike,
+    target_position: ArrayLike,
+    waypoints: ArrayLike,
+    max_velocity: ArrayLike,
+    max_acceleration: ArrayLike,
+    velocity: ArrayLike | None = None,
+    target_velocity: ArrayLike | None = None,
+    waypoint_velocities: Sequence[ArrayLike | None] | None = None,
+    min_velocity: ArrayLike | None = None,
+    min_acceleration: ArrayLike | None = None,
+    position_limits: ArrayLike | None = None,
+    shape: Literal["spread"] = "spread",
+    sweeps: int = 4,
+    *,
+    acceleration: ArrayLike | None = None,
+    target_acceleration: ArrayLike | None = None,
+    max_jerk: ArrayLike,
+) -> JerkWaypointTrajectory:
+    """Plans one third-order movement through up to 32 waypoints (rad) within the velocity (rad/s), acceleration (rad/s²) and jerk (`max_jerk`, rad/s³) limits, from `acceleration` to `target_acceleration` (rad/s²), the pass-through velocities and accelerations chosen for the least total time; raises PlanError."""

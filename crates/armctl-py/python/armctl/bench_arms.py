@@ -188,6 +188,10 @@ CONTENDERS: dict[str, dict[str, Any]] = {
     # the default with acceleration limits per move and per direction (gravity's help and
     # hindrance at the move's start, middle and target poses)
     "per-move": {"acceleration_defaults": "per_move"},
+    # the default with the PID terms mapped to torques through the nominal mass matrix
+    "coupled": {"coupled_feedback": True},
+    # the default with every error integrated while holding (before the closing horizon)
+    "no-closing": {"integral_closing_horizon": 0.0},
 }
 
 #: The payloads, λ = m/m_crit (dimensionless).

@@ -19,7 +19,11 @@
 //!    arrival is reported per joint) and the next queued one starts from the end state of the
 //!    last, so chained calls make one smooth motion; a last move that ends moving brakes to rest.
 //! 3. The reference `(p_d, v_d, a_d)` is the plan sampled at `t` (a hover: the last measured
-//!    velocity held; a hold: the target at rest).
+//!    velocity held; a hold: the target at rest). The plans are second order (the paper's), or
+//!    third order — jerk-limited, a [`MotionPlan::Third`] — where the controller is given jerk
+//!    limits or a torque-rate limit ([`JerkLimits`]): then every move and replan starts from the
+//!    reference's acceleration, the hover follows the old plan moved to the measured state, and
+//!    the reference's acceleration never steps.
 //! 4. The [supervisor](supervisor) compares each joint's integrated error with its limit and,
 //!    on an alarm, estimates what the joint can do, eases it off by 20 % and replans *every*
 //!    joint from the measured state, so that all still arrive together; over-constrained joints
@@ -48,13 +52,15 @@ pub mod baseline;
 mod controller;
 mod events;
 pub mod limits;
+mod motion;
 pub mod observer;
 pub mod payload;
 pub mod servo;
 pub mod supervisor;
 
 pub use averager::{MemoryTooLong, RunningAverager};
-pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, DEFAULT_ALARM_ERROR, HOLD_LOST, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
+pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, JerkLimits, DEFAULT_ALARM_ERROR, HOLD_LOST, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
+pub use motion::MotionPlan;
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
 pub use observer::{Observer, ObserverOptions};

@@ -153,6 +153,21 @@ pub struct ServoOptions {
     /// so a wrist or an arm stretched and folded keep the bandwidth they were tuned to.
     #[serde(default)]
     pub gain_schedule: bool,
+    /// Feedback through the nominal mass matrix: each joint's PID term, divided by its
+    /// effective inertia (an acceleration, rad/s²), is mapped to torques by the whole mass
+    /// matrix (armature on its diagonal), `τ_fb = M(q)·J⁻¹·u_pid`, so that a joint's
+    /// correction also carries what its acceleration asks of the joints coupled to it. The
+    /// diagonal is the per-joint servo's own term; off, the servo is decoupled (the paper's).
+    #[serde(default)]
+    pub coupled_feedback: bool,
+    /// While holding at a move's target (not in a fault's hold), an error the joint is closing —
+    /// moving towards its target fast enough to reach it within this many seconds at its
+    /// present speed — is not integrated (s; 0: every error integrated, the paper's servo).
+    /// Against dry friction a joint settles by creeping; an integral that keeps growing through
+    /// the slow approach carries it past its target and back, for seconds. A joint stuck off
+    /// target (no speed) is integrated as before.
+    #[serde(default)]
+    pub integral_closing_horizon: f64,
 }
 
 impl Default for ServoOptions {
@@ -168,6 +183,8 @@ impl Default for ServoOptions {
             bumpless_time_constant: 0.02,
             integral_deadband: 5e-4,
             gain_schedule: false,
+            coupled_feedback: false,
+            integral_closing_horizon: 0.0,
         }
     }
 }
@@ -255,6 +272,14 @@ pub struct Servo {
     fade: f64,
     phase: Phase,
     realign: bool,
+    /// With [`ServoOptions::coupled_feedback`]: `M(q)·J⁻¹` at the measured pose (row-major,
+    /// unit diagonal), what maps the PID terms to torques; `coupled` false where the controller
+    /// could not give it this tick (the terms then go out as they are).
+    coupling: [f64; MAX_DOF * MAX_DOF],
+    coupled: bool,
+    /// Whether the hold is the settling at a move's target, where
+    /// [`ServoOptions::integral_closing_horizon`] applies (not a fault's hold).
+    settling: bool,
     joints: [JointServo; MAX_DOF],
 }
 
@@ -288,6 +313,9 @@ impl Servo {
             fade: (-dt / options.bumpless_time_constant).exp(),
             phase: Phase::Moving,
             realign: false,
+            coupling: [0.0; MAX_DOF * MAX_DOF],
+            coupled: false,
+            settling: true,
             joints: [JointServo::new(options.smoothing); MAX_DOF],
         }
     }
@@ -326,6 +354,16 @@ impl Servo {
         self.scale[..scale.len()].copy_from_slice(scale);
     }
 
+    /// Map the next commands' PID terms through `coupling` (`M(q)·J⁻¹`, row-major, the
+    /// servo's joint count squared; see [`ServoOptions::coupled_feedback`]), or, with `None`,
+    /// send them out as they are.
+    pub(crate) fn set_coupling(&mut self, coupling: Option<&[f64]>) {
+        self.coupled = coupling.is_some();
+        if let Some(c) = coupling {
+            self.coupling[..c.len()].copy_from_slice(c);
+        }
+    }
+
     /// The gains in force for `joint` (the configured gains times its schedule factor).
     pub fn gains(&self, joint: usize) -> JointGains {
         let (g, k) = (self.gains[joint], self.scale[joint]);
@@ -353,6 +391,12 @@ impl Servo {
     /// see the [module doc](self).
     pub fn realign(&mut self) {
         self.realign = true;
+    }
+
+    /// Whether a hold is the settling at a move's target (true, the default), where the closing
+    /// horizon applies, or another hold (a fault's, where the arm is held wherever it was).
+    pub(crate) fn set_settling(&mut self, settling: bool) {
+        self.settling = settling;
     }
 
     /// Switch between the moving and the holding form of the I term, keeping the term's value
@@ -417,9 +461,11 @@ impl Servo {
         let n_window = self.window_len;
         let n = self.dof;
         let (reference, position, velocity, feedforward, out) = (&reference[..n], &position[..n], &velocity[..n], &feedforward[..n], &mut out[..n]);
+        // each joint's PID term (N·m) and shaft speed (rad/s), then the output stage
+        let mut pid = [0.0; MAX_DOF];
+        let mut speeds = [0.0; MAX_DOF];
         for i in 0..n {
             let g = self.gains(i);
-            let tmax = self.max_torque[i];
             let j = &mut self.joints[i];
             let e1 = reference[i].position - position[i];
             let last = j.positions[(j.slot + 3) % 4];
@@ -435,11 +481,15 @@ impl Servo {
             j.slot = (j.slot + 1) % 4;
             let v = j.velocity_filter.filter(raw_v);
             let ev = reference[i].velocity - v;
+            // holding, an error the joint is closing (moving towards its target fast enough to
+            // reach it within the horizon) is left to the P and D terms
+            let closing = holding_strict && self.settling && e1.abs() < e1.signum() * v * self.options.integral_closing_horizon;
             // conditional integration: nothing that would deepen the clamp
             let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0)
                 && !(j.slewed != 0.0 && j.slewed * e1 > 0.0)
                 && !j.frozen
-                && !(holding_strict && e1.abs() < self.options.integral_deadband);
+                && !(holding_strict && e1.abs() < self.options.integral_deadband)
+                && !closing;
             let e2 = if averaged {
                 if integrate {
                     if j.filled == n_window {
@@ -467,7 +517,21 @@ impl Servo {
                 }
                 j.strict
             };
-            let raw = g.proportional * e1 + g.integral * e2 + g.derivative * ev + feedforward[i];
+            j.e1 = e1;
+            j.e2 = e2;
+            pid[i] = g.proportional * e1 + g.integral * e2 + g.derivative * ev;
+            speeds[i] = speed;
+        }
+        if self.coupled && self.options.coupled_feedback {
+            let c = &self.coupling;
+            let mapped: [f64; MAX_DOF] = core::array::from_fn(|r| if r < n { (0..n).map(|k| c[r * n + k] * pid[k]).sum() } else { 0.0 });
+            pid = mapped;
+        }
+        for i in 0..n {
+            let tmax = self.max_torque[i];
+            let speed = speeds[i];
+            let j = &mut self.joints[i];
+            let raw = pid[i] + feedforward[i];
             j.offset *= self.fade;
             if realign {
                 j.offset = j.last - raw;
@@ -498,8 +562,6 @@ impl Servo {
             };
             let u = v;
             j.last = u;
-            j.e1 = e1;
-            j.e2 = e2;
             out[i] = u;
         }
     }
@@ -532,6 +594,61 @@ mod tests {
         s.command(&[st(0.01, 0.5)], &[0.0], &[0.2], &[0.3], &mut out);
         let want = 100.0 * 0.01 + 50.0 * 2e-5 + 4.0 * 0.3 + 0.3;
         assert!((out[0] - want).abs() < 1e-12);
+    }
+
+    /// Coupled feedback: the PID terms mapped through the coupling matrix, row by row, the
+    /// feed-forward added after; without a matrix this tick, the terms as they are (catches the
+    /// matrix ignored, applied transposed, or applied to the feed-forward too).
+    #[test]
+    fn coupled_feedback_maps_the_terms_through_the_matrix() {
+        let opts = ServoOptions { integral: IntegralMode::Strict, coupled_feedback: true, ..Default::default() };
+        let g2 = JointGains { proportional: 40.0, integral: 0.0, derivative: 2.0 };
+        let mut s = Servo::new(1e-3, &[G, g2], &[1e9, 1e9], &[f64::INFINITY; 2], opts);
+        s.set_coupling(Some(&[1.0, 0.5, 0.2, 1.0]));
+        let mut out = [0.0; 2];
+        s.command(&[st(0.01, 0.5), st(-0.02, 0.1)], &[0.0, 0.0], &[0.2, 0.3], &[0.3, -0.7], &mut out);
+        let p0 = 100.0 * 0.01 + 50.0 * 1e-5 + 4.0 * 0.3;
+        let p1 = 40.0 * -0.02 + 2.0 * -0.2;
+        let want = [p0 + 0.5 * p1 + 0.3, 0.2 * p0 + p1 - 0.7];
+        for i in 0..2 {
+            assert!((out[i] - want[i]).abs() < 1e-12, "joint {i}: {} vs {}", out[i], want[i]);
+        }
+        s.set_coupling(None);
+        s.command(&[st(0.01, 0.5), st(-0.02, 0.1)], &[0.0, 0.0], &[0.2, 0.3], &[0.3, -0.7], &mut out);
+        let (p0, p1) = (100.0 * 0.01 + 50.0 * 2e-5 + 4.0 * 0.3, 40.0 * -0.02 + 2.0 * -0.2);
+        assert!((out[0] - (p0 + 0.3)).abs() < 1e-12 && (out[1] - (p1 - 0.7)).abs() < 1e-12, "{out:?}");
+    }
+
+    /// The closing horizon: holding, an error the joint would close within the horizon at its
+    /// speed is not integrated; one it closes more slowly, one it is not closing (at rest, or
+    /// moving away), any error while a move runs and any in a fault's hold are (catches the
+    /// condition inverted, the horizon ignored, or the rule applied while moving or in a
+    /// fault's hold).
+    #[test]
+    fn holding_an_error_being_closed_is_not_integrated() {
+        let opts = ServoOptions { integral: IntegralMode::Strict, integral_closing_horizon: 0.3, ..Default::default() };
+        let mut out = [0.0];
+        // (holding, error rad, speed rad/s) → integrated?
+        for (holding, e, v, want) in [
+            (true, 0.01, 0.05, false),  // closes in 0.2 s
+            (true, 0.01, 0.02, true),   // 0.5 s
+            (true, 0.01, 0.0, true),    // stuck
+            (true, 0.01, -0.05, true),  // moving away
+            (true, -0.01, -0.05, false),
+            (false, 0.01, 0.05, true),
+        ] {
+            let mut s = one(opts, G, 1e9);
+            s.set_holding(holding);
+            s.command(&[st(e, 0.0)], &[0.0], &[v], &[0.0], &mut out);
+            let integrated = s.double_integral(0) != 0.0;
+            assert_eq!(integrated, want, "holding {holding}, error {e}, speed {v}: E2 = {}", s.double_integral(0));
+        }
+        // a fault's hold integrates every error
+        let mut s = one(opts, G, 1e9);
+        s.set_holding(true);
+        s.set_settling(false);
+        s.command(&[st(0.01, 0.0)], &[0.0], &[0.05], &[0.0], &mut out);
+        assert!(s.double_integral(0) != 0.0, "a fault's hold left an error unintegrated");
     }
 
     /// The averaged double integral: H·E₁ at the first tick, the strict windowed integral once

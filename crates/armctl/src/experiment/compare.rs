@@ -136,7 +136,10 @@ pub fn nominal_plans(arm: &ArmModel, start: &[f64], moves: &[Move]) -> Result<Ve
     let zero = vec![0.0; start.len()];
     let m = Measurement::new(0.0, start, &zero).map_err(|e| ExperimentError::Move { index: 0, reason: e.to_string() })?;
     c.update(0.0, &m)?;
-    moves.iter().map(|mv| Ok(c.move_to(&mv.position, mv.velocity.as_deref())?.trajectory)).collect()
+    // the paper's configuration plans second order
+    (moves.iter().enumerate())
+        .map(|(index, mv)| c.move_to(&mv.position, mv.velocity.as_deref())?.trajectory.second().copied().ok_or(ExperimentError::Move { index, reason: "not a second-order plan".into() }))
+        .collect()
 }
 
 /// `m_crit` of `plans` in `config`'s medium: the lightest [`point_payload`] that makes one of

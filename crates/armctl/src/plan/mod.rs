@@ -219,7 +219,7 @@ pub use single::{
 };
 pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
 pub use waypoints::{
-    plan_waypoints, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS, RANDOM_STEPS,
+    plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS, RANDOM_STEPS,
     MAX_SWEEPS, MAX_WAYPOINTS,
 };
 

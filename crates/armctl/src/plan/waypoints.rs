@@ -1,5 +1,9 @@
 //! Waypoints: one movement from a start state through a sequence of intermediate positions to a
-//! target state, in second order (acceleration-limited), each waypoint passed exactly.
+//! target state, each waypoint passed exactly: in second order (acceleration-limited,
+//! [`plan_waypoints`]) and in third (jerk-limited, [`plan_waypoints_jerk`]: the sections are
+//! exact third-order plans, the acceleration continuous across the waypoints, and the
+//! pass-through accelerations are chosen too — after each joint's velocity at a waypoint, its
+//! acceleration there by the same one-variable search over its acceleration range).
 //!
 //! The movement is cut at the waypoints into *sections*, each an [`Exact`](super::Synchronization::Exact)
 //! plan of the run-time joint count ([`plan_dyn`]) from one waypoint to the next, the end
@@ -60,6 +64,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::dynamic::{plan_dyn_into, DynProblem, DynTrajectory};
+use super::jerk::{plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkState};
+use super::jerk::JerkProfile;
 use super::profile::JointState;
 use super::{PlanError, PlanOptions, Shape, Synchronization};
 use crate::MAX_DOF;
@@ -266,19 +272,135 @@ impl WaypointTrajectory {
     }
 }
 
-/// The points and velocities of a chain being optimised.
+/// How a chain's sections are planned: second order, or third (the jerk limits in `problem`,
+/// whose start and target accelerations are the chain's ends). Kept by value: planning through
+/// waypoints allocates nothing.
+#[allow(clippy::large_enum_variant)]
+enum Sections {
+    Second { options: PlanOptions, scratch: DynTrajectory },
+    Third { problem: DynJerkProblem, options: JerkOptions, scratch: DynJerkTrajectory },
+}
+
+/// A third-order waypoint problem: `problem` holds the start state (position, velocity,
+/// acceleration), the final target (position, velocity, acceleration), the velocity,
+/// acceleration and jerk limits (per direction where set) and the position bounds; `waypoints`
+/// are passed in order between them (a fixed [`Waypoint::velocity`] is kept, the
+/// pass-through accelerations are always chosen).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JerkWaypointProblem<'a> {
+    /// Start, target, limits and bounds (units as [`DynJerkProblem`]: rad, rad/s, rad/s², rad/s³).
+    pub problem: DynJerkProblem,
+    /// Intermediate waypoints, at most [`MAX_WAYPOINTS`].
+    pub waypoints: &'a [Waypoint],
+}
+
+/// A third-order movement through waypoints: its sections (each a [`DynJerkTrajectory`],
+/// exactly synchronised), their start times, and the pass-through velocities and
+/// accelerations. The acceleration is continuous across every waypoint (each section starts
+/// with the acceleration the one before ends with). About 330 KB: box it, or keep one.
+#[derive(Debug, Clone, Copy)]
+pub struct JerkWaypointTrajectory {
+    dof: usize,
+    sections: usize,
+    plans: [DynJerkTrajectory; MAX_SECTIONS],
+    starts: [f64; MAX_SECTIONS + 1],
+    velocities: [[f64; MAX_DOF]; MAX_WAYPOINTS],
+    accelerations: [[f64; MAX_DOF]; MAX_WAYPOINTS],
+    evaluations: usize,
+}
+
+impl Default for JerkWaypointTrajectory {
+    /// One joint at rest at 0 rad, one empty section: a slot for [`plan_waypoints_jerk`].
+    fn default() -> Self {
+        Self {
+            dof: 1,
+            sections: 1,
+            plans: [DynJerkTrajectory::default(); MAX_SECTIONS],
+            starts: [0.0; MAX_SECTIONS + 1],
+            velocities: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
+            accelerations: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
+            evaluations: 0,
+        }
+    }
+}
+
+impl JerkWaypointTrajectory {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+    /// Total duration (s).
+    pub fn duration(&self) -> f64 {
+        self.starts[self.sections]
+    }
+    /// The sections in order (section k from waypoint k − 1, the start for k = 0, to waypoint
+    /// k, the target for the last), each in its own time from 0.
+    pub fn sections(&self) -> &[DynJerkTrajectory] {
+        &self.plans[..self.sections]
+    }
+    /// When each section starts (s from the start of the movement).
+    pub fn section_start_times(&self) -> &[f64] {
+        &self.starts[..self.sections]
+    }
+    /// Number of intermediate waypoints.
+    pub fn waypoint_count(&self) -> usize {
+        self.sections - 1
+    }
+    /// When waypoint `k` is passed (s); `None` past the last waypoint.
+    pub fn waypoint_time(&self, k: usize) -> Option<f64> {
+        (k + 1 < self.sections).then(|| self.starts[k + 1])
+    }
+    /// The velocities (rad/s) waypoint `k` is passed with; `None` past the last waypoint.
+    pub fn waypoint_velocity(&self, k: usize) -> Option<&[f64]> {
+        (k + 1 < self.sections).then(|| &self.velocities[k][..self.dof])
+    }
+    /// The accelerations (rad/s²) waypoint `k` is passed with; `None` past the last waypoint.
+    pub fn waypoint_acceleration(&self, k: usize) -> Option<&[f64]> {
+        (k + 1 < self.sections).then(|| &self.accelerations[k][..self.dof])
+    }
+    /// Planner calls the choice of the pass-through states made.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+    /// The section running at `t` (s): the last that starts at or before `t`; 0 before the
+    /// start or for a NaN time.
+    pub fn section_at(&self, t: f64) -> usize {
+        if !(t >= 0.0) {
+            return 0;
+        }
+        self.starts[..self.sections].partition_point(|&s| s <= t).saturating_sub(1)
+    }
+    /// Joint `joint`'s profile in section `k`; `None` past either.
+    pub fn profile(&self, k: usize, joint: usize) -> Option<&JerkProfile> {
+        self.sections().get(k).and_then(|s| s.profile(joint))
+    }
+    /// The state of every joint at `t` (s) into `out` (its first `dof` entries: position rad,
+    /// velocity rad/s, acceleration rad/s², jerk rad/s³). Bounded work, no allocation.
+    pub fn at_into(&self, t: f64, out: &mut [JerkState]) {
+        let k = self.section_at(t);
+        let tau = t - self.starts[k];
+        for (j, o) in out.iter_mut().enumerate().take(self.dof) {
+            if let Some(p) = self.plans[k].profile(j) {
+                *o = p.at(tau);
+            }
+        }
+    }
+}
+
+/// The points, velocities and (third order) accelerations of a chain being optimised.
 struct Chain<'p> {
     base: &'p DynProblem,
-    options: PlanOptions,
+    planner: Sections,
     /// positions of start, waypoints, target
     points: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
     /// velocities at those points
     vel: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
+    /// accelerations at those points (third order; zeros in second)
+    acc: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
     /// section durations (s), +inf where refused
     times: [f64; MAX_SECTIONS],
     sections: usize,
     evaluations: usize,
-    scratch: DynTrajectory,
 }
 
 impl Chain<'_> {
@@ -290,14 +412,50 @@ impl Chain<'_> {
         p.target_velocity = *v_out;
         p
     }
-    /// Section `k`'s duration with the given end velocities (s), +inf where refused.
-    fn time_with(&mut self, k: usize, v_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> f64 {
-        let p = self.section_problem(k, v_in, v_out);
+    /// Section `k` in third order from (v_in, a_in) to (v_out, a_out).
+    fn jerk_section(problem: &DynJerkProblem, points: &[[f64; MAX_DOF]], k: usize, (v_in, a_in): (&[f64; MAX_DOF], &[f64; MAX_DOF]), (v_out, a_out): (&[f64; MAX_DOF], &[f64; MAX_DOF])) -> DynJerkProblem {
+        let mut p = *problem;
+        p.position = points[k];
+        p.velocity = *v_in;
+        p.acceleration = *a_in;
+        p.target_position = points[k + 1];
+        p.target_velocity = *v_out;
+        p.target_acceleration = *a_out;
+        p
+    }
+    /// Section `k`'s duration with the given end velocities and accelerations (s), +inf where
+    /// refused.
+    fn time_full(&mut self, k: usize, v_in: &[f64; MAX_DOF], a_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF], a_out: &[f64; MAX_DOF]) -> f64 {
         self.evaluations += 1;
-        match plan_dyn_into(&p, &self.options, &mut self.scratch) {
-            Ok(()) => self.scratch.duration(),
-            Err(_) => f64::INFINITY,
+        match &mut self.planner {
+            Sections::Second { options, scratch } => {
+                let p = {
+                    let mut p = *self.base;
+                    p.position = self.points[k];
+                    p.velocity = *v_in;
+                    p.target_position = self.points[k + 1];
+                    p.target_velocity = *v_out;
+                    p
+                };
+                match plan_dyn_into(&p, options, scratch) {
+                    Ok(()) => scratch.duration(),
+                    Err(_) => f64::INFINITY,
+                }
+            }
+            Sections::Third { problem, options, scratch } => {
+                let p = Self::jerk_section(problem, &self.points, k, (v_in, a_in), (v_out, a_out));
+                match plan_jerk_dyn_into(&p, options, scratch) {
+                    Ok(()) => scratch.duration(),
+                    Err(_) => f64::INFINITY,
+                }
+            }
         }
+    }
+    /// Section `k`'s duration with the given end velocities (s), its end accelerations the
+    /// chain's; +inf where refused.
+    fn time_with(&mut self, k: usize, v_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> f64 {
+        let (a_in, a_out) = (self.acc[k], self.acc[k + 1]);
+        self.time_full(k, v_in, &a_in, v_out, &a_out)
     }
     fn all_times(&mut self) -> f64 {
         let mut total = 0.0;
@@ -307,6 +465,19 @@ impl Chain<'_> {
             total += self.times[k];
         }
         total
+    }
+    /// The two sections beside waypoint point `k` with joint `j`'s acceleration there set to
+    /// `a` (third order).
+    fn pair_acc(&mut self, k: usize, j: usize, a: f64) -> (f64, f64) {
+        let mut w = self.acc[k];
+        w[j] = a;
+        let (v0, vk, v2) = (self.vel[k - 1], self.vel[k], self.vel[k + 1]);
+        let (a0, a2) = (self.acc[k - 1], self.acc[k + 1]);
+        let t0 = self.time_full(k - 1, &v0, &a0, &vk, &w);
+        if t0 == f64::INFINITY {
+            return (t0, t0);
+        }
+        (t0, self.time_full(k, &vk, &w, &v2, &a2))
     }
     fn total(&self) -> f64 {
         self.times[..self.sections].iter().sum()
@@ -425,6 +596,16 @@ fn descend(c: &mut Chain<'_>, wps: &[Waypoint], sweeps: usize) {
                 let (bv, bpair) = search_1d(lo, hi, cur, |v| c.pair(k, j, v));
                 c.vel[k][j] = bv;
                 (c.times[k - 1], c.times[k]) = bpair;
+                // third order: the joint's acceleration there, over its acceleration range
+                if matches!(c.planner, Sections::Third { .. }) {
+                    let (alo, ahi) = (lower_acceleration(base, j), base.max_acceleration[j]);
+                    if alo < ahi && alo.is_finite() && ahi.is_finite() {
+                        let cur = (c.acc[k][j], (c.times[k - 1], c.times[k]));
+                        let (ba, bpair) = search_1d(alo, ahi, cur, |a| c.pair_acc(k, j, a));
+                        c.acc[k][j] = ba;
+                        (c.times[k - 1], c.times[k]) = bpair;
+                    }
+                }
             }
             // the joints together: the waypoint's velocities scaled by one factor, what a
             // section that several joints govern needs and one joint at a time cannot find
@@ -514,8 +695,40 @@ fn perturb(c: &mut Chain<'_>, wps: &[Waypoint], steps: usize) {
 /// panics; allocates nothing; bounded work. On error `out` holds no meaningful plan.
 pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, out: &mut WaypointTrajectory) -> Result<(), PlanError> {
     let base = &problem.problem;
-    let n = base.dof;
     let wps = problem.waypoints;
+    check_waypoints(base, wps)?;
+    let sections = wps.len() + 1;
+    let planner = Sections::Second { options: options.section_options(), scratch: DynTrajectory::default() };
+    let mut c = Chain::new(base, planner, wps);
+    if !choose(&mut c, wps, options) {
+        // nothing plannable: report the at-rest chain's first refusal
+        for k in 0..sections {
+            let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
+            plan_dyn_into(&p, &options.section_options(), &mut out.plans[k])?;
+        }
+    }
+    // the plan itself, section by section
+    let o = options.section_options();
+    out.dof = base.dof;
+    out.sections = sections;
+    out.starts[0] = 0.0;
+    for k in 0..sections {
+        let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
+        plan_dyn_into(&p, &o, &mut out.plans[k])?;
+        out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
+    }
+    for k in 1..sections {
+        out.velocities[k - 1] = c.vel[k];
+    }
+    out.evaluations = c.evaluations;
+    Ok(())
+}
+
+/// The checks of a waypoint problem common to both orders: the joint and waypoint counts, each
+/// waypoint's position finite and within the bounds, a fixed velocity finite and within the
+/// limits.
+fn check_waypoints(base: &DynProblem, wps: &[Waypoint]) -> Result<(), PlanError> {
+    let n = base.dof;
     if n == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
     }
@@ -549,25 +762,47 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
             }
         }
     }
-    let sections = wps.len() + 1;
-    let mut c = Chain {
-        base,
-        options: options.section_options(),
-        points: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
-        vel: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
-        times: [0.0; MAX_SECTIONS],
-        sections,
-        evaluations: 0,
-        scratch: DynTrajectory::default(),
-    };
-    c.points[0] = base.position;
-    c.vel[0] = base.velocity;
-    for (k, wp) in wps.iter().enumerate() {
-        c.points[k + 1] = wp.position;
-        c.vel[k + 1] = wp.velocity.unwrap_or([0.0; MAX_DOF]);
+    Ok(())
+}
+
+impl<'p> Chain<'p> {
+    /// The chain from `base`'s start through `wps` to its target, at rest at the free
+    /// waypoints (accelerations zero; third order: the start's and the target's at the ends).
+    fn new(base: &'p DynProblem, planner: Sections, wps: &[Waypoint]) -> Self {
+        let sections = wps.len() + 1;
+        let mut c = Chain {
+            base,
+            planner,
+            points: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
+            vel: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
+            acc: [[0.0; MAX_DOF]; MAX_SECTIONS + 1],
+            times: [0.0; MAX_SECTIONS],
+            sections,
+            evaluations: 0,
+        };
+        c.points[0] = base.position;
+        c.vel[0] = base.velocity;
+        for (k, wp) in wps.iter().enumerate() {
+            c.points[k + 1] = wp.position;
+            c.vel[k + 1] = wp.velocity.unwrap_or([0.0; MAX_DOF]);
+        }
+        c.points[sections] = base.target_position;
+        c.vel[sections] = base.target_velocity;
+        if let Sections::Third { problem, .. } = &c.planner {
+            c.acc[0] = problem.acceleration;
+            c.acc[sections] = problem.target_acceleration;
+        }
+        c
     }
-    c.points[sections] = base.target_position;
-    c.vel[sections] = base.target_velocity;
+}
+
+/// The pass-through velocities (and, third order, accelerations) of `c` chosen (module
+/// documentation: the guesses, the descent, the random steps); false where not even the
+/// guesses could be planned (the velocities are then the at-rest chain's).
+fn choose(c: &mut Chain<'_>, wps: &[Waypoint], options: &WaypointOptions) -> bool {
+    let base = c.base;
+    let n = base.dof;
+    let sections = c.sections;
     let free = |k: usize| k >= 1 && k < sections && wps[k - 1].velocity.is_none();
 
     // guess 1: at rest at every free waypoint
@@ -613,39 +848,68 @@ pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, 
         }
     }
     if best.0 == f64::INFINITY {
-        // nothing plannable: report the at-rest chain's first refusal
         c.vel = rest_vel;
-        for k in 0..sections {
-            let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
-            plan_dyn_into(&p, &c.options, &mut out.plans[k])?;
-        }
+        return false;
     }
     // coordinate descent from the best guess, then random steps of whole waypoints, then
     // descent again
     (c.vel, c.times) = (best.1, best.2);
     let sweeps = options.sweeps.min(MAX_SWEEPS);
-    if best.0 < f64::INFINITY && sweeps > 0 {
-        descend(&mut c, wps, sweeps);
+    if sweeps > 0 {
+        descend(c, wps, sweeps);
         let before = c.total();
-        perturb(&mut c, wps, RANDOM_STEPS);
+        perturb(c, wps, RANDOM_STEPS);
         if c.total() < before {
-            descend(&mut c, wps, sweeps);
+            descend(c, wps, sweeps);
         }
     }
+    true
+}
 
-    // the plan itself, section by section
-    out.dof = n;
+/// Plans a third-order movement through `problem.waypoints` into `out`: as [`plan_waypoints`]
+/// (the same guesses, descent and random steps over the pass-through velocities), each section
+/// an exact third-order plan ([`plan_jerk_dyn_into`]), and after each joint's velocity at a
+/// waypoint its acceleration there searched over its acceleration range the same way (zero to
+/// begin with), so that a joint need not pass a waypoint without accelerating.
+///
+/// Refused with a [`PlanError`] as [`plan_waypoints`] is, and for what
+/// [`plan_jerk_dyn`](super::plan_jerk_dyn) refuses for a section where no choice helps. Never
+/// panics; allocates nothing; bounded work (each evaluation a third-order plan: tens of µs).
+pub fn plan_waypoints_jerk(problem: &JerkWaypointProblem<'_>, options: &WaypointOptions, out: &mut JerkWaypointTrajectory) -> Result<(), PlanError> {
+    let jp = &problem.problem;
+    let wps = problem.waypoints;
+    // the second-order view of the problem: what the checks and the guesses read
+    let base = DynProblem {
+        dof: jp.dof,
+        position: jp.position,
+        velocity: jp.velocity,
+        target_position: jp.target_position,
+        target_velocity: jp.target_velocity,
+        max_velocity: jp.max_velocity,
+        max_acceleration: jp.max_acceleration,
+        min_position: jp.min_position,
+        max_position: jp.max_position,
+        min_velocity: jp.min_velocity,
+        min_acceleration: jp.min_acceleration,
+    };
+    check_waypoints(&base, wps)?;
+    let sections = wps.len() + 1;
+    let jo = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false };
+    let planner = Sections::Third { problem: *jp, options: jo, scratch: DynJerkTrajectory::default() };
+    let mut c = Chain::new(&base, planner, wps);
+    choose(&mut c, wps, options);
+    out.dof = jp.dof;
     out.sections = sections;
     out.starts[0] = 0.0;
     for k in 0..sections {
-        let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
-        plan_dyn_into(&p, &c.options, &mut out.plans[k])?;
+        let p = Chain::jerk_section(jp, &c.points, k, (&c.vel[k], &c.acc[k]), (&c.vel[k + 1], &c.acc[k + 1]));
+        plan_jerk_dyn_into(&p, &jo, &mut out.plans[k])?;
         out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
     }
     for k in 1..sections {
         out.velocities[k - 1] = c.vel[k];
+        out.accelerations[k - 1] = c.acc[k];
     }
     out.evaluations = c.evaluations;
     Ok(())
 }
-

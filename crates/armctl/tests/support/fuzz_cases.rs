@@ -26,6 +26,11 @@
 //!   huge ones, stale and reordered ones, times that stop, go back or jump 50 ms. Every
 //!   command finite and within the torque limit; every refusal typed and changing nothing;
 //!   every accepted move a checked plan that ends at its target.
+//! * [`waypoints_case`]: a problem of either order (decoded as the planner targets decode it,
+//!   at most 3 joints) through 0–4 waypoints, plausible or absurd, some with fixed velocities,
+//!   0 or 1 descent sweeps → a typed refusal, or a plan whose every section is checked as the
+//!   single plans are (second order: [`check_plan`]; third: `jerk_check.rs` joint by joint)
+//!   from the state the last one ended in, each ending on its waypoint; fixed velocities kept.
 //! * [`plant_case`], [`urdf_case`]: the older targets (`fuzz/fuzz_targets/{plant,urdf}.rs`).
 // `!(x <= y)` is meant: it is true for NaN as well.
 #![allow(dead_code, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
@@ -38,7 +43,8 @@ use jerk_check::{check_joint, JointCase};
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
 use armctl::plan::{
-    plan, plan_dyn, plan_jerk, plan_jerk_dyn, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, PlanError, PlanOptions, Problem, Shape, Synchronization, MAX_DURATION,
+    plan, plan_dyn, plan_jerk, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, PlanOptions,
+    Problem, Shape, Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
 };
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
@@ -456,6 +462,23 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
         p.min_velocity = Some(vmin);
         p.min_acceleration = Some(amin);
     }
+    // phase synchronisation asked (flag bit 1, the second-order shape's): half the time with
+    // every start and target state moved onto the line through joint space, where it applies
+    let phase = flags & 2 != 0;
+    if phase && !absurd && b.bool() {
+        let m = n.min(MAX_DOF);
+        let delta: Vec<f64> = (0..m).map(|j| p.target_position[j] - p.position[j]).collect();
+        let r = (0..m).max_by(|&x, &y| delta[x].abs().total_cmp(&delta[y].abs())).unwrap_or(0);
+        if m > 0 && delta[r] != 0.0 {
+            let (sv0, sa0, svf, saf) = (p.velocity[r] / delta[r], p.acceleration[r] / delta[r], p.target_velocity[r] / delta[r], p.target_acceleration[r] / delta[r]);
+            for j in 0..m {
+                p.velocity[j] = sv0 * delta[j];
+                p.acceleration[j] = sa0 * delta[j];
+                p.target_velocity[j] = svf * delta[j];
+                p.target_acceleration[j] = saf * delta[j];
+            }
+        }
+    }
     // the draws above escape their ranges now and then (1 in 16): such a problem is not moderate
     moderate &= (0..n.min(MAX_DOF)).all(|j| {
         let lims = [p.max_velocity[j], p.max_acceleration[j], p.max_jerk[j], -vmin[j], -amin[j]];
@@ -483,8 +506,112 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
     let options = JerkOptions {
         synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
         reject_illogical: flags & 0x18 == 0x18,
+        phase,
     };
     (p, options, moderate)
+}
+
+/// The waypoints of one waypoint input: 0–4 of them, positions plausible (within ±3 rad, or on
+/// or past the problem's bounds now and then) or absurd, a fixed velocity on some (within the
+/// limits, or not).
+fn waypoints_from(b: &mut Bytes, n: usize, absurd: bool, vmax: &[f64; MAX_DOF]) -> Vec<Waypoint> {
+    let k = b.below(5);
+    (0..k)
+        .map(|_| {
+            let pos: Vec<f64> = (0..n).map(|_| if absurd { b.f64() } else { b.f64_in(-3.5, 3.5) }).collect();
+            let mut w = Waypoint::new(&pos);
+            if b.u8() % 4 == 0 {
+                let mut v = [0.0; MAX_DOF];
+                for (j, x) in v[..n].iter_mut().enumerate() {
+                    *x = if absurd { b.f64() } else { b.f64_in(-1.2 * vmax[j], 1.2 * vmax[j]) };
+                }
+                w.velocity = Some(v);
+            }
+            w
+        })
+        .collect()
+}
+
+/// One waypoint input (see the module doc).
+pub fn waypoints_case(bytes: &[u8]) -> u64 {
+    let mut b = Bytes::new(bytes);
+    let third = b.bool();
+    let sweeps = usize::from(b.u8() % 8 == 0);
+    let options = WaypointOptions { sweeps, ..Default::default() };
+    let mut h = Fnv::default();
+    if third {
+        let (mut p, _, _) = plan_jerk_input(&mut b);
+        p.dof = p.dof.min(3);
+        let absurd = !p.max_velocity[..p.dof].iter().all(|v| (1e-3..=1e3).contains(v));
+        let wps = waypoints_from(&mut b, p.dof, absurd, &p.max_velocity);
+        let mut out = Box::<JerkWaypointTrajectory>::default();
+        match plan_waypoints_jerk(&JerkWaypointProblem { problem: p, waypoints: &wps }, &options, &mut out) {
+            Ok(()) => {
+                count(true);
+                let n = p.dof;
+                let k = wps.len();
+                assert_eq!(out.waypoint_count(), k);
+                for (s, sec) in out.sections().iter().enumerate() {
+                    let mut q = p;
+                    if s > 0 {
+                        q.position = wps[s - 1].position;
+                        q.velocity[..n].copy_from_slice(out.waypoint_velocity(s - 1).unwrap());
+                        q.acceleration[..n].copy_from_slice(out.waypoint_acceleration(s - 1).unwrap());
+                    }
+                    if s < k {
+                        q.target_position = wps[s].position;
+                        q.target_velocity[..n].copy_from_slice(out.waypoint_velocity(s).unwrap());
+                        q.target_acceleration[..n].copy_from_slice(out.waypoint_acceleration(s).unwrap());
+                    }
+                    for j in 0..n {
+                        let c = joint_case!(q, j);
+                        check_joint(j, &c, sec.profile(j).expect("a profile per joint"), false, sec.duration()).unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
+                    }
+                    hash_f64(&mut h, sec.duration());
+                }
+                for (w, wp) in wps.iter().enumerate() {
+                    if let Some(v) = wp.velocity {
+                        assert_eq!(out.waypoint_velocity(w).unwrap(), &v[..n], "waypoint {w}: the fixed velocity not kept");
+                    }
+                }
+            }
+            Err(e) => refusal(&mut h, &e, p.dof, None, || String::new()),
+        }
+    } else {
+        let (mut p, _, _) = plan_input(&mut b);
+        p.dof = p.dof.min(3);
+        let absurd = !p.max_velocity[..p.dof].iter().all(|v| (1e-3..=1e3).contains(v));
+        let wps = waypoints_from(&mut b, p.dof, absurd, &p.max_velocity);
+        let mut out = Box::<WaypointTrajectory>::default();
+        match plan_waypoints(&WaypointProblem { problem: p, waypoints: &wps }, &options, &mut out) {
+            Ok(()) => {
+                count(true);
+                let n = p.dof;
+                let k = wps.len();
+                assert_eq!(out.waypoint_count(), k);
+                for (s, sec) in out.sections().iter().enumerate() {
+                    let mut q = p;
+                    if s > 0 {
+                        q.position = wps[s - 1].position;
+                        q.velocity[..n].copy_from_slice(out.waypoint_velocity(s - 1).unwrap());
+                    }
+                    if s < k {
+                        q.target_position = wps[s].position;
+                        q.target_velocity[..n].copy_from_slice(out.waypoint_velocity(s).unwrap());
+                    }
+                    check_plan(&q, sec).unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
+                    hash_f64(&mut h, sec.duration());
+                }
+                for (w, wp) in wps.iter().enumerate() {
+                    if let Some(v) = wp.velocity {
+                        assert_eq!(out.waypoint_velocity(w).unwrap(), &v[..n], "waypoint {w}: the fixed velocity not kept");
+                    }
+                }
+            }
+            Err(e) => refusal(&mut h, &e, p.dof, None, || String::new()),
+        }
+    }
+    h.finish()
 }
 
 /// One third-order planner input (see the module doc).
@@ -509,6 +636,30 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                 }
             }
             hash_f64(&mut h, tr.duration());
+            if tr.phase_synchronized() {
+                // every joint on the line: the same fraction of its displacement done at every
+                // sample, within the rounding of its own terms
+                for k in 1..8 {
+                    let t = tr.duration() * (k as f64 / 8.0);
+                    let r = (0..p.dof).max_by(|&x, &y| (p.target_position[x] - p.position[x]).abs().total_cmp(&(p.target_position[y] - p.position[y]).abs())).unwrap_or(0);
+                    let dr = p.target_position[r] - p.position[r];
+                    let pr = tr.profile(r).unwrap().at(t).position;
+                    let s = (pr - p.position[r]) / dr;
+                    for j in 0..p.dof {
+                        let d = p.target_position[j] - p.position[j];
+                        let pj = tr.profile(j).unwrap().at(t).position;
+                        let off = pj - (p.position[j] + d * s);
+                        // rounding of the positions sampled (a path far from both ends sums
+                        // terms far larger than either)
+                        let scale = 1.0 + p.position[j].abs() + p.target_position[j].abs() + pj.abs() + (pr.abs() + p.position[r].abs()) * (d / dr).abs();
+                        // and the margin every plan's end is held to: its pieces' times solved to
+                        // 1e-8 of the duration, at the joints' velocity ranges
+                        let range = |k: usize| p.max_velocity[k] - p.min_velocity.map_or(-p.max_velocity[k], |m| m[k]);
+                        let margin = 1e-8 * tr.duration() * (range(j) + range(r) * (d / dr).abs());
+                        assert!(off.abs() <= 1e-9 * scale + margin, "joint {j} off the line by {off} at {t}\n{p:?}");
+                    }
+                }
+            }
             if p.dof == 3 {
                 let a3 = |x: &[f64; MAX_DOF]| -> [f64; 3] { x[..3].try_into().unwrap() };
                 let q = JerkProblem::<3> {
@@ -678,7 +829,7 @@ fn snapshot(ctl: &Controller) -> (ControlState, Vec<f64>, usize) {
 
 /// An accepted move's plan, checked: finite, ending at the target asked, at the velocity asked
 /// or a relaxed one within the limit.
-fn check_accepted(ctl: &Controller, target: &[f64], velocity: Option<&[f64]>, tr: &DynTrajectory) {
+fn check_accepted(ctl: &Controller, target: &[f64], velocity: Option<&[f64]>, tr: &armctl::control::MotionPlan) {
     let n = ctl.dof();
     assert_eq!(tr.dof(), n);
     let d = tr.duration();

@@ -45,6 +45,31 @@ pub enum AccelerationDefaults {
     PerMove,
 }
 
+/// The order of the controller's plans, and their jerk limits.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JerkLimits {
+    /// Third order where the controller is given a torque-rate limit (`max_torque_rate`), each
+    /// joint's jerk limit derived from it through its effective inertia at the start pose (the
+    /// first measurement): [`JERK_RATE_FRACTION`] of the rate over the mass matrix's diagonal
+    /// plus the armature, at most the acceleration limit reached in one period. Second order
+    /// (the paper's plans) where it is not. The default.
+    FromTorqueRate,
+    /// Second order always (acceleration steps), a torque-rate limit or not.
+    SecondOrder,
+    /// Third order with these jerk limits per joint, rad/s³ (finite, positive).
+    Given(Vec<f64>),
+}
+
+/// The model scheme's [`ServoOptions::integral_closing_horizon`], s: chosen on five published
+/// arms in MuJoCo with friction the controller is not told of, and checked on a second seed
+/// (BENCHMARKS.md, "The hold's integral left alone while the joint closes its error").
+pub const INTEGRAL_CLOSING_HORIZON: f64 = 0.3;
+
+/// The fraction of a joint's torque-rate limit its derived jerk limit asks of the drive through
+/// its own inertia ([`JerkLimits::FromTorqueRate`]): the rest is left to the coupling of the
+/// other joints' jerks, to gravity's change along the move and to the servo's corrections.
+pub const JERK_RATE_FRACTION: f64 = 0.5;
+
 /// Everything a [`Controller`] can be told, at 1 kHz with limits and gains from the arm model.
 ///
 /// * [`Default`] is [`ControllerConfig::model`], the model-based scheme for any arm: the whole
@@ -94,6 +119,10 @@ pub struct ControllerConfig {
     /// differs from the last one sent by more than `max_torque_rate·dt`, whatever the servo,
     /// a switch or a fault asks. `None`: no limit (the servo's command is sent as computed).
     pub max_torque_rate: Option<Vec<f64>>,
+    /// The plans' order and jerk limits: third order (jerk-limited, the acceleration continuous,
+    /// so the feed-forward's torque changes no faster than the jerk allows) where jerk limits
+    /// are given or a torque-rate limit is; see [`JerkLimits`].
+    pub jerk: JerkLimits,
     /// The state observer; `None`: none (the servo reads the sensors as they are).
     pub observer: Option<ObserverOptions>,
     /// Online payload identification from the observer's load-torque estimate while the arm
@@ -127,7 +156,7 @@ impl ControllerConfig {
         }
         Self {
             gains: Gains::TorqueScaled,
-            servo: ServoOptions { feedforward: FeedForward { model: true, ..FeedForward::default() }, gain_schedule: true, velocity: VelocitySource::Observer, ..paper.servo },
+            servo: ServoOptions { feedforward: FeedForward { model: true, ..FeedForward::default() }, gain_schedule: true, velocity: VelocitySource::Observer, integral_closing_horizon: INTEGRAL_CLOSING_HORIZON, ..paper.servo },
             supervisor: SupervisorOptions { mode: SupervisorMode::Feasibility, ..paper.supervisor },
             observer: Some(observer),
             payload: Some(PayloadEstimatorOptions { forgetting: 0.995, min_updates: 150, ..PayloadEstimatorOptions::default() }),
@@ -155,6 +184,7 @@ impl ControllerConfig {
             stale_after: 0.005,
             stall_ticks: 100,
             max_torque_rate: None,
+            jerk: JerkLimits::FromTorqueRate,
             observer: None,
             payload: None,
         }
@@ -180,6 +210,15 @@ pub(super) struct Settings {
     pub(super) stale_after: f64,
     /// Ticks of the stall window (0: off).
     pub(super) stall_ticks: usize,
+    /// Third-order plans: the jerk limits were given (`Some`), or come from the torque-rate
+    /// limit at the first measurement (`None` with `third_order`); second order without.
+    pub(super) jerk_given: Option<[f64; MAX_DOF]>,
+    pub(super) third_order: bool,
+    /// The torque-rate limits, N·m/s (∞: none).
+    pub(super) torque_rate: [f64; MAX_DOF],
+    /// The jerk limits each move is planned with (third order), rad/s³: given, or derived at
+    /// the first measurement.
+    pub(super) base_jerk: [f64; MAX_DOF],
     /// Whether the acceleration limits were given (else they come from the model).
     pub(super) amax_given: bool,
     /// The velocity limits each move starts with, rad/s.
@@ -278,6 +317,7 @@ impl Controller {
         scalar("stall_ticks", c.stall_ticks as f64, c.stall_ticks <= 60_000, "must be at most 60000 (a minute at 1 kHz)")?;
         let so = &c.servo;
         scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
+        scalar("servo.integral_closing_horizon", so.integral_closing_horizon, so.integral_closing_horizon >= 0.0 && so.integral_closing_horizon.is_finite(), "must be finite and non-negative (s)")?;
         scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
         if let crate::control::servo::IntegralMode::Averaged { horizon } = so.integral {
             let max = crate::control::servo::MAX_WINDOW as f64 * c.dt;
@@ -409,6 +449,19 @@ impl Controller {
             }
             rate = arr(v);
         }
+        let (jerk_given, third_order) = match &c.jerk {
+            JerkLimits::SecondOrder => (None, false),
+            JerkLimits::FromTorqueRate => (None, rate[..n].iter().any(|r| r.is_finite())),
+            JerkLimits::Given(v) => {
+                check_vec("max_jerk", v, n)?;
+                for (joint, &value) in v.iter().enumerate() {
+                    if !(crate::plan::MIN_LIMIT_3..=crate::plan::MAX_MAGNITUDE_3).contains(&value) {
+                        return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: "max_jerk", value, reason: "must lie in [1e-8, 1e8] rad/s³" });
+                    }
+                }
+                (Some(arr(v)), true)
+            }
+        };
         let servo = Servo::new(c.dt, &gains, &tmax[..n], &w0, c.servo).with_torque_rate(&rate[..n]);
         let ik = crate::arm::SphericalWristIk::new(&arm).is_ok();
         let zero_state = JointState::default();
@@ -423,6 +476,10 @@ impl Controller {
                 saturation_ticks: c.saturation_ticks,
                 stale_after: c.stale_after,
                 stall_ticks: c.stall_ticks,
+                jerk_given,
+                third_order,
+                torque_rate: rate,
+                base_jerk: jerk_given.unwrap_or([0.0; MAX_DOF]),
                 amax_given,
                 base_vmax: vmax,
                 base_amax: amax,

@@ -15,7 +15,7 @@ mod sensors;
 mod stall;
 mod supervise;
 
-pub use config::{AccelerationDefaults, ControllerConfig, Gains, DEFAULT_ALARM_ERROR};
+pub use config::{AccelerationDefaults, ControllerConfig, Gains, JerkLimits, DEFAULT_ALARM_ERROR, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION};
 pub use queue::{AcceptedMove, QUEUE_CAPACITY};
 pub use sensors::{JUMP_TOLERANCE, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use stall::{STALL_MOTION, STALL_SATURATED};
@@ -30,12 +30,13 @@ use super::ControlError;
 use crate::arm::dynamics::mass_matrix_from;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
-use crate::plan::{plan_dyn_into, DynProblem, DynTrajectory, JointState};
+use crate::plan::{plan_dyn_into, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JointState, PlanError, PlanOptions};
+use super::motion::MotionPlan;
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use config::{arr, check_vec, Settings};
 use nalgebra::Isometry3;
-use mode::Mode;
+use mode::{Hover, Mode};
 use queue::{ActiveMove, Queue, QueuedMove};
 use sensors::SensorCheck;
 
@@ -86,10 +87,10 @@ pub struct Controller {
     m_time_last: f64,
     position: [f64; MAX_DOF],
     velocity: [f64; MAX_DOF],
-    plan: Box<DynTrajectory>,
+    plan: Box<MotionPlan>,
     plan_start: f64,
     /// The replan a hover waits on (it starts at the hover's end).
-    pending: Box<DynTrajectory>,
+    pending: Box<MotionPlan>,
     queue: Box<Queue>,
     history: Box<History>,
     events: EventRing,
@@ -184,8 +185,9 @@ impl Controller {
     pub fn reference(&self) -> &[JointState] {
         &self.reference[..self.n]
     }
-    /// The plan now followed (or the hold, as a stationary plan).
-    pub fn trajectory(&self) -> &DynTrajectory {
+    /// The plan now followed (or the hold, as a stationary plan): second order, or third where
+    /// the controller plans jerk-limited ([`JerkLimits`]).
+    pub fn trajectory(&self) -> &MotionPlan {
         &self.plan
     }
     /// Each joint's integrated velocity error at the last tick, rad.
@@ -237,7 +239,8 @@ impl Controller {
         self.events.push(Event { time, kind });
     }
 
-    /// The state the next queued move will start from: position (rad) and velocity (rad/s).
+    /// The state the next queued move will start from: position (rad) and velocity (rad/s);
+    /// its acceleration is zero (every move ends with none).
     fn queue_end(&self) -> Option<([f64; MAX_DOF], [f64; MAX_DOF])> {
         if let Some(b) = self.queue.back() {
             return Some((b.target, b.planned_velocity));
@@ -251,6 +254,37 @@ impl Controller {
                 Some((p, v))
             }
             _ => None,
+        }
+    }
+
+    /// How moves are planned (synchronisation policy, shape, illogical calls).
+    pub fn plan_options(&self) -> &PlanOptions {
+        &self.settings.plan_options
+    }
+
+    /// Whether this controller's plans are third order ([`JerkLimits`]).
+    pub fn third_order(&self) -> bool {
+        self.settings.third_order
+    }
+
+    /// The jerk limits moves are planned with, rad/s³ (third order; zeros in second order, and
+    /// until the first measurement where they come from the torque-rate limit).
+    pub fn max_jerk(&self) -> &[f64] {
+        &self.settings.base_jerk[..self.n]
+    }
+
+    /// The hover's reference `tau` s into it, into `out` (its first `n` entries).
+    fn hover_reference(&self, hover: &Hover, tau: f64, out: &mut [JointState]) {
+        let n = self.n;
+        if hover.follow {
+            self.plan.at_into(hover.plan_time + tau, &mut out[..n]);
+            for (i, r) in out[..n].iter_mut().enumerate() {
+                *r = hover.follow_state(i, tau, *r);
+            }
+        } else {
+            for (i, r) in out[..n].iter_mut().enumerate() {
+                *r = hover.state(i, tau);
+            }
         }
     }
 
@@ -314,8 +348,8 @@ impl Controller {
             MarginError::Dynamics(error) => ControlError::Dynamics(error),
         })?;
         let pr = self.problem(&p0, &v0, &target, &vf, &self.settings.base_vmax, &up, &down);
-        let mut traj = DynTrajectory::default();
-        plan_dyn_into(&pr, &self.settings.plan_options, &mut traj)?;
+        let mut traj = MotionPlan::default();
+        plan_motion(&self.settings, &pr, &[0.0; MAX_DOF], &self.settings.plan_options, &mut traj)?;
         let id = self.next_id;
         self.next_id += 1;
         let planned: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
@@ -395,7 +429,7 @@ impl Controller {
     /// follows it as a stationary plan from now.
     fn enter(&mut self, mode: Mode) {
         if let Some(hold) = mode.hold() {
-            *self.plan = DynTrajectory::stationary(&hold[..self.n]);
+            *self.plan = MotionPlan::stationary(&hold[..self.n]);
             self.plan_start = self.t_last;
         }
         self.mode = mode;
@@ -483,11 +517,7 @@ impl Controller {
         // reference at t
         let mut reference = [JointState::default(); MAX_DOF];
         match &self.mode {
-            Mode::Hovering { hover, .. } => {
-                for (i, r) in reference[..n].iter_mut().enumerate() {
-                    *r = hover.state(i, t - hover.t0);
-                }
-            }
+            Mode::Hovering { hover, .. } => self.hover_reference(hover, t - hover.t0, &mut reference[..n]),
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
         }
         // each drive's clamp on the last command: what the supervisor and the history read
@@ -496,9 +526,7 @@ impl Controller {
         if matches!(self.mode, Mode::Moving { .. }) && self.settings.supervisor.enabled {
             self.supervise(t, &reference, &clamp);
             if let Mode::Hovering { hover, .. } = &self.mode {
-                for (i, r) in reference[..n].iter_mut().enumerate() {
-                    *r = hover.state(i, 0.0);
-                }
+                self.hover_reference(hover, 0.0, &mut reference[..n]);
             } else if self.switched {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
             }
@@ -506,7 +534,7 @@ impl Controller {
         self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
         // the pose's inertia: the observer's model and the gain schedule
         let so = *self.servo.options();
-        if so.gain_schedule || self.observer.is_some() {
+        if so.gain_schedule || so.coupled_feedback || self.observer.is_some() {
             let m = &mut self.mass;
             if mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]).is_ok() {
                 for i in 0..n {
@@ -524,9 +552,18 @@ impl Controller {
                 let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.settings.home_inertia[i] > 0.0 { self.inertia[i] / self.settings.home_inertia[i] } else { 1.0 });
                 self.servo.schedule(&scale[..n]);
             }
+            if so.coupled_feedback {
+                // M·J⁻¹, J the diagonal the gains were scaled to (a joint with no inertia of
+                // its own, or a pose the dynamics refused: its terms go out as they are)
+                let m = &self.mass;
+                let ok = self.factored && (0..n).all(|i| m[i * n + i] > 0.0);
+                let c: [f64; MAX_DOF * MAX_DOF] = core::array::from_fn(|k| if k < n * n && ok { m[k] / m[(k % n) * n + k % n] } else { 0.0 });
+                self.servo.set_coupling(ok.then_some(&c[..n * n]));
+            }
         }
         // the planned acceleration the feed-forward takes, smoothed over FEEDFORWARD_SMOOTHING
-        let k = self.dt / (FEEDFORWARD_SMOOTHING + self.dt);
+        // (second order: its steps; a third-order plan's acceleration is continuous already)
+        let k = if self.settings.third_order { 1.0 } else { self.dt / (FEEDFORWARD_SMOOTHING + self.dt) };
         for i in 0..n {
             self.smoothed_acceleration[i] += k * (reference[i].acceleration - self.smoothed_acceleration[i]);
         }
@@ -556,6 +593,7 @@ impl Controller {
             self.servo.realign();
         }
         self.servo.set_holding(holding);
+        self.servo.set_settling(!matches!(self.mode, Mode::Fault { .. }));
         let mut out = [0.0; MAX_DOF];
         let velocity = match (&self.observer, so.velocity) {
             (Some(o), VelocitySource::Observer) => core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 }),
@@ -614,7 +652,7 @@ impl Controller {
         if let Mode::Idle { hold } | Mode::Holding { hold } | Mode::Fault { hold, .. } = &mut self.mode {
             *hold = self.position;
         }
-        *self.plan = DynTrajectory::stationary(&self.position[..n]);
+        *self.plan = MotionPlan::stationary(&self.position[..n]);
         self.plan_start = t;
         if !self.settings.amax_given {
             let mut a = [0.0; MAX_DOF];
@@ -630,12 +668,36 @@ impl Controller {
                 }
             }
         }
+        if self.settings.third_order && self.settings.jerk_given.is_none() && !self.derive_jerk(t) {
+            return;
+        }
         self.vmax = self.settings.base_vmax;
         self.amax = self.settings.base_amax;
         self.adown = self.settings.base_amax;
         self.move_amax = self.settings.base_amax;
         self.move_adown = self.settings.base_amax;
         self.servo.realign();
+    }
+
+    /// The jerk limits from the torque-rate limits at the first measured pose
+    /// ([`JerkLimits::FromTorqueRate`]): [`JERK_RATE_FRACTION`] of each joint's rate over its
+    /// effective inertia (the mass matrix's diagonal plus the armature), at most its acceleration
+    /// limit reached in one period (also where it has no rate limit). False (and a fault)
+    /// where the nominal dynamics cannot be evaluated there.
+    fn derive_jerk(&mut self, t: f64) -> bool {
+        let n = self.n;
+        let mut m = [0.0; MAX_DOF * MAX_DOF];
+        if let Err(error) = mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]) {
+            self.fault(t, FaultReason::NominalDynamics { error });
+            return false;
+        }
+        for i in 0..n {
+            let inertia = m[i * n + i] + self.model.joints()[i].drive.armature();
+            let fastest = self.settings.base_amax[i] / self.dt;
+            let j = if inertia > 0.0 { JERK_RATE_FRACTION * self.settings.torque_rate[i] / inertia } else { f64::INFINITY };
+            self.settings.base_jerk[i] = j.min(fastest).clamp(crate::plan::MIN_LIMIT_3, crate::plan::MAX_MAGNITUDE_3);
+        }
+        true
     }
 
     /// The acceleration limits a move from `p0` to `target` (rad) starts with, towards + and
@@ -674,7 +736,7 @@ impl Controller {
                         return;
                     }
                     let (p, v) = (hold, [0.0; MAX_DOF]);
-                    if !self.start_next(t, t, p, v) {
+                    if !self.start_next(t, t, p, v, [0.0; MAX_DOF]) {
                         return;
                     }
                 }
@@ -687,6 +749,7 @@ impl Controller {
                     let n = self.n;
                     let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
                     let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
+                    let a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_acceleration(i) } else { 0.0 });
                     let (stopped_move, id) = (active.stop, active.id);
                     if self.queue.len == 0 {
                         if v[..n].iter().any(|&x| x != 0.0) && !stopped_move {
@@ -694,7 +757,9 @@ impl Controller {
                             let mut target = p;
                             for i in 0..n {
                                 let brake = if v[i] > 0.0 { self.move_adown[i] } else { self.move_amax[i] };
-                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * brake)).clamp(self.settings.pmin[i], self.settings.pmax[i]);
+                                // third order: the acceleration ramps to the brake's and back
+                                let ramp = if self.settings.third_order { v[i] * brake / (2.0 * self.settings.base_jerk[i]) } else { 0.0 };
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * brake) + ramp).clamp(self.settings.pmin[i], self.settings.pmax[i]);
                             }
                             self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
                             self.emit(t, EventKind::Stopping { move_id: id });
@@ -703,7 +768,7 @@ impl Controller {
                             return;
                         }
                     }
-                    if !self.start_next(t, end, p, v) {
+                    if !self.start_next(t, end, p, v, a) {
                         return;
                     }
                 }
@@ -726,9 +791,9 @@ impl Controller {
         }
     }
 
-    /// Start the next queued move at `start` (s) from the reference state (p, v); false (and a
-    /// fault) when the planner refuses it there.
-    fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF]) -> bool {
+    /// Start the next queued move at `start` (s) from the reference state (p, v, a); false (and
+    /// a fault) when the planner refuses it there.
+    fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF], a: [f64; MAX_DOF]) -> bool {
         let Some(m) = self.queue.pop() else { return false };
         self.vmax = self.settings.base_vmax;
         match self.move_accelerations(&p, &m.target) {
@@ -743,7 +808,7 @@ impl Controller {
             }
         }
         let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax, &self.adown);
-        if let Err(error) = plan_dyn_into(&pr, &self.settings.plan_options, &mut self.plan) {
+        if let Err(error) = plan_motion(&self.settings, &pr, &a, &self.settings.plan_options, &mut self.plan) {
             self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
             return false;
         }
@@ -756,5 +821,43 @@ impl Controller {
             self.emit(t, EventKind::Started { move_id: m.id, time_to_go: self.plan.duration(), min_durations: md });
         }
         true
+    }
+}
+
+/// Plan `pr`, its joints starting with the accelerations `a0` (rad/s²; third order only),
+/// arriving with none, into `out`: third order with the jerk limits where the controller
+/// plans so, second order otherwise. Allocates nothing.
+fn plan_motion(settings: &Settings, pr: &DynProblem, a0: &[f64; MAX_DOF], options: &PlanOptions, out: &mut MotionPlan) -> Result<(), PlanError> {
+    if !settings.third_order {
+        if let MotionPlan::Second(t) = out {
+            return plan_dyn_into(pr, options, t);
+        }
+        *out = MotionPlan::Second(DynTrajectory::default());
+        return match out {
+            MotionPlan::Second(t) => plan_dyn_into(pr, options, t),
+            MotionPlan::Third(_) => Ok(()),
+        };
+    }
+    let mut jp = DynJerkProblem::new(pr.dof);
+    jp.position = pr.position;
+    jp.velocity = pr.velocity;
+    jp.acceleration = *a0;
+    jp.target_position = pr.target_position;
+    jp.target_velocity = pr.target_velocity;
+    jp.max_velocity = pr.max_velocity;
+    jp.max_acceleration = pr.max_acceleration;
+    jp.max_jerk = settings.base_jerk;
+    jp.min_velocity = pr.min_velocity;
+    jp.min_acceleration = pr.min_acceleration;
+    jp.min_position = pr.min_position;
+    jp.max_position = pr.max_position;
+    let jo = JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical, phase: false };
+    if let MotionPlan::Third(t) = out {
+        return plan_jerk_dyn_into(&jp, &jo, t);
+    }
+    *out = MotionPlan::Third(DynJerkTrajectory::default());
+    match out {
+        MotionPlan::Third(t) => plan_jerk_dyn_into(&jp, &jo, t),
+        MotionPlan::Second(_) => Ok(()),
     }
 }

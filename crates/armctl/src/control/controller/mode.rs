@@ -67,13 +67,18 @@ impl Mode {
 /// The hover's reference while a replan is made: from `t0` (s, controller time) each joint
 /// holds its velocity from the measured state, or, where holding it would carry the joint past
 /// its target before the new plan starts at `until` (s), brakes evenly to rest at the target.
+/// In third order (`follow`) each joint instead goes on along the plan it was following, moved
+/// to the measured state: the old plan's reference from `plan_time` (s into it) plus the
+/// offsets `p` (rad) and `v` (rad/s) the measured state had from it, so the acceleration goes
+/// on without a step and the plan's own approach to the target is kept.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Hover {
     /// Start of the hover, s.
     pub(super) t0: f64,
     /// When the new plan takes over, s.
     pub(super) until: f64,
-    /// Each joint's state at the start: position (rad), velocity (rad/s).
+    /// Each joint's state at the start: position (rad), velocity (rad/s); in third order the
+    /// offsets from the old plan.
     pub(super) p: [f64; MAX_DOF],
     pub(super) v: [f64; MAX_DOF],
     /// The hover's acceleration, rad/s²: zero (the velocity held) unless holding it would carry
@@ -81,14 +86,24 @@ pub(super) struct Hover {
     pub(super) a: [f64; MAX_DOF],
     /// When (s into the hover) a braking hover comes to rest (∞: it does not brake).
     pub(super) stop: [f64; MAX_DOF],
+    /// Third order: the old plan followed, shifted by the offsets.
+    pub(super) follow: bool,
+    /// Third order: the old plan's time at the hover's start, s.
+    pub(super) plan_time: f64,
 }
 
 impl Hover {
     /// The reference of joint `i` at `tau` s into the hover: the velocity held, or an even
-    /// braking to rest at the target.
+    /// braking to rest at the target (second order; see [`Hover::follow_state`] for third).
     pub(super) fn state(&self, i: usize, tau: f64) -> JointState {
         let (p, v, a) = (self.p[i], self.v[i], self.a[i]);
         let t = tau.min(self.stop[i]);
         JointState { position: p + v * t + 0.5 * a * t * t, velocity: v + a * t, acceleration: if tau < self.stop[i] { a } else { 0.0 } }
+    }
+
+    /// Third order: joint `i`'s reference at `tau` s into the hover from the old plan's state
+    /// `old` at that time (its `plan_time + tau`).
+    pub(super) fn follow_state(&self, i: usize, tau: f64, old: JointState) -> JointState {
+        JointState { position: old.position + self.p[i] + self.v[i] * tau, velocity: old.velocity + self.v[i], acceleration: old.acceleration }
     }
 }

@@ -1,6 +1,6 @@
 //! The moves: the one accepted, the ones queued behind the one followed, the one followed.
 
-use crate::plan::DynTrajectory;
+use crate::control::MotionPlan;
 use crate::MAX_DOF;
 
 /// Most moves waiting behind the one being followed.
@@ -12,7 +12,7 @@ pub struct AcceptedMove {
     /// Its number, from 0 in call order.
     pub id: u32,
     /// The plan as checked, from the state the queue will be in when it starts.
-    pub trajectory: DynTrajectory,
+    pub trajectory: MotionPlan,
 }
 
 #[derive(Debug, Clone, Copy)]

@@ -10,7 +10,7 @@ use super::Controller;
 use crate::arm::dynamics::inverse_dynamics_from;
 use crate::control::events::{Estimate, EventKind, FaultReason};
 use crate::control::supervisor::{braking_need, Alarms, Decision, Limits, SupervisorMode, Watch, FEASIBILITY_PERIOD, FEASIBILITY_SAMPLES, MAX_SCALE, SETTLE_TIME};
-use crate::plan::{plan_dyn_into, JointState, PlanError};
+use crate::plan::{JointState, PlanError};
 use crate::MAX_DOF;
 
 impl Controller {
@@ -155,18 +155,38 @@ impl Controller {
 
     /// Replan every joint of the move `cur` from the measured state within the limits in force,
     /// hovering for the replanning latency.
+    ///
+    /// Third order: the new plan starts from the measured position and velocity and the
+    /// acceleration the reference has there, so the reference's acceleration (the
+    /// feed-forward's torque) goes on without a step; the hover follows the old plan moved to
+    /// the measured state ([`Hover::follow_state`]) and the new plan starts where it ends.
     pub(super) fn replan(&mut self, t: f64, cur: &ActiveMove) {
         let n = self.n;
         // the state the new plan starts from: a fit of the last encoder readings
         let latency = self.settings.supervisor.replan_latency;
+        let third = self.settings.third_order;
         let mut p0 = [0.0; MAX_DOF];
         let mut v0 = [0.0; MAX_DOF];
-        let mut hover = Hover { t0: t, until: t + latency, p: [0.0; MAX_DOF], v: [0.0; MAX_DOF], a: [0.0; MAX_DOF], stop: [f64::INFINITY; MAX_DOF] };
+        let mut a0 = [0.0; MAX_DOF];
+        let plan_time = t - self.plan_start;
+        let mut hover = Hover { t0: t, until: t + latency, p: [0.0; MAX_DOF], v: [0.0; MAX_DOF], a: [0.0; MAX_DOF], stop: [f64::INFINITY; MAX_DOF], follow: third, plan_time };
+        let (mut now, mut then) = ([JointState::default(); MAX_DOF], [JointState::default(); MAX_DOF]);
+        if third {
+            self.plan.at_into(plan_time, &mut now[..n]);
+            self.plan.at_into(plan_time + latency, &mut then[..n]);
+        }
         for i in 0..n {
             let (p, v) = match self.history.recent_fit(i, self.settings.supervisor.state_samples) {
                 Some(f) => (f.position(t), f.velocity(t)),
                 None => (self.position[i], self.velocity[i]),
             };
+            if third {
+                hover.p[i] = p - now[i].position;
+                hover.v[i] = v - now[i].velocity;
+                let s = hover.follow_state(i, latency, then[i]);
+                (p0[i], v0[i], a0[i]) = (s.position, s.velocity, s.acceleration);
+                continue;
+            }
             // the hover holds the velocity, unless that would carry the joint past its target
             // within the latency: then it brakes evenly to rest at the target
             let d = cur.target[i] - p;
@@ -204,7 +224,7 @@ impl Controller {
         let mut restored = 0;
         loop {
             let pr = self.problem(&p0, &v0, &cur.target, &vf, &self.vmax, &self.amax, &self.adown);
-            match plan_dyn_into(&pr, &options, &mut self.pending) {
+            match super::plan_motion(&self.settings, &pr, &a0, &options, &mut self.pending) {
                 Ok(()) => break,
                 Err(PlanError::PathOutOfRange { joint, .. }) if restored < n && self.amax[joint] < self.move_amax[joint] => {
                     self.amax[joint] = self.move_amax[joint];

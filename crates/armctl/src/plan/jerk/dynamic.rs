@@ -72,6 +72,22 @@ pub struct DynJerkTrajectory {
     inner: JerkTrajectory<MAX_DOF>,
 }
 
+/// Two plans are equal when their joint counts and their joints' results are (what lies past
+/// `dof` is not part of the plan).
+impl PartialEq for DynJerkTrajectory {
+    fn eq(&self, other: &Self) -> bool {
+        let n = self.dof();
+        n == other.dof()
+            && self.duration() == other.duration()
+            && self.extended() == other.extended()
+            && self.phase_synchronized() == other.phase_synchronized()
+            && self.min_durations() == other.min_durations()
+            && self.relaxed() == other.relaxed()
+            && self.blocked_intervals() == other.blocked_intervals()
+            && (0..n).all(|i| self.profile(i) == other.profile(i))
+    }
+}
+
 impl DynJerkTrajectory {
     /// Number of joints.
     pub fn dof(&self) -> usize {
@@ -96,6 +112,11 @@ impl DynJerkTrajectory {
     /// Whether the paper's policy took a duration beyond the slowest minimum time.
     pub fn extended(&self) -> bool {
         self.inner.extended
+    }
+    /// Whether the plan is phase-synchronised (every joint on the straight line from its start
+    /// to its target; see [`JerkOptions::phase`]).
+    pub fn phase_synchronized(&self) -> bool {
+        self.inner.phase
     }
     /// One joint's profile; `None` past `dof`.
     pub fn profile(&self, joint: usize) -> Option<&JerkProfile> {
@@ -149,6 +170,7 @@ pub fn plan_jerk_dyn_into(problem: &DynJerkProblem, options: &JerkOptions, out: 
         relaxed: &mut tr.relaxed,
         duration: &mut tr.duration,
         extended: &mut tr.extended,
+        phase: &mut tr.phase,
     };
     plan_core(&xs[..p.dof], options, &mut o)
 }

@@ -468,11 +468,26 @@ fn left(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Opt
     [Some((a, root(f, xp, fp, b, fb, true))), None]
 }
 
-/// [`nonnegative`] where f(a) < 0 ≤ f(b): a root search for where f enters [0, ∞), then on
-/// from there as where both ends are ≥ 0 (a dip after it: a blocked interval the root search
-/// alone would miss).
+/// [`nonnegative`] where f(a) < 0 ≤ f(b): where f first enters [0, ∞), then on from there as
+/// where both ends are ≥ 0 (a dip after it: a blocked interval). f may enter, leave and enter
+/// again (a fast start braked at a small jerk: a short window of durations soon after the
+/// least, then a blocked stretch), so the first entry is bracketed by samples, dense near a
+/// where such a window lies ([`ENTRY_SAMPLES`]), before the root search; a root search over
+/// the whole of [a, b] would find any of the crossings (1 of 10⁶ of Ruckig's problems found the
+/// last, 19.64 s for 7.49 s).
 fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
-    let r = root(f, a, fa, b, fb, false);
+    let (mut xp, mut fp) = (a, fa);
+    let (mut x, mut fx) = (b, fb);
+    for &u in &ENTRY_SAMPLES {
+        let y = a + u * (b - a);
+        let fy = f(y);
+        if fy >= 0.0 {
+            (x, fx) = (y, fy);
+            break;
+        }
+        (xp, fp) = (y, fy);
+    }
+    let r = root(f, xp, fp, x, fx, false);
     let fr = f(r);
     if !(fr >= 0.0) || !(r < b) {
         return [Some((r, b)), None];
@@ -480,9 +495,18 @@ fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [
     both_ends(f, r, fr, b, fb)
 }
 
+/// Where [`entered`] looks for the first point at or above zero, as fractions of the interval:
+/// dense near its start.
+const ENTRY_SAMPLES: [f64; 6] = [1e-3, 0.01, 0.03, 0.08, 0.2, 0.45];
+
 /// [`nonnegative`] where f(a) ≥ 0 and f(b) ≥ 0.
 fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
-    let split = |f: &mut dyn FnMut(f64) -> f64, tm: f64, fm: f64| [Some((a, root(f, a, fa, tm, fm, true))), Some((root(f, tm, fm, b, fb, false), b))];
+    // f < 0 at tm, ≥ 0 at l and r on either side: the roots bracketed by them, not by a and b
+    // (f may lie within rounding of zero at a, the end of an earlier root search, and a bracket
+    // from there can close on the wrong side of it; and f may cross again between r and b)
+    let split = |f: &mut dyn FnMut(f64) -> f64, (l, fl): (f64, f64), (tm, fm): (f64, f64), (r, fr): (f64, f64)| {
+        [Some((a, root(f, l, fl, tm, fm, true))), Some((root(f, tm, fm, r, fr, false), b))]
+    };
     // samples, the first very near a (a dip right at the start)
     let mut xs = [0.0; SAMPLES + 2];
     let mut fs = [0.0; SAMPLES + 2];
@@ -497,7 +521,7 @@ fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) ->
         xs[k] = a + u * (b - a);
         fs[k] = f(xs[k]);
         if fs[k] < 0.0 {
-            return split(f, xs[k], fs[k]);
+            return split(f, (xs[k - 1], fs[k - 1]), (xs[k], fs[k]), (xs[SAMPLES + 1], fs[SAMPLES + 1]));
         }
         if fs[k] <= fs[k - 1] {
             rising = false;
@@ -510,7 +534,8 @@ fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) ->
         return [Some((a, b)), None];
     }
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut lo, mut hi) = (xs[k_min.saturating_sub(1)], xs[(k_min + 1).min(SAMPLES + 1)]);
+    let (kl, kr) = (k_min.saturating_sub(1), (k_min + 1).min(SAMPLES + 1));
+    let (mut lo, mut hi) = (xs[kl], xs[kr]);
     let mut x1 = hi - g * (hi - lo);
     let mut x2 = lo + g * (hi - lo);
     let (mut f1, mut f2) = (f(x1), f(x2));
@@ -536,7 +561,7 @@ fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) ->
     if fm >= 0.0 {
         return [Some((a, b)), None];
     }
-    split(f, tm, fm)
+    split(f, (xs[kl], fs[kl]), (tm, fm), (xs[kr], fs[kr]))
 }
 
 /// Points at which [`nonnegative`] first looks for a dip.
@@ -807,4 +832,5 @@ fn blend(a: &Phases, w: f64, b: &Phases, out: &mut [(f64, f64); BLEND]) -> usize
     }
     n
 }
+
 

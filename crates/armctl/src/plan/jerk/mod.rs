@@ -134,11 +134,18 @@ pub struct JerkOptions {
     /// Refuse illogical calls (default true): a target velocity against the displacement, or
     /// non-zero with zero displacement. With false they are planned (overshoot and return).
     pub reject_illogical: bool,
+    /// Phase synchronisation (default false): where the start and target velocities and
+    /// accelerations all lie along the displacement (each joint's the same multiple of its own
+    /// displacement: a move from rest to rest is the common case), every joint follows the
+    /// straight line from start to target in joint space, at the time-optimal pace the
+    /// tightest joint's limits allow along it ([`JerkTrajectory::phase_synchronized`]). Where
+    /// they do not, the plan is synchronised as `synchronization` says.
+    pub phase: bool,
 }
 
 impl Default for JerkOptions {
     fn default() -> Self {
-        Self { synchronization: Synchronization::Paper, reject_illogical: true }
+        Self { synchronization: Synchronization::Paper, reject_illogical: true, phase: false }
     }
 }
 
@@ -151,6 +158,7 @@ pub struct JerkTrajectory<const N: usize> {
     blocked: [[Option<(f64, f64)>; 2]; N],
     relaxed: [bool; N],
     extended: bool,
+    phase: bool,
 }
 
 impl<const N: usize> Default for JerkTrajectory<N> {
@@ -162,6 +170,7 @@ impl<const N: usize> Default for JerkTrajectory<N> {
             blocked: [[None; 2]; N],
             relaxed: [false; N],
             extended: false,
+            phase: false,
         }
     }
 }
@@ -187,6 +196,11 @@ impl<const N: usize> JerkTrajectory<N> {
     /// Whether `Synchronization::Paper` had to take a duration beyond the slowest minimum time.
     pub fn extended(&self) -> bool {
         self.extended
+    }
+    /// Whether the plan is phase-synchronised ([`JerkOptions::phase`]): every joint on the
+    /// straight line from its start to its target, `p_i(t) = p0_i + (pf_i − p0_i)·s(t)`.
+    pub fn phase_synchronized(&self) -> bool {
+        self.phase
     }
     /// The final state of every joint (rad, rad/s, rad/s²): what each really ends with.
     pub fn final_state(&self) -> [JerkState; N] {
@@ -378,6 +392,18 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
         }
         t
     };
+    *out.phase = false;
+    if options.phase {
+        if let Some((line, delta)) = phase_line(xs) {
+            // where the line cannot be planned (its limits beyond the planner's scale: joints
+            // that barely move) or a joint's copy of it misses its target by more than the
+            // margin, the joints are synchronised as the policy says instead
+            if phase_profiles(xs, &line, &delta, options.reject_illogical, out).is_ok() {
+                return Ok(());
+            }
+            *out.phase = false;
+        }
+    }
     let mut exact = common(&ds, slowest);
     let mut tau = exact;
     let mut scales = [1.0; MAX_DOF];
@@ -455,33 +481,133 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
                 m += 1;
             }
         }
-        let ((pe, ve, ae), (sp, sv)) = out.profiles[i].set(x.p0, x.v0, x.a0, &all[..m], (x.pf, vf, af), [x.lim.amax, x.lim.amin]);
-        // the pieces must integrate to the target: where f64 cannot resolve the move (a ramp
-        // lost against the time resolution of a very long plan), refused, with the margin. The
-        // margin: rounding of the terms integrated, and the pieces' times solved to 1e-8 of the
-        // plan's duration at the joint's velocity range (or acceleration range): a profile
-        // stretched to a plan thousands of times its own minimum is solved to about that
-        let t_all = out.profiles[i].duration();
-        let allowed_p = 1e-9 * (1.0 + x.pf.abs() + sp) + 1e-8 * t_all * (x.lim.vmax - x.lim.vmin);
-        let allowed_v = 1e-9 * (1.0 + vf.abs() + sv) + 1e-8 * t_all * (x.lim.amax - x.lim.amin);
-        if !((pe - x.pf).abs() <= allowed_p) {
-            return Err(PlanError::PrecisionLoss { joint: i, quantity: "position", value: pe, bound: x.pf, allowed: allowed_p });
-        }
-        if !((ve - vf).abs() <= allowed_v) {
-            return Err(PlanError::PrecisionLoss { joint: i, quantity: "velocity", value: ve, bound: vf, allowed: allowed_v });
-        }
-        let allowed_a = 1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-8 * t_all * x.lim.j;
-        if !((ae - af).abs() <= allowed_a) {
-            return Err(PlanError::PrecisionLoss { joint: i, quantity: "acceleration", value: ae, bound: af, allowed: allowed_a });
-        }
-        let (lo, hi) = out.profiles[i].position_extrema();
-        if lo < x.pmin {
-            return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: x.pmin });
-        }
-        if hi > x.pmax {
-            return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: x.pmax });
+        finish_joint(i, x, &all[..m], (vf, af), out)?;
+    }
+    Ok(())
+}
+
+/// Joint `i`'s profile from its (duration, jerk) `pieces` into `out`, ending with (vf, af):
+/// the pieces must integrate to the target (where f64 cannot resolve the move, a typed
+/// `PrecisionLoss` with the margin) and the path stay within the joint's range.
+fn finish_joint(i: usize, x: &Joint3, pieces: &[(f64, f64)], (vf, af): (f64, f64), out: &mut JerkCoreOut<'_>) -> Result<(), PlanError> {
+    let ((pe, ve, ae), (sp, sv)) = out.profiles[i].set(x.p0, x.v0, x.a0, pieces, (x.pf, vf, af), [x.lim.amax, x.lim.amin]);
+    // the pieces must integrate to the target: where f64 cannot resolve the move (a ramp
+    // lost against the time resolution of a very long plan), refused, with the margin. The
+    // margin: rounding of the terms integrated, and the pieces' times solved to 1e-8 of the
+    // plan's duration at the joint's velocity range (or acceleration range): a profile
+    // stretched to a plan thousands of times its own minimum is solved to about that
+    let t_all = out.profiles[i].duration();
+    let allowed_p = 1e-9 * (1.0 + x.pf.abs() + sp) + 1e-8 * t_all * (x.lim.vmax - x.lim.vmin);
+    let allowed_v = 1e-9 * (1.0 + vf.abs() + sv) + 1e-8 * t_all * (x.lim.amax - x.lim.amin);
+    if !((pe - x.pf).abs() <= allowed_p) {
+        return Err(PlanError::PrecisionLoss { joint: i, quantity: "position", value: pe, bound: x.pf, allowed: allowed_p });
+    }
+    if !((ve - vf).abs() <= allowed_v) {
+        return Err(PlanError::PrecisionLoss { joint: i, quantity: "velocity", value: ve, bound: vf, allowed: allowed_v });
+    }
+    let allowed_a = 1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-8 * t_all * x.lim.j;
+    if !((ae - af).abs() <= allowed_a) {
+        return Err(PlanError::PrecisionLoss { joint: i, quantity: "acceleration", value: ae, bound: af, allowed: allowed_a });
+    }
+    let (lo, hi) = out.profiles[i].position_extrema();
+    if lo < x.pmin {
+        return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: x.pmin });
+    }
+    if hi > x.pmax {
+        return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: x.pmax });
+    }
+    Ok(())
+}
+
+/// The straight line through joint space from the start to the target, where the start and
+/// target velocities and accelerations lie along it: the one-joint problem of its parameter s
+/// (0 at the start, 1 at the target; velocity, acceleration and jerk limits the tightest of
+/// the joints' along it; the range the joints' ranges allow) and each joint's displacement
+/// (rad). `None` where the states are not on the line (to a relative 1e-12), nothing moves, or
+/// a start is outside the limits, a joint's or the line's: a brake is a joint's own, at its
+/// whole jerk (a copy of the line's would brake more slowly, and stay beyond the limit for
+/// longer than a brake may).
+fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
+    if xs.iter().any(|x| joint::brake(x.v0, x.a0, &x.lim).duration() > 0.0) {
+        return None;
+    }
+    let mut delta = [0.0; MAX_DOF];
+    let mut r = 0;
+    for (i, x) in xs.iter().enumerate() {
+        delta[i] = x.pf - x.p0;
+        if delta[i].abs() > delta[r].abs() {
+            r = i;
         }
     }
+    let dr = delta[r];
+    if !(dr != 0.0 && dr.is_finite()) {
+        return None;
+    }
+    let xr = &xs[r];
+    // the line's start and target state, per unit of displacement
+    let (sv0, sa0, svf, saf) = (xr.v0 / dr, xr.a0 / dr, xr.vf / dr, xr.af / dr);
+    let on = |value: f64, along: f64| (value - along).abs() <= 1e-12 * value.abs().max(along.abs());
+    let mut lim = Lim3 { vmax: f64::INFINITY, vmin: f64::NEG_INFINITY, amax: f64::INFINITY, amin: f64::NEG_INFINITY, j: f64::INFINITY };
+    let (mut smin, mut smax) = (f64::NEG_INFINITY, f64::INFINITY);
+    for (i, x) in xs.iter().enumerate() {
+        let d = delta[i];
+        if !(on(x.v0, sv0 * d) && on(x.a0, sa0 * d) && on(x.vf, svf * d) && on(x.af, saf * d)) {
+            return None;
+        }
+        if d == 0.0 {
+            continue;
+        }
+        // joint i's velocity is d·ṡ, so ṡ lies within [vmin, vmax]/d (the ends swapped where
+        // d < 0); the same for the acceleration, jerk and position
+        let (vhi, vlo, ahi, alo) = if d > 0.0 { (x.lim.vmax / d, x.lim.vmin / d, x.lim.amax / d, x.lim.amin / d) } else { (x.lim.vmin / d, x.lim.vmax / d, x.lim.amin / d, x.lim.amax / d) };
+        lim.vmax = lim.vmax.min(vhi);
+        lim.vmin = lim.vmin.max(vlo);
+        lim.amax = lim.amax.min(ahi);
+        lim.amin = lim.amin.max(alo);
+        lim.j = lim.j.min(x.lim.j / d.abs());
+        let (lo, hi) = ((x.pmin - x.p0) / d, (x.pmax - x.p0) / d);
+        smin = smin.max(lo.min(hi));
+        smax = smax.min(lo.max(hi));
+    }
+    let line = Joint3 { p0: 0.0, v0: sv0, a0: sa0, pf: 1.0, vf: svf, af: saf, lim, pmin: smin.min(0.0), pmax: smax.max(1.0) };
+    // nor where the line itself must brake (a start acceleration its jerk, the slowest of the
+    // joints', cannot bring to zero before a joint's velocity passes its limit)
+    if joint::brake(line.v0, line.a0, &line.lim).duration() > 0.0 {
+        return None;
+    }
+    Some((line, delta))
+}
+
+/// The phase-synchronised plan into `out`: the line's parameter planned as one joint
+/// (time-optimal), each joint's pieces its displacement times the parameter's jerk, run from
+/// its own start and checked as every joint's are ([`finish_joint`]). An error where the line
+/// cannot be planned or a joint's copy fails its checks (`out` then holds no meaningful plan).
+fn phase_profiles(xs: &[Joint3], line: &Joint3, delta: &[f64; MAX_DOF], reject_illogical: bool, out: &mut JerkCoreOut<'_>) -> Result<(), PlanError> {
+    let mut profile = [JerkProfile::default(); 1];
+    let (mut min, mut blocked, mut relaxed) = ([0.0; 1], [[None; 2]; 1], [false; 1]);
+    let (mut duration, mut extended, mut phase) = (0.0, false, false);
+    let mut one = JerkCoreOut { profiles: &mut profile, min_durations: &mut min, blocked: &mut blocked, relaxed: &mut relaxed, duration: &mut duration, extended: &mut extended, phase: &mut phase };
+    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical, phase: false };
+    plan_core(core::slice::from_ref(line), &o, &mut one)?;
+    let segments = profile[0].segments();
+    let total = profile[0].duration();
+    let m = segments.len();
+    let mut pieces = [(0.0, 0.0); MAX_JERK_SEGMENTS];
+    for (k, sg) in segments.iter().enumerate() {
+        let end = if k + 1 < m { segments[k + 1].start_time } else { total };
+        pieces[k] = (end - sg.start_time, sg.jerk);
+    }
+    *out.duration = total;
+    *out.extended = false;
+    for (i, x) in xs.iter().enumerate() {
+        let mut scaled = [(0.0, 0.0); MAX_JERK_SEGMENTS];
+        for k in 0..m {
+            scaled[k] = (pieces[k].0, delta[i] * pieces[k].1);
+        }
+        out.relaxed[i] = false;
+        finish_joint(i, x, &scaled[..m], (x.vf, x.af), out)?;
+    }
+    *out.phase = true;
     Ok(())
 }
 
@@ -554,6 +680,7 @@ struct JerkCoreOut<'a> {
     relaxed: &'a mut [bool],
     duration: &'a mut f64,
     extended: &'a mut bool,
+    phase: &'a mut bool,
 }
 
 /// Plans a synchronised third-order motion of N joints (N ≤ [`MAX_DOF`]; see the module
@@ -604,6 +731,7 @@ pub fn plan_jerk_into<const N: usize>(problem: &JerkProblem<N>, options: &JerkOp
         relaxed: &mut tr.relaxed,
         duration: &mut tr.duration,
         extended: &mut tr.extended,
+        phase: &mut tr.phase,
     };
     plan_core(&xs[..N], options, &mut out)
 }
