@@ -110,7 +110,8 @@ velocity_noise_floor (rad/s), delay_ticks
   [plant.brakes]  enabled, engaged_at_start, release_on_command, release_threshold (N·m)
   [controller]  gains = \"tuned\" | \"paper\" | \"custom\" (+ custom_gains = [{proportional, integral, derivative}, ...]), \
 max_velocity, max_acceleration, max_torque, alarm_error, max_torque_rate (N·m/s), max_jerk (rad/s³: plans third order; \
-without it, third order where max_torque_rate is given) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s)
+without it, third order where max_torque_rate is given) (one per joint), acceleration_margin, saturation_ticks, stall_ticks, stale_after (s), \
+arrival_position (rad), arrival_velocity (rad/s)
   [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
 smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
 \"encoder_difference\" | \"observer\", feedforward_acceleration, feedforward_gravity, model_feedforward, payload_feedforward, \

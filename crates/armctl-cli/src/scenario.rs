@@ -284,6 +284,8 @@ struct ControllerSection {
     max_torque_rate: Option<Vec<f64>>,
     max_jerk: Option<Vec<f64>>,
     stall_ticks: Option<usize>,
+    arrival_position: Option<f64>,
+    arrival_velocity: Option<f64>,
     #[serde(default)]
     servo: ServoSection,
     #[serde(default)]
@@ -1040,6 +1042,8 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             Some(v) => armctl::control::JerkLimits::Given(v.clone()),
         },
         stall_ticks: c.stall_ticks.unwrap_or(dc.stall_ticks),
+        arrival_position: c.arrival_position.unwrap_or(dc.arrival_position),
+        arrival_velocity: c.arrival_velocity.unwrap_or(dc.arrival_velocity),
         observer: match &c.observer {
             None => dc.observer,
             Some(o) if o.enabled == Some(false) => {

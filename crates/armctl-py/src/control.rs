@@ -46,7 +46,7 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 41] = [
+const SETTINGS: [&str; 43] = [
     "scheme",
     "identify_payload",
     "predict",
@@ -88,6 +88,8 @@ const SETTINGS: [&str; 41] = [
     "max_torque_rate",
     "max_jerk",
     "stall_ticks",
+    "arrival_position",
+    "arrival_velocity",
 ];
 
 fn bad(py: Python<'_>, setting: &str, msg: impl Into<String>) -> PyErr {
@@ -319,6 +321,8 @@ fn parse_config(
                 }
             }
             "stall_ticks" => c.stall_ticks = count(py, v, s)? as usize,
+            "arrival_position" => c.arrival_position = real(py, v, s)?,
+            "arrival_velocity" => c.arrival_velocity = real(py, v, s)?,
             other => {
                 debug_assert!(!SETTINGS.contains(&other));
                 return Err(PyTypeError::new_err(format!(
@@ -572,7 +576,10 @@ impl PyPayloadEstimate {
 ///   `forbid_overspeed` = False (for the replans); `min_samples` = 8; `state_samples` = 8;
 ///   `alarm_error` = None (0.01 rad per joint) | one limit per joint (rad);
 ///   `saturation_ticks` = 12; `stall_ticks` = 100 (ticks at the torque limit without moving
-///   0.5 mrad before a `stalled` fault; 0: off);
+///   0.5 mrad before a `stalled` fault; 0: off); `arrival_position` = 0.001 (rad) and
+///   `arrival_velocity` = 0.01 (rad/s): a joint's `arrival` event comes when it is that close
+///   to its target and that slow (the velocity the servo reads), the tolerance `evaluate`
+///   judges by;
 /// * planner: `sync` = "paper" | "exact"; `shape` = "spread" | "trapezoid"; `daring_fraction`
 ///   = 0.8; `reject_illogical` = True; `plan_forbid_overspeed` = False (for every move's first
 ///   plan);
@@ -757,7 +764,10 @@ impl PyController {
     /// * "replan": `move_id`, `old_time_to_go`, `new_time_to_go` (s), `max_velocity` (rad/s),
     ///   `max_acceleration` (rad/s²), `relaxed` (bool), `final_velocity` (rad/s) (arrays);
     /// * "arrival" (one per joint): `move_id`, `joint`, `position_error` (target − measured,
-    ///   rad), `velocity` (rad/s);
+    ///   rad), `velocity` (rad/s); when the joint is within `arrival_position` of its target
+    ///   and slower than `arrival_velocity` after a move the arm then holds (none for a joint
+    ///   that has not arrived when the next move starts or a fault comes), at the plan's end
+    ///   for a move followed at once by another;
     /// * "stopping": `move_id`; "aborted": `move_id`, `joint`, `path_error` (rad);
     /// * "fault": `reason` (text), `cause` (one of `armctl.FAULT_CAUSES`: "too_many_replans",
     ///   "stale_measurement", …; the run log's fault `reason` is the same name), `joint` where there is one, and the cause's values;

@@ -700,6 +700,17 @@ fn c24_zero_jerk_limit() {
     shows("C24", &e, "joint 0: max_jerk = 0 is invalid: must lie in [1e-8, 1e8] rad/s³");
 }
 
+/// C25. An arrival tolerance of zero (no joint would ever be reported arrived) or NaN (every
+/// comparison false: the same). Catches either accepted.
+#[test]
+fn c25_zero_arrival_tolerance() {
+    let e = config_error(|c| c.arrival_position = 0.0);
+    assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "arrival_position", .. }), "{e:?}");
+    shows("C25", &e, "arrival_position = 0 is invalid: must be finite and positive (rad)");
+    let e = config_error(|c| c.arrival_velocity = f64::NAN);
+    assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "arrival_velocity", .. }), "{e:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

@@ -335,3 +335,74 @@ fn coupled_feedback_holds_a_still_joint_against_its_neighbours_corrections() {
         assert!(coupled[j] < 1e-4, "joint {j}: {} rad", coupled[j]);
     }
 }
+
+/// A move's joints arrive when their readings are within the arrival tolerance of the target
+/// and at rest, not when the plan ends: joint 1 is fed 5 mrad short of its target for 0.2 s
+/// past the plan's end, joint 2 on its target but drifting at 0.05 rad/s for 0.1 s, the others
+/// on the plan. Each arrival's time is checked against the first tick at which the fed readings
+/// meet the tolerance, computed here from what was fed (catches arrivals at the plan's end, as
+/// they came before, with joint 1's 5 mrad error; a velocity criterion left out; a joint reported
+/// twice, or not at all).
+#[test]
+fn joints_arrive_within_the_tolerance_and_at_rest() {
+    let config = ControllerConfig { observer: None, payload: None, servo: ServoOptions { velocity: VelocitySource::Tachometer, ..ControllerConfig::model().servo }, ..ControllerConfig::model() };
+    let (tol_p, tol_v) = (config.arrival_position, config.arrival_velocity);
+    assert_eq!((tol_p, tol_v), (1e-3, 0.01));
+    let mut c = Controller::new(ArmModel::puma560(), config).unwrap();
+    let target = [0.3, 0.6, -0.1, 0.2, 0.0, 0.0];
+    let mut q0 = Q0;
+    q0[2] -= 0.48e-3;
+    c.update(0.0, &Measurement::new(0.0, &q0, &[0.0; 6]).unwrap()).unwrap();
+    let accepted = c.move_to(&target, None).unwrap();
+    // the plan ends at its duration after the first tick (the move starts there)
+    let end = 1e-3 + accepted.trajectory.duration();
+    let mut first_within: [Option<f64>; 6] = [None; 6];
+    let mut t = 0.0;
+    for _ in 0..3000 {
+        t += 1e-3;
+        let mut p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
+        let mut v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
+        // joint 1 falls 5 mrad behind over the plan's last 50 ms, then creeps on at 25 mrad/s
+        // for 0.2 s (within 1 mrad from 0.16 s, at rest from 0.2 s); joint 2 lags 0.48 mrad
+        // throughout, then drifts at 12 mrad/s across its target from 40 ms before the end to
+        // 40 ms after (within 1 mrad all the while, at rest from then); the velocities fed are
+        // the positions' derivatives, as the tachometer check wants
+        let (o1, w1) = if t <= end - 0.05 {
+            (0.0, 0.0)
+        } else if t <= end {
+            (-5e-3 * (t - (end - 0.05)) / 0.05, -0.1)
+        } else if t <= end + 0.2 {
+            (-5e-3 * (1.0 - (t - end) / 0.2), 0.025)
+        } else {
+            (0.0, 0.0)
+        };
+        let (o2, w2) = if t > end - 0.04 && t <= end + 0.04 { (-0.48e-3 + 0.012 * (t - (end - 0.04)), 0.012) } else if t > end { (0.48e-3, 0.0) } else { (-0.48e-3, 0.0) };
+        p[1] += o1;
+        v[1] += w1;
+        p[2] += o2;
+        v[2] += w2;
+        for j in 0..6 {
+            if t >= end - 1e-9 && first_within[j].is_none() && (p[j] - target[j]).abs() <= tol_p && v[j].abs() <= tol_v {
+                first_within[j] = Some(t);
+            }
+        }
+        c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap();
+    }
+    let arrivals: Vec<(f64, usize, f64)> = c
+        .events()
+        .filter_map(|e| match e.kind {
+            EventKind::Arrival { move_id, joint, position_error, .. } if move_id == accepted.id => Some((e.time, joint, position_error)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(arrivals.len(), 6, "{arrivals:?} {:?}", c.events().collect::<Vec<_>>());
+    for j in 0..6 {
+        let (time, _, error) = *arrivals.iter().find(|a| a.1 == j).unwrap_or_else(|| panic!("joint {j} did not arrive: {arrivals:?}"));
+        let want = first_within[j].unwrap();
+        // the controller reads the measurement of its own tick: the first one within
+        assert!((time - want).abs() < 0.5e-3, "joint {j}: arrived at {time}, readings within from {want} (plan end {end})");
+        assert!(error.abs() <= tol_p, "joint {j}: {error}");
+    }
+    let at = |j: usize| arrivals.iter().find(|a| a.1 == j).unwrap().0;
+    assert!(at(1) > end + 0.199 && at(2) > end + 0.039 && at(2) < end + 0.042 && at(0) < end + 0.002, "{arrivals:?} (end {end})");
+}

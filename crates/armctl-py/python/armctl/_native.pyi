@@ -600,6 +600,8 @@ class _ControllerConfig(TypedDict, total=False):
     max_torque_rate: ArrayLike  # N·m/s, one per joint
     max_jerk: ArrayLike | Literal["second_order"] | None  # rad/s³, one per joint
     stall_ticks: int
+    arrival_position: float  # rad
+    arrival_velocity: float  # rad/s
 
 class PayloadEstimate:
     """What the payload identification makes of the load at the flange (kg, m, kg·m²)."""

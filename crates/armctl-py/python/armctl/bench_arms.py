@@ -708,7 +708,7 @@ def prepare(case: Case) -> Prepared:
 CSV_COLUMNS: tuple[str, ...] = (
     "arm", "kind", "index", "lambda", "contender", "legs", "m_crit_kg", "m_hold_kg", "payload_kg",
     "oracle_k", "oracle_s", "completed", "fault", "completion_s", "completion_over_oracle",
-    "arrival_spread_s", "overshoot_rad", "final_error_rad", "alarms", "replans", "torque_step_fraction", "error",
+    "arrival_spread_s", "overshoot_rad", "final_error_rad", "alarms", "replans", "torque_step_fraction", "arrived", "error",
 )
 
 
@@ -751,7 +751,7 @@ def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: S
             "oracle_s": prep.oracle_time if prep.oracle_time is not None else math.nan,
             "completed": False, "fault": False, "completion_s": math.nan, "completion_over_oracle": math.nan,
             "arrival_spread_s": math.nan, "overshoot_rad": math.nan, "final_error_rad": math.nan,
-            "alarms": 0, "replans": 0, "torque_step_fraction": math.nan, "error": "",
+            "alarms": 0, "replans": 0, "torque_step_fraction": math.nan, "arrived": False, "error": "",
         }
         data = mujoco.MjData(model)
         data.qpos[:] = ms.start
@@ -770,6 +770,9 @@ def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: S
         fault = any(e["kind"] == "fault" for e in log.events)
         completed = bool(o["completed"]) and not fault
         aborted = sum(1 for e in log.events if e["kind"] == "aborted")
+        # the controller's own word: every joint reported arrived at the last move's target
+        last = max((e["move_id"] for e in log.events if e["kind"] == "started"), default=None)
+        arrived = {e["joint"] for e in log.events if e["kind"] == "arrival" and e["move_id"] == last}
         row.update(
             completed=completed,
             fault=fault,
@@ -778,6 +781,7 @@ def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: S
             overshoot_rad=float(o["overshoot"]),
             final_error_rad=float(o["final_error"]),
             torque_step_fraction=_torque_step(log, limit),
+            arrived=last is not None and len(arrived) == len(target) and not fault,
         )
         done_at = o["completion_time"]
         if completed and done_at is not None:
@@ -813,7 +817,9 @@ def grid(arms: Sequence[str], lambdas: Sequence[float], kinds: Sequence[str], mo
 def summarise(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """One table line from runs: ``runs``, ``completed`` (%), ``alarms`` and ``replans`` per
     move, ``median_ratio`` and ``worst_ratio`` (completion ÷ oracle, completed runs),
-    ``worst_spread_ms``, ``worst_overshoot_mrad``, ``worst_step_pct`` (% of the torque limit)."""
+    ``worst_spread_ms``, ``worst_overshoot_mrad``, ``worst_step_pct`` (% of the torque limit),
+    ``disagree`` (runs whose arrival events, every joint arrived at the last target, say
+    otherwise than :func:`armctl.evaluate` on the true state)."""
     n = len(rows)
     done = [r for r in rows if r["completed"]]
     ratios = [r["completion_over_oracle"] for r in done if math.isfinite(r["completion_over_oracle"])]
@@ -830,6 +836,7 @@ def summarise(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         "worst_spread_ms": 1e3 * max(spreads) if spreads else math.nan,
         "worst_overshoot_mrad": 1e3 * max(over) if over else math.nan,
         "worst_step_pct": 100.0 * max(steps) if steps else math.nan,
+        "disagree": sum(1 for r in rows if bool(r["arrived"]) != bool(r["completed"])),
         "errors": sum(1 for r in rows if r["error"]),
     }
 
@@ -843,6 +850,7 @@ _TABLE_COLUMNS = (
     ("worst spread ms", "worst_spread_ms", ".0f"),
     ("worst overshoot mrad", "worst_overshoot_mrad", ".1f"),
     ("worst step % of limit", "worst_step_pct", ".1f"),
+    ("arrival ≠ evaluate", "disagree", "d"),
 )
 
 

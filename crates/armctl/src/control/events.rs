@@ -315,7 +315,13 @@ pub enum EventKind {
         /// The final velocities planned, rad/s.
         final_velocity: [f64; MAX_DOF],
     },
-    /// A joint reached the end of its move's plan.
+    /// A joint arrived. At the end of a move the arm then holds: at the first tick at which it
+    /// is within the controller's arrival tolerance of its target and at rest
+    /// ([`ControllerConfig::arrival_position`](super::ControllerConfig::arrival_position),
+    /// `arrival_velocity`; the tolerance [`evaluate`](crate::experiment::evaluate) judges by),
+    /// once per joint; a joint that has not arrived when the next move starts or a fault comes
+    /// is not reported. At the end of a move followed at once by another (a chained move, or
+    /// braking to rest after a final velocity): at the end of its plan, wherever it is.
     Arrival {
         /// The move.
         move_id: u32,

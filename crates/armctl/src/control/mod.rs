@@ -59,7 +59,7 @@ pub mod servo;
 pub mod supervisor;
 
 pub use averager::{MemoryTooLong, RunningAverager};
-pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, JerkLimits, DEFAULT_ALARM_ERROR, HOLD_LOST, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
+pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, JerkLimits, ARRIVAL_POSITION, ARRIVAL_VELOCITY, DEFAULT_ALARM_ERROR, HOLD_LOST, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use motion::MotionPlan;
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
 pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};

@@ -20,9 +20,11 @@ pub struct Tolerance {
 }
 
 impl Default for Tolerance {
-    /// 1 mrad and 0.01 rad/s.
+    /// 1 mrad and 0.01 rad/s: the controller's arrival tolerance
+    /// ([`ARRIVAL_POSITION`](crate::control::ARRIVAL_POSITION),
+    /// [`ARRIVAL_VELOCITY`](crate::control::ARRIVAL_VELOCITY)).
     fn default() -> Self {
-        Self { position: 1e-3, velocity: 0.01 }
+        Self { position: crate::control::ARRIVAL_POSITION, velocity: crate::control::ARRIVAL_VELOCITY }
     }
 }
 

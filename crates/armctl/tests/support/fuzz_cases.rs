@@ -771,6 +771,7 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
     if f & 128 != 0 {
         c.max_torque_rate = Some(vec_of(b, 10.0, 1e5));
         c.stall_ticks = b.below(300);
+        c.arrival_position = b.positive_in(1e-6, 0.1);
     }
     match Controller::new(arm, c) {
         Ok(ctl) => Some(ctl),

@@ -115,6 +115,15 @@ pub struct ControllerConfig {
     /// fault); 0 turns the stall detector off. 100 (0.1 s at 1 kHz) by default: a joint that
     /// gains less than 0.5 mrad in 0.1 s from rest accelerates at under 0.1 rad/s².
     pub stall_ticks: usize,
+    /// A joint has arrived at the end of a move the arm then holds when it is within
+    /// `arrival_position` rad of its target and slower than `arrival_velocity` rad/s (the
+    /// velocity the servo reads: the observer's where it has one); the defaults,
+    /// [`ARRIVAL_POSITION`](crate::control::ARRIVAL_POSITION) and
+    /// [`ARRIVAL_VELOCITY`](crate::control::ARRIVAL_VELOCITY), are the tolerance
+    /// [`evaluate`](crate::experiment::evaluate) judges completion by.
+    pub arrival_position: f64,
+    /// See `arrival_position`; rad/s.
+    pub arrival_velocity: f64,
     /// Torque-rate limit per joint, N·m/s (positive; ∞ for none on that joint): no command
     /// differs from the last one sent by more than `max_torque_rate·dt`, whatever the servo,
     /// a switch or a fault asks. `None`: no limit (the servo's command is sent as computed).
@@ -183,6 +192,8 @@ impl ControllerConfig {
             saturation_ticks: 12,
             stale_after: 0.005,
             stall_ticks: 100,
+            arrival_position: crate::control::ARRIVAL_POSITION,
+            arrival_velocity: crate::control::ARRIVAL_VELOCITY,
             max_torque_rate: None,
             jerk: JerkLimits::FromTorqueRate,
             observer: None,
@@ -210,6 +221,9 @@ pub(super) struct Settings {
     pub(super) stale_after: f64,
     /// Ticks of the stall window (0: off).
     pub(super) stall_ticks: usize,
+    /// The arrival tolerance: position rad, velocity rad/s.
+    pub(super) arrival_position: f64,
+    pub(super) arrival_velocity: f64,
     /// Third-order plans: the jerk limits were given (`Some`), or come from the torque-rate
     /// limit at the first measurement (`None` with `third_order`); second order without.
     pub(super) jerk_given: Option<[f64; MAX_DOF]>,
@@ -315,6 +329,8 @@ impl Controller {
         scalar("stale_after", c.stale_after, c.stale_after > 0.0 && c.stale_after.is_finite(), "must be finite and positive")?;
         scalar("saturation_ticks", c.saturation_ticks as f64, c.saturation_ticks <= crate::control::supervisor::HISTORY, "must be at most 256")?;
         scalar("stall_ticks", c.stall_ticks as f64, c.stall_ticks <= 60_000, "must be at most 60000 (a minute at 1 kHz)")?;
+        scalar("arrival_position", c.arrival_position, c.arrival_position > 0.0 && c.arrival_position.is_finite(), "must be finite and positive (rad)")?;
+        scalar("arrival_velocity", c.arrival_velocity, c.arrival_velocity > 0.0 && c.arrival_velocity.is_finite(), "must be finite and positive (rad/s)")?;
         let so = &c.servo;
         scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
         scalar("servo.integral_closing_horizon", so.integral_closing_horizon, so.integral_closing_horizon >= 0.0 && so.integral_closing_horizon.is_finite(), "must be finite and non-negative (s)")?;
@@ -476,6 +492,8 @@ impl Controller {
                 saturation_ticks: c.saturation_ticks,
                 stale_after: c.stale_after,
                 stall_ticks: c.stall_ticks,
+                arrival_position: c.arrival_position,
+                arrival_velocity: c.arrival_velocity,
                 jerk_given,
                 third_order,
                 torque_rate: rate,
@@ -540,6 +558,9 @@ impl Controller {
             payload_id,
             payload_rows: Box::new([[[0.0; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]),
             payload_reported: false,
+            arrival_pending: [false; MAX_DOF],
+            arrival_target: [0.0; MAX_DOF],
+            arrival_move: 0,
             model: arm,
         })
     }

@@ -57,6 +57,14 @@ const FEEDFORWARD_SMOOTHING: f64 = 0.005;
 /// cannot hold): holding has failed.
 pub const HOLD_LOST: f64 = 10.0;
 
+/// The default arrival tolerance on position, rad: a joint has arrived when within it of its
+/// target and slower than [`ARRIVAL_VELOCITY`]; [`evaluate`](crate::experiment::evaluate)'s
+/// default tolerance is the same.
+pub const ARRIVAL_POSITION: f64 = 1e-3;
+
+/// The default arrival tolerance on speed, rad/s (see [`ARRIVAL_POSITION`]).
+pub const ARRIVAL_VELOCITY: f64 = 0.01;
+
 /// The paper's controller for one arm (see the [module doc](super)).
 #[derive(Debug, Clone)]
 pub struct Controller {
@@ -129,6 +137,11 @@ pub struct Controller {
     payload_rows: Box<[[[f64; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]>,
     /// Whether this move has reported its first estimate.
     payload_reported: bool,
+    /// The joints of the move just ended whose arrival is still to be reported (once each is
+    /// within the arrival tolerance of `arrival_target`), and that move's id.
+    arrival_pending: [bool; MAX_DOF],
+    arrival_target: [f64; MAX_DOF],
+    arrival_move: u32,
 }
 
 impl Controller {
@@ -428,6 +441,11 @@ impl Controller {
     /// Enter `mode`: the reference is replaced (a switch); a mode that holds a position
     /// follows it as a stationary plan from now.
     fn enter(&mut self, mode: Mode) {
+        if !matches!(mode, Mode::Holding { .. }) {
+            // a new move, a replan's hover or a fault: the last move's joints that had not
+            // arrived are not reported
+            self.arrival_pending = [false; MAX_DOF];
+        }
         if let Some(hold) = mode.hold() {
             *self.plan = MotionPlan::stationary(&hold[..self.n]);
             self.plan_start = self.t_last;
@@ -514,6 +532,9 @@ impl Controller {
             self.wants_brakes = *hold_lost;
         }
         self.advance(t);
+        if matches!(self.mode, Mode::Holding { .. }) {
+            self.report_arrivals(t, false);
+        }
         // reference at t
         let mut reference = [JointState::default(); MAX_DOF];
         match &self.mode {
@@ -768,6 +789,9 @@ impl Controller {
                             return;
                         }
                     }
+                    // the move is followed at once by the next (or by braking to rest): its
+                    // joints arrive at its end, wherever they are
+                    self.report_arrivals(t, true);
                     if !self.start_next(t, end, p, v, a) {
                         return;
                     }
@@ -783,11 +807,32 @@ impl Controller {
         if c.stop {
             return;
         }
-        for j in 0..self.n {
-            self.emit(t, EventKind::Arrival { move_id: c.id, joint: j, position_error: c.target[j] - self.position[j], velocity: self.velocity[j] });
-        }
+        self.arrival_pending[..self.n].fill(true);
+        self.arrival_target = c.target;
+        self.arrival_move = c.id;
         if let Some(e) = self.payload_estimate() {
             self.emit(t, EventKind::PayloadEstimate { move_id: c.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+        }
+    }
+
+    /// Report the arrival of each joint of the move just ended that is within the arrival
+    /// tolerance of its target and at rest (by the velocity reading: an observer's estimate
+    /// lags and carries the nominal model's errors), or of every one still pending where `all`.
+    fn report_arrivals(&mut self, t: f64, all: bool) {
+        let n = self.n;
+        if !self.arrival_pending[..n].contains(&true) {
+            return;
+        }
+        for j in 0..n {
+            if !self.arrival_pending[j] {
+                continue;
+            }
+            let velocity = self.velocity[j];
+            let error = self.arrival_target[j] - self.position[j];
+            if all || (error.abs() <= self.settings.arrival_position && velocity.abs() <= self.settings.arrival_velocity) {
+                self.arrival_pending[j] = false;
+                self.emit(t, EventKind::Arrival { move_id: self.arrival_move, joint: j, position_error: error, velocity });
+            }
         }
     }
 
