@@ -12,8 +12,9 @@ chained) and a move set's number; every contender runs on the same MuJoCo model 
 state with the same noise. The table of each contender has a line per arm × λ: completed
 (%, within 1 mrad and 0.01 rad/s of the final target to the end, no fault), alarms and replans
 per move, the median and worst completion time ÷ the oracle's time (completed runs), the worst
-arrival spread across joints (ms), the worst overshoot (mrad) and the worst per-tick torque
-step of ordinary ticks (% of that joint's limit). The rows are the same for a seed whatever
+arrival spread across joints (ms), the worst overshoot (mrad), the worst per-tick torque
+step of ordinary ticks (% of that joint's limit) and the runs whose arrival events say
+otherwise than `armctl.evaluate` (every joint arrived at the last target, against completed). The rows are the same for a seed whatever
 `--jobs` is.
 
 Usage:

@@ -115,7 +115,7 @@ arrival_position (rad), arrival_velocity (rad/s)
   [controller.servo]      integral = \"strict\" | \"averaged\", integral_horizon (s), strict_integral_when_holding, \
 smoothing = \"off\" | \"velocity_input\" | \"command_output\", smoothing_memory, velocity = \"tachometer\" | \
 \"encoder_difference\" | \"observer\", feedforward_acceleration, feedforward_gravity, model_feedforward, payload_feedforward, \
-gain_schedule, coupled_feedback, bumpless_time_constant (s), integral_deadband (rad), integral_closing_horizon (s)
+gain_schedule, coupled_feedback, coupled_rate_limit (fraction of the control rate), bumpless_time_constant (s), integral_deadband (rad), integral_closing_horizon (s)
   [controller.supervisor] enabled, action = \"replan\" | \"abort_and_hold\", ease, min_fraction, max_replans, \
 replan_latency (s), forbid_overspeed, min_samples, state_samples
   [controller.plan]       synchronization = \"paper\" | \"exact\", shape = \"spread\" | \"trapezoid\", daring_fraction, \

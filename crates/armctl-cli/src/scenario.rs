@@ -345,6 +345,7 @@ struct ServoSection {
     payload_feedforward: Option<bool>,
     gain_schedule: Option<bool>,
     coupled_feedback: Option<bool>,
+    coupled_rate_limit: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -960,6 +961,7 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         },
         gain_schedule: sv.gain_schedule.unwrap_or(ds.gain_schedule),
         coupled_feedback: sv.coupled_feedback.unwrap_or(ds.coupled_feedback),
+        coupled_rate_limit: sv.coupled_rate_limit.unwrap_or(ds.coupled_rate_limit),
         bumpless_time_constant: sv.bumpless_time_constant.unwrap_or(ds.bumpless_time_constant),
         integral_deadband: sv.integral_deadband.unwrap_or(ds.integral_deadband),
         integral_closing_horizon: sv.integral_closing_horizon.unwrap_or(ds.integral_closing_horizon),

@@ -46,7 +46,7 @@ fn state_code(s: ControlState) -> u8 {
 // configuration
 
 /// Every keyword `Controller(...)` takes besides `arm`, `dt` and the three limits.
-const SETTINGS: [&str; 43] = [
+const SETTINGS: [&str; 44] = [
     "scheme",
     "identify_payload",
     "predict",
@@ -55,6 +55,7 @@ const SETTINGS: [&str; 43] = [
     "payload_feedforward",
     "gain_schedule",
     "coupled_feedback",
+    "coupled_rate_limit",
     "supervisor_mode",
     "gains",
     "integral",
@@ -211,6 +212,7 @@ fn parse_config(
             }
             "gain_schedule" => c.servo.gain_schedule = flag(py, v, s)?,
             "coupled_feedback" => c.servo.coupled_feedback = flag(py, v, s)?,
+            "coupled_rate_limit" => c.servo.coupled_rate_limit = real(py, v, s)?,
             "supervisor_mode" => {
                 c.supervisor.mode = match word(py, v, s, "\"feasibility\" or \"paper\"")?.as_str() {
                     "feasibility" => SupervisorMode::Feasibility,
@@ -560,7 +562,11 @@ impl PyPayloadEstimate {
 ///   `model_feedforward` = True; `payload_feedforward` = False (the identified payload added to
 ///   the feed-forward, N·m, once its estimate is ready; needs `identify_payload`; it hurts
 ///   where the drives have dynamics the model lacks, see BENCHMARKS.md); `gain_schedule` = True; `coupled_feedback` = False (the PID terms, over each
-///   joint's inertia, mapped to torques by the whole nominal mass matrix); `supervisor_mode` = "feasibility" |
+///   joint's inertia, mapped to torques by the whole nominal mass matrix); `coupled_rate_limit`
+///   = 0.0 (no limit) | the fastest rate the derivative loop's coupled modes may have, a
+///   fraction of the control rate (2.5: the nominal model's `M⁻¹·K_d` held to 2.5/dt, the
+///   gains of a faster mode's joints lowered; the Panda's chatter between its first and third
+///   joints); `supervisor_mode` = "feasibility" |
 ///   "paper"; `predict` = False; `identify_payload` = True (the estimate in
 ///   `payload_estimate` and as `payload_estimate` events);
 /// * servo: `gains` = "torque" (the model scheme's) | "tuned" (the paper scheme's) | "paper" |

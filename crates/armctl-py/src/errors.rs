@@ -306,6 +306,7 @@ pub fn control_setting(quantity: &str) -> (&str, &str) {
         "servo.bumpless_time_constant" => ("bumpless_time_constant", "bumpless_time_constant"),
         "servo.integral_deadband" => ("integral_deadband", "integral_deadband"),
         "servo.integral_closing_horizon" => ("integral_closing_horizon", "integral_closing_horizon"),
+        "servo.coupled_rate_limit" => ("coupled_rate_limit", "coupled_rate_limit"),
         "servo.integral.horizon" => ("integral", "integral horizon"),
         "servo.smoothing" => ("smoothing", "smoothing memory length"),
         "plan.daring_fraction" => ("daring_fraction", "daring_fraction"),

@@ -230,6 +230,7 @@ BAD_SETTINGS = [
     (dict(arrival_velocity=float("nan")), "arrival_velocity", None),
     (dict(acceleration_defaults="sometimes"), "acceleration_defaults", None),
     (dict(coupled_feedback="yes"), "coupled_feedback", None),
+    (dict(coupled_rate_limit=-1.0), "coupled_rate_limit", None),
     (dict(max_jerk=[100.0] * 5), "max_jerk", 5),
     (dict(max_jerk=[100.0, 100.0, 0.0, 100.0, 100.0, 100.0]), "max_jerk", 2),
     (dict(max_jerk="fast"), "max_jerk", None),

@@ -711,6 +711,17 @@ fn c25_zero_arrival_tolerance() {
     assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "arrival_velocity", .. }), "{e:?}");
 }
 
+/// C26. A negative coupled-rate limit (or NaN) accepted: every mode would be "too fast" and
+/// every gain driven to zero. Catches either taken.
+#[test]
+fn c26_negative_coupled_rate_limit() {
+    let e = config_error(|c| c.servo.coupled_rate_limit = -1.0);
+    assert!(matches!(e, ControlError::InvalidConfig { joint: None, quantity: "servo.coupled_rate_limit", .. }), "{e:?}");
+    shows("C26", &e, "servo.coupled_rate_limit = -1 is invalid: must be finite and non-negative (a fraction of the control rate; 0: no limit)");
+    let e = config_error(|c| c.servo.coupled_rate_limit = f64::NAN);
+    assert!(matches!(e, ControlError::InvalidConfig { quantity: "servo.coupled_rate_limit", .. }), "{e:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The plant and the signals
 

@@ -406,3 +406,59 @@ fn joints_arrive_within_the_tolerance_and_at_rest() {
     let at = |j: usize| arrivals.iter().find(|a| a.1 == j).unwrap().0;
     assert!(at(1) > end + 0.199 && at(2) > end + 0.039 && at(2) < end + 0.042 && at(0) < end + 0.002, "{arrivals:?} (end {end})");
 }
+
+/// The largest eigenvalue of M⁻¹·K_d at `q`, computed here with nalgebra's symmetric eigen
+/// solver on K_d^½·M⁻¹·K_d^½ (M the PUMA's mass matrix with its armature, K_d the
+/// controller's derivative gains in force), 1/s.
+fn coupled_rate_at(arm: &ArmModel, c: &Controller, q: &[f64; 6]) -> f64 {
+    let mut m = vec![0.0; 36];
+    mass_matrix(arm, q, &mut m).unwrap();
+    let mut mm = nalgebra::DMatrix::from_row_slice(6, 6, &m);
+    for i in 0..6 {
+        mm[(i, i)] += arm.joints()[i].drive.armature();
+    }
+    let inv = mm.try_inverse().unwrap();
+    let root = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_fn(6, |i, _| c.gains_in_force(i).unwrap().derivative.sqrt()));
+    let s = &root * inv * &root;
+    let s = (&s + s.transpose()) * 0.5;
+    s.symmetric_eigen().eigenvalues.max()
+}
+
+/// With `coupled_rate_limit`, the derivative loop's fastest coupled mode with the gains in force
+/// stays within the limit (checked with an eigen solver of its own, not the controller's power
+/// iteration), the rate the controller reports before the limit is that of the unlimited gains,
+/// and no gain is raised. Catches the rate taken from the wrong matrix (M for M⁻¹, no armature),
+/// a limit not applied or applied to one mode only while another stays too fast, and gains
+/// raised where they should be lowered.
+#[test]
+fn the_coupled_rate_limit_holds_the_fastest_mode() {
+    let arm = ArmModel::puma560();
+    let q = [0.2, -0.4, 0.9, 0.3, -0.6, 0.4];
+    let hold = |config: ControllerConfig| {
+        let mut c = Controller::new(arm.clone(), config).unwrap();
+        for k in 0..200 {
+            let t = k as f64 * 1e-3;
+            c.update(t, &Measurement::new(t, &q, &[0.0; 6]).unwrap()).unwrap();
+        }
+        c
+    };
+    let free = hold(ControllerConfig::model());
+    assert_eq!(free.coupled_rate(), 0.0, "no limit: not computed");
+    let rate = coupled_rate_at(&arm, &free, &q);
+    let dt = free.dt();
+    let limit = 0.5 * rate * dt;
+    let mut config = ControllerConfig::model();
+    config.servo.coupled_rate_limit = limit;
+    let held = hold(config);
+    assert!((held.coupled_rate() - rate).abs() <= 1e-6 * rate, "the controller's rate {} against {rate}", held.coupled_rate());
+    let after = coupled_rate_at(&arm, &held, &q);
+    // to the power iteration's accuracy: after the limit the two fastest modes lie close
+    // together, where its estimate converges slowly from below (4e-4 here)
+    assert!(after <= limit / dt * (1.0 + 1e-3), "{after} 1/s with the limit {} 1/s (free: {rate})", limit / dt);
+    assert!(after >= 0.9 * limit / dt, "lowered more than the limit asks: {after} against {}", limit / dt);
+    for i in 0..6 {
+        let (a, b) = (free.gains_in_force(i).unwrap(), held.gains_in_force(i).unwrap());
+        assert!(b.derivative <= a.derivative * (1.0 + 1e-12) && b.proportional <= a.proportional * (1.0 + 1e-12), "joint {i}: {b:?} against {a:?}");
+    }
+    assert!(free.gains_in_force(6).is_none());
+}

@@ -563,6 +563,7 @@ class _ControllerConfig(TypedDict, total=False):
     gain_schedule: bool
     # the PID terms, over each joint's inertia, mapped to torques by the nominal mass matrix
     coupled_feedback: bool
+    coupled_rate_limit: float  # fraction of the control rate; 0: no limit
     supervisor_mode: Literal["feasibility", "paper"]
     # servo
     gains: Literal["tuned", "paper", "torque"] | Sequence[Sequence[float]] | NDArray[Any]  # or one (kp N·m/rad, ki N·m/(rad·s), kd N·m·s/rad) per joint

@@ -79,7 +79,9 @@ fault), alarms (the supervisor's alarms, and the moves it aborted at one) and re
 completion time ÷ oracle time, arrival spread (latest minus earliest time a joint entered
 tolerance for good), overshoot (past the final target in the direction of travel), and the
 largest per-tick command step of the ticks that neither switched the reference nor followed a
-switch, as a fraction of that joint's torque limit.
+switch, as a fraction of that joint's torque limit; beside them ``arrived``, the controller's own
+word (an ``arrival`` event of every joint for the last move, and no fault), which
+:func:`summarise` counts where it differs from completed.
 
 **Contenders** (:data:`CONTENDERS`): a name and the keyword settings given to
 ``armctl.Controller(arm, **settings)``; add one by adding an entry.
@@ -192,6 +194,8 @@ CONTENDERS: dict[str, dict[str, Any]] = {
     "coupled": {"coupled_feedback": True},
     # the default with every error integrated while holding (before the closing horizon)
     "no-closing": {"integral_closing_horizon": 0.0},
+    # the default with the derivative loop's coupled modes held to 2.5 times the control rate
+    "rate-limit": {"coupled_rate_limit": 2.5},
 }
 
 #: The payloads, λ = m/m_crit (dimensionless).

@@ -160,6 +160,19 @@ pub struct ServoOptions {
     /// diagonal is the per-joint servo's own term; off, the servo is decoupled (the paper's).
     #[serde(default)]
     pub coupled_feedback: bool,
+    /// The fastest rate the derivative loop's coupled modes may have, as a fraction of the
+    /// control rate (dimensionless: the rate times `dt`); 0 (the default): no limit. Each
+    /// joint's gains are made for its own inertia, the mass matrix's diagonal; where joints
+    /// share their links (the Panda's first and third axes nearly in line), the nominal mass
+    /// matrix's inverse is large along their difference and that shared mode runs faster
+    /// than any joint's own, at 1 kHz fast enough to chatter between the torque limits. With a
+    /// limit, the controller finds the largest eigenvalue of `M⁻¹·K_d` each tick (power
+    /// iteration from the last tick's mode) and, where it passes `coupled_rate_limit/dt`,
+    /// lowers the gains of that mode's joints, each as much as it takes part in it (then every
+    /// gain evenly, where another mode is still too fast), to within the power iteration's
+    /// accuracy (a fraction of a per mille at a steady pose).
+    #[serde(default)]
+    pub coupled_rate_limit: f64,
     /// While holding at a move's target (not in a fault's hold), an error the joint is closing —
     /// moving towards its target fast enough to reach it within this many seconds at its
     /// present speed — is not integrated (s; 0: every error integrated, the paper's servo).
@@ -184,6 +197,7 @@ impl Default for ServoOptions {
             integral_deadband: 5e-4,
             gain_schedule: false,
             coupled_feedback: false,
+            coupled_rate_limit: 0.0,
             integral_closing_horizon: 0.0,
         }
     }
@@ -362,6 +376,11 @@ impl Servo {
         if let Some(c) = coupling {
             self.coupling[..c.len()].copy_from_slice(c);
         }
+    }
+
+    /// The gains `joint` was configured with, before any schedule.
+    pub(crate) fn base_gains(&self, joint: usize) -> JointGains {
+        self.gains[joint]
     }
 
     /// The gains in force for `joint` (the configured gains times its schedule factor).

@@ -772,6 +772,7 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         c.max_torque_rate = Some(vec_of(b, 10.0, 1e5));
         c.stall_ticks = b.below(300);
         c.arrival_position = b.positive_in(1e-6, 0.1);
+        c.servo.coupled_rate_limit = b.positive_in(0.1, 5.0);
     }
     match Controller::new(arm, c) {
         Ok(ctl) => Some(ctl),

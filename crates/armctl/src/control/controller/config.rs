@@ -333,6 +333,7 @@ impl Controller {
         scalar("arrival_velocity", c.arrival_velocity, c.arrival_velocity > 0.0 && c.arrival_velocity.is_finite(), "must be finite and positive (rad/s)")?;
         let so = &c.servo;
         scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
+        scalar("servo.coupled_rate_limit", so.coupled_rate_limit, so.coupled_rate_limit >= 0.0 && so.coupled_rate_limit.is_finite(), "must be finite and non-negative (a fraction of the control rate; 0: no limit)")?;
         scalar("servo.integral_closing_horizon", so.integral_closing_horizon, so.integral_closing_horizon >= 0.0 && so.integral_closing_horizon.is_finite(), "must be finite and non-negative (s)")?;
         scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
         if let crate::control::servo::IntegralMode::Averaged { horizon } = so.integral {
@@ -561,6 +562,8 @@ impl Controller {
             arrival_pending: [false; MAX_DOF],
             arrival_target: [0.0; MAX_DOF],
             arrival_move: 0,
+            coupled_mode: [[0.0; MAX_DOF]; 2],
+            coupled_rate: 0.0,
             model: arm,
         })
     }

@@ -24,7 +24,7 @@ use super::events::{ControlState, Event, EventKind, EventRing, FaultReason};
 use super::limits::{default_accelerations, directional_accelerations, MarginError};
 use super::observer::Observer;
 use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
-use super::servo::{Servo, VelocitySource};
+use super::servo::{JointGains, Servo, VelocitySource};
 use super::supervisor::{History, SaturationRuns};
 use super::ControlError;
 use crate::arm::dynamics::mass_matrix_from;
@@ -56,6 +56,10 @@ const FEEDFORWARD_SMOOTHING: f64 = 0.005;
 /// holds it in a fault before it asks for the brakes (a drive stuck at its limit, a load it
 /// cannot hold): holding has failed.
 pub const HOLD_LOST: f64 = 10.0;
+
+/// Power-iteration steps a tick takes towards the derivative loop's fastest coupled mode
+/// (from the last tick's, which the pose has barely moved).
+const COUPLED_ITERATIONS: usize = 4;
 
 /// The default arrival tolerance on position, rad: a joint has arrived when within it of its
 /// target and slower than [`ARRIVAL_VELOCITY`]; [`evaluate`](crate::experiment::evaluate)'s
@@ -142,6 +146,11 @@ pub struct Controller {
     arrival_pending: [bool; MAX_DOF],
     arrival_target: [f64; MAX_DOF],
     arrival_move: u32,
+    /// The fastest coupled mode of the derivative loop at the last tick, with the scheduled
+    /// gains and then with them limited (unit length; the power iterations' starts at the
+    /// next), and the first one's rate, 1/s.
+    coupled_mode: [[f64; MAX_DOF]; 2],
+    coupled_rate: f64,
 }
 
 impl Controller {
@@ -192,6 +201,17 @@ impl Controller {
     /// The alarm limits on the integrated error, rad.
     pub fn alarm_error(&self) -> &[f64] {
         &self.settings.alarm_error[..self.n]
+    }
+    /// The gains in force for `joint` at the last tick (N·m/rad, N·m/(rad·s), N·m·s/rad): the
+    /// configured gains with their schedule (the pose's inertia, the coupled-rate limit);
+    /// `None` where `joint` is not below [`Controller::dof`].
+    pub fn gains_in_force(&self, joint: usize) -> Option<JointGains> {
+        (joint < self.n).then(|| self.servo.gains(joint))
+    }
+    /// The rate of the derivative loop's fastest coupled mode found at the last tick, before
+    /// the limit (1/s; 0 where [`ServoOptions::coupled_rate_limit`](crate::control::ServoOptions::coupled_rate_limit) is off).
+    pub fn coupled_rate(&self) -> f64 {
+        self.coupled_rate
     }
     /// The reference (planned position rad, velocity rad/s, acceleration rad/s²) of the last
     /// tick.
@@ -555,7 +575,7 @@ impl Controller {
         self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
         // the pose's inertia: the observer's model and the gain schedule
         let so = *self.servo.options();
-        if so.gain_schedule || so.coupled_feedback || self.observer.is_some() {
+        if so.gain_schedule || so.coupled_feedback || so.coupled_rate_limit > 0.0 || self.observer.is_some() {
             let m = &mut self.mass;
             if mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]).is_ok() {
                 for i in 0..n {
@@ -569,8 +589,31 @@ impl Controller {
             } else {
                 self.factored = false;
             }
-            if so.gain_schedule {
-                let scale: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n && self.settings.home_inertia[i] > 0.0 { self.inertia[i] / self.settings.home_inertia[i] } else { 1.0 });
+            if so.gain_schedule || so.coupled_rate_limit > 0.0 {
+                let mut scale: [f64; MAX_DOF] =
+                    core::array::from_fn(|i| if i < n && so.gain_schedule && self.settings.home_inertia[i] > 0.0 { self.inertia[i] / self.settings.home_inertia[i] } else { 1.0 });
+                if so.coupled_rate_limit > 0.0 && self.factored {
+                    let cap = so.coupled_rate_limit / self.dt;
+                    let rate = self.fastest_coupled_rate(&scale, 0);
+                    self.coupled_rate = rate;
+                    if rate > cap {
+                        // the joints of that mode slowed, each as much as it takes part in it;
+                        // where another mode is then still too fast, every gain evenly
+                        let c = cap / rate;
+                        let mode = self.coupled_mode[0];
+                        let top = mode[..n].iter().map(|v| v * v).fold(0.0, f64::max);
+                        for i in 0..n {
+                            let share = if top > 0.0 { mode[i] * mode[i] / top } else { 1.0 };
+                            scale[i] *= 1.0 - (1.0 - c) * share;
+                        }
+                        let after = self.fastest_coupled_rate(&scale, 1);
+                        if after > cap {
+                            for s in &mut scale[..n] {
+                                *s *= cap / after;
+                            }
+                        }
+                    }
+                }
                 self.servo.schedule(&scale[..n]);
             }
             if so.coupled_feedback {
@@ -813,6 +856,46 @@ impl Controller {
         if let Some(e) = self.payload_estimate() {
             self.emit(t, EventKind::PayloadEstimate { move_id: c.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
         }
+    }
+
+    /// The rate (1/s) of the derivative loop's fastest coupled mode with the gains scaled by
+    /// `scale`: the largest eigenvalue of M⁻¹·K_d (M the pose's mass matrix with armature,
+    /// factored this tick), by power iteration on K_d^½·M⁻¹·K_d^½ from the last tick's mode
+    /// `which` (0: the scheduled gains', 1: the limited ones').
+    /// Each joint's gains are made for its own inertia M_ii, where the loop's rate is
+    /// K_d,i/M_ii; where joints share their links (the Panda's first and third axes nearly in
+    /// line), M⁻¹ is large along their difference and the shared mode runs faster than any
+    /// joint's own.
+    fn fastest_coupled_rate(&mut self, scale: &[f64; MAX_DOF], which: usize) -> f64 {
+        let n = self.n;
+        let root: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { (self.servo.base_gains(i).derivative * scale[i]).max(0.0).sqrt() } else { 0.0 });
+        let mut x = self.coupled_mode[which];
+        let norm = x[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(norm > 0.0) || !norm.is_finite() {
+            x = [1.0 / (n as f64).sqrt(); MAX_DOF];
+        } else {
+            for v in &mut x[..n] {
+                *v /= norm;
+            }
+        }
+        let mut rate = 0.0;
+        for _ in 0..COUPLED_ITERATIONS {
+            let mut y: [f64; MAX_DOF] = core::array::from_fn(|i| root[i] * x[i]);
+            crate::linalg::cholesky_solve(&self.factor, n, n, &mut y[..n]);
+            for i in 0..n {
+                y[i] *= root[i];
+            }
+            rate = (0..n).map(|i| x[i] * y[i]).sum::<f64>();
+            let norm = y[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(norm > 0.0) || !norm.is_finite() {
+                return 0.0;
+            }
+            for i in 0..n {
+                x[i] = y[i] / norm;
+            }
+        }
+        self.coupled_mode[which] = x;
+        rate
     }
 
     /// Report the arrival of each joint of the move just ended that is within the arrival
