@@ -46,11 +46,13 @@ impl Arm {
     }
 
     /// Load a URDF file: the chain from the root link to `tip_link` (the single leaf if None).
-    /// Raises `armctl.ModelError` naming the element at fault.
+    /// Raises `armctl.FileError` (an `OSError`) where the file cannot be read, as every reader
+    /// of armctl's does, and `armctl.ModelError` naming the element at fault.
     #[staticmethod]
     #[pyo3(signature = (path, tip_link=None))]
     fn from_urdf(py: Python<'_>, path: std::path::PathBuf, tip_link: Option<String>) -> PyResult<Self> {
-        guard(|| ArmModel::from_urdf_file_with_tip(path, tip_link.as_deref()).map(|model| Self { model }).map_err(|e| errors::model(py, e)))
+        let xml = std::fs::read_to_string(&path).map_err(|e| errors::file(py, &path, &e))?;
+        guard(|| ArmModel::from_urdf_str_with_tip(&xml, tip_link.as_deref()).map(|model| Self { model }).map_err(|e| errors::model(py, e)))
     }
 
     /// Number of joints.

@@ -57,7 +57,8 @@ pub(crate) fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
 ///   only `release_brakes()` does;
 /// * `dt` (s): the control period; `velocity_noise` (fraction of the speed) and `noise_floor`
 ///   (rad/s): the tachometer's noise; `delay_ticks`: periods the sensors lag; `q0` (rad), `qd0`
-///   (rad/s): the start state; `substeps`: integration steps per period;
+///   (rad/s): the start state (`q0` within each joint's range: `SimError` naming the joint
+///   otherwise); `substeps`: integration steps per period;
 /// * `end_stops`: a stiff, damped contact at each joint's range (`False`: a joint may run past
 ///   it); `end_stop_frequency` (Hz) its natural frequency against the joint's own inertia and
 ///   `end_stop_damping_ratio` its damping; a stop the sub-step cannot integrate (above 71 Hz at
@@ -79,7 +80,9 @@ impl Plant {
     #[pyo3(signature = (arm, *, dt=1e-3, seed=0, velocity_noise=0.2, noise_floor=1e-3, encoder_counts=Some(4000),
         sensor_side="motor", delay_ticks=0, payload=None, backlash=None, stiction=true, friction=true, drives=true,
         brakes=true, brakes_engaged=true, brake_release_threshold=Some(0.5), tank=None, q0=None, qd0=None,
-        substeps=1, backlash_substeps=5, end_stops=true, end_stop_frequency=50.0, end_stop_damping_ratio=1.0))]
+        substeps=1, backlash_substeps=5, end_stops=true, end_stop_frequency=50.0, end_stop_damping_ratio=1.0),
+        // the defaults as Python shows them (pyo3 prints a Some(...) default as Ellipsis)
+        text_signature = "(arm, *, dt=0.001, seed=0, velocity_noise=0.2, noise_floor=0.001, encoder_counts=4000, sensor_side='motor', delay_ticks=0, payload=None, backlash=None, stiction=True, friction=True, drives=True, brakes=True, brakes_engaged=True, brake_release_threshold=0.5, tank=None, q0=None, qd0=None, substeps=1, backlash_substeps=5, end_stops=True, end_stop_frequency=50.0, end_stop_damping_ratio=1.0)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -152,6 +155,13 @@ impl Plant {
                 Some(v) => *v.as_array(),
                 None => q,
             };
+            // a start outside a joint's range: the end stop would throw the joint back at the
+            // first step (the core's reset allows it, for the end stops' own tests)
+            for (i, j) in inner.model().joints().iter().enumerate() {
+                if !(q[i] >= j.min_position && q[i] <= j.max_position) {
+                    return Err(Domain::Sim.setting(py, "q0", Some(i), format!("joint {i}: q0 = {} lies outside the joint's range [{}, {}]", q[i], j.min_position, j.max_position)));
+                }
+            }
             let qd = match convert::optional_vector(qd0.as_ref(), "qd0", Expect::Arm(n), Domain::Sim)? {
                 Some(v) => *v.as_array(),
                 None => [0.0; MAX_DOF],

@@ -1,5 +1,6 @@
 """Arm bindings: FK against Pinocchio on the URDF test arm, IK round trips, errors."""
 
+import errno
 from pathlib import Path
 
 import numpy as np
@@ -84,8 +85,10 @@ def test_errors_are_typed():
         arm.fk([0.0] * 5)
     with pytest.raises(ValueError):
         arm.ik(np.eye(3))
-    with pytest.raises(armctl.ModelError, match="does_not_exist"):
+    # a missing file is a FileError, as run_scenario's is (catches the ModelError it was)
+    with pytest.raises(armctl.FileError) as ei:
         armctl.Arm.from_urdf("does_not_exist.urdf")
+    assert isinstance(ei.value, OSError) and ei.value.errno == errno.ENOENT and ei.value.filename == "does_not_exist.urdf"
     with pytest.raises(armctl.ModelError, match="mass"):
         arm.set_payload(-1.0, [0, 0, 0], np.eye(3) * 1e-3)
     arm.set_payload(0.45, [0, 0, 0.02], np.eye(3) * 1e-4)

@@ -161,3 +161,18 @@ def test_end_stops_hold_a_joint_at_its_range_and_can_be_turned_off():
             armctl.Plant(arm, **kw)
         assert e.value.setting == next(iter(kw))
     armctl.Plant(arm, end_stop_frequency=100.0, substeps=2)
+
+
+def test_a_start_outside_a_joints_range_is_refused_naming_it():
+    # Catches q0 outside the range accepted silently (the end stop then throws the joint back
+    # at the first step), the wrong joint named, or a start on the range's edge refused.
+    arm = armctl.Arm.puma560()
+    lim = arm.joint_limits
+    q0 = [0.0, 0.4, -0.3, 0.0, 0.5, 0.0]
+    q0[2] = lim[2, 1] + 0.5
+    with pytest.raises(armctl.SimError) as ei:
+        armctl.Plant(arm, q0=q0)
+    assert ei.value.joint == 2 and ei.value.setting == "q0" and "outside the joint's range" in str(ei.value)
+    q0[2] = lim[2, 1]
+    p = armctl.Plant(arm, q0=q0)
+    assert p.state["q"][2] == lim[2, 1]

@@ -733,3 +733,21 @@ def test_mypy_strict_accepts_typed_use_and_refuses_wrong_use(tmp_path, request):
     flagged = {int(ln.split(":")[1]) for ln in lines if ln.startswith("bad.py")}
     expected = {i for i, ln in enumerate(textwrap.dedent(BAD).splitlines(), 1) if "# E" in ln}
     assert flagged == expected, f"mypy flagged lines {sorted(flagged)}, expected {sorted(expected)}:\n{out.stdout}{out.stderr}"
+
+
+def test_no_signature_shows_ellipsis():
+    # Catches a default pyo3 cannot print (`encoder_counts=Some(4000)` showed as
+    # `encoder_counts=Ellipsis` in `help(Plant)`) left without a text signature that says it.
+    shown = []
+    for label, _, obj, _ in callables():
+        try:
+            shown.append((label, str(inspect.signature(obj))))
+        except (TypeError, ValueError):
+            pass
+    for name in sorted(runtime_module_names()):
+        cls = getattr(_native, name)
+        if isinstance(cls, type) and getattr(cls, "__text_signature__", None) is not None:
+            shown.append((name, str(inspect.signature(cls))))
+    assert len(shown) > 50
+    bad = [f"{label}{sig}" for label, sig in shown if "Ellipsis" in sig]
+    assert not bad, "\n".join(bad)

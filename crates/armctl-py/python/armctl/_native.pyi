@@ -360,7 +360,7 @@ class Arm:
         """Scheinman's Stanford arm (RRPRRR; Corke's toolbox parameters)."""
     @staticmethod
     def from_urdf(path: str | os.PathLike[str], tip_link: str | None = None) -> Arm:
-        """Load a URDF file: the chain from the root link to `tip_link` (the single leaf if None); raises ModelError."""
+        """Load a URDF file: the chain from the root link to `tip_link` (the single leaf if None); raises FileError where the file cannot be read, ModelError naming the element at fault."""
     @property
     def dof(self) -> int:
         """Number of joints."""
