@@ -227,8 +227,9 @@ impl PyTrajectory {
         convert::array2(py, v, self.inner.dof(), 2)
     }
     /// State at time `t` (s from the start): `(position rad, velocity rad/s, acceleration
-    /// rad/s²)`, float arrays of `dof` entries. Before the start the plan holds its start state;
-    /// after the end it goes on at its final velocity. A NaN time raises `PlanError` (kind
+    /// rad/s²)`, float arrays of `dof` entries. Before the start the plan holds its start state
+    /// (its position and velocity, no acceleration); after the end it goes on at its final
+    /// velocity. A NaN time raises `PlanError` (kind
     /// "invalid_input").
     fn at_time<'py>(
         &self,
@@ -236,7 +237,7 @@ impl PyTrajectory {
         t: f64,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
         let mut s = [core_plan::JointState::default(); MAX_N];
-        self.inner.try_at_into(t, &mut s).map_err(|e| errors::plan(py, e))?;
+        self.state_at(py, t, &mut s)?;
         let n = self.inner.dof();
         let mut b = [[0.0; MAX_N]; 3];
         for (i, j) in s[..n].iter().enumerate() {
@@ -259,7 +260,7 @@ impl PyTrajectory {
         let (mut p, mut v, mut a) = (vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]);
         let mut s = [core_plan::JointState::default(); MAX_N];
         for (k, &t) in ts.iter().enumerate() {
-            self.inner.try_at_into(t, &mut s).map_err(|e| errors::plan(py, e))?;
+            self.state_at(py, t, &mut s)?;
             for (i, j) in s[..n].iter().enumerate() {
                 p[k * n + i] = j.position;
                 v[k * n + i] = j.velocity;
@@ -280,6 +281,21 @@ impl PyTrajectory {
     }
     fn __repr__(&self, py: Python<'_>) -> String {
         format!("Trajectory(dof={}, duration={})", self.dof(), convert::py_repr(py, self.duration()))
+    }
+}
+
+impl PyTrajectory {
+    /// The state at `t` (s) into `out`: before the start the start state held, its acceleration
+    /// zero (the core samples the first segment's there: a start state of (p0, v0) asks for
+    /// none).
+    fn state_at(&self, py: Python<'_>, t: f64, out: &mut [core_plan::JointState; MAX_N]) -> PyResult<()> {
+        self.inner.try_at_into(t, out).map_err(|e| errors::plan(py, e))?;
+        if t < 0.0 {
+            for s in &mut out[..self.inner.dof()] {
+                s.acceleration = 0.0;
+            }
+        }
+        Ok(())
     }
 }
 

@@ -196,3 +196,18 @@ def test_exact_durations_equal_ruckigs(n):
     assert worst <= 1e-9
     # the distribution does exercise blocked intervals (~0.25 % of 6-joint problems)
     assert lengthened >= {1: 0, 3: 1, 6: 2}[n], lengthened
+
+
+def test_before_the_start_the_start_state_is_held_acceleration_included():
+    # Catches the first segment's acceleration handed out before the start (at_time(-1) gave
+    # 2 rad/s² for a start at rest, sample() the same), and a state after the end other than the
+    # final one carried on at its velocity. The expected states are the call's own inputs.
+    p0, v0, pf, vf = [0.1, -0.3], [0.5, 0.0], [1.0, 0.4], [0.2, 0.0]
+    t = armctl.plan(p0, v0, pf, vf, max_velocity=[1.0, 1.0], max_acceleration=[2.0, 3.0])
+    p, v, a = t.at_time(-1.0)
+    assert np.array_equal(p, p0) and np.array_equal(v, v0) and np.array_equal(a, [0.0, 0.0])
+    assert np.all(np.abs(t.at_time(0.0)[2]) > 0), "the first segment accelerates both joints"
+    p, v, a = t.at_time(t.duration + 1.0)
+    assert np.allclose(p, np.add(pf, vf), atol=1e-12) and np.allclose(v, vf, atol=1e-12) and np.array_equal(a, [0.0, 0.0])
+    P, V, A = t.sample([-0.5, -1e-9, t.duration + 1.0])
+    assert np.array_equal(A[:2], np.zeros((2, 2))) and np.array_equal(P[0], p0) and np.array_equal(V[1], v0)
