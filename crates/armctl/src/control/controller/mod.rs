@@ -36,7 +36,7 @@ use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use config::{arr, check_vec, Settings};
 use nalgebra::Isometry3;
-use mode::{Hover, Mode};
+use mode::{Hover, Mode, PendingArrival};
 use queue::{ActiveMove, Queue, QueuedMove};
 use sensors::SensorCheck;
 
@@ -141,11 +141,6 @@ pub struct Controller {
     payload_rows: Box<[[[f64; PAYLOAD_PARAMETERS]; MAX_DOF]; 3]>,
     /// Whether this move has reported its first estimate.
     payload_reported: bool,
-    /// The joints of the move just ended whose arrival is still to be reported (once each is
-    /// within the arrival tolerance of `arrival_target`), and that move's id.
-    arrival_pending: [bool; MAX_DOF],
-    arrival_target: [f64; MAX_DOF],
-    arrival_move: u32,
     /// The fastest coupled mode of the derivative loop at the last tick, with the scheduled
     /// gains and then with them limited (unit length; the power iterations' starts at the
     /// next), and the first one's rate, 1/s.
@@ -279,7 +274,7 @@ impl Controller {
             return Some((b.target, b.planned_velocity));
         }
         match self.mode {
-            Mode::Idle { hold } | Mode::Holding { hold } if self.started => Some((hold, [0.0; MAX_DOF])),
+            Mode::Idle { hold } | Mode::Holding { hold, .. } if self.started => Some((hold, [0.0; MAX_DOF])),
             Mode::Moving { .. } | Mode::Hovering { .. } => {
                 let t = if matches!(self.mode, Mode::Hovering { .. }) { &self.pending } else { &self.plan };
                 let p = core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
@@ -446,7 +441,7 @@ impl Controller {
         }
         self.queue.clear();
         let hold = self.position;
-        self.enter(if self.started { Mode::Holding { hold } } else { Mode::Idle { hold } });
+        self.enter(if self.started { Mode::Holding { hold, arrival: None } } else { Mode::Idle { hold } });
         self.servo.realign();
         for i in 0..self.n {
             self.servo.freeze_integral(i, false);
@@ -461,11 +456,6 @@ impl Controller {
     /// Enter `mode`: the reference is replaced (a switch); a mode that holds a position
     /// follows it as a stationary plan from now.
     fn enter(&mut self, mode: Mode) {
-        if !matches!(mode, Mode::Holding { .. }) {
-            // a new move, a replan's hover or a fault: the last move's joints that had not
-            // arrived are not reported
-            self.arrival_pending = [false; MAX_DOF];
-        }
         if let Some(hold) = mode.hold() {
             *self.plan = MotionPlan::stationary(&hold[..self.n]);
             self.plan_start = self.t_last;
@@ -552,8 +542,9 @@ impl Controller {
             self.wants_brakes = *hold_lost;
         }
         self.advance(t);
-        if matches!(self.mode, Mode::Holding { .. }) {
-            self.report_arrivals(t, false);
+        if let Mode::Holding { arrival: Some(mut a), hold } = self.mode {
+            self.report_arrivals(t, &mut a, false);
+            self.mode = Mode::Holding { hold, arrival: a.joints[..n].contains(&true).then_some(a) };
         }
         // reference at t
         let mut reference = [JointState::default(); MAX_DOF];
@@ -713,7 +704,7 @@ impl Controller {
         let n = self.n;
         self.started = true;
         // the mode stays (idle, or a fault of the readings before this one): it holds here
-        if let Mode::Idle { hold } | Mode::Holding { hold } | Mode::Fault { hold, .. } = &mut self.mode {
+        if let Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } = &mut self.mode {
             *hold = self.position;
         }
         *self.plan = MotionPlan::stationary(&self.position[..n]);
@@ -795,7 +786,7 @@ impl Controller {
         // a bounded number of moves may end in one tick (zero-length moves)
         for _ in 0..=QUEUE_CAPACITY + 1 {
             match self.mode {
-                Mode::Idle { hold } | Mode::Holding { hold } => {
+                Mode::Idle { hold } | Mode::Holding { hold, .. } => {
                     if self.queue.len == 0 {
                         return;
                     }
@@ -809,7 +800,7 @@ impl Controller {
                     if t < end {
                         return;
                     }
-                    self.finish_move(t);
+                    let arrival = self.ended_move();
                     let n = self.n;
                     let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
                     let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
@@ -828,13 +819,19 @@ impl Controller {
                             self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
                             self.emit(t, EventKind::Stopping { move_id: id });
                         } else {
-                            self.enter(Mode::Holding { hold: p });
+                            if let Some(a) = &arrival {
+                                self.report_payload(t, a.move_id);
+                            }
+                            self.enter(Mode::Holding { hold: p, arrival });
                             return;
                         }
                     }
                     // the move is followed at once by the next (or by braking to rest): its
                     // joints arrive at its end, wherever they are
-                    self.report_arrivals(t, true);
+                    if let Some(mut a) = arrival {
+                        self.report_arrivals(t, &mut a, true);
+                        self.report_payload(t, a.move_id);
+                    }
                     if !self.start_next(t, end, p, v, a) {
                         return;
                     }
@@ -844,17 +841,19 @@ impl Controller {
         }
     }
 
-    /// Report arrival of the move that ends now.
-    fn finish_move(&mut self, t: f64) {
-        let Some(c) = self.mode.active() else { return };
-        if c.stop {
-            return;
-        }
-        self.arrival_pending[..self.n].fill(true);
-        self.arrival_target = c.target;
-        self.arrival_move = c.id;
+    /// The joints of the move that ends now, to be reported arrived (`None` for the braking
+    /// that follows a move's final velocity).
+    fn ended_move(&self) -> Option<PendingArrival> {
+        let c = self.mode.active().filter(|c| !c.stop)?;
+        let mut joints = [false; MAX_DOF];
+        joints[..self.n].fill(true);
+        Some(PendingArrival { move_id: c.id, target: c.target, joints })
+    }
+
+    /// Report the payload estimate at the end of move `move_id`, where there is one.
+    fn report_payload(&mut self, t: f64, move_id: u32) {
         if let Some(e) = self.payload_estimate() {
-            self.emit(t, EventKind::PayloadEstimate { move_id: c.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+            self.emit(t, EventKind::PayloadEstimate { move_id, mass: e.mass, com: e.com, mass_std: e.mass_std });
         }
     }
 
@@ -898,23 +897,19 @@ impl Controller {
         rate
     }
 
-    /// Report the arrival of each joint of the move just ended that is within the arrival
-    /// tolerance of its target and at rest (by the velocity reading: an observer's estimate
-    /// lags and carries the nominal model's errors), or of every one still pending where `all`.
-    fn report_arrivals(&mut self, t: f64, all: bool) {
-        let n = self.n;
-        if !self.arrival_pending[..n].contains(&true) {
-            return;
-        }
-        for j in 0..n {
-            if !self.arrival_pending[j] {
+    /// Report the arrival of each joint of `a` that is within the arrival tolerance of its
+    /// target and at rest (by the velocity reading: an observer's estimate lags and carries the
+    /// nominal model's errors), or of every one still pending where `all`.
+    fn report_arrivals(&mut self, t: f64, a: &mut PendingArrival, all: bool) {
+        for j in 0..self.n {
+            if !a.joints[j] {
                 continue;
             }
             let velocity = self.velocity[j];
-            let error = self.arrival_target[j] - self.position[j];
+            let error = a.target[j] - self.position[j];
             if all || (error.abs() <= self.settings.arrival_position && velocity.abs() <= self.settings.arrival_velocity) {
-                self.arrival_pending[j] = false;
-                self.emit(t, EventKind::Arrival { move_id: self.arrival_move, joint: j, position_error: error, velocity });
+                a.joints[j] = false;
+                self.emit(t, EventKind::Arrival { move_id: a.move_id, joint: j, position_error: error, velocity });
             }
         }
     }

@@ -12,8 +12,9 @@ use crate::MAX_DOF;
 pub(super) enum Mode {
     /// No move yet: holding where the first reading found the arm (zeros before it).
     Idle { hold: [f64; MAX_DOF] },
-    /// At rest after a move (or an aborted one), holding `hold`.
-    Holding { hold: [f64; MAX_DOF] },
+    /// At rest after a move (or an aborted one), holding `hold`; `arrival`: the joints of the
+    /// move just ended that are still to be reported arrived.
+    Holding { hold: [f64; MAX_DOF], arrival: Option<PendingArrival> },
     /// Following the plan of `active`.
     Moving { active: ActiveMove },
     /// Holding the reference of `hover` while the replan of `active` (the controller's pending
@@ -40,7 +41,7 @@ impl Mode {
     /// The position held (rad), in the modes that hold one.
     pub(super) fn hold(&self) -> Option<&[f64; MAX_DOF]> {
         match self {
-            Mode::Idle { hold } | Mode::Holding { hold } | Mode::Fault { hold, .. } => Some(hold),
+            Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } => Some(hold),
             Mode::Moving { .. } | Mode::Hovering { .. } => None,
         }
     }
@@ -62,6 +63,15 @@ impl Mode {
     pub(super) fn holding(&self) -> bool {
         !self.following()
     }
+}
+
+/// The joints of a move that has ended, holding at its target, whose arrival is still to be
+/// reported (once each is within the arrival tolerance of `target`, rad), and the move's id.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PendingArrival {
+    pub(super) move_id: u32,
+    pub(super) target: [f64; MAX_DOF],
+    pub(super) joints: [bool; MAX_DOF],
 }
 
 /// The hover's reference while a replan is made: from `t0` (s, controller time) each joint

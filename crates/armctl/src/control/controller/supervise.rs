@@ -48,7 +48,7 @@ impl Controller {
                 let path_error = reference[joint].position - self.position[joint];
                 self.emit(t, EventKind::Aborted { move_id: cur.id, joint, path_error });
                 self.queue.clear();
-                self.enter(Mode::Holding { hold: self.position });
+                self.enter(Mode::Holding { hold: self.position, arrival: None });
             }
             Decision::TooManyReplans { joint, alarms } => {
                 self.fault(t, FaultReason::TooManyReplans { joint, alarms, max: options.max_replans });
