@@ -39,15 +39,15 @@ def main(out_dir="."):
         q, qd = plant.measure()
         torque = ctl.update(t, q, qd)
         if tick == 0:
-            traj = ctl.move_to_pose(T)
-            chosen = np.array(traj.final_position)
-            print(f"move accepted: duration {traj.duration:.3f} s to {np.round(chosen, 4)} rad")
+            move = ctl.move_to_pose(T)
+            chosen = np.array(move.target)
+            print(f"move {move.id} accepted: duration {move.duration:.3f} s to {np.round(chosen, 4)} rad")
         plant.step(torque)
         ts.append(t)
-        dist.append(1e3 * np.linalg.norm(arm.fk(plant.state["q"])[:3, 3] - T[:3, 3]))
+        dist.append(1e3 * np.linalg.norm(arm.fk(plant.state.q)[:3, 3] - T[:3, 3]))
         if tick > 100 and ctl.state == "holding":
             break
-    final_q = np.array(plant.state["q"])
+    final_q = np.array(plant.state.q)
     print(f"holding at {ts[-1]:.3f} s; final flange error {dist[-1]:.3f} mm")
     fig = lines(out_dir, "cartesian_move.png", "PUMA 560: flange to a point 5.8 cm away, through IK", "t (s)", "distance to target (mm)", {"flange": (ts, dist)})
     return {"target": T, "solutions": solutions, "chosen": chosen, "final_q": final_q, "holding": ctl.state == "holding", "figure": fig}

@@ -24,10 +24,10 @@ def main(out_dir="."):
     ctl = armctl.Controller(arm, scheme="paper", replan_latency=0.02)
     log = armctl.simulate(plant, ctl, [{"position": TARGET}])
     for e in log.events:
-        if e["kind"] in ("alarm", "replan"):
-            print(f'{e["t"]:.3f} s  {e["kind"]}', {k: v for k, v in e.items() if k in ("joint", "integrated_error", "eased", "old_time_to_go", "new_time_to_go")})
+        if e.kind in ("alarm", "replan"):
+            print(e)
     o = armctl.evaluate(log, TARGET, start=START)
-    print(f"{o['alarms']} alarm(s), {o['replans']} replan(s); final error {1e3 * o['final_error']:.3f} mrad; completed in {o['completion_time']:.3f} s")
+    print(f"{o.alarms} alarm(s), {o.replans} replan(s); final error {1e3 * o.final_error:.3f} mrad; completed in {o.completion_time:.3f} s")
     fig = None
     try:
         import matplotlib

@@ -31,8 +31,8 @@ def main(out_dir="."):
     air, o_air = run(None)
     water, o_water = run(TANK)
     for name, o in (("air", o_air), ("water", o_water)):
-        print(f"{name}: done at {o['completion_time']:.3f} s, {o['replans']} replan(s), final error {1e3 * o['final_error']:.3f} mrad")
-    print(f"the water adds {o_water['completion_time'] - o_air['completion_time']:.3f} s")
+        print(f"{name}: done at {o.completion_time:.3f} s, {o.replans} replan(s), final error {1e3 * o.final_error:.3f} mrad")
+    print(f"the water adds {o_water.completion_time - o_air.completion_time:.3f} s")
     fig = lines(out_dir, "water_tank.png", "VIC-ARM with 1.2 kg: joint 1 in air and in water", "t (s)", "joint 1 speed (rad/s)",
                 {"air": (air.time, air.link_velocity[:, 1]), "water": (water.time, water.link_velocity[:, 1])})
     return {"air": o_air, "water": o_water, "figure": fig}

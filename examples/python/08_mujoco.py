@@ -32,18 +32,18 @@ def main(out_dir="."):
     ctl = armctl.Controller(arm, replan_latency=0.02)  # told nothing of the payload
     log = amj.drive(model, data, ctl, [{"position": TARGET}], velocity_noise=0.2, noise_floor=1e-3, seed=11)
     for e in log.events:
-        if e["kind"] in ("alarm", "replan"):
-            print(f'{e["t"]:.3f} s  {e["kind"]}', {k: v for k, v in e.items() if k in ("joint", "integrated_error", "eased", "old_time_to_go", "new_time_to_go")})
+        if e.kind in ("alarm", "replan"):
+            print(e)
     o = armctl.evaluate(log, TARGET, start=START)
-    print(f"completed: {o['completed']}, in {o['completion_time']:.3f} s; final error {1e3 * o['final_error']:.3f} mrad; "
-          f"peak tracking error {1e3 * o['worst_tracking_error']:.2f} mrad; {o['alarms']} alarm(s), {o['replans']} replan(s)")
+    print(f"completed: {o.completed}, in {o.completion_time:.3f} s; final error {1e3 * o.final_error:.3f} mrad; "
+          f"peak tracking error {1e3 * o.worst_tracking_error:.2f} mrad; {o.alarms} alarm(s), {o.replans} replan(s)")
 
     # The same experiment on armctl's own plant (stiction, backlash, encoder, back-EMF), for comparison.
     plant = armctl.Plant(arm, seed=11, q0=START, payload=PAYLOAD)
     ref = armctl.simulate(plant, armctl.Controller(arm, replan_latency=0.02), [{"position": TARGET}])
     r = armctl.evaluate(ref, TARGET, start=START)
-    print(f"built-in plant: in {r['completion_time']:.3f} s; final error {1e3 * r['final_error']:.3f} mrad; "
-          f"peak tracking error {1e3 * r['worst_tracking_error']:.2f} mrad; {r['alarms']} alarm(s), {r['replans']} replan(s)")
+    print(f"built-in plant: in {r.completion_time:.3f} s; final error {1e3 * r.final_error:.3f} mrad; "
+          f"peak tracking error {1e3 * r.worst_tracking_error:.2f} mrad; {r.alarms} alarm(s), {r.replans} replan(s)")
     fig = None
     try:
         import matplotlib

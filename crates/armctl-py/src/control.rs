@@ -11,6 +11,7 @@ use crate::arm::Arm;
 use crate::convert::{self, Expect};
 use crate::errors::{self, catch, guard, Domain};
 use crate::plan::{parse_shape, parse_sync, PyTrajectory};
+use crate::results;
 use crate::sim::Plant;
 use armctl::arm::Payload;
 use armctl::control::{
@@ -479,10 +480,15 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
+/// One event as an `armctl.Event` (holding the dict `event_dict` makes, for `to_dict`).
+fn event_object<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, PyAny>> {
+    results::record(py, "Event", event_dict(py, e, n)?)
+}
+
 fn event_list<'py>(py: Python<'py>, events: &[Event], n: usize) -> PyResult<Bound<'py, PyList>> {
     let l = PyList::empty(py);
     for e in events {
-        l.append(event_dict(py, e, n)?)?;
+        l.append(event_object(py, e, n)?)?;
     }
     Ok(l)
 }
@@ -606,7 +612,8 @@ impl PyPayloadEstimate {
 #[pyclass(module = "armctl", name = "Controller")]
 pub struct PyController {
     inner: Controller,
-    /// Every event since construction, as the dicts `events` hands out (copies of the list).
+    /// Every event since construction, as the `armctl.Event`s `events` and `events_since` hand
+    /// out (each converted once, when drained; the getters copy slices of this list).
     events: Py<PyList>,
     /// The core's ring is drained into this buffer (kept, so draining allocates only when it
     /// grows).
@@ -624,7 +631,7 @@ impl PyController {
         let n = self.n();
         let list = self.events.bind(py);
         for e in self.pending.drain(..).chain(more.iter().copied()) {
-            list.append(event_dict(py, &e, n)?)?;
+            list.append(event_object(py, &e, n)?)?;
         }
         Ok(())
     }
@@ -672,31 +679,35 @@ impl PyController {
     /// Queue a move to `position` (rad, one per joint) arriving with `velocity` (rad/s; None:
     /// at rest), chained after the moves already queued (one smooth motion through their final
     /// velocities). The planner checks it at once, from the state the queue will end in, and
-    /// the plan it made is returned as a `Trajectory` (the move itself starts at the next
-    /// `update` once the moves before it are done). A refusal raises at once and queues
+    /// an `armctl.Move` is returned: its `id` (the `move_id` of its events), the plan it made as
+    /// `trajectory` (a `Trajectory`, or a `JerkTrajectory` where the controller plans third
+    /// order), its `duration` (s) and `target` (rad). The move itself starts at the next
+    /// `update` once the moves before it are done. A refusal raises at once and queues
     /// nothing: `PlanError` (target outside the joint ranges, unreachable final velocity, …)
     /// or `ControlError` (NaN or wrong length naming the joint, no `update` yet, in fault,
     /// queue full).
     #[pyo3(signature = (position, velocity=None))]
-    fn move_to(&mut self, py: Python<'_>, position: &Bound<'_, PyAny>, velocity: Option<&Bound<'_, PyAny>>) -> PyResult<Py<PyAny>> {
+    fn move_to<'py>(&mut self, py: Python<'py>, position: &Bound<'py, PyAny>, velocity: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let p = convert::vector(position, "position", Expect::Arm(n), Domain::Control)?;
         let v = convert::optional_vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
         let r = guard(|| self.inner.move_to(&p, v.as_ref().map(|v| v.as_slice())).map_err(|e| errors::control(py, e)));
         self.drain(py)?;
-        self.motion(py, r?.trajectory)
+        let r = r?;
+        let trajectory = self.motion(py, r.trajectory)?;
+        results::new_move(py, r.id, trajectory, joint_array(py, p.as_slice()).into_any())
     }
 
     /// Queue a move of the flange to `pose` (base frame: a 4×4 homogeneous matrix, translation
     /// in m, or `(position (3,) m, quaternion (w, x, y, z))`), arriving at rest, through inverse
     /// kinematics: the closed form where the arm has a spherical wrist (the solution nearest the
     /// configuration the queue ends in), else damped least squares from there. Returns the
-    /// `Trajectory`; raises `KinematicsError` for a bad pose, `IkError` when there is no
+    /// `armctl.Move` (as `move_to`; its `target` the solution, rad); raises `KinematicsError` for a bad pose, `IkError` when there is no
     /// solution, and as `move_to` otherwise. With `frame` (a name of `Arm.frames` carried by
     /// the last joint, e.g. a URDF's `tool0`) that frame is brought to `pose`; another frame
     /// raises `ControlError` with `.setting == "frame"`.
     #[pyo3(signature = (pose, frame=None))]
-    fn move_to_pose(&mut self, py: Python<'_>, pose: &Bound<'_, PyAny>, frame: Option<&str>) -> PyResult<Py<PyAny>> {
+    fn move_to_pose<'py>(&mut self, py: Python<'py>, pose: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
         let pose = convert::pose(pose, "pose", Domain::Kinematics)?;
         let r = guard(|| match frame {
             None => self.inner.move_to_pose(&pose),
@@ -704,7 +715,10 @@ impl PyController {
         }
         .map_err(|e| errors::control(py, e)));
         self.drain(py)?;
-        self.motion(py, r?.trajectory)
+        let r = r?;
+        let trajectory = self.motion(py, r.trajectory)?;
+        let target = trajectory.bind(py).getattr("final_position")?;
+        results::new_move(py, r.id, trajectory, target)
     }
 
     /// One control tick at controller time `t` (s) with the measured joint `position` (rad) and
@@ -748,17 +762,48 @@ impl PyController {
         self.drain(py)
     }
 
-    /// The state after the last call: "idle" (no move yet: holding where the arm is), "moving",
-    /// "hovering" (holding each joint at its last measured velocity while a new plan is made),
-    /// "holding" (the last target), or "fault".
+    /// The state after the last call, an `armctl.ControlState` (a `str` enum: it equals its
+    /// name, `c.state == "holding"`): IDLE "idle" (no move yet: holding where the arm is),
+    /// MOVING "moving", HOVERING "hovering" (holding each joint at its last measured velocity,
+    /// rad/s, while a new plan is made), HOLDING "holding" (the last target, rad), or FAULT
+    /// "fault". Its `code` is the value `Log.state` records.
     #[getter]
-    fn state(&self) -> &'static str {
-        self.inner.state().as_str()
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        results::control_state(py, self.inner.state().as_str())
     }
 
-    /// Every event since construction, oldest first: a new list of dicts, each with `t`
-    /// (controller time, s), `kind`, `joint` where the event is about one joint, and the kind's
-    /// own fields:
+    /// The events after the first `k` (a count, dimensionless), oldest first: `events[k:]`,
+    /// without copying the events before (each event is converted once, when drained). Poll
+    /// with `new = c.events_since(seen); seen += len(new)`. A `k` beyond the count gives an
+    /// empty list; a negative `k` raises `ControlError`.
+    fn events_since<'py>(&self, py: Python<'py>, k: i64) -> PyResult<Bound<'py, PyList>> {
+        if k < 0 {
+            return Err(Domain::Control.setting(py, "k", None, format!("events_since(k): k = {k} is negative (a count of events)")));
+        }
+        let l = self.events.bind(py);
+        let n = l.len();
+        let k = usize::try_from(k).unwrap_or(usize::MAX).min(n);
+        Ok(l.get_slice(k, n))
+    }
+
+    /// The PID gains the servo applied to `joint` (from 0) at the last tick, an
+    /// `armctl.JointGains`: `kp` (N·m/rad), `ki` (N·m/(rad·s)), `kd` (N·m·s/rad): the configured
+    /// gains with their schedule (the pose's inertia, the coupled-rate limit). None where
+    /// `joint` is not below `dof`; a negative `joint` raises `ControlError`.
+    fn gains_in_force<'py>(&self, py: Python<'py>, joint: i64) -> PyResult<Option<Bound<'py, PyAny>>> {
+        if joint < 0 {
+            return Err(Domain::Control.setting(py, "joint", None, format!("gains_in_force(joint): joint = {joint} is negative (joints count from 0)")));
+        }
+        match usize::try_from(joint).ok().and_then(|j| self.inner.gains_in_force(j)) {
+            Some(g) => results::joint_gains(py, &g).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    /// Every event since construction, oldest first: a new list of `armctl.Event`s, each with
+    /// `t` (controller time, s), `kind`, `joint` and `move_id` where the event is about one
+    /// joint or move (None elsewhere), and the kind's own fields as attributes (`to_dict()`
+    /// gives the earlier dict):
     ///
     /// * "accepted" (a `move_to` queued): `move_id`, `time_to_go` (s);
     /// * "started" (a move became the one followed): `move_id`, `time_to_go` (s),
@@ -775,14 +820,17 @@ impl PyController {
     ///   that has not arrived when the next move starts or a fault comes), at the plan's end
     ///   for a move followed at once by another;
     /// * "stopping": `move_id`; "aborted": `move_id`, `joint`, `path_error` (rad);
-    /// * "fault": `reason` (text), `cause` (one of `armctl.FAULT_CAUSES`: "too_many_replans",
-    ///   "stale_measurement", …; the run log's fault `reason` is the same name), `joint` where there is one, and the cause's values;
+    /// * "fault": `message` (text; `to_dict()`'s `"reason"`, and the deprecated `reason`),
+    ///   `cause` (one of `armctl.FAULT_CAUSES`: "too_many_replans", "stale_measurement", …; the
+    ///   run log's fault `reason` is the same name), `joint` where there is one, and the cause's
+    ///   values;
     /// * "cleared".
     ///
     /// The binding drains the core's fixed ring after every call that can produce events
     /// (`update`, `move_to`, `move_to_pose`, `clear_fault`, `simulate`), so none is lost; the
     /// list grows with the events (a few per move). Each access returns a new list (a shallow
-    /// copy: the dicts are made once, when the event is drained, and shared between copies).
+    /// copy: the events are made once, when drained, and shared between copies); to poll, use
+    /// `events_since`.
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let l = self.events.bind(py);
@@ -933,7 +981,7 @@ impl PyController {
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("Controller(dof={}, dt={}, state={:?}, events={})", self.n(), self.inner.dt(), self.state(), self.events.bind(py).len())
+        format!("Controller(dof={}, dt={}, state={:?}, events={})", self.n(), self.inner.dt(), self.inner.state().as_str(), self.events.bind(py).len())
     }
 }
 
@@ -952,7 +1000,7 @@ impl PyController {
 ///   `motor_position` (rad), `motor_velocity` (rad/s) (the rotors, in joint units: what
 ///   motor-side sensors see, unquantised), `drive_torque` (N·m).
 ///
-/// `events` is the run's events (dicts, as `Controller.events`); `sensor_side` is the plant's
+/// `events` is the run's events (`armctl.Event`s, as `Controller.events`); `sensor_side` is the plant's
 /// ("motor" or "link"). `write_csv` and `write_mcap` write it as `armctl run` writes its log.
 #[pyclass(module = "armctl", name = "Log", frozen)]
 pub struct Log {
@@ -992,7 +1040,9 @@ pub struct Log {
     /// Whether each command was clamped at what the drive can deliver (+1 upper, −1 lower, 0 inside; the limit in N·m): `(ticks, dof)`.
     #[pyo3(get)]
     saturation: Py<PyArray2<f64>>,
-    /// The controller's state after each tick as codes into `state_names` (0 idle, 1 moving, 2 hovering, 3 holding, 4 fault), uint8: `(ticks,)`.
+    /// The controller's state after each tick as codes (dimensionless, uint8: `(ticks,)`): the
+    /// `code`s of `armctl.ControlState` (0 IDLE, 1 MOVING, 2 HOVERING, 3 HOLDING, 4 FAULT), the
+    /// indices into `state_names`; `ControlState.from_code(c)` is a code's member.
     #[pyo3(get)]
     state: Py<PyArray1<u8>>,
     /// Whether each tick replaced the reference (bool): `(ticks,)`.
@@ -1013,7 +1063,7 @@ pub struct Log {
     /// Torque the drives delivered over each period's last sub-step, N·m: `(ticks, dof)`.
     #[pyo3(get)]
     drive_torque: Py<PyArray2<f64>>,
-    /// The run's events, as `Controller.events` (dicts with `t` in s, `kind`, …).
+    /// The run's events, as `Controller.events` (`armctl.Event`s with `t` in s, `kind`, …).
     #[pyo3(get)]
     events: Py<PyList>,
 }
@@ -1100,9 +1150,11 @@ impl Log {
     fn state_names(&self) -> [&'static str; 5] {
         STATE_NAMES
     }
-    /// The state of each tick as a list of names.
-    fn states(&self) -> Vec<&'static str> {
-        self.run.ticks.iter().map(|t| STATE_NAMES[state_code(t.state) as usize]).collect()
+    /// The state of each tick as a list of `armctl.ControlState` members (each equal to its
+    /// name: "idle", "moving", …; one per tick of `time`, s).
+    fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let members = STATE_NAMES.iter().map(|s| results::control_state(py, s)).collect::<PyResult<Vec<_>>>()?;
+        PyList::new(py, self.run.ticks.iter().map(|t| &members[state_code(t.state) as usize]))
     }
     /// The side the plant's sensors are on: "motor" or "link".
     #[getter]
@@ -1379,7 +1431,7 @@ impl PyExternalRun {
 /// settles. `start` (rad; default: the shaft positions of the first tick) tells which joints
 /// move; `sensor_side` ("motor" or "link"; default the log's).
 ///
-/// Returns a dict: `completed` (bool), `settle_time` (s from the first tick, per joint, None
+/// Returns an `armctl.Evaluation` (`to_dict()` the earlier dict): `completed` (bool), `settle_time` (s from the first tick, per joint, None
 /// where it did not), `completion_time` and `arrival_spread` (s or None), `final_error`,
 /// `final_link_error` (rad), `final_speed` (rad/s), `worst_tracking_error`, `overshoot` (rad),
 /// `alarms`, `replans`, `largest_switch_step`, `largest_ordinary_step` (N·m per tick).
@@ -1393,7 +1445,7 @@ fn evaluate<'py>(
     sensor_side: Option<&str>,
     position_tolerance: f64,
     velocity_tolerance: f64,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let n = log.run.dof;
     let side = match sensor_side {
         None => log.side,
@@ -1434,7 +1486,7 @@ fn evaluate<'py>(
     d.set_item("replans", o.replans)?;
     d.set_item("largest_switch_step", o.largest_switch_step)?;
     d.set_item("largest_ordinary_step", o.largest_ordinary_step)?;
-    Ok(d)
+    results::record(py, "Evaluation", d)
 }
 
 fn same_joints(py: Python<'_>, plant: &Plant, traj: &PyTrajectory) -> PyResult<()> {

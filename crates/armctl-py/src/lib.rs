@@ -16,6 +16,7 @@ mod errors;
 mod mjcf;
 mod plan;
 mod plan_jerk;
+mod results;
 mod runlog;
 mod sim;
 mod sweep;

@@ -193,12 +193,13 @@ impl Plant {
         }
     }
 
-    /// The true state as a dict of float arrays (one entry per joint): `q`, `qd` (link side),
+    /// The true state, an `armctl.PlantState` (`to_dict()` the earlier dict) of float arrays
+    /// (one entry per joint): `q`, `qd` (link side),
     /// `motor_q`, `motor_qd` (rotor, in joint units) (rad, rad/s), `drive_torque` (N·m),
     /// `current` (A), `gear_torque`, `stop_torque` (N·m; the end stop's, zero within the range);
     /// bool arrays `brake_engaged`, `stuck`; and `t` (s).
     #[getter]
-    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = self.inner.state();
         let n = s.dof;
         let d = PyDict::new(py);
@@ -213,7 +214,7 @@ impl Plant {
         d.set_item("stop_torque", PyArray1::from_slice(py, &s.stop_torque[..n]))?;
         d.set_item("brake_engaged", PyArray1::from_slice(py, &s.brake_engaged[..n]))?;
         d.set_item("stuck", PyArray1::from_slice(py, &s.stuck[..n]))?;
-        Ok(d)
+        crate::results::record(py, "PlantState", d)
     }
 
     /// Simulated time, s.
@@ -278,14 +279,16 @@ impl Plant {
         guard(|| self.inner.set_medium(medium).map_err(|e| err(py, e)))
     }
 
-    /// The arm the plant simulates, as plain data (for exporting it, e.g. to MJCF): a dict with
-    /// `joints` (a list of dicts: `name`, `kind`, `pos` (m) and `quat` (w, x, y, z) of the
+    /// The arm the plant simulates, as plain data (for exporting it, e.g. to MJCF): an
+    /// `armctl.PlantDescription` (`to_dict()` the earlier nested dict) with `joints` (a list of
+    /// `armctl.JointDescription`: `name`, `kind`, `pos` (m) and `quat` (w, x, y, z) of the
     /// placement from the parent frame, `axis`, `mass` (kg), `com` (m), `inertia` (3×3, kg·m²,
     /// about the COM in the joint's moving frame), `range` (rad), joint-side `armature` (kg·m²),
     /// `viscous` (N·m·s/rad), `coulomb` (+, −) and `stiction` (+, −) (N·m), `max_torque` (N·m),
     /// `no_load_speed` (rad/s), `brake_torque` (N·m), `backlash` (rad)), `flange_pos`,
-    /// `flange_quat`, `gravity` (m/s²) and `payload` (`mass`, `com`, `inertia`).
-    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// `flange_quat`, `gravity` (m/s²) and `payload` (an `armctl.PayloadDescription`: `mass`
+    /// kg, `com` m, `inertia` kg·m²).
+    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let m = self.inner.model();
         let joints = pyo3::types::PyList::empty(py);
         let vec = |v: &[f64]| PyArray1::from_slice(py, v);
@@ -329,7 +332,7 @@ impl Plant {
         p.set_item("com", vec(&[load.com.x, load.com.y, load.com.z]))?;
         p.set_item("inertia", mat(&load.inertia)?)?;
         out.set_item("payload", p)?;
-        Ok(out)
+        crate::results::record(py, "PlantDescription", out)
     }
 
     /// Everything that changes as the plant runs (true state, brakes, stuck flags, sensor delay

@@ -338,9 +338,9 @@ def test_a_new_users_first_move_completes(name):
     # Catches a controller whose defaults, built from a published URDF alone, cannot move the
     # arm 0.3 rad on joints 0–2 with the joint terms the URDF leaves out and half its m_crit.
     o, log = user_path(name)
-    kinds = [e["kind"] for e in log.events]
+    kinds = [e.kind for e in log.events]
     assert "fault" not in kinds, [e for e in log.events if e["kind"] == "fault"][:1]
-    assert o["completed"], o
+    assert o.completed, o
 
 
 def case_run(arm, lam, kind, index, settings=None):
@@ -366,7 +366,7 @@ def replan_faults(arm, lam, kind, index):
     """The `replan_failed` faults of the default controller on one benchmark case, with the
     planner's error kind."""
     _, log = case_run(arm, lam, kind, index)
-    return [(e["reason"], e.get("plan_error_kind")) for e in log.events if e["kind"] == "fault" and e["cause"] == "replan_failed"]
+    return [(e.message, e.plan_error_kind) for e in log.events if e.kind == "fault" and e.cause == "replan_failed"]
 
 
 def hold_reversals(log, limit):

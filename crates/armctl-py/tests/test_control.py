@@ -24,7 +24,7 @@ def paper_plant(seed=11, payload=PAYLOAD):
 def kinds(events):
     out = {}
     for e in events:
-        out[e["kind"]] = out.get(e["kind"], 0) + 1
+        out[e.kind] = out.get(e.kind, 0) + 1
     return out
 
 
@@ -41,10 +41,10 @@ def test_the_paper_experiment_from_python(seed):
     assert k.get("alarm", 0) >= 1 and k.get("replan", 0) >= 1, k
     assert k.get("hover", 0) == k["replan"], k
     assert k["arrival"] == 6 and k["accepted"] == 1
-    alarm = next(e for e in log.events if e["kind"] == "alarm")
-    assert alarm["joint"] in (0, 1, 2) and alarm["estimate_kind"] in ("slope", "speed") and alarm["eased"] > 0
-    replan = next(e for e in log.events if e["kind"] == "replan")
-    assert replan["max_acceleration"].shape == (6,) and replan["new_time_to_go"] > 0
+    alarm = next(e for e in log.events if e.kind == "alarm")
+    assert alarm.joint in (0, 1, 2) and alarm.estimate_kind in ("slope", "speed") and alarm.eased > 0
+    replan = next(e for e in log.events if e.kind == "replan")
+    assert replan.max_acceleration.shape == (6,) and replan.new_time_to_go > 0
     # the truth, on the side the sensors see: every joint within 1 mrad, at rest
     assert np.all(np.abs(log.motor_position[-1] - TARGET) < 1e-3), log.motor_position[-1] - TARGET
     assert np.all(np.abs(log.motor_velocity[-1]) < 0.01)
@@ -57,9 +57,9 @@ def test_the_paper_experiment_from_python(seed):
     held = np.flatnonzero(log.state != armctl.CONTROL_STATES.index("holding"))[-1]
     assert 300 <= len(log) - held - 1 <= 302
     # the controller's own list holds the same events
-    assert [e["kind"] for e in ctl.events] == [e["kind"] for e in log.events]
+    assert [e.kind for e in ctl.events] == [e.kind for e in log.events]
     o = armctl.evaluate(log, TARGET, start=Q0)
-    assert o["completed"] and o["final_error"] < 1e-3 and o["alarms"] == k["alarm"] and o["replans"] == k["replan"]
+    assert o.completed and o.final_error < 1e-3 and o.alarms == k["alarm"] and o.replans == k["replan"]
 
 
 def test_the_torque_rate_limit_holds_every_step_from_python():
@@ -71,7 +71,7 @@ def test_the_torque_rate_limit_holds_every_step_from_python():
     limited = armctl.simulate(paper_plant(), armctl.Controller(arm, scheme="paper", replan_latency=0.02, max_torque_rate=[2000.0] * 6), [{"position": TARGET}])
     steps = np.abs(np.diff(np.vstack([np.zeros(6), limited.command]), axis=0))
     assert steps.max() <= 2.0 * (1 + 1e-9), steps.max()
-    assert armctl.evaluate(limited, TARGET, start=Q0)["completed"]
+    assert armctl.evaluate(limited, TARGET, start=Q0).completed
 
 
 def test_third_order_from_python():
@@ -84,13 +84,13 @@ def test_third_order_from_python():
     assert ctl.third_order and list(ctl.max_jerk) == jerk
     log = armctl.simulate(paper_plant(), ctl, [{"position": TARGET}])
     assert isinstance(ctl.trajectory, armctl.Trajectory)  # holding: a stationary plan
-    assert armctl.evaluate(log, TARGET, start=Q0)["completed"]
+    assert armctl.evaluate(log, TARGET, start=Q0).completed
     moving = log.state == armctl.CONTROL_STATES.index("moving")
     steps = np.abs(np.diff(log.planned_acceleration, axis=0))[moving[1:] & moving[:-1]]
     assert (steps <= np.array(jerk) * ctl.dt * (1 + 1e-6)).all(), steps.max(axis=0)
     probe = armctl.Controller(arm, max_jerk=jerk)
     probe.update(0.0, Q0, [0.0] * 6)
-    plan = probe.move_to(TARGET)
+    plan = probe.move_to(TARGET).trajectory
     assert isinstance(plan, armctl.JerkTrajectory)
     # its jerk where it accelerates hardest is the limit (joint 0's, whose 10 degrees are slowest)
     _, _, _, j = plan.at_time(1e-3)
@@ -277,7 +277,7 @@ def started(arm):
 
 
 def observable(c):
-    return (c.state, [sorted(e.items(), key=str) for e in c.events].__repr__(), c.queued,
+    return (c.state, [sorted(e.to_dict().items(), key=str) for e in c.events].__repr__(), c.queued,
             [r.tolist() for r in c.reference], c.integrated_error.tolist(), c.last_command.tolist())
 
 
@@ -325,18 +325,18 @@ def test_nan_measurement_faults_and_torques_stay_finite():
     tau = c.update(0.003, Q0, [0.0, 0.0, 0.0, float("nan"), 0.0, 0.0])
     assert c.state == "fault" and np.all(np.isfinite(tau))
     f = c.events[-1]
-    assert f["kind"] == "fault" and f["joint"] == 3 and f["cause"] == "non_finite_measurement" and f["quantity"] == "velocity"
-    assert f["cause"] in armctl.FAULT_CAUSES
-    assert math.isnan(f["value"])
+    assert f.kind == "fault" and f.joint == 3 and f.cause == "non_finite_measurement" and f.quantity == "velocity"
+    assert f.cause in armctl.FAULT_CAUSES
+    assert math.isnan(f.value)
     for k in range(4, 200):
         bad = [float("nan")] * 6 if k < 100 else Q0
         tau = c.update(k * 1e-3, bad, np.zeros(6))
         assert np.all(np.isfinite(tau)), k
-    assert c.state == "fault" and sum(e["kind"] == "fault" for e in c.events) == 1
+    assert c.state == "fault" and sum(e.kind == "fault" for e in c.events) == 1
     with pytest.raises(armctl.ControlError, match="fault"):
         c.move_to(TARGET)
     c.clear_fault()
-    assert c.state == "holding" and c.events[-1]["kind"] == "cleared"
+    assert c.state == "holding" and c.events[-1].kind == "cleared"
     c.move_to(TARGET)
     c.update(0.2, Q0, np.zeros(6))
     assert c.state == "moving"
@@ -363,7 +363,7 @@ def test_events_accumulate_past_the_cores_ring():
     k = kinds(ev)
     assert len(ev) > 1024
     assert k["accepted"] == moves == 140 and k["started"] == moves and k["arrival"] == 6 * moves
-    times = [e["t"] for e in ev]
+    times = [e.t for e in ev]
     assert times == sorted(times)
     # each access is a new list: emptying it (catches handing out the internal list) leaves
     # the controller's record whole
@@ -385,9 +385,9 @@ def test_simulate_takes_dicts_and_tuples_with_times_and_velocities():
     ], duration=1.5)
     assert len(log) == 1500 and log.time.shape == (1500,) and log.command.shape == (1500, 6)
     assert np.allclose(np.diff(log.time), 1e-3)
-    acc = [e for e in log.events if e["kind"] == "accepted"]
-    assert [e["move_id"] for e in acc] == [0, 1]
-    assert acc[1]["t"] == pytest.approx(0.6, abs=1.5e-3)
+    acc = [e for e in log.events if e.kind == "accepted"]
+    assert [e.move_id for e in acc] == [0, 1]
+    assert acc[1].t == pytest.approx(0.6, abs=1.5e-3)
     # the first move ends moving at 0.2 rad/s: the reference passes through that speed
     assert np.max(log.planned_velocity[:, 0]) >= 0.2 - 1e-9
     # with nothing queued after it, the arm stops and holds before the second move is asked
@@ -407,22 +407,27 @@ def test_simulate_takes_dicts_and_tuples_with_times_and_velocities():
 
 
 def test_move_to_returns_the_checked_plan_and_move_to_pose_the_nearest_solution():
-    # Catches move_to returning something other than the plan it queued, and a pose read as
-    # (x, y, z, w) or solved far from the present configuration.
+    # Catches move_to returning something other than the plan it queued (or a handle whose id,
+    # duration or target is not the move's), and a pose read as (x, y, z, w) or solved far from
+    # the present configuration.
     arm = armctl.Arm.vicarm()
     c = armctl.Controller(arm)
     c.update(0.0, Q0, np.zeros(6))
-    tr = c.move_to(TARGET)
+    m = c.move_to(TARGET)
+    tr = m.trajectory
+    assert isinstance(m, armctl.Move) and m.id == 0 and m.duration == tr.duration
     assert isinstance(tr, armctl.Trajectory) and np.allclose(tr.final_position, TARGET, atol=1e-12)
-    assert c.events[-1]["kind"] == "accepted" and c.events[-1]["time_to_go"] == tr.duration
+    assert m.target.tolist() == TARGET
+    assert c.events[-1].kind == "accepted" and c.events[-1].time_to_go == tr.duration and c.events[-1].move_id == m.id
     goal = np.array(TARGET) + [0.0, 0.0, 0.0, 0.2, -0.3, 0.4]
     t = arm.fk(goal)
-    tr = c.move_to_pose(t)
-    assert np.allclose(tr.final_position, goal, atol=1e-8)
+    m2 = c.move_to_pose(t)
+    assert m2.id == 1 and np.allclose(m2.trajectory.final_position, goal, atol=1e-8)
+    assert np.array_equal(m2.target, m2.trajectory.final_position)
     from test_api import rotation_to_quaternion
 
     w, x, y, z = rotation_to_quaternion(t[:3, :3])
-    tr2 = c.move_to_pose((t[:3, 3], (w, x, y, z)))
+    tr2 = c.move_to_pose((t[:3, 3], (w, x, y, z))).trajectory
     assert np.allclose(tr2.final_position, goal, atol=1e-8)
     far = np.eye(4)
     far[2, 3] = 5.0
@@ -452,9 +457,9 @@ def test_evaluate_and_the_oracle():
         armctl.oracle_time_scale(light, armctl.plan([0.0], [0.0], [1.0], [0.0], [1.0], [1.0]))
     log = armctl.simulate(paper_plant(), armctl.Controller(arm), [{"position": TARGET}])
     o = armctl.evaluate(log, TARGET)
-    assert o["completed"] and len(o["settle_time"]) == 6 and o["completion_time"] == max(o["settle_time"])
+    assert o.completed and len(o.settle_time) == 6 and o.completion_time == max(o.settle_time)
     strict = armctl.evaluate(log, TARGET, position_tolerance=1e-9)
-    assert not strict["completed"] and strict["completion_time"] is None
+    assert not strict.completed and strict.completion_time is None
     with pytest.raises(armctl.SimError):
         armctl.evaluate(log, TARGET, sensor_side="elbow")
 
@@ -509,8 +514,8 @@ def test_the_payload_estimate_comes_after_a_move_on_the_built_in_plant():
     e = ctl.payload_estimate
     assert isinstance(e, armctl.PayloadEstimate)
     assert abs(e.mass - 2.0) < 0.2 and 0 < e.mass_std < 0.2 and e.com.shape == (3,) and e.updates > 150
-    reported = [ev for ev in log.events if ev["kind"] == "payload_estimate"]
-    assert reported and reported[-1]["mass"] == pytest.approx(e.mass, rel=1e-12)
+    reported = [ev for ev in log.events if ev.kind == "payload_estimate"]
+    assert reported and reported[-1].mass == pytest.approx(e.mass, rel=1e-12)
 
 
 def test_fault_causes_are_the_cores_names():

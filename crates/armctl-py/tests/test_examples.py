@@ -161,24 +161,24 @@ def test_06_closed_loop(load, tmp_path):
     r = ns["main"](tmp_path)
     log = r["log"]
     # catches a supervisor that never notices the payload
-    kinds = [e["kind"] for e in log.events]
+    kinds = [e.kind for e in log.events]
     assert kinds.count("alarm") >= 1 and kinds.count("replan") >= 1, kinds
     # catches a loop that stops short: the final error recomputed from the log's true drive-shaft
     # positions (what the controller senses; the links differ by the gears' backlash) under 1 mrad
     err = np.abs(log.motor_position[-1] - ns["TARGET"]).max()
     assert err < 1e-3, err
     # and the example's printed figure is that one (evaluate judges the sensed, drive-shaft side)
-    assert r["outcome"]["completed"] and abs(r["outcome"]["final_error"] - err) < 1e-9, (r["outcome"]["final_error"], err)
+    assert r["outcome"].completed and abs(r["outcome"].final_error - err) < 1e-9, (r["outcome"].final_error, err)
     check_png(r["figure"])
 
 
 def test_07_water_tank(load, tmp_path):
     r = load("07")["main"](tmp_path)
     # catches a tank that does nothing (or is not applied): the water makes the move later
-    assert r["water"]["completion_time"] > r["air"]["completion_time"] + 0.01, (r["air"]["completion_time"], r["water"]["completion_time"])
+    assert r["water"].completion_time > r["air"].completion_time + 0.01, (r["air"].completion_time, r["water"].completion_time)
     # the load alone needs no replan; the load in water does
-    assert r["air"]["replans"] == 0 and r["water"]["replans"] >= 1, (r["air"]["replans"], r["water"]["replans"])
-    assert r["air"]["completed"] and r["water"]["completed"]
+    assert r["air"].replans == 0 and r["water"].replans >= 1, (r["air"].replans, r["water"].replans)
+    assert r["air"].completed and r["water"].completed
     check_png(r["figure"])
 
 
@@ -187,9 +187,9 @@ def test_08_mujoco(load, tmp_path):
     r = load("08")["main"](tmp_path)
     # catches a bridge that does not carry the controller to the target in MuJoCo
     m = r["mujoco"]
-    assert m["completed"] and m["final_error"] < 1e-3, m
+    assert m.completed and m.final_error < 1e-3, m
     # catches a payload lost on the way into MuJoCo: the supervisor must notice 2 kg there too
-    assert m["alarms"] >= 1 and m["replans"] >= 1, m
+    assert m.alarms >= 1 and m.replans >= 1, m
     check_png(r["figure"])
 
 

@@ -57,7 +57,7 @@ def check_against_armctl(model, arm, seed):
     data = mujoco.MjData(model)
     n = arm.dof
     desc = armctl.Plant(arm).describe()
-    viscous = np.array([j["viscous"] for j in desc["joints"]])
+    viscous = np.array([j.viscous for j in desc.joints])
     armature = arm.armature()
     rng = np.random.default_rng(seed)
     for q, qd, qdd in random_states(arm, rng):
@@ -168,21 +168,21 @@ def test_drive_parameters_are_the_plants():
         arm = getattr(armctl.Arm, name)()
         model, _ = amj.load(arm)
         desc = armctl.Plant(arm).describe()
-        for j, d in enumerate(desc["joints"]):
-            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, d["name"])
-            assert jid == j, (name, d["name"])
+        for j, d in enumerate(desc.joints):
+            jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, d.name)
+            assert jid == j, (name, d.name)
             dof = model.jnt_dofadr[jid]
-            assert model.dof_damping[dof] == pytest.approx(d["viscous"], rel=1e-15)
-            assert model.dof_armature[dof] == pytest.approx(d["armature"], rel=1e-15)
-            assert model.dof_frictionloss[dof] == pytest.approx(np.mean(d["coulomb"]), rel=1e-15)
-            assert model.jnt_range[jid] == pytest.approx(d["range"], rel=1e-15)
-            a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, d["name"])
-            if math.isfinite(d["max_torque"]):
-                assert model.actuator_forcerange[a] == pytest.approx([-d["max_torque"], d["max_torque"]], rel=1e-15)
-                assert model.actuator_ctrlrange[a] == pytest.approx([-d["max_torque"], d["max_torque"]], rel=1e-15)
+            assert model.dof_damping[dof] == pytest.approx(d.viscous, rel=1e-15)
+            assert model.dof_armature[dof] == pytest.approx(d.armature, rel=1e-15)
+            assert model.dof_frictionloss[dof] == pytest.approx(np.mean(d.coulomb), rel=1e-15)
+            assert model.jnt_range[jid] == pytest.approx(d.range, rel=1e-15)
+            a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, d.name)
+            if math.isfinite(d.max_torque):
+                assert model.actuator_forcerange[a] == pytest.approx([-d.max_torque, d.max_torque], rel=1e-15)
+                assert model.actuator_ctrlrange[a] == pytest.approx([-d.max_torque, d.max_torque], rel=1e-15)
             else:
                 assert not model.actuator_forcelimited[a] and not model.actuator_ctrllimited[a]
-        assert model.opt.gravity == pytest.approx(desc["gravity"]) and model.opt.timestep == 1e-3
+        assert model.opt.gravity == pytest.approx(desc.gravity) and model.opt.timestep == 1e-3
 
 
 def test_payload_argument_replaces_the_arms_own_and_bad_input_is_named():
@@ -251,14 +251,14 @@ def test_the_adaptive_controller_completes_the_paper_experiment_in_mujoco(seed):
     log, ctl, model, data = paper_in_mujoco(seed)
     assert isinstance(log, armctl.Log) and log.sensor_side == "link" and log.dof == 6
     o = armctl.evaluate(log, TARGET, start=Q0)
-    kinds = [e["kind"] for e in log.events]
+    kinds = [e.kind for e in log.events]
     # every joint settled within 1 mrad and 0.01 rad/s and stayed there to the end
-    assert o["completed"], o
-    assert o["final_error"] < 1e-3 and o["final_speed"] < 0.01, o
+    assert o.completed, o
+    assert o.final_error < 1e-3 and o.final_speed < 0.01, o
     # one arrival per joint, each within the controller's own tolerance when it was declared
-    arrivals = [e for e in log.events if e["kind"] == "arrival"]
-    assert sorted(e["joint"] for e in arrivals) == list(range(6))
-    assert all(abs(e["position_error"]) < 1e-3 for e in arrivals), arrivals
+    arrivals = [e for e in log.events if e.kind == "arrival"]
+    assert sorted(e.joint for e in arrivals) == list(range(6))
+    assert all(abs(e.position_error) < 1e-3 for e in arrivals), arrivals
     # the 2 kg the controller was not told of made it alarm and replan at least once
     assert kinds.count("alarm") >= 1 and kinds.count("replan") >= 1, kinds
     assert "fault" not in kinds
@@ -270,7 +270,7 @@ def test_the_adaptive_controller_completes_the_paper_experiment_in_mujoco(seed):
     held = np.flatnonzero(log.state != armctl.CONTROL_STATES.index("holding"))[-1]
     assert 300 <= len(log) - held - 1 <= 302
     # the controller's own list has the same events
-    assert [e["kind"] for e in ctl.events] == kinds
+    assert [e.kind for e in ctl.events] == kinds
     # the drive torque is what MuJoCo applied, within the stall torques
     stall = np.array([12.0, 20.0, 12.0, 2.0, 2.0, 1.0])
     assert np.all(np.abs(log.drive_torque) <= stall + 1e-9) and np.abs(log.drive_torque).max() > 1.0
@@ -312,7 +312,7 @@ def test_external_run_with_the_built_in_plant_is_simulate():
     while not run.finished:
         s = p.state
         t, q, qd = p.measure(with_time=True)
-        tau = run.tick(p.t, q, qd, s["q"], s["qd"], s["drive_torque"], motor_position=s["motor_q"], motor_velocity=s["motor_qd"], measurement_time=t)
+        tau = run.tick(p.t, q, qd, s.q, s.qd, s.drive_torque, motor_position=s.motor_q, motor_velocity=s.motor_qd, measurement_time=t)
         p.step(tau)
     log = run.log()
     assert len(log) == len(ref) and len(run) == len(ref)
@@ -320,9 +320,9 @@ def test_external_run_with_the_built_in_plant_is_simulate():
                   "planned_acceleration", "integrated_error", "command", "saturation", "state", "switched", "link_position",
                   "link_velocity", "motor_position", "motor_velocity", "drive_torque"):
         assert np.array_equal(getattr(log, field), getattr(ref, field)), field
-    assert [e["kind"] for e in log.events] == [e["kind"] for e in ref.events]
-    assert [e["t"] for e in log.events] == [e["t"] for e in ref.events]
-    assert [e["kind"] for e in ctl.events] == [e["kind"] for e in ref_ctl.events]
+    assert [e.kind for e in log.events] == [e.kind for e in ref.events]
+    assert [e.t for e in log.events] == [e.t for e in ref.events]
+    assert [e.kind for e in ctl.events] == [e.kind for e in ref_ctl.events]
     assert log.sensor_side == "motor"
     assert armctl.evaluate(log, Q0) == armctl.evaluate(ref, Q0)
 

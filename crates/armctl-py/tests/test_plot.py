@@ -30,8 +30,8 @@ def test_overview_tells_the_run():
     fig = armctl.plot(log)
     axes = fig.axes
     assert len(axes) == 4
-    alarms = [e for e in log.events if e["kind"] == "alarm"]
-    hovers = [e for e in log.events if e["kind"] == "hover"]
+    alarms = [e for e in log.events if e.kind == "alarm"]
+    hovers = [e for e in log.events if e.kind == "hover"]
     assert alarms and hovers
     for ax in axes:
         assert ax.get_title()
@@ -45,7 +45,7 @@ def test_overview_tells_the_run():
     # the joints that move: 0, 1 and 2, each a solid and a dashed curve in the position panel
     assert len([ln for ln in axes[0].get_lines() if ln.get_linestyle() == "--"]) == 3
     # the alarm limit on the error panel, in mrad
-    assert any(np.allclose(ln.get_ydata(), 1e3 * alarms[0]["limit"]) for ln in axes[2].get_lines())
+    assert any(np.allclose(ln.get_ydata(), 1e3 * alarms[0].limit) for ln in axes[2].get_lines())
 
 
 def test_per_joint_kinds_and_bad_calls():

@@ -79,12 +79,12 @@ def check_log_is_the_csv(log, ticks_path, events_path):
     assert header == ["t [s]", "tick", "kind", "move_id", "joint", "fields [JSON; SI units]"]
     assert len(rows) == len(log.events) and len(rows) > 0
     for (t, tick, kind, move_id, joint, fields_json), e in zip(rows, log.events):
-        assert float(t) == e["t"] and kind == e["kind"]
-        assert log.time[int(tick)] == e["t"], "an event written with another tick than the one it was raised in"
-        assert move_id == str(e.get("move_id", "")) and joint == str(e.get("joint", ""))
-        fields = json.loads(fields_json)
-        for k in fields.keys() & e.keys():
-            assert np.array_equal(np.asarray(fields[k]), np.asarray(e[k])), (kind, k)
+        assert float(t) == e.t and kind == e.kind
+        assert log.time[int(tick)] == e.t, "an event written with another tick than the one it was raised in"
+        assert move_id == ("" if e.move_id is None else str(e.move_id)) and joint == ("" if e.joint is None else str(e.joint))
+        fields, d = json.loads(fields_json), e.to_dict()
+        for k in fields.keys() & d.keys():
+            assert np.array_equal(np.asarray(fields[k]), np.asarray(d[k])), (kind, k)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -139,7 +139,7 @@ def test_run_scenario_without_out_writes_nothing_and_is_the_same_run(tmp_path, m
     assert sorted(p.name for p in (tmp_path / "a" / "b").iterdir()) == sorted(FILES)
     for field in ("time", "measured_position", "command", "link_position", "drive_torque"):
         assert np.array_equal(bits(getattr(bare, field)), bits(getattr(logged, field))), field
-    assert [e["kind"] for e in bare.events] == [e["kind"] for e in logged.events]
+    assert [e.kind for e in bare.events] == [e.kind for e in logged.events]
 
 
 PAPER = (SCENARIOS / "paper.toml").read_text()
@@ -189,7 +189,7 @@ def simulated():
     arm = armctl.Arm.vicarm()
     plant = armctl.Plant(arm, seed=11, q0=Q0, payload=PAYLOAD)
     log = armctl.simulate(plant, armctl.Controller(arm, replan_latency=0.02), [{"position": TARGET}, {"position": Q0, "at": 1.0}])
-    kinds = {e["kind"] for e in log.events}
+    kinds = {e.kind for e in log.events}
     assert {"alarm", "hover", "replan", "arrival"} <= kinds and len(log) > 1000
     return log
 
@@ -235,9 +235,9 @@ def test_a_simulated_log_writes_mcap_that_the_mcap_reader_opens(simulated, tmp_p
     assert np.array_equal(bits(pos), bits(simulated.measured_position))
     assert np.array_equal(bits(effort), bits(simulated.command))
     assert np.array_equal(bits(integrated), bits(simulated.integrated_error))
-    assert [d["kind"] for _, d in by_topic["/events"]] == [e["kind"] for e in simulated.events]
+    assert [d["kind"] for _, d in by_topic["/events"]] == [e.kind for e in simulated.events]
     assert meta[0].name == "armctl.run" and meta[0].metadata["arm"] == "vicarm" and meta[0].metadata["dt"] == "0.001 s"
-    assert json.loads(meta[0].metadata["joint_names"]) == [j["name"] for j in armctl.Plant(armctl.Arm.vicarm()).describe()["joints"]]
+    assert json.loads(meta[0].metadata["joint_names"]) == [j.name for j in armctl.Plant(armctl.Arm.vicarm()).describe().joints]
 
 
 def test_an_external_run_writes_what_simulate_writes(simulated, tmp_path):
@@ -249,7 +249,7 @@ def test_an_external_run_writes_what_simulate_writes(simulated, tmp_path):
     while not run.finished:
         s = p.state
         t, q, qd = p.measure(with_time=True)
-        p.step(run.tick(p.t, q, qd, s["q"], s["qd"], s["drive_torque"], motor_position=s["motor_q"], motor_velocity=s["motor_qd"], measurement_time=t))
+        p.step(run.tick(p.t, q, qd, s.q, s.qd, s.drive_torque, motor_position=s.motor_q, motor_velocity=s.motor_qd, measurement_time=t))
     run.log().write_csv(tmp_path / "ext.csv", tmp_path / "ext_events.csv")
     simulated.write_csv(tmp_path / "sim.csv", tmp_path / "sim_events.csv")
     assert (tmp_path / "ext.csv").read_bytes() == (tmp_path / "sim.csv").read_bytes()

@@ -78,6 +78,13 @@ def _table(body, in_class):
 
 
 STUB = _table(TREE.body, in_class=False)
+# Classes the stub imports from the package's own Python modules (the typed results of
+# armctl._results): name -> the runtime class, for checking values against them.
+IMPORTED = {
+    alias.asname or alias.name: getattr(__import__(node.module, fromlist=[alias.name]), alias.name)
+    for node in TREE.body if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("armctl.")
+    for alias in node.names
+}
 
 
 def _public(name, dunders=()):
@@ -383,6 +390,8 @@ def conforms(value, ann, where):
     if name in simple:
         ok = isinstance(value, simple[name]) and not (name in ("int", "float") and isinstance(value, bool))
         return None if ok else f"{where}: {value!r} ({type(value).__name__}) is not {name}"
+    if name in IMPORTED:
+        return None if isinstance(value, IMPORTED[name]) else f"{where}: {type(value).__name__} is not {name}"
     if name in STUB_CLASSES:
         m = STUB_CLASSES[name]
         if any(_name(b) == "TypedDict" for b in m.nodes[0].bases):
@@ -494,7 +503,7 @@ def calls(w, tmp):
         "Log.write_csv": [log.write_csv(tmp / "ticks.csv", str(tmp / "events.csv"))],
         "Log.write_mcap": [log.write_mcap(tmp / "run.mcap")],
         "evaluate": [armctl.evaluate(log, TARGET), armctl.evaluate(log, TARGET, start=Q0, sensor_side="link")],
-        "oracle_time_scale": [armctl.oracle_time_scale(armctl.Plant(armctl.Arm.vicarm()), ctl.move_to(TARGET))],
+        "oracle_time_scale": [armctl.oracle_time_scale(armctl.Plant(armctl.Arm.vicarm()), ctl.move_to(TARGET).trajectory)],
         "critical_payload": [armctl.critical_payload(armctl.Plant(armctl.Arm.vicarm()), ctl.trajectory, com=[0, 0, 0.05], max_mass=2.0)],
         "Arm.from_urdf": [armctl.Arm.from_urdf(ARM6), armctl.Arm.from_urdf(str(ARM6), tip_link="tool0")],
         "Arm.fk": [arm.fk(Q0)],
@@ -528,6 +537,8 @@ def calls(w, tmp):
         "Plant.set_tank": [spare.set_tank(((-1, -1, -1), (1, 1, 1), 2.0)), spare.set_tank(None)],
         "Plant.restore": [spare.restore(spare.snapshot())],
         "Controller.move_to": [ctl.move_to(Q0, velocity=None)],
+        "Controller.events_since": [ctl.events_since(0), ctl.events_since(2), ctl.events_since(10**6)],
+        "Controller.gains_in_force": [ctl.gains_in_force(0), ctl.gains_in_force(arm.dof)],
         "Controller.move_to_pose": [ctl.move_to_pose(arm.fk(TARGET))],
         "Controller.update": [armctl.Controller(arm).update(0.0, Q0, z)],
         "Arm.set_link": [armctl.Arm.vicarm().set_link(1, 2.0, [0.1, 0, 0], [0.01, 0.01, 0.01, 0, 0, 0])],
@@ -583,6 +594,38 @@ def test_values_have_the_stubs_types(world, tmp_path):
                     wrong += [why] if why else []
     assert not unchecked, f"no sample call in calls() for: {unchecked}"
     assert not wrong, "\n".join(wrong)
+
+
+def _is_dict(ann):
+    """Whether a return annotation is a dict (`dict`, `dict[...]`, `Dict[...]`), or a union with one."""
+    if isinstance(ann, ast.BinOp) and isinstance(ann.op, ast.BitOr):
+        return _is_dict(ann.left) or _is_dict(ann.right)
+    if isinstance(ann, ast.Subscript):
+        ann = ann.value
+    name = _name(ann)
+    if name in ALIASES:
+        return _is_dict(ALIASES[name])
+    return name in ("dict", "Dict", "typing.Dict", "Mapping") or (name in STUB_CLASSES and any(_name(b) == "TypedDict" for b in STUB_CLASSES[name].nodes[0].bases))
+
+
+def test_no_public_callable_returns_a_dict():
+    # Catches a result handed back as a plain dict (or a TypedDict) where the package gives a
+    # typed class with attributes (`Event`, `Evaluation`, `PlantState`, `PlantDescription`):
+    # a binding returning a dict again, with the stub annotated to match.
+    found = []
+    for name, m in STUB.items():
+        if name.startswith("_"):
+            continue
+        if m.kind == "function":
+            members = [(name, m)]
+        elif m.kind == "class":
+            members = [(f"{name}.{n}", sm) for n, sm in m.cls.items() if not n.startswith("_")]
+        else:
+            continue
+        for label, sm in members:
+            if sm.kind in ("function", "method", "property", "staticmethod", "classmethod"):
+                found += [label for r in returns(sm) if r is not None and _is_dict(r)]
+    assert not found, f"returns a dict: {found}"
 
 
 def test_error_attributes_have_the_stubs_types():
@@ -643,15 +686,26 @@ plant = armctl.Plant(arm, dt=1e-3, seed=1, payload=(2.0, (0.0, 0.0, 0.1)), tank=
 q, qd = plant.measure()
 when, q2, qd2 = plant.measure(with_time=True)
 state = plant.state
-brakes: NDArray[np.bool_] = state["brake_engaged"]
+brakes: NDArray[np.bool_] = state.brake_engaged
+moved: NDArray[np.float64] = plant.describe().joints[0].com
 ctl = armctl.Controller(arm, replan_latency=0.02, gains="paper", integral=("averaged", 0.05), smoothing=("velocity", 4))
 tuned = armctl.Controller(arm, gains=[(100.0, 10.0, 5.0)] * n, alarm_error=None, sync="exact")
 tau: NDArray[np.float64] = tuned.update(0.0, q, qd)
 mode: str = ctl.state
+held: bool = ctl.state == "idle"
+state_code: int = ctl.state.code
 log = armctl.simulate(plant, ctl, [{"position": [0.1] * n}, ([0.2] * n, None, 0.5)], duration=1.0)
 ticks: int = len(log)
 codes: NDArray[np.uint8] = log.state
-ok: bool = armctl.evaluate(log, [0.2] * n)["completed"]
+ok: bool = armctl.evaluate(log, [0.2] * n).completed
+first: armctl.Event = log.events[0]
+when_s: float = first.t
+new: list[armctl.Event] = ctl.events_since(len(log.events))
+g = ctl.gains_in_force(0)
+kp: float = g.kp if g is not None else 0.0
+mv: armctl.Move = ctl.move_to([0.1] * n)
+mv_id: int = mv.id
+mv_plan = mv.trajectory
 followed = ctl.trajectory  # a JerkTrajectory where the controller plans third order
 assert isinstance(followed, armctl.Trajectory)
 k: float | None = armctl.oracle_time_scale(plant, followed)
@@ -691,6 +745,9 @@ armctl.run_scenario("s.toml", out=1)  # E: a folder's path, not a number
 second: armctl.Trajectory = armctl.plan([0], [0], [1], [0], [1], [1], max_jerk=[5])  # E: max_jerk gives a JerkTrajectory
 armctl.plan([0], [0], [1], [0], [1], [1], shape="trapezoid", max_jerk=[5])  # E: third order has no shape
 p3, v3, a3 = armctl.plan([0], [0], [1], [0], [1], [1], max_jerk=[5]).at_time(0.1)  # E: four arrays, jerk included
+armctl.evaluate(armctl.simulate(armctl.Plant(arm), armctl.Controller(arm), []), [0] * 6).complete  # E: no such attribute (completed)
+gain: float = armctl.Controller(arm).gains_in_force(0).kp  # E: None for a joint past the last
+tid: str = armctl.Controller(arm).move_to([0] * 6).id  # E: an int
 '''
 
 

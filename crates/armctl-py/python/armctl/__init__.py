@@ -11,6 +11,13 @@ in rad/s², efforts in N·m (N), masses in kg, lengths in m, times in s.
 * Control: :class:`Controller` (servo, tracking supervisor, motion queue), :func:`simulate` (the
   closed loop against a plant, recorded in a :class:`Log`), :func:`evaluate`, and the oracle's
   :func:`oracle_time_scale` and :func:`critical_payload`.
+* Typed results: :class:`Event` (``Controller.events``, ``Log.events``), :class:`Move`
+  (``Controller.move_to``), :class:`ControlState` (``Controller.state``; a ``str`` enum equal to
+  the state's name; ``Log.state`` holds its ``code``), :class:`JointGains`
+  (``Controller.gains_in_force``), :class:`Evaluation` (:func:`evaluate`), :class:`PlantState`
+  (``Plant.state``) and :class:`PlantDescription` (``Plant.describe()``). Each has attributes,
+  a readable ``repr`` and ``to_dict()`` (the plain dict earlier releases returned);
+  ``result["key"]`` still works for one release with a ``DeprecationWarning``.
 * Scenarios and logs: :func:`run_scenario` runs a scenario file as ``armctl run`` does (the CLI's
   own reader; with ``out``, the same ``ticks.csv``, ``events.csv`` and ``run.mcap``, byte for
   byte); ``Log.write_csv`` and ``Log.write_mcap`` write any :class:`Log` in those formats.
@@ -76,6 +83,17 @@ from armctl._native import (
     simulate,
 )
 
+from armctl._results import (
+    ControlState,
+    Evaluation,
+    Event,
+    JointDescription,
+    JointGains,
+    Move,
+    PayloadDescription,
+    PlantDescription,
+    PlantState,
+)
 from armctl._plotting import plot
 from armctl import mujoco  # noqa: E402  (the MuJoCo bridge; MuJoCo itself is imported on use)
 
@@ -105,6 +123,16 @@ __all__ = [
     "oracle_time_scale",
     "critical_payload",
     "CONTROL_STATES",
+    # typed results
+    "ControlState",
+    "Event",
+    "Move",
+    "JointGains",
+    "Evaluation",
+    "PlantState",
+    "PlantDescription",
+    "JointDescription",
+    "PayloadDescription",
     "FAULT_CAUSES",
     # scenario files and run logs (armctl run)
     "run_scenario",

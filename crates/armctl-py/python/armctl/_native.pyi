@@ -16,6 +16,16 @@ from typing import Any, Literal, TypedDict, overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from armctl._results import (
+    ControlState,
+    Evaluation,
+    Event,
+    JointGains,
+    Move,
+    PlantDescription,
+    PlantState,
+)
+
 if sys.version_info >= (3, 11):
     from typing import Required, Unpack
 else:
@@ -41,8 +51,6 @@ _Payload = tuple[float, ArrayLike] | tuple[float, ArrayLike, ArrayLike]
 _Tank = tuple[ArrayLike, ArrayLike, float] | tuple[ArrayLike, ArrayLike, float, float]
 # Mass properties: (mass kg, centre of mass (3,) m, inertia about the centre of mass (3, 3) kg·m²).
 _Inertia = tuple[float, _F64, _F64]
-# One event of Controller.events / Log.events: t (s), kind, joint where it has one, the kind's fields.
-_Event = dict[str, Any]
 
 __version__: str
 CONTROL_STATES: list[_ControlState]
@@ -418,50 +426,6 @@ class Arm:
 # ---------------------------------------------------------------------------------------------
 # the simulated arm
 
-class _PlantState(TypedDict):
-    t: float
-    q: _F64
-    qd: _F64
-    motor_q: _F64
-    motor_qd: _F64
-    drive_torque: _F64
-    current: _F64
-    gear_torque: _F64
-    stop_torque: _F64
-    brake_engaged: _Bool
-    stuck: _Bool
-
-class _JointDescription(TypedDict):
-    name: str
-    kind: _JointKind
-    pos: _F64
-    quat: _F64
-    axis: _F64
-    mass: float
-    com: _F64
-    inertia: _F64
-    range: _F64
-    armature: float
-    viscous: float
-    coulomb: _F64
-    stiction: _F64
-    max_torque: float
-    no_load_speed: float
-    brake_torque: float
-    backlash: float
-
-class _PayloadDescription(TypedDict):
-    mass: float
-    com: _F64
-    inertia: _F64
-
-class _PlantDescription(TypedDict):
-    joints: list[_JointDescription]
-    flange_pos: _F64
-    flange_quat: _F64
-    gravity: _F64
-    payload: _PayloadDescription
-
 class Plant:
     """The simulated arm (rad, m, s, N·m); it owns a copy of the arm model and its own payload."""
 
@@ -506,7 +470,7 @@ class Plant:
     def measure(self, with_time: bool = False) -> tuple[_F64, _F64] | tuple[float, _F64, _F64]:
         """`(q rad, qd rad/s)`, or `(time s, q, qd)` with `with_time=True`."""
     @property
-    def state(self) -> _PlantState:
+    def state(self) -> PlantState:
         """The true state: q, qd, motor_q, motor_qd (rad, rad/s), drive_torque, gear_torque, stop_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
     @property
     def t(self) -> float:
@@ -526,7 +490,7 @@ class Plant:
         """Engage every brake."""
     def set_tank(self, tank: _Tank | None = None) -> None:
         """Put the arm in a tank (base frame, m; N·s/m, N·s²/m²), or take it out (None)."""
-    def describe(self) -> _PlantDescription:
+    def describe(self) -> PlantDescription:
         """The simulated arm as plain data (m, rad, kg, kg·m², N·m, rad/s, m/s²), e.g. for exporting it to MJCF."""
     def snapshot(self) -> PlantSnapshot:
         """Everything that changes as the plant runs, to put back with `restore`."""
@@ -638,20 +602,24 @@ class Controller:
         **config: Unpack[_ControllerConfig],
     ) -> None:
         """`dt` s; limits per joint (rad/s, rad/s², N·m; None: from the arm); `**config`: the core's ControllerConfig."""
-    def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Trajectory | JerkTrajectory:
-        """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its plan (a `JerkTrajectory` where the controller plans third order)."""
-    def move_to_pose(self, pose: _Pose, frame: str | None = None) -> Trajectory | JerkTrajectory:
-        """Queue a move of the flange (or named `frame` on the last link) to `pose` (base frame, m) through inverse kinematics, arriving at rest."""
+    def move_to(self, position: ArrayLike, velocity: ArrayLike | None = None) -> Move:
+        """Queue a move to `position` (rad) arriving with `velocity` (rad/s; None: at rest); returns its `Move` (`id`, `trajectory`, `duration` s, `target` rad)."""
+    def move_to_pose(self, pose: _Pose, frame: str | None = None) -> Move:
+        """Queue a move of the flange (or named `frame` on the last link) to `pose` (base frame, m) through inverse kinematics, arriving at rest; returns its `Move` (`target` the solution, rad)."""
     def update(self, t: float, position: ArrayLike, velocity: ArrayLike, measurement_time: float | None = None) -> _F64:
         """One tick at time `t` (s) with the measured `position` (rad), `velocity` (rad/s): the torque command (N·m)."""
     def clear_fault(self) -> None:
         """Leave a fault: forget the queue and hold where the arm was last measured."""
     @property
-    def state(self) -> _ControlState:
-        """The state after the last call: "idle", "moving", "hovering", "holding" or "fault"."""
+    def state(self) -> ControlState:
+        """The state after the last call, a `ControlState` (a str enum equal to its name: "idle", "moving", "hovering", "holding" or "fault"; rad, rad/s)."""
     @property
-    def events(self) -> list[_Event]:
-        """Every event since construction, oldest first (dicts with `t` s, `kind`, …): a new list."""
+    def events(self) -> list[Event]:
+        """Every event since construction, oldest first (`Event`s with `t` s, `kind`, …): a new list."""
+    def events_since(self, k: int) -> list[Event]:
+        """The events after the first `k` (a count, dimensionless): `events[k:]` without copying the rest (times in s); raises ControlError for a negative `k`."""
+    def gains_in_force(self, joint: int) -> JointGains | None:
+        """The gains the servo applied to `joint` at the last tick: `kp` N·m/rad, `ki` N·m/(rad·s), `kd` N·m·s/rad; None for a joint not below `dof`."""
     @property
     def dof(self) -> int:
         """Number of joints."""
@@ -748,7 +716,7 @@ class Log:
         """Whether each command was clamped at the drive's limit in N·m (+1 upper, −1 lower, 0 inside): `(ticks, dof)`."""
     @property
     def state(self) -> NDArray[np.uint8]:
-        """The controller's state after each tick as codes into `state_names`: `(ticks,)`."""
+        """The controller's state after each tick as codes (dimensionless): `ControlState.code` (0 idle … 4 fault), indices into `state_names`: `(ticks,)`."""
     @property
     def switched(self) -> _Bool:
         """Whether each tick replaced the reference: `(ticks,)`."""
@@ -768,16 +736,16 @@ class Log:
     def drive_torque(self) -> _F64:
         """Torque the drives delivered over each period's last sub-step, N·m: `(ticks, dof)`."""
     @property
-    def events(self) -> list[_Event]:
-        """The run's events, as `Controller.events` (dicts with `t` s, `kind`, …)."""
+    def events(self) -> list[Event]:
+        """The run's events, as `Controller.events` (`Event`s with `t` s, `kind`, …)."""
     @property
     def dof(self) -> int:
         """Number of joints."""
     @property
     def state_names(self) -> list[_ControlState]:
         """The names of the codes in `state`: idle, moving, hovering, holding, fault."""
-    def states(self) -> list[_ControlState]:
-        """The state of each tick as a list of names."""
+    def states(self) -> list[ControlState]:
+        """The state of each tick (one per `time`, s) as `ControlState` members (each equal to its name)."""
     @property
     def sensor_side(self) -> _SensorSide:
         """The side the plant's sensors are on: "motor" or "link"."""
@@ -793,21 +761,6 @@ class _Move(TypedDict, total=False):
     position: Required[ArrayLike]  # rad
     velocity: ArrayLike | None  # rad/s; None: at rest
     at: float  # s of plant time; default 0
-
-class _Evaluation(TypedDict):
-    completed: bool
-    settle_time: list[float | None]
-    completion_time: float | None
-    arrival_spread: float | None
-    final_error: float
-    final_link_error: float
-    final_speed: float
-    worst_tracking_error: float
-    overshoot: float
-    alarms: int
-    replans: int
-    largest_switch_step: float
-    largest_ordinary_step: float
 
 def simulate(
     plant: Plant,
@@ -827,7 +780,7 @@ def evaluate(
     sensor_side: _SensorSide | None = None,
     position_tolerance: float = 1e-3,
     velocity_tolerance: float = 0.01,
-) -> _Evaluation:
+) -> Evaluation:
     """Judge a `Log` on the plant's true state against `target` (rad) within `position_tolerance` (rad) and `velocity_tolerance` (rad/s)."""
 
 def oracle_time_scale(plant: Plant, trajectory: Trajectory) -> float | None:

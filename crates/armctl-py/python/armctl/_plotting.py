@@ -13,25 +13,32 @@ if TYPE_CHECKING:  # for the annotations only: matplotlib stays optional
     from matplotlib.figure import Figure
 
     from armctl._native import Log
+    from armctl._results import Event
 
 
-def _events(log: Log, kind: str) -> list[dict[str, Any]]:
-    return [e for e in log.events if e["kind"] == kind]
+def _events(log: Log, kind: str) -> list[Event]:
+    return [e for e in log.events if e.kind == kind]
+
+
+def _value(v: float | None) -> float:
+    """A field the event's kind always has (an alarm's `limit`, a hover's `duration`)."""
+    assert v is not None
+    return v
 
 
 def _marks(ax: Axes, log: Log) -> None:
     """Alarms (black), hovers (orange spans) and the new plans taking over (purple)."""
     alarm_named = hover_named = plan_named = False
     for e in _events(log, "alarm"):
-        ax.axvline(e["t"], color="k", lw=1, label=None if alarm_named else f"alarm (joint {e['joint']})")
+        ax.axvline(e.t, color="k", lw=1, label=None if alarm_named else f"alarm (joint {e.joint})")
         alarm_named = True
     for e in _events(log, "hover"):
-        ax.axvspan(e["t"], e["t"] + e["duration"], color="orange", alpha=0.25, lw=0, label=None if hover_named else "hover while replanning")
+        ax.axvspan(e.t, e.t + _value(e.duration), color="orange", alpha=0.25, lw=0, label=None if hover_named else "hover while replanning")
         hover_named = True
     for e in _events(log, "replan"):
         # the new plan takes over after the hover, if there was one at that instant
-        hover = [h["duration"] for h in _events(log, "hover") if h["t"] == e["t"]]
-        t = e["t"] + (hover[0] if hover else 0.0)
+        hover = [_value(h.duration) for h in _events(log, "hover") if h.t == e.t]
+        t = e.t + (hover[0] if hover else 0.0)
         ax.axvline(t, color="purple", lw=1, label=None if plan_named else "new plan takes over")
         plan_named = True
 
@@ -93,7 +100,7 @@ def plot(
             cmd.plot(t, np.convolve(log.command[:, j], kernel, mode="same"), color=c, label=f"joint {j}")
         alarms = _events(log, "alarm")
         if alarms:
-            err.axhline(1e3 * alarms[0]["limit"], color="k", ls=":", lw=1, label="alarm limit")
+            err.axhline(1e3 * _value(alarms[0].limit), color="k", ls=":", lw=1, label="alarm limit")
         finish(pos, "positions: planned (dashed) and true", "position (rad)")
         finish(vel, "velocities: planned (dashed) and true", "velocity (rad/s)")
         finish(err, "integrated error: what sounds the alarm", "integrated error (mrad)")
@@ -111,8 +118,8 @@ def plot(
             else:
                 ax.plot(t, log.integrated_error[:, j], label="integrated error (plan − encoder)")
                 for a in _events(log, "alarm")[:1]:
-                    ax.axhline(a["limit"], color="k", ls=":", lw=1, label="alarm limit")
-                    ax.axhline(-a["limit"], color="k", ls=":", lw=1)
+                    ax.axhline(_value(a.limit), color="k", ls=":", lw=1, label="alarm limit")
+                    ax.axhline(-_value(a.limit), color="k", ls=":", lw=1)
                 finish(ax, f"cumulative error of joint {j}", "integrated error (rad)")
         return fig
     raise ValueError(f'kind must be "overview", "velocity" or "error", not {kind!r}')

@@ -289,7 +289,7 @@ def load_arm(name: str) -> Arm:
 
 def torque_limits(arm: Arm) -> np.ndarray:
     """Each drive's torque limit, N·m (the URDF's effort): ``(dof,)``."""
-    return np.array([j["max_torque"] for j in _native.Plant(arm).describe()["joints"]], dtype=float)
+    return np.array([j.max_torque for j in _native.Plant(arm).describe().joints], dtype=float)
 
 
 def velocity_limits(arm: Arm) -> np.ndarray:
@@ -427,7 +427,7 @@ def nominal_plans(arm: Arm, start: Any, moves: Sequence[Mapping[str, Any]]) -> l
     c = Controller(arm)
     start = np.asarray(start, dtype=float)
     c.update(0.0, start, np.zeros(arm.dof))
-    return [c.move_to(m["position"], m.get("velocity")) for m in moves]
+    return [c.move_to(m["position"], m.get("velocity")).trajectory for m in moves]
 
 
 #: Step per leg on joints 0–2, rad; on the wrist joints, rad.
@@ -771,28 +771,28 @@ def run_case(case: Case, contenders: Mapping[str, Mapping[str, Any]], sensors: S
             rows.append(row)
             continue
         o = _native.evaluate(log, target, start=ms.start)
-        fault = any(e["kind"] == "fault" for e in log.events)
-        completed = bool(o["completed"]) and not fault
-        aborted = sum(1 for e in log.events if e["kind"] == "aborted")
+        fault = any(e.kind == "fault" for e in log.events)
+        completed = bool(o.completed) and not fault
+        aborted = sum(1 for e in log.events if e.kind == "aborted")
         # the controller's own word: every joint reported arrived at the last move's target
-        last = max((e["move_id"] for e in log.events if e["kind"] == "started"), default=None)
-        arrived = {e["joint"] for e in log.events if e["kind"] == "arrival" and e["move_id"] == last}
+        last = max((e.move_id for e in log.events if e.kind == "started" and e.move_id is not None), default=None)
+        arrived = {e.joint for e in log.events if e.kind == "arrival" and e.move_id == last}
         row.update(
             completed=completed,
             fault=fault,
-            alarms=int(o["alarms"]) + aborted,
-            replans=int(o["replans"]),
-            overshoot_rad=float(o["overshoot"]),
-            final_error_rad=float(o["final_error"]),
+            alarms=int(o.alarms) + aborted,
+            replans=int(o.replans),
+            overshoot_rad=float(o.overshoot),
+            final_error_rad=float(o.final_error),
             torque_step_fraction=_torque_step(log, limit),
             arrived=last is not None and len(arrived) == len(target) and not fault,
         )
-        done_at = o["completion_time"]
+        done_at = o.completion_time
         if completed and done_at is not None:
             row["completion_s"] = float(done_at)
             if prep.oracle_time:
                 row["completion_over_oracle"] = float(done_at) / prep.oracle_time
-            spread = o["arrival_spread"]
+            spread = o.arrival_spread
             row["arrival_spread_s"] = float(spread) if spread is not None else 0.0
         rows.append(row)
     return rows
