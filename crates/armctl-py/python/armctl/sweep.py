@@ -135,6 +135,36 @@ class SweepTable(list[dict[str, Any]]):
         self._lines = list(lines)
         self.skipped = list(skipped)
 
+    def __str__(self) -> str:
+        """The rows as an aligned text table: one line per run under a header of the columns
+        (:data:`COLUMNS`, units in the names: kg, s, rad, rad/s, N·m), numbers to 4 significant
+        digits, then the skipped points."""
+        cols = [c for c in COLUMNS if any(c in r for r in self)] or list(COLUMNS)
+        body = [[_cell(r.get(c)) for c in cols] for r in self]
+        widths = [max([len(c)] + [len(row[i]) for row in body]) for i, c in enumerate(cols)]
+        numeric = [all(_is_number(r.get(c)) for r in self) for c in cols]
+
+        def line(cells: Sequence[str]) -> str:
+            return "  ".join(v.rjust(w) if num else v.ljust(w) for v, w, num in zip(cells, widths, numeric)).rstrip()
+
+        out = [line(cols), line(["-" * w for w in widths])] + [line(row) for row in body]
+        out.append(f"({len(self)} run{'s' if len(self) != 1 else ''}" + (f", {len(self.skipped)} point(s) skipped" if self.skipped else "") + ")")
+        for sk in self.skipped:
+            where = ", ".join(f"{k}={_cell(v)}" for k, v in sk.items() if k != "reason")
+            out.append(f"skipped {where}: {sk.get('reason', '')}")
+        return "\n".join(out)
+
+    def to_pandas(self) -> Any:
+        """The rows as a ``pandas.DataFrame``, one row per run, the columns of :data:`COLUMNS`
+        in their order (units in the names: kg, s, rad, rad/s, N·m). pandas is optional: an
+        ``ImportError`` says how to install it where it is absent."""
+        try:
+            import pandas as pd  # type: ignore[import-untyped,unused-ignore]
+        except ImportError as e:
+            raise ImportError("SweepTable.to_pandas needs pandas, an optional dependency: pip install pandas") from e
+        cols = [c for c in COLUMNS if any(c in r for r in self)] or list(COLUMNS)
+        return pd.DataFrame([{c: r.get(c) for c in cols} for r in self], columns=cols)
+
     def to_csv(self, path: Union[str, "os.PathLike[str]", None] = None) -> str:
         """The table as ``armctl sweep`` writes its CSV (the same bytes for the same grid: SI
         units in the column names, kg, s, rad, rad/s, N·m); written to ``path`` when given.
@@ -144,6 +174,22 @@ class SweepTable(list[dict[str, Any]]):
             with open(path, "w", encoding="utf-8", newline="") as f:
                 f.write(text)
         return text
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def _cell(v: Any) -> str:
+    """One value of a row for the text table: numbers to 4 significant digits (NaN as "nan"),
+    the rest as text."""
+    if isinstance(v, bool) or v is None:
+        return str(v)
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        return f"{float(v):.4g}"
+    return str(v)
 
 
 def _cores() -> int:
