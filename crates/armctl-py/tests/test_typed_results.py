@@ -3,6 +3,7 @@
 text and pandas forms. Each test names the wrong code it would catch."""
 
 import math
+import pathlib
 import pickle
 import re
 import sys
@@ -74,6 +75,20 @@ def test_event_attributes_are_the_dict_s_values_and_none_elsewhere(paper_run):
             key = "reason" if name == "message" else name
             if key not in d:
                 assert getattr(e, name) is None, (e.kind, name)
+
+
+def test_every_key_the_binding_writes_is_an_event_attribute():
+    # Catches a field added to an event (or a fault cause) in the binding with no attribute to
+    # read it by: the binding's dict keys, read from its source, against the class's fields.
+    src = pathlib.Path(__file__).resolve().parents[1] / "src" / "control.rs"
+    if not src.exists():
+        pytest.skip("the binding's source is not here")
+    text = src.read_text(encoding="utf-8")
+    body = text[text.index("fn fault_fields"):text.index("fn event_object")]
+    keys = set(re.findall(r'd\.set_item\("(\w+)"', body))
+    assert {"t", "kind", "move_id", "joint", "reason", "cause", "plan_error_kind", "mass_std"} <= keys
+    missing = {k for k in keys if ("message" if k == "reason" else k) not in EVENT_FIELDS}
+    assert not missing, missing
 
 
 def test_event_to_dict_has_the_earlier_keys(paper_run):

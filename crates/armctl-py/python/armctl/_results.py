@@ -284,11 +284,12 @@ class Event(_Record):
       rad), ``velocity`` (rad/s);
     * "stopping": ``move_id``; "aborted": ``move_id``, ``joint``, ``path_error`` (rad);
     * "fault": ``cause`` (one of ``armctl.FAULT_CAUSES``, snake case), ``message`` (the text),
-      ``joint`` where there is one, and the cause's values (``quantity``, ``value``, ``bound``,
-      ``jump``, ``expected`` rad, ``window``, ``tachometer``, ``encoder`` rad/s, ``gap``,
-      ``ticks``, ``pushed`` N·m, ``moved`` rad, ``command`` N·m, ``age``, ``limit``, ``time``,
-      ``last`` s, ``move_id``, ``plan_error_kind``, ``alarms``, ``max``, ``floor``, ``margin``);
-      ``reason`` is a deprecated name of ``message``;
+      ``joint`` where there is one, and the cause's values (``quantity``, ``value`` and
+      ``bound`` rad or rad/s; ``jump``, ``expected``, ``tachometer``, ``encoder``, ``moved``
+      rad; ``window``, ``gap``, ``age``, ``limit``, ``time``, ``last`` s; ``ticks``,
+      ``pushed`` counts; ``command``, ``margin`` N·m; ``move_id``, ``plan_error_kind``;
+      ``alarms``, ``max``; ``floor`` rad/s²; each attribute's docstring says which cause has
+      it); ``reason`` is a deprecated name of ``message``;
     * "payload_estimate": ``move_id``, ``mass`` (kg), ``com`` (m, (3,)), ``mass_std`` (kg);
     * "cleared".
 
@@ -298,7 +299,8 @@ class Event(_Record):
 
     __slots__ = ()
     _RENAMED: ClassVar[dict[str, str]] = {"reason": "message"}
-    _TIMES: ClassVar[frozenset[str]] = frozenset({"t", "time_to_go", "old_time_to_go", "new_time_to_go", "duration", "age", "time", "last", "min_durations"})
+    _TIMES: ClassVar[frozenset[str]] = frozenset({"t", "time_to_go", "old_time_to_go", "new_time_to_go", "duration", "age", "time", "last",
+                                                  "min_durations", "window", "gap"})
 
     kind: _Field[str] = _Field('What happened (its time `t` in s): "accepted", "started", "alarm", "hover", "replan", "arrival", "stopping", "aborted", "fault", "cleared" or "payload_estimate".')
     t: _Field[float] = _Field("Controller time of the tick (or call) that raised the event, s.")
@@ -309,7 +311,7 @@ class Event(_Record):
     min_durations: _Field[_F64 | None] = _Field("started: each joint's shortest time for the move, s.")
     # alarm
     integrated_error: _Field[float | None] = _Field("alarm: the joint's integrated velocity error, rad.")
-    limit: _Field[float | None] = _Field("alarm: the alarm limit, rad; stale_measurement fault: the oldest usable age, s.")
+    limit: _Field[float | None] = _Field("alarm: the alarm limit, rad; stale_measurement: the oldest age allowed, s.")
     early: _Field[bool | None] = _Field("alarm: raised before the error reached the limit (dimensionless flag).")
     drive_saturated: _Field[bool | None] = _Field("alarm: the joint's drive was at its torque limit (N·m).")
     estimate_kind: _Field[str | None] = _Field('alarm: what `estimate` is: "slope" (rad/s²), "speed" (rad/s) or "time_scale" (dimensionless).')
@@ -334,25 +336,25 @@ class Event(_Record):
     message: _Field[str | None] = _Field("fault: the cause in words (values in SI units: rad, rad/s, N·m, s).", key="reason")
     quantity: _Field[str | None] = _Field('non_finite_measurement, implausible_measurement: "position" (rad) or "velocity" (rad/s).')
     value: _Field[float | None] = _Field("non_finite_measurement, implausible_measurement: the value read, rad or rad/s.")
-    bound: _Field[float | None] = _Field("implausible_measurement: the bound, rad or rad/s; missed_ticks: the most ticks allowed (dimensionless).")
+    bound: _Field[float | None] = _Field("implausible_measurement: the bound, rad or rad/s; missed_ticks: the longest gap allowed, s.")
     jump: _Field[float | None] = _Field("position_jump: the jump measured, rad.")
     expected: _Field[float | None] = _Field("position_jump: the largest jump expected, rad.")
-    window: _Field[int | None] = _Field("tachometer_disagrees: the window, ticks (each dt s).")
-    tachometer: _Field[float | None] = _Field("tachometer_disagrees: the tachometer's velocity, rad/s.")
-    encoder: _Field[float | None] = _Field("tachometer_disagrees: the encoder's velocity, rad/s.")
-    gap: _Field[float | None] = _Field("missed_ticks: the ticks missed (dimensionless, each dt s).")
-    ticks: _Field[int | None] = _Field("stalled: ticks at the torque limit without moving (each dt s).")
-    pushed: _Field[float | None] = _Field("stalled: the torque pushed, N·m.")
-    moved: _Field[float | None] = _Field("stalled: how far the joint moved, rad.")
-    command: _Field[float | None] = _Field("stalled: the torque command, N·m.")
+    window: _Field[float | None] = _Field("tachometer_disagrees: the window compared over, s.")
+    tachometer: _Field[float | None] = _Field("tachometer_disagrees: what the tachometer's readings integrate to over the window, rad.")
+    encoder: _Field[float | None] = _Field("tachometer_disagrees: what the encoder moved over the window, rad.")
+    gap: _Field[float | None] = _Field("missed_ticks: the time since the last update, s.")
+    ticks: _Field[int | None] = _Field("stalled: ticks of the move the joint did not move (a count, each dt s).")
+    pushed: _Field[int | None] = _Field("stalled: of them, the ticks its command was at the torque limit (a count, each dt s).")
+    moved: _Field[float | None] = _Field("stalled: how far the joint moved meanwhile, rad.")
+    command: _Field[float | None] = _Field("stalled: the command it was held at, N·m.")
     age: _Field[float | None] = _Field("stale_measurement: the measurement's age, s.")
     time: _Field[float | None] = _Field("time_not_advancing: the time given, s.")
     last: _Field[float | None] = _Field("time_not_advancing: the last time, s.")
     plan_error_kind: _Field[str | None] = _Field('move_plan_failed, replan_failed: the planner\'s refusal, a `PlanError.kind` ("out_of_reach", …; limits in rad, rad/s, s).')
-    alarms: _Field[int | None] = _Field("too_many_replans: the alarms raised in the move (a count, dimensionless).")
+    alarms: _Field[int | None] = _Field("too_many_replans: the alarms so far in the move (a count, dimensionless).")
     max: _Field[int | None] = _Field("too_many_replans: the most replans allowed (a count, dimensionless).")
-    floor: _Field[float | None] = _Field("at_floor: the limit's floor (rad/s or rad/s²).")
-    margin: _Field[float | None] = _Field("no_torque_margin: the torque margin left, N·m.")
+    floor: _Field[float | None] = _Field("at_floor: the limit's floor, rad/s² (rad/s for a speed).")
+    margin: _Field[float | None] = _Field("no_torque_margin: the torque left over gravity and friction, N·m (≤ 0).")
     # payload_estimate
     mass: _Field[float | None] = _Field("payload_estimate: the payload's mass, kg.")
     com: _Field[_F64 | None] = _Field("payload_estimate: the payload's centre of mass in the flange frame, (3,) m.")
