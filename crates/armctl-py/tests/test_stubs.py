@@ -628,6 +628,83 @@ def test_no_public_callable_returns_a_dict():
     assert not found, f"returns a dict: {found}"
 
 
+def _result_annotations():
+    """The typed results' attributes as `armctl/_results.py` annotates them: class name ->
+    {attribute: annotation node} (the `_Field[T]` fields' T, the properties' return types)."""
+    from armctl import _results
+
+    tree = ast.parse(Path(_results.__file__).read_text(encoding="utf-8"))
+    out = {}
+    for node in tree.body:
+        if not (isinstance(node, ast.ClassDef) and node.name in _results.__all__):
+            continue
+        fields = {}
+        for item in node.body:
+            if isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name) and isinstance(item.annotation, ast.Subscript) \
+                    and _name(item.annotation.value) == "_Field":
+                fields[item.target.id] = item.annotation.slice
+            elif isinstance(item, ast.FunctionDef) and "property" in _decorators(item) and not item.name.startswith("_"):
+                fields[item.name] = item.returns
+        out[node.name] = fields
+    return out
+
+
+def test_typed_results_have_their_annotated_types(world):
+    # Catches an attribute of a typed result whose value is not what `_results.py` (which the
+    # stub imports) says: a count annotated as seconds (`float`) given as an int or the reverse,
+    # an array annotated where a list comes, a Move whose trajectory is not a Trajectory, a
+    # PlantDescription whose joints are dicts. Every attribute with a value in the samples is
+    # checked, and every attribute must have one somewhere.
+    from armctl import _results
+
+    names = {n: getattr(_results, n) for n in _results.__all__}
+    IMPORTED.update(names)
+    arm, ctl, log = world["Arm"], world["Controller"], world["Log"]
+    paper = armctl.Controller(arm, scheme="paper", replan_latency=0.02)
+    heavy = armctl.Plant(arm, seed=11, q0=Q0, payload=(2.0, (0.0, 0.0, 0.0), (8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0)))
+    paper_log = armctl.simulate(heavy, paper, [{"position": TARGET}])
+    faulted = armctl.Controller(arm)
+    faulted.update(0.0, Q0, np.zeros(6))
+    faulted.update(0.001, Q0, [0.0, 0.0, 0.0, float("nan"), 0.0, 0.0])
+    late = armctl.Controller(arm)
+    late.update(0.0, Q0, np.zeros(6))
+    late.move_to(TARGET)
+    late.update(0.001, Q0, np.zeros(6))
+    late.update(0.5, Q0, np.zeros(6))  # ticks missed while moving
+    desc = world["Plant"].describe()
+    samples = {
+        "Event": log.events + paper_log.events + faulted.events + late.events,
+        "Move": [ctl.move_to(Q0), armctl.Controller(arm, max_jerk=[5.0] * 6)],
+        "Evaluation": [armctl.evaluate(log, TARGET), armctl.evaluate(paper_log, TARGET, start=Q0)],
+        "PlantState": [world["Plant"].state],
+        "PlantDescription": [desc],
+        "JointDescription": desc.joints,
+        "PayloadDescription": [desc.payload],
+        "JointGains": [ctl.gains_in_force(0)],
+        "ControlState": list(armctl.ControlState),
+    }
+    jerk = samples["Move"][1]
+    jerk.update(0.0, Q0, np.zeros(6))
+    samples["Move"][1] = jerk.move_to(TARGET)
+    assert {e.cause for e in samples["Event"] if e.kind == "fault"} >= {"non_finite_measurement", "missed_ticks"}
+    wrong, unseen = [], []
+    for cname, fields in _result_annotations().items():
+        assert cname in samples, f"no samples of {cname}"
+        for attr, ann in fields.items():
+            if cname == "Event" and attr == "reason":
+                continue  # deprecated: the same value as `message`
+            values = [getattr(v, attr) for v in samples[cname]]
+            if all(v is None for v in values) and not (isinstance(ann, ast.Constant) and ann.value is None):
+                unseen.append(f"{cname}.{attr}")
+            wrong += [w for v in values if (w := conforms(v, ann, f"{cname}.{attr}"))]
+    assert not wrong, "\n".join(wrong)
+    # the fields no sample has are those of the fault causes and kinds this run does not raise
+    expected_unseen = {f"Event.{a}" for a in ("path_error", "bound", "jump", "expected", "window", "tachometer", "encoder",
+                                               "ticks", "pushed", "moved", "command", "age", "time", "last",
+                                               "plan_error_kind", "alarms", "max", "floor", "margin")}
+    assert set(unseen) <= expected_unseen, sorted(set(unseen) - expected_unseen)
+
+
 def test_error_attributes_have_the_stubs_types():
     # Catches `.joint` typed str, `.kind` typed with a Literal that misses a kind the planner
     # gives (here "out_of_reach" and "invalid_input").
