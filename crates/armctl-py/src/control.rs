@@ -702,10 +702,11 @@ impl PyController {
     /// in m, or `(position (3,) m, quaternion (w, x, y, z))`), arriving at rest, through inverse
     /// kinematics: the closed form where the arm has a spherical wrist (the solution nearest the
     /// configuration the queue ends in), else damped least squares from there. Returns the
-    /// `armctl.Move` (as `move_to`; its `target` the solution, rad); raises `KinematicsError` for a bad pose, `IkError` when there is no
-    /// solution, and as `move_to` otherwise. With `frame` (a name of `Arm.frames` carried by
-    /// the last joint, e.g. a URDF's `tool0`) that frame is brought to `pose`; another frame
-    /// raises `ControlError` with `.setting == "frame"`.
+    /// `armctl.Move` (as `move_to`; its `target` the solution, rad); raises `KinematicsError`
+    /// for a bad pose, `IkError` when there is no solution, and as `move_to` otherwise. With
+    /// `frame` (a name of `Arm.frames` carried by the last joint, e.g. a URDF's `tool0`) that
+    /// frame is brought to `pose`; another frame raises `ControlError` with `.setting ==
+    /// "frame"`.
     #[pyo3(signature = (pose, frame=None))]
     fn move_to_pose<'py>(&mut self, py: Python<'py>, pose: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
         let pose = convert::pose(pose, "pose", Domain::Kinematics)?;
