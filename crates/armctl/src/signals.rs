@@ -148,6 +148,44 @@ impl Measurement {
 /// Joint efforts a controller commands, N·m (N for a prismatic joint), one per joint.
 pub type Torques = JointVector;
 
+/// The hardware interface: what a driver implements so that one control loop can run any arm —
+/// the built-in plant ([`Plant`](crate::sim::Plant)), a robot over the network, or a vendor's
+/// drives. A loop reads, runs the controller, writes, once a period:
+///
+/// ```
+/// use armctl::arm::ArmModel;
+/// use armctl::control::{Controller, ControllerConfig};
+/// use armctl::signals::Robot;
+/// use armctl::sim::{Plant, PlantConfig};
+///
+/// let arm = ArmModel::vicarm();
+/// let mut robot = Plant::new(arm.clone(), PlantConfig::default(), 1)?;
+/// let mut ctl = Controller::new(arm, ControllerConfig::default())?;
+/// for k in 0..10 {
+///     let reading = robot.read()?;
+///     let torque = ctl.update(k as f64 * ctl.dt(), &reading)?;
+///     robot.write(torque.as_slice())?;
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// `read` and `write` are the 1 kHz path: an implementation allocates nothing and does bounded
+/// work in them (a network robot waits at most its configured timeout).
+pub trait Robot {
+    /// Why a call failed.
+    type Error: std::error::Error;
+    /// Number of joints.
+    fn dof(&self) -> usize;
+    /// The latest joint state, with the time it was taken (s, the robot's clock).
+    fn read(&mut self) -> Result<Measurement, Self::Error>;
+    /// Command `torque` (N·m, N for a prismatic joint; one per joint) for the next period.
+    fn write(&mut self, torque: &[f64]) -> Result<(), Self::Error>;
+    /// Whether the brakes hold the joints now (any joint's).
+    fn brakes_engaged(&self) -> bool;
+    /// Engage (`true`) or release the brakes.
+    fn set_brakes(&mut self, engaged: bool) -> Result<(), Self::Error>;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

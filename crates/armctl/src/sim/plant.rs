@@ -1012,3 +1012,25 @@ mod tests {
         assert!(contact_keeps_half_margin(std::f64::consts::TAU * 200.0 * 2e-4, 1.0));
     }
 }
+
+/// The built-in plant behind the hardware interface: `read` is [`Plant::measure`], `write` is
+/// [`Plant::step`] (one period).
+impl crate::signals::Robot for Plant {
+    type Error = SimError;
+    fn dof(&self) -> usize {
+        Plant::dof(self)
+    }
+    fn read(&mut self) -> Result<Measurement, SimError> {
+        Ok(self.measure())
+    }
+    fn write(&mut self, torque: &[f64]) -> Result<(), SimError> {
+        self.step(torque)
+    }
+    fn brakes_engaged(&self) -> bool {
+        self.state.brake_engaged[..Plant::dof(self)].iter().any(|b| *b)
+    }
+    fn set_brakes(&mut self, engaged: bool) -> Result<(), SimError> {
+        Plant::set_brakes(self, engaged);
+        Ok(())
+    }
+}
