@@ -6,6 +6,7 @@ pub mod control;
 pub mod experiment;
 mod linalg;
 pub mod log;
+pub mod net;
 pub mod plan;
 pub mod signals;
 pub mod sim;
