@@ -8,6 +8,7 @@ mod linalg;
 pub mod log;
 pub mod net;
 pub mod plan;
+pub mod rt;
 pub mod signals;
 pub mod sim;
 

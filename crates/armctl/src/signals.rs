@@ -184,6 +184,13 @@ pub trait Robot {
     fn brakes_engaged(&self) -> bool;
     /// Engage (`true`) or release the brakes.
     fn set_brakes(&mut self, engaged: bool) -> Result<(), Self::Error>;
+    /// `periods` control periods went by with no new command (the loop missed its deadlines): a
+    /// real robot goes on applying `last` (N·m) by itself, as its drives do, and needs nothing
+    /// (the default); a simulated one is advanced that many periods.
+    fn missed(&mut self, periods: u32, last: &[f64]) -> Result<(), Self::Error> {
+        let _ = (periods, last);
+        Ok(())
+    }
 }
 
 #[cfg(test)]

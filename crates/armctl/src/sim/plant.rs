@@ -1033,4 +1033,10 @@ impl crate::signals::Robot for Plant {
         Plant::set_brakes(self, engaged);
         Ok(())
     }
+    fn missed(&mut self, periods: u32, last: &[f64]) -> Result<(), SimError> {
+        for _ in 0..periods {
+            self.step(last)?;
+        }
+        Ok(())
+    }
 }
