@@ -8,6 +8,7 @@ pub mod mjcf;
 mod model;
 mod models;
 pub mod urdf;
+pub mod urdf_writer;
 
 pub use ik::{Configuration, Elbow, IkError, IkSolution, IkSolutions, Shoulder, SphericalWristIk, Wrist};
 pub use kinematics::{flange_pose, frame_jacobian, frame_pose, jacobian, jacobian_into, link_poses, link_poses_and_axes, point_jacobian_into, JointAxis, KinematicsError};

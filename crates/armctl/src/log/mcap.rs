@@ -3,12 +3,15 @@
 use super::file::PendingFile;
 use super::json::{event_fields_json, event_joint, event_move_id, f64_json, str_json, u64_text};
 use super::{Channel, LogError, LogHeader, RunSink, TickText, QUANTITIES};
-use crate::arm::JointKind;
+use crate::arm::kinematics::joint_motion;
+use crate::arm::urdf_writer::{link_name, to_urdf, BASE_LINK, FLANGE_LINK};
+use crate::arm::{ArmModel, JointKind};
 use crate::control::Event;
 use crate::experiment::Tick;
 use crate::MAX_DOF;
 use ::mcap::records::{MessageHeader, Metadata};
-use ::mcap::{WriteOptions, Writer};
+use ::mcap::{Attachment, WriteOptions, Writer};
+use nalgebra::Isometry3;
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -17,6 +20,18 @@ use std::path::{Path, PathBuf};
 pub(crate) const EVENTS_TOPIC: &str = "/events";
 /// The events' schema name.
 pub(crate) const EVENT_SCHEMA: &str = "armctl.Event";
+/// The link poses' topic.
+pub const TRANSFORMS_TOPIC: &str = "/tf";
+/// The link poses' schema name: Foxglove's.
+pub const TRANSFORMS_SCHEMA: &str = "foxglove.FrameTransforms";
+/// The arm description's topic.
+pub const DESCRIPTION_TOPIC: &str = "/robot_description";
+/// The arm description's schema name (a message with one string field `data`, as ROS's).
+pub const DESCRIPTION_SCHEMA: &str = "std_msgs/String";
+/// The name of the attachment holding the arm's URDF.
+pub const DESCRIPTION_ATTACHMENT: &str = "robot_description.urdf";
+/// The root frame of `/tf`: the base link sits at its origin.
+pub const WORLD_FRAME: &str = "world";
 
 /// Writes a run log as an MCAP file (see the [module doc](super)): schemas in the
 /// `jsonschema` encoding, messages in `json`, one message per tick on each of
@@ -31,6 +46,18 @@ pub(crate) const EVENT_SCHEMA: &str = "armctl.Event";
 /// `"state":"moving","switched":false` to its `position`, `velocity`, `acceleration`;
 /// `/tracking_error` has `position` (planned minus measured) and `integrated`; `/command` has
 /// `effort` and `saturation`. Arrays hold one entry per joint; NaN is written as `null`.
+///
+/// With the header's [`model`](LogHeader::model), the file also carries the arm, for
+/// Foxglove's 3-D panel: its URDF ([`to_urdf`](crate::arm::urdf_writer::to_urdf)) as the
+/// attachment `robot_description.urdf` (`application/xml`) and as one message on
+/// `/robot_description` (schema `std_msgs/String`: `{"data":"<robot …"}`, log time 0), and,
+/// every [`transforms_every`](LogHeader::transforms_every) ticks from tick 0, one
+/// `foxglove.FrameTransforms` message on `/tf` (log time and sequence those of the tick) with
+/// the frames `world` → `base` (identity), `base` → `link_0` → … → `link_{n-1}` (each link's
+/// pose in the one before, at the tick's true link positions, or the measured ones where the
+/// true ones are not finite) → `flange`, each with the tick's time as its `timestamp`, its
+/// `translation` (m) and its `rotation` (quaternion x, y, z, w). A tick with neither finite
+/// has no message.
 pub struct McapSink {
     writer: Option<Writer<PendingFile>>,
     path: PathBuf,
@@ -41,6 +68,95 @@ pub struct McapSink {
     buf: Vec<u8>,
     fields: Vec<u8>,
     text: Box<TickText>,
+    frames: Option<Frames>,
+}
+
+/// What the `/tf` messages need: the chain, the channel, every transform's frame names as JSON
+/// text (formatted once).
+struct Frames {
+    model: ArmModel,
+    every: u64,
+    channel: u16,
+    /// Per transform (world → base, base → link_0, …, link_{n-1} → flange): the text from
+    /// `,"parent_frame_id"` to the translation's `"x":`.
+    names: Vec<Vec<u8>>,
+}
+
+impl Frames {
+    fn new(model: &ArmModel, every: u64, channel: u16) -> Self {
+        let mut ids = vec![WORLD_FRAME.to_string(), BASE_LINK.to_string()];
+        ids.extend((0..model.dof()).map(link_name));
+        ids.push(FLANGE_LINK.to_string());
+        let names = ids
+            .windows(2)
+            .map(|w| {
+                let mut t = b",\"parent_frame_id\":".to_vec();
+                str_json(&mut t, &w[0]);
+                t.extend_from_slice(b",\"child_frame_id\":");
+                str_json(&mut t, &w[1]);
+                t.extend_from_slice(b",\"translation\":{\"x\":");
+                t
+            })
+            .collect();
+        Self { model: model.clone(), every, channel, names }
+    }
+
+    /// The pose of transform `k` (see [`Frames::names`]) at joint positions `q`.
+    fn pose(&self, k: usize, q: &[f64]) -> Isometry3<f64> {
+        let n = self.model.dof();
+        match k {
+            0 => Isometry3::identity(),
+            k if k <= n => {
+                let j = &self.model.joints()[k - 1];
+                j.placement * joint_motion(j, q[k - 1])
+            }
+            _ => *self.model.flange(),
+        }
+    }
+
+    /// Write tick `tick`'s message (at `time` ns) into `out`; false where it has no positions
+    /// to write.
+    fn message(&self, tick: &Tick, time: u64, out: &mut Vec<u8>) -> bool {
+        let n = self.model.dof();
+        let q = if tick.link_position[..n].iter().all(|v| v.is_finite()) {
+            &tick.link_position[..n]
+        } else if tick.measured_position[..n].iter().all(|v| v.is_finite()) {
+            &tick.measured_position[..n]
+        } else {
+            return false;
+        };
+        out.clear();
+        out.extend_from_slice(b"{\"transforms\":[");
+        for (k, names) in self.names.iter().enumerate() {
+            let p = self.pose(k, q);
+            let (t, r) = (p.translation.vector, p.rotation);
+            if k > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(b"{\"timestamp\":{\"sec\":");
+            u64_text(out, time / 1_000_000_000);
+            out.extend_from_slice(b",\"nsec\":");
+            u64_text(out, time % 1_000_000_000);
+            out.push(b'}');
+            out.extend_from_slice(names);
+            f64_json(out, t.x);
+            out.extend_from_slice(b",\"y\":");
+            f64_json(out, t.y);
+            out.extend_from_slice(b",\"z\":");
+            f64_json(out, t.z);
+            out.extend_from_slice(b"},\"rotation\":{\"x\":");
+            f64_json(out, r.i);
+            out.extend_from_slice(b",\"y\":");
+            f64_json(out, r.j);
+            out.extend_from_slice(b",\"z\":");
+            f64_json(out, r.k);
+            out.extend_from_slice(b",\"w\":");
+            f64_json(out, r.w);
+            out.extend_from_slice(b"}}");
+        }
+        out.extend_from_slice(b"]}");
+        true
+    }
 }
 
 impl std::fmt::Debug for McapSink {
@@ -95,6 +211,67 @@ pub(crate) fn channel_schema(channel: Channel, kinds: &[JointKind]) -> serde_jso
     })
 }
 
+/// The JSON schema of `/tf`'s messages: Foxglove's `foxglove.FrameTransforms`, written from
+/// its published field list.
+pub(crate) fn transforms_schema() -> serde_json::Value {
+    json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": TRANSFORMS_SCHEMA,
+        "description": "A list of transforms between frames: here the pose of each of the arm's links in the frame of the link before it, at one control tick.",
+        "type": "object",
+        "properties": {
+            "transforms": {
+                "type": "array",
+                "description": "Transforms",
+                "items": {
+                    "title": "foxglove.FrameTransform",
+                    "type": "object",
+                    "description": "The pose of a child frame in its parent frame",
+                    "properties": {
+                        "timestamp": {
+                            "type": "object",
+                            "title": "time",
+                            "description": "Time the transform holds at (the tick's plant time)",
+                            "properties": {"sec": {"type": "integer", "minimum": 0}, "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}},
+                            "required": ["sec", "nsec"],
+                        },
+                        "parent_frame_id": {"type": "string", "description": "Name of the parent frame"},
+                        "child_frame_id": {"type": "string", "description": "Name of the child frame"},
+                        "translation": {
+                            "title": "foxglove.Vector3",
+                            "type": "object",
+                            "description": "Translation of the child frame's origin in the parent frame, m",
+                            "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}},
+                            "required": ["x", "y", "z"],
+                        },
+                        "rotation": {
+                            "title": "foxglove.Quaternion",
+                            "type": "object",
+                            "description": "Rotation from the parent frame to the child frame, a unit quaternion",
+                            "properties": {"x": {"type": "number"}, "y": {"type": "number"}, "z": {"type": "number"}, "w": {"type": "number"}},
+                            "required": ["x", "y", "z", "w"],
+                        },
+                    },
+                    "required": ["timestamp", "parent_frame_id", "child_frame_id", "translation", "rotation"],
+                },
+            },
+        },
+        "required": ["transforms"],
+    })
+}
+
+/// The JSON schema of `/robot_description`'s message.
+pub(crate) fn description_schema() -> serde_json::Value {
+    json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": DESCRIPTION_SCHEMA,
+        "description": "The arm's description: its URDF text.",
+        "type": "object",
+        "properties": {"data": {"type": "string", "description": "URDF (XML) text"}},
+        "required": ["data"],
+    })
+}
+
 pub(crate) fn event_schema() -> serde_json::Value {
     json!({
         "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -135,6 +312,17 @@ impl McapSink {
             // the whole data section, written only at the end, is one more pass over every byte
             .calculate_data_section_crc(false);
         let mut w = options.create(file).map_err(mcap_err)?;
+        let model = match &header.model {
+            Some(m) if m.dof() != dof => return Err(LogError::ModelJoints { header: dof, model: m.dof() }),
+            m => m.as_ref(),
+        };
+        // the attachment first, outside any chunk: the schemas, channels and the description's
+        // message then share the first chunk, as the schemas and channels alone would
+        let urdf = model.map(to_urdf);
+        if let Some(text) = &urdf {
+            let attachment = Attachment { log_time: 0, create_time: 0, name: DESCRIPTION_ATTACHMENT.into(), media_type: "application/xml".into(), data: std::borrow::Cow::Borrowed(text.as_bytes()) };
+            w.attach(&attachment).map_err(mcap_err)?;
+        }
         let names = serde_json::to_string(&header.joint_names).unwrap_or_default();
         let kinds: Vec<&str> = header.joint_kinds.iter().map(|k| if *k == JointKind::Revolute { "revolute" } else { "prismatic" }).collect();
         let kinds_json = serde_json::to_string(&kinds).unwrap_or_default();
@@ -150,6 +338,25 @@ impl McapSink {
         let schema = serde_json::to_vec(&event_schema()).unwrap_or_default();
         let sid = w.add_schema(EVENT_SCHEMA, "jsonschema", &schema).map_err(mcap_err)?;
         let events_channel = w.add_channel(sid, EVENTS_TOPIC, "json", &BTreeMap::new()).map_err(mcap_err)?;
+        let frames = match model {
+            Some(m) if header.transforms_every > 0 => {
+                let schema = serde_json::to_vec(&transforms_schema()).unwrap_or_default();
+                let sid = w.add_schema(TRANSFORMS_SCHEMA, "jsonschema", &schema).map_err(mcap_err)?;
+                let channel = w.add_channel(sid, TRANSFORMS_TOPIC, "json", &BTreeMap::new()).map_err(mcap_err)?;
+                Some(Frames::new(m, header.transforms_every, channel))
+            }
+            _ => None,
+        };
+        if let Some(text) = &urdf {
+            let schema = serde_json::to_vec(&description_schema()).unwrap_or_default();
+            let sid = w.add_schema(DESCRIPTION_SCHEMA, "jsonschema", &schema).map_err(mcap_err)?;
+            let channel = w.add_channel(sid, DESCRIPTION_TOPIC, "json", &BTreeMap::new()).map_err(mcap_err)?;
+            let mut data = b"{\"data\":".to_vec();
+            str_json(&mut data, text);
+            data.push(b'}');
+            let header = MessageHeader { channel_id: channel, sequence: 0, log_time: 0, publish_time: 0 };
+            w.write_to_known_channel(&header, &data).map_err(mcap_err)?;
+        }
         let mut meta = BTreeMap::new();
         meta.insert("arm".to_string(), header.arm.clone());
         meta.insert("dof".to_string(), dof.to_string());
@@ -160,7 +367,7 @@ impl McapSink {
             meta.insert(k.clone(), v.clone());
         }
         w.write_metadata(&Metadata { name: "armctl.run".into(), metadata: meta }).map_err(mcap_err)?;
-        let mut sink = Self { writer: Some(w), path, dof, channels, events_channel, events_written: 0, buf: Vec::with_capacity(2048), fields: Vec::with_capacity(1024), text: Box::default() };
+        let mut sink = Self { writer: Some(w), path, dof, channels, events_channel, events_written: 0, buf: Vec::with_capacity(2048), fields: Vec::with_capacity(1024), text: Box::default(), frames };
         sink.flush()?;
         Ok(sink)
     }
@@ -235,6 +442,14 @@ impl RunSink for McapSink {
             let header = MessageHeader { channel_id: self.channels[k], sequence: index as u32, log_time: time, publish_time: time };
             if let Err(e) = w.write_to_known_channel(&header, out) {
                 return Err(LogError::Mcap { path: self.path.clone(), source: e });
+            }
+        }
+        if let Some(f) = self.frames.as_ref().filter(|f| index % f.every == 0) {
+            if f.message(tick, time, &mut self.buf) {
+                let header = MessageHeader { channel_id: f.channel, sequence: index as u32, log_time: time, publish_time: time };
+                if let Err(e) = w.write_to_known_channel(&header, &self.buf) {
+                    return Err(LogError::Mcap { path: self.path.clone(), source: e });
+                }
             }
         }
         Ok(())

@@ -97,7 +97,7 @@ mod mcap;
 pub use self::background::{BackgroundRecorder, DEFAULT_QUEUE};
 pub use self::csv::CsvSink;
 pub use self::json::event_fields_json;
-pub use self::mcap::McapSink;
+pub use self::mcap::{McapSink, DESCRIPTION_ATTACHMENT, DESCRIPTION_SCHEMA, DESCRIPTION_TOPIC, TRANSFORMS_SCHEMA, TRANSFORMS_TOPIC, WORLD_FRAME};
 
 use crate::arm::{ArmModel, JointKind};
 use crate::control::{ControlState, Event};
@@ -248,7 +248,18 @@ pub struct LogHeader {
     pub dt: f64,
     /// Other facts, written into the MCAP metadata record.
     pub metadata: Vec<(String, String)>,
+    /// The arm's model (its [`joints`](ArmModel::joints) those of the header): with it, the
+    /// MCAP file carries the arm's description (URDF) and its link poses on `/tf`, what
+    /// Foxglove's 3-D panel draws the arm from. `None`: neither is written.
+    pub model: Option<ArmModel>,
+    /// Ticks between two `/tf` messages of the MCAP file: one message every this many ticks
+    /// from tick 0 (default [`DEFAULT_TRANSFORMS_EVERY`]: 100 Hz at 1 kHz); 0 writes no `/tf`.
+    pub transforms_every: u64,
 }
+
+/// Default [`LogHeader::transforms_every`]: the link poses every 10th tick (100 Hz at 1 kHz,
+/// more than a viewer redraws).
+pub const DEFAULT_TRANSFORMS_EVERY: u64 = 10;
 
 impl LogHeader {
     /// The header of a run of `model` at period `dt` (s).
@@ -259,6 +270,8 @@ impl LogHeader {
             joint_kinds: model.joints().iter().map(|j| j.kind).collect(),
             dt,
             metadata: Vec::new(),
+            model: Some(model.clone()),
+            transforms_every: DEFAULT_TRANSFORMS_EVERY,
         }
     }
 
@@ -300,6 +313,14 @@ pub enum LogError {
         got: usize,
         /// The most a log holds.
         max: usize,
+    },
+    /// The header's [`LogHeader::model`] has another number of joints than the header.
+    #[error("the log header has {header} joints, its arm model {model}")]
+    ModelJoints {
+        /// Joints in the header.
+        header: usize,
+        /// Joints in the model.
+        model: usize,
     },
     /// Something was given to a sink after [`RunSink::finish`].
     #[error("the log is already finished")]

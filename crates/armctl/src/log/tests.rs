@@ -251,7 +251,8 @@ fn mcap_reads_back_exactly() {
         assert_eq!(s["title"], c.schema.as_ref().unwrap().name.as_str());
     }
     let stats = summary.stats.as_ref().unwrap();
-    assert_eq!(stats.message_count as usize, 4 * run.ticks.len() + run.events.len());
+    // four per tick, one per event, the arm's description, and its link poses every 10th tick
+    assert_eq!(stats.message_count as usize, 4 * run.ticks.len() + run.events.len() + 1 + run.ticks.len().div_ceil(10));
     let (msgs, clean) = mcap_messages(&bytes);
     assert!(clean);
     let on = |topic: &str| msgs.iter().filter(|m| m.topic == topic).collect::<Vec<_>>();
@@ -559,4 +560,97 @@ fn a_background_writer_failure_is_returned() {
         None => bg.finish().expect_err("the sink failed at tick 50"),
     };
     assert!(err.to_string().contains("no space left on device"), "{err}");
+}
+
+/// One `/tf` message's transforms as (parent, child, pose), and its timestamp in ns.
+fn transforms(json: &serde_json::Value) -> (Vec<(String, String, nalgebra::Isometry3<f64>)>, Vec<u64>) {
+    let mut out = Vec::new();
+    let mut stamps = Vec::new();
+    for t in json["transforms"].as_array().unwrap() {
+        let (tr, r) = (&t["translation"], &t["rotation"]);
+        let f = |v: &serde_json::Value| v.as_f64().unwrap();
+        let rotation = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(f(&r["w"]), f(&r["x"]), f(&r["y"]), f(&r["z"])));
+        let pose = nalgebra::Isometry3::from_parts(nalgebra::Translation3::new(f(&tr["x"]), f(&tr["y"]), f(&tr["z"])), rotation);
+        out.push((t["parent_frame_id"].as_str().unwrap().to_string(), t["child_frame_id"].as_str().unwrap().to_string(), pose));
+        stamps.push(t["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000 + t["timestamp"]["nsec"].as_u64().unwrap());
+    }
+    (out, stamps)
+}
+
+/// The MCAP file carries the arm for Foxglove: the URDF as an attachment and a
+/// `/robot_description` message, both reading back to the model's kinematics; `/tf` every 10th
+/// tick from tick 0 with the chain world → base → link_0 … → flange, whose composition is the
+/// link poses at the tick's true positions (catches transforms composed in the other order, a
+/// quaternion written w first, the measured positions used where the true ones are logged, a
+/// timestamp in s, another decimation); `transforms_every = 0` and no model write none.
+#[test]
+fn mcap_carries_the_arm_for_foxglove() {
+    use crate::arm::kinematics::link_poses;
+    let dir = tmp("foxglove");
+    let path = dir.join("run.mcap");
+    let (run, rec) = logged_run(McapSink::create(&path, &header()).unwrap(), FlushPolicy::default(), 0.5, false);
+    rec.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = ::mcap::Summary::read(&bytes).unwrap().unwrap();
+    let schemas: Vec<(&str, &str)> = summary.channels.values().map(|c| (c.topic.as_str(), c.schema.as_ref().unwrap().name.as_str())).collect();
+    assert!(schemas.contains(&("/tf", "foxglove.FrameTransforms")) && schemas.contains(&("/robot_description", "std_msgs/String")), "{schemas:?}");
+    assert_eq!(summary.attachment_indexes.len(), 1);
+    let index = &summary.attachment_indexes[0];
+    assert_eq!((index.name.as_str(), index.media_type.as_str()), ("robot_description.urdf", "application/xml"));
+    let attached = ::mcap::read::attachment(&bytes, index).unwrap();
+    let urdf = std::str::from_utf8(&attached.data).unwrap().to_string();
+    let arm = ArmModel::vicarm();
+    let back = ArmModel::from_urdf_str(&urdf).unwrap();
+    let (msgs, clean) = mcap_messages(&bytes);
+    assert!(clean);
+    let desc: Vec<&Message> = msgs.iter().filter(|m| m.topic == "/robot_description").collect();
+    assert_eq!(desc.len(), 1);
+    assert_eq!((desc[0].json["data"].as_str().unwrap(), desc[0].log_time), (urdf.as_str(), 0));
+    let tf: Vec<&Message> = msgs.iter().filter(|m| m.topic == "/tf").collect();
+    assert_eq!(tf.len(), run.ticks.len().div_ceil(10));
+    let mut poses = [nalgebra::Isometry3::identity(); crate::MAX_DOF];
+    let mut chain = vec!["world".to_string(), "base".to_string()];
+    chain.extend((0..6).map(|j| format!("link_{j}")));
+    chain.push("flange".into());
+    let mut differ = false;
+    for (m, k) in tf.iter().zip((0..run.ticks.len()).step_by(10)) {
+        let t = &run.ticks[k];
+        let ns = (t.time * 1e9).round() as u64;
+        assert_eq!((m.sequence as usize, m.log_time), (k, ns));
+        let (frames, stamps) = transforms(&m.json);
+        assert!(stamps.iter().all(|s| *s == ns));
+        let pairs: Vec<(&str, &str)> = frames.iter().map(|(p, c, _)| (p.as_str(), c.as_str())).collect();
+        let want: Vec<(&str, &str)> = chain.windows(2).map(|w| (w[0].as_str(), w[1].as_str())).collect();
+        assert_eq!(pairs, want);
+        let flange = link_poses(&arm, &t.link_position[..6], &mut poses).unwrap();
+        let flange_back = link_poses(&back, &t.link_position[..6], &mut [nalgebra::Isometry3::identity(); crate::MAX_DOF]).unwrap();
+        let mut at = nalgebra::Isometry3::identity();
+        for (i, (_, _, pose)) in frames.iter().enumerate() {
+            at *= pose;
+            let want = match i {
+                0 => nalgebra::Isometry3::identity(),
+                i if i <= 6 => poses[i - 1],
+                _ => flange,
+            };
+            assert!((at.translation.vector - want.translation.vector).norm() < 1e-12, "tick {k}, frame {i}");
+            assert!((at.rotation.to_rotation_matrix().matrix() - want.rotation.to_rotation_matrix().matrix()).norm() < 1e-12, "tick {k}, frame {i}");
+        }
+        assert!((at.translation.vector - flange_back.translation.vector).norm() < 1e-9);
+        differ |= t.link_position[..6] != t.measured_position[..6];
+    }
+    assert!(differ, "the true and measured positions never differ: the test would not tell them apart");
+
+    for (name, h) in [("off", LogHeader { transforms_every: 0, ..header() }), ("none", LogHeader { model: None, ..header() })] {
+        let path = dir.join(format!("{name}.mcap"));
+        let (_, rec) = logged_run(McapSink::create(&path, &h).unwrap(), FlushPolicy::default(), 0.1, false);
+        rec.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let summary = ::mcap::Summary::read(&bytes).unwrap().unwrap();
+        assert!(summary.channels.values().all(|c| c.topic != "/tf"), "{name}");
+        assert_eq!(summary.attachment_indexes.len(), usize::from(name == "off"), "{name}");
+        assert_eq!(summary.channels.values().any(|c| c.topic == "/robot_description"), name == "off", "{name}");
+    }
+    let wrong = LogHeader { model: Some(ArmModel::puma560_modified()), joint_kinds: vec![crate::arm::JointKind::Revolute; 5], ..header() };
+    assert!(matches!(McapSink::create(dir.join("wrong.mcap"), &wrong), Err(LogError::ModelJoints { header: 5, model: 6 })));
+    let _ = std::fs::remove_dir_all(&dir);
 }
