@@ -7,6 +7,9 @@ use crate::MAX_DOF;
 use std::net::{IpAddr, Ipv4Addr, Ipv6Addr, SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
+/// How long a waiting `read` sleeps between tries of its socket: 50 µs.
+pub const POLL_INTERVAL: Duration = Duration::from_micros(50);
+
 /// How a [`NetworkRobot`] talks to its robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NetworkRobotConfig {
@@ -101,9 +104,10 @@ pub struct LinkStats {
 
 /// A robot across a UDP link (see the [module](super)): a [`Robot`] for a controller's loop.
 ///
-/// `read` returns the newest valid state packet, stamped with the time it arrived on the
-/// controller's clock ([`now`](Self::now), s since the start instant), so that a controller
-/// updated at `now()` sees a packet's age: a late or missing one makes its measurement old and
+/// `read` returns the newest valid state packet, stamped on the controller's clock
+/// ([`now`](Self::now), s since the start instant): the robot's time stamp plus the best
+/// latency seen, never later than its arrival. A controller updated at `now()` so sees a
+/// packet's age: a late or missing one makes its measurement old and
 /// the controller's staleness check (`ControllerConfig::stale_after`) faults by itself. When
 /// no new packet comes within the read timeout `read` returns the last one again (older each
 /// time); after `lost_after` such reads in a row it returns [`NetError::LinkLost`], and goes on
@@ -119,10 +123,10 @@ pub struct NetworkRobot {
     last_arrival: Instant,
     measurement: Measurement,
     best_offset: f64,
+    offset_time: f64,
     stats: LinkStats,
     torque_sequence: u64,
     quiet: bool,
-    blocking: bool,
 }
 
 impl NetworkRobot {
@@ -141,6 +145,7 @@ impl NetworkRobot {
             return Err(NetError::Config { what: "lost_after", reason: "must be at least 1" });
         }
         let socket = UdpSocket::bind(config.bind).map_err(|e| NetError::io("bind", &e))?;
+        socket.set_nonblocking(true).map_err(|e| NetError::io("set_nonblocking", &e))?;
         let zeros = JointVector::zeros(config.dof).map_err(|_| NetError::Config { what: "dof", reason: "out of range" })?;
         let now = Instant::now();
         let mut me = Self {
@@ -153,10 +158,10 @@ impl NetworkRobot {
             last_arrival: now,
             measurement: Measurement { time: 0.0, position: zeros, velocity: zeros },
             best_offset: f64::INFINITY,
+            offset_time: 0.0,
             stats: LinkStats::default(),
             torque_sequence: 0,
             quiet: false,
-            blocking: true,
         };
         let give_up = now + config.connect_timeout;
         while Instant::now() < give_up {
@@ -169,6 +174,7 @@ impl NetworkRobot {
                     // times count from the first packet's arrival
                     me.start = me.last_arrival;
                     me.best_offset = f64::INFINITY;
+                    me.measurement.time = 0.0;
                     me.restamp();
                 }
                 me.stats.missing = 0;
@@ -204,50 +210,31 @@ impl NetworkRobot {
         self.socket.local_addr().map_err(|e| NetError::io("local_addr", &e))
     }
 
-    fn set_blocking(&mut self, blocking: bool) -> Result<(), NetError> {
-        if self.blocking != blocking {
-            self.socket.set_nonblocking(!blocking).map_err(|e| NetError::io("set_nonblocking", &e))?;
-            self.blocking = blocking;
-        }
-        Ok(())
-    }
-
     /// Receive until a new valid state packet has come or `until` has passed, then take what
-    /// else is queued without waiting; whether a new one came.
+    /// else is queued; whether a new one came. The socket does not block: between tries the
+    /// thread sleeps [`POLL_INTERVAL`] (a socket's receive timeout is only as fine as the
+    /// kernel's tick, a sleep is finer).
     fn receive_until(&mut self, until: Instant) -> Result<bool, NetError> {
         let mut fresh = false;
-        self.set_blocking(true)?;
         loop {
-            let now = Instant::now();
-            if now >= until {
-                break;
-            }
-            self.socket.set_read_timeout(Some(until - now)).map_err(|e| NetError::io("set_read_timeout", &e))?;
             match self.socket.recv_from(&mut self.rx) {
                 Ok((len, from)) => {
                     if self.accept(len, from, Instant::now()) {
-                        fresh = true;
-                        break;
-                    }
-                }
-                Err(e) if timed_out(&e) => break,
-                Err(e) if transient(&e) => self.stats.receive_errors += 1,
-                Err(e) => return Err(NetError::io("recv_from", &e)),
-            }
-        }
-        if fresh {
-            // what queued behind it: the newest wins
-            self.set_blocking(false)?;
-            loop {
-                match self.socket.recv_from(&mut self.rx) {
-                    Ok((len, from)) => {
-                        if self.accept(len, from, Instant::now()) {
+                        if fresh {
                             self.stats.superseded += 1;
                         }
+                        fresh = true;
                     }
-                    Err(e) if transient(&e) => self.stats.receive_errors += 1,
-                    Err(_) => break,
                 }
+                Err(e) if timed_out(&e) => {
+                    let now = Instant::now();
+                    if fresh || now >= until {
+                        break;
+                    }
+                    std::thread::sleep(POLL_INTERVAL.min(until - now));
+                }
+                Err(e) if transient(&e) => self.stats.receive_errors += 1,
+                Err(e) => return Err(NetError::io("recv_from", &e)),
             }
         }
         Ok(fresh)
@@ -285,13 +272,19 @@ impl NetworkRobot {
         true
     }
 
-    /// The measurement of the last packet, stamped with its arrival; lateness counted.
+    /// The measurement of the last packet, stamped on the controller's clock; lateness
+    /// counted.
+    ///
+    /// The stamp is the robot's time stamp plus the smallest offset (arrival − robot time)
+    /// seen, the best latency: a packet's age to the controller is then how much later than
+    /// the best it came plus the time since. The offset may rise by [`OFFSET_DRIFT`] of the
+    /// robot's time elapsed (clock drift); the stamp never goes back.
     fn restamp(&mut self) {
         let at = self.last_arrival.saturating_duration_since(self.start).as_secs_f64();
         let offset = at - self.last.time;
-        if offset < self.best_offset {
-            self.best_offset = offset;
-        }
+        let elapsed = (self.last.time - self.offset_time).max(0.0);
+        self.best_offset = offset.min(self.best_offset + OFFSET_DRIFT * elapsed);
+        self.offset_time = self.last.time;
         let lateness = offset - self.best_offset;
         if lateness > self.config.late_after.as_secs_f64() {
             self.stats.late += 1;
@@ -299,9 +292,15 @@ impl NetworkRobot {
         if lateness > self.stats.worst_lateness {
             self.stats.worst_lateness = lateness;
         }
-        self.measurement = Measurement { time: at, position: self.last.position, velocity: self.last.velocity };
+        let time = (self.last.time + self.best_offset).min(at).max(self.measurement.time);
+        self.measurement = Measurement { time, position: self.last.position, velocity: self.last.velocity };
     }
 }
+
+/// How fast the best latency may rise, s per s of the robot's time: 0.1 %, above any clock
+/// drift, so that a robot whose clock runs slow against the controller's is not seen as ever
+/// later.
+pub const OFFSET_DRIFT: f64 = 1e-3;
 
 impl Robot for NetworkRobot {
     type Error = NetError;

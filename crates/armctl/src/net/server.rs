@@ -96,9 +96,11 @@ pub struct RobotReport {
 /// The robot: a [`Plant`] behind a UDP socket (see the [module](super)).
 ///
 /// Each period it sends a state packet (sequence number = the period's count from 1, the
-/// plant's time and sensor readings, its brakes), receives torque packets until the period's
-/// deadline (absolute: the start instant plus whole periods) and steps the plant with the
-/// newest valid torques. The brakes hold until the first valid torque packet releases them;
+/// plant's time and sensor readings, its brakes), sleeps to the period's deadline (absolute:
+/// the start instant plus whole periods), takes the torque packets that came meanwhile and
+/// steps the plant with the newest valid torques. A torque packet's arrival is the moment it
+/// was taken, so the watchdog engages between its time and its time plus a period after the
+/// last valid one. The brakes hold until the first valid torque packet releases them;
 /// once one has come, a gap of more than the watchdog time without another engages them and
 /// the torques become zero for the rest of the run.
 pub struct RobotServer {
@@ -124,6 +126,7 @@ impl RobotServer {
             return Err(NetError::Config { what: "drop", reason: "must be between 0 and 1" });
         }
         let socket = UdpSocket::bind(addr).map_err(|e| NetError::io("bind", &e))?;
+        socket.set_nonblocking(true).map_err(|e| NetError::io("set_nonblocking", &e))?;
         Ok(Self { socket, plant, config, period: Duration::from_secs_f64(dt) })
     }
 
@@ -186,14 +189,14 @@ impl RobotServer {
                     Err(_) => s.report.send_errors += 1,
                 },
             }
-            // torque packets until the deadline
+            // sleep to the deadline (a socket's receive timeout is only as fine as the
+            // kernel's tick), then take every torque packet that came meanwhile
             deadline += self.period;
+            let now = Instant::now();
+            if deadline > now {
+                std::thread::sleep(deadline - now);
+            }
             loop {
-                let now = Instant::now();
-                if now >= deadline {
-                    break;
-                }
-                self.socket.set_read_timeout(Some(deadline - now)).map_err(|e| NetError::io("set_read_timeout", &e))?;
                 match self.socket.recv_from(&mut rx) {
                     Ok((len, from)) => {
                         let arrival = Instant::now();
@@ -212,7 +215,7 @@ impl RobotServer {
                             }
                         }
                     }
-                    Err(e) if timed_out(&e) => {}
+                    Err(e) if timed_out(&e) => break,
                     Err(e) if transient(&e) => s.report.receive_errors += 1,
                     Err(e) => return Err(NetError::io("recv_from", &e)),
                 }
