@@ -4,6 +4,7 @@ mod demo;
 mod figures;
 mod plan_cmd;
 mod plot;
+mod robot_sim;
 mod run_cmd;
 mod sweep;
 
@@ -167,6 +168,11 @@ keys, lengths that differ) as {\"error\": {\"source\": \"input\", ...}} with exi
   $ echo '{\"position\":[0],\"target_position\":[0.3],\"max_velocity\":[1],\"max_acceleration\":[2],\"max_jerk\":[10]}' | armctl plan"
     )]
     Plan(plan_cmd::PlanArgs),
+    /// Serve the built-in plant as a robot over UDP: a state packet each period, the newest
+    /// valid torque packet applied, the brakes engaged by a watchdog when torques stop coming
+    /// (docs/network_robot.md). Prints the address bound on the first line, its counters at exit.
+    #[command(after_help = "Examples:\n  $ armctl robot-sim --arm puma560 --duration 0.5\n  $ armctl robot-sim --bind 127.0.0.1:0 --drop 0.01 --seed 3 --duration 0.5 --report robot.json")]
+    RobotSim(robot_sim::RobotSimArgs),
 }
 
 fn main() -> ExitCode {
@@ -183,6 +189,7 @@ fn main() -> ExitCode {
         Command::Demo { out, plan_only: false } => demo::run_demo(&out),
         Command::Run(args) => return run_cmd::main(&args),
         Command::Plan(args) => return plan_cmd::main(&args),
+        Command::RobotSim(args) => return robot_sim::main(&args),
         Command::Sweep { payloads, media, noise, sets, contenders, csv, seed, threads, quiet } => (|| {
             let grid = sweep::Grid {
                 arm: "vicarm".into(),
