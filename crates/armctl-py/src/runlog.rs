@@ -66,7 +66,11 @@ impl Log {
     /// acceleration; the state), `/tracking_error` (rad), `/command` (N·m, saturation) with one
     /// message per tick each, log time = the tick's time in ns, `/events` one message per event,
     /// and the metadata record `armctl.run` (the arm, its joints, the period `dt` in s, and the
-    /// scenario's name, file and seed for a log of `run_scenario`). It opens in Foxglove,
+    /// scenario's name, file and seed for a log of `run_scenario`). For Foxglove's 3-D panel it
+    /// also holds the arm: its URDF (the attachment `robot_description.urdf` and one message on
+    /// `/robot_description`, `{"data": urdf}`) and, every 10th tick, the link poses on `/tf`
+    /// (`foxglove.FrameTransforms`: `world` → `base` → `link_0` … → `flange`, each link in the one
+    /// before, m and x-y-z-w quaternions, at the true link positions). It opens in Foxglove,
     /// PlotJuggler and the `mcap` package's reader.
     ///
     /// The file is created or truncated; its folder must exist. Raises `FileError` (an

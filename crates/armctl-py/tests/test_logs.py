@@ -72,7 +72,7 @@ def read_mcap_linearly(path):
         try:
             for schema, channel, message in reader.iter_messages(log_time_order=False):
                 schemas[channel.topic] = (schema.name, schema.encoding, channel.message_encoding)
-                msgs[channel.topic].append((message.log_time, json.loads(message.data)))
+                msgs.setdefault(channel.topic, []).append((message.log_time, json.loads(message.data)))
             ended = "footer"
         except (McapError, struct.error, EOFError) as e:  # the end of an unfinished file
             ended = type(e).__name__
@@ -126,6 +126,8 @@ def test_a_killed_run_reads_back_to_its_last_flush(armctl, tmp_path):
         assert [d["tick"] for _, d in msgs[t]] == list(range(m)), t
         assert [lt for lt, _ in msgs[t]] == [round(d["t"] * 1e9) for _, d in msgs[t]]
         assert schemas[t][1:] == ("jsonschema", "json") and schemas[t][0].startswith("armctl.")
+    # the link poses of every 10th tick of those, none torn (they share the ticks' chunks)
+    assert [d["transforms"][-1]["child_frame_id"] for _, d in msgs["/tf"]] == ["flange"] * (-(-m // 10))
     q = names.index("q_meas_0 [rad]")
     tau = names.index("tau_cmd_0 [N*m]")
     k = min(n, m)

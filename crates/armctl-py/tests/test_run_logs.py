@@ -217,13 +217,15 @@ def test_a_simulated_log_writes_mcap_that_the_mcap_reader_opens(simulated, tmp_p
     with open(path, "rb") as f:
         reader = make_reader(f)
         summary = reader.get_summary()
-        assert summary.statistics.channel_count == 5
-        assert summary.statistics.message_count == 4 * n + len(simulated.events)
+        # the four tick channels, the events; the arm's link poses every 10th tick and its
+        # description (test_foxglove.py)
+        assert summary.statistics.channel_count == 7
+        assert summary.statistics.message_count == 4 * n + len(simulated.events) + math.ceil(n / 10) + 1
         topics = {c.id: c.topic for c in summary.channels.values()}
         counts = {t: summary.statistics.channel_message_counts[i] for i, t in topics.items()}
-        assert counts == {**{t: n for t in TOPICS}, "/events": len(simulated.events)}
+        assert counts == {**{t: n for t in TOPICS}, "/events": len(simulated.events), "/tf": math.ceil(n / 10), "/robot_description": 1}
         by_topic = {t: [] for t in TOPICS + ["/events"]}
-        for _, channel, message in reader.iter_messages():
+        for _, channel, message in reader.iter_messages(topics=TOPICS + ["/events"]):
             by_topic[channel.topic].append((message.log_time, json.loads(message.data)))
         meta = list(reader.iter_metadata())
     for t in TOPICS:
