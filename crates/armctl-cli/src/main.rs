@@ -5,6 +5,7 @@ mod figures;
 mod plan_cmd;
 mod plot;
 mod robot_sim;
+mod rt_cmd;
 mod run_cmd;
 mod sweep;
 
@@ -138,6 +139,15 @@ a run killed at any moment leaves files that read back to the last flush.",
   $ armctl run examples/scenarios/payload_drop.toml --out out/drop --progress"
     )]
     Run(run_cmd::RunArgs),
+    /// Run a scenario in real time on the built-in plant: the controller at its period by
+    /// absolute deadlines (clock_nanosleep, TIMER_ABSTIME), optionally under SCHED_FIFO with
+    /// memory locked and the thread pinned; prints each tick's wake-up latency and compute time
+    /// (median, 99th, 99.9th percentile, max) and the deadlines missed. A tick that overruns the
+    /// deadline after next skips the deadlines it passed, the plant held on the last command
+    /// through them; the controller faults (missed_ticks) when the gap exceeds a period plus its
+    /// stale_after while it follows a move.
+    #[command(after_help = "Examples:\n  $ armctl rt examples/scenarios/paper.toml --duration 1\n  $ armctl rt examples/scenarios/rt_to_and_fro.toml --duration 2 --priority 80 --lock-memory --cpu 0 --json out/rt.json")]
+    Rt(rt_cmd::RtArgs),
     /// Plan a synchronised move from JSON (a file or standard input) and print the plan as JSON.
     #[command(
         long_about = "Plan a synchronised move of N joints from JSON and print the plan as JSON, for scripts.
@@ -188,6 +198,7 @@ fn main() -> ExitCode {
         Command::Demo { out, plan_only: true } => walkthrough::run(&out),
         Command::Demo { out, plan_only: false } => demo::run_demo(&out),
         Command::Run(args) => return run_cmd::main(&args),
+        Command::Rt(args) => return rt_cmd::main(&args),
         Command::Plan(args) => return plan_cmd::main(&args),
         Command::RobotSim(args) => return robot_sim::main(&args),
         Command::Sweep { payloads, media, noise, sets, contenders, csv, seed, threads, quiet } => (|| {

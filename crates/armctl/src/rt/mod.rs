@@ -133,6 +133,9 @@ pub struct RtReport {
     pub events: Vec<Event>,
     /// Events past that many, not kept.
     pub events_dropped: u64,
+    /// The moves the controller refused when they were due: the move's index in the list
+    /// given, the time, the refusal (the run went on).
+    pub refused_moves: Vec<(usize, f64, ControlError)>,
     /// The controller's state at the end.
     pub final_state: ControlState,
 }
@@ -176,7 +179,7 @@ pub enum RtError {
         /// Its error, in words.
         reason: String,
     },
-    /// The controller refused a tick or a move.
+    /// The controller refused a tick.
     #[error("at {time} s: {error}")]
     Control {
         /// Controller time, s.
@@ -207,7 +210,8 @@ pub enum RtError {
 pub const MAX_SKIPPED_PERIODS: u64 = 10_000;
 
 /// Run `controller` against `robot` in real time at the controller's period, asking `moves` at
-/// their times (s of controller time), until [`RtOptions`] says to stop. `between` runs at the
+/// their times (s of controller time; one the controller refuses is kept in
+/// [`RtReport::refused_moves`] and the run goes on), until [`RtOptions`] says to stop. `between` runs at the
 /// start of each tick with the tick's time, before the robot is read (plant changes of a
 /// scenario, a test's injected delay); its `Err` stops the run.
 ///
@@ -242,6 +246,7 @@ pub fn run_rt<R: Robot>(
         longest_gap: 0.0,
         events: Vec::with_capacity(options.keep_events),
         events_dropped: 0,
+        refused_moves: Vec::with_capacity(moves.len()),
         final_state: controller.state(),
     };
     let mut scratch: Vec<Event> = Vec::with_capacity(EVENT_CAPACITY);
@@ -291,7 +296,13 @@ fn ticks<R: Robot>(
         let tau = controller.update(t, &m).map_err(|error| RtError::Control { time: t, error })?;
         while next < order.len() && moves[order[next]].at <= t + 0.5 * dt {
             let mv = &moves[order[next]];
-            controller.move_to(&mv.position, mv.velocity.as_deref()).map_err(|error| RtError::Control { time: t, error })?;
+            // a move the controller refuses (in fault, out of reach) is the program's to hear
+            // of, not the loop's to stop for: the arm goes on being held
+            if let Err(error) = controller.move_to(&mv.position, mv.velocity.as_deref()) {
+                if report.refused_moves.len() < report.refused_moves.capacity() {
+                    report.refused_moves.push((order[next], t, error));
+                }
+            }
             next += 1;
         }
         torque[..n].copy_from_slice(tau.as_slice());
