@@ -1,0 +1,160 @@
+//! `armctl robot-sim` as its own process, driven over 127.0.0.1 by a `Controller` fed by a
+//! `NetworkRobot` in the test: a controller that stops sending is braked by the robot's
+//! watchdog; a robot that is killed makes the controller fault on stale measurements and the
+//! link report itself lost.
+//!
+//! Judged by outcomes; the only time bounds are generous ones, named where they are used.
+
+use armctl::arm::ArmModel;
+use armctl::control::{ControlState, Controller, ControllerConfig, EventKind, FaultReason};
+use armctl::net::{NetError, NetworkRobot, NetworkRobotConfig};
+use armctl::signals::Robot;
+use std::io::{BufRead, BufReader};
+use std::net::SocketAddr;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Start `armctl robot-sim` with `args`; the child and the address it printed first.
+fn robot_sim(args: &[&str]) -> (Child, SocketAddr) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .arg("robot-sim")
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("armctl runs");
+    let mut line = String::new();
+    BufReader::new(child.stdout.as_mut().unwrap()).read_line(&mut line).unwrap();
+    let addr = line.trim().parse().unwrap_or_else(|e| panic!("the first line {line:?} is not an address: {e}"));
+    (child, addr)
+}
+
+/// The PUMA 560 at rest where the plant starts, held by the model-based controller at a 1 ms
+/// period, stale after 50 ms (generous: a busy machine may hold the test back that long).
+fn controller() -> Controller {
+    let config = ControllerConfig { stale_after: 0.05, ..ControllerConfig::default() };
+    Controller::new(ArmModel::puma560(), config).unwrap()
+}
+
+fn link(addr: SocketAddr) -> NetworkRobot {
+    let mut c = NetworkRobotConfig::new(6, addr);
+    c.connect_timeout = Duration::from_secs(5);
+    c.lost_after = 100; // 0.2 s of silence at a 2 ms read timeout
+    NetworkRobot::connect(c).unwrap()
+}
+
+/// One period of the loop; the controller's time.
+fn tick(robot: &mut NetworkRobot, ctl: &mut Controller) -> Result<f64, NetError> {
+    let m = robot.read()?;
+    let t = robot.now();
+    let torque = ctl.update(t, &m).unwrap();
+    robot.write(&torque)?;
+    Ok(t)
+}
+
+fn wait(child: &mut Child, cap: Duration) -> std::process::ExitStatus {
+    let began = Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            return s;
+        }
+        if began.elapsed() > cap {
+            let _ = child.kill();
+            panic!("robot-sim did not stop within {cap:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// A controller that drives the robot for 0.5 s and then stops sending (as one killed would):
+/// the robot's report says its watchdog engaged the brakes once, at least the watchdog time
+/// (20 ms) after the last torque packet and at most that plus a period plus 100 ms of
+/// scheduling slack. Catches a watchdog that never trips, trips early, or is reset by
+/// nothing; a report that does not say when.
+#[test]
+fn a_controller_that_stops_sending_is_braked_by_the_watchdog() {
+    let report = std::env::temp_dir().join(format!("armctl-robot-sim-{}.json", std::process::id()));
+    let _ = std::fs::remove_file(&report);
+    let (mut child, addr) = robot_sim(&["--arm", "puma560", "--duration", "1.5", "--report", report.to_str().unwrap()]);
+    let mut robot = link(addr);
+    let mut ctl = controller();
+    let began = Instant::now();
+    let mut ticks = 0;
+    while began.elapsed() < Duration::from_millis(500) {
+        tick(&mut robot, &mut ctl).unwrap();
+        ticks += 1;
+    }
+    assert!(!robot.brakes_engaged(), "the brakes released while torques came");
+    let sent = robot.stats().sent;
+    drop(robot);
+    let status = wait(&mut child, Duration::from_secs(20));
+    assert!(status.success(), "{status}");
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    assert_eq!(r["watchdog_trips"], 1, "{r}");
+    assert_eq!(r["brakes_engaged"], true, "{r}");
+    assert_eq!(r["torques_applied"].as_u64().unwrap(), sent, "every torque packet sent was applied: {r}");
+    let gap = r["watchdog_engaged_at"].as_f64().unwrap() - r["last_torque_at"].as_f64().unwrap();
+    assert!(gap >= 0.020, "engaged {gap} s after the last torque packet, before the watchdog time");
+    assert!(gap <= 0.020 + 0.001 + 0.1, "engaged {gap} s after the last torque packet");
+    eprintln!("{ticks} ticks; the watchdog engaged {:.1} ms after the last torque packet; controller {:?}", 1e3 * gap, ctl.state());
+    let _ = std::fs::remove_file(&report);
+}
+
+/// The robot killed mid-move: the controller, fed the last reading again and again, faults
+/// on it being stale (fault `stale_measurement`), and then `read` reports the link lost,
+/// within 10 s (generous: about 0.25 s are needed). Catches a link that hides a dead robot
+/// (fresh-looking stamps on old data) or never gives up.
+#[test]
+fn a_killed_robot_faults_the_controller_and_loses_the_link() {
+    let (mut child, addr) = robot_sim(&["--arm", "vicarm"]);
+    let mut robot = link(addr);
+    let mut ctl = Controller::new(ArmModel::vicarm(), ControllerConfig { stale_after: 0.05, ..ControllerConfig::default() }).unwrap();
+    let began = Instant::now();
+    let mut moved = false;
+    while began.elapsed() < Duration::from_millis(300) {
+        tick(&mut robot, &mut ctl).unwrap();
+        if !moved {
+            ctl.move_to(&[0.3, 0.2, -0.2, 0.0, 0.0, 0.0], None).unwrap();
+            moved = true;
+        }
+    }
+    assert_ne!(ctl.state(), ControlState::Fault, "no fault while the robot runs");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let killed = Instant::now();
+    let mut fault_at = None;
+    let lost = loop {
+        assert!(killed.elapsed() < Duration::from_secs(10), "the link was never reported lost");
+        match tick(&mut robot, &mut ctl) {
+            Ok(t) => {
+                if fault_at.is_none() && ctl.state() == ControlState::Fault {
+                    fault_at = Some(t);
+                }
+            }
+            Err(e) => break e,
+        }
+    };
+    let reason = ctl.events().find_map(|e| match &e.kind {
+        EventKind::Fault { reason } => Some(*reason),
+        _ => None,
+    });
+    assert!(matches!(reason, Some(FaultReason::StaleMeasurement { .. })), "the controller faulted first on a stale measurement: {reason:?}");
+    assert!(fault_at.is_some(), "the controller faulted before the link was lost");
+    assert!(matches!(lost, NetError::LinkLost { missing: 100, .. }), "{lost:?}");
+    eprintln!("robot killed: the controller faulted ({}), then: {lost}", reason.unwrap());
+}
+
+/// Settings out of range are refused with exit code 2 and a message naming them.
+#[test]
+fn bad_settings_are_refused() {
+    for (args, needle) in [
+        (&["--drop", "1.5"][..], "--drop"),
+        (&["--arm", "stanford"][..], "--arm"),
+        (&["--period", "0"][..], "--period"),
+        (&["--watchdog", "nan"][..], "--watchdog"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("robot-sim").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(needle), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+}
