@@ -47,7 +47,7 @@ bench:
 # bytes; FUZZ_INPUTS per target).
 FUZZ_SECONDS ?= 60
 fuzz:
-	cd fuzz && for t in plan plan_jerk waypoints urdf plant controller scenario plan_json capi; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
+	cd fuzz && for t in plan plan_jerk waypoints urdf plant controller scenario plan_json capi net_packet; do cargo +nightly fuzz run $$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=512 || exit 1; done
 
 FUZZ_INPUTS ?= 100000
 fuzz-stable:

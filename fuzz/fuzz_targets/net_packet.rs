@@ -1,0 +1,12 @@
+//! Arbitrary bytes into the link's two packet parsers, and valid packets built from them with
+//! bits flipped: no panic, an accepted packet is exactly its encoding, a refusal names what
+//! the bytes hold, flipped bits are refused. Shared with the seeded run in the suite
+//! (`crates/armctl/tests/net_fuzz.rs`).
+#![no_main]
+
+#[path = "../../crates/armctl/tests/net_support/fuzz_case.rs"]
+mod fuzz_case;
+
+libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
+    fuzz_case::net_packet_case(bytes);
+});
