@@ -1,0 +1,101 @@
+//! The network robot measured on loopback: a `RobotServer` thread serving the VIC-ARM plant,
+//! a `Controller` fed by a `NetworkRobot` moving it to and fro, for SECONDS (default 60) at
+//! PERIOD (default 0.001 s), once without drops and once with 1 % of the state packets
+//! dropped. Prints a table: ticks, the server's periods and overruns, packets sent, dropped,
+//! received, lost, late and superseded, read timeouts, the worst lateness, and the
+//! controller's faults (each cleared and counted, the run going on).
+//!
+//! `cargo run --release -p armctl --example net_loopback [SECONDS] [PERIOD]`
+
+use armctl::arm::ArmModel;
+use armctl::control::{ControlState, Controller, ControllerConfig, EventKind};
+use armctl::net::{LinkStats, NetworkRobot, NetworkRobotConfig, RobotConfig, RobotReport, RobotServer};
+use armctl::signals::Robot;
+use armctl::sim::{Plant, PlantConfig};
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+struct Run {
+    ticks: u64,
+    report: RobotReport,
+    stats: LinkStats,
+    faults: BTreeMap<&'static str, u64>,
+}
+
+fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::Error>> {
+    let arm = ArmModel::vicarm();
+    let plant = Plant::new(arm.clone(), PlantConfig { dt: period, ..PlantConfig::default() }, 7)?;
+    let mut server = RobotServer::bind(plant, "127.0.0.1:0".parse()?, RobotConfig { drop, seed: 3, ..RobotConfig::default() })?;
+    let addr = server.local_addr()?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    let thread = std::thread::spawn(move || server.run(&flag));
+    let mut net = NetworkRobotConfig::new(6, addr).with_period(Duration::from_secs_f64(period));
+    net.lost_after = 1000;
+    let mut robot = NetworkRobot::connect(net)?;
+    let mut ctl = Controller::new(arm, ControllerConfig { dt: period, ..ControllerConfig::default() })?;
+    let poses = [[0.2, 0.15, -0.1, 0.1, -0.05, 0.1], [-0.1, 0.3, 0.1, -0.1, 0.05, -0.1]];
+    let (mut ticks, mut next_move, mut which) = (0u64, 0.0, 0);
+    let mut faults = BTreeMap::new();
+    let mut events = Vec::new();
+    let began = Instant::now();
+    while began.elapsed().as_secs_f64() < seconds {
+        let m = robot.read()?;
+        let t = robot.now();
+        let torque = ctl.update(t, &m)?;
+        robot.write(&torque)?;
+        ticks += 1;
+        ctl.take_events(&mut events);
+        for e in events.drain(..) {
+            if let EventKind::Fault { reason } = e.kind {
+                *faults.entry(reason.name()).or_insert(0) += 1;
+            }
+        }
+        if ctl.state() == ControlState::Fault {
+            ctl.clear_fault();
+        }
+        if t >= next_move && matches!(ctl.state(), ControlState::Holding | ControlState::Idle) {
+            if ctl.move_to(&poses[which], None).is_ok() {
+                which = 1 - which;
+            }
+            next_move = t + 2.0;
+        }
+    }
+    let stats = robot.stats();
+    stop.store(true, Ordering::Relaxed);
+    let report = thread.join().map_err(|_| "the server panicked")??;
+    Ok(Run { ticks, report, stats, faults })
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60.0);
+    let period: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-3);
+    println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller", 1e3 * period);
+    println!("| drop | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | controller faults |");
+    println!("|------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------------|");
+    for drop in [0.0, 0.01] {
+        let r = run(seconds, period, drop)?;
+        let faults = if r.faults.is_empty() { "none".to_string() } else { r.faults.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ") };
+        println!(
+            "| {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} |",
+            100.0 * drop,
+            r.ticks,
+            r.report.periods,
+            r.report.overruns,
+            r.report.resyncs,
+            r.report.states_sent,
+            r.report.states_dropped,
+            r.stats.received,
+            r.stats.lost,
+            r.stats.late,
+            r.stats.superseded,
+            r.stats.timeouts,
+            1e3 * r.stats.worst_lateness,
+            faults
+        );
+    }
+    Ok(())
+}
