@@ -61,7 +61,7 @@ def judge(run):
     t0 = time.perf_counter()
     log = run()
     wall = time.perf_counter() - t0
-    o = armctl.evaluate(log, TARGET, start=Q0)
+    o = armctl.evaluate(log, TARGET, start=Q0).to_dict()
     return {
         "completed": o["completed"],
         "time": o["completion_time"] if o["completed"] else float("nan"),

@@ -114,7 +114,7 @@ def main():
         return p
 
     labels, steps = [], []
-    desc = plant(0.003).describe()
+    desc = plant(0.003).describe().to_dict()
     for fluid in (False, True):
         m = mujoco.MjModel.from_xml_string(mjcf(desc, fluid))
         d = mujoco.MjData(m)
