@@ -6,8 +6,9 @@
 //! fixed to the last link). Each model joint is a URDF joint from the previous link to its own:
 //! its placement as `<origin xyz rpy>`, its axis, its kind (`revolute`; `continuous` where the
 //! range is unbounded; `prismatic`), its range as `<limit lower upper>`, the drive's stall torque
-//! (force) as `effort` (N·m, N) and its top speed as `velocity` (rad/s, m/s; 0 where there is no
-//! limit), its link-side viscous and Coulomb friction as `<dynamics damping friction>`. Each
+//! (force) as `effort` (N·m, N) and the speed limit a controller takes by default
+//! ([`Drive::default_speed_limit`](super::Drive::default_speed_limit)) as `velocity` (rad/s,
+//! m/s; 0 where there is no limit), its link-side viscous and Coulomb friction as `<dynamics damping friction>`. Each
 //! link carries its mass properties (`<inertial>`, about the centre of mass) and simple visual
 //! geometry: a cylinder along the joint's axis at its origin, and a cylinder from there to the
 //! next joint's origin (or the flange). [`ArmModel::from_urdf_str`] reads the text back to a
@@ -59,19 +60,25 @@ fn rpy(r: &UnitQuaternion<f64>) -> [f64; 3] {
     [sin_roll.atan2(cos_roll), (-m[(2, 0)]).atan2(cos_pitch), yaw]
 }
 
-/// A finite number, or 0 (URDF's "no limit") for an infinite one.
-fn limit(v: f64) -> f64 {
-    if v.is_finite() {
-        v
-    } else {
-        0.0
+/// A number as URDF text: the shortest that reads back to the same bits, with an exponent
+/// where it is very small or large (`1e-18`, not eighteen zeros), and no negative zero.
+struct N(f64);
+
+impl std::fmt::Display for N {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}", self.0 + 0.0)
     }
+}
+
+/// A finite number, or 0 (URDF's "no limit") for an infinite one.
+fn limit(v: f64) -> N {
+    N(if v.is_finite() { v } else { 0.0 })
 }
 
 fn origin(out: &mut String, indent: &str, pose: &Isometry3<f64>) {
     let t = pose.translation.vector;
     let [r, p, y] = rpy(&pose.rotation);
-    let _ = writeln!(out, "{indent}<origin xyz=\"{} {} {}\" rpy=\"{r} {p} {y}\"/>", t.x, t.y, t.z);
+    let _ = writeln!(out, "{indent}<origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>", N(t.x), N(t.y), N(t.z), N(r), N(p), N(y));
 }
 
 /// A cylinder of `radius` (m) whose axis runs from `from` to `to` (m, in the link's frame);
@@ -91,7 +98,7 @@ fn cylinder(out: &mut String, centre: &Vector3<f64>, direction: &Vector3<f64>, r
     let rotation = UnitQuaternion::rotation_between(&z, direction).unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
     out.push_str("    <visual>\n");
     origin(out, "      ", &Isometry3::from_parts((*centre).into(), rotation));
-    let _ = writeln!(out, "      <geometry><cylinder radius=\"{radius}\" length=\"{length}\"/></geometry>");
+    let _ = writeln!(out, "      <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>", N(radius), N(length));
     out.push_str("    </visual>\n");
 }
 
@@ -132,12 +139,12 @@ pub fn to_urdf(model: &ArmModel) -> String {
         let _ = writeln!(out, "    <parent link=\"{parent}\"/>\n    <child link=\"{child}\"/>");
         origin(&mut out, "    ", &j.placement);
         let a = j.axis.into_inner();
-        let _ = writeln!(out, "    <axis xyz=\"{} {} {}\"/>", a.x, a.y, a.z);
-        let (effort, velocity) = (limit(j.drive.max_torque()), limit(j.drive.max_speed));
+        let _ = writeln!(out, "    <axis xyz=\"{} {} {}\"/>", N(a.x), N(a.y), N(a.z));
+        let (effort, velocity) = (limit(j.drive.max_torque()), limit(j.drive.default_speed_limit()));
         if kind == "continuous" {
             let _ = writeln!(out, "    <limit effort=\"{effort}\" velocity=\"{velocity}\"/>");
         } else {
-            let _ = writeln!(out, "    <limit lower=\"{}\" upper=\"{}\" effort=\"{effort}\" velocity=\"{velocity}\"/>", j.min_position, j.max_position);
+            let _ = writeln!(out, "    <limit lower=\"{}\" upper=\"{}\" effort=\"{effort}\" velocity=\"{velocity}\"/>", N(j.min_position), N(j.max_position));
         }
         let _ = writeln!(out, "    <dynamics damping=\"{}\" friction=\"{}\"/>", limit(j.drive.viscous_link()), limit(j.drive.coulomb_link(true)));
         out.push_str("  </joint>\n");
@@ -145,9 +152,9 @@ pub fn to_urdf(model: &ArmModel) -> String {
         let b = &j.link;
         let m = &b.inertia;
         out.push_str("    <inertial>\n");
-        let _ = writeln!(out, "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>", b.com.x, b.com.y, b.com.z);
-        let _ = writeln!(out, "      <mass value=\"{}\"/>", b.mass);
-        let _ = writeln!(out, "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>", m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 1)], m[(1, 2)], m[(2, 2)]);
+        let _ = writeln!(out, "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>", N(b.com.x), N(b.com.y), N(b.com.z));
+        let _ = writeln!(out, "      <mass value=\"{}\"/>", N(b.mass));
+        let _ = writeln!(out, "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>", N(m[(0, 0)]), N(m[(0, 1)]), N(m[(0, 2)]), N(m[(1, 1)]), N(m[(1, 2)]), N(m[(2, 2)]));
         out.push_str("    </inertial>\n");
         // the joint's hub, along its axis, then the link to the next joint
         cylinder(&mut out, &Vector3::zeros(), &a, radius * 1.25, radius * 2.5);
@@ -206,7 +213,8 @@ mod tests {
         ArmModel::new("twisted", joints, pose(0.0, 0.0, 0.08, 0.5, -0.4, 3.0), ArmModel::GRAVITY).unwrap()
     }
 
-    /// The URDF read back by armctl's own reader has the same joints (kinds, ranges, masses) and
+    /// The URDF read back by armctl's own reader has the same joints (kinds, ranges, torque and
+    /// speed limits, masses) and
     /// the same forward kinematics, link by link and at the flange, at random positions (catches
     /// a wrong origin, rpy order or precision, axis, joint order or flange offset).
     #[test]
@@ -220,6 +228,7 @@ mod tests {
             for (a, b) in model.joints().iter().zip(back.joints()) {
                 assert_eq!((a.name.as_str(), a.kind), (b.name.as_str(), b.kind));
                 assert_eq!((a.min_position, a.max_position), (b.min_position, b.max_position), "{}", a.name);
+                assert_eq!((a.drive.max_torque(), a.drive.default_speed_limit()), (b.drive.max_torque(), b.drive.max_speed), "{}", a.name);
                 assert!((a.link.mass - b.link.mass).abs() < 1e-12 && (a.link.com - b.link.com).norm() < 1e-12 && (a.link.inertia - b.link.inertia).norm() < 1e-12, "{}", a.name);
             }
             let names: Vec<&str> = back.frames().iter().map(|f| f.name.as_str()).collect();
