@@ -293,6 +293,16 @@ ArmctlStatus armctl_controller_move_to(ArmctlController *controller,
                                        size_t len,
                                        uint32_t *move_id);
 
+// Queue a move of the flange — or of the named `frame` (a URDF's `"tool0"`, …; null: the
+// flange) — to `pose`, a row-major homogeneous 4×4 matrix in the base frame (translation in m),
+// arriving at rest, through inverse kinematics from the configuration the queue ends in (the
+// closed form's nearest solution where the arm has a spherical wrist). The move's id into
+// `*move_id` (null: not wanted). A pose out of reach is `ARMCTL_STATUS_CONTROL_ERROR`.
+ArmctlStatus armctl_controller_move_to_pose(ArmctlController *controller,
+                                            const double *pose,
+                                            const char *frame,
+                                            uint32_t *move_id);
+
 // One control tick at controller time `t` (s, finite, after the last tick's) with the joints'
 // reading taken at `measured_at` (s): positions (rad) and velocities (rad/s), `len` entries
 // each; the torques for the next period (N·m) into `torque` (`len` entries). Allocation-free,

@@ -174,6 +174,13 @@ class Controller {
     check(armctl_controller_move_to(p_.get(), position.data(), velocity ? velocity->data() : nullptr, position.size(), &id));
     return id;
   }
+  // Queue a move of the flange, or of the named frame (empty: the flange), to `pose`, a row-major
+  // homogeneous 4x4 matrix in the base frame (translation in m), arriving at rest; its id.
+  uint32_t move_to_pose(const std::array<double, 16>& pose, const std::string& frame = std::string()) {
+    uint32_t id = 0;
+    check(armctl_controller_move_to_pose(p_.get(), pose.data(), frame.empty() ? nullptr : frame.c_str(), &id));
+    return id;
+  }
   // The tick: `dof()` entries at each pointer. Allocation-free. Returns false when the controller
   // is in fault (the torques are written and must be sent); throws for a refused call.
   bool update(double t, double measured_at, const double* position, const double* velocity, double* torque) {

@@ -266,6 +266,54 @@ pub unsafe extern "C" fn armctl_controller_move_to(
     })
 }
 
+/// A pose from a row-major homogeneous 4×4 matrix (translation m in the last column): refused
+/// unless every entry is finite, the rotation is orthonormal with determinant +1 to 1e-9 and the
+/// last row is (0, 0, 0, 1) — never silently made into the nearest rotation.
+pub(crate) fn pose_from(m: &[f64], name: &str) -> Result<armctl::nalgebra::Isometry3<f64>, Failure> {
+    use armctl::nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
+    if let Some(k) = m.iter().position(|v| !v.is_finite()) {
+        return Err(fail(ArmctlStatus::InvalidArgument, format_args!("{name}[{k}] = {} is not a finite number", m[k])));
+    }
+    if m[12..16] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(fail(ArmctlStatus::InvalidArgument, format_args!("{name}'s last row is {:?}, not [0, 0, 0, 1]", &m[12..16])));
+    }
+    let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
+    let off = (r.transpose() * r - Matrix3::identity()).abs().max();
+    if off > 1e-9 || (r.determinant() - 1.0).abs() > 1e-9 {
+        return Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("{name}'s rotation is not a rotation: RᵀR differs from the identity by {off:e}, det R = {}", r.determinant()),
+        ));
+    }
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    Ok(Isometry3::from_parts(Translation3::new(m[3], m[7], m[11]), rotation))
+}
+
+/// Queue a move of the flange — or of the named `frame` (a URDF's `"tool0"`, …; null: the
+/// flange) — to `pose`, a row-major homogeneous 4×4 matrix in the base frame (translation in m),
+/// arriving at rest, through inverse kinematics from the configuration the queue ends in (the
+/// closed form's nearest solution where the arm has a spherical wrist). The move's id into
+/// `*move_id` (null: not wanted). A pose out of reach is `ARMCTL_STATUS_CONTROL_ERROR`.
+#[no_mangle]
+pub unsafe extern "C" fn armctl_controller_move_to_pose(controller: *mut ArmctlController, pose: *const f64, frame: *const c_char, move_id: *mut u32) -> ArmctlStatus {
+    guard(|| unsafe {
+        let c = reference_mut(controller, "controller")?;
+        let m = joints(pose, 16, 16, "pose")?;
+        let pose = pose_from(m, "pose")?;
+        let accepted = if frame.is_null() {
+            c.ctl.move_to_pose(&pose)
+        } else {
+            let name = crate::text(frame, "frame")?;
+            c.ctl.move_to_frame_pose(&pose, name)
+        }
+        .map_err(control_failure)?;
+        if let Some(id) = move_id.as_mut() {
+            *id = accepted.id;
+        }
+        Ok(())
+    })
+}
+
 /// One control tick at controller time `t` (s, finite, after the last tick's) with the joints'
 /// reading taken at `measured_at` (s): positions (rad) and velocities (rad/s), `len` entries
 /// each; the torques for the next period (N·m) into `torque` (`len` entries). Allocation-free,

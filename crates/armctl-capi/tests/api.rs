@@ -473,3 +473,49 @@ fn the_plant_refuses_what_it_cannot_take() {
         armctl_arm_free(arm);
     }
 }
+
+#[test]
+fn a_move_to_a_pose_plans_to_joints_whose_flange_is_there() {
+    // catches: the pose read column-major or its translation from the wrong entries (the flange
+    // would end elsewhere), a non-rotation silently orthonormalised, a frame name ignored
+    let start = [0.0, -0.5, 0.2, 0.0, 0.3, 0.0];
+    let cl = Loop::new("puma560", None, 2, &start);
+    let mut torque = [0.0; 6];
+    unsafe { armctl_controller_update(cl.ctl, 0.0, 0.0, start.as_ptr(), [0.0; 6].as_ptr(), 6, torque.as_mut_ptr(), 6) };
+    let goal = [0.2, -0.4, 0.3, 0.1, 0.4, -0.2];
+    let mut pose = [0.0; 16];
+    assert_eq!(unsafe { armctl_arm_flange_pose(cl.arm, goal.as_ptr(), 6, pose.as_mut_ptr()) }, ArmctlStatus::Ok);
+    let mut id = 9;
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, pose.as_ptr(), null(), &mut id) }, ArmctlStatus::Ok, "{}", last_error());
+    assert_eq!(id, 0);
+    // the planned end, read from the controller's plan once the move has started
+    unsafe { armctl_controller_update(cl.ctl, 0.001, 0.001, start.as_ptr(), [0.0; 6].as_ptr(), 6, torque.as_mut_ptr(), 6) };
+    let mut tr = null_mut();
+    unsafe { armctl_controller_trajectory(cl.ctl, &mut tr) };
+    let (end, _, _) = sample(tr, 1e3, 6);
+    unsafe { armctl_trajectory_free(tr) };
+    let mut reached = [0.0; 16];
+    assert_eq!(unsafe { armctl_arm_flange_pose(cl.arm, end.as_ptr(), 6, reached.as_mut_ptr()) }, ArmctlStatus::Ok);
+    for k in 0..16 {
+        assert!((reached[k] - pose[k]).abs() < 1e-6, "entry {k}: {} against {}", reached[k], pose[k]);
+    }
+    // not a rotation: refused, not fixed
+    let mut bad = pose;
+    bad[0] *= 1.01;
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, bad.as_ptr(), null(), &mut id) }, ArmctlStatus::InvalidArgument);
+    assert!(last_error().contains("not a rotation"), "{}", last_error());
+    let mut bad = pose;
+    bad[14] = 1.0;
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, bad.as_ptr(), null(), &mut id) }, ArmctlStatus::InvalidArgument);
+    let mut bad = pose;
+    bad[3] = f64::NAN;
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, bad.as_ptr(), null(), &mut id) }, ArmctlStatus::InvalidArgument);
+    assert!(last_error().contains("pose[3]"), "{}", last_error());
+    // out of reach, and an unknown frame
+    let mut far = pose;
+    far[3] = 5.0;
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, far.as_ptr(), null(), &mut id) }, ArmctlStatus::ControlError);
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, pose.as_ptr(), c("tool9").as_ptr(), &mut id) }, ArmctlStatus::ControlError);
+    assert!(last_error().contains("tool9"), "{}", last_error());
+    assert_eq!(unsafe { armctl_controller_move_to_pose(cl.ctl, null(), null(), &mut id) }, ArmctlStatus::NullArgument);
+}
