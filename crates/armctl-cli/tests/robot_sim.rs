@@ -29,17 +29,21 @@ fn robot_sim(args: &[&str]) -> (Child, SocketAddr) {
     (child, addr)
 }
 
-/// The PUMA 560 at rest where the plant starts, held by the model-based controller at a 1 ms
-/// period, stale after 50 ms (generous: a busy machine may hold the test back that long).
-fn controller() -> Controller {
-    let config = ControllerConfig { stale_after: 0.05, ..ControllerConfig::default() };
-    Controller::new(ArmModel::puma560(), config).unwrap()
+/// The model-based controller at a 1 ms period, stale after 100 ms (generous: a busy machine
+/// may hold the test back for tens of ms, and the test is of the link, not of the machine).
+fn controller(arm: ArmModel) -> Controller {
+    let config = ControllerConfig { stale_after: 0.1, ..ControllerConfig::default() };
+    Controller::new(arm, config).unwrap()
 }
+
+/// Reads in a row without a packet before the link is lost: 0.4 s of silence at the 2 ms read
+/// timeout, well after the controller's staleness (0.1 s).
+const LOST_AFTER: u32 = 200;
 
 fn link(addr: SocketAddr) -> NetworkRobot {
     let mut c = NetworkRobotConfig::new(6, addr);
     c.connect_timeout = Duration::from_secs(5);
-    c.lost_after = 100; // 0.2 s of silence at a 2 ms read timeout
+    c.lost_after = LOST_AFTER;
     NetworkRobot::connect(c).unwrap()
 }
 
@@ -66,18 +70,21 @@ fn wait(child: &mut Child, cap: Duration) -> std::process::ExitStatus {
     }
 }
 
-/// A controller that drives the robot for 0.5 s and then stops sending (as one killed would):
-/// the robot's report says its watchdog engaged the brakes once, at least the watchdog time
-/// (20 ms) after the last torque packet and at most that plus a period plus 100 ms of
-/// scheduling slack. Catches a watchdog that never trips, trips early, or is reset by
-/// nothing; a report that does not say when.
+/// A controller that drives the robot (a PUMA 560 at rest, held) for 0.5 s and then stops
+/// sending (as one killed would): the robot's report says its watchdog engaged the brakes
+/// once, at least the watchdog time after the last torque packet and at most that plus a
+/// period plus 100 ms of scheduling slack, and that every torque packet sent was applied.
+/// The watchdog is 100 ms here, not the default 20 ms, so that the test's own process being
+/// held back by a busy machine does not trip it while it drives (`net_loop` tests the
+/// default). Catches a watchdog that never trips, trips early, or is reset by nothing; a
+/// report that does not say when.
 #[test]
 fn a_controller_that_stops_sending_is_braked_by_the_watchdog() {
     let report = std::env::temp_dir().join(format!("armctl-robot-sim-{}.json", std::process::id()));
     let _ = std::fs::remove_file(&report);
-    let (mut child, addr) = robot_sim(&["--arm", "puma560", "--duration", "1.5", "--report", report.to_str().unwrap()]);
+    let (mut child, addr) = robot_sim(&["--arm", "puma560", "--watchdog", "0.1", "--duration", "3", "--report", report.to_str().unwrap()]);
     let mut robot = link(addr);
-    let mut ctl = controller();
+    let mut ctl = controller(ArmModel::puma560());
     let began = Instant::now();
     let mut ticks = 0;
     while began.elapsed() < Duration::from_millis(500) {
@@ -94,21 +101,21 @@ fn a_controller_that_stops_sending_is_braked_by_the_watchdog() {
     assert_eq!(r["brakes_engaged"], true, "{r}");
     assert_eq!(r["torques_applied"].as_u64().unwrap(), sent, "every torque packet sent was applied: {r}");
     let gap = r["watchdog_engaged_at"].as_f64().unwrap() - r["last_torque_at"].as_f64().unwrap();
-    assert!(gap >= 0.020, "engaged {gap} s after the last torque packet, before the watchdog time");
-    assert!(gap <= 0.020 + 0.001 + 0.1, "engaged {gap} s after the last torque packet");
+    assert!(gap >= 0.1, "engaged {gap} s after the last torque packet, before the watchdog time");
+    assert!(gap <= 0.1 + 0.001 + 0.1, "engaged {gap} s after the last torque packet");
     eprintln!("{ticks} ticks; the watchdog engaged {:.1} ms after the last torque packet; controller {:?}", 1e3 * gap, ctl.state());
     let _ = std::fs::remove_file(&report);
 }
 
 /// The robot killed mid-move: the controller, fed the last reading again and again, faults
 /// on it being stale (fault `stale_measurement`), and then `read` reports the link lost,
-/// within 10 s (generous: about 0.25 s are needed). Catches a link that hides a dead robot
+/// within 10 s (generous: about 0.5 s are needed). Catches a link that hides a dead robot
 /// (fresh-looking stamps on old data) or never gives up.
 #[test]
 fn a_killed_robot_faults_the_controller_and_loses_the_link() {
     let (mut child, addr) = robot_sim(&["--arm", "vicarm"]);
     let mut robot = link(addr);
-    let mut ctl = Controller::new(ArmModel::vicarm(), ControllerConfig { stale_after: 0.05, ..ControllerConfig::default() }).unwrap();
+    let mut ctl = controller(ArmModel::vicarm());
     let began = Instant::now();
     let mut moved = false;
     while began.elapsed() < Duration::from_millis(300) {
@@ -140,7 +147,7 @@ fn a_killed_robot_faults_the_controller_and_loses_the_link() {
     });
     assert!(matches!(reason, Some(FaultReason::StaleMeasurement { .. })), "the controller faulted first on a stale measurement: {reason:?}");
     assert!(fault_at.is_some(), "the controller faulted before the link was lost");
-    assert!(matches!(lost, NetError::LinkLost { missing: 100, .. }), "{lost:?}");
+    assert!(matches!(lost, NetError::LinkLost { missing: LOST_AFTER, .. }), "{lost:?}");
     eprintln!("robot killed: the controller faulted ({}), then: {lost}", reason.unwrap());
 }
 

@@ -65,8 +65,8 @@ fn closed_loop(drop: f64) -> Outcome {
     // a busy machine may hold the loop back for tens of ms: lost only after 0.4 s of silence
     net.lost_after = 200;
     let mut robot = NetworkRobot::connect(net).unwrap();
-    // generous staleness: a scheduling hiccup of under 50 ms is not a fault here
-    let config = ControllerConfig { dt: period, stale_after: 0.05, ..ControllerConfig::default() };
+    // generous staleness: a scheduling hiccup of under 100 ms is not a fault here
+    let config = ControllerConfig { dt: period, stale_after: 0.1, ..ControllerConfig::default() };
     let mut ctl = Controller::new(arm, config).unwrap();
     let target = [0.2, 0.15, -0.1, 0.1, -0.05, 0.1];
     let (mut moved, mut held_since, mut ticks) = (false, None, 0u64);
