@@ -50,7 +50,7 @@ pub const WORLD_FRAME: &str = "world";
 /// With the header's [`model`](LogHeader::model), the file also carries the arm, for
 /// Foxglove's 3-D panel: its URDF ([`to_urdf`](crate::arm::urdf_writer::to_urdf)) as the
 /// attachment `robot_description.urdf` (`application/xml`) and as one message on
-/// `/robot_description` (schema `std_msgs/String`: `{"data":"<robot …"}`, log time 0), and,
+/// `/robot_description` (schema `std_msgs/String`: `{"data":"<?xml …"}`, log time 0), and,
 /// every [`transforms_every`](LogHeader::transforms_every) ticks from tick 0, one
 /// `foxglove.FrameTransforms` message on `/tf` (log time and sequence those of the tick) with
 /// the frames `world` → `base` (identity), `base` → `link_0` → … → `link_{n-1}` (each link's

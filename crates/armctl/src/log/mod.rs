@@ -12,7 +12,9 @@
 //! error the supervisor watches), the torque command and whether it was clamped. Units are SI:
 //! rad, rad/s, rad/s², N·m for a revolute joint, m, m/s, m/s², N for a prismatic one
 //! ([`Unit::symbol`]); every file says them. What only a simulation knows (the true link and
-//! rotor states) is not logged: a log from hardware holds the same columns.
+//! rotor states) is not logged: a log from hardware holds the same columns. (The one use of
+//! the truth: the MCAP file's link poses on `/tf` are those at the true link positions, where
+//! they are finite, so that the arm drawn is where the arm was.)
 //!
 //! Each [`Event`] of the controller is kept with the tick it was raised in: its time (s), its
 //! kind ([`EventKind::name`](crate::control::EventKind::name)), the move and joint it names,
@@ -27,6 +29,11 @@
 //! * [`McapSink`]: an MCAP file with JSON-schema channels `/joint_state`, `/setpoint`,
 //!   `/tracking_error`, `/command` (one message per tick on each, log time = `t` in ns) and
 //!   `/events`: it opens in Foxglove and PlotJuggler, and in the `mcap` Python and Rust readers.
+//!   With the header's [`LogHeader::model`] (what [`LogHeader::new`] sets) it also holds the arm
+//!   for Foxglove's 3-D panel: its URDF ([`to_urdf`](crate::arm::urdf_writer::to_urdf)), as
+//!   the attachment `robot_description.urdf` and one message on `/robot_description`, and its
+//!   link poses as `foxglove.FrameTransforms` on `/tf`, every [`LogHeader::transforms_every`]
+//!   ticks (10 by default).
 //!
 //! Both implement [`RunSink`]; a pair of sinks is one sink; a [`Recorder`] drives one from the
 //! experiment loop and decides when it flushes (a [`BackgroundRecorder`] does the same from a
