@@ -9,6 +9,11 @@ priority and CPU, one after the other, `--rounds` times alternating, and the tab
 run's median, 99th, 99.9th percentile and maximum (µs), and armctl's 99.9th percentile over
 cyclictest's.
 
+Both also ask the same of the CPUs' idle states. cyclictest by default holds
+/dev/cpu_dma_latency at 0 µs (the CPUs poll instead of sleeping; on a virtual machine this
+halves the median wake-up); `--idle poll` (the default) has `armctl rt --wake-latency 0` ask the
+same, `--idle sleep` runs cyclictest with `--laptop` and armctl without the bound.
+
     cargo build --release -p armctl-cli
     python3 bench/rt_latency.py --seconds 60 --priority 80 --cpu 1
 
@@ -55,9 +60,11 @@ def histogram_percentiles(hist):
     return tuple(out) + (total,)
 
 
-def cyclictest(seconds, period_us, priority, cpu, tmp):
+def cyclictest(seconds, period_us, priority, cpu, tmp, poll=True):
     histfile = pathlib.Path(tmp) / "cyclictest.hist"
     cmd = ["cyclictest", "-m", "-t", "1", "-i", str(period_us), "-D", str(seconds), "-q", "-h", "100000", f"--histfile={histfile}"]
+    if not poll:
+        cmd += ["--laptop"]
     if priority:
         cmd += ["-p", str(priority)]
     if cpu is not None:
@@ -78,7 +85,7 @@ def cyclictest(seconds, period_us, priority, cpu, tmp):
     return histogram_percentiles(hist)
 
 
-def armctl_rt(binary, seconds, priority, cpu, tmp):
+def armctl_rt(binary, seconds, priority, cpu, tmp, wake_latency=None):
     report = pathlib.Path(tmp) / "rt.json"
     timings = pathlib.Path(tmp) / "rt.csv"
     cmd = [binary, "rt", str(SCENARIO), "--duration", str(seconds), "--json", str(report), "--timings", str(timings)]
@@ -86,6 +93,8 @@ def armctl_rt(binary, seconds, priority, cpu, tmp):
         cmd += ["--priority", str(priority), "--lock-memory"]
     if cpu is not None:
         cmd += ["--cpu", str(cpu)]
+    if wake_latency is not None:
+        cmd += ["--wake-latency", str(wake_latency)]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     r = json.loads(report.read_text())
     lat, comp = [], []
@@ -105,6 +114,8 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=1, help="cyclictest and armctl runs, alternating")
     ap.add_argument("--priority", type=int, default=80, help="SCHED_FIFO priority (0: none)")
     ap.add_argument("--cpu", type=int, default=None, help="CPU to pin both to")
+    ap.add_argument("--idle", choices=("poll", "sleep"), default="poll",
+                    help="poll: both hold /dev/cpu_dma_latency at 0 (cyclictest's default); sleep: neither does")
     ap.add_argument("--armctl", default=str(REPO / "target" / "release" / "armctl"), help="the armctl binary")
     args = ap.parse_args(argv)
     if not shutil.which("cyclictest"):
@@ -115,8 +126,9 @@ def main(argv=None):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(args.rounds):
-            c = cyclictest(math.ceil(args.seconds), period_us, args.priority, args.cpu, tmp)
-            lat, comp, r = armctl_rt(args.armctl, args.seconds, args.priority, args.cpu, tmp)
+            poll = args.idle == "poll"
+            c = cyclictest(math.ceil(args.seconds), period_us, args.priority, args.cpu, tmp, poll)
+            lat, comp, r = armctl_rt(args.armctl, args.seconds, args.priority, args.cpu, tmp, 0 if poll else None)
             rows.append((k, c, lat, comp, r))
     cpu = platform.processor() or platform.machine()
     try:
@@ -127,7 +139,7 @@ def main(argv=None):
     except OSError:
         pass
     print(f"machine: {cpu}, {os.cpu_count()} CPUs, kernel {platform.release()}; period {period_us} µs, "
-          f"priority {args.priority or 'none'}, CPU {args.cpu if args.cpu is not None else 'any'}, {args.seconds:g} s a run")
+          f"priority {args.priority or 'none'}, CPU {args.cpu if args.cpu is not None else 'any'}, idle {args.idle}, {args.seconds:g} s a run")
     print(f"{'round':>5}  {'what':<24} {'samples':>8} {'median':>8} {'99 %':>8} {'99.9 %':>8} {'max':>8}   (µs)")
     for k, c, lat, comp, r in rows:
         for name, s in (("cyclictest latency", c), ("armctl rt latency", lat), ("armctl rt compute", comp)):

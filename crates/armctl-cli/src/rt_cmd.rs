@@ -29,6 +29,11 @@ pub struct RtArgs {
     /// Pin the loop's thread to this CPU.
     #[arg(long, value_name = "N")]
     pub cpu: Option<usize>,
+    /// Keep the CPUs out of idle states slower than this to leave, µs, for the run (the kernel's
+    /// PM QoS, /dev/cpu_dma_latency; needs write access to it, said so when refused). 0: the
+    /// CPUs poll instead of sleeping, as cyclictest asks by default.
+    #[arg(long, value_name = "US")]
+    pub wake_latency: Option<u32>,
     /// Write every tick's timing as CSV: deadline index, wake-up latency (µs), compute time (µs).
     #[arg(long, value_name = "FILE")]
     pub timings: Option<PathBuf>,
@@ -55,7 +60,7 @@ pub fn report_json(r: &RtReport) -> String {
     let arrivals = r.events.iter().filter(|e| matches!(e.kind, EventKind::Arrival { .. })).count();
     format!(
         "{{\"period_s\": {}, \"ticks\": {}, \"missed_deadlines\": {}, \"late_ticks\": {}, \"longest_gap_s\": {}, \"latency\": {}, \"compute\": {}, \
-\"setup\": {{\"priority\": {}, \"lock_memory\": {}, \"cpu\": {}}}, \"final_state\": {}, \"faults\": [{}], \"arrivals\": {}, \"refused_moves\": {}, \"events_dropped\": {}}}",
+\"setup\": {{\"priority\": {}, \"lock_memory\": {}, \"cpu\": {}, \"wake_latency\": {}}}, \"final_state\": {}, \"faults\": [{}], \"arrivals\": {}, \"refused_moves\": {}, \"events_dropped\": {}}}",
         r.period,
         r.timings.len(),
         r.missed_deadlines,
@@ -66,6 +71,7 @@ pub fn report_json(r: &RtReport) -> String {
         json_string(&r.setup.priority.to_string()),
         json_string(&r.setup.lock_memory.to_string()),
         json_string(&r.setup.cpu.to_string()),
+        json_string(&r.setup.wake_latency.to_string()),
         json_string(r.final_state.as_str()),
         faults.join(", "),
         arrivals,
@@ -75,7 +81,10 @@ pub fn report_json(r: &RtReport) -> String {
 }
 
 fn print_report(r: &RtReport) {
-    println!("setup: SCHED_FIFO {}; mlockall {}; CPU pinning {}", r.setup.priority, r.setup.lock_memory, r.setup.cpu);
+    println!(
+        "setup: SCHED_FIFO {}; mlockall {}; CPU pinning {}; wake-up latency bound {}",
+        r.setup.priority, r.setup.lock_memory, r.setup.cpu, r.setup.wake_latency
+    );
     println!(
         "{} ticks at {:.3} ms; {} deadlines missed (after {} late ticks); longest gap {:.3} ms",
         r.timings.len(),
@@ -140,6 +149,7 @@ pub fn main(args: &RtArgs) -> ExitCode {
         priority: args.priority,
         lock_memory: args.lock_memory,
         cpu: args.cpu,
+        wake_latency_us: args.wake_latency,
         ..RtOptions::default()
     };
     let mut changes: Vec<_> = sc.changes.clone();

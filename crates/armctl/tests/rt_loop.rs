@@ -133,6 +133,41 @@ fn the_system_setup_is_granted_or_refused_with_its_reason_and_undone() {
     assert!(matches!(&report.setup.cpu, Grant::Refused(_)), "{:?}", report.setup.cpu);
 }
 
+/// The kernel's current CPU wake-up latency bound, µs, where it can be read.
+fn cpu_wake_latency_bound() -> Option<i32> {
+    let bytes = std::fs::read("/dev/cpu_dma_latency").ok()?;
+    Some(i32::from_ne_bytes(bytes.get(..4)?.try_into().ok()?))
+}
+
+#[test]
+fn the_wake_up_latency_bound_holds_for_the_run_and_ends_with_it() {
+    // catches: the request written but its file closed at once (the kernel drops it), the
+    // request left in force after the run, a refusal reported as granted, a bound past i32
+    // passed on wrapped
+    let (mut plant, mut ctl) = fresh();
+    let opts = RtOptions { wake_latency_us: Some(u32::MAX), ..options(0.01) };
+    let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| Ok(())).unwrap();
+    assert!(matches!(&report.setup.wake_latency, Grant::Refused(why) if why.contains("4294967295")), "{:?}", report.setup.wake_latency);
+    let (mut plant, mut ctl) = fresh();
+    let opts = RtOptions { wake_latency_us: Some(0), ..options(0.02) };
+    let mut during = None;
+    let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| {
+        if during.is_none() {
+            during = Some(cpu_wake_latency_bound());
+        }
+        Ok(())
+    })
+    .unwrap();
+    match &report.setup.wake_latency {
+        Grant::Granted => {
+            assert_eq!(during, Some(Some(0)), "the kernel's bound while the loop ran");
+            assert_ne!(cpu_wake_latency_bound(), Some(0), "the bound still in force after the run");
+        }
+        Grant::Refused(why) => assert!(why.contains("/dev/cpu_dma_latency"), "{why}"),
+        Grant::NotAsked => panic!("asked, reported not asked"),
+    }
+}
+
 #[test]
 fn bad_calls_are_refused_typed() {
     // catches: a robot of another joint count driven anyway, a move at a NaN time never asked

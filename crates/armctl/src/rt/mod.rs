@@ -6,9 +6,11 @@
 //! [`Controller::update`] at the deadline's time (a period added per deadline, `k` of them, as
 //! the plant adds its own), asks the moves that are due, and writes
 //! the torques. Where the system allows it the loop first raises the calling thread to
-//! `SCHED_FIFO`, locks the process's memory (`mlockall`) and pins the thread to one CPU — each
-//! only when asked, each reported as granted or refused with the system's reason
-//! ([`RtSetup`]), and undone when the loop returns.
+//! `SCHED_FIFO`, locks the process's memory (`mlockall`), pins the thread to one CPU and bounds
+//! how long a CPU may take to wake from idle (`/dev/cpu_dma_latency`, the kernel's PM QoS; on an
+//! idle machine, and in a virtual machine above all, leaving a deep idle state is most of a
+//! wake-up's latency) — each only when asked, each reported as granted or refused with the
+//! system's reason ([`RtSetup`]), and undone when the loop returns.
 //!
 //! **A missed deadline** — one whose tick could not start before the deadline after it — is not
 //! caught up in a burst: the loop skips the deadlines it has passed (the last of them run at
@@ -53,14 +55,20 @@ pub struct RtOptions {
     pub lock_memory: bool,
     /// Pin the loop's thread to this CPU.
     pub cpu: Option<usize>,
+    /// Keep every CPU out of idle states that take longer than this to leave, µs, for the run
+    /// (writes it to `/dev/cpu_dma_latency` and holds the file open; root or write access to that
+    /// device needed). `Some(0)`: the CPUs poll rather than sleep, as `cyclictest` asks by
+    /// default — less latency for more power.
+    pub wake_latency_us: Option<u32>,
     /// Most events the report keeps (the rest are counted in [`RtReport::events_dropped`]).
     pub keep_events: usize,
 }
 
 impl Default for RtOptions {
-    /// 30 s at most, 0.3 s of settling, no priority, memory locking or pinning asked.
+    /// 30 s at most, 0.3 s of settling, no priority, memory locking, pinning or wake-up bound
+    /// asked.
     fn default() -> Self {
-        Self { max_duration: 30.0, settle: Some(0.3), priority: None, lock_memory: false, cpu: None, keep_events: 4096 }
+        Self { max_duration: 30.0, settle: Some(0.3), priority: None, lock_memory: false, cpu: None, wake_latency_us: None, keep_events: 4096 }
     }
 }
 
@@ -73,6 +81,8 @@ pub struct RtSetup {
     pub lock_memory: Grant,
     /// Pinning to the asked CPU.
     pub cpu: Grant,
+    /// The CPU wake-up latency bound (`/dev/cpu_dma_latency`).
+    pub wake_latency: Grant,
 }
 
 /// One tick's timing.
@@ -238,7 +248,7 @@ pub fn run_rt<R: Robot>(
     let dt = controller.dt();
     let steps = (options.max_duration / dt).ceil().max(0.0) as u64;
     let mut report = RtReport {
-        setup: RtSetup { priority: Grant::NotAsked, lock_memory: Grant::NotAsked, cpu: Grant::NotAsked },
+        setup: RtSetup { priority: Grant::NotAsked, lock_memory: Grant::NotAsked, cpu: Grant::NotAsked, wake_latency: Grant::NotAsked },
         period: dt,
         timings: Vec::with_capacity(steps.min(100_000_000) as usize),
         missed_deadlines: 0,
@@ -250,7 +260,7 @@ pub fn run_rt<R: Robot>(
         final_state: controller.state(),
     };
     let mut scratch: Vec<Event> = Vec::with_capacity(EVENT_CAPACITY);
-    let guard = setup::apply(options.priority, options.lock_memory, options.cpu);
+    let guard = setup::apply(options.priority, options.lock_memory, options.cpu, options.wake_latency_us);
     report.setup = guard.granted();
     let result = ticks(robot, controller, moves, &order, options, steps, &mut between, &mut report, &mut scratch);
     drop(guard);

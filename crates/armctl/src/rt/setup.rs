@@ -1,5 +1,6 @@
-//! The loop thread's real-time setup: `SCHED_FIFO`, `mlockall`, CPU affinity — each asked for,
-//! granted or refused with the system's reason, and undone when the guard drops.
+//! The loop thread's real-time setup: `SCHED_FIFO`, `mlockall`, CPU affinity and a CPU wake-up
+//! latency bound (`/dev/cpu_dma_latency`) — each asked for, granted or refused with the system's
+//! reason, and undone when the guard drops.
 
 /// What became of one request.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -36,13 +37,19 @@ pub(crate) struct Guard {
     priority: Grant,
     lock_memory: Grant,
     cpu: Grant,
+    wake_latency: Grant,
     #[cfg(target_os = "linux")]
     restore: imp::Saved,
 }
 
 impl Guard {
     pub(crate) fn granted(&self) -> super::RtSetup {
-        super::RtSetup { priority: self.priority.clone(), lock_memory: self.lock_memory.clone(), cpu: self.cpu.clone() }
+        super::RtSetup {
+            priority: self.priority.clone(),
+            lock_memory: self.lock_memory.clone(),
+            cpu: self.cpu.clone(),
+            wake_latency: self.wake_latency.clone(),
+        }
     }
 }
 
@@ -54,14 +61,27 @@ mod imp {
         pub(crate) policy: Option<(libc::c_int, libc::sched_param)>,
         pub(crate) affinity: Option<libc::cpu_set_t>,
         pub(crate) locked: bool,
+        /// The open `/dev/cpu_dma_latency`: the kernel keeps the request while it is open.
+        pub(crate) qos: Option<std::fs::File>,
     }
 
     fn reason() -> String {
         std::io::Error::last_os_error().to_string()
     }
 
-    pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>) -> (Grant, Grant, Grant, Saved) {
-        let mut saved = Saved { policy: None, affinity: None, locked: false };
+    /// Ask the kernel's PM QoS to keep every CPU out of idle states slower to leave than
+    /// `us` µs, for as long as the returned file is open (0: no idle state but polling, as
+    /// `cyclictest` asks by default).
+    fn wake_latency(us: u32) -> Result<std::fs::File, String> {
+        use std::io::Write;
+        let value = i32::try_from(us).map_err(|_| format!("{us} µs is past the {} µs the kernel takes", i32::MAX))?;
+        let mut f = std::fs::OpenOptions::new().write(true).open("/dev/cpu_dma_latency").map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
+        f.write_all(&value.to_ne_bytes()).map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
+        Ok(f)
+    }
+
+    pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> (Grant, Grant, Grant, Grant, Saved) {
+        let mut saved = Saved { policy: None, affinity: None, locked: false, qos: None };
         let priority_grant = match priority {
             None => Grant::NotAsked,
             Some(p) => {
@@ -117,7 +137,17 @@ mod imp {
                 }
             }
         };
-        (priority_grant, lock_grant, cpu_grant, saved)
+        let wake_grant = match wake {
+            None => Grant::NotAsked,
+            Some(us) => match wake_latency(us) {
+                Ok(f) => {
+                    saved.qos = Some(f);
+                    Grant::Granted
+                }
+                Err(why) => Grant::Refused(why),
+            },
+        };
+        (priority_grant, lock_grant, cpu_grant, wake_grant, saved)
     }
 
     pub(crate) fn restore(saved: &Saved) {
@@ -133,19 +163,20 @@ mod imp {
                 libc::munlockall();
             }
         }
+        // the PM QoS request ends when its file closes, as `saved` drops
     }
 }
 
 #[cfg(target_os = "linux")]
-pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>) -> Guard {
-    let (priority, lock_memory, cpu, restore) = imp::apply(priority, lock_memory, cpu);
-    Guard { priority, lock_memory, cpu, restore }
+pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> Guard {
+    let (priority, lock_memory, cpu, wake_latency, restore) = imp::apply(priority, lock_memory, cpu, wake);
+    Guard { priority, lock_memory, cpu, wake_latency, restore }
 }
 
 #[cfg(not(target_os = "linux"))]
-pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>) -> Guard {
+pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> Guard {
     let no = |asked: bool| if asked { Grant::Refused("only on Linux".into()) } else { Grant::NotAsked };
-    Guard { priority: no(priority.is_some()), lock_memory: no(lock_memory), cpu: no(cpu.is_some()) }
+    Guard { priority: no(priority.is_some()), lock_memory: no(lock_memory), cpu: no(cpu.is_some()), wake_latency: no(wake.is_some()) }
 }
 
 impl Drop for Guard {
