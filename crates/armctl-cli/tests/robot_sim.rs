@@ -72,8 +72,8 @@ fn wait(child: &mut Child, cap: Duration) -> std::process::ExitStatus {
 
 /// A controller that drives the robot (a PUMA 560 at rest, held) for 0.5 s and then stops
 /// sending (as one killed would): the robot's report says its watchdog engaged the brakes
-/// once, at least the watchdog time after the last torque packet and at most that plus a
-/// period plus 100 ms of scheduling slack, and that every torque packet sent was applied.
+/// once, at least the watchdog time less a period after the last torque packet and at most the
+/// watchdog time plus 100 ms of scheduling slack, and that every torque packet sent was applied.
 /// The watchdog is 100 ms here, not the default 20 ms, so that the test's own process being
 /// held back by a busy machine does not trip it while it drives (`net_loop` tests the
 /// default). Catches a watchdog that never trips, trips early, or is reset by nothing; a
@@ -101,8 +101,8 @@ fn a_controller_that_stops_sending_is_braked_by_the_watchdog() {
     assert_eq!(r["brakes_engaged"], true, "{r}");
     assert_eq!(r["torques_applied"].as_u64().unwrap(), sent, "every torque packet sent was applied: {r}");
     let gap = r["watchdog_engaged_at"].as_f64().unwrap() - r["last_torque_at"].as_f64().unwrap();
-    assert!(gap >= 0.1, "engaged {gap} s after the last torque packet, before the watchdog time");
-    assert!(gap <= 0.1 + 0.001 + 0.1, "engaged {gap} s after the last torque packet");
+    assert!(gap >= 0.1 - 0.001, "engaged {gap} s after the last torque packet, a period before the watchdog time");
+    assert!(gap <= 0.1 + 0.1, "engaged {gap} s after the last torque packet");
     eprintln!("{ticks} ticks; the watchdog engaged {:.1} ms after the last torque packet; controller {:?}", 1e3 * gap, ctl.state());
     let _ = std::fs::remove_file(&report);
 }

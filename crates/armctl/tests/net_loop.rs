@@ -251,8 +251,8 @@ fn latest_state(socket: &UdpSocket) -> StatePacket {
 /// The robot's end against a controller the test plays (a PUMA 560, which has brakes): only
 /// the valid torque packets in sequence are applied, every other one counted under its name;
 /// the brakes release on the first and the watchdog engages them when the packets stop,
-/// within the watchdog time plus one period plus 100 ms of scheduling slack (and not before
-/// the watchdog time); packets after that are not applied.
+/// within the watchdog time plus 100 ms of scheduling slack (and not before the watchdog time
+/// less a period); packets after that are not applied.
 #[test]
 fn the_robot_end_refuses_and_counts_bad_torque_packets_and_its_watchdog_brakes() {
     let plant = Plant::new(ArmModel::puma560(), PlantConfig { dt: 1e-3, ..PlantConfig::default() }, 3).unwrap();
@@ -307,8 +307,8 @@ fn the_robot_end_refuses_and_counts_bad_torque_packets_and_its_watchdog_brakes()
     assert_eq!(r.watchdog_trips, 1);
     assert!(r.brakes_engaged && plant.state().brake_engaged[..6].iter().all(|b| *b), "{r:?}");
     let gap = r.watchdog_engaged_at.unwrap() - r.last_torque_at.unwrap();
-    assert!(gap >= 0.020, "engaged {gap} s after the last torque packet: before the watchdog time");
-    assert!(gap <= 0.020 + 1e-3 + 0.1, "engaged {gap} s after the last torque packet");
+    assert!(gap >= 0.020 - 1e-3, "engaged {gap} s after the last torque packet: a period before the watchdog time");
+    assert!(gap <= 0.020 + 0.1, "engaged {gap} s after the last torque packet");
     eprintln!("watchdog engaged {:.1} ms after the last torque packet", 1e3 * gap);
 }
 
@@ -320,6 +320,9 @@ fn a_server_refuses_bad_settings() {
     assert!(matches!(e, Some(NetError::Config { what: "drop", .. })));
     let e = RobotServer::bind(plant(), local(), RobotConfig { watchdog: Duration::ZERO, ..RobotConfig::default() }).err();
     assert!(matches!(e, Some(NetError::Config { what: "watchdog", .. })));
+    // a watchdog no longer than the period would brake between any two packets
+    let e = RobotServer::bind(plant(), local(), RobotConfig { watchdog: Duration::from_millis(1), ..RobotConfig::default() }).err();
+    assert!(matches!(e, Some(NetError::Config { what: "watchdog", .. })), "{e:?}");
     let e = NetworkRobot::connect(NetworkRobotConfig::new(0, local())).err();
     assert!(matches!(e, Some(NetError::Config { what: "dof", .. })));
     // nobody there: no state within the connect timeout

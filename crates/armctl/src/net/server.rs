@@ -98,11 +98,13 @@ pub struct RobotReport {
 /// Each period it sends a state packet (sequence number = the period's count from 1, the
 /// plant's time and sensor readings, its brakes), sleeps to the period's deadline (absolute:
 /// the start instant plus whole periods), takes the torque packets that came meanwhile and
-/// steps the plant with the newest valid torques. A torque packet's arrival is the moment it
-/// was taken, so the watchdog engages between its time and its time plus a period after the
-/// last valid one. The brakes hold until the first valid torque packet releases them;
-/// once one has come, a gap of more than the watchdog time without another engages them and
-/// the torques become zero for the rest of the run.
+/// steps the plant with the newest valid torques. The brakes hold until the first valid torque
+/// packet releases them; once one has come, the watchdog engages them at the last period's end
+/// before the watchdog time since the last valid packet would pass — between the watchdog time
+/// less a period and the watchdog time after it was taken (a packet is taken at the period's
+/// end, so up to a period after it arrived), but for the operating system's lateness — and
+/// the torques become zero for the rest of the run. A watchdog time shorter than the period
+/// would brake at once: refused.
 pub struct RobotServer {
     socket: UdpSocket,
     plant: Plant,
@@ -112,15 +114,15 @@ pub struct RobotServer {
 
 impl RobotServer {
     /// A server for `plant` on a socket bound to `addr` (port 0: one the system chooses).
-    /// Refused: a watchdog of zero, a drop fraction outside 0 to 1, a plant period not
-    /// finite and positive, a socket that cannot be bound.
+    /// Refused: a watchdog time not longer than the plant's period, a drop fraction outside 0
+    /// to 1, a plant period not finite and positive, a socket that cannot be bound.
     pub fn bind(plant: Plant, addr: SocketAddr, config: RobotConfig) -> Result<Self, NetError> {
         let dt = plant.config().dt;
         if !(dt.is_finite() && dt > 0.0 && dt < 1e3) {
             return Err(NetError::Config { what: "period", reason: "must be finite and positive" });
         }
-        if config.watchdog.is_zero() {
-            return Err(NetError::Config { what: "watchdog", reason: "must be positive" });
+        if config.watchdog.as_secs_f64() <= dt {
+            return Err(NetError::Config { what: "watchdog", reason: "must be longer than the plant's period" });
         }
         if !(0.0..=1.0).contains(&config.drop) {
             return Err(NetError::Config { what: "drop", reason: "must be between 0 and 1" });
@@ -223,7 +225,9 @@ impl RobotServer {
             // the watchdog, once armed
             let now = Instant::now();
             if let (false, Some(last)) = (s.tripped, s.last_torque) {
-                if now.saturating_duration_since(last) > self.config.watchdog {
+                // engage at the last check before the silence would pass the watchdog time (the
+                // next check is a period on): braked within the watchdog time, never later
+                if now.saturating_duration_since(last) + self.period > self.config.watchdog {
                     s.tripped = true;
                     s.report.watchdog_trips += 1;
                     s.report.watchdog_engaged_at = Some(since(now));
