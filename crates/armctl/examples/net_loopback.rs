@@ -2,8 +2,12 @@
 //! a `Controller` fed by a `NetworkRobot` moving it to and fro, for SECONDS (default 60) at
 //! PERIOD (default 0.001 s), once without drops and once with 1 % of the state packets
 //! dropped. Prints a table: ticks, the server's periods and overruns, packets sent, dropped,
-//! received, lost, late and superseded, read timeouts, the worst lateness, and the
-//! controller's faults (each cleared and counted, the run going on).
+//! received, lost, late and superseded, read timeouts, the worst lateness, the controller's
+//! ticks that neither got a fresh packet nor counted a timeout (the aim: none — every missed
+//! tick is counted), the moves asked and arrived, and the
+//! controller's faults (each cleared and counted, the run going on). At the end of each run the
+//! controller stops sending, as a killed one would, and the table gives how long after the last
+//! torque packet the robot's watchdog (the default, 20 ms) engaged the brakes.
 //!
 //! `cargo run --release -p armctl --example net_loopback [SECONDS] [PERIOD]`
 
@@ -22,6 +26,8 @@ struct Run {
     report: RobotReport,
     stats: LinkStats,
     faults: BTreeMap<&'static str, u64>,
+    asked: u64,
+    arrived: u64,
 }
 
 fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::Error>> {
@@ -37,8 +43,9 @@ fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::
     let mut robot = NetworkRobot::connect(net)?;
     let mut ctl = Controller::new(arm, ControllerConfig { dt: period, ..ControllerConfig::default() })?;
     let poses = [[0.2, 0.15, -0.1, 0.1, -0.05, 0.1], [-0.1, 0.3, 0.1, -0.1, 0.05, -0.1]];
-    let (mut ticks, mut next_move, mut which) = (0u64, 0.0, 0);
+    let (mut ticks, mut next_move, mut which, mut asked, mut arrived) = (0u64, 0.0, 0, 0u64, 0u64);
     let mut faults = BTreeMap::new();
+    let mut joints_arrived = BTreeMap::new();
     let mut events = Vec::new();
     let began = Instant::now();
     while began.elapsed().as_secs_f64() < seconds {
@@ -49,8 +56,16 @@ fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::
         ticks += 1;
         ctl.take_events(&mut events);
         for e in events.drain(..) {
-            if let EventKind::Fault { reason } = e.kind {
-                *faults.entry(reason.name()).or_insert(0) += 1;
+            match e.kind {
+                EventKind::Fault { reason } => *faults.entry(reason.name()).or_insert(0) += 1,
+                EventKind::Arrival { move_id, .. } => {
+                    let n = joints_arrived.entry(move_id).or_insert(0);
+                    *n += 1;
+                    if *n == 6 {
+                        arrived += 1; // every joint of the move arrived
+                    }
+                }
+                _ => {}
             }
         }
         if ctl.state() == ControlState::Fault {
@@ -59,14 +74,17 @@ fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::
         if t >= next_move && matches!(ctl.state(), ControlState::Holding | ControlState::Idle) {
             if ctl.move_to(&poses[which], None).is_ok() {
                 which = 1 - which;
+                asked += 1;
             }
             next_move = t + 2.0;
         }
     }
     let stats = robot.stats();
+    // the controller goes silent, as a killed one would: the watchdog's turn
+    std::thread::sleep(Duration::from_millis(200));
     stop.store(true, Ordering::Relaxed);
     let report = thread.join().map_err(|_| "the server panicked")??;
-    Ok(Run { ticks, report, stats, faults })
+    Ok(Run { ticks, report, stats, faults, asked, arrived })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -74,13 +92,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60.0);
     let period: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-3);
     println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller", 1e3 * period);
-    println!("| drop | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | controller faults |");
-    println!("|------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------------|");
+    println!("| drop | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | unaccounted | moves asked / arrived | controller faults | watchdog after the last torque |");
+    println!("|------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------|-----------------------|-------------------|-------------------------------|");
     for drop in [0.0, 0.01] {
         let r = run(seconds, period, drop)?;
+        // each tick's read either took a fresh packet (received, less those a newer one replaced
+        // in the same read, less the one `connect` took) or counted a timeout: a tick in neither
+        // went unnoticed
+        let unaccounted = r.ticks as i64 - (r.stats.received - r.stats.superseded - 1) as i64 - r.stats.timeouts as i64;
+        let watchdog = match (r.report.watchdog_engaged_at, r.report.last_torque_at) {
+            (Some(on), Some(last)) => format!("{:.1} ms", 1e3 * (on - last)),
+            _ => "never".to_string(),
+        };
         let faults = if r.faults.is_empty() { "none".to_string() } else { r.faults.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ") };
         println!(
-            "| {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} |",
+            "| {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} | {} / {} | {} | {} |",
             100.0 * drop,
             r.ticks,
             r.report.periods,
@@ -94,7 +120,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.stats.superseded,
             r.stats.timeouts,
             1e3 * r.stats.worst_lateness,
-            faults
+            unaccounted,
+            r.asked,
+            r.arrived,
+            faults,
+            watchdog
         );
     }
     Ok(())
