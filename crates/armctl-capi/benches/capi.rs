@@ -1,7 +1,10 @@
 //! What the C ABI adds to the controller's tick: `armctl_controller_update` (the exported function
 //! a C or C++ program calls: its pointer and length checks, the panic guard, the measurement's
 //! copy) against `Controller::update` called from Rust, side by side in one run, both following
-//! the same slow plan exactly on the paper's arm (model scheme, six joints), to and fro.
+//! the same slow plan exactly on the paper's arm (model scheme, six joints), to and fro — the C
+//! side reading the state and the reference through the ABI too, as a C loop would (three calls
+//! a tick). Then the update call alone, both holding the arm at the same reading, so that the
+//! difference is the one call's checks, guard and copies.
 
 use armctl::arm::ArmModel;
 use armctl::control::{ControlState, Controller, ControllerConfig};
@@ -85,9 +88,50 @@ fn c_abi(cr: &mut Criterion) {
     }
 }
 
+/// The update alone: both controllers hold the arm at rest at `HOME`, fed the same reading.
+fn hold(cr: &mut Criterion) {
+    let zero = [0.0; 6];
+    let mut c = Controller::new(ArmModel::vicarm(), config()).unwrap();
+    let mut t = 0.0;
+    cr.bench_function("update alone (holding), Rust", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            black_box(c.update(t, &Measurement::new(t, black_box(&HOME), black_box(&zero)).unwrap()).unwrap())
+        })
+    });
+    assert!(matches!(c.state(), ControlState::Holding | ControlState::Idle), "{:?}", c.state());
+    let (mut arm, mut ctl) = (null_mut(), null_mut());
+    let mut cfg = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
+    unsafe {
+        assert_eq!(armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm), ArmctlStatus::Ok);
+        assert_eq!(armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()), ArmctlStatus::Ok);
+    }
+    let mut cfg = unsafe { cfg.assume_init() };
+    cfg.has_max_velocity = true;
+    cfg.max_velocity = [0.02; ARMCTL_MAX_DOF];
+    let mut tau = [0.0; 6];
+    unsafe { assert_eq!(armctl_controller_new(arm, &cfg, &mut ctl), ArmctlStatus::Ok) };
+    let mut t = 0.0;
+    cr.bench_function("update alone (holding), C ABI", |b| {
+        b.iter(|| unsafe {
+            t += 1e-3;
+            black_box(armctl_controller_update(ctl, t, t, black_box(&HOME).as_ptr(), black_box(&zero).as_ptr(), 6, tau.as_mut_ptr(), 6));
+            black_box(&tau);
+        })
+    });
+    let mut state = ArmctlControlState::Fault;
+    unsafe {
+        armctl_controller_state(ctl, &mut state);
+        assert!(matches!(state, ArmctlControlState::Holding | ArmctlControlState::Idle), "{state:?}");
+        armctl_controller_free(ctl);
+        armctl_arm_free(arm);
+    }
+}
+
 fn both(cr: &mut Criterion) {
     rust(cr);
     c_abi(cr);
+    hold(cr);
 }
 
 criterion_group!(benches, both);
