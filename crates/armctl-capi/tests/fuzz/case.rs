@@ -428,6 +428,25 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     if s == ArmctlStatus::Ok {
                         assert!(pose.iter().all(|v| v.is_finite()));
                     }
+                    // a move to that pose (an exact one, or with an entry made anything), to the
+                    // flange or a named frame
+                    if x.byte() < 128 {
+                        if x.byte() < 96 {
+                            pose[x.below(16)] = x.number();
+                        }
+                        let frame: &[u8] = match x.byte() % 4 {
+                            0 => b"tool0\0",
+                            1 => b"\xff\0",
+                            _ => b"\0",
+                        };
+                        let f = if frame.len() == 1 { null() } else { frame.as_ptr() as *const c_char };
+                        let mut id = 0u32;
+                        let s = armctl_controller_move_to_pose(ctl, pose.as_ptr(), f, if x.byte() < 32 { null_mut() } else { &mut id });
+                        check(s, &mut hash);
+                        if s == ArmctlStatus::Ok {
+                            reached(2);
+                        }
+                    }
                     let (mut lo, mut hi) = (vec![0.0; len], vec![0.0; len]);
                     check(armctl_arm_joint_range(arm, lo.as_mut_ptr(), hi.as_mut_ptr(), len), &mut hash);
                 }
