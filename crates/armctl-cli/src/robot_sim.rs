@@ -35,12 +35,20 @@ pub struct RobotSimArgs {
     /// How long to run, s [default: until interrupted (SIGINT or SIGTERM)].
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Seed of the plant's sensor noise and of the drop injection.
+    /// Seed of the plant's sensor noise and of the drop and delay injections.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Fraction of the state packets not sent (drop injection), 0 to 1.
     #[arg(long, default_value_t = 0.0)]
     pub drop: f64,
+    /// Fraction of the state packets held back and sent --delay-by later (delay injection), 0
+    /// to 1.
+    #[arg(long, default_value_t = 0.0)]
+    pub delay: f64,
+    /// How long a delayed state packet is held, s (at most 1; sent at the first period start
+    /// after it).
+    #[arg(long, value_name = "S", default_value_t = 0.003)]
+    pub delay_by: f64,
     /// Write the counters at exit to FILE as JSON.
     #[arg(long, value_name = "FILE")]
     pub report: Option<PathBuf>,
@@ -72,11 +80,18 @@ pub fn main(args: &RobotSimArgs) -> ExitCode {
         };
         let period = seconds("--period", args.period, 1e-5, 1.0)?.as_secs_f64();
         let watchdog = seconds("--watchdog", args.watchdog, 1e-6, 3600.0)?;
+        if watchdog.as_secs_f64() <= period {
+            return Err(format!("--watchdog {}: must be longer than the period ({period} s)", args.watchdog));
+        }
         let duration = args.duration.map(|d| seconds("--duration", d, 0.0, 1e7)).transpose()?;
         if !(0.0..=1.0).contains(&args.drop) {
             return Err(format!("--drop {}: must be a fraction from 0 to 1", args.drop));
         }
-        let config = RobotConfig { watchdog, duration, peer: args.peer, drop: args.drop, seed: args.seed };
+        if !(0.0..=1.0).contains(&args.delay) {
+            return Err(format!("--delay {}: must be a fraction from 0 to 1", args.delay));
+        }
+        let delay_by = seconds("--delay-by", args.delay_by, 0.0, 1.0)?;
+        let config = RobotConfig { watchdog, duration, peer: args.peer, drop: args.drop, delay: args.delay, delay_by, seed: args.seed };
         Ok((arm, period, config))
     })();
     let (arm, period, config) = match checked {
@@ -145,6 +160,7 @@ fn ms(t: Option<f64>) -> String {
 fn print_report(r: &RobotReport) {
     println!("periods {} ({:.3} s of plant time in {:.3} s), overruns {}, resyncs {}", r.periods, r.plant_time, r.elapsed, r.overruns, r.resyncs);
     println!("states sent {}, dropped (injected) {}, before a peer {}, send errors {}", r.states_sent, r.states_dropped, r.states_unaddressed, r.send_errors);
+    println!("states delayed (injected) {}, of them never sent {}, sent on time with every slot taken {}", r.states_delayed, r.delayed_unsent, r.delay_overflows);
     println!("torques applied {}, hellos {}, duplicates {}, out of order {}, answering unsent states {}, after the watchdog {}, foreign {}", r.torques_applied, r.hellos, r.duplicates, r.out_of_order, r.bad_answers, r.after_watchdog, r.foreign);
     let j = &r.rejected;
     println!("rejected {}: size {}, magic {}, version {}, joint count {}, checksum {}, non-finite {}, brake flags {}", j.total(), j.size, j.magic, j.version, j.joint_count, j.checksum, j.non_finite, j.brake_flags);

@@ -159,6 +159,9 @@ fn bad_settings_are_refused() {
         (&["--arm", "stanford"][..], "--arm"),
         (&["--period", "0"][..], "--period"),
         (&["--watchdog", "nan"][..], "--watchdog"),
+        (&["--watchdog", "0.001"][..], "--watchdog"),
+        (&["--delay", "1.5"][..], "--delay"),
+        (&["--delay", "0.1", "--delay-by", "5"][..], "--delay-by"),
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("robot-sim").args(args).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");

@@ -1,7 +1,7 @@
 //! The network robot measured on loopback: a `RobotServer` thread serving the VIC-ARM plant,
 //! a `Controller` fed by a `NetworkRobot` moving it to and fro, for SECONDS (default 60) at
-//! PERIOD (default 0.001 s), once without drops and once with 1 % of the state packets
-//! dropped. Prints a table: ticks, the server's periods and overruns, packets sent, dropped,
+//! PERIOD (default 0.001 s), once without drops, once with 1 % of the state packets
+//! dropped and once with 1 % delayed three periods. Prints a table: ticks, the server's periods and overruns, packets sent, dropped,
 //! received, lost, late and superseded, read timeouts, the worst lateness, the controller's
 //! ticks that neither got a fresh packet nor counted a timeout (the aim: none — every missed
 //! tick is counted), the moves asked and arrived, and the
@@ -30,10 +30,10 @@ struct Run {
     arrived: u64,
 }
 
-fn run(seconds: f64, period: f64, drop: f64) -> Result<Run, Box<dyn std::error::Error>> {
+fn run(seconds: f64, period: f64, drop: f64, delay: f64) -> Result<Run, Box<dyn std::error::Error>> {
     let arm = ArmModel::vicarm();
     let plant = Plant::new(arm.clone(), PlantConfig { dt: period, ..PlantConfig::default() }, 7)?;
-    let mut server = RobotServer::bind(plant, "127.0.0.1:0".parse()?, RobotConfig { drop, seed: 3, ..RobotConfig::default() })?;
+    let mut server = RobotServer::bind(plant, "127.0.0.1:0".parse()?, RobotConfig { drop, delay, delay_by: Duration::from_secs_f64(3.0 * period), seed: 3, ..RobotConfig::default() })?;
     let addr = server.local_addr()?;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -92,10 +92,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60.0);
     let period: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-3);
     println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller", 1e3 * period);
-    println!("| drop | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | unaccounted | moves asked / arrived | controller faults | watchdog after the last torque |");
-    println!("|------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------|-----------------------|-------------------|-------------------------------|");
-    for drop in [0.0, 0.01] {
-        let r = run(seconds, period, drop)?;
+    println!("| drop / delay | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | unaccounted | moves asked / arrived | controller faults | watchdog after the last torque |");
+    println!("|--------------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------|-----------------------|-------------------|-------------------------------|");
+    for (drop, delay) in [(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)] {
+        let r = run(seconds, period, drop, delay)?;
         // each tick's read either took a fresh packet (received, less those a newer one replaced
         // in the same read, less the one `connect` took) or counted a timeout: a tick in neither
         // went unnoticed
@@ -106,8 +106,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         let faults = if r.faults.is_empty() { "none".to_string() } else { r.faults.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ") };
         println!(
-            "| {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} | {} / {} | {} | {} |",
+            "| {:.0} % / {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} | {} / {} | {} | {} |",
             100.0 * drop,
+            100.0 * delay,
             r.ticks,
             r.report.periods,
             r.report.overruns,

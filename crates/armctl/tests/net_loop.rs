@@ -54,13 +54,18 @@ struct Outcome {
 /// says it holds at the target. The plant has its drives, friction and brakes but no backlash
 /// and exact sensors, so that its true joints (link side) can be held within 1 mrad.
 fn closed_loop(drop: f64) -> Outcome {
+    closed_loop_with(RobotConfig { drop, seed: 11, ..RobotConfig::default() })
+}
+
+/// The same with the server's drop and delay injections as `robot` says.
+fn closed_loop_with(robot: RobotConfig) -> Outcome {
     // one loop at a time: two would share the machine's two cores with everything else
     static ONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _one = ONE.lock().unwrap_or_else(|e| e.into_inner());
     let arm = ArmModel::vicarm();
     let period = 1e-3;
     let plant = Plant::new(arm.clone(), PlantConfig { dt: period, backlash: false, sensors: SensorConfig::ideal(), ..PlantConfig::default() }, 5).unwrap();
-    let (addr, stop, server) = serve(plant, RobotConfig { drop, seed: 11, ..RobotConfig::default() });
+    let (addr, stop, server) = serve(plant, robot);
     let mut net = NetworkRobotConfig::new(6, addr).with_period(Duration::from_secs_f64(period));
     // a busy machine may hold the loop back for tens of ms: lost only after 0.4 s of silence
     net.lost_after = 200;
@@ -125,6 +130,41 @@ fn a_move_arrives_with_one_percent_dropped() {
     assert!(o.stats.lost <= o.report.states_dropped, "{:?} {:?}", o.stats, o.report);
     assert!(o.stats.lost + 5 >= o.report.states_dropped, "{:?} {:?}", o.stats, o.report);
     eprintln!("1 % drops: {} ticks, {:?}", o.ticks, o.stats);
+}
+
+/// 5 % of the state packets held back 3 ms (three periods) by the server: each shows at the
+/// controller's end first as a gap (counted lost) and then as a packet older than the newest
+/// (counted out of order, not used), and the move still arrives. Catches a reader that takes
+/// an old packet as new (the controller would see time go back and fault), and counts that do
+/// not follow the sequence.
+#[test]
+fn a_move_arrives_with_packets_delayed_past_newer_ones() {
+    let o = closed_loop_with(RobotConfig { delay: 0.05, delay_by: Duration::from_millis(3), seed: 12, ..RobotConfig::default() });
+    assert_eq!(o.state, ControlState::Holding);
+    let r = &o.report;
+    assert!(r.states_delayed > 20 && r.delay_overflows == 0 && r.states_dropped == 0, "{r:?}");
+    let delivered = r.states_delayed - r.delayed_unsent;
+    // those sent in the last few periods may come after the controller stopped reading
+    assert!(o.stats.out_of_order <= delivered && o.stats.out_of_order + 5 >= delivered, "{:?} {r:?}", o.stats);
+    assert!(o.stats.lost <= r.states_delayed && o.stats.lost + 5 >= r.states_delayed, "{:?} {r:?}", o.stats);
+    assert_eq!(o.stats.rejected.total() + o.stats.duplicates, 0, "{:?}", o.stats);
+    eprintln!("5 % delayed 3 ms: {} ticks, {:?}", o.ticks, o.stats);
+}
+
+/// 5 % of the state packets held to the next period's start, just before the packet after
+/// them: none lost or out of order, each counted late (a period over the best latency, past
+/// the half period that counts as late). Catches lateness measured from arrival alone (it
+/// would not see them) and a delayed packet counted lost.
+#[test]
+fn packets_delayed_within_a_period_are_counted_late_not_lost() {
+    let o = closed_loop_with(RobotConfig { delay: 0.05, delay_by: Duration::ZERO, seed: 13, ..RobotConfig::default() });
+    assert_eq!(o.state, ControlState::Holding);
+    let r = &o.report;
+    assert!(r.states_delayed > 20, "{r:?}");
+    assert_eq!((o.stats.lost, o.stats.out_of_order), (0, 0), "{:?}", o.stats);
+    // every delayed packet is late; a busy machine makes a few others late too
+    assert!(o.stats.late + 5 >= r.states_delayed - r.delayed_unsent, "{:?} {r:?}", o.stats);
+    eprintln!("5 % delayed to the next period: {} ticks, {:?}", o.ticks, o.stats);
 }
 
 fn send_state(fake: &UdpSocket, to: SocketAddr, sequence: u64, marker: f64) -> Vec<u8> {
@@ -318,6 +358,10 @@ fn a_server_refuses_bad_settings() {
     let plant = || Plant::new(ArmModel::vicarm(), PlantConfig::default(), 1).unwrap();
     let e = RobotServer::bind(plant(), local(), RobotConfig { drop: 1.5, ..RobotConfig::default() }).err();
     assert!(matches!(e, Some(NetError::Config { what: "drop", .. })));
+    let e = RobotServer::bind(plant(), local(), RobotConfig { delay: f64::NAN, ..RobotConfig::default() }).err();
+    assert!(matches!(e, Some(NetError::Config { what: "delay", .. })), "{e:?}");
+    let e = RobotServer::bind(plant(), local(), RobotConfig { delay: 0.1, delay_by: Duration::from_secs(2), ..RobotConfig::default() }).err();
+    assert!(matches!(e, Some(NetError::Config { what: "delay_by", .. })), "{e:?}");
     let e = RobotServer::bind(plant(), local(), RobotConfig { watchdog: Duration::ZERO, ..RobotConfig::default() }).err();
     assert!(matches!(e, Some(NetError::Config { what: "watchdog", .. })));
     // a watchdog no longer than the period would brake between any two packets

@@ -9,7 +9,9 @@
 //!
 //! * [`RobotServer`] is the robot: it runs a [`Plant`](crate::sim::Plant) at its period on
 //!   absolute deadlines, sends its state, applies the newest valid torque packet and engages
-//!   the brakes when none has come for its watchdog time. `armctl robot-sim` runs one.
+//!   the brakes when none has come for its watchdog time; it can drop and delay a chosen
+//!   fraction of its state packets, to try a controller on a bad link. `armctl robot-sim`
+//!   runs one.
 //! * [`NetworkRobot`] is the controller's end, a [`Robot`](crate::signals::Robot): `read`
 //!   waits for the next state packet and stamps it on the controller's clock, so that the
 //!   controller's own staleness and missed-tick checks see a late or lost packet; `write`
@@ -26,7 +28,7 @@ mod server;
 
 pub use packet::{checksum, PacketError, Rejections, StatePacket, TorquePacket, PROTOCOL_VERSION};
 pub use robot::{LinkStats, NetworkRobot, NetworkRobotConfig};
-pub use server::{RobotConfig, RobotReport, RobotServer};
+pub use server::{RobotConfig, RobotReport, RobotServer, DEFAULT_WATCHDOG, DELAY_SLOTS, MAX_DELAY};
 
 /// Why a link operation failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]

@@ -25,13 +25,29 @@ pub struct RobotConfig {
     pub peer: Option<SocketAddr>,
     /// Fraction of the state packets not sent, chosen at random (drop injection), 0 to 1.
     pub drop: f64,
-    /// Seed of the drop injection's random choices: the same seed drops the same periods.
+    /// Fraction of the state packets (of those not dropped) held back and sent
+    /// [`delay_by`](Self::delay_by) later, chosen at random (delay injection), 0 to 1. A delay
+    /// past the next period makes them arrive after newer ones: out of order.
+    pub delay: f64,
+    /// How long a delayed state packet is held, at most [`MAX_DELAY`]. It goes out at the first
+    /// period start at or after its time, so at whole periods.
+    pub delay_by: Duration,
+    /// Seed of the drop and delay injections' random choices: the same seed drops and delays
+    /// the same periods.
     pub seed: u64,
 }
 
+/// The longest [`RobotConfig::delay_by`]: 1 s.
+pub const MAX_DELAY: Duration = Duration::from_secs(1);
+
+/// State packets that can be held back at once (delay injection); one more is sent on time
+/// and counted ([`RobotReport::delay_overflows`]).
+pub const DELAY_SLOTS: usize = 64;
+
 impl Default for RobotConfig {
+    /// The default watchdog, no duration, no fixed peer, nothing dropped or delayed.
     fn default() -> Self {
-        Self { watchdog: DEFAULT_WATCHDOG, duration: None, peer: None, drop: 0.0, seed: 0 }
+        Self { watchdog: DEFAULT_WATCHDOG, duration: None, peer: None, drop: 0.0, delay: 0.0, delay_by: Duration::ZERO, seed: 0 }
     }
 }
 
@@ -46,6 +62,13 @@ pub struct RobotReport {
     pub states_sent: u64,
     /// State packets not sent by the drop injection.
     pub states_dropped: u64,
+    /// State packets held back by the delay injection (each sent later, and then counted in
+    /// `states_sent`, unless the run ended first).
+    pub states_delayed: u64,
+    /// Of them, those still held when the run ended (never sent).
+    pub delayed_unsent: u64,
+    /// State packets chosen for a delay but sent on time, all [`DELAY_SLOTS`] being taken.
+    pub delay_overflows: u64,
     /// State packets not sent because no peer was known yet.
     pub states_unaddressed: u64,
     /// Sends the operating system refused.
@@ -127,6 +150,12 @@ impl RobotServer {
         if !(0.0..=1.0).contains(&config.drop) {
             return Err(NetError::Config { what: "drop", reason: "must be between 0 and 1" });
         }
+        if !(0.0..=1.0).contains(&config.delay) {
+            return Err(NetError::Config { what: "delay", reason: "must be between 0 and 1" });
+        }
+        if config.delay_by > MAX_DELAY {
+            return Err(NetError::Config { what: "delay_by", reason: "must be at most 1 s" });
+        }
         let socket = UdpSocket::bind(addr).map_err(|e| NetError::io("bind", &e))?;
         socket.set_nonblocking(true).map_err(|e| NetError::io("set_nonblocking", &e))?;
         Ok(Self { socket, plant, config, period: Duration::from_secs_f64(dt) })
@@ -163,6 +192,7 @@ impl RobotServer {
         let mut torque = JointVector::zeros(dof).map_err(|_| NetError::Config { what: "plant", reason: "joint count out of range" })?;
         let zeros = torque;
         let mut s = Session::new(self.config.peer);
+        let mut held = Held::new();
         let start = Instant::now();
         let since = |i: Instant| i.saturating_duration_since(start).as_secs_f64();
         let mut deadline = start;
@@ -178,15 +208,31 @@ impl RobotServer {
             let brakes = (0..dof).filter(|&i| st.brake_engaged[i]).fold(0u32, |b, i| b | 1 << i);
             let packet = StatePacket { sequence, time: st.time, position: m.position, velocity: m.velocity, brakes };
             s.last_state = sequence;
-            let drop = self.config.drop > 0.0 && ((rng.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64) < self.config.drop;
+            let mut chance = |p: f64| p > 0.0 && ((rng.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64) < p;
+            let drop = chance(self.config.drop);
+            let delay = !drop && chance(self.config.delay);
+            // the held packets due by now go first, oldest first
+            let now = Instant::now();
+            if let Some(peer) = s.peer {
+                held.release(now, |bytes| match self.socket.send_to(bytes, peer) {
+                    Ok(_) => s.report.states_sent += 1,
+                    Err(_) => s.report.send_errors += 1,
+                });
+            }
             match s.peer {
                 _ if drop => s.report.states_dropped += 1,
                 None => s.report.states_unaddressed += 1,
                 Some(peer) => match packet.encode(&mut tx) {
-                    Ok(n) => match self.socket.send_to(&tx[..n], peer) {
-                        Ok(_) => s.report.states_sent += 1,
-                        Err(_) => s.report.send_errors += 1,
-                    },
+                    Ok(n) if delay && held.hold(now + self.config.delay_by, &tx[..n]) => s.report.states_delayed += 1,
+                    Ok(n) => {
+                        if delay {
+                            s.report.delay_overflows += 1;
+                        }
+                        match self.socket.send_to(&tx[..n], peer) {
+                            Ok(_) => s.report.states_sent += 1,
+                            Err(_) => s.report.send_errors += 1,
+                        }
+                    }
                     // a sensor reading not finite: nothing a controller could use
                     Err(_) => s.report.send_errors += 1,
                 },
@@ -254,6 +300,7 @@ impl RobotServer {
         }
         let st = self.plant.state();
         let mut r = s.report;
+        r.delayed_unsent = held.len() as u64;
         r.period = self.period.as_secs_f64();
         r.brakes_engaged = st.brake_engaged[..dof].iter().any(|b| *b);
         r.elapsed = start.elapsed().as_secs_f64();
@@ -261,6 +308,51 @@ impl RobotServer {
         r.peer = s.peer.map(|p| p.to_string());
         r.position = st.q[..dof].to_vec();
         Ok(r)
+    }
+}
+
+/// The state packets held back by the delay injection: a fixed ring, oldest first, each with
+/// the instant it is due (no allocation in the loop).
+struct Held {
+    slots: [(Instant, usize, [u8; MAX_STATE_SIZE]); DELAY_SLOTS],
+    first: usize,
+    len: usize,
+}
+
+impl Held {
+    fn new() -> Self {
+        Self { slots: [(Instant::now(), 0, [0u8; MAX_STATE_SIZE]); DELAY_SLOTS], first: 0, len: 0 }
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Hold `bytes` until `due`; false when every slot is taken. The delay is the same for
+    /// every packet, so the ring stays in order of due time.
+    fn hold(&mut self, due: Instant, bytes: &[u8]) -> bool {
+        if self.len == DELAY_SLOTS || bytes.len() > MAX_STATE_SIZE {
+            return false;
+        }
+        let slot = &mut self.slots[(self.first + self.len) % DELAY_SLOTS];
+        slot.0 = due;
+        slot.1 = bytes.len();
+        slot.2[..bytes.len()].copy_from_slice(bytes);
+        self.len += 1;
+        true
+    }
+
+    /// Hand every packet due by `now` to `send`, oldest first.
+    fn release(&mut self, now: Instant, mut send: impl FnMut(&[u8])) {
+        while self.len > 0 {
+            let (due, n, ref bytes) = self.slots[self.first];
+            if due > now {
+                break;
+            }
+            send(&bytes[..n]);
+            self.first = (self.first + 1) % DELAY_SLOTS;
+            self.len -= 1;
+        }
     }
 }
 
@@ -281,6 +373,9 @@ impl Session {
             periods: 0,
             states_sent: 0,
             states_dropped: 0,
+            states_delayed: 0,
+            delayed_unsent: 0,
+            delay_overflows: 0,
             states_unaddressed: 0,
             send_errors: 0,
             torques_applied: 0,
