@@ -9,7 +9,11 @@
 //! controller stops sending, as a killed one would, and the table gives how long after the last
 //! torque packet the robot's watchdog (the default, 20 ms) engaged the brakes.
 //!
-//! `cargo run --release -p armctl --example net_loopback [SECONDS] [PERIOD]`
+//! `cargo run --release -p armctl --example net_loopback [SECONDS] [PERIOD] [PRIORITY]`
+//!
+//! PRIORITY (Linux, root or `CAP_SYS_NICE`): run the robot's thread and the controller's under
+//! `SCHED_FIFO` at that priority, as both would run on real hardware; without it a busy or
+//! virtual machine's scheduling stalls show as late packets and stale-measurement faults.
 
 use armctl::arm::ArmModel;
 use armctl::control::{ControlState, Controller, ControllerConfig, EventKind};
@@ -30,14 +34,34 @@ struct Run {
     arrived: u64,
 }
 
-fn run(seconds: f64, period: f64, drop: f64, delay: f64) -> Result<Run, Box<dyn std::error::Error>> {
+/// The calling thread under `SCHED_FIFO` at `priority`, or a message why not.
+fn fifo(priority: Option<i32>) -> Result<(), String> {
+    let Some(p) = priority else { return Ok(()) };
+    #[cfg(target_os = "linux")]
+    {
+        let param = libc::sched_param { sched_priority: p };
+        // SAFETY: a plain system call on the calling thread with a valid parameter.
+        if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } != 0 {
+            return Err(format!("SCHED_FIFO {p}: {}", std::io::Error::last_os_error()));
+        }
+        Ok(())
+    }
+    #[cfg(not(target_os = "linux"))]
+    Err(format!("SCHED_FIFO {p}: only on Linux"))
+}
+
+fn run(seconds: f64, period: f64, drop: f64, delay: f64, priority: Option<i32>) -> Result<Run, Box<dyn std::error::Error>> {
     let arm = ArmModel::vicarm();
     let plant = Plant::new(arm.clone(), PlantConfig { dt: period, ..PlantConfig::default() }, 7)?;
     let mut server = RobotServer::bind(plant, "127.0.0.1:0".parse()?, RobotConfig { drop, delay, delay_by: Duration::from_secs_f64(3.0 * period), seed: 3, ..RobotConfig::default() })?;
     let addr = server.local_addr()?;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
-    let thread = std::thread::spawn(move || server.run(&flag));
+    let thread = std::thread::spawn(move || -> Result<RobotReport, String> {
+        fifo(priority)?;
+        server.run(&flag).map_err(|e| e.to_string())
+    });
+    fifo(priority)?;
     let mut net = NetworkRobotConfig::new(6, addr).with_period(Duration::from_secs_f64(period));
     net.lost_after = 1000;
     let mut robot = NetworkRobot::connect(net)?;
@@ -91,11 +115,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60.0);
     let period: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-3);
-    println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller", 1e3 * period);
+    let priority: Option<i32> = args.next().map(|s| s.parse()).transpose()?;
+    let scheduling = priority.map_or("normal scheduling".to_string(), |p| format!("both threads SCHED_FIFO {p}"));
+    println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller, {scheduling}", 1e3 * period);
     println!("| drop / delay | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | unaccounted | moves asked / arrived | controller faults | watchdog after the last torque |");
     println!("|--------------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------|-----------------------|-------------------|-------------------------------|");
     for (drop, delay) in [(0.0, 0.0), (0.01, 0.0), (0.0, 0.01)] {
-        let r = run(seconds, period, drop, delay)?;
+        let r = run(seconds, period, drop, delay, priority)?;
         // each tick's read either took a fresh packet (received, less those a newer one replaced
         // in the same read, less the one `connect` took) or counted a timeout: a tick in neither
         // went unnoticed
