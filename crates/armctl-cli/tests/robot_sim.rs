@@ -1,6 +1,6 @@
 //! `armctl robot-sim` as its own process, driven over 127.0.0.1 by a `Controller` fed by a
-//! `NetworkRobot` in the test: a controller that stops sending is braked by the robot's
-//! watchdog; a robot that is killed makes the controller fault on stale measurements and the
+//! `NetworkRobot`: a controller process that is killed is braked by the robot's watchdog; a
+//! robot that is killed makes the controller (in the test) fault on stale measurements and the
 //! link report itself lost.
 //!
 //! Judged by outcomes; the only time bounds are generous ones, named where they are used.
@@ -70,40 +70,74 @@ fn wait(child: &mut Child, cap: Duration) -> std::process::ExitStatus {
     }
 }
 
-/// A controller that drives the robot (a PUMA 560 at rest, held) for 0.5 s and then stops
-/// sending (as one killed would): the robot's report says its watchdog engaged the brakes
-/// once, at least the watchdog time less a period after the last torque packet and at most the
-/// watchdog time plus 100 ms of scheduling slack, and that every torque packet sent was applied.
-/// The watchdog is 100 ms here, not the default 20 ms, so that the test's own process being
-/// held back by a busy machine does not trip it while it drives (`net_loop` tests the
-/// default). Catches a watchdog that never trips, trips early, or is reset by nothing; a
-/// report that does not say when.
+/// The environment variable that makes [`controller_process`] a controller: the robot's address.
+const CONTROLLER_FOR: &str = "ARMCTL_TEST_CONTROLLER_FOR";
+
+/// Not a test: the body of the controller process that
+/// [`a_killed_controller_process_is_braked_by_the_watchdog`] starts (this test binary run
+/// again with `--ignored --exact` and [`CONTROLLER_FOR`] set) and kills. It drives the robot
+/// holding a PUMA 560 at rest, printing `driving` once it has sent a hundred torque packets,
+/// for at most 30 s.
 #[test]
-fn a_controller_that_stops_sending_is_braked_by_the_watchdog() {
-    let report = std::env::temp_dir().join(format!("armctl-robot-sim-{}.json", std::process::id()));
-    let _ = std::fs::remove_file(&report);
-    let (mut child, addr) = robot_sim(&["--arm", "puma560", "--watchdog", "0.1", "--duration", "3", "--report", report.to_str().unwrap()]);
-    let mut robot = link(addr);
+#[ignore = "the body of a child process, run by a_killed_controller_process_is_braked_by_the_watchdog"]
+fn controller_process() {
+    let Ok(addr) = std::env::var(CONTROLLER_FOR) else { return };
+    let mut robot = link(addr.parse().unwrap());
     let mut ctl = controller(ArmModel::puma560());
     let began = Instant::now();
-    let mut ticks = 0;
-    while began.elapsed() < Duration::from_millis(500) {
+    let mut said = false;
+    while began.elapsed() < Duration::from_secs(30) {
         tick(&mut robot, &mut ctl).unwrap();
-        ticks += 1;
+        if !said && robot.stats().sent >= 100 {
+            println!("driving");
+            said = true;
+        }
     }
-    assert!(!robot.brakes_engaged(), "the brakes released while torques came");
-    let sent = robot.stats().sent;
-    drop(robot);
-    let status = wait(&mut child, Duration::from_secs(20));
+}
+
+/// A controller process killed (SIGKILL) while it holds the robot (a PUMA 560, at rest): the
+/// robot's report says its watchdog engaged the brakes once, at least the watchdog time less a
+/// period after the last torque packet and at most the watchdog time plus 100 ms of
+/// scheduling slack, after the brakes had been released by the controller's first packets.
+/// The watchdog is 100 ms here, not the default 20 ms, so that the controller process being
+/// held back by a busy machine does not trip it while it drives (`net_loop` and the
+/// `net_loopback` example measure the default). Catches a watchdog that never trips, trips
+/// early, or is reset by nothing; a report that does not say when.
+#[test]
+fn a_killed_controller_process_is_braked_by_the_watchdog() {
+    let report = std::env::temp_dir().join(format!("armctl-robot-sim-{}.json", std::process::id()));
+    let _ = std::fs::remove_file(&report);
+    let (mut robot, addr) = robot_sim(&["--arm", "puma560", "--watchdog", "0.1", "--duration", "4", "--report", report.to_str().unwrap()]);
+    let mut controller = Command::new(std::env::current_exe().unwrap())
+        .args(["--ignored", "--exact", "controller_process", "--nocapture", "--test-threads", "1"])
+        .env(CONTROLLER_FOR, addr.to_string())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the test binary runs again");
+    // wait until it drives (its first hundred packets sent), then kill it
+    let mut out = BufReader::new(controller.stdout.take().unwrap());
+    let mut line = String::new();
+    while !line.contains("driving") {
+        line.clear();
+        assert!(out.read_line(&mut line).unwrap() > 0, "the controller process ended before it drove");
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    assert!(controller.try_wait().unwrap().is_none(), "the controller process ended by itself");
+    controller.kill().unwrap();
+    let killed = controller.wait().unwrap();
+    assert!(!killed.success(), "{killed}");
+    let status = wait(&mut robot, Duration::from_secs(20));
     assert!(status.success(), "{status}");
     let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(r["watchdog_trips"], 1, "{r}");
     assert_eq!(r["brakes_engaged"], true, "{r}");
-    assert_eq!(r["torques_applied"].as_u64().unwrap(), sent, "every torque packet sent was applied: {r}");
+    assert!(r["first_torque_at"].is_f64(), "the controller's packets released the brakes: {r}");
+    assert!(r["torques_applied"].as_u64().unwrap() >= 100, "{r}");
     let gap = r["watchdog_engaged_at"].as_f64().unwrap() - r["last_torque_at"].as_f64().unwrap();
     assert!(gap >= 0.1 - 0.001, "engaged {gap} s after the last torque packet, a period before the watchdog time");
     assert!(gap <= 0.1 + 0.1, "engaged {gap} s after the last torque packet");
-    eprintln!("{ticks} ticks; the watchdog engaged {:.1} ms after the last torque packet; controller {:?}", 1e3 * gap, ctl.state());
+    eprintln!("controller killed ({killed}); the watchdog engaged {:.1} ms after its last torque packet", 1e3 * gap);
     let _ = std::fs::remove_file(&report);
 }
 
