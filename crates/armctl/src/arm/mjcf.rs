@@ -406,7 +406,7 @@ fn pose_attrs(p: &Isometry3<f64>) -> String {
 }
 
 /// Text escaped for an XML attribute value (in double quotes).
-fn escape(s: &str) -> String {
+pub(super) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

@@ -15,6 +15,7 @@
 //! model with the same kinematics, masses and limits. The model's other named frames
 //! ([`ArmModel::frames`]) are not written.
 
+use super::mjcf::escape;
 use super::model::{ArmModel, JointKind};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use std::fmt::Write;
@@ -28,22 +29,6 @@ pub const FLANGE_LINK: &str = "flange";
 /// Name of the link joint `joint` (0-based) moves: `link_0`, `link_1`, ...
 pub fn link_name(joint: usize) -> String {
     format!("link_{joint}")
-}
-
-/// XML text with `&`, `<`, `>`, `"` and `'` escaped (for names in attributes).
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 /// Roll, pitch, yaw (rad) of `r` as URDF defines them (`Rz(yaw)·Ry(pitch)·Rx(roll)`), to
