@@ -33,12 +33,17 @@ fn config() -> ControllerConfig {
 
 fn rust(cr: &mut Criterion) {
     let mut c = Controller::new(ArmModel::vicarm(), config()).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &HOME, &[0.0; 6]).unwrap()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &HOME, &[0.0; 6]).unwrap())
+        .unwrap();
     let mut t = 0.0;
     cr.bench_function("update, Rust", |b| {
         b.iter(|| {
             if matches!(c.state(), ControlState::Holding | ControlState::Idle) {
-                let back = if c.reference()[0].position > HOME[0] + 0.25 { HOME } else { far() };
+                let back = if c.reference()[0].position > HOME[0] + 0.25 {
+                    HOME
+                } else {
+                    far()
+                };
                 c.move_to(&back, None).unwrap();
             }
             t += 1e-3;
@@ -54,8 +59,14 @@ fn c_abi(cr: &mut Criterion) {
     let (mut arm, mut ctl) = (null_mut(), null_mut());
     let mut cfg = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
     unsafe {
-        assert_eq!(armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm), ArmctlStatus::Ok);
-        assert_eq!(armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()), ArmctlStatus::Ok);
+        assert_eq!(
+            armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm),
+            ArmctlStatus::Ok
+        );
+        assert_eq!(
+            armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()),
+            ArmctlStatus::Ok
+        );
     }
     let mut cfg = unsafe { cfg.assume_init() };
     cfg.has_max_velocity = true;
@@ -63,7 +74,19 @@ fn c_abi(cr: &mut Criterion) {
     let (mut q, mut qd, mut qdd, mut tau) = ([0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
     unsafe {
         assert_eq!(armctl_controller_new(arm, &cfg, &mut ctl), ArmctlStatus::Ok);
-        assert_eq!(armctl_controller_update(ctl, 0.0, 0.0, HOME.as_ptr(), qd.as_ptr(), 6, tau.as_mut_ptr(), 6), ArmctlStatus::Ok);
+        assert_eq!(
+            armctl_controller_update(
+                ctl,
+                0.0,
+                0.0,
+                HOME.as_ptr(),
+                qd.as_ptr(),
+                6,
+                tau.as_mut_ptr(),
+                6
+            ),
+            ArmctlStatus::Ok
+        );
     }
     let mut t = 0.0;
     let mut state = ArmctlControlState::Idle;
@@ -71,12 +94,24 @@ fn c_abi(cr: &mut Criterion) {
         b.iter(|| unsafe {
             armctl_controller_state(ctl, &mut state);
             armctl_controller_reference(ctl, q.as_mut_ptr(), qd.as_mut_ptr(), qdd.as_mut_ptr(), 6);
-            if matches!(state, ArmctlControlState::Holding | ArmctlControlState::Idle) {
+            if matches!(
+                state,
+                ArmctlControlState::Holding | ArmctlControlState::Idle
+            ) {
                 let back = if q[0] > HOME[0] + 0.25 { HOME } else { far() };
                 armctl_controller_move_to(ctl, back.as_ptr(), null(), 6, null_mut());
             }
             t += 1e-3;
-            black_box(armctl_controller_update(ctl, t, t, q.as_ptr(), qd.as_ptr(), 6, tau.as_mut_ptr(), 6));
+            black_box(armctl_controller_update(
+                ctl,
+                t,
+                t,
+                q.as_ptr(),
+                qd.as_ptr(),
+                6,
+                tau.as_mut_ptr(),
+                6,
+            ));
             black_box(&tau);
         })
     });
@@ -96,15 +131,31 @@ fn hold(cr: &mut Criterion) {
     cr.bench_function("update alone (holding), Rust", |b| {
         b.iter(|| {
             t += 1e-3;
-            black_box(c.update(t, &Measurement::new(t, black_box(&HOME), black_box(&zero)).unwrap()).unwrap())
+            black_box(
+                c.update(
+                    t,
+                    &Measurement::new(t, black_box(&HOME), black_box(&zero)).unwrap(),
+                )
+                .unwrap(),
+            )
         })
     });
-    assert!(matches!(c.state(), ControlState::Holding | ControlState::Idle), "{:?}", c.state());
+    assert!(
+        matches!(c.state(), ControlState::Holding | ControlState::Idle),
+        "{:?}",
+        c.state()
+    );
     let (mut arm, mut ctl) = (null_mut(), null_mut());
     let mut cfg = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
     unsafe {
-        assert_eq!(armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm), ArmctlStatus::Ok);
-        assert_eq!(armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()), ArmctlStatus::Ok);
+        assert_eq!(
+            armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm),
+            ArmctlStatus::Ok
+        );
+        assert_eq!(
+            armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()),
+            ArmctlStatus::Ok
+        );
     }
     let mut cfg = unsafe { cfg.assume_init() };
     cfg.has_max_velocity = true;
@@ -115,14 +166,29 @@ fn hold(cr: &mut Criterion) {
     cr.bench_function("update alone (holding), C ABI", |b| {
         b.iter(|| unsafe {
             t += 1e-3;
-            black_box(armctl_controller_update(ctl, t, t, black_box(&HOME).as_ptr(), black_box(&zero).as_ptr(), 6, tau.as_mut_ptr(), 6));
+            black_box(armctl_controller_update(
+                ctl,
+                t,
+                t,
+                black_box(&HOME).as_ptr(),
+                black_box(&zero).as_ptr(),
+                6,
+                tau.as_mut_ptr(),
+                6,
+            ));
             black_box(&tau);
         })
     });
     let mut state = ArmctlControlState::Fault;
     unsafe {
         armctl_controller_state(ctl, &mut state);
-        assert!(matches!(state, ArmctlControlState::Holding | ArmctlControlState::Idle), "{state:?}");
+        assert!(
+            matches!(
+                state,
+                ArmctlControlState::Holding | ArmctlControlState::Idle
+            ),
+            "{state:?}"
+        );
         armctl_controller_free(ctl);
         armctl_arm_free(arm);
     }

@@ -40,18 +40,41 @@ impl Sides {
         let (mut arm, mut ctl) = (null_mut(), null_mut());
         let mut cfg = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
         unsafe {
-            assert_eq!(armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm), ArmctlStatus::Ok);
-            assert_eq!(armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()), ArmctlStatus::Ok);
-            assert_eq!(armctl_controller_new(arm, cfg.as_ptr(), &mut ctl), ArmctlStatus::Ok);
+            assert_eq!(
+                armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm),
+                ArmctlStatus::Ok
+            );
+            assert_eq!(
+                armctl_controller_config_default(ArmctlPreset::Model as u32, cfg.as_mut_ptr()),
+                ArmctlStatus::Ok
+            );
+            assert_eq!(
+                armctl_controller_new(arm, cfg.as_ptr(), &mut ctl),
+                ArmctlStatus::Ok
+            );
         }
-        Self { rust, arm, ctl, t_rust: 0.0, t_c: 0.0, tau: [0.0; 6], tau_rust: [0.0; 6] }
+        Self {
+            rust,
+            arm,
+            ctl,
+            t_rust: 0.0,
+            t_c: 0.0,
+            tau: [0.0; 6],
+            tau_rust: [0.0; 6],
+        }
     }
 
     fn rust(&mut self, n: u32) {
         for _ in 0..n {
             self.t_rust += 1e-3;
             let t = self.t_rust;
-            let tau = self.rust.update(t, &Measurement::new(t, black_box(&HOME), black_box(&ZERO)).unwrap()).unwrap();
+            let tau = self
+                .rust
+                .update(
+                    t,
+                    &Measurement::new(t, black_box(&HOME), black_box(&ZERO)).unwrap(),
+                )
+                .unwrap();
             self.tau_rust.copy_from_slice(black_box(tau.as_slice()));
         }
     }
@@ -60,19 +83,47 @@ impl Sides {
         for _ in 0..n {
             self.t_c += 1e-3;
             let t = self.t_c;
-            let s = unsafe { armctl_controller_update(self.ctl, t, t, black_box(&HOME).as_ptr(), black_box(&ZERO).as_ptr(), 6, self.tau.as_mut_ptr(), 6) };
+            let s = unsafe {
+                armctl_controller_update(
+                    self.ctl,
+                    t,
+                    t,
+                    black_box(&HOME).as_ptr(),
+                    black_box(&ZERO).as_ptr(),
+                    6,
+                    self.tau.as_mut_ptr(),
+                    6,
+                )
+            };
             black_box((s, &self.tau));
         }
     }
 
     /// Both controllers still holding, and their torques the same bits (the same computation).
     fn check(&mut self) {
-        assert!(matches!(self.rust.state(), ControlState::Holding | ControlState::Idle), "{:?}", self.rust.state());
+        assert!(
+            matches!(
+                self.rust.state(),
+                ControlState::Holding | ControlState::Idle
+            ),
+            "{:?}",
+            self.rust.state()
+        );
         let mut state = ArmctlControlState::Fault;
         unsafe { armctl_controller_state(self.ctl, &mut state) };
-        assert!(matches!(state, ArmctlControlState::Holding | ArmctlControlState::Idle), "{state:?}");
+        assert!(
+            matches!(
+                state,
+                ArmctlControlState::Holding | ArmctlControlState::Idle
+            ),
+            "{state:?}"
+        );
         if self.t_rust == self.t_c {
-            assert_eq!(self.tau_rust.map(f64::to_bits), self.tau.map(f64::to_bits), "the two sides computed different torques");
+            assert_eq!(
+                self.tau_rust.map(f64::to_bits),
+                self.tau.map(f64::to_bits),
+                "the two sides computed different torques"
+            );
         }
     }
 }
@@ -115,7 +166,11 @@ fn main() {
     // warm both up
     sides.rust(10 * batch);
     sides.c(10 * batch);
-    let (mut rust, mut c, mut diff) = (Vec::with_capacity(rounds), Vec::with_capacity(rounds), Vec::with_capacity(rounds));
+    let (mut rust, mut c, mut diff) = (
+        Vec::with_capacity(rounds),
+        Vec::with_capacity(rounds),
+        Vec::with_capacity(rounds),
+    );
     for k in 0..rounds {
         let time = |side: &mut Sides, which: bool| {
             let began = Instant::now();
@@ -144,6 +199,14 @@ fn main() {
     println!("| side | median ns |");
     println!("|---|---:|");
     println!("| Controller::update (Rust) | {:.1} |", median(&mut rust));
-    println!("| armctl_controller_update (C ABI) | {:.1} |", median(&mut c));
-    println!("| C ABI − Rust, median of the rounds' differences | {:.1} (IQR {:.1} … {:.1}) |", median(&mut diff), q1, q3);
+    println!(
+        "| armctl_controller_update (C ABI) | {:.1} |",
+        median(&mut c)
+    );
+    println!(
+        "| C ABI − Rust, median of the rounds' differences | {:.1} (IQR {:.1} … {:.1}) |",
+        median(&mut diff),
+        q1,
+        q3
+    );
 }

@@ -1,6 +1,8 @@
 //! The arm: a built-in model by name, or a URDF (a file or its text) for the chain to a tip link.
 
-use crate::{fail, free_handle, guard, joints, new_handle, reference, text, write_out, ArmctlStatus, Failure};
+use crate::{
+    fail, free_handle, guard, joints, new_handle, reference, text, write_out, ArmctlStatus, Failure,
+};
 use armctl::arm::{flange_pose, ArmModel, ModelError};
 use std::ffi::c_char;
 
@@ -30,13 +32,24 @@ fn model_failure(e: ModelError) -> Failure {
 /// A built-in arm by `name`: `"vicarm"` (the paper's arm), `"puma560"`, `"puma560_modified"` or
 /// `"stanford"`. Into `*out`; null there on failure.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_arm_builtin(name: *const c_char, out: *mut *mut ArmctlArm) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_arm_builtin(
+    name: *const c_char,
+    out: *mut *mut ArmctlArm,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let name = text(name, "name")?;
             builtin(name)
                 .map(|model| ArmctlArm { model })
-                .ok_or_else(|| fail(ArmctlStatus::InvalidArgument, format_args!("no built-in arm '{name}'; the built-in arms: {}", BUILTIN.join(", "))))
+                .ok_or_else(|| {
+                    fail(
+                        ArmctlStatus::InvalidArgument,
+                        format_args!(
+                            "no built-in arm '{name}'; the built-in arms: {}",
+                            BUILTIN.join(", ")
+                        ),
+                    )
+                })
         })
     })
 }
@@ -45,13 +58,28 @@ pub unsafe extern "C" fn armctl_arm_builtin(name: *const c_char, out: *mut *mut 
 /// tree's single leaf). A file that cannot be read is `ARMCTL_STATUS_FILE_ERROR`, a URDF that does
 /// not parse or gives no chain `ARMCTL_STATUS_MODEL_ERROR`. Into `*out`; null there on failure.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_arm_from_urdf_file(path: *const c_char, tip_link: *const c_char, out: *mut *mut ArmctlArm) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_arm_from_urdf_file(
+    path: *const c_char,
+    tip_link: *const c_char,
+    out: *mut *mut ArmctlArm,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let path = text(path, "path")?;
-            let tip = if tip_link.is_null() { None } else { Some(text(tip_link, "tip_link")?) };
-            let xml = std::fs::read_to_string(path).map_err(|e| fail(ArmctlStatus::FileError, format_args!("{path}: cannot read: {e}")))?;
-            ArmModel::from_urdf_str_with_tip(&xml, tip).map(|model| ArmctlArm { model }).map_err(model_failure)
+            let tip = if tip_link.is_null() {
+                None
+            } else {
+                Some(text(tip_link, "tip_link")?)
+            };
+            let xml = std::fs::read_to_string(path).map_err(|e| {
+                fail(
+                    ArmctlStatus::FileError,
+                    format_args!("{path}: cannot read: {e}"),
+                )
+            })?;
+            ArmModel::from_urdf_str_with_tip(&xml, tip)
+                .map(|model| ArmctlArm { model })
+                .map_err(model_failure)
         })
     })
 }
@@ -59,12 +87,22 @@ pub unsafe extern "C" fn armctl_arm_from_urdf_file(path: *const c_char, tip_link
 /// An arm from URDF text `xml`, for the chain from the root to `tip_link` (null: the tree's
 /// single leaf). Into `*out`; null there on failure.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_arm_from_urdf_string(xml: *const c_char, tip_link: *const c_char, out: *mut *mut ArmctlArm) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_arm_from_urdf_string(
+    xml: *const c_char,
+    tip_link: *const c_char,
+    out: *mut *mut ArmctlArm,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let xml = text(xml, "xml")?;
-            let tip = if tip_link.is_null() { None } else { Some(text(tip_link, "tip_link")?) };
-            ArmModel::from_urdf_str_with_tip(xml, tip).map(|model| ArmctlArm { model }).map_err(model_failure)
+            let tip = if tip_link.is_null() {
+                None
+            } else {
+                Some(text(tip_link, "tip_link")?)
+            };
+            ArmModel::from_urdf_str_with_tip(xml, tip)
+                .map(|model| ArmctlArm { model })
+                .map_err(model_failure)
         })
     })
 }
@@ -87,7 +125,12 @@ pub unsafe extern "C" fn armctl_arm_dof(arm: *const ArmctlArm, dof: *mut usize) 
 /// Each joint's position range into `min` and `max` (rad, m for a prismatic joint), `len` entries
 /// each, the joint count.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_arm_joint_range(arm: *const ArmctlArm, min: *mut f64, max: *mut f64, len: usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_arm_joint_range(
+    arm: *const ArmctlArm,
+    min: *mut f64,
+    max: *mut f64,
+    len: usize,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let arm = reference(arm, "arm")?;
         let n = arm.model.dof();
@@ -105,14 +148,21 @@ pub unsafe extern "C" fn armctl_arm_joint_range(arm: *const ArmctlArm, min: *mut
 /// a homogeneous 4×4 matrix into `pose`, row-major (rotation, and translation in m in the last
 /// column).
 #[no_mangle]
-pub unsafe extern "C" fn armctl_arm_flange_pose(arm: *const ArmctlArm, position: *const f64, len: usize, pose: *mut f64) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_arm_flange_pose(
+    arm: *const ArmctlArm,
+    position: *const f64,
+    len: usize,
+    pose: *mut f64,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let arm = reference(arm, "arm")?;
         let q = joints(position, len, arm.model.dof(), "position")?;
         if pose.is_null() {
             return Err(fail(ArmctlStatus::NullArgument, "pose is null"));
         }
-        let m = flange_pose(&arm.model, q).map_err(|e| fail(ArmctlStatus::InvalidArgument, e))?.to_homogeneous();
+        let m = flange_pose(&arm.model, q)
+            .map_err(|e| fail(ArmctlStatus::InvalidArgument, e))?
+            .to_homogeneous();
         let pose = std::slice::from_raw_parts_mut(pose, 16);
         for r in 0..4 {
             for c in 0..4 {

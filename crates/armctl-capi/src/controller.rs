@@ -1,10 +1,16 @@
 //! The controller: its configuration a plain struct, its tick allocation-free, its events read one
 //! at a time into a plain struct.
 
-use crate::plan::ArmctlTrajectory;
-use crate::{fail, free_handle, guard, joints, joints_mut, new_handle, reference, reference_mut, write_out, ArmctlStatus, Failure, FixedText, ARMCTL_MAX_DOF};
 use crate::arm::ArmctlArm;
-use armctl::control::{ControlError, ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason, EVENT_CAPACITY};
+use crate::plan::ArmctlTrajectory;
+use crate::{
+    fail, free_handle, guard, joints, joints_mut, new_handle, reference, reference_mut, write_out,
+    ArmctlStatus, Failure, FixedText, ARMCTL_MAX_DOF,
+};
+use armctl::control::{
+    ControlError, ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason,
+    EVENT_CAPACITY,
+};
 use armctl::signals::Measurement;
 use std::ffi::{c_char, CStr};
 use std::fmt::Write;
@@ -155,7 +161,10 @@ const CAUSES: [&CStr; 15] = [
 
 fn cause_name(reason: &FaultReason) -> &'static CStr {
     let name = reason.name();
-    FaultReason::NAMES.iter().position(|n| *n == name).map_or(c"unknown", |k| CAUSES[k])
+    FaultReason::NAMES
+        .iter()
+        .position(|n| *n == name)
+        .map_or(c"unknown", |k| CAUSES[k])
 }
 
 fn control_failure(e: ControlError) -> Failure {
@@ -164,7 +173,10 @@ fn control_failure(e: ControlError) -> Failure {
 
 /// Fill `*config` with `preset`'s defaults (an `ArmctlPreset` value): every limit from the model.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_config_default(preset: u32, config: *mut ArmctlControllerConfig) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_config_default(
+    preset: u32,
+    config: *mut ArmctlControllerConfig,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let rust = preset_config(preset)?;
         let z = [0.0; ARMCTL_MAX_DOF];
@@ -191,7 +203,10 @@ fn preset_config(preset: u32) -> Result<ControllerConfig, Failure> {
     match preset {
         0 => Ok(ControllerConfig::model()),
         1 => Ok(ControllerConfig::paper()),
-        v => Err(fail(ArmctlStatus::InvalidArgument, format_args!("preset = {v} names no preset (0: model, 1: paper)"))),
+        v => Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("preset = {v} names no preset (0: model, 1: paper)"),
+        )),
     }
 }
 
@@ -210,7 +225,11 @@ fn rust_config(c: &ArmctlControllerConfig, n: usize) -> Result<ControllerConfig,
 /// `*out` (null there on failure). A setting out of range is `ARMCTL_STATUS_CONTROL_ERROR` naming
 /// the joint and the setting.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_new(arm: *const ArmctlArm, config: *const ArmctlControllerConfig, out: *mut *mut ArmctlController) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_new(
+    arm: *const ArmctlArm,
+    config: *const ArmctlControllerConfig,
+    out: *mut *mut ArmctlController,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let arm = reference(arm, "arm")?;
@@ -219,7 +238,12 @@ pub unsafe extern "C" fn armctl_controller_new(arm: *const ArmctlArm, config: *c
                 None => ControllerConfig::model(),
             };
             let ctl = Controller::new(arm.model.clone(), config).map_err(control_failure)?;
-            Ok(ArmctlController { ctl, pending: Vec::with_capacity(EVENT_CAPACITY), next: 0, fault: None })
+            Ok(ArmctlController {
+                ctl,
+                pending: Vec::with_capacity(EVENT_CAPACITY),
+                next: 0,
+                fault: None,
+            })
         })
     })
 }
@@ -232,13 +256,19 @@ pub unsafe extern "C" fn armctl_controller_free(controller: *mut ArmctlControlle
 
 /// The controller's joint count into `*dof`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_dof(controller: *const ArmctlController, dof: *mut usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_dof(
+    controller: *const ArmctlController,
+    dof: *mut usize,
+) -> ArmctlStatus {
     guard(|| unsafe { write_out(dof, "dof", reference(controller, "controller")?.ctl.dof()) })
 }
 
 /// The controller's period into `*dt`, s.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_dt(controller: *const ArmctlController, dt: *mut f64) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_dt(
+    controller: *const ArmctlController,
+    dt: *mut f64,
+) -> ArmctlStatus {
     guard(|| unsafe { write_out(dt, "dt", reference(controller, "controller")?.ctl.dt()) })
 }
 
@@ -257,7 +287,11 @@ pub unsafe extern "C" fn armctl_controller_move_to(
         let c = reference_mut(controller, "controller")?;
         let n = c.ctl.dof();
         let position = joints(position, len, n, "position")?;
-        let velocity = if velocity.is_null() { None } else { Some(joints(velocity, len, n, "velocity")?) };
+        let velocity = if velocity.is_null() {
+            None
+        } else {
+            Some(joints(velocity, len, n, "velocity")?)
+        };
         let accepted = c.ctl.move_to(position, velocity).map_err(control_failure)?;
         if let Some(id) = move_id.as_mut() {
             *id = accepted.id;
@@ -269,13 +303,22 @@ pub unsafe extern "C" fn armctl_controller_move_to(
 /// A pose from a row-major homogeneous 4×4 matrix (translation m in the last column): refused
 /// unless every entry is finite, the rotation is orthonormal with determinant +1 to 1e-9 and the
 /// last row is (0, 0, 0, 1) — never silently made into the nearest rotation.
-pub(crate) fn pose_from(m: &[f64], name: &str) -> Result<armctl::nalgebra::Isometry3<f64>, Failure> {
+pub(crate) fn pose_from(
+    m: &[f64],
+    name: &str,
+) -> Result<armctl::nalgebra::Isometry3<f64>, Failure> {
     use armctl::nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
     if let Some(k) = m.iter().position(|v| !v.is_finite()) {
-        return Err(fail(ArmctlStatus::InvalidArgument, format_args!("{name}[{k}] = {} is not a finite number", m[k])));
+        return Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("{name}[{k}] = {} is not a finite number", m[k]),
+        ));
     }
     if m[12..16] != [0.0, 0.0, 0.0, 1.0] {
-        return Err(fail(ArmctlStatus::InvalidArgument, format_args!("{name}'s last row is {:?}, not [0, 0, 0, 1]", &m[12..16])));
+        return Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("{name}'s last row is {:?}, not [0, 0, 0, 1]", &m[12..16]),
+        ));
     }
     let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
     let off = (r.transpose() * r - Matrix3::identity()).abs().max();
@@ -286,7 +329,10 @@ pub(crate) fn pose_from(m: &[f64], name: &str) -> Result<armctl::nalgebra::Isome
         ));
     }
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-    Ok(Isometry3::from_parts(Translation3::new(m[3], m[7], m[11]), rotation))
+    Ok(Isometry3::from_parts(
+        Translation3::new(m[3], m[7], m[11]),
+        rotation,
+    ))
 }
 
 /// Queue a move of the flange — or of the named `frame` (a URDF's `"tool0"`, …; null: the
@@ -295,7 +341,12 @@ pub(crate) fn pose_from(m: &[f64], name: &str) -> Result<armctl::nalgebra::Isome
 /// closed form's nearest solution where the arm has a spherical wrist). The move's id into
 /// `*move_id` (null: not wanted). A pose out of reach is `ARMCTL_STATUS_CONTROL_ERROR`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_move_to_pose(controller: *mut ArmctlController, pose: *const f64, frame: *const c_char, move_id: *mut u32) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_move_to_pose(
+    controller: *mut ArmctlController,
+    pose: *const f64,
+    frame: *const c_char,
+    move_id: *mut u32,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let c = reference_mut(controller, "controller")?;
         let m = joints(pose, 16, 16, "pose")?;
@@ -341,7 +392,8 @@ pub unsafe extern "C" fn armctl_controller_update(
         let position = joints(position, len, n, "position")?;
         let velocity = joints(velocity, len, n, "velocity")?;
         let torque = joints_mut(torque, torque_len, n, "torque")?;
-        let m = Measurement::new(measured_at, position, velocity).map_err(|e| fail(ArmctlStatus::BadLength, e))?;
+        let m = Measurement::new(measured_at, position, velocity)
+            .map_err(|e| fail(ArmctlStatus::BadLength, e))?;
         let was_fault = c.ctl.state() == ControlState::Fault;
         let out = c.ctl.update(t, &m).map_err(control_failure)?;
         torque.copy_from_slice(out.as_slice());
@@ -351,12 +403,31 @@ pub unsafe extern "C" fn armctl_controller_update(
         }
         if !was_fault || c.fault.is_none() {
             // the fault's event is still in the controller's ring, or already taken
-            let ring = c.ctl.events().filter_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None }).last();
-            let taken = c.pending.iter().rev().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None });
+            let ring = c
+                .ctl
+                .events()
+                .filter_map(|e| {
+                    if let EventKind::Fault { reason } = e.kind {
+                        Some(reason)
+                    } else {
+                        None
+                    }
+                })
+                .last();
+            let taken = c.pending.iter().rev().find_map(|e| {
+                if let EventKind::Fault { reason } = e.kind {
+                    Some(reason)
+                } else {
+                    None
+                }
+            });
             c.fault = ring.or(taken);
         }
         Err(match &c.fault {
-            Some(reason) => fail(ArmctlStatus::Fault, format_args!("the controller is in fault ({}): {reason}", reason.name())),
+            Some(reason) => fail(
+                ArmctlStatus::Fault,
+                format_args!("the controller is in fault ({}): {reason}", reason.name()),
+            ),
             None => fail(ArmctlStatus::Fault, "the controller is in fault"),
         })
     })
@@ -364,7 +435,10 @@ pub unsafe extern "C" fn armctl_controller_update(
 
 /// The controller's state into `*state`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_state(controller: *const ArmctlController, state: *mut ArmctlControlState) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_state(
+    controller: *const ArmctlController,
+    state: *mut ArmctlControlState,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let s = match reference(controller, "controller")?.ctl.state() {
             ControlState::Idle => ArmctlControlState::Idle,
@@ -380,7 +454,9 @@ pub unsafe extern "C" fn armctl_controller_state(controller: *const ArmctlContro
 /// Clear a fault: the queue forgotten, the controller holds where the arm is (no effect outside a
 /// fault).
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_clear_fault(controller: *mut ArmctlController) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_clear_fault(
+    controller: *mut ArmctlController,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let c = reference_mut(controller, "controller")?;
         c.ctl.clear_fault();
@@ -391,14 +467,32 @@ pub unsafe extern "C" fn armctl_controller_clear_fault(controller: *mut ArmctlCo
 
 /// Whether the controller asks for the brakes (its readings cannot be trusted) into `*engage`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_wants_brakes(controller: *const ArmctlController, engage: *mut bool) -> ArmctlStatus {
-    guard(|| unsafe { write_out(engage, "engage", reference(controller, "controller")?.ctl.wants_brakes()) })
+pub unsafe extern "C" fn armctl_controller_wants_brakes(
+    controller: *const ArmctlController,
+    engage: *mut bool,
+) -> ArmctlStatus {
+    guard(|| unsafe {
+        write_out(
+            engage,
+            "engage",
+            reference(controller, "controller")?.ctl.wants_brakes(),
+        )
+    })
 }
 
 /// Events overwritten because nobody polled them in time, into `*lost`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_events_lost(controller: *const ArmctlController, lost: *mut u64) -> ArmctlStatus {
-    guard(|| unsafe { write_out(lost, "lost", reference(controller, "controller")?.ctl.events_lost()) })
+pub unsafe extern "C" fn armctl_controller_events_lost(
+    controller: *const ArmctlController,
+    lost: *mut u64,
+) -> ArmctlStatus {
+    guard(|| unsafe {
+        write_out(
+            lost,
+            "lost",
+            reference(controller, "controller")?.ctl.events_lost(),
+        )
+    })
 }
 
 /// The reference the servo follows now: positions (rad), velocities (rad/s), accelerations
@@ -429,11 +523,16 @@ pub unsafe extern "C" fn armctl_controller_reference(
 /// A copy of the plan the controller follows now, as a new trajectory `*out` (its time from the
 /// plan's start).
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_trajectory(controller: *const ArmctlController, out: *mut *mut ArmctlTrajectory) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_trajectory(
+    controller: *const ArmctlController,
+    out: *mut *mut ArmctlTrajectory,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let c = reference(controller, "controller")?;
-            Ok(ArmctlTrajectory { plan: *c.ctl.trajectory() })
+            Ok(ArmctlTrajectory {
+                plan: *c.ctl.trajectory(),
+            })
         })
     })
 }
@@ -441,45 +540,161 @@ pub unsafe extern "C" fn armctl_controller_trajectory(controller: *const ArmctlC
 fn event_fields(kind: &EventKind) -> (ArmctlEventKind, i64, i32, f64) {
     let j = |joint: usize| joint as i32;
     match *kind {
-        EventKind::Accepted { move_id, time_to_go } => (ArmctlEventKind::Accepted, i64::from(move_id), -1, time_to_go),
-        EventKind::Started { move_id, time_to_go, .. } => (ArmctlEventKind::Started, i64::from(move_id), -1, time_to_go),
-        EventKind::Alarm { move_id, joint, integrated_error, .. } => (ArmctlEventKind::Alarm, i64::from(move_id), j(joint), integrated_error),
+        EventKind::Accepted {
+            move_id,
+            time_to_go,
+        } => (
+            ArmctlEventKind::Accepted,
+            i64::from(move_id),
+            -1,
+            time_to_go,
+        ),
+        EventKind::Started {
+            move_id,
+            time_to_go,
+            ..
+        } => (ArmctlEventKind::Started, i64::from(move_id), -1, time_to_go),
+        EventKind::Alarm {
+            move_id,
+            joint,
+            integrated_error,
+            ..
+        } => (
+            ArmctlEventKind::Alarm,
+            i64::from(move_id),
+            j(joint),
+            integrated_error,
+        ),
         EventKind::Hover { duration } => (ArmctlEventKind::Hover, -1, -1, duration),
-        EventKind::Replan { move_id, new_time_to_go, .. } => (ArmctlEventKind::Replan, i64::from(move_id), -1, new_time_to_go),
-        EventKind::Arrival { move_id, joint, position_error, .. } => (ArmctlEventKind::Arrival, i64::from(move_id), j(joint), position_error),
+        EventKind::Replan {
+            move_id,
+            new_time_to_go,
+            ..
+        } => (
+            ArmctlEventKind::Replan,
+            i64::from(move_id),
+            -1,
+            new_time_to_go,
+        ),
+        EventKind::Arrival {
+            move_id,
+            joint,
+            position_error,
+            ..
+        } => (
+            ArmctlEventKind::Arrival,
+            i64::from(move_id),
+            j(joint),
+            position_error,
+        ),
         EventKind::Stopping { move_id } => (ArmctlEventKind::Stopping, i64::from(move_id), -1, 0.0),
-        EventKind::Aborted { move_id, joint, path_error } => (ArmctlEventKind::Aborted, i64::from(move_id), j(joint), path_error),
+        EventKind::Aborted {
+            move_id,
+            joint,
+            path_error,
+        } => (
+            ArmctlEventKind::Aborted,
+            i64::from(move_id),
+            j(joint),
+            path_error,
+        ),
         EventKind::Fault { reason } => {
             let move_id = match reason {
-                FaultReason::MovePlanFailed { move_id, .. } | FaultReason::ReplanFailed { move_id, .. } => i64::from(move_id),
+                FaultReason::MovePlanFailed { move_id, .. }
+                | FaultReason::ReplanFailed { move_id, .. } => i64::from(move_id),
                 _ => -1,
             };
-            (ArmctlEventKind::Fault, move_id, reason.joint().map_or(-1, j), 0.0)
+            (
+                ArmctlEventKind::Fault,
+                move_id,
+                reason.joint().map_or(-1, j),
+                0.0,
+            )
         }
         EventKind::Cleared => (ArmctlEventKind::Cleared, -1, -1, 0.0),
-        EventKind::PayloadEstimate { move_id, mass, .. } => (ArmctlEventKind::PayloadEstimate, i64::from(move_id), -1, mass),
+        EventKind::PayloadEstimate { move_id, mass, .. } => (
+            ArmctlEventKind::PayloadEstimate,
+            i64::from(move_id),
+            -1,
+            mass,
+        ),
     }
 }
 
-const KIND_NAMES: [&CStr; 11] = [c"accepted", c"started", c"alarm", c"hover", c"replan", c"arrival", c"stopping", c"aborted", c"fault", c"cleared", c"payload_estimate"];
+const KIND_NAMES: [&CStr; 11] = [
+    c"accepted",
+    c"started",
+    c"alarm",
+    c"hover",
+    c"replan",
+    c"arrival",
+    c"stopping",
+    c"aborted",
+    c"fault",
+    c"cleared",
+    c"payload_estimate",
+];
 
 fn describe(w: &mut impl Write, kind: &EventKind) -> std::fmt::Result {
     match kind {
-        EventKind::Accepted { move_id, time_to_go } => write!(w, "move {move_id} accepted: {time_to_go:.6} s to go"),
-        EventKind::Started { move_id, time_to_go, .. } => write!(w, "move {move_id} started: {time_to_go:.6} s to go"),
-        EventKind::Alarm { move_id, joint, integrated_error, limit, eased, .. } => {
+        EventKind::Accepted {
+            move_id,
+            time_to_go,
+        } => write!(w, "move {move_id} accepted: {time_to_go:.6} s to go"),
+        EventKind::Started {
+            move_id,
+            time_to_go,
+            ..
+        } => write!(w, "move {move_id} started: {time_to_go:.6} s to go"),
+        EventKind::Alarm {
+            move_id,
+            joint,
+            integrated_error,
+            limit,
+            eased,
+            ..
+        } => {
             write!(w, "move {move_id}: joint {joint} alarm, integrated error {integrated_error:.6} rad (limit {limit:.6} rad); its limit eased to {eased:.6}")
         }
-        EventKind::Hover { duration } => write!(w, "hovering {duration:.6} s while a new plan is made"),
-        EventKind::Replan { move_id, old_time_to_go, new_time_to_go, .. } => write!(w, "move {move_id} replanned: {old_time_to_go:.6} s to go became {new_time_to_go:.6} s"),
-        EventKind::Arrival { move_id, joint, position_error, velocity } => {
+        EventKind::Hover { duration } => {
+            write!(w, "hovering {duration:.6} s while a new plan is made")
+        }
+        EventKind::Replan {
+            move_id,
+            old_time_to_go,
+            new_time_to_go,
+            ..
+        } => write!(
+            w,
+            "move {move_id} replanned: {old_time_to_go:.6} s to go became {new_time_to_go:.6} s"
+        ),
+        EventKind::Arrival {
+            move_id,
+            joint,
+            position_error,
+            velocity,
+        } => {
             write!(w, "move {move_id}: joint {joint} arrived, {position_error:.6} rad from its target at {velocity:.6} rad/s")
         }
-        EventKind::Stopping { move_id } => write!(w, "move {move_id} ended moving: braking to rest"),
-        EventKind::Aborted { move_id, joint, path_error } => write!(w, "move {move_id} aborted: joint {joint}'s path error {path_error:.6} rad"),
+        EventKind::Stopping { move_id } => {
+            write!(w, "move {move_id} ended moving: braking to rest")
+        }
+        EventKind::Aborted {
+            move_id,
+            joint,
+            path_error,
+        } => write!(
+            w,
+            "move {move_id} aborted: joint {joint}'s path error {path_error:.6} rad"
+        ),
         EventKind::Fault { reason } => write!(w, "fault ({}): {reason}", reason.name()),
         EventKind::Cleared => write!(w, "fault cleared: holding where the arm is"),
-        EventKind::PayloadEstimate { move_id, mass, com, mass_std } => {
+        EventKind::PayloadEstimate {
+            move_id,
+            mass,
+            com,
+            mass_std,
+        } => {
             write!(w, "move {move_id}: payload {mass:.4} kg (± {mass_std:.4} kg), centre of mass [{:.4}, {:.4}, {:.4}] m", com[0], com[1], com[2])
         }
     }
@@ -488,7 +703,11 @@ fn describe(w: &mut impl Write, kind: &EventKind) -> std::fmt::Result {
 /// The oldest event not yet polled into `*event`, and whether there was one into `*got` (false:
 /// `*event` untouched). Allocation-free.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_controller_poll_event(controller: *mut ArmctlController, event: *mut ArmctlEvent, got: *mut bool) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_controller_poll_event(
+    controller: *mut ArmctlController,
+    event: *mut ArmctlEvent,
+    got: *mut bool,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let c = reference_mut(controller, "controller")?;
         let event = reference_mut(event, "event")?;
@@ -510,9 +729,16 @@ pub unsafe extern "C" fn armctl_controller_poll_event(controller: *mut ArmctlCon
         event.move_id = move_id;
         event.joint = joint;
         event.value = value;
-        event.cause = if let EventKind::Fault { reason } = &e.kind { cause_name(reason).as_ptr() } else { std::ptr::null() };
+        event.cause = if let EventKind::Fault { reason } = &e.kind {
+            cause_name(reason).as_ptr()
+        } else {
+            std::ptr::null()
+        };
         // SAFETY: c_char and u8 have the same size and alignment.
-        let bytes = std::slice::from_raw_parts_mut(event.message.as_mut_ptr().cast::<u8>(), ARMCTL_EVENT_MESSAGE_CAPACITY);
+        let bytes = std::slice::from_raw_parts_mut(
+            event.message.as_mut_ptr().cast::<u8>(),
+            ARMCTL_EVENT_MESSAGE_CAPACITY,
+        );
         let _ = describe(&mut FixedText::new(bytes), &e.kind);
         *got = true;
         Ok(())
@@ -530,15 +756,41 @@ mod tests {
             assert_eq!(CAUSES[k].to_str().unwrap(), *name);
         }
         let kinds = [
-            EventKind::Accepted { move_id: 0, time_to_go: 0.0 },
-            EventKind::Started { move_id: 0, time_to_go: 0.0, min_durations: [0.0; 12] },
+            EventKind::Accepted {
+                move_id: 0,
+                time_to_go: 0.0,
+            },
+            EventKind::Started {
+                move_id: 0,
+                time_to_go: 0.0,
+                min_durations: [0.0; 12],
+            },
             EventKind::Hover { duration: 0.0 },
             EventKind::Stopping { move_id: 0 },
-            EventKind::Aborted { move_id: 0, joint: 0, path_error: 0.0 },
+            EventKind::Aborted {
+                move_id: 0,
+                joint: 0,
+                path_error: 0.0,
+            },
             EventKind::Cleared,
-            EventKind::Fault { reason: FaultReason::MissedTicks { gap: 0.0, bound: 0.0 } },
-            EventKind::Arrival { move_id: 0, joint: 0, position_error: 0.0, velocity: 0.0 },
-            EventKind::PayloadEstimate { move_id: 0, mass: 0.0, com: [0.0; 3], mass_std: 0.0 },
+            EventKind::Fault {
+                reason: FaultReason::MissedTicks {
+                    gap: 0.0,
+                    bound: 0.0,
+                },
+            },
+            EventKind::Arrival {
+                move_id: 0,
+                joint: 0,
+                position_error: 0.0,
+                velocity: 0.0,
+            },
+            EventKind::PayloadEstimate {
+                move_id: 0,
+                mass: 0.0,
+                com: [0.0; 3],
+                mass_std: 0.0,
+            },
         ];
         for k in kinds {
             let (kind, ..) = event_fields(&k);

@@ -101,7 +101,11 @@ impl<'a> FixedText<'a> {
         if let Some(b) = buf.first_mut() {
             *b = 0;
         }
-        Self { buf, len: 0, full: false }
+        Self {
+            buf,
+            len: 0,
+            full: false,
+        }
     }
 }
 
@@ -159,7 +163,9 @@ pub(crate) fn guard(f: impl FnOnce() -> Result<(), Failure>) -> ArmctlStatus {
                 .copied()
                 .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
                 .unwrap_or("a panic without a message");
-            set_error(format_args!("internal error in armctl (please report it): {what}"));
+            set_error(format_args!(
+                "internal error in armctl (please report it): {what}"
+            ));
             ArmctlStatus::Panic
         }
     }
@@ -168,34 +174,58 @@ pub(crate) fn guard(f: impl FnOnce() -> Result<(), Failure>) -> ArmctlStatus {
 /// `p` as a reference, or a refusal naming `name`.
 pub(crate) unsafe fn reference<'a, T>(p: *const T, name: &str) -> Result<&'a T, Failure> {
     // SAFETY: non-null pointers are the caller's to keep valid (the module's contract).
-    unsafe { p.as_ref() }.ok_or_else(|| fail(ArmctlStatus::NullArgument, format_args!("{name} is null")))
+    unsafe { p.as_ref() }
+        .ok_or_else(|| fail(ArmctlStatus::NullArgument, format_args!("{name} is null")))
 }
 
 /// `p` as a mutable reference, or a refusal naming `name`.
 pub(crate) unsafe fn reference_mut<'a, T>(p: *mut T, name: &str) -> Result<&'a mut T, Failure> {
     // SAFETY: as in `reference`.
-    unsafe { p.as_mut() }.ok_or_else(|| fail(ArmctlStatus::NullArgument, format_args!("{name} is null")))
+    unsafe { p.as_mut() }
+        .ok_or_else(|| fail(ArmctlStatus::NullArgument, format_args!("{name} is null")))
 }
 
 /// `len` values at `p`, which must be `dof` of them (one per joint).
-pub(crate) unsafe fn joints<'a>(p: *const f64, len: usize, dof: usize, name: &str) -> Result<&'a [f64], Failure> {
+pub(crate) unsafe fn joints<'a>(
+    p: *const f64,
+    len: usize,
+    dof: usize,
+    name: &str,
+) -> Result<&'a [f64], Failure> {
     if p.is_null() {
-        return Err(fail(ArmctlStatus::NullArgument, format_args!("{name} is null")));
+        return Err(fail(
+            ArmctlStatus::NullArgument,
+            format_args!("{name} is null"),
+        ));
     }
     if len != dof {
-        return Err(fail(ArmctlStatus::BadLength, format_args!("{name} has {len} entries, the arm has {dof} joints")));
+        return Err(fail(
+            ArmctlStatus::BadLength,
+            format_args!("{name} has {len} entries, the arm has {dof} joints"),
+        ));
     }
     // SAFETY: non-null, and the caller vouches for `len` values (the module's contract).
     Ok(unsafe { std::slice::from_raw_parts(p, len) })
 }
 
 /// Room for `len` values at `p`, which must be `dof` of them.
-pub(crate) unsafe fn joints_mut<'a>(p: *mut f64, len: usize, dof: usize, name: &str) -> Result<&'a mut [f64], Failure> {
+pub(crate) unsafe fn joints_mut<'a>(
+    p: *mut f64,
+    len: usize,
+    dof: usize,
+    name: &str,
+) -> Result<&'a mut [f64], Failure> {
     if p.is_null() {
-        return Err(fail(ArmctlStatus::NullArgument, format_args!("{name} is null")));
+        return Err(fail(
+            ArmctlStatus::NullArgument,
+            format_args!("{name} is null"),
+        ));
     }
     if len != dof {
-        return Err(fail(ArmctlStatus::BadLength, format_args!("{name} has {len} entries, the arm has {dof} joints")));
+        return Err(fail(
+            ArmctlStatus::BadLength,
+            format_args!("{name} has {len} entries, the arm has {dof} joints"),
+        ));
     }
     // SAFETY: as in `joints`.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, len) })
@@ -204,10 +234,18 @@ pub(crate) unsafe fn joints_mut<'a>(p: *mut f64, len: usize, dof: usize, name: &
 /// NUL-terminated UTF-8 text at `p`.
 pub(crate) unsafe fn text<'a>(p: *const c_char, name: &str) -> Result<&'a str, Failure> {
     if p.is_null() {
-        return Err(fail(ArmctlStatus::NullArgument, format_args!("{name} is null")));
+        return Err(fail(
+            ArmctlStatus::NullArgument,
+            format_args!("{name} is null"),
+        ));
     }
     // SAFETY: non-null and NUL-terminated (the module's contract).
-    unsafe { CStr::from_ptr(p) }.to_str().map_err(|e| fail(ArmctlStatus::InvalidArgument, format_args!("{name} is not UTF-8: {e}")))
+    unsafe { CStr::from_ptr(p) }.to_str().map_err(|e| {
+        fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("{name} is not UTF-8: {e}"),
+        )
+    })
 }
 
 /// Write `value` through `out`, refusing a null `out`.
@@ -218,7 +256,10 @@ pub(crate) unsafe fn write_out<T>(out: *mut T, name: &str, value: T) -> Result<(
 }
 
 /// Box `value` into `*out` (an owned handle for the caller to free).
-pub(crate) unsafe fn new_handle<T>(out: *mut *mut T, value: impl FnOnce() -> Result<T, Failure>) -> Result<(), Failure> {
+pub(crate) unsafe fn new_handle<T>(
+    out: *mut *mut T,
+    value: impl FnOnce() -> Result<T, Failure>,
+) -> Result<(), Failure> {
     // SAFETY: as in `reference_mut`.
     let out = unsafe { reference_mut(out, "out") }?;
     *out = std::ptr::null_mut();
@@ -266,10 +307,11 @@ pub extern "C" fn armctl_status_name(status: u32) -> *const c_char {
 /// The library's version, `"MAJOR.MINOR.PATCH"`, a static NUL-terminated string.
 #[no_mangle]
 pub extern "C" fn armctl_version() -> *const c_char {
-    const VERSION: &CStr = match CStr::from_bytes_with_nul(concat!(env!("CARGO_PKG_VERSION"), "\0").as_bytes()) {
-        Ok(v) => v,
-        Err(_) => panic!("the version has a NUL"),
-    };
+    const VERSION: &CStr =
+        match CStr::from_bytes_with_nul(concat!(env!("CARGO_PKG_VERSION"), "\0").as_bytes()) {
+            Ok(v) => v,
+            Err(_) => panic!("the version has a NUL"),
+        };
     VERSION.as_ptr()
 }
 
@@ -279,7 +321,10 @@ mod tests {
 
     fn last() -> String {
         // SAFETY: armctl_last_error is never null and NUL-terminated.
-        unsafe { CStr::from_ptr(armctl_last_error()) }.to_str().unwrap().to_string()
+        unsafe { CStr::from_ptr(armctl_last_error()) }
+            .to_str()
+            .unwrap()
+            .to_string()
     }
 
     #[test]
@@ -300,7 +345,11 @@ mod tests {
         let status = guard(|| Err(fail(ArmctlStatus::InvalidArgument, &long)));
         assert_eq!(status, ArmctlStatus::InvalidArgument);
         let got = last();
-        assert!(got.len() < ARMCTL_ERROR_CAPACITY && got.len() + 2 >= ARMCTL_ERROR_CAPACITY, "{}", got.len());
+        assert!(
+            got.len() < ARMCTL_ERROR_CAPACITY && got.len() + 2 >= ARMCTL_ERROR_CAPACITY,
+            "{}",
+            got.len()
+        );
         assert!(got.chars().all(|c| c == 'é'));
     }
 
@@ -322,11 +371,26 @@ mod tests {
         ];
         for (s, name) in all {
             // SAFETY: static NUL-terminated strings.
-            assert_eq!(unsafe { CStr::from_ptr(armctl_status_name(s as u32)) }.to_str().unwrap(), name);
+            assert_eq!(
+                unsafe { CStr::from_ptr(armctl_status_name(s as u32)) }
+                    .to_str()
+                    .unwrap(),
+                name
+            );
             assert_eq!(format!("{s:?}").to_lowercase(), name.replace('_', ""));
         }
         // SAFETY: as above.
-        assert_eq!(unsafe { CStr::from_ptr(armctl_status_name(99)) }.to_str().unwrap(), "unknown");
-        assert_eq!(unsafe { CStr::from_ptr(armctl_version()) }.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+        assert_eq!(
+            unsafe { CStr::from_ptr(armctl_status_name(99)) }
+                .to_str()
+                .unwrap(),
+            "unknown"
+        );
+        assert_eq!(
+            unsafe { CStr::from_ptr(armctl_version()) }
+                .to_str()
+                .unwrap(),
+            env!("CARGO_PKG_VERSION")
+        );
     }
 }

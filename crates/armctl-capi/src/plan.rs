@@ -1,8 +1,14 @@
 //! The planner: a problem as a plain struct, its trajectory behind a handle.
 
-use crate::{fail, free_handle, guard, joints_mut, new_handle, reference, write_out, ArmctlStatus, Failure, ARMCTL_MAX_DOF};
+use crate::{
+    fail, free_handle, guard, joints_mut, new_handle, reference, write_out, ArmctlStatus, Failure,
+    ARMCTL_MAX_DOF,
+};
 use armctl::control::MotionPlan;
-use armctl::plan::{plan_dyn, plan_jerk_dyn, DynJerkProblem, DynProblem, JerkOptions, JointState, PlanError, PlanOptions, Synchronization};
+use armctl::plan::{
+    plan_dyn, plan_jerk_dyn, DynJerkProblem, DynProblem, JerkOptions, JointState, PlanError,
+    PlanOptions, Synchronization,
+};
 use armctl::MAX_DOF;
 
 /// How the joints of a plan are brought to one duration (`ArmctlPlanProblem::synchronization`).
@@ -73,10 +79,16 @@ fn plan_failure(e: PlanError) -> Failure {
 
 /// Make `*problem` ready for `dof` joints (see `ArmctlPlanProblem`).
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plan_problem_init(problem: *mut ArmctlPlanProblem, dof: usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plan_problem_init(
+    problem: *mut ArmctlPlanProblem,
+    dof: usize,
+) -> ArmctlStatus {
     guard(|| unsafe {
         if !(1..=MAX_DOF).contains(&dof) {
-            return Err(fail(ArmctlStatus::InvalidArgument, format_args!("dof = {dof}: a plan has 1 ..= {MAX_DOF} joints")));
+            return Err(fail(
+                ArmctlStatus::InvalidArgument,
+                format_args!("dof = {dof}: a plan has 1 ..= {MAX_DOF} joints"),
+            ));
         }
         let z = [0.0; ARMCTL_MAX_DOF];
         write_out(
@@ -110,13 +122,19 @@ pub(crate) fn synchronization(value: u32, name: &str) -> Result<Synchronization,
     match value {
         0 => Ok(Synchronization::Paper),
         1 => Ok(Synchronization::Exact),
-        v => Err(fail(ArmctlStatus::InvalidArgument, format_args!("{name} = {v} names no synchronisation (0: paper, 1: exact)"))),
+        v => Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("{name} = {v} names no synchronisation (0: paper, 1: exact)"),
+        )),
     }
 }
 
 fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
     if !(1..=MAX_DOF).contains(&p.dof) {
-        return Err(fail(ArmctlStatus::InvalidArgument, format_args!("dof = {}: a plan has 1 ..= {MAX_DOF} joints", p.dof)));
+        return Err(fail(
+            ArmctlStatus::InvalidArgument,
+            format_args!("dof = {}: a plan has 1 ..= {MAX_DOF} joints", p.dof),
+        ));
     }
     let sync = synchronization(p.synchronization, "synchronization")?;
     let min_velocity = p.has_min_velocity.then_some(p.min_velocity);
@@ -138,11 +156,19 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
             min_position: p.min_position,
             max_position: p.max_position,
         };
-        let options = JerkOptions { synchronization: sync, ..JerkOptions::default() };
-        return plan_jerk_dyn(&problem, &options).map(MotionPlan::Third).map_err(plan_failure);
+        let options = JerkOptions {
+            synchronization: sync,
+            ..JerkOptions::default()
+        };
+        return plan_jerk_dyn(&problem, &options)
+            .map(MotionPlan::Third)
+            .map_err(plan_failure);
     }
     for j in 0..p.dof {
-        for (name, v) in [("acceleration", p.acceleration[j]), ("target_acceleration", p.target_acceleration[j])] {
+        for (name, v) in [
+            ("acceleration", p.acceleration[j]),
+            ("target_acceleration", p.target_acceleration[j]),
+        ] {
             if v != 0.0 {
                 return Err(fail(
                     ArmctlStatus::InvalidArgument,
@@ -164,14 +190,22 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
         min_velocity,
         min_acceleration,
     };
-    let options = PlanOptions { synchronization: sync, ..PlanOptions::default() };
-    plan_dyn(&problem, &options).map(MotionPlan::Second).map_err(plan_failure)
+    let options = PlanOptions {
+        synchronization: sync,
+        ..PlanOptions::default()
+    };
+    plan_dyn(&problem, &options)
+        .map(MotionPlan::Second)
+        .map_err(plan_failure)
 }
 
 /// Plan `*problem` into a new trajectory `*out` (null there on failure). A refusal is
 /// `ARMCTL_STATUS_PLAN_ERROR` naming the joint and the limit.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plan(problem: *const ArmctlPlanProblem, out: *mut *mut ArmctlTrajectory) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plan(
+    problem: *const ArmctlPlanProblem,
+    out: *mut *mut ArmctlTrajectory,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let p = reference(problem, "problem")?;
@@ -188,20 +222,41 @@ pub unsafe extern "C" fn armctl_trajectory_free(trajectory: *mut ArmctlTrajector
 
 /// The trajectory's joint count into `*dof`.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_trajectory_dof(trajectory: *const ArmctlTrajectory, dof: *mut usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_trajectory_dof(
+    trajectory: *const ArmctlTrajectory,
+    dof: *mut usize,
+) -> ArmctlStatus {
     guard(|| unsafe { write_out(dof, "dof", reference(trajectory, "trajectory")?.plan.dof()) })
 }
 
 /// The trajectory's duration into `*duration`, s.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_trajectory_duration(trajectory: *const ArmctlTrajectory, duration: *mut f64) -> ArmctlStatus {
-    guard(|| unsafe { write_out(duration, "duration", reference(trajectory, "trajectory")?.plan.duration()) })
+pub unsafe extern "C" fn armctl_trajectory_duration(
+    trajectory: *const ArmctlTrajectory,
+    duration: *mut f64,
+) -> ArmctlStatus {
+    guard(|| unsafe {
+        write_out(
+            duration,
+            "duration",
+            reference(trajectory, "trajectory")?.plan.duration(),
+        )
+    })
 }
 
 /// The trajectory's order into `*order`: 2 (acceleration-limited) or 3 (jerk-limited).
 #[no_mangle]
-pub unsafe extern "C" fn armctl_trajectory_order(trajectory: *const ArmctlTrajectory, order: *mut u32) -> ArmctlStatus {
-    guard(|| unsafe { write_out(order, "order", u32::from(reference(trajectory, "trajectory")?.plan.order())) })
+pub unsafe extern "C" fn armctl_trajectory_order(
+    trajectory: *const ArmctlTrajectory,
+    order: *mut u32,
+) -> ArmctlStatus {
+    guard(|| unsafe {
+        write_out(
+            order,
+            "order",
+            u32::from(reference(trajectory, "trajectory")?.plan.order()),
+        )
+    })
 }
 
 /// Every joint's state at time `t` (s from the start; finite): positions (rad), velocities
@@ -223,7 +278,10 @@ pub unsafe extern "C" fn armctl_trajectory_at(
         let velocity = joints_mut(velocity, len, n, "velocity")?;
         let acceleration = joints_mut(acceleration, len, n, "acceleration")?;
         if !t.is_finite() {
-            return Err(fail(ArmctlStatus::InvalidArgument, format_args!("t = {t} s is not a finite number")));
+            return Err(fail(
+                ArmctlStatus::InvalidArgument,
+                format_args!("t = {t} s is not a finite number"),
+            ));
         }
         let mut s = [JointState::default(); MAX_DOF];
         tr.plan.at_into(t, &mut s[..n]);

@@ -1,7 +1,10 @@
 //! The simulated arm: what a program drives before it drives a robot.
 
 use crate::arm::ArmctlArm;
-use crate::{fail, free_handle, guard, joints, joints_mut, new_handle, reference, reference_mut, ArmctlStatus, Failure};
+use crate::{
+    fail, free_handle, guard, joints, joints_mut, new_handle, reference, reference_mut,
+    ArmctlStatus, Failure,
+};
 use armctl::arm::Payload;
 use armctl::sim::{Plant, PlantConfig, SimError};
 
@@ -22,12 +25,23 @@ fn sim_failure(e: SimError) -> Failure {
 /// sensors (a 4000-count encoder, 20 % tachometer noise) and brakes engaged until a command
 /// releases them.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_new(arm: *const ArmctlArm, seed: u64, rigid_body: bool, out: *mut *mut ArmctlPlant) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_new(
+    arm: *const ArmctlArm,
+    seed: u64,
+    rigid_body: bool,
+    out: *mut *mut ArmctlPlant,
+) -> ArmctlStatus {
     guard(|| unsafe {
         new_handle(out, || {
             let arm = reference(arm, "arm")?;
-            let config = if rigid_body { PlantConfig::rigid_body() } else { PlantConfig::default() };
-            Plant::new(arm.model.clone(), config, seed).map(|plant| ArmctlPlant { plant }).map_err(sim_failure)
+            let config = if rigid_body {
+                PlantConfig::rigid_body()
+            } else {
+                PlantConfig::default()
+            };
+            Plant::new(arm.model.clone(), config, seed)
+                .map(|plant| ArmctlPlant { plant })
+                .map_err(sim_failure)
         })
     })
 }
@@ -41,7 +55,12 @@ pub unsafe extern "C" fn armctl_plant_free(plant: *mut ArmctlPlant) {
 /// Put the arm at `position` (rad) moving at `velocity` (rad/s), `len` entries each; a position
 /// outside a joint's range is refused, naming it.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_reset(plant: *mut ArmctlPlant, position: *const f64, velocity: *const f64, len: usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_reset(
+    plant: *mut ArmctlPlant,
+    position: *const f64,
+    velocity: *const f64,
+    len: usize,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let p = reference_mut(plant, "plant")?;
         let n = p.plant.dof();
@@ -51,7 +70,10 @@ pub unsafe extern "C" fn armctl_plant_reset(plant: *mut ArmctlPlant, position: *
             if !(joint.min_position..=joint.max_position).contains(&q[j]) {
                 return Err(fail(
                     ArmctlStatus::SimError,
-                    format_args!("joint {j}: position {:?} lies outside the joint's range [{:?}, {:?}]", q[j], joint.min_position, joint.max_position),
+                    format_args!(
+                        "joint {j}: position {:?} lies outside the joint's range [{:?}, {:?}]",
+                        q[j], joint.min_position, joint.max_position
+                    ),
                 ));
             }
         }
@@ -62,7 +84,13 @@ pub unsafe extern "C" fn armctl_plant_reset(plant: *mut ArmctlPlant, position: *
 /// What the sensors read now: the time (s) into `*time`, positions (rad) and velocities (rad/s)
 /// into `position` and `velocity`, `len` entries each.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_measure(plant: *const ArmctlPlant, time: *mut f64, position: *mut f64, velocity: *mut f64, len: usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_measure(
+    plant: *const ArmctlPlant,
+    time: *mut f64,
+    position: *mut f64,
+    velocity: *mut f64,
+    len: usize,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let p = reference(plant, "plant")?;
         let n = p.plant.dof();
@@ -105,7 +133,11 @@ pub unsafe extern "C" fn armctl_plant_true_state(
 /// Advance one period with the drives commanded `torque` (N·m, `len` entries). Allocation-free;
 /// a NaN torque or one the step cannot take is refused, naming the joint, the state unchanged.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_step(plant: *mut ArmctlPlant, torque: *const f64, len: usize) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_step(
+    plant: *mut ArmctlPlant,
+    torque: *const f64,
+    len: usize,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let p = reference_mut(plant, "plant")?;
         let n = p.plant.dof();
@@ -117,17 +149,30 @@ pub unsafe extern "C" fn armctl_plant_step(plant: *mut ArmctlPlant, torque: *con
 /// Put a payload at the flange the controller is not told of: `mass` kg with its centre of mass at
 /// `com` (3 entries, m, in the flange frame), a point mass. A mass of 0 takes it off.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_set_payload(plant: *mut ArmctlPlant, mass: f64, com: *const f64) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_set_payload(
+    plant: *mut ArmctlPlant,
+    mass: f64,
+    com: *const f64,
+) -> ArmctlStatus {
     guard(|| unsafe {
         let p = reference_mut(plant, "plant")?;
         let com = joints(com, 3, 3, "com")?;
-        p.plant.set_payload(Payload::from_components(mass, [com[0], com[1], com[2]], [0.0; 6])).map_err(sim_failure)
+        p.plant
+            .set_payload(Payload::from_components(
+                mass,
+                [com[0], com[1], com[2]],
+                [0.0; 6],
+            ))
+            .map_err(sim_failure)
     })
 }
 
 /// Engage (`true`) or release (`false`) every joint's brake.
 #[no_mangle]
-pub unsafe extern "C" fn armctl_plant_set_brakes(plant: *mut ArmctlPlant, engaged: bool) -> ArmctlStatus {
+pub unsafe extern "C" fn armctl_plant_set_brakes(
+    plant: *mut ArmctlPlant,
+    engaged: bool,
+) -> ArmctlStatus {
     guard(|| unsafe {
         reference_mut(plant, "plant")?.plant.set_brakes(engaged);
         Ok(())

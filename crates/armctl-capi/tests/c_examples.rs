@@ -14,12 +14,20 @@ fn crate_dir() -> &'static Path {
 fn library_dir() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
     let dir = exe.parent().unwrap().to_path_buf();
-    assert!(dir.join("libarmctl_capi.so").exists(), "libarmctl_capi.so is not beside {}", exe.display());
+    assert!(
+        dir.join("libarmctl_capi.so").exists(),
+        "libarmctl_capi.so is not beside {}",
+        exe.display()
+    );
     dir
 }
 
 fn have(tool: &str) -> bool {
-    Command::new(tool).arg("--version").output().map(|o| o.status.success()).unwrap_or(false)
+    Command::new(tool)
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
 }
 
 /// Compile `source` with `compiler` and `flags`, linking the shared library; the program's path.
@@ -58,8 +66,17 @@ fn run(program: &Path, wrapper: &[&str], env: &[(&str, &str)]) -> String {
         cmd.env(k, v);
     }
     let out = cmd.output().unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "{} exited with {:?}:\n{text}", program.display(), out.status.code());
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.status.success(),
+        "{} exited with {:?}:\n{text}",
+        program.display(),
+        out.status.code()
+    );
     text
 }
 
@@ -77,9 +94,16 @@ fn the_examples_build_and_their_moves_arrive() {
         }
         let program = build(compiler, std, source, &[], "plain");
         let text = run(&program, &[], &[]);
-        assert!(text.contains("arrived") && text.contains("move 0"), "{text}");
+        assert!(
+            text.contains("arrived") && text.contains("move 0"),
+            "{text}"
+        );
         // the refusal the example shows comes back typed, with its text
-        assert!(text.contains("invalid_argument: no built-in arm 'vic-arm'") || text.contains("model_error: URDF"), "{text}");
+        assert!(
+            text.contains("invalid_argument: no built-in arm 'vic-arm'")
+                || text.contains("model_error: URDF"),
+            "{text}"
+        );
         std::fs::remove_file(program).ok();
     }
 }
@@ -93,9 +117,20 @@ fn the_examples_are_clean_under_the_sanitizers() {
             eprintln!("skipped: no {compiler}");
             continue;
         }
-        let flags = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"];
+        let flags = [
+            "-fsanitize=address,undefined",
+            "-fno-sanitize-recover=all",
+            "-fno-omit-frame-pointer",
+        ];
         let program = build(compiler, std, source, &flags, "asan");
-        run(&program, &[], &[("ASAN_OPTIONS", "detect_leaks=1:abort_on_error=1"), ("UBSAN_OPTIONS", "print_stacktrace=1:halt_on_error=1")]);
+        run(
+            &program,
+            &[],
+            &[
+                ("ASAN_OPTIONS", "detect_leaks=1:abort_on_error=1"),
+                ("UBSAN_OPTIONS", "print_stacktrace=1:halt_on_error=1"),
+            ],
+        );
         std::fs::remove_file(program).ok();
     }
 }
@@ -113,7 +148,17 @@ fn valgrind_finds_no_leak_and_no_error() {
             continue;
         }
         let program = build(compiler, std, source, &[], "valgrind");
-        let text = run(&program, &["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect", "--error-exitcode=3", "-q"], &[]);
+        let text = run(
+            &program,
+            &[
+                "valgrind",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite,indirect",
+                "--error-exitcode=3",
+                "-q",
+            ],
+            &[],
+        );
         assert!(!text.contains("definitely lost"), "{text}");
         std::fs::remove_file(program).ok();
     }

@@ -53,10 +53,22 @@ fn the_tick_allocates_nothing() {
     let start = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
     let target = [0.17, 0.47, -0.23, 0.1, 0.0, 0.0];
     unsafe {
-        assert_eq!(armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm), ArmctlStatus::Ok);
-        assert_eq!(armctl_controller_new(arm, null(), &mut ctl), ArmctlStatus::Ok);
-        assert_eq!(armctl_plant_new(arm, 5, false, &mut plant), ArmctlStatus::Ok);
-        assert_eq!(armctl_plant_reset(plant, start.as_ptr(), [0.0; 6].as_ptr(), 6), ArmctlStatus::Ok);
+        assert_eq!(
+            armctl_arm_builtin(CString::new("vicarm").unwrap().as_ptr(), &mut arm),
+            ArmctlStatus::Ok
+        );
+        assert_eq!(
+            armctl_controller_new(arm, null(), &mut ctl),
+            ArmctlStatus::Ok
+        );
+        assert_eq!(
+            armctl_plant_new(arm, 5, false, &mut plant),
+            ArmctlStatus::Ok
+        );
+        assert_eq!(
+            armctl_plant_reset(plant, start.as_ptr(), [0.0; 6].as_ptr(), 6),
+            ArmctlStatus::Ok
+        );
     }
     // the counter is live: an allocation on the armed thread is counted
     assert_eq!(armed(|| drop(std::hint::black_box(vec![1u8; 8]))).1, 1);
@@ -69,20 +81,50 @@ fn the_tick_allocates_nothing() {
         let t = tick as f64 * 1e-3;
         if tick == 1 {
             let mut id = 0;
-            assert_eq!(unsafe { armctl_controller_move_to(ctl, target.as_ptr(), null(), 6, &mut id) }, ArmctlStatus::Ok);
+            assert_eq!(
+                unsafe { armctl_controller_move_to(ctl, target.as_ptr(), null(), 6, &mut id) },
+                ArmctlStatus::Ok
+            );
         }
         let (status, n) = armed(|| unsafe {
             let mut at = 0.0;
-            assert_eq!(armctl_plant_measure(plant, &mut at, q.as_mut_ptr(), qd.as_mut_ptr(), 6), ArmctlStatus::Ok);
+            assert_eq!(
+                armctl_plant_measure(plant, &mut at, q.as_mut_ptr(), qd.as_mut_ptr(), 6),
+                ArmctlStatus::Ok
+            );
             if tick == 700 {
                 // a refused tick (time not advancing) and a faulting one (a NaN reading)
-                assert_eq!(armctl_controller_update(ctl, t - 1.0, at, q.as_ptr(), qd.as_ptr(), 6, tau.as_mut_ptr(), 6), ArmctlStatus::ControlError);
+                assert_eq!(
+                    armctl_controller_update(
+                        ctl,
+                        t - 1.0,
+                        at,
+                        q.as_ptr(),
+                        qd.as_ptr(),
+                        6,
+                        tau.as_mut_ptr(),
+                        6
+                    ),
+                    ArmctlStatus::ControlError
+                );
                 q[0] = f64::NAN;
             }
-            let s = armctl_controller_update(ctl, t, at, q.as_ptr(), qd.as_ptr(), 6, tau.as_mut_ptr(), 6);
+            let s = armctl_controller_update(
+                ctl,
+                t,
+                at,
+                q.as_ptr(),
+                qd.as_ptr(),
+                6,
+                tau.as_mut_ptr(),
+                6,
+            );
             assert_eq!(armctl_plant_step(plant, tau.as_ptr(), 6), ArmctlStatus::Ok);
             loop {
-                assert_eq!(armctl_controller_poll_event(ctl, event.as_mut_ptr(), &mut got), ArmctlStatus::Ok);
+                assert_eq!(
+                    armctl_controller_poll_event(ctl, event.as_mut_ptr(), &mut got),
+                    ArmctlStatus::Ok
+                );
                 if !got {
                     break;
                 }
@@ -92,7 +134,15 @@ fn the_tick_allocates_nothing() {
         });
         total += n;
         assert_eq!(n, 0, "tick {tick}: {n} allocations");
-        assert_eq!(status, if tick < 700 { ArmctlStatus::Ok } else { ArmctlStatus::Fault }, "tick {tick}");
+        assert_eq!(
+            status,
+            if tick < 700 {
+                ArmctlStatus::Ok
+            } else {
+                ArmctlStatus::Fault
+            },
+            "tick {tick}"
+        );
     }
     assert_eq!(total, 0);
     assert!(events >= 8, "the move's events were polled ({events})");

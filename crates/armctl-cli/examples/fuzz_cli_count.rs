@@ -9,12 +9,12 @@
 //! `fuzz_cli_count replay <target> <hex>` runs one input again; `fuzz_cli_count show <target> <hex>`
 //! prints the text it makes.
 
-#[path = "../../armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
 #[path = "../../armctl/tests/support/fuzz_cases.rs"]
 mod fuzz_cases;
 #[path = "../tests/support/fuzz_cli_cases.rs"]
 mod fuzz_cli_cases;
+#[path = "../../armctl/tests/support/fuzz_input.rs"]
+mod fuzz_input;
 
 use std::time::Instant;
 
@@ -40,7 +40,11 @@ fn main() {
         Some("show") => {
             let bytes = fuzz_input::from_hex(&args[3]);
             let mut b = fuzz_input::Bytes::new(&bytes);
-            let text = if args[2] == "scenario" { fuzz_cli_cases::scenario_text(&mut b) } else { fuzz_cli_cases::plan_json_text(&mut b) };
+            let text = if args[2] == "scenario" {
+                fuzz_cli_cases::scenario_text(&mut b)
+            } else {
+                fuzz_cli_cases::plan_json_text(&mut b)
+            };
             println!("{text}");
             return;
         }
@@ -50,7 +54,10 @@ fn main() {
     let inputs: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(10_000);
     let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let (case, default_len) = case_of(target);
-    let max_len: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(default_len);
+    let max_len: usize = args
+        .get(4)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default_len);
     let start = Instant::now();
     let mut total = 0u64;
     let mut combined = 0u64;
@@ -69,7 +76,10 @@ fn main() {
             i += 1;
         });
         k += m;
-        eprintln!("{target}: {k} inputs, {:.1} s", start.elapsed().as_secs_f64());
+        eprintln!(
+            "{target}: {k} inputs, {:.1} s",
+            start.elapsed().as_secs_f64()
+        );
     }
     let secs = start.elapsed().as_secs_f64();
     let (ok, refused) = fuzz_cases::stats();

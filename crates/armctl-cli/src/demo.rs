@@ -37,7 +37,8 @@ const RATED_KG: f64 = 0.45;
 
 /// The demo's scenario, checked.
 pub fn scenario() -> Result<Scenario, String> {
-    Scenario::parse(SCENARIO, Path::new(SCENARIO_PATH)).map_err(|e| format!("the built-in scenario: {e}"))
+    Scenario::parse(SCENARIO, Path::new(SCENARIO_PATH))
+        .map_err(|e| format!("the built-in scenario: {e}"))
 }
 
 /// The demo's scenario and its run.
@@ -69,44 +70,90 @@ pub struct Replan {
 /// events.csv and run.mcap, what `armctl run` writes).
 pub fn experiment(log_dir: Option<&Path>) -> Result<Demo, String> {
     let sc = scenario()?;
-    let [mv] = &sc.moves[..] else { return Err("the built-in scenario must have one move".into()) };
+    let [mv] = &sc.moves[..] else {
+        return Err("the built-in scenario must have one move".into());
+    };
     let target = mv.motion.position.clone();
     let mut plant = sc.plant().map_err(|e| e.to_string())?;
     let mut ctl = sc.controller().map_err(|e| e.to_string())?;
     let dt = sc.plant_config.dt;
     let mut recorder = match log_dir {
         Some(dir) => {
-            let header = LogHeader::new(&sc.arm, dt).with("scenario", &sc.name).with("scenario_file", SCENARIO_PATH).with("seed", &sc.seed.to_string());
-            let csv = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header).map_err(|e| format!("log: {e}"))?;
-            let mcap = McapSink::create(dir.join("run.mcap"), &header).map_err(|e| format!("log: {e}"))?;
-            Some(BackgroundRecorder::new((csv, mcap), FlushPolicy::default()).map_err(|e| format!("log: {e}"))?)
+            let header = LogHeader::new(&sc.arm, dt)
+                .with("scenario", &sc.name)
+                .with("scenario_file", SCENARIO_PATH)
+                .with("seed", &sc.seed.to_string());
+            let csv = CsvSink::create(dir.join("ticks.csv"), dir.join("events.csv"), &header)
+                .map_err(|e| format!("log: {e}"))?;
+            let mcap =
+                McapSink::create(dir.join("run.mcap"), &header).map_err(|e| format!("log: {e}"))?;
+            Some(
+                BackgroundRecorder::new((csv, mcap), FlushPolicy::default())
+                    .map_err(|e| format!("log: {e}"))?,
+            )
         }
         None => None,
     };
     let mut ticks = Vec::with_capacity((sc.options.max_duration / dt) as usize + 1);
-    let events = run_scheduled(&mut plant, &mut ctl, &sc.loop_moves(), &sc.changes, &sc.options, |tick, events| {
-        if let Some(r) = recorder.as_mut() {
-            r.record(tick, events).map_err(|e| format!("log: {e}"))?;
-        }
-        ticks.push(*tick);
-        Ok(())
-    })
+    let events = run_scheduled(
+        &mut plant,
+        &mut ctl,
+        &sc.loop_moves(),
+        &sc.changes,
+        &sc.options,
+        |tick, events| {
+            if let Some(r) = recorder.as_mut() {
+                r.record(tick, events).map_err(|e| format!("log: {e}"))?;
+            }
+            ticks.push(*tick);
+            Ok(())
+        },
+    )
     .map_err(|e| e.to_string())?;
     if let Some(r) = recorder {
         r.finish().map_err(|e| format!("log: {e}"))?;
     }
-    let run = Run { dof: sc.arm.dof(), ticks, events };
-    let outcome = evaluate(&run, &sc.start, &target, sc.plant_config.sensors.side, &Tolerance::default());
+    let run = Run {
+        dof: sc.arm.dof(),
+        ticks,
+        events,
+    };
+    let outcome = evaluate(
+        &run,
+        &sc.start,
+        &target,
+        sc.plant_config.sensors.side,
+        &Tolerance::default(),
+    );
     // the first plan, as the controller made it: from where its first reading put the arm
     let first = run.ticks.first().ok_or("empty run")?;
     let mut probe = sc.controller().map_err(|e| e.to_string())?;
     let n = sc.arm.dof();
-    let m = armctl::signals::Measurement::new(0.0, &first.measured_position[..n], &first.measured_velocity[..n]).map_err(|e| e.to_string())?;
+    let m = armctl::signals::Measurement::new(
+        0.0,
+        &first.measured_position[..n],
+        &first.measured_velocity[..n],
+    )
+    .map_err(|e| e.to_string())?;
     probe.update(0.0, &m).map_err(|e| e.to_string())?;
     // the paper's scheme plans second order
-    let initial = *probe.move_to(&target, None).map_err(|e| e.to_string())?.trajectory.second().ok_or("the demo's plan is not second order")?;
-    let limits = (probe.max_velocity().to_vec(), probe.max_acceleration().to_vec());
-    Ok(Demo { scenario: sc, run, outcome, initial, limits })
+    let initial = *probe
+        .move_to(&target, None)
+        .map_err(|e| e.to_string())?
+        .trajectory
+        .second()
+        .ok_or("the demo's plan is not second order")?;
+    let limits = (
+        probe.max_velocity().to_vec(),
+        probe.max_acceleration().to_vec(),
+    );
+    Ok(Demo {
+        scenario: sc,
+        run,
+        outcome,
+        initial,
+        limits,
+    })
 }
 
 impl Demo {
@@ -132,18 +179,31 @@ impl Demo {
 
     /// Ticks from time `t` (s): the index of the first tick at or after it.
     fn tick_at(&self, t: f64) -> usize {
-        self.run.ticks.iter().position(|k| k.time >= t - 1e-9).unwrap_or(self.run.ticks.len() - 1)
+        self.run
+            .ticks
+            .iter()
+            .position(|k| k.time >= t - 1e-9)
+            .unwrap_or(self.run.ticks.len() - 1)
     }
 
     /// Every replan, rebuilt from the log and the events.
     pub fn replans(&self) -> Result<Vec<Replan>, String> {
         let mut out = Vec::new();
         for e in &self.run.events {
-            let EventKind::Replan { max_velocity, max_acceleration, .. } = e.kind else { continue };
+            let EventKind::Replan {
+                max_velocity,
+                max_acceleration,
+                ..
+            } = e.kind
+            else {
+                continue;
+            };
             // the hover's reference at its first tick is the state the plan was made from
             let k = self.tick_at(e.time);
             let r = &self.run.ticks[k].reference;
-            let p: Vec<f64> = (0..6).map(|j| r[j].position + r[j].velocity * self.latency()).collect();
+            let p: Vec<f64> = (0..6)
+                .map(|j| r[j].position + r[j].velocity * self.latency())
+                .collect();
             let v: Vec<f64> = (0..6).map(|j| r[j].velocity).collect();
             let mut pr = DynProblem::new(6);
             pr.position[..6].copy_from_slice(&p);
@@ -158,7 +218,13 @@ impl Demo {
             let mut options = self.scenario.controller.plan;
             options.forbid_overspeed = self.scenario.controller.supervisor.forbid_overspeed;
             let plan = plan_dyn(&pr, &options).map_err(|e| e.to_string())?;
-            out.push(Replan { time: e.time, start: e.time + self.latency(), from: (p, v), limits: (max_velocity[..6].to_vec(), max_acceleration[..6].to_vec()), plan });
+            out.push(Replan {
+                time: e.time,
+                start: e.time + self.latency(),
+                from: (p, v),
+                limits: (max_velocity[..6].to_vec(), max_acceleration[..6].to_vec()),
+                plan,
+            });
         }
         Ok(out)
     }
@@ -166,22 +232,42 @@ impl Demo {
 
 /// Minimum-time profiles of joints `joints` from `from` (rad, rad/s) to the target at rest with
 /// `limits` (rad/s, rad/s²): step one.
-fn minimum_time(t: &[f64], from: &(Vec<f64>, Vec<f64>), limits: &(Vec<f64>, Vec<f64>)) -> Result<Vec<Profile>, String> {
-    (0..3).map(|j| plan::min_time_profile(from.0[j], from.1[j], t[j], 0.0, limits.0[j], limits.1[j]).map_err(|e| e.to_string())).collect()
+fn minimum_time(
+    t: &[f64],
+    from: &(Vec<f64>, Vec<f64>),
+    limits: &(Vec<f64>, Vec<f64>),
+) -> Result<Vec<Profile>, String> {
+    (0..3)
+        .map(|j| {
+            plan::min_time_profile(from.0[j], from.1[j], t[j], 0.0, limits.0[j], limits.1[j])
+                .map_err(|e| e.to_string())
+        })
+        .collect()
 }
 
-fn sample(p: &Profile, t0: f64, until: f64, f: impl Fn(&plan::JointState) -> f64) -> Vec<(f64, f64)> {
+fn sample(
+    p: &Profile,
+    t0: f64,
+    until: f64,
+    f: impl Fn(&plan::JointState) -> f64,
+) -> Vec<(f64, f64)> {
     let n = ((until - t0) / 1e-3).ceil().max(1.0) as usize;
-    (0..=n).map(|k| {
-        let t = (t0 + k as f64 * 1e-3).min(until);
-        (t, f(&p.at(t - t0)))
-    }).collect()
+    (0..=n)
+        .map(|k| {
+            let t = (t0 + k as f64 * 1e-3).min(until);
+            (t, f(&p.at(t - t0)))
+        })
+        .collect()
 }
 
 impl Demo {
     /// The run as the shared figures see it.
     fn view(&self) -> View<'_> {
-        View { ticks: &self.run.ticks, events: &self.run.events, latency: self.latency() }
+        View {
+            ticks: &self.run.ticks,
+            events: &self.run.events,
+            latency: self.latency(),
+        }
     }
 }
 
@@ -190,7 +276,11 @@ fn time_panel(d: &Demo, title: &str, y_label: &str) -> Panel {
 }
 
 fn single(title: &str, panel: Panel) -> Figure {
-    Figure { title: title.into(), panels: vec![panel], columns: 1 }
+    Figure {
+        title: title.into(),
+        panels: vec![panel],
+        columns: 1,
+    }
 }
 
 /// The twelve figures of Appendix A and the overview, as (file stem, figure).
@@ -204,55 +294,186 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
     let noise = d.scenario.plant_config.sensors.velocity_noise;
     for j in 0..2 {
         // Figures 1–2: actual velocity
-        let fig = view.velocity(j, &format!("Figure {}: velocity of joint {}", j + 1, names[j].to_lowercase()), &format!("Velocity of Joint {}", names[j]), noise);
+        let fig = view.velocity(
+            j,
+            &format!(
+                "Figure {}: velocity of joint {}",
+                j + 1,
+                names[j].to_lowercase()
+            ),
+            &format!("Velocity of Joint {}", names[j]),
+            noise,
+        );
         out.push((format!("fig{:02}_velocity_joint{j}", j + 1), fig));
     }
     for j in 0..2 {
         // Figures 3–4: cumulative (integrated) error
-        let fig = view.cumulative_error(j, &format!("Figure {}: cumulative error of joint {}", j + 3, names[j].to_lowercase()), &format!("Cumulative Error of Joint {}", names[j]));
+        let fig = view.cumulative_error(
+            j,
+            &format!(
+                "Figure {}: cumulative error of joint {}",
+                j + 3,
+                names[j].to_lowercase()
+            ),
+            &format!("Cumulative Error of Joint {}", names[j]),
+        );
         out.push((format!("fig{:02}_cumulative_error_joint{j}", j + 3), fig));
     }
     let start_state = (d.start().to_vec(), vec![0.0; d.start().len()]);
     let minimum = minimum_time(d.target(), &start_state, &d.limits)?;
-    let t0_move = ticks.iter().find(|t| t.state == ControlState::Moving).map_or(0.0, |t| t.time);
+    let t0_move = ticks
+        .iter()
+        .find(|t| t.state == ControlState::Moving)
+        .map_or(0.0, |t| t.time);
     for j in 0..2 {
         // Figures 5–6: each joint's own minimum-time trajectory
         let m = &minimum[j];
-        let mut p = Panel::new(format!("Figure {}: minimum-time trajectory for joint {} alone ({:.3} s)", j + 5, names[j].to_lowercase(), m.duration()), "time (s)", "velocity (rad/s)");
-        p.series.push(Series::new("minimum-time velocity (step one)", sample(m, t0_move, t0_move + m.duration(), |s| s.velocity), Style::Line, j));
-        p.vlines.push(Marker { at: t0_move + d.initial.duration(), label: format!("slowest joint's time {:.3} s", d.initial.duration()), colour: GREY });
+        let mut p = Panel::new(
+            format!(
+                "Figure {}: minimum-time trajectory for joint {} alone ({:.3} s)",
+                j + 5,
+                names[j].to_lowercase(),
+                m.duration()
+            ),
+            "time (s)",
+            "velocity (rad/s)",
+        );
+        p.series.push(Series::new(
+            "minimum-time velocity (step one)",
+            sample(m, t0_move, t0_move + m.duration(), |s| s.velocity),
+            Style::Line,
+            j,
+        ));
+        p.vlines.push(Marker {
+            at: t0_move + d.initial.duration(),
+            label: format!("slowest joint's time {:.3} s", d.initial.duration()),
+            colour: GREY,
+        });
         p.x_range = Some((0.0, t0_move + d.initial.duration() * 1.05));
-        out.push((format!("fig{:02}_minimum_time_joint{j}", j + 5), single(&format!("Minimum Time Trajectory for Joint {}", names[j]), p)));
+        out.push((
+            format!("fig{:02}_minimum_time_joint{j}", j + 5),
+            single(
+                &format!("Minimum Time Trajectory for Joint {}", names[j]),
+                p,
+            ),
+        ));
     }
     for j in 0..2 {
         // Figures 7–8: the initial constant-time trajectory, and what the arm did
-        let prof = d.initial.profile(j).ok_or("the initial plan has too few joints")?;
-        let mut p = time_panel(d, &format!("Figure {}: initial constant-time trajectory for joint {}", j + 7, names[j].to_lowercase()), "velocity (rad/s)");
-        p.series.push(Series::new(format!("first plan (time-to-go {:.3} s)", d.initial.duration()), sample(prof, t0_move, t0_move + prof.duration(), |s| s.velocity), Style::Dashed, 1));
-        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
-        out.push((format!("fig{:02}_initial_trajectory_joint{j}", j + 7), single(&format!("Actual Trajectory for Joint {}", names[j]), p)));
+        let prof = d
+            .initial
+            .profile(j)
+            .ok_or("the initial plan has too few joints")?;
+        let mut p = time_panel(
+            d,
+            &format!(
+                "Figure {}: initial constant-time trajectory for joint {}",
+                j + 7,
+                names[j].to_lowercase()
+            ),
+            "velocity (rad/s)",
+        );
+        p.series.push(Series::new(
+            format!("first plan (time-to-go {:.3} s)", d.initial.duration()),
+            sample(prof, t0_move, t0_move + prof.duration(), |s| s.velocity),
+            Style::Dashed,
+            1,
+        ));
+        p.series.push(Series::new(
+            "true drive-shaft velocity",
+            ticks
+                .iter()
+                .map(|t| (t.time, t.motor_velocity[j]))
+                .collect(),
+            Style::Line,
+            0,
+        ));
+        out.push((
+            format!("fig{:02}_initial_trajectory_joint{j}", j + 7),
+            single(&format!("Actual Trajectory for Joint {}", names[j]), p),
+        ));
     }
     for j in 0..2 {
         // Figures 9–10: minimum-time trajectories from where the arm was at each replan
-        let mut p = time_panel(d, &format!("Figure {}: minimum-time trajectories for joint {} at each replan (eased limits)", j + 9, names[j].to_lowercase()), "velocity (rad/s)");
+        let mut p = time_panel(
+            d,
+            &format!(
+                "Figure {}: minimum-time trajectories for joint {} at each replan (eased limits)",
+                j + 9,
+                names[j].to_lowercase()
+            ),
+            "velocity (rad/s)",
+        );
         for (k, r) in replans.iter().enumerate() {
             let m = minimum_time(d.target(), &r.from, &r.limits)?;
-            p.series.push(Series::new(format!("replan {} at {:.0} ms: {:.3} s", k + 1, 1e3 * r.time, m[j].duration()), sample(&m[j], r.start, r.start + m[j].duration(), |s| s.velocity), Style::Line, k));
+            p.series.push(Series::new(
+                format!(
+                    "replan {} at {:.0} ms: {:.3} s",
+                    k + 1,
+                    1e3 * r.time,
+                    m[j].duration()
+                ),
+                sample(&m[j], r.start, r.start + m[j].duration(), |s| s.velocity),
+                Style::Line,
+                k,
+            ));
         }
-        out.push((format!("fig{:02}_replanned_minimum_time_joint{j}", j + 9), single(&format!("Minimum Time Trajectory for Joint {}", names[j]), p)));
+        out.push((
+            format!("fig{:02}_replanned_minimum_time_joint{j}", j + 9),
+            single(
+                &format!("Minimum Time Trajectory for Joint {}", names[j]),
+                p,
+            ),
+        ));
     }
     for j in 0..2 {
         // Figures 11–12: the current trajectory after each replan, the last one final
-        let mut p = time_panel(d, &format!("Figure {}: trajectories after replanning for joint {} (the last one final)", j + 11, names[j].to_lowercase()), "velocity (rad/s)");
-        let first = d.initial.profile(j).ok_or("the initial plan has too few joints")?;
-        p.series.push(Series::new("first plan", sample(first, t0_move, t0_move + first.duration(), |s| s.velocity), Style::Dashed, GREY));
+        let mut p = time_panel(
+            d,
+            &format!(
+                "Figure {}: trajectories after replanning for joint {} (the last one final)",
+                j + 11,
+                names[j].to_lowercase()
+            ),
+            "velocity (rad/s)",
+        );
+        let first = d
+            .initial
+            .profile(j)
+            .ok_or("the initial plan has too few joints")?;
+        p.series.push(Series::new(
+            "first plan",
+            sample(first, t0_move, t0_move + first.duration(), |s| s.velocity),
+            Style::Dashed,
+            GREY,
+        ));
         for (k, r) in replans.iter().enumerate() {
             let prof = r.plan.profile(j).ok_or("a replan has too few joints")?;
-            let label = if k + 1 == replans.len() { format!("final plan ({:.3} s to go)", r.plan.duration()) } else { format!("replan {} ({:.3} s to go)", k + 1, r.plan.duration()) };
-            p.series.push(Series::new(label, sample(prof, r.start, r.start + prof.duration(), |s| s.velocity), Style::Dashed, k));
+            let label = if k + 1 == replans.len() {
+                format!("final plan ({:.3} s to go)", r.plan.duration())
+            } else {
+                format!("replan {} ({:.3} s to go)", k + 1, r.plan.duration())
+            };
+            p.series.push(Series::new(
+                label,
+                sample(prof, r.start, r.start + prof.duration(), |s| s.velocity),
+                Style::Dashed,
+                k,
+            ));
         }
-        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
-        out.push((format!("fig{:02}_current_trajectory_joint{j}", j + 11), single(&format!("Current Trajectory for Joint {}", names[j]), p)));
+        p.series.push(Series::new(
+            "true drive-shaft velocity",
+            ticks
+                .iter()
+                .map(|t| (t.time, t.motor_velocity[j]))
+                .collect(),
+            Style::Line,
+            0,
+        ));
+        out.push((
+            format!("fig{:02}_current_trajectory_joint{j}", j + 11),
+            single(&format!("Current Trajectory for Joint {}", names[j]), p),
+        ));
     }
     let title = format!(
         "The paper's experiment: VIC-ARM with {} kg it was not told of ({:.1}× its rating), 20 % velocity noise; every joint home at {:.3} s",
@@ -260,7 +481,10 @@ pub fn figures(d: &Demo) -> Result<Vec<(String, Figure)>, String> {
         d.payload_kg() / RATED_KG,
         d.outcome.completion_time.unwrap_or(end)
     );
-    out.push(("overview".into(), view.overview(title, &d.scenario.arm, &[0, 1, 2])));
+    out.push((
+        "overview".into(),
+        view.overview(title, &d.scenario.arm, &[0, 1, 2]),
+    ));
     Ok(out)
 }
 
@@ -273,21 +497,60 @@ pub fn report(d: &Demo) -> Result<String, String> {
     };
     let dt = d.scenario.controller.dt;
     w(&mut s, "armctl demo — the paper's experiment (Blanchard 1976, Results and Appendix A) on the simulated VIC-ARM".into());
-    w(&mut s, format!("  scenario {SCENARIO_PATH} (built in), seed {}", d.scenario.seed));
-    w(&mut s, format!("  joints 0–2 move 10° each from q = {:?} rad", d.start()));
+    w(
+        &mut s,
+        format!(
+            "  scenario {SCENARIO_PATH} (built in), seed {}",
+            d.scenario.seed
+        ),
+    );
+    w(
+        &mut s,
+        format!("  joints 0–2 move 10° each from q = {:?} rad", d.start()),
+    );
     w(&mut s, format!("  payload {} kg at the flange, {:.1}× the arm's rated {RATED_KG} kg; the controller is not told of it", d.payload_kg(), d.payload_kg() / RATED_KG));
-    w(&mut s, "  plant: 20 % tachometer noise, stiction, 0.3° backlash, current limits and back-EMF".into());
+    w(
+        &mut s,
+        "  plant: 20 % tachometer noise, stiction, 0.3° backlash, current limits and back-EMF"
+            .into(),
+    );
     w(&mut s, format!("  controller: defaults (servo at {:.0} Hz, supervisor on); replanning latency {:.0} ms, the arm hovering meanwhile", 1.0 / dt, 1e3 * d.latency()));
     w(&mut s, String::new());
     let md = d.initial.min_durations();
-    w(&mut s, format!("step one — minimum time of each joint alone: {} s", md[..3].iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(", ")));
-    w(&mut s, format!("step two — common time-to-go {:.3} s, the slowest joint's", d.initial.duration()));
+    w(
+        &mut s,
+        format!(
+            "step one — minimum time of each joint alone: {} s",
+            md[..3]
+                .iter()
+                .map(|t| format!("{t:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    w(
+        &mut s,
+        format!(
+            "step two — common time-to-go {:.3} s, the slowest joint's",
+            d.initial.duration()
+        ),
+    );
     w(&mut s, format!("  limits: velocity {} rad/s, acceleration {} rad/s² (from the nominal model's torque margin)", fmt3(&d.limits.0[..3]), fmt3(&d.limits.1[..3])));
     let replans = d.replans()?;
     let mut k_replan = 0;
     for e in &d.run.events {
         match e.kind {
-            EventKind::Alarm { joint, integrated_error, limit, early, drive_saturated, estimate, estimate_used, eased, .. } => {
+            EventKind::Alarm {
+                joint,
+                integrated_error,
+                limit,
+                early,
+                drive_saturated,
+                estimate,
+                estimate_used,
+                eased,
+                ..
+            } => {
                 let tick = (e.time / dt).round() as u64;
                 w(&mut s, String::new());
                 w(&mut s, format!(
@@ -310,11 +573,27 @@ pub fn report(d: &Demo) -> Result<String, String> {
                     Estimate::TimeScale(k) => w(&mut s, format!("  the rest of its plan slowed {k:.3}× in time to fit its torque limit: acceleration limit {eased:.3} rad/s²")),
                 }
             }
-            EventKind::Replan { old_time_to_go, new_time_to_go, relaxed, final_velocity, .. } => {
+            EventKind::Replan {
+                old_time_to_go,
+                new_time_to_go,
+                relaxed,
+                final_velocity,
+                ..
+            } => {
                 let r = &replans[k_replan];
                 k_replan += 1;
-                w(&mut s, format!("  hover {:.0} ms at {} rad/s, then every joint replanned from there", 1e3 * d.latency(), fmt3(&r.from.1[..3])));
-                let rel: Vec<String> = (0..6).filter(|&j| relaxed[j]).map(|j| format!("joint {j} → {:.3} rad/s", final_velocity[j])).collect();
+                w(
+                    &mut s,
+                    format!(
+                        "  hover {:.0} ms at {} rad/s, then every joint replanned from there",
+                        1e3 * d.latency(),
+                        fmt3(&r.from.1[..3])
+                    ),
+                );
+                let rel: Vec<String> = (0..6)
+                    .filter(|&j| relaxed[j])
+                    .map(|j| format!("joint {j} → {:.3} rad/s", final_velocity[j]))
+                    .collect();
                 w(&mut s, format!(
                     "  time-to-go {old_time_to_go:.3} → {new_time_to_go:.3} s; final velocities {}",
                     if rel.is_empty() { "kept".to_string() } else { format!("relaxed: {}", rel.join(", ")) }
@@ -341,12 +620,24 @@ pub fn report(d: &Demo) -> Result<String, String> {
         o.completion_time.map_or("never".into(), |x| format!("at {x:.3} s")),
         o.arrival_spread.map_or("—".into(), |x| format!("{:.0} ms", 1e3 * x))
     ));
-    w(&mut s, format!("largest command step at a switch {:.2} N·m, in ordinary ticks {:.2} N·m", o.largest_switch_step, o.largest_ordinary_step));
+    w(
+        &mut s,
+        format!(
+            "largest command step at a switch {:.2} N·m, in ordinary ticks {:.2} N·m",
+            o.largest_switch_step, o.largest_ordinary_step
+        ),
+    );
     Ok(s)
 }
 
 fn fmt3(v: &[f64]) -> String {
-    format!("[{}]", v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(", "))
+    format!(
+        "[{}]",
+        v.iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 /// `armctl demo`: run, print, draw.
@@ -358,7 +649,11 @@ pub fn run_demo(out: &Path) -> Result<(), String> {
     for (stem, fig) in &figs {
         plot::write(&out.join(stem), fig)?;
     }
-    println!("\nwrote {} figures (PNG and SVG) into {}", figs.len(), out.display());
+    println!(
+        "\nwrote {} figures (PNG and SVG) into {}",
+        figs.len(),
+        out.display()
+    );
     Ok(())
 }
 
@@ -378,10 +673,16 @@ mod tests {
         for (k, r) in replans.iter().enumerate() {
             let until = replans.get(k + 1).map_or(f64::INFINITY, |n| n.time);
             let mut checked = 0;
-            for t in d.run.ticks.iter().filter(|t| t.time >= r.start - 1e-9 && t.time < until - 1e-9 && t.state == ControlState::Moving) {
+            for t in d.run.ticks.iter().filter(|t| {
+                t.time >= r.start - 1e-9 && t.time < until - 1e-9 && t.state == ControlState::Moving
+            }) {
                 let s = r.plan.at(t.time - r.start);
                 for j in 0..6 {
-                    assert!((s[j].position - t.reference[j].position).abs() < 1e-9, "replan {k}, joint {j}, t {}", t.time);
+                    assert!(
+                        (s[j].position - t.reference[j].position).abs() < 1e-9,
+                        "replan {k}, joint {j}, t {}",
+                        t.time
+                    );
                     assert!((s[j].velocity - t.reference[j].velocity).abs() < 1e-9);
                 }
                 checked += 1;
@@ -392,10 +693,19 @@ mod tests {
         // at the first tick after the call, 1 ms)
         let first = &replans[0];
         let mut checked = 0;
-        for t in d.run.ticks.iter().filter(|t| t.state == ControlState::Moving && t.time < first.time - 1e-9) {
+        for t in d
+            .run
+            .ticks
+            .iter()
+            .filter(|t| t.state == ControlState::Moving && t.time < first.time - 1e-9)
+        {
             let s = d.initial.at(t.time - 1e-3);
             for j in 0..6 {
-                assert!((s[j].position - t.reference[j].position).abs() < 1e-9, "joint {j}, t {}", t.time);
+                assert!(
+                    (s[j].position - t.reference[j].position).abs() < 1e-9,
+                    "joint {j}, t {}",
+                    t.time
+                );
             }
             checked += 1;
         }

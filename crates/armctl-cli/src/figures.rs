@@ -31,8 +31,16 @@ impl View<'_> {
     /// The joints whose plan goes more than 1 mrad (or 1 mm) from where it started: those the
     /// run moved, not those a move only held or nudged.
     pub fn moving_joints(&self, dof: usize) -> Vec<usize> {
-        let Some(first) = self.ticks.first() else { return Vec::new() };
-        (0..dof).filter(|&j| self.ticks.iter().any(|t| (t.reference[j].position - first.reference[j].position).abs() > 1e-3)).collect()
+        let Some(first) = self.ticks.first() else {
+            return Vec::new();
+        };
+        (0..dof)
+            .filter(|&j| {
+                self.ticks
+                    .iter()
+                    .any(|t| (t.reference[j].position - first.reference[j].position).abs() > 1e-3)
+            })
+            .collect()
     }
 
     /// A panel over the run's time, its events marked.
@@ -49,12 +57,24 @@ impl View<'_> {
         for e in self.events {
             match e.kind {
                 EventKind::Alarm { joint, .. } => {
-                    let label = if alarm_named { String::new() } else { format!("alarm (joint {joint})") };
+                    let label = if alarm_named {
+                        String::new()
+                    } else {
+                        format!("alarm (joint {joint})")
+                    };
                     alarm_named = true;
-                    panel.vlines.push(Marker { at: e.time, label, colour: ALARM });
+                    panel.vlines.push(Marker {
+                        at: e.time,
+                        label,
+                        colour: ALARM,
+                    });
                 }
                 EventKind::Hover { duration } => {
-                    let label = if panel.spans.is_empty() { "hover while replanning".into() } else { String::new() };
+                    let label = if panel.spans.is_empty() {
+                        "hover while replanning".into()
+                    } else {
+                        String::new()
+                    };
                     panel.spans.push((e.time, e.time + duration, label));
                 }
                 _ => {}
@@ -63,7 +83,15 @@ impl View<'_> {
         let mut named = false;
         for e in self.events {
             if let EventKind::Replan { .. } = e.kind {
-                panel.vlines.push(Marker { at: e.time + self.latency, label: if named { String::new() } else { "new plan takes over".into() }, colour: REPLAN });
+                panel.vlines.push(Marker {
+                    at: e.time + self.latency,
+                    label: if named {
+                        String::new()
+                    } else {
+                        "new plan takes over".into()
+                    },
+                    colour: REPLAN,
+                });
                 named = true;
             }
         }
@@ -73,36 +101,140 @@ impl View<'_> {
     /// (10 ms means, the drives' stall torques dashed) of `joints`.
     pub fn overview(&self, title: String, arm: &ArmModel, joints: &[usize]) -> Figure {
         let ticks = self.ticks;
-        let mut pos = self.time_panel("positions: planned (dashed) and true (drive shaft)", "position (rad)");
+        let mut pos = self.time_panel(
+            "positions: planned (dashed) and true (drive shaft)",
+            "position (rad)",
+        );
         let mut vel = self.time_panel("velocities: planned (dashed) and true", "velocity (rad/s)");
-        let mut err = self.time_panel("integrated error: what sounds the alarm", "integrated error (mrad)");
-        let mut cmd = self.time_panel("torque commands, 10 ms means (stall torques dashed)", "torque (N·m)");
+        let mut err = self.time_panel(
+            "integrated error: what sounds the alarm",
+            "integrated error (mrad)",
+        );
+        let mut cmd = self.time_panel(
+            "torque commands, 10 ms means (stall torques dashed)",
+            "torque (N·m)",
+        );
         for &j in joints {
             let c = j % 6;
-            pos.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_position[j])).collect(), Style::Line, c));
-            pos.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].position)).collect(), Style::Dashed, c));
-            vel.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, c));
-            vel.series.push(Series::new(String::new(), ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, c));
-            err.series.push(Series::new(format!("joint {j}"), ticks.iter().map(|t| (t.time, 1e3 * t.integrated_error[j])).collect(), Style::Line, c));
-            cmd.series.push(Series::new(format!("joint {j}"), moving_mean(&ticks.iter().map(|t| (t.time, t.command[j])).collect::<Vec<_>>(), 10), Style::Line, c));
+            pos.series.push(Series::new(
+                format!("joint {j}"),
+                ticks
+                    .iter()
+                    .map(|t| (t.time, t.motor_position[j]))
+                    .collect(),
+                Style::Line,
+                c,
+            ));
+            pos.series.push(Series::new(
+                String::new(),
+                ticks
+                    .iter()
+                    .map(|t| (t.time, t.reference[j].position))
+                    .collect(),
+                Style::Dashed,
+                c,
+            ));
+            vel.series.push(Series::new(
+                format!("joint {j}"),
+                ticks
+                    .iter()
+                    .map(|t| (t.time, t.motor_velocity[j]))
+                    .collect(),
+                Style::Line,
+                c,
+            ));
+            vel.series.push(Series::new(
+                String::new(),
+                ticks
+                    .iter()
+                    .map(|t| (t.time, t.reference[j].velocity))
+                    .collect(),
+                Style::Dashed,
+                c,
+            ));
+            err.series.push(Series::new(
+                format!("joint {j}"),
+                ticks
+                    .iter()
+                    .map(|t| (t.time, 1e3 * t.integrated_error[j]))
+                    .collect(),
+                Style::Line,
+                c,
+            ));
+            cmd.series.push(Series::new(
+                format!("joint {j}"),
+                moving_mean(
+                    &ticks
+                        .iter()
+                        .map(|t| (t.time, t.command[j]))
+                        .collect::<Vec<_>>(),
+                    10,
+                ),
+                Style::Line,
+                c,
+            ));
             if let Some(jm) = arm.joints().get(j) {
-                cmd.hlines.push(Marker { at: jm.drive.max_torque(), label: String::new(), colour: c });
+                cmd.hlines.push(Marker {
+                    at: jm.drive.max_torque(),
+                    label: String::new(),
+                    colour: c,
+                });
             }
         }
         let limit = self.alarm_limit();
-        err.hlines.push(Marker { at: 1e3 * limit, label: format!("alarm limit {:.0} mrad", 1e3 * limit), colour: ALARM });
-        err.hlines.push(Marker { at: -1e3 * limit, label: String::new(), colour: ALARM });
-        Figure { title, panels: vec![pos, vel, err, cmd], columns: 2 }
+        err.hlines.push(Marker {
+            at: 1e3 * limit,
+            label: format!("alarm limit {:.0} mrad", 1e3 * limit),
+            colour: ALARM,
+        });
+        err.hlines.push(Marker {
+            at: -1e3 * limit,
+            label: String::new(),
+            colour: ALARM,
+        });
+        Figure {
+            title,
+            panels: vec![pos, vel, err, cmd],
+            columns: 2,
+        }
     }
 
     /// Joint `j`'s velocity: the tachometer's reading, the true drive shaft's and the plan's.
     pub fn velocity(&self, j: usize, panel_title: &str, figure_title: &str, noise: f64) -> Figure {
         let ticks = self.ticks;
         let mut p = self.time_panel(panel_title, "velocity (rad/s)");
-        p.series.push(Series::new(format!("tachometer reading ({:.0} % noise)", 100.0 * noise), ticks.iter().map(|t| (t.time, t.measured_velocity[j])).collect(), Style::Dots, GREY));
-        p.series.push(Series::new("true drive-shaft velocity", ticks.iter().map(|t| (t.time, t.motor_velocity[j])).collect(), Style::Line, 0));
-        p.series.push(Series::new("planned velocity", ticks.iter().map(|t| (t.time, t.reference[j].velocity)).collect(), Style::Dashed, 1));
-        Figure { title: figure_title.into(), panels: vec![p], columns: 1 }
+        p.series.push(Series::new(
+            format!("tachometer reading ({:.0} % noise)", 100.0 * noise),
+            ticks
+                .iter()
+                .map(|t| (t.time, t.measured_velocity[j]))
+                .collect(),
+            Style::Dots,
+            GREY,
+        ));
+        p.series.push(Series::new(
+            "true drive-shaft velocity",
+            ticks
+                .iter()
+                .map(|t| (t.time, t.motor_velocity[j]))
+                .collect(),
+            Style::Line,
+            0,
+        ));
+        p.series.push(Series::new(
+            "planned velocity",
+            ticks
+                .iter()
+                .map(|t| (t.time, t.reference[j].velocity))
+                .collect(),
+            Style::Dashed,
+            1,
+        ));
+        Figure {
+            title: figure_title.into(),
+            panels: vec![p],
+            columns: 1,
+        }
     }
 
     /// Joint `j`'s cumulative error: the integrated velocity error the supervisor watches, and
@@ -110,10 +242,30 @@ impl View<'_> {
     pub fn cumulative_error(&self, j: usize, panel_title: &str, figure_title: &str) -> Figure {
         let limit = self.alarm_limit();
         let mut p = self.time_panel(panel_title, "integrated velocity error (rad)");
-        p.series.push(Series::new("integrated error (plan − encoder)", self.ticks.iter().map(|t| (t.time, t.integrated_error[j])).collect(), Style::Line, 0));
-        p.hlines.push(Marker { at: limit, label: format!("alarm limit ±{:.0} mrad", 1e3 * limit), colour: ALARM });
-        p.hlines.push(Marker { at: -limit, label: String::new(), colour: ALARM });
-        Figure { title: figure_title.into(), panels: vec![p], columns: 1 }
+        p.series.push(Series::new(
+            "integrated error (plan − encoder)",
+            self.ticks
+                .iter()
+                .map(|t| (t.time, t.integrated_error[j]))
+                .collect(),
+            Style::Line,
+            0,
+        ));
+        p.hlines.push(Marker {
+            at: limit,
+            label: format!("alarm limit ±{:.0} mrad", 1e3 * limit),
+            colour: ALARM,
+        });
+        p.hlines.push(Marker {
+            at: -limit,
+            label: String::new(),
+            colour: ALARM,
+        });
+        Figure {
+            title: figure_title.into(),
+            panels: vec![p],
+            columns: 1,
+        }
     }
 }
 
@@ -142,7 +294,11 @@ mod tests {
     /// a mean over the wrong count at the start).
     #[test]
     fn moving_mean_is_the_trailing_mean() {
-        let pts: Vec<(f64, f64)> = [1.0, 2.0, 6.0, 3.0, 5.0].iter().enumerate().map(|(k, &y)| (k as f64, y)).collect();
+        let pts: Vec<(f64, f64)> = [1.0, 2.0, 6.0, 3.0, 5.0]
+            .iter()
+            .enumerate()
+            .map(|(k, &y)| (k as f64, y))
+            .collect();
         let m = moving_mean(&pts, 3);
         let want = [1.0, 1.5, 3.0, 11.0 / 3.0, 14.0 / 3.0];
         for (k, (&(t, y), w)) in m.iter().zip(want).enumerate() {

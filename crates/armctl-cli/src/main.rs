@@ -44,7 +44,9 @@ enum Command {
     /// velocity noise, stiction and backlash; the alarm, the hover, the replan of every joint,
     /// all arriving together. Prints a report and writes the twelve figures of Appendix A and an
     /// overview (PNG and SVG), and the run log (CSV and MCAP).
-    #[command(after_help = "Examples:\n  $ armctl demo --out out/demo\n  $ armctl demo --plan-only --out out/plan")]
+    #[command(
+        after_help = "Examples:\n  $ armctl demo --out out/demo\n  $ armctl demo --plan-only --out out/plan"
+    )]
     Demo {
         /// Folder the figures (and the run log) are written to.
         #[arg(long, default_value = "out/demo")]
@@ -60,7 +62,9 @@ enum Command {
     /// each from the identical plant state. Prints the tables, writes one CSV row per run.
     /// Payloads are λ = m/m_crit, m_crit the lightest payload that makes a move's nominal plan
     /// infeasible for the true arm.
-    #[command(after_help = "Examples:\n  $ armctl sweep --sets 1,2 --payloads 0,1.5,2.5 --media air,water --contenders b,e --csv out/sweep.csv\n  $ armctl sweep --quiet --threads 1 --sets 1 --payloads 2.5 --noise 0.05,0.2")]
+    #[command(
+        after_help = "Examples:\n  $ armctl sweep --sets 1,2 --payloads 0,1.5,2.5 --media air,water --contenders b,e --csv out/sweep.csv\n  $ armctl sweep --quiet --threads 1 --sets 1 --payloads 2.5 --noise 0.05,0.2"
+    )]
     Sweep {
         /// Payloads λ = m/m_crit, comma-separated.
         #[arg(long, default_value = "0,0.5,0.9,1.5,2.5")]
@@ -146,7 +150,9 @@ a run killed at any moment leaves files that read back to the last flush.",
     /// deadline after next skips the deadlines it passed, the plant held on the last command
     /// through them; the controller faults (missed_ticks) when the gap exceeds a period plus its
     /// stale_after while it follows a move.
-    #[command(after_help = "Examples:\n  $ armctl rt examples/scenarios/paper.toml --duration 1\n  $ armctl rt examples/scenarios/rt_to_and_fro.toml --duration 2 --priority 80 --lock-memory --cpu 0 --json out/rt.json")]
+    #[command(
+        after_help = "Examples:\n  $ armctl rt examples/scenarios/paper.toml --duration 1\n  $ armctl rt examples/scenarios/rt_to_and_fro.toml --duration 2 --priority 80 --lock-memory --cpu 0 --json out/rt.json"
+    )]
     Rt(rt_cmd::RtArgs),
     /// Plan a synchronised move from JSON (a file or standard input) and print the plan as JSON.
     #[command(
@@ -181,7 +187,9 @@ keys, lengths that differ) as {\"error\": {\"source\": \"input\", ...}} with exi
     /// Serve the built-in plant as a robot over UDP: a state packet each period, the newest
     /// valid torque packet applied, the brakes engaged by a watchdog when torques stop coming
     /// (docs/network_robot.md). Prints the address bound on the first line, its counters at exit.
-    #[command(after_help = "Examples:\n  $ armctl robot-sim --arm puma560 --duration 0.5\n  $ armctl robot-sim --bind 127.0.0.1:0 --drop 0.01 --seed 3 --duration 0.5 --report robot.json")]
+    #[command(
+        after_help = "Examples:\n  $ armctl robot-sim --arm puma560 --duration 0.5\n  $ armctl robot-sim --bind 127.0.0.1:0 --drop 0.01 --seed 3 --duration 0.5 --report robot.json"
+    )]
     RobotSim(robot_sim::RobotSimArgs),
 }
 
@@ -195,13 +203,29 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Demo { out, plan_only: true } => walkthrough::run(&out),
-        Command::Demo { out, plan_only: false } => demo::run_demo(&out),
+        Command::Demo {
+            out,
+            plan_only: true,
+        } => walkthrough::run(&out),
+        Command::Demo {
+            out,
+            plan_only: false,
+        } => demo::run_demo(&out),
         Command::Run(args) => return run_cmd::main(&args),
         Command::Rt(args) => return rt_cmd::main(&args),
         Command::Plan(args) => return plan_cmd::main(&args),
         Command::RobotSim(args) => return robot_sim::main(&args),
-        Command::Sweep { payloads, media, noise, sets, contenders, csv, seed, threads, quiet } => (|| {
+        Command::Sweep {
+            payloads,
+            media,
+            noise,
+            sets,
+            contenders,
+            csv,
+            seed,
+            threads,
+            quiet,
+        } => (|| {
             let grid = sweep::Grid {
                 arm: "vicarm".into(),
                 start: demo::scenario()?.start,

@@ -21,15 +21,26 @@ pub struct PlanArgs {
 fn read_input(args: &PlanArgs) -> Result<String, Refusal> {
     let mut s = String::new();
     match &args.input {
-        Some(p) if p.as_os_str() != "-" => std::fs::read_to_string(p).map_err(|e| input_error("io", format!("{}: {e}", p.display()), json!({}))),
-        _ => std::io::stdin().read_to_string(&mut s).map(|_| s).map_err(|e| input_error("io", format!("standard input: {e}"), json!({}))),
+        Some(p) if p.as_os_str() != "-" => std::fs::read_to_string(p)
+            .map_err(|e| input_error("io", format!("{}: {e}", p.display()), json!({}))),
+        _ => std::io::stdin()
+            .read_to_string(&mut s)
+            .map(|_| s)
+            .map_err(|e| input_error("io", format!("standard input: {e}"), json!({}))),
     }
 }
 
 /// Run the command: the plan on stdout, or the refusal on stderr.
 pub fn main(args: &PlanArgs) -> ExitCode {
     let result = read_input(args).and_then(|text| plan_text(&text));
-    let show = |v: &Value| if args.pretty { serde_json::to_string_pretty(v) } else { serde_json::to_string(v) }.unwrap_or_default();
+    let show = |v: &Value| {
+        if args.pretty {
+            serde_json::to_string_pretty(v)
+        } else {
+            serde_json::to_string(v)
+        }
+        .unwrap_or_default()
+    };
     match result {
         Ok(v) => {
             println!("{}", show(&v));

@@ -42,8 +42,10 @@
 //! not a problem).
 
 use armctl::plan::{
-    plan_dyn, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem, DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, PlanOptions, Shape,
-    Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory,
+    plan_dyn, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem,
+    DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JerkWaypointProblem,
+    JerkWaypointTrajectory, PlanError, PlanOptions, Shape, Synchronization, Waypoint,
+    WaypointOptions, WaypointProblem, WaypointTrajectory,
 };
 use armctl::MAX_DOF;
 use serde::Deserialize;
@@ -99,7 +101,11 @@ pub fn parse(text: &str) -> Result<Parsed, Refusal> {
             serde_json::error::Category::Data => "invalid_problem",
             _ => "invalid_json",
         };
-        input_error(kind, e.to_string(), json!({"line": e.line(), "column": e.column()}))
+        input_error(
+            kind,
+            e.to_string(),
+            json!({"line": e.line(), "column": e.column()}),
+        )
     })?;
     problem_of(&inp)
 }
@@ -110,8 +116,16 @@ pub fn parse(text: &str) -> Result<Parsed, Refusal> {
 pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
     match parse(text)? {
         Parsed::Second(p, o) => Ok((p, o)),
-        Parsed::Third(..) | Parsed::ThirdWaypoints(..) => Err(input_error("third_order", "the problem has max_jerk: a third-order problem".to_string(), json!({"field": "max_jerk"}))),
-        Parsed::SecondWaypoints(..) => Err(input_error("waypoints", "the problem has waypoints: a waypoint problem".to_string(), json!({"field": "waypoints"}))),
+        Parsed::Third(..) | Parsed::ThirdWaypoints(..) => Err(input_error(
+            "third_order",
+            "the problem has max_jerk: a third-order problem".to_string(),
+            json!({"field": "max_jerk"}),
+        )),
+        Parsed::SecondWaypoints(..) => Err(input_error(
+            "waypoints",
+            "the problem has waypoints: a waypoint problem".to_string(),
+            json!({"field": "waypoints"}),
+        )),
     }
 }
 
@@ -165,7 +179,10 @@ pub fn input_error(kind: &str, message: String, extra: Value) -> Refusal {
     if let (Some(o), Value::Object(x)) = (e.as_object_mut(), extra) {
         o.extend(x);
     }
-    Refusal { code: 2, body: json!({ "error": e }) }
+    Refusal {
+        code: 2,
+        body: json!({ "error": e }),
+    }
 }
 
 fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
@@ -173,16 +190,29 @@ fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
     let o = &inp.options;
     let Some(points) = &inp.waypoints else {
         if inp.waypoint_velocities.is_some() || o.sweeps.is_some() {
-            let field = if inp.waypoint_velocities.is_some() { "waypoint_velocities" } else { "options.sweeps" };
-            return Err(input_error("unsupported_option", format!("{field} is given without waypoints"), json!({"field": field})));
+            let field = if inp.waypoint_velocities.is_some() {
+                "waypoint_velocities"
+            } else {
+                "options.sweeps"
+            };
+            return Err(input_error(
+                "unsupported_option",
+                format!("{field} is given without waypoints"),
+                json!({"field": field}),
+            ));
         }
         return Ok(single);
     };
     // the sections of a waypoint plan are exact and plan illogical calls (a joint may pass a
     // waypoint and come back): options saying otherwise are refused, not ignored
-    let unsupported = |field: &str, why: &str| input_error("unsupported_option", format!("{field}: {why} with waypoints (every section is planned exactly, illogical calls allowed)"), json!({"field": field}));
+    let unsupported = |field: &str, why: &str| {
+        input_error("unsupported_option", format!("{field}: {why} with waypoints (every section is planned exactly, illogical calls allowed)"), json!({"field": field}))
+    };
     if o.synchronization.as_deref() == Some("paper") {
-        return Err(unsupported("options.synchronization", "\"paper\" is not taken"));
+        return Err(unsupported(
+            "options.synchronization",
+            "\"paper\" is not taken",
+        ));
     }
     if o.reject_illogical == Some(true) {
         return Err(unsupported("options.reject_illogical", "true is not taken"));
@@ -193,18 +223,45 @@ fn problem_of(inp: &Input) -> Result<Parsed, Refusal> {
     let n = inp.position.len();
     if let Some(v) = &inp.waypoint_velocities {
         if v.len() != points.len() {
-            return Err(input_error("length", format!("waypoint_velocities has {} entries for {} waypoints", v.len(), points.len()), json!({"field": "waypoint_velocities"})));
+            return Err(input_error(
+                "length",
+                format!(
+                    "waypoint_velocities has {} entries for {} waypoints",
+                    v.len(),
+                    points.len()
+                ),
+                json!({"field": "waypoint_velocities"}),
+            ));
         }
     }
     let mut wps = Vec::with_capacity(points.len());
     for (i, pos) in points.iter().enumerate() {
-        let vel = inp.waypoint_velocities.as_ref().and_then(|v| v[i].as_deref());
+        let vel = inp
+            .waypoint_velocities
+            .as_ref()
+            .and_then(|v| v[i].as_deref());
         wps.push(Waypoint::from_slices(i, n, pos, vel).map_err(|e| plan_error(&e))?);
     }
     let d = WaypointOptions::default();
     Ok(match single {
-        Parsed::Second(p, po) => Parsed::SecondWaypoints(p, WaypointOptions { shape: po.shape, daring_fraction: po.daring_fraction, forbid_overspeed: po.forbid_overspeed, sweeps: o.sweeps.unwrap_or(d.sweeps) }, wps),
-        Parsed::Third(p, _) => Parsed::ThirdWaypoints(p, WaypointOptions { sweeps: o.sweeps.unwrap_or(d.sweeps), ..d }, wps),
+        Parsed::Second(p, po) => Parsed::SecondWaypoints(
+            p,
+            WaypointOptions {
+                shape: po.shape,
+                daring_fraction: po.daring_fraction,
+                forbid_overspeed: po.forbid_overspeed,
+                sweeps: o.sweeps.unwrap_or(d.sweeps),
+            },
+            wps,
+        ),
+        Parsed::Third(p, _) => Parsed::ThirdWaypoints(
+            p,
+            WaypointOptions {
+                sweeps: o.sweeps.unwrap_or(d.sweeps),
+                ..d
+            },
+            wps,
+        ),
         w => w,
     })
 }
@@ -214,12 +271,20 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
     let n = inp.position.len();
     if n > MAX_DOF {
         // the planner's own refusal, with its joint
-        return Err(plan_error(&PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF }));
+        return Err(plan_error(&PlanError::TooManyJoints {
+            joint: MAX_DOF,
+            got: n,
+            max: MAX_DOF,
+        }));
     }
     let mut p = DynProblem::new(n);
     let fill = |name: &str, v: &[f64], out: &mut [f64; MAX_DOF]| {
         if v.len() != n {
-            return Err(input_error("length", format!("{name} has {} entries, position has {n}", v.len()), json!({"field": name})));
+            return Err(input_error(
+                "length",
+                format!("{name} has {} entries, position has {n}", v.len()),
+                json!({"field": name}),
+            ));
         }
         out[..n].copy_from_slice(v);
         Ok(())
@@ -228,13 +293,34 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
     if let Some(v) = &inp.velocity {
         fill("velocity", v, &mut p.velocity)?;
     }
-    fill("target_position", &inp.target_position, &mut p.target_position)?;
+    fill(
+        "target_position",
+        &inp.target_position,
+        &mut p.target_position,
+    )?;
     if let Some(v) = &inp.target_velocity {
         fill("target_velocity", v, &mut p.target_velocity)?;
     }
     fill("max_velocity", &inp.max_velocity, &mut p.max_velocity)?;
-    fill("max_acceleration", &inp.max_acceleration, &mut p.max_acceleration)?;
-    for (name, v, out, none) in [("min_position", &inp.min_position, &mut p.min_position, f64::NEG_INFINITY), ("max_position", &inp.max_position, &mut p.max_position, f64::INFINITY)] {
+    fill(
+        "max_acceleration",
+        &inp.max_acceleration,
+        &mut p.max_acceleration,
+    )?;
+    for (name, v, out, none) in [
+        (
+            "min_position",
+            &inp.min_position,
+            &mut p.min_position,
+            f64::NEG_INFINITY,
+        ),
+        (
+            "max_position",
+            &inp.max_position,
+            &mut p.max_position,
+            f64::INFINITY,
+        ),
+    ] {
         if let Some(v) = v {
             let w: Vec<f64> = v.iter().map(|x| x.unwrap_or(none)).collect();
             fill(name, &w, out)?;
@@ -262,7 +348,10 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
         fill("max_jerk", v, &mut max_jerk)?;
     } else {
         // second order: the acceleration is not part of the state; a nonzero one would be dropped
-        for (name, v) in [("acceleration", &acceleration), ("target_acceleration", &target_acceleration)] {
+        for (name, v) in [
+            ("acceleration", &acceleration),
+            ("target_acceleration", &target_acceleration),
+        ] {
             if let Some(j) = v[..n].iter().position(|&x| x != 0.0) {
                 return Err(input_error(
                     "invalid_value",
@@ -274,12 +363,19 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
     }
     let o = &inp.options;
     let d = PlanOptions::default();
-    let choice = |name: &str, v: &Option<String>, names: &[&str]| -> Result<Option<usize>, Refusal> {
-        match v {
-            None => Ok(None),
-            Some(s) => names.iter().position(|n| n == s).map(Some).ok_or_else(|| input_error("invalid_value", format!("options.{name} is {s:?}; one of {names:?}"), json!({"field": format!("options.{name}")}))),
-        }
-    };
+    let choice =
+        |name: &str, v: &Option<String>, names: &[&str]| -> Result<Option<usize>, Refusal> {
+            match v {
+                None => Ok(None),
+                Some(s) => names.iter().position(|n| n == s).map(Some).ok_or_else(|| {
+                    input_error(
+                        "invalid_value",
+                        format!("options.{name} is {s:?}; one of {names:?}"),
+                        json!({"field": format!("options.{name}")}),
+                    )
+                }),
+            }
+        };
     let options = PlanOptions {
         synchronization: match choice("synchronization", &o.synchronization, &["paper", "exact"])? {
             None => d.synchronization,
@@ -303,16 +399,32 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
     }
     // third order has no velocity shape, no daring flag and no overspeed rule: refused, not ignored
     let unsupported = |name: &str, value: String, why: &str| {
-        input_error("unsupported_option", format!("options.{name} is {value}: {why} in a third-order plan (max_jerk)"), json!({"field": format!("options.{name}")}))
+        input_error(
+            "unsupported_option",
+            format!("options.{name} is {value}: {why} in a third-order plan (max_jerk)"),
+            json!({"field": format!("options.{name}")}),
+        )
     };
     if options.shape != d.shape {
-        return Err(unsupported("shape", format!("{:?}", o.shape.as_deref().unwrap_or_default()), "there is no velocity shape to choose"));
+        return Err(unsupported(
+            "shape",
+            format!("{:?}", o.shape.as_deref().unwrap_or_default()),
+            "there is no velocity shape to choose",
+        ));
     }
     if options.daring_fraction != d.daring_fraction {
-        return Err(unsupported("daring_fraction", format!("{}", options.daring_fraction), "no joint is flagged daring"));
+        return Err(unsupported(
+            "daring_fraction",
+            format!("{}", options.daring_fraction),
+            "no joint is flagged daring",
+        ));
     }
     if options.forbid_overspeed != d.forbid_overspeed {
-        return Err(unsupported("forbid_overspeed", format!("{}", options.forbid_overspeed), "the overspeed rule does not apply"));
+        return Err(unsupported(
+            "forbid_overspeed",
+            format!("{}", options.forbid_overspeed),
+            "the overspeed rule does not apply",
+        ));
     }
     let q = DynJerkProblem {
         dof: n,
@@ -330,7 +442,14 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
         min_position: p.min_position,
         max_position: p.max_position,
     };
-    Ok(Parsed::Third(q, JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical, phase: o.phase.unwrap_or(false) }))
+    Ok(Parsed::Third(
+        q,
+        JerkOptions {
+            synchronization: options.synchronization,
+            reject_illogical: options.reject_illogical,
+            phase: o.phase.unwrap_or(false),
+        },
+    ))
 }
 
 fn num(v: f64) -> Value {
@@ -347,32 +466,142 @@ fn num(v: f64) -> Value {
 pub fn plan_error(e: &PlanError) -> Refusal {
     let (variant, fields) = match *e {
         PlanError::NoJoints { .. } => ("no_joints", json!({})),
-        PlanError::TooManyJoints { got, max, .. } => ("too_many_joints", json!({"got": got, "max": max})),
-        PlanError::NotFinite { quantity, value, .. } => ("not_finite", json!({"quantity": quantity, "value": num(value)})),
-        PlanError::NonPositiveLimit { quantity, value, .. } => ("non_positive_limit", json!({"quantity": quantity, "value": num(value)})),
-        PlanError::NonNegativeLimit { quantity, value, .. } => ("non_negative_limit", json!({"quantity": quantity, "value": num(value)})),
-        PlanError::EmptyRange { min, max, .. } => ("empty_range", json!({"min": num(min), "max": num(max)})),
-        PlanError::TargetOutOfRange { value, min, max, .. } => ("target_out_of_range", json!({"value": num(value), "min": num(min), "max": num(max)})),
-        PlanError::TargetVelocityOutOfReach { value, bound, .. } => ("target_velocity_out_of_reach", json!({"value": num(value), "bound": num(bound)})),
-        PlanError::TargetStateOutOfReach { quantity, value, bound, .. } => ("target_state_out_of_reach", json!({"quantity": quantity, "value": num(value), "bound": num(bound)})),
-        PlanError::PathOutOfRange { value, bound, .. } => ("path_out_of_range", json!({"value": num(value), "bound": num(bound)})),
-        PlanError::Illogical { displacement, target_velocity, .. } => ("illogical", json!({"displacement": num(displacement), "target_velocity": num(target_velocity)})),
-        PlanError::InfeasibleDuration { value, bound, .. } => ("infeasible_duration", json!({"value": num(value), "bound": num(bound)})),
-        PlanError::OutOfScale { quantity, value, bound, .. } => ("out_of_scale", json!({"quantity": quantity, "value": num(value), "bound": num(bound)})),
-        PlanError::PrecisionLoss { quantity, value, bound, allowed, .. } => ("precision_loss", json!({"quantity": quantity, "value": num(value), "bound": num(bound), "allowed": num(allowed)})),
-        PlanError::NoMinimumTime { displacement, velocity, target_velocity, .. } => ("no_minimum_time", json!({"displacement": num(displacement), "velocity": num(velocity), "target_velocity": num(target_velocity)})),
-        PlanError::InvalidOption { name, value } => ("invalid_option", json!({"option": name, "value": num(value)})),
-        PlanError::DurationOverflow { value, bound, .. } => ("duration_overflow", json!({"value": num(value), "bound": num(bound)})),
-        PlanError::TooManyWaypoints { got, max, .. } => ("too_many_waypoints", json!({"got": got, "max": max})),
-        PlanError::WaypointLength { waypoint, quantity, got, expected, .. } => ("waypoint_length", json!({"waypoint": waypoint, "quantity": quantity, "got": got, "expected": expected})),
-        PlanError::WaypointNotFinite { waypoint, quantity, value, .. } => ("waypoint_not_finite", json!({"waypoint": waypoint, "quantity": quantity, "value": num(value)})),
-        PlanError::WaypointOutOfRange { waypoint, quantity, value, bound, .. } => ("waypoint_out_of_range", json!({"waypoint": waypoint, "quantity": quantity, "value": num(value), "bound": num(bound)})),
+        PlanError::TooManyJoints { got, max, .. } => {
+            ("too_many_joints", json!({"got": got, "max": max}))
+        }
+        PlanError::NotFinite {
+            quantity, value, ..
+        } => (
+            "not_finite",
+            json!({"quantity": quantity, "value": num(value)}),
+        ),
+        PlanError::NonPositiveLimit {
+            quantity, value, ..
+        } => (
+            "non_positive_limit",
+            json!({"quantity": quantity, "value": num(value)}),
+        ),
+        PlanError::NonNegativeLimit {
+            quantity, value, ..
+        } => (
+            "non_negative_limit",
+            json!({"quantity": quantity, "value": num(value)}),
+        ),
+        PlanError::EmptyRange { min, max, .. } => {
+            ("empty_range", json!({"min": num(min), "max": num(max)}))
+        }
+        PlanError::TargetOutOfRange {
+            value, min, max, ..
+        } => (
+            "target_out_of_range",
+            json!({"value": num(value), "min": num(min), "max": num(max)}),
+        ),
+        PlanError::TargetVelocityOutOfReach { value, bound, .. } => (
+            "target_velocity_out_of_reach",
+            json!({"value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::TargetStateOutOfReach {
+            quantity,
+            value,
+            bound,
+            ..
+        } => (
+            "target_state_out_of_reach",
+            json!({"quantity": quantity, "value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::PathOutOfRange { value, bound, .. } => (
+            "path_out_of_range",
+            json!({"value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::Illogical {
+            displacement,
+            target_velocity,
+            ..
+        } => (
+            "illogical",
+            json!({"displacement": num(displacement), "target_velocity": num(target_velocity)}),
+        ),
+        PlanError::InfeasibleDuration { value, bound, .. } => (
+            "infeasible_duration",
+            json!({"value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::OutOfScale {
+            quantity,
+            value,
+            bound,
+            ..
+        } => (
+            "out_of_scale",
+            json!({"quantity": quantity, "value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::PrecisionLoss {
+            quantity,
+            value,
+            bound,
+            allowed,
+            ..
+        } => (
+            "precision_loss",
+            json!({"quantity": quantity, "value": num(value), "bound": num(bound), "allowed": num(allowed)}),
+        ),
+        PlanError::NoMinimumTime {
+            displacement,
+            velocity,
+            target_velocity,
+            ..
+        } => (
+            "no_minimum_time",
+            json!({"displacement": num(displacement), "velocity": num(velocity), "target_velocity": num(target_velocity)}),
+        ),
+        PlanError::InvalidOption { name, value } => (
+            "invalid_option",
+            json!({"option": name, "value": num(value)}),
+        ),
+        PlanError::DurationOverflow { value, bound, .. } => (
+            "duration_overflow",
+            json!({"value": num(value), "bound": num(bound)}),
+        ),
+        PlanError::TooManyWaypoints { got, max, .. } => {
+            ("too_many_waypoints", json!({"got": got, "max": max}))
+        }
+        PlanError::WaypointLength {
+            waypoint,
+            quantity,
+            got,
+            expected,
+            ..
+        } => (
+            "waypoint_length",
+            json!({"waypoint": waypoint, "quantity": quantity, "got": got, "expected": expected}),
+        ),
+        PlanError::WaypointNotFinite {
+            waypoint,
+            quantity,
+            value,
+            ..
+        } => (
+            "waypoint_not_finite",
+            json!({"waypoint": waypoint, "quantity": quantity, "value": num(value)}),
+        ),
+        PlanError::WaypointOutOfRange {
+            waypoint,
+            quantity,
+            value,
+            bound,
+            ..
+        } => (
+            "waypoint_out_of_range",
+            json!({"waypoint": waypoint, "quantity": quantity, "value": num(value), "bound": num(bound)}),
+        ),
     };
     let mut err = json!({"source": "planner", "kind": e.kind().as_str(), "variant": variant, "joint": e.joint(), "message": e.to_string()});
     if let (Some(o), Value::Object(x)) = (err.as_object_mut(), fields) {
         o.extend(x);
     }
-    Refusal { code: 1, body: json!({ "error": err }) }
+    Refusal {
+        code: 1,
+        body: json!({ "error": err }),
+    }
 }
 
 /// The plan of `p` with `options` as JSON, or the planner's refusal.
@@ -433,8 +662,16 @@ fn third_value(t: &DynJerkTrajectory) -> Value {
     let joints: Vec<Value> = (0..t.dof())
         .map(|j| {
             let prof = t.profile(j).expect("j < dof");
-            let segments: Vec<Value> = prof.segments().iter().map(|s| json!([s.start_time, s.position, s.velocity, s.acceleration, s.jerk])).collect();
-            let blocked: Vec<Value> = t.blocked_intervals()[j].iter().flatten().map(|&(a, b)| json!([a, b])).collect();
+            let segments: Vec<Value> = prof
+                .segments()
+                .iter()
+                .map(|s| json!([s.start_time, s.position, s.velocity, s.acceleration, s.jerk]))
+                .collect();
+            let blocked: Vec<Value> = t.blocked_intervals()[j]
+                .iter()
+                .flatten()
+                .map(|&(a, b)| json!([a, b]))
+                .collect();
             let end = prof.final_state();
             let (lo, hi) = prof.position_extrema();
             json!({
@@ -466,13 +703,28 @@ fn third_value(t: &DynJerkTrajectory) -> Value {
 /// when and with what velocity (and, third order, acceleration) each waypoint is passed, and
 /// the sections, each its plan as the single-move JSON with its `start_time`.
 pub fn waypoints_json(problem: &Parsed) -> Result<Value, Refusal> {
-    let rows = |k: usize, f: &dyn Fn(usize) -> Option<Vec<f64>>| -> Vec<Value> { (0..k).map(|w| json!(f(w).unwrap_or_default())).collect() };
+    let rows = |k: usize, f: &dyn Fn(usize) -> Option<Vec<f64>>| -> Vec<Value> {
+        (0..k).map(|w| json!(f(w).unwrap_or_default())).collect()
+    };
     match problem {
         Parsed::SecondWaypoints(p, o, wps) => {
             let mut out = Box::<WaypointTrajectory>::default();
-            plan_waypoints(&WaypointProblem { problem: *p, waypoints: wps }, o, &mut out).map_err(|e| plan_error(&e))?;
+            plan_waypoints(
+                &WaypointProblem {
+                    problem: *p,
+                    waypoints: wps,
+                },
+                o,
+                &mut out,
+            )
+            .map_err(|e| plan_error(&e))?;
             let k = out.waypoint_count();
-            let sections: Vec<Value> = out.sections().iter().zip(out.section_start_times()).map(|(s, &t0)| with_start(second_value(s), t0)).collect();
+            let sections: Vec<Value> = out
+                .sections()
+                .iter()
+                .zip(out.section_start_times())
+                .map(|(s, &t0)| with_start(second_value(s), t0))
+                .collect();
             Ok(json!({
                 "order": 2,
                 "duration": out.duration(),
@@ -484,9 +736,22 @@ pub fn waypoints_json(problem: &Parsed) -> Result<Value, Refusal> {
         }
         Parsed::ThirdWaypoints(p, o, wps) => {
             let mut out = Box::<JerkWaypointTrajectory>::default();
-            plan_waypoints_jerk(&JerkWaypointProblem { problem: *p, waypoints: wps }, o, &mut out).map_err(|e| plan_error(&e))?;
+            plan_waypoints_jerk(
+                &JerkWaypointProblem {
+                    problem: *p,
+                    waypoints: wps,
+                },
+                o,
+                &mut out,
+            )
+            .map_err(|e| plan_error(&e))?;
             let k = out.waypoint_count();
-            let sections: Vec<Value> = out.sections().iter().zip(out.section_start_times()).map(|(s, &t0)| with_start(third_value(s), t0)).collect();
+            let sections: Vec<Value> = out
+                .sections()
+                .iter()
+                .zip(out.section_start_times())
+                .map(|(s, &t0)| with_start(third_value(s), t0))
+                .collect();
             Ok(json!({
                 "order": 3,
                 "duration": out.duration(),
@@ -497,7 +762,11 @@ pub fn waypoints_json(problem: &Parsed) -> Result<Value, Refusal> {
                 "sections": sections,
             }))
         }
-        _ => Err(input_error("no_waypoints", "the problem has no waypoints".to_string(), json!({"field": "waypoints"}))),
+        _ => Err(input_error(
+            "no_waypoints",
+            "the problem has no waypoints".to_string(),
+            json!({"field": "waypoints"}),
+        )),
     }
 }
 

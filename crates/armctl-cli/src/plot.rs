@@ -27,8 +27,18 @@ pub struct Series {
 }
 
 impl Series {
-    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style, colour: usize) -> Self {
-        Self { name: name.into(), points, style, colour }
+    pub fn new(
+        name: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        style: Style,
+        colour: usize,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style,
+            colour,
+        }
     }
 }
 
@@ -56,8 +66,21 @@ pub struct Panel {
 }
 
 impl Panel {
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>) -> Self {
-        Self { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: vec![], vlines: vec![], hlines: vec![], spans: vec![], x_range: None }
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: vec![],
+            vlines: vec![],
+            hlines: vec![],
+            spans: vec![],
+            x_range: None,
+        }
     }
 }
 
@@ -98,7 +121,11 @@ fn register_font() {
     ONCE.call_once(|| {
         // Registering twice is an error, and the font is static: ignore a failure that can only
         // mean it is already there.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
     });
 }
 
@@ -136,7 +163,10 @@ enum Key {
     Span,
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String>
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -151,11 +181,14 @@ where
     }
     for s in &panel.series {
         if !s.name.is_empty() {
-            keys.push((s.name.clone(), match s.style {
-                Style::Line => Key::Line(s.colour),
-                Style::Dashed => Key::Dashed(s.colour),
-                Style::Dots => Key::Dot(s.colour),
-            }));
+            keys.push((
+                s.name.clone(),
+                match s.style {
+                    Style::Line => Key::Line(s.colour),
+                    Style::Dashed => Key::Dashed(s.colour),
+                    Style::Dots => Key::Dot(s.colour),
+                },
+            ));
         }
     }
     for m in &panel.vlines {
@@ -169,11 +202,18 @@ where
         }
     }
     let (w, _) = area.dim_in_pixel();
-    let (plot_area, legend_area) = if keys.is_empty() { (area.clone(), None) } else {
+    let (plot_area, legend_area) = if keys.is_empty() {
+        (area.clone(), None)
+    } else {
         let (a, b) = area.split_horizontally((w as f64 * 0.74) as u32);
         (a, Some(b))
     };
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for s in &panel.series {
         for &(x, y) in &s.points {
             if x.is_finite() && y.is_finite() {
@@ -226,35 +266,60 @@ where
         .draw()
         .map_err(e)?;
     for (a, b, _) in &panel.spans {
-        chart.draw_series(std::iter::once(Rectangle::new([(*a, y0), (*b, y1)], COLOURS[ORANGE].mix(0.25).filled()))).map_err(e)?;
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(*a, y0), (*b, y1)],
+                COLOURS[ORANGE].mix(0.25).filled(),
+            )))
+            .map_err(e)?;
     }
     let xs = x1 - x0;
     for s in &panel.series {
         let c = COLOURS[s.colour % COLOURS.len()];
-        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite()).collect();
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
+            .collect();
         match s.style {
             Style::Line => {
-                chart.draw_series(LineSeries::new(pts, c.stroke_width(2))).map_err(e)?;
+                chart
+                    .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                    .map_err(e)?;
             }
             Style::Dashed => {
                 for d in dashed(&pts, xs) {
-                    chart.draw_series(LineSeries::new(d, c.stroke_width(2))).map_err(e)?;
+                    chart
+                        .draw_series(LineSeries::new(d, c.stroke_width(2)))
+                        .map_err(e)?;
                 }
             }
             Style::Dots => {
-                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 1, c.mix(0.5).filled()))).map_err(e)?;
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 1, c.mix(0.5).filled())))
+                    .map_err(e)?;
             }
         }
     }
     for m in &panel.vlines {
         let c = COLOURS[m.colour % COLOURS.len()];
-        chart.draw_series(LineSeries::new(vec![(m.at, y0), (m.at, y1)], c.stroke_width(1))).map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                vec![(m.at, y0), (m.at, y1)],
+                c.stroke_width(1),
+            ))
+            .map_err(e)?;
     }
     for m in &panel.hlines {
         let c = COLOURS[m.colour % COLOURS.len()];
-        let line: Vec<(f64, f64)> = (0..=240).map(|k| (x0 + xs * k as f64 / 240.0, m.at)).collect();
+        let line: Vec<(f64, f64)> = (0..=240)
+            .map(|k| (x0 + xs * k as f64 / 240.0, m.at))
+            .collect();
         for d in dashed(&line, xs) {
-            chart.draw_series(LineSeries::new(d, c.stroke_width(1))).map_err(e)?;
+            chart
+                .draw_series(LineSeries::new(d, c.stroke_width(1)))
+                .map_err(e)?;
         }
     }
     if let Some(la) = legend_area {
@@ -263,16 +328,37 @@ where
             let y = 34 + 18 * k as i32;
             let (x, xe) = (4, 26);
             match *key {
-                Key::Line(c) => la.draw(&PathElement::new(vec![(x, y), (xe, y)], COLOURS[c % COLOURS.len()].stroke_width(2))).map_err(e)?,
+                Key::Line(c) => la
+                    .draw(&PathElement::new(
+                        vec![(x, y), (xe, y)],
+                        COLOURS[c % COLOURS.len()].stroke_width(2),
+                    ))
+                    .map_err(e)?,
                 Key::Dashed(c) => {
                     for seg in [(x, x + 6), (x + 10, x + 16), (x + 20, xe)] {
-                        la.draw(&PathElement::new(vec![(seg.0, y), (seg.1, y)], COLOURS[c % COLOURS.len()].stroke_width(2))).map_err(e)?;
+                        la.draw(&PathElement::new(
+                            vec![(seg.0, y), (seg.1, y)],
+                            COLOURS[c % COLOURS.len()].stroke_width(2),
+                        ))
+                        .map_err(e)?;
                     }
                 }
-                Key::Dot(c) => la.draw(&Circle::new(((x + xe) / 2, y), 3, COLOURS[c % COLOURS.len()].filled())).map_err(e)?,
-                Key::Span => la.draw(&Rectangle::new([(x, y - 5), (xe, y + 5)], COLOURS[ORANGE].mix(0.35).filled())).map_err(e)?,
+                Key::Dot(c) => la
+                    .draw(&Circle::new(
+                        ((x + xe) / 2, y),
+                        3,
+                        COLOURS[c % COLOURS.len()].filled(),
+                    ))
+                    .map_err(e)?,
+                Key::Span => la
+                    .draw(&Rectangle::new(
+                        [(x, y - 5), (xe, y + 5)],
+                        COLOURS[ORANGE].mix(0.35).filled(),
+                    ))
+                    .map_err(e)?,
             }
-            la.draw(&Text::new(label.clone(), (xe + 6, y - 7), font.clone())).map_err(e)?;
+            la.draw(&Text::new(label.clone(), (xe + 6, y - 7), font.clone()))
+                .map_err(e)?;
         }
     }
     Ok(())
@@ -283,7 +369,12 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let root = if fig.title.is_empty() { root } else { root.titled(&fig.title, ("sans-serif", 22)).map_err(|e| e.to_string())? };
+    let root = if fig.title.is_empty() {
+        root
+    } else {
+        root.titled(&fig.title, ("sans-serif", 22))
+            .map_err(|e| e.to_string())?
+    };
     let cols = fig.columns.max(1);
     let rows = fig.panels.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
@@ -300,10 +391,15 @@ pub fn write(stem: &Path, fig: &Figure) -> Result<(), String> {
     let cols = fig.columns.max(1) as u32;
     let rows = fig.panels.len().div_ceil(cols as usize) as u32;
     let width = 800 * cols;
-    let size = (width, 320 * rows + if fig.title.is_empty() { 0 } else { 40 });
+    let size = (
+        width,
+        320 * rows + if fig.title.is_empty() { 0 } else { 40 },
+    );
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw(BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|e| format!("{}: {e}", png.display()))?;
-    draw(SVGBackend::new(&svg, size).into_drawing_area(), fig).map_err(|e| format!("{}: {e}", svg.display()))?;
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), fig)
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), fig)
+        .map_err(|e| format!("{}: {e}", svg.display()))?;
     Ok(())
 }

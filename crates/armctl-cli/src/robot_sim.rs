@@ -66,7 +66,9 @@ fn seconds(what: &str, v: f64, lo: f64, hi: f64) -> Result<Duration, String> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(Duration::from_secs_f64(v))
     } else {
-        Err(format!("{what} {v}: must be a number of seconds from {lo} to {hi}"))
+        Err(format!(
+            "{what} {v}: must be a number of seconds from {lo} to {hi}"
+        ))
     }
 }
 
@@ -76,22 +78,46 @@ pub fn main(args: &RobotSimArgs) -> ExitCode {
         let arm = match args.arm.as_str() {
             "vicarm" => ArmModel::vicarm(),
             "puma560" => ArmModel::puma560(),
-            other => return Err(format!("--arm {other}: not a built-in arm (vicarm, puma560)")),
+            other => {
+                return Err(format!(
+                    "--arm {other}: not a built-in arm (vicarm, puma560)"
+                ))
+            }
         };
         let period = seconds("--period", args.period, 1e-5, 1.0)?.as_secs_f64();
         let watchdog = seconds("--watchdog", args.watchdog, 1e-6, 3600.0)?;
         if watchdog.as_secs_f64() <= period {
-            return Err(format!("--watchdog {}: must be longer than the period ({period} s)", args.watchdog));
+            return Err(format!(
+                "--watchdog {}: must be longer than the period ({period} s)",
+                args.watchdog
+            ));
         }
-        let duration = args.duration.map(|d| seconds("--duration", d, 0.0, 1e7)).transpose()?;
+        let duration = args
+            .duration
+            .map(|d| seconds("--duration", d, 0.0, 1e7))
+            .transpose()?;
         if !(0.0..=1.0).contains(&args.drop) {
-            return Err(format!("--drop {}: must be a fraction from 0 to 1", args.drop));
+            return Err(format!(
+                "--drop {}: must be a fraction from 0 to 1",
+                args.drop
+            ));
         }
         if !(0.0..=1.0).contains(&args.delay) {
-            return Err(format!("--delay {}: must be a fraction from 0 to 1", args.delay));
+            return Err(format!(
+                "--delay {}: must be a fraction from 0 to 1",
+                args.delay
+            ));
         }
         let delay_by = seconds("--delay-by", args.delay_by, 0.0, 1.0)?;
-        let config = RobotConfig { watchdog, duration, peer: args.peer, drop: args.drop, delay: args.delay, delay_by, seed: args.seed };
+        let config = RobotConfig {
+            watchdog,
+            duration,
+            peer: args.peer,
+            drop: args.drop,
+            delay: args.delay,
+            delay_by,
+            seed: args.seed,
+        };
         Ok((arm, period, config))
     })();
     let (arm, period, config) = match checked {
@@ -101,7 +127,14 @@ pub fn main(args: &RobotSimArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let plant = match Plant::new(arm, PlantConfig { dt: period, ..PlantConfig::default() }, args.seed) {
+    let plant = match Plant::new(
+        arm,
+        PlantConfig {
+            dt: period,
+            ..PlantConfig::default()
+        },
+        args.seed,
+    ) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("armctl: the plant: {e}");
@@ -126,8 +159,14 @@ pub fn main(args: &RobotSimArgs) -> ExitCode {
     #[cfg(unix)]
     // SAFETY: installing a handler that only stores to an atomic, before the server runs.
     unsafe {
-        libc::signal(libc::SIGINT, on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t);
-        libc::signal(libc::SIGTERM, on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t);
+        libc::signal(
+            libc::SIGINT,
+            on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
+        );
+        libc::signal(
+            libc::SIGTERM,
+            on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
+        );
     }
     let report = match server.run(&STOP) {
         Ok(r) => r,
@@ -158,14 +197,28 @@ fn ms(t: Option<f64>) -> String {
 }
 
 fn print_report(r: &RobotReport) {
-    println!("periods {} ({:.3} s of plant time in {:.3} s), overruns {}, resyncs {}", r.periods, r.plant_time, r.elapsed, r.overruns, r.resyncs);
-    println!("states sent {}, dropped (injected) {}, before a peer {}, send errors {}", r.states_sent, r.states_dropped, r.states_unaddressed, r.send_errors);
+    println!(
+        "periods {} ({:.3} s of plant time in {:.3} s), overruns {}, resyncs {}",
+        r.periods, r.plant_time, r.elapsed, r.overruns, r.resyncs
+    );
+    println!(
+        "states sent {}, dropped (injected) {}, before a peer {}, send errors {}",
+        r.states_sent, r.states_dropped, r.states_unaddressed, r.send_errors
+    );
     println!("states delayed (injected) {}, of them never sent {}, sent on time with every slot taken {}", r.states_delayed, r.delayed_unsent, r.delay_overflows);
     println!("torques applied {}, hellos {}, duplicates {}, out of order {}, answering unsent states {}, after the watchdog {}, foreign {}", r.torques_applied, r.hellos, r.duplicates, r.out_of_order, r.bad_answers, r.after_watchdog, r.foreign);
     let j = &r.rejected;
     println!("rejected {}: size {}, magic {}, version {}, joint count {}, checksum {}, non-finite {}, brake flags {}", j.total(), j.size, j.magic, j.version, j.joint_count, j.checksum, j.non_finite, j.brake_flags);
     match r.watchdog_engaged_at {
-        Some(at) => println!("watchdog: brakes engaged at {} ({} after the last torque packet, at {})", ms(Some(at)), ms(r.last_torque_at.map(|l| at - l)), ms(r.last_torque_at)),
-        None => println!("watchdog: not engaged (last torque packet at {})", ms(r.last_torque_at)),
+        Some(at) => println!(
+            "watchdog: brakes engaged at {} ({} after the last torque packet, at {})",
+            ms(Some(at)),
+            ms(r.last_torque_at.map(|l| at - l)),
+            ms(r.last_torque_at)
+        ),
+        None => println!(
+            "watchdog: not engaged (last torque packet at {})",
+            ms(r.last_torque_at)
+        ),
     }
 }

@@ -47,7 +47,13 @@ fn us(s: f64) -> f64 {
 }
 
 fn spread_json(s: &Spread) -> String {
-    format!("{{\"median_us\": {:.3}, \"p99_us\": {:.3}, \"p999_us\": {:.3}, \"max_us\": {:.3}}}", us(s.median), us(s.p99), us(s.p999), us(s.max))
+    format!(
+        "{{\"median_us\": {:.3}, \"p99_us\": {:.3}, \"p999_us\": {:.3}, \"max_us\": {:.3}}}",
+        us(s.median),
+        us(s.p99),
+        us(s.p999),
+        us(s.max)
+    )
 }
 
 fn json_string(s: &str) -> String {
@@ -56,8 +62,22 @@ fn json_string(s: &str) -> String {
 
 /// The report as JSON.
 pub fn report_json(r: &RtReport) -> String {
-    let faults: Vec<String> = r.events.iter().filter_map(|e| if let EventKind::Fault { reason } = e.kind { Some(json_string(reason.name())) } else { None }).collect();
-    let arrivals = r.events.iter().filter(|e| matches!(e.kind, EventKind::Arrival { .. })).count();
+    let faults: Vec<String> = r
+        .events
+        .iter()
+        .filter_map(|e| {
+            if let EventKind::Fault { reason } = e.kind {
+                Some(json_string(reason.name()))
+            } else {
+                None
+            }
+        })
+        .collect();
+    let arrivals = r
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Arrival { .. }))
+        .count();
     format!(
         "{{\"period_s\": {}, \"ticks\": {}, \"missed_deadlines\": {}, \"late_ticks\": {}, \"longest_gap_s\": {}, \"latency\": {}, \"compute\": {}, \
 \"setup\": {{\"priority\": {}, \"lock_memory\": {}, \"cpu\": {}, \"wake_latency\": {}}}, \"final_state\": {}, \"faults\": [{}], \"arrivals\": {}, \"refused_moves\": {}, \"events_dropped\": {}}}",
@@ -93,12 +113,31 @@ fn print_report(r: &RtReport) {
         r.late_ticks,
         r.longest_gap * 1e3
     );
-    println!("{:<22} {:>10} {:>10} {:>10} {:>10}", "µs", "median", "99 %", "99.9 %", "max");
-    for (name, s) in [("wake-up latency", r.latency()), ("compute (read..write)", r.compute())] {
-        println!("{name:<22} {:>10.1} {:>10.1} {:>10.1} {:>10.1}", us(s.median), us(s.p99), us(s.p999), us(s.max));
+    println!(
+        "{:<22} {:>10} {:>10} {:>10} {:>10}",
+        "µs", "median", "99 %", "99.9 %", "max"
+    );
+    for (name, s) in [
+        ("wake-up latency", r.latency()),
+        ("compute (read..write)", r.compute()),
+    ] {
+        println!(
+            "{name:<22} {:>10.1} {:>10.1} {:>10.1} {:>10.1}",
+            us(s.median),
+            us(s.p99),
+            us(s.p999),
+            us(s.max)
+        );
     }
-    let arrivals = r.events.iter().filter(|e| matches!(e.kind, EventKind::Arrival { .. })).count();
-    println!("controller: {} at the end; {arrivals} arrival(s)", r.final_state.as_str());
+    let arrivals = r
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Arrival { .. }))
+        .count();
+    println!(
+        "controller: {} at the end; {arrivals} arrival(s)",
+        r.final_state.as_str()
+    );
     for e in &r.events {
         if let EventKind::Fault { reason } = e.kind {
             println!("  {:.3} s  fault ({}): {reason}", e.time, reason.name());
@@ -157,13 +196,21 @@ pub fn main(args: &RtArgs) -> ExitCode {
     let mut next_change = 0;
     let dt = ctl.dt();
     println!("{}: in real time, {:.3} ms period", sc.name, dt * 1e3);
-    let result = run_rt(&mut plant, &mut ctl, &sc.loop_moves(), &options, |plant: &mut Plant, t| {
-        while next_change < changes.len() && changes[next_change].at <= t + 0.5 * dt {
-            changes[next_change].apply(plant).map_err(|e| e.to_string())?;
-            next_change += 1;
-        }
-        Ok(())
-    });
+    let result = run_rt(
+        &mut plant,
+        &mut ctl,
+        &sc.loop_moves(),
+        &options,
+        |plant: &mut Plant, t| {
+            while next_change < changes.len() && changes[next_change].at <= t + 0.5 * dt {
+                changes[next_change]
+                    .apply(plant)
+                    .map_err(|e| e.to_string())?;
+                next_change += 1;
+            }
+            Ok(())
+        },
+    );
     let report = match result {
         Ok(r) => r,
         Err(e) => {
@@ -178,7 +225,13 @@ pub fn main(args: &RtArgs) -> ExitCode {
             let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
             writeln!(f, "deadline,latency_us,compute_us")?;
             for t in &report.timings {
-                writeln!(f, "{},{:.3},{:.3}", t.deadline, us(t.latency), us(t.compute))?;
+                writeln!(
+                    f,
+                    "{},{:.3},{:.3}",
+                    t.deadline,
+                    us(t.latency),
+                    us(t.compute)
+                )?;
             }
             f.flush()
         })();
@@ -188,7 +241,9 @@ pub fn main(args: &RtArgs) -> ExitCode {
         }
     }
     if let Some(path) = &args.json {
-        if let Err(e) = create_parent(path).and_then(|()| std::fs::write(path, report_json(&report) + "\n")) {
+        if let Err(e) =
+            create_parent(path).and_then(|()| std::fs::write(path, report_json(&report) + "\n"))
+        {
             eprintln!("armctl: {}: {e}", path.display());
             return ExitCode::FAILURE;
         }

@@ -40,17 +40,52 @@ const FIGURE_POINTS: f64 = 20_000.0;
 
 /// The run's figures into `out`: the overview of its moving joints, and each one's velocity and
 /// cumulative error. Returns how many were written.
-fn figures(sc: &Scenario, ticks: &[Tick], events: &[Event], out: &std::path::Path) -> Result<usize, String> {
-    let view = View { ticks, events, latency: sc.controller.supervisor.replan_latency };
+fn figures(
+    sc: &Scenario,
+    ticks: &[Tick],
+    events: &[Event],
+    out: &std::path::Path,
+) -> Result<usize, String> {
+    let view = View {
+        ticks,
+        events,
+        latency: sc.controller.supervisor.replan_latency,
+    };
     let mut joints = view.moving_joints(sc.arm.dof());
     if joints.is_empty() {
         joints = (0..sc.arm.dof()).collect();
     }
-    let mut figs = vec![("overview".to_string(), view.overview(format!("{}: {}", sc.name, sc.description.as_deref().unwrap_or("armctl run").trim()), &sc.arm, &joints))];
+    let mut figs = vec![(
+        "overview".to_string(),
+        view.overview(
+            format!(
+                "{}: {}",
+                sc.name,
+                sc.description.as_deref().unwrap_or("armctl run").trim()
+            ),
+            &sc.arm,
+            &joints,
+        ),
+    )];
     let noise = sc.plant_config.sensors.velocity_noise;
     for &j in &joints {
-        figs.push((format!("velocity_joint{j}"), view.velocity(j, &format!("joint {j}: velocity"), &format!("{}: velocity of joint {j}", sc.name), noise)));
-        figs.push((format!("cumulative_error_joint{j}"), view.cumulative_error(j, &format!("joint {j}: cumulative error"), &format!("{}: cumulative error of joint {j}", sc.name))));
+        figs.push((
+            format!("velocity_joint{j}"),
+            view.velocity(
+                j,
+                &format!("joint {j}: velocity"),
+                &format!("{}: velocity of joint {j}", sc.name),
+                noise,
+            ),
+        ));
+        figs.push((
+            format!("cumulative_error_joint{j}"),
+            view.cumulative_error(
+                j,
+                &format!("joint {j}: cumulative error"),
+                &format!("{}: cumulative error of joint {j}", sc.name),
+            ),
+        ));
     }
     for (stem, fig) in &figs {
         plot::write(&out.join(stem), fig)?;
@@ -59,7 +94,10 @@ fn figures(sc: &Scenario, ticks: &[Tick], events: &[Event], out: &std::path::Pat
 }
 
 fn fmt_list(v: &[f64], digits: usize) -> String {
-    v.iter().map(|x| format!("{x:.digits$}")).collect::<Vec<_>>().join(" ")
+    v.iter()
+        .map(|x| format!("{x:.digits$}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Run the command; errors are printed here. Exit code 2: the scenario was refused (nothing
@@ -67,7 +105,9 @@ fn fmt_list(v: &[f64], digits: usize) -> String {
 pub fn main(args: &RunArgs) -> ExitCode {
     if let Some(s) = args.speed {
         if !(s.is_finite() && s > 0.0) {
-            eprintln!("armctl: --speed {s}: must be a positive number (simulated seconds per second)");
+            eprintln!(
+                "armctl: --speed {s}: must be a positive number (simulated seconds per second)"
+            );
             return ExitCode::from(2);
         }
     }
@@ -90,7 +130,8 @@ pub fn main(args: &RunArgs) -> ExitCode {
         dt * 1e3,
         sc.seed,
         fmt_list(&sc.start, 3),
-        sc.payload.map_or("none".to_string(), |p| format!("{} kg", p.mass))
+        sc.payload
+            .map_or("none".to_string(), |p| format!("{} kg", p.mass))
     );
     for m in &sc.moves {
         println!(
@@ -100,7 +141,13 @@ pub fn main(args: &RunArgs) -> ExitCode {
             m.motion.at,
             fmt_list(&m.motion.position, 4),
             if m.from_pose { " (from its pose)" } else { "" },
-            m.motion.velocity.as_ref().map_or(String::new(), |v| format!(" arriving at [{}] rad/s", fmt_list(v, 3))),
+            m.motion
+                .velocity
+                .as_ref()
+                .map_or(String::new(), |v| format!(
+                    " arriving at [{}] rad/s",
+                    fmt_list(v, 3)
+                )),
             m.planned_time_to_go
         );
     }
@@ -110,7 +157,9 @@ pub fn main(args: &RunArgs) -> ExitCode {
             PlantChangeKind::DropPayload => "payload dropped".into(),
             PlantChangeKind::SetMedium(Some(_)) => "into the water tank".into(),
             PlantChangeKind::SetMedium(None) => "out of the water".into(),
-            PlantChangeKind::SetBrakes(on) => format!("brakes {}", if on { "engaged" } else { "released" }),
+            PlantChangeKind::SetBrakes(on) => {
+                format!("brakes {}", if on { "engaged" } else { "released" })
+            }
         };
         println!("  at {:.3} s: {what}", c.at);
     }
@@ -118,7 +167,10 @@ pub fn main(args: &RunArgs) -> ExitCode {
         println!("scenario checked: nothing run (--check)");
         return ExitCode::SUCCESS;
     }
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(sc.file.file_stem().unwrap_or_default()));
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(sc.file.file_stem().unwrap_or_default()));
     let (mut plant, mut ctl) = match (sc.plant(), sc.controller()) {
         (Ok(p), Ok(c)) => (p, c),
         (Err(e), _) => {
@@ -153,29 +205,42 @@ pub fn main(args: &RunArgs) -> ExitCode {
     let mut last: Option<Tick> = None;
     // the figures' ticks: every one, or every k-th of a long run (at most about 20 000 points a
     // curve)
-    let stride = ((sc.options.max_duration / dt) / FIGURE_POINTS).ceil().max(1.0) as u64;
+    let stride = ((sc.options.max_duration / dt) / FIGURE_POINTS)
+        .ceil()
+        .max(1.0) as u64;
     let mut kept: Vec<Tick> = Vec::new();
     let mut index = 0u64;
-    let result = run_scheduled(&mut plant, &mut ctl, &moves, &sc.changes, &sc.options, |tick, events| {
-        rec.record(tick, events).map_err(|e| e.to_string())?;
-        if args.progress && last_print.elapsed() >= Duration::from_millis(200) {
-            eprintln!("armctl: logged {} ticks ({:.3} s)", rec.flushed_ticks(), rec.flushed_ticks() as f64 * dt);
-            last_print = Instant::now();
-        }
-        if let Some(speed) = args.speed {
-            let due = Duration::from_secs_f64((tick.time + dt) / speed);
-            let now = started.elapsed();
-            if due > now + Duration::from_millis(1) {
-                std::thread::sleep(due - now);
+    let result = run_scheduled(
+        &mut plant,
+        &mut ctl,
+        &moves,
+        &sc.changes,
+        &sc.options,
+        |tick, events| {
+            rec.record(tick, events).map_err(|e| e.to_string())?;
+            if args.progress && last_print.elapsed() >= Duration::from_millis(200) {
+                eprintln!(
+                    "armctl: logged {} ticks ({:.3} s)",
+                    rec.flushed_ticks(),
+                    rec.flushed_ticks() as f64 * dt
+                );
+                last_print = Instant::now();
             }
-        }
-        last = Some(*tick);
-        if !args.no_figures && index.is_multiple_of(stride) {
-            kept.push(*tick);
-        }
-        index += 1;
-        Ok(())
-    });
+            if let Some(speed) = args.speed {
+                let due = Duration::from_secs_f64((tick.time + dt) / speed);
+                let now = started.elapsed();
+                if due > now + Duration::from_millis(1) {
+                    std::thread::sleep(due - now);
+                }
+            }
+            last = Some(*tick);
+            if !args.no_figures && index.is_multiple_of(stride) {
+                kept.push(*tick);
+            }
+            index += 1;
+            Ok(())
+        },
+    );
     let ticks = rec.ticks();
     let finished = rec.finish();
     let wall = started.elapsed().as_secs_f64();
@@ -188,7 +253,10 @@ pub fn main(args: &RunArgs) -> ExitCode {
             Vec::new()
         }
     };
-    println!("\nran {:.3} s of plant time ({ticks} ticks) in {wall:.2} s", ticks as f64 * dt);
+    println!(
+        "\nran {:.3} s of plant time ({ticks} ticks) in {wall:.2} s",
+        ticks as f64 * dt
+    );
     report(&sc, &events, last.as_ref());
     if !args.no_figures && !kept.is_empty() {
         if let Some(t) = last {
@@ -218,19 +286,36 @@ pub fn main(args: &RunArgs) -> ExitCode {
 /// and replans, arrivals with their errors; the last move's error at the end of the run.
 fn report(sc: &Scenario, events: &[Event], last: Option<&Tick>) {
     let n = sc.arm.dof();
-    let label = |id: u32| sc.moves.get(id as usize).map_or_else(|| format!("move {id}"), |m| m.label.clone());
+    let label = |id: u32| {
+        sc.moves
+            .get(id as usize)
+            .map_or_else(|| format!("move {id}"), |m| m.label.clone())
+    };
     let mut started_at = vec![None; sc.moves.len().max(1) + 64];
     for e in events {
         let t = e.time;
         let tick = (t / sc.plant_config.dt).round() as u64;
         match e.kind {
-            EventKind::Started { move_id, time_to_go, min_durations } => {
+            EventKind::Started {
+                move_id,
+                time_to_go,
+                min_durations,
+            } => {
                 if let Some(s) = started_at.get_mut(move_id as usize) {
                     *s = Some(t);
                 }
                 println!("\n{} started at {t:.3} s: time-to-go {time_to_go:.4} s (each joint's minimum: [{}] s)", label(move_id), fmt_list(&min_durations[..n], 3));
             }
-            EventKind::Alarm { joint, integrated_error, limit, early, drive_saturated, estimate, eased, .. } => {
+            EventKind::Alarm {
+                joint,
+                integrated_error,
+                limit,
+                early,
+                drive_saturated,
+                estimate,
+                eased,
+                ..
+            } => {
                 let est = match estimate {
                     Estimate::Slope(s) => format!("estimated slope {s:.3} rad/s², eased to {eased:.3} rad/s²"),
                     Estimate::Speed(s) => format!("estimated speed {s:.3} rad/s, eased to {eased:.3} rad/s"),
@@ -242,30 +327,74 @@ fn report(sc: &Scenario, events: &[Event], last: Option<&Tick>) {
                     if drive_saturated { ", drive saturated" } else { "" }
                 );
             }
-            EventKind::Hover { duration } => println!("  hover for {:.0} ms while replanning", duration * 1e3),
-            EventKind::Replan { old_time_to_go, new_time_to_go, relaxed, final_velocity, .. } => {
-                let r: Vec<String> = (0..n).filter(|&j| relaxed[j]).map(|j| format!("joint {j} to {:.3} rad/s", final_velocity[j])).collect();
+            EventKind::Hover { duration } => {
+                println!("  hover for {:.0} ms while replanning", duration * 1e3)
+            }
+            EventKind::Replan {
+                old_time_to_go,
+                new_time_to_go,
+                relaxed,
+                final_velocity,
+                ..
+            } => {
+                let r: Vec<String> = (0..n)
+                    .filter(|&j| relaxed[j])
+                    .map(|j| format!("joint {j} to {:.3} rad/s", final_velocity[j]))
+                    .collect();
                 println!(
                     "  replan at {t:.3} s: time-to-go {old_time_to_go:.4} s → {new_time_to_go:.4} s; relaxed: {}",
                     if r.is_empty() { "none".to_string() } else { r.join(", ") }
                 );
             }
-            EventKind::Arrival { move_id, joint, position_error, velocity } => {
-                let since = started_at.get(move_id as usize).copied().flatten().map_or(String::new(), |s| format!(", {:.3} s after its start", t - s));
+            EventKind::Arrival {
+                move_id,
+                joint,
+                position_error,
+                velocity,
+            } => {
+                let since = started_at
+                    .get(move_id as usize)
+                    .copied()
+                    .flatten()
+                    .map_or(String::new(), |s| {
+                        format!(", {:.3} s after its start", t - s)
+                    });
                 println!("  joint {joint} arrived at {t:.3} s{since}: position error {position_error:+.5} rad, velocity {velocity:+.4} rad/s");
             }
-            EventKind::Stopping { move_id } => println!("  {} ended moving: braking to rest at {t:.3} s", label(move_id)),
-            EventKind::Aborted { move_id, joint, path_error } => println!("  {} aborted at {t:.3} s: joint {joint} path error {path_error:+.4} rad", label(move_id)),
+            EventKind::Stopping { move_id } => println!(
+                "  {} ended moving: braking to rest at {t:.3} s",
+                label(move_id)
+            ),
+            EventKind::Aborted {
+                move_id,
+                joint,
+                path_error,
+            } => println!(
+                "  {} aborted at {t:.3} s: joint {joint} path error {path_error:+.4} rad",
+                label(move_id)
+            ),
             EventKind::Fault { reason } => println!("  FAULT at {t:.3} s: {reason}"),
             EventKind::Cleared => println!("  fault cleared at {t:.3} s"),
-            EventKind::PayloadEstimate { mass, com, mass_std, .. } => {
+            EventKind::PayloadEstimate {
+                mass,
+                com,
+                mass_std,
+                ..
+            } => {
                 println!("  payload estimate at {t:.3} s: {mass:.3} kg (± {mass_std:.3}) at [{:.3}, {:.3}, {:.3}] m in the flange frame", com[0], com[1], com[2])
             }
             EventKind::Accepted { .. } => {}
         }
     }
     if let (Some(t), Some(m)) = (last, sc.moves.last()) {
-        let err: Vec<f64> = (0..n).map(|j| m.motion.position[j] - t.measured_position[j]).collect();
-        println!("\nat the end ({:.3} s, {}): target minus measured position [{}] rad", t.time, t.state.as_str(), fmt_list(&err, 5));
+        let err: Vec<f64> = (0..n)
+            .map(|j| m.motion.position[j] - t.measured_position[j])
+            .collect();
+        println!(
+            "\nat the end ({:.3} s, {}): target minus measured position [{}] rad",
+            t.time,
+            t.state.as_str(),
+            fmt_list(&err, 5)
+        );
     }
 }

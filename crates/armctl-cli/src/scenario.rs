@@ -16,7 +16,10 @@
 //! plant's period (`plant.dt`).
 
 use armctl::arm::{ArmModel, ModelError, Payload};
-use armctl::control::{AlarmAction, ControlError, Controller, ControllerConfig, FeedForward, Gains, IntegralMode, JointGains, Smoothing, VelocitySource};
+use armctl::control::{
+    AlarmAction, ControlError, Controller, ControllerConfig, FeedForward, Gains, IntegralMode,
+    JointGains, Smoothing, VelocitySource,
+};
 use armctl::experiment::{Move, PlantChange, PlantChangeKind, RunOptions};
 use armctl::log::{CsvSink, LogError, LogHeader, McapSink};
 use armctl::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
@@ -86,7 +89,14 @@ impl fmt::Display for ScenarioError {
         if self.line == 0 {
             write!(f, "{}: {}", self.file.display(), self.kind.as_str())?;
         } else {
-            write!(f, "{}:{}:{}: {}", self.file.display(), self.line, self.column, self.kind.as_str())?;
+            write!(
+                f,
+                "{}:{}:{}: {}",
+                self.file.display(),
+                self.line,
+                self.column,
+                self.kind.as_str()
+            )?;
         }
         if !self.key.is_empty() {
             write!(f, ": {}", self.key)?;
@@ -162,17 +172,31 @@ impl TankSpec {
     fn check(&self, cx: &Ctx, key: &str) -> Result<(), ScenarioError> {
         for (corner, v) in [("min", &self.min), ("max", &self.max)] {
             if let Some(k) = (0..3).find(|&k| !v[k].is_finite()) {
-                return Err(cx.invalid(&format!("{key}.{corner}[{k}]"), format!("{} is not a finite number", v[k])));
+                return Err(cx.invalid(
+                    &format!("{key}.{corner}[{k}]"),
+                    format!("{} is not a finite number", v[k]),
+                ));
             }
         }
         if let Some(k) = (0..3).find(|&k| self.min[k] > self.max[k]) {
-            return Err(cx.invalid(&format!("{key}.min[{k}]"), format!("{} is above max[{k}] = {}: the lower corner must not exceed the upper one", self.min[k], self.max[k])));
+            return Err(cx.invalid(
+                &format!("{key}.min[{k}]"),
+                format!(
+                    "{} is above max[{k}] = {}: the lower corner must not exceed the upper one",
+                    self.min[k], self.max[k]
+                ),
+            ));
         }
         Ok(())
     }
 
     fn tank(&self) -> WaterTank {
-        WaterTank { min: self.min, max: self.max, linear_drag: self.linear_drag, quadratic_drag: self.quadratic_drag }
+        WaterTank {
+            min: self.min,
+            max: self.max,
+            linear_drag: self.linear_drag,
+            quadratic_drag: self.quadratic_drag,
+        }
     }
 }
 
@@ -448,7 +472,10 @@ impl Spans {
         if let Ok(root) = DeTable::parse(src) {
             walk_table(root.get_ref(), "", &mut entries);
         }
-        Self { src: src.to_string(), entries }
+        Self {
+            src: src.to_string(),
+            entries,
+        }
     }
 
     /// The value span of `path`, else its key's, else that of the nearest enclosing path that is
@@ -457,7 +484,11 @@ impl Spans {
         let mut p = path.to_string();
         loop {
             if let Some((_, k, v)) = self.entries.iter().find(|(q, _, _)| *q == p) {
-                return Some(if v.start < v.end { v.clone() } else { k.clone() });
+                return Some(if v.start < v.end {
+                    v.clone()
+                } else {
+                    k.clone()
+                });
             }
             let cut = p.rfind(['.', '['])?;
             p.truncate(cut);
@@ -471,7 +502,8 @@ impl Spans {
         if span.is_empty() {
             return None; // the document as a whole
         }
-        let inside = |r: &Range<usize>| r.start <= span.start && span.end <= r.end && r.start < r.end;
+        let inside =
+            |r: &Range<usize>| r.start <= span.start && span.end <= r.end && r.start < r.end;
         self.entries
             .iter()
             .filter(|(_, k, v)| inside(k) || inside(v))
@@ -483,20 +515,32 @@ impl Spans {
         // bytes, not chars: an offset inside a character cannot panic here
         let before = &self.src.as_bytes()[..offset.min(self.src.len())];
         let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let col = before.iter().rposition(|&b| b == b'\n').map_or(before.len(), |i| before.len() - i - 1) + 1;
+        let col = before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(before.len(), |i| before.len() - i - 1)
+            + 1;
         (line, col)
     }
 }
 
 fn walk_table(t: &DeTable<'_>, prefix: &str, out: &mut Vec<(String, Range<usize>, Range<usize>)>) {
     for (k, v) in t.iter() {
-        let path = if prefix.is_empty() { k.get_ref().to_string() } else { format!("{prefix}.{}", k.get_ref()) };
+        let path = if prefix.is_empty() {
+            k.get_ref().to_string()
+        } else {
+            format!("{prefix}.{}", k.get_ref())
+        };
         out.push((path.clone(), k.span(), v.span()));
         walk_value(v, &path, out);
     }
 }
 
-fn walk_value(v: &Spanned<DeValue<'_>>, path: &str, out: &mut Vec<(String, Range<usize>, Range<usize>)>) {
+fn walk_value(
+    v: &Spanned<DeValue<'_>>,
+    path: &str,
+    out: &mut Vec<(String, Range<usize>, Range<usize>)>,
+) {
     match v.get_ref() {
         DeValue::Table(t) => walk_table(t, path, out),
         DeValue::Array(a) => {
@@ -518,8 +562,18 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn at(&self, kind: ErrorKind, key: &str, reason: impl Into<String>) -> ScenarioError {
-        let (line, column) = self.spans.locate(key).map_or((0, 0), |s| self.spans.line_col(s.start));
-        ScenarioError { kind, file: self.file.to_path_buf(), line, column, key: key.to_string(), reason: reason.into() }
+        let (line, column) = self
+            .spans
+            .locate(key)
+            .map_or((0, 0), |s| self.spans.line_col(s.start));
+        ScenarioError {
+            kind,
+            file: self.file.to_path_buf(),
+            line,
+            column,
+            key: key.to_string(),
+            reason: reason.into(),
+        }
     }
 
     fn invalid(&self, key: &str, reason: impl Into<String>) -> ScenarioError {
@@ -541,25 +595,44 @@ impl Ctx<'_> {
             ErrorKind::Syntax
         };
         let span = e.span();
-        let (line, column) = span.as_ref().map_or((0, 0), |s| self.spans.line_col(s.start));
-        let mut key = span.and_then(|s| self.spans.path_at(&s)).unwrap_or_default();
+        let (line, column) = span
+            .as_ref()
+            .map_or((0, 0), |s| self.spans.line_col(s.start));
+        let mut key = span
+            .and_then(|s| self.spans.path_at(&s))
+            .unwrap_or_default();
         match kind {
             ErrorKind::UnknownKey => {
                 // the span is the unknown key's own: name it, and say where it sits
                 if let Some(name) = between(&msg, "unknown field `", "`") {
                     if !key.ends_with(name) {
-                        key = if key.is_empty() { name.to_string() } else { format!("{key}.{name}") };
+                        key = if key.is_empty() {
+                            name.to_string()
+                        } else {
+                            format!("{key}.{name}")
+                        };
                     }
                 }
             }
             ErrorKind::MissingKey => {
                 if let Some(name) = between(&msg, "missing field `", "`") {
-                    key = if key.is_empty() { name.to_string() } else { format!("{key}.{name}") };
+                    key = if key.is_empty() {
+                        name.to_string()
+                    } else {
+                        format!("{key}.{name}")
+                    };
                 }
             }
             _ => {}
         }
-        ScenarioError { kind, file: self.file.to_path_buf(), line, column, key, reason: msg }
+        ScenarioError {
+            kind,
+            file: self.file.to_path_buf(),
+            line,
+            column,
+            key,
+            reason: msg,
+        }
     }
 }
 
@@ -619,13 +692,23 @@ pub struct Scenario {
 impl Scenario {
     /// Read and check the scenario at `path`.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let src = std::fs::read_to_string(path).map_err(|e| ScenarioError { kind: ErrorKind::Io, file: path.to_path_buf(), line: 0, column: 0, key: String::new(), reason: e.to_string() })?;
+        let src = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+            kind: ErrorKind::Io,
+            file: path.to_path_buf(),
+            line: 0,
+            column: 0,
+            key: String::new(),
+            reason: e.to_string(),
+        })?;
         Self::parse(&src, path)
     }
 
     /// Check the scenario text `src`, read from `path` (a URDF it names is found beside it).
     pub fn parse(src: &str, path: &Path) -> Result<Self, ScenarioError> {
-        let cx = Ctx { file: path, spans: Spans::new(src) };
+        let cx = Ctx {
+            file: path,
+            spans: Spans::new(src),
+        };
         let f: File = toml::from_str(src).map_err(|e| cx.toml_error(&e))?;
         build(&cx, f)
     }
@@ -653,14 +736,20 @@ impl Scenario {
     /// The header of the run's log: the nominal arm, the period, and the facts `scenario`
     /// (its name), `scenario_file` (the path as given) and `seed`.
     pub fn log_header(&self) -> LogHeader {
-        LogHeader::new(&self.arm, self.plant_config.dt).with("scenario", &self.name).with("scenario_file", &self.file.display().to_string()).with("seed", &self.seed.to_string())
+        LogHeader::new(&self.arm, self.plant_config.dt)
+            .with("scenario", &self.name)
+            .with("scenario_file", &self.file.display().to_string())
+            .with("seed", &self.seed.to_string())
     }
 
     /// The sinks of the run's log in the folder `out` (created if missing): [`TICKS_FILE`] and
     /// [`EVENTS_FILE`] (CSV), [`MCAP_FILE`], with [`Scenario::log_header`].
     pub fn log_sinks(&self, out: &Path) -> Result<(CsvSink, McapSink), LogError> {
         let header = self.log_header();
-        Ok((CsvSink::create(out.join(TICKS_FILE), out.join(EVENTS_FILE), &header)?, McapSink::create(out.join(MCAP_FILE), &header)?))
+        Ok((
+            CsvSink::create(out.join(TICKS_FILE), out.join(EVENTS_FILE), &header)?,
+            McapSink::create(out.join(MCAP_FILE), &header)?,
+        ))
     }
 }
 
@@ -682,11 +771,18 @@ fn builtin(name: &str) -> Option<ArmModel> {
 
 fn check_len(cx: &Ctx, key: &str, v: &[f64], n: usize, what: &str) -> Result<(), ScenarioError> {
     if v.len() != n {
-        return Err(cx.at(ErrorKind::WrongType, key, format!("{what} has {} entries; the arm has {n} joints", v.len())));
+        return Err(cx.at(
+            ErrorKind::WrongType,
+            key,
+            format!("{what} has {} entries; the arm has {n} joints", v.len()),
+        ));
     }
     for (i, x) in v.iter().enumerate() {
         if !x.is_finite() {
-            return Err(cx.invalid(&format!("{key}[{i}]"), format!("{x} is not a finite number")));
+            return Err(cx.invalid(
+                &format!("{key}[{i}]"),
+                format!("{x} is not a finite number"),
+            ));
         }
     }
     Ok(())
@@ -700,24 +796,63 @@ fn controller_key(quantity: &str, joint: Option<usize>) -> String {
         "servo.smoothing" => "controller.servo.smoothing_memory".to_string(),
         "servo.feedforward.payload" => "controller.servo.payload_feedforward".to_string(),
         q if q.starts_with("gains.") => {
-            return format!("controller.custom_gains[{}].{}", joint.unwrap_or(0), &q["gains.".len()..]);
+            return format!(
+                "controller.custom_gains[{}].{}",
+                joint.unwrap_or(0),
+                &q["gains.".len()..]
+            );
         }
         q => format!("controller.{q}"),
     };
     match joint {
-        Some(j) if ["controller.max_velocity", "controller.max_acceleration", "controller.max_torque", "controller.alarm_error", "controller.max_torque_rate", "controller.max_jerk"].contains(&base.as_str()) => format!("{base}[{j}]"),
+        Some(j)
+            if [
+                "controller.max_velocity",
+                "controller.max_acceleration",
+                "controller.max_torque",
+                "controller.alarm_error",
+                "controller.max_torque_rate",
+                "controller.max_jerk",
+            ]
+            .contains(&base.as_str()) =>
+        {
+            format!("{base}[{j}]")
+        }
         _ => base,
     }
 }
 
 fn controller_error(cx: &Ctx, e: &ControlError) -> ScenarioError {
     match e {
-        ControlError::InvalidConfig { joint, quantity, value, reason } => {
+        ControlError::InvalidConfig {
+            joint,
+            quantity,
+            value,
+            reason,
+        } => {
             let j = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
-            cx.invalid(&controller_key(quantity, *joint), format!("{j}{value} {reason}"))
+            cx.invalid(
+                &controller_key(quantity, *joint),
+                format!("{j}{value} {reason}"),
+            )
         }
-        ControlError::Length { what, expected, got } => cx.at(ErrorKind::WrongType, &controller_key(what, None), format!("{got} entries; the arm has {expected} joints")),
-        ControlError::NotFinite { joint, quantity, value } => cx.invalid(&controller_key(quantity, Some(*joint)), format!("{value} is not a finite number")),
+        ControlError::Length {
+            what,
+            expected,
+            got,
+        } => cx.at(
+            ErrorKind::WrongType,
+            &controller_key(what, None),
+            format!("{got} entries; the arm has {expected} joints"),
+        ),
+        ControlError::NotFinite {
+            joint,
+            quantity,
+            value,
+        } => cx.invalid(
+            &controller_key(quantity, Some(*joint)),
+            format!("{value} is not a finite number"),
+        ),
         other => cx.invalid("controller", other.to_string()),
     }
 }
@@ -747,7 +882,12 @@ fn plant_key(quantity: &str) -> &'static str {
 
 fn plant_error(cx: &Ctx, e: &SimError, medium_key: &str) -> ScenarioError {
     match e {
-        SimError::InvalidConfig { joint, quantity, value, reason } => {
+        SimError::InvalidConfig {
+            joint,
+            quantity,
+            value,
+            reason,
+        } => {
             let mut key = plant_key(quantity).to_string();
             if key.starts_with("medium") {
                 key = key.replacen("medium", medium_key, 1);
@@ -762,13 +902,21 @@ fn plant_error(cx: &Ctx, e: &SimError, medium_key: &str) -> ScenarioError {
 
 fn payload_error(cx: &Ctx, key: &str, e: &SimError) -> ScenarioError {
     match e {
-        SimError::Model(ModelError::InvalidArmParameter { quantity, value, reason, .. }) => {
+        SimError::Model(ModelError::InvalidArmParameter {
+            quantity,
+            value,
+            reason,
+            ..
+        }) => {
             let field = match *quantity {
                 "mass" => "mass",
                 "centre of mass" => "com",
                 _ => "inertia",
             };
-            cx.invalid(&format!("{key}.{field}"), format!("{quantity} = {value}: {reason}"))
+            cx.invalid(
+                &format!("{key}.{field}"),
+                format!("{quantity} = {value}: {reason}"),
+            )
         }
         other => cx.invalid(key, other.to_string()),
     }
@@ -777,7 +925,10 @@ fn payload_error(cx: &Ctx, key: &str, e: &SimError) -> ScenarioError {
 fn pose_of(cx: &Ctx, key: &str, p: &PoseSpec) -> Result<Isometry3<f64>, ScenarioError> {
     for (i, x) in p.position.iter().enumerate() {
         if !x.is_finite() {
-            return Err(cx.invalid(&format!("{key}.position[{i}]"), format!("{x} is not a finite number")));
+            return Err(cx.invalid(
+                &format!("{key}.position[{i}]"),
+                format!("{x} is not a finite number"),
+            ));
         }
     }
     let rotation = match (p.rpy, p.quaternion) {
@@ -798,7 +949,10 @@ fn pose_of(cx: &Ctx, key: &str, p: &PoseSpec) -> Result<Isometry3<f64>, Scenario
             UnitQuaternion::from_quaternion(q)
         }
     };
-    Ok(Isometry3::from_parts(Translation3::new(p.position[0], p.position[1], p.position[2]), rotation))
+    Ok(Isometry3::from_parts(
+        Translation3::new(p.position[0], p.position[1], p.position[2]),
+        rotation,
+    ))
 }
 
 fn plan_reason(e: &PlanError) -> String {
@@ -830,11 +984,21 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             check_len(cx, "arm.start", s, n, "the start")?;
             s.clone()
         }
-        None => arm.joints().iter().map(|j| 0.0f64.clamp(j.min_position, j.max_position)).collect(),
+        None => arm
+            .joints()
+            .iter()
+            .map(|j| 0.0f64.clamp(j.min_position, j.max_position))
+            .collect(),
     };
     for (i, (q, j)) in start.iter().zip(arm.joints()).enumerate() {
         if *q < j.min_position || *q > j.max_position {
-            return Err(cx.invalid(&format!("arm.start[{i}]"), format!("joint {i} ({}): {q} is outside its range [{}, {}]", j.name, j.min_position, j.max_position)));
+            return Err(cx.invalid(
+                &format!("arm.start[{i}]"),
+                format!(
+                    "joint {i} ({}): {q} is outside its range [{}, {}]",
+                    j.name, j.min_position, j.max_position
+                ),
+            ));
         }
     }
 
@@ -866,7 +1030,11 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         end_stop_damping_ratio: p.end_stop_damping_ratio.unwrap_or(d.end_stop_damping_ratio),
         brakes: b.enabled.unwrap_or(d.brakes),
         brakes_engaged_at_start: b.engaged_at_start.unwrap_or(d.brakes_engaged_at_start),
-        brake_release_threshold: if b.release_on_command.unwrap_or(true) { b.release_threshold.or(d.brake_release_threshold) } else { None },
+        brake_release_threshold: if b.release_on_command.unwrap_or(true) {
+            b.release_threshold.or(d.brake_release_threshold)
+        } else {
+            None
+        },
         medium: f.medium.map(|m| m.tank()),
         sensors: armctl::sim::SensorConfig {
             side: match s.side {
@@ -876,22 +1044,32 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             },
             encoder_counts,
             velocity_noise: s.velocity_noise.unwrap_or(d.sensors.velocity_noise),
-            velocity_noise_floor: s.velocity_noise_floor.unwrap_or(d.sensors.velocity_noise_floor),
+            velocity_noise_floor: s
+                .velocity_noise_floor
+                .unwrap_or(d.sensors.velocity_noise_floor),
             delay_ticks: s.delay_ticks.unwrap_or(d.sensors.delay_ticks),
         },
     };
     if b.release_on_command == Some(false) && b.release_threshold.is_some() {
-        return Err(cx.invalid("plant.brakes.release_threshold", "a threshold with release_on_command = false is never used: drop one"));
+        return Err(cx.invalid(
+            "plant.brakes.release_threshold",
+            "a threshold with release_on_command = false is never used: drop one",
+        ));
     }
     if let Some(m) = &f.medium {
         m.check(cx, "medium")?;
     }
     let seed = p.seed.unwrap_or(1);
     let payload = f.payload.map(|p| p.payload());
-    let mut plant = Plant::new(arm.clone(), plant_config, seed).map_err(|e| plant_error(cx, &e, "medium"))?;
-    plant.reset(&start, &vec![0.0; n]).map_err(|e| cx.invalid("arm.start", e.to_string()))?;
+    let mut plant =
+        Plant::new(arm.clone(), plant_config, seed).map_err(|e| plant_error(cx, &e, "medium"))?;
+    plant
+        .reset(&start, &vec![0.0; n])
+        .map_err(|e| cx.invalid("arm.start", e.to_string()))?;
     if let Some(pl) = payload {
-        plant.set_payload(pl).map_err(|e| payload_error(cx, "payload", &e))?;
+        plant
+            .set_payload(pl)
+            .map_err(|e| payload_error(cx, "payload", &e))?;
     }
 
     // the controller
@@ -903,12 +1081,35 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     let gains = match (c.gains, &c.custom_gains) {
         (None | Some(GainsChoice::Custom), Some(g)) => {
             if g.len() != n {
-                return Err(cx.at(ErrorKind::WrongType, "controller.custom_gains", format!("{} entries; the arm has {n} joints", g.len())));
+                return Err(cx.at(
+                    ErrorKind::WrongType,
+                    "controller.custom_gains",
+                    format!("{} entries; the arm has {n} joints", g.len()),
+                ));
             }
-            Gains::Custom(g.iter().map(|g| JointGains { proportional: g.proportional, integral: g.integral, derivative: g.derivative }).collect())
+            Gains::Custom(
+                g.iter()
+                    .map(|g| JointGains {
+                        proportional: g.proportional,
+                        integral: g.integral,
+                        derivative: g.derivative,
+                    })
+                    .collect(),
+            )
         }
-        (Some(GainsChoice::Custom), None) => return Err(cx.at(ErrorKind::MissingKey, "controller.custom_gains", "gains = \"custom\" needs custom_gains, one table per joint")),
-        (Some(_), Some(_)) => return Err(cx.invalid("controller.custom_gains", "custom_gains go with gains = \"custom\" (or no gains key)")),
+        (Some(GainsChoice::Custom), None) => {
+            return Err(cx.at(
+                ErrorKind::MissingKey,
+                "controller.custom_gains",
+                "gains = \"custom\" needs custom_gains, one table per joint",
+            ))
+        }
+        (Some(_), Some(_)) => {
+            return Err(cx.invalid(
+                "controller.custom_gains",
+                "custom_gains go with gains = \"custom\" (or no gains key)",
+            ))
+        }
         (None, None) => dc.gains.clone(),
         (Some(GainsChoice::Tuned), None) => Gains::Tuned,
         (Some(GainsChoice::Paper), None) => Gains::Paper,
@@ -919,7 +1120,10 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     let integral = match sv.integral {
         None | Some(IntegralChoice::Strict) => {
             if sv.integral_horizon.is_some() {
-                return Err(cx.invalid("controller.servo.integral_horizon", "a horizon goes with integral = \"averaged\""));
+                return Err(cx.invalid(
+                    "controller.servo.integral_horizon",
+                    "a horizon goes with integral = \"averaged\"",
+                ));
             }
             if sv.integral.is_none() {
                 ds.integral
@@ -928,14 +1132,23 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             }
         }
         Some(IntegralChoice::Averaged) => IntegralMode::Averaged {
-            horizon: sv.integral_horizon.ok_or_else(|| cx.at(ErrorKind::MissingKey, "controller.servo.integral_horizon", "integral = \"averaged\" needs its horizon, s"))?,
+            horizon: sv.integral_horizon.ok_or_else(|| {
+                cx.at(
+                    ErrorKind::MissingKey,
+                    "controller.servo.integral_horizon",
+                    "integral = \"averaged\" needs its horizon, s",
+                )
+            })?,
         },
     };
     let memory = sv.smoothing_memory;
     let smoothing = match sv.smoothing {
         None => {
             if memory.is_some() {
-                return Err(cx.invalid("controller.servo.smoothing_memory", "a memory goes with smoothing = \"velocity_input\" or \"command_output\""));
+                return Err(cx.invalid(
+                    "controller.servo.smoothing_memory",
+                    "a memory goes with smoothing = \"velocity_input\" or \"command_output\"",
+                ));
             }
             ds.smoothing
         }
@@ -945,7 +1158,9 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     };
     let servo = armctl::control::ServoOptions {
         integral,
-        strict_integral_when_holding: sv.strict_integral_when_holding.unwrap_or(ds.strict_integral_when_holding),
+        strict_integral_when_holding: sv
+            .strict_integral_when_holding
+            .unwrap_or(ds.strict_integral_when_holding),
         smoothing,
         velocity: match sv.velocity {
             None => ds.velocity,
@@ -954,7 +1169,9 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             Some(VelocityChoice::Observer) => VelocitySource::Observer,
         },
         feedforward: FeedForward {
-            acceleration: sv.feedforward_acceleration.unwrap_or(ds.feedforward.acceleration),
+            acceleration: sv
+                .feedforward_acceleration
+                .unwrap_or(ds.feedforward.acceleration),
             gravity: sv.feedforward_gravity.unwrap_or(ds.feedforward.gravity),
             model: sv.model_feedforward.unwrap_or(ds.feedforward.model),
             payload: sv.payload_feedforward.unwrap_or(ds.feedforward.payload),
@@ -962,12 +1179,22 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         gain_schedule: sv.gain_schedule.unwrap_or(ds.gain_schedule),
         coupled_feedback: sv.coupled_feedback.unwrap_or(ds.coupled_feedback),
         coupled_rate_limit: sv.coupled_rate_limit.unwrap_or(ds.coupled_rate_limit),
-        bumpless_time_constant: sv.bumpless_time_constant.unwrap_or(ds.bumpless_time_constant),
+        bumpless_time_constant: sv
+            .bumpless_time_constant
+            .unwrap_or(ds.bumpless_time_constant),
         integral_deadband: sv.integral_deadband.unwrap_or(ds.integral_deadband),
-        integral_closing_horizon: sv.integral_closing_horizon.unwrap_or(ds.integral_closing_horizon),
+        integral_closing_horizon: sv
+            .integral_closing_horizon
+            .unwrap_or(ds.integral_closing_horizon),
     };
     if !(servo.integral_deadband.is_finite() && servo.integral_deadband >= 0.0) {
-        return Err(cx.invalid("controller.servo.integral_deadband", format!("{} must be finite and non-negative", servo.integral_deadband)));
+        return Err(cx.invalid(
+            "controller.servo.integral_deadband",
+            format!(
+                "{} must be finite and non-negative",
+                servo.integral_deadband
+            ),
+        ));
     }
     let su = &c.supervisor;
     let dsu = dc.supervisor;
@@ -1009,7 +1236,14 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         reject_illogical: pl.reject_illogical.unwrap_or(dp.reject_illogical),
         forbid_overspeed: pl.forbid_overspeed.unwrap_or(dp.forbid_overspeed),
     };
-    for (key, v) in [("controller.max_velocity", &c.max_velocity), ("controller.max_acceleration", &c.max_acceleration), ("controller.max_torque", &c.max_torque), ("controller.alarm_error", &c.alarm_error), ("controller.max_torque_rate", &c.max_torque_rate), ("controller.max_jerk", &c.max_jerk)] {
+    for (key, v) in [
+        ("controller.max_velocity", &c.max_velocity),
+        ("controller.max_acceleration", &c.max_acceleration),
+        ("controller.max_torque", &c.max_torque),
+        ("controller.alarm_error", &c.alarm_error),
+        ("controller.max_torque_rate", &c.max_torque_rate),
+        ("controller.max_jerk", &c.max_jerk),
+    ] {
         if let Some(v) = v {
             check_len(cx, key, v, n, key.trim_start_matches("controller."))?;
         }
@@ -1033,8 +1267,12 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         acceleration_margin: c.acceleration_margin.unwrap_or(dc.acceleration_margin),
         acceleration_defaults: match c.acceleration_defaults {
             None => dc.acceleration_defaults,
-            Some(AccelerationDefaultsChoice::StartPose) => armctl::control::AccelerationDefaults::StartPose,
-            Some(AccelerationDefaultsChoice::PerMove) => armctl::control::AccelerationDefaults::PerMove,
+            Some(AccelerationDefaultsChoice::StartPose) => {
+                armctl::control::AccelerationDefaults::StartPose
+            }
+            Some(AccelerationDefaultsChoice::PerMove) => {
+                armctl::control::AccelerationDefaults::PerMove
+            }
         },
         saturation_ticks: c.saturation_ticks.unwrap_or(dc.saturation_ticks),
         stale_after: c.stale_after.unwrap_or(dc.stale_after),
@@ -1049,8 +1287,15 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
         observer: match &c.observer {
             None => dc.observer,
             Some(o) if o.enabled == Some(false) => {
-                if o.bandwidth.is_some() || o.velocity_bandwidth.is_some() || o.tachometer_gain.is_some() || o.compensation.is_some() {
-                    return Err(cx.invalid("controller.observer.enabled", "settings of an observer that is off are never used: drop one"));
+                if o.bandwidth.is_some()
+                    || o.velocity_bandwidth.is_some()
+                    || o.tachometer_gain.is_some()
+                    || o.compensation.is_some()
+                {
+                    return Err(cx.invalid(
+                        "controller.observer.enabled",
+                        "settings of an observer that is off are never used: drop one",
+                    ));
                 }
                 None
             }
@@ -1069,56 +1314,99 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
             // identification reads the observer's load estimate: none without it
             None if observer_off => None,
             None => dc.payload,
-            Some(true) => Some(dc.payload.unwrap_or_else(|| ControllerConfig::model().payload.unwrap_or_default())),
+            Some(true) => Some(
+                dc.payload
+                    .unwrap_or_else(|| ControllerConfig::model().payload.unwrap_or_default()),
+            ),
         },
     };
-    let mut checker = Controller::new(arm.clone(), controller.clone()).map_err(|e| controller_error(cx, &e))?;
+    let mut checker =
+        Controller::new(arm.clone(), controller.clone()).map_err(|e| controller_error(cx, &e))?;
 
     // when the run stops
     let r = &f.run;
     let max_duration = r.max_duration.unwrap_or(30.0);
     if !(max_duration.is_finite() && max_duration > 0.0 && max_duration <= 3600.0) {
-        return Err(cx.invalid("run.max_duration", format!("{max_duration} s must lie in (0, 3600] s")));
+        return Err(cx.invalid(
+            "run.max_duration",
+            format!("{max_duration} s must lie in (0, 3600] s"),
+        ));
     }
     let settle = r.settle.unwrap_or(0.3);
     if !(settle.is_finite() && settle >= 0.0) {
-        return Err(cx.invalid("run.settle", format!("{settle} s must be finite and non-negative")));
+        return Err(cx.invalid(
+            "run.settle",
+            format!("{settle} s must be finite and non-negative"),
+        ));
     }
     if r.stop_when_settled == Some(false) && r.settle.is_some() {
-        return Err(cx.invalid("run.settle", "a settle time with stop_when_settled = false is never used: drop one"));
+        return Err(cx.invalid(
+            "run.settle",
+            "a settle time with stop_when_settled = false is never used: drop one",
+        ));
     }
-    let options = RunOptions { max_duration, settle: if r.stop_when_settled.unwrap_or(true) { Some(settle) } else { None } };
+    let options = RunOptions {
+        max_duration,
+        settle: if r.stop_when_settled.unwrap_or(true) {
+            Some(settle)
+        } else {
+            None
+        },
+    };
 
     // plant changes
     let mut changes = Vec::new();
     for (i, ch) in f.changes.iter().enumerate() {
         let key = format!("changes[{i}]");
         if !(ch.at.is_finite() && ch.at >= 0.0) {
-            return Err(cx.invalid(&format!("{key}.at"), format!("{} s must be finite and non-negative", ch.at)));
+            return Err(cx.invalid(
+                &format!("{key}.at"),
+                format!("{} s must be finite and non-negative", ch.at),
+            ));
         }
         if ch.at > max_duration {
-            return Err(cx.invalid(&format!("{key}.at"), format!("{} s is after the run's end, run.max_duration = {max_duration} s", ch.at)));
+            return Err(cx.invalid(
+                &format!("{key}.at"),
+                format!(
+                    "{} s is after the run's end, run.max_duration = {max_duration} s",
+                    ch.at
+                ),
+            ));
         }
         let mut kinds = Vec::new();
         if let Some(p) = ch.payload {
             let mut probe = plant.clone();
-            probe.set_payload(p.payload()).map_err(|e| payload_error(cx, &format!("{key}.payload"), &e))?;
+            probe
+                .set_payload(p.payload())
+                .map_err(|e| payload_error(cx, &format!("{key}.payload"), &e))?;
             kinds.push(PlantChangeKind::SetPayload(p.payload()));
         }
         match ch.drop_payload {
             Some(true) => kinds.push(PlantChangeKind::DropPayload),
-            Some(false) => return Err(cx.invalid(&format!("{key}.drop_payload"), "only drop_payload = true means something")),
+            Some(false) => {
+                return Err(cx.invalid(
+                    &format!("{key}.drop_payload"),
+                    "only drop_payload = true means something",
+                ))
+            }
             None => {}
         }
         if let Some(m) = ch.medium {
             m.check(cx, &format!("{key}.medium"))?;
             let mut probe = plant.clone();
-            probe.set_medium(Some(m.tank())).map_err(|e| plant_error(cx, &e, &format!("{key}.medium")))?;
+            probe
+                .set_medium(Some(m.tank()))
+                .map_err(|e| plant_error(cx, &e, &format!("{key}.medium")))?;
             kinds.push(PlantChangeKind::SetMedium(Some(m.tank())));
         }
         match ch.leave_medium {
             Some(true) => kinds.push(PlantChangeKind::SetMedium(None)),
-            Some(false) => return Err(cx.invalid(&format!("{key}.leave_medium"), "only leave_medium = true means something")),
+            Some(false) => {
+                return Err(cx.invalid(
+                    &format!("{key}.leave_medium"),
+                    "only leave_medium = true means something",
+                ))
+            }
             None => {}
         }
         if let Some(on) = ch.brakes {
@@ -1134,23 +1422,47 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
 
     // the moves, checked in the order the run asks them, from the state the queue will end in
     if f.moves.is_empty() {
-        return Err(cx.at(ErrorKind::MissingKey, "moves", "a scenario needs at least one [[moves]] entry"));
+        return Err(cx.at(
+            ErrorKind::MissingKey,
+            "moves",
+            "a scenario needs at least one [[moves]] entry",
+        ));
     }
     let m0 = plant.measure();
-    checker.update(0.0, &m0).map_err(|e| controller_error(cx, &e))?;
+    checker
+        .update(0.0, &m0)
+        .map_err(|e| controller_error(cx, &e))?;
     let mut sink = Vec::new();
     checker.take_events(&mut sink);
-    if let Some(armctl::control::Event { kind: armctl::control::EventKind::Fault { reason }, .. }) = sink.iter().find(|e| matches!(e.kind, armctl::control::EventKind::Fault { .. })) {
-        return Err(cx.invalid("controller", format!("the controller faults at the start pose: {reason}")));
+    if let Some(armctl::control::Event {
+        kind: armctl::control::EventKind::Fault { reason },
+        ..
+    }) = sink
+        .iter()
+        .find(|e| matches!(e.kind, armctl::control::EventKind::Fault { .. }))
+    {
+        return Err(cx.invalid(
+            "controller",
+            format!("the controller faults at the start pose: {reason}"),
+        ));
     }
     let mut order: Vec<usize> = (0..f.moves.len()).collect();
     let at = |m: &MoveSpec| m.at.unwrap_or(0.0);
     for (i, m) in f.moves.iter().enumerate() {
         if !(at(m).is_finite() && at(m) >= 0.0) {
-            return Err(cx.invalid(&format!("moves[{i}].at"), format!("{} s must be finite and non-negative", at(m))));
+            return Err(cx.invalid(
+                &format!("moves[{i}].at"),
+                format!("{} s must be finite and non-negative", at(m)),
+            ));
         }
         if at(m) >= max_duration {
-            return Err(cx.invalid(&format!("moves[{i}].at"), format!("{} s is not before the run's end, run.max_duration = {max_duration} s", at(m))));
+            return Err(cx.invalid(
+                &format!("moves[{i}].at"),
+                format!(
+                    "{} s is not before the run's end, run.max_duration = {max_duration} s",
+                    at(m)
+                ),
+            ));
         }
     }
     order.sort_by(|&a, &b| at(&f.moves[a]).total_cmp(&at(&f.moves[b])));
@@ -1158,50 +1470,122 @@ fn build(cx: &Ctx, f: File) -> Result<Scenario, ScenarioError> {
     for i in order {
         let m = &f.moves[i];
         let key = format!("moves[{i}]");
-        let line = cx.spans.locate(&key).map_or(0, |s| cx.spans.line_col(s.start).0);
+        let line = cx
+            .spans
+            .locate(&key)
+            .map_or(0, |s| cx.spans.line_col(s.start).0);
         if let Some(v) = &m.velocity {
             check_len(cx, &format!("{key}.velocity"), v, n, "velocity")?;
         }
         let (target, from_pose, ttg) = match (&m.target, &m.pose) {
-            (Some(_), Some(_)) => return Err(cx.invalid(&key, "give target (joints) or pose (Cartesian), not both")),
-            (None, None) => return Err(cx.at(ErrorKind::MissingKey, &format!("{key}.target"), "a move needs target = [joint positions] (rad) or a pose")),
+            (Some(_), Some(_)) => {
+                return Err(cx.invalid(&key, "give target (joints) or pose (Cartesian), not both"))
+            }
+            (None, None) => {
+                return Err(cx.at(
+                    ErrorKind::MissingKey,
+                    &format!("{key}.target"),
+                    "a move needs target = [joint positions] (rad) or a pose",
+                ))
+            }
             (Some(t), None) => {
                 check_len(cx, &format!("{key}.target"), t, n, "target")?;
-                let acc = checker.move_to(t, m.velocity.as_deref()).map_err(|e| move_error(cx, &key, "target", &e))?;
+                let acc = checker
+                    .move_to(t, m.velocity.as_deref())
+                    .map_err(|e| move_error(cx, &key, "target", &e))?;
                 (t.clone(), false, acc.trajectory.duration())
             }
             (None, Some(p)) => {
                 let pose = pose_of(cx, &format!("{key}.pose"), p)?;
                 // the joint solution the controller would choose (nearest the queue's end)
                 let mut probe = checker.clone();
-                let acc = probe.move_to_pose(&pose).map_err(|e| move_error(cx, &key, "pose", &e))?;
+                let acc = probe
+                    .move_to_pose(&pose)
+                    .map_err(|e| move_error(cx, &key, "pose", &e))?;
                 let q: Vec<f64> = (0..n).map(|j| acc.trajectory.final_position(j)).collect();
-                let acc = checker.move_to(&q, m.velocity.as_deref()).map_err(|e| move_error(cx, &key, "pose", &e))?;
+                let acc = checker
+                    .move_to(&q, m.velocity.as_deref())
+                    .map_err(|e| move_error(cx, &key, "pose", &e))?;
                 (q, true, acc.trajectory.duration())
             }
         };
-        let motion = Move { at: at(m), position: target, velocity: m.velocity.clone() };
-        moves.push(ScenarioMove { motion, label: m.label.clone().unwrap_or_else(|| format!("move {i}")), line, from_pose, planned_time_to_go: ttg });
+        let motion = Move {
+            at: at(m),
+            position: target,
+            velocity: m.velocity.clone(),
+        };
+        moves.push(ScenarioMove {
+            motion,
+            label: m.label.clone().unwrap_or_else(|| format!("move {i}")),
+            line,
+            from_pose,
+            planned_time_to_go: ttg,
+        });
     }
-    let name = f.name.clone().unwrap_or_else(|| cx.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
-    Ok(Scenario { file: cx.file.to_path_buf(), name, description: f.description, arm, plant_config, seed, start, payload, controller, options, moves, changes })
+    let name = f.name.clone().unwrap_or_else(|| {
+        cx.file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok(Scenario {
+        file: cx.file.to_path_buf(),
+        name,
+        description: f.description,
+        arm,
+        plant_config,
+        seed,
+        start,
+        payload,
+        controller,
+        options,
+        moves,
+        changes,
+    })
 }
 
 fn move_error(cx: &Ctx, key: &str, field: &str, e: &ControlError) -> ScenarioError {
     match e {
         ControlError::Plan(p) => {
             let k = match (p, p.joint()) {
-                (PlanError::TargetVelocityOutOfReach { joint, .. }, _) => format!("{key}.velocity[{joint}]"),
-                (PlanError::Illogical { joint, .. }, _) if field == "target" => format!("{key}.velocity[{joint}]"),
+                (PlanError::TargetVelocityOutOfReach { joint, .. }, _) => {
+                    format!("{key}.velocity[{joint}]")
+                }
+                (PlanError::Illogical { joint, .. }, _) if field == "target" => {
+                    format!("{key}.velocity[{joint}]")
+                }
                 (_, Some(j)) if field == "target" => format!("{key}.target[{j}]"),
                 _ => format!("{key}.{field}"),
             };
             cx.at(ErrorKind::IllegalMove, &k, plan_reason(p))
         }
-        ControlError::Ik(ik) => cx.at(ErrorKind::IllegalMove, &format!("{key}.pose"), format!("no joint solution reaches the pose: {ik}")),
-        ControlError::Length { what, expected, got } => cx.at(ErrorKind::WrongType, &format!("{key}.{what}"), format!("{got} entries; the arm has {expected} joints")),
-        ControlError::NotFinite { joint, quantity, value } => cx.invalid(&format!("{key}.{quantity}[{joint}]"), format!("{value} is not a finite number")),
-        ControlError::QueueFull { capacity } => cx.at(ErrorKind::IllegalMove, key, format!("more than {capacity} moves queued at once")),
+        ControlError::Ik(ik) => cx.at(
+            ErrorKind::IllegalMove,
+            &format!("{key}.pose"),
+            format!("no joint solution reaches the pose: {ik}"),
+        ),
+        ControlError::Length {
+            what,
+            expected,
+            got,
+        } => cx.at(
+            ErrorKind::WrongType,
+            &format!("{key}.{what}"),
+            format!("{got} entries; the arm has {expected} joints"),
+        ),
+        ControlError::NotFinite {
+            joint,
+            quantity,
+            value,
+        } => cx.invalid(
+            &format!("{key}.{quantity}[{joint}]"),
+            format!("{value} is not a finite number"),
+        ),
+        ControlError::QueueFull { capacity } => cx.at(
+            ErrorKind::IllegalMove,
+            key,
+            format!("more than {capacity} moves queued at once"),
+        ),
         other => cx.at(ErrorKind::IllegalMove, key, other.to_string()),
     }
 }

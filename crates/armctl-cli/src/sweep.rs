@@ -5,7 +5,10 @@
 //! `GridPoint::seed`), so the rows do not depend on how many threads ran them, nor in which
 //! order; they are written in the grid's order whatever the schedule.
 
-use armctl::experiment::compare::{benchmark_arm, csv, grid_points, payload_table, run_point, standard_move_sets, summary_table, Contender, Medium};
+use armctl::experiment::compare::{
+    benchmark_arm, csv, grid_points, payload_table, run_point, standard_move_sets, summary_table,
+    Contender, Medium,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::path::Path;
@@ -35,18 +38,38 @@ pub fn parse_contenders(s: &str) -> Result<Vec<Contender>, String> {
 }
 
 pub fn parse_media(s: &str) -> Result<Vec<Medium>, String> {
-    s.split(',').map(|m| Medium::from_name(m).ok_or_else(|| format!("unknown medium {:?}: give air and/or water", m.trim()))).collect()
+    s.split(',')
+        .map(|m| {
+            Medium::from_name(m)
+                .ok_or_else(|| format!("unknown medium {:?}: give air and/or water", m.trim()))
+        })
+        .collect()
 }
 
 pub fn parse_list<T: std::str::FromStr>(what: &str, s: &str) -> Result<Vec<T>, String> {
-    s.split(',').map(|x| x.trim().parse::<T>().map_err(|_| format!("{what}: {x:?} is not a number"))).collect()
+    s.split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<T>()
+                .map_err(|_| format!("{what}: {x:?} is not a number"))
+        })
+        .collect()
 }
 
 /// Run the sweep, print its tables, write its CSV to `csv_path`.
 pub fn run(grid: &Grid, csv_path: &Path) -> Result<(), String> {
-    let Some(arm) = benchmark_arm(&grid.arm) else { return Err(format!("unknown arm {:?}: vicarm, puma560 or stanford", grid.arm)) };
+    let Some(arm) = benchmark_arm(&grid.arm) else {
+        return Err(format!(
+            "unknown arm {:?}: vicarm, puma560 or stanford",
+            grid.arm
+        ));
+    };
     if grid.start.len() != arm.dof() {
-        return Err(format!("--start has {} entries, the arm has {} joints", grid.start.len(), arm.dof()));
+        return Err(format!(
+            "--start has {} entries, the arm has {} joints",
+            grid.start.len(),
+            arm.dof()
+        ));
     }
     for &l in &grid.payloads {
         if !(l.is_finite() && l >= 0.0) {
@@ -58,11 +81,24 @@ pub fn run(grid: &Grid, csv_path: &Path) -> Result<(), String> {
             return Err(format!("noise {n} must be finite and non-negative"));
         }
     }
-    let sets = standard_move_sets(&arm, &grid.start, &grid.legs, grid.seed).map_err(|e| e.to_string())?;
+    let sets =
+        standard_move_sets(&arm, &grid.start, &grid.legs, grid.seed).map_err(|e| e.to_string())?;
     let points = grid_points(sets.len(), &grid.payloads, &grid.media, &grid.noise);
-    let bar = if grid.progress { ProgressBar::new(points.len() as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} grid points, {elapsed} elapsed, {eta} to go").map_err(|e| e.to_string())?);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(grid.threads.unwrap_or(0)).build().map_err(|e| e.to_string())?;
+    let bar = if grid.progress {
+        ProgressBar::new(points.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} grid points, {elapsed} elapsed, {eta} to go",
+        )
+        .map_err(|e| e.to_string())?,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(grid.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| e.to_string())?;
     let started = std::time::Instant::now();
     let results: Vec<_> = pool.install(|| {
         points
@@ -79,7 +115,14 @@ pub fn run(grid: &Grid, csv_path: &Path) -> Result<(), String> {
     for r in results {
         match r.map_err(|e| e.to_string())? {
             Ok(rs) => rows.extend(rs),
-            Err(s) => println!("skipped set {}, λ {}, {}, noise {}: {}", s.point.set, s.point.lambda, s.point.medium.name(), s.point.noise, s.reason),
+            Err(s) => println!(
+                "skipped set {}, λ {}, {}, noise {}: {}",
+                s.point.set,
+                s.point.lambda,
+                s.point.medium.name(),
+                s.point.noise,
+                s.reason
+            ),
         }
     }
     if let Some(dir) = csv_path.parent() {

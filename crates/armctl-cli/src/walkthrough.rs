@@ -44,14 +44,41 @@ fn sample(profile: &Profile, until: f64, f: impl Fn(&plan::JointState) -> f64) -
         .collect()
 }
 
-fn joint_series(profiles: &[&Profile], until: f64, f: impl Fn(&plan::JointState) -> f64 + Copy) -> Vec<Series> {
-    profiles.iter().enumerate().map(|(j, p)| Series::new(format!("joint {j}"), sample(p, until.max(p.duration()), f), Style::Line, j)).collect()
+fn joint_series(
+    profiles: &[&Profile],
+    until: f64,
+    f: impl Fn(&plan::JointState) -> f64 + Copy,
+) -> Vec<Series> {
+    profiles
+        .iter()
+        .enumerate()
+        .map(|(j, p)| {
+            Series::new(
+                format!("joint {j}"),
+                sample(p, until.max(p.duration()), f),
+                Style::Line,
+                j,
+            )
+        })
+        .collect()
 }
 
-fn velocity_panel(title: &str, profiles: &[&Profile], until: f64, markers: Vec<(f64, String)>) -> Panel {
+fn velocity_panel(
+    title: &str,
+    profiles: &[&Profile],
+    until: f64,
+    markers: Vec<(f64, String)>,
+) -> Panel {
     let mut p = Panel::new(title, "time (s)", "velocity (rad/s)");
     p.series = joint_series(profiles, until, |s| s.velocity);
-    p.vlines = markers.into_iter().map(|(at, label)| Marker { at, label, colour: GREY }).collect();
+    p.vlines = markers
+        .into_iter()
+        .map(|(at, label)| Marker {
+            at,
+            label,
+            colour: GREY,
+        })
+        .collect();
     p
 }
 
@@ -66,8 +93,14 @@ fn profiles(t: &Trajectory<3>) -> Vec<&Profile> {
 }
 
 fn print_plan(label: &str, p: &Problem<3>, t: &Trajectory<3>) {
-    println!("\n{label}: time-to-go {:.4} s{}", t.duration(), if t.daring() { " (daring)" } else { "" });
-    println!("  joint  min time (s)  final velocity asked → planned (rad/s)  relaxed  extrema (rad)");
+    println!(
+        "\n{label}: time-to-go {:.4} s{}",
+        t.duration(),
+        if t.daring() { " (daring)" } else { "" }
+    );
+    println!(
+        "  joint  min time (s)  final velocity asked → planned (rad/s)  relaxed  extrema (rad)"
+    );
     for j in 0..3 {
         let (lo, hi) = t.position_extrema()[j];
         println!(
@@ -84,13 +117,20 @@ fn print_plan(label: &str, p: &Problem<3>, t: &Trajectory<3>) {
 pub fn run(out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let p = problem();
-    println!("armctl demo — the paper's two planning iterations for a three-joint move (chapter 5)");
+    println!(
+        "armctl demo — the paper's two planning iterations for a three-joint move (chapter 5)"
+    );
     println!("\nthe call (rad, rad/s, rad/s²):");
     println!("  joint  from      to        v start   v end     v max   a max");
     for j in 0..3 {
         println!(
             "  {j:>5}  {:<8.4}  {:<8.4}  {:<8.4}  {:<8.4}  {:<6.3}  {:<6.3}",
-            p.position[j], p.target_position[j], p.velocity[j], p.target_velocity[j], p.max_velocity[j], p.max_acceleration[j]
+            p.position[j],
+            p.target_position[j],
+            p.velocity[j],
+            p.target_velocity[j],
+            p.max_velocity[j],
+            p.max_acceleration[j]
         );
     }
 
@@ -115,13 +155,27 @@ pub fn run(out: &Path) -> Result<(), String> {
     let slowest = minimum.iter().map(Profile::duration).fold(0.0, f64::max);
 
     // Step two: all joints replanned to the slowest time, both shapes, both policies.
-    let plan_with = |sync, shape| plan::plan(&p, &PlanOptions { synchronization: sync, shape, ..PlanOptions::default() }).map_err(|e| e.to_string());
+    let plan_with = |sync, shape| {
+        plan::plan(
+            &p,
+            &PlanOptions {
+                synchronization: sync,
+                shape,
+                ..PlanOptions::default()
+            },
+        )
+        .map_err(|e| e.to_string())
+    };
     let spread = plan_with(Synchronization::Paper, Shape::Spread)?;
     let trapezoid = plan_with(Synchronization::Paper, Shape::Trapezoid)?;
     let exact = plan_with(Synchronization::Exact, Shape::Spread)?;
     print_plan("step two, Paper policy, spread shape", &p, &spread);
     print_plan("step two, Paper policy, trapezoid shape", &p, &trapezoid);
-    print_plan("step two, Exact policy (final velocities kept, duration outside blocked intervals)", &p, &exact);
+    print_plan(
+        "step two, Exact policy (final velocities kept, duration outside blocked intervals)",
+        &p,
+        &exact,
+    );
 
     let min_refs: Vec<&Profile> = minimum.iter().collect();
     let (s_refs, tz_refs, ex_refs) = (profiles(&spread), profiles(&trapezoid), profiles(&exact));
@@ -129,18 +183,36 @@ pub fn run(out: &Path) -> Result<(), String> {
     let marker = vec![(t_go, format!("time-to-go {t_go:.3} s"))];
 
     let figures: Vec<(&str, Vec<Panel>)> = vec![
-        ("step1_minimum_time", vec![velocity_panel("step one: each joint's minimum-time velocity profile", &min_refs, 0.0, vec![(slowest, "slowest".into())])]),
+        (
+            "step1_minimum_time",
+            vec![velocity_panel(
+                "step one: each joint's minimum-time velocity profile",
+                &min_refs,
+                0.0,
+                vec![(slowest, "slowest".into())],
+            )],
+        ),
         (
             "step2_synchronised_spread",
             vec![
-                velocity_panel("step two: synchronised, spread shape (Paper policy)", &s_refs, t_go, marker.clone()),
+                velocity_panel(
+                    "step two: synchronised, spread shape (Paper policy)",
+                    &s_refs,
+                    t_go,
+                    marker.clone(),
+                ),
                 position_panel("positions", &s_refs, t_go),
             ],
         ),
         (
             "step2_synchronised_trapezoid",
             vec![
-                velocity_panel("step two: synchronised, trapezoid shape (Paper policy)", &tz_refs, t_go, marker.clone()),
+                velocity_panel(
+                    "step two: synchronised, trapezoid shape (Paper policy)",
+                    &tz_refs,
+                    t_go,
+                    marker.clone(),
+                ),
                 position_panel("positions", &tz_refs, t_go),
             ],
         ),
@@ -157,7 +229,14 @@ pub fn run(out: &Path) -> Result<(), String> {
     println!();
     for (stem, panels) in figures {
         let path = out.join(stem);
-        plot::write(&path, &Figure { title: String::new(), panels, columns: 1 })?;
+        plot::write(
+            &path,
+            &Figure {
+                title: String::new(),
+                panels,
+                columns: 1,
+            },
+        )?;
         println!("wrote {}.png and {}.svg", path.display(), path.display());
     }
     Ok(())

@@ -25,10 +25,27 @@ fn assert_figures(out: &std::path::Path, stems: &[&str]) {
 #[test]
 fn demo_runs_the_experiment_and_writes_its_figures() {
     let out = temp("demo");
-    let run = Command::new(env!("CARGO_BIN_EXE_armctl")).args(["demo", "--out"]).arg(&out).output().expect("runs");
+    let run = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(["demo", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
     let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(run.status.success(), "demo failed: {}", String::from_utf8_lossy(&run.stderr));
-    for needle in ["step one", "alarm at", "hover 20 ms", "time-to-go", "joint 0: home at", "joint 1: home at", "joint 2: home at", "all joints within 1 mrad"] {
+    assert!(
+        run.status.success(),
+        "demo failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for needle in [
+        "step one",
+        "alarm at",
+        "hover 20 ms",
+        "time-to-go",
+        "joint 0: home at",
+        "joint 1: home at",
+        "joint 2: home at",
+        "all joints within 1 mrad",
+    ] {
         assert!(stdout.contains(needle), "{needle}: {stdout}");
     }
     assert_figures(
@@ -55,8 +72,18 @@ fn demo_runs_the_experiment_and_writes_its_figures() {
     let again = temp("demo-run");
     let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenario = manifest.join("../../examples/scenarios/paper.toml");
-    let rerun = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("run").arg(&scenario).arg("--out").arg(&again).output().expect("runs");
-    assert!(rerun.status.success(), "run failed: {}", String::from_utf8_lossy(&rerun.stderr));
+    let rerun = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&again)
+        .output()
+        .expect("runs");
+    assert!(
+        rerun.status.success(),
+        "run failed: {}",
+        String::from_utf8_lossy(&rerun.stderr)
+    );
     for file in ["ticks.csv", "events.csv"] {
         let a = std::fs::read(out.join(file)).unwrap();
         let b = std::fs::read(again.join(file)).unwrap();
@@ -71,22 +98,50 @@ fn demo_runs_the_experiment_and_writes_its_figures() {
 #[test]
 fn plan_only_walks_through_the_planning_steps() {
     let out = temp("plan-only");
-    let run = Command::new(env!("CARGO_BIN_EXE_armctl")).args(["demo", "--plan-only", "--out"]).arg(&out).output().expect("runs");
+    let run = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(["demo", "--plan-only", "--out"])
+        .arg(&out)
+        .output()
+        .expect("runs");
     let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(run.status.success(), "demo failed: {}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "demo failed: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert!(stdout.contains("step one"), "{stdout}");
     // The move is built so that joint 2 must give up final velocity under the paper's policy.
-    assert!(stdout.lines().any(|l| l.trim_start().starts_with('2') && l.contains("yes")), "{stdout}");
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.trim_start().starts_with('2') && l.contains("yes")),
+        "{stdout}"
+    );
     // As the walk-through's documentation says: the Exact policy keeps the same time-to-go (the
     // slowest joint's time lies past joint 2's blocked interval), it does not lengthen the move.
-    let t_go: Vec<&str> = stdout.lines().filter_map(|l| l.split("time-to-go ").nth(1)).filter_map(|rest| rest.split(' ').next()).collect();
+    let t_go: Vec<&str> = stdout
+        .lines()
+        .filter_map(|l| l.split("time-to-go ").nth(1))
+        .filter_map(|rest| rest.split(' ').next())
+        .collect();
     assert_eq!(t_go, ["0.9342"; 3], "{stdout}");
-    assert_figures(&out, &["step1_minimum_time", "step2_synchronised_spread", "step2_synchronised_trapezoid", "step2_exact"]);
+    assert_figures(
+        &out,
+        &[
+            "step1_minimum_time",
+            "step2_synchronised_spread",
+            "step2_synchronised_trapezoid",
+            "step2_exact",
+        ],
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
 fn unknown_command_is_an_error() {
-    let run = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("fly").output().expect("runs");
+    let run = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .arg("fly")
+        .output()
+        .expect("runs");
     assert!(!run.status.success());
 }

@@ -3,12 +3,12 @@
 //! example `fuzz_cli_count`; counts in BENCHMARKS.md). The inputs that once broke a promise are
 //! kept as regressions.
 
-#[path = "../../armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
 #[path = "../../armctl/tests/support/fuzz_cases.rs"]
 mod fuzz_cases;
 #[path = "support/fuzz_cli_cases.rs"]
 mod fuzz_cli_cases;
+#[path = "../../armctl/tests/support/fuzz_input.rs"]
+mod fuzz_input;
 
 use armctl_cli::scenario::{ErrorKind, Scenario};
 use fuzz_cli_cases::SCENARIO;
@@ -44,8 +44,16 @@ fn the_template_is_accepted() {
 
 fn refused_at(text: &str, key: &str) {
     let e = Scenario::parse(text, Path::new("t.toml")).expect_err("refused");
-    assert_eq!((e.kind, e.key.as_str()), (ErrorKind::InvalidValue, key), "{e}");
-    let line = text.lines().position(|l| l.starts_with(key.rsplit('.').next().unwrap())).unwrap() + 1;
+    assert_eq!(
+        (e.kind, e.key.as_str()),
+        (ErrorKind::InvalidValue, key),
+        "{e}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.starts_with(key.rsplit('.').next().unwrap()))
+        .unwrap()
+        + 1;
     assert_eq!(e.line, line, "{e}");
 }
 
@@ -54,9 +62,21 @@ fn refused_at(text: &str, key: &str) {
 /// scale of an arm, refused at its key.
 #[test]
 fn regression_a_payload_beyond_the_scale_of_arms() {
-    refused_at(&SCENARIO.replace("com = [0.0, 0.0, 0.05]", "com = [0.0, 0.0, 1e100]"), "payload.com");
-    refused_at(&SCENARIO.replace("inertia = [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0]", "inertia = [1e100, 1e-3, 1e-3, 0.0, 0.0, 0.0]"), "payload.inertia");
-    refused_at(&SCENARIO.replace("mass = 1.0", "mass = 1e9"), "payload.mass");
+    refused_at(
+        &SCENARIO.replace("com = [0.0, 0.0, 0.05]", "com = [0.0, 0.0, 1e100]"),
+        "payload.com",
+    );
+    refused_at(
+        &SCENARIO.replace(
+            "inertia = [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0]",
+            "inertia = [1e100, 1e-3, 1e-3, 0.0, 0.0, 0.0]",
+        ),
+        "payload.inertia",
+    );
+    refused_at(
+        &SCENARIO.replace("mass = 1.0", "mass = 1e9"),
+        "payload.mass",
+    );
 }
 
 /// Found by the fuzzer: a gear contact at 1e308 Hz passed the check and the plant diverged
@@ -64,10 +84,18 @@ fn regression_a_payload_beyond_the_scale_of_arms() {
 /// where the sub-step cannot integrate it.
 #[test]
 fn regression_a_gear_contact_too_stiff_for_the_sub_step() {
-    refused_at(&SCENARIO.replace("backlash_frequency = 200.0", "backlash_frequency = 1e308"), "plant.backlash_frequency");
-    refused_at(&SCENARIO.replace("backlash_frequency = 200.0", "backlash_frequency = 1000.0"), "plant.backlash_frequency");
+    refused_at(
+        &SCENARIO.replace("backlash_frequency = 200.0", "backlash_frequency = 1e308"),
+        "plant.backlash_frequency",
+    );
+    refused_at(
+        &SCENARIO.replace("backlash_frequency = 200.0", "backlash_frequency = 1000.0"),
+        "plant.backlash_frequency",
+    );
     // more sub-steps make it stable again
-    let ok = SCENARIO.replace("backlash_frequency = 200.0", "backlash_frequency = 1000.0").replace("backlash_substeps = 5", "backlash_substeps = 20");
+    let ok = SCENARIO
+        .replace("backlash_frequency = 200.0", "backlash_frequency = 1000.0")
+        .replace("backlash_substeps = 5", "backlash_substeps = 20");
     fuzz_cli_cases::scenario_check(&ok);
     assert!(Scenario::parse(&ok, Path::new("t.toml")).is_ok());
 }

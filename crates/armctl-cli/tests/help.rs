@@ -9,8 +9,16 @@ fn bin() -> &'static str {
 }
 
 fn help(args: &[&str]) -> String {
-    let out = Command::new(bin()).args(args).arg("--help").output().unwrap();
-    assert!(out.status.success(), "{args:?} --help: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(bin())
+        .args(args)
+        .arg("--help")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?} --help: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).unwrap()
 }
 
@@ -32,7 +40,11 @@ fn subcommands(top: &str) -> Vec<String> {
 /// The examples a help page shows: lines `$ armctl ...` (an "Examples:" block), and
 /// `` Example: `armctl ...` `` in a description.
 fn examples(text: &str) -> Vec<String> {
-    let mut out: Vec<String> = text.lines().filter_map(|l| l.trim_start().strip_prefix("$ ")).map(str::to_string).collect();
+    let mut out: Vec<String> = text
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("$ "))
+        .map(str::to_string)
+        .collect();
     for part in text.split("Example: `").skip(1) {
         if let Some(cmd) = part.split('`').next().filter(|c| c.starts_with("armctl ")) {
             out.push(cmd.to_string());
@@ -60,19 +72,36 @@ fn copy_dir(from: &Path, to: &Path) {
 #[test]
 fn every_help_says_what_and_shows_how() {
     // both ways of writing an example are found
-    assert_eq!(examples("Run it.\n\nExample: `armctl demo --out o`\n\nExamples:\n  $ armctl plan p.json\n"), ["armctl plan p.json", "armctl demo --out o"]);
+    assert_eq!(
+        examples(
+            "Run it.\n\nExample: `armctl demo --out o`\n\nExamples:\n  $ armctl plan p.json\n"
+        ),
+        ["armctl plan p.json", "armctl demo --out o"]
+    );
     let top = help(&[]);
-    assert!(top.contains("Blanchard") && top.contains("Examples:"), "{top}");
+    assert!(
+        top.contains("Blanchard") && top.contains("Examples:"),
+        "{top}"
+    );
     let subs = subcommands(&top);
     for want in ["demo", "run", "plan"] {
-        assert!(subs.iter().any(|s| s == want), "{want} missing from {subs:?}");
+        assert!(
+            subs.iter().any(|s| s == want),
+            "{want} missing from {subs:?}"
+        );
     }
     for s in &subs {
         let h = help(&[s]);
         let ex = examples(&h);
         assert!(!ex.is_empty(), "armctl {s} --help shows no example:\n{h}");
-        assert!(ex.iter().all(|e| e.contains(&format!("armctl {s}"))), "{s}: {ex:?}");
-        assert!(h.lines().next().unwrap().len() > 20, "{s}: no description:\n{h}");
+        assert!(
+            ex.iter().all(|e| e.contains(&format!("armctl {s}"))),
+            "{s}: {ex:?}"
+        );
+        assert!(
+            h.lines().next().unwrap().len() > 20,
+            "{s}: no description:\n{h}"
+        );
     }
 }
 
@@ -82,9 +111,16 @@ fn every_help_says_what_and_shows_how() {
 fn every_example_in_the_help_runs() {
     let dir = std::env::temp_dir().join(format!("armctl-help-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    copy_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples"), &dir.join("examples"));
+    copy_dir(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples"),
+        &dir.join("examples"),
+    );
     let bin_dir: PathBuf = Path::new(bin()).parent().unwrap().to_path_buf();
-    let path = format!("{}:{}", bin_dir.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let top = help(&[]);
     let mut all = examples(&top);
     for s in subcommands(&top) {
@@ -92,8 +128,19 @@ fn every_example_in_the_help_runs() {
     }
     assert!(all.len() >= 7, "{all:?}");
     for ex in &all {
-        let out = Command::new("sh").arg("-c").arg(ex).current_dir(&dir).env("PATH", &path).output().unwrap();
-        assert!(out.status.success(), "`{ex}` failed:\n{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(ex)
+            .current_dir(&dir)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "`{ex}` failed:\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -104,20 +151,54 @@ fn every_example_in_the_help_runs() {
 fn the_readme_commands_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
-    let block = readme.split("## The commands").nth(1).expect("a section \"The commands\"").split("```sh").nth(1).unwrap().split("```").next().unwrap();
-    let commands: Vec<&str> = block.lines().map(|l| l.split("  #").next().unwrap().trim()).filter(|l| !l.is_empty()).collect();
-    assert!(commands.len() >= 6 && commands.iter().all(|c| c.contains("armctl ")), "{commands:?}");
+    let block = readme
+        .split("## The commands")
+        .nth(1)
+        .expect("a section \"The commands\"")
+        .split("```sh")
+        .nth(1)
+        .unwrap()
+        .split("```")
+        .next()
+        .unwrap();
+    let commands: Vec<&str> = block
+        .lines()
+        .map(|l| l.split("  #").next().unwrap().trim())
+        .filter(|l| !l.is_empty())
+        .collect();
+    assert!(
+        commands.len() >= 6 && commands.iter().all(|c| c.contains("armctl ")),
+        "{commands:?}"
+    );
     for sub in ["armctl demo", "armctl run", "armctl plan", "armctl sweep"] {
-        assert!(commands.iter().any(|c| c.contains(sub)), "{sub} missing from {commands:?}");
+        assert!(
+            commands.iter().any(|c| c.contains(sub)),
+            "{sub} missing from {commands:?}"
+        );
     }
     let dir = std::env::temp_dir().join(format!("armctl-readme-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     copy_dir(&root.join("examples"), &dir.join("examples"));
     let bin_dir: PathBuf = Path::new(bin()).parent().unwrap().to_path_buf();
-    let path = format!("{}:{}", bin_dir.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin_dir.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     for c in &commands {
-        let out = Command::new("sh").arg("-c").arg(c).current_dir(&dir).env("PATH", &path).output().unwrap();
-        assert!(out.status.success(), "`{c}` failed:\n{}\n{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(c)
+            .current_dir(&dir)
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "`{c}` failed:\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -9,11 +9,33 @@ use std::process::{Command, Stdio};
 
 /// Runs `armctl plan` on `input` through stdin: (exit code, stdout JSON, stderr JSON).
 fn plan(input: &str) -> (i32, Value, Value) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("plan").stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .arg("plan")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
-    let parse = |b: &[u8]| if b.is_empty() { Value::Null } else { serde_json::from_slice(b).unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(b))) };
-    (out.status.code().unwrap(), parse(&out.stdout), parse(&out.stderr))
+    let parse = |b: &[u8]| {
+        if b.is_empty() {
+            Value::Null
+        } else {
+            serde_json::from_slice(b)
+                .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(b)))
+        }
+    };
+    (
+        out.status.code().unwrap(),
+        parse(&out.stdout),
+        parse(&out.stderr),
+    )
 }
 
 fn f(v: &Value) -> f64 {
@@ -47,21 +69,56 @@ fn check_plan(problem: &Value, out: &Value) {
         let segs = jo["segments"].as_array().unwrap();
         assert!(!segs.is_empty() || (pf[j] == p0[j] && v0[j] == 0.0));
         for s in segs {
-            let (st, d, sp, sv, a) = (f(&s["start_time"]), f(&s["duration"]), f(&s["position"]), f(&s["velocity"]), f(&s["acceleration"]));
-            assert!((st - t).abs() < 1e-12 && d >= 0.0, "joint {j}: segment at {st}, expected {t}");
-            assert!((sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9, "joint {j}: segment starts at ({sp}, {sv}), integration at ({p}, {v})");
-            assert!(a.abs() <= amax[j] * (1.0 + 1e-9), "joint {j}: acceleration {a} beyond {}", amax[j]);
+            let (st, d, sp, sv, a) = (
+                f(&s["start_time"]),
+                f(&s["duration"]),
+                f(&s["position"]),
+                f(&s["velocity"]),
+                f(&s["acceleration"]),
+            );
+            assert!(
+                (st - t).abs() < 1e-12 && d >= 0.0,
+                "joint {j}: segment at {st}, expected {t}"
+            );
+            assert!(
+                (sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9,
+                "joint {j}: segment starts at ({sp}, {sv}), integration at ({p}, {v})"
+            );
+            assert!(
+                a.abs() <= amax[j] * (1.0 + 1e-9),
+                "joint {j}: acceleration {a} beyond {}",
+                amax[j]
+            );
             p += v * d + 0.5 * a * d * d;
             v += a * d;
             t += d;
-            assert!(v.abs() <= vmax[j].max(v0[j].abs()) * (1.0 + 1e-9) + 1e-12, "joint {j}: velocity {v} beyond {}", vmax[j]);
+            assert!(
+                v.abs() <= vmax[j].max(v0[j].abs()) * (1.0 + 1e-9) + 1e-12,
+                "joint {j}: velocity {v} beyond {}",
+                vmax[j]
+            );
         }
-        assert!((t - duration).abs() < 1e-9, "joint {j}: segments last {t} s, the plan {duration} s");
-        assert!((p - pf[j]).abs() < 1e-8, "joint {j}: ends at {p}, target {}", pf[j]);
+        assert!(
+            (t - duration).abs() < 1e-9,
+            "joint {j}: segments last {t} s, the plan {duration} s"
+        );
+        assert!(
+            (p - pf[j]).abs() < 1e-8,
+            "joint {j}: ends at {p}, target {}",
+            pf[j]
+        );
         assert!((p - f(&jo["final_position"])).abs() < 1e-8);
-        assert!((v - f(&jo["final_velocity"])).abs() < 1e-8, "joint {j}: ends at {v} rad/s, reports {}", jo["final_velocity"]);
+        assert!(
+            (v - f(&jo["final_velocity"])).abs() < 1e-8,
+            "joint {j}: ends at {v} rad/s, reports {}",
+            jo["final_velocity"]
+        );
         if jo["relaxed"] == false {
-            assert!((v - vf[j]).abs() < 1e-8, "joint {j}: not relaxed but ends at {v}, asked {}", vf[j]);
+            assert!(
+                (v - vf[j]).abs() < 1e-8,
+                "joint {j}: not relaxed but ends at {v}, asked {}",
+                vf[j]
+            );
         }
         assert!(f(&jo["min_duration"]) <= duration + 1e-12);
     }
@@ -69,13 +126,20 @@ fn check_plan(problem: &Value, out: &Value) {
 
 #[test]
 fn a_plan_integrates_to_its_target() {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/plan/three_joints.json")).unwrap();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/plan/three_joints.json"),
+    )
+    .unwrap();
     let problem: Value = serde_json::from_str(&text).unwrap();
     let (code, out, err) = plan(&text);
     assert_eq!(code, 0, "{err}");
     check_plan(&problem, &out);
     // the demo's move: joint 2 must give up final velocity under the paper's policy, in 0.934 s
-    assert!((f(&out["duration"]) - 0.9342).abs() < 1e-4, "{}", out["duration"]);
+    assert!(
+        (f(&out["duration"]) - 0.9342).abs() < 1e-4,
+        "{}",
+        out["duration"]
+    );
     assert_eq!(out["joints"][2]["relaxed"], true);
     assert_eq!(out["joints"][0]["relaxed"], false);
     // the Exact policy keeps every final velocity
@@ -84,7 +148,11 @@ fn a_plan_integrates_to_its_target() {
     let (code, out, _) = plan(&exact.to_string());
     assert_eq!(code, 0);
     check_plan(&exact, &out);
-    assert!(out["joints"].as_array().unwrap().iter().all(|j| j["relaxed"] == false));
+    assert!(out["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|j| j["relaxed"] == false));
     // a start faster than the limit, the trapezoid shape, six joints
     let p = json!({
         "position": [0.0, 1.0, -1.0, 0.5, 0.0, 2.0],
@@ -122,18 +190,81 @@ fn each_planner_refusal_is_json_on_stderr() {
     };
     let two = json!({"position": [0.0, 0.0], "target_position": [0.5, 0.5], "max_velocity": [1.0, 1.0], "max_acceleration": [1.0, 1.0]});
     let cases: Vec<(Value, &str, &str, Value)> = vec![
-        (json!({"position": [], "target_position": [], "max_velocity": [], "max_acceleration": []}), "invalid_input", "no_joints", json!(0)),
-        (json!({"position": vec![0.0; 13], "target_position": vec![0.0; 13], "max_velocity": vec![1.0; 13], "max_acceleration": vec![1.0; 13]}), "invalid_input", "too_many_joints", json!(12)),
-        (with(two.clone(), "max_velocity", json!([1.0, 0.0])), "invalid_input", "non_positive_limit", json!(1)),
-        (with(with(two.clone(), "min_position", json!([1.0, null])), "max_position", json!([0.0, null])), "invalid_input", "empty_range", json!(0)),
-        (with(two.clone(), "max_position", json!([null, 0.4])), "out_of_reach", "target_out_of_range", json!(1)),
-        (with(two.clone(), "target_velocity", json!([2.0, 0.0])), "out_of_reach", "target_velocity_out_of_reach", json!(0)),
+        (
+            json!({"position": [], "target_position": [], "max_velocity": [], "max_acceleration": []}),
+            "invalid_input",
+            "no_joints",
+            json!(0),
+        ),
+        (
+            json!({"position": vec![0.0; 13], "target_position": vec![0.0; 13], "max_velocity": vec![1.0; 13], "max_acceleration": vec![1.0; 13]}),
+            "invalid_input",
+            "too_many_joints",
+            json!(12),
+        ),
+        (
+            with(two.clone(), "max_velocity", json!([1.0, 0.0])),
+            "invalid_input",
+            "non_positive_limit",
+            json!(1),
+        ),
+        (
+            with(
+                with(two.clone(), "min_position", json!([1.0, null])),
+                "max_position",
+                json!([0.0, null]),
+            ),
+            "invalid_input",
+            "empty_range",
+            json!(0),
+        ),
+        (
+            with(two.clone(), "max_position", json!([null, 0.4])),
+            "out_of_reach",
+            "target_out_of_range",
+            json!(1),
+        ),
+        (
+            with(two.clone(), "target_velocity", json!([2.0, 0.0])),
+            "out_of_reach",
+            "target_velocity_out_of_reach",
+            json!(0),
+        ),
         // 1 rad/s towards a bound 0.2 rad away at 1 rad/s²: the brake alone carries it 0.5 rad
-        (with(with(one(0.0, 0.1, 2.0, 1.0), "velocity", json!([1.0])), "max_position", json!([0.2])), "out_of_reach", "path_out_of_range", json!(0)),
-        (with(two.clone(), "target_velocity", json!([0.0, -0.5])), "illogical", "illogical", json!(1)),
-        (with(two.clone(), "options", json!({"daring_fraction": 0.0})), "invalid_input", "invalid_option", Value::Null),
-        (one(1e101, 0.0, 1.0, 1.0), "invalid_input", "out_of_scale", json!(0)),
-        (one(0.0, 1e90, 1e-20, 1.0), "out_of_reach", "duration_overflow", json!(0)),
+        (
+            with(
+                with(one(0.0, 0.1, 2.0, 1.0), "velocity", json!([1.0])),
+                "max_position",
+                json!([0.2]),
+            ),
+            "out_of_reach",
+            "path_out_of_range",
+            json!(0),
+        ),
+        (
+            with(two.clone(), "target_velocity", json!([0.0, -0.5])),
+            "illogical",
+            "illogical",
+            json!(1),
+        ),
+        (
+            with(two.clone(), "options", json!({"daring_fraction": 0.0})),
+            "invalid_input",
+            "invalid_option",
+            Value::Null,
+        ),
+        (
+            one(1e101, 0.0, 1.0, 1.0),
+            "invalid_input",
+            "out_of_scale",
+            json!(0),
+        ),
+        (
+            one(0.0, 1e90, 1e-20, 1.0),
+            "out_of_reach",
+            "duration_overflow",
+            json!(0),
+        ),
     ];
     for (input, kind, variant, joint) in cases {
         let (code, e) = refusal(&input);
@@ -172,7 +303,10 @@ fn bad_input_is_json_on_stderr() {
     assert_eq!(code, 2);
     assert_eq!(err["error"]["field"], "target_position");
     // a file that is not there
-    let out = Command::new(env!("CARGO_BIN_EXE_armctl")).args(["plan", "/no/such/problem.json"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(["plan", "/no/such/problem.json"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let e: Value = serde_json::from_slice(&out.stderr).unwrap();
     assert_eq!(e["error"]["kind"], "io");
@@ -191,11 +325,18 @@ fn per_direction_limits() {
     assert_eq!(code, 0, "{out}");
     // start: 0.5/0.25 = 2 s over 0.5 rad; stop: 0.25 s over 0.0625 rad; coast the rest at 0.5
     let want = 2.0 + 0.25 + (4.0 - 0.5 - 0.0625) / 0.5;
-    assert!((f(&out["duration"]) - want).abs() < 1e-12, "{} vs {want}", out["duration"]);
+    assert!(
+        (f(&out["duration"]) - want).abs() < 1e-12,
+        "{} vs {want}",
+        out["duration"]
+    );
     let mut v: f64 = 0.0;
     for s in out["joints"][0]["segments"].as_array().unwrap() {
         let a = f(&s["acceleration"]);
-        assert!((-0.25 * (1.0 + 1e-12)..=2.0 * (1.0 + 1e-12)).contains(&a), "{a}");
+        assert!(
+            (-0.25 * (1.0 + 1e-12)..=2.0 * (1.0 + 1e-12)).contains(&a),
+            "{a}"
+        );
         v += a * f(&s["duration"]);
         assert!(v >= -0.5 * (1.0 + 1e-12), "{v}");
     }
@@ -222,23 +363,44 @@ fn check_jerk_plan(problem: &Value, out: &Value) {
     let zeros = json!(vec![0.0; n]);
     let get = |k: &str| arr(problem.get(k).unwrap_or(&zeros));
     let (p0, v0, a0) = (get("position"), get("velocity"), get("acceleration"));
-    let (pf, vf, af) = (get("target_position"), get("target_velocity"), get("target_acceleration"));
-    let (vmax, amax, jmax) = (get("max_velocity"), get("max_acceleration"), get("max_jerk"));
+    let (pf, vf, af) = (
+        get("target_position"),
+        get("target_velocity"),
+        get("target_acceleration"),
+    );
+    let (vmax, amax, jmax) = (
+        get("max_velocity"),
+        get("max_acceleration"),
+        get("max_jerk"),
+    );
     let duration = f(&out["duration"]);
     let joints = out["joints"].as_array().unwrap();
     assert_eq!(joints.len(), n);
     for (i, jo) in joints.iter().enumerate() {
         assert_eq!(jo["joint"], i);
         let end_time = f(&jo["duration"]);
-        assert!((end_time - duration).abs() < 1e-12, "joint {i}: lasts {end_time}, the plan {duration}");
+        assert!(
+            (end_time - duration).abs() < 1e-12,
+            "joint {i}: lasts {end_time}, the plan {duration}"
+        );
         let rows: Vec<Vec<f64>> = jo["segments"].as_array().unwrap().iter().map(arr).collect();
         let (mut p, mut v, mut a, mut t) = (p0[i], v0[i], a0[i], 0.0);
         for (k, r) in rows.iter().enumerate() {
             assert_eq!(r.len(), 5, "joint {i}: row {r:?}");
             let (st, sp, sv, sa, jk) = (r[0], r[1], r[2], r[3], r[4]);
-            assert!((st - t).abs() < 1e-12, "joint {i}: row {k} at {st}, expected {t}");
-            assert!((sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9 && (sa - a).abs() < 1e-9, "joint {i}: row {k} starts at ({sp}, {sv}, {sa}), integration at ({p}, {v}, {a})");
-            assert!(jk.abs() <= jmax[i] * (1.0 + 1e-12), "joint {i}: jerk {jk} beyond {}", jmax[i]);
+            assert!(
+                (st - t).abs() < 1e-12,
+                "joint {i}: row {k} at {st}, expected {t}"
+            );
+            assert!(
+                (sp - p).abs() < 1e-9 && (sv - v).abs() < 1e-9 && (sa - a).abs() < 1e-9,
+                "joint {i}: row {k} starts at ({sp}, {sv}, {sa}), integration at ({p}, {v}, {a})"
+            );
+            assert!(
+                jk.abs() <= jmax[i] * (1.0 + 1e-12),
+                "joint {i}: jerk {jk} beyond {}",
+                jmax[i]
+            );
             let next = rows.get(k + 1).map_or(end_time, |n| n[0]);
             let d = next - st;
             assert!(d > 0.0, "joint {i}: row {k} lasts {d}");
@@ -246,15 +408,44 @@ fn check_jerk_plan(problem: &Value, out: &Value) {
             v = sv + sa * d + jk * d * d / 2.0;
             a = sa + jk * d;
             t = next;
-            assert!(a.abs() <= amax[i] * (1.0 + 1e-9) + 1e-12, "joint {i}: acceleration {a} beyond {}", amax[i]);
-            assert!(v.abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12, "joint {i}: velocity {v} beyond {}", vmax[i]);
+            assert!(
+                a.abs() <= amax[i] * (1.0 + 1e-9) + 1e-12,
+                "joint {i}: acceleration {a} beyond {}",
+                amax[i]
+            );
+            assert!(
+                v.abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12,
+                "joint {i}: velocity {v} beyond {}",
+                vmax[i]
+            );
         }
-        assert!((t - duration).abs() < 1e-12, "joint {i}: rows last {t} s, the plan {duration} s");
-        assert!((p - pf[i]).abs() < 1e-9, "joint {i}: ends at {p}, target {}", pf[i]);
-        let reported = (f(&jo["final_position"]), f(&jo["final_velocity"]), f(&jo["final_acceleration"]));
-        assert!((p - reported.0).abs() < 1e-9 && (v - reported.1).abs() < 1e-9 && (a - reported.2).abs() < 1e-9, "joint {i}: ends at ({p}, {v}, {a}), reports {reported:?}");
+        assert!(
+            (t - duration).abs() < 1e-12,
+            "joint {i}: rows last {t} s, the plan {duration} s"
+        );
+        assert!(
+            (p - pf[i]).abs() < 1e-9,
+            "joint {i}: ends at {p}, target {}",
+            pf[i]
+        );
+        let reported = (
+            f(&jo["final_position"]),
+            f(&jo["final_velocity"]),
+            f(&jo["final_acceleration"]),
+        );
+        assert!(
+            (p - reported.0).abs() < 1e-9
+                && (v - reported.1).abs() < 1e-9
+                && (a - reported.2).abs() < 1e-9,
+            "joint {i}: ends at ({p}, {v}, {a}), reports {reported:?}"
+        );
         if jo["relaxed"] == false {
-            assert!((v - vf[i]).abs() < 1e-9 && (a - af[i]).abs() < 1e-9, "joint {i}: not relaxed but ends at ({v}, {a}), asked ({}, {})", vf[i], af[i]);
+            assert!(
+                (v - vf[i]).abs() < 1e-9 && (a - af[i]).abs() < 1e-9,
+                "joint {i}: not relaxed but ends at ({v}, {a}), asked ({}, {})",
+                vf[i],
+                af[i]
+            );
         }
         assert!(f(&jo["min_duration"]) <= duration + 1e-12);
         assert!(jo["blocked_intervals"].is_array(), "{jo}");
@@ -275,7 +466,11 @@ fn third_order_rest_to_rest_is_the_closed_form() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(out["order"], 3, "{out}");
     let t = 4.0 * (d / (2.0 * j)).cbrt();
-    assert!((f(&out["duration"]) - t).abs() < 1e-12 * t, "{} vs {t}", out["duration"]);
+    assert!(
+        (f(&out["duration"]) - t).abs() < 1e-12 * t,
+        "{} vs {t}",
+        out["duration"]
+    );
     let jo = &out["joints"][0];
     assert!((f(&jo["min_duration"]) - t).abs() < 1e-12 * t);
     let rows: Vec<Vec<f64>> = jo["segments"].as_array().unwrap().iter().map(arr).collect();
@@ -285,11 +480,21 @@ fn third_order_rest_to_rest_is_the_closed_form() {
         assert!((got - want).abs() < 1e-12, "{jerks:?}");
     }
     for (r, want) in rows.iter().zip([0.0, t / 4.0, 3.0 * t / 4.0]) {
-        assert!((r[0] - want).abs() < 1e-12, "row at {}, closed form {want}", r[0]);
+        assert!(
+            (r[0] - want).abs() < 1e-12,
+            "row at {}, closed form {want}",
+            r[0]
+        );
     }
     // at T/4: position j·(T/4)³/6 = d/12, velocity j·(T/4)²/2, the peak acceleration j·T/4
     let q = t / 4.0;
-    assert!((rows[1][1] - d / 12.0).abs() < 1e-12 && (rows[1][2] - j * q * q / 2.0).abs() < 1e-12 && (rows[1][3] - j * q).abs() < 1e-12, "{:?}", rows[1]);
+    assert!(
+        (rows[1][1] - d / 12.0).abs() < 1e-12
+            && (rows[1][2] - j * q * q / 2.0).abs() < 1e-12
+            && (rows[1][3] - j * q).abs() < 1e-12,
+        "{:?}",
+        rows[1]
+    );
     assert_eq!(jo["blocked_intervals"], json!([]));
     check_jerk_plan(&problem, &out);
     // the same move without max_jerk is second order, and says so
@@ -314,12 +519,28 @@ fn phase_synchronisation_from_json() {
     assert_eq!(out["phase_synchronized"], json!(true), "{out}");
     // the line: s from 0 to 1 with jerk limit min(2/0.3, 3/0.6) = 5 per unit: T = 4·(1/(2·5))^(1/3)
     let t = 4.0 * (1.0 / (2.0 * 5.0f64)).cbrt();
-    assert!((f(&out["duration"]) - t).abs() < 1e-12 * t, "{} vs {t}", out["duration"]);
-    let rows = |k: usize| -> Vec<Vec<f64>> { out["joints"][k]["segments"].as_array().unwrap().iter().map(arr).collect() };
+    assert!(
+        (f(&out["duration"]) - t).abs() < 1e-12 * t,
+        "{} vs {t}",
+        out["duration"]
+    );
+    let rows = |k: usize| -> Vec<Vec<f64>> {
+        out["joints"][k]["segments"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(arr)
+            .collect()
+    };
     let (a, b) = (rows(0), rows(1));
     assert_eq!(a.len(), b.len());
     for (ra, rb) in a.iter().zip(&b) {
-        assert!((ra[0] - rb[0]).abs() < 1e-15 && (rb[1] - 1.0 + 2.0 * ra[1]).abs() < 1e-12 && (rb[4] + 2.0 * ra[4]).abs() < 1e-9, "{ra:?} {rb:?}");
+        assert!(
+            (ra[0] - rb[0]).abs() < 1e-15
+                && (rb[1] - 1.0 + 2.0 * ra[1]).abs() < 1e-12
+                && (rb[4] + 2.0 * ra[4]).abs() < 1e-9,
+            "{ra:?} {rb:?}"
+        );
     }
     check_jerk_plan(&problem, &out);
     let mut plain = problem.clone();
@@ -329,7 +550,11 @@ fn phase_synchronisation_from_json() {
     let mut second = problem.clone();
     second.as_object_mut().unwrap().remove("max_jerk");
     let (code, _, err) = plan(&second.to_string());
-    assert_eq!((code, err["error"]["field"].clone()), (2, json!("options.phase")), "{err}");
+    assert_eq!(
+        (code, err["error"]["field"].clone()),
+        (2, json!("options.phase")),
+        "{err}"
+    );
 }
 
 /// Waypoints from JSON, both orders: every waypoint is passed at its time (the section that
@@ -355,19 +580,36 @@ fn waypoints_from_json() {
         let wps = [[0.4, 0.3], [0.8, -0.2]];
         let mut t = 0.0;
         for (k, s) in secs.iter().enumerate() {
-            assert!((f(&s["start_time"]) - t).abs() < 1e-12, "section {k} starts at {} not {t}", s["start_time"]);
+            assert!(
+                (f(&s["start_time"]) - t).abs() < 1e-12,
+                "section {k} starts at {} not {t}",
+                s["start_time"]
+            );
             t += f(&s["duration"]);
             for j in 0..2 {
                 let end = f(&s["joints"][j]["final_position"]);
                 let want = if k < 2 { wps[k][j] } else { [1.0, -0.5][j] };
-                assert!((end - want).abs() < 1e-9, "section {k} joint {j} ends at {end}, not {want}");
+                assert!(
+                    (end - want).abs() < 1e-9,
+                    "section {k} joint {j} ends at {end}, not {want}"
+                );
                 if k < 2 {
                     assert!((times[k] - t).abs() < 1e-12);
-                    let v_next = if third { secs[k + 1]["joints"][j]["segments"][0][2].clone() } else { secs[k + 1]["joints"][j]["segments"][0]["velocity"].clone() };
-                    assert!((f(&s["joints"][j]["final_velocity"]) - f(&v_next)).abs() < 1e-9, "velocity not chained at waypoint {k}");
+                    let v_next = if third {
+                        secs[k + 1]["joints"][j]["segments"][0][2].clone()
+                    } else {
+                        secs[k + 1]["joints"][j]["segments"][0]["velocity"].clone()
+                    };
+                    assert!(
+                        (f(&s["joints"][j]["final_velocity"]) - f(&v_next)).abs() < 1e-9,
+                        "velocity not chained at waypoint {k}"
+                    );
                     if third {
                         let a_next = f(&secs[k + 1]["joints"][j]["segments"][0][3]);
-                        assert!((f(&s["joints"][j]["final_acceleration"]) - a_next).abs() < 1e-9 && (a_next - f(&out["waypoint_accelerations"][k][j])).abs() < 1e-12);
+                        assert!(
+                            (f(&s["joints"][j]["final_acceleration"]) - a_next).abs() < 1e-9
+                                && (a_next - f(&out["waypoint_accelerations"][k][j])).abs() < 1e-12
+                        );
                     }
                 }
             }
@@ -377,17 +619,34 @@ fn waypoints_from_json() {
         assert_eq!(out["waypoint_velocities"][1], json!([0.5, -0.2]));
     }
     let base = json!({"position": [0.0], "target_position": [1.0], "max_velocity": [1.0], "max_acceleration": [1.0], "waypoints": [[0.5]]});
-    for (options, field) in [(json!({"synchronization": "paper"}), "options.synchronization"), (json!({"reject_illogical": true}), "options.reject_illogical")] {
+    for (options, field) in [
+        (
+            json!({"synchronization": "paper"}),
+            "options.synchronization",
+        ),
+        (
+            json!({"reject_illogical": true}),
+            "options.reject_illogical",
+        ),
+    ] {
         let mut p = base.clone();
         p["options"] = options;
         let (code, _, err) = plan(&p.to_string());
-        assert_eq!((code, err["error"]["field"].clone()), (2, json!(field)), "{err}");
+        assert_eq!(
+            (code, err["error"]["field"].clone()),
+            (2, json!(field)),
+            "{err}"
+        );
     }
     let mut p = base.clone();
     p.as_object_mut().unwrap().remove("waypoints");
     p["options"] = json!({"sweeps": 3});
     let (code, _, err) = plan(&p.to_string());
-    assert_eq!((code, err["error"]["field"].clone()), (2, json!("options.sweeps")), "{err}");
+    assert_eq!(
+        (code, err["error"]["field"].clone()),
+        (2, json!("options.sweeps")),
+        "{err}"
+    );
 }
 
 /// Two joints from a moving, accelerating start to a moving target with a target acceleration,
@@ -441,16 +700,32 @@ fn an_acceleration_without_max_jerk_is_refused() {
         p[field] = json!([0.0, 0.25]);
         let (code, e) = refusal(&p);
         assert_eq!(code, 2, "{e}");
-        assert_eq!((e["source"].as_str(), e["kind"].as_str(), e["field"].as_str()), (Some("input"), Some("invalid_value"), Some(field)), "{e}");
+        assert_eq!(
+            (
+                e["source"].as_str(),
+                e["kind"].as_str(),
+                e["field"].as_str()
+            ),
+            (Some("input"), Some("invalid_value"), Some(field)),
+            "{e}"
+        );
         assert_eq!(e["joint"], 1, "{e}");
-        assert!(e["message"].as_str().unwrap().contains(field) && e["message"].as_str().unwrap().contains("max_jerk"), "{e}");
+        assert!(
+            e["message"].as_str().unwrap().contains(field)
+                && e["message"].as_str().unwrap().contains("max_jerk"),
+            "{e}"
+        );
         p[field] = json!([0.0, 0.0]);
         let (code, out, err) = plan(&p.to_string());
         assert_eq!((code, out["order"].clone()), (0, json!(2)), "{err}");
         // a wrong length is a length refusal naming the field
         p[field] = json!([0.0]);
         let (code, e) = refusal(&p);
-        assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some(field)), "{e}");
+        assert_eq!(
+            (code, e["kind"].as_str(), e["field"].as_str()),
+            (2, Some("length"), Some(field)),
+            "{e}"
+        );
     }
 }
 
@@ -467,22 +742,46 @@ fn a_jerk_limit_not_positive_is_refused_naming_the_joint() {
         p["max_jerk"] = jerk.clone();
         let (code, e) = refusal(&p);
         assert_eq!(code, 1, "{jerk}: {e}");
-        assert_eq!((e["source"].as_str(), e["variant"].as_str(), e["quantity"].as_str()), (Some("planner"), Some("non_positive_limit"), Some("max_jerk")), "{e}");
+        assert_eq!(
+            (
+                e["source"].as_str(),
+                e["variant"].as_str(),
+                e["quantity"].as_str()
+            ),
+            (
+                Some("planner"),
+                Some("non_positive_limit"),
+                Some("max_jerk")
+            ),
+            "{e}"
+        );
         assert_eq!(e["joint"], joint, "{e}");
         assert_eq!(f(&e["value"]), jerk[joint].as_f64().unwrap());
     }
     let mut p = two.clone();
     p["max_jerk"] = json!([1.0, 1.0, 1.0]);
     let (code, e) = refusal(&p);
-    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some("max_jerk")), "{e}");
+    assert_eq!(
+        (code, e["kind"].as_str(), e["field"].as_str()),
+        (2, Some("length"), Some("max_jerk")),
+        "{e}"
+    );
     p["max_jerk"] = json!([1.0, 1.0]);
     p["acceleration"] = json!([0.0]);
     let (code, e) = refusal(&p);
-    assert_eq!((code, e["kind"].as_str(), e["field"].as_str()), (2, Some("length"), Some("acceleration")), "{e}");
+    assert_eq!(
+        (code, e["kind"].as_str(), e["field"].as_str()),
+        (2, Some("length"), Some("acceleration")),
+        "{e}"
+    );
     let mut p = two.clone();
     p["max_jerks"] = json!([1.0, 1.0]);
     let (code, e) = refusal(&p);
-    assert_eq!((code, e["kind"].as_str()), (2, Some("invalid_problem")), "{e}");
+    assert_eq!(
+        (code, e["kind"].as_str()),
+        (2, Some("invalid_problem")),
+        "{e}"
+    );
 }
 
 /// With `max_jerk`, the second-order options that mean nothing in third order are refused
@@ -492,12 +791,20 @@ fn a_jerk_limit_not_positive_is_refused_naming_the_joint() {
 #[test]
 fn second_order_options_with_max_jerk_are_refused() {
     let base = json!({"position": [0.0], "target_position": [0.5], "max_velocity": [1.0], "max_acceleration": [1.0], "max_jerk": [4.0]});
-    for (option, value) in [("shape", json!("trapezoid")), ("daring_fraction", json!(0.5)), ("forbid_overspeed", json!(true))] {
+    for (option, value) in [
+        ("shape", json!("trapezoid")),
+        ("daring_fraction", json!(0.5)),
+        ("forbid_overspeed", json!(true)),
+    ] {
         let mut p = base.clone();
         p["options"] = json!({ option: value });
         let (code, e) = refusal(&p);
         assert_eq!(code, 2, "{option}: {e}");
-        assert_eq!((e["source"].as_str(), e["kind"].as_str()), (Some("input"), Some("unsupported_option")), "{e}");
+        assert_eq!(
+            (e["source"].as_str(), e["kind"].as_str()),
+            (Some("input"), Some("unsupported_option")),
+            "{e}"
+        );
         assert_eq!(e["field"], format!("options.{option}"), "{e}");
         assert!(e["message"].as_str().unwrap().contains(option), "{e}");
         // without max_jerk the same option is planned
@@ -510,12 +817,17 @@ fn second_order_options_with_max_jerk_are_refused() {
     p["target_velocity"] = json!([-0.2]);
     let (code, e) = refusal(&p);
     assert_eq!((code, e["variant"].as_str()), (1, Some("illogical")), "{e}");
-    p["options"] = json!({"reject_illogical": false, "synchronization": "exact", "shape": "spread"});
+    p["options"] =
+        json!({"reject_illogical": false, "synchronization": "exact", "shape": "spread"});
     let (code, out, err) = plan(&p.to_string());
     assert_eq!(code, 0, "{err}");
     check_jerk_plan(&p, &out);
     // a bad shape name is still the name's refusal
     p["options"] = json!({"shape": "round"});
     let (code, e) = refusal(&p);
-    assert_eq!((code, e["kind"].as_str()), (2, Some("invalid_value")), "{e}");
+    assert_eq!(
+        (code, e["kind"].as_str()),
+        (2, Some("invalid_value")),
+        "{e}"
+    );
 }

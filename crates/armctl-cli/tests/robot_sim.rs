@@ -24,15 +24,23 @@ fn robot_sim(args: &[&str]) -> (Child, SocketAddr) {
         .spawn()
         .expect("armctl runs");
     let mut line = String::new();
-    BufReader::new(child.stdout.as_mut().unwrap()).read_line(&mut line).unwrap();
-    let addr = line.trim().parse().unwrap_or_else(|e| panic!("the first line {line:?} is not an address: {e}"));
+    BufReader::new(child.stdout.as_mut().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line
+        .trim()
+        .parse()
+        .unwrap_or_else(|e| panic!("the first line {line:?} is not an address: {e}"));
     (child, addr)
 }
 
 /// The model-based controller at a 1 ms period, stale after 100 ms (generous: a busy machine
 /// may hold the test back for tens of ms, and the test is of the link, not of the machine).
 fn controller(arm: ArmModel) -> Controller {
-    let config = ControllerConfig { stale_after: 0.1, ..ControllerConfig::default() };
+    let config = ControllerConfig {
+        stale_after: 0.1,
+        ..ControllerConfig::default()
+    };
     Controller::new(arm, config).unwrap()
 }
 
@@ -81,7 +89,9 @@ const CONTROLLER_FOR: &str = "ARMCTL_TEST_CONTROLLER_FOR";
 #[test]
 #[ignore = "the body of a child process, run by a_killed_controller_process_is_braked_by_the_watchdog"]
 fn controller_process() {
-    let Ok(addr) = std::env::var(CONTROLLER_FOR) else { return };
+    let Ok(addr) = std::env::var(CONTROLLER_FOR) else {
+        return;
+    };
     let mut robot = link(addr.parse().unwrap());
     let mut ctl = controller(ArmModel::puma560());
     let began = Instant::now();
@@ -107,9 +117,25 @@ fn controller_process() {
 fn a_killed_controller_process_is_braked_by_the_watchdog() {
     let report = std::env::temp_dir().join(format!("armctl-robot-sim-{}.json", std::process::id()));
     let _ = std::fs::remove_file(&report);
-    let (mut robot, addr) = robot_sim(&["--arm", "puma560", "--watchdog", "0.1", "--duration", "4", "--report", report.to_str().unwrap()]);
+    let (mut robot, addr) = robot_sim(&[
+        "--arm",
+        "puma560",
+        "--watchdog",
+        "0.1",
+        "--duration",
+        "4",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
     let mut controller = Command::new(std::env::current_exe().unwrap())
-        .args(["--ignored", "--exact", "controller_process", "--nocapture", "--test-threads", "1"])
+        .args([
+            "--ignored",
+            "--exact",
+            "controller_process",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
         .env(CONTROLLER_FOR, addr.to_string())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -120,24 +146,43 @@ fn a_killed_controller_process_is_braked_by_the_watchdog() {
     let mut line = String::new();
     while !line.contains("driving") {
         line.clear();
-        assert!(out.read_line(&mut line).unwrap() > 0, "the controller process ended before it drove");
+        assert!(
+            out.read_line(&mut line).unwrap() > 0,
+            "the controller process ended before it drove"
+        );
     }
     std::thread::sleep(Duration::from_millis(200));
-    assert!(controller.try_wait().unwrap().is_none(), "the controller process ended by itself");
+    assert!(
+        controller.try_wait().unwrap().is_none(),
+        "the controller process ended by itself"
+    );
     controller.kill().unwrap();
     let killed = controller.wait().unwrap();
     assert!(!killed.success(), "{killed}");
     let status = wait(&mut robot, Duration::from_secs(20));
     assert!(status.success(), "{status}");
-    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
     assert_eq!(r["watchdog_trips"], 1, "{r}");
     assert_eq!(r["brakes_engaged"], true, "{r}");
-    assert!(r["first_torque_at"].is_f64(), "the controller's packets released the brakes: {r}");
+    assert!(
+        r["first_torque_at"].is_f64(),
+        "the controller's packets released the brakes: {r}"
+    );
     assert!(r["torques_applied"].as_u64().unwrap() >= 100, "{r}");
     let gap = r["watchdog_engaged_at"].as_f64().unwrap() - r["last_torque_at"].as_f64().unwrap();
-    assert!(gap >= 0.1 - 0.001, "engaged {gap} s after the last torque packet, a period before the watchdog time");
-    assert!(gap <= 0.1 + 0.1, "engaged {gap} s after the last torque packet");
-    eprintln!("controller killed ({killed}); the watchdog engaged {:.1} ms after its last torque packet", 1e3 * gap);
+    assert!(
+        gap >= 0.1 - 0.001,
+        "engaged {gap} s after the last torque packet, a period before the watchdog time"
+    );
+    assert!(
+        gap <= 0.1 + 0.1,
+        "engaged {gap} s after the last torque packet"
+    );
+    eprintln!(
+        "controller killed ({killed}); the watchdog engaged {:.1} ms after its last torque packet",
+        1e3 * gap
+    );
     let _ = std::fs::remove_file(&report);
 }
 
@@ -159,13 +204,20 @@ fn a_killed_robot_faults_the_controller_and_loses_the_link() {
             moved = true;
         }
     }
-    assert_ne!(ctl.state(), ControlState::Fault, "no fault while the robot runs");
+    assert_ne!(
+        ctl.state(),
+        ControlState::Fault,
+        "no fault while the robot runs"
+    );
     child.kill().unwrap();
     child.wait().unwrap();
     let killed = Instant::now();
     let mut fault_at = None;
     let lost = loop {
-        assert!(killed.elapsed() < Duration::from_secs(10), "the link was never reported lost");
+        assert!(
+            killed.elapsed() < Duration::from_secs(10),
+            "the link was never reported lost"
+        );
         match tick(&mut robot, &mut ctl) {
             Ok(t) => {
                 if fault_at.is_none() && ctl.state() == ControlState::Fault {
@@ -179,10 +231,28 @@ fn a_killed_robot_faults_the_controller_and_loses_the_link() {
         EventKind::Fault { reason } => Some(*reason),
         _ => None,
     });
-    assert!(matches!(reason, Some(FaultReason::StaleMeasurement { .. })), "the controller faulted first on a stale measurement: {reason:?}");
-    assert!(fault_at.is_some(), "the controller faulted before the link was lost");
-    assert!(matches!(lost, NetError::LinkLost { missing: LOST_AFTER, .. }), "{lost:?}");
-    eprintln!("robot killed: the controller faulted ({}), then: {lost}", reason.unwrap());
+    assert!(
+        matches!(reason, Some(FaultReason::StaleMeasurement { .. })),
+        "the controller faulted first on a stale measurement: {reason:?}"
+    );
+    assert!(
+        fault_at.is_some(),
+        "the controller faulted before the link was lost"
+    );
+    assert!(
+        matches!(
+            lost,
+            NetError::LinkLost {
+                missing: LOST_AFTER,
+                ..
+            }
+        ),
+        "{lost:?}"
+    );
+    eprintln!(
+        "robot killed: the controller faulted ({}), then: {lost}",
+        reason.unwrap()
+    );
 }
 
 /// Settings out of range are refused with exit code 2 and a message naming them.
@@ -197,8 +267,16 @@ fn bad_settings_are_refused() {
         (&["--delay", "1.5"][..], "--delay"),
         (&["--delay", "0.1", "--delay-by", "5"][..], "--delay-by"),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_armctl")).arg("robot-sim").args(args).output().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_armctl"))
+            .arg("robot-sim")
+            .args(args)
+            .output()
+            .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains(needle), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(needle),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
 }

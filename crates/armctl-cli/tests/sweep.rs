@@ -5,11 +5,29 @@ use std::process::Command;
 
 fn sweep(threads: &str, csv: &std::path::Path) -> String {
     let run = Command::new(env!("CARGO_BIN_EXE_armctl"))
-        .args(["sweep", "--quiet", "--sets", "1,2", "--payloads", "0,2.5", "--media", "air,water", "--contenders", "b,e", "--threads", threads, "--csv"])
+        .args([
+            "sweep",
+            "--quiet",
+            "--sets",
+            "1,2",
+            "--payloads",
+            "0,2.5",
+            "--media",
+            "air,water",
+            "--contenders",
+            "b,e",
+            "--threads",
+            threads,
+            "--csv",
+        ])
         .arg(csv)
         .output()
         .expect("runs");
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     String::from_utf8_lossy(&run.stdout).into_owned()
 }
 
@@ -25,15 +43,30 @@ fn rows_do_not_depend_on_the_threads() {
     assert_eq!(a, b);
     // 2 sets × 2 payloads × 2 media × 2 controllers, plus the header
     assert_eq!(String::from_utf8(a).unwrap().lines().count(), 1 + 16);
-    assert!(out.contains("e adaptive") && out.contains("b PID on the fixed plan"), "{out}");
+    assert!(
+        out.contains("e adaptive") && out.contains("b PID on the fixed plan"),
+        "{out}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn bad_grids_are_refused() {
-    for (flag, value, needle) in [("--contenders", "x", "unknown controller"), ("--media", "oil", "unknown medium"), ("--payloads=-1", "", "non-negative"), ("--noise", "lots", "not a number")] {
-        let args: Vec<&str> = if value.is_empty() { vec!["sweep", "--quiet", flag] } else { vec!["sweep", "--quiet", flag, value] };
-        let run = Command::new(env!("CARGO_BIN_EXE_armctl")).args(args).output().expect("runs");
+    for (flag, value, needle) in [
+        ("--contenders", "x", "unknown controller"),
+        ("--media", "oil", "unknown medium"),
+        ("--payloads=-1", "", "non-negative"),
+        ("--noise", "lots", "not a number"),
+    ] {
+        let args: Vec<&str> = if value.is_empty() {
+            vec!["sweep", "--quiet", flag]
+        } else {
+            vec!["sweep", "--quiet", flag, value]
+        };
+        let run = Command::new(env!("CARGO_BIN_EXE_armctl"))
+            .args(args)
+            .output()
+            .expect("runs");
         assert!(!run.status.success());
         let err = String::from_utf8_lossy(&run.stderr);
         assert!(err.contains(needle), "{flag} {value}: {err}");

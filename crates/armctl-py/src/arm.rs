@@ -24,25 +24,33 @@ impl Arm {
     /// The PUMA 560 (Corke's toolbox parameters, standard DH).
     #[staticmethod]
     fn puma560() -> Self {
-        Self { model: ArmModel::puma560() }
+        Self {
+            model: ArmModel::puma560(),
+        }
     }
 
     /// The PUMA 560 in modified DH (Armstrong, Khatib & Burdick 1986).
     #[staticmethod]
     fn puma560_modified() -> Self {
-        Self { model: ArmModel::puma560_modified() }
+        Self {
+            model: ArmModel::puma560_modified(),
+        }
     }
 
     /// The paper's arm, Scheinman's MIT-AI VICARM, as reconstructed (see the Rust docs).
     #[staticmethod]
     fn vicarm() -> Self {
-        Self { model: ArmModel::vicarm() }
+        Self {
+            model: ArmModel::vicarm(),
+        }
     }
 
     /// Scheinman's Stanford arm (RRPRRR; Corke's toolbox parameters).
     #[staticmethod]
     fn stanford() -> Self {
-        Self { model: ArmModel::stanford() }
+        Self {
+            model: ArmModel::stanford(),
+        }
     }
 
     /// Load a URDF file: the chain from the root link to `tip_link` (the single leaf if None).
@@ -50,9 +58,17 @@ impl Arm {
     /// of armctl's does, and `armctl.ModelError` naming the element at fault.
     #[staticmethod]
     #[pyo3(signature = (path, tip_link=None))]
-    fn from_urdf(py: Python<'_>, path: std::path::PathBuf, tip_link: Option<String>) -> PyResult<Self> {
+    fn from_urdf(
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        tip_link: Option<String>,
+    ) -> PyResult<Self> {
         let xml = std::fs::read_to_string(&path).map_err(|e| errors::file(py, &path, &e))?;
-        guard(|| ArmModel::from_urdf_str_with_tip(&xml, tip_link.as_deref()).map(|model| Self { model }).map_err(|e| errors::model(py, e)))
+        guard(|| {
+            ArmModel::from_urdf_str_with_tip(&xml, tip_link.as_deref())
+                .map(|model| Self { model })
+                .map_err(|e| errors::model(py, e))
+        })
     }
 
     /// Number of joints.
@@ -70,7 +86,12 @@ impl Arm {
     /// Joint ranges as an (n, 2) array of [min, max], rad (m for prismatic joints); ±inf for none.
     #[getter]
     fn joint_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let rows: Vec<Vec<f64>> = self.model.joints().iter().map(|j| vec![j.min_position, j.max_position]).collect();
+        let rows: Vec<Vec<f64>> = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| vec![j.min_position, j.max_position])
+            .collect();
         PyArray2::from_vec2(py, &rows).expect("rows of two")
     }
 
@@ -79,13 +100,20 @@ impl Arm {
     /// array (translation in m). Raises `KinematicsError` naming the joint, or with
     /// `.setting == "frame"` for a frame the arm does not have.
     #[pyo3(signature = (q, frame=None))]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = convert::vector(q, "q", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
-        let t = guard(|| match frame {
-            None => flange_pose(&self.model, &q),
-            Some(f) => armctl::arm::frame_pose(&self.model, &q, f),
-        }
-        .map_err(|e| errors::kinematics(py, e)))?;
+        let t = guard(|| {
+            match frame {
+                None => flange_pose(&self.model, &q),
+                Some(f) => armctl::arm::frame_pose(&self.model, &q, f),
+            }
+            .map_err(|e| errors::kinematics(py, e))
+        })?;
         Ok(PyArray2::from_vec2(py, &matrix4(&t)).expect("4×4"))
     }
 
@@ -107,7 +135,11 @@ impl Arm {
 
     /// Pose of every joint's moving frame in the base frame at positions `q` (rad, m): a
     /// `(dof, 4, 4)` float array (translations in m).
-    fn link_poses<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    fn link_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let q = convert::vector(q, "q", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
         let mut poses = vec![Isometry3::identity(); self.model.dof()];
         guard(|| link_poses(&self.model, &q, &mut poses).map_err(|e| errors::kinematics(py, e)))?;
@@ -120,13 +152,20 @@ impl Arm {
     /// (rad/s) per unit joint velocity (rad/s, m/s); joints after the one carrying the frame
     /// have zero columns.
     #[pyo3(signature = (q, frame=None))]
-    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = convert::vector(q, "q", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
-        let j = guard(|| match frame {
-            None => jacobian(&self.model, &q),
-            Some(f) => armctl::arm::frame_jacobian(&self.model, &q, f),
-        }
-        .map_err(|e| errors::kinematics(py, e)))?;
+        let j = guard(|| {
+            match frame {
+                None => jacobian(&self.model, &q),
+                Some(f) => armctl::arm::frame_jacobian(&self.model, &q, f),
+            }
+            .map_err(|e| errors::kinematics(py, e))
+        })?;
         let rows: Vec<Vec<f64>> = (0..6).map(|r| j.row(r).iter().copied().collect()).collect();
         Ok(PyArray2::from_vec2(py, &rows).expect("6×n"))
     }
@@ -140,36 +179,77 @@ impl Arm {
     /// solution labelled "dls". Raises `IkError` (a `KinematicsError`) when there is none, and
     /// `KinematicsError` for a bad pose or `near`.
     #[pyo3(signature = (t, near=None))]
-    fn ik<'py>(&self, py: Python<'py>, t: &Bound<'py, PyAny>, near: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, String)>> {
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        t: &Bound<'py, PyAny>,
+        near: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, String)>> {
         let target = convert::pose(t, "t", Domain::Kinematics)?;
-        let near = convert::optional_vector(near, "near", Expect::Arm(self.model.dof()), Domain::Kinematics)?;
-        let sols = guard(|| ik::solve(&self.model, &target, near.as_ref().map(|v| v.as_slice())).map_err(|e| errors::ik(py, e)))?;
-        Ok(sols.iter().map(|s| (PyArray1::from_slice(py, &s.q), s.to_string())).collect())
+        let near = convert::optional_vector(
+            near,
+            "near",
+            Expect::Arm(self.model.dof()),
+            Domain::Kinematics,
+        )?;
+        let sols = guard(|| {
+            ik::solve(&self.model, &target, near.as_ref().map(|v| v.as_slice()))
+                .map_err(|e| errors::ik(py, e))
+        })?;
+        Ok(sols
+            .iter()
+            .map(|s| (PyArray1::from_slice(py, &s.q), s.to_string()))
+            .collect())
     }
 
     /// Attach a load at the flange: `mass` (kg), `com` (3-vector, m) and `inertia` about the
     /// centre of mass (kg·m²) in the flange frame, either as a symmetric 3×3 matrix or as the
     /// six components `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`. Replaces any earlier payload. Raises
     /// `ModelError`.
-    fn set_payload(&mut self, py: Python<'_>, mass: f64, com: &Bound<'_, PyAny>, inertia: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        mass: f64,
+        com: &Bound<'_, PyAny>,
+        inertia: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
         let com = convert::fixed::<3>(com, "com", Domain::Model)?;
         let i = convert::inertia(inertia, "inertia", Domain::Model)?;
-        guard(|| self.model.set_payload(Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
+        guard(|| {
+            self.model
+                .set_payload(Inertia::from_components(mass, com, i))
+                .map_err(|e| errors::model(py, e))
+        })
     }
 
     /// Replace the mass properties of the link joint `joint` (from 0) moves: `mass` (kg), `com`
     /// (3-vector, m) and `inertia` about the centre of mass (kg·m²; a symmetric 3×3 matrix or
     /// `[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`), in the joint's moving frame (as `link_inertias()`
     /// gives them). Raises `ModelError` naming the joint, the arm left as it was.
-    fn set_link(&mut self, py: Python<'_>, joint: usize, mass: f64, com: &Bound<'_, PyAny>, inertia: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_link(
+        &mut self,
+        py: Python<'_>,
+        joint: usize,
+        mass: f64,
+        com: &Bound<'_, PyAny>,
+        inertia: &Bound<'_, PyAny>,
+    ) -> PyResult<()> {
         let com = convert::fixed::<3>(com, "com", Domain::Model)?;
         let i = convert::inertia(inertia, "inertia", Domain::Model)?;
-        guard(|| self.model.set_link(joint, Inertia::from_components(mass, com, i)).map_err(|e| errors::model(py, e)))
+        guard(|| {
+            self.model
+                .set_link(joint, Inertia::from_components(mass, com, i))
+                .map_err(|e| errors::model(py, e))
+        })
     }
 
     /// `Arm('vicarm', dof=6)`: the model's name and joint count.
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("Arm({}, dof={})", convert::py_repr(py, self.model.name.as_str()), self.model.dof())
+        format!(
+            "Arm({}, dof={})",
+            convert::py_repr(py, self.model.name.as_str()),
+            self.model.dof()
+        )
     }
 }
 

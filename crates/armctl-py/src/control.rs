@@ -15,9 +15,9 @@ use crate::results;
 use crate::sim::Plant;
 use armctl::arm::Payload;
 use armctl::control::{
-    JerkLimits, MotionPlan,
-    AccelerationDefaults, AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event, EventKind, FaultReason, Gains, IntegralMode,
-    JointGains, Smoothing, SupervisorMode, VelocitySource,
+    AccelerationDefaults, AlarmAction, ControlState, Controller, ControllerConfig, Estimate, Event,
+    EventKind, FaultReason, Gains, IntegralMode, JerkLimits, JointGains, MotionPlan, Smoothing,
+    SupervisorMode, VelocitySource,
 };
 use armctl::experiment::metrics::{evaluate as core_evaluate, Tolerance};
 use armctl::experiment::{self, oracle, ExperimentError, Move, Run, RunOptions};
@@ -99,7 +99,9 @@ fn bad(py: Python<'_>, setting: &str, msg: impl Into<String>) -> PyErr {
 }
 
 fn repr(v: &Bound<'_, PyAny>) -> String {
-    v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into())
+    v.repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "?".into())
 }
 
 /// `e` with `.setting` set, if it is one of ours.
@@ -111,37 +113,75 @@ fn with_setting(py: Python<'_>, e: PyErr, setting: &str) -> PyErr {
 }
 
 fn flag(py: Python<'_>, v: &Bound<'_, PyAny>, setting: &str) -> PyResult<bool> {
-    v.extract::<bool>().map_err(|_| bad(py, setting, format!("{setting} must be True or False, not {}", repr(v))))
+    v.extract::<bool>().map_err(|_| {
+        bad(
+            py,
+            setting,
+            format!("{setting} must be True or False, not {}", repr(v)),
+        )
+    })
 }
 
 fn real(py: Python<'_>, v: &Bound<'_, PyAny>, setting: &str) -> PyResult<f64> {
     if v.is_instance_of::<PyBool>() || v.is_instance_of::<PyString>() {
-        return Err(bad(py, setting, format!("{setting} must be a number, not {}", repr(v))));
+        return Err(bad(
+            py,
+            setting,
+            format!("{setting} must be a number, not {}", repr(v)),
+        ));
     }
-    v.extract::<f64>().map_err(|_| bad(py, setting, format!("{setting} must be a number, not {}", repr(v))))
+    v.extract::<f64>().map_err(|_| {
+        bad(
+            py,
+            setting,
+            format!("{setting} must be a number, not {}", repr(v)),
+        )
+    })
 }
 
 fn count(py: Python<'_>, v: &Bound<'_, PyAny>, setting: &str) -> PyResult<u64> {
     if v.is_instance_of::<PyBool>() {
-        return Err(bad(py, setting, format!("{setting} must be a non-negative integer, not {}", repr(v))));
+        return Err(bad(
+            py,
+            setting,
+            format!("{setting} must be a non-negative integer, not {}", repr(v)),
+        ));
     }
-    v.extract::<u64>().map_err(|_| bad(py, setting, format!("{setting} must be a non-negative integer, not {}", repr(v))))
+    v.extract::<u64>().map_err(|_| {
+        bad(
+            py,
+            setting,
+            format!("{setting} must be a non-negative integer, not {}", repr(v)),
+        )
+    })
 }
 
 fn word(py: Python<'_>, v: &Bound<'_, PyAny>, setting: &str, choices: &str) -> PyResult<String> {
-    v.extract::<String>().map_err(|_| bad(py, setting, format!("{setting} must be {choices}, not {}", repr(v))))
+    v.extract::<String>().map_err(|_| {
+        bad(
+            py,
+            setting,
+            format!("{setting} must be {choices}, not {}", repr(v)),
+        )
+    })
 }
 
 /// A `(name, value)` pair, as `("averaged", 0.05)` or `("velocity", 3)`.
 fn tagged<'py>(v: &Bound<'py, PyAny>) -> Option<(String, Bound<'py, PyAny>)> {
-    if !(v.is_instance_of::<PyTuple>() || v.is_instance_of::<PyList>()) || !matches!(v.len(), Ok(2)) {
+    if !(v.is_instance_of::<PyTuple>() || v.is_instance_of::<PyList>()) || !matches!(v.len(), Ok(2))
+    {
         return None;
     }
     let tag = v.get_item(0).ok()?.extract::<String>().ok()?;
     Some((tag, v.get_item(1).ok()?))
 }
 
-fn limit_vector(py: Python<'_>, v: Option<&Bound<'_, PyAny>>, setting: &str, n: usize) -> PyResult<Option<Vec<f64>>> {
+fn limit_vector(
+    py: Python<'_>,
+    v: Option<&Bound<'_, PyAny>>,
+    setting: &str,
+    n: usize,
+) -> PyResult<Option<Vec<f64>>> {
     convert::optional_vector(v, setting, Expect::Arm(n), Domain::Control)
         .map(|o| o.map(|v| v.as_slice().to_vec()))
         .map_err(|e| with_setting(py, e, setting))
@@ -170,7 +210,13 @@ fn parse_config(
         };
         if paper {
             let base = ControllerConfig::paper();
-            c = ControllerConfig { dt, max_velocity: c.max_velocity, max_acceleration: c.max_acceleration, max_torque: c.max_torque, ..base };
+            c = ControllerConfig {
+                dt,
+                max_velocity: c.max_velocity,
+                max_acceleration: c.max_acceleration,
+                max_torque: c.max_torque,
+                ..base
+            };
         }
     }
     for (k, v) in config.iter() {
@@ -352,11 +398,18 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
     d.set_item("reason", r.to_string())?;
     set_opt(d, "joint", errors::fault_joint(r))?;
     match r {
-        FaultReason::NonFiniteMeasurement { quantity, value, .. } => {
+        FaultReason::NonFiniteMeasurement {
+            quantity, value, ..
+        } => {
             d.set_item("quantity", *quantity)?;
             d.set_item("value", *value)?;
         }
-        FaultReason::ImplausibleMeasurement { quantity, value, bound, .. } => {
+        FaultReason::ImplausibleMeasurement {
+            quantity,
+            value,
+            bound,
+            ..
+        } => {
             d.set_item("quantity", *quantity)?;
             d.set_item("value", *value)?;
             d.set_item("bound", *bound)?;
@@ -366,7 +419,12 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             d.set_item("jump", *jump)?;
             d.set_item("expected", *expected)?;
         }
-        FaultReason::TachometerDisagrees { window, tachometer, encoder, .. } => {
+        FaultReason::TachometerDisagrees {
+            window,
+            tachometer,
+            encoder,
+            ..
+        } => {
             d.set_item("window", *window)?;
             d.set_item("tachometer", *tachometer)?;
             d.set_item("encoder", *encoder)?;
@@ -375,7 +433,13 @@ fn fault_fields(d: &Bound<'_, PyDict>, r: &FaultReason) -> PyResult<()> {
             d.set_item("gap", *gap)?;
             d.set_item("bound", *bound)?;
         }
-        FaultReason::Stalled { ticks, pushed, moved, command, .. } => {
+        FaultReason::Stalled {
+            ticks,
+            pushed,
+            moved,
+            command,
+            ..
+        } => {
             d.set_item("ticks", *ticks)?;
             d.set_item("pushed", *pushed)?;
             d.set_item("moved", *moved)?;
@@ -420,16 +484,33 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
     d.set_item("kind", e.kind.name())?;
     let arr = |v: &[f64; MAX_DOF]| PyArray1::from_slice(py, &v[..n]);
     match &e.kind {
-        EventKind::Accepted { move_id, time_to_go } => {
+        EventKind::Accepted {
+            move_id,
+            time_to_go,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("time_to_go", *time_to_go)?;
         }
-        EventKind::Started { move_id, time_to_go, min_durations } => {
+        EventKind::Started {
+            move_id,
+            time_to_go,
+            min_durations,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("time_to_go", *time_to_go)?;
             d.set_item("min_durations", arr(min_durations))?;
         }
-        EventKind::Alarm { move_id, joint, integrated_error, limit, early, drive_saturated, estimate, estimate_used, eased } => {
+        EventKind::Alarm {
+            move_id,
+            joint,
+            integrated_error,
+            limit,
+            early,
+            drive_saturated,
+            estimate,
+            estimate_used,
+            eased,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("joint", *joint)?;
             d.set_item("integrated_error", *integrated_error)?;
@@ -447,7 +528,15 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
             d.set_item("eased", *eased)?;
         }
         EventKind::Hover { duration } => d.set_item("duration", *duration)?,
-        EventKind::Replan { move_id, old_time_to_go, new_time_to_go, max_velocity, max_acceleration, relaxed, final_velocity } => {
+        EventKind::Replan {
+            move_id,
+            old_time_to_go,
+            new_time_to_go,
+            max_velocity,
+            max_acceleration,
+            relaxed,
+            final_velocity,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("old_time_to_go", *old_time_to_go)?;
             d.set_item("new_time_to_go", *new_time_to_go)?;
@@ -456,21 +545,35 @@ fn event_dict<'py>(py: Python<'py>, e: &Event, n: usize) -> PyResult<Bound<'py, 
             d.set_item("relaxed", PyArray1::from_slice(py, &relaxed[..n]))?;
             d.set_item("final_velocity", arr(final_velocity))?;
         }
-        EventKind::Arrival { move_id, joint, position_error, velocity } => {
+        EventKind::Arrival {
+            move_id,
+            joint,
+            position_error,
+            velocity,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("joint", *joint)?;
             d.set_item("position_error", *position_error)?;
             d.set_item("velocity", *velocity)?;
         }
         EventKind::Stopping { move_id } => d.set_item("move_id", *move_id)?,
-        EventKind::Aborted { move_id, joint, path_error } => {
+        EventKind::Aborted {
+            move_id,
+            joint,
+            path_error,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("joint", *joint)?;
             d.set_item("path_error", *path_error)?;
         }
         EventKind::Fault { reason } => fault_fields(&d, reason)?,
         EventKind::Cleared => {}
-        EventKind::PayloadEstimate { move_id, mass, com, mass_std } => {
+        EventKind::PayloadEstimate {
+            move_id,
+            mass,
+            com,
+            mass_std,
+        } => {
             d.set_item("move_id", *move_id)?;
             d.set_item("mass", *mass)?;
             d.set_item("com", PyArray1::from_slice(py, com))?;
@@ -542,7 +645,10 @@ impl PyPayloadEstimate {
     }
     fn __repr__(&self) -> String {
         let c = self.inner.com;
-        format!("PayloadEstimate(mass={:.4} kg ± {:.4}, com=[{:.4}, {:.4}, {:.4}] m, updates={})", self.inner.mass, self.inner.mass_std, c[0], c[1], c[2], self.inner.updates)
+        format!(
+            "PayloadEstimate(mass={:.4} kg ± {:.4}, com=[{:.4}, {:.4}, {:.4}] m, updates={})",
+            self.inner.mass, self.inner.mass_std, c[0], c[1], c[2], self.inner.updates
+        )
     }
 }
 
@@ -643,7 +749,15 @@ impl PyController {
     fn motion(&self, py: Python<'_>, plan: MotionPlan) -> PyResult<Py<PyAny>> {
         Ok(match plan {
             MotionPlan::Second(t) => Bound::new(py, PyTrajectory::new(t))?.into_any().unbind(),
-            MotionPlan::Third(t) => Bound::new(py, crate::plan_jerk::PyJerkTrajectory::new(t, self.inner.plan_options().synchronization))?.into_any().unbind(),
+            MotionPlan::Third(t) => Bound::new(
+                py,
+                crate::plan_jerk::PyJerkTrajectory::new(
+                    t,
+                    self.inner.plan_options().synchronization,
+                ),
+            )?
+            .into_any()
+            .unbind(),
         })
     }
 }
@@ -652,7 +766,11 @@ fn joint_array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
 
-type Triple<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+type Triple<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
 
 #[pymethods]
 impl PyController {
@@ -668,10 +786,22 @@ impl PyController {
         config: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         let n = arm.model.dof();
-        let cfg = parse_config(py, n, dt, max_velocity, max_acceleration, max_torque, config)?;
+        let cfg = parse_config(
+            py,
+            n,
+            dt,
+            max_velocity,
+            max_acceleration,
+            max_torque,
+            config,
+        )?;
         let model = arm.model.clone();
         let inner = guard(|| Controller::new(model, cfg).map_err(|e| errors::control(py, e)))?;
-        let mut c = Self { inner, events: PyList::empty(py).unbind(), pending: Vec::new() };
+        let mut c = Self {
+            inner,
+            events: PyList::empty(py).unbind(),
+            pending: Vec::new(),
+        };
         c.drain(py)?;
         Ok(c)
     }
@@ -687,15 +817,29 @@ impl PyController {
     /// or `ControlError` (NaN or wrong length naming the joint, no `update` yet, in fault,
     /// queue full).
     #[pyo3(signature = (position, velocity=None))]
-    fn move_to<'py>(&mut self, py: Python<'py>, position: &Bound<'py, PyAny>, velocity: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+    fn move_to<'py>(
+        &mut self,
+        py: Python<'py>,
+        position: &Bound<'py, PyAny>,
+        velocity: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let n = self.n();
         let p = convert::vector(position, "position", Expect::Arm(n), Domain::Control)?;
         let v = convert::optional_vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
-        let r = guard(|| self.inner.move_to(&p, v.as_ref().map(|v| v.as_slice())).map_err(|e| errors::control(py, e)));
+        let r = guard(|| {
+            self.inner
+                .move_to(&p, v.as_ref().map(|v| v.as_slice()))
+                .map_err(|e| errors::control(py, e))
+        });
         self.drain(py)?;
         let r = r?;
         let trajectory = self.motion(py, r.trajectory)?;
-        results::new_move(py, r.id, trajectory, joint_array(py, p.as_slice()).into_any())
+        results::new_move(
+            py,
+            r.id,
+            trajectory,
+            joint_array(py, p.as_slice()).into_any(),
+        )
     }
 
     /// Queue a move of the flange to `pose` (base frame: a 4×4 homogeneous matrix, translation
@@ -708,13 +852,20 @@ impl PyController {
     /// frame is brought to `pose`; another frame raises `ControlError` with `.setting ==
     /// "frame"`.
     #[pyo3(signature = (pose, frame=None))]
-    fn move_to_pose<'py>(&mut self, py: Python<'py>, pose: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+    fn move_to_pose<'py>(
+        &mut self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let pose = convert::pose(pose, "pose", Domain::Kinematics)?;
-        let r = guard(|| match frame {
-            None => self.inner.move_to_pose(&pose),
-            Some(f) => self.inner.move_to_frame_pose(&pose, f),
-        }
-        .map_err(|e| errors::control(py, e)));
+        let r = guard(|| {
+            match frame {
+                None => self.inner.move_to_pose(&pose),
+                Some(f) => self.inner.move_to_frame_pose(&pose, f),
+            }
+            .map_err(|e| errors::control(py, e))
+        });
         self.drain(py)?;
         let r = r?;
         let trajectory = self.motion(py, r.trajectory)?;
@@ -743,11 +894,16 @@ impl PyController {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.n();
         if !t.is_finite() {
-            return Err(Domain::Control.err(py, None, format!("update time t = {t} s is not a finite number")));
+            return Err(Domain::Control.err(
+                py,
+                None,
+                format!("update time t = {t} s is not a finite number"),
+            ));
         }
         let p = convert::vector(position, "position", Expect::Arm(n), Domain::Control)?;
         let v = convert::vector(velocity, "velocity", Expect::Arm(n), Domain::Control)?;
-        let m = Measurement::new(measurement_time.unwrap_or(t), &p, &v).map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
+        let m = Measurement::new(measurement_time.unwrap_or(t), &p, &v)
+            .map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
         let r = guard(|| self.inner.update(t, &m).map_err(|e| errors::control(py, e)));
         self.drain(py)?;
         Ok(joint_array(py, &r?))
@@ -779,7 +935,12 @@ impl PyController {
     /// empty list; a negative `k` raises `ControlError`.
     fn events_since<'py>(&self, py: Python<'py>, k: i64) -> PyResult<Bound<'py, PyList>> {
         if k < 0 {
-            return Err(Domain::Control.setting(py, "k", None, format!("events_since(k): k = {k} is negative (a count of events)")));
+            return Err(Domain::Control.setting(
+                py,
+                "k",
+                None,
+                format!("events_since(k): k = {k} is negative (a count of events)"),
+            ));
         }
         let l = self.events.bind(py);
         let n = l.len();
@@ -791,11 +952,23 @@ impl PyController {
     /// `armctl.JointGains`: `kp` (N·m/rad), `ki` (N·m/(rad·s)), `kd` (N·m·s/rad): the configured
     /// gains with their schedule (the pose's inertia, the coupled-rate limit). None where
     /// `joint` is not below `dof`; a negative `joint` raises `ControlError`.
-    fn gains_in_force<'py>(&self, py: Python<'py>, joint: i64) -> PyResult<Option<Bound<'py, PyAny>>> {
+    fn gains_in_force<'py>(
+        &self,
+        py: Python<'py>,
+        joint: i64,
+    ) -> PyResult<Option<Bound<'py, PyAny>>> {
         if joint < 0 {
-            return Err(Domain::Control.setting(py, "joint", None, format!("gains_in_force(joint): joint = {joint} is negative (joints count from 0)")));
+            return Err(Domain::Control.setting(
+                py,
+                "joint",
+                None,
+                format!("gains_in_force(joint): joint = {joint} is negative (joints count from 0)"),
+            ));
         }
-        match usize::try_from(joint).ok().and_then(|j| self.inner.gains_in_force(j)) {
+        match usize::try_from(joint)
+            .ok()
+            .and_then(|j| self.inner.gains_in_force(j))
+        {
             Some(g) => results::joint_gains(py, &g).map(Some),
             None => Ok(None),
         }
@@ -872,7 +1045,10 @@ impl PyController {
     /// The limits in force for the move now followed (eased by alarms): `(velocity rad/s,
     /// acceleration rad/s²)` float arrays.
     #[getter]
-    fn limits_in_force<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn limits_in_force<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let (v, a) = self.inner.limits_in_force();
         (joint_array(py, v), joint_array(py, a))
     }
@@ -881,7 +1057,10 @@ impl PyController {
     /// arrays; the same with `acceleration_defaults="start_pose"` or limits given): the first is
     /// `limits_in_force`'s.
     #[getter]
-    fn acceleration_limits_in_force<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+    fn acceleration_limits_in_force<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
         let (up, down) = self.inner.acceleration_limits_in_force();
         (joint_array(py, up), joint_array(py, down))
     }
@@ -900,7 +1079,11 @@ impl PyController {
         let p: Vec<f64> = r.iter().map(|s| s.position).collect();
         let v: Vec<f64> = r.iter().map(|s| s.velocity).collect();
         let a: Vec<f64> = r.iter().map(|s| s.acceleration).collect();
-        (joint_array(py, &p), joint_array(py, &v), joint_array(py, &a))
+        (
+            joint_array(py, &p),
+            joint_array(py, &v),
+            joint_array(py, &a),
+        )
     }
 
     /// Each joint's integrated velocity error (planned minus measured position) at the last
@@ -957,7 +1140,9 @@ impl PyController {
     /// move; it needs motion).
     #[getter]
     fn payload_estimate(&self) -> Option<PyPayloadEstimate> {
-        self.inner.payload_estimate().map(|e| PyPayloadEstimate { inner: e })
+        self.inner
+            .payload_estimate()
+            .map(|e| PyPayloadEstimate { inner: e })
     }
 
     /// The plan now followed (a hold is a stationary plan), as a `Trajectory` (its time 0 is
@@ -982,7 +1167,13 @@ impl PyController {
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("Controller(dof={}, dt={}, state={:?}, events={})", self.n(), self.inner.dt(), self.inner.state().as_str(), self.events.bind(py).len())
+        format!(
+            "Controller(dof={}, dt={}, state={:?}, events={})",
+            self.n(),
+            self.inner.dt(),
+            self.inner.state().as_str(),
+            self.events.bind(py).len()
+        )
     }
 }
 
@@ -1095,7 +1286,13 @@ fn event_ticks_by_time(run: &Run) -> Vec<u64> {
 impl Log {
     /// The log of `run`, written with `header`; `event_ticks` the tick each event was raised
     /// in (None: found from the times).
-    pub(crate) fn new(py: Python<'_>, run: Run, side: SensorSide, header: LogHeader, event_ticks: Option<Vec<u64>>) -> PyResult<Self> {
+    pub(crate) fn new(
+        py: Python<'_>,
+        run: Run,
+        side: SensorSide,
+        header: LogHeader,
+        event_ticks: Option<Vec<u64>>,
+    ) -> PyResult<Self> {
         let event_ticks = event_ticks.unwrap_or_else(|| event_ticks_by_time(&run));
         debug_assert_eq!(event_ticks.len(), run.events.len());
         let n = run.dof;
@@ -1123,8 +1320,10 @@ impl Log {
             integrated_error: mat(&|t, j| t.integrated_error[j])?,
             command: mat(&|t, j| t.command[j])?,
             saturation: mat(&|t, j| t.saturation[j])?,
-            state: PyArray1::from_vec(py, run.ticks.iter().map(|t| state_code(t.state)).collect()).unbind(),
-            switched: PyArray1::from_vec(py, run.ticks.iter().map(|t| t.switched).collect()).unbind(),
+            state: PyArray1::from_vec(py, run.ticks.iter().map(|t| state_code(t.state)).collect())
+                .unbind(),
+            switched: PyArray1::from_vec(py, run.ticks.iter().map(|t| t.switched).collect())
+                .unbind(),
             link_position: mat(&|t, j| t.link_position[j])?,
             link_velocity: mat(&|t, j| t.link_velocity[j])?,
             motor_position: mat(&|t, j| t.motor_position[j])?,
@@ -1154,8 +1353,17 @@ impl Log {
     /// The state of each tick as a list of `armctl.ControlState` members (each equal to its
     /// name: "idle", "moving", …; one per tick of `time`, s).
     fn states<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        let members = STATE_NAMES.iter().map(|s| results::control_state(py, s)).collect::<PyResult<Vec<_>>>()?;
-        PyList::new(py, self.run.ticks.iter().map(|t| &members[state_code(t.state) as usize]))
+        let members = STATE_NAMES
+            .iter()
+            .map(|s| results::control_state(py, s))
+            .collect::<PyResult<Vec<_>>>()?;
+        PyList::new(
+            py,
+            self.run
+                .ticks
+                .iter()
+                .map(|t| &members[state_code(t.state) as usize]),
+        )
     }
     /// The side the plant's sensors are on: "motor" or "link".
     #[getter]
@@ -1170,7 +1378,12 @@ impl Log {
             (Some(a), Some(b)) => b.time - a.time,
             _ => 0.0,
         };
-        format!("Log(ticks={}, dof={}, duration={dur} s, events={})", self.run.ticks.len(), self.run.dof, self.run.events.len())
+        format!(
+            "Log(ticks={}, dof={}, duration={dur} s, events={})",
+            self.run.ticks.len(),
+            self.run.dof,
+            self.run.events.len()
+        )
     }
 }
 
@@ -1189,16 +1402,35 @@ fn move_from(py: Python<'_>, item: &Bound<'_, PyAny>, index: usize, n: usize) ->
                 return Err(PyTypeError::new_err(format!("moves[{index}]: unknown key {k:?} (a move has \"position\", \"velocity\" and \"at\")")));
             }
         }
-        let p = d.get_item("position")?.ok_or_else(|| Domain::Control.err(py, None, format!("moves[{index}] has no \"position\"")))?;
+        let p = d.get_item("position")?.ok_or_else(|| {
+            Domain::Control.err(py, None, format!("moves[{index}] has no \"position\""))
+        })?;
         (p, d.get_item("velocity")?, d.get_item("at")?)
     } else if item.is_instance_of::<PyTuple>() || item.is_instance_of::<PyList>() {
         let len = item.len()?;
-        let first = if len >= 1 { Some(item.get_item(0)?) } else { None };
+        let first = if len >= 1 {
+            Some(item.get_item(0)?)
+        } else {
+            None
+        };
         // a bare position given as the move is a mistake this form would misread
         match first {
-            Some(f) if (1..=3).contains(&len) && (f.is_instance_of::<PyTuple>() || f.is_instance_of::<PyList>() || f.cast::<numpy::PyUntypedArray>().is_ok()) => {
-                let v = if len >= 2 { Some(item.get_item(1)?) } else { None };
-                let at = if len >= 3 { Some(item.get_item(2)?) } else { None };
+            Some(f)
+                if (1..=3).contains(&len)
+                    && (f.is_instance_of::<PyTuple>()
+                        || f.is_instance_of::<PyList>()
+                        || f.cast::<numpy::PyUntypedArray>().is_ok()) =>
+            {
+                let v = if len >= 2 {
+                    Some(item.get_item(1)?)
+                } else {
+                    None
+                };
+                let at = if len >= 3 {
+                    Some(item.get_item(2)?)
+                } else {
+                    None
+                };
                 (f, v, at)
             }
             _ => return Err(shape_err()),
@@ -1206,28 +1438,57 @@ fn move_from(py: Python<'_>, item: &Bound<'_, PyAny>, index: usize, n: usize) ->
     } else {
         return Err(shape_err());
     };
-    let position = convert::vector(&p, &name("position"), Expect::Arm(n), Domain::Control)?.as_slice().to_vec();
-    let velocity = convert::optional_vector(v.as_ref(), &name("velocity"), Expect::Arm(n), Domain::Control)?.map(|v| v.as_slice().to_vec());
+    let position = convert::vector(&p, &name("position"), Expect::Arm(n), Domain::Control)?
+        .as_slice()
+        .to_vec();
+    let velocity = convert::optional_vector(
+        v.as_ref(),
+        &name("velocity"),
+        Expect::Arm(n),
+        Domain::Control,
+    )?
+    .map(|v| v.as_slice().to_vec());
     let at = match at.filter(|a| !a.is_none()) {
         Some(a) => {
-            let t = real(py, &a, "at").map_err(|_| Domain::Control.err(py, None, format!("{}: must be a time in s, not {}", name("at"), repr(&a))))?;
+            let t = real(py, &a, "at").map_err(|_| {
+                Domain::Control.err(
+                    py,
+                    None,
+                    format!("{}: must be a time in s, not {}", name("at"), repr(&a)),
+                )
+            })?;
             if !(t.is_finite() && t >= 0.0) {
-                return Err(Domain::Control.err(py, None, format!("{} = {t} s is invalid: must be finite and non-negative", name("at"))));
+                return Err(Domain::Control.err(
+                    py,
+                    None,
+                    format!(
+                        "{} = {t} s is invalid: must be finite and non-negative",
+                        name("at")
+                    ),
+                ));
             }
             t
         }
         None => 0.0,
     };
-    Ok(Move { at, position, velocity })
+    Ok(Move {
+        at,
+        position,
+        velocity,
+    })
 }
 
 pub(crate) fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
     match e {
         ExperimentError::Sim(s) => errors::sim(py, s),
         ExperimentError::Control(c) => errors::control(py, c),
-        ExperimentError::Move { index, reason } => Domain::Control.err(py, None, format!("moves[{index}]: {reason}")),
+        ExperimentError::Move { index, reason } => {
+            Domain::Control.err(py, None, format!("moves[{index}]: {reason}"))
+        }
         ExperimentError::Model(m) => errors::model(py, m),
-        e @ (ExperimentError::Mismatch { .. } | ExperimentError::Change { .. } | ExperimentError::Sink { .. }) => Domain::Control.err(py, None, e.to_string()),
+        e @ (ExperimentError::Mismatch { .. }
+        | ExperimentError::Change { .. }
+        | ExperimentError::Sink { .. }) => Domain::Control.err(py, None, e.to_string()),
         ExperimentError::Dynamics(d) => errors::dynamics(py, d),
     }
 }
@@ -1258,11 +1519,23 @@ fn simulate(
 ) -> PyResult<Log> {
     let n = controller.n();
     if plant.inner.dof() != n {
-        return Err(Domain::Control.err(py, None, format!("the plant has {} joints, the controller {n}", plant.inner.dof())));
+        return Err(Domain::Control.err(
+            py,
+            None,
+            format!(
+                "the plant has {} joints, the controller {n}",
+                plant.inner.dof()
+            ),
+        ));
     }
     let (pdt, cdt) = (plant.inner.config().dt, controller.inner.dt());
     if pdt != cdt {
-        return Err(Domain::Control.setting(py, "dt", None, format!("the controller's period {cdt} s differs from the plant's {pdt} s")));
+        return Err(Domain::Control.setting(
+            py,
+            "dt",
+            None,
+            format!("the controller's period {cdt} s differs from the plant's {pdt} s"),
+        ));
     }
     let list = parse_moves(py, moves, n)?;
     let options = run_options(py, duration)?;
@@ -1285,7 +1558,11 @@ fn simulate(
     });
     controller.drain(py)?;
     let events = result?.map_err(|e| experiment_err(py, e))?;
-    let run = Run { dof: n, ticks, events };
+    let run = Run {
+        dof: n,
+        ticks,
+        events,
+    };
     controller.append(py, &run.events)?;
     Log::new(py, run, side, header, Some(event_ticks))
 }
@@ -1312,7 +1589,12 @@ pub struct PyExternalRun {
 
 fn parse_moves(py: Python<'_>, moves: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<Move>> {
     let mut list = Vec::new();
-    let items = moves.try_iter().map_err(|_| PyTypeError::new_err(format!("moves must be a list of moves, not {}", repr(moves))))?;
+    let items = moves.try_iter().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "moves must be a list of moves, not {}",
+            repr(moves)
+        ))
+    })?;
     for (i, item) in items.enumerate() {
         list.push(move_from(py, &item?, i, n)?);
     }
@@ -1322,8 +1604,16 @@ fn parse_moves(py: Python<'_>, moves: &Bound<'_, PyAny>, n: usize) -> PyResult<V
 fn run_options(py: Python<'_>, duration: Option<f64>) -> PyResult<RunOptions> {
     match duration {
         None => Ok(RunOptions::default()),
-        Some(d) if d.is_finite() && d > 0.0 => Ok(RunOptions { max_duration: d, settle: None }),
-        Some(d) => Err(Domain::Sim.setting(py, "duration", None, format!("duration = {d} s is invalid: must be finite and positive"))),
+        Some(d) if d.is_finite() && d > 0.0 => Ok(RunOptions {
+            max_duration: d,
+            settle: None,
+        }),
+        Some(d) => Err(Domain::Sim.setting(
+            py,
+            "duration",
+            None,
+            format!("duration = {d} s is invalid: must be finite and positive"),
+        )),
     }
 }
 
@@ -1331,7 +1621,12 @@ fn parse_side(py: Python<'_>, side: &str) -> PyResult<SensorSide> {
     match side {
         "motor" => Ok(SensorSide::Motor),
         "link" => Ok(SensorSide::Link),
-        o => Err(Domain::Sim.setting(py, "sensor_side", None, format!("sensor_side must be \"motor\" or \"link\", not {o:?}"))),
+        o => Err(Domain::Sim.setting(
+            py,
+            "sensor_side",
+            None,
+            format!("sensor_side must be \"motor\" or \"link\", not {o:?}"),
+        )),
     }
 }
 
@@ -1339,14 +1634,27 @@ fn parse_side(py: Python<'_>, side: &str) -> PyResult<SensorSide> {
 impl PyExternalRun {
     #[new]
     #[pyo3(signature = (controller, moves, duration=None, sensor_side="link"))]
-    fn new(py: Python<'_>, controller: Bound<'_, PyController>, moves: &Bound<'_, PyAny>, duration: Option<f64>, sensor_side: &str) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        controller: Bound<'_, PyController>,
+        moves: &Bound<'_, PyAny>,
+        duration: Option<f64>,
+        sensor_side: &str,
+    ) -> PyResult<Self> {
         let side = parse_side(py, sensor_side)?;
         let options = run_options(py, duration)?;
         let c = controller.borrow();
         let list = parse_moves(py, moves, c.n())?;
-        let inner = guard(|| experiment::ExternalRun::new(&c.inner, &list, &options).map_err(|e| experiment_err(py, e)))?;
+        let inner = guard(|| {
+            experiment::ExternalRun::new(&c.inner, &list, &options)
+                .map_err(|e| experiment_err(py, e))
+        })?;
         drop(c);
-        Ok(Self { inner, controller: controller.unbind(), side })
+        Ok(Self {
+            inner,
+            controller: controller.unbind(),
+            side,
+        })
     }
 
     /// One period at plant time `t` (s): the controller updates on the reading — `position`
@@ -1374,13 +1682,35 @@ impl PyExternalRun {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.inner.run().dof;
         if !t.is_finite() {
-            return Err(Domain::Control.err(py, None, format!("tick time t = {t} s is not a finite number")));
+            return Err(Domain::Control.err(
+                py,
+                None,
+                format!("tick time t = {t} s is not a finite number"),
+            ));
         }
-        let v = |o: &Bound<'py, PyAny>, what: &str| convert::vector(o, what, Expect::Arm(n), Domain::Control);
+        let v = |o: &Bound<'py, PyAny>, what: &str| {
+            convert::vector(o, what, Expect::Arm(n), Domain::Control)
+        };
         let (p, qd) = (v(position, "position")?, v(velocity, "velocity")?);
-        let (lp, lv, dtq) = (v(link_position, "link_position")?, v(link_velocity, "link_velocity")?, v(drive_torque, "drive_torque")?);
-        let mp = convert::optional_vector(motor_position, "motor_position", Expect::Arm(n), Domain::Control)?.unwrap_or(lp);
-        let mv = convert::optional_vector(motor_velocity, "motor_velocity", Expect::Arm(n), Domain::Control)?.unwrap_or(lv);
+        let (lp, lv, dtq) = (
+            v(link_position, "link_position")?,
+            v(link_velocity, "link_velocity")?,
+            v(drive_torque, "drive_torque")?,
+        );
+        let mp = convert::optional_vector(
+            motor_position,
+            "motor_position",
+            Expect::Arm(n),
+            Domain::Control,
+        )?
+        .unwrap_or(lp);
+        let mv = convert::optional_vector(
+            motor_velocity,
+            "motor_velocity",
+            Expect::Arm(n),
+            Domain::Control,
+        )?
+        .unwrap_or(lv);
         let truth = experiment::TrueState {
             link_position: *lp.as_array(),
             link_velocity: *lv.as_array(),
@@ -1388,10 +1718,15 @@ impl PyExternalRun {
             motor_velocity: *mv.as_array(),
             drive_torque: *dtq.as_array(),
         };
-        let m = Measurement::new(measurement_time.unwrap_or(t), &p, &qd).map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
+        let m = Measurement::new(measurement_time.unwrap_or(t), &p, &qd)
+            .map_err(|e| Domain::Control.err(py, None, e.to_string()))?;
         let mut c = self.controller.bind(py).borrow_mut();
         let before = self.inner.run().events.len();
-        let r = guard(|| self.inner.tick(&mut c.inner, t, &m, &truth).map_err(|e| experiment_err(py, e)));
+        let r = guard(|| {
+            self.inner
+                .tick(&mut c.inner, t, &m, &truth)
+                .map_err(|e| experiment_err(py, e))
+        });
         c.append(py, &self.inner.run().events[before..])?;
         Ok(joint_array(py, &r?))
     }
@@ -1421,7 +1756,12 @@ impl PyExternalRun {
     }
 
     fn __repr__(&self) -> String {
-        format!("ExternalRun(ticks={}, dt={}, finished={})", self.inner.run().ticks.len(), self.inner.dt(), self.inner.finished())
+        format!(
+            "ExternalRun(ticks={}, dt={}, finished={})",
+            self.inner.run().ticks.len(),
+            self.inner.dt(),
+            self.inner.finished()
+        )
     }
 }
 
@@ -1452,16 +1792,35 @@ fn evaluate<'py>(
         None => log.side,
         Some("motor") => SensorSide::Motor,
         Some("link") => SensorSide::Link,
-        Some(o) => return Err(Domain::Sim.setting(py, "sensor_side", None, format!("sensor_side must be \"motor\" or \"link\", not {o:?}"))),
+        Some(o) => {
+            return Err(Domain::Sim.setting(
+                py,
+                "sensor_side",
+                None,
+                format!("sensor_side must be \"motor\" or \"link\", not {o:?}"),
+            ))
+        }
     };
-    for (name, v) in [("position_tolerance", position_tolerance), ("velocity_tolerance", velocity_tolerance)] {
+    for (name, v) in [
+        ("position_tolerance", position_tolerance),
+        ("velocity_tolerance", velocity_tolerance),
+    ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(Domain::Sim.setting(py, name, None, format!("{name} = {v} is invalid: must be finite and positive")));
+            return Err(Domain::Sim.setting(
+                py,
+                name,
+                None,
+                format!("{name} = {v} is invalid: must be finite and positive"),
+            ));
         }
     }
     let target = convert::vector(target, "target", Expect::Arm(n), Domain::Sim)?;
     if let Some(j) = target.iter().position(|v| !v.is_finite()) {
-        return Err(Domain::Sim.err(py, Some(j), format!("joint {j}: target = {} is not finite", target[j])));
+        return Err(Domain::Sim.err(
+            py,
+            Some(j),
+            format!("joint {j}: target = {} is not finite", target[j]),
+        ));
     }
     let start = match convert::optional_vector(start, "start", Expect::Arm(n), Domain::Sim)? {
         Some(s) => *s.as_array(),
@@ -1471,7 +1830,10 @@ fn evaluate<'py>(
             None => [0.0; MAX_DOF],
         },
     };
-    let tol = Tolerance { position: position_tolerance, velocity: velocity_tolerance };
+    let tol = Tolerance {
+        position: position_tolerance,
+        velocity: velocity_tolerance,
+    };
     let o = guard(|| Ok(core_evaluate(&log.run, &start[..n], &target, side, &tol)))?;
     let d = PyDict::new(py);
     d.set_item("completed", o.completed)?;
@@ -1492,7 +1854,15 @@ fn evaluate<'py>(
 
 fn same_joints(py: Python<'_>, plant: &Plant, traj: &PyTrajectory) -> PyResult<()> {
     if plant.inner.dof() != traj.inner.dof() {
-        return Err(Domain::Sim.err(py, None, format!("the trajectory has {} joints, the plant {}", traj.inner.dof(), plant.inner.dof())));
+        return Err(Domain::Sim.err(
+            py,
+            None,
+            format!(
+                "the trajectory has {} joints, the plant {}",
+                traj.inner.dof(),
+                plant.inner.dof()
+            ),
+        ));
     }
     Ok(())
 }
@@ -1503,7 +1873,11 @@ fn same_joints(py: Python<'_>, plant: &Plant, traj: &PyTrajectory) -> PyResult<(
 /// torque and back-EMF limits, checked every plant period; the oracle time is `k ·
 /// trajectory.duration` (s). None when not even k = 1000 does.
 #[pyfunction]
-fn oracle_time_scale(py: Python<'_>, plant: PyRef<'_, Plant>, trajectory: PyRef<'_, PyTrajectory>) -> PyResult<Option<f64>> {
+fn oracle_time_scale(
+    py: Python<'_>,
+    plant: PyRef<'_, Plant>,
+    trajectory: PyRef<'_, PyTrajectory>,
+) -> PyResult<Option<f64>> {
     same_joints(py, &plant, &trajectory)?;
     let (m, c) = (plant.inner.model(), plant.inner.config());
     guard(|| Ok(oracle::oracle_time_scale(m, c, &trajectory.inner, c.dt)))
@@ -1526,7 +1900,12 @@ fn critical_payload(
 ) -> PyResult<Option<f64>> {
     same_joints(py, &plant, &trajectory)?;
     if !(max_mass.is_finite() && max_mass > 0.0) {
-        return Err(Domain::Model.setting(py, "max_mass", None, format!("max_mass = {max_mass} kg is invalid: must be finite and positive")));
+        return Err(Domain::Model.setting(
+            py,
+            "max_mass",
+            None,
+            format!("max_mass = {max_mass} kg is invalid: must be finite and positive"),
+        ));
     }
     let com = match com.filter(|c| !c.is_none()) {
         Some(c) => convert::fixed::<3>(c, "com", Domain::Model)?,
@@ -1537,11 +1916,24 @@ fn critical_payload(
         None => [0.0; 6],
     };
     if com.iter().chain(i.iter()).any(|v| !v.is_finite()) {
-        return Err(Domain::Model.err(py, None, format!("com {com:?} m and inertia {i:?} kg·m²/kg must be finite")));
+        return Err(Domain::Model.err(
+            py,
+            None,
+            format!("com {com:?} m and inertia {i:?} kg·m²/kg must be finite"),
+        ));
     }
     let shape = Payload::from_components(1.0, com, i);
     let (m, c) = (plant.inner.model(), plant.inner.config());
-    guard(|| Ok(oracle::critical_payload(m, c, &trajectory.inner, &shape, max_mass, c.dt)))
+    guard(|| {
+        Ok(oracle::critical_payload(
+            m,
+            c,
+            &trajectory.inner,
+            &shape,
+            max_mass,
+            c.dt,
+        ))
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

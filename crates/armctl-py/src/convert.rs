@@ -10,9 +10,13 @@
 //! the controller's measurement may hold NaN (it faults the controller, by design).
 
 use crate::errors::Domain;
-use armctl::nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use armctl::nalgebra::{
+    Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3,
+};
 use armctl::MAX_DOF;
-use numpy::{PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyList, PyString, PyTuple};
@@ -62,12 +66,22 @@ pub enum Expect<'a> {
 fn shape_text(shape: &[usize]) -> String {
     match shape {
         [one] => format!("({one},)"),
-        _ => format!("({})", shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
 fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
 }
 
 fn not_numbers(name: &str, obj: &Bound<'_, PyAny>) -> PyErr {
@@ -79,21 +93,35 @@ fn not_numbers(name: &str, obj: &Bound<'_, PyAny>) -> PyErr {
 
 fn number(name: &str, i: usize, item: &Bound<'_, PyAny>) -> PyResult<f64> {
     if item.is_instance_of::<PyString>() || item.is_instance_of::<PyBytes>() {
-        return Err(PyTypeError::new_err(format!("{name}[{i}]: expected a number, got {}", type_name(item))));
+        return Err(PyTypeError::new_err(format!(
+            "{name}[{i}]: expected a number, got {}",
+            type_name(item)
+        )));
     }
-    item.extract::<f64>()
-        .map_err(|_| PyTypeError::new_err(format!("{name}[{i}]: expected a number, got {}", type_name(item))))
+    item.extract::<f64>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{name}[{i}]: expected a number, got {}",
+            type_name(item)
+        ))
+    })
 }
 
 /// The numpy array `obj` as float64 if it is one of a real dtype (a new array for other real
 /// dtypes); `None` for an object array (read element by element); an error for the rest.
-fn as_float_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Option<Bound<'py, PyUntypedArray>>> {
-    let Ok(a) = obj.cast::<PyUntypedArray>() else { return Ok(None) };
+fn as_float_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Option<Bound<'py, PyUntypedArray>>> {
+    let Ok(a) = obj.cast::<PyUntypedArray>() else {
+        return Ok(None);
+    };
     match a.dtype().kind() {
         b'f' if a.dtype().is_equiv_to(&numpy::dtype::<f64>(obj.py())) => Ok(Some(a.clone())),
         b'f' | b'i' | b'u' => {
             let conv = obj.call_method1("astype", ("float64",))?;
-            Ok(Some(conv.cast_into::<PyUntypedArray>().map_err(PyErr::from)?))
+            Ok(Some(
+                conv.cast_into::<PyUntypedArray>().map_err(PyErr::from)?,
+            ))
         }
         b'O' => Ok(None),
         k => Err(PyTypeError::new_err(format!(
@@ -116,10 +144,19 @@ fn read_1d(
     let py = obj.py();
     if let Some(a) = as_float_array(obj, name)? {
         if a.ndim() != 1 {
-            return Err(domain.err(py, None, format!("{name} must be one-dimensional (a vector), got an array of shape {}", shape_text(a.shape()))));
+            return Err(domain.err(
+                py,
+                None,
+                format!(
+                    "{name} must be one-dimensional (a vector), got an array of shape {}",
+                    shape_text(a.shape())
+                ),
+            ));
         }
         let a = a.cast::<PyArray1<f64>>().map_err(PyErr::from)?;
-        let ro = a.try_readonly().map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
+        let ro = a
+            .try_readonly()
+            .map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
         let view = ro.as_array();
         check(view.len())?;
         for (i, v) in view.iter().enumerate() {
@@ -146,7 +183,9 @@ fn read_1d(
     if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
         return Err(not_numbers(name, obj));
     }
-    let Ok(it) = obj.try_iter() else { return Err(not_numbers(name, obj)) };
+    let Ok(it) = obj.try_iter() else {
+        return Err(not_numbers(name, obj));
+    };
     let mut v = Vec::new();
     for (i, item) in it.enumerate() {
         v.push(number(name, i, &item?)?);
@@ -158,28 +197,59 @@ fn read_1d(
     Ok(v.len())
 }
 
-fn length_error(py: Python<'_>, domain: Domain, name: &str, got: usize, expect: Expect<'_>) -> Option<PyErr> {
+fn length_error(
+    py: Python<'_>,
+    domain: Domain,
+    name: &str,
+    got: usize,
+    expect: Expect<'_>,
+) -> Option<PyErr> {
     match expect {
-        Expect::Arm(n) if got != n => {
-            Some(domain.err(py, Some(got.min(n)), format!("{name} has {got} entries, the arm has {n} joints")))
+        Expect::Arm(n) if got != n => Some(domain.err(
+            py,
+            Some(got.min(n)),
+            format!("{name} has {got} entries, the arm has {n} joints"),
+        )),
+        Expect::Like(other, n) if got != n => Some(domain.err(
+            py,
+            Some(got.min(n)),
+            format!("{name} has {got} joints, {other} has {n}"),
+        )),
+        Expect::Exactly(n) if got != n => {
+            Some(domain.err(py, None, format!("{name} must have {n} entries, got {got}")))
         }
-        Expect::Like(other, n) if got != n => {
-            Some(domain.err(py, Some(got.min(n)), format!("{name} has {got} joints, {other} has {n}")))
-        }
-        Expect::Exactly(n) if got != n => Some(domain.err(py, None, format!("{name} must have {n} entries, got {got}"))),
         _ if got > MAX_DOF => Some(if domain == Domain::Plan {
-            crate::errors::plan(py, armctl::plan::PlanError::TooManyJoints { joint: MAX_DOF, got, max: MAX_DOF })
+            crate::errors::plan(
+                py,
+                armctl::plan::PlanError::TooManyJoints {
+                    joint: MAX_DOF,
+                    got,
+                    max: MAX_DOF,
+                },
+            )
         } else {
-            domain.err(py, Some(MAX_DOF), format!("{name} has {got} entries; at most {MAX_DOF} joints are supported"))
+            domain.err(
+                py,
+                Some(MAX_DOF),
+                format!("{name} has {got} entries; at most {MAX_DOF} joints are supported"),
+            )
         }),
         _ => None,
     }
 }
 
 /// A joint vector (see the module doc), its length checked as `expect` says.
-pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expect: Expect<'_>, domain: Domain) -> PyResult<Vector> {
+pub fn vector(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    expect: Expect<'_>,
+    domain: Domain,
+) -> PyResult<Vector> {
     let py = obj.py();
-    let mut out = Vector { buf: [0.0; MAX_DOF], len: 0 };
+    let mut out = Vector {
+        buf: [0.0; MAX_DOF],
+        len: 0,
+    };
     let buf = &mut out.buf;
     out.len = read_1d(
         obj,
@@ -192,7 +262,12 @@ pub fn vector(obj: &Bound<'_, PyAny>, name: &str, expect: Expect<'_>, domain: Do
 }
 
 /// `vector` for an optional argument: `None` stays `None`.
-pub fn optional_vector(obj: Option<&Bound<'_, PyAny>>, name: &str, expect: Expect<'_>, domain: Domain) -> PyResult<Option<Vector>> {
+pub fn optional_vector(
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+    expect: Expect<'_>,
+    domain: Domain,
+) -> PyResult<Option<Vector>> {
     match obj {
         Some(o) if !o.is_none() => vector(o, name, expect, domain).map(Some),
         _ => Ok(None),
@@ -200,7 +275,11 @@ pub fn optional_vector(obj: Option<&Bound<'_, PyAny>>, name: &str, expect: Expec
 }
 
 /// A fixed-size vector (a point, a quaternion).
-pub fn fixed<const K: usize>(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<[f64; K]> {
+pub fn fixed<const K: usize>(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    domain: Domain,
+) -> PyResult<[f64; K]> {
     let v = vector(obj, name, Expect::Exactly(K), domain)?;
     let mut out = [0.0; K];
     out.copy_from_slice(&v.as_slice()[..K]);
@@ -217,7 +296,13 @@ pub fn values(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<Ve
 /// A matrix with `cols` columns and `rows` rows (any number when `None`), from nested sequences
 /// or a 2-D numpy array of a real dtype (strided or not): its entries row by row, and the row
 /// count.
-pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usize, domain: Domain) -> PyResult<(Vec<f64>, usize)> {
+pub fn matrix(
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+    rows: Option<usize>,
+    cols: usize,
+    domain: Domain,
+) -> PyResult<(Vec<f64>, usize)> {
     let py = obj.py();
     let want = match rows {
         Some(r) => format!("{r}×{cols}"),
@@ -227,7 +312,10 @@ pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usi
         Some(a) => a,
         None => {
             if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
-                return Err(PyTypeError::new_err(format!("{name}: expected a {want} matrix of numbers, got {}", type_name(obj))));
+                return Err(PyTypeError::new_err(format!(
+                    "{name}: expected a {want} matrix of numbers, got {}",
+                    type_name(obj)
+                )));
             }
             let np = py.import("numpy")?;
             let a = np.call_method1("asarray", (obj, "float64")).map_err(|e| {
@@ -239,10 +327,19 @@ pub fn matrix(obj: &Bound<'_, PyAny>, name: &str, rows: Option<usize>, cols: usi
     let shape = arr.shape().to_vec();
     let ok = shape.len() == 2 && shape[1] == cols && rows.is_none_or(|r| shape[0] == r);
     if !ok {
-        return Err(domain.err(py, None, format!("{name} must be a {want} matrix, got shape {}", shape_text(&shape))));
+        return Err(domain.err(
+            py,
+            None,
+            format!(
+                "{name} must be a {want} matrix, got shape {}",
+                shape_text(&shape)
+            ),
+        ));
     }
     let a = arr.cast::<PyArray2<f64>>().map_err(PyErr::from)?;
-    let ro = a.try_readonly().map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
+    let ro = a
+        .try_readonly()
+        .map_err(|e| PyTypeError::new_err(format!("{name}: {e}")))?;
     let view = ro.as_array();
     Ok((view.iter().copied().collect(), shape[0]))
 }
@@ -268,7 +365,13 @@ pub fn inertia(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<[
         if e.is_instance_of::<PyTypeError>(py) {
             e
         } else {
-            domain.err(py, None, format!("{name} must be six components (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) or a 3×3 matrix"))
+            domain.err(
+                py,
+                None,
+                format!(
+                    "{name} must be six components (Ixx, Iyy, Izz, Ixy, Iyz, Ixz) or a 3×3 matrix"
+                ),
+            )
         }
     })?;
     for (r, c) in [(0, 1), (1, 2), (0, 2)] {
@@ -280,7 +383,14 @@ pub fn inertia(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<[
             ));
         }
     }
-    Ok([m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(1, 2)], m[(0, 2)]])
+    Ok([
+        m[(0, 0)],
+        m[(1, 1)],
+        m[(2, 2)],
+        m[(0, 1)],
+        m[(1, 2)],
+        m[(0, 2)],
+    ])
 }
 
 /// A rigid transform: a 4×4 homogeneous matrix (translation in m; its rotation orthonormal with
@@ -288,19 +398,31 @@ pub fn inertia(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<[
 /// (w, x, y, z))` with a quaternion of unit norm to 1e-6.
 pub fn pose(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<Isometry3<f64>> {
     let py = obj.py();
-    let is_pair = (obj.is_instance_of::<PyTuple>() || obj.is_instance_of::<PyList>()) && matches!(obj.len(), Ok(2));
+    let is_pair = (obj.is_instance_of::<PyTuple>() || obj.is_instance_of::<PyList>())
+        && matches!(obj.len(), Ok(2));
     if is_pair {
         let p = fixed::<3>(&obj.get_item(0)?, &format!("{name} position"), domain)?;
         let q = fixed::<4>(&obj.get_item(1)?, &format!("{name} quaternion"), domain)?;
         if p.iter().chain(q.iter()).any(|v| !v.is_finite()) {
-            return Err(domain.err(py, None, format!("{name}: position and quaternion must be finite")));
+            return Err(domain.err(
+                py,
+                None,
+                format!("{name}: position and quaternion must be finite"),
+            ));
         }
         let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
         if (norm - 1.0).abs() > 1e-6 {
-            return Err(domain.err(py, None, format!("{name}: the quaternion (w, x, y, z) has norm {norm}, not 1 (to 1e-6)")));
+            return Err(domain.err(
+                py,
+                None,
+                format!("{name}: the quaternion (w, x, y, z) has norm {norm}, not 1 (to 1e-6)"),
+            ));
         }
         let rot = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
-        return Ok(Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot));
+        return Ok(Isometry3::from_parts(
+            Translation3::new(p[0], p[1], p[2]),
+            rot,
+        ));
     }
     let (m, _) = matrix(obj, name, Some(4), 4, domain)?;
     if m.iter().any(|v| !v.is_finite()) {
@@ -308,14 +430,21 @@ pub fn pose(obj: &Bound<'_, PyAny>, name: &str, domain: Domain) -> PyResult<Isom
     }
     let last = &m[12..16];
     if last[0].abs() + last[1].abs() + last[2].abs() + (last[3] - 1.0).abs() > 1e-12 {
-        return Err(domain.err(py, None, format!("{name}: the last row of a homogeneous transform must be [0, 0, 0, 1]")));
+        return Err(domain.err(
+            py,
+            None,
+            format!("{name}: the last row of a homogeneous transform must be [0, 0, 0, 1]"),
+        ));
     }
     let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
     if (r.transpose() * r - Matrix3::identity()).abs().max() > 1e-9 || r.determinant() < 0.0 {
         return Err(domain.err(py, None, format!("{name}: the rotation part must be a rotation matrix (orthonormal, det +1, to 1e-9)")));
     }
     let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-    Ok(Isometry3::from_parts(Translation3::from(Vector3::new(m[3], m[7], m[11])), rot))
+    Ok(Isometry3::from_parts(
+        Translation3::from(Vector3::new(m[3], m[7], m[11])),
+        rot,
+    ))
 }
 
 /// A 4×4 homogeneous matrix as nested rows.
@@ -325,7 +454,12 @@ pub fn homogeneous(t: &Isometry3<f64>) -> [[f64; 4]; 4] {
 }
 
 /// A `rows × cols` float array from row-major entries.
-pub fn array2<'py>(py: Python<'py>, data: Vec<f64>, rows: usize, cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn array2<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray1::from_vec(py, data).reshape([rows, cols])
 }
 

@@ -27,8 +27,14 @@ fn homogeneous(iso: &Isometry3<f64>) -> [[f64; 4]; 4] {
 }
 
 fn inertia_tuple<'py>(py: Python<'py>, b: &Inertia) -> InertiaTuple<'py> {
-    let rows: Vec<Vec<f64>> = (0..3).map(|r| (0..3).map(|c| b.inertia[(r, c)]).collect()).collect();
-    (b.mass, PyArray1::from_slice(py, b.com.as_slice()), PyArray2::from_vec2(py, &rows).expect("3×3"))
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|r| (0..3).map(|c| b.inertia[(r, c)]).collect())
+        .collect();
+    (
+        b.mass,
+        PyArray1::from_slice(py, b.com.as_slice()),
+        PyArray2::from_vec2(py, &rows).expect("3×3"),
+    )
 }
 
 #[pymethods]
@@ -43,39 +49,67 @@ impl Arm {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd, qdd) = (self.joints_vec(q, "q")?, self.joints_vec(qd, "qd")?, self.joints_vec(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            self.joints_vec(q, "q")?,
+            self.joints_vec(qd, "qd")?,
+            self.joints_vec(qdd, "qdd")?,
+        );
         let n = self.model.dof();
         let mut tau = [0.0; MAX];
-        guard(|| dynamics::inverse_dynamics(&self.model, &q, &qd, &qdd, &mut tau[..n]).map_err(|e| errors::dynamics(py, e)))?;
+        guard(|| {
+            dynamics::inverse_dynamics(&self.model, &q, &qd, &qdd, &mut tau[..n])
+                .map_err(|e| errors::dynamics(py, e))
+        })?;
         Ok(PyArray1::from_slice(py, &tau[..n]))
     }
 
     /// The joint-space mass matrix M(q) (kg·m², kg·m, kg) at positions `q` (rad, m), as a
     /// `dof × dof` symmetric float array. Rigid-body terms and payload; no rotor inertia.
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.joints_vec(q, "q")?;
         let n = self.model.dof();
         let mut m = [0.0; MAX * MAX];
-        guard(|| dynamics::mass_matrix(&self.model, &q, &mut m[..n * n]).map_err(|e| errors::dynamics(py, e)))?;
+        guard(|| {
+            dynamics::mass_matrix(&self.model, &q, &mut m[..n * n])
+                .map_err(|e| errors::dynamics(py, e))
+        })?;
         PyArray1::from_slice(py, &m[..n * n]).reshape([n, n])
     }
 
     /// Gravity efforts g(q) (N·m, N) at positions `q` (rad, m).
-    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.joints_vec(q, "q")?;
         let n = self.model.dof();
         let mut tau = [0.0; MAX];
-        guard(|| dynamics::gravity(&self.model, &q, &mut tau[..n]).map_err(|e| errors::dynamics(py, e)))?;
+        guard(|| {
+            dynamics::gravity(&self.model, &q, &mut tau[..n]).map_err(|e| errors::dynamics(py, e))
+        })?;
         Ok(PyArray1::from_slice(py, &tau[..n]))
     }
 
     /// Coriolis and centrifugal efforts C(q, q̇)·q̇ (N·m, N), without gravity, at positions `q`
     /// (rad, m) and velocities `qd` (rad/s, m/s).
-    fn coriolis<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, qd) = (self.joints_vec(q, "q")?, self.joints_vec(qd, "qd")?);
         let n = self.model.dof();
         let mut tau = [0.0; MAX];
-        guard(|| dynamics::coriolis(&self.model, &q, &qd, &mut tau[..n]).map_err(|e| errors::dynamics(py, e)))?;
+        guard(|| {
+            dynamics::coriolis(&self.model, &q, &qd, &mut tau[..n])
+                .map_err(|e| errors::dynamics(py, e))
+        })?;
         Ok(PyArray1::from_slice(py, &tau[..n]))
     }
 
@@ -93,7 +127,11 @@ impl Arm {
         tau: &Bound<'py, PyAny>,
         armature: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, qd, tau) = (self.joints_vec(q, "q")?, self.joints_vec(qd, "qd")?, self.joints_vec(tau, "tau")?);
+        let (q, qd, tau) = (
+            self.joints_vec(q, "q")?,
+            self.joints_vec(qd, "qd")?,
+            self.joints_vec(tau, "tau")?,
+        );
         let n = self.model.dof();
         let mut qdd = [0.0; MAX];
         let arm = match armature {
@@ -102,7 +140,11 @@ impl Arm {
             Some(a) if a.extract::<bool>().is_ok() => {
                 if a.extract::<bool>()? {
                     let mut buf = [0.0; MAX];
-                    guard(|| self.model.armature(&mut buf[..n]).map_err(|e| errors::dynamics(py, e)))?;
+                    guard(|| {
+                        self.model
+                            .armature(&mut buf[..n])
+                            .map_err(|e| errors::dynamics(py, e))
+                    })?;
                     Some(buf)
                 } else {
                     None
@@ -113,7 +155,14 @@ impl Arm {
         guard(|| {
             match &arm {
                 None => dynamics::forward_dynamics(&self.model, &q, &qd, &tau, &mut qdd[..n]),
-                Some(a) => dynamics::forward_dynamics_with_armature(&self.model, &q, &qd, &tau, &a[..n], &mut qdd[..n]),
+                Some(a) => dynamics::forward_dynamics_with_armature(
+                    &self.model,
+                    &q,
+                    &qd,
+                    &tau,
+                    &a[..n],
+                    &mut qdd[..n],
+                ),
             }
             .map_err(|e| errors::dynamics(py, e))
         })?;
@@ -124,21 +173,39 @@ impl Arm {
     fn armature<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let n = self.model.dof();
         let mut a = [0.0; MAX];
-        guard(|| self.model.armature(&mut a[..n]).map_err(|e| errors::dynamics(py, e)))?;
+        guard(|| {
+            self.model
+                .armature(&mut a[..n])
+                .map_err(|e| errors::dynamics(py, e))
+        })?;
         Ok(PyArray1::from_slice(py, &a[..n]))
     }
 
     /// Each joint's placement: the `dof × 4 × 4` homogeneous transforms (m) from the previous
     /// joint's moving frame (the base, for the first) to the joint's frame at zero position.
     fn joint_placements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let v: Vec<Vec<Vec<f64>>> =
-            self.model.joints().iter().map(|j| homogeneous(&j.placement).iter().map(|r| r.to_vec()).collect()).collect();
+        let v: Vec<Vec<Vec<f64>>> = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| {
+                homogeneous(&j.placement)
+                    .iter()
+                    .map(|r| r.to_vec())
+                    .collect()
+            })
+            .collect();
         PyArray3::from_vec3(py, &v).map_err(PyErr::from)
     }
 
     /// Each joint's unit axis in its own frame (dimensionless), a `dof × 3` float array.
     fn joint_axes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = self.model.joints().iter().map(|j| j.axis.as_slice().to_vec()).collect();
+        let v: Vec<Vec<f64>> = self
+            .model
+            .joints()
+            .iter()
+            .map(|j| j.axis.as_slice().to_vec())
+            .collect();
         PyArray2::from_vec2(py, &v).map_err(PyErr::from)
     }
 
@@ -157,7 +224,11 @@ impl Arm {
     /// Each link's mass properties in its joint's moving frame: a list of
     /// `(mass kg, centre of mass (3,) m, inertia about the centre of mass (3, 3) kg·m²)`.
     fn link_inertias<'py>(&self, py: Python<'py>) -> Vec<InertiaTuple<'py>> {
-        self.model.joints().iter().map(|j| inertia_tuple(py, &j.link)).collect()
+        self.model
+            .joints()
+            .iter()
+            .map(|j| inertia_tuple(py, &j.link))
+            .collect()
     }
 
     /// The payload held at the flange, `(mass kg, centre of mass (3,) m, inertia about the
@@ -168,7 +239,10 @@ impl Arm {
 
     /// The fixed transform (4 × 4, m) from the last joint's moving frame to the flange.
     fn flange_placement<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = homogeneous(self.model.flange()).iter().map(|r| r.to_vec()).collect();
+        let v: Vec<Vec<f64>> = homogeneous(self.model.flange())
+            .iter()
+            .map(|r| r.to_vec())
+            .collect();
         PyArray2::from_vec2(py, &v).map_err(PyErr::from)
     }
 

@@ -19,11 +19,14 @@
 //! reaches Python as `PanicException`: [`guard`] turns it into `armctl.Error`.
 
 use armctl::arm::dynamics::DynamicsError as CoreDynamicsError;
-use armctl::arm::{IkError as CoreIkError, KinematicsError as CoreKinematicsError, MjcfError as CoreMjcfError, ModelError as CoreModelError};
+use armctl::arm::{
+    IkError as CoreIkError, KinematicsError as CoreKinematicsError, MjcfError as CoreMjcfError,
+    ModelError as CoreModelError,
+};
 use armctl::control::{ControlError as CoreControlError, FaultReason};
+use armctl::log::LogError;
 use armctl::plan::PlanError as CorePlanError;
 use armctl::sim::SimError as CoreSimError;
-use armctl::log::LogError;
 use armctl_cli::scenario::{ErrorKind as ScenarioErrorKind, ScenarioError as CoreScenarioError};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -100,7 +103,8 @@ create_exception!(
      \"unknown_key\", \"wrong_type\", \"missing_key\", \"invalid_value\", \"illegal_move\")."
 );
 
-const FILE_ERROR_DOC: &str = "A file armctl was to read or write could not be (a scenario file, a run log, its folder): \
+const FILE_ERROR_DOC: &str =
+    "A file armctl was to read or write could not be (a scenario file, a run log, its folder): \
      an OSError as well as an armctl.Error, with `.errno`, `.strerror` and `.filename` (the path) \
      where the system gave an error number; the message names the path.";
 
@@ -114,7 +118,11 @@ fn file_error_type(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
         let ns = PyDict::new(py);
         ns.set_item("__module__", "armctl")?;
         ns.set_item("__doc__", FILE_ERROR_DOC)?;
-        Ok(py.get_type::<PyType>().call1(("FileError", bases, ns))?.cast_into::<PyType>()?.unbind())
+        Ok(py
+            .get_type::<PyType>()
+            .call1(("FileError", bases, ns))?
+            .cast_into::<PyType>()?
+            .unbind())
     })?;
     Ok(t.bind(py))
 }
@@ -130,7 +138,10 @@ pub fn file(py: Python<'_>, path: &Path, e: &std::io::Error) -> PyErr {
         Some(errno) => {
             // io::Error's text ends with " (os error N)": the errno is given apart
             let text = e.to_string();
-            let strerror = text.strip_suffix(&format!(" (os error {errno})")).unwrap_or(&text).to_string();
+            let strerror = text
+                .strip_suffix(&format!(" (os error {errno})"))
+                .unwrap_or(&text)
+                .to_string();
             PyErr::from_type(ty, (errno, strerror, path.display().to_string()))
         }
         None => PyErr::from_type(ty, (format!("{}: {e}", path.display()),)),
@@ -162,7 +173,13 @@ pub fn scenario(py: Python<'_>, e: CoreScenarioError) -> PyErr {
         ScenarioErrorKind::InvalidValue => "invalid_value",
         ScenarioErrorKind::IllegalMove => "illegal_move",
     };
-    let err = with_attrs(py, ScenarioError::new_err(e.to_string()), None, None, Some(kind));
+    let err = with_attrs(
+        py,
+        ScenarioError::new_err(e.to_string()),
+        None,
+        None,
+        Some(kind),
+    );
     let v = err.value(py);
     let _ = v.setattr("file", e.file.display().to_string());
     let _ = v.setattr("line", e.line);
@@ -195,18 +212,36 @@ impl Domain {
             Domain::Sim => SimError::new_err(msg),
             Domain::Control => ControlError::new_err(msg),
         };
-        with_attrs(py, e, joint, None, (self == Domain::Plan).then_some("invalid_input"))
+        with_attrs(
+            py,
+            e,
+            joint,
+            None,
+            (self == Domain::Plan).then_some("invalid_input"),
+        )
     }
 
     /// An error of this domain about the keyword argument `setting` (`.setting` set).
-    pub fn setting(self, py: Python<'_>, setting: &str, joint: Option<usize>, msg: impl Into<String>) -> PyErr {
+    pub fn setting(
+        self,
+        py: Python<'_>,
+        setting: &str,
+        joint: Option<usize>,
+        msg: impl Into<String>,
+    ) -> PyErr {
         let e = self.err(py, joint, msg);
         let _ = e.value(py).setattr("setting", setting);
         e
     }
 }
 
-fn with_attrs(py: Python<'_>, e: PyErr, joint: Option<usize>, setting: Option<&str>, kind: Option<&str>) -> PyErr {
+fn with_attrs(
+    py: Python<'_>,
+    e: PyErr,
+    joint: Option<usize>,
+    setting: Option<&str>,
+    kind: Option<&str>,
+) -> PyErr {
     let v = e.value(py);
     let _ = v.setattr("joint", joint);
     if let Some(s) = setting {
@@ -221,13 +256,20 @@ fn with_attrs(py: Python<'_>, e: PyErr, joint: Option<usize>, setting: Option<&s
 /// `PlanError` from the planner's refusal, with `.joint` and `.kind`.
 pub fn plan(py: Python<'_>, e: CorePlanError) -> PyErr {
     let kind = e.kind().as_str();
-    with_attrs(py, PlanError::new_err(e.to_string()), e.joint(), None, Some(kind))
+    with_attrs(
+        py,
+        PlanError::new_err(e.to_string()),
+        e.joint(),
+        None,
+        Some(kind),
+    )
 }
 
 /// `ModelError` with the joint the core names.
 pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
     let joint = match &e {
-        CoreModelError::InvalidParameter { joint, .. } | CoreModelError::NoSuchJoint { joint, .. } => Some(*joint),
+        CoreModelError::InvalidParameter { joint, .. }
+        | CoreModelError::NoSuchJoint { joint, .. } => Some(*joint),
         _ => None,
     };
     with_attrs(py, ModelError::new_err(e.to_string()), joint, None, None)
@@ -238,11 +280,20 @@ pub fn model(py: Python<'_>, e: CoreModelError) -> PyErr {
 /// or option (its keyword).
 pub fn mjcf(py: Python<'_>, e: CoreMjcfError) -> PyErr {
     let setting = match &e {
-        CoreMjcfError::Model(CoreModelError::InvalidArmParameter { part: "payload", .. }) | CoreMjcfError::Unrepresentable { joint: None, .. } => Some("payload"),
+        CoreMjcfError::Model(CoreModelError::InvalidArmParameter {
+            part: "payload", ..
+        })
+        | CoreMjcfError::Unrepresentable { joint: None, .. } => Some("payload"),
         CoreMjcfError::InvalidOption { quantity, .. } => Some(*quantity),
         _ => None,
     };
-    with_attrs(py, ModelError::new_err(e.to_string()), e.joint(), setting, None)
+    with_attrs(
+        py,
+        ModelError::new_err(e.to_string()),
+        e.joint(),
+        setting,
+        None,
+    )
 }
 
 /// `KinematicsError` with the joint the core names.
@@ -252,7 +303,13 @@ pub fn kinematics(py: Python<'_>, e: CoreKinematicsError) -> PyErr {
         CoreKinematicsError::Length { .. } => (None, None),
         CoreKinematicsError::UnknownFrame { .. } => (None, Some("frame")),
     };
-    with_attrs(py, KinematicsError::new_err(e.to_string()), joint, setting, None)
+    with_attrs(
+        py,
+        KinematicsError::new_err(e.to_string()),
+        joint,
+        setting,
+        None,
+    )
 }
 
 /// `IkError` (a `KinematicsError`) for a pose without an answer; a bad argument is a plain
@@ -260,7 +317,9 @@ pub fn kinematics(py: Python<'_>, e: CoreKinematicsError) -> PyErr {
 pub fn ik(py: Python<'_>, e: CoreIkError) -> PyErr {
     match e {
         CoreIkError::Argument(a) => kinematics(py, a),
-        CoreIkError::OutOfRange { joint, .. } => with_attrs(py, IkError::new_err(e.to_string()), Some(joint), None, None),
+        CoreIkError::OutOfRange { joint, .. } => {
+            with_attrs(py, IkError::new_err(e.to_string()), Some(joint), None, None)
+        }
         other => with_attrs(py, IkError::new_err(other.to_string()), None, None, None),
     }
 }
@@ -268,7 +327,9 @@ pub fn ik(py: Python<'_>, e: CoreIkError) -> PyErr {
 /// `DynamicsError` with the joint the core names (the row of a mass-matrix entry).
 pub fn dynamics(py: Python<'_>, e: CoreDynamicsError) -> PyErr {
     let joint = match e {
-        CoreDynamicsError::NotFinite { joint, .. } | CoreDynamicsError::Singular { joint } => Some(joint),
+        CoreDynamicsError::NotFinite { joint, .. } | CoreDynamicsError::Singular { joint } => {
+            Some(joint)
+        }
         CoreDynamicsError::NotFiniteEntry { row, .. } => Some(row),
         CoreDynamicsError::Length { .. } => None,
     };
@@ -287,7 +348,9 @@ pub fn sim(py: Python<'_>, e: CoreSimError) -> PyErr {
         | CoreSimError::SingularInertia { joint }
         | CoreSimError::Diverged { joint, .. }
         | CoreSimError::DragTooStiff { joint, .. } => (Some(*joint), None),
-        CoreSimError::InvalidConfig { joint, quantity, .. } => (*joint, Some(*quantity)),
+        CoreSimError::InvalidConfig {
+            joint, quantity, ..
+        } => (*joint, Some(*quantity)),
         CoreSimError::Length { expected, got, .. } => (Some((*expected).min(*got)), None),
         CoreSimError::ForeignSnapshot { .. } => (None, None),
     };
@@ -305,7 +368,9 @@ pub fn control_setting(quantity: &str) -> (&str, &str) {
         "supervisor.state_samples" => ("state_samples", "state_samples"),
         "servo.bumpless_time_constant" => ("bumpless_time_constant", "bumpless_time_constant"),
         "servo.integral_deadband" => ("integral_deadband", "integral_deadband"),
-        "servo.integral_closing_horizon" => ("integral_closing_horizon", "integral_closing_horizon"),
+        "servo.integral_closing_horizon" => {
+            ("integral_closing_horizon", "integral_closing_horizon")
+        }
         "servo.coupled_rate_limit" => ("coupled_rate_limit", "coupled_rate_limit"),
         "servo.integral.horizon" => ("integral", "integral horizon"),
         "servo.smoothing" => ("smoothing", "smoothing memory length"),
@@ -327,23 +392,70 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
         CoreControlError::Ik(i) => ik(py, i),
         CoreControlError::Model(m) => model(py, m),
         CoreControlError::Dynamics(d) => dynamics(py, d),
-        CoreControlError::InvalidConfig { joint, quantity, value, reason } => {
+        CoreControlError::InvalidConfig {
+            joint,
+            quantity,
+            value,
+            reason,
+        } => {
             let (setting, label) = control_setting(quantity);
             let at = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
             let msg = format!("{at}{label} = {value} is invalid: {reason}");
             with_attrs(py, ControlError::new_err(msg), joint, Some(setting), None)
         }
-        CoreControlError::Length { what, expected, got } => {
-            let setting = matches!(what, "gains" | "max_velocity" | "max_acceleration" | "max_torque" | "alarm_error").then_some(what);
-            with_attrs(py, ControlError::new_err(e.to_string()), Some(expected.min(got)), setting, None)
+        CoreControlError::Length {
+            what,
+            expected,
+            got,
+        } => {
+            let setting = matches!(
+                what,
+                "gains" | "max_velocity" | "max_acceleration" | "max_torque" | "alarm_error"
+            )
+            .then_some(what);
+            with_attrs(
+                py,
+                ControlError::new_err(e.to_string()),
+                Some(expected.min(got)),
+                setting,
+                None,
+            )
         }
-        CoreControlError::NotFinite { joint, .. } => with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), None, None),
+        CoreControlError::NotFinite { joint, .. } => with_attrs(
+            py,
+            ControlError::new_err(e.to_string()),
+            Some(joint),
+            None,
+            None,
+        ),
         CoreControlError::NoInertia { joint, missing } => {
-            let setting = if missing.starts_with("gains") { "gains" } else { "max_acceleration" };
-            with_attrs(py, ControlError::new_err(e.to_string()), Some(joint), Some(setting), None)
+            let setting = if missing.starts_with("gains") {
+                "gains"
+            } else {
+                "max_acceleration"
+            };
+            with_attrs(
+                py,
+                ControlError::new_err(e.to_string()),
+                Some(joint),
+                Some(setting),
+                None,
+            )
         }
-        CoreControlError::Frame { .. } => with_attrs(py, ControlError::new_err(e.to_string()), None, Some("frame"), None),
-        other => with_attrs(py, ControlError::new_err(other.to_string()), None, None, None),
+        CoreControlError::Frame { .. } => with_attrs(
+            py,
+            ControlError::new_err(e.to_string()),
+            None,
+            Some("frame"),
+            None,
+        ),
+        other => with_attrs(
+            py,
+            ControlError::new_err(other.to_string()),
+            None,
+            None,
+            None,
+        ),
     }
 }
 
@@ -368,7 +480,9 @@ pub fn catch<T>(f: impl FnOnce() -> T) -> PyResult<T> {
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".into());
-            Err(Error::new_err(format!("internal error in armctl (a bug; please report it): {what}")))
+            Err(Error::new_err(format!(
+                "internal error in armctl (a bug; please report it): {what}"
+            )))
         }
     }
 }

@@ -17,11 +17,24 @@ use pyo3::types::{PyBool, PyFloat, PyInt};
 /// of `armctl::arm::mjcf` for what goes where.
 #[pyfunction]
 #[pyo3(signature = (arm, payload=None, *, repair_inertia=false, timestep=1e-3))]
-fn to_mjcf(py: Python<'_>, arm: PyRef<'_, Arm>, payload: Option<&Bound<'_, PyAny>>, repair_inertia: bool, timestep: f64) -> PyResult<String> {
+fn to_mjcf(
+    py: Python<'_>,
+    arm: PyRef<'_, Arm>,
+    payload: Option<&Bound<'_, PyAny>>,
+    repair_inertia: bool,
+    timestep: f64,
+) -> PyResult<String> {
     let load = match payload.filter(|p| !p.is_none()) {
         None => None,
-        Some(p) if (p.is_instance_of::<PyFloat>() || p.is_instance_of::<PyInt>()) && !p.is_instance_of::<PyBool>() => {
-            Some(Payload::from_components(p.extract::<f64>()?, [0.0; 3], [0.0; 6]))
+        Some(p)
+            if (p.is_instance_of::<PyFloat>() || p.is_instance_of::<PyInt>())
+                && !p.is_instance_of::<PyBool>() =>
+        {
+            Some(Payload::from_components(
+                p.extract::<f64>()?,
+                [0.0; 3],
+                [0.0; 6],
+            ))
         }
         Some(p) => Some(payload_tuple(p).inspect_err(|e| {
             if e.is_instance_of::<errors::Error>(py) {
@@ -29,7 +42,10 @@ fn to_mjcf(py: Python<'_>, arm: PyRef<'_, Arm>, payload: Option<&Bound<'_, PyAny
             }
         })?),
     };
-    let options = MjcfOptions { repair_inertia, timestep };
+    let options = MjcfOptions {
+        repair_inertia,
+        timestep,
+    };
     guard(|| to_mjcf_with(&arm.model, load.as_ref(), &options).map_err(|e| errors::mjcf(py, e)))
 }
 

@@ -8,7 +8,9 @@
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan_jerk::{self, PyJerkTrajectory, ThirdOrder};
-use armctl::plan::{self as core_plan, DynProblem, DynTrajectory, PlanOptions, Shape, Synchronization};
+use armctl::plan::{
+    self as core_plan, DynProblem, DynTrajectory, PlanOptions, Shape, Synchronization,
+};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -20,7 +22,12 @@ pub fn parse_sync(py: Python<'_>, s: &str, domain: Domain) -> PyResult<Synchroni
     match s {
         "paper" => Ok(Synchronization::Paper),
         "exact" => Ok(Synchronization::Exact),
-        _ => Err(domain.setting(py, "sync", None, format!("sync must be \"paper\" or \"exact\", not {s:?}"))),
+        _ => Err(domain.setting(
+            py,
+            "sync",
+            None,
+            format!("sync must be \"paper\" or \"exact\", not {s:?}"),
+        )),
     }
 }
 
@@ -29,7 +36,12 @@ pub fn parse_shape(py: Python<'_>, s: &str, domain: Domain) -> PyResult<Shape> {
     match s {
         "spread" => Ok(Shape::Spread),
         "trapezoid" => Ok(Shape::Trapezoid),
-        _ => Err(domain.setting(py, "shape", None, format!("shape must be \"spread\" or \"trapezoid\", not {s:?}"))),
+        _ => Err(domain.setting(
+            py,
+            "shape",
+            None,
+            format!("shape must be \"spread\" or \"trapezoid\", not {s:?}"),
+        )),
     }
 }
 
@@ -73,7 +85,8 @@ fn gather(
     inp.target_position = *convert::vector(target_position, "target_position", like, d)?.as_array();
     inp.target_velocity = *convert::vector(target_velocity, "target_velocity", like, d)?.as_array();
     inp.max_velocity = *convert::vector(max_velocity, "max_velocity", like, d)?.as_array();
-    inp.max_acceleration = *convert::vector(max_acceleration, "max_acceleration", like, d)?.as_array();
+    inp.max_acceleration =
+        *convert::vector(max_acceleration, "max_acceleration", like, d)?.as_array();
     if let Some(m) = min_velocity.filter(|m| !m.is_none()) {
         inp.min_velocity = Some(*convert::vector(m, "min_velocity", like, d)?.as_array());
     }
@@ -81,12 +94,19 @@ fn gather(
         inp.min_acceleration = Some(*convert::vector(m, "min_acceleration", like, d)?.as_array());
     }
     if n == 0 {
-        return Err(errors::plan(py, core_plan::PlanError::NoJoints { joint: 0 }));
+        return Err(errors::plan(
+            py,
+            core_plan::PlanError::NoJoints { joint: 0 },
+        ));
     }
     if let Some(lim) = position_limits.filter(|l| !l.is_none()) {
         let (m, rows) = convert::matrix(lim, "position_limits", None, 2, d)?;
         if rows != n {
-            return Err(d.err(py, Some(rows.min(n)), format!("position_limits has {rows} joints, position has {n}")));
+            return Err(d.err(
+                py,
+                Some(rows.min(n)),
+                format!("position_limits has {rows} joints, position has {n}"),
+            ));
         }
         for i in 0..n {
             inp.min_position[i] = m[2 * i];
@@ -132,10 +152,20 @@ pub enum Planned {
 /// `Planner.plan`. Without `max_jerk` a non-zero `acceleration` or `target_acceleration` is
 /// refused; with it, the second-order options (`shape`, `daring_fraction`,
 /// `forbid_overspeed`) must be at their defaults.
-fn plan_either(py: Python<'_>, inp: &DynProblem, o: &PlanOptions, x: &ThirdOrder<'_, '_>) -> PyResult<Planned> {
+fn plan_either(
+    py: Python<'_>,
+    inp: &DynProblem,
+    o: &PlanOptions,
+    x: &ThirdOrder<'_, '_>,
+) -> PyResult<Planned> {
     if !x.wanted() {
         if x.phase {
-            return Err(Domain::Plan.setting(py, "phase", None, "phase synchronisation is planned third order: give max_jerk"));
+            return Err(Domain::Plan.setting(
+                py,
+                "phase",
+                None,
+                "phase synchronisation is planned third order: give max_jerk",
+            ));
         }
         plan_jerk::refuse_accelerations(py, x, inp.dof)?;
         return run_plan(py, inp, o).map(Planned::Second);
@@ -220,10 +250,15 @@ impl PyTrajectory {
     /// float array of `[min, max]`.
     #[getter]
     fn position_extrema<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<f64> = self.inner.profiles().iter().flat_map(|p| {
-            let (lo, hi) = p.position_extrema();
-            [lo, hi]
-        }).collect();
+        let v: Vec<f64> = self
+            .inner
+            .profiles()
+            .iter()
+            .flat_map(|p| {
+                let (lo, hi) = p.position_extrema();
+                [lo, hi]
+            })
+            .collect();
         convert::array2(py, v, self.inner.dof(), 2)
     }
     /// State at time `t` (s from the start): `(position rad, velocity rad/s, acceleration
@@ -235,7 +270,11 @@ impl PyTrajectory {
         &self,
         py: Python<'py>,
         t: f64,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
         let mut s = [core_plan::JointState::default(); MAX_N];
         self.state_at(py, t, &mut s)?;
         let n = self.inner.dof();
@@ -245,7 +284,11 @@ impl PyTrajectory {
             b[1][i] = j.velocity;
             b[2][i] = j.acceleration;
         }
-        Ok((PyArray1::from_slice(py, &b[0][..n]), PyArray1::from_slice(py, &b[1][..n]), PyArray1::from_slice(py, &b[2][..n])))
+        Ok((
+            PyArray1::from_slice(py, &b[0][..n]),
+            PyArray1::from_slice(py, &b[1][..n]),
+            PyArray1::from_slice(py, &b[2][..n]),
+        ))
     }
     /// States at the times `ts` (s; any 1-D sequence or array): `(P rad, V rad/s, A rad/s²)`,
     /// float arrays of shape `(len(ts), dof)`. A NaN time raises `PlanError`.
@@ -253,7 +296,11 @@ impl PyTrajectory {
         &self,
         py: Python<'py>,
         ts: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
         let ts = convert::values(ts, "ts", Domain::Plan)?;
         let n = self.dof();
         let m = ts.len();
@@ -267,20 +314,39 @@ impl PyTrajectory {
                 a[k * n + i] = j.acceleration;
             }
         }
-        Ok((convert::array2(py, p, m, n)?, convert::array2(py, v, m, n)?, convert::array2(py, a, m, n)?))
+        Ok((
+            convert::array2(py, p, m, n)?,
+            convert::array2(py, v, m, n)?,
+            convert::array2(py, a, m, n)?,
+        ))
     }
     /// One joint's constant-acceleration segments: a `(k, 4)` float array of rows
     /// `[start_time s, position rad, velocity rad/s, acceleration rad/s²]`. A joint out of range
     /// raises `PlanError` (kind "invalid_input").
     fn segments<'py>(&self, py: Python<'py>, joint: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let Some(p) = self.inner.profile(joint) else {
-            return Err(Domain::Plan.err(py, Some(joint), format!("joint {joint} does not exist: the plan has {} joints", self.dof())));
+            return Err(Domain::Plan.err(
+                py,
+                Some(joint),
+                format!(
+                    "joint {joint} does not exist: the plan has {} joints",
+                    self.dof()
+                ),
+            ));
         };
-        let v: Vec<f64> = p.segments().iter().flat_map(|s| [s.start_time, s.position, s.velocity, s.acceleration]).collect();
+        let v: Vec<f64> = p
+            .segments()
+            .iter()
+            .flat_map(|s| [s.start_time, s.position, s.velocity, s.acceleration])
+            .collect();
         convert::array2(py, v, p.segments().len(), 4)
     }
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("Trajectory(dof={}, duration={})", self.dof(), convert::py_repr(py, self.duration()))
+        format!(
+            "Trajectory(dof={}, duration={})",
+            self.dof(),
+            convert::py_repr(py, self.duration())
+        )
     }
 }
 
@@ -288,8 +354,15 @@ impl PyTrajectory {
     /// The state at `t` (s) into `out`: before the start the start state held, its acceleration
     /// zero (the core samples the first segment's there: a start state of (p0, v0) asks for
     /// none).
-    fn state_at(&self, py: Python<'_>, t: f64, out: &mut [core_plan::JointState; MAX_N]) -> PyResult<()> {
-        self.inner.try_at_into(t, out).map_err(|e| errors::plan(py, e))?;
+    fn state_at(
+        &self,
+        py: Python<'_>,
+        t: f64,
+        out: &mut [core_plan::JointState; MAX_N],
+    ) -> PyResult<()> {
+        self.inner
+            .try_at_into(t, out)
+            .map_err(|e| errors::plan(py, e))?;
         if t < 0.0 {
             for s in &mut out[..self.inner.dof()] {
                 s.acceleration = 0.0;
@@ -330,8 +403,24 @@ pub struct PyPlanner {
 impl PyPlanner {
     #[new]
     #[pyo3(signature = (sync="paper", shape="spread", daring_fraction=0.8, reject_illogical=true, forbid_overspeed=false))]
-    fn new(py: Python<'_>, sync: &str, shape: &str, daring_fraction: f64, reject_illogical: bool, forbid_overspeed: bool) -> PyResult<Self> {
-        Ok(Self { options: options(py, sync, shape, daring_fraction, reject_illogical, forbid_overspeed)? })
+    fn new(
+        py: Python<'_>,
+        sync: &str,
+        shape: &str,
+        daring_fraction: f64,
+        reject_illogical: bool,
+        forbid_overspeed: bool,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            options: options(
+                py,
+                sync,
+                shape,
+                daring_fraction,
+                reject_illogical,
+                forbid_overspeed,
+            )?,
+        })
     }
 
     /// Plans one motion with this planner's options (arguments as `armctl.plan`: positions
@@ -360,8 +449,29 @@ impl PyPlanner {
         max_jerk: Option<&Bound<'_, PyAny>>,
         phase: bool,
     ) -> PyResult<Planned> {
-        let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
-        plan_either(py, &inp, &self.options, &ThirdOrder { acceleration, target_acceleration, max_jerk, phase })
+        let inp = gather(
+            py,
+            position,
+            velocity,
+            target_position,
+            target_velocity,
+            max_velocity,
+            max_acceleration,
+            position_limits,
+            min_velocity,
+            min_acceleration,
+        )?;
+        plan_either(
+            py,
+            &inp,
+            &self.options,
+            &ThirdOrder {
+                acceleration,
+                target_acceleration,
+                max_jerk,
+                phase,
+            },
+        )
     }
 
     /// Its options, as the call that makes the same planner: `Planner(sync='paper',
@@ -451,12 +561,30 @@ fn plan(
     waypoints: Option<&Bound<'_, PyAny>>,
     waypoint_velocities: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Planned> {
-    let third = ThirdOrder { acceleration, target_acceleration, max_jerk, phase };
-    let inp = gather(py, position, velocity, target_position, target_velocity, max_velocity, max_acceleration, position_limits, min_velocity, min_acceleration)?;
+    let third = ThirdOrder {
+        acceleration,
+        target_acceleration,
+        max_jerk,
+        phase,
+    };
+    let inp = gather(
+        py,
+        position,
+        velocity,
+        target_position,
+        target_velocity,
+        max_velocity,
+        max_acceleration,
+        position_limits,
+        min_velocity,
+        min_acceleration,
+    )?;
     if let Some(w) = waypoints.filter(|w| !w.is_none()) {
         // the sections of a waypoint plan are exact and may pass a waypoint and come back:
         // what says otherwise is refused, not ignored
-        let refuse = |setting: &str, why: &str| Err(Domain::Plan.setting(py, setting, None, format!("{why} with waypoints: every section is planned exactly, illogical calls allowed")));
+        let refuse = |setting: &str, why: &str| {
+            Err(Domain::Plan.setting(py, setting, None, format!("{why} with waypoints: every section is planned exactly, illogical calls allowed")))
+        };
         if sync.is_some_and(|s| s != "exact") {
             return refuse("sync", "only \"exact\" is taken");
         }
@@ -467,13 +595,31 @@ fn plan(
             return refuse("phase", "phase synchronisation is not taken");
         }
         let o = options(py, "exact", shape, daring_fraction, false, forbid_overspeed)?;
-        let wo = crate::waypoints::WaypointOptions { shape: o.shape, daring_fraction: o.daring_fraction, forbid_overspeed: o.forbid_overspeed, ..Default::default() };
-        return crate::waypoints::through(py, &inp, w, waypoint_velocities, wo, &third).map(Planned::Waypoints);
+        let wo = crate::waypoints::WaypointOptions {
+            shape: o.shape,
+            daring_fraction: o.daring_fraction,
+            forbid_overspeed: o.forbid_overspeed,
+            ..Default::default()
+        };
+        return crate::waypoints::through(py, &inp, w, waypoint_velocities, wo, &third)
+            .map(Planned::Waypoints);
     }
     if waypoint_velocities.is_some_and(|v| !v.is_none()) {
-        return Err(Domain::Plan.setting(py, "waypoint_velocities", None, "waypoint_velocities without waypoints"));
+        return Err(Domain::Plan.setting(
+            py,
+            "waypoint_velocities",
+            None,
+            "waypoint_velocities without waypoints",
+        ));
     }
-    let o = options(py, sync.unwrap_or("paper"), shape, daring_fraction, reject_illogical.unwrap_or(true), forbid_overspeed)?;
+    let o = options(
+        py,
+        sync.unwrap_or("paper"),
+        shape,
+        daring_fraction,
+        reject_illogical.unwrap_or(true),
+        forbid_overspeed,
+    )?;
     plan_either(py, &inp, &o, &third)
 }
 

@@ -7,7 +7,10 @@
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan::{shape_name, sync_name};
-use armctl::plan::{self as core_plan, DynJerkProblem, DynJerkTrajectory, DynProblem, JerkOptions, JerkState, PlanOptions, Synchronization};
+use armctl::plan::{
+    self as core_plan, DynJerkProblem, DynJerkTrajectory, DynProblem, JerkOptions, JerkState,
+    PlanOptions, Synchronization,
+};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -37,8 +40,13 @@ impl ThirdOrder<'_, '_> {
 /// assumes anyway.
 pub fn refuse_accelerations(py: Python<'_>, x: &ThirdOrder<'_, '_>, n: usize) -> PyResult<()> {
     let like = Expect::Like("position", n);
-    for (name, v) in [("acceleration", x.acceleration), ("target_acceleration", x.target_acceleration)] {
-        let Some(v) = convert::optional_vector(v, name, like, Domain::Plan)? else { continue };
+    for (name, v) in [
+        ("acceleration", x.acceleration),
+        ("target_acceleration", x.target_acceleration),
+    ] {
+        let Some(v) = convert::optional_vector(v, name, like, Domain::Plan)? else {
+            continue;
+        };
         if let Some((i, a)) = v.iter().enumerate().find(|(_, a)| **a != 0.0) {
             return Err(Domain::Plan.setting(
                 py,
@@ -117,7 +125,9 @@ pub fn problem(base: &DynProblem, x: &ThirdOrder<'_, '_>) -> PyResult<DynJerkPro
     if let Some(v) = convert::optional_vector(x.acceleration, "acceleration", like, d)? {
         p.acceleration = *v.as_array();
     }
-    if let Some(v) = convert::optional_vector(x.target_acceleration, "target_acceleration", like, d)? {
+    if let Some(v) =
+        convert::optional_vector(x.target_acceleration, "target_acceleration", like, d)?
+    {
         p.target_acceleration = *v.as_array();
     }
     if let Some(v) = convert::optional_vector(x.max_jerk, "max_jerk", like, d)? {
@@ -127,10 +137,20 @@ pub fn problem(base: &DynProblem, x: &ThirdOrder<'_, '_>) -> PyResult<DynJerkPro
 }
 
 /// Plans `p` into a trajectory on the heap (no copy of the result).
-pub fn run(py: Python<'_>, p: &DynJerkProblem, sync: Synchronization, reject_illogical: bool, phase: bool) -> PyResult<PyJerkTrajectory> {
+pub fn run(
+    py: Python<'_>,
+    p: &DynJerkProblem,
+    sync: Synchronization,
+    reject_illogical: bool,
+    phase: bool,
+) -> PyResult<PyJerkTrajectory> {
     guard(|| {
         let mut t = Box::<DynJerkTrajectory>::default();
-        let o = JerkOptions { synchronization: sync, reject_illogical, phase };
+        let o = JerkOptions {
+            synchronization: sync,
+            reject_illogical,
+            phase,
+        };
         core_plan::plan_jerk_dyn_into(p, &o, &mut t).map_err(|e| errors::plan(py, e))?;
         Ok(PyJerkTrajectory { inner: t, sync })
     })
@@ -149,19 +169,31 @@ pub struct PyJerkTrajectory {
 impl PyJerkTrajectory {
     /// A plan made elsewhere (a controller's) with the synchronisation it was made with.
     pub(crate) fn new(t: DynJerkTrajectory, sync: Synchronization) -> Self {
-        Self { inner: Box::new(t), sync }
+        Self {
+            inner: Box::new(t),
+            sync,
+        }
     }
 
     fn states(&self, py: Python<'_>, t: f64, out: &mut [JerkState; MAX_N]) -> PyResult<()> {
-        self.inner.try_at_into(t, out).map_err(|e| errors::plan(py, e))
+        self.inner
+            .try_at_into(t, out)
+            .map_err(|e| errors::plan(py, e))
     }
 
     /// One float per joint from its profile's final state.
-    fn finals<'py>(&self, py: Python<'py>, f: impl Fn(&JerkState) -> f64) -> Bound<'py, PyArray1<f64>> {
+    fn finals<'py>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&JerkState) -> f64,
+    ) -> Bound<'py, PyArray1<f64>> {
         let n = self.inner.dof();
         let mut b = [0.0; MAX_N];
         for (i, o) in b[..n].iter_mut().enumerate() {
-            *o = self.inner.profile(i).map_or(f64::NAN, |p| f(&p.final_state()));
+            *o = self
+                .inner
+                .profile(i)
+                .map_or(f64::NAN, |p| f(&p.final_state()));
         }
         PyArray1::from_slice(py, &b[..n])
     }
@@ -191,7 +223,11 @@ impl PyJerkTrajectory {
     /// it cannot take: a list of `dof` lists, each of 0 to 2 tuples.
     #[getter]
     fn blocked_intervals(&self) -> Vec<Vec<(f64, f64)>> {
-        self.inner.blocked_intervals().iter().map(|b| b.iter().flatten().copied().collect()).collect()
+        self.inner
+            .blocked_intervals()
+            .iter()
+            .map(|b| b.iter().flatten().copied().collect())
+            .collect()
     }
     /// Final positions each joint really ends at, rad (m): a float array.
     #[getter]
@@ -244,7 +280,10 @@ impl PyJerkTrajectory {
         let n = self.inner.dof();
         let v: Vec<f64> = (0..n)
             .flat_map(|i| {
-                let (lo, hi) = self.inner.profile(i).map_or((f64::NAN, f64::NAN), |p| p.position_extrema());
+                let (lo, hi) = self
+                    .inner
+                    .profile(i)
+                    .map_or((f64::NAN, f64::NAN), |p| p.position_extrema());
                 [lo, hi]
             })
             .collect();
@@ -270,11 +309,20 @@ impl PyJerkTrajectory {
     }
     /// States at the times `ts` (s; any 1-D sequence or array): `(P rad, V rad/s, A rad/s²,
     /// J rad/s³)`, float arrays of shape `(len(ts), dof)`. A NaN time raises `PlanError`.
-    fn sample<'py>(&self, py: Python<'py>, ts: &Bound<'py, PyAny>) -> PyResult<Four<'py, PyArray2<f64>>> {
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        ts: &Bound<'py, PyAny>,
+    ) -> PyResult<Four<'py, PyArray2<f64>>> {
         let ts = convert::values(ts, "ts", Domain::Plan)?;
         let n = self.inner.dof();
         let m = ts.len();
-        let mut out = [vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]];
+        let mut out = [
+            vec![0.0; m * n],
+            vec![0.0; m * n],
+            vec![0.0; m * n],
+            vec![0.0; m * n],
+        ];
         let mut s = [JerkState::default(); MAX_N];
         for (k, &t) in ts.iter().enumerate() {
             self.states(py, t, &mut s)?;
@@ -286,7 +334,12 @@ impl PyJerkTrajectory {
             }
         }
         let [p, v, a, j] = out;
-        Ok((convert::array2(py, p, m, n)?, convert::array2(py, v, m, n)?, convert::array2(py, a, m, n)?, convert::array2(py, j, m, n)?))
+        Ok((
+            convert::array2(py, p, m, n)?,
+            convert::array2(py, v, m, n)?,
+            convert::array2(py, a, m, n)?,
+            convert::array2(py, j, m, n)?,
+        ))
     }
     /// One joint's constant-jerk segments: a `(k, 5)` float array of rows `[start_time s,
     /// position rad, velocity rad/s, acceleration rad/s², jerk rad/s³]` (the state at the
@@ -294,9 +347,20 @@ impl PyJerkTrajectory {
     /// of range raises `PlanError` (kind "invalid_input").
     fn segments<'py>(&self, py: Python<'py>, joint: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let Some(p) = self.inner.profile(joint) else {
-            return Err(Domain::Plan.err(py, Some(joint), format!("joint {joint} does not exist: the plan has {} joints", self.inner.dof())));
+            return Err(Domain::Plan.err(
+                py,
+                Some(joint),
+                format!(
+                    "joint {joint} does not exist: the plan has {} joints",
+                    self.inner.dof()
+                ),
+            ));
         };
-        let v: Vec<f64> = p.segments().iter().flat_map(|s| [s.start_time, s.position, s.velocity, s.acceleration, s.jerk]).collect();
+        let v: Vec<f64> = p
+            .segments()
+            .iter()
+            .flat_map(|s| [s.start_time, s.position, s.velocity, s.acceleration, s.jerk])
+            .collect();
         convert::array2(py, v, p.segments().len(), 5)
     }
     fn __repr__(&self, py: Python<'_>) -> String {

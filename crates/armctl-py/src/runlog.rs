@@ -7,7 +7,9 @@
 use crate::control::{experiment_err, Log};
 use crate::errors::{self, catch};
 use armctl::experiment::{run_scheduled, Run};
-use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogError, McapSink, Recorder, RunSink};
+use armctl::log::{
+    BackgroundRecorder, CsvSink, FlushPolicy, LogError, McapSink, Recorder, RunSink,
+};
 use armctl_cli::scenario::Scenario;
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
@@ -16,10 +18,16 @@ use std::path::{Path, PathBuf};
 /// an error naming the path, not a new tree of folders. (`run_scenario`'s `out` is made, as
 /// `armctl run --out` makes it.)
 fn folder_of(py: Python<'_>, path: &Path) -> PyResult<()> {
-    let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) else { return Ok(()) };
+    let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) else {
+        return Ok(());
+    };
     match std::fs::metadata(dir) {
         Ok(m) if m.is_dir() => Ok(()),
-        Ok(_) => Err(errors::file(py, path, &std::io::Error::other(format!("{} is not a folder", dir.display())))),
+        Ok(_) => Err(errors::file(
+            py,
+            path,
+            &std::io::Error::other(format!("{} is not a folder", dir.display())),
+        )),
         // the system's error for the folder ("No such file or directory"), naming the file, as `open` does
         Err(e) => Err(errors::file(py, path, &e)),
     }
@@ -57,7 +65,12 @@ impl Log {
     fn write_csv(&self, py: Python<'_>, ticks: PathBuf, events: PathBuf) -> PyResult<()> {
         folder_of(py, &ticks)?;
         folder_of(py, &events)?;
-        let r = py.detach(|| catch(|| CsvSink::create(&ticks, &events, &self.header).and_then(|s| write_run(s, &self.run, &self.event_ticks))));
+        let r = py.detach(|| {
+            catch(|| {
+                CsvSink::create(&ticks, &events, &self.header)
+                    .and_then(|s| write_run(s, &self.run, &self.event_ticks))
+            })
+        });
         r?.map_err(|e| errors::log(py, e))
     }
 
@@ -67,17 +80,24 @@ impl Log {
     /// message per tick each, log time = the tick's time in ns, `/events` one message per event,
     /// and the metadata record `armctl.run` (the arm, its joints, the period `dt` in s, and the
     /// scenario's name, file and seed for a log of `run_scenario`). For Foxglove's 3-D panel it
-    /// also holds the arm: its URDF (the attachment `robot_description.urdf` and one message on
+    /// also holds the arm: its URDF (the file it was read from, as given, or one written for a
+    /// built-in arm; the attachment `robot_description.urdf` and one message on
     /// `/robot_description`, `{"data": urdf}`) and, every 10th tick, the link poses on `/tf`
-    /// (`foxglove.FrameTransforms`: `world` → `base` → `link_0` … → `flange`, each link in the one
-    /// before, m and x-y-z-w quaternions, at the true link positions). It opens in Foxglove,
+    /// (`foxglove.FrameTransforms`, each link in its parent, m and x-y-z-w quaternions, at the
+    /// true link positions: the URDF's links under `world`, or `world` → `base` → `link_0` … →
+    /// `flange` for a built-in arm). It opens in Foxglove,
     /// PlotJuggler and the `mcap` package's reader.
     ///
     /// The file is created or truncated; its folder must exist. Raises `FileError` (an
     /// `OSError`) naming the path that could not be written.
     fn write_mcap(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         folder_of(py, &path)?;
-        let r = py.detach(|| catch(|| McapSink::create(&path, &self.header).and_then(|s| write_run(s, &self.run, &self.event_ticks))));
+        let r = py.detach(|| {
+            catch(|| {
+                McapSink::create(&path, &self.header)
+                    .and_then(|s| write_run(s, &self.run, &self.event_ticks))
+            })
+        });
         r?.map_err(|e| errors::log(py, e))
     }
 }
@@ -108,27 +128,39 @@ fn run_scenario(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
     let mut controller = sc.controller().map_err(|e| errors::control(py, e))?;
     // written by a thread of its own as the run goes, flushed as `armctl run` flushes
     let mut recorder = match &out {
-        Some(dir) => Some(sc.log_sinks(dir).and_then(|s| BackgroundRecorder::new(s, FlushPolicy::default())).map_err(|e| errors::log(py, e))?),
+        Some(dir) => Some(
+            sc.log_sinks(dir)
+                .and_then(|s| BackgroundRecorder::new(s, FlushPolicy::default()))
+                .map_err(|e| errors::log(py, e))?,
+        ),
         None => None,
     };
     let moves = sc.loop_moves();
-    let mut ticks = Vec::with_capacity((sc.options.max_duration / sc.plant_config.dt).min(1e6) as usize);
+    let mut ticks =
+        Vec::with_capacity((sc.options.max_duration / sc.plant_config.dt).min(1e6) as usize);
     let mut event_ticks = Vec::new();
     let mut log_error: Option<LogError> = None;
     let (result, finished) = py.detach(|| {
         let result = catch(|| {
-            run_scheduled(&mut plant, &mut controller, &moves, &sc.changes, &sc.options, |tick, events| {
-                if let Some(rec) = recorder.as_mut() {
-                    rec.record(tick, events).map_err(|e| {
-                        let reason = e.to_string();
-                        log_error = Some(e);
-                        reason
-                    })?;
-                }
-                event_ticks.extend(std::iter::repeat_n(ticks.len() as u64, events.len()));
-                ticks.push(*tick);
-                Ok(())
-            })
+            run_scheduled(
+                &mut plant,
+                &mut controller,
+                &moves,
+                &sc.changes,
+                &sc.options,
+                |tick, events| {
+                    if let Some(rec) = recorder.as_mut() {
+                        rec.record(tick, events).map_err(|e| {
+                            let reason = e.to_string();
+                            log_error = Some(e);
+                            reason
+                        })?;
+                    }
+                    event_ticks.extend(std::iter::repeat_n(ticks.len() as u64, events.len()));
+                    ticks.push(*tick);
+                    Ok(())
+                },
+            )
         });
         // the files end on a whole record whatever stopped the run
         let finished = recorder.take().map(|r| r.finish());
@@ -136,14 +168,26 @@ fn run_scenario(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult
     });
     let events = match result? {
         Ok(events) => events,
-        Err(_) if log_error.is_some() => return Err(errors::log(py, log_error.take().expect("checked"))),
+        Err(_) if log_error.is_some() => {
+            return Err(errors::log(py, log_error.take().expect("checked")))
+        }
         Err(e) => return Err(experiment_err(py, e)),
     };
     if let Some(Err(e)) = finished {
         return Err(errors::log(py, e));
     }
-    let run = Run { dof: sc.arm.dof(), ticks, events };
-    Log::new(py, run, sc.plant_config.sensors.side, sc.log_header(), Some(event_ticks))
+    let run = Run {
+        dof: sc.arm.dof(),
+        ticks,
+        events,
+    };
+    Log::new(
+        py,
+        run,
+        sc.plant_config.sensors.side,
+        sc.log_header(),
+        Some(event_ticks),
+    )
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

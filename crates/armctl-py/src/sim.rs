@@ -4,7 +4,9 @@ use crate::arm::Arm;
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use armctl::arm::Payload;
-use armctl::sim::{Plant as CorePlant, PlantConfig, PlantSnapshot as CoreSnapshot, SensorSide, SimError, WaterTank};
+use armctl::sim::{
+    Plant as CorePlant, PlantConfig, PlantSnapshot as CoreSnapshot, SensorSide, SimError, WaterTank,
+};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -26,14 +28,25 @@ fn inertia_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 6]> {
 /// A payload `(mass kg, com (3,) m, inertia)`.
 pub(crate) fn payload_tuple(obj: &Bound<'_, PyAny>) -> PyResult<Payload> {
     let py = obj.py();
-    let bad = || Domain::Model.setting(py, "payload", None, "payload must be (mass kg, (cx, cy, cz) m, inertia kg·m²)");
+    let bad = || {
+        Domain::Model.setting(
+            py,
+            "payload",
+            None,
+            "payload must be (mass kg, (cx, cy, cz) m, inertia kg·m²)",
+        )
+    };
     let n = obj.len().map_err(|_| bad())?;
     if !(n == 2 || n == 3) {
         return Err(bad());
     }
     let mass: f64 = obj.get_item(0)?.extract().map_err(|_| bad())?;
     let com = convert::fixed::<3>(&obj.get_item(1)?, "payload com", Domain::Model)?;
-    let inertia = if n == 3 { inertia_from(Some(&obj.get_item(2)?))? } else { [0.0; 6] };
+    let inertia = if n == 3 {
+        inertia_from(Some(&obj.get_item(2)?))?
+    } else {
+        [0.0; 6]
+    };
     Ok(Payload::from_components(mass, com, inertia))
 }
 
@@ -112,7 +125,15 @@ impl Plant {
         end_stop_damping_ratio: f64,
     ) -> PyResult<Self> {
         let mut model = arm.model.clone();
-        let mut cfg = PlantConfig { dt, substeps, backlash_substeps, end_stops, end_stop_frequency, end_stop_damping_ratio, ..PlantConfig::default() };
+        let mut cfg = PlantConfig {
+            dt,
+            substeps,
+            backlash_substeps,
+            end_stops,
+            end_stop_frequency,
+            end_stop_damping_ratio,
+            ..PlantConfig::default()
+        };
         cfg.sensors.velocity_noise = velocity_noise;
         cfg.sensors.velocity_noise_floor = noise_floor;
         cfg.sensors.encoder_counts = encoder_counts;
@@ -120,15 +141,27 @@ impl Plant {
         cfg.sensors.side = match sensor_side {
             "motor" => SensorSide::Motor,
             "link" => SensorSide::Link,
-            other => return Err(Domain::Sim.setting(py, "sensor_side", None, format!("sensor_side must be \"motor\" or \"link\", not {other:?}"))),
+            other => {
+                return Err(Domain::Sim.setting(
+                    py,
+                    "sensor_side",
+                    None,
+                    format!("sensor_side must be \"motor\" or \"link\", not {other:?}"),
+                ))
+            }
         };
         if let Some(b) = backlash.filter(|b| !b.is_none()) {
             if let Ok(on) = b.extract::<bool>() {
                 cfg.backlash = on;
             } else {
-                let gap: f64 = b
-                    .extract()
-                    .map_err(|_| Domain::Sim.setting(py, "backlash", None, "backlash must be True, False or a total play in rad"))?;
+                let gap: f64 = b.extract().map_err(|_| {
+                    Domain::Sim.setting(
+                        py,
+                        "backlash",
+                        None,
+                        "backlash must be True, False or a total play in rad",
+                    )
+                })?;
                 guard(|| model.set_backlash(gap).map_err(|e| errors::model(py, e)))?;
             }
         }
@@ -151,7 +184,8 @@ impl Plant {
             let n = inner.dof();
             let mut q = [0.0; MAX_DOF];
             q[..n].copy_from_slice(&inner.state().q[..n]);
-            let q = match convert::optional_vector(q0.as_ref(), "q0", Expect::Arm(n), Domain::Sim)? {
+            let q = match convert::optional_vector(q0.as_ref(), "q0", Expect::Arm(n), Domain::Sim)?
+            {
                 Some(v) => *v.as_array(),
                 None => q,
             };
@@ -159,13 +193,22 @@ impl Plant {
             // first step (the core's reset allows it, for the end stops' own tests)
             for (i, j) in inner.model().joints().iter().enumerate() {
                 if !(q[i] >= j.min_position && q[i] <= j.max_position) {
-                    return Err(Domain::Sim.setting(py, "q0", Some(i), format!("joint {i}: q0 = {} lies outside the joint's range [{}, {}]", q[i], j.min_position, j.max_position)));
+                    return Err(Domain::Sim.setting(
+                        py,
+                        "q0",
+                        Some(i),
+                        format!(
+                            "joint {i}: q0 = {} lies outside the joint's range [{}, {}]",
+                            q[i], j.min_position, j.max_position
+                        ),
+                    ));
                 }
             }
-            let qd = match convert::optional_vector(qd0.as_ref(), "qd0", Expect::Arm(n), Domain::Sim)? {
-                Some(v) => *v.as_array(),
-                None => [0.0; MAX_DOF],
-            };
+            let qd =
+                match convert::optional_vector(qd0.as_ref(), "qd0", Expect::Arm(n), Domain::Sim)? {
+                    Some(v) => *v.as_array(),
+                    None => [0.0; MAX_DOF],
+                };
             guard(|| inner.reset(&q[..n], &qd[..n]).map_err(|e| err(py, e)))?;
         }
         Ok(Self { inner })
@@ -183,11 +226,25 @@ impl Plant {
     /// `(time, q, qd)` where `time` (s) is when the reading was taken (earlier than `t` by
     /// `delay_ticks` periods).
     #[pyo3(signature = (with_time=false))]
-    fn measure<'py>(&self, py: Python<'py>, with_time: bool) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+    fn measure<'py>(
+        &self,
+        py: Python<'py>,
+        with_time: bool,
+    ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
         let m = self.inner.measure();
-        let (q, qd) = (PyArray1::from_slice(py, &m.position), PyArray1::from_slice(py, &m.velocity));
+        let (q, qd) = (
+            PyArray1::from_slice(py, &m.position),
+            PyArray1::from_slice(py, &m.velocity),
+        );
         if with_time {
-            pyo3::types::PyTuple::new(py, [m.time.into_pyobject(py)?.into_any(), q.into_any(), qd.into_any()])
+            pyo3::types::PyTuple::new(
+                py,
+                [
+                    m.time.into_pyobject(py)?.into_any(),
+                    q.into_any(),
+                    qd.into_any(),
+                ],
+            )
         } else {
             pyo3::types::PyTuple::new(py, [q.into_any(), qd.into_any()])
         }
@@ -208,11 +265,17 @@ impl Plant {
         d.set_item("qd", PyArray1::from_slice(py, &s.qd[..n]))?;
         d.set_item("motor_q", PyArray1::from_slice(py, &s.motor_q[..n]))?;
         d.set_item("motor_qd", PyArray1::from_slice(py, &s.motor_qd[..n]))?;
-        d.set_item("drive_torque", PyArray1::from_slice(py, &s.drive_torque[..n]))?;
+        d.set_item(
+            "drive_torque",
+            PyArray1::from_slice(py, &s.drive_torque[..n]),
+        )?;
         d.set_item("current", PyArray1::from_slice(py, &s.current[..n]))?;
         d.set_item("gear_torque", PyArray1::from_slice(py, &s.gear_torque[..n]))?;
         d.set_item("stop_torque", PyArray1::from_slice(py, &s.stop_torque[..n]))?;
-        d.set_item("brake_engaged", PyArray1::from_slice(py, &s.brake_engaged[..n]))?;
+        d.set_item(
+            "brake_engaged",
+            PyArray1::from_slice(py, &s.brake_engaged[..n]),
+        )?;
         d.set_item("stuck", PyArray1::from_slice(py, &s.stuck[..n]))?;
         crate::results::record(py, "PlantState", d)
     }
@@ -232,10 +295,17 @@ impl Plant {
     /// Put the arm at `q` (rad) with velocities `qd` (rad/s, default zero); time restarts at 0.
     /// Raises `SimError` naming the joint.
     #[pyo3(signature = (q, qd=None))]
-    fn reset(&mut self, py: Python<'_>, q: &Bound<'_, PyAny>, qd: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+    fn reset(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let n = self.inner.dof();
         let q = convert::vector(q, "q", Expect::Arm(n), Domain::Sim)?;
-        let qd = convert::optional_vector(qd.as_ref(), "qd", Expect::Arm(n), Domain::Sim)?.map(|v| *v.as_array()).unwrap_or([0.0; MAX_DOF]);
+        let qd = convert::optional_vector(qd.as_ref(), "qd", Expect::Arm(n), Domain::Sim)?
+            .map(|v| *v.as_array())
+            .unwrap_or([0.0; MAX_DOF]);
         guard(|| self.inner.reset(&q, &qd[..n]).map_err(|e| err(py, e)))
     }
 
@@ -243,13 +313,23 @@ impl Plant {
     /// `inertia` about it, six components `(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)` or a symmetric 3×3
     /// matrix (kg·m²), flange frame. Raises `ModelError`.
     #[pyo3(signature = (mass, com=None, inertia=None))]
-    fn set_payload(&mut self, py: Python<'_>, mass: f64, com: Option<Bound<'_, PyAny>>, inertia: Option<Bound<'_, PyAny>>) -> PyResult<()> {
+    fn set_payload(
+        &mut self,
+        py: Python<'_>,
+        mass: f64,
+        com: Option<Bound<'_, PyAny>>,
+        inertia: Option<Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         let com = match com.filter(|c| !c.is_none()) {
             Some(c) => convert::fixed::<3>(&c, "com", Domain::Model)?,
             None => [0.0; 3],
         };
         let i = inertia_from(inertia.as_ref())?;
-        guard(|| self.inner.set_payload(Payload::from_components(mass, com, i)).map_err(|e| err(py, e)))
+        guard(|| {
+            self.inner
+                .set_payload(Payload::from_components(mass, com, i))
+                .map_err(|e| err(py, e))
+        })
     }
 
     /// Let go of the load.
@@ -311,8 +391,14 @@ impl Plant {
             let dr = &j.drive;
             d.set_item("armature", dr.armature())?;
             d.set_item("viscous", dr.viscous_link())?;
-            d.set_item("coulomb", vec(&[dr.coulomb_link(true), dr.coulomb_link(false)]))?;
-            d.set_item("stiction", vec(&[dr.stiction_link(true), dr.stiction_link(false)]))?;
+            d.set_item(
+                "coulomb",
+                vec(&[dr.coulomb_link(true), dr.coulomb_link(false)]),
+            )?;
+            d.set_item(
+                "stiction",
+                vec(&[dr.stiction_link(true), dr.stiction_link(false)]),
+            )?;
             d.set_item("max_torque", dr.max_torque())?;
             d.set_item("no_load_speed", dr.no_load_speed)?;
             d.set_item("brake_torque", dr.brake_torque)?;
@@ -325,7 +411,10 @@ impl Plant {
         let q = m.flange().rotation;
         out.set_item("flange_pos", vec(&[t.x, t.y, t.z]))?;
         out.set_item("flange_quat", vec(&[q.w, q.i, q.j, q.k]))?;
-        out.set_item("gravity", vec(&[m.gravity().x, m.gravity().y, m.gravity().z]))?;
+        out.set_item(
+            "gravity",
+            vec(&[m.gravity().x, m.gravity().y, m.gravity().z]),
+        )?;
         let p = PyDict::new(py);
         let load = m.payload();
         p.set_item("mass", load.mass)?;
@@ -338,7 +427,9 @@ impl Plant {
     /// Everything that changes as the plant runs (true state, brakes, stuck flags, sensor delay
     /// history, noise generator, payload, tank), to put back with `restore`.
     fn snapshot(&self) -> PlantSnapshot {
-        PlantSnapshot { inner: self.inner.snapshot() }
+        PlantSnapshot {
+            inner: self.inner.snapshot(),
+        }
     }
 
     /// Put the plant back exactly as it was at `snapshot`: the run that follows repeats, bit
@@ -383,7 +474,10 @@ impl PlantSnapshot {
 
     /// `PlantSnapshot(t=0.25)`: the simulated time it was taken at (s).
     fn __repr__(&self, py: Python<'_>) -> String {
-        format!("PlantSnapshot(t={})", convert::py_repr(py, self.inner.state().time))
+        format!(
+            "PlantSnapshot(t={})",
+            convert::py_repr(py, self.inner.state().time)
+        )
     }
 }
 
@@ -404,8 +498,17 @@ fn tank_from(t: &Bound<'_, PyAny>) -> PyResult<WaterTank> {
     let min = convert::fixed::<3>(&t.get_item(0)?, "tank min", Domain::Sim)?;
     let max = convert::fixed::<3>(&t.get_item(1)?, "tank max", Domain::Sim)?;
     let linear_drag: f64 = t.get_item(2)?.extract().map_err(|_| bad())?;
-    let quadratic_drag: f64 = if n == 4 { t.get_item(3)?.extract().map_err(|_| bad())? } else { 0.0 };
-    Ok(WaterTank { min, max, linear_drag, quadratic_drag })
+    let quadratic_drag: f64 = if n == 4 {
+        t.get_item(3)?.extract().map_err(|_| bad())?
+    } else {
+        0.0
+    };
+    Ok(WaterTank {
+        min,
+        max,
+        linear_drag,
+        quadratic_drag,
+    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -8,7 +8,10 @@
 //! depend on which process or machine ran it.
 
 use crate::errors::{self, catch, Domain};
-use armctl::experiment::compare::{benchmark_arm, csv_line, grid_points, run_point, standard_move_sets, Contender, GridPoint, Medium, Row, CSV_HEADER};
+use armctl::experiment::compare::{
+    benchmark_arm, csv_line, grid_points, run_point, standard_move_sets, Contender, GridPoint,
+    Medium, Row, CSV_HEADER,
+};
 use armctl::experiment::{ExperimentError, Move};
 use pyo3::create_exception;
 use pyo3::prelude::*;
@@ -41,7 +44,13 @@ fn experiment_err(py: Python<'_>, e: ExperimentError) -> PyErr {
 }
 
 fn arm(py: Python<'_>, name: &str) -> PyResult<armctl::arm::ArmModel> {
-    benchmark_arm(name).ok_or_else(|| bad(py, "arm", format!("arm: unknown arm {name:?}: vicarm, puma560 or stanford")))
+    benchmark_arm(name).ok_or_else(|| {
+        bad(
+            py,
+            "arm",
+            format!("arm: unknown arm {name:?}: vicarm, puma560 or stanford"),
+        )
+    })
 }
 
 fn contenders(py: Python<'_>, codes: &[String]) -> PyResult<Vec<Contender>> {
@@ -57,18 +66,37 @@ fn contenders(py: Python<'_>, codes: &[String]) -> PyResult<Vec<Contender>> {
 }
 
 fn medium(py: Python<'_>, name: &str) -> PyResult<Medium> {
-    Medium::from_name(name).ok_or_else(|| bad(py, "media", format!("media: unknown medium {name:?}: give air and/or water")))
+    Medium::from_name(name).ok_or_else(|| {
+        bad(
+            py,
+            "media",
+            format!("media: unknown medium {name:?}: give air and/or water"),
+        )
+    })
 }
 
 fn finite_non_negative(py: Python<'_>, setting: &str, what: &str, xs: &[f64]) -> PyResult<()> {
     match xs.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-        Some(x) => Err(bad(py, setting, format!("{setting}: {what} {x} must be finite and non-negative"))),
+        Some(x) => Err(bad(
+            py,
+            setting,
+            format!("{setting}: {what} {x} must be finite and non-negative"),
+        )),
         None => Ok(()),
     }
 }
 
 type MoveSpec = (Vec<f64>, Option<Vec<f64>>);
-type Point = (String, Vec<f64>, Vec<Vec<MoveSpec>>, usize, f64, String, f64, Vec<String>);
+type Point = (
+    String,
+    Vec<f64>,
+    Vec<Vec<MoveSpec>>,
+    usize,
+    f64,
+    String,
+    f64,
+    Vec<String>,
+);
 
 /// Check a grid and list its points in the canonical order (set, medium, noise, payload): each
 /// `(arm, start, move_sets, set, lambda, medium, noise, controllers)`, the arguments of
@@ -76,31 +104,86 @@ type Point = (String, Vec<f64>, Vec<Vec<MoveSpec>>, usize, f64, String, f64, Vec
 #[pyfunction]
 #[pyo3(signature = (arm, start, sets, payloads, media, noise, controllers, seed))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_plan(py: Python<'_>, arm: String, start: Vec<f64>, sets: Vec<usize>, payloads: Vec<f64>, media: Vec<String>, noise: Vec<f64>, controllers: Vec<String>, seed: u64) -> PyResult<Vec<Point>> {
+fn sweep_plan(
+    py: Python<'_>,
+    arm: String,
+    start: Vec<f64>,
+    sets: Vec<usize>,
+    payloads: Vec<f64>,
+    media: Vec<String>,
+    noise: Vec<f64>,
+    controllers: Vec<String>,
+    seed: u64,
+) -> PyResult<Vec<Point>> {
     let model = self::arm(py, &arm)?;
     if start.len() != model.dof() {
-        return Err(bad(py, "start", format!("start: {} entries, the arm has {} joints", start.len(), model.dof())));
+        return Err(bad(
+            py,
+            "start",
+            format!(
+                "start: {} entries, the arm has {} joints",
+                start.len(),
+                model.dof()
+            ),
+        ));
     }
     if let Some(x) = start.iter().find(|x| !x.is_finite()) {
         return Err(bad(py, "start", format!("start: {x} rad is not finite")));
     }
     if let Some(n) = sets.iter().find(|n| **n == 0) {
-        return Err(bad(py, "sets", format!("sets: {n} moves per set: give at least one")));
+        return Err(bad(
+            py,
+            "sets",
+            format!("sets: {n} moves per set: give at least one"),
+        ));
     }
     finite_non_negative(py, "payloads", "payload λ =", &payloads)?;
     finite_non_negative(py, "noise", "noise", &noise)?;
-    let media: Vec<Medium> = media.iter().map(|m| medium(py, m)).collect::<PyResult<_>>()?;
+    let media: Vec<Medium> = media
+        .iter()
+        .map(|m| medium(py, m))
+        .collect::<PyResult<_>>()?;
     let _ = contenders(py, &controllers)?;
-    for (setting, empty) in [("sets", sets.is_empty()), ("payloads", payloads.is_empty()), ("media", media.is_empty()), ("noise", noise.is_empty()), ("controllers", controllers.is_empty())] {
+    for (setting, empty) in [
+        ("sets", sets.is_empty()),
+        ("payloads", payloads.is_empty()),
+        ("media", media.is_empty()),
+        ("noise", noise.is_empty()),
+        ("controllers", controllers.is_empty()),
+    ] {
         if empty {
-            return Err(bad(py, setting, format!("{setting}: empty: give at least one")));
+            return Err(bad(
+                py,
+                setting,
+                format!("{setting}: empty: give at least one"),
+            ));
         }
     }
-    let drawn = py.detach(|| catch(|| standard_move_sets(&model, &start, &sets, seed)))?.map_err(|e| experiment_err(py, e))?;
-    let spec: Vec<Vec<MoveSpec>> = drawn.iter().map(|set| set.iter().map(|m| (m.position.clone(), m.velocity.clone())).collect()).collect();
+    let drawn = py
+        .detach(|| catch(|| standard_move_sets(&model, &start, &sets, seed)))?
+        .map_err(|e| experiment_err(py, e))?;
+    let spec: Vec<Vec<MoveSpec>> = drawn
+        .iter()
+        .map(|set| {
+            set.iter()
+                .map(|m| (m.position.clone(), m.velocity.clone()))
+                .collect()
+        })
+        .collect();
     Ok(grid_points(drawn.len(), &payloads, &media, &noise)
         .into_iter()
-        .map(|p| (arm.clone(), start.clone(), spec.clone(), p.set, p.lambda, p.medium.name().to_string(), p.noise, controllers.clone()))
+        .map(|p| {
+            (
+                arm.clone(),
+                start.clone(),
+                spec.clone(),
+                p.set,
+                p.lambda,
+                p.medium.name().to_string(),
+                p.noise,
+                controllers.clone(),
+            )
+        })
         .collect())
 }
 
@@ -137,13 +220,41 @@ fn row<'py>(py: Python<'py>, r: &Row) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 #[pyo3(signature = (arm, start, move_sets, set, lam, medium, noise, controllers))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_point<'py>(py: Python<'py>, arm: String, start: Vec<f64>, move_sets: Vec<Vec<MoveSpec>>, set: usize, lam: f64, medium: String, noise: f64, controllers: Vec<String>) -> PyResult<(Bound<'py, PyList>, Vec<String>, Option<String>)> {
+fn sweep_point<'py>(
+    py: Python<'py>,
+    arm: String,
+    start: Vec<f64>,
+    move_sets: Vec<Vec<MoveSpec>>,
+    set: usize,
+    lam: f64,
+    medium: String,
+    noise: f64,
+    controllers: Vec<String>,
+) -> PyResult<(Bound<'py, PyList>, Vec<String>, Option<String>)> {
     let model = self::arm(py, &arm)?;
     let medium = self::medium(py, &medium)?;
     let contenders = self::contenders(py, &controllers)?;
-    let sets: Vec<Vec<Move>> = move_sets.into_iter().map(|s| s.into_iter().map(|(position, velocity)| Move { at: 0.0, position, velocity }).collect()).collect();
-    let point = GridPoint { set, lambda: lam, medium, noise };
-    let result = py.detach(|| catch(|| run_point(&model, &start, &sets, point, &contenders)))?.map_err(|e| experiment_err(py, e))?;
+    let sets: Vec<Vec<Move>> = move_sets
+        .into_iter()
+        .map(|s| {
+            s.into_iter()
+                .map(|(position, velocity)| Move {
+                    at: 0.0,
+                    position,
+                    velocity,
+                })
+                .collect()
+        })
+        .collect();
+    let point = GridPoint {
+        set,
+        lambda: lam,
+        medium,
+        noise,
+    };
+    let result = py
+        .detach(|| catch(|| run_point(&model, &start, &sets, point, &contenders)))?
+        .map_err(|e| experiment_err(py, e))?;
     let list = PyList::empty(py);
     match result {
         Ok(rows) => {

@@ -8,7 +8,11 @@ use crate::errors::{self, guard, Domain};
 use crate::plan::PyTrajectory;
 use crate::plan_jerk::{Four, PyJerkTrajectory};
 pub(crate) use armctl::plan::WaypointOptions;
-use armctl::plan::{self as core_plan, DynJerkProblem, DynProblem, JerkState, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointProblem, WaypointTrajectory};
+use armctl::plan::{
+    self as core_plan, DynJerkProblem, DynProblem, JerkState, JerkWaypointProblem,
+    JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointProblem,
+    WaypointTrajectory,
+};
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -22,7 +26,11 @@ fn plan_error(py: Python<'_>, e: PlanError) -> PyErr {
     let setting = match e {
         PlanError::WaypointLength { quantity, .. }
         | PlanError::WaypointNotFinite { quantity, .. }
-        | PlanError::WaypointOutOfRange { quantity, .. } => Some(if quantity == "velocity" { "waypoint_velocities" } else { "waypoints" }),
+        | PlanError::WaypointOutOfRange { quantity, .. } => Some(if quantity == "velocity" {
+            "waypoint_velocities"
+        } else {
+            "waypoints"
+        }),
         PlanError::TooManyWaypoints { .. } => Some("waypoints"),
         _ => None,
     };
@@ -71,7 +79,9 @@ impl PyWaypointTrajectory {
     /// The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`.
     #[getter]
     fn waypoint_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_velocity(w))
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| {
+            self.inner.waypoint_velocity(w)
+        })
     }
     /// Planner calls the choice of the pass-through velocities made (a count, dimensionless).
     #[getter]
@@ -85,9 +95,17 @@ impl PyWaypointTrajectory {
         &self,
         py: Python<'py>,
         t: f64,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
         let (p, v, a) = self.states(py, &[t])?;
-        Ok((PyArray1::from_slice(py, &p), PyArray1::from_slice(py, &v), PyArray1::from_slice(py, &a)))
+        Ok((
+            PyArray1::from_slice(py, &p),
+            PyArray1::from_slice(py, &v),
+            PyArray1::from_slice(py, &a),
+        ))
     }
     /// States at the times `ts` (s; any 1-D sequence or array): `(P rad, V rad/s, A rad/s²)`,
     /// float arrays of shape `(len(ts), dof)`. A NaN time raises `PlanError`.
@@ -95,11 +113,19 @@ impl PyWaypointTrajectory {
         &self,
         py: Python<'py>,
         ts: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>)> {
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
         let ts = convert::values(ts, "ts", Domain::Plan)?;
         let (p, v, a) = self.states(py, &ts)?;
         let (m, n) = (ts.len(), self.inner.dof());
-        Ok((convert::array2(py, p, m, n)?, convert::array2(py, v, m, n)?, convert::array2(py, a, m, n)?))
+        Ok((
+            convert::array2(py, p, m, n)?,
+            convert::array2(py, v, m, n)?,
+            convert::array2(py, a, m, n)?,
+        ))
     }
     /// Duration, joints and waypoints.
     fn __repr__(&self) -> String {
@@ -115,11 +141,22 @@ impl PyWaypointTrajectory {
 impl PyWaypointTrajectory {
     fn states(&self, py: Python<'_>, ts: &[f64]) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>)> {
         let n = self.inner.dof();
-        let (mut p, mut v, mut a) = (Vec::with_capacity(ts.len() * n), Vec::with_capacity(ts.len() * n), Vec::with_capacity(ts.len() * n));
+        let (mut p, mut v, mut a) = (
+            Vec::with_capacity(ts.len() * n),
+            Vec::with_capacity(ts.len() * n),
+            Vec::with_capacity(ts.len() * n),
+        );
         let mut s = [core_plan::JointState::default(); MAX_DOF];
         for &t in ts {
             if t.is_nan() {
-                return Err(errors::plan(py, PlanError::NotFinite { joint: 0, quantity: "time", value: t }));
+                return Err(errors::plan(
+                    py,
+                    PlanError::NotFinite {
+                        joint: 0,
+                        quantity: "time",
+                        value: t,
+                    },
+                ));
             }
             self.inner.at_into(t, &mut s);
             for j in &s[..n] {
@@ -134,7 +171,12 @@ impl PyWaypointTrajectory {
 
 /// One row of `dof` values per waypoint (`row(w)`, rad/s or rad/s²) as a `(waypoints, dof)`
 /// array.
-fn per_waypoint<'py, 'a>(py: Python<'py>, k: usize, n: usize, row: impl Fn(usize) -> Option<&'a [f64]>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn per_waypoint<'py, 'a>(
+    py: Python<'py>,
+    k: usize,
+    n: usize,
+    row: impl Fn(usize) -> Option<&'a [f64]>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let mut v = Vec::with_capacity(k * n);
     for w in 0..k {
         v.extend_from_slice(row(w).unwrap_or(&[]));
@@ -167,7 +209,12 @@ impl PyJerkWaypointTrajectory {
     /// clock from 0.
     #[getter]
     fn sections(&self) -> Vec<(f64, PyJerkTrajectory)> {
-        self.inner.section_start_times().iter().zip(self.inner.sections()).map(|(&t, s)| (t, PyJerkTrajectory::new(*s, Synchronization::Exact))).collect()
+        self.inner
+            .section_start_times()
+            .iter()
+            .zip(self.inner.sections())
+            .map(|(&t, s)| (t, PyJerkTrajectory::new(*s, Synchronization::Exact)))
+            .collect()
     }
     /// When each waypoint is passed, s: one entry per waypoint.
     #[getter]
@@ -177,12 +224,16 @@ impl PyJerkWaypointTrajectory {
     /// The velocities each waypoint is passed with (given or chosen), rad/s: `(waypoints, dof)`.
     #[getter]
     fn waypoint_velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_velocity(w))
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| {
+            self.inner.waypoint_velocity(w)
+        })
     }
     /// The accelerations each waypoint is passed with (chosen), rad/s²: `(waypoints, dof)`.
     #[getter]
     fn waypoint_accelerations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| self.inner.waypoint_acceleration(w))
+        per_waypoint(py, self.inner.waypoint_count(), self.inner.dof(), |w| {
+            self.inner.waypoint_acceleration(w)
+        })
     }
     /// Planner calls the choice of the pass-through states made (a count, dimensionless).
     #[getter]
@@ -193,31 +244,66 @@ impl PyJerkWaypointTrajectory {
     /// rad/s², jerk rad/s³)`, float arrays of `dof` entries. A NaN time raises `PlanError`.
     fn at_time<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Four<'py, PyArray1<f64>>> {
         let (p, v, a, j) = self.states(py, &[t])?;
-        Ok((PyArray1::from_slice(py, &p), PyArray1::from_slice(py, &v), PyArray1::from_slice(py, &a), PyArray1::from_slice(py, &j)))
+        Ok((
+            PyArray1::from_slice(py, &p),
+            PyArray1::from_slice(py, &v),
+            PyArray1::from_slice(py, &a),
+            PyArray1::from_slice(py, &j),
+        ))
     }
     /// States at the times `ts` (s): `(P rad, V rad/s, A rad/s², J rad/s³)`, arrays of shape
     /// `(len(ts), dof)`. A NaN time raises `PlanError`.
-    fn sample<'py>(&self, py: Python<'py>, ts: &Bound<'py, PyAny>) -> PyResult<Four<'py, PyArray2<f64>>> {
+    fn sample<'py>(
+        &self,
+        py: Python<'py>,
+        ts: &Bound<'py, PyAny>,
+    ) -> PyResult<Four<'py, PyArray2<f64>>> {
         let ts = convert::values(ts, "ts", Domain::Plan)?;
         let (p, v, a, j) = self.states(py, &ts)?;
         let (m, n) = (ts.len(), self.inner.dof());
-        Ok((convert::array2(py, p, m, n)?, convert::array2(py, v, m, n)?, convert::array2(py, a, m, n)?, convert::array2(py, j, m, n)?))
+        Ok((
+            convert::array2(py, p, m, n)?,
+            convert::array2(py, v, m, n)?,
+            convert::array2(py, a, m, n)?,
+            convert::array2(py, j, m, n)?,
+        ))
     }
     /// Duration, joints and waypoints.
     fn __repr__(&self) -> String {
-        format!("<JerkWaypointTrajectory dof={} waypoints={} duration={} s>", self.inner.dof(), self.inner.waypoint_count(), self.inner.duration())
+        format!(
+            "<JerkWaypointTrajectory dof={} waypoints={} duration={} s>",
+            self.inner.dof(),
+            self.inner.waypoint_count(),
+            self.inner.duration()
+        )
     }
 }
 
 impl PyJerkWaypointTrajectory {
-    fn states(&self, py: Python<'_>, ts: &[f64]) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    fn states(
+        &self,
+        py: Python<'_>,
+        ts: &[f64],
+    ) -> PyResult<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> {
         let n = self.inner.dof();
         let cap = ts.len() * n;
-        let (mut p, mut v, mut a, mut j) = (Vec::with_capacity(cap), Vec::with_capacity(cap), Vec::with_capacity(cap), Vec::with_capacity(cap));
+        let (mut p, mut v, mut a, mut j) = (
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+            Vec::with_capacity(cap),
+        );
         let mut s = [JerkState::default(); MAX_DOF];
         for &t in ts {
             if t.is_nan() {
-                return Err(errors::plan(py, PlanError::NotFinite { joint: 0, quantity: "time", value: t }));
+                return Err(errors::plan(
+                    py,
+                    PlanError::NotFinite {
+                        joint: 0,
+                        quantity: "time",
+                        value: t,
+                    },
+                ));
             }
             self.inner.at_into(t, &mut s);
             for x in &s[..n] {
@@ -291,27 +377,43 @@ fn plan_waypoints(
     pr.position = *p.as_array();
     pr.target_position = *convert::vector(target_position, "target_position", like, d)?.as_array();
     pr.max_velocity = *convert::vector(max_velocity, "max_velocity", like, d)?.as_array();
-    pr.max_acceleration = *convert::vector(max_acceleration, "max_acceleration", like, d)?.as_array();
+    pr.max_acceleration =
+        *convert::vector(max_acceleration, "max_acceleration", like, d)?.as_array();
     if let Some(v) = convert::optional_vector(velocity, "velocity", like, d)? {
         pr.velocity = *v.as_array();
     }
     if let Some(v) = convert::optional_vector(target_velocity, "target_velocity", like, d)? {
         pr.target_velocity = *v.as_array();
     }
-    pr.min_velocity = convert::optional_vector(min_velocity, "min_velocity", like, d)?.map(|v| *v.as_array());
-    pr.min_acceleration = convert::optional_vector(min_acceleration, "min_acceleration", like, d)?.map(|v| *v.as_array());
+    pr.min_velocity =
+        convert::optional_vector(min_velocity, "min_velocity", like, d)?.map(|v| *v.as_array());
+    pr.min_acceleration = convert::optional_vector(min_acceleration, "min_acceleration", like, d)?
+        .map(|v| *v.as_array());
     if let Some(lim) = position_limits.filter(|l| !l.is_none()) {
         let (m, rows) = convert::matrix(lim, "position_limits", None, 2, d)?;
         if rows != n {
-            return Err(d.err(py, Some(rows.min(n)), format!("position_limits has {rows} joints, position has {n}")));
+            return Err(d.err(
+                py,
+                Some(rows.min(n)),
+                format!("position_limits has {rows} joints, position has {n}"),
+            ));
         }
         for i in 0..n {
             pr.min_position[i] = m[2 * i];
             pr.max_position[i] = m[2 * i + 1];
         }
     }
-    let options = WaypointOptions { shape: crate::plan::parse_shape(py, shape, d)?, sweeps, ..Default::default() };
-    let third = crate::plan_jerk::ThirdOrder { acceleration, target_acceleration, max_jerk, phase: false };
+    let options = WaypointOptions {
+        shape: crate::plan::parse_shape(py, shape, d)?,
+        sweeps,
+        ..Default::default()
+    };
+    let third = crate::plan_jerk::ThirdOrder {
+        acceleration,
+        target_acceleration,
+        max_jerk,
+        phase: false,
+    };
     through(py, &pr, waypoints, waypoint_velocities, options, &third)
 }
 
@@ -330,7 +432,14 @@ pub(crate) fn through(
     let pr = *pr;
     let items: Vec<Bound<'_, PyAny>> = waypoints.try_iter()?.collect::<PyResult<_>>()?;
     if items.len() > core_plan::MAX_WAYPOINTS {
-        return Err(plan_error(py, PlanError::TooManyWaypoints { joint: 0, got: items.len(), max: core_plan::MAX_WAYPOINTS }));
+        return Err(plan_error(
+            py,
+            PlanError::TooManyWaypoints {
+                joint: 0,
+                got: items.len(),
+                max: core_plan::MAX_WAYPOINTS,
+            },
+        ));
     }
     let vels: Option<Vec<Bound<'_, PyAny>>> = match waypoint_velocities.filter(|v| !v.is_none()) {
         Some(v) => Some(v.try_iter()?.collect::<PyResult<_>>()?),
@@ -338,7 +447,16 @@ pub(crate) fn through(
     };
     if let Some(v) = &vels {
         if v.len() != items.len() {
-            return Err(d.setting(py, "waypoint_velocities", None, format!("waypoint_velocities has {} entries for {} waypoints", v.len(), items.len())));
+            return Err(d.setting(
+                py,
+                "waypoint_velocities",
+                None,
+                format!(
+                    "waypoint_velocities has {} entries for {} waypoints",
+                    v.len(),
+                    items.len()
+                ),
+            ));
         }
     }
     let mut wps = Vec::with_capacity(items.len());
@@ -354,9 +472,15 @@ pub(crate) fn through(
         crate::plan_jerk::refuse_accelerations(py, third, n)?;
         return guard(|| {
             let mut out = Box::<WaypointTrajectory>::default();
-            let problem = WaypointProblem { problem: pr, waypoints: &wps };
-            core_plan::plan_waypoints(&problem, &options, &mut out).map_err(|e| plan_error(py, e))?;
-            Ok(PlannedWaypoints::Second(PyWaypointTrajectory { inner: out }))
+            let problem = WaypointProblem {
+                problem: pr,
+                waypoints: &wps,
+            };
+            core_plan::plan_waypoints(&problem, &options, &mut out)
+                .map_err(|e| plan_error(py, e))?;
+            Ok(PlannedWaypoints::Second(PyWaypointTrajectory {
+                inner: out,
+            }))
         });
     }
     if options.shape != WaypointOptions::default().shape {
@@ -365,9 +489,15 @@ pub(crate) fn through(
     let jp: DynJerkProblem = crate::plan_jerk::problem(&pr, third)?;
     guard(|| {
         let mut out = Box::<JerkWaypointTrajectory>::default();
-        let problem = JerkWaypointProblem { problem: jp, waypoints: &wps };
-        core_plan::plan_waypoints_jerk(&problem, &options, &mut out).map_err(|e| plan_error(py, e))?;
-        Ok(PlannedWaypoints::Third(PyJerkWaypointTrajectory { inner: out }))
+        let problem = JerkWaypointProblem {
+            problem: jp,
+            waypoints: &wps,
+        };
+        core_plan::plan_waypoints_jerk(&problem, &options, &mut out)
+            .map_err(|e| plan_error(py, e))?;
+        Ok(PlannedWaypoints::Third(PyJerkWaypointTrajectory {
+            inner: out,
+        }))
     })
 }
 

@@ -1,9 +1,10 @@
 """The arm in Foxglove's 3-D panel: every `run.mcap` (`Log.write_mcap`, `run_scenario`, `armctl
 run`) carries the arm's URDF (the attachment `robot_description.urdf` and one
-`/robot_description` message) and its link poses on `/tf` (`foxglove.FrameTransforms`, every
-10th tick), read here with the `mcap` package as Foxglove reads them: the frames form one tree
-whose links are the URDF's, and composed from the root to the flange they are `Arm.fk` at the
-tick's true link positions. Each test names the wrong code it would catch."""
+`/robot_description` message) — the user's own file for an arm read from one, a generated one
+for the built-in arms — and its link poses on `/tf` (`foxglove.FrameTransforms`, every 10th
+tick), read here with the `mcap` package as Foxglove reads them: the frames form one tree whose
+links are the URDF's, and composed from the root to each link they are `Arm.fk` at the tick's
+true link positions. Each test names the wrong code it would catch."""
 
 import json
 import xml.etree.ElementTree as ET
@@ -71,8 +72,63 @@ def pose_in_root(frames, root, frame):
     return out
 
 
+def link_pose(arm, q, link):
+    """The pose of `link` at `q`: one of the arm's frames (a URDF's links), or a link of the
+    generated description (`base` the base, `link_j` joint j's moving frame)."""
+    if link in arm.frames:
+        return arm.fk(q, frame=link)
+    if link == "base":
+        return np.eye(4)
+    if link.startswith("link_"):
+        return arm.link_poses(q)[int(link[5:])]
+    return arm.fk(q) if link == "flange" else None
+
+
+def check_poses(tf, arm, log, links, root_name="world"):
+    """The /tf messages against the run: catches another decimation, a log time or timestamp
+    other than the tick's, the transforms composed child-first, a quaternion read w-first, and
+    the measured positions used where the true ones are logged. Each link's pose composed from
+    the root is `Arm.fk` at the tick's true positions (`"flange"` the flange)."""
+    n = len(log)
+    assert [s for _, s, _ in tf] == list(range(0, n, EVERY))
+    measured_differs = False
+    for log_time, k, message in tf:
+        ns = round(log.time[k] * 1e9)
+        assert log_time == ns
+        assert all(t["timestamp"]["sec"] * 10**9 + t["timestamp"]["nsec"] == ns for t in message["transforms"])
+        frames, root = tree(message)
+        assert root == root_name
+        assert set(frames) | {root} == set(links) | {"world"}, "a /tf frame that is not a URDF link, or a link without a pose"
+        for link in links:
+            got = pose_in_root(frames, root, link)
+            want = link_pose(arm, log.link_position[k], link)
+            assert np.max(np.abs(got - want)) < 1e-9, (k, link, got, want)
+        want = arm.fk(log.link_position[k])
+        measured_differs |= np.max(np.abs(arm.fk(log.measured_position[k]) - want)) > 1e-9
+    assert measured_differs, "true and measured poses never differ: the test would not tell them apart"
+
+
+def check_users_urdf(path, arm, log, source):
+    """An arm read from the URDF file `source`: the file carries that file, byte for byte, and
+    /tf hangs each of its links on its URDF parent (catches the generated description or its
+    link names used for a URDF arm, and a fixed or off-chain link left out or re-parented)."""
+    schemas, tf, desc, attachments = read(path)
+    assert schemas["/tf"] == ("foxglove.FrameTransforms", "jsonschema", "json")
+    media, urdf = attachments["robot_description.urdf"]
+    assert media == "application/xml" and urdf == source.read_bytes()
+    assert len(desc) == 1 and desc[0][0] == 0 and desc[0][2]["data"] == source.read_text()
+    robot = ET.fromstring(urdf)
+    links = [link.get("name") for link in robot.iter("link")]
+    parent = {j.find("child").get("link"): j.find("parent").get("link") for j in robot.iter("joint")}
+    for _, _, message in tf[:3]:
+        got = {t["child_frame_id"]: t["parent_frame_id"] for t in message["transforms"]}
+        roots = [link for link in links if link not in parent]
+        assert got == {**parent, **{r: "world" for r in roots if r != "world"}}
+    check_poses(tf, arm, log, links)
+
+
 def check_arm(path, arm, log, tmp_path):
-    """What Foxglove needs of the file at `path`, for the run `log` of `arm`."""
+    """What Foxglove needs of the file at `path`, for the run `log` of `arm`, a built-in arm."""
     schemas, tf, desc, attachments = read(path)
     # catches another schema name, encoding, or a channel left out
     assert schemas["/tf"] == ("foxglove.FrameTransforms", "jsonschema", "json")
@@ -96,27 +152,41 @@ def check_arm(path, arm, log, tmp_path):
         q = np.clip(q, arm.joint_limits[:, 0], arm.joint_limits[:, 1])
         assert np.max(np.abs(described.fk(q) - arm.fk(q))) < 1e-9
 
-    # the poses: catches another decimation, a log time or timestamp other than the tick's, the
-    # transforms composed child-first, a quaternion read w-first, and the measured positions
-    # used where the true ones are logged
-    n = len(log)
-    assert [s for _, s, _ in tf] == list(range(0, n, EVERY))
-    measured_differs = False
-    for log_time, k, message in tf:
-        ns = round(log.time[k] * 1e9)
-        assert log_time == ns
-        assert all(t["timestamp"]["sec"] * 10**9 + t["timestamp"]["nsec"] == ns for t in message["transforms"])
-        frames, root = tree(message)
-        assert root == "world"
-        assert set(frames) == set(links), "a /tf frame that is not a URDF link, or a link without a pose"
-        flange = pose_in_root(frames, root, "flange")
-        want = arm.fk(log.link_position[k])
-        assert np.max(np.abs(flange - want)) < 1e-9, (k, flange, want)
-        measured_differs |= np.max(np.abs(arm.fk(log.measured_position[k]) - want)) > 1e-9
-    assert measured_differs, "true and measured poses never differ: the test would not tell them apart"
+    check_poses(tf, arm, log, links)
 
 
-@pytest.mark.parametrize("arm_of", [armctl.Arm.vicarm, armctl.Arm.stanford, lambda: armctl.Arm.from_urdf(str(ARM6))], ids=["vicarm", "stanford", "urdf"])
+def run_of(arm):
+    """A short simulated move of `arm` (0.2 rad on every joint, within its range)."""
+    q0 = np.clip(np.zeros(arm.dof), arm.joint_limits[:, 0], arm.joint_limits[:, 1])
+    target = np.clip(q0 + 0.2, arm.joint_limits[:, 0], arm.joint_limits[:, 1])
+    controller = armctl.Controller(arm)
+    log = armctl.simulate(armctl.Plant(arm, seed=3, q0=q0), controller, [{"position": target}], duration=0.6)
+    assert len(log) > 100
+    return log
+
+
+def test_write_mcap_carries_the_users_urdf(tmp_path):
+    arm = armctl.Arm.from_urdf(str(ARM6))
+    log = run_of(arm)
+    log.write_mcap(tmp_path / "run.mcap")
+    check_users_urdf(tmp_path / "run.mcap", arm, log, ARM6)
+
+
+def test_a_published_arm_with_a_gripper(tmp_path):
+    # the Panda's fingers hang off the hand on prismatic joints, locked with the tip named:
+    # catches the locked links left off /tf or posed anywhere but at their zero position
+    bench_arms = pytest.importorskip("armctl.bench_arms")
+    try:
+        source = bench_arms.robots_dir() / "panda_description" / "urdf" / "panda.urdf"
+    except armctl.FileError:
+        pytest.skip("example-robot-data is not installed")
+    arm = armctl.Arm.from_urdf(str(source), tip_link="panda_hand")
+    log = run_of(arm)
+    log.write_mcap(tmp_path / "run.mcap")
+    check_users_urdf(tmp_path / "run.mcap", arm, log, source)
+
+
+@pytest.mark.parametrize("arm_of", [armctl.Arm.vicarm, armctl.Arm.stanford], ids=["vicarm", "stanford"])
 def test_write_mcap_carries_the_arm(arm_of, tmp_path):
     arm = arm_of()
     q0 = np.clip(np.zeros(arm.dof), arm.joint_limits[:, 0], arm.joint_limits[:, 1])

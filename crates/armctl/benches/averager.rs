@@ -18,7 +18,16 @@ fn main() {
     let arm = ArmModel::vicarm();
     println!("| smoothing | memory a | completed | completion median (s) | worst \\|E₁\\| median (mrad) | mean \\|E₁\\| in motion (mrad) | velocity-error dither (rad/s, rms) | command dither (N·m/tick, rms) | alarms |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    for (name, make) in [("velocity input", Smoothing::VelocityInput as fn(usize) -> Smoothing), ("command output", Smoothing::CommandOutput as fn(usize) -> Smoothing)] {
+    for (name, make) in [
+        (
+            "velocity input",
+            Smoothing::VelocityInput as fn(usize) -> Smoothing,
+        ),
+        (
+            "command output",
+            Smoothing::CommandOutput as fn(usize) -> Smoothing,
+        ),
+    ] {
         for a in [0usize, 1, 2, 3, 5, 8] {
             let mut done = 0;
             let mut completion = Vec::new();
@@ -28,13 +37,29 @@ fn main() {
             let mut alarms = 0;
             let seeds = 8;
             for seed in 0..seeds {
-                let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 100 + seed).unwrap();
+                let mut plant =
+                    Plant::new(arm.clone(), PlantConfig::default(), 100 + seed).unwrap();
                 plant.reset(&Q0, &[0.0; 6]).unwrap();
-                plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+                plant
+                    .set_payload(Payload::from_components(
+                        2.0,
+                        [0.0; 3],
+                        [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+                    ))
+                    .unwrap();
                 let mut cfg = ControllerConfig::paper();
                 cfg.servo.smoothing = make(a);
                 let mut ctl = Controller::new(arm.clone(), cfg).unwrap();
-                let r = run(&mut plant, &mut ctl, &[Move::to(&target)], &RunOptions { max_duration: 4.0, settle: None }).unwrap();
+                let r = run(
+                    &mut plant,
+                    &mut ctl,
+                    &[Move::to(&target)],
+                    &RunOptions {
+                        max_duration: 4.0,
+                        settle: None,
+                    },
+                )
+                .unwrap();
                 let o = evaluate(&r, &Q0, &target, SensorSide::Motor, &Tolerance::default());
                 if o.completed {
                     done += 1;
@@ -49,7 +74,9 @@ fn main() {
                             e_sum += 1e3 * t.integrated_error[j].abs();
                             e_n += 1;
                             // dither: the tick-to-tick change of the velocity error and the command
-                            let ev = |k: &armctl::experiment::Tick| k.reference[j].velocity - k.measured_velocity[j];
+                            let ev = |k: &armctl::experiment::Tick| {
+                                k.reference[j].velocity - k.measured_velocity[j]
+                            };
                             dv_sum += (ev(t) - ev(p)).powi(2);
                             du_sum += (t.command[j] - p.command[j]).powi(2);
                             d_n += 1;
@@ -59,8 +86,18 @@ fn main() {
             }
             completion.sort_by(f64::total_cmp);
             worst.sort_by(f64::total_cmp);
-            let med = |v: &Vec<f64>| if v.is_empty() { f64::NAN } else { v[v.len() / 2] };
-            let completion_median = if completion.is_empty() { "—".to_string() } else { format!("{:.3}", med(&completion)) };
+            let med = |v: &Vec<f64>| {
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    v[v.len() / 2]
+                }
+            };
+            let completion_median = if completion.is_empty() {
+                "—".to_string()
+            } else {
+                format!("{:.3}", med(&completion))
+            };
             println!(
                 "| {name} | {a} | {done}/{seeds} | {completion_median} | {:.2} | {:.2} | {:.3} | {:.2} | {alarms} |",
                 med(&worst),

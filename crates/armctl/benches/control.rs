@@ -27,7 +27,8 @@ const LAG_RATE: f64 = 0.18;
 fn moving_controller(arm: ArmModel, home: &[f64], config: ControllerConfig) -> (Controller, f64) {
     let n = home.len();
     let mut c = Controller::new(arm, config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, home, &vec![0.0; n]).unwrap()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, home, &vec![0.0; n]).unwrap())
+        .unwrap();
     let mut t = home.to_vec();
     for j in 0..3 {
         t[j] += 0.17;
@@ -40,18 +41,26 @@ fn moving_controller(arm: ArmModel, home: &[f64], config: ControllerConfig) -> (
         let mut v: Vec<f64> = c.reference().iter().map(|r| r.velocity).collect();
         p[1] -= LAG_RATE * time;
         v[1] -= LAG_RATE;
-        c.update(time, &Measurement::new(time, &p, &v).unwrap()).unwrap();
+        c.update(time, &Measurement::new(time, &p, &v).unwrap())
+            .unwrap();
     }
     (c, time)
 }
 
 /// Time `update` of `config` on `arm` while it follows a slow plan exactly, to and fro between
 /// `home` (rad) and 0.5 rad further on joints 0–2.
-fn ordinary_tick<const N: usize>(cr: &mut Criterion, name: &str, arm: ArmModel, home: [f64; N], mut config: ControllerConfig) {
+fn ordinary_tick<const N: usize>(
+    cr: &mut Criterion,
+    name: &str,
+    arm: ArmModel,
+    home: [f64; N],
+    mut config: ControllerConfig,
+) {
     assert_eq!(arm.dof(), N);
     config.max_velocity = Some(vec![0.02; N]);
     let mut c = Controller::new(arm, config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &home, &[0.0; N]).unwrap()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &home, &[0.0; N]).unwrap())
+        .unwrap();
     let mut far = home;
     for j in 0..3 {
         far[j] += 0.5;
@@ -60,7 +69,11 @@ fn ordinary_tick<const N: usize>(cr: &mut Criterion, name: &str, arm: ArmModel, 
     cr.bench_function(name, |b| {
         b.iter(|| {
             if c.state() == ControlState::Holding || c.state() == ControlState::Idle {
-                let back = if c.reference()[0].position > home[0] + 0.25 { home } else { far };
+                let back = if c.reference()[0].position > home[0] + 0.25 {
+                    home
+                } else {
+                    far
+                };
                 c.move_to(&back, None).unwrap();
             }
             t += 1e-3;
@@ -69,18 +82,31 @@ fn ordinary_tick<const N: usize>(cr: &mut Criterion, name: &str, arm: ArmModel, 
             black_box(c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap())
         })
     });
-    assert_ne!(c.state(), ControlState::Fault, "{:?}", c.events().collect::<Vec<_>>());
+    assert_ne!(
+        c.state(),
+        ControlState::Fault,
+        "{:?}",
+        c.events().collect::<Vec<_>>()
+    );
 }
 
 /// The seven-joint arm of `tests/data/arm7.urdf` and a bent pose of it (rad).
 fn seven() -> (ArmModel, [f64; 7]) {
-    let arm = ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf")).unwrap();
+    let arm =
+        ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf"))
+            .unwrap();
     (arm, [0.0, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0])
 }
 
 /// Time the tick on which joint 1, lagging its plan, sounds the alarm and every joint is
 /// replanned (`config`'s order) from the measured state.
-fn replan_tick(cr: &mut Criterion, name: &str, arm: ArmModel, home: &[f64], config: ControllerConfig) {
+fn replan_tick(
+    cr: &mut Criterion,
+    name: &str,
+    arm: ArmModel,
+    home: &[f64],
+    config: ControllerConfig,
+) {
     let (c1, t1) = moving_controller(arm, home, config);
     let n = home.len();
     let t_alarm = t1 + 1e-3;
@@ -93,9 +119,22 @@ fn replan_tick(cr: &mut Criterion, name: &str, arm: ArmModel, home: &[f64], conf
     {
         let mut probe = c1.clone();
         probe.update(t_alarm, &reading).unwrap();
-        assert_eq!(probe.state(), ControlState::Moving, "{:?}", probe.events().collect::<Vec<_>>());
-        assert!(probe.events().any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })), "the benchmarked tick must replan");
-        assert_eq!(probe.trajectory().order(), if probe.third_order() { 3 } else { 2 });
+        assert_eq!(
+            probe.state(),
+            ControlState::Moving,
+            "{:?}",
+            probe.events().collect::<Vec<_>>()
+        );
+        assert!(
+            probe
+                .events()
+                .any(|e| matches!(e.kind, armctl::control::EventKind::Replan { .. })),
+            "the benchmarked tick must replan"
+        );
+        assert_eq!(
+            probe.trajectory().order(),
+            if probe.third_order() { 3 } else { 2 }
+        );
     }
     // each iteration clones the controller of the tick before and times the update alone
     cr.bench_function(name, |b| {
@@ -115,30 +154,81 @@ fn replan_tick(cr: &mut Criterion, name: &str, arm: ArmModel, home: &[f64], conf
 fn bench(cr: &mut Criterion) {
     // an ordinary tick of each scheme: the arm follows a slow plan (25 s long) exactly; a new
     // one is queued whenever it ends
-    ordinary_tick(cr, "control/tick (6 joints, moving)", ArmModel::vicarm(), Q0, ControllerConfig::paper());
-    ordinary_tick(cr, "control/tick, model scheme (6 joints, moving)", ArmModel::vicarm(), Q0, ControllerConfig::model());
+    ordinary_tick(
+        cr,
+        "control/tick (6 joints, moving)",
+        ArmModel::vicarm(),
+        Q0,
+        ControllerConfig::paper(),
+    );
+    ordinary_tick(
+        cr,
+        "control/tick, model scheme (6 joints, moving)",
+        ArmModel::vicarm(),
+        Q0,
+        ControllerConfig::model(),
+    );
     // the default scheme on seven joints: the observer, the payload identification, the model's
     // feed-forward; and with the identified payload fed forward too
     let (arm7, home7) = seven();
-    ordinary_tick(cr, "control/tick, model scheme (7 joints, moving)", arm7.clone(), home7, ControllerConfig::model());
+    ordinary_tick(
+        cr,
+        "control/tick, model scheme (7 joints, moving)",
+        arm7.clone(),
+        home7,
+        ControllerConfig::model(),
+    );
     let mut with_payload = ControllerConfig::model();
     with_payload.servo.feedforward.payload = true;
-    ordinary_tick(cr, "control/tick, model scheme + payload feed-forward (7 joints, moving)", arm7, home7, with_payload);
+    ordinary_tick(
+        cr,
+        "control/tick, model scheme + payload feed-forward (7 joints, moving)",
+        arm7,
+        home7,
+        with_payload,
+    );
 
     // the tick that replans: joint 1 has fallen 12 mrad behind its plan (3 mrad of it in this
     // tick, within what the encoder-jump check allows); second order on the paper's arm, and
     // third order (jerk-limited plans, issue 15's aim: under 10 us at seven joints)
-    replan_tick(cr, "control/replan tick (alarm, fits, ease, replan of 6 joints)", ArmModel::vicarm(), &Q0, ControllerConfig::paper());
-    let third = |n: usize| ControllerConfig { jerk: JerkLimits::Given(vec![50.0; n]), ..ControllerConfig::paper() };
-    replan_tick(cr, "control/replan tick, third order (6 joints)", ArmModel::vicarm(), &Q0, third(6));
+    replan_tick(
+        cr,
+        "control/replan tick (alarm, fits, ease, replan of 6 joints)",
+        ArmModel::vicarm(),
+        &Q0,
+        ControllerConfig::paper(),
+    );
+    let third = |n: usize| ControllerConfig {
+        jerk: JerkLimits::Given(vec![50.0; n]),
+        ..ControllerConfig::paper()
+    };
+    replan_tick(
+        cr,
+        "control/replan tick, third order (6 joints)",
+        ArmModel::vicarm(),
+        &Q0,
+        third(6),
+    );
     let (arm7, home7) = seven();
-    replan_tick(cr, "control/replan tick, third order (7 joints)", arm7, &home7, third(7));
+    replan_tick(
+        cr,
+        "control/replan tick, third order (7 joints)",
+        arm7,
+        &home7,
+        third(7),
+    );
 
     // the closed loop: controller and plant, every effect on, a payload the arm was not told of
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(1.0, [0.0; 3], [4e-4, 4e-4, 4e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            1.0,
+            [0.0; 3],
+            [4e-4, 4e-4, 4e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut ctl = Controller::new(arm.clone(), ControllerConfig::paper()).unwrap();
     let step = |plant: &mut Plant, ctl: &mut Controller| {
         let t = plant.state().time;
@@ -156,7 +246,11 @@ fn bench(cr: &mut Criterion) {
         b.iter(|| {
             // keep it moving: a new move whenever the last is held
             if ctl.state() == ControlState::Holding {
-                let back = if ctl.reference()[0].position > 0.1 { Q0 } else { target };
+                let back = if ctl.reference()[0].position > 0.1 {
+                    Q0
+                } else {
+                    target
+                };
                 ctl.move_to(&back, None).unwrap();
             }
             step(&mut plant, &mut ctl)
@@ -177,7 +271,11 @@ fn bench(cr: &mut Criterion) {
                 let mut far = Q0;
                 far[0] = 1.9;
                 let a = ctl.move_to(&far, None).unwrap();
-                assert!((a.trajectory.duration() - 10.0).abs() < 1.0, "{}", a.trajectory.duration());
+                assert!(
+                    (a.trajectory.duration() - 10.0).abs() < 1.0,
+                    "{}",
+                    a.trajectory.duration()
+                );
                 (plant, ctl)
             },
             |(plant, ctl)| {

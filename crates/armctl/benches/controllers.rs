@@ -15,13 +15,18 @@
 //! every core. Run: `cargo bench -p armctl --bench controllers`.
 
 use armctl::arm::ArmModel;
-use armctl::experiment::compare::{csv, payload_table, run_point, standard_move_sets, summary_table, Contender, GridPoint, Medium};
+use armctl::experiment::compare::{
+    csv, payload_table, run_point, standard_move_sets, summary_table, Contender, GridPoint, Medium,
+};
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 const LAMBDAS: [f64; 5] = [0.0, 0.5, 0.9, 1.5, 2.5];
 
 fn main() {
-    let csv_path = std::env::args().skip(1).find(|a| !a.starts_with('-')).unwrap_or_else(|| "target/controllers.csv".into());
+    let csv_path = std::env::args()
+        .skip(1)
+        .find(|a| !a.starts_with('-'))
+        .unwrap_or_else(|| "target/controllers.csv".into());
     let arm = ArmModel::vicarm();
     // three single moves, two chains of two and one of three
     let sets = standard_move_sets(&arm, &Q0, &[1, 1, 1, 2, 2, 3], 20261214).unwrap();
@@ -31,10 +36,28 @@ fn main() {
     for set in 0..sets.len() {
         for medium in [Medium::Air, Medium::Water] {
             for lambda in LAMBDAS {
-                match run_point(&arm, &Q0, &sets, GridPoint { set, lambda, medium, noise: 0.2 }, &Contender::ALL).unwrap() {
+                match run_point(
+                    &arm,
+                    &Q0,
+                    &sets,
+                    GridPoint {
+                        set,
+                        lambda,
+                        medium,
+                        noise: 0.2,
+                    },
+                    &Contender::ALL,
+                )
+                .unwrap()
+                {
                     Ok(r) => {
                         if lambda == 0.0 {
-                            crit.push(format!("{}/{}: {:.3}", set, medium.name(), r[0].critical_mass));
+                            crit.push(format!(
+                                "{}/{}: {:.3}",
+                                set,
+                                medium.name(),
+                                r[0].critical_mass
+                            ));
                         }
                         rows.extend(r);
                     }

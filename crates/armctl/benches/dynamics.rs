@@ -18,23 +18,74 @@ fn bench(c: &mut Criterion) {
     let mut m = [0.0; 36];
     let mut g = c.benchmark_group("puma560");
     g.bench_function("inverse_dynamics", |b| {
-        b.iter(|| inverse_dynamics(&model, black_box(&q), black_box(&qd), black_box(&qdd), &mut out).unwrap())
+        b.iter(|| {
+            inverse_dynamics(
+                &model,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&qdd),
+                &mut out,
+            )
+            .unwrap()
+        })
     });
-    g.bench_function("mass_matrix", |b| b.iter(|| mass_matrix(&model, black_box(&q), &mut m).unwrap()));
-    g.bench_function("gravity", |b| b.iter(|| gravity(&model, black_box(&q), &mut out).unwrap()));
-    g.bench_function("coriolis", |b| b.iter(|| coriolis(&model, black_box(&q), black_box(&qd), &mut out).unwrap()));
+    g.bench_function("mass_matrix", |b| {
+        b.iter(|| mass_matrix(&model, black_box(&q), &mut m).unwrap())
+    });
+    g.bench_function("gravity", |b| {
+        b.iter(|| gravity(&model, black_box(&q), &mut out).unwrap())
+    });
+    g.bench_function("coriolis", |b| {
+        b.iter(|| coriolis(&model, black_box(&q), black_box(&qd), &mut out).unwrap())
+    });
     g.bench_function("forward_dynamics_aba", |b| {
-        b.iter(|| forward_dynamics_aba(&model, black_box(&q), black_box(&qd), black_box(&tau), &mut out).unwrap())
+        b.iter(|| {
+            forward_dynamics_aba(
+                &model,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                &mut out,
+            )
+            .unwrap()
+        })
     });
     g.bench_function("forward_dynamics_cholesky", |b| {
-        b.iter(|| forward_dynamics_cholesky(&model, black_box(&q), black_box(&qd), black_box(&tau), &mut out).unwrap())
+        b.iter(|| {
+            forward_dynamics_cholesky(
+                &model,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                &mut out,
+            )
+            .unwrap()
+        })
     });
     g.bench_function("forward_dynamics_with_armature_aba", |b| {
-        b.iter(|| forward_dynamics_aba_with_armature(&model, black_box(&q), black_box(&qd), black_box(&tau), &armature, &mut out).unwrap())
+        b.iter(|| {
+            forward_dynamics_aba_with_armature(
+                &model,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                &armature,
+                &mut out,
+            )
+            .unwrap()
+        })
     });
     g.bench_function("forward_dynamics_with_armature_cholesky", |b| {
         b.iter(|| {
-            forward_dynamics_cholesky_with_armature(&model, black_box(&q), black_box(&qd), black_box(&tau), &armature, &mut out).unwrap()
+            forward_dynamics_cholesky_with_armature(
+                &model,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                &armature,
+                &mut out,
+            )
+            .unwrap()
         })
     });
     g.finish();
@@ -57,14 +108,19 @@ fn interleaved(_c: &mut Criterion) {
     }
     let armature = [0.78, 2.32, 0.58, 0.19, 0.17, 0.19];
     let mut out = [0.0; 6];
-    type Fd = fn(&ArmModel, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), DynamicsError>;
+    type Fd =
+        fn(&ArmModel, &[f64], &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), DynamicsError>;
     let cases: [(&str, Fd, Fd); 2] = [
         (
             "rigid",
             |m, q, v, t, _, o| forward_dynamics_aba(m, q, v, t, o),
             |m, q, v, t, _, o| forward_dynamics_cholesky(m, q, v, t, o),
         ),
-        ("with armature", forward_dynamics_aba_with_armature, forward_dynamics_with_armature),
+        (
+            "with armature",
+            forward_dynamics_aba_with_armature,
+            forward_dynamics_with_armature,
+        ),
     ];
     for (name, aba, chol) in cases {
         let (mut ta, mut tc) = (Vec::new(), Vec::new());
@@ -72,7 +128,15 @@ fn interleaved(_c: &mut Criterion) {
             for (f, times) in [(aba, &mut ta), (chol, &mut tc)] {
                 let t0 = std::time::Instant::now();
                 for s in &states {
-                    f(&model, black_box(&s[0]), black_box(&s[1]), black_box(&s[2]), &armature, &mut out).unwrap();
+                    f(
+                        &model,
+                        black_box(&s[0]),
+                        black_box(&s[1]),
+                        black_box(&s[2]),
+                        &armature,
+                        &mut out,
+                    )
+                    .unwrap();
                 }
                 if block >= 20 {
                     times.push(t0.elapsed().as_secs_f64() / states.len() as f64);

@@ -12,11 +12,13 @@
 //! `cargo bench -p armctl --bench log`
 
 use armctl::arm::{ArmModel, Payload};
-use armctl::control::{Controller, ControllerConfig};
-use armctl::experiment::{run_scheduled, Move, RunOptions};
 use armctl::control::Event;
+use armctl::control::{Controller, ControllerConfig};
 use armctl::experiment::Tick;
-use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogError, LogHeader, McapSink, Recorder, RunSink};
+use armctl::experiment::{run_scheduled, Move, RunOptions};
+use armctl::log::{
+    BackgroundRecorder, CsvSink, FlushPolicy, LogError, LogHeader, McapSink, Recorder, RunSink,
+};
 use armctl::sim::{Plant, PlantConfig};
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::hint::black_box;
@@ -29,15 +31,27 @@ fn setup() -> (Plant, Controller, Vec<Move>) {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 11).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0; 3],
+            [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     // slow enough that the move takes the whole 10 s: 1 rad at 0.1 rad/s
-    let config = ControllerConfig { max_velocity: Some(vec![0.1; 6]), ..ControllerConfig::paper() };
+    let config = ControllerConfig {
+        max_velocity: Some(vec![0.1; 6]),
+        ..ControllerConfig::paper()
+    };
     let ctl = Controller::new(arm, config).unwrap();
     let target = [1.0, 0.6, -0.1, 0.0, 0.0, 0.0];
     (plant, ctl, vec![Move::to(&target)])
 }
 
-const OPTIONS: RunOptions = RunOptions { max_duration: 10.0, settle: None };
+const OPTIONS: RunOptions = RunOptions {
+    max_duration: 10.0,
+    settle: None,
+};
 
 fn run_plain() -> usize {
     let (mut plant, mut ctl, moves) = setup();
@@ -54,7 +68,10 @@ fn run_plain() -> usize {
 fn run_logged<S: RunSink>(sink: S) -> usize {
     let (mut plant, mut ctl, moves) = setup();
     let mut rec = Recorder::new(sink, FlushPolicy::default());
-    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| rec.record(t, e).map(|_| ()).map_err(|e| e.to_string())).unwrap();
+    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| {
+        rec.record(t, e).map(|_| ()).map_err(|e| e.to_string())
+    })
+    .unwrap();
     let n = rec.ticks() as usize;
     rec.finish().unwrap();
     n
@@ -65,7 +82,10 @@ fn run_logged<S: RunSink>(sink: S) -> usize {
 fn run_background<S: RunSink + Send + 'static>(sink: S) -> (usize, u64) {
     let (mut plant, mut ctl, moves) = setup();
     let mut rec = BackgroundRecorder::new(sink, FlushPolicy::default()).unwrap();
-    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| rec.record(t, e).map_err(|e| e.to_string())).unwrap();
+    run_scheduled(&mut plant, &mut ctl, &moves, &[], &OPTIONS, |t, e| {
+        rec.record(t, e).map_err(|e| e.to_string())
+    })
+    .unwrap();
     let n = rec.ticks() as usize;
     let waits = rec.waits();
     rec.finish().unwrap();
@@ -109,7 +129,15 @@ fn mcap(dir: &Path, h: &LogHeader) -> McapSink {
 /// The runs interleaved, round after round, each one's fastest kept: on a machine shared
 /// with other work, ratios taken from one moment of load rather than from several.
 fn interleaved(dir: &Path, h: &LogHeader) {
-    const NAMES: [&str; 7] = ["no log", "csv", "mcap", "csv + mcap", "queue only (bg)", "mcap (bg)", "csv + mcap (bg)"];
+    const NAMES: [&str; 7] = [
+        "no log",
+        "csv",
+        "mcap",
+        "csv + mcap",
+        "queue only (bg)",
+        "mcap (bg)",
+        "csv + mcap (bg)",
+    ];
     let mut best = [f64::INFINITY; NAMES.len()];
     let mut waits = [0u64; NAMES.len()];
     for _ in 0..9 {
@@ -148,7 +176,12 @@ fn interleaved(dir: &Path, h: &LogHeader) {
     }
     println!("interleaved, fastest of 9 rounds, 10 s closed loop (10 000 ticks); (bg): written by a background thread, timed to its last byte; waits: most ticks of a round that found the queue full:");
     for ((name, t), w) in NAMES.iter().zip(best).zip(waits) {
-        println!("  {name:<16} {:8.2} ms  {:5.2} µs/tick  {:4.2}x  waits {w}", t * 1e3, t * 1e2, t / best[0]);
+        println!(
+            "  {name:<16} {:8.2} ms  {:5.2} µs/tick  {:4.2}x  waits {w}",
+            t * 1e3,
+            t * 1e2,
+            t / best[0]
+        );
     }
 }
 
@@ -196,13 +229,33 @@ fn bench(c: &mut Criterion) {
     interleaved(&dir, &h);
     sinks_alone(&dir, &h);
     let mut g = c.benchmark_group("closed_loop_10s");
-    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(4));
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(4));
     g.bench_function("no_log", |b| b.iter(run_plain));
-    g.bench_function("csv", |b| b.iter_batched(|| csv(&dir, &h), run_logged, BatchSize::PerIteration));
-    g.bench_function("mcap", |b| b.iter_batched(|| mcap(&dir, &h), run_logged, BatchSize::PerIteration));
-    g.bench_function("csv_and_mcap", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_logged, BatchSize::PerIteration));
-    g.bench_function("mcap_background", |b| b.iter_batched(|| mcap(&dir, &h), run_background, BatchSize::PerIteration));
-    g.bench_function("csv_and_mcap_background", |b| b.iter_batched(|| (csv(&dir, &h), mcap(&dir, &h)), run_background, BatchSize::PerIteration));
+    g.bench_function("csv", |b| {
+        b.iter_batched(|| csv(&dir, &h), run_logged, BatchSize::PerIteration)
+    });
+    g.bench_function("mcap", |b| {
+        b.iter_batched(|| mcap(&dir, &h), run_logged, BatchSize::PerIteration)
+    });
+    g.bench_function("csv_and_mcap", |b| {
+        b.iter_batched(
+            || (csv(&dir, &h), mcap(&dir, &h)),
+            run_logged,
+            BatchSize::PerIteration,
+        )
+    });
+    g.bench_function("mcap_background", |b| {
+        b.iter_batched(|| mcap(&dir, &h), run_background, BatchSize::PerIteration)
+    });
+    g.bench_function("csv_and_mcap_background", |b| {
+        b.iter_batched(
+            || (csv(&dir, &h), mcap(&dir, &h)),
+            run_background,
+            BatchSize::PerIteration,
+        )
+    });
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }

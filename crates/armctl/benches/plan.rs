@@ -6,7 +6,9 @@
 //! armctl's `plan` also by value. `exact_per_direction`/`paper_per_direction` (6 joints): the
 //! per-direction variant of the distribution (lower limits drawn apart from the upper ones).
 
-use armctl::plan::{plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory};
+use armctl::plan::{
+    plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory,
+};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
@@ -24,7 +26,10 @@ fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
 fn bench_n<const N: usize>(c: &mut Criterion) {
     let probs = problems::<N>(4096);
     let mut group = c.benchmark_group("plan");
-    for (name, synchronization) in [("exact", Synchronization::Exact), ("paper", Synchronization::Paper)] {
+    for (name, synchronization) in [
+        ("exact", Synchronization::Exact),
+        ("paper", Synchronization::Paper),
+    ] {
         let o = PlanOptions {
             synchronization,
             reject_illogical: false,
@@ -80,7 +85,9 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
 /// The same 6-joint problems through rsruckig: `Ruckig::calculate` into a `Trajectory` made
 /// beforehand, max_jerk left infinite (second order).
 fn bench_rsruckig(c: &mut Criterion) {
-    use rsruckig::prelude::{IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory};
+    use rsruckig::prelude::{
+        IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory,
+    };
     const N: usize = 6;
     let probs = problems::<N>(4096);
     let inputs: Vec<InputParameter<N>> = probs
@@ -104,7 +111,11 @@ fn bench_rsruckig(c: &mut Criterion) {
     let mut otg = Ruckig::<N, IgnoreErrorHandler>::new(None, 0.001);
     let mut traj = RTrajectory::<N>::new(None);
     // the same durations as armctl's Exact policy (Ruckig's Time synchronisation), checked once
-    let o = PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() };
+    let o = PlanOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        ..Default::default()
+    };
     let (mut agree, mut failed) = (0, 0);
     for (p, inp) in probs.iter().zip(&inputs) {
         match otg.calculate(inp, &mut traj) {
@@ -117,7 +128,9 @@ fn bench_rsruckig(c: &mut Criterion) {
             Err(_) => failed += 1,
         }
     }
-    eprintln!("rsruckig: {agree} of 4096 durations equal armctl's exact ones to 1e-9, {failed} failed");
+    eprintln!(
+        "rsruckig: {agree} of 4096 durations equal armctl's exact ones to 1e-9, {failed} failed"
+    );
     let mut group = c.benchmark_group("plan");
     let mut k = 0;
     group.bench_function(BenchmarkId::new("rsruckig", N), |b| {
@@ -133,10 +146,19 @@ fn bench_rsruckig(c: &mut Criterion) {
 fn bench_per_direction(c: &mut Criterion) {
     const N: usize = 6;
     let mut rng = StdRng::seed_from_u64(42);
-    let probs: Vec<Problem<N>> = (0..4096).map(|_| ruckig_problem_per_direction(&mut rng)).collect();
+    let probs: Vec<Problem<N>> = (0..4096)
+        .map(|_| ruckig_problem_per_direction(&mut rng))
+        .collect();
     let mut group = c.benchmark_group("plan");
-    for (name, synchronization) in [("exact_per_direction", Synchronization::Exact), ("paper_per_direction", Synchronization::Paper)] {
-        let o = PlanOptions { synchronization, reject_illogical: false, ..Default::default() };
+    for (name, synchronization) in [
+        ("exact_per_direction", Synchronization::Exact),
+        ("paper_per_direction", Synchronization::Paper),
+    ] {
+        let o = PlanOptions {
+            synchronization,
+            reject_illogical: false,
+            ..Default::default()
+        };
         let mut k = 0;
         group.bench_function(BenchmarkId::new(name, N), |b| {
             b.iter(|| {

@@ -116,13 +116,31 @@ fn run(ticks: usize) -> Pass {
         }
         plant.reset(&start, &[0.0; 6]).unwrap();
         let mass = rng.range(0.0, 3.0);
-        plant.set_payload(Payload::from_components(mass, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+        plant
+            .set_payload(Payload::from_components(
+                mass,
+                [0.0, 0.0, 0.05],
+                [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+            ))
+            .unwrap();
         let mut cfg = ControllerConfig::paper();
-        cfg.supervisor.replan_latency = if rng.next().is_multiple_of(2) { 0.0 } else { 0.02 };
+        cfg.supervisor.replan_latency = if rng.next().is_multiple_of(2) {
+            0.0
+        } else {
+            0.02
+        };
         let mut ctl = Controller::new(arm.clone(), cfg).unwrap();
         let length = (rng.range(1.5, 5.0) * 1000.0) as usize;
-        let drop_at = if rng.next().is_multiple_of(5) { Some((rng.range(0.2, 0.8) * length as f64) as usize) } else { None };
-        let nan_at = if rng.next().is_multiple_of(10) { Some((rng.range(0.2, 0.6) * length as f64) as usize) } else { None };
+        let drop_at = if rng.next().is_multiple_of(5) {
+            Some((rng.range(0.2, 0.8) * length as f64) as usize)
+        } else {
+            None
+        };
+        let nan_at = if rng.next().is_multiple_of(10) {
+            Some((rng.range(0.2, 0.6) * length as f64) as usize)
+        } else {
+            None
+        };
         let legs = 2 + (rng.next() % 2) as usize;
         for k in 0..length {
             if times.len() == ticks {
@@ -135,7 +153,12 @@ fn run(ticks: usize) -> Pass {
                     for j in 0..3 {
                         q[j] = (q[j] + rng.range(-0.35, 0.35)).clamp(Q0[j] - 0.5, Q0[j] + 0.5);
                     }
-                    let v: Option<Vec<f64>> = (leg + 1 < legs && rng.next().is_multiple_of(2)).then(|| (0..6).map(|j| if j < 3 { rng.range(-0.05, 0.05) } else { 0.0 }).collect());
+                    let v: Option<Vec<f64>> = (leg + 1 < legs && rng.next().is_multiple_of(2))
+                        .then(|| {
+                            (0..6)
+                                .map(|j| if j < 3 { rng.range(-0.05, 0.05) } else { 0.0 })
+                                .collect()
+                        });
                     if ctl.move_to(&q, v.as_deref()).is_ok() {
                         moves += 1;
                     }
@@ -170,7 +193,11 @@ fn run(ticks: usize) -> Pass {
             let kind = if ctl.state() == ControlState::Fault && before != ControlState::Fault {
                 faults += 1;
                 Kind::Fault
-            } else if ctl.switched() && ctl.events().any(|e| e.time == t && matches!(e.kind, EventKind::Replan { .. })) {
+            } else if ctl.switched()
+                && ctl
+                    .events()
+                    .any(|e| e.time == t && matches!(e.kind, EventKind::Replan { .. }))
+            {
                 replans += 1;
                 Kind::Replan
             } else if ctl.switched() {
@@ -186,7 +213,13 @@ fn run(ticks: usize) -> Pass {
     black_box(sink);
     let secs = wall.elapsed().as_secs_f64();
     let summary = format!("{} ticks in {episodes} episodes ({moves} moves, {replans} replanning ticks, {faults} faults), {secs:.1} s of wall time", times.len());
-    Pass { times, kinds, at, summary, sink }
+    Pass {
+        times,
+        kinds,
+        at,
+        summary,
+        sink,
+    }
 }
 
 fn table(title: &str, times: &[u32], kinds: &[Kind], at: &[u32]) {
@@ -195,13 +228,41 @@ fn table(title: &str, times: &[u32], kinds: &[Kind], at: &[u32]) {
     println!("| ticks (update + step) | count | median (µs) | p99 (µs) | p99.9 (µs) | p99.99 (µs) | max (µs) |");
     println!("|---|---|---|---|---|---|---|");
     row("all", times.to_vec());
-    for (name, k) in [("ordinary (no switch)", Kind::Ordinary), ("switch: a move starts or ends, a hover ends", Kind::Switch), ("replan: alarm, fits, easing, replan of 6 joints", Kind::Replan), ("fault (a NaN reading)", Kind::Fault)] {
-        row(name, times.iter().zip(kinds).filter(|(_, &kk)| kk == k).map(|(&t, _)| t).collect());
+    for (name, k) in [
+        ("ordinary (no switch)", Kind::Ordinary),
+        ("switch: a move starts or ends, a hover ends", Kind::Switch),
+        (
+            "replan: alarm, fits, easing, replan of 6 joints",
+            Kind::Replan,
+        ),
+        ("fault (a NaN reading)", Kind::Fault),
+    ] {
+        row(
+            name,
+            times
+                .iter()
+                .zip(kinds)
+                .filter(|(_, &kk)| kk == k)
+                .map(|(&t, _)| t)
+                .collect(),
+        );
     }
     let mut idx: Vec<usize> = (0..times.len()).collect();
     idx.sort_unstable_by_key(|&i| std::cmp::Reverse(times[i]));
     println!();
-    println!("The ten slowest: {}", idx.iter().take(10).map(|&i| format!("{:.1} µs ({:?}, tick {i}, {} of its episode)", times[i] as f64 / 1e3, kinds[i], at[i])).collect::<Vec<_>>().join(", "));
+    println!(
+        "The ten slowest: {}",
+        idx.iter()
+            .take(10)
+            .map(|&i| format!(
+                "{:.1} µs ({:?}, tick {i}, {} of its episode)",
+                times[i] as f64 / 1e3,
+                kinds[i],
+                at[i]
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     println!();
 }
 
@@ -209,20 +270,34 @@ fn main() {
     // `cargo bench` passes --bench; without it (`cargo test --benches`, as `make test` runs it)
     // this is a test of the bench itself: a few thousand ticks, not ten million
     let bench = std::env::args().any(|a| a == "--bench");
-    let ticks: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(if bench { 10_000_000 } else { 5_000 });
+    let ticks: usize = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(if bench { 10_000_000 } else { 5_000 });
     // three identical passes (same seed, same bits): a tick slow in every pass is slow in the
     // code; one slow in a single pass was preempted
     let passes: Vec<Pass> = (0..3).map(|_| run(ticks)).collect();
     let a = &passes[0];
     for (k, b) in passes.iter().enumerate().skip(1) {
-        assert_eq!(a.sink.to_bits(), b.sink.to_bits(), "pass {k} differs: not deterministic");
+        assert_eq!(
+            a.sink.to_bits(),
+            b.sink.to_bits(),
+            "pass {k} differs: not deterministic"
+        );
         assert_eq!(a.kinds, b.kinds, "pass {k} differs: not deterministic");
     }
     for (k, p) in passes.iter().enumerate() {
         println!("pass {}: {}", k + 1, p.summary);
     }
     println!();
-    table("First pass, as measured (the max includes the machine's preemptions):", &a.times, &a.kinds, &a.at);
-    let fastest: Vec<u32> = (0..a.times.len()).map(|i| passes.iter().map(|p| p.times[i]).min().unwrap_or(0)).collect();
+    table(
+        "First pass, as measured (the max includes the machine's preemptions):",
+        &a.times,
+        &a.kinds,
+        &a.at,
+    );
+    let fastest: Vec<u32> = (0..a.times.len())
+        .map(|i| passes.iter().map(|p| p.times[i]).min().unwrap_or(0))
+        .collect();
     table("Each tick's fastest of the three passes (a preemption seldom hits the same tick in all three):", &fastest, &a.kinds, &a.at);
 }

@@ -38,12 +38,21 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let tr = plan(&p, &PlanOptions::default())?;
     println!("duration {:.4} s", tr.duration());
     for s in tr.profile(0).segments() {
-        println!("  segment from {:.4} s: q {:+.4} rad, q̇ {:+.4} rad/s, q̈ {:+.4} rad/s²", s.start_time, s.position, s.velocity, s.acceleration);
+        println!(
+            "  segment from {:.4} s: q {:+.4} rad, q̇ {:+.4} rad/s, q̈ {:+.4} rad/s²",
+            s.start_time, s.position, s.velocity, s.acceleration
+        );
     }
     let end = tr.at(tr.duration());
-    println!("final position {:.6} rad, final velocity {:.6} rad/s", end[0].position, end[0].velocity);
+    println!(
+        "final position {:.6} rad, final velocity {:.6} rad/s",
+        end[0].position, end[0].velocity
+    );
     let ticks = (tr.duration() / 1e-3).ceil() as usize;
-    let samples: Vec<_> = (0..=ticks).map(|k| (k as f64 * 1e-3).min(tr.duration())).map(|t| (t, tr.at(t)[0])).collect();
+    let samples: Vec<_> = (0..=ticks)
+        .map(|k| (k as f64 * 1e-3).min(tr.duration()))
+        .map(|t| (t, tr.at(t)[0]))
+        .collect();
     let figure = out.join("plan_one_joint.png");
     figure::lines(
         &figure,
@@ -51,12 +60,21 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         "t (s)",
         "q (rad), q̇ (rad/s)",
         &[
-            ("position".into(), samples.iter().map(|(t, s)| (*t, s.position)).collect()),
-            ("velocity".into(), samples.iter().map(|(t, s)| (*t, s.velocity)).collect()),
+            (
+                "position".into(),
+                samples.iter().map(|(t, s)| (*t, s.position)).collect(),
+            ),
+            (
+                "velocity".into(),
+                samples.iter().map(|(t, s)| (*t, s.velocity)).collect(),
+            ),
         ],
     )?;
     println!("wrote {}", figure.display());
-    Ok(Report { trajectory: tr, figure })
+    Ok(Report {
+        trajectory: tr,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

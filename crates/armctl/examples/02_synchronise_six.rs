@@ -37,7 +37,9 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let p = problem();
     let tr = plan(&p, &PlanOptions::default())?;
     let min = tr.min_durations();
-    let slowest = (0..6).max_by(|&a, &b| min[a].total_cmp(&min[b])).unwrap_or(0);
+    let slowest = (0..6)
+        .max_by(|&a, &b| min[a].total_cmp(&min[b]))
+        .unwrap_or(0);
     println!("each joint alone: {:.4?} s", min);
     println!("slowest joint {slowest}: {:.4} s", min[slowest]);
     println!("duration {:.4} s (every joint)", tr.duration());
@@ -45,14 +47,26 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let series: Vec<_> = (0..6)
         .map(|j| {
             let d = p.target_position[j] - p.position[j];
-            let pts = (0..=ticks).map(|k| (k as f64 * 1e-3).min(tr.duration())).map(|t| (t, (tr.at(t)[j].position - p.position[j]) / d)).collect();
+            let pts = (0..=ticks)
+                .map(|k| (k as f64 * 1e-3).min(tr.duration()))
+                .map(|t| (t, (tr.at(t)[j].position - p.position[j]) / d))
+                .collect();
             (format!("joint {j} ({:+.2} rad)", d), pts)
         })
         .collect();
     let figure = out.join("synchronise_six.png");
-    figure::lines(&figure, "Six joints, one time-to-go", "t (s)", "fraction of the move done", &series)?;
+    figure::lines(
+        &figure,
+        "Six joints, one time-to-go",
+        "t (s)",
+        "fraction of the move done",
+        &series,
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { trajectory: tr, figure })
+    Ok(Report {
+        trajectory: tr,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

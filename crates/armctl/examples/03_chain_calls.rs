@@ -40,26 +40,77 @@ pub struct Report {
 pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let first = first_problem();
     let a = plan(&first, &PlanOptions::default())?;
-    println!("first call: duration {:.4} s; each joint alone would need {:.4?} s", a.duration(), a.min_durations());
-    println!("first call ends at {:.4?} rad moving at {:.4?} rad/s", a.final_position(), a.final_velocity());
+    println!(
+        "first call: duration {:.4} s; each joint alone would need {:.4?} s",
+        a.duration(),
+        a.min_durations()
+    );
+    println!(
+        "first call ends at {:.4?} rad moving at {:.4?} rad/s",
+        a.final_position(),
+        a.final_velocity()
+    );
     for j in 0..3 {
         if a.relaxed()[j] {
-            println!("  joint {j} gives up final velocity: {} → {:.4} rad/s", first.target_velocity[j], a.final_velocity()[j]);
+            println!(
+                "  joint {j} gives up final velocity: {} → {:.4} rad/s",
+                first.target_velocity[j],
+                a.final_velocity()[j]
+            );
         }
     }
     // The second call starts where and as fast as the first ends.
-    let second = Problem { position: a.final_position(), velocity: a.final_velocity(), target_position: SECOND_TARGET, target_velocity: [0.0; 3], ..first };
+    let second = Problem {
+        position: a.final_position(),
+        velocity: a.final_velocity(),
+        target_position: SECOND_TARGET,
+        target_velocity: [0.0; 3],
+        ..first
+    };
     let b = plan(&second, &PlanOptions::default())?;
-    println!("second call: duration {:.4} s, ends at rest at {:.4?} rad", b.duration(), b.final_position());
+    println!(
+        "second call: duration {:.4} s, ends at rest at {:.4?} rad",
+        b.duration(),
+        b.final_position()
+    );
     let dt = 1e-3;
     let total = a.duration() + b.duration();
     let ticks = (total / dt).ceil() as usize;
-    let at = |t: f64| if t <= a.duration() { a.at(t) } else { b.at((t - a.duration()).min(b.duration())) };
-    let series: Vec<_> = (0..3).map(|j| (format!("joint {j}"), (0..=ticks).map(|k| (k as f64 * dt).min(total)).map(|t| (t, at(t)[j].velocity)).collect())).collect();
+    let at = |t: f64| {
+        if t <= a.duration() {
+            a.at(t)
+        } else {
+            b.at((t - a.duration()).min(b.duration()))
+        }
+    };
+    let series: Vec<_> = (0..3)
+        .map(|j| {
+            (
+                format!("joint {j}"),
+                (0..=ticks)
+                    .map(|k| (k as f64 * dt).min(total))
+                    .map(|t| (t, at(t)[j].velocity))
+                    .collect(),
+            )
+        })
+        .collect();
     let figure = out.join("chain_calls.png");
-    figure::lines(&figure, &format!("Two chained calls; the second starts at {:.3} s", a.duration()), "t (s)", "q̇ (rad/s)", &series)?;
+    figure::lines(
+        &figure,
+        &format!(
+            "Two chained calls; the second starts at {:.3} s",
+            a.duration()
+        ),
+        "t (s)",
+        "q̇ (rad/s)",
+        &series,
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { first: a, second: b, figure })
+    Ok(Report {
+        first: a,
+        second: b,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

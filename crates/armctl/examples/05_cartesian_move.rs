@@ -38,13 +38,20 @@ pub struct Report {
 pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let arm = ArmModel::puma560();
     let target = target()?;
-    println!("target flange position {:.4?} m", target.translation.vector.as_slice());
+    println!(
+        "target flange position {:.4?} m",
+        target.translation.vector.as_slice()
+    );
     let sols = ik::solve(&arm, &target, Some(&START))?;
     let mut solutions = Vec::new();
     for s in sols.iter() {
         let back = flange_pose(&arm, &s.q)?;
         let err = (back.translation.vector - target.translation.vector).norm();
-        println!("  {:<16} {:>8.4?}  position error {err:.1e} m", s.to_string(), &s.q[..]);
+        println!(
+            "  {:<16} {:>8.4?}  position error {err:.1e} m",
+            s.to_string(),
+            &s.q[..]
+        );
         let mut q = [0.0; 6];
         q.copy_from_slice(&s.q[..6]);
         solutions.push(q);
@@ -64,11 +71,18 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
             for (j, c) in chosen.iter_mut().enumerate() {
                 *c = accepted.trajectory.final_position(j);
             }
-            println!("move accepted: duration {:.3} s to {:.4?} rad", accepted.trajectory.duration(), chosen);
+            println!(
+                "move accepted: duration {:.3} s to {:.4?} rad",
+                accepted.trajectory.duration(),
+                chosen
+            );
         }
         plant.step(torque.as_slice())?;
         let p = flange_pose(&arm, &plant.state().q[..6])?;
-        distance.push((t, 1e3 * (p.translation.vector - target.translation.vector).norm()));
+        distance.push((
+            t,
+            1e3 * (p.translation.vector - target.translation.vector).norm(),
+        ));
         if tick > 100 && ctl.state() == ControlState::Holding {
             break;
         }
@@ -76,11 +90,27 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let mut final_q = [0.0; 6];
     final_q.copy_from_slice(&plant.state().q[..6]);
     let p = flange_pose(&arm, &final_q)?;
-    println!("holding at {:.3} s; final flange error {:.3} mm", plant.state().time, 1e3 * (p.translation.vector - target.translation.vector).norm());
+    println!(
+        "holding at {:.3} s; final flange error {:.3} mm",
+        plant.state().time,
+        1e3 * (p.translation.vector - target.translation.vector).norm()
+    );
     let figure = out.join("cartesian_move.png");
-    figure::lines(&figure, "PUMA 560: flange to a point 5.8 cm away, through IK", "t (s)", "distance to target (mm)", &[("flange".into(), distance)])?;
+    figure::lines(
+        &figure,
+        "PUMA 560: flange to a point 5.8 cm away, through IK",
+        "t (s)",
+        "distance to target (mm)",
+        &[("flange".into(), distance)],
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { target, solutions, chosen, final_q, figure })
+    Ok(Report {
+        target,
+        solutions,
+        chosen,
+        final_q,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

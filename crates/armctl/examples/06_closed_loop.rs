@@ -36,7 +36,11 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     // the true arm: 2 kg at the flange, 20 % tachometer noise, stiction and backlash
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 7)?;
     plant.reset(&start, &[0.0; 6])?;
-    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0]))?;
+    plant.set_payload(Payload::from_components(
+        2.0,
+        [0.0; 3],
+        [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+    ))?;
     // the controller plans with the nominal arm, as the paper's did
     let mut ctl = Controller::new(arm, ControllerConfig::paper())?;
     let dt = ctl.dt();
@@ -50,7 +54,10 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         let torque = ctl.update(t, &m)?;
         if !moved {
             let accepted = ctl.move_to(&target, None)?;
-            println!("move accepted: time-to-go {:.3} s", accepted.trajectory.duration());
+            println!(
+                "move accepted: time-to-go {:.3} s",
+                accepted.trajectory.duration()
+            );
             moved = true;
         }
         plant.step(torque.as_slice())?;
@@ -60,7 +67,13 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         ctl.take_events(&mut events);
         for e in events.drain(..) {
             match e.kind {
-                EventKind::Alarm { joint, integrated_error, estimate, eased, .. } => {
+                EventKind::Alarm {
+                    joint,
+                    integrated_error,
+                    estimate,
+                    eased,
+                    ..
+                } => {
                     alarms += 1;
                     let (what, unit) = match estimate {
                         Estimate::Slope(_) => ("acceleration", "rad/s²"),
@@ -69,33 +82,76 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
                     };
                     println!("{:6.3} s  alarm: joint {joint}, integrated error {:.2} mrad; its {what} limit eased to {eased:.3} {unit}", e.time, 1e3 * integrated_error)
                 }
-                EventKind::Replan { old_time_to_go, new_time_to_go, .. } => {
+                EventKind::Replan {
+                    old_time_to_go,
+                    new_time_to_go,
+                    ..
+                } => {
                     replans += 1;
-                    println!("{:6.3} s  replan: time-to-go {old_time_to_go:.3} → {new_time_to_go:.3} s", e.time)
+                    println!(
+                        "{:6.3} s  replan: time-to-go {old_time_to_go:.3} → {new_time_to_go:.3} s",
+                        e.time
+                    )
                 }
-                EventKind::Arrival { joint, position_error, .. } if joint < 3 => {
+                EventKind::Arrival {
+                    joint,
+                    position_error,
+                    ..
+                } if joint < 3 => {
                     arrivals.push(e.time);
-                    println!("{:6.3} s  joint {joint} arrived, {:+.3} mrad from target", e.time, 1e3 * position_error)
+                    println!(
+                        "{:6.3} s  joint {joint} arrived, {:+.3} mrad from target",
+                        e.time,
+                        1e3 * position_error
+                    )
                 }
                 _ => {}
             }
         }
         if moved && ctl.state() == ControlState::Holding && tick > 100 {
-            println!("holding at {:.3} s; drive shafts within {:.3} mrad of target", t, 1e3 * (0..3).map(|j| (plant.state().motor_q[j] - target[j]).abs()).fold(0.0, f64::max));
+            println!(
+                "holding at {:.3} s; drive shafts within {:.3} mrad of target",
+                t,
+                1e3 * (0..3)
+                    .map(|j| (plant.state().motor_q[j] - target[j]).abs())
+                    .fold(0.0, f64::max)
+            );
             holding = true;
             break;
         }
     }
     let mut final_q = [0.0; 6];
     final_q.copy_from_slice(&plant.state().motor_q[..6]);
-    let worst = (0..6).map(|j| (final_q[j] - target[j]).abs()).fold(0.0, f64::max);
-    let link = (0..6).map(|j| (plant.state().q[j] - target[j]).abs()).fold(0.0, f64::max);
+    let worst = (0..6)
+        .map(|j| (final_q[j] - target[j]).abs())
+        .fold(0.0, f64::max);
+    let link = (0..6)
+        .map(|j| (plant.state().q[j] - target[j]).abs())
+        .fold(0.0, f64::max);
     println!("{alarms} alarm(s), {replans} replan(s); final error {:.3} mrad (the links, through the backlash: {:.3} mrad)", 1e3 * worst, 1e3 * link);
     let figure = out.join("closed_loop.png");
-    let series: Vec<_> = err.into_iter().enumerate().map(|(j, e)| (format!("joint {j}"), e)).collect();
-    figure::lines(&figure, "VIC-ARM, 2 kg it was not told of: distance to target", "t (s)", "q − target (mrad)", &series)?;
+    let series: Vec<_> = err
+        .into_iter()
+        .enumerate()
+        .map(|(j, e)| (format!("joint {j}"), e))
+        .collect();
+    figure::lines(
+        &figure,
+        "VIC-ARM, 2 kg it was not told of: distance to target",
+        "t (s)",
+        "q − target (mrad)",
+        &series,
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { target, final_q, alarms, replans, arrivals, holding, figure })
+    Ok(Report {
+        target,
+        final_q,
+        alarms,
+        replans,
+        arrivals,
+        holding,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

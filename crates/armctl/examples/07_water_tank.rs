@@ -57,14 +57,24 @@ fn drive(medium: Option<WaterTank>) -> Result<Run, Box<dyn Error>> {
         plant.step(torque.as_slice())?;
         speed.push((t, plant.state().qd[1]));
         ctl.take_events(&mut events);
-        replans += events.drain(..).filter(|e| matches!(e.kind, EventKind::Replan { .. })).count();
+        replans += events
+            .drain(..)
+            .filter(|e| matches!(e.kind, EventKind::Replan { .. }))
+            .count();
         if tick > 100 && ctl.state() == ControlState::Holding {
             done = t;
             break;
         }
     }
-    let final_error = (0..6).map(|j| (plant.state().motor_q[j] - target[j]).abs()).fold(0.0, f64::max);
-    Ok(Run { done, replans, final_error, speed })
+    let final_error = (0..6)
+        .map(|j| (plant.state().motor_q[j] - target[j]).abs())
+        .fold(0.0, f64::max);
+    Ok(Run {
+        done,
+        replans,
+        final_error,
+        speed,
+    })
 }
 
 pub struct Report {
@@ -77,11 +87,25 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let air = drive(None)?;
     let water = drive(Some(water_tank()))?;
     for (name, r) in [("air", &air), ("water", &water)] {
-        println!("{name}: done at {:.3} s, {} replan(s), final error {:.3} mrad", r.done, r.replans, 1e3 * r.final_error);
+        println!(
+            "{name}: done at {:.3} s, {} replan(s), final error {:.3} mrad",
+            r.done,
+            r.replans,
+            1e3 * r.final_error
+        );
     }
     println!("the water adds {:.3} s", water.done - air.done);
     let figure = out.join("water_tank.png");
-    figure::lines(&figure, "VIC-ARM with 1.2 kg: joint 1 in air and in water", "t (s)", "joint 1 speed (rad/s)", &[("air".into(), air.speed.clone()), ("water".into(), water.speed.clone())])?;
+    figure::lines(
+        &figure,
+        "VIC-ARM with 1.2 kg: joint 1 in air and in water",
+        "t (s)",
+        "joint 1 speed (rad/s)",
+        &[
+            ("air".into(), air.speed.clone()),
+            ("water".into(), water.speed.clone()),
+        ],
+    )?;
     println!("wrote {}", figure.display());
     Ok(Report { air, water, figure })
 }

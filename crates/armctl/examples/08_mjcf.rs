@@ -31,16 +31,39 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     std::fs::write(&model_file, &xml)?;
     let joints = xml.matches("<joint ").count();
     let motors = xml.matches("<motor ").count();
-    println!("wrote {} ({} bytes): {joints} joints, {motors} motors, payload body {}", model_file.display(), xml.len(), xml.contains("<body name=\"payload\""));
+    println!(
+        "wrote {} ({} bytes): {joints} joints, {motors} motors, payload body {}",
+        model_file.display(),
+        xml.len(),
+        xml.contains("<body name=\"payload\"")
+    );
     let mut poses = [Isometry3::identity(); 6];
     let flange = link_poses(&arm, &START, &mut poses)?;
     let mut side = vec![(0.0, 0.0)];
-    side.extend(poses.iter().chain([&flange]).map(|p| (p.translation.x, p.translation.z)));
-    println!("flange at x {:.4} m, z {:.4} m", flange.translation.x, flange.translation.z);
+    side.extend(
+        poses
+            .iter()
+            .chain([&flange])
+            .map(|p| (p.translation.x, p.translation.z)),
+    );
+    println!(
+        "flange at x {:.4} m, z {:.4} m",
+        flange.translation.x, flange.translation.z
+    );
     let figure = out.join("mjcf.png");
-    figure::lines(&figure, "VIC-ARM at its start pose (the MJCF's kinematics), side view", "x (m)", "z (m)", &[("base → joint frames → flange".into(), side)])?;
+    figure::lines(
+        &figure,
+        "VIC-ARM at its start pose (the MJCF's kinematics), side view",
+        "x (m)",
+        "z (m)",
+        &[("base → joint frames → flange".into(), side)],
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { model_file, xml, figure })
+    Ok(Report {
+        model_file,
+        xml,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

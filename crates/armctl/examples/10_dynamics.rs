@@ -13,7 +13,10 @@ use std::path::{Path, PathBuf};
 #[path = "support/figure.rs"]
 mod figure;
 
-pub const POSES: [(&str, [f64; 6]); 2] = [("stretched", [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0]), ("folded", [0.0, FRAC_PI_2, -2.8, 0.0, 0.0, 0.0])];
+pub const POSES: [(&str, [f64; 6]); 2] = [
+    ("stretched", [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0]),
+    ("folded", [0.0, FRAC_PI_2, -2.8, 0.0, 0.0, 0.0]),
+];
 pub const LOADS: [f64; 2] = [0.0, 2.5];
 
 pub fn payload(kg: f64) -> Payload {
@@ -53,7 +56,13 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
             println!("  {name:<9} gravity {g:>8.3?} N·m");
             println!("            M diag  {diag:>8.4?} kg·m²");
             println!("            falling {qdd:>8.3?} rad/s² with no torque");
-            cases.push(Case { load, q: *q, gravity: g, mass_matrix: m, falling: qdd });
+            cases.push(Case {
+                load,
+                q: *q,
+                gravity: g,
+                mass_matrix: m,
+                falling: qdd,
+            });
         }
         let mut curve = Vec::new();
         for k in 0..=90 {
@@ -65,7 +74,13 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         curves.push((format!("{load} kg"), curve));
     }
     let figure = out.join("dynamics.png");
-    figure::lines(&figure, "PUMA 560: gravity torque at joint 1", "joint 1 angle (rad)", "joint 1 torque (N·m)", &curves)?;
+    figure::lines(
+        &figure,
+        "PUMA 560: gravity torque at joint 1",
+        "joint 1 angle (rad)",
+        "joint 1 torque (N·m)",
+        &curves,
+    )?;
     println!("wrote {}", figure.display());
     Ok(Report { cases, figure })
 }

@@ -26,7 +26,11 @@ pub struct Report {
 pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
     let mut plant = Plant::new(ArmModel::puma560(), PlantConfig::default(), 1)?;
     plant.reset(&[0.0, 0.3, -1.2, 0.0, 0.4, 0.0], &[0.0; 6])?;
-    plant.set_payload(Payload::from_components(4.5, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]))?;
+    plant.set_payload(Payload::from_components(
+        4.5,
+        [0.0, 0.0, 0.05],
+        [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+    ))?;
     plant.set_brakes(false);
     let start = plant.state().q[1];
     let (kp, ki) = (150.0, 3000.0);
@@ -45,16 +49,32 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         lowest = lowest.min(plant.state().q[1]);
         q1.push((plant.state().time, plant.state().q[1]));
         if tick % 250 == 0 {
-            println!("t = {:.3} s  joint 1 at {:+.4} rad, measured speed {:+.4} rad/s", plant.state().time, plant.state().q[1], m.velocity[1]);
+            println!(
+                "t = {:.3} s  joint 1 at {:+.4} rad, measured speed {:+.4} rad/s",
+                plant.state().time,
+                plant.state().q[1],
+                m.velocity[1]
+            );
         }
     }
     let fell = start - lowest;
     let final_speed = plant.state().qd[1];
     println!("joint 1 fell {fell:.4} rad before the servo caught it; its speed at the end {final_speed:+.5} rad/s");
     let figure = out.join("brake_release.png");
-    figure::lines(&figure, "PUMA 560 with 4.5 kg: brakes released under a weak servo", "t (s)", "joint 1 angle (rad)", &[("joint 1".into(), q1.clone())])?;
+    figure::lines(
+        &figure,
+        "PUMA 560 with 4.5 kg: brakes released under a weak servo",
+        "t (s)",
+        "joint 1 angle (rad)",
+        &[("joint 1".into(), q1.clone())],
+    )?;
     println!("wrote {}", figure.display());
-    Ok(Report { q1, fell, final_speed, figure })
+    Ok(Report {
+        q1,
+        fell,
+        final_speed,
+        figure,
+    })
 }
 
 #[allow(dead_code)]

@@ -8,9 +8,15 @@ fn main() {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
     plant.reset(&q0, &[0.0; 6]).unwrap();
-    let c = ControllerConfig { max_velocity: Some(vec![0.2; 6]), ..Default::default() };
+    let c = ControllerConfig {
+        max_velocity: Some(vec![0.2; 6]),
+        ..Default::default()
+    };
     let mut ctl = Controller::new(arm, c).unwrap();
-    let ticks: usize = std::env::args().nth(1).map(|s| s.parse().unwrap()).unwrap_or(10_000);
+    let ticks: usize = std::env::args()
+        .nth(1)
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(10_000);
     let mut far = q0;
     far[0] = 1.9;
     let start = std::time::Instant::now();
@@ -23,5 +29,9 @@ fn main() {
         }
         plant.step(&tau).unwrap();
     }
-    println!("{ticks} ticks in {:?}; joint 0 at {:.4} rad", start.elapsed(), plant.state().q[0]);
+    println!(
+        "{ticks} ticks in {:?}; joint 0 at {:.4} rad",
+        start.elapsed(),
+        plant.state().q[0]
+    );
 }

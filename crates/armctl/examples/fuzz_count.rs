@@ -8,10 +8,10 @@
 //! `cargo run --release -p armctl --example fuzz_count -- plan 100000000`;
 //! `fuzz_count replay <target> <hex>` runs one input (a crash report's bytes) again.
 
-#[path = "../tests/support/fuzz_input.rs"]
-mod fuzz_input;
 #[path = "../tests/support/fuzz_cases.rs"]
 mod fuzz_cases;
+#[path = "../tests/support/fuzz_input.rs"]
+mod fuzz_input;
 
 use std::time::Instant;
 
@@ -24,7 +24,9 @@ fn case_of(target: &str) -> (fn(&[u8]) -> u64, usize) {
         "plant" => (fuzz_cases::plant_case, 1200),
         "urdf" => (fuzz_cases::urdf_case, 1024),
         other => {
-            eprintln!("unknown target {other}: plan, plan_jerk, waypoints, controller, plant, urdf");
+            eprintln!(
+                "unknown target {other}: plan, plan_jerk, waypoints, controller, plant, urdf"
+            );
             std::process::exit(2)
         }
     }
@@ -42,7 +44,10 @@ fn main() {
     let inputs: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     let (case, default_len) = case_of(target);
-    let max_len: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(default_len);
+    let max_len: usize = args
+        .get(4)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default_len);
     let start = Instant::now();
     let mut total = 0u64;
     let mut combined = 0u64;
@@ -62,11 +67,18 @@ fn main() {
             i += 1;
         });
         k += m;
-        eprintln!("{target}: {k} inputs, {:.1} s", start.elapsed().as_secs_f64());
+        eprintln!(
+            "{target}: {k} inputs, {:.1} s",
+            start.elapsed().as_secs_f64()
+        );
     }
     let secs = start.elapsed().as_secs_f64();
     let (ok, refused) = fuzz_cases::stats();
-    let (moderate, first) = if target == "plan_jerk" { fuzz_cases::moderate_jerk_refusals() } else { fuzz_cases::moderate_refusals() };
+    let (moderate, first) = if target == "plan_jerk" {
+        fuzz_cases::moderate_jerk_refusals()
+    } else {
+        fuzz_cases::moderate_refusals()
+    };
     if target == "plan_jerk" {
         println!("{target}: {} moderate problems (limits 1e-2 to 1e2, time scales 10 ms to 100 s, target state holdable), {moderate} refused", fuzz_cases::moderate_jerk_seen());
     }

@@ -17,7 +17,9 @@
 
 use armctl::arm::ArmModel;
 use armctl::control::{ControlState, Controller, ControllerConfig, EventKind};
-use armctl::net::{LinkStats, NetworkRobot, NetworkRobotConfig, RobotConfig, RobotReport, RobotServer};
+use armctl::net::{
+    LinkStats, NetworkRobot, NetworkRobotConfig, RobotConfig, RobotReport, RobotServer,
+};
 use armctl::signals::Robot;
 use armctl::sim::{Plant, PlantConfig};
 use std::collections::BTreeMap;
@@ -42,7 +44,10 @@ fn fifo(priority: Option<i32>) -> Result<(), String> {
         let param = libc::sched_param { sched_priority: p };
         // SAFETY: a plain system call on the calling thread with a valid parameter.
         if unsafe { libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) } != 0 {
-            return Err(format!("SCHED_FIFO {p}: {}", std::io::Error::last_os_error()));
+            return Err(format!(
+                "SCHED_FIFO {p}: {}",
+                std::io::Error::last_os_error()
+            ));
         }
         Ok(())
     }
@@ -50,10 +55,33 @@ fn fifo(priority: Option<i32>) -> Result<(), String> {
     Err(format!("SCHED_FIFO {p}: only on Linux"))
 }
 
-fn run(seconds: f64, period: f64, drop: f64, delay: f64, priority: Option<i32>) -> Result<Run, Box<dyn std::error::Error>> {
+fn run(
+    seconds: f64,
+    period: f64,
+    drop: f64,
+    delay: f64,
+    priority: Option<i32>,
+) -> Result<Run, Box<dyn std::error::Error>> {
     let arm = ArmModel::vicarm();
-    let plant = Plant::new(arm.clone(), PlantConfig { dt: period, ..PlantConfig::default() }, 7)?;
-    let mut server = RobotServer::bind(plant, "127.0.0.1:0".parse()?, RobotConfig { drop, delay, delay_by: Duration::from_secs_f64(3.0 * period), seed: 3, ..RobotConfig::default() })?;
+    let plant = Plant::new(
+        arm.clone(),
+        PlantConfig {
+            dt: period,
+            ..PlantConfig::default()
+        },
+        7,
+    )?;
+    let mut server = RobotServer::bind(
+        plant,
+        "127.0.0.1:0".parse()?,
+        RobotConfig {
+            drop,
+            delay,
+            delay_by: Duration::from_secs_f64(3.0 * period),
+            seed: 3,
+            ..RobotConfig::default()
+        },
+    )?;
     let addr = server.local_addr()?;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
@@ -65,8 +93,17 @@ fn run(seconds: f64, period: f64, drop: f64, delay: f64, priority: Option<i32>) 
     let mut net = NetworkRobotConfig::new(6, addr).with_period(Duration::from_secs_f64(period));
     net.lost_after = 1000;
     let mut robot = NetworkRobot::connect(net)?;
-    let mut ctl = Controller::new(arm, ControllerConfig { dt: period, ..ControllerConfig::default() })?;
-    let poses = [[0.2, 0.15, -0.1, 0.1, -0.05, 0.1], [-0.1, 0.3, 0.1, -0.1, 0.05, -0.1]];
+    let mut ctl = Controller::new(
+        arm,
+        ControllerConfig {
+            dt: period,
+            ..ControllerConfig::default()
+        },
+    )?;
+    let poses = [
+        [0.2, 0.15, -0.1, 0.1, -0.05, 0.1],
+        [-0.1, 0.3, 0.1, -0.1, 0.05, -0.1],
+    ];
     let (mut ticks, mut next_move, mut which, mut asked, mut arrived) = (0u64, 0.0, 0, 0u64, 0u64);
     let mut faults = BTreeMap::new();
     let mut joints_arrived = BTreeMap::new();
@@ -108,7 +145,14 @@ fn run(seconds: f64, period: f64, drop: f64, delay: f64, priority: Option<i32>) 
     std::thread::sleep(Duration::from_millis(200));
     stop.store(true, Ordering::Relaxed);
     let report = thread.join().map_err(|_| "the server panicked")??;
-    Ok(Run { ticks, report, stats, faults, asked, arrived })
+    Ok(Run {
+        ticks,
+        report,
+        stats,
+        faults,
+        asked,
+        arrived,
+    })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -116,7 +160,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(60.0);
     let period: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(1e-3);
     let priority: Option<i32> = args.next().map(|s| s.parse()).transpose()?;
-    let scheduling = priority.map_or("normal scheduling".to_string(), |p| format!("both threads SCHED_FIFO {p}"));
+    let scheduling = priority.map_or("normal scheduling".to_string(), |p| {
+        format!("both threads SCHED_FIFO {p}")
+    });
     println!("loopback, {seconds} s at a {:.1} ms period, VIC-ARM, default plant and controller, {scheduling}", 1e3 * period);
     println!("| drop / delay | ticks | periods | overruns | resyncs | sent | dropped | received | lost | late | superseded | timeouts | worst lateness | unaccounted | moves asked / arrived | controller faults | watchdog after the last torque |");
     println!("|--------------|-------|---------|----------|---------|------|---------|----------|------|------|------------|----------|----------------|-------------|-----------------------|-------------------|-------------------------------|");
@@ -125,12 +171,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // each tick's read either took a fresh packet (received, less those a newer one replaced
         // in the same read, less the one `connect` took) or counted a timeout: a tick in neither
         // went unnoticed
-        let unaccounted = r.ticks as i64 - (r.stats.received - r.stats.superseded - 1) as i64 - r.stats.timeouts as i64;
+        let unaccounted = r.ticks as i64
+            - (r.stats.received - r.stats.superseded - 1) as i64
+            - r.stats.timeouts as i64;
         let watchdog = match (r.report.watchdog_engaged_at, r.report.last_torque_at) {
             (Some(on), Some(last)) => format!("{:.1} ms", 1e3 * (on - last)),
             _ => "never".to_string(),
         };
-        let faults = if r.faults.is_empty() { "none".to_string() } else { r.faults.iter().map(|(k, v)| format!("{k} {v}")).collect::<Vec<_>>().join(", ") };
+        let faults = if r.faults.is_empty() {
+            "none".to_string()
+        } else {
+            r.faults
+                .iter()
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         println!(
             "| {:.0} % / {:.0} % | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} ms | {} | {} / {} | {} | {} |",
             100.0 * drop,

@@ -6,8 +6,8 @@
 //! `plan_fingerprint` stores.
 
 use armctl::plan::{
-    plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory, PlanOptions, Problem, Synchronization,
-    Trajectory,
+    plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory, PlanOptions, Problem,
+    Synchronization, Trajectory,
 };
 use rand::rngs::StdRng;
 use rand::SeedableRng;

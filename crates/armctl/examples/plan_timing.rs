@@ -29,8 +29,8 @@
 //! `min_velocity`/`min_acceleration`.
 
 use armctl::plan::{
-    plan, plan_dyn, plan_into, plan_jerk_into, DynProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanOptions, Problem, Synchronization,
-    Trajectory,
+    plan, plan_dyn, plan_into, plan_jerk_into, DynProblem, JerkOptions, JerkProblem,
+    JerkTrajectory, PlanOptions, Problem, Synchronization, Trajectory,
 };
 use std::hint::black_box;
 use std::io::{Read, Write};
@@ -80,11 +80,20 @@ fn read(path: &str) -> Problems {
         die("not a problems file (version 1)", 2);
     }
     let (dofs, count, order, flags) = (u(8) as usize, u(12) as usize, u(16), u(20));
-    let data: Vec<f64> = b[24..].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+    let data: Vec<f64> = b[24..]
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+        .collect();
     if data.len() != count * 11 * dofs {
         die("short problems file", 2);
     }
-    Problems { dofs, count, order, per_direction: flags & 1 != 0, data }
+    Problems {
+        dofs,
+        count,
+        order,
+        per_direction: flags & 1 != 0,
+        data,
+    }
 }
 
 fn problem<const N: usize>(ps: &Problems, k: usize) -> Problem<N> {
@@ -105,19 +114,34 @@ fn jerk_problem<const N: usize>(ps: &Problems, k: usize) -> JerkProblem<N> {
         target_acceleration: ps.col(k, 5),
         min_velocity: ps.per_direction.then(|| ps.col(k, 7)),
         min_acceleration: ps.per_direction.then(|| ps.col(k, 9)),
-        ..JerkProblem::rest_to_rest(ps.col(k, 0), ps.col(k, 3), ps.col(k, 6), ps.col(k, 8), ps.col(k, 10))
+        ..JerkProblem::rest_to_rest(
+            ps.col(k, 0),
+            ps.col(k, 3),
+            ps.col(k, 6),
+            ps.col(k, 8),
+            ps.col(k, 10),
+        )
     }
 }
 
 /// Third order: `plan_jerk_into` with `Synchronization::Exact` (Ruckig's `Time`), illogical
 /// calls planned.
 fn armctl_jerk_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
-    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false };
+    let o = JerkOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        phase: false,
+    };
     let mut out = JerkTrajectory::<N>::default();
-    time_each(ps.count, warmup, |k| jerk_problem::<N>(ps, k), |p| match plan_jerk_into(p, &o, &mut out) {
-        Ok(()) => Ok(out.duration()),
-        Err(_) => Err(-1),
-    })
+    time_each(
+        ps.count,
+        warmup,
+        |k| jerk_problem::<N>(ps, k),
+        |p| match plan_jerk_into(p, &o, &mut out) {
+            Ok(()) => Ok(out.duration()),
+            Err(_) => Err(-1),
+        },
+    )
 }
 
 fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
@@ -167,7 +191,12 @@ fn clock_overhead() -> u64 {
 
 /// Times `call` on each problem in turn (after `warmup` untimed calls); `make` builds the
 /// problem before the clock starts and `call` returns the duration (None: failed).
-fn time_each<P, C: FnMut(&P) -> Result<f64, i32>>(count: usize, warmup: usize, make: impl Fn(usize) -> P, mut call: C) -> Timings {
+fn time_each<P, C: FnMut(&P) -> Result<f64, i32>>(
+    count: usize,
+    warmup: usize,
+    make: impl Fn(usize) -> P,
+    mut call: C,
+) -> Timings {
     for k in 0..warmup.min(count) {
         let p = make(k);
         black_box(call(black_box(&p))).ok();
@@ -179,7 +208,12 @@ fn time_each<P, C: FnMut(&P) -> Result<f64, i32>>(count: usize, warmup: usize, m
     }
     let batch_ns = t0.elapsed().as_nanos() as u64;
     drop(all);
-    let mut t = Timings { duration: vec![f64::NAN; count], ns: vec![0; count], code: vec![0; count], batch_ns };
+    let mut t = Timings {
+        duration: vec![f64::NAN; count],
+        ns: vec![0; count],
+        code: vec![0; count],
+        batch_ns,
+    };
     for k in 0..count {
         let p = make(k);
         let t0 = Instant::now();
@@ -195,26 +229,46 @@ fn time_each<P, C: FnMut(&P) -> Result<f64, i32>>(count: usize, warmup: usize, m
 }
 
 fn options(synchronization: Synchronization) -> PlanOptions {
-    PlanOptions { synchronization, reject_illogical: false, ..Default::default() }
+    PlanOptions {
+        synchronization,
+        reject_illogical: false,
+        ..Default::default()
+    }
 }
 
 fn armctl_n<const N: usize>(ps: &Problems, entry: &str, warmup: usize) -> Timings {
-    let o = options(if entry == "paper" { Synchronization::Paper } else { Synchronization::Exact });
+    let o = options(if entry == "paper" {
+        Synchronization::Paper
+    } else {
+        Synchronization::Exact
+    });
     match entry {
         "into" | "paper" => {
             let mut out = Trajectory::<N>::default();
-            time_each(ps.count, warmup, |k| problem::<N>(ps, k), |p| match plan_into(p, &o, &mut out) {
-                Ok(()) => Ok(out.duration()),
-                Err(_) => Err(-1),
-            })
+            time_each(
+                ps.count,
+                warmup,
+                |k| problem::<N>(ps, k),
+                |p| match plan_into(p, &o, &mut out) {
+                    Ok(()) => Ok(out.duration()),
+                    Err(_) => Err(-1),
+                },
+            )
         }
-        "value" => time_each(ps.count, warmup, |k| problem::<N>(ps, k), |p| plan(p, &o).map(|t| t.duration()).map_err(|_| -1)),
+        "value" => time_each(
+            ps.count,
+            warmup,
+            |k| problem::<N>(ps, k),
+            |p| plan(p, &o).map(|t| t.duration()).map_err(|_| -1),
+        ),
         _ => unreachable!(),
     }
 }
 
 fn rsruckig_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
-    use rsruckig::prelude::{DataArrayOrVec, IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory};
+    use rsruckig::prelude::{
+        DataArrayOrVec, IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory,
+    };
     let mut otg = Ruckig::<N, IgnoreErrorHandler>::new(None, 0.001);
     let mut traj = RTrajectory::<N>::new(None);
     let make = |k: usize| {
@@ -234,10 +288,12 @@ fn rsruckig_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
         }
         inp
     };
-    time_each(ps.count, warmup, make, |inp| match otg.calculate(inp, &mut traj) {
-        Ok(rsruckig::prelude::RuckigResult::Working) => Ok(traj.get_duration()),
-        Ok(r) => Err(r as i32),
-        Err(_) => Err(-1),
+    time_each(ps.count, warmup, make, |inp| {
+        match otg.calculate(inp, &mut traj) {
+            Ok(rsruckig::prelude::RuckigResult::Working) => Ok(traj.get_duration()),
+            Ok(r) => Err(r as i32),
+            Err(_) => Err(-1),
+        }
     })
 }
 
@@ -272,7 +328,12 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
         "into" | "value" | "paper" => by_n!(armctl_n, entry, warmup),
         "dyn" => {
             let o = options(Synchronization::Exact);
-            time_each(ps.count, warmup, |k| dyn_problem(ps, k), |p| plan_dyn(p, &o).map(|t| t.duration()).map_err(|_| -1))
+            time_each(
+                ps.count,
+                warmup,
+                |k| dyn_problem(ps, k),
+                |p| plan_dyn(p, &o).map(|t| t.duration()).map_err(|_| -1),
+            )
         }
         _ => die("entry: into, value, dyn, paper or rsruckig", 2),
     }
@@ -281,9 +342,14 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.len() < 4 {
-        die("usage: plan_timing <into|value|dyn|rsruckig> PROBLEMS OUT [WARMUP]", 2);
+        die(
+            "usage: plan_timing <into|value|dyn|rsruckig> PROBLEMS OUT [WARMUP]",
+            2,
+        );
     }
-    let warmup = args.get(4).map_or(1000, |s| s.parse().unwrap_or_else(|_| die("WARMUP: a count", 2)));
+    let warmup = args.get(4).map_or(1000, |s| {
+        s.parse().unwrap_or_else(|_| die("WARMUP: a count", 2))
+    });
     let ps = read(&args[2]);
     let overhead = clock_overhead();
     let t = dispatch(&ps, &args[1], warmup);
@@ -292,9 +358,14 @@ fn main() {
     b.extend_from_slice(&1u32.to_le_bytes());
     b.extend_from_slice(&(ps.count as u32).to_le_bytes());
     b.extend_from_slice(&overhead.to_le_bytes());
-    t.duration.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
-    t.ns.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
-    t.code.iter().for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
+    t.duration
+        .iter()
+        .for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
+    t.ns.iter()
+        .for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
+    t.code
+        .iter()
+        .for_each(|x| b.extend_from_slice(&x.to_le_bytes()));
     b.extend_from_slice(&t.batch_ns.to_le_bytes());
     std::fs::File::create(&args[3])
         .and_then(|mut f| f.write_all(&b))

@@ -11,14 +11,27 @@ use std::hint::black_box;
 fn full_plant(backlash: bool) -> Plant {
     let mut model = ArmModel::puma560();
     model.set_backlash(0.003).unwrap();
-    model.set_payload(Payload::from_components(5.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+    model
+        .set_payload(Payload::from_components(
+            5.0,
+            [0.0, 0.0, 0.05],
+            [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let cfg = PlantConfig {
         backlash,
-        medium: Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 2.0], linear_drag: 5.0, quadratic_drag: 1.0 }),
+        medium: Some(WaterTank {
+            min: [-2.0, -2.0, 0.0],
+            max: [2.0, 2.0, 2.0],
+            linear_drag: 5.0,
+            quadratic_drag: 1.0,
+        }),
         ..Default::default()
     };
     let mut plant = Plant::new(model, cfg, 1).unwrap();
-    plant.reset(&[0.2, 0.5, -0.6, 0.3, 0.4, 0.1], &[0.0; 6]).unwrap();
+    plant
+        .reset(&[0.2, 0.5, -0.6, 0.3, 0.4, 0.1], &[0.0; 6])
+        .unwrap();
     plant.set_brakes(false);
     plant
 }
@@ -30,7 +43,12 @@ fn main() {
     let mut plant = match which {
         "all" => full_plant(true),
         "no_backlash" => full_plant(false),
-        "rigid" => Plant::new(ArmModel::puma560().rigid_body_only(), PlantConfig::rigid_body(), 1).unwrap(),
+        "rigid" => Plant::new(
+            ArmModel::puma560().rigid_body_only(),
+            PlantConfig::rigid_body(),
+            1,
+        )
+        .unwrap(),
         _ => panic!("which: all | no_backlash | rigid"),
     };
     let start = *plant.state();
@@ -39,7 +57,14 @@ fn main() {
     for k in 1..=steps {
         let t = (k % 4000) as f64 * 1e-3;
         let s = (std::f64::consts::TAU * t).sin();
-        let cmd = [40.0 * s, 45.0 + 30.0 * s, 8.0 * s, 3.0 * s, -3.0 * s, 2.0 * s];
+        let cmd = [
+            40.0 * s,
+            45.0 + 30.0 * s,
+            8.0 * s,
+            3.0 * s,
+            -3.0 * s,
+            2.0 * s,
+        ];
         if k % 4000 == 0 || (rigid && k % 200 == 0) {
             plant.reset(&start.q[..6], &[0.0; 6]).unwrap();
             plant.set_brakes(false);
@@ -47,8 +72,12 @@ fn main() {
         plant.step(black_box(&cmd)).unwrap();
         let m = black_box(plant.measure());
         for i in 0..6 {
-            sum = sum.rotate_left(5) ^ m.position[i].to_bits() ^ m.velocity[i].to_bits().rotate_left(17);
-            sum = sum.rotate_left(3) ^ plant.state().q[i].to_bits() ^ plant.state().motor_qd[i].to_bits();
+            sum = sum.rotate_left(5)
+                ^ m.position[i].to_bits()
+                ^ m.velocity[i].to_bits().rotate_left(17);
+            sum = sum.rotate_left(3)
+                ^ plant.state().q[i].to_bits()
+                ^ plant.state().motor_qd[i].to_bits();
         }
     }
     println!("{which} {steps} steps: checksum {sum:016x}");

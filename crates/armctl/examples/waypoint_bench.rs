@@ -12,8 +12,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
-    plan_dyn, plan_waypoints, DynProblem, PlanOptions, Problem, Synchronization, Waypoint, WaypointOptions,
-    WaypointProblem, WaypointTrajectory,
+    plan_dyn, plan_waypoints, DynProblem, PlanOptions, Problem, Synchronization, Waypoint,
+    WaypointOptions, WaypointProblem, WaypointTrajectory,
 };
 use armctl::MAX_DOF;
 use rand::rngs::StdRng;
@@ -28,13 +28,23 @@ use stats::median;
 mod ruckig_distribution;
 use ruckig_distribution::ruckig_problem;
 
-fn section_time(p: &DynProblem, from: &[f64; MAX_DOF], v_in: &[f64; MAX_DOF], to: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> f64 {
+fn section_time(
+    p: &DynProblem,
+    from: &[f64; MAX_DOF],
+    v_in: &[f64; MAX_DOF],
+    to: &[f64; MAX_DOF],
+    v_out: &[f64; MAX_DOF],
+) -> f64 {
     let mut s = *p;
     s.position = *from;
     s.velocity = *v_in;
     s.target_position = *to;
     s.target_velocity = *v_out;
-    let o = PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() };
+    let o = PlanOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        ..Default::default()
+    };
     plan_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration())
 }
 
@@ -47,11 +57,19 @@ fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
     }
     pts.push(p.target_position);
     vs.push(p.target_velocity);
-    (0..pts.len() - 1).map(|k| section_time(p, &pts[k], &vs[k], &pts[k + 1], &vs[k + 1])).sum()
+    (0..pts.len() - 1)
+        .map(|k| section_time(p, &pts[k], &vs[k], &pts[k + 1], &vs[k + 1]))
+        .sum()
 }
 
 /// Random restarts of a (1+1) evolution strategy over all pass-through velocities.
-fn search(p: &DynProblem, wps: &[Waypoint], rng: &mut StdRng, restarts: usize, steps: usize) -> (f64, Vec<[f64; MAX_DOF]>) {
+fn search(
+    p: &DynProblem,
+    wps: &[Waypoint],
+    rng: &mut StdRng,
+    restarts: usize,
+    steps: usize,
+) -> (f64, Vec<[f64; MAX_DOF]>) {
     let n = p.dof;
     let gauss = Normal::new(0.0, 1.0).unwrap();
     let mut best = f64::INFINITY;
@@ -95,9 +113,11 @@ fn search(p: &DynProblem, wps: &[Waypoint], rng: &mut StdRng, restarts: usize, s
     (best, bestv)
 }
 
-
 fn main() {
-    let count: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(200);
+    let count: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(200);
     println!("| joints | problems | median plan time | median evaluations | median saved vs stopping | gap to search: median | worst | search shorter by > 0.1 % |");
     println!("|---|---|---|---|---|---|---|---|");
     for n in [1usize, 3, 6, 7] {
@@ -122,7 +142,10 @@ fn main() {
                     Waypoint::new(&v)
                 })
                 .collect();
-            let wp = WaypointProblem { problem: p, waypoints: &wps };
+            let wp = WaypointProblem {
+                problem: p,
+                waypoints: &wps,
+            };
             let o = WaypointOptions::default();
             let reps = 5;
             let t0 = Instant::now();
@@ -137,9 +160,14 @@ fn main() {
             let (found, fv) = search(&p, &wps, &mut rng, 6, 1500);
             let gap = (ours - found) / found;
             if std::env::var("WAYPOINT_DEBUG").is_ok() && gap > 1e-3 {
-                let ov: Vec<Vec<f64>> = (0..k).map(|w| out.waypoint_velocity(w).unwrap().to_vec()).collect();
+                let ov: Vec<Vec<f64>> = (0..k)
+                    .map(|w| out.waypoint_velocity(w).unwrap().to_vec())
+                    .collect();
                 let secs: Vec<f64> = out.sections().iter().map(|s| s.duration()).collect();
-                eprintln!("gap {gap:.4}: ours {ov:.3?} {secs:.3?}\n  search {:.3?}\n  {p:?} {wps:?}", fv.iter().map(|v| v[..n].to_vec()).collect::<Vec<_>>());
+                eprintln!(
+                    "gap {gap:.4}: ours {ov:.3?} {secs:.3?}\n  search {:.3?}\n  {p:?} {wps:?}",
+                    fv.iter().map(|v| v[..n].to_vec()).collect::<Vec<_>>()
+                );
             }
             if gap > 1e-3 {
                 worse += 1;

@@ -12,7 +12,10 @@
 //! Usage: `cargo run --release -p armctl --example waypoint_jerk_bench [problems per joint count]`
 //! (default 20).
 
-use armctl::plan::{plan_jerk_dyn, plan_waypoints_jerk, DynJerkProblem, JerkOptions, JerkWaypointProblem, JerkWaypointTrajectory, Problem, Synchronization, Waypoint, WaypointOptions};
+use armctl::plan::{
+    plan_jerk_dyn, plan_waypoints_jerk, DynJerkProblem, JerkOptions, JerkWaypointProblem,
+    JerkWaypointTrajectory, Problem, Synchronization, Waypoint, WaypointOptions,
+};
 use armctl::MAX_DOF;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
@@ -31,7 +34,11 @@ type State = [f64; MAX_DOF];
 /// The total time of the chain through `wps` with these pass-through velocities and
 /// accelerations, each section planned on its own; +inf where one is refused.
 fn chain_time(p: &DynJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]) -> f64 {
-    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false };
+    let o = JerkOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        phase: false,
+    };
     let mut pts = vec![(p.position, p.velocity, p.acceleration)];
     for k in 0..wps.len() {
         pts.push((wps[k].position, vel[k], acc[k]));
@@ -49,12 +56,21 @@ fn chain_time(p: &DynJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]
 
 /// Random restarts of a (1+1) evolution strategy over every pass-through velocity and
 /// acceleration.
-fn search(p: &DynJerkProblem, wps: &[Waypoint], rng: &mut StdRng, restarts: usize, steps: usize) -> f64 {
+fn search(
+    p: &DynJerkProblem,
+    wps: &[Waypoint],
+    rng: &mut StdRng,
+    restarts: usize,
+    steps: usize,
+) -> f64 {
     let n = p.dof;
     let gauss = Normal::new(0.0, 1.0).unwrap();
     let mut best = f64::INFINITY;
     for r in 0..restarts {
-        let (mut vel, mut acc) = (vec![[0.0; MAX_DOF]; wps.len()], vec![[0.0; MAX_DOF]; wps.len()]);
+        let (mut vel, mut acc) = (
+            vec![[0.0; MAX_DOF]; wps.len()],
+            vec![[0.0; MAX_DOF]; wps.len()],
+        );
         if r > 0 {
             for k in 0..wps.len() {
                 for j in 0..n {
@@ -90,9 +106,11 @@ fn search(p: &DynJerkProblem, wps: &[Waypoint], rng: &mut StdRng, restarts: usiz
     best
 }
 
-
 fn main() {
-    let count: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let count: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
     println!("| joints | problems | median plan time | median evaluations | median saved vs stopping | gap to search: median | worst | search shorter by > 0.1 % |");
     println!("|---|---|---|---|---|---|---|---|");
     for n in [1usize, 3, 6] {
@@ -112,8 +130,13 @@ fn main() {
                 p.max_jerk[j] = rng.random_range(1.0..50.0);
             }
             let k = rng.random_range(2..=4usize);
-            let wps: Vec<Waypoint> = (0..k).map(|_| Waypoint::new(&(0..n).map(|_| pos.sample(&mut rng)).collect::<Vec<_>>())).collect();
-            let wp = JerkWaypointProblem { problem: p, waypoints: &wps };
+            let wps: Vec<Waypoint> = (0..k)
+                .map(|_| Waypoint::new(&(0..n).map(|_| pos.sample(&mut rng)).collect::<Vec<_>>()))
+                .collect();
+            let wp = JerkWaypointProblem {
+                problem: p,
+                waypoints: &wps,
+            };
             let t0 = Instant::now();
             plan_waypoints_jerk(&wp, &WaypointOptions::default(), &mut out).expect("plannable");
             times.push(t0.elapsed().as_secs_f64());

@@ -115,7 +115,12 @@ pub(crate) fn cholesky_inverse(l: &Mat, n: usize, inv: &mut Mat, li: &mut Mat) {
 mod tests {
     use super::*;
 
-    const B: [[f64; 4]; 4] = [[4.0, 1.0, 0.5, 0.2], [1.0, 3.0, 0.3, 0.1], [0.5, 0.3, 2.0, 0.4], [0.2, 0.1, 0.4, 1.5]];
+    const B: [[f64; 4]; 4] = [
+        [4.0, 1.0, 0.5, 0.2],
+        [1.0, 3.0, 0.3, 0.1],
+        [0.5, 0.3, 2.0, 0.4],
+        [0.2, 0.1, 0.4, 1.5],
+    ];
 
     fn mat(rows: &[[f64; 4]]) -> Mat {
         let mut a: Mat = [0.0; MAX_DOF * MAX_DOF];
@@ -151,7 +156,9 @@ mod tests {
             }
         }
         let x0 = [1.0, -2.0, 0.5, 3.0];
-        let mut b: Vec<f64> = (0..n).map(|r| (0..n).map(|c| B[r][c] * x0[c]).sum()).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|r| (0..n).map(|c| B[r][c] * x0[c]).sum())
+            .collect();
         cholesky_solve(&l, n, MAX_DOF, &mut b);
         for (x, e) in b.iter().zip(x0) {
             assert!((x - e).abs() < 1e-14, "{x} vs {e}");
@@ -170,7 +177,12 @@ mod tests {
     fn the_failing_pivot_is_named_not_the_first_non_positive_diagonal() {
         // Row 2 = row 0 + row 1 in a matrix with a positive diagonal throughout: the first two
         // pivots are fine, the third has nothing left.
-        let rows = [[2.0, 1.0, 3.0, 0.0], [1.0, 2.0, 3.0, 0.0], [3.0, 3.0, 6.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        let rows = [
+            [2.0, 1.0, 3.0, 0.0],
+            [1.0, 2.0, 3.0, 0.0],
+            [3.0, 3.0, 6.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ];
         let mut a = mat(&rows);
         let e = cholesky(&mut a, 4, MAX_DOF).unwrap_err();
         assert_eq!(e.pivot, 2);

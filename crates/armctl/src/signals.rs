@@ -49,9 +49,16 @@ impl JointVector {
     /// `dof` zeros; an error when `dof` is 0 or above [`MAX_DOF`].
     pub fn zeros(dof: usize) -> Result<Self, SignalError> {
         if dof == 0 || dof > MAX_DOF {
-            return Err(SignalError::JointCount { what: "joint vector", got: dof, max: MAX_DOF });
+            return Err(SignalError::JointCount {
+                what: "joint vector",
+                got: dof,
+                max: MAX_DOF,
+            });
         }
-        Ok(Self { dof, values: [0.0; MAX_DOF] })
+        Ok(Self {
+            dof,
+            values: [0.0; MAX_DOF],
+        })
     }
 
     /// A copy of `values` (one entry per joint); an error when it is empty or longer than
@@ -65,14 +72,22 @@ impl JointVector {
     /// The `N` values of an array, one per joint; `N` between 1 and [`MAX_DOF`] is checked when
     /// the program is compiled, so this cannot fail.
     pub const fn from_array<const N: usize>(values: [f64; N]) -> Self {
-        const { assert!(N >= 1 && N <= MAX_DOF, "a joint vector holds between 1 and MAX_DOF joints") };
+        const {
+            assert!(
+                N >= 1 && N <= MAX_DOF,
+                "a joint vector holds between 1 and MAX_DOF joints"
+            )
+        };
         let mut store = [0.0; MAX_DOF];
         let mut i = 0;
         while i < N {
             store[i] = values[i];
             i += 1;
         }
-        Self { dof: N, values: store }
+        Self {
+            dof: N,
+            values: store,
+        }
     }
 
     /// Number of joints.
@@ -134,9 +149,17 @@ impl Measurement {
     pub fn new(time: f64, position: &[f64], velocity: &[f64]) -> Result<Self, SignalError> {
         let position = JointVector::from_slice(position)?;
         if velocity.len() != position.dof() {
-            return Err(SignalError::Length { what: "velocity", expected: position.dof(), got: velocity.len() });
+            return Err(SignalError::Length {
+                what: "velocity",
+                expected: position.dof(),
+                got: velocity.len(),
+            });
         }
-        Ok(Self { time, position, velocity: JointVector::from_slice(velocity)? })
+        Ok(Self {
+            time,
+            position,
+            velocity: JointVector::from_slice(velocity)?,
+        })
     }
 
     /// Number of joints.
@@ -199,7 +222,10 @@ mod tests {
 
     #[test]
     fn joint_counts_outside_one_to_max_are_refused() {
-        assert!(matches!(JointVector::zeros(0), Err(SignalError::JointCount { got: 0, .. })));
+        assert!(matches!(
+            JointVector::zeros(0),
+            Err(SignalError::JointCount { got: 0, .. })
+        ));
         assert!(matches!(
             JointVector::from_slice(&[0.0; MAX_DOF + 1]),
             Err(SignalError::JointCount { got, .. }) if got == MAX_DOF + 1
@@ -214,7 +240,14 @@ mod tests {
     #[test]
     fn a_measurement_needs_matching_lengths() {
         let e = Measurement::new(0.0, &[0.0, 1.0], &[0.0]).unwrap_err();
-        assert_eq!(e, SignalError::Length { what: "velocity", expected: 2, got: 1 });
+        assert_eq!(
+            e,
+            SignalError::Length {
+                what: "velocity",
+                expected: 2,
+                got: 1
+            }
+        );
         let m = Measurement::new(0.25, &[0.1, 0.2], &[f64::NAN, 0.0]).unwrap();
         assert_eq!(m.dof(), 2);
         assert!(m.velocity[0].is_nan());

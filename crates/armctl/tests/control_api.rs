@@ -2,7 +2,9 @@
 //! nothing), its states and events, chaining, faults on bad readings.
 
 use armctl::arm::ArmModel;
-use armctl::control::{ControlError, ControlState, Controller, ControllerConfig, EventKind, FaultReason};
+use armctl::control::{
+    ControlError, ControlState, Controller, ControllerConfig, EventKind, FaultReason,
+};
 use armctl::plan::PlanError;
 use armctl::signals::Measurement;
 
@@ -53,8 +55,18 @@ fn bad_moves_are_refused_at_once_and_change_nothing() {
     let mut c = started();
     let mut nan = Q0;
     nan[2] = f64::NAN;
-    assert!(matches!(c.move_to(&nan, None), Err(ControlError::NotFinite { joint: 2, .. })));
-    assert!(matches!(c.move_to(&Q0[..5], None), Err(ControlError::Length { expected: 6, got: 5, .. })));
+    assert!(matches!(
+        c.move_to(&nan, None),
+        Err(ControlError::NotFinite { joint: 2, .. })
+    ));
+    assert!(matches!(
+        c.move_to(&Q0[..5], None),
+        Err(ControlError::Length {
+            expected: 6,
+            got: 5,
+            ..
+        })
+    ));
     let mut far = Q0;
     far[1] = 4.0; // beyond the shoulder's range (−10° … 190°)
     match c.move_to(&far, None) {
@@ -71,7 +83,12 @@ fn bad_moves_are_refused_at_once_and_change_nothing() {
         other => panic!("{other:?}"),
     }
     assert_eq!(c.queued(), 0);
-    assert_eq!(c.events().filter(|e| matches!(e.kind, EventKind::Accepted { .. })).count(), 0);
+    assert_eq!(
+        c.events()
+            .filter(|e| matches!(e.kind, EventKind::Accepted { .. }))
+            .count(),
+        0
+    );
     // a good one is accepted and numbered from 0
     let a = c.move_to(&t, None).unwrap();
     assert_eq!(a.id, 0);
@@ -111,9 +128,15 @@ fn chained_moves_are_one_smooth_motion() {
         let r = c.reference();
         for j in 0..6 {
             let dv = (r[j].velocity - last[j].velocity).abs();
-            assert!(dv <= amax[j] * 1e-3 * (1.0 + 1e-9) + 1e-12, "joint {j} at {t}: velocity step {dv}");
+            assert!(
+                dv <= amax[j] * 1e-3 * (1.0 + 1e-9) + 1e-12,
+                "joint {j} at {t}: velocity step {dv}"
+            );
         }
-        boundaries += c.events().filter(|e| matches!(e.kind, EventKind::Started { .. })).count();
+        boundaries += c
+            .events()
+            .filter(|e| matches!(e.kind, EventKind::Started { .. }))
+            .count();
         last = r.to_vec();
         if c.state() == ControlState::Holding {
             break;
@@ -146,11 +169,17 @@ fn a_move_that_ends_moving_is_braked_to_rest() {
         r = c.reference().to_vec();
     }
     assert_eq!(c.state(), ControlState::Holding);
-    assert!(c.events().any(|e| matches!(e.kind, EventKind::Stopping { move_id: 0 })));
+    assert!(c
+        .events()
+        .any(|e| matches!(e.kind, EventKind::Stopping { move_id: 0 })));
     // v²/2a past the target, braking at the limit
     let a = c.max_acceleration()[0];
     let want = p1[0] + 0.2 * 0.2 / (2.0 * a);
-    assert!((r[0].position - want).abs() < 1e-9, "{} vs {want}", r[0].position);
+    assert!(
+        (r[0].position - want).abs() < 1e-9,
+        "{} vs {want}",
+        r[0].position
+    );
 }
 
 /// A NaN reading faults the controller with an event naming the joint, and it keeps returning
@@ -175,7 +204,17 @@ fn a_nan_reading_faults_and_torques_stay_finite() {
         EventKind::Fault { reason } => Some(reason),
         _ => None,
     });
-    assert!(matches!(fault, Some(FaultReason::NonFiniteMeasurement { joint: 4, quantity: "position", .. })), "{fault:?}");
+    assert!(
+        matches!(
+            fault,
+            Some(FaultReason::NonFiniteMeasurement {
+                joint: 4,
+                quantity: "position",
+                ..
+            })
+        ),
+        "{fault:?}"
+    );
     assert_eq!(c.move_to(&Q0, None).unwrap_err(), ControlError::Faulted);
     for _ in 0..5 {
         t += 1e-3;
@@ -196,16 +235,32 @@ fn a_nan_reading_faults_and_torques_stay_finite() {
 fn stale_and_backward_readings() {
     let mut c = started();
     c.update(0.001, &reading(0.001, &Q0)).unwrap();
-    assert_eq!(c.update(0.001, &reading(0.001, &Q0)).unwrap_err(), ControlError::TimeNotAdvancing { time: 0.001, last: 0.001 });
+    assert_eq!(
+        c.update(0.001, &reading(0.001, &Q0)).unwrap_err(),
+        ControlError::TimeNotAdvancing {
+            time: 0.001,
+            last: 0.001
+        }
+    );
     assert_eq!(c.state(), ControlState::Idle);
     c.update(0.010, &reading(0.002, &Q0)).unwrap();
     assert_eq!(c.state(), ControlState::Fault);
-    assert!(c.events().any(|e| matches!(e.kind, EventKind::Fault { reason: FaultReason::StaleMeasurement { .. } })));
+    assert!(c.events().any(|e| matches!(
+        e.kind,
+        EventKind::Fault {
+            reason: FaultReason::StaleMeasurement { .. }
+        }
+    )));
 
     let mut c = started();
     c.update(0.002, &reading(0.002, &Q0)).unwrap();
     c.update(0.003, &reading(0.001, &Q0)).unwrap();
-    assert!(c.events().any(|e| matches!(e.kind, EventKind::Fault { reason: FaultReason::TimeNotAdvancing { .. } })));
+    assert!(c.events().any(|e| matches!(
+        e.kind,
+        EventKind::Fault {
+            reason: FaultReason::TimeNotAdvancing { .. }
+        }
+    )));
 }
 
 /// A Cartesian move goes through inverse kinematics to the solution nearest where the queue
@@ -218,7 +273,12 @@ fn move_to_pose_picks_the_nearest_solution() {
     let pose = armctl::arm::flange_pose(&arm, &q).unwrap();
     let a = c.move_to_pose(&pose).unwrap();
     for j in 0..6 {
-        assert!((a.trajectory.final_position(j) - q[j]).abs() < 1e-8, "joint {j}: {} vs {}", a.trajectory.final_position(j), q[j]);
+        assert!(
+            (a.trajectory.final_position(j) - q[j]).abs() < 1e-8,
+            "joint {j}: {} vs {}",
+            a.trajectory.final_position(j),
+            q[j]
+        );
     }
 }
 
@@ -231,11 +291,39 @@ fn bad_configuration_is_refused() {
         f(&mut cfg);
         Controller::new(ArmModel::vicarm(), cfg).unwrap_err()
     };
-    assert!(matches!(bad(&|c| c.supervisor.ease = 1.0), ControlError::InvalidConfig { quantity: "supervisor.ease", .. }));
-    assert!(matches!(bad(&|c| c.supervisor.replan_latency = -0.01), ControlError::InvalidConfig { quantity: "supervisor.replan_latency", .. }));
-    assert!(matches!(bad(&|c| c.dt = f64::NAN), ControlError::InvalidConfig { quantity: "dt", .. }));
-    assert!(matches!(bad(&|c| c.max_velocity = Some(vec![1.0; 5])), ControlError::Length { what: "max_velocity", .. }));
-    assert!(matches!(bad(&|c| c.max_torque = Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0])), ControlError::InvalidConfig { joint: Some(2), quantity: "max_torque", .. }));
+    assert!(matches!(
+        bad(&|c| c.supervisor.ease = 1.0),
+        ControlError::InvalidConfig {
+            quantity: "supervisor.ease",
+            ..
+        }
+    ));
+    assert!(matches!(
+        bad(&|c| c.supervisor.replan_latency = -0.01),
+        ControlError::InvalidConfig {
+            quantity: "supervisor.replan_latency",
+            ..
+        }
+    ));
+    assert!(matches!(
+        bad(&|c| c.dt = f64::NAN),
+        ControlError::InvalidConfig { quantity: "dt", .. }
+    ));
+    assert!(matches!(
+        bad(&|c| c.max_velocity = Some(vec![1.0; 5])),
+        ControlError::Length {
+            what: "max_velocity",
+            ..
+        }
+    ));
+    assert!(matches!(
+        bad(&|c| c.max_torque = Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0])),
+        ControlError::InvalidConfig {
+            joint: Some(2),
+            quantity: "max_torque",
+            ..
+        }
+    ));
 }
 
 /// Readings of joint 1 reversing hard (from +3 to −3 rad/s at 120 rad/s², then on at −3 rad/s)
@@ -259,10 +347,17 @@ fn a_hard_reversal_integrated_at_the_step_end_is_not_a_tachometer_fault() {
             p[1] += dt * v[1];
             let mut read = v;
             read[1] *= scale;
-            c.update(t, &Measurement::new(t, &p, &read).unwrap()).unwrap();
+            c.update(t, &Measurement::new(t, &p, &read).unwrap())
+                .unwrap();
             let mut events = Vec::new();
             c.take_events(&mut events);
-            if let Some(r) = events.iter().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason) } else { None }) {
+            if let Some(r) = events.iter().find_map(|e| {
+                if let EventKind::Fault { reason } = e.kind {
+                    Some(reason)
+                } else {
+                    None
+                }
+            }) {
                 fault = Some(r);
                 break;
             }
@@ -270,5 +365,12 @@ fn a_hard_reversal_integrated_at_the_step_end_is_not_a_tachometer_fault() {
         fault
     };
     assert_eq!(run(1.0), None);
-    assert!(matches!(run(0.5), Some(FaultReason::TachometerDisagrees { joint: 1, .. })), "{:?}", run(0.5));
+    assert!(
+        matches!(
+            run(0.5),
+            Some(FaultReason::TachometerDisagrees { joint: 1, .. })
+        ),
+        "{:?}",
+        run(0.5)
+    );
 }

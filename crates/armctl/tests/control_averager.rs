@@ -20,11 +20,26 @@ fn trial(smoothing: Smoothing, seed: u64) -> (Outcome, f64) {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), seed).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0; 3],
+            [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut cfg = ControllerConfig::paper();
     cfg.servo.smoothing = smoothing;
     let mut ctl = Controller::new(arm, cfg).unwrap();
-    let r = run(&mut plant, &mut ctl, &[Move::to(&target)], &RunOptions { max_duration: 3.0, settle: None }).unwrap();
+    let r = run(
+        &mut plant,
+        &mut ctl,
+        &[Move::to(&target)],
+        &RunOptions {
+            max_duration: 3.0,
+            settle: None,
+        },
+    )
+    .unwrap();
     let (mut s, mut n) = (0.0, 0);
     for w in r.ticks.windows(2) {
         if w[1].reference[1].velocity != 0.0 {
@@ -34,7 +49,10 @@ fn trial(smoothing: Smoothing, seed: u64) -> (Outcome, f64) {
             }
         }
     }
-    (evaluate(&r, &Q0, &target, SensorSide::Motor, &Tolerance::default()), (s / n as f64).sqrt())
+    (
+        evaluate(&r, &Q0, &target, SensorSide::Motor, &Tolerance::default()),
+        (s / n as f64).sqrt(),
+    )
 }
 
 #[test]
@@ -45,11 +63,23 @@ fn smoothing_quiets_the_motors_and_costs_tracking() {
         let (cmd_short, dither_cmd) = trial(Smoothing::CommandOutput(1), seed);
         let (cmd_long, _) = trial(Smoothing::CommandOutput(8), seed);
         eprintln!("seed {seed}: dither off {dither_none:.2}, vel(8) {dither_vel:.2}, cmd(1) {dither_cmd:.2} N·m/tick");
-        eprintln!("worst |E1|: off {:.4}, vel(8) {:.4}, cmd(1) {:.4}, cmd(8) {:.4}", none.worst_tracking_error, vel.worst_tracking_error, cmd_short.worst_tracking_error, cmd_long.worst_tracking_error);
+        eprintln!(
+            "worst |E1|: off {:.4}, vel(8) {:.4}, cmd(1) {:.4}, cmd(8) {:.4}",
+            none.worst_tracking_error,
+            vel.worst_tracking_error,
+            cmd_short.worst_tracking_error,
+            cmd_long.worst_tracking_error
+        );
         assert!(none.completed);
         // the averager does what it is for: a quieter command
-        assert!(dither_vel < 0.3 * dither_none, "{dither_vel} vs {dither_none}");
-        assert!(dither_cmd < 0.6 * dither_none, "{dither_cmd} vs {dither_none}");
+        assert!(
+            dither_vel < 0.3 * dither_none,
+            "{dither_vel} vs {dither_none}"
+        );
+        assert!(
+            dither_cmd < 0.6 * dither_none,
+            "{dither_cmd} vs {dither_none}"
+        );
         // and the delay it brings costs tracking
         assert!(vel.worst_tracking_error > 1.3 * none.worst_tracking_error);
         // a long memory on the command output breaks the loop altogether

@@ -21,7 +21,13 @@ fn lift(gravity_feedforward: bool) -> (f64, bool, f64, f64) {
     assert!(cfg.brakes_engaged_at_start && cfg.brake_release_threshold.is_some());
     let mut plant = Plant::new(arm.clone(), cfg, 2).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(4.5, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            4.5,
+            [0.0, 0.0, 0.05],
+            [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     assert!(plant.state().brake_engaged[1]);
     // gravity pulls the shoulder towards negative angles here
     let mut g = [0.0; 6];
@@ -33,7 +39,16 @@ fn lift(gravity_feedforward: bool) -> (f64, bool, f64, f64) {
     let mut c = ControllerConfig::paper();
     c.servo.feedforward.gravity = gravity_feedforward;
     let mut ctl = Controller::new(arm, c).unwrap();
-    let r = run(&mut plant, &mut ctl, &[Move::to(&target)], &RunOptions { max_duration: 4.0, settle: None }).unwrap();
+    let r = run(
+        &mut plant,
+        &mut ctl,
+        &[Move::to(&target)],
+        &RunOptions {
+            max_duration: 4.0,
+            settle: None,
+        },
+    )
+    .unwrap();
     let o = evaluate(&r, &Q0, &target, SensorSide::Motor, &Tolerance::default());
     if !o.completed {
         for e in &r.events {
@@ -42,8 +57,18 @@ fn lift(gravity_feedforward: bool) -> (f64, bool, f64, f64) {
         eprintln!("{o:?}");
     }
     // the brake let go at the first command above the threshold
-    let release = r.ticks.iter().find(|t| t.command[1].abs() > 0.5).map(|t| t.time).unwrap();
-    let lowest = r.ticks.iter().filter(|t| t.time >= release).map(|t| t.link_position[1]).fold(f64::INFINITY, f64::min);
+    let release = r
+        .ticks
+        .iter()
+        .find(|t| t.command[1].abs() > 0.5)
+        .map(|t| t.time)
+        .unwrap();
+    let lowest = r
+        .ticks
+        .iter()
+        .filter(|t| t.time >= release)
+        .map(|t| t.link_position[1])
+        .fold(f64::INFINITY, f64::min);
     (Q0[1] - lowest, o.completed, o.final_error, release)
 }
 

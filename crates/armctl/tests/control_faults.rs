@@ -15,7 +15,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::arm::{ArmModel, Payload};
-use armctl::control::{ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason, JerkLimits};
+use armctl::control::{
+    ControlState, Controller, ControllerConfig, Event, EventKind, FaultReason, JerkLimits,
+};
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig, PlantState};
 
@@ -77,7 +79,11 @@ impl Sim {
     }
 
     /// `base` with the 20 ms hover and the torque-rate limit `rate` (N·m/s), then `change`.
-    fn configured(base: ControllerConfig, rate: f64, change: impl FnOnce(&mut ControllerConfig)) -> Self {
+    fn configured(
+        base: ControllerConfig,
+        rate: f64,
+        change: impl FnOnce(&mut ControllerConfig),
+    ) -> Self {
         let arm = ArmModel::puma560();
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&QP, &[0.0; 6]).unwrap();
@@ -93,12 +99,28 @@ impl Sim {
         let tmax = ctl.max_torque().to_vec();
         let mut last = [0.0; 6];
         last.copy_from_slice(&tau0);
-        Self { plant, ctl, k: 0, events: Vec::new(), tmax, worst_ratio: 0.0, worst_step: 0.0, last, braked: false, rate, rate_bound: 0 }
+        Self {
+            plant,
+            ctl,
+            k: 0,
+            events: Vec::new(),
+            tmax,
+            worst_ratio: 0.0,
+            worst_step: 0.0,
+            last,
+            braked: false,
+            rate,
+            rate_bound: 0,
+        }
     }
 
     /// One period: `reading` may change the measurement (and its time) or skip the update
     /// (false: the plant runs on the last command); `world` adds torque to the drive's.
-    fn tick(&mut self, reading: &mut dyn FnMut(usize, &mut Measurement, &mut f64) -> bool, world: &mut dyn FnMut(usize, &PlantState, &mut [f64; 6])) {
+    fn tick(
+        &mut self,
+        reading: &mut dyn FnMut(usize, &mut Measurement, &mut f64) -> bool,
+        world: &mut dyn FnMut(usize, &PlantState, &mut [f64; 6]),
+    ) {
         self.k += 1;
         let mut t = self.plant.state().time;
         let mut m = self.plant.measure();
@@ -107,9 +129,16 @@ impl Sim {
             match self.ctl.update(t, &m) {
                 Ok(u) => {
                     let limit = self.rate * self.ctl.dt();
-                    self.rate_bound += (0..6).any(|j| (u[j] - self.last[j]).abs() >= limit * (1.0 - 1e-9)) as usize;
+                    self.rate_bound += (0..6)
+                        .any(|j| (u[j] - self.last[j]).abs() >= limit * (1.0 - 1e-9))
+                        as usize;
                     for j in 0..6 {
-                        assert!(u[j].is_finite(), "tick {}: joint {j} command {}", self.k, u[j]);
+                        assert!(
+                            u[j].is_finite(),
+                            "tick {}: joint {j} command {}",
+                            self.k,
+                            u[j]
+                        );
                         self.worst_ratio = self.worst_ratio.max(u[j].abs() / self.tmax[j]);
                         self.worst_step = self.worst_step.max((u[j] - self.last[j]).abs());
                     }
@@ -128,18 +157,32 @@ impl Sim {
         self.ctl.take_events(&mut self.events);
     }
 
-    fn run(&mut self, ticks: usize, reading: &mut dyn FnMut(usize, &mut Measurement, &mut f64) -> bool, world: &mut dyn FnMut(usize, &PlantState, &mut [f64; 6])) {
+    fn run(
+        &mut self,
+        ticks: usize,
+        reading: &mut dyn FnMut(usize, &mut Measurement, &mut f64) -> bool,
+        world: &mut dyn FnMut(usize, &PlantState, &mut [f64; 6]),
+    ) {
         for _ in 0..ticks {
             self.tick(reading, world);
         }
     }
 
     fn first_fault(&self) -> Option<(f64, FaultReason)> {
-        self.events.iter().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some((e.time, reason)) } else { None })
+        self.events.iter().find_map(|e| {
+            if let EventKind::Fault { reason } = e.kind {
+                Some((e.time, reason))
+            } else {
+                None
+            }
+        })
     }
 
     fn first_alarm(&self) -> Option<f64> {
-        self.events.iter().find(|e| matches!(e.kind, EventKind::Alarm { .. })).map(|e| e.time)
+        self.events
+            .iter()
+            .find(|e| matches!(e.kind, EventKind::Alarm { .. }))
+            .map(|e| e.time)
     }
 
     /// The fault gone: clear it, move home; the arm must get there (within 5 mrad).
@@ -160,11 +203,23 @@ impl Sim {
             return Err("still in fault after clear_fault".into());
         }
         let from = self.events.len();
-        self.ctl.move_to(&QP, None).map_err(|e| format!("a move home after the fault refused: {e}"))?;
+        self.ctl
+            .move_to(&QP, None)
+            .map_err(|e| format!("a move home after the fault refused: {e}"))?;
         self.run(5000, &mut |_, _, _| true, &mut |_, _, _| {});
         if self.ctl.state() != ControlState::Holding {
-            let fault = self.events[from..].iter().find_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason.name()) } else { None });
-            return Err(format!("{:?} ({})", self.ctl.state(), fault.unwrap_or("no fault")));
+            let fault = self.events[from..].iter().find_map(|e| {
+                if let EventKind::Fault { reason } = e.kind {
+                    Some(reason.name())
+                } else {
+                    None
+                }
+            });
+            return Err(format!(
+                "{:?} ({})",
+                self.ctl.state(),
+                fault.unwrap_or("no fault")
+            ));
         }
         let q = self.plant.state().q;
         for j in 0..6 {
@@ -197,10 +252,21 @@ impl Sim {
             }
             None => "—".to_string(),
         };
-        eprintln!("| {fault} | {after} | {cause} | {state} | {lost} | {:.2} | {:.1} |", self.worst_ratio, self.worst_step);
-        assert!(self.worst_ratio <= 1.0 + 1e-12, "a command beyond its limit: {}", self.worst_ratio);
+        eprintln!(
+            "| {fault} | {after} | {cause} | {state} | {lost} | {:.2} | {:.1} |",
+            self.worst_ratio, self.worst_step
+        );
+        assert!(
+            self.worst_ratio <= 1.0 + 1e-12,
+            "a command beyond its limit: {}",
+            self.worst_ratio
+        );
         let step = self.rate * self.ctl.dt();
-        assert!(self.worst_step <= step * (1.0 + 1e-9), "a command step of {} N·m beyond the rate limit's {step} N·m", self.worst_step);
+        assert!(
+            self.worst_step <= step * (1.0 + 1e-9),
+            "a command step of {} N·m beyond the rate limit's {step} N·m",
+            self.worst_step
+        );
     }
 }
 
@@ -223,11 +289,29 @@ fn velocity_sensor_drops_out() {
         &mut |_, _, _| {},
     );
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::NonFiniteMeasurement { joint: 1, quantity: "velocity", .. }), "{reason:?}");
-    assert!(s.braked, "the brakes were asked while the readings were lost");
+    assert!(
+        matches!(
+            reason,
+            FaultReason::NonFiniteMeasurement {
+                joint: 1,
+                quantity: "velocity",
+                ..
+            }
+        ),
+        "{reason:?}"
+    );
+    assert!(
+        s.braked,
+        "the brakes were asked while the readings were lost"
+    );
     s.run(100, &mut good, &mut |_, _, _| {});
     assert_eq!(s.ctl.state(), ControlState::Fault);
-    s.report("tachometer of joint 1 drops out (NaN, 20 ms)", Some(t), "fault: faded out, brakes asked while blind; then holding", "the move and the queue");
+    s.report(
+        "tachometer of joint 1 drops out (NaN, 20 ms)",
+        Some(t),
+        "fault: faded out, brakes asked while blind; then holding",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -238,24 +322,46 @@ fn velocity_sensor_freezes() {
     let mut s = Sim::new();
     s.run(INJECT, &mut good, &mut |_, _, _| {});
     let frozen = s.plant.measure().velocity[1];
-    assert!(frozen.abs() > 0.05, "joint 1 moves at {frozen} rad/s when it freezes");
+    assert!(
+        frozen.abs() > 0.05,
+        "joint 1 moves at {frozen} rad/s when it freezes"
+    );
     let mut freeze = move |_: usize, m: &mut Measurement, _: &mut f64| {
         m.velocity[1] = frozen;
         true
     };
     s.run(300, &mut freeze, &mut |_, _, _| {});
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TachometerDisagrees { joint: 1, .. }), "{reason:?}");
+    assert!(
+        matches!(reason, FaultReason::TachometerDisagrees { joint: 1, .. }),
+        "{reason:?}"
+    );
     // frozen at its true cruise speed it cannot be told from the truth: it is found when the
     // joint's speed departs from it (the deceleration)
-    assert!(t - (INJECT + 1) as f64 * 1e-3 <= 0.3, "detected after {} s", t);
+    assert!(
+        t - (INJECT + 1) as f64 * 1e-3 <= 0.3,
+        "detected after {} s",
+        t
+    );
     // still frozen: cleared, it faults again rather than move on a reading it cannot trust
     s.ctl.clear_fault();
     s.ctl.move_to(&QP, None).unwrap();
     s.events.clear();
     s.run(200, &mut freeze, &mut |_, _, _| {});
-    assert!(matches!(s.first_fault(), Some((_, FaultReason::TachometerDisagrees { .. }))), "{:?}", s.first_fault());
-    s.report("tachometer of joint 1 freezes at its value mid-move", Some(t), "fault: holding; faults again if cleared while frozen", "the move and the queue");
+    assert!(
+        matches!(
+            s.first_fault(),
+            Some((_, FaultReason::TachometerDisagrees { .. }))
+        ),
+        "{:?}",
+        s.first_fault()
+    );
+    s.report(
+        "tachometer of joint 1 freezes at its value mid-move",
+        Some(t),
+        "fault: holding; faults again if cleared while frozen",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -273,8 +379,16 @@ fn velocity_sensor_reads_zero() {
         &mut |_, _, _| {},
     );
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TachometerDisagrees { joint: 0, .. }), "{reason:?}");
-    s.report("tachometer of joint 0 reads 0 while it turns", Some(t), "fault: holding", "the move and the queue");
+    assert!(
+        matches!(reason, FaultReason::TachometerDisagrees { joint: 0, .. }),
+        "{reason:?}"
+    );
+    s.report(
+        "tachometer of joint 0 reads 0 while it turns",
+        Some(t),
+        "fault: holding",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -293,11 +407,19 @@ fn encoder_glitch() {
         &mut |_, _, _| {},
     );
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::PositionJump { joint: 2, .. }), "{reason:?}");
+    assert!(
+        matches!(reason, FaultReason::PositionJump { joint: 2, .. }),
+        "{reason:?}"
+    );
     s.run(100, &mut good, &mut |_, _, _| {});
     assert_eq!(s.ctl.state(), ControlState::Fault);
     assert!(!s.ctl.wants_brakes(), "holding works: no brakes");
-    s.report("encoder of joint 2 jumps 50 mrad for one reading", Some(t), "fault: the reading dropped, holding", "the move and the queue");
+    s.report(
+        "encoder of joint 2 jumps 50 mrad for one reading",
+        Some(t),
+        "fault: the reading dropped, holding",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -308,18 +430,34 @@ fn joint_stalls_on_an_obstacle() {
     let mut s = Sim::new();
     s.run(INJECT, &mut good, &mut |_, _, _| {});
     let wall = s.plant.state().q[0] + 0.02;
-    let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
+    let mut obstacle =
+        move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
     s.run(1500, &mut good, &mut obstacle);
     let (t, reason) = s.first_fault().expect("a fault");
     // the stall detector, before the supervisor has eased the limits to its floor
-    assert!(matches!(reason, FaultReason::Stalled { joint: 0, .. }), "{reason:?}");
+    assert!(
+        matches!(reason, FaultReason::Stalled { joint: 0, .. }),
+        "{reason:?}"
+    );
     let after = t - (INJECT + 1) as f64 * 1e-3;
-    assert!(after < 0.25, "stalled found {after} s after the obstacle was placed");
+    assert!(
+        after < 0.25,
+        "stalled found {after} s after the obstacle was placed"
+    );
     let q0 = s.plant.state().q[0];
     assert!(q0 < wall + 0.01, "joint 0 at {q0}, the wall at {wall}");
     // holding where it stopped: it presses no harder than it had (not at the drive's limit)
-    assert!(s.last[0].abs() < 0.9 * s.tmax[0], "still pushing {} N·m", s.last[0]);
-    s.report("joint 0 stalls on an obstacle 20 mrad ahead", Some(t), "fault: holding at the obstacle", "the move and the queue");
+    assert!(
+        s.last[0].abs() < 0.9 * s.tmax[0],
+        "still pushing {} N·m",
+        s.last[0]
+    );
+    s.report(
+        "joint 0 stalls on an obstacle 20 mrad ahead",
+        Some(t),
+        "fault: holding at the obstacle",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -331,13 +469,28 @@ fn an_obstacle_without_the_stall_detector_is_found_by_the_supervisor_later() {
     let mut s = Sim::with(|c| c.stall_ticks = 0);
     s.run(INJECT, &mut good, &mut |_, _, _| {});
     let wall = s.plant.state().q[0] + 0.02;
-    let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
+    let mut obstacle =
+        move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
     s.run(1500, &mut good, &mut obstacle);
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. }), "{reason:?}");
+    assert!(
+        matches!(
+            reason,
+            FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. }
+        ),
+        "{reason:?}"
+    );
     let after = t - (INJECT + 1) as f64 * 1e-3;
-    assert!(after > 0.5, "found {after} s after, as soon as the stall detector would");
-    s.report("joint 0 stalls on an obstacle 20 mrad ahead, stall detector off", Some(t), "fault: holding at the obstacle", "the move and the queue");
+    assert!(
+        after > 0.5,
+        "found {after} s after, as soon as the stall detector would"
+    );
+    s.report(
+        "joint 0 stalls on an obstacle 20 mrad ahead, stall detector off",
+        Some(t),
+        "fault: holding at the obstacle",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -353,13 +506,34 @@ fn drive_stuck_at_its_limit_into_the_end_stop() {
     let mut stuck = move |_: usize, _: &PlantState, tau: &mut [f64; 6]| tau[0] = tmax;
     s.run(3000, &mut good, &mut stuck);
     let q0 = s.plant.state().q[0];
-    assert!(q0 > stop && q0 < stop + 0.05, "joint 0 at {q0}: not resting in its end stop at {stop}");
-    assert!(s.plant.state().stop_torque[0] < 0.0, "the stop pushes back: {}", s.plant.state().stop_torque[0]);
+    assert!(
+        q0 > stop && q0 < stop + 0.05,
+        "joint 0 at {q0}: not resting in its end stop at {stop}"
+    );
+    assert!(
+        s.plant.state().stop_torque[0] < 0.0,
+        "the stop pushes back: {}",
+        s.plant.state().stop_torque[0]
+    );
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::Stalled { joint: 0, .. } | FaultReason::TooManyReplans { joint: 0, .. } | FaultReason::AtFloor { joint: 0, .. } | FaultReason::ReplanFailed { .. }), "{reason:?}");
+    assert!(
+        matches!(
+            reason,
+            FaultReason::Stalled { joint: 0, .. }
+                | FaultReason::TooManyReplans { joint: 0, .. }
+                | FaultReason::AtFloor { joint: 0, .. }
+                | FaultReason::ReplanFailed { .. }
+        ),
+        "{reason:?}"
+    );
     assert_eq!(reason.joint(), Some(0), "{reason:?}");
     assert!(s.braked, "carried from the hold: the brakes were asked");
-    s.report("drive of joint 0 stuck at +stall torque, into its end stop", Some(t), "fault; carried off the hold: brakes asked (they cannot hold a stall-torque drive)", "the move, the queue and the position");
+    s.report(
+        "drive of joint 0 stuck at +stall torque, into its end stop",
+        Some(t),
+        "fault; carried off the hold: brakes asked (they cannot hold a stall-torque drive)",
+        "the move, the queue and the position",
+    );
     s.recover();
 }
 
@@ -368,7 +542,13 @@ fn drive_stuck_at_its_limit_into_the_end_stop() {
 fn payload_picked_up_mid_move() {
     let mut s = Sim::new();
     s.run(INJECT, &mut good, &mut |_, _, _| {});
-    s.plant.set_payload(Payload::from_components(3.0, [0.0, 0.0, 0.05], [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    s.plant
+        .set_payload(Payload::from_components(
+            3.0,
+            [0.0, 0.0, 0.05],
+            [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     s.run(4000, &mut good, &mut |_, _, _| {});
     assert!(s.first_fault().is_none(), "{:?}", s.first_fault());
     assert_eq!(s.ctl.state(), ControlState::Holding);
@@ -376,7 +556,12 @@ fn payload_picked_up_mid_move() {
     for j in 0..3 {
         assert!((q[j] - target()[j]).abs() < 5e-3, "joint {j} at {}", q[j]);
     }
-    s.report("3 kg picked up mid-move", s.first_alarm(), "arrived, holding (alarm and replan if any)", "nothing (time)");
+    s.report(
+        "3 kg picked up mid-move",
+        s.first_alarm(),
+        "arrived, holding (alarm and replan if any)",
+        "nothing (time)",
+    );
     s.recover();
 }
 
@@ -384,13 +569,24 @@ fn payload_picked_up_mid_move() {
 #[test]
 fn payload_dropped_mid_move() {
     let mut s = Sim::new();
-    s.plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    s.plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0, 0.0, 0.05],
+            [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     s.run(INJECT, &mut good, &mut |_, _, _| {});
     s.plant.drop_payload();
     s.run(4000, &mut good, &mut |_, _, _| {});
     assert!(s.first_fault().is_none(), "{:?}", s.first_fault());
     assert_eq!(s.ctl.state(), ControlState::Holding);
-    s.report("2 kg dropped mid-move", s.first_alarm(), "arrived, holding", "nothing");
+    s.report(
+        "2 kg dropped mid-move",
+        s.first_alarm(),
+        "arrived, holding",
+        "nothing",
+    );
     s.recover();
 }
 
@@ -403,10 +599,18 @@ fn late_update() {
     s.run(49, &mut |_, _, _| false, &mut |_, _, _| {});
     s.run(1, &mut good, &mut |_, _, _| {});
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::MissedTicks { .. }), "{reason:?}");
+    assert!(
+        matches!(reason, FaultReason::MissedTicks { .. }),
+        "{reason:?}"
+    );
     s.run(200, &mut good, &mut |_, _, _| {});
     assert_eq!(s.ctl.state(), ControlState::Fault);
-    s.report("update 50 ms late (49 ticks missed)", Some(t), "fault: holding", "the move and the queue");
+    s.report(
+        "update 50 ms late (49 ticks missed)",
+        Some(t),
+        "fault: holding",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -424,8 +628,16 @@ fn readings_out_of_order() {
         &mut |_, _, _| {},
     );
     let (t, reason) = s.first_fault().expect("a fault");
-    assert!(matches!(reason, FaultReason::TimeNotAdvancing { .. }), "{reason:?}");
-    s.report("a reading 3 ms older than the last", Some(t), "fault: faded out one tick, then holding", "the move and the queue");
+    assert!(
+        matches!(reason, FaultReason::TimeNotAdvancing { .. }),
+        "{reason:?}"
+    );
+    s.report(
+        "a reading 3 ms older than the last",
+        Some(t),
+        "fault: faded out one tick, then holding",
+        "the move and the queue",
+    );
     s.recover();
 }
 
@@ -437,12 +649,20 @@ fn update_time_going_back() {
     let t = s.plant.state().time;
     let before = s.ctl.state();
     let e = s.ctl.update(t - 0.01, &s.plant.measure()).unwrap_err();
-    assert!(matches!(e, armctl::control::ControlError::TimeNotAdvancing { .. }), "{e:?}");
+    assert!(
+        matches!(e, armctl::control::ControlError::TimeNotAdvancing { .. }),
+        "{e:?}"
+    );
     assert_eq!(s.ctl.state(), before);
     s.run(3000, &mut good, &mut |_, _, _| {});
     assert_eq!(s.ctl.state(), ControlState::Holding);
     assert!(s.first_fault().is_none());
-    s.report("update time 10 ms back", Some((INJECT + 1) as f64 * 1e-3), "refused (Err), the move goes on and arrives", "nothing");
+    s.report(
+        "update time 10 ms back",
+        Some((INJECT + 1) as f64 * 1e-3),
+        "refused (Err), the move goes on and arrives",
+        "nothing",
+    );
 }
 
 /// Slow drives: a torque-rate limit of 1000 N·m/s (1 N·m a tick). Five of the runs above,
@@ -456,16 +676,26 @@ fn update_time_going_back() {
 fn slow_drives_moves_home() {
     type Run = fn(&mut Sim);
     let scenarios: [(&str, Run); 5] = [
-        ("no fault: the move out, then home", |s| s.run(2000, &mut good, &mut |_, _, _| {})),
+        ("no fault: the move out, then home", |s| {
+            s.run(2000, &mut good, &mut |_, _, _| {})
+        }),
         ("3 kg picked up mid-move", |s| {
             s.run(INJECT, &mut good, &mut |_, _, _| {});
-            s.plant.set_payload(Payload::from_components(3.0, [0.0, 0.0, 0.05], [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+            s.plant
+                .set_payload(Payload::from_components(
+                    3.0,
+                    [0.0, 0.0, 0.05],
+                    [2e-3, 2e-3, 1e-3, 0.0, 0.0, 0.0],
+                ))
+                .unwrap();
             s.run(4000, &mut good, &mut |_, _, _| {});
         }),
         ("joint 0 stalls on an obstacle 20 mrad ahead", |s| {
             s.run(INJECT, &mut good, &mut |_, _, _| {});
             let wall = s.plant.state().q[0] + 0.02;
-            let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
+            let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| {
+                tau[0] += contact(st, 0, wall, true)
+            };
             s.run(1500, &mut good, &mut obstacle);
         }),
         ("update 50 ms late (49 ticks missed)", |s| {
@@ -486,9 +716,16 @@ fn slow_drives_moves_home() {
             s.run(200, &mut good, &mut |_, _, _| {});
         }),
     ];
-    let configs: [(&str, fn() -> ControllerConfig, bool); 4] =
-        [("default, third order", ControllerConfig::model, true), ("default, second order", ControllerConfig::model, false), ("paper, third order", ControllerConfig::paper, true), ("paper, second order", ControllerConfig::paper, false)];
-    eprintln!("| run at {SLOW_RATE} N·m/s | {} |", configs.map(|c| c.0).join(" | "));
+    let configs: [(&str, fn() -> ControllerConfig, bool); 4] = [
+        ("default, third order", ControllerConfig::model, true),
+        ("default, second order", ControllerConfig::model, false),
+        ("paper, third order", ControllerConfig::paper, true),
+        ("paper, second order", ControllerConfig::paper, false),
+    ];
+    eprintln!(
+        "| run at {SLOW_RATE} N·m/s | {} |",
+        configs.map(|c| c.0).join(" | ")
+    );
     let mut failures = Vec::new();
     for (name, scenario) in scenarios {
         let mut cells = Vec::new();
@@ -501,17 +738,30 @@ fn slow_drives_moves_home() {
             assert_eq!(s.ctl.third_order(), third);
             scenario(&mut s);
             let home = s.try_home();
-            let alarms = s.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
+            let alarms = s
+                .events
+                .iter()
+                .filter(|e| matches!(e.kind, EventKind::Alarm { .. }))
+                .count();
             let step_ok = s.worst_step <= SLOW_RATE * s.ctl.dt() * (1.0 + 1e-9);
             cells.push(match &home {
-                Ok(()) => format!("home; {alarms} alarms, the rate limit bound {} ticks", s.rate_bound),
+                Ok(()) => format!(
+                    "home; {alarms} alarms, the rate limit bound {} ticks",
+                    s.rate_bound
+                ),
                 Err(e) => format!("not home: {e}; {alarms} alarms"),
             });
             if third && config.starts_with("default") && (home.is_err() || !step_ok) {
-                failures.push(format!("{name}: {:?}, largest step {} N·m", home, s.worst_step));
+                failures.push(format!(
+                    "{name}: {:?}, largest step {} N·m",
+                    home, s.worst_step
+                ));
             }
         }
         eprintln!("| {name} | {} |", cells.join(" | "));
     }
-    assert!(failures.is_empty(), "the default scheme in third order at {SLOW_RATE} N·m/s: {failures:?}");
+    assert!(
+        failures.is_empty(),
+        "the default scheme in third order at {SLOW_RATE} N·m/s: {failures:?}"
+    );
 }

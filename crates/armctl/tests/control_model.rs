@@ -4,7 +4,10 @@
 use armctl::arm::dynamics::{inverse_dynamics, mass_matrix};
 use armctl::arm::ArmModel;
 use armctl::control::limits::{torque_scaled_gains, FULL_TORQUE_ERROR, MAX_BANDWIDTH_FRACTION};
-use armctl::control::{ControlState, Controller, ControllerConfig, EventKind, Gains, JointGains, ServoOptions, SupervisorMode, VelocitySource};
+use armctl::control::{
+    ControlState, Controller, ControllerConfig, EventKind, Gains, JointGains, ServoOptions,
+    SupervisorMode, VelocitySource,
+};
 use armctl::signals::Measurement;
 
 #[path = "support/counting_alloc.rs"]
@@ -15,8 +18,15 @@ const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
 /// Follow the plan exactly, the readings being the reference itself, for `ticks` ticks after
 /// a move to `target`; `lag` (rad) is subtracted from joint 1's reading.
-fn follow(c: &mut Controller, target: &[f64; 6], ticks: usize, lag: f64, mut each: impl FnMut(&Controller, f64)) {
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+fn follow(
+    c: &mut Controller,
+    target: &[f64; 6],
+    ticks: usize,
+    lag: f64,
+    mut each: impl FnMut(&Controller, f64),
+) {
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap())
+        .unwrap();
     c.move_to(target, None).unwrap();
     let mut t = 0.0;
     for _ in 0..ticks {
@@ -39,12 +49,19 @@ fn on_the_plan_the_command_is_the_models_torque_at_the_planned_state() {
     let arm = ArmModel::puma560();
     // no PID (the readings lag the reference by a tick, which stiff gains would answer): the
     // command is then the feed-forward alone
-    let zero = JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 };
+    let zero = JointGains {
+        proportional: 0.0,
+        integral: 0.0,
+        derivative: 0.0,
+    };
     let config = ControllerConfig {
         observer: None,
         payload: None,
         gains: Gains::Custom(vec![zero; 6]),
-        servo: ServoOptions { velocity: VelocitySource::Tachometer, ..ControllerConfig::model().servo },
+        servo: ServoOptions {
+            velocity: VelocitySource::Tachometer,
+            ..ControllerConfig::model().servo
+        },
         ..ControllerConfig::model()
     };
     assert!(config.servo.feedforward.model);
@@ -57,7 +74,12 @@ fn on_the_plan_the_command_is_the_models_torque_at_the_planned_state() {
         // past the bumpless fade of the move's start (20 ms time constant), and where the plan's
         // acceleration has held for 100 ms (the feed-forward smooths it over 5 ms)
         let k = accelerations.len();
-        if t < 0.3 || c.state() != ControlState::Moving || accelerations[k - 100..].iter().any(|a| a != &accelerations[k - 1]) {
+        if t < 0.3
+            || c.state() != ControlState::Moving
+            || accelerations[k - 100..]
+                .iter()
+                .any(|a| a != &accelerations[k - 1])
+        {
             return;
         }
         let r = c.reference();
@@ -68,10 +90,20 @@ fn on_the_plan_the_command_is_the_models_torque_at_the_planned_state() {
         inverse_dynamics(&arm, &q, &v, &a, &mut tau).unwrap();
         for (i, j) in arm.joints().iter().enumerate() {
             let d = &j.drive;
-            let coulomb = if v[i] >= 0.0 { d.coulomb_link(true) } else { d.coulomb_link(false) };
-            let want = tau[i] + d.armature() * a[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh();
+            let coulomb = if v[i] >= 0.0 {
+                d.coulomb_link(true)
+            } else {
+                d.coulomb_link(false)
+            };
+            let want = tau[i]
+                + d.armature() * a[i]
+                + d.viscous_link() * v[i]
+                + coulomb * (v[i] / 0.01).tanh();
             let got = c.last_command()[i];
-            assert!((got - want).abs() <= 1e-6 * want.abs().max(1.0) + 1e-6, "t {t}, joint {i}: {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 1e-6 * want.abs().max(1.0) + 1e-6,
+                "t {t}, joint {i}: {got} vs {want}"
+            );
         }
         checked += 1;
     });
@@ -86,21 +118,44 @@ fn lag_with_margin_alarms_the_paper_supervisor_only() {
     let arm = ArmModel::puma560();
     let target = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0];
     let mut alarms = [0usize; 2];
-    for (k, base) in [ControllerConfig::paper(), ControllerConfig::model()].into_iter().enumerate() {
-        let config = ControllerConfig { alarm_error: Some(vec![2e-3; 6]), ..base };
+    for (k, base) in [ControllerConfig::paper(), ControllerConfig::model()]
+        .into_iter()
+        .enumerate()
+    {
+        let config = ControllerConfig {
+            alarm_error: Some(vec![2e-3; 6]),
+            ..base
+        };
         let mode = config.supervisor.mode;
         let mut c = Controller::new(arm.clone(), config).unwrap();
         let mut saturated = false;
-        follow(&mut c, &target, 400, 3e-3, |c, _| saturated |= c.saturation()[1] != 0.0);
-        assert!(!saturated, "{mode:?}: the lag must not saturate joint 1's drive");
-        alarms[k] = c.events().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
+        follow(&mut c, &target, 400, 3e-3, |c, _| {
+            saturated |= c.saturation()[1] != 0.0
+        });
+        assert!(
+            !saturated,
+            "{mode:?}: the lag must not saturate joint 1's drive"
+        );
+        alarms[k] = c
+            .events()
+            .filter(|e| matches!(e.kind, EventKind::Alarm { .. }))
+            .count();
         if mode == SupervisorMode::Feasibility {
             assert_ne!(c.state(), ControlState::Fault);
         }
     }
-    assert!(alarms[0] > 0, "the paper's supervisor alarms on 3 mrad of lag past a 2 mrad limit");
-    assert_eq!(alarms[1], 0, "the feasibility supervisor does not alarm on lag alone");
-    assert_eq!(ControllerConfig::model().supervisor.mode, SupervisorMode::Feasibility);
+    assert!(
+        alarms[0] > 0,
+        "the paper's supervisor alarms on 3 mrad of lag past a 2 mrad limit"
+    );
+    assert_eq!(
+        alarms[1], 0,
+        "the feasibility supervisor does not alarm on lag alone"
+    );
+    assert_eq!(
+        ControllerConfig::model().supervisor.mode,
+        SupervisorMode::Feasibility
+    );
     assert_eq!(ControllerConfig::default(), ControllerConfig::model());
 }
 
@@ -115,20 +170,40 @@ fn torque_scaled_gains_reach_the_whole_torque_at_the_stated_error() {
     let dt = 1e-3;
     let mut m = [0.0; 36];
     mass_matrix(&arm, &[0.0; 6], &mut m).unwrap();
-    let inertia: Vec<f64> = (0..6).map(|i| m[i * 6 + i] + arm.joints()[i].drive.armature()).collect();
+    let inertia: Vec<f64> = (0..6)
+        .map(|i| m[i * 6 + i] + arm.joints()[i].drive.armature())
+        .collect();
     let want_w = [10.0, 60.0, 400.0, 60.0, 10.0, 400.0];
-    let tmax: Vec<f64> = (0..6).map(|i| 3.0 * inertia[i] * FULL_TORQUE_ERROR * want_w[i] * want_w[i]).collect();
-    let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; 6];
+    let tmax: Vec<f64> = (0..6)
+        .map(|i| 3.0 * inertia[i] * FULL_TORQUE_ERROR * want_w[i] * want_w[i])
+        .collect();
+    let mut g = [JointGains {
+        proportional: 0.0,
+        integral: 0.0,
+        derivative: 0.0,
+    }; 6];
     torque_scaled_gains(&arm, &tmax, dt, &mut g).unwrap();
     let (low, high) = (25.0, MAX_BANDWIDTH_FRACTION / dt);
     for i in 0..6 {
         let w = want_w[i].clamp(low, high);
         let j = inertia[i];
-        assert!((g[i].derivative - 3.0 * j * w).abs() <= 1e-9 * g[i].derivative, "joint {i}: {:?}", g[i]);
-        assert!((g[i].proportional - 3.0 * j * w * w).abs() <= 1e-9 * g[i].proportional, "joint {i}: {:?}", g[i]);
+        assert!(
+            (g[i].derivative - 3.0 * j * w).abs() <= 1e-9 * g[i].derivative,
+            "joint {i}: {:?}",
+            g[i]
+        );
+        assert!(
+            (g[i].proportional - 3.0 * j * w * w).abs() <= 1e-9 * g[i].proportional,
+            "joint {i}: {:?}",
+            g[i]
+        );
         // the integral is the triple pole's or lower (bounded for the heaviest payload the
         // drives hold: limits.rs's own test checks that bound against the mass matrix)
-        assert!(g[i].integral > 0.0 && g[i].integral <= j * w * w * w * (1.0 + 1e-9), "joint {i}: {:?}", g[i]);
+        assert!(
+            g[i].integral > 0.0 && g[i].integral <= j * w * w * w * (1.0 + 1e-9),
+            "joint {i}: {:?}",
+            g[i]
+        );
         if want_w[i] == 60.0 {
             assert!((g[i].proportional * FULL_TORQUE_ERROR - tmax[i]).abs() <= 1e-9 * tmax[i]);
         }
@@ -145,7 +220,8 @@ fn the_hover_never_carries_a_joint_past_its_target() {
     let mut config = ControllerConfig::paper();
     config.supervisor.replan_latency = 0.05;
     let mut c = Controller::new(arm, config).unwrap();
-    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap())
+        .unwrap();
     let mut target = Q0;
     target[0] += 0.3;
     c.move_to(&target, None).unwrap();
@@ -156,10 +232,15 @@ fn the_hover_never_carries_a_joint_past_its_target() {
     for _ in 0..3000 {
         t += 1e-3;
         let r0 = c.reference()[0];
-        if !ahead && r0.velocity > 0.0 && target[0] - r0.position < 0.012 + 0.8 * r0.velocity * 0.05 {
+        if !ahead && r0.velocity > 0.0 && target[0] - r0.position < 0.012 + 0.8 * r0.velocity * 0.05
+        {
             ahead = true;
         }
-        let v0 = if ahead && c.state() == ControlState::Moving { r0.velocity + 0.6 } else { r0.velocity };
+        let v0 = if ahead && c.state() == ControlState::Moving {
+            r0.velocity + 0.6
+        } else {
+            r0.velocity
+        };
         p0 = if ahead { p0 + v0 * 1e-3 } else { r0.position };
         let mut p: [f64; 6] = core::array::from_fn(|j| c.reference()[j].position);
         let mut v: [f64; 6] = core::array::from_fn(|j| c.reference()[j].velocity);
@@ -167,13 +248,21 @@ fn the_hover_never_carries_a_joint_past_its_target() {
         c.update(t, &Measurement::new(t, &p, &v).unwrap()).unwrap();
         if c.state() == ControlState::Hovering {
             hovered += 1;
-            assert!(c.reference()[0].position <= target[0] + 1e-12, "t {t}: hover reference {} past the target {}", c.reference()[0].position, target[0]);
+            assert!(
+                c.reference()[0].position <= target[0] + 1e-12,
+                "t {t}: hover reference {} past the target {}",
+                c.reference()[0].position,
+                target[0]
+            );
         }
         if matches!(c.state(), ControlState::Holding | ControlState::Fault) {
             break;
         }
     }
-    assert!(hovered > 0, "the case must hover while braking (ahead {ahead})");
+    assert!(
+        hovered > 0,
+        "the case must hover while braking (ahead {ahead})"
+    );
 }
 
 /// The payload identification of the default scheme, on the built-in PUMA 560 plant carrying
@@ -189,17 +278,49 @@ fn the_default_scheme_identifies_an_unknown_payload() {
     let arm = ArmModel::puma560();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0, 0.0, 0.05],
+            [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut c = Controller::new(arm, ControllerConfig::default()).unwrap();
     let target = [0.5, -0.2, 0.2, 0.0, 0.0, 0.0];
-    let r = run(&mut plant, &mut c, &[Move::to(&target)], &RunOptions { max_duration: 4.0, settle: Some(0.3) }).unwrap();
-    let reported: Vec<f64> = r.events.iter().filter_map(|e| if let EventKind::PayloadEstimate { mass, .. } = e.kind { Some(mass) } else { None }).collect();
+    let r = run(
+        &mut plant,
+        &mut c,
+        &[Move::to(&target)],
+        &RunOptions {
+            max_duration: 4.0,
+            settle: Some(0.3),
+        },
+    )
+    .unwrap();
+    let reported: Vec<f64> = r
+        .events
+        .iter()
+        .filter_map(|e| {
+            if let EventKind::PayloadEstimate { mass, .. } = e.kind {
+                Some(mass)
+            } else {
+                None
+            }
+        })
+        .collect();
     let e = c.payload_estimate().expect("an estimate after a move");
-    eprintln!("reported {reported:?}, final {} kg ± {} (com {:?})", e.mass, e.mass_std, e.com);
+    eprintln!(
+        "reported {reported:?}, final {} kg ± {} (com {:?})",
+        e.mass, e.mass_std, e.com
+    );
     // one when the data first tell the mass (150 ms into the move: the load estimate has not
     // settled, 1.1 kg here), one at the move's end, near the truth
     assert_eq!(reported.len(), 2, "{reported:?}");
-    assert!((reported[1] - 2.0).abs() < 0.2, "{} kg at the end", reported[1]);
+    assert!(
+        (reported[1] - 2.0).abs() < 0.2,
+        "{} kg at the end",
+        reported[1]
+    );
     assert!((e.mass - 2.0).abs() < 0.2, "{} kg", e.mass);
 }
 
@@ -224,17 +345,41 @@ fn the_identified_payload_fed_forward_tracks_closer() {
     let run_back = |payload_ff: bool| {
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&Q0, &[0.0; 6]).unwrap();
-        plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+        plant
+            .set_payload(Payload::from_components(
+                4.0,
+                [0.0, 0.0, 0.05],
+                [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+            ))
+            .unwrap();
         let mut config = ControllerConfig::default();
         config.servo.feedforward.payload = payload_ff;
         let mut c = Controller::new(arm.clone(), config).unwrap();
-        let r = run(&mut plant, &mut c, &[Move::to(&out), Move::to(&Q0)], &RunOptions { max_duration: 8.0, settle: Some(0.3) }).unwrap();
+        let r = run(
+            &mut plant,
+            &mut c,
+            &[Move::to(&out), Move::to(&Q0)],
+            &RunOptions {
+                max_duration: 8.0,
+                settle: Some(0.3),
+            },
+        )
+        .unwrap();
         let mass = c.payload_estimate().expect("identified").mass;
         // the move back: from the second move's start to its end
-        let started: Vec<f64> = r.events.iter().filter(|e| matches!(e.kind, EventKind::Started { .. })).map(|e| e.time).collect();
+        let started: Vec<f64> = r
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Started { .. }))
+            .map(|e| e.time)
+            .collect();
         assert_eq!(started.len(), 2, "{:?}", r.events);
         let mut worst = [0.0f64; 6];
-        for k in r.ticks.iter().filter(|k| k.time > started[1] && k.state == ControlState::Moving) {
+        for k in r
+            .ticks
+            .iter()
+            .filter(|k| k.time > started[1] && k.state == ControlState::Moving)
+        {
             for j in 0..6 {
                 worst[j] = worst[j].max((k.reference[j].position - k.link_position[j]).abs());
             }
@@ -247,7 +392,12 @@ fn the_identified_payload_fed_forward_tracks_closer() {
         assert!((m - 4.0).abs() < 0.4, "{m} kg identified of 4");
     }
     for j in 0..3 {
-        assert!(with[j] < 0.7 * without[j], "joint {j}: {} rad with, {} rad without", with[j], without[j]);
+        assert!(
+            with[j] < 0.7 * without[j],
+            "joint {j}: {} rad with, {} rad without",
+            with[j],
+            without[j]
+        );
     }
 }
 
@@ -263,14 +413,25 @@ fn the_default_scheme_tick_does_not_allocate() {
     let arm = ArmModel::puma560();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 7).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            4.0,
+            [0.0, 0.0, 0.05],
+            [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut config = ControllerConfig::default();
     config.supervisor.predict = true;
     config.servo.feedforward.payload = true;
     let mut c = Controller::new(arm, config).unwrap();
     let mut events = Vec::with_capacity(1 << 14);
     let (mut counted, mut sink) = (0usize, 0.0);
-    let targets = [[0.6, -0.3, 0.3, 0.2, -0.2, 0.3], Q0, [-0.5, 0.1, -0.6, -0.2, 0.3, -0.3], Q0];
+    let targets = [
+        [0.6, -0.3, 0.3, 0.2, -0.2, 0.3],
+        Q0,
+        [-0.5, 0.1, -0.6, -0.2, 0.3, -0.3],
+        Q0,
+    ];
     for target in targets {
         if c.state() != ControlState::Fault {
             let _ = c.move_to(&target, None);
@@ -312,11 +473,26 @@ fn coupled_feedback_holds_a_still_joint_against_its_neighbours_corrections() {
     let worst = |coupled: bool| {
         let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 5).unwrap();
         plant.reset(&Q0, &[0.0; 6]).unwrap();
-        plant.set_payload(Payload::from_components(4.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+        plant
+            .set_payload(Payload::from_components(
+                4.0,
+                [0.0, 0.0, 0.05],
+                [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+            ))
+            .unwrap();
         let mut config = ControllerConfig::default();
         config.servo.coupled_feedback = coupled;
         let mut c = Controller::new(arm.clone(), config).unwrap();
-        let r = run(&mut plant, &mut c, &[Move::to(&target)], &RunOptions { max_duration: 5.0, settle: Some(0.3) }).unwrap();
+        let r = run(
+            &mut plant,
+            &mut c,
+            &[Move::to(&target)],
+            &RunOptions {
+                max_duration: 5.0,
+                settle: Some(0.3),
+            },
+        )
+        .unwrap();
         let mut worst = [0.0f64; 6];
         for k in r.ticks.iter().filter(|k| k.state == ControlState::Moving) {
             for j in 0..6 {
@@ -328,7 +504,12 @@ fn coupled_feedback_holds_a_still_joint_against_its_neighbours_corrections() {
     };
     let (diagonal, coupled) = (worst(false), worst(true));
     // 1.5 against 4.3 mrad; M's transpose scaled instead (J⁻¹·M) gives 2.6
-    assert!(coupled[2] < 0.5 * diagonal[2], "joint 2: {} rad coupled, {} rad diagonal", coupled[2], diagonal[2]);
+    assert!(
+        coupled[2] < 0.5 * diagonal[2],
+        "joint 2: {} rad coupled, {} rad diagonal",
+        coupled[2],
+        diagonal[2]
+    );
     // the wrist, still and hardly coupled to the shoulder here, is left alone (J⁻¹·M pushes
     // joint 4 by 0.7 mrad)
     for j in 3..6 {
@@ -345,14 +526,23 @@ fn coupled_feedback_holds_a_still_joint_against_its_neighbours_corrections() {
 /// twice, or not at all).
 #[test]
 fn joints_arrive_within_the_tolerance_and_at_rest() {
-    let config = ControllerConfig { observer: None, payload: None, servo: ServoOptions { velocity: VelocitySource::Tachometer, ..ControllerConfig::model().servo }, ..ControllerConfig::model() };
+    let config = ControllerConfig {
+        observer: None,
+        payload: None,
+        servo: ServoOptions {
+            velocity: VelocitySource::Tachometer,
+            ..ControllerConfig::model().servo
+        },
+        ..ControllerConfig::model()
+    };
     let (tol_p, tol_v) = (config.arrival_position, config.arrival_velocity);
     assert_eq!((tol_p, tol_v), (1e-3, 0.01));
     let mut c = Controller::new(ArmModel::puma560(), config).unwrap();
     let target = [0.3, 0.6, -0.1, 0.2, 0.0, 0.0];
     let mut q0 = Q0;
     q0[2] -= 0.48e-3;
-    c.update(0.0, &Measurement::new(0.0, &q0, &[0.0; 6]).unwrap()).unwrap();
+    c.update(0.0, &Measurement::new(0.0, &q0, &[0.0; 6]).unwrap())
+        .unwrap();
     let accepted = c.move_to(&target, None).unwrap();
     // the plan ends at its duration after the first tick (the move starts there)
     let end = 1e-3 + accepted.trajectory.duration();
@@ -376,13 +566,23 @@ fn joints_arrive_within_the_tolerance_and_at_rest() {
         } else {
             (0.0, 0.0)
         };
-        let (o2, w2) = if t > end - 0.04 && t <= end + 0.04 { (-0.48e-3 + 0.012 * (t - (end - 0.04)), 0.012) } else if t > end { (0.48e-3, 0.0) } else { (-0.48e-3, 0.0) };
+        let (o2, w2) = if t > end - 0.04 && t <= end + 0.04 {
+            (-0.48e-3 + 0.012 * (t - (end - 0.04)), 0.012)
+        } else if t > end {
+            (0.48e-3, 0.0)
+        } else {
+            (-0.48e-3, 0.0)
+        };
         p[1] += o1;
         v[1] += w1;
         p[2] += o2;
         v[2] += w2;
         for j in 0..6 {
-            if t >= end - 1e-9 && first_within[j].is_none() && (p[j] - target[j]).abs() <= tol_p && v[j].abs() <= tol_v {
+            if t >= end - 1e-9
+                && first_within[j].is_none()
+                && (p[j] - target[j]).abs() <= tol_p
+                && v[j].abs() <= tol_v
+            {
                 first_within[j] = Some(t);
             }
         }
@@ -391,20 +591,39 @@ fn joints_arrive_within_the_tolerance_and_at_rest() {
     let arrivals: Vec<(f64, usize, f64)> = c
         .events()
         .filter_map(|e| match e.kind {
-            EventKind::Arrival { move_id, joint, position_error, .. } if move_id == accepted.id => Some((e.time, joint, position_error)),
+            EventKind::Arrival {
+                move_id,
+                joint,
+                position_error,
+                ..
+            } if move_id == accepted.id => Some((e.time, joint, position_error)),
             _ => None,
         })
         .collect();
-    assert_eq!(arrivals.len(), 6, "{arrivals:?} {:?}", c.events().collect::<Vec<_>>());
+    assert_eq!(
+        arrivals.len(),
+        6,
+        "{arrivals:?} {:?}",
+        c.events().collect::<Vec<_>>()
+    );
     for j in 0..6 {
-        let (time, _, error) = *arrivals.iter().find(|a| a.1 == j).unwrap_or_else(|| panic!("joint {j} did not arrive: {arrivals:?}"));
+        let (time, _, error) = *arrivals
+            .iter()
+            .find(|a| a.1 == j)
+            .unwrap_or_else(|| panic!("joint {j} did not arrive: {arrivals:?}"));
         let want = first_within[j].unwrap();
         // the controller reads the measurement of its own tick: the first one within
-        assert!((time - want).abs() < 0.5e-3, "joint {j}: arrived at {time}, readings within from {want} (plan end {end})");
+        assert!(
+            (time - want).abs() < 0.5e-3,
+            "joint {j}: arrived at {time}, readings within from {want} (plan end {end})"
+        );
         assert!(error.abs() <= tol_p, "joint {j}: {error}");
     }
     let at = |j: usize| arrivals.iter().find(|a| a.1 == j).unwrap().0;
-    assert!(at(1) > end + 0.199 && at(2) > end + 0.039 && at(2) < end + 0.042 && at(0) < end + 0.002, "{arrivals:?} (end {end})");
+    assert!(
+        at(1) > end + 0.199 && at(2) > end + 0.039 && at(2) < end + 0.042 && at(0) < end + 0.002,
+        "{arrivals:?} (end {end})"
+    );
 }
 
 /// The largest eigenvalue of M⁻¹·K_d at `q`, computed here with nalgebra's symmetric eigen
@@ -418,7 +637,9 @@ fn coupled_rate_at(arm: &ArmModel, c: &Controller, q: &[f64; 6]) -> f64 {
         mm[(i, i)] += arm.joints()[i].drive.armature();
     }
     let inv = mm.try_inverse().unwrap();
-    let root = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_fn(6, |i, _| c.gains_in_force(i).unwrap().derivative.sqrt()));
+    let root = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_fn(6, |i, _| {
+        c.gains_in_force(i).unwrap().derivative.sqrt()
+    }));
     let s = &root * inv * &root;
     let s = (&s + s.transpose()) * 0.5;
     s.symmetric_eigen().eigenvalues.max()
@@ -438,7 +659,8 @@ fn the_coupled_rate_limit_holds_the_fastest_mode() {
         let mut c = Controller::new(arm.clone(), config).unwrap();
         for k in 0..200 {
             let t = k as f64 * 1e-3;
-            c.update(t, &Measurement::new(t, &q, &[0.0; 6]).unwrap()).unwrap();
+            c.update(t, &Measurement::new(t, &q, &[0.0; 6]).unwrap())
+                .unwrap();
         }
         c
     };
@@ -450,15 +672,34 @@ fn the_coupled_rate_limit_holds_the_fastest_mode() {
     let mut config = ControllerConfig::model();
     config.servo.coupled_rate_limit = limit;
     let held = hold(config);
-    assert!((held.coupled_rate() - rate).abs() <= 1e-6 * rate, "the controller's rate {} against {rate}", held.coupled_rate());
+    assert!(
+        (held.coupled_rate() - rate).abs() <= 1e-6 * rate,
+        "the controller's rate {} against {rate}",
+        held.coupled_rate()
+    );
     let after = coupled_rate_at(&arm, &held, &q);
     // to the power iteration's accuracy: after the limit the two fastest modes lie close
     // together, where its estimate converges slowly from below (4e-4 here)
-    assert!(after <= limit / dt * (1.0 + 1e-3), "{after} 1/s with the limit {} 1/s (free: {rate})", limit / dt);
-    assert!(after >= 0.9 * limit / dt, "lowered more than the limit asks: {after} against {}", limit / dt);
+    assert!(
+        after <= limit / dt * (1.0 + 1e-3),
+        "{after} 1/s with the limit {} 1/s (free: {rate})",
+        limit / dt
+    );
+    assert!(
+        after >= 0.9 * limit / dt,
+        "lowered more than the limit asks: {after} against {}",
+        limit / dt
+    );
     for i in 0..6 {
-        let (a, b) = (free.gains_in_force(i).unwrap(), held.gains_in_force(i).unwrap());
-        assert!(b.derivative <= a.derivative * (1.0 + 1e-12) && b.proportional <= a.proportional * (1.0 + 1e-12), "joint {i}: {b:?} against {a:?}");
+        let (a, b) = (
+            free.gains_in_force(i).unwrap(),
+            held.gains_in_force(i).unwrap(),
+        );
+        assert!(
+            b.derivative <= a.derivative * (1.0 + 1e-12)
+                && b.proportional <= a.proportional * (1.0 + 1e-12),
+            "joint {i}: {b:?} against {a:?}"
+        );
     }
     assert!(free.gains_in_force(6).is_none());
 }

@@ -19,7 +19,13 @@ fn update_does_not_allocate() {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 9).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0; 3],
+            [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut cfg = ControllerConfig::paper();
     cfg.supervisor.replan_latency = 0.02;
     let mut ctl = Controller::new(arm, cfg).unwrap();
@@ -41,9 +47,18 @@ fn update_does_not_allocate() {
     step(&mut plant, &mut ctl, false);
     let d = 10f64.to_radians();
     let mid = [Q0[0] + d, Q0[1] + d, Q0[2] + d, 0.0, 0.0, 0.0];
-    let far = [Q0[0] + 2.0 * d, Q0[1] + 2.0 * d, Q0[2] + 2.0 * d, 0.0, 0.0, 0.0];
-    ctl.move_to(&mid, Some(&[0.1, 0.1, 0.1, 0.0, 0.0, 0.0])).unwrap();
-    ctl.move_to(&far, Some(&[0.05, 0.05, 0.05, 0.0, 0.0, 0.0])).unwrap();
+    let far = [
+        Q0[0] + 2.0 * d,
+        Q0[1] + 2.0 * d,
+        Q0[2] + 2.0 * d,
+        0.0,
+        0.0,
+        0.0,
+    ];
+    ctl.move_to(&mid, Some(&[0.1, 0.1, 0.1, 0.0, 0.0, 0.0]))
+        .unwrap();
+    ctl.move_to(&far, Some(&[0.05, 0.05, 0.05, 0.0, 0.0, 0.0]))
+        .unwrap();
     for _ in 0..2500 {
         step(&mut plant, &mut ctl, false);
     }
@@ -68,7 +83,13 @@ fn update_does_not_allocate() {
     assert!(has(&|k| matches!(k, EventKind::Stopping { .. })));
     assert!(has(&|k| matches!(k, EventKind::Fault { .. })));
     assert!(has(&|k| matches!(k, EventKind::Cleared)));
-    assert!(events.iter().filter(|e| matches!(e.kind, EventKind::Started { .. })).count() >= 3);
+    assert!(
+        events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Started { .. }))
+            .count()
+            >= 3
+    );
 }
 
 /// A long run: 10⁵ ticks through `Controller::update` *and* `Plant::step`, both counted, over
@@ -138,7 +159,10 @@ fn a_long_run_through_update_and_step_allocates_nothing() {
         cycle += 1;
     }
     assert!(sink.is_finite());
-    assert_eq!(counted, 0, "allocations in update + step over {ticks} ticks");
+    assert_eq!(
+        counted, 0,
+        "allocations in update + step over {ticks} ticks"
+    );
     // the run went through what it was meant to, many times over
     let count = |f: &dyn Fn(&EventKind) -> bool| events.iter().filter(|e| f(&e.kind)).count();
     let replans = count(&|k| matches!(k, EventKind::Replan { .. }));
@@ -148,7 +172,10 @@ fn a_long_run_through_update_and_step_allocates_nothing() {
     assert!(ticks >= 100_000);
     assert!(replans >= 10, "{replans} replans");
     assert!(count(&|k| matches!(k, EventKind::Hover { .. })) >= 10);
-    assert!(faults >= 5 && count(&|k| matches!(k, EventKind::Cleared)) >= 5, "{faults} faults");
+    assert!(
+        faults >= 5 && count(&|k| matches!(k, EventKind::Cleared)) >= 5,
+        "{faults} faults"
+    );
     assert!(count(&|k| matches!(k, EventKind::Stopping { .. })) >= 5);
     assert!(starts >= 60, "{starts} moves started");
     assert_eq!(ctl.events_lost(), 0);

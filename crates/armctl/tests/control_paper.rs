@@ -24,12 +24,27 @@ fn paper_run(latency: f64, supervisor: bool, seed: u64) -> Run {
     assert!(cfg.stiction && cfg.backlash);
     let mut plant = Plant::new(arm.clone(), cfg, seed).unwrap();
     plant.reset(&Q0, &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.0], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0, 0.0, 0.0],
+            [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut c = ControllerConfig::paper();
     c.supervisor.replan_latency = latency;
     c.supervisor.enabled = supervisor;
     let mut ctl = Controller::new(arm, c).unwrap();
-    run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 4.0, settle: Some(0.5) }).unwrap()
+    run(
+        &mut plant,
+        &mut ctl,
+        &[Move::to(&target())],
+        &RunOptions {
+            max_duration: 4.0,
+            settle: Some(0.5),
+        },
+    )
+    .unwrap()
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -48,13 +63,28 @@ fn the_paper_experiment() {
     let mut spreads = Vec::new();
     for seed in SEEDS {
         let r = paper_run(0.02, true, seed);
-        let alarms = r.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
-        let replans = r.events.iter().filter(|e| matches!(e.kind, EventKind::Replan { .. })).count();
-        let hovers: Vec<f64> = r.events.iter().filter_map(|e| match e.kind {
-            EventKind::Hover { duration } => Some(duration),
-            _ => None,
-        }).collect();
-        assert!(alarms >= 1 && replans >= 1, "seed {seed}: alarms {alarms}, replans {replans}");
+        let alarms = r
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Alarm { .. }))
+            .count();
+        let replans = r
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Replan { .. }))
+            .count();
+        let hovers: Vec<f64> = r
+            .events
+            .iter()
+            .filter_map(|e| match e.kind {
+                EventKind::Hover { duration } => Some(duration),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            alarms >= 1 && replans >= 1,
+            "seed {seed}: alarms {alarms}, replans {replans}"
+        );
         assert_eq!(hovers.len(), replans);
         assert!(hovers.iter().all(|&d| d == 0.02));
         let o = evaluate(&r, &Q0, &target(), SensorSide::Motor, &Tolerance::default());
@@ -63,10 +93,14 @@ fn the_paper_experiment() {
         spreads.push(o.arrival_spread.unwrap());
         // the replanned move arrives later than first planned, but not much: it was eased, not
         // abandoned
-        let first = r.events.iter().find_map(|e| match e.kind {
-            EventKind::Started { time_to_go, .. } => Some(time_to_go),
-            _ => None,
-        }).unwrap();
+        let first = r
+            .events
+            .iter()
+            .find_map(|e| match e.kind {
+                EventKind::Started { time_to_go, .. } => Some(time_to_go),
+                _ => None,
+            })
+            .unwrap();
         let done = o.completion_time.unwrap();
         if !(done < 2.5 * first) {
             for e in &r.events {
@@ -74,7 +108,10 @@ fn the_paper_experiment() {
             }
             eprintln!("{o:?}");
         }
-        assert!(done > first && done < 2.5 * first, "seed {seed}: done at {done} s, first planned {first} s");
+        assert!(
+            done > first && done < 2.5 * first,
+            "seed {seed}: done at {done} s, first planned {first} s"
+        );
     }
     eprintln!("arrival spreads {spreads:?}");
     assert!(median(spreads) <= 0.02);
@@ -101,13 +138,20 @@ fn the_hover_holds_the_last_velocity_and_switches_bumplessly() {
             k += 1;
         }
         let hover = &r.ticks[start..k];
-        assert!(hover.len() >= 19 && hover.len() <= 21, "{} ticks", hover.len());
+        assert!(
+            hover.len() >= 19 && hover.len() <= 21,
+            "{} ticks",
+            hover.len()
+        );
         for j in 0..n {
             let v0 = hover[0].reference[j].velocity;
             for (i, t) in hover.iter().enumerate() {
                 assert_eq!(t.reference[j].velocity, v0);
                 let want = hover[0].reference[j].position + v0 * (t.time - hover[0].time);
-                assert!((t.reference[j].position - want).abs() < 1e-12, "joint {j}, tick {i}");
+                assert!(
+                    (t.reference[j].position - want).abs() < 1e-12,
+                    "joint {j}, tick {i}"
+                );
             }
             // the hover's velocity is the moving joints' own, measured: within 20 % of the shaft's
             // true mean velocity over the 8 ticks it was fitted to (the reading has 20 % noise,
@@ -116,9 +160,15 @@ fn the_hover_holds_the_last_velocity_and_switches_bumplessly() {
             let truth = w.iter().map(|t| t.motor_velocity[j]).sum::<f64>() / 8.0;
             let planned = r.ticks[start - 1].reference[j].velocity;
             if j < 3 && truth.abs() > 0.05 {
-                assert!((v0 - truth).abs() < 0.2 * truth.abs(), "joint {j}: hover {v0}, true {truth}");
+                assert!(
+                    (v0 - truth).abs() < 0.2 * truth.abs(),
+                    "joint {j}: hover {v0}, true {truth}"
+                );
                 if (planned - truth).abs() > 0.1 * truth.abs() {
-                    assert!((v0 - truth).abs() < (planned - truth).abs(), "joint {j}: hover {v0}, plan {planned}, true {truth}");
+                    assert!(
+                        (v0 - truth).abs() < (planned - truth).abs(),
+                        "joint {j}: hover {v0}, plan {planned}, true {truth}"
+                    );
                 }
             }
         }
@@ -127,13 +177,21 @@ fn the_hover_holds_the_last_velocity_and_switches_bumplessly() {
             let (a, b) = (&r.ticks[k - 1], &r.ticks[k]);
             for j in 0..n {
                 let dv = (b.reference[j].velocity - a.reference[j].velocity).abs();
-                assert!(dv < 0.05, "joint {j}: velocity step {dv} at the end of the hover");
+                assert!(
+                    dv < 0.05,
+                    "joint {j}: velocity step {dv} at the end of the hover"
+                );
             }
         }
     }
     assert!(hovering_runs >= 1);
     let o = evaluate(&r, &Q0, &target(), SensorSide::Motor, &Tolerance::default());
-    assert!(o.largest_switch_step <= o.largest_ordinary_step, "{} > {}", o.largest_switch_step, o.largest_ordinary_step);
+    assert!(
+        o.largest_switch_step <= o.largest_ordinary_step,
+        "{} > {}",
+        o.largest_switch_step,
+        o.largest_ordinary_step
+    );
 }
 
 /// The same servo on the fixed nominal plan, without the supervisor, shows what the paper
@@ -144,8 +202,20 @@ fn without_the_supervisor_the_arm_lags() {
     let tol = Tolerance::default();
     let (mut worst_f, mut worst_a, mut spread_f, mut spread_a) = (vec![], vec![], vec![], vec![]);
     for seed in SEEDS {
-        let f = evaluate(&paper_run(0.0, false, seed), &Q0, &target(), SensorSide::Motor, &tol);
-        let a = evaluate(&paper_run(0.0, true, seed), &Q0, &target(), SensorSide::Motor, &tol);
+        let f = evaluate(
+            &paper_run(0.0, false, seed),
+            &Q0,
+            &target(),
+            SensorSide::Motor,
+            &tol,
+        );
+        let a = evaluate(
+            &paper_run(0.0, true, seed),
+            &Q0,
+            &target(),
+            SensorSide::Motor,
+            &tol,
+        );
         assert_eq!(f.alarms, 0);
         worst_f.push(f.worst_tracking_error);
         worst_a.push(a.worst_tracking_error);
@@ -154,7 +224,10 @@ fn without_the_supervisor_the_arm_lags() {
     }
     eprintln!("worst |E1| fixed {worst_f:?} adaptive {worst_a:?}\nspread fixed {spread_f:?} adaptive {spread_a:?}");
     let (wf, wa) = (median(worst_f), median(worst_a));
-    assert!(wf > 2.0 * wa && wf > 0.01, "worst tracking error fixed {wf} vs adaptive {wa}");
+    assert!(
+        wf > 2.0 * wa && wf > 0.01,
+        "worst tracking error fixed {wf} vs adaptive {wa}"
+    );
     let (sf, sa) = (median(spread_f), median(spread_a));
     assert!(sf > sa, "spread fixed {sf} vs adaptive {sa}");
 }

@@ -5,7 +5,10 @@
 //! critical — the paper's picture. The full grid is `benches/controllers.rs`.
 
 use armctl::arm::ArmModel;
-use armctl::experiment::compare::{critical_mass, nominal_plans, point_payload, standard_move_sets, water_tank, Contender, Scenario};
+use armctl::experiment::compare::{
+    critical_mass, nominal_plans, point_payload, standard_move_sets, water_tank, Contender,
+    Scenario,
+};
 use armctl::sim::PlantConfig;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
@@ -19,7 +22,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn adaptive_completes_every_move_over_the_payload_scale() {
     let arm = ArmModel::vicarm();
     let sets = standard_move_sets(&arm, &Q0, &[1, 2], 7).unwrap();
-    let (mut worst_fixed, mut worst_adaptive, mut spread_fixed, mut spread_adaptive) = (vec![], vec![], vec![], vec![]);
+    let (mut worst_fixed, mut worst_adaptive, mut spread_fixed, mut spread_adaptive) =
+        (vec![], vec![], vec![], vec![]);
     let mut runs = 0;
     for set in &sets {
         let plans = nominal_plans(&arm, &Q0, set).unwrap();
@@ -31,14 +35,32 @@ fn adaptive_completes_every_move_over_the_payload_scale() {
             let mcrit = critical_mass(&arm, &pc, &plans).unwrap();
             assert!(mcrit > 0.0, "the nominal plan must be feasible unloaded");
             for (k, lambda) in [0.0, 0.5, 0.9, 1.5, 2.5].into_iter().enumerate() {
-                let scn = Scenario { arm: arm.clone(), start: Q0.to_vec(), moves: set.clone(), payload: point_payload(lambda * mcrit), plant: pc, seed: 31 + k as u64 };
-                let oracle = scn.oracle().unwrap().expect("λ ≤ 2.5 is within what the arm can do");
+                let scn = Scenario {
+                    arm: arm.clone(),
+                    start: Q0.to_vec(),
+                    moves: set.clone(),
+                    payload: point_payload(lambda * mcrit),
+                    plant: pc,
+                    seed: 31 + k as u64,
+                };
+                let oracle = scn
+                    .oracle()
+                    .unwrap()
+                    .expect("λ ≤ 2.5 is within what the arm can do");
                 let (mut plant, start) = scn.plant().unwrap();
                 let horizon = 2.0 * oracle.time + 1.0;
-                let (a, _) = scn.run(Contender::Adaptive, &oracle, &mut plant, &start, horizon).unwrap();
-                assert!(a.completed, "λ {lambda}, water {water}, {} legs: {a:?}", set.len());
+                let (a, _) = scn
+                    .run(Contender::Adaptive, &oracle, &mut plant, &start, horizon)
+                    .unwrap();
+                assert!(
+                    a.completed,
+                    "λ {lambda}, water {water}, {} legs: {a:?}",
+                    set.len()
+                );
                 assert!(a.final_error <= 1e-3);
-                let (f, _) = scn.run(Contender::FixedPlan, &oracle, &mut plant, &start, horizon).unwrap();
+                let (f, _) = scn
+                    .run(Contender::FixedPlan, &oracle, &mut plant, &start, horizon)
+                    .unwrap();
                 assert_eq!(f.alarms, 0);
                 if lambda > 1.0 {
                     worst_fixed.push(f.worst_tracking_error);

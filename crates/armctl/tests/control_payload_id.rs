@@ -6,7 +6,10 @@
 use armctl::arm::dynamics::{gravity, inverse_dynamics};
 use armctl::arm::{flange_pose, ArmModel, Payload};
 use armctl::control::payload::{payload_parameters, regressor, static_regressor, Regressor};
-use armctl::control::{ParameterSet, PayloadError, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
+use armctl::control::{
+    ParameterSet, PayloadError, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions,
+    PAYLOAD_PARAMETERS,
+};
 use armctl::MAX_DOF;
 use std::time::Instant;
 
@@ -37,13 +40,40 @@ impl Rng {
 /// flange, its axes turned at random.
 fn random_payload(rng: &mut Rng) -> Payload {
     let m = rng.range(0.1, 5.0);
-    let (a, b, c) = (rng.range(0.02, 0.3), rng.range(0.02, 0.3), rng.range(0.02, 0.3));
-    let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(b * b + c * c, a * a + c * c, a * a + b * b)) * (m / 12.0);
-    let axis = nalgebra::Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+    let (a, b, c) = (
+        rng.range(0.02, 0.3),
+        rng.range(0.02, 0.3),
+        rng.range(0.02, 0.3),
+    );
+    let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(
+        b * b + c * c,
+        a * a + c * c,
+        a * a + b * b,
+    )) * (m / 12.0);
+    let axis = nalgebra::Vector3::new(
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+    );
     let r = nalgebra::Rotation3::new(axis * 2.0);
     let i = r.matrix() * d * r.matrix().transpose();
-    let com = [rng.range(-0.2, 0.2), rng.range(-0.2, 0.2), rng.range(-0.2, 0.2)];
-    Payload::from_components(m, com, [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(1, 2)], i[(0, 2)]])
+    let com = [
+        rng.range(-0.2, 0.2),
+        rng.range(-0.2, 0.2),
+        rng.range(-0.2, 0.2),
+    ];
+    Payload::from_components(
+        m,
+        com,
+        [
+            i[(0, 0)],
+            i[(1, 1)],
+            i[(2, 2)],
+            i[(0, 1)],
+            i[(1, 2)],
+            i[(0, 2)],
+        ],
+    )
 }
 
 /// `Y·φ` for the first `n` rows.
@@ -57,7 +87,13 @@ fn apply(y: &Regressor, phi: &[f64; PAYLOAD_PARAMETERS], n: usize) -> [f64; MAX_
 
 /// What `extra` at the flange adds to the efforts of `arm` (with whatever payload it has), by
 /// inverse dynamics twice.
-fn payload_torque(arm: &ArmModel, extra: &Payload, q: &[f64], qd: &[f64], qdd: &[f64]) -> [f64; MAX_DOF] {
+fn payload_torque(
+    arm: &ArmModel,
+    extra: &Payload,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> [f64; MAX_DOF] {
     let n = arm.dof();
     let mut with = arm.clone();
     with.set_payload(arm.payload().combined(extra)).unwrap();
@@ -79,7 +115,11 @@ fn the_regressor_is_the_inverse_dynamics_difference() {
     let start = Instant::now();
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     let mut worst: f64 = 0.0;
-    for arm in [ArmModel::puma560(), ArmModel::vicarm(), ArmModel::stanford()] {
+    for arm in [
+        ArmModel::puma560(),
+        ArmModel::vicarm(),
+        ArmModel::stanford(),
+    ] {
         let n = arm.dof();
         for case in 0..200 {
             let mut arm = arm.clone();
@@ -96,12 +136,21 @@ fn the_regressor_is_the_inverse_dynamics_difference() {
             let want = payload_torque(&arm, &extra, &q, &qd, &qdd);
             let err = max_abs(&(0..n).map(|j| got[j] - want[j]).collect::<Vec<_>>());
             let scale = max_abs(&want[..n]);
-            assert!(err <= 1e-9 * scale, "{} case {case}: {:?} vs {:?}", arm.name, &got[..n], &want[..n]);
+            assert!(
+                err <= 1e-9 * scale,
+                "{} case {case}: {:?} vs {:?}",
+                arm.name,
+                &got[..n],
+                &want[..n]
+            );
             worst = worst.max(err / scale);
             assert!(y[n..].iter().all(|row| row.iter().all(|&v| v == 0.0)));
         }
     }
-    println!("worst relative error {worst:.1e} ({:.2} s)", start.elapsed().as_secs_f64());
+    println!(
+        "worst relative error {worst:.1e} ({:.2} s)",
+        start.elapsed().as_secs_f64()
+    );
 }
 
 // Catches a static regressor that keeps velocity or acceleration terms, gravity's sign, or a
@@ -109,7 +158,11 @@ fn the_regressor_is_the_inverse_dynamics_difference() {
 #[test]
 fn holding_still_the_regressor_is_the_weight() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    for arm in [ArmModel::puma560(), ArmModel::vicarm(), ArmModel::stanford()] {
+    for arm in [
+        ArmModel::puma560(),
+        ArmModel::vicarm(),
+        ArmModel::stanford(),
+    ] {
         let n = arm.dof();
         for _ in 0..50 {
             let q: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
@@ -124,11 +177,17 @@ fn holding_still_the_regressor_is_the_weight() {
             gravity(&arm, &q, &mut b[..n]).unwrap();
             let scale = max_abs(&(0..n).map(|j| a[j] - b[j]).collect::<Vec<_>>());
             for j in 0..n {
-                assert!((got[j] - (a[j] - b[j])).abs() <= 1e-9 * scale, "{}: {:?}", arm.name, &got[..n]);
+                assert!(
+                    (got[j] - (a[j] - b[j])).abs() <= 1e-9 * scale,
+                    "{}: {:?}",
+                    arm.name,
+                    &got[..n]
+                );
                 // no rotational inertia, and no first moment along gravity
                 assert!(y[j][4..].iter().all(|v| v.abs() <= 1e-12 * scale));
             }
-            let down = flange_pose(&arm, &q).unwrap().rotation.inverse() * arm.gravity().normalize();
+            let down =
+                flange_pose(&arm, &q).unwrap().rotation.inverse() * arm.gravity().normalize();
             for row in &y[..n] {
                 let along: f64 = (0..3).map(|k| row[1 + k] * down[k]).sum();
                 assert!(along.abs() <= 1e-12 * scale, "{along}");
@@ -144,7 +203,11 @@ fn two_kilograms() -> Payload {
 
 /// The same with a body's inertia about its centre of mass: a box of about 8 × 7 × 9 cm.
 fn two_kilogram_box() -> Payload {
-    Payload::from_components(2.0, [0.02, -0.01, 0.05], [2.2e-3, 2.4e-3, 1.8e-3, 1e-4, -2e-4, 1.5e-4])
+    Payload::from_components(
+        2.0,
+        [0.02, -0.01, 0.05],
+        [2.2e-3, 2.4e-3, 1.8e-3, 1e-4, -2e-4, 1.5e-4],
+    )
 }
 
 /// The excitation at `t` (s): a sinusoid on each joint about a pose away from singularities.
@@ -166,7 +229,15 @@ fn excitation(t: f64) -> ([f64; 6], [f64; 6], [f64; 6]) {
 
 /// Feed `e` at 1 kHz from `t0` for `ticks` ticks along the excitation, the load torques those
 /// of `payload` with `noise` N·m of Gaussian noise on each joint.
-fn feed(e: &mut PayloadEstimator, arm: &ArmModel, payload: &Payload, t0: f64, ticks: usize, noise: f64, rng: &mut Rng) {
+fn feed(
+    e: &mut PayloadEstimator,
+    arm: &ArmModel,
+    payload: &Payload,
+    t0: f64,
+    ticks: usize,
+    noise: f64,
+    rng: &mut Rng,
+) {
     for k in 0..ticks {
         let t = t0 + k as f64 * 1e-3;
         let (q, qd, qdd) = excitation(t);
@@ -200,7 +271,11 @@ fn converges_on_an_excitation_in_150_ms() {
         // the box's own inertia, which four parameters cannot hold, shows as a small bias
         (two_kilogram_box(), ParameterSet::MassAndCentre, 0.02, 5e-3),
     ] {
-        let mut e = PayloadEstimator::new(PayloadEstimatorOptions { parameters, ..Default::default() }).unwrap();
+        let mut e = PayloadEstimator::new(PayloadEstimatorOptions {
+            parameters,
+            ..Default::default()
+        })
+        .unwrap();
         feed(&mut e, &arm, &truth, 0.0, 150, 0.0, &mut rng);
         let est = e.estimate().expect("an estimate after 150 ms");
         let (dm, dc) = errors(&est, &truth);
@@ -216,9 +291,17 @@ fn converges_on_an_excitation_in_150_ms() {
 fn converges_with_noisy_torques() {
     let arm = ArmModel::puma560();
     let noise = 0.5;
-    for (truth, parameters) in [(two_kilograms(), ParameterSet::MassAndCentre), (two_kilogram_box(), ParameterSet::Full)] {
+    for (truth, parameters) in [
+        (two_kilograms(), ParameterSet::MassAndCentre),
+        (two_kilogram_box(), ParameterSet::Full),
+    ] {
         let mut rng = Rng(0x1234_5678_9abc_def1);
-        let mut e = PayloadEstimator::new(PayloadEstimatorOptions { parameters, torque_noise: noise, ..Default::default() }).unwrap();
+        let mut e = PayloadEstimator::new(PayloadEstimatorOptions {
+            parameters,
+            torque_noise: noise,
+            ..Default::default()
+        })
+        .unwrap();
         feed(&mut e, &arm, &truth, 0.0, 150, noise, &mut rng);
         let est = e.estimate().expect("an estimate after 150 ms");
         let (dm, dc) = errors(&est, &truth);
@@ -229,9 +312,15 @@ fn converges_with_noisy_torques() {
         );
         assert!(dm < 0.05 && dc < 0.01, "{est:?}");
         // the reported spread is of the size of the error, not far under it
-        assert!((est.mass - truth.mass).abs() < 4.0 * est.mass_std, "{est:?}");
+        assert!(
+            (est.mass - truth.mass).abs() < 4.0 * est.mass_std,
+            "{est:?}"
+        );
         for k in 0..3 {
-            assert!((est.com[k] - truth.com[k]).abs() < 4.0 * est.com_std[k], "{est:?}");
+            assert!(
+                (est.com[k] - truth.com[k]).abs() < 4.0 * est.com_std[k],
+                "{est:?}"
+            );
         }
     }
 }
@@ -244,7 +333,11 @@ fn holding_still_at_three_poses_finds_the_mass() {
     let arm = ArmModel::puma560();
     let truth = two_kilograms();
     let mut e = PayloadEstimator::new(PayloadEstimatorOptions::default()).unwrap();
-    let poses = [[0.0, -0.6, 0.3, 0.2, 0.8, 0.0], [0.5, -0.2, 0.6, 1.2, -0.7, 0.4], [-0.4, -0.9, 0.1, -1.0, 1.3, 2.0]];
+    let poses = [
+        [0.0, -0.6, 0.3, 0.2, 0.8, 0.0],
+        [0.5, -0.2, 0.6, 1.2, -0.7, 0.4],
+        [-0.4, -0.9, 0.1, -1.0, 1.3, 2.0],
+    ];
     let zero = [0.0; 6];
     for q in &poses {
         let tau = payload_torque(&arm, &truth, q, &zero, &zero);
@@ -273,16 +366,25 @@ fn follows_a_payload_change_within_300_ms() {
         let mut e = PayloadEstimator::new(options).unwrap();
         feed(&mut e, &arm, &before, 0.0, 500, 0.0, &mut rng);
         let est = e.estimate().unwrap();
-        assert!((est.mass - before.mass).abs() < 0.01 * before.mass, "{est:?}");
+        assert!(
+            (est.mass - before.mass).abs() < 0.01 * before.mass,
+            "{est:?}"
+        );
         feed(&mut e, &arm, &after, 0.5, 300, 0.0, &mut rng);
         e.estimate().unwrap()
     };
     let est = run(PayloadEstimatorOptions::default());
     let (dm, dc) = errors(&est, &after);
-    println!("0.3 s after the change: mass {:.4} kg ({dm:.1e} relative), com {dc:.1e} m", est.mass);
+    println!(
+        "0.3 s after the change: mass {:.4} kg ({dm:.1e} relative), com {dc:.1e} m",
+        est.mass
+    );
     assert!(dm < 0.05 && dc < 0.02, "{est:?}");
     // without forgetting the old payload's data hold the estimate back
-    let stuck = run(PayloadEstimatorOptions { forgetting: 1.0, ..Default::default() });
+    let stuck = run(PayloadEstimatorOptions {
+        forgetting: 1.0,
+        ..Default::default()
+    });
     println!("without forgetting: mass {:.3} kg", stuck.mass);
     assert!(stuck.mass > 0.8, "{stuck:?}");
 }
@@ -294,18 +396,90 @@ fn follows_a_payload_change_within_300_ms() {
 fn bad_options_are_refused_by_name() {
     let d = PayloadEstimatorOptions::default();
     for (o, name) in [
-        (PayloadEstimatorOptions { forgetting: 0.0, ..d }, "forgetting"),
-        (PayloadEstimatorOptions { forgetting: -0.5, ..d }, "forgetting"),
-        (PayloadEstimatorOptions { forgetting: 1.01, ..d }, "forgetting"),
-        (PayloadEstimatorOptions { forgetting: f64::NAN, ..d }, "forgetting"),
-        (PayloadEstimatorOptions { torque_noise: 0.0, ..d }, "torque_noise"),
-        (PayloadEstimatorOptions { torque_noise: f64::INFINITY, ..d }, "torque_noise"),
-        (PayloadEstimatorOptions { prior_mass_std: -1.0, ..d }, "prior_mass_std"),
-        (PayloadEstimatorOptions { prior_mass_std: f64::NAN, ..d }, "prior_mass_std"),
-        (PayloadEstimatorOptions { prior_mass_std: 1e7, ..d }, "prior_mass_std"),
-        (PayloadEstimatorOptions { prior_first_moment_std: 0.0, ..d }, "prior_first_moment_std"),
-        (PayloadEstimatorOptions { prior_first_moment_std: 1e-7, ..d }, "prior_first_moment_std"),
-        (PayloadEstimatorOptions { prior_second_moment_std: f64::INFINITY, ..d }, "prior_second_moment_std"),
+        (
+            PayloadEstimatorOptions {
+                forgetting: 0.0,
+                ..d
+            },
+            "forgetting",
+        ),
+        (
+            PayloadEstimatorOptions {
+                forgetting: -0.5,
+                ..d
+            },
+            "forgetting",
+        ),
+        (
+            PayloadEstimatorOptions {
+                forgetting: 1.01,
+                ..d
+            },
+            "forgetting",
+        ),
+        (
+            PayloadEstimatorOptions {
+                forgetting: f64::NAN,
+                ..d
+            },
+            "forgetting",
+        ),
+        (
+            PayloadEstimatorOptions {
+                torque_noise: 0.0,
+                ..d
+            },
+            "torque_noise",
+        ),
+        (
+            PayloadEstimatorOptions {
+                torque_noise: f64::INFINITY,
+                ..d
+            },
+            "torque_noise",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_mass_std: -1.0,
+                ..d
+            },
+            "prior_mass_std",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_mass_std: f64::NAN,
+                ..d
+            },
+            "prior_mass_std",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_mass_std: 1e7,
+                ..d
+            },
+            "prior_mass_std",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_first_moment_std: 0.0,
+                ..d
+            },
+            "prior_first_moment_std",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_first_moment_std: 1e-7,
+                ..d
+            },
+            "prior_first_moment_std",
+        ),
+        (
+            PayloadEstimatorOptions {
+                prior_second_moment_std: f64::INFINITY,
+                ..d
+            },
+            "prior_second_moment_std",
+        ),
     ] {
         match PayloadEstimator::new(o) {
             Err(err @ PayloadError::InvalidOption { quantity, .. }) => {
@@ -315,7 +489,11 @@ fn bad_options_are_refused_by_name() {
             other => panic!("{name}: {other:?}"),
         }
     }
-    assert!(PayloadEstimator::new(PayloadEstimatorOptions { forgetting: 1.0, ..d }).is_ok());
+    assert!(PayloadEstimator::new(PayloadEstimatorOptions {
+        forgetting: 1.0,
+        ..d
+    })
+    .is_ok());
 }
 
 // Catches a NaN that reaches the estimate (a NaN torque would turn every parameter NaN for
@@ -333,15 +511,46 @@ fn nan_inputs_are_refused_and_leave_the_estimate_as_it_was() {
     let tau = payload_torque(&arm, &two_kilograms(), &q, &qd, &qdd);
     let mut bad_tau = tau;
     bad_tau[5] = f64::NAN;
-    assert!(matches!(e.update(&y[..6], &bad_tau[..6]), Err(PayloadError::NotFinite { what: "load torque", index: 5, .. })));
+    assert!(matches!(
+        e.update(&y[..6], &bad_tau[..6]),
+        Err(PayloadError::NotFinite {
+            what: "load torque",
+            index: 5,
+            ..
+        })
+    ));
     let mut bad_y = y;
     bad_y[2][1] = f64::INFINITY;
-    assert!(matches!(e.update(&bad_y[..6], &tau[..6]), Err(PayloadError::NotFinite { what: "regressor", index: 2, .. })));
+    assert!(matches!(
+        e.update(&bad_y[..6], &tau[..6]),
+        Err(PayloadError::NotFinite {
+            what: "regressor",
+            index: 2,
+            ..
+        })
+    ));
     let mut bad_q = q;
     bad_q[0] = f64::NAN;
-    assert!(matches!(e.update_at(&arm, &bad_q, &qd, &qdd, &tau[..6]), Err(PayloadError::NotFinite { what: "q", index: 0, .. })));
-    assert!(matches!(e.update(&y[..6], &tau[..5]), Err(PayloadError::Length { .. })));
-    assert!(matches!(regressor(&arm, &q[..5], &qd, &qdd, &mut y), Err(PayloadError::Length { what: "q", expected: 6, got: 5 })));
+    assert!(matches!(
+        e.update_at(&arm, &bad_q, &qd, &qdd, &tau[..6]),
+        Err(PayloadError::NotFinite {
+            what: "q",
+            index: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        e.update(&y[..6], &tau[..5]),
+        Err(PayloadError::Length { .. })
+    ));
+    assert!(matches!(
+        regressor(&arm, &q[..5], &qd, &qdd, &mut y),
+        Err(PayloadError::Length {
+            what: "q",
+            expected: 6,
+            got: 5
+        })
+    ));
     assert_eq!(e.parameters(), params);
     assert_eq!(e.parameter_std(), std);
     assert_eq!(e.updates(), updates);
@@ -374,7 +583,9 @@ fn no_estimate_before_the_data_tell_the_mass() {
     }
     assert!(e.estimate().is_some());
     e.reset();
-    assert!(e.estimate().is_none() && e.updates() == 0 && e.parameters() == [0.0; PAYLOAD_PARAMETERS]);
+    assert!(
+        e.estimate().is_none() && e.updates() == 0 && e.parameters() == [0.0; PAYLOAD_PARAMETERS]
+    );
 }
 
 // Catches an allocation in the 1 kHz path: the regressor, an update (with the rows given or
@@ -383,7 +594,11 @@ fn no_estimate_before_the_data_tell_the_mass() {
 fn identification_does_not_allocate() {
     let arm = ArmModel::puma560();
     let truth = two_kilograms();
-    let mut e = PayloadEstimator::new(PayloadEstimatorOptions { parameters: ParameterSet::Full, ..Default::default() }).unwrap();
+    let mut e = PayloadEstimator::new(PayloadEstimatorOptions {
+        parameters: ParameterSet::Full,
+        ..Default::default()
+    })
+    .unwrap();
     let mut torques = Vec::with_capacity(2000);
     for k in 0..2000 {
         let (q, qd, qdd) = excitation(k as f64 * 1e-3);

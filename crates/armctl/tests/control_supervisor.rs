@@ -6,8 +6,8 @@
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{Controller, ControllerConfig, Estimate, EventKind};
 use armctl::experiment::oracle::{critical_payload, drive_can_deliver, required_torque};
-use armctl::plan::DynTrajectory;
 use armctl::experiment::{run, Move, Run, RunOptions};
+use armctl::plan::DynTrajectory;
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use nalgebra::{Matrix3, Vector3};
@@ -20,7 +20,11 @@ fn target() -> [f64; 6] {
 }
 
 fn shape(m: f64) -> Payload {
-    Payload { mass: m, com: Vector3::zeros(), inertia: Matrix3::identity() * 4e-4 * m }
+    Payload {
+        mass: m,
+        com: Vector3::zeros(),
+        inertia: Matrix3::identity() * 4e-4 * m,
+    }
 }
 
 /// The acceleration (twice the quadratic coefficient) of a least-squares quadratic through
@@ -29,7 +33,8 @@ fn quadratic_acceleration(pts: &[(f64, f64)]) -> f64 {
     let m = pts.len() as f64;
     let tm = pts.iter().map(|p| p.0).sum::<f64>() / m;
     let pr = pts[0].1;
-    let (mut s1, mut s2, mut s3, mut s4, mut p0, mut p1, mut p2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut s1, mut s2, mut s3, mut s4, mut p0, mut p1, mut p2) =
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for &(t, p) in pts {
         let (x, p) = (t - tm, p - pr);
         s1 += x;
@@ -46,13 +51,28 @@ fn quadratic_acceleration(pts: &[(f64, f64)]) -> f64 {
 
 fn nominal() -> DynTrajectory {
     let mut probe = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
-    probe.update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap()).unwrap();
-    *probe.move_to(&target(), None).unwrap().trajectory.second().unwrap()
+    probe
+        .update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap())
+        .unwrap();
+    *probe
+        .move_to(&target(), None)
+        .unwrap()
+        .trajectory
+        .second()
+        .unwrap()
 }
 
 /// m_crit of the move: the lightest payload that makes its nominal plan infeasible.
 fn m_crit() -> f64 {
-    critical_payload(&ArmModel::vicarm(), &PlantConfig::default(), &nominal(), &shape(1.0), 100.0, 1e-3).unwrap()
+    critical_payload(
+        &ArmModel::vicarm(),
+        &PlantConfig::default(),
+        &nominal(),
+        &shape(1.0),
+        100.0,
+        1e-3,
+    )
+    .unwrap()
 }
 
 /// The first instant (s into the plan) at which `joint` of the true arm carrying `mass` kg would
@@ -85,7 +105,16 @@ fn trial(lambda: f64, mcrit: f64, seed: u64) -> Run {
     plant.reset(&Q0, &[0.0; 6]).unwrap();
     plant.set_payload(shape(lambda * mcrit)).unwrap();
     let mut ctl = Controller::new(arm, ControllerConfig::paper()).unwrap();
-    run(&mut plant, &mut ctl, &[Move::to(&target())], &RunOptions { max_duration: 3.0, settle: Some(0.2) }).unwrap()
+    run(
+        &mut plant,
+        &mut ctl,
+        &[Move::to(&target())],
+        &RunOptions {
+            max_duration: 3.0,
+            settle: Some(0.2),
+        },
+    )
+    .unwrap()
 }
 
 /// At λ ≤ 0.9 the plan is feasible for the true arm, and the supervisor leaves it alone (catches
@@ -97,7 +126,11 @@ fn no_false_alarms() {
     for lambda in [0.0, 0.5, 0.9] {
         for seed in 0..4 {
             let r = trial(lambda, mcrit, seed);
-            let alarms: Vec<_> = r.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).collect();
+            let alarms: Vec<_> = r
+                .events
+                .iter()
+                .filter(|e| matches!(e.kind, EventKind::Alarm { .. }))
+                .collect();
             assert!(alarms.is_empty(), "λ {lambda}, seed {seed}: {alarms:?}");
         }
     }
@@ -118,20 +151,31 @@ fn the_alarm_comes_promptly_and_estimates_the_slope() {
         for seed in 0..4 {
             let r = trial(lambda, mcrit, seed);
             let Some((ta, joint, est, early)) = r.events.iter().find_map(|e| match e.kind {
-                EventKind::Alarm { joint, estimate: Estimate::Slope(a), early, drive_saturated: true, .. } => Some((e.time, joint, a, early)),
+                EventKind::Alarm {
+                    joint,
+                    estimate: Estimate::Slope(a),
+                    early,
+                    drive_saturated: true,
+                    ..
+                } => Some((e.time, joint, a, early)),
                 _ => None,
             }) else {
                 // a plan that is infeasible on paper may be followed closely enough all the same
                 // (its deceleration gives back what the acceleration lost): then no alarm is due;
                 // at 2.5 times the critical payload one always is
-                assert!(lambda < 2.0, "λ {lambda}, seed {seed}: no alarm with a saturated drive: {:?}", r.events);
+                assert!(
+                    lambda < 2.0,
+                    "λ {lambda}, seed {seed}: no alarm with a saturated drive: {:?}",
+                    r.events
+                );
                 continue;
             };
             let k = r.ticks.iter().position(|t| t.time >= ta - 1e-9).unwrap();
             let dir = r.ticks[k - 1].reference[joint].acceleration.signum();
             // from when the plan was unreachable for the true arm (the move starts at the
             // first tick after the call, t = 1 ms)
-            let t_unreachable = 1e-3 + unreachable_from(lambda * mcrit, joint).expect("an infeasible plan");
+            let t_unreachable =
+                1e-3 + unreachable_from(lambda * mcrit, joint).expect("an infeasible plan");
             let delay = ta - t_unreachable;
             // the true slope over the ticks the estimate came from: the saturated run ending at
             // the alarm, since its least error (a quadratic through the true shaft positions)
@@ -149,14 +193,26 @@ fn the_alarm_comes_promptly_and_estimates_the_slope() {
                 }
                 start -= 1;
             }
-            let onset = (start..k).min_by(|&a, &b| r.ticks[a].integrated_error[joint].abs().total_cmp(&r.ticks[b].integrated_error[joint].abs())).unwrap();
-            let pts: Vec<(f64, f64)> = r.ticks[onset..k].iter().map(|t| (t.time, t.motor_position[joint])).collect();
+            let onset = (start..k)
+                .min_by(|&a, &b| {
+                    r.ticks[a].integrated_error[joint]
+                        .abs()
+                        .total_cmp(&r.ticks[b].integrated_error[joint].abs())
+                })
+                .unwrap();
+            let pts: Vec<(f64, f64)> = r.ticks[onset..k]
+                .iter()
+                .map(|t| (t.time, t.motor_position[joint]))
+                .collect();
             // along the asked direction; a joint slowing down against it achieved none
             let truth = (dir * quadratic_acceleration(&pts)).max(0.0);
             eprintln!("λ {lambda} seed {seed}: joint {joint} alarm at {ta:.3} s (early {early}), {:.1} ms after the plan became unreachable for the true arm; slope {est:.3} vs true {truth:.3} rad/s² over {} ticks", 1e3 * delay, pts.len());
             delays.push((lambda, delay));
             // within 10 %, or 0.05 rad/s² where the joint could barely accelerate at all
-            assert!((est - truth).abs() <= (0.1 * truth).max(0.05), "λ {lambda}, seed {seed}: estimate {est}, true {truth}");
+            assert!(
+                (est - truth).abs() <= (0.1 * truth).max(0.05),
+                "λ {lambda}, seed {seed}: estimate {est}, true {truth}"
+            );
             checked += 1;
         }
     }

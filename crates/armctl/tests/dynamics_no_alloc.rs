@@ -12,7 +12,13 @@ use counting_alloc::allocations;
 #[test]
 fn no_function_allocates() {
     let mut model = ArmModel::puma560();
-    model.set_payload(Inertia::from_components(1.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    model
+        .set_payload(Inertia::from_components(
+            1.0,
+            [0.0, 0.0, 0.05],
+            [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let q = [0.1, 0.7, -2.0, 0.3, 0.5, -0.4];
     let qd = [0.5, -0.2, 0.3, 1.0, -1.5, 2.0];
     let qdd = [1.0, 2.0, -1.0, 0.5, 0.0, 3.0];
@@ -38,5 +44,10 @@ fn no_function_allocates() {
         let _ = gravity(&model, &[f64::NAN; 6], &mut tau);
     }
     let after = allocations();
-    assert_eq!(after - before, 0, "dynamics allocated {} times", after - before);
+    assert_eq!(
+        after - before,
+        0,
+        "dynamics allocated {} times",
+        after - before
+    );
 }

@@ -7,7 +7,10 @@ use std::f64::consts::PI;
 
 fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!((g - w).abs() <= tol, "{what}[{i}] = {g}, toolbox {w} (all {got:?})");
+        assert!(
+            (g - w).abs() <= tol,
+            "{what}[{i}] = {g}, toolbox {w} (all {got:?})"
+        );
     }
 }
 
@@ -18,10 +21,20 @@ fn gravity_load_matches_the_toolbox() {
     assert_eq!(model.gravity().z, -9.81);
     let mut g = [0.0; 6];
     gravity(&model, &[0.0; 6], &mut g).unwrap();
-    assert_close(&g, &[0.0, 37.484, 0.249, 0.0, 0.0, 0.0], 5e-4, "gravload(qz)");
+    assert_close(
+        &g,
+        &[0.0, 37.484, 0.249, 0.0, 0.0, 0.0],
+        5e-4,
+        "gravload(qz)",
+    );
     let qn = [0.0, PI / 4.0, -PI, 0.0, PI / 4.0, 0.0];
     gravity(&model, &qn, &mut g).unwrap();
-    assert_close(&g, &[0.0, 31.64, 6.035, 0.0, 0.028, 0.0], 5e-3, "gravload(qn)");
+    assert_close(
+        &g,
+        &[0.0, 31.64, 6.035, 0.0, 0.028, 0.0],
+        5e-3,
+        "gravload(qn)",
+    );
 }
 
 #[test]
@@ -33,7 +46,12 @@ fn mass_matrix_diagonal_with_armature_matches_the_toolbox() {
     let mut armature = [0.0; 6];
     model.armature(&mut armature).unwrap();
     let diag: Vec<f64> = (0..6).map(|i| m[i * 6 + i] + armature[i]).collect();
-    assert_close(&diag, &[3.6594, 4.4137, 0.9378, 0.1925, 0.1713, 0.1941], 5e-4, "diag M(qn)");
+    assert_close(
+        &diag,
+        &[3.6594, 4.4137, 0.9378, 0.1925, 0.1713, 0.1941],
+        5e-4,
+        "diag M(qn)",
+    );
 }
 
 #[test]

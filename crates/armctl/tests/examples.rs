@@ -32,7 +32,9 @@ mod ex10;
 mod ex11;
 
 fn out(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("examples").join(name);
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("examples")
+        .join(name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -41,8 +43,18 @@ fn out(name: &str) -> PathBuf {
 /// so an example that wrote an empty canvas (or no file, or another format) fails here.
 fn check_png(path: &Path) {
     let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{} is not a PNG", path.display());
-    assert!(bytes.len() > 10_000, "{}: {} bytes, nothing drawn", path.display(), bytes.len());
+    assert_eq!(
+        &bytes[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    assert!(
+        bytes.len() > 10_000,
+        "{}: {} bytes, nothing drawn",
+        path.display(),
+        bytes.len()
+    );
 }
 
 /// A profile's end state integrated from its segments here, not with `Profile::at`: each segment
@@ -53,11 +65,17 @@ fn integrate(p: &Profile, duration: f64) -> (f64, f64) {
         let dt = w[1].start_time - w[0].start_time;
         let q = w[0].position + w[0].velocity * dt + 0.5 * w[0].acceleration * dt * dt;
         let v = w[0].velocity + w[0].acceleration * dt;
-        assert!((q - w[1].position).abs() < 1e-9 && (v - w[1].velocity).abs() < 1e-9, "segments do not join: {w:?}");
+        assert!(
+            (q - w[1].position).abs() < 1e-9 && (v - w[1].velocity).abs() < 1e-9,
+            "segments do not join: {w:?}"
+        );
     }
     let l = s.last().unwrap();
     let dt = duration - l.start_time;
-    (l.position + l.velocity * dt + 0.5 * l.acceleration * dt * dt, l.velocity + l.acceleration * dt)
+    (
+        l.position + l.velocity * dt + 0.5 * l.acceleration * dt * dt,
+        l.velocity + l.acceleration * dt,
+    )
 }
 
 /// Rest-to-rest minimum time of a distance `d` under `v`, `a`: a trapezoid or a triangle.
@@ -71,7 +89,8 @@ fn min_time(d: f64, v: f64, a: f64) -> f64 {
 }
 
 fn same_pose(a: &Isometry3<f64>, b: &Isometry3<f64>, tol: f64) -> bool {
-    (a.translation.vector - b.translation.vector).norm() < tol && a.rotation.angle_to(&b.rotation) < tol
+    (a.translation.vector - b.translation.vector).norm() < tol
+        && a.rotation.angle_to(&b.rotation) < tol
 }
 
 #[test]
@@ -80,13 +99,24 @@ fn ex01_plan_one_joint() {
     let p = ex01::problem();
     // catches a planner slower or faster than minimum time: 1 rad at 1 rad/s, 2 rad/s² is a
     // trapezoid, 0.5 s up, 0.5 s cruising, 0.5 s down
-    assert!((r.trajectory.duration() - 1.5).abs() < 1e-9, "{}", r.trajectory.duration());
+    assert!(
+        (r.trajectory.duration() - 1.5).abs() < 1e-9,
+        "{}",
+        r.trajectory.duration()
+    );
     assert!((min_time(1.0, 1.0, 2.0) - 1.5).abs() < 1e-12);
     // catches segments that do not add up to the target, or that break the limits
     let (q, v) = integrate(r.trajectory.profile(0), r.trajectory.duration());
-    assert!((q - p.target_position[0]).abs() < 1e-9 && v.abs() < 1e-9, "ends at {q} rad, {v} rad/s");
+    assert!(
+        (q - p.target_position[0]).abs() < 1e-9 && v.abs() < 1e-9,
+        "ends at {q} rad, {v} rad/s"
+    );
     for s in r.trajectory.profile(0).segments() {
-        assert!(s.acceleration.abs() <= p.max_acceleration[0] + 1e-12 && s.velocity.abs() <= p.max_velocity[0] + 1e-12, "{s:?}");
+        assert!(
+            s.acceleration.abs() <= p.max_acceleration[0] + 1e-12
+                && s.velocity.abs() <= p.max_velocity[0] + 1e-12,
+            "{s:?}"
+        );
     }
     check_png(&r.figure);
 }
@@ -97,19 +127,42 @@ fn ex02_synchronise_six() {
     let p = ex02::problem();
     let tr = &r.trajectory;
     // catches a wrong minimum time per joint (checked against the closed form here)
-    let mins: Vec<f64> = (0..6).map(|j| min_time(p.target_position[j] - p.position[j], p.max_velocity[j], p.max_acceleration[j])).collect();
+    let mins: Vec<f64> = (0..6)
+        .map(|j| {
+            min_time(
+                p.target_position[j] - p.position[j],
+                p.max_velocity[j],
+                p.max_acceleration[j],
+            )
+        })
+        .collect();
     for j in 0..6 {
-        assert!((tr.min_durations()[j] - mins[j]).abs() < 1e-9, "joint {j}: {} vs {}", tr.min_durations()[j], mins[j]);
+        assert!(
+            (tr.min_durations()[j] - mins[j]).abs() < 1e-9,
+            "joint {j}: {} vs {}",
+            tr.min_durations()[j],
+            mins[j]
+        );
     }
     // catches synchronising to anything but the slowest joint
     let slowest = mins.iter().cloned().fold(0.0, f64::max);
-    assert!((tr.duration() - slowest).abs() < 1e-9, "{} vs {slowest}", tr.duration());
+    assert!(
+        (tr.duration() - slowest).abs() < 1e-9,
+        "{} vs {slowest}",
+        tr.duration()
+    );
     // catches a joint that arrives early (not stretched) or not at all
     for j in 0..6 {
         let (q, v) = integrate(tr.profile(j), tr.duration());
-        assert!((q - p.target_position[j]).abs() < 1e-9 && v.abs() < 1e-9, "joint {j} ends at {q}, {v}");
+        assert!(
+            (q - p.target_position[j]).abs() < 1e-9 && v.abs() < 1e-9,
+            "joint {j} ends at {q}, {v}"
+        );
         let before = tr.at(tr.duration() - 0.02)[j];
-        assert!(before.velocity.abs() > 1e-6, "joint {j} is already still 20 ms before the end");
+        assert!(
+            before.velocity.abs() > 1e-6,
+            "joint {j} is already still 20 ms before the end"
+        );
     }
     check_png(&r.figure);
 }
@@ -121,19 +174,36 @@ fn ex03_chain_calls() {
     // catches a first call that misses its target or its final velocities (where not relaxed)
     for j in 0..3 {
         let (q, v) = integrate(r.first.profile(j), r.first.duration());
-        assert!((q - p.target_position[j]).abs() < 1e-9, "joint {j} ends at {q}");
+        assert!(
+            (q - p.target_position[j]).abs() < 1e-9,
+            "joint {j} ends at {q}"
+        );
         if !r.first.relaxed()[j] {
-            assert!((v - p.target_velocity[j]).abs() < 1e-9, "joint {j} ends at {v} rad/s");
+            assert!(
+                (v - p.target_velocity[j]).abs() < 1e-9,
+                "joint {j} ends at {v} rad/s"
+            );
         }
         // catches a second call that does not start from the first's end state
         let end = r.first.at(r.first.duration())[j];
         let start = r.second.at(0.0)[j];
-        assert!((end.position - start.position).abs() < 1e-9 && (end.velocity - start.velocity).abs() < 1e-9, "joint {j}: {end:?} → {start:?}");
+        assert!(
+            (end.position - start.position).abs() < 1e-9
+                && (end.velocity - start.velocity).abs() < 1e-9,
+            "joint {j}: {end:?} → {start:?}"
+        );
         let (q2, v2) = integrate(r.second.profile(j), r.second.duration());
-        assert!((q2 - ex03::SECOND_TARGET[j]).abs() < 1e-9 && v2.abs() < 1e-9, "joint {j} ends the chain at {q2}, {v2}");
+        assert!(
+            (q2 - ex03::SECOND_TARGET[j]).abs() < 1e-9 && v2.abs() < 1e-9,
+            "joint {j} ends the chain at {q2}, {v2}"
+        );
     }
     // the example is about final velocities: at least one joint really passes through moving
-    assert!(r.first.final_velocity().iter().any(|v| v.abs() > 0.1), "{:?}", r.first.final_velocity());
+    assert!(
+        r.first.final_velocity().iter().any(|v| v.abs() > 0.1),
+        "{:?}",
+        r.first.final_velocity()
+    );
     check_png(&r.figure);
 }
 
@@ -144,16 +214,36 @@ fn ex04_illegal_illogical_daring() {
     assert_eq!(r.illegal.kind(), PlanErrorKind::OutOfReach, "{}", r.illegal);
     assert_eq!(r.illegal.joint(), Some(0));
     // catches an illogical call not recognised as such
-    assert!(matches!(r.illogical, PlanError::Illogical { joint: 1, .. }), "{}", r.illogical);
+    assert!(
+        matches!(r.illogical, PlanError::Illogical { joint: 1, .. }),
+        "{}",
+        r.illogical
+    );
     assert_eq!(r.illogical.kind(), PlanErrorKind::Illogical);
     // allowed, the illogical call overshoots 0.5 rad and comes back with −0.3 rad/s
     let (_, hi) = r.overshoot.profile(1).position_extrema();
     assert!(hi > 0.5 + 1e-3, "no overshoot: peak {hi}");
     let (q, v) = integrate(r.overshoot.profile(1), r.overshoot.duration());
-    assert!((q - 0.5).abs() < 1e-9 && (v + 0.3).abs() < 1e-9, "ends at {q}, {v}");
+    assert!(
+        (q - 0.5).abs() < 1e-9 && (v + 0.3).abs() < 1e-9,
+        "ends at {q}, {v}"
+    );
     // catches a wrong daring flag: joint 0's sampled peak speed is above 80 % of 1 rad/s, joint 1's is not
-    let peak = |j: usize| (0..=1000).map(|k| r.daring.at(r.daring.duration() * k as f64 / 1000.0)[j].velocity.abs()).fold(0.0, f64::max);
-    assert!(peak(0) > 0.8 && peak(1) <= 0.8, "peaks {} {}", peak(0), peak(1));
+    let peak = |j: usize| {
+        (0..=1000)
+            .map(|k| {
+                r.daring.at(r.daring.duration() * k as f64 / 1000.0)[j]
+                    .velocity
+                    .abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        peak(0) > 0.8 && peak(1) <= 0.8,
+        "peaks {} {}",
+        peak(0),
+        peak(1)
+    );
     assert_eq!(r.daring.daring_joints(), [true, false]);
     check_png(&r.figure);
 }
@@ -165,12 +255,31 @@ fn ex05_cartesian_move() {
     // catches an IK solution that does not reach the asked pose
     assert!(r.solutions.len() >= 2, "{} solutions", r.solutions.len());
     for q in &r.solutions {
-        assert!(same_pose(&flange_pose(&arm, q).unwrap(), &r.target, 1e-9), "{q:?}");
+        assert!(
+            same_pose(&flange_pose(&arm, q).unwrap(), &r.target, 1e-9),
+            "{q:?}"
+        );
     }
     // catches the controller taking another solution than the one nearest the start
-    let dist = |q: &[f64; 6]| q.iter().zip(ex05::START).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
-    let nearest = r.solutions.iter().min_by(|a, b| dist(a).total_cmp(&dist(b))).unwrap();
-    assert!(nearest.iter().zip(r.chosen).all(|(a, b)| (a - b).abs() < 1e-9), "{nearest:?} vs {:?}", r.chosen);
+    let dist = |q: &[f64; 6]| {
+        q.iter()
+            .zip(ex05::START)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+    };
+    let nearest = r
+        .solutions
+        .iter()
+        .min_by(|a, b| dist(a).total_cmp(&dist(b)))
+        .unwrap();
+    assert!(
+        nearest
+            .iter()
+            .zip(r.chosen)
+            .all(|(a, b)| (a - b).abs() < 1e-9),
+        "{nearest:?} vs {:?}",
+        r.chosen
+    );
     // catches a closed loop that does not get there: the flange within 1 mm of the asked point
     let reached = flange_pose(&arm, &r.final_q).unwrap();
     let e = (reached.translation.vector - r.target.translation.vector).norm();
@@ -182,14 +291,23 @@ fn ex05_cartesian_move() {
 fn ex06_closed_loop() {
     let r = ex06::run(&out("06")).unwrap();
     // catches a supervisor that never notices the payload (no alarm, no replan)
-    assert!(r.holding && r.alarms >= 1 && r.replans >= 1, "holding {} alarms {} replans {}", r.holding, r.alarms, r.replans);
+    assert!(
+        r.holding && r.alarms >= 1 && r.replans >= 1,
+        "holding {} alarms {} replans {}",
+        r.holding,
+        r.alarms,
+        r.replans
+    );
     // catches a loop that stops short: every drive shaft (what the controller senses; the links
     // differ by the backlash) within 1 mrad of its target
-    let worst = (0..6).map(|j| (r.final_q[j] - r.target[j]).abs()).fold(0.0, f64::max);
+    let worst = (0..6)
+        .map(|j| (r.final_q[j] - r.target[j]).abs())
+        .fold(0.0, f64::max);
     assert!(worst < 1e-3, "final error {worst} rad");
     // catches joints that no longer arrive together after the replan
     assert_eq!(r.arrivals.len(), 3, "{:?}", r.arrivals);
-    let spread = r.arrivals.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - r.arrivals.iter().cloned().fold(f64::INFINITY, f64::min);
+    let spread = r.arrivals.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - r.arrivals.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(spread < 5e-3, "arrivals {:?}", r.arrivals);
     check_png(&r.figure);
 }
@@ -198,11 +316,26 @@ fn ex06_closed_loop() {
 fn ex07_water_tank() {
     let r = ex07::run(&out("07")).unwrap();
     // catches a medium that does nothing (or is not applied): the water makes the move later
-    assert!(r.water.done > r.air.done + 0.01, "air {} s, water {} s", r.air.done, r.water.done);
+    assert!(
+        r.water.done > r.air.done + 0.01,
+        "air {} s, water {} s",
+        r.air.done,
+        r.water.done
+    );
     // the load alone does not need a replan; the load in water does
-    assert!(r.air.replans == 0 && r.water.replans >= 1, "replans: air {} water {}", r.air.replans, r.water.replans);
+    assert!(
+        r.air.replans == 0 && r.water.replans >= 1,
+        "replans: air {} water {}",
+        r.air.replans,
+        r.water.replans
+    );
     // and the controller still gets there in both (drive shafts within 1 mrad)
-    assert!(r.air.final_error < 1e-3 && r.water.final_error < 1e-3, "{} {}", r.air.final_error, r.water.final_error);
+    assert!(
+        r.air.final_error < 1e-3 && r.water.final_error < 1e-3,
+        "{} {}",
+        r.air.final_error,
+        r.water.final_error
+    );
     check_png(&r.figure);
 }
 
@@ -215,8 +348,15 @@ fn ex08_mjcf() {
     assert!(r.xml.starts_with("<mujoco model=\"vicarm\">"));
     assert_eq!(r.xml.matches("<joint ").count(), 6);
     assert_eq!(r.xml.matches("<motor ").count(), 6);
-    let payload = &r.xml[r.xml.find("<body name=\"payload\"").expect("no payload body")..];
-    assert!(payload.contains(&format!("mass=\"{}\"", ex08::PAYLOAD_KG)), "{}", &payload[..payload.len().min(300)]);
+    let payload = &r.xml[r
+        .xml
+        .find("<body name=\"payload\"")
+        .expect("no payload body")..];
+    assert!(
+        payload.contains(&format!("mass=\"{}\"", ex08::PAYLOAD_KG)),
+        "{}",
+        &payload[..payload.len().min(300)]
+    );
     check_png(&r.figure);
 }
 
@@ -226,7 +366,16 @@ fn ex09_urdf() {
     // catches a chain misread from the URDF (fixed joints counted, or joints lost)
     assert_eq!(r.arm.dof(), 6);
     let names: Vec<&str> = r.frames.iter().map(|(n, _)| n.as_str()).collect();
-    for link in ["base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link", "wrist_3_link", "tool0"] {
+    for link in [
+        "base_link",
+        "shoulder_link",
+        "upper_arm_link",
+        "forearm_link",
+        "wrist_1_link",
+        "wrist_2_link",
+        "wrist_3_link",
+        "tool0",
+    ] {
         assert!(names.contains(&link), "{link} missing from {names:?}");
     }
     // catches frame_pose disagreeing with the chain: each frame is its joint's moving frame
@@ -253,12 +402,23 @@ fn ex10_dynamics() {
         let mut tau = [0.0; 6];
         dynamics::inverse_dynamics(&arm, &c.q, &[0.0; 6], &[0.0; 6], &mut tau).unwrap();
         for j in 0..6 {
-            assert!((tau[j] - c.gravity[j]).abs() < 1e-9, "joint {j}: {} vs {}", tau[j], c.gravity[j]);
+            assert!(
+                (tau[j] - c.gravity[j]).abs() < 1e-9,
+                "joint {j}: {} vs {}",
+                tau[j],
+                c.gravity[j]
+            );
         }
         // catches a falling acceleration that does not solve M q̈ + g = 0 (τ = 0, q̇ = 0)
         for i in 0..6 {
-            let mq: f64 = (0..6).map(|k| c.mass_matrix[i * 6 + k] * c.falling[k]).sum();
-            assert!((mq + c.gravity[i]).abs() < 1e-8, "row {i}: {mq} vs {}", -c.gravity[i]);
+            let mq: f64 = (0..6)
+                .map(|k| c.mass_matrix[i * 6 + k] * c.falling[k])
+                .sum();
+            assert!(
+                (mq + c.gravity[i]).abs() < 1e-8,
+                "row {i}: {mq} vs {}",
+                -c.gravity[i]
+            );
             assert!(c.mass_matrix[i * 6 + i] > 0.0);
             for k in 0..6 {
                 assert!((c.mass_matrix[i * 6 + k] - c.mass_matrix[k * 6 + i]).abs() < 1e-12);
@@ -266,7 +426,12 @@ fn ex10_dynamics() {
         }
     }
     // catches a payload that changes nothing: stretched, the shoulder holds more with 2.5 kg
-    assert!(r.cases[2].gravity[1].abs() > r.cases[0].gravity[1].abs() + 0.1, "{} vs {}", r.cases[2].gravity[1], r.cases[0].gravity[1]);
+    assert!(
+        r.cases[2].gravity[1].abs() > r.cases[0].gravity[1].abs() + 0.1,
+        "{} vs {}",
+        r.cases[2].gravity[1],
+        r.cases[0].gravity[1]
+    );
     check_png(&r.figure);
 }
 
@@ -275,7 +440,11 @@ fn ex11_brake_release() {
     let r = ex11::run(&out("11")).unwrap();
     // catches brakes that do not release (no fall) or a servo that never catches the arm
     assert!(r.fell > 1e-3, "fell {} rad", r.fell);
-    assert!(r.final_speed.abs() < 1e-2, "still moving at {} rad/s", r.final_speed);
+    assert!(
+        r.final_speed.abs() < 1e-2,
+        "still moving at {} rad/s",
+        r.final_speed
+    );
     let lowest = r.q1.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
     assert!((r.q1[0].1 - lowest - r.fell).abs() < 1e-12);
     check_png(&r.figure);

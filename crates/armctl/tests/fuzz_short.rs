@@ -4,16 +4,19 @@
 //! `ARMCTL_FUZZ_INPUTS=1000000 cargo test --release -p armctl --test fuzz_short -- --ignored`.
 //! Each input that once broke a promise is kept below as a regression.
 
-#[path = "support/fuzz_input.rs"]
-mod fuzz_input;
 #[path = "support/fuzz_cases.rs"]
 mod fuzz_cases;
+#[path = "support/fuzz_input.rs"]
+mod fuzz_input;
 
 use armctl::plan::{plan_dyn, DynProblem, PlanOptions};
 use fuzz_input::drive;
 
 fn long_inputs() -> u64 {
-    std::env::var("ARMCTL_FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(1_000_000)
+    std::env::var("ARMCTL_FUZZ_INPUTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1_000_000)
 }
 
 /// Any panic of the planner, any plan that does not end where asked, exceeds a limit or leaves
@@ -41,7 +44,10 @@ fn third_order_planner_inputs() {
     assert_eq!(moderate, 0, "{}", first.unwrap_or_default());
     // a filter that let nothing through would make the claim empty
     let seen = fuzz_cases::moderate_jerk_seen();
-    assert!(seen > 2_000, "only {seen} moderate problems in 50 000 inputs");
+    assert!(
+        seen > 2_000,
+        "only {seen} moderate problems in 50 000 inputs"
+    );
 }
 
 /// The waypoint planners of both orders: a panic, a section that the single-plan checks find
@@ -88,9 +94,15 @@ fn the_same_bytes_give_the_same_bits() {
     let mut buf = Vec::new();
     for _ in 0..50 {
         rng.fill(&mut buf, 512);
-        assert_eq!(fuzz_cases::controller_case(&buf), fuzz_cases::controller_case(&buf));
+        assert_eq!(
+            fuzz_cases::controller_case(&buf),
+            fuzz_cases::controller_case(&buf)
+        );
         assert_eq!(fuzz_cases::plan_case(&buf), fuzz_cases::plan_case(&buf));
-        assert_eq!(fuzz_cases::plan_jerk_case(&buf), fuzz_cases::plan_jerk_case(&buf));
+        assert_eq!(
+            fuzz_cases::plan_jerk_case(&buf),
+            fuzz_cases::plan_jerk_case(&buf)
+        );
     }
 }
 
@@ -129,7 +141,10 @@ fn a_tiny_start_speed_is_planned() {
     p.position[1] = -1.28;
     p.target_position[1] = -1.28;
     p.velocity[1] = 5e-324;
-    let o = PlanOptions { synchronization: armctl::plan::Synchronization::Exact, ..Default::default() };
+    let o = PlanOptions {
+        synchronization: armctl::plan::Synchronization::Exact,
+        ..Default::default()
+    };
     let tr = plan_dyn(&p, &o).expect("resting is a plan");
     fuzz_cases::check_plan(&p, &tr).unwrap();
     let mut q = DynProblem::new(1);
@@ -151,13 +166,58 @@ fn a_tiny_start_speed_is_planned() {
 #[test]
 fn a_slow_joint_is_planned() {
     let mut p = DynProblem::new(6);
-    p.position[..6].copy_from_slice(&[-2.0557106889448384, -1.5632410162508583, -1.0207827878233005, 1.443488212405585, -1.5070267795834287, -1.510322728313115]);
-    p.velocity[..6].copy_from_slice(&[-1.2986774007339126, -0.09587036610949035, -0.513841236006035, -0.0012829714239335024, 0.0010180349348054489, 1.1696892449576474e-11]);
-    p.target_position[..6].copy_from_slice(&[2.832913710231174, -2.9364614328221563, -1.0207827878233005, -1.8335088120851453, -1.4962233920805676, -1.205539024948501]);
-    p.target_velocity[..6].copy_from_slice(&[-0.745270321452422, 0.0, 0.0, 0.0, 0.0010951922166268606, 0.0]);
-    p.max_velocity[..6].copy_from_slice(&[1.4953093872695244, 0.18563092959243188, 0.6917483299573444, 0.0012829714239335024, 0.0010951922166268606, 0.011696892449576474]);
-    p.max_acceleration[..6].copy_from_slice(&[1.2059535677912199, 2.629833677339654, 0.00250932832191966, 21.40852317586813, 26.289098424184722, 455.43602655069805]);
-    let o = PlanOptions { reject_illogical: false, ..Default::default() };
+    p.position[..6].copy_from_slice(&[
+        -2.0557106889448384,
+        -1.5632410162508583,
+        -1.0207827878233005,
+        1.443488212405585,
+        -1.5070267795834287,
+        -1.510322728313115,
+    ]);
+    p.velocity[..6].copy_from_slice(&[
+        -1.2986774007339126,
+        -0.09587036610949035,
+        -0.513841236006035,
+        -0.0012829714239335024,
+        0.0010180349348054489,
+        1.1696892449576474e-11,
+    ]);
+    p.target_position[..6].copy_from_slice(&[
+        2.832913710231174,
+        -2.9364614328221563,
+        -1.0207827878233005,
+        -1.8335088120851453,
+        -1.4962233920805676,
+        -1.205539024948501,
+    ]);
+    p.target_velocity[..6].copy_from_slice(&[
+        -0.745270321452422,
+        0.0,
+        0.0,
+        0.0,
+        0.0010951922166268606,
+        0.0,
+    ]);
+    p.max_velocity[..6].copy_from_slice(&[
+        1.4953093872695244,
+        0.18563092959243188,
+        0.6917483299573444,
+        0.0012829714239335024,
+        0.0010951922166268606,
+        0.011696892449576474,
+    ]);
+    p.max_acceleration[..6].copy_from_slice(&[
+        1.2059535677912199,
+        2.629833677339654,
+        0.00250932832191966,
+        21.40852317586813,
+        26.289098424184722,
+        455.43602655069805,
+    ]);
+    let o = PlanOptions {
+        reject_illogical: false,
+        ..Default::default()
+    };
     let tr = plan_dyn(&p, &o).expect("a legal call");
     fuzz_cases::check_plan(&p, &tr).unwrap();
 }

@@ -3,10 +3,13 @@
 //! frames kept by name, moving branches locked, frame poses, Jacobians and moves.
 
 use armctl::arm::ik::{self, DlsOptions};
-use armctl::arm::{flange_pose, frame_jacobian, frame_pose, ArmModel, IkError, JointKind, KinematicsError, ModelError, SphericalWristIk};
+use armctl::arm::{
+    flange_pose, frame_jacobian, frame_pose, ArmModel, IkError, JointKind, KinematicsError,
+    ModelError, SphericalWristIk,
+};
 use armctl::control::{ControlError, Controller, ControllerConfig};
-use armctl::signals::Measurement;
 use armctl::nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use armctl::signals::Measurement;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 const ARM6: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm6.urdf");
@@ -21,7 +24,10 @@ fn rx(a: f64) -> UnitQuaternion<f64> {
 fn assert_pose(t: &Isometry3<f64>, p: [f64; 3], r: UnitQuaternion<f64>) {
     let dp = (t.translation.vector - Vector3::from(p)).norm();
     let dr = t.rotation.angle_to(&r);
-    assert!(dp < 1e-12 && dr < 1e-12, "got {t}, expected {p:?} {r}: {dp:e} {dr:e}");
+    assert!(
+        dp < 1e-12 && dr < 1e-12,
+        "got {t}, expected {p:?} {r}: {dp:e} {dr:e}"
+    );
 }
 
 #[test]
@@ -43,11 +49,19 @@ fn arm6_forward_kinematics_matches_hand_derivation() {
     // Joint 2 by π/2 about base y through (0, 0.136, 0.089): the flange, at (0.817, 0.0553,
     // −0.095) from there, goes to (−0.095, 0.0553, −0.817) from there.
     let t = flange_pose(&m, &[0.0, FRAC_PI_2, 0.0, 0.0, 0.0, 0.0]).unwrap();
-    assert_pose(&t, [-0.095, 0.1913, -0.728], ry(FRAC_PI_2) * ry(PI) * rx(-FRAC_PI_2));
+    assert_pose(
+        &t,
+        [-0.095, 0.1913, -0.728],
+        ry(FRAC_PI_2) * ry(PI) * rx(-FRAC_PI_2),
+    );
     // Joint 3 (axis −y) by π/2 through (0.425, 0.016, 0.089): Ry(−π/2) takes the flange's
     // (0.392, 0.1753, −0.095) from there to (0.095, 0.1753, 0.392).
     let t = flange_pose(&m, &[0.0, 0.0, FRAC_PI_2, 0.0, 0.0, 0.0]).unwrap();
-    assert_pose(&t, [0.52, 0.1913, 0.481], ry(-FRAC_PI_2) * ry(PI) * rx(-FRAC_PI_2));
+    assert_pose(
+        &t,
+        [0.52, 0.1913, 0.481],
+        ry(-FRAC_PI_2) * ry(PI) * rx(-FRAC_PI_2),
+    );
 }
 
 #[test]
@@ -57,19 +71,31 @@ fn arm6_limits_drives_and_masses() {
     assert_eq!(j[0].name, "shoulder_pan");
     assert!(j.iter().all(|j| j.kind == JointKind::Revolute));
     assert_eq!((j[2].min_position, j[2].max_position), (-3.05, 3.05));
-    assert_eq!((j[5].min_position, j[5].max_position), (f64::NEG_INFINITY, f64::INFINITY));
+    assert_eq!(
+        (j[5].min_position, j[5].max_position),
+        (f64::NEG_INFINITY, f64::INFINITY)
+    );
     assert_eq!(j[2].axis.into_inner(), -Vector3::y());
     assert_eq!(j[0].drive.max_torque(), 150.0);
     // URDF's velocity limit is the joint's rated speed; URDF has no motor model, so no back-EMF
-    assert_eq!((j[3].drive.max_speed, j[3].drive.no_load_speed), (3.2, f64::INFINITY));
-    assert_eq!((j[0].drive.viscous_link(), j[0].drive.coulomb_link(true)), (0.5, 1.2));
+    assert_eq!(
+        (j[3].drive.max_speed, j[3].drive.no_load_speed),
+        (3.2, f64::INFINITY)
+    );
+    assert_eq!(
+        (j[0].drive.viscous_link(), j[0].drive.coulomb_link(true)),
+        (0.5, 1.2)
+    );
     // The fixed tool link's mass joins the last link.
     assert!((j[5].link.mass - (0.1879 + 0.5)).abs() < 1e-12);
     // Shoulder link: its inertial frame is turned by rpy (0.1, 0, 0.2): the tensor in the joint
     // frame is R I Rᵀ, with the same trace.
     let trace = 0.0102 + 0.0098 + 0.0066;
     assert!((j[0].link.inertia.trace() - trace).abs() < 1e-15);
-    assert!((j[0].link.inertia[(0, 0)] - 0.0102).abs() > 1e-6, "the rotation was not applied");
+    assert!(
+        (j[0].link.inertia[(0, 0)] - 0.0102).abs() > 1e-6,
+        "the rotation was not applied"
+    );
     assert_eq!(j[0].link.com, Vector3::new(0.002, 0.01, -0.005));
     // Tool0's frame is 0.0823 m along wrist_3's y, turned Rx(−π/2), which takes its z onto
     // wrist_3's y: its centre of mass (0.01, 0, 0.04) is (0.01, 0.0823 + 0.04, 0) in wrist_3's frame.
@@ -80,7 +106,10 @@ fn arm6_limits_drives_and_masses() {
 #[test]
 fn arm6_is_not_closed_form_but_dls_solves_it() {
     let m = ArmModel::from_urdf_file(ARM6).unwrap();
-    assert!(matches!(SphericalWristIk::new(&m), Err(IkError::NotApplicable(_))));
+    assert!(matches!(
+        SphericalWristIk::new(&m),
+        Err(IkError::NotApplicable(_))
+    ));
     let q = [0.3, -0.5, 0.8, 0.2, -0.4, 1.0];
     let target = flange_pose(&m, &q).unwrap();
     let q0 = [0.4, -0.4, 0.7, 0.3, -0.3, 0.9];
@@ -117,7 +146,10 @@ fn a_minimal_arm_loads_and_a_link_without_inertial_is_massless() {
     assert_eq!(m.dof(), 1);
     assert_eq!(m.joints()[0].link.mass, 1.0);
     let xml = urdf(
-        &format!("{J_AB}{}", r#"<joint name="j2" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="10" velocity="0.2"/></joint>"#),
+        &format!(
+            "{J_AB}{}",
+            r#"<joint name="j2" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="10" velocity="0.2"/></joint>"#
+        ),
         r#"<link name="c"/>"#,
     );
     let m = ArmModel::from_urdf_str(&xml).unwrap();
@@ -134,13 +166,19 @@ fn malformed_and_unsupported_urdfs_are_refused_by_name() {
     assert!(r.contains("malformed"), "{r}");
 
     // Missing limits on a revolute joint.
-    let (e, r) = urdf_error(&urdf(r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>"#, ""));
+    let (e, r) = urdf_error(&urdf(
+        r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>"#,
+        "",
+    ));
     assert_eq!(e, "j1");
     assert!(r.contains("limit"), "{r}");
 
     // Floating and planar joints.
     for ty in ["floating", "planar"] {
-        let (e, _) = urdf_error(&urdf(&format!(r#"<joint name="jf" type="{ty}"><parent link="a"/><child link="b"/></joint>"#), ""));
+        let (e, _) = urdf_error(&urdf(
+            &format!(r#"<joint name="jf" type="{ty}"><parent link="a"/><child link="b"/></joint>"#),
+            "",
+        ));
         assert_eq!(e, "jf");
     }
 
@@ -162,24 +200,39 @@ fn malformed_and_unsupported_urdfs_are_refused_by_name() {
     // The camera hangs from b: its 0.2 kg joins joint 1's link, at x = 0.1.
     assert!((m.joints()[0].link.mass - 1.2).abs() < 1e-12);
     assert!((m.joints()[0].link.com.x - 0.2 * 0.1 / 1.2).abs() < 1e-12);
-    assert_eq!(m, ArmModel::from_urdf_str_with_tip(&xml, Some("c")).unwrap());
+    assert_eq!(
+        m,
+        ArmModel::from_urdf_str_with_tip(&xml, Some("c")).unwrap()
+    );
     assert!(ArmModel::from_urdf_str_with_tip(&xml, Some("nowhere")).is_err());
 
     // A joint naming a link that does not exist; a zero axis; a negative mass.
-    let (e, _) = urdf_error(&urdf(r#"<joint name="jx" type="revolute"><parent link="a"/><child link="zz"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#, ""));
+    let (e, _) = urdf_error(&urdf(
+        r#"<joint name="jx" type="revolute"><parent link="a"/><child link="zz"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+        "",
+    ));
     assert_eq!(e, "jx");
-    let (e, _) = urdf_error(&urdf(r#"<joint name="j0" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#, ""));
+    let (e, _) = urdf_error(&urdf(
+        r#"<joint name="j0" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+        "",
+    ));
     assert_eq!(e, "j0");
     let neg = r#"<robot name="r"><link name="a"/><link name="b"><inertial><mass value="-1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
         <joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint></robot>"#;
     let (e, _) = urdf_error(neg);
     assert_eq!(e, "b");
     // Only fixed joints: nothing moves.
-    let (e, r) = urdf_error(&urdf(r#"<joint name="f" type="fixed"><parent link="a"/><child link="b"/></joint>"#, ""));
+    let (e, r) = urdf_error(&urdf(
+        r#"<joint name="f" type="fixed"><parent link="a"/><child link="b"/></joint>"#,
+        "",
+    ));
     assert_eq!(e, "robot");
     assert!(r.contains("no moving joint"));
     // A missing file.
-    assert!(matches!(ArmModel::from_urdf_file("/nonexistent.urdf"), Err(ModelError::Urdf { .. })));
+    assert!(matches!(
+        ArmModel::from_urdf_file("/nonexistent.urdf"),
+        Err(ModelError::Urdf { .. })
+    ));
 }
 
 /// A published-style arm: a base frame beside the base link, two joints, then a `flange` and a
@@ -220,27 +273,50 @@ fn a_published_urdf_loads_with_its_frames() {
     let q = [FRAC_PI_2, -FRAC_PI_2];
     // link 2's x axis: Rz(π/2)·Ry(−π/2)·x = Rz(π/2)·(0, 0, 1) = z: straight up from (0, 0, 0.5)
     let flange = frame_pose(&m, &q, "flange").unwrap();
-    assert!((flange.translation.vector - Vector3::new(0.0, 0.0, 0.9)).norm() < 1e-12, "{flange}");
+    assert!(
+        (flange.translation.vector - Vector3::new(0.0, 0.0, 0.9)).norm() < 1e-12,
+        "{flange}"
+    );
     // the flange's z: Rz(π/2)·Ry(−π/2)·z = Rz(π/2)·(−1, 0, 0) = (0, −1, 0)
     let tool0 = frame_pose(&m, &q, "tool0").unwrap();
-    assert!((tool0.translation.vector - Vector3::new(0.0, -0.1, 0.9)).norm() < 1e-12, "{tool0}");
+    assert!(
+        (tool0.translation.vector - Vector3::new(0.0, -0.1, 0.9)).norm() < 1e-12,
+        "{tool0}"
+    );
     // the model's flange is tool0
-    assert!((flange_pose(&m, &q).unwrap().to_homogeneous() - tool0.to_homogeneous()).abs().max() < 1e-12);
-    assert!((frame_pose(&m, &q, "flange").unwrap().translation.vector - flange.translation.vector).norm() < 1e-15);
+    assert!(
+        (flange_pose(&m, &q).unwrap().to_homogeneous() - tool0.to_homogeneous())
+            .abs()
+            .max()
+            < 1e-12
+    );
+    assert!(
+        (frame_pose(&m, &q, "flange").unwrap().translation.vector - flange.translation.vector)
+            .norm()
+            < 1e-15
+    );
     // the camera turns with joint 1 only: (0.05, 0, 0.3) turned by π/2 about z
     let cam = frame_pose(&m, &q, "camera").unwrap();
-    assert!((cam.translation.vector - Vector3::new(0.0, 0.05, 0.3)).norm() < 1e-12, "{cam}");
+    assert!(
+        (cam.translation.vector - Vector3::new(0.0, 0.05, 0.3)).norm() < 1e-12,
+        "{cam}"
+    );
     let base = frame_pose(&m, &q, "base").unwrap();
     assert!((base.rotation.angle() - PI).abs() < 1e-12);
     match frame_pose(&m, &q, "gripper") {
-        Err(KinematicsError::UnknownFrame { name, known }) => assert!(name == "gripper" && known.contains("tool0"), "{known}"),
+        Err(KinematicsError::UnknownFrame { name, known }) => {
+            assert!(name == "gripper" && known.contains("tool0"), "{known}")
+        }
         other => panic!("{other:?}"),
     }
     // URDF limits are the controller's defaults: velocity, effort, range
     let ctl = Controller::new(m.clone(), ControllerConfig::paper()).unwrap();
     assert_eq!(ctl.max_velocity(), &[2.5, 3.0]);
     assert_eq!(ctl.max_torque(), &[40.0, 20.0]);
-    assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-2.0, 2.0));
+    assert_eq!(
+        (m.joints()[1].min_position, m.joints()[1].max_position),
+        (-2.0, 2.0)
+    );
 }
 
 /// A frame's Jacobian is the derivative of its pose: each column against central differences
@@ -258,12 +334,26 @@ fn frame_jacobians_are_the_derivative_of_frame_poses() {
             let (mut qp, mut qm) = (q, q);
             qp[c] += h;
             qm[c] -= h;
-            let (tp, tm) = (frame_pose(&m, &qp, name).unwrap(), frame_pose(&m, &qm, name).unwrap());
+            let (tp, tm) = (
+                frame_pose(&m, &qp, name).unwrap(),
+                frame_pose(&m, &qm, name).unwrap(),
+            );
             let v = (tp.translation.vector - tm.translation.vector) / (2.0 * h);
             let w = (tp.rotation * tm.rotation.inverse()).scaled_axis() / (2.0 * h);
             for r in 0..3 {
-                assert!((j[(r, c)] - v[r]).abs() < 1e-8, "{name} col {c} row {r}: {} vs {}", j[(r, c)], v[r]);
-                assert!((j[(r + 3, c)] - w[r]).abs() < 1e-8, "{name} col {c} row {}: {} vs {}", r + 3, j[(r + 3, c)], w[r]);
+                assert!(
+                    (j[(r, c)] - v[r]).abs() < 1e-8,
+                    "{name} col {c} row {r}: {} vs {}",
+                    j[(r, c)],
+                    v[r]
+                );
+                assert!(
+                    (j[(r + 3, c)] - w[r]).abs() < 1e-8,
+                    "{name} col {c} row {}: {} vs {}",
+                    r + 3,
+                    j[(r + 3, c)],
+                    w[r]
+                );
             }
         }
     }
@@ -287,13 +377,21 @@ fn a_moving_branch_needs_a_tip_and_is_locked() {
     match ArmModel::from_urdf_str(&xml) {
         Err(ModelError::Urdf { element, reason }) => {
             assert_eq!(element, "robot");
-            assert!(reason.contains("tool0") && reason.contains("finger_l_joint") && reason.contains("tip"), "{reason}");
+            assert!(
+                reason.contains("tool0")
+                    && reason.contains("finger_l_joint")
+                    && reason.contains("tip"),
+                "{reason}"
+            );
         }
         other => panic!("{other:?}"),
     }
     let m = ArmModel::from_urdf_str_with_tip(&xml, Some("tool0")).unwrap();
     assert_eq!(m.dof(), 2);
-    assert_eq!(m.locked_joints(), &["finger_l_joint".to_string(), "finger_r_joint".to_string()]);
+    assert_eq!(
+        m.locked_joints(),
+        &["finger_l_joint".to_string(), "finger_r_joint".to_string()]
+    );
     let plain = ArmModel::from_urdf_str(PUBLISHED).unwrap();
     assert!((m.joints()[1].link.mass - (plain.joints()[1].link.mass + 0.2)).abs() < 1e-12);
     assert_eq!(m.frame("finger_l").unwrap().joint, Some(1));
@@ -309,13 +407,23 @@ fn a_moving_branch_needs_a_tip_and_is_locked() {
 fn the_controller_moves_a_named_frame() {
     let m = ArmModel::from_urdf_str(PUBLISHED).unwrap();
     let mut ctl = Controller::new(m.clone(), ControllerConfig::paper()).unwrap();
-    ctl.update(0.0, &Measurement::new(0.0, &[0.1, -0.2], &[0.0, 0.0]).unwrap()).unwrap();
+    ctl.update(
+        0.0,
+        &Measurement::new(0.0, &[0.1, -0.2], &[0.0, 0.0]).unwrap(),
+    )
+    .unwrap();
     let goal_q = [0.6, -0.9];
     let goal = frame_pose(&m, &goal_q, "l2").unwrap();
     let accepted = ctl.move_to_frame_pose(&goal, "l2").unwrap();
-    let end = [accepted.trajectory.final_position(0), accepted.trajectory.final_position(1)];
+    let end = [
+        accepted.trajectory.final_position(0),
+        accepted.trajectory.final_position(1),
+    ];
     let reached = frame_pose(&m, &end, "l2").unwrap();
-    assert!((reached.translation.vector - goal.translation.vector).norm() < 1e-6, "{reached} vs {goal}");
+    assert!(
+        (reached.translation.vector - goal.translation.vector).norm() < 1e-6,
+        "{reached} vs {goal}"
+    );
     for bad in ["camera", "base", "nowhere"] {
         match ctl.move_to_frame_pose(&goal, bad) {
             Err(ControlError::Frame { frame, .. }) => assert_eq!(frame, bad),

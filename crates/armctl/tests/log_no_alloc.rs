@@ -16,10 +16,27 @@ use std::time::Duration;
 fn ticks() -> armctl::experiment::Run {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 3).unwrap();
-    plant.reset(&[0.0, 0.3, -0.4, 0.0, 0.0, 0.0], &[0.0; 6]).unwrap();
-    plant.set_payload(Payload::from_components(2.0, [0.0; 3], [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0])).unwrap();
+    plant
+        .reset(&[0.0, 0.3, -0.4, 0.0, 0.0, 0.0], &[0.0; 6])
+        .unwrap();
+    plant
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0; 3],
+            [8e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut ctl = Controller::new(arm, ControllerConfig::paper()).unwrap();
-    run(&mut plant, &mut ctl, &[Move::to(&[0.3, 0.6, -0.2, 0.0, 0.0, 0.0])], &RunOptions { max_duration: 2.5, settle: None }).unwrap()
+    run(
+        &mut plant,
+        &mut ctl,
+        &[Move::to(&[0.3, 0.6, -0.2, 0.0, 0.0, 0.0])],
+        &RunOptions {
+            max_duration: 2.5,
+            settle: None,
+        },
+    )
+    .unwrap()
 }
 
 /// Allocations while `rec` takes ticks 500..2500 (after 500 to let the buffers grow), events
@@ -43,7 +60,10 @@ fn count<S: RunSink>(rec: &mut Recorder<S>, r: &armctl::experiment::Run) -> usiz
     allocations() - before
 }
 
-const POLICY: FlushPolicy = FlushPolicy { ticks: 100, wall: Duration::from_secs(3600) };
+const POLICY: FlushPolicy = FlushPolicy {
+    ticks: 100,
+    wall: Duration::from_secs(3600),
+};
 
 #[test]
 fn the_sinks_allocate_nothing_per_tick() {
@@ -51,7 +71,10 @@ fn the_sinks_allocate_nothing_per_tick() {
     assert_eq!(r.ticks.len(), 2500);
     let dir = std::env::temp_dir().join(format!("armctl-log-alloc-{}", std::process::id()));
     let h = LogHeader::new(&ArmModel::vicarm(), 1e-3);
-    let mut rec = Recorder::new(CsvSink::create(dir.join("t.csv"), dir.join("e.csv"), &h).unwrap(), POLICY);
+    let mut rec = Recorder::new(
+        CsvSink::create(dir.join("t.csv"), dir.join("e.csv"), &h).unwrap(),
+        POLICY,
+    );
     let n = count(&mut rec, &r);
     assert_eq!(n, 0, "{n} allocations over 2000 ticks and 20 flushes");
     rec.finish().unwrap();
@@ -60,7 +83,10 @@ fn the_sinks_allocate_nothing_per_tick() {
     eprintln!("MCAP: {n} allocations over 2000 ticks (8000 messages) and 20 chunks");
     // the writer's own: its message indexes grow per chunk (some 65 allocations per chunk of
     // 100 ticks, 5 channels); one allocation per tick of the sink's own would add 2000
-    assert!(n < 2000, "{n} allocations over 2000 ticks: the sink allocates per tick");
+    assert!(
+        n < 2000,
+        "{n} allocations over 2000 ticks: the sink allocates per tick"
+    );
     rec.finish().unwrap();
     let _ = std::fs::remove_dir_all(&dir);
 }

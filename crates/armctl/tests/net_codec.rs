@@ -13,16 +13,39 @@ mod counting_alloc;
 
 fn state(n: usize) -> StatePacket {
     // awkward numbers: a negative zero, a subnormal, the extremes
-    let awkward = [-0.0, 5e-324, f64::MAX, -f64::MIN_POSITIVE, 0.1, -3.25, 1e300, std::f64::consts::PI, -1e-300, 7.0, 8.5, -9.75];
+    let awkward = [
+        -0.0,
+        5e-324,
+        f64::MAX,
+        -f64::MIN_POSITIVE,
+        0.1,
+        -3.25,
+        1e300,
+        std::f64::consts::PI,
+        -1e-300,
+        7.0,
+        8.5,
+        -9.75,
+    ];
     let p = JointVector::from_slice(&awkward[..n]).unwrap();
     let mut v = p;
     v.iter_mut().for_each(|x| *x = -*x * 0.5);
-    StatePacket { sequence: 0x0102_0304_0506_0708, time: 12.345, position: p, velocity: v, brakes: (1 << n) - 1 }
+    StatePacket {
+        sequence: 0x0102_0304_0506_0708,
+        time: 12.345,
+        position: p,
+        velocity: v,
+        brakes: (1 << n) - 1,
+    }
 }
 
 fn torque(n: usize) -> TorquePacket {
     let t: Vec<f64> = (0..n).map(|i| (i as f64 - 2.5) * 11.125).collect();
-    TorquePacket { sequence: u64::MAX, answers: 42, torque: JointVector::from_slice(&t).unwrap() }
+    TorquePacket {
+        sequence: u64::MAX,
+        answers: 42,
+        torque: JointVector::from_slice(&t).unwrap(),
+    }
 }
 
 fn encoded_state(p: &StatePacket) -> Vec<u8> {
@@ -59,7 +82,10 @@ fn packets_round_trip_bit_for_bit() {
         assert_eq!(back.sequence, s.sequence);
         assert_eq!(back.time.to_bits(), s.time.to_bits());
         assert_eq!(back.brakes, s.brakes);
-        assert!(bits_equal(&back.position, &s.position) && bits_equal(&back.velocity, &s.velocity), "{n} joints");
+        assert!(
+            bits_equal(&back.position, &s.position) && bits_equal(&back.velocity, &s.velocity),
+            "{n} joints"
+        );
         assert_eq!(encoded_state(&back), b, "re-encoded");
         let t = torque(n);
         let b = encoded_torque(&t);
@@ -94,7 +120,11 @@ fn the_state_layout_is_the_documented_one() {
     assert_eq!(&b[44..52], &0.25f64.to_le_bytes());
     assert_eq!(&b[52..60], &4.0f64.to_le_bytes());
     assert_eq!(&b[60..64], &checksum(&b[..60]).to_le_bytes());
-    let t = TorquePacket { sequence: 9, answers: 7, torque: JointVector::from_array([3.0, -1.5]) };
+    let t = TorquePacket {
+        sequence: 9,
+        answers: 7,
+        torque: JointVector::from_array([3.0, -1.5]),
+    };
     let b = encoded_torque(&t);
     assert_eq!(b.len(), 44);
     assert_eq!(&b[0..4], b"ARMT");
@@ -126,14 +156,22 @@ fn every_byte_flipped_is_refused_for_its_field() {
             let mut b = good.clone();
             b[i] ^= 0xFF;
             let e = StatePacket::decode(&b, n).expect_err("a flipped byte");
-            assert_eq!(e.as_str(), reason_for_byte(i), "state, {n} joints, byte {i}: {e}");
+            assert_eq!(
+                e.as_str(),
+                reason_for_byte(i),
+                "state, {n} joints, byte {i}: {e}"
+            );
         }
         let good = encoded_torque(&torque(n));
         for i in 0..good.len() {
             let mut b = good.clone();
             b[i] ^= 0xFF;
             let e = TorquePacket::decode(&b, n).expect_err("a flipped byte");
-            assert_eq!(e.as_str(), reason_for_byte(i), "torque, {n} joints, byte {i}: {e}");
+            assert_eq!(
+                e.as_str(),
+                reason_for_byte(i),
+                "torque, {n} joints, byte {i}: {e}"
+            );
         }
     }
 }
@@ -145,18 +183,39 @@ fn truncated_and_extended_packets_are_refused_for_their_size() {
     let good = encoded_state(&state(6));
     for len in 0..good.len() {
         let e = StatePacket::decode(&good[..len], 6).unwrap_err();
-        assert!(matches!(e, PacketError::Size { got, expected: 128 } if got == len), "{len}: {e:?}");
+        assert!(
+            matches!(e, PacketError::Size { got, expected: 128 } if got == len),
+            "{len}: {e:?}"
+        );
     }
     let mut longer = good.clone();
     longer.push(0);
-    assert_eq!(StatePacket::decode(&longer, 6), Err(PacketError::Size { expected: 128, got: 129 }));
+    assert_eq!(
+        StatePacket::decode(&longer, 6),
+        Err(PacketError::Size {
+            expected: 128,
+            got: 129
+        })
+    );
     let good = encoded_torque(&torque(6));
     for len in 0..good.len() {
-        assert!(matches!(TorquePacket::decode(&good[..len], 6), Err(PacketError::Size { .. })), "{len}");
+        assert!(
+            matches!(
+                TorquePacket::decode(&good[..len], 6),
+                Err(PacketError::Size { .. })
+            ),
+            "{len}"
+        );
     }
     // a buffer too small to encode into
     let mut small = [0u8; 75];
-    assert_eq!(torque(6).encode(&mut small), Err(PacketError::Size { expected: 76, got: 75 }));
+    assert_eq!(
+        torque(6).encode(&mut small),
+        Err(PacketError::Size {
+            expected: 76,
+            got: 75
+        })
+    );
 }
 
 /// A wrong version, magic or joint count with a valid checksum (a peer speaking another
@@ -167,25 +226,61 @@ fn wrong_version_magic_and_joint_count_are_named() {
     let mut b = good.clone();
     b[4..6].copy_from_slice(&2u16.to_le_bytes());
     reseal(&mut b);
-    assert_eq!(StatePacket::decode(&b, 6), Err(PacketError::Version { expected: 1, got: 2 }));
+    assert_eq!(
+        StatePacket::decode(&b, 6),
+        Err(PacketError::Version {
+            expected: 1,
+            got: 2
+        })
+    );
     let mut b = good.clone();
     b[0..4].copy_from_slice(b"ARMX");
     reseal(&mut b);
-    assert_eq!(StatePacket::decode(&b, 6), Err(PacketError::Magic { expected: *b"ARMS", got: *b"ARMX" }));
+    assert_eq!(
+        StatePacket::decode(&b, 6),
+        Err(PacketError::Magic {
+            expected: *b"ARMS",
+            got: *b"ARMX"
+        })
+    );
     // a torque packet is not a state packet, nor the other way round
-    assert!(matches!(StatePacket::decode(&encoded_torque(&torque(6)), 6), Err(PacketError::Magic { .. })));
-    assert!(matches!(TorquePacket::decode(&good, 6), Err(PacketError::Magic { .. })));
+    assert!(matches!(
+        StatePacket::decode(&encoded_torque(&torque(6)), 6),
+        Err(PacketError::Magic { .. })
+    ));
+    assert!(matches!(
+        TorquePacket::decode(&good, 6),
+        Err(PacketError::Magic { .. })
+    ));
     // another arm's packet
-    assert_eq!(StatePacket::decode(&good, 5), Err(PacketError::JointCount { expected: 5, got: 6 }));
+    assert_eq!(
+        StatePacket::decode(&good, 5),
+        Err(PacketError::JointCount {
+            expected: 5,
+            got: 6
+        })
+    );
     for count in [0u16, 13, u16::MAX] {
         let mut b = good.clone();
         b[6..8].copy_from_slice(&count.to_le_bytes());
         reseal(&mut b);
-        assert_eq!(StatePacket::decode(&b, 6), Err(PacketError::JointCount { expected: 6, got: usize::from(count) }));
+        assert_eq!(
+            StatePacket::decode(&b, 6),
+            Err(PacketError::JointCount {
+                expected: 6,
+                got: usize::from(count)
+            })
+        );
     }
     // an arm of no joints or too many is not an arm the parser expects packets for
-    assert!(matches!(StatePacket::decode(&good, 0), Err(PacketError::JointCount { .. })));
-    assert!(matches!(TorquePacket::decode(&encoded_torque(&torque(6)), usize::MAX), Err(PacketError::JointCount { .. })));
+    assert!(matches!(
+        StatePacket::decode(&good, 0),
+        Err(PacketError::JointCount { .. })
+    ));
+    assert!(matches!(
+        TorquePacket::decode(&encoded_torque(&torque(6)), usize::MAX),
+        Err(PacketError::JointCount { .. })
+    ));
 }
 
 /// NaN and infinities in each field, the checksum valid: refused naming the field and joint;
@@ -194,34 +289,72 @@ fn wrong_version_magic_and_joint_count_are_named() {
 fn non_finite_numbers_and_stray_brake_flags_are_refused() {
     let n = 6;
     let good = encoded_state(&state(n));
-    let cases = [(16, "time", 0), (28 + 8 * 2, "position", 2), (28 + 8 * n, "velocity", 0), (28 + 8 * (2 * n - 1), "velocity", 5)];
+    let cases = [
+        (16, "time", 0),
+        (28 + 8 * 2, "position", 2),
+        (28 + 8 * n, "velocity", 0),
+        (28 + 8 * (2 * n - 1), "velocity", 5),
+    ];
     for (at, field, joint) in cases {
-        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::from_bits(0x7FF0_0000_0000_0001)] {
+        for bad in [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::from_bits(0x7FF0_0000_0000_0001),
+        ] {
             let mut b = good.clone();
             b[at..at + 8].copy_from_slice(&bad.to_le_bytes());
             reseal(&mut b);
-            assert_eq!(StatePacket::decode(&b, n), Err(PacketError::NonFinite { field, joint }), "{field} {joint}");
+            assert_eq!(
+                StatePacket::decode(&b, n),
+                Err(PacketError::NonFinite { field, joint }),
+                "{field} {joint}"
+            );
         }
     }
     let mut b = encoded_torque(&torque(n));
     b[24 + 8 * 3..24 + 8 * 4].copy_from_slice(&f64::NAN.to_le_bytes());
     reseal(&mut b);
-    assert_eq!(TorquePacket::decode(&b, n), Err(PacketError::NonFinite { field: "torque", joint: 3 }));
+    assert_eq!(
+        TorquePacket::decode(&b, n),
+        Err(PacketError::NonFinite {
+            field: "torque",
+            joint: 3
+        })
+    );
     let mut b = good.clone();
     b[24..28].copy_from_slice(&(1u32 << 6).to_le_bytes());
     reseal(&mut b);
-    assert_eq!(StatePacket::decode(&b, n), Err(PacketError::BrakeFlags { got: 64, dof: 6 }));
+    assert_eq!(
+        StatePacket::decode(&b, n),
+        Err(PacketError::BrakeFlags { got: 64, dof: 6 })
+    );
     // the encoders
     let mut buf = [0u8; 256];
     let mut s = state(n);
     s.velocity[4] = f64::NAN;
-    assert_eq!(s.encode(&mut buf), Err(PacketError::NonFinite { field: "velocity", joint: 4 }));
+    assert_eq!(
+        s.encode(&mut buf),
+        Err(PacketError::NonFinite {
+            field: "velocity",
+            joint: 4
+        })
+    );
     let mut s = state(n);
     s.brakes = 1 << 9;
-    assert!(matches!(s.encode(&mut buf), Err(PacketError::BrakeFlags { .. })));
+    assert!(matches!(
+        s.encode(&mut buf),
+        Err(PacketError::BrakeFlags { .. })
+    ));
     let mut t = torque(n);
     t.torque[0] = f64::INFINITY;
-    assert_eq!(t.encode(&mut buf), Err(PacketError::NonFinite { field: "torque", joint: 0 }));
+    assert_eq!(
+        t.encode(&mut buf),
+        Err(PacketError::NonFinite {
+            field: "torque",
+            joint: 0
+        })
+    );
 }
 
 /// Encoding and parsing on a thread that counts its allocations: none.

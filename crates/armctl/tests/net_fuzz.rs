@@ -3,17 +3,20 @@
 //! `ARMCTL_NET_FUZZ_INPUTS=10000000 cargo test --release -p armctl --test net_fuzz` runs ten
 //! million.
 
-#[path = "support/fuzz_input.rs"]
-mod fuzz_input;
 #[path = "net_support/fuzz_case.rs"]
 mod fuzz_case;
+#[path = "support/fuzz_input.rs"]
+mod fuzz_input;
 
 use armctl::net::packet::state_size;
 use armctl::net::{StatePacket, TorquePacket};
 use armctl::signals::JointVector;
 
 fn inputs() -> u64 {
-    std::env::var("ARMCTL_NET_FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(5_000)
+    std::env::var("ARMCTL_NET_FUZZ_INPUTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5_000)
 }
 
 /// Catches a parser that panics on some bytes, accepts a packet it does not reproduce,
@@ -32,14 +35,24 @@ fn packet_inputs() {
 fn valid_packets_as_inputs() {
     for n in 1..=armctl::MAX_DOF {
         let p = JointVector::from_slice(&vec![0.5; n]).unwrap();
-        let s = StatePacket { sequence: 3, time: 1.0, position: p, velocity: p, brakes: 1 };
+        let s = StatePacket {
+            sequence: 3,
+            time: 1.0,
+            position: p,
+            velocity: p,
+            brakes: 1,
+        };
         let mut b = vec![0u8; 1 + state_size(n)];
         s.encode(&mut b[1..]).unwrap();
         for dof in 0..14u8 {
             b[0] = dof << 4;
             fuzz_case::net_packet_case(&b);
         }
-        let t = TorquePacket { sequence: 3, answers: 2, torque: p };
+        let t = TorquePacket {
+            sequence: 3,
+            answers: 2,
+            torque: p,
+        };
         let mut b = vec![0u8; 1 + armctl::net::packet::torque_size(n)];
         t.encode(&mut b[1..]).unwrap();
         b[0] = (n as u8) << 4;

@@ -63,9 +63,21 @@ fn ten_chained_calls_are_continuous() {
                 // stored target)
                 let mut end = [armctl::plan::JointState::default(); 3];
                 for i in 0..3 {
-                    let (p, v) = integrate(tr.profile(i), prob.position[i], prob.velocity[i], tr.duration());
-                    assert!((p - tp[i]).abs() < 1e-12, "{sync:?} {shape:?} joint {i} ends at {p}, not {}", tp[i]);
-                    assert!((v - tr.final_velocity()[i]).abs() < 1e-12, "joint {i} ends at {v} rad/s");
+                    let (p, v) = integrate(
+                        tr.profile(i),
+                        prob.position[i],
+                        prob.velocity[i],
+                        tr.duration(),
+                    );
+                    assert!(
+                        (p - tp[i]).abs() < 1e-12,
+                        "{sync:?} {shape:?} joint {i} ends at {p}, not {}",
+                        tp[i]
+                    );
+                    assert!(
+                        (v - tr.final_velocity()[i]).abs() < 1e-12,
+                        "joint {i} ends at {v} rad/s"
+                    );
                     end[i].position = p;
                     end[i].velocity = v;
                 }

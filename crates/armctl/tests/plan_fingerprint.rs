@@ -8,13 +8,18 @@
 //! `cargo run --release -p armctl --example plan_count -- 0 fingerprint 1024` prints the same
 //! values from a release build (they must agree: no fast-math, no fused multiply-add).
 
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
 #[path = "support/plan_fingerprint.rs"]
 mod plan_fingerprint;
+#[path = "support/ruckig_distribution.rs"]
+mod ruckig_distribution;
 
 /// The stored fingerprints for 1, 3, 6 and 7 joints, 1024 problems each.
-const STORED: [u64; 4] = [0xc4e13ed68903f211, 0xb44c8aaf354abd31, 0x3dd4a669b65aa421, 0xa8d105989a47cfdb];
+const STORED: [u64; 4] = [
+    0xc4e13ed68903f211,
+    0xb44c8aaf354abd31,
+    0x3dd4a669b65aa421,
+    0xa8d105989a47cfdb,
+];
 
 #[test]
 fn every_output_bit_is_unchanged() {

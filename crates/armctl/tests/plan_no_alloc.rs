@@ -1,11 +1,15 @@
 //! Planning and sampling with fixed N allocate nothing: a counting global allocator proves it.
 
 use armctl::plan::{
-    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile,
-    min_time_profile_limits, plan, JointLimits, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory,
-    JointState, PlanOptions, Problem, Shape, Synchronization, Trajectory,
+    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed_limits,
+    min_time_profile, min_time_profile_limits, plan, plan_dyn, plan_dyn_into, plan_into,
+    DynProblem, DynTrajectory, JointLimits, JointState, PlanOptions, Problem, Shape,
+    Synchronization, Trajectory,
 };
-use armctl::plan::{plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory};
+use armctl::plan::{
+    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem,
+    DynJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory,
+};
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 use counting_alloc::allocations;
@@ -46,7 +50,12 @@ fn plan_and_sample_without_allocation() {
     asym_dyn.min_acceleration = Some(ma);
     let mut asym_bad = asym;
     asym_bad.min_acceleration.as_mut().unwrap()[3] = 0.0;
-    let lim = JointLimits { min_velocity: -0.5, max_velocity: 1.0, min_acceleration: -2.0, max_acceleration: 0.5 };
+    let lim = JointLimits {
+        min_velocity: -0.5,
+        max_velocity: 1.0,
+        min_acceleration: -2.0,
+        max_acceleration: 0.5,
+    };
     let options = [
         PlanOptions::default(),
         PlanOptions {
@@ -84,9 +93,15 @@ fn plan_and_sample_without_allocation() {
         let tr = plan_dyn(&asym_dyn, o).expect("plannable");
         acc += tr.at(0.7)[2].position;
     }
-    acc += min_time_profile_limits(0.0, -0.8, 1.0, 0.2, &lim).unwrap().duration();
-    acc += fixed_time_profile_limits(0.0, 0.0, -1.0, 0.0, &lim, 6.0, Shape::Spread).unwrap().duration();
-    acc += fixed_time_profile_relaxed_limits(0.0, 0.9, 0.1, 0.5, &lim, 6.0, Shape::Trapezoid).unwrap().final_velocity;
+    acc += min_time_profile_limits(0.0, -0.8, 1.0, 0.2, &lim)
+        .unwrap()
+        .duration();
+    acc += fixed_time_profile_limits(0.0, 0.0, -1.0, 0.0, &lim, 6.0, Shape::Spread)
+        .unwrap()
+        .duration();
+    acc += fixed_time_profile_relaxed_limits(0.0, 0.9, 0.1, 0.5, &lim, 6.0, Shape::Trapezoid)
+        .unwrap()
+        .final_velocity;
     let p = min_time_profile(0.0, 1.0, 0.5, 1.0, 1.0, 1.0).unwrap();
     acc += p.at(0.3).velocity;
     let q = fixed_time_profile(0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 3.0, Shape::Spread).unwrap();
@@ -145,8 +160,14 @@ fn third_order_plan_and_sample_without_allocation() {
     d.max_jerk[..7].copy_from_slice(&a.max_jerk);
     let options = [
         JerkOptions::default(),
-        JerkOptions { synchronization: Synchronization::Exact, ..Default::default() },
-        JerkOptions { reject_illogical: false, ..Default::default() },
+        JerkOptions {
+            synchronization: Synchronization::Exact,
+            ..Default::default()
+        },
+        JerkOptions {
+            reject_illogical: false,
+            ..Default::default()
+        },
     ];
     let mut slot = JerkTrajectory::<7>::default();
     let mut dyn_slot = DynJerkTrajectory::default();
@@ -174,14 +195,21 @@ fn third_order_plan_and_sample_without_allocation() {
     }
     let after = allocations();
     assert!(acc.is_finite());
-    assert_eq!(after - before, 0, "allocations while planning or sampling third order");
+    assert_eq!(
+        after - before,
+        0,
+        "allocations while planning or sampling third order"
+    );
 }
 
 /// Waypoint plans of both orders into slots made beforehand, and phase synchronisation,
 /// allocate nothing (the search and its scratch plans live on the stack).
 #[test]
 fn waypoint_and_phase_plans_without_allocation() {
-    use armctl::plan::{plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory};
+    use armctl::plan::{
+        plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint,
+        WaypointOptions, WaypointProblem, WaypointTrajectory,
+    };
     let mut p2 = DynProblem::new(3);
     p2.target_position[..3].copy_from_slice(&[1.0, -0.5, 0.3]);
     p2.max_velocity[..3].copy_from_slice(&[1.0, 1.0, 2.0]);
@@ -191,20 +219,54 @@ fn waypoint_and_phase_plans_without_allocation() {
     p3.max_velocity = p2.max_velocity;
     p3.max_acceleration = p2.max_acceleration;
     p3.max_jerk[..3].copy_from_slice(&[8.0, 5.0, 10.0]);
-    let wps = [Waypoint::new(&[0.4, 0.2, -0.1]), Waypoint::new(&[0.8, -0.3, 0.2])];
-    let options = WaypointOptions { sweeps: 1, ..Default::default() };
+    let wps = [
+        Waypoint::new(&[0.4, 0.2, -0.1]),
+        Waypoint::new(&[0.8, -0.3, 0.2]),
+    ];
+    let options = WaypointOptions {
+        sweeps: 1,
+        ..Default::default()
+    };
     let mut out2 = Box::<WaypointTrajectory>::default();
     let mut out3 = Box::<JerkWaypointTrajectory>::default();
-    let phase = JerkOptions { phase: true, synchronization: Synchronization::Exact, ..Default::default() };
+    let phase = JerkOptions {
+        phase: true,
+        synchronization: Synchronization::Exact,
+        ..Default::default()
+    };
     let mut slot = DynJerkTrajectory::default();
     let before = allocations();
-    plan_waypoints(&WaypointProblem { problem: p2, waypoints: &wps }, &options, &mut out2).expect("plannable");
-    plan_waypoints_jerk(&JerkWaypointProblem { problem: p3, waypoints: &wps }, &options, &mut out3).expect("plannable");
+    plan_waypoints(
+        &WaypointProblem {
+            problem: p2,
+            waypoints: &wps,
+        },
+        &options,
+        &mut out2,
+    )
+    .expect("plannable");
+    plan_waypoints_jerk(
+        &JerkWaypointProblem {
+            problem: p3,
+            waypoints: &wps,
+        },
+        &options,
+        &mut out3,
+    )
+    .expect("plannable");
     plan_jerk_dyn_into(&p3, &phase, &mut slot).expect("plannable");
     let mut states = [JerkState::default(); 3];
     out3.at_into(0.5, &mut states);
     let after = allocations();
     assert!(slot.phase_synchronized());
-    assert!(out2.duration() > 0.0 && out3.duration() > out2.duration() * 0.5 && states[0].position.is_finite());
-    assert_eq!(after - before, 0, "allocations while planning through waypoints or in phase");
+    assert!(
+        out2.duration() > 0.0
+            && out3.duration() > out2.duration() * 0.5
+            && states[0].position.is_finite()
+    );
+    assert_eq!(
+        after - before,
+        0,
+        "allocations while planning through waypoints or in phase"
+    );
 }

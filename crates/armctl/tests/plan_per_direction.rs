@@ -2,14 +2,19 @@
 //! independently against the per-direction bounds, mirror symmetry, agreement with the
 //! symmetric planner where the limits are nearly symmetric and with a Rust port of Ruckig, and
 //! the refusal of bad limits.
-#![allow(clippy::needless_range_loop, clippy::too_many_arguments, clippy::neg_cmp_op_on_partial_ord)]
+#![allow(
+    clippy::needless_range_loop,
+    clippy::too_many_arguments,
+    clippy::neg_cmp_op_on_partial_ord
+)]
 
 #[path = "support/ruckig_distribution.rs"]
 mod ruckig_distribution;
 
 use armctl::plan::{
-    fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile_limits, plan, plan_dyn, DynProblem,
-    JointLimits, PlanError, PlanOptions, Problem, Profile, Shape, Synchronization, Trajectory,
+    fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile_limits, plan,
+    plan_dyn, DynProblem, JointLimits, PlanError, PlanOptions, Problem, Profile, Shape,
+    Synchronization, Trajectory,
 };
 use proptest::prelude::*;
 use rand::rngs::StdRng;
@@ -17,7 +22,13 @@ use rand::SeedableRng;
 use ruckig_distribution::{ruckig_problem, ruckig_problem_per_direction};
 
 fn options(sync: Synchronization, shape: Shape, forbid_overspeed: bool) -> PlanOptions {
-    PlanOptions { synchronization: sync, shape, forbid_overspeed, reject_illogical: false, ..Default::default() }
+    PlanOptions {
+        synchronization: sync,
+        shape,
+        forbid_overspeed,
+        reject_illogical: false,
+        ..Default::default()
+    }
 }
 
 fn all_options() -> Vec<PlanOptions> {
@@ -36,7 +47,16 @@ fn all_options() -> Vec<PlanOptions> {
 /// continuity, the acceleration within [amin, amax] and the velocity within [vmin, vmax] (a
 /// start outside only comes back towards them), and returns the end state. Independent of the
 /// planner: it reads only the segments' start times and accelerations.
-fn integrate(p: &Profile, t_end: f64, p0: f64, v0: f64, vmin: f64, vmax: f64, amin: f64, amax: f64) -> Result<(f64, f64), String> {
+fn integrate(
+    p: &Profile,
+    t_end: f64,
+    p0: f64,
+    v0: f64,
+    vmin: f64,
+    vmax: f64,
+    amin: f64,
+    amax: f64,
+) -> Result<(f64, f64), String> {
     let segs = p.segments();
     let (mut pos, mut vel, mut t) = (p0, v0, 0.0);
     let vscale = v0.abs().max(vmax).max(-vmin);
@@ -74,7 +94,8 @@ fn lims<const N: usize>(pr: &Problem<N>, i: usize) -> (f64, f64, f64, f64) {
     (
         pr.min_velocity.map_or(-pr.max_velocity[i], |m| m[i]),
         pr.max_velocity[i],
-        pr.min_acceleration.map_or(-pr.max_acceleration[i], |m| m[i]),
+        pr.min_acceleration
+            .map_or(-pr.max_acceleration[i], |m| m[i]),
         pr.max_acceleration[i],
     )
 }
@@ -82,7 +103,11 @@ fn lims<const N: usize>(pr: &Problem<N>, i: usize) -> (f64, f64, f64, f64) {
 /// Every joint integrated to the common duration: on its target position, on the final
 /// velocity it reports (the asked one unless relaxed; Exact never relaxes), within its
 /// per-direction limits.
-fn check<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>, o: &PlanOptions) -> Result<(), String> {
+fn check<const N: usize>(
+    tr: &Trajectory<N>,
+    pr: &Problem<N>,
+    o: &PlanOptions,
+) -> Result<(), String> {
     let t = tr.duration();
     if !(t.is_finite() && t >= 0.0) {
         return Err(format!("duration {t}"));
@@ -90,30 +115,71 @@ fn check<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>, o: &PlanOptions) -
     let fv = tr.final_velocity();
     for i in 0..N {
         let (vmin, vmax, amin, amax) = lims(pr, i);
-        let (pos, vel) = integrate(tr.profile(i), t, pr.position[i], pr.velocity[i], vmin, vmax, amin, amax)
-            .map_err(|e| format!("joint {i}: {e}"))?;
+        let (pos, vel) = integrate(
+            tr.profile(i),
+            t,
+            pr.position[i],
+            pr.velocity[i],
+            vmin,
+            vmax,
+            amin,
+            amax,
+        )
+        .map_err(|e| format!("joint {i}: {e}"))?;
         let (elo, ehi) = tr.profile(i).position_extrema();
-        let pscale = pr.position[i].abs().max(pr.target_position[i].abs()).max(elo.abs()).max(ehi.abs());
-        let vpeak = tr.profile(i).velocity_range().0.abs().max(tr.profile(i).velocity_range().1.abs());
+        let pscale = pr.position[i]
+            .abs()
+            .max(pr.target_position[i].abs())
+            .max(elo.abs())
+            .max(ehi.abs());
+        let vpeak = tr
+            .profile(i)
+            .velocity_range()
+            .0
+            .abs()
+            .max(tr.profile(i).velocity_range().1.abs());
         let ptol = 1e-9 * pscale.max(1e-300) + 4.0 * f64::EPSILON * t * vpeak;
-        let vtol = 1e-9 * vmax.max(-vmin).max(pr.velocity[i].abs()) + 4.0 * f64::EPSILON * t * amax.max(-amin);
+        let vtol = 1e-9 * vmax.max(-vmin).max(pr.velocity[i].abs())
+            + 4.0 * f64::EPSILON * t * amax.max(-amin);
         if !((pos - pr.target_position[i]).abs() <= ptol) {
-            return Err(format!("joint {i}: ends at {pos}, not {}", pr.target_position[i]));
+            return Err(format!(
+                "joint {i}: ends at {pos}, not {}",
+                pr.target_position[i]
+            ));
         }
         if !((vel - fv[i]).abs() <= vtol) {
-            return Err(format!("joint {i}: ends at velocity {vel}, reports {}", fv[i]));
+            return Err(format!(
+                "joint {i}: ends at velocity {vel}, reports {}",
+                fv[i]
+            ));
         }
         if !(fv[i] <= vmax && fv[i] >= vmin) {
-            return Err(format!("joint {i}: final velocity {} outside [{vmin}, {vmax}]", fv[i]));
+            return Err(format!(
+                "joint {i}: final velocity {} outside [{vmin}, {vmax}]",
+                fv[i]
+            ));
         }
-        if (o.synchronization == Synchronization::Exact || !tr.relaxed()[i]) && fv[i] != pr.target_velocity[i] {
-            return Err(format!("joint {i}: final velocity {} not the target {}", fv[i], pr.target_velocity[i]));
+        if (o.synchronization == Synchronization::Exact || !tr.relaxed()[i])
+            && fv[i] != pr.target_velocity[i]
+        {
+            return Err(format!(
+                "joint {i}: final velocity {} not the target {}",
+                fv[i], pr.target_velocity[i]
+            ));
         }
         if tr.profile(i).duration() > t * (1.0 + 1e-12) + 1e-300 {
-            return Err(format!("joint {i}: profile lasts {} past the common {t}", tr.profile(i).duration()));
+            return Err(format!(
+                "joint {i}: profile lasts {} past the common {t}",
+                tr.profile(i).duration()
+            ));
         }
-        if tr.min_durations()[i] > t * (1.0 + 1e-12) && !(o.synchronization == Synchronization::Paper) {
-            return Err(format!("joint {i}: common duration {t} below its minimum {}", tr.min_durations()[i]));
+        if tr.min_durations()[i] > t * (1.0 + 1e-12)
+            && !(o.synchronization == Synchronization::Paper)
+        {
+            return Err(format!(
+                "joint {i}: common duration {t} below its minimum {}",
+                tr.min_durations()[i]
+            ));
         }
     }
     Ok(())
@@ -131,10 +197,19 @@ fn check<const N: usize>(tr: &Trajectory<N>, pr: &Problem<N>, o: &PlanOptions) -
 #[test]
 fn rest_to_rest_closed_form() {
     let (vmin, vmax, amin, amax) = (-0.7, 2.0, -3.0, 1.25);
-    let limits = JointLimits { min_velocity: vmin, max_velocity: vmax, min_acceleration: amin, max_acceleration: amax };
+    let limits = JointLimits {
+        min_velocity: vmin,
+        max_velocity: vmax,
+        min_acceleration: amin,
+        max_acceleration: amax,
+    };
     let time = |d: f64| {
         // independent of the planner: the textbook bang-(coast)-bang time
-        let (v, up, down) = if d > 0.0 { (vmax, amax, -amin) } else { (-vmin, -amin, amax) };
+        let (v, up, down) = if d > 0.0 {
+            (vmax, amax, -amin)
+        } else {
+            (-vmin, -amin, amax)
+        };
         let d = d.abs();
         let k = 1.0 / up + 1.0 / down;
         let vp = (2.0 * d / k).sqrt();
@@ -147,13 +222,21 @@ fn rest_to_rest_closed_form() {
     for d in [0.05, 0.4, 1.0, 3.0, 10.0, -0.05, -0.1, -0.4, -3.0] {
         let want = time(d);
         let p = min_time_profile_limits(0.5, 0.0, 0.5 + d, 0.0, &limits).unwrap();
-        assert!((p.duration() - want).abs() <= 1e-12 * want, "d {d}: {} vs {want}", p.duration());
+        assert!(
+            (p.duration() - want).abs() <= 1e-12 * want,
+            "d {d}: {} vs {want}",
+            p.duration()
+        );
         for o in all_options() {
             let mut pr = Problem::<1>::rest_to_rest([0.5], [0.5 + d], [vmax], [amax]);
             pr.min_velocity = Some([vmin]);
             pr.min_acceleration = Some([amin]);
             let tr = plan(&pr, &o).unwrap();
-            assert!((tr.duration() - want).abs() <= 1e-12 * want, "d {d} {o:?}: {} vs {want}", tr.duration());
+            assert!(
+                (tr.duration() - want).abs() <= 1e-12 * want,
+                "d {d} {o:?}: {} vs {want}",
+                tr.duration()
+            );
             check(&tr, &pr, &o).unwrap();
         }
     }
@@ -171,21 +254,38 @@ fn rest_to_rest_closed_form() {
 /// Catches a brake that uses max_acceleration for both signs or brakes to −vmax.
 #[test]
 fn brake_uses_the_limit_of_its_sign() {
-    let limits = JointLimits { min_velocity: -0.5, max_velocity: 1.0, min_acceleration: -4.0, max_acceleration: 0.5 };
+    let limits = JointLimits {
+        min_velocity: -0.5,
+        max_velocity: 1.0,
+        min_acceleration: -4.0,
+        max_acceleration: 0.5,
+    };
     let p = min_time_profile_limits(0.0, 3.0, 100.0, 0.0, &limits).unwrap();
     let s = p.segments()[0];
     assert_eq!(s.acceleration, -4.0);
-    assert!((p.segments()[1].start_time - 0.5).abs() < 1e-15, "{:?}", p.segments());
+    assert!(
+        (p.segments()[1].start_time - 0.5).abs() < 1e-15,
+        "{:?}",
+        p.segments()
+    );
     let p = min_time_profile_limits(0.0, -2.5, -100.0, 0.0, &limits).unwrap();
     assert_eq!(p.segments()[0].acceleration, 0.5);
-    assert!((p.segments()[1].start_time - 4.0).abs() < 1e-15, "{:?}", p.segments());
+    assert!(
+        (p.segments()[1].start_time - 4.0).abs() < 1e-15,
+        "{:?}",
+        p.segments()
+    );
     assert!((p.at(4.0).velocity + 0.5).abs() < 1e-12);
     // it then coasts at vmin and stops at a+: d = −100 from the brake's end
     let pb: f64 = -2.5 * 4.0 + 0.5 * 0.5 * 16.0;
     let rest = -100.0 - pb;
     let k = 1.0 / 0.5; // starts at vmin already, stops at a+
     let want = 4.0 + (rest.abs() - 0.5 * 0.25 * k) / 0.5 + 0.5 * k;
-    assert!((p.duration() - want).abs() < 1e-12 * want, "{} vs {want}", p.duration());
+    assert!(
+        (p.duration() - want).abs() < 1e-12 * want,
+        "{} vs {want}",
+        p.duration()
+    );
 }
 
 /// A fixed duration with per-direction limits: a rest-to-rest trapezoid of duration T over d
@@ -193,7 +293,12 @@ fn brake_uses_the_limit_of_its_sign() {
 /// Catches a trapezoid whose plateau solves the symmetric quadratic.
 #[test]
 fn fixed_time_trapezoid_closed_form() {
-    let limits = JointLimits { min_velocity: -5.0, max_velocity: 5.0, min_acceleration: -0.5, max_acceleration: 2.0 };
+    let limits = JointLimits {
+        min_velocity: -5.0,
+        max_velocity: 5.0,
+        min_acceleration: -0.5,
+        max_acceleration: 2.0,
+    };
     let (d, t): (f64, f64) = (1.0, 4.0);
     let k = 1.0 / 2.0 + 1.0 / 0.5;
     let v = (t - (t * t - 2.0 * k * d).sqrt()) / k;
@@ -292,18 +397,38 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
                 let (vmin, vmax, _, _) = lims(pr, i);
                 let d = pr.target_position[i] - pr.position[i];
                 let (v0, vf) = (pr.velocity[i], pr.target_velocity[i]);
-                let dir = if d != 0.0 { d.signum() } else if v0 != 0.0 { -v0.signum() } else if vf != 0.0 { -vf.signum() } else { 1.0 };
+                let dir = if d != 0.0 {
+                    d.signum()
+                } else if v0 != 0.0 {
+                    -v0.signum()
+                } else if vf != 0.0 {
+                    -vf.signum()
+                } else {
+                    1.0
+                };
                 let top = (dir * v0.clamp(vmin, vmax)).max(dir * vf).max(0.0);
                 // after any brake of a start outside the limits (which only slows)
                 let p = tr.profile(i);
                 let skip = usize::from(v0 > vmax || v0 < vmin);
-                let fastest = p.segments().iter().skip(skip).map(|s| dir * s.velocity).fold(dir * p.final_velocity(), f64::max);
-                prop_assert!(fastest <= top + 1e-9 * vmax.max(-vmin), "{o:?} joint {i}: {fastest} above its band's top {top} {pr:?}");
+                let fastest = p
+                    .segments()
+                    .iter()
+                    .skip(skip)
+                    .map(|s| dir * s.velocity)
+                    .fold(dir * p.final_velocity(), f64::max);
+                prop_assert!(
+                    fastest <= top + 1e-9 * vmax.max(-vmin),
+                    "{o:?} joint {i}: {fastest} above its band's top {top} {pr:?}"
+                );
             }
         }
         match o.synchronization {
             Synchronization::Paper => {
-                prop_assert!(tr.extended() || tr.duration() == slow, "paper: {} vs slowest {slow}", tr.duration());
+                prop_assert!(
+                    tr.extended() || tr.duration() == slow,
+                    "paper: {} vs slowest {slow}",
+                    tr.duration()
+                );
             }
             Synchronization::Exact => {
                 prop_assert!(tr.duration() >= slow);
@@ -390,7 +515,9 @@ proptest! {
 #[test]
 fn exact_durations_agree_with_rsruckig() {
     fn run<const N: usize>(count: usize, seed: u64) -> (usize, usize) {
-        use rsruckig::prelude::{DataArrayOrVec, IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory};
+        use rsruckig::prelude::{
+            DataArrayOrVec, IgnoreErrorHandler, InputParameter, Ruckig, Trajectory as RTrajectory,
+        };
         let mut rng = StdRng::seed_from_u64(seed);
         let mut otg = Ruckig::<N, IgnoreErrorHandler>::new(None, 0.001);
         let mut traj = RTrajectory::<N>::new(None);
@@ -399,7 +526,10 @@ fn exact_durations_agree_with_rsruckig() {
         for _ in 0..count {
             let p: Problem<N> = ruckig_problem_per_direction(&mut rng);
             let mut inp = InputParameter::<N>::new(None);
-            let (mut vmin, mut amin) = (DataArrayOrVec::<f64, N>::new(None, 0.0), DataArrayOrVec::<f64, N>::new(None, 0.0));
+            let (mut vmin, mut amin) = (
+                DataArrayOrVec::<f64, N>::new(None, 0.0),
+                DataArrayOrVec::<f64, N>::new(None, 0.0),
+            );
             for i in 0..N {
                 inp.current_position[i] = p.position[i];
                 inp.current_velocity[i] = p.velocity[i];
@@ -415,11 +545,16 @@ fn exact_durations_agree_with_rsruckig() {
             }
             inp.min_velocity = Some(vmin);
             inp.min_acceleration = Some(amin);
-            let t = plan(&p, &o).unwrap_or_else(|e| panic!("{e:?} {p:?}")).duration();
+            let t = plan(&p, &o)
+                .unwrap_or_else(|e| panic!("{e:?} {p:?}"))
+                .duration();
             match otg.calculate(&inp, &mut traj) {
                 Ok(_) => {
                     let d = traj.get_duration();
-                    assert!((d - t).abs() <= 1e-9 * t.max(1e-300), "{t} vs rsruckig {d}: {p:?}");
+                    assert!(
+                        (d - t).abs() <= 1e-9 * t.max(1e-300),
+                        "{t} vs rsruckig {d}: {p:?}"
+                    );
                     agree += 1;
                 }
                 Err(_) => theirs_failed += 1,
@@ -449,22 +584,72 @@ fn one(vmin: f64, amin: f64) -> Problem<2> {
 #[test]
 fn bad_lower_limits_are_refused() {
     let o = PlanOptions::default();
-    for (vmin, amin, quantity) in [(0.0, -1.0, "min_velocity"), (0.5, -1.0, "min_velocity"), (-1.0, 0.0, "min_acceleration"), (-1.0, 2.0, "min_acceleration")] {
+    for (vmin, amin, quantity) in [
+        (0.0, -1.0, "min_velocity"),
+        (0.5, -1.0, "min_velocity"),
+        (-1.0, 0.0, "min_acceleration"),
+        (-1.0, 2.0, "min_acceleration"),
+    ] {
         let e = plan(&one(vmin, amin), &o).unwrap_err();
-        assert_eq!(e, PlanError::NonNegativeLimit { joint: 1, quantity, value: if quantity == "min_velocity" { vmin } else { amin } });
+        assert_eq!(
+            e,
+            PlanError::NonNegativeLimit {
+                joint: 1,
+                quantity,
+                value: if quantity == "min_velocity" {
+                    vmin
+                } else {
+                    amin
+                }
+            }
+        );
         assert_eq!(e.joint(), Some(1));
     }
-    for (vmin, amin, quantity) in [(f64::NAN, -1.0, "min_velocity"), (-1.0, f64::NEG_INFINITY, "min_acceleration"), (-1.0, f64::NAN, "min_acceleration")] {
+    for (vmin, amin, quantity) in [
+        (f64::NAN, -1.0, "min_velocity"),
+        (-1.0, f64::NEG_INFINITY, "min_acceleration"),
+        (-1.0, f64::NAN, "min_acceleration"),
+    ] {
         let e = plan(&one(vmin, amin), &o).unwrap_err();
-        assert!(matches!(e, PlanError::NotFinite { joint: 1, quantity: q, .. } if q == quantity), "{e:?}");
+        assert!(
+            matches!(e, PlanError::NotFinite { joint: 1, quantity: q, .. } if q == quantity),
+            "{e:?}"
+        );
     }
     let e = plan(&one(-1e-200, -1.0), &o).unwrap_err();
-    assert!(matches!(e, PlanError::OutOfScale { joint: 1, quantity: "min_velocity", .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            PlanError::OutOfScale {
+                joint: 1,
+                quantity: "min_velocity",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     let e = plan(&one(-1.0, -1e200), &o).unwrap_err();
-    assert!(matches!(e, PlanError::OutOfScale { joint: 1, quantity: "min_acceleration", .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            PlanError::OutOfScale {
+                joint: 1,
+                quantity: "min_acceleration",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     let mut pr = one(-0.3, -1.0);
     pr.target_velocity = [0.0, -0.5];
-    assert_eq!(plan(&pr, &o).unwrap_err(), PlanError::TargetVelocityOutOfReach { joint: 1, value: -0.5, bound: -0.3 });
+    assert_eq!(
+        plan(&pr, &o).unwrap_err(),
+        PlanError::TargetVelocityOutOfReach {
+            joint: 1,
+            value: -0.5,
+            bound: -0.3
+        }
+    );
     // the run-time entry and the single-joint ones refuse the same
     let mut d = DynProblem::new(2);
     d.max_velocity[..2].copy_from_slice(&[1.0; 2]);
@@ -472,9 +657,28 @@ fn bad_lower_limits_are_refused() {
     let mut mv = [-1.0; armctl::MAX_DOF];
     mv[1] = 0.0;
     d.min_velocity = Some(mv);
-    assert!(matches!(plan_dyn(&d, &o), Err(PlanError::NonNegativeLimit { joint: 1, quantity: "min_velocity", .. })));
-    let l = JointLimits { min_velocity: -1.0, max_velocity: 1.0, min_acceleration: 0.0, max_acceleration: 1.0 };
-    assert!(matches!(min_time_profile_limits(0.0, 0.0, 1.0, 0.0, &l), Err(PlanError::NonNegativeLimit { joint: 0, quantity: "min_acceleration", .. })));
+    assert!(matches!(
+        plan_dyn(&d, &o),
+        Err(PlanError::NonNegativeLimit {
+            joint: 1,
+            quantity: "min_velocity",
+            ..
+        })
+    ));
+    let l = JointLimits {
+        min_velocity: -1.0,
+        max_velocity: 1.0,
+        min_acceleration: 0.0,
+        max_acceleration: 1.0,
+    };
+    assert!(matches!(
+        min_time_profile_limits(0.0, 0.0, 1.0, 0.0, &l),
+        Err(PlanError::NonNegativeLimit {
+            joint: 0,
+            quantity: "min_acceleration",
+            ..
+        })
+    ));
 }
 
 /// Daring counts a fraction of the limit in the direction of motion: a joint moving backward
@@ -486,7 +690,10 @@ fn daring_is_judged_per_direction() {
     pr.min_velocity = Some([-0.5]);
     pr.min_acceleration = Some([-1.0]);
     let tr = plan(&pr, &PlanOptions::default()).unwrap();
-    assert!(tr.daring(), "coasting at vmin = −0.5 is its full backward speed");
+    assert!(
+        tr.daring(),
+        "coasting at vmin = −0.5 is its full backward speed"
+    );
     let mut pr = Problem::<1>::rest_to_rest([0.0], [0.02], [5.0], [1.0]);
     pr.min_velocity = Some([-0.1]);
     pr.min_acceleration = Some([-1.0]);
@@ -514,16 +721,34 @@ fn blocked_interval_closed_form() {
     let o = options(Synchronization::Exact, Shape::Spread, false);
     let tr = plan(&pr, &o).unwrap();
     let (blo, bhi) = tr.blocked_intervals()[0].expect("a blocked interval");
-    assert!((blo - lo).abs() < 1e-12 && (bhi - hi).abs() < 1e-12, "({blo}, {bhi}) vs ({lo}, {hi})");
-    assert!((tr.duration() - hi).abs() < 1e-12, "{} vs {hi}", tr.duration());
+    assert!(
+        (blo - lo).abs() < 1e-12 && (bhi - hi).abs() < 1e-12,
+        "({blo}, {bhi}) vs ({lo}, {hi})"
+    );
+    assert!(
+        (tr.duration() - hi).abs() < 1e-12,
+        "{} vs {hi}",
+        tr.duration()
+    );
     check(&tr, &pr, &o).unwrap();
-    let l = JointLimits { min_velocity: -5.0, max_velocity: 5.0, min_acceleration: -dn, max_acceleration: up };
+    let l = JointLimits {
+        min_velocity: -5.0,
+        max_velocity: 5.0,
+        min_acceleration: -dn,
+        max_acceleration: up,
+    };
     let mid = 0.5 * (lo + hi);
-    assert!(matches!(fixed_time_profile_limits(0.0, v, d, v, &l, mid, Shape::Trapezoid), Err(PlanError::InfeasibleDuration { .. })));
+    assert!(matches!(
+        fixed_time_profile_limits(0.0, v, d, v, &l, mid, Shape::Trapezoid),
+        Err(PlanError::InfeasibleDuration { .. })
+    ));
     for t in [lo, hi, hi + 1.0] {
         let p = fixed_time_profile_limits(0.0, v, d, v, &l, t, Shape::Spread).unwrap();
         let (pos, vel) = integrate(&p, t, 0.0, v, -5.0, 5.0, -dn, up).unwrap();
-        assert!((pos - d).abs() < 1e-12 && (vel - v).abs() < 1e-12, "{t}: {pos} {vel}");
+        assert!(
+            (pos - d).abs() < 1e-12 && (vel - v).abs() < 1e-12,
+            "{t}: {pos} {vel}"
+        );
     }
     // the paper's rule in the blocked interval gives up final velocity instead, where the target
     // can be reached at all: braking at a− from v the joint is at t − t²/2 at best, so from
@@ -544,7 +769,12 @@ fn blocked_interval_closed_form() {
 #[test]
 fn spread_triangle_closed_form() {
     let (up, dn) = (0.5f64, 3.0f64);
-    let l = JointLimits { min_velocity: -4.0, max_velocity: 4.0, min_acceleration: -dn, max_acceleration: up };
+    let l = JointLimits {
+        min_velocity: -4.0,
+        max_velocity: 4.0,
+        min_acceleration: -dn,
+        max_acceleration: up,
+    };
     for d in [0.3f64, -0.3] {
         let t = 4.0;
         // forward: up first at k·a+, down at k·a−; backward: down first at k·a−, up at k·a+
@@ -555,9 +785,18 @@ fn spread_triangle_closed_form() {
         let s = p.segments();
         assert_eq!(s.len(), 2, "{s:?}");
         let rise = t * a2 / (a1 + a2);
-        assert!((s[1].start_time - rise).abs() < 1e-12, "{d}: {s:?} rise {rise}");
-        assert!((s[0].acceleration - d.signum() * k * a1).abs() < 1e-12, "{d}: {s:?}");
-        assert!((s[1].acceleration + d.signum() * k * a2).abs() < 1e-12, "{d}: {s:?}");
+        assert!(
+            (s[1].start_time - rise).abs() < 1e-12,
+            "{d}: {s:?} rise {rise}"
+        );
+        assert!(
+            (s[0].acceleration - d.signum() * k * a1).abs() < 1e-12,
+            "{d}: {s:?}"
+        );
+        assert!(
+            (s[1].acceleration + d.signum() * k * a2).abs() < 1e-12,
+            "{d}: {s:?}"
+        );
         assert!((s[1].velocity - 2.0 * d / t).abs() < 1e-12);
     }
 }
@@ -571,29 +810,53 @@ fn spread_triangle_closed_form() {
 #[test]
 fn relaxation_closed_forms() {
     let (up, dn) = (2.0f64, 0.5f64);
-    let l = JointLimits { min_velocity: -3.0, max_velocity: 3.0, min_acceleration: -dn, max_acceleration: up };
+    let l = JointLimits {
+        min_velocity: -3.0,
+        max_velocity: 3.0,
+        min_acceleration: -dn,
+        max_acceleration: up,
+    };
     // (a) v0 = 0.4: stopping takes 0.8 s over 0.16 rad; d = 0.5, T = 5 s
     let (v0, d, vf, t) = (0.4f64, 0.5f64, 2.0f64, 5.0f64);
     let w = (up * (2.0 * d - v0 * v0 / dn)).sqrt();
     let r = fixed_time_profile_relaxed_limits(0.0, v0, d, vf, &l, t, Shape::Spread).unwrap();
-    assert!(r.relaxed && (r.final_velocity - w).abs() < 1e-12, "{} vs {w}", r.final_velocity);
+    assert!(
+        r.relaxed && (r.final_velocity - w).abs() < 1e-12,
+        "{} vs {w}",
+        r.final_velocity
+    );
     let s = r.profile.segments();
     assert_eq!(s.len(), 3, "{s:?}");
-    assert_eq!((s[0].acceleration, s[1].acceleration, s[2].acceleration), (-dn, 0.0, up));
-    assert!((s[1].start_time - v0 / dn).abs() < 1e-12 && (s[2].start_time - (t - w / up)).abs() < 1e-12, "{s:?}");
+    assert_eq!(
+        (s[0].acceleration, s[1].acceleration, s[2].acceleration),
+        (-dn, 0.0, up)
+    );
+    assert!(
+        (s[1].start_time - v0 / dn).abs() < 1e-12 && (s[2].start_time - (t - w / up)).abs() < 1e-12,
+        "{s:?}"
+    );
     // (b) v0 = 1.5, d = 3, T = 2.5 s: no time to stop (3 s), slows to vc and back up
     let (v0, d, vf, t) = (1.5f64, 3.0f64, 2.9f64, 2.5f64);
     let w_of = |vc: f64| vc + up * (t - (v0 - vc) / dn);
-    let dist = |vc: f64| (v0 * v0 - vc * vc) / (2.0 * dn) + (w_of(vc).powi(2) - vc * vc) / (2.0 * up);
+    let dist =
+        |vc: f64| (v0 * v0 - vc * vc) / (2.0 * dn) + (w_of(vc).powi(2) - vc * vc) / (2.0 * up);
     let (mut lo, mut hi) = (0.0f64, v0);
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
-        if dist(mid) < d { lo = mid } else { hi = mid }
+        if dist(mid) < d {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let (vc, w) = (lo, w_of(lo));
     assert!(vc > 0.0 && vc < v0 && w < vf, "vc {vc} w {w}");
     let r = fixed_time_profile_relaxed_limits(0.0, v0, d, vf, &l, t, Shape::Trapezoid).unwrap();
-    assert!(r.relaxed && (r.final_velocity - w).abs() < 1e-9, "{} vs {w}", r.final_velocity);
+    assert!(
+        r.relaxed && (r.final_velocity - w).abs() < 1e-9,
+        "{} vs {w}",
+        r.final_velocity
+    );
     let s = r.profile.segments();
     assert_eq!(s.len(), 2, "{s:?}");
     assert_eq!((s[0].acceleration, s[1].acceleration), (-dn, up));
@@ -607,14 +870,26 @@ fn relaxation_closed_forms() {
 #[test]
 fn spread_brakes_a_backward_start_at_its_limit() {
     let (up, dn) = (0.8f64, 5.0f64);
-    let l = JointLimits { min_velocity: -2.0, max_velocity: 2.0, min_acceleration: -dn, max_acceleration: up };
+    let l = JointLimits {
+        min_velocity: -2.0,
+        max_velocity: 2.0,
+        min_acceleration: -dn,
+        max_acceleration: up,
+    };
     for (v0, d) in [(-0.5f64, 1.0f64), (0.5, -1.0)] {
         let p = fixed_time_profile_limits(0.0, v0, d, 0.0, &l, 6.0, Shape::Spread).unwrap();
         let s = p.segments();
         // forward move: brake at +a+; backward move (mirror): brake at −a−
-        let (acc, stop) = if d > 0.0 { (up, 0.5 / up) } else { (-dn, 0.5 / dn) };
+        let (acc, stop) = if d > 0.0 {
+            (up, 0.5 / up)
+        } else {
+            (-dn, 0.5 / dn)
+        };
         assert_eq!(s[0].acceleration, acc, "{s:?}");
-        assert!((s[1].start_time - stop).abs() < 1e-12 && s[1].velocity.abs() < 1e-12, "{s:?}");
+        assert!(
+            (s[1].start_time - stop).abs() < 1e-12 && s[1].velocity.abs() < 1e-12,
+            "{s:?}"
+        );
         let (pos, vel) = integrate(&p, 6.0, 0.0, v0, -2.0, 2.0, -dn, up).unwrap();
         assert!((pos - d).abs() < 1e-12 && vel.abs() < 1e-12);
     }

@@ -10,10 +10,10 @@ mod ruckig_distribution;
 
 use armctl::plan::{plan, PlanError, PlanOptions, Problem, Shape, Synchronization};
 use plan_check::{check_trajectory, displacement_range};
-use ruckig_distribution::ruckig_problem;
 use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
+use ruckig_distribution::ruckig_problem;
 
 fn all_options() -> [PlanOptions; 4] {
     let base = PlanOptions {
@@ -95,14 +95,28 @@ fn check_all<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
 /// the final velocity its short distance allows ramps that long, at the end of the common time
 /// (found by the random test: 3 µm to go beside a joint braking for 1.8e9 s).
 fn beyond_time_resolution<const N: usize>(pr: &Problem<N>) -> bool {
-    let Ok(tr) = plan(pr, &PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() }) else {
+    let Ok(tr) = plan(
+        pr,
+        &PlanOptions {
+            synchronization: Synchronization::Exact,
+            reject_illogical: false,
+            ..Default::default()
+        },
+    ) else {
         return true;
     };
     let ramp = (0..N)
         .map(|i| {
-            let (a, d) = (pr.max_acceleration[i], (pr.target_position[i] - pr.position[i]).abs());
+            let (a, d) = (
+                pr.max_acceleration[i],
+                (pr.target_position[i] - pr.position[i]).abs(),
+            );
             let full = pr.max_velocity[i] / a;
-            if d > 0.0 { full.min((2.0 * d / a).sqrt()) } else { full }
+            if d > 0.0 {
+                full.min((2.0 * d / a).sqrt())
+            } else {
+                full
+            }
         })
         .fold(f64::INFINITY, f64::min);
     tr.duration() > ramp * (1u64 << 30) as f64
@@ -130,7 +144,12 @@ fn a_ramp_too_short_for_the_time_scale_is_planned() {
     };
     assert!(beyond_time_resolution(&pr));
     for shape in [Shape::Spread, Shape::Trapezoid] {
-        let o = PlanOptions { synchronization: Synchronization::Paper, shape, reject_illogical: false, ..Default::default() };
+        let o = PlanOptions {
+            synchronization: Synchronization::Paper,
+            shape,
+            reject_illogical: false,
+            ..Default::default()
+        };
         let tr = plan(&pr, &o).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
         check_trajectory(&tr, &pr).unwrap_or_else(|e| panic!("{shape:?}: {e}"));
     }

@@ -9,9 +9,9 @@ mod ruckig_distribution;
 
 use armctl::plan::{plan, PlanOptions, Problem, Synchronization};
 use plan_check::{check_trajectory, least_forward, reachable_in};
-use ruckig_distribution::ruckig_problem;
 use rand::rngs::StdRng;
 use rand::SeedableRng;
+use ruckig_distribution::ruckig_problem;
 
 const N: usize = 6;
 
@@ -146,17 +146,26 @@ fn hundred_thousand_ruckig_problems() {
                     "{k}/{i}: w {w}, least {least} vs {dn}"
                 );
                 let dw = 1e-7 * (u0 + w + a * tf);
-                assert!(least_forward(u0, w + dw, a, tf) > dn, "{k}/{i}: more would do");
+                assert!(
+                    least_forward(u0, w + dw, a, tf) > dn,
+                    "{k}/{i}: more would do"
+                );
                 just_enough += 1;
             } else {
                 // the overshoot is forced: the reachable final velocity nearest the asked one,
                 // whatever its sign (any profile, reversals included)
-                assert!(reachable_in(d, v0, fv[i], vm, a, t, 1e-9), "{k}/{i}: {} not reachable", fv[i]);
+                assert!(
+                    reachable_in(d, v0, fv[i], vm, a, t, 1e-9),
+                    "{k}/{i}: {} not reachable",
+                    fv[i]
+                );
                 let toward = (vf - fv[i]).signum();
                 let nearer = fv[i] + toward * 1e-6 * (vm + a * t);
                 assert!(
-                    (nearer - fv[i]).abs() > (vf - fv[i]).abs() || !reachable_in(d, v0, nearer, vm, a, t, 1e-12),
-                    "{k}/{i}: {nearer} nearer {vf} is reachable, planned {}", fv[i]
+                    (nearer - fv[i]).abs() > (vf - fv[i]).abs()
+                        || !reachable_in(d, v0, nearer, vm, a, t, 1e-12),
+                    "{k}/{i}: {nearer} nearer {vf} is reachable, planned {}",
+                    fv[i]
                 );
                 nearest += 1;
             }
@@ -166,6 +175,10 @@ fn hundred_thousand_ruckig_problems() {
     assert!(blocked_pushed > 50, "{blocked_pushed}");
     assert!(relaxed > 50, "{relaxed}");
     eprintln!("exact lengthened by a blocked interval: {blocked_pushed}; paper relaxed joints: {relaxed}; paper extended: {extended}; relaxed within reach: {just_enough}; forced overshoot, nearest reachable: {nearest}");
-    assert_eq!(just_enough + nearest, relaxed, "every relaxed joint is checked");
+    assert_eq!(
+        just_enough + nearest,
+        relaxed,
+        "every relaxed joint is checked"
+    );
     assert!(just_enough > 50 && nearest > 5);
 }

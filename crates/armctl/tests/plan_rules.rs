@@ -29,12 +29,19 @@ use rand::{RngExt, SeedableRng};
 use ruckig_distribution::ruckig_problem;
 
 fn options() -> [PlanOptions; 4] {
-    let base = PlanOptions { reject_illogical: false, ..Default::default() };
+    let base = PlanOptions {
+        reject_illogical: false,
+        ..Default::default()
+    };
     let mut out = [base; 4];
     let mut k = 0;
     for synchronization in [Synchronization::Paper, Synchronization::Exact] {
         for shape in [Shape::Spread, Shape::Trapezoid] {
-            out[k] = PlanOptions { synchronization, shape, ..base };
+            out[k] = PlanOptions {
+                synchronization,
+                shape,
+                ..base
+            };
             k += 1;
         }
     }
@@ -48,7 +55,11 @@ fn braked(p0: f64, v0: f64, vm: f64, a: f64) -> (f64, f64, f64) {
         return (p0, v0, 0.0);
     }
     let dt = (v0.abs() - vm) / a;
-    (p0 + v0 * dt - 0.5 * v0.signum() * a * dt * dt, v0.signum() * vm, dt)
+    (
+        p0 + v0 * dt - 0.5 * v0.signum() * a * dt * dt,
+        v0.signum() * vm,
+        dt,
+    )
 }
 
 /// The direction of travel (±1): of the displacement; for none, against the start velocity,
@@ -71,7 +82,16 @@ fn travel(d: f64, v0: f64, w: f64) -> f64 {
 /// stop) exists in `t`, by the stop from v0 and the run-up to w (the overshoot the end
 /// velocities force). With `margin`, a forward plan counts only if it exists with that much
 /// room in distance (relative); with `margin` < 0, also if it is that close to existing.
-fn forced_interval(p0: f64, v0: f64, pf: f64, w: f64, vm: f64, a: f64, t: f64, margin: f64) -> (f64, f64) {
+fn forced_interval(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    w: f64,
+    vm: f64,
+    a: f64,
+    t: f64,
+    margin: f64,
+) -> (f64, f64) {
     let q_stop = p0 + v0 * v0.abs() / (2.0 * a);
     let q_start = pf - w * w.abs() / (2.0 * a);
     let (pb, vb, tb) = braked(p0, v0, vm, a);
@@ -106,8 +126,13 @@ fn excursion_and_limits<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseE
         let w = tr.final_velocity();
         let mut limited = *pr;
         for i in 0..N {
-            let (p0, v0, pf, vm, a) =
-                (pr.position[i], pr.velocity[i], pr.target_position[i], pr.max_velocity[i], pr.max_acceleration[i]);
+            let (p0, v0, pf, vm, a) = (
+                pr.position[i],
+                pr.velocity[i],
+                pr.target_position[i],
+                pr.max_velocity[i],
+                pr.max_acceleration[i],
+            );
             // allowed: where a forward plan only barely exists, the wider interval
             let (lo, hi) = forced_interval(p0, v0, pf, w[i], vm, a, t, 1e-7);
             let scale = p0.abs().max(pf.abs()).max(lo.abs()).max(hi.abs()) + vm * 1e-3;
@@ -126,7 +151,13 @@ fn excursion_and_limits<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseE
         // limits that hold exactly what is forced refuse nothing that planned without them
         match plan(&limited, &o) {
             Ok(tl) => prop_assert_eq!(tl.duration(), t),
-            Err(e) => prop_assert!(false, "{:?}: refused within the forced interval: {:?} {:?}", o, e, limited),
+            Err(e) => prop_assert!(
+                false,
+                "{:?}: refused within the forced interval: {:?} {:?}",
+                o,
+                e,
+                limited
+            ),
         }
     }
     Ok(())
@@ -144,12 +175,22 @@ fn exact_spread_does_not_reverse_a_forward_joint() {
     p.target_velocity[0] = 1.0;
     for shape in [Shape::Spread, Shape::Trapezoid] {
         for synchronization in [Synchronization::Exact, Synchronization::Paper] {
-            let o = PlanOptions { synchronization, shape, ..Default::default() };
+            let o = PlanOptions {
+                synchronization,
+                shape,
+                ..Default::default()
+            };
             let tr = plan(&p, &o).unwrap();
             assert!((tr.duration() - 20.0).abs() < 1e-12, "{}", tr.duration());
             let (lo, hi) = tr.position_extrema()[0];
             assert!(lo >= -1e-12 && hi <= 2.0 + 1e-12, "{o:?}: [{lo}, {hi}]");
-            assert!(tr.profile(0).segments().iter().all(|s| s.velocity >= -1e-12), "{o:?}");
+            assert!(
+                tr.profile(0)
+                    .segments()
+                    .iter()
+                    .all(|s| s.velocity >= -1e-12),
+                "{o:?}"
+            );
             let mut bounded = p;
             bounded.min_position[0] = 0.0;
             bounded.max_position[0] = 2.0;
@@ -188,11 +229,17 @@ fn continuous_at(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64) -> Result<()
         (d * (1.0 - e), v0 * (1.0 + e), vf * (1.0 + e)),
     ];
     for shape in [Shape::Spread, Shape::Trapezoid] {
-        let exact = |d: f64, v0: f64, vf: f64| fixed_time_profile(0.0, v0, d, vf, vm, a, t, shape).ok();
+        let exact =
+            |d: f64, v0: f64, vf: f64| fixed_time_profile(0.0, v0, d, vf, vm, a, t, shape).ok();
         let relaxed = |d: f64, v0: f64, vf: f64| {
-            fixed_time_profile_relaxed(0.0, v0, d, vf, vm, a, t, shape).ok().map(|o| o.profile)
+            fixed_time_profile_relaxed(0.0, v0, d, vf, vm, a, t, shape)
+                .ok()
+                .map(|o| o.profile)
         };
-        for (name, f) in [("exact", &exact as &dyn Fn(f64, f64, f64) -> Option<Profile>), ("relaxed", &relaxed)] {
+        for (name, f) in [
+            ("exact", &exact as &dyn Fn(f64, f64, f64) -> Option<Profile>),
+            ("relaxed", &relaxed),
+        ] {
             let Some(base) = f(d, v0, vf) else { continue };
             let vb = velocities(&base, t);
             for &(d2, v02, vf2) in &perturbed {
@@ -202,7 +249,20 @@ fn continuous_at(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64) -> Result<()
                     prop_assert!(
                         (vb[k] - vp[k]).abs() <= 1e-6 * vm,
                         "{} {:?}: d {} v0 {} vf {} vm {} a {} t {}: at {}/64 {} vs {} ({}, {}, {})",
-                        name, shape, d, v0, vf, vm, a, t, k, vb[k], vp[k], d2, v02, vf2
+                        name,
+                        shape,
+                        d,
+                        v0,
+                        vf,
+                        vm,
+                        a,
+                        t,
+                        k,
+                        vb[k],
+                        vp[k],
+                        d2,
+                        v02,
+                        vf2
                     );
                 }
             }
@@ -217,10 +277,19 @@ fn continuous_at(d: f64, v0: f64, vf: f64, vm: f64, a: f64, t: f64) -> Result<()
 fn joint_at_a_duration(seed: u64) -> (f64, f64, f64, f64, f64, f64) {
     let mut rng = StdRng::seed_from_u64(seed);
     let p: Problem<1> = ruckig_problem(&mut rng);
-    let (v0, vf, vm, a) = (p.velocity[0], p.target_velocity[0], p.max_velocity[0], p.max_acceleration[0]);
+    let (v0, vf, vm, a) = (
+        p.velocity[0],
+        p.target_velocity[0],
+        p.max_velocity[0],
+        p.max_acceleration[0],
+    );
     let mut d = p.target_position[0] - p.position[0];
     let t_min = min_time_profile(0.0, v0, d, vf, vm, a).map_or(1.0, |p| p.duration());
-    let mut t = if t_min > 0.0 { t_min * rng.random_range(1.0..4.0) } else { 10.0 };
+    let mut t = if t_min > 0.0 {
+        t_min * rng.random_range(1.0..4.0)
+    } else {
+        10.0
+    };
     match rng.random_range(0..4) {
         0 => {}
         k => {
@@ -261,25 +330,62 @@ fn band_and_fastest(p: &Profile, pr: (f64, f64, f64, f64, f64, f64)) -> (f64, f6
 fn overspeed_rule<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> {
     for base in options() {
         let Ok(free) = plan(pr, &base) else { continue };
-        let o = PlanOptions { forbid_overspeed: true, ..base };
+        let o = PlanOptions {
+            forbid_overspeed: true,
+            ..base
+        };
         let tr = match plan(pr, &o) {
             Ok(tr) => tr,
-            Err(e) => return Err(TestCaseError::fail(format!("{o:?}: the option refused {e:?} {pr:?}"))),
+            Err(e) => {
+                return Err(TestCaseError::fail(format!(
+                    "{o:?}: the option refused {e:?} {pr:?}"
+                )))
+            }
         };
-        prop_assert_eq!(tr.duration(), free.duration(), "the option changed the duration {:?}", pr);
-        prop_assert!(free.overspeed_joints().iter().all(|&f| !f), "flags with the option off");
+        prop_assert_eq!(
+            tr.duration(),
+            free.duration(),
+            "the option changed the duration {:?}",
+            pr
+        );
+        prop_assert!(
+            free.overspeed_joints().iter().all(|&f| !f),
+            "flags with the option off"
+        );
         check_trajectory(&tr, pr).map_err(|e| TestCaseError::fail(format!("{o:?}: {e} {pr:?}")))?;
         let t = tr.duration();
         for i in 0..N {
-            let j = (pr.position[i], pr.velocity[i], pr.target_position[i], pr.target_velocity[i], pr.max_velocity[i], pr.max_acceleration[i]);
+            let j = (
+                pr.position[i],
+                pr.velocity[i],
+                pr.target_position[i],
+                pr.target_velocity[i],
+                pr.max_velocity[i],
+                pr.max_acceleration[i],
+            );
             let (p0, v0, pf, _, vm, a) = j;
             let (dir, top, fastest) = band_and_fastest(tr.profile(i), j);
             let tol = 1e-9 * vm;
             if !tr.overspeed_joints()[i] {
-                prop_assert!(fastest <= top + tol, "{:?}: joint {} at {} above its band {} unflagged {:?}", o, i, fastest, top, pr);
+                prop_assert!(
+                    fastest <= top + tol,
+                    "{:?}: joint {} at {} above its band {} unflagged {:?}",
+                    o,
+                    i,
+                    fastest,
+                    top,
+                    pr
+                );
                 continue;
             }
-            prop_assert!(fastest > top, "{:?}: joint {} flagged at {} within its band {}", o, i, fastest, top);
+            prop_assert!(
+                fastest > top,
+                "{:?}: joint {} flagged at {} within its band {}",
+                o,
+                i,
+                fastest,
+                top
+            );
             // flagged: no forward plan within the band covers the distance in the time, and the
             // joint goes no faster than the least speed that does (the lowest plateau)
             let (pb, vb, tb) = braked(p0, v0, vm, a);
@@ -293,7 +399,15 @@ fn overspeed_rule<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> 
             let uw = dir * w;
             let reach = |cap: f64| most_forward(u0, uw, cap, a, tf).unwrap_or(f64::NEG_INFINITY);
             let room = 1e-9 * (dn.abs() + vm * tf);
-            prop_assert!(reach(top) < dn + room, "{:?}: joint {} flagged but the band reaches {} of {} {:?}", o, i, reach(top), dn, pr);
+            prop_assert!(
+                reach(top) < dn + room,
+                "{:?}: joint {} flagged but the band reaches {} of {} {:?}",
+                o,
+                i,
+                reach(top),
+                dn,
+                pr
+            );
             let (mut lo, mut hi) = (top, vm);
             for _ in 0..100 {
                 let mid = 0.5 * (lo + hi);
@@ -303,7 +417,15 @@ fn overspeed_rule<const N: usize>(pr: &Problem<N>) -> Result<(), TestCaseError> 
                     lo = mid;
                 }
             }
-            prop_assert!(fastest <= hi + 1e-7 * vm, "{:?}: joint {} at {}, faster than the {} its distance needs {:?}", o, i, fastest, hi, pr);
+            prop_assert!(
+                fastest <= hi + 1e-7 * vm,
+                "{:?}: joint {} at {}, faster than the {} its distance needs {:?}",
+                o,
+                i,
+                fastest,
+                hi,
+                pr
+            );
         }
     }
     Ok(())
@@ -320,19 +442,37 @@ fn forbid_overspeed_keeps_the_band_where_the_distance_allows() {
     let mut p = Problem::<2>::rest_to_rest([0.0; 2], [1.2, 2.0], [3.0, 2.0], [2.0, 2.0]);
     p.velocity[0] = 1.0;
     p.target_velocity[0] = 0.5;
-    let peak = |p: &Profile| p.segments().iter().map(|s| s.velocity).fold(p.final_velocity(), f64::max);
+    let peak = |p: &Profile| {
+        p.segments()
+            .iter()
+            .map(|s| s.velocity)
+            .fold(p.final_velocity(), f64::max)
+    };
     for shape in [Shape::Spread, Shape::Trapezoid] {
-        let o = PlanOptions { forbid_overspeed: true, shape, ..Default::default() };
+        let o = PlanOptions {
+            forbid_overspeed: true,
+            shape,
+            ..Default::default()
+        };
         let tr = plan(&p, &o).unwrap();
         assert!((tr.duration() - 2.0).abs() < 1e-12, "{}", tr.duration());
         assert_eq!(tr.overspeed_joints(), [false, true], "{shape:?}");
-        assert!(peak(tr.profile(0)) <= 1.0 + 1e-12, "{shape:?}: {}", peak(tr.profile(0)));
+        assert!(
+            peak(tr.profile(0)) <= 1.0 + 1e-12,
+            "{shape:?}: {}",
+            peak(tr.profile(0))
+        );
         let mut far = p;
         far.target_position[0] = 2.5;
         let tr = plan(&far, &o).unwrap();
         assert_eq!(tr.overspeed_joints(), [true, true], "{shape:?}");
         // the lowest plateau u: (u² − 1)/4 + (u² − 0.25)/4 + u·(2 − (u − 1)/2 − (u − 0.5)/2) = 2.5
-        let f = |u: f64| (u * u - 1.0) / 4.0 + (u * u - 0.25) / 4.0 + u * (2.0 - (u - 1.0) / 2.0 - (u - 0.5) / 2.0) - 2.5;
+        let f = |u: f64| {
+            (u * u - 1.0) / 4.0
+                + (u * u - 0.25) / 4.0
+                + u * (2.0 - (u - 1.0) / 2.0 - (u - 0.5) / 2.0)
+                - 2.5
+        };
         let (mut lo, mut hi) = (1.0, 3.0);
         for _ in 0..100 {
             let m = 0.5 * (lo + hi);
@@ -342,11 +482,30 @@ fn forbid_overspeed_keeps_the_band_where_the_distance_allows() {
                 lo = m
             }
         }
-        assert!((peak(tr.profile(0)) - lo).abs() < 1e-9, "{shape:?}: {} vs {lo}", peak(tr.profile(0)));
-        let free = plan(&far, &PlanOptions { shape, ..Default::default() }).unwrap();
-        assert_eq!(free.overspeed_joints(), [false, false], "no flags with the option off");
+        assert!(
+            (peak(tr.profile(0)) - lo).abs() < 1e-9,
+            "{shape:?}: {} vs {lo}",
+            peak(tr.profile(0))
+        );
+        let free = plan(
+            &far,
+            &PlanOptions {
+                shape,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            free.overspeed_joints(),
+            [false, false],
+            "no flags with the option off"
+        );
         if shape == Shape::Spread {
-            assert!(peak(free.profile(0)) > lo + 0.2, "{}", peak(free.profile(0)));
+            assert!(
+                peak(free.profile(0)) > lo + 0.2,
+                "{}",
+                peak(free.profile(0))
+            );
         }
     }
 }
@@ -424,14 +583,36 @@ proptest! {
 fn daring_fraction_is_validated() {
     let p = Problem::<1>::rest_to_rest([0.0], [1.0], [1.0], [1.0]);
     for bad in [f64::NAN, -0.5, 0.0, f64::INFINITY] {
-        let o = PlanOptions { daring_fraction: bad, ..Default::default() };
+        let o = PlanOptions {
+            daring_fraction: bad,
+            ..Default::default()
+        };
         let e = plan(&p, &o).unwrap_err();
-        assert!(matches!(e, PlanError::InvalidOption { name: "daring_fraction", .. }), "{bad}: {e:?}");
+        assert!(
+            matches!(
+                e,
+                PlanError::InvalidOption {
+                    name: "daring_fraction",
+                    ..
+                }
+            ),
+            "{bad}: {e:?}"
+        );
         assert_eq!(e.joint(), None);
-        let d = DynProblem { max_velocity: [1.0; 12], max_acceleration: [1.0; 12], ..DynProblem::new(1) };
-        assert!(matches!(plan_dyn(&d, &o), Err(PlanError::InvalidOption { .. })));
+        let d = DynProblem {
+            max_velocity: [1.0; 12],
+            max_acceleration: [1.0; 12],
+            ..DynProblem::new(1)
+        };
+        assert!(matches!(
+            plan_dyn(&d, &o),
+            Err(PlanError::InvalidOption { .. })
+        ));
     }
-    let o = PlanOptions { daring_fraction: 2.0, ..Default::default() };
+    let o = PlanOptions {
+        daring_fraction: 2.0,
+        ..Default::default()
+    };
     assert!(plan(&p, &o).is_ok());
 }
 
@@ -442,13 +623,25 @@ fn sampling_at_infinity_and_nan() {
     p.target_velocity[1] = 0.5;
     let tr = plan(&p, &PlanOptions::default()).unwrap();
     let s = tr.at(f64::INFINITY);
-    assert_eq!((s[0].position, s[0].velocity, s[0].acceleration), (1.0, 0.0, 0.0));
+    assert_eq!(
+        (s[0].position, s[0].velocity, s[0].acceleration),
+        (1.0, 0.0, 0.0)
+    );
     assert_eq!((s[1].position, s[1].velocity), (f64::INFINITY, 0.5));
     let s = tr.at(f64::NEG_INFINITY);
     assert_eq!((s[1].position, s[1].velocity), (0.0, 0.0));
     let s = tr.at(f64::NAN);
-    assert!(s.iter().all(|j| j.position == 0.0 && j.velocity == 0.0), "{s:?}");
-    assert!(matches!(tr.try_at(f64::NAN), Err(PlanError::NotFinite { quantity: "time", .. })));
+    assert!(
+        s.iter().all(|j| j.position == 0.0 && j.velocity == 0.0),
+        "{s:?}"
+    );
+    assert!(matches!(
+        tr.try_at(f64::NAN),
+        Err(PlanError::NotFinite {
+            quantity: "time",
+            ..
+        })
+    ));
     assert_eq!(tr.try_at(0.3).unwrap(), tr.at(0.3));
     assert!(tr.profile(0).try_at(f64::NAN).is_err());
 }

@@ -6,8 +6,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
-    plan_dyn, plan_waypoints, DynProblem, PlanError, PlanErrorKind, PlanOptions, Synchronization, Waypoint,
-    WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_WAYPOINTS,
+    plan_dyn, plan_waypoints, DynProblem, PlanError, PlanErrorKind, PlanOptions, Synchronization,
+    Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_WAYPOINTS,
 };
 use armctl::MAX_DOF;
 use proptest::prelude::*;
@@ -23,7 +23,14 @@ fn problem(dof: usize, start: &[f64], target: &[f64], vmax: &[f64], amax: &[f64]
 
 fn plan(p: &DynProblem, wps: &[Waypoint]) -> Result<WaypointTrajectory, PlanError> {
     let mut out = WaypointTrajectory::default();
-    plan_waypoints(&WaypointProblem { problem: *p, waypoints: wps }, &WaypointOptions::default(), &mut out)?;
+    plan_waypoints(
+        &WaypointProblem {
+            problem: *p,
+            waypoints: wps,
+        },
+        &WaypointOptions::default(),
+        &mut out,
+    )?;
     Ok(out)
 }
 
@@ -36,7 +43,11 @@ fn section_time(p: &DynProblem, from: &[f64], v_in: &[f64], to: &[f64], v_out: &
     s.velocity[..n].copy_from_slice(&v_in[..n]);
     s.target_position[..n].copy_from_slice(&to[..n]);
     s.target_velocity[..n].copy_from_slice(&v_out[..n]);
-    let o = PlanOptions { synchronization: Synchronization::Exact, reject_illogical: false, ..Default::default() };
+    let o = PlanOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        ..Default::default()
+    };
     plan_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration())
 }
 
@@ -50,7 +61,9 @@ fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
     }
     pts.push(p.target_position);
     vs.push(p.target_velocity);
-    (0..pts.len() - 1).map(|k| section_time(p, &pts[k], &vs[k], &pts[k + 1], &vs[k + 1])).sum()
+    (0..pts.len() - 1)
+        .map(|k| section_time(p, &pts[k], &vs[k], &pts[k + 1], &vs[k + 1]))
+        .sum()
 }
 
 fn lower(p: &DynProblem, j: usize) -> (f64, f64) {
@@ -94,40 +107,71 @@ fn check(p: &DynProblem, wps: &[Waypoint], tr: &WaypointTrajectory) -> Result<()
         let (before, after) = (tr.at(tb - eps), tr.at(tb + eps));
         let vel = tr.waypoint_velocity(w).unwrap();
         for j in 0..n {
-            let (vmax, amax) = (p.max_velocity[j].max(-lower(p, j).0), p.max_acceleration[j].max(-lower(p, j).1));
+            let (vmax, amax) = (
+                p.max_velocity[j].max(-lower(p, j).0),
+                p.max_acceleration[j].max(-lower(p, j).1),
+            );
             if (at[j].position - wp.position[j]).abs() > scale(wp.position[j]) {
-                return Err(format!("waypoint {w} joint {j}: at {} not {}", at[j].position, wp.position[j]));
+                return Err(format!(
+                    "waypoint {w} joint {j}: at {} not {}",
+                    at[j].position, wp.position[j]
+                ));
             }
             if (at[j].velocity - vel[j]).abs() > scale(vel[j]) {
-                return Err(format!("waypoint {w} joint {j}: velocity {} not the chosen {}", at[j].velocity, vel[j]));
+                return Err(format!(
+                    "waypoint {w} joint {j}: velocity {} not the chosen {}",
+                    at[j].velocity, vel[j]
+                ));
             }
             let prev = tr.sections()[w].profile(j).unwrap();
-            if (prev.final_velocity() - vel[j]).abs() > scale(vel[j]) || (prev.final_position() - wp.position[j]).abs() > scale(wp.position[j]) {
-                return Err(format!("waypoint {w} joint {j}: the section before ends elsewhere"));
+            if (prev.final_velocity() - vel[j]).abs() > scale(vel[j])
+                || (prev.final_position() - wp.position[j]).abs() > scale(wp.position[j])
+            {
+                return Err(format!(
+                    "waypoint {w} joint {j}: the section before ends elsewhere"
+                ));
             }
             if let Some(fixed) = wp.velocity {
                 if (vel[j] - fixed[j]).abs() > scale(fixed[j]) {
-                    return Err(format!("waypoint {w} joint {j}: fixed velocity {} not kept ({})", fixed[j], vel[j]));
+                    return Err(format!(
+                        "waypoint {w} joint {j}: fixed velocity {} not kept ({})",
+                        fixed[j], vel[j]
+                    ));
                 }
             }
-            if (before[j].position - after[j].position).abs() > 2.0 * eps * vmax * 1.01 + scale(at[j].position) {
-                return Err(format!("waypoint {w} joint {j}: position jumps {} -> {}", before[j].position, after[j].position));
+            if (before[j].position - after[j].position).abs()
+                > 2.0 * eps * vmax * 1.01 + scale(at[j].position)
+            {
+                return Err(format!(
+                    "waypoint {w} joint {j}: position jumps {} -> {}",
+                    before[j].position, after[j].position
+                ));
             }
-            if (before[j].velocity - after[j].velocity).abs() > 2.0 * eps * amax * 1.01 + scale(vel[j]) {
-                return Err(format!("waypoint {w} joint {j}: velocity jumps {} -> {}", before[j].velocity, after[j].velocity));
+            if (before[j].velocity - after[j].velocity).abs()
+                > 2.0 * eps * amax * 1.01 + scale(vel[j])
+            {
+                return Err(format!(
+                    "waypoint {w} joint {j}: velocity jumps {} -> {}",
+                    before[j].velocity, after[j].velocity
+                ));
             }
         }
     }
     // start and final state
     let (s0, sf) = (tr.at(0.0), tr.at(total));
     for j in 0..n {
-        if (s0[j].position - p.position[j]).abs() > scale(p.position[j]) || (s0[j].velocity - p.velocity[j]).abs() > scale(p.velocity[j]) {
+        if (s0[j].position - p.position[j]).abs() > scale(p.position[j])
+            || (s0[j].velocity - p.velocity[j]).abs() > scale(p.velocity[j])
+        {
             return Err(format!("joint {j}: start state {:?}", s0[j]));
         }
         if (sf[j].position - p.target_position[j]).abs() > scale(p.target_position[j])
             || (sf[j].velocity - p.target_velocity[j]).abs() > scale(p.target_velocity[j])
         {
-            return Err(format!("joint {j}: final state {:?} not ({}, {})", sf[j], p.target_position[j], p.target_velocity[j]));
+            return Err(format!(
+                "joint {j}: final state {:?} not ({}, {})",
+                sf[j], p.target_position[j], p.target_velocity[j]
+            ));
         }
     }
     // limits and integration, densely sampled over the whole movement
@@ -135,21 +179,36 @@ fn check(p: &DynProblem, wps: &[Waypoint], tr: &WaypointTrajectory) -> Result<()
     let dt = total / steps as f64;
     let mut prev = tr.at(0.0);
     let mut integ: Vec<f64> = (0..n).map(|j| prev[j].position).collect();
-    let over_start: Vec<bool> = (0..n).map(|j| p.velocity[j] > p.max_velocity[j] || p.velocity[j] < lower(p, j).0).collect();
+    let over_start: Vec<bool> = (0..n)
+        .map(|j| p.velocity[j] > p.max_velocity[j] || p.velocity[j] < lower(p, j).0)
+        .collect();
     for i in 1..=steps {
         let t = dt * i as f64;
         let s = tr.at(t);
         for j in 0..n {
             let (vlo, alo) = lower(p, j);
             let (v, a) = (s[j].velocity, s[j].acceleration);
-            if !over_start[j] && (v > p.max_velocity[j] * (1.0 + 1e-9) + 1e-12 || v < vlo * (1.0 + 1e-9) - 1e-12) {
-                return Err(format!("joint {j}: velocity {v} at {t} outside [{vlo}, {}]", p.max_velocity[j]));
+            if !over_start[j]
+                && (v > p.max_velocity[j] * (1.0 + 1e-9) + 1e-12 || v < vlo * (1.0 + 1e-9) - 1e-12)
+            {
+                return Err(format!(
+                    "joint {j}: velocity {v} at {t} outside [{vlo}, {}]",
+                    p.max_velocity[j]
+                ));
             }
             if a > p.max_acceleration[j] * (1.0 + 1e-9) || a < alo * (1.0 + 1e-9) {
-                return Err(format!("joint {j}: acceleration {a} at {t} outside [{alo}, {}]", p.max_acceleration[j]));
+                return Err(format!(
+                    "joint {j}: acceleration {a} at {t} outside [{alo}, {}]",
+                    p.max_acceleration[j]
+                ));
             }
-            if !(s[j].position >= p.min_position[j] - 1e-9 && s[j].position <= p.max_position[j] + 1e-9) {
-                return Err(format!("joint {j}: position {} at {t} out of bounds", s[j].position));
+            if !(s[j].position >= p.min_position[j] - 1e-9
+                && s[j].position <= p.max_position[j] + 1e-9)
+            {
+                return Err(format!(
+                    "joint {j}: position {} at {t} out of bounds",
+                    s[j].position
+                ));
             }
             integ[j] += 0.5 * (prev[j].velocity + v) * dt;
         }
@@ -160,7 +219,10 @@ fn check(p: &DynProblem, wps: &[Waypoint], tr: &WaypointTrajectory) -> Result<()
         let amax = p.max_acceleration[j].max(-lower(p, j).1);
         let tol = amax * dt * total + 1e-7 * (1.0 + prev[j].position.abs());
         if (integ[j] - prev[j].position).abs() > tol {
-            return Err(format!("joint {j}: integrated velocity ends at {} but the position at {}", integ[j], prev[j].position));
+            return Err(format!(
+                "joint {j}: integrated velocity ends at {} but the position at {}",
+                integ[j], prev[j].position
+            ));
         }
     }
     Ok(())
@@ -177,7 +239,11 @@ fn straight_line_through_the_midpoint_is_one_triangle() {
         let wps = [Waypoint::new(&[d / 2.0])];
         let tr = plan(&p, &wps).unwrap();
         let want = 2.0 * (d / a).sqrt();
-        assert!((tr.duration() - want).abs() < 1e-9 * want, "d {d} a {a}: {} not {want}", tr.duration());
+        assert!(
+            (tr.duration() - want).abs() < 1e-9 * want,
+            "d {d} a {a}: {} not {want}",
+            tr.duration()
+        );
         let v = tr.waypoint_velocity(0).unwrap()[0];
         assert!((v - (a * d).sqrt()).abs() < 1e-6, "pass-through {v}");
         check(&p, &wps, &tr).unwrap();
@@ -186,11 +252,19 @@ fn straight_line_through_the_midpoint_is_one_triangle() {
     // and takes 2·√(4/1) = 4 s; the braking-speed guess gives √2 at the middle, so only the
     // search finds it
     let p = problem(1, &[0.0], &[4.0], &[100.0], &[1.0]);
-    let wps = [Waypoint::new(&[1.0]), Waypoint::new(&[2.0]), Waypoint::new(&[3.0])];
+    let wps = [
+        Waypoint::new(&[1.0]),
+        Waypoint::new(&[2.0]),
+        Waypoint::new(&[3.0]),
+    ];
     let tr = plan(&p, &wps).unwrap();
     assert!((tr.duration() - 4.0).abs() < 1e-6, "{}", tr.duration());
     for (w, want) in [2f64.sqrt(), 2.0, 2f64.sqrt()].into_iter().enumerate() {
-        assert!((tr.waypoint_velocity(w).unwrap()[0] - want).abs() < 1e-3, "waypoint {w}: {:?}", tr.waypoint_velocity(w));
+        assert!(
+            (tr.waypoint_velocity(w).unwrap()[0] - want).abs() < 1e-3,
+            "waypoint {w}: {:?}",
+            tr.waypoint_velocity(w)
+        );
     }
     check(&p, &wps, &tr).unwrap();
 }
@@ -202,16 +276,46 @@ fn straight_line_through_the_midpoint_is_one_triangle() {
 #[test]
 fn never_slower_than_a_grid_search() {
     let cases: Vec<(DynProblem, Vec<Waypoint>)> = vec![
-        (problem(1, &[0.0], &[1.0], &[1.5], &[2.0]), vec![Waypoint::new(&[1.6])]),
-        (problem(1, &[-1.0], &[2.0], &[0.8], &[1.0]), vec![Waypoint::new(&[0.2])]),
-        (problem(1, &[0.0], &[0.0], &[2.0], &[3.0]), vec![Waypoint::new(&[1.0]), Waypoint::new(&[-0.5])]),
-        (problem(1, &[0.0], &[3.0], &[1.0], &[0.5]), vec![Waypoint::new(&[1.0]), Waypoint::new(&[2.5])]),
-        (problem(2, &[0.0, 0.0], &[2.0, -1.0], &[1.0, 2.0], &[1.0, 3.0]), vec![Waypoint::new(&[1.0, 0.5])]),
-        (problem(2, &[0.0, 1.0], &[1.0, 1.0], &[2.0, 0.7], &[4.0, 1.0]), vec![Waypoint::new(&[0.3, 1.8])]),
-        (problem(2, &[0.0, 0.0], &[3.0, 1.0], &[1.5, 1.0], &[2.0, 0.8]), vec![Waypoint::new(&[1.0, 0.5]), Waypoint::new(&[2.0, 0.2])]),
-        (problem(2, &[0.0, 0.0], &[4.0, 1.0], &[2.0, 3.0], &[1.0, 2.0]), vec![Waypoint::new(&[2.0, 0.6])]),
-        (problem(1, &[0.0], &[6.0], &[1.2], &[1.0]), vec![Waypoint::new(&[2.0]), Waypoint::new(&[4.5])]),
-        (problem(1, &[0.0], &[2.0], &[5.0], &[1.0]), vec![Waypoint::new(&[0.4]), Waypoint::new(&[1.1])]),
+        (
+            problem(1, &[0.0], &[1.0], &[1.5], &[2.0]),
+            vec![Waypoint::new(&[1.6])],
+        ),
+        (
+            problem(1, &[-1.0], &[2.0], &[0.8], &[1.0]),
+            vec![Waypoint::new(&[0.2])],
+        ),
+        (
+            problem(1, &[0.0], &[0.0], &[2.0], &[3.0]),
+            vec![Waypoint::new(&[1.0]), Waypoint::new(&[-0.5])],
+        ),
+        (
+            problem(1, &[0.0], &[3.0], &[1.0], &[0.5]),
+            vec![Waypoint::new(&[1.0]), Waypoint::new(&[2.5])],
+        ),
+        (
+            problem(2, &[0.0, 0.0], &[2.0, -1.0], &[1.0, 2.0], &[1.0, 3.0]),
+            vec![Waypoint::new(&[1.0, 0.5])],
+        ),
+        (
+            problem(2, &[0.0, 1.0], &[1.0, 1.0], &[2.0, 0.7], &[4.0, 1.0]),
+            vec![Waypoint::new(&[0.3, 1.8])],
+        ),
+        (
+            problem(2, &[0.0, 0.0], &[3.0, 1.0], &[1.5, 1.0], &[2.0, 0.8]),
+            vec![Waypoint::new(&[1.0, 0.5]), Waypoint::new(&[2.0, 0.2])],
+        ),
+        (
+            problem(2, &[0.0, 0.0], &[4.0, 1.0], &[2.0, 3.0], &[1.0, 2.0]),
+            vec![Waypoint::new(&[2.0, 0.6])],
+        ),
+        (
+            problem(1, &[0.0], &[6.0], &[1.2], &[1.0]),
+            vec![Waypoint::new(&[2.0]), Waypoint::new(&[4.5])],
+        ),
+        (
+            problem(1, &[0.0], &[2.0], &[5.0], &[1.0]),
+            vec![Waypoint::new(&[0.4]), Waypoint::new(&[1.1])],
+        ),
     ];
     for (mut p, wps) in cases {
         p.velocity[0] = 0.3;
@@ -258,10 +362,24 @@ fn never_slower_than_a_grid_search() {
             })
             .collect();
         let again = chain_time(&p, &wps, &vel);
-        assert!((again - tr.duration()).abs() < 1e-9 * (1.0 + again), "{again} vs {}", tr.duration());
+        assert!(
+            (again - tr.duration()).abs() < 1e-9 * (1.0 + again),
+            "{again} vs {}",
+            tr.duration()
+        );
         let stop = chain_time(&p, &wps, &vec![[0.0; MAX_DOF]; wps.len()]);
-        eprintln!("{} joints, {} waypoints: {} s, grid {best} s, stopping {stop} s", n, wps.len(), tr.duration());
-        assert!(tr.duration() <= best + 1e-9 * (1.0 + best), "{:?}: {} slower than the grid's {best}", wps, tr.duration());
+        eprintln!(
+            "{} joints, {} waypoints: {} s, grid {best} s, stopping {stop} s",
+            n,
+            wps.len(),
+            tr.duration()
+        );
+        assert!(
+            tr.duration() <= best + 1e-9 * (1.0 + best),
+            "{:?}: {} slower than the grid's {best}",
+            wps,
+            tr.duration()
+        );
     }
 }
 
@@ -270,20 +388,40 @@ fn never_slower_than_a_grid_search() {
 /// overwrites fixed velocities.
 #[test]
 fn never_slower_than_stopping_and_keeps_fixed_velocities() {
-    let p = problem(3, &[0.0, 1.0, -1.0], &[2.0, -1.0, 0.5], &[1.0, 2.0, 0.5], &[2.0, 1.0, 3.0]);
-    let mut wps = vec![Waypoint::new(&[0.5, 0.0, 0.0]), Waypoint::new(&[1.5, -0.5, 0.3]), Waypoint::new(&[1.8, 0.2, 0.4])];
+    let p = problem(
+        3,
+        &[0.0, 1.0, -1.0],
+        &[2.0, -1.0, 0.5],
+        &[1.0, 2.0, 0.5],
+        &[2.0, 1.0, 3.0],
+    );
+    let mut wps = vec![
+        Waypoint::new(&[0.5, 0.0, 0.0]),
+        Waypoint::new(&[1.5, -0.5, 0.3]),
+        Waypoint::new(&[1.8, 0.2, 0.4]),
+    ];
     let free = plan(&p, &wps).unwrap();
     // deterministic: the same input gives the same plan bit for bit (catches a search seeded
     // from anything but the input)
     assert_eq!(plan(&p, &wps).unwrap(), free);
-    assert_eq!(plan(&p, &wps).unwrap().duration().to_bits(), free.duration().to_bits());
+    assert_eq!(
+        plan(&p, &wps).unwrap().duration().to_bits(),
+        free.duration().to_bits()
+    );
     let stop_time = chain_time(&p, &wps, &[[0.0; MAX_DOF]; 3]);
-    assert!(free.duration() < stop_time, "{} vs stopping {stop_time}", free.duration());
+    assert!(
+        free.duration() < stop_time,
+        "{} vs stopping {stop_time}",
+        free.duration()
+    );
     wps[1].velocity = Some([0.0; MAX_DOF]);
     wps[1].velocity.as_mut().unwrap()[..3].copy_from_slice(&[0.4, -0.7, 0.1]);
     let fixed = plan(&p, &wps).unwrap();
     check(&p, &wps, &fixed).unwrap();
-    assert!(fixed.duration() >= free.duration() - 1e-9, "fixing a velocity cannot beat the free optimum here");
+    assert!(
+        fixed.duration() >= free.duration() - 1e-9,
+        "fixing a velocity cannot beat the free optimum here"
+    );
     // all fixed at rest: exactly the stop-at-each chain
     for w in wps.iter_mut() {
         w.velocity = Some([0.0; MAX_DOF]);
@@ -292,7 +430,16 @@ fn never_slower_than_stopping_and_keeps_fixed_velocities() {
     assert!((stopped.duration() - stop_time).abs() < 1e-12 * stop_time);
     // the same input gives the same plan, bit for bit
     assert_eq!(plan(&p, &wps).unwrap(), stopped);
-    assert_eq!(plan(&p, &wps[..0]).unwrap().duration(), section_time(&p, &p.position, &p.velocity, &p.target_position, &p.target_velocity));
+    assert_eq!(
+        plan(&p, &wps[..0]).unwrap().duration(),
+        section_time(
+            &p,
+            &p.position,
+            &p.velocity,
+            &p.target_position,
+            &p.target_velocity
+        )
+    );
 }
 
 /// (b) Per-direction limits: the sections keep them and the pass-through velocities stay in
@@ -329,7 +476,15 @@ fn bad_input_is_refused_with_the_waypoint_and_joint() {
     let mut bad = ok;
     bad.position[1] = 2.5;
     match plan(&p, &[ok, bad]) {
-        Err(e @ PlanError::WaypointOutOfRange { joint: 1, waypoint: 1, quantity: "position", value, bound }) => {
+        Err(
+            e @ PlanError::WaypointOutOfRange {
+                joint: 1,
+                waypoint: 1,
+                quantity: "position",
+                value,
+                bound,
+            },
+        ) => {
             assert_eq!((value, bound), (2.5, 2.0));
             assert_eq!(e.kind(), PlanErrorKind::OutOfReach);
             assert_eq!((e.joint(), e.waypoint()), (Some(1), Some(1)));
@@ -339,7 +494,15 @@ fn bad_input_is_refused_with_the_waypoint_and_joint() {
     }
     let mut nan = ok;
     nan.position[0] = f64::NAN;
-    assert!(matches!(plan(&p, &[nan]), Err(PlanError::WaypointNotFinite { joint: 0, waypoint: 0, quantity: "position", .. })));
+    assert!(matches!(
+        plan(&p, &[nan]),
+        Err(PlanError::WaypointNotFinite {
+            joint: 0,
+            waypoint: 0,
+            quantity: "position",
+            ..
+        })
+    ));
     let mut fast = ok;
     fast.velocity = Some([0.0; MAX_DOF]);
     fast.velocity.as_mut().unwrap()[1] = -1.5;
@@ -349,21 +512,49 @@ fn bad_input_is_refused_with_the_waypoint_and_joint() {
     ));
     let mut inf = ok;
     inf.velocity = Some([f64::INFINITY; MAX_DOF]);
-    assert!(matches!(plan(&p, &[inf]), Err(PlanError::WaypointNotFinite { joint: 0, waypoint: 0, quantity: "velocity", .. })));
+    assert!(matches!(
+        plan(&p, &[inf]),
+        Err(PlanError::WaypointNotFinite {
+            joint: 0,
+            waypoint: 0,
+            quantity: "velocity",
+            ..
+        })
+    ));
     let many = vec![ok; MAX_WAYPOINTS + 1];
-    assert!(matches!(plan(&p, &many), Err(PlanError::TooManyWaypoints { got, max, .. }) if got == MAX_WAYPOINTS + 1 && max == MAX_WAYPOINTS));
-    assert!(plan(&p, &many[..MAX_WAYPOINTS]).is_ok(), "the stated maximum is taken");
+    assert!(
+        matches!(plan(&p, &many), Err(PlanError::TooManyWaypoints { got, max, .. }) if got == MAX_WAYPOINTS + 1 && max == MAX_WAYPOINTS)
+    );
+    assert!(
+        plan(&p, &many[..MAX_WAYPOINTS]).is_ok(),
+        "the stated maximum is taken"
+    );
     assert!(matches!(
         Waypoint::from_slices(3, 2, &[0.0, 1.0, 2.0], None),
-        Err(PlanError::WaypointLength { joint: 2, waypoint: 3, quantity: "position", got: 3, expected: 2 })
+        Err(PlanError::WaypointLength {
+            joint: 2,
+            waypoint: 3,
+            quantity: "position",
+            got: 3,
+            expected: 2
+        })
     ));
     assert!(matches!(
         Waypoint::from_slices(0, 2, &[0.0, 1.0], Some(&[0.0])),
-        Err(PlanError::WaypointLength { joint: 1, waypoint: 0, quantity: "velocity", got: 1, expected: 2 })
+        Err(PlanError::WaypointLength {
+            joint: 1,
+            waypoint: 0,
+            quantity: "velocity",
+            got: 1,
+            expected: 2
+        })
     ));
     // a bad limit is the section planner's refusal
     p.max_acceleration[0] = f64::NAN;
-    assert!(matches!(plan(&p, &[ok]), Err(PlanError::NotFinite { joint: 0, .. })));
+    assert!(matches!(
+        plan(&p, &[ok]),
+        Err(PlanError::NotFinite { joint: 0, .. })
+    ));
     p.max_acceleration[0] = 1.0;
     p.dof = 0;
     assert!(matches!(plan(&p, &[ok]), Err(PlanError::NoJoints { .. })));
@@ -380,14 +571,23 @@ fn sampling_outside_the_movement() {
     assert_eq!(tr.at(-1.0)[0].position, 0.0);
     assert_eq!(tr.at(f64::NAN)[0].position, 0.0);
     let late = tr.at(tr.duration() + 2.0)[0];
-    assert!((late.position - 2.0).abs() < 1e-9 && late.velocity == 0.5 && late.acceleration == 0.0, "{late:?}");
+    assert!(
+        (late.position - 2.0).abs() < 1e-9 && late.velocity == 0.5 && late.acceleration == 0.0,
+        "{late:?}"
+    );
     assert_eq!(tr.section_at(tr.duration() + 1.0), 1);
     assert_eq!(tr.section_at(f64::INFINITY), 1);
 }
 
 fn random_problem() -> impl Strategy<Value = (DynProblem, Vec<Waypoint>)> {
-    (1usize..=6, 1usize..=4, any::<bool>(), any::<bool>(), prop::collection::vec(-1.0f64..1.0, 200)).prop_map(
-        |(n, k, directional, fix, r)| {
+    (
+        1usize..=6,
+        1usize..=4,
+        any::<bool>(),
+        any::<bool>(),
+        prop::collection::vec(-1.0f64..1.0, 200),
+    )
+        .prop_map(|(n, k, directional, fix, r)| {
             // Ruckig's distribution, roughly: positions N(0, 4) (here uniform ±8), limits U(0.1, 12)
             let mut it = r.into_iter();
             let mut u = move || it.next().unwrap();
@@ -428,8 +628,7 @@ fn random_problem() -> impl Strategy<Value = (DynProblem, Vec<Waypoint>)> {
                 })
                 .collect();
             (p, wps)
-        },
-    )
+        })
 }
 
 proptest! {

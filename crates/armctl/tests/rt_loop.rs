@@ -15,18 +15,29 @@ use std::time::Duration;
 const START: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
 fn target() -> Vec<f64> {
-    START.iter().enumerate().map(|(j, s)| s + if j < 3 { 0.17 } else { 0.0 }).collect()
+    START
+        .iter()
+        .enumerate()
+        .map(|(j, s)| s + if j < 3 { 0.17 } else { 0.0 })
+        .collect()
 }
 
 fn fresh() -> (Plant, Controller) {
     let arm = ArmModel::vicarm();
     let mut plant = Plant::new(arm.clone(), PlantConfig::default(), 7).unwrap();
     plant.reset(&START, &[0.0; 6]).unwrap();
-    (plant, Controller::new(arm, ControllerConfig::default()).unwrap())
+    (
+        plant,
+        Controller::new(arm, ControllerConfig::default()).unwrap(),
+    )
 }
 
 fn options(max_duration: f64) -> RtOptions {
-    RtOptions { max_duration, settle: Some(0.05), ..RtOptions::default() }
+    RtOptions {
+        max_duration,
+        settle: Some(0.05),
+        ..RtOptions::default()
+    }
 }
 
 #[test]
@@ -36,14 +47,28 @@ fn without_a_missed_deadline_the_run_is_the_simulation_loops_bit_for_bit() {
     // stepped twice — each changes the bits of the final state or the events
     let moves = [Move::to(&target())];
     let (mut sim_plant, mut sim_ctl) = fresh();
-    let sim_events = run_with(&mut sim_plant, &mut sim_ctl, &moves, &RunOptions { max_duration: 1.5, settle: Some(0.05) }, |_| {}).unwrap();
+    let sim_events = run_with(
+        &mut sim_plant,
+        &mut sim_ctl,
+        &moves,
+        &RunOptions {
+            max_duration: 1.5,
+            settle: Some(0.05),
+        },
+        |_| {},
+    )
+    .unwrap();
     let mut missed = Vec::new();
     for _attempt in 0..4 {
         let (mut plant, mut ctl) = fresh();
         let report = run_rt(&mut plant, &mut ctl, &moves, &options(1.5), |_, _| Ok(())).unwrap();
         // the plant was advanced one period per deadline, run or skipped
         let last = report.timings.last().unwrap().deadline;
-        assert!((plant.state().time - (last + 1) as f64 * 1e-3).abs() < 1e-9, "plant at {} s after deadline {last}", plant.state().time);
+        assert!(
+            (plant.state().time - (last + 1) as f64 * 1e-3).abs() < 1e-9,
+            "plant at {} s after deadline {last}",
+            plant.state().time
+        );
         if report.missed_deadlines > 0 {
             missed.push(report.missed_deadlines);
             continue;
@@ -52,9 +77,16 @@ fn without_a_missed_deadline_the_run_is_the_simulation_loops_bit_for_bit() {
         assert_eq!(plant.state().q, sim_plant.state().q);
         assert_eq!(plant.state().qd, sim_plant.state().qd);
         assert_eq!(report.final_state, ControlState::Holding);
-        assert_eq!(report.timings.len(), report.timings.last().unwrap().deadline as usize + 1);
+        assert_eq!(
+            report.timings.len(),
+            report.timings.last().unwrap().deadline as usize + 1
+        );
         assert!((report.longest_gap - 1e-3).abs() < 1e-12);
-        let arrivals = report.events.iter().filter(|e| matches!(e.kind, EventKind::Arrival { .. })).count();
+        let arrivals = report
+            .events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::Arrival { .. }))
+            .count();
         assert_eq!(arrivals, 6);
         assert!(report.latency().max >= 0.0 && report.compute().median > 0.0);
         return;
@@ -63,7 +95,16 @@ fn without_a_missed_deadline_the_run_is_the_simulation_loops_bit_for_bit() {
 }
 
 fn fault_causes(events: &[Event]) -> Vec<&'static str> {
-    events.iter().filter_map(|e| if let EventKind::Fault { reason } = e.kind { Some(reason.name()) } else { None }).collect()
+    events
+        .iter()
+        .filter_map(|e| {
+            if let EventKind::Fault { reason } = e.kind {
+                Some(reason.name())
+            } else {
+                None
+            }
+        })
+        .collect()
 }
 
 #[test]
@@ -80,15 +121,27 @@ fn a_long_stall_skips_its_deadlines_and_the_controller_faults_on_the_gap() {
         Ok(())
     })
     .unwrap();
-    assert!(report.missed_deadlines >= 11, "{} deadlines skipped after a 12 ms stall", report.missed_deadlines);
+    assert!(
+        report.missed_deadlines >= 11,
+        "{} deadlines skipped after a 12 ms stall",
+        report.missed_deadlines
+    );
     assert!(report.late_ticks >= 1);
     assert!(report.longest_gap >= 0.012 - 1e-9, "{}", report.longest_gap);
-    assert_eq!(fault_causes(&report.events), ["missed_ticks"], "{:?}", report.events);
+    assert_eq!(
+        fault_causes(&report.events),
+        ["missed_ticks"],
+        "{:?}",
+        report.events
+    );
     assert_eq!(report.final_state, ControlState::Fault);
     let last = report.timings.last().unwrap().deadline;
     assert!((plant.state().time - (last + 1) as f64 * 1e-3).abs() < 1e-9);
     // the deadline indices jump over the skipped ones
-    assert!(report.timings.windows(2).any(|w| w[1].deadline - w[0].deadline >= 12));
+    assert!(report
+        .timings
+        .windows(2)
+        .any(|w| w[1].deadline - w[0].deadline >= 12));
 }
 
 #[test]
@@ -105,7 +158,11 @@ fn a_short_stall_within_the_tolerance_is_ridden_through() {
     .unwrap();
     assert!(report.missed_deadlines >= 2, "{}", report.missed_deadlines);
     if report.longest_gap <= 1e-3 + 5e-3 {
-        assert!(fault_causes(&report.events).is_empty(), "{:?}", report.events);
+        assert!(
+            fault_causes(&report.events).is_empty(),
+            "{:?}",
+            report.events
+        );
         assert_eq!(report.final_state, ControlState::Holding);
     }
 }
@@ -113,24 +170,53 @@ fn a_short_stall_within_the_tolerance_is_ridden_through() {
 #[test]
 fn the_system_setup_is_granted_or_refused_with_its_reason_and_undone() {
     // catches: a refusal reported as granted, a pinned thread left pinned after the run
-    let before = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let before = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     let (mut plant, mut ctl) = fresh();
-    let opts = RtOptions { priority: Some(500), cpu: Some(0), lock_memory: false, ..options(0.02) };
+    let opts = RtOptions {
+        priority: Some(500),
+        cpu: Some(0),
+        lock_memory: false,
+        ..options(0.02)
+    };
     let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| Ok(())).unwrap();
-    assert!(matches!(&report.setup.priority, Grant::Refused(why) if why.contains("500")), "{:?}", report.setup.priority);
+    assert!(
+        matches!(&report.setup.priority, Grant::Refused(why) if why.contains("500")),
+        "{:?}",
+        report.setup.priority
+    );
     assert_eq!(report.setup.lock_memory, Grant::NotAsked);
     if cfg!(target_os = "linux") {
         assert_eq!(report.setup.cpu, Grant::Granted);
     }
-    assert_eq!(std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1), before, "the affinity was not restored");
+    assert_eq!(
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        before,
+        "the affinity was not restored"
+    );
     // a real request: granted where the process may, else refused with the system's words
     let (mut plant, mut ctl) = fresh();
-    let opts = RtOptions { priority: Some(80), lock_memory: true, cpu: Some(100_000), ..options(0.02) };
+    let opts = RtOptions {
+        priority: Some(80),
+        lock_memory: true,
+        cpu: Some(100_000),
+        ..options(0.02)
+    };
     let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| Ok(())).unwrap();
     for g in [&report.setup.priority, &report.setup.lock_memory] {
-        assert!(g.granted() || matches!(g, Grant::Refused(why) if !why.is_empty()), "{g:?}");
+        assert!(
+            g.granted() || matches!(g, Grant::Refused(why) if !why.is_empty()),
+            "{g:?}"
+        );
     }
-    assert!(matches!(&report.setup.cpu, Grant::Refused(_)), "{:?}", report.setup.cpu);
+    assert!(
+        matches!(&report.setup.cpu, Grant::Refused(_)),
+        "{:?}",
+        report.setup.cpu
+    );
 }
 
 /// The kernel's current CPU wake-up latency bound, µs, where it can be read.
@@ -145,11 +231,21 @@ fn the_wake_up_latency_bound_holds_for_the_run_and_ends_with_it() {
     // request left in force after the run, a refusal reported as granted, a bound past i32
     // passed on wrapped
     let (mut plant, mut ctl) = fresh();
-    let opts = RtOptions { wake_latency_us: Some(u32::MAX), ..options(0.01) };
+    let opts = RtOptions {
+        wake_latency_us: Some(u32::MAX),
+        ..options(0.01)
+    };
     let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| Ok(())).unwrap();
-    assert!(matches!(&report.setup.wake_latency, Grant::Refused(why) if why.contains("4294967295")), "{:?}", report.setup.wake_latency);
+    assert!(
+        matches!(&report.setup.wake_latency, Grant::Refused(why) if why.contains("4294967295")),
+        "{:?}",
+        report.setup.wake_latency
+    );
     let (mut plant, mut ctl) = fresh();
-    let opts = RtOptions { wake_latency_us: Some(0), ..options(0.02) };
+    let opts = RtOptions {
+        wake_latency_us: Some(0),
+        ..options(0.02)
+    };
     let mut during = None;
     let report = run_rt(&mut plant, &mut ctl, &[], &opts, |_, _| {
         if during.is_none() {
@@ -160,8 +256,16 @@ fn the_wake_up_latency_bound_holds_for_the_run_and_ends_with_it() {
     .unwrap();
     match &report.setup.wake_latency {
         Grant::Granted => {
-            assert_eq!(during, Some(Some(0)), "the kernel's bound while the loop ran");
-            assert_ne!(cpu_wake_latency_bound(), Some(0), "the bound still in force after the run");
+            assert_eq!(
+                during,
+                Some(Some(0)),
+                "the kernel's bound while the loop ran"
+            );
+            assert_ne!(
+                cpu_wake_latency_bound(),
+                Some(0),
+                "the bound still in force after the run"
+            );
         }
         Grant::Refused(why) => assert!(why.contains("/dev/cpu_dma_latency"), "{why}"),
         Grant::NotAsked => panic!("asked, reported not asked"),
@@ -172,14 +276,34 @@ fn the_wake_up_latency_bound_holds_for_the_run_and_ends_with_it() {
 fn bad_calls_are_refused_typed() {
     // catches: a robot of another joint count driven anyway, a move at a NaN time never asked
     let (mut plant, _) = fresh();
-    let mut ctl = Controller::new(ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf")).unwrap(), ControllerConfig::default()).unwrap();
-    assert!(matches!(run_rt(&mut plant, &mut ctl, &[], &options(0.01), |_, _| Ok(())), Err(RtError::Mismatch { robot: 6, controller: 7 })));
+    let mut ctl = Controller::new(
+        ArmModel::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/arm7.urdf"))
+            .unwrap(),
+        ControllerConfig::default(),
+    )
+    .unwrap();
+    assert!(matches!(
+        run_rt(&mut plant, &mut ctl, &[], &options(0.01), |_, _| Ok(())),
+        Err(RtError::Mismatch {
+            robot: 6,
+            controller: 7
+        })
+    ));
     let (mut plant, mut ctl) = fresh();
     let mut m = Move::to(&target());
     m.at = f64::NAN;
-    assert!(matches!(run_rt(&mut plant, &mut ctl, &[m], &options(0.01), |_, _| Ok(())), Err(RtError::MoveTime { index: 0, .. })));
+    assert!(matches!(
+        run_rt(&mut plant, &mut ctl, &[m], &options(0.01), |_, _| Ok(())),
+        Err(RtError::MoveTime { index: 0, .. })
+    ));
     let (mut plant, mut ctl) = fresh();
-    let r = run_rt(&mut plant, &mut ctl, &[], &options(0.05), |_, t| if t > 0.01 { Err("stop".into()) } else { Ok(()) });
+    let r = run_rt(&mut plant, &mut ctl, &[], &options(0.05), |_, t| {
+        if t > 0.01 {
+            Err("stop".into())
+        } else {
+            Ok(())
+        }
+    });
     assert!(matches!(r, Err(RtError::Hook { ref reason, .. }) if reason == "stop"));
     // a robot that fails its write stops the run, saying which
     struct Failing(Plant);
@@ -202,8 +326,17 @@ fn bad_calls_are_refused_typed() {
         }
     }
     let (plant, mut ctl) = fresh();
-    let r = run_rt(&mut Failing(plant), &mut ctl, &[], &options(0.05), |_, _| Ok(()));
-    assert!(matches!(r, Err(RtError::Robot { ref reason, .. }) if reason.contains("joint 0")), "{r:?}");
+    let r = run_rt(
+        &mut Failing(plant),
+        &mut ctl,
+        &[],
+        &options(0.05),
+        |_, _| Ok(()),
+    );
+    assert!(
+        matches!(r, Err(RtError::Robot { ref reason, .. }) if reason.contains("joint 0")),
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -219,7 +352,10 @@ fn the_plant_behind_the_robot_interface_reads_and_steps() {
     assert_eq!(plant.state().q, twin.state().q);
     Robot::missed(&mut plant, 3, &[1.0; 6]).unwrap();
     assert!((plant.state().time - 4e-3).abs() < 1e-12);
-    assert!(!Robot::brakes_engaged(&plant), "a command of 1 N·m releases them");
+    assert!(
+        !Robot::brakes_engaged(&plant),
+        "a command of 1 N·m releases them"
+    );
     Robot::set_brakes(&mut plant, true).unwrap();
     assert!(Robot::brakes_engaged(&plant));
     Robot::set_brakes(&mut plant, false).unwrap();

@@ -16,7 +16,13 @@ const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 
 /// The inertia the stop of `joint` acts against at `q`: `1/(M⁻¹)_ii`, with each rotor on `M`'s
 /// diagonal unless it sits behind backlash (`rotors_behind_backlash`), as the plant has it.
-fn effective_inertia(model: &ArmModel, q: &[f64], joint: usize, armature: bool, rotors_behind_backlash: bool) -> f64 {
+fn effective_inertia(
+    model: &ArmModel,
+    q: &[f64],
+    joint: usize,
+    armature: bool,
+    rotors_behind_backlash: bool,
+) -> f64 {
     let n = model.dof();
     let mut m = vec![0.0; n * n];
     mass_matrix(model, q, &mut m).unwrap();
@@ -40,13 +46,22 @@ fn stiffness(f: f64, m: f64) -> f64 {
 /// Drives `joint` with the constant `tau` while a PD servo with gravity feed-forward holds the
 /// other joints at `hold` (on the drive shaft: the rotor where there is backlash), for
 /// `seconds`; calls `each` after every step.
-fn drive_one(plant: &mut Plant, joint: usize, tau: f64, hold: &[f64], seconds: f64, mut each: impl FnMut(&PlantState)) {
+fn drive_one(
+    plant: &mut Plant,
+    joint: usize,
+    tau: f64,
+    hold: &[f64],
+    seconds: f64,
+    mut each: impl FnMut(&PlantState),
+) {
     let model = plant.model().clone();
     let n = model.dof();
     // PD gains per joint scaled by its own inertia at the start: 30 rad/s, critically damped
     let mut m = vec![0.0; n * n];
     mass_matrix(&model, &plant.state().q[..n], &mut m).unwrap();
-    let scale: Vec<f64> = (0..n).map(|i| m[i * n + i] + model.joints()[i].drive.armature()).collect();
+    let scale: Vec<f64> = (0..n)
+        .map(|i| m[i * n + i] + model.joints()[i].drive.armature())
+        .collect();
     let steps = (seconds / plant.config().dt).round() as usize;
     let mut g = vec![0.0; n];
     let mut cmd = vec![0.0; n];
@@ -54,7 +69,11 @@ fn drive_one(plant: &mut Plant, joint: usize, tau: f64, hold: &[f64], seconds: f
         let s = *plant.state();
         gravity(&model, &s.q[..n], &mut g).unwrap();
         for i in 0..n {
-            cmd[i] = if i == joint { tau } else { g[i] + scale[i] * (900.0 * (hold[i] - s.motor_q[i]) - 60.0 * s.motor_qd[i]) };
+            cmd[i] = if i == joint {
+                tau
+            } else {
+                g[i] + scale[i] * (900.0 * (hold[i] - s.motor_q[i]) - 60.0 * s.motor_qd[i])
+            };
         }
         plant.step(&cmd).unwrap();
         each(plant.state());
@@ -63,9 +82,19 @@ fn drive_one(plant: &mut Plant, joint: usize, tau: f64, hold: &[f64], seconds: f
 
 /// A plant of `model` at `Q0` with `joint` `inside` rad within its `upper` (or lower) end, at
 /// rest, the brakes released.
-fn near_the_end(model: ArmModel, cfg: PlantConfig, joint: usize, upper: bool, inside: f64) -> (Plant, [f64; 6], f64) {
+fn near_the_end(
+    model: ArmModel,
+    cfg: PlantConfig,
+    joint: usize,
+    upper: bool,
+    inside: f64,
+) -> (Plant, [f64; 6], f64) {
     let j = &model.joints()[joint];
-    let end = if upper { j.max_position } else { j.min_position };
+    let end = if upper {
+        j.max_position
+    } else {
+        j.min_position
+    };
     let mut q = Q0;
     q[joint] = if upper { end - inside } else { end + inside };
     let mut plant = Plant::new(model, cfg, 3).unwrap();
@@ -77,7 +106,13 @@ fn near_the_end(model: ArmModel, cfg: PlantConfig, joint: usize, upper: bool, in
 /// Pressed into its stop, where `joint` comes to rest: `(penetration past the end (positive
 /// into the stop), τ_net / k worked out independently, the stop's torque, the joint's last
 /// speed, the largest speed over the last second)`.
-fn rest_in_stop(model: ArmModel, cfg: PlantConfig, joint: usize, upper: bool, tau: f64) -> (f64, f64, f64, f64, f64) {
+fn rest_in_stop(
+    model: ArmModel,
+    cfg: PlantConfig,
+    joint: usize,
+    upper: bool,
+    tau: f64,
+) -> (f64, f64, f64, f64, f64) {
     let rotors_behind_backlash = cfg.backlash;
     let armature = cfg.armature;
     let f = cfg.end_stop_frequency;
@@ -95,17 +130,27 @@ fn rest_in_stop(model: ArmModel, cfg: PlantConfig, joint: usize, upper: bool, ta
     let q = &s.q[..6];
     let mut g = [0.0; 6];
     gravity(&model, q, &mut g).unwrap();
-    let k = stiffness(f, effective_inertia(&model, q, joint, armature, rotors_behind_backlash));
+    let k = stiffness(
+        f,
+        effective_inertia(&model, q, joint, armature, rotors_behind_backlash),
+    );
     // at rest: drive − gravity's hold + stop = 0, so the stop takes τ − g
     let net = (push - g[joint]).abs();
-    let past = if upper { s.q[joint] - end } else { end - s.q[joint] };
+    let past = if upper {
+        s.q[joint] - end
+    } else {
+        end - s.q[joint]
+    };
     (past, net / k, s.stop_torque[joint], s.qd[joint], late_speed)
 }
 
 /// The configuration of the exact checks: every effect on but friction and brakes (so that the
 /// rest position is the spring's alone).
 fn frictionless() -> PlantConfig {
-    PlantConfig { brakes: false, ..PlantConfig::default().with_friction(false) }
+    PlantConfig {
+        brakes: false,
+        ..PlantConfig::default().with_friction(false)
+    }
 }
 
 /// (a) A joint driven at constant torque into its upper or lower stop comes to rest `τ_net/k`
@@ -122,20 +167,51 @@ fn a_joint_driven_into_its_stop_rests_tau_over_k_past_it() {
     let cases = [
         ("PUMA 560 base, upper", ArmModel::puma560(), 0, true, 50.0),
         ("PUMA 560 base, lower", ArmModel::puma560(), 0, false, 50.0),
-        ("PUMA 560 elbow (gravity), upper", ArmModel::puma560(), 2, true, 40.0),
+        (
+            "PUMA 560 elbow (gravity), upper",
+            ArmModel::puma560(),
+            2,
+            true,
+            40.0,
+        ),
         ("VIC-ARM base, upper", ArmModel::vicarm(), 0, true, 6.0),
         ("VIC-ARM base, lower", ArmModel::vicarm(), 0, false, 6.0),
-        ("VIC-ARM shoulder (gravity), lower", ArmModel::vicarm(), 1, false, 8.0),
-        ("VIC-ARM elbow (gravity), upper", ArmModel::vicarm(), 2, true, 6.0),
+        (
+            "VIC-ARM shoulder (gravity), lower",
+            ArmModel::vicarm(),
+            1,
+            false,
+            8.0,
+        ),
+        (
+            "VIC-ARM elbow (gravity), upper",
+            ArmModel::vicarm(),
+            2,
+            true,
+            6.0,
+        ),
     ];
     for (what, model, joint, upper, tau) in cases {
-        let (past, expected, stop, speed, late) = rest_in_stop(model, frictionless(), joint, upper, tau);
+        let (past, expected, stop, speed, late) =
+            rest_in_stop(model, frictionless(), joint, upper, tau);
         println!("{what}: {past:.4e} rad past the end, τ_net/k = {expected:.4e} rad ({:+.3} %), stop torque {stop:.3} N·m, last speed {speed:.1e} rad/s", 100.0 * (past / expected - 1.0));
-        assert!(past > 0.0, "{what}: the joint is not in its stop ({past} rad)");
-        assert!((past / expected - 1.0).abs() < 0.10, "{what}: {past} rad past the end, τ_net/k = {expected} rad");
+        assert!(
+            past > 0.0,
+            "{what}: the joint is not in its stop ({past} rad)"
+        );
+        assert!(
+            (past / expected - 1.0).abs() < 0.10,
+            "{what}: {past} rad past the end, τ_net/k = {expected} rad"
+        );
         // the stop pushes back, towards the range
-        assert!(if upper { stop < 0.0 } else { stop > 0.0 }, "{what}: stop torque {stop}");
-        assert!(late < 1e-3, "{what}: still moving at {late} rad/s in its last second");
+        assert!(
+            if upper { stop < 0.0 } else { stop > 0.0 },
+            "{what}: stop torque {stop}"
+        );
+        assert!(
+            late < 1e-3,
+            "{what}: still moving at {late} rad/s in its last second"
+        );
     }
 }
 
@@ -148,7 +224,10 @@ fn a_joint_driven_into_its_stop_rests_tau_over_k_past_it() {
 /// contact.
 #[test]
 fn with_friction_a_joint_in_its_stop_settles_without_chatter_or_drift() {
-    for (what, model, tau) in [("PUMA 560", ArmModel::puma560(), 50.0), ("VIC-ARM", ArmModel::vicarm(), 6.0)] {
+    for (what, model, tau) in [
+        ("PUMA 560", ArmModel::puma560(), 50.0),
+        ("VIC-ARM", ArmModel::vicarm(), 6.0),
+    ] {
         let joint = 0;
         let breakaway = model.joints()[joint].drive.stiction_link(true);
         let cfg = PlantConfig::default();
@@ -164,13 +243,25 @@ fn with_friction_a_joint_in_its_stop_settles_without_chatter_or_drift() {
         let k = stiffness(f, effective_inertia(&model, &q[..6], joint, true, true));
         let past = q[joint] - end;
         let (lo, hi) = ((tau - breakaway) / k, (tau + breakaway) / k);
-        let drift = last.iter().map(|x| (x.0 - q[joint]).abs()).fold(0.0, f64::max);
+        let drift = last
+            .iter()
+            .map(|x| (x.0 - q[joint]).abs())
+            .fold(0.0, f64::max);
         let speed = last.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
         println!("{what}: {past:.4e} rad past the end, band [{lo:.4e}, {hi:.4e}] rad; over the last second drift {drift:.1e} rad, speed {speed:.1e} rad/s, stuck {}", last.iter().all(|x| x.2));
-        assert!(past > 0.0 && past >= lo * 0.999 && past <= hi * 1.001, "{what}: {past} rad past the end, outside [{lo}, {hi}]");
-        assert!(drift < 1e-9 && speed < 1e-6, "{what}: drift {drift} rad, speed {speed} rad/s in the last second");
+        assert!(
+            past > 0.0 && past >= lo * 0.999 && past <= hi * 1.001,
+            "{what}: {past} rad past the end, outside [{lo}, {hi}]"
+        );
+        assert!(
+            drift < 1e-9 && speed < 1e-6,
+            "{what}: drift {drift} rad, speed {speed} rad/s in the last second"
+        );
         if model.joints()[joint].drive.backlash == 0.0 {
-            assert!(last.iter().all(|x| x.2 && x.1 == 0.0), "{what}: the joint should be held by stiction");
+            assert!(
+                last.iter().all(|x| x.2 && x.1 == 0.0),
+                "{what}: the joint should be held by stiction"
+            );
         }
     }
 }
@@ -182,10 +273,21 @@ fn with_friction_a_joint_in_its_stop_settles_without_chatter_or_drift() {
 /// `½·m·v² ≥ ½·k·x²`, `x ≤ v/ω`, as the integration keeps it: semi-implicit Euler conserves
 /// `v² − h·ω²·x·v + ω²·x²` rather than `v² + ω²·x²`, whose largest `x` is
 /// `v/(ω·√(1 − (ω·h/2)²))` (1.3 % more at 50 Hz and 1 ms).
-fn throw(model: ArmModel, joint: usize, v: f64, zeta: f64, before: f64) -> (f64, f64, f64, f64, f64) {
+fn throw(
+    model: ArmModel,
+    joint: usize,
+    v: f64,
+    zeta: f64,
+    before: f64,
+) -> (f64, f64, f64, f64, f64) {
     let mut model = model;
     model.set_gravity(Vector3::zeros()).unwrap();
-    let cfg = PlantConfig { armature: true, end_stops: true, end_stop_damping_ratio: zeta, ..PlantConfig::rigid_body() };
+    let cfg = PlantConfig {
+        armature: true,
+        end_stops: true,
+        end_stop_damping_ratio: zeta,
+        ..PlantConfig::rigid_body()
+    };
     let omega = TAU * cfg.end_stop_frequency;
     let wh = omega * cfg.dt;
     let upper = v > 0.0;
@@ -211,7 +313,13 @@ fn throw(model: ArmModel, joint: usize, v: f64, zeta: f64, before: f64) -> (f64,
         }
         prev = s;
     }
-    (arrival, deepest, leaving, pulling, arrival / (omega * (1.0 - wh * wh / 4.0).sqrt()))
+    (
+        arrival,
+        deepest,
+        leaving,
+        pulling,
+        arrival / (omega * (1.0 - wh * wh / 4.0).sqrt()),
+    )
 }
 
 /// (b) A joint thrown into its stop (gravity, friction and drives' torque off) comes back out
@@ -227,25 +335,49 @@ fn throw(model: ArmModel, joint: usize, v: f64, zeta: f64, before: f64) -> (f64,
 /// bound).
 #[test]
 fn a_joint_thrown_into_its_stop_comes_back_slower_within_the_energy_bound() {
-    for (what, model, joint) in [("PUMA 560", ArmModel::puma560(), 0), ("VIC-ARM", ArmModel::vicarm(), 0), ("PUMA 560 wrist", ArmModel::puma560(), 4)] {
+    for (what, model, joint) in [
+        ("PUMA 560", ArmModel::puma560(), 0),
+        ("VIC-ARM", ArmModel::vicarm(), 0),
+        ("PUMA 560 wrist", ArmModel::puma560(), 4),
+    ] {
         for v in [2.0, -2.0] {
             let (mut e_range, mut depth_range) = ((f64::INFINITY, 0.0f64), (f64::INFINITY, 0.0f64));
             for phase in 0..5 {
                 let before = 0.02 + 0.0004 * phase as f64;
-                let (arrival, deepest, leaving, pulling, bound) = throw(model.clone(), joint, v, 1.0, before);
+                let (arrival, deepest, leaving, pulling, bound) =
+                    throw(model.clone(), joint, v, 1.0, before);
                 let e = leaving / arrival;
                 e_range = (e_range.0.min(e), e_range.1.max(e));
-                depth_range = (depth_range.0.min(deepest / bound), depth_range.1.max(deepest / bound));
+                depth_range = (
+                    depth_range.0.min(deepest / bound),
+                    depth_range.1.max(deepest / bound),
+                );
                 assert!(e > 0.0 && e < 0.5, "{what}, v = {v}: restitution {e}");
-                assert!(deepest > 0.0 && deepest <= bound * 1.005, "{what}, v = {v}: {deepest} rad past the end, bound {bound}");
-                assert_eq!(pulling, 0.0, "{what}, v = {v}: the stop pulled the joint in");
-                let (arrival, deepest, leaving, pulling, bound) = throw(model.clone(), joint, v, 0.0, before);
+                assert!(
+                    deepest > 0.0 && deepest <= bound * 1.005,
+                    "{what}, v = {v}: {deepest} rad past the end, bound {bound}"
+                );
+                assert_eq!(
+                    pulling, 0.0,
+                    "{what}, v = {v}: the stop pulled the joint in"
+                );
+                let (arrival, deepest, leaving, pulling, bound) =
+                    throw(model.clone(), joint, v, 0.0, before);
                 let e = leaving / arrival;
-                assert!((e - 1.0).abs() < 0.01, "{what}, v = {v}, undamped: restitution {e}");
-                assert!(deepest <= bound * 1.005 && deepest >= bound * 0.97, "{what}, v = {v}, undamped: {deepest} rad past the end, bound {bound}");
+                assert!(
+                    (e - 1.0).abs() < 0.01,
+                    "{what}, v = {v}, undamped: restitution {e}"
+                );
+                assert!(
+                    deepest <= bound * 1.005 && deepest >= bound * 0.97,
+                    "{what}, v = {v}, undamped: {deepest} rad past the end, bound {bound}"
+                );
                 assert_eq!(pulling, 0.0);
             }
-            println!("{what}, v = {v}: restitution {:.3} to {:.3}, deepest {:.3} to {:.3} of the bound", e_range.0, e_range.1, depth_range.0, depth_range.1);
+            println!(
+                "{what}, v = {v}: restitution {:.3} to {:.3}, deepest {:.3} to {:.3} of the bound",
+                e_range.0, e_range.1, depth_range.0, depth_range.1
+            );
         }
     }
 }
@@ -255,8 +387,20 @@ fn a_joint_thrown_into_its_stop_comes_back_slower_within_the_energy_bound() {
 /// stops off (and shows that (a) fails without the feature).
 #[test]
 fn without_end_stops_the_joint_passes_its_range() {
-    for (what, model, tau) in [("PUMA 560", ArmModel::puma560(), 50.0), ("VIC-ARM", ArmModel::vicarm(), 6.0)] {
-        let (past, expected, stop, _, _) = rest_in_stop(model, PlantConfig { end_stops: false, ..frictionless() }, 0, true, tau);
+    for (what, model, tau) in [
+        ("PUMA 560", ArmModel::puma560(), 50.0),
+        ("VIC-ARM", ArmModel::vicarm(), 6.0),
+    ] {
+        let (past, expected, stop, _, _) = rest_in_stop(
+            model,
+            PlantConfig {
+                end_stops: false,
+                ..frictionless()
+            },
+            0,
+            true,
+            tau,
+        );
         println!("{what} without stops: {past:.3} rad past the end after 4 s (with them: {expected:.2e})");
         assert!(past > 1.0, "{what}: only {past} rad past the end");
         assert_eq!(stop, 0.0);
@@ -268,7 +412,12 @@ fn without_end_stops_the_joint_passes_its_range() {
 /// `(largest deviation over the first 0.1 s, over the last second)` of a 10 s run.
 fn ring_down(f: f64, zeta: f64) -> (f64, f64) {
     let model = ArmModel::puma560();
-    let cfg = PlantConfig { end_stop_frequency: f, end_stop_damping_ratio: zeta, substeps: 1, ..frictionless() };
+    let cfg = PlantConfig {
+        end_stop_frequency: f,
+        end_stop_damping_ratio: zeta,
+        substeps: 1,
+        ..frictionless()
+    };
     assert_eq!(cfg.dt, 1e-3);
     let (joint, tau) = (0, 50.0);
     let end = model.joints()[joint].max_position;
@@ -302,19 +451,34 @@ fn the_stop_is_stable_at_one_sub_step_of_a_millisecond() {
         let (early, late) = ring_down(f, zeta);
         println!("{f} Hz, ζ = {zeta}: deviation from rest over the first 0.1 s {early:.3e}, over the last second {late:.3e} (of the rest penetration)");
         if zeta > 0.0 {
-            assert!(early <= 1.0 + 1e-9, "{f} Hz: the deviation grew to {early} of the rest penetration");
-            assert!(late < 1e-6, "{f} Hz: still {late} of the rest penetration off after 9 s");
+            assert!(
+                early <= 1.0 + 1e-9,
+                "{f} Hz: the deviation grew to {early} of the rest penetration"
+            );
+            assert!(
+                late < 1e-6,
+                "{f} Hz: still {late} of the rest penetration off after 9 s"
+            );
         } else {
             // semi-implicit Euler's orbit reaches 1/√(1 − (ωh/2)²) of its start (1.29 here)
             // and stays on it
-            assert!(late <= early * (1.0 + 1e-3), "{f} Hz undamped: the oscillation grew from {early} to {late}");
+            assert!(
+                late <= early * (1.0 + 1e-3),
+                "{f} Hz undamped: the oscillation grew from {early} to {late}"
+            );
         }
     }
 }
 
 fn refused_setting(model: ArmModel, cfg: PlantConfig) -> (&'static str, String) {
     match Plant::new(model, cfg, 1) {
-        Err(e @ SimError::InvalidConfig { quantity, joint: None, .. }) => (quantity, e.to_string()),
+        Err(
+            e @ SimError::InvalidConfig {
+                quantity,
+                joint: None,
+                ..
+            },
+        ) => (quantity, e.to_string()),
         other => panic!("expected InvalidConfig, got {other:?}"),
     }
 }
@@ -330,37 +494,110 @@ fn refused_setting(model: ArmModel, cfg: PlantConfig) -> (&'static str, String) 
 fn bad_end_stop_settings_are_typed_errors_naming_the_setting() {
     let puma = ArmModel::puma560;
     for f in [f64::NAN, 0.0, -50.0, f64::INFINITY] {
-        let (q, text) = refused_setting(puma(), PlantConfig { end_stop_frequency: f, ..Default::default() });
+        let (q, text) = refused_setting(
+            puma(),
+            PlantConfig {
+                end_stop_frequency: f,
+                ..Default::default()
+            },
+        );
         assert_eq!(q, "end_stop_frequency");
         assert!(text.contains("must be finite and positive"), "{text}");
         // refused even with the stops off, as a bad backlash_frequency is
-        assert_eq!(refused_setting(puma(), PlantConfig { end_stop_frequency: f, end_stops: false, ..Default::default() }).0, "end_stop_frequency");
+        assert_eq!(
+            refused_setting(
+                puma(),
+                PlantConfig {
+                    end_stop_frequency: f,
+                    end_stops: false,
+                    ..Default::default()
+                }
+            )
+            .0,
+            "end_stop_frequency"
+        );
     }
     for z in [f64::NAN, -1.0, f64::NEG_INFINITY] {
-        let (q, text) = refused_setting(puma(), PlantConfig { end_stop_damping_ratio: z, ..Default::default() });
+        let (q, text) = refused_setting(
+            puma(),
+            PlantConfig {
+                end_stop_damping_ratio: z,
+                ..Default::default()
+            },
+        );
         assert_eq!(q, "end_stop_damping_ratio");
         assert!(text.contains("must be finite and non-negative"), "{text}");
     }
     // too stiff for the sub-step: one of 1 ms without backlash (PUMA), dt/5 with (VIC-ARM)
-    let too_stiff = [(puma(), 100.0, 1.0), (puma(), 75.0, 1.0), (puma(), 230.0, 0.0), (puma(), 60.0, 3.0), (ArmModel::vicarm(), 400.0, 1.0)];
+    let too_stiff = [
+        (puma(), 100.0, 1.0),
+        (puma(), 75.0, 1.0),
+        (puma(), 230.0, 0.0),
+        (puma(), 60.0, 3.0),
+        (ArmModel::vicarm(), 400.0, 1.0),
+    ];
     for (model, f, zeta) in too_stiff {
-        let cfg = PlantConfig { end_stop_frequency: f, end_stop_damping_ratio: zeta, ..Default::default() };
+        let cfg = PlantConfig {
+            end_stop_frequency: f,
+            end_stop_damping_ratio: zeta,
+            ..Default::default()
+        };
         let (q, text) = refused_setting(model.clone(), cfg);
         assert_eq!(q, "end_stop_frequency", "{text}");
         assert!(text.starts_with(&format!("end_stop_frequency = {f} is invalid: the end-stop contact would not be stable at this sub-step")), "{text}");
-        Plant::new(model.clone(), PlantConfig { end_stops: false, ..cfg }, 1).expect("no stops, no stop to integrate");
-        Plant::new(model, PlantConfig { substeps: 8, backlash_substeps: 40, ..cfg }, 1).expect("more sub-steps integrate it");
+        Plant::new(
+            model.clone(),
+            PlantConfig {
+                end_stops: false,
+                ..cfg
+            },
+            1,
+        )
+        .expect("no stops, no stop to integrate");
+        Plant::new(
+            model,
+            PlantConfig {
+                substeps: 8,
+                backlash_substeps: 40,
+                ..cfg
+            },
+            1,
+        )
+        .expect("more sub-steps integrate it");
     }
     // what is accepted at the defaults' sub-steps
-    for (model, f, zeta) in [(puma(), 50.0, 1.0), (puma(), 71.0, 1.0), (puma(), 220.0, 0.0), (ArmModel::vicarm(), 350.0, 1.0)] {
-        Plant::new(model, PlantConfig { end_stop_frequency: f, end_stop_damping_ratio: zeta, ..Default::default() }, 1).unwrap();
+    for (model, f, zeta) in [
+        (puma(), 50.0, 1.0),
+        (puma(), 71.0, 1.0),
+        (puma(), 220.0, 0.0),
+        (ArmModel::vicarm(), 350.0, 1.0),
+    ] {
+        Plant::new(
+            model,
+            PlantConfig {
+                end_stop_frequency: f,
+                end_stop_damping_ratio: zeta,
+                ..Default::default()
+            },
+            1,
+        )
+        .unwrap();
     }
     // an arm without a finite end never touches a stop: its plant is not refused for one
     let mut open = puma();
     for i in 0..6 {
-        open.set_joint_range(i, f64::NEG_INFINITY, f64::INFINITY).unwrap();
+        open.set_joint_range(i, f64::NEG_INFINITY, f64::INFINITY)
+            .unwrap();
     }
-    Plant::new(open, PlantConfig { end_stop_frequency: 1e4, ..Default::default() }, 1).unwrap();
+    Plant::new(
+        open,
+        PlantConfig {
+            end_stop_frequency: 1e4,
+            ..Default::default()
+        },
+        1,
+    )
+    .unwrap();
 }
 
 /// (f) A joint with an infinite range never feels a stop, and neither does the open side of a
@@ -370,11 +607,24 @@ fn bad_end_stop_settings_are_typed_errors_naming_the_setting() {
 /// and a one-sided range treated as two-sided.
 #[test]
 fn a_joint_without_a_finite_end_never_feels_a_stop() {
-    for (lo, hi, tau, touches) in [(f64::NEG_INFINITY, f64::INFINITY, 50.0, false), (f64::NEG_INFINITY, f64::INFINITY, -50.0, false), (-1.0, f64::INFINITY, 50.0, false), (-1.0, f64::INFINITY, -50.0, true)] {
+    for (lo, hi, tau, touches) in [
+        (f64::NEG_INFINITY, f64::INFINITY, 50.0, false),
+        (f64::NEG_INFINITY, f64::INFINITY, -50.0, false),
+        (-1.0, f64::INFINITY, 50.0, false),
+        (-1.0, f64::INFINITY, -50.0, true),
+    ] {
         let mut model = ArmModel::puma560();
         model.set_joint_range(0, lo, hi).unwrap();
         let run = |end_stops: bool| {
-            let mut plant = Plant::new(model.clone(), PlantConfig { end_stops, ..PlantConfig::default() }, 3).unwrap();
+            let mut plant = Plant::new(
+                model.clone(),
+                PlantConfig {
+                    end_stops,
+                    ..PlantConfig::default()
+                },
+                3,
+            )
+            .unwrap();
             plant.reset(&Q0, &[0.0; 6]).unwrap();
             plant.set_brakes(false);
             let mut states = Vec::new();
@@ -385,13 +635,23 @@ fn a_joint_without_a_finite_end_never_feels_a_stop() {
         let last = with.last().unwrap().q[0];
         println!("range [{lo}, {hi}], τ = {tau}: at {last:.3} rad after 3 s");
         if touches {
-            assert!(with.iter().any(|s| s.stop_torque[0] > 0.0) && (last + 1.0).abs() < 1e-2, "the lower stop should hold it at -1 rad: {last}");
+            assert!(
+                with.iter().any(|s| s.stop_torque[0] > 0.0) && (last + 1.0).abs() < 1e-2,
+                "the lower stop should hold it at -1 rad: {last}"
+            );
         } else {
             // past where the PUMA's own ±160° would have stopped it
             assert!(last.abs() > 2.8, "the joint should have run far: {last}");
             assert!(with.iter().all(|s| s.stop_torque[0] == 0.0));
             for (k, (a, b)) in with.iter().zip(&without).enumerate() {
-                assert!(a.q.iter().chain(&a.qd).chain(&a.motor_qd).zip(b.q.iter().chain(&b.qd).chain(&b.motor_qd)).all(|(x, y)| x.to_bits() == y.to_bits()), "step {k}: bits differ");
+                assert!(
+                    a.q.iter()
+                        .chain(&a.qd)
+                        .chain(&a.motor_qd)
+                        .zip(b.q.iter().chain(&b.qd).chain(&b.motor_qd))
+                        .all(|(x, y)| x.to_bits() == y.to_bits()),
+                    "step {k}: bits differ"
+                );
             }
         }
     }
@@ -403,9 +663,28 @@ fn a_joint_without_a_finite_end_never_feels_a_stop() {
 /// added within range, and a stop that changes any other path of the step.
 #[test]
 fn within_the_ranges_every_bit_is_the_run_without_stops() {
-    for (what, model, amp) in [("VIC-ARM", ArmModel::vicarm(), [3.0, 6.0, 3.0, 0.5, 0.5, 0.2]), ("PUMA 560", ArmModel::puma560(), [30.0, 40.0, 15.0, 3.0, 3.0, 2.0])] {
+    for (what, model, amp) in [
+        (
+            "VIC-ARM",
+            ArmModel::vicarm(),
+            [3.0, 6.0, 3.0, 0.5, 0.5, 0.2],
+        ),
+        (
+            "PUMA 560",
+            ArmModel::puma560(),
+            [30.0, 40.0, 15.0, 3.0, 3.0, 2.0],
+        ),
+    ] {
         let run = |end_stops: bool| {
-            let mut plant = Plant::new(model.clone(), PlantConfig { end_stops, ..PlantConfig::default() }, 9).unwrap();
+            let mut plant = Plant::new(
+                model.clone(),
+                PlantConfig {
+                    end_stops,
+                    ..PlantConfig::default()
+                },
+                9,
+            )
+            .unwrap();
             plant.reset(&Q0, &[0.0; 6]).unwrap();
             let n = plant.dof();
             let mut out = Vec::new();
@@ -414,13 +693,34 @@ fn within_the_ranges_every_bit_is_the_run_without_stops() {
                 let s = *plant.state();
                 gravity(plant.model(), &s.q[..n], &mut g).unwrap();
                 let t = k as f64 * 1e-3;
-                let cmd: Vec<f64> = (0..n).map(|i| g[i] + amp[i] * (TAU * (0.7 + 0.37 * i as f64) * t).sin() - 2.0 * amp[i] * s.qd[i]).collect();
+                let cmd: Vec<f64> = (0..n)
+                    .map(|i| {
+                        g[i] + amp[i] * (TAU * (0.7 + 0.37 * i as f64) * t).sin()
+                            - 2.0 * amp[i] * s.qd[i]
+                    })
+                    .collect();
                 plant.step(&cmd).unwrap();
                 let m = plant.measure();
                 let s = plant.state();
                 for i in 0..n {
-                    assert!(s.q[i] > plant.model().joints()[i].min_position && s.q[i] < plant.model().joints()[i].max_position, "{what}: joint {i} left its range at step {k}");
-                    out.extend([s.q[i], s.qd[i], s.motor_q[i], s.motor_qd[i], s.drive_torque[i], s.gear_torque[i], m.position[i], m.velocity[i]].map(f64::to_bits));
+                    assert!(
+                        s.q[i] > plant.model().joints()[i].min_position
+                            && s.q[i] < plant.model().joints()[i].max_position,
+                        "{what}: joint {i} left its range at step {k}"
+                    );
+                    out.extend(
+                        [
+                            s.q[i],
+                            s.qd[i],
+                            s.motor_q[i],
+                            s.motor_qd[i],
+                            s.drive_torque[i],
+                            s.gear_torque[i],
+                            m.position[i],
+                            m.velocity[i],
+                        ]
+                        .map(f64::to_bits),
+                    );
                 }
             }
             out
@@ -436,11 +736,33 @@ fn within_the_ranges_every_bit_is_the_run_without_stops() {
 fn the_end_stop_settings_are_part_of_the_plants_identity() {
     let base = PlantConfig::default();
     let snapshot = Plant::new(ArmModel::puma560(), base, 1).unwrap().snapshot();
-    for other in [PlantConfig { end_stops: false, ..base }, PlantConfig { end_stop_frequency: 40.0, ..base }, PlantConfig { end_stop_damping_ratio: 0.5, ..base }] {
+    for other in [
+        PlantConfig {
+            end_stops: false,
+            ..base
+        },
+        PlantConfig {
+            end_stop_frequency: 40.0,
+            ..base
+        },
+        PlantConfig {
+            end_stop_damping_ratio: 0.5,
+            ..base
+        },
+    ] {
         let mut plant = Plant::new(ArmModel::puma560(), other, 1).unwrap();
-        assert!(matches!(plant.restore(&snapshot), Err(SimError::ForeignSnapshot { .. })), "{other:?}");
+        assert!(
+            matches!(
+                plant.restore(&snapshot),
+                Err(SimError::ForeignSnapshot { .. })
+            ),
+            "{other:?}"
+        );
     }
-    Plant::new(ArmModel::puma560(), base, 2).unwrap().restore(&snapshot).unwrap();
+    Plant::new(ArmModel::puma560(), base, 2)
+        .unwrap()
+        .restore(&snapshot)
+        .unwrap();
 }
 
 /// A configuration written before the end stops existed reads with their defaults (on, 50 Hz,
@@ -455,7 +777,11 @@ fn a_configuration_without_the_end_stop_keys_reads_with_their_defaults() {
     }
     let read: PlantConfig = serde_json::from_value(json).unwrap();
     assert_eq!(read, PlantConfig::default());
-    assert!(read.end_stops && read.end_stop_frequency == 50.0 && read.end_stop_damping_ratio == 1.0);
-    assert!(!PlantConfig::rigid_body().end_stops, "the rigid body alone has no stops");
+    assert!(
+        read.end_stops && read.end_stop_frequency == 50.0 && read.end_stop_damping_ratio == 1.0
+    );
+    assert!(
+        !PlantConfig::rigid_body().end_stops,
+        "the rigid body alone has no stops"
+    );
 }
-

@@ -54,7 +54,15 @@ fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
     let s = plant.state();
     h.f(s.time);
     for i in 0..n {
-        for x in [s.q[i], s.qd[i], s.motor_q[i], s.motor_qd[i], s.drive_torque[i], s.current[i], s.gear_torque[i]] {
+        for x in [
+            s.q[i],
+            s.qd[i],
+            s.motor_q[i],
+            s.motor_qd[i],
+            s.drive_torque[i],
+            s.current[i],
+            s.gear_torque[i],
+        ] {
             h.f(x);
         }
         if plant.config().end_stops {
@@ -90,7 +98,12 @@ fn command(k: usize, amplitude: &[f64], offset: &[f64], out: &mut [f64]) {
 }
 
 fn tank() -> WaterTank {
-    WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 0.9], linear_drag: 5.0, quadratic_drag: 1.0 }
+    WaterTank {
+        min: [-2.0, -2.0, 0.0],
+        max: [2.0, 2.0, 0.9],
+        linear_drag: 5.0,
+        quadratic_drag: 1.0,
+    }
 }
 
 /// The VICARM (backlash on every joint: sub-steps, rotor coordinates, gear contact) with a
@@ -98,13 +111,27 @@ fn tank() -> WaterTank {
 /// payload is dropped and the arm taken out of the water.
 fn vicarm_run(h: &mut Fnv, end_stops: bool) {
     let mut model = ArmModel::vicarm();
-    model.set_payload(Payload::from_components(0.45, [0.0, 0.0, 0.03], [2e-4, 2e-4, 1e-4, 0.0, 0.0, 0.0])).unwrap();
-    let mut cfg = PlantConfig { end_stops, ..PlantConfig::default() };
+    model
+        .set_payload(Payload::from_components(
+            0.45,
+            [0.0, 0.0, 0.03],
+            [2e-4, 2e-4, 1e-4, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
+    let mut cfg = PlantConfig {
+        end_stops,
+        ..PlantConfig::default()
+    };
     cfg.sensors.delay_ticks = 2;
     cfg.medium = Some(tank());
     let mut plant = Plant::new(model, cfg, 11).unwrap();
-    plant.reset(&[0.2, 0.9, -1.4, 0.3, 0.5, 0.1], &[0.0; 6]).unwrap();
-    let (amp, off) = ([14.0, 18.0, 10.0, 2.5, 2.0, 1.2], [0.0, 6.0, 2.0, 0.0, 0.0, 0.0]);
+    plant
+        .reset(&[0.2, 0.9, -1.4, 0.3, 0.5, 0.1], &[0.0; 6])
+        .unwrap();
+    let (amp, off) = (
+        [14.0, 18.0, 10.0, 2.5, 2.0, 1.2],
+        [0.0, 6.0, 2.0, 0.0, 0.0, 0.0],
+    );
     let mut cmd = [0.0; 6];
     for k in 0..4000 {
         command(k, &amp, &off, &mut cmd);
@@ -123,11 +150,21 @@ fn vicarm_run(h: &mut Fnv, end_stops: bool) {
 /// solved together (the coupled friction path); the brakes released, engaged for a while (one
 /// of them released early) and released again, by call; a payload attached mid-run.
 fn puma_run(h: &mut Fnv, end_stops: bool) {
-    let cfg = PlantConfig { brake_release_threshold: None, medium: Some(tank()), end_stops, ..PlantConfig::default() };
+    let cfg = PlantConfig {
+        brake_release_threshold: None,
+        medium: Some(tank()),
+        end_stops,
+        ..PlantConfig::default()
+    };
     let mut plant = Plant::new(ArmModel::puma560(), cfg, 5).unwrap();
-    plant.reset(&[0.3, 0.5, -0.8, 0.2, 0.4, 0.1], &[0.0; 6]).unwrap();
+    plant
+        .reset(&[0.3, 0.5, -0.8, 0.2, 0.4, 0.1], &[0.0; 6])
+        .unwrap();
     plant.set_brakes(false);
-    let (amp, off) = ([40.0, 50.0, 20.0, 3.0, 3.0, 2.0], [0.0, 40.0, 10.0, 0.0, 0.0, 0.0]);
+    let (amp, off) = (
+        [40.0, 50.0, 20.0, 3.0, 3.0, 2.0],
+        [0.0, 40.0, 10.0, 0.0, 0.0, 0.0],
+    );
     let mut cmd = [0.0; 6];
     for k in 0..4000 {
         command(k, &amp, &off, &mut cmd);
@@ -141,7 +178,13 @@ fn puma_run(h: &mut Fnv, end_stops: bool) {
         }
         if k == 1600 {
             plant.set_brakes(false);
-            plant.set_payload(Payload::from_components(3.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+            plant
+                .set_payload(Payload::from_components(
+                    3.0,
+                    [0.0, 0.0, 0.05],
+                    [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+                ))
+                .unwrap();
         }
     }
 }
@@ -153,16 +196,28 @@ fn frictionless_runs(h: &mut Fnv) {
     let mut cfg = PlantConfig::rigid_body();
     cfg.armature = true;
     let mut plant = Plant::new(ArmModel::stanford(), cfg, 0).unwrap();
-    plant.reset(&[0.1, 0.4, 0.6, 0.2, 0.3, 0.1], &[0.0; 6]).unwrap();
-    let (amp, off) = ([20.0, 30.0, 40.0, 2.0, 2.0, 1.0], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    plant
+        .reset(&[0.1, 0.4, 0.6, 0.2, 0.3, 0.1], &[0.0; 6])
+        .unwrap();
+    let (amp, off) = (
+        [20.0, 30.0, 40.0, 2.0, 2.0, 1.0],
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    );
     let mut cmd = [0.0; 6];
     for k in 0..2000 {
         command(k, &amp, &off, &mut cmd);
         plant.step(&cmd).unwrap();
         absorb(h, &plant, &cmd);
     }
-    let mut plant = Plant::new(ArmModel::puma560().rigid_body_only(), PlantConfig::rigid_body(), 0).unwrap();
-    plant.reset(&[0.0, 0.3, -0.5, 0.4, 0.3, 0.2], &[0.0; 6]).unwrap();
+    let mut plant = Plant::new(
+        ArmModel::puma560().rigid_body_only(),
+        PlantConfig::rigid_body(),
+        0,
+    )
+    .unwrap();
+    plant
+        .reset(&[0.0, 0.3, -0.5, 0.4, 0.3, 0.2], &[0.0; 6])
+        .unwrap();
     for _ in 0..2000 {
         plant.step(&[0.0; 6]).unwrap();
         absorb(h, &plant, &[0.0; 6]);
@@ -184,10 +239,17 @@ fn fingerprint(end_stops: bool) -> u64 {
         ("braked", s.braked),
         ("drive torque limited", s.limited),
     ] {
-        assert!(count > 100, "the runs should see {what} often: {count} joint-steps");
+        assert!(
+            count > 100,
+            "the runs should see {what} often: {count} joint-steps"
+        );
     }
     if end_stops {
-        assert!(s.in_stop > 100, "the runs should press joints into their stops often: {} joint-steps", s.in_stop);
+        assert!(
+            s.in_stop > 100,
+            "the runs should press joints into their stops often: {} joint-steps",
+            s.in_stop
+        );
     } else {
         assert_eq!(s.in_stop, 0, "no stop without end stops");
     }
@@ -213,9 +275,16 @@ fn long_runs_reproduce_the_recorded_bits() {
     for (end_stops, recorded) in [(false, RECORDED), (true, RECORDED_WITH_END_STOPS)] {
         let a = fingerprint(end_stops);
         println!("plant fingerprint with end_stops = {end_stops}: {a:#018x}");
-        assert_eq!(a, fingerprint(end_stops), "two runs of the same seeds differ");
+        assert_eq!(
+            a,
+            fingerprint(end_stops),
+            "two runs of the same seeds differ"
+        );
         if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
-            assert_eq!(a, recorded, "the plant's output changed (end_stops = {end_stops}): {a:#018x}");
+            assert_eq!(
+                a, recorded,
+                "the plant's output changed (end_stops = {end_stops}): {a:#018x}"
+            );
         }
     }
 }

@@ -13,10 +13,21 @@ use counting_alloc::allocations;
 fn step_and_measure_do_not_allocate() {
     let mut model = ArmModel::puma560();
     model.set_backlash(0.003).unwrap();
-    model.set_payload(Payload::from_components(5.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+    model
+        .set_payload(Payload::from_components(
+            5.0,
+            [0.0, 0.0, 0.05],
+            [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut cfg = PlantConfig::default();
     cfg.sensors.delay_ticks = 2;
-    cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.5], linear_drag: 5.0, quadratic_drag: 1.0 });
+    cfg.medium = Some(WaterTank {
+        min: [-2.0, -2.0, 0.0],
+        max: [2.0, 2.0, 1.5],
+        linear_drag: 5.0,
+        quadratic_drag: 1.0,
+    });
     let mut plant = Plant::new(model, cfg, 3).unwrap();
     let mut saved = plant.snapshot();
     let mut sink = 0.0;
@@ -47,5 +58,10 @@ fn step_and_measure_do_not_allocate() {
     assert!(plant.step(&[0.0; 5]).is_err());
     let after = allocations();
     assert!(sink.is_finite());
-    assert_eq!(after - before, 0, "step/measure allocated {} times", after - before);
+    assert_eq!(
+        after - before,
+        0,
+        "step/measure allocated {} times",
+        after - before
+    );
 }

@@ -1,14 +1,22 @@
 //! Physical checks of the simulated plant: each effect against what physics says it must do.
 
 use armctl::arm::dynamics::{forward_dynamics_with_armature, gravity};
-use armctl::arm::{ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload};
+use armctl::arm::{
+    ArmModel, DhConvention, DhLink, Drive, Inertia, Joint, JointKind, ModelError, Payload,
+};
 use armctl::nalgebra::{Isometry3, Vector3};
 use armctl::sim::{Plant, PlantConfig, SensorConfig, SensorSide, SimError, WaterTank};
 
 /// One revolute joint about the base z axis (vertical: gravity exerts no torque on it), moving
 /// a link of the given mass properties, driven by `drive`.
 fn one_joint(link: Inertia, drive: Drive) -> ArmModel {
-    let row = DhLink { a: 0.0, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute };
+    let row = DhLink {
+        a: 0.0,
+        alpha: 0.0,
+        d: 0.0,
+        theta: 0.0,
+        kind: JointKind::Revolute,
+    };
     ArmModel::from_dh(
         "one",
         DhConvention::Standard,
@@ -55,7 +63,10 @@ fn frictionless_arm_conserves_energy_over_ten_seconds() {
     // Scale: the upper arm's mass × g × its length, 73.7 J; the swing falls through it.
     let mgl = 17.4 * 9.81 * 0.4318;
     // Rigid body alone (no rotor inertia: the wrist is very light and fast).
-    let (spread, end, moved) = energy_spread(ArmModel::puma560().rigid_body_only(), PlantConfig::rigid_body());
+    let (spread, end, moved) = energy_spread(
+        ArmModel::puma560().rigid_body_only(),
+        PlantConfig::rigid_body(),
+    );
     println!("rigid body: energy spread {spread:.4} J ({:.2} % of m·g·l), end − start {end:.4} J, joint 2 swung {moved:.2} rad", 100.0 * spread / mgl);
     assert!(moved > 1.0, "the arm should swing far: {moved}");
     assert!(spread < 0.03 * mgl, "energy spread {spread} J");
@@ -85,7 +96,11 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
     let mut cmd = [0.0; 6];
     for i in 0..6 {
         let d = &model.joints()[i].drive;
-        let push = if i % 2 == 0 { 0.9 * d.stiction_link(true) } else { -0.9 * d.stiction_link(false) };
+        let push = if i % 2 == 0 {
+            0.9 * d.stiction_link(true)
+        } else {
+            -0.9 * d.stiction_link(false)
+        };
         cmd[i] = g[i] + push;
     }
     for _ in 0..10_000 {
@@ -93,7 +108,11 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
         let s = plant.state();
         for i in 0..6 {
             assert_eq!(s.qd[i], 0.0, "joint {i} crept at t = {}", s.time);
-            assert!((s.q[i] - q0[i]).abs() <= 1e-12, "joint {i} moved to {}", s.q[i]);
+            assert!(
+                (s.q[i] - q0[i]).abs() <= 1e-12,
+                "joint {i} moved to {}",
+                s.q[i]
+            );
         }
     }
     // And just above breakaway on joint 1 (index 0): it breaks away and moves.
@@ -102,7 +121,11 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
     for _ in 0..100 {
         plant.step(&cmd).unwrap();
     }
-    assert!(plant.state().q[0] > q0[0] + 1e-6, "joint 1 should break away: {}", plant.state().q[0]);
+    assert!(
+        plant.state().q[0] > q0[0] + 1e-6,
+        "joint 1 should break away: {}",
+        plant.state().q[0]
+    );
 }
 
 #[test]
@@ -119,7 +142,8 @@ fn steady_speed_matches_the_drive_saturation_speed() {
         plant.step(&[1e4]).unwrap();
     }
     let tmax = drive.max_torque();
-    let expect = (tmax - drive.coulomb_link(true)) / (drive.viscous_link() + tmax / drive.no_load_speed);
+    let expect =
+        (tmax - drive.coulomb_link(true)) / (drive.viscous_link() + tmax / drive.no_load_speed);
     let v = plant.state().qd[0];
     println!("steady speed {v:.9} rad/s, analytic {expect:.9} rad/s");
     assert!((v - expect).abs() < 1e-9 * expect, "{v} vs {expect}");
@@ -128,7 +152,8 @@ fn steady_speed_matches_the_drive_saturation_speed() {
     for _ in 0..5000 {
         plant.step(&[-1e4]).unwrap();
     }
-    let expect = -(tmax - drive.coulomb_link(false)) / (drive.viscous_link() + tmax / drive.no_load_speed);
+    let expect =
+        -(tmax - drive.coulomb_link(false)) / (drive.viscous_link() + tmax / drive.no_load_speed);
     let v = plant.state().qd[0];
     assert!((v - expect).abs() < 1e-9 * expect.abs(), "{v} vs {expect}");
     // Current saturates at the limit.
@@ -138,7 +163,13 @@ fn steady_speed_matches_the_drive_saturation_speed() {
 #[test]
 fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     let mut model = ArmModel::puma560();
-    model.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap();
+    model
+        .set_payload(Payload::from_components(
+            2.0,
+            [0.0, 0.0, 0.05],
+            [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let mut cfg = PlantConfig::default();
     cfg.coulomb = false;
     cfg.stiction = false;
@@ -152,7 +183,11 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     for _ in 0..500 {
         plant.step(&[0.0; 6]).unwrap();
     }
-    assert_eq!(&plant.state().q[..6], &q0, "engaged brakes hold the arm exactly");
+    assert_eq!(
+        &plant.state().q[..6],
+        &q0,
+        "engaged brakes hold the arm exactly"
+    );
     plant.set_brakes(false);
     plant.step(&[0.0; 6]).unwrap();
     let armature: Vec<f64> = model.joints().iter().map(|j| j.drive.armature()).collect();
@@ -161,9 +196,17 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     let qd = plant.state().qd;
     for i in 0..6 {
         let a = qd[i] / 1e-3;
-        assert!((a - a0[i]).abs() <= 1e-9 * (1.0 + a0[i].abs()), "joint {i}: {a} vs {}", a0[i]);
+        assert!(
+            (a - a0[i]).abs() <= 1e-9 * (1.0 + a0[i].abs()),
+            "joint {i}: {a} vs {}",
+            a0[i]
+        );
     }
-    assert!(a0[1].abs() > 1.0, "the upper arm is gravity loaded: {}", a0[1]);
+    assert!(
+        a0[1].abs() > 1.0,
+        "the upper arm is gravity loaded: {}",
+        a0[1]
+    );
     // It keeps falling.
     for _ in 0..100 {
         plant.step(&[0.0; 6]).unwrap();
@@ -178,7 +221,9 @@ fn a_command_releases_the_brake_of_its_joint_only() {
     cfg.sensors = SensorConfig::ideal();
     let threshold = cfg.brake_release_threshold.unwrap();
     let mut plant = Plant::new(ArmModel::puma560(), cfg, 0).unwrap();
-    plant.step(&[0.0, 2.0 * threshold, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    plant
+        .step(&[0.0, 2.0 * threshold, 0.0, 0.0, 0.0, 0.0])
+        .unwrap();
     let s = plant.state();
     assert!(s.brake_engaged[0] && !s.brake_engaged[1] && s.brake_engaged[2]);
 }
@@ -206,7 +251,10 @@ fn backlash_shows_a_dead_band_of_its_width() {
         }
     }
     let m1 = motor_at_first_motion.expect("the link should move once the gap closes");
-    println!("rotor travel before the link moved: {m1:.6} rad (half gap {})", gap / 2.0);
+    println!(
+        "rotor travel before the link moved: {m1:.6} rad (half gap {})",
+        gap / 2.0
+    );
     assert!(m1 >= gap / 2.0 && m1 < gap / 2.0 + 2e-3, "{m1}");
     // Reverse: contact is lost on the + side and regained on the − side; in between the link
     // coasts at constant speed (no torque reaches it) while the rotor crosses the whole gap.
@@ -229,14 +277,24 @@ fn backlash_shows_a_dead_band_of_its_width() {
             }
         }
     }
-    let (lost, regained) = (lost.unwrap(), regained.expect("contact regained on the other flank"));
+    let (lost, regained) = (
+        lost.unwrap(),
+        regained.expect("contact regained on the other flank"),
+    );
     // Contact is seen once per 1 ms period: the flank crossing is known to within what the
     // rotor travels relative to the link in one period.
     let resolution = closing * 1e-3;
-    println!("dead band crossed: {:.6} rad (gap {gap}, resolution {resolution:.2e} rad)", lost - regained);
+    println!(
+        "dead band crossed: {:.6} rad (gap {gap}, resolution {resolution:.2e} rad)",
+        lost - regained
+    );
     assert!(coast_ok, "the link must not feel the rotor inside the gap");
     assert!(resolution < 0.2 * gap);
-    assert!(((lost - regained) - gap).abs() < resolution + 1e-4, "dead band {} vs {gap}", lost - regained);
+    assert!(
+        ((lost - regained) - gap).abs() < resolution + 1e-4,
+        "dead band {} vs {gap}",
+        lost - regained
+    );
 }
 
 #[test]
@@ -244,7 +302,13 @@ fn tachometer_noise_is_twenty_percent_of_speed() {
     let link = Inertia::from_components(1.0, [0.2, 0.0, 0.0], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]);
     let model = one_joint(link, Drive::ideal());
     let mut cfg = PlantConfig::rigid_body();
-    cfg.sensors = SensorConfig { side: SensorSide::Link, encoder_counts: Some(4000), velocity_noise: 0.2, velocity_noise_floor: 1e-3, delay_ticks: 0 };
+    cfg.sensors = SensorConfig {
+        side: SensorSide::Link,
+        encoder_counts: Some(4000),
+        velocity_noise: 0.2,
+        velocity_noise_floor: 1e-3,
+        delay_ticks: 0,
+    };
     let mut plant = Plant::new(model, cfg, 42).unwrap();
     let speed = 2.0;
     plant.reset(&[0.0], &[speed]).unwrap();
@@ -260,11 +324,17 @@ fn tachometer_noise_is_twenty_percent_of_speed() {
         s1 += e;
         s2 += e * e;
         let pe = s.q[0] - m.position[0];
-        assert!((0.0..count + 1e-12).contains(&pe), "encoder error {pe} outside one count");
+        assert!(
+            (0.0..count + 1e-12).contains(&pe),
+            "encoder error {pe} outside one count"
+        );
     }
     let mean = s1 / n as f64;
     let std = (s2 / n as f64 - mean * mean).sqrt();
-    println!("tach error std {std:.5} rad/s at {speed} rad/s = {:.4} of speed, mean {mean:.2e}", std / speed);
+    println!(
+        "tach error std {std:.5} rad/s at {speed} rad/s = {:.4} of speed, mean {mean:.2e}",
+        std / speed
+    );
     // Standard error of a std over 20 000 samples ≈ 0.5 %.
     assert!((std / speed - 0.2).abs() < 0.2 * 0.03, "{}", std / speed);
     assert!(mean.abs() < 0.02 * speed);
@@ -287,7 +357,11 @@ fn sensor_delay_returns_old_readings() {
         assert_eq!(m.position[0], history[k.saturating_sub(3)]);
         // The reading carries the time it was taken, not the plant's time.
         assert_eq!(m.dof(), 1);
-        assert!((m.time - k.saturating_sub(3) as f64 * 1e-3).abs() < 1e-12, "reading at step {k} stamped {}", m.time);
+        assert!(
+            (m.time - k.saturating_sub(3) as f64 * 1e-3).abs() < 1e-12,
+            "reading at step {k} stamped {}",
+            m.time
+        );
     }
 }
 
@@ -296,7 +370,12 @@ fn same_seed_same_run_different_seed_different_readings() {
     let run = |seed: u64| {
         let model = with_backlash(ArmModel::puma560(), 0.002);
         let mut cfg = PlantConfig::default();
-        cfg.medium = Some(WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 1.2], linear_drag: 5.0, quadratic_drag: 2.0 });
+        cfg.medium = Some(WaterTank {
+            min: [-2.0, -2.0, 0.0],
+            max: [2.0, 2.0, 1.2],
+            linear_drag: 5.0,
+            quadratic_drag: 2.0,
+        });
         let mut plant = Plant::new(model, cfg, seed).unwrap();
         let mut out = Vec::new();
         for k in 0..2000 {
@@ -305,7 +384,13 @@ fn same_seed_same_run_different_seed_different_readings() {
             plant.step(&cmd).unwrap();
             let m = plant.measure();
             let s = plant.state();
-            out.extend(m.position[..6].iter().chain(&m.velocity[..6]).chain(&s.q[..6]).map(|x| x.to_bits()));
+            out.extend(
+                m.position[..6]
+                    .iter()
+                    .chain(&m.velocity[..6])
+                    .chain(&s.q[..6])
+                    .map(|x| x.to_bits()),
+            );
         }
         out
     };
@@ -317,7 +402,13 @@ fn same_seed_same_run_different_seed_different_readings() {
 #[test]
 fn dropping_the_payload_changes_the_dynamics() {
     let mut loaded = ArmModel::puma560();
-    loaded.set_payload(Payload::from_components(10.0, [0.0, 0.0, 0.1], [0.02, 0.02, 0.02, 0.0, 0.0, 0.0])).unwrap();
+    loaded
+        .set_payload(Payload::from_components(
+            10.0,
+            [0.0, 0.0, 0.1],
+            [0.02, 0.02, 0.02, 0.0, 0.0, 0.0],
+        ))
+        .unwrap();
     let q0 = [0.0, 0.5, -0.5, 0.0, 0.3, 0.0];
     let mut g = [0.0; 6];
     gravity(&loaded, &q0, &mut g).unwrap();
@@ -338,7 +429,10 @@ fn dropping_the_payload_changes_the_dynamics() {
     }
     let dq = plant.state().q[1] - q0[1];
     println!("upper arm moved {dq:.4} rad in 0.2 s after the drop");
-    assert!(dq.abs() > 1e-2, "without the load the compensation lifts the arm: {dq}");
+    assert!(
+        dq.abs() > 1e-2,
+        "without the load the compensation lifts the arm: {dq}"
+    );
 }
 
 #[test]
@@ -349,8 +443,17 @@ fn water_slows_a_link_inside_the_tank_and_not_outside() {
     let c = 4.0;
     // The COM circles the z axis at radius r in the plane z = 0: a tank around all of it, and
     // one beside it.
-    let inside = WaterTank { min: [-1.0, -1.0, -0.1], max: [1.0, 1.0, 0.1], linear_drag: c, quadratic_drag: 0.0 };
-    let outside = WaterTank { min: [-1.0, -1.0, 0.5], max: [1.0, 1.0, 1.0], ..inside };
+    let inside = WaterTank {
+        min: [-1.0, -1.0, -0.1],
+        max: [1.0, 1.0, 0.1],
+        linear_drag: c,
+        quadratic_drag: 0.0,
+    };
+    let outside = WaterTank {
+        min: [-1.0, -1.0, 0.5],
+        max: [1.0, 1.0, 1.0],
+        ..inside
+    };
     let spin = |tank: WaterTank| {
         let mut cfg = PlantConfig::rigid_body();
         cfg.medium = Some(tank);
@@ -374,31 +477,66 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     let mut plant = Plant::new(ArmModel::puma560(), PlantConfig::default(), 0).unwrap();
     plant.step(&[1.0; 6]).unwrap();
     let before = *plant.state();
-    assert!(matches!(plant.step(&[0.0; 5]), Err(SimError::Length { expected: 6, got: 5, .. })));
+    assert!(matches!(
+        plant.step(&[0.0; 5]),
+        Err(SimError::Length {
+            expected: 6,
+            got: 5,
+            ..
+        })
+    ));
     let mut cmd = [0.0; 6];
     cmd[3] = f64::NAN;
-    assert!(matches!(plant.step(&cmd), Err(SimError::NotFinite { joint: 3, .. })));
+    assert!(matches!(
+        plant.step(&cmd),
+        Err(SimError::NotFinite { joint: 3, .. })
+    ));
     cmd[3] = f64::INFINITY;
-    assert!(matches!(plant.step(&cmd), Err(SimError::NotFinite { joint: 3, .. })));
+    assert!(matches!(
+        plant.step(&cmd),
+        Err(SimError::NotFinite { joint: 3, .. })
+    ));
     assert_eq!(*plant.state(), before);
     let mut cfg = PlantConfig::default();
     cfg.dt = f64::NAN;
-    assert!(matches!(Plant::new(ArmModel::puma560(), cfg, 0), Err(SimError::InvalidConfig { quantity: "dt", .. })));
+    assert!(matches!(
+        Plant::new(ArmModel::puma560(), cfg, 0),
+        Err(SimError::InvalidConfig { quantity: "dt", .. })
+    ));
     let mut cfg = PlantConfig::default();
-    cfg.medium = Some(WaterTank { min: [0.0; 3], max: [1.0, f64::INFINITY, 1.0], linear_drag: 1.0, quadratic_drag: 0.0 });
+    cfg.medium = Some(WaterTank {
+        min: [0.0; 3],
+        max: [1.0, f64::INFINITY, 1.0],
+        linear_drag: 1.0,
+        quadratic_drag: 0.0,
+    });
     assert!(Plant::new(ArmModel::puma560(), cfg, 0).is_err());
     let mut bad = ArmModel::puma560();
     let mut drive = bad.joints()[2].drive;
     drive.viscous = f64::NAN;
     assert!(matches!(
         bad.set_drive(2, drive),
-        Err(ModelError::InvalidParameter { joint: 2, quantity: "viscous", .. })
+        Err(ModelError::InvalidParameter {
+            joint: 2,
+            quantity: "viscous",
+            ..
+        })
     ));
-    assert!(plant.set_payload(Payload::from_components(f64::NAN, [0.0; 3], [0.0; 6])).is_err());
-    assert!(matches!(plant.set_brake(9, true), Err(SimError::NoSuchJoint { joint: 9, .. })));
+    assert!(plant
+        .set_payload(Payload::from_components(f64::NAN, [0.0; 3], [0.0; 6]))
+        .is_err());
+    assert!(matches!(
+        plant.set_brake(9, true),
+        Err(SimError::NoSuchJoint { joint: 9, .. })
+    ));
     // A torque far beyond any limit is clamped by the drives; a huge one on an unlimited arm
     // must still not leave NaN in the state.
-    let mut wild = Plant::new(ArmModel::puma560().rigid_body_only(), PlantConfig::rigid_body(), 0).unwrap();
+    let mut wild = Plant::new(
+        ArmModel::puma560().rigid_body_only(),
+        PlantConfig::rigid_body(),
+        0,
+    )
+    .unwrap();
     for _ in 0..100 {
         match wild.step(&[1e150; 6]) {
             Ok(()) => assert!(wild.state().q.iter().all(|x| x.is_finite())),
@@ -430,11 +568,17 @@ fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() 
     let slip = s.motor_q[1] - q0[1];
     let on_teeth = s.motor_q[1] - s.q[1];
     println!("upper arm sag {sag:.6} rad, brake slip {slip:.2e} rad, rotor − link {on_teeth:.6} rad (half gap {})", gap / 2.0);
-    assert!(s.stuck[1] && s.motor_qd[1] == 0.0, "the brake holds the rotor at the end");
+    assert!(
+        s.stuck[1] && s.motor_qd[1] == 0.0,
+        "the brake holds the rotor at the end"
+    );
     assert!(s.qd[1].abs() < 1e-6, "the link has settled: {}", s.qd[1]);
     // Gravity pulls joint 2 negative here: the link rests on the rotor's far flank.
     assert!((on_teeth - gap / 2.0).abs() < 1e-4, "{on_teeth}");
-    assert!(slip.abs() < gap, "the brake slips less than the gap: {slip}");
+    assert!(
+        slip.abs() < gap,
+        "the brake slips less than the gap: {slip}"
+    );
     // One second of holding: nothing moves any more.
     let held = *plant.state();
     for _ in 0..1000 {
@@ -471,9 +615,16 @@ fn a_servo_catches_the_limb_the_released_brakes_let_fall() {
         lowest = lowest.min(plant.state().q[1]);
     }
     let end = plant.state().q[1];
-    println!("joint 2 fell {:.4} rad before the servo caught it; {:.2e} rad off at 3 s", q0[1] - lowest, end - q0[1]);
+    println!(
+        "joint 2 fell {:.4} rad before the servo caught it; {:.2e} rad off at 3 s",
+        q0[1] - lowest,
+        end - q0[1]
+    );
     assert!(q0[1] - lowest > 1e-3, "the limb should fall first");
-    assert!((end - q0[1]).abs() < 0.3 * (q0[1] - lowest), "and be brought back");
+    assert!(
+        (end - q0[1]).abs() < 0.3 * (q0[1] - lowest),
+        "and be brought back"
+    );
 }
 
 #[test]
@@ -486,12 +637,20 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
     let mut cfg = PlantConfig::default();
     cfg.brakes = false;
     cfg.sensors = SensorConfig::ideal();
-    for push in [0.9 * drive.stiction_link(true), -0.9 * drive.stiction_link(false)] {
+    for push in [
+        0.9 * drive.stiction_link(true),
+        -0.9 * drive.stiction_link(false),
+    ] {
         let mut plant = Plant::new(one_joint(link, drive), cfg, 0).unwrap();
         for _ in 0..10_000 {
             plant.step(&[push]).unwrap();
             let s = plant.state();
-            assert_eq!((s.motor_qd[0], s.motor_q[0], s.q[0], s.qd[0]), (0.0, 0.0, 0.0, 0.0), "push {push} at t = {}", s.time);
+            assert_eq!(
+                (s.motor_qd[0], s.motor_q[0], s.q[0], s.qd[0]),
+                (0.0, 0.0, 0.0, 0.0),
+                "push {push} at t = {}",
+                s.time
+            );
             assert!(s.stuck[0]);
         }
         // Just above breakaway the rotor moves.
@@ -499,7 +658,10 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
         for _ in 0..50 {
             plant.step(&[above]).unwrap();
         }
-        assert!(plant.state().motor_q[0] * push > 0.0, "push {above}: rotor should move");
+        assert!(
+            plant.state().motor_q[0] * push > 0.0,
+            "push {above}: rotor should move"
+        );
     }
 }
 
@@ -517,14 +679,26 @@ fn a_singular_inertia_names_the_joint_whose_pivot_fails() {
         link,
         min_position: -10.0,
         max_position: 10.0,
-        drive: Drive { rotor_inertia: 1e-4, ..Drive::ideal() },
+        drive: Drive {
+            rotor_inertia: 1e-4,
+            ..Drive::ideal()
+        },
     };
     let body = Inertia::from_components(1.0, [0.3, 0.0, 0.0], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]);
-    let model = ArmModel::new("coaxial", vec![joint("a", Inertia::zero()), joint("b", body)], Isometry3::identity(), ArmModel::GRAVITY).unwrap();
+    let model = ArmModel::new(
+        "coaxial",
+        vec![joint("a", Inertia::zero()), joint("b", body)],
+        Isometry3::identity(),
+        ArmModel::GRAVITY,
+    )
+    .unwrap();
     let mut plant = Plant::new(model.clone(), PlantConfig::rigid_body(), 0).unwrap();
     plant.reset(&[0.3, -0.2], &[0.0, 0.0]).unwrap();
     let before = *plant.state();
-    assert_eq!(plant.step(&[1.0, 0.0]), Err(SimError::SingularInertia { joint: 1 }));
+    assert_eq!(
+        plant.step(&[1.0, 0.0]),
+        Err(SimError::SingularInertia { joint: 1 })
+    );
     assert_eq!(*plant.state(), before);
     // With the rotors' inertia each joint has some of its own: it steps.
     let mut cfg = PlantConfig::rigid_body();

@@ -5,7 +5,12 @@ use armctl::arm::{ArmModel, Payload};
 use armctl::sim::{Plant, PlantConfig, SimError, WaterTank};
 
 fn tank() -> WaterTank {
-    WaterTank { min: [-2.0, -2.0, 0.0], max: [2.0, 2.0, 0.9], linear_drag: 5.0, quadratic_drag: 1.0 }
+    WaterTank {
+        min: [-2.0, -2.0, 0.0],
+        max: [2.0, 2.0, 0.9],
+        linear_drag: 5.0,
+        quadratic_drag: 1.0,
+    }
 }
 
 fn load() -> Payload {
@@ -43,7 +48,14 @@ fn command(k: usize, gain: f64) -> [f64; 6] {
     }
     let t = k as f64 * 1e-3;
     let s = (std::f64::consts::TAU * 0.8 * t).sin();
-    [gain * 10.0 * s, 6.0 + gain * 12.0 * s, 2.0 + 8.0 * s, 1.5 * s, -1.5 * s, 0.8 * s]
+    [
+        gain * 10.0 * s,
+        6.0 + gain * 12.0 * s,
+        2.0 + 8.0 * s,
+        1.5 * s,
+        -1.5 * s,
+        0.8 * s,
+    ]
 }
 
 /// `steps` steps from where `plant` is, recording every bit of the state and the reading; on
@@ -57,14 +69,29 @@ fn record(plant: &mut Plant, steps: usize, gain: f64) -> Vec<u64> {
             200 => plant.drop_payload(),
             400 => plant.set_medium(None).unwrap(),
             600 => plant.set_brakes(true),
-            700 => plant.set_payload(Payload::from_components(1.0, [0.0; 3], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).unwrap(),
+            700 => plant
+                .set_payload(Payload::from_components(
+                    1.0,
+                    [0.0; 3],
+                    [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+                ))
+                .unwrap(),
             _ => {}
         }
         let s = plant.state();
         let m = plant.measure();
         bits.push(s.time.to_bits());
         for i in 0..6 {
-            for x in [s.q[i], s.qd[i], s.motor_q[i], s.motor_qd[i], s.drive_torque[i], s.gear_torque[i], m.position[i], m.velocity[i]] {
+            for x in [
+                s.q[i],
+                s.qd[i],
+                s.motor_q[i],
+                s.motor_qd[i],
+                s.drive_torque[i],
+                s.gear_torque[i],
+                m.position[i],
+                m.velocity[i],
+            ] {
                 bits.push(x.to_bits());
             }
             bits.push(s.stuck[i] as u64 | (s.brake_engaged[i] as u64) << 1);
@@ -92,7 +119,11 @@ fn a_run_replayed_from_a_snapshot_is_the_same_run_bit_for_bit() {
     // Another controller (larger gains) from the identical state.
     p.restore(&snap).unwrap();
     assert_eq!(*p.state(), *snap.state());
-    assert_eq!(p.model().payload(), &load(), "the payload dropped and replaced during the run is back");
+    assert_eq!(
+        p.model().payload(),
+        &load(),
+        "the payload dropped and replaced during the run is back"
+    );
     assert_eq!(p.medium(), Some(&tank()), "the arm is back in the water");
     let other = record(&mut p, 1000, 1.6);
     assert_ne!(first, other, "a different controller makes a different run");
@@ -134,7 +165,10 @@ fn the_run_really_exercises_what_the_snapshot_holds() {
             braked += (flags >> 1) as usize;
         }
     }
-    assert!(stuck > 50 && braked > 50, "stuck {stuck}, braked {braked} joint-steps");
+    assert!(
+        stuck > 50 && braked > 50,
+        "stuck {stuck}, braked {braked} joint-steps"
+    );
 }
 
 #[test]
@@ -143,24 +177,48 @@ fn a_snapshot_of_another_plant_is_a_typed_error() {
     p.step(&command(0, 1.0)).unwrap();
     let before = p.snapshot();
     let puma = Plant::new(ArmModel::puma560(), PlantConfig::default(), 17).unwrap();
-    assert!(matches!(p.restore(&puma.snapshot()), Err(SimError::ForeignSnapshot { .. })));
+    assert!(matches!(
+        p.restore(&puma.snapshot()),
+        Err(SimError::ForeignSnapshot { .. })
+    ));
     // The same arm configured otherwise (no backlash: no rotor coordinates of their own).
-    let cfg = PlantConfig { backlash: false, ..PlantConfig::default() };
+    let cfg = PlantConfig {
+        backlash: false,
+        ..PlantConfig::default()
+    };
     let stiff = Plant::new(vicarm_with_brakes(), cfg, 17).unwrap();
-    assert!(matches!(p.restore(&stiff.snapshot()), Err(SimError::ForeignSnapshot { .. })));
+    assert!(matches!(
+        p.restore(&stiff.snapshot()),
+        Err(SimError::ForeignSnapshot { .. })
+    ));
     // Another joint count.
     let one = ArmModel::from_dh(
         "one",
         armctl::arm::DhConvention::Standard,
-        &[armctl::arm::DhLink { a: 0.1, alpha: 0.0, d: 0.0, theta: 0.0, kind: armctl::arm::JointKind::Revolute }],
-        &[armctl::arm::Inertia::from_components(1.0, [0.05, 0.0, 0.0], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])],
+        &[armctl::arm::DhLink {
+            a: 0.1,
+            alpha: 0.0,
+            d: 0.0,
+            theta: 0.0,
+            kind: armctl::arm::JointKind::Revolute,
+        }],
+        &[armctl::arm::Inertia::from_components(
+            1.0,
+            [0.05, 0.0, 0.0],
+            [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+        )],
         &[(-1.0, 1.0)],
         &[armctl::arm::Drive::ideal()],
         armctl::nalgebra::Isometry3::identity(),
     )
     .unwrap();
     let small = Plant::new(one, PlantConfig::rigid_body(), 0).unwrap();
-    assert_eq!(p.restore(&small.snapshot()), Err(SimError::ForeignSnapshot { reason: "another number of joints" }));
+    assert_eq!(
+        p.restore(&small.snapshot()),
+        Err(SimError::ForeignSnapshot {
+            reason: "another number of joints"
+        })
+    );
     assert_eq!(p.snapshot(), before, "a refused restore changes nothing");
     // The same arm and configuration with another seed, payload or medium is the same plant:
     // the snapshot carries those.

@@ -77,29 +77,50 @@ impl Input<'_> {
     }
 }
 
-const NAMES: [&[u8]; 6] = [b"vicarm\0", b"puma560\0", b"stanford\0", b"puma560_modified\0", b"nope\0", b"\xff\xfe\0"];
+const NAMES: [&[u8]; 6] = [
+    b"vicarm\0",
+    b"puma560\0",
+    b"stanford\0",
+    b"puma560_modified\0",
+    b"nope\0",
+    b"\xff\xfe\0",
+];
 
 fn last_error() -> String {
     // SAFETY: never null, NUL-terminated.
-    unsafe { CStr::from_ptr(armctl_last_error()) }.to_string_lossy().into_owned()
+    unsafe { CStr::from_ptr(armctl_last_error()) }
+        .to_string_lossy()
+        .into_owned()
 }
 
 fn check(status: ArmctlStatus, hash: &mut u64) {
-    assert_ne!(status, ArmctlStatus::Panic, "a panic reached the caller: {}", last_error());
+    assert_ne!(
+        status,
+        ArmctlStatus::Panic,
+        "a panic reached the caller: {}",
+        last_error()
+    );
     let text = last_error();
     if status == ArmctlStatus::Ok {
         assert!(text.is_empty(), "OK with an error text: {text}");
     } else {
         assert!(!text.is_empty(), "{status:?} without a text");
     }
-    *hash = hash.wrapping_mul(0x100_0000_01b3).wrapping_add(status as u64 + 1);
+    *hash = hash
+        .wrapping_mul(0x100_0000_01b3)
+        .wrapping_add(status as u64 + 1);
 }
 
 /// One input's run; a hash of its statuses and torques.
 pub fn capi_case(bytes: &[u8]) -> u64 {
     let mut x = Input { bytes, at: 0 };
     let mut hash = 0xcbf2_9ce4_8422_2325u64;
-    let (mut arm, mut ctl, mut plant, mut tr): (*mut ArmctlArm, *mut ArmctlController, *mut ArmctlPlant, *mut ArmctlTrajectory) = (null_mut(), null_mut(), null_mut(), null_mut());
+    let (mut arm, mut ctl, mut plant, mut tr): (
+        *mut ArmctlArm,
+        *mut ArmctlController,
+        *mut ArmctlPlant,
+        *mut ArmctlTrajectory,
+    ) = (null_mut(), null_mut(), null_mut(), null_mut());
     let mut n = 6usize;
     let mut t = 0.0f64;
     let mut limits = vec![f64::INFINITY; 12];
@@ -110,7 +131,10 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
     if first < 192 {
         // SAFETY: the out pointers are locals; the handles are this case's.
         unsafe {
-            armctl_arm_builtin(NAMES[usize::from(first) % 4].as_ptr() as *const c_char, &mut arm);
+            armctl_arm_builtin(
+                NAMES[usize::from(first) % 4].as_ptr() as *const c_char,
+                &mut arm,
+            );
             armctl_arm_dof(arm, &mut n);
             let mut config = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
             armctl_controller_config_default(u32::from(first >> 7), config.as_mut_ptr());
@@ -128,10 +152,28 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
             if config.has_max_torque {
                 limits = config.max_torque.to_vec();
             }
-            check(armctl_plant_new(arm, u64::from(first), first & 4 == 0, &mut plant), &mut hash);
+            check(
+                armctl_plant_new(arm, u64::from(first), first & 4 == 0, &mut plant),
+                &mut hash,
+            );
             let (mut q, mut qd, mut tau) = ([0.0; 6], [0.0; 6], [0.0; 6]);
-            check(armctl_plant_measure(plant, &mut t, q.as_mut_ptr(), qd.as_mut_ptr(), n), &mut hash);
-            check(armctl_controller_update(ctl, t, t, q.as_ptr(), qd.as_ptr(), n, tau.as_mut_ptr(), n), &mut hash);
+            check(
+                armctl_plant_measure(plant, &mut t, q.as_mut_ptr(), qd.as_mut_ptr(), n),
+                &mut hash,
+            );
+            check(
+                armctl_controller_update(
+                    ctl,
+                    t,
+                    t,
+                    q.as_ptr(),
+                    qd.as_ptr(),
+                    n,
+                    tau.as_mut_ptr(),
+                    n,
+                ),
+                &mut hash,
+            );
             reached(0);
         }
     }
@@ -163,8 +205,15 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                 }
                 1 => {
                     let mut out = std::ptr::dangling_mut::<ArmctlArm>();
-                    let junk: Vec<u8> = (0..x.below(24)).map(|_| x.byte().max(1)).chain([0]).collect();
-                    let s = armctl_arm_from_urdf_string(junk.as_ptr() as *const c_char, null(), &mut out);
+                    let junk: Vec<u8> = (0..x.below(24))
+                        .map(|_| x.byte().max(1))
+                        .chain([0])
+                        .collect();
+                    let s = armctl_arm_from_urdf_string(
+                        junk.as_ptr() as *const c_char,
+                        null(),
+                        &mut out,
+                    );
                     check(s, &mut hash);
                     if s == ArmctlStatus::Ok {
                         armctl_arm_free(out);
@@ -174,10 +223,18 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                 }
                 2 => {
                     let mut config = std::mem::MaybeUninit::<ArmctlControllerConfig>::uninit();
-                    let preset = if x.byte() < 240 { u32::from(x.byte() & 1) } else { u32::from(x.byte()) };
+                    let preset = if x.byte() < 240 {
+                        u32::from(x.byte() & 1)
+                    } else {
+                        u32::from(x.byte())
+                    };
                     let s = armctl_controller_config_default(preset, config.as_mut_ptr());
                     check(s, &mut hash);
-                    let mut config = if s == ArmctlStatus::Ok { config.assume_init() } else { continue };
+                    let mut config = if s == ArmctlStatus::Ok {
+                        config.assume_init()
+                    } else {
+                        continue;
+                    };
                     if x.byte() < 64 {
                         config.dt = x.number().abs();
                     }
@@ -195,7 +252,11 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     if flags & 16 != 0 {
                         config.max_velocity[x.below(12)] = x.number();
                     }
-                    let a = if flags & 32 != 0 { null() } else { arm as *const ArmctlArm };
+                    let a = if flags & 32 != 0 {
+                        null()
+                    } else {
+                        arm as *const ArmctlArm
+                    };
                     let mut out = std::ptr::dangling_mut::<ArmctlController>();
                     let s = armctl_controller_new(a, &config, &mut out);
                     check(s, &mut hash);
@@ -204,7 +265,11 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                         armctl_controller_free(ctl);
                         ctl = out;
                         armctl_controller_dof(ctl, &mut n);
-                        limits = if config.has_max_torque { config.max_torque.to_vec() } else { vec![f64::INFINITY; 12] };
+                        limits = if config.has_max_torque {
+                            config.max_torque.to_vec()
+                        } else {
+                            vec![f64::INFINITY; 12]
+                        };
                         t = 0.0;
                     } else {
                         assert!(out.is_null());
@@ -212,7 +277,11 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                 }
                 3 => {
                     let mut out = std::ptr::dangling_mut::<ArmctlPlant>();
-                    let a = if x.byte() < 16 { null() } else { arm as *const ArmctlArm };
+                    let a = if x.byte() < 16 {
+                        null()
+                    } else {
+                        arm as *const ArmctlArm
+                    };
                     let s = armctl_plant_new(a, u64::from(x.byte()), x.byte() & 1 == 0, &mut out);
                     check(s, &mut hash);
                     if s == ArmctlStatus::Ok {
@@ -226,7 +295,10 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     let len = x.length(n);
                     let q: Vec<f64> = (0..len).map(|_| x.number()).collect();
                     let qd: Vec<f64> = (0..len).map(|_| x.number()).collect();
-                    check(armctl_plant_reset(plant, q.as_ptr(), qd.as_ptr(), len), &mut hash);
+                    check(
+                        armctl_plant_reset(plant, q.as_ptr(), qd.as_ptr(), len),
+                        &mut hash,
+                    );
                 }
                 5 => {
                     // a run of ticks: from the plant's reading where there is one
@@ -235,7 +307,13 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                         let (mut q, mut qd) = (vec![0.0; len], vec![0.0; len]);
                         let mut at = t;
                         if !plant.is_null() {
-                            let s = armctl_plant_measure(plant, &mut at, q.as_mut_ptr(), qd.as_mut_ptr(), len);
+                            let s = armctl_plant_measure(
+                                plant,
+                                &mut at,
+                                q.as_mut_ptr(),
+                                qd.as_mut_ptr(),
+                                len,
+                            );
                             check(s, &mut hash);
                         }
                         if x.byte() < 3 && len > 0 {
@@ -254,7 +332,16 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                         };
                         let tlen = if x.byte() < 8 { x.length(n) } else { n };
                         let mut tau = vec![1234.5; tlen];
-                        let s = armctl_controller_update(ctl, t, at, q.as_ptr(), qd.as_ptr(), len, tau.as_mut_ptr(), tlen);
+                        let s = armctl_controller_update(
+                            ctl,
+                            t,
+                            at,
+                            q.as_ptr(),
+                            qd.as_ptr(),
+                            len,
+                            tau.as_mut_ptr(),
+                            tlen,
+                        );
                         check(s, &mut hash);
                         if !t.is_finite() {
                             t = 0.0;
@@ -262,14 +349,21 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                         if matches!(s, ArmctlStatus::Ok | ArmctlStatus::Fault) {
                             reached(1);
                             for (j, v) in tau.iter().enumerate() {
-                                assert!(v.is_finite() && v.abs() <= limits[j] * (1.0 + 1e-12), "joint {j}: torque {v} (limit {})", limits[j]);
+                                assert!(
+                                    v.is_finite() && v.abs() <= limits[j] * (1.0 + 1e-12),
+                                    "joint {j}: torque {v} (limit {})",
+                                    limits[j]
+                                );
                                 hash = hash.wrapping_mul(31).wrapping_add(v.to_bits());
                             }
                             if !plant.is_null() && x.byte() < 200 {
                                 check(armctl_plant_step(plant, tau.as_ptr(), tlen), &mut hash);
                             }
                         } else {
-                            assert!(tau.iter().all(|v| *v == 1234.5), "a refused tick wrote torques");
+                            assert!(
+                                tau.iter().all(|v| *v == 1234.5),
+                                "a refused tick wrote torques"
+                            );
                         }
                     }
                 }
@@ -278,17 +372,33 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     let mut target: Vec<f64> = (0..len).map(|_| 0.0).collect();
                     if !plant.is_null() && len == n {
                         let (mut at, mut qd) = (0.0, vec![0.0; n]);
-                        armctl_plant_measure(plant, &mut at, target.as_mut_ptr(), qd.as_mut_ptr(), n);
+                        armctl_plant_measure(
+                            plant,
+                            &mut at,
+                            target.as_mut_ptr(),
+                            qd.as_mut_ptr(),
+                            n,
+                        );
                     }
                     for v in target.iter_mut() {
                         // mostly a move of up to ±0.1 rad, sometimes anything
                         let b = x.byte();
-                        *v += if b < 232 { (f64::from(b) - 116.0) / 1160.0 } else { x.number() };
+                        *v += if b < 232 {
+                            (f64::from(b) - 116.0) / 1160.0
+                        } else {
+                            x.number()
+                        };
                     }
                     let v: Vec<f64> = (0..len).map(|_| x.number() * 0.1).collect();
                     let vp = if x.byte() < 200 { null() } else { v.as_ptr() };
                     let mut id = 7u32;
-                    let s = armctl_controller_move_to(ctl, target.as_ptr(), vp, len, if x.byte() < 32 { null_mut() } else { &mut id });
+                    let s = armctl_controller_move_to(
+                        ctl,
+                        target.as_ptr(),
+                        vp,
+                        len,
+                        if x.byte() < 32 { null_mut() } else { &mut id },
+                    );
                     check(s, &mut hash);
                     if s == ArmctlStatus::Ok {
                         reached(2);
@@ -324,7 +434,11 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                         p.position[j] = x.modest();
                         p.target_position[j] = x.modest();
                         p.velocity[j] = if x.byte() < 128 { 0.0 } else { x.modest() };
-                        p.target_velocity[j] = if x.byte() < 128 { 0.0 } else { x.modest() * 0.1 };
+                        p.target_velocity[j] = if x.byte() < 128 {
+                            0.0
+                        } else {
+                            x.modest() * 0.1
+                        };
                         p.max_velocity[j] = x.modest().abs() + 0.1;
                         p.max_acceleration[j] = x.modest().abs() + 0.1;
                         p.max_jerk[j] = x.modest().abs() * 10.0 + 0.5;
@@ -340,7 +454,11 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     if flags & 8 != 0 {
                         p.acceleration[x.below(dof)] = x.number();
                     }
-                    p.synchronization = if flags & 16 != 0 { u32::from(x.byte()) } else { u32::from(flags >> 7) };
+                    p.synchronization = if flags & 16 != 0 {
+                        u32::from(x.byte())
+                    } else {
+                        u32::from(flags >> 7)
+                    };
                     let mut out = std::ptr::dangling_mut::<ArmctlTrajectory>();
                     let s = armctl_plan(&p, &mut out);
                     check(s, &mut hash);
@@ -360,11 +478,25 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                     let (mut q, mut qd, mut qdd) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
                     let mut d = 0.0;
                     armctl_trajectory_duration(tr, &mut d);
-                    let at = if x.byte() < 16 { x.number() } else { d * f64::from(x.byte()) / 200.0 };
-                    let s = armctl_trajectory_at(tr, at, q.as_mut_ptr(), qd.as_mut_ptr(), qdd.as_mut_ptr(), len);
+                    let at = if x.byte() < 16 {
+                        x.number()
+                    } else {
+                        d * f64::from(x.byte()) / 200.0
+                    };
+                    let s = armctl_trajectory_at(
+                        tr,
+                        at,
+                        q.as_mut_ptr(),
+                        qd.as_mut_ptr(),
+                        qdd.as_mut_ptr(),
+                        len,
+                    );
                     check(s, &mut hash);
                     if s == ArmctlStatus::Ok {
-                        assert!(q.iter().chain(&qd).chain(&qdd).all(|v| v.is_finite()), "{q:?} {qd:?} {qdd:?}");
+                        assert!(
+                            q.iter().chain(&qd).chain(&qdd).all(|v| v.is_finite()),
+                            "{q:?} {qd:?} {qdd:?}"
+                        );
                     }
                 }
                 10 => {
@@ -402,13 +534,29 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                 13 => {
                     let mut state = ArmctlControlState::Idle;
                     let (mut b, mut lost, mut dt) = (false, 0u64, 0.0);
-                    check(armctl_controller_state(ctl, if x.byte() < 16 { null_mut() } else { &mut state }), &mut hash);
+                    check(
+                        armctl_controller_state(
+                            ctl,
+                            if x.byte() < 16 {
+                                null_mut()
+                            } else {
+                                &mut state
+                            },
+                        ),
+                        &mut hash,
+                    );
                     check(armctl_controller_wants_brakes(ctl, &mut b), &mut hash);
                     check(armctl_controller_events_lost(ctl, &mut lost), &mut hash);
                     check(armctl_controller_dt(ctl, &mut dt), &mut hash);
                     let len = x.length(n);
                     let (mut q, mut qd, mut qdd) = (vec![0.0; len], vec![0.0; len], vec![0.0; len]);
-                    let s = armctl_controller_reference(ctl, q.as_mut_ptr(), qd.as_mut_ptr(), qdd.as_mut_ptr(), len);
+                    let s = armctl_controller_reference(
+                        ctl,
+                        q.as_mut_ptr(),
+                        qd.as_mut_ptr(),
+                        qdd.as_mut_ptr(),
+                        len,
+                    );
                     check(s, &mut hash);
                     if s == ArmctlStatus::Ok {
                         assert!(q.iter().chain(&qd).chain(&qdd).all(|v| v.is_finite()));
@@ -416,7 +564,10 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                 }
                 14 => {
                     let com = [x.number(), x.number(), x.number()];
-                    check(armctl_plant_set_payload(plant, x.number().abs() * 4.0, com.as_ptr()), &mut hash);
+                    check(
+                        armctl_plant_set_payload(plant, x.number().abs() * 4.0, com.as_ptr()),
+                        &mut hash,
+                    );
                     check(armctl_plant_set_brakes(plant, x.byte() & 1 == 0), &mut hash);
                 }
                 _ => {
@@ -439,16 +590,28 @@ pub fn capi_case(bytes: &[u8]) -> u64 {
                             1 => b"\xff\0",
                             _ => b"\0",
                         };
-                        let f = if frame.len() == 1 { null() } else { frame.as_ptr() as *const c_char };
+                        let f = if frame.len() == 1 {
+                            null()
+                        } else {
+                            frame.as_ptr() as *const c_char
+                        };
                         let mut id = 0u32;
-                        let s = armctl_controller_move_to_pose(ctl, pose.as_ptr(), f, if x.byte() < 32 { null_mut() } else { &mut id });
+                        let s = armctl_controller_move_to_pose(
+                            ctl,
+                            pose.as_ptr(),
+                            f,
+                            if x.byte() < 32 { null_mut() } else { &mut id },
+                        );
                         check(s, &mut hash);
                         if s == ArmctlStatus::Ok {
                             reached(2);
                         }
                     }
                     let (mut lo, mut hi) = (vec![0.0; len], vec![0.0; len]);
-                    check(armctl_arm_joint_range(arm, lo.as_mut_ptr(), hi.as_mut_ptr(), len), &mut hash);
+                    check(
+                        armctl_arm_joint_range(arm, lo.as_mut_ptr(), hi.as_mut_ptr(), len),
+                        &mut hash,
+                    );
                 }
             }
         }

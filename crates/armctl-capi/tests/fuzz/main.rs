@@ -26,12 +26,20 @@ fn hex(bytes: &[u8]) -> String {
 #[test]
 fn random_call_sequences_keep_the_rules() {
     if let Ok(h) = std::env::var("ARMCTL_FUZZ_REPLAY") {
-        let bytes: Vec<u8> = (0..h.len() / 2).map(|k| u8::from_str_radix(&h[2 * k..2 * k + 2], 16).unwrap()).collect();
+        let bytes: Vec<u8> = (0..h.len() / 2)
+            .map(|k| u8::from_str_radix(&h[2 * k..2 * k + 2], 16).unwrap())
+            .collect();
         println!("hash {:016x}", case::capi_case(&bytes));
         return;
     }
-    let inputs: u64 = std::env::var("ARMCTL_FUZZ_INPUTS").ok().and_then(|s| s.parse().ok()).unwrap_or(3000);
-    let seed: u64 = std::env::var("ARMCTL_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1976);
+    let inputs: u64 = std::env::var("ARMCTL_FUZZ_INPUTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3000);
+    let seed: u64 = std::env::var("ARMCTL_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1976);
     let mut rng = SplitMix(seed);
     let start = std::time::Instant::now();
     let mut bytes = Vec::with_capacity(1024);
@@ -45,14 +53,21 @@ fn random_call_sequences_keep_the_rules() {
         let run = std::panic::catch_unwind(|| {
             let a = case::capi_case(&bytes);
             if k % 16 == 0 {
-                assert_eq!(a, case::capi_case(&bytes), "the same input gave another run");
+                assert_eq!(
+                    a,
+                    case::capi_case(&bytes),
+                    "the same input gave another run"
+                );
             }
         });
         if run.is_err() {
             panic!("input {k} of seed {seed} failed; bytes {}", hex(&bytes));
         }
     }
-    let reached: Vec<u64> = case::REACHED.iter().map(|r| r.load(std::sync::atomic::Ordering::Relaxed)).collect();
+    let reached: Vec<u64> = case::REACHED
+        .iter()
+        .map(|r| r.load(std::sync::atomic::Ordering::Relaxed))
+        .collect();
     println!(
         "{inputs} inputs (seed {seed}) in {:.1} s: {} controllers made, {} ticks accepted, {} moves accepted, {} plans made, {} events polled",
         start.elapsed().as_secs_f64(),
@@ -64,6 +79,9 @@ fn random_call_sequences_keep_the_rules() {
     );
     // the inputs reach the calls that matter, or the run proves little
     if inputs >= 3000 {
-        assert!(reached.iter().all(|&r| r * 1000 >= inputs), "too little reached: {reached:?}");
+        assert!(
+            reached.iter().all(|&r| r * 1000 >= inputs),
+            "too little reached: {reached:?}"
+        );
     }
 }

@@ -121,16 +121,60 @@ payload = { mass = 0.5 }
 "#;
 
 const VALUES: [&str; 24] = [
-    "nan", "inf", "-inf", "-0.0", "0", "0.0", "1e308", "-1e308", "1e-320", "18446744073709551616", "-1", "0.5", "1e100", "3.5", "-3.5", "\"x\"", "[]", "[0.0]", "true", "{}", "2", "100000", "1e-9", "[nan, 0.0, 0.0, 0.0, 0.0, 0.0]",
+    "nan",
+    "inf",
+    "-inf",
+    "-0.0",
+    "0",
+    "0.0",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "18446744073709551616",
+    "-1",
+    "0.5",
+    "1e100",
+    "3.5",
+    "-3.5",
+    "\"x\"",
+    "[]",
+    "[0.0]",
+    "true",
+    "{}",
+    "2",
+    "100000",
+    "1e-9",
+    "[nan, 0.0, 0.0, 0.0, 0.0, 0.0]",
 ];
 
 const KEYS: [&str; 16] = [
-    "mass = ", "at = ", "target = ", "velocity = ", "dt = ", "seed = ", "ease = ", "stale_after = ", "max_torque = ", "label = ", "drop_payload = ", "urdf = ", "tip_link = ", "quaternion = ", "rpy = ", "unknown = ",
+    "mass = ",
+    "at = ",
+    "target = ",
+    "velocity = ",
+    "dt = ",
+    "seed = ",
+    "ease = ",
+    "stale_after = ",
+    "max_torque = ",
+    "label = ",
+    "drop_payload = ",
+    "urdf = ",
+    "tip_link = ",
+    "quaternion = ",
+    "rpy = ",
+    "unknown = ",
 ];
 
 /// The scenario text of one input: [`SCENARIO`] with 1 ..= 4 mutations.
 pub fn scenario_text(b: &mut Bytes) -> String {
-    mutate_text(b, SCENARIO, &VALUES, &KEYS, &['[', ']', '{', '}', '=', '"', '\n', '#', '.', ',', 'é'])
+    mutate_text(
+        b,
+        SCENARIO,
+        &VALUES,
+        &KEYS,
+        &['[', ']', '{', '}', '=', '"', '\n', '#', '.', ',', 'é'],
+    )
 }
 
 /// One scenario input (see the module doc).
@@ -147,15 +191,28 @@ pub fn scenario_check(text: &str) -> u64 {
     match Scenario::parse(text, path) {
         Ok(sc) => {
             count(true);
-            let mut plant = sc.plant().unwrap_or_else(|e| panic!("a checked scenario's plant fails: {e}\n{text}"));
-            let mut ctl = sc.controller().unwrap_or_else(|e| panic!("a checked scenario's controller fails: {e}\n{text}"));
+            let mut plant = sc
+                .plant()
+                .unwrap_or_else(|e| panic!("a checked scenario's plant fails: {e}\n{text}"));
+            let mut ctl = sc
+                .controller()
+                .unwrap_or_else(|e| panic!("a checked scenario's controller fails: {e}\n{text}"));
             assert!(!sc.moves.is_empty());
             let n = sc.arm.dof();
             for m in &sc.moves {
-                assert!(m.planned_time_to_go.is_finite() && m.planned_time_to_go >= 0.0, "{}: time-to-go {}", m.label, m.planned_time_to_go);
+                assert!(
+                    m.planned_time_to_go.is_finite() && m.planned_time_to_go >= 0.0,
+                    "{}: time-to-go {}",
+                    m.label,
+                    m.planned_time_to_go
+                );
                 assert_eq!(m.motion.position.len(), n);
                 for (j, (q, jt)) in m.motion.position.iter().zip(sc.arm.joints()).enumerate() {
-                    assert!(q.is_finite() && *q >= jt.min_position && *q <= jt.max_position, "{}: joint {j} target {q}", m.label);
+                    assert!(
+                        q.is_finite() && *q >= jt.min_position && *q <= jt.max_position,
+                        "{}: joint {j} target {q}",
+                        m.label
+                    );
                 }
                 assert!(m.motion.at.is_finite() && m.motion.at >= 0.0);
             }
@@ -163,7 +220,11 @@ pub fn scenario_check(text: &str) -> u64 {
             let m0 = plant.measure();
             ctl.update(0.0, &m0).unwrap();
             for m in &sc.moves {
-                let acc = ctl.move_to(&m.motion.position, m.motion.velocity.as_deref()).unwrap_or_else(|e| panic!("{}: a checked move is refused: {e}\n{text}", m.label));
+                let acc = ctl
+                    .move_to(&m.motion.position, m.motion.velocity.as_deref())
+                    .unwrap_or_else(|e| {
+                        panic!("{}: a checked move is refused: {e}\n{text}", m.label)
+                    });
                 h.write_u64(acc.trajectory.duration().to_bits());
             }
             for _ in 0..20 {
@@ -202,7 +263,11 @@ pub fn scenario_check(text: &str) -> u64 {
 /// A JSON number in [lo, hi], or (`wild`, 1 in 16) any number or what stands for one that
 /// JSON cannot hold.
 fn json_number(b: &mut Bytes, lo: f64, hi: f64, wild: bool) -> String {
-    let x = if wild { b.f64_in(lo, hi) } else { lo + (hi - lo) * b.unit() };
+    let x = if wild {
+        b.f64_in(lo, hi)
+    } else {
+        lo + (hi - lo) * b.unit()
+    };
     if x.is_finite() {
         format!("{x:?}")
     } else {
@@ -249,26 +314,49 @@ pub fn plan_json_text(b: &mut Bytes) -> String {
             continue;
         }
         let len = if b.u8() % 16 == 15 { b.below(14) } else { n };
-        let items: Vec<String> = (0..len).map(|_| if (k == 6 || k == 7) && b.u8() % 4 == 3 { "null".to_string() } else { json_number(b, *lo, *hi, wild) }).collect();
+        let items: Vec<String> = (0..len)
+            .map(|_| {
+                if (k == 6 || k == 7) && b.u8() % 4 == 3 {
+                    "null".to_string()
+                } else {
+                    json_number(b, *lo, *hi, wild)
+                }
+            })
+            .collect();
         parts.push(format!("\"{name}\": [{}]", items.join(", ")));
     }
     if b.u8() % 4 == 3 {
         let mut o = Vec::new();
         let f = b.u8();
         if f & 1 != 0 {
-            o.push(format!("\"synchronization\": \"{}\"", ["paper", "exact", "fast"][b.below(3)]));
+            o.push(format!(
+                "\"synchronization\": \"{}\"",
+                ["paper", "exact", "fast"][b.below(3)]
+            ));
         }
         if f & 2 != 0 {
-            o.push(format!("\"shape\": \"{}\"", ["spread", "trapezoid", "s"][b.below(3)]));
+            o.push(format!(
+                "\"shape\": \"{}\"",
+                ["spread", "trapezoid", "s"][b.below(3)]
+            ));
         }
         if f & 4 != 0 {
-            o.push(format!("\"daring_fraction\": {}", json_number(b, 0.0, 1.0, true)));
+            o.push(format!(
+                "\"daring_fraction\": {}",
+                json_number(b, 0.0, 1.0, true)
+            ));
         }
         if f & 8 != 0 {
-            o.push(format!("\"reject_illogical\": {}", ["true", "false", "1"][b.below(3)]));
+            o.push(format!(
+                "\"reject_illogical\": {}",
+                ["true", "false", "1"][b.below(3)]
+            ));
         }
         if f & 16 != 0 {
-            o.push(format!("\"forbid_overspeed\": {}", ["true", "false", "null"][b.below(3)]));
+            o.push(format!(
+                "\"forbid_overspeed\": {}",
+                ["true", "false", "null"][b.below(3)]
+            ));
         }
         if f & 0xE0 == 0xE0 {
             o.push("\"speed\": 1".to_string());
@@ -317,8 +405,18 @@ pub fn plan_json_check(text: &str) -> u64 {
             for (j, jv) in joints.iter().enumerate() {
                 assert_eq!(jv["final_position"].as_f64(), Some(p.target_position[j]));
                 for s in jv["segments"].as_array().expect("segments") {
-                    for k in ["start_time", "duration", "position", "velocity", "acceleration"] {
-                        assert!(s[k].as_f64().is_some_and(f64::is_finite), "joint {j}: segment {k} is {}", s[k]);
+                    for k in [
+                        "start_time",
+                        "duration",
+                        "position",
+                        "velocity",
+                        "acceleration",
+                    ] {
+                        assert!(
+                            s[k].as_f64().is_some_and(f64::is_finite),
+                            "joint {j}: segment {k} is {}",
+                            s[k]
+                        );
                     }
                 }
             }
@@ -328,7 +426,17 @@ pub fn plan_json_check(text: &str) -> u64 {
         Err(r) => {
             count(false);
             if std::env::var_os("FUZZ_TRACE").is_some() {
-                eprintln!("refused: {} {} {} {}", r.body["error"]["kind"], r.body["error"]["variant"], r.body["error"]["field"], if r.body["error"]["kind"] == "invalid_problem" { r.message() } else { "" });
+                eprintln!(
+                    "refused: {} {} {} {}",
+                    r.body["error"]["kind"],
+                    r.body["error"]["variant"],
+                    r.body["error"]["field"],
+                    if r.body["error"]["kind"] == "invalid_problem" {
+                        r.message()
+                    } else {
+                        ""
+                    }
+                );
             }
             assert!(!r.message().is_empty(), "{r}");
             match r.code {
@@ -336,7 +444,8 @@ pub fn plan_json_check(text: &str) -> u64 {
                     assert_eq!(r.body["error"]["source"], "planner");
                     match parse_problem(text) {
                         Ok((p, o)) => {
-                            let e = plan_dyn(&p, &o).expect_err("refused, so the planner refuses it");
+                            let e =
+                                plan_dyn(&p, &o).expect_err("refused, so the planner refuses it");
                             assert_eq!(r.message(), e.to_string());
                         }
                         // too many joints: the planner's refusal, from the parser

@@ -4,8 +4,8 @@
 //! `nalgebra` matrix. Joint positions are in rad (revolute) or m (prismatic); poses are in the
 //! base frame, translations in m.
 
-use crate::MAX_DOF;
 use super::model::{ArmModel, Joint, JointKind};
+use crate::MAX_DOF;
 use nalgebra::{Dyn, Isometry3, OMatrix, Translation3, UnitQuaternion, Vector3, U6};
 
 /// Why a kinematics call was refused.
@@ -44,11 +44,19 @@ pub enum KinematicsError {
 /// Check that `q` has exactly one finite entry per joint.
 pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError> {
     if q.len() != model.dof() {
-        return Err(KinematicsError::Length { what: "joint positions", expected: model.dof(), got: q.len() });
+        return Err(KinematicsError::Length {
+            what: "joint positions",
+            expected: model.dof(),
+            got: q.len(),
+        });
     }
     for (i, (v, j)) in q.iter().zip(model.joints()).enumerate() {
         if !v.is_finite() {
-            return Err(KinematicsError::NonFinite { joint: i, name: j.name.clone(), value: *v });
+            return Err(KinematicsError::NonFinite {
+                joint: i,
+                name: j.name.clone(),
+                value: *v,
+            });
         }
     }
     Ok(())
@@ -58,8 +66,14 @@ pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError
 /// slide of `q` m along it (prismatic).
 pub fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
     match joint.kind {
-        JointKind::Revolute => Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&joint.axis, q)),
-        JointKind::Prismatic => Isometry3::from_parts(Translation3::from(joint.axis.into_inner() * q), UnitQuaternion::identity()),
+        JointKind::Revolute => Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&joint.axis, q),
+        ),
+        JointKind::Prismatic => Isometry3::from_parts(
+            Translation3::from(joint.axis.into_inner() * q),
+            UnitQuaternion::identity(),
+        ),
     }
 }
 
@@ -67,10 +81,18 @@ pub fn joint_motion(joint: &Joint, q: f64) -> Isometry3<f64> {
 /// are given in), for joint positions `q` (rad or m, one per joint). Writes `model.dof()` poses
 /// into the first entries of `out` (which may be longer, e.g. `[_; MAX_DOF]`);
 /// returns the flange pose. No allocation.
-pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Result<Isometry3<f64>, KinematicsError> {
+pub fn link_poses(
+    model: &ArmModel,
+    q: &[f64],
+    out: &mut [Isometry3<f64>],
+) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
     if out.len() < model.dof() {
-        return Err(KinematicsError::Length { what: "pose buffer", expected: model.dof(), got: out.len() });
+        return Err(KinematicsError::Length {
+            what: "pose buffer",
+            expected: model.dof(),
+            got: out.len(),
+        });
     }
     Ok(walk(model, q, |i, _, _, pose| out[i] = *pose))
 }
@@ -80,7 +102,11 @@ pub fn link_poses(model: &ArmModel, q: &[f64], out: &mut [Isometry3<f64>]) -> Re
 /// axis is defined: its motion starts there) and its moving frame's pose, both in the base
 /// frame; returns the flange pose. Every kinematic function is this walk.
 #[inline(always)]
-fn walk(model: &ArmModel, q: &[f64], mut visit: impl FnMut(usize, &Joint, &Isometry3<f64>, &Isometry3<f64>)) -> Isometry3<f64> {
+fn walk(
+    model: &ArmModel,
+    q: &[f64],
+    mut visit: impl FnMut(usize, &Joint, &Isometry3<f64>, &Isometry3<f64>),
+) -> Isometry3<f64> {
     let mut pose = Isometry3::identity();
     for (i, (joint, qi)) in model.joints().iter().zip(q).enumerate() {
         let frame = pose * joint.placement;
@@ -104,7 +130,10 @@ pub(crate) fn flange_pose_unchecked(model: &ArmModel, q: &[f64]) -> Isometry3<f6
 
 /// Where a named frame sits: the joint carrying it (`None`: the base) and its placement there.
 /// `"flange"` names the flange unless the model has a frame of that name.
-fn find_frame(model: &ArmModel, name: &str) -> Result<(Option<usize>, Isometry3<f64>), KinematicsError> {
+fn find_frame(
+    model: &ArmModel,
+    name: &str,
+) -> Result<(Option<usize>, Isometry3<f64>), KinematicsError> {
     if let Some(f) = model.frame(name) {
         return Ok((f.joint, f.placement));
     }
@@ -113,12 +142,19 @@ fn find_frame(model: &ArmModel, name: &str) -> Result<(Option<usize>, Isometry3<
     }
     let mut known: Vec<&str> = model.frames().iter().map(|f| f.name.as_str()).collect();
     known.push("flange");
-    Err(KinematicsError::UnknownFrame { name: name.into(), known: known.join(", ") })
+    Err(KinematicsError::UnknownFrame {
+        name: name.into(),
+        known: known.join(", "),
+    })
 }
 
 /// Pose in the base frame of the frame called `frame` ([`ArmModel::frames`], or `"flange"`)
 /// for joint positions `q` (rad or m, one per joint). No allocation once the frame is found.
-pub fn frame_pose(model: &ArmModel, q: &[f64], frame: &str) -> Result<Isometry3<f64>, KinematicsError> {
+pub fn frame_pose(
+    model: &ArmModel,
+    q: &[f64],
+    frame: &str,
+) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
     let (joint, placement) = find_frame(model, frame)?;
     let Some(k) = joint else { return Ok(placement) };
@@ -136,13 +172,21 @@ pub fn frame_pose(model: &ArmModel, q: &[f64], frame: &str) -> Result<Isometry3<
 /// in m/s, then angular `ωx, ωy, ωz` in rad/s, per unit joint velocity): the velocity of the
 /// frame's origin and the frame's angular velocity. Joints after the one carrying the frame do
 /// not move it: their columns are zero. Allocates the matrix.
-pub fn frame_jacobian(model: &ArmModel, q: &[f64], frame: &str) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
+pub fn frame_jacobian(
+    model: &ArmModel,
+    q: &[f64],
+    frame: &str,
+) -> Result<OMatrix<f64, U6, Dyn>, KinematicsError> {
     check_q(model, q)?;
     let (joint, placement) = find_frame(model, frame)?;
     let n = model.dof();
     let mut out = OMatrix::<f64, U6, Dyn>::zeros(n);
     let Some(k) = joint else { return Ok(out) };
-    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let mut axes = [JointAxis {
+        kind: JointKind::Revolute,
+        direction: Vector3::zeros(),
+        origin: Vector3::zeros(),
+    }; MAX_DOF];
     let mut carrier = Isometry3::identity();
     walk(model, q, |i, joint, frame, pose| {
         axes[i] = JointAxis::of(joint, frame);
@@ -179,7 +223,11 @@ impl JointAxis {
     /// `frame` in the base frame.
     #[inline(always)]
     fn of(joint: &Joint, frame: &Isometry3<f64>) -> Self {
-        JointAxis { kind: joint.kind, direction: frame.rotation * joint.axis.into_inner(), origin: frame.translation.vector }
+        JointAxis {
+            kind: joint.kind,
+            direction: frame.rotation * joint.axis.into_inner(),
+            origin: frame.translation.vector,
+        }
     }
 
     /// The velocity (m/s) of the base-frame point `p` (m) per unit velocity of this joint
@@ -218,10 +266,18 @@ pub fn link_poses_and_axes(
     check_q(model, q)?;
     let n = model.dof();
     if poses.len() < n {
-        return Err(KinematicsError::Length { what: "pose buffer", expected: n, got: poses.len() });
+        return Err(KinematicsError::Length {
+            what: "pose buffer",
+            expected: n,
+            got: poses.len(),
+        });
     }
     if axes.len() < n {
-        return Err(KinematicsError::Length { what: "axis buffer", expected: n, got: axes.len() });
+        return Err(KinematicsError::Length {
+            what: "axis buffer",
+            expected: n,
+            got: axes.len(),
+        });
     }
     Ok(walk(model, q, |i, joint, frame, pose| {
         axes[i] = JointAxis::of(joint, frame);
@@ -250,22 +306,41 @@ pub fn point_jacobian_into(axes: &[JointAxis], p: &Vector3<f64>, out: &mut [Vect
 /// point Jacobian ([`JointAxis::point_velocity`]) of the flange origin: for a revolute joint with axis `z` through `o`
 /// the column is `[z × (p − o); z]`, for a prismatic joint `[z; 0]`.
 /// Returns the flange pose as well. No allocation.
-pub fn jacobian_into(model: &ArmModel, q: &[f64], out: &mut [[f64; 6]]) -> Result<Isometry3<f64>, KinematicsError> {
+pub fn jacobian_into(
+    model: &ArmModel,
+    q: &[f64],
+    out: &mut [[f64; 6]],
+) -> Result<Isometry3<f64>, KinematicsError> {
     check_q(model, q)?;
     let n = model.dof();
     if out.len() < n {
-        return Err(KinematicsError::Length { what: "Jacobian buffer", expected: n, got: out.len() });
+        return Err(KinematicsError::Length {
+            what: "Jacobian buffer",
+            expected: n,
+            got: out.len(),
+        });
     }
     // The flange position is needed by every column: keep each axis in its column until the
     // walk has found it.
     let flange = walk(model, q, |i, joint, frame, _| {
         let a = JointAxis::of(joint, frame);
-        out[i] = [a.direction.x, a.direction.y, a.direction.z, a.origin.x, a.origin.y, a.origin.z];
+        out[i] = [
+            a.direction.x,
+            a.direction.y,
+            a.direction.z,
+            a.origin.x,
+            a.origin.y,
+            a.origin.z,
+        ];
     });
     let p = flange.translation.vector;
     for (col, joint) in out.iter_mut().zip(model.joints()) {
         let [dx, dy, dz, ox, oy, oz] = *col;
-        let a = JointAxis { kind: joint.kind, direction: Vector3::new(dx, dy, dz), origin: Vector3::new(ox, oy, oz) };
+        let a = JointAxis {
+            kind: joint.kind,
+            direction: Vector3::new(dx, dy, dz),
+            origin: Vector3::new(ox, oy, oz),
+        };
         let (v, w) = (a.point_velocity(&p), a.angular_velocity());
         *col = [v.x, v.y, v.z, w.x, w.y, w.z];
     }
@@ -301,10 +376,20 @@ mod tests {
     #[test]
     fn wrong_lengths_and_nan_are_errors() {
         let m = ArmModel::puma560();
-        assert!(matches!(flange_pose(&m, &[0.0; 5]), Err(KinematicsError::Length { expected: 6, got: 5, .. })));
+        assert!(matches!(
+            flange_pose(&m, &[0.0; 5]),
+            Err(KinematicsError::Length {
+                expected: 6,
+                got: 5,
+                ..
+            })
+        ));
         let mut q = [0.0; 6];
         q[2] = f64::NAN;
-        assert!(matches!(flange_pose(&m, &q), Err(KinematicsError::NonFinite { joint: 2, .. })));
+        assert!(matches!(
+            flange_pose(&m, &q),
+            Err(KinematicsError::NonFinite { joint: 2, .. })
+        ));
         let mut short = [[0.0; 6]; 5];
         assert!(jacobian_into(&m, &[0.0; 6], &mut short).is_err());
         let mut poses = [Isometry3::identity(); 3];
@@ -318,7 +403,11 @@ mod tests {
         let m = ArmModel::puma560();
         let j = jacobian(&m, &[0.0; 6]).unwrap();
         let col0 = j.column(0);
-        assert!((col0[0] - 0.15005).abs() < 1e-12 && (col0[1] - 0.4521).abs() < 1e-12 && col0[2].abs() < 1e-12);
+        assert!(
+            (col0[0] - 0.15005).abs() < 1e-12
+                && (col0[1] - 0.4521).abs() < 1e-12
+                && col0[2].abs() < 1e-12
+        );
         assert_eq!(Vector3::new(col0[3], col0[4], col0[5]), Vector3::z());
     }
 }

@@ -109,7 +109,9 @@ pub enum MjcfError {
         deficit: f64,
     },
     /// Two joints share a name; MJCF names must be unique.
-    #[error("joints {first} and {second} are both named {name:?}; MJCF joint names must be unique")]
+    #[error(
+        "joints {first} and {second} are both named {name:?}; MJCF joint names must be unique"
+    )]
     DuplicateName {
         /// The first joint (0-based) with the name.
         first: usize,
@@ -163,7 +165,10 @@ pub struct MjcfOptions {
 impl Default for MjcfOptions {
     /// No repair; a 1 ms timestep (armctl's default control period).
     fn default() -> Self {
-        Self { repair_inertia: false, timestep: 1e-3 }
+        Self {
+            repair_inertia: false,
+            timestep: 1e-3,
+        }
     }
 }
 
@@ -207,9 +212,14 @@ enum Motion {
 fn motions(arm: &ArmModel) -> Vec<Motion> {
     let n = arm.dof();
     let mut poses = [Isometry3::identity(); MAX_DOF];
-    let axis0 = JointAxis { kind: JointKind::Revolute, direction: Vector3::z(), origin: Vector3::zeros() };
+    let axis0 = JointAxis {
+        kind: JointKind::Revolute,
+        direction: Vector3::z(),
+        origin: Vector3::zeros(),
+    };
     let mut axes = [axis0; MAX_DOF];
-    link_poses_and_axes(arm, &vec![0.0; n], &mut poses, &mut axes).expect("zeros are finite and of the arm's length");
+    link_poses_and_axes(arm, &vec![0.0; n], &mut poses, &mut axes)
+        .expect("zeros are finite and of the arm's length");
     let mut out = Vec::with_capacity(n);
     let mut turn: Option<JointAxis> = None;
     let (mut prismatic, mut general, mut one_line) = (false, false, true);
@@ -223,7 +233,9 @@ fn motions(arm: &ArmModel) -> Vec<Motion> {
                     let scale = 1.0 + first.origin.norm() + a.origin.norm();
                     if first.direction.cross(&a.direction).norm() > 1e-12 {
                         general = true;
-                    } else if (a.origin - first.origin).cross(&first.direction).norm() > 1e-12 * scale {
+                    } else if (a.origin - first.origin).cross(&first.direction).norm()
+                        > 1e-12 * scale
+                    {
                         one_line = false;
                     }
                 }
@@ -234,7 +246,10 @@ fn motions(arm: &ArmModel) -> Vec<Motion> {
             (false, None) => Motion::Translation,
             (false, Some(t)) => {
                 let dir = poses[k].rotation.inverse() * t.direction;
-                Motion::OneDirection { dir, on_line: one_line && !prismatic }
+                Motion::OneDirection {
+                    dir,
+                    on_line: one_line && !prismatic,
+                }
             }
         });
     }
@@ -244,17 +259,30 @@ fn motions(arm: &ArmModel) -> Vec<Motion> {
 /// Principal moments (ascending) and axes (columns of a proper rotation) of a symmetric 3×3
 /// inertia. A diagonal one is taken as it is, unsorted, with the identity.
 fn principal(i: &Matrix3<f64>) -> ([f64; 3], Rotation3<f64>) {
-    if i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0 && i[(1, 0)] == 0.0 && i[(2, 0)] == 0.0 && i[(2, 1)] == 0.0 {
+    if i[(0, 1)] == 0.0
+        && i[(0, 2)] == 0.0
+        && i[(1, 2)] == 0.0
+        && i[(1, 0)] == 0.0
+        && i[(2, 0)] == 0.0
+        && i[(2, 1)] == 0.0
+    {
         return ([i[(0, 0)], i[(1, 1)], i[(2, 2)]], Rotation3::identity());
     }
     let e = i.symmetric_eigen();
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| e.eigenvalues[a].total_cmp(&e.eigenvalues[b]));
-    let mut r = Matrix3::from_columns(&[e.eigenvectors.column(order[0]), e.eigenvectors.column(order[1]), e.eigenvectors.column(order[2])]);
+    let mut r = Matrix3::from_columns(&[
+        e.eigenvectors.column(order[0]),
+        e.eigenvectors.column(order[1]),
+        e.eigenvectors.column(order[2]),
+    ]);
     if r.determinant() < 0.0 {
         r.set_column(2, &(-r.column(2)));
     }
-    (order.map(|k| e.eigenvalues[k]), Rotation3::from_matrix_unchecked(r))
+    (
+        order.map(|k| e.eigenvalues[k]),
+        Rotation3::from_matrix_unchecked(r),
+    )
 }
 
 /// How far the largest moment exceeds the sum of the other two (≤ 0 when the triangle
@@ -274,7 +302,9 @@ fn settle(m: &mut [f64; 3], floor: f64) -> f64 {
             *v = floor;
         }
     }
-    let small = (0..3).min_by(|&a, &b| m[a].total_cmp(&m[b])).expect("three");
+    let small = (0..3)
+        .min_by(|&a, &b| m[a].total_cmp(&m[b]))
+        .expect("three");
     let d = deficit(m);
     if d > 0.0 {
         m[small] += d;
@@ -308,17 +338,32 @@ struct MjBody {
 
 /// `b` as MuJoCo will take it, for a body of motion `motion`; `moving` applies MuJoCo's floors
 /// (a welded body needs none).
-fn mujoco_body(b: &Inertia, motion: Motion, moving: bool, repair: bool, joint: Option<usize>, name: &str) -> Result<MjBody, MjcfError> {
+fn mujoco_body(
+    b: &Inertia,
+    motion: Motion,
+    moving: bool,
+    repair: bool,
+    joint: Option<usize>,
+    name: &str,
+) -> Result<MjBody, MjcfError> {
     let mut notes = Vec::new();
     let mut b = *b;
     if moving && b.mass < MIN_MASS {
-        let add = Inertia { mass: MIN_MASS - b.mass, com: Vector3::zeros(), inertia: Matrix3::zeros() };
+        let add = Inertia {
+            mass: MIN_MASS - b.mass,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        };
         let exact = matches!(motion, Motion::OneDirection { on_line: true, .. });
         notes.push(format!(
             "mass {} kg raised to {} kg by a point mass at the joint's origin{}",
             num(b.mass),
             num(MIN_MASS),
-            if exact { ", on the only line the link turns about: the dynamics are unchanged" } else { "" }
+            if exact {
+                ", on the only line the link turns about: the dynamics are unchanged"
+            } else {
+                ""
+            }
         ));
         b = b.combined(&add);
     }
@@ -330,7 +375,9 @@ fn mujoco_body(b: &Inertia, motion: Motion, moving: bool, repair: bool, joint: O
         match motion {
             Motion::Translation => {
                 // Rotational inertia is not seen: add the same amount about every axis.
-                let add = (floor - original.iter().cloned().fold(f64::INFINITY, f64::min)).max(deficit(&original)).max(0.0);
+                let add = (floor - original.iter().cloned().fold(f64::INFINITY, f64::min))
+                    .max(deficit(&original))
+                    .max(0.0);
                 for v in &mut moments {
                     *v += add;
                 }
@@ -358,7 +405,12 @@ fn mujoco_body(b: &Inertia, motion: Motion, moving: bool, repair: bool, joint: O
                 let largest = original.iter().cloned().fold(0.0, f64::max);
                 let d = deficit(&original);
                 if d > ROUNDING * largest && !repair {
-                    return Err(MjcfError::Unrepresentable { joint, name: name.to_string(), moments: original, deficit: d });
+                    return Err(MjcfError::Unrepresentable {
+                        joint,
+                        name: name.to_string(),
+                        moments: original,
+                        deficit: d,
+                    });
                 }
                 let added = settle(&mut moments, floor);
                 let why = if d > ROUNDING * largest {
@@ -366,11 +418,22 @@ fn mujoco_body(b: &Inertia, motion: Motion, moving: bool, repair: bool, joint: O
                 } else {
                     "MuJoCo's floor and triangle inequality met, a change of that order"
                 };
-                notes.push(format!("principal moments {} kg·m² set to {} kg·m² (+{} kg·m² in all): {why}", triple(&original), triple(&moments), num(added)));
+                notes.push(format!(
+                    "principal moments {} kg·m² set to {} kg·m² (+{} kg·m² in all): {why}",
+                    triple(&original),
+                    triple(&moments),
+                    num(added)
+                ));
             }
         }
     }
-    Ok(MjBody { mass: b.mass, com: b.com, moments, axes, notes })
+    Ok(MjBody {
+        mass: b.mass,
+        com: b.com,
+        moments,
+        axes,
+        notes,
+    })
 }
 
 /// A number as MJCF text: the shortest decimal that reads back to the same double.
@@ -438,7 +501,14 @@ fn inertial(b: &MjBody, indent: &str) -> String {
     if q != UnitQuaternion::identity() {
         let _ = write!(s, " quat=\"{}\"", quat(&q));
     }
-    let _ = writeln!(s, " mass=\"{}\" diaginertia=\"{} {} {}\"/>", num(b.mass), num(b.moments[0]), num(b.moments[1]), num(b.moments[2]));
+    let _ = writeln!(
+        s,
+        " mass=\"{}\" diaginertia=\"{} {} {}\"/>",
+        num(b.mass),
+        num(b.moments[0]),
+        num(b.moments[1]),
+        num(b.moments[2])
+    );
     s
 }
 
@@ -455,9 +525,17 @@ fn visual(to: &Vector3<f64>, indent: &str) -> String {
 
 /// As [`to_mjcf`], with `options` (a refusal of an option's value is
 /// [`MjcfError::InvalidOption`]).
-pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOptions) -> Result<String, MjcfError> {
+pub fn to_mjcf_with(
+    arm: &ArmModel,
+    payload: Option<&Payload>,
+    options: &MjcfOptions,
+) -> Result<String, MjcfError> {
     if !(options.timestep.is_finite() && options.timestep > 0.0) {
-        return Err(MjcfError::InvalidOption { quantity: "timestep", value: options.timestep, reason: "must be finite and positive (s)" });
+        return Err(MjcfError::InvalidOption {
+            quantity: "timestep",
+            value: options.timestep,
+            reason: "must be finite and positive (s)",
+        });
     }
     let load = match payload {
         Some(p) => {
@@ -470,22 +548,47 @@ pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOpt
     let joints = arm.joints();
     for (i, a) in joints.iter().enumerate() {
         if let Some(j) = joints[..i].iter().position(|b| b.name == a.name) {
-            return Err(MjcfError::DuplicateName { first: j, second: i, name: a.name.clone() });
+            return Err(MjcfError::DuplicateName {
+                first: j,
+                second: i,
+                name: a.name.clone(),
+            });
         }
     }
     let n = arm.dof();
     let motion = motions(arm);
     let mut bodies = Vec::with_capacity(n);
     for (i, j) in joints.iter().enumerate() {
-        bodies.push(mujoco_body(&j.link, motion[i], true, options.repair_inertia, Some(i), &j.name)?);
+        bodies.push(mujoco_body(
+            &j.link,
+            motion[i],
+            true,
+            options.repair_inertia,
+            Some(i),
+            &j.name,
+        )?);
     }
     let has_load = load.mass != 0.0 || load.inertia != Matrix3::zeros();
     // the payload moves with the last link; its inertia is in the flange frame
     let load_motion = match motion[n - 1] {
-        Motion::OneDirection { dir, on_line } => Motion::OneDirection { dir: arm.flange().rotation.inverse() * dir, on_line },
+        Motion::OneDirection { dir, on_line } => Motion::OneDirection {
+            dir: arm.flange().rotation.inverse() * dir,
+            on_line,
+        },
         m => m,
     };
-    let load_body = if has_load { Some(mujoco_body(&load, load_motion, false, options.repair_inertia, None, "payload")?) } else { None };
+    let load_body = if has_load {
+        Some(mujoco_body(
+            &load,
+            load_motion,
+            false,
+            options.repair_inertia,
+            None,
+            "payload",
+        )?)
+    } else {
+        None
+    };
 
     let mut x = String::new();
     let _ = writeln!(x, "<mujoco model=\"{}\">", escape(&arm.name));
@@ -497,10 +600,19 @@ pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOpt
     );
     let _ = writeln!(x, "       damping = B·G² (N·m·s/rad), armature = J_m·G² (kg·m²), frictionloss = mean Coulomb level at the joint (N·m),");
     let _ = writeln!(x, "       motor ctrlrange and forcerange = ± the stall torque K_t·I_max·G (N·m). Not in MuJoCo: backlash, breakaway friction,");
-    let _ = writeln!(x, "       back-EMF, brakes, sensor quantisation and noise. -->");
+    let _ = writeln!(
+        x,
+        "       back-EMF, brakes, sensor quantisation and noise. -->"
+    );
     for (i, b) in bodies.iter().enumerate() {
         for note in &b.notes {
-            let _ = writeln!(x, "  <!-- link{} ({}): {} -->", i + 1, comment(&joints[i].name), comment(note));
+            let _ = writeln!(
+                x,
+                "  <!-- link{} ({}): {} -->",
+                i + 1,
+                comment(&joints[i].name),
+                comment(note)
+            );
         }
     }
     if let Some(b) = &load_body {
@@ -508,20 +620,37 @@ pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOpt
             let _ = writeln!(x, "  <!-- payload: {} -->", comment(note));
         }
     }
-    let _ = writeln!(x, "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"false\"/>");
-    let _ = writeln!(x, "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"Euler\"/>", num(options.timestep), vec3(&arm.gravity()));
+    let _ = writeln!(
+        x,
+        "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"false\"/>"
+    );
+    let _ = writeln!(
+        x,
+        "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"Euler\"/>",
+        num(options.timestep),
+        vec3(&arm.gravity())
+    );
     let _ = writeln!(x, "  <worldbody>");
     for (i, j) in joints.iter().enumerate() {
         let ind = "  ".repeat(i + 2);
         let inner = "  ".repeat(i + 3);
-        let _ = writeln!(x, "{ind}<body name=\"link{}\"{}>", i + 1, pose_attrs(&j.placement));
+        let _ = writeln!(
+            x,
+            "{ind}<body name=\"link{}\"{}>",
+            i + 1,
+            pose_attrs(&j.placement)
+        );
         let d = &j.drive;
         let kind = match j.kind {
             JointKind::Revolute => "hinge",
             JointKind::Prismatic => "slide",
         };
         let range = if j.min_position.is_finite() && j.max_position.is_finite() {
-            format!("limited=\"true\" range=\"{} {}\"", num(j.min_position), num(j.max_position))
+            format!(
+                "limited=\"true\" range=\"{} {}\"",
+                num(j.min_position),
+                num(j.max_position)
+            )
         } else {
             "limited=\"false\"".to_string()
         };
@@ -536,13 +665,25 @@ pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOpt
             num(friction)
         );
         x.push_str(&inertial(&bodies[i], &inner));
-        let next = if i + 1 < n { joints[i + 1].placement.translation.vector } else { arm.flange().translation.vector };
+        let next = if i + 1 < n {
+            joints[i + 1].placement.translation.vector
+        } else {
+            arm.flange().translation.vector
+        };
         x.push_str(&visual(&next, &inner));
     }
     let last = "  ".repeat(n + 2);
-    let _ = writeln!(x, "{last}<site name=\"flange\"{}/>", pose_attrs(arm.flange()));
+    let _ = writeln!(
+        x,
+        "{last}<site name=\"flange\"{}/>",
+        pose_attrs(arm.flange())
+    );
     if let Some(b) = &load_body {
-        let _ = writeln!(x, "{last}<body name=\"payload\"{}>", pose_attrs(arm.flange()));
+        let _ = writeln!(
+            x,
+            "{last}<body name=\"payload\"{}>",
+            pose_attrs(arm.flange())
+        );
         x.push_str(&inertial(b, &format!("{last}  ")));
         let _ = writeln!(x, "{last}  <geom type=\"sphere\" pos=\"{}\" size=\"0.03\" contype=\"0\" conaffinity=\"0\" group=\"1\"/>", vec3(&load.com));
         let _ = writeln!(x, "{last}</body>");
@@ -559,7 +700,12 @@ pub fn to_mjcf_with(arm: &ArmModel, payload: Option<&Payload>, options: &MjcfOpt
         } else {
             " ctrllimited=\"false\" forcelimited=\"false\"".to_string()
         };
-        let _ = writeln!(x, "    <motor name=\"{}\" joint=\"{}\" gear=\"1\"{limits}/>", escape(&j.name), escape(&j.name));
+        let _ = writeln!(
+            x,
+            "    <motor name=\"{}\" joint=\"{}\" gear=\"1\"{limits}/>",
+            escape(&j.name),
+            escape(&j.name)
+        );
     }
     let _ = writeln!(x, "  </actuator>");
     let _ = writeln!(x, "</mujoco>");
@@ -573,9 +719,23 @@ mod tests {
 
     #[test]
     fn numbers_read_back_to_the_same_double() {
-        for v in [0.0, 1.0, -0.3048, 1e-14, 6.123233995736766e-17, 186.4, 1e300, -2.5e-5, 0.1 + 0.2] {
+        for v in [
+            0.0,
+            1.0,
+            -0.3048,
+            1e-14,
+            6.123233995736766e-17,
+            186.4,
+            1e300,
+            -2.5e-5,
+            0.1 + 0.2,
+        ] {
             let s = num(v);
-            assert_eq!(s.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{v} as {s}");
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{v} as {s}"
+            );
         }
         assert_eq!(num(1e-14), "1e-14");
         assert_eq!(num(0.35), "0.35");
@@ -588,7 +748,10 @@ mod tests {
         assert!(m[0] + m[1] >= m[2]);
         let mut m = [0.0, 0.0, 0.35];
         let added = settle(&mut m, MIN_INERTIA);
-        assert!(m[0] + m[1] >= m[2] && m.iter().all(|v| *v >= MIN_INERTIA), "{m:?}");
+        assert!(
+            m[0] + m[1] >= m[2] && m.iter().all(|v| *v >= MIN_INERTIA),
+            "{m:?}"
+        );
         assert!((added - 0.35).abs() < 1e-12, "{added}");
     }
 
@@ -616,23 +779,47 @@ mod tests {
         assert_eq!(b.notes.len(), 2);
         // PUMA 560 link 3: (0.066, 0.086, 0.0125) breaks A + B ≥ C by 0.0075.
         match to_mjcf(&puma, None) {
-            Err(MjcfError::Unrepresentable { joint: Some(2), deficit, .. }) => assert!((deficit - 0.0075).abs() < 1e-12, "{deficit}"),
+            Err(MjcfError::Unrepresentable {
+                joint: Some(2),
+                deficit,
+                ..
+            }) => assert!((deficit - 0.0075).abs() < 1e-12, "{deficit}"),
             other => panic!("{other:?}"),
         }
         // Stanford link 5: (0.003, 0.0004, 0) breaks A + B ≥ C by 0.0026.
         let stanford = ArmModel::stanford();
         let e = to_mjcf(&stanford, None).unwrap_err();
         match &e {
-            MjcfError::Unrepresentable { joint: Some(4), name, deficit, .. } => {
+            MjcfError::Unrepresentable {
+                joint: Some(4),
+                name,
+                deficit,
+                ..
+            } => {
                 assert_eq!(name, "joint5");
                 assert!((deficit - 0.0026).abs() < 1e-12, "{deficit}");
             }
             other => panic!("{other:?}"),
         }
         assert_eq!(e.joint(), Some(4));
-        assert!(e.to_string().starts_with("joint 4 (joint5): link: principal moments"), "{e}");
-        let xml = to_mjcf_with(&stanford, None, &MjcfOptions { repair_inertia: true, ..MjcfOptions::default() }).unwrap();
-        assert!(xml.contains("link5 (joint5): principal moments") && xml.contains("repaired"), "{xml}");
+        assert!(
+            e.to_string()
+                .starts_with("joint 4 (joint5): link: principal moments"),
+            "{e}"
+        );
+        let xml = to_mjcf_with(
+            &stanford,
+            None,
+            &MjcfOptions {
+                repair_inertia: true,
+                ..MjcfOptions::default()
+            },
+        )
+        .unwrap();
+        assert!(
+            xml.contains("link5 (joint5): principal moments") && xml.contains("repaired"),
+            "{xml}"
+        );
         // The prismatic boom: a link that only translates would be made isotropic, exactly.
         assert_eq!(motions(&stanford)[2], Motion::General);
     }
@@ -652,7 +839,11 @@ mod tests {
         // A slide, then two parallel hinges (a SCARA without its wrist).
         let arm = ArmModel::new(
             "scara",
-            vec![joint(JointKind::Prismatic, Vector3::z(), 0.0), joint(JointKind::Revolute, Vector3::z(), 0.3), joint(JointKind::Revolute, Vector3::z(), 0.5)],
+            vec![
+                joint(JointKind::Prismatic, Vector3::z(), 0.0),
+                joint(JointKind::Revolute, Vector3::z(), 0.3),
+                joint(JointKind::Revolute, Vector3::z(), 0.5),
+            ],
             Isometry3::identity(),
             ArmModel::GRAVITY,
         )
@@ -662,12 +853,23 @@ mod tests {
         assert!(matches!(m[1], Motion::OneDirection { on_line: false, .. }));
         assert!(matches!(m[2], Motion::OneDirection { on_line: false, .. }));
         let xml = to_mjcf(&arm, None).unwrap();
-        assert!(xml.contains("the link only translates") && xml.contains("replaced by 0.01 kg·m² about every axis"), "{xml}");
+        assert!(
+            xml.contains("the link only translates")
+                && xml.contains("replaced by 0.01 kg·m² about every axis"),
+            "{xml}"
+        );
         // A second joint named as the first.
         let mut twice = arm.joints().to_vec();
         twice[2].name = "j0".into();
         let arm = ArmModel::new("twice", twice, Isometry3::identity(), ArmModel::GRAVITY).unwrap();
-        assert_eq!(to_mjcf(&arm, None), Err(MjcfError::DuplicateName { first: 0, second: 2, name: "j0".into() }));
+        assert_eq!(
+            to_mjcf(&arm, None),
+            Err(MjcfError::DuplicateName {
+                first: 0,
+                second: 2,
+                name: "j0".into()
+            })
+        );
     }
 
     #[test]
@@ -675,16 +877,40 @@ mod tests {
         let arm = ArmModel::vicarm();
         let bad = Payload::from_components(-2.0, [0.0; 3], [0.0; 6]);
         let e = to_mjcf(&arm, Some(&bad)).unwrap_err();
-        assert!(matches!(e, MjcfError::Model(ModelError::InvalidArmParameter { part: "payload", quantity: "mass", .. })), "{e:?}");
-        let e = to_mjcf_with(&arm, None, &MjcfOptions { timestep: 0.0, ..MjcfOptions::default() }).unwrap_err();
-        assert_eq!(e.to_string(), "timestep = 0 is invalid: must be finite and positive (s)");
+        assert!(
+            matches!(
+                e,
+                MjcfError::Model(ModelError::InvalidArmParameter {
+                    part: "payload",
+                    quantity: "mass",
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+        let e = to_mjcf_with(
+            &arm,
+            None,
+            &MjcfOptions {
+                timestep: 0.0,
+                ..MjcfOptions::default()
+            },
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "timestep = 0 is invalid: must be finite and positive (s)"
+        );
         // Names are escaped.
         let mut j = arm.joints().to_vec();
         j[0].name = "a\"<b>&--c-".into();
         let odd = ArmModel::new("odd-", j, *arm.flange(), ArmModel::GRAVITY).unwrap();
         let xml = to_mjcf(&odd, None).unwrap();
         assert!(xml.contains("name=\"a&quot;&lt;b&gt;&amp;--c-\""), "{xml}");
-        assert!(xml.contains("<mujoco model=\"odd-\">") && xml.contains("arm model \"odd- \""), "{xml}");
+        assert!(
+            xml.contains("<mujoco model=\"odd-\">") && xml.contains("arm model \"odd- \""),
+            "{xml}"
+        );
         assert_eq!(comment("a---b-"), "a- - -b- ");
     }
 
@@ -693,15 +919,38 @@ mod tests {
         let arm = ArmModel::vicarm();
         let xml = to_mjcf(&arm, None).unwrap();
         let d = &arm.joints()[1].drive;
-        assert!(xml.contains(&format!("damping=\"{}\" armature=\"{}\"", num(d.viscous_link()), num(d.armature()))), "{xml}");
+        assert!(
+            xml.contains(&format!(
+                "damping=\"{}\" armature=\"{}\"",
+                num(d.viscous_link()),
+                num(d.armature())
+            )),
+            "{xml}"
+        );
         assert!(xml.contains("<motor name=\"joint2\" joint=\"joint2\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"-20 20\""), "{xml}");
         assert!(xml.contains("gravity=\"0 0 -9.81\""));
-        assert!(!xml.contains("payload"), "no payload on the arm, none given");
+        assert!(
+            !xml.contains("payload"),
+            "no payload on the arm, none given"
+        );
         // An ideal drive is unlimited; an infinite range unlimited too.
         let mut stanford = ArmModel::stanford();
-        stanford.set_joint_range(0, f64::NEG_INFINITY, f64::INFINITY).unwrap();
-        let xml = to_mjcf_with(&stanford, None, &MjcfOptions { repair_inertia: true, ..MjcfOptions::default() }).unwrap();
-        assert!(xml.contains("<joint name=\"joint1\" type=\"hinge\" axis=\"0 0 1\" limited=\"false\""), "{xml}");
+        stanford
+            .set_joint_range(0, f64::NEG_INFINITY, f64::INFINITY)
+            .unwrap();
+        let xml = to_mjcf_with(
+            &stanford,
+            None,
+            &MjcfOptions {
+                repair_inertia: true,
+                ..MjcfOptions::default()
+            },
+        )
+        .unwrap();
+        assert!(
+            xml.contains("<joint name=\"joint1\" type=\"hinge\" axis=\"0 0 1\" limited=\"false\""),
+            "{xml}"
+        );
         assert!(xml.contains("type=\"slide\""));
         assert!(xml.contains("ctrllimited=\"false\" forcelimited=\"false\""));
     }

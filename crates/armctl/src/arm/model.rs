@@ -143,7 +143,11 @@ pub struct Inertia {
 impl Inertia {
     /// A body with no mass.
     pub fn zero() -> Self {
-        Self { mass: 0.0, com: Vector3::zeros(), inertia: Matrix3::zeros() }
+        Self {
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia: Matrix3::zeros(),
+        }
     }
 
     /// From mass (kg), centre of mass (m) and the six inertia components about the centre of
@@ -172,14 +176,22 @@ impl Inertia {
         let m = self.mass + other.mass;
         if m <= 0.0 {
             // Massless: rotational inertias still add (a massless body may carry pure inertia).
-            return Self { mass: 0.0, com: Vector3::zeros(), inertia: self.inertia + other.inertia };
+            return Self {
+                mass: 0.0,
+                com: Vector3::zeros(),
+                inertia: self.inertia + other.inertia,
+            };
         }
         let c = (self.com * self.mass + other.com * other.mass) / m;
         let shift = |body: &Inertia| {
             let d = body.com - c;
             body.inertia + body.mass * (Matrix3::identity() * d.dot(&d) - d * d.transpose())
         };
-        Self { mass: m, com: c, inertia: shift(self) + shift(other) }
+        Self {
+            mass: m,
+            com: c,
+            inertia: shift(self) + shift(other),
+        }
     }
 }
 
@@ -277,12 +289,22 @@ impl Drive {
 
     /// Coulomb friction magnitude at the joint for motion in the direction `sign(velocity)`, N·m.
     pub fn coulomb_link(&self, positive: bool) -> f64 {
-        self.gear_ratio * if positive { self.coulomb_positive } else { self.coulomb_negative }
+        self.gear_ratio
+            * if positive {
+                self.coulomb_positive
+            } else {
+                self.coulomb_negative
+            }
     }
 
     /// Breakaway friction magnitude at the joint for a push in the direction given, N·m.
     pub fn stiction_link(&self, positive: bool) -> f64 {
-        self.gear_ratio * if positive { self.stiction_positive } else { self.stiction_negative }
+        self.gear_ratio
+            * if positive {
+                self.stiction_positive
+            } else {
+                self.stiction_negative
+            }
     }
 
     /// Stall torque at the joint (`Kt·Imax·G`), N·m: the most the drive can deliver at rest.
@@ -327,6 +349,34 @@ pub struct Frame {
     pub placement: Isometry3<f64>,
 }
 
+/// The URDF an arm was read from ([`ArmModel::urdf_source`]): its text as given, and its tree of
+/// links, each of which is one of the model's [`frames`](ArmModel::frames). A run log carries
+/// this text as the arm's description and the link poses in these links' names, so a viewer
+/// draws the user's own arm.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct UrdfSource {
+    text: String,
+    root: String,
+    parents: Vec<(String, String)>,
+}
+
+impl UrdfSource {
+    /// The URDF text, as it was given.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The root link (the one that is no joint's child).
+    pub fn root(&self) -> &str {
+        &self.root
+    }
+
+    /// Every other link with its parent link (`(child, parent)`), in the URDF's joint order.
+    pub fn parents(&self) -> &[(String, String)] {
+        &self.parents
+    }
+}
+
 /// An arm: a serial chain of joints from a fixed base to a flange.
 ///
 /// Every way to build or change one checks what it is given ([`ArmModel::validate`]'s rules),
@@ -348,6 +398,7 @@ pub struct ArmModel {
     dh: Option<(DhConvention, Vec<DhLink>)>,
     frames: Vec<Frame>,
     locked_joints: Vec<String>,
+    urdf_source: Option<UrdfSource>,
 }
 
 /// The serialised form of an [`ArmModel`], validated on the way in.
@@ -363,12 +414,24 @@ struct UncheckedArmModel {
     frames: Vec<Frame>,
     #[serde(default)]
     locked_joints: Vec<String>,
+    #[serde(default)]
+    urdf_source: Option<UrdfSource>,
 }
 
 impl TryFrom<UncheckedArmModel> for ArmModel {
     type Error = ModelError;
     fn try_from(u: UncheckedArmModel) -> Result<Self, ModelError> {
-        let model = ArmModel { name: u.name, joints: u.joints, flange: u.flange, gravity: u.gravity, payload: u.payload, dh: u.dh, frames: u.frames, locked_joints: u.locked_joints };
+        let model = ArmModel {
+            name: u.name,
+            joints: u.joints,
+            flange: u.flange,
+            gravity: u.gravity,
+            payload: u.payload,
+            dh: u.dh,
+            frames: u.frames,
+            locked_joints: u.locked_joints,
+            urdf_source: u.urdf_source,
+        };
         model.validate()?;
         Ok(model)
     }
@@ -376,12 +439,18 @@ impl TryFrom<UncheckedArmModel> for ArmModel {
 
 /// Rotation by `angle` (rad) about x.
 fn rot_x(angle: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle))
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle),
+    )
 }
 
 /// Rotation by `angle` (rad) about z.
 fn rot_z(angle: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle))
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle),
+    )
 }
 
 fn trans(x: f64, y: f64, z: f64) -> Isometry3<f64> {
@@ -396,8 +465,23 @@ impl ArmModel {
     /// from the last joint's moving frame to the flange (m, rad) and `gravity` the gravity
     /// acceleration in the base frame (m/s², e.g. [`ArmModel::GRAVITY`]); no payload. Refused,
     /// naming the joint and the quantity, unless every number passes [`ArmModel::validate`].
-    pub fn new(name: &str, joints: Vec<Joint>, flange: Isometry3<f64>, gravity: Vector3<f64>) -> Result<Self, ModelError> {
-        let model = Self { name: name.into(), joints, flange, gravity, payload: Inertia::zero(), dh: None, frames: Vec::new(), locked_joints: Vec::new() };
+    pub fn new(
+        name: &str,
+        joints: Vec<Joint>,
+        flange: Isometry3<f64>,
+        gravity: Vector3<f64>,
+    ) -> Result<Self, ModelError> {
+        let model = Self {
+            name: name.into(),
+            joints,
+            flange,
+            gravity,
+            payload: Inertia::zero(),
+            dh: None,
+            frames: Vec::new(),
+            locked_joints: Vec::new(),
+            urdf_source: None,
+        };
         model.validate()?;
         Ok(model)
     }
@@ -448,11 +532,22 @@ impl ArmModel {
     ) -> Result<Self, ModelError> {
         let n = table.len();
         if n == 0 || n > MAX_DOF {
-            return Err(ModelError::JointCount { got: n, max: MAX_DOF });
+            return Err(ModelError::JointCount {
+                got: n,
+                max: MAX_DOF,
+            });
         }
-        for (table, got) in [("links", links.len()), ("ranges", ranges.len()), ("drives", drives.len())] {
+        for (table, got) in [
+            ("links", links.len()),
+            ("ranges", ranges.len()),
+            ("drives", drives.len()),
+        ] {
             if got != n {
-                return Err(ModelError::TableLength { table, expected: n, got });
+                return Err(ModelError::TableLength {
+                    table,
+                    expected: n,
+                    got,
+                });
             }
         }
         // The fixed part of a DH row that is not the joint's own motion.
@@ -488,7 +583,10 @@ impl ArmModel {
                 // Row i: Rx(α)Tx(a) then Rz(θ)Tz(d) then motion; DH frame i is the moving frame.
                 for i in 0..n {
                     let r = &table[i];
-                    let mut placement = rot_x(r.alpha) * trans(r.a, 0.0, 0.0) * rot_z(r.theta) * trans(0.0, 0.0, r.d);
+                    let mut placement = rot_x(r.alpha)
+                        * trans(r.a, 0.0, 0.0)
+                        * rot_z(r.theta)
+                        * trans(0.0, 0.0, r.d);
                     if i == 0 {
                         placement = base * placement;
                     }
@@ -515,6 +613,7 @@ impl ArmModel {
             dh: Some((convention, table.to_vec())),
             frames: Vec::new(),
             locked_joints: Vec::new(),
+            urdf_source: None,
         };
         model.validate()?;
         Ok(model)
@@ -528,18 +627,50 @@ impl ArmModel {
     pub fn validate(&self) -> Result<(), ModelError> {
         let n = self.joints.len();
         if n == 0 || n > MAX_DOF {
-            return Err(ModelError::JointCount { got: n, max: MAX_DOF });
+            return Err(ModelError::JointCount {
+                got: n,
+                max: MAX_DOF,
+            });
         }
         for (i, j) in self.joints.iter().enumerate() {
             j.validate(i)?;
         }
-        check_pose(&self.flange).map_err(|(value, reason)| ModelError::InvalidArmParameter { part: "flange", quantity: "transform", value, reason })?;
+        check_pose(&self.flange).map_err(|(value, reason)| ModelError::InvalidArmParameter {
+            part: "flange",
+            quantity: "transform",
+            value,
+            reason,
+        })?;
         check_payload(&self.payload)?;
         check_gravity(&self.gravity)?;
         for (k, f) in self.frames.iter().enumerate() {
             check_frame(f, n, &self.frames[..k])?;
         }
+        if let Some(src) = &self.urdf_source {
+            self.check_urdf_source(src)?;
+        }
         Ok(())
+    }
+
+    /// The source's tree names frames of this model: every link once, each parent a link.
+    fn check_urdf_source(&self, src: &UrdfSource) -> Result<(), ModelError> {
+        let bad = |name: &str, reason: &str| ModelError::InvalidFrame {
+            name: name.into(),
+            reason: format!("in the URDF source's tree: {reason}"),
+        };
+        let mut seen = std::collections::HashSet::new();
+        for name in std::iter::once(&src.root).chain(src.parents.iter().map(|(c, _)| c)) {
+            if self.frame(name).is_none() {
+                return Err(bad(name, "no frame of the model has this name"));
+            }
+            if !seen.insert(name.as_str()) {
+                return Err(bad(name, "the link is given twice"));
+            }
+        }
+        match src.parents.iter().find(|(_, p)| !seen.contains(p.as_str())) {
+            Some((c, _)) => Err(bad(c, "its parent is not a link of the tree")),
+            None => Ok(()),
+        }
     }
 
     /// The named frames fixed to the arm (a URDF's links; none for the built-in arms).
@@ -571,17 +702,48 @@ impl ArmModel {
         self.locked_joints = names;
     }
 
+    /// The URDF the model was read from, if it was ([`ArmModel::from_urdf_str`] and the like):
+    /// its text and its tree of links. `None` for the built-in and DH arms.
+    pub fn urdf_source(&self) -> Option<&UrdfSource> {
+        self.urdf_source.as_ref()
+    }
+
+    /// Record the URDF the model was read from; refused (the model unchanged) unless every link
+    /// it names is one of the model's frames.
+    pub(crate) fn set_urdf_source(
+        &mut self,
+        text: String,
+        root: String,
+        parents: Vec<(String, String)>,
+    ) -> Result<(), ModelError> {
+        let src = UrdfSource {
+            text,
+            root,
+            parents,
+        };
+        self.check_urdf_source(&src)?;
+        self.urdf_source = Some(src);
+        Ok(())
+    }
+
     /// Index `joint` if the arm has it.
     fn joint_index(&self, joint: usize) -> Result<usize, ModelError> {
         if joint < self.joints.len() {
             Ok(joint)
         } else {
-            Err(ModelError::NoSuchJoint { joint, dof: self.joints.len() })
+            Err(ModelError::NoSuchJoint {
+                joint,
+                dof: self.joints.len(),
+            })
         }
     }
 
     /// Change one joint through `change`, keeping the change only if the joint stays valid.
-    fn change_joint(&mut self, joint: usize, change: impl FnOnce(&mut Joint)) -> Result<(), ModelError> {
+    fn change_joint(
+        &mut self,
+        joint: usize,
+        change: impl FnOnce(&mut Joint),
+    ) -> Result<(), ModelError> {
         let i = self.joint_index(joint)?;
         let mut j = self.joints[i].clone();
         change(&mut j);
@@ -665,12 +827,14 @@ impl Joint {
     /// speed positive or infinite).
     pub fn validate(&self, index: usize) -> Result<(), ModelError> {
         let j = self;
-        let bad = |quantity: &'static str, value: f64, reason: &'static str| ModelError::InvalidParameter {
-            joint: index,
-            name: j.name.clone(),
-            quantity,
-            value,
-            reason,
+        let bad = |quantity: &'static str, value: f64, reason: &'static str| {
+            ModelError::InvalidParameter {
+                joint: index,
+                name: j.name.clone(),
+                quantity,
+                value,
+                reason,
+            }
         };
         check_inertia(&j.link).map_err(|(q, v, r)| bad(q, v, r))?;
         check_pose(&j.placement).map_err(|(v, reason)| bad("placement", v, reason))?;
@@ -678,7 +842,11 @@ impl Joint {
             return Err(bad("position range", f64::NAN, "must not be NaN"));
         }
         if j.min_position > j.max_position {
-            return Err(bad("min_position", j.min_position, "must not exceed max_position"));
+            return Err(bad(
+                "min_position",
+                j.min_position,
+                "must not exceed max_position",
+            ));
         }
         let d = &j.drive;
         let nonneg: [(&'static str, f64); 10] = [
@@ -702,19 +870,39 @@ impl Joint {
             return Err(bad("gear_ratio", 0.0, "must be positive"));
         }
         if d.stiction_positive < d.coulomb_positive {
-            return Err(bad("stiction_positive", d.stiction_positive, "must be at least coulomb_positive"));
+            return Err(bad(
+                "stiction_positive",
+                d.stiction_positive,
+                "must be at least coulomb_positive",
+            ));
         }
         if d.stiction_negative < d.coulomb_negative {
-            return Err(bad("stiction_negative", d.stiction_negative, "must be at least coulomb_negative"));
+            return Err(bad(
+                "stiction_negative",
+                d.stiction_negative,
+                "must be at least coulomb_negative",
+            ));
         }
         if d.current_limit.is_nan() || d.current_limit <= 0.0 {
-            return Err(bad("current_limit", d.current_limit, "must be positive (infinite for none)"));
+            return Err(bad(
+                "current_limit",
+                d.current_limit,
+                "must be positive (infinite for none)",
+            ));
         }
         if d.no_load_speed.is_nan() || d.no_load_speed <= 0.0 {
-            return Err(bad("no_load_speed", d.no_load_speed, "must be positive (infinite for none)"));
+            return Err(bad(
+                "no_load_speed",
+                d.no_load_speed,
+                "must be positive (infinite for none)",
+            ));
         }
         if d.max_speed.is_nan() || d.max_speed <= 0.0 {
-            return Err(bad("max_speed", d.max_speed, "must be positive (infinite for none)"));
+            return Err(bad(
+                "max_speed",
+                d.max_speed,
+                "must be positive (infinite for none)",
+            ));
         }
         Ok(())
     }
@@ -722,7 +910,10 @@ impl Joint {
 
 /// The first non-finite number of a transform, if any.
 fn check_frame(f: &Frame, dof: usize, others: &[Frame]) -> Result<(), ModelError> {
-    let bad = |reason: String| ModelError::InvalidFrame { name: f.name.clone(), reason };
+    let bad = |reason: String| ModelError::InvalidFrame {
+        name: f.name.clone(),
+        reason,
+    };
     if f.name.is_empty() {
         return Err(bad("a frame needs a name".into()));
     }
@@ -731,7 +922,9 @@ fn check_frame(f: &Frame, dof: usize, others: &[Frame]) -> Result<(), ModelError
     }
     if let Some(j) = f.joint {
         if j >= dof {
-            return Err(bad(format!("it is fixed to joint {j}, but the arm has {dof} joints")));
+            return Err(bad(format!(
+                "it is fixed to joint {j}, but the arm has {dof} joints"
+            )));
         }
     }
     check_pose(&f.placement).map_err(|(v, reason)| bad(format!("placement holds {v}: {reason}")))
@@ -740,22 +933,45 @@ fn check_frame(f: &Frame, dof: usize, others: &[Frame]) -> Result<(), ModelError
 /// A pose's numbers finite, its offset within [`MAX_COM_DISTANCE`] (m) on each axis: the value
 /// at fault and why.
 fn check_pose(p: &Isometry3<f64>) -> Result<(), (f64, &'static str)> {
-    if let Some(v) = p.translation.vector.iter().chain(p.rotation.coords.iter()).find(|v| !v.is_finite()) {
+    if let Some(v) = p
+        .translation
+        .vector
+        .iter()
+        .chain(p.rotation.coords.iter())
+        .find(|v| !v.is_finite())
+    {
         return Err((*v, "must be finite"));
     }
-    match p.translation.vector.iter().find(|v| v.abs() > MAX_COM_DISTANCE) {
+    match p
+        .translation
+        .vector
+        .iter()
+        .find(|v| v.abs() > MAX_COM_DISTANCE)
+    {
         Some(v) => Err((*v, "must lie within 100 m on each axis (the scale of arms)")),
         None => Ok(()),
     }
 }
 
 fn check_payload(p: &Payload) -> Result<(), ModelError> {
-    check_inertia(p).map_err(|(quantity, value, reason)| ModelError::InvalidArmParameter { part: "payload", quantity, value, reason })
+    check_inertia(p).map_err(
+        |(quantity, value, reason)| ModelError::InvalidArmParameter {
+            part: "payload",
+            quantity,
+            value,
+            reason,
+        },
+    )
 }
 
 fn check_gravity(g: &Vector3<f64>) -> Result<(), ModelError> {
     match g.iter().find(|v| !v.is_finite()) {
-        Some(v) => Err(ModelError::InvalidArmParameter { part: "gravity", quantity: "gravity", value: *v, reason: "must be finite" }),
+        Some(v) => Err(ModelError::InvalidArmParameter {
+            part: "gravity",
+            quantity: "gravity",
+            value: *v,
+            reason: "must be finite",
+        }),
         None => Ok(()),
     }
 }
@@ -774,14 +990,22 @@ fn check_inertia(b: &Inertia) -> Result<(), (&'static str, f64, &'static str)> {
         return Err(("mass", b.mass, "must be finite and non-negative"));
     }
     if b.mass > MAX_MASS {
-        return Err(("mass", b.mass, "is beyond the scale of an arm (at most 1e4 kg)"));
+        return Err((
+            "mass",
+            b.mass,
+            "is beyond the scale of an arm (at most 1e4 kg)",
+        ));
     }
     for v in b.com.iter() {
         if !v.is_finite() {
             return Err(("centre of mass", *v, "must be finite"));
         }
         if v.abs() > MAX_COM_DISTANCE {
-            return Err(("centre of mass", *v, "is beyond the scale of an arm (at most 100 m from its frame)"));
+            return Err((
+                "centre of mass",
+                *v,
+                "is beyond the scale of an arm (at most 100 m from its frame)",
+            ));
         }
     }
     for v in b.inertia.iter() {
@@ -789,11 +1013,19 @@ fn check_inertia(b: &Inertia) -> Result<(), (&'static str, f64, &'static str)> {
             return Err(("inertia", *v, "must be finite"));
         }
         if v.abs() > MAX_INERTIA {
-            return Err(("inertia", *v, "is beyond the scale of an arm (entries at most 1e4 kg·m²)"));
+            return Err((
+                "inertia",
+                *v,
+                "is beyond the scale of an arm (entries at most 1e4 kg·m²)",
+            ));
         }
     }
     if (b.inertia - b.inertia.transpose()).abs().max() > 1e-9 * (1.0 + b.inertia.abs().max()) {
-        return Err(("inertia", b.inertia[(0, 1)] - b.inertia[(1, 0)], "must be symmetric"));
+        return Err((
+            "inertia",
+            b.inertia[(0, 1)] - b.inertia[(1, 0)],
+            "must be symmetric",
+        ));
     }
     let eig = b.inertia.symmetric_eigenvalues();
     let scale = 1e-12 * (1.0 + b.inertia.abs().max());
@@ -818,32 +1050,62 @@ mod tests {
             kind: JointKind::Revolute,
             placement: Isometry3::translation(0.0, 0.0, 0.1),
             axis: Vector3::y_axis(),
-            link: Inertia::from_components(1.0, [0.05, 0.0, 0.0], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0]),
+            link: Inertia::from_components(
+                1.0,
+                [0.05, 0.0, 0.0],
+                [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+            ),
             min_position: -3.0,
             max_position: 3.0,
             // Finite limits: JSON, used below, has no infinity.
-            drive: Drive { current_limit: 10.0, no_load_speed: 5.0, ..Drive::ideal() },
+            drive: Drive {
+                current_limit: 10.0,
+                no_load_speed: 5.0,
+                ..Drive::ideal()
+            },
         }
     }
 
     #[test]
     fn more_joints_than_max_dof_never_make_a_model() {
         // The boundary: MAX_DOF joints are a model, and its dynamics run.
-        let most = ArmModel::new("most", (0..MAX_DOF).map(joint).collect(), Isometry3::identity(), ArmModel::GRAVITY).unwrap();
+        let most = ArmModel::new(
+            "most",
+            (0..MAX_DOF).map(joint).collect(),
+            Isometry3::identity(),
+            ArmModel::GRAVITY,
+        )
+        .unwrap();
         let mut m = vec![0.0; MAX_DOF * MAX_DOF];
         most.mass_matrix(&[0.1; MAX_DOF], &mut m).unwrap();
         // One more is refused by the constructor (before, pushing it onto the public `joints`
         // made the dynamics index past their fixed arrays and panic) ...
         let too_many: Vec<Joint> = (0..=MAX_DOF).map(joint).collect();
         assert_eq!(
-            ArmModel::new("too many", too_many.clone(), Isometry3::identity(), ArmModel::GRAVITY),
-            Err(ModelError::JointCount { got: MAX_DOF + 1, max: MAX_DOF })
+            ArmModel::new(
+                "too many",
+                too_many.clone(),
+                Isometry3::identity(),
+                ArmModel::GRAVITY
+            ),
+            Err(ModelError::JointCount {
+                got: MAX_DOF + 1,
+                max: MAX_DOF
+            })
         );
-        assert_eq!(ArmModel::new("none", vec![], Isometry3::identity(), ArmModel::GRAVITY), Err(ModelError::JointCount { got: 0, max: MAX_DOF }));
+        assert_eq!(
+            ArmModel::new("none", vec![], Isometry3::identity(), ArmModel::GRAVITY),
+            Err(ModelError::JointCount {
+                got: 0,
+                max: MAX_DOF
+            })
+        );
         // ... and by deserialisation, the other way in.
         let mut json = serde_json::to_value(&most).unwrap();
         json["joints"] = serde_json::to_value(&too_many).unwrap();
-        let e = serde_json::from_value::<ArmModel>(json).unwrap_err().to_string();
+        let e = serde_json::from_value::<ArmModel>(json)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("between 1 and 12 joints, got 13"), "{e}");
         // A valid model survives the round trip unchanged.
         let back: ArmModel = serde_json::from_str(&serde_json::to_string(&most).unwrap()).unwrap();
@@ -856,7 +1118,12 @@ mod tests {
         bad.drive.no_load_speed = 0.0;
         let joints = vec![joint(0), joint(1), bad];
         assert_eq!(
-            ArmModel::new("bad", joints.clone(), Isometry3::identity(), ArmModel::GRAVITY),
+            ArmModel::new(
+                "bad",
+                joints.clone(),
+                Isometry3::identity(),
+                ArmModel::GRAVITY
+            ),
             Err(ModelError::InvalidParameter {
                 joint: 2,
                 name: "j2".into(),
@@ -871,12 +1138,32 @@ mod tests {
             Err(ModelError::InvalidArmParameter { part: "flange", .. })
         ));
         assert!(matches!(
-            ArmModel::new("gravity", vec![joint(0)], Isometry3::identity(), Vector3::new(0.0, 0.0, f64::INFINITY)),
-            Err(ModelError::InvalidArmParameter { part: "gravity", .. })
+            ArmModel::new(
+                "gravity",
+                vec![joint(0)],
+                Isometry3::identity(),
+                Vector3::new(0.0, 0.0, f64::INFINITY)
+            ),
+            Err(ModelError::InvalidArmParameter {
+                part: "gravity",
+                ..
+            })
         ));
-        let mut json = serde_json::to_value(ArmModel::new("ok", vec![joint(0), joint(1)], Isometry3::identity(), ArmModel::GRAVITY).unwrap()).unwrap();
+        let mut json = serde_json::to_value(
+            ArmModel::new(
+                "ok",
+                vec![joint(0), joint(1)],
+                Isometry3::identity(),
+                ArmModel::GRAVITY,
+            )
+            .unwrap(),
+        )
+        .unwrap();
         json["joints"] = serde_json::to_value(&joints).unwrap();
-        assert!(serde_json::from_value::<ArmModel>(json).unwrap_err().to_string().contains("no_load_speed"));
+        assert!(serde_json::from_value::<ArmModel>(json)
+            .unwrap_err()
+            .to_string()
+            .contains("no_load_speed"));
     }
 
     #[test]
@@ -885,23 +1172,60 @@ mod tests {
         let before = m.clone();
         let mut d = m.joints()[3].drive;
         d.stiction_positive = 0.5 * d.coulomb_positive;
-        assert!(matches!(m.set_drive(3, d), Err(ModelError::InvalidParameter { joint: 3, quantity: "stiction_positive", .. })));
-        assert!(matches!(m.set_joint_range(1, 1.0, -1.0), Err(ModelError::InvalidParameter { joint: 1, quantity: "min_position", .. })));
-        assert!(matches!(m.set_joint_range(1, f64::NAN, 1.0), Err(ModelError::InvalidParameter { joint: 1, .. })));
+        assert!(matches!(
+            m.set_drive(3, d),
+            Err(ModelError::InvalidParameter {
+                joint: 3,
+                quantity: "stiction_positive",
+                ..
+            })
+        ));
+        assert!(matches!(
+            m.set_joint_range(1, 1.0, -1.0),
+            Err(ModelError::InvalidParameter {
+                joint: 1,
+                quantity: "min_position",
+                ..
+            })
+        ));
+        assert!(matches!(
+            m.set_joint_range(1, f64::NAN, 1.0),
+            Err(ModelError::InvalidParameter { joint: 1, .. })
+        ));
         let mut link = m.joints()[4].link;
         link.inertia[(0, 1)] = 1.0; // no longer symmetric
-        assert!(matches!(m.set_link(4, link), Err(ModelError::InvalidParameter { joint: 4, quantity: "inertia", .. })));
-        assert_eq!(m.set_drive(6, Drive::ideal()), Err(ModelError::NoSuchJoint { joint: 6, dof: 6 }));
+        assert!(matches!(
+            m.set_link(4, link),
+            Err(ModelError::InvalidParameter {
+                joint: 4,
+                quantity: "inertia",
+                ..
+            })
+        ));
+        assert_eq!(
+            m.set_drive(6, Drive::ideal()),
+            Err(ModelError::NoSuchJoint { joint: 6, dof: 6 })
+        );
         assert!(m.set_gravity(Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
         assert_eq!(m, before, "every refused change left the model as it was");
-        assert!(matches!(m.set_backlash(-1e-3), Err(ModelError::InvalidParameter { joint: 0, quantity: "backlash", .. })));
+        assert!(matches!(
+            m.set_backlash(-1e-3),
+            Err(ModelError::InvalidParameter {
+                joint: 0,
+                quantity: "backlash",
+                ..
+            })
+        ));
         assert!(m.set_backlash(f64::NAN).is_err());
         assert_eq!(m, before, "every refused change left the model as it was");
         // Accepted changes take effect.
         m.set_backlash(2e-3).unwrap();
         assert!(m.joints().iter().all(|j| j.drive.backlash == 2e-3));
         m.set_joint_range(1, -1.0, 1.0).unwrap();
-        assert_eq!((m.joints()[1].min_position, m.joints()[1].max_position), (-1.0, 1.0));
+        assert_eq!(
+            (m.joints()[1].min_position, m.joints()[1].max_position),
+            (-1.0, 1.0)
+        );
         m.set_drive(0, Drive::ideal()).unwrap();
         assert_eq!(m.joints()[0].drive, Drive::ideal());
     }
@@ -909,17 +1233,51 @@ mod tests {
     #[test]
     fn arm_wide_and_table_errors_name_what_is_wrong() {
         let mut m = ArmModel::vicarm();
-        let e = m.set_payload(Payload::from_components(-1.0, [0.0; 3], [0.0; 6])).unwrap_err();
+        let e = m
+            .set_payload(Payload::from_components(-1.0, [0.0; 3], [0.0; 6]))
+            .unwrap_err();
         assert_eq!(
             e,
-            ModelError::InvalidArmParameter { part: "payload", quantity: "mass", value: -1.0, reason: "must be finite and non-negative" }
+            ModelError::InvalidArmParameter {
+                part: "payload",
+                quantity: "mass",
+                value: -1.0,
+                reason: "must be finite and non-negative"
+            }
         );
         let text = e.to_string();
-        assert_eq!(text, "payload: mass = -1 is invalid: must be finite and non-negative");
-        let row = DhLink { a: 0.1, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute };
-        let e = ArmModel::from_dh("short", DhConvention::Standard, &[row; 3], &[Inertia::zero(); 2], &[(-1.0, 1.0); 3], &[Drive::ideal(); 3], Isometry3::identity())
-            .unwrap_err();
-        assert_eq!(e, ModelError::TableLength { table: "links", expected: 3, got: 2 });
-        assert_eq!(e.to_string(), "links: 2 entries for 3 DH rows (one per row is needed)");
+        assert_eq!(
+            text,
+            "payload: mass = -1 is invalid: must be finite and non-negative"
+        );
+        let row = DhLink {
+            a: 0.1,
+            alpha: 0.0,
+            d: 0.0,
+            theta: 0.0,
+            kind: JointKind::Revolute,
+        };
+        let e = ArmModel::from_dh(
+            "short",
+            DhConvention::Standard,
+            &[row; 3],
+            &[Inertia::zero(); 2],
+            &[(-1.0, 1.0); 3],
+            &[Drive::ideal(); 3],
+            Isometry3::identity(),
+        )
+        .unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::TableLength {
+                table: "links",
+                expected: 3,
+                got: 2
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "links: 2 entries for 3 DH rows (one per row is needed)"
+        );
     }
 }

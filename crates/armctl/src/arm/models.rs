@@ -33,17 +33,50 @@ impl ArmModel {
             (0.0, 0.0, -FRAC_PI_2),
             (0.0, 0.0, 0.0),
         ]
-        .map(|(d, a, alpha)| DhLink { a, alpha, d, theta: 0.0, kind: JointKind::Revolute });
+        .map(|(d, a, alpha)| DhLink {
+            a,
+            alpha,
+            d,
+            theta: 0.0,
+            kind: JointKind::Revolute,
+        });
         let links = [
             Inertia::from_components(0.0, [0.0, 0.0, 0.0], [0.0, 0.35, 0.0, 0.0, 0.0, 0.0]),
-            Inertia::from_components(17.4, [-0.3638, 0.006, 0.2275], [0.13, 0.524, 0.539, 0.0, 0.0, 0.0]),
-            Inertia::from_components(4.8, [-0.0203, -0.0141, 0.070], [0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.82, [0.0, 0.019, 0.0], [1.8e-3, 1.3e-3, 1.8e-3, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.4e-3, 0.3e-3, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.09, [0.0, 0.0, 0.032], [0.15e-3, 0.15e-3, 0.04e-3, 0.0, 0.0, 0.0]),
+            Inertia::from_components(
+                17.4,
+                [-0.3638, 0.006, 0.2275],
+                [0.13, 0.524, 0.539, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                4.8,
+                [-0.0203, -0.0141, 0.070],
+                [0.066, 0.086, 0.0125, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.82,
+                [0.0, 0.019, 0.0],
+                [1.8e-3, 1.3e-3, 1.8e-3, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.34,
+                [0.0, 0.0, 0.0],
+                [0.3e-3, 0.4e-3, 0.3e-3, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.09,
+                [0.0, 0.0, 0.032],
+                [0.15e-3, 0.15e-3, 0.04e-3, 0.0, 0.0, 0.0],
+            ),
         ];
-        let ranges = [(-160.0, 160.0), (-45.0, 225.0), (-225.0, 45.0), (-110.0, 170.0), (-100.0, 100.0), (-266.0, 266.0)]
-            .map(|(lo, hi)| (lo * DEG, hi * DEG));
+        let ranges = [
+            (-160.0, 160.0),
+            (-45.0, 225.0),
+            (-225.0, 45.0),
+            (-110.0, 170.0),
+            (-100.0, 100.0),
+            (-266.0, 266.0),
+        ]
+        .map(|(lo, hi)| (lo * DEG, hi * DEG));
         // (Jm, |G|, B, Tc+, Tc-) motor side, from the toolbox.
         let motor = [
             (200e-6, 62.6111, 1.48e-3, 0.395, 0.435),
@@ -89,7 +122,6 @@ impl ArmModel {
     }
 }
 
-
 /// A solid cylinder of mass `m` (kg), radius `r` (m) and length `l` (m) whose axis is the body
 /// frame's `axis` (0 = x, 1 = y, 2 = z), centred at `com` (m): inertia about its centre
 /// `m r²/2` about its axis and `m (3r² + l²)/12` across it (kg·m²).
@@ -127,22 +159,67 @@ impl ArmModel {
             (0.0, -FRAC_PI_2, 0.0),
             (0.0, FRAC_PI_2, 0.0),
         ]
-        .map(|(a, alpha, d)| DhLink { a, alpha, d, theta: 0.0, kind: JointKind::Revolute });
+        .map(|(a, alpha, d)| DhLink {
+            a,
+            alpha,
+            d,
+            theta: 0.0,
+            kind: JointKind::Revolute,
+        });
         let links = [
             Inertia::from_components(0.0, [0.0, 0.0, 0.0], [0.0, 0.0, 0.35, 0.0, 0.0, 0.0]),
-            Inertia::from_components(17.4, [0.068, 0.006, -0.016], [0.13, 0.524, 0.539, 0.0, 0.0, 0.0]),
-            Inertia::from_components(4.8, [0.0, -0.070, 0.014], [0.066, 0.0125, 0.066, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.82, [0.0, 0.0, -0.019], [1.8e-3, 1.8e-3, 1.3e-3, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.34, [0.0, 0.0, 0.0], [0.3e-3, 0.3e-3, 0.4e-3, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.09, [0.0, 0.0, 0.032], [0.15e-3, 0.15e-3, 0.04e-3, 0.0, 0.0, 0.0]),
+            Inertia::from_components(
+                17.4,
+                [0.068, 0.006, -0.016],
+                [0.13, 0.524, 0.539, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                4.8,
+                [0.0, -0.070, 0.014],
+                [0.066, 0.0125, 0.066, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.82,
+                [0.0, 0.0, -0.019],
+                [1.8e-3, 1.8e-3, 1.3e-3, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.34,
+                [0.0, 0.0, 0.0],
+                [0.3e-3, 0.3e-3, 0.4e-3, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.09,
+                [0.0, 0.0, 0.032],
+                [0.15e-3, 0.15e-3, 0.04e-3, 0.0, 0.0, 0.0],
+            ),
         ];
-        let ranges = [(-160.0, 160.0), (-225.0, 45.0), (-45.0, 225.0), (-110.0, 170.0), (-100.0, 100.0), (-266.0, 266.0)]
-            .map(|(lo, hi)| (lo * DEG, hi * DEG));
+        let ranges = [
+            (-160.0, 160.0),
+            (-225.0, 45.0),
+            (-45.0, 225.0),
+            (-110.0, 170.0),
+            (-100.0, 100.0),
+            (-266.0, 266.0),
+        ]
+        .map(|(lo, hi)| (lo * DEG, hi * DEG));
         let jm = [291e-6, 409e-6, 299e-6, 35e-6, 35e-6, 35e-6];
         let g = [62.6111, 107.815, 53.7063, 76.0364, 71.923, 76.686];
-        let drives = std::array::from_fn::<_, 6, _>(|i| Drive { gear_ratio: g[i], rotor_inertia: jm[i], ..Drive::ideal() });
-        ArmModel::from_dh("puma560_akb", DhConvention::Modified, &table, &links, &ranges, &drives, Isometry3::identity())
-            .expect("the built-in PUMA 560 (AKB) table is valid")
+        let drives = std::array::from_fn::<_, 6, _>(|i| Drive {
+            gear_ratio: g[i],
+            rotor_inertia: jm[i],
+            ..Drive::ideal()
+        });
+        ArmModel::from_dh(
+            "puma560_akb",
+            DhConvention::Modified,
+            &table,
+            &links,
+            &ranges,
+            &drives,
+            Isometry3::identity(),
+        )
+        .expect("the built-in PUMA 560 (AKB) table is valid")
     }
 
     /// Scheinman's Stanford arm (RRPRRR), as in Corke's Robotics Toolbox for Python
@@ -163,7 +240,13 @@ impl ArmModel {
     /// Stanford arm.
     pub fn stanford() -> Self {
         let inch = 0.0254;
-        let row = |d: f64, a: f64, alpha: f64, theta: f64, kind: JointKind| DhLink { a, alpha, d, theta, kind };
+        let row = |d: f64, a: f64, alpha: f64, theta: f64, kind: JointKind| DhLink {
+            a,
+            alpha,
+            d,
+            theta,
+            kind,
+        };
         let table = [
             row(0.412, 0.0, -FRAC_PI_2, 0.0, JointKind::Revolute),
             row(0.154, 0.0, FRAC_PI_2, 0.0, JointKind::Revolute),
@@ -173,12 +256,32 @@ impl ArmModel {
             row(0.0, 0.0, 0.0, 0.0, JointKind::Revolute),
         ];
         let links = [
-            Inertia::from_components(9.29, [0.0, 0.0175, -0.1105], [0.276, 0.255, 0.071, 0.0, 0.0, 0.0]),
-            Inertia::from_components(5.01, [0.0, -1.054, 0.0], [0.108, 0.018, 0.100, 0.0, 0.0, 0.0]),
+            Inertia::from_components(
+                9.29,
+                [0.0, 0.0175, -0.1105],
+                [0.276, 0.255, 0.071, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                5.01,
+                [0.0, -1.054, 0.0],
+                [0.108, 0.018, 0.100, 0.0, 0.0, 0.0],
+            ),
             Inertia::from_components(4.25, [0.0, 0.0, -6.447], [2.51, 2.51, 0.006, 0.0, 0.0, 0.0]),
-            Inertia::from_components(1.08, [0.0, 0.092, -0.054], [0.002, 0.001, 0.001, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.630, [0.0, 0.566, 0.003], [0.003, 0.0004, 0.0, 0.0, 0.0, 0.0]),
-            Inertia::from_components(0.51, [0.0, 0.0, 1.554], [0.013, 0.013, 0.0003, 0.0, 0.0, 0.0]),
+            Inertia::from_components(
+                1.08,
+                [0.0, 0.092, -0.054],
+                [0.002, 0.001, 0.001, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.630,
+                [0.0, 0.566, 0.003],
+                [0.003, 0.0004, 0.0, 0.0, 0.0, 0.0],
+            ),
+            Inertia::from_components(
+                0.51,
+                [0.0, 0.0, 1.554],
+                [0.013, 0.013, 0.0003, 0.0, 0.0, 0.0],
+            ),
         ];
         let ranges = [
             (-170.0 * DEG, 170.0 * DEG),
@@ -189,9 +292,20 @@ impl ArmModel {
             (-170.0 * DEG, 170.0 * DEG),
         ];
         let jm = [0.953, 2.193, 0.782, 0.106, 0.097, 0.020];
-        let drives = std::array::from_fn::<_, 6, _>(|i| Drive { rotor_inertia: jm[i], ..Drive::ideal() });
-        ArmModel::from_dh("stanford", DhConvention::Standard, &table, &links, &ranges, &drives, Isometry3::identity())
-            .expect("the built-in Stanford arm table is valid")
+        let drives = std::array::from_fn::<_, 6, _>(|i| Drive {
+            rotor_inertia: jm[i],
+            ..Drive::ideal()
+        });
+        ArmModel::from_dh(
+            "stanford",
+            DhConvention::Standard,
+            &table,
+            &links,
+            &ranges,
+            &drives,
+            Isometry3::identity(),
+        )
+        .expect("the built-in Stanford arm table is valid")
     }
 
     /// The arm of the paper: Scheinman's electric MIT-AI VICARM, as far as it can be
@@ -241,7 +355,13 @@ impl ArmModel {
             (0.0, 0.0, -FRAC_PI_2),
             (0.0508, 0.0, 0.0),
         ]
-        .map(|(d, a, alpha)| DhLink { a, alpha, d, theta: 0.0, kind: JointKind::Revolute });
+        .map(|(d, a, alpha)| DhLink {
+            a,
+            alpha,
+            d,
+            theta: 0.0,
+            kind: JointKind::Revolute,
+        });
         // Standard DH: link i's mass properties in frame i, at the link's far end.
         let links = [
             // Turret about the base vertical, which is frame 1's y axis (α1 = +90°).
@@ -255,8 +375,15 @@ impl ArmModel {
             cylinder(0.15, 0.03, 0.05, 2, [0.0, 0.0, 0.0]),
             cylinder(0.1, 0.03, 0.02, 2, [0.0, 0.0, -0.01]),
         ];
-        let ranges = [(-170.0, 170.0), (-10.0, 190.0), (-225.0, 45.0), (-170.0, 170.0), (-100.0, 100.0), (-170.0, 170.0)]
-            .map(|(lo, hi)| (lo * DEG, hi * DEG));
+        let ranges = [
+            (-170.0, 170.0),
+            (-10.0, 190.0),
+            (-225.0, 45.0),
+            (-170.0, 170.0),
+            (-100.0, 100.0),
+            (-170.0, 170.0),
+        ]
+        .map(|(lo, hi)| (lo * DEG, hi * DEG));
         let stall = [12.0, 20.0, 12.0, 2.0, 2.0, 1.0];
         let mut drives = [Drive::ideal(); 6];
         for i in 0..6 {
@@ -282,8 +409,16 @@ impl ArmModel {
                 backlash: if arm { 0.3 * DEG } else { 0.5 * DEG },
             };
         }
-        ArmModel::from_dh("vicarm", DhConvention::Standard, &table, &links, &ranges, &drives, Isometry3::translation(0.0, 0.0, 0.3))
-            .expect("the built-in VICARM table is valid")
+        ArmModel::from_dh(
+            "vicarm",
+            DhConvention::Standard,
+            &table,
+            &links,
+            &ranges,
+            &drives,
+            Isometry3::translation(0.0, 0.0, 0.3),
+        )
+        .expect("the built-in VICARM table is valid")
     }
 }
 
@@ -305,7 +440,12 @@ mod tests {
 
     #[test]
     fn all_built_in_models_are_valid() {
-        for m in [ArmModel::puma560(), ArmModel::puma560_modified(), ArmModel::stanford(), ArmModel::vicarm()] {
+        for m in [
+            ArmModel::puma560(),
+            ArmModel::puma560_modified(),
+            ArmModel::stanford(),
+            ArmModel::vicarm(),
+        ] {
             m.validate().unwrap();
             assert_eq!(m.dof(), 6, "{}", m.name);
         }
@@ -323,7 +463,11 @@ mod tests {
         }
         // Reach to the wrist centre with the arm stretched straight up: 0.3 + 0.6096 m.
         let t = crate::arm::flange_pose(&m, &[0.0, FRAC_PI_2, -FRAC_PI_2, 0.0, 0.0, 0.0]).unwrap();
-        assert!((t.translation.vector - nalgebra::Vector3::new(0.0, 0.0, 0.3 + 0.6096 + 0.0508)).norm() < 1e-12, "{t}");
+        assert!(
+            (t.translation.vector - nalgebra::Vector3::new(0.0, 0.0, 0.3 + 0.6096 + 0.0508)).norm()
+                < 1e-12,
+            "{t}"
+        );
     }
 
     #[test]

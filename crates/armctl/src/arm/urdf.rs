@@ -15,6 +15,8 @@
 //!   (the base, or a joint's moving frame), at its zero position if it hangs off the chain:
 //!   [`frame_pose`](super::kinematics::frame_pose), [`frame_jacobian`](super::kinematics::frame_jacobian)
 //!   and the controller's `move_to_frame_pose` take a frame by name.
+//! * **The text and its tree of links are kept** ([`ArmModel::urdf_source`]): a run log's
+//!   MCAP file carries the user's own URDF and the link poses in its links' names.
 //! * `revolute` and `prismatic` joints become model joints with range `[lower, upper]` (rad or
 //!   m); both need a `<limit>` with finite `lower` and `upper`. `continuous` joints are revolute
 //!   with an unbounded range (±∞). `fixed` joints are merged: the child link's mass properties
@@ -49,7 +51,10 @@ use std::path::Path;
 use urdf_rs::JointType;
 
 fn err(element: impl Into<String>, reason: impl Into<String>) -> ModelError {
-    ModelError::Urdf { element: element.into(), reason: reason.into() }
+    ModelError::Urdf {
+        element: element.into(),
+        reason: reason.into(),
+    }
 }
 
 fn pose(p: &urdf_rs::Pose, element: &str) -> Result<Isometry3<f64>, ModelError> {
@@ -58,7 +63,10 @@ fn pose(p: &urdf_rs::Pose, element: &str) -> Result<Isometry3<f64>, ModelError> 
     if [x, y, z, r, pi, ya].iter().any(|v| !v.is_finite()) {
         return Err(err(element, "origin xyz/rpy must be finite"));
     }
-    Ok(Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, pi, ya)))
+    Ok(Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, ya),
+    ))
 }
 
 fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
@@ -67,10 +75,18 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     let body = Inertia {
         mass: i.mass.value,
         com: Vector3::zeros(),
-        inertia: Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz),
+        inertia: Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        ),
     };
     if !body.mass.is_finite() || body.mass < 0.0 {
-        return Err(err(&link.name, format!("inertial mass {} must be finite and non-negative", body.mass)));
+        return Err(err(
+            &link.name,
+            format!(
+                "inertial mass {} must be finite and non-negative",
+                body.mass
+            ),
+        ));
     }
     if body.inertia.iter().any(|v| !v.is_finite()) {
         return Err(err(&link.name, "inertia tensor must be finite"));
@@ -88,8 +104,9 @@ impl ArmModel {
     /// Build a model from URDF text, for the chain from the root to `tip_link` (the single leaf
     /// when `None`).
     pub fn from_urdf_str_with_tip(xml: &str, tip_link: Option<&str>) -> Result<Self, ModelError> {
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| err("robot", format!("malformed URDF: {e}")))?;
-        build(&robot, tip_link)
+        let robot = urdf_rs::read_from_string(xml)
+            .map_err(|e| err("robot", format!("malformed URDF: {e}")))?;
+        build(&robot, tip_link, xml)
     }
 
     /// Build a model from a URDF file; the tip is the tree's single leaf link.
@@ -99,15 +116,24 @@ impl ArmModel {
 
     /// Build a model from a URDF file, for the chain from the root to `tip_link` (the single
     /// leaf when `None`).
-    pub fn from_urdf_file_with_tip(path: impl AsRef<Path>, tip_link: Option<&str>) -> Result<Self, ModelError> {
+    pub fn from_urdf_file_with_tip(
+        path: impl AsRef<Path>,
+        tip_link: Option<&str>,
+    ) -> Result<Self, ModelError> {
         let path = path.as_ref();
-        let xml = std::fs::read_to_string(path).map_err(|e| err(path.display().to_string(), format!("cannot read: {e}")))?;
+        let xml = std::fs::read_to_string(path)
+            .map_err(|e| err(path.display().to_string(), format!("cannot read: {e}")))?;
         Self::from_urdf_str_with_tip(&xml, tip_link)
     }
 }
 
-fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, ModelError> {
-    let links: HashMap<&str, &urdf_rs::Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+fn build(
+    robot: &urdf_rs::Robot,
+    tip_link: Option<&str>,
+    xml: &str,
+) -> Result<ArmModel, ModelError> {
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     if links.len() != robot.links.len() {
         return Err(err("robot", "two links share a name"));
     }
@@ -116,19 +142,35 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
     for j in &robot.joints {
         for l in [&j.parent.link, &j.child.link] {
             if !links.contains_key(l.as_str()) {
-                return Err(err(&j.name, format!("refers to link '{l}', which does not exist")));
+                return Err(err(
+                    &j.name,
+                    format!("refers to link '{l}', which does not exist"),
+                ));
             }
         }
         if parent_joint.insert(j.child.link.as_str(), j).is_some() {
-            return Err(err(&j.child.link, "is the child of two joints (not a tree)"));
+            return Err(err(
+                &j.child.link,
+                "is the child of two joints (not a tree)",
+            ));
         }
         children.entry(j.parent.link.as_str()).or_default().push(j);
     }
-    let roots: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).filter(|l| !parent_joint.contains_key(l)).collect();
+    let roots: Vec<&str> = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !parent_joint.contains_key(l))
+        .collect();
     let root = match roots.as_slice() {
         [r] => *r,
         [] => return Err(err("robot", "no root link (the joints form a loop)")),
-        many => return Err(err("robot", format!("several root links: {}", many.join(", ")))),
+        many => {
+            return Err(err(
+                "robot",
+                format!("several root links: {}", many.join(", ")),
+            ))
+        }
     };
     let tip = match tip_link {
         Some(t) => {
@@ -158,14 +200,29 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
     // frame) to the current link's frame.
     let mut pending = Isometry3::identity();
     let mut body = Inertia::zero(); // mass gathered for the current body (discarded for the base)
-    // every link becomes a named frame on the body that carries it; off-chain moving joints are
-    // locked at zero
+                                    // every link becomes a named frame on the body that carries it; off-chain moving joints are
+                                    // locked at zero
     let mut frames: Vec<Frame> = Vec::new();
     let mut locked: Vec<String> = Vec::new();
-    let mut merge_link = |name: &str, to_body: &Isometry3<f64>, body: &mut Inertia, carrier: Option<usize>| -> Result<(), ModelError> {
+    let mut merge_link = |name: &str,
+                          to_body: &Isometry3<f64>,
+                          body: &mut Inertia,
+                          carrier: Option<usize>|
+     -> Result<(), ModelError> {
         *body = body.combined(&link_inertia(links[name])?.transformed(to_body));
-        frames.push(Frame { name: name.to_string(), joint: carrier, placement: *to_body });
-        let mut off = OffChain { links: &links, children: &children, on_path: &on_path, carrier, frames: &mut frames, locked: &mut locked };
+        frames.push(Frame {
+            name: name.to_string(),
+            joint: carrier,
+            placement: *to_body,
+        });
+        let mut off = OffChain {
+            links: &links,
+            children: &children,
+            on_path: &on_path,
+            carrier,
+            frames: &mut frames,
+            locked: &mut locked,
+        };
         off.merge(name, to_body, body)
     };
     merge_link(root, &pending, &mut body, None)?;
@@ -197,29 +254,44 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
         } else {
             let l = &j.limit;
             if *l == urdf_rs::JointLimit::default() {
-                return Err(err(&j.name, "a revolute or prismatic joint needs <limit lower upper>"));
+                return Err(err(
+                    &j.name,
+                    "a revolute or prismatic joint needs <limit lower upper>",
+                ));
             }
             if !l.lower.is_finite() || !l.upper.is_finite() {
                 return Err(err(&j.name, "limit lower and upper must be given and finite (use a continuous joint for no range)"));
             }
             if l.lower > l.upper {
-                return Err(err(&j.name, format!("limit lower {} exceeds upper {}", l.lower, l.upper)));
+                return Err(err(
+                    &j.name,
+                    format!("limit lower {} exceeds upper {}", l.lower, l.upper),
+                ));
             }
             (l.lower, l.upper)
         };
         let l = &j.limit;
         let positive_or_inf = |v: f64, what: &str| -> Result<f64, ModelError> {
             if v.is_nan() || v < 0.0 {
-                Err(err(&j.name, format!("limit {what} = {v} must be non-negative")))
+                Err(err(
+                    &j.name,
+                    format!("limit {what} = {v} must be non-negative"),
+                ))
             } else if v == 0.0 {
                 Ok(f64::INFINITY)
             } else {
                 Ok(v)
             }
         };
-        let (damping, friction) = j.dynamics.as_ref().map_or((0.0, 0.0), |d| (d.damping, d.friction));
+        let (damping, friction) = j
+            .dynamics
+            .as_ref()
+            .map_or((0.0, 0.0), |d| (d.damping, d.friction));
         if !(damping.is_finite() && damping >= 0.0 && friction.is_finite() && friction >= 0.0) {
-            return Err(err(&j.name, "dynamics damping and friction must be finite and non-negative"));
+            return Err(err(
+                &j.name,
+                "dynamics damping and friction must be finite and non-negative",
+            ));
         }
         let drive = Drive {
             viscous: damping,
@@ -247,33 +319,57 @@ fn build(robot: &urdf_rs::Robot, tip_link: Option<&str>) -> Result<ArmModel, Mod
     }
     match joints.last_mut() {
         Some(last) => last.link = body,
-        None => return Err(err("robot", format!("no moving joint between '{root}' and '{tip}'"))),
+        None => {
+            return Err(err(
+                "robot",
+                format!("no moving joint between '{root}' and '{tip}'"),
+            ))
+        }
     }
     if joints.len() > crate::MAX_DOF {
-        return Err(ModelError::JointCount { got: joints.len(), max: crate::MAX_DOF });
+        return Err(ModelError::JointCount {
+            got: joints.len(),
+            max: crate::MAX_DOF,
+        });
     }
     let mut model = ArmModel::new(&robot.name, joints, pending, ArmModel::GRAVITY)?;
     for f in frames {
         model.add_frame(f)?;
     }
     model.set_locked_joints(locked);
+    let parents = robot
+        .joints
+        .iter()
+        .map(|j| (j.child.link.clone(), j.parent.link.clone()))
+        .collect();
+    model.set_urdf_source(xml.to_string(), root.to_string(), parents)?;
     Ok(model)
 }
 
 /// Whether the subtree below `link` holds a joint that moves.
 fn has_moving(link: &str, children: &HashMap<&str, Vec<&urdf_rs::Joint>>) -> bool {
-    children.get(link).is_some_and(|js| js.iter().any(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children)))
+    children.get(link).is_some_and(|js| {
+        js.iter()
+            .any(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children))
+    })
 }
 
 /// The tip of the chain when none is named: follow, from the root, the one child that leads to
 /// moving joints; where two do, the tree branches and the caller must name the tip. Where none
 /// does, the chain has ended: its tip is the single leaf of the fixed frames below (a flange
 /// then a `tool0`), or the link itself where several fixed frames hang there.
-fn default_tip<'a>(root: &'a str, children: &HashMap<&'a str, Vec<&'a urdf_rs::Joint>>) -> Result<&'a str, ModelError> {
+fn default_tip<'a>(
+    root: &'a str,
+    children: &HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
+) -> Result<&'a str, ModelError> {
     let mut at = root;
     loop {
         let kids = children.get(at).map(Vec::as_slice).unwrap_or(&[]);
-        let moving: Vec<&urdf_rs::Joint> = kids.iter().copied().filter(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children)).collect();
+        let moving: Vec<&urdf_rs::Joint> = kids
+            .iter()
+            .copied()
+            .filter(|j| j.joint_type != JointType::Fixed || has_moving(&j.child.link, children))
+            .collect();
         match moving.as_slice() {
             [] => break,
             [j] => at = j.child.link.as_str(),
@@ -310,7 +406,12 @@ impl OffChain<'_, '_> {
     /// Merge into `body` every subtree hanging from `link` by a joint not on the chain, at its
     /// zero position (a moving joint there is locked, and named in `locked`); each link becomes a
     /// frame on the body. `to_body` maps `link`'s frame into the body's.
-    fn merge(&mut self, link: &str, to_body: &Isometry3<f64>, body: &mut Inertia) -> Result<(), ModelError> {
+    fn merge(
+        &mut self,
+        link: &str,
+        to_body: &Isometry3<f64>,
+        body: &mut Inertia,
+    ) -> Result<(), ModelError> {
         let children = self.children;
         for j in children.get(link).map(Vec::as_slice).unwrap_or(&[]) {
             if self.on_path.contains(j.name.as_str()) {
@@ -320,8 +421,13 @@ impl OffChain<'_, '_> {
                 self.locked.push(j.name.clone());
             }
             let t = to_body * pose(&j.origin, &j.name)?;
-            *body = body.combined(&link_inertia(self.links[j.child.link.as_str()])?.transformed(&t));
-            self.frames.push(Frame { name: j.child.link.clone(), joint: self.carrier, placement: t });
+            *body =
+                body.combined(&link_inertia(self.links[j.child.link.as_str()])?.transformed(&t));
+            self.frames.push(Frame {
+                name: j.child.link.clone(),
+                joint: self.carrier,
+                placement: t,
+            });
             self.merge(&j.child.link, &t, body)?;
         }
         Ok(())

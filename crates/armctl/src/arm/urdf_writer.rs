@@ -63,7 +63,16 @@ fn limit(v: f64) -> N {
 fn origin(out: &mut String, indent: &str, pose: &Isometry3<f64>) {
     let t = pose.translation.vector;
     let [r, p, y] = rpy(&pose.rotation);
-    let _ = writeln!(out, "{indent}<origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>", N(t.x), N(t.y), N(t.z), N(r), N(p), N(y));
+    let _ = writeln!(
+        out,
+        "{indent}<origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>",
+        N(t.x),
+        N(t.y),
+        N(t.z),
+        N(r),
+        N(p),
+        N(y)
+    );
 }
 
 /// A cylinder of `radius` (m) whose axis runs from `from` to `to` (m, in the link's frame);
@@ -78,12 +87,29 @@ fn segment(out: &mut String, from: &Vector3<f64>, to: &Vector3<f64>, radius: f64
 }
 
 /// A cylinder centred at `centre` with its axis along `direction` (not zero).
-fn cylinder(out: &mut String, centre: &Vector3<f64>, direction: &Vector3<f64>, radius: f64, length: f64) {
+fn cylinder(
+    out: &mut String,
+    centre: &Vector3<f64>,
+    direction: &Vector3<f64>,
+    radius: f64,
+    length: f64,
+) {
     let z = Vector3::z();
-    let rotation = UnitQuaternion::rotation_between(&z, direction).unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let rotation = UnitQuaternion::rotation_between(&z, direction).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+    });
     out.push_str("    <visual>\n");
-    origin(out, "      ", &Isometry3::from_parts((*centre).into(), rotation));
-    let _ = writeln!(out, "      <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>", N(radius), N(length));
+    origin(
+        out,
+        "      ",
+        &Isometry3::from_parts((*centre).into(), rotation),
+    );
+    let _ = writeln!(
+        out,
+        "      <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>",
+        N(radius),
+        N(length)
+    );
     out.push_str("    </visual>\n");
 }
 
@@ -105,41 +131,90 @@ pub fn to_urdf(model: &ArmModel) -> String {
     let radius = (reach * 0.03).clamp(0.005, 0.05);
     let mut out = String::with_capacity(1024 + 1536 * n);
     out.push_str("<?xml version=\"1.0\"?>\n");
-    let _ = writeln!(out, "<!-- The arm model \"{}\" as armctl writes it: SI units (m, rad, kg). -->", escape(&model.name).replace("--", "- -"));
+    let _ = writeln!(
+        out,
+        "<!-- The arm model \"{}\" as armctl writes it: SI units (m, rad, kg). -->",
+        escape(&model.name).replace("--", "- -")
+    );
     let _ = writeln!(out, "<robot name=\"{}\">", escape(&model.name));
     // the base: a plate under the origin, and the column up to joint 0
     let _ = writeln!(out, "  <link name=\"{BASE_LINK}\">");
-    cylinder(&mut out, &Vector3::new(0.0, 0.0, -radius / 2.0), &Vector3::z(), radius * 2.0, radius);
+    cylinder(
+        &mut out,
+        &Vector3::new(0.0, 0.0, -radius / 2.0),
+        &Vector3::z(),
+        radius * 2.0,
+        radius,
+    );
     segment(&mut out, &Vector3::zeros(), &next_origin(0), radius);
     out.push_str("  </link>\n");
     for (i, j) in joints.iter().enumerate() {
-        let parent = if i == 0 { BASE_LINK.to_string() } else { link_name(i - 1) };
+        let parent = if i == 0 {
+            BASE_LINK.to_string()
+        } else {
+            link_name(i - 1)
+        };
         let child = link_name(i);
         let kind = match j.kind {
             JointKind::Prismatic => "prismatic",
-            JointKind::Revolute if j.min_position.is_infinite() && j.max_position.is_infinite() => "continuous",
+            JointKind::Revolute if j.min_position.is_infinite() && j.max_position.is_infinite() => {
+                "continuous"
+            }
             JointKind::Revolute => "revolute",
         };
-        let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", escape(&j.name));
-        let _ = writeln!(out, "    <parent link=\"{parent}\"/>\n    <child link=\"{child}\"/>");
+        let _ = writeln!(
+            out,
+            "  <joint name=\"{}\" type=\"{kind}\">",
+            escape(&j.name)
+        );
+        let _ = writeln!(
+            out,
+            "    <parent link=\"{parent}\"/>\n    <child link=\"{child}\"/>"
+        );
         origin(&mut out, "    ", &j.placement);
         let a = j.axis.into_inner();
         let _ = writeln!(out, "    <axis xyz=\"{} {} {}\"/>", N(a.x), N(a.y), N(a.z));
-        let (effort, velocity) = (limit(j.drive.max_torque()), limit(j.drive.default_speed_limit()));
+        let (effort, velocity) = (
+            limit(j.drive.max_torque()),
+            limit(j.drive.default_speed_limit()),
+        );
         if kind == "continuous" {
-            let _ = writeln!(out, "    <limit effort=\"{effort}\" velocity=\"{velocity}\"/>");
+            let _ = writeln!(
+                out,
+                "    <limit effort=\"{effort}\" velocity=\"{velocity}\"/>"
+            );
         } else {
             let _ = writeln!(out, "    <limit lower=\"{}\" upper=\"{}\" effort=\"{effort}\" velocity=\"{velocity}\"/>", N(j.min_position), N(j.max_position));
         }
-        let _ = writeln!(out, "    <dynamics damping=\"{}\" friction=\"{}\"/>", limit(j.drive.viscous_link()), limit(j.drive.coulomb_link(true)));
+        let _ = writeln!(
+            out,
+            "    <dynamics damping=\"{}\" friction=\"{}\"/>",
+            limit(j.drive.viscous_link()),
+            limit(j.drive.coulomb_link(true))
+        );
         out.push_str("  </joint>\n");
         let _ = writeln!(out, "  <link name=\"{child}\">");
         let b = &j.link;
         let m = &b.inertia;
         out.push_str("    <inertial>\n");
-        let _ = writeln!(out, "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>", N(b.com.x), N(b.com.y), N(b.com.z));
+        let _ = writeln!(
+            out,
+            "      <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/>",
+            N(b.com.x),
+            N(b.com.y),
+            N(b.com.z)
+        );
         let _ = writeln!(out, "      <mass value=\"{}\"/>", N(b.mass));
-        let _ = writeln!(out, "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>", N(m[(0, 0)]), N(m[(0, 1)]), N(m[(0, 2)]), N(m[(1, 1)]), N(m[(1, 2)]), N(m[(2, 2)]));
+        let _ = writeln!(
+            out,
+            "      <inertia ixx=\"{}\" ixy=\"{}\" ixz=\"{}\" iyy=\"{}\" iyz=\"{}\" izz=\"{}\"/>",
+            N(m[(0, 0)]),
+            N(m[(0, 1)]),
+            N(m[(0, 2)]),
+            N(m[(1, 1)]),
+            N(m[(1, 2)]),
+            N(m[(2, 2)])
+        );
         out.push_str("    </inertial>\n");
         // the joint's hub, along its axis, then the link to the next joint
         cylinder(&mut out, &Vector3::zeros(), &a, radius * 1.25, radius * 2.5);
@@ -147,11 +222,21 @@ pub fn to_urdf(model: &ArmModel) -> String {
         out.push_str("  </link>\n");
     }
     let _ = writeln!(out, "  <joint name=\"{FLANGE_LINK}_fixed\" type=\"fixed\">");
-    let _ = writeln!(out, "    <parent link=\"{}\"/>\n    <child link=\"{FLANGE_LINK}\"/>", link_name(n - 1));
+    let _ = writeln!(
+        out,
+        "    <parent link=\"{}\"/>\n    <child link=\"{FLANGE_LINK}\"/>",
+        link_name(n - 1)
+    );
     origin(&mut out, "    ", model.flange());
     out.push_str("  </joint>\n");
     let _ = writeln!(out, "  <link name=\"{FLANGE_LINK}\">");
-    cylinder(&mut out, &Vector3::new(0.0, 0.0, -radius / 4.0), &Vector3::z(), radius, radius / 2.0);
+    cylinder(
+        &mut out,
+        &Vector3::new(0.0, 0.0, -radius / 4.0),
+        &Vector3::z(),
+        radius,
+        radius / 2.0,
+    );
     out.push_str("  </link>\n</robot>\n");
     out
 }
@@ -178,24 +263,72 @@ mod tests {
     fn twisted() -> ArmModel {
         use crate::arm::{Drive, Inertia, Joint};
         use nalgebra::{Translation3, Unit};
-        let pose = |x: f64, y: f64, z: f64, r: f64, p: f64, w: f64| Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, p, w));
-        let joint = |name: &str, kind: JointKind, placement: Isometry3<f64>, axis: Vector3<f64>, lo: f64, hi: f64| Joint {
+        let pose = |x: f64, y: f64, z: f64, r: f64, p: f64, w: f64| {
+            Isometry3::from_parts(
+                Translation3::new(x, y, z),
+                UnitQuaternion::from_euler_angles(r, p, w),
+            )
+        };
+        let joint = |name: &str,
+                     kind: JointKind,
+                     placement: Isometry3<f64>,
+                     axis: Vector3<f64>,
+                     lo: f64,
+                     hi: f64| Joint {
             name: name.into(),
             kind,
             placement,
             axis: Unit::new_normalize(axis),
-            link: Inertia::from_components(1.5, [0.01, -0.02, 0.1], [0.02, 0.025, 0.015, 0.001, -0.002, 0.0005]),
+            link: Inertia::from_components(
+                1.5,
+                [0.01, -0.02, 0.1],
+                [0.02, 0.025, 0.015, 0.001, -0.002, 0.0005],
+            ),
             min_position: lo,
             max_position: hi,
             drive: Drive::ideal(),
         };
         let joints = vec![
-            joint("waist <&>", JointKind::Revolute, pose(0.0, 0.0, 0.3, 0.0, 0.0, 0.4), Vector3::z(), -3.0, 3.0),
-            joint("shoulder", JointKind::Revolute, pose(0.05, 0.1, 0.2, 0.3, std::f64::consts::FRAC_PI_2, -0.7), Vector3::new(0.2, 1.0, -0.1), -2.0, 2.5),
-            joint("slide", JointKind::Prismatic, pose(0.4, 0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.2, 0.0), Vector3::new(1.0, 0.0, 0.3), -0.1, 0.3),
-            joint("wrist", JointKind::Revolute, pose(0.0, -0.2, 0.1, 1.0, -std::f64::consts::FRAC_PI_2, 2.0), Vector3::x(), f64::NEG_INFINITY, f64::INFINITY),
+            joint(
+                "waist <&>",
+                JointKind::Revolute,
+                pose(0.0, 0.0, 0.3, 0.0, 0.0, 0.4),
+                Vector3::z(),
+                -3.0,
+                3.0,
+            ),
+            joint(
+                "shoulder",
+                JointKind::Revolute,
+                pose(0.05, 0.1, 0.2, 0.3, std::f64::consts::FRAC_PI_2, -0.7),
+                Vector3::new(0.2, 1.0, -0.1),
+                -2.0,
+                2.5,
+            ),
+            joint(
+                "slide",
+                JointKind::Prismatic,
+                pose(0.4, 0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.2, 0.0),
+                Vector3::new(1.0, 0.0, 0.3),
+                -0.1,
+                0.3,
+            ),
+            joint(
+                "wrist",
+                JointKind::Revolute,
+                pose(0.0, -0.2, 0.1, 1.0, -std::f64::consts::FRAC_PI_2, 2.0),
+                Vector3::x(),
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+            ),
         ];
-        ArmModel::new("twisted", joints, pose(0.0, 0.0, 0.08, 0.5, -0.4, 3.0), ArmModel::GRAVITY).unwrap()
+        ArmModel::new(
+            "twisted",
+            joints,
+            pose(0.0, 0.0, 0.08, 0.5, -0.4, 3.0),
+            ArmModel::GRAVITY,
+        )
+        .unwrap()
     }
 
     /// The URDF read back by armctl's own reader has the same joints (kinds, ranges, torque and
@@ -205,35 +338,83 @@ mod tests {
     #[test]
     fn the_urdf_reads_back_to_the_same_kinematics() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-        for model in [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford(), twisted()] {
+        for model in [
+            ArmModel::vicarm(),
+            ArmModel::puma560(),
+            ArmModel::stanford(),
+            twisted(),
+        ] {
             let text = to_urdf(&model);
-            let back = ArmModel::from_urdf_str(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", model.name));
+            let back = ArmModel::from_urdf_str(&text)
+                .unwrap_or_else(|e| panic!("{}: {e}\n{text}", model.name));
             assert_eq!(back.name, model.name);
             assert_eq!(back.dof(), model.dof());
             for (a, b) in model.joints().iter().zip(back.joints()) {
                 assert_eq!((a.name.as_str(), a.kind), (b.name.as_str(), b.kind));
-                assert_eq!((a.min_position, a.max_position), (b.min_position, b.max_position), "{}", a.name);
-                assert_eq!((a.drive.max_torque(), a.drive.default_speed_limit()), (b.drive.max_torque(), b.drive.max_speed), "{}", a.name);
-                assert!((a.link.mass - b.link.mass).abs() < 1e-12 && (a.link.com - b.link.com).norm() < 1e-12 && (a.link.inertia - b.link.inertia).norm() < 1e-12, "{}", a.name);
+                assert_eq!(
+                    (a.min_position, a.max_position),
+                    (b.min_position, b.max_position),
+                    "{}",
+                    a.name
+                );
+                assert_eq!(
+                    (a.drive.max_torque(), a.drive.default_speed_limit()),
+                    (b.drive.max_torque(), b.drive.max_speed),
+                    "{}",
+                    a.name
+                );
+                assert!(
+                    (a.link.mass - b.link.mass).abs() < 1e-12
+                        && (a.link.com - b.link.com).norm() < 1e-12
+                        && (a.link.inertia - b.link.inertia).norm() < 1e-12,
+                    "{}",
+                    a.name
+                );
             }
             let names: Vec<&str> = back.frames().iter().map(|f| f.name.as_str()).collect();
             let mut want = vec![BASE_LINK.to_string()];
             want.extend((0..model.dof()).map(link_name));
             want.push(FLANGE_LINK.into());
             assert_eq!(names, want, "{}", model.name);
-            let (mut pa, mut pb) = ([Isometry3::identity(); MAX_DOF], [Isometry3::identity(); MAX_DOF]);
+            let (mut pa, mut pb) = (
+                [Isometry3::identity(); MAX_DOF],
+                [Isometry3::identity(); MAX_DOF],
+            );
             for _ in 0..200 {
-                let q: Vec<f64> = model.joints().iter().map(|j| {
-                    let (lo, hi) = (j.min_position.max(-4.0), j.max_position.min(4.0));
-                    lo + (hi - lo) * rng.uniform()
-                }).collect();
+                let q: Vec<f64> = model
+                    .joints()
+                    .iter()
+                    .map(|j| {
+                        let (lo, hi) = (j.min_position.max(-4.0), j.max_position.min(4.0));
+                        lo + (hi - lo) * rng.uniform()
+                    })
+                    .collect();
                 let fa = link_poses(&model, &q, &mut pa).unwrap();
                 let fb = link_poses(&back, &q, &mut pb).unwrap();
-                for (a, b) in pa[..model.dof()].iter().chain([&fa]).zip(pb[..model.dof()].iter().chain([&fb])) {
-                    assert!((a.translation.vector - b.translation.vector).norm() < 1e-9, "{}: {a} vs {b} at {q:?}", model.name);
-                    assert!((a.rotation.to_rotation_matrix().matrix() - b.rotation.to_rotation_matrix().matrix()).norm() < 1e-9, "{}: {a} vs {b} at {q:?}", model.name);
+                for (a, b) in pa[..model.dof()]
+                    .iter()
+                    .chain([&fa])
+                    .zip(pb[..model.dof()].iter().chain([&fb]))
+                {
+                    assert!(
+                        (a.translation.vector - b.translation.vector).norm() < 1e-9,
+                        "{}: {a} vs {b} at {q:?}",
+                        model.name
+                    );
+                    assert!(
+                        (a.rotation.to_rotation_matrix().matrix()
+                            - b.rotation.to_rotation_matrix().matrix())
+                        .norm()
+                            < 1e-9,
+                        "{}: {a} vs {b} at {q:?}",
+                        model.name
+                    );
                 }
-                assert!((flange_pose(&back, &q).unwrap().translation.vector - fa.translation.vector).norm() < 1e-9);
+                assert!(
+                    (flange_pose(&back, &q).unwrap().translation.vector - fa.translation.vector)
+                        .norm()
+                        < 1e-9
+                );
             }
         }
     }
@@ -251,10 +432,18 @@ mod tests {
                 2 => h - 1e-9 * rng.uniform(),
                 _ => (rng.uniform() - 0.5) * 2.0 * h,
             };
-            let r = UnitQuaternion::from_euler_angles((rng.uniform() - 0.5) * 6.0, p, (rng.uniform() - 0.5) * 6.0);
+            let r = UnitQuaternion::from_euler_angles(
+                (rng.uniform() - 0.5) * 6.0,
+                p,
+                (rng.uniform() - 0.5) * 6.0,
+            );
             let [a, b, c] = rpy(&r);
             let back = UnitQuaternion::from_euler_angles(a, b, c);
-            assert!((back.to_rotation_matrix().matrix() - r.to_rotation_matrix().matrix()).norm() < 1e-14, "{r:?}: {a} {b} {c}");
+            assert!(
+                (back.to_rotation_matrix().matrix() - r.to_rotation_matrix().matrix()).norm()
+                    < 1e-14,
+                "{r:?}: {a} {b} {c}"
+            );
         }
     }
 }

@@ -38,7 +38,10 @@ impl RunningAverager {
     /// An averager of memory length `memory` (0 ..= [`MAX_MEMORY`]; longer is refused).
     pub fn new(memory: usize) -> Result<Self, MemoryTooLong> {
         if memory > MAX_MEMORY {
-            return Err(MemoryTooLong { memory, max: MAX_MEMORY });
+            return Err(MemoryTooLong {
+                memory,
+                max: MAX_MEMORY,
+            });
         }
         Ok(Self::with_memory(memory))
     }
@@ -47,7 +50,13 @@ impl RunningAverager {
     /// configuration check refused anything longer).
     pub(crate) fn with_memory(memory: usize) -> Self {
         debug_assert!(memory <= MAX_MEMORY);
-        Self { memory: memory.min(MAX_MEMORY), outputs: [0.0; MAX_MEMORY], head: 0, sum: 0.0, primed: false }
+        Self {
+            memory: memory.min(MAX_MEMORY),
+            outputs: [0.0; MAX_MEMORY],
+            head: 0,
+            sum: 0.0,
+            primed: false,
+        }
     }
 
     /// The memory length `a`.
@@ -103,11 +112,15 @@ mod tests {
         for a in [0usize, 1, 2, 5, 9] {
             let mut f = RunningAverager::new(a).unwrap();
             let mut ys: Vec<f64> = Vec::new();
-            let inputs: Vec<f64> = (0..200).map(|k| ((k * 37 % 23) as f64 - 11.0) * 0.1 + (k as f64 * 0.05).sin()).collect();
+            let inputs: Vec<f64> = (0..200)
+                .map(|k| ((k * 37 % 23) as f64 - 11.0) * 0.1 + (k as f64 * 0.05).sin())
+                .collect();
             for (n, &u) in inputs.iter().enumerate() {
                 let y = f.filter(u);
                 // Y_{n-k} for k = 1..=a, the missing ones equal to the first input
-                let past: f64 = (1..=a).map(|k| if n >= k { ys[n - k] } else { inputs[0] }).sum();
+                let past: f64 = (1..=a)
+                    .map(|k| if n >= k { ys[n - k] } else { inputs[0] })
+                    .sum();
                 let want = (u + past) / (a as f64 + 1.0);
                 assert!((y - want).abs() < 1e-12, "a = {a}, n = {n}: {y} vs {want}");
                 ys.push(y);
@@ -131,7 +144,16 @@ mod tests {
     /// A memory past [`MAX_MEMORY`] is refused, not shortened (catches a silent clamp).
     #[test]
     fn a_memory_too_long_is_refused() {
-        assert_eq!(RunningAverager::new(MAX_MEMORY + 1), Err(MemoryTooLong { memory: 33, max: 32 }));
-        assert_eq!(RunningAverager::new(MAX_MEMORY).unwrap().memory(), MAX_MEMORY);
+        assert_eq!(
+            RunningAverager::new(MAX_MEMORY + 1),
+            Err(MemoryTooLong {
+                memory: 33,
+                max: 32
+            })
+        );
+        assert_eq!(
+            RunningAverager::new(MAX_MEMORY).unwrap().memory(),
+            MAX_MEMORY
+        );
     }
 }

@@ -24,7 +24,11 @@ use crate::MAX_DOF;
 
 fn check(n: usize, t: f64, m: &Measurement) -> Result<(), ControlError> {
     if m.dof() != n {
-        return Err(ControlError::Length { what: "measurement", expected: n, got: m.dof() });
+        return Err(ControlError::Length {
+            what: "measurement",
+            expected: n,
+            got: m.dof(),
+        });
     }
     if !t.is_finite() {
         return Err(ControlError::NonFiniteTime { value: t });
@@ -32,7 +36,11 @@ fn check(n: usize, t: f64, m: &Measurement) -> Result<(), ControlError> {
     for i in 0..n {
         for (quantity, value) in [("position", m.position[i]), ("velocity", m.velocity[i])] {
             if !value.is_finite() {
-                return Err(ControlError::NotFinite { joint: i, quantity, value });
+                return Err(ControlError::NotFinite {
+                    joint: i,
+                    quantity,
+                    value,
+                });
             }
         }
     }
@@ -52,10 +60,26 @@ impl StepPid {
     /// The servo with `gains` and torque limits `max_torque` (N·m, derated with speed towards
     /// each drive's `no_load_speed`, rad/s) at period `dt` (s), holding `target` (rad) from the
     /// first tick. Slices must have one entry per joint.
-    pub fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], no_load_speed: &[f64], options: ServoOptions, target: &[f64]) -> Result<Self, ControlError> {
+    pub fn new(
+        dt: f64,
+        gains: &[JointGains],
+        max_torque: &[f64],
+        no_load_speed: &[f64],
+        options: ServoOptions,
+        target: &[f64],
+    ) -> Result<Self, ControlError> {
         let n = target.len();
-        if n == 0 || n > MAX_DOF || gains.len() != n || max_torque.len() != n || no_load_speed.len() != n {
-            return Err(ControlError::Length { what: "gains, torque limits and target", expected: n, got: gains.len().min(max_torque.len()) });
+        if n == 0
+            || n > MAX_DOF
+            || gains.len() != n
+            || max_torque.len() != n
+            || no_load_speed.len() != n
+        {
+            return Err(ControlError::Length {
+                what: "gains, torque limits and target",
+                expected: n,
+                got: gains.len().min(max_torque.len()),
+            });
         }
         let mut servo = Servo::new(dt, gains, max_torque, no_load_speed, options);
         servo.set_holding(true);
@@ -63,16 +87,31 @@ impl StepPid {
         for i in 0..n {
             reference[i].position = target[i];
         }
-        Ok(Self { servo, reference, n, e1: [0.0; MAX_DOF] })
+        Ok(Self {
+            servo,
+            reference,
+            n,
+            e1: [0.0; MAX_DOF],
+        })
     }
 }
 
 impl JointController for StepPid {
     fn update(&mut self, t: f64, m: &Measurement) -> Result<Torques, ControlError> {
         check(self.n, t, m)?;
-        let mut out = Torques::zeros(self.n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: self.n })?;
+        let mut out = Torques::zeros(self.n).map_err(|_| ControlError::Length {
+            what: "arm",
+            expected: MAX_DOF,
+            got: self.n,
+        })?;
         let ff = [0.0; MAX_DOF];
-        self.servo.command(&self.reference[..self.n], &m.position, &m.velocity, &ff[..self.n], &mut out);
+        self.servo.command(
+            &self.reference[..self.n],
+            &m.position,
+            &m.velocity,
+            &ff[..self.n],
+            &mut out,
+        );
         for i in 0..self.n {
             self.e1[i] = self.servo.integrated_error(i);
         }
@@ -88,7 +127,13 @@ impl JointController for StepPid {
         self.e1
     }
     fn saturation(&self) -> [f64; MAX_DOF] {
-        core::array::from_fn(|i| if i < self.n { self.servo.saturation(i) } else { 0.0 })
+        core::array::from_fn(|i| {
+            if i < self.n {
+                self.servo.saturation(i)
+            } else {
+                0.0
+            }
+        })
     }
 }
 
@@ -121,7 +166,11 @@ pub struct ComputedTorque {
 
 impl core::fmt::Debug for ComputedTorque {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("ComputedTorque").field("model", &self.model.name).field("scale", &self.scale).field("omega", &self.omega).finish_non_exhaustive()
+        f.debug_struct("ComputedTorque")
+            .field("model", &self.model.name)
+            .field("scale", &self.scale)
+            .field("omega", &self.omega)
+            .finish_non_exhaustive()
     }
 }
 
@@ -137,13 +186,30 @@ impl ComputedTorque {
     /// `model` (the true arm, payload included; `friction` adds its drives' viscous and Coulomb
     /// friction), error dynamics with a triple pole at `−omega` (rad/s), commands clamped to
     /// `max_torque` (N·m), period `dt` (s).
-    pub fn new(model: ArmModel, friction: bool, plans: Vec<DynTrajectory>, scale: f64, omega: f64, max_torque: &[f64], dt: f64) -> Result<Self, ControlError> {
+    pub fn new(
+        model: ArmModel,
+        friction: bool,
+        plans: Vec<DynTrajectory>,
+        scale: f64,
+        omega: f64,
+        max_torque: &[f64],
+        dt: f64,
+    ) -> Result<Self, ControlError> {
         let n = model.dof();
         if plans.is_empty() || plans.iter().any(|p| p.dof() != n) || max_torque.len() != n {
-            return Err(ControlError::Length { what: "plans and torque limits", expected: n, got: max_torque.len() });
+            return Err(ControlError::Length {
+                what: "plans and torque limits",
+                expected: n,
+                got: max_torque.len(),
+            });
         }
         if !(scale >= 1.0 && scale.is_finite()) {
-            return Err(ControlError::InvalidConfig { joint: None, quantity: "scale", value: scale, reason: "must be finite and at least 1" });
+            return Err(ControlError::InvalidConfig {
+                joint: None,
+                quantity: "scale",
+                value: scale,
+                reason: "must be finite and at least 1",
+            });
         }
         let mut t = [0.0; MAX_DOF];
         t[..n].copy_from_slice(max_torque);
@@ -188,12 +254,20 @@ impl JointController for ComputedTorque {
         let mut a_cmd = [0.0; MAX_DOF];
         let mut qd_d = [0.0; MAX_DOF];
         for i in 0..n {
-            let r = JointState { position: st[i].position, velocity: st[i].velocity / k, acceleration: st[i].acceleration / (k * k) };
+            let r = JointState {
+                position: st[i].position,
+                velocity: st[i].velocity / k,
+                acceleration: st[i].acceleration / (k * k),
+            };
             self.reference[i] = r;
             let e = r.position - m.position[i];
             // the encoder's difference over a tick: the tachometer's noise through the model's
             // inertia would make the oracle a noise source
-            let v = if self.last_position[i].is_finite() { (m.position[i] - self.last_position[i]) / self.dt } else { m.velocity[i] };
+            let v = if self.last_position[i].is_finite() {
+                (m.position[i] - self.last_position[i]) / self.dt
+            } else {
+                m.velocity[i]
+            };
             self.last_position[i] = m.position[i];
             let ed = r.velocity - v;
             // integrate only inside the drive's range, and not within half a milliradian once
@@ -203,12 +277,19 @@ impl JointController for ComputedTorque {
                 self.integral[i] += e * self.dt;
             }
             self.e1[i] = e;
-            a_cmd[i] = r.acceleration + 3.0 * w * w * e + 3.0 * w * ed + w * w * w * self.integral[i];
+            a_cmd[i] =
+                r.acceleration + 3.0 * w * w * e + 3.0 * w * ed + w * w * w * self.integral[i];
             qd_d[i] = r.velocity;
         }
         // C(q, q̇_d)·q̇_d + g(q) + M(q)·a_cmd in one inverse-dynamics call
         let mut tau = [0.0; MAX_DOF];
-        inverse_dynamics(&self.model, &m.position, &qd_d[..n], &a_cmd[..n], &mut tau[..n])?;
+        inverse_dynamics(
+            &self.model,
+            &m.position,
+            &qd_d[..n],
+            &a_cmd[..n],
+            &mut tau[..n],
+        )?;
         if let Some(env) = &self.environment {
             let mut ext = [0.0; MAX_DOF];
             env(&m.position, &qd_d[..n], &mut ext[..n]);
@@ -216,7 +297,11 @@ impl JointController for ComputedTorque {
                 tau[i] -= ext[i];
             }
         }
-        let mut out = Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?;
+        let mut out = Torques::zeros(n).map_err(|_| ControlError::Length {
+            what: "arm",
+            expected: MAX_DOF,
+            got: n,
+        })?;
         for (i, j) in self.model.joints().iter().enumerate() {
             let d = &j.drive;
             let mut u = tau[i] + d.armature() * a_cmd[i];

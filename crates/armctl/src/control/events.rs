@@ -214,7 +214,23 @@ impl FaultReason {
     }
 
     /// Every reason's [`FaultReason::name`], in declaration order.
-    pub const NAMES: [&'static str; 15] = ["non_finite_measurement", "implausible_measurement", "position_jump", "tachometer_disagrees", "stalled", "missed_ticks", "non_finite_command", "stale_measurement", "time_not_advancing", "move_plan_failed", "replan_failed", "too_many_replans", "at_floor", "nominal_dynamics", "no_torque_margin"];
+    pub const NAMES: [&'static str; 15] = [
+        "non_finite_measurement",
+        "implausible_measurement",
+        "position_jump",
+        "tachometer_disagrees",
+        "stalled",
+        "missed_ticks",
+        "non_finite_command",
+        "stale_measurement",
+        "time_not_advancing",
+        "move_plan_failed",
+        "replan_failed",
+        "too_many_replans",
+        "at_floor",
+        "nominal_dynamics",
+        "no_torque_margin",
+    ];
 
     /// The joint the fault names, if it names one.
     pub fn joint(&self) -> Option<usize> {
@@ -228,8 +244,13 @@ impl FaultReason {
             | FaultReason::TooManyReplans { joint, .. }
             | FaultReason::AtFloor { joint, .. }
             | FaultReason::NoTorqueMargin { joint, .. } => Some(*joint),
-            FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => error.joint(),
-            FaultReason::NominalDynamics { .. } | FaultReason::StaleMeasurement { .. } | FaultReason::TimeNotAdvancing { .. } | FaultReason::MissedTicks { .. } => None,
+            FaultReason::MovePlanFailed { error, .. } | FaultReason::ReplanFailed { error, .. } => {
+                error.joint()
+            }
+            FaultReason::NominalDynamics { .. }
+            | FaultReason::StaleMeasurement { .. }
+            | FaultReason::TimeNotAdvancing { .. }
+            | FaultReason::MissedTicks { .. } => None,
         }
     }
 }
@@ -412,8 +433,16 @@ pub(crate) struct EventRing {
 
 impl EventRing {
     pub fn new() -> Self {
-        let blank = Event { time: 0.0, kind: EventKind::Cleared };
-        Self { items: vec![blank; EVENT_CAPACITY].into_boxed_slice(), start: 0, len: 0, lost: 0 }
+        let blank = Event {
+            time: 0.0,
+            kind: EventKind::Cleared,
+        };
+        Self {
+            items: vec![blank; EVENT_CAPACITY].into_boxed_slice(),
+            start: 0,
+            len: 0,
+            lost: 0,
+        }
     }
 
     pub fn push(&mut self, e: Event) {
@@ -451,24 +480,80 @@ mod tests {
 
     /// One reason of every kind, in declaration order.
     fn one_of_each() -> Vec<FaultReason> {
-        let plan = PlanError::InvalidOption { name: "daring_fraction", value: 2.0 };
-        let dynamics = DynamicsError::Length { what: "q", expected: 6, got: 5 };
+        let plan = PlanError::InvalidOption {
+            name: "daring_fraction",
+            value: 2.0,
+        };
+        let dynamics = DynamicsError::Length {
+            what: "q",
+            expected: 6,
+            got: 5,
+        };
         vec![
-            FaultReason::NonFiniteMeasurement { joint: 1, quantity: "position", value: f64::NAN },
-            FaultReason::ImplausibleMeasurement { joint: 1, quantity: "velocity", value: 1e9, bound: 1e3 },
-            FaultReason::PositionJump { joint: 1, jump: 0.5, expected: 0.001 },
-            FaultReason::TachometerDisagrees { joint: 1, window: 0.05, tachometer: 0.1, encoder: 0.0 },
-            FaultReason::Stalled { joint: 1, ticks: 500, pushed: 400, moved: 0.0, command: 10.0 },
-            FaultReason::MissedTicks { gap: 0.1, bound: 0.006 },
+            FaultReason::NonFiniteMeasurement {
+                joint: 1,
+                quantity: "position",
+                value: f64::NAN,
+            },
+            FaultReason::ImplausibleMeasurement {
+                joint: 1,
+                quantity: "velocity",
+                value: 1e9,
+                bound: 1e3,
+            },
+            FaultReason::PositionJump {
+                joint: 1,
+                jump: 0.5,
+                expected: 0.001,
+            },
+            FaultReason::TachometerDisagrees {
+                joint: 1,
+                window: 0.05,
+                tachometer: 0.1,
+                encoder: 0.0,
+            },
+            FaultReason::Stalled {
+                joint: 1,
+                ticks: 500,
+                pushed: 400,
+                moved: 0.0,
+                command: 10.0,
+            },
+            FaultReason::MissedTicks {
+                gap: 0.1,
+                bound: 0.006,
+            },
             FaultReason::NonFiniteCommand { joint: 1 },
-            FaultReason::StaleMeasurement { age: 0.1, limit: 0.005 },
-            FaultReason::TimeNotAdvancing { time: 1.0, last: 1.0 },
-            FaultReason::MovePlanFailed { move_id: 0, error: plan },
-            FaultReason::ReplanFailed { move_id: 0, error: plan },
-            FaultReason::TooManyReplans { joint: 1, alarms: 9, max: 8 },
-            FaultReason::AtFloor { joint: 1, floor: 0.01 },
+            FaultReason::StaleMeasurement {
+                age: 0.1,
+                limit: 0.005,
+            },
+            FaultReason::TimeNotAdvancing {
+                time: 1.0,
+                last: 1.0,
+            },
+            FaultReason::MovePlanFailed {
+                move_id: 0,
+                error: plan,
+            },
+            FaultReason::ReplanFailed {
+                move_id: 0,
+                error: plan,
+            },
+            FaultReason::TooManyReplans {
+                joint: 1,
+                alarms: 9,
+                max: 8,
+            },
+            FaultReason::AtFloor {
+                joint: 1,
+                floor: 0.01,
+            },
             FaultReason::NominalDynamics { error: dynamics },
-            FaultReason::NoTorqueMargin { joint: 1, margin: -1.0 },
+            FaultReason::NoTorqueMargin {
+                joint: 1,
+                margin: -1.0,
+            },
         ]
     }
 
@@ -496,6 +581,10 @@ mod tests {
         let mut names = FaultReason::NAMES.to_vec();
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), FaultReason::NAMES.len(), "a name is used twice");
+        assert_eq!(
+            names.len(),
+            FaultReason::NAMES.len(),
+            "a name is used twice"
+        );
     }
 }

@@ -64,22 +64,37 @@ pub(crate) fn home_pose(model: &ArmModel, out: &mut [f64]) {
 
 /// Each joint's nominal inertia at the [`home_pose`] (the mass matrix's diagonal plus the
 /// drive's armature), kg·m² (kg for a prismatic joint); entries past the joint count are 0.
-pub(crate) fn home_inertia(model: &ArmModel) -> Result<[f64; MAX_DOF], crate::arm::dynamics::DynamicsError> {
+pub(crate) fn home_inertia(
+    model: &ArmModel,
+) -> Result<[f64; MAX_DOF], crate::arm::dynamics::DynamicsError> {
     let n = model.dof();
     let mut q = [0.0; MAX_DOF];
     home_pose(model, &mut q[..n]);
     let mut m = [0.0; MAX_DOF * MAX_DOF];
     mass_matrix(model, &q[..n], &mut m[..n * n])?;
-    Ok(core::array::from_fn(|i| if i < n { m[i * n + i] + model.joints()[i].drive.armature() } else { 0.0 }))
+    Ok(core::array::from_fn(|i| {
+        if i < n {
+            m[i * n + i] + model.joints()[i].drive.armature()
+        } else {
+            0.0
+        }
+    }))
 }
 
 /// The triple pole at `−w` (rad/s) on the inertia `j` (kg·m²).
 fn triple_pole(j: f64, w: f64) -> JointGains {
-    JointGains { proportional: 3.0 * j * w * w, integral: j * w * w * w, derivative: 3.0 * j * w }
+    JointGains {
+        proportional: 3.0 * j * w * w,
+        integral: j * w * w * w,
+        derivative: 3.0 * j * w,
+    }
 }
 
 /// Tuned gains for each joint of `model` (see the module doc), into `out` (one per joint).
-pub fn tuned_gains(model: &ArmModel, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+pub fn tuned_gains(
+    model: &ArmModel,
+    out: &mut [JointGains],
+) -> Result<(), crate::arm::dynamics::DynamicsError> {
     let inertia = home_inertia(model)?;
     let w = tuned_bandwidth(&model.name);
     for (o, &j) in out.iter_mut().zip(&inertia) {
@@ -107,7 +122,11 @@ pub const PAYLOAD_MARGIN: f64 = 1.5;
 /// per joint on entry), each joint's inertia with that payload added as a point mass
 /// (`J + m·r²`). `None`, and `inertia` untouched, where nothing bounds the mass (no gravity, or
 /// the flange on every axis) or `max_torque` has fewer entries than the arm has joints.
-pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64; MAX_DOF]) -> Option<f64> {
+pub fn heaviest_payload(
+    model: &ArmModel,
+    max_torque: &[f64],
+    inertia: &mut [f64; MAX_DOF],
+) -> Option<f64> {
     let n = model.dof();
     if max_torque.len() < n {
         return None;
@@ -129,7 +148,10 @@ pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64
             (cols[i][0] * cols[i][0] + cols[i][1] * cols[i][1] + cols[i][2] * cols[i][2]).sqrt()
         }
     });
-    let mass = (0..n).filter(|&i| reach[i] > 1e-3).map(|i| (max_torque[i] - g[i].abs()).max(0.0) / (g_acc * reach[i])).fold(f64::INFINITY, f64::min);
+    let mass = (0..n)
+        .filter(|&i| reach[i] > 1e-3)
+        .map(|i| (max_torque[i] - g[i].abs()).max(0.0) / (g_acc * reach[i]))
+        .fold(f64::INFINITY, f64::min);
     if !mass.is_finite() {
         return None;
     }
@@ -156,7 +178,12 @@ pub fn heaviest_payload(model: &ArmModel, max_torque: &[f64], inertia: &mut [f64
 /// `J_max` the joint's inertia with the [`heaviest_payload`] the drives can hold; joints a
 /// payload barely loads keep the triple pole. Into `out` (one per joint); `max_torque` in N·m,
 /// `dt` in s.
-pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &mut [JointGains]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+pub fn torque_scaled_gains(
+    model: &ArmModel,
+    max_torque: &[f64],
+    dt: f64,
+    out: &mut [JointGains],
+) -> Result<(), crate::arm::dynamics::DynamicsError> {
     let inertia = home_inertia(model)?;
     // unbounded (no gravity), `loaded` stays the joints' own inertia, where the bound below
     // (six times the triple pole's integral) never binds
@@ -165,10 +192,18 @@ pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &
     let low = tuned_bandwidth(&model.name);
     let high = (MAX_BANDWIDTH_FRACTION / dt).max(low);
     for (i, (o, &j)) in out.iter_mut().zip(&inertia).enumerate() {
-        let w = if j > 0.0 { (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR)).sqrt().clamp(low, high) } else { low };
+        let w = if j > 0.0 {
+            (max_torque[i] / (3.0 * j * FULL_TORQUE_ERROR))
+                .sqrt()
+                .clamp(low, high)
+        } else {
+            low
+        };
         *o = triple_pole(j, w);
         if loaded[i] > 0.0 {
-            o.integral = o.integral.min(o.derivative * o.proportional / (PAYLOAD_MARGIN * loaded[i]));
+            o.integral = o
+                .integral
+                .min(o.derivative * o.proportional / (PAYLOAD_MARGIN * loaded[i]));
         }
     }
     Ok(())
@@ -178,7 +213,11 @@ pub fn torque_scaled_gains(model: &ArmModel, max_torque: &[f64], dt: f64, out: &
 /// `tuned`.
 pub(crate) fn paper_gains(tuned: &JointGains, dt: f64) -> JointGains {
     let kd = tuned.derivative;
-    JointGains { proportional: kd * 5.0 / (8.0 * dt), integral: kd * 3.0 / (128.0 * dt * dt), derivative: kd }
+    JointGains {
+        proportional: kd * 5.0 / (8.0 * dt),
+        integral: kd * 3.0 / (128.0 * dt * dt),
+        derivative: kd,
+    }
 }
 
 /// Why the acceleration defaults could not be made.
@@ -209,11 +248,18 @@ pub(crate) fn default_accelerations(
     for (i, jm) in model.joints().iter().enumerate() {
         let d = &jm.drive;
         let v = max_velocity[i];
-        let emf = if d.no_load_speed.is_finite() { (1.0 - v / d.no_load_speed).max(0.0) } else { 1.0 };
+        let emf = if d.no_load_speed.is_finite() {
+            (1.0 - v / d.no_load_speed).max(0.0)
+        } else {
+            1.0
+        };
         let coulomb = d.coulomb_link(true).max(d.coulomb_link(false));
         let left = max_torque[i] * emf - g[i].abs() - coulomb - d.viscous_link() * v;
         if !(left > 0.0) {
-            return Err(MarginError::NoMargin { joint: i, margin: left });
+            return Err(MarginError::NoMargin {
+                joint: i,
+                margin: left,
+            });
         }
         margin[i] = margin_fraction * left;
         m[i * n + i] += d.armature();
@@ -261,12 +307,19 @@ pub(crate) fn directional_accelerations(
         for (i, jm) in model.joints().iter().enumerate() {
             let d = &jm.drive;
             let v = max_velocity[i];
-            let emf = if d.no_load_speed.is_finite() { (1.0 - v / d.no_load_speed).max(0.0) } else { 1.0 };
+            let emf = if d.no_load_speed.is_finite() {
+                (1.0 - v / d.no_load_speed).max(0.0)
+            } else {
+                1.0
+            };
             let coulomb = d.coulomb_link(true).max(d.coulomb_link(false));
             let left = max_torque[i] * emf - coulomb - d.viscous_link() * v;
             let (lu, ld) = (left - g[i], left + g[i]);
             if !(lu > 0.0 && ld > 0.0) {
-                return Err(MarginError::NoMargin { joint: i, margin: lu.min(ld) });
+                return Err(MarginError::NoMargin {
+                    joint: i,
+                    margin: lu.min(ld),
+                });
             }
             m_up[k][i] = margin_fraction * lu;
             m_down[k][i] = margin_fraction * ld;
@@ -290,7 +343,10 @@ pub(crate) fn directional_accelerations(
     for k in 0..count {
         let m = &masses[k];
         for i in 0..n {
-            let others: f64 = (0..n).filter(|&j| j != i).map(|j| m[i * n + j].abs() * up[j].max(down[j])).sum();
+            let others: f64 = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| m[i * n + j].abs() * up[j].max(down[j]))
+                .sum();
             let own = m[i * n + i];
             for (a, margin) in [(up[i], m_up[k][i]), (down[i], m_down[k][i])] {
                 let need = own * a + others;
@@ -325,14 +381,29 @@ mod tests {
         let mut lowered_somewhere = false;
         for model in [ArmModel::vicarm(), ArmModel::puma560(), arm7] {
             let n = model.dof();
-            let tmax: Vec<f64> = model.joints().iter().map(|j| j.drive.max_torque()).collect();
-            let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+            let tmax: Vec<f64> = model
+                .joints()
+                .iter()
+                .map(|j| j.drive.max_torque())
+                .collect();
+            let mut g = [JointGains {
+                proportional: 0.0,
+                integral: 0.0,
+                derivative: 0.0,
+            }; MAX_DOF];
             torque_scaled_gains(&model, &tmax, 1e-3, &mut g[..n]).unwrap();
             let mut loaded = home_inertia(&model).unwrap();
-            let mass = heaviest_payload(&model, &tmax, &mut loaded).expect("gravity bounds the payload");
+            let mass =
+                heaviest_payload(&model, &tmax, &mut loaded).expect("gravity bounds the payload");
             assert!(mass > 0.0 && mass.is_finite(), "{}: {mass} kg", model.name);
             let mut carrying = model.clone();
-            carrying.set_payload(crate::arm::Payload::from_components(mass, [0.0; 3], [1e-12, 1e-12, 1e-12, 0.0, 0.0, 0.0])).unwrap();
+            carrying
+                .set_payload(crate::arm::Payload::from_components(
+                    mass,
+                    [0.0; 3],
+                    [1e-12, 1e-12, 1e-12, 0.0, 0.0, 0.0],
+                ))
+                .unwrap();
             let mut q = [0.0; MAX_DOF];
             home_pose(&model, &mut q[..n]);
             let mut m = [0.0; MAX_DOF * MAX_DOF];
@@ -342,20 +413,45 @@ mod tests {
             let own = home_inertia(&model).unwrap();
             for i in 0..n {
                 let j_max = m[i * n + i] + model.joints()[i].drive.armature();
-                assert!((j_max - loaded[i]).abs() <= 1e-9 * j_max + 1e-11, "{} joint {i}: {j_max} against {}", model.name, loaded[i]);
-                assert!(g[i].derivative * g[i].proportional >= PAYLOAD_MARGIN * j_max * g[i].integral * (1.0 - 1e-9), "{} joint {i}: {:?}, J_max {j_max}, own {}, {mass} kg", model.name, g[i], own[i]);
-                assert!(grav[i].abs() <= tmax[i] * (1.0 + 1e-12), "{} joint {i}: {} N·m to hold {mass} kg", model.name, grav[i]);
+                assert!(
+                    (j_max - loaded[i]).abs() <= 1e-9 * j_max + 1e-11,
+                    "{} joint {i}: {j_max} against {}",
+                    model.name,
+                    loaded[i]
+                );
+                assert!(
+                    g[i].derivative * g[i].proportional
+                        >= PAYLOAD_MARGIN * j_max * g[i].integral * (1.0 - 1e-9),
+                    "{} joint {i}: {:?}, J_max {j_max}, own {}, {mass} kg",
+                    model.name,
+                    g[i],
+                    own[i]
+                );
+                assert!(
+                    grav[i].abs() <= tmax[i] * (1.0 + 1e-12),
+                    "{} joint {i}: {} N·m to hold {mass} kg",
+                    model.name,
+                    grav[i]
+                );
                 let triple = g[i].derivative.powi(3) / (27.0 * own[i] * own[i]);
                 if g[i].integral < 0.99 * triple {
                     lowered_somewhere = true;
                 } else {
-                    assert!((g[i].integral - triple).abs() <= 1e-9 * triple, "{} joint {i}: {:?}", model.name, g[i]);
+                    assert!(
+                        (g[i].integral - triple).abs() <= 1e-9 * triple,
+                        "{} joint {i}: {:?}",
+                        model.name,
+                        g[i]
+                    );
                 }
             }
         }
         assert!(lowered_somewhere, "no joint's integral was lowered");
         let mut untouched = [1.0; MAX_DOF];
-        assert_eq!(heaviest_payload(&ArmModel::vicarm(), &[10.0; 3], &mut untouched), None);
+        assert_eq!(
+            heaviest_payload(&ArmModel::vicarm(), &[10.0; 3], &mut untouched),
+            None
+        );
         assert_eq!(untouched, [1.0; MAX_DOF]);
     }
 
@@ -381,9 +477,16 @@ mod tests {
         let mut tightest: f64 = 0.0;
         for (i, jm) in model.joints().iter().enumerate() {
             let d = &jm.drive;
-            let left = tmax[i] * 0.5 - g[i].abs() - d.coulomb_link(true) - d.viscous_link() * vmax[i];
-            let need: f64 = (0..n).map(|j| (m[i * n + j] + if i == j { d.armature() } else { 0.0 }).abs() * a[j]).sum();
-            assert!(need <= 0.8 * left * (1.0 + 1e-12), "joint {i}: {need} > {}", 0.8 * left);
+            let left =
+                tmax[i] * 0.5 - g[i].abs() - d.coulomb_link(true) - d.viscous_link() * vmax[i];
+            let need: f64 = (0..n)
+                .map(|j| (m[i * n + j] + if i == j { d.armature() } else { 0.0 }).abs() * a[j])
+                .sum();
+            assert!(
+                need <= 0.8 * left * (1.0 + 1e-12),
+                "joint {i}: {need} > {}",
+                0.8 * left
+            );
             tightest = tightest.max(need / (0.8 * left));
             assert!(a[i] > 0.0);
         }
@@ -402,14 +505,29 @@ mod tests {
         }
         tmax[1] = 1.0; // the shoulder, against the arm's weight
         let mut a = [0.0; 6];
-        let e = default_accelerations(&model, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &vmax, &tmax, 0.8, &mut a).unwrap_err();
+        let e = default_accelerations(
+            &model,
+            &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &vmax,
+            &tmax,
+            0.8,
+            &mut a,
+        )
+        .unwrap_err();
         assert!(matches!(e, MarginError::NoMargin { joint: 1, .. }), "{e:?}");
     }
 
     /// The paper preset keeps its ratios at 1 ms: 5 : 3/16 : 8 on sums of samples.
     #[test]
     fn paper_ratios() {
-        let g = paper_gains(&JointGains { proportional: 1.0, integral: 1.0, derivative: 8.0 }, 1e-3);
+        let g = paper_gains(
+            &JointGains {
+                proportional: 1.0,
+                integral: 1.0,
+                derivative: 8.0,
+            },
+            1e-3,
+        );
         let dt = 1e-3;
         // back to the paper's units: P per sum of samples, I per double sum
         let (p, i, d) = (g.proportional * dt, g.integral * dt * dt, g.derivative);
@@ -427,7 +545,11 @@ mod tests {
         let arm = ArmModel::puma560();
         let n = arm.dof();
         let q0 = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
-        let vmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.default_speed_limit()).collect();
+        let vmax: Vec<f64> = arm
+            .joints()
+            .iter()
+            .map(|j| j.drive.default_speed_limit())
+            .collect();
         let tmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.max_torque()).collect();
         let (mut up, mut down) = ([0.0; 6], [0.0; 6]);
         directional_accelerations(&arm, &[&q0], &vmax, &tmax, 0.8, &mut up, &mut down).unwrap();
@@ -438,15 +560,30 @@ mod tests {
         let mut tight: f64 = 0.0;
         for (i, j) in arm.joints().iter().enumerate() {
             let d = &j.drive;
-            let emf = if d.no_load_speed.is_finite() { 1.0 - vmax[i] / d.no_load_speed } else { 1.0 };
-            let left = tmax[i] * emf - d.coulomb_link(true).max(d.coulomb_link(false)) - d.viscous_link() * vmax[i];
+            let emf = if d.no_load_speed.is_finite() {
+                1.0 - vmax[i] / d.no_load_speed
+            } else {
+                1.0
+            };
+            let left = tmax[i] * emf
+                - d.coulomb_link(true).max(d.coulomb_link(false))
+                - d.viscous_link() * vmax[i];
             let (mu, md) = (0.8 * (left - g[i]), 0.8 * (left + g[i]));
-            assert!((up[i] / down[i] - mu / md).abs() < 1e-12 * (mu / md), "joint {i}");
+            assert!(
+                (up[i] / down[i] - mu / md).abs() < 1e-12 * (mu / md),
+                "joint {i}"
+            );
             m[i * n + i] += d.armature();
-            let others: f64 = (0..n).filter(|&k| k != i).map(|k| m[i * n + k].abs() * up[k].max(down[k])).sum();
+            let others: f64 = (0..n)
+                .filter(|&k| k != i)
+                .map(|k| m[i * n + k].abs() * up[k].max(down[k]))
+                .sum();
             for (a, margin) in [(up[i], mu), (down[i], md)] {
                 let need = m[i * n + i] * a + others;
-                assert!(need <= margin * (1.0 + 1e-12), "joint {i}: {need} > {margin}");
+                assert!(
+                    need <= margin * (1.0 + 1e-12),
+                    "joint {i}: {need} > {margin}"
+                );
                 tight = tight.max(need / margin);
             }
         }
@@ -457,16 +594,33 @@ mod tests {
             gravity(&arm, q, &mut g).unwrap();
             g[1].abs()
         };
-        let q1 = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.5, 0.0, 0.0, 0.0]]
-            .into_iter()
-            .max_by(|a, b| shoulder(a).total_cmp(&shoulder(b)))
-            .unwrap();
-        assert!(shoulder(&q1) > 1.2 * shoulder(&q0), "{} {}", shoulder(&q1), shoulder(&q0));
+        let q1 = [
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, -1.5, 0.0, 0.0, 0.0],
+        ]
+        .into_iter()
+        .max_by(|a, b| shoulder(a).total_cmp(&shoulder(b)))
+        .unwrap();
+        assert!(
+            shoulder(&q1) > 1.2 * shoulder(&q0),
+            "{} {}",
+            shoulder(&q1),
+            shoulder(&q0)
+        );
         let (mut up2, mut down2) = ([0.0; 6], [0.0; 6]);
-        directional_accelerations(&arm, &[&q0, &q1], &vmax, &tmax, 0.8, &mut up2, &mut down2).unwrap();
+        directional_accelerations(&arm, &[&q0, &q1], &vmax, &tmax, 0.8, &mut up2, &mut down2)
+            .unwrap();
         for i in 0..n {
-            assert!(up2[i] <= up[i] * (1.0 + 1e-12) && down2[i] <= down[i] * (1.0 + 1e-12), "joint {i}");
+            assert!(
+                up2[i] <= up[i] * (1.0 + 1e-12) && down2[i] <= down[i] * (1.0 + 1e-12),
+                "joint {i}"
+            );
         }
-        assert!((0..n).any(|i| up2[i] < 0.99 * up[i] || down2[i] < 0.99 * down[i]), "the second pose changed nothing");
+        assert!(
+            (0..n).any(|i| up2[i] < 0.99 * up[i] || down2[i] < 0.99 * down[i]),
+            "the second pose changed nothing"
+        );
     }
 }

@@ -59,12 +59,20 @@ pub mod servo;
 pub mod supervisor;
 
 pub use averager::{MemoryTooLong, RunningAverager};
-pub use controller::{AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, JerkLimits, ARRIVAL_POSITION, ARRIVAL_VELOCITY, DEFAULT_ALARM_ERROR, HOLD_LOST, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
-pub use motion::MotionPlan;
+pub use controller::{
+    AccelerationDefaults, AcceptedMove, Controller, ControllerConfig, Gains, JerkLimits,
+    ARRIVAL_POSITION, ARRIVAL_VELOCITY, DEFAULT_ALARM_ERROR, HOLD_LOST, INTEGRAL_CLOSING_HORIZON,
+    JERK_RATE_FRACTION, JUMP_TOLERANCE, QUEUE_CAPACITY, STALL_MOTION, STALL_SATURATED,
+    TACHOMETER_TOLERANCE, TACHOMETER_WINDOW,
+};
 pub use events::{ControlState, Estimate, Event, EventKind, FaultReason, EVENT_CAPACITY};
-pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
+pub use motion::MotionPlan;
 pub use observer::{Observer, ObserverOptions};
-pub use payload::{ParameterSet, PayloadError, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions, PAYLOAD_PARAMETERS};
+pub use payload::{
+    ParameterSet, PayloadError, PayloadEstimate, PayloadEstimator, PayloadEstimatorOptions,
+    PAYLOAD_PARAMETERS,
+};
+pub use servo::{FeedForward, IntegralMode, JointGains, ServoOptions, Smoothing, VelocitySource};
 pub use supervisor::{AlarmAction, SupervisorMode, SupervisorOptions};
 
 /// Why a call to the controller was refused. The controller is left as it was.
@@ -178,7 +186,11 @@ pub enum ControlError {
 /// with ([`baseline`]).
 pub trait JointController {
     /// One tick at controller time `t` (s): the torque command (N·m) for the next period.
-    fn update(&mut self, t: f64, measurement: &crate::signals::Measurement) -> Result<crate::signals::Torques, ControlError>;
+    fn update(
+        &mut self,
+        t: f64,
+        measurement: &crate::signals::Measurement,
+    ) -> Result<crate::signals::Torques, ControlError>;
     /// The reference of the last tick (rad, rad/s, rad/s²), one per joint.
     fn reference(&self) -> &[crate::plan::JointState];
     /// The state after the last tick.
@@ -200,7 +212,11 @@ pub trait JointController {
 }
 
 impl JointController for Controller {
-    fn update(&mut self, t: f64, measurement: &crate::signals::Measurement) -> Result<crate::signals::Torques, ControlError> {
+    fn update(
+        &mut self,
+        t: f64,
+        measurement: &crate::signals::Measurement,
+    ) -> Result<crate::signals::Torques, ControlError> {
         Controller::update(self, t, measurement)
     }
     fn reference(&self) -> &[crate::plan::JointState] {

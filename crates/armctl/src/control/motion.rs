@@ -85,21 +85,27 @@ impl MotionPlan {
     pub fn final_position(&self, joint: usize) -> f64 {
         match self {
             MotionPlan::Second(t) => t.final_position(joint),
-            MotionPlan::Third(t) => t.profile(joint).map_or(f64::NAN, |p| p.final_state().position),
+            MotionPlan::Third(t) => t
+                .profile(joint)
+                .map_or(f64::NAN, |p| p.final_state().position),
         }
     }
     /// Final velocity of `joint` (rad/s): what it really ends with; `NaN` past the last joint.
     pub fn final_velocity(&self, joint: usize) -> f64 {
         match self {
             MotionPlan::Second(t) => t.final_velocity(joint),
-            MotionPlan::Third(t) => t.profile(joint).map_or(f64::NAN, |p| p.final_state().velocity),
+            MotionPlan::Third(t) => t
+                .profile(joint)
+                .map_or(f64::NAN, |p| p.final_state().velocity),
         }
     }
     /// Final acceleration of `joint` (rad/s²): 0 in second order; `NaN` past the last joint.
     pub fn final_acceleration(&self, joint: usize) -> f64 {
         match self {
             MotionPlan::Second(t) => t.profile(joint).map_or(f64::NAN, |_| 0.0),
-            MotionPlan::Third(t) => t.profile(joint).map_or(f64::NAN, |p| p.final_state().acceleration),
+            MotionPlan::Third(t) => t
+                .profile(joint)
+                .map_or(f64::NAN, |p| p.final_state().acceleration),
         }
     }
     /// The state of every joint at `t` (s) into `out` (its first `dof` entries). Before the
@@ -112,7 +118,11 @@ impl MotionPlan {
                 for (i, o) in out.iter_mut().enumerate().take(tr.dof()) {
                     if let Some(p) = tr.profile(i) {
                         let s = p.at(t);
-                        *o = JointState { position: s.position, velocity: s.velocity, acceleration: s.acceleration };
+                        *o = JointState {
+                            position: s.position,
+                            velocity: s.velocity,
+                            acceleration: s.acceleration,
+                        };
                     }
                 }
             }

@@ -88,7 +88,12 @@ impl Default for ObserverOptions {
     /// Load estimate at 20 rad/s, velocity at 200 rad/s, a tachometer gain of 15 s⁻¹, the load
     /// estimate not added to the command (see the [module doc](self) for why).
     fn default() -> Self {
-        Self { bandwidth: 20.0, velocity_bandwidth: 200.0, tachometer_gain: 15.0, compensation: 0.0 }
+        Self {
+            bandwidth: 20.0,
+            velocity_bandwidth: 200.0,
+            tachometer_gain: 15.0,
+            compensation: 0.0,
+        }
     }
 }
 
@@ -120,19 +125,38 @@ pub struct Observer {
 }
 
 /// Why observer options were refused: the setting's name, its value and the reason.
-pub(crate) fn check_options(o: &ObserverOptions, dt: f64) -> Result<(), (&'static str, f64, &'static str)> {
+pub(crate) fn check_options(
+    o: &ObserverOptions,
+    dt: f64,
+) -> Result<(), (&'static str, f64, &'static str)> {
     let top = 0.25 / dt;
     if !(o.bandwidth > 0.0 && o.bandwidth <= top) {
-        return Err(("observer.bandwidth", o.bandwidth, "must lie in (0, 0.25/dt] rad/s"));
+        return Err((
+            "observer.bandwidth",
+            o.bandwidth,
+            "must lie in (0, 0.25/dt] rad/s",
+        ));
     }
     if !(o.velocity_bandwidth > 0.0 && o.velocity_bandwidth <= top) {
-        return Err(("observer.velocity_bandwidth", o.velocity_bandwidth, "must lie in (0, 0.25/dt] rad/s"));
+        return Err((
+            "observer.velocity_bandwidth",
+            o.velocity_bandwidth,
+            "must lie in (0, 0.25/dt] rad/s",
+        ));
     }
     if !(o.tachometer_gain >= 0.0 && o.tachometer_gain <= top) {
-        return Err(("observer.tachometer_gain", o.tachometer_gain, "must lie in [0, 0.25/dt] 1/s"));
+        return Err((
+            "observer.tachometer_gain",
+            o.tachometer_gain,
+            "must lie in [0, 0.25/dt] 1/s",
+        ));
     }
     if !(o.compensation >= 0.0 && o.compensation <= 1.0) {
-        return Err(("observer.compensation", o.compensation, "must lie in [0, 1]"));
+        return Err((
+            "observer.compensation",
+            o.compensation,
+            "must lie in [0, 1]",
+        ));
     }
     Ok(())
 }
@@ -140,7 +164,16 @@ pub(crate) fn check_options(o: &ObserverOptions, dt: f64) -> Result<(), (&'stati
 impl Observer {
     /// An observer for `dof` joints at period `dt` (s); the options were checked by the caller.
     pub(crate) fn new(dof: usize, dt: f64, options: ObserverOptions) -> Self {
-        Self { dof, dt, options, joints: [JointEstimate::default(); MAX_DOF], kinematic: [JointEstimate::default(); MAX_DOF], predicted: [0.0; MAX_DOF], started: false, adapting: [true; MAX_DOF] }
+        Self {
+            dof,
+            dt,
+            options,
+            joints: [JointEstimate::default(); MAX_DOF],
+            kinematic: [JointEstimate::default(); MAX_DOF],
+            predicted: [0.0; MAX_DOF],
+            started: false,
+            adapting: [true; MAX_DOF],
+        }
     }
 
     /// The options it runs with.
@@ -151,7 +184,11 @@ impl Observer {
     /// Start again from the reading `(position rad, velocity rad/s)`, no load estimated.
     pub(crate) fn reset(&mut self, position: &[f64], velocity: &[f64]) {
         for i in 0..self.dof {
-            self.joints[i] = JointEstimate { position: position[i], velocity: velocity[i], unexplained: 0.0 };
+            self.joints[i] = JointEstimate {
+                position: position[i],
+                velocity: velocity[i],
+                unexplained: 0.0,
+            };
             self.kinematic[i] = self.joints[i];
             self.predicted[i] = 0.0;
         }
@@ -242,7 +279,10 @@ mod tests {
     #[test]
     fn finds_a_constant_load_and_the_velocity() {
         let dt = 1e-3;
-        let sixty = ObserverOptions { bandwidth: 60.0, ..ObserverOptions::default() };
+        let sixty = ObserverOptions {
+            bandwidth: 60.0,
+            ..ObserverOptions::default()
+        };
         let mut o = Observer::new(1, dt, sixty);
         let (j, load) = (0.5, 2.0);
         let (mut p, mut v) = (0.0, 0.0);
@@ -257,9 +297,17 @@ mod tests {
             o.correct(dt, &[p], &[v]);
         }
         // within 1 %: the forward-Euler correction leaves a bias of order ω·dt of a per cent
-        assert!((-j * o.unexplained(0) - load).abs() < 1e-2 * load, "{}", -j * o.unexplained(0));
+        assert!(
+            (-j * o.unexplained(0) - load).abs() < 1e-2 * load,
+            "{}",
+            -j * o.unexplained(0)
+        );
         // the kinematic estimate follows the ramp a tick or two late (under 1 %)
-        assert!((o.velocity(0) - v).abs() < 1e-2 * v.abs(), "{} vs {v}", o.velocity(0));
+        assert!(
+            (o.velocity(0) - v).abs() < 1e-2 * v.abs(),
+            "{} vs {v}",
+            o.velocity(0)
+        );
         // after 50 ms it is not yet settled: the pole is where it was put, not faster
         let mut o = Observer::new(1, dt, sixty);
         let (mut p, mut v) = (0.0, 0.0);
@@ -320,11 +368,41 @@ mod tests {
         let dt = 1e-3;
         assert!(check_options(&ObserverOptions::default(), dt).is_ok());
         for (o, name) in [
-            (ObserverOptions { bandwidth: 0.0, ..Default::default() }, "observer.bandwidth"),
-            (ObserverOptions { bandwidth: 300.0, ..Default::default() }, "observer.bandwidth"),
-            (ObserverOptions { bandwidth: f64::NAN, ..Default::default() }, "observer.bandwidth"),
-            (ObserverOptions { tachometer_gain: -1.0, ..Default::default() }, "observer.tachometer_gain"),
-            (ObserverOptions { compensation: 1.5, ..Default::default() }, "observer.compensation"),
+            (
+                ObserverOptions {
+                    bandwidth: 0.0,
+                    ..Default::default()
+                },
+                "observer.bandwidth",
+            ),
+            (
+                ObserverOptions {
+                    bandwidth: 300.0,
+                    ..Default::default()
+                },
+                "observer.bandwidth",
+            ),
+            (
+                ObserverOptions {
+                    bandwidth: f64::NAN,
+                    ..Default::default()
+                },
+                "observer.bandwidth",
+            ),
+            (
+                ObserverOptions {
+                    tachometer_gain: -1.0,
+                    ..Default::default()
+                },
+                "observer.tachometer_gain",
+            ),
+            (
+                ObserverOptions {
+                    compensation: 1.5,
+                    ..Default::default()
+                },
+                "observer.compensation",
+            ),
         ] {
             assert_eq!(check_options(&o, dt).unwrap_err().0, name);
         }

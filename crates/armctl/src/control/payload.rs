@@ -132,10 +132,18 @@ pub enum PayloadError {
 #[inline]
 fn check_input(what: &'static str, s: &[f64], n: usize) -> Result<(), PayloadError> {
     if s.len() != n {
-        return Err(PayloadError::Length { what, expected: n, got: s.len() });
+        return Err(PayloadError::Length {
+            what,
+            expected: n,
+            got: s.len(),
+        });
     }
     match s.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(PayloadError::NotFinite { what, index, value: s[index] }),
+        Some(index) => Err(PayloadError::NotFinite {
+            what,
+            index,
+            value: s[index],
+        }),
         None => Ok(()),
     }
 }
@@ -147,7 +155,18 @@ pub fn payload_parameters(payload: &Payload) -> [f64; PAYLOAD_PARAMETERS] {
     let m = payload.mass;
     let c = payload.com;
     let io = payload.inertia + (Matrix3::from_diagonal_element(c.dot(&c)) - c * c.transpose()) * m;
-    [m, m * c.x, m * c.y, m * c.z, io[(0, 0)], io[(1, 1)], io[(2, 2)], io[(0, 1)], io[(1, 2)], io[(0, 2)]]
+    [
+        m,
+        m * c.x,
+        m * c.y,
+        m * c.z,
+        io[(0, 0)],
+        io[(1, 1)],
+        io[(2, 2)],
+        io[(0, 1)],
+        io[(1, 2)],
+        io[(0, 2)],
+    ]
 }
 
 /// The joint-torque regressor `Y(q, q̇, q̈)` of a payload at the flange of `model`: `Y·φ`
@@ -155,18 +174,30 @@ pub fn payload_parameters(payload: &Payload) -> [f64; PAYLOAD_PARAMETERS] {
 /// payload `φ` at positions `q` (rad, m), velocities `qd` (rad/s, m/s) and accelerations `qdd`
 /// (rad/s², m/s²) under the model's gravity, in addition to what the model (with any payload
 /// of its own) needs. Writes `model.dof()` rows into `out` and zeroes the rest. No allocation.
-pub fn regressor(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut Regressor) -> Result<(), PayloadError> {
+pub fn regressor(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut Regressor,
+) -> Result<(), PayloadError> {
     let n = model.dof();
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
     check_input("qdd", qdd, n)?;
     let mut poses = [Isometry3::identity(); MAX_DOF];
-    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let mut axes = [JointAxis {
+        kind: JointKind::Revolute,
+        direction: Vector3::zeros(),
+        origin: Vector3::zeros(),
+    }; MAX_DOF];
     // `q` is checked: the walk cannot fail.
-    let flange = link_poses_and_axes(model, q, &mut poses, &mut axes).map_err(|_| PayloadError::NotFinite {
-        what: "q",
-        index: 0,
-        value: f64::NAN,
+    let flange = link_poses_and_axes(model, q, &mut poses, &mut axes).map_err(|_| {
+        PayloadError::NotFinite {
+            what: "q",
+            index: 0,
+            value: f64::NAN,
+        }
     })?;
     fill(model, &axes[..n], &flange, qd, qdd, out);
     Ok(())
@@ -175,7 +206,11 @@ pub fn regressor(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut
 /// [`regressor`] holding still (`q̇ = q̈ = 0`): gravity alone, the effort (N·m, N) per unit of
 /// each parameter to hold the payload at positions `q` (rad, m). Only the mass and the first
 /// moment's components perpendicular to gravity (in the flange frame) have non-zero columns.
-pub fn static_regressor(model: &ArmModel, q: &[f64], out: &mut Regressor) -> Result<(), PayloadError> {
+pub fn static_regressor(
+    model: &ArmModel,
+    q: &[f64],
+    out: &mut Regressor,
+) -> Result<(), PayloadError> {
     let zero = [0.0; MAX_DOF];
     let n = model.dof().min(q.len());
     regressor(model, q, &zero[..n], &zero[..n], out)
@@ -183,7 +218,14 @@ pub fn static_regressor(model: &ArmModel, q: &[f64], out: &mut Regressor) -> Res
 
 /// The regressor from the joints' axes in the base frame (`axes`, one per joint) and the
 /// flange pose, the inputs checked.
-fn fill(model: &ArmModel, axes: &[JointAxis], flange: &Isometry3<f64>, qd: &[f64], qdd: &[f64], out: &mut Regressor) {
+fn fill(
+    model: &ArmModel,
+    axes: &[JointAxis],
+    flange: &Isometry3<f64>,
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut Regressor,
+) {
     // Spatial velocity and acceleration in base coordinates, the linear parts those of the body
     // point at the base origin (Featherstone 2008, §2.9): each joint adds `S·q̇` to the
     // velocity and `S·q̈ + v_{i−1} ×ₘ S·q̇` to the acceleration (its axis moves with the link
@@ -325,16 +367,38 @@ pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
 
 /// The options' first setting out of range, named by its field.
 fn check_options(o: &PayloadEstimatorOptions) -> Result<(), PayloadError> {
-    let invalid = |quantity, value, reason| Err(PayloadError::InvalidOption { quantity, value, reason });
+    let invalid = |quantity, value, reason| {
+        Err(PayloadError::InvalidOption {
+            quantity,
+            value,
+            reason,
+        })
+    };
     if !(o.forgetting > 0.0 && o.forgetting <= 1.0) {
         return invalid("forgetting", o.forgetting, "must lie in (0, 1]");
     }
     let (lo, hi) = SCALE_RANGE;
     for (quantity, value, reason) in [
-        ("torque_noise", o.torque_noise, "must lie in [1e-6, 1e6] N·m"),
-        ("prior_mass_std", o.prior_mass_std, "must lie in [1e-6, 1e6] kg"),
-        ("prior_first_moment_std", o.prior_first_moment_std, "must lie in [1e-6, 1e6] kg·m"),
-        ("prior_second_moment_std", o.prior_second_moment_std, "must lie in [1e-6, 1e6] kg·m²"),
+        (
+            "torque_noise",
+            o.torque_noise,
+            "must lie in [1e-6, 1e6] N·m",
+        ),
+        (
+            "prior_mass_std",
+            o.prior_mass_std,
+            "must lie in [1e-6, 1e6] kg",
+        ),
+        (
+            "prior_first_moment_std",
+            o.prior_first_moment_std,
+            "must lie in [1e-6, 1e6] kg·m",
+        ),
+        (
+            "prior_second_moment_std",
+            o.prior_second_moment_std,
+            "must lie in [1e-6, 1e6] kg·m²",
+        ),
     ] {
         if !(value >= lo && value <= hi) {
             return invalid(quantity, value, reason);
@@ -376,7 +440,11 @@ impl PayloadEstimate {
     /// identified. An estimate from poor data may have an inertia that is not physical, which
     /// `set_payload` refuses.
     pub fn to_payload(&self) -> Payload {
-        Payload::from_components(self.mass.max(0.0), self.com, self.inertia.unwrap_or([0.0; 6]))
+        Payload::from_components(
+            self.mass.max(0.0),
+            self.com,
+            self.inertia.unwrap_or([0.0; 6]),
+        )
     }
 }
 
@@ -450,16 +518,28 @@ impl PayloadEstimator {
     /// infinite, and with [`PayloadError::Length`] if the counts differ or exceed [`MAX_DOF`]:
     /// the estimate, its covariance and the update count are then left exactly as they were
     /// (a bad sample is skipped, not half taken). No allocation; bounded work.
-    pub fn update(&mut self, rows: &[[f64; PAYLOAD_PARAMETERS]], load_torque: &[f64]) -> Result<(), PayloadError> {
+    pub fn update(
+        &mut self,
+        rows: &[[f64; PAYLOAD_PARAMETERS]],
+        load_torque: &[f64],
+    ) -> Result<(), PayloadError> {
         let n = rows.len();
         if n > MAX_DOF {
-            return Err(PayloadError::Length { what: "regressor rows", expected: MAX_DOF, got: n });
+            return Err(PayloadError::Length {
+                what: "regressor rows",
+                expected: MAX_DOF,
+                got: n,
+            });
         }
         check_input("load torque", load_torque, n)?;
         let k = self.k;
         for (index, row) in rows.iter().enumerate() {
             if let Some(&value) = row.iter().find(|v| !v.is_finite()) {
-                return Err(PayloadError::NotFinite { what: "regressor", index, value });
+                return Err(PayloadError::NotFinite {
+                    what: "regressor",
+                    index,
+                    value,
+                });
             }
         }
         let point = self.point_mass_moments();
@@ -467,7 +547,10 @@ impl PayloadEstimator {
         let s2 = self.options.torque_noise * self.options.torque_noise;
         for (y, &z) in rows.iter().zip(load_torque) {
             // the second moments a point mass at the estimated centre has, taken out
-            let z = z - (4..PAYLOAD_PARAMETERS).map(|i| y[i] * point[i - 4]).sum::<f64>();
+            let z = z
+                - (4..PAYLOAD_PARAMETERS)
+                    .map(|i| y[i] * point[i - 4])
+                    .sum::<f64>();
             let mut py = [0.0; PAYLOAD_PARAMETERS];
             let (mut ypy, mut pred) = (0.0, 0.0);
             for i in 0..k {
@@ -502,7 +585,14 @@ impl PayloadEstimator {
     /// positions `q` (rad, m), velocities `qd` (rad/s, m/s) and accelerations `qdd`
     /// (rad/s², m/s²) of `model`'s joints. Refused as [`regressor`] and `update` refuse, the
     /// estimate unchanged. No allocation.
-    pub fn update_at(&mut self, model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], load_torque: &[f64]) -> Result<(), PayloadError> {
+    pub fn update_at(
+        &mut self,
+        model: &ArmModel,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        load_torque: &[f64],
+    ) -> Result<(), PayloadError> {
         let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
         regressor(model, q, qd, qdd, &mut y)?;
         self.update(&y[..model.dof()], load_torque)
@@ -523,7 +613,14 @@ impl PayloadEstimator {
             c *= POINT_MASS_REACH / r;
         }
         let io = (Matrix3::from_diagonal_element(c.dot(&c)) - c * c.transpose()) * m;
-        [io[(0, 0)], io[(1, 1)], io[(2, 2)], io[(0, 1)], io[(1, 2)], io[(0, 2)]]
+        [
+            io[(0, 0)],
+            io[(1, 1)],
+            io[(2, 2)],
+            io[(0, 1)],
+            io[(1, 2)],
+            io[(0, 2)],
+        ]
     }
 
     /// Divide the covariance by `λ`, each parameter's variance kept at or under its prior.
@@ -570,7 +667,8 @@ impl PayloadEstimator {
     /// Whether [`PayloadEstimator::estimate`] has one to give (the same test, without building it).
     #[inline]
     pub fn ready(&self) -> bool {
-        self.updates >= self.options.min_updates && self.p[0][0].sqrt() <= READY_FRACTION * self.options.prior_mass_std
+        self.updates >= self.options.min_updates
+            && self.p[0][0].sqrt() <= READY_FRACTION * self.options.prior_mass_std
     }
 
     /// The payload found, once the data have said something of it: `None` before
@@ -589,20 +687,40 @@ impl PayloadEstimator {
             for i in 0..3 {
                 com[i] = t[1 + i] / m;
                 // c = h/m: ∂c/∂h = 1/m, ∂c/∂m = −c/m.
-                let var = (self.p[1 + i][1 + i] - 2.0 * com[i] * self.p[0][1 + i] + com[i] * com[i] * self.p[0][0]) / (m * m);
+                let var = (self.p[1 + i][1 + i] - 2.0 * com[i] * self.p[0][1 + i]
+                    + com[i] * com[i] * self.p[0][0])
+                    / (m * m);
                 com_std[i] = var.max(0.0).sqrt();
             }
         }
         let inertia = (self.k == PAYLOAD_PARAMETERS).then(|| {
             // I_c = I_O − m·(|c|²·1 − c·cᵀ) = I_O − (|h|²·1 − h·hᵀ)/m
             let h = Vector3::new(t[1], t[2], t[3]);
-            let shift =
-                if m >= MIN_MASS_FOR_COM { (Matrix3::from_diagonal_element(h.dot(&h)) - h * h.transpose()) / m } else { Matrix3::zeros() };
+            let shift = if m >= MIN_MASS_FOR_COM {
+                (Matrix3::from_diagonal_element(h.dot(&h)) - h * h.transpose()) / m
+            } else {
+                Matrix3::zeros()
+            };
             let io = Matrix3::new(t[4], t[7], t[9], t[7], t[5], t[8], t[9], t[8], t[6]);
             let ic = io - shift;
-            [ic[(0, 0)], ic[(1, 1)], ic[(2, 2)], ic[(0, 1)], ic[(1, 2)], ic[(0, 2)]]
+            [
+                ic[(0, 0)],
+                ic[(1, 1)],
+                ic[(2, 2)],
+                ic[(0, 1)],
+                ic[(1, 2)],
+                ic[(0, 2)],
+            ]
         });
-        Some(PayloadEstimate { mass: m, com, inertia, mass_std, com_std, parameters: self.theta, updates: self.updates })
+        Some(PayloadEstimate {
+            mass: m,
+            com,
+            inertia,
+            mass_std,
+            com_std,
+            parameters: self.theta,
+            updates: self.updates,
+        })
     }
 }
 
@@ -615,7 +733,13 @@ mod tests {
     /// A massless one-joint arm turning about the base z axis, its flange `l` m out along its
     /// link (the flange's x axis along the link), under `gravity` (m/s², base frame).
     fn one_link(l: f64, gravity: Vector3<f64>) -> ArmModel {
-        let row = DhLink { a: l, alpha: 0.0, d: 0.0, theta: 0.0, kind: JointKind::Revolute };
+        let row = DhLink {
+            a: l,
+            alpha: 0.0,
+            d: 0.0,
+            theta: 0.0,
+            kind: JointKind::Revolute,
+        };
         let mut m = ArmModel::from_dh(
             "one",
             DhConvention::Standard,
@@ -642,12 +766,21 @@ mod tests {
         let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
         let (q, qd, qdd) = (0.3_f64, 2.0, 5.0);
         regressor(&arm, &[q], &[qd], &[qdd], &mut y).unwrap();
-        let p = crate::arm::flange_pose(&arm, &[q]).unwrap().translation.vector;
-        assert!((p - Vector3::new(l * q.cos(), l * q.sin(), 0.0)).norm() < 1e-12, "{p}");
+        let p = crate::arm::flange_pose(&arm, &[q])
+            .unwrap()
+            .translation
+            .vector;
+        assert!(
+            (p - Vector3::new(l * q.cos(), l * q.sin(), 0.0)).norm() < 1e-12,
+            "{p}"
+        );
         let tau: f64 = (0..PAYLOAD_PARAMETERS).map(|k| y[0][k] * phi[k]).sum();
         let r = l + cx;
         let expected = mass * r * r * qdd + mass * g * r * q.cos();
-        assert!((tau - expected).abs() < 1e-12 * expected.abs(), "{tau} vs {expected}");
+        assert!(
+            (tau - expected).abs() < 1e-12 * expected.abs(),
+            "{tau} vs {expected}"
+        );
         assert!(y[1..].iter().all(|row| row.iter().all(|&v| v == 0.0)));
     }
 
@@ -655,9 +788,15 @@ mod tests {
     /// left about the centre of mass).
     #[test]
     fn parameters_take_the_moments_about_the_flange() {
-        let p = payload_parameters(&Payload::from_components(2.0, [0.0, 0.0, 0.5], [0.1, 0.2, 0.3, 0.0, 0.0, 0.0]));
+        let p = payload_parameters(&Payload::from_components(
+            2.0,
+            [0.0, 0.0, 0.5],
+            [0.1, 0.2, 0.3, 0.0, 0.0, 0.0],
+        ));
         assert_eq!(p[..4], [2.0, 0.0, 0.0, 1.0]);
-        assert!((p[4] - 0.6).abs() < 1e-15 && (p[5] - 0.7).abs() < 1e-15 && (p[6] - 0.3).abs() < 1e-15);
+        assert!(
+            (p[4] - 0.6).abs() < 1e-15 && (p[5] - 0.7).abs() < 1e-15 && (p[6] - 0.3).abs() < 1e-15
+        );
     }
 
     /// Least squares on exact data of a fixed regressor recovers the parameters, and the
@@ -666,9 +805,19 @@ mod tests {
     #[test]
     fn fits_exact_data_and_bounds_the_covariance() {
         let truth = [2.0, 0.04, -0.02, 0.1];
-        let mut e = PayloadEstimator::new(PayloadEstimatorOptions { forgetting: 0.9, ..Default::default() }).unwrap();
+        let mut e = PayloadEstimator::new(PayloadEstimatorOptions {
+            forgetting: 0.9,
+            ..Default::default()
+        })
+        .unwrap();
         let rows: [[f64; PAYLOAD_PARAMETERS]; 4] = core::array::from_fn(|j| {
-            core::array::from_fn(|k| if k < 4 { (1.3 * ((j + 1) * (k + 1) * (k + 1)) as f64).sin() * 10.0 } else { 0.0 })
+            core::array::from_fn(|k| {
+                if k < 4 {
+                    (1.3 * ((j + 1) * (k + 1) * (k + 1)) as f64).sin() * 10.0
+                } else {
+                    0.0
+                }
+            })
         });
         let z: [f64; 4] = core::array::from_fn(|j| (0..4).map(|k| rows[j][k] * truth[k]).sum());
         for _ in 0..300 {
@@ -676,7 +825,11 @@ mod tests {
         }
         let est = e.estimate().unwrap();
         for k in 0..4 {
-            assert!((est.parameters[k] - truth[k]).abs() < 1e-9, "{:?}", est.parameters);
+            assert!(
+                (est.parameters[k] - truth[k]).abs() < 1e-9,
+                "{:?}",
+                est.parameters
+            );
         }
         // one direction only from now on: the others must stay bounded by their prior
         for _ in 0..10_000 {

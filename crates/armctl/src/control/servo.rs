@@ -302,16 +302,28 @@ impl Servo {
     /// `±max_torque[i]` (N·m), derated with speed towards `no_load_speed[i]` (rad/s; infinite
     /// for none). The caller (the controller) has validated every number. No torque-rate
     /// limit: see [`Servo::with_torque_rate`].
-    pub(crate) fn new(dt: f64, gains: &[JointGains], max_torque: &[f64], no_load_speed: &[f64], options: ServoOptions) -> Self {
+    pub(crate) fn new(
+        dt: f64,
+        gains: &[JointGains],
+        max_torque: &[f64],
+        no_load_speed: &[f64],
+        options: ServoOptions,
+    ) -> Self {
         let dof = gains.len();
-        let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+        let mut g = [JointGains {
+            proportional: 0.0,
+            integral: 0.0,
+            derivative: 0.0,
+        }; MAX_DOF];
         g[..dof].copy_from_slice(gains);
         let mut t = [0.0; MAX_DOF];
         t[..dof].copy_from_slice(max_torque);
         let mut w0 = [f64::INFINITY; MAX_DOF];
         w0[..dof].copy_from_slice(no_load_speed);
         let window_len = match options.integral {
-            IntegralMode::Averaged { horizon } => ((horizon / dt).round() as usize).clamp(1, MAX_WINDOW),
+            IntegralMode::Averaged { horizon } => {
+                ((horizon / dt).round() as usize).clamp(1, MAX_WINDOW)
+            }
             IntegralMode::Strict => 1,
         };
         Self {
@@ -386,7 +398,11 @@ impl Servo {
     /// The gains in force for `joint` (the configured gains times its schedule factor).
     pub fn gains(&self, joint: usize) -> JointGains {
         let (g, k) = (self.gains[joint], self.scale[joint]);
-        JointGains { proportional: k * g.proportional, integral: k * g.integral, derivative: k * g.derivative }
+        JointGains {
+            proportional: k * g.proportional,
+            integral: k * g.integral,
+            derivative: k * g.derivative,
+        }
     }
 
     /// The options it runs with.
@@ -421,7 +437,11 @@ impl Servo {
     /// Switch between the moving and the holding form of the I term, keeping the term's value
     /// (so the command does not step).
     pub(crate) fn set_holding(&mut self, holding: bool) {
-        let want = if holding && self.options.strict_integral_when_holding { Phase::Holding } else { Phase::Moving };
+        let want = if holding && self.options.strict_integral_when_holding {
+            Phase::Holding
+        } else {
+            Phase::Moving
+        };
         if want == self.phase {
             return;
         }
@@ -469,7 +489,14 @@ impl Servo {
     /// One tick: the reference `reference[i]` (rad, rad/s), the measured positions (rad) and
     /// velocities (rad/s; the observer's estimates where the D term takes those), and a feed-forward torque per joint (N·m) → the commands (N·m) into
     /// `out`. All slices have the servo's joint count.
-    pub(crate) fn command(&mut self, reference: &[JointState], position: &[f64], velocity: &[f64], feedforward: &[f64], out: &mut [f64]) {
+    pub(crate) fn command(
+        &mut self,
+        reference: &[JointState],
+        position: &[f64],
+        velocity: &[f64],
+        feedforward: &[f64],
+        out: &mut [f64],
+    ) {
         let realign = core::mem::take(&mut self.realign);
         let dt = self.dt;
         let holding_strict = self.phase == Phase::Holding;
@@ -479,7 +506,13 @@ impl Servo {
         };
         let n_window = self.window_len;
         let n = self.dof;
-        let (reference, position, velocity, feedforward, out) = (&reference[..n], &position[..n], &velocity[..n], &feedforward[..n], &mut out[..n]);
+        let (reference, position, velocity, feedforward, out) = (
+            &reference[..n],
+            &position[..n],
+            &velocity[..n],
+            &feedforward[..n],
+            &mut out[..n],
+        );
         // each joint's PID term (N·m) and shaft speed (rad/s), then the output stage
         let mut pid = [0.0; MAX_DOF];
         let mut speeds = [0.0; MAX_DOF];
@@ -495,14 +528,20 @@ impl Servo {
                 VelocitySource::EncoderDifference => velocity[i],
             };
             // the shaft's speed for the drive's limit: the encoder over four ticks
-            let speed = if fourth.is_finite() { (position[i] - fourth) / (4.0 * dt) } else { velocity[i] };
+            let speed = if fourth.is_finite() {
+                (position[i] - fourth) / (4.0 * dt)
+            } else {
+                velocity[i]
+            };
             j.positions[j.slot] = position[i];
             j.slot = (j.slot + 1) % 4;
             let v = j.velocity_filter.filter(raw_v);
             let ev = reference[i].velocity - v;
             // holding, an error the joint is closing (moving towards its target fast enough to
             // reach it within the horizon) is left to the P and D terms
-            let closing = holding_strict && self.settling && e1.abs() < e1.signum() * v * self.options.integral_closing_horizon;
+            let closing = holding_strict
+                && self.settling
+                && e1.abs() < e1.signum() * v * self.options.integral_closing_horizon;
             // conditional integration: nothing that would deepen the clamp
             let integrate = !(j.clamped != 0.0 && j.clamped * e1 > 0.0)
                 && !(j.slewed != 0.0 && j.slewed * e1 > 0.0)
@@ -543,7 +582,13 @@ impl Servo {
         }
         if self.coupled && self.options.coupled_feedback {
             let c = &self.coupling;
-            let mapped: [f64; MAX_DOF] = core::array::from_fn(|r| if r < n { (0..n).map(|k| c[r * n + k] * pid[k]).sum() } else { 0.0 });
+            let mapped: [f64; MAX_DOF] = core::array::from_fn(|r| {
+                if r < n {
+                    (0..n).map(|k| c[r * n + k] * pid[k]).sum()
+                } else {
+                    0.0
+                }
+            });
             pid = mapped;
         }
         for i in 0..n {
@@ -557,7 +602,11 @@ impl Servo {
             }
             let want = raw + j.offset;
             let w0 = self.no_load_speed[i];
-            let derate = if w0.is_finite() { (1.0 - speed.abs() / w0).max(0.0) } else { 1.0 };
+            let derate = if w0.is_finite() {
+                (1.0 - speed.abs() / w0).max(0.0)
+            } else {
+                1.0
+            };
             let hi = if speed > 0.0 { tmax * derate } else { tmax };
             let lo = if speed < 0.0 { -tmax * derate } else { -tmax };
             let u = want.clamp(lo, hi);
@@ -591,20 +640,35 @@ mod tests {
     use super::*;
 
     fn st(p: f64, v: f64) -> JointState {
-        JointState { position: p, velocity: v, acceleration: 0.0 }
+        JointState {
+            position: p,
+            velocity: v,
+            acceleration: 0.0,
+        }
     }
 
     fn one(options: ServoOptions, g: JointGains, tmax: f64) -> Servo {
         Servo::new(1e-3, &[g], &[tmax], &[f64::INFINITY], options)
     }
 
-    const G: JointGains = JointGains { proportional: 100.0, integral: 50.0, derivative: 4.0 };
+    const G: JointGains = JointGains {
+        proportional: 100.0,
+        integral: 50.0,
+        derivative: 4.0,
+    };
 
     /// The law term by term against a hand computation (catches a swapped gain, a sign error,
     /// the I term integrating velocity instead of position error).
     #[test]
     fn strict_law_term_by_term() {
-        let mut s = one(ServoOptions { integral: IntegralMode::Strict, ..Default::default() }, G, 1e9);
+        let mut s = one(
+            ServoOptions {
+                integral: IntegralMode::Strict,
+                ..Default::default()
+            },
+            G,
+            1e9,
+        );
         let mut out = [0.0];
         s.command(&[st(0.01, 0.5)], &[0.0], &[0.2], &[0.3], &mut out);
         // E1 = 0.01, E2 = 0.01·1e-3, ev = 0.3
@@ -620,22 +684,53 @@ mod tests {
     /// matrix ignored, applied transposed, or applied to the feed-forward too).
     #[test]
     fn coupled_feedback_maps_the_terms_through_the_matrix() {
-        let opts = ServoOptions { integral: IntegralMode::Strict, coupled_feedback: true, ..Default::default() };
-        let g2 = JointGains { proportional: 40.0, integral: 0.0, derivative: 2.0 };
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            coupled_feedback: true,
+            ..Default::default()
+        };
+        let g2 = JointGains {
+            proportional: 40.0,
+            integral: 0.0,
+            derivative: 2.0,
+        };
         let mut s = Servo::new(1e-3, &[G, g2], &[1e9, 1e9], &[f64::INFINITY; 2], opts);
         s.set_coupling(Some(&[1.0, 0.5, 0.2, 1.0]));
         let mut out = [0.0; 2];
-        s.command(&[st(0.01, 0.5), st(-0.02, 0.1)], &[0.0, 0.0], &[0.2, 0.3], &[0.3, -0.7], &mut out);
+        s.command(
+            &[st(0.01, 0.5), st(-0.02, 0.1)],
+            &[0.0, 0.0],
+            &[0.2, 0.3],
+            &[0.3, -0.7],
+            &mut out,
+        );
         let p0 = 100.0 * 0.01 + 50.0 * 1e-5 + 4.0 * 0.3;
         let p1 = 40.0 * -0.02 + 2.0 * -0.2;
         let want = [p0 + 0.5 * p1 + 0.3, 0.2 * p0 + p1 - 0.7];
         for i in 0..2 {
-            assert!((out[i] - want[i]).abs() < 1e-12, "joint {i}: {} vs {}", out[i], want[i]);
+            assert!(
+                (out[i] - want[i]).abs() < 1e-12,
+                "joint {i}: {} vs {}",
+                out[i],
+                want[i]
+            );
         }
         s.set_coupling(None);
-        s.command(&[st(0.01, 0.5), st(-0.02, 0.1)], &[0.0, 0.0], &[0.2, 0.3], &[0.3, -0.7], &mut out);
-        let (p0, p1) = (100.0 * 0.01 + 50.0 * 2e-5 + 4.0 * 0.3, 40.0 * -0.02 + 2.0 * -0.2);
-        assert!((out[0] - (p0 + 0.3)).abs() < 1e-12 && (out[1] - (p1 - 0.7)).abs() < 1e-12, "{out:?}");
+        s.command(
+            &[st(0.01, 0.5), st(-0.02, 0.1)],
+            &[0.0, 0.0],
+            &[0.2, 0.3],
+            &[0.3, -0.7],
+            &mut out,
+        );
+        let (p0, p1) = (
+            100.0 * 0.01 + 50.0 * 2e-5 + 4.0 * 0.3,
+            40.0 * -0.02 + 2.0 * -0.2,
+        );
+        assert!(
+            (out[0] - (p0 + 0.3)).abs() < 1e-12 && (out[1] - (p1 - 0.7)).abs() < 1e-12,
+            "{out:?}"
+        );
     }
 
     /// The closing horizon: holding, an error the joint would close within the horizon at its
@@ -645,14 +740,18 @@ mod tests {
     /// fault's hold).
     #[test]
     fn holding_an_error_being_closed_is_not_integrated() {
-        let opts = ServoOptions { integral: IntegralMode::Strict, integral_closing_horizon: 0.3, ..Default::default() };
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            integral_closing_horizon: 0.3,
+            ..Default::default()
+        };
         let mut out = [0.0];
         // (holding, error rad, speed rad/s) → integrated?
         for (holding, e, v, want) in [
-            (true, 0.01, 0.05, false),  // closes in 0.2 s
-            (true, 0.01, 0.02, true),   // 0.5 s
-            (true, 0.01, 0.0, true),    // stuck
-            (true, 0.01, -0.05, true),  // moving away
+            (true, 0.01, 0.05, false), // closes in 0.2 s
+            (true, 0.01, 0.02, true),  // 0.5 s
+            (true, 0.01, 0.0, true),   // stuck
+            (true, 0.01, -0.05, true), // moving away
             (true, -0.01, -0.05, false),
             (false, 0.01, 0.05, true),
         ] {
@@ -660,21 +759,32 @@ mod tests {
             s.set_holding(holding);
             s.command(&[st(e, 0.0)], &[0.0], &[v], &[0.0], &mut out);
             let integrated = s.double_integral(0) != 0.0;
-            assert_eq!(integrated, want, "holding {holding}, error {e}, speed {v}: E2 = {}", s.double_integral(0));
+            assert_eq!(
+                integrated,
+                want,
+                "holding {holding}, error {e}, speed {v}: E2 = {}",
+                s.double_integral(0)
+            );
         }
         // a fault's hold integrates every error
         let mut s = one(opts, G, 1e9);
         s.set_holding(true);
         s.set_settling(false);
         s.command(&[st(0.01, 0.0)], &[0.0], &[0.05], &[0.0], &mut out);
-        assert!(s.double_integral(0) != 0.0, "a fault's hold left an error unintegrated");
+        assert!(
+            s.double_integral(0) != 0.0,
+            "a fault's hold left an error unintegrated"
+        );
     }
 
     /// The averaged double integral: H·E₁ at the first tick, the strict windowed integral once
     /// the window is full (catches a mean that is not scaled, or a window that never forgets).
     #[test]
     fn averaged_double_integral_is_prompt_and_forgets() {
-        let opts = ServoOptions { integral: IntegralMode::Averaged { horizon: 0.1 }, ..Default::default() };
+        let opts = ServoOptions {
+            integral: IntegralMode::Averaged { horizon: 0.1 },
+            ..Default::default()
+        };
         let mut s = one(opts, G, 1e9);
         let mut out = [0.0];
         s.command(&[st(0.02, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
@@ -686,14 +796,21 @@ mod tests {
         for _ in 0..100 {
             s.command(&[st(0.01, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         }
-        assert!((s.double_integral(0) - 0.01 * 0.1).abs() < 1e-12, "{}", s.double_integral(0));
+        assert!(
+            (s.double_integral(0) - 0.01 * 0.1).abs() < 1e-12,
+            "{}",
+            s.double_integral(0)
+        );
     }
 
     /// Clamped at the limit, and no windup: after a long saturation the command leaves the
     /// clamp as soon as the error changes sign (catches integrating while clamped).
     #[test]
     fn clamp_and_anti_windup() {
-        let opts = ServoOptions { integral: IntegralMode::Strict, ..Default::default() };
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            ..Default::default()
+        };
         let mut s = one(opts, G, 2.0);
         let mut out = [0.0];
         for _ in 0..5000 {
@@ -702,7 +819,11 @@ mod tests {
         }
         assert_eq!(s.saturation(0), 1.0);
         // the first tick in the clamp was integrated (it was not clamped before it), no more
-        assert!(s.double_integral(0) <= 1.0 * 1e-3 + 1e-15, "{}", s.double_integral(0));
+        assert!(
+            s.double_integral(0) <= 1.0 * 1e-3 + 1e-15,
+            "{}",
+            s.double_integral(0)
+        );
         s.command(&[st(-0.03, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         assert!(out[0] < 0.0, "{}", out[0]);
     }
@@ -714,21 +835,40 @@ mod tests {
     /// built without a limit.
     #[test]
     fn torque_rate_limit_ramps_and_does_not_wind_up() {
-        let g = JointGains { proportional: 100.0, integral: 50.0, derivative: 0.0 };
+        let g = JointGains {
+            proportional: 100.0,
+            integral: 50.0,
+            derivative: 0.0,
+        };
         for smoothing in [Smoothing::Off, Smoothing::CommandOutput(3)] {
-            let opts = ServoOptions { smoothing, ..Default::default() };
+            let opts = ServoOptions {
+                smoothing,
+                ..Default::default()
+            };
             let mut s = one(opts, g, 1e3).with_torque_rate(&[1000.0]);
             let mut out = [0.0];
             let mut last = 0.0;
             for k in 1..=50 {
                 s.command(&[st(1.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
-                assert!((out[0] - last).abs() <= 1.0 + 1e-12, "{smoothing:?} tick {k}: step {}", out[0] - last);
+                assert!(
+                    (out[0] - last).abs() <= 1.0 + 1e-12,
+                    "{smoothing:?} tick {k}: step {}",
+                    out[0] - last
+                );
                 // the ask is ≥ 100 N·m: the limit holds it back every tick
-                assert!((out[0] - k as f64).abs() < 1e-9, "{smoothing:?} tick {k}: {}", out[0]);
+                assert!(
+                    (out[0] - k as f64).abs() < 1e-9,
+                    "{smoothing:?} tick {k}: {}",
+                    out[0]
+                );
                 last = out[0];
             }
             // the first tick was integrated (nothing held it back before), no more
-            assert!(s.double_integral(0) <= 1e-3 + 1e-15, "{smoothing:?}: {}", s.double_integral(0));
+            assert!(
+                s.double_integral(0) <= 1e-3 + 1e-15,
+                "{smoothing:?}: {}",
+                s.double_integral(0)
+            );
         }
         let mut a = one(ServoOptions::default(), G, 2.0);
         let mut b = one(ServoOptions::default(), G, 2.0).with_torque_rate(&[f64::INFINITY]);
@@ -745,7 +885,11 @@ mod tests {
     /// the configured time constant (catches an offset that is not kept or never fades).
     #[test]
     fn bumpless_realign_and_fade() {
-        let opts = ServoOptions { integral: IntegralMode::Strict, bumpless_time_constant: 0.02, ..Default::default() };
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            bumpless_time_constant: 0.02,
+            ..Default::default()
+        };
         let mut s = one(opts, JointGains { integral: 0.0, ..G }, 1e9);
         let mut out = [0.0];
         s.command(&[st(0.05, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
@@ -767,7 +911,10 @@ mod tests {
     /// so the command does not step (catches a reset integrator at arrival).
     #[test]
     fn holding_switch_keeps_the_term() {
-        let opts = ServoOptions { integral: IntegralMode::Averaged { horizon: 0.05 }, ..Default::default() };
+        let opts = ServoOptions {
+            integral: IntegralMode::Averaged { horizon: 0.05 },
+            ..Default::default()
+        };
         let mut s = one(opts, G, 1e9);
         let mut out = [0.0];
         for _ in 0..30 {
@@ -782,21 +929,53 @@ mod tests {
         // a full window of e2/H each, one sample of 0 replaced the oldest
         let n = 50.0;
         let want = e2 * (n - 1.0) / n;
-        assert!((s.double_integral(0) - want).abs() < 1e-12, "{} vs {want}", s.double_integral(0));
+        assert!(
+            (s.double_integral(0) - want).abs() < 1e-12,
+            "{} vs {want}",
+            s.double_integral(0)
+        );
     }
 
     #[test]
     fn smoothing_placements() {
         // on the velocity input: the D term sees the averaged velocity
-        let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::VelocityInput(1), ..Default::default() };
-        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], &[f64::INFINITY], opts);
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            smoothing: Smoothing::VelocityInput(1),
+            ..Default::default()
+        };
+        let mut s = Servo::new(
+            1e-3,
+            &[JointGains {
+                proportional: 0.0,
+                integral: 0.0,
+                derivative: 1.0,
+            }],
+            &[1e9],
+            &[f64::INFINITY],
+            opts,
+        );
         let mut out = [0.0];
         s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         s.command(&[st(0.0, 0.0)], &[0.0], &[1.0], &[0.0], &mut out);
         assert!((out[0] + 0.5).abs() < 1e-15);
         // on the command output
-        let opts = ServoOptions { integral: IntegralMode::Strict, smoothing: Smoothing::CommandOutput(1), ..Default::default() };
-        let mut s = Servo::new(1e-3, &[JointGains { proportional: 0.0, integral: 0.0, derivative: 1.0 }], &[1e9], &[f64::INFINITY], opts);
+        let opts = ServoOptions {
+            integral: IntegralMode::Strict,
+            smoothing: Smoothing::CommandOutput(1),
+            ..Default::default()
+        };
+        let mut s = Servo::new(
+            1e-3,
+            &[JointGains {
+                proportional: 0.0,
+                integral: 0.0,
+                derivative: 1.0,
+            }],
+            &[1e9],
+            &[f64::INFINITY],
+            opts,
+        );
         s.command(&[st(0.0, 0.0)], &[0.0], &[0.0], &[0.0], &mut out);
         s.command(&[st(0.0, 1.0)], &[0.0], &[0.0], &[0.0], &mut out);
         assert!((out[0] - 0.5).abs() < 1e-15);

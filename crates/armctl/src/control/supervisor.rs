@@ -243,9 +243,15 @@ pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) ->
         let det = n * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) + s2 * (s1 * s3 - s2 * s2);
         let scale = n * s2 * s4;
         if det.abs() > 1e-12 * scale {
-            let c0 = (p0 * (s2 * s4 - s3 * s3) - s1 * (p1 * s4 - s3 * p2) + s2 * (p1 * s3 - s2 * p2)) / det;
-            let c1 = (n * (p1 * s4 - s3 * p2) - p0 * (s1 * s4 - s3 * s2) + s2 * (s1 * p2 - p1 * s2)) / det;
-            let c2 = (n * (s2 * p2 - p1 * s3) - s1 * (s1 * p2 - p1 * s2) + p0 * (s1 * s3 - s2 * s2)) / det;
+            let c0 = (p0 * (s2 * s4 - s3 * s3) - s1 * (p1 * s4 - s3 * p2)
+                + s2 * (p1 * s3 - s2 * p2))
+                / det;
+            let c1 = (n * (p1 * s4 - s3 * p2) - p0 * (s1 * s4 - s3 * s2)
+                + s2 * (s1 * p2 - p1 * s2))
+                / det;
+            let c2 = (n * (s2 * p2 - p1 * s3) - s1 * (s1 * p2 - p1 * s2)
+                + p0 * (s1 * s3 - s2 * s2))
+                / det;
             let acceleration_error = if n > 3.0 {
                 let ssr: f64 = points
                     .map(|(t, p)| {
@@ -259,13 +265,27 @@ pub(crate) fn fit_quadratic(points: impl Iterator<Item = (f64, f64)> + Clone) ->
             } else {
                 f64::INFINITY
             };
-            return Some(Fit { tc, c0: c0 + pr, c1, c2, t_last, acceleration_error });
+            return Some(Fit {
+                tc,
+                c0: c0 + pr,
+                c1,
+                c2,
+                t_last,
+                acceleration_error,
+            });
         }
     }
     // a line
     let c1 = (n * p1 - s1 * p0) / (n * s2 - s1 * s1);
     let c0 = (p0 - c1 * s1) / n + pr;
-    Some(Fit { tc, c0, c1, c2: 0.0, t_last, acceleration_error: f64::INFINITY })
+    Some(Fit {
+        tc,
+        c0,
+        c1,
+        c2: 0.0,
+        t_last,
+        acceleration_error: f64::INFINITY,
+    })
 }
 
 /// What the supervisor concludes about one joint at an alarm.
@@ -286,7 +306,11 @@ pub(crate) enum Capability {
 
 impl History {
     pub fn new() -> Self {
-        Self { samples: [[Sample::default(); HISTORY]; MAX_DOF], head: 0, len: 0 }
+        Self {
+            samples: [[Sample::default(); HISTORY]; MAX_DOF],
+            head: 0,
+            len: 0,
+        }
     }
 
     /// Record one tick: time (s), encoder positions (rad), the reference (planned velocity
@@ -301,15 +325,14 @@ impl History {
             } else {
                 0
             };
-            self.samples[i][self.head] =
-                Sample {
-                    t,
-                    p: position[i],
-                    plan_v: reference[i].velocity,
-                    e: reference[i].position - position[i],
-                    plan_acc: s,
-                    clamped: s != 0 && clamp[i] * s as f64 > 0.0,
-                };
+            self.samples[i][self.head] = Sample {
+                t,
+                p: position[i],
+                plan_v: reference[i].velocity,
+                e: reference[i].position - position[i],
+                plan_acc: s,
+                clamped: s != 0 && clamp[i] * s as f64 > 0.0,
+            };
         }
         self.head = (self.head + 1) % HISTORY;
         self.len = (self.len + 1).min(HISTORY);
@@ -326,7 +349,10 @@ impl History {
     /// as the controller can know it (a line, not a parabola: the end of a fitted parabola is
     /// where it is least sure, and the shaft rattles in its backlash).
     pub fn recent_fit(&self, joint: usize, count: usize) -> Option<Fit> {
-        let pts = self.newest_first(joint).take(count.max(2)).map(|s| (s.t, s.p));
+        let pts = self
+            .newest_first(joint)
+            .take(count.max(2))
+            .map(|s| (s.t, s.p));
         let (mut n, mut tm, mut pm) = (0.0, 0.0, 0.0);
         for (t, p) in pts.clone() {
             n += 1.0;
@@ -347,28 +373,50 @@ impl History {
         if !(sxx > 0.0) {
             return None;
         }
-        Some(Fit { tc: tm, c0: pm, c1: sxy / sxx, c2: 0.0, t_last, acceleration_error: f64::INFINITY })
+        Some(Fit {
+            tc: tm,
+            c0: pm,
+            c1: sxy / sxx,
+            c2: 0.0,
+            t_last,
+            acceleration_error: f64::INFINITY,
+        })
     }
 
     /// What `joint` could do, judged from its history since `since` (s; see the module doc).
     /// `min_samples` is the fewest samples a slope is fitted to; a coast counts only where the
     /// plan moved faster than `min_speed` (rad/s) on average: a joint asked to stand still that
     /// drifts tells nothing of the speed it can keep.
-    pub fn capability(&self, joint: usize, min_samples: usize, since: f64, min_speed: f64) -> Option<Capability> {
+    pub fn capability(
+        &self,
+        joint: usize,
+        min_samples: usize,
+        since: f64,
+        min_speed: f64,
+    ) -> Option<Capability> {
         let newest = self.newest_first(joint).next()?;
         if newest.plan_acc == 0 {
             // coasting: the speed over the coast so far
-            let coast = self.newest_first(joint).take_while(|s| s.plan_acc == 0 && s.t >= since);
+            let coast = self
+                .newest_first(joint)
+                .take_while(|s| s.plan_acc == 0 && s.t >= since);
             let samples = coast.clone().count();
-            let planned = coast.clone().map(|s| s.plan_v.abs()).sum::<f64>() / samples.max(1) as f64;
+            let planned =
+                coast.clone().map(|s| s.plan_v.abs()).sum::<f64>() / samples.max(1) as f64;
             if samples >= min_samples.max(2) && planned > min_speed {
                 let fit = fit_quadratic(coast.map(|s| (s.t, s.p)))?;
-                return Some(Capability::Speed { achieved: fit.velocity(fit.t_last).abs(), samples });
+                return Some(Capability::Speed {
+                    achieved: fit.velocity(fit.t_last).abs(),
+                    samples,
+                });
             }
         }
         // the last acceleration phase: skip any coast after it, then take the ticks with the
         // sign it had
-        let sign = self.newest_first(joint).map(|s| s.plan_acc).find(|&s| s != 0)?;
+        let sign = self
+            .newest_first(joint)
+            .map(|s| s.plan_acc)
+            .find(|&s| s != 0)?;
         let phase = self
             .newest_first(joint)
             .skip_while(|s| s.plan_acc != sign)
@@ -379,7 +427,11 @@ impl History {
         let (run, from) = self.saturated_run(joint, sign, since);
         let recent = self.since_least_error(joint, from, run, min_samples);
         let (fit, samples, saturated) = if run > 0 && recent >= min_samples.max(3) {
-            let pts = self.newest_first(joint).skip(from).take(recent).map(|s| (s.t, s.p));
+            let pts = self
+                .newest_first(joint)
+                .skip(from)
+                .take(recent)
+                .map(|s| (s.t, s.p));
             (fit_quadratic(pts.clone())?, pts.count(), true)
         } else {
             let n = phase.clone().count();
@@ -389,7 +441,12 @@ impl History {
             (fit_quadratic(phase.map(|s| (s.t, s.p)))?, n, false)
         };
         let achieved = (fit.acceleration() * sign as f64).max(0.0);
-        Some(Capability::Slope { achieved, error: fit.acceleration_error, samples, saturated })
+        Some(Capability::Slope {
+            achieved,
+            error: fit.acceleration_error,
+            samples,
+            saturated,
+        })
     }
 
     /// The last saturated run of `joint` in its phase of planned-acceleration sign `sign` since
@@ -423,7 +480,13 @@ impl History {
     /// Within the saturated run `[from, from + run)` (ticks back from the newest), how many of
     /// the newest ticks lie after the least error; the whole run when that leaves fewer than
     /// `min_samples`.
-    fn since_least_error(&self, joint: usize, from: usize, run: usize, min_samples: usize) -> usize {
+    fn since_least_error(
+        &self,
+        joint: usize,
+        from: usize,
+        run: usize,
+        min_samples: usize,
+    ) -> usize {
         let ring = &self.samples[joint];
         let at = |k: usize| &ring[(self.head + HISTORY - 1 - k) % HISTORY];
         let mut least = from;
@@ -439,7 +502,6 @@ impl History {
             run
         }
     }
-
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -552,8 +614,17 @@ impl SupervisorOptions {
     /// past its limit, or (with `saturation_ticks` > 0) its command clamped for that many ticks
     /// with the error past 30 % of its limit and its saturated run shown, by a fit it can
     /// trust, to fall short of the acceleration its plan asks. Updates the saturation runs.
-    pub(crate) fn detect_paper(&self, w: &Watch, saturation_ticks: usize, runs: &mut SaturationRuns) -> Option<Alarms> {
-        let mut a = Alarms { joints: [false; MAX_DOF], early: [false; MAX_DOF], predicted: false };
+    pub(crate) fn detect_paper(
+        &self,
+        w: &Watch,
+        saturation_ticks: usize,
+        runs: &mut SaturationRuns,
+    ) -> Option<Alarms> {
+        let mut a = Alarms {
+            joints: [false; MAX_DOF],
+            early: [false; MAX_DOF],
+            predicted: false,
+        };
         let mut any = false;
         for i in 0..w.n {
             let e1 = w.error(i);
@@ -580,8 +651,16 @@ impl SupervisorOptions {
             return false;
         }
         let want = a_plan.abs();
-        match w.history.capability(joint, self.min_samples, w.plan_start, f64::INFINITY) {
-            Some(Capability::Slope { achieved, error, saturated: true, .. }) => error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.92 * want,
+        match w
+            .history
+            .capability(joint, self.min_samples, w.plan_start, f64::INFINITY)
+        {
+            Some(Capability::Slope {
+                achieved,
+                error,
+                saturated: true,
+                ..
+            }) => error <= 0.1 * want && achieved < want - 2.0 * error && achieved < 0.92 * want,
             _ => false,
         }
     }
@@ -591,13 +670,24 @@ impl SupervisorOptions {
     /// where the command has been clamped for `saturation_ticks` ticks with the error past its
     /// limit, or where the error passes [`LOST_TRACK`] limits whatever the drive says. Updates
     /// the saturation runs.
-    pub(crate) fn detect_saturated(&self, w: &Watch, saturation_ticks: usize, runs: &mut SaturationRuns) -> Option<Alarms> {
-        let mut a = Alarms { joints: [false; MAX_DOF], early: [false; MAX_DOF], predicted: false };
+    pub(crate) fn detect_saturated(
+        &self,
+        w: &Watch,
+        saturation_ticks: usize,
+        runs: &mut SaturationRuns,
+    ) -> Option<Alarms> {
+        let mut a = Alarms {
+            joints: [false; MAX_DOF],
+            early: [false; MAX_DOF],
+            predicted: false,
+        };
         let mut any = false;
         for i in 0..w.n {
             let e1 = w.error(i);
             runs.tick(i, w.clamp[i], e1);
-            let saturated = saturation_ticks > 0 && runs.ticks(i) >= saturation_ticks && e1.abs() > w.alarm_error[i];
+            let saturated = saturation_ticks > 0
+                && runs.ticks(i) >= saturation_ticks
+                && e1.abs() > w.alarm_error[i];
             if saturated || e1.abs() > LOST_TRACK * w.alarm_error[i] {
                 a.joints[i] = true;
                 any = true;
@@ -609,7 +699,11 @@ impl SupervisorOptions {
     /// The feasibility supervisor's alarm on the remaining plan: every joint whose predicted
     /// torques need the plan slowed (`need` > 1, see the controller's time-scaling).
     pub(crate) fn detect_predicted(n: usize, need: &[f64; MAX_DOF]) -> Option<Alarms> {
-        let mut a = Alarms { joints: [false; MAX_DOF], early: [false; MAX_DOF], predicted: true };
+        let mut a = Alarms {
+            joints: [false; MAX_DOF],
+            early: [false; MAX_DOF],
+            predicted: true,
+        };
         for i in 0..n {
             a.joints[i] = need[i] > 1.0;
         }
@@ -619,13 +713,18 @@ impl SupervisorOptions {
     /// What the tick's alarms (if any) lead to, for a move that has had `before` of them: the
     /// move goes on, the abort, a fault past [`SupervisorOptions::max_replans`], or a replan.
     pub(crate) fn decide(&self, n: usize, alarms: Option<Alarms>, before: u32) -> Decision {
-        let Some(alarms) = alarms else { return Decision::Continue };
+        let Some(alarms) = alarms else {
+            return Decision::Continue;
+        };
         let joint = alarms.first(n);
         if self.action == AlarmAction::AbortAndHold {
             return Decision::Abort { joint };
         }
         if before + 1 > self.max_replans {
-            return Decision::TooManyReplans { joint, alarms: before + 1 };
+            return Decision::TooManyReplans {
+                joint,
+                alarms: before + 1,
+            };
         }
         Decision::Replan(alarms)
     }
@@ -637,26 +736,52 @@ impl SupervisorOptions {
     /// the move's own; an acceleration never so low that stopping at the target from the
     /// present speed would need more (`braking`, with its margin). `Err(floor)` where the limit
     /// is already at its floor (rad/s or rad/s²).
-    pub(crate) fn ease_paper(&self, cap: Option<Capability>, limits: Limits, braking: Option<f64>) -> Result<Eased, f64> {
+    pub(crate) fn ease_paper(
+        &self,
+        cap: Option<Capability>,
+        limits: Limits,
+        braking: Option<f64>,
+    ) -> Result<Eased, f64> {
         let ease = 1.0 - self.ease;
         let floor = self.min_fraction;
-        let Limits { vmax, amax, base_vmax, base_amax } = limits;
+        let Limits {
+            vmax,
+            amax,
+            base_vmax,
+            base_amax,
+        } = limits;
         if let Some(Capability::Speed { achieved, .. }) = cap {
             let lo = floor * base_vmax;
             if vmax <= lo * (1.0 + 1e-9) {
                 return Err(lo);
             }
             let v = (ease * achieved).min(ease * vmax).max(lo);
-            return Ok(Eased { vmax: v, amax, estimate: Estimate::Speed(achieved), estimate_used: achieved < vmax, drive_saturated: false });
+            return Ok(Eased {
+                vmax: v,
+                amax,
+                estimate: Estimate::Speed(achieved),
+                estimate_used: achieved < vmax,
+                drive_saturated: false,
+            });
         }
         let (achieved, base, drive_saturated, used) = match cap {
-            Some(Capability::Slope { achieved, error, saturated, .. }) => {
+            Some(Capability::Slope {
+                achieved,
+                error,
+                saturated,
+                ..
+            }) => {
                 // a saturated drive shows what the joint can do, where the fit can be trusted
                 // (its standard error within a tenth); otherwise (too few ticks for so small a
                 // slope, a limb still recovering from a fall) the limit in force is eased, as
                 // where the drive had more to give
                 let trusted = saturated && achieved > 0.0 && error <= 0.1 * achieved;
-                (achieved, if trusted { achieved } else { amax }, saturated, trusted && achieved < amax)
+                (
+                    achieved,
+                    if trusted { achieved } else { amax },
+                    saturated,
+                    trusted && achieved < amax,
+                )
             }
             _ => (amax, amax, false, false),
         };
@@ -668,16 +793,32 @@ impl SupervisorOptions {
         if let Some(b) = braking {
             a = a.max(b.min(amax));
         }
-        Ok(Eased { vmax, amax: a, estimate: Estimate::Slope(achieved), estimate_used: used, drive_saturated })
+        Ok(Eased {
+            vmax,
+            amax: a,
+            estimate: Estimate::Slope(achieved),
+            estimate_used: used,
+            drive_saturated,
+        })
     }
 
     /// The feasibility supervisor's easing of one joint by the time-scaling `k` (> 1, capped
     /// at [`MAX_SCALE`]): velocity ÷ k, acceleration ÷ k², neither below `min_fraction` of the
     /// move's own, the acceleration never below what stopping at the target needs
     /// (`braking`). `Err(floor)` where the acceleration limit is already at its floor.
-    pub(crate) fn ease_scaled(&self, k: f64, limits: Limits, braking: Option<f64>) -> Result<(f64, f64), f64> {
+    pub(crate) fn ease_scaled(
+        &self,
+        k: f64,
+        limits: Limits,
+        braking: Option<f64>,
+    ) -> Result<(f64, f64), f64> {
         let floor = self.min_fraction;
-        let Limits { vmax, amax, base_vmax, base_amax } = limits;
+        let Limits {
+            vmax,
+            amax,
+            base_vmax,
+            base_amax,
+        } = limits;
         let lo = floor * base_amax;
         if amax <= lo * (1.0 + 1e-9) {
             return Err(lo);
@@ -721,12 +862,17 @@ pub(crate) struct Eased {
 /// joint `i`'s present state (a fit of its last `samples` readings at `t`) needs, where it moves
 /// towards the target: a slope eased for speeding up would otherwise force an overshoot where
 /// braking is easy (drag, gravity helping).
-pub(crate) fn braking_need(history: &History, i: usize, samples: usize, t: f64, target: f64) -> Option<f64> {
+pub(crate) fn braking_need(
+    history: &History,
+    i: usize,
+    samples: usize,
+    t: f64,
+    target: f64,
+) -> Option<f64> {
     let f = history.recent_fit(i, samples)?;
     let (v, d) = (f.velocity(t), target - f.position(t));
     (v * d > 0.0).then(|| 1.25 * v * v / (2.0 * d.abs()))
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -736,12 +882,18 @@ mod tests {
     /// equation or a factor 2 in the acceleration).
     #[test]
     fn quadratic_fit_recovers_a_parabola() {
-        let pts: Vec<(f64, f64)> = (0..50).map(|k| {
-            let t = 1.0 + k as f64 * 1e-3;
-            (t, 0.3 + 0.2 * t + 0.5 * 3.0 * t * t)
-        }).collect();
+        let pts: Vec<(f64, f64)> = (0..50)
+            .map(|k| {
+                let t = 1.0 + k as f64 * 1e-3;
+                (t, 0.3 + 0.2 * t + 0.5 * 3.0 * t * t)
+            })
+            .collect();
         let f = fit_quadratic(pts.iter().copied()).unwrap();
-        assert!((f.acceleration() - 3.0).abs() < 1e-6, "{}", f.acceleration());
+        assert!(
+            (f.acceleration() - 3.0).abs() < 1e-6,
+            "{}",
+            f.acceleration()
+        );
         let t = pts[49].0;
         assert!((f.velocity(t) - (0.2 + 3.0 * t)).abs() < 1e-8);
         assert!((f.position(t) - pts[49].1).abs() < 1e-10);
@@ -763,10 +915,24 @@ mod tests {
             let t = k as f64 * 1e-3;
             let p = 0.5 * 2.0 * t * t;
             let p = (p / q).floor() * q;
-            h.push(t, &[p], &[JointState { position: 2.5 * t * t, velocity: 5.0 * t, acceleration: 5.0 }], &[1.0]);
+            h.push(
+                t,
+                &[p],
+                &[JointState {
+                    position: 2.5 * t * t,
+                    velocity: 5.0 * t,
+                    acceleration: 5.0,
+                }],
+                &[1.0],
+            );
         }
         match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
-            Some(Capability::Slope { achieved, samples, saturated, .. }) => {
+            Some(Capability::Slope {
+                achieved,
+                samples,
+                saturated,
+                ..
+            }) => {
                 assert!((achieved - 2.0).abs() < 0.02, "{achieved}");
                 assert_eq!(samples, 120);
                 assert!(saturated);
@@ -777,17 +943,37 @@ mod tests {
         let p0 = 0.5 * 2.0 * 0.119 * 0.119;
         for k in 0..40 {
             let t = 0.12 + k as f64 * 1e-3;
-            h.push(t, &[p0 + 0.2 * (t - 0.12)], &[JointState { position: 0.0, velocity: 0.6, acceleration: 0.0 }], &[0.0]);
+            h.push(
+                t,
+                &[p0 + 0.2 * (t - 0.12)],
+                &[JointState {
+                    position: 0.0,
+                    velocity: 0.6,
+                    acceleration: 0.0,
+                }],
+                &[0.0],
+            );
         }
         match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
-            Some(Capability::Speed { achieved, .. }) => assert!((achieved - 0.2).abs() < 1e-6, "{achieved}"),
+            Some(Capability::Speed { achieved, .. }) => {
+                assert!((achieved - 0.2).abs() < 1e-6, "{achieved}")
+            }
             other => panic!("{other:?}"),
         }
         // a joint whose plan decelerates while it keeps moving at constant speed achieved no slope
         let mut h = History::new();
         for k in 0..50 {
             let t = k as f64 * 1e-3;
-            h.push(t, &[0.3 * t], &[JointState { position: 0.0, velocity: 0.3 - 4.0 * t, acceleration: -4.0 }], &[-1.0]);
+            h.push(
+                t,
+                &[0.3 * t],
+                &[JointState {
+                    position: 0.0,
+                    velocity: 0.3 - 4.0 * t,
+                    acceleration: -4.0,
+                }],
+                &[-1.0],
+            );
         }
         match h.capability(0, 8, f64::NEG_INFINITY, 0.01) {
             Some(Capability::Slope { achieved, .. }) => assert!(achieved.abs() < 1e-6),
@@ -796,11 +982,30 @@ mod tests {
     }
 
     fn limits(vmax: f64, amax: f64) -> Limits {
-        Limits { vmax, amax, base_vmax: 2.0, base_amax: 10.0 }
+        Limits {
+            vmax,
+            amax,
+            base_vmax: 2.0,
+            base_amax: 10.0,
+        }
     }
 
-    fn two_joints<'a>(reference: &'a [JointState; MAX_DOF], position: &'a [f64; MAX_DOF], clamp: &'a [f64; MAX_DOF], alarm: &'a [f64; MAX_DOF], history: &'a History) -> Watch<'a> {
-        Watch { n: 2, reference, position, clamp, alarm_error: alarm, plan_start: 0.0, history }
+    fn two_joints<'a>(
+        reference: &'a [JointState; MAX_DOF],
+        position: &'a [f64; MAX_DOF],
+        clamp: &'a [f64; MAX_DOF],
+        alarm: &'a [f64; MAX_DOF],
+        history: &'a History,
+    ) -> Watch<'a> {
+        Watch {
+            n: 2,
+            reference,
+            position,
+            clamp,
+            alarm_error: alarm,
+            plan_start: 0.0,
+            history,
+        }
     }
 
     /// The response to an alarm: abort under abort-and-hold, a replan up to the bound, the fault
@@ -808,15 +1013,31 @@ mod tests {
     /// off-by-one in the bound, or the fault naming joint 0 whatever alarmed).
     #[test]
     fn an_alarm_is_replanned_up_to_the_bound_then_faults() {
-        let o = SupervisorOptions { max_replans: 2, ..SupervisorOptions::default() };
-        let mut a = Alarms { joints: [false; MAX_DOF], early: [false; MAX_DOF], predicted: false };
+        let o = SupervisorOptions {
+            max_replans: 2,
+            ..SupervisorOptions::default()
+        };
+        let mut a = Alarms {
+            joints: [false; MAX_DOF],
+            early: [false; MAX_DOF],
+            predicted: false,
+        };
         a.joints[1] = true;
         a.joints[2] = true;
         assert_eq!(o.decide(3, None, 0), Decision::Continue);
         assert_eq!(o.decide(3, Some(a), 0), Decision::Replan(a));
         assert_eq!(o.decide(3, Some(a), 1), Decision::Replan(a));
-        assert_eq!(o.decide(3, Some(a), 2), Decision::TooManyReplans { joint: 1, alarms: 3 });
-        let abort = SupervisorOptions { action: AlarmAction::AbortAndHold, ..o };
+        assert_eq!(
+            o.decide(3, Some(a), 2),
+            Decision::TooManyReplans {
+                joint: 1,
+                alarms: 3
+            }
+        );
+        let abort = SupervisorOptions {
+            action: AlarmAction::AbortAndHold,
+            ..o
+        };
         assert_eq!(abort.decide(3, Some(a), 5), Decision::Abort { joint: 1 });
     }
 
@@ -828,26 +1049,89 @@ mod tests {
     #[test]
     fn the_paper_easing_follows_its_rule() {
         let o = SupervisorOptions::default();
-        let trusted = Capability::Slope { achieved: 4.0, error: 0.1, samples: 20, saturated: true };
+        let trusted = Capability::Slope {
+            achieved: 4.0,
+            error: 0.1,
+            samples: 20,
+            saturated: true,
+        };
         let e = o.ease_paper(Some(trusted), limits(1.0, 8.0), None).unwrap();
-        assert!((e.amax - 3.2).abs() < 1e-12 && e.estimate_used && e.drive_saturated && e.vmax == 1.0, "{e:?}");
+        assert!(
+            (e.amax - 3.2).abs() < 1e-12 && e.estimate_used && e.drive_saturated && e.vmax == 1.0,
+            "{e:?}"
+        );
         // a noisy fit (standard error past a tenth) eases the limit in force
-        let noisy = Capability::Slope { achieved: 4.0, error: 0.5, samples: 20, saturated: true };
+        let noisy = Capability::Slope {
+            achieved: 4.0,
+            error: 0.5,
+            samples: 20,
+            saturated: true,
+        };
         let e = o.ease_paper(Some(noisy), limits(1.0, 8.0), None).unwrap();
         assert!((e.amax - 6.4).abs() < 1e-12 && !e.estimate_used, "{e:?}");
         // an estimate above the limit in force does not raise it
-        let high = Capability::Slope { achieved: 20.0, error: 0.1, samples: 20, saturated: true };
-        assert!((o.ease_paper(Some(high), limits(1.0, 8.0), None).unwrap().amax - 6.4).abs() < 1e-12);
+        let high = Capability::Slope {
+            achieved: 20.0,
+            error: 0.1,
+            samples: 20,
+            saturated: true,
+        };
+        assert!(
+            (o.ease_paper(Some(high), limits(1.0, 8.0), None)
+                .unwrap()
+                .amax
+                - 6.4)
+                .abs()
+                < 1e-12
+        );
         // never below the floor (2 % of the move's 10 rad/s²), and at the floor a fault
-        let tiny = Capability::Slope { achieved: 1e-3, error: 1e-5, samples: 20, saturated: true };
-        assert!((o.ease_paper(Some(tiny), limits(1.0, 8.0), None).unwrap().amax - 0.2).abs() < 1e-12);
+        let tiny = Capability::Slope {
+            achieved: 1e-3,
+            error: 1e-5,
+            samples: 20,
+            saturated: true,
+        };
+        assert!(
+            (o.ease_paper(Some(tiny), limits(1.0, 8.0), None)
+                .unwrap()
+                .amax
+                - 0.2)
+                .abs()
+                < 1e-12
+        );
         assert_eq!(o.ease_paper(Some(tiny), limits(1.0, 0.2), None), Err(0.2));
         // the braking need wins over the easing, but never passes the limit in force
-        assert!((o.ease_paper(Some(trusted), limits(1.0, 8.0), Some(5.0)).unwrap().amax - 5.0).abs() < 1e-12);
-        assert!((o.ease_paper(Some(trusted), limits(1.0, 8.0), Some(50.0)).unwrap().amax - 8.0).abs() < 1e-12);
+        assert!(
+            (o.ease_paper(Some(trusted), limits(1.0, 8.0), Some(5.0))
+                .unwrap()
+                .amax
+                - 5.0)
+                .abs()
+                < 1e-12
+        );
+        assert!(
+            (o.ease_paper(Some(trusted), limits(1.0, 8.0), Some(50.0))
+                .unwrap()
+                .amax
+                - 8.0)
+                .abs()
+                < 1e-12
+        );
         // a coast eases the velocity limit to 80 % of the speed kept
-        let e = o.ease_paper(Some(Capability::Speed { achieved: 0.5, samples: 30 }), limits(1.0, 8.0), None).unwrap();
-        assert!((e.vmax - 0.4).abs() < 1e-12 && e.amax == 8.0 && e.estimate == Estimate::Speed(0.5), "{e:?}");
+        let e = o
+            .ease_paper(
+                Some(Capability::Speed {
+                    achieved: 0.5,
+                    samples: 30,
+                }),
+                limits(1.0, 8.0),
+                None,
+            )
+            .unwrap();
+        assert!(
+            (e.vmax - 0.4).abs() < 1e-12 && e.amax == 8.0 && e.estimate == Estimate::Speed(0.5),
+            "{e:?}"
+        );
     }
 
     /// The time-scaling's easing: velocity ÷ k, acceleration ÷ k², k capped at MAX_SCALE, the
@@ -856,9 +1140,15 @@ mod tests {
     fn the_scaled_easing_divides_by_k_and_k_squared() {
         let o = SupervisorOptions::default();
         let (v, a) = o.ease_scaled(2.0, limits(1.0, 8.0), None).unwrap();
-        assert!((v - 0.5).abs() < 1e-12 && (a - 2.0).abs() < 1e-12, "{v} {a}");
+        assert!(
+            (v - 0.5).abs() < 1e-12 && (a - 2.0).abs() < 1e-12,
+            "{v} {a}"
+        );
         let (v, a) = o.ease_scaled(100.0, limits(1.0, 8.0), None).unwrap();
-        assert!((v - 1.0 / MAX_SCALE).abs() < 1e-12 && (a - 8.0 / (MAX_SCALE * MAX_SCALE)).abs() < 1e-12);
+        assert!(
+            (v - 1.0 / MAX_SCALE).abs() < 1e-12
+                && (a - 8.0 / (MAX_SCALE * MAX_SCALE)).abs() < 1e-12
+        );
         let (_, a) = o.ease_scaled(2.0, limits(1.0, 8.0), Some(3.0)).unwrap();
         assert!((a - 3.0).abs() < 1e-12);
         assert_eq!(o.ease_scaled(2.0, limits(1.0, 0.2), None), Err(0.2));
@@ -900,10 +1190,15 @@ mod tests {
         let free = [0.0; MAX_DOF];
         let w = two_joints(&reference, &position, &free, &alarm, &h);
         let o = SupervisorOptions::default();
-        let a = o.detect_paper(&w, 0, &mut SaturationRuns::default()).unwrap();
+        let a = o
+            .detect_paper(&w, 0, &mut SaturationRuns::default())
+            .unwrap();
         assert!(a.joints[0] && !a.joints[1] && !a.early[0] && !a.predicted);
         // feasibility: 2 limits of lag with a free drive is no alarm
-        assert_eq!(o.detect_saturated(&w, 5, &mut SaturationRuns::default()), None);
+        assert_eq!(
+            o.detect_saturated(&w, 5, &mut SaturationRuns::default()),
+            None
+        );
         // … the drive clamped towards the error for 5 ticks is
         let clamped = [1.0; MAX_DOF];
         let w = two_joints(&reference, &position, &clamped, &alarm, &h);
@@ -916,7 +1211,9 @@ mod tests {
         // … and past LOST_TRACK limits, at once
         reference[1].position = 0.11;
         let w = two_joints(&reference, &position, &free, &alarm, &h);
-        let a = o.detect_saturated(&w, 5, &mut SaturationRuns::default()).unwrap();
+        let a = o
+            .detect_saturated(&w, 5, &mut SaturationRuns::default())
+            .unwrap();
         assert!(!a.joints[0] && a.joints[1]);
         // the prediction's alarm: the joints whose plan needs slowing
         let mut need = [1.0; MAX_DOF];

@@ -118,7 +118,11 @@ pub struct Oracle {
 /// A payload of `mass` kg at the flange's origin shaped like a small solid (inertia 4e-4 kg·m²
 /// per kg about each axis): the benchmark's unit of load.
 pub fn point_payload(mass: f64) -> Payload {
-    Payload { mass, com: Vector3::zeros(), inertia: Matrix3::identity() * 4e-4 * mass }
+    Payload {
+        mass,
+        com: Vector3::zeros(),
+        inertia: Matrix3::identity() * 4e-4 * mass,
+    }
 }
 
 /// The whole arm in water: drag light enough that the nominal plans of the paper's arm stay
@@ -126,26 +130,50 @@ pub fn point_payload(mass: f64) -> Payload {
 /// means nothing), heavy enough to take a good part of their margin (m_crit falls by a third to
 /// a half).
 pub fn water_tank() -> WaterTank {
-    WaterTank { min: [-2.0, -2.0, -2.0], max: [2.0, 2.0, 2.0], linear_drag: 0.5, quadratic_drag: 1.0 }
+    WaterTank {
+        min: [-2.0, -2.0, -2.0],
+        max: [2.0, 2.0, 2.0],
+        linear_drag: 0.5,
+        quadratic_drag: 1.0,
+    }
 }
 
 /// The nominal plans of `moves` from `start` at rest: what a controller knowing nothing of the
 /// load plans, checked as it checks them.
-pub fn nominal_plans(arm: &ArmModel, start: &[f64], moves: &[Move]) -> Result<Vec<DynTrajectory>, ExperimentError> {
+pub fn nominal_plans(
+    arm: &ArmModel,
+    start: &[f64],
+    moves: &[Move],
+) -> Result<Vec<DynTrajectory>, ExperimentError> {
     let mut c = Controller::new(arm.clone(), ControllerConfig::paper())?;
     let zero = vec![0.0; start.len()];
-    let m = Measurement::new(0.0, start, &zero).map_err(|e| ExperimentError::Move { index: 0, reason: e.to_string() })?;
+    let m = Measurement::new(0.0, start, &zero).map_err(|e| ExperimentError::Move {
+        index: 0,
+        reason: e.to_string(),
+    })?;
     c.update(0.0, &m)?;
     // the paper's configuration plans second order
     (moves.iter().enumerate())
-        .map(|(index, mv)| c.move_to(&mv.position, mv.velocity.as_deref())?.trajectory.second().copied().ok_or(ExperimentError::Move { index, reason: "not a second-order plan".into() }))
+        .map(|(index, mv)| {
+            c.move_to(&mv.position, mv.velocity.as_deref())?
+                .trajectory
+                .second()
+                .copied()
+                .ok_or(ExperimentError::Move {
+                    index,
+                    reason: "not a second-order plan".into(),
+                })
+        })
         .collect()
 }
 
 /// `m_crit` of `plans` in `config`'s medium: the lightest [`point_payload`] that makes one of
 /// them infeasible for `arm` (kg; `None` when not even 100 kg does).
 pub fn critical_mass(arm: &ArmModel, config: &PlantConfig, plans: &[DynTrajectory]) -> Option<f64> {
-    plans.iter().filter_map(|p| critical_payload(arm, config, p, &point_payload(1.0), 100.0, config.dt)).reduce(f64::min)
+    plans
+        .iter()
+        .filter_map(|p| critical_payload(arm, config, p, &point_payload(1.0), 100.0, config.dt))
+        .reduce(f64::min)
 }
 
 /// A small deterministic generator (splitmix64), so that the benchmark's moves depend on no
@@ -171,7 +199,12 @@ impl SplitMix {
 /// its m_crit still along its whole path, in air: λ = 2.5 must stay within what the true arm
 /// can do at all, for any controller (a lowering move's m_crit is about as heavy as the arm can
 /// hold).
-pub fn standard_move_sets(arm: &ArmModel, start: &[f64], legs: &[usize], seed: u64) -> Result<Vec<Vec<Move>>, ExperimentError> {
+pub fn standard_move_sets(
+    arm: &ArmModel,
+    start: &[f64],
+    legs: &[usize],
+    seed: u64,
+) -> Result<Vec<Vec<Move>>, ExperimentError> {
     let probe = Controller::new(arm.clone(), ControllerConfig::paper())?;
     let vmax = probe.max_velocity().to_vec();
     let air = PlantConfig::default();
@@ -179,7 +212,15 @@ pub fn standard_move_sets(arm: &ArmModel, start: &[f64], legs: &[usize], seed: u
     let mut sets = Vec::new();
     for &n in legs {
         for _attempt in 0..1000 {
-            let sign: Vec<f64> = (0..3).map(|j| if j != 1 && r.next_unit() < 0.5 { -1.0 } else { 1.0 }).collect();
+            let sign: Vec<f64> = (0..3)
+                .map(|j| {
+                    if j != 1 && r.next_unit() < 0.5 {
+                        -1.0
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
             let mut p = start.to_vec();
             let mut set = Vec::new();
             for leg in 0..n {
@@ -187,14 +228,31 @@ pub fn standard_move_sets(arm: &ArmModel, start: &[f64], legs: &[usize], seed: u
                     p[j] += sign[j] * (5.0 + 10.0 * r.next_unit()).to_radians();
                 }
                 let last = leg + 1 == n;
-                let v: Vec<f64> = (0..p.len()).map(|j| if j < 3 && !last { sign[j] * vmax[j] / 3.0 } else { 0.0 }).collect();
-                set.push(Move { at: 0.0, position: p.clone(), velocity: (!last).then_some(v) });
+                let v: Vec<f64> = (0..p.len())
+                    .map(|j| {
+                        if j < 3 && !last {
+                            sign[j] * vmax[j] / 3.0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                set.push(Move {
+                    at: 0.0,
+                    position: p.clone(),
+                    velocity: (!last).then_some(v),
+                });
             }
             let plans = nominal_plans(arm, start, &set)?;
-            let Some(mcrit) = critical_mass(arm, &air, &plans) else { continue };
+            let Some(mcrit) = critical_mass(arm, &air, &plans) else {
+                continue;
+            };
             let mut heavy = arm.clone();
             heavy.set_payload(point_payload(3.5 * mcrit))?;
-            if plans.iter().all(|p| is_feasible(&heavy, &air, p, 1000.0, 1e-2)) {
+            if plans
+                .iter()
+                .all(|p| is_feasible(&heavy, &air, p, 1000.0, 1e-2))
+            {
                 sets.push(set);
                 break;
             }
@@ -212,7 +270,9 @@ impl Scenario {
 
     /// The final target of the moves, rad.
     pub fn target(&self) -> &[f64] {
-        self.moves.last().map_or(&self.start[..], |m| &m.position[..])
+        self.moves
+            .last()
+            .map_or(&self.start[..], |m| &m.position[..])
     }
 
     /// The nominal plans and the oracle's time; `None` when the true arm cannot follow them at
@@ -228,7 +288,11 @@ impl Scenario {
             }
         }
         let total: f64 = plans.iter().map(|p| p.duration()).sum();
-        Ok(Some(Oracle { plans, time_scale: k, time: k * total }))
+        Ok(Some(Oracle {
+            plans,
+            time_scale: k,
+            time: k * total,
+        }))
     }
 
     /// The plant at the scenario's start, loaded, and its snapshot.
@@ -242,14 +306,28 @@ impl Scenario {
 
     /// Run `contender` for `horizon` s from the plant state `start` (restored into `plant`),
     /// and judge it against the final target on the sensed side.
-    pub fn run(&self, contender: Contender, oracle: &Oracle, plant: &mut Plant, start: &PlantSnapshot, horizon: f64) -> Result<(Outcome, super::Run), ExperimentError> {
+    pub fn run(
+        &self,
+        contender: Contender,
+        oracle: &Oracle,
+        plant: &mut Plant,
+        start: &PlantSnapshot,
+        horizon: f64,
+    ) -> Result<(Outcome, super::Run), ExperimentError> {
         plant.restore(start)?;
         let arm = &self.arm;
         let dt = self.plant.dt;
         let r = match contender {
             Contender::StepPid => {
                 let n = arm.dof();
-                let mut g = vec![JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; n];
+                let mut g = vec![
+                    JointGains {
+                        proportional: 0.0,
+                        integral: 0.0,
+                        derivative: 0.0
+                    };
+                    n
+                ];
                 tuned_gains(arm, &mut g)?;
                 let tmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.max_torque()).collect();
                 let w0: Vec<f64> = arm.joints().iter().map(|j| j.drive.no_load_speed).collect();
@@ -259,17 +337,30 @@ impl Scenario {
             Contender::ComputedTorque => {
                 let true_arm = self.true_arm()?;
                 let tmax: Vec<f64> = arm.joints().iter().map(|j| j.drive.max_torque()).collect();
-                let mut ct = ComputedTorque::new(true_arm.clone(), true, oracle.plans.clone(), oracle.time_scale, tuned_bandwidth(&arm.name), &tmax, dt)?;
+                let mut ct = ComputedTorque::new(
+                    true_arm.clone(),
+                    true,
+                    oracle.plans.clone(),
+                    oracle.time_scale,
+                    tuned_bandwidth(&arm.name),
+                    &tmax,
+                    dt,
+                )?;
                 if let Some(tank) = plant.medium().copied() {
-                    ct = ct.with_environment(std::sync::Arc::new(move |q: &[f64], qd: &[f64], out: &mut [f64]| {
-                        // finite inputs: the kinematics cannot fail
-                        let _ = tank.drag_efforts(&true_arm, q, qd, out);
-                    }));
+                    ct = ct.with_environment(std::sync::Arc::new(
+                        move |q: &[f64], qd: &[f64], out: &mut [f64]| {
+                            // finite inputs: the kinematics cannot fail
+                            let _ = tank.drag_efforts(&true_arm, q, qd, out);
+                        },
+                    ));
                 }
                 run_plain(plant, &mut ct, horizon)?
             }
             _ => {
-                let mut cfg = ControllerConfig { dt, ..ControllerConfig::paper() };
+                let mut cfg = ControllerConfig {
+                    dt,
+                    ..ControllerConfig::paper()
+                };
                 match contender {
                     Contender::FixedPlan => cfg.supervisor.enabled = false,
                     Contender::AbortAndHold => {
@@ -282,11 +373,22 @@ impl Scenario {
                     _ => {}
                 }
                 let mut ctl = Controller::new(arm.clone(), cfg)?;
-                run(plant, &mut ctl, &self.moves, &RunOptions { max_duration: horizon, settle: None })?
+                run(
+                    plant,
+                    &mut ctl,
+                    &self.moves,
+                    &RunOptions {
+                        max_duration: horizon,
+                        settle: None,
+                    },
+                )?
             }
         };
         let side: SensorSide = self.plant.sensors.side;
-        Ok((evaluate(&r, &self.start, self.target(), side, &Tolerance::default()), r))
+        Ok((
+            evaluate(&r, &self.start, self.target(), side, &Tolerance::default()),
+            r,
+        ))
     }
 }
 
@@ -376,8 +478,17 @@ pub struct Skipped {
 /// Run every one of `contenders` at `point` of a grid over `sets` (moves of `arm` from `start`),
 /// each from the identical plant state, for twice the oracle's time plus a second. A pure
 /// function of its arguments.
-pub fn run_point(arm: &ArmModel, start: &[f64], sets: &[Vec<Move>], point: GridPoint, contenders: &[Contender]) -> Result<Result<Vec<Row>, Skipped>, ExperimentError> {
-    let moves = sets.get(point.set).ok_or(ExperimentError::Move { index: point.set, reason: "no such move set".into() })?;
+pub fn run_point(
+    arm: &ArmModel,
+    start: &[f64],
+    sets: &[Vec<Move>],
+    point: GridPoint,
+    contenders: &[Contender],
+) -> Result<Result<Vec<Row>, Skipped>, ExperimentError> {
+    let moves = sets.get(point.set).ok_or(ExperimentError::Move {
+        index: point.set,
+        reason: "no such move set".into(),
+    })?;
     let mut plant = PlantConfig::default();
     plant.sensors.velocity_noise = point.noise;
     if point.medium == Medium::Water {
@@ -385,19 +496,38 @@ pub fn run_point(arm: &ArmModel, start: &[f64], sets: &[Vec<Move>], point: GridP
     }
     let plans = nominal_plans(arm, start, moves)?;
     let Some(mcrit) = critical_mass(arm, &plant, &plans) else {
-        return Ok(Err(Skipped { point, reason: "no payload up to 100 kg makes the nominal plans infeasible".into() }));
+        return Ok(Err(Skipped {
+            point,
+            reason: "no payload up to 100 kg makes the nominal plans infeasible".into(),
+        }));
     };
     let m = point.lambda * mcrit;
-    let scn = Scenario { arm: arm.clone(), start: start.to_vec(), moves: moves.clone(), payload: point_payload(m), plant, seed: point.seed() };
+    let scn = Scenario {
+        arm: arm.clone(),
+        start: start.to_vec(),
+        moves: moves.clone(),
+        payload: point_payload(m),
+        plant,
+        seed: point.seed(),
+    };
     let Some(oracle) = scn.oracle()? else {
-        return Ok(Err(Skipped { point, reason: format!("the arm cannot hold {m:.3} kg along the moves") }));
+        return Ok(Err(Skipped {
+            point,
+            reason: format!("the arm cannot hold {m:.3} kg along the moves"),
+        }));
     };
     let horizon = 2.0 * oracle.time + 1.0;
     let (mut p, snap) = scn.plant()?;
     let mut rows = Vec::with_capacity(contenders.len());
     for &c in contenders {
         let (outcome, _) = scn.run(c, &oracle, &mut p, &snap, horizon)?;
-        rows.push(Row { point, contender: c, critical_mass: mcrit, oracle_time: oracle.time, outcome });
+        rows.push(Row {
+            point,
+            contender: c,
+            critical_mass: mcrit,
+            oracle_time: oracle.time,
+            outcome,
+        });
     }
     Ok(Ok(rows))
 }
@@ -449,13 +579,23 @@ pub fn csv(rows: &[Row]) -> String {
 /// The points of a grid over `sets` move sets, in the benchmark's canonical order (set, then
 /// medium, then noise, then payload, each in the order given): the order of `armctl sweep`'s
 /// rows, and of `armctl.sweep`'s, whatever order the points were computed in.
-pub fn grid_points(sets: usize, payloads: &[f64], media: &[Medium], noise: &[f64]) -> Vec<GridPoint> {
+pub fn grid_points(
+    sets: usize,
+    payloads: &[f64],
+    media: &[Medium],
+    noise: &[f64],
+) -> Vec<GridPoint> {
     let mut points = Vec::new();
     for set in 0..sets {
         for &medium in media {
             for &noise in noise {
                 for &lambda in payloads {
-                    points.push(GridPoint { set, lambda, medium, noise });
+                    points.push(GridPoint {
+                        set,
+                        lambda,
+                        medium,
+                        noise,
+                    });
                 }
             }
         }
@@ -495,14 +635,25 @@ pub fn summary_table(rows: &[Row]) -> String {
     use std::fmt::Write as _;
     let mut s = String::from("| controller | completed | final error median / max (mrad) | link error max (mrad) | worst tracking median (mrad) | overshoot max (mrad) | completion ÷ oracle median / max | arrival spread median / max (ms) | alarms | replans | largest step at a switch / ordinary (N·m) |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for c in Contender::ALL {
-        let rs: Vec<&Outcome> = rows.iter().filter(|r| r.contender == c).map(|r| &r.outcome).collect();
+        let rs: Vec<&Outcome> = rows
+            .iter()
+            .filter(|r| r.contender == c)
+            .map(|r| &r.outcome)
+            .collect();
         if rs.is_empty() {
             continue;
         }
-        let ratio: Vec<f64> = rows.iter().filter(|r| r.contender == c).filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time)).collect();
+        let ratio: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.contender == c)
+            .filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time))
+            .collect();
         let done = rs.iter().filter(|o| o.completed).count();
         let fe: Vec<f64> = rs.iter().map(|o| 1e3 * o.final_error).collect();
-        let spread: Vec<f64> = rs.iter().filter_map(|o| o.arrival_spread.map(|x| 1e3 * x)).collect();
+        let spread: Vec<f64> = rs
+            .iter()
+            .filter_map(|o| o.arrival_spread.map(|x| 1e3 * x))
+            .collect();
         let _ = writeln!(
             s,
             "| {} | {}/{} ({:.0} %) | {:.3} / {:.3} | {:.2} | {:.2} | {:.2} | {:.3} / {:.3} | {:.1} / {:.1} | {} | {} | {:.2} / {:.2} |",
@@ -546,17 +697,31 @@ pub fn payload_table(rows: &[Row]) -> String {
         }
         let _ = write!(s, "| {} |", c.name());
         for &l in &lambdas {
-            let rs: Vec<&Row> = rows.iter().filter(|r| r.contender == c && r.point.lambda == l).collect();
+            let rs: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.contender == c && r.point.lambda == l)
+                .collect();
             let done = rs.iter().filter(|r| r.outcome.completed).count();
-            let ratio: Vec<f64> = rs.iter().filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time)).collect();
+            let ratio: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.outcome.completion_time.map(|t| t / r.oracle_time))
+                .collect();
             let _ = write!(
                 s,
                 " {done}/{}, {:.2} / {:.2}, {:.1} mrad, {:.0} ms |",
                 rs.len(),
                 median(ratio.clone()),
                 max(&ratio),
-                median(rs.iter().map(|r| 1e3 * r.outcome.worst_tracking_error).collect()),
-                median(rs.iter().filter_map(|r| r.outcome.arrival_spread.map(|x| 1e3 * x)).collect())
+                median(
+                    rs.iter()
+                        .map(|r| 1e3 * r.outcome.worst_tracking_error)
+                        .collect()
+                ),
+                median(
+                    rs.iter()
+                        .filter_map(|r| r.outcome.arrival_spread.map(|x| 1e3 * x))
+                        .collect()
+                )
             );
         }
         s.push('\n');

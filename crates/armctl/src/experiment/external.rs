@@ -4,7 +4,7 @@
 //! their times, the record, the events, when to stop), so that the [`Run`] it records is the
 //! one [`run`](super::run) would have recorded of the same plant.
 
-use super::{record, ExperimentError, Move, RunOptions, Run};
+use super::{record, ExperimentError, Move, Run, RunOptions};
 use crate::control::{ControlState, Controller};
 use crate::signals::{Measurement, SignalError, Torques};
 use crate::MAX_DOF;
@@ -34,11 +34,19 @@ impl TrueState {
     pub fn rigid(q: &[f64], qd: &[f64], drive_torque: &[f64]) -> Result<Self, SignalError> {
         let n = q.len();
         if n == 0 || n > MAX_DOF {
-            return Err(SignalError::JointCount { what: "true state", got: n, max: MAX_DOF });
+            return Err(SignalError::JointCount {
+                what: "true state",
+                got: n,
+                max: MAX_DOF,
+            });
         }
         for (what, v) in [("true velocities", qd), ("drive torques", drive_torque)] {
             if v.len() != n {
-                return Err(SignalError::Length { what, expected: n, got: v.len() });
+                return Err(SignalError::Length {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
             }
         }
         let mut s = TrueState {
@@ -114,10 +122,17 @@ impl ExternalRun {
     /// says. Refused as [`run_scheduled`](super::run_scheduled) refuses: a move's time not
     /// finite and non-negative ([`ExperimentError::Move`]). A `max_duration` below one period
     /// (or NaN) makes a run that is finished at once.
-    pub fn new(controller: &Controller, moves: &[Move], options: &RunOptions) -> Result<Self, ExperimentError> {
+    pub fn new(
+        controller: &Controller,
+        moves: &[Move],
+        options: &RunOptions,
+    ) -> Result<Self, ExperimentError> {
         for (index, m) in moves.iter().enumerate() {
             if !m.at.is_finite() || m.at < 0.0 {
-                return Err(ExperimentError::Move { index, reason: format!("time {} s is not finite and non-negative", m.at) });
+                return Err(ExperimentError::Move {
+                    index,
+                    reason: format!("time {} s is not finite and non-negative", m.at),
+                });
             }
         }
         let dt = controller.dt();
@@ -133,7 +148,11 @@ impl ExternalRun {
             settle: options.settle,
             settled_since: None,
             finished: steps == 0,
-            run: Run { dof: controller.dof(), ticks: Vec::with_capacity(steps.min(1_000_000) as usize), events: Vec::new() },
+            run: Run {
+                dof: controller.dof(),
+                ticks: Vec::with_capacity(steps.min(1_000_000) as usize),
+                events: Vec::new(),
+            },
         })
     }
 
@@ -145,9 +164,20 @@ impl ExternalRun {
     /// as it is; the ticks before it stay recorded. A controller of another joint count or
     /// period than the run's is [`ExperimentError::Mismatch`] (its "plant" the run's). Ticks after [`ExternalRun::finished`] are
     /// recorded too (the caller decides when to stop).
-    pub fn tick(&mut self, controller: &mut Controller, t: f64, reading: &Measurement, truth: &TrueState) -> Result<Torques, ExperimentError> {
+    pub fn tick(
+        &mut self,
+        controller: &mut Controller,
+        t: f64,
+        reading: &Measurement,
+        truth: &TrueState,
+    ) -> Result<Torques, ExperimentError> {
         if controller.dof() != self.run.dof || controller.dt() != self.dt {
-            return Err(ExperimentError::Mismatch { plant_dof: self.run.dof, plant_dt: self.dt, controller_dof: controller.dof(), controller_dt: controller.dt() });
+            return Err(ExperimentError::Mismatch {
+                plant_dof: self.run.dof,
+                plant_dt: self.dt,
+                controller_dof: controller.dof(),
+                controller_dt: controller.dt(),
+            });
         }
         let tau = controller.update(t, reading)?;
         while self.next < self.moves.len() && self.moves[self.next].at <= t + 0.5 * self.dt {
@@ -158,7 +188,9 @@ impl ExternalRun {
                 return Err(e.into());
             }
         }
-        self.run.ticks.push(record(truth, reading, controller, &tau, t));
+        self.run
+            .ticks
+            .push(record(truth, reading, controller, &tau, t));
         controller.take_events(&mut self.run.events);
         self.ticks += 1;
         if self.ticks >= self.steps {
@@ -167,7 +199,10 @@ impl ExternalRun {
         if let Some(settle) = self.settle {
             let idle = self.next == self.moves.len()
                 && controller.queued() == 0
-                && matches!(controller.state(), ControlState::Holding | ControlState::Fault | ControlState::Idle);
+                && matches!(
+                    controller.state(),
+                    ControlState::Holding | ControlState::Fault | ControlState::Idle
+                );
             if idle {
                 let since = *self.settled_since.get_or_insert(t);
                 if t - since >= settle {

@@ -24,7 +24,10 @@ impl Default for Tolerance {
     /// ([`ARRIVAL_POSITION`](crate::control::ARRIVAL_POSITION),
     /// [`ARRIVAL_VELOCITY`](crate::control::ARRIVAL_VELOCITY)).
     fn default() -> Self {
-        Self { position: crate::control::ARRIVAL_POSITION, velocity: crate::control::ARRIVAL_VELOCITY }
+        Self {
+            position: crate::control::ARRIVAL_POSITION,
+            velocity: crate::control::ARRIVAL_VELOCITY,
+        }
     }
 }
 
@@ -70,7 +73,13 @@ fn shaft(t: &Tick, side: SensorSide) -> (&[f64; MAX_DOF], &[f64; MAX_DOF]) {
 
 /// Judge `run` against `target` (rad), the final positions it should end at from `start`
 /// (rad), with the sensors on `side`.
-pub fn evaluate(run: &Run, start: &[f64], target: &[f64], side: SensorSide, tol: &Tolerance) -> Outcome {
+pub fn evaluate(
+    run: &Run,
+    start: &[f64],
+    target: &[f64],
+    side: SensorSide,
+    tol: &Tolerance,
+) -> Outcome {
     let n = run.dof;
     let t0 = run.ticks.first().map_or(0.0, |t| t.time);
     let mut settle = [None; MAX_DOF];
@@ -86,11 +95,20 @@ pub fn evaluate(run: &Run, start: &[f64], target: &[f64], side: SensorSide, tol:
         settle[j] = since;
     }
     let completed = (0..n).all(|j| settle[j].is_some());
-    let completion_time = if completed { (0..n).filter_map(|j| settle[j]).reduce(f64::max) } else { None };
-    let moving: Vec<usize> = (0..n).filter(|&j| (target[j] - start[j]).abs() > tol.position).collect();
+    let completion_time = if completed {
+        (0..n).filter_map(|j| settle[j]).reduce(f64::max)
+    } else {
+        None
+    };
+    let moving: Vec<usize> = (0..n)
+        .filter(|&j| (target[j] - start[j]).abs() > tol.position)
+        .collect();
     let arrival_spread = if completed && !moving.is_empty() {
         let ts: Vec<f64> = moving.iter().filter_map(|&j| settle[j]).collect();
-        Some(ts.iter().cloned().fold(f64::MIN, f64::max) - ts.iter().cloned().fold(f64::MAX, f64::min))
+        Some(
+            ts.iter().cloned().fold(f64::MIN, f64::max)
+                - ts.iter().cloned().fold(f64::MAX, f64::min),
+        )
     } else {
         None
     };
@@ -128,8 +146,16 @@ pub fn evaluate(run: &Run, start: &[f64], target: &[f64], side: SensorSide, tol:
             }
         }
     }
-    let alarms = run.events.iter().filter(|e| matches!(e.kind, EventKind::Alarm { .. })).count();
-    let replans = run.events.iter().filter(|e| matches!(e.kind, EventKind::Replan { .. })).count();
+    let alarms = run
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Alarm { .. }))
+        .count();
+    let replans = run
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Replan { .. }))
+        .count();
     Outcome {
         completed,
         settle_time: settle,

@@ -37,11 +37,19 @@ pub struct Move {
 impl Move {
     /// A move to `position` (rad) asked at time 0, arriving at rest.
     pub fn to(position: &[f64]) -> Self {
-        Self { at: 0.0, position: position.to_vec(), velocity: None }
+        Self {
+            at: 0.0,
+            position: position.to_vec(),
+            velocity: None,
+        }
     }
     /// A move to `position` (rad) asked at time 0, arriving with `velocity` (rad/s).
     pub fn through(position: &[f64], velocity: &[f64]) -> Self {
-        Self { at: 0.0, position: position.to_vec(), velocity: Some(velocity.to_vec()) }
+        Self {
+            at: 0.0,
+            position: position.to_vec(),
+            velocity: Some(velocity.to_vec()),
+        }
     }
 }
 
@@ -58,7 +66,10 @@ pub struct RunOptions {
 impl Default for RunOptions {
     /// At most 30 s; 0.3 s after the last move is held.
     fn default() -> Self {
-        Self { max_duration: 30.0, settle: Some(0.3) }
+        Self {
+            max_duration: 30.0,
+            settle: Some(0.3),
+        }
     }
 }
 
@@ -208,15 +219,33 @@ impl PlantChange {
     }
 }
 
-fn tick_record(plant: &Plant, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
+fn tick_record(
+    plant: &Plant,
+    m: &Measurement,
+    c: &dyn JointController,
+    command: &[f64],
+    time: f64,
+) -> Tick {
     let s = plant.state();
-    let truth = TrueState { link_position: s.q, link_velocity: s.qd, motor_position: s.motor_q, motor_velocity: s.motor_qd, drive_torque: s.drive_torque };
+    let truth = TrueState {
+        link_position: s.q,
+        link_velocity: s.qd,
+        motor_position: s.motor_q,
+        motor_velocity: s.motor_qd,
+        drive_torque: s.drive_torque,
+    };
     record(&truth, m, c, command, time)
 }
 
 /// The tick of a reading `m`, the controller's state after it and its `command`, at plant time
 /// `time` with the plant's true state `truth`: the one way every loop records a tick.
-fn record(truth: &TrueState, m: &Measurement, c: &dyn JointController, command: &[f64], time: f64) -> Tick {
+fn record(
+    truth: &TrueState,
+    m: &Measurement,
+    c: &dyn JointController,
+    command: &[f64],
+    time: f64,
+) -> Tick {
     let n = m.dof();
     let mut t = Tick {
         time,
@@ -270,16 +299,27 @@ pub fn run_scheduled(
     mut sink: impl FnMut(&Tick, &[Event]) -> Result<(), String>,
 ) -> Result<Vec<Event>, ExperimentError> {
     if plant.dof() != controller.dof() || plant.config().dt != controller.dt() {
-        return Err(ExperimentError::Mismatch { plant_dof: plant.dof(), plant_dt: plant.config().dt, controller_dof: controller.dof(), controller_dt: controller.dt() });
+        return Err(ExperimentError::Mismatch {
+            plant_dof: plant.dof(),
+            plant_dt: plant.config().dt,
+            controller_dof: controller.dof(),
+            controller_dt: controller.dt(),
+        });
     }
     for (index, m) in moves.iter().enumerate() {
         if !m.at.is_finite() || m.at < 0.0 {
-            return Err(ExperimentError::Move { index, reason: format!("time {} s is not finite and non-negative", m.at) });
+            return Err(ExperimentError::Move {
+                index,
+                reason: format!("time {} s is not finite and non-negative", m.at),
+            });
         }
     }
     for (index, c) in changes.iter().enumerate() {
         if !c.at.is_finite() || c.at < 0.0 {
-            return Err(ExperimentError::Change { index, reason: format!("time {} s is not finite and non-negative", c.at) });
+            return Err(ExperimentError::Change {
+                index,
+                reason: format!("time {} s is not finite and non-negative", c.at),
+            });
         }
     }
     let mut order: Vec<usize> = (0..moves.len()).collect();
@@ -294,7 +334,9 @@ pub fn run_scheduled(
     let mut settled_since: Option<f64> = None;
     for _ in 0..steps {
         let t = plant.state().time;
-        while next_change < change_order.len() && changes[change_order[next_change]].at <= t + 0.5 * dt {
+        while next_change < change_order.len()
+            && changes[change_order[next_change]].at <= t + 0.5 * dt
+        {
             changes[change_order[next_change]].apply(plant)?;
             next_change += 1;
         }
@@ -310,12 +352,16 @@ pub fn run_scheduled(
         plant.step(&tau)?;
         let before = events.len();
         controller.take_events(&mut events);
-        sink(&rec, &events[before..]).map_err(|reason| ExperimentError::Sink { time: t, reason })?;
+        sink(&rec, &events[before..])
+            .map_err(|reason| ExperimentError::Sink { time: t, reason })?;
         if let Some(settle) = options.settle {
             let idle = next == order.len()
                 && next_change == change_order.len()
                 && controller.queued() == 0
-                && matches!(controller.state(), ControlState::Holding | ControlState::Fault | ControlState::Idle);
+                && matches!(
+                    controller.state(),
+                    ControlState::Holding | ControlState::Fault | ControlState::Idle
+                );
             if idle {
                 let since = *settled_since.get_or_insert(t);
                 if t - since >= settle {
@@ -330,15 +376,29 @@ pub fn run_scheduled(
 }
 
 /// [`run_with`], keeping every tick.
-pub fn run(plant: &mut Plant, controller: &mut Controller, moves: &[Move], options: &RunOptions) -> Result<Run, ExperimentError> {
-    let mut ticks = Vec::with_capacity((options.max_duration / plant.config().dt).min(1e6) as usize);
+pub fn run(
+    plant: &mut Plant,
+    controller: &mut Controller,
+    moves: &[Move],
+    options: &RunOptions,
+) -> Result<Run, ExperimentError> {
+    let mut ticks =
+        Vec::with_capacity((options.max_duration / plant.config().dt).min(1e6) as usize);
     let events = run_with(plant, controller, moves, options, |t| ticks.push(*t))?;
-    Ok(Run { dof: plant.dof(), ticks, events })
+    Ok(Run {
+        dof: plant.dof(),
+        ticks,
+        events,
+    })
 }
 
 /// Run any [`JointController`] (no moves to give: it carries its own reference) against
 /// `plant` for `duration` s, keeping every tick.
-pub fn run_plain(plant: &mut Plant, controller: &mut dyn JointController, duration: f64) -> Result<Run, ExperimentError> {
+pub fn run_plain(
+    plant: &mut Plant,
+    controller: &mut dyn JointController,
+    duration: f64,
+) -> Result<Run, ExperimentError> {
     let dt = plant.config().dt;
     let steps = (duration / dt).ceil() as u64;
     let mut ticks = Vec::with_capacity(steps.min(1_000_000) as usize);
@@ -351,5 +411,9 @@ pub fn run_plain(plant: &mut Plant, controller: &mut dyn JointController, durati
         plant.step(&tau)?;
         controller.take_events(&mut events);
     }
-    Ok(Run { dof: plant.dof(), ticks, events })
+    Ok(Run {
+        dof: plant.dof(),
+        ticks,
+        events,
+    })
 }

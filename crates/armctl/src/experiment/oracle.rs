@@ -24,7 +24,14 @@ use crate::MAX_DOF;
 
 /// The torque (N·m) the drives of `model` (the true arm, payload included) must deliver for
 /// positions `q` (rad), velocities `qd` (rad/s) and accelerations `qdd` (rad/s²), into `out`.
-pub fn required_torque(model: &ArmModel, config: &PlantConfig, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) -> Result<(), crate::arm::dynamics::DynamicsError> {
+pub fn required_torque(
+    model: &ArmModel,
+    config: &PlantConfig,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    out: &mut [f64],
+) -> Result<(), crate::arm::dynamics::DynamicsError> {
     inverse_dynamics(model, q, qd, qdd, out)?;
     if let Some(tank) = &config.medium {
         let mut drag = [0.0; MAX_DOF];
@@ -50,9 +57,17 @@ pub fn required_torque(model: &ArmModel, config: &PlantConfig, q: &[f64], qd: &[
             } else if qd[i] < 0.0 {
                 -d.coulomb_link(false)
             } else if qdd[i] > 0.0 {
-                if config.stiction { d.stiction_link(true) } else { d.coulomb_link(true) }
+                if config.stiction {
+                    d.stiction_link(true)
+                } else {
+                    d.coulomb_link(true)
+                }
             } else if qdd[i] < 0.0 {
-                -(if config.stiction { d.stiction_link(false) } else { d.coulomb_link(false) })
+                -(if config.stiction {
+                    d.stiction_link(false)
+                } else {
+                    d.coulomb_link(false)
+                })
             } else {
                 0.0
             };
@@ -62,7 +77,13 @@ pub fn required_torque(model: &ArmModel, config: &PlantConfig, q: &[f64], qd: &[
 }
 
 /// Whether drive `joint` of `model` can deliver `tau` (N·m) while turning at `w` (rad/s).
-pub fn drive_can_deliver(model: &ArmModel, config: &PlantConfig, joint: usize, tau: f64, w: f64) -> bool {
+pub fn drive_can_deliver(
+    model: &ArmModel,
+    config: &PlantConfig,
+    joint: usize,
+    tau: f64,
+    w: f64,
+) -> bool {
     if !config.current_limit {
         return true;
     }
@@ -78,7 +99,13 @@ pub fn drive_can_deliver(model: &ArmModel, config: &PlantConfig, joint: usize, t
 /// Whether `plan`, slowed down uniformly by `k ≥ 1` (its state at time `t` is the plan's at
 /// `t/k`, velocities divided by `k`, accelerations by `k²`), asks no drive of the true arm
 /// `model` for more than it can give, checked every `dt` seconds and at the end.
-pub fn is_feasible(model: &ArmModel, config: &PlantConfig, plan: &DynTrajectory, k: f64, dt: f64) -> bool {
+pub fn is_feasible(
+    model: &ArmModel,
+    config: &PlantConfig,
+    plan: &DynTrajectory,
+    k: f64,
+    dt: f64,
+) -> bool {
     let n = plan.dof();
     let total = plan.duration() * k;
     let steps = (total / dt).ceil() as usize;
@@ -104,7 +131,12 @@ pub fn is_feasible(model: &ArmModel, config: &PlantConfig, plan: &DynTrajectory,
 
 /// The smallest uniform slow-down `k ≥ 1` (to a relative 1e-4) that makes `plan` feasible for
 /// the true arm; `None` if not even `k = 1000` does (the arm cannot hold the load).
-pub fn oracle_time_scale(model: &ArmModel, config: &PlantConfig, plan: &DynTrajectory, dt: f64) -> Option<f64> {
+pub fn oracle_time_scale(
+    model: &ArmModel,
+    config: &PlantConfig,
+    plan: &DynTrajectory,
+    dt: f64,
+) -> Option<f64> {
     if is_feasible(model, config, plan, 1.0, dt) {
         return Some(1.0);
     }
@@ -131,10 +163,21 @@ pub fn oracle_time_scale(model: &ArmModel, config: &PlantConfig, plan: &DynTraje
 /// centre of mass, m, and its inertia per kg of mass, kg·m²/kg, in the flange frame) that makes
 /// `plan` infeasible for `model` (the true arm without that payload). `None` when even
 /// `max_mass` kg leaves it feasible. `Some(0.0)` when the plan is infeasible already.
-pub fn critical_payload(model: &ArmModel, config: &PlantConfig, plan: &DynTrajectory, shape: &Payload, max_mass: f64, dt: f64) -> Option<f64> {
+pub fn critical_payload(
+    model: &ArmModel,
+    config: &PlantConfig,
+    plan: &DynTrajectory,
+    shape: &Payload,
+    max_mass: f64,
+    dt: f64,
+) -> Option<f64> {
     let mut m = model.clone();
     let mut feasible_with = |mass: f64| {
-        let p = Payload { mass, com: shape.com, inertia: shape.inertia * mass };
+        let p = Payload {
+            mass,
+            com: shape.com,
+            inertia: shape.inertia * mass,
+        };
         m.set_payload(p).is_ok() && is_feasible(&m, config, plan, 1.0, dt)
     };
     if !feasible_with(0.0) {
@@ -175,7 +218,12 @@ mod tests {
         let mut back = [0.0; 6];
         forward_dynamics(&model, &q, &qd, &tau, &mut back).unwrap();
         for i in 0..6 {
-            assert!((back[i] - qdd[i]).abs() < 1e-9, "{i}: {} vs {}", back[i], qdd[i]);
+            assert!(
+                (back[i] - qdd[i]).abs() < 1e-9,
+                "{i}: {} vs {}",
+                back[i],
+                qdd[i]
+            );
         }
     }
 
@@ -194,13 +242,30 @@ mod tests {
         pr.max_velocity[..6].copy_from_slice(&[0.75; 6]);
         pr.max_acceleration[..6].copy_from_slice(&[6.0, 2.4, 8.0, 40.0, 40.0, 20.0]);
         let plan = plan_dyn(&pr, &PlanOptions::default()).unwrap();
-        let shape = Payload { mass: 1.0, com: nalgebra::Vector3::zeros(), inertia: nalgebra::Matrix3::identity() * 1e-4 };
-        let m = critical_payload(&model, &cfg, &plan, &shape, 50.0, 1e-3).expect("some payload is too heavy");
+        let shape = Payload {
+            mass: 1.0,
+            com: nalgebra::Vector3::zeros(),
+            inertia: nalgebra::Matrix3::identity() * 1e-4,
+        };
+        let m = critical_payload(&model, &cfg, &plan, &shape, 50.0, 1e-3)
+            .expect("some payload is too heavy");
         assert!(m > 0.0);
         let mut heavy = model.clone();
-        heavy.set_payload(Payload { mass: 1.05 * m, com: shape.com, inertia: shape.inertia * 1.05 * m }).unwrap();
+        heavy
+            .set_payload(Payload {
+                mass: 1.05 * m,
+                com: shape.com,
+                inertia: shape.inertia * 1.05 * m,
+            })
+            .unwrap();
         let mut light = model.clone();
-        light.set_payload(Payload { mass: 0.95 * m, com: shape.com, inertia: shape.inertia * 0.95 * m }).unwrap();
+        light
+            .set_payload(Payload {
+                mass: 0.95 * m,
+                com: shape.com,
+                inertia: shape.inertia * 0.95 * m,
+            })
+            .unwrap();
         assert!(is_feasible(&light, &cfg, &plan, 1.0, 1e-3));
         assert!(!is_feasible(&heavy, &cfg, &plan, 1.0, 1e-3));
         let k = oracle_time_scale(&heavy, &cfg, &plan, 1e-3).unwrap();

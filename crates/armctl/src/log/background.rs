@@ -51,7 +51,11 @@ pub struct BackgroundRecorder<S: RunSink + Send + 'static> {
 
 impl<S: RunSink + Send + 'static> std::fmt::Debug for BackgroundRecorder<S> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("BackgroundRecorder").field("ticks", &self.ticks).field("flushed_ticks", &self.flushed_ticks()).field("waits", &self.waits).finish_non_exhaustive()
+        f.debug_struct("BackgroundRecorder")
+            .field("ticks", &self.ticks)
+            .field("flushed_ticks", &self.flushed_ticks())
+            .field("waits", &self.waits)
+            .finish_non_exhaustive()
     }
 }
 
@@ -70,8 +74,16 @@ impl<S: RunSink + Send + 'static> BackgroundRecorder<S> {
         let writer = std::thread::Builder::new()
             .name("armctl-log".into())
             .spawn(move || write_loop(Recorder::new(sink, policy), rx, &shared))
-            .map_err(|e| LogError::Writer { reason: format!("could not start the writer thread: {e}") })?;
-        Ok(Self { queue: Some(tx), writer: Some(writer), flushed, ticks: 0, waits: 0 })
+            .map_err(|e| LogError::Writer {
+                reason: format!("could not start the writer thread: {e}"),
+            })?;
+        Ok(Self {
+            queue: Some(tx),
+            writer: Some(writer),
+            flushed,
+            ticks: 0,
+            waits: 0,
+        })
     }
 
     /// Queue one tick and the events raised during it.
@@ -85,7 +97,9 @@ impl<S: RunSink + Send + 'static> BackgroundRecorder<S> {
     }
 
     fn push(&mut self, msg: Msg) -> Result<(), LogError> {
-        let Some(queue) = self.queue.as_mut() else { return Err(LogError::Finished) };
+        let Some(queue) = self.queue.as_mut() else {
+            return Err(LogError::Finished);
+        };
         if queue.is_abandoned() {
             return Err(self.writer_error());
         }
@@ -114,8 +128,12 @@ impl<S: RunSink + Send + 'static> BackgroundRecorder<S> {
         self.queue = None;
         match self.writer.take().map(JoinHandle::join) {
             Some(Ok(Err(e))) => e,
-            Some(Ok(Ok(_))) => LogError::Writer { reason: "the writer stopped early".into() },
-            Some(Err(_)) => LogError::Writer { reason: "the writer thread panicked".into() },
+            Some(Ok(Ok(_))) => LogError::Writer {
+                reason: "the writer stopped early".into(),
+            },
+            Some(Err(_)) => LogError::Writer {
+                reason: "the writer thread panicked".into(),
+            },
             None => LogError::Finished,
         }
     }
@@ -142,7 +160,9 @@ impl<S: RunSink + Send + 'static> BackgroundRecorder<S> {
         self.queue = None;
         match self.writer.take().map(JoinHandle::join) {
             Some(Ok(r)) => r,
-            Some(Err(_)) => Err(LogError::Writer { reason: "the writer thread panicked".into() }),
+            Some(Err(_)) => Err(LogError::Writer {
+                reason: "the writer thread panicked".into(),
+            }),
             None => Err(LogError::Finished),
         }
     }
@@ -157,7 +177,11 @@ impl<S: RunSink + Send + 'static> Drop for BackgroundRecorder<S> {
     }
 }
 
-fn write_loop<S: RunSink>(mut rec: Recorder<S>, mut rx: Consumer<Msg>, flushed: &AtomicU64) -> Result<S, LogError> {
+fn write_loop<S: RunSink>(
+    mut rec: Recorder<S>,
+    mut rx: Consumer<Msg>,
+    flushed: &AtomicU64,
+) -> Result<S, LogError> {
     let mut events: Vec<Event> = Vec::with_capacity(16);
     loop {
         match rx.pop() {

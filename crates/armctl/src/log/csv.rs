@@ -10,7 +10,8 @@ use crate::MAX_DOF;
 use std::path::Path;
 
 /// The header of `ticks.csv` before the per-joint columns.
-const TICK_COLUMNS: &str = "tick,t [s],t_meas [s],state [0=idle 1=moving 2=hovering 3=holding 4=fault],switched [0/1]";
+const TICK_COLUMNS: &str =
+    "tick,t [s],t_meas [s],state [0=idle 1=moving 2=hovering 3=holding 4=fault],switched [0/1]";
 /// The header of `events.csv`.
 const EVENT_COLUMNS: &str = "t [s],tick,kind,move_id,joint,fields [JSON; SI units]";
 
@@ -43,18 +44,32 @@ pub(crate) fn tick_header(kinds: &[JointKind]) -> String {
 
 impl CsvSink {
     /// Create (truncate) `ticks` and `events` (their folders too) and write their headers.
-    pub fn create(ticks: impl AsRef<Path>, events: impl AsRef<Path>, header: &LogHeader) -> Result<Self, LogError> {
+    pub fn create(
+        ticks: impl AsRef<Path>,
+        events: impl AsRef<Path>,
+        header: &LogHeader,
+    ) -> Result<Self, LogError> {
         let dof = header.dof();
         if dof == 0 || dof > MAX_DOF {
-            return Err(LogError::JointCount { got: dof, max: MAX_DOF });
+            return Err(LogError::JointCount {
+                got: dof,
+                max: MAX_DOF,
+            });
         }
         let mut t = PendingFile::create(ticks.as_ref(), 1 << 16)?;
         let mut e = PendingFile::create(events.as_ref(), 1 << 12)?;
-        t.buffer().extend_from_slice(tick_header(&header.joint_kinds).as_bytes());
+        t.buffer()
+            .extend_from_slice(tick_header(&header.joint_kinds).as_bytes());
         t.buffer().push(b'\n');
         e.buffer().extend_from_slice(EVENT_COLUMNS.as_bytes());
         e.buffer().push(b'\n');
-        let mut sink = Self { ticks: Some(t), events: Some(e), dof, json: Vec::with_capacity(1024), text: Box::default() };
+        let mut sink = Self {
+            ticks: Some(t),
+            events: Some(e),
+            dof,
+            json: Vec::with_capacity(1024),
+            text: Box::default(),
+        };
         sink.flush()?;
         Ok(sink)
     }

@@ -20,10 +20,21 @@ impl PendingFile {
     /// Create (truncate) the file at `path`, with room for `capacity` bytes between flushes.
     pub fn create(path: &Path, capacity: usize) -> Result<Self, LogError> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|source| LogError::Io { path: dir.to_path_buf(), source })?;
+            std::fs::create_dir_all(dir).map_err(|source| LogError::Io {
+                path: dir.to_path_buf(),
+                source,
+            })?;
         }
-        let file = File::create(path).map_err(|source| LogError::Io { path: path.to_path_buf(), source })?;
-        Ok(Self { file: Some(file), path: path.to_path_buf(), pending: Vec::with_capacity(capacity), written: 0 })
+        let file = File::create(path).map_err(|source| LogError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(Self {
+            file: Some(file),
+            path: path.to_path_buf(),
+            pending: Vec::with_capacity(capacity),
+            written: 0,
+        })
     }
 
     pub fn path(&self) -> &Path {
@@ -37,7 +48,10 @@ impl PendingFile {
     }
 
     pub fn io_error(&self, source: io::Error) -> LogError {
-        LogError::Io { path: self.path.clone(), source }
+        LogError::Io {
+            path: self.path.clone(),
+            source,
+        }
     }
 
     /// Hand the waiting bytes to the file.
@@ -45,7 +59,10 @@ impl PendingFile {
         if self.pending.is_empty() {
             return Ok(());
         }
-        let file = self.file.as_mut().ok_or_else(|| io::Error::other("the log file is closed"))?;
+        let file = self
+            .file
+            .as_mut()
+            .ok_or_else(|| io::Error::other("the log file is closed"))?;
         file.write_all(&self.pending)?;
         self.written += self.pending.len() as u64;
         self.pending.clear();
@@ -64,7 +81,9 @@ impl PendingFile {
 
 impl std::fmt::Debug for PendingFile {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PendingFile").field("path", &self.path()).finish_non_exhaustive()
+        f.debug_struct("PendingFile")
+            .field("path", &self.path())
+            .finish_non_exhaustive()
     }
 }
 
@@ -83,7 +102,10 @@ impl Write for PendingFile {
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
         if buf.len() >= WRITE_THROUGH {
             self.write_out()?;
-            let file = self.file.as_mut().ok_or_else(|| io::Error::other("the log file is closed"))?;
+            let file = self
+                .file
+                .as_mut()
+                .ok_or_else(|| io::Error::other("the log file is closed"))?;
             file.write_all(buf)?;
             self.written += buf.len() as u64;
         } else {
@@ -101,7 +123,10 @@ impl Seek for PendingFile {
     fn seek(&mut self, pos: SeekFrom) -> io::Result<u64> {
         match pos {
             SeekFrom::Current(0) => Ok(self.written + self.pending.len() as u64),
-            _ => Err(io::Error::new(io::ErrorKind::Unsupported, "a run log is written front to back")),
+            _ => Err(io::Error::new(
+                io::ErrorKind::Unsupported,
+                "a run log is written front to back",
+            )),
         }
     }
 }

@@ -13,7 +13,11 @@ fn finite(out: &mut Vec<u8>, v: f64) {
     // the commonest numbers of a log (a joint at rest, a command inside its limits) without
     // the general algorithm; the same text it gives
     if v == 0.0 {
-        out.extend_from_slice(if v.is_sign_negative() { b"-0.0" } else { b"0.0" });
+        out.extend_from_slice(if v.is_sign_negative() {
+            b"-0.0"
+        } else {
+            b"0.0"
+        });
         return;
     }
     let mut b = zmij::Buffer::new();
@@ -29,7 +33,11 @@ fn finite(out: &mut Vec<u8>, v: f64) {
         // from `b`'s start lie inside `b` and are copied as `MaybeUninit` into the spare
         // capacity reserved for them, of which only the `n` initialised ones are then counted.
         unsafe {
-            core::ptr::copy_nonoverlapping((&raw const b).cast::<MaybeUninit<u8>>(), out.spare_capacity_mut().as_mut_ptr(), FLOAT_TEXT);
+            core::ptr::copy_nonoverlapping(
+                (&raw const b).cast::<MaybeUninit<u8>>(),
+                out.spare_capacity_mut().as_mut_ptr(),
+                FLOAT_TEXT,
+            );
             out.set_len(len + n);
         }
     } else {
@@ -47,12 +55,20 @@ pub(crate) struct Slot {
 }
 
 impl Slot {
-    pub const EMPTY: Slot = Slot { bytes: [MaybeUninit::new(b'0'); FLOAT_TEXT], len: 1, finite: true };
+    pub const EMPTY: Slot = Slot {
+        bytes: [MaybeUninit::new(b'0'); FLOAT_TEXT],
+        len: 1,
+        finite: true,
+    };
 
     #[inline]
     pub fn set(&mut self, v: f64) {
         if v == 0.0 {
-            let t: &[u8] = if v.is_sign_negative() { b"-0.0" } else { b"0.0" };
+            let t: &[u8] = if v.is_sign_negative() {
+                b"-0.0"
+            } else {
+                b"0.0"
+            };
             for (d, s) in self.bytes.iter_mut().zip(t) {
                 *d = MaybeUninit::new(*s);
             }
@@ -61,7 +77,13 @@ impl Slot {
             return;
         }
         if !v.is_finite() {
-            let t: &[u8] = if v.is_nan() { b"nan" } else if v > 0.0 { b"inf" } else { b"-inf" };
+            let t: &[u8] = if v.is_nan() {
+                b"nan"
+            } else if v > 0.0 {
+                b"inf"
+            } else {
+                b"-inf"
+            };
             for (d, s) in self.bytes.iter_mut().zip(t) {
                 *d = MaybeUninit::new(*s);
             }
@@ -78,7 +100,13 @@ impl Slot {
         if at_start && n <= FLOAT_TEXT {
             // SAFETY: `b` is FLOAT_TEXT bytes long and its first `n` hold the text (checked
             // above); they are copied as `MaybeUninit`, of which only those `n` are ever read.
-            unsafe { core::ptr::copy_nonoverlapping((&raw const b).cast::<MaybeUninit<u8>>(), self.bytes.as_mut_ptr(), FLOAT_TEXT) };
+            unsafe {
+                core::ptr::copy_nonoverlapping(
+                    (&raw const b).cast::<MaybeUninit<u8>>(),
+                    self.bytes.as_mut_ptr(),
+                    FLOAT_TEXT,
+                )
+            };
             self.len = n as u8;
         } else {
             let s = b.format_finite(v).as_bytes();
@@ -236,7 +264,10 @@ pub(crate) fn event_move_id(kind: &EventKind) -> Option<u32> {
         | EventKind::Stopping { move_id }
         | EventKind::PayloadEstimate { move_id, .. }
         | EventKind::Aborted { move_id, .. } => Some(move_id),
-        EventKind::Fault { reason: FaultReason::MovePlanFailed { move_id, .. } | FaultReason::ReplanFailed { move_id, .. } } => Some(move_id),
+        EventKind::Fault {
+            reason:
+                FaultReason::MovePlanFailed { move_id, .. } | FaultReason::ReplanFailed { move_id, .. },
+        } => Some(move_id),
         EventKind::Hover { .. } | EventKind::Fault { .. } | EventKind::Cleared => None,
     }
 }
@@ -244,7 +275,9 @@ pub(crate) fn event_move_id(kind: &EventKind) -> Option<u32> {
 /// The joint an event names, if any.
 pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
     match *kind {
-        EventKind::Alarm { joint, .. } | EventKind::Arrival { joint, .. } | EventKind::Aborted { joint, .. } => Some(joint),
+        EventKind::Alarm { joint, .. }
+        | EventKind::Arrival { joint, .. }
+        | EventKind::Aborted { joint, .. } => Some(joint),
         EventKind::Fault { reason } => reason.joint(),
         _ => None,
     }
@@ -261,22 +294,48 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
         EventKind::Accepted { time_to_go, .. } => {
             o.num("time_to_go", *time_to_go);
         }
-        EventKind::Started { time_to_go, min_durations, .. } => {
-            o.num("time_to_go", *time_to_go).nums("min_durations", &min_durations[..n]);
+        EventKind::Started {
+            time_to_go,
+            min_durations,
+            ..
+        } => {
+            o.num("time_to_go", *time_to_go)
+                .nums("min_durations", &min_durations[..n]);
         }
-        EventKind::Alarm { integrated_error, limit, early, drive_saturated, estimate, estimate_used, eased, .. } => {
-            o.num("integrated_error", *integrated_error).num("limit", *limit).boolean("early", *early).boolean("drive_saturated", *drive_saturated);
+        EventKind::Alarm {
+            integrated_error,
+            limit,
+            early,
+            drive_saturated,
+            estimate,
+            estimate_used,
+            eased,
+            ..
+        } => {
+            o.num("integrated_error", *integrated_error)
+                .num("limit", *limit)
+                .boolean("early", *early)
+                .boolean("drive_saturated", *drive_saturated);
             match estimate {
                 Estimate::Slope(s) => o.num("slope", *s),
                 Estimate::Speed(s) => o.num("speed", *s),
                 Estimate::TimeScale(s) => o.num("time_scale", *s),
             };
-            o.boolean("estimate_used", *estimate_used).num("eased", *eased);
+            o.boolean("estimate_used", *estimate_used)
+                .num("eased", *eased);
         }
         EventKind::Hover { duration } => {
             o.num("duration", *duration);
         }
-        EventKind::Replan { old_time_to_go, new_time_to_go, max_velocity, max_acceleration, relaxed, final_velocity, .. } => {
+        EventKind::Replan {
+            old_time_to_go,
+            new_time_to_go,
+            max_velocity,
+            max_acceleration,
+            relaxed,
+            final_velocity,
+            ..
+        } => {
             o.num("old_time_to_go", *old_time_to_go)
                 .num("new_time_to_go", *new_time_to_go)
                 .nums("max_velocity", &max_velocity[..n])
@@ -284,14 +343,20 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 .bools("relaxed", &relaxed[..n])
                 .nums("final_velocity", &final_velocity[..n]);
         }
-        EventKind::Arrival { position_error, velocity, .. } => {
-            o.num("position_error", *position_error).num("velocity", *velocity);
+        EventKind::Arrival {
+            position_error,
+            velocity,
+            ..
+        } => {
+            o.num("position_error", *position_error)
+                .num("velocity", *velocity);
         }
         EventKind::Aborted { path_error, .. } => {
             o.num("path_error", *path_error);
         }
         EventKind::Fault { reason } => {
-            o.text("reason", reason.name()).text("message", &reason.to_string());
+            o.text("reason", reason.name())
+                .text("message", &reason.to_string());
             match *reason {
                 FaultReason::TooManyReplans { alarms, max, .. } => {
                     o.int("alarms", alarms as u64).int("max", max as u64);
@@ -311,20 +376,43 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
                 FaultReason::PositionJump { jump, expected, .. } => {
                     o.num("jump", jump).num("expected", expected);
                 }
-                FaultReason::TachometerDisagrees { window, tachometer, encoder, .. } => {
-                    o.num("window", window).num("tachometer", tachometer).num("encoder", encoder);
+                FaultReason::TachometerDisagrees {
+                    window,
+                    tachometer,
+                    encoder,
+                    ..
+                } => {
+                    o.num("window", window)
+                        .num("tachometer", tachometer)
+                        .num("encoder", encoder);
                 }
                 FaultReason::MissedTicks { gap, bound } => {
                     o.num("gap", gap).num("bound", bound);
                 }
-                FaultReason::Stalled { ticks, pushed, moved, command, .. } => {
-                    o.int("ticks", ticks as u64).int("pushed", pushed as u64).num("moved", moved).num("command", command);
+                FaultReason::Stalled {
+                    ticks,
+                    pushed,
+                    moved,
+                    command,
+                    ..
+                } => {
+                    o.int("ticks", ticks as u64)
+                        .int("pushed", pushed as u64)
+                        .num("moved", moved)
+                        .num("command", command);
                 }
                 _ => {}
             }
         }
-        EventKind::PayloadEstimate { mass, com, mass_std, .. } => {
-            o.num("mass", *mass).nums("com", com).num("mass_std", *mass_std);
+        EventKind::PayloadEstimate {
+            mass,
+            com,
+            mass_std,
+            ..
+        } => {
+            o.num("mass", *mass)
+                .nums("com", com)
+                .num("mass_std", *mass_std);
         }
         EventKind::Stopping { .. } | EventKind::Cleared => {}
     }
@@ -341,7 +429,21 @@ mod tests {
     #[test]
     fn numbers_read_back_to_their_bits() {
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut values = vec![0.0, -0.0, 1.0, -1.0, 0.1, 1e-7, 1e21, 1e300, -1.2345678901234567e-300, f64::MIN_POSITIVE, f64::MAX, 5e-324, 123456789.125];
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            1e-7,
+            1e21,
+            1e300,
+            -1.2345678901234567e-300,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            5e-324,
+            123456789.125,
+        ];
         for _ in 0..20_000 {
             state ^= state << 13;
             state ^= state >> 7;
@@ -359,8 +461,16 @@ mod tests {
             out.push(b',');
             let text = std::str::from_utf8(&out[2..out.len() - 1]).unwrap();
             assert_eq!(text, zmij::Buffer::new().format_finite(v));
-            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
-            assert!(text.bytes().all(|c| c.is_ascii_digit() || b"-+.e".contains(&c)), "{text}");
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{text}"
+            );
+            assert!(
+                text.bytes()
+                    .all(|c| c.is_ascii_digit() || b"-+.e".contains(&c)),
+                "{text}"
+            );
         }
         for &v in values.iter().chain(&[f64::NAN, f64::INFINITY, -0.0]) {
             let mut slot = Slot::EMPTY;
@@ -376,8 +486,23 @@ mod tests {
                 assert_eq!(b, b"null");
             }
         }
-        assert_eq!(FaultReason::TooManyReplans { joint: 1, alarms: 9, max: 8 }.name(), "too_many_replans");
-        assert_eq!(FaultReason::StaleMeasurement { age: 0.1, limit: 0.005 }.name(), "stale_measurement");
+        assert_eq!(
+            FaultReason::TooManyReplans {
+                joint: 1,
+                alarms: 9,
+                max: 8
+            }
+            .name(),
+            "too_many_replans"
+        );
+        assert_eq!(
+            FaultReason::StaleMeasurement {
+                age: 0.1,
+                limit: 0.005
+            }
+            .name(),
+            "stale_measurement"
+        );
         out.clear();
         f64_json(&mut out, f64::NAN);
         f64_csv(&mut out, f64::NAN);

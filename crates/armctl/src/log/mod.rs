@@ -30,9 +30,9 @@
 //!   `/tracking_error`, `/command` (one message per tick on each, log time = `t` in ns) and
 //!   `/events`: it opens in Foxglove and PlotJuggler, and in the `mcap` Python and Rust readers.
 //!   With the header's [`LogHeader::model`] (what [`LogHeader::new`] sets) it also holds the arm
-//!   for Foxglove's 3-D panel: its URDF ([`to_urdf`](crate::arm::urdf_writer::to_urdf)), as
-//!   the attachment `robot_description.urdf` and one message on `/robot_description`, and its
-//!   link poses as `foxglove.FrameTransforms` on `/tf`, every [`LogHeader::transforms_every`]
+//!   for Foxglove's 3-D panel: its URDF (the one it was read from, or else one written by
+//!   [`to_urdf`](crate::arm::urdf_writer::to_urdf)), as the attachment
+//!   `robot_description.urdf` and one message on `/robot_description`, and its link poses as `foxglove.FrameTransforms` on `/tf`, every [`LogHeader::transforms_every`]
 //!   ticks (10 by default).
 //!
 //! Both implement [`RunSink`]; a pair of sinks is one sink; a [`Recorder`] drives one from the
@@ -104,7 +104,10 @@ mod mcap;
 pub use self::background::{BackgroundRecorder, DEFAULT_QUEUE};
 pub use self::csv::CsvSink;
 pub use self::json::event_fields_json;
-pub use self::mcap::{McapSink, DESCRIPTION_ATTACHMENT, DESCRIPTION_SCHEMA, DESCRIPTION_TOPIC, TRANSFORMS_SCHEMA, TRANSFORMS_TOPIC, WORLD_FRAME};
+pub use self::mcap::{
+    McapSink, DESCRIPTION_ATTACHMENT, DESCRIPTION_SCHEMA, DESCRIPTION_TOPIC, TRANSFORMS_SCHEMA,
+    TRANSFORMS_TOPIC, WORLD_FRAME,
+};
 
 use crate::arm::{ArmModel, JointKind};
 use crate::control::{ControlState, Event};
@@ -133,10 +136,34 @@ impl Unit {
     pub fn symbol(self, kind: JointKind) -> &'static str {
         let revolute = kind == JointKind::Revolute;
         match self {
-            Unit::Position => if revolute { "rad" } else { "m" },
-            Unit::Velocity => if revolute { "rad/s" } else { "m/s" },
-            Unit::Acceleration => if revolute { "rad/s^2" } else { "m/s^2" },
-            Unit::Effort => if revolute { "N*m" } else { "N" },
+            Unit::Position => {
+                if revolute {
+                    "rad"
+                } else {
+                    "m"
+                }
+            }
+            Unit::Velocity => {
+                if revolute {
+                    "rad/s"
+                } else {
+                    "m/s"
+                }
+            }
+            Unit::Acceleration => {
+                if revolute {
+                    "rad/s^2"
+                } else {
+                    "m/s^2"
+                }
+            }
+            Unit::Effort => {
+                if revolute {
+                    "N*m"
+                } else {
+                    "N"
+                }
+            }
             Unit::Ratio => "1",
         }
     }
@@ -157,7 +184,12 @@ pub enum Channel {
 
 impl Channel {
     /// Every tick channel, in the order messages are written.
-    pub const ALL: [Channel; 4] = [Channel::JointState, Channel::Setpoint, Channel::TrackingError, Channel::Command];
+    pub const ALL: [Channel; 4] = [
+        Channel::JointState,
+        Channel::Setpoint,
+        Channel::TrackingError,
+        Channel::Command,
+    ];
 
     /// The MCAP topic.
     pub fn topic(self) -> &'static str {
@@ -218,15 +250,78 @@ impl Quantity {
 /// Every per-joint quantity of the log, in the order of the CSV columns and of the fields of
 /// each MCAP message.
 pub const QUANTITIES: [Quantity; 9] = [
-    Quantity { column: "q_meas", channel: Channel::JointState, field: "position", unit: Unit::Position, description: "measured position", value: |t, j| t.measured_position[j] },
-    Quantity { column: "qd_meas", channel: Channel::JointState, field: "velocity", unit: Unit::Velocity, description: "measured velocity", value: |t, j| t.measured_velocity[j] },
-    Quantity { column: "q_plan", channel: Channel::Setpoint, field: "position", unit: Unit::Position, description: "planned position", value: |t, j| t.reference[j].position },
-    Quantity { column: "qd_plan", channel: Channel::Setpoint, field: "velocity", unit: Unit::Velocity, description: "planned velocity", value: |t, j| t.reference[j].velocity },
-    Quantity { column: "qdd_plan", channel: Channel::Setpoint, field: "acceleration", unit: Unit::Acceleration, description: "planned acceleration", value: |t, j| t.reference[j].acceleration },
-    Quantity { column: "e_pos", channel: Channel::TrackingError, field: "position", unit: Unit::Position, description: "planned minus measured position", value: |t, j| t.reference[j].position - t.measured_position[j] },
-    Quantity { column: "e_int", channel: Channel::TrackingError, field: "integrated", unit: Unit::Position, description: "integrated velocity error (the supervisor's E1)", value: |t, j| t.integrated_error[j] },
-    Quantity { column: "tau_cmd", channel: Channel::Command, field: "effort", unit: Unit::Effort, description: "torque (force) command", value: |t, j| t.command[j] },
-    Quantity { column: "sat", channel: Channel::Command, field: "saturation", unit: Unit::Ratio, description: "+1 clamped at the drive's upper limit, -1 at the lower, 0 inside", value: |t, j| t.saturation[j] },
+    Quantity {
+        column: "q_meas",
+        channel: Channel::JointState,
+        field: "position",
+        unit: Unit::Position,
+        description: "measured position",
+        value: |t, j| t.measured_position[j],
+    },
+    Quantity {
+        column: "qd_meas",
+        channel: Channel::JointState,
+        field: "velocity",
+        unit: Unit::Velocity,
+        description: "measured velocity",
+        value: |t, j| t.measured_velocity[j],
+    },
+    Quantity {
+        column: "q_plan",
+        channel: Channel::Setpoint,
+        field: "position",
+        unit: Unit::Position,
+        description: "planned position",
+        value: |t, j| t.reference[j].position,
+    },
+    Quantity {
+        column: "qd_plan",
+        channel: Channel::Setpoint,
+        field: "velocity",
+        unit: Unit::Velocity,
+        description: "planned velocity",
+        value: |t, j| t.reference[j].velocity,
+    },
+    Quantity {
+        column: "qdd_plan",
+        channel: Channel::Setpoint,
+        field: "acceleration",
+        unit: Unit::Acceleration,
+        description: "planned acceleration",
+        value: |t, j| t.reference[j].acceleration,
+    },
+    Quantity {
+        column: "e_pos",
+        channel: Channel::TrackingError,
+        field: "position",
+        unit: Unit::Position,
+        description: "planned minus measured position",
+        value: |t, j| t.reference[j].position - t.measured_position[j],
+    },
+    Quantity {
+        column: "e_int",
+        channel: Channel::TrackingError,
+        field: "integrated",
+        unit: Unit::Position,
+        description: "integrated velocity error (the supervisor's E1)",
+        value: |t, j| t.integrated_error[j],
+    },
+    Quantity {
+        column: "tau_cmd",
+        channel: Channel::Command,
+        field: "effort",
+        unit: Unit::Effort,
+        description: "torque (force) command",
+        value: |t, j| t.command[j],
+    },
+    Quantity {
+        column: "sat",
+        channel: Channel::Command,
+        field: "saturation",
+        unit: Unit::Ratio,
+        description: "+1 clamped at the drive's upper limit, -1 at the lower, 0 inside",
+        value: |t, j| t.saturation[j],
+    },
 ];
 
 /// The controller's state as a number, for the CSV: 0 idle, 1 moving, 2 hovering, 3 holding,
@@ -354,13 +449,20 @@ pub struct TickText {
 
 impl std::fmt::Debug for TickText {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("TickText").field("joints", &self.joints).finish_non_exhaustive()
+        f.debug_struct("TickText")
+            .field("joints", &self.joints)
+            .finish_non_exhaustive()
     }
 }
 
 impl Default for TickText {
     fn default() -> Self {
-        Self { joints: 0, time: json::Slot::EMPTY, measurement_time: json::Slot::EMPTY, cells: [[json::Slot::EMPTY; crate::MAX_DOF]; QUANTITIES.len()] }
+        Self {
+            joints: 0,
+            time: json::Slot::EMPTY,
+            measurement_time: json::Slot::EMPTY,
+            cells: [[json::Slot::EMPTY; crate::MAX_DOF]; QUANTITIES.len()],
+        }
     }
 }
 
@@ -433,7 +535,10 @@ impl<A: RunSink, B: RunSink> RunSink for (A, B) {
     }
     fn tick_text(&mut self, index: u64, tick: &Tick, text: &TickText) -> Result<(), LogError> {
         let wants = [self.0.text_joints(), self.1.text_joints()];
-        for (sink, wants) in [(&mut self.0 as &mut dyn RunSink, wants[0]), (&mut self.1 as &mut dyn RunSink, wants[1])] {
+        for (sink, wants) in [
+            (&mut self.0 as &mut dyn RunSink, wants[0]),
+            (&mut self.1 as &mut dyn RunSink, wants[1]),
+        ] {
             if wants > 0 {
                 sink.tick_text(index, tick, text)?;
             } else {
@@ -492,7 +597,10 @@ impl Default for FlushPolicy {
     /// Every 100 ticks (0.1 s of simulated time at 1 kHz), never by wall time: the same run
     /// writes the same bytes on any machine, loaded or not.
     fn default() -> Self {
-        Self { ticks: 100, wall: Duration::MAX }
+        Self {
+            ticks: 100,
+            wall: Duration::MAX,
+        }
     }
 }
 
@@ -511,7 +619,17 @@ pub struct Recorder<S: RunSink> {
 impl<S: RunSink> Recorder<S> {
     /// A recorder writing into `sink`.
     pub fn new(sink: S, policy: FlushPolicy) -> Self {
-        Self { sink, text: Box::default(), policy: FlushPolicy { ticks: policy.ticks.max(1), ..policy }, ticks: 0, flushed_ticks: 0, last_flush: Instant::now() }
+        Self {
+            sink,
+            text: Box::default(),
+            policy: FlushPolicy {
+                ticks: policy.ticks.max(1),
+                ..policy
+            },
+            ticks: 0,
+            flushed_ticks: 0,
+            last_flush: Instant::now(),
+        }
     }
 
     /// Take one tick and the events raised during it; `Ok(true)` when this call flushed.

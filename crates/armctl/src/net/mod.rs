@@ -43,7 +43,9 @@ pub enum NetError {
     },
     /// No valid state packet for `missing` reads in a row (each waiting up to the read
     /// timeout): the robot is gone.
-    #[error("link lost: no state packet for {missing} reads in a row ({silent:?} since the last one)")]
+    #[error(
+        "link lost: no state packet for {missing} reads in a row ({silent:?} since the last one)"
+    )]
     LinkLost {
         /// Reads in a row that got no new packet.
         missing: u32,
@@ -81,13 +83,19 @@ pub enum NetError {
 
 impl NetError {
     pub(crate) fn io(what: &'static str, e: &std::io::Error) -> Self {
-        NetError::Io { what, kind: e.kind() }
+        NetError::Io {
+            what,
+            kind: e.kind(),
+        }
     }
 }
 
 /// Whether a receive error means only that nothing arrived in time.
 pub(crate) fn timed_out(e: &std::io::Error) -> bool {
-    matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut)
+    matches!(
+        e.kind(),
+        std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+    )
 }
 
 /// Whether a receive error is one a UDP socket reports for an earlier datagram (an ICMP error
@@ -95,6 +103,8 @@ pub(crate) fn timed_out(e: &std::io::Error) -> bool {
 pub(crate) fn transient(e: &std::io::Error) -> bool {
     matches!(
         e.kind(),
-        std::io::ErrorKind::ConnectionRefused | std::io::ErrorKind::ConnectionReset | std::io::ErrorKind::Interrupted
+        std::io::ErrorKind::ConnectionRefused
+            | std::io::ErrorKind::ConnectionReset
+            | std::io::ErrorKind::Interrupted
     )
 }

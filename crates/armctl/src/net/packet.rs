@@ -176,7 +176,13 @@ impl Rejections {
 
     /// All refusals together.
     pub fn total(&self) -> u64 {
-        self.size + self.magic + self.version + self.joint_count + self.checksum + self.non_finite + self.brake_flags
+        self.size
+            + self.magic
+            + self.version
+            + self.joint_count
+            + self.checksum
+            + self.non_finite
+            + self.brake_flags
     }
 }
 
@@ -187,7 +193,11 @@ const CRC_TABLE: [u32; 256] = {
         let mut c = i as u32;
         let mut k = 0;
         while k < 8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
             k += 1;
         }
         table[i] = c;
@@ -224,25 +234,45 @@ fn f64_at(b: &[u8], at: usize) -> f64 {
 }
 
 /// The checks every packet shares up to its checksum; the joint count on success.
-fn check_frame(bytes: &[u8], magic: [u8; 4], dof: usize, size: fn(usize) -> usize) -> Result<usize, PacketError> {
+fn check_frame(
+    bytes: &[u8],
+    magic: [u8; 4],
+    dof: usize,
+    size: fn(usize) -> usize,
+) -> Result<usize, PacketError> {
     if bytes.len() < PREFIX_SIZE {
-        return Err(PacketError::Size { expected: size(dof), got: bytes.len() });
+        return Err(PacketError::Size {
+            expected: size(dof),
+            got: bytes.len(),
+        });
     }
     let got = [bytes[0], bytes[1], bytes[2], bytes[3]];
     if got != magic {
-        return Err(PacketError::Magic { expected: magic, got });
+        return Err(PacketError::Magic {
+            expected: magic,
+            got,
+        });
     }
     let version = u16_at(bytes, 4);
     if version != PROTOCOL_VERSION {
-        return Err(PacketError::Version { expected: PROTOCOL_VERSION, got: version });
+        return Err(PacketError::Version {
+            expected: PROTOCOL_VERSION,
+            got: version,
+        });
     }
     let n = usize::from(u16_at(bytes, 6));
     if n == 0 || n > MAX_DOF || n != dof {
-        return Err(PacketError::JointCount { expected: dof, got: n });
+        return Err(PacketError::JointCount {
+            expected: dof,
+            got: n,
+        });
     }
     let expected = size(n);
     if bytes.len() != expected {
-        return Err(PacketError::Size { expected, got: bytes.len() });
+        return Err(PacketError::Size {
+            expected,
+            got: bytes.len(),
+        });
     }
     let body = expected - 4;
     let got = u32_at(bytes, body);
@@ -255,10 +285,16 @@ fn check_frame(bytes: &[u8], magic: [u8; 4], dof: usize, size: fn(usize) -> usiz
 
 fn check_out(buf: &[u8], dof: usize, size: usize) -> Result<(), PacketError> {
     if dof == 0 || dof > MAX_DOF {
-        return Err(PacketError::JointCount { expected: dof, got: dof });
+        return Err(PacketError::JointCount {
+            expected: dof,
+            got: dof,
+        });
     }
     if buf.len() < size {
-        return Err(PacketError::Size { expected: size, got: buf.len() });
+        return Err(PacketError::Size {
+            expected: size,
+            got: buf.len(),
+        });
     }
     Ok(())
 }
@@ -283,8 +319,16 @@ fn put_f64s(buf: &mut [u8], at: usize, values: &[f64]) {
     }
 }
 
-fn get_f64s(bytes: &[u8], at: usize, n: usize, field: &'static str) -> Result<JointVector, PacketError> {
-    let mut v = JointVector::zeros(n).map_err(|_| PacketError::JointCount { expected: n, got: n })?;
+fn get_f64s(
+    bytes: &[u8],
+    at: usize,
+    n: usize,
+    field: &'static str,
+) -> Result<JointVector, PacketError> {
+    let mut v = JointVector::zeros(n).map_err(|_| PacketError::JointCount {
+        expected: n,
+        got: n,
+    })?;
     for (i, x) in v.iter_mut().enumerate() {
         *x = f64_at(bytes, at + 8 * i);
         if !x.is_finite() {
@@ -323,15 +367,24 @@ impl StatePacket {
         let size = state_size(n);
         check_out(buf, n, size)?;
         if self.velocity.dof() != n {
-            return Err(PacketError::JointCount { expected: n, got: self.velocity.dof() });
+            return Err(PacketError::JointCount {
+                expected: n,
+                got: self.velocity.dof(),
+            });
         }
         if !self.time.is_finite() {
-            return Err(PacketError::NonFinite { field: "time", joint: 0 });
+            return Err(PacketError::NonFinite {
+                field: "time",
+                joint: 0,
+            });
         }
         finite("position", &self.position)?;
         finite("velocity", &self.velocity)?;
         if n < 32 && self.brakes >> n != 0 {
-            return Err(PacketError::BrakeFlags { got: self.brakes, dof: n });
+            return Err(PacketError::BrakeFlags {
+                got: self.brakes,
+                dof: n,
+            });
         }
         put_prefix(buf, STATE_MAGIC, n, self.sequence);
         buf[16..24].copy_from_slice(&self.time.to_le_bytes());
@@ -350,15 +403,27 @@ impl StatePacket {
         let sequence = u64_at(bytes, 8);
         let time = f64_at(bytes, 16);
         if !time.is_finite() {
-            return Err(PacketError::NonFinite { field: "time", joint: 0 });
+            return Err(PacketError::NonFinite {
+                field: "time",
+                joint: 0,
+            });
         }
         let brakes = u32_at(bytes, 24);
         let position = get_f64s(bytes, 28, n, "position")?;
         let velocity = get_f64s(bytes, 28 + 8 * n, n, "velocity")?;
         if n < 32 && brakes >> n != 0 {
-            return Err(PacketError::BrakeFlags { got: brakes, dof: n });
+            return Err(PacketError::BrakeFlags {
+                got: brakes,
+                dof: n,
+            });
         }
-        Ok(Self { sequence, time, position, velocity, brakes })
+        Ok(Self {
+            sequence,
+            time,
+            position,
+            velocity,
+            brakes,
+        })
     }
 }
 
@@ -402,7 +467,11 @@ impl TorquePacket {
         let sequence = u64_at(bytes, 8);
         let answers = u64_at(bytes, 16);
         let torque = get_f64s(bytes, 24, n, "torque")?;
-        Ok(Self { sequence, answers, torque })
+        Ok(Self {
+            sequence,
+            answers,
+            torque,
+        })
     }
 }
 

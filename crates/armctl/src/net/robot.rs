@@ -62,7 +62,12 @@ impl NetworkRobotConfig {
 
     /// The same with another period: the read timeout two periods, late at half a period.
     pub fn with_period(self, period: Duration) -> Self {
-        Self { period, read_timeout: 2 * period, late_after: period / 2, ..self }
+        Self {
+            period,
+            read_timeout: 2 * period,
+            late_after: period / 2,
+            ..self
+        }
     }
 }
 
@@ -136,17 +141,34 @@ impl NetworkRobot {
     /// bound; [`NetError::NoState`] when no packet came within the connect timeout.
     pub fn connect(config: NetworkRobotConfig) -> Result<Self, NetError> {
         if config.dof == 0 || config.dof > MAX_DOF {
-            return Err(NetError::Config { what: "dof", reason: "must be between 1 and MAX_DOF" });
+            return Err(NetError::Config {
+                what: "dof",
+                reason: "must be between 1 and MAX_DOF",
+            });
         }
-        if config.period.is_zero() || config.read_timeout.is_zero() || config.connect_timeout.is_zero() {
-            return Err(NetError::Config { what: "period and timeouts", reason: "must be positive" });
+        if config.period.is_zero()
+            || config.read_timeout.is_zero()
+            || config.connect_timeout.is_zero()
+        {
+            return Err(NetError::Config {
+                what: "period and timeouts",
+                reason: "must be positive",
+            });
         }
         if config.lost_after == 0 {
-            return Err(NetError::Config { what: "lost_after", reason: "must be at least 1" });
+            return Err(NetError::Config {
+                what: "lost_after",
+                reason: "must be at least 1",
+            });
         }
         let socket = UdpSocket::bind(config.bind).map_err(|e| NetError::io("bind", &e))?;
-        socket.set_nonblocking(true).map_err(|e| NetError::io("set_nonblocking", &e))?;
-        let zeros = JointVector::zeros(config.dof).map_err(|_| NetError::Config { what: "dof", reason: "out of range" })?;
+        socket
+            .set_nonblocking(true)
+            .map_err(|e| NetError::io("set_nonblocking", &e))?;
+        let zeros = JointVector::zeros(config.dof).map_err(|_| NetError::Config {
+            what: "dof",
+            reason: "out of range",
+        })?;
         let now = Instant::now();
         let mut me = Self {
             socket,
@@ -154,9 +176,19 @@ impl NetworkRobot {
             start: config.start.unwrap_or(now),
             rx: [0; MAX_STATE_SIZE + 64],
             tx: [0; MAX_TORQUE_SIZE],
-            last: StatePacket { sequence: 0, time: 0.0, position: zeros, velocity: zeros, brakes: 0 },
+            last: StatePacket {
+                sequence: 0,
+                time: 0.0,
+                position: zeros,
+                velocity: zeros,
+                brakes: 0,
+            },
             last_arrival: now,
-            measurement: Measurement { time: 0.0, position: zeros, velocity: zeros },
+            measurement: Measurement {
+                time: 0.0,
+                position: zeros,
+                velocity: zeros,
+            },
             best_offset: f64::INFINITY,
             offset_time: 0.0,
             stats: LinkStats::default(),
@@ -165,9 +197,15 @@ impl NetworkRobot {
         };
         let give_up = now + config.connect_timeout;
         while Instant::now() < give_up {
-            let hello = TorquePacket { sequence: 0, answers: 0, torque: zeros };
+            let hello = TorquePacket {
+                sequence: 0,
+                answers: 0,
+                torque: zeros,
+            };
             let n = hello.encode(&mut me.tx)?;
-            me.socket.send_to(&me.tx[..n], config.robot).map_err(|e| NetError::io("send_to", &e))?;
+            me.socket
+                .send_to(&me.tx[..n], config.robot)
+                .map_err(|e| NetError::io("send_to", &e))?;
             let wait = (Instant::now() + config.read_timeout).min(give_up);
             if me.receive_until(wait)? {
                 if config.start.is_none() {
@@ -181,7 +219,9 @@ impl NetworkRobot {
                 return Ok(me);
             }
         }
-        Err(NetError::NoState { waited: config.connect_timeout })
+        Err(NetError::NoState {
+            waited: config.connect_timeout,
+        })
     }
 
     /// Seconds since the start instant on the controller's clock: the time to update a
@@ -207,7 +247,9 @@ impl NetworkRobot {
 
     /// The local address of the socket.
     pub fn local_addr(&self) -> Result<SocketAddr, NetError> {
-        self.socket.local_addr().map_err(|e| NetError::io("local_addr", &e))
+        self.socket
+            .local_addr()
+            .map_err(|e| NetError::io("local_addr", &e))
     }
 
     /// Receive until a new valid state packet has come or `until` has passed, then take what
@@ -280,7 +322,10 @@ impl NetworkRobot {
     /// the best it came plus the time since. The offset may rise by [`OFFSET_DRIFT`] of the
     /// robot's time elapsed (clock drift); the stamp never goes back.
     fn restamp(&mut self) {
-        let at = self.last_arrival.saturating_duration_since(self.start).as_secs_f64();
+        let at = self
+            .last_arrival
+            .saturating_duration_since(self.start)
+            .as_secs_f64();
         let offset = at - self.last.time;
         let elapsed = (self.last.time - self.offset_time).max(0.0);
         self.best_offset = offset.min(self.best_offset + OFFSET_DRIFT * elapsed);
@@ -292,8 +337,14 @@ impl NetworkRobot {
         if lateness > self.stats.worst_lateness {
             self.stats.worst_lateness = lateness;
         }
-        let time = (self.last.time + self.best_offset).min(at).max(self.measurement.time);
-        self.measurement = Measurement { time, position: self.last.position, velocity: self.last.velocity };
+        let time = (self.last.time + self.best_offset)
+            .min(at)
+            .max(self.measurement.time);
+        self.measurement = Measurement {
+            time,
+            position: self.last.position,
+            velocity: self.last.velocity,
+        };
     }
 }
 
@@ -321,7 +372,10 @@ impl Robot for NetworkRobot {
         self.stats.missing = self.stats.missing.saturating_add(1);
         if self.stats.missing >= self.config.lost_after {
             self.stats.link_lost += 1;
-            return Err(NetError::LinkLost { missing: self.stats.missing, silent: self.last_arrival.elapsed() });
+            return Err(NetError::LinkLost {
+                missing: self.stats.missing,
+                silent: self.last_arrival.elapsed(),
+            });
         }
         Ok(self.measurement)
     }
@@ -331,16 +385,30 @@ impl Robot for NetworkRobot {
     /// nothing is sent.
     fn write(&mut self, torque: &[f64]) -> Result<(), NetError> {
         if torque.len() != self.config.dof {
-            return Err(NetError::Length { what: "torque", expected: self.config.dof, got: torque.len() });
+            return Err(NetError::Length {
+                what: "torque",
+                expected: self.config.dof,
+                got: torque.len(),
+            });
         }
         if self.quiet {
             self.stats.withheld += 1;
             return Ok(());
         }
-        let torque = JointVector::from_slice(torque).map_err(|_| NetError::Length { what: "torque", expected: self.config.dof, got: torque.len() })?;
-        let packet = TorquePacket { sequence: self.torque_sequence + 1, answers: self.last.sequence, torque };
+        let torque = JointVector::from_slice(torque).map_err(|_| NetError::Length {
+            what: "torque",
+            expected: self.config.dof,
+            got: torque.len(),
+        })?;
+        let packet = TorquePacket {
+            sequence: self.torque_sequence + 1,
+            answers: self.last.sequence,
+            torque,
+        };
         let n = packet.encode(&mut self.tx)?;
-        self.socket.send_to(&self.tx[..n], self.config.robot).map_err(|e| NetError::io("send_to", &e))?;
+        self.socket
+            .send_to(&self.tx[..n], self.config.robot)
+            .map_err(|e| NetError::io("send_to", &e))?;
         self.torque_sequence += 1;
         self.stats.sent += 1;
         Ok(())

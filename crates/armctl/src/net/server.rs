@@ -47,7 +47,15 @@ pub const DELAY_SLOTS: usize = 64;
 impl Default for RobotConfig {
     /// The default watchdog, no duration, no fixed peer, nothing dropped or delayed.
     fn default() -> Self {
-        Self { watchdog: DEFAULT_WATCHDOG, duration: None, peer: None, drop: 0.0, delay: 0.0, delay_by: Duration::ZERO, seed: 0 }
+        Self {
+            watchdog: DEFAULT_WATCHDOG,
+            duration: None,
+            peer: None,
+            drop: 0.0,
+            delay: 0.0,
+            delay_by: Duration::ZERO,
+            seed: 0,
+        }
     }
 }
 
@@ -142,28 +150,52 @@ impl RobotServer {
     pub fn bind(plant: Plant, addr: SocketAddr, config: RobotConfig) -> Result<Self, NetError> {
         let dt = plant.config().dt;
         if !(dt.is_finite() && dt > 0.0 && dt < 1e3) {
-            return Err(NetError::Config { what: "period", reason: "must be finite and positive" });
+            return Err(NetError::Config {
+                what: "period",
+                reason: "must be finite and positive",
+            });
         }
         if config.watchdog.as_secs_f64() <= dt {
-            return Err(NetError::Config { what: "watchdog", reason: "must be longer than the plant's period" });
+            return Err(NetError::Config {
+                what: "watchdog",
+                reason: "must be longer than the plant's period",
+            });
         }
         if !(0.0..=1.0).contains(&config.drop) {
-            return Err(NetError::Config { what: "drop", reason: "must be between 0 and 1" });
+            return Err(NetError::Config {
+                what: "drop",
+                reason: "must be between 0 and 1",
+            });
         }
         if !(0.0..=1.0).contains(&config.delay) {
-            return Err(NetError::Config { what: "delay", reason: "must be between 0 and 1" });
+            return Err(NetError::Config {
+                what: "delay",
+                reason: "must be between 0 and 1",
+            });
         }
         if config.delay_by > MAX_DELAY {
-            return Err(NetError::Config { what: "delay_by", reason: "must be at most 1 s" });
+            return Err(NetError::Config {
+                what: "delay_by",
+                reason: "must be at most 1 s",
+            });
         }
         let socket = UdpSocket::bind(addr).map_err(|e| NetError::io("bind", &e))?;
-        socket.set_nonblocking(true).map_err(|e| NetError::io("set_nonblocking", &e))?;
-        Ok(Self { socket, plant, config, period: Duration::from_secs_f64(dt) })
+        socket
+            .set_nonblocking(true)
+            .map_err(|e| NetError::io("set_nonblocking", &e))?;
+        Ok(Self {
+            socket,
+            plant,
+            config,
+            period: Duration::from_secs_f64(dt),
+        })
     }
 
     /// The address the socket is bound to.
     pub fn local_addr(&self) -> Result<SocketAddr, NetError> {
-        self.socket.local_addr().map_err(|e| NetError::io("local_addr", &e))
+        self.socket
+            .local_addr()
+            .map_err(|e| NetError::io("local_addr", &e))
     }
 
     /// The period, the plant's `dt`.
@@ -189,7 +221,10 @@ impl RobotServer {
         let mut rx = [0u8; MAX_TORQUE_SIZE + 64];
         let mut tx = [0u8; MAX_STATE_SIZE];
         let mut rng = NoiseSource::new(self.config.seed);
-        let mut torque = JointVector::zeros(dof).map_err(|_| NetError::Config { what: "plant", reason: "joint count out of range" })?;
+        let mut torque = JointVector::zeros(dof).map_err(|_| NetError::Config {
+            what: "plant",
+            reason: "joint count out of range",
+        })?;
         let zeros = torque;
         let mut s = Session::new(self.config.peer);
         let mut held = Held::new();
@@ -198,17 +233,29 @@ impl RobotServer {
         let mut deadline = start;
         let mut sequence = 0u64;
         loop {
-            if stop.load(Ordering::Relaxed) || self.config.duration.is_some_and(|d| start.elapsed() >= d) {
+            if stop.load(Ordering::Relaxed)
+                || self.config.duration.is_some_and(|d| start.elapsed() >= d)
+            {
                 break;
             }
             // this period's state
             sequence += 1;
             let m = self.plant.measure();
             let st = &self.plant.state();
-            let brakes = (0..dof).filter(|&i| st.brake_engaged[i]).fold(0u32, |b, i| b | 1 << i);
-            let packet = StatePacket { sequence, time: st.time, position: m.position, velocity: m.velocity, brakes };
+            let brakes = (0..dof)
+                .filter(|&i| st.brake_engaged[i])
+                .fold(0u32, |b, i| b | 1 << i);
+            let packet = StatePacket {
+                sequence,
+                time: st.time,
+                position: m.position,
+                velocity: m.velocity,
+                brakes,
+            };
             s.last_state = sequence;
-            let mut chance = |p: f64| p > 0.0 && ((rng.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64) < p;
+            let mut chance = |p: f64| {
+                p > 0.0 && ((rng.next_u64() >> 11) as f64) * (1.0 / (1u64 << 53) as f64) < p
+            };
             let drop = chance(self.config.drop);
             let delay = !drop && chance(self.config.delay);
             // the held packets due by now go first, oldest first
@@ -223,7 +270,9 @@ impl RobotServer {
                 _ if drop => s.report.states_dropped += 1,
                 None => s.report.states_unaddressed += 1,
                 Some(peer) => match packet.encode(&mut tx) {
-                    Ok(n) if delay && held.hold(now + self.config.delay_by, &tx[..n]) => s.report.states_delayed += 1,
+                    Ok(n) if delay && held.hold(now + self.config.delay_by, &tx[..n]) => {
+                        s.report.states_delayed += 1
+                    }
                     Ok(n) => {
                         if delay {
                             s.report.delay_overflows += 1;
@@ -321,7 +370,11 @@ struct Held {
 
 impl Held {
     fn new() -> Self {
-        Self { slots: [(Instant::now(), 0, [0u8; MAX_STATE_SIZE]); DELAY_SLOTS], first: 0, len: 0 }
+        Self {
+            slots: [(Instant::now(), 0, [0u8; MAX_STATE_SIZE]); DELAY_SLOTS],
+            first: 0,
+            len: 0,
+        }
     }
 
     fn len(&self) -> usize {
@@ -399,7 +452,14 @@ impl Session {
             peer: None,
             position: Vec::new(),
         };
-        Self { report, peer, last_state: 0, last_torque_seq: None, last_torque: None, tripped: false }
+        Self {
+            report,
+            peer,
+            last_state: 0,
+            last_torque_seq: None,
+            last_torque: None,
+            tripped: false,
+        }
     }
 
     /// One datagram: its torques when it is a valid command in sequence, counted otherwise.

@@ -89,7 +89,10 @@ impl PartialEq for DynTrajectory {
 impl Default for DynTrajectory {
     /// One joint at rest at 0 rad, zero duration: a slot for [`plan_dyn_into`].
     fn default() -> Self {
-        Self { dof: 1, inner: Trajectory::default() }
+        Self {
+            dof: 1,
+            inner: Trajectory::default(),
+        }
     }
 }
 
@@ -99,7 +102,10 @@ impl DynTrajectory {
     /// ignored, missing ones are 0.
     pub fn stationary(position: &[f64]) -> Self {
         let dof = position.len().clamp(1, MAX_DOF);
-        let mut t = Self { dof, inner: Trajectory::default() };
+        let mut t = Self {
+            dof,
+            inner: Trajectory::default(),
+        };
         for (i, p) in position.iter().take(dof).enumerate() {
             t.inner.profiles[i] = Profile::stationary(*p);
         }
@@ -152,11 +158,13 @@ impl DynTrajectory {
     }
     /// Final position of `joint` (rad); `NaN` past the last joint.
     pub fn final_position(&self, joint: usize) -> f64 {
-        self.profile(joint).map_or(f64::NAN, Profile::final_position)
+        self.profile(joint)
+            .map_or(f64::NAN, Profile::final_position)
     }
     /// Final velocity of `joint` (rad/s): what it really ends with; `NaN` past the last joint.
     pub fn final_velocity(&self, joint: usize) -> f64 {
-        self.profile(joint).map_or(f64::NAN, Profile::final_velocity)
+        self.profile(joint)
+            .map_or(f64::NAN, Profile::final_velocity)
     }
     /// The state of every joint at `t` (s) into `out` (its first `dof` entries; a shorter `out`
     /// gets as many as it holds). Bounded work, no allocation.
@@ -194,13 +202,21 @@ pub fn plan_dyn(problem: &DynProblem, options: &PlanOptions) -> Result<DynTrajec
 }
 
 /// [`plan_dyn`] into an existing trajectory (no copy). On error `out` holds no meaningful plan.
-pub fn plan_dyn_into(problem: &DynProblem, options: &PlanOptions, out: &mut DynTrajectory) -> Result<(), PlanError> {
+pub fn plan_dyn_into(
+    problem: &DynProblem,
+    options: &PlanOptions,
+    out: &mut DynTrajectory,
+) -> Result<(), PlanError> {
     let n = problem.dof;
     if n == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
     }
     if n > MAX_DOF {
-        return Err(PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF });
+        return Err(PlanError::TooManyJoints {
+            joint: MAX_DOF,
+            got: n,
+            max: MAX_DOF,
+        });
     }
     let input = Inputs {
         position: &problem.position[..n],
@@ -240,7 +256,12 @@ mod tests {
     /// count that is not checked).
     #[test]
     fn same_plan_as_the_const_generic_entry() {
-        let mut pr = Problem::<3>::rest_to_rest([0.0, 0.1, -0.2], [0.5, -0.3, 0.4], [1.0, 0.8, 1.2], [2.0, 1.0, 3.0]);
+        let mut pr = Problem::<3>::rest_to_rest(
+            [0.0, 0.1, -0.2],
+            [0.5, -0.3, 0.4],
+            [1.0, 0.8, 1.2],
+            [2.0, 1.0, 3.0],
+        );
         pr.velocity = [0.3, 0.0, -0.4];
         pr.target_velocity = [0.2, 0.0, 0.1];
         let want = plan(&pr, &PlanOptions::default()).unwrap();
@@ -260,11 +281,20 @@ mod tests {
         }
         assert!(got.profile(3).is_none());
         d.dof = 0;
-        assert!(matches!(plan_dyn(&d, &PlanOptions::default()), Err(PlanError::NoJoints { .. })));
+        assert!(matches!(
+            plan_dyn(&d, &PlanOptions::default()),
+            Err(PlanError::NoJoints { .. })
+        ));
         d.dof = MAX_DOF + 1;
-        assert!(matches!(plan_dyn(&d, &PlanOptions::default()), Err(PlanError::TooManyJoints { .. })));
+        assert!(matches!(
+            plan_dyn(&d, &PlanOptions::default()),
+            Err(PlanError::TooManyJoints { .. })
+        ));
         d.dof = 3;
         d.max_velocity[1] = 0.0;
-        assert!(matches!(plan_dyn(&d, &PlanOptions::default()), Err(PlanError::NonPositiveLimit { joint: 1, .. })));
+        assert!(matches!(
+            plan_dyn(&d, &PlanOptions::default()),
+            Err(PlanError::NonPositiveLimit { joint: 1, .. })
+        ));
     }
 }

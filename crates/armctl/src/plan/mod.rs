@@ -209,18 +209,21 @@ mod waypoints;
 pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
 pub use error::{PlanError, PlanErrorKind};
 pub use jerk::{
-    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState, JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS,
-    MAX_JERK_SEGMENTS, MAX_MAGNITUDE_3, MIN_LIMIT_3,
+    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem,
+    DynJerkTrajectory, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState,
+    JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS, MAX_JERK_SEGMENTS, MAX_MAGNITUDE_3,
+    MIN_LIMIT_3,
 };
 pub use profile::{JointState, Profile, Segment, MAX_SEGMENTS};
 pub use single::{
-    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed, fixed_time_profile_relaxed_limits,
-    min_time_profile, min_time_profile_limits, JointLimits,
+    fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed,
+    fixed_time_profile_relaxed_limits, min_time_profile, min_time_profile_limits, JointLimits,
 };
 pub use validation::{MAX_DURATION, MAX_MAGNITUDE, MIN_LIMIT};
 pub use waypoints::{
-    plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS, RANDOM_STEPS,
-    MAX_SWEEPS, MAX_WAYPOINTS,
+    plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint,
+    WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS,
+    MAX_SWEEPS, MAX_WAYPOINTS, RANDOM_STEPS,
 };
 
 use step1::JointStep1;

@@ -37,7 +37,12 @@ impl Lim {
     /// The limits in the mirror frame (positions and velocities negated).
     #[inline(always)]
     pub(crate) fn flip(self) -> Self {
-        Self { lo: -self.hi, hi: -self.lo, dn: self.up, up: self.dn }
+        Self {
+            lo: -self.hi,
+            hi: -self.lo,
+            dn: self.up,
+            up: self.dn,
+        }
     }
     /// The limits in the frame whose positive direction is `dir` (±1).
     #[inline(always)]
@@ -85,9 +90,19 @@ pub(crate) fn brake(p0: f64, v0: f64, l: Lim) -> Brake {
     } else if v0 < l.lo {
         ((l.lo - v0) / l.up, l.up, l.lo)
     } else {
-        return Brake { dt: 0.0, a: 0.0, p: p0, v: v0 };
+        return Brake {
+            dt: 0.0,
+            a: 0.0,
+            p: p0,
+            v: v0,
+        };
     };
-    Brake { dt, a: acc, p: p0 + dt * (v0 + 0.5 * acc * dt), v }
+    Brake {
+        dt,
+        a: acc,
+        p: p0 + dt * (v0 + 0.5 * acc * dt),
+        v,
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -97,7 +112,10 @@ pub(crate) fn brake(p0: f64, v0: f64, l: Lim) -> Brake {
 /// v_p solves (v_p² − v0²)/2up + (v_p² − vf²)/2dn = d; coast at `hi` where it passes it.
 #[inline(always)]
 fn up_down(d: f64, v0: f64, vf: f64, l: Lim, s: f64) -> Pair {
-    let mut out = Pair { c: [Candidate::ZERO; 2], ok: [false; 2] };
+    let mut out = Pair {
+        c: [Candidate::ZERO; 2],
+        ok: [false; 2],
+    };
     let (u, w) = (l.up, l.dn);
     // the harmonic half of the two slopes: u·w/(u + w) (a/2 when they are equal)
     let hm = u * w / (u + w);
@@ -124,13 +142,25 @@ fn up_down(d: f64, v0: f64, vf: f64, l: Lim, s: f64) -> Pair {
         let (dv1, dv2) = (dv1.fmax(0.0), dv2.fmax(0.0));
         let hi = l.hi;
         out.c[k] = if vp <= hi {
-            Candidate { t: dv1 / u + dv2 / w, t1: dv1 / u, tc: 0.0, t3: dv2 / w, s }
+            Candidate {
+                t: dv1 / u + dv2 / w,
+                t1: dv1 / u,
+                tc: 0.0,
+                t3: dv2 / w,
+                s,
+            }
         } else {
             let t1 = (hi - v0) / u;
             let t3 = (hi - vf) / w;
             let ramps = 0.5 * ((hi - v0) * (hi + v0) / u + (hi - vf) * (hi + vf) / w);
             let tc = ((d - ramps) / hi).fmax(0.0);
-            Candidate { t: t1 + tc + t3, t1, tc, t3, s }
+            Candidate {
+                t: t1 + tc + t3,
+                t1,
+                tc,
+                t3,
+                s,
+            }
         };
         out.ok[k] = true;
     }
@@ -141,10 +171,17 @@ fn up_down(d: f64, v0: f64, vf: f64, l: Lim, s: f64) -> Pair {
 #[inline(always)]
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
     let ad = (l.up.fmin(l.dn) * d).abs();
-    if larger(v0.abs(), vf.abs()) < TINY_SPEED && ad < TINY_SPEED * TINY_SPEED && (ad > 0.0 || v0 != 0.0 || vf != 0.0) {
+    if larger(v0.abs(), vf.abs()) < TINY_SPEED
+        && ad < TINY_SPEED * TINY_SPEED
+        && (ad > 0.0 || v0 != 0.0 || vf != 0.0)
+    {
         let (ds, v0s, vfs) = (d * SCALE * SCALE, v0 * SCALE, vf * SCALE);
         if ds.is_finite() {
-            let ls = Lim { lo: l.lo * SCALE, hi: l.hi * SCALE, ..l };
+            let ls = Lim {
+                lo: l.lo * SCALE,
+                hi: l.hi * SCALE,
+                ..l
+            };
             let mut s = step1_unscaled(ds, v0s, vfs, ls)?;
             s.scale_times(1.0 / SCALE);
             return Some(s);
@@ -156,7 +193,16 @@ pub(crate) fn step1(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
 #[inline(always)]
 fn step1_unscaled(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
     if d == 0.0 && v0 == 0.0 && vf == 0.0 {
-        return Some(Step1::from_best(Candidate { t: 0.0, t1: 0.0, tc: 0.0, t3: 0.0, s: 1.0 }, None));
+        return Some(Step1::from_best(
+            Candidate {
+                t: 0.0,
+                t1: 0.0,
+                tc: 0.0,
+                t3: 0.0,
+                s: 1.0,
+            },
+            None,
+        ));
     }
     let ud = up_down(d, v0, vf, l, 1.0);
     let du = up_down(-d, -v0, -vf, l.flip(), -1.0);
@@ -179,7 +225,9 @@ fn step1_unscaled(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
             (x.t.fmin(y.t), x.t.fmax(y.t))
         })
     };
-    let blocked = pair(&ud).or_else(|| pair(&du)).filter(|&(lo, hi)| lo >= best.t && hi > lo);
+    let blocked = pair(&ud)
+        .or_else(|| pair(&du))
+        .filter(|&(lo, hi)| lo >= best.t && hi > lo);
     Some(Step1::from_best(best, blocked))
 }
 
@@ -188,7 +236,11 @@ fn step1_unscaled(d: f64, v0: f64, vf: f64, l: Lim) -> Option<Step1> {
 pub(crate) fn min_time(p0: f64, v0: f64, pf: f64, vf: f64, s1: &Step1, l: Lim) -> Profile {
     let c = s1.best();
     // up-down: +up then −dn; down-up (the mirror): −dn then +up
-    let (a1, a3) = if c.s > 0.0 { (l.up, -l.dn) } else { (-l.dn, l.up) };
+    let (a1, a3) = if c.s > 0.0 {
+        (l.up, -l.dn)
+    } else {
+        (-l.dn, l.up)
+    };
     let pieces = [(c.t1, a1), (c.tc, 0.0), (c.t3, a3)];
     Profile::from_pieces(p0, v0, &pieces, pf, vf)
 }
@@ -219,14 +271,28 @@ fn coast_above(d: f64, v0: f64, vf: f64, t: f64, u: f64, w: f64) -> Option<f64> 
         return None;
     }
     let r = disc.fmax(0.0).sqrt();
-    Some(if b > 0.0 && b + r > 0.0 { 2.0 * c / (b + r) } else { (b - r) / k })
+    Some(if b > 0.0 && b + r > 0.0 {
+        2.0 * c / (b + r)
+    } else {
+        (b - r) / k
+    })
 }
 
 /// Bang-coast-bang in exactly `t` (s) with limits `l` (real frame), the coast velocity kept in
 /// [`vmin`, `vmax`] (rad/s). As the symmetric trapezoid: the area is monotone in the coast
 /// velocity, so the solution is unique where one exists.
 #[inline(always)]
-pub(crate) fn trapezoid(p0: f64, v0: f64, pf: f64, vf: f64, vmin: f64, vmax: f64, l: Lim, t: f64, out: &mut Profile) -> bool {
+pub(crate) fn trapezoid(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    vmin: f64,
+    vmax: f64,
+    l: Lim,
+    t: f64,
+    out: &mut Profile,
+) -> bool {
     let d = pf - p0;
     let big_v = vf - v0;
     let tr = l.ramp_time(v0, vf);
@@ -274,7 +340,11 @@ pub(crate) fn trapezoid(p0: f64, v0: f64, pf: f64, vf: f64, vmin: f64, vmax: f64
     if tc < -slack {
         return false;
     }
-    let pieces = [(t1, l.signed(vc - v0)), (tc.fmax(0.0), 0.0), (t3, l.signed(vf - vc))];
+    let pieces = [
+        (t1, l.signed(vc - v0)),
+        (tc.fmax(0.0), 0.0),
+        (t3, l.signed(vf - vc)),
+    ];
     out.set_pieces(p0, v0, &pieces, pf, vf);
     true
 }
@@ -329,7 +399,15 @@ fn bump(e: f64, w: f64, h: f64, a1: f64, a2: f64, sign: f64, out: &mut Builder<'
 /// The spread construction moving forward in frame `f`: from `u0` to `uf` (both in
 /// [0, `cap`]) covering `d` in exactly `t`, as the symmetric one with the slope of each sign.
 #[inline(always)]
-fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, f: Lim, t: f64, out: &mut Builder<'_>) -> bool {
+fn spread_forward(
+    d: f64,
+    u0: f64,
+    uf: f64,
+    cap: f64,
+    f: Lim,
+    t: f64,
+    out: &mut Builder<'_>,
+) -> bool {
     let big_v = uf - u0;
     let b = f.ramp_time(u0, uf);
     if t < b * (1.0 - TOL) || !(t > 0.0) {
@@ -392,14 +470,34 @@ fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, f: Lim, t: f64, out: &mut 
 /// one, in the frame of travel first, then (with `reverse`) in the other. `cap` (rad/s) bounds
 /// the speed of travel in the first direction (`f64::INFINITY`: the limit).
 #[inline(always)]
-pub(crate) fn spread(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, reverse: bool, out: &mut Profile) -> bool {
+pub(crate) fn spread(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    l: Lim,
+    cap: f64,
+    t: f64,
+    reverse: bool,
+    out: &mut Profile,
+) -> bool {
     let dir = direction(pf - p0, v0, vf);
     spread_in(dir, p0, v0, pf, vf, l, cap, t, out)
         || (reverse && spread_in(-dir, p0, v0, pf, vf, l, f64::INFINITY, t, out))
 }
 
 #[inline(always)]
-fn spread_in(dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, out: &mut Profile) -> bool {
+fn spread_in(
+    dir: f64,
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    l: Lim,
+    cap: f64,
+    t: f64,
+    out: &mut Profile,
+) -> bool {
     let f = l.frame(dir);
     let cap = cap.fmin(f.hi);
     let d = pf - p0;
@@ -443,7 +541,17 @@ fn spread_in(dir: f64, p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: 
 /// trapezoid where the spread construction fails. `cap` (rad/s) bounds the speed in the
 /// direction of travel (`f64::INFINITY`: the limit of that direction).
 #[inline(always)]
-pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64, shape: Shape, out: &mut Profile) -> bool {
+pub(crate) fn fixed(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    l: Lim,
+    cap: f64,
+    t: f64,
+    shape: Shape,
+    out: &mut Profile,
+) -> bool {
     if t <= 0.0 {
         let scale = p0.abs().fmax(pf.abs()).fmax(f64::MIN_POSITIVE);
         if (pf - p0).abs() <= 1e-14 * scale && v0 == vf {
@@ -456,7 +564,11 @@ pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64
         return true;
     }
     let dir = direction(pf - p0, v0, vf);
-    let (lo, hi) = if dir > 0.0 { (l.lo, cap.fmin(l.hi)) } else { (-(cap.fmin(-l.lo)), l.hi) };
+    let (lo, hi) = if dir > 0.0 {
+        (l.lo, cap.fmin(l.hi))
+    } else {
+        (-(cap.fmin(-l.lo)), l.hi)
+    };
     trapezoid(p0, v0, pf, vf, lo, hi, l, t, out) && lands(out)
 }
 
@@ -464,11 +576,24 @@ pub(crate) fn fixed(p0: f64, v0: f64, pf: f64, vf: f64, l: Lim, cap: f64, t: f64
 /// the shape asked for, else the trapezoid, neither moving backward. `cap` (rad/s) bounds the
 /// speed.
 #[inline(always)]
-pub(crate) fn fixed_forward(q0: f64, u0: f64, qf: f64, uf: f64, f: Lim, cap: f64, t: f64, shape: Shape, out: &mut Profile) -> bool {
+pub(crate) fn fixed_forward(
+    q0: f64,
+    u0: f64,
+    qf: f64,
+    uf: f64,
+    f: Lim,
+    cap: f64,
+    t: f64,
+    shape: Shape,
+    out: &mut Profile,
+) -> bool {
     let cap = cap.fmin(f.hi);
     if shape == Shape::Spread && t > 0.0 {
         let mut b = Builder::new(out, 1.0, q0, u0);
-        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), f, t, &mut b) && b.finish(qf, uf) && lands(out) {
+        if spread_forward(qf - q0, u0, uf, cap.fmax(u0).fmax(uf), f, t, &mut b)
+            && b.finish(qf, uf)
+            && lands(out)
+        {
             return true;
         }
     }
@@ -483,7 +608,15 @@ pub(crate) fn fixed_forward(q0: f64, u0: f64, qf: f64, uf: f64, f: Lim, cap: f64
 /// The paper's relaxation in frame `f` for a joint moving forward (d ≥ 0, v0 ≥ 0, vf ≥ 0) that
 /// has too much time: brake at −`dn`, wait at rest if need be, accelerate at +`up` to the
 /// highest final velocity w ≤ vf that still arrives at `pf` at exactly `t`.
-pub(crate) fn relaxed(p0: f64, v0: f64, pf: f64, vf: f64, f: Lim, t: f64, out: &mut Profile) -> Option<f64> {
+pub(crate) fn relaxed(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    f: Lim,
+    t: f64,
+    out: &mut Profile,
+) -> Option<f64> {
     let d = pf - p0;
     if !(d >= 0.0 && v0 >= 0.0 && vf >= 0.0) {
         return None;
@@ -493,7 +626,15 @@ pub(crate) fn relaxed(p0: f64, v0: f64, pf: f64, vf: f64, f: Lim, t: f64, out: &
     out.lands(1e-10).then_some(w)
 }
 
-fn relaxed_inner(p0: f64, v0: f64, pf: f64, vf: f64, f: Lim, t: f64, d: f64) -> Option<(Profile, f64)> {
+fn relaxed_inner(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    f: Lim,
+    t: f64,
+    d: f64,
+) -> Option<(Profile, f64)> {
     let (u, n) = (f.up, f.dn);
     let scale = vf.fmax(v0).fmax((u.fmin(n) * d.abs()).sqrt());
     // (a) stop, wait, accelerate: v0²/2dn + w²/2up = d
@@ -569,8 +710,16 @@ pub(crate) fn nearest_final_velocity(d: f64, v0: f64, vf: f64, l: Lim, t: f64) -
         }
         ok
     };
-    let w1 = if lo_at(whi) <= d { whi } else { bisect(&|w| lo_at(w) <= d, wlo, whi) };
-    let w2 = if hi_at(wlo) >= d { wlo } else { bisect(&|w| hi_at(w) >= d, whi, wlo) };
+    let w1 = if lo_at(whi) <= d {
+        whi
+    } else {
+        bisect(&|w| lo_at(w) <= d, wlo, whi)
+    };
+    let w2 = if hi_at(wlo) >= d {
+        wlo
+    } else {
+        bisect(&|w| hi_at(w) >= d, whi, wlo)
+    };
     if w2 > w1 + 1e-12 * vm {
         return None;
     }

@@ -312,7 +312,10 @@ impl Profile {
     /// Lowest and highest velocity (rad/s or m/s) the profile passes through, its start and
     /// final velocities included (velocity is piecewise linear: segment ends suffice).
     pub fn velocity_range(&self) -> (f64, f64) {
-        let (mut lo, mut hi) = (self.start.velocity.fmin(self.final_velocity), self.start.velocity.fmax(self.final_velocity));
+        let (mut lo, mut hi) = (
+            self.start.velocity.fmin(self.final_velocity),
+            self.start.velocity.fmax(self.final_velocity),
+        );
         for s in self.segments() {
             lo = lo.fmin(s.velocity);
             hi = hi.fmax(s.velocity);
@@ -362,10 +365,20 @@ impl Profile {
         let ptol = rel * pmax + te * vpeak + f64::MIN_POSITIVE;
         let vtol = rel * vpeak + te * apeak + f64::MIN_POSITIVE;
         if !((p - self.final_position).abs() <= ptol) {
-            return Err(Miss { quantity: "position", value: p, target: self.final_position, allowed: ptol });
+            return Err(Miss {
+                quantity: "position",
+                value: p,
+                target: self.final_position,
+                allowed: ptol,
+            });
         }
         if !((v - self.final_velocity).abs() <= vtol) {
-            return Err(Miss { quantity: "velocity", value: v, target: self.final_velocity, allowed: vtol });
+            return Err(Miss {
+                quantity: "velocity",
+                value: v,
+                target: self.final_velocity,
+                allowed: vtol,
+            });
         }
         Ok(vpeak)
     }
@@ -384,7 +397,11 @@ impl Profile {
         let n = self.len;
         for i in 0..n {
             let s = &self.segments[i];
-            let end = if i + 1 < n { self.segments[i + 1].start_time } else { self.duration };
+            let end = if i + 1 < n {
+                self.segments[i + 1].start_time
+            } else {
+                self.duration
+            };
             let dt = (end - s.start_time).fmax(0.0);
             p += dt * (v + 0.5 * s.acceleration * dt);
             v += s.acceleration * dt;
@@ -396,10 +413,20 @@ impl Profile {
         let ptol = rel * pmax + te * vpeak + f64::MIN_POSITIVE;
         let vtol = rel * vpeak + te * apeak + f64::MIN_POSITIVE;
         if !((p - self.final_position).abs() <= ptol) {
-            return Err(Miss { quantity: "position", value: p, target: self.final_position, allowed: ptol });
+            return Err(Miss {
+                quantity: "position",
+                value: p,
+                target: self.final_position,
+                allowed: ptol,
+            });
         }
         if !((v - self.final_velocity).abs() <= vtol) {
-            return Err(Miss { quantity: "velocity", value: v, target: self.final_velocity, allowed: vtol });
+            return Err(Miss {
+                quantity: "velocity",
+                value: v,
+                target: self.final_velocity,
+                allowed: vtol,
+            });
         }
         Ok(())
     }
@@ -425,7 +452,9 @@ impl Profile {
     fn drop_after(&mut self, t: f64) {
         while self.len > 1 && self.segments[self.len - 1].start_time >= t {
             self.len -= 1;
-            self.dropped_slope = self.dropped_slope.fmax(self.segments[self.len].acceleration.abs());
+            self.dropped_slope = self
+                .dropped_slope
+                .fmax(self.segments[self.len].acceleration.abs());
         }
     }
 
@@ -509,7 +538,11 @@ impl<'a> Builder<'a> {
         let out = self.out;
         out.len = self.len;
         out.duration = self.t;
-        out.start.acceleration = if self.len > 0 { out.segments[0].acceleration } else { 0.0 };
+        out.start.acceleration = if self.len > 0 {
+            out.segments[0].acceleration
+        } else {
+            0.0
+        };
         out.final_position = pf;
         out.final_velocity = vf;
         out.dropped_slope = 0.0;

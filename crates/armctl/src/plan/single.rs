@@ -36,7 +36,13 @@ impl JointLimits {
     }
 }
 
-fn single_input(p0: f64, v0: f64, pf: f64, vf: f64, l: &JointLimits) -> Result<(JointInput, JointStep1), PlanError> {
+fn single_input(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    l: &JointLimits,
+) -> Result<(JointInput, JointStep1), PlanError> {
     let j = JointInput {
         p0,
         v0,
@@ -74,7 +80,13 @@ pub fn min_time_profile(
 /// [`min_time_profile`] with per-direction limits (a start velocity outside
 /// [`min_velocity`, `max_velocity`] is braked first, at the acceleration limit of the braking
 /// sign). Positions rad, velocities rad/s. Errors name joint 0.
-pub fn min_time_profile_limits(p0: f64, v0: f64, pf: f64, vf: f64, limits: &JointLimits) -> Result<Profile, PlanError> {
+pub fn min_time_profile_limits(
+    p0: f64,
+    v0: f64,
+    pf: f64,
+    vf: f64,
+    limits: &JointLimits,
+) -> Result<Profile, PlanError> {
     let (j, s) = single_input(p0, v0, pf, vf, limits)?;
     Ok(min_time_joint(&j, &s))
 }
@@ -93,7 +105,15 @@ pub fn fixed_time_profile(
     duration: f64,
     shape: Shape,
 ) -> Result<Profile, PlanError> {
-    fixed_time_profile_limits(p0, v0, pf, vf, &JointLimits::symmetric(vmax, amax), duration, shape)
+    fixed_time_profile_limits(
+        p0,
+        v0,
+        pf,
+        vf,
+        &JointLimits::symmetric(vmax, amax),
+        duration,
+        shape,
+    )
 }
 
 /// [`fixed_time_profile`] with per-direction limits: arrives exactly at (`pf` rad, `vf` rad/s)
@@ -145,7 +165,15 @@ pub fn fixed_time_profile_relaxed(
     duration: f64,
     shape: Shape,
 ) -> Result<FixedTimeOutcome, PlanError> {
-    fixed_time_profile_relaxed_limits(p0, v0, pf, vf, &JointLimits::symmetric(vmax, amax), duration, shape)
+    fixed_time_profile_relaxed_limits(
+        p0,
+        v0,
+        pf,
+        vf,
+        &JointLimits::symmetric(vmax, amax),
+        duration,
+        shape,
+    )
 }
 
 /// [`fixed_time_profile_relaxed`] with per-direction limits: arrives at `pf` (rad) after
@@ -171,7 +199,8 @@ pub fn fixed_time_profile_relaxed_limits(
         return Err(err);
     }
     let mut profile = Profile::default();
-    let relaxed = paper_joint(&j, &s, duration.fmax(s.t_min), shape, cap, &mut profile).ok_or(err)?;
+    let relaxed =
+        paper_joint(&j, &s, duration.fmax(s.t_min), shape, cap, &mut profile).ok_or(err)?;
     Ok(FixedTimeOutcome {
         final_velocity: profile.final_velocity(),
         profile,

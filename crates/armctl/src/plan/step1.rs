@@ -7,8 +7,8 @@
 
 use super::brake::{brake, Brake};
 use super::error::PlanError;
-use super::profile::{larger, Profile, Select};
 use super::per_direction;
+use super::profile::{larger, Profile, Select};
 use super::validation::JointInput;
 use super::TOL;
 
@@ -122,7 +122,11 @@ impl Candidate {
 impl Step1 {
     /// The result whose minimum is reached by `best`, with its blocked interval.
     pub(crate) fn from_best(best: Candidate, blocked: Option<(f64, f64)>) -> Self {
-        Self { t_min: best.t, blocked, best }
+        Self {
+            t_min: best.t,
+            blocked,
+            best,
+        }
     }
     /// The profile that reaches the minimum.
     pub(crate) fn best(&self) -> Candidate {
@@ -156,7 +160,10 @@ pub(crate) const SCALE: f64 = 3.273390607896142e150;
 pub(crate) fn step1(d: f64, v0: f64, vf: f64, vm: f64, a: f64) -> Option<Step1> {
     // speeds below TINY_SPEED, the distance's reach √(a·|d|) too (compared squared: no root)
     let ad = (a * d).abs();
-    if larger(v0.abs(), vf.abs()) < TINY_SPEED && ad < TINY_SPEED * TINY_SPEED && (ad > 0.0 || v0 != 0.0 || vf != 0.0) {
+    if larger(v0.abs(), vf.abs()) < TINY_SPEED
+        && ad < TINY_SPEED * TINY_SPEED
+        && (ad > 0.0 || v0 != 0.0 || vf != 0.0)
+    {
         if let Some(s) = step1_scaled(d, v0, vf, vm, a) {
             return s;
         }
@@ -272,7 +279,11 @@ pub(crate) fn joint_step1(joint: usize, j: &JointInput) -> Result<JointStep1, Pl
 
 /// [`joint_step1`] written into `out` (the planner's per-joint record; no copy of it).
 #[inline(always)]
-pub(crate) fn joint_step1_into(joint: usize, j: &JointInput, out: &mut JointStep1) -> Result<(), PlanError> {
+pub(crate) fn joint_step1_into(
+    joint: usize,
+    j: &JointInput,
+    out: &mut JointStep1,
+) -> Result<(), PlanError> {
     let (b, s) = if j.symmetric() {
         let b = brake(j.p0, j.v0, j.vm, j.a);
         (b, step1(j.pf - b.p, b.v, j.vf, j.vm, j.a))

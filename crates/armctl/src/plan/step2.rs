@@ -84,7 +84,17 @@ pub(crate) fn trapezoid(
 /// `t` (s) in all; `false` when the two ramps alone take longer than `t` by more than `slack` (s).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn ramp_coast_ramp(p0: f64, v0: f64, vc: f64, pf: f64, vf: f64, slope: f64, t: f64, slack: f64, out: &mut Profile) -> bool {
+fn ramp_coast_ramp(
+    p0: f64,
+    v0: f64,
+    vc: f64,
+    pf: f64,
+    vf: f64,
+    slope: f64,
+    t: f64,
+    slack: f64,
+    out: &mut Profile,
+) -> bool {
     let t1 = (vc - v0).abs() / slope;
     let t3 = (vf - vc).abs() / slope;
     let tc = t - t1 - t3;
@@ -150,7 +160,15 @@ fn bump(e: f64, w: f64, h: f64, a: f64, sign: f64, out: &mut Builder<'_>) -> boo
 /// the higher or lower of them) carries a bump above the hold (or a dip below it), so that the
 /// profile meets the parallelogram's edge continuously. `false` when no such profile exists.
 #[inline(always)]
-fn spread_forward(d: f64, u0: f64, uf: f64, cap: f64, a: f64, t: f64, out: &mut Builder<'_>) -> bool {
+fn spread_forward(
+    d: f64,
+    u0: f64,
+    uf: f64,
+    cap: f64,
+    a: f64,
+    t: f64,
+    out: &mut Builder<'_>,
+) -> bool {
     let big_v = uf - u0;
     let b = big_v.abs() / a;
     if t < b * (1.0 - TOL) || !(t > 0.0) {
@@ -354,7 +372,10 @@ pub(crate) fn fixed(
     // stay within the limit, the start speed and the final one)
     // (landing judged at the profile's own scale, not its limit's: a joint with a distance far
     // below its limit's reach may otherwise be accepted standing still)
-    if shape == Shape::Spread && spread(p0, v0, pf, vf, vm, cap, a, t, true, out) && out.lands(1e-11) {
+    if shape == Shape::Spread
+        && spread(p0, v0, pf, vf, vm, cap, a, t, true, out)
+        && out.lands(1e-11)
+    {
         return true;
     }
     let dir = direction(pf - p0, v0, vf);

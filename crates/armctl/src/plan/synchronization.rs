@@ -11,11 +11,11 @@
 
 use super::brake::Brake;
 use super::error::PlanError;
-use super::profile::{Profile, Select};
-use super::step1::{min_time, step1, JointStep1};
-use super::step1::joint_step1_into;
-use super::step2;
 use super::per_direction as pd;
+use super::profile::{Profile, Select};
+use super::step1::joint_step1_into;
+use super::step1::{min_time, step1, JointStep1};
+use super::step2;
 use super::validation::{is_logical, validate, JointInput, MAX_DURATION};
 use super::{PlanOptions, Shape, Synchronization};
 
@@ -46,7 +46,9 @@ impl Inputs<'_> {
             vm: self.max_velocity[i],
             a: self.max_acceleration[i],
             vmin: self.min_velocity.map_or(-self.max_velocity[i], |m| m[i]),
-            amin: self.min_acceleration.map_or(-self.max_acceleration[i], |m| m[i]),
+            amin: self
+                .min_acceleration
+                .map_or(-self.max_acceleration[i], |m| m[i]),
         }
     }
 }
@@ -111,7 +113,11 @@ fn min_time_is_forward(j: &JointInput, s: &JointStep1, p: &Profile) -> bool {
 #[inline(always)]
 pub(crate) fn band(j: &JointInput, s: &JointStep1) -> (f64, f64) {
     let dir = step2::direction(j.pf - j.p0, j.v0, j.vf);
-    let vm = if j.symmetric() { j.vm } else { j.lim().frame(dir).hi };
+    let vm = if j.symmetric() {
+        j.vm
+    } else {
+        j.lim().frame(dir).hi
+    };
     (dir, (dir * s.brake.v).fmax(dir * j.vf).fclamp(0.0, vm))
 }
 
@@ -147,7 +153,18 @@ pub(crate) fn exact_joint(
         let l = j.lim();
         let top = l.frame(step2::direction(j.pf - b.p, b.v, j.vf)).hi;
         if !(pd::fixed(b.p, b.v, j.pf, j.vf, l, cap, tb, shape, out)
-            || (cap < top && pd::fixed(b.p, b.v, j.pf, j.vf, l, f64::INFINITY, tb, Shape::Trapezoid, out)))
+            || (cap < top
+                && pd::fixed(
+                    b.p,
+                    b.v,
+                    j.pf,
+                    j.vf,
+                    l,
+                    f64::INFINITY,
+                    tb,
+                    Shape::Trapezoid,
+                    out,
+                )))
         {
             return false;
         }
@@ -155,7 +172,19 @@ pub(crate) fn exact_joint(
         return true;
     }
     if !(step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, cap, j.a, tb, shape, out)
-        || (cap < j.vm && step2::fixed(b.p, b.v, j.pf, j.vf, j.vm, j.vm, j.a, tb, Shape::Trapezoid, out)))
+        || (cap < j.vm
+            && step2::fixed(
+                b.p,
+                b.v,
+                j.pf,
+                j.vf,
+                j.vm,
+                j.vm,
+                j.a,
+                tb,
+                Shape::Trapezoid,
+                out,
+            )))
     {
         return false;
     }
@@ -223,7 +252,18 @@ pub(crate) fn paper_joint(
         let forward = |out: &mut Profile| {
             step2::fixed_forward(q0, u0, qf, uf, vm, cap, a, t_left, shape, out)
                 || (cap < vm
-                    && step2::fixed_forward(q0, u0, qf, uf, vm, vm, a, t_left, Shape::Trapezoid, out))
+                    && step2::fixed_forward(
+                        q0,
+                        u0,
+                        qf,
+                        uf,
+                        vm,
+                        vm,
+                        a,
+                        t_left,
+                        Shape::Trapezoid,
+                        out,
+                    ))
         };
         if !blocked && forward(out) {
             false
@@ -292,7 +332,8 @@ fn paper_joint_pd(
         let cap = cap.fmin(f.hi);
         let forward = |out: &mut Profile| {
             pd::fixed_forward(q0, u0, qf, uf, f, cap, t_left, shape, out)
-                || (cap < f.hi && pd::fixed_forward(q0, u0, qf, uf, f, f.hi, t_left, Shape::Trapezoid, out))
+                || (cap < f.hi
+                    && pd::fixed_forward(q0, u0, qf, uf, f, f.hi, t_left, Shape::Trapezoid, out))
         };
         if !blocked && forward(out) {
             false
@@ -383,7 +424,11 @@ pub(crate) fn plan_core(
         )?;
         joint_step1_into(i, &j, step)?;
         if !(step.t_min <= MAX_DURATION) {
-            return Err(PlanError::DurationOverflow { joint: i, value: step.t_min, bound: MAX_DURATION });
+            return Err(PlanError::DurationOverflow {
+                joint: i,
+                value: step.t_min,
+                bound: MAX_DURATION,
+            });
         }
         t_slow = t_slow.fmax(step.t_min);
     }
@@ -412,7 +457,14 @@ pub(crate) fn plan_core(
                 }
             }
             let cap = cap(&j, &steps[i], options.forbid_overspeed);
-            match paper_joint(&j, &steps[i], t_slow, options.shape, cap, &mut tr.profiles[i]) {
+            match paper_joint(
+                &j,
+                &steps[i],
+                t_slow,
+                options.shape,
+                cap,
+                &mut tr.profiles[i],
+            ) {
                 Some(r) => tr.relaxed[i] = r,
                 None => {
                     done = false;
@@ -426,8 +478,18 @@ pub(crate) fn plan_core(
         duration = exact_t();
         if !(duration <= MAX_DURATION) {
             // Only a blocked interval's far end can pass the bound here; name its joint.
-            let joint = (0..n).find(|&i| steps[i].blocked.is_some_and(|(_, hi)| !(hi <= MAX_DURATION))).unwrap_or(0);
-            return Err(PlanError::DurationOverflow { joint, value: duration, bound: MAX_DURATION });
+            let joint = (0..n)
+                .find(|&i| {
+                    steps[i]
+                        .blocked
+                        .is_some_and(|(_, hi)| !(hi <= MAX_DURATION))
+                })
+                .unwrap_or(0);
+            return Err(PlanError::DurationOverflow {
+                joint,
+                value: duration,
+                bound: MAX_DURATION,
+            });
         }
         tr.relaxed.fill(false);
         for i in 0..n {
@@ -437,7 +499,14 @@ pub(crate) fn plan_core(
                 continue;
             }
             let cap = cap(&j, &steps[i], options.forbid_overspeed);
-            if !exact_joint(&j, &steps[i], duration, options.shape, cap, &mut tr.profiles[i]) {
+            if !exact_joint(
+                &j,
+                &steps[i],
+                duration,
+                options.shape,
+                cap,
+                &mut tr.profiles[i],
+            ) {
                 return Err(PlanError::InfeasibleDuration {
                     joint: i,
                     value: duration,
@@ -513,7 +582,11 @@ pub(crate) fn plan_core(
             let (dir, top) = band(&j, &steps[i]);
             let skip = usize::from(steps[i].brake.dt > 0.0);
             let fastest = -tr.profiles[i].min_velocity_after(skip, -dir);
-            let vm = if j.symmetric() { j.vm } else { j.lim().frame(dir).hi };
+            let vm = if j.symmetric() {
+                j.vm
+            } else {
+                j.lim().frame(dir).hi
+            };
             tr.overspeed[i] = fastest > top + 1e-9 * vm;
         }
     }

@@ -226,7 +226,10 @@ fn errors_are_typed() {
     let mut prob = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1.0], [1.0; 2], [1.0; 2]);
     prob.max_acceleration[1] = 0.0;
     let e = plan(&prob, &o).unwrap_err();
-    assert_eq!((e.joint(), e.kind()), (Some(1), PlanErrorKind::InvalidInput));
+    assert_eq!(
+        (e.joint(), e.kind()),
+        (Some(1), PlanErrorKind::InvalidInput)
+    );
     prob.max_acceleration[1] = 1.0;
     prob.target_position[0] = f64::NAN;
     assert!(matches!(
@@ -377,11 +380,31 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     // the quantity.
     let mut p = Problem::<2>::rest_to_rest([0.0; 2], [1.0, 1e219], [1.0; 2], [1.0; 2]);
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
-    assert!(matches!(err, PlanError::OutOfScale { joint: 1, quantity: "target_position", .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            PlanError::OutOfScale {
+                joint: 1,
+                quantity: "target_position",
+                ..
+            }
+        ),
+        "{err}"
+    );
     p.target_position[1] = 1.0;
     p.max_acceleration[0] = 1e-310;
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
-    assert!(matches!(err, PlanError::OutOfScale { joint: 0, quantity: "max_acceleration", .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            PlanError::OutOfScale {
+                joint: 0,
+                quantity: "max_acceleration",
+                ..
+            }
+        ),
+        "{err}"
+    );
     assert_eq!(err.kind(), PlanErrorKind::InvalidInput);
     // At the corners of the scale every plan either is refused with a typed error or samples
     // finitely and ends on its target.
@@ -396,20 +419,41 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
                             let mut p = Problem::<1>::rest_to_rest([0.0], [d], [vm], [a]);
                             p.velocity = [v0];
                             p.target_velocity = [vf];
-                            let Ok(tr) = plan(&p, &PlanOptions { synchronization: sync, ..Default::default() }) else { continue };
+                            let Ok(tr) = plan(
+                                &p,
+                                &PlanOptions {
+                                    synchronization: sync,
+                                    ..Default::default()
+                                },
+                            ) else {
+                                continue;
+                            };
                             planned += 1;
                             let t_end = tr.duration();
                             assert!(t_end.is_finite(), "{p:?}");
                             for k in 0..=16 {
                                 let s = tr.at(t_end * (k as f64 / 16.0))[0];
-                                assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "{p:?} at {k}/16: {s:?}");
+                                assert!(
+                                    s.position.is_finite()
+                                        && s.velocity.is_finite()
+                                        && s.acceleration.is_finite(),
+                                    "{p:?} at {k}/16: {s:?}"
+                                );
                             }
                             let (end, _) = integrate(tr.profile(0), 0.0, v0, t_end);
                             // rounding is relative to the positions the joint passes through
                             let (lo, hi) = tr.position_extrema()[0];
-                            let scale = d.abs().max(v0.abs() * t_end).max(lo.abs()).max(hi.abs()).max(1e-300);
+                            let scale = d
+                                .abs()
+                                .max(v0.abs() * t_end)
+                                .max(lo.abs())
+                                .max(hi.abs())
+                                .max(1e-300);
                             // plus what representing instants near the end costs at the speeds used
-                            let te = 4.0 * f64::EPSILON * t_end * tr.profile(0).peaks().0.max(tr.final_velocity()[0].abs());
+                            let te = 4.0
+                                * f64::EPSILON
+                                * t_end
+                                * tr.profile(0).peaks().0.max(tr.final_velocity()[0].abs());
                             assert!((end - d).abs() <= 1e-9 * scale + te, "{p:?}: ends at {end}");
                         }
                     }
@@ -421,7 +465,10 @@ fn inputs_beyond_the_scale_are_refused_and_corners_of_it_plan_finitely() {
     // A plan longer than the longest allowed is refused rather than sampled into infinity.
     let p = Problem::<1>::rest_to_rest([0.0], [1e100], [1e-10], [1.0]);
     let err = plan(&p, &PlanOptions::default()).unwrap_err();
-    assert!(matches!(err, PlanError::DurationOverflow { joint: 0, .. }), "{err}");
+    assert!(
+        matches!(err, PlanError::DurationOverflow { joint: 0, .. }),
+        "{err}"
+    );
     assert_eq!(err.kind(), PlanErrorKind::OutOfReach);
 }
 
@@ -433,9 +480,20 @@ fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
     let mut p = Problem::<1>::rest_to_rest([v], [1e-71], [v], [6.7e-67]);
     p.velocity = [v];
     p.target_velocity = [v];
-    let options = PlanOptions { reject_illogical: false, shape: Shape::Trapezoid, ..Default::default() };
+    let options = PlanOptions {
+        reject_illogical: false,
+        shape: Shape::Trapezoid,
+        ..Default::default()
+    };
     let err = plan(&p, &options).unwrap_err();
-    let PlanError::PrecisionLoss { joint: 0, quantity, value, bound, allowed } = err else {
+    let PlanError::PrecisionLoss {
+        joint: 0,
+        quantity,
+        value,
+        bound,
+        allowed,
+    } = err
+    else {
         panic!("{err}");
     };
     // The message can be read: the two ends print differently, and the miss is more than the
@@ -444,8 +502,11 @@ fn a_distance_lost_against_the_braking_distance_is_an_error_not_a_wrong_plan() {
     assert_eq!(quantity, "position", "{msg}");
     assert!((value - bound).abs() > allowed && allowed > 0.0, "{msg}");
     assert_ne!(format!("{value:e}"), format!("{bound:e}"), "{msg}");
-    for part in [format!("position {value:e}"), format!("target's {bound:e}"), format!("{allowed:e} is allowed")] {
+    for part in [
+        format!("position {value:e}"),
+        format!("target's {bound:e}"),
+        format!("{allowed:e} is allowed"),
+    ] {
         assert!(msg.contains(&part), "{msg} lacks {part}");
     }
 }
-

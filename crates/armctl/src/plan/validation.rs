@@ -33,7 +33,12 @@ impl JointInput {
     /// The limits in the real frame.
     #[inline(always)]
     pub(crate) fn lim(&self) -> Lim {
-        Lim { lo: self.vmin, hi: self.vm, dn: -self.amin, up: self.a }
+        Lim {
+            lo: self.vmin,
+            hi: self.vm,
+            dn: -self.amin,
+            up: self.a,
+        }
     }
 }
 
@@ -76,7 +81,8 @@ pub(crate) fn is_valid(j: &JointInput, min: f64, max: f64, reject_illogical: boo
         & (j.vmin <= -MIN_LIMIT)
         & (j.amin <= -MIN_LIMIT);
     // with every number finite and no bound NaN, these are the negations of the tests below
-    let within = (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm) & (j.vf >= j.vmin);
+    let within =
+        (min <= max) & (j.pf >= min) & (j.pf <= max) & (j.vf.abs() <= j.vm) & (j.vf >= j.vmin);
     in_scale & within & (!reject_illogical | is_logical(j))
 }
 
@@ -143,7 +149,11 @@ fn invalid(
     }
     for (quantity, value) in [("min_velocity", j.vmin), ("min_acceleration", j.amin)] {
         if !(value < 0.0) {
-            return Err(PlanError::NonNegativeLimit { joint, quantity, value });
+            return Err(PlanError::NonNegativeLimit {
+                joint,
+                quantity,
+                value,
+            });
         }
     }
     if min > max {
@@ -158,20 +168,40 @@ fn invalid(
         ("max_acceleration", j.a),
     ] {
         if value.abs() > MAX_MAGNITUDE {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MAX_MAGNITUDE });
+            return Err(PlanError::OutOfScale {
+                joint,
+                quantity,
+                value,
+                bound: MAX_MAGNITUDE,
+            });
         }
     }
     for (quantity, value) in [("max_velocity", j.vm), ("max_acceleration", j.a)] {
         if value < MIN_LIMIT {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: MIN_LIMIT });
+            return Err(PlanError::OutOfScale {
+                joint,
+                quantity,
+                value,
+                bound: MIN_LIMIT,
+            });
         }
     }
     for (quantity, value) in [("min_velocity", j.vmin), ("min_acceleration", j.amin)] {
         if value < -MAX_MAGNITUDE {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: -MAX_MAGNITUDE });
+            return Err(PlanError::OutOfScale {
+                joint,
+                quantity,
+                value,
+                bound: -MAX_MAGNITUDE,
+            });
         }
         if value > -MIN_LIMIT {
-            return Err(PlanError::OutOfScale { joint, quantity, value, bound: -MIN_LIMIT });
+            return Err(PlanError::OutOfScale {
+                joint,
+                quantity,
+                value,
+                bound: -MIN_LIMIT,
+            });
         }
     }
     if j.pf < min || j.pf > max {

@@ -64,8 +64,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::dynamic::{plan_dyn_into, DynProblem, DynTrajectory};
-use super::jerk::{plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkState};
 use super::jerk::JerkProfile;
+use super::jerk::{plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkState};
 use super::profile::JointState;
 use super::{PlanError, PlanOptions, Shape, Synchronization};
 use crate::MAX_DOF;
@@ -103,18 +103,32 @@ impl Waypoint {
         for (d, s) in p.iter_mut().zip(position) {
             *d = *s;
         }
-        Self { position: p, velocity: None }
+        Self {
+            position: p,
+            velocity: None,
+        }
     }
 
     /// Waypoint number `index` of a `dof`-joint problem from slices (what a binding gets): each
     /// must have exactly `dof` entries, else [`PlanError::WaypointLength`] naming the waypoint,
     /// the quantity and the first missing or extra joint.
-    pub fn from_slices(index: usize, dof: usize, position: &[f64], velocity: Option<&[f64]>) -> Result<Self, PlanError> {
+    pub fn from_slices(
+        index: usize,
+        dof: usize,
+        position: &[f64],
+        velocity: Option<&[f64]>,
+    ) -> Result<Self, PlanError> {
         let check = |quantity, got: usize| {
             if got == dof && dof <= MAX_DOF {
                 Ok(())
             } else {
-                Err(PlanError::WaypointLength { joint: got.min(dof), waypoint: index, quantity, got, expected: dof })
+                Err(PlanError::WaypointLength {
+                    joint: got.min(dof),
+                    waypoint: index,
+                    quantity,
+                    got,
+                    expected: dof,
+                })
             }
         };
         check("position", position.len())?;
@@ -157,7 +171,12 @@ pub struct WaypointOptions {
 
 impl Default for WaypointOptions {
     fn default() -> Self {
-        Self { shape: Shape::Spread, daring_fraction: 0.8, forbid_overspeed: false, sweeps: 4 }
+        Self {
+            shape: Shape::Spread,
+            daring_fraction: 0.8,
+            forbid_overspeed: false,
+            sweeps: 4,
+        }
     }
 }
 
@@ -277,8 +296,15 @@ impl WaypointTrajectory {
 /// waypoints allocates nothing.
 #[allow(clippy::large_enum_variant)]
 enum Sections {
-    Second { options: PlanOptions, scratch: DynTrajectory },
-    Third { problem: DynJerkProblem, options: JerkOptions, scratch: DynJerkTrajectory },
+    Second {
+        options: PlanOptions,
+        scratch: DynTrajectory,
+    },
+    Third {
+        problem: DynJerkProblem,
+        options: JerkOptions,
+        scratch: DynJerkTrajectory,
+    },
 }
 
 /// A third-order waypoint problem: `problem` holds the start state (position, velocity,
@@ -368,7 +394,9 @@ impl JerkWaypointTrajectory {
         if !(t >= 0.0) {
             return 0;
         }
-        self.starts[..self.sections].partition_point(|&s| s <= t).saturating_sub(1)
+        self.starts[..self.sections]
+            .partition_point(|&s| s <= t)
+            .saturating_sub(1)
     }
     /// Joint `joint`'s profile in section `k`; `None` past either.
     pub fn profile(&self, k: usize, joint: usize) -> Option<&JerkProfile> {
@@ -404,7 +432,12 @@ struct Chain<'p> {
 }
 
 impl Chain<'_> {
-    fn section_problem(&self, k: usize, v_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF]) -> DynProblem {
+    fn section_problem(
+        &self,
+        k: usize,
+        v_in: &[f64; MAX_DOF],
+        v_out: &[f64; MAX_DOF],
+    ) -> DynProblem {
         let mut p = *self.base;
         p.position = self.points[k];
         p.velocity = *v_in;
@@ -413,7 +446,13 @@ impl Chain<'_> {
         p
     }
     /// Section `k` in third order from (v_in, a_in) to (v_out, a_out).
-    fn jerk_section(problem: &DynJerkProblem, points: &[[f64; MAX_DOF]], k: usize, (v_in, a_in): (&[f64; MAX_DOF], &[f64; MAX_DOF]), (v_out, a_out): (&[f64; MAX_DOF], &[f64; MAX_DOF])) -> DynJerkProblem {
+    fn jerk_section(
+        problem: &DynJerkProblem,
+        points: &[[f64; MAX_DOF]],
+        k: usize,
+        (v_in, a_in): (&[f64; MAX_DOF], &[f64; MAX_DOF]),
+        (v_out, a_out): (&[f64; MAX_DOF], &[f64; MAX_DOF]),
+    ) -> DynJerkProblem {
         let mut p = *problem;
         p.position = points[k];
         p.velocity = *v_in;
@@ -425,7 +464,14 @@ impl Chain<'_> {
     }
     /// Section `k`'s duration with the given end velocities and accelerations (s), +inf where
     /// refused.
-    fn time_full(&mut self, k: usize, v_in: &[f64; MAX_DOF], a_in: &[f64; MAX_DOF], v_out: &[f64; MAX_DOF], a_out: &[f64; MAX_DOF]) -> f64 {
+    fn time_full(
+        &mut self,
+        k: usize,
+        v_in: &[f64; MAX_DOF],
+        a_in: &[f64; MAX_DOF],
+        v_out: &[f64; MAX_DOF],
+        a_out: &[f64; MAX_DOF],
+    ) -> f64 {
         self.evaluations += 1;
         match &mut self.planner {
             Sections::Second { options, scratch } => {
@@ -442,7 +488,11 @@ impl Chain<'_> {
                     Err(_) => f64::INFINITY,
                 }
             }
-            Sections::Third { problem, options, scratch } => {
+            Sections::Third {
+                problem,
+                options,
+                scratch,
+            } => {
                 let p = Self::jerk_section(problem, &self.points, k, (v_in, a_in), (v_out, a_out));
                 match plan_jerk_dyn_into(&p, options, scratch) {
                     Ok(()) => scratch.duration(),
@@ -510,14 +560,23 @@ fn lower_acceleration(p: &DynProblem, j: usize) -> f64 {
 /// The least of `f` (a pair of section durations, summed) over [`lo`, `hi`]: a grid of
 /// [`GRID`] + 1 points and rest, then golden-section steps in the bracket around the best; the
 /// current value `cur` (its point and durations) is kept unless something is strictly shorter.
-fn search_1d(lo: f64, hi: f64, cur: (f64, (f64, f64)), mut f: impl FnMut(f64) -> (f64, f64)) -> (f64, (f64, f64)) {
+fn search_1d(
+    lo: f64,
+    hi: f64,
+    cur: (f64, (f64, f64)),
+    mut f: impl FnMut(f64) -> (f64, f64),
+) -> (f64, (f64, f64)) {
     let phi = 0.5 * (5f64.sqrt() - 1.0);
     let (mut bv, mut bpair) = cur;
     let mut bt = bpair.0 + bpair.1;
     let mut grid = [0.0; GRID + 1];
     let mut ib = usize::MAX;
     for (i, g) in grid.iter_mut().enumerate() {
-        *g = if i == GRID { hi } else { lo + (hi - lo) * (i as f64 / GRID as f64) };
+        *g = if i == GRID {
+            hi
+        } else {
+            lo + (hi - lo) * (i as f64 / GRID as f64)
+        };
         let pr = f(*g);
         if pr.0 + pr.1 < bt {
             (bv, bt, bpair, ib) = (*g, pr.0 + pr.1, pr, i);
@@ -613,7 +672,13 @@ fn descend(c: &mut Chain<'_>, wps: &[Waypoint], sweeps: usize) {
             let mut top = 4.0f64;
             for j in 0..n {
                 let (vlo, vhi) = (lower_velocity(base, j), base.max_velocity[j]);
-                let lim = if w[j] > 0.0 { vhi / w[j] } else if w[j] < 0.0 { vlo / w[j] } else { f64::INFINITY };
+                let lim = if w[j] > 0.0 {
+                    vhi / w[j]
+                } else if w[j] < 0.0 {
+                    vlo / w[j]
+                } else {
+                    f64::INFINITY
+                };
                 top = top.min(lim);
             }
             if w[..n].iter().any(|&x| x != 0.0) && top > 0.0 && top.is_finite() {
@@ -635,7 +700,6 @@ fn descend(c: &mut Chain<'_>, wps: &[Waypoint], sweeps: usize) {
             break;
         }
     }
-
 }
 
 /// Random steps of all of one waypoint's velocities at once (the waypoints in turn, each joint
@@ -693,12 +757,19 @@ fn perturb(c: &mut Chain<'_>, wps: &[Waypoint], steps: usize) {
 /// otherwise what [`plan_dyn`](super::plan_dyn) refuses for a section (bad limits or start or
 /// target, a path out of the bounds) where no choice of the free velocities helps. Never
 /// panics; allocates nothing; bounded work. On error `out` holds no meaningful plan.
-pub fn plan_waypoints(problem: &WaypointProblem<'_>, options: &WaypointOptions, out: &mut WaypointTrajectory) -> Result<(), PlanError> {
+pub fn plan_waypoints(
+    problem: &WaypointProblem<'_>,
+    options: &WaypointOptions,
+    out: &mut WaypointTrajectory,
+) -> Result<(), PlanError> {
     let base = &problem.problem;
     let wps = problem.waypoints;
     check_waypoints(base, wps)?;
     let sections = wps.len() + 1;
-    let planner = Sections::Second { options: options.section_options(), scratch: DynTrajectory::default() };
+    let planner = Sections::Second {
+        options: options.section_options(),
+        scratch: DynTrajectory::default(),
+    };
     let mut c = Chain::new(base, planner, wps);
     if !choose(&mut c, wps, options) {
         // nothing plannable: report the at-rest chain's first refusal
@@ -733,31 +804,61 @@ fn check_waypoints(base: &DynProblem, wps: &[Waypoint]) -> Result<(), PlanError>
         return Err(PlanError::NoJoints { joint: 0 });
     }
     if n > MAX_DOF {
-        return Err(PlanError::TooManyJoints { joint: MAX_DOF, got: n, max: MAX_DOF });
+        return Err(PlanError::TooManyJoints {
+            joint: MAX_DOF,
+            got: n,
+            max: MAX_DOF,
+        });
     }
     if wps.len() > MAX_WAYPOINTS {
-        return Err(PlanError::TooManyWaypoints { joint: 0, got: wps.len(), max: MAX_WAYPOINTS });
+        return Err(PlanError::TooManyWaypoints {
+            joint: 0,
+            got: wps.len(),
+            max: MAX_WAYPOINTS,
+        });
     }
     for (w, wp) in wps.iter().enumerate() {
         for j in 0..n {
             let p = wp.position[j];
             if !p.is_finite() {
-                return Err(PlanError::WaypointNotFinite { joint: j, waypoint: w, quantity: "position", value: p });
+                return Err(PlanError::WaypointNotFinite {
+                    joint: j,
+                    waypoint: w,
+                    quantity: "position",
+                    value: p,
+                });
             }
             let (lo, hi) = (base.min_position[j], base.max_position[j]);
             if p < lo || p > hi {
                 let bound = if p < lo { lo } else { hi };
-                return Err(PlanError::WaypointOutOfRange { joint: j, waypoint: w, quantity: "position", value: p, bound });
+                return Err(PlanError::WaypointOutOfRange {
+                    joint: j,
+                    waypoint: w,
+                    quantity: "position",
+                    value: p,
+                    bound,
+                });
             }
             if let Some(v) = wp.velocity {
                 let v = v[j];
                 if !v.is_finite() {
-                    return Err(PlanError::WaypointNotFinite { joint: j, waypoint: w, quantity: "velocity", value: v });
+                    return Err(PlanError::WaypointNotFinite {
+                        joint: j,
+                        waypoint: w,
+                        quantity: "velocity",
+                        value: v,
+                    });
                 }
                 let (lo, hi) = (lower_velocity(base, j), base.max_velocity[j]);
                 if v < lo || v > hi {
                     let bound = if v < lo { lo } else { hi };
-                    return Err(PlanError::WaypointOutOfRange { joint: j, waypoint: w, quantity: "velocity", value: v, bound });
+                    return Err(PlanError::WaypointOutOfRange {
+                        joint: j,
+                        waypoint: w,
+                        quantity: "velocity",
+                        value: v,
+                        bound,
+                    });
                 }
             }
         }
@@ -829,7 +930,9 @@ fn choose(c: &mut Chain<'_>, wps: &[Waypoint], options: &WaypointOptions) -> boo
                         } else {
                             (-lower_velocity(base, j), dn, up)
                         };
-                        let mut s = lim.min((2.0 * acc_from * d1.abs()).sqrt()).min((2.0 * stop * d2.abs()).sqrt());
+                        let mut s = lim
+                            .min((2.0 * acc_from * d1.abs()).sqrt())
+                            .min((2.0 * stop * d2.abs()).sqrt());
                         if capped {
                             let m = d1.abs() / rest_times[k - 1] + d2.abs() / rest_times[k];
                             s = s.min(m);
@@ -875,7 +978,11 @@ fn choose(c: &mut Chain<'_>, wps: &[Waypoint], options: &WaypointOptions) -> boo
 /// Refused with a [`PlanError`] as [`plan_waypoints`] is, and for what
 /// [`plan_jerk_dyn`](super::plan_jerk_dyn) refuses for a section where no choice helps. Never
 /// panics; allocates nothing; bounded work (each evaluation a third-order plan: tens of µs).
-pub fn plan_waypoints_jerk(problem: &JerkWaypointProblem<'_>, options: &WaypointOptions, out: &mut JerkWaypointTrajectory) -> Result<(), PlanError> {
+pub fn plan_waypoints_jerk(
+    problem: &JerkWaypointProblem<'_>,
+    options: &WaypointOptions,
+    out: &mut JerkWaypointTrajectory,
+) -> Result<(), PlanError> {
     let jp = &problem.problem;
     let wps = problem.waypoints;
     // the second-order view of the problem: what the checks and the guesses read
@@ -894,15 +1001,29 @@ pub fn plan_waypoints_jerk(problem: &JerkWaypointProblem<'_>, options: &Waypoint
     };
     check_waypoints(&base, wps)?;
     let sections = wps.len() + 1;
-    let jo = JerkOptions { synchronization: Synchronization::Exact, reject_illogical: false, phase: false };
-    let planner = Sections::Third { problem: *jp, options: jo, scratch: DynJerkTrajectory::default() };
+    let jo = JerkOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical: false,
+        phase: false,
+    };
+    let planner = Sections::Third {
+        problem: *jp,
+        options: jo,
+        scratch: DynJerkTrajectory::default(),
+    };
     let mut c = Chain::new(&base, planner, wps);
     choose(&mut c, wps, options);
     out.dof = jp.dof;
     out.sections = sections;
     out.starts[0] = 0.0;
     for k in 0..sections {
-        let p = Chain::jerk_section(jp, &c.points, k, (&c.vel[k], &c.acc[k]), (&c.vel[k + 1], &c.acc[k + 1]));
+        let p = Chain::jerk_section(
+            jp,
+            &c.points,
+            k,
+            (&c.vel[k], &c.acc[k]),
+            (&c.vel[k + 1], &c.acc[k + 1]),
+        );
         plan_jerk_dyn_into(&p, &jo, &mut out.plans[k])?;
         out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
     }

@@ -43,11 +43,17 @@ mod imp {
     use super::Instant;
 
     fn timespec(t: Instant) -> libc::timespec {
-        libc::timespec { tv_sec: (t.0 / 1_000_000_000) as libc::time_t, tv_nsec: (t.0 % 1_000_000_000) as libc::c_long }
+        libc::timespec {
+            tv_sec: (t.0 / 1_000_000_000) as libc::time_t,
+            tv_nsec: (t.0 % 1_000_000_000) as libc::c_long,
+        }
     }
 
     pub(crate) fn now() -> Instant {
-        let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+        let mut ts = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
         // SAFETY: a valid out pointer; CLOCK_MONOTONIC always exists on Linux.
         unsafe { libc::clock_gettime(libc::CLOCK_MONOTONIC, &mut ts) };
         Instant(i64::from(ts.tv_sec) * 1_000_000_000 + i64::from(ts.tv_nsec))
@@ -57,7 +63,14 @@ mod imp {
         let ts = timespec(t);
         loop {
             // SAFETY: a valid timespec; the remainder is not used with TIMER_ABSTIME.
-            let r = unsafe { libc::clock_nanosleep(libc::CLOCK_MONOTONIC, libc::TIMER_ABSTIME, &ts, std::ptr::null_mut()) };
+            let r = unsafe {
+                libc::clock_nanosleep(
+                    libc::CLOCK_MONOTONIC,
+                    libc::TIMER_ABSTIME,
+                    &ts,
+                    std::ptr::null_mut(),
+                )
+            };
             if r != libc::EINTR {
                 return;
             }
@@ -73,7 +86,12 @@ mod imp {
     static ORIGIN: OnceLock<std::time::Instant> = OnceLock::new();
 
     pub(crate) fn now() -> Instant {
-        Instant(ORIGIN.get_or_init(std::time::Instant::now).elapsed().as_nanos() as i64)
+        Instant(
+            ORIGIN
+                .get_or_init(std::time::Instant::now)
+                .elapsed()
+                .as_nanos() as i64,
+        )
     }
 
     pub(crate) fn sleep_until(t: Instant) {

@@ -68,7 +68,15 @@ impl Default for RtOptions {
     /// 30 s at most, 0.3 s of settling, no priority, memory locking, pinning or wake-up bound
     /// asked.
     fn default() -> Self {
-        Self { max_duration: 30.0, settle: Some(0.3), priority: None, lock_memory: false, cpu: None, wake_latency_us: None, keep_events: 4096 }
+        Self {
+            max_duration: 30.0,
+            settle: Some(0.3),
+            priority: None,
+            lock_memory: false,
+            cpu: None,
+            wake_latency_us: None,
+            keep_events: 4096,
+        }
     }
 }
 
@@ -119,7 +127,12 @@ impl Spread {
         }
         v.sort_by(f64::total_cmp);
         let at = |p: f64| v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-        Self { median: at(0.5), p99: at(0.99), p999: at(0.999), max: v[v.len() - 1] }
+        Self {
+            median: at(0.5),
+            p99: at(0.99),
+            p999: at(0.999),
+            max: v[v.len() - 1],
+        }
     }
 }
 
@@ -236,7 +249,10 @@ pub fn run_rt<R: Robot>(
 ) -> Result<RtReport, RtError> {
     let n = controller.dof();
     if robot.dof() != n {
-        return Err(RtError::Mismatch { robot: robot.dof(), controller: n });
+        return Err(RtError::Mismatch {
+            robot: robot.dof(),
+            controller: n,
+        });
     }
     for (index, m) in moves.iter().enumerate() {
         if !m.at.is_finite() || m.at < 0.0 {
@@ -248,7 +264,12 @@ pub fn run_rt<R: Robot>(
     let dt = controller.dt();
     let steps = (options.max_duration / dt).ceil().max(0.0) as u64;
     let mut report = RtReport {
-        setup: RtSetup { priority: Grant::NotAsked, lock_memory: Grant::NotAsked, cpu: Grant::NotAsked, wake_latency: Grant::NotAsked },
+        setup: RtSetup {
+            priority: Grant::NotAsked,
+            lock_memory: Grant::NotAsked,
+            cpu: Grant::NotAsked,
+            wake_latency: Grant::NotAsked,
+        },
         period: dt,
         timings: Vec::with_capacity(steps.min(100_000_000) as usize),
         missed_deadlines: 0,
@@ -260,9 +281,24 @@ pub fn run_rt<R: Robot>(
         final_state: controller.state(),
     };
     let mut scratch: Vec<Event> = Vec::with_capacity(EVENT_CAPACITY);
-    let guard = setup::apply(options.priority, options.lock_memory, options.cpu, options.wake_latency_us);
+    let guard = setup::apply(
+        options.priority,
+        options.lock_memory,
+        options.cpu,
+        options.wake_latency_us,
+    );
     report.setup = guard.granted();
-    let result = ticks(robot, controller, moves, &order, options, steps, &mut between, &mut report, &mut scratch);
+    let result = ticks(
+        robot,
+        controller,
+        moves,
+        &order,
+        options,
+        steps,
+        &mut between,
+        &mut report,
+        &mut scratch,
+    );
     drop(guard);
     report.final_state = controller.state();
     result.map(|()| report)
@@ -302,8 +338,13 @@ fn ticks<R: Robot>(
         }
         last_t = Some(t);
         between(robot, t).map_err(|reason| RtError::Hook { time: t, reason })?;
-        let m = robot.read().map_err(|e| RtError::Robot { time: t, reason: e.to_string() })?;
-        let tau = controller.update(t, &m).map_err(|error| RtError::Control { time: t, error })?;
+        let m = robot.read().map_err(|e| RtError::Robot {
+            time: t,
+            reason: e.to_string(),
+        })?;
+        let tau = controller
+            .update(t, &m)
+            .map_err(|error| RtError::Control { time: t, error })?;
         while next < order.len() && moves[order[next]].at <= t + 0.5 * dt {
             let mv = &moves[order[next]];
             // a move the controller refuses (in fault, out of reach) is the program's to hear
@@ -316,9 +357,16 @@ fn ticks<R: Robot>(
             next += 1;
         }
         torque[..n].copy_from_slice(tau.as_slice());
-        robot.write(&torque[..n]).map_err(|e| RtError::Robot { time: t, reason: e.to_string() })?;
+        robot.write(&torque[..n]).map_err(|e| RtError::Robot {
+            time: t,
+            reason: e.to_string(),
+        })?;
         let done = clock::now();
-        report.timings.push(TickTiming { deadline: k, latency: woke.seconds_since(deadline), compute: done.seconds_since(woke) });
+        report.timings.push(TickTiming {
+            deadline: k,
+            latency: woke.seconds_since(deadline),
+            compute: done.seconds_since(woke),
+        });
         scratch.clear();
         controller.take_events(scratch);
         for e in scratch.iter() {
@@ -329,7 +377,12 @@ fn ticks<R: Robot>(
             }
         }
         if let Some(settle) = options.settle {
-            let idle = next == order.len() && controller.queued() == 0 && matches!(controller.state(), ControlState::Holding | ControlState::Fault | ControlState::Idle);
+            let idle = next == order.len()
+                && controller.queued() == 0
+                && matches!(
+                    controller.state(),
+                    ControlState::Holding | ControlState::Fault | ControlState::Idle
+                );
             if idle {
                 let since = *settled_since.get_or_insert(t);
                 if t - since >= settle {
@@ -347,11 +400,19 @@ fn ticks<R: Robot>(
         let behind = done.periods_past(start.after(period.times(k + 1)), period);
         if behind > 0 {
             if behind > MAX_SKIPPED_PERIODS {
-                return Err(RtError::TooFarBehind { time: t, periods: behind });
+                return Err(RtError::TooFarBehind {
+                    time: t,
+                    periods: behind,
+                });
             }
             report.missed_deadlines += behind;
             report.late_ticks += 1;
-            robot.missed(behind as u32, &torque[..n]).map_err(|e| RtError::Robot { time: t, reason: e.to_string() })?;
+            robot
+                .missed(behind as u32, &torque[..n])
+                .map_err(|e| RtError::Robot {
+                    time: t,
+                    reason: e.to_string(),
+                })?;
             k += behind;
             for _ in 0..behind {
                 t += dt;
@@ -370,7 +431,10 @@ mod tests {
         // catches: an off-by-one rank (the 99th of 1000 values is the 990th), an unsorted input
         let values: Vec<f64> = (1..=1000).rev().map(f64::from).collect();
         let s = Spread::of(values.into_iter());
-        assert_eq!((s.median, s.p99, s.p999, s.max), (500.0, 990.0, 999.0, 1000.0));
+        assert_eq!(
+            (s.median, s.p99, s.p999, s.max),
+            (500.0, 990.0, 999.0, 1000.0)
+        );
         assert_eq!(Spread::of(std::iter::empty()), Spread::default());
         assert_eq!(Spread::of([3.0].into_iter()).p999, 3.0);
     }

@@ -74,14 +74,29 @@ mod imp {
     /// `cyclictest` asks by default).
     fn wake_latency(us: u32) -> Result<std::fs::File, String> {
         use std::io::Write;
-        let value = i32::try_from(us).map_err(|_| format!("{us} µs is past the {} µs the kernel takes", i32::MAX))?;
-        let mut f = std::fs::OpenOptions::new().write(true).open("/dev/cpu_dma_latency").map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
-        f.write_all(&value.to_ne_bytes()).map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
+        let value = i32::try_from(us)
+            .map_err(|_| format!("{us} µs is past the {} µs the kernel takes", i32::MAX))?;
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/cpu_dma_latency")
+            .map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
+        f.write_all(&value.to_ne_bytes())
+            .map_err(|e| format!("/dev/cpu_dma_latency: {e}"))?;
         Ok(f)
     }
 
-    pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> (Grant, Grant, Grant, Grant, Saved) {
-        let mut saved = Saved { policy: None, affinity: None, locked: false, qos: None };
+    pub(crate) fn apply(
+        priority: Option<i32>,
+        lock_memory: bool,
+        cpu: Option<usize>,
+        wake: Option<u32>,
+    ) -> (Grant, Grant, Grant, Grant, Saved) {
+        let mut saved = Saved {
+            policy: None,
+            affinity: None,
+            locked: false,
+            qos: None,
+        };
         let priority_grant = match priority {
             None => Grant::NotAsked,
             Some(p) => {
@@ -90,7 +105,10 @@ mod imp {
                     let old_policy = libc::sched_getscheduler(0);
                     let mut old = std::mem::zeroed::<libc::sched_param>();
                     libc::sched_getparam(0, &mut old);
-                    let (lo, hi) = (libc::sched_get_priority_min(libc::SCHED_FIFO), libc::sched_get_priority_max(libc::SCHED_FIFO));
+                    let (lo, hi) = (
+                        libc::sched_get_priority_min(libc::SCHED_FIFO),
+                        libc::sched_get_priority_max(libc::SCHED_FIFO),
+                    );
                     if p < lo || p > hi {
                         Grant::Refused(format!("priority {p} is outside SCHED_FIFO's {lo}..={hi}"))
                     } else {
@@ -118,15 +136,23 @@ mod imp {
         };
         let cpu_grant = match cpu {
             None => Grant::NotAsked,
-            Some(c) if c >= libc::CPU_SETSIZE as usize => Grant::Refused(format!("CPU {c} is past the {} a set can name", libc::CPU_SETSIZE)),
+            Some(c) if c >= libc::CPU_SETSIZE as usize => Grant::Refused(format!(
+                "CPU {c} is past the {} a set can name",
+                libc::CPU_SETSIZE
+            )),
             Some(c) => {
                 // SAFETY: cpu_set_t is plain data; valid pointers and sizes.
                 unsafe {
                     let mut old = std::mem::zeroed::<libc::cpu_set_t>();
-                    let have = libc::sched_getaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &mut old) == 0;
+                    let have = libc::sched_getaffinity(
+                        0,
+                        std::mem::size_of::<libc::cpu_set_t>(),
+                        &mut old,
+                    ) == 0;
                     let mut set = std::mem::zeroed::<libc::cpu_set_t>();
                     libc::CPU_SET(c, &mut set);
-                    if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) == 0 {
+                    if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) == 0
+                    {
                         if have {
                             saved.affinity = Some(old);
                         }
@@ -168,15 +194,43 @@ mod imp {
 }
 
 #[cfg(target_os = "linux")]
-pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> Guard {
-    let (priority, lock_memory, cpu, wake_latency, restore) = imp::apply(priority, lock_memory, cpu, wake);
-    Guard { priority, lock_memory, cpu, wake_latency, restore }
+pub(crate) fn apply(
+    priority: Option<i32>,
+    lock_memory: bool,
+    cpu: Option<usize>,
+    wake: Option<u32>,
+) -> Guard {
+    let (priority, lock_memory, cpu, wake_latency, restore) =
+        imp::apply(priority, lock_memory, cpu, wake);
+    Guard {
+        priority,
+        lock_memory,
+        cpu,
+        wake_latency,
+        restore,
+    }
 }
 
 #[cfg(not(target_os = "linux"))]
-pub(crate) fn apply(priority: Option<i32>, lock_memory: bool, cpu: Option<usize>, wake: Option<u32>) -> Guard {
-    let no = |asked: bool| if asked { Grant::Refused("only on Linux".into()) } else { Grant::NotAsked };
-    Guard { priority: no(priority.is_some()), lock_memory: no(lock_memory), cpu: no(cpu.is_some()), wake_latency: no(wake.is_some()) }
+pub(crate) fn apply(
+    priority: Option<i32>,
+    lock_memory: bool,
+    cpu: Option<usize>,
+    wake: Option<u32>,
+) -> Guard {
+    let no = |asked: bool| {
+        if asked {
+            Grant::Refused("only on Linux".into())
+        } else {
+            Grant::NotAsked
+        }
+    };
+    Guard {
+        priority: no(priority.is_some()),
+        lock_memory: no(lock_memory),
+        cpu: no(cpu.is_some()),
+        wake_latency: no(wake.is_some()),
+    }
 }
 
 impl Drop for Guard {

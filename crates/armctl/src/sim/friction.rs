@@ -21,7 +21,10 @@ pub(crate) struct DryFriction {
 impl DryFriction {
     /// No dry friction at all: the coordinate never sticks.
     pub fn is_none(&self) -> bool {
-        self.kinetic_pos == 0.0 && self.kinetic_neg == 0.0 && self.hold_pos == 0.0 && self.hold_neg == 0.0
+        self.kinetic_pos == 0.0
+            && self.kinetic_neg == 0.0
+            && self.hold_pos == 0.0
+            && self.hold_neg == 0.0
     }
     fn kinetic(&self, direction: f64) -> f64 {
         if direction > 0.0 {
@@ -133,8 +136,18 @@ pub(crate) fn solve(
             let need = rhs[r];
             f[i] = need;
             // A positive holding torque resists a negative push, and the reverse.
-            let cap = if need > 0.0 { dry[i].hold_neg } else { dry[i].hold_pos };
-            let ratio = if cap > 0.0 { need.abs() / cap } else if need != 0.0 { f64::INFINITY } else { 0.0 };
+            let cap = if need > 0.0 {
+                dry[i].hold_neg
+            } else {
+                dry[i].hold_pos
+            };
+            let ratio = if cap > 0.0 {
+                need.abs() / cap
+            } else if need != 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
             if ratio > worst {
                 worst = ratio;
                 worst_at = i;
@@ -155,7 +168,14 @@ pub(crate) fn solve(
 /// The same as [`solve`] for one coordinate coupled to no other: inverse inertia `w`
 /// (kg⁻¹·m⁻²), velocity `v` and free velocity `v_free` (rad/s); returns the friction torque.
 #[inline]
-pub(crate) fn solve_one(w: f64, v: f64, v_free: f64, dry: &DryFriction, h: f64, stuck: &mut bool) -> f64 {
+pub(crate) fn solve_one(
+    w: f64,
+    v: f64,
+    v_free: f64,
+    dry: &DryFriction,
+    h: f64,
+    stuck: &mut bool,
+) -> f64 {
     if dry.is_none() {
         *stuck = false;
         return 0.0;
@@ -172,7 +192,11 @@ pub(crate) fn solve_one(w: f64, v: f64, v_free: f64, dry: &DryFriction, h: f64, 
     }
     debug_assert!(cand);
     let need = -v_free / (h * w);
-    let cap = if need > 0.0 { dry.hold_neg } else { dry.hold_pos };
+    let cap = if need > 0.0 {
+        dry.hold_neg
+    } else {
+        dry.hold_pos
+    };
     if need.abs() <= cap * (1.0 + 1e-12) {
         *stuck = true;
         need
@@ -194,7 +218,12 @@ mod tests {
         }
         w
     }
-    const D: DryFriction = DryFriction { kinetic_pos: 1.0, kinetic_neg: 1.0, hold_pos: 1.5, hold_neg: 1.5 };
+    const D: DryFriction = DryFriction {
+        kinetic_pos: 1.0,
+        kinetic_neg: 1.0,
+        hold_pos: 1.5,
+        hold_neg: 1.5,
+    };
 
     #[test]
     fn a_push_below_breakaway_is_held_and_one_above_slides() {
@@ -204,7 +233,17 @@ mod tests {
         let vf = [h * 2.0 * 1.4, -h * 2.0 * 1.6];
         let mut stuck = [true, true];
         let mut f = [0.0; 2];
-        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
+        solve(
+            2,
+            &w,
+            &[0.0, 0.0],
+            &vf,
+            &[D, D],
+            h,
+            &mut stuck,
+            &mut f,
+            &mut [0.0; MAX_DOF * MAX_DOF],
+        );
         assert_eq!(stuck, [true, false]);
         assert!((f[0] + 1.4).abs() < 1e-12);
         assert_eq!(f[1], 1.0);
@@ -221,7 +260,17 @@ mod tests {
         let vf = [h * (2.0 * tau[0]), h * (0.5 * tau[0])];
         let mut stuck = [true, true];
         let mut f = [0.0; 2];
-        solve(2, &w, &[0.0, 0.0], &vf, &[D, D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
+        solve(
+            2,
+            &w,
+            &[0.0, 0.0],
+            &vf,
+            &[D, D],
+            h,
+            &mut stuck,
+            &mut f,
+            &mut [0.0; MAX_DOF * MAX_DOF],
+        );
         assert_eq!(stuck, [true, true]);
         assert!((f[0] + 1.2).abs() < 1e-12 && f[1].abs() < 1e-12, "{f:?}");
     }
@@ -229,7 +278,12 @@ mod tests {
     #[test]
     fn the_single_coordinate_solve_agrees_with_the_coupled_one() {
         let h = 1e-3;
-        let dry = DryFriction { kinetic_pos: 1.0, kinetic_neg: 0.7, hold_pos: 1.5, hold_neg: 1.1 };
+        let dry = DryFriction {
+            kinetic_pos: 1.0,
+            kinetic_neg: 0.7,
+            hold_pos: 1.5,
+            hold_neg: 1.1,
+        };
         let mut k = 0u64;
         for &v in &[0.0, 1e-4, -1e-4, 0.3, -0.3] {
             for &tau in &[0.0, 0.5, -0.5, 1.2, -1.2, 2.0, -2.0, 40.0] {
@@ -240,11 +294,25 @@ mod tests {
                     let mut wm = [0.0; MAX_DOF * MAX_DOF];
                     wm[ix(0, 0)] = w;
                     let (mut s1, mut f1) = ([stuck0 && v == 0.0], [0.0]);
-                    solve(1, &wm, &[v], &[vf], &[dry], h, &mut s1, &mut f1, &mut [0.0; MAX_DOF * MAX_DOF]);
+                    solve(
+                        1,
+                        &wm,
+                        &[v],
+                        &[vf],
+                        &[dry],
+                        h,
+                        &mut s1,
+                        &mut f1,
+                        &mut [0.0; MAX_DOF * MAX_DOF],
+                    );
                     let mut s2 = stuck0 && v == 0.0;
                     let f2 = solve_one(w, v, vf, &dry, h, &mut s2);
                     assert_eq!(s1[0], s2, "v {v} tau {tau}");
-                    assert!((f1[0] - f2).abs() < 1e-12, "v {v} tau {tau}: {} vs {f2}", f1[0]);
+                    assert!(
+                        (f1[0] - f2).abs() < 1e-12,
+                        "v {v} tau {tau}: {} vs {f2}",
+                        f1[0]
+                    );
                 }
             }
         }
@@ -258,7 +326,17 @@ mod tests {
         let vf = [0.0005];
         let mut stuck = [false];
         let mut f = [0.0];
-        solve(1, &w, &v, &vf, &[D], h, &mut stuck, &mut f, &mut [0.0; MAX_DOF * MAX_DOF]);
+        solve(
+            1,
+            &w,
+            &v,
+            &vf,
+            &[D],
+            h,
+            &mut stuck,
+            &mut f,
+            &mut [0.0; MAX_DOF * MAX_DOF],
+        );
         assert!(stuck[0]);
         assert!((vf[0] + h * f[0]).abs() < 1e-15);
     }

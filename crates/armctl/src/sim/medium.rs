@@ -1,9 +1,9 @@
 //! The medium the arm moves in: an axis-aligned water tank that drags on links inside it.
 
-use crate::linalg::{ix, Mat};
-use crate::MAX_DOF;
 use crate::arm::kinematics::{link_poses_and_axes, point_jacobian_into, JointAxis};
 use crate::arm::{ArmModel, JointKind};
+use crate::linalg::{ix, Mat};
+use crate::MAX_DOF;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 /// Largest drag coefficient a tank takes, linear (N·s/m) or quadratic (N·s²/m²): far beyond
@@ -37,10 +37,20 @@ impl WaterTank {
     /// The joint efforts the water exerts on `model` at positions `q` (rad, m) and velocities
     /// `qd` (rad/s, m/s): `−D(q, q̇)·q̇` (N·m, N) into `out`, one per joint (see the drag model
     /// above). Allocation-free.
-    pub fn drag_efforts(&self, model: &ArmModel, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<(), crate::arm::KinematicsError> {
+    pub fn drag_efforts(
+        &self,
+        model: &ArmModel,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), crate::arm::KinematicsError> {
         let n = model.dof();
         if qd.len() != n || out.len() != n {
-            return Err(crate::arm::KinematicsError::Length { what: "velocities and efforts", expected: n, got: qd.len().min(out.len()) });
+            return Err(crate::arm::KinematicsError::Length {
+                what: "velocities and efforts",
+                expected: n,
+                got: qd.len().min(out.len()),
+            });
         }
         let mut d = [0.0; MAX_DOF * MAX_DOF];
         drag_matrix(model, self, q, qd, &mut d)?;
@@ -54,13 +64,28 @@ impl WaterTank {
     pub(crate) fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
         for k in 0..3 {
             if !self.min[k].is_finite() || !self.max[k].is_finite() {
-                return Err(("tank corner", if self.min[k].is_finite() { self.max[k] } else { self.min[k] }, "must be finite"));
+                return Err((
+                    "tank corner",
+                    if self.min[k].is_finite() {
+                        self.max[k]
+                    } else {
+                        self.min[k]
+                    },
+                    "must be finite",
+                ));
             }
             if self.min[k] > self.max[k] {
-                return Err(("tank corner", self.min[k], "lower corner must not exceed the upper one"));
+                return Err((
+                    "tank corner",
+                    self.min[k],
+                    "lower corner must not exceed the upper one",
+                ));
             }
         }
-        for (q, v) in [("linear_drag", self.linear_drag), ("quadratic_drag", self.quadratic_drag)] {
+        for (q, v) in [
+            ("linear_drag", self.linear_drag),
+            ("quadratic_drag", self.quadratic_drag),
+        ] {
             if !v.is_finite() || v < 0.0 {
                 return Err((q, v, "must be finite and non-negative"));
             }
@@ -77,10 +102,20 @@ impl WaterTank {
 /// ([`point_jacobian_into`]), at joint positions `q` and velocities `qd`; `c_k = linear +
 /// quadratic·|v_k|` is taken at the velocity `v_k = J_k·q̇` the point has now. Writes the
 /// leading `n×n` block of `d`; returns how many sample points are inside.
-pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f64], d: &mut Mat) -> Result<usize, crate::arm::KinematicsError> {
+pub(crate) fn drag_matrix(
+    model: &ArmModel,
+    tank: &WaterTank,
+    q: &[f64],
+    qd: &[f64],
+    d: &mut Mat,
+) -> Result<usize, crate::arm::KinematicsError> {
     let n = model.dof();
     let mut poses = [Isometry3::identity(); MAX_DOF];
-    let mut axes = [JointAxis { kind: JointKind::Revolute, direction: Vector3::zeros(), origin: Vector3::zeros() }; MAX_DOF];
+    let mut axes = [JointAxis {
+        kind: JointKind::Revolute,
+        direction: Vector3::zeros(),
+        origin: Vector3::zeros(),
+    }; MAX_DOF];
     let flange = link_poses_and_axes(model, q, &mut poses[..n], &mut axes[..n])?;
     for r in 0..n {
         for c in 0..n {
@@ -126,7 +161,6 @@ pub(crate) fn drag_matrix(model: &ArmModel, tank: &WaterTank, q: &[f64], qd: &[f
     Ok(inside)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,7 +173,12 @@ mod tests {
     #[test]
     fn drag_efforts_dissipate_and_scale() {
         let model = ArmModel::puma560();
-        let tank = WaterTank { min: [-2.0; 3], max: [2.0; 3], linear_drag: 5.0, quadratic_drag: 0.0 };
+        let tank = WaterTank {
+            min: [-2.0; 3],
+            max: [2.0; 3],
+            linear_drag: 5.0,
+            quadratic_drag: 0.0,
+        };
         let q = [0.2, -0.5, 0.3, 0.1, 0.4, -0.2];
         let qd = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2];
         let mut tau = [0.0; 6];
@@ -152,7 +191,11 @@ mod tests {
         for i in 0..6 {
             assert!((tau_half[i] - 0.5 * tau[i]).abs() < 1e-12 * (1.0 + tau[i].abs()));
         }
-        let away = WaterTank { min: [10.0; 3], max: [11.0; 3], ..tank };
+        let away = WaterTank {
+            min: [10.0; 3],
+            max: [11.0; 3],
+            ..tank
+        };
         away.drag_efforts(&model, &q, &qd, &mut tau).unwrap();
         assert!(tau.iter().all(|&t| t == 0.0));
     }
@@ -165,7 +208,12 @@ mod tests {
         let flange = link_poses(model, q, &mut poses).unwrap();
         let mut out: Vec<(Vector3<f64>, usize)> = (0..n)
             .filter(|&k| model.joints()[k].link.mass > 0.0)
-            .map(|k| ((poses[k] * Point3::from(model.joints()[k].link.com)).coords, k + 1))
+            .map(|k| {
+                (
+                    (poses[k] * Point3::from(model.joints()[k].link.com)).coords,
+                    k + 1,
+                )
+            })
             .collect();
         out.push(((flange * Point3::from(model.payload().com)).coords, n));
         out
@@ -176,16 +224,32 @@ mod tests {
         // Independent of the point Jacobian: each point's Jacobian by central differences of
         // its position from the forward kinematics, and c from the point's velocity J·q̇.
         // Big enough for the Stanford arm's far-out centres of mass.
-        let tank = WaterTank { min: [-10.0; 3], max: [10.0; 3], linear_drag: 5.0, quadratic_drag: 2.0 };
+        let tank = WaterTank {
+            min: [-10.0; 3],
+            max: [10.0; 3],
+            linear_drag: 5.0,
+            quadratic_drag: 2.0,
+        };
         for mut model in [ArmModel::puma560(), ArmModel::stanford()] {
-            model.set_payload(Payload::from_components(2.0, [0.0, 0.0, 0.05], [0.01, 0.01, 0.01, 0.0, 0.0, 0.0])).unwrap();
+            model
+                .set_payload(Payload::from_components(
+                    2.0,
+                    [0.0, 0.0, 0.05],
+                    [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
+                ))
+                .unwrap();
             let n = model.dof();
             let q = [0.3, 0.7, 0.5, -0.4, 0.6, 0.2];
             let qd = [0.5, -1.0, 0.3, 2.0, -0.7, 1.5];
             let mut d = [0.0; MAX_DOF * MAX_DOF];
             let inside = drag_matrix(&model, &tank, &q, &qd, &mut d).unwrap();
             let p0 = points(&model, &q);
-            assert_eq!(inside, p0.len(), "{}: every point is in this tank", model.name);
+            assert_eq!(
+                inside,
+                p0.len(),
+                "{}: every point is in this tank",
+                model.name
+            );
             let h = 1e-6;
             let mut expect = vec![0.0; n * n];
             let mut jac = vec![vec![Vector3::zeros(); n]; p0.len()];
@@ -212,11 +276,19 @@ mod tests {
             for r in 0..n {
                 for s in 0..n {
                     let (got, want) = (d[ix(r, s)], expect[r * n + s]);
-                    assert!((got - want).abs() < 1e-7 * (1.0 + want.abs()), "{} D[{r},{s}] = {got} vs {want}", model.name);
+                    assert!(
+                        (got - want).abs() < 1e-7 * (1.0 + want.abs()),
+                        "{} D[{r},{s}] = {got} vs {want}",
+                        model.name
+                    );
                 }
             }
             // Out of the water: nothing.
-            let dry = WaterTank { min: [10.0; 3], max: [11.0; 3], ..tank };
+            let dry = WaterTank {
+                min: [10.0; 3],
+                max: [11.0; 3],
+                ..tank
+            };
             assert_eq!(drag_matrix(&model, &dry, &q, &qd, &mut d).unwrap(), 0);
             assert!((0..n).all(|r| (0..n).all(|s| d[ix(r, s)] == 0.0)));
         }

@@ -204,13 +204,25 @@ pub struct SensorConfig {
 impl SensorConfig {
     /// Perfect sensors: exact, noise-free, undelayed, at the link.
     pub fn ideal() -> Self {
-        Self { side: SensorSide::Link, encoder_counts: None, velocity_noise: 0.0, velocity_noise_floor: 0.0, delay_ticks: 0 }
+        Self {
+            side: SensorSide::Link,
+            encoder_counts: None,
+            velocity_noise: 0.0,
+            velocity_noise_floor: 0.0,
+            delay_ticks: 0,
+        }
     }
 
     /// The paper's arm: motor-side sensors, a 4000-count encoder (1000 lines, quadrature) and a
     /// tachometer with 20 % noise above a floor of 1e-3 rad/s, read without delay.
     pub fn paper() -> Self {
-        Self { side: SensorSide::Motor, encoder_counts: Some(4000), velocity_noise: 0.2, velocity_noise_floor: 1e-3, delay_ticks: 0 }
+        Self {
+            side: SensorSide::Motor,
+            encoder_counts: Some(4000),
+            velocity_noise: 0.2,
+            velocity_noise_floor: 1e-3,
+            delay_ticks: 0,
+        }
     }
 }
 
@@ -339,13 +351,21 @@ impl PlantConfig {
     /// This configuration with the drives' friction on or off as a whole: viscous and Coulomb
     /// friction together (stiction, a level above Coulomb, acts only while Coulomb is on).
     pub fn with_friction(self, on: bool) -> Self {
-        Self { viscous: on, coulomb: on, ..self }
+        Self {
+            viscous: on,
+            coulomb: on,
+            ..self
+        }
     }
 
     /// This configuration with the drives' limits on or off as a whole: the current limit and
     /// back-EMF together (back-EMF needs the current limit).
     pub fn with_drive_limits(self, on: bool) -> Self {
-        Self { current_limit: on, back_emf: on, ..self }
+        Self {
+            current_limit: on,
+            back_emf: on,
+            ..self
+        }
     }
 }
 
@@ -483,12 +503,33 @@ mod tests {
         let all = PlantConfig::default();
         let off = all.with_friction(false);
         assert!(!off.viscous && !off.coulomb);
-        assert_eq!(PlantConfig { viscous: true, coulomb: true, ..off }, all);
+        assert_eq!(
+            PlantConfig {
+                viscous: true,
+                coulomb: true,
+                ..off
+            },
+            all
+        );
         assert_eq!(off.with_friction(true), all);
         let off = all.with_drive_limits(false);
         assert!(!off.current_limit && !off.back_emf);
-        assert_eq!(PlantConfig { current_limit: true, back_emf: true, ..off }, all);
+        assert_eq!(
+            PlantConfig {
+                current_limit: true,
+                back_emf: true,
+                ..off
+            },
+            all
+        );
         let rigid = PlantConfig::rigid_body();
-        assert_eq!(rigid.with_friction(true), PlantConfig { viscous: true, coulomb: true, ..rigid });
+        assert_eq!(
+            rigid.with_friction(true),
+            PlantConfig {
+                viscous: true,
+                coulomb: true,
+                ..rigid
+            }
+        );
     }
 }

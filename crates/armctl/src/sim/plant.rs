@@ -1,15 +1,15 @@
 //! The plant itself: construction, one control period, sensors.
 
 use super::friction::{self, DryFriction};
-use crate::linalg::{cholesky, cholesky_inverse, ix, Mat};
 use super::medium::{drag_matrix, WaterTank};
 use super::rng::NoiseSource;
 use super::{PlantConfig, PlantState, SensorSide, SimError, MAX_DELAY_TICKS, MAX_SUBSTEPS};
-use crate::signals::{JointVector, Measurement};
-use crate::MAX_DOF;
 use crate::arm::dynamics::{mass_matrix, mass_matrix_and_bias_from, ChainConst};
 use crate::arm::kinematics::link_poses;
 use crate::arm::{ArmModel, ModelError, Payload};
+use crate::linalg::{cholesky, cholesky_inverse, ix, Mat};
+use crate::signals::{JointVector, Measurement};
+use crate::MAX_DOF;
 use nalgebra::{Isometry3, Point3};
 
 const RING: usize = MAX_DELAY_TICKS + 1;
@@ -158,11 +158,37 @@ fn identity(model: &ArmModel, config: &PlantConfig) -> u64 {
     }
     h.all(pose(model.flange()));
     h.all(model.gravity().iter().copied());
-    let c = PlantConfig { medium: None, ..*config };
-    h.all([c.dt, c.backlash_frequency, c.backlash_damping_ratio, c.brake_release_threshold.unwrap_or(f64::NAN)]);
+    let c = PlantConfig {
+        medium: None,
+        ..*config
+    };
+    h.all([
+        c.dt,
+        c.backlash_frequency,
+        c.backlash_damping_ratio,
+        c.brake_release_threshold.unwrap_or(f64::NAN),
+    ]);
     h.all([c.end_stop_frequency, c.end_stop_damping_ratio]);
-    let flags = [c.current_limit, c.back_emf, c.armature, c.viscous, c.coulomb, c.stiction, c.backlash, c.brakes, c.brakes_engaged_at_start, c.end_stops];
-    h.word(flags.iter().enumerate().map(|(i, f)| (*f as u64) << i).sum::<u64>() | (c.brake_release_threshold.is_some() as u64) << 63);
+    let flags = [
+        c.current_limit,
+        c.back_emf,
+        c.armature,
+        c.viscous,
+        c.coulomb,
+        c.stiction,
+        c.backlash,
+        c.brakes,
+        c.brakes_engaged_at_start,
+        c.end_stops,
+    ];
+    h.word(
+        flags
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (*f as u64) << i)
+            .sum::<u64>()
+            | (c.brake_release_threshold.is_some() as u64) << 63,
+    );
     h.word(((c.substeps as u64) << 32) | c.backlash_substeps as u64);
     let s = &c.sensors;
     h.word(matches!(s.side, SensorSide::Motor) as u64);
@@ -212,51 +238,115 @@ struct SubStepWork {
     f: [f64; MAX_DOF],
 }
 
-fn invalid(joint: Option<usize>, quantity: &'static str, value: f64, reason: &'static str) -> SimError {
-    SimError::InvalidConfig { joint, quantity, value, reason }
+fn invalid(
+    joint: Option<usize>,
+    quantity: &'static str,
+    value: f64,
+    reason: &'static str,
+) -> SimError {
+    SimError::InvalidConfig {
+        joint,
+        quantity,
+        value,
+        reason,
+    }
 }
 
 fn validate_config(c: &PlantConfig) -> Result<(), SimError> {
     if !(c.dt.is_finite() && c.dt > 0.0) {
         return Err(invalid(None, "dt", c.dt, "must be finite and positive"));
     }
-    for (q, v) in [("substeps", c.substeps), ("backlash_substeps", c.backlash_substeps)] {
+    for (q, v) in [
+        ("substeps", c.substeps),
+        ("backlash_substeps", c.backlash_substeps),
+    ] {
         if v == 0 || v > MAX_SUBSTEPS {
-            return Err(invalid(None, q, v as f64, "must be between 1 and MAX_SUBSTEPS"));
+            return Err(invalid(
+                None,
+                q,
+                v as f64,
+                "must be between 1 and MAX_SUBSTEPS",
+            ));
         }
     }
     if !(c.backlash_frequency.is_finite() && c.backlash_frequency > 0.0) {
-        return Err(invalid(None, "backlash_frequency", c.backlash_frequency, "must be finite and positive"));
+        return Err(invalid(
+            None,
+            "backlash_frequency",
+            c.backlash_frequency,
+            "must be finite and positive",
+        ));
     }
     if !(c.backlash_damping_ratio.is_finite() && c.backlash_damping_ratio >= 0.0) {
-        return Err(invalid(None, "backlash_damping_ratio", c.backlash_damping_ratio, "must be finite and non-negative"));
+        return Err(invalid(
+            None,
+            "backlash_damping_ratio",
+            c.backlash_damping_ratio,
+            "must be finite and non-negative",
+        ));
     }
     if !(c.end_stop_frequency.is_finite() && c.end_stop_frequency > 0.0) {
-        return Err(invalid(None, "end_stop_frequency", c.end_stop_frequency, "must be finite and positive"));
+        return Err(invalid(
+            None,
+            "end_stop_frequency",
+            c.end_stop_frequency,
+            "must be finite and positive",
+        ));
     }
     if !(c.end_stop_damping_ratio.is_finite() && c.end_stop_damping_ratio >= 0.0) {
-        return Err(invalid(None, "end_stop_damping_ratio", c.end_stop_damping_ratio, "must be finite and non-negative"));
+        return Err(invalid(
+            None,
+            "end_stop_damping_ratio",
+            c.end_stop_damping_ratio,
+            "must be finite and non-negative",
+        ));
     }
     if let Some(t) = c.brake_release_threshold {
         if !(t.is_finite() && t >= 0.0) {
-            return Err(invalid(None, "brake_release_threshold", t, "must be finite and non-negative"));
+            return Err(invalid(
+                None,
+                "brake_release_threshold",
+                t,
+                "must be finite and non-negative",
+            ));
         }
     }
     if let Some(tank) = &c.medium {
-        tank.validate().map_err(|(q, v, r)| invalid(None, q, v, r))?;
+        tank.validate()
+            .map_err(|(q, v, r)| invalid(None, q, v, r))?;
     }
     let s = &c.sensors;
     if !(s.velocity_noise.is_finite() && s.velocity_noise >= 0.0) {
-        return Err(invalid(None, "velocity_noise", s.velocity_noise, "must be finite and non-negative"));
+        return Err(invalid(
+            None,
+            "velocity_noise",
+            s.velocity_noise,
+            "must be finite and non-negative",
+        ));
     }
     if !(s.velocity_noise_floor.is_finite() && s.velocity_noise_floor >= 0.0) {
-        return Err(invalid(None, "velocity_noise_floor", s.velocity_noise_floor, "must be finite and non-negative"));
+        return Err(invalid(
+            None,
+            "velocity_noise_floor",
+            s.velocity_noise_floor,
+            "must be finite and non-negative",
+        ));
     }
     if s.encoder_counts == Some(0) {
-        return Err(invalid(None, "encoder_counts", 0.0, "must be positive (None for an exact reading)"));
+        return Err(invalid(
+            None,
+            "encoder_counts",
+            0.0,
+            "must be positive (None for an exact reading)",
+        ));
     }
     if s.delay_ticks > MAX_DELAY_TICKS {
-        return Err(invalid(None, "delay_ticks", s.delay_ticks as f64, "must not exceed MAX_DELAY_TICKS"));
+        return Err(invalid(
+            None,
+            "delay_ticks",
+            s.delay_ticks as f64,
+            "must not exceed MAX_DELAY_TICKS",
+        ));
     }
     Ok(())
 }
@@ -310,7 +400,9 @@ fn drag_stable(minv: &Mat, drag: &Mat, n: usize, dt: f64) -> Result<(), SimError
     }
     let ratio = dt * lambda;
     if !(ratio <= LIMIT) {
-        let joint = (0..n).max_by(|&p, &q| x[p].abs().total_cmp(&x[q].abs())).unwrap_or(0);
+        let joint = (0..n)
+            .max_by(|&p, &q| x[p].abs().total_cmp(&x[q].abs()))
+            .unwrap_or(0);
         return Err(SimError::DragTooStiff { joint, ratio });
     }
     Ok(())
@@ -355,7 +447,12 @@ impl Plant {
         model.validate()?;
         validate_config(&config)?;
         if config.back_emf && !config.current_limit {
-            return Err(invalid(None, "back_emf", 1.0, "back-EMF needs the current limit on"));
+            return Err(invalid(
+                None,
+                "back_emf",
+                1.0,
+                "back-EMF needs the current limit on",
+            ));
         }
         let n = model.dof();
         let mut joints = [JointConst::default(); MAX_DOF];
@@ -364,9 +461,20 @@ impl Plant {
             let d = &jm.drive;
             let backlash = config.backlash && d.backlash > 0.0;
             if backlash && !(config.armature && d.rotor_inertia > 0.0) {
-                return Err(invalid(Some(i), "rotor_inertia", d.rotor_inertia, "backlash needs a rotor inertia (and `armature` on)"));
+                return Err(invalid(
+                    Some(i),
+                    "rotor_inertia",
+                    d.rotor_inertia,
+                    "backlash needs a rotor inertia (and `armature` on)",
+                ));
             }
-            let kinetic = |pos: bool| if config.coulomb { d.coulomb_link(pos) } else { 0.0 };
+            let kinetic = |pos: bool| {
+                if config.coulomb {
+                    d.coulomb_link(pos)
+                } else {
+                    0.0
+                }
+            };
             let hold = |pos: bool| {
                 if config.coulomb && config.stiction {
                     d.stiction_link(pos)
@@ -378,24 +486,56 @@ impl Plant {
                 backlash,
                 half_gap: 0.5 * d.backlash,
                 armature: if config.armature { d.armature() } else { 0.0 },
-                tau_max: if config.current_limit { d.max_torque() } else { f64::INFINITY },
-                no_load_speed: if config.back_emf { d.no_load_speed } else { f64::INFINITY },
-                viscous: if config.viscous { d.viscous_link() } else { 0.0 },
-                dry: DryFriction { kinetic_pos: kinetic(true), kinetic_neg: kinetic(false), hold_pos: hold(true), hold_neg: hold(false) },
+                tau_max: if config.current_limit {
+                    d.max_torque()
+                } else {
+                    f64::INFINITY
+                },
+                no_load_speed: if config.back_emf {
+                    d.no_load_speed
+                } else {
+                    f64::INFINITY
+                },
+                viscous: if config.viscous {
+                    d.viscous_link()
+                } else {
+                    0.0
+                },
+                dry: DryFriction {
+                    kinetic_pos: kinetic(true),
+                    kinetic_neg: kinetic(false),
+                    hold_pos: hold(true),
+                    hold_neg: hold(false),
+                },
                 brake: if config.brakes { d.brake_torque } else { 0.0 },
                 torque_per_amp: d.torque_constant * d.gear_ratio,
                 gear: d.gear_ratio,
-                stop_min: if config.end_stops { jm.min_position } else { f64::NEG_INFINITY },
-                stop_max: if config.end_stops { jm.max_position } else { f64::INFINITY },
+                stop_min: if config.end_stops {
+                    jm.min_position
+                } else {
+                    f64::NEG_INFINITY
+                },
+                stop_max: if config.end_stops {
+                    jm.max_position
+                } else {
+                    f64::INFINITY
+                },
             };
             any_backlash |= backlash;
         }
-        let any_stop = joints[..n].iter().any(|j| j.stop_min.is_finite() || j.stop_max.is_finite());
+        let any_stop = joints[..n]
+            .iter()
+            .any(|j| j.stop_min.is_finite() || j.stop_max.is_finite());
         if any_stop {
             // the end stops are integrated at the plant's sub-step by semi-implicit Euler, with
             // the same test as the gear contact (see `contact_keeps_half_margin`); a plant whose
             // joints have no finite end never feels a stop and is not refused for one
-            let h = config.dt / if any_backlash { config.backlash_substeps } else { config.substeps } as f64;
+            let h = config.dt
+                / if any_backlash {
+                    config.backlash_substeps
+                } else {
+                    config.substeps
+                } as f64;
             let wh = std::f64::consts::TAU * config.end_stop_frequency * h;
             if !contact_keeps_half_margin(wh, config.end_stop_damping_ratio) {
                 return Err(invalid(None, "end_stop_frequency", config.end_stop_frequency, "the end-stop contact would not be stable at this sub-step: (2πf·h)² + 4ζ·2πf·h must stay within 2 and ζ·2πf·h within 0.5, h = dt / substeps (dt / backlash_substeps when a joint has backlash); lower end_stop_frequency or end_stop_damping_ratio, raise the sub-steps, or turn end_stops off"));
@@ -428,8 +568,15 @@ impl Plant {
             stuck: [false; MAX_DOF],
         };
         // `n` is between 1 and MAX_DOF: the model is valid.
-        let zero = JointVector::zeros(n).map_err(|_| ModelError::JointCount { got: n, max: MAX_DOF })?;
-        let empty = Measurement { time: 0.0, position: zero, velocity: zero };
+        let zero = JointVector::zeros(n).map_err(|_| ModelError::JointCount {
+            got: n,
+            max: MAX_DOF,
+        })?;
+        let empty = Measurement {
+            time: 0.0,
+            position: zero,
+            velocity: zero,
+        };
         let zm = [0.0; MAX_DOF * MAX_DOF];
         let identity = identity(&model, &config);
         let mut plant = Self {
@@ -475,10 +622,18 @@ impl Plant {
         let n = self.dof();
         for (what, v) in [("q", q), ("qd", qd)] {
             if v.len() != n {
-                return Err(SimError::Length { what, expected: n, got: v.len() });
+                return Err(SimError::Length {
+                    what,
+                    expected: n,
+                    got: v.len(),
+                });
             }
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-                return Err(SimError::NotFinite { joint: i, what, value: v[i] });
+                return Err(SimError::NotFinite {
+                    joint: i,
+                    what,
+                    value: v[i],
+                });
             }
         }
         let s = &mut self.state;
@@ -553,7 +708,15 @@ impl Plant {
         let s = self.state;
         let l = &mut self.scratch.factor;
         let mut bias = [0.0; MAX_DOF];
-        mass_matrix_and_bias_from(&self.model, &self.chain, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
+        mass_matrix_and_bias_from(
+            &self.model,
+            &self.chain,
+            &s.q[..n],
+            &s.qd[..n],
+            &mut l[..],
+            MAX_DOF,
+            &mut bias[..n],
+        )?;
         for r in 0..n {
             if !self.joints[r].backlash {
                 l[ix(r, r)] += self.joints[r].armature;
@@ -578,7 +741,10 @@ impl Plant {
     /// Engage or release one joint's brake.
     pub fn set_brake(&mut self, joint: usize, engaged: bool) -> Result<(), SimError> {
         if joint >= self.dof() {
-            return Err(SimError::NoSuchJoint { joint, dof: self.dof() });
+            return Err(SimError::NoSuchJoint {
+                joint,
+                dof: self.dof(),
+            });
         }
         self.state.brake_engaged[joint] = engaged && self.joints[joint].brake > 0.0;
         Ok(())
@@ -605,7 +771,13 @@ impl Plant {
         let n = self.dof();
         let s = self.state;
         self.factor_here()?;
-        let Scratch { factor: l, factor_inverse: li, minv, drag, .. } = &mut self.scratch;
+        let Scratch {
+            factor: l,
+            factor_inverse: li,
+            minv,
+            drag,
+            ..
+        } = &mut self.scratch;
         cholesky_inverse(l, n, minv, li);
         if drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0 {
             drag_stable(minv, drag, n, self.config.dt)?;
@@ -638,10 +810,14 @@ impl Plant {
     /// changes. No allocation.
     pub fn restore(&mut self, snapshot: &PlantSnapshot) -> Result<(), SimError> {
         if snapshot.state.dof != self.dof() {
-            return Err(SimError::ForeignSnapshot { reason: "another number of joints" });
+            return Err(SimError::ForeignSnapshot {
+                reason: "another number of joints",
+            });
         }
         if snapshot.identity != self.identity {
-            return Err(SimError::ForeignSnapshot { reason: "another arm, or the same arm configured otherwise" });
+            return Err(SimError::ForeignSnapshot {
+                reason: "another arm, or the same arm configured otherwise",
+            });
         }
         if *self.model.payload() != snapshot.payload {
             // Valid: it was this plant's payload when the snapshot was taken.
@@ -713,10 +889,18 @@ impl Plant {
     fn period_terms(&mut self, torque: &[f64], s: &mut PlantState) -> Result<(), SimError> {
         let n = self.dof();
         if torque.len() != n {
-            return Err(SimError::Length { what: "torque command", expected: n, got: torque.len() });
+            return Err(SimError::Length {
+                what: "torque command",
+                expected: n,
+                got: torque.len(),
+            });
         }
         if let Some(i) = torque.iter().position(|x| !x.is_finite()) {
-            return Err(SimError::NotFinite { joint: i, what: "torque command", value: torque[i] });
+            return Err(SimError::NotFinite {
+                joint: i,
+                what: "torque command",
+                value: torque[i],
+            });
         }
         if let Some(thr) = self.config.brake_release_threshold {
             for i in 0..n {
@@ -727,11 +911,27 @@ impl Plant {
         }
 
         // Rigid-body terms at the start of the period, held over its sub-steps.
-        let Scratch { terms: t, factor: l, factor_inverse: li, minv, drag, w, .. } = &mut self.scratch;
+        let Scratch {
+            terms: t,
+            factor: l,
+            factor_inverse: li,
+            minv,
+            drag,
+            w,
+            ..
+        } = &mut self.scratch;
         let jc = &self.joints;
         let mut bias = [0.0; MAX_DOF];
         // M straight into the factor's place (stride MAX_DOF), then the rotors on its diagonal.
-        mass_matrix_and_bias_from(&self.model, &self.chain, &s.q[..n], &s.qd[..n], &mut l[..], MAX_DOF, &mut bias[..n])?;
+        mass_matrix_and_bias_from(
+            &self.model,
+            &self.chain,
+            &s.q[..n],
+            &s.qd[..n],
+            &mut l[..],
+            MAX_DOF,
+            &mut bias[..n],
+        )?;
         for r in 0..n {
             if !jc[r].backlash {
                 l[ix(r, r)] += jc[r].armature;
@@ -755,14 +955,21 @@ impl Plant {
         // the joint side (behind backlash every rotor has its own inertia). If not, each is
         // solved alone and only the diagonal of `w` is used.
         t.coupled = (0..n)
-            .filter(|&i| !jc[i].backlash && (!jc[i].dry.is_none() || (s.brake_engaged[i] && jc[i].brake > 0.0)))
+            .filter(|&i| {
+                !jc[i].backlash
+                    && (!jc[i].dry.is_none() || (s.brake_engaged[i] && jc[i].brake > 0.0))
+            })
             .count()
             > 1;
         for i in 0..n {
             let j = &jc[i];
             if t.coupled {
                 for c in 0..n {
-                    w[ix(i, c)] = if !j.backlash && !jc[c].backlash { minv[ix(i, c)] } else { 0.0 };
+                    w[ix(i, c)] = if !j.backlash && !jc[c].backlash {
+                        minv[ix(i, c)]
+                    } else {
+                        0.0
+                    };
                 }
             } else {
                 w[ix(i, i)] = minv[ix(i, i)];
@@ -801,7 +1008,11 @@ impl Plant {
             t.held[i] = r;
         }
         t.any_joint_friction = (0..n).any(|i| !jc[i].backlash && !t.dry[i].is_none());
-        t.substeps = if self.any_backlash { self.config.backlash_substeps } else { self.config.substeps };
+        t.substeps = if self.any_backlash {
+            self.config.backlash_substeps
+        } else {
+            self.config.substeps
+        };
         t.h = self.config.dt / t.substeps as f64;
         Ok(())
     }
@@ -814,10 +1025,24 @@ impl Plant {
     #[inline]
     fn sub_step(&mut self, torque: &[f64], s: &mut PlantState) {
         let n = self.dof();
-        let Scratch { terms, work, minv, w, friction: fa, .. } = &mut self.scratch;
+        let Scratch {
+            terms,
+            work,
+            minv,
+            w,
+            friction: fa,
+            ..
+        } = &mut self.scratch;
         let jc = &self.joints;
         let h = terms.h;
-        let SubStepWork { r_link, r_motor, v_free, vc, vfc, f } = work;
+        let SubStepWork {
+            r_link,
+            r_motor,
+            v_free,
+            vc,
+            vfc,
+            f,
+        } = work;
         for i in 0..n {
             let j = &jc[i];
             let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
@@ -845,11 +1070,13 @@ impl Plant {
             // The end stop, on the link, only past the range: within it nothing is added (not
             // even a zero, which would turn a −0.0 sum into +0.0), so those bits are unchanged.
             if s.q[i] > j.stop_max {
-                let ts = (-terms.k_stop[i] * (s.q[i] - j.stop_max) - terms.c_stop[i] * s.qd[i]).min(0.0);
+                let ts =
+                    (-terms.k_stop[i] * (s.q[i] - j.stop_max) - terms.c_stop[i] * s.qd[i]).min(0.0);
                 rl += ts;
                 s.stop_torque[i] = ts;
             } else if s.q[i] < j.stop_min {
-                let ts = (-terms.k_stop[i] * (s.q[i] - j.stop_min) - terms.c_stop[i] * s.qd[i]).max(0.0);
+                let ts =
+                    (-terms.k_stop[i] * (s.q[i] - j.stop_min) - terms.c_stop[i] * s.qd[i]).max(0.0);
                 rl += ts;
                 s.stop_torque[i] = ts;
             } else {
@@ -871,17 +1098,38 @@ impl Plant {
             }
         }
         if terms.coupled {
-            friction::solve(n, w, &vc[..n], &vfc[..n], &terms.dry[..n], h, &mut s.stuck[..n], &mut f[..n], fa);
+            friction::solve(
+                n,
+                w,
+                &vc[..n],
+                &vfc[..n],
+                &terms.dry[..n],
+                h,
+                &mut s.stuck[..n],
+                &mut f[..n],
+                fa,
+            );
         } else {
             for i in 0..n {
-                f[i] = friction::solve_one(w[ix(i, i)], vc[i], vfc[i], &terms.dry[i], h, &mut s.stuck[i]);
+                f[i] = friction::solve_one(
+                    w[ix(i, i)],
+                    vc[i],
+                    vfc[i],
+                    &terms.dry[i],
+                    h,
+                    &mut s.stuck[i],
+                );
             }
         }
         let mut f_link = [0.0; MAX_DOF];
         for i in 0..n {
             let j = &jc[i];
             if j.backlash {
-                let wm = if s.stuck[i] { 0.0 } else { vfc[i] + h * f[i] / j.armature };
+                let wm = if s.stuck[i] {
+                    0.0
+                } else {
+                    vfc[i] + h * f[i] / j.armature
+                };
                 s.motor_qd[i] = wm;
                 s.motor_q[i] += h * wm;
             } else {
@@ -890,11 +1138,19 @@ impl Plant {
         }
         for i in 0..n {
             let acc: f64 = if terms.any_joint_friction {
-                minv[ix(i, 0)..ix(i, n)].iter().zip(&f_link[..n]).map(|(a, b)| a * b).sum()
+                minv[ix(i, 0)..ix(i, n)]
+                    .iter()
+                    .zip(&f_link[..n])
+                    .map(|(a, b)| a * b)
+                    .sum()
             } else {
                 0.0
             };
-            s.qd[i] = if s.stuck[i] && !jc[i].backlash { 0.0 } else { v_free[i] + h * acc };
+            s.qd[i] = if s.stuck[i] && !jc[i].backlash {
+                0.0
+            } else {
+                v_free[i] + h * acc
+            };
         }
         for i in 0..n {
             s.q[i] += h * s.qd[i];
@@ -912,9 +1168,18 @@ impl Plant {
     fn finish(&mut self, s: &mut PlantState) -> Result<(), SimError> {
         s.time += self.config.dt;
         for i in 0..self.dof() {
-            for (what, v) in [("q", s.q[i]), ("qd", s.qd[i]), ("motor_q", s.motor_q[i]), ("motor_qd", s.motor_qd[i])] {
+            for (what, v) in [
+                ("q", s.q[i]),
+                ("qd", s.qd[i]),
+                ("motor_q", s.motor_q[i]),
+                ("motor_qd", s.motor_qd[i]),
+            ] {
                 if !v.is_finite() {
-                    return Err(SimError::Diverged { joint: i, what, time: self.state.time });
+                    return Err(SimError::Diverged {
+                        joint: i,
+                        what,
+                        time: self.state.time,
+                    });
                 }
             }
         }
@@ -946,7 +1211,11 @@ impl Plant {
                 None => p,
             };
             let sigma = sc.velocity_noise_floor.max(sc.velocity_noise * v.abs());
-            m.velocity[i] = if sigma > 0.0 { v + sigma * self.rng.normal() } else { v };
+            m.velocity[i] = if sigma > 0.0 {
+                v + sigma * self.rng.normal()
+            } else {
+                v
+            };
         }
     }
 }
@@ -958,7 +1227,11 @@ mod tests {
 
     #[test]
     fn drive_torque_saturates_and_falls_with_speed() {
-        let j = JointConst { tau_max: 10.0, no_load_speed: 2.0, ..Default::default() };
+        let j = JointConst {
+            tau_max: 10.0,
+            no_load_speed: 2.0,
+            ..Default::default()
+        };
         assert_eq!(drive_torque(&j, 50.0, 0.0), 10.0);
         assert_eq!(drive_torque(&j, -50.0, 0.0), -10.0);
         assert!((drive_torque(&j, 50.0, 1.0) - 5.0).abs() < 1e-12);
@@ -993,23 +1266,37 @@ mod tests {
                 // Jury's test of the recursion: stable while (ωh)² + 4ζωh < 4 and ζωh < 1
                 let (p, q) = ((wh * wh + 4.0 * zeta * wh) / 4.0, zeta * wh);
                 if p < 0.98 && q < 0.98 {
-                    assert!(!recursion_grows(wh, zeta, 1.0), "ωh = {wh}, ζ = {zeta}: inside Jury's bound, yet it grew");
+                    assert!(
+                        !recursion_grows(wh, zeta, 1.0),
+                        "ωh = {wh}, ζ = {zeta}: inside Jury's bound, yet it grew"
+                    );
                 } else if p > 1.02 || q > 1.02 {
-                    assert!(recursion_grows(wh, zeta, 1.0), "ωh = {wh}, ζ = {zeta}: outside Jury's bound, yet it did not grow");
+                    assert!(
+                        recursion_grows(wh, zeta, 1.0),
+                        "ωh = {wh}, ζ = {zeta}: outside Jury's bound, yet it did not grow"
+                    );
                 }
                 // what the plant accepts keeps its margin: stable with both terms doubled (two
                 // coupled joints in their stops at once, the gear contact's link share)
                 if contact_keeps_half_margin(wh, zeta) {
-                    assert!(!recursion_grows(wh, zeta, 2.0), "ωh = {wh}, ζ = {zeta}: accepted, yet unstable with its terms doubled");
+                    assert!(
+                        !recursion_grows(wh, zeta, 2.0),
+                        "ωh = {wh}, ζ = {zeta}: accepted, yet unstable with its terms doubled"
+                    );
                 }
             }
         }
         // the end stop's default (50 Hz, ζ = 1) at one sub-step of 1 ms, up to 71 Hz there
         let wh = |f: f64| std::f64::consts::TAU * f * 1e-3;
-        assert!(contact_keeps_half_margin(wh(50.0), 1.0) && contact_keeps_half_margin(wh(71.0), 1.0));
+        assert!(
+            contact_keeps_half_margin(wh(50.0), 1.0) && contact_keeps_half_margin(wh(71.0), 1.0)
+        );
         assert!(!contact_keeps_half_margin(wh(72.0), 1.0));
         // the gear contact's default (200 Hz) at its five sub-steps
-        assert!(contact_keeps_half_margin(std::f64::consts::TAU * 200.0 * 2e-4, 1.0));
+        assert!(contact_keeps_half_margin(
+            std::f64::consts::TAU * 200.0 * 2e-4,
+            1.0
+        ));
     }
 }
 
@@ -1027,7 +1314,9 @@ impl crate::signals::Robot for Plant {
         self.step(torque)
     }
     fn brakes_engaged(&self) -> bool {
-        self.state.brake_engaged[..Plant::dof(self)].iter().any(|b| *b)
+        self.state.brake_engaged[..Plant::dof(self)]
+            .iter()
+            .any(|b| *b)
     }
     fn set_brakes(&mut self, engaged: bool) -> Result<(), SimError> {
         Plant::set_brakes(self, engaged);

@@ -19,7 +19,10 @@
 //!   error of up to four bits in packets this short).
 #![allow(dead_code)]
 
-use armctl::net::packet::{state_size, torque_size, MAX_STATE_SIZE, MAX_TORQUE_SIZE, PREFIX_SIZE, STATE_MAGIC, TORQUE_MAGIC};
+use armctl::net::packet::{
+    state_size, torque_size, MAX_STATE_SIZE, MAX_TORQUE_SIZE, PREFIX_SIZE, STATE_MAGIC,
+    TORQUE_MAGIC,
+};
 use armctl::net::{checksum, PacketError, StatePacket, TorquePacket, PROTOCOL_VERSION};
 use armctl::signals::JointVector;
 use armctl::MAX_DOF;
@@ -42,7 +45,13 @@ fn u16_at(b: &[u8], at: usize) -> u16 {
 }
 
 /// What every refusal up to the checksum claims, checked against the bytes.
-fn check_refusal(bytes: &[u8], dof: usize, e: PacketError, magic: [u8; 4], size: fn(usize) -> usize) {
+fn check_refusal(
+    bytes: &[u8],
+    dof: usize,
+    e: PacketError,
+    magic: [u8; 4],
+    size: fn(usize) -> usize,
+) {
     let len = bytes.len();
     match e {
         PacketError::Size { expected, got } => {
@@ -53,13 +62,22 @@ fn check_refusal(bytes: &[u8], dof: usize, e: PacketError, magic: [u8; 4], size:
             }
         }
         PacketError::Magic { expected, got } => {
-            assert!(expected == magic && got != magic && got[..] == bytes[..4], "{e}");
+            assert!(
+                expected == magic && got != magic && got[..] == bytes[..4],
+                "{e}"
+            );
         }
         PacketError::Version { expected, got } => {
-            assert!(expected == PROTOCOL_VERSION && got != expected && got == u16_at(bytes, 4), "{e}");
+            assert!(
+                expected == PROTOCOL_VERSION && got != expected && got == u16_at(bytes, 4),
+                "{e}"
+            );
         }
         PacketError::JointCount { expected, got } => {
-            assert!(expected == dof && got == usize::from(u16_at(bytes, 6)), "{e}");
+            assert!(
+                expected == dof && got == usize::from(u16_at(bytes, 6)),
+                "{e}"
+            );
             assert!(got == 0 || got > MAX_DOF || got != dof, "{e}");
         }
         PacketError::Checksum { got, computed } => {
@@ -69,7 +87,11 @@ fn check_refusal(bytes: &[u8], dof: usize, e: PacketError, magic: [u8; 4], size:
         }
         PacketError::NonFinite { .. } | PacketError::BrakeFlags { .. } => {
             // refused on content: the frame itself was whole
-            assert!(len == size(dof) && checksum(&bytes[..len - 4]).to_le_bytes()[..] == bytes[len - 4..], "{e}");
+            assert!(
+                len == size(dof)
+                    && checksum(&bytes[..len - 4]).to_le_bytes()[..] == bytes[len - 4..],
+                "{e}"
+            );
         }
     }
 }
@@ -78,11 +100,21 @@ fn check_state(bytes: &[u8], dof: usize) {
     match StatePacket::decode(bytes, dof) {
         Ok(p) => {
             assert_eq!(p.dof(), dof);
-            assert!(p.time.is_finite() && p.position.iter().chain(p.velocity.iter()).all(|v| v.is_finite()));
+            assert!(
+                p.time.is_finite()
+                    && p.position
+                        .iter()
+                        .chain(p.velocity.iter())
+                        .all(|v| v.is_finite())
+            );
             assert_eq!(p.brakes >> dof, 0);
             let mut buf = [0u8; MAX_STATE_SIZE];
             let n = p.encode(&mut buf).expect("what was accepted encodes");
-            assert_eq!(&buf[..n], bytes, "a state packet accepted is the encoding of what was read");
+            assert_eq!(
+                &buf[..n],
+                bytes,
+                "a state packet accepted is the encoding of what was read"
+            );
         }
         Err(e) => {
             if let PacketError::NonFinite { field, joint } = e {
@@ -110,7 +142,11 @@ fn check_torque(bytes: &[u8], dof: usize) {
             assert!(p.torque.iter().all(|v| v.is_finite()));
             let mut buf = [0u8; MAX_TORQUE_SIZE];
             let n = p.encode(&mut buf).expect("what was accepted encodes");
-            assert_eq!(&buf[..n], bytes, "a torque packet accepted is the encoding of what was read");
+            assert_eq!(
+                &buf[..n],
+                bytes,
+                "a torque packet accepted is the encoding of what was read"
+            );
         }
         Err(e) => {
             if let PacketError::NonFinite { field, joint } = e {
@@ -119,7 +155,10 @@ fn check_torque(bytes: &[u8], dof: usize) {
                 let v = f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap());
                 assert!(!v.is_finite(), "{e}: {v}");
             }
-            assert!(!matches!(e, PacketError::BrakeFlags { .. }), "a torque packet has no brake flags");
+            assert!(
+                !matches!(e, PacketError::BrakeFlags { .. }),
+                "a torque packet has no brake flags"
+            );
             check_refusal(bytes, dof, e, TORQUE_MAGIC, torque_size);
         }
     }
@@ -171,35 +210,74 @@ fn built(rest: &[u8], n: usize) {
         velocity[i] = r.f64();
         torque[i] = r.f64();
     }
-    let s = StatePacket { sequence, time, position, velocity, brakes };
+    let s = StatePacket {
+        sequence,
+        time,
+        position,
+        velocity,
+        brakes,
+    };
     let mut buf = [0u8; MAX_STATE_SIZE];
-    let finite = time.is_finite() && position.iter().chain(velocity.iter()).all(|v| v.is_finite());
+    let finite = time.is_finite()
+        && position
+            .iter()
+            .chain(velocity.iter())
+            .all(|v| v.is_finite());
     match s.encode(&mut buf) {
         Ok(len) => {
             assert!(finite, "a non-finite state was encoded");
             let back = StatePacket::decode(&buf[..len], n).expect("a valid state packet parses");
-            assert!(back.sequence == s.sequence && back.brakes == s.brakes && back.time.to_bits() == s.time.to_bits());
-            assert!(back.position.iter().zip(s.position.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
-            assert!(back.velocity.iter().zip(s.velocity.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(
+                back.sequence == s.sequence
+                    && back.brakes == s.brakes
+                    && back.time.to_bits() == s.time.to_bits()
+            );
+            assert!(back
+                .position
+                .iter()
+                .zip(s.position.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(back
+                .velocity
+                .iter()
+                .zip(s.velocity.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
             let b = &mut buf[..len];
             if flip(b, &mut r) {
-                assert!(StatePacket::decode(b, n).is_err(), "a state packet with bits flipped was accepted");
+                assert!(
+                    StatePacket::decode(b, n).is_err(),
+                    "a state packet with bits flipped was accepted"
+                );
             }
         }
         Err(e) => assert!(!finite && matches!(e, PacketError::NonFinite { .. }), "{e}"),
     }
-    let t = TorquePacket { sequence, answers, torque };
+    let t = TorquePacket {
+        sequence,
+        answers,
+        torque,
+    };
     let mut buf = [0u8; MAX_TORQUE_SIZE];
     match t.encode(&mut buf) {
         Ok(len) => {
             let back = TorquePacket::decode(&buf[..len], n).expect("a valid torque packet parses");
             assert!(back.sequence == t.sequence && back.answers == t.answers);
-            assert!(back.torque.iter().zip(t.torque.iter()).all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(back
+                .torque
+                .iter()
+                .zip(t.torque.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
             let b = &mut buf[..len];
             if flip(b, &mut r) {
-                assert!(TorquePacket::decode(b, n).is_err(), "a torque packet with bits flipped was accepted");
+                assert!(
+                    TorquePacket::decode(b, n).is_err(),
+                    "a torque packet with bits flipped was accepted"
+                );
             }
         }
-        Err(e) => assert!(torque.iter().any(|v| !v.is_finite()) && matches!(e, PacketError::NonFinite { .. }), "{e}"),
+        Err(e) => assert!(
+            torque.iter().any(|v| !v.is_finite()) && matches!(e, PacketError::NonFinite { .. }),
+            "{e}"
+        ),
     }
 }

@@ -33,22 +33,30 @@
 //!   from the state the last one ended in, each ending on its waypoint; fixed velocities kept.
 //! * [`plant_case`], [`urdf_case`]: the older targets (`fuzz/fuzz_targets/{plant,urdf}.rs`).
 // `!(x <= y)` is meant: it is true for NaN as well.
-#![allow(dead_code, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+#![allow(
+    dead_code,
+    clippy::needless_range_loop,
+    clippy::neg_cmp_op_on_partial_ord
+)]
 
 use super::fuzz_input::{mutate_text, Bytes};
 #[path = "jerk_check.rs"]
 #[macro_use]
 mod jerk_check;
-use jerk_check::{check_joint, JointCase};
 use armctl::arm::{ArmModel, Payload};
-use armctl::control::{AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind};
+use armctl::control::{
+    AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind,
+};
 use armctl::plan::{
-    plan, plan_dyn, plan_jerk, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem, DynProblem, DynTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem, JerkWaypointTrajectory, PlanError, PlanOptions,
-    Problem, Shape, Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
+    plan, plan_dyn, plan_jerk, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem,
+    DynProblem, DynTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem,
+    JerkWaypointTrajectory, PlanError, PlanOptions, Problem, Shape, Synchronization, Waypoint,
+    WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
 };
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use armctl::MAX_DOF;
+use jerk_check::{check_joint, JointCase};
 use std::hash::Hasher;
 
 /// A hasher of bits (FNV-1a), the same on every platform and run.
@@ -129,12 +137,24 @@ fn header(b: &mut Bytes) -> Header {
         31 => MAX_DOF + 1,
         k => 1 + k as usize % 7,
     };
-    Header { flags, n, absurd: mode & 7 == 7, bounded: mode & 0x18 == 0x18, per_direction: mode & 0x60 == 0x60 }
+    Header {
+        flags,
+        n,
+        absurd: mode & 7 == 7,
+        bounded: mode & 0x18 == 0x18,
+        per_direction: mode & 0x60 == 0x60,
+    }
 }
 
 /// The problem and options of one planner input.
 pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
-    let Header { flags, n, absurd, bounded, per_direction } = header(b);
+    let Header {
+        flags,
+        n,
+        absurd,
+        bounded,
+        per_direction,
+    } = header(b);
     let mut p = DynProblem::new(n.min(MAX_DOF));
     p.dof = n;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
@@ -158,7 +178,11 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
             // starts mostly within the limit, sometimes above it (braked first)
             p.velocity[j] = vm * b.f64_in(-1.2, 1.2);
             p.target_position[j] = b.f64_in(-3.0, 3.0);
-            p.target_velocity[j] = if b.bool() { 0.0 } else { vm * b.f64_in(-1.0, 1.0) };
+            p.target_velocity[j] = if b.bool() {
+                0.0
+            } else {
+                vm * b.f64_in(-1.0, 1.0)
+            };
             if bounded {
                 p.min_position[j] = b.f64_in(-4.0, -3.0);
                 p.max_position[j] = b.f64_in(3.0, 4.0);
@@ -204,26 +228,50 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
     }
     let d = PlanOptions::default();
     let options = PlanOptions {
-        synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
-        shape: if flags & 2 == 0 { Shape::Spread } else { Shape::Trapezoid },
+        synchronization: if flags & 1 == 0 {
+            Synchronization::Paper
+        } else {
+            Synchronization::Exact
+        },
+        shape: if flags & 2 == 0 {
+            Shape::Spread
+        } else {
+            Shape::Trapezoid
+        },
         reject_illogical: flags & 0x18 == 0x18,
         forbid_overspeed: flags & 0x20 != 0,
-        daring_fraction: if flags & 0xC0 == 0xC0 { b.f64() } else { d.daring_fraction },
+        daring_fraction: if flags & 0xC0 == 0xC0 {
+            b.f64()
+        } else {
+            d.daring_fraction
+        },
     };
-    let moderate = !absurd && !bounded && !options.reject_illogical && options.daring_fraction == d.daring_fraction && (1..=7).contains(&n) && (0..n).all(|j| {
-        let s = [p.position[j], p.velocity[j], p.target_position[j], p.target_velocity[j], p.max_velocity[j], p.max_acceleration[j]];
-        // subnormal and tiny numbers included: their squares underflow, which step one
-        // solves at scale (the test `a_tiny_start_speed_is_planned` in fuzz_short)
-        s.iter().all(|x| x.is_finite() && x.abs() <= 1e3)
-            && (1e-3..=1e3).contains(&p.max_velocity[j])
-            && (1e-3..=1e3).contains(&p.max_acceleration[j])
-            && p.velocity[j] <= p.max_velocity[j]
-            && p.velocity[j] >= vmin[j]
-            && p.target_velocity[j] <= p.max_velocity[j]
-            && p.target_velocity[j] >= vmin[j]
-            && (1e-3..=1e3).contains(&-vmin[j])
-            && (1e-3..=1e3).contains(&-amin[j])
-    });
+    let moderate = !absurd
+        && !bounded
+        && !options.reject_illogical
+        && options.daring_fraction == d.daring_fraction
+        && (1..=7).contains(&n)
+        && (0..n).all(|j| {
+            let s = [
+                p.position[j],
+                p.velocity[j],
+                p.target_position[j],
+                p.target_velocity[j],
+                p.max_velocity[j],
+                p.max_acceleration[j],
+            ];
+            // subnormal and tiny numbers included: their squares underflow, which step one
+            // solves at scale (the test `a_tiny_start_speed_is_planned` in fuzz_short)
+            s.iter().all(|x| x.is_finite() && x.abs() <= 1e3)
+                && (1e-3..=1e3).contains(&p.max_velocity[j])
+                && (1e-3..=1e3).contains(&p.max_acceleration[j])
+                && p.velocity[j] <= p.max_velocity[j]
+                && p.velocity[j] >= vmin[j]
+                && p.target_velocity[j] <= p.max_velocity[j]
+                && p.target_velocity[j] >= vmin[j]
+                && (1e-3..=1e3).contains(&-vmin[j])
+                && (1e-3..=1e3).contains(&-amin[j])
+        });
     (p, options, moderate)
 }
 
@@ -248,7 +296,13 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
     for j in 0..n {
         let prof = tr.profile(j).ok_or("no profile")?;
         let segs = prof.segments();
-        let (p0, v0, pf, vm, am) = (p.position[j], p.velocity[j], p.target_position[j], p.max_velocity[j], p.max_acceleration[j]);
+        let (p0, v0, pf, vm, am) = (
+            p.position[j],
+            p.velocity[j],
+            p.target_position[j],
+            p.max_velocity[j],
+            p.max_acceleration[j],
+        );
         let vmin = p.min_velocity.map_or(-vm, |m| m[j]);
         let amin = p.min_acceleration.map_or(-am, |m| m[j]);
         let fv = tr.final_velocity(j);
@@ -256,10 +310,15 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
             return Err(format!("joint {j}: final velocity {fv} is not the target's {} and the joint is not relaxed", p.target_velocity[j]));
         }
         if !(fv <= vm && fv >= vmin) {
-            return Err(format!("joint {j}: final velocity {fv} outside the limits [{vmin}, {vm}]"));
+            return Err(format!(
+                "joint {j}: final velocity {fv} outside the limits [{vmin}, {vm}]"
+            ));
         }
         if tr.final_position(j) != pf {
-            return Err(format!("joint {j}: reports ending at {} not {pf}", tr.final_position(j)));
+            return Err(format!(
+                "joint {j}: reports ending at {} not {pf}",
+                tr.final_position(j)
+            ));
         }
         // integrate the accelerations alone from the start state
         let (mut pos, mut vel) = (p0, v0);
@@ -267,7 +326,10 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         let (mut vlo, mut vhi) = (v0, v0);
         for (k, s) in segs.iter().enumerate() {
             if !(s.acceleration <= am * (1.0 + 1e-9) && s.acceleration >= amin * (1.0 + 1e-9)) {
-                return Err(format!("joint {j}: segment {k} accelerates at {} outside [{amin}, {am}]", s.acceleration));
+                return Err(format!(
+                    "joint {j}: segment {k} accelerates at {} outside [{amin}, {am}]",
+                    s.acceleration
+                ));
             }
             let end = segs.get(k + 1).map_or(d, |n| n.start_time).min(d);
             let dt = (end - s.start_time).max(0.0);
@@ -291,12 +353,16 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         let scale = 1.0 + p0.abs().max(pf.abs()) + vm_both * d + v0.abs() * d;
         let ptol = 1e-6 * scale;
         if !((pos - pf).abs() <= ptol) {
-            return Err(format!("joint {j}: the segments end at {pos}, not at the target {pf}"));
+            return Err(format!(
+                "joint {j}: the segments end at {pos}, not at the target {pf}"
+            ));
         }
         // plus what f64 time near the end costs at the acceleration limit
         let vtol = 1e-6 * (1.0 + vm_both + v0.abs()) + 8.0 * f64::EPSILON * d * am.max(-amin);
         if !((vel - fv).abs() <= vtol) {
-            return Err(format!("joint {j}: the segments end at {vel} rad/s, not {fv}"));
+            return Err(format!(
+                "joint {j}: the segments end at {vel} rad/s, not {fv}"
+            ));
         }
         let within = vhi <= v0.max(vm) + vtol && vlo >= v0.min(vmin) - vtol;
         if !tr.overspeed_joints()[j] && !within {
@@ -305,7 +371,9 @@ pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
         // within the range, or no further out than it starts
         let (min, max) = (p.min_position[j].min(p0), p.max_position[j].max(p0));
         if !(lo >= min - ptol && hi <= max + ptol) {
-            return Err(format!("joint {j}: the path spans [{lo}, {hi}], outside [{min}, {max}]"));
+            return Err(format!(
+                "joint {j}: the path spans [{lo}, {hi}], outside [{min}, {max}]"
+            ));
         }
     }
     Ok(())
@@ -334,14 +402,26 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
                     min_velocity: p.min_velocity.map(|m| m[..3].try_into().unwrap()),
                     min_acceleration: p.min_acceleration.map(|m| m[..3].try_into().unwrap()),
                 };
-                let c = plan(&q, &options).unwrap_or_else(|e| panic!("const-generic planner refuses what plan_dyn planned: {e}"));
-                assert_eq!(c.duration().to_bits(), tr.duration().to_bits(), "const-generic and run-time planners differ");
+                let c = plan(&q, &options).unwrap_or_else(|e| {
+                    panic!("const-generic planner refuses what plan_dyn planned: {e}")
+                });
+                assert_eq!(
+                    c.duration().to_bits(),
+                    tr.duration().to_bits(),
+                    "const-generic and run-time planners differ"
+                );
                 for j in 0..3 {
-                    assert_eq!(c.profile(j), tr.profile(j).unwrap(), "joint {j}: the two planners differ");
+                    assert_eq!(
+                        c.profile(j),
+                        tr.profile(j).unwrap(),
+                        "joint {j}: the two planners differ"
+                    );
                 }
             }
         }
-        Err(e) => refusal(&mut h, &e, p.dof, moderate.then_some(&MODERATE), || format!("{p:?}\n{options:?}")),
+        Err(e) => refusal(&mut h, &e, p.dof, moderate.then_some(&MODERATE), || {
+            format!("{p:?}\n{options:?}")
+        }),
     }
     h.finish()
 }
@@ -351,7 +431,13 @@ type Findings = std::cell::RefCell<(u64, Option<String>)>;
 /// A refused call: counted; where the call was moderate (legal), a finding, counted in `store`
 /// with the first kept (the error and `call`, the problem); the error must name a joint that
 /// exists and say something; its kind hashed.
-fn refusal(h: &mut Fnv, e: &PlanError, dof: usize, store: Option<&'static std::thread::LocalKey<Findings>>, call: impl FnOnce() -> String) {
+fn refusal(
+    h: &mut Fnv,
+    e: &PlanError,
+    dof: usize,
+    store: Option<&'static std::thread::LocalKey<Findings>>,
+    call: impl FnOnce() -> String,
+) {
     count(false);
     if let Some(store) = store {
         store.with(|m| {
@@ -391,7 +477,13 @@ pub fn moderate_jerk_seen() -> u64 {
 
 /// The problem and options of one third-order input, and whether it is moderate.
 pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
-    let Header { flags, n, absurd, bounded, per_direction } = header(b);
+    let Header {
+        flags,
+        n,
+        absurd,
+        bounded,
+        per_direction,
+    } = header(b);
     let mut p = DynJerkProblem::new(n.min(MAX_DOF));
     p.dof = n;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
@@ -423,23 +515,39 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
             }
             continue;
         }
-        let (vm, am, jm) = (b.positive_in(1e-2, 1e2), b.positive_in(1e-2, 1e2), b.positive_in(1e-2, 1e2));
+        let (vm, am, jm) = (
+            b.positive_in(1e-2, 1e2),
+            b.positive_in(1e-2, 1e2),
+            b.positive_in(1e-2, 1e2),
+        );
         p.max_velocity[j] = vm;
         p.max_acceleration[j] = am;
         p.max_jerk[j] = jm;
-        (vmin[j], amin[j]) = if per_direction { (-b.positive_in(1e-2, 1e2), -b.positive_in(1e-2, 1e2)) } else { (-vm, -am) };
+        (vmin[j], amin[j]) = if per_direction {
+            (-b.positive_in(1e-2, 1e2), -b.positive_in(1e-2, 1e2))
+        } else {
+            (-vm, -am)
+        };
         p.position[j] = b.f64_in(-3.0, 3.0);
         p.target_position[j] = b.f64_in(-3.0, 3.0);
         // starts mostly within the limits, sometimes beyond them (braked first)
         p.velocity[j] = b.f64_in(1.2 * vmin[j], 1.2 * vm);
-        p.acceleration[j] = if b.bool() { 0.0 } else { b.f64_in(1.2 * amin[j], 1.2 * am) };
+        p.acceleration[j] = if b.bool() {
+            0.0
+        } else {
+            b.f64_in(1.2 * amin[j], 1.2 * am)
+        };
         // a target state the joint can be in: its acceleration within the limits and the
         // velocity before it (where the acceleration was zero) too
         p.target_acceleration[j] = if b.bool() { 0.0 } else { b.f64_in(amin[j], am) };
         let af = p.target_acceleration[j];
         let shift = af * af.abs() / (2.0 * jm);
         let (lo, hi) = (vmin[j] + shift.max(0.0), vm + shift.min(0.0));
-        p.target_velocity[j] = if lo > hi || b.bool() { 0.0 } else { b.f64_in(lo, hi) };
+        p.target_velocity[j] = if lo > hi || b.bool() {
+            0.0
+        } else {
+            b.f64_in(lo, hi)
+        };
         if bounded {
             p.min_position[j] = b.f64_in(-4.0, -3.0);
             p.max_position[j] = b.f64_in(3.0, 4.0);
@@ -467,10 +575,19 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
     let phase = flags & 2 != 0;
     if phase && !absurd && b.bool() {
         let m = n.min(MAX_DOF);
-        let delta: Vec<f64> = (0..m).map(|j| p.target_position[j] - p.position[j]).collect();
-        let r = (0..m).max_by(|&x, &y| delta[x].abs().total_cmp(&delta[y].abs())).unwrap_or(0);
+        let delta: Vec<f64> = (0..m)
+            .map(|j| p.target_position[j] - p.position[j])
+            .collect();
+        let r = (0..m)
+            .max_by(|&x, &y| delta[x].abs().total_cmp(&delta[y].abs()))
+            .unwrap_or(0);
         if m > 0 && delta[r] != 0.0 {
-            let (sv0, sa0, svf, saf) = (p.velocity[r] / delta[r], p.acceleration[r] / delta[r], p.target_velocity[r] / delta[r], p.target_acceleration[r] / delta[r]);
+            let (sv0, sa0, svf, saf) = (
+                p.velocity[r] / delta[r],
+                p.acceleration[r] / delta[r],
+                p.target_velocity[r] / delta[r],
+                p.target_acceleration[r] / delta[r],
+            );
             for j in 0..m {
                 p.velocity[j] = sv0 * delta[j];
                 p.acceleration[j] = sa0 * delta[j];
@@ -481,16 +598,36 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
     }
     // the draws above escape their ranges now and then (1 in 16): such a problem is not moderate
     moderate &= (0..n.min(MAX_DOF)).all(|j| {
-        let lims = [p.max_velocity[j], p.max_acceleration[j], p.max_jerk[j], -vmin[j], -amin[j]];
-        let state = [p.position[j], p.target_position[j], p.velocity[j] / p.max_velocity[j], p.velocity[j] / vmin[j], p.acceleration[j] / p.max_acceleration[j], p.acceleration[j] / amin[j]];
+        let lims = [
+            p.max_velocity[j],
+            p.max_acceleration[j],
+            p.max_jerk[j],
+            -vmin[j],
+            -amin[j],
+        ];
+        let state = [
+            p.position[j],
+            p.target_position[j],
+            p.velocity[j] / p.max_velocity[j],
+            p.velocity[j] / vmin[j],
+            p.acceleration[j] / p.max_acceleration[j],
+            p.acceleration[j] / amin[j],
+        ];
         // and the target one the joint can hold: its acceleration within the limits, the
         // velocity before it (where the acceleration was zero) too
         let af = p.target_acceleration[j];
         let before = p.target_velocity[j] - af * af.abs() / (2.0 * p.max_jerk[j]);
         // (on a limit itself, the acceleration not pointing back inside: it would have come
         // from beyond the limit)
-        let on_limit = (p.target_velocity[j] == p.max_velocity[j] && af < 0.0) || (p.target_velocity[j] == vmin[j] && af > 0.0);
-        let target = af <= p.max_acceleration[j] && af >= amin[j] && before <= p.max_velocity[j] && before >= vmin[j] && p.target_velocity[j] <= p.max_velocity[j] && p.target_velocity[j] >= vmin[j] && !on_limit;
+        let on_limit = (p.target_velocity[j] == p.max_velocity[j] && af < 0.0)
+            || (p.target_velocity[j] == vmin[j] && af > 0.0);
+        let target = af <= p.max_acceleration[j]
+            && af >= amin[j]
+            && before <= p.max_velocity[j]
+            && before >= vmin[j]
+            && p.target_velocity[j] <= p.max_velocity[j]
+            && p.target_velocity[j] >= vmin[j]
+            && !on_limit;
         // and a start whose acceleration the jerk limit brings to zero within a few times the
         // velocity range (not a brake of thousands of rad/s over a million rad)
         let a0 = p.acceleration[j];
@@ -499,12 +636,25 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
         // joint, 10 ms to 100 s: a joint 10^4 s from its limit velocity stretches the others
         // to thousands of times their own time, where their ends are solved only to about
         // 1e-9 of the plan's duration at their velocity ranges (refused as a precision loss)
-        let scales = [p.max_velocity[j] / p.max_acceleration[j], p.max_acceleration[j] / p.max_jerk[j], vmin[j] / amin[j], amin[j] / -p.max_jerk[j]];
+        let scales = [
+            p.max_velocity[j] / p.max_acceleration[j],
+            p.max_acceleration[j] / p.max_jerk[j],
+            vmin[j] / amin[j],
+            amin[j] / -p.max_jerk[j],
+        ];
         let timed = scales.iter().all(|s| (1e-2..=1e2).contains(s));
-        lims.iter().all(|l| (1e-2..=1e2).contains(l)) && state.iter().all(|x| x.abs() <= 3.0) && target && brake && timed
+        lims.iter().all(|l| (1e-2..=1e2).contains(l))
+            && state.iter().all(|x| x.abs() <= 3.0)
+            && target
+            && brake
+            && timed
     });
     let options = JerkOptions {
-        synchronization: if flags & 1 == 0 { Synchronization::Paper } else { Synchronization::Exact },
+        synchronization: if flags & 1 == 0 {
+            Synchronization::Paper
+        } else {
+            Synchronization::Exact
+        },
         reject_illogical: flags & 0x18 == 0x18,
         phase,
     };
@@ -518,12 +668,18 @@ fn waypoints_from(b: &mut Bytes, n: usize, absurd: bool, vmax: &[f64; MAX_DOF]) 
     let k = b.below(5);
     (0..k)
         .map(|_| {
-            let pos: Vec<f64> = (0..n).map(|_| if absurd { b.f64() } else { b.f64_in(-3.5, 3.5) }).collect();
+            let pos: Vec<f64> = (0..n)
+                .map(|_| if absurd { b.f64() } else { b.f64_in(-3.5, 3.5) })
+                .collect();
             let mut w = Waypoint::new(&pos);
             if b.u8() % 4 == 0 {
                 let mut v = [0.0; MAX_DOF];
                 for (j, x) in v[..n].iter_mut().enumerate() {
-                    *x = if absurd { b.f64() } else { b.f64_in(-1.2 * vmax[j], 1.2 * vmax[j]) };
+                    *x = if absurd {
+                        b.f64()
+                    } else {
+                        b.f64_in(-1.2 * vmax[j], 1.2 * vmax[j])
+                    };
                 }
                 w.velocity = Some(v);
             }
@@ -537,15 +693,27 @@ pub fn waypoints_case(bytes: &[u8]) -> u64 {
     let mut b = Bytes::new(bytes);
     let third = b.bool();
     let sweeps = usize::from(b.u8() % 8 == 0);
-    let options = WaypointOptions { sweeps, ..Default::default() };
+    let options = WaypointOptions {
+        sweeps,
+        ..Default::default()
+    };
     let mut h = Fnv::default();
     if third {
         let (mut p, _, _) = plan_jerk_input(&mut b);
         p.dof = p.dof.min(3);
-        let absurd = !p.max_velocity[..p.dof].iter().all(|v| (1e-3..=1e3).contains(v));
+        let absurd = !p.max_velocity[..p.dof]
+            .iter()
+            .all(|v| (1e-3..=1e3).contains(v));
         let wps = waypoints_from(&mut b, p.dof, absurd, &p.max_velocity);
         let mut out = Box::<JerkWaypointTrajectory>::default();
-        match plan_waypoints_jerk(&JerkWaypointProblem { problem: p, waypoints: &wps }, &options, &mut out) {
+        match plan_waypoints_jerk(
+            &JerkWaypointProblem {
+                problem: p,
+                waypoints: &wps,
+            },
+            &options,
+            &mut out,
+        ) {
             Ok(()) => {
                 count(true);
                 let n = p.dof;
@@ -556,22 +724,35 @@ pub fn waypoints_case(bytes: &[u8]) -> u64 {
                     if s > 0 {
                         q.position = wps[s - 1].position;
                         q.velocity[..n].copy_from_slice(out.waypoint_velocity(s - 1).unwrap());
-                        q.acceleration[..n].copy_from_slice(out.waypoint_acceleration(s - 1).unwrap());
+                        q.acceleration[..n]
+                            .copy_from_slice(out.waypoint_acceleration(s - 1).unwrap());
                     }
                     if s < k {
                         q.target_position = wps[s].position;
                         q.target_velocity[..n].copy_from_slice(out.waypoint_velocity(s).unwrap());
-                        q.target_acceleration[..n].copy_from_slice(out.waypoint_acceleration(s).unwrap());
+                        q.target_acceleration[..n]
+                            .copy_from_slice(out.waypoint_acceleration(s).unwrap());
                     }
                     for j in 0..n {
                         let c = joint_case!(q, j);
-                        check_joint(j, &c, sec.profile(j).expect("a profile per joint"), false, sec.duration()).unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
+                        check_joint(
+                            j,
+                            &c,
+                            sec.profile(j).expect("a profile per joint"),
+                            false,
+                            sec.duration(),
+                        )
+                        .unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
                     }
                     hash_f64(&mut h, sec.duration());
                 }
                 for (w, wp) in wps.iter().enumerate() {
                     if let Some(v) = wp.velocity {
-                        assert_eq!(out.waypoint_velocity(w).unwrap(), &v[..n], "waypoint {w}: the fixed velocity not kept");
+                        assert_eq!(
+                            out.waypoint_velocity(w).unwrap(),
+                            &v[..n],
+                            "waypoint {w}: the fixed velocity not kept"
+                        );
                     }
                 }
             }
@@ -580,10 +761,19 @@ pub fn waypoints_case(bytes: &[u8]) -> u64 {
     } else {
         let (mut p, _, _) = plan_input(&mut b);
         p.dof = p.dof.min(3);
-        let absurd = !p.max_velocity[..p.dof].iter().all(|v| (1e-3..=1e3).contains(v));
+        let absurd = !p.max_velocity[..p.dof]
+            .iter()
+            .all(|v| (1e-3..=1e3).contains(v));
         let wps = waypoints_from(&mut b, p.dof, absurd, &p.max_velocity);
         let mut out = Box::<WaypointTrajectory>::default();
-        match plan_waypoints(&WaypointProblem { problem: p, waypoints: &wps }, &options, &mut out) {
+        match plan_waypoints(
+            &WaypointProblem {
+                problem: p,
+                waypoints: &wps,
+            },
+            &options,
+            &mut out,
+        ) {
             Ok(()) => {
                 count(true);
                 let n = p.dof;
@@ -599,12 +789,17 @@ pub fn waypoints_case(bytes: &[u8]) -> u64 {
                         q.target_position = wps[s].position;
                         q.target_velocity[..n].copy_from_slice(out.waypoint_velocity(s).unwrap());
                     }
-                    check_plan(&q, sec).unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
+                    check_plan(&q, sec)
+                        .unwrap_or_else(|e| panic!("section {s}: {e}\n{p:?}\n{wps:?}"));
                     hash_f64(&mut h, sec.duration());
                 }
                 for (w, wp) in wps.iter().enumerate() {
                     if let Some(v) = wp.velocity {
-                        assert_eq!(out.waypoint_velocity(w).unwrap(), &v[..n], "waypoint {w}: the fixed velocity not kept");
+                        assert_eq!(
+                            out.waypoint_velocity(w).unwrap(),
+                            &v[..n],
+                            "waypoint {w}: the fixed velocity not kept"
+                        );
                     }
                 }
             }
@@ -629,10 +824,17 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
             for j in 0..p.dof {
                 let c = joint_case!(p, j);
                 let prof = tr.profile(j).expect("a profile per joint");
-                check_joint(j, &c, prof, tr.relaxed()[j], tr.duration()).unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
+                check_joint(j, &c, prof, tr.relaxed()[j], tr.duration())
+                    .unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
                 for k in 0..=8 {
                     let s = prof.at(tr.duration() * (k as f64 / 8.0));
-                    assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite() && s.jerk.is_finite(), "joint {j}: sample {s:?}");
+                    assert!(
+                        s.position.is_finite()
+                            && s.velocity.is_finite()
+                            && s.acceleration.is_finite()
+                            && s.jerk.is_finite(),
+                        "joint {j}: sample {s:?}"
+                    );
                 }
             }
             hash_f64(&mut h, tr.duration());
@@ -641,7 +843,13 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                 // sample, within the rounding of its own terms
                 for k in 1..8 {
                     let t = tr.duration() * (k as f64 / 8.0);
-                    let r = (0..p.dof).max_by(|&x, &y| (p.target_position[x] - p.position[x]).abs().total_cmp(&(p.target_position[y] - p.position[y]).abs())).unwrap_or(0);
+                    let r = (0..p.dof)
+                        .max_by(|&x, &y| {
+                            (p.target_position[x] - p.position[x])
+                                .abs()
+                                .total_cmp(&(p.target_position[y] - p.position[y]).abs())
+                        })
+                        .unwrap_or(0);
                     let dr = p.target_position[r] - p.position[r];
                     let pr = tr.profile(r).unwrap().at(t).position;
                     let s = (pr - p.position[r]) / dr;
@@ -651,12 +859,21 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                         let off = pj - (p.position[j] + d * s);
                         // rounding of the positions sampled (a path far from both ends sums
                         // terms far larger than either)
-                        let scale = 1.0 + p.position[j].abs() + p.target_position[j].abs() + pj.abs() + (pr.abs() + p.position[r].abs()) * (d / dr).abs();
+                        let scale = 1.0
+                            + p.position[j].abs()
+                            + p.target_position[j].abs()
+                            + pj.abs()
+                            + (pr.abs() + p.position[r].abs()) * (d / dr).abs();
                         // and the margin every plan's end is held to: its pieces' times solved to
                         // 1e-8 of the duration, at the joints' velocity ranges
-                        let range = |k: usize| p.max_velocity[k] - p.min_velocity.map_or(-p.max_velocity[k], |m| m[k]);
+                        let range = |k: usize| {
+                            p.max_velocity[k] - p.min_velocity.map_or(-p.max_velocity[k], |m| m[k])
+                        };
                         let margin = 1e-8 * tr.duration() * (range(j) + range(r) * (d / dr).abs());
-                        assert!(off.abs() <= 1e-9 * scale + margin, "joint {j} off the line by {off} at {t}\n{p:?}");
+                        assert!(
+                            off.abs() <= 1e-9 * scale + margin,
+                            "joint {j} off the line by {off} at {t}\n{p:?}"
+                        );
                     }
                 }
             }
@@ -677,14 +894,30 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                     min_position: a3(&p.min_position),
                     max_position: a3(&p.max_position),
                 };
-                let c = plan_jerk(&q, &options).unwrap_or_else(|e| panic!("const-generic planner refuses what plan_jerk_dyn planned: {e}"));
-                assert_eq!(c.duration().to_bits(), tr.duration().to_bits(), "const-generic and run-time planners differ");
+                let c = plan_jerk(&q, &options).unwrap_or_else(|e| {
+                    panic!("const-generic planner refuses what plan_jerk_dyn planned: {e}")
+                });
+                assert_eq!(
+                    c.duration().to_bits(),
+                    tr.duration().to_bits(),
+                    "const-generic and run-time planners differ"
+                );
                 for j in 0..3 {
-                    assert_eq!(c.profile(j), tr.profile(j).unwrap(), "joint {j}: the two planners differ");
+                    assert_eq!(
+                        c.profile(j),
+                        tr.profile(j).unwrap(),
+                        "joint {j}: the two planners differ"
+                    );
                 }
             }
         }
-        Err(e) => refusal(&mut h, &e, p.dof, moderate.then_some(&MODERATE_JERK), || format!("{p:?}\n{options:?}")),
+        Err(e) => refusal(
+            &mut h,
+            &e,
+            p.dof,
+            moderate.then_some(&MODERATE_JERK),
+            || format!("{p:?}\n{options:?}"),
+        ),
     }
     h.finish()
 }
@@ -720,12 +953,23 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
     if pick & 3 != 3 {
         return Some(TEMPLATES.with(|t| t[k].clone()));
     }
-    let arm = [ArmModel::vicarm(), ArmModel::puma560(), ArmModel::stanford()][k / 2].clone();
+    let arm = [
+        ArmModel::vicarm(),
+        ArmModel::puma560(),
+        ArmModel::stanford(),
+    ][k / 2]
+        .clone();
     let n = arm.dof();
     let mut c = ControllerConfig::paper();
     let vec_of = |b: &mut Bytes, lo: f64, hi: f64| {
-        let len = if b.u8() % 16 == 15 { b.below(MAX_DOF + 2) } else { n };
-        (0..len).map(|_| b.positive_in(lo, hi)).collect::<Vec<f64>>()
+        let len = if b.u8() % 16 == 15 {
+            b.below(MAX_DOF + 2)
+        } else {
+            n
+        };
+        (0..len)
+            .map(|_| b.positive_in(lo, hi))
+            .collect::<Vec<f64>>()
     };
     let f = b.u8();
     if f & 1 != 0 {
@@ -758,14 +1002,22 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         c.supervisor.max_replans = b.below(12) as u32;
         c.supervisor.min_samples = b.below(300);
         c.supervisor.state_samples = b.below(300);
-        c.supervisor.action = if b.bool() { AlarmAction::Replan } else { AlarmAction::AbortAndHold };
+        c.supervisor.action = if b.bool() {
+            AlarmAction::Replan
+        } else {
+            AlarmAction::AbortAndHold
+        };
         c.supervisor.enabled = b.u8() % 8 != 7;
     }
     if f & 64 != 0 {
         c.servo.integral_deadband = b.f64_in(0.0, 1e-3);
         c.servo.bumpless_time_constant = b.positive_in(1e-3, 1.0);
         c.plan.daring_fraction = b.f64_in(0.0, 1.0);
-        c.plan.synchronization = if b.bool() { Synchronization::Exact } else { Synchronization::Paper };
+        c.plan.synchronization = if b.bool() {
+            Synchronization::Exact
+        } else {
+            Synchronization::Paper
+        };
         c.plan.reject_illogical = b.bool();
     }
     if f & 128 != 0 {
@@ -778,7 +1030,15 @@ fn controller_from(b: &mut Bytes) -> Option<Controller> {
         Ok(ctl) => Some(ctl),
         Err(e) => {
             assert!(!e.to_string().is_empty());
-            assert!(!matches!(e, ControlError::NotStarted | ControlError::Faulted | ControlError::QueueFull { .. }), "Controller::new: {e:?}");
+            assert!(
+                !matches!(
+                    e,
+                    ControlError::NotStarted
+                        | ControlError::Faulted
+                        | ControlError::QueueFull { .. }
+                ),
+                "Controller::new: {e:?}"
+            );
             None
         }
     }
@@ -796,27 +1056,59 @@ struct Synthetic {
 
 /// Checks of one tick's result; the hash is fed what the controller answered. Whether it was
 /// taken.
-fn check_update(ctl: &Controller, before: (ControlState, Vec<f64>, usize), r: &Result<armctl::signals::Torques, ControlError>, h: &mut Fnv) -> bool {
+fn check_update(
+    ctl: &Controller,
+    before: (ControlState, Vec<f64>, usize),
+    r: &Result<armctl::signals::Torques, ControlError>,
+    h: &mut Fnv,
+) -> bool {
     let n = ctl.dof();
     match r {
         Ok(tau) => {
             assert_eq!(tau.dof(), n);
             for (j, &u) in tau.iter().enumerate() {
-                assert!(u.is_finite(), "joint {j}: command {u} (state {:?})", ctl.state());
-                assert!(u.abs() <= ctl.max_torque()[j] * (1.0 + 1e-12), "joint {j}: command {u} beyond the torque limit {}", ctl.max_torque()[j]);
+                assert!(
+                    u.is_finite(),
+                    "joint {j}: command {u} (state {:?})",
+                    ctl.state()
+                );
+                assert!(
+                    u.abs() <= ctl.max_torque()[j] * (1.0 + 1e-12),
+                    "joint {j}: command {u} beyond the torque limit {}",
+                    ctl.max_torque()[j]
+                );
                 let step = ctl.max_torque_rate(j) * ctl.dt();
                 let last = before.1[j];
-                assert!((u - last).abs() <= step * (1.0 + 1e-9) + 1e-12 * last.abs(), "joint {j}: command {last} → {u}, a step beyond the rate limit's {step}");
+                assert!(
+                    (u - last).abs() <= step * (1.0 + 1e-9) + 1e-12 * last.abs(),
+                    "joint {j}: command {last} → {u}, a step beyond the rate limit's {step}"
+                );
                 hash_f64(h, u);
             }
             for (j, s) in ctl.reference().iter().enumerate() {
-                assert!(s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(), "joint {j}: reference {s:?} (state {:?})", ctl.state());
+                assert!(
+                    s.position.is_finite() && s.velocity.is_finite() && s.acceleration.is_finite(),
+                    "joint {j}: reference {s:?} (state {:?})",
+                    ctl.state()
+                );
             }
         }
         Err(e) => {
-            assert!(matches!(e, ControlError::Length { .. } | ControlError::NonFiniteTime { .. } | ControlError::TimeNotAdvancing { .. }), "update: {e:?}");
+            assert!(
+                matches!(
+                    e,
+                    ControlError::Length { .. }
+                        | ControlError::NonFiniteTime { .. }
+                        | ControlError::TimeNotAdvancing { .. }
+                ),
+                "update: {e:?}"
+            );
             assert_eq!(ctl.state(), before.0, "a refused update changed the state");
-            assert_eq!(&ctl.last_command()[..], &before.1[..], "a refused update changed the command");
+            assert_eq!(
+                &ctl.last_command()[..],
+                &before.1[..],
+                "a refused update changed the command"
+            );
             assert_eq!(ctl.queued(), before.2, "a refused update changed the queue");
             h.write_u8(0xEE);
         }
@@ -831,18 +1123,37 @@ fn snapshot(ctl: &Controller) -> (ControlState, Vec<f64>, usize) {
 
 /// An accepted move's plan, checked: finite, ending at the target asked, at the velocity asked
 /// or a relaxed one within the limit.
-fn check_accepted(ctl: &Controller, target: &[f64], velocity: Option<&[f64]>, tr: &armctl::control::MotionPlan) {
+fn check_accepted(
+    ctl: &Controller,
+    target: &[f64],
+    velocity: Option<&[f64]>,
+    tr: &armctl::control::MotionPlan,
+) {
     let n = ctl.dof();
     assert_eq!(tr.dof(), n);
     let d = tr.duration();
     assert!(d.is_finite() && d >= 0.0, "duration {d}");
     for j in 0..n {
-        assert_eq!(tr.final_position(j), target[j], "joint {j}: the plan ends elsewhere");
+        assert_eq!(
+            tr.final_position(j),
+            target[j],
+            "joint {j}: the plan ends elsewhere"
+        );
         let vf = velocity.map_or(0.0, |v| v[j]);
         let fv = tr.final_velocity(j);
-        assert!(fv == vf || (tr.relaxed()[j] && fv.abs() <= ctl.max_velocity()[j]), "joint {j}: final velocity {fv} for {vf}");
-        let (lo, hi) = (ctl.model().joints()[j].min_position, ctl.model().joints()[j].max_position);
-        assert!(target[j] >= lo && target[j] <= hi, "joint {j}: target {} outside [{lo}, {hi}] accepted", target[j]);
+        assert!(
+            fv == vf || (tr.relaxed()[j] && fv.abs() <= ctl.max_velocity()[j]),
+            "joint {j}: final velocity {fv} for {vf}"
+        );
+        let (lo, hi) = (
+            ctl.model().joints()[j].min_position,
+            ctl.model().joints()[j].max_position,
+        );
+        assert!(
+            target[j] >= lo && target[j] <= hi,
+            "joint {j}: target {} outside [{lo}, {hi}] accepted",
+            target[j]
+        );
     }
     for k in 0..=4 {
         for s in &tr.at(d * k as f64 / 4.0)[..n] {
@@ -863,14 +1174,31 @@ fn trace() -> bool {
 pub fn controller_case(bytes: &[u8]) -> u64 {
     let mut b = Bytes::new(bytes);
     let mut h = Fnv::default();
-    let Some(mut ctl) = controller_from(&mut b) else { return 1 };
+    let Some(mut ctl) = controller_from(&mut b) else {
+        return 1;
+    };
     let n = ctl.dof();
     let dt = ctl.dt();
-    let joints: Vec<(f64, f64)> = ctl.model().joints().iter().map(|j| (j.min_position, j.max_position)).collect();
-    let mut arm = Synthetic { n, q: [0.0; MAX_DOF], v: [0.0; MAX_DOF], t: 0.0, follow: 1.0 };
+    let joints: Vec<(f64, f64)> = ctl
+        .model()
+        .joints()
+        .iter()
+        .map(|j| (j.min_position, j.max_position))
+        .collect();
+    let mut arm = Synthetic {
+        n,
+        q: [0.0; MAX_DOF],
+        v: [0.0; MAX_DOF],
+        t: 0.0,
+        follow: 1.0,
+    };
     for j in 0..n {
         let (lo, hi) = joints[j];
-        arm.q[j] = if b.bool() { 0.0f64.clamp(lo, hi) } else { lo + (hi - lo) * b.unit() };
+        arm.q[j] = if b.bool() {
+            0.0f64.clamp(lo, hi)
+        } else {
+            lo + (hi - lo) * b.unit()
+        };
     }
     let mut events: Vec<Event> = Vec::new();
     let mut started = false;
@@ -880,7 +1208,12 @@ pub fn controller_case(bytes: &[u8]) -> u64 {
         }
         let op = b.u8() % 16;
         if trace() {
-            eprintln!("op {op}: state {:?}, t {}, q {:?}", ctl.state(), arm.t, &arm.q[..n]);
+            eprintln!(
+                "op {op}: state {:?}, t {}, q {:?}",
+                ctl.state(),
+                arm.t,
+                &arm.q[..n]
+            );
         }
         match op {
             // a run of good ticks, the arm following the reference (well or badly)
@@ -953,8 +1286,13 @@ pub fn controller_case(bytes: &[u8]) -> u64 {
             }
             // a plausible move, in range, maybe arriving moving
             8..=10 => {
-                let target: Vec<f64> = joints.iter().map(|&(lo, hi)| lo + (hi - lo) * b.unit()).collect();
-                let vel: Option<Vec<f64>> = b.bool().then(|| (0..n).map(|_| b.f64_in(-0.5, 0.5)).collect());
+                let target: Vec<f64> = joints
+                    .iter()
+                    .map(|&(lo, hi)| lo + (hi - lo) * b.unit())
+                    .collect();
+                let vel: Option<Vec<f64>> = b
+                    .bool()
+                    .then(|| (0..n).map(|_| b.f64_in(-0.5, 0.5)).collect());
                 let queued = ctl.queued();
                 match ctl.move_to(&target, vel.as_deref()) {
                     Ok(acc) => {
@@ -979,7 +1317,11 @@ pub fn controller_case(bytes: &[u8]) -> u64 {
             }
             // an absurd move: any numbers, any length
             11 => {
-                let len = if b.u8() % 4 == 3 { b.below(MAX_DOF + 2) } else { n };
+                let len = if b.u8() % 4 == 3 {
+                    b.below(MAX_DOF + 2)
+                } else {
+                    n
+                };
                 let target: Vec<f64> = (0..len).map(|_| b.f64()).collect();
                 let vel: Option<Vec<f64>> = b.bool().then(|| (0..len).map(|_| b.f64()).collect());
                 let queued = ctl.queued();
@@ -999,18 +1341,29 @@ pub fn controller_case(bytes: &[u8]) -> u64 {
             // a pose: reachable (forward kinematics of a configuration in range) or absurd
             12 => {
                 let pose = if b.bool() {
-                    let q: Vec<f64> = joints.iter().map(|&(lo, hi)| lo + (hi - lo) * b.unit()).collect();
+                    let q: Vec<f64> = joints
+                        .iter()
+                        .map(|&(lo, hi)| lo + (hi - lo) * b.unit())
+                        .collect();
                     armctl::arm::flange_pose(ctl.model(), &q).unwrap()
                 } else {
                     use armctl::nalgebra::{Isometry3, Translation3, UnitQuaternion};
                     let (x, y, z) = (b.f64(), b.f64(), b.f64());
-                    let (r, p, yaw) = (b.f64_in(-3.0, 3.0), b.f64_in(-3.0, 3.0), b.f64_in(-3.0, 3.0));
-                    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, p, yaw))
+                    let (r, p, yaw) = (
+                        b.f64_in(-3.0, 3.0),
+                        b.f64_in(-3.0, 3.0),
+                        b.f64_in(-3.0, 3.0),
+                    );
+                    Isometry3::from_parts(
+                        Translation3::new(x, y, z),
+                        UnitQuaternion::from_euler_angles(r, p, yaw),
+                    )
                 };
                 let queued = ctl.queued();
                 match ctl.move_to_pose(&pose) {
                     Ok(acc) => {
-                        let target: Vec<f64> = (0..n).map(|j| acc.trajectory.final_position(j)).collect();
+                        let target: Vec<f64> =
+                            (0..n).map(|j| acc.trajectory.final_position(j)).collect();
                         check_accepted(&ctl, &target, None, &acc.trajectory);
                     }
                     Err(e) => assert_eq!(ctl.queued(), queued, "a refused pose was queued: {e}"),
@@ -1039,14 +1392,20 @@ pub fn controller_case(bytes: &[u8]) -> u64 {
         }
         // what a fault says of itself
         if ctl.state() == ControlState::Fault {
-            let home: Vec<f64> = joints.iter().map(|&(lo, hi)| 0.0f64.clamp(lo, hi)).collect();
+            let home: Vec<f64> = joints
+                .iter()
+                .map(|&(lo, hi)| 0.0f64.clamp(lo, hi))
+                .collect();
             let r = ctl.move_to(&home, None);
             assert!(r == Err(ControlError::Faulted), "a move in fault: {r:?}");
         }
     }
     ctl.take_events(&mut events);
     for e in &events {
-        assert!(e.time.is_finite(), "event {e:?} at a time that is not finite");
+        assert!(
+            e.time.is_finite(),
+            "event {e:?} at a time that is not finite"
+        );
         if let EventKind::Fault { reason } = &e.kind {
             assert!(!reason.to_string().is_empty());
             if let Some(j) = reason.joint() {
@@ -1075,7 +1434,13 @@ pub fn plant_case(bytes: &[u8]) -> u64 {
     let mut h = Fnv::default();
     let mut b = Bytes::new(bytes);
     if b.u8() % 4 == 3 {
-        plant.set_payload(Payload::from_components(b.positive_in(0.1, 20.0), [0.0, 0.0, 0.05], [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0])).ok();
+        plant
+            .set_payload(Payload::from_components(
+                b.positive_in(0.1, 20.0),
+                [0.0, 0.0, 0.05],
+                [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0],
+            ))
+            .ok();
     }
     for _ in 0..200 {
         if b.is_empty() {
@@ -1089,11 +1454,18 @@ pub fn plant_case(bytes: &[u8]) -> u64 {
         match plant.step(&torque) {
             Ok(()) => {
                 let s = plant.state();
-                assert!(s.q[..6].iter().chain(&s.qd[..6]).all(|x| x.is_finite()), "non-finite state");
+                assert!(
+                    s.q[..6].iter().chain(&s.qd[..6]).all(|x| x.is_finite()),
+                    "non-finite state"
+                );
                 hash_f64(&mut h, s.q[1]);
             }
             Err(e) => {
-                assert_eq!(&before.q[..6], &plant.state().q[..6], "an error changed the state: {e}");
+                assert_eq!(
+                    &before.q[..6],
+                    &plant.state().q[..6],
+                    "an error changed the state: {e}"
+                );
                 h.write_u8(0xEE);
             }
         }
@@ -1109,10 +1481,18 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
     // published-style URDF mutated (most reach the chain builder, the inertia checks, the limits)
     let owned;
     let text = if b.u8().is_multiple_of(8) {
-        let Ok(text) = std::str::from_utf8(b.rest()) else { return 0 };
+        let Ok(text) = std::str::from_utf8(b.rest()) else {
+            return 0;
+        };
         text
     } else {
-        owned = mutate_text(&mut b, URDF, &URDF_VALUES, &URDF_KEYS, &['<', '>', '/', '"', '=', ' ', '\n', '-', '.', 'e', '\u{e9}']);
+        owned = mutate_text(
+            &mut b,
+            URDF,
+            &URDF_VALUES,
+            &URDF_KEYS,
+            &['<', '>', '/', '"', '=', ' ', '\n', '-', '.', 'e', '\u{e9}'],
+        );
         owned.as_str()
     };
     match ArmModel::from_urdf_str(text) {
@@ -1122,9 +1502,23 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
             assert!((1..=MAX_DOF).contains(&n), "{n} joints");
             // at the middle of each range (0 where it is unbounded): a finite pose, a mass
             // matrix that factors, finite gravity torques
-            let q: Vec<f64> = model.joints().iter().map(|j| if j.min_position.is_finite() && j.max_position.is_finite() { 0.5 * (j.min_position + j.max_position) } else { 0.0 }).collect();
-            let pose = armctl::arm::flange_pose(&model, &q).expect("the flange of an accepted model");
-            assert!(pose.translation.vector.iter().all(|x| x.is_finite()), "flange at {pose:?}");
+            let q: Vec<f64> = model
+                .joints()
+                .iter()
+                .map(|j| {
+                    if j.min_position.is_finite() && j.max_position.is_finite() {
+                        0.5 * (j.min_position + j.max_position)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let pose =
+                armctl::arm::flange_pose(&model, &q).expect("the flange of an accepted model");
+            assert!(
+                pose.translation.vector.iter().all(|x| x.is_finite()),
+                "flange at {pose:?}"
+            );
             let mut m = vec![0.0; n * n];
             if armctl::arm::dynamics::mass_matrix(&model, &q, &mut m).is_ok() {
                 assert!(m.iter().all(|x| x.is_finite()), "mass matrix {m:?}");
@@ -1157,9 +1551,39 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
 const URDF: &str = include_str!("../data/arm6.urdf");
 
 const URDF_VALUES: [&str; 20] = [
-    "nan", "inf", "-inf", "-0.0", "0", "1e308", "-1e308", "1e-320", "-1", "1e100", "3.5", "\"\"", "x", "0 0", "0 0 0 0", "1e6", "revolute", "prismatic", "fixed", "continuous",
+    "nan",
+    "inf",
+    "-inf",
+    "-0.0",
+    "0",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "-1",
+    "1e100",
+    "3.5",
+    "\"\"",
+    "x",
+    "0 0",
+    "0 0 0 0",
+    "1e6",
+    "revolute",
+    "prismatic",
+    "fixed",
+    "continuous",
 ];
 
 const URDF_KEYS: [&str; 12] = [
-    "<link name=\"", "<joint name=\"j\" type=\"", "<parent link=\"", "<child link=\"", "<axis xyz=\"", "<origin xyz=\"", "<mass value=\"", "<inertia ixx=\"", "<limit lower=\"", "<limit effort=\"", "<mimic joint=\"", "</robot>",
+    "<link name=\"",
+    "<joint name=\"j\" type=\"",
+    "<parent link=\"",
+    "<child link=\"",
+    "<axis xyz=\"",
+    "<origin xyz=\"",
+    "<mass value=\"",
+    "<inertia ixx=\"",
+    "<limit lower=\"",
+    "<limit effort=\"",
+    "<mimic joint=\"",
+    "</robot>",
 ];

@@ -165,7 +165,13 @@ impl SplitMix {
 /// Runs `case` on `inputs` inputs from `seed`, each up to `max_len` bytes; returns the inputs
 /// run. A panic inside `case` is reported with the seed and the input's index and bytes (hex),
 /// which replay it: `replay_hex` in the driver, or the bytes as a file for cargo-fuzz.
-pub fn drive(name: &str, seed: u64, inputs: u64, max_len: usize, mut case: impl FnMut(&[u8])) -> u64 {
+pub fn drive(
+    name: &str,
+    seed: u64,
+    inputs: u64,
+    max_len: usize,
+    mut case: impl FnMut(&[u8]),
+) -> u64 {
     let mut rng = SplitMix(seed);
     let mut buf = Vec::with_capacity(max_len);
     for k in 0..inputs {
@@ -182,7 +188,9 @@ pub fn drive(name: &str, seed: u64, inputs: u64, max_len: usize, mut case: impl 
 /// Bytes from hex (a crash report of [`drive`]).
 pub fn from_hex(s: &str) -> Vec<u8> {
     let s = s.trim();
-    (0..s.len() / 2).map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).unwrap_or(0)).collect()
+    (0..s.len() / 2)
+        .map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).unwrap_or(0))
+        .collect()
 }
 
 /// The byte ranges of the numbers in `s` (a digit, a sign or a point followed by digits).
@@ -191,11 +199,17 @@ fn numbers(s: &str) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < b.len() {
-        let starts = b[i].is_ascii_digit() || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
+        let starts = b[i].is_ascii_digit()
+            || ((b[i] == b'-' || b[i] == b'.') && b.get(i + 1).is_some_and(|c| c.is_ascii_digit()));
         // not inside a word (`x1`, a key)
         let in_word = i > 0 && (b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_');
         if starts && !in_word {
-            let j = i + 1 + b[i + 1..].iter().take_while(|c| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'-' | b'+')).count();
+            let j = i
+                + 1
+                + b[i + 1..]
+                    .iter()
+                    .take_while(|c| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'-' | b'+'))
+                    .count();
             out.push((i, j));
             i = j;
         } else {
@@ -209,7 +223,13 @@ fn numbers(s: &str) -> Vec<(usize, usize)> {
 /// raw IEEE bits, or one of `values`), a line deleted, doubled or swapped with another, a line
 /// `keys[k] values[v]` inserted, the text cut, or one of `punctuation` (or any character)
 /// spliced in. What the structured text targets (scenario files, URDF) start from.
-pub fn mutate_text(b: &mut Bytes, base: &str, values: &[&str], keys: &[&str], punctuation: &[char; 11]) -> String {
+pub fn mutate_text(
+    b: &mut Bytes,
+    base: &str,
+    values: &[&str],
+    keys: &[&str],
+    punctuation: &[char; 11],
+) -> String {
     let mut s = base.to_string();
     let count = 1 + b.below(4);
     for _ in 0..count {
@@ -224,7 +244,9 @@ pub fn mutate_text(b: &mut Bytes, base: &str, values: &[&str], keys: &[&str], pu
                 let v = match b.u8() % 4 {
                     // a plausible change: the number scaled by 0.5 ..= 1.5
                     0 | 1 => match s[i..j].parse::<f64>() {
-                        Ok(x) if s[i..j].contains(['.', 'e']) => format!("{:?}", x * (0.5 + b.unit())),
+                        Ok(x) if s[i..j].contains(['.', 'e']) => {
+                            format!("{:?}", x * (0.5 + b.unit()))
+                        }
                         Ok(x) => format!("{}", (x * (0.5 + b.unit())).round() as i64),
                         Err(_) => "0".to_string(),
                     },
@@ -262,7 +284,11 @@ pub fn mutate_text(b: &mut Bytes, base: &str, values: &[&str], keys: &[&str], pu
             10 | 11 => {
                 let mut lines: Vec<String> = s.lines().map(String::from).collect();
                 let k = b.below(lines.len() + 1);
-                let line = format!("{}{}", keys[b.below(keys.len())], values[b.below(values.len())]);
+                let line = format!(
+                    "{}{}",
+                    keys[b.below(keys.len())],
+                    values[b.below(values.len())]
+                );
                 lines.insert(k, line);
                 s = lines.join("\n") + "\n";
             }

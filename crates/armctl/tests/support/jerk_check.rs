@@ -66,13 +66,29 @@ fn roots_in(c0: f64, c1: f64, c2: f64, dt: f64) -> [Option<f64>; 2] {
         return [None, None];
     }
     let s = disc.sqrt();
-    [inside((-c1 - s) / (2.0 * c2)), inside((-c1 + s) / (2.0 * c2))]
+    [
+        inside((-c1 - s) / (2.0 * c2)),
+        inside((-c1 + s) / (2.0 * c2)),
+    ]
 }
 
 /// Checks joint `i`'s profile `pr` against `c`; `relaxed` is the plan's word that the joint
 /// gave up its target velocity and acceleration; `t_end` (s) the plan's duration.
-pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_end: f64) -> Result<(), String> {
-    let JointCase { vmax, vmin, amax, amin, jmax: jm, .. } = *c;
+pub fn check_joint(
+    i: usize,
+    c: &JointCase,
+    pr: &JerkProfile,
+    relaxed: bool,
+    t_end: f64,
+) -> Result<(), String> {
+    let JointCase {
+        vmax,
+        vmin,
+        amax,
+        amin,
+        jmax: jm,
+        ..
+    } = *c;
     let (mut x, mut v, mut a) = (c.p0, c.v0, c.a0);
     let segs = pr.segments();
     if !(t_end.is_finite() && t_end >= 0.0) {
@@ -82,12 +98,21 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
     // the limits, and the velocity where the acceleration is brought to zero soonest too)
     let safe = |v: f64, a: f64| {
         let stop = v + a * a.abs() / (2.0 * jm);
-        v <= vmax + 1e-9 && v >= vmin - 1e-9 && a <= amax + 1e-9 && a >= amin - 1e-9 && stop <= vmax + 1e-9 && stop >= vmin - 1e-9
+        v <= vmax + 1e-9
+            && v >= vmin - 1e-9
+            && a <= amax + 1e-9
+            && a >= amin - 1e-9
+            && stop <= vmax + 1e-9
+            && stop >= vmin - 1e-9
     };
     let mut inside = safe(v, a);
     // what solving the pieces' times to 1e-8 of the plan's duration costs (the planner allows
     // it: a profile stretched to thousands of times its minimum is solved to about that)
-    let (psolve, vsolve, asolve) = (2e-8 * t_end * (vmax - vmin), 2e-8 * t_end * (amax - amin), 2e-8 * t_end * jm);
+    let (psolve, vsolve, asolve) = (
+        2e-8 * t_end * (vmax - vmin),
+        2e-8 * t_end * (amax - amin),
+        2e-8 * t_end * jm,
+    );
     // the range, or no further out than the start
     let (lo_ok, hi_ok) = (c.pmin.min(c.p0), c.pmax.max(c.p0));
     let mut out_of_range = None;
@@ -104,31 +129,53 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
     for (k, s) in segs.iter().enumerate() {
         let sc = 1e-9 * (1.0 + x.abs() + v.abs() + a.abs() + terms);
         let [rx, rv, ra] = resolution;
-        if (s.position - x).abs() > sc + rx || (s.velocity - v).abs() > sc + rv || (s.acceleration - a).abs() > sc + ra {
-            return Err(format!("joint {i} piece {k}: starts at {s:?}, previous ends at {x} {v} {a}"));
+        if (s.position - x).abs() > sc + rx
+            || (s.velocity - v).abs() > sc + rv
+            || (s.acceleration - a).abs() > sc + ra
+        {
+            return Err(format!(
+                "joint {i} piece {k}: starts at {s:?}, previous ends at {x} {v} {a}"
+            ));
         }
         (x, v, a) = (s.position, s.velocity, s.acceleration);
         if !(s.jerk.abs() <= jm * (1.0 + 1e-9)) {
             return Err(format!("joint {i} piece {k}: jerk {} beyond {jm}", s.jerk));
         }
-        let dt = if k + 1 < segs.len() { segs[k + 1].start_time } else { pr.duration() } - s.start_time;
+        let dt = if k + 1 < segs.len() {
+            segs[k + 1].start_time
+        } else {
+            pr.duration()
+        } - s.start_time;
         if !(dt >= 0.0) {
             return Err(format!("joint {i} piece {k}: lasts {dt} s"));
         }
         let (j, t) = (s.jerk, dt);
         // what rounding the piece's start time costs, too
         let tr = f64::EPSILON * (s.start_time.abs() + t);
-        terms = v.abs() * (t + tr) + a.abs() * t * (t + tr) + j.abs() * t * t * (t + tr) + (a.abs() + j.abs() * t) * tr;
+        terms = v.abs() * (t + tr)
+            + a.abs() * t * (t + tr)
+            + j.abs() * t * t * (t + tr)
+            + (a.abs() + j.abs() * t) * tr;
         let tl = t + tr;
-        resolution = [4.0 * (v.abs() + a.abs() * tl + j.abs() * tl * tl) * tr, 4.0 * (a.abs() + j.abs() * tl) * tr, 4.0 * j.abs() * tr];
+        resolution = [
+            4.0 * (v.abs() + a.abs() * tl + j.abs() * tl * tl) * tr,
+            4.0 * (a.abs() + j.abs() * tl) * tr,
+            4.0 * j.abs() * tr,
+        ];
         v_scale += a.abs() * t + j.abs() * t * t;
         a_scale += j.abs() * t;
         let pos = |t: f64| x + v * t + a * t * t / 2.0 + j * t * t * t / 6.0;
         let (x1, v1, a1) = (pos(t), v + a * t + j * t * t / 2.0, a + j * t);
         if inside {
             // plus what the resolution of the piece's absolute time costs at its jerk
-            let tv = 1e-8 * (1.0 + vmax.abs() + vmin.abs()) + 1e-10 * v_scale + 4.0 * (a.abs() + j.abs() * t) * tr + vsolve;
-            let ta = 1e-8 * (1.0 + amax.abs() + amin.abs()) + 1e-10 * a_scale + 4.0 * j.abs() * tr + asolve;
+            let tv = 1e-8 * (1.0 + vmax.abs() + vmin.abs())
+                + 1e-10 * v_scale
+                + 4.0 * (a.abs() + j.abs() * t) * tr
+                + vsolve;
+            let ta = 1e-8 * (1.0 + amax.abs() + amin.abs())
+                + 1e-10 * a_scale
+                + 4.0 * j.abs() * tr
+                + asolve;
             let mut vs = [v1, f64::NAN];
             if j != 0.0 && a * a1 < 0.0 {
                 let tz = -a / j;
@@ -136,11 +183,15 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
             }
             for vv in vs.into_iter().filter(|q| !q.is_nan()) {
                 if vv > vmax + tv || vv < vmin - tv {
-                    return Err(format!("joint {i} piece {k}: velocity {vv} beyond [{vmin}, {vmax}]"));
+                    return Err(format!(
+                        "joint {i} piece {k}: velocity {vv} beyond [{vmin}, {vmax}]"
+                    ));
                 }
             }
             if a1 > amax + ta || a1 < amin - ta {
-                return Err(format!("joint {i} piece {k}: acceleration {a1} beyond [{amin}, {amax}]"));
+                return Err(format!(
+                    "joint {i} piece {k}: acceleration {a1} beyond [{amin}, {amax}]"
+                ));
             }
         }
         // the position at the piece's end and where its velocity turns
@@ -155,7 +206,9 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
         inside = inside || safe(v, a);
     }
     if let Some(xp) = out_of_range {
-        return Err(format!("joint {i}: the path reaches {xp}, outside [{lo_ok}, {hi_ok}]"));
+        return Err(format!(
+            "joint {i}: the path reaches {xp}, outside [{lo_ok}, {hi_ok}]"
+        ));
     }
     // a synchronised plan's profiles all last the common duration
     if (pr.duration() - t_end).abs() > 1e-9 * (1.0 + t_end) {
@@ -168,28 +221,48 @@ pub fn check_joint(i: usize, c: &JointCase, pr: &JerkProfile, relaxed: bool, t_e
     if !((x - c.pf).abs() <= sc + rx) {
         return Err(format!("joint {i}: ends at {x}, target {}", c.pf));
     }
-    let (vtol, atol) = (1e-7 * (1.0 + vmax - vmin + c.v0.abs()) + 1e-10 * v_scale + rv + vsolve, 1e-7 * (1.0 + amax - amin + c.a0.abs()) + 1e-10 * a_scale + ra + asolve);
+    let (vtol, atol) = (
+        1e-7 * (1.0 + vmax - vmin + c.v0.abs()) + 1e-10 * v_scale + rv + vsolve,
+        1e-7 * (1.0 + amax - amin + c.a0.abs()) + 1e-10 * a_scale + ra + asolve,
+    );
     if !relaxed && !((v - c.vf).abs() <= vtol && (a - c.af).abs() <= atol) {
-        return Err(format!("joint {i}: ends with {v}, {a}; target {} {}", c.vf, c.af));
+        return Err(format!(
+            "joint {i}: ends with {v}, {a}; target {} {}",
+            c.vf, c.af
+        ));
     }
     if relaxed && !(v <= vmax + vtol && v >= vmin - vtol && a <= amax + atol && a >= amin - atol) {
-        return Err(format!("joint {i}: relaxed to {v}, {a}, outside the limits"));
+        return Err(format!(
+            "joint {i}: relaxed to {v}, {a}, outside the limits"
+        ));
     }
     if !((fs.velocity - v).abs() <= vtol) {
-        return Err(format!("joint {i}: final state {fs:?} but the pieces end at {v}"));
+        return Err(format!(
+            "joint {i}: final state {fs:?} but the pieces end at {v}"
+        ));
     }
     // the position is the integral of the velocity: Simpson's rule over `at`'s velocity, piece
     // by piece
     let mut integral = 0.0;
     for (k, s) in segs.iter().enumerate() {
-        let (t0, t1) = (s.start_time, if k + 1 < segs.len() { segs[k + 1].start_time } else { pr.duration() });
+        let (t0, t1) = (
+            s.start_time,
+            if k + 1 < segs.len() {
+                segs[k + 1].start_time
+            } else {
+                pr.duration()
+            },
+        );
         let v = |t: f64| pr.at(t).velocity;
-        integral += (t1 - t0) / 6.0 * (v(t0 + 1e-12 * (t1 - t0)) + 4.0 * v(0.5 * (t0 + t1)) + v(t1 - 1e-12 * (t1 - t0)));
+        integral += (t1 - t0) / 6.0
+            * (v(t0 + 1e-12 * (t1 - t0)) + 4.0 * v(0.5 * (t0 + t1)) + v(t1 - 1e-12 * (t1 - t0)));
     }
     let moved = pr.at(t_end).position - c.p0;
     let sc = 1e-6 * (1.0 + moved.abs() + t_end * (vmax - vmin) + terms);
     if !((integral - moved).abs() <= sc) {
-        return Err(format!("joint {i}: the velocity integrates to {integral}, the position moves {moved}"));
+        return Err(format!(
+            "joint {i}: the velocity integrates to {integral}, the position moves {moved}"
+        ));
     }
     Ok(())
 }

@@ -39,7 +39,9 @@ pub fn fingerprint<const N: usize>(count: usize) -> u64 {
         }
         for sync in [Synchronization::Exact, Synchronization::Paper] {
             for shape in [Shape::Spread, Shape::Trapezoid] {
-                for (reject_illogical, forbid_overspeed) in [(false, false), (true, false), (false, true)] {
+                for (reject_illogical, forbid_overspeed) in
+                    [(false, false), (true, false), (false, true)]
+                {
                     let o = PlanOptions {
                         synchronization: sync,
                         shape,
@@ -92,8 +94,12 @@ pub fn fingerprint<const N: usize>(count: usize) -> u64 {
     h
 }
 
-
 /// The fingerprints for 1, 3, 6 and 7 joints over `count` problems each.
 pub fn fingerprints(count: usize) -> [u64; 4] {
-    [fingerprint::<1>(count), fingerprint::<3>(count), fingerprint::<6>(count), fingerprint::<7>(count)]
+    [
+        fingerprint::<1>(count),
+        fingerprint::<3>(count),
+        fingerprint::<6>(count),
+        fingerprint::<7>(count),
+    ]
 }

@@ -5,9 +5,9 @@
 //! each link and everything beyond it into an articulated-body inertia and bias force seen
 //! through its joint; an outward pass then solves for each joint's acceleration in turn.
 
-use crate::MAX_DOF;
 use super::spatial::{ArticulatedInertia, Chain, Force, Motion};
 use super::DynamicsError;
+use crate::MAX_DOF;
 use nalgebra::Vector3;
 
 /// Joint accelerations into `qdd[..n]` for efforts `tau`, with `armature` (kg·m²) added to
@@ -67,7 +67,10 @@ pub(crate) fn aba(
             pa[i - 1] = pa[i - 1].add(&x.force_to_parent(&bias));
         }
     }
-    let mut a_parent = Motion { ang: Vector3::zeros(), lin: -gravity };
+    let mut a_parent = Motion {
+        ang: Vector3::zeros(),
+        lin: -gravity,
+    };
     for i in 0..n {
         let a = chain.x[i].motion_to_child(&a_parent).add(&c[i]);
         let ui = &u_vec[i];

@@ -5,8 +5,8 @@
 //! column `i` of the mass matrix is the force that subtree needs to accelerate along joint `i`,
 //! carried inward and projected on each joint it passes.
 
-use crate::MAX_DOF;
 use super::spatial::{Chain, RigidInertia};
+use crate::MAX_DOF;
 
 /// The mass matrix (kg·m², kg·m or kg by joint kinds), written row-major with row stride
 /// `stride` into `m`, full and symmetric.

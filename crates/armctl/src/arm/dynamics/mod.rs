@@ -25,8 +25,8 @@ mod tests;
 use crate::arm::model::ArmModel;
 use crate::linalg::{cholesky, cholesky_solve};
 use rnea::Terms;
-pub(crate) use spatial::ChainConst;
 use spatial::Chain;
+pub(crate) use spatial::ChainConst;
 
 /// Why a dynamics computation refused its input.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -78,7 +78,11 @@ pub enum DynamicsError {
 #[inline]
 fn check_len(what: &'static str, s: &[f64], expected: usize) -> Result<(), DynamicsError> {
     if s.len() != expected {
-        return Err(DynamicsError::Length { what, expected, got: s.len() });
+        return Err(DynamicsError::Length {
+            what,
+            expected,
+            got: s.len(),
+        });
     }
     Ok(())
 }
@@ -103,14 +107,29 @@ fn check_finite(what: &'static str, s: &[f64]) -> Result<(), DynamicsError> {
 /// algorithm: what the joints must exert for the arm (with its payload, under its gravity) to
 /// have accelerations `qdd` (rad/s², m/s²) at positions `q` (rad, m) and velocities `qd`
 /// (rad/s, m/s). Rigid-body terms only: no rotor inertia or friction.
-pub fn inverse_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn inverse_dynamics(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = model.dof();
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
     check_input("qdd", qdd, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: None }, tau);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: Some(qd),
+            qdd: Some(qdd),
+            gravity: Some(model.gravity()),
+            external: None,
+        },
+        tau,
+    );
     check_finite("result", tau)
 }
 
@@ -133,17 +152,30 @@ pub fn inverse_dynamics_with_external_forces(
     check_input("qdd", qdd, n)?;
     check_len("tau", tau, n)?;
     if external.len() != n {
-        return Err(DynamicsError::Length { what: "external", expected: n, got: external.len() });
+        return Err(DynamicsError::Length {
+            what: "external",
+            expected: n,
+            got: external.len(),
+        });
     }
     for (joint, w) in external.iter().enumerate() {
         if let Some(&value) = w.iter().find(|v| !v.is_finite()) {
-            return Err(DynamicsError::NotFinite { what: "external", joint, value });
+            return Err(DynamicsError::NotFinite {
+                what: "external",
+                joint,
+                value,
+            });
         }
     }
     let chain = Chain::new(model, q);
     rnea::rnea(
         &chain,
-        &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: Some(external) },
+        &Terms {
+            qd: Some(qd),
+            qdd: Some(qdd),
+            gravity: Some(model.gravity()),
+            external: Some(external),
+        },
         tau,
     );
     check_finite("result", tau)
@@ -168,7 +200,13 @@ pub fn mass_matrix(model: &ArmModel, q: &[f64], m: &mut [f64]) -> Result<(), Dyn
 /// `qdd = 0` give them, with the arm's configuration (every joint's transform) built once and
 /// shared by both algorithms. `m` takes `dof²` entries, row-major and full; `bias` takes `dof`.
 /// The results equal those of the two separate calls.
-pub fn mass_matrix_and_bias(model: &ArmModel, q: &[f64], qd: &[f64], m: &mut [f64], bias: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn mass_matrix_and_bias(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    m: &mut [f64],
+    bias: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = model.dof();
     check_len("m", m, n * n)?;
     mass_matrix_and_bias_strided(model, q, qd, m, n, bias)
@@ -207,7 +245,16 @@ pub(crate) fn mass_matrix_and_bias_from(
     debug_assert!(stride >= n && m.len() + stride >= n * stride + n);
     let chain = Chain::from_const(c, q);
     crba::crba(&chain, m, stride);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, bias);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: Some(qd),
+            qdd: None,
+            gravity: Some(model.gravity()),
+            external: None,
+        },
+        bias,
+    );
     check_matrix_finite("mass matrix", m, n, stride)?;
     check_finite("result", bias)
 }
@@ -232,11 +279,29 @@ pub(crate) fn inverse_dynamics_from(
     check_input("qdd", qdd, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::from_const(c, q);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: Some(qdd), gravity: Some(model.gravity()), external: None }, tau);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: Some(qd),
+            qdd: Some(qdd),
+            gravity: Some(model.gravity()),
+            external: None,
+        },
+        tau,
+    );
     check_finite("result", tau)?;
     if let Some(g) = gravity_out {
         check_len("gravity", g, n)?;
-        rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity()), external: None }, g);
+        rnea::rnea(
+            &chain,
+            &Terms {
+                qd: None,
+                qdd: None,
+                gravity: Some(model.gravity()),
+                external: None,
+            },
+            g,
+        );
         check_finite("result", g)?;
     }
     Ok(())
@@ -244,7 +309,12 @@ pub(crate) fn inverse_dynamics_from(
 
 /// As [`mass_matrix`], from the position-independent parts `c` of `model`'s chain: the same
 /// numbers, without rebuilding the constants.
-pub(crate) fn mass_matrix_from(model: &ArmModel, c: &ChainConst, q: &[f64], m: &mut [f64]) -> Result<(), DynamicsError> {
+pub(crate) fn mass_matrix_from(
+    model: &ArmModel,
+    c: &ChainConst,
+    q: &[f64],
+    m: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = model.dof();
     debug_assert_eq!(c.dof(), n);
     check_input("q", q, n)?;
@@ -261,38 +331,77 @@ pub fn gravity(model: &ArmModel, q: &[f64], tau: &mut [f64]) -> Result<(), Dynam
     check_input("q", q, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: None, qdd: None, gravity: Some(model.gravity()), external: None }, tau);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: None,
+            qdd: None,
+            gravity: Some(model.gravity()),
+            external: None,
+        },
+        tau,
+    );
     check_finite("result", tau)
 }
 
 /// The Coriolis and centrifugal efforts `C(q, q̇)·q̇` (N·m, N) at positions `q` (rad, m) and
 /// velocities `qd` (rad/s, m/s), without gravity.
-pub fn coriolis(model: &ArmModel, q: &[f64], qd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn coriolis(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = model.dof();
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
     check_len("tau", tau, n)?;
     let chain = Chain::new(model, q);
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: None, external: None }, tau);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: Some(qd),
+            qdd: None,
+            gravity: None,
+            external: None,
+        },
+        tau,
+    );
     check_finite("result", tau)
 }
 
 /// The first non-finite entry of the leading `n×n` block of `m` (row stride `stride`), by row
 /// and column.
 #[inline]
-fn check_matrix_finite(what: &'static str, m: &[f64], n: usize, stride: usize) -> Result<(), DynamicsError> {
+fn check_matrix_finite(
+    what: &'static str,
+    m: &[f64],
+    n: usize,
+    stride: usize,
+) -> Result<(), DynamicsError> {
     for row in 0..n {
         for col in 0..n {
             let value = m[row * stride + col];
             if !value.is_finite() {
-                return Err(DynamicsError::NotFiniteEntry { what, row, col, value });
+                return Err(DynamicsError::NotFiniteEntry {
+                    what,
+                    row,
+                    col,
+                    value,
+                });
             }
         }
     }
     Ok(())
 }
 
-fn check_forward(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &[f64]) -> Result<usize, DynamicsError> {
+fn check_forward(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &[f64],
+) -> Result<usize, DynamicsError> {
     let n = model.dof();
     check_input("q", q, n)?;
     check_input("qd", qd, n)?;
@@ -313,7 +422,13 @@ fn check_armature(armature: &[f64], n: usize) -> Result<(), DynamicsError> {
 /// solve) is about 12 % faster than [`forward_dynamics_aba`] for the six-joint PUMA 560
 /// (measured interleaved in `benches/dynamics.rs`), so it is the one used; both give the same
 /// answer to rounding. ABA's advantage is its linear cost, which shows only for longer chains.
-pub fn forward_dynamics(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn forward_dynamics(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
     forward_dynamics_cholesky(model, q, qd, tau, qdd)
 }
 
@@ -350,7 +465,13 @@ pub fn forward_dynamics_aba_with_armature(
 }
 
 /// Forward dynamics (units as [`forward_dynamics`]) by the articulated-body algorithm.
-pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn forward_dynamics_aba(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
     check_forward(model, q, qd, tau, qdd)?;
     let chain = Chain::new(model, q);
     aba::aba(&chain, qd, tau, None, model.gravity(), qdd)?;
@@ -360,7 +481,13 @@ pub fn forward_dynamics_aba(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64]
 /// Forward dynamics (units as [`forward_dynamics`]) by building the mass matrix (CRBA) and the
 /// bias efforts `C·q̇ + g` (RNEA at zero acceleration) and solving with an in-place Cholesky
 /// factorisation on the stack.
-pub fn forward_dynamics_cholesky(model: &ArmModel, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+pub fn forward_dynamics_cholesky(
+    model: &ArmModel,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
     check_forward(model, q, qd, tau, qdd)?;
     cholesky_route(model, q, qd, tau, None, qdd)
 }
@@ -398,7 +525,16 @@ fn cholesky_route(
         }
     }
     let mut bias = [0.0; MAX];
-    rnea::rnea(&chain, &Terms { qd: Some(qd), qdd: None, gravity: Some(model.gravity()), external: None }, &mut bias);
+    rnea::rnea(
+        &chain,
+        &Terms {
+            qd: Some(qd),
+            qdd: None,
+            gravity: Some(model.gravity()),
+            external: None,
+        },
+        &mut bias,
+    );
     cholesky(&mut m, n, MAX).map_err(|e| DynamicsError::Singular { joint: e.pivot })?;
     for i in 0..n {
         qdd[i] = tau[i] - bias[i];
@@ -409,7 +545,13 @@ fn cholesky_route(
 
 impl ArmModel {
     /// [`inverse_dynamics`] of this arm.
-    pub fn inverse_dynamics(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<(), DynamicsError> {
+    pub fn inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), DynamicsError> {
         inverse_dynamics(self, q, qd, qdd, tau)
     }
 
@@ -430,7 +572,13 @@ impl ArmModel {
     }
 
     /// [`forward_dynamics`] of this arm.
-    pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<(), DynamicsError> {
+    pub fn forward_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), DynamicsError> {
         forward_dynamics(self, q, qd, tau, qdd)
     }
 

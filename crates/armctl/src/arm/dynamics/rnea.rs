@@ -5,8 +5,8 @@
 //! its own frame, and the forces are carried back inward; gravity enters as an upward
 //! acceleration of the base. Everything is expressed in the links' own frames.
 
-use crate::MAX_DOF;
 use super::spatial::{Chain, Force, Motion};
+use crate::MAX_DOF;
 use nalgebra::{Matrix3, Vector3};
 
 /// What the recursion includes besides the chain itself.
@@ -28,7 +28,10 @@ pub(crate) fn rnea(chain: &Chain, terms: &Terms<'_>, tau: &mut [f64]) {
     let n = chain.n;
     let mut f = [Force::ZERO; MAX_DOF];
     let mut v_parent = Motion::ZERO;
-    let mut a_parent = Motion { ang: Vector3::zeros(), lin: -terms.gravity.unwrap_or_else(Vector3::zeros) };
+    let mut a_parent = Motion {
+        ang: Vector3::zeros(),
+        lin: -terms.gravity.unwrap_or_else(Vector3::zeros),
+    };
     // Orientation of each link in the base, needed only to bring external wrenches in.
     let mut r_world = Matrix3::identity();
     for i in 0..n {
@@ -55,7 +58,10 @@ pub(crate) fn rnea(chain: &Chain, terms: &Terms<'_>, tau: &mut [f64]) {
             let w = &ext[i];
             let force = r_world.tr_mul(&Vector3::new(w[0], w[1], w[2]));
             let moment = r_world.tr_mul(&Vector3::new(w[3], w[4], w[5]));
-            f[i] = f[i].sub(&Force { ang: moment, lin: force });
+            f[i] = f[i].sub(&Force {
+                ang: moment,
+                lin: force,
+            });
         }
         a_parent = a;
     }

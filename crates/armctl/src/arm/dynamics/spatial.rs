@@ -6,8 +6,8 @@
 //! frame's origin; a force vector is `(n, f)` with `n` the moment about the frame's origin. A
 //! [`Xform`] maps child-frame coordinates into the parent frame: `x_parent = rot · x_child + pos`.
 
-use crate::MAX_DOF;
 use crate::arm::model::{ArmModel, Inertia, Joint, JointKind};
+use crate::MAX_DOF;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// A spatial motion vector: angular part in rad/s (rad/s²), linear part in m/s (m/s²).
@@ -25,28 +25,43 @@ pub(crate) struct Force {
 }
 
 impl Motion {
-    pub const ZERO: Motion = Motion { ang: Vector3::new(0.0, 0.0, 0.0), lin: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Motion = Motion {
+        ang: Vector3::new(0.0, 0.0, 0.0),
+        lin: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline(always)]
     pub fn scaled(&self, s: f64) -> Motion {
-        Motion { ang: self.ang * s, lin: self.lin * s }
+        Motion {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
     }
 
     #[inline(always)]
     pub fn add(&self, o: &Motion) -> Motion {
-        Motion { ang: self.ang + o.ang, lin: self.lin + o.lin }
+        Motion {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
     }
 
     /// `self ×ₘ m`: the derivative of motion `m` in a frame moving with `self`.
     #[inline(always)]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { ang: self.ang.cross(&m.ang), lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang) }
+        Motion {
+            ang: self.ang.cross(&m.ang),
+            lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang),
+        }
     }
 
     /// `self ×* f`: the derivative of force `f` in a frame moving with `self`.
     #[inline(always)]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin), lin: self.ang.cross(&f.lin) }
+        Force {
+            ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin),
+            lin: self.ang.cross(&f.lin),
+        }
     }
 
     /// The power pairing `self · f`.
@@ -57,21 +72,33 @@ impl Motion {
 }
 
 impl Force {
-    pub const ZERO: Force = Force { ang: Vector3::new(0.0, 0.0, 0.0), lin: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Force = Force {
+        ang: Vector3::new(0.0, 0.0, 0.0),
+        lin: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline(always)]
     pub fn add(&self, o: &Force) -> Force {
-        Force { ang: self.ang + o.ang, lin: self.lin + o.lin }
+        Force {
+            ang: self.ang + o.ang,
+            lin: self.lin + o.lin,
+        }
     }
 
     #[inline(always)]
     pub fn sub(&self, o: &Force) -> Force {
-        Force { ang: self.ang - o.ang, lin: self.lin - o.lin }
+        Force {
+            ang: self.ang - o.ang,
+            lin: self.lin - o.lin,
+        }
     }
 
     #[inline(always)]
     pub fn scaled(&self, s: f64) -> Force {
-        Force { ang: self.ang * s, lin: self.lin * s }
+        Force {
+            ang: self.ang * s,
+            lin: self.lin * s,
+        }
     }
 }
 
@@ -91,8 +118,11 @@ pub(crate) struct RigidInertia {
 }
 
 impl RigidInertia {
-    pub const ZERO: RigidInertia =
-        RigidInertia { mass: 0.0, h: Vector3::new(0.0, 0.0, 0.0), rot: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+    pub const ZERO: RigidInertia = RigidInertia {
+        mass: 0.0,
+        h: Vector3::new(0.0, 0.0, 0.0),
+        rot: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
 
     /// From mass, centre of mass and inertia about the centre of mass.
     #[inline]
@@ -101,18 +131,29 @@ impl RigidInertia {
         let m = b.mass;
         // I_origin = I_com + m (|c|² 1 − c cᵀ)
         let rot = b.inertia + (Matrix3::from_diagonal_element(c.dot(&c)) - c * c.transpose()) * m;
-        Self { mass: m, h: c * m, rot }
+        Self {
+            mass: m,
+            h: c * m,
+            rot,
+        }
     }
 
     #[inline(always)]
     pub fn add(&self, o: &RigidInertia) -> RigidInertia {
-        RigidInertia { mass: self.mass + o.mass, h: self.h + o.h, rot: self.rot + o.rot }
+        RigidInertia {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            rot: self.rot + o.rot,
+        }
     }
 
     /// The momentum `I·v` of the body moving with `v`.
     #[inline(always)]
     pub fn apply(&self, v: &Motion) -> Force {
-        Force { ang: self.rot * v.ang + self.h.cross(&v.lin), lin: v.lin * self.mass - self.h.cross(&v.ang) }
+        Force {
+            ang: self.rot * v.ang + self.h.cross(&v.lin),
+            lin: v.lin * self.mass - self.h.cross(&v.ang),
+        }
     }
 }
 
@@ -127,12 +168,19 @@ pub(crate) struct ArticulatedInertia {
 impl ArticulatedInertia {
     #[inline(always)]
     pub fn from_rigid(r: &RigidInertia) -> Self {
-        Self { a: r.rot, b: skew(&r.h), c: Matrix3::from_diagonal_element(r.mass) }
+        Self {
+            a: r.rot,
+            b: skew(&r.h),
+            c: Matrix3::from_diagonal_element(r.mass),
+        }
     }
 
     #[inline(always)]
     pub fn apply(&self, v: &Motion) -> Force {
-        Force { ang: self.a * v.ang + self.b * v.lin, lin: self.b.tr_mul(&v.ang) + self.c * v.lin }
+        Force {
+            ang: self.a * v.ang + self.b * v.lin,
+            lin: self.b.tr_mul(&v.ang) + self.c * v.lin,
+        }
     }
 
     #[inline(always)]
@@ -152,24 +200,36 @@ pub(crate) struct Xform {
 }
 
 impl Xform {
-    pub const IDENTITY: Xform = Xform { rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), pos: Vector3::new(0.0, 0.0, 0.0) };
+    pub const IDENTITY: Xform = Xform {
+        rot: Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        pos: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline]
     pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
-        Self { rot: iso.rotation.to_rotation_matrix().into_inner(), pos: iso.translation.vector }
+        Self {
+            rot: iso.rotation.to_rotation_matrix().into_inner(),
+            pos: iso.translation.vector,
+        }
     }
 
     /// A motion vector of the parent frame, expressed in the child frame.
     #[inline(always)]
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
-        Motion { ang: self.rot.tr_mul(&m.ang), lin: self.rot.tr_mul(&(m.lin + m.ang.cross(&self.pos))) }
+        Motion {
+            ang: self.rot.tr_mul(&m.ang),
+            lin: self.rot.tr_mul(&(m.lin + m.ang.cross(&self.pos))),
+        }
     }
 
     /// A force vector of the child frame, expressed in the parent frame.
     #[inline(always)]
     pub fn force_to_parent(&self, f: &Force) -> Force {
         let lin = self.rot * f.lin;
-        Force { ang: self.rot * f.ang + self.pos.cross(&lin), lin }
+        Force {
+            ang: self.rot * f.ang + self.pos.cross(&lin),
+            lin,
+        }
     }
 
     /// A rigid inertia of the child frame, expressed in the parent frame.
@@ -182,7 +242,11 @@ impl Xform {
         let m = b.mass;
         let rot = ir - (p * p.transpose()) * m - (hr * p.transpose() + p * hr.transpose())
             + Matrix3::from_diagonal_element(m * p.dot(&p) + 2.0 * ph);
-        RigidInertia { mass: m, h: hr + p * m, rot }
+        RigidInertia {
+            mass: m,
+            h: hr + p * m,
+            rot,
+        }
     }
 
     /// An articulated inertia of the child frame, expressed in the parent frame.
@@ -195,7 +259,11 @@ impl Xform {
         let px = skew(&self.pos);
         let pc = px * c;
         let pbt = px * b.transpose();
-        ArticulatedInertia { a: a + pbt + pbt.transpose() - pc * px, b: b + pc, c }
+        ArticulatedInertia {
+            a: a + pbt + pbt.transpose() - pc * px,
+            b: b + pc,
+            c,
+        }
     }
 }
 
@@ -242,7 +310,11 @@ impl ChainConst {
     /// unit axis in its own frame.
     #[inline(always)]
     fn joint(joint: &Joint) -> (Xform, JointKind, Vector3<f64>) {
-        (Xform::from_isometry(&joint.placement), joint.kind, joint.axis.into_inner())
+        (
+            Xform::from_isometry(&joint.placement),
+            joint.kind,
+            joint.axis.into_inner(),
+        )
     }
 
     /// Each link's inertia about its frame's origin, the payload merged into the last link
@@ -279,15 +351,39 @@ fn joint_xform(place: &Xform, kind: JointKind, k: Vector3<f64>, q: f64) -> (Xfor
                 // Rz(q): column 0 → c·P0 + s·P1, column 1 → −s·P0 + c·P1.
                 let p0 = place.rot.column(0);
                 let p1 = place.rot.column(1);
-                Matrix3::from_columns(&[p0 * cs + p1 * sn, p1 * cs - p0 * sn, place.rot.column(2).into_owned()])
+                Matrix3::from_columns(&[
+                    p0 * cs + p1 * sn,
+                    p1 * cs - p0 * sn,
+                    place.rot.column(2).into_owned(),
+                ])
             } else {
                 // Rodrigues: c·1 + s·[k]× + (1 − c)·k kᵀ.
-                let m = Matrix3::from_diagonal_element(cs) + skew(&k) * sn + (k * k.transpose()) * (1.0 - cs);
+                let m = Matrix3::from_diagonal_element(cs)
+                    + skew(&k) * sn
+                    + (k * k.transpose()) * (1.0 - cs);
                 place.rot * m
             };
-            (Xform { rot, pos: place.pos }, Motion { ang: k, lin: Vector3::zeros() })
+            (
+                Xform {
+                    rot,
+                    pos: place.pos,
+                },
+                Motion {
+                    ang: k,
+                    lin: Vector3::zeros(),
+                },
+            )
         }
-        JointKind::Prismatic => (Xform { rot: place.rot, pos: place.pos + place.rot * (k * q) }, Motion { ang: Vector3::zeros(), lin: k }),
+        JointKind::Prismatic => (
+            Xform {
+                rot: place.rot,
+                pos: place.pos + place.rot * (k * q),
+            },
+            Motion {
+                ang: Vector3::zeros(),
+                lin: k,
+            },
+        ),
     }
 }
 
@@ -297,7 +393,12 @@ impl Chain {
     /// [`Chain::from_const`] places them (the same numbers, without keeping the constants).
     #[inline]
     pub fn new(model: &ArmModel, q: &[f64]) -> Self {
-        let mut chain = Chain { n: model.dof(), x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: ChainConst::bodies(model) };
+        let mut chain = Chain {
+            n: model.dof(),
+            x: [Xform::IDENTITY; MAX_DOF],
+            s: [Motion::ZERO; MAX_DOF],
+            body: ChainConst::bodies(model),
+        };
         for (i, (joint, &qi)) in model.joints().iter().zip(q).enumerate() {
             let (place, kind, axis) = ChainConst::joint(joint);
             (chain.x[i], chain.s[i]) = joint_xform(&place, kind, axis, qi);
@@ -311,7 +412,12 @@ impl Chain {
     #[inline]
     pub fn from_const(c: &ChainConst, q: &[f64]) -> Self {
         let n = c.n;
-        let mut chain = Chain { n, x: [Xform::IDENTITY; MAX_DOF], s: [Motion::ZERO; MAX_DOF], body: c.body };
+        let mut chain = Chain {
+            n,
+            x: [Xform::IDENTITY; MAX_DOF],
+            s: [Motion::ZERO; MAX_DOF],
+            body: c.body,
+        };
         for (i, &qi) in q[..n].iter().enumerate() {
             (chain.x[i], chain.s[i]) = joint_xform(&c.place[i], c.kind[i], c.axis[i], qi);
         }

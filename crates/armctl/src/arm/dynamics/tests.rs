@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::arm::kinematics::link_poses;
-use crate::arm::{DhConvention, DhLink, Drive, Inertia, JointKind, Joint};
+use crate::arm::{DhConvention, DhLink, Drive, Inertia, Joint, JointKind};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, UnitVector3, Vector3};
 
 /// A small deterministic generator (SplitMix64), so every failure reproduces.
@@ -29,7 +29,11 @@ impl Rng {
     }
     fn unit(&mut self) -> Vector3<f64> {
         loop {
-            let v = Vector3::new(self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0));
+            let v = Vector3::new(
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            );
             let n = v.norm();
             if n > 0.2 && n < 1.0 {
                 return v / n;
@@ -41,11 +45,18 @@ impl Rng {
         let m = self.uniform(0.2, 5.0);
         let (a, b) = (self.uniform(0.01, 0.2), self.uniform(0.01, 0.2));
         let c = self.uniform((a - b).abs() + 0.005, a + b);
-        let r = UnitQuaternion::from_axis_angle(&UnitVector3::new_normalize(self.unit()), self.uniform(-3.0, 3.0));
+        let r = UnitQuaternion::from_axis_angle(
+            &UnitVector3::new_normalize(self.unit()),
+            self.uniform(-3.0, 3.0),
+        );
         let rm = r.to_rotation_matrix().into_inner();
         Inertia {
             mass: m,
-            com: Vector3::new(self.uniform(-0.2, 0.2), self.uniform(-0.2, 0.2), self.uniform(-0.2, 0.2)),
+            com: Vector3::new(
+                self.uniform(-0.2, 0.2),
+                self.uniform(-0.2, 0.2),
+                self.uniform(-0.2, 0.2),
+            ),
             inertia: rm * Matrix3::from_diagonal(&Vector3::new(a, b, c)) * rm.transpose(),
         }
     }
@@ -56,11 +67,26 @@ impl Rng {
 pub(super) fn random_arm(rng: &mut Rng, n: usize) -> ArmModel {
     let mut joints = Vec::new();
     for i in 0..n {
-        let kind = if i % 3 == 2 { JointKind::Prismatic } else { JointKind::Revolute };
-        let axis = if i % 2 == 0 { Vector3::z_axis() } else { UnitVector3::new_normalize(rng.unit()) };
+        let kind = if i % 3 == 2 {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
+        let axis = if i % 2 == 0 {
+            Vector3::z_axis()
+        } else {
+            UnitVector3::new_normalize(rng.unit())
+        };
         let placement = Isometry3::from_parts(
-            Translation3::new(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4)),
-            UnitQuaternion::from_axis_angle(&UnitVector3::new_normalize(rng.unit()), rng.uniform(-3.0, 3.0)),
+            Translation3::new(
+                rng.uniform(-0.4, 0.4),
+                rng.uniform(-0.4, 0.4),
+                rng.uniform(-0.4, 0.4),
+            ),
+            UnitQuaternion::from_axis_angle(
+                &UnitVector3::new_normalize(rng.unit()),
+                rng.uniform(-3.0, 3.0),
+            ),
         );
         joints.push(Joint {
             name: format!("j{i}"),
@@ -70,21 +96,41 @@ pub(super) fn random_arm(rng: &mut Rng, n: usize) -> ArmModel {
             link: rng.inertia(),
             min_position: -10.0,
             max_position: 10.0,
-            drive: Drive { rotor_inertia: rng.uniform(0.0, 1e-3), gear_ratio: 30.0, ..Drive::ideal() },
+            drive: Drive {
+                rotor_inertia: rng.uniform(0.0, 1e-3),
+                gear_ratio: 30.0,
+                ..Drive::ideal()
+            },
         });
     }
-    let flange = Isometry3::from_parts(Translation3::new(0.0, 0.05, 0.1), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7));
+    let flange = Isometry3::from_parts(
+        Translation3::new(0.0, 0.05, 0.1),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.7),
+    );
     let gravity = Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), -9.81);
     let mut model = ArmModel::new("random", joints, flange, gravity).expect("random arm is valid");
-    model.set_payload(rng.inertia()).expect("random payload is valid");
+    model
+        .set_payload(rng.inertia())
+        .expect("random payload is valid");
     model
 }
 
 /// A Stanford-like RRPRRR arm from a standard DH table (prismatic third joint).
 pub(super) fn rrprrr() -> ArmModel {
-    let r = |d: f64, a: f64, alpha: f64, kind| DhLink { a, alpha, d, theta: 0.0, kind };
+    let r = |d: f64, a: f64, alpha: f64, kind| DhLink {
+        a,
+        alpha,
+        d,
+        theta: 0.0,
+        kind,
+    };
     let table = [
-        r(0.412, 0.0, -std::f64::consts::FRAC_PI_2, JointKind::Revolute),
+        r(
+            0.412,
+            0.0,
+            -std::f64::consts::FRAC_PI_2,
+            JointKind::Revolute,
+        ),
         r(0.154, 0.0, std::f64::consts::FRAC_PI_2, JointKind::Revolute),
         r(0.0, 0.0, 0.0, JointKind::Prismatic),
         r(0.0, 0.0, -std::f64::consts::FRAC_PI_2, JointKind::Revolute),
@@ -92,22 +138,63 @@ pub(super) fn rrprrr() -> ArmModel {
         r(0.263, 0.0, 0.0, JointKind::Revolute),
     ];
     let links = [
-        Inertia::from_components(9.29, [0.0, 0.0175, -0.1105], [0.276, 0.255, 0.071, 0.0, 0.0, 0.0]),
-        Inertia::from_components(5.01, [0.0, -1.054, 0.0], [0.108, 0.018, 0.100, 0.0, 0.0, 0.0]),
+        Inertia::from_components(
+            9.29,
+            [0.0, 0.0175, -0.1105],
+            [0.276, 0.255, 0.071, 0.0, 0.0, 0.0],
+        ),
+        Inertia::from_components(
+            5.01,
+            [0.0, -1.054, 0.0],
+            [0.108, 0.018, 0.100, 0.0, 0.0, 0.0],
+        ),
         Inertia::from_components(4.25, [0.0, 0.0, -6.447], [2.51, 2.51, 0.006, 0.0, 0.0, 0.0]),
-        Inertia::from_components(1.08, [0.0, 0.092, -0.054], [0.002, 0.001, 0.001, 0.0, 0.0, 0.0]),
-        Inertia::from_components(0.630, [0.0, 0.0, 0.566], [0.003, 0.003, 0.0004, 0.0, 0.0, 0.0]),
-        Inertia::from_components(0.51, [0.0, 0.0, 1.554], [0.013, 0.013, 0.0003, 0.0, 0.0, 0.0]),
+        Inertia::from_components(
+            1.08,
+            [0.0, 0.092, -0.054],
+            [0.002, 0.001, 0.001, 0.0, 0.0, 0.0],
+        ),
+        Inertia::from_components(
+            0.630,
+            [0.0, 0.0, 0.566],
+            [0.003, 0.003, 0.0004, 0.0, 0.0, 0.0],
+        ),
+        Inertia::from_components(
+            0.51,
+            [0.0, 0.0, 1.554],
+            [0.013, 0.013, 0.0003, 0.0, 0.0, 0.0],
+        ),
     ];
-    ArmModel::from_dh("rrprrr", DhConvention::Standard, &table, &links, &[(-10.0, 10.0); 6], &[Drive::ideal(); 6], Isometry3::identity())
-        .unwrap()
+    ArmModel::from_dh(
+        "rrprrr",
+        DhConvention::Standard,
+        &table,
+        &links,
+        &[(-10.0, 10.0); 6],
+        &[Drive::ideal(); 6],
+        Isometry3::identity(),
+    )
+    .unwrap()
 }
 
 pub(super) fn models() -> Vec<ArmModel> {
     let mut rng = Rng::new(7);
     let mut with_load = ArmModel::puma560();
-    with_load.set_payload(Inertia::from_components(2.5, [0.01, -0.02, 0.08], [0.01, 0.012, 0.008, 0.001, 0.0, -0.002])).unwrap();
-    vec![ArmModel::puma560(), with_load, rrprrr(), random_arm(&mut rng, 6), random_arm(&mut rng, 12), random_arm(&mut rng, 1)]
+    with_load
+        .set_payload(Inertia::from_components(
+            2.5,
+            [0.01, -0.02, 0.08],
+            [0.01, 0.012, 0.008, 0.001, 0.0, -0.002],
+        ))
+        .unwrap();
+    vec![
+        ArmModel::puma560(),
+        with_load,
+        rrprrr(),
+        random_arm(&mut rng, 6),
+        random_arm(&mut rng, 12),
+        random_arm(&mut rng, 1),
+    ]
 }
 
 fn id(model: &ArmModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
@@ -127,14 +214,21 @@ fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
     assert_eq!(a.len(), b.len());
     let scale = 1.0 + b.iter().fold(0.0f64, |s, x| s.max(x.abs()));
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!((x - y).abs() <= tol * scale, "{what}[{i}]: {x} vs {y} (all: {a:?} vs {b:?})");
+        assert!(
+            (x - y).abs() <= tol * scale,
+            "{what}[{i}]: {x} vs {y} (all: {a:?} vs {b:?})"
+        );
     }
 }
 
 /// Random states for a model: positions within ±π (prismatic within ±0.5 m), velocities and
 /// accelerations of a few units.
 fn state(rng: &mut Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    (rng.vec(n, -3.1, 3.1), rng.vec(n, -2.0, 2.0), rng.vec(n, -5.0, 5.0))
+    (
+        rng.vec(n, -3.1, 3.1),
+        rng.vec(n, -2.0, 2.0),
+        rng.vec(n, -5.0, 5.0),
+    )
 }
 
 #[test]
@@ -149,8 +243,18 @@ fn inverse_and_forward_dynamics_invert_each_other() {
             let mut c = vec![0.0; n];
             forward_dynamics_aba(&model, &q, &qd, &tau, &mut a).unwrap();
             forward_dynamics_cholesky(&model, &q, &qd, &tau, &mut c).unwrap();
-            close(&id(&model, &q, &qd, &a), &tau, 1e-10, &format!("{} rnea(aba)", model.name));
-            close(&id(&model, &q, &qd, &c), &tau, 1e-10, &format!("{} rnea(chol)", model.name));
+            close(
+                &id(&model, &q, &qd, &a),
+                &tau,
+                1e-10,
+                &format!("{} rnea(aba)", model.name),
+            );
+            close(
+                &id(&model, &q, &qd, &c),
+                &tau,
+                1e-10,
+                &format!("{} rnea(chol)", model.name),
+            );
             close(&a, &c, 1e-9, &format!("{} aba vs chol", model.name));
             let mut f = vec![0.0; n];
             forward_dynamics(&model, &q, &qd, &tau, &mut f).unwrap();
@@ -170,9 +274,16 @@ fn mass_matrix_coriolis_and_gravity_rebuild_inverse_dynamics() {
             let (mut c, mut g) = (vec![0.0; n], vec![0.0; n]);
             coriolis(&model, &q, &qd, &mut c).unwrap();
             gravity(&model, &q, &mut g).unwrap();
-            let sum: Vec<f64> = (0..n).map(|i| (0..n).map(|j| m[i * n + j] * qdd[j]).sum::<f64>() + c[i] + g[i]).collect();
+            let sum: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| m[i * n + j] * qdd[j]).sum::<f64>() + c[i] + g[i])
+                .collect();
             close(&sum, &id(&model, &q, &qd, &qdd), 1e-11, &model.name);
-            close(&g, &id(&model, &q, &vec![0.0; n], &vec![0.0; n]), 1e-13, "gravity = rnea(q, 0, 0)");
+            close(
+                &g,
+                &id(&model, &q, &vec![0.0; n], &vec![0.0; n]),
+                1e-13,
+                "gravity = rnea(q, 0, 0)",
+            );
         }
     }
 }
@@ -186,7 +297,11 @@ fn mass_matrix_is_symmetric_positive_definite_and_its_columns_are_rnea() {
             let q = rng.vec(n, -3.1, 3.1);
             let m = mm(&model, &q);
             let mat = nalgebra::DMatrix::from_row_slice(n, n, &m);
-            assert!((&mat - mat.transpose()).abs().max() <= 1e-14 * (1.0 + mat.abs().max()), "{} not symmetric", model.name);
+            assert!(
+                (&mat - mat.transpose()).abs().max() <= 1e-14 * (1.0 + mat.abs().max()),
+                "{} not symmetric",
+                model.name
+            );
             let eig = mat.clone().symmetric_eigenvalues();
             assert!(eig.min() > 0.0, "{}: eigenvalues {eig}", model.name);
             // Column j is the effort for a unit acceleration of joint j, with no gravity or velocity.
@@ -219,18 +334,27 @@ fn energies(model: &ArmModel, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let fm = link_poses(model, &qm, &mut pm).expect("finite positions");
     let mut kinetic = 0.0;
     let mut potential = 0.0;
-    let mut body = |pose0: &Isometry3<f64>, posep: &Isometry3<f64>, posem: &Isometry3<f64>, b: &Inertia| {
-        let c0 = pose0 * nalgebra::Point3::from(b.com);
-        let vc = (posep * nalgebra::Point3::from(b.com) - posem * nalgebra::Point3::from(b.com)) / (2.0 * h);
-        // Angular velocity in the base: skew part of Ṙ Rᵀ.
-        let rd = (posep.rotation.to_rotation_matrix().into_inner() - posem.rotation.to_rotation_matrix().into_inner()) / (2.0 * h);
-        let r = pose0.rotation.to_rotation_matrix().into_inner();
-        let w = rd * r.transpose();
-        let omega = Vector3::new(w[(2, 1)] - w[(1, 2)], w[(0, 2)] - w[(2, 0)], w[(1, 0)] - w[(0, 1)]) * 0.5;
-        let iw = r * b.inertia * r.transpose();
-        kinetic += 0.5 * b.mass * vc.norm_squared() + 0.5 * omega.dot(&(iw * omega));
-        potential -= b.mass * model.gravity().dot(&c0.coords);
-    };
+    let mut body =
+        |pose0: &Isometry3<f64>, posep: &Isometry3<f64>, posem: &Isometry3<f64>, b: &Inertia| {
+            let c0 = pose0 * nalgebra::Point3::from(b.com);
+            let vc = (posep * nalgebra::Point3::from(b.com)
+                - posem * nalgebra::Point3::from(b.com))
+                / (2.0 * h);
+            // Angular velocity in the base: skew part of Ṙ Rᵀ.
+            let rd = (posep.rotation.to_rotation_matrix().into_inner()
+                - posem.rotation.to_rotation_matrix().into_inner())
+                / (2.0 * h);
+            let r = pose0.rotation.to_rotation_matrix().into_inner();
+            let w = rd * r.transpose();
+            let omega = Vector3::new(
+                w[(2, 1)] - w[(1, 2)],
+                w[(0, 2)] - w[(2, 0)],
+                w[(1, 0)] - w[(0, 1)],
+            ) * 0.5;
+            let iw = r * b.inertia * r.transpose();
+            kinetic += 0.5 * b.mass * vc.norm_squared() + 0.5 * omega.dot(&(iw * omega));
+            potential -= b.mass * model.gravity().dot(&c0.coords);
+        };
     for i in 0..n {
         body(&p0[i], &pp[i], &pm[i], &model.joints()[i].link);
     }
@@ -246,9 +370,16 @@ fn kinetic_energy_is_half_qd_m_qd() {
         for _ in 0..50 {
             let (q, qd, _) = state(&mut rng, n);
             let m = mm(&model, &q);
-            let ke: f64 = 0.5 * (0..n).map(|i| (0..n).map(|j| qd[i] * m[i * n + j] * qd[j]).sum::<f64>()).sum::<f64>();
+            let ke: f64 = 0.5
+                * (0..n)
+                    .map(|i| (0..n).map(|j| qd[i] * m[i * n + j] * qd[j]).sum::<f64>())
+                    .sum::<f64>();
             let (kin, _) = energies(&model, &q, &qd);
-            assert!((ke - kin).abs() < 1e-7 * (1.0 + kin), "{}: {ke} vs {kin}", model.name);
+            assert!(
+                (ke - kin).abs() < 1e-7 * (1.0 + kin),
+                "{}: {ke} vs {kin}",
+                model.name
+            );
         }
     }
 }
@@ -269,7 +400,9 @@ fn gravity_is_the_gradient_of_potential_energy() {
                     let mut qm = q.clone();
                     qp[j] += h;
                     qm[j] -= h;
-                    (energies(&model, &qp, &vec![0.0; n]).1 - energies(&model, &qm, &vec![0.0; n]).1) / (2.0 * h)
+                    (energies(&model, &qp, &vec![0.0; n]).1
+                        - energies(&model, &qm, &vec![0.0; n]).1)
+                        / (2.0 * h)
                 })
                 .collect();
             close(&g, &grad, 1e-7, &format!("{} gravity vs dV/dq", model.name));
@@ -295,14 +428,19 @@ fn power_balance_holds_along_forward_dynamics() {
             let mut dke = 0.0;
             for i in 0..n {
                 for j in 0..n {
-                    dke += qd[i] * m[i * n + j] * qdd[j] + 0.5 * qd[i] * (mp[i * n + j] - mmn[i * n + j]) / (2.0 * h) * qd[j];
+                    dke += qd[i] * m[i * n + j] * qdd[j]
+                        + 0.5 * qd[i] * (mp[i * n + j] - mmn[i * n + j]) / (2.0 * h) * qd[j];
                 }
             }
             let mut g = vec![0.0; n];
             gravity(&model, &q, &mut g).unwrap();
             let power: f64 = (0..n).map(|i| qd[i] * (tau[i] - g[i])).sum();
             let scale = 1.0 + power.abs() + dke.abs();
-            assert!((dke - power).abs() < 1e-6 * scale, "{}: {dke} vs {power}", model.name);
+            assert!(
+                (dke - power).abs() < 1e-6 * scale,
+                "{}: {dke} vs {power}",
+                model.name
+            );
         }
     }
 }
@@ -312,16 +450,32 @@ fn payload_is_the_same_as_merging_it_into_the_last_link() {
     let mut rng = Rng::new(8);
     for base in models() {
         let n = base.dof();
-        let load = Inertia::from_components(3.0, [0.02, 0.01, 0.1], [0.02, 0.03, 0.01, 0.002, -0.001, 0.0]);
+        let load = Inertia::from_components(
+            3.0,
+            [0.02, 0.01, 0.1],
+            [0.02, 0.03, 0.01, 0.002, -0.001, 0.0],
+        );
         let mut held = base.clone();
         held.set_payload(load).unwrap();
         // `held` replaces the model's own payload, so merge into the bare last link.
         let mut merged = base.clone();
-        merged.set_link(n - 1, base.joints()[n - 1].link.combined(&load.transformed(base.flange()))).unwrap();
+        merged
+            .set_link(
+                n - 1,
+                base.joints()[n - 1]
+                    .link
+                    .combined(&load.transformed(base.flange())),
+            )
+            .unwrap();
         merged.set_payload(Inertia::zero()).unwrap();
         for _ in 0..50 {
             let (q, qd, qdd) = state(&mut rng, n);
-            close(&id(&held, &q, &qd, &qdd), &id(&merged, &q, &qd, &qdd), 1e-11, "payload rnea");
+            close(
+                &id(&held, &q, &qd, &qdd),
+                &id(&merged, &q, &qd, &qdd),
+                1e-11,
+                "payload rnea",
+            );
             close(&mm(&held, &q), &mm(&merged, &q), 1e-11, "payload crba");
             let tau = id(&base, &q, &qd, &qdd);
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
@@ -333,7 +487,11 @@ fn payload_is_the_same_as_merging_it_into_the_last_link() {
         let (q, qd, qdd) = state(&mut rng, n);
         let mut bare = base.clone();
         bare.set_payload(Inertia::zero()).unwrap();
-        let d: f64 = id(&held, &q, &qd, &qdd).iter().zip(id(&bare, &q, &qd, &qdd)).map(|(a, b)| (a - b).abs()).sum();
+        let d: f64 = id(&held, &q, &qd, &qdd)
+            .iter()
+            .zip(id(&bare, &q, &qd, &qdd))
+            .map(|(a, b)| (a - b).abs())
+            .sum();
         assert!(d > 1e-3, "payload had no effect");
     }
 }
@@ -378,18 +536,34 @@ fn external_wrenches_enter_through_the_jacobian_transpose() {
             let h = 1e-6;
             let qp: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
             let qm: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a - h * b).collect();
-            let (mut p0, mut pp, mut pm) = (vec![Isometry3::identity(); n], vec![Isometry3::identity(); n], vec![Isometry3::identity(); n]);
+            let (mut p0, mut pp, mut pm) = (
+                vec![Isometry3::identity(); n],
+                vec![Isometry3::identity(); n],
+                vec![Isometry3::identity(); n],
+            );
             link_poses(&model, &q, &mut p0).expect("finite positions");
             link_poses(&model, &qp, &mut pp).expect("finite positions");
             link_poses(&model, &qm, &mut pm).expect("finite positions");
             let v = (pp[k].translation.vector - pm[k].translation.vector) / (2.0 * h);
-            let rd = (pp[k].rotation.to_rotation_matrix().into_inner() - pm[k].rotation.to_rotation_matrix().into_inner()) / (2.0 * h);
+            let rd = (pp[k].rotation.to_rotation_matrix().into_inner()
+                - pm[k].rotation.to_rotation_matrix().into_inner())
+                / (2.0 * h);
             let w = rd * p0[k].rotation.to_rotation_matrix().into_inner().transpose();
-            let omega = Vector3::new(w[(2, 1)] - w[(1, 2)], w[(0, 2)] - w[(2, 0)], w[(1, 0)] - w[(0, 1)]) * 0.5;
+            let omega = Vector3::new(
+                w[(2, 1)] - w[(1, 2)],
+                w[(0, 2)] - w[(2, 0)],
+                w[(1, 0)] - w[(0, 1)],
+            ) * 0.5;
             let e = &ext[k];
-            let power = v.dot(&Vector3::new(e[0], e[1], e[2])) + omega.dot(&Vector3::new(e[3], e[4], e[5]));
+            let power =
+                v.dot(&Vector3::new(e[0], e[1], e[2])) + omega.dot(&Vector3::new(e[3], e[4], e[5]));
             let dtau: f64 = (0..n).map(|i| qd[i] * (with[i] - without[i])).sum();
-            assert!((dtau + power).abs() < 1e-6 * (1.0 + power.abs()), "{}: {dtau} vs {}", model.name, -power);
+            assert!(
+                (dtau + power).abs() < 1e-6 * (1.0 + power.abs()),
+                "{}: {dtau} vs {}",
+                model.name,
+                -power
+            );
         }
     }
 }
@@ -401,30 +575,69 @@ fn bad_input_gives_typed_errors() {
     let mut out = [0.0; 6];
     assert_eq!(
         inverse_dynamics(&model, &z[..5], &z, &z, &mut out),
-        Err(DynamicsError::Length { what: "q", expected: 6, got: 5 })
+        Err(DynamicsError::Length {
+            what: "q",
+            expected: 6,
+            got: 5
+        })
     );
     let mut bad = z;
     bad[3] = f64::NAN;
     assert!(matches!(
         inverse_dynamics(&model, &z, &bad, &z, &mut out),
-        Err(DynamicsError::NotFinite { what: "qd", joint: 3, .. })
+        Err(DynamicsError::NotFinite {
+            what: "qd",
+            joint: 3,
+            ..
+        })
     ));
     bad[3] = f64::INFINITY;
-    assert!(matches!(forward_dynamics(&model, &z, &z, &bad, &mut out), Err(DynamicsError::NotFinite { what: "tau", joint: 3, .. })));
-    assert!(matches!(gravity(&model, &bad, &mut out), Err(DynamicsError::NotFinite { what: "q", joint: 3, .. })));
+    assert!(matches!(
+        forward_dynamics(&model, &z, &z, &bad, &mut out),
+        Err(DynamicsError::NotFinite {
+            what: "tau",
+            joint: 3,
+            ..
+        })
+    ));
+    assert!(matches!(
+        gravity(&model, &bad, &mut out),
+        Err(DynamicsError::NotFinite {
+            what: "q",
+            joint: 3,
+            ..
+        })
+    ));
     let mut m = [0.0; 35];
-    assert_eq!(mass_matrix(&model, &z, &mut m), Err(DynamicsError::Length { what: "m", expected: 36, got: 35 }));
+    assert_eq!(
+        mass_matrix(&model, &z, &mut m),
+        Err(DynamicsError::Length {
+            what: "m",
+            expected: 36,
+            got: 35
+        })
+    );
     assert!(matches!(
         forward_dynamics_with_armature(&model, &z, &z, &z, &bad, &mut out),
-        Err(DynamicsError::NotFinite { what: "armature", joint: 3, .. })
+        Err(DynamicsError::NotFinite {
+            what: "armature",
+            joint: 3,
+            ..
+        })
     ));
     // A massless wrist: joint 5 of the PUMA carries nothing without its links.
     let mut hollow = model.clone();
     for j in 3..6 {
         hollow.set_link(j, Inertia::zero()).unwrap();
     }
-    assert_eq!(forward_dynamics_aba(&hollow, &z, &z, &z, &mut out), Err(DynamicsError::Singular { joint: 5 }));
-    assert!(matches!(forward_dynamics_cholesky(&hollow, &z, &z, &z, &mut out), Err(DynamicsError::Singular { .. })));
+    assert_eq!(
+        forward_dynamics_aba(&hollow, &z, &z, &z, &mut out),
+        Err(DynamicsError::Singular { joint: 5 })
+    );
+    assert!(matches!(
+        forward_dynamics_cholesky(&hollow, &z, &z, &z, &mut out),
+        Err(DynamicsError::Singular { .. })
+    ));
     // Armature makes it solvable again.
     forward_dynamics_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
     forward_dynamics_aba_with_armature(&hollow, &z, &z, &z, &[0.1; 6], &mut out).unwrap();
@@ -434,15 +647,32 @@ fn bad_input_gives_typed_errors() {
     nan_link.mass = f64::NAN;
     assert!(matches!(
         broken.set_link(2, nan_link),
-        Err(crate::arm::ModelError::InvalidParameter { joint: 2, quantity: "mass", .. })
+        Err(crate::arm::ModelError::InvalidParameter {
+            joint: 2,
+            quantity: "mass",
+            ..
+        })
     ));
     assert_eq!(broken, model, "a refused change leaves the model as it was");
     // Finite inputs whose result overflows give an error, not an infinity.
     let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
-    assert!(matches!(inverse_dynamics(&model, &z, &fast, &z, &mut out), Err(DynamicsError::NotFinite { what: "result", .. })));
+    assert!(matches!(
+        inverse_dynamics(&model, &z, &fast, &z, &mut out),
+        Err(DynamicsError::NotFinite { what: "result", .. })
+    ));
     // A link beyond the scale of arms is refused (it once reached the dynamics: 1e300 kg)
     let mut heavy = model.clone();
-    assert!(matches!(heavy.set_link(5, Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])), Err(crate::arm::ModelError::InvalidParameter { joint: 5, quantity: "mass", .. })));
+    assert!(matches!(
+        heavy.set_link(
+            5,
+            Inertia::from_components(1e300, [0.0, 0.0, 1e5], [0.0; 6])
+        ),
+        Err(crate::arm::ModelError::InvalidParameter {
+            joint: 5,
+            quantity: "mass",
+            ..
+        })
+    ));
     // An arm whose last joint sits so far out (finite, 1e160 m) that its link's inertia about
     // joint 1's axis would overflow the mass matrix is refused when it is built (it once reached
     // the dynamics, which named the entry: `check_matrix_finite`, tested below, still does for
@@ -451,7 +681,11 @@ fn bad_input_gives_typed_errors() {
     joints[5].placement.translation.vector.z = 1e160;
     assert!(matches!(
         crate::arm::ArmModel::new("far", joints, *model.flange(), model.gravity()),
-        Err(crate::arm::ModelError::InvalidParameter { joint: 5, quantity: "placement", .. })
+        Err(crate::arm::ModelError::InvalidParameter {
+            joint: 5,
+            quantity: "placement",
+            ..
+        })
     ));
 }
 
@@ -463,16 +697,30 @@ fn a_non_finite_matrix_entry_is_named_by_row_and_column_in_any_stride() {
         m[2 * stride] = f64::NAN; // (2, 0), later in row order
         assert_eq!(
             check_matrix_finite("mass matrix", &m, 3, stride),
-            Err(DynamicsError::NotFiniteEntry { what: "mass matrix", row: 1, col: 2, value: f64::INFINITY })
+            Err(DynamicsError::NotFiniteEntry {
+                what: "mass matrix",
+                row: 1,
+                col: 2,
+                value: f64::INFINITY
+            })
         );
         // Past the leading block nothing is read.
         let mut clean = vec![0.0; 3 * stride];
         if stride > 3 {
             clean[3] = f64::NAN;
         }
-        assert_eq!(check_matrix_finite("mass matrix", &clean, 3, stride), Ok(()));
         assert_eq!(
-            DynamicsError::NotFiniteEntry { what: "mass matrix", row: 1, col: 2, value: f64::INFINITY }.to_string(),
+            check_matrix_finite("mass matrix", &clean, 3, stride),
+            Ok(())
+        );
+        assert_eq!(
+            DynamicsError::NotFiniteEntry {
+                what: "mass matrix",
+                row: 1,
+                col: 2,
+                value: f64::INFINITY
+            }
+            .to_string(),
             "mass matrix[1, 2] = inf is not finite"
         );
     }
@@ -501,7 +749,12 @@ fn mass_matrix_and_bias_equals_the_two_separate_calls() {
             for r in 0..stride {
                 for c in 0..stride {
                     let want = if r < n && c < n { m[r * n + c] } else { -7.0 };
-                    assert_eq!(wide[r * stride + c], want, "{} strided [{r},{c}]", model.name);
+                    assert_eq!(
+                        wide[r * stride + c],
+                        want,
+                        "{} strided [{r},{c}]",
+                        model.name
+                    );
                 }
             }
             assert_eq!(bias2, bias);
@@ -510,11 +763,24 @@ fn mass_matrix_and_bias_equals_the_two_separate_calls() {
     let model = ArmModel::puma560();
     let mut m = vec![0.0; 35];
     let mut b = [0.0; 6];
-    assert!(matches!(mass_matrix_and_bias(&model, &[0.0; 6], &[0.0; 6], &mut m, &mut b), Err(DynamicsError::Length { what: "m", .. })));
+    assert!(matches!(
+        mass_matrix_and_bias(&model, &[0.0; 6], &[0.0; 6], &mut m, &mut b),
+        Err(DynamicsError::Length { what: "m", .. })
+    ));
     let mut m = vec![0.0; 36];
     assert!(matches!(
-        mass_matrix_and_bias(&model, &[0.0; 6], &[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0], &mut m, &mut b),
-        Err(DynamicsError::NotFinite { what: "qd", joint: 0, .. })
+        mass_matrix_and_bias(
+            &model,
+            &[0.0; 6],
+            &[f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &mut m,
+            &mut b
+        ),
+        Err(DynamicsError::NotFinite {
+            what: "qd",
+            joint: 0,
+            ..
+        })
     ));
 }
 
@@ -532,10 +798,20 @@ fn the_chain_constant_variants_equal_the_public_functions() {
             let mut m = vec![f64::NAN; n * n];
             mass_matrix_from(&model, &c, &q, &mut m).unwrap();
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&m), bits(&mm(&model, &q)), "{} mass matrix", model.name);
+            assert_eq!(
+                bits(&m),
+                bits(&mm(&model, &q)),
+                "{} mass matrix",
+                model.name
+            );
             let (mut tau, mut g) = (vec![f64::NAN; n], vec![f64::NAN; n]);
             inverse_dynamics_from(&model, &c, &q, &qd, &qdd, &mut tau, Some(&mut g)).unwrap();
-            assert_eq!(bits(&tau), bits(&id(&model, &q, &qd, &qdd)), "{} inverse dynamics", model.name);
+            assert_eq!(
+                bits(&tau),
+                bits(&id(&model, &q, &qd, &qdd)),
+                "{} inverse dynamics",
+                model.name
+            );
             let mut want = vec![0.0; n];
             gravity(&model, &q, &mut want).unwrap();
             assert_eq!(bits(&g), bits(&want), "{} gravity", model.name);
@@ -543,6 +819,9 @@ fn the_chain_constant_variants_equal_the_public_functions() {
         let mut tau = vec![0.0; n];
         let mut bad = vec![0.0; n];
         bad[n - 1] = f64::INFINITY;
-        assert!(matches!(inverse_dynamics_from(&model, &c, &bad, &bad, &bad, &mut tau, None), Err(DynamicsError::NotFinite { what: "q", .. })));
+        assert!(matches!(
+            inverse_dynamics_from(&model, &c, &bad, &bad, &bad, &mut tau, None),
+            Err(DynamicsError::NotFinite { what: "q", .. })
+        ));
     }
 }

@@ -25,7 +25,13 @@ pub struct DlsOptions {
 
 impl Default for DlsOptions {
     fn default() -> Self {
-        Self { max_iterations: 500, damping: 1e-2, max_step: 0.2, position_tolerance: 1e-10, orientation_tolerance: 1e-10 }
+        Self {
+            max_iterations: 500,
+            damping: 1e-2,
+            max_step: 0.2,
+            position_tolerance: 1e-10,
+            orientation_tolerance: 1e-10,
+        }
     }
 }
 
@@ -46,13 +52,30 @@ pub struct DlsReport {
 /// that leaves a range is put back on its bound; the answer is always within range). Writes the
 /// solution into `out` (one entry per joint). Allocation-free. A start far from the answer may
 /// not converge: the error then says how close it came.
-pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOptions, out: &mut [f64]) -> Result<DlsReport, IkError> {
+pub fn dls(
+    model: &ArmModel,
+    target: &Isometry3<f64>,
+    q0: &[f64],
+    opts: &DlsOptions,
+    out: &mut [f64],
+) -> Result<DlsReport, IkError> {
     check_q(model, q0)?;
     let n = model.dof();
     if out.len() != n {
-        return Err(KinematicsError::Length { what: "solution buffer", expected: n, got: out.len() }.into());
+        return Err(KinematicsError::Length {
+            what: "solution buffer",
+            expected: n,
+            got: out.len(),
+        }
+        .into());
     }
-    if target.translation.vector.iter().chain(target.rotation.coords.iter()).any(|v| !v.is_finite()) {
+    if target
+        .translation
+        .vector
+        .iter()
+        .chain(target.rotation.coords.iter())
+        .any(|v| !v.is_finite())
+    {
         return Err(IkError::NonFiniteTarget);
     }
     out.copy_from_slice(q0);
@@ -61,13 +84,23 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
     }
     let mut cols = [[0.0; 6]; MAX_DOF];
     let lambda2 = opts.damping * opts.damping;
-    let mut report = DlsReport { iterations: 0, position_error: f64::INFINITY, orientation_error: f64::INFINITY };
+    let mut report = DlsReport {
+        iterations: 0,
+        position_error: f64::INFINITY,
+        orientation_error: f64::INFINITY,
+    };
     for it in 0..=opts.max_iterations {
         let pose = flange_pose_unchecked(model, out);
         let ep = target.translation.vector - pose.translation.vector;
         let er = (target.rotation * pose.rotation.inverse()).scaled_axis();
-        report = DlsReport { iterations: it, position_error: ep.norm(), orientation_error: er.norm() };
-        if report.position_error < opts.position_tolerance && report.orientation_error < opts.orientation_tolerance {
+        report = DlsReport {
+            iterations: it,
+            position_error: ep.norm(),
+            orientation_error: er.norm(),
+        };
+        if report.position_error < opts.position_tolerance
+            && report.orientation_error < opts.orientation_tolerance
+        {
             return Ok(report);
         }
         if it == opts.max_iterations {
@@ -98,9 +131,14 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
             let y = chol.solve(&e);
             let mut newly_held = false;
             for i in 0..n {
-                dq[i] = if held[i] { 0.0 } else { Vector6::from_column_slice(&cols[i]).dot(&y) };
+                dq[i] = if held[i] {
+                    0.0
+                } else {
+                    Vector6::from_column_slice(&cols[i]).dot(&y)
+                };
                 let j = &model.joints()[i];
-                let pushes_out = (out[i] <= j.min_position && dq[i] < 0.0) || (out[i] >= j.max_position && dq[i] > 0.0);
+                let pushes_out = (out[i] <= j.min_position && dq[i] < 0.0)
+                    || (out[i] >= j.max_position && dq[i] > 0.0);
                 if !held[i] && pushes_out {
                     held[i] = true;
                     newly_held = true;
@@ -111,7 +149,11 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
             }
         }
         let norm = dq[..n].iter().map(|d| d * d).sum::<f64>().sqrt();
-        let scale = if norm > opts.max_step { opts.max_step / norm } else { 1.0 };
+        let scale = if norm > opts.max_step {
+            opts.max_step / norm
+        } else {
+            1.0
+        };
         for ((qi, d), j) in out.iter_mut().zip(&dq).zip(model.joints()) {
             *qi = (*qi + scale * d).clamp(j.min_position, j.max_position);
         }
@@ -122,4 +164,3 @@ pub fn dls(model: &ArmModel, target: &Isometry3<f64>, q0: &[f64], opts: &DlsOpti
         orientation_error: report.orientation_error,
     })
 }
-

@@ -29,7 +29,9 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IkError {
     /// The pose is beyond the arm's reach.
-    #[error("pose out of reach: the wrist centre is {distance:.6} m outside the workspace ({reason})")]
+    #[error(
+        "pose out of reach: the wrist centre is {distance:.6} m outside the workspace ({reason})"
+    )]
     Unreachable {
         /// How far the wrist centre is from the nearest point it could reach, m.
         distance: f64,
@@ -149,10 +151,16 @@ pub struct IkSolutions {
 }
 
 impl IkSolutions {
-    const EMPTY: IkSolution = IkSolution { q: JointVector::from_array([0.0]), config: None };
+    const EMPTY: IkSolution = IkSolution {
+        q: JointVector::from_array([0.0]),
+        config: None,
+    };
 
     pub(crate) fn new() -> Self {
-        Self { len: 0, items: [Self::EMPTY; 8] }
+        Self {
+            len: 0,
+            items: [Self::EMPTY; 8],
+        }
     }
 
     /// Add `s` unless one within 1e-9 (joint-space distance) is there already or all eight
@@ -167,7 +175,8 @@ impl IkSolutions {
 
     /// Sort the solutions by joint-space distance to `near`, the nearest first.
     pub(crate) fn sort_nearest(&mut self, near: &[f64]) {
-        self.items[..self.len].sort_by(|a, b| distance(&a.q, near).total_cmp(&distance(&b.q, near)));
+        self.items[..self.len]
+            .sort_by(|a, b| distance(&a.q, near).total_cmp(&distance(&b.q, near)));
     }
 
     /// The solutions found.
@@ -193,7 +202,9 @@ impl IkSolutions {
     /// The solution nearest `q` (rad, m) in joint-space Euclidean distance, if any; `None` also
     /// when `q` does not have one entry per joint.
     pub fn nearest(&self, q: &[f64]) -> Option<&IkSolution> {
-        self.iter().filter(|s| s.q.dof() == q.len()).min_by(|a, b| distance(&a.q, q).total_cmp(&distance(&b.q, q)))
+        self.iter()
+            .filter(|s| s.q.dof() == q.len())
+            .min_by(|a, b| distance(&a.q, q).total_cmp(&distance(&b.q, q)))
     }
 
     /// The closed-form solution with the given configuration, if it was found (and in range).
@@ -203,7 +214,11 @@ impl IkSolutions {
 }
 
 fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// Inverse kinematics for any arm: joint positions (rad, m) that put the flange at `target`
@@ -218,7 +233,11 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 ///
 /// `near` has one entry per joint, finite. Allocation-free (an error naming a joint allocates
 /// its name).
-pub fn solve(model: &ArmModel, target: &Isometry3<f64>, near: Option<&[f64]>) -> Result<IkSolutions, IkError> {
+pub fn solve(
+    model: &ArmModel,
+    target: &Isometry3<f64>,
+    near: Option<&[f64]>,
+) -> Result<IkSolutions, IkError> {
     match SphericalWristIk::new(model) {
         Ok(closed) => return closed.solve(target, near),
         Err(IkError::NotApplicable(_)) => {}
@@ -229,7 +248,12 @@ pub fn solve(model: &ArmModel, target: &Isometry3<f64>, near: Option<&[f64]>) ->
     match near {
         Some(q) => {
             if q.len() != n {
-                return Err(KinematicsError::Length { what: "near", expected: n, got: q.len() }.into());
+                return Err(KinematicsError::Length {
+                    what: "near",
+                    expected: n,
+                    got: q.len(),
+                }
+                .into());
             }
             start[..n].copy_from_slice(q);
         }
@@ -244,8 +268,18 @@ pub fn solve(model: &ArmModel, target: &Isometry3<f64>, near: Option<&[f64]>) ->
         }
     }
     let mut q = [0.0; MAX_DOF];
-    dls(model, target, &start[..n], &DlsOptions::default(), &mut q[..n])?;
-    let q = JointVector::from_slice(&q[..n]).map_err(|_| KinematicsError::Length { what: "joint positions", expected: MAX_DOF, got: n })?;
+    dls(
+        model,
+        target,
+        &start[..n],
+        &DlsOptions::default(),
+        &mut q[..n],
+    )?;
+    let q = JointVector::from_slice(&q[..n]).map_err(|_| KinematicsError::Length {
+        what: "joint positions",
+        expected: MAX_DOF,
+        got: n,
+    })?;
     let mut out = IkSolutions::new();
     out.push_unique(IkSolution { q, config: None });
     Ok(out)

@@ -72,7 +72,12 @@ fn subproblem1(w: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>) -> Option<f
 /// Paden–Kahan subproblem 2 for two axes through a common point: the `z` with `e2·p = z` and
 /// `e1·z = q` (`p`, `q` relative to the common point). Returns the candidate `z`s (0, 1 or 2) and,
 /// when there is none, how short `|p|` falls of what is needed (a length in the units of `p`).
-fn subproblem2(w1: &Vector3<f64>, w2: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> Result<([Vector3<f64>; 2], usize), f64> {
+fn subproblem2(
+    w1: &Vector3<f64>,
+    w2: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+) -> Result<([Vector3<f64>; 2], usize), f64> {
     let c = w1.dot(w2);
     let den = 1.0 - c * c;
     let alpha = (w1.dot(q) - c * w2.dot(p)) / den;
@@ -189,54 +194,96 @@ impl<'a> SphericalWristIk<'a> {
         if model.joints().iter().any(|j| j.kind != JointKind::Revolute) {
             return Err(IkError::NotApplicable("a joint is not revolute"));
         }
-        let mut axes = [Axis { w: Vector3::z(), r: Vector3::zeros() }; 6];
+        let mut axes = [Axis {
+            w: Vector3::z(),
+            r: Vector3::zeros(),
+        }; 6];
         let mut pose = Isometry3::identity();
         let mut ranges = [(0.0, 0.0); 6];
         for (i, j) in model.joints().iter().enumerate() {
             pose *= j.placement;
-            axes[i] = Axis { w: pose.rotation * j.axis.into_inner(), r: pose.translation.vector };
+            axes[i] = Axis {
+                w: pose.rotation * j.axis.into_inner(),
+                r: pose.translation.vector,
+            };
             ranges[i] = (j.min_position, j.max_position);
         }
         let home = pose * *model.flange();
         let scale = 1.0 + axes.iter().map(|a| a.r.norm()).fold(0.0, f64::max);
         let tol = AXIS_TOL * scale;
-        let (s1, s2) = closest_points(&axes[0], &axes[1]).ok_or(IkError::NotApplicable("axes 1 and 2 are parallel"))?;
+        let (s1, s2) = closest_points(&axes[0], &axes[1])
+            .ok_or(IkError::NotApplicable("axes 1 and 2 are parallel"))?;
         if (s1 - s2).norm() > tol {
             return Err(IkError::NotApplicable("axes 1 and 2 do not intersect"));
         }
         let shoulder = s1;
-        let (c4, c5) = closest_points(&axes[3], &axes[4]).ok_or(IkError::NotApplicable("axes 4 and 5 are parallel"))?;
+        let (c4, c5) = closest_points(&axes[3], &axes[4])
+            .ok_or(IkError::NotApplicable("axes 4 and 5 are parallel"))?;
         if (c4 - c5).norm() > tol {
-            return Err(IkError::NotApplicable("axes 4 and 5 do not intersect (no spherical wrist)"));
+            return Err(IkError::NotApplicable(
+                "axes 4 and 5 do not intersect (no spherical wrist)",
+            ));
         }
         let wrist = c4;
         if axes[5].distance_to_point(&wrist) > tol {
-            return Err(IkError::NotApplicable("axis 6 does not pass through the wrist centre (no spherical wrist)"));
+            return Err(IkError::NotApplicable(
+                "axis 6 does not pass through the wrist centre (no spherical wrist)",
+            ));
         }
         if axes[4].w.cross(&axes[5].w).norm() < 1e-9 {
             return Err(IkError::NotApplicable("axes 5 and 6 are parallel"));
         }
         if axes[2].distance_to_point(&shoulder) < tol || axes[2].distance_to_point(&wrist) < tol {
-            return Err(IkError::NotApplicable("joint 3 does not change the shoulder-wrist distance"));
+            return Err(IkError::NotApplicable(
+                "joint 3 does not change the shoulder-wrist distance",
+            ));
         }
         let d = shoulder - axes[2].r;
         let elbow = axes[2].r + axes[2].w * axes[2].w.dot(&d);
-        Ok(Self { model, axes, shoulder, wrist, elbow, home, ranges })
+        Ok(Self {
+            model,
+            axes,
+            shoulder,
+            wrist,
+            elbow,
+            home,
+            ranges,
+        })
     }
 
     /// All solutions (up to eight) putting the flange at `target` (base frame; m, rad), within
     /// the joint ranges; sorted nearest `near` (six joint positions, rad) first when given.
     /// Allocation-free.
-    pub fn solve(&self, target: &Isometry3<f64>, near: Option<&[f64]>) -> Result<IkSolutions, IkError> {
-        if target.translation.vector.iter().chain(target.rotation.coords.iter()).any(|v| !v.is_finite()) {
+    pub fn solve(
+        &self,
+        target: &Isometry3<f64>,
+        near: Option<&[f64]>,
+    ) -> Result<IkSolutions, IkError> {
+        if target
+            .translation
+            .vector
+            .iter()
+            .chain(target.rotation.coords.iter())
+            .any(|v| !v.is_finite())
+        {
             return Err(IkError::NonFiniteTarget);
         }
         if let Some(n) = near {
             if n.len() != 6 {
-                return Err(KinematicsError::Length { what: "near", expected: 6, got: n.len() }.into());
+                return Err(KinematicsError::Length {
+                    what: "near",
+                    expected: 6,
+                    got: n.len(),
+                }
+                .into());
             }
             if let Some(i) = n.iter().position(|v| !v.is_finite()) {
-                return Err(KinematicsError::NonFinite { joint: i, name: format!("near[{i}]"), value: n[i] }.into());
+                return Err(KinematicsError::NonFinite {
+                    joint: i,
+                    name: format!("near[{i}]"),
+                    value: n[i],
+                }
+                .into());
             }
         }
         let free = |i: usize| near.map_or(0.0, |n| n[i]);
@@ -260,10 +307,16 @@ impl<'a> SphericalWristIk<'a> {
         let reach_min = ((lu - lv).powi(2) + h * h).sqrt();
         let eps = 1e-12;
         if cos_arg < -1.0 - eps || delta > reach_max + eps * reach_max {
-            return Err(IkError::Unreachable { distance: delta - reach_max, reason: "farther from the shoulder than the arm reaches" });
+            return Err(IkError::Unreachable {
+                distance: delta - reach_max,
+                reason: "farther from the shoulder than the arm reaches",
+            });
         }
         if cos_arg > 1.0 + eps || delta < reach_min - eps * reach_max {
-            return Err(IkError::Unreachable { distance: reach_min - delta, reason: "nearer the shoulder than the arm folds" });
+            return Err(IkError::Unreachable {
+                distance: reach_min - delta,
+                reason: "nearer the shoulder than the arm folds",
+            });
         }
         let theta0 = a3.w.dot(&up.cross(&vp)).atan2(up.dot(&vp));
         let phi = cos_arg.clamp(-1.0, 1.0).acos();
@@ -279,7 +332,11 @@ impl<'a> SphericalWristIk<'a> {
             let (zs, nz) = match subproblem2(&a1.w, &a2.w, &p, &q) {
                 Ok(z) => z,
                 Err(short) => {
-                    shoulder_short = if shoulder_short.is_nan() { short } else { shoulder_short.min(short) };
+                    shoulder_short = if shoulder_short.is_nan() {
+                        short
+                    } else {
+                        shoulder_short.min(short)
+                    };
                     continue;
                 }
             };
@@ -304,7 +361,10 @@ impl<'a> SphericalWristIk<'a> {
                     let raw = [t1, t2, t3, t4, t5, t6];
                     let config = self.label(&raw, &w);
                     match self.fit_ranges(&raw, near) {
-                        Ok(q) => out.push_unique(IkSolution { q: JointVector::from_array(q), config: Some(config) }),
+                        Ok(q) => out.push_unique(IkSolution {
+                            q: JointVector::from_array(q),
+                            config: Some(config),
+                        }),
                         Err(j) => rejected = Some(j),
                     }
                 }
@@ -312,12 +372,21 @@ impl<'a> SphericalWristIk<'a> {
         }
         if out.is_empty() {
             if let Some(j) = rejected {
-                return Err(IkError::OutOfRange { joint: j, name: self.model.joints()[j].name.clone() });
+                return Err(IkError::OutOfRange {
+                    joint: j,
+                    name: self.model.joints()[j].name.clone(),
+                });
             }
             if !shoulder_short.is_nan() {
-                return Err(IkError::Unreachable { distance: shoulder_short.max(0.0), reason: "too near axis 1 for the shoulder offset" });
+                return Err(IkError::Unreachable {
+                    distance: shoulder_short.max(0.0),
+                    reason: "too near axis 1 for the shoulder offset",
+                });
             }
-            return Err(IkError::Unreachable { distance: 0.0, reason: "orientation out of the wrist's reach" });
+            return Err(IkError::Unreachable {
+                distance: 0.0,
+                reason: "orientation out of the wrist's reach",
+            });
         }
         if let Some(n) = near {
             out.sort_nearest(n);
@@ -331,16 +400,40 @@ impl<'a> SphericalWristIk<'a> {
         let w2 = rotate(&a1.w, t[0], &a2.w);
         let side = up.cross(&w2);
         let rel = w - self.shoulder;
-        let shoulder = if rel.dot(&side) >= 0.0 { Shoulder::Right } else { Shoulder::Left };
-        let fwd = if shoulder == Shoulder::Right { side } else { -side };
+        let shoulder = if rel.dot(&side) >= 0.0 {
+            Shoulder::Right
+        } else {
+            Shoulder::Left
+        };
+        let fwd = if shoulder == Shoulder::Right {
+            side
+        } else {
+            -side
+        };
         // Elbow: rotate the zero-position elbow point by joints 1 and 2 (both axes pass through s).
-        let e = rotate(&a1.w, t[0], &rotate(&a2.w, t[1], &(self.elbow - self.shoulder)));
+        let e = rotate(
+            &a1.w,
+            t[0],
+            &rotate(&a2.w, t[1], &(self.elbow - self.shoulder)),
+        );
         let (wf, wu) = (rel.dot(&fwd), rel.dot(&up));
         let (ef, eu) = (e.dot(&fwd), e.dot(&up));
-        let elbow = if wf * eu - wu * ef > 0.0 { Elbow::Up } else { Elbow::Down };
+        let elbow = if wf * eu - wu * ef > 0.0 {
+            Elbow::Up
+        } else {
+            Elbow::Down
+        };
         let w6 = rotate(&a5.w, t[4], &a6.w);
-        let wrist = if a4.w.cross(&w6).dot(&a5.w) >= 0.0 { Wrist::NotFlipped } else { Wrist::Flipped };
-        Configuration { shoulder, elbow, wrist }
+        let wrist = if a4.w.cross(&w6).dot(&a5.w) >= 0.0 {
+            Wrist::NotFlipped
+        } else {
+            Wrist::Flipped
+        };
+        Configuration {
+            shoulder,
+            elbow,
+            wrist,
+        }
     }
 
     /// Shift each angle by whole turns into its range, nearest `near` (or 0); the failing joint
@@ -365,13 +458,20 @@ impl<'a> SphericalWristIk<'a> {
 }
 
 fn any_perpendicular(w: &Vector3<f64>) -> Vector3<f64> {
-    let t = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let t = if w.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
     w.cross(&t).normalize()
 }
 
 /// Closed-form inverse kinematics of a PUMA-class arm: [`SphericalWristIk::new`] then
 /// [`SphericalWristIk::solve`]. Allocation-free.
-pub fn closed_form(model: &ArmModel, target: &Isometry3<f64>, near: Option<&[f64]>) -> Result<IkSolutions, IkError> {
+pub fn closed_form(
+    model: &ArmModel,
+    target: &Isometry3<f64>,
+    near: Option<&[f64]>,
+) -> Result<IkSolutions, IkError> {
     SphericalWristIk::new(model)?.solve(target, near)
 }
-

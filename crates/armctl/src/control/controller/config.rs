@@ -1,9 +1,9 @@
 //! What a controller can be told, and its construction: every number checked, limits and
 //! gains not given taken from the model.
 
+use super::mode::Mode;
 use super::queue::{Queue, QueuedMove, QUEUE_CAPACITY};
 use super::sensors::SensorCheck;
-use super::mode::Mode;
 use super::Controller;
 use crate::arm::dynamics::ChainConst;
 use crate::arm::ArmModel;
@@ -158,17 +158,36 @@ impl ControllerConfig {
     /// The model-based scheme at the control period `dt` (s): the observer's velocity bandwidth
     /// held within `0.2/dt` (its default, 200 rad/s, is for 1 kHz).
     pub fn model_at(dt: f64) -> Self {
-        let paper = Self { dt, ..Self::paper() };
+        let paper = Self {
+            dt,
+            ..Self::paper()
+        };
         let mut observer = ObserverOptions::default();
         if dt > 0.0 {
             observer.velocity_bandwidth = observer.velocity_bandwidth.min(0.2 / dt);
         }
         Self {
             gains: Gains::TorqueScaled,
-            servo: ServoOptions { feedforward: FeedForward { model: true, ..FeedForward::default() }, gain_schedule: true, velocity: VelocitySource::Observer, integral_closing_horizon: INTEGRAL_CLOSING_HORIZON, ..paper.servo },
-            supervisor: SupervisorOptions { mode: SupervisorMode::Feasibility, ..paper.supervisor },
+            servo: ServoOptions {
+                feedforward: FeedForward {
+                    model: true,
+                    ..FeedForward::default()
+                },
+                gain_schedule: true,
+                velocity: VelocitySource::Observer,
+                integral_closing_horizon: INTEGRAL_CLOSING_HORIZON,
+                ..paper.servo
+            },
+            supervisor: SupervisorOptions {
+                mode: SupervisorMode::Feasibility,
+                ..paper.supervisor
+            },
             observer: Some(observer),
-            payload: Some(PayloadEstimatorOptions { forgetting: 0.995, min_updates: 150, ..PayloadEstimatorOptions::default() }),
+            payload: Some(PayloadEstimatorOptions {
+                forgetting: 0.995,
+                min_updates: 150,
+                ..PayloadEstimatorOptions::default()
+            }),
             ..paper
         }
     }
@@ -276,11 +295,19 @@ pub(super) fn payload_setting(field: &'static str) -> &'static str {
 
 pub(super) fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
     if v.len() != n {
-        return Err(ControlError::Length { what, expected: n, got: v.len() });
+        return Err(ControlError::Length {
+            what,
+            expected: n,
+            got: v.len(),
+        });
     }
     for (joint, &value) in v.iter().enumerate() {
         if !value.is_finite() {
-            return Err(ControlError::NotFinite { joint, quantity: what, value });
+            return Err(ControlError::NotFinite {
+                joint,
+                quantity: what,
+                value,
+            });
         }
     }
     Ok(())
@@ -289,7 +316,12 @@ pub(super) fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), C
 pub(super) fn positive(what: &'static str, v: &[f64]) -> Result<(), ControlError> {
     for (joint, &value) in v.iter().enumerate() {
         if !(value > 0.0) {
-            return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: what, value, reason: "must be positive" });
+            return Err(ControlError::InvalidConfig {
+                joint: Some(joint),
+                quantity: what,
+                value,
+                reason: "must be positive",
+            });
         }
     }
     Ok(())
@@ -310,46 +342,154 @@ impl Controller {
         let n = arm.dof();
         let c = &config;
         if !(c.dt.is_finite() && c.dt > 0.0) {
-            return Err(ControlError::InvalidConfig { joint: None, quantity: "dt", value: c.dt, reason: "must be finite and positive" });
+            return Err(ControlError::InvalidConfig {
+                joint: None,
+                quantity: "dt",
+                value: c.dt,
+                reason: "must be finite and positive",
+            });
         }
         let scalar = |q: &'static str, v: f64, ok: bool, reason: &'static str| {
             if ok {
                 Ok(())
             } else {
-                Err(ControlError::InvalidConfig { joint: None, quantity: q, value: v, reason })
+                Err(ControlError::InvalidConfig {
+                    joint: None,
+                    quantity: q,
+                    value: v,
+                    reason,
+                })
             }
         };
         let s = &c.supervisor;
-        scalar("supervisor.ease", s.ease, s.ease > 0.0 && s.ease < 1.0, "must lie in (0, 1)")?;
-        scalar("supervisor.min_fraction", s.min_fraction, s.min_fraction > 0.0 && s.min_fraction < 1.0, "must lie in (0, 1)")?;
-        scalar("supervisor.replan_latency", s.replan_latency, s.replan_latency >= 0.0 && s.replan_latency <= 1.0, "must lie in [0, 1] s")?;
-        scalar("supervisor.min_samples", s.min_samples as f64, s.min_samples >= 3 && s.min_samples <= crate::control::supervisor::HISTORY, "must lie in 3 ..= 256")?;
-        scalar("supervisor.state_samples", s.state_samples as f64, s.state_samples >= 2 && s.state_samples <= crate::control::supervisor::HISTORY, "must lie in 2 ..= 256")?;
-        scalar("acceleration_margin", c.acceleration_margin, c.acceleration_margin > 0.0 && c.acceleration_margin <= 1.0, "must lie in (0, 1]")?;
-        scalar("stale_after", c.stale_after, c.stale_after > 0.0 && c.stale_after.is_finite(), "must be finite and positive")?;
-        scalar("saturation_ticks", c.saturation_ticks as f64, c.saturation_ticks <= crate::control::supervisor::HISTORY, "must be at most 256")?;
-        scalar("stall_ticks", c.stall_ticks as f64, c.stall_ticks <= 60_000, "must be at most 60000 (a minute at 1 kHz)")?;
-        scalar("arrival_position", c.arrival_position, c.arrival_position > 0.0 && c.arrival_position.is_finite(), "must be finite and positive (rad)")?;
-        scalar("arrival_velocity", c.arrival_velocity, c.arrival_velocity > 0.0 && c.arrival_velocity.is_finite(), "must be finite and positive (rad/s)")?;
+        scalar(
+            "supervisor.ease",
+            s.ease,
+            s.ease > 0.0 && s.ease < 1.0,
+            "must lie in (0, 1)",
+        )?;
+        scalar(
+            "supervisor.min_fraction",
+            s.min_fraction,
+            s.min_fraction > 0.0 && s.min_fraction < 1.0,
+            "must lie in (0, 1)",
+        )?;
+        scalar(
+            "supervisor.replan_latency",
+            s.replan_latency,
+            s.replan_latency >= 0.0 && s.replan_latency <= 1.0,
+            "must lie in [0, 1] s",
+        )?;
+        scalar(
+            "supervisor.min_samples",
+            s.min_samples as f64,
+            s.min_samples >= 3 && s.min_samples <= crate::control::supervisor::HISTORY,
+            "must lie in 3 ..= 256",
+        )?;
+        scalar(
+            "supervisor.state_samples",
+            s.state_samples as f64,
+            s.state_samples >= 2 && s.state_samples <= crate::control::supervisor::HISTORY,
+            "must lie in 2 ..= 256",
+        )?;
+        scalar(
+            "acceleration_margin",
+            c.acceleration_margin,
+            c.acceleration_margin > 0.0 && c.acceleration_margin <= 1.0,
+            "must lie in (0, 1]",
+        )?;
+        scalar(
+            "stale_after",
+            c.stale_after,
+            c.stale_after > 0.0 && c.stale_after.is_finite(),
+            "must be finite and positive",
+        )?;
+        scalar(
+            "saturation_ticks",
+            c.saturation_ticks as f64,
+            c.saturation_ticks <= crate::control::supervisor::HISTORY,
+            "must be at most 256",
+        )?;
+        scalar(
+            "stall_ticks",
+            c.stall_ticks as f64,
+            c.stall_ticks <= 60_000,
+            "must be at most 60000 (a minute at 1 kHz)",
+        )?;
+        scalar(
+            "arrival_position",
+            c.arrival_position,
+            c.arrival_position > 0.0 && c.arrival_position.is_finite(),
+            "must be finite and positive (rad)",
+        )?;
+        scalar(
+            "arrival_velocity",
+            c.arrival_velocity,
+            c.arrival_velocity > 0.0 && c.arrival_velocity.is_finite(),
+            "must be finite and positive (rad/s)",
+        )?;
         let so = &c.servo;
-        scalar("servo.integral_deadband", so.integral_deadband, so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(), "must be finite and non-negative")?;
-        scalar("servo.coupled_rate_limit", so.coupled_rate_limit, so.coupled_rate_limit >= 0.0 && so.coupled_rate_limit.is_finite(), "must be finite and non-negative (a fraction of the control rate; 0: no limit)")?;
-        scalar("servo.integral_closing_horizon", so.integral_closing_horizon, so.integral_closing_horizon >= 0.0 && so.integral_closing_horizon.is_finite(), "must be finite and non-negative (s)")?;
-        scalar("servo.bumpless_time_constant", so.bumpless_time_constant, so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(), "must be finite and positive")?;
+        scalar(
+            "servo.integral_deadband",
+            so.integral_deadband,
+            so.integral_deadband >= 0.0 && so.integral_deadband.is_finite(),
+            "must be finite and non-negative",
+        )?;
+        scalar(
+            "servo.coupled_rate_limit",
+            so.coupled_rate_limit,
+            so.coupled_rate_limit >= 0.0 && so.coupled_rate_limit.is_finite(),
+            "must be finite and non-negative (a fraction of the control rate; 0: no limit)",
+        )?;
+        scalar(
+            "servo.integral_closing_horizon",
+            so.integral_closing_horizon,
+            so.integral_closing_horizon >= 0.0 && so.integral_closing_horizon.is_finite(),
+            "must be finite and non-negative (s)",
+        )?;
+        scalar(
+            "servo.bumpless_time_constant",
+            so.bumpless_time_constant,
+            so.bumpless_time_constant > 0.0 && so.bumpless_time_constant.is_finite(),
+            "must be finite and positive",
+        )?;
         if let crate::control::servo::IntegralMode::Averaged { horizon } = so.integral {
             let max = crate::control::servo::MAX_WINDOW as f64 * c.dt;
-            scalar("servo.integral.horizon", horizon, horizon >= c.dt && horizon <= max, "must lie between dt and 512 ticks")?;
+            scalar(
+                "servo.integral.horizon",
+                horizon,
+                horizon >= c.dt && horizon <= max,
+                "must lie between dt and 512 ticks",
+            )?;
         }
         match so.smoothing {
-            crate::control::servo::Smoothing::VelocityInput(a) | crate::control::servo::Smoothing::CommandOutput(a) => {
-                scalar("servo.smoothing", a as f64, a <= crate::control::averager::MAX_MEMORY, "memory length must be at most 32")?;
+            crate::control::servo::Smoothing::VelocityInput(a)
+            | crate::control::servo::Smoothing::CommandOutput(a) => {
+                scalar(
+                    "servo.smoothing",
+                    a as f64,
+                    a <= crate::control::averager::MAX_MEMORY,
+                    "memory length must be at most 32",
+                )?;
             }
             crate::control::servo::Smoothing::Off => {}
         }
         if let Some(o) = &c.observer {
-            check_options(o, c.dt).map_err(|(quantity, value, reason)| ControlError::InvalidConfig { joint: None, quantity, value, reason })?;
+            check_options(o, c.dt).map_err(|(quantity, value, reason)| {
+                ControlError::InvalidConfig {
+                    joint: None,
+                    quantity,
+                    value,
+                    reason,
+                }
+            })?;
         } else if so.velocity == VelocitySource::Observer {
-            return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.velocity", value: f64::NAN, reason: "the observer's velocity needs the observer: give observer options" });
+            return Err(ControlError::InvalidConfig {
+                joint: None,
+                quantity: "servo.velocity",
+                value: f64::NAN,
+                reason: "the observer's velocity needs the observer: give observer options",
+            });
         }
         if so.feedforward.payload && !(so.feedforward.model && c.payload.is_some()) {
             return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.feedforward.payload", value: f64::NAN, reason: "the identified payload's feed-forward needs the model feed-forward and the payload identification on" });
@@ -363,7 +503,12 @@ impl Controller {
             })?)),
         };
         let df = c.plan.daring_fraction;
-        scalar("plan.daring_fraction", df, df > 0.0 && df.is_finite(), "must be finite and positive")?;
+        scalar(
+            "plan.daring_fraction",
+            df,
+            df > 0.0 && df.is_finite(),
+            "must be finite and positive",
+        )?;
 
         let mut vmax = [0.0; MAX_DOF];
         let mut tmax = [0.0; MAX_DOF];
@@ -380,14 +525,24 @@ impl Controller {
             positive("max_velocity", v)?;
             vmax = arr(v);
         } else if let Some(i) = (0..n).find(|&i| !vmax[i].is_finite()) {
-            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: "max_velocity", value: vmax[i], reason: "the drive has no no-load speed to take it from: give max_velocity" });
+            return Err(ControlError::InvalidConfig {
+                joint: Some(i),
+                quantity: "max_velocity",
+                value: vmax[i],
+                reason: "the drive has no no-load speed to take it from: give max_velocity",
+            });
         }
         if let Some(v) = &c.max_torque {
             check_vec("max_torque", v, n)?;
             positive("max_torque", v)?;
             tmax = arr(v);
         } else if let Some(i) = (0..n).find(|&i| !tmax[i].is_finite()) {
-            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: "max_torque", value: tmax[i], reason: "the drive has no current limit to take it from: give max_torque" });
+            return Err(ControlError::InvalidConfig {
+                joint: Some(i),
+                quantity: "max_torque",
+                value: tmax[i],
+                reason: "the drive has no current limit to take it from: give max_torque",
+            });
         }
         let mut amax = [0.0; MAX_DOF];
         let amax_given = if let Some(v) = &c.max_acceleration {
@@ -419,24 +574,45 @@ impl Controller {
                 return Err(ControlError::NoInertia { joint, missing });
             }
         }
-        let mut tuned = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+        let mut tuned = [JointGains {
+            proportional: 0.0,
+            integral: 0.0,
+            derivative: 0.0,
+        }; MAX_DOF];
         tuned_gains(&arm, &mut tuned[..n])?;
         let gains: Vec<JointGains> = match &c.gains {
             Gains::Tuned => tuned[..n].to_vec(),
             Gains::Paper => tuned[..n].iter().map(|g| paper_gains(g, c.dt)).collect(),
             Gains::TorqueScaled => {
-                let mut g = [JointGains { proportional: 0.0, integral: 0.0, derivative: 0.0 }; MAX_DOF];
+                let mut g = [JointGains {
+                    proportional: 0.0,
+                    integral: 0.0,
+                    derivative: 0.0,
+                }; MAX_DOF];
                 crate::control::limits::torque_scaled_gains(&arm, &tmax[..n], c.dt, &mut g[..n])?;
                 g[..n].to_vec()
             }
             Gains::Custom(g) => {
                 if g.len() != n {
-                    return Err(ControlError::Length { what: "gains", expected: n, got: g.len() });
+                    return Err(ControlError::Length {
+                        what: "gains",
+                        expected: n,
+                        got: g.len(),
+                    });
                 }
                 for (i, gi) in g.iter().enumerate() {
-                    for (q, v) in [("gains.proportional", gi.proportional), ("gains.integral", gi.integral), ("gains.derivative", gi.derivative)] {
+                    for (q, v) in [
+                        ("gains.proportional", gi.proportional),
+                        ("gains.integral", gi.integral),
+                        ("gains.derivative", gi.derivative),
+                    ] {
                         if !(v.is_finite() && v >= 0.0) {
-                            return Err(ControlError::InvalidConfig { joint: Some(i), quantity: q, value: v, reason: "must be finite and non-negative" });
+                            return Err(ControlError::InvalidConfig {
+                                joint: Some(i),
+                                quantity: q,
+                                value: v,
+                                reason: "must be finite and non-negative",
+                            });
                         }
                     }
                 }
@@ -452,16 +628,29 @@ impl Controller {
         for i in 0..n {
             plausible_lo[i] = pmin[i] - core::f64::consts::TAU;
             plausible_hi[i] = pmax[i] + core::f64::consts::TAU;
-            plausible_speed[i] = if w0[i].is_finite() && w0[i] > 0.0 { 10.0 * w0[i] } else { 100.0 * vmax[i] };
+            plausible_speed[i] = if w0[i].is_finite() && w0[i] > 0.0 {
+                10.0 * w0[i]
+            } else {
+                100.0 * vmax[i]
+            };
         }
         let mut rate = [f64::INFINITY; MAX_DOF];
         if let Some(v) = &c.max_torque_rate {
             if v.len() != n {
-                return Err(ControlError::Length { what: "max_torque_rate", expected: n, got: v.len() });
+                return Err(ControlError::Length {
+                    what: "max_torque_rate",
+                    expected: n,
+                    got: v.len(),
+                });
             }
             for (joint, &value) in v.iter().enumerate() {
                 if !(value > 0.0) {
-                    return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: "max_torque_rate", value, reason: "must be positive (N·m/s; inf for no limit)" });
+                    return Err(ControlError::InvalidConfig {
+                        joint: Some(joint),
+                        quantity: "max_torque_rate",
+                        value,
+                        reason: "must be positive (N·m/s; inf for no limit)",
+                    });
                 }
             }
             rate = arr(v);
@@ -473,7 +662,12 @@ impl Controller {
                 check_vec("max_jerk", v, n)?;
                 for (joint, &value) in v.iter().enumerate() {
                     if !(crate::plan::MIN_LIMIT_3..=crate::plan::MAX_MAGNITUDE_3).contains(&value) {
-                        return Err(ControlError::InvalidConfig { joint: Some(joint), quantity: "max_jerk", value, reason: "must lie in [1e-8, 1e8] rad/s³" });
+                        return Err(ControlError::InvalidConfig {
+                            joint: Some(joint),
+                            quantity: "max_jerk",
+                            value,
+                            reason: "must lie in [1e-8, 1e8] rad/s³",
+                        });
                     }
                 }
                 (Some(arr(v)), true)
@@ -522,7 +716,9 @@ impl Controller {
             move_amax: amax,
             move_adown: amax,
             servo,
-            mode: Mode::Idle { hold: [0.0; MAX_DOF] },
+            mode: Mode::Idle {
+                hold: [0.0; MAX_DOF],
+            },
             started: false,
             t_last: f64::NEG_INFINITY,
             m_time_last: f64::NEG_INFINITY,
@@ -532,7 +728,13 @@ impl Controller {
             plan_start: 0.0,
             pending: Box::default(),
             queue: Box::new(Queue {
-                items: [QueuedMove { id: 0, target: [0.0; MAX_DOF], velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: false }; QUEUE_CAPACITY],
+                items: [QueuedMove {
+                    id: 0,
+                    target: [0.0; MAX_DOF],
+                    velocity: [0.0; MAX_DOF],
+                    planned_velocity: [0.0; MAX_DOF],
+                    stop: false,
+                }; QUEUE_CAPACITY],
                 start: 0,
                 len: 0,
             }),
@@ -541,14 +743,24 @@ impl Controller {
             next_id: 0,
             saturation_runs: SaturationRuns::default(),
             reference: [zero_state; MAX_DOF],
-            command: Torques::zeros(n).map_err(|_| ControlError::Length { what: "arm", expected: MAX_DOF, got: n })?,
+            command: Torques::zeros(n).map_err(|_| ControlError::Length {
+                what: "arm",
+                expected: MAX_DOF,
+                got: n,
+            })?,
             switched: false,
             wants_brakes: false,
             signal_lost: false,
             last_good: false,
             sensor_check: Box::new(SensorCheck::new()),
             observer: c.observer.map(|o| Observer::new(n, c.dt, o)),
-            inertia: core::array::from_fn(|i| if home_inertia[i] > 0.0 { home_inertia[i] } else { 1.0 }),
+            inertia: core::array::from_fn(|i| {
+                if home_inertia[i] > 0.0 {
+                    home_inertia[i]
+                } else {
+                    1.0
+                }
+            }),
             feedforward: [0.0; MAX_DOF],
             mass: [0.0; MAX_DOF * MAX_DOF],
             factor: [0.0; MAX_DOF * MAX_DOF],
@@ -564,5 +776,4 @@ impl Controller {
             model: arm,
         })
     }
-
 }

@@ -8,20 +8,24 @@
 //! acted on). This file holds the state machine and the tick.
 
 mod config;
-mod model;
 mod mode;
+mod model;
 mod queue;
 mod sensors;
 mod stall;
 mod supervise;
 
-pub use config::{AccelerationDefaults, ControllerConfig, Gains, JerkLimits, DEFAULT_ALARM_ERROR, INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION};
+pub use config::{
+    AccelerationDefaults, ControllerConfig, Gains, JerkLimits, DEFAULT_ALARM_ERROR,
+    INTEGRAL_CLOSING_HORIZON, JERK_RATE_FRACTION,
+};
 pub use queue::{AcceptedMove, QUEUE_CAPACITY};
 pub use sensors::{JUMP_TOLERANCE, TACHOMETER_TOLERANCE, TACHOMETER_WINDOW};
 pub use stall::{STALL_MOTION, STALL_SATURATED};
 
 use super::events::{ControlState, Event, EventKind, EventRing, FaultReason};
 use super::limits::{default_accelerations, directional_accelerations, MarginError};
+use super::motion::MotionPlan;
 use super::observer::Observer;
 use super::payload::{PayloadEstimator, PAYLOAD_PARAMETERS};
 use super::servo::{JointGains, Servo, VelocitySource};
@@ -30,13 +34,15 @@ use super::ControlError;
 use crate::arm::dynamics::mass_matrix_from;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
-use crate::plan::{plan_dyn_into, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JointState, PlanError, PlanOptions};
-use super::motion::MotionPlan;
+use crate::plan::{
+    plan_dyn_into, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, DynProblem,
+    DynTrajectory, JerkOptions, JointState, PlanError, PlanOptions,
+};
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 use config::{arr, check_vec, Settings};
-use nalgebra::Isometry3;
 use mode::{Hover, Mode, PendingArrival};
+use nalgebra::Isometry3;
 use queue::{ActiveMove, Queue, QueuedMove};
 use sensors::SensorCheck;
 
@@ -220,16 +226,34 @@ impl Controller {
     }
     /// Each joint's integrated velocity error at the last tick, rad.
     pub fn integrated_error(&self) -> [f64; MAX_DOF] {
-        core::array::from_fn(|i| if i < self.n { self.servo.integrated_error(i) } else { 0.0 })
+        core::array::from_fn(|i| {
+            if i < self.n {
+                self.servo.integrated_error(i)
+            } else {
+                0.0
+            }
+        })
     }
     /// Whether each joint's last command was clamped at what its drive can deliver: +1 at the
     /// upper limit, −1 at the lower, 0 inside.
     pub fn saturation(&self) -> [f64; MAX_DOF] {
-        core::array::from_fn(|i| if i < self.n { self.servo.saturation(i) } else { 0.0 })
+        core::array::from_fn(|i| {
+            if i < self.n {
+                self.servo.saturation(i)
+            } else {
+                0.0
+            }
+        })
     }
     /// Each joint's double integral at the last tick (strict or averaged), rad·s.
     pub fn double_integral(&self) -> [f64; MAX_DOF] {
-        core::array::from_fn(|i| if i < self.n { self.servo.double_integral(i) } else { 0.0 })
+        core::array::from_fn(|i| {
+            if i < self.n {
+                self.servo.double_integral(i)
+            } else {
+                0.0
+            }
+        })
     }
     /// The last command, N·m.
     pub fn last_command(&self) -> &Torques {
@@ -274,11 +298,19 @@ impl Controller {
             return Some((b.target, b.planned_velocity));
         }
         match self.mode {
-            Mode::Idle { hold } | Mode::Holding { hold, .. } if self.started => Some((hold, [0.0; MAX_DOF])),
+            Mode::Idle { hold } | Mode::Holding { hold, .. } if self.started => {
+                Some((hold, [0.0; MAX_DOF]))
+            }
             Mode::Moving { .. } | Mode::Hovering { .. } => {
-                let t = if matches!(self.mode, Mode::Hovering { .. }) { &self.pending } else { &self.plan };
-                let p = core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
-                let v = core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
+                let t = if matches!(self.mode, Mode::Hovering { .. }) {
+                    &self.pending
+                } else {
+                    &self.plan
+                };
+                let p =
+                    core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
+                let v =
+                    core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
                 Some((p, v))
             }
             _ => None,
@@ -321,7 +353,16 @@ impl Controller {
     /// its range reaches out to where it is, never further. `amax` and `adown` are the acceleration limits towards + and − (rad/s², positive); the
     /// same both ways, the problem is the symmetric one.
     #[allow(clippy::too_many_arguments)]
-    fn problem(&self, p0: &[f64; MAX_DOF], v0: &[f64; MAX_DOF], target: &[f64; MAX_DOF], vf: &[f64; MAX_DOF], vmax: &[f64; MAX_DOF], amax: &[f64; MAX_DOF], adown: &[f64; MAX_DOF]) -> DynProblem {
+    fn problem(
+        &self,
+        p0: &[f64; MAX_DOF],
+        v0: &[f64; MAX_DOF],
+        target: &[f64; MAX_DOF],
+        vf: &[f64; MAX_DOF],
+        vmax: &[f64; MAX_DOF],
+        amax: &[f64; MAX_DOF],
+        adown: &[f64; MAX_DOF],
+    ) -> DynProblem {
         let n = self.n;
         let symmetric = (0..n).all(|i| adown[i] == amax[i]);
         let min_position = core::array::from_fn(|i| self.settings.pmin[i].min(p0[i]));
@@ -337,7 +378,8 @@ impl Controller {
             min_position,
             max_position,
             min_velocity: None,
-            min_acceleration: (!symmetric).then(|| core::array::from_fn(|i| if i < n { -adown[i] } else { 0.0 })),
+            min_acceleration: (!symmetric)
+                .then(|| core::array::from_fn(|i| if i < n { -adown[i] } else { 0.0 })),
         }
     }
 
@@ -345,7 +387,11 @@ impl Controller {
     /// at rest), chained after the moves already queued. The planner checks it at once, from
     /// the state the queue will end in; a refusal is returned and nothing is queued. Needs one
     /// [`Controller::update`] first (the controller must know where the arm is).
-    pub fn move_to(&mut self, position: &[f64], velocity: Option<&[f64]>) -> Result<AcceptedMove, ControlError> {
+    pub fn move_to(
+        &mut self,
+        position: &[f64],
+        velocity: Option<&[f64]>,
+    ) -> Result<AcceptedMove, ControlError> {
         let n = self.n;
         check_vec("position", position, n)?;
         let vf = match velocity {
@@ -360,31 +406,64 @@ impl Controller {
         }
         let (p0, v0) = self.queue_end().ok_or(ControlError::NotStarted)?;
         if self.queue.len == QUEUE_CAPACITY {
-            return Err(ControlError::QueueFull { capacity: QUEUE_CAPACITY });
+            return Err(ControlError::QueueFull {
+                capacity: QUEUE_CAPACITY,
+            });
         }
         // the target within the joint's own range (the plan's range reaches out to a start
         // outside it, so the planner alone would take a target between the two)
         for (joint, &value) in position.iter().enumerate() {
             let (min, max) = (self.settings.pmin[joint], self.settings.pmax[joint]);
             if !(value >= min && value <= max) {
-                return Err(ControlError::Plan(crate::plan::PlanError::TargetOutOfRange { joint, value, min, max }));
+                return Err(ControlError::Plan(
+                    crate::plan::PlanError::TargetOutOfRange {
+                        joint,
+                        value,
+                        min,
+                        max,
+                    },
+                ));
             }
         }
         let target = arr(position);
         let (up, down) = self.move_accelerations(&p0, &target).map_err(|e| match e {
-            MarginError::NoMargin { joint, margin } => ControlError::NoTorqueMargin { joint, margin },
+            MarginError::NoMargin { joint, margin } => {
+                ControlError::NoTorqueMargin { joint, margin }
+            }
             MarginError::Dynamics(error) => ControlError::Dynamics(error),
         })?;
         let pr = self.problem(&p0, &v0, &target, &vf, &self.settings.base_vmax, &up, &down);
         let mut traj = MotionPlan::default();
-        plan_motion(&self.settings, &pr, &[0.0; MAX_DOF], &self.settings.plan_options, &mut traj)?;
+        plan_motion(
+            &self.settings,
+            &pr,
+            &[0.0; MAX_DOF],
+            &self.settings.plan_options,
+            &mut traj,
+        )?;
         let id = self.next_id;
         self.next_id += 1;
-        let planned: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
-        self.queue.push(QueuedMove { id, target, velocity: vf, planned_velocity: planned, stop: false });
+        let planned: [f64; MAX_DOF] =
+            core::array::from_fn(|i| if i < n { traj.final_velocity(i) } else { 0.0 });
+        self.queue.push(QueuedMove {
+            id,
+            target,
+            velocity: vf,
+            planned_velocity: planned,
+            stop: false,
+        });
         let t = self.t_last;
-        self.emit(t, EventKind::Accepted { move_id: id, time_to_go: traj.duration() });
-        Ok(AcceptedMove { id, trajectory: traj })
+        self.emit(
+            t,
+            EventKind::Accepted {
+                move_id: id,
+                time_to_go: traj.duration(),
+            },
+        );
+        Ok(AcceptedMove {
+            id,
+            trajectory: traj,
+        })
     }
 
     /// Queue a move of the flange to `pose` (base frame, m and rad), arriving at rest, through
@@ -400,7 +479,12 @@ impl Controller {
         let mut q = [0.0; MAX_DOF];
         if self.settings.ik {
             let sols = closed_form(&self.model, pose, Some(near))?;
-            let best = sols.nearest(near).or_else(|| sols.iter().next()).ok_or(ControlError::Ik(crate::arm::IkError::NotApplicable("no solution")))?;
+            let best =
+                sols.nearest(near)
+                    .or_else(|| sols.iter().next())
+                    .ok_or(ControlError::Ik(crate::arm::IkError::NotApplicable(
+                        "no solution",
+                    )))?;
             q[..6].copy_from_slice(&best.q);
         } else {
             dls(&self.model, pose, near, &DlsOptions::default(), &mut q[..n])?;
@@ -413,19 +497,33 @@ impl Controller {
     /// arriving at rest, as [`move_to_pose`](Self::move_to_pose) does for the flange. The frame
     /// must be carried by the last joint: a frame on an earlier link does not fix the flange's
     /// pose, and is refused ([`ControlError::Frame`]).
-    pub fn move_to_frame_pose(&mut self, pose: &Isometry3<f64>, frame: &str) -> Result<AcceptedMove, ControlError> {
+    pub fn move_to_frame_pose(
+        &mut self,
+        pose: &Isometry3<f64>,
+        frame: &str,
+    ) -> Result<AcceptedMove, ControlError> {
         let last = self.n - 1;
         let placement = match self.model.frame(frame) {
             Some(f) if f.joint == Some(last) => f.placement,
             Some(f) => {
-                let on = f.joint.map_or("the base".to_string(), |j| format!("joint {j}"));
+                let on = f
+                    .joint
+                    .map_or("the base".to_string(), |j| format!("joint {j}"));
                 return Err(ControlError::Frame { frame: frame.into(), reason: format!("it is carried by {on}, not by the last joint ({last}): its pose does not fix the flange's") });
             }
             None if frame == "flange" => *self.model.flange(),
             None => {
-                let mut known: Vec<&str> = self.model.frames().iter().map(|f| f.name.as_str()).collect();
+                let mut known: Vec<&str> = self
+                    .model
+                    .frames()
+                    .iter()
+                    .map(|f| f.name.as_str())
+                    .collect();
                 known.push("flange");
-                return Err(ControlError::Frame { frame: frame.into(), reason: format!("the arm has no such frame (frames: {})", known.join(", ")) });
+                return Err(ControlError::Frame {
+                    frame: frame.into(),
+                    reason: format!("the arm has no such frame (frames: {})", known.join(", ")),
+                });
             }
         };
         // frame = carrier · placement and flange = carrier · F, so flange = frame · placement⁻¹ · F
@@ -441,7 +539,14 @@ impl Controller {
         }
         self.queue.clear();
         let hold = self.position;
-        self.enter(if self.started { Mode::Holding { hold, arrival: None } } else { Mode::Idle { hold } });
+        self.enter(if self.started {
+            Mode::Holding {
+                hold,
+                arrival: None,
+            }
+        } else {
+            Mode::Idle { hold }
+        });
         self.servo.realign();
         for i in 0..self.n {
             self.servo.freeze_integral(i, false);
@@ -477,7 +582,10 @@ impl Controller {
         self.queue.clear();
         self.servo.realign();
         self.servo.set_holding(true);
-        self.enter(Mode::Fault { hold: self.position, hold_lost });
+        self.enter(Mode::Fault {
+            hold: self.position,
+            hold_lost,
+        });
     }
 
     /// One control tick at controller time `t` (s) with the latest `measurement`: the torque
@@ -491,19 +599,28 @@ impl Controller {
     pub fn update(&mut self, t: f64, measurement: &Measurement) -> Result<Torques, ControlError> {
         let n = self.n;
         if measurement.dof() != n {
-            return Err(ControlError::Length { what: "measurement", expected: n, got: measurement.dof() });
+            return Err(ControlError::Length {
+                what: "measurement",
+                expected: n,
+                got: measurement.dof(),
+            });
         }
         if !t.is_finite() {
             return Err(ControlError::NonFiniteTime { value: t });
         }
         if t <= self.t_last {
-            return Err(ControlError::TimeNotAdvancing { time: t, last: self.t_last });
+            return Err(ControlError::TimeNotAdvancing {
+                time: t,
+                last: self.t_last,
+            });
         }
         self.switched = false;
         // the reading itself
         let gap = t - self.t_last;
         self.t_last = t;
-        let reason = self.check_measurement(t, measurement).or_else(|| self.check_consistency(measurement));
+        let reason = self
+            .check_measurement(t, measurement)
+            .or_else(|| self.check_consistency(measurement));
         if let Some(reason) = reason {
             self.signal_lost = true;
             self.last_good = false;
@@ -538,22 +655,34 @@ impl Controller {
         }
         if let Mode::Fault { hold, hold_lost } = &mut self.mode {
             // holding where it faulted; a joint carried away from the hold cannot be held
-            *hold_lost |= (0..n).any(|i| (self.position[i] - hold[i]).abs() > HOLD_LOST * self.settings.alarm_error[i]);
+            *hold_lost |= (0..n).any(|i| {
+                (self.position[i] - hold[i]).abs() > HOLD_LOST * self.settings.alarm_error[i]
+            });
             self.wants_brakes = *hold_lost;
         }
         self.advance(t);
-        if let Mode::Holding { arrival: Some(mut a), hold } = self.mode {
+        if let Mode::Holding {
+            arrival: Some(mut a),
+            hold,
+        } = self.mode
+        {
             self.report_arrivals(t, &mut a, false);
-            self.mode = Mode::Holding { hold, arrival: a.joints[..n].contains(&true).then_some(a) };
+            self.mode = Mode::Holding {
+                hold,
+                arrival: a.joints[..n].contains(&true).then_some(a),
+            };
         }
         // reference at t
         let mut reference = [JointState::default(); MAX_DOF];
         match &self.mode {
-            Mode::Hovering { hover, .. } => self.hover_reference(hover, t - hover.t0, &mut reference[..n]),
+            Mode::Hovering { hover, .. } => {
+                self.hover_reference(hover, t - hover.t0, &mut reference[..n])
+            }
             _ => self.plan.at_into(t - self.plan_start, &mut reference[..n]),
         }
         // each drive's clamp on the last command: what the supervisor and the history read
-        let clamp: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
+        let clamp: [f64; MAX_DOF] =
+            core::array::from_fn(|i| if i < n { self.servo.saturation(i) } else { 0.0 });
         // the supervisor
         if matches!(self.mode, Mode::Moving { .. }) && self.settings.supervisor.enabled {
             self.supervise(t, &reference, &clamp);
@@ -563,12 +692,28 @@ impl Controller {
                 self.plan.at_into(t - self.plan_start, &mut reference[..n]);
             }
         }
-        self.history.push(measurement.time, &measurement.position, &reference[..n], &clamp[..n]);
+        self.history.push(
+            measurement.time,
+            &measurement.position,
+            &reference[..n],
+            &clamp[..n],
+        );
         // the pose's inertia: the observer's model and the gain schedule
         let so = *self.servo.options();
-        if so.gain_schedule || so.coupled_feedback || so.coupled_rate_limit > 0.0 || self.observer.is_some() {
+        if so.gain_schedule
+            || so.coupled_feedback
+            || so.coupled_rate_limit > 0.0
+            || self.observer.is_some()
+        {
             let m = &mut self.mass;
-            if mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]).is_ok() {
+            if mass_matrix_from(
+                &self.model,
+                &self.settings.chain,
+                &self.position[..n],
+                &mut m[..n * n],
+            )
+            .is_ok()
+            {
                 for i in 0..n {
                     m[i * n + i] += self.model.joints()[i].drive.armature();
                     if m[i * n + i] > 0.0 {
@@ -581,8 +726,13 @@ impl Controller {
                 self.factored = false;
             }
             if so.gain_schedule || so.coupled_rate_limit > 0.0 {
-                let mut scale: [f64; MAX_DOF] =
-                    core::array::from_fn(|i| if i < n && so.gain_schedule && self.settings.home_inertia[i] > 0.0 { self.inertia[i] / self.settings.home_inertia[i] } else { 1.0 });
+                let mut scale: [f64; MAX_DOF] = core::array::from_fn(|i| {
+                    if i < n && so.gain_schedule && self.settings.home_inertia[i] > 0.0 {
+                        self.inertia[i] / self.settings.home_inertia[i]
+                    } else {
+                        1.0
+                    }
+                });
                 if so.coupled_rate_limit > 0.0 && self.factored {
                     let cap = so.coupled_rate_limit / self.dt;
                     let rate = self.fastest_coupled_rate(&scale, 0);
@@ -594,7 +744,11 @@ impl Controller {
                         let mode = self.coupled_mode[0];
                         let top = mode[..n].iter().map(|v| v * v).fold(0.0, f64::max);
                         for i in 0..n {
-                            let share = if top > 0.0 { mode[i] * mode[i] / top } else { 1.0 };
+                            let share = if top > 0.0 {
+                                mode[i] * mode[i] / top
+                            } else {
+                                1.0
+                            };
                             scale[i] *= 1.0 - (1.0 - c) * share;
                         }
                         let after = self.fastest_coupled_rate(&scale, 1);
@@ -612,15 +766,26 @@ impl Controller {
                 // its own, or a pose the dynamics refused: its terms go out as they are)
                 let m = &self.mass;
                 let ok = self.factored && (0..n).all(|i| m[i * n + i] > 0.0);
-                let c: [f64; MAX_DOF * MAX_DOF] = core::array::from_fn(|k| if k < n * n && ok { m[k] / m[(k % n) * n + k % n] } else { 0.0 });
+                let c: [f64; MAX_DOF * MAX_DOF] = core::array::from_fn(|k| {
+                    if k < n * n && ok {
+                        m[k] / m[(k % n) * n + k % n]
+                    } else {
+                        0.0
+                    }
+                });
                 self.servo.set_coupling(ok.then_some(&c[..n * n]));
             }
         }
         // the planned acceleration the feed-forward takes, smoothed over FEEDFORWARD_SMOOTHING
         // (second order: its steps; a third-order plan's acceleration is continuous already)
-        let k = if self.settings.third_order { 1.0 } else { self.dt / (FEEDFORWARD_SMOOTHING + self.dt) };
+        let k = if self.settings.third_order {
+            1.0
+        } else {
+            self.dt / (FEEDFORWARD_SMOOTHING + self.dt)
+        };
         for i in 0..n {
-            self.smoothed_acceleration[i] += k * (reference[i].acceleration - self.smoothed_acceleration[i]);
+            self.smoothed_acceleration[i] +=
+                k * (reference[i].acceleration - self.smoothed_acceleration[i]);
         }
         // feed-forward from the nominal model
         let holding = self.mode.holding();
@@ -638,7 +803,13 @@ impl Controller {
             // estimate would chase static friction and the unmodelled inertia's reaction
             let k = o.options().compensation;
             for r in 0..n {
-                self.load[r] = if self.factored { -(0..n).map(|c| self.mass[r * n + c] * o.unexplained(c)).sum::<f64>() } else { -self.inertia[r] * o.unexplained(r) };
+                self.load[r] = if self.factored {
+                    -(0..n)
+                        .map(|c| self.mass[r * n + c] * o.unexplained(c))
+                        .sum::<f64>()
+                } else {
+                    -self.inertia[r] * o.unexplained(r)
+                };
                 let fade = (reference[r].velocity.abs() / COMPENSATION_SPEED).min(1.0);
                 total[r] += k * fade * self.load[r];
             }
@@ -648,13 +819,22 @@ impl Controller {
             self.servo.realign();
         }
         self.servo.set_holding(holding);
-        self.servo.set_settling(!matches!(self.mode, Mode::Fault { .. }));
+        self.servo
+            .set_settling(!matches!(self.mode, Mode::Fault { .. }));
         let mut out = [0.0; MAX_DOF];
         let velocity = match (&self.observer, so.velocity) {
-            (Some(o), VelocitySource::Observer) => core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 }),
+            (Some(o), VelocitySource::Observer) => {
+                core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 })
+            }
             _ => self.velocity,
         };
-        self.servo.command(&reference[..n], &self.position[..n], &velocity[..n], &total[..n], &mut out[..n]);
+        self.servo.command(
+            &reference[..n],
+            &self.position[..n],
+            &velocity[..n],
+            &total[..n],
+            &mut out[..n],
+        );
         self.reference = reference;
         // never a NaN passed on: a command whose terms overflowed faults, and the last finite
         // command fades out
@@ -667,7 +847,8 @@ impl Controller {
         self.command.copy_from_slice(&out[..n]);
         if let Some(o) = &mut self.observer {
             // the arm's acceleration the nominal model predicts: q̈_d + M⁻¹·(u − τ_ff)
-            let mut a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { out[i] - ff[i] } else { 0.0 });
+            let mut a: [f64; MAX_DOF] =
+                core::array::from_fn(|i| if i < n { out[i] - ff[i] } else { 0.0 });
             if self.factored {
                 crate::linalg::cholesky_solve(&self.factor, n, n, &mut a[..n]);
             } else {
@@ -692,7 +873,11 @@ impl Controller {
         for (i, u) in self.command.iter_mut().enumerate() {
             let faded = *u * k;
             let step = self.servo.max_step(i);
-            *u = if (*u - faded).abs() <= step { faded } else { *u - step.copysign(*u) };
+            *u = if (*u - faded).abs() <= step {
+                faded
+            } else {
+                *u - step.copysign(*u)
+            };
         }
         // what was sent is where the servo continues from
         self.servo.set_last(&self.command[..self.n]);
@@ -704,14 +889,23 @@ impl Controller {
         let n = self.n;
         self.started = true;
         // the mode stays (idle, or a fault of the readings before this one): it holds here
-        if let Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } = &mut self.mode {
+        if let Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } =
+            &mut self.mode
+        {
             *hold = self.position;
         }
         *self.plan = MotionPlan::stationary(&self.position[..n]);
         self.plan_start = t;
         if !self.settings.amax_given {
             let mut a = [0.0; MAX_DOF];
-            match default_accelerations(&self.model, &self.position[..n], &self.settings.base_vmax[..n], &self.settings.tmax[..n], self.settings.acceleration_margin, &mut a[..n]) {
+            match default_accelerations(
+                &self.model,
+                &self.position[..n],
+                &self.settings.base_vmax[..n],
+                &self.settings.tmax[..n],
+                self.settings.acceleration_margin,
+                &mut a[..n],
+            ) {
                 Ok(()) => self.settings.base_amax = a,
                 Err(MarginError::NoMargin { joint, margin }) => {
                     self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
@@ -742,15 +936,26 @@ impl Controller {
     fn derive_jerk(&mut self, t: f64) -> bool {
         let n = self.n;
         let mut m = [0.0; MAX_DOF * MAX_DOF];
-        if let Err(error) = mass_matrix_from(&self.model, &self.settings.chain, &self.position[..n], &mut m[..n * n]) {
+        if let Err(error) = mass_matrix_from(
+            &self.model,
+            &self.settings.chain,
+            &self.position[..n],
+            &mut m[..n * n],
+        ) {
             self.fault(t, FaultReason::NominalDynamics { error });
             return false;
         }
         for i in 0..n {
             let inertia = m[i * n + i] + self.model.joints()[i].drive.armature();
             let fastest = self.settings.base_amax[i] / self.dt;
-            let j = if inertia > 0.0 { JERK_RATE_FRACTION * self.settings.torque_rate[i] / inertia } else { f64::INFINITY };
-            self.settings.base_jerk[i] = j.min(fastest).clamp(crate::plan::MIN_LIMIT_3, crate::plan::MAX_MAGNITUDE_3);
+            let j = if inertia > 0.0 {
+                JERK_RATE_FRACTION * self.settings.torque_rate[i] / inertia
+            } else {
+                f64::INFINITY
+            };
+            self.settings.base_jerk[i] = j
+                .min(fastest)
+                .clamp(crate::plan::MIN_LIMIT_3, crate::plan::MAX_MAGNITUDE_3);
         }
         true
     }
@@ -759,7 +964,11 @@ impl Controller {
     /// towards − (rad/s², positive): the settings' own (given, or from the start pose, the same
     /// both ways), or per move and direction ([`AccelerationDefaults::PerMove`]) what the
     /// model's margin allows at the move's start, middle and target poses.
-    fn move_accelerations(&self, p0: &[f64; MAX_DOF], target: &[f64; MAX_DOF]) -> Result<([f64; MAX_DOF], [f64; MAX_DOF]), MarginError> {
+    fn move_accelerations(
+        &self,
+        p0: &[f64; MAX_DOF],
+        target: &[f64; MAX_DOF],
+    ) -> Result<([f64; MAX_DOF], [f64; MAX_DOF]), MarginError> {
         let s = &self.settings;
         if s.amax_given || s.acceleration_defaults == AccelerationDefaults::StartPose {
             return Ok((s.base_amax, s.base_amax));
@@ -767,7 +976,15 @@ impl Controller {
         let n = self.n;
         let mid: [f64; MAX_DOF] = core::array::from_fn(|i| 0.5 * (p0[i] + target[i]));
         let (mut up, mut down) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
-        directional_accelerations(&self.model, &[&p0[..n], &mid[..n], &target[..n]], &s.base_vmax[..n], &s.tmax[..n], s.acceleration_margin, &mut up[..n], &mut down[..n])?;
+        directional_accelerations(
+            &self.model,
+            &[&p0[..n], &mid[..n], &target[..n]],
+            &s.base_vmax[..n],
+            &s.tmax[..n],
+            s.acceleration_margin,
+            &mut up[..n],
+            &mut down[..n],
+        )?;
         Ok((up, down))
     }
 
@@ -802,21 +1019,54 @@ impl Controller {
                     }
                     let arrival = self.ended_move();
                     let n = self.n;
-                    let p = core::array::from_fn(|i| if i < n { self.plan.final_position(i) } else { 0.0 });
-                    let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_velocity(i) } else { 0.0 });
-                    let a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { self.plan.final_acceleration(i) } else { 0.0 });
+                    let p = core::array::from_fn(|i| {
+                        if i < n {
+                            self.plan.final_position(i)
+                        } else {
+                            0.0
+                        }
+                    });
+                    let v: [f64; MAX_DOF] = core::array::from_fn(|i| {
+                        if i < n {
+                            self.plan.final_velocity(i)
+                        } else {
+                            0.0
+                        }
+                    });
+                    let a: [f64; MAX_DOF] = core::array::from_fn(|i| {
+                        if i < n {
+                            self.plan.final_acceleration(i)
+                        } else {
+                            0.0
+                        }
+                    });
                     let (stopped_move, id) = (active.stop, active.id);
                     if self.queue.len == 0 {
                         if v[..n].iter().any(|&x| x != 0.0) && !stopped_move {
                             // brake to rest where the deceleration limits take it
                             let mut target = p;
                             for i in 0..n {
-                                let brake = if v[i] > 0.0 { self.move_adown[i] } else { self.move_amax[i] };
+                                let brake = if v[i] > 0.0 {
+                                    self.move_adown[i]
+                                } else {
+                                    self.move_amax[i]
+                                };
                                 // third order: the acceleration ramps to the brake's and back
-                                let ramp = if self.settings.third_order { v[i] * brake / (2.0 * self.settings.base_jerk[i]) } else { 0.0 };
-                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * brake) + ramp).clamp(self.settings.pmin[i], self.settings.pmax[i]);
+                                let ramp = if self.settings.third_order {
+                                    v[i] * brake / (2.0 * self.settings.base_jerk[i])
+                                } else {
+                                    0.0
+                                };
+                                target[i] = (p[i] + v[i] * v[i].abs() / (2.0 * brake) + ramp)
+                                    .clamp(self.settings.pmin[i], self.settings.pmax[i]);
                             }
-                            self.queue.push(QueuedMove { id, target, velocity: [0.0; MAX_DOF], planned_velocity: [0.0; MAX_DOF], stop: true });
+                            self.queue.push(QueuedMove {
+                                id,
+                                target,
+                                velocity: [0.0; MAX_DOF],
+                                planned_velocity: [0.0; MAX_DOF],
+                                stop: true,
+                            });
                             self.emit(t, EventKind::Stopping { move_id: id });
                         } else {
                             if let Some(a) = &arrival {
@@ -847,13 +1097,25 @@ impl Controller {
         let c = self.mode.active().filter(|c| !c.stop)?;
         let mut joints = [false; MAX_DOF];
         joints[..self.n].fill(true);
-        Some(PendingArrival { move_id: c.id, target: c.target, joints })
+        Some(PendingArrival {
+            move_id: c.id,
+            target: c.target,
+            joints,
+        })
     }
 
     /// Report the payload estimate at the end of move `move_id`, where there is one.
     fn report_payload(&mut self, t: f64, move_id: u32) {
         if let Some(e) = self.payload_estimate() {
-            self.emit(t, EventKind::PayloadEstimate { move_id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+            self.emit(
+                t,
+                EventKind::PayloadEstimate {
+                    move_id,
+                    mass: e.mass,
+                    com: e.com,
+                    mass_std: e.mass_std,
+                },
+            );
         }
     }
 
@@ -867,7 +1129,15 @@ impl Controller {
     /// joint's own.
     fn fastest_coupled_rate(&mut self, scale: &[f64; MAX_DOF], which: usize) -> f64 {
         let n = self.n;
-        let root: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { (self.servo.base_gains(i).derivative * scale[i]).max(0.0).sqrt() } else { 0.0 });
+        let root: [f64; MAX_DOF] = core::array::from_fn(|i| {
+            if i < n {
+                (self.servo.base_gains(i).derivative * scale[i])
+                    .max(0.0)
+                    .sqrt()
+            } else {
+                0.0
+            }
+        });
         let mut x = self.coupled_mode[which];
         let norm = x[..n].iter().map(|v| v * v).sum::<f64>().sqrt();
         if !(norm > 0.0) || !norm.is_finite() {
@@ -907,20 +1177,42 @@ impl Controller {
             }
             let velocity = self.velocity[j];
             let error = a.target[j] - self.position[j];
-            if all || (error.abs() <= self.settings.arrival_position && velocity.abs() <= self.settings.arrival_velocity) {
+            if all
+                || (error.abs() <= self.settings.arrival_position
+                    && velocity.abs() <= self.settings.arrival_velocity)
+            {
                 a.joints[j] = false;
-                self.emit(t, EventKind::Arrival { move_id: a.move_id, joint: j, position_error: error, velocity });
+                self.emit(
+                    t,
+                    EventKind::Arrival {
+                        move_id: a.move_id,
+                        joint: j,
+                        position_error: error,
+                        velocity,
+                    },
+                );
             }
         }
     }
 
     /// Start the next queued move at `start` (s) from the reference state (p, v, a); false (and
     /// a fault) when the planner refuses it there.
-    fn start_next(&mut self, t: f64, start: f64, p: [f64; MAX_DOF], v: [f64; MAX_DOF], a: [f64; MAX_DOF]) -> bool {
-        let Some(m) = self.queue.pop() else { return false };
+    fn start_next(
+        &mut self,
+        t: f64,
+        start: f64,
+        p: [f64; MAX_DOF],
+        v: [f64; MAX_DOF],
+        a: [f64; MAX_DOF],
+    ) -> bool {
+        let Some(m) = self.queue.pop() else {
+            return false;
+        };
         self.vmax = self.settings.base_vmax;
         match self.move_accelerations(&p, &m.target) {
-            Ok((up, down)) => (self.amax, self.adown, self.move_amax, self.move_adown) = (up, down, up, down),
+            Ok((up, down)) => {
+                (self.amax, self.adown, self.move_amax, self.move_adown) = (up, down, up, down)
+            }
             Err(MarginError::NoMargin { joint, margin }) => {
                 self.fault(t, FaultReason::NoTorqueMargin { joint, margin });
                 return false;
@@ -930,18 +1222,59 @@ impl Controller {
                 return false;
             }
         }
-        let pr = self.problem(&p, &v, &m.target, &m.velocity, &self.vmax, &self.amax, &self.adown);
-        if let Err(error) = plan_motion(&self.settings, &pr, &a, &self.settings.plan_options, &mut self.plan) {
-            self.fault(t, FaultReason::MovePlanFailed { move_id: m.id, error });
+        let pr = self.problem(
+            &p,
+            &v,
+            &m.target,
+            &m.velocity,
+            &self.vmax,
+            &self.amax,
+            &self.adown,
+        );
+        if let Err(error) = plan_motion(
+            &self.settings,
+            &pr,
+            &a,
+            &self.settings.plan_options,
+            &mut self.plan,
+        ) {
+            self.fault(
+                t,
+                FaultReason::MovePlanFailed {
+                    move_id: m.id,
+                    error,
+                },
+            );
             return false;
         }
         self.plan_start = start;
-        self.enter(Mode::Moving { active: ActiveMove { id: m.id, target: m.target, velocity: m.velocity, stop: m.stop, alarms: 0 } });
+        self.enter(Mode::Moving {
+            active: ActiveMove {
+                id: m.id,
+                target: m.target,
+                velocity: m.velocity,
+                stop: m.stop,
+                alarms: 0,
+            },
+        });
         self.payload_reported = false;
         self.saturation_runs.clear();
-        let md: [f64; MAX_DOF] = core::array::from_fn(|i| if i < self.n { self.plan.min_durations()[i] } else { 0.0 });
+        let md: [f64; MAX_DOF] = core::array::from_fn(|i| {
+            if i < self.n {
+                self.plan.min_durations()[i]
+            } else {
+                0.0
+            }
+        });
         if !m.stop {
-            self.emit(t, EventKind::Started { move_id: m.id, time_to_go: self.plan.duration(), min_durations: md });
+            self.emit(
+                t,
+                EventKind::Started {
+                    move_id: m.id,
+                    time_to_go: self.plan.duration(),
+                    min_durations: md,
+                },
+            );
         }
         true
     }
@@ -950,7 +1283,13 @@ impl Controller {
 /// Plan `pr`, its joints starting with the accelerations `a0` (rad/s²; third order only),
 /// arriving with none, into `out`: third order with the jerk limits where the controller
 /// plans so, second order otherwise. Allocates nothing.
-fn plan_motion(settings: &Settings, pr: &DynProblem, a0: &[f64; MAX_DOF], options: &PlanOptions, out: &mut MotionPlan) -> Result<(), PlanError> {
+fn plan_motion(
+    settings: &Settings,
+    pr: &DynProblem,
+    a0: &[f64; MAX_DOF],
+    options: &PlanOptions,
+    out: &mut MotionPlan,
+) -> Result<(), PlanError> {
     if !settings.third_order {
         if let MotionPlan::Second(t) = out {
             return plan_dyn_into(pr, options, t);
@@ -974,7 +1313,11 @@ fn plan_motion(settings: &Settings, pr: &DynProblem, a0: &[f64; MAX_DOF], option
     jp.min_acceleration = pr.min_acceleration;
     jp.min_position = pr.min_position;
     jp.max_position = pr.max_position;
-    let jo = JerkOptions { synchronization: options.synchronization, reject_illogical: options.reject_illogical, phase: false };
+    let jo = JerkOptions {
+        synchronization: options.synchronization,
+        reject_illogical: options.reject_illogical,
+        phase: false,
+    };
     if let MotionPlan::Third(t) = out {
         return plan_jerk_dyn_into(&jp, &jo, t);
     }

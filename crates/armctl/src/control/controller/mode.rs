@@ -14,7 +14,10 @@ pub(super) enum Mode {
     Idle { hold: [f64; MAX_DOF] },
     /// At rest after a move (or an aborted one), holding `hold`; `arrival`: the joints of the
     /// move just ended that are still to be reported arrived.
-    Holding { hold: [f64; MAX_DOF], arrival: Option<PendingArrival> },
+    Holding {
+        hold: [f64; MAX_DOF],
+        arrival: Option<PendingArrival>,
+    },
     /// Following the plan of `active`.
     Moving { active: ActiveMove },
     /// Holding the reference of `hover` while the replan of `active` (the controller's pending
@@ -23,7 +26,10 @@ pub(super) enum Mode {
     /// Holding where the fault found the arm; `hold_lost`: a joint was carried more than
     /// [`HOLD_LOST`](super::HOLD_LOST) alarm limits from it since (the brakes are asked until
     /// the fault is cleared).
-    Fault { hold: [f64; MAX_DOF], hold_lost: bool },
+    Fault {
+        hold: [f64; MAX_DOF],
+        hold_lost: bool,
+    },
 }
 
 impl Mode {
@@ -41,7 +47,9 @@ impl Mode {
     /// The position held (rad), in the modes that hold one.
     pub(super) fn hold(&self) -> Option<&[f64; MAX_DOF]> {
         match self {
-            Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } => Some(hold),
+            Mode::Idle { hold } | Mode::Holding { hold, .. } | Mode::Fault { hold, .. } => {
+                Some(hold)
+            }
             Mode::Moving { .. } | Mode::Hovering { .. } => None,
         }
     }
@@ -108,12 +116,20 @@ impl Hover {
     pub(super) fn state(&self, i: usize, tau: f64) -> JointState {
         let (p, v, a) = (self.p[i], self.v[i], self.a[i]);
         let t = tau.min(self.stop[i]);
-        JointState { position: p + v * t + 0.5 * a * t * t, velocity: v + a * t, acceleration: if tau < self.stop[i] { a } else { 0.0 } }
+        JointState {
+            position: p + v * t + 0.5 * a * t * t,
+            velocity: v + a * t,
+            acceleration: if tau < self.stop[i] { a } else { 0.0 },
+        }
     }
 
     /// Third order: joint `i`'s reference at `tau` s into the hover from the old plan's state
     /// `old` at that time (its `plan_time + tau`).
     pub(super) fn follow_state(&self, i: usize, tau: f64, old: JointState) -> JointState {
-        JointState { position: old.position + self.p[i] + self.v[i] * tau, velocity: old.velocity + self.v[i], acceleration: old.acceleration }
+        JointState {
+            position: old.position + self.p[i] + self.v[i] * tau,
+            velocity: old.velocity + self.v[i],
+            acceleration: old.acceleration,
+        }
     }
 }

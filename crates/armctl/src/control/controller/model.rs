@@ -16,14 +16,19 @@ impl Controller {
     /// when the move's first estimate is ready.
     pub(super) fn identify_payload(&mut self, t: f64) {
         let n = self.n;
-        let (Some(id), Some(o)) = (&mut self.payload_id, &self.observer) else { return };
-        let Mode::Moving { active: cur } = self.mode else { return };
+        let (Some(id), Some(o)) = (&mut self.payload_id, &self.observer) else {
+            return;
+        };
+        let Mode::Moving { active: cur } = self.mode else {
+            return;
+        };
         if cur.stop {
             return;
         }
         let q: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.position(i) } else { 0.0 });
         let v: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.velocity(i) } else { 0.0 });
-        let a: [f64; MAX_DOF] = core::array::from_fn(|i| if i < n { o.acceleration(i) } else { 0.0 });
+        let a: [f64; MAX_DOF] =
+            core::array::from_fn(|i| if i < n { o.acceleration(i) } else { 0.0 });
         let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
         if regressor(&self.model, &q[..n], &v[..n], &a[..n], &mut y).is_err() {
             return;
@@ -42,7 +47,15 @@ impl Controller {
         }
         if let Some(e) = id.estimate() {
             self.payload_reported = true;
-            self.emit(t, EventKind::PayloadEstimate { move_id: cur.id, mass: e.mass, com: e.com, mass_std: e.mass_std });
+            self.emit(
+                t,
+                EventKind::PayloadEstimate {
+                    move_id: cur.id,
+                    mass: e.mass,
+                    com: e.com,
+                    mass_std: e.mass_std,
+                },
+            );
         }
     }
 
@@ -59,9 +72,15 @@ impl Controller {
     /// acceleration: the payload stays unexplained to the observer, so the identification keeps
     /// seeing the whole payload rather than what the feed-forward has not yet carried (fed
     /// back, it settled at half the mass).
-    pub(super) fn payload_feedforward(&self, reference: &[JointState; MAX_DOF], total: &mut [f64; MAX_DOF]) {
+    pub(super) fn payload_feedforward(
+        &self,
+        reference: &[JointState; MAX_DOF],
+        total: &mut [f64; MAX_DOF],
+    ) {
         let n = self.n;
-        let (true, Some(id)) = (self.servo.options().feedforward.payload, &self.payload_id) else { return };
+        let (true, Some(id)) = (self.servo.options().feedforward.payload, &self.payload_id) else {
+            return;
+        };
         if !id.ready() {
             return;
         }
@@ -69,7 +88,15 @@ impl Controller {
         let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
         let phi = id.payload_parameters();
         let mut y = [[0.0; PAYLOAD_PARAMETERS]; MAX_DOF];
-        if regressor(&self.model, &q[..n], &v[..n], &self.smoothed_acceleration[..n], &mut y).is_err() {
+        if regressor(
+            &self.model,
+            &q[..n],
+            &v[..n],
+            &self.smoothed_acceleration[..n],
+            &mut y,
+        )
+        .is_err()
+        {
             return;
         }
         for i in 0..n {
@@ -84,21 +111,40 @@ impl Controller {
     /// planned state, or the paper-era partial terms (gravity at the measured pose, the
     /// planned acceleration through the inertia), as the servo's options say. A pose the
     /// dynamics refuse gives no feed-forward.
-    pub(super) fn nominal_feedforward(&self, reference: &[JointState; MAX_DOF], ff: &mut [f64; MAX_DOF]) {
+    pub(super) fn nominal_feedforward(
+        &self,
+        reference: &[JointState; MAX_DOF],
+        ff: &mut [f64; MAX_DOF],
+    ) {
         let n = self.n;
         let fo = self.servo.options().feedforward;
         if fo.model {
             let q: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].position);
             let v: [f64; MAX_DOF] = core::array::from_fn(|i| reference[i].velocity);
             let a = self.smoothed_acceleration;
-            if inverse_dynamics_from(&self.model, &self.settings.chain, &q[..n], &v[..n], &a[..n], &mut ff[..n], None).is_err() {
+            if inverse_dynamics_from(
+                &self.model,
+                &self.settings.chain,
+                &q[..n],
+                &v[..n],
+                &a[..n],
+                &mut ff[..n],
+                None,
+            )
+            .is_err()
+            {
                 *ff = [0.0; MAX_DOF];
                 return;
             }
             for (i, j) in self.model.joints().iter().enumerate() {
                 let d = &j.drive;
-                let coulomb = if v[i] >= 0.0 { d.coulomb_link(true) } else { d.coulomb_link(false) };
-                ff[i] += d.armature() * a[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh();
+                let coulomb = if v[i] >= 0.0 {
+                    d.coulomb_link(true)
+                } else {
+                    d.coulomb_link(false)
+                };
+                ff[i] +=
+                    d.armature() * a[i] + d.viscous_link() * v[i] + coulomb * (v[i] / 0.01).tanh();
             }
             return;
         }

@@ -25,7 +25,12 @@ pub const TACHOMETER_WINDOW: usize = 50;
 pub const TACHOMETER_TOLERANCE: f64 = 2e-3;
 
 /// A full window's span (s) and its sums per joint: encoder, tachometer, timing allowance (rad).
-pub(super) type WindowSums<'a> = (f64, &'a [f64; MAX_DOF], &'a [f64; MAX_DOF], &'a [f64; MAX_DOF]);
+pub(super) type WindowSums<'a> = (
+    f64,
+    &'a [f64; MAX_DOF],
+    &'a [f64; MAX_DOF],
+    &'a [f64; MAX_DOF],
+);
 
 /// The tachometer against the encoder: each joint's per-reading displacements over the last
 /// [`TACHOMETER_WINDOW`] consecutive readings, both ways, and half a period times each
@@ -69,7 +74,14 @@ impl SensorCheck {
     }
     /// One reading's displacements and timing allowance (rad) over `dt` (s); the window's span
     /// (s) and sums once it is full.
-    pub(super) fn push(&mut self, n: usize, dt: f64, encoder: &[f64], tachometer: &[f64], skew: &[f64]) -> Option<WindowSums<'_>> {
+    pub(super) fn push(
+        &mut self,
+        n: usize,
+        dt: f64,
+        encoder: &[f64],
+        tachometer: &[f64],
+        skew: &[f64],
+    ) -> Option<WindowSums<'_>> {
         let h = self.head;
         let full = self.filled == TACHOMETER_WINDOW;
         for i in 0..n {
@@ -102,7 +114,12 @@ impl SensorCheck {
             }
             self.sum_span = self.span.iter().sum();
         }
-        (self.filled == TACHOMETER_WINDOW).then_some((self.sum_span, &self.sum_encoder, &self.sum_tachometer, &self.sum_skew))
+        (self.filled == TACHOMETER_WINDOW).then_some((
+            self.sum_span,
+            &self.sum_encoder,
+            &self.sum_tachometer,
+            &self.sum_skew,
+        ))
     }
 }
 
@@ -112,25 +129,49 @@ impl Controller {
         for i in 0..self.n {
             for (quantity, value) in [("position", m.position[i]), ("velocity", m.velocity[i])] {
                 if !value.is_finite() {
-                    return Some(FaultReason::NonFiniteMeasurement { joint: i, quantity, value });
+                    return Some(FaultReason::NonFiniteMeasurement {
+                        joint: i,
+                        quantity,
+                        value,
+                    });
                 }
             }
             let p = m.position[i];
             if p < self.settings.plausible_lo[i] || p > self.settings.plausible_hi[i] {
-                let bound = if p < self.settings.plausible_lo[i] { self.settings.plausible_lo[i] } else { self.settings.plausible_hi[i] };
-                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "position", value: p, bound });
+                let bound = if p < self.settings.plausible_lo[i] {
+                    self.settings.plausible_lo[i]
+                } else {
+                    self.settings.plausible_hi[i]
+                };
+                return Some(FaultReason::ImplausibleMeasurement {
+                    joint: i,
+                    quantity: "position",
+                    value: p,
+                    bound,
+                });
             }
             let v = m.velocity[i];
             if v.abs() > self.settings.plausible_speed[i] {
-                return Some(FaultReason::ImplausibleMeasurement { joint: i, quantity: "velocity", value: v, bound: self.settings.plausible_speed[i] });
+                return Some(FaultReason::ImplausibleMeasurement {
+                    joint: i,
+                    quantity: "velocity",
+                    value: v,
+                    bound: self.settings.plausible_speed[i],
+                });
             }
         }
         if !m.time.is_finite() || m.time < self.m_time_last {
-            return Some(FaultReason::TimeNotAdvancing { time: m.time, last: self.m_time_last });
+            return Some(FaultReason::TimeNotAdvancing {
+                time: m.time,
+                last: self.m_time_last,
+            });
         }
         let age = t - m.time;
         if age > self.settings.stale_after {
-            return Some(FaultReason::StaleMeasurement { age, limit: self.settings.stale_after });
+            return Some(FaultReason::StaleMeasurement {
+                age,
+                limit: self.settings.stale_after,
+            });
         }
         None
     }
@@ -154,15 +195,29 @@ impl Controller {
             let jump = m.position[i] - self.position[i];
             let expected = 0.5 * (m.velocity[i] + self.velocity[i]) * dt_m;
             if (jump - expected).abs() > JUMP_TOLERANCE + 0.5 * expected.abs() {
-                return Some(FaultReason::PositionJump { joint: i, jump, expected });
+                return Some(FaultReason::PositionJump {
+                    joint: i,
+                    jump,
+                    expected,
+                });
             }
             encoder[i] = jump;
             tachometer[i] = expected;
             skew[i] = 0.5 * (m.velocity[i] - self.velocity[i]) * dt_m;
         }
-        let (window, enc, tach, skew) = self.sensor_check.push(n, dt_m, &encoder[..n], &tachometer[..n], &skew[..n])?;
+        let (window, enc, tach, skew) =
+            self.sensor_check
+                .push(n, dt_m, &encoder[..n], &tachometer[..n], &skew[..n])?;
         (0..n)
-            .find(|&i| (enc[i] - tach[i]).abs() > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE + skew[i].abs())
-            .map(|joint| FaultReason::TachometerDisagrees { joint, window, tachometer: tach[joint], encoder: enc[joint] })
+            .find(|&i| {
+                (enc[i] - tach[i]).abs()
+                    > 0.3 * enc[i].abs().max(tach[i].abs()) + TACHOMETER_TOLERANCE + skew[i].abs()
+            })
+            .map(|joint| FaultReason::TachometerDisagrees {
+                joint,
+                window,
+                tachometer: tach[joint],
+                encoder: enc[joint],
+            })
     }
 }

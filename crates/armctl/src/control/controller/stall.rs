@@ -22,7 +22,10 @@ impl Controller {
     pub(super) fn detect_stall(&mut self, t: f64, out: &[f64; MAX_DOF]) {
         let following = self.mode.following();
         for i in 0..self.n {
-            if !following || self.settings.stall_ticks == 0 || (self.position[i] - self.stall_from[i]).abs() > STALL_MOTION {
+            if !following
+                || self.settings.stall_ticks == 0
+                || (self.position[i] - self.stall_from[i]).abs() > STALL_MOTION
+            {
                 self.stall_from[i] = self.position[i];
                 self.stall_count[i] = 0;
                 self.stall_pushed[i] = 0;
@@ -33,8 +36,16 @@ impl Controller {
             if clamp != 0.0 && clamp * (self.reference[i].position - self.position[i]) > 0.0 {
                 self.stall_pushed[i] += 1;
             }
-            if self.stall_count[i] >= self.settings.stall_ticks && self.stall_pushed[i] >= STALL_SATURATED.min(self.settings.stall_ticks) {
-                let reason = FaultReason::Stalled { joint: i, ticks: self.stall_count[i], pushed: self.stall_pushed[i], moved: self.position[i] - self.stall_from[i], command: out[i] };
+            if self.stall_count[i] >= self.settings.stall_ticks
+                && self.stall_pushed[i] >= STALL_SATURATED.min(self.settings.stall_ticks)
+            {
+                let reason = FaultReason::Stalled {
+                    joint: i,
+                    ticks: self.stall_count[i],
+                    pushed: self.stall_pushed[i],
+                    moved: self.position[i] - self.stall_from[i],
+                    command: out[i],
+                };
                 self.fault(t, reason);
                 // held where it stopped, pushing no harder: what stops it may push it back,
                 // and an integrator would wind up against that

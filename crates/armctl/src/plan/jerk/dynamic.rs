@@ -126,7 +126,11 @@ impl DynJerkTrajectory {
     /// [`JerkProfile::at`]. A NaN time is refused with [`PlanError::NotFinite`].
     pub fn try_at_into(&self, t: f64, out: &mut [JerkState]) -> Result<(), PlanError> {
         if t.is_nan() {
-            return Err(PlanError::NotFinite { joint: 0, quantity: "time", value: t });
+            return Err(PlanError::NotFinite {
+                joint: 0,
+                quantity: "time",
+                value: t,
+            });
         }
         for (o, p) in out.iter_mut().zip(&self.inner.profiles[..self.dof]) {
             *o = p.at(t);
@@ -136,10 +140,18 @@ impl DynJerkTrajectory {
 }
 
 /// [`plan_jerk`](super::plan_jerk) for `problem.dof` joints into `out`. Allocates nothing.
-pub fn plan_jerk_dyn_into(problem: &DynJerkProblem, options: &JerkOptions, out: &mut DynJerkTrajectory) -> Result<(), PlanError> {
+pub fn plan_jerk_dyn_into(
+    problem: &DynJerkProblem,
+    options: &JerkOptions,
+    out: &mut DynJerkTrajectory,
+) -> Result<(), PlanError> {
     let p = problem;
     if p.dof > MAX_DOF {
-        return Err(PlanError::TooManyJoints { joint: MAX_DOF, max: MAX_DOF, got: p.dof });
+        return Err(PlanError::TooManyJoints {
+            joint: MAX_DOF,
+            max: MAX_DOF,
+            got: p.dof,
+        });
     }
     let mut xs = [Joint3::PLACEHOLDER; MAX_DOF];
     for i in 0..p.dof {
@@ -176,7 +188,10 @@ pub fn plan_jerk_dyn_into(problem: &DynJerkProblem, options: &JerkOptions, out: 
 }
 
 /// [`plan_jerk_dyn_into`], the trajectory returned.
-pub fn plan_jerk_dyn(problem: &DynJerkProblem, options: &JerkOptions) -> Result<DynJerkTrajectory, PlanError> {
+pub fn plan_jerk_dyn(
+    problem: &DynJerkProblem,
+    options: &JerkOptions,
+) -> Result<DynJerkTrajectory, PlanError> {
     let mut out = DynJerkTrajectory::default();
     plan_jerk_dyn_into(problem, options, &mut out)?;
     Ok(out)

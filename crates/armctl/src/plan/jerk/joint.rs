@@ -37,12 +37,24 @@ impl Lim3 {
     /// The limits seen with positions, velocities and accelerations negated.
     #[inline]
     pub(crate) fn mirror(&self) -> Self {
-        Self { vmax: -self.vmin, vmin: -self.vmax, amax: -self.amin, amin: -self.amax, j: self.j }
+        Self {
+            vmax: -self.vmin,
+            vmin: -self.vmax,
+            amax: -self.amin,
+            amin: -self.amax,
+            j: self.j,
+        }
     }
     /// Seen backward in time (velocity the same, acceleration negated).
     #[inline]
     fn reversed(&self) -> Self {
-        Self { vmax: self.vmax, vmin: self.vmin, amax: -self.amin, amin: -self.amax, j: self.j }
+        Self {
+            vmax: self.vmax,
+            vmin: self.vmin,
+            amax: -self.amin,
+            amin: -self.amax,
+            j: self.j,
+        }
     }
 }
 
@@ -58,7 +70,11 @@ pub(crate) struct Phases {
 }
 
 impl Phases {
-    pub(crate) const EMPTY: Self = Self { t: [0.0; PHASES], j: [0.0; PHASES], n: 0 };
+    pub(crate) const EMPTY: Self = Self {
+        t: [0.0; PHASES],
+        j: [0.0; PHASES],
+        n: 0,
+    };
 
     #[inline]
     fn push(&mut self, t: f64, j: f64) {
@@ -97,7 +113,11 @@ impl Phases {
 /// The state after `t` seconds of constant jerk `j` from (p, v, a).
 #[inline(always)]
 pub(crate) fn advance(p: f64, v: f64, a: f64, j: f64, t: f64) -> (f64, f64, f64) {
-    (p + t * (v + t * (0.5 * a + t * j / 6.0)), v + t * (a + 0.5 * t * j), a + t * j)
+    (
+        p + t * (v + t * (0.5 * a + t * j / 6.0)),
+        v + t * (a + 0.5 * t * j),
+        a + t * j,
+    )
 }
 
 /// The time-optimal change from (v, a) to (vt, 0) within [amin, amax] at jerk ±j: up to three
@@ -141,8 +161,18 @@ fn from_rest_acceleration(vm: f64, vf: f64, af: f64, lim: &Lim3) -> Phases {
 /// (vf, af). Returns the end position, or `None` where a check fails.
 #[inline]
 fn checked_distance(v0: f64, a0: f64, ph: &Phases, vf: f64, af: f64, lim: &Lim3) -> Option<f64> {
-    let vs = lim.vmax.abs().max(lim.vmin.abs()).max(v0.abs()).max(vf.abs());
-    let as_ = lim.amax.abs().max(lim.amin.abs()).max(a0.abs()).max(af.abs());
+    let vs = lim
+        .vmax
+        .abs()
+        .max(lim.vmin.abs())
+        .max(v0.abs())
+        .max(vf.abs());
+    let as_ = lim
+        .amax
+        .abs()
+        .max(lim.amin.abs())
+        .max(a0.abs())
+        .max(af.abs());
     let tv = 1e-9 * vs;
     let ta = 1e-9 * as_;
     // a start a brake left just outside the velocity limits (moving back in) bounds that side
@@ -199,7 +229,14 @@ fn tidy(mut ph: Phases, scale: f64) -> Option<Phases> {
 /// The profile of duration `tau` (s) from (0, v0, a0) to (vf, af) that ends farthest forward,
 /// and that end position (rad): the best of the five shapes the module documentation lists.
 /// `None` where (vf, af) cannot be reached in `tau` at all.
-pub(crate) fn extreme_high(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: f64) -> Option<(f64, Phases)> {
+pub(crate) fn extreme_high(
+    v0: f64,
+    a0: f64,
+    vf: f64,
+    af: f64,
+    lim: &Lim3,
+    tau: f64,
+) -> Option<(f64, Phases)> {
     let j = lim.j;
     let (amax, amin) = (lim.amax, lim.amin);
     let dv = vf - v0;
@@ -236,7 +273,9 @@ pub(crate) fn extreme_high(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: 
     }
     // a plateau at the highest acceleration
     {
-        let k = -2.0 * amax * amax - a0 * a0 + af * af + 2.0 * amax * j * tau + 2.0 * amax * a0 - 2.0 * amax * af - 2.0 * j * dv;
+        let k = -2.0 * amax * amax - a0 * a0 + af * af + 2.0 * amax * j * tau + 2.0 * amax * a0
+            - 2.0 * amax * af
+            - 2.0 * j * dv;
         let disc = amax * amax + 0.5 * k;
         if disc >= 0.0 {
             let a5 = amax - disc.sqrt();
@@ -250,7 +289,8 @@ pub(crate) fn extreme_high(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: 
     }
     // a plateau at the lowest acceleration
     {
-        let l = -a0 * a0 + af * af + 2.0 * amin * amin + 2.0 * amin * j * tau + 2.0 * amin * a0 - 2.0 * amin * af;
+        let l = -a0 * a0 + af * af + 2.0 * amin * amin + 2.0 * amin * j * tau + 2.0 * amin * a0
+            - 2.0 * amin * af;
         let disc = amin * amin - 0.5 * (l - 2.0 * j * dv);
         if disc >= 0.0 {
             let a1 = amin + disc.sqrt();
@@ -268,7 +308,8 @@ pub(crate) fn extreme_high(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: 
         let tm = (amax - amin) / j;
         let t7 = (af - amin) / j;
         let r = tau - t1 - tm - t7;
-        let m = (2.0 * j * dv - 2.0 * amax * amax + a0 * a0 + 2.0 * amin * amin - af * af) / (2.0 * j);
+        let m =
+            (2.0 * j * dv - 2.0 * amax * amax + a0 * a0 + 2.0 * amin * amin - af * af) / (2.0 * j);
         let t2 = (m - amin * r) / (amax - amin);
         let mut ph = Phases::EMPTY;
         ph.push(t1, j);
@@ -283,14 +324,27 @@ pub(crate) fn extreme_high(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: 
 
 /// The profile of duration `tau` that ends farthest back, and that end position: the mirror
 /// of [`extreme_high`].
-pub(crate) fn extreme_low(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3, tau: f64) -> Option<(f64, Phases)> {
+pub(crate) fn extreme_low(
+    v0: f64,
+    a0: f64,
+    vf: f64,
+    af: f64,
+    lim: &Lim3,
+    tau: f64,
+) -> Option<(f64, Phases)> {
     extreme_high(-v0, -a0, -vf, -af, &lim.mirror(), tau).map(|(d, ph)| (-d, ph.mirrored()))
 }
 
 /// The least time (s) in which (vf, af) can be reached from (v0, a0) at all, position aside:
 /// one rise or fall of the acceleration to a peak (held at its limit where it reaches it) and
 /// back. Also returns that profile.
-pub(crate) fn velocity_min_time(v0: f64, a0: f64, vf: f64, af: f64, lim: &Lim3) -> Option<(f64, Phases)> {
+pub(crate) fn velocity_min_time(
+    v0: f64,
+    a0: f64,
+    vf: f64,
+    af: f64,
+    lim: &Lim3,
+) -> Option<(f64, Phases)> {
     fn up(v0: f64, a0: f64, vf: f64, af: f64, amax: f64, j: f64) -> Option<Phases> {
         let dv = vf - v0;
         let sq = j * dv + 0.5 * (a0 * a0 + af * af);
@@ -356,7 +410,16 @@ pub(crate) fn brake(v0: f64, a0: f64, lim: &Lim3) -> Phases {
 /// The start acceleration beyond `amax` (the limit of the side it is on; `j` carries the side's
 /// sign): jerk back to `amax`, then on as [`velocity_brake`] where the velocity would still
 /// pass its limit.
-fn acceleration_brake(v0: f64, a0: f64, vmax: f64, vmin: f64, amax: f64, amin: f64, j: f64, ph: &mut Phases) {
+fn acceleration_brake(
+    v0: f64,
+    a0: f64,
+    vmax: f64,
+    vmin: f64,
+    amax: f64,
+    amin: f64,
+    j: f64,
+    ph: &mut Phases,
+) {
     let t_amax = (a0 - amax) / j;
     let t_azero = a0 / j;
     let v_at = |t: f64| v0 + t * (a0 - 0.5 * j * t);
@@ -403,7 +466,12 @@ impl Durations {
     /// Whether `tau` (s) is possible.
     #[inline]
     pub(crate) fn allows(&self, tau: f64) -> bool {
-        tau >= self.min && self.blocked.iter().flatten().all(|&(lo, hi)| !(tau > lo && tau < hi))
+        tau >= self.min
+            && self
+                .blocked
+                .iter()
+                .flatten()
+                .all(|&(lo, hi)| !(tau > lo && tau < hi))
     }
     /// The least possible duration at or after `tau` (s).
     #[inline]
@@ -442,11 +510,22 @@ fn nonnegative(f: &mut dyn FnMut(f64) -> f64, a: f64, b: f64) -> [Option<(f64, f
 /// [`nonnegative`] where f(a) ≥ 0 > f(b): the first of [`SAMPLES`] points below zero brackets
 /// the first crossing (as in [`entered`]); a later sample at or above zero, a window where f is
 /// ≥ 0 again before b (its ends by root search).
-fn left(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+fn left(
+    f: &mut dyn FnMut(f64) -> f64,
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+) -> [Option<(f64, f64)>; 2] {
     let at = |k: usize| a + (k as f64 / (SAMPLES + 1) as f64) * (b - a);
     let (mut xp, mut fp) = (a, fa);
     for k in 1..=SAMPLES + 1 {
-        let (x, fx) = if k <= SAMPLES { let x = at(k); (x, f(x)) } else { (b, fb) };
+        let (x, fx) = if k <= SAMPLES {
+            let x = at(k);
+            (x, f(x))
+        } else {
+            (b, fb)
+        };
         if fx < 0.0 {
             let first = Some((a, root(f, xp, fp, x, fx, true)));
             // a window after it
@@ -475,7 +554,13 @@ fn left(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Opt
 /// where such a window lies ([`ENTRY_SAMPLES`]), before the root search; a root search over
 /// the whole of [a, b] would find any of the crossings (1 of 10⁶ of Ruckig's problems found the
 /// last, 19.64 s for 7.49 s).
-fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+fn entered(
+    f: &mut dyn FnMut(f64) -> f64,
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+) -> [Option<(f64, f64)>; 2] {
     let (mut xp, mut fp) = (a, fa);
     let (mut x, mut fx) = (b, fb);
     for &u in &ENTRY_SAMPLES {
@@ -500,12 +585,24 @@ fn entered(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [
 const ENTRY_SAMPLES: [f64; 6] = [1e-3, 0.01, 0.03, 0.08, 0.2, 0.45];
 
 /// [`nonnegative`] where f(a) ≥ 0 and f(b) ≥ 0.
-fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> [Option<(f64, f64)>; 2] {
+fn both_ends(
+    f: &mut dyn FnMut(f64) -> f64,
+    a: f64,
+    fa: f64,
+    b: f64,
+    fb: f64,
+) -> [Option<(f64, f64)>; 2] {
     // f < 0 at tm, ≥ 0 at l and r on either side: the roots bracketed by them, not by a and b
     // (f may lie within rounding of zero at a, the end of an earlier root search, and a bracket
     // from there can close on the wrong side of it; and f may cross again between r and b)
-    let split = |f: &mut dyn FnMut(f64) -> f64, (l, fl): (f64, f64), (tm, fm): (f64, f64), (r, fr): (f64, f64)| {
-        [Some((a, root(f, l, fl, tm, fm, true))), Some((root(f, tm, fm, r, fr, false), b))]
+    let split = |f: &mut dyn FnMut(f64) -> f64,
+                 (l, fl): (f64, f64),
+                 (tm, fm): (f64, f64),
+                 (r, fr): (f64, f64)| {
+        [
+            Some((a, root(f, l, fl, tm, fm, true))),
+            Some((root(f, tm, fm, r, fr, false), b)),
+        ]
     };
     // samples, the first very near a (a dip right at the start)
     let mut xs = [0.0; SAMPLES + 2];
@@ -517,11 +614,20 @@ fn both_ends(f: &mut dyn FnMut(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) ->
     let mut rising = true;
     let mut k_min = 0;
     for k in 1..=SAMPLES {
-        let u = if k == 1 { 1e-9 } else { (k - 1) as f64 / SAMPLES as f64 };
+        let u = if k == 1 {
+            1e-9
+        } else {
+            (k - 1) as f64 / SAMPLES as f64
+        };
         xs[k] = a + u * (b - a);
         fs[k] = f(xs[k]);
         if fs[k] < 0.0 {
-            return split(f, (xs[k - 1], fs[k - 1]), (xs[k], fs[k]), (xs[SAMPLES + 1], fs[SAMPLES + 1]));
+            return split(
+                f,
+                (xs[k - 1], fs[k - 1]),
+                (xs[k], fs[k]),
+                (xs[SAMPLES + 1], fs[SAMPLES + 1]),
+            );
         }
         if fs[k] <= fs[k - 1] {
             rising = false;
@@ -594,7 +700,14 @@ fn most_velocity_gain(a0: f64, af: f64, amax: f64, j: f64, tau: f64) -> Option<f
 /// units in the last place. Regula falsi with the Illinois modification (superlinear where f is
 /// smooth), a bisection every third step that does not halve the bracket; at most
 /// [`BISECT`] steps.
-fn root(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f64, mut fb: f64, falling: bool) -> f64 {
+fn root(
+    f: &mut dyn FnMut(f64) -> f64,
+    mut a: f64,
+    mut fa: f64,
+    mut b: f64,
+    mut fb: f64,
+    falling: bool,
+) -> f64 {
     // the sign of the feasible side: f ≥ 0 there
     let good = |v: f64| v >= 0.0;
     let mut last = 0i8;
@@ -603,7 +716,11 @@ fn root(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f64, mut 
         if !(b - a > 2.0 * f64::EPSILON * a.abs().max(b.abs())) {
             break;
         }
-        let mut c = if fb != fa { (a * fb - b * fa) / (fb - fa) } else { 0.5 * (a + b) };
+        let mut c = if fb != fa {
+            (a * fb - b * fa) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
         if it % 3 == 2 {
             if b - a > 0.5 * width {
                 c = 0.5 * (a + b);
@@ -648,7 +765,14 @@ fn root(f: &mut dyn FnMut(f64) -> f64, mut a: f64, mut fa: f64, mut b: f64, mut 
 /// least and the most velocity change: at most two pieces, a start that must shed a large
 /// acceleration being able to keep its velocity only briefly or after long); then on each piece
 /// where the target lies between the extreme end positions.
-pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3) -> Option<Durations> {
+pub(crate) fn durations(
+    v0: f64,
+    a0: f64,
+    dp: f64,
+    vf: f64,
+    af: f64,
+    lim: &Lim3,
+) -> Option<Durations> {
     let (t_reach, ph) = velocity_min_time(v0, a0, vf, af, lim)?;
     let p_reach = distance(v0, a0, &ph);
     // from hi on, a cruise at the velocity limit keeps each extreme beyond the target
@@ -665,9 +789,11 @@ pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3)
     // where (vf, af) can be reached, position aside
     let dv = vf - v0;
     let vscale = dv.abs().max(lim.amax * hi).max(1e-300);
-    let mut v_high = |tau: f64| most_velocity_gain(a0, af, lim.amax, lim.j, tau).map_or(-vscale, |g| g - dv);
+    let mut v_high =
+        |tau: f64| most_velocity_gain(a0, af, lim.amax, lim.j, tau).map_or(-vscale, |g| g - dv);
     let vh = nonnegative(&mut v_high, lo, hi);
-    let mut v_low = |tau: f64| most_velocity_gain(-a0, -af, -lim.amin, lim.j, tau).map_or(-vscale, |g| g + dv);
+    let mut v_low =
+        |tau: f64| most_velocity_gain(-a0, -af, -lim.amin, lim.j, tau).map_or(-vscale, |g| g + dv);
     let vl = nonnegative(&mut v_low, lo, hi);
     let mut domain = [(f64::NAN, f64::NAN); 4];
     let nd = intersect(&vh, &vl, &mut domain);
@@ -716,11 +842,18 @@ pub(crate) fn durations(v0: f64, a0: f64, dp: f64, vf: f64, af: f64, lim: &Lim3)
             nb += 1;
         }
     }
-    Some(Durations { min: parts[0].0, blocked })
+    Some(Durations {
+        min: parts[0].0,
+        blocked,
+    })
 }
 
 /// The pairwise intersections of two sets of intervals, into `out`; returns how many.
-fn intersect(x: &[Option<(f64, f64)>; 2], y: &[Option<(f64, f64)>; 2], out: &mut [(f64, f64); 4]) -> usize {
+fn intersect(
+    x: &[Option<(f64, f64)>; 2],
+    y: &[Option<(f64, f64)>; 2],
+    out: &mut [(f64, f64); 4],
+) -> usize {
     let mut n = 0;
     for a in x.iter().flatten() {
         for b in y.iter().flatten() {
@@ -760,12 +893,17 @@ pub(crate) fn fixed_duration(
     tau: f64,
     out: &mut [(f64, f64); BLEND],
 ) -> Option<usize> {
-    let (hi, lo) = if let Some((t_reach, ph)) = velocity_min_time(v0, a0, vf, af, lim).filter(|(t, _)| tau <= *t * (1.0 + 1e-12)) {
+    let (hi, lo) = if let Some((t_reach, ph)) =
+        velocity_min_time(v0, a0, vf, af, lim).filter(|(t, _)| tau <= *t * (1.0 + 1e-12))
+    {
         let _ = t_reach;
         let d = distance(v0, a0, &ph);
         ((d, ph), (d, ph))
     } else {
-        (extreme_high(v0, a0, vf, af, lim, tau)?, extreme_low(v0, a0, vf, af, lim, tau)?)
+        (
+            extreme_high(v0, a0, vf, af, lim, tau)?,
+            extreme_low(v0, a0, vf, af, lim, tau)?,
+        )
     };
     let scale = dp.abs().max(hi.0.abs()).max(lo.0.abs()).max(1e-300);
     let tol = 1e-9 * scale;
@@ -773,7 +911,11 @@ pub(crate) fn fixed_duration(
         return None;
     }
     let width = hi.0 - lo.0;
-    let w = if width > 0.0 { ((dp - lo.0) / width).clamp(0.0, 1.0) } else { 1.0 };
+    let w = if width > 0.0 {
+        ((dp - lo.0) / width).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
     Some(blend(&hi.1, w, &lo.1, out))
 }
 
@@ -817,13 +959,20 @@ fn blend(a: &Phases, w: f64, b: &Phases, out: &mut [(f64, f64); BLEND]) -> usize
         while k < b.n && cb[k] <= t + eps {
             k += 1;
         }
-        let next = if i < a.n { ca[i] } else { f64::INFINITY }.min(if k < b.n { cb[k] } else { f64::INFINITY });
+        let next = if i < a.n { ca[i] } else { f64::INFINITY }.min(if k < b.n {
+            cb[k]
+        } else {
+            f64::INFINITY
+        });
         if !next.is_finite() {
             break;
         }
         let next = if next > total - eps { total } else { next };
         let mid = 0.5 * (t + next);
-        out[n] = (next - t, w * jerk_at(a, &ca, mid) + (1.0 - w) * jerk_at(b, &cb, mid));
+        out[n] = (
+            next - t,
+            w * jerk_at(a, &ca, mid) + (1.0 - w) * jerk_at(b, &cb, mid),
+        );
         n += 1;
         t = next;
         if t >= total {
@@ -832,5 +981,3 @@ fn blend(a: &Phases, w: f64, b: &Phases, out: &mut [(f64, f64); BLEND]) -> usize
     }
     n
 }
-
-

@@ -145,7 +145,11 @@ pub struct JerkOptions {
 
 impl Default for JerkOptions {
     fn default() -> Self {
-        Self { synchronization: Synchronization::Paper, reject_illogical: true, phase: false }
+        Self {
+            synchronization: Synchronization::Paper,
+            reject_illogical: true,
+            phase: false,
+        }
     }
 }
 
@@ -243,7 +247,13 @@ impl Joint3 {
         pf: 0.0,
         vf: 0.0,
         af: 0.0,
-        lim: Lim3 { vmax: 1.0, vmin: -1.0, amax: 1.0, amin: -1.0, j: 1.0 },
+        lim: Lim3 {
+            vmax: 1.0,
+            vmin: -1.0,
+            amax: 1.0,
+            amin: -1.0,
+            j: 1.0,
+        },
         pmin: 0.0,
         pmax: 0.0,
     };
@@ -267,17 +277,34 @@ fn validate(i: usize, x: &Joint3, reject_illogical: bool) -> Result<(), PlanErro
     ] {
         finite(i, q, v)?;
         if v.abs() > MAX_MAGNITUDE_3 {
-            return Err(PlanError::OutOfScale { joint: i, quantity: q, value: v, bound: MAX_MAGNITUDE_3 });
+            return Err(PlanError::OutOfScale {
+                joint: i,
+                quantity: q,
+                value: v,
+                bound: MAX_MAGNITUDE_3,
+            });
         }
     }
-    for (q, v) in [("max_velocity", l.vmax), ("max_acceleration", l.amax), ("max_jerk", l.j)] {
+    for (q, v) in [
+        ("max_velocity", l.vmax),
+        ("max_acceleration", l.amax),
+        ("max_jerk", l.j),
+    ] {
         if !(v > 0.0) {
-            return Err(PlanError::NonPositiveLimit { joint: i, quantity: q, value: v });
+            return Err(PlanError::NonPositiveLimit {
+                joint: i,
+                quantity: q,
+                value: v,
+            });
         }
     }
     for (q, v) in [("min_velocity", l.vmin), ("min_acceleration", l.amin)] {
         if !(v < 0.0) {
-            return Err(PlanError::NonNegativeLimit { joint: i, quantity: q, value: v });
+            return Err(PlanError::NonNegativeLimit {
+                joint: i,
+                quantity: q,
+                value: v,
+            });
         }
     }
     for (q, v) in [
@@ -288,39 +315,76 @@ fn validate(i: usize, x: &Joint3, reject_illogical: bool) -> Result<(), PlanErro
         ("min_acceleration", -l.amin),
     ] {
         if v < MIN_LIMIT_3 {
-            return Err(PlanError::OutOfScale { joint: i, quantity: q, value: v, bound: MIN_LIMIT_3 });
+            return Err(PlanError::OutOfScale {
+                joint: i,
+                quantity: q,
+                value: v,
+                bound: MIN_LIMIT_3,
+            });
         }
     }
     if x.pmin.is_nan() || x.pmax.is_nan() {
         return finite(i, "position limit", f64::NAN);
     }
     if x.pmin > x.pmax {
-        return Err(PlanError::EmptyRange { joint: i, min: x.pmin, max: x.pmax });
+        return Err(PlanError::EmptyRange {
+            joint: i,
+            min: x.pmin,
+            max: x.pmax,
+        });
     }
     if x.pf < x.pmin || x.pf > x.pmax {
-        return Err(PlanError::TargetOutOfRange { joint: i, value: x.pf, min: x.pmin, max: x.pmax });
+        return Err(PlanError::TargetOutOfRange {
+            joint: i,
+            value: x.pf,
+            min: x.pmin,
+            max: x.pmax,
+        });
     }
     if x.vf > l.vmax || x.vf < l.vmin {
         let bound = if x.vf > l.vmax { l.vmax } else { l.vmin };
-        return Err(PlanError::TargetVelocityOutOfReach { joint: i, value: x.vf, bound });
+        return Err(PlanError::TargetVelocityOutOfReach {
+            joint: i,
+            value: x.vf,
+            bound,
+        });
     }
     if x.af > l.amax || x.af < l.amin {
         let bound = if x.af > l.amax { l.amax } else { l.amin };
-        return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "target_acceleration", value: x.af, bound });
+        return Err(PlanError::TargetStateOutOfReach {
+            joint: i,
+            quantity: "target_acceleration",
+            value: x.af,
+            bound,
+        });
     }
     let before = x.vf - x.af * x.af.abs() / (2.0 * l.j);
     if before > l.vmax || before < l.vmin {
         let bound = if before > l.vmax { l.vmax } else { l.vmin };
-        return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "velocity before the target", value: before, bound });
+        return Err(PlanError::TargetStateOutOfReach {
+            joint: i,
+            quantity: "velocity before the target",
+            value: before,
+            bound,
+        });
     }
     // on a velocity limit itself, an acceleration pointing back inside says the velocity was
     // beyond the limit just before, by less than f64 shows
     if (x.vf == l.vmax && x.af < 0.0) || (x.vf == l.vmin && x.af > 0.0) {
-        return Err(PlanError::TargetStateOutOfReach { joint: i, quantity: "target_acceleration on the velocity limit", value: x.af, bound: 0.0 });
+        return Err(PlanError::TargetStateOutOfReach {
+            joint: i,
+            quantity: "target_acceleration on the velocity limit",
+            value: x.af,
+            bound: 0.0,
+        });
     }
     let d = x.pf - x.p0;
     if reject_illogical && (x.vf * d < 0.0 || (d == 0.0 && x.vf != 0.0)) {
-        return Err(PlanError::Illogical { joint: i, displacement: d, target_velocity: x.vf });
+        return Err(PlanError::Illogical {
+            joint: i,
+            displacement: d,
+            target_velocity: x.vf,
+        });
     }
     Ok(())
 }
@@ -341,11 +405,21 @@ fn braked(x: &Joint3) -> Braked {
     for k in 0..ph.n {
         (p, v, a) = joint::advance(p, v, a, ph.j[k], ph.t[k]);
     }
-    Braked { pieces: ph, t: ph.duration(), p, v, a }
+    Braked {
+        pieces: ph,
+        t: ph.duration(),
+        p,
+        v,
+        a,
+    }
 }
 
 /// The core over the first `n` entries of `inputs`; writes `out`'s first `n` joints.
-fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) -> Result<(), PlanError> {
+fn plan_core(
+    xs: &[Joint3],
+    options: &JerkOptions,
+    out: &mut JerkCoreOut<'_>,
+) -> Result<(), PlanError> {
     let n = xs.len();
     if n == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
@@ -353,22 +427,40 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
     for (i, x) in xs.iter().enumerate() {
         validate(i, x, options.reject_illogical)?;
     }
-    let mut bs = [Braked { pieces: joint::Phases::EMPTY, t: 0.0, p: 0.0, v: 0.0, a: 0.0 }; MAX_DOF];
-    let mut ds = [Durations { min: 0.0, blocked: [None; 2] }; MAX_DOF];
+    let mut bs = [Braked {
+        pieces: joint::Phases::EMPTY,
+        t: 0.0,
+        p: 0.0,
+        v: 0.0,
+        a: 0.0,
+    }; MAX_DOF];
+    let mut ds = [Durations {
+        min: 0.0,
+        blocked: [None; 2],
+    }; MAX_DOF];
     let mut slowest = 0.0f64;
     for (i, x) in xs.iter().enumerate() {
         let b = braked(x);
-        let d = joint::durations(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim).ok_or(PlanError::NoMinimumTime {
-            joint: i,
-            displacement: x.pf - b.p,
-            velocity: b.v,
-            target_velocity: x.vf,
-        })?;
+        let d = joint::durations(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim).ok_or(
+            PlanError::NoMinimumTime {
+                joint: i,
+                displacement: x.pf - b.p,
+                velocity: b.v,
+                target_velocity: x.vf,
+            },
+        )?;
         // in the joint's own time: brake first
         let shift = |iv: Option<(f64, f64)>| iv.map(|(lo, hi)| (lo + b.t, hi + b.t));
-        let d = Durations { min: d.min + b.t, blocked: [shift(d.blocked[0]), shift(d.blocked[1])] };
+        let d = Durations {
+            min: d.min + b.t,
+            blocked: [shift(d.blocked[0]), shift(d.blocked[1])],
+        };
         if d.min > super::MAX_DURATION {
-            return Err(PlanError::DurationOverflow { joint: i, value: d.min, bound: super::MAX_DURATION });
+            return Err(PlanError::DurationOverflow {
+                joint: i,
+                value: d.min,
+                bound: super::MAX_DURATION,
+            });
         }
         out.min_durations[i] = d.min;
         out.blocked[i] = d.blocked;
@@ -444,14 +536,31 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
     while i < n {
         let (x, b) = (&xs[i], &bs[i]);
         let s = scales[i];
-        if let Some(k) = joint::fixed_duration(b.v, b.a, x.pf - b.p, s * x.vf, s * x.af, &x.lim, tau - b.t, &mut sol[i]) {
+        if let Some(k) = joint::fixed_duration(
+            b.v,
+            b.a,
+            x.pf - b.p,
+            s * x.vf,
+            s * x.af,
+            &x.lim,
+            tau - b.t,
+            &mut sol[i],
+        ) {
             ks[i] = k;
             i += 1;
             continue;
         }
-        let found = if tau == exact && scales[..n].iter().all(|&s| s == 1.0) && rounds < 4 { blocked_end(x, b, tau) } else { None };
+        let found = if tau == exact && scales[..n].iter().all(|&s| s == 1.0) && rounds < 4 {
+            blocked_end(x, b, tau)
+        } else {
+            None
+        };
         let Some(hi) = found else {
-            return Err(PlanError::InfeasibleDuration { joint: i, value: tau, bound: ds[i].min });
+            return Err(PlanError::InfeasibleDuration {
+                joint: i,
+                value: tau,
+                bound: ds[i].min,
+            });
         };
         let iv = Some((tau, hi));
         let slot = ds[i].blocked.iter().position(Option::is_none).unwrap_or(1);
@@ -489,8 +598,21 @@ fn plan_core(xs: &[Joint3], options: &JerkOptions, out: &mut JerkCoreOut<'_>) ->
 /// Joint `i`'s profile from its (duration, jerk) `pieces` into `out`, ending with (vf, af):
 /// the pieces must integrate to the target (where f64 cannot resolve the move, a typed
 /// `PrecisionLoss` with the margin) and the path stay within the joint's range.
-fn finish_joint(i: usize, x: &Joint3, pieces: &[(f64, f64)], (vf, af): (f64, f64), out: &mut JerkCoreOut<'_>) -> Result<(), PlanError> {
-    let ((pe, ve, ae), (sp, sv)) = out.profiles[i].set(x.p0, x.v0, x.a0, pieces, (x.pf, vf, af), [x.lim.amax, x.lim.amin]);
+fn finish_joint(
+    i: usize,
+    x: &Joint3,
+    pieces: &[(f64, f64)],
+    (vf, af): (f64, f64),
+    out: &mut JerkCoreOut<'_>,
+) -> Result<(), PlanError> {
+    let ((pe, ve, ae), (sp, sv)) = out.profiles[i].set(
+        x.p0,
+        x.v0,
+        x.a0,
+        pieces,
+        (x.pf, vf, af),
+        [x.lim.amax, x.lim.amin],
+    );
     // the pieces must integrate to the target: where f64 cannot resolve the move (a ramp
     // lost against the time resolution of a very long plan), refused, with the margin. The
     // margin: rounding of the terms integrated, and the pieces' times solved to 1e-8 of the
@@ -500,21 +622,48 @@ fn finish_joint(i: usize, x: &Joint3, pieces: &[(f64, f64)], (vf, af): (f64, f64
     let allowed_p = 1e-9 * (1.0 + x.pf.abs() + sp) + 1e-8 * t_all * (x.lim.vmax - x.lim.vmin);
     let allowed_v = 1e-9 * (1.0 + vf.abs() + sv) + 1e-8 * t_all * (x.lim.amax - x.lim.amin);
     if !((pe - x.pf).abs() <= allowed_p) {
-        return Err(PlanError::PrecisionLoss { joint: i, quantity: "position", value: pe, bound: x.pf, allowed: allowed_p });
+        return Err(PlanError::PrecisionLoss {
+            joint: i,
+            quantity: "position",
+            value: pe,
+            bound: x.pf,
+            allowed: allowed_p,
+        });
     }
     if !((ve - vf).abs() <= allowed_v) {
-        return Err(PlanError::PrecisionLoss { joint: i, quantity: "velocity", value: ve, bound: vf, allowed: allowed_v });
+        return Err(PlanError::PrecisionLoss {
+            joint: i,
+            quantity: "velocity",
+            value: ve,
+            bound: vf,
+            allowed: allowed_v,
+        });
     }
-    let allowed_a = 1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-8 * t_all * x.lim.j;
+    let allowed_a =
+        1e-9 * (1.0 + af.abs() + x.a0.abs() + x.lim.amax - x.lim.amin) + 1e-8 * t_all * x.lim.j;
     if !((ae - af).abs() <= allowed_a) {
-        return Err(PlanError::PrecisionLoss { joint: i, quantity: "acceleration", value: ae, bound: af, allowed: allowed_a });
+        return Err(PlanError::PrecisionLoss {
+            joint: i,
+            quantity: "acceleration",
+            value: ae,
+            bound: af,
+            allowed: allowed_a,
+        });
     }
     let (lo, hi) = out.profiles[i].position_extrema();
     if lo < x.pmin {
-        return Err(PlanError::PathOutOfRange { joint: i, value: lo, bound: x.pmin });
+        return Err(PlanError::PathOutOfRange {
+            joint: i,
+            value: lo,
+            bound: x.pmin,
+        });
     }
     if hi > x.pmax {
-        return Err(PlanError::PathOutOfRange { joint: i, value: hi, bound: x.pmax });
+        return Err(PlanError::PathOutOfRange {
+            joint: i,
+            value: hi,
+            bound: x.pmax,
+        });
     }
     Ok(())
 }
@@ -528,7 +677,10 @@ fn finish_joint(i: usize, x: &Joint3, pieces: &[(f64, f64)], (vf, af): (f64, f64
 /// whole jerk (a copy of the line's would brake more slowly, and stay beyond the limit for
 /// longer than a brake may).
 fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
-    if xs.iter().any(|x| joint::brake(x.v0, x.a0, &x.lim).duration() > 0.0) {
+    if xs
+        .iter()
+        .any(|x| joint::brake(x.v0, x.a0, &x.lim).duration() > 0.0)
+    {
         return None;
     }
     let mut delta = [0.0; MAX_DOF];
@@ -547,7 +699,13 @@ fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
     // the line's start and target state, per unit of displacement
     let (sv0, sa0, svf, saf) = (xr.v0 / dr, xr.a0 / dr, xr.vf / dr, xr.af / dr);
     let on = |value: f64, along: f64| (value - along).abs() <= 1e-12 * value.abs().max(along.abs());
-    let mut lim = Lim3 { vmax: f64::INFINITY, vmin: f64::NEG_INFINITY, amax: f64::INFINITY, amin: f64::NEG_INFINITY, j: f64::INFINITY };
+    let mut lim = Lim3 {
+        vmax: f64::INFINITY,
+        vmin: f64::NEG_INFINITY,
+        amax: f64::INFINITY,
+        amin: f64::NEG_INFINITY,
+        j: f64::INFINITY,
+    };
     let (mut smin, mut smax) = (f64::NEG_INFINITY, f64::INFINITY);
     for (i, x) in xs.iter().enumerate() {
         let d = delta[i];
@@ -559,7 +717,21 @@ fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
         }
         // joint i's velocity is d·ṡ, so ṡ lies within [vmin, vmax]/d (the ends swapped where
         // d < 0); the same for the acceleration, jerk and position
-        let (vhi, vlo, ahi, alo) = if d > 0.0 { (x.lim.vmax / d, x.lim.vmin / d, x.lim.amax / d, x.lim.amin / d) } else { (x.lim.vmin / d, x.lim.vmax / d, x.lim.amin / d, x.lim.amax / d) };
+        let (vhi, vlo, ahi, alo) = if d > 0.0 {
+            (
+                x.lim.vmax / d,
+                x.lim.vmin / d,
+                x.lim.amax / d,
+                x.lim.amin / d,
+            )
+        } else {
+            (
+                x.lim.vmin / d,
+                x.lim.vmax / d,
+                x.lim.amin / d,
+                x.lim.amax / d,
+            )
+        };
         lim.vmax = lim.vmax.min(vhi);
         lim.vmin = lim.vmin.max(vlo);
         lim.amax = lim.amax.min(ahi);
@@ -569,7 +741,17 @@ fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
         smin = smin.max(lo.min(hi));
         smax = smax.min(lo.max(hi));
     }
-    let line = Joint3 { p0: 0.0, v0: sv0, a0: sa0, pf: 1.0, vf: svf, af: saf, lim, pmin: smin.min(0.0), pmax: smax.max(1.0) };
+    let line = Joint3 {
+        p0: 0.0,
+        v0: sv0,
+        a0: sa0,
+        pf: 1.0,
+        vf: svf,
+        af: saf,
+        lim,
+        pmin: smin.min(0.0),
+        pmax: smax.max(1.0),
+    };
     // nor where the line itself must brake (a start acceleration its jerk, the slowest of the
     // joints', cannot bring to zero before a joint's velocity passes its limit)
     if joint::brake(line.v0, line.a0, &line.lim).duration() > 0.0 {
@@ -582,19 +764,41 @@ fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
 /// (time-optimal), each joint's pieces its displacement times the parameter's jerk, run from
 /// its own start and checked as every joint's are ([`finish_joint`]). An error where the line
 /// cannot be planned or a joint's copy fails its checks (`out` then holds no meaningful plan).
-fn phase_profiles(xs: &[Joint3], line: &Joint3, delta: &[f64; MAX_DOF], reject_illogical: bool, out: &mut JerkCoreOut<'_>) -> Result<(), PlanError> {
+fn phase_profiles(
+    xs: &[Joint3],
+    line: &Joint3,
+    delta: &[f64; MAX_DOF],
+    reject_illogical: bool,
+    out: &mut JerkCoreOut<'_>,
+) -> Result<(), PlanError> {
     let mut profile = [JerkProfile::default(); 1];
     let (mut min, mut blocked, mut relaxed) = ([0.0; 1], [[None; 2]; 1], [false; 1]);
     let (mut duration, mut extended, mut phase) = (0.0, false, false);
-    let mut one = JerkCoreOut { profiles: &mut profile, min_durations: &mut min, blocked: &mut blocked, relaxed: &mut relaxed, duration: &mut duration, extended: &mut extended, phase: &mut phase };
-    let o = JerkOptions { synchronization: Synchronization::Exact, reject_illogical, phase: false };
+    let mut one = JerkCoreOut {
+        profiles: &mut profile,
+        min_durations: &mut min,
+        blocked: &mut blocked,
+        relaxed: &mut relaxed,
+        duration: &mut duration,
+        extended: &mut extended,
+        phase: &mut phase,
+    };
+    let o = JerkOptions {
+        synchronization: Synchronization::Exact,
+        reject_illogical,
+        phase: false,
+    };
     plan_core(core::slice::from_ref(line), &o, &mut one)?;
     let segments = profile[0].segments();
     let total = profile[0].duration();
     let m = segments.len();
     let mut pieces = [(0.0, 0.0); MAX_JERK_SEGMENTS];
     for (k, sg) in segments.iter().enumerate() {
-        let end = if k + 1 < m { segments[k + 1].start_time } else { total };
+        let end = if k + 1 < m {
+            segments[k + 1].start_time
+        } else {
+            total
+        };
         pieces[k] = (end - sg.start_time, sg.jerk);
     }
     *out.duration = total;
@@ -614,7 +818,17 @@ fn phase_profiles(xs: &[Joint3], line: &Joint3, delta: &[f64; MAX_DOF], reject_i
 /// Whether joint `x` (braked first: `b`) has a profile that ends on its target at `tau` (s).
 fn takes(x: &Joint3, b: &Braked, tau: f64) -> bool {
     let mut buf = [(0.0, 0.0); joint::BLEND];
-    joint::fixed_duration(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim, tau - b.t, &mut buf).is_some()
+    joint::fixed_duration(
+        b.v,
+        b.a,
+        x.pf - b.p,
+        x.vf,
+        x.af,
+        &x.lim,
+        tau - b.t,
+        &mut buf,
+    )
+    .is_some()
 }
 
 /// Profile solves at most in [`blocked_end`].
@@ -656,7 +870,19 @@ fn blocked_end(x: &Joint3, b: &Braked, tau: f64) -> Option<f64> {
 /// s·vf and s·af at time `tau` (s); `None` where not even s = 0 works.
 fn relax(x: &Joint3, b: &Braked, tau: f64) -> Option<f64> {
     let mut buf = [(0.0, 0.0); joint::BLEND];
-    let mut works = |s: f64| joint::fixed_duration(b.v, b.a, x.pf - b.p, s * x.vf, s * x.af, &x.lim, tau - b.t, &mut buf).is_some();
+    let mut works = |s: f64| {
+        joint::fixed_duration(
+            b.v,
+            b.a,
+            x.pf - b.p,
+            s * x.vf,
+            s * x.af,
+            &x.lim,
+            tau - b.t,
+            &mut buf,
+        )
+        .is_some()
+    };
     if !works(0.0) {
         return None;
     }
@@ -686,7 +912,10 @@ struct JerkCoreOut<'a> {
 /// Plans a synchronised third-order motion of N joints (N ≤ [`MAX_DOF`]; see the module
 /// documentation). Returns a [`PlanError`] for an illegal call; never panics, allocates
 /// nothing.
-pub fn plan_jerk<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions) -> Result<JerkTrajectory<N>, PlanError> {
+pub fn plan_jerk<const N: usize>(
+    problem: &JerkProblem<N>,
+    options: &JerkOptions,
+) -> Result<JerkTrajectory<N>, PlanError> {
     let mut out = Ok(JerkTrajectory::default());
     if let Ok(tr) = &mut out {
         if let Err(e) = plan_jerk_into(problem, options, tr) {
@@ -698,9 +927,17 @@ pub fn plan_jerk<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions
 
 /// [`plan_jerk`] into an existing trajectory (no copy of the result: what a 1 kHz loop that
 /// replans wants). On error `out` holds no meaningful plan.
-pub fn plan_jerk_into<const N: usize>(problem: &JerkProblem<N>, options: &JerkOptions, out: &mut JerkTrajectory<N>) -> Result<(), PlanError> {
+pub fn plan_jerk_into<const N: usize>(
+    problem: &JerkProblem<N>,
+    options: &JerkOptions,
+    out: &mut JerkTrajectory<N>,
+) -> Result<(), PlanError> {
     if N > MAX_DOF {
-        return Err(PlanError::TooManyJoints { joint: MAX_DOF, max: MAX_DOF, got: N });
+        return Err(PlanError::TooManyJoints {
+            joint: MAX_DOF,
+            max: MAX_DOF,
+            got: N,
+        });
     }
     let p = problem;
     let mut xs = [Joint3::PLACEHOLDER; MAX_DOF];
@@ -749,12 +986,31 @@ mod tests {
     fn the_end_of_a_blocked_interval_is_found_where_step_one_puts_it() {
         let mut seen = 0;
         for d in [1.5, 1.8, 2.1, 2.5, 3.0, 4.0] {
-            let x = Joint3 { p0: 0.0, v0: 1.5, a0: 0.0, pf: d, vf: 1.0, af: 0.2, lim: Lim3 { vmax: 3.0, vmin: -3.0, amax: 1.0, amin: -1.0, j: 5.0 }, pmin: f64::NEG_INFINITY, pmax: f64::INFINITY };
+            let x = Joint3 {
+                p0: 0.0,
+                v0: 1.5,
+                a0: 0.0,
+                pf: d,
+                vf: 1.0,
+                af: 0.2,
+                lim: Lim3 {
+                    vmax: 3.0,
+                    vmin: -3.0,
+                    amax: 1.0,
+                    amin: -1.0,
+                    j: 5.0,
+                },
+                pmin: f64::NEG_INFINITY,
+                pmax: f64::INFINITY,
+            };
             let b = braked(&x);
             let ds = joint::durations(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim).unwrap();
             for &(lo, hi) in ds.blocked.iter().flatten() {
                 let inside = 0.5 * (lo + hi);
-                assert!(!takes(&x, &b, inside), "{d}: {inside} inside ({lo}, {hi}) is taken");
+                assert!(
+                    !takes(&x, &b, inside),
+                    "{d}: {inside} inside ({lo}, {hi}) is taken"
+                );
                 let end = blocked_end(&x, &b, inside).unwrap();
                 // (a few 1e-9 early: the profile solve takes durations that close inside, its
                 // limits' tolerance)

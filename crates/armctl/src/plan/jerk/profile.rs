@@ -49,7 +49,13 @@ pub struct JerkProfile {
 impl Default for JerkProfile {
     fn default() -> Self {
         let s = JerkState::default();
-        Self { segments: [JerkSegment::default(); MAX_JERK_SEGMENTS], len: 0, duration: 0.0, start: s, end: s }
+        Self {
+            segments: [JerkSegment::default(); MAX_JERK_SEGMENTS],
+            len: 0,
+            duration: 0.0,
+            start: s,
+            end: s,
+        }
     }
 }
 
@@ -60,7 +66,15 @@ impl JerkProfile {
     /// jerk follows, is taken as that value, so that a cruise or a plateau stays one over long
     /// times. Returns the end the pieces integrate to and the rounding scales of position and
     /// velocity (the sums of the magnitudes of the terms integrated), for the caller to check.
-    pub(crate) fn set(&mut self, p0: f64, v0: f64, a0: f64, pieces: &[(f64, f64)], end: (f64, f64, f64), plateaus: [f64; 2]) -> ((f64, f64, f64), (f64, f64)) {
+    pub(crate) fn set(
+        &mut self,
+        p0: f64,
+        v0: f64,
+        a0: f64,
+        pieces: &[(f64, f64)],
+        end: (f64, f64, f64),
+        plateaus: [f64; 2],
+    ) -> ((f64, f64, f64), (f64, f64)) {
         let (mut t, mut p, mut v, mut a) = (0.0, p0, v0, a0);
         let (mut sp, mut sv) = (p0.abs(), v0.abs());
         let mut len = 0;
@@ -68,14 +82,23 @@ impl JerkProfile {
             if !(dt > 0.0) || len == MAX_JERK_SEGMENTS {
                 continue;
             }
-            self.segments[len] = JerkSegment { start_time: t, position: p, velocity: v, acceleration: a, jerk: j };
+            self.segments[len] = JerkSegment {
+                start_time: t,
+                position: p,
+                velocity: v,
+                acceleration: a,
+                jerk: j,
+            };
             len += 1;
             let (v_before, a_before) = (v, a);
             (p, v, a) = advance(p, v, a, j, dt);
             sp += dt * (v_before.abs() + dt * (a_before.abs() + dt * j.abs()));
             sv += dt * (a_before.abs() + dt * j.abs());
             t += dt;
-            let next_holds = pieces[k + 1..].iter().find(|q| q.0 > 0.0).is_some_and(|q| q.1 == 0.0);
+            let next_holds = pieces[k + 1..]
+                .iter()
+                .find(|q| q.0 > 0.0)
+                .is_some_and(|q| q.1 == 0.0);
             if j != 0.0 && next_holds {
                 let tol = 16.0 * f64::EPSILON * (a_before.abs() + j.abs() * dt);
                 let mut best = (tol, a);
@@ -89,8 +112,18 @@ impl JerkProfile {
         }
         self.len = len;
         self.duration = t;
-        self.start = JerkState { position: p0, velocity: v0, acceleration: a0, jerk: 0.0 };
-        self.end = JerkState { position: end.0, velocity: end.1, acceleration: end.2, jerk: 0.0 };
+        self.start = JerkState {
+            position: p0,
+            velocity: v0,
+            acceleration: a0,
+            jerk: 0.0,
+        };
+        self.end = JerkState {
+            position: end.0,
+            velocity: end.1,
+            acceleration: end.2,
+            jerk: 0.0,
+        };
         ((p, v, a), (sp, sv))
     }
 
@@ -120,19 +153,45 @@ impl JerkProfile {
                 return e;
             }
             let (p, v, a) = advance(e.position, e.velocity, e.acceleration, 0.0, dt);
-            return JerkState { position: p, velocity: v, acceleration: a, jerk: 0.0 };
+            return JerkState {
+                position: p,
+                velocity: v,
+                acceleration: a,
+                jerk: 0.0,
+            };
         }
-        let k = self.segments[..self.len].partition_point(|s| s.start_time <= t).max(1) - 1;
+        let k = self.segments[..self.len]
+            .partition_point(|s| s.start_time <= t)
+            .max(1)
+            - 1;
         let s = &self.segments[k];
-        let (p, v, a) = advance(s.position, s.velocity, s.acceleration, s.jerk, t - s.start_time);
-        JerkState { position: p, velocity: v, acceleration: a, jerk: s.jerk }
+        let (p, v, a) = advance(
+            s.position,
+            s.velocity,
+            s.acceleration,
+            s.jerk,
+            t - s.start_time,
+        );
+        JerkState {
+            position: p,
+            velocity: v,
+            acceleration: a,
+            jerk: s.jerk,
+        }
     }
     /// Lowest and highest position during the motion (rad): at the ends and where the velocity
     /// passes zero inside a piece.
     pub fn position_extrema(&self) -> (f64, f64) {
-        let (mut lo, mut hi) = (self.start.position.min(self.end.position), self.start.position.max(self.end.position));
+        let (mut lo, mut hi) = (
+            self.start.position.min(self.end.position),
+            self.start.position.max(self.end.position),
+        );
         for (k, s) in self.segments().iter().enumerate() {
-            let t_end = if k + 1 < self.len { self.segments[k + 1].start_time } else { self.duration };
+            let t_end = if k + 1 < self.len {
+                self.segments[k + 1].start_time
+            } else {
+                self.duration
+            };
             let dt = t_end - s.start_time;
             // v(τ) = v + aτ + jτ²/2 = 0
             let (a2, b, c) = (0.5 * s.jerk, s.acceleration, s.velocity);
