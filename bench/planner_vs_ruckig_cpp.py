@@ -298,7 +298,7 @@ def main():
     ap.add_argument("--quick", action="store_true", help="2000 problems, 2 rounds")
     ap.add_argument("--profile", default="release", help="cargo profile of plan_timing (default release)")
     ap.add_argument("--armctl-entry", default="into", choices=["into", "value", "dyn", "paper"],
-                    help="into: plan_into (default); value: plan; dyn: plan_dyn (all Exact); "
+                    help="into: plan_into (default); value: plan; dyn: plan_any_dof (all Exact); "
                          "paper: plan_into with the paper's policy, whose durations differ from "
                          "Ruckig's by design (a check that the comparison sees a difference)")
     ap.add_argument("--no-rsruckig", action="store_true")
@@ -327,7 +327,7 @@ def main():
         sides["rsruckig"] = [*pin, plan_timing, "rsruckig"]
 
     policy = "Paper" if args.armctl_entry == "paper" else "Exact"
-    entry = {"into": "plan_into", "value": "plan", "dyn": "plan_dyn", "paper": "plan_into"}[args.armctl_entry]
+    entry = {"into": "plan_into", "value": "plan", "dyn": "plan_any_dof", "paper": "plan_into"}[args.armctl_entry]
     print(f"Ruckig {RUCKIG_VERSION} C++ ({src.name}), {compiler}, {' '.join(CXXFLAGS)}; "
           f"armctl {entry}, {policy} ({args.profile} profile)"
           f"{'' if args.no_rsruckig else '; rsruckig calculate'}")

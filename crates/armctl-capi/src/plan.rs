@@ -6,7 +6,7 @@ use crate::{
 };
 use armctl::control::MotionPlan;
 use armctl::plan::{
-    plan_dyn, plan_jerk_dyn, DynJerkProblem, DynProblem, JerkOptions, JointState, PlanError,
+    plan_any_dof, plan_jerk_any_dof, AnyDofJerkProblem, AnyDofProblem, JerkOptions, JointState, PlanError,
     PlanOptions, Synchronization,
 };
 use armctl::MAX_DOF;
@@ -140,7 +140,7 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
     let min_velocity = p.has_min_velocity.then_some(p.min_velocity);
     let min_acceleration = p.has_min_acceleration.then_some(p.min_acceleration);
     if p.third_order {
-        let problem = DynJerkProblem {
+        let problem = AnyDofJerkProblem {
             dof: p.dof,
             position: p.position,
             velocity: p.velocity,
@@ -160,7 +160,7 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
             synchronization: sync,
             ..JerkOptions::default()
         };
-        return plan_jerk_dyn(&problem, &options)
+        return plan_jerk_any_dof(&problem, &options)
             .map(MotionPlan::Third)
             .map_err(plan_failure);
     }
@@ -177,7 +177,7 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
             }
         }
     }
-    let problem = DynProblem {
+    let problem = AnyDofProblem {
         dof: p.dof,
         position: p.position,
         velocity: p.velocity,
@@ -194,7 +194,7 @@ fn plan_problem(p: &ArmctlPlanProblem) -> Result<MotionPlan, Failure> {
         synchronization: sync,
         ..PlanOptions::default()
     };
-    plan_dyn(&problem, &options)
+    plan_any_dof(&problem, &options)
         .map(MotionPlan::Second)
         .map_err(plan_failure)
 }

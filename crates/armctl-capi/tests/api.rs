@@ -3,7 +3,7 @@
 
 use armctl::arm::{flange_pose, ArmModel, Payload};
 use armctl::control::{Controller, ControllerConfig};
-use armctl::plan::{plan_dyn, DynProblem, PlanOptions};
+use armctl::plan::{plan_any_dof, AnyDofProblem, PlanOptions};
 use armctl::sim::{Plant, PlantConfig};
 use armctl_capi::*;
 use std::ffi::{c_char, CStr, CString};
@@ -111,7 +111,7 @@ fn a_many_joint_plan_is_the_rust_planners_bit_for_bit() {
     let n = 4;
     let mut p = one_joint(false);
     p.dof = n;
-    let mut r = DynProblem::new(n);
+    let mut r = AnyDofProblem::new(n);
     for j in 0..n {
         let x = j as f64;
         p.position[j] = 0.1 * x - 0.2;
@@ -145,7 +145,7 @@ fn a_many_joint_plan_is_the_rust_planners_bit_for_bit() {
     ] {
         p.synchronization = sync_c as u32;
         let tr = plan(&p).unwrap();
-        let rust = plan_dyn(
+        let rust = plan_any_dof(
             &r,
             &PlanOptions {
                 synchronization: sync,

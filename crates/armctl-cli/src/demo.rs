@@ -24,7 +24,7 @@ use armctl::control::{ControlState, Estimate, EventKind};
 use armctl::experiment::metrics::{evaluate, Outcome, Tolerance};
 use armctl::experiment::{run_scheduled, Run};
 use armctl::log::{BackgroundRecorder, CsvSink, FlushPolicy, LogHeader, McapSink};
-use armctl::plan::{self, plan_dyn, DynProblem, DynTrajectory, Profile};
+use armctl::plan::{self, plan_any_dof, AnyDofProblem, AnyDofTrajectory, Profile};
 use std::path::Path;
 
 /// The shipped scenario the demo runs: `examples/scenarios/paper.toml`, built in so the demo
@@ -47,7 +47,7 @@ pub struct Demo {
     pub run: Run,
     pub outcome: Outcome,
     /// The move as first planned (the paper's "constant-time trajectories").
-    pub initial: DynTrajectory,
+    pub initial: AnyDofTrajectory,
     /// The limits the move started with: velocity (rad/s) and acceleration (rad/s²).
     pub limits: (Vec<f64>, Vec<f64>),
 }
@@ -63,7 +63,7 @@ pub struct Replan {
     /// The eased limits: velocity (rad/s) and acceleration (rad/s²).
     pub limits: (Vec<f64>, Vec<f64>),
     /// The new plan, rebuilt.
-    pub plan: DynTrajectory,
+    pub plan: AnyDofTrajectory,
 }
 
 /// Run the paper's experiment; with `log_dir`, write its log there as it runs (ticks.csv,
@@ -205,7 +205,7 @@ impl Demo {
                 .map(|j| r[j].position + r[j].velocity * self.latency())
                 .collect();
             let v: Vec<f64> = (0..6).map(|j| r[j].velocity).collect();
-            let mut pr = DynProblem::new(6);
+            let mut pr = AnyDofProblem::new(6);
             pr.position[..6].copy_from_slice(&p);
             pr.velocity[..6].copy_from_slice(&v);
             pr.target_position[..6].copy_from_slice(self.target());
@@ -217,7 +217,7 @@ impl Demo {
             }
             let mut options = self.scenario.controller.plan;
             options.forbid_overspeed = self.scenario.controller.supervisor.forbid_overspeed;
-            let plan = plan_dyn(&pr, &options).map_err(|e| e.to_string())?;
+            let plan = plan_any_dof(&pr, &options).map_err(|e| e.to_string())?;
             out.push(Replan {
                 time: e.time,
                 start: e.time + self.latency(),

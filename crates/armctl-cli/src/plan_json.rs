@@ -14,7 +14,7 @@
 //! time, duration, start position and velocity, acceleration).
 //!
 //! Third order: with `"max_jerk": [..]` (rad/s³, positive, one per joint) the problem is planned
-//! jerk-limited ([`armctl::plan::plan_jerk_dyn`]), and `"acceleration"`, `"target_acceleration"`
+//! jerk-limited ([`armctl::plan::plan_jerk_any_dof`]), and `"acceleration"`, `"target_acceleration"`
 //! (rad/s², default zeros) are read as the start and target accelerations. Without `max_jerk`
 //! a nonzero acceleration is refused (exit 2, `invalid_value`, its `field` and `joint`), as are,
 //! with it, the options third order has no use for (`shape` other than `"spread"`,
@@ -42,8 +42,8 @@
 //! not a problem).
 
 use armctl::plan::{
-    plan_dyn, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem,
-    DynJerkTrajectory, DynProblem, DynTrajectory, JerkOptions, JerkWaypointProblem,
+    plan_any_dof, plan_jerk_any_dof, plan_waypoints, plan_waypoints_jerk, AnyDofJerkProblem,
+    AnyDofJerkTrajectory, AnyDofProblem, AnyDofTrajectory, JerkOptions, JerkWaypointProblem,
     JerkWaypointTrajectory, PlanError, PlanOptions, Shape, Synchronization, Waypoint,
     WaypointOptions, WaypointProblem, WaypointTrajectory,
 };
@@ -83,14 +83,14 @@ impl std::error::Error for Refusal {}
 #[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Parsed {
-    /// Without `max_jerk`: planned by [`armctl::plan::plan_dyn`].
-    Second(DynProblem, PlanOptions),
-    /// With `max_jerk`: planned by [`armctl::plan::plan_jerk_dyn`].
-    Third(DynJerkProblem, JerkOptions),
+    /// Without `max_jerk`: planned by [`armctl::plan::plan_any_dof`].
+    Second(AnyDofProblem, PlanOptions),
+    /// With `max_jerk`: planned by [`armctl::plan::plan_jerk_any_dof`].
+    Third(AnyDofJerkProblem, JerkOptions),
     /// With `waypoints`, without `max_jerk`: [`armctl::plan::plan_waypoints`].
-    SecondWaypoints(DynProblem, WaypointOptions, Vec<Waypoint>),
+    SecondWaypoints(AnyDofProblem, WaypointOptions, Vec<Waypoint>),
     /// With `waypoints` and `max_jerk`: [`armctl::plan::plan_waypoints_jerk`].
-    ThirdWaypoints(DynJerkProblem, WaypointOptions, Vec<Waypoint>),
+    ThirdWaypoints(AnyDofJerkProblem, WaypointOptions, Vec<Waypoint>),
 }
 
 /// The problem `text` (the JSON of `armctl plan`) asks for, of either order, or why it is not
@@ -113,7 +113,7 @@ pub fn parse(text: &str) -> Result<Parsed, Refusal> {
 /// The second-order problem and the planner options `text` asks for, or why it is not a
 /// problem (as [`parse`]); a third-order text (with `max_jerk`) is refused here (exit code 2,
 /// kind `third_order`): [`parse`] reads both.
-pub fn parse_problem(text: &str) -> Result<(DynProblem, PlanOptions), Refusal> {
+pub fn parse_problem(text: &str) -> Result<(AnyDofProblem, PlanOptions), Refusal> {
     match parse(text)? {
         Parsed::Second(p, o) => Ok((p, o)),
         Parsed::Third(..) | Parsed::ThirdWaypoints(..) => Err(input_error(
@@ -277,7 +277,7 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
             max: MAX_DOF,
         }));
     }
-    let mut p = DynProblem::new(n);
+    let mut p = AnyDofProblem::new(n);
     let fill = |name: &str, v: &[f64], out: &mut [f64; MAX_DOF]| {
         if v.len() != n {
             return Err(input_error(
@@ -426,7 +426,7 @@ fn single_of(inp: &Input) -> Result<Parsed, Refusal> {
             "the overspeed rule does not apply",
         ));
     }
-    let q = DynJerkProblem {
+    let q = AnyDofJerkProblem {
         dof: n,
         position: p.position,
         velocity: p.velocity,
@@ -605,13 +605,13 @@ pub fn plan_error(e: &PlanError) -> Refusal {
 }
 
 /// The plan of `p` with `options` as JSON, or the planner's refusal.
-pub fn plan_json(p: &DynProblem, options: &PlanOptions) -> Result<Value, Refusal> {
-    let t = plan_dyn(p, options).map_err(|e| plan_error(&e))?;
+pub fn plan_json(p: &AnyDofProblem, options: &PlanOptions) -> Result<Value, Refusal> {
+    let t = plan_any_dof(p, options).map_err(|e| plan_error(&e))?;
     Ok(second_value(&t))
 }
 
 /// A second-order plan as JSON (`"order": 2`).
-fn second_value(t: &DynTrajectory) -> Value {
+fn second_value(t: &AnyDofTrajectory) -> Value {
     let joints: Vec<Value> = (0..t.dof())
         .map(|j| {
             let prof = t.profile(j).expect("j < dof");
@@ -652,13 +652,13 @@ fn second_value(t: &DynTrajectory) -> Value {
 
 /// The third-order plan of `p` with `options` as JSON (`"order": 3`; see the module doc), or
 /// the planner's refusal.
-pub fn plan_jerk_json(p: &DynJerkProblem, options: &JerkOptions) -> Result<Value, Refusal> {
-    let t = plan_jerk_dyn(p, options).map_err(|e| plan_error(&e))?;
+pub fn plan_jerk_json(p: &AnyDofJerkProblem, options: &JerkOptions) -> Result<Value, Refusal> {
+    let t = plan_jerk_any_dof(p, options).map_err(|e| plan_error(&e))?;
     Ok(third_value(&t))
 }
 
 /// A third-order plan as JSON (`"order": 3`).
-fn third_value(t: &DynJerkTrajectory) -> Value {
+fn third_value(t: &AnyDofJerkTrajectory) -> Value {
     let joints: Vec<Value> = (0..t.dof())
         .map(|j| {
             let prof = t.profile(j).expect("j < dof");

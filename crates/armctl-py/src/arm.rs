@@ -170,22 +170,33 @@ impl Arm {
         Ok(PyArray2::from_vec2(py, &rows).expect("6×n"))
     }
 
-    /// Inverse kinematics for the flange pose `t` (base frame: a 4×4 homogeneous matrix,
+    /// Inverse kinematics for the flange pose `pose` (base frame: a 4×4 homogeneous matrix,
     /// translation in m, or `(position (3,) m, quaternion (w, x, y, z))`), as the core's
     /// `arm::ik::solve` chooses: for PUMA-class arms (six revolute joints, spherical wrist)
     /// every closed-form solution within the joint ranges, nearest `near` (rad) first when
     /// given, each as `(q, label)` with `q` a float array (rad) and `label` like
     /// "right-up-noflip"; otherwise damped least squares from `near` (or mid-range), one
     /// solution labelled "dls". Raises `IkError` (a `KinematicsError`) when there is none, and
-    /// `KinematicsError` for a bad pose or `near`.
-    #[pyo3(signature = (t, near=None))]
+    /// `KinematicsError` for a bad pose or `near`. The keyword `t=` (the earlier name; `t` is
+    /// time everywhere else) still works, with a `DeprecationWarning`.
+    #[pyo3(signature = (pose=None, near=None, *, t=None))]
     fn ik<'py>(
         &self,
         py: Python<'py>,
-        t: &Bound<'py, PyAny>,
+        pose: Option<&Bound<'py, PyAny>>,
         near: Option<&Bound<'py, PyAny>>,
+        t: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Vec<(Bound<'py, PyArray1<f64>>, String)>> {
-        let target = convert::pose(t, "t", Domain::Kinematics)?;
+        let pose = match (pose, t) {
+            (Some(p), None) => p,
+            (None, Some(t)) => {
+                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(), c"Arm.ik(t=...) is deprecated: the pose is `pose=`", 1)?;
+                t
+            }
+            (Some(_), Some(_)) => return Err(pyo3::exceptions::PyTypeError::new_err("Arm.ik takes the pose once: `pose=` (or the deprecated `t=`), not both")),
+            (None, None) => return Err(pyo3::exceptions::PyTypeError::new_err("Arm.ik needs the pose: Arm.ik(pose, near=None)")),
+        };
+        let target = convert::pose(pose, "pose", Domain::Kinematics)?;
         let near = convert::optional_vector(
             near,
             "near",

@@ -1,15 +1,15 @@
 #![allow(clippy::type_complexity)]
 //! Python bindings of `armctl::plan`: `plan(...)`, a reusable `Planner` and the `Trajectory` it
 //! returns (refusals raise `armctl.PlanError`, see `errors.rs`). Every call goes through the core's run-time
-//! joint-count entry (`plan_dyn_into`), up to `armctl::MAX_DOF` joints; with `max_jerk` given it
-//! plans third order instead (`plan_jerk_dyn_into`, see `plan_jerk.rs`) and returns a
+//! joint-count entry (`plan_any_dof_into`), up to `armctl::MAX_DOF` joints; with `max_jerk` given it
+//! plans third order instead (`plan_jerk_any_dof_into`, see `plan_jerk.rs`) and returns a
 //! `JerkTrajectory`.
 
 use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan_jerk::{self, PyJerkTrajectory, ThirdOrder};
 use armctl::plan::{
-    self as core_plan, DynProblem, DynTrajectory, PlanOptions, Shape, Synchronization,
+    self as core_plan, AnyDofProblem, AnyDofTrajectory, PlanOptions, Shape, Synchronization,
 };
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};
@@ -73,12 +73,12 @@ fn gather(
     position_limits: Option<&Bound<'_, PyAny>>,
     min_velocity: Option<&Bound<'_, PyAny>>,
     min_acceleration: Option<&Bound<'_, PyAny>>,
-) -> PyResult<DynProblem> {
+) -> PyResult<AnyDofProblem> {
     let d = Domain::Plan;
     let p = convert::vector(position, "position", Expect::Any, d)?;
     let n = p.len();
     let like = Expect::Like("position", n);
-    let mut inp = DynProblem::new(0);
+    let mut inp = AnyDofProblem::new(0);
     inp.dof = n;
     inp.position = *p.as_array();
     inp.velocity = *convert::vector(velocity, "velocity", like, d)?.as_array();
@@ -121,20 +121,20 @@ fn gather(
 /// rad/s², times in s. Returned by `armctl.plan`, `Planner.plan` and `Controller.move_to`.
 #[pyclass(module = "armctl", name = "Trajectory", frozen)]
 pub struct PyTrajectory {
-    pub(crate) inner: Box<DynTrajectory>,
+    pub(crate) inner: Box<AnyDofTrajectory>,
 }
 
 impl PyTrajectory {
-    pub fn new(t: DynTrajectory) -> Self {
+    pub fn new(t: AnyDofTrajectory) -> Self {
         Self { inner: Box::new(t) }
     }
 }
 
 /// Plans into a trajectory on the heap (no copy of the result).
-fn run_plan(py: Python<'_>, inp: &DynProblem, o: &PlanOptions) -> PyResult<PyTrajectory> {
+fn run_plan(py: Python<'_>, inp: &AnyDofProblem, o: &PlanOptions) -> PyResult<PyTrajectory> {
     guard(|| {
-        let mut t = Box::<DynTrajectory>::default();
-        core_plan::plan_dyn_into(inp, o, &mut t).map_err(|e| errors::plan(py, e))?;
+        let mut t = Box::<AnyDofTrajectory>::default();
+        core_plan::plan_any_dof_into(inp, o, &mut t).map_err(|e| errors::plan(py, e))?;
         Ok(PyTrajectory { inner: t })
     })
 }
@@ -154,7 +154,7 @@ pub enum Planned {
 /// `forbid_overspeed`) must be at their defaults.
 fn plan_either(
     py: Python<'_>,
-    inp: &DynProblem,
+    inp: &AnyDofProblem,
     o: &PlanOptions,
     x: &ThirdOrder<'_, '_>,
 ) -> PyResult<Planned> {

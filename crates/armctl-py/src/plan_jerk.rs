@@ -1,4 +1,4 @@
-//! Python bindings of the third-order (jerk-limited) planner, `armctl::plan::plan_jerk_dyn_into`:
+//! Python bindings of the third-order (jerk-limited) planner, `armctl::plan::plan_jerk_any_dof_into`:
 //! what `armctl.plan(..., max_jerk=...)` and `Planner.plan(..., max_jerk=...)` run, and the
 //! `JerkTrajectory` they return. Refusals raise `armctl.PlanError` through `errors::plan`, so
 //! they name the joint; the binding's own refusals (an option third order has no use for, an
@@ -8,7 +8,7 @@ use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan::{shape_name, sync_name};
 use armctl::plan::{
-    self as core_plan, DynJerkProblem, DynJerkTrajectory, DynProblem, JerkOptions, JerkState,
+    self as core_plan, AnyDofJerkProblem, AnyDofJerkTrajectory, AnyDofProblem, JerkOptions, JerkState,
     PlanOptions, Synchronization,
 };
 use armctl::MAX_DOF;
@@ -107,11 +107,11 @@ pub fn refuse_second_order_options(py: Python<'_>, o: &PlanOptions) -> PyResult<
 /// The third-order problem: the second-order one `base` (already read and checked for length)
 /// and the accelerations and jerk limits, each checked against `position`'s length. Finiteness
 /// and signs are the core's to check (it names the joint).
-pub fn problem(base: &DynProblem, x: &ThirdOrder<'_, '_>) -> PyResult<DynJerkProblem> {
+pub fn problem(base: &AnyDofProblem, x: &ThirdOrder<'_, '_>) -> PyResult<AnyDofJerkProblem> {
     let d = Domain::Plan;
     let n = base.dof;
     let like = Expect::Like("position", n);
-    let mut p = DynJerkProblem::new(n);
+    let mut p = AnyDofJerkProblem::new(n);
     p.position = base.position;
     p.velocity = base.velocity;
     p.target_position = base.target_position;
@@ -139,19 +139,19 @@ pub fn problem(base: &DynProblem, x: &ThirdOrder<'_, '_>) -> PyResult<DynJerkPro
 /// Plans `p` into a trajectory on the heap (no copy of the result).
 pub fn run(
     py: Python<'_>,
-    p: &DynJerkProblem,
+    p: &AnyDofJerkProblem,
     sync: Synchronization,
     reject_illogical: bool,
     phase: bool,
 ) -> PyResult<PyJerkTrajectory> {
     guard(|| {
-        let mut t = Box::<DynJerkTrajectory>::default();
+        let mut t = Box::<AnyDofJerkTrajectory>::default();
         let o = JerkOptions {
             synchronization: sync,
             reject_illogical,
             phase,
         };
-        core_plan::plan_jerk_dyn_into(p, &o, &mut t).map_err(|e| errors::plan(py, e))?;
+        core_plan::plan_jerk_any_dof_into(p, &o, &mut t).map_err(|e| errors::plan(py, e))?;
         Ok(PyJerkTrajectory { inner: t, sync })
     })
 }
@@ -162,13 +162,13 @@ pub fn run(
 /// Returned by `armctl.plan(..., max_jerk=...)` and `Planner.plan(..., max_jerk=...)`.
 #[pyclass(module = "armctl", name = "JerkTrajectory", frozen)]
 pub struct PyJerkTrajectory {
-    inner: Box<DynJerkTrajectory>,
+    inner: Box<AnyDofJerkTrajectory>,
     sync: Synchronization,
 }
 
 impl PyJerkTrajectory {
     /// A plan made elsewhere (a controller's) with the synchronisation it was made with.
-    pub(crate) fn new(t: DynJerkTrajectory, sync: Synchronization) -> Self {
+    pub(crate) fn new(t: AnyDofJerkTrajectory, sync: Synchronization) -> Self {
         Self {
             inner: Box::new(t),
             sync,

@@ -9,7 +9,7 @@ use crate::plan::PyTrajectory;
 use crate::plan_jerk::{Four, PyJerkTrajectory};
 pub(crate) use armctl::plan::WaypointOptions;
 use armctl::plan::{
-    self as core_plan, DynJerkProblem, DynProblem, JerkState, JerkWaypointProblem,
+    self as core_plan, AnyDofJerkProblem, AnyDofProblem, JerkState, JerkWaypointProblem,
     JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointProblem,
     WaypointTrajectory,
 };
@@ -373,7 +373,7 @@ fn plan_waypoints(
         return Err(errors::plan(py, PlanError::NoJoints { joint: 0 }));
     }
     let like = Expect::Like("position", n);
-    let mut pr = DynProblem::new(n);
+    let mut pr = AnyDofProblem::new(n);
     pr.position = *p.as_array();
     pr.target_position = *convert::vector(target_position, "target_position", like, d)?.as_array();
     pr.max_velocity = *convert::vector(max_velocity, "max_velocity", like, d)?.as_array();
@@ -421,7 +421,7 @@ fn plan_waypoints(
 /// (`third.max_jerk` given): what `plan_waypoints` and `plan(..., waypoints=...)` return.
 pub(crate) fn through(
     py: Python<'_>,
-    pr: &DynProblem,
+    pr: &AnyDofProblem,
     waypoints: &Bound<'_, PyAny>,
     waypoint_velocities: Option<&Bound<'_, PyAny>>,
     options: WaypointOptions,
@@ -486,7 +486,7 @@ pub(crate) fn through(
     if options.shape != WaypointOptions::default().shape {
         return Err(d.setting(py, "shape", None, "shape is not \"spread\": there is no velocity shape to choose in a third-order plan (max_jerk)"));
     }
-    let jp: DynJerkProblem = crate::plan_jerk::problem(&pr, third)?;
+    let jp: AnyDofJerkProblem = crate::plan_jerk::problem(&pr, third)?;
     guard(|| {
         let mut out = Box::<JerkWaypointTrajectory>::default();
         let problem = JerkWaypointProblem {

@@ -65,6 +65,27 @@ def test_ik_round_trip(make):
             assert np.allclose(arm.fk(qs), t, atol=1e-10), label
 
 
+def test_ik_takes_the_pose_as_pose():
+    # `pose=` is the keyword; `t=` (time everywhere else) still works with a warning. Catches
+    # the keyword left `t`, the old one dropped, a silent old spelling, and a pose given twice
+    # or not at all taken as anything but a TypeError.
+    arm = armctl.Arm.puma560()
+    q = np.array([0.2, -0.4, 0.3, 0.1, 0.5, -0.2])
+    want = arm.ik(arm.fk(q), near=q)
+    got = arm.ik(pose=arm.fk(q), near=q)
+    assert [label for _, label in got] == [label for _, label in want]
+    assert all(np.array_equal(a, b) for (a, _), (b, _) in zip(got, want))
+    with pytest.warns(DeprecationWarning, match="pose="):
+        old = arm.ik(t=arm.fk(q), near=q)
+    assert all(np.array_equal(a, b) for (a, _), (b, _) in zip(old, want))
+    with pytest.raises(TypeError, match="once"):
+        arm.ik(arm.fk(q), t=arm.fk(q))
+    with pytest.raises(TypeError, match="needs the pose"):
+        arm.ik()
+    with pytest.raises(armctl.KinematicsError, match="pose"):
+        arm.ik(pose=np.eye(3))
+
+
 def test_ik_dls_for_the_stanford_arm():
     arm = armctl.Arm.stanford()
     q = np.array([0.3, -0.5, 0.6, 0.2, 0.4, -0.3])

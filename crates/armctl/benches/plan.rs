@@ -7,7 +7,7 @@
 //! per-direction variant of the distribution (lower limits drawn apart from the upper ones).
 
 use armctl::plan::{
-    plan, plan_dyn, plan_into, DynProblem, PlanOptions, Problem, Synchronization, Trajectory,
+    plan, plan_any_dof, plan_into, AnyDofProblem, PlanOptions, Problem, Synchronization, Trajectory,
 };
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use rand::rngs::StdRng;
@@ -58,10 +58,10 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
     });
     if N == 6 {
         // the run-time joint-count entry on the same problems
-        let dyns: Vec<DynProblem> = probs
+        let dyns: Vec<AnyDofProblem> = probs
             .iter()
             .map(|p| {
-                let mut d = DynProblem::new(N);
+                let mut d = AnyDofProblem::new(N);
                 d.position[..N].copy_from_slice(&p.position);
                 d.velocity[..N].copy_from_slice(&p.velocity);
                 d.target_position[..N].copy_from_slice(&p.target_position);
@@ -72,10 +72,10 @@ fn bench_n<const N: usize>(c: &mut Criterion) {
             })
             .collect();
         let mut k = 0;
-        group.bench_function(BenchmarkId::new("exact_dyn", N), |b| {
+        group.bench_function(BenchmarkId::new("exact_any_dof", N), |b| {
             b.iter(|| {
                 k = (k + 1) & 4095;
-                black_box(plan_dyn(black_box(&dyns[k]), &o)).ok()
+                black_box(plan_any_dof(black_box(&dyns[k]), &o)).ok()
             })
         });
     }

@@ -1,12 +1,12 @@
 //! Plans Ruckig's benchmark distribution (the one of benches/plan.rs) in a loop, for counting
 //! instructions per call under `valgrind --tool=callgrind`, which is repeatable where wall-clock
-//! time is not. Usage: `plan_count <joints: 1|3|6|7> <exact|paper|exact_into|exact_dyn|
-//! exact_dyn_into> <calls>`; run it with 0 calls too and subtract, which leaves the planning
+//! time is not. Usage: `plan_count <joints: 1|3|6|7> <exact|paper|exact_into|exact_any_dof|
+//! exact_any_dof_into> <calls>`; run it with 0 calls too and subtract, which leaves the planning
 //! alone. `plan_count 0 fingerprint <problems>` prints the fingerprints the test
 //! `plan_fingerprint` stores.
 
 use armctl::plan::{
-    plan, plan_dyn, plan_dyn_into, plan_into, DynProblem, DynTrajectory, PlanOptions, Problem,
+    plan, plan_any_dof, plan_any_dof_into, plan_into, AnyDofProblem, AnyDofTrajectory, PlanOptions, Problem,
     Synchronization, Trajectory,
 };
 use rand::rngs::StdRng;
@@ -36,11 +36,11 @@ fn run<const N: usize>(mode: &str, calls: usize) {
         ..Default::default()
     };
     let mut out = Trajectory::<N>::default();
-    if mode.starts_with("exact_dyn") {
-        let dyns: Vec<DynProblem> = probs
+    if mode.starts_with("exact_any_dof") {
+        let dyns: Vec<AnyDofProblem> = probs
             .iter()
             .map(|p| {
-                let mut d = DynProblem::new(N);
+                let mut d = AnyDofProblem::new(N);
                 d.position[..N].copy_from_slice(&p.position);
                 d.velocity[..N].copy_from_slice(&p.velocity);
                 d.target_position[..N].copy_from_slice(&p.target_position);
@@ -50,13 +50,13 @@ fn run<const N: usize>(mode: &str, calls: usize) {
                 d
             })
             .collect();
-        let mut slot = DynTrajectory::default();
+        let mut slot = AnyDofTrajectory::default();
         for k in 0..calls {
             let d = black_box(&dyns[k & 4095]);
-            if mode == "exact_dyn_into" {
-                black_box(plan_dyn_into(d, &o, &mut slot)).ok();
+            if mode == "exact_any_dof_into" {
+                black_box(plan_any_dof_into(d, &o, &mut slot)).ok();
             } else {
-                black_box(plan_dyn(d, &o)).ok();
+                black_box(plan_any_dof(d, &o)).ok();
             }
         }
         return;

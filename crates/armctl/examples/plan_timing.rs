@@ -8,7 +8,7 @@
 //!
 //! * `into`: armctl's `plan_into` into a trajectory made beforehand (as Ruckig's `calculate`
 //!   fills a `Trajectory` it is given); `value`: `plan`, the trajectory returned by value;
-//!   `dyn`: `plan_dyn`, the run-time joint count. All with `Synchronization::Exact` (Ruckig's
+//!   `dyn`: `plan_any_dof`, the run-time joint count. All with `Synchronization::Exact` (Ruckig's
 //!   `Time` synchronisation) and illogical calls planned, not refused, as Ruckig plans them.
 //!   `paper`: `plan_into` with the paper's policy, whose durations differ from Ruckig's by design
 //!   where a blocked interval lengthens Ruckig's (for checking that a comparison sees it).
@@ -29,7 +29,7 @@
 //! `min_velocity`/`min_acceleration`.
 
 use armctl::plan::{
-    plan, plan_dyn, plan_into, plan_jerk_into, DynProblem, JerkOptions, JerkProblem,
+    plan, plan_any_dof, plan_into, plan_jerk_into, AnyDofProblem, JerkOptions, JerkProblem,
     JerkTrajectory, PlanOptions, Problem, Synchronization, Trajectory,
 };
 use std::hint::black_box;
@@ -144,9 +144,9 @@ fn armctl_jerk_n<const N: usize>(ps: &Problems, warmup: usize) -> Timings {
     )
 }
 
-fn dyn_problem(ps: &Problems, k: usize) -> DynProblem {
+fn dyn_problem(ps: &Problems, k: usize) -> AnyDofProblem {
     let n = ps.dofs;
-    let mut d = DynProblem::new(n);
+    let mut d = AnyDofProblem::new(n);
     for (dst, field) in [
         (&mut d.position, 0),
         (&mut d.velocity, 1),
@@ -332,7 +332,7 @@ fn dispatch(ps: &Problems, entry: &str, warmup: usize) -> Timings {
                 ps.count,
                 warmup,
                 |k| dyn_problem(ps, k),
-                |p| plan_dyn(p, &o).map(|t| t.duration()).map_err(|_| -1),
+                |p| plan_any_dof(p, &o).map(|t| t.duration()).map_err(|_| -1),
             )
         }
         _ => die("entry: into, value, dyn, paper or rsruckig", 2),

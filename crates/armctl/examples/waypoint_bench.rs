@@ -12,7 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
-    plan_dyn, plan_waypoints, DynProblem, PlanOptions, Problem, Synchronization, Waypoint,
+    plan_any_dof, plan_waypoints, AnyDofProblem, PlanOptions, Problem, Synchronization, Waypoint,
     WaypointOptions, WaypointProblem, WaypointTrajectory,
 };
 use armctl::MAX_DOF;
@@ -29,7 +29,7 @@ mod ruckig_distribution;
 use ruckig_distribution::ruckig_problem;
 
 fn section_time(
-    p: &DynProblem,
+    p: &AnyDofProblem,
     from: &[f64; MAX_DOF],
     v_in: &[f64; MAX_DOF],
     to: &[f64; MAX_DOF],
@@ -45,10 +45,10 @@ fn section_time(
         reject_illogical: false,
         ..Default::default()
     };
-    plan_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration())
+    plan_any_dof(&s, &o).map_or(f64::INFINITY, |t| t.duration())
 }
 
-fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
+fn chain_time(p: &AnyDofProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
     let mut pts = vec![p.position];
     let mut vs = vec![p.velocity];
     for (w, v) in wps.iter().zip(vel) {
@@ -64,7 +64,7 @@ fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
 
 /// Random restarts of a (1+1) evolution strategy over all pass-through velocities.
 fn search(
-    p: &DynProblem,
+    p: &AnyDofProblem,
     wps: &[Waypoint],
     rng: &mut StdRng,
     restarts: usize,
@@ -128,7 +128,7 @@ fn main() {
         let mut worse = 0;
         for _ in 0..count {
             let r: Problem<7> = ruckig_problem(&mut rng);
-            let mut p = DynProblem::new(n);
+            let mut p = AnyDofProblem::new(n);
             p.position[..n].copy_from_slice(&r.position[..n]);
             p.velocity[..n].copy_from_slice(&r.velocity[..n]);
             p.target_position[..n].copy_from_slice(&r.target_position[..n]);

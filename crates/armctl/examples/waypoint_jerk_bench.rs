@@ -13,7 +13,7 @@
 //! (default 20).
 
 use armctl::plan::{
-    plan_jerk_dyn, plan_waypoints_jerk, DynJerkProblem, JerkOptions, JerkWaypointProblem,
+    plan_jerk_any_dof, plan_waypoints_jerk, AnyDofJerkProblem, JerkOptions, JerkWaypointProblem,
     JerkWaypointTrajectory, Problem, Synchronization, Waypoint, WaypointOptions,
 };
 use armctl::MAX_DOF;
@@ -33,7 +33,7 @@ type State = [f64; MAX_DOF];
 
 /// The total time of the chain through `wps` with these pass-through velocities and
 /// accelerations, each section planned on its own; +inf where one is refused.
-fn chain_time(p: &DynJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]) -> f64 {
+fn chain_time(p: &AnyDofJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]) -> f64 {
     let o = JerkOptions {
         synchronization: Synchronization::Exact,
         reject_illogical: false,
@@ -49,7 +49,7 @@ fn chain_time(p: &DynJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]
         let mut s = *p;
         (s.position, s.velocity, s.acceleration) = pts[k];
         (s.target_position, s.target_velocity, s.target_acceleration) = pts[k + 1];
-        total += plan_jerk_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration());
+        total += plan_jerk_any_dof(&s, &o).map_or(f64::INFINITY, |t| t.duration());
     }
     total
 }
@@ -57,7 +57,7 @@ fn chain_time(p: &DynJerkProblem, wps: &[Waypoint], vel: &[State], acc: &[State]
 /// Random restarts of a (1+1) evolution strategy over every pass-through velocity and
 /// acceleration.
 fn search(
-    p: &DynJerkProblem,
+    p: &AnyDofJerkProblem,
     wps: &[Waypoint],
     rng: &mut StdRng,
     restarts: usize,
@@ -121,7 +121,7 @@ fn main() {
         let mut worse = 0;
         for _ in 0..count {
             let r: Problem<7> = ruckig_problem(&mut rng);
-            let mut p = DynJerkProblem::new(n);
+            let mut p = AnyDofJerkProblem::new(n);
             p.position[..n].copy_from_slice(&r.position[..n]);
             p.target_position[..n].copy_from_slice(&r.target_position[..n]);
             p.max_velocity[..n].copy_from_slice(&r.max_velocity[..n]);

@@ -14,7 +14,7 @@ use armctl::control::{
 };
 use armctl::nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use armctl::plan::{
-    plan, plan_dyn, plan_jerk, DynProblem, JerkOptions, JerkProblem, PlanError, PlanOptions,
+    plan, plan_any_dof, plan_jerk, AnyDofProblem, JerkOptions, JerkProblem, PlanError, PlanOptions,
     Problem,
 };
 use armctl::signals::{Measurement, SignalError};
@@ -242,9 +242,9 @@ fn p08_out_of_scale() {
 /// P9. Catches a run-time problem of 13 joints indexing past the arrays (a panic).
 #[test]
 fn p09_too_many_joints() {
-    let mut p = DynProblem::new(12);
+    let mut p = AnyDofProblem::new(12);
     p.dof = 13;
-    let e = plan_dyn(&p, &PlanOptions::default()).expect_err("refused");
+    let e = plan_any_dof(&p, &PlanOptions::default()).expect_err("refused");
     assert!(
         matches!(
             e,

@@ -7,7 +7,7 @@ use armctl::arm::{ArmModel, Payload};
 use armctl::control::{Controller, ControllerConfig, Estimate, EventKind};
 use armctl::experiment::oracle::{critical_payload, drive_can_deliver, required_torque};
 use armctl::experiment::{run, Move, Run, RunOptions};
-use armctl::plan::DynTrajectory;
+use armctl::plan::AnyDofTrajectory;
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use nalgebra::{Matrix3, Vector3};
@@ -49,7 +49,7 @@ fn quadratic_acceleration(pts: &[(f64, f64)]) -> f64 {
     2.0 * (m * (s2 * p2 - p1 * s3) - s1 * (s1 * p2 - p1 * s2) + p0 * (s1 * s3 - s2 * s2)) / det
 }
 
-fn nominal() -> DynTrajectory {
+fn nominal() -> AnyDofTrajectory {
     let mut probe = Controller::new(ArmModel::vicarm(), ControllerConfig::paper()).unwrap();
     probe
         .update(0.0, &Measurement::new(0.0, &Q0, &[0.0; 6]).unwrap())

@@ -9,7 +9,7 @@ mod fuzz_cases;
 #[path = "support/fuzz_input.rs"]
 mod fuzz_input;
 
-use armctl::plan::{plan_dyn, DynProblem, PlanOptions};
+use armctl::plan::{plan_any_dof, AnyDofProblem, PlanOptions};
 use fuzz_input::drive;
 
 fn long_inputs() -> u64 {
@@ -110,11 +110,11 @@ fn the_same_bytes_give_the_same_bits() {
 /// or a lower acceleration limit is refused (catches a check that passes anything).
 #[test]
 fn the_plan_check_rejects_a_wrong_plan() {
-    let mut p = DynProblem::new(2);
+    let mut p = AnyDofProblem::new(2);
     p.target_position[..2].copy_from_slice(&[1.0, -0.5]);
     p.max_velocity[..2].copy_from_slice(&[1.0, 1.0]);
     p.max_acceleration[..2].copy_from_slice(&[2.0, 2.0]);
-    let tr = plan_dyn(&p, &PlanOptions::default()).unwrap();
+    let tr = plan_any_dof(&p, &PlanOptions::default()).unwrap();
     fuzz_cases::check_plan(&p, &tr).unwrap();
     let mut q = p;
     q.target_position[1] = -0.6;
@@ -134,7 +134,7 @@ fn the_plan_check_rejects_a_wrong_plan() {
 /// unscaled (it refused them as "duration … cannot be taken" and as a precision loss).
 #[test]
 fn a_tiny_start_speed_is_planned() {
-    let mut p = DynProblem::new(2);
+    let mut p = AnyDofProblem::new(2);
     p.target_position[0] = 1.0;
     p.max_velocity[..2].copy_from_slice(&[1.0, 0.65]);
     p.max_acceleration[..2].copy_from_slice(&[100.0, 8.0]);
@@ -145,15 +145,15 @@ fn a_tiny_start_speed_is_planned() {
         synchronization: armctl::plan::Synchronization::Exact,
         ..Default::default()
     };
-    let tr = plan_dyn(&p, &o).expect("resting is a plan");
+    let tr = plan_any_dof(&p, &o).expect("resting is a plan");
     fuzz_cases::check_plan(&p, &tr).unwrap();
-    let mut q = DynProblem::new(1);
+    let mut q = AnyDofProblem::new(1);
     q.position[0] = -0.5872739757381549;
     q.target_position[0] = q.position[0];
     q.velocity[0] = -2.0885863718834453e-160;
     q.max_velocity[0] = 5.6;
     q.max_acceleration[0] = 3.7;
-    let tr = plan_dyn(&q, &PlanOptions::default()).expect("a brake of no length is a plan");
+    let tr = plan_any_dof(&q, &PlanOptions::default()).expect("a brake of no length is a plan");
     fuzz_cases::check_plan(&q, &tr).unwrap();
 }
 
@@ -165,7 +165,7 @@ fn a_tiny_start_speed_is_planned() {
 /// long plan (it was refused as a precision loss: "the plan would end at -1.2055…").
 #[test]
 fn a_slow_joint_is_planned() {
-    let mut p = DynProblem::new(6);
+    let mut p = AnyDofProblem::new(6);
     p.position[..6].copy_from_slice(&[
         -2.0557106889448384,
         -1.5632410162508583,
@@ -218,7 +218,7 @@ fn a_slow_joint_is_planned() {
         reject_illogical: false,
         ..Default::default()
     };
-    let tr = plan_dyn(&p, &o).expect("a legal call");
+    let tr = plan_any_dof(&p, &o).expect("a legal call");
     fuzz_cases::check_plan(&p, &tr).unwrap();
 }
 

@@ -2,7 +2,7 @@
 //! every plan it returns.
 
 use armctl::plan::{
-    plan_jerk, plan_jerk_dyn, DynJerkProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanError,
+    plan_jerk, plan_jerk_any_dof, AnyDofJerkProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanError,
     Synchronization,
 };
 use rand::rngs::StdRng;
@@ -457,10 +457,10 @@ fn bad_input_is_refused_by_name() {
         plan_jerk(&p, &o).unwrap_err(),
         PlanError::NoJoints { joint: 0 }
     );
-    let mut d = DynJerkProblem::new(13);
+    let mut d = AnyDofJerkProblem::new(13);
     d.max_jerk = [1.0; armctl::MAX_DOF];
     assert!(matches!(
-        plan_jerk_dyn(&d, &o).unwrap_err(),
+        plan_jerk_any_dof(&d, &o).unwrap_err(),
         PlanError::TooManyJoints { .. }
     ));
 }
@@ -494,7 +494,7 @@ fn dyn_plans_equal_const_plans() {
     let mut rng = StdRng::seed_from_u64(5);
     for _ in 0..300 {
         let p = ruckig3::<5>(&mut rng, true);
-        let mut d = DynJerkProblem::new(5);
+        let mut d = AnyDofJerkProblem::new(5);
         for i in 0..5 {
             d.position[i] = p.position[i];
             d.velocity[i] = p.velocity[i];
@@ -520,7 +520,7 @@ fn dyn_plans_equal_const_plans() {
             },
         ] {
             let a = plan_jerk(&p, &o).unwrap();
-            let b = plan_jerk_dyn(&d, &o).unwrap();
+            let b = plan_jerk_any_dof(&d, &o).unwrap();
             assert_eq!(a.duration().to_bits(), b.duration().to_bits());
             for i in 0..5 {
                 assert_eq!(a.profile(i), b.profile(i).unwrap());

@@ -2,13 +2,13 @@
 
 use armctl::plan::{
     fixed_time_profile, fixed_time_profile_limits, fixed_time_profile_relaxed_limits,
-    min_time_profile, min_time_profile_limits, plan, plan_dyn, plan_dyn_into, plan_into,
-    DynProblem, DynTrajectory, JointLimits, JointState, PlanOptions, Problem, Shape,
+    min_time_profile, min_time_profile_limits, plan, plan_any_dof, plan_any_dof_into, plan_into,
+    AnyDofProblem, AnyDofTrajectory, JointLimits, JointState, PlanOptions, Problem, Shape,
     Synchronization, Trajectory,
 };
 use armctl::plan::{
-    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem,
-    DynJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory,
+    plan_jerk, plan_jerk_any_dof, plan_jerk_any_dof_into, plan_jerk_into, AnyDofJerkProblem,
+    AnyDofJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory,
 };
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
@@ -25,7 +25,7 @@ fn plan_and_sample_without_allocation() {
     );
     a.velocity = [1.0, 0.0, 2.5, -0.5, 0.3, 1.0, 0.0];
     a.target_velocity = [1.0, 0.0, -0.2, 0.5, 0.0, 0.5, 0.0];
-    let mut dynamic = DynProblem::new(7);
+    let mut dynamic = AnyDofProblem::new(7);
     dynamic.position[..7].copy_from_slice(&a.position);
     dynamic.velocity[..7].copy_from_slice(&a.velocity);
     dynamic.target_position[..7].copy_from_slice(&a.target_position);
@@ -42,12 +42,12 @@ fn plan_and_sample_without_allocation() {
     let mut asym = a;
     asym.min_velocity = Some([-0.4, -2.0, -2.0, -0.6, -0.3, -1.0, -0.5]);
     asym.min_acceleration = Some([-3.0, -0.2, -1.5, -0.7, -4.0, -1.0, -0.25]);
-    let mut asym_dyn = dynamic;
+    let mut asym_any_dof = dynamic;
     let (mut mv, mut ma) = ([-1.0; armctl::MAX_DOF], [-1.0; armctl::MAX_DOF]);
     mv[..7].copy_from_slice(&asym.min_velocity.unwrap());
     ma[..7].copy_from_slice(&asym.min_acceleration.unwrap());
-    asym_dyn.min_velocity = Some(mv);
-    asym_dyn.min_acceleration = Some(ma);
+    asym_any_dof.min_velocity = Some(mv);
+    asym_any_dof.min_acceleration = Some(ma);
     let mut asym_bad = asym;
     asym_bad.min_acceleration.as_mut().unwrap()[3] = 0.0;
     let lim = JointLimits {
@@ -90,7 +90,7 @@ fn plan_and_sample_without_allocation() {
         let tr = plan(&asym, o).expect("plannable");
         acc += tr.at(0.7)[2].position + tr.duration();
         assert!(plan(&asym_bad, o).is_err());
-        let tr = plan_dyn(&asym_dyn, o).expect("plannable");
+        let tr = plan_any_dof(&asym_any_dof, o).expect("plannable");
         acc += tr.at(0.7)[2].position;
     }
     acc += min_time_profile_limits(0.0, -0.8, 1.0, 0.2, &lim)
@@ -111,16 +111,16 @@ fn plan_and_sample_without_allocation() {
         plan_into(&a, o, &mut slot).expect("plannable");
         acc += slot.at(0.5)[3].position;
     }
-    let mut dyn_slot = DynTrajectory::default();
+    let mut dyn_slot = AnyDofTrajectory::default();
     let mut states = [JointState::default(); 7];
     for o in &options {
-        let tr = plan_dyn(&dynamic, o).expect("plannable");
+        let tr = plan_any_dof(&dynamic, o).expect("plannable");
         acc += tr.at(0.4)[2].velocity + tr.final_velocity(0);
-        plan_dyn_into(&dynamic, o, &mut dyn_slot).expect("plannable");
+        plan_any_dof_into(&dynamic, o, &mut dyn_slot).expect("plannable");
         dyn_slot.at_into(0.3, &mut states);
         acc += states[6].position;
         assert!(dyn_slot.try_at_into(f64::NAN, &mut states).is_err());
-        assert!(plan_dyn(&too_many, o).is_err());
+        assert!(plan_any_dof(&too_many, o).is_err());
     }
     assert!(slot.try_at(f64::NAN).is_err());
     let after = allocations();
@@ -148,7 +148,7 @@ fn third_order_plan_and_sample_without_allocation() {
     asym.min_acceleration = Some([-3.0, -0.2, -1.5, -0.7, -4.0, -1.0, -0.25]);
     let mut bad = a;
     bad.max_jerk[5] = -1.0;
-    let mut d = DynJerkProblem::new(7);
+    let mut d = AnyDofJerkProblem::new(7);
     d.position[..7].copy_from_slice(&a.position);
     d.velocity[..7].copy_from_slice(&a.velocity);
     d.acceleration[..7].copy_from_slice(&a.acceleration);
@@ -170,7 +170,7 @@ fn third_order_plan_and_sample_without_allocation() {
         },
     ];
     let mut slot = JerkTrajectory::<7>::default();
-    let mut dyn_slot = DynJerkTrajectory::default();
+    let mut dyn_slot = AnyDofJerkTrajectory::default();
     let mut states = [JerkState::default(); 7];
     let before = allocations();
     let mut acc = 0.0;
@@ -186,9 +186,9 @@ fn third_order_plan_and_sample_without_allocation() {
         assert!(plan_jerk(&bad, o).is_err());
         plan_jerk_into(&a, o, &mut slot).expect("plannable");
         acc += slot.at(0.5)[3].acceleration;
-        let tr = plan_jerk_dyn(&d, o).expect("plannable");
+        let tr = plan_jerk_any_dof(&d, o).expect("plannable");
         acc += tr.duration();
-        plan_jerk_dyn_into(&d, o, &mut dyn_slot).expect("plannable");
+        plan_jerk_any_dof_into(&d, o, &mut dyn_slot).expect("plannable");
         dyn_slot.try_at_into(0.3, &mut states).expect("finite time");
         acc += states[6].position;
         assert!(dyn_slot.try_at_into(f64::NAN, &mut states).is_err());
@@ -210,11 +210,11 @@ fn waypoint_and_phase_plans_without_allocation() {
         plan_waypoints, plan_waypoints_jerk, JerkWaypointProblem, JerkWaypointTrajectory, Waypoint,
         WaypointOptions, WaypointProblem, WaypointTrajectory,
     };
-    let mut p2 = DynProblem::new(3);
+    let mut p2 = AnyDofProblem::new(3);
     p2.target_position[..3].copy_from_slice(&[1.0, -0.5, 0.3]);
     p2.max_velocity[..3].copy_from_slice(&[1.0, 1.0, 2.0]);
     p2.max_acceleration[..3].copy_from_slice(&[2.0, 1.0, 3.0]);
-    let mut p3 = DynJerkProblem::new(3);
+    let mut p3 = AnyDofJerkProblem::new(3);
     p3.target_position = p2.target_position;
     p3.max_velocity = p2.max_velocity;
     p3.max_acceleration = p2.max_acceleration;
@@ -234,7 +234,7 @@ fn waypoint_and_phase_plans_without_allocation() {
         synchronization: Synchronization::Exact,
         ..Default::default()
     };
-    let mut slot = DynJerkTrajectory::default();
+    let mut slot = AnyDofJerkTrajectory::default();
     let before = allocations();
     plan_waypoints(
         &WaypointProblem {
@@ -254,7 +254,7 @@ fn waypoint_and_phase_plans_without_allocation() {
         &mut out3,
     )
     .expect("plannable");
-    plan_jerk_dyn_into(&p3, &phase, &mut slot).expect("plannable");
+    plan_jerk_any_dof_into(&p3, &phase, &mut slot).expect("plannable");
     let mut states = [JerkState::default(); 3];
     out3.at_into(0.5, &mut states);
     let after = allocations();

@@ -13,7 +13,7 @@ mod ruckig_distribution;
 
 use armctl::plan::{
     fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile_limits, plan,
-    plan_dyn, DynProblem, JointLimits, PlanError, PlanOptions, Problem, Profile, Shape,
+    plan_any_dof, AnyDofProblem, JointLimits, PlanError, PlanOptions, Problem, Profile, Shape,
     Synchronization, Trajectory,
 };
 use proptest::prelude::*;
@@ -651,14 +651,14 @@ fn bad_lower_limits_are_refused() {
         }
     );
     // the run-time entry and the single-joint ones refuse the same
-    let mut d = DynProblem::new(2);
+    let mut d = AnyDofProblem::new(2);
     d.max_velocity[..2].copy_from_slice(&[1.0; 2]);
     d.max_acceleration[..2].copy_from_slice(&[1.0; 2]);
     let mut mv = [-1.0; armctl::MAX_DOF];
     mv[1] = 0.0;
     d.min_velocity = Some(mv);
     assert!(matches!(
-        plan_dyn(&d, &o),
+        plan_any_dof(&d, &o),
         Err(PlanError::NonNegativeLimit {
             joint: 1,
             quantity: "min_velocity",

@@ -19,7 +19,7 @@ mod plan_check;
 mod ruckig_distribution;
 
 use armctl::plan::{
-    fixed_time_profile, fixed_time_profile_relaxed, min_time_profile, plan, plan_dyn, DynProblem,
+    fixed_time_profile, fixed_time_profile_relaxed, min_time_profile, plan, plan_any_dof, AnyDofProblem,
     PlanError, PlanOptions, Problem, Profile, Shape, Synchronization,
 };
 use plan_check::{check_trajectory, least_forward, most_forward};
@@ -513,7 +513,7 @@ fn forbid_overspeed_keeps_the_band_where_the_distance_allows() {
 macro_rules! dyn_equals_const {
     ($rng:expr, $($n:literal),*) => {$({
         let pr: Problem<$n> = ruckig_problem($rng);
-        let mut d = DynProblem::new($n);
+        let mut d = AnyDofProblem::new($n);
         d.position[..$n].copy_from_slice(&pr.position);
         d.velocity[..$n].copy_from_slice(&pr.velocity);
         d.target_position[..$n].copy_from_slice(&pr.target_position);
@@ -522,7 +522,7 @@ macro_rules! dyn_equals_const {
         d.max_acceleration[..$n].copy_from_slice(&pr.max_acceleration);
         for o in options() {
             for o in [o, PlanOptions { forbid_overspeed: true, reject_illogical: true, ..o }] {
-                match (plan(&pr, &o), plan_dyn(&d, &o)) {
+                match (plan(&pr, &o), plan_any_dof(&d, &o)) {
                     (Ok(a), Ok(b)) => {
                         prop_assert_eq!(a.duration().to_bits(), b.duration().to_bits());
                         prop_assert_eq!(a.extended(), b.extended());
@@ -599,13 +599,13 @@ fn daring_fraction_is_validated() {
             "{bad}: {e:?}"
         );
         assert_eq!(e.joint(), None);
-        let d = DynProblem {
+        let d = AnyDofProblem {
             max_velocity: [1.0; 12],
             max_acceleration: [1.0; 12],
-            ..DynProblem::new(1)
+            ..AnyDofProblem::new(1)
         };
         assert!(matches!(
-            plan_dyn(&d, &o),
+            plan_any_dof(&d, &o),
             Err(PlanError::InvalidOption { .. })
         ));
     }

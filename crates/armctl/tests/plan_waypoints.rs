@@ -6,14 +6,14 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
-    plan_dyn, plan_waypoints, DynProblem, PlanError, PlanErrorKind, PlanOptions, Synchronization,
+    plan_any_dof, plan_waypoints, AnyDofProblem, PlanError, PlanErrorKind, PlanOptions, Synchronization,
     Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_WAYPOINTS,
 };
 use armctl::MAX_DOF;
 use proptest::prelude::*;
 
-fn problem(dof: usize, start: &[f64], target: &[f64], vmax: &[f64], amax: &[f64]) -> DynProblem {
-    let mut p = DynProblem::new(dof);
+fn problem(dof: usize, start: &[f64], target: &[f64], vmax: &[f64], amax: &[f64]) -> AnyDofProblem {
+    let mut p = AnyDofProblem::new(dof);
     p.position[..dof].copy_from_slice(start);
     p.target_position[..dof].copy_from_slice(target);
     p.max_velocity[..dof].copy_from_slice(vmax);
@@ -21,7 +21,7 @@ fn problem(dof: usize, start: &[f64], target: &[f64], vmax: &[f64], amax: &[f64]
     p
 }
 
-fn plan(p: &DynProblem, wps: &[Waypoint]) -> Result<WaypointTrajectory, PlanError> {
+fn plan(p: &AnyDofProblem, wps: &[Waypoint]) -> Result<WaypointTrajectory, PlanError> {
     let mut out = WaypointTrajectory::default();
     plan_waypoints(
         &WaypointProblem {
@@ -36,7 +36,7 @@ fn plan(p: &DynProblem, wps: &[Waypoint]) -> Result<WaypointTrajectory, PlanErro
 
 /// One section planned on its own with the single-move planner (the exact policy, illogical
 /// calls planned): its duration, +inf where refused.
-fn section_time(p: &DynProblem, from: &[f64], v_in: &[f64], to: &[f64], v_out: &[f64]) -> f64 {
+fn section_time(p: &AnyDofProblem, from: &[f64], v_in: &[f64], to: &[f64], v_out: &[f64]) -> f64 {
     let n = p.dof;
     let mut s = *p;
     s.position[..n].copy_from_slice(&from[..n]);
@@ -48,11 +48,11 @@ fn section_time(p: &DynProblem, from: &[f64], v_in: &[f64], to: &[f64], v_out: &
         reject_illogical: false,
         ..Default::default()
     };
-    plan_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration())
+    plan_any_dof(&s, &o).map_or(f64::INFINITY, |t| t.duration())
 }
 
 /// The total time of a chain with the given pass-through velocities (one row per waypoint).
-fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
+fn chain_time(p: &AnyDofProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
     let mut pts = vec![p.position];
     let mut vs = vec![p.velocity];
     for (w, v) in wps.iter().zip(vel) {
@@ -66,7 +66,7 @@ fn chain_time(p: &DynProblem, wps: &[Waypoint], vel: &[[f64; MAX_DOF]]) -> f64 {
         .sum()
 }
 
-fn lower(p: &DynProblem, j: usize) -> (f64, f64) {
+fn lower(p: &AnyDofProblem, j: usize) -> (f64, f64) {
     (
         p.min_velocity.map_or(-p.max_velocity[j], |m| m[j]),
         p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j]),
@@ -77,7 +77,7 @@ fn lower(p: &DynProblem, j: usize) -> (f64, f64) {
 /// boundary, each waypoint reached at its boundary time, the final state the target, velocity
 /// and acceleration within the (per-direction) limits, the position the integral of the
 /// velocity, and the chosen pass-through velocities the sections' own end velocities.
-fn check(p: &DynProblem, wps: &[Waypoint], tr: &WaypointTrajectory) -> Result<(), String> {
+fn check(p: &AnyDofProblem, wps: &[Waypoint], tr: &WaypointTrajectory) -> Result<(), String> {
     let n = p.dof;
     let total = tr.duration();
     if !(total.is_finite() && total >= 0.0) {
@@ -275,7 +275,7 @@ fn straight_line_through_the_midpoint_is_one_triangle() {
 /// plans sections with other end velocities than those it reports.
 #[test]
 fn never_slower_than_a_grid_search() {
-    let cases: Vec<(DynProblem, Vec<Waypoint>)> = vec![
+    let cases: Vec<(AnyDofProblem, Vec<Waypoint>)> = vec![
         (
             problem(1, &[0.0], &[1.0], &[1.5], &[2.0]),
             vec![Waypoint::new(&[1.6])],
@@ -579,7 +579,7 @@ fn sampling_outside_the_movement() {
     assert_eq!(tr.section_at(f64::INFINITY), 1);
 }
 
-fn random_problem() -> impl Strategy<Value = (DynProblem, Vec<Waypoint>)> {
+fn random_problem() -> impl Strategy<Value = (AnyDofProblem, Vec<Waypoint>)> {
     (
         1usize..=6,
         1usize..=4,
@@ -591,7 +591,7 @@ fn random_problem() -> impl Strategy<Value = (DynProblem, Vec<Waypoint>)> {
             // Ruckig's distribution, roughly: positions N(0, 4) (here uniform ±8), limits U(0.1, 12)
             let mut it = r.into_iter();
             let mut u = move || it.next().unwrap();
-            let mut p = DynProblem::new(n);
+            let mut p = AnyDofProblem::new(n);
             for j in 0..n {
                 p.position[j] = 8.0 * u();
                 p.target_position[j] = 8.0 * u();

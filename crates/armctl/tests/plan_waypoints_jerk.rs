@@ -11,7 +11,7 @@
 )]
 
 use armctl::plan::{
-    plan_jerk_dyn, plan_waypoints_jerk, DynJerkProblem, JerkOptions, JerkWaypointProblem,
+    plan_jerk_any_dof, plan_waypoints_jerk, AnyDofJerkProblem, JerkOptions, JerkWaypointProblem,
     JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointOptions,
 };
 use armctl::MAX_DOF;
@@ -24,8 +24,8 @@ use jerk_check::JointCase;
 
 /// A problem of `n` joints from rest to rest through `w` waypoints, positions N(0, 2²)-ish
 /// (uniform in ±3 rad), limits uniform in [0.5, 5] rad/s, [0.5, 10] rad/s², [1, 50] rad/s³.
-fn draw(rng: &mut StdRng, n: usize, w: usize) -> (DynJerkProblem, Vec<Waypoint>) {
-    let mut p = DynJerkProblem::new(n);
+fn draw(rng: &mut StdRng, n: usize, w: usize) -> (AnyDofJerkProblem, Vec<Waypoint>) {
+    let mut p = AnyDofJerkProblem::new(n);
     for j in 0..n {
         p.position[j] = rng.random_range(-3.0..3.0);
         p.target_position[j] = rng.random_range(-3.0..3.0);
@@ -45,7 +45,7 @@ fn draw(rng: &mut StdRng, n: usize, w: usize) -> (DynJerkProblem, Vec<Waypoint>)
     (p, wps)
 }
 
-fn plan(p: &DynJerkProblem, wps: &[Waypoint]) -> Result<Box<JerkWaypointTrajectory>, PlanError> {
+fn plan(p: &AnyDofJerkProblem, wps: &[Waypoint]) -> Result<Box<JerkWaypointTrajectory>, PlanError> {
     let mut out = Box::<JerkWaypointTrajectory>::default();
     plan_waypoints_jerk(
         &JerkWaypointProblem {
@@ -61,7 +61,7 @@ fn plan(p: &DynJerkProblem, wps: &[Waypoint]) -> Result<Box<JerkWaypointTrajecto
 /// The chain's total time with the given pass-through velocities and accelerations, each
 /// section planned on its own (exact, illogical calls planned); +inf where one is refused.
 fn chain_time(
-    p: &DynJerkProblem,
+    p: &AnyDofJerkProblem,
     wps: &[Waypoint],
     vel: &[[f64; MAX_DOF]],
     acc: &[[f64; MAX_DOF]],
@@ -89,7 +89,7 @@ fn chain_time(
                 s.target_acceleration[j],
             ) = (pts[k + 1].0[j], pts[k + 1].1[j], pts[k + 1].2[j]);
         }
-        total += plan_jerk_dyn(&s, &o).map_or(f64::INFINITY, |t| t.duration());
+        total += plan_jerk_any_dof(&s, &o).map_or(f64::INFINITY, |t| t.duration());
     }
     total
 }

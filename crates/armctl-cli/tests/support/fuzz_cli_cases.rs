@@ -19,7 +19,7 @@
 
 use super::fuzz_cases::{check_plan, count, Fnv};
 use super::fuzz_input::{mutate_text, Bytes};
-use armctl::plan::plan_dyn;
+use armctl::plan::plan_any_dof;
 use armctl_cli::plan_json::{parse_problem, plan_text};
 use armctl_cli::scenario::Scenario;
 use std::hash::Hasher;
@@ -397,7 +397,7 @@ pub fn plan_json_check(text: &str) -> u64 {
         Ok(v) => {
             count(true);
             let (p, o) = parse_problem(text).expect("planned, so parsed");
-            let tr = plan_dyn(&p, &o).expect("planned");
+            let tr = plan_any_dof(&p, &o).expect("planned");
             check_plan(&p, &tr).unwrap_or_else(|e| panic!("{e}\n{text}"));
             assert_eq!(v["duration"].as_f64(), Some(tr.duration()), "{text}");
             let joints = v["joints"].as_array().expect("joints");
@@ -445,7 +445,7 @@ pub fn plan_json_check(text: &str) -> u64 {
                     match parse_problem(text) {
                         Ok((p, o)) => {
                             let e =
-                                plan_dyn(&p, &o).expect_err("refused, so the planner refuses it");
+                                plan_any_dof(&p, &o).expect_err("refused, so the planner refuses it");
                             assert_eq!(r.message(), e.to_string());
                         }
                         // too many joints: the planner's refusal, from the parser

@@ -390,8 +390,8 @@ class Arm:
         """Every joint's moving frame in the base frame at `q` (rad, m): `(dof, 4, 4)` (translations in m)."""
     def jacobian(self, q: ArrayLike, frame: str | None = None) -> _F64:
         """Geometric Jacobian of the flange (or named `frame`) at `q` (rad, m): `(6, dof)`, rows v (m/s) then ω (rad/s) per unit joint velocity."""
-    def ik(self, t: _Pose, near: ArrayLike | None = None) -> list[tuple[_F64, str]]:
-        """Inverse kinematics for the flange pose `t` (m): solutions `(q rad, label)`, nearest `near` (rad) first; raises IkError."""
+    def ik(self, pose: _Pose | None = None, near: ArrayLike | None = None, *, t: _Pose | None = None) -> list[tuple[_F64, str]]:
+        """Inverse kinematics for the flange pose `pose` (m): solutions `(q rad, label)`, nearest `near` (rad) first; raises IkError. `t=` is the deprecated name of `pose`."""
     def set_payload(self, mass: float, com: ArrayLike, inertia: ArrayLike) -> None:
         """Attach a load at the flange: `mass` (kg), `com` (m), `inertia` about the COM (6 components or 3×3, kg·m²)."""
     def set_link(self, joint: int, mass: float, com: ArrayLike, inertia: ArrayLike) -> None:

@@ -18,7 +18,7 @@ use super::servo::{JointGains, Servo, ServoOptions};
 use super::{ControlError, JointController};
 use crate::arm::dynamics::inverse_dynamics;
 use crate::arm::ArmModel;
-use crate::plan::{DynTrajectory, JointState};
+use crate::plan::{AnyDofTrajectory, JointState};
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
 
@@ -148,7 +148,7 @@ pub struct ComputedTorque {
     model: ArmModel,
     environment: Option<Environment>,
     friction: bool,
-    plans: Vec<DynTrajectory>,
+    plans: Vec<AnyDofTrajectory>,
     scale: f64,
     start: Option<f64>,
     dt: f64,
@@ -189,7 +189,7 @@ impl ComputedTorque {
     pub fn new(
         model: ArmModel,
         friction: bool,
-        plans: Vec<DynTrajectory>,
+        plans: Vec<AnyDofTrajectory>,
         scale: f64,
         omega: f64,
         max_torque: &[f64],

@@ -5,10 +5,10 @@
 //! acceleration rad/s²); a third-order plan's acceleration is continuous, so the feed-forward it
 //! gives changes no faster than the plan's jerk allows.
 
-use crate::plan::{DynJerkTrajectory, DynTrajectory, JointState};
+use crate::plan::{AnyDofJerkTrajectory, AnyDofTrajectory, JointState};
 use crate::MAX_DOF;
 
-/// A controller's plan: [`DynTrajectory`] (second order) or [`DynJerkTrajectory`] (third
+/// A controller's plan: [`AnyDofTrajectory`] (second order) or [`AnyDofJerkTrajectory`] (third
 /// order). Holds are stationary second-order plans.
 // Both are fixed-size plans of MAX_DOF joints, kept by value so that planning allocates nothing
 // (the controller boxes its own once).
@@ -16,21 +16,21 @@ use crate::MAX_DOF;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MotionPlan {
     /// Acceleration-limited (the paper's planner).
-    Second(DynTrajectory),
+    Second(AnyDofTrajectory),
     /// Jerk-limited.
-    Third(DynJerkTrajectory),
+    Third(AnyDofJerkTrajectory),
 }
 
 impl Default for MotionPlan {
     fn default() -> Self {
-        MotionPlan::Second(DynTrajectory::default())
+        MotionPlan::Second(AnyDofTrajectory::default())
     }
 }
 
 impl MotionPlan {
     /// Every joint resting at `position` (rad), zero duration (second order).
     pub fn stationary(position: &[f64]) -> Self {
-        MotionPlan::Second(DynTrajectory::stationary(position))
+        MotionPlan::Second(AnyDofTrajectory::stationary(position))
     }
     /// 2 or 3.
     pub fn order(&self) -> u8 {
@@ -40,14 +40,14 @@ impl MotionPlan {
         }
     }
     /// The second-order plan, if it is one.
-    pub fn second(&self) -> Option<&DynTrajectory> {
+    pub fn second(&self) -> Option<&AnyDofTrajectory> {
         match self {
             MotionPlan::Second(t) => Some(t),
             MotionPlan::Third(_) => None,
         }
     }
     /// The third-order plan, if it is one.
-    pub fn third(&self) -> Option<&DynJerkTrajectory> {
+    pub fn third(&self) -> Option<&AnyDofJerkTrajectory> {
         match self {
             MotionPlan::Third(t) => Some(t),
             MotionPlan::Second(_) => None,
@@ -136,14 +136,14 @@ impl MotionPlan {
     }
 }
 
-impl From<DynTrajectory> for MotionPlan {
-    fn from(t: DynTrajectory) -> Self {
+impl From<AnyDofTrajectory> for MotionPlan {
+    fn from(t: AnyDofTrajectory) -> Self {
         MotionPlan::Second(t)
     }
 }
 
-impl From<DynJerkTrajectory> for MotionPlan {
-    fn from(t: DynJerkTrajectory) -> Self {
+impl From<AnyDofJerkTrajectory> for MotionPlan {
+    fn from(t: AnyDofJerkTrajectory) -> Self {
         MotionPlan::Third(t)
     }
 }

@@ -19,7 +19,7 @@ use crate::arm::{ArmModel, Payload};
 use crate::control::baseline::{ComputedTorque, StepPid};
 use crate::control::limits::{tuned_bandwidth, tuned_gains};
 use crate::control::{AlarmAction, Controller, ControllerConfig, JointController, JointGains};
-use crate::plan::DynTrajectory;
+use crate::plan::AnyDofTrajectory;
 use crate::signals::Measurement;
 use crate::sim::{Plant, PlantConfig, PlantSnapshot, SensorSide, WaterTank};
 use nalgebra::{Matrix3, Vector3};
@@ -108,7 +108,7 @@ pub struct Scenario {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Oracle {
     /// The nominal plans, one per move, as the controller checks them.
-    pub plans: Vec<DynTrajectory>,
+    pub plans: Vec<AnyDofTrajectory>,
     /// The smallest uniform slow-down that makes every plan feasible for the true arm.
     pub time_scale: f64,
     /// `time_scale` times the plans' total duration, s.
@@ -144,7 +144,7 @@ pub fn nominal_plans(
     arm: &ArmModel,
     start: &[f64],
     moves: &[Move],
-) -> Result<Vec<DynTrajectory>, ExperimentError> {
+) -> Result<Vec<AnyDofTrajectory>, ExperimentError> {
     let mut c = Controller::new(arm.clone(), ControllerConfig::paper())?;
     let zero = vec![0.0; start.len()];
     let m = Measurement::new(0.0, start, &zero).map_err(|e| ExperimentError::Move {
@@ -169,7 +169,7 @@ pub fn nominal_plans(
 
 /// `m_crit` of `plans` in `config`'s medium: the lightest [`point_payload`] that makes one of
 /// them infeasible for `arm` (kg; `None` when not even 100 kg does).
-pub fn critical_mass(arm: &ArmModel, config: &PlantConfig, plans: &[DynTrajectory]) -> Option<f64> {
+pub fn critical_mass(arm: &ArmModel, config: &PlantConfig, plans: &[AnyDofTrajectory]) -> Option<f64> {
     plans
         .iter()
         .filter_map(|p| critical_payload(arm, config, p, &point_payload(1.0), 100.0, config.dt))

@@ -18,7 +18,7 @@
 
 use crate::arm::dynamics::inverse_dynamics;
 use crate::arm::{ArmModel, Payload};
-use crate::plan::{DynTrajectory, JointState};
+use crate::plan::{AnyDofTrajectory, JointState};
 use crate::sim::PlantConfig;
 use crate::MAX_DOF;
 
@@ -102,7 +102,7 @@ pub fn drive_can_deliver(
 pub fn is_feasible(
     model: &ArmModel,
     config: &PlantConfig,
-    plan: &DynTrajectory,
+    plan: &AnyDofTrajectory,
     k: f64,
     dt: f64,
 ) -> bool {
@@ -134,7 +134,7 @@ pub fn is_feasible(
 pub fn oracle_time_scale(
     model: &ArmModel,
     config: &PlantConfig,
-    plan: &DynTrajectory,
+    plan: &AnyDofTrajectory,
     dt: f64,
 ) -> Option<f64> {
     if is_feasible(model, config, plan, 1.0, dt) {
@@ -166,7 +166,7 @@ pub fn oracle_time_scale(
 pub fn critical_payload(
     model: &ArmModel,
     config: &PlantConfig,
-    plan: &DynTrajectory,
+    plan: &AnyDofTrajectory,
     shape: &Payload,
     max_mass: f64,
     dt: f64,
@@ -202,7 +202,7 @@ pub fn critical_payload(
 mod tests {
     use super::*;
     use crate::arm::dynamics::forward_dynamics;
-    use crate::plan::{plan_dyn, DynProblem, PlanOptions};
+    use crate::plan::{plan_any_dof, AnyDofProblem, PlanOptions};
 
     /// The required torque of the rigid arm alone is what forward dynamics turns back into the
     /// same accelerations (catches a sign or a term of the drive added twice).
@@ -233,7 +233,7 @@ mod tests {
     fn time_scale_and_critical_payload_bracket_the_limit() {
         let model = ArmModel::vicarm();
         let cfg = PlantConfig::default();
-        let mut pr = DynProblem::new(6);
+        let mut pr = AnyDofProblem::new(6);
         pr.position[..6].copy_from_slice(&[0.0, 0.3, -0.4, 0.0, 0.0, 0.0]);
         pr.target_position = pr.position;
         for i in 0..3 {
@@ -241,7 +241,7 @@ mod tests {
         }
         pr.max_velocity[..6].copy_from_slice(&[0.75; 6]);
         pr.max_acceleration[..6].copy_from_slice(&[6.0, 2.4, 8.0, 40.0, 40.0, 20.0]);
-        let plan = plan_dyn(&pr, &PlanOptions::default()).unwrap();
+        let plan = plan_any_dof(&pr, &PlanOptions::default()).unwrap();
         let shape = Payload {
             mass: 1.0,
             com: nalgebra::Vector3::zeros(),

@@ -12,7 +12,7 @@ use crate::MAX_DOF;
 /// A planning problem for `dof` joints (1 ..= [`MAX_DOF`]); entries past `dof` are ignored.
 /// Units as [`Problem`](super::Problem): rad, rad/s, rad/s².
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DynProblem {
+pub struct AnyDofProblem {
     /// Number of joints.
     pub dof: usize,
     /// Start positions (rad).
@@ -40,9 +40,9 @@ pub struct DynProblem {
     pub min_acceleration: Option<[f64; MAX_DOF]>,
 }
 
-impl DynProblem {
+impl AnyDofProblem {
     /// `dof` joints at rest at 0 rad with target 0 rad, unbounded positions and zero limits
-    /// (which [`plan_dyn`] refuses until they are set).
+    /// (which [`plan_any_dof`] refuses until they are set).
     pub fn new(dof: usize) -> Self {
         let z = [0.0; MAX_DOF];
         Self {
@@ -62,15 +62,15 @@ impl DynProblem {
 }
 
 /// A synchronised plan for a run-time number of joints; sample it with
-/// [`DynTrajectory::at`]. Accessors return one entry per joint. Two plans are equal when their
+/// [`AnyDofTrajectory::at`]. Accessors return one entry per joint. Two plans are equal when their
 /// joint counts and their joints' results are (what lies past `dof` is not part of the plan).
 #[derive(Debug, Clone, Copy)]
-pub struct DynTrajectory {
+pub struct AnyDofTrajectory {
     dof: usize,
     inner: Trajectory<MAX_DOF>,
 }
 
-impl PartialEq for DynTrajectory {
+impl PartialEq for AnyDofTrajectory {
     fn eq(&self, other: &Self) -> bool {
         let n = self.dof;
         let (a, b) = (&self.inner, &other.inner);
@@ -86,8 +86,8 @@ impl PartialEq for DynTrajectory {
     }
 }
 
-impl Default for DynTrajectory {
-    /// One joint at rest at 0 rad, zero duration: a slot for [`plan_dyn_into`].
+impl Default for AnyDofTrajectory {
+    /// One joint at rest at 0 rad, zero duration: a slot for [`plan_any_dof_into`].
     fn default() -> Self {
         Self {
             dof: 1,
@@ -96,7 +96,7 @@ impl Default for DynTrajectory {
     }
 }
 
-impl DynTrajectory {
+impl AnyDofTrajectory {
     /// Every joint of `dof` resting at `position` (rad), zero duration: what a controller holds
     /// before its first move. `dof` is clamped into 1 ..= [`MAX_DOF`]; extra positions are
     /// ignored, missing ones are 0.
@@ -179,7 +179,7 @@ impl DynTrajectory {
         self.at_into(t, &mut out);
         out
     }
-    /// [`DynTrajectory::at_into`] for a time that must be a number: a NaN `t` (s) is refused
+    /// [`AnyDofTrajectory::at_into`] for a time that must be a number: a NaN `t` (s) is refused
     /// with [`PlanError::NotFinite`] (quantity "time") and `out` is left alone.
     pub fn try_at_into(&self, t: f64, out: &mut [JointState]) -> Result<(), PlanError> {
         if t.is_nan() {
@@ -195,17 +195,17 @@ impl DynTrajectory {
 }
 
 /// [`plan`](super::plan) for a run-time number of joints.
-pub fn plan_dyn(problem: &DynProblem, options: &PlanOptions) -> Result<DynTrajectory, PlanError> {
-    let mut out = DynTrajectory::default();
-    plan_dyn_into(problem, options, &mut out)?;
+pub fn plan_any_dof(problem: &AnyDofProblem, options: &PlanOptions) -> Result<AnyDofTrajectory, PlanError> {
+    let mut out = AnyDofTrajectory::default();
+    plan_any_dof_into(problem, options, &mut out)?;
     Ok(out)
 }
 
-/// [`plan_dyn`] into an existing trajectory (no copy). On error `out` holds no meaningful plan.
-pub fn plan_dyn_into(
-    problem: &DynProblem,
+/// [`plan_any_dof`] into an existing trajectory (no copy). On error `out` holds no meaningful plan.
+pub fn plan_any_dof_into(
+    problem: &AnyDofProblem,
     options: &PlanOptions,
-    out: &mut DynTrajectory,
+    out: &mut AnyDofTrajectory,
 ) -> Result<(), PlanError> {
     let n = problem.dof;
     if n == 0 {
@@ -265,14 +265,14 @@ mod tests {
         pr.velocity = [0.3, 0.0, -0.4];
         pr.target_velocity = [0.2, 0.0, 0.1];
         let want = plan(&pr, &PlanOptions::default()).unwrap();
-        let mut d = DynProblem::new(3);
+        let mut d = AnyDofProblem::new(3);
         d.position[..3].copy_from_slice(&pr.position);
         d.velocity[..3].copy_from_slice(&pr.velocity);
         d.target_position[..3].copy_from_slice(&pr.target_position);
         d.target_velocity[..3].copy_from_slice(&pr.target_velocity);
         d.max_velocity[..3].copy_from_slice(&pr.max_velocity);
         d.max_acceleration[..3].copy_from_slice(&pr.max_acceleration);
-        let got = plan_dyn(&d, &PlanOptions::default()).unwrap();
+        let got = plan_any_dof(&d, &PlanOptions::default()).unwrap();
         assert_eq!(got.dof(), 3);
         assert_eq!(got.duration().to_bits(), want.duration().to_bits());
         for j in 0..3 {
@@ -282,18 +282,18 @@ mod tests {
         assert!(got.profile(3).is_none());
         d.dof = 0;
         assert!(matches!(
-            plan_dyn(&d, &PlanOptions::default()),
+            plan_any_dof(&d, &PlanOptions::default()),
             Err(PlanError::NoJoints { .. })
         ));
         d.dof = MAX_DOF + 1;
         assert!(matches!(
-            plan_dyn(&d, &PlanOptions::default()),
+            plan_any_dof(&d, &PlanOptions::default()),
             Err(PlanError::TooManyJoints { .. })
         ));
         d.dof = 3;
         d.max_velocity[1] = 0.0;
         assert!(matches!(
-            plan_dyn(&d, &PlanOptions::default()),
+            plan_any_dof(&d, &PlanOptions::default()),
             Err(PlanError::NonPositiveLimit { joint: 1, .. })
         ));
     }

@@ -12,7 +12,7 @@
 //! `validation` (legal calls), `brake` (a start above the velocity limit), `step1` (minimum time
 //! and blocked interval), `step2` (one joint's profile of a given duration, both shapes, the
 //! relaxation), `synchronization` (the common time-to-go, the policies, the final checks), and
-//! `dynamic` (the run-time joint-count entry, [`plan_dyn`], which runs the same core), and
+//! `any_dof` (the run-time joint-count entry, [`plan_any_dof`], which runs the same core), and
 //! `waypoints` (a movement through intermediate positions, [`plan_waypoints`]: exact sections
 //! chained with the pass-through velocities chosen for the least total time).
 //!
@@ -194,7 +194,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 mod brake;
-mod dynamic;
+mod any_dof;
 mod error;
 mod jerk;
 mod per_direction;
@@ -206,11 +206,11 @@ mod synchronization;
 mod validation;
 mod waypoints;
 
-pub use dynamic::{plan_dyn, plan_dyn_into, DynProblem, DynTrajectory};
+pub use any_dof::{plan_any_dof, plan_any_dof_into, AnyDofProblem, AnyDofTrajectory};
 pub use error::{PlanError, PlanErrorKind};
 pub use jerk::{
-    plan_jerk, plan_jerk_dyn, plan_jerk_dyn_into, plan_jerk_into, DynJerkProblem,
-    DynJerkTrajectory, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState,
+    plan_jerk, plan_jerk_any_dof, plan_jerk_any_dof_into, plan_jerk_into, AnyDofJerkProblem,
+    AnyDofJerkTrajectory, JerkOptions, JerkProblem, JerkProfile, JerkSegment, JerkState,
     JerkTrajectory, JERK_BISECTION_STEPS, JERK_GOLDEN_STEPS, MAX_JERK_SEGMENTS, MAX_MAGNITUDE_3,
     MIN_LIMIT_3,
 };
@@ -225,6 +225,44 @@ pub use waypoints::{
     WaypointOptions, WaypointProblem, WaypointTrajectory, GOLDEN_STEPS, GRID, MAX_SECTIONS,
     MAX_SWEEPS, MAX_WAYPOINTS, RANDOM_STEPS,
 };
+
+/// The run-time joint-count entry's old names (`Dyn` read as dynamics beside
+/// [`crate::arm::dynamics`]); kept for one release.
+#[deprecated(note = "renamed `AnyDofProblem`")]
+pub type DynProblem = AnyDofProblem;
+/// See [`DynProblem`].
+#[deprecated(note = "renamed `AnyDofTrajectory`")]
+pub type DynTrajectory = AnyDofTrajectory;
+/// See [`DynProblem`].
+#[deprecated(note = "renamed `AnyDofJerkProblem`")]
+pub type DynJerkProblem = AnyDofJerkProblem;
+/// See [`DynProblem`].
+#[deprecated(note = "renamed `AnyDofJerkTrajectory`")]
+pub type DynJerkTrajectory = AnyDofJerkTrajectory;
+
+/// See [`DynProblem`]: [`plan_any_dof`].
+#[deprecated(note = "renamed `plan_any_dof`")]
+pub fn plan_dyn(problem: &AnyDofProblem, options: &PlanOptions) -> Result<AnyDofTrajectory, PlanError> {
+    plan_any_dof(problem, options)
+}
+
+/// See [`DynProblem`]: [`plan_any_dof_into`].
+#[deprecated(note = "renamed `plan_any_dof_into`")]
+pub fn plan_dyn_into(problem: &AnyDofProblem, options: &PlanOptions, out: &mut AnyDofTrajectory) -> Result<(), PlanError> {
+    plan_any_dof_into(problem, options, out)
+}
+
+/// See [`DynProblem`]: [`plan_jerk_any_dof`].
+#[deprecated(note = "renamed `plan_jerk_any_dof`")]
+pub fn plan_jerk_dyn(problem: &AnyDofJerkProblem, options: &JerkOptions) -> Result<AnyDofJerkTrajectory, PlanError> {
+    plan_jerk_any_dof(problem, options)
+}
+
+/// See [`DynProblem`]: [`plan_jerk_any_dof_into`].
+#[deprecated(note = "renamed `plan_jerk_any_dof_into`")]
+pub fn plan_jerk_dyn_into(problem: &AnyDofJerkProblem, options: &JerkOptions, out: &mut AnyDofJerkTrajectory) -> Result<(), PlanError> {
+    plan_jerk_any_dof_into(problem, options, out)
+}
 
 use step1::JointStep1;
 use synchronization::{plan_core, Inputs, Outputs};

@@ -2,7 +2,7 @@
 //! replanned to it under the chosen [`Synchronization`] policy, and the checks every plan passes
 //! before it is returned. One core over a run-time joint count serves both the const-generic
 //! entry ([`plan_into`](super::plan_into)) and the run-time one
-//! ([`plan_dyn_into`](super::plan_dyn_into)).
+//! ([`plan_any_dof_into`](super::plan_any_dof_into)).
 
 // NaN-aware comparisons (`!(x > 0.0)`) are written that way on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

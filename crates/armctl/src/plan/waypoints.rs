@@ -6,7 +6,7 @@
 //! acceleration there by the same one-variable search over its acceleration range).
 //!
 //! The movement is cut at the waypoints into *sections*, each an [`Exact`](super::Synchronization::Exact)
-//! plan of the run-time joint count ([`plan_dyn`]) from one waypoint to the next, the end
+//! plan of the run-time joint count ([`plan_any_dof`]) from one waypoint to the next, the end
 //! velocity of one section the start velocity of the next. So the trajectory is continuous in
 //! position and velocity (the acceleration steps, as at every corner of a second-order plan),
 //! every joint is at every waypoint at the same instant — the section boundary — and the final
@@ -63,9 +63,9 @@
 // NaN-aware comparisons (`!(x >= lo)`) are written that way on purpose.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::dynamic::{plan_dyn_into, DynProblem, DynTrajectory};
+use super::any_dof::{plan_any_dof_into, AnyDofProblem, AnyDofTrajectory};
 use super::jerk::JerkProfile;
-use super::jerk::{plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, JerkOptions, JerkState};
+use super::jerk::{plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory, JerkOptions, JerkState};
 use super::profile::JointState;
 use super::{PlanError, PlanOptions, Shape, Synchronization};
 use crate::MAX_DOF;
@@ -148,8 +148,8 @@ impl Waypoint {
 /// position bounds, for `problem.dof` joints; `waypoints` are passed in order between them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WaypointProblem<'a> {
-    /// Start, target, limits and bounds (units as [`DynProblem`]: rad, rad/s, rad/s²).
-    pub problem: DynProblem,
+    /// Start, target, limits and bounds (units as [`AnyDofProblem`]: rad, rad/s, rad/s²).
+    pub problem: AnyDofProblem,
     /// Intermediate waypoints, at most [`MAX_WAYPOINTS`] (none: a single exact plan).
     pub waypoints: &'a [Waypoint],
 }
@@ -193,13 +193,13 @@ impl WaypointOptions {
     }
 }
 
-/// A movement through waypoints: its sections (each a [`DynTrajectory`]) with their start
+/// A movement through waypoints: its sections (each a [`AnyDofTrajectory`]) with their start
 /// times, and the pass-through velocities. Sample it with [`WaypointTrajectory::at`].
 #[derive(Debug, Clone, Copy)]
 pub struct WaypointTrajectory {
     dof: usize,
     sections: usize,
-    plans: [DynTrajectory; MAX_SECTIONS],
+    plans: [AnyDofTrajectory; MAX_SECTIONS],
     /// start time of each section and, last, the total duration (s)
     starts: [f64; MAX_SECTIONS + 1],
     velocities: [[f64; MAX_DOF]; MAX_WAYPOINTS],
@@ -212,7 +212,7 @@ impl Default for WaypointTrajectory {
         Self {
             dof: 1,
             sections: 1,
-            plans: [DynTrajectory::default(); MAX_SECTIONS],
+            plans: [AnyDofTrajectory::default(); MAX_SECTIONS],
             starts: [0.0; MAX_SECTIONS + 1],
             velocities: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
             evaluations: 0,
@@ -242,7 +242,7 @@ impl WaypointTrajectory {
     }
     /// The sections, in order: section k runs from waypoint k − 1 (the start for k = 0) to
     /// waypoint k (the target for the last), its own time from 0.
-    pub fn sections(&self) -> &[DynTrajectory] {
+    pub fn sections(&self) -> &[AnyDofTrajectory] {
         &self.plans[..self.sections]
     }
     /// When each section starts (s from the start of the movement).
@@ -278,7 +278,7 @@ impl WaypointTrajectory {
     }
     /// The state of every joint at `t` (s) into `out` (its first `dof` entries). Before 0: the
     /// start state; after the end: the final velocity continued with zero acceleration; a NaN
-    /// time gives the start state (as [`DynTrajectory::at_into`]). Bounded work, no allocation.
+    /// time gives the start state (as [`AnyDofTrajectory::at_into`]). Bounded work, no allocation.
     pub fn at_into(&self, t: f64, out: &mut [JointState]) {
         let k = self.section_at(t);
         self.plans[k].at_into(t - self.starts[k], out);
@@ -298,12 +298,12 @@ impl WaypointTrajectory {
 enum Sections {
     Second {
         options: PlanOptions,
-        scratch: DynTrajectory,
+        scratch: AnyDofTrajectory,
     },
     Third {
-        problem: DynJerkProblem,
+        problem: AnyDofJerkProblem,
         options: JerkOptions,
-        scratch: DynJerkTrajectory,
+        scratch: AnyDofJerkTrajectory,
     },
 }
 
@@ -314,13 +314,13 @@ enum Sections {
 /// pass-through accelerations are always chosen).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JerkWaypointProblem<'a> {
-    /// Start, target, limits and bounds (units as [`DynJerkProblem`]: rad, rad/s, rad/s², rad/s³).
-    pub problem: DynJerkProblem,
+    /// Start, target, limits and bounds (units as [`AnyDofJerkProblem`]: rad, rad/s, rad/s², rad/s³).
+    pub problem: AnyDofJerkProblem,
     /// Intermediate waypoints, at most [`MAX_WAYPOINTS`].
     pub waypoints: &'a [Waypoint],
 }
 
-/// A third-order movement through waypoints: its sections (each a [`DynJerkTrajectory`],
+/// A third-order movement through waypoints: its sections (each a [`AnyDofJerkTrajectory`],
 /// exactly synchronised), their start times, and the pass-through velocities and
 /// accelerations. The acceleration is continuous across every waypoint (each section starts
 /// with the acceleration the one before ends with). About 330 KB: box it, or keep one.
@@ -328,7 +328,7 @@ pub struct JerkWaypointProblem<'a> {
 pub struct JerkWaypointTrajectory {
     dof: usize,
     sections: usize,
-    plans: [DynJerkTrajectory; MAX_SECTIONS],
+    plans: [AnyDofJerkTrajectory; MAX_SECTIONS],
     starts: [f64; MAX_SECTIONS + 1],
     velocities: [[f64; MAX_DOF]; MAX_WAYPOINTS],
     accelerations: [[f64; MAX_DOF]; MAX_WAYPOINTS],
@@ -341,7 +341,7 @@ impl Default for JerkWaypointTrajectory {
         Self {
             dof: 1,
             sections: 1,
-            plans: [DynJerkTrajectory::default(); MAX_SECTIONS],
+            plans: [AnyDofJerkTrajectory::default(); MAX_SECTIONS],
             starts: [0.0; MAX_SECTIONS + 1],
             velocities: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
             accelerations: [[0.0; MAX_DOF]; MAX_WAYPOINTS],
@@ -361,7 +361,7 @@ impl JerkWaypointTrajectory {
     }
     /// The sections in order (section k from waypoint k − 1, the start for k = 0, to waypoint
     /// k, the target for the last), each in its own time from 0.
-    pub fn sections(&self) -> &[DynJerkTrajectory] {
+    pub fn sections(&self) -> &[AnyDofJerkTrajectory] {
         &self.plans[..self.sections]
     }
     /// When each section starts (s from the start of the movement).
@@ -417,7 +417,7 @@ impl JerkWaypointTrajectory {
 
 /// The points, velocities and (third order) accelerations of a chain being optimised.
 struct Chain<'p> {
-    base: &'p DynProblem,
+    base: &'p AnyDofProblem,
     planner: Sections,
     /// positions of start, waypoints, target
     points: [[f64; MAX_DOF]; MAX_SECTIONS + 1],
@@ -437,7 +437,7 @@ impl Chain<'_> {
         k: usize,
         v_in: &[f64; MAX_DOF],
         v_out: &[f64; MAX_DOF],
-    ) -> DynProblem {
+    ) -> AnyDofProblem {
         let mut p = *self.base;
         p.position = self.points[k];
         p.velocity = *v_in;
@@ -447,12 +447,12 @@ impl Chain<'_> {
     }
     /// Section `k` in third order from (v_in, a_in) to (v_out, a_out).
     fn jerk_section(
-        problem: &DynJerkProblem,
+        problem: &AnyDofJerkProblem,
         points: &[[f64; MAX_DOF]],
         k: usize,
         (v_in, a_in): (&[f64; MAX_DOF], &[f64; MAX_DOF]),
         (v_out, a_out): (&[f64; MAX_DOF], &[f64; MAX_DOF]),
-    ) -> DynJerkProblem {
+    ) -> AnyDofJerkProblem {
         let mut p = *problem;
         p.position = points[k];
         p.velocity = *v_in;
@@ -483,7 +483,7 @@ impl Chain<'_> {
                     p.target_velocity = *v_out;
                     p
                 };
-                match plan_dyn_into(&p, options, scratch) {
+                match plan_any_dof_into(&p, options, scratch) {
                     Ok(()) => scratch.duration(),
                     Err(_) => f64::INFINITY,
                 }
@@ -494,7 +494,7 @@ impl Chain<'_> {
                 scratch,
             } => {
                 let p = Self::jerk_section(problem, &self.points, k, (v_in, a_in), (v_out, a_out));
-                match plan_jerk_dyn_into(&p, options, scratch) {
+                match plan_jerk_any_dof_into(&p, options, scratch) {
                     Ok(()) => scratch.duration(),
                     Err(_) => f64::INFINITY,
                 }
@@ -550,10 +550,10 @@ impl Chain<'_> {
     }
 }
 
-fn lower_velocity(p: &DynProblem, j: usize) -> f64 {
+fn lower_velocity(p: &AnyDofProblem, j: usize) -> f64 {
     p.min_velocity.map_or(-p.max_velocity[j], |m| m[j])
 }
-fn lower_acceleration(p: &DynProblem, j: usize) -> f64 {
+fn lower_acceleration(p: &AnyDofProblem, j: usize) -> f64 {
     p.min_acceleration.map_or(-p.max_acceleration[j], |m| m[j])
 }
 
@@ -754,7 +754,7 @@ fn perturb(c: &mut Chain<'_>, wps: &[Waypoint], steps: usize) {
 /// ([`PlanError::TooManyWaypoints`]); a waypoint position or fixed velocity that is not finite
 /// ([`PlanError::WaypointNotFinite`]) or outside the position bounds or velocity limits
 /// ([`PlanError::WaypointOutOfRange`]), each naming the joint, the waypoint and the bound; and
-/// otherwise what [`plan_dyn`](super::plan_dyn) refuses for a section (bad limits or start or
+/// otherwise what [`plan_any_dof`](super::plan_any_dof) refuses for a section (bad limits or start or
 /// target, a path out of the bounds) where no choice of the free velocities helps. Never
 /// panics; allocates nothing; bounded work. On error `out` holds no meaningful plan.
 pub fn plan_waypoints(
@@ -768,14 +768,14 @@ pub fn plan_waypoints(
     let sections = wps.len() + 1;
     let planner = Sections::Second {
         options: options.section_options(),
-        scratch: DynTrajectory::default(),
+        scratch: AnyDofTrajectory::default(),
     };
     let mut c = Chain::new(base, planner, wps);
     if !choose(&mut c, wps, options) {
         // nothing plannable: report the at-rest chain's first refusal
         for k in 0..sections {
             let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
-            plan_dyn_into(&p, &options.section_options(), &mut out.plans[k])?;
+            plan_any_dof_into(&p, &options.section_options(), &mut out.plans[k])?;
         }
     }
     // the plan itself, section by section
@@ -785,7 +785,7 @@ pub fn plan_waypoints(
     out.starts[0] = 0.0;
     for k in 0..sections {
         let p = c.section_problem(k, &c.vel[k], &c.vel[k + 1]);
-        plan_dyn_into(&p, &o, &mut out.plans[k])?;
+        plan_any_dof_into(&p, &o, &mut out.plans[k])?;
         out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
     }
     for k in 1..sections {
@@ -798,7 +798,7 @@ pub fn plan_waypoints(
 /// The checks of a waypoint problem common to both orders: the joint and waypoint counts, each
 /// waypoint's position finite and within the bounds, a fixed velocity finite and within the
 /// limits.
-fn check_waypoints(base: &DynProblem, wps: &[Waypoint]) -> Result<(), PlanError> {
+fn check_waypoints(base: &AnyDofProblem, wps: &[Waypoint]) -> Result<(), PlanError> {
     let n = base.dof;
     if n == 0 {
         return Err(PlanError::NoJoints { joint: 0 });
@@ -869,7 +869,7 @@ fn check_waypoints(base: &DynProblem, wps: &[Waypoint]) -> Result<(), PlanError>
 impl<'p> Chain<'p> {
     /// The chain from `base`'s start through `wps` to its target, at rest at the free
     /// waypoints (accelerations zero; third order: the start's and the target's at the ends).
-    fn new(base: &'p DynProblem, planner: Sections, wps: &[Waypoint]) -> Self {
+    fn new(base: &'p AnyDofProblem, planner: Sections, wps: &[Waypoint]) -> Self {
         let sections = wps.len() + 1;
         let mut c = Chain {
             base,
@@ -971,12 +971,12 @@ fn choose(c: &mut Chain<'_>, wps: &[Waypoint], options: &WaypointOptions) -> boo
 
 /// Plans a third-order movement through `problem.waypoints` into `out`: as [`plan_waypoints`]
 /// (the same guesses, descent and random steps over the pass-through velocities), each section
-/// an exact third-order plan ([`plan_jerk_dyn_into`]), and after each joint's velocity at a
+/// an exact third-order plan ([`plan_jerk_any_dof_into`]), and after each joint's velocity at a
 /// waypoint its acceleration there searched over its acceleration range the same way (zero to
 /// begin with), so that a joint need not pass a waypoint without accelerating.
 ///
 /// Refused with a [`PlanError`] as [`plan_waypoints`] is, and for what
-/// [`plan_jerk_dyn`](super::plan_jerk_dyn) refuses for a section where no choice helps. Never
+/// [`plan_jerk_any_dof`](super::plan_jerk_any_dof) refuses for a section where no choice helps. Never
 /// panics; allocates nothing; bounded work (each evaluation a third-order plan: tens of µs).
 pub fn plan_waypoints_jerk(
     problem: &JerkWaypointProblem<'_>,
@@ -986,7 +986,7 @@ pub fn plan_waypoints_jerk(
     let jp = &problem.problem;
     let wps = problem.waypoints;
     // the second-order view of the problem: what the checks and the guesses read
-    let base = DynProblem {
+    let base = AnyDofProblem {
         dof: jp.dof,
         position: jp.position,
         velocity: jp.velocity,
@@ -1009,7 +1009,7 @@ pub fn plan_waypoints_jerk(
     let planner = Sections::Third {
         problem: *jp,
         options: jo,
-        scratch: DynJerkTrajectory::default(),
+        scratch: AnyDofJerkTrajectory::default(),
     };
     let mut c = Chain::new(&base, planner, wps);
     choose(&mut c, wps, options);
@@ -1024,7 +1024,7 @@ pub fn plan_waypoints_jerk(
             (&c.vel[k], &c.acc[k]),
             (&c.vel[k + 1], &c.acc[k + 1]),
         );
-        plan_jerk_dyn_into(&p, &jo, &mut out.plans[k])?;
+        plan_jerk_any_dof_into(&p, &jo, &mut out.plans[k])?;
         out.starts[k + 1] = out.starts[k] + out.plans[k].duration();
     }
     for k in 1..sections {

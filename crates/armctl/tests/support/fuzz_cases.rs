@@ -48,8 +48,8 @@ use armctl::control::{
     AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind,
 };
 use armctl::plan::{
-    plan, plan_dyn, plan_jerk, plan_jerk_dyn, plan_waypoints, plan_waypoints_jerk, DynJerkProblem,
-    DynProblem, DynTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem,
+    plan, plan_any_dof, plan_jerk, plan_jerk_any_dof, plan_waypoints, plan_waypoints_jerk, AnyDofJerkProblem,
+    AnyDofProblem, AnyDofTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem,
     JerkWaypointTrajectory, PlanError, PlanOptions, Problem, Shape, Synchronization, Waypoint,
     WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
 };
@@ -147,7 +147,7 @@ fn header(b: &mut Bytes) -> Header {
 }
 
 /// The problem and options of one planner input.
-pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
+pub fn plan_input(b: &mut Bytes) -> (AnyDofProblem, PlanOptions, bool) {
     let Header {
         flags,
         n,
@@ -155,7 +155,7 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
         bounded,
         per_direction,
     } = header(b);
-    let mut p = DynProblem::new(n.min(MAX_DOF));
+    let mut p = AnyDofProblem::new(n.min(MAX_DOF));
     p.dof = n;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     for j in 0..n.min(MAX_DOF) {
@@ -276,7 +276,7 @@ pub fn plan_input(b: &mut Bytes) -> (DynProblem, PlanOptions, bool) {
 }
 
 /// Checks a plan of `p` independently of what it stores: see the module doc.
-pub fn check_plan(p: &DynProblem, tr: &DynTrajectory) -> Result<(), String> {
+pub fn check_plan(p: &AnyDofProblem, tr: &AnyDofTrajectory) -> Result<(), String> {
     let n = p.dof;
     let d = tr.duration();
     if !(d.is_finite() && (0.0..=MAX_DURATION).contains(&d)) {
@@ -384,7 +384,7 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
     let mut b = Bytes::new(bytes);
     let (p, options, moderate) = plan_input(&mut b);
     let mut h = Fnv::default();
-    match plan_dyn(&p, &options) {
+    match plan_any_dof(&p, &options) {
         Ok(tr) => {
             count(true);
             check_plan(&p, &tr).unwrap_or_else(|e| panic!("{e}\n{p:?}\n{options:?}"));
@@ -403,7 +403,7 @@ pub fn plan_case(bytes: &[u8]) -> u64 {
                     min_acceleration: p.min_acceleration.map(|m| m[..3].try_into().unwrap()),
                 };
                 let c = plan(&q, &options).unwrap_or_else(|e| {
-                    panic!("const-generic planner refuses what plan_dyn planned: {e}")
+                    panic!("const-generic planner refuses what plan_any_dof planned: {e}")
                 });
                 assert_eq!(
                     c.duration().to_bits(),
@@ -476,7 +476,7 @@ pub fn moderate_jerk_seen() -> u64 {
 }
 
 /// The problem and options of one third-order input, and whether it is moderate.
-pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
+pub fn plan_jerk_input(b: &mut Bytes) -> (AnyDofJerkProblem, JerkOptions, bool) {
     let Header {
         flags,
         n,
@@ -484,7 +484,7 @@ pub fn plan_jerk_input(b: &mut Bytes) -> (DynJerkProblem, JerkOptions, bool) {
         bounded,
         per_direction,
     } = header(b);
-    let mut p = DynJerkProblem::new(n.min(MAX_DOF));
+    let mut p = AnyDofJerkProblem::new(n.min(MAX_DOF));
     p.dof = n;
     let (mut vmin, mut amin) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     let mut moderate = !absurd && !bounded && flags & 0x18 != 0x18 && (1..=7).contains(&n);
@@ -817,7 +817,7 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
         MODERATE_JERK_SEEN.with(|m| m.set(m.get() + 1));
     }
     let mut h = Fnv::default();
-    match plan_jerk_dyn(&p, &options) {
+    match plan_jerk_any_dof(&p, &options) {
         Ok(tr) => {
             count(true);
             assert_eq!(tr.dof(), p.dof);
@@ -895,7 +895,7 @@ pub fn plan_jerk_case(bytes: &[u8]) -> u64 {
                     max_position: a3(&p.max_position),
                 };
                 let c = plan_jerk(&q, &options).unwrap_or_else(|e| {
-                    panic!("const-generic planner refuses what plan_jerk_dyn planned: {e}")
+                    panic!("const-generic planner refuses what plan_jerk_any_dof planned: {e}")
                 });
                 assert_eq!(
                     c.duration().to_bits(),

@@ -33,7 +33,7 @@ pub struct JointCase {
 }
 
 /// The `JointCase` of joint `$i` of a third-order problem `$p` (a `JerkProblem<N>` or a
-/// `DynJerkProblem`: the same field names); symmetric lower limits where none are given.
+/// `AnyDofJerkProblem`: the same field names); symmetric lower limits where none are given.
 macro_rules! joint_case {
     ($p:expr, $i:expr) => {{
         let (p, i) = (&$p, $i);

@@ -35,8 +35,8 @@ use crate::arm::dynamics::mass_matrix_from;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
 use crate::plan::{
-    plan_dyn_into, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory, DynProblem,
-    DynTrajectory, JerkOptions, JointState, PlanError, PlanOptions,
+    plan_any_dof_into, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory, AnyDofProblem,
+    AnyDofTrajectory, JerkOptions, JointState, PlanError, PlanOptions,
 };
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;
@@ -362,12 +362,12 @@ impl Controller {
         vmax: &[f64; MAX_DOF],
         amax: &[f64; MAX_DOF],
         adown: &[f64; MAX_DOF],
-    ) -> DynProblem {
+    ) -> AnyDofProblem {
         let n = self.n;
         let symmetric = (0..n).all(|i| adown[i] == amax[i]);
         let min_position = core::array::from_fn(|i| self.settings.pmin[i].min(p0[i]));
         let max_position = core::array::from_fn(|i| self.settings.pmax[i].max(p0[i]));
-        DynProblem {
+        AnyDofProblem {
             dof: self.n,
             position: *p0,
             velocity: *v0,
@@ -1285,22 +1285,22 @@ impl Controller {
 /// plans so, second order otherwise. Allocates nothing.
 fn plan_motion(
     settings: &Settings,
-    pr: &DynProblem,
+    pr: &AnyDofProblem,
     a0: &[f64; MAX_DOF],
     options: &PlanOptions,
     out: &mut MotionPlan,
 ) -> Result<(), PlanError> {
     if !settings.third_order {
         if let MotionPlan::Second(t) = out {
-            return plan_dyn_into(pr, options, t);
+            return plan_any_dof_into(pr, options, t);
         }
-        *out = MotionPlan::Second(DynTrajectory::default());
+        *out = MotionPlan::Second(AnyDofTrajectory::default());
         return match out {
-            MotionPlan::Second(t) => plan_dyn_into(pr, options, t),
+            MotionPlan::Second(t) => plan_any_dof_into(pr, options, t),
             MotionPlan::Third(_) => Ok(()),
         };
     }
-    let mut jp = DynJerkProblem::new(pr.dof);
+    let mut jp = AnyDofJerkProblem::new(pr.dof);
     jp.position = pr.position;
     jp.velocity = pr.velocity;
     jp.acceleration = *a0;
@@ -1319,11 +1319,11 @@ fn plan_motion(
         phase: false,
     };
     if let MotionPlan::Third(t) = out {
-        return plan_jerk_dyn_into(&jp, &jo, t);
+        return plan_jerk_any_dof_into(&jp, &jo, t);
     }
-    *out = MotionPlan::Third(DynJerkTrajectory::default());
+    *out = MotionPlan::Third(AnyDofJerkTrajectory::default());
     match out {
-        MotionPlan::Third(t) => plan_jerk_dyn_into(&jp, &jo, t),
+        MotionPlan::Third(t) => plan_jerk_any_dof_into(&jp, &jo, t),
         MotionPlan::Second(_) => Ok(()),
     }
 }

@@ -10,7 +10,7 @@ use crate::MAX_DOF;
 /// A third-order problem for `dof` joints (1 ..= [`MAX_DOF`]); entries past `dof` are ignored.
 /// Units as [`JerkProblem`](super::JerkProblem): rad, rad/s, rad/s², rad/s³.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DynJerkProblem {
+pub struct AnyDofJerkProblem {
     /// Number of joints.
     pub dof: usize,
     /// Start positions (rad).
@@ -41,9 +41,9 @@ pub struct DynJerkProblem {
     pub max_position: [f64; MAX_DOF],
 }
 
-impl DynJerkProblem {
+impl AnyDofJerkProblem {
     /// `dof` joints at rest at 0 rad with target 0 rad, unbounded positions and zero limits
-    /// (which [`plan_jerk_dyn`] refuses until they are set).
+    /// (which [`plan_jerk_any_dof`] refuses until they are set).
     pub fn new(dof: usize) -> Self {
         let z = [0.0; MAX_DOF];
         Self {
@@ -67,14 +67,14 @@ impl DynJerkProblem {
 
 /// A third-order plan for a run-time number of joints. Accessors return one entry per joint.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct DynJerkTrajectory {
+pub struct AnyDofJerkTrajectory {
     dof: usize,
     inner: JerkTrajectory<MAX_DOF>,
 }
 
 /// Two plans are equal when their joint counts and their joints' results are (what lies past
 /// `dof` is not part of the plan).
-impl PartialEq for DynJerkTrajectory {
+impl PartialEq for AnyDofJerkTrajectory {
     fn eq(&self, other: &Self) -> bool {
         let n = self.dof();
         n == other.dof()
@@ -88,7 +88,7 @@ impl PartialEq for DynJerkTrajectory {
     }
 }
 
-impl DynJerkTrajectory {
+impl AnyDofJerkTrajectory {
     /// Number of joints.
     pub fn dof(&self) -> usize {
         self.dof
@@ -140,10 +140,10 @@ impl DynJerkTrajectory {
 }
 
 /// [`plan_jerk`](super::plan_jerk) for `problem.dof` joints into `out`. Allocates nothing.
-pub fn plan_jerk_dyn_into(
-    problem: &DynJerkProblem,
+pub fn plan_jerk_any_dof_into(
+    problem: &AnyDofJerkProblem,
     options: &JerkOptions,
-    out: &mut DynJerkTrajectory,
+    out: &mut AnyDofJerkTrajectory,
 ) -> Result<(), PlanError> {
     let p = problem;
     if p.dof > MAX_DOF {
@@ -187,12 +187,12 @@ pub fn plan_jerk_dyn_into(
     plan_core(&xs[..p.dof], options, &mut o)
 }
 
-/// [`plan_jerk_dyn_into`], the trajectory returned.
-pub fn plan_jerk_dyn(
-    problem: &DynJerkProblem,
+/// [`plan_jerk_any_dof_into`], the trajectory returned.
+pub fn plan_jerk_any_dof(
+    problem: &AnyDofJerkProblem,
     options: &JerkOptions,
-) -> Result<DynJerkTrajectory, PlanError> {
-    let mut out = DynJerkTrajectory::default();
-    plan_jerk_dyn_into(problem, options, &mut out)?;
+) -> Result<AnyDofJerkTrajectory, PlanError> {
+    let mut out = AnyDofJerkTrajectory::default();
+    plan_jerk_any_dof_into(problem, options, &mut out)?;
     Ok(out)
 }

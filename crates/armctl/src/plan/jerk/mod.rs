@@ -43,11 +43,11 @@
 // Joint loops index several parallel arrays; an index reads best there.
 #![allow(clippy::needless_range_loop)]
 
-mod dynamic;
+mod any_dof;
 mod joint;
 mod profile;
 
-pub use dynamic::{plan_jerk_dyn, plan_jerk_dyn_into, DynJerkProblem, DynJerkTrajectory};
+pub use any_dof::{plan_jerk_any_dof, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory};
 pub use profile::{JerkProfile, JerkSegment, JerkState, MAX_JERK_SEGMENTS};
 
 use super::validation::finite;
