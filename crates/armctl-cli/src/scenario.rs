@@ -824,12 +824,12 @@ fn controller_key(quantity: &str, joint: Option<usize>) -> String {
 
 fn controller_error(cx: &Ctx, e: &ControlError) -> ScenarioError {
     match e {
-        ControlError::InvalidConfig {
+        ControlError::InvalidConfig(armctl::InvalidSetting {
             joint,
             quantity,
             value,
             reason,
-        } => {
+        }) => {
             let j = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
             cx.invalid(
                 &controller_key(quantity, *joint),
@@ -882,12 +882,12 @@ fn plant_key(quantity: &str) -> &'static str {
 
 fn plant_error(cx: &Ctx, e: &SimError, medium_key: &str) -> ScenarioError {
     match e {
-        SimError::InvalidConfig {
+        SimError::InvalidConfig(armctl::InvalidSetting {
             joint,
             quantity,
             value,
             reason,
-        } => {
+        }) => {
             let mut key = plant_key(quantity).to_string();
             if key.starts_with("medium") {
                 key = key.replacen("medium", medium_key, 1);

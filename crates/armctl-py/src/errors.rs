@@ -299,7 +299,7 @@ pub fn mjcf(py: Python<'_>, e: CoreMjcfError) -> PyErr {
 /// `KinematicsError` with the joint the core names.
 pub fn kinematics(py: Python<'_>, e: CoreKinematicsError) -> PyErr {
     let (joint, setting) = match &e {
-        CoreKinematicsError::NonFinite { joint, .. } => (Some(*joint), None),
+        CoreKinematicsError::NotFinite { joint, .. } => (Some(*joint), None),
         CoreKinematicsError::Length { .. } => (None, None),
         CoreKinematicsError::UnknownFrame { .. } => (None, Some("frame")),
     };
@@ -348,9 +348,9 @@ pub fn sim(py: Python<'_>, e: CoreSimError) -> PyErr {
         | CoreSimError::SingularInertia { joint }
         | CoreSimError::Diverged { joint, .. }
         | CoreSimError::DragTooStiff { joint, .. } => (Some(*joint), None),
-        CoreSimError::InvalidConfig {
+        CoreSimError::InvalidConfig(armctl::InvalidSetting {
             joint, quantity, ..
-        } => (*joint, Some(*quantity)),
+        }) => (*joint, Some(*quantity)),
         CoreSimError::Length { expected, got, .. } => (Some((*expected).min(*got)), None),
         CoreSimError::ForeignSnapshot { .. } => (None, None),
     };
@@ -392,12 +392,12 @@ pub fn control(py: Python<'_>, e: CoreControlError) -> PyErr {
         CoreControlError::Ik(i) => ik(py, i),
         CoreControlError::Model(m) => model(py, m),
         CoreControlError::Dynamics(d) => dynamics(py, d),
-        CoreControlError::InvalidConfig {
+        CoreControlError::InvalidConfig(armctl::InvalidSetting {
             joint,
             quantity,
             value,
             reason,
-        } => {
+        }) => {
             let (setting, label) = control_setting(quantity);
             let at = joint.map(|j| format!("joint {j}: ")).unwrap_or_default();
             let msg = format!("{at}{label} = {value} is invalid: {reason}");

@@ -194,7 +194,7 @@ def test_bad_input_raises_dynamics_error_naming_argument_and_joint():
     with pytest.raises(armctl.DynamicsError, match="q has 5 entries, the arm has 6 joints") as ei:
         arm.gravity([0.0] * 5)
     assert ei.value.joint == 5
-    with pytest.raises(armctl.DynamicsError, match=r"qd\[2\] = NaN is not finite") as ei:
+    with pytest.raises(armctl.DynamicsError, match=r"joint 2: qd is NaN, not a finite number") as ei:
         arm.inverse_dynamics(np.zeros(6), [0, 0, np.nan, 0, 0, 0], np.zeros(6))
     assert ei.value.joint == 2 and isinstance(ei.value, ValueError)
     # Lists and arrays both work.

@@ -17,3 +17,18 @@ pub mod sim;
 pub const MAX_DOF: usize = 12;
 
 pub use nalgebra;
+
+/// A setting refused: the one shape of the controller's and the plant's configuration errors
+/// ([`control::ControlError::InvalidConfig`], [`sim::SimError::InvalidConfig`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{}{quantity} = {value} is invalid: {reason}", joint.map(|j| format!("joint {j}: ")).unwrap_or_default())]
+pub struct InvalidSetting {
+    /// The joint it belongs to (0-based), if any.
+    pub joint: Option<usize>,
+    /// Which setting, as the configuration names it (e.g. `"servo.kp"`).
+    pub quantity: &'static str,
+    /// The value given (NaN where the setting is not a number), in the setting's unit.
+    pub value: f64,
+    /// Why it is refused.
+    pub reason: &'static str,
+}

@@ -115,7 +115,7 @@ fn p01_nan_position() {
     shows(
         "P1",
         &e,
-        "joint 1: position is NaN, which is not a finite number",
+        "joint 1: position is NaN, not a finite number",
     );
 }
 
@@ -302,7 +302,7 @@ fn p11_sampling_at_a_nan_time() {
     shows(
         "P11",
         &e,
-        "joint 0: time is NaN, which is not a finite number",
+        "joint 0: time is NaN, not a finite number",
     );
 }
 
@@ -666,10 +666,10 @@ fn a11_kinematics_nan() {
     q[3] = f64::NAN;
     let e = flange_pose(&ArmModel::vicarm(), &q).expect_err("refused");
     assert!(
-        matches!(e, KinematicsError::NonFinite { joint: 3, .. }),
+        matches!(e, KinematicsError::NotFinite { joint: 3, .. }),
         "{e:?}"
     );
-    shows("A11", &e, "joint 3 (joint4): position NaN is not finite");
+    shows("A11", &e, "joint 3 (joint4): position is NaN, not a finite number");
 }
 
 /// A12. Catches a pose out of reach "solved" to the nearest configuration.
@@ -696,11 +696,11 @@ fn c01_negative_velocity_limit() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: Some(2),
                 quantity: "max_velocity",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -736,11 +736,11 @@ fn c03_ease_out_of_range() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "supervisor.ease",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -756,7 +756,7 @@ fn c03_ease_out_of_range() {
 fn c04_zero_period() {
     let e = config_error(|c| c.dt = 0.0);
     assert!(
-        matches!(e, ControlError::InvalidConfig { quantity: "dt", .. }),
+        matches!(e, ControlError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })),
         "{e:?}"
     );
     shows("C4", &e, "dt = 0 is invalid: must be finite and positive");
@@ -780,11 +780,11 @@ fn c05_negative_gain() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: Some(4),
                 quantity: "gains.derivative",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1125,11 +1125,11 @@ fn c20_nan_torque_rate_limit() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: Some(3),
                 quantity: "max_torque_rate",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1147,11 +1147,11 @@ fn c21_stall_window_too_long() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "stall_ticks",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1244,11 +1244,11 @@ fn c23_payload_feedforward_without_identification() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "servo.feedforward.payload",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1270,11 +1270,11 @@ fn c24_zero_jerk_limit() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: Some(0),
                 quantity: "max_jerk",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1293,11 +1293,11 @@ fn c25_zero_arrival_tolerance() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "arrival_position",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1310,11 +1310,11 @@ fn c25_zero_arrival_tolerance() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "arrival_velocity",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1328,11 +1328,11 @@ fn c26_negative_coupled_rate_limit() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 joint: None,
                 quantity: "servo.coupled_rate_limit",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1341,10 +1341,10 @@ fn c26_negative_coupled_rate_limit() {
     assert!(
         matches!(
             e,
-            ControlError::InvalidConfig {
+            ControlError::InvalidConfig(armctl::InvalidSetting {
                 quantity: "servo.coupled_rate_limit",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1366,14 +1366,14 @@ fn s01_nan_torque() {
             e,
             SimError::NotFinite {
                 joint: 5,
-                what: "torque command",
+                quantity: "torque command",
                 ..
             }
         ),
         "{e:?}"
     );
     assert_eq!(*plant.state(), before);
-    shows("S1", &e, "joint 5: torque command = NaN is not finite");
+    shows("S1", &e, "joint 5: torque command is NaN, not a finite number");
 }
 
 /// S2. Catches a negative period.
@@ -1385,7 +1385,7 @@ fn s02_negative_period() {
     };
     let e = Plant::new(ArmModel::puma560(), cfg, 1).expect_err("refused");
     assert!(
-        matches!(e, SimError::InvalidConfig { quantity: "dt", .. }),
+        matches!(e, SimError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })),
         "{e:?}"
     );
     shows(
@@ -1407,10 +1407,10 @@ fn s03_gear_contact_too_stiff_for_the_sub_step() {
     assert!(
         matches!(
             e,
-            SimError::InvalidConfig {
+            SimError::InvalidConfig(armctl::InvalidSetting {
                 quantity: "backlash_frequency",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1442,10 +1442,10 @@ fn s04_negative_drag() {
     assert!(
         matches!(
             e,
-            SimError::InvalidConfig {
+            SimError::InvalidConfig(armctl::InvalidSetting {
                 quantity: "linear_drag",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1472,10 +1472,10 @@ fn s08_drag_beyond_the_scale_of_a_liquid() {
     assert!(
         matches!(
             e,
-            SimError::InvalidConfig {
+            SimError::InvalidConfig(armctl::InvalidSetting {
                 quantity: "quadratic_drag",
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1535,11 +1535,11 @@ fn s10_end_stop_too_stiff_for_the_sub_step() {
     assert!(
         matches!(
             e,
-            SimError::InvalidConfig {
+            SimError::InvalidConfig(armctl::InvalidSetting {
                 quantity: "end_stop_frequency",
                 joint: None,
                 ..
-            }
+            })
         ),
         "{e:?}"
     );
@@ -1569,13 +1569,13 @@ fn s05_reset_to_nan() {
             e,
             SimError::NotFinite {
                 joint: 2,
-                what: "qd",
+                quantity: "qd",
                 ..
             }
         ),
         "{e:?}"
     );
-    shows("S5", &e, "joint 2: qd = inf is not finite");
+    shows("S5", &e, "joint 2: qd is inf, not a finite number");
 }
 
 /// S6. Catches a brake of a joint the arm does not have (an index past the arrays).

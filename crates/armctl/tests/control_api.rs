@@ -293,21 +293,21 @@ fn bad_configuration_is_refused() {
     };
     assert!(matches!(
         bad(&|c| c.supervisor.ease = 1.0),
-        ControlError::InvalidConfig {
+        ControlError::InvalidConfig(armctl::InvalidSetting {
             quantity: "supervisor.ease",
             ..
-        }
+        })
     ));
     assert!(matches!(
         bad(&|c| c.supervisor.replan_latency = -0.01),
-        ControlError::InvalidConfig {
+        ControlError::InvalidConfig(armctl::InvalidSetting {
             quantity: "supervisor.replan_latency",
             ..
-        }
+        })
     ));
     assert!(matches!(
         bad(&|c| c.dt = f64::NAN),
-        ControlError::InvalidConfig { quantity: "dt", .. }
+        ControlError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })
     ));
     assert!(matches!(
         bad(&|c| c.max_velocity = Some(vec![1.0; 5])),
@@ -318,11 +318,11 @@ fn bad_configuration_is_refused() {
     ));
     assert!(matches!(
         bad(&|c| c.max_torque = Some(vec![1.0, 1.0, -1.0, 1.0, 1.0, 1.0])),
-        ControlError::InvalidConfig {
+        ControlError::InvalidConfig(armctl::InvalidSetting {
             joint: Some(2),
             quantity: "max_torque",
             ..
-        }
+        })
     ));
 }
 

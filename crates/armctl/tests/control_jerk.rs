@@ -271,11 +271,11 @@ fn c24_bad_jerk_limits_are_refused_naming_the_joint() {
                 ..
             }) => assert!(bad.is_nan() && j == joint),
             Err(
-                e @ ControlError::InvalidConfig {
+                e @ ControlError::InvalidConfig(armctl::InvalidSetting {
                     joint: Some(j),
                     quantity: "max_jerk",
                     ..
-                },
+                }),
             ) => {
                 assert_eq!(j, joint);
                 assert!(e.to_string().contains("max_jerk"), "{e}");

@@ -514,8 +514,8 @@ fn nan_inputs_are_refused_and_leave_the_estimate_as_it_was() {
     assert!(matches!(
         e.update(&y[..6], &bad_tau[..6]),
         Err(PayloadError::NotFinite {
-            what: "load torque",
-            index: 5,
+            quantity: "load torque",
+            joint: 5,
             ..
         })
     ));
@@ -524,8 +524,8 @@ fn nan_inputs_are_refused_and_leave_the_estimate_as_it_was() {
     assert!(matches!(
         e.update(&bad_y[..6], &tau[..6]),
         Err(PayloadError::NotFinite {
-            what: "regressor",
-            index: 2,
+            quantity: "regressor",
+            joint: 2,
             ..
         })
     ));
@@ -534,8 +534,8 @@ fn nan_inputs_are_refused_and_leave_the_estimate_as_it_was() {
     assert!(matches!(
         e.update_at(&arm, &bad_q, &qd, &qdd, &tau[..6]),
         Err(PayloadError::NotFinite {
-            what: "q",
-            index: 0,
+            quantity: "q",
+            joint: 0,
             ..
         })
     ));

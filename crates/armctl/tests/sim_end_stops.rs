@@ -473,11 +473,11 @@ fn the_stop_is_stable_at_one_sub_step_of_a_millisecond() {
 fn refused_setting(model: ArmModel, cfg: PlantConfig) -> (&'static str, String) {
     match Plant::new(model, cfg, 1) {
         Err(
-            e @ SimError::InvalidConfig {
+            e @ SimError::InvalidConfig(armctl::InvalidSetting {
                 quantity,
                 joint: None,
                 ..
-            },
+            }),
         ) => (quantity, e.to_string()),
         other => panic!("expected InvalidConfig, got {other:?}"),
     }

@@ -501,7 +501,7 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     cfg.dt = f64::NAN;
     assert!(matches!(
         Plant::new(ArmModel::puma560(), cfg, 0),
-        Err(SimError::InvalidConfig { quantity: "dt", .. })
+        Err(SimError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. }))
     ));
     let mut cfg = PlantConfig::default();
     cfg.medium = Some(WaterTank {

@@ -30,8 +30,8 @@ pub enum KinematicsError {
         known: String,
     },
     /// A joint position is NaN or infinite.
-    #[error("joint {joint} ({name}): position {value} is not finite")]
-    NonFinite {
+    #[error("joint {joint} ({name}): position is {value}, not a finite number")]
+    NotFinite {
         /// Index of the joint (0-based).
         joint: usize,
         /// The joint's name.
@@ -52,7 +52,7 @@ pub(crate) fn check_q(model: &ArmModel, q: &[f64]) -> Result<(), KinematicsError
     }
     for (i, (v, j)) in q.iter().zip(model.joints()).enumerate() {
         if !v.is_finite() {
-            return Err(KinematicsError::NonFinite {
+            return Err(KinematicsError::NotFinite {
                 joint: i,
                 name: j.name.clone(),
                 value: *v,
@@ -388,7 +388,7 @@ mod tests {
         q[2] = f64::NAN;
         assert!(matches!(
             flange_pose(&m, &q),
-            Err(KinematicsError::NonFinite { joint: 2, .. })
+            Err(KinematicsError::NotFinite { joint: 2, .. })
         ));
         let mut short = [[0.0; 6]; 5];
         assert!(jacobian_into(&m, &[0.0; 6], &mut short).is_err());

@@ -204,12 +204,12 @@ impl ComputedTorque {
             });
         }
         if !(scale >= 1.0 && scale.is_finite()) {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: None,
                 quantity: "scale",
                 value: scale,
                 reason: "must be finite and at least 1",
-            });
+            }));
         }
         let mut t = [0.0; MAX_DOF];
         t[..n].copy_from_slice(max_torque);

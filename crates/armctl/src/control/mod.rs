@@ -99,17 +99,8 @@ pub enum ControlError {
         value: f64,
     },
     /// A configuration value is out of range.
-    #[error("{}{quantity} = {value} is invalid: {reason}", joint.map(|j| format!("joint {j}: ")).unwrap_or_default())]
-    InvalidConfig {
-        /// The joint it belongs to, if any.
-        joint: Option<usize>,
-        /// Which setting.
-        quantity: &'static str,
-        /// The value given.
-        value: f64,
-        /// Why it is refused.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidConfig(#[from] crate::InvalidSetting),
     /// The planner refused the move.
     #[error(transparent)]
     Plan(#[from] crate::plan::PlanError),

@@ -108,12 +108,12 @@ pub enum PayloadError {
         got: usize,
     },
     /// An input is NaN or infinite.
-    #[error("{what}[{index}] = {value} is not a finite number")]
+    #[error("joint {joint}: {quantity} is {value}, not a finite number")]
     NotFinite {
-        /// Which input.
-        what: &'static str,
         /// Index of the joint (0-based) the value belongs to.
-        index: usize,
+        joint: usize,
+        /// Which input.
+        quantity: &'static str,
         /// The value given.
         value: f64,
     },
@@ -140,8 +140,8 @@ fn check_input(what: &'static str, s: &[f64], n: usize) -> Result<(), PayloadErr
     }
     match s.iter().position(|v| !v.is_finite()) {
         Some(index) => Err(PayloadError::NotFinite {
-            what,
-            index,
+            quantity: what,
+            joint: index,
             value: s[index],
         }),
         None => Ok(()),
@@ -194,8 +194,8 @@ pub fn regressor(
     // `q` is checked: the walk cannot fail.
     let flange = link_poses_and_axes(model, q, &mut poses, &mut axes).map_err(|_| {
         PayloadError::NotFinite {
-            what: "q",
-            index: 0,
+            quantity: "q",
+            joint: 0,
             value: f64::NAN,
         }
     })?;
@@ -536,8 +536,8 @@ impl PayloadEstimator {
         for (index, row) in rows.iter().enumerate() {
             if let Some(&value) = row.iter().find(|v| !v.is_finite()) {
                 return Err(PayloadError::NotFinite {
-                    what: "regressor",
-                    index,
+                    quantity: "regressor",
+                    joint: index,
                     value,
                 });
             }

@@ -20,7 +20,7 @@ pub enum PlanError {
         max: usize,
     },
     /// An input is NaN or infinite (only position limits may be infinite).
-    #[error("joint {joint}: {quantity} is {value}, which is not a finite number")]
+    #[error("joint {joint}: {quantity} is {value}, not a finite number")]
     NotFinite {
         /// Joint index.
         joint: usize,
@@ -227,7 +227,7 @@ pub enum PlanError {
     },
     /// A waypoint's position or pass-through velocity is NaN or infinite.
     #[error(
-        "waypoint {waypoint}, joint {joint}: {quantity} is {value}, which is not a finite number"
+        "waypoint {waypoint}, joint {joint}: {quantity} is {value}, not a finite number"
     )]
     WaypointNotFinite {
         /// Joint index.

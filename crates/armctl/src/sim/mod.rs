@@ -418,27 +418,18 @@ pub enum SimError {
         got: usize,
     },
     /// A command or state entry is NaN or infinite.
-    #[error("joint {joint}: {what} = {value} is not finite")]
+    #[error("joint {joint}: {quantity} is {value}, not a finite number")]
     NotFinite {
         /// Joint index (0-based).
         joint: usize,
         /// Which argument.
-        what: &'static str,
+        quantity: &'static str,
         /// The value given.
         value: f64,
     },
     /// A configuration value is out of range.
-    #[error("{}{quantity} = {value} is invalid: {reason}", joint.map(|j| format!("joint {j}: ")).unwrap_or_default())]
-    InvalidConfig {
-        /// The joint it belongs to, if any.
-        joint: Option<usize>,
-        /// Which quantity.
-        quantity: &'static str,
-        /// The value given.
-        value: f64,
-        /// Why it is rejected.
-        reason: &'static str,
-    },
+    #[error(transparent)]
+    InvalidConfig(#[from] crate::InvalidSetting),
     /// A joint index past the arm's joints.
     #[error("joint {joint} does not exist: the arm has {dof} joints")]
     NoSuchJoint {

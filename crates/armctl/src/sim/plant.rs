@@ -244,12 +244,12 @@ fn invalid(
     value: f64,
     reason: &'static str,
 ) -> SimError {
-    SimError::InvalidConfig {
+    SimError::InvalidConfig(crate::InvalidSetting {
         joint,
         quantity,
         value,
         reason,
-    }
+    })
 }
 
 fn validate_config(c: &PlantConfig) -> Result<(), SimError> {
@@ -631,7 +631,7 @@ impl Plant {
             if let Some(i) = v.iter().position(|x| !x.is_finite()) {
                 return Err(SimError::NotFinite {
                     joint: i,
-                    what,
+                    quantity: what,
                     value: v[i],
                 });
             }
@@ -898,7 +898,7 @@ impl Plant {
         if let Some(i) = torque.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NotFinite {
                 joint: i,
-                what: "torque command",
+                quantity: "torque command",
                 value: torque[i],
             });
         }

@@ -43,12 +43,12 @@ pub enum DynamicsError {
     },
     /// An entry of an input vector, or of a result vector computed from finite inputs (the
     /// model's numbers overflow at this state), is NaN or infinite.
-    #[error("{what}[{joint}] = {value} is not finite")]
+    #[error("joint {joint}: {quantity} is {value}, not a finite number")]
     NotFinite {
-        /// Which argument (`"result"` when the inputs were finite but the result is not).
-        what: &'static str,
         /// Index of the joint (0-based) the value belongs to.
         joint: usize,
+        /// Which argument (`"result"` when the inputs were finite but the result is not).
+        quantity: &'static str,
         /// The value.
         value: f64,
     },
@@ -97,7 +97,7 @@ fn check_input(what: &'static str, s: &[f64], n: usize) -> Result<(), DynamicsEr
 fn check_finite(what: &'static str, s: &[f64]) -> Result<(), DynamicsError> {
     for (joint, &value) in s.iter().enumerate() {
         if !value.is_finite() {
-            return Err(DynamicsError::NotFinite { what, joint, value });
+            return Err(DynamicsError::NotFinite { quantity: what, joint, value });
         }
     }
     Ok(())
@@ -161,7 +161,7 @@ pub fn inverse_dynamics_with_external_forces(
     for (joint, w) in external.iter().enumerate() {
         if let Some(&value) = w.iter().find(|v| !v.is_finite()) {
             return Err(DynamicsError::NotFinite {
-                what: "external",
+                quantity: "external",
                 joint,
                 value,
             });

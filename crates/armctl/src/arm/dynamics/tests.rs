@@ -586,7 +586,7 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(
         inverse_dynamics(&model, &z, &bad, &z, &mut out),
         Err(DynamicsError::NotFinite {
-            what: "qd",
+            quantity: "qd",
             joint: 3,
             ..
         })
@@ -595,7 +595,7 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(
         forward_dynamics(&model, &z, &z, &bad, &mut out),
         Err(DynamicsError::NotFinite {
-            what: "tau",
+            quantity: "tau",
             joint: 3,
             ..
         })
@@ -603,7 +603,7 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(
         gravity(&model, &bad, &mut out),
         Err(DynamicsError::NotFinite {
-            what: "q",
+            quantity: "q",
             joint: 3,
             ..
         })
@@ -620,7 +620,7 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(
         forward_dynamics_with_armature(&model, &z, &z, &z, &bad, &mut out),
         Err(DynamicsError::NotFinite {
-            what: "armature",
+            quantity: "armature",
             joint: 3,
             ..
         })
@@ -658,7 +658,7 @@ fn bad_input_gives_typed_errors() {
     let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
     assert!(matches!(
         inverse_dynamics(&model, &z, &fast, &z, &mut out),
-        Err(DynamicsError::NotFinite { what: "result", .. })
+        Err(DynamicsError::NotFinite { quantity: "result", .. })
     ));
     // A link beyond the scale of arms is refused (it once reached the dynamics: 1e300 kg)
     let mut heavy = model.clone();
@@ -777,7 +777,7 @@ fn mass_matrix_and_bias_equals_the_two_separate_calls() {
             &mut b
         ),
         Err(DynamicsError::NotFinite {
-            what: "qd",
+            quantity: "qd",
             joint: 0,
             ..
         })
@@ -821,7 +821,7 @@ fn the_chain_constant_variants_equal_the_public_functions() {
         bad[n - 1] = f64::INFINITY;
         assert!(matches!(
             inverse_dynamics_from(&model, &c, &bad, &bad, &bad, &mut tau, None),
-            Err(DynamicsError::NotFinite { what: "q", .. })
+            Err(DynamicsError::NotFinite { quantity: "q", .. })
         ));
     }
 }

@@ -278,7 +278,7 @@ impl<'a> SphericalWristIk<'a> {
                 .into());
             }
             if let Some(i) = n.iter().position(|v| !v.is_finite()) {
-                return Err(KinematicsError::NonFinite {
+                return Err(KinematicsError::NotFinite {
                     joint: i,
                     name: format!("near[{i}]"),
                     value: n[i],

@@ -316,12 +316,12 @@ pub(super) fn check_vec(what: &'static str, v: &[f64], n: usize) -> Result<(), C
 pub(super) fn positive(what: &'static str, v: &[f64]) -> Result<(), ControlError> {
     for (joint, &value) in v.iter().enumerate() {
         if !(value > 0.0) {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: Some(joint),
                 quantity: what,
                 value,
                 reason: "must be positive",
-            });
+            }));
         }
     }
     Ok(())
@@ -342,23 +342,23 @@ impl Controller {
         let n = arm.dof();
         let c = &config;
         if !(c.dt.is_finite() && c.dt > 0.0) {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: None,
                 quantity: "dt",
                 value: c.dt,
                 reason: "must be finite and positive",
-            });
+            }));
         }
         let scalar = |q: &'static str, v: f64, ok: bool, reason: &'static str| {
             if ok {
                 Ok(())
             } else {
-                Err(ControlError::InvalidConfig {
+                Err(ControlError::InvalidConfig(crate::InvalidSetting {
                     joint: None,
                     quantity: q,
                     value: v,
                     reason,
-                })
+                }))
             }
         };
         let s = &c.supervisor;
@@ -476,30 +476,30 @@ impl Controller {
         }
         if let Some(o) = &c.observer {
             check_options(o, c.dt).map_err(|(quantity, value, reason)| {
-                ControlError::InvalidConfig {
+                ControlError::InvalidConfig(crate::InvalidSetting {
                     joint: None,
                     quantity,
                     value,
                     reason,
-                }
+                })
             })?;
         } else if so.velocity == VelocitySource::Observer {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: None,
                 quantity: "servo.velocity",
                 value: f64::NAN,
                 reason: "the observer's velocity needs the observer: give observer options",
-            });
+            }));
         }
         if so.feedforward.payload && !(so.feedforward.model && c.payload.is_some()) {
-            return Err(ControlError::InvalidConfig { joint: None, quantity: "servo.feedforward.payload", value: f64::NAN, reason: "the identified payload's feed-forward needs the model feed-forward and the payload identification on" });
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting { joint: None, quantity: "servo.feedforward.payload", value: f64::NAN, reason: "the identified payload's feed-forward needs the model feed-forward and the payload identification on" }));
         }
         let payload_id = match (&c.payload, &c.observer) {
             (None, _) => None,
-            (Some(_), None) => return Err(ControlError::InvalidConfig { joint: None, quantity: "payload", value: f64::NAN, reason: "payload identification needs the observer's load estimate: give observer options" }),
+            (Some(_), None) => return Err(ControlError::InvalidConfig(crate::InvalidSetting { joint: None, quantity: "payload", value: f64::NAN, reason: "payload identification needs the observer's load estimate: give observer options" })),
             (Some(o), Some(_)) => Some(Box::new(PayloadEstimator::new(*o).map_err(|e| match e {
-                crate::control::payload::PayloadError::InvalidOption { quantity, value, reason } => ControlError::InvalidConfig { joint: None, quantity: payload_setting(quantity), value, reason },
-                _ => ControlError::InvalidConfig { joint: None, quantity: "payload", value: f64::NAN, reason: "refused" },
+                crate::control::payload::PayloadError::InvalidOption { quantity, value, reason } => ControlError::InvalidConfig(crate::InvalidSetting { joint: None, quantity: payload_setting(quantity), value, reason }),
+                _ => ControlError::InvalidConfig(crate::InvalidSetting { joint: None, quantity: "payload", value: f64::NAN, reason: "refused" }),
             })?)),
         };
         let df = c.plan.daring_fraction;
@@ -525,24 +525,24 @@ impl Controller {
             positive("max_velocity", v)?;
             vmax = arr(v);
         } else if let Some(i) = (0..n).find(|&i| !vmax[i].is_finite()) {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: Some(i),
                 quantity: "max_velocity",
                 value: vmax[i],
                 reason: "the drive has no no-load speed to take it from: give max_velocity",
-            });
+            }));
         }
         if let Some(v) = &c.max_torque {
             check_vec("max_torque", v, n)?;
             positive("max_torque", v)?;
             tmax = arr(v);
         } else if let Some(i) = (0..n).find(|&i| !tmax[i].is_finite()) {
-            return Err(ControlError::InvalidConfig {
+            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                 joint: Some(i),
                 quantity: "max_torque",
                 value: tmax[i],
                 reason: "the drive has no current limit to take it from: give max_torque",
-            });
+            }));
         }
         let mut amax = [0.0; MAX_DOF];
         let amax_given = if let Some(v) = &c.max_acceleration {
@@ -607,12 +607,12 @@ impl Controller {
                         ("gains.derivative", gi.derivative),
                     ] {
                         if !(v.is_finite() && v >= 0.0) {
-                            return Err(ControlError::InvalidConfig {
+                            return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                                 joint: Some(i),
                                 quantity: q,
                                 value: v,
                                 reason: "must be finite and non-negative",
-                            });
+                            }));
                         }
                     }
                 }
@@ -645,12 +645,12 @@ impl Controller {
             }
             for (joint, &value) in v.iter().enumerate() {
                 if !(value > 0.0) {
-                    return Err(ControlError::InvalidConfig {
+                    return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                         joint: Some(joint),
                         quantity: "max_torque_rate",
                         value,
                         reason: "must be positive (N·m/s; inf for no limit)",
-                    });
+                    }));
                 }
             }
             rate = arr(v);
@@ -662,12 +662,12 @@ impl Controller {
                 check_vec("max_jerk", v, n)?;
                 for (joint, &value) in v.iter().enumerate() {
                     if !(crate::plan::MIN_LIMIT_3..=crate::plan::MAX_MAGNITUDE_3).contains(&value) {
-                        return Err(ControlError::InvalidConfig {
+                        return Err(ControlError::InvalidConfig(crate::InvalidSetting {
                             joint: Some(joint),
                             quantity: "max_jerk",
                             value,
                             reason: "must lie in [1e-8, 1e8] rad/s³",
-                        });
+                        }));
                     }
                 }
                 (Some(arr(v)), true)
