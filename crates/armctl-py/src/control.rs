@@ -996,7 +996,7 @@ impl PyController {
     /// * "stopping": `move_id`; "aborted": `move_id`, `joint`, `path_error` (rad);
     /// * "fault": `message` (text; `to_dict()`'s `"reason"`, and the deprecated `reason`),
     ///   `cause` (one of `armctl.FAULT_CAUSES`: "too_many_replans", "stale_measurement", …; the
-    ///   run log's fault `reason` is the same name), `joint` where there is one, and the cause's
+    ///   run log's fault `cause` is the same name), `joint` where there is one, and the cause's
     ///   values;
     /// * "cleared".
     ///

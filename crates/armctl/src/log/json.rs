@@ -286,7 +286,7 @@ pub(crate) fn event_joint(kind: &EventKind) -> Option<usize> {
 /// The fields of an event other than its time, kind, move and joint, as a JSON object
 /// appended to `out`; arrays hold the first `dof` joints. Units as
 /// [`EventKind`](crate::control::EventKind) documents them: s, rad, rad/s, rad/s² (m for
-/// a prismatic joint). A fault carries its `reason` (a snake-case name) and its `message`.
+/// a prismatic joint). A fault carries its `cause` (a snake-case name) and its `message`, as Python's `Event` does.
 pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
     let n = dof.min(crate::MAX_DOF);
     let mut o = Object::new(out);
@@ -355,7 +355,7 @@ pub fn event_fields_json(kind: &EventKind, dof: usize, out: &mut Vec<u8>) {
             o.num("path_error", *path_error);
         }
         EventKind::Fault { reason } => {
-            o.text("reason", reason.name())
+            o.text("cause", reason.name())
                 .text("message", &reason.to_string());
             match *reason {
                 FaultReason::TooManyReplans { alarms, max, .. } => {

@@ -1179,3 +1179,18 @@ fn a_urdf_source_naming_no_frame_is_refused() {
         .to_string();
     assert!(e.contains("nowhere") && e.contains("no frame"), "{e}");
 }
+
+/// A fault's fields in the log are its `cause` (the snake-case name) and its `message` (the
+/// text), the words Python's `Event` uses (catches the name written under `reason`, as it once
+/// was, or the two swapped).
+#[test]
+fn a_faults_fields_are_its_cause_and_message() {
+    use crate::control::FaultReason;
+    let reason = FaultReason::NonFiniteMeasurement { joint: 1, quantity: "position", value: f64::NAN };
+    let mut out = Vec::new();
+    super::json::event_fields_json(&EventKind::Fault { reason }, 6, &mut out);
+    let fields: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(fields["cause"], "non_finite_measurement", "{fields}");
+    assert_eq!(fields["message"].as_str().unwrap(), reason.to_string());
+    assert!(fields.get("reason").is_none(), "{fields}");
+}
