@@ -44,10 +44,10 @@ def main(out_dir="."):
             print(f"move {move.id} accepted: duration {move.duration:.3f} s to {np.round(chosen, 4)} rad")
         plant.step(torque)
         ts.append(t)
-        dist.append(1e3 * np.linalg.norm(arm.fk(plant.state.q)[:3, 3] - T[:3, 3]))
+        dist.append(1e3 * np.linalg.norm(arm.fk(plant.state.position)[:3, 3] - T[:3, 3]))
         if tick > 100 and ctl.state == "holding":
             break
-    final_q = np.array(plant.state.q)
+    final_q = np.array(plant.state.position)
     print(f"holding at {ts[-1]:.3f} s; final flange error {dist[-1]:.3f} mm")
     fig = lines(out_dir, "cartesian_move.png", "PUMA 560: flange to a point 5.8 cm away, through IK", "t (s)", "distance to target (mm)", {"flange": (ts, dist)})
     return {"target": T, "solutions": solutions, "chosen": chosen, "final_q": final_q, "holding": ctl.state == "holding", "figure": fig}

@@ -25,7 +25,7 @@ def main(out_dir="."):
 
     plant = armctl.Plant(arm, seed=1, q0=[0.0, 0.3, -1.2, 0.0, 0.4, 0.0])
     plant.release_brakes()
-    start = plant.state.q[1]
+    start = plant.state.position[1]
     integral = np.zeros(6)
     ts, q1 = [0.0], [start]
     for _ in range(1500):
@@ -33,9 +33,9 @@ def main(out_dir="."):
         integral += -qd * 1e-3
         plant.step(150.0 * -qd + 3000.0 * integral)
         ts.append(plant.state.t)
-        q1.append(plant.state.q[1])
+        q1.append(plant.state.position[1])
     fell = start - min(q1)
-    final_speed = plant.state.qd[1]
+    final_speed = plant.state.velocity[1]
     print(f"joint 1 fell {fell:.4f} rad before the servo caught it; its speed at the end {final_speed:+.5f} rad/s")
     fig = lines(out_dir, "arm_and_plant.png", "PUMA 560: brakes released under a weak servo", "t (s)", "joint 1 angle (rad)", {"joint 1": (ts, q1)})
     return {"gravity": g, "mass_matrix": M, "falling": falling, "fell": fell, "final_speed": final_speed, "q1": np.array(q1), "figure": fig}

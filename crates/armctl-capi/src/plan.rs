@@ -6,8 +6,8 @@ use crate::{
 };
 use armctl::control::MotionPlan;
 use armctl::plan::{
-    plan_any_dof, plan_jerk_any_dof, AnyDofJerkProblem, AnyDofProblem, JerkOptions, JointState, PlanError,
-    PlanOptions, Synchronization,
+    plan_any_dof, plan_jerk_any_dof, AnyDofJerkProblem, AnyDofProblem, JerkOptions, JointState,
+    PlanError, PlanOptions, Synchronization,
 };
 use armctl::MAX_DOF;
 

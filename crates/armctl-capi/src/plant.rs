@@ -123,9 +123,9 @@ pub unsafe extern "C" fn armctl_plant_true_state(
         let velocity = joints_mut(velocity, len, n, "velocity")?;
         let drive_position = joints_mut(drive_position, len, n, "drive_position")?;
         let s = p.plant.state();
-        position.copy_from_slice(&s.q[..n]);
-        velocity.copy_from_slice(&s.qd[..n]);
-        drive_position.copy_from_slice(&s.motor_q[..n]);
+        position.copy_from_slice(&s.position[..n]);
+        velocity.copy_from_slice(&s.velocity[..n]);
+        drive_position.copy_from_slice(&s.motor_position[..n]);
         Ok(())
     })
 }

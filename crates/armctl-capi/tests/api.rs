@@ -570,7 +570,7 @@ fn the_closed_loop_through_the_c_abi_is_the_rust_loop() {
             "joint {j}: {} rad from its target",
             shaft[j] - target[j]
         );
-        assert_eq!(link[j], plant.state().q[j]);
+        assert_eq!(link[j], plant.state().position[j]);
     }
     // the plan the controller follows, copied out, ends at the target it was given
     let mut tr = null_mut();

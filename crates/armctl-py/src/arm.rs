@@ -190,11 +190,24 @@ impl Arm {
         let pose = match (pose, t) {
             (Some(p), None) => p,
             (None, Some(t)) => {
-                PyErr::warn(py, &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(), c"Arm.ik(t=...) is deprecated: the pose is `pose=`", 1)?;
+                PyErr::warn(
+                    py,
+                    &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(),
+                    c"Arm.ik(t=...) is deprecated: the pose is `pose=`",
+                    1,
+                )?;
                 t
             }
-            (Some(_), Some(_)) => return Err(pyo3::exceptions::PyTypeError::new_err("Arm.ik takes the pose once: `pose=` (or the deprecated `t=`), not both")),
-            (None, None) => return Err(pyo3::exceptions::PyTypeError::new_err("Arm.ik needs the pose: Arm.ik(pose, near=None)")),
+            (Some(_), Some(_)) => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "Arm.ik takes the pose once: `pose=` (or the deprecated `t=`), not both",
+                ))
+            }
+            (None, None) => {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "Arm.ik needs the pose: Arm.ik(pose, near=None)",
+                ))
+            }
         };
         let target = convert::pose(pose, "pose", Domain::Kinematics)?;
         let near = convert::optional_vector(

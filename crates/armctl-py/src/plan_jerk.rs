@@ -8,8 +8,8 @@ use crate::convert::{self, Expect};
 use crate::errors::{self, guard, Domain};
 use crate::plan::{shape_name, sync_name};
 use armctl::plan::{
-    self as core_plan, AnyDofJerkProblem, AnyDofJerkTrajectory, AnyDofProblem, JerkOptions, JerkState,
-    PlanOptions, Synchronization,
+    self as core_plan, AnyDofJerkProblem, AnyDofJerkTrajectory, AnyDofProblem, JerkOptions,
+    JerkState, PlanOptions, Synchronization,
 };
 use armctl::MAX_DOF;
 use numpy::{PyArray1, PyArray2};

@@ -183,7 +183,7 @@ impl Plant {
         if q0.is_some() || qd0.is_some() {
             let n = inner.dof();
             let mut q = [0.0; MAX_DOF];
-            q[..n].copy_from_slice(&inner.state().q[..n]);
+            q[..n].copy_from_slice(&inner.state().position[..n]);
             let q = match convert::optional_vector(q0.as_ref(), "q0", Expect::Arm(n), Domain::Sim)?
             {
                 Some(v) => *v.as_array(),
@@ -251,8 +251,9 @@ impl Plant {
     }
 
     /// The true state, an `armctl.PlantState` (`to_dict()` the earlier dict) of float arrays
-    /// (one entry per joint): `q`, `qd` (link side),
-    /// `motor_q`, `motor_qd` (rotor, in joint units) (rad, rad/s), `drive_torque` (N·m),
+    /// (one entry per joint): `position`, `velocity` (link side), `motor_position`,
+    /// `motor_velocity` (rotor, in joint units) (rad, rad/s; `q`, `qd`, `motor_q`, `motor_qd`
+    /// are their deprecated names and the keys of `to_dict()`), `drive_torque` (N·m),
     /// `current` (A), `gear_torque`, `stop_torque` (N·m; the end stop's, zero within the range);
     /// bool arrays `brake_engaged`, `stuck`; and `t` (s).
     #[getter]
@@ -261,10 +262,10 @@ impl Plant {
         let n = s.dof;
         let d = PyDict::new(py);
         d.set_item("t", s.time)?;
-        d.set_item("q", PyArray1::from_slice(py, &s.q[..n]))?;
-        d.set_item("qd", PyArray1::from_slice(py, &s.qd[..n]))?;
-        d.set_item("motor_q", PyArray1::from_slice(py, &s.motor_q[..n]))?;
-        d.set_item("motor_qd", PyArray1::from_slice(py, &s.motor_qd[..n]))?;
+        d.set_item("q", PyArray1::from_slice(py, &s.position[..n]))?;
+        d.set_item("qd", PyArray1::from_slice(py, &s.velocity[..n]))?;
+        d.set_item("motor_q", PyArray1::from_slice(py, &s.motor_position[..n]))?;
+        d.set_item("motor_qd", PyArray1::from_slice(py, &s.motor_velocity[..n]))?;
         d.set_item(
             "drive_torque",
             PyArray1::from_slice(py, &s.drive_torque[..n]),

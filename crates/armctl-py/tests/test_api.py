@@ -121,7 +121,7 @@ def test_every_function_reads_every_form_of_vector(form):
     a, b = armctl.Plant(arm, seed=1), armctl.Plant(arm, seed=1)
     a.step(make([0, 40, 5, 0, 0, 0]))
     b.step([0.0, 40.0, 5.0, 0.0, 0.0, 0.0])
-    assert np.array_equal(a.state.q, b.state.q)
+    assert np.array_equal(a.state.position, b.state.position)
     vic = armctl.Arm.vicarm()
     c1, c2 = armctl.Controller(vic), armctl.Controller(vic)
     p = [0, 0, -1, 0, 0, 0]
@@ -208,7 +208,7 @@ def test_numeric_results_are_numpy_arrays():
     assert isinstance(seg, np.ndarray) and seg.shape[1] == 4
     plant = armctl.Plant(armctl.Arm.puma560())
     s = plant.state
-    for key in ("q", "qd", "motor_q", "motor_qd", "drive_torque", "current", "gear_torque", "brake_engaged", "stuck"):
+    for key in ("position", "velocity", "motor_position", "motor_velocity", "drive_torque", "current", "gear_torque", "brake_engaged", "stuck"):
         assert isinstance(getattr(s, key), np.ndarray) and getattr(s, key).shape == (6,), key
     d = plant.describe()
     assert isinstance(d.joints[0].inertia, np.ndarray) and d.joints[0].inertia.shape == (3, 3)

@@ -312,7 +312,7 @@ def test_external_run_with_the_built_in_plant_is_simulate():
     while not run.finished:
         s = p.state
         t, q, qd = p.measure(with_time=True)
-        tau = run.tick(p.t, q, qd, s.q, s.qd, s.drive_torque, motor_position=s.motor_q, motor_velocity=s.motor_qd, measurement_time=t)
+        tau = run.tick(p.t, q, qd, s.position, s.velocity, s.drive_torque, motor_position=s.motor_position, motor_velocity=s.motor_velocity, measurement_time=t)
         p.step(tau)
     log = run.log()
     assert len(log) == len(ref) and len(run) == len(ref)

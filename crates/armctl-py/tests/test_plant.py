@@ -33,11 +33,11 @@ def test_brakes_hold_and_release_lets_the_arm_fall():
     p = quiet_plant(q0=q0, brake_release_threshold=None, stiction=False, friction=False)
     for _ in range(100):
         p.step([0.0] * 6)
-    assert np.array_equal(p.state.q, q0)
+    assert np.array_equal(p.state.position, q0)
     p.release_brakes()
     for _ in range(100):
         p.step([0.0] * 6)
-    assert abs(p.state.q[1] - q0[1]) > 1e-3
+    assert abs(p.state.position[1] - q0[1]) > 1e-3
 
 
 def test_same_seed_same_readings():
@@ -62,7 +62,7 @@ def test_payload_and_tank_options():
     for p in (light, heavy, wet):
         for _ in range(200):
             p.step([0.0] * 6)
-    fall = lambda p: abs(p.state.q[1] - q0[1])
+    fall = lambda p: abs(p.state.position[1] - q0[1])
     assert fall(heavy) != fall(light)
     assert fall(wet) < fall(light)
     heavy.drop_payload()
@@ -81,7 +81,7 @@ def test_noise_grows_with_speed():
     for _ in range(3000):
         p.step([0.0] * 6)
         _, qd = p.measure()
-        errs.append((qd[0] - p.state.qd[0]) / p.state.qd[0])
+        errs.append((qd[0] - p.state.velocity[0]) / p.state.velocity[0])
     assert np.std(errs) == pytest.approx(0.2, rel=0.08)
 
 
@@ -110,7 +110,7 @@ def test_snapshot_and_restore_replay_a_run_bit_for_bit():
                 p.set_payload(0.5, (0, 0, 0.03), (1e-4, 1e-4, 1e-4, 0, 0, 0))
             if k == 200:
                 p.set_tank(None)
-            out.append(np.concatenate(p.measure() + (p.state.q, p.state.motor_q)))
+            out.append(np.concatenate(p.measure() + (p.state.position, p.state.motor_position)))
         return np.array(out)
 
     for _ in range(100):
@@ -143,19 +143,19 @@ def test_end_stops_hold_a_joint_at_its_range_and_can_be_turned_off():
         for _ in range(2000):
             # the other joints held against gravity by a stiff servo on the true state
             s = p.state
-            g = arm.gravity(s.q)
-            cmd = g + 2000.0 * (np.array(q0) - s.q) - 100.0 * s.qd
+            g = arm.gravity(s.position)
+            cmd = g + 2000.0 * (np.array(q0) - s.position) - 100.0 * s.velocity
             cmd[0] = 50.0
             p.step(cmd)
         return p.state
 
     s = pushed()
-    assert 0.0 < s.q[0] - end < 1e-3 and s.stop_torque[0] < 0.0
+    assert 0.0 < s.position[0] - end < 1e-3 and s.stop_torque[0] < 0.0
     assert s.stop_torque[0] == pytest.approx(-50.0, rel=1e-3)
     soft = pushed(end_stop_frequency=25.0)  # a quarter of the stiffness: four times as deep
-    assert soft.q[0] - end == pytest.approx(4.0 * (s.q[0] - end), rel=0.02)
+    assert soft.position[0] - end == pytest.approx(4.0 * (s.position[0] - end), rel=0.02)
     off = pushed(end_stops=False)
-    assert off.q[0] - end > 1.0 and not off.stop_torque.any()
+    assert off.position[0] - end > 1.0 and not off.stop_torque.any()
     for kw in (dict(end_stop_frequency=float("nan")), dict(end_stop_frequency=100.0), dict(end_stop_damping_ratio=-1.0)):
         with pytest.raises(armctl.SimError) as e:
             armctl.Plant(arm, **kw)
@@ -175,4 +175,20 @@ def test_a_start_outside_a_joints_range_is_refused_naming_it():
     assert ei.value.joint == 2 and ei.value.setting == "q0" and "outside the joint's range" in str(ei.value)
     q0[2] = lim[2, 1]
     p = armctl.Plant(arm, q0=q0)
-    assert p.state.q[2] == lim[2, 1]
+    assert p.state.position[2] == lim[2, 1]
+
+
+def test_the_state_says_position_and_velocity():
+    # as the controller and JointState do; the earlier names q, qd, motor_q, motor_qd still read
+    # the same arrays with a DeprecationWarning, and to_dict() keeps the earlier keys. Catches an
+    # attribute reading another key, an old name dropped or silent.
+    arm = armctl.Arm.vicarm()
+    p = armctl.Plant(arm, seed=1, q0=[0.1, 0.2, -0.3, 0.0, 0.1, 0.0])
+    p.step(np.zeros(6))
+    s = p.state
+    d = s.to_dict()
+    for new, old in [("position", "q"), ("velocity", "qd"), ("motor_position", "motor_q"), ("motor_velocity", "motor_qd")]:
+        assert np.array_equal(getattr(s, new), d[old]), new
+        with pytest.warns(DeprecationWarning, match=new):
+            assert np.array_equal(getattr(s, old), d[old])
+    assert not np.array_equal(s.position, s.velocity)

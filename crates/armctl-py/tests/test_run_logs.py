@@ -251,7 +251,7 @@ def test_an_external_run_writes_what_simulate_writes(simulated, tmp_path):
     while not run.finished:
         s = p.state
         t, q, qd = p.measure(with_time=True)
-        p.step(run.tick(p.t, q, qd, s.q, s.qd, s.drive_torque, motor_position=s.motor_q, motor_velocity=s.motor_qd, measurement_time=t))
+        p.step(run.tick(p.t, q, qd, s.position, s.velocity, s.drive_torque, motor_position=s.motor_position, motor_velocity=s.motor_velocity, measurement_time=t))
     run.log().write_csv(tmp_path / "ext.csv", tmp_path / "ext_events.csv")
     simulated.write_csv(tmp_path / "sim.csv", tmp_path / "sim_events.csv")
     assert (tmp_path / "ext.csv").read_bytes() == (tmp_path / "sim.csv").read_bytes()

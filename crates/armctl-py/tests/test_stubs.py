@@ -691,8 +691,8 @@ def test_typed_results_have_their_annotated_types(world):
     for cname, fields in _result_annotations().items():
         assert cname in samples, f"no samples of {cname}"
         for attr, ann in fields.items():
-            if cname == "Event" and attr == "reason":
-                continue  # deprecated: the same value as `message`
+            if (cname, attr) in {("Event", "reason"), ("PlantState", "q"), ("PlantState", "qd"), ("PlantState", "motor_q"), ("PlantState", "motor_qd")}:
+                continue  # deprecated: the same value as `message`, `position`, …
             values = [getattr(v, attr) for v in samples[cname]]
             if all(v is None for v in values) and not (isinstance(ann, ast.Constant) and ann.value is None):
                 unseen.append(f"{cname}.{attr}")

@@ -124,8 +124,8 @@ def test_the_old_dict_access_warns_naming_the_attribute(paper_run):
     with pytest.warns(DeprecationWarning, match=r"Event\.message"):
         assert fault.reason == fault.message
     s = armctl.Plant(armctl.Arm.vicarm()).state
-    with pytest.warns(DeprecationWarning, match=r"use PlantState\.q"):
-        assert np.array_equal(s["q"], s.q)
+    with pytest.warns(DeprecationWarning, match=r"use PlantState\.position"):
+        assert np.array_equal(s["q"], s.position)
 
 
 def test_events_are_immutable_and_compare_by_content(paper_run):
@@ -326,8 +326,9 @@ def test_evaluation_plant_state_and_description_are_their_dicts(paper_run):
     plant = armctl.Plant(armctl.Arm.vicarm(), q0=Q0)
     s = plant.state
     assert isinstance(s, armctl.PlantState)
+    renamed = {"q": "position", "qd": "velocity", "motor_q": "motor_position", "motor_qd": "motor_velocity"}
     for k, v in s.to_dict().items():
-        assert same(getattr(s, k), v), k
+        assert same(getattr(s, renamed.get(k, k)), v), k
     assert s == plant.state
     plant.step(np.full(6, 5.0))
     assert s != plant.state and plant.state.t == pytest.approx(plant.t)

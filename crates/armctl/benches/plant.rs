@@ -67,7 +67,7 @@ fn bench(c: &mut Criterion) {
                 k += 1;
                 // The rigid body alone has no limits: restart it before it spins up too far.
                 if k % 4000 == 0 || (name == "plant_step_rigid_body" && k % 200 == 0) {
-                    plant.reset(&start.q[..6], &[0.0; 6]).unwrap();
+                    plant.reset(&start.position[..6], &[0.0; 6]).unwrap();
                     plant.set_brakes(false);
                 }
                 plant.step(black_box(&cmd_at(k))).unwrap();

@@ -78,7 +78,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
             );
         }
         plant.step(torque.as_slice())?;
-        let p = flange_pose(&arm, &plant.state().q[..6])?;
+        let p = flange_pose(&arm, &plant.state().position[..6])?;
         distance.push((
             t,
             1e3 * (p.translation.vector - target.translation.vector).norm(),
@@ -88,7 +88,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         }
     }
     let mut final_q = [0.0; 6];
-    final_q.copy_from_slice(&plant.state().q[..6]);
+    final_q.copy_from_slice(&plant.state().position[..6]);
     let p = flange_pose(&arm, &final_q)?;
     println!(
         "holding at {:.3} s; final flange error {:.3} mm",

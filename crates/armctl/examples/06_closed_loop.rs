@@ -62,7 +62,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         }
         plant.step(torque.as_slice())?;
         for (j, e) in err.iter_mut().enumerate() {
-            e.push((t, 1e3 * (plant.state().q[j] - target[j])));
+            e.push((t, 1e3 * (plant.state().position[j] - target[j])));
         }
         ctl.take_events(&mut events);
         for e in events.drain(..) {
@@ -113,7 +113,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
                 "holding at {:.3} s; drive shafts within {:.3} mrad of target",
                 t,
                 1e3 * (0..3)
-                    .map(|j| (plant.state().motor_q[j] - target[j]).abs())
+                    .map(|j| (plant.state().motor_position[j] - target[j]).abs())
                     .fold(0.0, f64::max)
             );
             holding = true;
@@ -121,12 +121,12 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         }
     }
     let mut final_q = [0.0; 6];
-    final_q.copy_from_slice(&plant.state().motor_q[..6]);
+    final_q.copy_from_slice(&plant.state().motor_position[..6]);
     let worst = (0..6)
         .map(|j| (final_q[j] - target[j]).abs())
         .fold(0.0, f64::max);
     let link = (0..6)
-        .map(|j| (plant.state().q[j] - target[j]).abs())
+        .map(|j| (plant.state().position[j] - target[j]).abs())
         .fold(0.0, f64::max);
     println!("{alarms} alarm(s), {replans} replan(s); final error {:.3} mrad (the links, through the backlash: {:.3} mrad)", 1e3 * worst, 1e3 * link);
     let figure = out.join("closed_loop.png");

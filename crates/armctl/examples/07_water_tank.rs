@@ -55,7 +55,7 @@ fn drive(medium: Option<WaterTank>) -> Result<Run, Box<dyn Error>> {
             ctl.move_to(&target, None)?;
         }
         plant.step(torque.as_slice())?;
-        speed.push((t, plant.state().qd[1]));
+        speed.push((t, plant.state().velocity[1]));
         ctl.take_events(&mut events);
         replans += events
             .drain(..)
@@ -67,7 +67,7 @@ fn drive(medium: Option<WaterTank>) -> Result<Run, Box<dyn Error>> {
         }
     }
     let final_error = (0..6)
-        .map(|j| (plant.state().motor_q[j] - target[j]).abs())
+        .map(|j| (plant.state().motor_position[j] - target[j]).abs())
         .fold(0.0, f64::max);
     Ok(Run {
         done,

@@ -32,7 +32,7 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
         [0.01, 0.01, 0.01, 0.0, 0.0, 0.0],
     ))?;
     plant.set_brakes(false);
-    let start = plant.state().q[1];
+    let start = plant.state().position[1];
     let (kp, ki) = (150.0, 3000.0);
     let mut integral = [0.0; 6];
     let mut lowest = start;
@@ -46,19 +46,19 @@ pub fn run(out: &Path) -> Result<Report, Box<dyn Error>> {
             torque[j] = kp * (-m.velocity[j]) + ki * integral[j];
         }
         plant.step(&torque)?;
-        lowest = lowest.min(plant.state().q[1]);
-        q1.push((plant.state().time, plant.state().q[1]));
+        lowest = lowest.min(plant.state().position[1]);
+        q1.push((plant.state().time, plant.state().position[1]));
         if tick % 250 == 0 {
             println!(
                 "t = {:.3} s  joint 1 at {:+.4} rad, measured speed {:+.4} rad/s",
                 plant.state().time,
-                plant.state().q[1],
+                plant.state().position[1],
                 m.velocity[1]
             );
         }
     }
     let fell = start - lowest;
-    let final_speed = plant.state().qd[1];
+    let final_speed = plant.state().velocity[1];
     println!("joint 1 fell {fell:.4} rad before the servo caught it; its speed at the end {final_speed:+.5} rad/s");
     let figure = out.join("brake_release.png");
     figure::lines(

@@ -32,6 +32,6 @@ fn main() {
     println!(
         "{ticks} ticks in {:?}; joint 0 at {:.4} rad",
         start.elapsed(),
-        plant.state().q[0]
+        plant.state().position[0]
     );
 }

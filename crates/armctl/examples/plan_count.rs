@@ -6,8 +6,8 @@
 //! `plan_fingerprint` stores.
 
 use armctl::plan::{
-    plan, plan_any_dof, plan_any_dof_into, plan_into, AnyDofProblem, AnyDofTrajectory, PlanOptions, Problem,
-    Synchronization, Trajectory,
+    plan, plan_any_dof, plan_any_dof_into, plan_into, AnyDofProblem, AnyDofTrajectory, PlanOptions,
+    Problem, Synchronization, Trajectory,
 };
 use rand::rngs::StdRng;
 use rand::SeedableRng;

@@ -66,7 +66,7 @@ fn main() {
             2.0 * s,
         ];
         if k % 4000 == 0 || (rigid && k % 200 == 0) {
-            plant.reset(&start.q[..6], &[0.0; 6]).unwrap();
+            plant.reset(&start.position[..6], &[0.0; 6]).unwrap();
             plant.set_brakes(false);
         }
         plant.step(black_box(&cmd)).unwrap();
@@ -76,8 +76,8 @@ fn main() {
                 ^ m.position[i].to_bits()
                 ^ m.velocity[i].to_bits().rotate_left(17);
             sum = sum.rotate_left(3)
-                ^ plant.state().q[i].to_bits()
-                ^ plant.state().motor_qd[i].to_bits();
+                ^ plant.state().position[i].to_bits()
+                ^ plant.state().motor_velocity[i].to_bits();
         }
     }
     println!("{which} {steps} steps: checksum {sum:016x}");

@@ -112,11 +112,7 @@ fn p01_nan_position() {
         ),
         "{e:?}"
     );
-    shows(
-        "P1",
-        &e,
-        "joint 1: position is NaN, not a finite number",
-    );
+    shows("P1", &e, "joint 1: position is NaN, not a finite number");
 }
 
 /// P2. Catches a negative limit taken as its magnitude.
@@ -299,11 +295,7 @@ fn p11_sampling_at_a_nan_time() {
         ),
         "{e:?}"
     );
-    shows(
-        "P11",
-        &e,
-        "joint 0: time is NaN, not a finite number",
-    );
+    shows("P11", &e, "joint 0: time is NaN, not a finite number");
 }
 
 /// P12. Catches a per-direction lower limit that is not negative planned with (a division by
@@ -669,7 +661,11 @@ fn a11_kinematics_nan() {
         matches!(e, KinematicsError::NotFinite { joint: 3, .. }),
         "{e:?}"
     );
-    shows("A11", &e, "joint 3 (joint4): position is NaN, not a finite number");
+    shows(
+        "A11",
+        &e,
+        "joint 3 (joint4): position is NaN, not a finite number",
+    );
 }
 
 /// A12. Catches a pose out of reach "solved" to the nearest configuration.
@@ -756,7 +752,10 @@ fn c03_ease_out_of_range() {
 fn c04_zero_period() {
     let e = config_error(|c| c.dt = 0.0);
     assert!(
-        matches!(e, ControlError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })),
+        matches!(
+            e,
+            ControlError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })
+        ),
         "{e:?}"
     );
     shows("C4", &e, "dt = 0 is invalid: must be finite and positive");
@@ -1373,7 +1372,11 @@ fn s01_nan_torque() {
         "{e:?}"
     );
     assert_eq!(*plant.state(), before);
-    shows("S1", &e, "joint 5: torque command is NaN, not a finite number");
+    shows(
+        "S1",
+        &e,
+        "joint 5: torque command is NaN, not a finite number",
+    );
 }
 
 /// S2. Catches a negative period.
@@ -1385,7 +1388,10 @@ fn s02_negative_period() {
     };
     let e = Plant::new(ArmModel::puma560(), cfg, 1).expect_err("refused");
     assert!(
-        matches!(e, SimError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })),
+        matches!(
+            e,
+            SimError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. })
+        ),
         "{e:?}"
     );
     shows(

@@ -41,12 +41,16 @@ fn target() -> [f64; 6] {
 
 /// A stiff, damped contact keeping joint `j` below `wall` (rad): the torque it adds, N·m.
 fn contact(s: &PlantState, j: usize, wall: f64, above: bool) -> f64 {
-    let pen = if above { s.q[j] - wall } else { wall - s.q[j] };
+    let pen = if above {
+        s.position[j] - wall
+    } else {
+        wall - s.position[j]
+    };
     if pen <= 0.0 {
         return 0.0;
     }
     let sign = if above { -1.0 } else { 1.0 };
-    let rate = if above { s.qd[j] } else { -s.qd[j] };
+    let rate = if above { s.velocity[j] } else { -s.velocity[j] };
     sign * (1e4 * pen + 200.0 * rate.max(0.0))
 }
 
@@ -221,7 +225,7 @@ impl Sim {
                 fault.unwrap_or("no fault")
             ));
         }
-        let q = self.plant.state().q;
+        let q = self.plant.state().position;
         for j in 0..6 {
             if (q[j] - QP[j]).abs() >= 5e-3 {
                 return Err(format!("joint {j} at {} not home {}", q[j], QP[j]));
@@ -429,7 +433,7 @@ fn encoder_glitch() {
 fn joint_stalls_on_an_obstacle() {
     let mut s = Sim::new();
     s.run(INJECT, &mut good, &mut |_, _, _| {});
-    let wall = s.plant.state().q[0] + 0.02;
+    let wall = s.plant.state().position[0] + 0.02;
     let mut obstacle =
         move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
     s.run(1500, &mut good, &mut obstacle);
@@ -444,7 +448,7 @@ fn joint_stalls_on_an_obstacle() {
         after < 0.25,
         "stalled found {after} s after the obstacle was placed"
     );
-    let q0 = s.plant.state().q[0];
+    let q0 = s.plant.state().position[0];
     assert!(q0 < wall + 0.01, "joint 0 at {q0}, the wall at {wall}");
     // holding where it stopped: it presses no harder than it had (not at the drive's limit)
     assert!(
@@ -468,7 +472,7 @@ fn joint_stalls_on_an_obstacle() {
 fn an_obstacle_without_the_stall_detector_is_found_by_the_supervisor_later() {
     let mut s = Sim::with(|c| c.stall_ticks = 0);
     s.run(INJECT, &mut good, &mut |_, _, _| {});
-    let wall = s.plant.state().q[0] + 0.02;
+    let wall = s.plant.state().position[0] + 0.02;
     let mut obstacle =
         move |_: usize, st: &PlantState, tau: &mut [f64; 6]| tau[0] += contact(st, 0, wall, true);
     s.run(1500, &mut good, &mut obstacle);
@@ -505,7 +509,7 @@ fn drive_stuck_at_its_limit_into_the_end_stop() {
     // the plant's own end stop holds the joint: no contact added here
     let mut stuck = move |_: usize, _: &PlantState, tau: &mut [f64; 6]| tau[0] = tmax;
     s.run(3000, &mut good, &mut stuck);
-    let q0 = s.plant.state().q[0];
+    let q0 = s.plant.state().position[0];
     assert!(
         q0 > stop && q0 < stop + 0.05,
         "joint 0 at {q0}: not resting in its end stop at {stop}"
@@ -552,7 +556,7 @@ fn payload_picked_up_mid_move() {
     s.run(4000, &mut good, &mut |_, _, _| {});
     assert!(s.first_fault().is_none(), "{:?}", s.first_fault());
     assert_eq!(s.ctl.state(), ControlState::Holding);
-    let q = s.plant.state().q;
+    let q = s.plant.state().position;
     for j in 0..3 {
         assert!((q[j] - target()[j]).abs() < 5e-3, "joint {j} at {}", q[j]);
     }
@@ -692,7 +696,7 @@ fn slow_drives_moves_home() {
         }),
         ("joint 0 stalls on an obstacle 20 mrad ahead", |s| {
             s.run(INJECT, &mut good, &mut |_, _, _| {});
-            let wall = s.plant.state().q[0] + 0.02;
+            let wall = s.plant.state().position[0] + 0.02;
             let mut obstacle = move |_: usize, st: &PlantState, tau: &mut [f64; 6]| {
                 tau[0] += contact(st, 0, wall, true)
             };

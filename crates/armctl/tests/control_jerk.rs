@@ -246,7 +246,7 @@ fn chained_third_order_moves_pass_through_and_arrive() {
         "the reference's acceleration stepped by {worst} x jerk·dt"
     );
     for j in 0..6 {
-        let e = l.plant.state().q[j] - out()[j];
+        let e = l.plant.state().position[j] - out()[j];
         assert!(e.abs() < 5e-3, "joint {j}: {e} rad off the target");
     }
 }

@@ -51,10 +51,10 @@ fn by_hand(plant: &mut Plant, ctl: &mut Controller, moves: &[Move], opts: &RunOp
         let m = plant.measure();
         let s = plant.state();
         let truth = TrueState {
-            link_position: s.q,
-            link_velocity: s.qd,
-            motor_position: s.motor_q,
-            motor_velocity: s.motor_qd,
+            link_position: s.position,
+            link_velocity: s.velocity,
+            motor_position: s.motor_position,
+            motor_velocity: s.motor_velocity,
             drive_torque: s.drive_torque,
         };
         let tau = ext.tick(ctl, t, &m, &truth).unwrap();

@@ -123,7 +123,7 @@ fn closed_loop_with(robot: RobotConfig) -> Outcome {
     }
     stop.store(true, Ordering::Relaxed);
     let (report, plant) = server.join().unwrap();
-    let q = &plant.state().q[..6];
+    let q = &plant.state().position[..6];
     let off = q
         .iter()
         .zip(target)

@@ -2,8 +2,8 @@
 //! every plan it returns.
 
 use armctl::plan::{
-    plan_jerk, plan_jerk_any_dof, AnyDofJerkProblem, JerkOptions, JerkProblem, JerkTrajectory, PlanError,
-    Synchronization,
+    plan_jerk, plan_jerk_any_dof, AnyDofJerkProblem, JerkOptions, JerkProblem, JerkTrajectory,
+    PlanError, Synchronization,
 };
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};

@@ -19,8 +19,8 @@ mod plan_check;
 mod ruckig_distribution;
 
 use armctl::plan::{
-    fixed_time_profile, fixed_time_profile_relaxed, min_time_profile, plan, plan_any_dof, AnyDofProblem,
-    PlanError, PlanOptions, Problem, Profile, Shape, Synchronization,
+    fixed_time_profile, fixed_time_profile_relaxed, min_time_profile, plan, plan_any_dof,
+    AnyDofProblem, PlanError, PlanOptions, Problem, Profile, Shape, Synchronization,
 };
 use plan_check::{check_trajectory, least_forward, most_forward};
 use proptest::prelude::*;

@@ -6,8 +6,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl::plan::{
-    plan_any_dof, plan_waypoints, AnyDofProblem, PlanError, PlanErrorKind, PlanOptions, Synchronization,
-    Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_WAYPOINTS,
+    plan_any_dof, plan_waypoints, AnyDofProblem, PlanError, PlanErrorKind, PlanOptions,
+    Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_WAYPOINTS,
 };
 use armctl::MAX_DOF;
 use proptest::prelude::*;

@@ -74,8 +74,8 @@ fn without_a_missed_deadline_the_run_is_the_simulation_loops_bit_for_bit() {
             continue;
         }
         assert_eq!(report.events, sim_events);
-        assert_eq!(plant.state().q, sim_plant.state().q);
-        assert_eq!(plant.state().qd, sim_plant.state().qd);
+        assert_eq!(plant.state().position, sim_plant.state().position);
+        assert_eq!(plant.state().velocity, sim_plant.state().velocity);
         assert_eq!(report.final_state, ControlState::Holding);
         assert_eq!(
             report.timings.len(),
@@ -349,7 +349,7 @@ fn the_plant_behind_the_robot_interface_reads_and_steps() {
     assert_eq!(Robot::read(&mut plant).unwrap(), twin.measure());
     Robot::write(&mut plant, &[1.0; 6]).unwrap();
     twin.step(&[1.0; 6]).unwrap();
-    assert_eq!(plant.state().q, twin.state().q);
+    assert_eq!(plant.state().position, twin.state().position);
     Robot::missed(&mut plant, 3, &[1.0; 6]).unwrap();
     assert!((plant.state().time - 4e-3).abs() < 1e-12);
     assert!(

@@ -58,7 +58,7 @@ fn drive_one(
     let n = model.dof();
     // PD gains per joint scaled by its own inertia at the start: 30 rad/s, critically damped
     let mut m = vec![0.0; n * n];
-    mass_matrix(&model, &plant.state().q[..n], &mut m).unwrap();
+    mass_matrix(&model, &plant.state().position[..n], &mut m).unwrap();
     let scale: Vec<f64> = (0..n)
         .map(|i| m[i * n + i] + model.joints()[i].drive.armature())
         .collect();
@@ -67,12 +67,13 @@ fn drive_one(
     let mut cmd = vec![0.0; n];
     for _ in 0..steps {
         let s = *plant.state();
-        gravity(&model, &s.q[..n], &mut g).unwrap();
+        gravity(&model, &s.position[..n], &mut g).unwrap();
         for i in 0..n {
             cmd[i] = if i == joint {
                 tau
             } else {
-                g[i] + scale[i] * (900.0 * (hold[i] - s.motor_q[i]) - 60.0 * s.motor_qd[i])
+                g[i] + scale[i]
+                    * (900.0 * (hold[i] - s.motor_position[i]) - 60.0 * s.motor_velocity[i])
             };
         }
         plant.step(&cmd).unwrap();
@@ -123,11 +124,11 @@ fn rest_in_stop(
     drive_one(&mut plant, joint, push, &hold, 4.0, |s| {
         t = s.time;
         if t > 3.0 {
-            late_speed = late_speed.max(s.qd[joint].abs());
+            late_speed = late_speed.max(s.velocity[joint].abs());
         }
     });
     let s = *plant.state();
-    let q = &s.q[..6];
+    let q = &s.position[..6];
     let mut g = [0.0; 6];
     gravity(&model, q, &mut g).unwrap();
     let k = stiffness(
@@ -137,11 +138,17 @@ fn rest_in_stop(
     // at rest: drive − gravity's hold + stop = 0, so the stop takes τ − g
     let net = (push - g[joint]).abs();
     let past = if upper {
-        s.q[joint] - end
+        s.position[joint] - end
     } else {
-        end - s.q[joint]
+        end - s.position[joint]
     };
-    (past, net / k, s.stop_torque[joint], s.qd[joint], late_speed)
+    (
+        past,
+        net / k,
+        s.stop_torque[joint],
+        s.velocity[joint],
+        late_speed,
+    )
 }
 
 /// The configuration of the exact checks: every effect on but friction and brakes (so that the
@@ -236,10 +243,10 @@ fn with_friction_a_joint_in_its_stop_settles_without_chatter_or_drift() {
         let mut last = Vec::new();
         drive_one(&mut plant, joint, tau, &hold, 4.0, |s| {
             if s.time > 3.0 {
-                last.push((s.q[joint], s.qd[joint], s.stuck[joint]));
+                last.push((s.position[joint], s.velocity[joint], s.stuck[joint]));
             }
         });
-        let q = plant.state().q;
+        let q = plant.state().position;
         let k = stiffness(f, effective_inertia(&model, &q[..6], joint, true, true));
         let past = q[joint] - end;
         let (lo, hi) = ((tau - breakaway) / k, (tau + breakaway) / k);
@@ -301,15 +308,15 @@ fn throw(
     for _ in 0..200 {
         plant.step(&[0.0; 6]).unwrap();
         let s = *plant.state();
-        let past = sign * (s.q[joint] - end);
+        let past = sign * (s.position[joint] - end);
         if past > 0.0 && arrival.is_nan() {
-            arrival = prev.qd[joint].abs();
+            arrival = prev.velocity[joint].abs();
         }
         deepest = deepest.max(past);
         // the stop may only push back: negative at the upper end, positive at the lower
         pulling = pulling.max(sign * s.stop_torque[joint]);
         if past <= 0.0 && !arrival.is_nan() && leaving.is_nan() {
-            leaving = -sign * s.qd[joint];
+            leaving = -sign * s.velocity[joint];
         }
         prev = s;
     }
@@ -429,7 +436,7 @@ fn ring_down(f: f64, zeta: f64) -> (f64, f64) {
     plant.reset(&q, &[0.0; 6]).unwrap();
     let (mut early, mut late) = (0.0f64, 0.0f64);
     drive_one(&mut plant, joint, tau, &Q0, 10.0, |s| {
-        let dev = (s.q[joint] - end - x_eq).abs();
+        let dev = (s.position[joint] - end - x_eq).abs();
         if s.time <= 0.1 {
             early = early.max(dev);
         }
@@ -632,7 +639,7 @@ fn a_joint_without_a_finite_end_never_feels_a_stop() {
             states
         };
         let (with, without) = (run(true), run(false));
-        let last = with.last().unwrap().q[0];
+        let last = with.last().unwrap().position[0];
         println!("range [{lo}, {hi}], τ = {tau}: at {last:.3} rad after 3 s");
         if touches {
             assert!(
@@ -645,10 +652,16 @@ fn a_joint_without_a_finite_end_never_feels_a_stop() {
             assert!(with.iter().all(|s| s.stop_torque[0] == 0.0));
             for (k, (a, b)) in with.iter().zip(&without).enumerate() {
                 assert!(
-                    a.q.iter()
-                        .chain(&a.qd)
-                        .chain(&a.motor_qd)
-                        .zip(b.q.iter().chain(&b.qd).chain(&b.motor_qd))
+                    a.position
+                        .iter()
+                        .chain(&a.velocity)
+                        .chain(&a.motor_velocity)
+                        .zip(
+                            b.position
+                                .iter()
+                                .chain(&b.velocity)
+                                .chain(&b.motor_velocity)
+                        )
                         .all(|(x, y)| x.to_bits() == y.to_bits()),
                     "step {k}: bits differ"
                 );
@@ -691,12 +704,12 @@ fn within_the_ranges_every_bit_is_the_run_without_stops() {
             let mut g = [0.0; 6];
             for k in 0..3000 {
                 let s = *plant.state();
-                gravity(plant.model(), &s.q[..n], &mut g).unwrap();
+                gravity(plant.model(), &s.position[..n], &mut g).unwrap();
                 let t = k as f64 * 1e-3;
                 let cmd: Vec<f64> = (0..n)
                     .map(|i| {
                         g[i] + amp[i] * (TAU * (0.7 + 0.37 * i as f64) * t).sin()
-                            - 2.0 * amp[i] * s.qd[i]
+                            - 2.0 * amp[i] * s.velocity[i]
                     })
                     .collect();
                 plant.step(&cmd).unwrap();
@@ -704,16 +717,16 @@ fn within_the_ranges_every_bit_is_the_run_without_stops() {
                 let s = plant.state();
                 for i in 0..n {
                     assert!(
-                        s.q[i] > plant.model().joints()[i].min_position
-                            && s.q[i] < plant.model().joints()[i].max_position,
+                        s.position[i] > plant.model().joints()[i].min_position
+                            && s.position[i] < plant.model().joints()[i].max_position,
                         "{what}: joint {i} left its range at step {k}"
                     );
                     out.extend(
                         [
-                            s.q[i],
-                            s.qd[i],
-                            s.motor_q[i],
-                            s.motor_qd[i],
+                            s.position[i],
+                            s.velocity[i],
+                            s.motor_position[i],
+                            s.motor_velocity[i],
                             s.drive_torque[i],
                             s.gear_torque[i],
                             m.position[i],

@@ -55,10 +55,10 @@ fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
     h.f(s.time);
     for i in 0..n {
         for x in [
-            s.q[i],
-            s.qd[i],
-            s.motor_q[i],
-            s.motor_qd[i],
+            s.position[i],
+            s.velocity[i],
+            s.motor_position[i],
+            s.motor_velocity[i],
             s.drive_torque[i],
             s.current[i],
             s.gear_torque[i],
@@ -71,7 +71,7 @@ fn absorb(h: &mut Fnv, plant: &Plant, cmd: &[f64]) {
         h.word(s.brake_engaged[i] as u64 | (s.stuck[i] as u64) << 1);
         let seen = &mut h.1;
         seen.stuck += s.stuck[i] as usize;
-        seen.sliding += (!s.stuck[i] && s.qd[i] != 0.0) as usize;
+        seen.sliding += (!s.stuck[i] && s.velocity[i] != 0.0) as usize;
         seen.braked += s.brake_engaged[i] as usize;
         let backlash = plant.model().joints()[i].drive.backlash > 0.0 && plant.config().backlash;
         seen.gear_open += (backlash && s.gear_torque[i] == 0.0) as usize;

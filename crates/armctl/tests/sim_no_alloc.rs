@@ -37,7 +37,7 @@ fn step_and_measure_do_not_allocate() {
         let cmd = [30.0 * t.sin(), 60.0, -20.0 * t.cos(), 2.0, -2.0, 1.0];
         plant.step(&cmd).unwrap();
         let m = plant.measure();
-        sink += m.position[1] + m.velocity[2] + plant.state().q[0];
+        sink += m.position[1] + m.velocity[2] + plant.state().position[0];
         if k == 1500 {
             plant.set_brakes(true);
         }

@@ -53,7 +53,7 @@ fn energy_spread(model: ArmModel, cfg: PlantConfig) -> (f64, f64, f64) {
         let e = plant.mechanical_energy().unwrap();
         lo = lo.min(e);
         hi = hi.max(e);
-        moved = moved.max((plant.state().q[1] - Q_SWING[1]).abs());
+        moved = moved.max((plant.state().position[1] - Q_SWING[1]).abs());
     }
     (hi - lo, plant.mechanical_energy().unwrap() - e0, moved)
 }
@@ -107,11 +107,11 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
         plant.step(&cmd).unwrap();
         let s = plant.state();
         for i in 0..6 {
-            assert_eq!(s.qd[i], 0.0, "joint {i} crept at t = {}", s.time);
+            assert_eq!(s.velocity[i], 0.0, "joint {i} crept at t = {}", s.time);
             assert!(
-                (s.q[i] - q0[i]).abs() <= 1e-12,
+                (s.position[i] - q0[i]).abs() <= 1e-12,
                 "joint {i} moved to {}",
-                s.q[i]
+                s.position[i]
             );
         }
     }
@@ -122,9 +122,9 @@ fn a_joint_pushed_below_breakaway_stays_put_for_ten_seconds() {
         plant.step(&cmd).unwrap();
     }
     assert!(
-        plant.state().q[0] > q0[0] + 1e-6,
+        plant.state().position[0] > q0[0] + 1e-6,
         "joint 1 should break away: {}",
-        plant.state().q[0]
+        plant.state().position[0]
     );
 }
 
@@ -144,7 +144,7 @@ fn steady_speed_matches_the_drive_saturation_speed() {
     let tmax = drive.max_torque();
     let expect =
         (tmax - drive.coulomb_link(true)) / (drive.viscous_link() + tmax / drive.no_load_speed);
-    let v = plant.state().qd[0];
+    let v = plant.state().velocity[0];
     println!("steady speed {v:.9} rad/s, analytic {expect:.9} rad/s");
     assert!((v - expect).abs() < 1e-9 * expect, "{v} vs {expect}");
     // The other way: the negative Coulomb level applies.
@@ -154,7 +154,7 @@ fn steady_speed_matches_the_drive_saturation_speed() {
     }
     let expect =
         -(tmax - drive.coulomb_link(false)) / (drive.viscous_link() + tmax / drive.no_load_speed);
-    let v = plant.state().qd[0];
+    let v = plant.state().velocity[0];
     assert!((v - expect).abs() < 1e-9 * expect.abs(), "{v} vs {expect}");
     // Current saturates at the limit.
     assert!((plant.state().current[0].abs() - drive.current_limit).abs() < drive.current_limit);
@@ -184,7 +184,7 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
         plant.step(&[0.0; 6]).unwrap();
     }
     assert_eq!(
-        &plant.state().q[..6],
+        &plant.state().position[..6],
         &q0,
         "engaged brakes hold the arm exactly"
     );
@@ -193,7 +193,7 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     let armature: Vec<f64> = model.joints().iter().map(|j| j.drive.armature()).collect();
     let mut a0 = [0.0; 6];
     forward_dynamics_with_armature(&model, &q0, &[0.0; 6], &[0.0; 6], &armature, &mut a0).unwrap();
-    let qd = plant.state().qd;
+    let qd = plant.state().velocity;
     for i in 0..6 {
         let a = qd[i] / 1e-3;
         assert!(
@@ -211,7 +211,7 @@ fn brakes_hold_then_the_released_arm_falls_as_gravity_says() {
     for _ in 0..100 {
         plant.step(&[0.0; 6]).unwrap();
     }
-    assert!((plant.state().q[1] - q0[1]).abs() > 1e-3);
+    assert!((plant.state().position[1] - q0[1]).abs() > 1e-3);
 }
 
 #[test]
@@ -246,8 +246,8 @@ fn backlash_shows_a_dead_band_of_its_width() {
     for _ in 0..500 {
         plant.step(&[push]).unwrap();
         let s = plant.state();
-        if s.q[0] != 0.0 && motor_at_first_motion.is_none() {
-            motor_at_first_motion = Some(s.motor_q[0]);
+        if s.position[0] != 0.0 && motor_at_first_motion.is_none() {
+            motor_at_first_motion = Some(s.motor_position[0]);
         }
     }
     let m1 = motor_at_first_motion.expect("the link should move once the gap closes");
@@ -264,16 +264,16 @@ fn backlash_shows_a_dead_band_of_its_width() {
         let before = *plant.state();
         plant.step(&[-push]).unwrap();
         let s = plant.state();
-        let delta = s.motor_q[0] - s.q[0];
+        let delta = s.motor_position[0] - s.position[0];
         if lost.is_none() && s.gear_torque[0] == 0.0 {
             lost = Some(delta);
-            v_lost = s.qd[0];
+            v_lost = s.velocity[0];
         } else if lost.is_some() && regained.is_none() {
             if s.gear_torque[0] < 0.0 {
-                regained = Some(before.motor_q[0] - before.q[0]);
-                closing = (before.motor_qd[0] - before.qd[0]).abs();
+                regained = Some(before.motor_position[0] - before.position[0]);
+                closing = (before.motor_velocity[0] - before.velocity[0]).abs();
             } else {
-                coast_ok &= (s.qd[0] - v_lost).abs() < 1e-12;
+                coast_ok &= (s.velocity[0] - v_lost).abs() < 1e-12;
             }
         }
     }
@@ -319,11 +319,14 @@ fn tachometer_noise_is_twenty_percent_of_speed() {
         plant.step(&[0.0]).unwrap();
         let m = plant.measure();
         let s = plant.state();
-        assert_eq!(s.qd[0], speed, "a free frictionless joint keeps its speed");
-        let e = m.velocity[0] - s.qd[0];
+        assert_eq!(
+            s.velocity[0], speed,
+            "a free frictionless joint keeps its speed"
+        );
+        let e = m.velocity[0] - s.velocity[0];
         s1 += e;
         s2 += e * e;
-        let pe = s.q[0] - m.position[0];
+        let pe = s.position[0] - m.position[0];
         assert!(
             (0.0..count + 1e-12).contains(&pe),
             "encoder error {pe} outside one count"
@@ -348,10 +351,10 @@ fn sensor_delay_returns_old_readings() {
     cfg.sensors.delay_ticks = 3;
     let mut plant = Plant::new(model, cfg, 0).unwrap();
     plant.reset(&[0.0], &[1.0]).unwrap();
-    let mut history = vec![plant.state().q[0]];
+    let mut history = vec![plant.state().position[0]];
     for _ in 0..10 {
         plant.step(&[0.0]).unwrap();
-        history.push(plant.state().q[0]);
+        history.push(plant.state().position[0]);
         let k = history.len() - 1;
         let m: armctl::signals::Measurement = plant.measure();
         assert_eq!(m.position[0], history[k.saturating_sub(3)]);
@@ -388,7 +391,7 @@ fn same_seed_same_run_different_seed_different_readings() {
                 m.position[..6]
                     .iter()
                     .chain(&m.velocity[..6])
-                    .chain(&s.q[..6])
+                    .chain(&s.position[..6])
                     .map(|x| x.to_bits()),
             );
         }
@@ -422,12 +425,12 @@ fn dropping_the_payload_changes_the_dynamics() {
     for _ in 0..200 {
         plant.step(&g).unwrap();
     }
-    assert_eq!(&plant.state().q[..6], &q0);
+    assert_eq!(&plant.state().position[..6], &q0);
     plant.drop_payload();
     for _ in 0..200 {
         plant.step(&g).unwrap();
     }
-    let dq = plant.state().q[1] - q0[1];
+    let dq = plant.state().position[1] - q0[1];
     println!("upper arm moved {dq:.4} rad in 0.2 s after the drop");
     assert!(
         dq.abs() > 1e-2,
@@ -462,7 +465,7 @@ fn water_slows_a_link_inside_the_tank_and_not_outside() {
         for _ in 0..1000 {
             plant.step(&[0.0]).unwrap();
         }
-        plant.state().qd[0]
+        plant.state().velocity[0]
     };
     let (wi, wo) = (spin(inside), spin(outside));
     let rate = c * r * r / (m * r * r + izz);
@@ -501,7 +504,10 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     cfg.dt = f64::NAN;
     assert!(matches!(
         Plant::new(ArmModel::puma560(), cfg, 0),
-        Err(SimError::InvalidConfig(armctl::InvalidSetting { quantity: "dt", .. }))
+        Err(SimError::InvalidConfig(armctl::InvalidSetting {
+            quantity: "dt",
+            ..
+        }))
     ));
     let mut cfg = PlantConfig::default();
     cfg.medium = Some(WaterTank {
@@ -539,9 +545,9 @@ fn bad_input_is_refused_with_the_joint_named_and_the_state_kept() {
     .unwrap();
     for _ in 0..100 {
         match wild.step(&[1e150; 6]) {
-            Ok(()) => assert!(wild.state().q.iter().all(|x| x.is_finite())),
+            Ok(()) => assert!(wild.state().position.iter().all(|x| x.is_finite())),
             Err(_) => {
-                assert!(wild.state().q.iter().all(|x| x.is_finite()));
+                assert!(wild.state().position.iter().all(|x| x.is_finite()));
                 break;
             }
         }
@@ -564,15 +570,19 @@ fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() 
         plant.step(&[0.0; 6]).unwrap();
     }
     let s = *plant.state();
-    let sag = s.q[1] - q0[1];
-    let slip = s.motor_q[1] - q0[1];
-    let on_teeth = s.motor_q[1] - s.q[1];
+    let sag = s.position[1] - q0[1];
+    let slip = s.motor_position[1] - q0[1];
+    let on_teeth = s.motor_position[1] - s.position[1];
     println!("upper arm sag {sag:.6} rad, brake slip {slip:.2e} rad, rotor − link {on_teeth:.6} rad (half gap {})", gap / 2.0);
     assert!(
-        s.stuck[1] && s.motor_qd[1] == 0.0,
+        s.stuck[1] && s.motor_velocity[1] == 0.0,
         "the brake holds the rotor at the end"
     );
-    assert!(s.qd[1].abs() < 1e-6, "the link has settled: {}", s.qd[1]);
+    assert!(
+        s.velocity[1].abs() < 1e-6,
+        "the link has settled: {}",
+        s.velocity[1]
+    );
     // Gravity pulls joint 2 negative here: the link rests on the rotor's far flank.
     assert!((on_teeth - gap / 2.0).abs() < 1e-4, "{on_teeth}");
     assert!(
@@ -584,8 +594,8 @@ fn a_braked_rotor_lets_its_gravity_loaded_link_fall_only_through_the_backlash() 
     for _ in 0..1000 {
         plant.step(&[0.0; 6]).unwrap();
     }
-    assert_eq!(plant.state().motor_q[1], held.motor_q[1]);
-    assert!((plant.state().q[1] - held.q[1]).abs() < 1e-9);
+    assert_eq!(plant.state().motor_position[1], held.motor_position[1]);
+    assert!((plant.state().position[1] - held.position[1]).abs() < 1e-9);
 }
 
 #[test]
@@ -612,9 +622,9 @@ fn a_servo_catches_the_limb_the_released_brakes_let_fall() {
             cmd[i] = kp * e + ki * integral[i] - 20.0 * m.velocity[i];
         }
         plant.step(&cmd).unwrap();
-        lowest = lowest.min(plant.state().q[1]);
+        lowest = lowest.min(plant.state().position[1]);
     }
-    let end = plant.state().q[1];
+    let end = plant.state().position[1];
     println!(
         "joint 2 fell {:.4} rad before the servo caught it; {:.2e} rad off at 3 s",
         q0[1] - lowest,
@@ -646,7 +656,12 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
             plant.step(&[push]).unwrap();
             let s = plant.state();
             assert_eq!(
-                (s.motor_qd[0], s.motor_q[0], s.q[0], s.qd[0]),
+                (
+                    s.motor_velocity[0],
+                    s.motor_position[0],
+                    s.position[0],
+                    s.velocity[0]
+                ),
                 (0.0, 0.0, 0.0, 0.0),
                 "push {push} at t = {}",
                 s.time
@@ -659,7 +674,7 @@ fn behind_backlash_a_rotor_pushed_below_breakaway_stays_put() {
             plant.step(&[above]).unwrap();
         }
         assert!(
-            plant.state().motor_q[0] * push > 0.0,
+            plant.state().motor_position[0] * push > 0.0,
             "push {above}: rotor should move"
         );
     }
@@ -705,5 +720,5 @@ fn a_singular_inertia_names_the_joint_whose_pivot_fails() {
     cfg.armature = true;
     let mut plant = Plant::new(model, cfg, 0).unwrap();
     plant.step(&[1.0, 0.0]).unwrap();
-    assert!(plant.state().qd[0] > 0.0);
+    assert!(plant.state().velocity[0] > 0.0);
 }

@@ -32,7 +32,7 @@ proptest! {
                     Err(_) => prop_assert_eq!(*plant.state(), before),
                 }
                 let s = plant.state();
-                prop_assert!(s.q.iter().chain(&s.qd).chain(&s.motor_q).chain(&s.motor_qd).all(|x| x.is_finite()));
+                prop_assert!(s.position.iter().chain(&s.velocity).chain(&s.motor_position).chain(&s.motor_velocity).all(|x| x.is_finite()));
                 let m = plant.measure();
                 prop_assert!(m.position.iter().chain(m.velocity.iter()).all(|x| x.is_finite()));
             }

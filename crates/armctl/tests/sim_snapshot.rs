@@ -83,10 +83,10 @@ fn record(plant: &mut Plant, steps: usize, gain: f64) -> Vec<u64> {
         bits.push(s.time.to_bits());
         for i in 0..6 {
             for x in [
-                s.q[i],
-                s.qd[i],
-                s.motor_q[i],
-                s.motor_qd[i],
+                s.position[i],
+                s.velocity[i],
+                s.motor_position[i],
+                s.motor_velocity[i],
                 s.drive_torque[i],
                 s.gear_torque[i],
                 m.position[i],
@@ -152,7 +152,7 @@ fn the_run_really_exercises_what_the_snapshot_holds() {
     // state, the delay ring, the payload and the medium the run differs.
     let s = *snap.state();
     let mut fresh = plant();
-    fresh.reset(&s.q[..6], &s.qd[..6]).unwrap();
+    fresh.reset(&s.position[..6], &s.velocity[..6]).unwrap();
     assert_ne!(record(&mut fresh, 1000, 1.0), first);
     // Stuck and sliding joints, engaged and released brakes, open and closed gear contacts all
     // occur in the recorded run.

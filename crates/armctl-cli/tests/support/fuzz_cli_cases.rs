@@ -444,8 +444,8 @@ pub fn plan_json_check(text: &str) -> u64 {
                     assert_eq!(r.body["error"]["source"], "planner");
                     match parse_problem(text) {
                         Ok((p, o)) => {
-                            let e =
-                                plan_any_dof(&p, &o).expect_err("refused, so the planner refuses it");
+                            let e = plan_any_dof(&p, &o)
+                                .expect_err("refused, so the planner refuses it");
                             assert_eq!(r.message(), e.to_string());
                         }
                         // too many joints: the planner's refusal, from the parser

@@ -471,7 +471,7 @@ class Plant:
         """`(q rad, qd rad/s)`, or `(time s, q, qd)` with `with_time=True`."""
     @property
     def state(self) -> PlantState:
-        """The true state: q, qd, motor_q, motor_qd (rad, rad/s), drive_torque, gear_torque, stop_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
+        """The true state: position, velocity, motor_position, motor_velocity (rad, rad/s), drive_torque, gear_torque, stop_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
     @property
     def t(self) -> float:
         """Simulated time, s."""

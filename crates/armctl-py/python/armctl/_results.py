@@ -491,23 +491,57 @@ class PlantState(_Record):
     """The simulated arm's true state (``Plant.state``); arrays have one entry per joint (rad,
     rad/s, N·m, A; `t` in s).
 
-    ``to_dict()`` gives the earlier dict.
+    ``to_dict()`` gives the earlier dict (keys ``q``, ``qd``, ``motor_q``, ``motor_qd`` for
+    ``position``, ``velocity``, ``motor_position``, ``motor_velocity``; the attributes ``q`` …
+    are deprecated names).
     """
 
     __slots__ = ()
     _TIMES: ClassVar[frozenset[str]] = frozenset({"t"})
 
+    # the dict keeps the earlier keys (q, qd, motor_q, motor_qd); the attributes say position
+    # and velocity, as the controller and JointState do
+    _RENAMED: ClassVar[dict[str, str]] = {"q": "position", "qd": "velocity", "motor_q": "motor_position", "motor_qd": "motor_velocity"}
+
     t: _Field[float] = _Field("Simulated time, s.")
-    q: _Field[_F64] = _Field("Link positions, rad (m for a prismatic joint).")
-    qd: _Field[_F64] = _Field("Link velocities, rad/s.")
-    motor_q: _Field[_F64] = _Field("Rotor positions in joint units, rad.")
-    motor_qd: _Field[_F64] = _Field("Rotor velocities in joint units, rad/s.")
+    position: _Field[_F64] = _Field("Link positions, rad (m for a prismatic joint).", key="q")
+    velocity: _Field[_F64] = _Field("Link velocities, rad/s (m/s).", key="qd")
+    motor_position: _Field[_F64] = _Field("Rotor positions in joint units, rad.", key="motor_q")
+    motor_velocity: _Field[_F64] = _Field("Rotor velocities in joint units, rad/s.", key="motor_qd")
     drive_torque: _Field[_F64] = _Field("Torque the drives deliver, N·m.")
     current: _Field[_F64] = _Field("Motor currents, A (the drive torque in N·m over the torque constant).")
     gear_torque: _Field[_F64] = _Field("Torque through the gears, N·m.")
     stop_torque: _Field[_F64] = _Field("The end stops' torque, N·m (zero within the range).")
     brake_engaged: _Field[_Bool] = _Field("Whether each brake is engaged (holding up to its torque, N·m).")
     stuck: _Field[_Bool] = _Field("Whether each joint is stuck (held by stiction, velocity 0 rad/s).")
+
+    @property
+    def q(self) -> _F64:
+        """Deprecated name of ``position`` (rad, m)."""
+        _deprecated("PlantState.q", "PlantState.position")
+        out: _F64 = self._d["q"]
+        return out
+
+    @property
+    def qd(self) -> _F64:
+        """Deprecated name of ``velocity`` (rad/s, m/s)."""
+        _deprecated("PlantState.qd", "PlantState.velocity")
+        out: _F64 = self._d["qd"]
+        return out
+
+    @property
+    def motor_q(self) -> _F64:
+        """Deprecated name of ``motor_position`` (rad)."""
+        _deprecated("PlantState.motor_q", "PlantState.motor_position")
+        out: _F64 = self._d["motor_q"]
+        return out
+
+    @property
+    def motor_qd(self) -> _F64:
+        """Deprecated name of ``motor_velocity`` (rad/s)."""
+        _deprecated("PlantState.motor_qd", "PlantState.motor_velocity")
+        out: _F64 = self._d["motor_qd"]
+        return out
 
 
 class JointDescription(_Record):

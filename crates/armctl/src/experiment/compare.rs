@@ -169,7 +169,11 @@ pub fn nominal_plans(
 
 /// `m_crit` of `plans` in `config`'s medium: the lightest [`point_payload`] that makes one of
 /// them infeasible for `arm` (kg; `None` when not even 100 kg does).
-pub fn critical_mass(arm: &ArmModel, config: &PlantConfig, plans: &[AnyDofTrajectory]) -> Option<f64> {
+pub fn critical_mass(
+    arm: &ArmModel,
+    config: &PlantConfig,
+    plans: &[AnyDofTrajectory],
+) -> Option<f64> {
     plans
         .iter()
         .filter_map(|p| critical_payload(arm, config, p, &point_payload(1.0), 100.0, config.dt))

@@ -228,10 +228,10 @@ fn tick_record(
 ) -> Tick {
     let s = plant.state();
     let truth = TrueState {
-        link_position: s.q,
-        link_velocity: s.qd,
-        motor_position: s.motor_q,
-        motor_velocity: s.motor_qd,
+        link_position: s.position,
+        link_velocity: s.velocity,
+        motor_position: s.motor_position,
+        motor_velocity: s.motor_velocity,
         drive_torque: s.drive_torque,
     };
     record(&truth, m, c, command, time)

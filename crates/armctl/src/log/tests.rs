@@ -1186,7 +1186,11 @@ fn a_urdf_source_naming_no_frame_is_refused() {
 #[test]
 fn a_faults_fields_are_its_cause_and_message() {
     use crate::control::FaultReason;
-    let reason = FaultReason::NonFiniteMeasurement { joint: 1, quantity: "position", value: f64::NAN };
+    let reason = FaultReason::NonFiniteMeasurement {
+        joint: 1,
+        quantity: "position",
+        value: f64::NAN,
+    };
     let mut out = Vec::new();
     super::json::event_fields_json(&EventKind::Fault { reason }, 6, &mut out);
     let fields: serde_json::Value = serde_json::from_slice(&out).unwrap();

@@ -355,7 +355,7 @@ impl RobotServer {
         r.elapsed = start.elapsed().as_secs_f64();
         r.plant_time = st.time;
         r.peer = s.peer.map(|p| p.to_string());
-        r.position = st.q[..dof].to_vec();
+        r.position = st.position[..dof].to_vec();
         Ok(r)
     }
 }

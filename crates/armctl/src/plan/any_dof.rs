@@ -195,7 +195,10 @@ impl AnyDofTrajectory {
 }
 
 /// [`plan`](super::plan) for a run-time number of joints.
-pub fn plan_any_dof(problem: &AnyDofProblem, options: &PlanOptions) -> Result<AnyDofTrajectory, PlanError> {
+pub fn plan_any_dof(
+    problem: &AnyDofProblem,
+    options: &PlanOptions,
+) -> Result<AnyDofTrajectory, PlanError> {
     let mut out = AnyDofTrajectory::default();
     plan_any_dof_into(problem, options, &mut out)?;
     Ok(out)

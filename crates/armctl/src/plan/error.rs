@@ -226,9 +226,7 @@ pub enum PlanError {
         expected: usize,
     },
     /// A waypoint's position or pass-through velocity is NaN or infinite.
-    #[error(
-        "waypoint {waypoint}, joint {joint}: {quantity} is {value}, not a finite number"
-    )]
+    #[error("waypoint {waypoint}, joint {joint}: {quantity} is {value}, not a finite number")]
     WaypointNotFinite {
         /// Joint index.
         joint: usize,

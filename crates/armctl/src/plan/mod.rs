@@ -193,8 +193,8 @@
 // Joint loops index several parallel arrays; an index reads best there.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-mod brake;
 mod any_dof;
+mod brake;
 mod error;
 mod jerk;
 mod per_direction;
@@ -242,25 +242,39 @@ pub type DynJerkTrajectory = AnyDofJerkTrajectory;
 
 /// See [`DynProblem`]: [`plan_any_dof`].
 #[deprecated(note = "renamed `plan_any_dof`")]
-pub fn plan_dyn(problem: &AnyDofProblem, options: &PlanOptions) -> Result<AnyDofTrajectory, PlanError> {
+pub fn plan_dyn(
+    problem: &AnyDofProblem,
+    options: &PlanOptions,
+) -> Result<AnyDofTrajectory, PlanError> {
     plan_any_dof(problem, options)
 }
 
 /// See [`DynProblem`]: [`plan_any_dof_into`].
 #[deprecated(note = "renamed `plan_any_dof_into`")]
-pub fn plan_dyn_into(problem: &AnyDofProblem, options: &PlanOptions, out: &mut AnyDofTrajectory) -> Result<(), PlanError> {
+pub fn plan_dyn_into(
+    problem: &AnyDofProblem,
+    options: &PlanOptions,
+    out: &mut AnyDofTrajectory,
+) -> Result<(), PlanError> {
     plan_any_dof_into(problem, options, out)
 }
 
 /// See [`DynProblem`]: [`plan_jerk_any_dof`].
 #[deprecated(note = "renamed `plan_jerk_any_dof`")]
-pub fn plan_jerk_dyn(problem: &AnyDofJerkProblem, options: &JerkOptions) -> Result<AnyDofJerkTrajectory, PlanError> {
+pub fn plan_jerk_dyn(
+    problem: &AnyDofJerkProblem,
+    options: &JerkOptions,
+) -> Result<AnyDofJerkTrajectory, PlanError> {
     plan_jerk_any_dof(problem, options)
 }
 
 /// See [`DynProblem`]: [`plan_jerk_any_dof_into`].
 #[deprecated(note = "renamed `plan_jerk_any_dof_into`")]
-pub fn plan_jerk_dyn_into(problem: &AnyDofJerkProblem, options: &JerkOptions, out: &mut AnyDofJerkTrajectory) -> Result<(), PlanError> {
+pub fn plan_jerk_dyn_into(
+    problem: &AnyDofJerkProblem,
+    options: &JerkOptions,
+    out: &mut AnyDofJerkTrajectory,
+) -> Result<(), PlanError> {
     plan_jerk_any_dof_into(problem, options, out)
 }
 

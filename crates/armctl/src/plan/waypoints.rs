@@ -65,7 +65,9 @@
 
 use super::any_dof::{plan_any_dof_into, AnyDofProblem, AnyDofTrajectory};
 use super::jerk::JerkProfile;
-use super::jerk::{plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory, JerkOptions, JerkState};
+use super::jerk::{
+    plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory, JerkOptions, JerkState,
+};
 use super::profile::JointState;
 use super::{PlanError, PlanOptions, Shape, Synchronization};
 use crate::MAX_DOF;

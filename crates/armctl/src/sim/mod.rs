@@ -377,14 +377,14 @@ pub struct PlantState {
     /// Simulated time since the start, s.
     pub time: f64,
     /// Joint (link) positions, rad (m).
-    pub q: [f64; MAX_DOF],
+    pub position: [f64; MAX_DOF],
     /// Joint (link) velocities, rad/s (m/s).
-    pub qd: [f64; MAX_DOF],
-    /// Rotor positions in joint units (motor angle / gear ratio), rad; equal to `q` for joints
-    /// without backlash.
-    pub motor_q: [f64; MAX_DOF],
-    /// Rotor velocities in joint units, rad/s; equal to `qd` without backlash.
-    pub motor_qd: [f64; MAX_DOF],
+    pub velocity: [f64; MAX_DOF],
+    /// Rotor positions in joint units (motor angle / gear ratio), rad; equal to `position` for
+    /// joints without backlash.
+    pub motor_position: [f64; MAX_DOF],
+    /// Rotor velocities in joint units, rad/s; equal to `velocity` without backlash.
+    pub motor_velocity: [f64; MAX_DOF],
     /// Torque the drives delivered over the last sub-step, after current and back-EMF limits,
     /// N·m (N).
     pub drive_torque: [f64; MAX_DOF],
@@ -474,12 +474,12 @@ pub enum SimError {
         ratio: f64,
     },
     /// The step produced a non-finite state (it was not applied).
-    #[error("joint {joint}: the step made {what} non-finite at t = {time} s; the state was kept")]
+    #[error("joint {joint}: the step made its {quantity} non-finite at t = {time} s; the state was kept")]
     Diverged {
         /// Joint index.
         joint: usize,
         /// Which quantity.
-        what: &'static str,
+        quantity: &'static str,
         /// Plant time at the start of the failed step, s.
         time: f64,
     },

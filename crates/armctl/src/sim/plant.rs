@@ -556,10 +556,10 @@ impl Plant {
         let state = PlantState {
             dof: n,
             time: 0.0,
-            q: z,
-            qd: z,
-            motor_q: z,
-            motor_qd: z,
+            position: z,
+            velocity: z,
+            motor_position: z,
+            motor_velocity: z,
             drive_torque: z,
             current: z,
             gear_torque: z,
@@ -639,10 +639,10 @@ impl Plant {
         let s = &mut self.state;
         s.time = 0.0;
         for i in 0..n {
-            s.q[i] = q[i];
-            s.qd[i] = qd[i];
-            s.motor_q[i] = q[i];
-            s.motor_qd[i] = qd[i];
+            s.position[i] = q[i];
+            s.velocity[i] = qd[i];
+            s.motor_position[i] = q[i];
+            s.motor_velocity[i] = qd[i];
             s.drive_torque[i] = 0.0;
             s.current[i] = 0.0;
             s.gear_torque[i] = 0.0;
@@ -711,8 +711,8 @@ impl Plant {
         mass_matrix_and_bias_from(
             &self.model,
             &self.chain,
-            &s.q[..n],
-            &s.qd[..n],
+            &s.position[..n],
+            &s.velocity[..n],
             &mut l[..],
             MAX_DOF,
             &mut bias[..n],
@@ -779,7 +779,7 @@ impl Plant {
             ..
         } = &mut self.scratch;
         cholesky_inverse(l, n, minv, li);
-        if drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0 {
+        if drag_matrix(&self.model, tank, &s.position[..n], &s.velocity[..n], drag)? > 0 {
             drag_stable(minv, drag, n, self.config.dt)?;
         }
         Ok(())
@@ -839,18 +839,22 @@ impl Plant {
         let n = self.dof();
         let s = &self.state;
         let mut m = [0.0; MAX_DOF * MAX_DOF];
-        mass_matrix(&self.model, &s.q[..n], &mut m[..n * n])?;
+        mass_matrix(&self.model, &s.position[..n], &mut m[..n * n])?;
         let mut e = 0.0;
         for r in 0..n {
             for c in 0..n {
-                e += 0.5 * s.qd[r] * m[r * n + c] * s.qd[c];
+                e += 0.5 * s.velocity[r] * m[r * n + c] * s.velocity[c];
             }
             let j = &self.joints[r];
-            let w = if j.backlash { s.motor_qd[r] } else { s.qd[r] };
+            let w = if j.backlash {
+                s.motor_velocity[r]
+            } else {
+                s.velocity[r]
+            };
             e += 0.5 * j.armature * w * w;
         }
         let mut poses = [Isometry3::identity(); MAX_DOF];
-        let flange = link_poses(&self.model, &s.q[..n], &mut poses[..n])?;
+        let flange = link_poses(&self.model, &s.position[..n], &mut poses[..n])?;
         let g = self.model.gravity();
         for (k, jm) in self.model.joints().iter().enumerate() {
             let p = poses[k] * Point3::from(jm.link.com);
@@ -926,8 +930,8 @@ impl Plant {
         mass_matrix_and_bias_from(
             &self.model,
             &self.chain,
-            &s.q[..n],
-            &s.qd[..n],
+            &s.position[..n],
+            &s.velocity[..n],
             &mut l[..],
             MAX_DOF,
             &mut bias[..n],
@@ -941,7 +945,9 @@ impl Plant {
         cholesky_inverse(l, n, minv, li);
 
         let drag_on = match &self.medium {
-            Some(tank) => drag_matrix(&self.model, tank, &s.q[..n], &s.qd[..n], drag)? > 0,
+            Some(tank) => {
+                drag_matrix(&self.model, tank, &s.position[..n], &s.velocity[..n], drag)? > 0
+            }
             None => false,
         };
         if drag_on {
@@ -1002,7 +1008,7 @@ impl Plant {
             let mut r = -bias[i];
             if drag_on {
                 for c in 0..n {
-                    r -= drag[ix(i, c)] * s.qd[c];
+                    r -= drag[ix(i, c)] * s.velocity[c];
                 }
             }
             t.held[i] = r;
@@ -1045,15 +1051,19 @@ impl Plant {
         } = work;
         for i in 0..n {
             let j = &jc[i];
-            let shaft_w = if j.backlash { s.motor_qd[i] } else { s.qd[i] };
+            let shaft_w = if j.backlash {
+                s.motor_velocity[i]
+            } else {
+                s.velocity[i]
+            };
             let td = drive_torque(j, torque[i], shaft_w);
             s.drive_torque[i] = td;
             s.current[i] = td / j.torque_per_amp;
             let visc = j.viscous * shaft_w;
             let mut rl = terms.held[i];
             if j.backlash {
-                let delta = s.motor_q[i] - s.q[i];
-                let dv = s.motor_qd[i] - s.qd[i];
+                let delta = s.motor_position[i] - s.position[i];
+                let dv = s.motor_velocity[i] - s.velocity[i];
                 let tt = if delta > j.half_gap {
                     (terms.k_contact[i] * (delta - j.half_gap) + terms.c_contact[i] * dv).max(0.0)
                 } else if delta < -j.half_gap {
@@ -1069,14 +1079,16 @@ impl Plant {
             }
             // The end stop, on the link, only past the range: within it nothing is added (not
             // even a zero, which would turn a −0.0 sum into +0.0), so those bits are unchanged.
-            if s.q[i] > j.stop_max {
-                let ts =
-                    (-terms.k_stop[i] * (s.q[i] - j.stop_max) - terms.c_stop[i] * s.qd[i]).min(0.0);
+            if s.position[i] > j.stop_max {
+                let ts = (-terms.k_stop[i] * (s.position[i] - j.stop_max)
+                    - terms.c_stop[i] * s.velocity[i])
+                    .min(0.0);
                 rl += ts;
                 s.stop_torque[i] = ts;
-            } else if s.q[i] < j.stop_min {
-                let ts =
-                    (-terms.k_stop[i] * (s.q[i] - j.stop_min) - terms.c_stop[i] * s.qd[i]).max(0.0);
+            } else if s.position[i] < j.stop_min {
+                let ts = (-terms.k_stop[i] * (s.position[i] - j.stop_min)
+                    - terms.c_stop[i] * s.velocity[i])
+                    .max(0.0);
                 rl += ts;
                 s.stop_torque[i] = ts;
             } else {
@@ -1087,13 +1099,13 @@ impl Plant {
         for i in 0..n {
             let row = &minv[ix(i, 0)..ix(i, n)];
             let acc: f64 = row.iter().zip(&r_link[..n]).map(|(a, b)| a * b).sum();
-            v_free[i] = s.qd[i] + h * acc;
+            v_free[i] = s.velocity[i] + h * acc;
             let j = &jc[i];
             if j.backlash {
-                vc[i] = s.motor_qd[i];
-                vfc[i] = s.motor_qd[i] + h * r_motor[i] / j.armature;
+                vc[i] = s.motor_velocity[i];
+                vfc[i] = s.motor_velocity[i] + h * r_motor[i] / j.armature;
             } else {
-                vc[i] = s.qd[i];
+                vc[i] = s.velocity[i];
                 vfc[i] = v_free[i];
             }
         }
@@ -1130,8 +1142,8 @@ impl Plant {
                 } else {
                     vfc[i] + h * f[i] / j.armature
                 };
-                s.motor_qd[i] = wm;
-                s.motor_q[i] += h * wm;
+                s.motor_velocity[i] = wm;
+                s.motor_position[i] += h * wm;
             } else {
                 f_link[i] = f[i];
             }
@@ -1146,17 +1158,17 @@ impl Plant {
             } else {
                 0.0
             };
-            s.qd[i] = if s.stuck[i] && !jc[i].backlash {
+            s.velocity[i] = if s.stuck[i] && !jc[i].backlash {
                 0.0
             } else {
                 v_free[i] + h * acc
             };
         }
         for i in 0..n {
-            s.q[i] += h * s.qd[i];
+            s.position[i] += h * s.velocity[i];
             if !jc[i].backlash {
-                s.motor_q[i] = s.q[i];
-                s.motor_qd[i] = s.qd[i];
+                s.motor_position[i] = s.position[i];
+                s.motor_velocity[i] = s.velocity[i];
             }
         }
     }
@@ -1169,15 +1181,15 @@ impl Plant {
         s.time += self.config.dt;
         for i in 0..self.dof() {
             for (what, v) in [
-                ("q", s.q[i]),
-                ("qd", s.qd[i]),
-                ("motor_q", s.motor_q[i]),
-                ("motor_qd", s.motor_qd[i]),
+                ("position", s.position[i]),
+                ("velocity", s.velocity[i]),
+                ("motor position", s.motor_position[i]),
+                ("motor velocity", s.motor_velocity[i]),
             ] {
                 if !v.is_finite() {
                     return Err(SimError::Diverged {
                         joint: i,
-                        what,
+                        quantity: what,
                         time: self.state.time,
                     });
                 }
@@ -1200,8 +1212,12 @@ impl Plant {
         m.time = s.time;
         for i in 0..n {
             let (p, v, turns) = match sc.side {
-                SensorSide::Motor => (s.motor_q[i], s.motor_qd[i], self.joints[i].gear),
-                SensorSide::Link => (s.q[i], s.qd[i], 1.0),
+                SensorSide::Motor => (
+                    s.motor_position[i],
+                    s.motor_velocity[i],
+                    self.joints[i].gear,
+                ),
+                SensorSide::Link => (s.position[i], s.velocity[i], 1.0),
             };
             m.position[i] = match sc.encoder_counts {
                 Some(counts) => {

@@ -48,10 +48,10 @@ use armctl::control::{
     AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind,
 };
 use armctl::plan::{
-    plan, plan_any_dof, plan_jerk, plan_jerk_any_dof, plan_waypoints, plan_waypoints_jerk, AnyDofJerkProblem,
-    AnyDofProblem, AnyDofTrajectory, JerkOptions, JerkProblem, JerkWaypointProblem,
-    JerkWaypointTrajectory, PlanError, PlanOptions, Problem, Shape, Synchronization, Waypoint,
-    WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
+    plan, plan_any_dof, plan_jerk, plan_jerk_any_dof, plan_waypoints, plan_waypoints_jerk,
+    AnyDofJerkProblem, AnyDofProblem, AnyDofTrajectory, JerkOptions, JerkProblem,
+    JerkWaypointProblem, JerkWaypointTrajectory, PlanError, PlanOptions, Problem, Shape,
+    Synchronization, Waypoint, WaypointOptions, WaypointProblem, WaypointTrajectory, MAX_DURATION,
 };
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
@@ -1455,15 +1455,18 @@ pub fn plant_case(bytes: &[u8]) -> u64 {
             Ok(()) => {
                 let s = plant.state();
                 assert!(
-                    s.q[..6].iter().chain(&s.qd[..6]).all(|x| x.is_finite()),
+                    s.position[..6]
+                        .iter()
+                        .chain(&s.velocity[..6])
+                        .all(|x| x.is_finite()),
                     "non-finite state"
                 );
-                hash_f64(&mut h, s.q[1]);
+                hash_f64(&mut h, s.position[1]);
             }
             Err(e) => {
                 assert_eq!(
-                    &before.q[..6],
-                    &plant.state().q[..6],
+                    &before.position[..6],
+                    &plant.state().position[..6],
                     "an error changed the state: {e}"
                 );
                 h.write_u8(0xEE);

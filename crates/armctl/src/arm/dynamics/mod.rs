@@ -97,7 +97,11 @@ fn check_input(what: &'static str, s: &[f64], n: usize) -> Result<(), DynamicsEr
 fn check_finite(what: &'static str, s: &[f64]) -> Result<(), DynamicsError> {
     for (joint, &value) in s.iter().enumerate() {
         if !value.is_finite() {
-            return Err(DynamicsError::NotFinite { quantity: what, joint, value });
+            return Err(DynamicsError::NotFinite {
+                quantity: what,
+                joint,
+                value,
+            });
         }
     }
     Ok(())

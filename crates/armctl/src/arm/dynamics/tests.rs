@@ -658,7 +658,10 @@ fn bad_input_gives_typed_errors() {
     let fast = [0.0, 1e200, 0.0, 0.0, 0.0, 0.0];
     assert!(matches!(
         inverse_dynamics(&model, &z, &fast, &z, &mut out),
-        Err(DynamicsError::NotFinite { quantity: "result", .. })
+        Err(DynamicsError::NotFinite {
+            quantity: "result",
+            ..
+        })
     ));
     // A link beyond the scale of arms is refused (it once reached the dynamics: 1e300 kg)
     let mut heavy = model.clone();

@@ -35,8 +35,8 @@ use crate::arm::dynamics::mass_matrix_from;
 use crate::arm::ik::{closed_form, dls, DlsOptions};
 use crate::arm::ArmModel;
 use crate::plan::{
-    plan_any_dof_into, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory, AnyDofProblem,
-    AnyDofTrajectory, JerkOptions, JointState, PlanError, PlanOptions,
+    plan_any_dof_into, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory,
+    AnyDofProblem, AnyDofTrajectory, JerkOptions, JointState, PlanError, PlanOptions,
 };
 use crate::signals::{Measurement, Torques};
 use crate::MAX_DOF;

@@ -47,7 +47,9 @@ mod any_dof;
 mod joint;
 mod profile;
 
-pub use any_dof::{plan_jerk_any_dof, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory};
+pub use any_dof::{
+    plan_jerk_any_dof, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory,
+};
 pub use profile::{JerkProfile, JerkSegment, JerkState, MAX_JERK_SEGMENTS};
 
 use super::validation::finite;
