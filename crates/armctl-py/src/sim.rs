@@ -222,32 +222,44 @@ impl Plant {
         guard(|| self.inner.step(&tau).map_err(|e| err(py, e)))
     }
 
-    /// What the sensors read: `(q, qd)` as float arrays (rad, rad/s); with `with_time=True`,
-    /// `(time, q, qd)` where `time` (s) is when the reading was taken (earlier than `t` by
-    /// `delay_ticks` periods).
+    /// What the sensors read: `(position, velocity)` as float arrays (rad, rad/s). The time
+    /// the reading was taken is `measure_with_time()`'s; `with_time=True` (which made this
+    /// return three values) is deprecated and warns.
     #[pyo3(signature = (with_time=false))]
     fn measure<'py>(
         &self,
         py: Python<'py>,
         with_time: bool,
     ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
-        let m = self.inner.measure();
-        let (q, qd) = (
-            PyArray1::from_slice(py, &m.position),
-            PyArray1::from_slice(py, &m.velocity),
-        );
         if with_time {
-            pyo3::types::PyTuple::new(
+            PyErr::warn(
                 py,
-                [
-                    m.time.into_pyobject(py)?.into_any(),
-                    q.into_any(),
-                    qd.into_any(),
-                ],
-            )
-        } else {
-            pyo3::types::PyTuple::new(py, [q.into_any(), qd.into_any()])
+                &py.get_type::<pyo3::exceptions::PyDeprecationWarning>(),
+                c"armctl: Plant.measure(with_time=True) is deprecated and goes in the next release: use Plant.measure_with_time()",
+                1,
+            )?;
+            return self.measure_with_time(py);
         }
+        let m = self.inner.measure();
+        pyo3::types::PyTuple::new(
+            py,
+            [PyArray1::from_slice(py, &m.position).into_any(), PyArray1::from_slice(py, &m.velocity).into_any()],
+        )
+    }
+
+    /// What the sensors read and when: `(time, position, velocity)`, `time` (s) the instant
+    /// the reading was taken (earlier than `t` by `delay_ticks` periods), the arrays in rad and
+    /// rad/s.
+    fn measure_with_time<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let m = self.inner.measure();
+        pyo3::types::PyTuple::new(
+            py,
+            [
+                m.time.into_pyobject(py)?.into_any(),
+                PyArray1::from_slice(py, &m.position).into_any(),
+                PyArray1::from_slice(py, &m.velocity).into_any(),
+            ],
+        )
     }
 
     /// The true state, an `armctl.PlantState` (`to_dict()` the earlier dict) of float arrays

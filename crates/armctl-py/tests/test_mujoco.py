@@ -311,7 +311,7 @@ def test_external_run_with_the_built_in_plant_is_simulate():
     run = armctl.ExternalRun(ctl, moves, sensor_side="motor")
     while not run.finished:
         s = p.state
-        t, q, qd = p.measure(with_time=True)
+        t, q, qd = p.measure_with_time()
         tau = run.tick(p.t, q, qd, s.position, s.velocity, s.drive_torque, motor_position=s.motor_position, motor_velocity=s.motor_velocity, measurement_time=t)
         p.step(tau)
     log = run.log()

@@ -192,3 +192,20 @@ def test_the_state_says_position_and_velocity():
         with pytest.warns(DeprecationWarning, match=new):
             assert np.array_equal(getattr(s, old), d[old])
     assert not np.array_equal(s.position, s.velocity)
+
+
+def test_measure_keeps_its_shape_and_the_time_has_its_own_call():
+    # measure() is (position, velocity) always; measure_with_time() adds the reading's time,
+    # `delay_ticks` periods before the plant's. Catches the time taken from the plant's clock,
+    # the arrays of another reading, and the deprecated flag silent or gone.
+    arm = armctl.Arm.vicarm()
+    p = armctl.Plant(arm, seed=2, delay_ticks=2, q0=[0.1, 0.2, -0.3, 0.0, 0.1, 0.0])
+    for _ in range(5):
+        p.step(np.full(6, 3.0))
+    q, qd = p.measure()
+    t, q2, qd2 = p.measure_with_time()
+    assert t == pytest.approx(p.t - 2 * 1e-3, abs=1e-12) and t < p.t
+    assert np.array_equal(q, q2) and np.array_equal(qd, qd2)
+    with pytest.warns(DeprecationWarning, match="measure_with_time"):
+        t3, q3, _ = p.measure(with_time=True)
+    assert t3 == t and np.array_equal(q3, q)

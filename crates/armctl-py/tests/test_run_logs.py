@@ -250,7 +250,7 @@ def test_an_external_run_writes_what_simulate_writes(simulated, tmp_path):
     run = armctl.ExternalRun(ctl, [{"position": TARGET}, {"position": Q0, "at": 1.0}], sensor_side="motor")
     while not run.finished:
         s = p.state
-        t, q, qd = p.measure(with_time=True)
+        t, q, qd = p.measure_with_time()
         p.step(run.tick(p.t, q, qd, s.position, s.velocity, s.drive_torque, motor_position=s.motor_position, motor_velocity=s.motor_velocity, measurement_time=t))
     run.log().write_csv(tmp_path / "ext.csv", tmp_path / "ext_events.csv")
     simulated.write_csv(tmp_path / "sim.csv", tmp_path / "sim_events.csv")

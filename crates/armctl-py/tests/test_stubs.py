@@ -531,7 +531,8 @@ def calls(w, tmp):
         "JerkWaypointTrajectory.at_time": [w["JerkWaypointTrajectory"].at_time(0.1)],
         "JerkWaypointTrajectory.sample": [w["JerkWaypointTrajectory"].sample([0.0, 0.1, 0.2])],
         "Plant.step": [spare.step(z)],
-        "Plant.measure": [spare.measure(), spare.measure(with_time=True)],
+        "Plant.measure": [spare.measure()],
+        "Plant.measure_with_time": [spare.measure_with_time()],
         "Plant.reset": [spare.reset(Q0), spare.reset(Q0, qd=z)],
         "Plant.set_payload": [spare.set_payload(1.0), spare.set_payload(1.0, [0, 0, 0.1], np.eye(3) * 0.01)],
         "Plant.set_tank": [spare.set_tank(((-1, -1, -1), (1, 1, 1), 2.0)), spare.set_tank(None)],
@@ -761,7 +762,7 @@ bj: list[list[tuple[float, float]]] = jerk.blocked_intervals
 jerk2: armctl.JerkTrajectory = armctl.Planner(sync="exact").plan([0], [0], [1], [0], [1], [1], max_jerk=[5])
 plant = armctl.Plant(arm, dt=1e-3, seed=1, payload=(2.0, (0.0, 0.0, 0.1)), tank=((-1, -1, -1), (1, 1, 1), 2.0))
 q, qd = plant.measure()
-when, q2, qd2 = plant.measure(with_time=True)
+when, q2, qd2 = plant.measure_with_time()
 state = plant.state
 brakes: NDArray[np.bool_] = state.brake_engaged
 moved: NDArray[np.float64] = plant.describe().joints[0].com

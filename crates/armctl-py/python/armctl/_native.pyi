@@ -462,13 +462,15 @@ class Plant:
         """Advance one period (`dt` s) under `torque` (N·m, N; one per joint); raises SimError."""
     @overload
     def measure(self, with_time: Literal[False] = False) -> tuple[_F64, _F64]:
-        """What the sensors read: `(q rad, qd rad/s)`."""
+        """What the sensors read: `(position rad, velocity rad/s)`."""
     @overload
     def measure(self, with_time: Literal[True]) -> tuple[float, _F64, _F64]:
-        """What the sensors read with the time it was taken: `(time s, q rad, qd rad/s)`."""
+        """Deprecated (warns): `measure_with_time()`."""
     @overload
     def measure(self, with_time: bool = False) -> tuple[_F64, _F64] | tuple[float, _F64, _F64]:
-        """`(q rad, qd rad/s)`, or `(time s, q, qd)` with `with_time=True`."""
+        """`(position rad, velocity rad/s)`; `with_time=True` is deprecated: `measure_with_time()`."""
+    def measure_with_time(self) -> tuple[float, _F64, _F64]:
+        """What the sensors read and when: `(time s, position rad, velocity rad/s)`."""
     @property
     def state(self) -> PlantState:
         """The true state: position, velocity, motor_position, motor_velocity (rad, rad/s), drive_torque, gear_torque, stop_torque (N·m), current (A), brake_engaged, stuck, t (s)."""
