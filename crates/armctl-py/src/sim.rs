@@ -243,14 +243,20 @@ impl Plant {
         let m = self.inner.measure();
         pyo3::types::PyTuple::new(
             py,
-            [PyArray1::from_slice(py, &m.position).into_any(), PyArray1::from_slice(py, &m.velocity).into_any()],
+            [
+                PyArray1::from_slice(py, &m.position).into_any(),
+                PyArray1::from_slice(py, &m.velocity).into_any(),
+            ],
         )
     }
 
     /// What the sensors read and when: `(time, position, velocity)`, `time` (s) the instant
     /// the reading was taken (earlier than `t` by `delay_ticks` periods), the arrays in rad and
     /// rad/s.
-    fn measure_with_time<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+    fn measure_with_time<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
         let m = self.inner.measure();
         pyo3::types::PyTuple::new(
             py,
