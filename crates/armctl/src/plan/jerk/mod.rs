@@ -45,7 +45,11 @@
 
 mod any_dof;
 mod joint;
+mod phase;
 mod profile;
+#[cfg(test)]
+mod tests;
+mod validate;
 
 pub use any_dof::{
     plan_jerk_any_dof, plan_jerk_any_dof_into, AnyDofJerkProblem, AnyDofJerkTrajectory,
@@ -56,6 +60,8 @@ use super::validation::finite;
 use super::{PlanError, Synchronization};
 use crate::MAX_DOF;
 use joint::{Durations, Lim3};
+use phase::*;
+use validate::*;
 
 /// Steps of each joint's golden-section search for the turning point of an extreme end position.
 pub const JERK_GOLDEN_STEPS: usize = 90;
@@ -259,136 +265,6 @@ impl Joint3 {
         pmin: 0.0,
         pmax: 0.0,
     };
-}
-
-/// Checks one joint's inputs; the typed error of the first test it fails.
-fn validate(i: usize, x: &Joint3, reject_illogical: bool) -> Result<(), PlanError> {
-    let l = &x.lim;
-    for (q, v) in [
-        ("position", x.p0),
-        ("velocity", x.v0),
-        ("acceleration", x.a0),
-        ("target_position", x.pf),
-        ("target_velocity", x.vf),
-        ("target_acceleration", x.af),
-        ("max_velocity", l.vmax),
-        ("max_acceleration", l.amax),
-        ("max_jerk", l.j),
-        ("min_velocity", l.vmin),
-        ("min_acceleration", l.amin),
-    ] {
-        finite(i, q, v)?;
-        if v.abs() > MAX_MAGNITUDE_3 {
-            return Err(PlanError::OutOfScale {
-                joint: i,
-                quantity: q,
-                value: v,
-                bound: MAX_MAGNITUDE_3,
-            });
-        }
-    }
-    for (q, v) in [
-        ("max_velocity", l.vmax),
-        ("max_acceleration", l.amax),
-        ("max_jerk", l.j),
-    ] {
-        if !(v > 0.0) {
-            return Err(PlanError::NonPositiveLimit {
-                joint: i,
-                quantity: q,
-                value: v,
-            });
-        }
-    }
-    for (q, v) in [("min_velocity", l.vmin), ("min_acceleration", l.amin)] {
-        if !(v < 0.0) {
-            return Err(PlanError::NonNegativeLimit {
-                joint: i,
-                quantity: q,
-                value: v,
-            });
-        }
-    }
-    for (q, v) in [
-        ("max_velocity", l.vmax),
-        ("max_acceleration", l.amax),
-        ("max_jerk", l.j),
-        ("min_velocity", -l.vmin),
-        ("min_acceleration", -l.amin),
-    ] {
-        if v < MIN_LIMIT_3 {
-            return Err(PlanError::OutOfScale {
-                joint: i,
-                quantity: q,
-                value: v,
-                bound: MIN_LIMIT_3,
-            });
-        }
-    }
-    if x.pmin.is_nan() || x.pmax.is_nan() {
-        return finite(i, "position limit", f64::NAN);
-    }
-    if x.pmin > x.pmax {
-        return Err(PlanError::EmptyRange {
-            joint: i,
-            min: x.pmin,
-            max: x.pmax,
-        });
-    }
-    if x.pf < x.pmin || x.pf > x.pmax {
-        return Err(PlanError::TargetOutOfRange {
-            joint: i,
-            value: x.pf,
-            min: x.pmin,
-            max: x.pmax,
-        });
-    }
-    if x.vf > l.vmax || x.vf < l.vmin {
-        let bound = if x.vf > l.vmax { l.vmax } else { l.vmin };
-        return Err(PlanError::TargetVelocityOutOfReach {
-            joint: i,
-            value: x.vf,
-            bound,
-        });
-    }
-    if x.af > l.amax || x.af < l.amin {
-        let bound = if x.af > l.amax { l.amax } else { l.amin };
-        return Err(PlanError::TargetStateOutOfReach {
-            joint: i,
-            quantity: "target_acceleration",
-            value: x.af,
-            bound,
-        });
-    }
-    let before = x.vf - x.af * x.af.abs() / (2.0 * l.j);
-    if before > l.vmax || before < l.vmin {
-        let bound = if before > l.vmax { l.vmax } else { l.vmin };
-        return Err(PlanError::TargetStateOutOfReach {
-            joint: i,
-            quantity: "velocity before the target",
-            value: before,
-            bound,
-        });
-    }
-    // on a velocity limit itself, an acceleration pointing back inside says the velocity was
-    // beyond the limit just before, by less than f64 shows
-    if (x.vf == l.vmax && x.af < 0.0) || (x.vf == l.vmin && x.af > 0.0) {
-        return Err(PlanError::TargetStateOutOfReach {
-            joint: i,
-            quantity: "target_acceleration on the velocity limit",
-            value: x.af,
-            bound: 0.0,
-        });
-    }
-    let d = x.pf - x.p0;
-    if reject_illogical && (x.vf * d < 0.0 || (d == 0.0 && x.vf != 0.0)) {
-        return Err(PlanError::Illogical {
-            joint: i,
-            displacement: d,
-            target_velocity: x.vf,
-        });
-    }
-    Ok(())
 }
 
 /// A joint after its brake: the brake's pieces and the state it leaves.
@@ -670,153 +546,6 @@ fn finish_joint(
     Ok(())
 }
 
-/// The straight line through joint space from the start to the target, where the start and
-/// target velocities and accelerations lie along it: the one-joint problem of its parameter s
-/// (0 at the start, 1 at the target; velocity, acceleration and jerk limits the tightest of
-/// the joints' along it; the range the joints' ranges allow) and each joint's displacement
-/// (rad). `None` where the states are not on the line (to a relative 1e-12), nothing moves, or
-/// a start is outside the limits, a joint's or the line's: a brake is a joint's own, at its
-/// whole jerk (a copy of the line's would brake more slowly, and stay beyond the limit for
-/// longer than a brake may).
-fn phase_line(xs: &[Joint3]) -> Option<(Joint3, [f64; MAX_DOF])> {
-    if xs
-        .iter()
-        .any(|x| joint::brake(x.v0, x.a0, &x.lim).duration() > 0.0)
-    {
-        return None;
-    }
-    let mut delta = [0.0; MAX_DOF];
-    let mut r = 0;
-    for (i, x) in xs.iter().enumerate() {
-        delta[i] = x.pf - x.p0;
-        if delta[i].abs() > delta[r].abs() {
-            r = i;
-        }
-    }
-    let dr = delta[r];
-    if !(dr != 0.0 && dr.is_finite()) {
-        return None;
-    }
-    let xr = &xs[r];
-    // the line's start and target state, per unit of displacement
-    let (sv0, sa0, svf, saf) = (xr.v0 / dr, xr.a0 / dr, xr.vf / dr, xr.af / dr);
-    let on = |value: f64, along: f64| (value - along).abs() <= 1e-12 * value.abs().max(along.abs());
-    let mut lim = Lim3 {
-        vmax: f64::INFINITY,
-        vmin: f64::NEG_INFINITY,
-        amax: f64::INFINITY,
-        amin: f64::NEG_INFINITY,
-        j: f64::INFINITY,
-    };
-    let (mut smin, mut smax) = (f64::NEG_INFINITY, f64::INFINITY);
-    for (i, x) in xs.iter().enumerate() {
-        let d = delta[i];
-        if !(on(x.v0, sv0 * d) && on(x.a0, sa0 * d) && on(x.vf, svf * d) && on(x.af, saf * d)) {
-            return None;
-        }
-        if d == 0.0 {
-            continue;
-        }
-        // joint i's velocity is d·ṡ, so ṡ lies within [vmin, vmax]/d (the ends swapped where
-        // d < 0); the same for the acceleration, jerk and position
-        let (vhi, vlo, ahi, alo) = if d > 0.0 {
-            (
-                x.lim.vmax / d,
-                x.lim.vmin / d,
-                x.lim.amax / d,
-                x.lim.amin / d,
-            )
-        } else {
-            (
-                x.lim.vmin / d,
-                x.lim.vmax / d,
-                x.lim.amin / d,
-                x.lim.amax / d,
-            )
-        };
-        lim.vmax = lim.vmax.min(vhi);
-        lim.vmin = lim.vmin.max(vlo);
-        lim.amax = lim.amax.min(ahi);
-        lim.amin = lim.amin.max(alo);
-        lim.j = lim.j.min(x.lim.j / d.abs());
-        let (lo, hi) = ((x.pmin - x.p0) / d, (x.pmax - x.p0) / d);
-        smin = smin.max(lo.min(hi));
-        smax = smax.min(lo.max(hi));
-    }
-    let line = Joint3 {
-        p0: 0.0,
-        v0: sv0,
-        a0: sa0,
-        pf: 1.0,
-        vf: svf,
-        af: saf,
-        lim,
-        pmin: smin.min(0.0),
-        pmax: smax.max(1.0),
-    };
-    // nor where the line itself must brake (a start acceleration its jerk, the slowest of the
-    // joints', cannot bring to zero before a joint's velocity passes its limit)
-    if joint::brake(line.v0, line.a0, &line.lim).duration() > 0.0 {
-        return None;
-    }
-    Some((line, delta))
-}
-
-/// The phase-synchronised plan into `out`: the line's parameter planned as one joint
-/// (time-optimal), each joint's pieces its displacement times the parameter's jerk, run from
-/// its own start and checked as every joint's are ([`finish_joint`]). An error where the line
-/// cannot be planned or a joint's copy fails its checks (`out` then holds no meaningful plan).
-fn phase_profiles(
-    xs: &[Joint3],
-    line: &Joint3,
-    delta: &[f64; MAX_DOF],
-    reject_illogical: bool,
-    out: &mut JerkCoreOut<'_>,
-) -> Result<(), PlanError> {
-    let mut profile = [JerkProfile::default(); 1];
-    let (mut min, mut blocked, mut relaxed) = ([0.0; 1], [[None; 2]; 1], [false; 1]);
-    let (mut duration, mut extended, mut phase) = (0.0, false, false);
-    let mut one = JerkCoreOut {
-        profiles: &mut profile,
-        min_durations: &mut min,
-        blocked: &mut blocked,
-        relaxed: &mut relaxed,
-        duration: &mut duration,
-        extended: &mut extended,
-        phase: &mut phase,
-    };
-    let o = JerkOptions {
-        synchronization: Synchronization::Exact,
-        reject_illogical,
-        phase: false,
-    };
-    plan_core(core::slice::from_ref(line), &o, &mut one)?;
-    let segments = profile[0].segments();
-    let total = profile[0].duration();
-    let m = segments.len();
-    let mut pieces = [(0.0, 0.0); MAX_JERK_SEGMENTS];
-    for (k, sg) in segments.iter().enumerate() {
-        let end = if k + 1 < m {
-            segments[k + 1].start_time
-        } else {
-            total
-        };
-        pieces[k] = (end - sg.start_time, sg.jerk);
-    }
-    *out.duration = total;
-    *out.extended = false;
-    for (i, x) in xs.iter().enumerate() {
-        let mut scaled = [(0.0, 0.0); MAX_JERK_SEGMENTS];
-        for k in 0..m {
-            scaled[k] = (pieces[k].0, delta[i] * pieces[k].1);
-        }
-        out.relaxed[i] = false;
-        finish_joint(i, x, &scaled[..m], (x.vf, x.af), out)?;
-    }
-    *out.phase = true;
-    Ok(())
-}
-
 /// Whether joint `x` (braked first: `b`) has a profile that ends on its target at `tau` (s).
 fn takes(x: &Joint3, b: &Braked, tau: f64) -> bool {
     let mut buf = [(0.0, 0.0); joint::BLEND];
@@ -973,54 +702,4 @@ pub fn plan_jerk_into<const N: usize>(
         phase: &mut tr.phase,
     };
     plan_core(&xs[..N], options, &mut out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The fallback's search for a blocked interval's end, against the interval step one finds
-    /// (its end is the minimum time of another family of profiles: an independent computation).
-    /// A joint moving fast toward a target it can stop short of, to arrive still moving, has a
-    /// blocked interval for some distances. Catches a search that stops short of the end (a
-    /// duration no profile takes), steps past it, or finds nothing.
-    #[test]
-    fn the_end_of_a_blocked_interval_is_found_where_step_one_puts_it() {
-        let mut seen = 0;
-        for d in [1.5, 1.8, 2.1, 2.5, 3.0, 4.0] {
-            let x = Joint3 {
-                p0: 0.0,
-                v0: 1.5,
-                a0: 0.0,
-                pf: d,
-                vf: 1.0,
-                af: 0.2,
-                lim: Lim3 {
-                    vmax: 3.0,
-                    vmin: -3.0,
-                    amax: 1.0,
-                    amin: -1.0,
-                    j: 5.0,
-                },
-                pmin: f64::NEG_INFINITY,
-                pmax: f64::INFINITY,
-            };
-            let b = braked(&x);
-            let ds = joint::durations(b.v, b.a, x.pf - b.p, x.vf, x.af, &x.lim).unwrap();
-            for &(lo, hi) in ds.blocked.iter().flatten() {
-                let inside = 0.5 * (lo + hi);
-                assert!(
-                    !takes(&x, &b, inside),
-                    "{d}: {inside} inside ({lo}, {hi}) is taken"
-                );
-                let end = blocked_end(&x, &b, inside).unwrap();
-                // (a few 1e-9 early: the profile solve takes durations that close inside, its
-                // limits' tolerance)
-                assert!((end - hi).abs() <= 1e-8 * hi, "{d}: end {end} vs {hi}");
-                assert!(takes(&x, &b, end));
-                seen += 1;
-            }
-        }
-        assert!(seen > 0, "no blocked interval among these distances");
-    }
 }
