@@ -4,8 +4,7 @@
 //! (`crates/armctl/tests/net_fuzz.rs`).
 #![no_main]
 
-#[path = "../../crates/armctl/tests/net_support/fuzz_case.rs"]
-mod fuzz_case;
+use armctl_support::net_fuzz_case as fuzz_case;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
     fuzz_case::net_packet_case(bytes);

@@ -4,14 +4,12 @@
 //! integrated from the start with their accelerations alone, end at the target, keep to the
 //! limits of both signs and the range; every sample finite); a moderate problem must be planned; with 3
 //! joints the const-generic planner gives the same bits. The decoding and the checks are
-//! `crates/armctl/tests/support/fuzz_cases.rs`, shared with the stable driver
+//! `crates/armctl-support/src/fuzz_cases.rs`, shared with the stable driver
 //! (`cargo run --release -p armctl --example fuzz_count -- plan N`).
 #![no_main]
 
-#[path = "../../crates/armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
-#[path = "../../crates/armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
+use armctl_support::fuzz_input;
+use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
     fuzz_cases::plan_case(bytes);

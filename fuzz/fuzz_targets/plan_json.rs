@@ -1,16 +1,13 @@
 //! `armctl plan`'s JSON built from the bytes into `armctl_cli::plan_json::plan_text`: a refusal
 //! with exit code 1 (the planner's, same message) or 2 (not a problem), or a plan checked
 //! independently. The generation and the checks are
-//! `crates/armctl-cli/tests/support/fuzz_cli_cases.rs`, shared with the stable driver
+//! `crates/armctl-support/src/fuzz_cli_cases.rs`, shared with the stable driver
 //! (`cargo run --release -p armctl-cli --example fuzz_cli_count -- plan_json N`).
 #![no_main]
 
-#[path = "../../crates/armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
-#[path = "../../crates/armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "../../crates/armctl-cli/tests/support/fuzz_cli_cases.rs"]
-mod fuzz_cli_cases;
+use armctl_support::fuzz_input;
+use armctl_support::fuzz_cases;
+use armctl_support::fuzz_cli_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
     fuzz_cli_cases::plan_json_case(bytes);

@@ -1,16 +1,13 @@
 //! A valid scenario mutated by the bytes into `Scenario::parse`: a typed refusal naming its file
 //! and a line inside it, or a scenario whose plant and controller build, whose moves a fresh
 //! controller accepts, and whose first ticks give finite commands. The mutations and the checks
-//! are `crates/armctl-cli/tests/support/fuzz_cli_cases.rs`, shared with the stable driver
+//! are `crates/armctl-support/src/fuzz_cli_cases.rs`, shared with the stable driver
 //! (`cargo run --release -p armctl-cli --example fuzz_cli_count -- scenario N`).
 #![no_main]
 
-#[path = "../../crates/armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
-#[path = "../../crates/armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "../../crates/armctl-cli/tests/support/fuzz_cli_cases.rs"]
-mod fuzz_cli_cases;
+use armctl_support::fuzz_input;
+use armctl_support::fuzz_cases;
+use armctl_support::fuzz_cli_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
     fuzz_cli_cases::scenario_case(bytes);

@@ -9,12 +9,9 @@
 //! `fuzz_cli_count replay <target> <hex>` runs one input again; `fuzz_cli_count show <target> <hex>`
 //! prints the text it makes.
 
-#[path = "../../armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "../tests/support/fuzz_cli_cases.rs"]
-mod fuzz_cli_cases;
-#[path = "../../armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_cases;
+use armctl_support::fuzz_cli_cases;
+use armctl_support::fuzz_input;
 
 use std::time::Instant;
 

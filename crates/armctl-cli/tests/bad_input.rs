@@ -4,12 +4,7 @@
 //! were accepted before issue 10. `BAD_INPUT_PRINT=1 ... -- --nocapture --test-threads 1`
 //! prints each row's text instead of comparing it.
 
-#[path = "../../armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "support/fuzz_cli_cases.rs"]
-mod fuzz_cli_cases;
-#[path = "../../armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_cli_cases;
 
 use armctl_cli::plan_json::plan_text;
 use armctl_cli::scenario::{ErrorKind, Scenario, ScenarioError};

@@ -3,16 +3,11 @@
 //! example `fuzz_cli_count`; counts in BENCHMARKS.md). The inputs that once broke a promise are
 //! kept as regressions.
 
-#[path = "../../armctl/tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "support/fuzz_cli_cases.rs"]
-mod fuzz_cli_cases;
-#[path = "../../armctl/tests/support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_cli_cases;
 
 use armctl_cli::scenario::{ErrorKind, Scenario};
+use armctl_support::fuzz_input::drive;
 use fuzz_cli_cases::SCENARIO;
-use fuzz_input::drive;
 use std::path::Path;
 
 /// A scenario reader that panics, accepts what its run cannot do (a plant that fails, a move

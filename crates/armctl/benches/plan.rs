@@ -14,8 +14,7 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::hint::black_box;
 
-#[path = "../tests/support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::ruckig_distribution;
 use ruckig_distribution::{ruckig_problem, ruckig_problem_per_direction};
 
 fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {

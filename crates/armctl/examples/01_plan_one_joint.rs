@@ -8,8 +8,7 @@ use armctl::plan::{plan, PlanOptions, Problem, Trajectory};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// The problem this example plans: 1 rad in one joint, 1 rad/s, 2 rad/s².
 pub fn problem() -> Problem<1> {

@@ -9,8 +9,7 @@ use armctl::plan::{plan, PlanOptions, Problem, Trajectory};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// Six joints from rest to rest: distances (rad) and limits (rad/s, rad/s²) all different.
 pub fn problem() -> Problem<6> {

@@ -9,8 +9,7 @@ use armctl::plan::{plan, PlanOptions, Problem, Trajectory};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// The first call: joint 0 to end at 0.3 rad/s, joint 2 to keep moving at 0.2 rad/s.
 pub fn first_problem() -> Problem<3> {

@@ -12,8 +12,7 @@ use armctl::plan::{plan, PlanError, PlanOptions, Problem, Trajectory};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 fn base() -> Problem<2> {
     Problem {

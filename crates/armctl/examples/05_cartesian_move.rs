@@ -12,8 +12,7 @@ use armctl::sim::{Plant, PlantConfig};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// Where the arm starts (rad).
 pub const START: [f64; 6] = [0.1, 0.7, -2.4, 0.3, 0.6, -0.2];

@@ -12,8 +12,7 @@ use armctl::sim::{Plant, PlantConfig};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 pub struct Report {
     pub target: [f64; 6],

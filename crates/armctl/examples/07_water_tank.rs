@@ -13,8 +13,7 @@ use armctl::sim::{Plant, PlantConfig, WaterTank};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// Enough that the water, not the load alone, makes the plan infeasible (kg).
 pub const PAYLOAD_KG: f64 = 1.2;

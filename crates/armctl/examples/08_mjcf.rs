@@ -11,8 +11,7 @@ use armctl::nalgebra::Isometry3;
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 pub const START: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];
 pub const PAYLOAD_KG: f64 = 2.0;

@@ -13,8 +13,7 @@ use armctl::nalgebra::Isometry3;
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 /// The shipped test arm.
 pub fn default_urdf() -> PathBuf {

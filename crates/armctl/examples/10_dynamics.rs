@@ -10,8 +10,7 @@ use std::error::Error;
 use std::f64::consts::FRAC_PI_2;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 pub const POSES: [(&str, [f64; 6]); 2] = [
     ("stretched", [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, 0.0]),

@@ -10,8 +10,7 @@ use armctl::sim::{Plant, PlantConfig};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-#[path = "support/figure.rs"]
-mod figure;
+use armctl_support::figure;
 
 pub struct Report {
     /// Joint 1's angle a tick (t s, rad).

@@ -1,6 +1,6 @@
 //! The fuzz targets of the core on stable, without cargo-fuzz: seeded random bytes through the
 //! same decoding and checks as `fuzz/fuzz_targets/{plan,plan_jerk,waypoints,controller,plant,urdf}.rs`
-//! (`tests/support/fuzz_cases.rs`), counting inputs. Every 64th input is run twice and must
+//! (`crates/armctl-support/src/fuzz_cases.rs`), counting inputs. Every 64th input is run twice and must
 //! give the same bits. A panic stops the run and prints the seed, the input's index and its
 //! bytes in hex.
 //!
@@ -8,10 +8,8 @@
 //! `cargo run --release -p armctl --example fuzz_count -- plan 100000000`;
 //! `fuzz_count replay <target> <hex>` runs one input (a crash report's bytes) again.
 
-#[path = "../tests/support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "../tests/support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_cases;
+use armctl_support::fuzz_input;
 
 use std::time::Instant;
 

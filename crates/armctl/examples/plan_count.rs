@@ -13,11 +13,9 @@ use rand::rngs::StdRng;
 use rand::SeedableRng;
 use std::hint::black_box;
 
-#[path = "../tests/support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::plan_fingerprint;
+use armctl_support::ruckig_distribution;
 use ruckig_distribution::ruckig_problem;
-#[path = "../tests/support/plan_fingerprint.rs"]
-mod plan_fingerprint;
 
 fn problems<const N: usize>(count: usize) -> Vec<Problem<N>> {
     let mut rng = StdRng::seed_from_u64(42);

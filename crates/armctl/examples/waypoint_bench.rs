@@ -1,5 +1,5 @@
 //! Measures waypoint plans on random problems: Ruckig's benchmark distribution for the start,
-//! target and limits (tests/support/ruckig_distribution.rs), 2–5 waypoints with positions
+//! target and limits (crates/armctl-support/src/ruckig_distribution.rs), 2–5 waypoints with positions
 //! N(0, 4) rad, for 1, 3, 6 and 7 joints. For each joint count it prints the median planning
 //! time per call, the fraction of the total time saved against stopping at every waypoint
 //! (median), and the gap to an independent random-restart search over the pass-through
@@ -21,12 +21,10 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use std::time::Instant;
 
-#[path = "support/stats.rs"]
-mod stats;
-use stats::median;
-#[path = "../tests/support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::ruckig_distribution;
+use armctl_support::stats;
 use ruckig_distribution::ruckig_problem;
+use stats::median;
 
 fn section_time(
     p: &AnyDofProblem,

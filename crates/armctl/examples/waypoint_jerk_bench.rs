@@ -1,7 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! Measures third-order waypoint plans (`plan_waypoints_jerk`) on random problems: Ruckig's
 //! benchmark distribution for the start and target positions and the velocity and acceleration
-//! limits (tests/support/ruckig_distribution.rs; from rest to rest), jerk limits uniform in
+//! limits (crates/armctl-support/src/ruckig_distribution.rs; from rest to rest), jerk limits uniform in
 //! [1, 50] rad/s³, 2–4 waypoints with positions N(0, 4) rad, for 1, 3 and 6 joints. For each
 //! joint count it prints the median planning time, the median time saved against stopping at
 //! every waypoint, and the gap to an independent search over the pass-through velocities and
@@ -22,12 +22,10 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use std::time::Instant;
 
-#[path = "support/stats.rs"]
-mod stats;
-use stats::median;
-#[path = "../tests/support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::ruckig_distribution;
+use armctl_support::stats;
 use ruckig_distribution::ruckig_problem;
+use stats::median;
 
 type State = [f64; MAX_DOF];
 

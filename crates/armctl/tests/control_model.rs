@@ -10,8 +10,10 @@ use armctl::control::{
 };
 use armctl::signals::Measurement;
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];

@@ -8,8 +8,10 @@ use armctl::arm::{ArmModel, Payload};
 use armctl::control::{ControlState, Controller, ControllerConfig, EventKind};
 use armctl::sim::{Plant, PlantConfig};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 const Q0: [f64; 6] = [0.0, 0.3, -0.4, 0.0, 0.0, 0.0];

@@ -13,8 +13,10 @@ use armctl::control::{
 use armctl::MAX_DOF;
 use std::time::Instant;
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 /// A small xorshift generator: the same numbers on every machine.

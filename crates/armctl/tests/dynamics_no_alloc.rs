@@ -5,8 +5,10 @@
 use armctl::arm::dynamics::*;
 use armctl::arm::{ArmModel, Inertia};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 #[test]

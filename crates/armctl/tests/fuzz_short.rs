@@ -4,10 +4,8 @@
 //! `ARMCTL_FUZZ_INPUTS=1000000 cargo test --release -p armctl --test fuzz_short -- --ignored`.
 //! Each input that once broke a promise is kept below as a regression.
 
-#[path = "support/fuzz_cases.rs"]
-mod fuzz_cases;
-#[path = "support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_cases;
+use armctl_support::fuzz_input;
 
 use armctl::plan::{plan_any_dof, AnyDofProblem, PlanOptions};
 use fuzz_input::drive;

@@ -2,8 +2,10 @@
 //! buffers have their size (flushes included), the MCAP sink only what the `mcap` writer
 //! keeps per chunk (its message indexes), less than one allocation a tick.
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 use armctl::arm::{ArmModel, Payload};

@@ -8,8 +8,10 @@ use armctl::signals::JointVector;
 use armctl::MAX_DOF;
 use proptest::prelude::*;
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 fn state(n: usize) -> StatePacket {
     // awkward numbers: a negative zero, a subnormal, the extremes

@@ -1,12 +1,10 @@
 //! The link's packet parsers fuzzed, seeded: the same case as the cargo-fuzz target
-//! `net_packet` (`tests/net_support/fuzz_case.rs`), on 5 000 inputs here;
+//! `net_packet` (`crates/armctl-support/src/net_fuzz_case.rs`), on 5 000 inputs here;
 //! `ARMCTL_NET_FUZZ_INPUTS=10000000 cargo test --release -p armctl --test net_fuzz` runs ten
 //! million.
 
-#[path = "net_support/fuzz_case.rs"]
-mod fuzz_case;
-#[path = "support/fuzz_input.rs"]
-mod fuzz_input;
+use armctl_support::fuzz_input;
+use armctl_support::net_fuzz_case as fuzz_case;
 
 use armctl::net::packet::state_size;
 use armctl::net::{StatePacket, TorquePacket};

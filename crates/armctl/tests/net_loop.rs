@@ -20,8 +20,10 @@ use std::sync::Arc;
 use std::thread;
 use std::time::{Duration, Instant};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 const LOCAL: &str = "127.0.0.1:0";
 /// Wall-time cap of any one loop here, far above what it needs (about 1.5 s): a loop that

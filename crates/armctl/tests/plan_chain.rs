@@ -1,8 +1,7 @@
 //! Chained calls with non-zero final velocities make one velocity-continuous motion.
 #![allow(clippy::needless_range_loop)]
 
-#[path = "support/plan_check.rs"]
-mod plan_check;
+use armctl_support::plan_check;
 
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
 use plan_check::integrate;

@@ -8,10 +8,7 @@
 //! `cargo run --release -p armctl --example plan_count -- 0 fingerprint 1024` prints the same
 //! values from a release build (they must agree: no fast-math, no fused multiply-add).
 
-#[path = "support/plan_fingerprint.rs"]
-mod plan_fingerprint;
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::plan_fingerprint;
 
 /// The stored fingerprints for 1, 3, 6 and 7 joints, 1024 problems each.
 const STORED: [u64; 4] = [

@@ -5,12 +5,11 @@ use armctl::plan::{
     plan_jerk, plan_jerk_any_dof, AnyDofJerkProblem, JerkOptions, JerkProblem, JerkTrajectory,
     PlanError, Synchronization,
 };
+use armctl_support::jerk_check;
+use armctl_support::joint_case;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, Normal, Uniform};
-#[path = "support/jerk_check.rs"]
-#[macro_use]
-mod jerk_check;
 
 /// Ruckig's own third-order test distribution (its `random_3` tests): positions N(0, 4²),
 /// velocities and accelerations N(0, 1) (zero with probability 0.1 and 0.3 at the start, 0.3
@@ -118,10 +117,8 @@ fn theirs<const N: usize>(p: &JerkProblem<N>) -> Option<f64> {
         .map(|_| traj.get_duration())
 }
 
-/// Checks a plan without the planner's code (`support/jerk_check.rs`, shared with the fuzz
+/// Checks a plan without the planner's code (`armctl_support::jerk_check`, shared with the fuzz
 /// target): joint by joint, and all profiles last the common duration.
-use jerk_check::JointCase;
-
 fn check<const N: usize>(p: &JerkProblem<N>, tr: &JerkTrajectory<N>) -> Result<(), String> {
     for i in 0..N {
         let c = joint_case!(p, i);

@@ -10,8 +10,10 @@ use armctl::plan::{
     plan_jerk, plan_jerk_any_dof, plan_jerk_any_dof_into, plan_jerk_into, AnyDofJerkProblem,
     AnyDofJerkTrajectory, JerkOptions, JerkProblem, JerkState, JerkTrajectory,
 };
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 #[test]

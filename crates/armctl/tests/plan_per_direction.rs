@@ -8,8 +8,7 @@
     clippy::neg_cmp_op_on_partial_ord
 )]
 
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::ruckig_distribution;
 
 use armctl::plan::{
     fixed_time_profile_limits, fixed_time_profile_relaxed_limits, min_time_profile_limits, plan,

@@ -3,10 +3,8 @@
 //! integrating its segments (plan_check.rs).
 #![allow(clippy::needless_range_loop)]
 
-#[path = "support/plan_check.rs"]
-mod plan_check;
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::plan_check;
+use armctl_support::ruckig_distribution;
 
 use armctl::plan::{plan, PlanError, PlanOptions, Problem, Shape, Synchronization};
 use plan_check::{check_trajectory, displacement_range};

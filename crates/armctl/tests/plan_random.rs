@@ -2,10 +2,8 @@
 //! policies: every plan checked independently, no failures.
 #![allow(clippy::needless_range_loop)]
 
-#[path = "support/plan_check.rs"]
-mod plan_check;
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::plan_check;
+use armctl_support::ruckig_distribution;
 
 use armctl::plan::{plan, PlanOptions, Problem, Synchronization};
 use plan_check::{check_trajectory, least_forward, reachable_in};

@@ -13,10 +13,8 @@
 //! * the run-time joint-count entry gives the const-generic entry's plan bit for bit (item 8).
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-#[path = "support/plan_check.rs"]
-mod plan_check;
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::plan_check;
+use armctl_support::ruckig_distribution;
 
 use armctl::plan::{
     fixed_time_profile, fixed_time_profile_relaxed, min_time_profile, plan, plan_any_dof,

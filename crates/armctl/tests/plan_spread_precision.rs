@@ -4,12 +4,10 @@
 //! independently (integrated from its start, within its limits).
 #![allow(clippy::needless_range_loop)]
 
-#[path = "support/plan_check.rs"]
-mod plan_check;
+use armctl_support::plan_check;
 
 use armctl::plan::{plan, PlanOptions, Problem, Shape, Synchronization};
-#[path = "support/ruckig_distribution.rs"]
-mod ruckig_distribution;
+use armctl_support::ruckig_distribution;
 
 use plan_check::check_trajectory;
 use rand::rngs::StdRng;

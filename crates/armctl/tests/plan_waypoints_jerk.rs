@@ -1,5 +1,5 @@
 //! Third-order waypoint plans checked from the outside: every section's profiles by the
-//! independent third-order checker (`support/jerk_check.rs`), the passage of every waypoint at
+//! independent third-order checker (`armctl_support::jerk_check`), the passage of every waypoint at
 //! its section boundary, the continuity of position, velocity and acceleration across the
 //! boundaries, the final state; against stopping at each waypoint and against passing with the
 //! chosen velocities but no acceleration (each recomputed here with the single-move planner);
@@ -15,12 +15,10 @@ use armctl::plan::{
     JerkWaypointTrajectory, PlanError, Synchronization, Waypoint, WaypointOptions,
 };
 use armctl::MAX_DOF;
+use armctl_support::jerk_check;
+use armctl_support::joint_case;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-#[path = "support/jerk_check.rs"]
-#[macro_use]
-mod jerk_check;
-use jerk_check::JointCase;
 
 /// A problem of `n` joints from rest to rest through `w` waypoints, positions N(0, 2²)-ish
 /// (uniform in ±3 rad), limits uniform in [0.5, 5] rad/s, [0.5, 10] rad/s², [1, 50] rad/s³.

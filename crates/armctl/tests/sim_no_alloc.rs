@@ -5,8 +5,10 @@
 use armctl::arm::{ArmModel, Payload};
 use armctl::sim::{Plant, PlantConfig, WaterTank};
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
+use armctl_support::counting_alloc;
+
+#[global_allocator]
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 use counting_alloc::allocations;
 
 #[test]

@@ -1,6 +1,6 @@
 //! Bytes read as inputs, shared by the fuzz targets (`fuzz/`, cargo-fuzz on nightly) and their
 //! deterministic drivers on stable (the examples `fuzz_count`, the tests `fuzz_short`):
-//! `#[path]`-included, no dependencies. The same bytes give the same input everywhere, so a
+//! no dependencies. The same bytes give the same input everywhere, so a
 //! crash found by either is replayed by the other.
 //!
 //! A number is a tag byte and then: raw IEEE bits (NaN payloads, subnormals, anything), one of

@@ -1,7 +1,7 @@
 //! One fuzz input of each command-line reader, with its checks: what the cargo-fuzz targets
 //! `scenario` and `plan_json` (`fuzz/`) and the stable drivers (the example `fuzz_cli_count` of
-//! armctl-cli, the test `fuzz_short`) run. Needs `fuzz_input` and `fuzz_cases` (the core's, for
-//! the independent plan check) as sibling modules.
+//! armctl-cli, the test `fuzz_short`) run. Uses `fuzz_input` and `fuzz_cases` (the core's, for
+//! the independent plan check).
 //!
 //! * [`scenario_case`]: a valid scenario (every table, a pose move, timed changes) mutated by
 //!   the bytes — a number replaced by `nan`, `inf`, `-0.0`, 1e308, an integer past u64, a
@@ -17,8 +17,8 @@
 //!   planner's, checked independently (`fuzz_cases::check_plan`).
 #![allow(dead_code)]
 
-use super::fuzz_cases::{check_plan, count, Fnv};
-use super::fuzz_input::{mutate_text, Bytes};
+use crate::fuzz_cases::{check_plan, count, Fnv};
+use crate::fuzz_input::{mutate_text, Bytes};
 use armctl::plan::plan_any_dof;
 use armctl_cli::plan_json::{parse_problem, plan_text};
 use armctl_cli::scenario::Scenario;

@@ -1,9 +1,8 @@
 //! The counting global allocator of the no-allocation tests (`plan_no_alloc`, `sim_no_alloc`,
 //! `dynamics_no_alloc`): it wraps the system allocator and counts, per thread, every
 //! allocation and reallocation, so that a test measures only its own thread (the harness may
-//! allocate on others meanwhile). Include it with
-//! `#[path = "support/counting_alloc.rs"] mod counting_alloc;`: it installs itself as the test
-//! binary's global allocator.
+//! allocate on others meanwhile). A test binary installs it with
+//! `#[global_allocator] static GLOBAL: Counting = Counting;`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -39,23 +38,7 @@ unsafe impl GlobalAlloc for Counting {
     }
 }
 
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
 /// Allocations and reallocations this thread has made so far.
 pub fn allocations() -> usize {
     COUNT.with(|c| c.get())
-}
-
-#[test]
-fn the_counter_sees_allocations_and_reallocations() {
-    let before = allocations();
-    let mut v = std::hint::black_box(Vec::<u8>::with_capacity(16));
-    assert_eq!(allocations() - before, 1, "an allocation");
-    v.extend_from_slice(&[1u8; 64]);
-    assert_eq!(allocations() - before, 2, "a reallocation");
-    let z = std::hint::black_box(vec![0u64; 32]);
-    assert_eq!(allocations() - before, 3, "a zeroed allocation");
-    drop((v, z));
-    assert_eq!(allocations() - before, 3, "freeing is not counted");
 }

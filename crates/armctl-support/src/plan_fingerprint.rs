@@ -1,13 +1,12 @@
 //! A fingerprint of every output bit of the planner over a fixed problem set, shared by the
-//! stored-fingerprint test (`plan_fingerprint.rs`) and the `plan_count` example
-//! (`#[path]`-included). A change meant to leave plans alone must leave it unchanged.
+//! stored-fingerprint test (`plan_fingerprint.rs`) and the `plan_count` example. A change meant to leave plans alone must leave it unchanged.
 #![allow(dead_code)]
 
 use armctl::plan::{plan, PlanOptions, Problem, Synchronization};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
-use super::ruckig_distribution::ruckig_problem;
+use crate::ruckig_distribution::ruckig_problem;
 
 /// A fingerprint of every output bit of `plan` over the distribution, perturbed towards the
 /// edges (start speeds above the limit, zero displacements, bounded ranges), for both policies

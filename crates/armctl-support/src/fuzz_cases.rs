@@ -1,6 +1,6 @@
 //! One fuzz input of each core target, with its checks: what the cargo-fuzz targets (`fuzz/`)
-//! and the stable drivers (the example `fuzz_count`, the test `fuzz_short`) run. Needs
-//! `fuzz_input` as a sibling module (`#[path]`-include both). Every case panics on a broken
+//! and the stable drivers (the example `fuzz_count`, the test `fuzz_short`) run. Reads its
+//! bytes through [`fuzz_input`](crate::fuzz_input). Every case panics on a broken
 //! promise and returns a hash of everything it saw, so that a driver can check that the same
 //! bytes give the same bits.
 //!
@@ -39,10 +39,9 @@
     clippy::neg_cmp_op_on_partial_ord
 )]
 
-use super::fuzz_input::{mutate_text, Bytes};
-#[path = "jerk_check.rs"]
-#[macro_use]
-mod jerk_check;
+use crate::fuzz_input::{mutate_text, Bytes};
+use crate::jerk_check;
+use crate::joint_case;
 use armctl::arm::{ArmModel, Payload};
 use armctl::control::{
     AlarmAction, ControlError, ControlState, Controller, ControllerConfig, Event, EventKind,
@@ -56,7 +55,7 @@ use armctl::plan::{
 use armctl::signals::Measurement;
 use armctl::sim::{Plant, PlantConfig};
 use armctl::MAX_DOF;
-use jerk_check::{check_joint, JointCase};
+use jerk_check::check_joint;
 use std::hash::Hasher;
 
 /// A hasher of bits (FNV-1a), the same on every platform and run.
@@ -1551,7 +1550,7 @@ pub fn urdf_case(bytes: &[u8]) -> u64 {
 }
 
 /// The URDF the structured URDF inputs start from: six joints, fixed frames, a tool with mass.
-const URDF: &str = include_str!("../data/arm6.urdf");
+const URDF: &str = include_str!("../../armctl/tests/data/arm6.urdf");
 
 const URDF_VALUES: [&str; 20] = [
     "nan",

@@ -1,5 +1,5 @@
 //! Ruckig's random planning problems, shared by the plan tests, the plan benchmark and the
-//! `plan_count` example (`#[path]`-included, so each draws exactly the same problems).
+//! `plan_count` example, so that each draws exactly the same problems.
 
 use armctl::plan::Problem;
 use rand::rngs::StdRng;

@@ -1,6 +1,6 @@
 //! The link's packet parsers under arbitrary bytes, shared by the cargo-fuzz target
 //! (`fuzz/fuzz_targets/net_packet.rs`) and the seeded run in the suite (`tests/net_fuzz.rs`):
-//! `#[path]`-included, no dependencies beyond the crate.
+//! no dependencies beyond armctl.
 //!
 //! The first byte chooses the joint count the parsers expect (its high nibble, 0 to 13: out
 //! of range included) and, its lowest bit set, a second case: a valid packet built from the

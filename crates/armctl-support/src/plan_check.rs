@@ -1,5 +1,4 @@
-//! Independent checks of plans, shared by the plan integration tests (`#[path]`-included).
-//! It lives under `support/` so that it is not a test target of its own.
+//! Independent checks of plans, shared by the plan integration tests.
 #![allow(
     dead_code,
     clippy::neg_cmp_op_on_partial_ord,

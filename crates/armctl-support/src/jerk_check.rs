@@ -1,5 +1,5 @@
 //! An independent check of one joint of a third-order plan, shared by `tests/plan_jerk.rs` and
-//! the fuzz case (`support/fuzz_cases.rs`): nothing of the planner's code is used but the
+//! the fuzz case (`armctl_support::fuzz_cases`): nothing of the planner's code is used but the
 //! profile's pieces (start time, jerk) and its `at`.
 //!
 //! Each piece's start state must be the previous piece's end (the first piece's, the problem's
@@ -34,10 +34,11 @@ pub struct JointCase {
 
 /// The `JointCase` of joint `$i` of a third-order problem `$p` (a `JerkProblem<N>` or a
 /// `AnyDofJerkProblem`: the same field names); symmetric lower limits where none are given.
+#[macro_export]
 macro_rules! joint_case {
     ($p:expr, $i:expr) => {{
         let (p, i) = (&$p, $i);
-        JointCase {
+        $crate::jerk_check::JointCase {
             p0: p.position[i],
             v0: p.velocity[i],
             a0: p.acceleration[i],

@@ -1,6 +1,6 @@
 //! The examples' one figure each: named line series on shared axes, written as a PNG.
 #![allow(dead_code)] // each example uses part of it
-//! Shared by every example (`#[path = "support/figure.rs"] mod figure;`); not an example itself.
+//! Shared by every example (`use armctl_support::figure;`).
 
 use plotters::prelude::*;
 use std::error::Error;
