@@ -6,7 +6,6 @@
 //! (`cargo run --release -p armctl --example fuzz_count -- controller N`).
 #![no_main]
 
-use armctl_support::fuzz_input;
 use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {

@@ -8,7 +8,6 @@
 //! (`cargo run --release -p armctl --example fuzz_count -- plan N`).
 #![no_main]
 
-use armctl_support::fuzz_input;
 use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {

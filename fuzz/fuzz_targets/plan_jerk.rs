@@ -6,7 +6,6 @@
 //! shared with the stable driver (`cargo run --release -p armctl --example fuzz_count -- plan_jerk N`).
 #![no_main]
 
-use armctl_support::fuzz_input;
 use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {

@@ -3,7 +3,6 @@
 //! leaves a finite state. Shared with the stable driver (`crates/armctl-support/src/fuzz_cases.rs`).
 #![no_main]
 
-use armctl_support::fuzz_input;
 use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {

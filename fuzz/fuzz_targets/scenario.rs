@@ -5,8 +5,6 @@
 //! (`cargo run --release -p armctl-cli --example fuzz_cli_count -- scenario N`).
 #![no_main]
 
-use armctl_support::fuzz_input;
-use armctl_support::fuzz_cases;
 use armctl_support::fuzz_cli_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {

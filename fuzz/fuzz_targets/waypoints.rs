@@ -5,7 +5,6 @@
 //! the stable driver (`cargo run --release -p armctl --example fuzz_count -- waypoints N`).
 #![no_main]
 
-use armctl_support::fuzz_input;
 use armctl_support::fuzz_cases;
 
 libfuzzer_sys::fuzz_target!(|bytes: &[u8]| {
