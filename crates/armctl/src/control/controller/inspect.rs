@@ -136,36 +136,6 @@ impl Controller {
         self.events.lost()
     }
 
-    pub(super) fn emit(&mut self, time: f64, kind: EventKind) {
-        self.events.push(Event { time, kind });
-    }
-
-    /// The state the next queued move will start from: position (rad) and velocity (rad/s);
-    /// its acceleration is zero (every move ends with none).
-    pub(super) fn queue_end(&self) -> Option<([f64; MAX_DOF], [f64; MAX_DOF])> {
-        if let Some(b) = self.queue.back() {
-            return Some((b.target, b.planned_velocity));
-        }
-        match self.mode {
-            Mode::Idle { hold } | Mode::Holding { hold, .. } if self.started => {
-                Some((hold, [0.0; MAX_DOF]))
-            }
-            Mode::Moving { .. } | Mode::Hovering { .. } => {
-                let t = if matches!(self.mode, Mode::Hovering { .. }) {
-                    &self.pending
-                } else {
-                    &self.plan
-                };
-                let p =
-                    core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
-                let v =
-                    core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
-                Some((p, v))
-            }
-            _ => None,
-        }
-    }
-
     /// How moves are planned (synchronisation policy, shape, illogical calls).
     pub fn plan_options(&self) -> &PlanOptions {
         &self.settings.plan_options

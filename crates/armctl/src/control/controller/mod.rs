@@ -158,6 +158,36 @@ pub struct Controller {
 }
 
 impl Controller {
+    fn emit(&mut self, time: f64, kind: EventKind) {
+        self.events.push(Event { time, kind });
+    }
+
+    /// The state the next queued move will start from: position (rad) and velocity (rad/s);
+    /// its acceleration is zero (every move ends with none).
+    fn queue_end(&self) -> Option<([f64; MAX_DOF], [f64; MAX_DOF])> {
+        if let Some(b) = self.queue.back() {
+            return Some((b.target, b.planned_velocity));
+        }
+        match self.mode {
+            Mode::Idle { hold } | Mode::Holding { hold, .. } if self.started => {
+                Some((hold, [0.0; MAX_DOF]))
+            }
+            Mode::Moving { .. } | Mode::Hovering { .. } => {
+                let t = if matches!(self.mode, Mode::Hovering { .. }) {
+                    &self.pending
+                } else {
+                    &self.plan
+                };
+                let p =
+                    core::array::from_fn(|i| if i < self.n { t.final_position(i) } else { 0.0 });
+                let v =
+                    core::array::from_fn(|i| if i < self.n { t.final_velocity(i) } else { 0.0 });
+                Some((p, v))
+            }
+            _ => None,
+        }
+    }
+
     /// The hover's reference `tau` s into it, into `out` (its first `n` entries).
     fn hover_reference(&self, hover: &Hover, tau: f64, out: &mut [JointState]) {
         let n = self.n;
